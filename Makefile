@@ -1,0 +1,183 @@
+# utah: GNU Makefile.  Targets: all (default), demo, check, bench, install PREFIX=DIR, fuzz,
+# clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in build/san),
+# FEATURES="png exr cl" (default: whatever pkg-config finds), CC, PREFIX, FUZZ_SECONDS.
+.SUFFIXES:
+.DELETE_ON_ERROR:
+SHELL      := /bin/sh
+CC         ?= cc
+PKG_CONFIG ?= pkg-config
+PREFIX     ?= /usr/local
+FUZZ_SECONDS ?= 60
+
+ifeq ($(SAN),1)
+BUILD      ?= build/san
+SANFLAGS   := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+OPT        ?= -O1 -g
+else
+BUILD      ?= build
+SANFLAGS   :=
+OPT        ?= -O2 -g
+endif
+
+# ---- optional features, found by pkg-config -------------------------------------------
+have = $(shell $(PKG_CONFIG) --exists $(1) 2>/dev/null && echo yes)
+AUTO_FEATURES := $(if $(call have,libpng),png) $(if $(call have,OpenEXR),exr) \
+                 $(if $(call have,OpenCL),cl)
+FEATURES   ?= $(strip $(AUTO_FEATURES))
+override FEATURES := $(sort $(FEATURES))
+ifneq ($(filter-out png exr cl,$(FEATURES)),)
+$(error FEATURES may hold png, exr and cl only, not '$(filter-out png exr cl,$(FEATURES))')
+endif
+FEAT_CFLAGS :=
+FEAT_LIBS   :=
+PC_REQUIRES :=
+PC_LIBS     :=
+ifneq ($(filter png,$(FEATURES)),)
+ifneq ($(call have,libpng),yes)
+$(error FEATURES names png but pkg-config finds no libpng: apt-get install libpng-dev)
+endif
+FEAT_CFLAGS += -DUT_HAVE_PNG $(shell $(PKG_CONFIG) --cflags libpng)
+FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs libpng)
+PC_REQUIRES += libpng
+else
+$(info utah: feature png is OFF (libpng not found or not in FEATURES): PNG output disabled; apt-get install libpng-dev)
+endif
+ifneq ($(filter exr,$(FEATURES)),)
+ifneq ($(call have,OpenEXR),yes)
+$(error FEATURES names exr but pkg-config finds no OpenEXR: apt-get install libopenexr-dev)
+endif
+# Only the C library (OpenEXRCore) is linked: keep -L and the OpenEXRCore entry of --libs.
+EXR_LIBS    := $(shell $(PKG_CONFIG) --libs OpenEXR | tr ' ' '\n' | grep -E '^-L|OpenEXRCore') -lz
+# -isystem: OpenEXR's headers use anonymous unions, which -pedantic C99 would warn about.
+FEAT_CFLAGS += -DUT_HAVE_EXR $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags-only-I OpenEXR))
+FEAT_LIBS   += $(EXR_LIBS)
+PC_LIBS     += $(EXR_LIBS)
+else
+$(info utah: feature exr is OFF (OpenEXR not found or not in FEATURES): EXR output disabled; apt-get install libopenexr-dev)
+endif
+ifneq ($(filter cl,$(FEATURES)),)
+ifneq ($(call have,OpenCL),yes)
+$(error FEATURES names cl but pkg-config finds no OpenCL: apt-get install ocl-icd-opencl-dev opencl-headers pocl-opencl-icd)
+endif
+FEAT_CFLAGS += -DUT_HAVE_CL -DCL_TARGET_OPENCL_VERSION=120 $(shell $(PKG_CONFIG) --cflags OpenCL)
+FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs OpenCL)
+PC_REQUIRES += OpenCL
+else
+$(info utah: feature cl is OFF (OpenCL not found or not in FEATURES): --engine cl disabled; apt-get install ocl-icd-opencl-dev opencl-headers pocl-opencl-icd)
+endif
+
+WARN     := -std=c99 -Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+CFLAGS   ?= $(OPT)
+ALL_CFLAGS := $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc $(FEAT_CFLAGS) -MMD -MP
+LDLIBS   := $(FEAT_LIBS) -lpthread -lm
+ALL_LDFLAGS := $(SANFLAGS) $(LDFLAGS)
+
+LIB_SRC  := $(sort $(wildcard src/*/*.c))
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
+LIB      := $(BUILD)/libutah.a
+CLI      := $(BUILD)/utah
+
+# Rebuild everything when the feature set or flags change.
+STAMP    := $(BUILD)/.config
+CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
+$(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
+
+.PHONY: all demo check test bench install fuzz clean features
+all: $(LIB) $(CLI)
+
+ifeq ($(V),1)
+Q :=
+else
+Q := @
+endif
+$(BUILD)/obj/%.o: %.c $(STAMP)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(CLI): $(BUILD)/obj/tools/utah.o $(LIB)
+	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
+
+features:
+	@echo "features: $(if $(FEATURES),$(FEATURES),none)"
+
+# ---- demo -------------------------------------------------------------------------------
+DEMO_SCENE := scenes/demo.utah
+DEMO_OUT   := out/demo.$(if $(filter png,$(FEATURES)),png,ppm)
+demo: $(CLI)
+	@mkdir -p out
+	$(CLI) render $(DEMO_SCENE) -o $(DEMO_OUT) --progress
+	@echo "demo: wrote $(DEMO_OUT)$(if $(filter png,$(FEATURES)),, (PPM: libpng not built in; apt-get install libpng-dev for PNG))"
+
+# ---- tests ------------------------------------------------------------------------------
+HAVE_CMOCKA := $(call have,cmocka)
+CMOCKA_CFLAGS := $(if $(HAVE_CMOCKA),$(shell $(PKG_CONFIG) --cflags cmocka))
+CMOCKA_LIBS   := $(if $(HAVE_CMOCKA),$(shell $(PKG_CONFIG) --libs cmocka))
+UNIT_SRC  := $(sort $(wildcard test/unit/*.c test/hard/*.c))
+UNIT_BIN  := $(if $(HAVE_CMOCKA),$(UNIT_SRC:test/%.c=$(BUILD)/test/%))
+TEST_HELPER_OBJ := $(BUILD)/obj/test/helpers.o
+
+$(BUILD)/obj/test/%.o: test/%.c $(STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) $(CMOCKA_CFLAGS) -Itest -c $< -o $@
+
+$(BUILD)/test/%: $(BUILD)/obj/test/%.o $(TEST_HELPER_OBJ) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(LDLIBS)
+
+STAGE := $(BUILD)/stage
+check: all $(UNIT_BIN)
+	@rm -rf $(STAGE)
+	@$(MAKE) --no-print-directory install PREFIX=$(abspath $(STAGE)) >/dev/null
+	@BUILD=$(BUILD) CC="$(CC)" SANFLAGS="$(SANFLAGS)" HAVE_CMOCKA=$(HAVE_CMOCKA) \
+	  FEATURES="$(FEATURES)" STAGE=$(abspath $(STAGE)) PKG_CONFIG=$(PKG_CONFIG) \
+	  sh test/run.sh $(UNIT_BIN)
+test: check
+
+# ---- bench ------------------------------------------------------------------------------
+BENCH_SRC := $(sort $(wildcard bench/*.c))
+BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+$(BUILD)/obj/bench/%.o: bench/%.c $(STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Ibench -c $< -o $@
+$(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
+bench: $(BENCH_BIN) $(CLI)
+	@for b in $(BENCH_BIN); do $$b $(BENCH_ARGS) || exit 1; done
+
+# ---- install ----------------------------------------------------------------------------
+install: $(LIB) $(CLI)
+	mkdir -p $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/utah $(DESTDIR)$(PREFIX)/bin
+	cp $(LIB) $(DESTDIR)$(PREFIX)/lib/libutah.a
+	cp include/utah.h $(DESTDIR)$(PREFIX)/include/utah.h
+	cp include/utah/*.h $(DESTDIR)$(PREFIX)/include/utah/
+	cp $(CLI) $(DESTDIR)$(PREFIX)/bin/utah
+	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
+	  'Name: utah' 'Description: plain C99 rendering library (raster, ray tracing, old hardware)' \
+	  'Version: 0.1.0' 'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lutah' \
+	  'Libs.private: $(strip $(PC_LIBS)) -lpthread -lm' 'Requires.private: $(strip $(PC_REQUIRES))' \
+	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/utah.pc
+
+# ---- fuzz (clang libFuzzer) -------------------------------------------------------------
+FUZZ_SRC := $(sort $(wildcard test/fuzz/fuzz_*.c))
+FUZZ_BUILD := build/fuzz
+FUZZ_CC  ?= clang
+fuzz:
+	@mkdir -p $(FUZZ_BUILD)
+	@set -e; for f in $(FUZZ_SRC); do n=$$(basename $$f .c); \
+	  $(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude -Isrc \
+	    -DUT_FUZZ $$f $(LIB_SRC) -o $(FUZZ_BUILD)/$$n -lpthread -lm; \
+	  mkdir -p $(FUZZ_BUILD)/corpus-$$n; \
+	  echo "fuzz: $$n for $(FUZZ_SECONDS) s"; \
+	  $(FUZZ_BUILD)/$$n -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
+	    $(FUZZ_BUILD)/corpus-$$n test/fuzz/seeds/$${n#fuzz_} 2>&1 | tail -3; done
+
+clean:
+	rm -rf build out
+
+-include $(LIB_OBJ:.o=.d) $(wildcard $(BUILD)/obj/test/*/*.d $(BUILD)/obj/tools/*.d $(BUILD)/obj/bench/*.d)

@@ -1,0 +1,10 @@
+/* utah.h: the one public header of libutah.  Include it and link libutah.a
+ * (pkg-config --static --libs utah).  Modules: core (context, errors, math), image (images,
+ * files, diff), scene (meshes, materials, lights, cameras, loading), render. */
+#ifndef UTAH_H
+#define UTAH_H
+#include "utah/core.h"
+#include "utah/image.h"
+#include "utah/scene.h"
+#include "utah/render.h"
+#endif

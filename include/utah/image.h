@@ -1,0 +1,97 @@
+/* utah/image.h: images, their files (PNG, OpenEXR, PPM, raw RGBx) and image difference.
+ * Row 0 is the top row; pixel (x, y) covers [x, x+1) x [y, y+1).  Colour is linear RGB in
+ * [0, 1]; 8-bit values are round(clamp(c) * 255) (DESIGN.md, "Coordinates and images"). */
+#ifndef UTAH_IMAGE_H
+#define UTAH_IMAGE_H
+#include "core.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum ut_pixel_format {
+    UT_PIXEL_DEFAULT = 0,  /* in ut_image_create: RGBA8 */
+    UT_PIXEL_RGBA8,        /* 4 bytes: R, G, B, A */
+    UT_PIXEL_RGB555,       /* uint16: 0RRRRRGGGGGBBBBB (bit 15 unused) */
+    UT_PIXEL_RGB565,       /* uint16: RRRRRGGGGGGBBBBB */
+    UT_PIXEL_RGBAF32,      /* 4 floats: linear R, G, B, A (the "rgbf32" format, with alpha) */
+    UT_PIXEL_DEPTH32F      /* 1 float: depth, smaller is nearer */
+} ut_pixel_format;
+
+/* Opaque image; pixel rows are contiguous, stride = width * bytes per pixel. */
+typedef struct ut_image ut_image;
+
+/* A width x height image of format fmt, cleared to zero.  1 <= width, height <= 65536 and
+ * width * height * pixel size must fit in memory, else UT_ERR_RANGE / UT_ERR_NOMEM. */
+ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_format fmt,
+                          ut_image **out);
+void      ut_image_free(ut_image *img);                  /* NULL: no-op */
+int       ut_image_width(const ut_image *img);
+int       ut_image_height(const ut_image *img);
+ut_pixel_format ut_image_format(const ut_image *img);
+size_t    ut_image_pixel_size(ut_pixel_format fmt);      /* bytes per pixel; 0 if unknown */
+size_t    ut_image_stride(const ut_image *img);          /* bytes per row */
+void     *ut_image_data(ut_image *img);                  /* row 0 first */
+const void *ut_image_cdata(const ut_image *img);
+/* Read pixel (x, y) as linear RGBA floats (8-bit and packed formats expanded: 5-bit c maps
+ * to (c << 3 | c >> 2) / 255, replicating the high bits; depth gives (d, d, d, 1)).
+ * Out-of-range x, y give (0, 0, 0, 0). */
+void      ut_image_get(const ut_image *img, int x, int y, float rgba[4]);
+/* Store linear RGBA (clamped to [0, 1] and rounded for integer formats). Out of range: no-op. */
+void      ut_image_set(ut_image *img, int x, int y, const float rgba[4]);
+/* Fill every pixel with rgba. */
+void      ut_image_fill(ut_image *img, const float rgba[4]);
+/* A new image of format fmt holding img's pixels converted by ut_image_get/ut_image_set. */
+ut_status ut_image_convert(const ut_image *img, ut_pixel_format fmt, ut_image **out);
+
+/* ---- files ---- */
+typedef enum ut_file_format {
+    UT_FILE_DEFAULT = 0,   /* from the path's extension: .png .exr .ppm .rgbx (case-insensitive) */
+    UT_FILE_PNG,
+    UT_FILE_EXR,
+    UT_FILE_PPM,
+    UT_FILE_RGBX
+} ut_file_format;
+
+/* The format a path's extension names; UT_FILE_DEFAULT if none is known. */
+ut_file_format ut_file_format_from_path(const char *path);
+
+typedef struct ut_write_opts {
+    ut_file_format format;  /* 0 -> from the extension; unknown extension -> UT_ERR_ARG */
+    int  png_bits;          /* 0 -> 8; or 16 */
+    bool exr_float;         /* false: EXR channels are half; true: 32-bit float */
+    bool srgb;              /* encode 8/16-bit outputs with the sRGB curve (default linear) */
+    bool png_alpha;         /* write RGBA PNG (default RGB) */
+} ut_write_opts;
+
+/* Write img to path.  The data goes to a temporary file in the same directory, which is
+ * renamed over path only when complete: on any failure nothing is left behind and an existing
+ * file at path is untouched.  PNG needs UT_FEATURE_PNG and EXR UT_FEATURE_EXR, else
+ * UT_ERR_UNSUPPORTED naming the package.  opts may be NULL. */
+ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_opts *opts);
+
+/* Read a PNG (8/16 bit, grey/RGB/RGBA/palette), EXR (any RGB(A) half/float/uint scanline or
+ * tiled image) or binary PPM (P6, maxval 1..65535) file.  The result is RGBA8 for 8-bit PNG
+ * and PPM with maxval 255, else RGBAF32.  Raw .rgbx has no header: read it with
+ * ut_image_read_rgbx and the size. */
+ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out);
+ut_status ut_image_read_rgbx(ut_context *ctx, const char *path, int width, int height,
+                             ut_image **out);
+
+/* ---- difference ---- */
+typedef struct ut_diff {
+    double rmse[4], max_abs[4];  /* per channel R, G, B, A, in [0, 1] units */
+    double rmse_all, max_abs_all;/* over the compared channels together */
+    double psnr;                 /* 20 log10(1 / rmse_all) dB; INFINITY when equal */
+    int    channels;             /* 3, or 4 when both images carry alpha */
+    size_t pixels_differing;     /* pixels with any channel differing by more than 1/510 */
+    int    worst_x, worst_y;     /* where max_abs_all occurs (first such pixel in scan order) */
+} ut_diff;
+/* Compare a and b pixel by pixel as linear floats.  Sizes must be equal (else UT_ERR_ARG,
+ * recorded on a's context).
+ * Alpha is compared only when both formats have it (RGBA8 and RGBAF32). */
+ut_status ut_image_diff(const ut_image *a, const ut_image *b, ut_diff *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,55 @@
+/* src/core/core.h: library-internal core: the context struct, allocation through the hooks,
+ * error recording, growable arrays and the worker pool.  Never installed. */
+#ifndef UT_SRC_CORE_H
+#define UT_SRC_CORE_H
+#include "utah/core.h"
+#include <stdarg.h>
+
+#define UT__ERR_CAP 1024
+
+typedef struct ut__pool ut__pool;
+
+struct ut_context {
+    ut_allocator alloc;
+    int          threads;              /* resolved: >= 1 */
+    void       (*log_fn)(void *user, const char *line);
+    void        *log_user;
+    char         err[UT__ERR_CAP];
+    ut__pool    *pool;                 /* created on first parallel call */
+};
+
+/* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */
+void *ut__alloc(ut_context *ctx, size_t n);
+void *ut__calloc(ut_context *ctx, size_t n, size_t size);
+void *ut__realloc(ut_context *ctx, void *p, size_t n);
+void  ut__free(ut_context *ctx, void *p);
+char *ut__strdup(ut_context *ctx, const char *s);
+
+/* Record a message on ctx (printf format), hand it to the log hook, return st. */
+ut_status ut__fail(ut_context *ctx, ut_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+ut_status ut__vfail(ut_context *ctx, ut_status st, const char *fmt, va_list ap);
+/* UT_ERR_NOMEM with a message naming what was being allocated. */
+ut_status ut__nomem(ut_context *ctx, const char *what);
+void      ut__clear_error(ut_context *ctx);
+
+/* Make room for need elements of size elem in *p (capacity *cap, grown geometrically).
+ * On failure *p and *cap are untouched and UT_ERR_NOMEM is recorded. */
+ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem);
+
+/* Run fn(user, i) for i in [0, n) on up to `threads` workers (0: the context's).  Items are
+ * handed out in order; fn must write only to state of item i, so results do not depend on
+ * the thread count.  Falls back to the calling thread when threads <= 1 or n <= 1. */
+typedef void (*ut__task_fn)(void *user, size_t i);
+ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn fn, void *user);
+void      ut__pool_destroy(ut_context *ctx);
+
+/* Monotonic wall-clock milliseconds. */
+double ut__now_ms(void);
+
+/* Case-insensitive comparison of the extension of path (without the dot) with ext. */
+bool ut__has_ext(const char *path, const char *ext);
+#endif

@@ -1,0 +1,105 @@
+/* src/io/io.h: internal reader/writer interfaces: the bounded lexer every text reader uses,
+ * whole-file loading, the per-format readers and atomic output files.  Never installed.
+ * Contract: a reader never reads past [p, end) of its buffer; every error is recorded as
+ * "FILE:LINE: expected X, found Y" with UT_ERR_PARSE (or UT_ERR_RANGE for absurd sizes). */
+#ifndef UT_SRC_IO_H
+#define UT_SRC_IO_H
+#include "../scene/scene_impl.h"
+#include <stdio.h>
+
+/* Limits against absurd declared counts (a count larger than the bytes left in the file can
+ * describe is rejected too). */
+#define UT__MAX_ELEMENTS  (1u << 28)
+#define UT__MAX_INCLUDE_DEPTH 16
+
+typedef struct ut__lex {
+    ut_context *ctx;
+    const char *name;           /* file name for messages */
+    const char *p, *end;        /* cursor and end of input (no NUL terminator needed) */
+    int         line;           /* 1-based line of *p */
+    char        comment;        /* comment character ('#'), or 0 for none */
+} ut__lex;
+
+void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *data, size_t n,
+                  char comment);
+/* Skip blanks (spaces, tabs, \r) and comments; newlines too when cross_lines. */
+void ut__lex_skip(ut__lex *lx, bool cross_lines);
+bool ut__lex_eof(ut__lex *lx);                 /* after skipping blanks, lines and comments */
+bool ut__lex_eol(ut__lex *lx);                 /* at end of line or input (skips blanks) */
+/* Skip to the start of the next line. */
+void ut__lex_next_line(ut__lex *lx);
+/* Next token (a run of non-blank characters, not crossing lines unless cross_lines); the
+ * token is copied NUL-terminated into buf (cap bytes; longer tokens are an error).  On end
+ * of line/input: error "expected <what>, found end of line/file". */
+ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, const char *what);
+/* Peek the next token without consuming it (same rules); false at end of line/input. */
+bool ut__lex_peek(ut__lex *lx, bool cross_lines, char *buf, size_t cap);
+/* A finite decimal number; NaN, Inf, overflow or trailing junk are errors naming what. */
+ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what);
+ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what);
+/* An integer in [lo, hi]. */
+ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
+                       const char *what);
+/* Parse a whole token as a finite double (no lexer); false if not a number. */
+bool ut__parse_double(const char *s, double *out);
+/* Record "NAME:LINE: msg" (printf format) as st. */
+ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* Bytes left from the cursor: the bound for declared counts. */
+size_t ut__lex_left(const ut__lex *lx);
+
+/* Read a whole file into memory (NUL-terminated for convenience; *n excludes the NUL).
+ * Missing file, a directory, or a read error give UT_ERR_IO with the path and errno text. */
+ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *n);
+
+/* What a scene reader appends to: the scene, and the state a .utah file sets for the objects
+ * it includes (the current object transform and material). */
+typedef struct ut__read_state {
+    ut_scene   *sc;
+    ut_mat4d    xf;            /* object to world for objects read now */
+    int         material;      /* -1: the file's own colours or the default material */
+    int         depth;         /* include depth */
+    const char *dir;           /* directory of the including file, for relative includes */
+} ut__read_state;
+
+/* The per-format readers: parse lx's whole input into rs->sc.  On failure the scene may hold
+ * objects already read; ut_scene_load discards the whole scene then. */
+ut_status ut__read_tri(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_idx(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_obj(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_nff(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_bpt(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_utah(ut__lex *lx, ut__read_state *rs);
+/* Read data (named name) by the extension of name into rs. */
+ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
+                       ut__read_state *rs);
+/* Read the file at path (relative to rs->dir unless absolute) into rs. */
+ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs);
+
+/* ---- atomic output ---- */
+/* Output goes to "<dir>/.<base>.tmp-XXXXXX" (mkstemp) and is renamed over path on commit;
+ * abort removes the temporary.  The directory must exist and be writable (else UT_ERR_IO). */
+typedef struct ut__outfile {
+    ut_context *ctx;
+    FILE *fp;
+    char *path, *tmp;
+} ut__outfile;
+ut_status ut__out_open(ut_context *ctx, const char *path, ut__outfile *of);
+/* fflush + fsync-free close, check every error, rename; on failure the temp file is removed. */
+ut_status ut__out_commit(ut__outfile *of);
+void      ut__out_abort(ut__outfile *of);
+
+/* Image file codecs (src/io/wr_*.c, rd_*.c): write to an open FILE, read from memory. */
+ut_status ut__write_ppm(const ut_image *img, FILE *fp, const ut_write_opts *o);
+ut_status ut__write_rgbx(const ut_image *img, FILE *fp, const ut_write_opts *o);
+ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o);
+ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_write_opts *o);
+ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
+                       ut_image **out);
+ut_status ut__read_png(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
+                       ut_image **out);
+ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out);
+#endif

@@ -1,0 +1,268 @@
+/* src/io/lex.c: the bounded lexer behind every text reader, and whole-file loading.
+ * It never reads past lx->end; numbers are copied into a small NUL-terminated buffer before
+ * strtod, so input need not be terminated. */
+#define _POSIX_C_SOURCE 200809L
+#include "io.h"
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *data, size_t n,
+                  char comment)
+{
+    lx->ctx = ctx;
+    lx->name = name;
+    lx->p = data;
+    lx->end = data + n;
+    lx->line = 1;
+    lx->comment = comment;
+}
+
+ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
+{
+    char msg[768];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return ut__fail(lx->ctx, st, "%s:%d: %s", lx->name, lx->line, msg);
+}
+
+size_t ut__lex_left(const ut__lex *lx)
+{
+    return (size_t)(lx->end - lx->p);
+}
+
+static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+void ut__lex_skip(ut__lex *lx, bool cross_lines)
+{
+    while (lx->p < lx->end) {
+        char c = *lx->p;
+        if (is_blank(c)) {
+            lx->p++;
+        } else if (lx->comment && c == lx->comment) {
+            while (lx->p < lx->end && *lx->p != '\n')
+                lx->p++;
+        } else if (c == '\n' && cross_lines) {
+            lx->p++;
+            lx->line++;
+        } else {
+            break;
+        }
+    }
+}
+
+bool ut__lex_eof(ut__lex *lx)
+{
+    ut__lex_skip(lx, true);
+    return lx->p >= lx->end;
+}
+
+bool ut__lex_eol(ut__lex *lx)
+{
+    ut__lex_skip(lx, false);
+    return lx->p >= lx->end || *lx->p == '\n';
+}
+
+void ut__lex_next_line(ut__lex *lx)
+{
+    while (lx->p < lx->end && *lx->p != '\n')
+        lx->p++;
+    if (lx->p < lx->end) {
+        lx->p++;
+        lx->line++;
+    }
+}
+
+static size_t token_len(const ut__lex *lx)
+{
+    const char *q = lx->p;
+    while (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment))
+        q++;
+    return (size_t)(q - lx->p);
+}
+
+/* Show a token in a message: printable, at most 40 characters. */
+static void show_token(const char *s, size_t n, char *buf, size_t cap)
+{
+    size_t i, j = 0;
+    if (cap < 8)
+        return;
+    buf[j++] = '\'';
+    for (i = 0; i < n && j + 5 < cap && i < 40; i++)
+        buf[j++] = (s[i] >= 32 && s[i] < 127) ? s[i] : '?';
+    if (i < n && j + 4 < cap) {
+        buf[j++] = '.'; buf[j++] = '.'; buf[j++] = '.';
+    }
+    buf[j++] = '\'';
+    buf[j] = '\0';
+}
+
+static ut_status fail_end(ut__lex *lx, const char *what)
+{
+    return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s, found end of %s", what,
+                        lx->p >= lx->end ? "file" : "line");
+}
+
+bool ut__lex_peek(ut__lex *lx, bool cross_lines, char *buf, size_t cap)
+{
+    size_t n;
+    ut__lex_skip(lx, cross_lines);
+    if (lx->p >= lx->end || *lx->p == '\n')
+        return false;
+    n = token_len(lx);
+    if (n + 1 > cap)
+        n = cap - 1;
+    memcpy(buf, lx->p, n);
+    buf[n] = '\0';
+    return true;
+}
+
+ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, const char *what)
+{
+    size_t n;
+    ut__lex_skip(lx, cross_lines);
+    if (lx->p >= lx->end || *lx->p == '\n')
+        return fail_end(lx, what);
+    n = token_len(lx);
+    if (n + 1 > cap) {
+        char shown[64];
+        show_token(lx->p, n, shown, sizeof shown);
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s, found %s (too long)", what, shown);
+    }
+    memcpy(buf, lx->p, n);
+    buf[n] = '\0';
+    lx->p += n;
+    return UT_OK;
+}
+
+bool ut__parse_double(const char *s, double *out)
+{
+    char *e;
+    double v;
+    if (!*s)
+        return false;
+    /* strtod accepts "nan", "inf", hex floats: a scene number is decimal and finite. */
+    {
+        const char *c;
+        for (c = s; *c; c++)
+            if (!((*c >= '0' && *c <= '9') || *c == '.' || *c == '-' || *c == '+' ||
+                  *c == 'e' || *c == 'E'))
+                return false;
+    }
+    errno = 0;
+    v = strtod(s, &e);
+    if (e == s || *e != '\0' || !isfinite(v) || errno == ERANGE) {
+        /* underflow to 0 or a denormal is fine; overflow is not */
+        if (!(errno == ERANGE && isfinite(v) && e != s && *e == '\0'))
+            return false;
+    }
+    *out = v;
+    return true;
+}
+
+ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what)
+{
+    char buf[80], shown[64];
+    size_t n;
+    ut__lex_skip(lx, cross_lines);
+    if (lx->p >= lx->end || *lx->p == '\n')
+        return fail_end(lx, what);
+    n = token_len(lx);
+    if (n < sizeof buf) {
+        memcpy(buf, lx->p, n);
+        buf[n] = '\0';
+        if (ut__parse_double(buf, out)) {
+            lx->p += n;
+            return UT_OK;
+        }
+    }
+    show_token(lx->p, n, shown, sizeof shown);
+    return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (a finite number), found %s", what, shown);
+}
+
+ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what)
+{
+    double d;
+    ut_status st = ut__lex_double(lx, cross_lines, &d, what);
+    if (st != UT_OK)
+        return st;
+    if (fabs(d) > 3.0e38)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s, found %g (beyond float range)",
+                            what, d);
+    *out = (float)d;
+    return UT_OK;
+}
+
+ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
+                       const char *what)
+{
+    char buf[32], shown[64];
+    size_t n;
+    ut__lex_skip(lx, cross_lines);
+    if (lx->p >= lx->end || *lx->p == '\n')
+        return fail_end(lx, what);
+    n = token_len(lx);
+    show_token(lx->p, n, shown, sizeof shown);
+    if (n < sizeof buf) {
+        char *e;
+        long v;
+        memcpy(buf, lx->p, n);
+        buf[n] = '\0';
+        errno = 0;
+        v = strtol(buf, &e, 10);
+        if (e != buf && *e == '\0' && errno == 0) {
+            if (v < lo || v > hi)
+                return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s in %ld..%ld, found %s",
+                                    what, lo, hi, shown);
+            lx->p += n;
+            *out = v;
+            return UT_OK;
+        }
+    }
+    return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (an integer), found %s", what, shown);
+}
+
+ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *n)
+{
+    FILE *fp;
+    struct stat sb;
+    char *buf = NULL;
+    size_t cap = 0, len = 0;
+    *data = NULL;
+    *n = 0;
+    if (stat(path, &sb) != 0)
+        return ut__fail(ctx, UT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    if (S_ISDIR(sb.st_mode))
+        return ut__fail(ctx, UT_ERR_IO, "%s: is a directory, expected a file", path);
+    fp = fopen(path, "rb");
+    if (!fp)
+        return ut__fail(ctx, UT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    for (;;) {
+        size_t got;
+        if (ut__grow(ctx, (void **)&buf, &cap, len + 65536 + 1, 1) != UT_OK) {
+            fclose(fp);
+            ut__free(ctx, buf);
+            return ut__nomem(ctx, path);
+        }
+        got = fread(buf + len, 1, cap - len - 1, fp);
+        len += got;
+        if (got == 0)
+            break;
+    }
+    if (ferror(fp)) {
+        int e = errno;
+        fclose(fp);
+        ut__free(ctx, buf);
+        return ut__fail(ctx, UT_ERR_IO, "%s: read error: %s", path, strerror(e));
+    }
+    fclose(fp);
+    buf[len] = '\0';
+    *data = buf;
+    *n = len;
+    return UT_OK;
+}

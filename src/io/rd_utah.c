@@ -1,0 +1,462 @@
+/* src/io/rd_utah.c: utah's own line-based scene format (docs/formats.md, ".utah").
+ * One statement a line, '#' comments, unknown keywords are errors.  Transform statements
+ * compose in reading order (each applies after the ones before it); push/pop save and
+ * restore the transform and current material; include reads any scene format with them. */
+#include "io.h"
+#include <math.h>
+#include <string.h>
+
+#define MAX_STACK 64
+
+typedef struct utah_reader {
+    ut__lex        *lx;
+    ut__read_state *rs;
+    ut_mat4d        stack_xf[MAX_STACK];
+    int             stack_mat[MAX_STACK];
+    int             sp;
+} utah_reader;
+
+static ut_status vec3(ut__lex *lx, ut_vec3d *v, const char *what)
+{
+    ut_status st;
+    if ((st = ut__lex_double(lx, false, &v->x, what)) != UT_OK ||
+        (st = ut__lex_double(lx, false, &v->y, what)) != UT_OK ||
+        (st = ut__lex_double(lx, false, &v->z, what)) != UT_OK)
+        return st;
+    return UT_OK;
+}
+
+static ut_status colour(ut__lex *lx, ut_vec3f *c, const char *what)
+{
+    ut_vec3d v;
+    ut_status st = vec3(lx, &v, what);
+    if (st != UT_OK)
+        return st;
+    if (v.x < 0 || v.y < 0 || v.z < 0)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s >= 0, found %g %g %g", what, v.x, v.y,
+                            v.z);
+    *c = ut_v3f_from_d(v);
+    return UT_OK;
+}
+
+static ut_status end_of_statement(ut__lex *lx, const char *kw)
+{
+    char tok[64];
+    if (ut__lex_eol(lx))
+        return UT_OK;
+    ut__lex_peek(lx, false, tok, sizeof tok);
+    return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after '%s', found '%s'", kw, tok);
+}
+
+static int find_material(const ut_scene *sc, const char *name)
+{
+    size_t i;
+    for (i = sc->n_materials; i-- > 0;)
+        if (sc->material_names[i] && !strcmp(sc->material_names[i], name))
+            return (int)i;
+    return -2;
+}
+
+static ut_status st_camera(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut_camera cam;
+    char kw[32];
+    ut_status st;
+    bool have_from = false, have_at = false;
+    memset(&cam, 0, sizeof cam);
+    cam.up = ut_v3d(0, 1, 0);
+    cam.fov_deg = 45;
+    cam.hither = 0;
+    cam.yon = 0;
+    while (!ut__lex_eol(lx)) {
+        if ((st = ut__lex_word(lx, false, kw, sizeof kw, "a camera field")) != UT_OK)
+            return st;
+        if (!strcmp(kw, "from")) {
+            st = vec3(lx, &cam.from, "3 numbers after 'from'");
+            have_from = true;
+        } else if (!strcmp(kw, "at")) {
+            st = vec3(lx, &cam.at, "3 numbers after 'at'");
+            have_at = true;
+        } else if (!strcmp(kw, "up")) {
+            st = vec3(lx, &cam.up, "3 numbers after 'up'");
+        } else if (!strcmp(kw, "angle")) {
+            st = ut__lex_double(lx, false, &cam.fov_deg, "the angle in degrees");
+        } else if (!strcmp(kw, "hither")) {
+            st = ut__lex_double(lx, false, &cam.hither, "the hither distance");
+        } else if (!strcmp(kw, "yon")) {
+            st = ut__lex_double(lx, false, &cam.yon, "the yon distance");
+        } else if (!strcmp(kw, "ortho")) {
+            cam.projection = UT_PROJ_ORTHO;
+            st = ut__lex_double(lx, false, &cam.ortho_height, "the ortho view height");
+        } else {
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected from, at, up, angle, hither, yon or "
+                                "ortho in 'camera', found '%s'", kw);
+        }
+        if (st != UT_OK)
+            return st;
+    }
+    if (!have_from || !have_at)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'from X Y Z' and 'at X Y Z' in 'camera'");
+    {
+        double d = ut_v3d_length(ut_v3d_sub(cam.at, cam.from));
+        if (cam.hither == 0)
+            cam.hither = d * 1e-3;
+        if (cam.yon == 0)
+            cam.yon = d * 1e3 > cam.hither * 10 ? d * 1e3 : cam.hither * 1e6;
+    }
+    if ((st = ut_scene_set_camera(r->rs->sc, &cam)) != UT_OK)
+        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+    return UT_OK;
+}
+
+static ut_status st_light(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut_light l;
+    char kw[32];
+    ut_status st;
+    memset(&l, 0, sizeof l);
+    l.color.x = l.color.y = l.color.z = 1;
+    if ((st = ut__lex_word(lx, false, kw, sizeof kw, "'point' or 'directional'")) != UT_OK)
+        return st;
+    if (!strcmp(kw, "point")) {
+        l.kind = UT_LIGHT_POINT;
+        st = vec3(lx, &l.position, "the light position (3 numbers)");
+        l.position = ut_m4d_apply_point(&r->rs->xf, l.position);
+    } else if (!strcmp(kw, "directional")) {
+        l.kind = UT_LIGHT_DIRECTIONAL;
+        st = vec3(lx, &l.direction, "the light direction (3 numbers)");
+        l.direction = ut_m4d_apply_vector(&r->rs->xf, l.direction);
+    } else {
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'point' or 'directional' after 'light', "
+                            "found '%s'", kw);
+    }
+    if (st != UT_OK)
+        return st;
+    while (!ut__lex_eol(lx)) {
+        if ((st = ut__lex_word(lx, false, kw, sizeof kw, "'color' or 'atten'")) != UT_OK)
+            return st;
+        if (!strcmp(kw, "color")) {
+            st = colour(lx, &l.color, "the light colour (3 numbers)");
+        } else if (!strcmp(kw, "atten")) {
+            if ((st = ut__lex_double(lx, false, &l.c1, "c1")) == UT_OK &&
+                (st = ut__lex_double(lx, false, &l.c2, "c2")) == UT_OK)
+                st = ut__lex_double(lx, false, &l.c3, "c3");
+        } else {
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'color' or 'atten' in 'light', "
+                                "found '%s'", kw);
+        }
+        if (st != UT_OK)
+            return st;
+    }
+    if ((st = ut_scene_add_light(r->rs->sc, &l)) != UT_OK)
+        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+    return UT_OK;
+}
+
+static ut_status st_material(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut_scene *sc = r->rs->sc;
+    ut_material m = ut_material_default();
+    char name[64], kw[32];
+    ut_status st;
+    int idx;
+    if ((st = ut__lex_word(lx, false, name, sizeof name, "a material name")) != UT_OK)
+        return st;
+    if (!strcmp(name, "default"))
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected a material name, found the reserved "
+                            "name 'default'");
+    while (!ut__lex_eol(lx)) {
+        float *f = NULL;
+        if ((st = ut__lex_word(lx, false, kw, sizeof kw, "a material field")) != UT_OK)
+            return st;
+        if (!strcmp(kw, "color")) {
+            if ((st = colour(lx, &m.color, "the colour (3 numbers)")) != UT_OK)
+                return st;
+            continue;
+        }
+        if (!strcmp(kw, "ka")) f = &m.ka;
+        else if (!strcmp(kw, "kd")) f = &m.kd;
+        else if (!strcmp(kw, "ks")) f = &m.ks;
+        else if (!strcmp(kw, "shine")) f = &m.shine;
+        else if (!strcmp(kw, "transmit")) f = &m.transmit;
+        else if (!strcmp(kw, "ior")) f = &m.ior;
+        else
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected color, ka, kd, ks, shine, transmit "
+                                "or ior in 'material', found '%s'", kw);
+        if ((st = ut__lex_float(lx, false, f, kw)) != UT_OK)
+            return st;
+        if (*f < 0)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s >= 0, found %g", kw, *f);
+    }
+    if (m.ior <= 0)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected ior > 0, found %g", m.ior);
+    if ((st = ut_scene_add_material(sc, &m, &idx)) != UT_OK)
+        return st;
+    if (!(sc->material_names[idx] = ut__strdup(lx->ctx, name)))
+        return ut__nomem(lx->ctx, "a material name");
+    r->rs->material = idx;       /* a new material is also the current one */
+    return UT_OK;
+}
+
+static ut_status st_transform(utah_reader *r, const char *kw)
+{
+    ut__lex *lx = r->lx;
+    ut_mat4d m;
+    ut_status st = UT_OK;
+    if (!strcmp(kw, "identity")) {
+        r->rs->xf = ut_m4d_identity();
+        return UT_OK;
+    } else if (!strcmp(kw, "translate")) {
+        ut_vec3d v;
+        if ((st = vec3(lx, &v, "3 numbers after 'translate'")) != UT_OK)
+            return st;
+        m = ut_m4d_translate(v.x, v.y, v.z);
+    } else if (!strcmp(kw, "scale")) {
+        double s[3];
+        int n = 0;
+        while (n < 3 && !ut__lex_eol(lx))
+            if ((st = ut__lex_double(lx, false, &s[n++], "a scale factor")) != UT_OK)
+                return st;
+        if (n != 1 && n != 3)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected 1 or 3 numbers after 'scale', "
+                                "found %d", n);
+        if (n == 1)
+            s[1] = s[2] = s[0];
+        m = ut_m4d_scale(s[0], s[1], s[2]);
+    } else if (!strcmp(kw, "rotate")) {
+        char ax[32];
+        double deg;
+        if (!ut__lex_peek(lx, false, ax, sizeof ax))
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected x, y, z or an axis after 'rotate', "
+                                "found end of line");
+        if (!strcmp(ax, "x") || !strcmp(ax, "y") || !strcmp(ax, "z")) {
+            ut__lex_word(lx, false, ax, sizeof ax, "an axis");
+            if ((st = ut__lex_double(lx, false, &deg, "the angle in degrees")) != UT_OK)
+                return st;
+            m = ax[0] == 'x' ? ut_m4d_rotate_x(deg) : ax[0] == 'y' ? ut_m4d_rotate_y(deg)
+                                                                    : ut_m4d_rotate_z(deg);
+        } else {
+            ut_vec3d a;
+            if ((st = vec3(lx, &a, "x, y, z or 3 numbers (an axis) after 'rotate'")) != UT_OK ||
+                (st = ut__lex_double(lx, false, &deg, "the angle in degrees")) != UT_OK)
+                return st;
+            if (ut_v3d_length(a) == 0)
+                return ut__lex_fail(lx, UT_ERR_PARSE, "expected a non-zero rotation axis, "
+                                    "found 0 0 0");
+            m = ut_m4d_rotate_axis(a, deg);
+        }
+    } else {   /* shear */
+        double s[6];
+        int i;
+        for (i = 0; i < 6; i++)
+            if ((st = ut__lex_double(lx, false, &s[i], "6 numbers after 'shear' (xy xz yx yz zx "
+                                     "zy)")) != UT_OK)
+                return st;
+        m = ut_m4d_shear(s[0], s[1], s[2], s[3], s[4], s[5]);
+    }
+    r->rs->xf = ut_m4d_mul(&m, &r->rs->xf);
+    return UT_OK;
+}
+
+static ut_status st_render(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut_render_opts *o = &r->rs->sc->settings;
+    char key[32], val[64];
+    ut_status st;
+    bool ok = true;
+    long n;
+    if ((st = ut__lex_word(lx, false, key, sizeof key, "a render setting")) != UT_OK)
+        return st;
+    if (!strcmp(key, "dither")) {
+        o->dither = true;
+        return UT_OK;
+    }
+    if (!strcmp(key, "ss") || !strcmp(key, "subpixel-bits") || !strcmp(key, "zbits") ||
+        !strcmp(key, "depth") || !strcmp(key, "tess")) {
+        if ((st = ut__lex_long(lx, false, 0, 1 << 16, &n, key)) != UT_OK)
+            return st;
+        if (!strcmp(key, "ss")) o->supersample = (int)n;
+        else if (!strcmp(key, "subpixel-bits")) o->subpixel_bits = (int)n;
+        else if (!strcmp(key, "zbits")) o->zbits = (int)n;
+        else if (!strcmp(key, "depth")) o->depth = (int)n;
+        else o->tess = (int)n;
+        return UT_OK;
+    }
+    if (!strcmp(key, "tol"))
+        return ut__lex_double(lx, false, &o->tol, "the tolerance");
+    if ((st = ut__lex_word(lx, false, val, sizeof val, "a value")) != UT_OK)
+        return st;
+    if (!strcmp(key, "mode")) ok = ut_mode_parse(val, &o->mode);
+    else if (!strcmp(key, "visibility")) ok = ut_visibility_parse(val, &o->visibility);
+    else if (!strcmp(key, "view")) ok = ut_view_parse(val, &o->view);
+    else if (!strcmp(key, "path")) ok = ut_path_parse(val, &o->path);
+    else if (!strcmp(key, "filter")) ok = ut_filter_parse(val, &o->filter);
+    else if (!strcmp(key, "fb")) ok = ut_fb_parse(val, &o->fb);
+    else if (!strcmp(key, "lighting")) ok = ut_lighting_parse(val, &o->lighting);
+    else if (!strcmp(key, "accel")) ok = ut_accel_parse(val, &o->accel);
+    else
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
+                            "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "
+                            "depth, tess, tol), found '%s'", key);
+    if (!ok)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected a value for 'render %s', found '%s'", key,
+                            val);
+    return UT_OK;
+}
+
+static ut_status st_triangle(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut__mesh_builder mb;
+    ut__object o;
+    ut_status st = UT_OK;
+    uint32_t v[3] = { 0, 1, 2 };
+    int i;
+    ut__mb_init(&mb, lx->ctx);
+    for (i = 0; i < 3 && st == UT_OK; i++) {
+        ut_vec3d p;
+        if ((st = vec3(lx, &p, "9 numbers after 'triangle'")) == UT_OK)
+            st = ut__mb_position(&mb, ut_v3f_from_d(p));
+    }
+    if (st == UT_OK)
+        st = ut__mb_tri(&mb, v, NULL, NULL, NULL, NULL);
+    memset(&o, 0, sizeof o);
+    o.kind = UT__OBJ_MESH;
+    o.material = r->rs->material;
+    o.xf = r->rs->xf;
+    if (st == UT_OK)
+        st = ut__mb_finish(&mb, &o.mesh);
+    ut__mb_free(&mb);
+    if (st == UT_OK && (st = ut__scene_push(r->rs->sc, &o)) != UT_OK)
+        ut_mesh_free(o.mesh);
+    return st;
+}
+
+static ut_status statement(utah_reader *r, const char *kw)
+{
+    ut__lex *lx = r->lx;
+    ut__read_state *rs = r->rs;
+    ut_scene *sc = rs->sc;
+    ut_status st = UT_OK;
+    if (!strcmp(kw, "size")) {
+        long w, h;
+        if ((st = ut__lex_long(lx, false, 1, 65536, &w, "the width")) != UT_OK ||
+            (st = ut__lex_long(lx, false, 1, 65536, &h, "the height")) != UT_OK)
+            return st;
+        ut_scene_set_size(sc, (int)w, (int)h);
+    } else if (!strcmp(kw, "background")) {
+        ut_vec3f c;
+        if ((st = colour(lx, &c, "the background colour (3 numbers)")) != UT_OK)
+            return st;
+        ut_scene_set_background(sc, c);
+    } else if (!strcmp(kw, "ambient")) {
+        if ((st = ut__lex_double(lx, false, &sc->ambient, "the ambient intensity")) != UT_OK)
+            return st;
+        if (sc->ambient < 0)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected ambient >= 0, found %g", sc->ambient);
+    } else if (!strcmp(kw, "camera")) {
+        return st_camera(r);
+    } else if (!strcmp(kw, "objectview")) {
+        ut_vec3d d, up = ut_v3d(0, 1, 0);
+        char w[16];
+        if ((st = vec3(lx, &d, "the direction from the object to the eye (3 numbers)")) != UT_OK)
+            return st;
+        if (ut__lex_peek(lx, false, w, sizeof w) && !strcmp(w, "up")) {
+            ut__lex_word(lx, false, w, sizeof w, "up");
+            if ((st = vec3(lx, &up, "3 numbers after 'up'")) != UT_OK)
+                return st;
+        }
+        if (ut_v3d_length(d) == 0 || ut_v3d_length(ut_v3d_cross(d, up)) == 0)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected a non-zero direction not parallel "
+                                "to up in 'objectview'");
+        sc->objview_dir = d;
+        sc->objview_up = up;
+    } else if (!strcmp(kw, "light")) {
+        return st_light(r);
+    } else if (!strcmp(kw, "material")) {
+        return st_material(r);
+    } else if (!strcmp(kw, "use")) {
+        char name[64];
+        int idx;
+        if ((st = ut__lex_word(lx, false, name, sizeof name, "a material name")) != UT_OK)
+            return st;
+        idx = strcmp(name, "default") ? find_material(sc, name) : -1;
+        if (idx == -2)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected a defined material name after 'use', "
+                                "found '%s'", name);
+        rs->material = idx;
+    } else if (!strcmp(kw, "identity") || !strcmp(kw, "translate") || !strcmp(kw, "scale") ||
+               !strcmp(kw, "rotate") || !strcmp(kw, "shear")) {
+        return st_transform(r, kw);
+    } else if (!strcmp(kw, "push")) {
+        if (r->sp >= MAX_STACK)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "'push' nested deeper than %d", MAX_STACK);
+        r->stack_xf[r->sp] = rs->xf;
+        r->stack_mat[r->sp] = rs->material;
+        r->sp++;
+    } else if (!strcmp(kw, "pop")) {
+        if (r->sp == 0)
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected a 'push' before 'pop'");
+        r->sp--;
+        rs->xf = r->stack_xf[r->sp];
+        rs->material = r->stack_mat[r->sp];
+    } else if (!strcmp(kw, "include")) {
+        char path[1024];
+        if ((st = ut__lex_word(lx, false, path, sizeof path, "a file name")) != UT_OK)
+            return st;
+        if ((st = end_of_statement(lx, kw)) != UT_OK)
+            return st;
+        if ((st = ut__read_path(lx->ctx, path, rs)) != UT_OK) {
+            /* keep the inner message, and say where it was included from */
+            char inner[UT__ERR_CAP];
+            strncpy(inner, ut_last_error(lx->ctx), sizeof inner - 1);
+            inner[sizeof inner - 1] = '\0';
+            return ut__fail(lx->ctx, st, "%s (included from %s:%d)", inner, lx->name, lx->line);
+        }
+        return UT_OK;
+    } else if (!strcmp(kw, "sphere")) {
+        ut_vec3d c;
+        double rad;
+        if ((st = vec3(lx, &c, "the sphere centre (3 numbers)")) != UT_OK ||
+            (st = ut__lex_double(lx, false, &rad, "the sphere radius")) != UT_OK)
+            return st;
+        if (!(rad > 0))
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected a radius > 0, found %g", rad);
+        if ((st = ut_scene_add_sphere(sc, c, rad, rs->material, &rs->xf)) != UT_OK)
+            return st;
+    } else if (!strcmp(kw, "triangle")) {
+        st = st_triangle(r);
+    } else if (!strcmp(kw, "render")) {
+        st = st_render(r);
+    } else {
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected a statement (size, background, ambient, "
+                            "camera, objectview, light, material, use, identity, translate, "
+                            "scale, rotate, shear, push, pop, include, sphere, triangle, render), "
+                            "found '%s'", kw);
+    }
+    if (st != UT_OK)
+        return st;
+    return end_of_statement(lx, kw);
+}
+
+ut_status ut__read_utah(ut__lex *lx, ut__read_state *rs)
+{
+    utah_reader r;
+    char kw[32];
+    ut_status st;
+    memset(&r, 0, sizeof r);
+    r.lx = lx;
+    r.rs = rs;
+    while (!ut__lex_eof(lx)) {
+        if ((st = ut__lex_word(lx, false, kw, sizeof kw, "a statement")) != UT_OK)
+            return st;
+        if ((st = statement(&r, kw)) != UT_OK)
+            return st;
+        ut__lex_next_line(lx);
+    }
+    return UT_OK;
+}

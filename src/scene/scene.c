@@ -1,0 +1,629 @@
+/* src/scene/scene.c: scenes and meshes: building, loading by extension, views, info.
+ * A scene owns its objects; a failed load returns no scene at all (nothing half-built). */
+#include "scene_impl.h"
+#include "../io/io.h"
+#include <math.h>
+#include <string.h>
+
+ut_material ut_material_default(void)
+{
+    ut_material m;
+    memset(&m, 0, sizeof m);
+    m.color.x = m.color.y = m.color.z = 0.8f;
+    m.ka = 0.1f;
+    m.kd = 0.9f;
+    m.ks = 0.0f;
+    m.shine = 32.0f;
+    m.transmit = 0.0f;
+    m.ior = 1.0f;
+    return m;
+}
+
+/* ---- meshes ---- */
+
+static bool finite3(ut_vec3f v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+static ut_status check_idx(ut_context *ctx, const uint32_t *idx, size_t n_tris, size_t limit,
+                           bool allow_none, const char *what)
+{
+    size_t i;
+    if (!idx)
+        return UT_OK;
+    for (i = 0; i < 3 * n_tris; i++) {
+        if (idx[i] == UT_NO_INDEX && allow_none)
+            continue;
+        if (idx[i] >= limit)
+            return ut__fail(ctx, UT_ERR_RANGE, "mesh: %s index %lu of triangle %lu is out of "
+                            "range (%lu available)", what, (unsigned long)idx[i],
+                            (unsigned long)(i / 3), (unsigned long)limit);
+    }
+    return UT_OK;
+}
+
+void ut_mesh_free(ut_mesh *m)
+{
+    ut_context *ctx;
+    if (!m)
+        return;
+    ctx = m->ctx;
+    ut__free(ctx, m->positions);
+    ut__free(ctx, m->normals);
+    ut__free(ctx, m->uvs);
+    ut__free(ctx, m->pos_idx);
+    ut__free(ctx, m->nrm_idx);
+    ut__free(ctx, m->uv_idx);
+    ut__free(ctx, m->front);
+    ut__free(ctx, m->back);
+    ut__free(ctx, m);
+}
+
+static void *dup_array(ut_context *ctx, const void *src, size_t n, size_t elem, bool *fail)
+{
+    void *d;
+    if (!src || n == 0)
+        return NULL;
+    d = ut__calloc(ctx, n, elem);
+    if (!d) {
+        *fail = true;
+        return NULL;
+    }
+    memcpy(d, src, n * elem);
+    return d;
+}
+
+ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
+{
+    ut_mesh *m;
+    ut_status st;
+    bool fail = false;
+    size_t i;
+    if (!out)
+        return UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx || !d)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_mesh_create: NULL argument");
+    if ((d->n_positions && !d->positions) || (d->n_tris && !d->pos_idx) ||
+        (d->n_normals && !d->normals) || (d->n_uvs && !d->uvs))
+        return ut__fail(ctx, UT_ERR_ARG, "ut_mesh_create: a count without its array");
+    if (d->n_positions >= UT_NO_INDEX || d->n_normals >= UT_NO_INDEX || d->n_uvs >= UT_NO_INDEX)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_mesh_create: more than 2^32-1 vertices");
+    for (i = 0; i < d->n_positions; i++)
+        if (!finite3(d->positions[i]))
+            return ut__fail(ctx, UT_ERR_RANGE, "mesh: position %lu is not finite",
+                            (unsigned long)i);
+    for (i = 0; i < d->n_normals; i++)
+        if (!finite3(d->normals[i]))
+            return ut__fail(ctx, UT_ERR_RANGE, "mesh: normal %lu is not finite",
+                            (unsigned long)i);
+    if ((st = check_idx(ctx, d->pos_idx, d->n_tris, d->n_positions, false, "position")) ||
+        (st = check_idx(ctx, d->nrm_idx, d->n_tris, d->n_normals, true, "normal")) ||
+        (st = check_idx(ctx, d->uv_idx, d->n_tris, d->n_uvs, true, "uv")))
+        return st;
+    m = ut__calloc(ctx, 1, sizeof *m);
+    if (!m)
+        return ut__nomem(ctx, "a mesh");
+    m->ctx = ctx;
+    m->n_positions = d->n_positions;
+    m->n_normals = d->n_normals;
+    m->n_uvs = d->n_uvs;
+    m->n_tris = d->n_tris;
+    m->positions = dup_array(ctx, d->positions, d->n_positions, sizeof(ut_vec3f), &fail);
+    m->normals = dup_array(ctx, d->normals, d->n_normals, sizeof(ut_vec3f), &fail);
+    m->uvs = dup_array(ctx, d->uvs, d->n_uvs, sizeof(ut_vec2f), &fail);
+    m->pos_idx = dup_array(ctx, d->pos_idx, 3 * d->n_tris, sizeof(uint32_t), &fail);
+    m->nrm_idx = dup_array(ctx, d->nrm_idx, 3 * d->n_tris, sizeof(uint32_t), &fail);
+    m->uv_idx = dup_array(ctx, d->uv_idx, 3 * d->n_tris, sizeof(uint32_t), &fail);
+    m->front = dup_array(ctx, d->front, d->n_tris, sizeof(ut_vec3f), &fail);
+    m->back = dup_array(ctx, d->back, d->n_tris, sizeof(ut_vec3f), &fail);
+    if (fail) {
+        ut_mesh_free(m);
+        return ut__nomem(ctx, "a mesh");
+    }
+    *out = m;
+    return UT_OK;
+}
+
+void ut_mesh_get(const ut_mesh *m, ut_mesh_desc *d)
+{
+    memset(d, 0, sizeof *d);
+    if (!m)
+        return;
+    d->n_positions = m->n_positions;
+    d->positions = m->positions;
+    d->n_normals = m->n_normals;
+    d->normals = m->normals;
+    d->n_uvs = m->n_uvs;
+    d->uvs = m->uvs;
+    d->n_tris = m->n_tris;
+    d->pos_idx = m->pos_idx;
+    d->nrm_idx = m->nrm_idx;
+    d->uv_idx = m->uv_idx;
+    d->front = m->front;
+    d->back = m->back;
+}
+
+/* ---- scenes ---- */
+
+ut_status ut__scene_new(ut_context *ctx, ut_scene **out)
+{
+    ut_scene *sc;
+    *out = NULL;
+    sc = ut__calloc(ctx, 1, sizeof *sc);
+    if (!sc)
+        return ut__nomem(ctx, "a scene");
+    sc->ctx = ctx;
+    sc->objview_dir = ut_v3d(0, 0, 1);
+    sc->objview_up = ut_v3d(0, 1, 0);
+    sc->ambient = 1.0;
+    *out = sc;
+    return UT_OK;
+}
+
+ut_status ut_scene_create(ut_context *ctx, ut_scene **out)
+{
+    if (!out)
+        return UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx)
+        return UT_ERR_ARG;
+    return ut__scene_new(ctx, out);
+}
+
+void ut__object_release(ut_context *ctx, ut__object *o)
+{
+    ut_mesh_free(o->mesh);
+    o->mesh = NULL;
+    ut__free(ctx, o->name);
+    o->name = NULL;
+    ut__free(ctx, o->patches.du);
+    ut__free(ctx, o->patches.dv);
+    ut__free(ctx, o->patches.first);
+    ut__free(ctx, o->patches.cp);
+    memset(&o->patches, 0, sizeof o->patches);
+}
+
+void ut_scene_free(ut_scene *sc)
+{
+    size_t i;
+    ut_context *ctx;
+    if (!sc)
+        return;
+    ctx = sc->ctx;
+    for (i = 0; i < sc->n_objects; i++)
+        ut__object_release(ctx, &sc->objects[i]);
+    ut__free(ctx, sc->objects);
+    for (i = 0; i < sc->n_materials; i++)
+        ut__free(ctx, sc->material_names ? sc->material_names[i] : NULL);
+    ut__free(ctx, sc->material_names);
+    ut__free(ctx, sc->materials);
+    ut__free(ctx, sc->lights);
+    ut__free(ctx, sc);
+}
+
+ut_status ut__scene_push(ut_scene *sc, const ut__object *obj)
+{
+    ut_status st = ut__grow(sc->ctx, (void **)&sc->objects, &sc->cap_objects, sc->n_objects + 1,
+                            sizeof *sc->objects);
+    if (st != UT_OK)
+        return st;
+    sc->objects[sc->n_objects++] = *obj;
+    return UT_OK;
+}
+
+ut_status ut_scene_add_material(ut_scene *sc, const ut_material *m, int *index_out)
+{
+    ut_status st;
+    if (!sc || !m)
+        return UT_ERR_ARG;
+    if (sc->n_materials >= 1u << 24)
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "more than 2^24 materials");
+    st = ut__grow(sc->ctx, (void **)&sc->materials, &sc->cap_materials, sc->n_materials + 1,
+                  sizeof *sc->materials);
+    if (st == UT_OK)
+        st = ut__grow(sc->ctx, (void **)&sc->material_names, &sc->cap_material_names,
+                      sc->n_materials + 1, sizeof *sc->material_names);
+    if (st != UT_OK)
+        return st;
+    sc->materials[sc->n_materials] = *m;
+    sc->material_names[sc->n_materials] = NULL;
+    if (index_out)
+        *index_out = (int)sc->n_materials;
+    sc->n_materials++;
+    return UT_OK;
+}
+
+static ut_status check_material_index(ut_scene *sc, int material)
+{
+    if (material < -1 || (material >= 0 && (size_t)material >= sc->n_materials))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "material index %d out of range (%lu materials)",
+                        material, (unsigned long)sc->n_materials);
+    return UT_OK;
+}
+
+ut_status ut_scene_add_mesh(ut_scene *sc, const ut_mesh *mesh, int material, const ut_mat4d *xf)
+{
+    ut__object o;
+    ut_mesh_desc d;
+    ut_status st;
+    if (!sc || !mesh)
+        return UT_ERR_ARG;
+    if ((st = check_material_index(sc, material)) != UT_OK)
+        return st;
+    memset(&o, 0, sizeof o);
+    o.kind = UT__OBJ_MESH;
+    o.material = material;
+    o.xf = xf ? *xf : ut_m4d_identity();
+    ut_mesh_get(mesh, &d);
+    if ((st = ut_mesh_create(sc->ctx, &d, &o.mesh)) != UT_OK)
+        return st;
+    if ((st = ut__scene_push(sc, &o)) != UT_OK)
+        ut_mesh_free(o.mesh);
+    return st;
+}
+
+ut_status ut_scene_add_sphere(ut_scene *sc, ut_vec3d centre, double radius, int material,
+                              const ut_mat4d *xf)
+{
+    ut__object o;
+    ut_status st;
+    if (!sc)
+        return UT_ERR_ARG;
+    if (!(radius > 0) || !isfinite(radius) || !isfinite(centre.x) || !isfinite(centre.y) ||
+        !isfinite(centre.z))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "sphere: radius must be > 0 and values finite");
+    if ((st = check_material_index(sc, material)) != UT_OK)
+        return st;
+    memset(&o, 0, sizeof o);
+    o.kind = UT__OBJ_SPHERE;
+    o.material = material;
+    o.xf = xf ? *xf : ut_m4d_identity();
+    o.centre = centre;
+    o.radius = radius;
+    return ut__scene_push(sc, &o);
+}
+
+ut_status ut_scene_add_light(ut_scene *sc, const ut_light *l)
+{
+    ut_status st;
+    if (!sc || !l)
+        return UT_ERR_ARG;
+    if (l->kind == UT_LIGHT_DIRECTIONAL && ut_v3d_length(l->direction) == 0)
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "directional light with a zero direction");
+    if (l->c1 < 0 || l->c2 < 0 || l->c3 < 0)
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "light attenuation coefficients must be >= 0");
+    st = ut__grow(sc->ctx, (void **)&sc->lights, &sc->cap_lights, sc->n_lights + 1,
+                  sizeof *sc->lights);
+    if (st != UT_OK)
+        return st;
+    sc->lights[sc->n_lights++] = *l;
+    return UT_OK;
+}
+
+ut_status ut_scene_set_camera(ut_scene *sc, const ut_camera *cam)
+{
+    ut_mat4d m;
+    if (!sc || !cam)
+        return UT_ERR_ARG;
+    if (!ut_m4d_look_at(cam->from, cam->at, cam->up, &m))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
+                        "the view direction");
+    if (cam->projection == UT_PROJ_PERSPECTIVE && !(cam->fov_deg > 0 && cam->fov_deg < 180))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: angle must be in (0, 180) degrees, "
+                        "found %g", cam->fov_deg);
+    if (cam->projection == UT_PROJ_ORTHO && !(cam->ortho_height > 0))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: ortho height must be > 0");
+    if (!(cam->hither > 0) || !(cam->yon > cam->hither))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: need 0 < hither < yon, found hither %g "
+                        "yon %g", cam->hither, cam->yon);
+    sc->camera = *cam;
+    sc->has_camera = true;
+    return UT_OK;
+}
+
+void ut_scene_set_background(ut_scene *sc, ut_vec3f rgb)
+{
+    if (!sc)
+        return;
+    sc->background = rgb;
+    sc->has_background = true;
+}
+
+void ut_scene_set_size(ut_scene *sc, int w, int h)
+{
+    if (!sc)
+        return;
+    sc->width = w > 0 ? w : 0;
+    sc->height = h > 0 ? h : 0;
+}
+
+/* ---- bounds, info, views ---- */
+
+static void grow_box(ut_vec3d *lo, ut_vec3d *hi, ut_vec3d p)
+{
+    if (p.x < lo->x) lo->x = p.x;
+    if (p.y < lo->y) lo->y = p.y;
+    if (p.z < lo->z) lo->z = p.z;
+    if (p.x > hi->x) hi->x = p.x;
+    if (p.y > hi->y) hi->y = p.y;
+    if (p.z > hi->z) hi->z = p.z;
+}
+
+/* The 8 corners of an object-space box, transformed. */
+static void grow_box_xf(ut_vec3d *lo, ut_vec3d *hi, const ut_mat4d *xf, ut_vec3d a, ut_vec3d b)
+{
+    int i;
+    for (i = 0; i < 8; i++) {
+        ut_vec3d c = ut_v3d(i & 1 ? b.x : a.x, i & 2 ? b.y : a.y, i & 4 ? b.z : a.z);
+        grow_box(lo, hi, ut_m4d_apply_point(xf, c));
+    }
+}
+
+bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
+{
+    size_t i;
+    *lo = ut_v3d(HUGE_VAL, HUGE_VAL, HUGE_VAL);
+    *hi = ut_v3d(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+    switch (o->kind) {
+    case UT__OBJ_MESH:
+        for (i = 0; i < o->mesh->n_positions; i++)
+            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, ut_v3d_from_f(o->mesh->positions[i])));
+        break;
+    case UT__OBJ_SPHERE: {
+        ut_vec3d r = ut_v3d(o->radius, o->radius, o->radius);
+        grow_box_xf(lo, hi, &o->xf, ut_v3d_sub(o->centre, r), ut_v3d_add(o->centre, r));
+        break;
+    }
+    case UT__OBJ_CONE: {
+        double r = o->base_radius > o->apex_radius ? o->base_radius : o->apex_radius;
+        ut_vec3d a = o->base, b = o->base, rr = ut_v3d(r, r, r);
+        grow_box(&a, &b, o->apex);
+        grow_box_xf(lo, hi, &o->xf, ut_v3d_sub(a, rr), ut_v3d_add(b, rr));
+        break;
+    }
+    case UT__OBJ_PATCHES:   /* the convex hull property: control points bound the surface */
+        for (i = 0; i < o->patches.n_cp; i++)
+            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, o->patches.cp[i]));
+        break;
+    }
+    return lo->x <= hi->x;
+}
+
+void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
+{
+    size_t i;
+    memset(inf, 0, sizeof *inf);
+    inf->bounds_min = ut_v3d(HUGE_VAL, HUGE_VAL, HUGE_VAL);
+    inf->bounds_max = ut_v3d(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+    inf->background = ut_v3f_from_d(ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0));
+    if (!sc)
+        return;
+    inf->objects = sc->n_objects;
+    for (i = 0; i < sc->n_objects; i++) {
+        const ut__object *o = &sc->objects[i];
+        ut_vec3d lo, hi;
+        switch (o->kind) {
+        case UT__OBJ_MESH:
+            inf->meshes++;
+            inf->triangles += o->mesh->n_tris;
+            inf->vertices += o->mesh->n_positions;
+            break;
+        case UT__OBJ_SPHERE: inf->spheres++; break;
+        case UT__OBJ_CONE: inf->cones++; break;
+        case UT__OBJ_PATCHES:
+            inf->patch_sets++;
+            inf->patches += o->patches.n;
+            break;
+        }
+        if (ut__object_bounds(o, &lo, &hi)) {
+            grow_box(&inf->bounds_min, &inf->bounds_max, lo);
+            grow_box(&inf->bounds_min, &inf->bounds_max, hi);
+        }
+    }
+    inf->lights = sc->n_lights;
+    inf->materials = sc->n_materials;
+    for (i = 0; i < sc->n_materials; i++) {
+        if (sc->materials[i].transmit > 0)
+            inf->transparent_materials++;
+        if (sc->materials[i].ks > 0)
+            inf->reflective_materials++;
+    }
+    inf->has_camera = sc->has_camera;
+    inf->has_background = sc->has_background;
+    if (sc->has_background)
+        inf->background = sc->background;
+    inf->width = sc->width;
+    inf->height = sc->height;
+}
+
+bool ut_scene_get_light(const ut_scene *sc, size_t i, ut_light *out)
+{
+    if (!sc || i >= sc->n_lights)
+        return false;
+    *out = sc->lights[i];
+    return true;
+}
+
+bool ut_scene_get_material(const ut_scene *sc, size_t i, ut_material *out)
+{
+    if (!sc || i >= sc->n_materials)
+        return false;
+    *out = sc->materials[i];
+    return true;
+}
+
+ut_status ut_scene_view(const ut_scene *sc, ut_view view, double aspect, ut_camera *out)
+{
+    ut_scene_info inf;
+    ut_vec3d c, dir, up;
+    double r, dist, fov = 30.0, half;
+    if (!sc || !out)
+        return UT_ERR_ARG;
+    if (!(aspect > 0) || !isfinite(aspect))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "view: aspect must be > 0");
+    if (view == UT_VIEW_DEFAULT)
+        view = sc->has_camera ? UT_VIEW_CAMERA : UT_VIEW_OBJECT;
+    if (view == UT_VIEW_CAMERA) {
+        if (!sc->has_camera)
+            return ut__fail(sc->ctx, UT_ERR_ARG, "--view camera: the scene has no camera "
+                            "(use --view object, or add a camera statement)");
+        *out = sc->camera;
+        return UT_OK;
+    }
+    ut_scene_get_info(sc, &inf);
+    if (!(inf.bounds_min.x <= inf.bounds_max.x))
+        return ut__fail(sc->ctx, UT_ERR_ARG, "--view object: the scene has no objects to frame");
+    c = ut_v3d_scale(ut_v3d_add(inf.bounds_min, inf.bounds_max), 0.5);
+    r = 0.5 * ut_v3d_length(ut_v3d_sub(inf.bounds_max, inf.bounds_min));
+    if (!(r > 0))
+        r = 1;
+    /* The bounding sphere fills 90% of the smaller image side: along the vertical the half
+     * angle is fov/2; along a narrower horizontal the half-width shrinks by aspect. */
+    half = tan(fov * 3.14159265358979323846 / 360.0);
+    if (aspect < 1)
+        half *= aspect;
+    dist = r / (0.9 * half);
+    dist = sqrt(dist * dist + r * r);     /* tangent distance -> centre distance */
+    dir = ut_v3d_normalize(sc->objview_dir);
+    up = sc->objview_up;
+    memset(out, 0, sizeof *out);
+    out->from = ut_v3d_add(c, ut_v3d_scale(dir, dist));
+    out->at = c;
+    out->up = up;
+    out->fov_deg = fov;
+    out->ortho_height = 2 * r / 0.9;
+    out->hither = (dist - r) * 0.5 > dist * 1e-4 ? (dist - r) * 0.5 : dist * 1e-4;
+    out->yon = (dist + r) * 1.5;
+    out->projection = UT_PROJ_PERSPECTIVE;
+    return UT_OK;
+}
+
+/* ---- loading ---- */
+
+ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
+                       ut__read_state *rs)
+{
+    ut__lex lx;
+    ut__lex_init(&lx, ctx, name, data, n, '#');
+    if (ut__has_ext(name, "tri"))
+        return ut__read_tri(&lx, rs);
+    if (ut__has_ext(name, "idx"))
+        return ut__read_idx(&lx, rs);
+    if (ut__has_ext(name, "obj"))
+        return ut__read_obj(&lx, rs);
+    if (ut__has_ext(name, "nff"))
+        return ut__read_nff(&lx, rs);
+    if (ut__has_ext(name, "bpt"))
+        return ut__read_bpt(&lx, rs);
+    if (ut__has_ext(name, "utah"))
+        return ut__read_utah(&lx, rs);
+    return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected .tri .idx .obj .nff "
+                    ".bpt .utah)", name);
+}
+
+static bool known_scene_ext(const char *name)
+{
+    static const char *const ext[] = { "tri", "idx", "obj", "nff", "bpt", "utah" };
+    size_t i;
+    for (i = 0; i < sizeof ext / sizeof ext[0]; i++)
+        if (ut__has_ext(name, ext[i]))
+            return true;
+    return false;
+}
+
+ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
+{
+    char *full = NULL, *data = NULL, *dir = NULL, *slash;
+    const char *use = path;
+    size_t n;
+    ut_status st;
+    ut__read_state sub;
+    if (rs->depth > UT__MAX_INCLUDE_DEPTH)
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: includes nested deeper than %d (a cycle?)",
+                        path, UT__MAX_INCLUDE_DEPTH);
+    if (!known_scene_ext(path))
+        return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected .tri .idx .obj "
+                        ".nff .bpt .utah)", path);
+    if (path[0] != '/' && rs->dir && rs->dir[0]) {
+        size_t ld = strlen(rs->dir), lp = strlen(path);
+        full = ut__alloc(ctx, ld + lp + 2);
+        if (!full)
+            return ut__nomem(ctx, "a path");
+        memcpy(full, rs->dir, ld);
+        full[ld] = '/';
+        memcpy(full + ld + 1, path, lp + 1);
+        use = full;
+    }
+    if ((st = ut__read_file(ctx, use, &data, &n)) != UT_OK)
+        goto done;
+    if (!(dir = ut__strdup(ctx, use))) {
+        st = ut__nomem(ctx, "a path");
+        goto done;
+    }
+    slash = strrchr(dir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        dir[0] = '\0';
+    sub = *rs;
+    sub.depth = rs->depth + 1;
+    sub.dir = dir;
+    st = ut__read_any(ctx, use, data, n, &sub);
+done:
+    ut__free(ctx, dir);
+    ut__free(ctx, data);
+    ut__free(ctx, full);
+    return st;
+}
+
+static void state_init(ut__read_state *rs, ut_scene *sc)
+{
+    memset(rs, 0, sizeof *rs);
+    rs->sc = sc;
+    rs->xf = ut_m4d_identity();
+    rs->material = -1;
+    rs->dir = "";
+}
+
+ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out)
+{
+    ut_scene *sc = NULL;
+    ut__read_state rs;
+    ut_status st;
+    if (!out)
+        return UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx || !path)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_scene_load: NULL argument");
+    if ((st = ut__scene_new(ctx, &sc)) != UT_OK)
+        return st;
+    state_init(&rs, sc);
+    rs.depth = 0;
+    if ((st = ut__read_path(ctx, path, &rs)) != UT_OK) {
+        ut_scene_free(sc);
+        return st;
+    }
+    *out = sc;
+    return UT_OK;
+}
+
+ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *data, size_t n,
+                               ut_scene **out)
+{
+    ut_scene *sc = NULL;
+    ut__read_state rs;
+    ut_status st;
+    if (!out)
+        return UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx || !name || (!data && n))
+        return ut__fail(ctx, UT_ERR_ARG, "ut_scene_load_memory: NULL argument");
+    if ((st = ut__scene_new(ctx, &sc)) != UT_OK)
+        return st;
+    state_init(&rs, sc);
+    if ((st = ut__read_any(ctx, name, data ? data : "", n, &rs)) != UT_OK) {
+        ut_scene_free(sc);
+        return st;
+    }
+    *out = sc;
+    return UT_OK;
+}

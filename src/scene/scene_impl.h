@@ -1,0 +1,93 @@
+/* src/scene/scene_impl.h: the internal layout of meshes, objects and scenes, shared by the
+ * readers (src/io), geometry (src/geom) and the renderers.  Never installed. */
+#ifndef UT_SRC_SCENE_IMPL_H
+#define UT_SRC_SCENE_IMPL_H
+#include "utah/render.h"
+#include "../core/core.h"
+
+struct ut_mesh {
+    ut_context *ctx;
+    size_t    n_positions, n_normals, n_uvs, n_tris;
+    ut_vec3f *positions, *normals;
+    ut_vec2f *uvs;
+    uint32_t *pos_idx, *nrm_idx, *uv_idx;  /* 3 per triangle; nrm/uv NULL when absent */
+    ut_vec3f *front, *back;                /* per triangle, NULL when absent */
+};
+
+/* A growable mesh that readers fill and then turn into a ut_mesh (ut__mb_finish). */
+typedef struct ut__mesh_builder {
+    ut_context *ctx;
+    ut_vec3f *positions, *normals; size_t n_positions, n_normals, cap_p, cap_n;
+    ut_vec2f *uvs; size_t n_uvs, cap_t;
+    uint32_t *pos_idx, *nrm_idx, *uv_idx; size_t n_tris, cap_i, cap_ni, cap_ti;
+    ut_vec3f *front, *back; size_t cap_f, cap_b;
+    bool has_nrm_idx, has_uv_idx, has_colors;
+} ut__mesh_builder;
+void      ut__mb_init(ut__mesh_builder *mb, ut_context *ctx);
+void      ut__mb_free(ut__mesh_builder *mb);
+ut_status ut__mb_position(ut__mesh_builder *mb, ut_vec3f p);
+ut_status ut__mb_normal(ut__mesh_builder *mb, ut_vec3f n);
+ut_status ut__mb_uv(ut__mesh_builder *mb, ut_vec2f t);
+/* One triangle; n and t may be NULL (no normals / uvs at its corners); front and back may
+ * be NULL (no per-face colour: if any triangle has colours, the others get the material's). */
+ut_status ut__mb_tri(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *n,
+                     const uint32_t *t, const ut_vec3f *front, const ut_vec3f *back);
+/* A simple polygon of k >= 3 corners (indices as in ut__mb_tri, k each), triangulated by
+ * ear clipping in its best-fit plane (concave polygons are handled; a degenerate polygon is
+ * fanned).  Returns the triangle count added through *added when non-NULL. */
+ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, const uint32_t *n,
+                         const uint32_t *t, const ut_vec3f *front, const ut_vec3f *back);
+/* Move the contents into a new ut_mesh (mb is left empty; free it anyway). */
+ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out);
+
+typedef enum ut__obj_kind {
+    UT__OBJ_MESH = 1, UT__OBJ_SPHERE, UT__OBJ_CONE, UT__OBJ_PATCHES
+} ut__obj_kind;
+
+/* Bezier patches of degree du x dv (1..7 each); control points row-major, (du+1)*(dv+1) per
+ * patch, starting at cp[first[i]]. */
+typedef struct ut__patch_set {
+    size_t    n;
+    int      *du, *dv;
+    size_t   *first;
+    size_t    n_cp;
+    ut_vec3d *cp;
+} ut__patch_set;
+
+typedef struct ut__object {
+    ut__obj_kind kind;
+    int       material;        /* index into scene materials, or -1: default */
+    ut_mat4d  xf;              /* object to world */
+    char     *name;            /* may be NULL */
+    ut_mesh  *mesh;            /* UT__OBJ_MESH (owned) */
+    ut_vec3d  centre;          /* sphere: centre, radius */
+    double    radius;
+    ut_vec3d  base, apex;      /* cone: NFF base/apex centres and radii */
+    double    base_radius, apex_radius;
+    ut__patch_set patches;     /* UT__OBJ_PATCHES (owned) */
+} ut__object;
+
+struct ut_scene {
+    ut_context  *ctx;
+    ut__object  *objects;   size_t n_objects, cap_objects;
+    ut_material *materials; size_t n_materials, cap_materials;
+    char       **material_names;             /* parallel to materials; NULL entries allowed */
+    size_t       cap_material_names;
+    ut_light    *lights;    size_t n_lights, cap_lights;
+    ut_camera    camera;    bool has_camera;
+    ut_vec3d     objview_dir, objview_up;    /* object view: direction from centre to eye */
+    ut_vec3f     background; bool has_background;
+    double       ambient;                    /* global ambient intensity Ia (default 1) */
+    int          width, height;
+    ut_render_opts settings;                 /* from "render" statements; unset fields 0 */
+};
+
+ut_status ut__scene_new(ut_context *ctx, ut_scene **out);
+/* Append an object; on success the scene owns obj's mesh / patches / name (on failure the
+ * caller still does). */
+ut_status ut__scene_push(ut_scene *sc, const ut__object *obj);
+/* Free what an object owns (not the object itself). */
+void      ut__object_release(ut_context *ctx, ut__object *obj);
+/* World-space bounds of one object (spheres and cones by their boxes). false if empty. */
+bool      ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi);
+#endif

@@ -1,0 +1,59 @@
+/* test/helpers.c: see helpers.h. */
+#define _POSIX_C_SOURCE 200809L
+#include "helpers.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+ut_context *th_ctx(void)
+{
+    ut_context *ctx = NULL;
+    ut_context_desc d;
+    memset(&d, 0, sizeof d);
+    d.threads = 1;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    assert_non_null(ctx);
+    return ctx;
+}
+
+ut_status th_load(ut_context *ctx, const char *name, const char *text, ut_scene **out)
+{
+    return ut_scene_load_memory(ctx, name, text, strlen(text), out);
+}
+
+void th_expect_fail(const char *name, const char *text, ut_status st, const char *want)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = (ut_scene *)1;
+    ut_status got = th_load(ctx, name, text, &sc);
+    if (got != st || !strstr(ut_last_error(ctx), want))
+        print_error("loading %s: got %s '%s', wanted %s containing '%s'\n", name,
+                    ut_status_name(got), ut_last_error(ctx), ut_status_name(st), want);
+    assert_int_equal(got, st);
+    assert_null(sc);
+    assert_non_null(strstr(ut_last_error(ctx), want));
+    ut_context_destroy(ctx);
+}
+
+const char *th_shared(const char *rel)
+{
+    static char buf[4][512];
+    static int k;
+    const char *root = getenv("UT_SHARED");
+    char *b = buf[k++ & 3];
+    snprintf(b, sizeof buf[0], "%s/%s", root ? root : "../shared", rel);
+    return b;
+}
+
+const char *th_tmpdir(void)
+{
+    static char dir[256];
+    if (!dir[0]) {
+        const char *base = getenv("UT_TEST_TMP");
+        snprintf(dir, sizeof dir, "%s/ut-test-XXXXXX", base ? base : "/tmp");
+        if (!mkdtemp(dir))
+            fail_msg("mkdtemp failed");
+    }
+    return dir;
+}

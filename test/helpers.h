@@ -1,0 +1,23 @@
+/* test/helpers.h: shared by the unit and hard-case tests (cmocka). */
+#ifndef UT_TEST_HELPERS_H
+#define UT_TEST_HELPERS_H
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include "utah.h"
+
+/* A fresh context with 1 worker thread (fails the test on error). */
+ut_context *th_ctx(void);
+/* Load a scene from a string; name's extension picks the reader.  Returns the status;
+ * *out is the scene or NULL. */
+ut_status th_load(ut_context *ctx, const char *name, const char *text, ut_scene **out);
+/* Assert that loading text fails with status st and that the message contains want
+ * (e.g. "x.tri:3:"), and that no scene is returned. */
+void th_expect_fail(const char *name, const char *text, ut_status st, const char *want);
+/* Path of a file in ../shared/data or scenes/ (the test runs from the repo root). */
+const char *th_shared(const char *rel);
+/* A temporary directory made for this process (removed by the runner). */
+const char *th_tmpdir(void);
+#endif

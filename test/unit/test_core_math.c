@@ -1,0 +1,150 @@
+/* test/unit/test_core_math.c: vectors and matrices against analytic values. */
+#include "helpers.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void assert_vec_near(ut_vec3d a, ut_vec3d b, double eps)
+{
+    if (fabs(a.x - b.x) > eps || fabs(a.y - b.y) > eps || fabs(a.z - b.z) > eps)
+        fail_msg("(%g %g %g) != (%g %g %g) within %g", a.x, a.y, a.z, b.x, b.y, b.z, eps);
+}
+
+static void test_rotations(void **state)
+{
+    ut_mat4d r = ut_m4d_rotate_z(90);
+    (void)state;
+    /* exact at multiples of 90 degrees */
+    assert_true(ut_m4d_apply_point(&r, ut_v3d(1, 0, 0)).y == 1.0);
+    assert_true(ut_m4d_apply_point(&r, ut_v3d(1, 0, 0)).x == 0.0);
+    /* 120 degrees about (1,1,1) cycles the axes x -> y -> z */
+    r = ut_m4d_rotate_axis(ut_v3d(1, 1, 1), 120);
+    assert_vec_near(ut_m4d_apply_point(&r, ut_v3d(1, 0, 0)), ut_v3d(0, 1, 0), 1e-15);
+    assert_vec_near(ut_m4d_apply_point(&r, ut_v3d(0, 1, 0)), ut_v3d(0, 0, 1), 1e-15);
+    /* right-hand rule about x: y -> z */
+    r = ut_m4d_rotate_x(90);
+    assert_vec_near(ut_m4d_apply_point(&r, ut_v3d(0, 1, 0)), ut_v3d(0, 0, 1), 0);
+    /* zero axis: identity */
+    r = ut_m4d_rotate_axis(ut_v3d(0, 0, 0), 33);
+    assert_vec_near(ut_m4d_apply_point(&r, ut_v3d(1, 2, 3)), ut_v3d(1, 2, 3), 0);
+}
+
+static ut_mat4d composed(void)
+{
+    ut_mat4d a = ut_m4d_rotate_axis(ut_v3d(0.3, -1, 2), 37);
+    ut_mat4d b = ut_m4d_scale(2, 0.5, 3);
+    ut_mat4d c = ut_m4d_shear(0.4, 0, -0.2, 0.7, 0.1, 0);
+    ut_mat4d d = ut_m4d_translate(1, -2, 5);
+    ut_mat4d m = ut_m4d_mul(&b, &c);
+    m = ut_m4d_mul(&a, &m);
+    return ut_m4d_mul(&d, &m);
+}
+
+static void test_inverse(void **state)
+{
+    ut_mat4d m = composed(), inv, p;
+    int i, j;
+    (void)state;
+    assert_true(ut_m4d_invert(&m, &inv));
+    p = ut_m4d_mul(&m, &inv);
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 4; j++)
+            assert_true(fabs(p.m[i][j] - (i == j)) < 1e-13);
+    /* singular */
+    m = ut_m4d_scale(1, 0, 1);
+    assert_false(ut_m4d_invert(&m, &inv));
+}
+
+/* Normals by the inverse transpose stay perpendicular to transformed tangents under
+ * non-uniform scale plus shear (a plain transform of the normal would not). */
+static void test_normal_matrix(void **state)
+{
+    ut_mat4d m = composed(), nm;
+    ut_vec3d n = ut_v3d_normalize(ut_v3d(1, 2, -0.5));
+    ut_vec3d t1 = ut_v3d_cross(n, ut_v3d(0, 0, 1)), t2 = ut_v3d_cross(n, t1);
+    ut_vec3d n2, a, b, wrong;
+    (void)state;
+    assert_true(ut_m4d_normal_matrix(&m, &nm));
+    n2 = ut_m4d_apply_vector(&nm, n);
+    a = ut_m4d_apply_vector(&m, t1);
+    b = ut_m4d_apply_vector(&m, t2);
+    assert_true(fabs(ut_v3d_dot(n2, a)) < 1e-12 * ut_v3d_length(n2) * ut_v3d_length(a));
+    assert_true(fabs(ut_v3d_dot(n2, b)) < 1e-12 * ut_v3d_length(n2) * ut_v3d_length(b));
+    /* the oracle can fail: the naive transform of n is not perpendicular */
+    wrong = ut_m4d_apply_vector(&m, n);
+    assert_true(fabs(ut_v3d_dot(ut_v3d_normalize(wrong), ut_v3d_normalize(a))) > 1e-3);
+}
+
+static void test_camera_matrices(void **state)
+{
+    ut_mat4d v, p;
+    ut_vec3d q;
+    ut_vec4d c;
+    (void)state;
+    assert_true(ut_m4d_look_at(ut_v3d(1, 2, 3), ut_v3d(1, 2, -7), ut_v3d(0, 1, 0), &v));
+    assert_vec_near(ut_m4d_apply_point(&v, ut_v3d(1, 2, 3)), ut_v3d(0, 0, 0), 1e-15);
+    assert_vec_near(ut_m4d_apply_point(&v, ut_v3d(1, 2, -7)), ut_v3d(0, 0, -10), 1e-14);
+    assert_false(ut_m4d_look_at(ut_v3d(0, 0, 0), ut_v3d(0, 5, 0), ut_v3d(0, 1, 0), &v));
+    p = ut_m4d_perspective(90, 2, 1, 100);
+    q = ut_m4d_apply_point(&p, ut_v3d(0, 0, -1));
+    assert_true(fabs(q.z + 1) < 1e-14);
+    q = ut_m4d_apply_point(&p, ut_v3d(0, 0, -100));
+    assert_true(fabs(q.z - 1) < 1e-13);
+    /* 90 degrees: at depth d, y = d maps to the top edge; aspect 2: x = 2d to the right edge */
+    q = ut_m4d_apply_point(&p, ut_v3d(8, 4, -4));
+    assert_true(fabs(q.y - 1) < 1e-14 && fabs(q.x - 1) < 1e-14);
+    c = ut_m4d_apply4(&p, (ut_vec4d){ 0, 0, -5, 1 });
+    assert_true(c.w == 5);
+}
+
+static void test_normalize_zero(void **state)
+{
+    ut_vec3d z = ut_v3d_normalize(ut_v3d(0, 0, 0));
+    ut_vec3d n = ut_v3d_normalize(ut_v3d(NAN, 0, 1));
+    (void)state;
+    assert_true(z.x == 0 && z.y == 0 && z.z == 0);
+    assert_true(n.x == 0 && n.y == 0 && n.z == 0);
+}
+
+static void *count_alloc(size_t n, void *u) { (*(int *)u)++; return malloc(n); }
+static void *count_realloc(void *p, size_t n, void *u) { if (!p) (*(int *)u)++; return realloc(p, n); }
+static void count_free(void *p, void *u) { if (p) (*(int *)u)--; free(p); }
+
+static void test_context_hooks(void **state)
+{
+    int live = 0;
+    ut_context_desc d;
+    ut_context *ctx = NULL;
+    ut_scene *sc = NULL;
+    (void)state;
+    memset(&d, 0, sizeof d);
+    d.allocator.alloc_fn = count_alloc;
+    /* one hook alone is refused */
+    assert_int_equal(ut_context_create(&d, &ctx), UT_ERR_ARG);
+    assert_null(ctx);
+    d.allocator.realloc_fn = count_realloc;
+    d.allocator.free_fn = count_free;
+    d.allocator.user = &live;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    assert_int_equal(th_load(ctx, "t.utah", "sphere 0 0 0 1\nlight point 1 1 1\n", &sc), UT_OK);
+    assert_true(live > 1);
+    ut_scene_free(sc);
+    assert_int_equal(ut_last_error(ctx)[0], '\0');
+    assert_int_equal(th_load(ctx, "t.utah", "bogus\n", &sc), UT_ERR_PARSE);
+    assert_non_null(strstr(ut_last_error(ctx), "t.utah:1:"));
+    ut_context_destroy(ctx);
+    assert_int_equal(live, 0);    /* every allocation went through the hooks and came back */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rotations),
+        cmocka_unit_test(test_inverse),
+        cmocka_unit_test(test_normal_matrix),
+        cmocka_unit_test(test_camera_matrices),
+        cmocka_unit_test(test_normalize_zero),
+        cmocka_unit_test(test_context_hooks),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

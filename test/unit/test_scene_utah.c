@@ -1,0 +1,163 @@
+/* test/unit/test_scene_utah.c: the .utah scene format: statements, transform order,
+ * push/pop, materials, includes, render settings, and its errors (FILE:LINE). */
+#include "helpers.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static void bounds_of(const char *text, ut_vec3d *lo, ut_vec3d *hi)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_scene_info inf;
+    if (th_load(ctx, "t.utah", text, &sc) != UT_OK)
+        fail_msg("%s", ut_last_error(ctx));
+    ut_scene_get_info(sc, &inf);
+    *lo = inf.bounds_min;
+    *hi = inf.bounds_max;
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* Transforms apply in reading order: scale 2 then translate 1 maps x = 1 to 3 (the other
+ * order would give 4). */
+static void test_transform_order(void **state)
+{
+    ut_vec3d lo, hi;
+    (void)state;
+    bounds_of("scale 2\ntranslate 1 0 0\ntriangle 1 0 0 1 1 0 1 0 1\n", &lo, &hi);
+    assert_true(lo.x == 3 && hi.x == 3 && hi.y == 2 && hi.z == 2);
+    bounds_of("translate 1 0 0\nscale 2\ntriangle 1 0 0 1 1 0 1 0 1\n", &lo, &hi);
+    assert_true(lo.x == 4);
+    /* rotate z 90 takes +x to +y; push/pop restores */
+    bounds_of("push\nrotate z 90\ntriangle 1 0 0 1 0 0.5 1 0 1\npop\ntriangle 5 0 0 5 0 1 5 0.5 0\n",
+              &lo, &hi);
+    assert_true(fabs(lo.x) < 1e-15 && hi.x == 5 && fabs(lo.y - 0) < 1e-15 && hi.y == 1);
+}
+
+static void test_statements(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_scene_info inf;
+    ut_render_opts o;
+    ut_material m;
+    ut_light l;
+    ut_camera cam;
+    (void)state;
+    assert_int_equal(th_load(ctx, "t.utah",
+                             "# comment\n\nsize 320 200\nbackground 0.1 0.2 0.3\n"
+                             "camera from 0 0 5 at 0 0 0 up 0 1 0 angle 40 hither 0.5 yon 50\n"
+                             "light point 1 2 3 color 0.5 0.5 1 atten 1 0.1 0.01\n"
+                             "light directional 0 -1 0\n"
+                             "material red color 1 0 0 ka 0.1 kd 0.7 ks 0.2 shine 20  # trailing\n"
+                             "use red\nsphere 0 0 0 1\n"
+                             "render mode unlit\nrender ss 2\nrender view object\n", &sc), UT_OK);
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.spheres, 1);
+    assert_int_equal(inf.lights, 2);
+    assert_int_equal(inf.materials, 1);
+    assert_int_equal(inf.width, 320);
+    assert_true(inf.has_background && fabsf(inf.background.z - 0.3f) < 1e-7f);
+    assert_true(ut_scene_get_material(sc, 0, &m) && m.color.x == 1 && fabsf(m.ks - 0.2f) < 1e-7f);
+    assert_true(ut_scene_get_light(sc, 0, &l) && l.c2 == 0.1 && l.kind == UT_LIGHT_POINT);
+    assert_true(ut_scene_get_light(sc, 1, &l) && l.kind == UT_LIGHT_DIRECTIONAL);
+    assert_int_equal(ut_scene_view(sc, UT_VIEW_CAMERA, 1.6, &cam), UT_OK);
+    assert_true(cam.fov_deg == 40 && cam.hither == 0.5 && cam.yon == 50);
+    ut_scene_render_settings(sc, &o);
+    assert_int_equal(o.mode, UT_MODE_UNLIT);
+    assert_int_equal(o.supersample, 2);
+    assert_int_equal(o.view, UT_VIEW_OBJECT);
+    assert_int_equal(o.width, 320);
+    assert_int_equal(o.height, 200);
+    /* the object view frames the sphere: it lies inside the view cone */
+    assert_int_equal(ut_scene_view(sc, UT_VIEW_OBJECT, 1.6, &cam), UT_OK);
+    {
+        double d = ut_v3d_length(ut_v3d_sub(cam.from, cam.at));
+        double half = atan(1.0 / d) * 180 / 3.14159265358979323846;   /* sphere radius 1 */
+        assert_true(half < cam.fov_deg / 2 && half > 0.8 * cam.fov_deg / 2 * 0.9);
+        assert_true(cam.hither < d - 1 && cam.yon > d + 1);
+    }
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+static void test_include(void **state)
+{
+    char dir[512], sub[600], path[700], text[800];
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_scene_info inf;
+    (void)state;
+    snprintf(dir, sizeof dir, "%s/inc", th_tmpdir());
+    snprintf(sub, sizeof sub, "mkdir -p %s/sub", dir);
+    assert_int_equal(system(sub), 0);
+    snprintf(path, sizeof path, "%s/sub/part.utah", dir);
+    /* the included file's own transform changes stay inside it */
+    write_file(path, "translate 100 0 0\ntriangle 0 0 0 1 0 0 0 1 0\ninclude tri.tri\n");
+    snprintf(path, sizeof path, "%s/sub/tri.tri", dir);
+    write_file(path, "Triangle 255 0 0 0 0 255\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n");
+    snprintf(path, sizeof path, "%s/main.utah", dir);
+    write_file(path, "translate 0 0 -7\ninclude sub/part.utah\ntriangle 0 0 0 1 0 0 0 1 0\n");
+    assert_int_equal(ut_scene_load(ctx, path, &sc), UT_OK);
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.triangles, 3);
+    assert_true(inf.bounds_min.x == 0 && inf.bounds_max.x == 101 && inf.bounds_min.z == -7);
+    ut_scene_free(sc);
+    /* a cycle is stopped by the depth limit, with the file named */
+    snprintf(path, sizeof path, "%s/loop.utah", dir);
+    write_file(path, "include loop.utah\n");
+    assert_int_equal(ut_scene_load(ctx, path, &sc), UT_ERR_RANGE);
+    assert_null(sc);
+    assert_non_null(strstr(ut_last_error(ctx), "loop.utah"));
+    /* a missing include names the including file and line */
+    snprintf(path, sizeof path, "%s/missing.utah", dir);
+    write_file(path, "\n\ninclude nowhere.tri\n");
+    assert_int_equal(ut_scene_load(ctx, path, &sc), UT_ERR_IO);
+    snprintf(text, sizeof text, "missing.utah:3");
+    assert_non_null(strstr(ut_last_error(ctx), text));
+    ut_context_destroy(ctx);
+}
+
+static void test_errors(void **state)
+{
+    (void)state;
+    th_expect_fail("e.utah", "size 10 10\nfrobnicate 1\n", UT_ERR_PARSE, "e.utah:2: expected a statement");
+    th_expect_fail("e.utah", "sphere 0 0 x 1\n", UT_ERR_PARSE, "e.utah:1: expected the sphere centre");
+    th_expect_fail("e.utah", "sphere 0 0 0 nan\n", UT_ERR_PARSE, "e.utah:1:");
+    th_expect_fail("e.utah", "sphere 0 0 0 inf\n", UT_ERR_PARSE, "e.utah:1:");
+    th_expect_fail("e.utah", "sphere 0 0 0 1e999\n", UT_ERR_PARSE, "e.utah:1:");
+    th_expect_fail("e.utah", "sphere 0 0 0 -1\n", UT_ERR_PARSE, "expected a radius > 0");
+    th_expect_fail("e.utah", "use nothing\n", UT_ERR_PARSE, "e.utah:1: expected a defined material");
+    th_expect_fail("e.utah", "pop\n", UT_ERR_PARSE, "e.utah:1: expected a 'push'");
+    th_expect_fail("e.utah", "size 10 10 10\n", UT_ERR_PARSE, "expected end of line after 'size'");
+    th_expect_fail("e.utah", "size 0 10\n", UT_ERR_RANGE, "e.utah:1: expected the width in 1..65536");
+    th_expect_fail("e.utah", "render mode sideways\n", UT_ERR_PARSE, "e.utah:1:");
+    th_expect_fail("e.utah", "render colour red\n", UT_ERR_PARSE, "expected a render setting");
+    th_expect_fail("e.utah", "camera from 0 0 0 at 0 0 0\n", UT_ERR_RANGE, "e.utah:1:");
+    th_expect_fail("e.utah", "camera at 0 0 0\n", UT_ERR_PARSE, "expected 'from X Y Z'");
+    th_expect_fail("e.utah", "light spot 0 0 0\n", UT_ERR_PARSE, "e.utah:1:");
+    th_expect_fail("e.utah", "\n\ntriangle 0 0 0 1 1\n", UT_ERR_PARSE, "e.utah:3: expected 9 numbers");
+    th_expect_fail("e.utah", "include a.xyz\n", UT_ERR_ARG, "unknown scene extension");
+    th_expect_fail("e.xyz", "", UT_ERR_ARG, "unknown scene extension");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_transform_order),
+        cmocka_unit_test(test_statements),
+        cmocka_unit_test(test_include),
+        cmocka_unit_test(test_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

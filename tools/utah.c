@@ -1,0 +1,519 @@
+/* tools/utah.c: the utah command line (DESIGN.md "CLI contract").  Thin: parses flags, calls
+ * the library, maps statuses to exit codes: 0 ok, 1 bad input or failed check, 2 bad usage,
+ * 3 missing feature or not built yet. */
+#define _POSIX_C_SOURCE 200809L
+#include "utah.h"
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#define EXIT_BAD_INPUT 1
+#define EXIT_USAGE 2
+#define EXIT_MISSING 3
+
+static const char usage_text[] =
+    "usage: utah COMMAND ...\n"
+    "  utah render SCENE -o OUT [options]   render to OUT (.png .exr .ppm .rgbx)\n"
+    "  utah info SCENE [options]            what the scene holds and what a render models\n"
+    "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
+    "  utah mesh IN -o OUT.obj [--tol E]    tessellate patches to a mesh (not built yet)\n"
+    "  utah hw REPORT ...                   hardware-emulation reports (not built yet)\n"
+    "  utah bench [SUITE] [--csv F]         speed against error (see make bench)\n"
+    "  utah --version | --help\n"
+    "render/info options:\n"
+    "  -W N -H N            size (default: the scene's, else 256 x 256)\n"
+    "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray\n"
+    "  --visibility V       zbuffer | painter | bsp\n"
+    "  --view object|camera which of the scene's two views\n"
+    "  --path float|fixed|ref   number path\n"
+    "  --subpixel-bits N    fixed path snapping (4..8)\n"
+    "  --ss N --filter F    N x N supersampling; box | tent3 | tent5\n"
+    "  --fb F               rgba8 | rgb555 | rgb565\n"
+    "  --hw H               none | tms34020 | sgi-gtx | i860\n"
+    "  --lighting L         phong | hw2\n"
+    "  --zbits N --dither   fixed-path Z bits (16|24|32); ordered dither\n"
+    "  --accel A            bvh | grid | none (ray mode)\n"
+    "  --spd                SPD timing protocol (ray mode)\n"
+    "  --tess N | --tol E   patch tessellation\n"
+    "  --engine cpu|cl      --cl-device N\n"
+    "  --threads N --depth N\n"
+    "  --png16 --exr-float --srgb   output encoding\n"
+    "  --stats              one JSON line of timings, counts and what was modelled\n"
+    "  --progress | --quiet\n"
+    "exit status: 0 ok, 1 bad input or failed check, 2 bad usage, 3 missing feature\n";
+
+typedef struct cli {
+    const char    *cmd;
+    const char    *scene, *out, *second;
+    ut_render_opts o;
+    ut_write_opts  w;
+    bool           stats, progress, quiet;
+    double         max_rmse;
+    bool           have_max_rmse;
+} cli;
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+static int usage_error(const char *cmd, const char *fmt, const char *arg)
+{
+    fprintf(stderr, "utah %s: ", cmd);
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\n(utah --help lists the options)\n");
+    return EXIT_USAGE;
+}
+
+static bool parse_int(const char *s, long lo, long hi, int *out)
+{
+    char *e;
+    long v;
+    if (!s || !*s)
+        return false;
+    errno = 0;
+    v = strtol(s, &e, 10);
+    if (*e || errno || v < lo || v > hi)
+        return false;
+    *out = (int)v;
+    return true;
+}
+
+static bool parse_num(const char *s, double *out)
+{
+    char *e;
+    double v;
+    if (!s || !*s)
+        return false;
+    errno = 0;
+    v = strtod(s, &e);
+    if (*e || errno || !isfinite(v))
+        return false;
+    *out = v;
+    return true;
+}
+
+/* Parse argv[2..] into c; returns 0 or an exit code. */
+static int parse_args(cli *c, int argc, char **argv)
+{
+    int i;
+    for (i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        bool ok = true, takes = true;
+#define ENUM_OPT(flag, parser, field)                                     \
+    if (!strcmp(a, flag)) {                                               \
+        if (!v || !parser(v, &c->o.field))                                \
+            return usage_error(c->cmd, "unknown value for " flag ": '%s'", v ? v : "(none)"); \
+        i++;                                                              \
+        continue;                                                         \
+    }
+        ENUM_OPT("--mode", ut_mode_parse, mode)
+        ENUM_OPT("--visibility", ut_visibility_parse, visibility)
+        ENUM_OPT("--view", ut_view_parse, view)
+        ENUM_OPT("--path", ut_path_parse, path)
+        ENUM_OPT("--filter", ut_filter_parse, filter)
+        ENUM_OPT("--fb", ut_fb_parse, fb)
+        ENUM_OPT("--hw", ut_hw_parse, hw)
+        ENUM_OPT("--lighting", ut_lighting_parse, lighting)
+        ENUM_OPT("--accel", ut_accel_parse, accel)
+        ENUM_OPT("--engine", ut_engine_parse, engine)
+#undef ENUM_OPT
+        if (!strcmp(a, "-o")) {
+            if (!v)
+                return usage_error(c->cmd, "-o needs a file name%s", "");
+            c->out = v;
+        } else if (!strcmp(a, "-W")) {
+            ok = parse_int(v, 1, 65536, &c->o.width);
+        } else if (!strcmp(a, "-H")) {
+            ok = parse_int(v, 1, 65536, &c->o.height);
+        } else if (!strcmp(a, "--subpixel-bits")) {
+            ok = parse_int(v, 4, 8, &c->o.subpixel_bits);
+        } else if (!strcmp(a, "--ss")) {
+            ok = parse_int(v, 1, 16, &c->o.supersample);
+        } else if (!strcmp(a, "--zbits")) {
+            ok = parse_int(v, 16, 32, &c->o.zbits) &&
+                 (c->o.zbits == 16 || c->o.zbits == 24 || c->o.zbits == 32);
+        } else if (!strcmp(a, "--tess")) {
+            ok = parse_int(v, 1, 1024, &c->o.tess);
+        } else if (!strcmp(a, "--tol")) {
+            ok = parse_num(v, &c->o.tol) && c->o.tol > 0;
+        } else if (!strcmp(a, "--cl-device")) {
+            ok = parse_int(v, 0, 1 << 16, &c->o.cl_device);
+        } else if (!strcmp(a, "--threads")) {
+            ok = parse_int(v, 1, 256, &c->o.threads);
+        } else if (!strcmp(a, "--depth")) {
+            ok = parse_int(v, 1, 64, &c->o.depth);
+        } else if (!strcmp(a, "--max-rmse")) {
+            ok = parse_num(v, &c->max_rmse) && c->max_rmse >= 0;
+            c->have_max_rmse = true;
+        } else {
+            takes = false;
+            if (!strcmp(a, "--dither")) c->o.dither = true;
+            else if (!strcmp(a, "--spd")) c->o.spd = true;
+            else if (!strcmp(a, "--stats")) c->stats = true;
+            else if (!strcmp(a, "--progress")) c->progress = true;
+            else if (!strcmp(a, "--quiet")) c->quiet = true;
+            else if (!strcmp(a, "--png16")) c->w.png_bits = 16;
+            else if (!strcmp(a, "--exr-float")) c->w.exr_float = true;
+            else if (!strcmp(a, "--srgb")) c->w.srgb = c->o.srgb = true;
+            else if (a[0] == '-' && a[1])
+                return usage_error(c->cmd, "unknown option '%s'", a);
+            else if (!c->scene) c->scene = a;
+            else if (!c->second) c->second = a;
+            else return usage_error(c->cmd, "unexpected argument '%s'", a);
+        }
+        if (takes) {
+            if (!ok)
+                return usage_error(c->cmd, "bad value for %s", a);
+            i++;
+        }
+    }
+    return 0;
+}
+
+static int exit_for(ut_status st)
+{
+    switch (st) {
+    case UT_OK: return 0;
+    case UT_ERR_UNSUPPORTED: return EXIT_MISSING;
+    case UT_ERR_ARG: return EXIT_USAGE;
+    default: return EXIT_BAD_INPUT;
+    }
+}
+
+static int fail(ut_context *ctx, ut_status st)
+{
+    fprintf(stderr, "utah: %s\n", ut_last_error(ctx));
+    return exit_for(st);
+}
+
+/* Check before rendering that OUT can be written: a known extension whose feature is built
+ * in, and an existing writable directory. */
+static int check_output(const char *cmd, const char *out)
+{
+    ut_file_format f = ut_file_format_from_path(out);
+    char dir[PATH_MAX];
+    const char *slash = strrchr(out, '/');
+    if (f == UT_FILE_DEFAULT) {
+        fprintf(stderr, "utah %s: %s: unknown output extension (expected .png .exr .ppm .rgbx)\n",
+                cmd, out);
+        return EXIT_USAGE;
+    }
+    if (f == UT_FILE_PNG && !ut_feature_available(UT_FEATURE_PNG)) {
+        fprintf(stderr, "utah: %s: PNG output needs libpng, which this build lacks: install %s "
+                        "and rebuild (or write .ppm)\n", out, ut_feature_package(UT_FEATURE_PNG));
+        return EXIT_MISSING;
+    }
+    if (f == UT_FILE_EXR && !ut_feature_available(UT_FEATURE_EXR)) {
+        fprintf(stderr, "utah: %s: EXR output needs OpenEXR, which this build lacks: install %s "
+                        "and rebuild\n", out, ut_feature_package(UT_FEATURE_EXR));
+        return EXIT_MISSING;
+    }
+    if (slash) {
+        size_t n = (size_t)(slash - out);
+        if (n >= sizeof dir)
+            n = sizeof dir - 1;
+        memcpy(dir, out, n);
+        dir[n] = '\0';
+        if (n == 0)
+            strcpy(dir, "/");
+    } else {
+        strcpy(dir, ".");
+    }
+    if (access(dir, W_OK) != 0) {
+        fprintf(stderr, "utah: %s: cannot write into directory '%s': %s\n", out, dir,
+                strerror(errno));
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
+static void print_vec(const char *label, ut_vec3d v)
+{
+    printf("%s%.6g %.6g %.6g", label, v.x, v.y, v.z);
+}
+
+static void json_plan(const ut_render_plan *p)
+{
+    printf("\"model\":{\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"sample_buffer_bytes\":%lu,"
+           "\"lighting\":%s,\"lights\":%lu,\"shadow_rays\":%s,\"secondary_rays\":%s,"
+           "\"opencl\":%s,\"tessellation\":%s}",
+           p->zbuffer ? "true" : "false", (unsigned long)p->zbuffer_bytes,
+           (unsigned long)p->sample_buffer_bytes, p->lighting ? "true" : "false",
+           (unsigned long)p->lights_used, p->shadow_rays ? "true" : "false",
+           p->secondary_rays ? "true" : "false", p->opencl ? "true" : "false",
+           p->tessellation ? "true" : "false");
+}
+
+static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const ut_scene_info *inf)
+{
+    printf("render: %dx%d, mode %s, visibility %s, view %s, path %s, %d thread(s)\n", o->width,
+           o->height, ut_mode_name(o->mode), ut_visibility_name(o->visibility),
+           ut_view_name(o->view), ut_path_name(o->path), o->threads);
+    printf("models: ");
+    if (p->zbuffer)
+        printf("z-buffer (%lu bytes)", (unsigned long)p->zbuffer_bytes);
+    else
+        printf("no z-buffer");
+    if (p->lighting)
+        printf(", lighting with %lu light(s)%s", (unsigned long)p->lights_used,
+               inf->lights ? "" : " (no lights in the scene: a white headlight)");
+    else
+        printf(", no lighting");
+    printf(", %s", p->tessellation ? "tessellation of primitives/patches" : "no tessellation");
+    printf(", %s", o->mode == UT_MODE_RAY
+                       ? (p->secondary_rays ? "secondary rays" : "no secondary rays")
+                       : "no rays");
+    printf(", %s\n", p->opencl ? "an OpenCL context" : "no OpenCL context");
+    if (!p->supported)
+        printf("not supported in this build: %s\n", p->why_unsupported);
+}
+
+static int cmd_info(ut_context *ctx, cli *c)
+{
+    ut_scene *sc = NULL;
+    ut_scene_info inf;
+    ut_render_opts o;
+    ut_render_plan plan;
+    ut_status st;
+    size_t i;
+    if (!c->scene)
+        return usage_error("info", "needs a SCENE file%s", "");
+    if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
+        return fail(ctx, st);
+    ut_scene_get_info(sc, &inf);
+    printf("scene: %s\n", c->scene);
+    printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu)\n",
+           (unsigned long)inf.objects, (unsigned long)inf.meshes, (unsigned long)inf.spheres,
+           (unsigned long)inf.cones, (unsigned long)inf.patch_sets);
+    printf("triangles: %lu, vertices: %lu, patches: %lu\n", (unsigned long)inf.triangles,
+           (unsigned long)inf.vertices, (unsigned long)inf.patches);
+    if (inf.bounds_min.x <= inf.bounds_max.x) {
+        print_vec("bounds: ", inf.bounds_min);
+        print_vec(" .. ", inf.bounds_max);
+        printf("\n");
+    } else {
+        printf("bounds: empty\n");
+    }
+    printf("views: object%s\n", inf.has_camera ? ", camera" : " (no camera in the scene)");
+    if (inf.has_camera) {
+        ut_camera cam;
+        if (ut_scene_view(sc, UT_VIEW_CAMERA, 1, &cam) == UT_OK) {
+            print_vec("camera: from ", cam.from);
+            print_vec(" at ", cam.at);
+            print_vec(" up ", cam.up);
+            printf(" angle %g hither %g\n", cam.fov_deg, cam.hither);
+        }
+    }
+    printf("lights: %lu\n", (unsigned long)inf.lights);
+    for (i = 0; i < inf.lights; i++) {
+        ut_light l;
+        ut_scene_get_light(sc, i, &l);
+        printf("  light %lu: %s ", (unsigned long)i,
+               l.kind == UT_LIGHT_POINT ? "point" : "directional");
+        print_vec("", l.kind == UT_LIGHT_POINT ? l.position : l.direction);
+        printf(" colour %g %g %g\n", l.color.x, l.color.y, l.color.z);
+    }
+    printf("materials: %lu (%lu specular, %lu transparent)\n", (unsigned long)inf.materials,
+           (unsigned long)inf.reflective_materials, (unsigned long)inf.transparent_materials);
+    printf("background: %g %g %g%s\n", inf.background.x, inf.background.y, inf.background.z,
+           inf.has_background ? "" : " (sky default)");
+    if (inf.width)
+        printf("size: %d x %d\n", inf.width, inf.height);
+    if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK ||
+        (st = ut_render_plan_make(ctx, sc, &o, &plan)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    print_plan(&o, &plan, &inf);
+    ut_scene_free(sc);
+    return 0;
+}
+
+static int cmd_render(ut_context *ctx, cli *c)
+{
+    ut_scene *sc = NULL;
+    ut_image *img = NULL;
+    ut_render_opts o;
+    ut_render_stats rs;
+    ut_status st;
+    double t_parse, t_write = 0, t1;
+    int rc;
+    bool verbose = !c->quiet && (c->progress || isatty(2));
+    if (!c->scene)
+        return usage_error("render", "needs a SCENE file%s", "");
+    if (!c->out)
+        return usage_error("render", "needs -o OUT (.png .exr .ppm .rgbx)%s", "");
+    if ((rc = check_output("render", c->out)) != 0)
+        return rc;
+    t_parse = now_ms();
+    st = ut_scene_load(ctx, c->scene, &sc);
+    t_parse = now_ms() - t_parse;
+    if (st != UT_OK)
+        return fail(ctx, st);
+    if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK)
+        goto out;
+    {
+        ut_render_plan plan;
+        if ((st = ut_render_plan_make(ctx, sc, &o, &plan)) != UT_OK)
+            goto out;
+        if (!plan.supported) {
+            fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
+            ut_scene_free(sc);
+            return EXIT_MISSING;
+        }
+    }
+    if (verbose)
+        fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
+                t_parse, o.width, o.height, ut_mode_name(o.mode));
+    if ((st = ut_image_create(ctx, o.width, o.height, UT_PIXEL_RGBAF32, &img)) != UT_OK)
+        goto out;
+    if ((st = ut_render(ctx, sc, &o, img, &rs)) != UT_OK)
+        goto out;
+    t_write = now_ms();
+    st = ut_image_write(img, c->out, &c->w);
+    t_write = now_ms() - t_write;
+    if (st != UT_OK)
+        goto out;
+    t1 = t_parse + rs.setup_ms + rs.render_ms + t_write;
+    if (verbose)
+        fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, o.width, o.height,
+                t1);
+    if (c->stats) {
+        printf("{\"scene\":\"%s\",\"output\":\"%s\",\"width\":%d,\"height\":%d,\"mode\":\"%s\","
+               "\"visibility\":\"%s\",\"path\":\"%s\",\"engine\":\"%s\",\"threads\":%d,"
+               "\"parse_ms\":%.3f,\"setup_ms\":%.3f,\"render_ms\":%.3f,\"write_ms\":%.3f,"
+               "\"triangles_in\":%lu,\"triangles_clipped_away\":%lu,\"triangles_split\":%lu,"
+               "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"pixels_shaded\":%lu,"
+               "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,",
+               c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
+               ut_visibility_name(o.visibility), ut_path_name(o.path), rs.engine, o.threads,
+               t_parse, rs.setup_ms, rs.render_ms, t_write, (unsigned long)rs.triangles_in,
+               (unsigned long)rs.triangles_clipped_away, (unsigned long)rs.triangles_split,
+               (unsigned long)rs.triangles_culled, (unsigned long)rs.triangles_drawn,
+               (unsigned long)rs.pixels_shaded, (unsigned long)rs.depth_tests,
+               (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated);
+        json_plan(&rs.plan);
+        printf("}\n");
+    }
+out:
+    ut_image_free(img);
+    ut_scene_free(sc);
+    return st == UT_OK ? 0 : fail(ctx, st);
+}
+
+static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_image **out)
+{
+    if (ut_file_format_from_path(path) == UT_FILE_RGBX) {
+        if (!c->o.width || !c->o.height)
+            return ut_image_read_rgbx(ctx, path, 0, 0, out);
+        return ut_image_read_rgbx(ctx, path, c->o.width, c->o.height, out);
+    }
+    return ut_image_read(ctx, path, out);
+}
+
+static int cmd_diff(ut_context *ctx, cli *c)
+{
+    ut_image *a = NULL, *b = NULL;
+    ut_diff d;
+    ut_status st;
+    int i, rc = 0;
+    static const char *const ch[4] = { "R", "G", "B", "A" };
+    if (!c->scene || !c->second)
+        return usage_error("diff", "needs two images: utah diff A B [--max-rmse X]%s", "");
+    if ((st = read_image(ctx, c->scene, c, &a)) != UT_OK ||
+        (st = read_image(ctx, c->second, c, &b)) != UT_OK) {
+        ut_image_free(a);
+        return fail(ctx, st);
+    }
+    st = ut_image_diff(a, b, &d);
+    if (st != UT_OK) {
+        rc = fail(ctx, st);
+        if (rc == EXIT_USAGE)
+            rc = EXIT_BAD_INPUT;    /* size mismatch: a failed check, not bad usage */
+        goto out;
+    }
+    printf("%-8s %12s %12s\n", "channel", "rmse", "max_abs");
+    for (i = 0; i < d.channels; i++)
+        printf("%-8s %12.6f %12.6f\n", ch[i], d.rmse[i], d.max_abs[i]);
+    printf("%-8s %12.6f %12.6f\n", "all", d.rmse_all, d.max_abs_all);
+    if (isinf(d.psnr))
+        printf("psnr     inf dB (identical)\n");
+    else
+        printf("psnr     %.3f dB\n", d.psnr);
+    printf("pixels differing (> 1/510): %lu of %lu (%.4f%%); worst at (%d, %d)\n",
+           (unsigned long)d.pixels_differing,
+           (unsigned long)ut_image_width(a) * (unsigned long)ut_image_height(a),
+           100.0 * (double)d.pixels_differing /
+               ((double)ut_image_width(a) * ut_image_height(a)),
+           d.worst_x, d.worst_y);
+    if (c->have_max_rmse && d.rmse_all > c->max_rmse) {
+        fprintf(stderr, "utah diff: rmse %.6f is above --max-rmse %g\n", d.rmse_all,
+                c->max_rmse);
+        rc = EXIT_BAD_INPUT;
+    }
+out:
+    ut_image_free(a);
+    ut_image_free(b);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    ut_context *ctx = NULL;
+    ut_context_desc desc;
+    cli c;
+    int rc;
+    if (argc < 2) {
+        fputs(usage_text, stderr);
+        return EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        fputs(usage_text, stdout);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("utah %s (features:%s%s%s)\n", UT_VERSION_STRING,
+               ut_feature_available(UT_FEATURE_PNG) ? " png" : "",
+               ut_feature_available(UT_FEATURE_EXR) ? " exr" : "",
+               ut_feature_available(UT_FEATURE_OPENCL) ? " cl" : "");
+        return 0;
+    }
+    memset(&c, 0, sizeof c);
+    c.cmd = argv[1];
+    if (strcmp(c.cmd, "render") && strcmp(c.cmd, "info") && strcmp(c.cmd, "diff") &&
+        strcmp(c.cmd, "mesh") && strcmp(c.cmd, "hw") && strcmp(c.cmd, "bench")) {
+        fprintf(stderr, "utah: unknown command '%s'\n%s", c.cmd, usage_text);
+        return EXIT_USAGE;
+    }
+    if (!strcmp(c.cmd, "mesh") || !strcmp(c.cmd, "hw") || !strcmp(c.cmd, "bench")) {
+        fprintf(stderr, "utah %s: not built yet (%s)\n", c.cmd,
+                !strcmp(c.cmd, "bench") ? "run 'make bench'"
+                                        : !strcmp(c.cmd, "mesh") ? "issue #5" : "issue #4");
+        return EXIT_MISSING;
+    }
+    if ((rc = parse_args(&c, argc, argv)) != 0)
+        return rc;
+    memset(&desc, 0, sizeof desc);
+    desc.threads = c.o.threads;
+    if (ut_context_create(&desc, &ctx) != UT_OK) {
+        fprintf(stderr, "utah: cannot create a context\n");
+        return EXIT_BAD_INPUT;
+    }
+    if (!strcmp(c.cmd, "render"))
+        rc = cmd_render(ctx, &c);
+    else if (!strcmp(c.cmd, "info"))
+        rc = cmd_info(ctx, &c);
+    else
+        rc = cmd_diff(ctx, &c);
+    ut_context_destroy(ctx);
+    return rc;
+}
