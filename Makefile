@@ -3,6 +3,7 @@
 # FEATURES="png exr cl" (default: whatever pkg-config finds), CC, PREFIX, FUZZ_SECONDS.
 .SUFFIXES:
 .DELETE_ON_ERROR:
+.SECONDARY:
 SHELL      := /bin/sh
 CC         ?= cc
 PKG_CONFIG ?= pkg-config
@@ -97,10 +98,12 @@ $(BUILD)/obj/%.o: %.c $(STAMP)
 
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	@$(if $(Q),echo "  AR      $@")
+	$(Q)ar rcs $@ $^
 
 $(CLI): $(BUILD)/obj/tools/utah.o $(LIB)
-	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
 
 features:
 	@echo "features: $(if $(FEATURES),$(FEATURES),none)"
@@ -123,18 +126,20 @@ TEST_HELPER_OBJ := $(BUILD)/obj/test/helpers.o
 
 $(BUILD)/obj/test/%.o: test/%.c $(STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) $(CMOCKA_CFLAGS) -Itest -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) $(CMOCKA_CFLAGS) -Itest -c $< -o $@
 
 $(BUILD)/test/%: $(BUILD)/obj/test/%.o $(TEST_HELPER_OBJ) $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(LDLIBS)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CC) $(ALL_LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(LDLIBS)
 
 STAGE := $(BUILD)/stage
 check: all $(UNIT_BIN)
 	@rm -rf $(STAGE)
 	@$(MAKE) --no-print-directory install PREFIX=$(abspath $(STAGE)) >/dev/null
 	@BUILD=$(BUILD) CC="$(CC)" SANFLAGS="$(SANFLAGS)" HAVE_CMOCKA=$(HAVE_CMOCKA) \
-	  FEATURES="$(FEATURES)" STAGE=$(abspath $(STAGE)) PKG_CONFIG=$(PKG_CONFIG) \
+	  FEATURES="$(FEATURES)" STAGE=$(abspath $(STAGE)) PKG_CONFIG=$(PKG_CONFIG) MAKE="$(MAKE)" \
 	  sh test/run.sh $(UNIT_BIN)
 test: check
 

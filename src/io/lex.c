@@ -140,27 +140,84 @@ ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, con
     return UT_OK;
 }
 
+/* Clinger's fast path: a decimal with at most 19 significant digits whose value m fits in
+ * 2^53 and whose power of ten |e| <= 22 is m * 10^e or m / 10^-e in one correctly rounded
+ * operation (both operands exact), so the result equals strtod's.  Anything else (and every
+ * malformed token) goes to the strict strtod path below. */
+static bool fast_decimal(const char *s, double *out)
+{
+    static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
+                                    1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+                                    1e20, 1e21, 1e22 };
+    uint64_t m = 0;
+    int digits = 0, frac = 0, e = 0;
+    bool neg = false, dot = false, any = false;
+    if (*s == '-' || *s == '+')
+        neg = *s++ == '-';
+    for (;; s++) {
+        if (*s >= '0' && *s <= '9') {
+            any = true;
+            if (m == 0 && *s == '0') {
+                if (dot)
+                    frac++;
+                continue;             /* leading zeros are not significant */
+            }
+            if (++digits > 19)
+                return false;
+            m = m * 10 + (uint64_t)(*s - '0');
+            if (dot)
+                frac++;
+        } else if (*s == '.' && !dot) {
+            dot = true;
+        } else {
+            break;
+        }
+    }
+    if (!any)
+        return false;
+    if (*s == 'e' || *s == 'E') {
+        int es = 1, ev = 0, nd = 0;
+        s++;
+        if (*s == '-' || *s == '+')
+            es = *s++ == '-' ? -1 : 1;
+        while (*s >= '0' && *s <= '9' && nd < 4) {
+            ev = ev * 10 + (*s++ - '0');
+            nd++;
+        }
+        if (nd == 0 || (*s >= '0' && *s <= '9'))
+            return false;
+        e = es * ev;
+    }
+    if (*s)
+        return false;
+    e -= frac;
+    if (m > ((uint64_t)1 << 53) || e < -22 || e > 22)
+        return false;
+    *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+    if (neg)
+        *out = -*out;
+    return true;
+}
+
 bool ut__parse_double(const char *s, double *out)
 {
     char *e;
     double v;
+    const char *c;
     if (!*s)
         return false;
+    if (fast_decimal(s, out))
+        return true;
     /* strtod accepts "nan", "inf", hex floats: a scene number is decimal and finite. */
-    {
-        const char *c;
-        for (c = s; *c; c++)
-            if (!((*c >= '0' && *c <= '9') || *c == '.' || *c == '-' || *c == '+' ||
-                  *c == 'e' || *c == 'E'))
-                return false;
-    }
+    for (c = s; *c; c++)
+        if (!((*c >= '0' && *c <= '9') || *c == '.' || *c == '-' || *c == '+' || *c == 'e' ||
+              *c == 'E'))
+            return false;
     errno = 0;
     v = strtod(s, &e);
-    if (e == s || *e != '\0' || !isfinite(v) || errno == ERANGE) {
-        /* underflow to 0 or a denormal is fine; overflow is not */
-        if (!(errno == ERANGE && isfinite(v) && e != s && *e == '\0'))
-            return false;
-    }
+    if (e == s || *e != '\0' || !isfinite(v))
+        return false;
+    /* underflow to 0 or a denormal is fine (errno ERANGE with a finite result) */
     *out = v;
     return true;
 }

@@ -17,8 +17,9 @@ static double rnd(uint64_t *s)
     return (double)(*s >> 11) / 9007199254740992.0;
 }
 
-static void fan_case(int n, double cx, double cy, double r, double rot, int *doubles, int *holes,
-                     int *outside)
+/* Rim points of a fan: n points on a circle (dirs NULL), or along integer directions. */
+static void fan_case(int n, double cx, double cy, double r, double rot, const int (*dirs)[2],
+                     int *doubles, int *holes, int *outside)
 {
     uint32_t cover[W * H];
     double px[64], py[64];
@@ -26,9 +27,15 @@ static void fan_case(int n, double cx, double cy, double r, double rot, int *dou
     memset(cover, 0, sizeof cover);
     for (i = 0; i < n; i++) {
         double a = rot + 2 * 3.14159265358979323846 * i / n;
+        double dx = cos(a), dy = sin(a);
+        if (dirs) {
+            double l = sqrt((double)(dirs[i][0] * dirs[i][0] + dirs[i][1] * dirs[i][1]));
+            dx = dirs[i][0] / l;
+            dy = dirs[i][1] / l;
+        }
         /* points rounded to float so the oracle sees the triangles the rasterizer gets */
-        px[i] = (float)(cx + r * cos(a));
-        py[i] = (float)(cy + r * sin(a));
+        px[i] = (float)(cx + r * dx);
+        py[i] = (float)(cy + r * dy);
     }
     for (i = 0; i < n; i++) {
         ut__rtri t;
@@ -73,11 +80,37 @@ static void test_fan_watertight(void **state)
             cx = floor(cx) + 0.5;
             cy = floor(cy) + 0.5;
         }
-        fan_case(n, cx, cy, 10 + rnd(&seed) * 25, rnd(&seed), &doubles, &holes, &outside);
+        fan_case(n, cx, cy, 10 + rnd(&seed) * 25, rnd(&seed), NULL, &doubles, &holes, &outside);
         if (doubles || holes || outside)
             fail_msg("fan %d (n=%d): %d doubles, %d holes, %d outside", k, n, doubles, holes,
                      outside);
     }
+}
+
+/* The sharp case: spokes from a pixel centre along integer directions pass, in exact
+ * arithmetic, through further pixel centres; with the rim rounded to float those centres
+ * lie within rounding distance of the shared edges, where only a consistent evaluation of
+ * both sides keeps the fan watertight. */
+static void test_fan_through_centres(void **state)
+{
+    static const int dirs[24][2] = {
+        { 1, 0 }, { 3, 1 }, { 2, 1 }, { 1, 1 }, { 1, 2 }, { 1, 3 }, { 0, 1 }, { -1, 3 },
+        { -1, 2 }, { -1, 1 }, { -2, 1 }, { -3, 1 }, { -1, 0 }, { -3, -1 }, { -2, -1 },
+        { -1, -1 }, { -1, -2 }, { -1, -3 }, { 0, -1 }, { 1, -3 }, { 1, -2 }, { 1, -1 },
+        { 2, -1 }, { 3, -1 }
+    };
+    int k, total = 0;
+    (void)state;
+    for (k = 0; k < 6; k++) {
+        int doubles, holes, outside;
+        double r = 20.3 + 4.1 * k, c = 47.5 + (k % 3);
+        fan_case(24, c, c, r, 0, dirs, &doubles, &holes, &outside);
+        total += doubles + holes + outside;
+        if (doubles || holes || outside)
+            print_error("fan through centres r=%g: %d doubles, %d holes, %d outside\n", r,
+                        doubles, holes, outside);
+    }
+    assert_int_equal(total, 0);
 }
 
 /* A jittered grid of vertices split into triangles (both diagonals), integer and half-
@@ -95,7 +128,10 @@ static void test_grid_watertight(void **state)
         for (j = 0; j <= N; j++) {
             double jx = (i == 0 || i == N) ? 0 : (rnd(&seed) - 0.5) * 6;
             double jy = (j == 0 || j == N) ? 0 : (rnd(&seed) - 0.5) * 6;
-            if ((i + j) % 5 == 0) { jx = floor(jx) + 0.5; jy = floor(jy); }   /* on centres/edges */
+            if ((i + j) % 5 == 0 && i > 0 && i < N && j > 0 && j < N) {
+                jx = floor(jx) + 0.5;     /* interior vertices on pixel centres and edges */
+                jy = floor(jy);
+            }
             gx[i][j] = 4 + i * 9.5 + jx;
             gy[i][j] = 3 + j * 9.5 + jy;
         }
@@ -157,6 +193,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fan_watertight),
+        cmocka_unit_test(test_fan_through_centres),
         cmocka_unit_test(test_grid_watertight),
         cmocka_unit_test(test_degenerate),
     };

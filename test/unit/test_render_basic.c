@@ -167,8 +167,10 @@ static void test_clip_behind_eye(void **state)
         for (x = 0; x < W; x++) {
             float c[4];
             ut_image_get(img, x, y, c);
-            if (c[0] > 0.5f)
-                (y >= H / 2 ? below : above)++;
+            if (c[0] > 0.5f && y >= H / 2)
+                below++;
+            else if (c[0] > 0.5f)
+                above++;
         }
     print_message("behind-eye: %d pixels below the horizon, %d above\n", below, above);
     assert_true(below > 100);

@@ -79,13 +79,15 @@ static void test_statements(void **state)
     assert_int_equal(o.view, UT_VIEW_OBJECT);
     assert_int_equal(o.width, 320);
     assert_int_equal(o.height, 200);
-    /* the object view frames the sphere: it lies inside the view cone */
+    /* The object view frames the bounds' bounding sphere (radius sqrt 3 for the unit
+     * sphere's box) so that it fills 90% of the image height: tan(seen half angle) =
+     * 0.9 tan(fov / 2). */
     assert_int_equal(ut_scene_view(sc, UT_VIEW_OBJECT, 1.6, &cam), UT_OK);
     {
-        double d = ut_v3d_length(ut_v3d_sub(cam.from, cam.at));
-        double half = atan(1.0 / d) * 180 / 3.14159265358979323846;   /* sphere radius 1 */
-        assert_true(half < cam.fov_deg / 2 && half > 0.8 * cam.fov_deg / 2 * 0.9);
-        assert_true(cam.hither < d - 1 && cam.yon > d + 1);
+        double d = ut_v3d_length(ut_v3d_sub(cam.from, cam.at)), r = sqrt(3.0);
+        double pi = 3.14159265358979323846;
+        assert_true(fabs(tan(asin(r / d)) - 0.9 * tan(cam.fov_deg * pi / 360)) < 1e-12);
+        assert_true(cam.hither < d - r && cam.yon > d + r);
     }
     ut_scene_free(sc);
     ut_context_destroy(ctx);

@@ -1,0 +1,126 @@
+/* bench/bench_parse.c: parse throughput (MB/s) of the .obj, .nff and .tri readers on a
+ * generated 1M-triangle file each (a 708 x 707 grid of quads on a wavy sheet), and of
+ * .bpt on the teapot.  Each row: median, min, max of the repetitions (bench/bench.h). */
+#include "bench.h"
+#include "utah.h"
+#include <math.h>
+#include <unistd.h>
+
+#define GX 708
+#define GY 707                       /* 2 * 708 * 707 = 1,001,112 triangles */
+
+static double height(int i, int j) { return 0.1 * sin(i * 0.05) * cos(j * 0.07); }
+
+static long write_file(const char *path, const char *fmt)
+{
+    FILE *f = fopen(path, "w");
+    long tris = 0;
+    int i, j;
+    if (!f)
+        return -1;
+    if (!strcmp(fmt, "obj")) {
+        for (j = 0; j <= GY; j++)
+            for (i = 0; i <= GX; i++)
+                fprintf(f, "v %.6f %.6f %.6f\n", i * 0.01, j * 0.01, height(i, j));
+        for (j = 0; j < GY; j++)
+            for (i = 0; i < GX; i++) {
+                long a = (long)j * (GX + 1) + i + 1, b = a + 1, c = a + GX + 1, d = c + 1;
+                fprintf(f, "f %ld %ld %ld\nf %ld %ld %ld\n", a, b, d, a, d, c);
+                tris += 2;
+            }
+    } else {
+        if (!strcmp(fmt, "nff"))
+            fprintf(f, "v\nfrom 3.5 3.5 10\nat 3.5 3.5 0\nup 0 1 0\nangle 45\nhither 1\n"
+                       "resolution 256 256\nb 0.1 0.1 0.1\nl 0 0 10\nf 0.8 0.8 0.8 0.7 0.3 10 0 1\n");
+        for (j = 0; j < GY; j++)
+            for (i = 0; i < GX; i++) {
+                int t;
+                for (t = 0; t < 2; t++) {
+                    int ci[3][2] = { { i, j }, { i + 1, j }, { i + 1, j + 1 } };
+                    int k;
+                    if (t) { ci[1][0] = i + 1; ci[1][1] = j + 1; ci[2][0] = i; ci[2][1] = j + 1; }
+                    if (!strcmp(fmt, "nff"))
+                        fprintf(f, "p 3\n");
+                    else
+                        fprintf(f, "Triangle 200 180 160 90 90 90\n");
+                    for (k = 0; k < 3; k++) {
+                        double x = ci[k][0] * 0.01, y = ci[k][1] * 0.01;
+                        double z = height(ci[k][0], ci[k][1]);
+                        if (!strcmp(fmt, "nff"))
+                            fprintf(f, "%.6f %.6f %.6f\n", x, y, z);
+                        else
+                            fprintf(f, "%.6f %.6f %.6f 0 0 1\n", x, y, z);
+                    }
+                    tris++;
+                }
+            }
+    }
+    if (fclose(f) != 0)
+        return -1;
+    return tris;
+}
+
+static void row(bench_ctx *b, ut_context *ctx, const char *label, const char *path,
+                long expect_tris)
+{
+    double t[64];
+    int r;
+    long bytes;
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        printf("%-44s skipped: cannot open %s\n", label, path);
+        return;
+    }
+    fseek(f, 0, SEEK_END);
+    bytes = ftell(f);
+    fclose(f);
+    for (r = 0; r < b->reps && r < 64; r++) {
+        ut_scene *sc = NULL;
+        ut_scene_info inf;
+        double t0 = bench_now_ms();
+        if (ut_scene_load(ctx, path, &sc) != UT_OK) {
+            printf("%-44s FAILED: %s\n", label, ut_last_error(ctx));
+            return;
+        }
+        t[r] = bench_now_ms() - t0;
+        ut_scene_get_info(sc, &inf);
+        if (expect_tris >= 0 && (long)inf.triangles != expect_tris) {
+            printf("%-44s FAILED: %lu triangles, expected %ld\n", label,
+                   (unsigned long)inf.triangles, expect_tris);
+            ut_scene_free(sc);
+            return;
+        }
+        ut_scene_free(sc);
+    }
+    bench_row(b, "parse", label, bench_stats(t, r), bytes / 1e6, "MB/s", -1, "");
+}
+
+int main(int argc, char **argv)
+{
+    bench_ctx b;
+    ut_context *ctx = NULL;
+    char dir[] = "/tmp/utah-bench-parse-XXXXXX", path[256];
+    static const char *const fmts[] = { "obj", "nff", "tri" };
+    int k;
+    bench_init(&b, argc, argv);
+    if (ut_context_create(NULL, &ctx) != UT_OK || !mkdtemp(dir))
+        return 1;
+    bench_header("parse throughput (1M-triangle files; lossless, so no error column)");
+    for (k = 0; k < 3; k++) {
+        long tris;
+        char label[64];
+        snprintf(path, sizeof path, "%s/grid.%s", dir, fmts[k]);
+        tris = write_file(path, fmts[k]);
+        if (tris < 0) {
+            printf("cannot write %s\n", path);
+            return 1;
+        }
+        snprintf(label, sizeof label, ".%s %ld triangles", fmts[k], tris);
+        row(&b, ctx, label, path, tris);
+        remove(path);
+    }
+    row(&b, ctx, ".bpt teapot (32 patches)", "scenes/teapot.bpt", -1);
+    rmdir(dir);
+    ut_context_destroy(ctx);
+    return 0;
+}

@@ -1,0 +1,32 @@
+# Rendering writes real images; diff measures them; --max-rmse gates; --stats is one JSON line.
+. test/cli_lib.sh
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/a.ppm" --quiet
+head -c 2 "$T/a.ppm" | grep -q P6 || { echo "FAIL: not a P6 file"; fails=$((fails + 1)); }
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/b.ppm" --threads 1 --stats
+expect_out '"mode":"flat"'; expect_out '"zbuffer":true'
+[ "$(wc -l < "$T/out")" -eq 1 ] || { echo "FAIL: --stats is not one line"; fails=$((fails + 1)); }
+# identical renders for 1 and 2 threads
+expect_exit 0 "$UTAH" diff "$T/a.ppm" "$T/b.ppm" --max-rmse 0; expect_out "psnr     inf"
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/c.ppm" --mode unlit
+expect_exit 1 "$UTAH" diff "$T/a.ppm" "$T/c.ppm" --max-rmse 0.001; expect_err "above --max-rmse"
+expect_exit 0 "$UTAH" diff "$T/a.ppm" "$T/c.ppm"; expect_out "all"
+# raw rgbx: 4 bytes a pixel, no header
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/a.rgbx" -W 32 -H 16
+[ "$(wc -c < "$T/a.rgbx")" -eq $((32 * 16 * 4)) ] || { echo "FAIL: rgbx size"; fails=$((fails + 1)); }
+expect_exit 0 "$UTAH" diff "$T/a.rgbx" "$T/a.rgbx" -W 32 -H 16
+# size mismatch is a failed check
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/small.ppm" -W 16 -H 16
+expect_exit 1 "$UTAH" diff "$T/a.ppm" "$T/small.ppm"
+if has_feature png; then
+  expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/a.png"
+  expect_exit 0 "$UTAH" diff "$T/a.png" "$T/a.ppm" --max-rmse 0
+fi
+if has_feature exr; then
+  expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/a.exr" --exr-float
+  expect_exit 0 "$UTAH" diff "$T/a.exr" "$T/a.ppm" --max-rmse 0.002
+fi
+# info says what a render will model
+expect_exit 0 "$UTAH" info scenes/demo.utah; expect_out "patches: 32"; expect_out "z-buffer"
+expect_out "no OpenCL context"
+expect_exit 0 "$UTAH" info scenes/demo.utah --mode unlit; expect_out "no lighting"
+finish

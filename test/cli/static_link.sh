@@ -1,0 +1,20 @@
+# The static-link check: examples/render_min.c, using only utah.h, built against the installed
+# libutah.a through `pkg-config --static --libs utah` (installed by `make check` into $STAGE).
+. test/cli_lib.sh
+PC="${PKG_CONFIG:-pkg-config}"
+flags=$(PKG_CONFIG_PATH="$STAGE/lib/pkgconfig" $PC --static --cflags --libs utah) || {
+  echo "FAIL: pkg-config cannot read $STAGE/lib/pkgconfig/utah.pc"; exit 1; }
+echo "flags: $flags"
+case "$flags" in *"$STAGE/lib"*) ;; *) echo "FAIL: flags do not point at the stage"; exit 1;; esac
+# -std=c99 -pedantic: the header is plain C99; and it also compiles as C++.
+${CC:-cc} -std=c99 -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} examples/render_min.c $flags \
+  -o "$T/render_min" || { echo "FAIL: example does not build"; exit 1; }
+expect_exit 0 "$T/render_min" "$T/min.ppm"
+cat "$T/out"
+[ -s "$T/min.ppm" ] || { echo "FAIL: no image written"; fails=$((fails + 1)); }
+if command -v c++ >/dev/null 2>&1; then
+  printf '#include <utah.h>\nint main() { ut_context *c = 0; return ut_context_create(0, &c) == UT_OK ? (ut_context_destroy(c), 0) : 1; }\n' > "$T/cxx.cpp"
+  c++ -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} "$T/cxx.cpp" $flags -o "$T/cxx" || { echo "FAIL: header is not valid C++"; fails=$((fails + 1)); }
+  expect_exit 0 "$T/cxx"
+fi
+finish
