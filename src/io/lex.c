@@ -296,6 +296,8 @@ ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *
         return ut__fail(ctx, UT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     if (S_ISDIR(sb.st_mode))
         return ut__fail(ctx, UT_ERR_IO, "%s: is a directory, expected a file", path);
+    if (!S_ISREG(sb.st_mode))   /* a FIFO or device could block or never end */
+        return ut__fail(ctx, UT_ERR_IO, "%s: is not a regular file", path);
     fp = fopen(path, "rb");
     if (!fp)
         return ut__fail(ctx, UT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
