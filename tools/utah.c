@@ -392,14 +392,16 @@ static int cmd_render(ut_context *ctx, cli *c)
                "\"visibility\":\"%s\",\"path\":\"%s\",\"engine\":\"%s\",\"threads\":%d,"
                "\"parse_ms\":%.3f,\"setup_ms\":%.3f,\"render_ms\":%.3f,\"write_ms\":%.3f,"
                "\"triangles_in\":%lu,\"triangles_clipped_away\":%lu,\"triangles_split\":%lu,"
-               "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"pixels_shaded\":%lu,"
+               "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"lines_drawn\":%lu,"
+               "\"pixels_shaded\":%lu,"
                "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,",
                c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
                ut_visibility_name(o.visibility), ut_path_name(o.path), rs.engine, o.threads,
                t_parse, rs.setup_ms, rs.render_ms, t_write, (unsigned long)rs.triangles_in,
                (unsigned long)rs.triangles_clipped_away, (unsigned long)rs.triangles_split,
                (unsigned long)rs.triangles_culled, (unsigned long)rs.triangles_drawn,
-               (unsigned long)rs.pixels_shaded, (unsigned long)rs.depth_tests,
+               (unsigned long)rs.lines_drawn, (unsigned long)rs.pixels_shaded,
+               (unsigned long)rs.depth_tests,
                (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated);
         json_plan(&rs.plan);
         printf("}\n");

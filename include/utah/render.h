@@ -53,6 +53,10 @@ typedef struct ut_render_opts {
     int           threads;         /* 0 -> the context's */
     int           depth;           /* ray recursion depth counting the eye ray; 0 -> 5 */
     bool          srgb;            /* (for writers) */
+    bool          perspective_color; /* gouraud: perspective-correct colours (default: screen-
+                                        linear plane equations, c = Ax + By + C, as Gouraud) */
+    bool          depth_cue;       /* hidden/wire: line intensity falls off with depth */
+    float         line_offset;     /* hidden: slope factor of the faces' depth offset; 0 -> 1 */
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
@@ -103,6 +107,7 @@ typedef struct ut_render_stats {
     double setup_ms, render_ms;   /* scene preparation (transform, tessellate); rasterize/trace */
     size_t triangles_in, triangles_clipped_away, triangles_culled, triangles_drawn;
     size_t triangles_split;       /* extra triangles the clipper produced */
+    size_t lines_drawn;           /* wire/hidden: unique edges that survived clipping */
     size_t pixels_shaded, depth_tests, depth_passes;
     size_t bytes_allocated;       /* peak transient memory of the render */
     ut_render_plan plan;

@@ -40,10 +40,12 @@ void      ut__clear_error(ut_context *ctx);
  * On failure *p and *cap are untouched and UT_ERR_NOMEM is recorded. */
 ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem);
 
-/* Run fn(user, i) for i in [0, n) on up to `threads` workers (0: the context's).  Items are
- * handed out in order; fn must write only to state of item i, so results do not depend on
- * the thread count.  Falls back to the calling thread when threads <= 1 or n <= 1. */
-typedef void (*ut__task_fn)(void *user, size_t i);
+/* Run fn(user, i, worker) for i in [0, n) on up to `threads` workers (0: the context's);
+ * worker in [0, threads) names the thread running the item (for per-thread scratch).  Items
+ * are handed out in order; fn must write only to state of item i (and its worker's
+ * scratch), so results do not depend on the thread count.  Runs on the calling thread alone
+ * when threads <= 1 or n <= 1.  Allocation hooks are never called from workers. */
+typedef void (*ut__task_fn)(void *user, size_t i, int worker);
 ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn fn, void *user);
 void      ut__pool_destroy(ut_context *ctx);
 

@@ -20,18 +20,20 @@ struct ut__pool {
     bool            quit;
 };
 
-static void run_items(ut__pool *pl)
+/* Take items of job `gen` until none is left; a worker that comes late never takes items of
+ * a later job (its index may exceed that job's thread count). */
+static void run_items(ut__pool *pl, int worker, unsigned long gen)
 {
     for (;;) {
         size_t i;
         pthread_mutex_lock(&pl->mu);
-        if (pl->next >= pl->n) {
+        if (pl->generation != gen || pl->next >= pl->n) {
             pthread_mutex_unlock(&pl->mu);
             return;
         }
         i = pl->next++;
         pthread_mutex_unlock(&pl->mu);
-        pl->fn(pl->user, i);
+        pl->fn(pl->user, i, worker);
         pthread_mutex_lock(&pl->mu);
         if (++pl->finished == pl->n)
             pthread_cond_broadcast(&pl->done);
@@ -61,7 +63,7 @@ static void *worker_main(void *arg)
             continue;
         }
         pthread_mutex_unlock(&pl->mu);
-        run_items(pl);
+        run_items(pl, my_index + 1, seen);
     }
 }
 
@@ -121,11 +123,12 @@ ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn f
 {
     ut__pool *pl;
     size_t i;
+    unsigned long gen;
     if (threads <= 0)
         threads = ctx->threads;
     if (threads <= 1 || n <= 1) {
         for (i = 0; i < n; i++)
-            fn(user, i);
+            fn(user, i, 0);
         return UT_OK;
     }
     if (!ctx->pool) {
@@ -143,8 +146,9 @@ ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn f
     pl->active = threads - 1;
     pl->generation++;
     pthread_cond_broadcast(&pl->wake);
+    gen = pl->generation;
     pthread_mutex_unlock(&pl->mu);
-    run_items(pl);
+    run_items(pl, 0, gen);
     pthread_mutex_lock(&pl->mu);
     while (pl->finished < pl->n)
         pthread_cond_wait(&pl->done, &pl->mu);

@@ -3,6 +3,7 @@
  * floats; the crossing parameter t = d_in / (d_in - d_out) is in [0, 1] and computed from
  * the inside corner, which makes the cut of a shared edge identical for both triangles. */
 #include "geom.h"
+#include <math.h>
 
 static float plane_dist(const float p[4], int plane)
 {
@@ -82,4 +83,30 @@ int ut__clip_polygon(const ut__cvert *in, int n, int n_attr, ut__cvert *out)
     for (i = 0; i < count; i++)
         out[i] = buf[cur][i];
     return count;
+}
+
+bool ut__clip_line(const ut__cvert *a, const ut__cvert *b, int n_attr, ut__cvert out[2])
+{
+    float t0 = 0, t1 = 1;
+    int plane;
+    for (plane = 0; plane < 6; plane++) {
+        float da = plane_dist(a->pos, plane), db = plane_dist(b->pos, plane);
+        if (!(da >= 0) && !(db >= 0))
+            return false;               /* both outside (or NaN) */
+        if (!(da >= 0) || !(db >= 0)) {
+            float t = da / (da - db);
+            if (!isfinite(t))
+                return false;
+            if (da < 0) {
+                if (t > t0) t0 = t;
+            } else if (t < t1) {
+                t1 = t;
+            }
+        }
+    }
+    if (!(t0 < t1))
+        return false;
+    lerp_vert(a, b, t0, n_attr, &out[0]);
+    lerp_vert(a, b, t1, n_attr, &out[1]);
+    return true;
 }

@@ -21,6 +21,9 @@ typedef struct ut__cvert {
  * both.  Triangles behind the eye (w <= 0) are removed by the near plane z >= -w, since
  * -w <= z <= w implies w >= 0.  n_attr attributes are interpolated. */
 int ut__clip_polygon(const ut__cvert *in, int n, int n_attr, ut__cvert *out);
+/* Clip the segment a-b against the same six planes (Liang-Barsky in clip space); false when
+ * nothing is left, else out[0..1] are the ends of the visible part. */
+bool ut__clip_line(const ut__cvert *a, const ut__cvert *b, int n_attr, ut__cvert out[2]);
 /* Outcode bits of one vertex (bit i set: outside plane i). */
 unsigned ut__clip_outcode(const float pos[4]);
 

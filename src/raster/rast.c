@@ -1,7 +1,6 @@
-/* src/raster/rast.c: float-path triangle rasterization with the top-left rule, depth test
- * "less" and flat colour.  Precision: edge functions in float on coordinates < 2^16 px carry
- * a relative error of about 2^-22 of |E|; the canonical edge order makes the error identical
- * on both sides of a shared edge, which is what watertightness needs.  Band-parallel. */
+/* src/raster/rast.c: float-path rasterization of triangles and lines into bands of samples,
+ * with the top-left rule, per-sample depth "less", flat / attribute / shader colour,
+ * slope-scaled depth offset, supersampling and the resolve filters.  See raster.h. */
 #include "raster.h"
 #include <math.h>
 #include <string.h>
@@ -44,128 +43,342 @@ static bool inside(const edge *e, float v)
 
 typedef struct setup {
     edge  e[3];
+    const ut__rvert *v[3];  /* in edge order: e[k] is opposite v[k] */
     float z[3];
-    int   x0, y0, x1, y1;   /* pixel bounding box, inclusive */
+    int   x0, y0, x1, y1;   /* sample bounding box, inclusive */
 } setup;
 
-/* Orient the triangle so that E01(v2) > 0 and build its edges; false if degenerate or
- * not finite. */
-static bool tri_setup(const ut__rtri *t, int w, int h, setup *s)
+/* Scale the triangle by s (samples per pixel), orient it so that E01(v2) > 0, build its
+ * edges and bounding box inside [0, W) x [0, H) samples; false if degenerate, not finite or
+ * off screen. */
+static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
 {
     float x[3], y[3], area;
-    int i0 = 0, i1 = 1, i2 = 2, k;
+    int k, ord[3] = { 0, 1, 2 };
     float minx, maxx, miny, maxy;
-    for (k = 0; k < 3; k++)
-        if (!isfinite(t->x[k]) || !isfinite(t->y[k]) || !isfinite(t->z[k]))
+    for (k = 0; k < 3; k++) {
+        x[k] = t->v[k].x * s;
+        y[k] = t->v[k].y * s;
+        if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t->v[k].z))
             return false;
-    area = (t->x[1] - t->x[0]) * (t->y[2] - t->y[0]) - (t->y[1] - t->y[0]) * (t->x[2] - t->x[0]);
+    }
+    area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     if (area == 0 || !isfinite(area))
         return false;
     if (area < 0) {
-        i1 = 2;
-        i2 = 1;
+        ord[1] = 2;
+        ord[2] = 1;
     }
-    x[0] = t->x[i0]; y[0] = t->y[i0]; s->z[0] = t->z[i0];
-    x[1] = t->x[i1]; y[1] = t->y[i1]; s->z[1] = t->z[i1];
-    x[2] = t->x[i2]; y[2] = t->y[i2]; s->z[2] = t->z[i2];
-    /* edge k is opposite vertex k: e0 = v1->v2, e1 = v2->v0, e2 = v0->v1 */
-    edge_setup(&s->e[0], x[1], y[1], x[2], y[2]);
-    edge_setup(&s->e[1], x[2], y[2], x[0], y[0]);
-    edge_setup(&s->e[2], x[0], y[0], x[1], y[1]);
+    {
+        float xo[3], yo[3];
+        for (k = 0; k < 3; k++) {
+            xo[k] = x[ord[k]];
+            yo[k] = y[ord[k]];
+            st->v[k] = &t->v[ord[k]];
+            st->z[k] = t->v[ord[k]].z + zoff;
+        }
+        /* edge k is opposite vertex k: e0 = v1->v2, e1 = v2->v0, e2 = v0->v1 */
+        edge_setup(&st->e[0], xo[1], yo[1], xo[2], yo[2]);
+        edge_setup(&st->e[1], xo[2], yo[2], xo[0], yo[0]);
+        edge_setup(&st->e[2], xo[0], yo[0], xo[1], yo[1]);
+    }
     minx = fminf(x[0], fminf(x[1], x[2]));
     maxx = fmaxf(x[0], fmaxf(x[1], x[2]));
     miny = fminf(y[0], fminf(y[1], y[2]));
     maxy = fmaxf(y[0], fmaxf(y[1], y[2]));
     /* centres px + 0.5 in [minx, maxx] */
-    if (maxx < 0.5f || maxy < 0.5f || minx > w - 0.5f || miny > h - 0.5f)
+    if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
         return false;
-    s->x0 = minx <= 0.5f ? 0 : (int)ceilf(minx - 0.5f);
-    s->y0 = miny <= 0.5f ? 0 : (int)ceilf(miny - 0.5f);
-    s->x1 = maxx >= w - 0.5f ? w - 1 : (int)floorf(maxx - 0.5f);
-    s->y1 = maxy >= h - 0.5f ? h - 1 : (int)floorf(maxy - 0.5f);
-    return s->x0 <= s->x1 && s->y0 <= s->y1;
+    st->x0 = minx <= 0.5f ? 0 : (int)ceilf(minx - 0.5f);
+    st->y0 = miny <= 0.5f ? 0 : (int)ceilf(miny - 0.5f);
+    st->x1 = maxx >= W - 0.5f ? W - 1 : (int)floorf(maxx - 0.5f);
+    st->y1 = maxy >= H - 0.5f ? H - 1 : (int)floorf(maxy - 0.5f);
+    return st->x0 <= st->x1 && st->y0 <= st->y1;
 }
 
-typedef struct band_job {
-    ut__target       *t;
-    const ut__rtri   *tris;
-    size_t            n;
-    int               n_bands;
-    ut__raster_counts *counts;   /* one per band */
-} band_job;
-
-static void draw_band(void *user, size_t band)
+/* Slope-scaled offset (glPolygonOffset's form): factor * max(|dz/dx|, |dz/dy|) per output
+ * pixel + units * 2^-23 (the float depth resolution just below 1). */
+static float depth_offset(const ut__rtri *t, float factor, float units)
 {
-    band_job *j = user;
-    ut__target *t = j->t;
-    ut__raster_counts *c = &j->counts[band];
-    int by0 = (int)band * BAND_ROWS, by1 = by0 + BAND_ROWS - 1;
-    size_t i;
-    if (by1 >= t->h)
-        by1 = t->h - 1;
-    for (i = 0; i < j->n; i++) {
-        setup s;
-        int x, y, ya, yb;
-        if (!tri_setup(&j->tris[i], t->w, t->h, &s)) {
-            if (band == 0)
-                c->tris_degenerate++;
-            continue;
+    float x1 = t->v[1].x - t->v[0].x, y1 = t->v[1].y - t->v[0].y;
+    float x2 = t->v[2].x - t->v[0].x, y2 = t->v[2].y - t->v[0].y;
+    float z1 = t->v[1].z - t->v[0].z, z2 = t->v[2].z - t->v[0].z;
+    float area = x1 * y2 - y1 * x2, dzdx, dzdy, m;
+    if (factor == 0 && units == 0)
+        return 0;
+    if (area == 0 || !isfinite(area))
+        return units * (1.0f / 8388608.0f);
+    dzdx = (z1 * y2 - z2 * y1) / area;
+    dzdy = (z2 * x1 - z1 * x2) / area;
+    m = fmaxf(fabsf(dzdx), fabsf(dzdy));
+    return factor * m + units * (1.0f / 8388608.0f);
+}
+
+typedef struct job {
+    const ut__raster_desc *d;
+    const ut__rtri  *tris;
+    size_t           n_tris;
+    const ut__rline *lines;
+    size_t           n_lines;
+    float           *out;
+    float           *scratch_color;  /* per worker */
+    float           *scratch_depth;
+    size_t           scratch_px;     /* samples per worker */
+    ut__raster_counts *counts;       /* per band */
+} job;
+
+static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t, float w0,
+                         float w1, float w2, float *dst)
+{
+    float attr[UT__RA_MAX];
+    int k;
+    if (d->n_attr > 0) {
+        if (d->interp == UT__INTERP_PERSPECTIVE) {
+            float q0 = w0 * s->v[0]->inv_w, q1 = w1 * s->v[1]->inv_w, q2 = w2 * s->v[2]->inv_w;
+            float iq = 1.0f / (q0 + q1 + q2);
+            for (k = 0; k < d->n_attr; k++)
+                attr[k] = (q0 * s->v[0]->a[k] + q1 * s->v[1]->a[k] + q2 * s->v[2]->a[k]) * iq;
+        } else {
+            float is = 1.0f / (w0 + w1 + w2);
+            for (k = 0; k < d->n_attr; k++)
+                attr[k] = (w0 * s->v[0]->a[k] + w1 * s->v[1]->a[k] + w2 * s->v[2]->a[k]) * is;
         }
-        ya = s.y0 > by0 ? s.y0 : by0;
-        yb = s.y1 < by1 ? s.y1 : by1;
-        for (y = ya; y <= yb; y++) {
-            float py = y + 0.5f;
-            for (x = s.x0; x <= s.x1; x++) {
-                float px = x + 0.5f;
-                float w0 = edge_eval(&s.e[0], px, py);
-                float w1, w2, sum, z;
-                size_t o;
-                if (!inside(&s.e[0], w0))
+    }
+    if (d->shade) {
+        d->shade(d->shade_user, t, attr, dst);
+    } else if (d->color_attr) {
+        dst[0] = attr[0];
+        dst[1] = attr[1];
+        dst[2] = attr[2];
+        dst[3] = t->rgba[3];
+    } else {
+        memcpy(dst, t->rgba, 4 * sizeof(float));
+    }
+}
+
+static void draw_tri(job *j, const ut__rtri *t, int W, int row0, int row1, float *col, float *dep,
+                     ut__raster_counts *c)
+{
+    const ut__raster_desc *d = j->d;
+    setup s;
+    float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
+    int x, y, ya, yb;
+    if (!tri_setup(t, (float)d->ss, W, d->h * d->ss, zoff, &s)) {
+        if (row0 == 0)
+            c->tris_degenerate++;
+        return;
+    }
+    ya = s.y0 > row0 ? s.y0 : row0;
+    yb = s.y1 < row1 - 1 ? s.y1 : row1 - 1;
+    for (y = ya; y <= yb; y++) {
+        float py = y + 0.5f;
+        for (x = s.x0; x <= s.x1; x++) {
+            float px = x + 0.5f, w0, w1, w2, z;
+            size_t o;
+            w0 = edge_eval(&s.e[0], px, py);
+            if (!inside(&s.e[0], w0))
+                continue;
+            w1 = edge_eval(&s.e[1], px, py);
+            if (!inside(&s.e[1], w1))
+                continue;
+            w2 = edge_eval(&s.e[2], px, py);
+            if (!inside(&s.e[2], w2))
+                continue;
+            z = (w0 * s.z[0] + w1 * s.z[1] + w2 * s.z[2]) / (w0 + w1 + w2);
+            o = (size_t)(y - row0) * (size_t)W + (size_t)x;
+            if (d->depth_test) {
+                c->depth_tests++;
+                if (!(z < dep[o]))
                     continue;
-                w1 = edge_eval(&s.e[1], px, py);
-                if (!inside(&s.e[1], w1))
-                    continue;
-                w2 = edge_eval(&s.e[2], px, py);
-                if (!inside(&s.e[2], w2))
-                    continue;
-                sum = w0 + w1 + w2;
-                z = (w0 * s.z[0] + w1 * s.z[1] + w2 * s.z[2]) / sum;
-                o = (size_t)y * (size_t)t->w + (size_t)x;
-                if (t->depth) {
-                    c->depth_tests++;
-                    if (!(z < t->depth[o]))
-                        continue;
-                    c->depth_passes++;
-                    t->depth[o] = z;
-                }
-                memcpy(&t->color[4 * o], j->tris[i].rgba, 4 * sizeof(float));
+                c->depth_passes++;
+                dep[o] = z;
+            }
+            if (!d->tris_depth_only) {
+                shade_sample(d, &s, t, w0, w1, w2, &col[4 * o]);
                 c->pixels_shaded++;
             }
         }
     }
 }
 
-ut_status ut__raster_flat(ut_context *ctx, int threads, ut__target *t, const ut__rtri *tris,
-                          size_t n, ut__raster_counts *counts)
+/* A line of one output pixel's width (ss samples) by a DDA over sample centres along its
+ * major axis.  Endpoints are ordered along that axis first, so a segment drawn from either
+ * end covers the same samples; the interval is half-open [start, end), so segments meeting
+ * at a vertex do not both draw it. */
+static void draw_line(job *j, const ut__rline *l, int W, int row0, int row1, float *col,
+                      float *dep, ut__raster_counts *c)
 {
-    band_job j;
-    int b;
+    const ut__raster_desc *d = j->d;
+    float S = (float)d->ss;
+    float x0 = l->x[0] * S, y0 = l->y[0] * S, z0 = l->z[0];
+    float x1 = l->x[1] * S, y1 = l->y[1] * S, z1 = l->z[1];
+    int H = d->h * d->ss, half = d->ss / 2, i, k;
+    bool xmajor;
+    if (!isfinite(x0) || !isfinite(y0) || !isfinite(x1) || !isfinite(y1))
+        return;
+    xmajor = fabsf(x1 - x0) >= fabsf(y1 - y0);
+    if ((xmajor && (x1 < x0 || (x1 == x0 && y1 < y0))) || (!xmajor && y1 < y0)) {
+        float t;
+        t = x0; x0 = x1; x1 = t;
+        t = y0; y0 = y1; y1 = t;
+        t = z0; z0 = z1; z1 = t;
+    }
+    {
+        float a = xmajor ? x0 : y0, b = xmajor ? x1 : y1;
+        float lo = xmajor ? 0 : (float)row0, hi = xmajor ? (float)W : (float)row1;
+        int i0, i1;
+        if (b - a <= 0 || a >= hi || b <= lo)
+            return;
+        i0 = (int)ceilf(fmaxf(a - 0.5f, lo - 1));
+        i1 = (int)ceilf(fminf(b - 0.5f, hi)) - 1;     /* last centre < b */
+        if (i0 < (int)lo) i0 = (int)lo;
+        for (i = i0; i <= i1; i++) {
+            float cm = i + 0.5f, t = (cm - a) / (b - a), minor, z;
+            int m;
+            if (t < 0 || t >= 1)
+                continue;
+            minor = xmajor ? y0 + t * (y1 - y0) : x0 + t * (x1 - x0);
+            z = z0 + t * (z1 - z0);
+            if (!(minor > -2.0f * S) || !(minor < (xmajor ? (float)H : (float)W) + 2.0f * S))
+                continue;
+            m = (int)floorf(minor) - half;
+            for (k = 0; k < d->ss; k++, m++) {
+                int x = xmajor ? i : m, y = xmajor ? m : i;
+                size_t o;
+                if (x < 0 || x >= W || y < row0 || y >= row1 || y >= H)
+                    continue;
+                o = (size_t)(y - row0) * (size_t)W + (size_t)x;
+                if (d->lines_depth_test) {
+                    c->depth_tests++;
+                    if (!(z <= dep[o]))
+                        continue;
+                    c->depth_passes++;
+                }
+                memcpy(&col[4 * o], l->rgba, 4 * sizeof(float));
+                c->line_pixels++;
+            }
+        }
+    }
+}
+
+static void draw_band(void *user, size_t band, int worker)
+{
+    job *j = user;
+    const ut__raster_desc *d = j->d;
+    ut__raster_counts *c = &j->counts[band];
+    int S = d->ss, W = d->w * S;
+    int prow0 = (int)band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
+    int row0, row1, x, y, k;
+    float *col = j->scratch_color + (size_t)worker * j->scratch_px * 4;
+    float *dep = j->scratch_depth ? j->scratch_depth + (size_t)worker * j->scratch_px : NULL;
+    size_t n, i;
+    if (prow1 > d->h)
+        prow1 = d->h;
+    row0 = prow0 * S;
+    row1 = prow1 * S;
+    n = (size_t)(row1 - row0) * (size_t)W;
+    for (i = 0; i < n; i++) {
+        memcpy(&col[4 * i], d->background, 4 * sizeof(float));
+        if (dep)
+            dep[i] = 1.0f;
+    }
+    for (i = 0; i < j->n_tris; i++)
+        draw_tri(j, &j->tris[i], W, row0, row1, col, dep, c);
+    for (i = 0; i < j->n_lines; i++)
+        draw_line(j, &j->lines[i], W, row0, row1, col, dep, c);
+    /* box resolve: the mean of each pixel's S x S samples */
+    for (y = prow0; y < prow1; y++)
+        for (x = 0; x < d->w; x++) {
+            float acc[4] = { 0, 0, 0, 0 };
+            int sy, sx;
+            for (sy = 0; sy < S; sy++)
+                for (sx = 0; sx < S; sx++) {
+                    const float *p = &col[4 * ((size_t)((y - prow0) * S + sy) * W + x * S + sx)];
+                    for (k = 0; k < 4; k++)
+                        acc[k] += p[k];
+                }
+            for (k = 0; k < 4; k++)
+                j->out[4 * ((size_t)y * d->w + x) + k] = acc[k] / (float)(S * S);
+        }
+}
+
+/* The separable pixel-level tent after the box resolve, clamped at the borders. */
+static ut_status tent_pass(ut_context *ctx, const ut__raster_desc *d, float *out)
+{
+    static const float k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
+    const float *kw = d->filter == UT__FILTER_TENT3 ? k3 : k5;
+    int r = d->filter == UT__FILTER_TENT3 ? 1 : 2, pass, x, y, i, c;
+    float norm = d->filter == UT__FILTER_TENT3 ? 4.0f : 10.0f;
+    size_t npx = (size_t)d->w * (size_t)d->h;
+    float *tmp = ut__calloc(ctx, npx, 4 * sizeof(float));
+    if (!tmp)
+        return ut__nomem(ctx, "the resolve filter buffer");
+    for (pass = 0; pass < 2; pass++) {
+        const float *src = pass ? tmp : out;
+        float *dst = pass ? out : tmp;
+        for (y = 0; y < d->h; y++)
+            for (x = 0; x < d->w; x++)
+                for (c = 0; c < 4; c++) {
+                    float acc = 0;
+                    for (i = -r; i <= r; i++) {
+                        int xx = pass ? x : x + i, yy = pass ? y + i : y;
+                        if (xx < 0) xx = 0;
+                        if (xx >= d->w) xx = d->w - 1;
+                        if (yy < 0) yy = 0;
+                        if (yy >= d->h) yy = d->h - 1;
+                        acc += kw[i + r] * src[4 * ((size_t)yy * d->w + xx) + c];
+                    }
+                    dst[4 * ((size_t)y * d->w + x) + c] = acc / norm;
+                }
+    }
+    ut__free(ctx, tmp);
+    return UT_OK;
+}
+
+ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
+                          size_t n_tris, const ut__rline *lines, size_t n_lines, float *out,
+                          ut__raster_counts *counts)
+{
+    job j;
+    int b, n_bands, threads = d->threads > 0 ? d->threads : ctx->threads;
     ut_status st;
-    j.t = t;
-    j.tris = tris;
-    j.n = n;
-    j.n_bands = (t->h + BAND_ROWS - 1) / BAND_ROWS;
-    j.counts = ut__calloc(ctx, (size_t)j.n_bands, sizeof *j.counts);
-    if (!j.counts)
-        return ut__nomem(ctx, "raster band counters");
-    st = ut__parallel_for(ctx, threads, (size_t)j.n_bands, draw_band, &j);
+    bool need_depth = d->depth_test || d->lines_depth_test;
     memset(counts, 0, sizeof *counts);
-    for (b = 0; b < j.n_bands; b++) {
+    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 || d->n_attr > UT__RA_MAX)
+        return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
+    memset(&j, 0, sizeof j);
+    j.d = d;
+    j.tris = tris;
+    j.n_tris = n_tris;
+    j.lines = lines;
+    j.n_lines = n_lines;
+    j.out = out;
+    n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
+    if (threads > n_bands)
+        threads = n_bands;
+    j.scratch_px = (size_t)d->w * d->ss * (size_t)BAND_ROWS * d->ss;
+    j.scratch_color = ut__calloc(ctx, (size_t)threads * j.scratch_px, 4 * sizeof(float));
+    j.scratch_depth = need_depth ? ut__calloc(ctx, (size_t)threads * j.scratch_px, sizeof(float))
+                                 : NULL;
+    j.counts = ut__calloc(ctx, (size_t)n_bands, sizeof *j.counts);
+    if (!j.scratch_color || (need_depth && !j.scratch_depth) || !j.counts) {
+        st = ut__nomem(ctx, "raster sample buffers");
+        goto done;
+    }
+    st = ut__parallel_for(ctx, threads, (size_t)n_bands, draw_band, &j);
+    for (b = 0; b < n_bands; b++) {
         counts->pixels_shaded += j.counts[b].pixels_shaded;
         counts->depth_tests += j.counts[b].depth_tests;
         counts->depth_passes += j.counts[b].depth_passes;
         counts->tris_degenerate += j.counts[b].tris_degenerate;
+        counts->line_pixels += j.counts[b].line_pixels;
     }
+    counts->sample_bytes = j.scratch_px * (4 + (need_depth ? 1 : 0)) * sizeof(float);
+    if (st == UT_OK && d->filter != UT__FILTER_BOX)
+        st = tent_pass(ctx, d, out);
+done:
+    ut__free(ctx, j.scratch_color);
+    ut__free(ctx, j.scratch_depth);
     ut__free(ctx, j.counts);
     return st;
 }
@@ -174,7 +387,7 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
 {
     setup s;
     int x, y;
-    if (!tri_setup(tri, w, h, &s))
+    if (!tri_setup(tri, 1.0f, w, h, 0, &s))
         return;
     for (y = s.y0; y <= s.y1; y++)
         for (x = s.x0; x <= s.x1; x++) {

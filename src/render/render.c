@@ -1,50 +1,44 @@
-/* src/render/render.c: ut_render: from a scene to screen-space triangles and the
- * rasterizer.  Stages: resolve options, plan (what to model), camera, per-object
- * transform + tessellation, per-face lighting (flat) in world space, homogeneous clipping,
- * perspective divide and viewport, raster.  Float path; modes other than unlit and flat,
- * other visibilities, paths, engines and supersampling are later issues (#3-#7) and say so. */
+/* src/render/render.c: ut_render for the raster modes: from a scene to screen-space
+ * triangles and lines for src/raster.  Stages: resolve options, plan (what to model), camera,
+ * per-object transform + tessellation, lighting in world space (flat: per face, gouraud: per
+ * vertex, phong: per sample through a shader), homogeneous clipping, divide and viewport,
+ * raster with supersampling and resolve.  Float path; painter/BSP, textures, the fixed and
+ * ref paths, framebuffer formats, hardware models and OpenCL are later issues and say so. */
 #include "../scene/scene_impl.h"
 #include "../core/image_impl.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
+#include "light.h"
 #include <math.h>
 #include <string.h>
 
-#define SKY_R (20 / 255.0f)
-#define SKY_G (92 / 255.0f)
-#define SKY_B (192 / 255.0f)
-
 static const char *unsupported_reason(const ut_render_opts *o)
 {
-    if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT)
-        return "this --mode is not built yet (modes: unlit, flat)";
-    if (o->visibility != UT_VIS_ZBUFFER)
-        return "this --visibility is not built yet (zbuffer only)";
+    if (o->mode == UT_MODE_RAY)
+        return "--mode ray is not built yet (issue #6)";
+    if (o->visibility != UT_VIS_ZBUFFER && o->mode != UT_MODE_WIRE)
+        return "--visibility painter and bsp are not built yet (zbuffer only)";
     if (o->path != UT_PATH_FLOAT)
-        return "this --path is not built yet (float only)";
+        return "--path fixed and ref are not built yet (float only; issue #4)";
     if (o->engine == UT_ENGINE_CL)
         return ut_feature_available(UT_FEATURE_OPENCL)
-                   ? "--engine cl is not built yet"
+                   ? "--engine cl is not built yet (issue #7)"
                    : "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
                      "pocl-opencl-icd and rebuild";
-    if (o->supersample != 1)
-        return "--ss above 1 is not built yet";
     if (o->fb != UT_FB_RGBA8)
-        return "this --fb is not built yet (rgba8 only)";
+        return "--fb rgb555 and rgb565 are not built yet (issue #4)";
     if (o->hw != UT_HW_NONE)
-        return "--hw emulation is not built yet";
-    if (o->lighting != UT_LIGHTING_PHONG)
-        return "--lighting hw2 is not built yet";
+        return "--hw emulation is not built yet (issue #4)";
     return NULL;
 }
 
-static size_t object_tris(const ut__object *o)
+static size_t object_tris(const ut__object *o, int tess)
 {
     switch (o->kind) {
     case UT__OBJ_MESH: return o->mesh->n_tris;
     case UT__OBJ_SPHERE: return 2 * 32 * 15;
     case UT__OBJ_CONE: return 2 * 32;
-    case UT__OBJ_PATCHES: return 2 * 8 * 8 * o->patches.n;
+    case UT__OBJ_PATCHES: return 2 * (size_t)tess * (size_t)tess * o->patches.n;
     }
     return 0;
 }
@@ -54,7 +48,8 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
 {
     ut_render_opts o;
     ut_status st;
-    size_t i;
+    size_t i, samples;
+    bool raster;
     if (!p)
         return UT_ERR_ARG;
     memset(p, 0, sizeof *p);
@@ -62,22 +57,30 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
         return st;
     p->why_unsupported = unsupported_reason(&o);
     p->supported = p->why_unsupported == NULL;
-    p->zbuffer = o.mode != UT_MODE_RAY && o.mode != UT_MODE_WIRE &&
-                 o.visibility == UT_VIS_ZBUFFER;
-    if (p->zbuffer)
-        p->zbuffer_bytes = (size_t)o.width * o.height * o.supersample * o.supersample *
-                           sizeof(float);
-    p->sample_buffer_bytes = (size_t)o.width * o.height * o.supersample * o.supersample * 16;
-    p->lighting = o.mode != UT_MODE_UNLIT && o.mode != UT_MODE_WIRE;
+    raster = o.mode != UT_MODE_RAY;
+    samples = (size_t)o.supersample * (size_t)o.supersample;
+    /* Wire needs no depth; painter and BSP draw in order (no Z-buffer). */
+    p->zbuffer = raster && o.mode != UT_MODE_WIRE && o.visibility == UT_VIS_ZBUFFER;
+    if (p->zbuffer)   /* per worker band: 16 rows of samples */
+        p->zbuffer_bytes = (size_t)o.width * 16 * samples * sizeof(float) *
+                           (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
+                                                                      : (o.height + 15) / 16);
+    if (raster)
+        p->sample_buffer_bytes = (size_t)o.width * 16 * samples * 4 * sizeof(float) *
+                                 (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
+                                                                          : (o.height + 15) / 16);
+    p->lighting = o.mode == UT_MODE_FLAT || o.mode == UT_MODE_GOURAUD ||
+                  o.mode == UT_MODE_PHONG || o.mode == UT_MODE_RAY;
     p->lights_used = p->lighting ? (sc && sc->n_lights ? sc->n_lights : 1) : 0;
     p->opencl = o.engine == UT_ENGINE_CL;
     if (sc)
         for (i = 0; i < sc->n_objects; i++) {
-            p->triangles_in += object_tris(&sc->objects[i]);
+            p->triangles_in += object_tris(&sc->objects[i], o.tess ? o.tess : 8);
             if (sc->objects[i].kind != UT__OBJ_MESH)
                 p->tessellation = true;
         }
     if (o.mode == UT_MODE_RAY && sc) {
+        p->tessellation = false;
         p->shadow_rays = sc->n_lights > 0;
         for (i = 0; i < sc->n_materials; i++)
             if (sc->materials[i].ks > 0 || sc->materials[i].transmit > 0)
@@ -86,7 +89,80 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
     return UT_OK;
 }
 
-/* ---- preparation: world-space triangles with a flat colour ---- */
+/* ---- the edge set of wire/hidden modes: each world-space edge drawn once ---- */
+
+typedef struct edge_key { uint32_t b[6]; } edge_key;
+typedef struct edge_set {
+    edge_key *keys;
+    uint8_t  *used;
+    size_t    cap, n;
+} edge_set;
+
+static uint32_t fbits(float f)
+{
+    uint32_t u;
+    if (f == 0)
+        f = 0;            /* -0 and +0 are one point */
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+static uint64_t key_hash(const edge_key *k)
+{
+    uint64_t h = 1469598103934665603ull;
+    int i;
+    for (i = 0; i < 6; i++) {
+        h ^= k->b[i];
+        h *= 1099511628211ull;
+    }
+    return h ^ (h >> 29);
+}
+
+/* Insert; *fresh tells whether the edge was new. */
+static ut_status edge_insert(ut_context *ctx, edge_set *s, const edge_key *k, bool *fresh)
+{
+    size_t i;
+    if (2 * (s->n + 1) > s->cap) {
+        edge_set g;
+        size_t j;
+        g.cap = s->cap ? 2 * s->cap : 1024;
+        g.n = 0;
+        g.keys = ut__calloc(ctx, g.cap, sizeof *g.keys);
+        g.used = ut__calloc(ctx, g.cap, 1);
+        if (!g.keys || !g.used) {
+            ut__free(ctx, g.keys);
+            ut__free(ctx, g.used);
+            return ut__nomem(ctx, "the wireframe edge set");
+        }
+        for (j = 0; j < s->cap; j++)
+            if (s->used[j]) {
+                size_t p = (size_t)key_hash(&s->keys[j]) & (g.cap - 1);
+                while (g.used[p])
+                    p = (p + 1) & (g.cap - 1);
+                g.used[p] = 1;
+                g.keys[p] = s->keys[j];
+                g.n++;
+            }
+        ut__free(ctx, s->keys);
+        ut__free(ctx, s->used);
+        *s = g;
+    }
+    i = (size_t)key_hash(k) & (s->cap - 1);
+    while (s->used[i]) {
+        if (!memcmp(&s->keys[i], k, sizeof *k)) {
+            *fresh = false;
+            return UT_OK;
+        }
+        i = (i + 1) & (s->cap - 1);
+    }
+    s->used[i] = 1;
+    s->keys[i] = *k;
+    s->n++;
+    *fresh = true;
+    return UT_OK;
+}
+
+/* ---- preparation ---- */
 
 typedef struct prep {
     ut_context     *ctx;
@@ -95,135 +171,236 @@ typedef struct prep {
     ut_camera       cam;
     ut_mat4d        vp;          /* world -> clip */
     ut_vec3d        eye, view_dir;
+    bool            ortho;
     ut_light        headlight;   /* used when the scene has no lights */
+    ut__lightenv    env;
+    double          cue_near, cue_far;   /* depth cueing range (eye distance) */
     ut__rtri       *tris;
     size_t          n_tris, cap_tris;
+    ut__rline      *lines;
+    size_t          n_lines, cap_lines;
+    edge_set        edges;
     ut_render_stats *stats;
 } prep;
 
-/* Flat lighting at point p with unit normal n facing the viewer (docs/rendering.md):
- * I = Ia ka C + sum_lights f_att Ip (kd C max(0, N.L) + ks (N.H)^n). */
-static void shade_flat(const prep *pr, const ut_material *m, ut_vec3f c, ut_vec3d p, ut_vec3d n,
-                       float out[4])
+/* The phong shader's view of the scene: shared, read-only, used from worker threads. */
+typedef struct phong_env {
+    const prep     *pr;
+    const ut_material *materials;   /* prim = material index; n_materials means the default */
+    size_t          n_materials;
+    ut_material     fallback;
+} phong_env;
+
+static ut_vec3d to_eye(const prep *pr, ut_vec3d p)
 {
-    const ut_scene *sc = pr->sc;
-    size_t nl = sc->n_lights ? sc->n_lights : 1, i;
-    double r = sc->ambient * m->ka * c.x, g = sc->ambient * m->ka * c.y,
-           b = sc->ambient * m->ka * c.z;
-    ut_vec3d v = pr->cam.projection == UT_PROJ_ORTHO ? ut_v3d_scale(pr->view_dir, -1)
-                                                     : ut_v3d_normalize(ut_v3d_sub(pr->eye, p));
-    for (i = 0; i < nl; i++) {
-        const ut_light *l = sc->n_lights ? &sc->lights[i] : &pr->headlight;
-        ut_vec3d L;
-        double d = 0, att = 1, ndl, spec = 0;
-        if (l->kind == UT_LIGHT_DIRECTIONAL) {
-            L = ut_v3d_normalize(ut_v3d_scale(l->direction, -1));
-        } else {
-            ut_vec3d toL = ut_v3d_sub(l->position, p);
-            d = ut_v3d_length(toL);
-            L = ut_v3d_normalize(toL);
-            if (l->c1 > 0 || l->c2 > 0 || l->c3 > 0) {
-                double den = l->c1 + l->c2 * d + l->c3 * d * d;
-                att = den > 1 ? 1 / den : 1;
-            }
-        }
-        ndl = ut_v3d_dot(n, L);
-        if (ndl <= 0)
-            continue;
-        if (m->ks > 0) {
-            ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, v));
-            double ndh = ut_v3d_dot(n, h);
-            spec = ndh > 0 ? m->ks * pow(ndh, m->shine) : 0;
-        }
-        r += att * l->color.x * (m->kd * c.x * ndl + spec);
-        g += att * l->color.y * (m->kd * c.y * ndl + spec);
-        b += att * l->color.z * (m->kd * c.z * ndl + spec);
-    }
-    out[0] = (float)r;
-    out[1] = (float)g;
-    out[2] = (float)b;
-    out[3] = 1;
+    return pr->ortho ? ut_v3d_scale(pr->view_dir, -1) : ut_v3d_normalize(ut_v3d_sub(pr->eye, p));
 }
 
-static ut_status emit_clipped(prep *pr, const ut_vec3d w[3], const float rgba[4])
+static void phong_shade(const void *user, const ut__rtri *t, const float *a, float rgba[4])
 {
-    ut__cvert in[3], out[UT__CLIP_MAX];
-    int k, n;
-    for (k = 0; k < 3; k++) {
-        ut_vec4d q = { w[k].x, w[k].y, w[k].z, 1 };
-        ut_vec4d c = ut_m4d_apply4(&pr->vp, q);
-        in[k].pos[0] = (float)c.x;
-        in[k].pos[1] = (float)c.y;
-        in[k].pos[2] = (float)c.z;
-        in[k].pos[3] = (float)c.w;
-    }
-    n = ut__clip_polygon(in, 3, 0, out);
+    const phong_env *pe = user;
+    const ut_material *m = t->prim < pe->n_materials ? &pe->materials[t->prim] : &pe->fallback;
+    ut_vec3d n = ut_v3d_normalize(ut_v3d(a[0], a[1], a[2]));
+    ut_vec3d p = ut_v3d(a[3], a[4], a[5]);
+    ut_vec3f c = { t->rgba[0], t->rgba[1], t->rgba[2] };
+    if (n.x == 0 && n.y == 0 && n.z == 0)    /* opposite normals cancelled: face the eye */
+        n = to_eye(pe->pr, p);
+    ut__light_eval(&pe->pr->env, m, c, p, n, to_eye(pe->pr, p), rgba);
+}
+
+static ut_vec4d clip_of(const prep *pr, ut_vec3d w)
+{
+    ut_vec4d q = { w.x, w.y, w.z, 1 };
+    return ut_m4d_apply4(&pr->vp, q);
+}
+
+static void set_pos(ut__cvert *v, ut_vec4d c)
+{
+    v->pos[0] = (float)c.x;
+    v->pos[1] = (float)c.y;
+    v->pos[2] = (float)c.z;
+    v->pos[3] = (float)c.w;
+}
+
+static void to_raster(const prep *pr, const ut__cvert *c, ut__rvert *r, int n_attr)
+{
+    float iw = 1.0f / c->pos[3];
+    int k;
+    r->x = (c->pos[0] * iw + 1.0f) * 0.5f * (float)pr->o.width;
+    r->y = (1.0f - c->pos[1] * iw) * 0.5f * (float)pr->o.height;
+    r->z = c->pos[2] * iw * 0.5f + 0.5f;
+    r->inv_w = iw;
+    for (k = 0; k < n_attr; k++)
+        r->a[k] = c->attr[k];
+    for (; k < UT__RA_MAX; k++)
+        r->a[k] = 0;
+}
+
+static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float rgba[4],
+                              uint32_t prim)
+{
+    ut__cvert out[UT__CLIP_MAX];
+    int k, n = ut__clip_polygon(in, 3, n_attr, out);
+    ut_status st;
     if (n == 0) {
         pr->stats->triangles_clipped_away++;
         return UT_OK;
     }
     if (n > 3)
         pr->stats->triangles_split += (size_t)(n - 3);
-    {
-        ut_status st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
-                                pr->n_tris + (size_t)(n - 2), sizeof *pr->tris);
-        float W = (float)pr->o.width, H = (float)pr->o.height;
-        float sx[UT__CLIP_MAX], sy[UT__CLIP_MAX], sz[UT__CLIP_MAX];
-        if (st != UT_OK)
+    if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + (size_t)(n - 2),
+                       sizeof *pr->tris)) != UT_OK)
+        return st;
+    for (k = 1; k + 1 < n; k++) {
+        ut__rtri *t = &pr->tris[pr->n_tris++];
+        to_raster(pr, &out[0], &t->v[0], n_attr);
+        to_raster(pr, &out[k], &t->v[1], n_attr);
+        to_raster(pr, &out[k + 1], &t->v[2], n_attr);
+        memcpy(t->rgba, rgba, sizeof t->rgba);
+        t->prim = prim;
+    }
+    return UT_OK;
+}
+
+static float cue(const prep *pr, ut_vec3d p)
+{
+    double d, t;
+    if (!pr->o.depth_cue)
+        return 1;
+    d = pr->ortho ? ut_v3d_dot(ut_v3d_sub(p, pr->eye), pr->view_dir)
+                  : ut_v3d_length(ut_v3d_sub(p, pr->eye));
+    t = (d - pr->cue_near) / (pr->cue_far - pr->cue_near);
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    return (float)(1 - 0.75 * t);
+}
+
+/* The three edges of a world triangle as lines, each world edge once. */
+static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        ut_vec3d a = w[k], b = w[(k + 1) % 3];
+        edge_key key;
+        bool fresh;
+        ut_status st;
+        ut__cvert ca, cb, out[2];
+        uint32_t ka[3] = { fbits((float)a.x), fbits((float)a.y), fbits((float)a.z) };
+        uint32_t kb[3] = { fbits((float)b.x), fbits((float)b.y), fbits((float)b.z) };
+        bool swap = memcmp(ka, kb, sizeof ka) > 0;
+        memcpy(key.b, swap ? kb : ka, sizeof ka);
+        memcpy(key.b + 3, swap ? ka : kb, sizeof ka);
+        if ((st = edge_insert(pr->ctx, &pr->edges, &key, &fresh)) != UT_OK)
             return st;
-        for (k = 0; k < n; k++) {
-            float iw = 1.0f / out[k].pos[3];
-            sx[k] = (out[k].pos[0] * iw + 1.0f) * 0.5f * W;
-            sy[k] = (1.0f - out[k].pos[1] * iw) * 0.5f * H;
-            sz[k] = out[k].pos[2] * iw * 0.5f + 0.5f;
-        }
-        for (k = 1; k + 1 < n; k++) {
-            ut__rtri *t = &pr->tris[pr->n_tris++];
-            t->x[0] = sx[0]; t->y[0] = sy[0]; t->z[0] = sz[0];
-            t->x[1] = sx[k]; t->y[1] = sy[k]; t->z[1] = sz[k];
-            t->x[2] = sx[k + 1]; t->y[2] = sy[k + 1]; t->z[2] = sz[k + 1];
-            memcpy(t->rgba, rgba, sizeof t->rgba);
+        if (!fresh)
+            continue;
+        set_pos(&ca, clip_of(pr, a));
+        set_pos(&cb, clip_of(pr, b));
+        ca.attr[0] = cue(pr, a);
+        cb.attr[0] = cue(pr, b);
+        if (!ut__clip_line(&ca, &cb, 1, out))
+            continue;
+        if ((st = ut__grow(pr->ctx, (void **)&pr->lines, &pr->cap_lines, pr->n_lines + 1,
+                           sizeof *pr->lines)) != UT_OK)
+            return st;
+        {
+            ut__rline *l = &pr->lines[pr->n_lines++];
+            ut__rvert r0, r1;
+            float f;
+            to_raster(pr, &out[0], &r0, 1);
+            to_raster(pr, &out[1], &r1, 1);
+            l->x[0] = r0.x; l->y[0] = r0.y; l->z[0] = r0.z;
+            l->x[1] = r1.x; l->y[1] = r1.y; l->z[1] = r1.z;
+            f = 0.5f * (r0.a[0] + r1.a[0]);
+            l->rgba[0] = c.x * f;
+            l->rgba[1] = c.y * f;
+            l->rgba[2] = c.z * f;
+            l->rgba[3] = 1;
         }
     }
     return UT_OK;
 }
 
-/* One world-space triangle: pick the side facing the viewer, shade, clip, emit.
- * A triangle's front is the side its vertex normals point to when it has them (the course's
- * .tri files), else the counter-clockwise side. */
-static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn, const ut_material *m,
-                          ut_vec3f front, ut_vec3f back)
+/* One world-space triangle with optional vertex normals.  The front is the side its vertex
+ * normals point to when it has them, else the counter-clockwise side; the side facing the
+ * viewer is shaded (its colour, and normals flipped towards the viewer). */
+static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
+                          const ut_material *m, ut_vec3f front, ut_vec3f back)
 {
-    ut_vec3d n = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
+    ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
     ut_vec3d cen = ut_v3d_scale(ut_v3d_add(ut_v3d_add(w[0], w[1]), w[2]), 1.0 / 3);
-    ut_vec3d to_eye;
+    ut_vec3d vn[3];
+    ut__cvert cv[3];
+    ut_mode mode = pr->o.mode;
+    ut_vec3f c;
+    float rgba[4] = { 0, 0, 0, 1 };
     bool facing;
-    float rgba[4];
-    int k;
+    int k, n_attr = 0;
+    uint32_t prim = material >= 0 ? (uint32_t)material : (uint32_t)pr->sc->n_materials;
     pr->stats->triangles_in++;
     for (k = 0; k < 3; k++)
         if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
             pr->stats->triangles_culled++;
             return UT_OK;
         }
-    n = ut_v3d_normalize(n);
-    if (vn) {
-        ut_vec3d avg = ut_v3d_add(ut_v3d_add(vn[0], vn[1]), vn[2]);
-        if (ut_v3d_dot(avg, n) < 0)
-            n = ut_v3d_scale(n, -1);
+    ng = ut_v3d_normalize(ng);
+    if (vn_in) {
+        ut_vec3d avg = ut_v3d_add(ut_v3d_add(vn_in[0], vn_in[1]), vn_in[2]);
+        if (ut_v3d_dot(avg, ng) < 0)
+            ng = ut_v3d_scale(ng, -1);
     }
-    to_eye = pr->cam.projection == UT_PROJ_ORTHO ? ut_v3d_scale(pr->view_dir, -1)
-                                                 : ut_v3d_sub(pr->eye, cen);
-    facing = ut_v3d_dot(n, to_eye) >= 0;
+    facing = pr->ortho ? ut_v3d_dot(ng, pr->view_dir) <= 0
+                       : ut_v3d_dot(ng, ut_v3d_sub(pr->eye, cen)) >= 0;
     if (!facing)
-        n = ut_v3d_scale(n, -1);
-    if (pr->o.mode == UT_MODE_UNLIT) {
-        ut_vec3f c = facing ? front : back;
-        rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z; rgba[3] = 1;
-    } else {
-        shade_flat(pr, m, facing ? front : back, cen, n, rgba);
+        ng = ut_v3d_scale(ng, -1);
+    c = facing ? front : back;
+    for (k = 0; k < 3; k++) {
+        /* zero-length or NaN vertex normals fall back to the face normal: no NaN pixels */
+        vn[k] = vn_in ? ut_v3d_normalize(vn_in[k]) : ng;
+        if (vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0)
+            vn[k] = ng;
+        else if (!facing)
+            vn[k] = ut_v3d_scale(vn[k], -1);
+        set_pos(&cv[k], clip_of(pr, w[k]));
     }
-    return emit_clipped(pr, w, rgba);
+    switch (mode) {
+    case UT_MODE_WIRE:
+        return emit_edges(pr, w, front);
+    case UT_MODE_HIDDEN: {
+        ut_status st = emit_edges(pr, w, front);
+        if (st != UT_OK)
+            return st;
+        break;
+    }
+    case UT_MODE_UNLIT:
+        rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
+        break;
+    case UT_MODE_GOURAUD:
+        for (k = 0; k < 3; k++) {
+            float col[4];
+            ut__light_eval(&pr->env, m, c, w[k], vn[k], to_eye(pr, w[k]), col);
+            cv[k].attr[0] = col[0];
+            cv[k].attr[1] = col[1];
+            cv[k].attr[2] = col[2];
+        }
+        n_attr = 3;
+        break;
+    case UT_MODE_PHONG:
+        for (k = 0; k < 3; k++) {
+            cv[k].attr[0] = (float)vn[k].x;
+            cv[k].attr[1] = (float)vn[k].y;
+            cv[k].attr[2] = (float)vn[k].z;
+            cv[k].attr[3] = (float)w[k].x;
+            cv[k].attr[4] = (float)w[k].y;
+            cv[k].attr[5] = (float)w[k].z;
+        }
+        rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
+        n_attr = 6;
+        break;
+    default:   /* flat: once per face at the centroid with the face normal */
+        ut__light_eval(&pr->env, m, c, cen, ng, to_eye(pr, cen), rgba);
+        break;
+    }
+    return emit_clipped(pr, cv, n_attr, rgba, prim);
 }
 
 static ut_status prep_soup(prep *pr, const ut__object *o, const ut__tess *t, const ut_material *m)
@@ -240,7 +417,8 @@ static ut_status prep_soup(prep *pr, const ut__object *o, const ut__tess *t, con
             vn[k] = have_nm ? ut_m4d_apply_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
                             : ut_v3d(0, 0, 0);
         }
-        if ((st = emit_tri(pr, w, t->nrm ? vn : NULL, m, m->color, m->color)) != UT_OK)
+        if ((st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, m, m->color, m->color)) !=
+            UT_OK)
             return st;
     }
     return UT_OK;
@@ -258,14 +436,14 @@ static ut_status prep_object(prep *pr, const ut__object *o)
         size_t i;
         for (i = 0; i < me->n_tris && st == UT_OK; i++) {
             ut_vec3d w[3], vn[3];
-            bool has_n = me->nrm_idx != NULL;
+            bool has_n = me->nrm_idx != NULL && have_nm;
             int k;
             for (k = 0; k < 3; k++) {
                 w[k] = ut_m4d_apply_point(&o->xf,
                                           ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]));
                 if (has_n) {
                     uint32_t ni = me->nrm_idx[3 * i + k];
-                    if (ni == UT_NO_INDEX || !have_nm)
+                    if (ni == UT_NO_INDEX)
                         has_n = false;
                     else
                         vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(me->normals[ni]));
@@ -273,10 +451,10 @@ static ut_status prep_object(prep *pr, const ut__object *o)
             }
             /* A material set on the object (.utah "use") wins over per-face colours. */
             if (me->front && o->material < 0)
-                st = emit_tri(pr, w, has_n ? vn : NULL, &m, me->front[i],
+                st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, me->front[i],
                               me->back ? me->back[i] : me->front[i]);
             else
-                st = emit_tri(pr, w, has_n ? vn : NULL, &m, m.color, m.color);
+                st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color);
         }
         return st;
     }
@@ -293,110 +471,166 @@ static ut_status prep_object(prep *pr, const ut__object *o)
     return st;
 }
 
+static ut_status resolve_request(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
+                                 const ut_image *img, ut_render_opts *o)
+{
+    ut_render_opts req;
+    memset(&req, 0, sizeof req);
+    if (in)
+        req = *in;
+    if (req.width && req.width != img->width)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts width %d differs from the image's %d",
+                        req.width, img->width);
+    if (req.height && req.height != img->height)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts height %d differs from the image's %d",
+                        req.height, img->height);
+    req.width = img->width;
+    req.height = img->height;
+    return ut_render_opts_resolve(ctx, sc, &req, o);
+}
+
+static ut_status prep_camera(prep *pr)
+{
+    ut_mat4d view, proj;
+    double aspect = (double)pr->o.width / pr->o.height;
+    ut_status st;
+    ut_scene_info inf;
+    if ((st = ut_scene_view(pr->sc, pr->o.view, aspect, &pr->cam)) != UT_OK)
+        return st;
+    if (!ut_m4d_look_at(pr->cam.from, pr->cam.at, pr->cam.up, &view))
+        return ut__fail(pr->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
+                        "the view direction");
+    pr->ortho = pr->cam.projection == UT_PROJ_ORTHO;
+    proj = pr->ortho ? ut_m4d_ortho(pr->cam.ortho_height, aspect, pr->cam.hither, pr->cam.yon)
+                     : ut_m4d_perspective(pr->cam.fov_deg, aspect, pr->cam.hither, pr->cam.yon);
+    pr->vp = ut_m4d_mul(&proj, &view);
+    pr->eye = pr->cam.from;
+    pr->view_dir = ut_v3d_normalize(ut_v3d_sub(pr->cam.at, pr->cam.from));
+    /* No lights in the scene: a white headlight along the view direction. */
+    memset(&pr->headlight, 0, sizeof pr->headlight);
+    pr->headlight.kind = UT_LIGHT_DIRECTIONAL;
+    pr->headlight.direction = pr->view_dir;
+    pr->headlight.color.x = pr->headlight.color.y = pr->headlight.color.z = 1;
+    pr->env.lights = pr->sc->n_lights ? pr->sc->lights : &pr->headlight;
+    pr->env.n_lights = pr->sc->n_lights ? pr->sc->n_lights : 1;
+    pr->env.ambient = pr->sc->ambient;
+    pr->env.model = pr->o.lighting;
+    /* depth cueing over the scene's bounding sphere */
+    ut_scene_get_info(pr->sc, &inf);
+    if (inf.bounds_min.x <= inf.bounds_max.x) {
+        ut_vec3d c = ut_v3d_scale(ut_v3d_add(inf.bounds_min, inf.bounds_max), 0.5);
+        double r = 0.5 * ut_v3d_length(ut_v3d_sub(inf.bounds_max, inf.bounds_min));
+        double d = pr->ortho ? ut_v3d_dot(ut_v3d_sub(c, pr->eye), pr->view_dir)
+                             : ut_v3d_length(ut_v3d_sub(c, pr->eye));
+        pr->cue_near = d - r > 0 ? d - r : 0;
+        pr->cue_far = d + r > pr->cue_near ? d + r : pr->cue_near + 1;
+    } else {
+        pr->cue_near = 0;
+        pr->cue_far = 1;
+    }
+    return UT_OK;
+}
+
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in, ut_image *img,
                     ut_render_stats *stats_out)
 {
     prep pr;
     ut_render_stats stats;
-    ut_render_opts o;
     ut_status st;
-    ut__target tg;
+    ut__raster_desc rd;
     ut__raster_counts rc;
-    ut_mat4d view, proj;
-    double t0 = ut__now_ms(), t1, aspect;
-    size_t npx, i;
+    phong_env pe;
+    float *out = NULL;
+    double t0 = ut__now_ms(), t1;
+    size_t i;
     ut_vec3f bg;
     if (!ctx || !sc || !img)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: NULL argument");
     memset(&stats, 0, sizeof stats);
     memset(&pr, 0, sizeof pr);
-    {
-        ut_render_opts req;
-        memset(&req, 0, sizeof req);
-        if (in)
-            req = *in;
-        if (req.width && req.width != img->width)
-            return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts width %d differs from the image's "
-                            "%d", req.width, img->width);
-        if (req.height && req.height != img->height)
-            return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts height %d differs from the image's "
-                            "%d", req.height, img->height);
-        req.width = img->width;
-        req.height = img->height;
-        if ((st = ut_render_opts_resolve(ctx, sc, &req, &o)) != UT_OK)
-            return st;
-    }
     if (img->format != UT_PIXEL_RGBA8 && img->format != UT_PIXEL_RGBAF32)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: the target must be RGBA8 or RGBAF32");
-    if ((st = ut_render_plan_make(ctx, sc, &o, &stats.plan)) != UT_OK)
+    if ((st = resolve_request(ctx, sc, in, img, &pr.o)) != UT_OK)
+        return st;
+    if ((st = ut_render_plan_make(ctx, sc, &pr.o, &stats.plan)) != UT_OK)
         return st;
     if (!stats.plan.supported)
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", stats.plan.why_unsupported);
     stats.engine = "cpu";
-    aspect = (double)o.width / o.height;
-    if ((st = ut_scene_view(sc, o.view, aspect, &pr.cam)) != UT_OK)
-        return st;
-    if (!ut_m4d_look_at(pr.cam.from, pr.cam.at, pr.cam.up, &view))
-        return ut__fail(ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to the "
-                        "view direction");
-    proj = pr.cam.projection == UT_PROJ_ORTHO
-               ? ut_m4d_ortho(pr.cam.ortho_height, aspect, pr.cam.hither, pr.cam.yon)
-               : ut_m4d_perspective(pr.cam.fov_deg, aspect, pr.cam.hither, pr.cam.yon);
     pr.ctx = ctx;
     pr.sc = sc;
-    pr.o = o;
-    pr.vp = ut_m4d_mul(&proj, &view);
-    pr.eye = pr.cam.from;
-    pr.view_dir = ut_v3d_normalize(ut_v3d_sub(pr.cam.at, pr.cam.from));
     pr.stats = &stats;
-    /* No lights in the scene: a white headlight along the view direction. */
-    memset(&pr.headlight, 0, sizeof pr.headlight);
-    pr.headlight.kind = UT_LIGHT_DIRECTIONAL;
-    pr.headlight.direction = pr.view_dir;
-    pr.headlight.color.x = pr.headlight.color.y = pr.headlight.color.z = 1;
+    if ((st = prep_camera(&pr)) != UT_OK)
+        return st;
     for (i = 0; i < sc->n_objects; i++)
         if ((st = prep_object(&pr, &sc->objects[i])) != UT_OK)
             goto done;
     t1 = ut__now_ms();
     stats.setup_ms = t1 - t0;
 
-    npx = (size_t)o.width * (size_t)o.height;
-    tg.w = o.width;
-    tg.h = o.height;
-    tg.color = ut__calloc(ctx, npx, 4 * sizeof(float));
-    tg.depth = ut__calloc(ctx, npx, sizeof(float));
-    if (!tg.color || !tg.depth) {
-        ut__free(ctx, tg.color);
-        ut__free(ctx, tg.depth);
-        st = ut__nomem(ctx, "the colour and depth buffers");
+    memset(&rd, 0, sizeof rd);
+    rd.w = pr.o.width;
+    rd.h = pr.o.height;
+    rd.ss = pr.o.supersample;
+    rd.filter = pr.o.filter == UT_FILTER_TENT3   ? UT__FILTER_TENT3
+                : pr.o.filter == UT_FILTER_TENT5 ? UT__FILTER_TENT5
+                                                 : UT__FILTER_BOX;
+    rd.depth_test = stats.plan.zbuffer;
+    rd.tris_depth_only = pr.o.mode == UT_MODE_HIDDEN;
+    rd.lines_depth_test = pr.o.mode == UT_MODE_HIDDEN;
+    if (pr.o.mode == UT_MODE_HIDDEN) {
+        rd.offset_factor = pr.o.line_offset > 0 ? pr.o.line_offset : 1.0f;
+        rd.offset_units = 4;
+    }
+    rd.threads = pr.o.threads;
+    if (pr.o.mode == UT_MODE_GOURAUD) {
+        rd.n_attr = 3;
+        rd.color_attr = true;
+        rd.interp = pr.o.perspective_color ? UT__INTERP_PERSPECTIVE : UT__INTERP_AFFINE;
+    } else if (pr.o.mode == UT_MODE_PHONG) {
+        rd.n_attr = 6;
+        rd.interp = UT__INTERP_PERSPECTIVE;
+        pe.pr = &pr;
+        pe.materials = sc->materials;
+        pe.n_materials = sc->n_materials;
+        pe.fallback = ut_material_default();
+        rd.shade = phong_shade;
+        rd.shade_user = &pe;
+    }
+    bg = sc->has_background ? sc->background
+                            : ut_v3f_from_d(ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0));
+    rd.background[0] = bg.x;
+    rd.background[1] = bg.y;
+    rd.background[2] = bg.z;
+    rd.background[3] = 1;
+    out = ut__calloc(ctx, (size_t)rd.w * (size_t)rd.h, 4 * sizeof(float));
+    if (!out) {
+        st = ut__nomem(ctx, "the colour buffer");
         goto done;
     }
-    stats.bytes_allocated = npx * (4 * sizeof(float) + sizeof(float)) +
-                            pr.cap_tris * sizeof *pr.tris;
-    bg = sc->has_background ? sc->background : (ut_vec3f){ SKY_R, SKY_G, SKY_B };
-    for (i = 0; i < npx; i++) {
-        tg.color[4 * i + 0] = bg.x;
-        tg.color[4 * i + 1] = bg.y;
-        tg.color[4 * i + 2] = bg.z;
-        tg.color[4 * i + 3] = 1;
-        tg.depth[i] = 1.0f;        /* far: NDC z = 1 */
-    }
-    st = ut__raster_flat(ctx, o.threads, &tg, pr.tris, pr.n_tris, &rc);
+    st = ut__raster_draw(ctx, &rd, pr.tris, pr.n_tris, pr.lines, pr.n_lines, out, &rc);
     if (st == UT_OK) {
         int x, y;
-        for (y = 0; y < o.height; y++)
-            for (x = 0; x < o.width; x++)
-                ut_image_set(img, x, y, &tg.color[4 * ((size_t)y * o.width + x)]);
+        for (y = 0; y < rd.h; y++)
+            for (x = 0; x < rd.w; x++)
+                ut_image_set(img, x, y, &out[4 * ((size_t)y * rd.w + x)]);
     }
-    ut__free(ctx, tg.color);
-    ut__free(ctx, tg.depth);
     stats.render_ms = ut__now_ms() - t1;
     stats.triangles_drawn = pr.n_tris - rc.tris_degenerate;
+    stats.lines_drawn = pr.n_lines;
     stats.pixels_shaded = rc.pixels_shaded;
     stats.depth_tests = rc.depth_tests;
     stats.depth_passes = rc.depth_passes;
+    stats.bytes_allocated = (size_t)rd.w * rd.h * 4 * sizeof(float) +
+                            rc.sample_bytes * (size_t)(pr.o.threads) +
+                            pr.cap_tris * sizeof *pr.tris + pr.cap_lines * sizeof *pr.lines +
+                            pr.edges.cap * (sizeof(edge_key) + 1);
 done:
+    ut__free(ctx, out);
     ut__free(ctx, pr.tris);
+    ut__free(ctx, pr.lines);
+    ut__free(ctx, pr.edges.keys);
+    ut__free(ctx, pr.edges.used);
     if (stats_out)
         *stats_out = stats;
     return st;

@@ -41,9 +41,9 @@ static void fan_case(int n, double cx, double cy, double r, double rot, const in
         ut__rtri t;
         int j = (i + 1) % n;
         memset(&t, 0, sizeof t);
-        t.x[0] = (float)cx; t.y[0] = (float)cy;
-        t.x[1] = (float)px[i]; t.y[1] = (float)py[i];
-        t.x[2] = (float)px[j]; t.y[2] = (float)py[j];
+        t.v[0].x = (float)cx; t.v[0].y = (float)cy;
+        t.v[1].x = (float)px[i]; t.v[1].y = (float)py[i];
+        t.v[2].x = (float)px[j]; t.v[2].y = (float)py[j];
         ut__raster_cover(&t, W, H, cover);
     }
     *doubles = *holes = *outside = 0;
@@ -141,19 +141,19 @@ static void test_grid_watertight(void **state)
             memset(&a, 0, sizeof a);
             memset(&b, 0, sizeof b);
             if ((i + j) & 1) {
-                a.x[0] = (float)gx[i][j]; a.y[0] = (float)gy[i][j];
-                a.x[1] = (float)gx[i + 1][j]; a.y[1] = (float)gy[i + 1][j];
-                a.x[2] = (float)gx[i + 1][j + 1]; a.y[2] = (float)gy[i + 1][j + 1];
-                b.x[0] = (float)gx[i][j]; b.y[0] = (float)gy[i][j];
-                b.x[1] = (float)gx[i + 1][j + 1]; b.y[1] = (float)gy[i + 1][j + 1];
-                b.x[2] = (float)gx[i][j + 1]; b.y[2] = (float)gy[i][j + 1];
+                a.v[0].x = (float)gx[i][j]; a.v[0].y = (float)gy[i][j];
+                a.v[1].x = (float)gx[i + 1][j]; a.v[1].y = (float)gy[i + 1][j];
+                a.v[2].x = (float)gx[i + 1][j + 1]; a.v[2].y = (float)gy[i + 1][j + 1];
+                b.v[0].x = (float)gx[i][j]; b.v[0].y = (float)gy[i][j];
+                b.v[1].x = (float)gx[i + 1][j + 1]; b.v[1].y = (float)gy[i + 1][j + 1];
+                b.v[2].x = (float)gx[i][j + 1]; b.v[2].y = (float)gy[i][j + 1];
             } else {
-                a.x[0] = (float)gx[i][j]; a.y[0] = (float)gy[i][j];
-                a.x[1] = (float)gx[i + 1][j]; a.y[1] = (float)gy[i + 1][j];
-                a.x[2] = (float)gx[i][j + 1]; a.y[2] = (float)gy[i][j + 1];
-                b.x[0] = (float)gx[i + 1][j]; b.y[0] = (float)gy[i + 1][j];
-                b.x[1] = (float)gx[i + 1][j + 1]; b.y[1] = (float)gy[i + 1][j + 1];
-                b.x[2] = (float)gx[i][j + 1]; b.y[2] = (float)gy[i][j + 1];
+                a.v[0].x = (float)gx[i][j]; a.v[0].y = (float)gy[i][j];
+                a.v[1].x = (float)gx[i + 1][j]; a.v[1].y = (float)gy[i + 1][j];
+                a.v[2].x = (float)gx[i][j + 1]; a.v[2].y = (float)gy[i][j + 1];
+                b.v[0].x = (float)gx[i + 1][j]; b.v[0].y = (float)gy[i + 1][j];
+                b.v[1].x = (float)gx[i + 1][j + 1]; b.v[1].y = (float)gy[i + 1][j + 1];
+                b.v[2].x = (float)gx[i][j + 1]; b.v[2].y = (float)gy[i][j + 1];
             }
             ut__raster_cover(&a, W, H, cover);
             ut__raster_cover(&b, W, H, cover);
@@ -178,11 +178,11 @@ static void test_degenerate(void **state)
     (void)state;
     memset(cover, 0, sizeof cover);
     memset(&t, 0, sizeof t);
-    t.x[0] = 10; t.y[0] = 10; t.x[1] = 50; t.y[1] = 50; t.x[2] = 30; t.y[2] = 30;
+    t.v[0].x = 10; t.v[0].y = 10; t.v[1].x = 50; t.v[1].y = 50; t.v[2].x = 30; t.v[2].y = 30;
     ut__raster_cover(&t, W, H, cover);
-    t.x[2] = NAN;
+    t.v[2].x = NAN;
     ut__raster_cover(&t, W, H, cover);
-    t.x[2] = 1e30f; t.y[2] = -1e30f;
+    t.v[2].x = 1e30f; t.v[2].y = -1e30f;
     ut__raster_cover(&t, W, H, cover);
     for (i = 0; i < W * H; i++)
         sum += (int)cover[i] > 1;

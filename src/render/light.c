@@ -1,0 +1,63 @@
+/* src/render/light.c: local illumination (docs/rendering.md, "Lighting").
+ * phong: I = Ia ka C + sum f_att Ip (kd C max(0, N.L) + ks (N.H)^n), halfway vector H.
+ * hw2 (the course's homework 2 preset): I = 0.2 C + sum (0.6 C Ip' (N.L) + 0.2 Ip' (R.V)^n),
+ * Ip' = light RGB / max(R, G, B), R the mirror of L about N; saturation happens at output. */
+#include "light.h"
+#include <math.h>
+
+void ut__light_eval(const ut__lightenv *env, const ut_material *m, ut_vec3f C, ut_vec3d P,
+                    ut_vec3d N, ut_vec3d V, float out[4])
+{
+    double r, g, b;
+    size_t i;
+    bool hw2 = env->model == UT_LIGHTING_HW2;
+    if (hw2) {
+        r = 0.2 * C.x; g = 0.2 * C.y; b = 0.2 * C.z;
+    } else {
+        r = env->ambient * m->ka * C.x;
+        g = env->ambient * m->ka * C.y;
+        b = env->ambient * m->ka * C.z;
+    }
+    for (i = 0; i < env->n_lights; i++) {
+        const ut_light *l = &env->lights[i];
+        ut_vec3d L;
+        double att = 1, ndl, spec = 0, ir = l->color.x, ig = l->color.y, ib = l->color.z;
+        if (l->kind == UT_LIGHT_DIRECTIONAL) {
+            L = ut_v3d_normalize(ut_v3d_scale(l->direction, -1));
+        } else {
+            ut_vec3d toL = ut_v3d_sub(l->position, P);
+            double d = ut_v3d_length(toL);
+            L = ut_v3d_normalize(toL);
+            if (l->c1 > 0 || l->c2 > 0 || l->c3 > 0) {
+                double den = l->c1 + l->c2 * d + l->c3 * d * d;
+                att = den > 1 ? 1 / den : 1;
+            }
+        }
+        ndl = ut_v3d_dot(N, L);
+        if (!(ndl > 0))
+            continue;
+        if (hw2) {
+            double mx = fmax(ir, fmax(ig, ib));
+            ut_vec3d R = ut_v3d_sub(ut_v3d_scale(N, 2 * ndl), L);
+            double rv = ut_v3d_dot(R, V);
+            if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
+            spec = rv > 0 ? 0.2 * pow(rv, m->shine) : 0;
+            r += att * (0.6 * C.x * ir * ndl + spec * ir);
+            g += att * (0.6 * C.y * ig * ndl + spec * ig);
+            b += att * (0.6 * C.z * ib * ndl + spec * ib);
+            continue;
+        }
+        if (m->ks > 0) {
+            ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, V));
+            double ndh = ut_v3d_dot(N, h);
+            spec = ndh > 0 ? m->ks * pow(ndh, m->shine) : 0;
+        }
+        r += att * ir * (m->kd * C.x * ndl + spec);
+        g += att * ig * (m->kd * C.y * ndl + spec);
+        b += att * ib * (m->kd * C.z * ndl + spec);
+    }
+    out[0] = (float)r;
+    out[1] = (float)g;
+    out[2] = (float)b;
+    out[3] = 1;
+}
