@@ -127,25 +127,47 @@ typedef struct job {
     ut__raster_counts *counts;       /* per band */
 } job;
 
-static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t, float w0,
-                         float w1, float w2, float *dst)
+/* Attributes at sample position (px, py) from its edge values w0, w1, w2. */
+static void interp_attr(const ut__raster_desc *d, const setup *s, float w0, float w1, float w2,
+                        float *attr)
+{
+    int k;
+    if (d->interp == UT__INTERP_PERSPECTIVE) {
+        float q0 = w0 * s->v[0]->inv_w, q1 = w1 * s->v[1]->inv_w, q2 = w2 * s->v[2]->inv_w;
+        float iq = 1.0f / (q0 + q1 + q2);
+        for (k = 0; k < d->n_attr; k++)
+            attr[k] = (q0 * s->v[0]->a[k] + q1 * s->v[1]->a[k] + q2 * s->v[2]->a[k]) * iq;
+    } else {
+        float is = 1.0f / (w0 + w1 + w2);
+        for (k = 0; k < d->n_attr; k++)
+            attr[k] = (w0 * s->v[0]->a[k] + w1 * s->v[1]->a[k] + w2 * s->v[2]->a[k]) * is;
+    }
+}
+
+static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t, float px,
+                         float py, float w0, float w1, float w2, float *dst)
 {
     float attr[UT__RA_MAX];
-    int k;
-    if (d->n_attr > 0) {
-        if (d->interp == UT__INTERP_PERSPECTIVE) {
-            float q0 = w0 * s->v[0]->inv_w, q1 = w1 * s->v[1]->inv_w, q2 = w2 * s->v[2]->inv_w;
-            float iq = 1.0f / (q0 + q1 + q2);
-            for (k = 0; k < d->n_attr; k++)
-                attr[k] = (q0 * s->v[0]->a[k] + q1 * s->v[1]->a[k] + q2 * s->v[2]->a[k]) * iq;
-        } else {
-            float is = 1.0f / (w0 + w1 + w2);
-            for (k = 0; k < d->n_attr; k++)
-                attr[k] = (w0 * s->v[0]->a[k] + w1 * s->v[1]->a[k] + w2 * s->v[2]->a[k]) * is;
-        }
-    }
+    if (d->n_attr > 0)
+        interp_attr(d, s, w0, w1, w2, attr);
     if (d->shade) {
-        d->shade(d->shade_user, t, attr, dst);
+        float ax[UT__RA_MAX], ay[UT__RA_MAX];
+        int k;
+        if (d->derivs && d->n_attr > 0) {
+            /* one output pixel over = ss samples; the interpolant is exact off the triangle */
+            float S = (float)d->ss;
+            interp_attr(d, s, edge_eval(&s->e[0], px + S, py), edge_eval(&s->e[1], px + S, py),
+                        edge_eval(&s->e[2], px + S, py), ax);
+            interp_attr(d, s, edge_eval(&s->e[0], px, py + S), edge_eval(&s->e[1], px, py + S),
+                        edge_eval(&s->e[2], px, py + S), ay);
+            for (k = 0; k < d->n_attr; k++) {
+                ax[k] -= attr[k];
+                ay[k] -= attr[k];
+            }
+            d->shade(d->shade_user, t, attr, ax, ay, dst);
+        } else {
+            d->shade(d->shade_user, t, attr, NULL, NULL, dst);
+        }
     } else if (d->color_attr) {
         dst[0] = attr[0];
         dst[1] = attr[1];
@@ -194,7 +216,7 @@ static void draw_tri(job *j, const ut__rtri *t, int W, int row0, int row1, float
                 dep[o] = z;
             }
             if (!d->tris_depth_only) {
-                shade_sample(d, &s, t, w0, w1, w2, &col[4 * o]);
+                shade_sample(d, &s, t, px, py, w0, w1, w2, &col[4 * o]);
                 c->pixels_shaded++;
             }
         }

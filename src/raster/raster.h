@@ -30,10 +30,12 @@ typedef struct ut__rline {
     float rgba[4];
 } ut__rline;
 
-/* Per-sample shading: interpolated attributes in, linear RGBA out.  Called from worker
- * threads: it must only read shared state. */
+/* Per-sample shading: interpolated attributes in, linear RGBA out.  dadx and dady are the
+ * attributes' derivatives per OUTPUT pixel in x and y (finite differences of the exact
+ * interpolant one pixel over) when the description asks for them, else NULL: texture
+ * footprints use them.  Called from worker threads: it must only read shared state. */
 typedef void (*ut__shade_fn)(const void *user, const ut__rtri *t, const float *attr,
-                             float rgba[4]);
+                             const float *dadx, const float *dady, float rgba[4]);
 
 typedef enum ut__interp {
     UT__INTERP_AFFINE = 0,    /* screen-linear: Gouraud's plane equations c = Ax + By + C */
@@ -56,6 +58,7 @@ typedef struct ut__raster_desc {
     ut__interp   interp;
     bool         color_attr;        /* attr[0..2] is the colour (Gouraud) */
     ut__shade_fn shade;             /* per-sample shader, or NULL */
+    bool         derivs;            /* hand the shader dadx/dady */
     const void  *shade_user;
     float        background[4];
     int          threads;           /* 0: the context's */

@@ -196,9 +196,12 @@ static ut_vec3d to_eye(const prep *pr, ut_vec3d p)
     return pr->ortho ? ut_v3d_scale(pr->view_dir, -1) : ut_v3d_normalize(ut_v3d_sub(pr->eye, p));
 }
 
-static void phong_shade(const void *user, const ut__rtri *t, const float *a, float rgba[4])
+static void phong_shade(const void *user, const ut__rtri *t, const float *a, const float *dadx,
+                        const float *dady, float rgba[4])
 {
     const phong_env *pe = user;
+    (void)dadx;
+    (void)dady;
     const ut_material *m = t->prim < pe->n_materials ? &pe->materials[t->prim] : &pe->fallback;
     ut_vec3d n = ut_v3d_normalize(ut_v3d(a[0], a[1], a[2]));
     ut_vec3d p = ut_v3d(a[3], a[4], a[5]);

@@ -23,7 +23,7 @@ static void test_gouraud_plane_equations(void **state)
     ut_image *img = NULL;
     const double X[3] = { -25, 27, 2 }, Y[3] = { -20, -15, 26 };
     const double N[3][3] = { { 0, 0, 1 }, { 0.6, 0, 0.8 }, { 0, -0.8, 0.6 } };
-    char obj[512], utah[512], path[600];
+    char obj[512], utah[1024], path[600];
     FILE *f;
     int x, y, checked = 0;
     double worst = 0;
@@ -104,9 +104,10 @@ static void test_phong_per_pixel(void **state)
 
 /* Perspective-correct attributes: a shader that receives the interpolated world position of
  * a receding quad; projected back, it must land on the pixel centre it was shaded for. */
-static void reproj_shade(const void *user, const ut__rtri *t, const float *a, float rgba[4])
+static void reproj_shade(const void *user, const ut__rtri *t, const float *a, const float *dx,
+                         const float *dy, float rgba[4])
 {
-    (void)user; (void)t;
+    (void)user; (void)t; (void)dx; (void)dy;
     rgba[0] = a[0]; rgba[1] = a[1]; rgba[2] = a[2]; rgba[3] = 1;
 }
 
