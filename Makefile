@@ -146,12 +146,19 @@ test: check
 # ---- bench ------------------------------------------------------------------------------
 BENCH_SRC := $(sort $(wildcard bench/*.c))
 BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+# The llvmpipe peer row of bench_raster needs OSMesa (Debian libosmesa6-dev); without it the
+# row is skipped with a printed reason.
+HAVE_OSMESA := $(call have,osmesa)
+BENCH_CFLAGS := $(if $(HAVE_OSMESA),-DUT_BENCH_OSMESA $(shell $(PKG_CONFIG) --cflags osmesa))
+BENCH_LIBS   := $(if $(HAVE_OSMESA),$(shell $(PKG_CONFIG) --libs osmesa))
 $(BUILD)/obj/bench/%.o: bench/%.c $(STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Ibench -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) $(BENCH_CFLAGS) -Ibench -c $< -o $@
 $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CC) $(ALL_LDFLAGS) -o $@ $^ $(BENCH_LIBS) $(LDLIBS)
 bench: $(BENCH_BIN) $(CLI)
 	@for b in $(BENCH_BIN); do $$b $(BENCH_ARGS) || exit 1; done
 

@@ -84,14 +84,14 @@ static void patch_eval(const ut_vec3d *cp, int du, int dv, double u, double v, u
         }
 }
 
-/* Normal at (u, v): dQ/du x dQ/dv; where that vanishes (a collapsed edge, the teapot's lid
- * and bottom poles) step a little into the patch and take the limit direction there. */
-static ut_vec3d patch_normal(const ut_vec3d *cp, int du, int dv, double u, double v)
+/* Normal at (u, v): dQ/du x dQ/dv from the evaluation at hand; where that vanishes (a
+ * collapsed edge: the teapot's lid and bottom poles) step a little into the patch and take
+ * the limit direction there.  Never NaN, never zero. */
+static ut_vec3d patch_normal(const ut_vec3d *cp, int du, int dv, double u, double v,
+                             ut_vec3d pu, ut_vec3d pv)
 {
-    ut_vec3d p, pu, pv, n;
+    ut_vec3d p, n = ut_v3d_cross(pu, pv);
     int k;
-    patch_eval(cp, du, dv, u, v, &p, &pu, &pv);
-    n = ut_v3d_cross(pu, pv);
     for (k = 1; k <= 4 && !(ut_v3d_length(n) > 1e-12 * (ut_v3d_dot(pu, pu) + ut_v3d_dot(pv, pv)
                                                         + 1e-300)); k++) {
         double e = pow(10.0, -2.0 * k);
@@ -105,40 +105,58 @@ static ut_vec3d patch_normal(const ut_vec3d *cp, int du, int dv, double u, doubl
     return n;
 }
 
+/* Each patch is evaluated once on its (n+1) x (n+1) grid; every quad of the grid becomes two
+ * triangles sharing the grid's vertices (so the mesh is watertight inside a patch, and across
+ * patches wherever the boundary curves agree, as the teapot's do). */
 ut_status ut__tess_patches(ut_context *ctx, const ut__patch_set *ps, int n, ut__tess *out)
 {
-    size_t k;
+    size_t k, g;
     ut_status st;
+    ut_vec3d *gp = NULL, *gn = NULL;
     memset(out, 0, sizeof *out);
     out->ctx = ctx;
     if (n < 1)
         n = 1;
+    g = (size_t)(n + 1) * (size_t)(n + 1);
+    gp = ut__calloc(ctx, g, sizeof *gp);
+    gn = ut__calloc(ctx, g, sizeof *gn);
+    if (!gp || !gn) {
+        ut__free(ctx, gp);
+        ut__free(ctx, gn);
+        return ut__nomem(ctx, "patch tessellation");
+    }
     for (k = 0; k < ps->n; k++) {
         const ut_vec3d *cp = ps->cp + ps->first[k];
         int du = ps->du[k], dv = ps->dv[k], i, j;
         if ((st = tess_reserve(out, 2 * (size_t)n * (size_t)n)) != UT_OK) {
+            ut__free(ctx, gp);
+            ut__free(ctx, gn);
             ut__tess_free(out);
             return st;
         }
+        for (i = 0; i <= n; i++)
+            for (j = 0; j <= n; j++) {
+                double u = (double)i / n, v = (double)j / n;
+                ut_vec3d pu, pv;
+                size_t o = (size_t)i * (size_t)(n + 1) + (size_t)j;
+                patch_eval(cp, du, dv, u, v, &gp[o], &pu, &pv);
+                gn[o] = patch_normal(cp, du, dv, u, v, pu, pv);
+            }
         for (i = 0; i < n; i++)
             for (j = 0; j < n; j++) {
-                double u0 = (double)i / n, u1 = (double)(i + 1) / n;
-                double v0 = (double)j / n, v1 = (double)(j + 1) / n;
-                ut_vec3d P[4], N[4], pu, pv, tp[3], tn[3];
-                double uu[4] = { u0, u1, u1, u0 }, vv[4] = { v0, v0, v1, v1 };
-                int c;
-                for (c = 0; c < 4; c++) {
-                    patch_eval(cp, du, dv, uu[c], vv[c], &P[c], &pu, &pv);
-                    N[c] = patch_normal(cp, du, dv, uu[c], vv[c]);
-                }
-                tp[0] = P[0]; tp[1] = P[1]; tp[2] = P[2];
-                tn[0] = N[0]; tn[1] = N[1]; tn[2] = N[2];
+                size_t a = (size_t)i * (size_t)(n + 1) + (size_t)j, b = a + (size_t)(n + 1);
+                ut_vec3d tp[3], tn[3];
+                /* corners (u0,v0)=a, (u1,v0)=b, (u1,v1)=b+1, (u0,v1)=a+1 */
+                tp[0] = gp[a]; tp[1] = gp[b]; tp[2] = gp[b + 1];
+                tn[0] = gn[a]; tn[1] = gn[b]; tn[2] = gn[b + 1];
                 tess_tri(out, tp, tn);
-                tp[0] = P[0]; tp[1] = P[2]; tp[2] = P[3];
-                tn[0] = N[0]; tn[1] = N[2]; tn[2] = N[3];
+                tp[0] = gp[a]; tp[1] = gp[b + 1]; tp[2] = gp[a + 1];
+                tn[0] = gn[a]; tn[1] = gn[b + 1]; tn[2] = gn[a + 1];
                 tess_tri(out, tp, tn);
             }
     }
+    ut__free(ctx, gp);
+    ut__free(ctx, gn);
     return UT_OK;
 }
 

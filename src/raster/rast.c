@@ -7,17 +7,20 @@
 
 #define BAND_ROWS 16
 
+/* Edge a->b as E(p) = sign * (A px + B py + C) with A, B, C computed in double from the
+ * endpoints in canonical (lexicographic) order: the triangle on the other side of a shared
+ * edge computes the same A, B, C and the opposite sign, so the two values at any sample are
+ * exact negations.  Products of float coordinates are exact in double; a sum rounds once,
+ * so |E| errs by about 2^-52 of its terms (far below a sample at any coordinate < 2^24). */
 typedef struct edge {
-    float ax, ay, bx, by;   /* canonical endpoints */
-    float sign;             /* +1 if the triangle's edge runs a->b, -1 if b->a */
-    bool  top_left;         /* in the triangle's own direction */
+    double A, B, C;
+    double sign;            /* +1 if the triangle's edge runs a->b, -1 if b->a */
+    bool   top_left;        /* in the triangle's own direction */
 } edge;
 
-/* E(p) for the triangle's direction: (b - a) x (p - a) with the canonical a, b. */
-static float edge_eval(const edge *e, float px, float py)
+static double edge_eval(const edge *e, double px, double py)
 {
-    float v = (e->bx - e->ax) * (py - e->ay) - (e->by - e->ay) * (px - e->ax);
-    return e->sign * v;
+    return e->sign * (e->A * px + e->B * py + e->C);
 }
 
 static bool lex_less(float ax, float ay, float bx, float by)
@@ -28,15 +31,20 @@ static bool lex_less(float ax, float ay, float bx, float by)
 static void edge_setup(edge *e, float ax, float ay, float bx, float by)
 {
     float dx = bx - ax, dy = by - ay;
+    double cax, cay, cbx, cby;
     e->top_left = dy < 0 || (dy == 0 && dx > 0);
     if (lex_less(ax, ay, bx, by)) {
-        e->ax = ax; e->ay = ay; e->bx = bx; e->by = by; e->sign = 1;
+        cax = ax; cay = ay; cbx = bx; cby = by; e->sign = 1;
     } else {
-        e->ax = bx; e->ay = by; e->bx = ax; e->by = ay; e->sign = -1;
+        cax = bx; cay = by; cbx = ax; cby = ay; e->sign = -1;
     }
+    /* (b - a) x (p - a) = (cay - cby) px + (cbx - cax) py + ((cby - cay) cax - (cbx - cax) cay) */
+    e->A = cay - cby;
+    e->B = cbx - cax;
+    e->C = (cby - cay) * cax - (cbx - cax) * cay;
 }
 
-static bool inside(const edge *e, float v)
+static bool inside(const edge *e, double v)
 {
     return v > 0 || (v == 0 && e->top_left);
 }
@@ -46,6 +54,7 @@ typedef struct setup {
     const ut__rvert *v[3];  /* in edge order: e[k] is opposite v[k] */
     float z[3];
     int   x0, y0, x1, y1;   /* sample bounding box, inclusive */
+    bool  valid;
 } setup;
 
 /* Scale the triangle by s (samples per pixel), orient it so that E01(v2) > 0, build its
@@ -53,16 +62,19 @@ typedef struct setup {
  * off screen. */
 static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
 {
-    float x[3], y[3], area;
+    float x[3], y[3];
+    double area;
     int k, ord[3] = { 0, 1, 2 };
     float minx, maxx, miny, maxy;
+    st->valid = false;
     for (k = 0; k < 3; k++) {
         x[k] = t->v[k].x * s;
         y[k] = t->v[k].y * s;
         if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t->v[k].z))
             return false;
     }
-    area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
+           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
     if (area == 0 || !isfinite(area))
         return false;
     if (area < 0) {
@@ -93,7 +105,36 @@ static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setu
     st->y0 = miny <= 0.5f ? 0 : (int)ceilf(miny - 0.5f);
     st->x1 = maxx >= W - 0.5f ? W - 1 : (int)floorf(maxx - 0.5f);
     st->y1 = maxy >= H - 0.5f ? H - 1 : (int)floorf(maxy - 0.5f);
-    return st->x0 <= st->x1 && st->y0 <= st->y1;
+    st->valid = st->x0 <= st->x1 && st->y0 <= st->y1;
+    return st->valid;
+}
+
+/* The samples of row py that can be inside: the interval where every edge function is >= 0,
+ * widened by one sample on each side (the exact per-sample test decides). */
+static void row_span(const setup *s, double py, int *xa, int *xb)
+{
+    double lo = s->x0, hi = s->x1 + 1.0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const edge *e = &s->e[k];
+        double a = e->sign * e->A, r = e->sign * (e->B * py + e->C);
+        if (a > 0) {
+            double xm = -r / a - 0.5;         /* centre x + 0.5 >= -r / a */
+            if (xm > lo) lo = xm;
+        } else if (a < 0) {
+            double xm = -r / a - 0.5;
+            if (xm < hi) hi = xm;
+        }
+    }
+    if (!(lo <= hi + 2)) {              /* empty (or NaN) */
+        *xa = 1;
+        *xb = 0;
+        return;
+    }
+    *xa = lo <= s->x0 ? s->x0 : lo >= s->x1 ? s->x1 : (int)floor(lo) - 1;
+    *xb = hi >= s->x1 ? s->x1 : hi <= s->x0 ? s->x0 : (int)ceil(hi) + 1;
+    if (*xa < s->x0) *xa = s->x0;
+    if (*xb > s->x1) *xb = s->x1;
 }
 
 /* Slope-scaled offset (glPolygonOffset's form): factor * max(|dz/dx|, |dz/dy|) per output
@@ -114,6 +155,7 @@ static float depth_offset(const ut__rtri *t, float factor, float units)
     return factor * m + units * (1.0f / 8388608.0f);
 }
 
+
 typedef struct job {
     const ut__raster_desc *d;
     const ut__rtri  *tris;
@@ -121,6 +163,11 @@ typedef struct job {
     const ut__rline *lines;
     size_t           n_lines;
     float           *out;
+    setup           *setups;         /* one per triangle */
+    uint32_t        *bin_tris;       /* triangle indices by band, in drawing order */
+    size_t          *bin_tri_start;  /* n_bands + 1 */
+    uint32_t        *bin_lines;
+    size_t          *bin_line_start;
     float           *scratch_color;  /* per worker */
     float           *scratch_depth;
     size_t           scratch_px;     /* samples per worker */
@@ -178,35 +225,33 @@ static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtr
     }
 }
 
-static void draw_tri(job *j, const ut__rtri *t, int W, int row0, int row1, float *col, float *dep,
+static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, float *dep,
                      ut__raster_counts *c)
 {
     const ut__raster_desc *d = j->d;
-    setup s;
-    float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
+    const setup *s = &j->setups[ti];
+    const ut__rtri *t = &j->tris[ti];
     int x, y, ya, yb;
-    if (!tri_setup(t, (float)d->ss, W, d->h * d->ss, zoff, &s)) {
-        if (row0 == 0)
-            c->tris_degenerate++;
-        return;
-    }
-    ya = s.y0 > row0 ? s.y0 : row0;
-    yb = s.y1 < row1 - 1 ? s.y1 : row1 - 1;
+    ya = s->y0 > row0 ? s->y0 : row0;
+    yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
     for (y = ya; y <= yb; y++) {
-        float py = y + 0.5f;
-        for (x = s.x0; x <= s.x1; x++) {
-            float px = x + 0.5f, w0, w1, w2, z;
+        double py = y + 0.5;
+        int xa, xb;
+        row_span(s, py, &xa, &xb);
+        for (x = xa; x <= xb; x++) {
+            double px = x + 0.5, w0, w1, w2;
+            float z;
             size_t o;
-            w0 = edge_eval(&s.e[0], px, py);
-            if (!inside(&s.e[0], w0))
+            w0 = edge_eval(&s->e[0], px, py);
+            if (!inside(&s->e[0], w0))
                 continue;
-            w1 = edge_eval(&s.e[1], px, py);
-            if (!inside(&s.e[1], w1))
+            w1 = edge_eval(&s->e[1], px, py);
+            if (!inside(&s->e[1], w1))
                 continue;
-            w2 = edge_eval(&s.e[2], px, py);
-            if (!inside(&s.e[2], w2))
+            w2 = edge_eval(&s->e[2], px, py);
+            if (!inside(&s->e[2], w2))
                 continue;
-            z = (w0 * s.z[0] + w1 * s.z[1] + w2 * s.z[2]) / (w0 + w1 + w2);
+            z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) / (w0 + w1 + w2));
             o = (size_t)(y - row0) * (size_t)W + (size_t)x;
             if (d->depth_test) {
                 c->depth_tests++;
@@ -216,7 +261,8 @@ static void draw_tri(job *j, const ut__rtri *t, int W, int row0, int row1, float
                 dep[o] = z;
             }
             if (!d->tris_depth_only) {
-                shade_sample(d, &s, t, px, py, w0, w1, w2, &col[4 * o]);
+                shade_sample(d, s, t, (float)px, (float)py, (float)w0, (float)w1, (float)w2,
+                             &col[4 * o]);
                 c->pixels_shaded++;
             }
         }
@@ -304,10 +350,10 @@ static void draw_band(void *user, size_t band, int worker)
         if (dep)
             dep[i] = 1.0f;
     }
-    for (i = 0; i < j->n_tris; i++)
-        draw_tri(j, &j->tris[i], W, row0, row1, col, dep, c);
-    for (i = 0; i < j->n_lines; i++)
-        draw_line(j, &j->lines[i], W, row0, row1, col, dep, c);
+    for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++)
+        draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c);
+    for (i = j->bin_line_start[band]; i < j->bin_line_start[band + 1]; i++)
+        draw_line(j, &j->lines[j->bin_lines[i]], W, row0, row1, col, dep, c);
     /* box resolve: the mean of each pixel's S x S samples */
     for (y = prow0; y < prow1; y++)
         for (x = 0; x < d->w; x++) {
@@ -357,6 +403,84 @@ static ut_status tent_pass(ut_context *ctx, const ut__raster_desc *d, float *out
     return UT_OK;
 }
 
+#define SETUP_CHUNK 4096
+
+static void setup_chunk(void *user, size_t chunk, int worker)
+{
+    job *j = user;
+    const ut__raster_desc *d = j->d;
+    size_t i, end = (chunk + 1) * SETUP_CHUNK;
+    (void)worker;
+    if (end > j->n_tris)
+        end = j->n_tris;
+    for (i = chunk * SETUP_CHUNK; i < end; i++) {
+        const ut__rtri *t = &j->tris[i];
+        float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
+        tri_setup(t, (float)d->ss, d->w * d->ss, d->h * d->ss, zoff, &j->setups[i]);
+    }
+}
+
+/* Sample rows a line can touch: its y extent widened by its width. */
+static bool line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int *r1)
+{
+    float S = (float)d->ss, y0 = fminf(l->y[0], l->y[1]) * S - S, y1 = fmaxf(l->y[0], l->y[1]) * S + S;
+    float H = (float)(d->h * d->ss);
+    if (!(y1 >= 0) || !(y0 < H))
+        return false;
+    *r0 = y0 <= 0 ? 0 : (int)y0;
+    *r1 = y1 >= H ? d->h * d->ss - 1 : (int)y1;
+    return true;
+}
+
+/* Counting sort of primitives into the bands they touch, keeping drawing order. */
+static ut_status bin(ut_context *ctx, job *j, int n_bands, bool lines, uint32_t **items,
+                     size_t **start)
+{
+    const ut__raster_desc *d = j->d;
+    size_t n = lines ? j->n_lines : j->n_tris, i, total = 0;
+    int rows = BAND_ROWS * d->ss, b;
+    size_t *fill;
+    *start = ut__calloc(ctx, (size_t)n_bands + 1, sizeof **start);
+    fill = ut__calloc(ctx, (size_t)n_bands + 1, sizeof *fill);
+    if (!*start || !fill) {
+        ut__free(ctx, fill);
+        return ut__nomem(ctx, "raster bins");
+    }
+    for (i = 0; i < n; i++) {
+        int r0, r1;
+        if (lines ? !line_rows(d, &j->lines[i], &r0, &r1) : !j->setups[i].valid)
+            continue;
+        if (!lines) {
+            r0 = j->setups[i].y0;
+            r1 = j->setups[i].y1;
+        }
+        for (b = r0 / rows; b <= r1 / rows && b < n_bands; b++)
+            (*start)[b + 1]++;
+    }
+    for (b = 0; b < n_bands; b++)
+        (*start)[b + 1] += (*start)[b];
+    total = (*start)[n_bands];
+    *items = ut__calloc(ctx, total ? total : 1, sizeof **items);
+    if (!*items) {
+        ut__free(ctx, fill);
+        return ut__nomem(ctx, "raster bins");
+    }
+    memcpy(fill, *start, (size_t)n_bands * sizeof *fill);
+    for (i = 0; i < n; i++) {
+        int r0, r1;
+        if (lines ? !line_rows(d, &j->lines[i], &r0, &r1) : !j->setups[i].valid)
+            continue;
+        if (!lines) {
+            r0 = j->setups[i].y0;
+            r1 = j->setups[i].y1;
+        }
+        for (b = r0 / rows; b <= r1 / rows && b < n_bands; b++)
+            (*items)[fill[b]++] = (uint32_t)i;
+    }
+    ut__free(ctx, fill);
+    return UT_OK;
+}
+
 ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
                           size_t n_tris, const ut__rline *lines, size_t n_lines, float *out,
                           ut__raster_counts *counts)
@@ -364,9 +488,11 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     job j;
     int b, n_bands, threads = d->threads > 0 ? d->threads : ctx->threads;
     ut_status st;
+    size_t i;
     bool need_depth = d->depth_test || d->lines_depth_test;
     memset(counts, 0, sizeof *counts);
-    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 || d->n_attr > UT__RA_MAX)
+    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
+        d->n_attr > UT__RA_MAX || n_tris >= UINT32_MAX || n_lines >= UINT32_MAX)
         return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
     memset(&j, 0, sizeof j);
     j.d = d;
@@ -376,6 +502,18 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.n_lines = n_lines;
     j.out = out;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
+    j.setups = ut__calloc(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
+    if (!j.setups) {
+        st = ut__nomem(ctx, "triangle setup");
+        goto done;
+    }
+    if ((st = ut__parallel_for(ctx, threads, (n_tris + SETUP_CHUNK - 1) / SETUP_CHUNK,
+                               setup_chunk, &j)) != UT_OK ||
+        (st = bin(ctx, &j, n_bands, false, &j.bin_tris, &j.bin_tri_start)) != UT_OK ||
+        (st = bin(ctx, &j, n_bands, true, &j.bin_lines, &j.bin_line_start)) != UT_OK)
+        goto done;
+    for (i = 0; i < n_tris; i++)
+        counts->tris_degenerate += !j.setups[i].valid;
     if (threads > n_bands)
         threads = n_bands;
     j.scratch_px = (size_t)d->w * d->ss * (size_t)BAND_ROWS * d->ss;
@@ -392,13 +530,20 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
         counts->pixels_shaded += j.counts[b].pixels_shaded;
         counts->depth_tests += j.counts[b].depth_tests;
         counts->depth_passes += j.counts[b].depth_passes;
-        counts->tris_degenerate += j.counts[b].tris_degenerate;
         counts->line_pixels += j.counts[b].line_pixels;
     }
-    counts->sample_bytes = j.scratch_px * (4 + (need_depth ? 1 : 0)) * sizeof(float);
+    counts->scratch_bytes = (size_t)threads * j.scratch_px * (4 + (need_depth ? 1 : 0)) *
+                                sizeof(float) +
+                            n_tris * sizeof *j.setups +
+                            (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
     if (st == UT_OK && d->filter != UT__FILTER_BOX)
         st = tent_pass(ctx, d, out);
 done:
+    ut__free(ctx, j.setups);
+    ut__free(ctx, j.bin_tris);
+    ut__free(ctx, j.bin_tri_start);
+    ut__free(ctx, j.bin_lines);
+    ut__free(ctx, j.bin_line_start);
     ut__free(ctx, j.scratch_color);
     ut__free(ctx, j.scratch_depth);
     ut__free(ctx, j.counts);
@@ -413,7 +558,7 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
         return;
     for (y = s.y0; y <= s.y1; y++)
         for (x = s.x0; x <= s.x1; x++) {
-            float px = x + 0.5f, py = y + 0.5f;
+            double px = x + 0.5, py = y + 0.5;
             if (inside(&s.e[0], edge_eval(&s.e[0], px, py)) &&
                 inside(&s.e[1], edge_eval(&s.e[1], px, py)) &&
                 inside(&s.e[2], edge_eval(&s.e[2], px, py)))

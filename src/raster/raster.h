@@ -66,8 +66,9 @@ typedef struct ut__raster_desc {
 
 typedef struct ut__raster_counts {
     size_t pixels_shaded;     /* samples written by triangles */
-    size_t depth_tests, depth_passes, tris_degenerate, line_pixels;
-    size_t sample_bytes;      /* scratch per worker */
+    size_t depth_tests, depth_passes, line_pixels;
+    size_t tris_degenerate;   /* not drawn: zero area, not finite, or off screen */
+    size_t scratch_bytes;     /* sample buffers of all workers, setups and bins */
 } ut__raster_counts;
 
 /* Draw tris then lines into out (w * h * 4 floats, row 0 first).  Work is split into

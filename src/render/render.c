@@ -613,10 +613,13 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     }
     st = ut__raster_draw(ctx, &rd, pr.tris, pr.n_tris, pr.lines, pr.n_lines, out, &rc);
     if (st == UT_OK) {
-        int x, y;
-        for (y = 0; y < rd.h; y++)
-            for (x = 0; x < rd.w; x++)
-                ut_image_set(img, x, y, &out[4 * ((size_t)y * rd.w + x)]);
+        size_t n = (size_t)rd.w * (size_t)rd.h * 4;
+        if (img->format == UT_PIXEL_RGBAF32) {
+            memcpy(img->data, out, n * sizeof(float));     /* rows are contiguous */
+        } else {
+            for (i = 0; i < n; i++)
+                img->data[i] = ut__unorm8(out[i]);
+        }
     }
     stats.render_ms = ut__now_ms() - t1;
     stats.triangles_drawn = pr.n_tris - rc.tris_degenerate;
@@ -625,7 +628,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     stats.depth_tests = rc.depth_tests;
     stats.depth_passes = rc.depth_passes;
     stats.bytes_allocated = (size_t)rd.w * rd.h * 4 * sizeof(float) +
-                            rc.sample_bytes * (size_t)(pr.o.threads) +
+                            rc.scratch_bytes +
                             pr.cap_tris * sizeof *pr.tris + pr.cap_lines * sizeof *pr.lines +
                             pr.edges.cap * (sizeof(edge_key) + 1);
 done:

@@ -1,0 +1,241 @@
+/* bench/bench_raster.c: rasterizer speed against error (issue #3 bench rows).
+ *  - the teapot at about 1k, 10k, 100k and 1M triangles (uniform --tess 4, 13, 40, 125),
+ *    256^2 and 1024^2, flat / gouraud / phong, 1 and 2 threads: ms per frame, Mtri/s, Mpix/s;
+ *  - every --ss / --filter setting on the 10k teapot at 256^2 with its RMSE against a 16 x 16
+ *    box-filtered reference;
+ *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
+ *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not).
+ * Usage: bench_raster [--csv FILE] [--reps N] [--quick] */
+#include "bench.h"
+#include "utah.h"
+#include "geom/geom.h"
+#include <math.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#ifdef UT_BENCH_OSMESA
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#endif
+
+static const char scene_fmt[] =
+    "size %d %d\ncamera from 0.4 3.6 9.6 at 0.25 1.2 0 up 0 1 0 angle 34\n"
+    "light directional -0.5 -0.7 -0.5 color 1 0.95 0.85\n"
+    "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
+    "render tess %d\nrotate x -90\ninclude scenes/teapot.bpt\n";
+
+static ut_scene *teapot(ut_context *ctx, int w, int h, int tess)
+{
+    char text[1024];
+    ut_scene *sc = NULL;
+    snprintf(text, sizeof text, scene_fmt, w, h, tess);
+    /* the include is relative to the working directory (make bench runs from the top) */
+    if (ut_scene_load_memory(ctx, "bench.utah", text, strlen(text), &sc) != UT_OK) {
+        fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
+        exit(1);
+    }
+    return sc;
+}
+
+static bench_result time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
+                                ut_image *img, ut_render_stats *st)
+{
+    double t[64];
+    int r;
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        if (ut_render(ctx, sc, &o, img, st) != UT_OK) {
+            fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        t[r] = bench_now_ms() - t0;
+    }
+    return bench_stats(t, r);
+}
+
+#ifdef UT_BENCH_OSMESA
+/* The peer: the same tessellated teapot drawn by llvmpipe with fixed-function Gouraud
+ * lighting.  Runs in a child so that LP_NUM_THREADS applies to a fresh driver; the child
+ * writes its median, min and max ms to the pipe. */
+static int peer_child(int tess, int size, int reps, int fd)
+{
+    ut_context *ctx = NULL;
+    ut_scene *sc;
+    ut__tess t;
+    ut__patch_set ps;
+    OSMesaContext om;
+    unsigned char *buf;
+    double times[64];
+    int r;
+    bench_result br;
+    if (ut_context_create(NULL, &ctx) != UT_OK)
+        return 1;
+    sc = teapot(ctx, size, size, tess);
+    {
+        /* the scene's only object is the patch set; tessellate it the way render does */
+        const ut__object *o = &((const struct ut_scene *)sc)->objects[0];
+        ps = o->patches;
+        if (ut__tess_patches(ctx, &ps, tess, &t) != UT_OK)
+            return 1;
+    }
+    om = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
+    buf = malloc((size_t)size * size * 4);
+    if (!om || !buf || !OSMesaMakeCurrent(om, buf, GL_UNSIGNED_BYTE, size, size))
+        return 1;
+    glViewport(0, 0, size, size);
+    glEnable(GL_DEPTH_TEST);
+    glEnable(GL_LIGHTING);
+    glEnable(GL_LIGHT0);
+    glShadeModel(GL_SMOOTH);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glFrustum(-0.306, 0.306, -0.306, 0.306, 1, 100);     /* 34 degrees */
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glTranslated(0, -1.2, -10);
+    glRotated(-90, 1, 0, 0);
+    {
+        GLfloat pos[4] = { 0.5f, 0.7f, 0.5f, 0 }, dif[4] = { 0.78f, 0.75f, 0.66f, 1 };
+        glLightfv(GL_LIGHT0, GL_POSITION, pos);
+        glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    }
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, t.pos);
+    glNormalPointer(GL_FLOAT, 0, t.nrm);
+    for (r = 0; r < reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glDrawArrays(GL_TRIANGLES, 0, (GLsizei)(3 * t.n_tris));
+        glFinish();
+        times[r] = bench_now_ms() - t0;
+    }
+    br = bench_stats(times, r);
+    if (write(fd, &br, sizeof br) != (ssize_t)sizeof br)
+        return 1;
+    OSMesaDestroyContext(om);
+    free(buf);
+    ut__tess_free(&t);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+    return 0;
+}
+
+static void peer_row(bench_ctx *b, int tess, int size, int threads, size_t tris)
+{
+    int fds[2], status;
+    pid_t pid;
+    bench_result br;
+    char label[96];
+    snprintf(label, sizeof label, "llvmpipe gouraud %zuk tris %d^2 %dT", tris / 1000, size, threads);
+    if (pipe(fds) != 0)
+        return;
+    pid = fork();
+    if (pid == 0) {
+        char n[8];
+        snprintf(n, sizeof n, "%d", threads);
+        setenv("LP_NUM_THREADS", n, 1);
+        close(fds[0]);
+        _exit(peer_child(tess, size, b->reps, fds[1]));
+    }
+    close(fds[1]);
+    if (pid < 0 || read(fds[0], &br, sizeof br) != (ssize_t)sizeof br) {
+        printf("%-44s skipped: the OSMesa child failed\n", label);
+    } else {
+        bench_row(b, "raster", label, br, (double)tris / 1e6, "Mtri/s", -1, "");
+    }
+    close(fds[0]);
+    if (pid > 0)
+        waitpid(pid, &status, 0);
+}
+#endif
+
+int main(int argc, char **argv)
+{
+    static const int tess[4] = { 4, 13, 40, 125 }, sizes[2] = { 256, 1024 };
+    static const ut_mode modes[3] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
+    bench_ctx b;
+    ut_context *ctx = NULL;
+    ut_context_desc cd = { { 0 }, 2, 0, 0 };
+    int i, s, m, th, k;
+    bool quick = false;
+    for (i = 1; i < argc; i++)
+        quick |= !strcmp(argv[i], "--quick");
+    bench_init(&b, argc, argv);
+    if (ut_context_create(&cd, &ctx) != UT_OK)
+        return 1;
+    bench_header("raster: teapot, ms per frame (Mtri/s; Mpix/s of shaded samples after the row)");
+    for (i = 0; i < (quick ? 2 : 4); i++)
+        for (s = 0; s < 2; s++) {
+            ut_scene *sc = teapot(ctx, sizes[s], sizes[s], tess[i]);
+            ut_image *img = NULL;
+            if (ut_image_create(ctx, sizes[s], sizes[s], UT_PIXEL_RGBA8, &img) != UT_OK)
+                return 1;
+            for (m = 0; m < 3; m++)
+                for (th = 1; th <= 2; th++) {
+                    ut_render_stats st;
+                    ut_render_opts o = { 0 };
+                    bench_result r;
+                    char label[96];
+                    o.mode = modes[m];
+                    o.threads = th;
+                    /* the 1M-triangle rows: gouraud only, to keep make bench short */
+                    if (i == 3 && modes[m] != UT_MODE_GOURAUD)
+                        continue;
+                    r = time_render(&b, ctx, sc, o, img, &st);
+                    snprintf(label, sizeof label, "%-7s %4zuk tris %4d^2 %dT", ut_mode_name(o.mode),
+                             st.triangles_in / 1000, sizes[s], th);
+                    bench_row(&b, "raster", label, r, (double)st.triangles_in / 1e6, "Mtri/s", -1,
+                              "");
+                    printf("%-44s %10s %10s %10s %12.2f Mpix/s\n", "", "", "", "",
+                           (double)st.pixels_shaded / 1e6 / (r.median / 1e3));
+                }
+#ifdef UT_BENCH_OSMESA
+            if (i == 2 || i == 3)
+                for (th = 1; th <= 2; th++) {
+                    peer_row(&b, tess[i], sizes[s], th, 2 * 32 * (size_t)tess[i] * tess[i]);
+                }
+#else
+            if (i == 2 && s == 1)
+                printf("%-44s skipped: built without OSMesa (apt-get install libosmesa6-dev)\n",
+                       "llvmpipe peer");
+#endif
+            ut_image_free(img);
+            ut_scene_free(sc);
+        }
+
+    bench_header("raster: supersampling, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 box");
+    {
+        static const ut_filter filters[3] = { UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_TENT5 };
+        static const char *const fname[3] = { "box", "tent3", "tent5" };
+        static const int ss[5] = { 1, 2, 3, 4, 8 };
+        ut_scene *sc = teapot(ctx, 256, 256, 13);
+        ut_image *ref = NULL, *img = NULL;
+        ut_render_opts o = { 0 };
+        ut_render_stats st;
+        o.mode = UT_MODE_GOURAUD;
+        o.supersample = 16;
+        if (ut_image_create(ctx, 256, 256, UT_PIXEL_RGBAF32, &ref) != UT_OK ||
+            ut_image_create(ctx, 256, 256, UT_PIXEL_RGBAF32, &img) != UT_OK ||
+            ut_render(ctx, sc, &o, ref, &st) != UT_OK)
+            return 1;
+        for (k = 0; k < 5; k++)
+            for (m = 0; m < 3; m++) {
+                ut_diff d;
+                char label[96];
+                bench_result r;
+                o.supersample = ss[k];
+                o.filter = filters[m];
+                r = time_render(&b, ctx, sc, o, img, &st);
+                if (ut_image_diff(img, ref, &d) != UT_OK)
+                    return 1;
+                snprintf(label, sizeof label, "--ss %d --filter %s", ss[k], fname[m]);
+                bench_row(&b, "supersample", label, r, 256.0 * 256 / 1e6, "Mpix/s", d.rmse_all,
+                          "rmse");
+            }
+        ut_image_free(ref);
+        ut_image_free(img);
+        ut_scene_free(sc);
+    }
+    ut_context_destroy(ctx);
+    return 0;
+}
