@@ -1,0 +1,128 @@
+/* src/io/rd_tri.c: the course's .tri polygon file (docs/formats.md, ".tri"): blocks of
+ * "Triangle fr fg fb br bg bb" (front and back colours 0..255) and three lines
+ * "x y z nx ny nz".  One mesh per file: per-face colours (c / 255, linear) and per-corner
+ * normals, stored as given.  '#' comments and blank lines may appear anywhere between lines. */
+#include "io.h"
+#include <string.h>
+
+static bool word_is(const char *a, const char *b)   /* ASCII case-insensitive equality */
+{
+    for (; *a && *b; a++, b++) {
+        char x = (*a >= 'A' && *a <= 'Z') ? (char)(*a + 32) : *a;
+        char y = (*b >= 'A' && *b <= 'Z') ? (char)(*b + 32) : *b;
+        if (x != y)
+            return false;
+    }
+    return *a == *b;
+}
+
+static void printable(char *s)
+{
+    for (; *s; s++)
+        if (*s < 32 || *s > 126)
+            *s = '?';
+}
+
+static ut_status need_eol(ut__lex *lx, const char *after)
+{
+    char tok[48];
+    if (ut__lex_eol(lx))
+        return UT_OK;
+    ut__lex_peek(lx, false, tok, sizeof tok);
+    printable(tok);
+    return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after %s, found '%s'", after, tok);
+}
+
+static ut_status colour(ut__lex *lx, ut_vec3f *c, const char *face)
+{
+    static const char *const name[3] = { "red", "green", "blue" };
+    float v[3];
+    char what[48];
+    int i;
+    for (i = 0; i < 3; i++) {
+        double d;
+        ut_status st;
+        snprintf(what, sizeof what, "the %s %s colour (0..255)", face, name[i]);
+        if ((st = ut__lex_double(lx, false, &d, what)) != UT_OK)
+            return st;
+        if (d < 0 || d > 255)
+            return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s, found %g", what, d);
+        v[i] = (float)(d / 255.0);
+    }
+    c->x = v[0];
+    c->y = v[1];
+    c->z = v[2];
+    return UT_OK;
+}
+
+/* One corner line: the first number may be preceded by blank and comment lines (so a
+ * truncated block reports "found end of file"); the other five share its line. */
+static ut_status corner(ut__lex *lx, int k, ut_vec3f *p, ut_vec3f *n)
+{
+    static const char *const name[6] = { "x", "y", "z", "nx", "ny", "nz" };
+    float v[6];
+    char what[64];
+    int i;
+    for (i = 0; i < 6; i++) {
+        ut_status st;
+        snprintf(what, sizeof what, "%s of vertex %d of the triangle", name[i], k + 1);
+        if ((st = ut__lex_float(lx, i == 0, &v[i], what)) != UT_OK)
+            return st;
+    }
+    p->x = v[0]; p->y = v[1]; p->z = v[2];
+    n->x = v[3]; n->y = v[4]; n->z = v[5];
+    snprintf(what, sizeof what, "vertex %d of the triangle (6 numbers)", k + 1);
+    return need_eol(lx, what);
+}
+
+static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
+{
+    char kw[32];
+    ut_status st;
+    while (!ut__lex_eof(lx)) {
+        ut_vec3f front, back;
+        uint32_t idx[3];
+        int k;
+        if ((st = ut__lex_word(lx, true, kw, sizeof kw, "'Triangle'")) != UT_OK)
+            return st;
+        if (!word_is(kw, "Triangle")) {
+            printable(kw);
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'Triangle', found '%s'", kw);
+        }
+        if ((st = colour(lx, &front, "front")) != UT_OK ||
+            (st = colour(lx, &back, "back")) != UT_OK ||
+            (st = need_eol(lx, "'Triangle' and its 6 colours")) != UT_OK)
+            return st;
+        /* Each block brings its own three corners; positions and normals share indices. */
+        for (k = 0; k < 3; k++) {
+            ut_vec3f p, n;
+            if ((st = corner(lx, k, &p, &n)) != UT_OK)
+                return st;
+            idx[k] = (uint32_t)mb->n_positions;
+            if ((st = ut__mb_position(mb, p)) != UT_OK || (st = ut__mb_normal(mb, n)) != UT_OK)
+                return st;
+        }
+        if ((st = ut__mb_tri(mb, idx, idx, NULL, &front, &back)) != UT_OK)
+            return st;
+    }
+    if (mb->n_tris == 0)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'Triangle', found end of file");
+    return UT_OK;
+}
+
+ut_status ut__read_tri(ut__lex *lx, ut__read_state *rs)
+{
+    ut__mesh_builder mb;
+    ut__object o;
+    ut_status st;
+    ut__mb_init(&mb, lx->ctx);
+    memset(&o, 0, sizeof o);
+    o.kind = UT__OBJ_MESH;
+    o.material = rs->material;
+    o.xf = rs->xf;
+    if ((st = read_all(lx, &mb)) == UT_OK && (st = ut__mb_finish(&mb, &o.mesh)) == UT_OK &&
+        (st = ut__scene_push(rs->sc, &o)) != UT_OK)
+        ut_mesh_free(o.mesh);
+    ut__mb_free(&mb);
+    return st;
+}

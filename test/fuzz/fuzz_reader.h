@@ -1,0 +1,94 @@
+/* test/fuzz/fuzz_reader.h: the body shared by the scene-reader fuzz targets (fuzz_tri.c ...):
+ * load the input under a name with the reader's extension, then check what the readers
+ * promise, aborting (a libFuzzer crash) when a promise is broken:
+ *  - success: every mesh index in range, every position and normal finite, every patch's
+ *    control points inside the set;
+ *  - failure: UT_ERR_PARSE or UT_ERR_RANGE, no scene, a message "NAME:LINE: expected ...". */
+#ifndef UT_FUZZ_READER_H
+#define UT_FUZZ_READER_H
+#include "utah.h"
+#include "scene/scene_impl.h"
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void fuzz_check_mesh(const ut_mesh *m)
+{
+    size_t i;
+    for (i = 0; i < m->n_positions; i++)
+        if (!isfinite(m->positions[i].x) || !isfinite(m->positions[i].y) ||
+            !isfinite(m->positions[i].z))
+            abort();
+    for (i = 0; i < m->n_normals; i++)
+        if (!isfinite(m->normals[i].x) || !isfinite(m->normals[i].y) ||
+            !isfinite(m->normals[i].z))
+            abort();
+    for (i = 0; i < 3 * m->n_tris; i++) {
+        if (m->pos_idx[i] >= m->n_positions)
+            abort();
+        if (m->nrm_idx && m->nrm_idx[i] != UT_NO_INDEX && m->nrm_idx[i] >= m->n_normals)
+            abort();
+        if (m->uv_idx && m->uv_idx[i] != UT_NO_INDEX && m->uv_idx[i] >= m->n_uvs)
+            abort();
+    }
+    if (m->front)
+        for (i = 0; i < m->n_tris; i++)
+            if (!isfinite(m->front[i].x) || !isfinite(m->back[i].x))
+                abort();
+}
+
+static void fuzz_check_scene(const ut_scene *sc)
+{
+    size_t i, j;
+    ut_scene_info inf;
+    for (i = 0; i < sc->n_objects; i++) {
+        const ut__object *o = &sc->objects[i];
+        if (o->material < -1 || (o->material >= 0 && (size_t)o->material >= sc->n_materials))
+            abort();
+        if (o->kind == UT__OBJ_MESH) {
+            if (!o->mesh || o->mesh->n_tris == 0)
+                abort();
+            fuzz_check_mesh(o->mesh);
+        } else if (o->kind == UT__OBJ_PATCHES) {
+            const ut__patch_set *ps = &o->patches;
+            for (j = 0; j < ps->n; j++)
+                if (ps->du[j] < 1 || ps->du[j] > 7 || ps->dv[j] < 1 || ps->dv[j] > 7 ||
+                    ps->first[j] + (size_t)(ps->du[j] + 1) * (size_t)(ps->dv[j] + 1) > ps->n_cp)
+                    abort();
+        }
+    }
+    ut_scene_get_info(sc, &inf);             /* walks every object's bounds */
+}
+
+static int fuzz_load(const char *name, const uint8_t *data, size_t size)
+{
+    ut_context *ctx = NULL;
+    ut_context_desc d;
+    ut_scene *sc = NULL;
+    ut_status st;
+    memset(&d, 0, sizeof d);
+    d.threads = 1;
+    if (ut_context_create(&d, &ctx) != UT_OK)
+        return 0;
+    st = ut_scene_load_memory(ctx, name, (const char *)data, size, &sc);
+    if (st == UT_OK) {
+        if (!sc)
+            abort();
+        fuzz_check_scene(sc);
+    } else {
+        const char *msg = ut_last_error(ctx);
+        size_t n = strlen(name);
+        if (sc || (st != UT_ERR_PARSE && st != UT_ERR_RANGE))
+            abort();
+        if (strncmp(msg, name, n) != 0 || msg[n] != ':' || msg[n + 1] < '1' || msg[n + 1] > '9' ||
+            !strstr(msg, ": expected "))
+            abort();
+    }
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+    return 0;
+}
+#endif
