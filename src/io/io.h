@@ -37,6 +37,11 @@ bool ut__lex_peek(ut__lex *lx, bool cross_lines, char *buf, size_t cap);
 /* A finite decimal number; NaN, Inf, overflow or trailing junk are errors naming what. */
 ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what);
 ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what);
+/* The fast path of the hot loops: read n finite numbers within float range (the first may
+ * cross lines when cross_first, the others stay on its line) and return true; on anything
+ * else restore the lexer and return false, recording nothing, so that the caller can re-read
+ * them one by one with their descriptions and get the exact error. */
+bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n);
 /* An integer in [lo, hi]. */
 ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
                        const char *what);

@@ -242,6 +242,31 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (a finite number), found %s", what, shown);
 }
 
+bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
+{
+    ut__lex save = *lx;
+    char buf[80];
+    int i;
+    for (i = 0; i < n; i++) {
+        size_t len;
+        ut__lex_skip(lx, i == 0 && cross_first);
+        if (lx->p >= lx->end || *lx->p == '\n')
+            break;
+        len = token_len(lx);
+        if (len >= sizeof buf)
+            break;
+        memcpy(buf, lx->p, len);
+        buf[len] = '\0';
+        if (!ut__parse_double(buf, &v[i]) || fabs(v[i]) > 3.0e38)
+            break;
+        lx->p += len;
+    }
+    if (i == n)
+        return true;
+    *lx = save;
+    return false;
+}
+
 ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what)
 {
     double d;

@@ -325,14 +325,24 @@ static ut_status ent_poly(nff_reader *r, bool patch)
         return st;
     for (i = 0; i < k; i++) {
         ut_vec3d p, nn;
-        snprintf(what, sizeof what, "vertex %lu of %lu after '%s'",
-                 (unsigned long)i + 1, (unsigned long)k, kw);
-        if ((st = vec3(r, &p, what)) != UT_OK)
-            return st;
+        double fast[3];
+        if (ut__lex_try_numbers(lx, true, fast, 3)) {       /* no message unless needed */
+            p = ut_v3d(fast[0], fast[1], fast[2]);
+        } else {
+            snprintf(what, sizeof what, "vertex %lu of %lu after '%s'",
+                     (unsigned long)i + 1, (unsigned long)k, kw);
+            if ((st = vec3(r, &p, what)) != UT_OK)
+                return st;
+        }
         r->pv[i] = (uint32_t)mb->n_positions;
         if ((st = ut__mb_position(mb, ut_v3f_from_d(p))) != UT_OK)
             return st;
-        if (patch) {
+        if (patch && ut__lex_try_numbers(lx, true, fast, 3)) {
+            nn = ut_v3d(fast[0], fast[1], fast[2]);
+            r->pn[i] = (uint32_t)mb->n_normals;
+            if ((st = ut__mb_normal(mb, ut_v3f_from_d(nn))) != UT_OK)
+                return st;
+        } else if (patch) {
             snprintf(what, sizeof what, "the normal of vertex %lu after 'pp'",
                      (unsigned long)i + 1);
             if ((st = vec3(r, &nn, what)) != UT_OK)

@@ -38,7 +38,18 @@ static ut_status colour(ut__lex *lx, ut_vec3f *c, const char *face)
     static const char *const name[3] = { "red", "green", "blue" };
     float v[3];
     char what[48];
+    double fast[3];
+    ut__lex save = *lx;
     int i;
+    /* fast path: no message is built unless something is wrong (then re-read slowly) */
+    if (ut__lex_try_numbers(lx, false, fast, 3) && fast[0] >= 0 && fast[0] <= 255 &&
+        fast[1] >= 0 && fast[1] <= 255 && fast[2] >= 0 && fast[2] <= 255) {
+        c->x = (float)(fast[0] / 255.0);
+        c->y = (float)(fast[1] / 255.0);
+        c->z = (float)(fast[2] / 255.0);
+        return UT_OK;
+    }
+    *lx = save;
     for (i = 0; i < 3; i++) {
         double d;
         ut_status st;
@@ -62,7 +73,15 @@ static ut_status corner(ut__lex *lx, int k, ut_vec3f *p, ut_vec3f *n)
     static const char *const name[6] = { "x", "y", "z", "nx", "ny", "nz" };
     float v[6];
     char what[64];
+    double fast[6];
+    ut__lex save = *lx;
     int i;
+    if (ut__lex_try_numbers(lx, true, fast, 6) && ut__lex_eol(lx)) {
+        p->x = (float)fast[0]; p->y = (float)fast[1]; p->z = (float)fast[2];
+        n->x = (float)fast[3]; n->y = (float)fast[4]; n->z = (float)fast[5];
+        return UT_OK;
+    }
+    *lx = save;
     for (i = 0; i < 6; i++) {
         ut_status st;
         snprintf(what, sizeof what, "%s of vertex %d of the triangle", name[i], k + 1);
