@@ -1,0 +1,287 @@
+/* src/core/image.c: images in memory and the pixel conversions between their formats.
+ * DESIGN.md "Coordinates and images": row 0 on top, colour linear in [0, 1], 8-bit values are
+ * round(clamp(c) * 255).  Exact: an 8-bit (5-, 6-bit) value survives get -> set unchanged. */
+#include "image_impl.h"
+#include <math.h>
+#include <string.h>
+
+size_t ut_image_pixel_size(ut_pixel_format fmt)
+{
+    switch (fmt) {
+    case UT_PIXEL_RGBA8: return 4;
+    case UT_PIXEL_RGB555: return 2;
+    case UT_PIXEL_RGB565: return 2;
+    case UT_PIXEL_RGBAF32: return 16;
+    case UT_PIXEL_DEPTH32F: return 4;
+    case UT_PIXEL_DEFAULT: break;
+    }
+    return 0;
+}
+
+bool ut__image_has_alpha(ut_pixel_format fmt)
+{
+    return fmt == UT_PIXEL_RGBA8 || fmt == UT_PIXEL_RGBAF32;
+}
+
+ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_format fmt,
+                          ut_image **out)
+{
+    ut_image *img;
+    size_t px, stride;
+    if (!out)
+        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_create: out is NULL") : UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx)
+        return UT_ERR_ARG;
+    if (fmt == UT_PIXEL_DEFAULT)
+        fmt = UT_PIXEL_RGBA8;
+    px = ut_image_pixel_size(fmt);
+    if (px == 0)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: fmt %d is not a pixel format",
+                        (int)fmt);
+    if (width < 1 || width > 65536)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: width %d outside 1..65536", width);
+    if (height < 1 || height > 65536)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: height %d outside 1..65536",
+                        height);
+    /* stride <= 2^16 * 16 always fits; the total may not on a 32-bit size_t. */
+    stride = (size_t)width * px;
+    if ((size_t)height > (size_t)-1 / stride)
+        return ut__fail(ctx, UT_ERR_NOMEM, "ut_image_create: %d x %d pixels of %zu bytes do "
+                        "not fit in memory", width, height, px);
+    img = ut__alloc(ctx, sizeof *img);
+    if (!img)
+        return ut__nomem(ctx, "an image");
+    img->ctx = ctx;
+    img->width = width;
+    img->height = height;
+    img->format = fmt;
+    img->stride = stride;
+    img->data = ut__calloc(ctx, (size_t)height, stride);
+    if (!img->data) {
+        ut__free(ctx, img);
+        return ut__fail(ctx, UT_ERR_NOMEM, "out of memory allocating a %d x %d image (%zu "
+                        "bytes)", width, height, (size_t)height * stride);
+    }
+    *out = img;
+    return UT_OK;
+}
+
+void ut_image_free(ut_image *img)
+{
+    if (!img)
+        return;
+    ut__free(img->ctx, img->data);
+    ut__free(img->ctx, img);
+}
+
+int ut_image_width(const ut_image *img) { return img ? img->width : 0; }
+int ut_image_height(const ut_image *img) { return img ? img->height : 0; }
+ut_pixel_format ut_image_format(const ut_image *img)
+{
+    return img ? img->format : UT_PIXEL_DEFAULT;
+}
+size_t ut_image_stride(const ut_image *img) { return img ? img->stride : 0; }
+void *ut_image_data(ut_image *img) { return img ? img->data : NULL; }
+const void *ut_image_cdata(const ut_image *img) { return img ? img->data : NULL; }
+
+/* round(clamp(c) * maxv).  The product is formed in double: a float times maxv < 2^16 is
+ * exact there, so floor(p + 0.5) is the correctly rounded value (ties round up). */
+static unsigned quantize(float c, unsigned maxv)
+{
+    if (!(c > 0.0f))                  /* also NaN */
+        return 0;
+    if (c >= 1.0f)
+        return maxv;
+    return (unsigned)((double)c * maxv + 0.5);
+}
+
+uint8_t  ut__unorm8(float c) { return (uint8_t)quantize(c, 255); }
+uint16_t ut__unorm16(float c) { return (uint16_t)quantize(c, 65535); }
+
+float ut__srgb_encode(float c)
+{
+    if (!(c > 0.0f))
+        return 0.0f;
+    if (c >= 1.0f)
+        return 1.0f;
+    if (c <= 0.0031308f)
+        return 12.92f * c;
+    return (float)(1.055 * pow((double)c, 1.0 / 2.4) - 0.055);
+}
+
+/* 5- and 6-bit fields widen to 8 bits by replicating their high bits (31 -> 255, 63 -> 255),
+ * the mapping hardware DACs use; the 8-bit value is then read as v / 255. */
+static float expand5(unsigned c) { return (float)((c << 3) | (c >> 2)) / 255.0f; }
+static float expand6(unsigned c) { return (float)((c << 2) | (c >> 4)) / 255.0f; }
+
+static void get_px(const ut_image *img, const unsigned char *p, float rgba[4])
+{
+    switch (img->format) {
+    case UT_PIXEL_RGBA8:
+        rgba[0] = p[0] / 255.0f;
+        rgba[1] = p[1] / 255.0f;
+        rgba[2] = p[2] / 255.0f;
+        rgba[3] = p[3] / 255.0f;
+        break;
+    case UT_PIXEL_RGB555:
+    case UT_PIXEL_RGB565: {
+        uint16_t v;
+        memcpy(&v, p, 2);
+        if (img->format == UT_PIXEL_RGB555) {
+            rgba[0] = expand5((v >> 10) & 31);
+            rgba[1] = expand5((v >> 5) & 31);
+        } else {
+            rgba[0] = expand5((v >> 11) & 31);
+            rgba[1] = expand6((v >> 5) & 63);
+        }
+        rgba[2] = expand5(v & 31);
+        rgba[3] = 1.0f;
+        break;
+    }
+    case UT_PIXEL_RGBAF32:
+        memcpy(rgba, p, 16);
+        break;
+    case UT_PIXEL_DEPTH32F:
+        memcpy(&rgba[0], p, 4);
+        rgba[1] = rgba[2] = rgba[0];
+        rgba[3] = 1.0f;
+        break;
+    case UT_PIXEL_DEFAULT:
+        rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
+        break;
+    }
+}
+
+/* Float formats keep values outside [0, 1] (HDR, depth) but not NaN, which stores as 0. */
+static float finite_or_zero(float c) { return c != c ? 0.0f : c; }
+
+static void set_px(const ut_image *img, unsigned char *p, const float rgba[4])
+{
+    switch (img->format) {
+    case UT_PIXEL_RGBA8:
+        p[0] = ut__unorm8(rgba[0]);
+        p[1] = ut__unorm8(rgba[1]);
+        p[2] = ut__unorm8(rgba[2]);
+        p[3] = ut__unorm8(rgba[3]);
+        break;
+    case UT_PIXEL_RGB555: {
+        uint16_t v = (uint16_t)(quantize(rgba[0], 31) << 10 | quantize(rgba[1], 31) << 5 |
+                                quantize(rgba[2], 31));
+        memcpy(p, &v, 2);
+        break;
+    }
+    case UT_PIXEL_RGB565: {
+        uint16_t v = (uint16_t)(quantize(rgba[0], 31) << 11 | quantize(rgba[1], 63) << 5 |
+                                quantize(rgba[2], 31));
+        memcpy(p, &v, 2);
+        break;
+    }
+    case UT_PIXEL_RGBAF32: {
+        float f[4];
+        int i;
+        for (i = 0; i < 4; i++)
+            f[i] = finite_or_zero(rgba[i]);
+        memcpy(p, f, 16);
+        break;
+    }
+    case UT_PIXEL_DEPTH32F: {
+        float d = finite_or_zero(rgba[0]);
+        memcpy(p, &d, 4);
+        break;
+    }
+    case UT_PIXEL_DEFAULT:
+        break;
+    }
+}
+
+void ut_image_get(const ut_image *img, int x, int y, float rgba[4])
+{
+    if (!img || x < 0 || y < 0 || x >= img->width || y >= img->height) {
+        rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
+        return;
+    }
+    get_px(img, img->data + (size_t)y * img->stride +
+                    (size_t)x * ut_image_pixel_size(img->format), rgba);
+}
+
+void ut_image_set(ut_image *img, int x, int y, const float rgba[4])
+{
+    if (!img || x < 0 || y < 0 || x >= img->width || y >= img->height)
+        return;
+    set_px(img, img->data + (size_t)y * img->stride +
+                    (size_t)x * ut_image_pixel_size(img->format), rgba);
+}
+
+void ut__image_row_rgba(const ut_image *img, int y, float *rgba)
+{
+    size_t px = ut_image_pixel_size(img->format);
+    const unsigned char *p = img->data + (size_t)y * img->stride;
+    int x;
+    if (img->format == UT_PIXEL_RGBAF32) {
+        memcpy(rgba, p, (size_t)img->width * 16);
+        return;
+    }
+    for (x = 0; x < img->width; x++)
+        get_px(img, p + (size_t)x * px, rgba + 4 * (size_t)x);
+}
+
+void ut__image_row_u8(const ut_image *img, int y, bool srgb, uint8_t *rgba)
+{
+    size_t px = ut_image_pixel_size(img->format);
+    const unsigned char *p = img->data + (size_t)y * img->stride;
+    int x, i;
+    if (img->format == UT_PIXEL_RGBA8 && !srgb) {
+        memcpy(rgba, p, (size_t)img->width * 4);
+        return;
+    }
+    for (x = 0; x < img->width; x++) {
+        float c[4];
+        get_px(img, p + (size_t)x * px, c);
+        for (i = 0; i < 3; i++)
+            rgba[4 * (size_t)x + i] = ut__unorm8(srgb ? ut__srgb_encode(c[i]) : c[i]);
+        rgba[4 * (size_t)x + 3] = ut__unorm8(c[3]);      /* alpha is never gamma-encoded */
+    }
+}
+
+void ut_image_fill(ut_image *img, const float rgba[4])
+{
+    size_t px, i, n;
+    unsigned char *p;
+    if (!img)
+        return;
+    /* Encode one pixel, then copy its bytes: every pixel gets exactly what ut_image_set gives. */
+    px = ut_image_pixel_size(img->format);
+    p = img->data;
+    set_px(img, p, rgba);
+    n = (size_t)img->width * (size_t)img->height;
+    for (i = 1; i < n; i++)
+        memcpy(p + i * px, p, px);
+}
+
+ut_status ut_image_convert(const ut_image *img, ut_pixel_format fmt, ut_image **out)
+{
+    ut_image *dst = NULL;
+    ut_status st;
+    int x, y;
+    if (!out)
+        return img ? ut__fail(img->ctx, UT_ERR_ARG, "ut_image_convert: out is NULL")
+                   : UT_ERR_ARG;
+    *out = NULL;
+    if (!img)
+        return UT_ERR_ARG;
+    if ((st = ut_image_create(img->ctx, img->width, img->height, fmt, &dst)) != UT_OK)
+        return st;
+    if (dst->format == img->format) {
+        memcpy(dst->data, img->data, (size_t)img->height * img->stride);
+    } else {
+        for (y = 0; y < img->height; y++)
+            for (x = 0; x < img->width; x++) {
+                float c[4];
+                ut_image_get(img, x, y, c);
+                ut_image_set(dst, x, y, c);
+            }
+    }
+    *out = dst;
+    return UT_OK;
+}

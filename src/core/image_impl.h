@@ -1,0 +1,37 @@
+/* src/core/image_impl.h: the layout of ut_image, shared by the rasterizer (direct pixel
+ * access), the image codecs (src/io) and diff.  Never installed.
+ * Conversions (src/core/image.c): 8-bit c = round(clamp(x) * 255), 5/6-bit likewise with 31/63,
+ * NaN stores as 0; packed fields expand by replicating their high bits. */
+#ifndef UT_SRC_IMAGE_IMPL_H
+#define UT_SRC_IMAGE_IMPL_H
+#include "utah/image.h"
+#include "core.h"
+
+struct ut_image {
+    ut_context     *ctx;
+    int             width, height;   /* 1..65536 each */
+    ut_pixel_format format;          /* never UT_PIXEL_DEFAULT */
+    size_t          stride;          /* bytes per row = width * ut_image_pixel_size(format) */
+    unsigned char  *data;            /* height * stride bytes, row 0 (the top row) first */
+};
+
+/* Largest pixel count a file reader accepts; the fuzz build lowers it so a tiny file that
+ * declares a huge image cannot exhaust memory. */
+#ifdef UT_FUZZ
+#define UT__MAX_READ_PIXELS ((uint64_t)1 << 22)
+#else
+#define UT__MAX_READ_PIXELS ((uint64_t)65536 * 65536)
+#endif
+
+/* round(clamp(c) * 255) (NaN -> 0), and the same with 65535, 31 and 63. */
+uint8_t  ut__unorm8(float c);
+uint16_t ut__unorm16(float c);
+/* The sRGB transfer curve (IEC 61966-2-1) of clamp(c): linear -> encoded, in [0, 1]. */
+float    ut__srgb_encode(float c);
+/* Row y of img as width * 4 linear floats (R, G, B, A), as ut_image_get gives them. */
+void     ut__image_row_rgba(const ut_image *img, int y, float *rgba);
+/* Row y of img as width * 4 bytes R, G, B, A of ut__unorm8 (of the sRGB encoding if srgb). */
+void     ut__image_row_u8(const ut_image *img, int y, bool srgb, uint8_t *rgba);
+/* True for the formats that carry alpha (RGBA8, RGBAF32). */
+bool     ut__image_has_alpha(ut_pixel_format fmt);
+#endif

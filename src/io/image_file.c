@@ -1,0 +1,189 @@
+/* src/io/image_file.c: the public image file calls: pick the codec by format or extension,
+ * check the feature before any file is created, write through an atomic output file (temp +
+ * rename, src/io/out.c), and read by extension (a file that is not what its extension says is
+ * a UT_ERR_PARSE naming it). */
+#define _POSIX_C_SOURCE 200809L
+#include "io.h"
+#include "../core/image_impl.h"
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const char *const expected_out = "(expected .png .exr .ppm .rgbx)";
+
+ut_file_format ut_file_format_from_path(const char *path)
+{
+    if (!path)
+        return UT_FILE_DEFAULT;
+    if (ut__has_ext(path, "png")) return UT_FILE_PNG;
+    if (ut__has_ext(path, "exr")) return UT_FILE_EXR;
+    if (ut__has_ext(path, "ppm")) return UT_FILE_PPM;
+    if (ut__has_ext(path, "rgbx")) return UT_FILE_RGBX;
+    return UT_FILE_DEFAULT;
+}
+
+/* The extension of path for messages ("" if none). */
+static const char *extension(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    return (!dot || (slash && dot < slash)) ? "" : dot;
+}
+
+static ut_status missing_feature(ut_context *ctx, const char *path, ut_feature f,
+                                 const char *what)
+{
+    const char *pkg = ut_feature_package(f);
+    return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s: %s needs %s: install %s (apt-get install %s) "
+                    "and rebuild", path, what, f == UT_FEATURE_PNG ? "libpng" : "OpenEXR", pkg,
+                    pkg);
+}
+
+ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_opts *opts)
+{
+    ut_write_opts o;
+    ut_context *ctx;
+    ut__outfile of;
+    ut_status st;
+    void (*log_fn)(void *, const char *);
+    if (!img)
+        return UT_ERR_ARG;
+    ctx = img->ctx;
+    if (!path || !path[0])
+        return ut__fail(ctx, UT_ERR_ARG, "ut_image_write: path is NULL or empty");
+    memset(&o, 0, sizeof o);
+    if (opts)
+        o = *opts;
+    if (o.format == UT_FILE_DEFAULT) {
+        o.format = ut_file_format_from_path(path);
+        if (o.format == UT_FILE_DEFAULT) {
+            const char *ext = extension(path);
+            if (!ext[0])
+                return ut__fail(ctx, UT_ERR_ARG, "%s: no output extension %s", path,
+                                expected_out);
+            return ut__fail(ctx, UT_ERR_ARG, "%s: unknown output extension '%s' %s", path, ext,
+                            expected_out);
+        }
+    } else if (o.format < UT_FILE_PNG || o.format > UT_FILE_RGBX) {
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: format is %d, not a ut_file_format", path,
+                        (int)o.format);
+    }
+    if (o.format == UT_FILE_PNG) {
+        if (!ut_feature_available(UT_FEATURE_PNG))
+            return missing_feature(ctx, path, UT_FEATURE_PNG, "PNG output");
+        if (o.png_bits != 0 && o.png_bits != 8 && o.png_bits != 16)
+            return ut__fail(ctx, UT_ERR_RANGE, "%s: png_bits is %d, expected 8 or 16", path,
+                            o.png_bits);
+    }
+    if (o.format == UT_FILE_EXR && !ut_feature_available(UT_FEATURE_EXR))
+        return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR output");
+
+    if ((st = ut__out_open(ctx, path, &of)) != UT_OK)
+        return st;
+    /* The codecs record messages without the path; the log hook should see only the final
+     * "PATH: ..." message, so it is held back while they run (one thread per context). */
+    log_fn = ctx->log_fn;
+    ctx->log_fn = NULL;
+    switch (o.format) {
+    case UT_FILE_PNG: st = ut__write_png(img, of.fp, &o); break;
+    case UT_FILE_EXR: st = ut__write_exr(img, of.tmp, &o); break;
+    case UT_FILE_PPM: st = ut__write_ppm(img, of.fp, &o); break;
+    default: st = ut__write_rgbx(img, of.fp, &o); break;
+    }
+    ctx->log_fn = log_fn;
+    if (st != UT_OK) {
+        char msg[UT__ERR_CAP];
+        snprintf(msg, sizeof msg, "%s", ctx->err);
+        ut__out_abort(&of);
+        return ut__fail(ctx, st, "%s: %s", path, msg);
+    }
+    return ut__out_commit(&of);
+}
+
+ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
+{
+    char *data = NULL;
+    size_t n = 0;
+    ut_status st;
+    ut_file_format f;
+    if (!out)
+        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_read: out is NULL") : UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx)
+        return UT_ERR_ARG;
+    if (!path || !path[0])
+        return ut__fail(ctx, UT_ERR_ARG, "ut_image_read: path is NULL or empty");
+    f = ut_file_format_from_path(path);
+    switch (f) {
+    case UT_FILE_PNG:
+        if (!ut_feature_available(UT_FEATURE_PNG))
+            return missing_feature(ctx, path, UT_FEATURE_PNG, "PNG input");
+        break;
+    case UT_FILE_EXR:
+        if (!ut_feature_available(UT_FEATURE_EXR))
+            return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR input");
+        return ut__read_exr(ctx, path, out);
+    case UT_FILE_PPM:
+        break;
+    case UT_FILE_RGBX:
+        return ut__fail(ctx, UT_ERR_ARG, "%s: raw RGBx files have no header: read them with "
+                        "ut_image_read_rgbx and the size", path);
+    default:
+        return ut__fail(ctx, UT_ERR_ARG, "%s: unknown image extension '%s' (expected .png .exr "
+                        ".ppm)", path, extension(path));
+    }
+    if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
+        return st;
+    if (f == UT_FILE_PNG)
+        st = ut__read_png(ctx, path, (const unsigned char *)data, n, out);
+    else
+        st = ut__read_ppm(ctx, path, (const unsigned char *)data, n, out);
+    ut__free(ctx, data);
+    return st;
+}
+
+ut_status ut_image_read_rgbx(ut_context *ctx, const char *path, int width, int height,
+                             ut_image **out)
+{
+    struct stat sb;
+    char *data = NULL;
+    size_t n = 0, want, i;
+    ut_image *img = NULL;
+    ut_status st;
+    if (!out)
+        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_read_rgbx: out is NULL") : UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx)
+        return UT_ERR_ARG;
+    if (!path || !path[0])
+        return ut__fail(ctx, UT_ERR_ARG, "ut_image_read_rgbx: path is NULL or empty");
+    if (width < 1 || width > 65536 || height < 1 || height > 65536)
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: size %d x %d outside 1..65536", path, width,
+                        height);
+    if ((uint64_t)width * (uint64_t)height * 4 > (size_t)-1)
+        return ut__fail(ctx, UT_ERR_NOMEM, "%s: %d x %d does not fit in memory", path, width,
+                        height);
+    want = (size_t)width * (size_t)height * 4;
+    /* Check the size before reading a wrong file whole. */
+    if (stat(path, &sb) == 0 && S_ISREG(sb.st_mode) && (uint64_t)sb.st_size != want)
+        return ut__fail(ctx, UT_ERR_PARSE, "%s: expected %zu bytes of raw RGBx data (%d x %d x "
+                        "4), found %lld", path, want, width, height, (long long)sb.st_size);
+    if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
+        return st;
+    if (n != want) {
+        ut__free(ctx, data);
+        return ut__fail(ctx, UT_ERR_PARSE, "%s: expected %zu bytes of raw RGBx data (%d x %d x "
+                        "4), found %zu", path, want, width, height, n);
+    }
+    if ((st = ut_image_create(ctx, width, height, UT_PIXEL_RGBA8, &img)) != UT_OK) {
+        ut__free(ctx, data);
+        return st;
+    }
+    /* The x byte is padding, not alpha: the image is opaque. */
+    memcpy(img->data, data, want);
+    for (i = 3; i < want; i += 4)
+        img->data[i] = 255;
+    ut__free(ctx, data);
+    *out = img;
+    return UT_OK;
+}

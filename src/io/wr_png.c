@@ -1,0 +1,164 @@
+/* src/io/wr_png.c: PNG output through libpng: RGB or RGBA, 8 or 16 bits per channel, values
+ * round(clamp(c) * (2^bits - 1)) of linear colour (untagged), or of its sRGB encoding (with an
+ * sRGB chunk) when opts->srgb.  libpng's errors and warnings never reach stderr: they are
+ * recorded on the image's context; its memory comes from the context's allocator. */
+#include "io.h"
+#include "../core/image_impl.h"
+#include <errno.h>
+#include <string.h>
+
+#ifndef UT_HAVE_PNG
+ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
+{
+    (void)fp;
+    (void)o;
+    return ut__fail(img->ctx, UT_ERR_UNSUPPORTED, "PNG output needs libpng: install %s "
+                    "(apt-get install %s) and rebuild", ut_feature_package(UT_FEATURE_PNG),
+                    ut_feature_package(UT_FEATURE_PNG));
+}
+#else
+#include <png.h>
+
+typedef struct png_out {
+    ut_context *ctx;
+    FILE       *fp;
+    int         write_errno;       /* != 0: the failure was fwrite's */
+    bool        nomem;
+    char        msg[256];
+    unsigned char *row;            /* one row of PNG samples */
+    float      *frow;              /* one row of linear RGBA floats */
+} png_out;
+
+static void on_error(png_structp png, png_const_charp msg)
+{
+    png_out *po = png_get_error_ptr(png);
+    snprintf(po->msg, sizeof po->msg, "%s", msg);
+    png_longjmp(png, 1);
+}
+
+static void on_warning(png_structp png, png_const_charp msg)
+{
+    (void)png;                     /* nothing we write should warn; never print */
+    (void)msg;
+}
+
+static png_voidp on_malloc(png_structp png, png_alloc_size_t n)
+{
+    png_out *po = png_get_mem_ptr(png);
+    void *p = ut__alloc(po->ctx, n);
+    if (!p)
+        po->nomem = true;
+    return p;
+}
+
+static void on_free(png_structp png, png_voidp p)
+{
+    png_out *po = png_get_mem_ptr(png);
+    ut__free(po->ctx, p);
+}
+
+static void on_write(png_structp png, png_bytep data, size_t n)
+{
+    png_out *po = png_get_io_ptr(png);
+    if (fwrite(data, 1, n, po->fp) != n) {
+        po->write_errno = errno ? errno : EIO;
+        png_error(png, "write failed");
+    }
+}
+
+static void on_flush(png_structp png)
+{
+    (void)png;                     /* ut__out_commit flushes and checks */
+}
+
+/* Row y as PNG samples: 8-bit R,G,B[,A] or 16-bit big-endian. */
+static void pack_row(const ut_image *img, int y, const ut_write_opts *o, int bits, int chans,
+                     float *frow, unsigned char *out)
+{
+    int x, i;
+    if (bits == 8) {
+        ut__image_row_u8(img, y, o->srgb, out);
+        if (chans == 3)
+            for (x = 1; x < img->width; x++)
+                memmove(out + 3 * (size_t)x, out + 4 * (size_t)x, 3);
+        return;
+    }
+    ut__image_row_rgba(img, y, frow);
+    for (x = 0; x < img->width; x++)
+        for (i = 0; i < chans; i++) {
+            float c = frow[4 * (size_t)x + i];
+            uint16_t v = ut__unorm16(o->srgb && i < 3 ? ut__srgb_encode(c) : c);
+            unsigned char *q = out + ((size_t)x * chans + i) * 2;
+            q[0] = (unsigned char)(v >> 8);
+            q[1] = (unsigned char)(v & 255);
+        }
+}
+
+/* The libpng calls, with setjmp here and all state in po (the caller's frame), so no
+ * automatic object of this function is used after a longjmp (C99 7.13.2.1).  Returns false
+ * after a libpng error. */
+static bool encode(png_out *po, png_structp png, png_infop info, const ut_image *img,
+                   const ut_write_opts *o, int bits, int chans)
+{
+    int y;
+    if (setjmp(png_jmpbuf(png)))
+        return false;
+    png_set_write_fn(png, po, on_write, on_flush);
+    png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, bits,
+                 chans == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (o->srgb)
+        png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_write_info(png, info);
+    for (y = 0; y < img->height; y++) {
+        pack_row(img, y, o, bits, chans, po->frow, po->row);
+        png_write_row(png, po->row);
+    }
+    png_write_end(png, info);
+    return true;
+}
+
+ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
+{
+    ut_context *ctx = img->ctx;
+    png_out po;
+    png_structp png;
+    png_infop info;
+    ut_status st = UT_OK;
+    int bits = o->png_bits ? o->png_bits : 8;
+    int chans = o->png_alpha ? 4 : 3;
+    if (bits != 8 && bits != 16)
+        return ut__fail(ctx, UT_ERR_RANGE, "png_bits is %d, expected 8 or 16", o->png_bits);
+    memset(&po, 0, sizeof po);
+    po.ctx = ctx;
+    po.fp = fp;
+    po.row = ut__alloc(ctx, (size_t)img->width * 8);
+    po.frow = ut__alloc(ctx, (size_t)img->width * 16);
+    if (!po.row || !po.frow) {
+        ut__free(ctx, po.row);
+        ut__free(ctx, po.frow);
+        return ut__nomem(ctx, "a PNG row");
+    }
+    png = png_create_write_struct_2(PNG_LIBPNG_VER_STRING, &po, on_error, on_warning, &po,
+                                    on_malloc, on_free);
+    info = png ? png_create_info_struct(png) : NULL;
+    if (!info) {
+        png_destroy_write_struct(png ? &png : NULL, NULL);
+        ut__free(ctx, po.row);
+        ut__free(ctx, po.frow);
+        return ut__nomem(ctx, "the PNG writer");
+    }
+    if (!encode(&po, png, info, img, o, bits, chans)) {
+        if (po.write_errno)
+            st = ut__fail(ctx, UT_ERR_IO, "cannot write: %s", strerror(po.write_errno));
+        else if (po.nomem)
+            st = ut__nomem(ctx, "PNG compression");
+        else
+            st = ut__fail(ctx, UT_ERR_IO, "PNG: %s", po.msg);
+    }
+    png_destroy_write_struct(&png, &info);
+    ut__free(ctx, po.row);
+    ut__free(ctx, po.frow);
+    return st;
+}
+#endif
