@@ -83,7 +83,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench install fuzz clean features
+.PHONY: all demo check test bench install fuzz clean features contact-sheet
 all: $(LIB) $(CLI)
 
 ifeq ($(V),1)
@@ -115,6 +115,13 @@ demo: $(CLI)
 	@mkdir -p out
 	$(CLI) render $(DEMO_SCENE) -o $(DEMO_OUT) --progress
 	@echo "demo: wrote $(DEMO_OUT)$(if $(filter png,$(FEATURES)),, (PPM: libpng not built in; apt-get install libpng-dev for PNG))"
+
+# The README's contact sheet: every sample scene in every raster mode.
+CONTACT_SCENES := scenes/demo.utah scenes/cube.utah $(wildcard scenes/spot.utah)
+$(BUILD)/contact_sheet: examples/contact_sheet.c $(LIB)
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude $< $(LIB) -o $@ $(LDLIBS)
+contact-sheet: $(BUILD)/contact_sheet
+	$(BUILD)/contact_sheet docs/contact-sheet.$(if $(filter png,$(FEATURES)),png,ppm) 200 150 $(CONTACT_SCENES)
 
 # ---- tests ------------------------------------------------------------------------------
 HAVE_CMOCKA := $(call have,cmocka)
@@ -179,11 +186,17 @@ install: $(LIB) $(CLI)
 FUZZ_SRC := $(sort $(wildcard test/fuzz/fuzz_*.c))
 FUZZ_BUILD := build/fuzz
 FUZZ_CC  ?= clang
+# PNG (and EXR) readers are fuzzed through the real libraries when they are built in.
+FUZZ_FEAT_CFLAGS := $(if $(filter png,$(FEATURES)),-DUT_HAVE_PNG $(shell $(PKG_CONFIG) --cflags libpng)) \
+                    $(if $(filter exr,$(FEATURES)),-DUT_HAVE_EXR $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags-only-I OpenEXR)))
+FUZZ_FEAT_LIBS   := $(if $(filter png,$(FEATURES)),$(shell $(PKG_CONFIG) --libs libpng)) \
+                    $(if $(filter exr,$(FEATURES)),$(EXR_LIBS))
 fuzz:
 	@mkdir -p $(FUZZ_BUILD)
 	@set -e; for f in $(FUZZ_SRC); do n=$$(basename $$f .c); \
 	  $(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude -Isrc \
-	    -DUT_FUZZ $$f $(LIB_SRC) -o $(FUZZ_BUILD)/$$n -lpthread -lm; \
+	    -DUT_FUZZ $(FUZZ_FEAT_CFLAGS) $$f $(LIB_SRC) -o $(FUZZ_BUILD)/$$n $(FUZZ_FEAT_LIBS) \
+	    -lpthread -lm; \
 	  mkdir -p $(FUZZ_BUILD)/corpus-$$n; \
 	  echo "fuzz: $$n for $(FUZZ_SECONDS) s"; \
 	  $(FUZZ_BUILD)/$$n -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \

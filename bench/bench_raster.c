@@ -23,7 +23,7 @@ static const char scene_fmt[] =
     "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
     "render tess %d\nrotate x -90\ninclude scenes/teapot.bpt\n";
 
-static ut_scene *teapot(ut_context *ctx, int w, int h, int tess)
+static ut_scene *teapot_patches(ut_context *ctx, int w, int h, int tess)
 {
     char text[1024];
     ut_scene *sc = NULL;
@@ -33,6 +33,40 @@ static ut_scene *teapot(ut_context *ctx, int w, int h, int tess)
         fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
         exit(1);
     }
+    return sc;
+}
+
+/* The teapot tessellated once into a triangle mesh with normals, so that a frame measures
+ * what llvmpipe's frame does: transform, light, clip, rasterize (not patch evaluation). */
+static ut_scene *teapot(ut_context *ctx, int w, int h, int tess)
+{
+    ut_scene *sc = teapot_patches(ctx, w, h, tess);
+    ut__object *o = &sc->objects[0];
+    ut__tess t;
+    ut_mesh_desc md;
+    ut_mesh *mesh = NULL;
+    uint32_t *idx;
+    size_t i;
+    if (ut__tess_patches(ctx, &o->patches, tess, &t) != UT_OK)
+        exit(1);
+    idx = malloc(3 * t.n_tris * sizeof *idx);
+    if (!idx)
+        exit(1);
+    for (i = 0; i < 3 * t.n_tris; i++)
+        idx[i] = (uint32_t)i;
+    memset(&md, 0, sizeof md);
+    md.n_positions = md.n_normals = 3 * t.n_tris;
+    md.positions = t.pos;
+    md.normals = t.nrm;
+    md.n_tris = t.n_tris;
+    md.pos_idx = md.nrm_idx = idx;
+    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
+        exit(1);
+    ut__object_release(ctx, o);     /* replace the patch set by the mesh, same transform */
+    o->kind = UT__OBJ_MESH;
+    o->mesh = mesh;
+    free(idx);
+    ut__tess_free(&t);
     return sc;
 }
 
@@ -52,6 +86,44 @@ static bench_result time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_
     return bench_stats(t, r);
 }
 
+/* A unit sphere as a latitude/longitude mesh of 2 * seg * (seg / 2) triangles, seen by the
+ * teapot's camera (scaled and moved to where the teapot sits). */
+static ut_scene *sphere_scene(ut_context *ctx, int w, int h, int seg)
+{
+    ut_scene *sc = teapot_patches(ctx, w, h, 4);
+    ut__object *o = &sc->objects[0];
+    ut__tess t;
+    ut_mesh_desc md;
+    ut_mesh *mesh = NULL;
+    uint32_t *idx;
+    size_t i;
+    if (ut__tess_sphere(ctx, ut_v3d(0, 0, 0), 1, seg, &t) != UT_OK)
+        exit(1);
+    idx = malloc(3 * t.n_tris * sizeof *idx);
+    if (!idx)
+        exit(1);
+    for (i = 0; i < 3 * t.n_tris; i++)
+        idx[i] = (uint32_t)i;
+    memset(&md, 0, sizeof md);
+    md.n_positions = md.n_normals = 3 * t.n_tris;
+    md.positions = t.pos;
+    md.normals = t.nrm;
+    md.n_tris = t.n_tris;
+    md.pos_idx = md.nrm_idx = idx;
+    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
+        exit(1);
+    ut__object_release(ctx, o);
+    o->kind = UT__OBJ_MESH;
+    o->mesh = mesh;
+    {
+        ut_mat4d s = ut_m4d_scale(2, 2, 2), tr = ut_m4d_translate(0.25, 1.2, 0);
+        o->xf = ut_m4d_mul(&tr, &s);
+    }
+    free(idx);
+    ut__tess_free(&t);
+    return sc;
+}
+
 #ifdef UT_BENCH_OSMESA
 /* The peer: the same tessellated teapot drawn by llvmpipe with fixed-function Gouraud
  * lighting.  Runs in a child so that LP_NUM_THREADS applies to a fresh driver; the child
@@ -69,14 +141,10 @@ static int peer_child(int tess, int size, int reps, int fd)
     bench_result br;
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
-    sc = teapot(ctx, size, size, tess);
-    {
-        /* the scene's only object is the patch set; tessellate it the way render does */
-        const ut__object *o = &((const struct ut_scene *)sc)->objects[0];
-        ps = o->patches;
-        if (ut__tess_patches(ctx, &ps, tess, &t) != UT_OK)
-            return 1;
-    }
+    sc = teapot_patches(ctx, size, size, tess);
+    ps = sc->objects[0].patches;
+    if (ut__tess_patches(ctx, &ps, tess, &t) != UT_OK)
+        return 1;
     om = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
     buf = malloc((size_t)size * size * 4);
     if (!om || !buf || !OSMesaMakeCurrent(om, buf, GL_UNSIGNED_BYTE, size, size))
@@ -202,6 +270,32 @@ int main(int argc, char **argv)
             ut_image_free(img);
             ut_scene_free(sc);
         }
+
+    bench_header("raster: sphere, gouraud, 1024^2");
+    {
+        static const int segs[3] = { 32, 100, 316 };     /* about 1k, 10k, 100k triangles */
+        for (i = 0; i < (quick ? 2 : 3); i++) {
+            ut_scene *sc = sphere_scene(ctx, 1024, 1024, segs[i]);
+            ut_image *img = NULL;
+            if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+                return 1;
+            for (th = 1; th <= 2; th++) {
+                ut_render_stats st;
+                ut_render_opts o = { 0 };
+                bench_result r;
+                char label[96];
+                o.mode = UT_MODE_GOURAUD;
+                o.threads = th;
+                r = time_render(&b, ctx, sc, o, img, &st);
+                snprintf(label, sizeof label, "sphere  %4zuk tris 1024^2 %dT",
+                         st.triangles_in / 1000, th);
+                bench_row(&b, "raster", label, r, (double)st.triangles_in / 1e6, "Mtri/s", -1,
+                          "");
+            }
+            ut_image_free(img);
+            ut_scene_free(sc);
+        }
+    }
 
     bench_header("raster: supersampling, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 box");
     {

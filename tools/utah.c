@@ -29,6 +29,7 @@ static const char usage_text[] =
     "  -W N -H N            size (default: the scene's, else 256 x 256)\n"
     "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray\n"
     "  --visibility V       zbuffer | painter | bsp\n"
+    "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits\n"
     "  --view object|camera which of the scene's two views\n"
     "  --path float|fixed|ref   number path\n"
     "  --subpixel-bits N    fixed path snapping (4..8)\n"
@@ -141,6 +142,8 @@ static int parse_args(cli *c, int argc, char **argv)
         } else if (!strcmp(a, "--zbits")) {
             ok = parse_int(v, 16, 32, &c->o.zbits) &&
                  (c->o.zbits == 16 || c->o.zbits == 24 || c->o.zbits == 32);
+        } else if (!strcmp(a, "--bsp-heuristic")) {
+            ok = parse_int(v, 0, 1, &c->o.bsp_heuristic);
         } else if (!strcmp(a, "--tess")) {
             ok = parse_int(v, 1, 1024, &c->o.tess);
         } else if (!strcmp(a, "--tol")) {
@@ -338,8 +341,24 @@ static int cmd_info(ut_context *ctx, cli *c)
     return 0;
 }
 
+/* "\rutah: rendering  45%" on stderr, at most once per percent. */
+typedef struct progress_state { int last; } progress_state;
+static void show_progress(void *user, double f)
+{
+    progress_state *p = user;
+    int pc = (int)(f * 100);
+    if (pc == p->last)
+        return;
+    p->last = pc;
+    fprintf(stderr, "\rutah: rendering %3d%%", pc);
+    if (pc >= 100)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
 static int cmd_render(ut_context *ctx, cli *c)
 {
+    progress_state ps = { -1 };
     ut_scene *sc = NULL;
     ut_image *img = NULL;
     ut_render_opts o;
@@ -376,6 +395,10 @@ static int cmd_render(ut_context *ctx, cli *c)
                 t_parse, o.width, o.height, ut_mode_name(o.mode));
     if ((st = ut_image_create(ctx, o.width, o.height, UT_PIXEL_RGBAF32, &img)) != UT_OK)
         goto out;
+    if (verbose) {
+        o.progress = show_progress;
+        o.progress_user = &ps;
+    }
     if ((st = ut_render(ctx, sc, &o, img, &rs)) != UT_OK)
         goto out;
     t_write = now_ms();
@@ -394,7 +417,8 @@ static int cmd_render(ut_context *ctx, cli *c)
                "\"triangles_in\":%lu,\"triangles_clipped_away\":%lu,\"triangles_split\":%lu,"
                "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"lines_drawn\":%lu,"
                "\"pixels_shaded\":%lu,"
-               "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,",
+               "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,"
+               "\"order_splits\":%lu,\"bsp_nodes\":%lu,",
                c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
                ut_visibility_name(o.visibility), ut_path_name(o.path), rs.engine, o.threads,
                t_parse, rs.setup_ms, rs.render_ms, t_write, (unsigned long)rs.triangles_in,
@@ -402,7 +426,8 @@ static int cmd_render(ut_context *ctx, cli *c)
                (unsigned long)rs.triangles_culled, (unsigned long)rs.triangles_drawn,
                (unsigned long)rs.lines_drawn, (unsigned long)rs.pixels_shaded,
                (unsigned long)rs.depth_tests,
-               (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated);
+               (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated,
+               (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);
         json_plan(&rs.plan);
         printf("}\n");
     }

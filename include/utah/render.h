@@ -57,6 +57,12 @@ typedef struct ut_render_opts {
                                         linear plane equations, c = Ax + By + C, as Gouraud) */
     bool          depth_cue;       /* hidden/wire: line intensity falls off with depth */
     float         line_offset;     /* hidden: slope factor of the faces' depth offset; 0 -> 1 */
+    int           bsp_heuristic;   /* bsp root choice: 0 the lowest-numbered polygon, 1 the
+                                      fewest splits among 8 sampled candidates */
+    /* Progress: called on the thread that called ut_render, with the fraction done in
+     * [0, 1], a few hundred times at most per render.  NULL: none. */
+    void        (*progress)(void *user, double fraction);
+    void         *progress_user;
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
@@ -110,6 +116,8 @@ typedef struct ut_render_stats {
     size_t lines_drawn;           /* wire/hidden: unique edges that survived clipping */
     size_t pixels_shaded, depth_tests, depth_passes;
     size_t bytes_allocated;       /* peak transient memory of the render */
+    size_t order_splits;          /* painter/bsp: polygons split to resolve visibility */
+    size_t bsp_nodes;             /* bsp: nodes of the tree */
     ut_render_plan plan;
     const char *engine;           /* "cpu" or the OpenCL device that actually ran */
 } ut_render_stats;

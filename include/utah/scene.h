@@ -4,6 +4,7 @@
 #ifndef UTAH_SCENE_H
 #define UTAH_SCENE_H
 #include "core.h"
+#include "image.h"
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -86,6 +87,49 @@ ut_status ut_scene_set_camera(ut_scene *sc, const ut_camera *cam);
 void      ut_scene_set_background(ut_scene *sc, ut_vec3f rgb);
 /* The scene's own image size (0, 0: none). */
 void      ut_scene_set_size(ut_scene *sc, int width, int height);
+
+/* ---- textures (docs/rendering.md, "Textures") ----
+ * Texture coordinates (u, v) have v up, as .obj "vt": (0, 0) is the bottom-left corner of the
+ * image and (1, 1) the top-right.  In texel space s = u W, t = (1 - v) H (t runs down the
+ * image rows), texel (i, j) -- column i, row j from the top -- covers [i, i+1) x [j, j+1), so
+ * its centre is at u = (i + 0.5) / W, v = 1 - (j + 0.5) / H. */
+typedef enum ut_tex_filter {
+    UT_TEX_FILTER_DEFAULT = 0,   /* trilinear */
+    UT_TEX_NEAREST,              /* the texel containing (s, t) */
+    UT_TEX_BILINEAR,             /* the 4 nearest texel centres, level 0 only */
+    UT_TEX_TRILINEAR,            /* bilinear in the two mip levels around the footprint's
+                                    lambda = log2(max |d(s,t)/d(x,y)|), blended linearly */
+    UT_TEX_AREA                  /* the exact mean of the texels under the footprint's
+                                    bounding box, fractional texels weighted by their overlap
+                                    (summed-area table) */
+} ut_tex_filter;
+typedef enum ut_tex_wrap {
+    UT_TEX_WRAP_DEFAULT = 0,     /* repeat */
+    UT_TEX_REPEAT,               /* the image tiles the plane */
+    UT_TEX_CLAMP                 /* the edge texels extend outwards (clamp to edge) */
+} ut_tex_wrap;
+typedef struct ut_texture_opts { /* every field: 0 = the documented default */
+    ut_tex_filter filter;
+    ut_tex_wrap   wrap;
+    bool          srgb;          /* decode the image's values with the sRGB curve (default:
+                                    they are linear, as utah's 8-bit outputs are) */
+} ut_texture_opts;
+
+/* Add a texture made from img's pixels (copied and converted to linear RGBA floats; the image
+ * may be freed afterwards).  o may be NULL (all defaults).  *index_out (may be NULL) receives
+ * its index, 0, 1, ... in order of addition.  Only what the filter needs is built: the mip
+ * pyramid for trilinear (4/3 of the level-0 floats), the summed-area table for area (32 bytes
+ * a texel, in double).  An unknown filter or wrap gives UT_ERR_RANGE naming the field;
+ * UT_ERR_NOMEM leaves the scene unchanged.  Textures are immutable once added. */
+ut_status ut_scene_add_texture(ut_scene *sc, const ut_image *img, const ut_texture_opts *o,
+                               int *index_out);
+/* Attach texture (an index from ut_scene_add_texture, or -1 for none) to material (an index
+ * from ut_scene_add_material).  A textured material's colour C is the texture's colour at
+ * the surface point wherever the triangle has texture coordinates (a mesh's uvs, or a .utah
+ * "map"); elsewhere it is the material's color.  Out-of-range indices give UT_ERR_RANGE. */
+ut_status ut_scene_set_material_texture(ut_scene *sc, int material, int texture);
+/* The texture attached to material i, or -1 (none, or i out of range). */
+int       ut_scene_material_texture(const ut_scene *sc, size_t i);
 
 typedef enum ut_view { UT_VIEW_DEFAULT = 0, UT_VIEW_OBJECT, UT_VIEW_CAMERA } ut_view;
 /* The camera for a view.  UT_VIEW_CAMERA: the scene's camera (UT_ERR_ARG if it has none).

@@ -47,6 +47,11 @@ ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t e
  * when threads <= 1 or n <= 1.  Allocation hooks are never called from workers. */
 typedef void (*ut__task_fn)(void *user, size_t i, int worker);
 ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn fn, void *user);
+/* The same, calling progress(progress_user, done, n) on the CALLING thread after each item
+ * it finishes (done counts the items finished by all threads so far). */
+typedef void (*ut__progress_fn)(void *user, size_t done, size_t n);
+ut_status ut__parallel_for_progress(ut_context *ctx, int threads, size_t n, ut__task_fn fn,
+                                    void *user, ut__progress_fn progress, void *progress_user);
 void      ut__pool_destroy(ut_context *ctx);
 
 /* Monotonic wall-clock milliseconds. */

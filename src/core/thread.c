@@ -22,7 +22,8 @@ struct ut__pool {
 
 /* Take items of job `gen` until none is left; a worker that comes late never takes items of
  * a later job (its index may exceed that job's thread count). */
-static void run_items(ut__pool *pl, int worker, unsigned long gen)
+static void run_items(ut__pool *pl, int worker, unsigned long gen, ut__progress_fn progress,
+                      void *progress_user)
 {
     for (;;) {
         size_t i;
@@ -37,7 +38,10 @@ static void run_items(ut__pool *pl, int worker, unsigned long gen)
         pthread_mutex_lock(&pl->mu);
         if (++pl->finished == pl->n)
             pthread_cond_broadcast(&pl->done);
+        i = pl->finished;
         pthread_mutex_unlock(&pl->mu);
+        if (progress)
+            progress(progress_user, i, pl->n);
     }
 }
 
@@ -63,7 +67,7 @@ static void *worker_main(void *arg)
             continue;
         }
         pthread_mutex_unlock(&pl->mu);
-        run_items(pl, my_index + 1, seen);
+        run_items(pl, my_index + 1, seen, NULL, NULL);
     }
 }
 
@@ -121,14 +125,23 @@ void ut__pool_destroy(ut_context *ctx)
 
 ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn fn, void *user)
 {
+    return ut__parallel_for_progress(ctx, threads, n, fn, user, NULL, NULL);
+}
+
+ut_status ut__parallel_for_progress(ut_context *ctx, int threads, size_t n, ut__task_fn fn,
+                                    void *user, ut__progress_fn progress, void *progress_user)
+{
     ut__pool *pl;
     size_t i;
     unsigned long gen;
     if (threads <= 0)
         threads = ctx->threads;
     if (threads <= 1 || n <= 1) {
-        for (i = 0; i < n; i++)
+        for (i = 0; i < n; i++) {
             fn(user, i, 0);
+            if (progress)
+                progress(progress_user, i + 1, n);
+        }
         return UT_OK;
     }
     if (!ctx->pool) {
@@ -148,7 +161,7 @@ ut_status ut__parallel_for(ut_context *ctx, int threads, size_t n, ut__task_fn f
     pthread_cond_broadcast(&pl->wake);
     gen = pl->generation;
     pthread_mutex_unlock(&pl->mu);
-    run_items(pl, 0, gen);
+    run_items(pl, 0, gen, progress, progress_user);
     pthread_mutex_lock(&pl->mu);
     while (pl->finished < pl->n)
         pthread_cond_wait(&pl->done, &pl->mu);

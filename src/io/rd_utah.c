@@ -1,7 +1,9 @@
 /* src/io/rd_utah.c: utah's own line-based scene format (docs/formats.md, ".utah").
  * One statement a line, '#' comments, unknown keywords are errors.  Transform statements
  * compose in reading order (each applies after the ones before it); push/pop save and
- * restore the transform and current material; include reads any scene format with them. */
+ * restore the transform and current material; include reads any scene format with them.
+ * Textures: "texture NAME FILE ...", "material ... texture NAME" and "map KIND [axis A]"
+ * (docs/formats.md, ".utah texture statements"). */
 #include "io.h"
 #include <math.h>
 #include <string.h>
@@ -13,7 +15,11 @@ typedef struct utah_reader {
     ut__read_state *rs;
     ut_mat4d        stack_xf[MAX_STACK];
     int             stack_mat[MAX_STACK];
+    ut__uv_map      stack_map[MAX_STACK];
+    int             stack_axis[MAX_STACK];
     int             sp;
+    ut__uv_map      map;           /* "map": applies to the objects that follow */
+    int             map_axis;
 } utah_reader;
 
 static ut_status vec3(ut__lex *lx, ut_vec3d *v, const char *what)
@@ -55,6 +61,122 @@ static int find_material(const ut_scene *sc, const char *name)
         if (sc->material_names[i] && !strcmp(sc->material_names[i], name))
             return (int)i;
     return -2;
+}
+
+static int find_texture(const ut_scene *sc, const char *name)
+{
+    size_t i;
+    for (i = sc->n_textures; i-- > 0;)
+        if (sc->texture_names[i] && !strcmp(sc->texture_names[i], name))
+            return (int)i;
+    return -1;
+}
+
+/* texture NAME FILE [filter nearest|bilinear|trilinear|area] [wrap repeat|clamp] [srgb] */
+static ut_status st_texture(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut_scene *sc = r->rs->sc;
+    ut_texture_opts o;
+    ut_image *img = NULL;
+    char name[64], file[1024], kw[32], val[32], *full = NULL;
+    const char *use = file;
+    ut_status st;
+    int idx;
+    memset(&o, 0, sizeof o);
+    if ((st = ut__lex_word(lx, false, name, sizeof name, "a texture name")) != UT_OK ||
+        (st = ut__lex_word(lx, false, file, sizeof file, "an image file name")) != UT_OK)
+        return st;
+    while (!ut__lex_eol(lx)) {
+        if ((st = ut__lex_word(lx, false, kw, sizeof kw, "filter, wrap or srgb")) != UT_OK)
+            return st;
+        if (!strcmp(kw, "srgb")) {
+            o.srgb = true;
+            continue;
+        }
+        if (strcmp(kw, "filter") && strcmp(kw, "wrap"))
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected filter, wrap or srgb in 'texture', "
+                                "found '%s'", kw);
+        if ((st = ut__lex_word(lx, false, val, sizeof val, kw[0] == 'f' ? "a filter name" :
+                               "a wrap mode")) != UT_OK)
+            return st;
+        if (kw[0] == 'f') {
+            if (!strcmp(val, "nearest")) o.filter = UT_TEX_NEAREST;
+            else if (!strcmp(val, "bilinear")) o.filter = UT_TEX_BILINEAR;
+            else if (!strcmp(val, "trilinear")) o.filter = UT_TEX_TRILINEAR;
+            else if (!strcmp(val, "area")) o.filter = UT_TEX_AREA;
+            else
+                return ut__lex_fail(lx, UT_ERR_PARSE, "expected nearest, bilinear, trilinear or "
+                                    "area after 'filter', found '%s'", val);
+        } else {
+            if (!strcmp(val, "repeat")) o.wrap = UT_TEX_REPEAT;
+            else if (!strcmp(val, "clamp")) o.wrap = UT_TEX_CLAMP;
+            else
+                return ut__lex_fail(lx, UT_ERR_PARSE, "expected repeat or clamp after 'wrap', "
+                                    "found '%s'", val);
+        }
+    }
+    /* FILE is relative to the directory of the .utah file that names it */
+    if (file[0] != '/' && r->rs->dir && r->rs->dir[0]) {
+        size_t ld = strlen(r->rs->dir), lf = strlen(file);
+        if (!(full = ut__alloc(lx->ctx, ld + lf + 2)))
+            return ut__nomem(lx->ctx, "a path");
+        memcpy(full, r->rs->dir, ld);
+        full[ld] = '/';
+        memcpy(full + ld + 1, file, lf + 1);
+        use = full;
+    }
+    st = ut_image_read(lx->ctx, use, &img);
+    if (st == UT_OK)
+        st = ut_scene_add_texture(sc, img, &o, &idx);
+    ut_image_free(img);
+    ut__free(lx->ctx, full);
+    if (st != UT_OK) {
+        char inner[UT__ERR_CAP];
+        strncpy(inner, ut_last_error(lx->ctx), sizeof inner - 1);
+        inner[sizeof inner - 1] = '\0';
+        return ut__lex_fail(lx, st, "expected a readable texture image for '%s', found: %s",
+                            name, inner);
+    }
+    if (!(sc->texture_names[idx] = ut__strdup(lx->ctx, name)))
+        return ut__nomem(lx->ctx, "a texture name");
+    return UT_OK;
+}
+
+/* map none|planar|spherical|cylindrical [axis x|y|z] */
+static ut_status st_map(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    char kind[32], ax[16];
+    ut_status st;
+    ut__uv_map m;
+    int axis;
+    if ((st = ut__lex_word(lx, false, kind, sizeof kind, "a mapping kind")) != UT_OK)
+        return st;
+    if (!strcmp(kind, "none")) m = UT__MAP_NONE;
+    else if (!strcmp(kind, "planar")) m = UT__MAP_PLANAR;
+    else if (!strcmp(kind, "spherical")) m = UT__MAP_SPHERICAL;
+    else if (!strcmp(kind, "cylindrical")) m = UT__MAP_CYLINDRICAL;
+    else
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected none, planar, spherical or cylindrical "
+                            "after 'map', found '%s'", kind);
+    axis = m == UT__MAP_PLANAR ? 2 : 1;        /* planar: along z; the others: about y */
+    if (!ut__lex_eol(lx)) {
+        if ((st = ut__lex_word(lx, false, ax, sizeof ax, "'axis'")) != UT_OK)
+            return st;
+        if (strcmp(ax, "axis"))
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'axis' or end of line in 'map', "
+                                "found '%s'", ax);
+        if ((st = ut__lex_word(lx, false, ax, sizeof ax, "x, y or z after 'axis'")) != UT_OK)
+            return st;
+        if (strcmp(ax, "x") && strcmp(ax, "y") && strcmp(ax, "z"))
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected x, y or z after 'axis', found '%s'",
+                                ax);
+        axis = ax[0] - 'x';
+    }
+    r->map = m;
+    r->map_axis = axis;
+    return UT_OK;
 }
 
 static ut_status st_camera(utah_reader *r)
@@ -162,7 +284,7 @@ static ut_status st_material(utah_reader *r)
     ut_material m = ut_material_default();
     char name[64], kw[32];
     ut_status st;
-    int idx;
+    int idx, tex = -1;
     if ((st = ut__lex_word(lx, false, name, sizeof name, "a material name")) != UT_OK)
         return st;
     if (!strcmp(name, "default"))
@@ -177,6 +299,15 @@ static ut_status st_material(utah_reader *r)
                 return st;
             continue;
         }
+        if (!strcmp(kw, "texture")) {
+            char tn[64];
+            if ((st = ut__lex_word(lx, false, tn, sizeof tn, "a texture name")) != UT_OK)
+                return st;
+            if ((tex = find_texture(sc, tn)) < 0)
+                return ut__lex_fail(lx, UT_ERR_PARSE, "expected a defined texture name after "
+                                    "'texture', found '%s'", tn);
+            continue;
+        }
         if (!strcmp(kw, "ka")) f = &m.ka;
         else if (!strcmp(kw, "kd")) f = &m.kd;
         else if (!strcmp(kw, "ks")) f = &m.ks;
@@ -184,8 +315,8 @@ static ut_status st_material(utah_reader *r)
         else if (!strcmp(kw, "transmit")) f = &m.transmit;
         else if (!strcmp(kw, "ior")) f = &m.ior;
         else
-            return ut__lex_fail(lx, UT_ERR_PARSE, "expected color, ka, kd, ks, shine, transmit "
-                                "or ior in 'material', found '%s'", kw);
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected color, ka, kd, ks, shine, transmit, "
+                                "ior or texture in 'material', found '%s'", kw);
         if ((st = ut__lex_float(lx, false, f, kw)) != UT_OK)
             return st;
         if (*f < 0)
@@ -197,6 +328,8 @@ static ut_status st_material(utah_reader *r)
         return st;
     if (!(sc->material_names[idx] = ut__strdup(lx->ctx, name)))
         return ut__nomem(lx->ctx, "a material name");
+    if (tex >= 0 && (st = ut_scene_set_material_texture(sc, idx, tex)) != UT_OK)
+        return st;
     r->rs->material = idx;       /* a new material is also the current one */
     return UT_OK;
 }
@@ -286,6 +419,12 @@ static ut_status st_render(utah_reader *r)
         else o->tess = (int)n;
         return UT_OK;
     }
+    if (!strcmp(key, "bsp-heuristic")) {
+        if ((st = ut__lex_long(lx, false, 0, 1, &n, "the BSP heuristic (0 or 1)")) != UT_OK)
+            return st;
+        o->bsp_heuristic = (int)n;
+        return UT_OK;
+    }
     if (!strcmp(key, "tol"))
         return ut__lex_double(lx, false, &o->tol, "the tolerance");
     if ((st = ut__lex_word(lx, false, val, sizeof val, "a value")) != UT_OK)
@@ -301,7 +440,7 @@ static ut_status st_render(utah_reader *r)
     else
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
                             "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "
-                            "depth, tess, tol), found '%s'", key);
+                            "depth, tess, tol, bsp-heuristic), found '%s'", key);
     if (!ok)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a value for 'render %s', found '%s'", key,
                             val);
@@ -397,6 +536,8 @@ static ut_status statement(utah_reader *r, const char *kw)
             return ut__lex_fail(lx, UT_ERR_PARSE, "'push' nested deeper than %d", MAX_STACK);
         r->stack_xf[r->sp] = rs->xf;
         r->stack_mat[r->sp] = rs->material;
+        r->stack_map[r->sp] = r->map;
+        r->stack_axis[r->sp] = r->map_axis;
         r->sp++;
     } else if (!strcmp(kw, "pop")) {
         if (r->sp == 0)
@@ -404,6 +545,8 @@ static ut_status statement(utah_reader *r, const char *kw)
         r->sp--;
         rs->xf = r->stack_xf[r->sp];
         rs->material = r->stack_mat[r->sp];
+        r->map = r->stack_map[r->sp];
+        r->map_axis = r->stack_axis[r->sp];
     } else if (!strcmp(kw, "include")) {
         char path[1024];
         if ((st = ut__lex_word(lx, false, path, sizeof path, "a file name")) != UT_OK)
@@ -432,11 +575,15 @@ static ut_status statement(utah_reader *r, const char *kw)
         st = st_triangle(r);
     } else if (!strcmp(kw, "render")) {
         st = st_render(r);
+    } else if (!strcmp(kw, "texture")) {
+        st = st_texture(r);
+    } else if (!strcmp(kw, "map")) {
+        st = st_map(r);
     } else {
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a statement (size, background, ambient, "
                             "camera, objectview, light, material, use, identity, translate, "
-                            "scale, rotate, shear, push, pop, include, sphere, triangle, render), "
-                            "found '%s'", kw);
+                            "scale, rotate, shear, push, pop, include, sphere, triangle, render, "
+                            "texture, map), found '%s'", kw);
     }
     if (st != UT_OK)
         return st;
@@ -452,10 +599,18 @@ ut_status ut__read_utah(ut__lex *lx, ut__read_state *rs)
     r.lx = lx;
     r.rs = rs;
     while (!ut__lex_eof(lx)) {
+        size_t i, n0 = rs->sc->n_objects;
         if ((st = ut__lex_word(lx, false, kw, sizeof kw, "a statement")) != UT_OK)
             return st;
         if ((st = statement(&r, kw)) != UT_OK)
             return st;
+        /* the current map goes to the objects this statement made (an included file's
+         * objects keep a map of their own) */
+        for (i = n0; i < rs->sc->n_objects && r.map != UT__MAP_NONE; i++)
+            if (rs->sc->objects[i].uv_map == UT__MAP_NONE) {
+                rs->sc->objects[i].uv_map = r.map;
+                rs->sc->objects[i].uv_axis = r.map_axis;
+            }
         ut__lex_next_line(lx);
     }
     return UT_OK;

@@ -525,7 +525,8 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
         st = ut__nomem(ctx, "raster sample buffers");
         goto done;
     }
-    st = ut__parallel_for(ctx, threads, (size_t)n_bands, draw_band, &j);
+    st = ut__parallel_for_progress(ctx, threads, (size_t)n_bands, draw_band, &j, d->progress,
+                                   d->progress_user);
     for (b = 0; b < n_bands; b++) {
         counts->pixels_shaded += j.counts[b].pixels_shaded;
         counts->depth_tests += j.counts[b].depth_tests;

@@ -62,6 +62,8 @@ typedef struct ut__raster_desc {
     const void  *shade_user;
     float        background[4];
     int          threads;           /* 0: the context's */
+    ut__progress_fn progress;       /* per finished band, on the calling thread, or NULL */
+    void        *progress_user;
 } ut__raster_desc;
 
 typedef struct ut__raster_counts {
@@ -81,4 +83,45 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
 /* Test hook: add 1 to cover[y * w + x] for every pixel centre the triangle covers (the rule
  * ut__raster_draw uses, at ss = 1). */
 void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover);
+/* ---- visibility by drawing order (order.c) ----
+ * Both take screen-space triangles in scene order and hand back a new array (*out, allocated
+ * with the context's hooks; the caller frees it with ut__free) in back-to-front drawing order,
+ * to be drawn with depth_test = false.  Polygons that must be split are cut by planes in screen
+ * space (x, y, z), where perspective keeps planes planar and z affine: new vertices take x, y, z
+ * and inv_w linearly, attributes linearly (UT__INTERP_AFFINE) or as a * inv_w over inv_w
+ * (UT__INTERP_PERSPECTIVE), so every interpolant is unchanged; the pieces are fans.  Zero-area
+ * and non-finite triangles are dropped.  Side tests: a point is on a plane when |n.(p - o)| is
+ * within 2^-19 (32 float ulps) of its first-order rounding bound, with each coordinate's
+ * magnitude taken as the largest |x|, |y|, |z| of the input.  Coplanar overlapping faces: the
+ * lowest-numbered is drawn last and wins (as the Z-buffer keeps the first of equal depths).
+ * Work is bounded: at most 16 n + 1024 splits, then the rest goes out in plain depth order
+ * (zmax, far first) and `warnings` counts it (also sent to the log hook).  UT_ERR_NOMEM on
+ * allocation failure (nothing is returned); stats may be NULL. */
+typedef struct ut__order_stats {
+    size_t splits;            /* polygons cut in two by a plane */
+    size_t polygons_out;      /* triangles handed back */
+    size_t tests;             /* painter: pairwise overlap tests */
+    size_t nodes, depth;      /* bsp: tree nodes and depth (root = 1) */
+    size_t dropped;           /* degenerate or non-finite input triangles */
+    size_t warnings;          /* split limit reached, unresolvable pairs */
+} ut__order_stats;
+
+/* The painter's algorithm of Newell, Newell and Sancha (1972): sort by farthest z, then before
+ * drawing the farthest polygon P check every Q whose z extent overlaps P's (z, x and y extents,
+ * P behind Q's plane, Q in front of P's plane, projections disjoint by separating edges); if all
+ * fail and Q may go first (the tests with P and Q swapped), Q moves to the front and is marked;
+ * if Q was marked already (a cycle) or neither order is provable (they pierce), P is split by
+ * Q's plane, else Q by P's, else the first straddling pair among the moved polygons. */
+ut_status ut__order_painter(ut_context *ctx, const ut__rtri *in, size_t n, ut__interp interp,
+                            int n_attr, ut__rtri **out, size_t *n_out, ut__order_stats *st);
+
+/* A BSP tree with polygon splitting: the root is the lowest-numbered polygon (heuristic 0) or,
+ * with heuristic 1, the one of up to 8 candidates spread evenly over the list (the lowest-
+ * numbered among them) whose plane splits the fewest polygons (counted over the list, or over
+ * 512 evenly spaced ones when it is longer).  Coplanar polygons stay in their node.  Drawn back
+ * to front for a viewer at z = -infinity: far side, the node's polygons, near side.  Built and
+ * walked without recursion.  heuristic outside 0..1: UT_ERR_RANGE. */
+ut_status ut__order_bsp(ut_context *ctx, const ut__rtri *in, size_t n, ut__interp interp,
+                        int n_attr, int heuristic, ut__rtri **out, size_t *n_out,
+                        ut__order_stats *st);
 #endif

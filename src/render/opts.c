@@ -118,7 +118,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
 #define FILL(f) if (!o.f) o.f = s.f
     FILL(mode); FILL(visibility); FILL(view); FILL(path); FILL(subpixel_bits);
     FILL(supersample); FILL(filter); FILL(fb); FILL(hw); FILL(lighting); FILL(zbits);
-    FILL(accel); FILL(tess); FILL(engine); FILL(depth);
+    FILL(accel); FILL(tess); FILL(engine); FILL(depth); FILL(bsp_heuristic);
     if (!o.dither) o.dither = s.dither;
     if (!(o.tol > 0)) o.tol = s.tol;
 #undef FILL
@@ -173,6 +173,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (o.depth < 1 || o.depth > 64) return bad(ctx, "depth", o.depth, "1..64");
     if (o.tess < 0 || o.tess > 1024) return bad(ctx, "tess", o.tess, "1..1024");
     if (o.cl_device < 0) return bad(ctx, "cl_device", o.cl_device, ">= 0");
+    if (o.bsp_heuristic < 0 || o.bsp_heuristic > 1)
+        return bad(ctx, "bsp_heuristic", o.bsp_heuristic, "0 or 1");
     if (o.tol < 0 || !isfinite(o.tol))
         return ut__fail(ctx, UT_ERR_RANGE, "render option tol = %g must be >= 0", o.tol);
     *out = o;

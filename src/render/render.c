@@ -8,6 +8,7 @@
 #include "../core/image_impl.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
+#include "../raster/texture.h"
 #include "light.h"
 #include <math.h>
 #include <string.h>
@@ -16,8 +17,9 @@ static const char *unsupported_reason(const ut_render_opts *o)
 {
     if (o->mode == UT_MODE_RAY)
         return "--mode ray is not built yet (issue #6)";
-    if (o->visibility != UT_VIS_ZBUFFER && o->mode != UT_MODE_WIRE)
-        return "--visibility painter and bsp are not built yet (zbuffer only)";
+    if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
+        return "--mode hidden tests its lines against a Z-buffer of the faces: use "
+               "--visibility zbuffer";
     if (o->path != UT_PATH_FLOAT)
         return "--path fixed and ref are not built yet (float only; issue #4)";
     if (o->engine == UT_ENGINE_CL)
@@ -180,6 +182,7 @@ typedef struct prep {
     ut__rline      *lines;
     size_t          n_lines, cap_lines;
     edge_set        edges;
+    bool            textured;    /* some material has a texture: emit_tri adds uvs */
     ut_render_stats *stats;
 } prep;
 
@@ -189,7 +192,65 @@ typedef struct phong_env {
     const ut_material *materials;   /* prim = material index; n_materials means the default */
     size_t          n_materials;
     ut_material     fallback;
+    float           fp_scale;       /* texture footprint per sample: 1 / supersampling */
 } phong_env;
+
+/* Textures (docs/rendering.md, "Textures").  A triangle's prim is its material index (or
+ * n_materials: the default); TEX_PRIM marks the ones carrying uv attributes of a textured
+ * material (materials number < 2^24, so the bit is free).  Attribute layouts: unlit (u, v);
+ * gouraud the lit colour for C = white, then (u', v', q) with u = u'/q: (u/w, v/w, 1/w),
+ * screen-linear like the colours (rast.c has one interpolation mode per draw), or (u, v, 1)
+ * under perspective_color; phong (u, v) after normal and position. */
+#define TEX_PRIM 0x80000000u
+
+/* The texture colour at a sample: uv from a[k], a[k + 1] (divided by a[k + 2] if homog),
+ * footprint from the exact interpolant one output pixel over, scaled to one sample. */
+static void tex_lookup(const phong_env *pe, const ut__rtri *t, const float *a, const float *dx,
+                       const float *dy, int k, bool homog, float rgba[4])
+{
+    const ut__texture *tex = ut__scene_material_texture(pe->pr->sc, (int)(t->prim & ~TEX_PRIM));
+    float q = homog ? a[k + 2] : 1, u = a[k] / q, v = a[k + 1] / q, d[4];
+    if (!tex) {
+        rgba[0] = rgba[1] = rgba[2] = rgba[3] = 1;
+        return;
+    }
+    if (dx && dy) {
+        float qx = homog ? a[k + 2] + dx[k + 2] : 1, qy = homog ? a[k + 2] + dy[k + 2] : 1;
+        d[0] = ((a[k] + dx[k]) / qx - u) * pe->fp_scale;
+        d[1] = ((a[k + 1] + dx[k + 1]) / qx - v) * pe->fp_scale;
+        d[2] = ((a[k] + dy[k]) / qy - u) * pe->fp_scale;
+        d[3] = ((a[k + 1] + dy[k + 1]) / qy - v) * pe->fp_scale;
+    }
+    ut__texture_sample(tex, u, v, dx && dy ? d : NULL, rgba);
+}
+
+/* Textured unlit (C = the texture) and gouraud (the lit colour times the texture); other
+ * triangles of the draw come out as without a shader. */
+static void tex_shade(const void *user, const ut__rtri *t, const float *a, const float *dadx,
+                      const float *dady, float rgba[4])
+{
+    const phong_env *pe = user;
+    float tc[4];
+    int k;
+    if (pe->pr->o.mode == UT_MODE_UNLIT) {
+        if (!(t->prim & TEX_PRIM)) {
+            memcpy(rgba, t->rgba, 4 * sizeof(float));
+            return;
+        }
+        tex_lookup(pe, t, a, dadx, dady, 0, false, tc);
+        for (k = 0; k < 3; k++)
+            rgba[k] = tc[k];
+    } else {
+        for (k = 0; k < 3; k++)
+            rgba[k] = a[k];
+        if (t->prim & TEX_PRIM) {
+            tex_lookup(pe, t, a, dadx, dady, 3, true, tc);
+            for (k = 0; k < 3; k++)
+                rgba[k] *= tc[k];
+        }
+    }
+    rgba[3] = t->rgba[3];
+}
 
 static ut_vec3d to_eye(const prep *pr, ut_vec3d p)
 {
@@ -200,12 +261,18 @@ static void phong_shade(const void *user, const ut__rtri *t, const float *a, con
                         const float *dady, float rgba[4])
 {
     const phong_env *pe = user;
-    (void)dadx;
-    (void)dady;
-    const ut_material *m = t->prim < pe->n_materials ? &pe->materials[t->prim] : &pe->fallback;
+    uint32_t mi = t->prim & ~TEX_PRIM;
+    const ut_material *m = mi < pe->n_materials ? &pe->materials[mi] : &pe->fallback;
     ut_vec3d n = ut_v3d_normalize(ut_v3d(a[0], a[1], a[2]));
     ut_vec3d p = ut_v3d(a[3], a[4], a[5]);
     ut_vec3f c = { t->rgba[0], t->rgba[1], t->rgba[2] };
+    if (t->prim & TEX_PRIM) {     /* C per sample */
+        float tc[4];
+        tex_lookup(pe, t, a, dadx, dady, 6, false, tc);
+        c.x = tc[0];
+        c.y = tc[1];
+        c.z = tc[2];
+    }
     if (n.x == 0 && n.y == 0 && n.z == 0)    /* opposite normals cancelled: face the eye */
         n = to_eye(pe->pr, p);
     ut__light_eval(&pe->pr->env, m, c, p, n, to_eye(pe->pr, p), rgba);
@@ -327,7 +394,8 @@ static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
  * normals point to when it has them, else the counter-clockwise side; the side facing the
  * viewer is shaded (its colour, and normals flipped towards the viewer). */
 static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
-                          const ut_material *m, ut_vec3f front, ut_vec3f back)
+                          const ut_material *m, ut_vec3f front, ut_vec3f back,
+                          const ut_vec2f *uv)
 {
     ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
     ut_vec3d cen = ut_v3d_scale(ut_v3d_add(ut_v3d_add(w[0], w[1]), w[2]), 1.0 / 3);
@@ -339,6 +407,12 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     bool facing;
     int k, n_attr = 0;
     uint32_t prim = material >= 0 ? (uint32_t)material : (uint32_t)pr->sc->n_materials;
+    const ut__texture *tex = uv && pr->textured ? ut__scene_material_texture(pr->sc, material)
+                                                : NULL;
+    size_t n_before = pr->n_tris, i;
+    ut_status st;
+    if (tex)
+        prim |= TEX_PRIM;
     pr->stats->triangles_in++;
     for (k = 0; k < 3; k++)
         if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
@@ -368,24 +442,33 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     switch (mode) {
     case UT_MODE_WIRE:
         return emit_edges(pr, w, front);
-    case UT_MODE_HIDDEN: {
-        ut_status st = emit_edges(pr, w, front);
-        if (st != UT_OK)
+    case UT_MODE_HIDDEN:
+        if ((st = emit_edges(pr, w, front)) != UT_OK)
             return st;
         break;
-    }
     case UT_MODE_UNLIT:
         rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
+        for (k = 0; k < 3 && tex; k++) {
+            cv[k].attr[0] = uv[k].x;
+            cv[k].attr[1] = uv[k].y;
+        }
+        n_attr = tex ? 2 : 0;
         break;
     case UT_MODE_GOURAUD:
         for (k = 0; k < 3; k++) {
             float col[4];
-            ut__light_eval(&pr->env, m, c, w[k], vn[k], to_eye(pr, w[k]), col);
+            ut_vec3f white = { 1, 1, 1 };
+            ut__light_eval(&pr->env, m, tex ? white : c, w[k], vn[k], to_eye(pr, w[k]), col);
             cv[k].attr[0] = col[0];
             cv[k].attr[1] = col[1];
             cv[k].attr[2] = col[2];
+            if (tex) {    /* (u, v, 1); made (u/w, v/w, 1/w) below when screen-linear */
+                cv[k].attr[3] = uv[k].x;
+                cv[k].attr[4] = uv[k].y;
+                cv[k].attr[5] = 1;
+            }
         }
-        n_attr = 3;
+        n_attr = tex ? 6 : 3;
         break;
     case UT_MODE_PHONG:
         for (k = 0; k < 3; k++) {
@@ -395,15 +478,41 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             cv[k].attr[3] = (float)w[k].x;
             cv[k].attr[4] = (float)w[k].y;
             cv[k].attr[5] = (float)w[k].z;
+            if (tex) {
+                cv[k].attr[6] = uv[k].x;
+                cv[k].attr[7] = uv[k].y;
+            }
         }
         rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
-        n_attr = 6;
+        n_attr = tex ? 8 : 6;
         break;
     default:   /* flat: once per face at the centroid with the face normal */
+        if (tex) {
+            /* C = the texture at the centroid's uv, its footprint the face's uv extent */
+            float fp[4] = { 0, 0, 0, 0 }, tc[4];
+            float u0 = fminf(uv[0].x, fminf(uv[1].x, uv[2].x));
+            float v0 = fminf(uv[0].y, fminf(uv[1].y, uv[2].y));
+            fp[0] = fmaxf(uv[0].x, fmaxf(uv[1].x, uv[2].x)) - u0;
+            fp[3] = fmaxf(uv[0].y, fmaxf(uv[1].y, uv[2].y)) - v0;
+            ut__texture_sample(tex, (uv[0].x + uv[1].x + uv[2].x) / 3,
+                               (uv[0].y + uv[1].y + uv[2].y) / 3, fp, tc);
+            c.x = tc[0];
+            c.y = tc[1];
+            c.z = tc[2];
+        }
         ut__light_eval(&pr->env, m, c, cen, ng, to_eye(pr, cen), rgba);
         break;
     }
-    return emit_clipped(pr, cv, n_attr, rgba, prim);
+    st = emit_clipped(pr, cv, n_attr, rgba, prim);
+    if (tex && mode == UT_MODE_GOURAUD && !pr->o.perspective_color)
+        for (i = n_before; i < pr->n_tris; i++)
+            for (k = 0; k < 3; k++) {
+                ut__rvert *r = &pr->tris[i].v[k];
+                r->a[3] *= r->inv_w;
+                r->a[4] *= r->inv_w;
+                r->a[5] = r->inv_w;
+            }
+    return st;
 }
 
 static ut_status prep_soup(prep *pr, const ut__object *o, const ut__tess *t, const ut_material *m)
@@ -412,16 +521,24 @@ static ut_status prep_soup(prep *pr, const ut__object *o, const ut__tess *t, con
     size_t i;
     ut_status st;
     bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
+    bool map = pr->textured && o->uv_map != UT__MAP_NONE;
+    ut_vec3d lo, hi;
+    if (map)
+        ut__points_box(t->pos, 3 * t->n_tris, &lo, &hi);
     for (i = 0; i < t->n_tris; i++) {
-        ut_vec3d w[3], vn[3];
+        ut_vec3d w[3], vn[3], p[3];
+        ut_vec2f uv[3];
         int k;
         for (k = 0; k < 3; k++) {
-            w[k] = ut_m4d_apply_point(&o->xf, ut_v3d_from_f(t->pos[3 * i + k]));
+            p[k] = ut_v3d_from_f(t->pos[3 * i + k]);
+            w[k] = ut_m4d_apply_point(&o->xf, p[k]);
             vn[k] = have_nm ? ut_m4d_apply_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
                             : ut_v3d(0, 0, 0);
         }
-        if ((st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, m, m->color, m->color)) !=
-            UT_OK)
+        if (map)
+            ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
+        if ((st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, m, m->color, m->color,
+                           map ? uv : NULL)) != UT_OK)
             return st;
     }
     return UT_OK;
@@ -436,14 +553,27 @@ static ut_status prep_object(prep *pr, const ut__object *o)
         const ut_mesh *me = o->mesh;
         ut_mat4d nm;
         bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
+        bool map = pr->textured && o->uv_map != UT__MAP_NONE;
+        ut_vec3d lo, hi;
         size_t i;
+        if (map)
+            ut__points_box(me->positions, me->n_positions, &lo, &hi);
         for (i = 0; i < me->n_tris && st == UT_OK; i++) {
-            ut_vec3d w[3], vn[3];
+            ut_vec3d w[3], vn[3], p[3];
+            ut_vec2f uv[3];
             bool has_n = me->nrm_idx != NULL && have_nm;
+            bool has_uv = pr->textured && me->uv_idx != NULL;
             int k;
             for (k = 0; k < 3; k++) {
-                w[k] = ut_m4d_apply_point(&o->xf,
-                                          ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]));
+                p[k] = ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]);
+                w[k] = ut_m4d_apply_point(&o->xf, p[k]);
+                if (has_uv) {        /* the mesh's own uvs win over a map */
+                    uint32_t ti = me->uv_idx[3 * i + k];
+                    if (ti == UT_NO_INDEX)
+                        has_uv = false;
+                    else
+                        uv[k] = me->uvs[ti];
+                }
                 if (has_n) {
                     uint32_t ni = me->nrm_idx[3 * i + k];
                     if (ni == UT_NO_INDEX)
@@ -452,12 +582,17 @@ static ut_status prep_object(prep *pr, const ut__object *o)
                         vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(me->normals[ni]));
                 }
             }
+            if (!has_uv && map) {
+                ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
+                has_uv = true;
+            }
             /* A material set on the object (.utah "use") wins over per-face colours. */
             if (me->front && o->material < 0)
                 st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, me->front[i],
-                              me->back ? me->back[i] : me->front[i]);
+                              me->back ? me->back[i] : me->front[i], has_uv ? uv : NULL);
             else
-                st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color);
+                st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color,
+                              has_uv ? uv : NULL);
         }
         return st;
     }
@@ -534,6 +669,13 @@ static ut_status prep_camera(prep *pr)
     return UT_OK;
 }
 
+/* Band progress -> the caller's fraction: setup counts as the first 10%. */
+static void band_progress(void *user, size_t done, size_t n)
+{
+    const ut_render_opts *o = user;
+    o->progress(o->progress_user, 0.1 + 0.9 * (double)done / (double)n);
+}
+
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in, ut_image *img,
                     ut_render_stats *stats_out)
 {
@@ -544,6 +686,9 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     ut__raster_counts rc;
     phong_env pe;
     float *out = NULL;
+    ut__rtri *ordered = NULL;     /* painter/bsp: pr.tris in drawing order */
+    const ut__rtri *draw_tris;
+    size_t n_draw = 0;
     double t0 = ut__now_ms(), t1;
     size_t i;
     ut_vec3f bg;
@@ -563,6 +708,10 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     pr.ctx = ctx;
     pr.sc = sc;
     pr.stats = &stats;
+    for (i = 0; i < sc->n_materials; i++)
+        pr.textured |= ut_scene_material_texture(sc, i) >= 0;
+    pr.textured &= pr.o.mode == UT_MODE_UNLIT || pr.o.mode == UT_MODE_FLAT ||
+                   pr.o.mode == UT_MODE_GOURAUD || pr.o.mode == UT_MODE_PHONG;
     if ((st = prep_camera(&pr)) != UT_OK)
         return st;
     for (i = 0; i < sc->n_objects; i++)
@@ -586,6 +735,11 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         rd.offset_units = 4;
     }
     rd.threads = pr.o.threads;
+    if (pr.o.progress) {
+        pr.o.progress(pr.o.progress_user, 0.1);
+        rd.progress = band_progress;
+        rd.progress_user = &pr.o;
+    }
     if (pr.o.mode == UT_MODE_GOURAUD) {
         rd.n_attr = 3;
         rd.color_attr = true;
@@ -600,6 +754,27 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         rd.shade = phong_shade;
         rd.shade_user = &pe;
     }
+    if (pr.textured && pr.o.mode != UT_MODE_FLAT) {   /* uvs, a sampling shader, footprints */
+        pe.pr = &pr;
+        pe.materials = sc->materials;
+        pe.n_materials = sc->n_materials;
+        pe.fallback = ut_material_default();
+        pe.fp_scale = 1.0f / (float)pr.o.supersample;
+        for (i = 0; i < sc->n_textures; i++)    /* nearest and bilinear need no footprint */
+            rd.derivs |= ut__texture_filter(sc->textures[i]) >= UT_TEX_TRILINEAR;
+        rd.shade_user = &pe;
+        if (pr.o.mode == UT_MODE_UNLIT) {
+            rd.n_attr = 2;
+            rd.interp = UT__INTERP_PERSPECTIVE;
+            rd.shade = tex_shade;
+        } else if (pr.o.mode == UT_MODE_GOURAUD) {
+            rd.n_attr = 6;
+            rd.color_attr = false;
+            rd.shade = tex_shade;
+        } else {
+            rd.n_attr = 8;
+        }
+    }
     bg = sc->has_background ? sc->background
                             : ut_v3f_from_d(ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0));
     rd.background[0] = bg.x;
@@ -611,7 +786,25 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         st = ut__nomem(ctx, "the colour buffer");
         goto done;
     }
-    st = ut__raster_draw(ctx, &rd, pr.tris, pr.n_tris, pr.lines, pr.n_lines, out, &rc);
+    draw_tris = pr.tris;
+    n_draw = pr.n_tris;
+    if (pr.o.mode != UT_MODE_WIRE &&
+        (pr.o.visibility == UT_VIS_PAINTER || pr.o.visibility == UT_VIS_BSP)) {
+        /* visibility by drawing order (src/raster/order.c): no Z-buffer */
+        ut__order_stats os;
+        st = pr.o.visibility == UT_VIS_PAINTER
+                 ? ut__order_painter(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr, &ordered,
+                                     &n_draw, &os)
+                 : ut__order_bsp(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr,
+                                 pr.o.bsp_heuristic, &ordered, &n_draw, &os);
+        if (st != UT_OK)
+            goto done;
+        draw_tris = ordered;
+        rd.depth_test = false;
+        stats.order_splits = os.splits;
+        stats.bsp_nodes = os.nodes;
+    }
+    st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
     if (st == UT_OK) {
         size_t n = (size_t)rd.w * (size_t)rd.h * 4;
         if (img->format == UT_PIXEL_RGBAF32) {
@@ -622,7 +815,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         }
     }
     stats.render_ms = ut__now_ms() - t1;
-    stats.triangles_drawn = pr.n_tris - rc.tris_degenerate;
+    stats.triangles_drawn = n_draw - rc.tris_degenerate;
     stats.lines_drawn = pr.n_lines;
     stats.pixels_shaded = rc.pixels_shaded;
     stats.depth_tests = rc.depth_tests;
@@ -630,8 +823,10 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     stats.bytes_allocated = (size_t)rd.w * rd.h * 4 * sizeof(float) +
                             rc.scratch_bytes +
                             pr.cap_tris * sizeof *pr.tris + pr.cap_lines * sizeof *pr.lines +
-                            pr.edges.cap * (sizeof(edge_key) + 1);
+                            pr.edges.cap * (sizeof(edge_key) + 1) +
+                            (ordered ? n_draw * sizeof *ordered : 0);
 done:
+    ut__free(ctx, ordered);
     ut__free(ctx, out);
     ut__free(ctx, pr.tris);
     ut__free(ctx, pr.lines);

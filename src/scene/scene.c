@@ -197,6 +197,7 @@ void ut_scene_free(ut_scene *sc)
     ut__free(ctx, sc->material_names);
     ut__free(ctx, sc->materials);
     ut__free(ctx, sc->lights);
+    ut__scene_free_textures(sc);
     ut__free(ctx, sc);
 }
 

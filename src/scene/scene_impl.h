@@ -54,6 +54,12 @@ typedef struct ut__patch_set {
     ut_vec3d *cp;
 } ut__patch_set;
 
+/* Generated texture coordinates (.utah "map"; docs/formats.md): from the object-space
+ * position, for triangles whose mesh gives no uvs. */
+typedef enum ut__uv_map {
+    UT__MAP_NONE = 0, UT__MAP_PLANAR, UT__MAP_SPHERICAL, UT__MAP_CYLINDRICAL
+} ut__uv_map;
+
 typedef struct ut__object {
     ut__obj_kind kind;
     int       material;        /* index into scene materials, or -1: default */
@@ -65,6 +71,8 @@ typedef struct ut__object {
     ut_vec3d  base, apex;      /* cone: NFF base/apex centres and radii */
     double    base_radius, apex_radius;
     ut__patch_set patches;     /* UT__OBJ_PATCHES (owned) */
+    ut__uv_map uv_map;         /* 0: none */
+    int       uv_axis;         /* the map's axis: 0 x, 1 y, 2 z */
 } ut__object;
 
 struct ut_scene {
@@ -80,6 +88,12 @@ struct ut_scene {
     double       ambient;                    /* global ambient intensity Ia (default 1) */
     int          width, height;
     ut_render_opts settings;                 /* from "render" statements; unset fields 0 */
+    /* textures (src/scene/scene_tex.c): owned, immutable, read by the render workers */
+    struct ut__texture **textures; size_t n_textures, cap_textures;
+    char       **texture_names;              /* parallel to textures; NULL entries allowed */
+    size_t       cap_texture_names;
+    int         *material_tex;               /* per material: texture index + 1, 0 = none; */
+    size_t       n_material_tex, cap_material_tex;   /* materials >= n_material_tex: none */
 };
 
 ut_status ut__scene_new(ut_context *ctx, ut_scene **out);
@@ -88,6 +102,16 @@ ut_status ut__scene_new(ut_context *ctx, ut_scene **out);
 ut_status ut__scene_push(ut_scene *sc, const ut__object *obj);
 /* Free what an object owns (not the object itself). */
 void      ut__object_release(ut_context *ctx, ut__object *obj);
+/* Free the scene's textures (ut_scene_free calls it). */
+void      ut__scene_free_textures(ut_scene *sc);
+/* The texture of material i (i may be -1 or >= n_materials: NULL). */
+const struct ut__texture *ut__scene_material_texture(const ut_scene *sc, int i);
+/* Generated uvs of one triangle (.utah "map"; formulas in docs/formats.md) from its
+ * object-space corners p and the object's object-space box [lo, hi]; axis 0 x, 1 y, 2 z. */
+void      ut__map_uvs(ut__uv_map kind, int axis, ut_vec3d lo, ut_vec3d hi, const ut_vec3d p[3],
+                      ut_vec2f uv[3]);
+/* The box of n points (lo > hi when n == 0). */
+void      ut__points_box(const ut_vec3f *pts, size_t n, ut_vec3d *lo, ut_vec3d *hi);
 /* World-space bounds of one object (spheres and cones by their boxes). false if empty. */
 bool      ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi);
 #endif
