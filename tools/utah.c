@@ -36,7 +36,7 @@ static const char usage_text[] =
     "  --ss N --filter F    N x N supersampling; box | tent3 | tent5\n"
     "  --fb F               rgba8 | rgb555 | rgb565\n"
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
-    "  --lighting L         phong | hw2\n"
+    "  --lighting L         phong | phong-reflect | hw2\n"
     "  --zbits N --dither   fixed-path Z bits (16|24|32); ordered dither\n"
     "  --accel A            bvh | grid | none (ray mode)\n"
     "  --spd                SPD timing protocol (ray mode)\n"

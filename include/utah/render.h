@@ -23,8 +23,10 @@ typedef enum ut_fb_format { UT_FB_DEFAULT = 0, UT_FB_RGBA8, UT_FB_RGB555, UT_FB_
     ut_fb_format;
 typedef enum ut_hw { UT_HW_DEFAULT = 0, UT_HW_NONE, UT_HW_TMS34020, UT_HW_SGI_GTX, UT_HW_I860 }
     ut_hw;
-typedef enum ut_lighting { UT_LIGHTING_DEFAULT = 0, UT_LIGHTING_PHONG, UT_LIGHTING_HW2 }
-    ut_lighting;
+/* phong: specular by the halfway vector, ks (N.H)^n; phong-reflect: by the mirror vector,
+ * ks (R.V)^n; hw2: the course's homework-2 formula (docs/rendering.md). */
+typedef enum ut_lighting { UT_LIGHTING_DEFAULT = 0, UT_LIGHTING_PHONG, UT_LIGHTING_HW2,
+                           UT_LIGHTING_PHONG_REFLECT } ut_lighting;
 typedef enum ut_accel { UT_ACCEL_DEFAULT = 0, UT_ACCEL_BVH, UT_ACCEL_GRID, UT_ACCEL_NONE }
     ut_accel;
 typedef enum ut_engine { UT_ENGINE_DEFAULT = 0, UT_ENGINE_CPU, UT_ENGINE_CL } ut_engine;

@@ -1,5 +1,6 @@
 /* src/render/light.c: local illumination (docs/rendering.md, "Lighting").
- * phong: I = Ia ka C + sum f_att Ip (kd C max(0, N.L) + ks (N.H)^n), halfway vector H.
+ * phong: I = Ia ka C + sum f_att Ip (kd C max(0, N.L) + ks (N.H)^n), halfway vector H;
+ * phong-reflect: the same with ks (R.V)^n, R = 2 (N.L) N - L.
  * hw2 (the course's homework 2 preset): I = 0.2 C + sum (0.6 C Ip' (N.L) + 0.2 Ip' (R.V)^n),
  * Ip' = light RGB / max(R, G, B), R the mirror of L about N; saturation happens at output. */
 #include "light.h"
@@ -47,7 +48,11 @@ void ut__light_eval(const ut__lightenv *env, const ut_material *m, ut_vec3f C, u
             b += att * (0.6 * C.z * ib * ndl + spec * ib);
             continue;
         }
-        if (m->ks > 0) {
+        if (m->ks > 0 && env->model == UT_LIGHTING_PHONG_REFLECT) {
+            ut_vec3d R = ut_v3d_sub(ut_v3d_scale(N, 2 * ndl), L);
+            double rv = ut_v3d_dot(R, V);
+            spec = rv > 0 ? m->ks * pow(rv, m->shine) : 0;
+        } else if (m->ks > 0) {
             ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, V));
             double ndh = ut_v3d_dot(N, h);
             spec = ndh > 0 ? m->ks * pow(ndh, m->shine) : 0;

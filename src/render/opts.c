@@ -33,7 +33,8 @@ static const name_map hws[] = {
     { "i860", UT_HW_I860 }, { NULL, 0 }
 };
 static const name_map lightings[] = {
-    { "phong", UT_LIGHTING_PHONG }, { "hw2", UT_LIGHTING_HW2 }, { NULL, 0 }
+    { "phong", UT_LIGHTING_PHONG }, { "hw2", UT_LIGHTING_HW2 },
+    { "phong-reflect", UT_LIGHTING_PHONG_REFLECT }, { NULL, 0 }
 };
 static const name_map accels[] = {
     { "bvh", UT_ACCEL_BVH }, { "grid", UT_ACCEL_GRID }, { "none", UT_ACCEL_NONE }, { NULL, 0 }
@@ -163,7 +164,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if ((int)o.filter < 0 || o.filter > UT_FILTER_TENT5) return bad(ctx, "filter", o.filter, "enum");
     if ((int)o.fb < 0 || o.fb > UT_FB_RGB565) return bad(ctx, "fb", o.fb, "enum");
     if ((int)o.hw < 0 || o.hw > UT_HW_I860) return bad(ctx, "hw", o.hw, "enum");
-    if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_HW2)
+    if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_PHONG_REFLECT)
         return bad(ctx, "lighting", o.lighting, "enum");
     if (o.zbits != 16 && o.zbits != 24 && o.zbits != 32)
         return bad(ctx, "zbits", o.zbits, "16, 24 or 32");
