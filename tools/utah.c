@@ -43,6 +43,8 @@ static const char usage_text[] =
     "  --tess N | --tol E   patch tessellation\n"
     "  --engine cpu|cl      --cl-device N\n"
     "  --threads N --depth N\n"
+    "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
+    "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
     "  --stats              one JSON line of timings, counts and what was modelled\n"
     "  --progress | --quiet\n"
@@ -56,6 +58,8 @@ typedef struct cli {
     bool           stats, progress, quiet;
     double         max_rmse;
     bool           have_max_rmse;
+    ut_mat4d       xf;             /* --rotate/--translate/--scale/--shear, in order */
+    bool           have_xf;
 } cli;
 
 static double now_ms(void)
@@ -101,6 +105,62 @@ static bool parse_num(const char *s, double *out)
     return true;
 }
 
+/* "a,b,c" (n numbers separated by commas) */
+static bool parse_list(const char *s, double *v, int n)
+{
+    char buf[256], *tok, *save = NULL;
+    int i = 0;
+    if (!s || strlen(s) >= sizeof buf)
+        return false;
+    strcpy(buf, s);
+    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (i >= n || !parse_num(tok, &v[i]))
+            return false;
+        i++;
+    }
+    return i == n;
+}
+
+/* One transform flag into m: --rotate x:DEG | AX,AY,AZ:DEG, --translate X,Y,Z,
+ * --scale S | X,Y,Z, --shear XY,XZ,YX,YZ,ZX,ZY. */
+static bool parse_xf(const char *flag, const char *v, ut_mat4d *m)
+{
+    double a[6];
+    if (!v)
+        return false;
+    if (!strcmp(flag, "--translate")) {
+        if (!parse_list(v, a, 3))
+            return false;
+        *m = ut_m4d_translate(a[0], a[1], a[2]);
+    } else if (!strcmp(flag, "--scale")) {
+        if (parse_list(v, a, 1))
+            a[1] = a[2] = a[0];
+        else if (!parse_list(v, a, 3))
+            return false;
+        *m = ut_m4d_scale(a[0], a[1], a[2]);
+    } else if (!strcmp(flag, "--shear")) {
+        if (!parse_list(v, a, 6))
+            return false;
+        *m = ut_m4d_shear(a[0], a[1], a[2], a[3], a[4], a[5]);
+    } else {
+        const char *colon = strrchr(v, ':');
+        char axis[200];
+        double deg;
+        if (!colon || (size_t)(colon - v) >= sizeof axis || !parse_num(colon + 1, &deg))
+            return false;
+        memcpy(axis, v, (size_t)(colon - v));
+        axis[colon - v] = '\0';
+        if (!strcmp(axis, "x")) *m = ut_m4d_rotate_x(deg);
+        else if (!strcmp(axis, "y")) *m = ut_m4d_rotate_y(deg);
+        else if (!strcmp(axis, "z")) *m = ut_m4d_rotate_z(deg);
+        else if (parse_list(axis, a, 3) && (a[0] != 0 || a[1] != 0 || a[2] != 0))
+            *m = ut_m4d_rotate_axis(ut_v3d(a[0], a[1], a[2]), deg);
+        else
+            return false;
+    }
+    return true;
+}
+
 /* Parse argv[2..] into c; returns 0 or an exit code. */
 static int parse_args(cli *c, int argc, char **argv)
 {
@@ -127,6 +187,18 @@ static int parse_args(cli *c, int argc, char **argv)
         ENUM_OPT("--accel", ut_accel_parse, accel)
         ENUM_OPT("--engine", ut_engine_parse, engine)
 #undef ENUM_OPT
+        if (!strcmp(a, "--rotate") || !strcmp(a, "--translate") || !strcmp(a, "--scale") ||
+            !strcmp(a, "--shear")) {
+            ut_mat4d m;
+            if (!parse_xf(a, v, &m))
+                return usage_error(c->cmd, "bad value for the transform flag '%s' (--rotate "
+                                   "x:30 or 1,1,0:45, --translate 1,0,0, --scale 2 or 1,2,1, "
+                                   "--shear xy,xz,yx,yz,zx,zy)", a);
+            c->xf = ut_m4d_mul(&m, &c->xf);      /* each flag applies after the ones before */
+            c->have_xf = true;
+            i++;
+            continue;
+        }
         if (!strcmp(a, "-o")) {
             if (!v)
                 return usage_error(c->cmd, "-o needs a file name%s", "");
@@ -292,6 +364,10 @@ static int cmd_info(ut_context *ctx, cli *c)
         return usage_error("info", "needs a SCENE file%s", "");
     if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
         return fail(ctx, st);
+    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
     ut_scene_get_info(sc, &inf);
     printf("scene: %s\n", c->scene);
     printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu)\n",
@@ -378,6 +454,8 @@ static int cmd_render(ut_context *ctx, cli *c)
     t_parse = now_ms() - t_parse;
     if (st != UT_OK)
         return fail(ctx, st);
+    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK)
+        goto out;
     if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK)
         goto out;
     {
@@ -516,6 +594,7 @@ int main(int argc, char **argv)
     }
     memset(&c, 0, sizeof c);
     c.cmd = argv[1];
+    c.xf = ut_m4d_identity();
     if (strcmp(c.cmd, "render") && strcmp(c.cmd, "info") && strcmp(c.cmd, "diff") &&
         strcmp(c.cmd, "mesh") && strcmp(c.cmd, "hw") && strcmp(c.cmd, "bench")) {
         fprintf(stderr, "utah: unknown command '%s'\n%s", c.cmd, usage_text);

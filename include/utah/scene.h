@@ -85,6 +85,10 @@ ut_status ut_scene_add_sphere(ut_scene *sc, ut_vec3d centre, double radius, int 
 ut_status ut_scene_add_light(ut_scene *sc, const ut_light *light);
 ut_status ut_scene_set_camera(ut_scene *sc, const ut_camera *cam);
 void      ut_scene_set_background(ut_scene *sc, ut_vec3f rgb);
+/* Apply m after every object's own transform (object-to-world becomes m * xf): the CLI's
+ * --rotate/--translate/--scale/--shear overrides.  Lights and the camera stay put.  A
+ * singular or non-finite m gives UT_ERR_RANGE and changes nothing. */
+ut_status ut_scene_transform_objects(ut_scene *sc, const ut_mat4d *m);
 /* The scene's own image size (0, 0: none). */
 void      ut_scene_set_size(ut_scene *sc, int width, int height);
 

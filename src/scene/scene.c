@@ -329,6 +329,24 @@ void ut_scene_set_background(ut_scene *sc, ut_vec3f rgb)
     sc->has_background = true;
 }
 
+ut_status ut_scene_transform_objects(ut_scene *sc, const ut_mat4d *m)
+{
+    ut_mat4d inv;
+    size_t i;
+    int r, c;
+    if (!sc || !m)
+        return UT_ERR_ARG;
+    for (r = 0; r < 4; r++)
+        for (c = 0; c < 4; c++)
+            if (!isfinite(m->m[r][c]))
+                return ut__fail(sc->ctx, UT_ERR_RANGE, "scene transform: not finite");
+    if (!ut_m4d_invert(m, &inv))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "scene transform: singular matrix");
+    for (i = 0; i < sc->n_objects; i++)
+        sc->objects[i].xf = ut_m4d_mul(m, &sc->objects[i].xf);
+    return UT_OK;
+}
+
 void ut_scene_set_size(ut_scene *sc, int w, int h)
 {
     if (!sc)

@@ -25,6 +25,15 @@ if has_feature exr; then
   expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/a.exr" --exr-float
   expect_exit 0 "$UTAH" diff "$T/a.exr" "$T/a.ppm" --max-rmse 0.002
 fi
+# transform overrides compose in order: two quarter turns are a half turn; scale 1 is nothing;
+# a translation really moves the picture
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/r1.ppm" --rotate y:90 --rotate 0,1,0:90
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/r2.ppm" --rotate y:180 --scale 1
+expect_exit 0 "$UTAH" diff "$T/r1.ppm" "$T/r2.ppm" --max-rmse 0.002
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/r3.ppm" --translate 0.5,0,0
+expect_exit 1 "$UTAH" diff "$T/a.ppm" "$T/r3.ppm" --max-rmse 0.01
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --rotate q:30
+expect_exit 1 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --scale 0; expect_err "singular"
 # info says what a render will model
 expect_exit 0 "$UTAH" info scenes/demo.utah; expect_out "patches: 32"; expect_out "z-buffer"
 expect_out "no OpenCL context"
