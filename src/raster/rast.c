@@ -2,6 +2,7 @@
  * with the top-left rule, per-sample depth "less", flat / attribute / shader colour,
  * slope-scaled depth offset, supersampling and the resolve filters.  See raster.h. */
 #include "raster.h"
+#include "../core/image_impl.h"
 #include <math.h>
 #include <string.h>
 
@@ -162,7 +163,8 @@ typedef struct job {
     size_t           n_tris;
     const ut__rline *lines;
     size_t           n_lines;
-    float           *out;
+    float           *out;            /* RGBA floats, or NULL */
+    uint8_t         *out_u8;         /* RGBA bytes, or NULL */
     setup           *setups;         /* one per triangle */
     uint32_t        *bin_tris;       /* triangle indices by band, in drawing order */
     size_t          *bin_tri_start;  /* n_bands + 1 */
@@ -354,8 +356,20 @@ static void draw_band(void *user, size_t band, int worker)
         draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c);
     for (i = j->bin_line_start[band]; i < j->bin_line_start[band + 1]; i++)
         draw_line(j, &j->lines[j->bin_lines[i]], W, row0, row1, col, dep, c);
-    /* box resolve: the mean of each pixel's S x S samples */
-    for (y = prow0; y < prow1; y++)
+    /* box resolve: the mean of each pixel's S x S samples, into floats or straight into 8-bit
+     * RGBA (round(clamp(c) * 255), ut__unorm8) while the band is still in cache */
+    for (y = prow0; y < prow1; y++) {
+        float *fo = j->out ? j->out + 4 * (size_t)y * (size_t)d->w : NULL;
+        uint8_t *bo = j->out_u8 ? j->out_u8 + 4 * (size_t)y * (size_t)d->w : NULL;
+        const float *src = &col[4 * (size_t)((y - prow0) * S) * (size_t)W];
+        if (S == 1) {
+            if (fo)
+                memcpy(fo, src, 4 * sizeof(float) * (size_t)d->w);
+            if (bo)
+                for (x = 0; x < 4 * d->w; x++)
+                    bo[x] = ut__unorm8(src[x]);
+            continue;
+        }
         for (x = 0; x < d->w; x++) {
             float acc[4] = { 0, 0, 0, 0 };
             int sy, sx;
@@ -365,9 +379,15 @@ static void draw_band(void *user, size_t band, int worker)
                     for (k = 0; k < 4; k++)
                         acc[k] += p[k];
                 }
-            for (k = 0; k < 4; k++)
-                j->out[4 * ((size_t)y * d->w + x) + k] = acc[k] / (float)(S * S);
+            for (k = 0; k < 4; k++) {
+                float v = acc[k] / (float)(S * S);
+                if (fo)
+                    fo[4 * x + k] = v;
+                if (bo)
+                    bo[4 * x + k] = ut__unorm8(v);
+            }
         }
+    }
 }
 
 /* The separable pixel-level tent after the box resolve, clamped at the borders. */
@@ -501,6 +521,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.lines = lines;
     j.n_lines = n_lines;
     j.out = out;
+    j.out_u8 = d->out_u8;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
     j.setups = ut__calloc(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
     if (!j.setups) {
@@ -537,7 +558,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
                                 sizeof(float) +
                             n_tris * sizeof *j.setups +
                             (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
-    if (st == UT_OK && d->filter != UT__FILTER_BOX)
+    if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
         st = tent_pass(ctx, d, out);
 done:
     ut__free(ctx, j.setups);

@@ -62,6 +62,8 @@ typedef struct ut__raster_desc {
     const void  *shade_user;
     float        background[4];
     int          threads;           /* 0: the context's */
+    uint8_t     *out_u8;            /* box filter only: also (or instead: out NULL) write
+                                       RGBA8 rows, round(clamp(c) * 255) */
     ut__progress_fn progress;       /* per finished band, on the calling thread, or NULL */
     void        *progress_user;
 } ut__raster_desc;
@@ -73,7 +75,8 @@ typedef struct ut__raster_counts {
     size_t scratch_bytes;     /* sample buffers of all workers, setups and bins */
 } ut__raster_counts;
 
-/* Draw tris then lines into out (w * h * 4 floats, row 0 first).  Work is split into
+/* Draw tris then lines into out (w * h * 4 floats, row 0 first; may be NULL when d->out_u8
+ * is set and the filter is box).  Work is split into
  * horizontal bands of 16 output rows run on the context's pool; each band is owned by one
  * worker, primitives are drawn in order, so the image does not depend on the thread count. */
 ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,

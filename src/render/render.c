@@ -184,6 +184,9 @@ typedef struct prep {
     edge_set        edges;
     bool            textured;    /* some material has a texture: emit_tri adds uvs */
     ut_render_stats *stats;
+    bool            fixed_cap;   /* a worker's chunk: tris has a fixed capacity (no allocation
+                                    on workers); overflow is flagged and redone serially */
+    bool            overflow;
 } prep;
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */
@@ -318,9 +321,15 @@ static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float
     }
     if (n > 3)
         pr->stats->triangles_split += (size_t)(n - 3);
-    if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + (size_t)(n - 2),
-                       sizeof *pr->tris)) != UT_OK)
+    if (pr->fixed_cap) {
+        if (pr->n_tris + (size_t)(n - 2) > pr->cap_tris) {
+            pr->overflow = true;
+            return UT_ERR_NOMEM;         /* not recorded: the chunk is redone serially */
+        }
+    } else if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
+                              pr->n_tris + (size_t)(n - 2), sizeof *pr->tris)) != UT_OK) {
         return st;
+    }
     for (k = 1; k + 1 < n; k++) {
         ut__rtri *t = &pr->tris[pr->n_tris++];
         to_raster(pr, &out[0], &t->v[0], n_attr);
@@ -515,97 +524,207 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     return st;
 }
 
-static ut_status prep_soup(prep *pr, const ut__object *o, const ut__tess *t, const ut_material *m)
+/* Triangles [a, b) of object o: a mesh's own, or those of its tessellation t. */
+static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b)
 {
+    ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
+    const ut_mesh *me = t ? NULL : o->mesh;
     ut_mat4d nm;
-    size_t i;
-    ut_status st;
     bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
     bool map = pr->textured && o->uv_map != UT__MAP_NONE;
     ut_vec3d lo, hi;
-    if (map)
-        ut__points_box(t->pos, 3 * t->n_tris, &lo, &hi);
-    for (i = 0; i < t->n_tris; i++) {
+    ut_status st = UT_OK;
+    size_t i;
+    if (map) {
+        if (me)
+            ut__points_box(me->positions, me->n_positions, &lo, &hi);
+        else
+            ut__points_box(t->pos, 3 * t->n_tris, &lo, &hi);
+    }
+    for (i = a; i < b && st == UT_OK; i++) {
         ut_vec3d w[3], vn[3], p[3];
         ut_vec2f uv[3];
+        bool has_n, has_uv = false;
         int k;
-        for (k = 0; k < 3; k++) {
-            p[k] = ut_v3d_from_f(t->pos[3 * i + k]);
-            w[k] = ut_m4d_apply_point(&o->xf, p[k]);
-            vn[k] = have_nm ? ut_m4d_apply_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
-                            : ut_v3d(0, 0, 0);
+        if (!me) {
+            for (k = 0; k < 3; k++) {
+                p[k] = ut_v3d_from_f(t->pos[3 * i + k]);
+                w[k] = ut_m4d_apply_point(&o->xf, p[k]);
+                vn[k] = have_nm ? ut_m4d_apply_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
+                                : ut_v3d(0, 0, 0);
+            }
+            if (map)
+                ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
+            st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, &m, m.color, m.color,
+                          map ? uv : NULL);
+            continue;
         }
-        if (map)
+        has_n = me->nrm_idx != NULL && have_nm;
+        has_uv = pr->textured && me->uv_idx != NULL;
+        for (k = 0; k < 3; k++) {
+            p[k] = ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]);
+            w[k] = ut_m4d_apply_point(&o->xf, p[k]);
+            if (has_uv) {        /* the mesh's own uvs win over a map */
+                uint32_t ti = me->uv_idx[3 * i + k];
+                if (ti == UT_NO_INDEX)
+                    has_uv = false;
+                else
+                    uv[k] = me->uvs[ti];
+            }
+            if (has_n) {
+                uint32_t ni = me->nrm_idx[3 * i + k];
+                if (ni == UT_NO_INDEX)
+                    has_n = false;
+                else
+                    vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(me->normals[ni]));
+            }
+        }
+        if (!has_uv && map) {
             ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
-        if ((st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, m, m->color, m->color,
-                           map ? uv : NULL)) != UT_OK)
-            return st;
+            has_uv = true;
+        }
+        /* A material set on the object (.utah "use") wins over per-face colours. */
+        if (me->front && o->material < 0)
+            st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, me->front[i],
+                          me->back ? me->back[i] : me->front[i], has_uv ? uv : NULL);
+        else
+            st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color,
+                          has_uv ? uv : NULL);
     }
-    return UT_OK;
+    return st;
 }
 
-static ut_status prep_object(prep *pr, const ut__object *o)
+/* ---- preparation in parallel: chunks of triangles, each into its own fixed array ---- */
+
+#define PREP_CHUNK 8192
+
+typedef struct prep_work {
+    const ut__object *o;
+    const ut__tess   *t;          /* NULL: the mesh itself */
+    size_t            a, b;
+    ut__rtri         *tris;       /* fixed capacity, allocated by the main thread */
+    size_t            n_tris, cap;
+    ut_render_stats   st;         /* the counters emit_* keep */
+    ut_status         status;
+    bool              overflow;
+} prep_work;
+
+typedef struct prep_job {
+    const prep *pr;
+    prep_work  *w;
+} prep_job;
+
+static void prep_chunk(void *user, size_t i, int worker)
 {
-    ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
-    ut__tess t;
+    prep_job *j = user;
+    prep_work *w = &j->w[i];
+    prep local = *j->pr;
+    (void)worker;
+    local.tris = w->tris;
+    local.n_tris = 0;
+    local.cap_tris = w->cap;
+    local.fixed_cap = true;
+    local.overflow = false;
+    local.stats = &w->st;
+    w->status = prep_range(&local, w->o, w->t, w->a, w->b);
+    w->n_tris = local.n_tris;
+    w->overflow = local.overflow;
+}
+
+static void add_counts(ut_render_stats *to, const ut_render_stats *from)
+{
+    to->triangles_in += from->triangles_in;
+    to->triangles_clipped_away += from->triangles_clipped_away;
+    to->triangles_split += from->triangles_split;
+    to->triangles_culled += from->triangles_culled;
+}
+
+/* Every object's triangles into pr->tris, in scene order.  Wire and hidden modes (one shared
+ * edge set) run on the calling thread; the others in chunks on the pool, concatenated in
+ * order, so the result does not depend on the thread count. */
+static ut_status prep_scene(prep *pr)
+{
+    const ut_scene *sc = pr->sc;
+    ut__tess *tess = NULL;
+    prep_work *work = NULL;
+    size_t n_work = 0, cap_work = 0, i, total = 0;
     ut_status st = UT_OK;
-    if (o->kind == UT__OBJ_MESH) {
-        const ut_mesh *me = o->mesh;
-        ut_mat4d nm;
-        bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
-        bool map = pr->textured && o->uv_map != UT__MAP_NONE;
-        ut_vec3d lo, hi;
-        size_t i;
-        if (map)
-            ut__points_box(me->positions, me->n_positions, &lo, &hi);
-        for (i = 0; i < me->n_tris && st == UT_OK; i++) {
-            ut_vec3d w[3], vn[3], p[3];
-            ut_vec2f uv[3];
-            bool has_n = me->nrm_idx != NULL && have_nm;
-            bool has_uv = pr->textured && me->uv_idx != NULL;
-            int k;
-            for (k = 0; k < 3; k++) {
-                p[k] = ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]);
-                w[k] = ut_m4d_apply_point(&o->xf, p[k]);
-                if (has_uv) {        /* the mesh's own uvs win over a map */
-                    uint32_t ti = me->uv_idx[3 * i + k];
-                    if (ti == UT_NO_INDEX)
-                        has_uv = false;
-                    else
-                        uv[k] = me->uvs[ti];
-                }
-                if (has_n) {
-                    uint32_t ni = me->nrm_idx[3 * i + k];
-                    if (ni == UT_NO_INDEX)
-                        has_n = false;
-                    else
-                        vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(me->normals[ni]));
-                }
-            }
-            if (!has_uv && map) {
-                ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
-                has_uv = true;
-            }
-            /* A material set on the object (.utah "use") wins over per-face colours. */
-            if (me->front && o->material < 0)
-                st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, me->front[i],
-                              me->back ? me->back[i] : me->front[i], has_uv ? uv : NULL);
-            else
-                st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color,
-                              has_uv ? uv : NULL);
+    bool serial = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
+    tess = ut__calloc(pr->ctx, sc->n_objects ? sc->n_objects : 1, sizeof *tess);
+    if (!tess)
+        return ut__nomem(pr->ctx, "tessellations");
+    for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
+        const ut__object *o = &sc->objects[i];
+        size_t n, a;
+        if (o->kind == UT__OBJ_SPHERE)
+            st = ut__tess_sphere(pr->ctx, o->centre, o->radius, 32, &tess[i]);
+        else if (o->kind == UT__OBJ_CONE)
+            st = ut__tess_cone(pr->ctx, o->base, o->base_radius, o->apex, o->apex_radius, 32,
+                               &tess[i]);
+        else if (o->kind == UT__OBJ_PATCHES)
+            st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess ? pr->o.tess : 8, &tess[i]);
+        if (st != UT_OK)
+            break;
+        n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
+        if (serial) {
+            st = prep_range(pr, o, o->kind == UT__OBJ_MESH ? NULL : &tess[i], 0, n);
+            continue;
         }
-        return st;
+        for (a = 0; a < n && st == UT_OK; a += PREP_CHUNK) {
+            prep_work *w;
+            if ((st = ut__grow(pr->ctx, (void **)&work, &cap_work, n_work + 1,
+                               sizeof *work)) != UT_OK)
+                break;
+            w = &work[n_work++];
+            memset(w, 0, sizeof *w);
+            w->o = o;
+            w->t = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
+            w->a = a;
+            w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
+            /* most triangles stay one triangle; a clipped one becomes up to 7 */
+            w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
+            if (!(w->tris = ut__calloc(pr->ctx, w->cap, sizeof *w->tris)))
+                st = ut__nomem(pr->ctx, "prepared triangles");
+        }
     }
-    memset(&t, 0, sizeof t);
-    if (o->kind == UT__OBJ_SPHERE)
-        st = ut__tess_sphere(pr->ctx, o->centre, o->radius, 32, &t);
-    else if (o->kind == UT__OBJ_CONE)
-        st = ut__tess_cone(pr->ctx, o->base, o->base_radius, o->apex, o->apex_radius, 32, &t);
-    else
-        st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess ? pr->o.tess : 8, &t);
-    if (st == UT_OK)
-        st = prep_soup(pr, o, &t, &m);
-    ut__tess_free(&t);
+    if (st == UT_OK && n_work) {
+        prep_job job;
+        job.pr = pr;
+        job.w = work;
+        st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, prep_chunk, &job);
+        /* chunks that overflowed their array are redone here, growing as needed */
+        for (i = 0; i < n_work && st == UT_OK; i++) {
+            prep_work *w = &work[i];
+            if (w->overflow) {
+                prep local = *pr;
+                local.tris = NULL;
+                local.n_tris = local.cap_tris = 0;
+                memset(&w->st, 0, sizeof w->st);
+                local.stats = &w->st;
+                ut__free(pr->ctx, w->tris);
+                w->status = prep_range(&local, w->o, w->t, w->a, w->b);
+                w->tris = local.tris;
+                w->n_tris = local.n_tris;
+            }
+            if (w->status != UT_OK)
+                st = w->status;
+            total += w->n_tris;
+        }
+        if (st == UT_OK)
+            st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
+                          sizeof *pr->tris);
+        for (i = 0; i < n_work && st == UT_OK; i++) {
+            memcpy(pr->tris + pr->n_tris, work[i].tris, work[i].n_tris * sizeof *pr->tris);
+            pr->n_tris += work[i].n_tris;
+            add_counts(pr->stats, &work[i].st);
+        }
+    }
+    for (i = 0; i < n_work; i++)
+        ut__free(pr->ctx, work[i].tris);
+    ut__free(pr->ctx, work);
+    for (i = 0; i < sc->n_objects; i++)
+        ut__tess_free(&tess[i]);
+    ut__free(pr->ctx, tess);
     return st;
 }
 
@@ -714,9 +833,8 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
                    pr.o.mode == UT_MODE_GOURAUD || pr.o.mode == UT_MODE_PHONG;
     if ((st = prep_camera(&pr)) != UT_OK)
         return st;
-    for (i = 0; i < sc->n_objects; i++)
-        if ((st = prep_object(&pr, &sc->objects[i])) != UT_OK)
-            goto done;
+    if ((st = prep_scene(&pr)) != UT_OK)
+        goto done;
     t1 = ut__now_ms();
     stats.setup_ms = t1 - t0;
 
@@ -781,8 +899,13 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     rd.background[1] = bg.y;
     rd.background[2] = bg.z;
     rd.background[3] = 1;
-    out = ut__calloc(ctx, (size_t)rd.w * (size_t)rd.h, 4 * sizeof(float));
-    if (!out) {
+    /* The raster resolves straight into the image: floats for RGBAF32, bytes for RGBA8 (a
+     * float buffer only for the tent filters, which need the neighbouring pixels). */
+    if (img->format == UT_PIXEL_RGBAF32) {
+        out = (float *)(void *)img->data;
+    } else if (rd.filter == UT__FILTER_BOX) {
+        rd.out_u8 = img->data;
+    } else if (!(out = ut__calloc(ctx, (size_t)rd.w * (size_t)rd.h, 4 * sizeof(float)))) {
         st = ut__nomem(ctx, "the colour buffer");
         goto done;
     }
@@ -805,14 +928,10 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         stats.bsp_nodes = os.nodes;
     }
     st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
-    if (st == UT_OK) {
+    if (st == UT_OK && out && img->format == UT_PIXEL_RGBA8) {
         size_t n = (size_t)rd.w * (size_t)rd.h * 4;
-        if (img->format == UT_PIXEL_RGBAF32) {
-            memcpy(img->data, out, n * sizeof(float));     /* rows are contiguous */
-        } else {
-            for (i = 0; i < n; i++)
-                img->data[i] = ut__unorm8(out[i]);
-        }
+        for (i = 0; i < n; i++)
+            img->data[i] = ut__unorm8(out[i]);
     }
     stats.render_ms = ut__now_ms() - t1;
     stats.triangles_drawn = n_draw - rc.tris_degenerate;
@@ -820,14 +939,16 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     stats.pixels_shaded = rc.pixels_shaded;
     stats.depth_tests = rc.depth_tests;
     stats.depth_passes = rc.depth_passes;
-    stats.bytes_allocated = (size_t)rd.w * rd.h * 4 * sizeof(float) +
+    stats.bytes_allocated = (out && img->format == UT_PIXEL_RGBA8
+                                 ? (size_t)rd.w * rd.h * 4 * sizeof(float) : 0) +
                             rc.scratch_bytes +
                             pr.cap_tris * sizeof *pr.tris + pr.cap_lines * sizeof *pr.lines +
                             pr.edges.cap * (sizeof(edge_key) + 1) +
                             (ordered ? n_draw * sizeof *ordered : 0);
 done:
     ut__free(ctx, ordered);
-    ut__free(ctx, out);
+    if (out && img->format != UT_PIXEL_RGBAF32)
+        ut__free(ctx, out);
     ut__free(ctx, pr.tris);
     ut__free(ctx, pr.lines);
     ut__free(ctx, pr.edges.keys);
