@@ -714,7 +714,8 @@ static ut_status prep_scene(prep *pr)
             st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
                           sizeof *pr->tris);
         for (i = 0; i < n_work && st == UT_OK; i++) {
-            memcpy(pr->tris + pr->n_tris, work[i].tris, work[i].n_tris * sizeof *pr->tris);
+            if (work[i].n_tris)
+                memcpy(pr->tris + pr->n_tris, work[i].tris, work[i].n_tris * sizeof *pr->tris);
             pr->n_tris += work[i].n_tris;
             add_counts(pr->stats, &work[i].st);
         }
