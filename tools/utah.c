@@ -401,8 +401,9 @@ static int cmd_info(ut_context *ctx, cli *c)
         print_vec("", l.kind == UT_LIGHT_POINT ? l.position : l.direction);
         printf(" colour %g %g %g\n", l.color.x, l.color.y, l.color.z);
     }
-    printf("materials: %lu (%lu specular, %lu transparent)\n", (unsigned long)inf.materials,
-           (unsigned long)inf.reflective_materials, (unsigned long)inf.transparent_materials);
+    printf("materials: %lu (%lu specular, %lu transparent), textures: %lu\n",
+           (unsigned long)inf.materials, (unsigned long)inf.reflective_materials,
+           (unsigned long)inf.transparent_materials, (unsigned long)inf.textures);
     printf("background: %g %g %g%s\n", inf.background.x, inf.background.y, inf.background.z,
            inf.has_background ? "" : " (sky default)");
     if (inf.width)

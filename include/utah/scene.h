@@ -151,6 +151,7 @@ typedef struct ut_scene_info {
     bool     has_camera, has_background;
     ut_vec3f background;                     /* the scene's, or the sky (20, 92, 192)/255 */
     int      width, height;                  /* the scene's own size, or 0 */
+    size_t   textures;                       /* textures loaded (.utah "texture") */
     size_t   transparent_materials;          /* transmit > 0 */
     size_t   reflective_materials;           /* ks > 0 */
 } ut_scene_info;

@@ -440,6 +440,7 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
     }
     inf->lights = sc->n_lights;
     inf->materials = sc->n_materials;
+    inf->textures = sc->n_textures;
     for (i = 0; i < sc->n_materials; i++) {
         if (sc->materials[i].transmit > 0)
             inf->transparent_materials++;
