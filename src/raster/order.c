@@ -1,20 +1,21 @@
 /* src/raster/order.c: visibility by drawing order for the raster modes: the painter's algorithm
- * with the Newell-Newell-Sancha tests and BSP trees (Fuchs, Kedem, Naylor 1980), both with
- * polygon splitting.  Works in screen space (x, y raster px, z in [0, 1]) where perspective maps
- * planes to planes and z is affine, so plane tests and splits are exact up to rounding; the viewer
- * is at z = -infinity (smaller z is nearer).  Side tests carry a first-order rounding bound
- * scaled by EPS = 2^-19 (side_tol); output is back to front.  See raster.h. */
+ * with the Newell-Newell-Sancha tests, and BSP trees (Fuchs, Kedem, Naylor 1980), both splitting
+ * polygons.  Screen space (x, y raster px, z in [0, 1]): perspective maps planes to planes and z
+ * is affine there, so plane tests and splits are exact up to rounding; the viewer is at
+ * z = -infinity.  "On a plane" is a first-order rounding bound with EPS = 2^-22 (side()).
+ * Output is back to front (test/unit/test_visibility.c checks it against the Z-buffer). */
 #include "raster.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define NIL ((size_t)-1)
-/* 32 float ulps: the screen coordinates come from float arithmetic (a few ulps each), so
- * anything within this many ulps of each coordinate's magnitude is "on" a plane or an edge. */
-#ifndef EPS
-#define EPS (1.0 / 524288.0)
-#endif
+/* Each screen coordinate is taken to be off by up to 2 EPS S (S: the largest magnitude on that
+ * axis), 4 to 8 float spacings: they come from a few float operations (divide, viewport).  A
+ * looser band orders nearly touching surfaces by index instead of depth: at 2^-19 the teapot
+ * differs from the Z-buffer on 0.1 % (painter) and 0.5 % (BSP) of its pixels, at 2^-22 on
+ * 0.003 % and 0.016 % (docs/rendering.md). */
+#define EPS (1.0 / 4194304.0)
 #define FRONT_BIT 1           /* some vertex strictly on the viewer's side */
 #define BACK_BIT 2            /* some vertex strictly on the far side */
 
@@ -24,12 +25,18 @@ typedef struct poly {
     ut__rtri t;
     double   n[3], o[3];      /* plane: s(p) = n . (p - o); n[2] < 0, so s > 0 faces the viewer */
     double   b[3];            /* per-axis rounding bound of n (side_tol) */
+    double   ext[3];          /* extent of the polygon that defined the plane */
+    double   tol_max;         /* the largest tolerance side() can give for this plane */
     double   area2;           /* signed doubled area in x, y */
-    double   lo[3], hi[3];    /* extents */
     uint32_t idx;             /* input index; pieces keep their original's */
-    size_t   next, prev;      /* painter's list */
-    bool     marked;          /* painter: moved to the front once */
 } poly;
+
+/* What the painter's scan touches, kept small and apart from the polygons (cache). */
+typedef struct phot {
+    float  lo[3], hi[3];      /* extents (exact: the coordinates are floats) */
+    size_t next, prev;        /* painter's list */
+    bool   marked;            /* painter: moved to the front once */
+} phot;
 
 typedef struct ord {
     ut_context      *ctx;
@@ -37,7 +44,8 @@ typedef struct ord {
     int              n_attr;
     double           S[3];    /* coordinate magnitudes: max |x|, |y|, |z| over the input */
     poly            *p;
-    size_t           n, cap;
+    phot            *h;       /* h[i] belongs to p[i] */
+    size_t           n, cap, cap_h;
     size_t           max_splits;
     ut__order_stats *st;
     ut__rtri        *out;
@@ -52,6 +60,7 @@ static ut_status add_poly(ord *o, const ut__rtri *t, uint32_t idx, const poly *p
                           bool *added)
 {
     poly q;
+    phot hq;
     double e1[3], e2[3], a2;
     int k, j;
     *added = false;
@@ -70,53 +79,75 @@ static ut_status add_poly(ord *o, const ut__rtri *t, uint32_t idx, const poly *p
     q.t = *t;
     q.area2 = a2;
     q.idx = idx;
-    q.next = q.prev = NIL;
+    memset(&hq, 0, sizeof hq);
+    hq.next = hq.prev = NIL;
     for (k = 0; k < 3; k++) {
-        q.lo[k] = q.hi[k] = vc(&t->v[0], k);
+        float c0 = k == 0 ? t->v[0].x : k == 1 ? t->v[0].y : t->v[0].z;
+        hq.lo[k] = hq.hi[k] = c0;
         for (j = 1; j < 3; j++) {
-            double c = vc(&t->v[j], k);
-            q.lo[k] = c < q.lo[k] ? c : q.lo[k];
-            q.hi[k] = c > q.hi[k] ? c : q.hi[k];
+            float c = k == 0 ? t->v[j].x : k == 1 ? t->v[j].y : t->v[j].z;
+            hq.lo[k] = c < hq.lo[k] ? c : hq.lo[k];
+            hq.hi[k] = c > hq.hi[k] ? c : hq.hi[k];
         }
     }
     if (parent) {
         memcpy(q.n, parent->n, sizeof q.n);
         memcpy(q.o, parent->o, sizeof q.o);
         memcpy(q.b, parent->b, sizeof q.b);
+        memcpy(q.ext, parent->ext, sizeof q.ext);
+        q.tol_max = parent->tol_max;
     } else {
         double s = a2 > 0 ? -1 : 1;   /* orient n[2] = -|a2| < 0: towards the viewer */
         const double *S = o->S;
         q.n[0] = s * (e1[1] * e2[2] - e1[2] * e2[1]);
         q.n[1] = s * (e1[2] * e2[0] - e1[0] * e2[2]);
         q.n[2] = s * a2;
-        for (k = 0; k < 3; k++)
+        for (k = 0; k < 3; k++) {
             q.o[k] = vc(&t->v[0], k);
+            q.ext[k] = (double)hq.hi[k] - hq.lo[k];
+        }
         /* |error of n_i| <~ u * b_i with each coordinate off by u * S (first order) */
         q.b[0] = 2 * (S[1] * (fabs(e1[2]) + fabs(e2[2])) + S[2] * (fabs(e1[1]) + fabs(e2[1])));
         q.b[1] = 2 * (S[2] * (fabs(e1[0]) + fabs(e2[0])) + S[0] * (fabs(e1[2]) + fabs(e2[2])));
         q.b[2] = 2 * (S[0] * (fabs(e1[1]) + fabs(e2[1])) + S[1] * (fabs(e1[0]) + fabs(e2[0])));
+        q.tol_max = EPS * (2 * (fabs(q.n[0]) * S[0] + fabs(q.n[1]) * S[1] + fabs(q.n[2]) * S[2]) +
+                           q.ext[0] * q.b[0] + q.ext[1] * q.b[1] + q.ext[2] * q.b[2]);
     }
     if (o->n == (size_t)UINT32_MAX)
         return ut__fail(o->ctx, UT_ERR_RANGE, "visibility order: too many polygons");
     {
         ut_status st = ut__grow(o->ctx, (void **)&o->p, &o->cap, o->n + 1, sizeof *o->p);
+        if (st == UT_OK)
+            st = ut__grow(o->ctx, (void **)&o->h, &o->cap_h, o->n + 1, sizeof *o->h);
         if (st != UT_OK)
             return st;
     }
+    o->h[o->n] = hq;
     o->p[o->n++] = q;
     *added = true;
     return UT_OK;
 }
 
 /* Signed distance (scaled by |n|) of vertex v from pl's plane, and its tolerance: the first-
- * order rounding bound of n . (p - o) when every coordinate is off by up to u * S_axis,
- * times EPS / u.  |s| <= tol counts as on the plane. */
+ * order bound of the error of n . (p - o) when every coordinate is off by up to EPS * S_axis:
+ * from p and o, 2 EPS sum |n_i| S_i, and from n's own error, EPS b_i per unit of |p_i - o_i|,
+ * the latter counted only out to the plane polygon's extent.  Farther out the sign decides:
+ * a plane's tilt is not forgiven across the screen (a wrong "on" misplaces a polygon, a wrong
+ * side costs at most a needless split).  |s| <= tol counts as on the plane. */
+static double dmin(double a, double b) { return a < b ? a : b; }
+
 static double side(const poly *pl, const ut__rvert *v, const double S[3], double *tol)
 {
     double d0 = v->x - pl->o[0], d1 = v->y - pl->o[1], d2 = v->z - pl->o[2];
+    double s = pl->n[0] * d0 + pl->n[1] * d1 + pl->n[2] * d2;
+    if (fabs(s) > pl->tol_max) {      /* decided whatever the point: skip the bound */
+        *tol = pl->tol_max;
+        return s;
+    }
     *tol = EPS * (2 * (fabs(pl->n[0]) * S[0] + fabs(pl->n[1]) * S[1] + fabs(pl->n[2]) * S[2]) +
-                  fabs(d0) * pl->b[0] + fabs(d1) * pl->b[1] + fabs(d2) * pl->b[2]);
-    return pl->n[0] * d0 + pl->n[1] * d1 + pl->n[2] * d2;
+                  dmin(fabs(d0), pl->ext[0]) * pl->b[0] + dmin(fabs(d1), pl->ext[1]) * pl->b[1] +
+                  dmin(fabs(d2), pl->ext[2]) * pl->b[2]);
+    return s;
 }
 
 /* FRONT_BIT | BACK_BIT of a's vertices against pl's plane (0: coplanar). */
@@ -166,15 +197,17 @@ static bool overlap2d(const ord *o, const poly *a, const poly *b)
  * plane; projections disjoint.  Coplanar pairs (either one lies in the other's plane): the
  * higher input index goes first, so the lower-numbered face is drawn last and wins, as the
  * Z-buffer's "less" test keeps the first of exactly equal depths. */
-static bool can_precede(const ord *o, const poly *a, const poly *b)
+static bool can_precede(const ord *o, size_t ai, size_t bi)
 {
+    const poly *a = &o->p[ai], *b = &o->p[bi];
+    const phot *ha = &o->h[ai], *hb = &o->h[bi];
     double tx = EPS * 2 * o->S[0], ty = EPS * 2 * o->S[1], tz = EPS * 2 * o->S[2];
     int ab, ba, c[3];
-    if (b->hi[2] <= a->lo[2] + tz)
+    if (hb->hi[2] <= ha->lo[2] + tz)
         return true;
-    if (a->hi[0] <= b->lo[0] + tx || b->hi[0] <= a->lo[0] + tx)
+    if (ha->hi[0] <= hb->lo[0] + tx || hb->hi[0] <= ha->lo[0] + tx)
         return true;
-    if (a->hi[1] <= b->lo[1] + ty || b->hi[1] <= a->lo[1] + ty)
+    if (ha->hi[1] <= hb->lo[1] + ty || hb->hi[1] <= ha->lo[1] + ty)
         return true;
     ab = classify(o, a, b, NULL, c);
     ba = classify(o, b, a, NULL, c);
@@ -316,6 +349,7 @@ static ut_status ord_init(ord *o, ut_context *ctx, const ut__rtri *in, size_t n,
 static void ord_free(ord *o)
 {
     ut__free(o->ctx, o->p);
+    ut__free(o->ctx, o->h);
     ut__free(o->ctx, o->out);
 }
 
@@ -350,7 +384,7 @@ static ut_status emit_sorted(ord *o, const size_t *ids, size_t m)
     if (!k)
         return ut__nomem(o->ctx, "the depth-sort keys");
     for (i = 0; i < m; i++) {
-        k[i].z = o->p[ids[i]].hi[2];
+        k[i].z = o->h[ids[i]].hi[2];
         k[i].idx = o->p[ids[i]].idx;
         k[i].id = ids[i];
     }
@@ -368,15 +402,15 @@ typedef struct plist { size_t head, tail, sorted; } plist;
 
 static void pl_unlink(ord *o, plist *L, size_t i)
 {
-    poly *q = &o->p[i];
+    phot *q = &o->h[i];
     if (L->sorted == i)
         L->sorted = q->next;
     if (q->prev != NIL)
-        o->p[q->prev].next = q->next;
+        o->h[q->prev].next = q->next;
     else
         L->head = q->next;
     if (q->next != NIL)
-        o->p[q->next].prev = q->prev;
+        o->h[q->next].prev = q->prev;
     else
         L->tail = q->prev;
     q->next = q->prev = NIL;
@@ -385,15 +419,15 @@ static void pl_unlink(ord *o, plist *L, size_t i)
 /* Insert i before node at (NIL: at the tail). */
 static void pl_insert_before(ord *o, plist *L, size_t i, size_t at)
 {
-    poly *q = &o->p[i];
+    phot *q = &o->h[i];
     q->next = at;
-    q->prev = at == NIL ? L->tail : o->p[at].prev;
+    q->prev = at == NIL ? L->tail : o->h[at].prev;
     if (q->prev != NIL)
-        o->p[q->prev].next = i;
+        o->h[q->prev].next = i;
     else
         L->head = i;
     if (at != NIL)
-        o->p[at].prev = i;
+        o->h[at].prev = i;
     else
         L->tail = i;
 }
@@ -401,8 +435,8 @@ static void pl_insert_before(ord *o, plist *L, size_t i, size_t at)
 static void pl_insert_sorted(ord *o, plist *L, size_t i)
 {
     size_t at = L->sorted;
-    while (at != NIL && o->p[at].hi[2] >= o->p[i].hi[2])
-        at = o->p[at].next;
+    while (at != NIL && o->h[at].hi[2] >= o->h[i].hi[2])
+        at = o->h[at].next;
     pl_insert_before(o, L, i, at);
     if (at == L->sorted)
         L->sorted = i;
@@ -428,7 +462,7 @@ static bool straddles(const ord *o, size_t a, size_t pl)
     return classify(o, &o->p[a], &o->p[pl], NULL, c) == (FRONT_BIT | BACK_BIT);
 }
 
-static bool extents_overlap(const poly *a, const poly *b)
+static bool extents_overlap(const phot *a, const phot *b)
 {
     return a->lo[0] < b->hi[0] && b->lo[0] < a->hi[0] && a->lo[1] < b->hi[1] &&
            b->lo[1] < a->hi[1];
@@ -436,8 +470,8 @@ static bool extents_overlap(const poly *a, const poly *b)
 
 /* A cycle (Q moved once already) or interpenetration (neither order provable): split P by
  * Q's plane if P straddles it, else Q by P's; else the cycle runs through other polygons:
- * split the first straddling pair among P and the moved polygons (the list's front, at most
- * 64 of them).  *done false: nothing to split. */
+ * split the first straddling pair among the moved polygons (the list's front, P included when
+ * it was moved; at most 64 of them).  *done false: nothing to split. */
 static ut_status pl_resolve(ord *o, plist *L, size_t P, size_t Q, bool *done)
 {
     size_t a, b;
@@ -447,9 +481,9 @@ static ut_status pl_resolve(ord *o, plist *L, size_t P, size_t Q, bool *done)
         return pl_split(o, L, P, Q, done);
     if (straddles(o, Q, P))
         return pl_split(o, L, Q, P, done);
-    for (a = L->head; a != NIL && a != L->sorted && na < 64; a = o->p[a].next, na++)
-        for (b = L->head, nb = 0; b != NIL && b != L->sorted && nb < 64; b = o->p[b].next, nb++)
-            if (a != b && extents_overlap(&o->p[a], &o->p[b]) && straddles(o, a, b))
+    for (a = L->head; a != NIL && a != L->sorted && na < 64; a = o->h[a].next, na++)
+        for (b = L->head, nb = 0; b != NIL && b != L->sorted && nb < 64; b = o->h[b].next, nb++)
+            if (a != b && extents_overlap(&o->h[a], &o->h[b]) && straddles(o, a, b))
                 return pl_split(o, L, a, b, done);
     return UT_OK;
 }
@@ -476,31 +510,55 @@ ut_status ut__order_painter(ut_context *ctx, const ut__rtri *in, size_t n, ut__i
         goto fail;
     }
     for (i = 0; i < o.n; i++) {
-        keys[i].z = o.p[i].hi[2];
+        keys[i].z = o.h[i].hi[2];
         keys[i].idx = o.p[i].idx;
         keys[i].id = i;
     }
     qsort(keys, o.n, sizeof *keys, zkey_cmp);
+    {
+        /* renumber the pool in sorted order: the scans then walk memory forwards */
+        poly *p2 = ut__calloc(ctx, o.cap ? o.cap : 1, sizeof *p2);
+        phot *h2 = ut__calloc(ctx, o.cap_h ? o.cap_h : 1, sizeof *h2);
+        if (!p2 || !h2) {
+            ut__free(ctx, p2);
+            ut__free(ctx, h2);
+            st = ut__nomem(ctx, "the painter's list");
+            goto fail;
+        }
+        for (i = 0; i < o.n; i++) {
+            p2[i] = o.p[keys[i].id];
+            h2[i] = o.h[keys[i].id];
+        }
+        ut__free(ctx, o.p);
+        ut__free(ctx, o.h);
+        o.p = p2;
+        o.h = h2;
+    }
     L.head = L.tail = L.sorted = NIL;
     for (i = 0; i < o.n; i++)
-        pl_insert_before(&o, &L, keys[i].id, NIL);
+        pl_insert_before(&o, &L, i, NIL);
     L.sorted = L.head;
     ut__free(ctx, keys);
     keys = NULL;
     while (L.head != NIL) {
         size_t P = L.head, Q;
         bool acted = false;
-        for (Q = o.p[P].next; Q != NIL && !acted; Q = o.p[Q].next) {
+        double zstop = o.h[P].lo[2] + EPS * 2 * o.S[2];
+        double tx = EPS * 2 * o.S[0], ty = EPS * 2 * o.S[1];
+        for (Q = o.h[P].next; Q != NIL && !acted; Q = o.h[Q].next) {
             /* the sorted part from here on is entirely nearer than P */
-            if (!o.p[Q].marked && o.p[Q].hi[2] <= o.p[P].lo[2] + EPS * 2 * o.S[2])
+            if (!o.h[Q].marked && o.h[Q].hi[2] <= zstop)
                 break;
             stats->tests++;
-            if (can_precede(&o, &o.p[P], &o.p[Q]))
+            /* the extent tests inline (most pairs end here), then the rest */
+            if (o.h[Q].hi[0] <= o.h[P].lo[0] + tx || o.h[P].hi[0] <= o.h[Q].lo[0] + tx ||
+                o.h[Q].hi[1] <= o.h[P].lo[1] + ty || o.h[P].hi[1] <= o.h[Q].lo[1] + ty ||
+                can_precede(&o, P, Q))
                 continue;
-            if (!o.p[Q].marked && can_precede(&o, &o.p[Q], &o.p[P])) {
+            if (!o.h[Q].marked && can_precede(&o, Q, P)) {
                 pl_unlink(&o, &L, Q);
                 pl_insert_before(&o, &L, Q, L.head);
-                o.p[Q].marked = true;
+                o.h[Q].marked = true;
                 acted = true;
                 break;
             }
@@ -508,14 +566,14 @@ ut_status ut__order_painter(ut_context *ctx, const ut__rtri *in, size_t n, ut__i
                 /* bounded work: what is left goes out in plain depth order */
                 size_t m = 0, j, *ids;
                 warn(&o, "painter: split limit reached, the rest is drawn in depth order");
-                for (j = L.head; j != NIL; j = o.p[j].next)
+                for (j = L.head; j != NIL; j = o.h[j].next)
                     m++;
                 ids = ut__calloc(ctx, m ? m : 1, sizeof *ids);
                 if (!ids) {
                     st = ut__nomem(ctx, "the painter's fallback list");
                     goto fail;
                 }
-                for (m = 0, j = L.head; j != NIL; j = o.p[j].next)
+                for (m = 0, j = L.head; j != NIL; j = o.h[j].next)
                     ids[m++] = j;
                 st = emit_sorted(&o, ids, m);
                 ut__free(ctx, ids);
@@ -614,7 +672,8 @@ static ut_status bsp_build(ord *o, bsp *b, int heuristic, bool *capped)
     ut_status st;
     size_t i;
     *capped = false;
-    if ((st = ut__grow(ctx, (void **)&b->wl, &b->cap_wl, o->n ? o->n : 1, sizeof *b->wl)))
+    if ((st = ut__grow(ctx, (void **)&b->wl, &b->cap_wl, o->n ? o->n : 1, sizeof *b->wl)) !=
+        UT_OK)
         return st;
     for (i = 0; i < o->n; i++)
         b->wl[i] = i;
@@ -665,12 +724,15 @@ static ut_status bsp_build(ord *o, bsp *b, int heuristic, bool *capped)
                 return st;
         }
         b->nodes[node] = (bnode){ root, first, b->n_np - first, NIL, NIL };
-        if ((st = ut__grow(ctx, (void **)&b->wl, &b->cap_wl, t.lo + nf + nbk, sizeof *b->wl)) ||
+        if ((st = ut__grow(ctx, (void **)&b->wl, &b->cap_wl, t.lo + nf + nbk,
+                           sizeof *b->wl)) != UT_OK ||
             (st = ut__grow(ctx, (void **)&b->tasks, &b->cap_tasks, b->n_tasks + 2,
-                           sizeof *b->tasks)))
+                           sizeof *b->tasks)) != UT_OK)
             return st;
-        memcpy(&b->wl[t.lo], b->fr, nf * sizeof *b->wl);
-        memcpy(&b->wl[t.lo + nf], b->bk, nbk * sizeof *b->wl);
+        if (nf)
+            memcpy(&b->wl[t.lo], b->fr, nf * sizeof *b->wl);
+        if (nbk)
+            memcpy(&b->wl[t.lo + nf], b->bk, nbk * sizeof *b->wl);
         /* the back range lies on top of the stack of ranges: pushed last, processed first */
         if (nf)
             b->tasks[b->n_tasks++] = (btask){ t.lo, t.lo + nf, node, t.depth + 1, 0 };

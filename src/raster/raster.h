@@ -94,8 +94,8 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover);
  * and inv_w linearly, attributes linearly (UT__INTERP_AFFINE) or as a * inv_w over inv_w
  * (UT__INTERP_PERSPECTIVE), so every interpolant is unchanged; the pieces are fans.  Zero-area
  * and non-finite triangles are dropped.  Side tests: a point is on a plane when |n.(p - o)| is
- * within 2^-19 (32 float ulps) of its first-order rounding bound, with each coordinate's
- * magnitude taken as the largest |x|, |y|, |z| of the input.  Coplanar overlapping faces: the
+ * within its first-order rounding bound for coordinates off by 2^-21 of the largest |x|, |y|,
+ * |z| of the input (4 to 8 float spacings; order.c).  Coplanar overlapping faces: the
  * lowest-numbered is drawn last and wins (as the Z-buffer keeps the first of equal depths).
  * Work is bounded: at most 16 n + 1024 splits, then the rest goes out in plain depth order
  * (zmax, far first) and `warnings` counts it (also sent to the log hook).  UT_ERR_NOMEM on

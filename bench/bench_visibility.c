@@ -1,0 +1,91 @@
+/* bench/bench_visibility.c: visibility methods on the teapot (scenes/demo.utah, flat, uniform
+ * --tess 8 and 16, i.e. 4096 and 16384 triangles) at 512 x 384, one thread: Z-buffer, painter
+ * (Newell-Newell-Sancha with splitting) and BSP (root heuristic 0 and 1).  Each row: median,
+ * min and max ms per frame (bench/bench.h), Mtriangles/s of input, and the error against the
+ * Z-buffer image: the percentage of pixels differing (ut_image_diff's pixels_differing). */
+#include "bench.h"
+#include "utah.h"
+
+typedef struct method { const char *name; ut_visibility vis; int heuristic; } method;
+
+static const method methods[] = {
+    { "zbuffer", UT_VIS_ZBUFFER, 0 },
+    { "painter", UT_VIS_PAINTER, 0 },
+    { "bsp h0", UT_VIS_BSP, 0 },
+    { "bsp h1", UT_VIS_BSP, 1 },
+};
+
+int main(int argc, char **argv)
+{
+    enum { W = 512, H = 384 };
+    static const int tess[2] = { 8, 16 };
+    bench_ctx b;
+    ut_context *ctx = NULL;
+    ut_context_desc cd;
+    ut_scene *sc = NULL;
+    ut_image *ref = NULL, *img = NULL;
+    int ti;
+    size_t mi;
+    bench_init(&b, argc, argv);
+    memset(&cd, 0, sizeof cd);
+    cd.threads = 1;
+    if (ut_context_create(&cd, &ctx) != UT_OK)
+        return 1;
+    if (ut_scene_load(ctx, "scenes/demo.utah", &sc) != UT_OK) {
+        printf("visibility: skipped: %s\n", ut_last_error(ctx));
+        ut_context_destroy(ctx);
+        return 0;
+    }
+    if (ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &ref) != UT_OK ||
+        ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &img) != UT_OK)
+        return 1;
+    bench_header("visibility: teapot 512x384 flat, 1 thread; error = % pixels != zbuffer");
+    for (ti = 0; ti < 2; ti++)
+        for (mi = 0; mi < sizeof methods / sizeof methods[0]; mi++) {
+            const method *m = &methods[mi];
+            ut_render_opts o;
+            ut_render_stats rs;
+            double t[64], err = 0;
+            char label[64];
+            int r;
+            memset(&o, 0, sizeof o);
+            o.width = W;
+            o.height = H;
+            o.tess = tess[ti];
+            o.threads = 1;
+            o.visibility = m->vis;
+            o.bsp_heuristic = m->heuristic;
+            for (r = 0; r < b.reps && r < 64; r++) {
+                double t0 = bench_now_ms();
+                if (ut_render(ctx, sc, &o, m->vis == UT_VIS_ZBUFFER ? ref : img, &rs) != UT_OK) {
+                    printf("visibility: FAILED: %s\n", ut_last_error(ctx));
+                    return 1;
+                }
+                t[r] = bench_now_ms() - t0;
+            }
+            if (m->vis != UT_VIS_ZBUFFER) {
+                ut_diff d;
+                if (ut_image_diff(ref, img, &d) != UT_OK)
+                    return 1;
+                err = 100.0 * (double)d.pixels_differing / ((double)W * H);
+            }
+            if (m->vis == UT_VIS_ZBUFFER) {
+                snprintf(label, sizeof label, "tess %d (%lu tri) %s", tess[ti],
+                         (unsigned long)rs.triangles_in, m->name);
+                err = -1;      /* the reference */
+            } else if (m->vis == UT_VIS_PAINTER) {
+                snprintf(label, sizeof label, "tess %d %s (%lu splits)", tess[ti], m->name,
+                         (unsigned long)rs.order_splits);
+            } else {
+                snprintf(label, sizeof label, "tess %d %s (%lu splits, %lu nodes)", tess[ti],
+                         m->name, (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);
+            }
+            bench_row(&b, "visibility", label, bench_stats(t, r), (double)rs.triangles_in / 1e6,
+                      "Mtri/s", err, "% px");
+        }
+    ut_image_free(ref);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+    return 0;
+}
