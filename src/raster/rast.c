@@ -227,23 +227,44 @@ static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtr
     }
 }
 
+/* Does sample (x, y) belong to owner e under the description's interleave?  Ownership is
+ * by output pixel, so all samples of a pixel go to one engine. */
+static bool owns(const ut__raster_desc *d, int e, int x, int y)
+{
+    int px = x / d->ss, py = y / d->ss;
+    switch (d->interleave) {
+    case UT__IL_SGI: return (py % 4) * 5 + (px % 5) == e;
+    case UT__IL_SCANLINE: return py % d->engines == e;
+    case UT__IL_TILES: {
+        int tiles_x = (d->w + 15) / 16;
+        return ((py / 16) * tiles_x + px / 16) % d->engines == e;
+    }
+    default: return true;
+    }
+}
+
+/* Draw triangle ti's samples in rows [row0, row1) (buffer row 0 = sample row row0); owner is
+ * the band or, with an interleave, the engine (which then draws only its own samples). */
 static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, float *dep,
-                     ut__raster_counts *c)
+                     ut__raster_counts *c, int owner)
 {
     const ut__raster_desc *d = j->d;
     const setup *s = &j->setups[ti];
     const ut__rtri *t = &j->tris[ti];
+    bool il = d->interleave != UT__IL_BANDS;
     int x, y, ya, yb;
     ya = s->y0 > row0 ? s->y0 : row0;
     yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
-        int xa, xb;
+        int xa, xb, first = -1, last = -1, covered = 0;
         row_span(s, py, &xa, &xb);
         for (x = xa; x <= xb; x++) {
             double px = x + 0.5, w0, w1, w2;
             float z;
             size_t o;
+            if (il && !owns(d, owner, x, y))
+                continue;
             w0 = edge_eval(&s->e[0], px, py);
             if (!inside(&s->e[0], w0))
                 continue;
@@ -253,6 +274,10 @@ static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, f
             w2 = edge_eval(&s->e[2], px, py);
             if (!inside(&s->e[2], w2))
                 continue;
+            if (first < 0)
+                first = x;
+            last = x;
+            covered++;
             z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) / (w0 + w1 + w2));
             o = (size_t)(y - row0) * (size_t)W + (size_t)x;
             if (d->depth_test) {
@@ -267,6 +292,17 @@ static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, f
                              &col[4 * o]);
                 c->pixels_shaded++;
             }
+        }
+        if (d->span && covered) {
+            ut__span sp;
+            sp.y = y;
+            sp.first = first;
+            sp.last = last;
+            sp.covered = covered;
+            sp.tri = (uint32_t)ti;
+            sp.flat = !d->shade && !d->color_attr;
+            sp.owner = owner;
+            d->span(d->span_user, &sp);
         }
     }
 }
@@ -331,33 +367,13 @@ static void draw_line(job *j, const ut__rline *l, int W, int row0, int row1, flo
     }
 }
 
-static void draw_band(void *user, size_t band, int worker)
+/* Box resolve of output rows [prow0, prow1) whose samples start at col: the mean of each
+ * pixel's S x S samples, into floats or straight into 8-bit RGBA (round(clamp(c) * 255),
+ * ut__unorm8) while the rows are still in cache. */
+static void resolve_rows(job *j, const float *col, int prow0, int prow1)
 {
-    job *j = user;
     const ut__raster_desc *d = j->d;
-    ut__raster_counts *c = &j->counts[band];
-    int S = d->ss, W = d->w * S;
-    int prow0 = (int)band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
-    int row0, row1, x, y, k;
-    float *col = j->scratch_color + (size_t)worker * j->scratch_px * 4;
-    float *dep = j->scratch_depth ? j->scratch_depth + (size_t)worker * j->scratch_px : NULL;
-    size_t n, i;
-    if (prow1 > d->h)
-        prow1 = d->h;
-    row0 = prow0 * S;
-    row1 = prow1 * S;
-    n = (size_t)(row1 - row0) * (size_t)W;
-    for (i = 0; i < n; i++) {
-        memcpy(&col[4 * i], d->background, 4 * sizeof(float));
-        if (dep)
-            dep[i] = 1.0f;
-    }
-    for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++)
-        draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c);
-    for (i = j->bin_line_start[band]; i < j->bin_line_start[band + 1]; i++)
-        draw_line(j, &j->lines[j->bin_lines[i]], W, row0, row1, col, dep, c);
-    /* box resolve: the mean of each pixel's S x S samples, into floats or straight into 8-bit
-     * RGBA (round(clamp(c) * 255), ut__unorm8) while the band is still in cache */
+    int S = d->ss, W = d->w * S, x, y, k;
     for (y = prow0; y < prow1; y++) {
         float *fo = j->out ? j->out + 4 * (size_t)y * (size_t)d->w : NULL;
         uint8_t *bo = j->out_u8 ? j->out_u8 + 4 * (size_t)y * (size_t)d->w : NULL;
@@ -388,6 +404,49 @@ static void draw_band(void *user, size_t band, int worker)
             }
         }
     }
+}
+
+static void draw_band(void *user, size_t band, int worker)
+{
+    job *j = user;
+    const ut__raster_desc *d = j->d;
+    ut__raster_counts *c = &j->counts[band];
+    int S = d->ss, W = d->w * S;
+    int prow0 = (int)band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
+    int row0, row1;
+    float *col = j->scratch_color + (size_t)worker * j->scratch_px * 4;
+    float *dep = j->scratch_depth ? j->scratch_depth + (size_t)worker * j->scratch_px : NULL;
+    size_t n, i;
+    if (prow1 > d->h)
+        prow1 = d->h;
+    row0 = prow0 * S;
+    row1 = prow1 * S;
+    n = (size_t)(row1 - row0) * (size_t)W;
+    for (i = 0; i < n; i++) {
+        memcpy(&col[4 * i], d->background, 4 * sizeof(float));
+        if (dep)
+            dep[i] = 1.0f;
+    }
+    for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++)
+        draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c, (int)band);
+    for (i = j->bin_line_start[band]; i < j->bin_line_start[band + 1]; i++)
+        draw_line(j, &j->lines[j->bin_lines[i]], W, row0, row1, col, dep, c);
+    resolve_rows(j, col, prow0, prow1);
+}
+
+/* One image engine of an interleave: its own samples of every triangle, in order, into the
+ * shared full-frame buffers (j->scratch_*, one frame). */
+static void draw_engine(void *user, size_t e, int worker)
+{
+    job *j = user;
+    const ut__raster_desc *d = j->d;
+    int S = d->ss, W = d->w * S;
+    size_t i;
+    (void)worker;
+    for (i = 0; i < j->n_tris; i++)
+        if (j->setups[i].valid)
+            draw_tri(j, i, W, 0, d->h * S, j->scratch_color, j->scratch_depth, &j->counts[e],
+                     (int)e);
 }
 
 /* The separable pixel-level tent after the box resolve, clamped at the borders. */
@@ -501,6 +560,46 @@ static ut_status bin(ut_context *ctx, job *j, int n_bands, bool lines, uint32_t 
     return UT_OK;
 }
 
+/* The interleaved split: one full frame of samples, `engines` work items, then the lines
+ * (on this thread: a line crosses every engine's pixels) and the resolve. */
+static ut_status draw_interleaved(ut_context *ctx, job *j, int threads, ut__raster_counts *counts)
+{
+    const ut__raster_desc *d = j->d;
+    int S = d->ss, W = d->w * S, H = d->h * S, e;
+    size_t n = (size_t)W * (size_t)H, i;
+    ut_status st;
+    if (d->engines < 1 || d->engines > 1024)
+        return ut__fail(ctx, UT_ERR_ARG, "raster: bad engine count %d", d->engines);
+    j->scratch_px = n;
+    j->scratch_color = ut__calloc(ctx, n, 4 * sizeof(float));
+    j->scratch_depth = ut__calloc(ctx, n, sizeof(float));
+    j->counts = ut__calloc(ctx, (size_t)d->engines + 1, sizeof *j->counts);
+    if (!j->scratch_color || !j->scratch_depth || !j->counts)
+        return ut__nomem(ctx, "the interleaved frame buffers");
+    for (i = 0; i < n; i++) {
+        memcpy(&j->scratch_color[4 * i], d->background, 4 * sizeof(float));
+        j->scratch_depth[i] = 1.0f;
+    }
+    if ((st = ut__parallel_for(ctx, threads, (size_t)d->engines, draw_engine, j)) != UT_OK)
+        return st;
+    for (i = 0; i < j->n_lines; i++)
+        draw_line(j, &j->lines[i], W, 0, H, j->scratch_color, j->scratch_depth,
+                  &j->counts[d->engines]);
+    resolve_rows(j, j->scratch_color, 0, d->h);
+    for (e = 0; e <= d->engines; e++) {
+        counts->pixels_shaded += j->counts[e].pixels_shaded;
+        counts->depth_tests += j->counts[e].depth_tests;
+        counts->depth_passes += j->counts[e].depth_passes;
+        counts->line_pixels += j->counts[e].line_pixels;
+        if (d->engine_samples && e < d->engines)
+            d->engine_samples[e] = j->counts[e].pixels_shaded;
+    }
+    counts->scratch_bytes = n * 5 * sizeof(float) + j->n_tris * sizeof *j->setups;
+    if (d->filter != UT__FILTER_BOX && j->out)
+        st = tent_pass(ctx, d, j->out);
+    return st;
+}
+
 ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
                           size_t n_tris, const ut__rline *lines, size_t n_lines, float *out,
                           ut__raster_counts *counts)
@@ -535,6 +634,10 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
         goto done;
     for (i = 0; i < n_tris; i++)
         counts->tris_degenerate += !j.setups[i].valid;
+    if (d->interleave != UT__IL_BANDS) {
+        st = draw_interleaved(ctx, &j, threads, counts);
+        goto done;
+    }
     if (threads > n_bands)
         threads = n_bands;
     j.scratch_px = (size_t)d->w * d->ss * (size_t)BAND_ROWS * d->ss;

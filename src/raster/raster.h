@@ -44,6 +44,27 @@ typedef enum ut__interp {
 
 typedef enum ut__filter { UT__FILTER_BOX = 0, UT__FILTER_TENT3, UT__FILTER_TENT5 } ut__filter;
 
+/* How pixel work is split among workers.  BANDS (the default): 16-row bands.  The others
+ * model a machine's image engines (src/hw): `engines` owners, pixel (x, y) belonging to
+ * SGI: (y mod 4) * 5 + (x mod 5) with engines = 20 (the 4D/GTX's 4 x 5 pattern, Akeley &
+ * Jermoluk 1988); SCANLINE: y mod engines; TILES: the 16 x 16 tile index mod engines.  Each
+ * engine is one work item drawing only its own pixels of every primitive into a shared
+ * full-frame sample buffer (owners are disjoint, so there are no races). */
+typedef enum ut__interleave { UT__IL_BANDS = 0, UT__IL_SGI, UT__IL_SCANLINE, UT__IL_TILES }
+    ut__interleave;
+
+/* A run of covered samples of one triangle in one sample row, for the hardware models:
+ * first..last (inclusive) with `covered` samples inside (== last - first + 1 for convex
+ * triangles), and whether the colour is constant along it (flat shading: one VRAM block
+ * write can fill it).  owner is the band or engine that drew it. */
+typedef struct ut__span {
+    int      y, first, last, covered;
+    uint32_t tri;
+    bool     flat;
+    int      owner;
+} ut__span;
+typedef void (*ut__span_fn)(void *user, const ut__span *s);
+
 typedef struct ut__raster_desc {
     int          w, h;              /* output size in pixels */
     int          ss;                /* N x N samples per pixel, 1..16 */
@@ -62,6 +83,12 @@ typedef struct ut__raster_desc {
     const void  *shade_user;
     float        background[4];
     int          threads;           /* 0: the context's */
+    ut__interleave interleave;      /* work split (see above) */
+    int          engines;           /* owners for the interleaves other than BANDS */
+    size_t      *engine_samples;    /* out, [engines]: samples each engine wrote, or NULL */
+    ut__span_fn  span;              /* per covered run, from workers: it must only touch
+                                       state of span->owner (e.g. counters per owner) */
+    void        *span_user;
     uint8_t     *out_u8;            /* box filter only: also (or instead: out NULL) write
                                        RGBA8 rows, round(clamp(c) * 255) */
     ut__progress_fn progress;       /* per finished band, on the calling thread, or NULL */
