@@ -84,6 +84,13 @@ void *ut__calloc(ut_context *ctx, size_t n, size_t size)
     return p;
 }
 
+void *ut__alloc_array(ut_context *ctx, size_t n, size_t size)
+{
+    if (size && n > (size_t)-1 / size)
+        return NULL;
+    return ut__alloc(ctx, n * size);
+}
+
 void *ut__realloc(ut_context *ctx, void *p, size_t n)
 {
     return ctx->alloc.realloc_fn(p, n ? n : 1, ctx->alloc.user);

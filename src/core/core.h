@@ -22,6 +22,8 @@ struct ut_context {
 void *ut__alloc(ut_context *ctx, size_t n);
 void *ut__calloc(ut_context *ctx, size_t n, size_t size);
 void *ut__realloc(ut_context *ctx, void *p, size_t n);
+/* n * size bytes, overflow-checked, NOT zeroed (for buffers that are filled before use). */
+void *ut__alloc_array(ut_context *ctx, size_t n, size_t size);
 void  ut__free(ut_context *ctx, void *p);
 char *ut__strdup(ut_context *ctx, const char *s);
 

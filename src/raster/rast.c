@@ -13,6 +13,17 @@
  * edge computes the same A, B, C and the opposite sign, so the two values at any sample are
  * exact negations.  Products of float coordinates are exact in double; a sum rounds once,
  * so |E| errs by about 2^-52 of its terms (far below a sample at any coordinate < 2^24). */
+/* round(clamp(c) * 255), as ut__unorm8 (src/core/image.c), inlined for the resolve loop:
+ * the product is exact in double, so floor(p + 0.5) rounds correctly (ties up). */
+static uint8_t to_u8(float c)
+{
+    if (!(c > 0.0f))
+        return 0;
+    if (c >= 1.0f)
+        return 255;
+    return (uint8_t)((double)c * 255 + 0.5);
+}
+
 typedef struct edge {
     double A, B, C;
     double sign;            /* +1 if the triangle's edge runs a->b, -1 if b->a */
@@ -383,7 +394,7 @@ static void resolve_rows(job *j, const float *col, int prow0, int prow1)
                 memcpy(fo, src, 4 * sizeof(float) * (size_t)d->w);
             if (bo)
                 for (x = 0; x < 4 * d->w; x++)
-                    bo[x] = ut__unorm8(src[x]);
+                    bo[x] = to_u8(src[x]);
             continue;
         }
         for (x = 0; x < d->w; x++) {
@@ -400,7 +411,7 @@ static void resolve_rows(job *j, const float *col, int prow0, int prow1)
                 if (fo)
                     fo[4 * x + k] = v;
                 if (bo)
-                    bo[4 * x + k] = ut__unorm8(v);
+                    bo[4 * x + k] = to_u8(v);
             }
         }
     }
@@ -622,7 +633,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.out = out;
     j.out_u8 = d->out_u8;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    j.setups = ut__calloc(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
+    j.setups = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
     if (!j.setups) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;
@@ -641,8 +652,9 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     if (threads > n_bands)
         threads = n_bands;
     j.scratch_px = (size_t)d->w * d->ss * (size_t)BAND_ROWS * d->ss;
-    j.scratch_color = ut__calloc(ctx, (size_t)threads * j.scratch_px, 4 * sizeof(float));
-    j.scratch_depth = need_depth ? ut__calloc(ctx, (size_t)threads * j.scratch_px, sizeof(float))
+    j.scratch_color = ut__alloc_array(ctx, (size_t)threads * j.scratch_px, 4 * sizeof(float));
+    j.scratch_depth = need_depth ? ut__alloc_array(ctx, (size_t)threads * j.scratch_px,
+                                                   sizeof(float))
                                  : NULL;
     j.counts = ut__calloc(ctx, (size_t)n_bands, sizeof *j.counts);
     if (!j.scratch_color || (need_depth && !j.scratch_depth) || !j.counts) {

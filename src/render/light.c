@@ -6,6 +6,23 @@
 #include "light.h"
 #include <math.h>
 
+/* a / |a| (0 for a zero or NaN vector), inlined here: this is per-vertex / per-sample work */
+static ut_vec3d unit(ut_vec3d a)
+{
+    double l2 = a.x * a.x + a.y * a.y + a.z * a.z, s;
+    if (!(l2 > 0) || !(l2 < HUGE_VAL)) {
+        a.x = a.y = a.z = 0;
+        return a;
+    }
+    s = 1.0 / sqrt(l2);
+    a.x *= s;
+    a.y *= s;
+    a.z *= s;
+    return a;
+}
+
+static double dot(ut_vec3d a, ut_vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
 void ut__light_eval(const ut__lightenv *env, const ut_material *m, ut_vec3f C, ut_vec3d P,
                     ut_vec3d N, ut_vec3d V, float out[4])
 {
@@ -24,23 +41,23 @@ void ut__light_eval(const ut__lightenv *env, const ut_material *m, ut_vec3f C, u
         ut_vec3d L;
         double att = 1, ndl, spec = 0, ir = l->color.x, ig = l->color.y, ib = l->color.z;
         if (l->kind == UT_LIGHT_DIRECTIONAL) {
-            L = ut_v3d_normalize(ut_v3d_scale(l->direction, -1));
+            L = unit(ut_v3d(-l->direction.x, -l->direction.y, -l->direction.z));
         } else {
-            ut_vec3d toL = ut_v3d_sub(l->position, P);
-            double d = ut_v3d_length(toL);
-            L = ut_v3d_normalize(toL);
+            ut_vec3d toL = ut_v3d(l->position.x - P.x, l->position.y - P.y, l->position.z - P.z);
+            double d = sqrt(dot(toL, toL));
+            L = unit(toL);
             if (l->c1 > 0 || l->c2 > 0 || l->c3 > 0) {
                 double den = l->c1 + l->c2 * d + l->c3 * d * d;
                 att = den > 1 ? 1 / den : 1;
             }
         }
-        ndl = ut_v3d_dot(N, L);
+        ndl = dot(N, L);
         if (!(ndl > 0))
             continue;
         if (hw2) {
             double mx = fmax(ir, fmax(ig, ib));
-            ut_vec3d R = ut_v3d_sub(ut_v3d_scale(N, 2 * ndl), L);
-            double rv = ut_v3d_dot(R, V);
+            ut_vec3d R = ut_v3d(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
+            double rv = dot(R, V);
             if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
             spec = rv > 0 ? 0.2 * pow(rv, m->shine) : 0;
             r += att * (0.6 * C.x * ir * ndl + spec * ir);
@@ -49,12 +66,12 @@ void ut__light_eval(const ut__lightenv *env, const ut_material *m, ut_vec3f C, u
             continue;
         }
         if (m->ks > 0 && env->model == UT_LIGHTING_PHONG_REFLECT) {
-            ut_vec3d R = ut_v3d_sub(ut_v3d_scale(N, 2 * ndl), L);
-            double rv = ut_v3d_dot(R, V);
+            ut_vec3d R = ut_v3d(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
+            double rv = dot(R, V);
             spec = rv > 0 ? m->ks * pow(rv, m->shine) : 0;
         } else if (m->ks > 0) {
-            ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, V));
-            double ndh = ut_v3d_dot(N, h);
+            ut_vec3d h = unit(ut_v3d(L.x + V.x, L.y + V.y, L.z + V.z));
+            double ndh = dot(N, h);
             spec = ndh > 0 ? m->ks * pow(ndh, m->shine) : 0;
         }
         r += att * ir * (m->kd * C.x * ndl + spec);

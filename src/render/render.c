@@ -281,10 +281,42 @@ static void phong_shade(const void *user, const ut__rtri *t, const float *a, con
     ut__light_eval(&pe->pr->env, m, c, p, n, to_eye(pe->pr, p), rgba);
 }
 
+/* Matrix times point / vector, here so that the per-vertex work inlines. */
+static ut_vec3d xf_point(const ut_mat4d *m, ut_vec3d p)
+{
+    const double (*a)[4] = m->m;
+    double w = a[3][0] * p.x + a[3][1] * p.y + a[3][2] * p.z + a[3][3];
+    ut_vec3d r;
+    r.x = a[0][0] * p.x + a[0][1] * p.y + a[0][2] * p.z + a[0][3];
+    r.y = a[1][0] * p.x + a[1][1] * p.y + a[1][2] * p.z + a[1][3];
+    r.z = a[2][0] * p.x + a[2][1] * p.y + a[2][2] * p.z + a[2][3];
+    if (w != 1 && w != 0) {
+        r.x /= w;
+        r.y /= w;
+        r.z /= w;
+    }
+    return r;
+}
+
+static ut_vec3d xf_vector(const ut_mat4d *m, ut_vec3d v)
+{
+    const double (*a)[4] = m->m;
+    ut_vec3d r;
+    r.x = a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z;
+    r.y = a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z;
+    r.z = a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z;
+    return r;
+}
+
 static ut_vec4d clip_of(const prep *pr, ut_vec3d w)
 {
-    ut_vec4d q = { w.x, w.y, w.z, 1 };
-    return ut_m4d_apply4(&pr->vp, q);
+    const double (*a)[4] = pr->vp.m;
+    ut_vec4d c;
+    c.x = a[0][0] * w.x + a[0][1] * w.y + a[0][2] * w.z + a[0][3];
+    c.y = a[1][0] * w.x + a[1][1] * w.y + a[1][2] * w.z + a[1][3];
+    c.z = a[2][0] * w.x + a[2][1] * w.y + a[2][2] * w.z + a[2][3];
+    c.w = a[3][0] * w.x + a[3][1] * w.y + a[3][2] * w.z + a[3][3];
+    return c;
 }
 
 static void set_pos(ut__cvert *v, ut_vec4d c)
@@ -549,8 +581,8 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         if (!me) {
             for (k = 0; k < 3; k++) {
                 p[k] = ut_v3d_from_f(t->pos[3 * i + k]);
-                w[k] = ut_m4d_apply_point(&o->xf, p[k]);
-                vn[k] = have_nm ? ut_m4d_apply_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
+                w[k] = xf_point(&o->xf, p[k]);
+                vn[k] = have_nm ? xf_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
                                 : ut_v3d(0, 0, 0);
             }
             if (map)
@@ -563,7 +595,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         has_uv = pr->textured && me->uv_idx != NULL;
         for (k = 0; k < 3; k++) {
             p[k] = ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]);
-            w[k] = ut_m4d_apply_point(&o->xf, p[k]);
+            w[k] = xf_point(&o->xf, p[k]);
             if (has_uv) {        /* the mesh's own uvs win over a map */
                 uint32_t ti = me->uv_idx[3 * i + k];
                 if (ti == UT_NO_INDEX)
@@ -576,7 +608,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
                 if (ni == UT_NO_INDEX)
                     has_n = false;
                 else
-                    vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(me->normals[ni]));
+                    vn[k] = xf_vector(&nm, ut_v3d_from_f(me->normals[ni]));
             }
         }
         if (!has_uv && map) {
@@ -683,7 +715,7 @@ static ut_status prep_scene(prep *pr)
             w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
             /* most triangles stay one triangle; a clipped one becomes up to 7 */
             w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
-            if (!(w->tris = ut__calloc(pr->ctx, w->cap, sizeof *w->tris)))
+            if (!(w->tris = ut__alloc_array(pr->ctx, w->cap, sizeof *w->tris)))
                 st = ut__nomem(pr->ctx, "prepared triangles");
         }
     }
@@ -773,9 +805,11 @@ static ut_status prep_camera(prep *pr)
     pr->env.n_lights = pr->sc->n_lights ? pr->sc->n_lights : 1;
     pr->env.ambient = pr->sc->ambient;
     pr->env.model = pr->o.lighting;
-    /* depth cueing over the scene's bounding sphere */
-    ut_scene_get_info(pr->sc, &inf);
-    if (inf.bounds_min.x <= inf.bounds_max.x) {
+    /* depth cueing over the scene's bounding sphere (bounds cost a pass over every vertex:
+     * only when asked) */
+    if (pr->o.depth_cue)
+        ut_scene_get_info(pr->sc, &inf);
+    if (pr->o.depth_cue && inf.bounds_min.x <= inf.bounds_max.x) {
         ut_vec3d c = ut_v3d_scale(ut_v3d_add(inf.bounds_min, inf.bounds_max), 0.5);
         double r = 0.5 * ut_v3d_length(ut_v3d_sub(inf.bounds_max, inf.bounds_min));
         double d = pr->ortho ? ut_v3d_dot(ut_v3d_sub(c, pr->eye), pr->view_dir)
