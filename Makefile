@@ -191,18 +191,33 @@ FUZZ_FEAT_CFLAGS := $(if $(filter png,$(FEATURES)),-DUT_HAVE_PNG $(shell $(PKG_C
                     $(if $(filter exr,$(FEATURES)),-DUT_HAVE_EXR $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags-only-I OpenEXR)))
 FUZZ_FEAT_LIBS   := $(if $(filter png,$(FEATURES)),$(shell $(PKG_CONFIG) --libs libpng)) \
                     $(if $(filter exr,$(FEATURES)),$(EXR_LIBS))
-fuzz:
-	@mkdir -p $(FUZZ_BUILD)
-	@set -e; for f in $(FUZZ_SRC); do n=$$(basename $$f .c); \
-	  $(FUZZ_CC) -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -Iinclude -Isrc \
-	    -DUT_FUZZ $(FUZZ_FEAT_CFLAGS) $$f $(LIB_SRC) -o $(FUZZ_BUILD)/$$n $(FUZZ_FEAT_LIBS) \
-	    -lpthread -lm; \
+FUZZ_FLAGS := -std=c99 -g -O1 -fno-omit-frame-pointer -Iinclude -Isrc -DUT_FUZZ $(FUZZ_FEAT_CFLAGS)
+FUZZ_OBJ   := $(LIB_SRC:%.c=$(FUZZ_BUILD)/obj/%.o)
+FUZZ_BIN   := $(FUZZ_SRC:test/fuzz/%.c=$(FUZZ_BUILD)/%)
+# The library is compiled once with fuzzer instrumentation (fuzzer-no-link), then linked into
+# each target.
+$(FUZZ_BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	@echo "  FUZZCC  $<"
+	@$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link,address,undefined -MMD -MP -c $< -o $@
+$(FUZZ_BUILD)/libutah-fuzz.a: $(FUZZ_OBJ)
+	@rm -f $@
+	@ar rcs $@ $^
+$(FUZZ_BUILD)/fuzz_%: test/fuzz/fuzz_%.c $(FUZZ_BUILD)/libutah-fuzz.a
+	@echo "  FUZZLD  $@"
+	@$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer,address,undefined $< \
+	  $(FUZZ_BUILD)/libutah-fuzz.a -o $@ $(FUZZ_FEAT_LIBS) -lpthread -lm
+fuzz: $(FUZZ_BIN)
+	@set -e; for f in $(FUZZ_BIN); do n=$$(basename $$f); \
 	  mkdir -p $(FUZZ_BUILD)/corpus-$$n; \
 	  echo "fuzz: $$n for $(FUZZ_SECONDS) s"; \
-	  $(FUZZ_BUILD)/$$n -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
-	    $(FUZZ_BUILD)/corpus-$$n test/fuzz/seeds/$${n#fuzz_} 2>&1 | tail -3; done
+	  $$f -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
+	    $(FUZZ_BUILD)/corpus-$$n test/fuzz/seeds/$${n#fuzz_} > $(FUZZ_BUILD)/$$n.log 2>&1 \
+	    || { tail -40 $(FUZZ_BUILD)/$$n.log; echo "fuzz: $$n FAILED (crash input saved by libFuzzer)"; exit 1; }; \
+	  grep -E '^Done|stat::number_of_executed_units' $(FUZZ_BUILD)/$$n.log | tail -1; done
 
 clean:
 	rm -rf build out
 
+-include $(wildcard $(FUZZ_BUILD)/obj/src/*/*.d)
 -include $(LIB_OBJ:.o=.d) $(wildcard $(BUILD)/obj/test/*/*.d $(BUILD)/obj/tools/*.d $(BUILD)/obj/bench/*.d)

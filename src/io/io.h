@@ -53,6 +53,14 @@ ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+/* A declared count (an integer on this or a following line).  Digits beyond a long are an
+ * absurd count (UT_ERR_RANGE) like any other count the file cannot hold; anything else that
+ * is not an integer is a parse error. */
+ut_status ut__lex_count(ut__lex *lx, long *out, const char *what);
+/* ASCII case-insensitive equality of two words. */
+bool ut__word_is(const char *a, const char *b);
+/* Replace unprintable characters of s by '?' (for quoting input in messages). */
+void ut__printable(char *s);
 /* Bytes left from the cursor: the bound for declared counts. */
 size_t ut__lex_left(const ut__lex *lx);
 

@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -349,4 +350,41 @@ ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *
     *data = buf;
     *n = len;
     return UT_OK;
+}
+
+ut_status ut__lex_count(ut__lex *lx, long *out, const char *what)
+{
+    char tok[32];
+    const char *c;
+    bool peeked = ut__lex_peek(lx, true, tok, sizeof tok);
+    ut_status st = ut__lex_long(lx, true, LONG_MIN, LONG_MAX, out, what);
+    if (st != UT_ERR_PARSE || !peeked)
+        return st;
+    c = tok + (tok[0] == '-' || tok[0] == '+');
+    if (!*c)
+        return st;
+    while (*c >= '0' && *c <= '9')
+        c++;
+    if (*c)
+        return st;
+    ut__printable(tok);
+    return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s the file can hold, found %s", what, tok);
+}
+
+bool ut__word_is(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        char x = (*a >= 'A' && *a <= 'Z') ? (char)(*a + 32) : *a;
+        char y = (*b >= 'A' && *b <= 'Z') ? (char)(*b + 32) : *b;
+        if (x != y)
+            return false;
+    }
+    return *a == *b;
+}
+
+void ut__printable(char *s)
+{
+    for (; *s; s++)
+        if (*s < 32 || *s > 126)
+            *s = '?';
 }

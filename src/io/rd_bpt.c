@@ -9,32 +9,7 @@
 #include <math.h>
 #include <string.h>
 
-static void printable(char *s)
-{
-    for (; *s; s++)
-        if (*s < 32 || *s > 126)
-            *s = '?';
-}
 
-/* A declared count.  Digits beyond a long are an absurd count (UT_ERR_RANGE) like any other
- * count the file cannot hold; anything else that is not an integer is a parse error. */
-static ut_status lex_count(ut__lex *lx, long *out, const char *what)
-{
-    char tok[32];
-    const char *c;
-    bool peeked = ut__lex_peek(lx, true, tok, sizeof tok);
-    ut_status st = ut__lex_long(lx, true, LONG_MIN, LONG_MAX, out, what);
-    if (st != UT_ERR_PARSE || !peeked)
-        return st;
-    c = tok + (tok[0] == '-' || tok[0] == '+');
-    if (!*c)
-        return st;
-    while (*c >= '0' && *c <= '9')
-        c++;
-    if (*c)
-        return st;
-    return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s the file can hold, found %s", what, tok);
-}
 
 static ut_status read_patches(ut__lex *lx, ut__patch_set *ps)
 {
@@ -42,7 +17,7 @@ static ut_status read_patches(ut__lex *lx, ut__patch_set *ps)
     size_t cap_du = 0, cap_dv = 0, cap_first = 0, cap_cp = 0, n, i;
     long count;
     ut_status st;
-    if ((st = lex_count(lx, &count, "the patch count")) != UT_OK)
+    if ((st = ut__lex_count(lx, &count, "the patch count")) != UT_OK)
         return st;
     if (count < 1)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a patch count >= 1, found %ld", count);
@@ -91,7 +66,7 @@ static ut_status read_patches(ut__lex *lx, ut__patch_set *ps)
     if (!ut__lex_eof(lx)) {
         char tok[48];
         ut__lex_peek(lx, true, tok, sizeof tok);
-        printable(tok);
+        ut__printable(tok);
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of file after %lu patches, found "
                             "'%s'", (unsigned long)n, tok);
     }

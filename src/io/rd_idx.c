@@ -33,16 +33,6 @@ typedef struct idx_reader {
     size_t            in_section;       /* lines counted in the open section */
 } idx_reader;
 
-static bool word_is(const char *a, const char *b)   /* ASCII case-insensitive equality */
-{
-    for (; *a && *b; a++, b++) {
-        char x = (*a >= 'A' && *a <= 'Z') ? (char)(*a + 32) : *a;
-        char y = (*b >= 'A' && *b <= 'Z') ? (char)(*b + 32) : *b;
-        if (x != y)
-            return false;
-    }
-    return *a == *b;
-}
 
 static bool is_sep(char c)
 {
@@ -298,11 +288,11 @@ static ut_status read_all(idx_reader *r)
             return st;
         if (ln.n == 0)
             continue;                   /* a line of separators only, e.g. "( )" */
-        if (word_is(ln.tok[0], "Vertices"))
+        if (ut__word_is(ln.tok[0], "Vertices"))
             st = header(r, &ln, 1);
-        else if (word_is(ln.tok[0], "Triangles"))
+        else if (ut__word_is(ln.tok[0], "Triangles"))
             st = header(r, &ln, 2);
-        else if (word_is(ln.tok[0], "Triangle"))
+        else if (ut__word_is(ln.tok[0], "Triangle"))
             st = triangle_line(r, &ln);
         else if (parse_label(ln.tok[0], &label))
             st = vertex_line(r, &ln, label);

@@ -22,12 +22,6 @@ typedef struct nff_reader {
     ut_camera         cam;
 } nff_reader;
 
-static void printable(char *s)
-{
-    for (; *s; s++)
-        if (*s < 32 || *s > 126)
-            *s = '?';
-}
 
 /* Numbers are kept to float range, so meshes and bounds stay finite. */
 static ut_status num(nff_reader *r, double *out, const char *what)
@@ -55,25 +49,6 @@ static ut_status vec3(nff_reader *r, ut_vec3d *v, const char *what)
     return UT_OK;
 }
 
-/* A declared count.  Digits beyond a long are an absurd count (UT_ERR_RANGE) like any other
- * count the file cannot hold; anything else that is not an integer is a parse error. */
-static ut_status lex_count(ut__lex *lx, long *out, const char *what)
-{
-    char tok[32];
-    const char *c;
-    bool peeked = ut__lex_peek(lx, true, tok, sizeof tok);
-    ut_status st = ut__lex_long(lx, true, LONG_MIN, LONG_MAX, out, what);
-    if (st != UT_ERR_PARSE || !peeked)
-        return st;
-    c = tok + (tok[0] == '-' || tok[0] == '+');
-    if (!*c)
-        return st;
-    while (*c >= '0' && *c <= '9')
-        c++;
-    if (*c)
-        return st;
-    return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s the file can hold, found %s", what, tok);
-}
 
 /* A colour: 3 numbers >= 0 (values above 1 are allowed: renderers clamp at the end). */
 static ut_status colour(nff_reader *r, bool cross_lines, ut_vec3f *c, const char *what)
@@ -104,7 +79,7 @@ static ut_status keyword(nff_reader *r, const char *want)
     if ((st = ut__lex_word(r->lx, true, w, sizeof w, q)) != UT_OK)
         return st;
     if (strcmp(w, want) != 0) {
-        printable(w);
+        ut__printable(w);
         return ut__lex_fail(r->lx, UT_ERR_PARSE, "expected '%s' in the viewpoint block, found "
                             "'%s'", want, w);
     }
@@ -306,7 +281,7 @@ static ut_status ent_poly(nff_reader *r, bool patch)
     size_t i, k;
     char what[112];
     snprintf(what, sizeof what, "a vertex count after '%s'", kw);
-    if ((st = lex_count(lx, &n, what)) != UT_OK)
+    if ((st = ut__lex_count(lx, &n, what)) != UT_OK)
         return st;
     if (n < 3)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a vertex count >= 3 after '%s', found %ld",
@@ -424,7 +399,7 @@ static ut_status read_all(nff_reader *r)
         else if (!strcmp(kw, "pp"))
             st = ent_poly(r, true);
         else {
-            printable(kw);
+            ut__printable(kw);
             st = ut__lex_fail(lx, UT_ERR_PARSE, "expected an NFF entity (v, b, l, f, c, s, p, "
                               "pp), found '%s'", kw);
         }

@@ -17,12 +17,6 @@ typedef struct obj_reader {
     size_t            n_faces;
 } obj_reader;
 
-static void printable(char *s)
-{
-    for (; *s; s++)
-        if (*s < 32 || *s > 126)
-            *s = '?';
-}
 
 static ut_status need_eol(ut__lex *lx, const char *after)
 {
@@ -30,7 +24,7 @@ static ut_status need_eol(ut__lex *lx, const char *after)
     if (ut__lex_eol(lx))
         return UT_OK;
     ut__lex_peek(lx, false, tok, sizeof tok);
-    printable(tok);
+    ut__printable(tok);
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after %s, found '%s'", after, tok);
 }
 
@@ -158,7 +152,7 @@ static ut_status st_f(obj_reader *r)
         size_t len;
         if ((st = ut__lex_word(lx, false, tok, sizeof tok, "a face corner")) != UT_OK)
             return st;
-        printable(tok);
+        ut__printable(tok);
         len = strlen(tok);
         if ((st = grow_face(r, k + 1)) != UT_OK)
             return st;

@@ -5,23 +5,7 @@
 #include "io.h"
 #include <string.h>
 
-static bool word_is(const char *a, const char *b)   /* ASCII case-insensitive equality */
-{
-    for (; *a && *b; a++, b++) {
-        char x = (*a >= 'A' && *a <= 'Z') ? (char)(*a + 32) : *a;
-        char y = (*b >= 'A' && *b <= 'Z') ? (char)(*b + 32) : *b;
-        if (x != y)
-            return false;
-    }
-    return *a == *b;
-}
 
-static void printable(char *s)
-{
-    for (; *s; s++)
-        if (*s < 32 || *s > 126)
-            *s = '?';
-}
 
 static ut_status need_eol(ut__lex *lx, const char *after)
 {
@@ -29,7 +13,7 @@ static ut_status need_eol(ut__lex *lx, const char *after)
     if (ut__lex_eol(lx))
         return UT_OK;
     ut__lex_peek(lx, false, tok, sizeof tok);
-    printable(tok);
+    ut__printable(tok);
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after %s, found '%s'", after, tok);
 }
 
@@ -104,8 +88,8 @@ static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
         int k;
         if ((st = ut__lex_word(lx, true, kw, sizeof kw, "'Triangle'")) != UT_OK)
             return st;
-        if (!word_is(kw, "Triangle")) {
-            printable(kw);
+        if (!ut__word_is(kw, "Triangle")) {
+            ut__printable(kw);
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'Triangle', found '%s'", kw);
         }
         if ((st = colour(lx, &front, "front")) != UT_OK ||
