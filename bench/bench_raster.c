@@ -36,54 +36,43 @@ static ut_scene *teapot_patches(ut_context *ctx, int w, int h, int tess)
     return sc;
 }
 
+/* Replace object 0 of sc by a mesh of the triangle soup t (positions and normals). */
+static void soup_to_mesh(ut_context *ctx, ut_scene *sc, ut__tess *t)
+{
+    ut__object *o = &sc->objects[0];
+    ut_mesh_desc md;
+    ut_mesh *mesh = NULL;
+    uint32_t *idx = malloc(3 * t->n_tris * sizeof *idx);
+    size_t i;
+    if (!idx)
+        exit(1);
+    for (i = 0; i < 3 * t->n_tris; i++)
+        idx[i] = (uint32_t)i;
+    memset(&md, 0, sizeof md);
+    md.n_positions = md.n_normals = 3 * t->n_tris;
+    md.positions = t->pos;
+    md.normals = t->nrm;
+    md.n_tris = t->n_tris;
+    md.pos_idx = md.nrm_idx = idx;
+    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
+        exit(1);
+    ut__object_release(ctx, o);     /* same transform, new geometry */
+    o->kind = UT__OBJ_MESH;
+    o->mesh = mesh;
+    free(idx);
+    ut__tess_free(t);
+}
+
 /* The teapot tessellated once into a triangle mesh with normals, so that a frame measures
  * what llvmpipe's frame does: transform, light, clip, rasterize (not patch evaluation). */
 static ut_scene *teapot(ut_context *ctx, int w, int h, int tess)
 {
     ut_scene *sc = teapot_patches(ctx, w, h, tess);
-    ut__object *o = &sc->objects[0];
     ut__tess t;
-    ut_mesh_desc md;
-    ut_mesh *mesh = NULL;
-    uint32_t *idx;
-    size_t i;
-    if (ut__tess_patches(ctx, &o->patches, tess, &t) != UT_OK)
+    if (ut__tess_patches(ctx, &sc->objects[0].patches, tess, &t) != UT_OK)
         exit(1);
-    idx = malloc(3 * t.n_tris * sizeof *idx);
-    if (!idx)
-        exit(1);
-    for (i = 0; i < 3 * t.n_tris; i++)
-        idx[i] = (uint32_t)i;
-    memset(&md, 0, sizeof md);
-    md.n_positions = md.n_normals = 3 * t.n_tris;
-    md.positions = t.pos;
-    md.normals = t.nrm;
-    md.n_tris = t.n_tris;
-    md.pos_idx = md.nrm_idx = idx;
-    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
-        exit(1);
-    ut__object_release(ctx, o);     /* replace the patch set by the mesh, same transform */
-    o->kind = UT__OBJ_MESH;
-    o->mesh = mesh;
-    free(idx);
-    ut__tess_free(&t);
+    soup_to_mesh(ctx, sc, &t);
     return sc;
-}
-
-static bench_result time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
-                                ut_image *img, ut_render_stats *st)
-{
-    double t[64];
-    int r;
-    for (r = 0; r < b->reps && r < 64; r++) {
-        double t0 = bench_now_ms();
-        if (ut_render(ctx, sc, &o, img, st) != UT_OK) {
-            fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
-            exit(1);
-        }
-        t[r] = bench_now_ms() - t0;
-    }
-    return bench_stats(t, r);
 }
 
 /* A unit sphere as a latitude/longitude mesh of 2 * seg * (seg / 2) triangles, seen by the
@@ -91,36 +80,12 @@ static bench_result time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_
 static ut_scene *sphere_scene(ut_context *ctx, int w, int h, int seg)
 {
     ut_scene *sc = teapot_patches(ctx, w, h, 4);
-    ut__object *o = &sc->objects[0];
     ut__tess t;
-    ut_mesh_desc md;
-    ut_mesh *mesh = NULL;
-    uint32_t *idx;
-    size_t i;
+    ut_mat4d s = ut_m4d_scale(2, 2, 2), tr = ut_m4d_translate(0.25, 1.2, 0);
     if (ut__tess_sphere(ctx, ut_v3d(0, 0, 0), 1, seg, &t) != UT_OK)
         exit(1);
-    idx = malloc(3 * t.n_tris * sizeof *idx);
-    if (!idx)
-        exit(1);
-    for (i = 0; i < 3 * t.n_tris; i++)
-        idx[i] = (uint32_t)i;
-    memset(&md, 0, sizeof md);
-    md.n_positions = md.n_normals = 3 * t.n_tris;
-    md.positions = t.pos;
-    md.normals = t.nrm;
-    md.n_tris = t.n_tris;
-    md.pos_idx = md.nrm_idx = idx;
-    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
-        exit(1);
-    ut__object_release(ctx, o);
-    o->kind = UT__OBJ_MESH;
-    o->mesh = mesh;
-    {
-        ut_mat4d s = ut_m4d_scale(2, 2, 2), tr = ut_m4d_translate(0.25, 1.2, 0);
-        o->xf = ut_m4d_mul(&tr, &s);
-    }
-    free(idx);
-    ut__tess_free(&t);
+    soup_to_mesh(ctx, sc, &t);
+    sc->objects[0].xf = ut_m4d_mul(&tr, &s);
     return sc;
 }
 
