@@ -89,6 +89,22 @@ static ut_scene *sphere_scene(ut_context *ctx, int w, int h, int seg)
     return sc;
 }
 
+static bench_result time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
+                                ut_image *img, ut_render_stats *st)
+{
+    double t[64];
+    int r;
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        if (ut_render(ctx, sc, &o, img, st) != UT_OK) {
+            fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        t[r] = bench_now_ms() - t0;
+    }
+    return bench_stats(t, r);
+}
+
 #ifdef UT_BENCH_OSMESA
 /* The peer: the same tessellated teapot drawn by llvmpipe with fixed-function Gouraud
  * lighting.  Runs in a child so that LP_NUM_THREADS applies to a fresh driver; the child
