@@ -268,8 +268,8 @@ int main(int argc, char **argv)
                 o.mode = UT_MODE_GOURAUD;
                 o.threads = th;
                 r = time_render(&b, ctx, sc, o, img, &st);
-                snprintf(label, sizeof label, "sphere  %4zuk tris 1024^2 %dT",
-                         st.triangles_in / 1000, th);
+                snprintf(label, sizeof label, "sphere  %6.1fk tris 1024^2 %dT",
+                         (double)st.triangles_in / 1000, th);
                 bench_row(&b, "raster", label, r, (double)st.triangles_in / 1e6, "Mtri/s", -1,
                           "");
             }

@@ -17,11 +17,25 @@
  * the product is exact in double, so floor(p + 0.5) rounds correctly (ties up). */
 static uint8_t to_u8(float c)
 {
-    if (!(c > 0.0f))
+    if (!(c > 0.0f))                        /* also NaN */
         return 0;
     if (c >= 1.0f)
         return 255;
     return (uint8_t)((double)c * 255 + 0.5);
+}
+
+/* Fill n RGBA samples with one colour: one sample, then doubling copies. */
+static void fill4(float *dst, const float rgba[4], size_t n)
+{
+    size_t done = 1;
+    if (n == 0)
+        return;
+    memcpy(dst, rgba, 4 * sizeof(float));
+    while (done < n) {
+        size_t k = done < n - done ? done : n - done;
+        memcpy(dst + 4 * done, dst, 4 * sizeof(float) * k);
+        done += k;
+    }
 }
 
 typedef struct edge {
@@ -433,11 +447,9 @@ static void draw_band(void *user, size_t band, int worker)
     row0 = prow0 * S;
     row1 = prow1 * S;
     n = (size_t)(row1 - row0) * (size_t)W;
-    for (i = 0; i < n; i++) {
-        memcpy(&col[4 * i], d->background, 4 * sizeof(float));
-        if (dep)
-            dep[i] = 1.0f;
-    }
+    fill4(col, d->background, n);
+    for (i = 0; dep && i < n; i++)
+        dep[i] = 1.0f;
     for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++)
         draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c, (int)band);
     for (i = j->bin_line_start[band]; i < j->bin_line_start[band + 1]; i++)
@@ -587,10 +599,9 @@ static ut_status draw_interleaved(ut_context *ctx, job *j, int threads, ut__rast
     j->counts = ut__calloc(ctx, (size_t)d->engines + 1, sizeof *j->counts);
     if (!j->scratch_color || !j->scratch_depth || !j->counts)
         return ut__nomem(ctx, "the interleaved frame buffers");
-    for (i = 0; i < n; i++) {
-        memcpy(&j->scratch_color[4 * i], d->background, 4 * sizeof(float));
+    fill4(j->scratch_color, d->background, n);
+    for (i = 0; i < n; i++)
         j->scratch_depth[i] = 1.0f;
-    }
     if ((st = ut__parallel_for(ctx, threads, (size_t)d->engines, draw_engine, j)) != UT_OK)
         return st;
     for (i = 0; i < j->n_lines; i++)
