@@ -21,8 +21,9 @@ static const char usage_text[] =
     "  utah render SCENE -o OUT [options]   render to OUT (.png .exr .ppm .rgbx)\n"
     "  utah info SCENE [options]            what the scene holds and what a render models\n"
     "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
-    "  utah mesh IN -o OUT.obj [--tol E]    tessellate patches to a mesh (not built yet)\n"
-    "  utah hw REPORT ...                   hardware-emulation reports (not built yet)\n"
+    "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]\n"
+    "                                       tessellate patches and surfaces to an OBJ mesh\n"
+    "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
     "  utah bench [SUITE] [--csv F]         speed against error (see make bench)\n"
     "  utah --version | --help\n"
     "render/info options:\n"
@@ -56,6 +57,7 @@ typedef struct cli {
     ut_render_opts o;
     ut_write_opts  w;
     bool           stats, progress, quiet;
+    bool           flip;           /* mesh: reverse the orientation */
     double         max_rmse;
     bool           have_max_rmse;
     ut_mat4d       xf;             /* --rotate/--translate/--scale/--shear, in order */
@@ -234,6 +236,7 @@ static int parse_args(cli *c, int argc, char **argv)
             if (!strcmp(a, "--dither")) c->o.dither = true;
             else if (!strcmp(a, "--spd")) c->o.spd = true;
             else if (!strcmp(a, "--stats")) c->stats = true;
+            else if (!strcmp(a, "--flip")) c->flip = true;
             else if (!strcmp(a, "--progress")) c->progress = true;
             else if (!strcmp(a, "--quiet")) c->quiet = true;
             else if (!strcmp(a, "--png16")) c->w.png_bits = 16;
@@ -507,8 +510,32 @@ static int cmd_render(ut_context *ctx, cli *c)
                (unsigned long)rs.depth_tests,
                (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated,
                (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);
+        if (o.mode == UT_MODE_RAY)
+            printf("\"accel\":\"%s\",\"spd\":%s,\"depth\":%d,\"primitives\":%lu,"
+                   "\"accel_build_ms\":%.3f,\"accel_bytes\":%lu,\"accel_nodes\":%lu,"
+                   "\"rays_eye\":%lu,\"rays_eye_hit\":%lu,\"rays_reflect\":%lu,"
+                   "\"rays_refract\":%lu,\"rays_shadow\":%lu,\"tests_triangle\":%lu,"
+                   "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"accel_node_tests\":%lu,",
+                   o.accel == UT_ACCEL_GRID ? "grid" : o.accel == UT_ACCEL_NONE ? "none" : "bvh",
+                   o.spd ? "true" : "false", o.depth, (unsigned long)rs.primitives,
+                   rs.accel_build_ms, (unsigned long)rs.accel_bytes,
+                   (unsigned long)rs.accel_nodes, (unsigned long)rs.rays_eye,
+                   (unsigned long)rs.rays_eye_hit, (unsigned long)rs.rays_reflect,
+                   (unsigned long)rs.rays_refract, (unsigned long)rs.rays_shadow,
+                   (unsigned long)rs.tests_triangle, (unsigned long)rs.tests_sphere,
+                   (unsigned long)rs.tests_cone, (unsigned long)rs.accel_node_tests);
+        if (rs.hw.machine) {
+            char hj[4096];
+            ut_hw_report_json(&rs.hw, hj, sizeof hj);
+            printf("\"hw\":%s,", hj);
+        }
         json_plan(&rs.plan);
         printf("}\n");
+    }
+    if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
+        char ht[4096];
+        ut_hw_report_text(&rs.hw, ht, sizeof ht);
+        fputs(ht, stderr);
     }
 out:
     ut_image_free(img);
@@ -524,6 +551,54 @@ static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_
         return ut_image_read_rgbx(ctx, path, c->o.width, c->o.height, out);
     }
     return ut_image_read(ctx, path, out);
+}
+
+/* utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]: every object of IN as
+ * one OBJ mesh; --stats prints one JSON line with the triangle count and the error. */
+static int cmd_mesh(ut_context *ctx, cli *c)
+{
+    ut_scene *sc = NULL;
+    ut_mesh *m = NULL;
+    ut_tess_opts to;
+    ut_tess_stats ts;
+    ut_status st;
+    size_t n = c->out ? strlen(c->out) : 0;
+    if (!c->scene || !c->out)
+        return usage_error(c->cmd, "needs IN and -o OUT.obj%s", "");
+    if (n < 4 || strcmp(c->out + n - 4, ".obj"))
+        return usage_error(c->cmd, "the output must be a .obj file, not '%s'", c->out);
+    if (c->o.tess && c->o.tol > 0)
+        return usage_error(c->cmd, "give --tess or --tol, not both%s", "");
+    if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
+        return fail(ctx, st);
+    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    memset(&to, 0, sizeof to);
+    to.tess = c->o.tess;
+    to.tol = c->o.tol;
+    to.flip = c->flip;
+    to.measure = c->stats;
+    st = ut_scene_tessellate(ctx, sc, &to, &m, &ts);
+    ut_scene_free(sc);
+    if (st == UT_OK)
+        st = ut_mesh_write_obj(ctx, m, c->out);
+    ut_mesh_free(m);
+    if (st != UT_OK)
+        return fail(ctx, st);
+    if (ts.tol_clamped && !c->quiet)
+        fprintf(stderr, "utah mesh: warning: the tolerance is below float resolution; "
+                "clamped to %g\n", ts.tol);
+    if (c->stats)
+        printf("{\"input\":\"%s\",\"output\":\"%s\",\"triangles\":%lu,\"vertices\":%lu,"
+               "\"patches\":%lu,\"tess\":%d,\"tol\":%.6g,\"tol_clamped\":%s,"
+               "\"max_error\":%.6g,\"rms_error\":%.6g,\"max_normal_deg\":%.6g,"
+               "\"samples\":%lu,\"tess_ms\":%.3f}\n", c->scene, c->out,
+               (unsigned long)ts.triangles, (unsigned long)ts.vertices,
+               (unsigned long)ts.patches, c->o.tess, ts.tol, ts.tol_clamped ? "true" : "false",
+               ts.max_error, ts.rms_error, ts.max_normal_deg, (unsigned long)ts.samples, ts.ms);
+    return 0;
 }
 
 static int cmd_diff(ut_context *ctx, cli *c)
@@ -572,6 +647,62 @@ out:
     return rc;
 }
 
+/* utah hw tms34020|sgi-gtx|i860|vram [-W N -H N --bpp N --hz F]: each model's headline
+ * figures beside the seed figures (docs/hardware.md). */
+static int cmd_hw(int argc, char **argv)
+{
+    ut_hw_vram_desc vd;
+    ut_hw_figures f;
+    ut_status st;
+    const char *m = argc > 2 ? argv[2] : NULL;
+    size_t i;
+    int k;
+    memset(&vd, 0, sizeof vd);
+    if (!m || m[0] == '-')
+        return usage_error("hw", "needs a report: tms34020 | sgi-gtx | i860 | vram%s", "");
+    for (k = 3; k < argc; k++) {
+        const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
+        char *end = NULL;
+        if (!v)
+            return usage_error("hw", "'%s' needs a value", a);
+        if (!strcmp(a, "-W") || !strcmp(a, "-H") || !strcmp(a, "--bpp")) {
+            int n;
+            if (!parse_int(v, 1, 16384, &n))
+                return usage_error("hw", "bad value for %s", a);
+            *(!strcmp(a, "-W") ? &vd.width : !strcmp(a, "-H") ? &vd.height : &vd.bpp) = n;
+        } else if (!strcmp(a, "--hz")) {
+            vd.hz = strtod(v, &end);
+            if (end == v || *end || !(vd.hz > 0))
+                return usage_error("hw", "bad value for %s", a);
+        } else {
+            return usage_error("hw", "unknown option '%s'", a);
+        }
+        k++;
+    }
+    st = ut_hw_model_figures(m, &vd, &f);
+    if (st == UT_ERR_ARG)
+        return usage_error("hw", "unknown report '%s' (tms34020 | sgi-gtx | i860 | vram)", m);
+    if (st != UT_OK) {
+        fprintf(stderr, "utah hw: %s: size, bpp or rate out of range\n", m);
+        return EXIT_BAD_INPUT;
+    }
+    printf("%-60s %14s %-9s %14s %8s\n", m, "model", "unit", "seed", "diff");
+    for (i = 0; i < f.n; i++) {
+        const ut_hw_figure *g = &f.f[i];
+        char seed[48] = "-", diff[24] = "-";
+        if (g->seed_lo != 0 || g->seed_hi != 0) {
+            if (g->seed_lo == g->seed_hi)
+                snprintf(seed, sizeof seed, "%.6g", g->seed_lo);
+            else
+                snprintf(seed, sizeof seed, "%.6g-%.6g", g->seed_lo, g->seed_hi);
+            snprintf(diff, sizeof diff, "%+.1f%%", 100 * ut_hw_figure_rel_diff(g));
+        }
+        printf("%-60s %14.*f %-9s %14s %8s\n", g->what,
+               g->model >= 1000 ? 0 : g->model >= 10 ? 2 : 4, g->model, g->unit, seed, diff);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     ut_context *ctx = NULL;
@@ -601,10 +732,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "utah: unknown command '%s'\n%s", c.cmd, usage_text);
         return EXIT_USAGE;
     }
-    if (!strcmp(c.cmd, "mesh") || !strcmp(c.cmd, "hw") || !strcmp(c.cmd, "bench")) {
-        fprintf(stderr, "utah %s: not built yet (%s)\n", c.cmd,
-                !strcmp(c.cmd, "bench") ? "run 'make bench'"
-                                        : !strcmp(c.cmd, "mesh") ? "issue #5" : "issue #4");
+    if (!strcmp(c.cmd, "hw"))
+        return cmd_hw(argc, argv);
+    if (!strcmp(c.cmd, "bench")) {
+        fprintf(stderr, "utah %s: not built yet (%s)\n", c.cmd, "run 'make bench'");
         return EXIT_MISSING;
     }
     if ((rc = parse_args(&c, argc, argv)) != 0)
@@ -619,6 +750,8 @@ int main(int argc, char **argv)
         rc = cmd_render(ctx, &c);
     else if (!strcmp(c.cmd, "info"))
         rc = cmd_info(ctx, &c);
+    else if (!strcmp(c.cmd, "mesh"))
+        rc = cmd_mesh(ctx, &c);
     else
         rc = cmd_diff(ctx, &c);
     ut_context_destroy(ctx);

@@ -5,6 +5,7 @@
 #include "core.h"
 #include "image.h"
 #include "scene.h"
+#include "hw.h"
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -122,6 +123,17 @@ typedef struct ut_render_stats {
     size_t bsp_nodes;             /* bsp: nodes of the tree */
     ut_render_plan plan;
     const char *engine;           /* "cpu" or the OpenCL device that actually ran */
+    /* ray mode (docs/rendering.md, "Ray tracing"); setup_ms is the preprocessing (scene
+     * flattening, tessellation, accelerator build), render_ms the ray tracing */
+    size_t rays_eye, rays_eye_hit;              /* eye rays traced, and those hitting */
+    size_t rays_reflect, rays_refract, rays_shadow;
+    size_t tests_triangle, tests_sphere, tests_cone;  /* ray-primitive intersection tests */
+    size_t accel_node_tests;      /* BVH nodes or grid cells visited */
+    size_t accel_nodes;           /* BVH nodes or grid cells */
+    size_t accel_bytes;           /* memory of the accelerator */
+    double accel_build_ms;        /* accelerator build (part of setup_ms) */
+    size_t primitives;            /* traced primitives: triangles, spheres, cones */
+    ut_hw_report hw;              /* --hw: the cycle report of the frame (utah/hw.h) */
 } ut_render_stats;
 
 /* Render sc into img (RGBA8 or RGBAF32; its size is the render size, and opts->width/height,

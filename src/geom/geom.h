@@ -3,6 +3,7 @@
 #ifndef UT_SRC_GEOM_H
 #define UT_SRC_GEOM_H
 #include "../scene/scene_impl.h"
+#include "utah/geom.h"
 
 #define UT__CLIP_ATTRS 8              /* attributes carried through clipping */
 #define UT__CLIP_MAX   (3 + 6)        /* a triangle clipped by 6 planes has at most 9 corners */
@@ -43,4 +44,102 @@ ut_status ut__tess_sphere(ut_context *ctx, ut_vec3d c, double r, int segments, u
 /* NFF cone/cylinder side (no caps, as NFF defines it). */
 ut_status ut__tess_cone(ut_context *ctx, ut_vec3d base, double rb, ut_vec3d apex, double ra,
                         int segments, ut__tess *out);
+
+/* Spheres and cones (and the surfaces of modelling statements) as the rasterizer tessellates
+ * them, `segments` around; meshes and patches give an empty soup. */
+ut_status ut__tess_object(ut_context *ctx, const ut__object *o, int segments, ut__tess *out);
+
+/* ---- curves (curve.c; docs/rendering.md "Curves and surfaces") ---- */
+#define UT__CURVE_MAX_DEPTH  24         /* flattening: at most 2^24 pieces per curve */
+#define UT__BSPLINE_MAX_DEG  15
+#define UT__BSPLINE_MAX_CTRL 4096
+/* Cubic Bezier Q(t), t in [0, 1]: Bernstein form, the matrix form T M_B G_B (Horner on the
+ * monomial coefficients), and Q'(t). */
+ut_vec3d  ut__bez3_bernstein(const ut_vec3d p[4], double t);
+ut_vec3d  ut__bez3_matrix(const ut_vec3d p[4], double t);
+ut_vec3d  ut__bez3_deriv(const ut_vec3d p[4], double t);
+/* de Casteljau at t = 1/2 (shift-and-add): l and r are the halves (p may alias neither). */
+void      ut__bez3_split(const ut_vec3d p[4], ut_vec3d l[4], ut_vec3d r[4]);
+/* The same in exact integers: l and r come out times 8 (3 more fraction bits); |p| < 2^59. */
+void      ut__bez3_split_q(const int64_t p[4], int64_t l[4], int64_t r[4]);
+/* Polyline within tol of the curve (control-hull flatness test, subdivision at 1/2, depth
+ * <= UT__CURVE_MAX_DEPTH; tol below 1e-12 of the extent is raised to it).  *pts (n points,
+ * the first p0, the last p3) is allocated on ctx; free with ut__free. */
+ut_status ut__bez3_flatten(ut_context *ctx, const ut_vec3d p[4], double tol, ut_vec3d **pts,
+                           size_t *n);
+/* B-spline of degree deg with n_ctrl control points over n_ctrl + deg + 1 non-decreasing knots
+ * (deg <= UT__BSPLINE_MAX_DEG, n_ctrl <= UT__BSPLINE_MAX_CTRL, a non-empty domain
+ * [knots[deg], knots[n_ctrl]]). */
+bool      ut__bspline_valid(int deg, const double *knots, size_t n_knots, size_t n_ctrl);
+/* The n_ctrl basis values N_{i,deg}(t) by Cox-de Boor (0/0 = 0; the domain closed at its
+ * right end, so t = knots[n_ctrl] gives the last point). */
+void      ut__bspline_basis(int deg, const double *knots, size_t n_ctrl, double t, double *n);
+ut_vec3d  ut__bspline_eval(int deg, const double *knots, size_t n_ctrl, const ut_vec3d *ctrl,
+                           double t);
+/* Uniform cubic B-spline segment T M_S G_S, t in [0, 1]. */
+ut_vec3d  ut__bs3_matrix(const ut_vec3d p[4], double t);
+/* Conversions to the Bezier points of the same cubic: q = M_B^-1 M_S p (a uniform B-spline
+ * segment) and p = M_B^-1 M_I q (the cubic through q0..q3 at t = 0, 1/3, 2/3, 1). */
+void      ut__bs3_to_bezier(const ut_vec3d p[4], ut_vec3d q[4]);
+void      ut__interp3_to_bezier(const ut_vec3d q[4], ut_vec3d p[4]);
+/* Boehm knot insertion of t in [knots[deg], knots[n_ctrl]): knots_out gets n_knots + 1
+ * knots and ctrl_out n_ctrl + 1 points describing the same curve.  false if t is outside. */
+bool      ut__bspline_insert(int deg, const double *knots, size_t n_ctrl, const ut_vec3d *ctrl,
+                             double t, double *knots_out, ut_vec3d *ctrl_out);
+
+/* ---- patches (patch.c) ---- */
+#define UT__PATCH_MAX_N 1024            /* segments per patch side, adaptive or uniform */
+/* A Bezier patch of degree du x dv (1..7), control points row-major cp[i * (dv+1) + j]:
+ * Q(u, v) = sum B_i(u) B_j(v) P_ij.  Evaluation with dQ/du, dQ/dv (any of them may be NULL). */
+void      ut__patch_eval(const ut_vec3d *cp, int du, int dv, double u, double v, ut_vec3d *p,
+                         ut_vec3d *pu, ut_vec3d *pv);
+/* Bicubic matrix form S M G M^T T^T with S = [u^3 u^2 u 1], T = [v^3 v^2 v 1] and G the
+ * 4 x 4 control net; M = M_B (bspline false) or M_S (a uniform bicubic B-spline patch). */
+ut_vec3d  ut__patch_eval_matrix(const ut_vec3d g[16], bool bspline, double u, double v);
+/* The 16 Bezier points of a uniform bicubic B-spline patch: M_B^-1 M_S G M_S^T M_B^-T. */
+void      ut__bspatch_to_bezier(const ut_vec3d g[16], ut_vec3d out[16]);
+/* Unit normal dQ/du x dQ/dv at (u, v); where that vanishes (a collapsed edge or corner) the
+ * limit normal from the second derivatives; never NaN, never zero. */
+ut_vec3d  ut__patch_normal(const ut_vec3d *cp, int du, int dv, double u, double v);
+
+/* An indexed tessellation of a patch set: per vertex the position, normal, the patch it came
+ * from and its (u, v) there (for measuring the error); 3 indices per triangle. */
+typedef struct ut__pmesh {
+    ut_context *ctx;
+    ut_vec3f *pos, *nrm;
+    ut_vec2d *uv;
+    uint32_t *patch;
+    size_t    n_v, cap_v;
+    uint32_t *tri;
+    size_t    n_t, cap_t;
+    double    tol;           /* the tolerance used (after clamping), 0 for uniform */
+    bool      clamped;       /* the requested tolerance was below float resolution */
+} ut__pmesh;
+void      ut__pmesh_free(ut__pmesh *m);
+/* Tessellate: uniform n x n per patch when n > 0, else adaptive to tol (object units).
+ * Crack-free: every patch side is cut by a rule that depends only on that side's control
+ * points (in a canonical direction), so two patches sharing a boundary curve share its
+ * vertices bit for bit.  flip reverses the orientation (normals dQ/dv x dQ/du). */
+ut_status ut__pmesh_build(ut_context *ctx, const ut__patch_set *ps, int n, double tol, bool flip,
+                          ut__pmesh *out);
+/* As a triangle soup for the rasterizer. */
+ut_status ut__pmesh_soup(const ut__pmesh *m, ut__tess *out);
+/* Error against the exact surface, sampled at `per_tri` barycentric points of every triangle
+ * (a regular pattern plus points next to each vertex): positional distance |Q(u,v) - L(u,v)|
+ * (L the linear interpolant) and the angle between the interpolated vertex normal and the
+ * exact one. */
+typedef struct ut__tess_err {
+    double max_dist, rms_dist, max_angle_deg;
+    size_t samples;
+} ut__tess_err;
+void      ut__pmesh_error(const ut__patch_set *ps, const ut__pmesh *m, bool flip,
+                          ut__tess_err *e);
+/* The tolerance (object units) that is a tenth of a pixel at the object's nearest point:
+ * the camera's distance to the object's world bounds, the pixel size there (perspective:
+ * 2 d tan(fov/2) / height; ortho: ortho_height / height), divided by the largest stretch of
+ * the object transform.  Used when neither --tess nor --tol is given. */
+double    ut__tess_screen_tol(const ut__object *o, const ut_camera *cam, int height);
+/* Adaptive tessellation to tol as a soup (the rasterizer's hook). */
+ut_status ut__tess_patches_tol(ut_context *ctx, const ut__patch_set *ps, double tol,
+                               ut__tess *out);
 #endif

@@ -123,6 +123,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.dither) o.dither = s.dither;
     if (!(o.tol > 0)) o.tol = s.tol;
 #undef FILL
+    if (!o.width && !o.height && o.spd)     /* the SPD timing protocol renders 512 x 512 */
+        o.width = o.height = 512;
     if (!o.width && !o.height) {
         o.width = s.width;
         o.height = s.height;

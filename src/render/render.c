@@ -10,13 +10,17 @@
 #include "../raster/raster.h"
 #include "../raster/texture.h"
 #include "light.h"
+#include "../hw/hw.h"
+#include "../ray/ray.h"
 #include <math.h>
 #include <string.h>
 
 static const char *unsupported_reason(const ut_render_opts *o)
 {
-    if (o->mode == UT_MODE_RAY)
-        return "--mode ray is not built yet (issue #6)";
+    if (o->mode == UT_MODE_RAY && o->filter != UT_FILTER_BOX)
+        return "--mode ray filters supersamples with the box only (--filter box)";
+    if (o->mode == UT_MODE_RAY && o->hw != UT_HW_NONE)
+        return "--hw models raster hardware: use a raster mode, not --mode ray";
     if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
         return "--mode hidden tests its lines against a Z-buffer of the faces: use "
                "--visibility zbuffer";
@@ -27,10 +31,6 @@ static const char *unsupported_reason(const ut_render_opts *o)
                    ? "--engine cl is not built yet (issue #7)"
                    : "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
                      "pocl-opencl-icd and rebuild";
-    if (o->fb != UT_FB_RGBA8)
-        return "--fb rgb555 and rgb565 are not built yet (issue #4)";
-    if (o->hw != UT_HW_NONE)
-        return "--hw emulation is not built yet (issue #4)";
     return NULL;
 }
 
@@ -77,16 +77,31 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
     p->opencl = o.engine == UT_ENGINE_CL;
     if (sc)
         for (i = 0; i < sc->n_objects; i++) {
-            p->triangles_in += object_tris(&sc->objects[i], o.tess ? o.tess : 8);
+            if (o.mode != UT_MODE_RAY || sc->objects[i].kind == UT__OBJ_MESH ||
+                sc->objects[i].kind == UT__OBJ_PATCHES)   /* ray: spheres, cones analytic */
+                p->triangles_in += object_tris(&sc->objects[i], o.tess ? o.tess
+                                               : o.mode == UT_MODE_RAY ? 16 : 8);
             if (sc->objects[i].kind != UT__OBJ_MESH)
                 p->tessellation = true;
         }
     if (o.mode == UT_MODE_RAY && sc) {
+        /* exact: patches are tessellated; shadow rays go to every light (the headlight when
+         * none); secondary rays only if a material some object uses has ks or T > 0 */
         p->tessellation = false;
-        p->shadow_rays = sc->n_lights > 0;
-        for (i = 0; i < sc->n_materials; i++)
-            if (sc->materials[i].ks > 0 || sc->materials[i].transmit > 0)
+        p->shadow_rays = sc->n_objects > 0;
+        p->sample_buffer_bytes = o.spd ? (size_t)(o.width + 1) * (size_t)(o.height + 1) * 3 *
+                                         sizeof(float) : 0;
+        for (i = 0; i < sc->n_objects; i++) {
+            int mi = sc->objects[i].material;
+            ut_material m = mi >= 0 && (size_t)mi < sc->n_materials ? sc->materials[mi]
+                                                                    : ut_material_default();
+            if (sc->objects[i].kind == UT__OBJ_PATCHES)
+                p->tessellation = true;
+            if (m.ks > 0 || m.transmit > 0)
                 p->secondary_rays = true;
+        }
+        if (o.depth <= 1)
+            p->secondary_rays = false;
     }
     return UT_OK;
 }
@@ -693,8 +708,12 @@ static ut_status prep_scene(prep *pr)
         else if (o->kind == UT__OBJ_CONE)
             st = ut__tess_cone(pr->ctx, o->base, o->base_radius, o->apex, o->apex_radius, 32,
                                &tess[i]);
-        else if (o->kind == UT__OBJ_PATCHES)
-            st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess ? pr->o.tess : 8, &tess[i]);
+        else if (o->kind == UT__OBJ_PATCHES && pr->o.tess > 0)      /* uniform N x N */
+            st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess, &tess[i]);
+        else if (o->kind == UT__OBJ_PATCHES)      /* adaptive: --tol, else 0.1 px (issue #5) */
+            st = ut__tess_patches_tol(pr->ctx, &o->patches, pr->o.tol > 0 ? pr->o.tol
+                                      : ut__tess_screen_tol(o, &pr->cam, pr->o.height),
+                                      &tess[i]);
         if (st != UT_OK)
             break;
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
@@ -823,6 +842,15 @@ static ut_status prep_camera(prep *pr)
     return UT_OK;
 }
 
+/* The framebuffer format: quantise (dither) to 5-5-5 / 5-6-5 and expand back in place. */
+static void apply_fb(ut_image *img, const ut_render_opts *o)
+{
+    if (img->format == UT_PIXEL_RGBA8)
+        ut__fb_apply_u8(img->data, img->width, img->height, o->fb, o->dither);
+    else
+        ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb, o->dither);
+}
+
 /* Band progress -> the caller's fraction: setup counts as the first 10%. */
 static void band_progress(void *user, size_t done, size_t n)
 {
@@ -841,6 +869,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     phong_env pe;
     float *out = NULL;
     ut__rtri *ordered = NULL;     /* painter/bsp: pr.tris in drawing order */
+    ut__hw_run *hw = NULL;        /* --hw: the cycle model riding along (src/hw) */
     const ut__rtri *draw_tris;
     size_t n_draw = 0;
     double t0 = ut__now_ms(), t1;
@@ -858,6 +887,15 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         return st;
     if (!stats.plan.supported)
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", stats.plan.why_unsupported);
+    if (pr.o.mode == UT_MODE_RAY) {     /* src/ray/trace.c */
+        stats.engine = "cpu";
+        st = ut__render_ray(ctx, sc, &pr.o, img, &stats);
+        if (st == UT_OK)                /* the framebuffer format (src/hw/fmt555.c) */
+            apply_fb(img, &pr.o);
+        if (stats_out)
+            *stats_out = stats;
+        return st;
+    }
     stats.engine = "cpu";
     pr.ctx = ctx;
     pr.sc = sc;
@@ -962,11 +1000,18 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         stats.order_splits = os.splits;
         stats.bsp_nodes = os.nodes;
     }
+    if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
+        goto done;
     st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
     if (st == UT_OK && out && img->format == UT_PIXEL_RGBA8) {
         size_t n = (size_t)rd.w * (size_t)rd.h * 4;
         for (i = 0; i < n; i++)
             img->data[i] = ut__unorm8(out[i]);
+    }
+    if (st == UT_OK) {
+        apply_fb(img, &pr.o);
+        ut__hw_end(hw, draw_tris, n_draw, &rc,
+                   stats.plan.lighting ? (int)stats.plan.lights_used : 0, &stats.hw);
     }
     stats.render_ms = ut__now_ms() - t1;
     stats.triangles_drawn = n_draw - rc.tris_degenerate;
@@ -981,6 +1026,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
                             pr.edges.cap * (sizeof(edge_key) + 1) +
                             (ordered ? n_draw * sizeof *ordered : 0);
 done:
+    ut__hw_free(hw);
     ut__free(ctx, ordered);
     if (out && img->format != UT_PIXEL_RGBAF32)
         ut__free(ctx, out);

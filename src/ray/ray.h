@@ -1,0 +1,138 @@
+/* src/ray/ray.h: the Whitted ray tracer's internals (docs/rendering.md, "Ray tracing"):
+ * primitives and their intersection (prim.c), BVH and grid (bvh.c, grid.c), shading and the
+ * tile loop (trace.c).  Double precision throughout.  Contracts: quadratic roots without
+ * cancellation; triangles watertight (Woop, Benthin & Wald 2013, with a top-left tie rule
+ * for rays exactly on an edge or vertex: one hit); closest hit = least t, ties to the least
+ * primitive index, for every accelerator.  Never installed. */
+#ifndef UT_SRC_RAY_H
+#define UT_SRC_RAY_H
+#include "../scene/scene_impl.h"
+
+/* A ray o + t d, t in (tmin, tmax]; d need not be unit.  ut__ray_setup fills the rest. */
+typedef struct ut__ray {
+    ut_vec3d o, d;
+    double   tmin, tmax;
+    int      kx, ky, kz;          /* watertight triangle test: axes, kz = max |d| */
+    double   sx, sy, sz;          /* shear constants */
+    double   inv[3];              /* 1/d per axis (+-HUGE_VAL for 0) */
+} ut__ray;
+void ut__ray_setup(ut__ray *r);
+
+/* Real roots of a t^2 + b t + c = 0, ascending, by q = -(b + sign(b) sqrt(disc)) / 2,
+ * t = q/a and c/q (no cancellation); a == 0: the linear root -c/b.  Returns the count (0, 1
+ * or 2); a double root counts once. */
+int ut__quadratic(double a, double b, double c, double t[2]);
+/* Roots t in (tmin, tmax] of the quadric A x^2 + B y^2 + C z^2 + D xy + E xz + F yz + G x +
+ * H y + I z + J = 0 (q[0..9] = A..J) along the ray, ascending; returns the count.  The
+ * degenerate linear case (the quadratic term vanishing along d: planes, a ray parallel to a
+ * cone's side) gives one root. */
+int ut__ray_quadric(const double q[10], const ut__ray *r, double t[2]);
+/* The quadric's gradient (unnormalised outward normal) at p. */
+ut_vec3d ut__quadric_normal(const double q[10], ut_vec3d p);
+
+typedef enum ut__prim_kind { UT__PRIM_TRI = 0, UT__PRIM_SPHERE, UT__PRIM_CONE } ut__prim_kind;
+#define UT__PRIM_KINDS 3
+
+/* One traceable primitive in world space (objects with a non-identity transform keep their
+ * object-space sphere/cone and an index into the transforms). */
+typedef struct ut__prim {
+    uint8_t  kind;                /* ut__prim_kind */
+    uint8_t  has_n;               /* triangle: corner normals */
+    uint8_t  flip_front;          /* triangle: the front is the clockwise side */
+    int32_t  xf;                  /* sphere/cone: index into ut__rt.xfs, or -1 */
+    int32_t  material;            /* scene material index, or -1 */
+    ut_vec3f front, back;         /* colours of the front and back side */
+    ut_vec3d p[3];                /* triangle corners; sphere p[0] centre; cone p[0] base,
+                                     p[1] apex (object space when xf >= 0) */
+    ut_vec3f n[3];                /* triangle corner normals (world, unnormalised) */
+    double   r0, r1;              /* sphere radius; cone base and apex radii */
+    double   scale;               /* max |coordinate| of the world box: the offset scale */
+    uint32_t obj;                 /* the scene object it came from */
+} ut__prim;
+
+typedef struct ut__xf { ut_mat4d fwd, inv; } ut__xf;
+
+typedef struct ut__bvh_node {
+    double   lo[3], hi[3];
+    uint32_t start;               /* leaf: first index; interior: the right child */
+    uint32_t count;               /* leaf: primitives (> 0); interior: 0 */
+} ut__bvh_node;
+
+typedef struct ut__grid {
+    double    lo[3], hi[3], cell[3], inv_cell[3];
+    int       n[3];
+    uint32_t *start;              /* n cells + 1 */
+    uint32_t *refs;
+} ut__grid;
+
+typedef struct ut__rt {
+    ut_context   *ctx;
+    ut__prim     *prims;   size_t n_prims, cap_prims;
+    ut__xf       *xfs;     size_t n_xfs, cap_xfs;
+    double       (*box)[6];      /* padded world box per primitive: lo xyz, hi xyz */
+    double        lo[3], hi[3];  /* all primitives */
+    ut_accel      accel;
+    ut__bvh_node *nodes;   size_t n_nodes;
+    uint32_t     *order;         /* BVH leaf primitive indices */
+    ut__grid      grid;
+    size_t        accel_bytes;
+    double        build_ms;
+} ut__rt;
+
+/* Per-worker counters and scratch (no allocation on workers). */
+typedef struct ut__rcount {
+    size_t tests[UT__PRIM_KINDS];
+    size_t node_tests;            /* BVH nodes or grid cells visited */
+} ut__rcount;
+typedef struct ut__tctx {
+    const ut__rt *rt;
+    ut__rcount   *cnt;
+    uint32_t     *mail;           /* grid: last ray id per primitive (n_prims) */
+    uint32_t      ray_id;
+} ut__tctx;
+
+typedef struct ut__hit {
+    double   t;
+    uint32_t prim;                /* UINT32_MAX: none */
+    double   b[3];                /* triangle barycentrics of p[0], p[1], p[2] */
+} ut__hit;
+
+/* Intersect primitive i; update h when it is hit in (tmin, h->t] and closer than h, or as
+ * close with a smaller index.  Returns whether h changed. */
+bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h);
+/* Whether primitive i is hit in (tmin, tmax). */
+bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r);
+/* World hit point (accurate: barycentric for triangles, reprojected for spheres, refined
+ * for cones), unit geometric normal (outward / front side) and unit shading normal. */
+void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *p,
+                      ut_vec3d *ng, ut_vec3d *ns);
+/* Wächter & Binder (2019): p moved off its surface along unit n by an amount proportional to
+ * the magnitude of the coordinates involved (scale), 2^-40 of it: about 4000 times the
+ * double rounding error of the hit point, so no self-hit, without a global epsilon. */
+ut_vec3d ut__offset(ut_vec3d p, ut_vec3d n, double scale);
+
+/* Snell's law: the unit direction refracted from unit d at unit normal n (facing against
+ * d), eta = n1 / n2.  false: total internal reflection (*t untouched). */
+bool ut__refract(ut_vec3d d, ut_vec3d n, double eta, ut_vec3d *t);
+
+/* Scene flattening (trace.c) and accelerators. */
+ut_status ut__bvh_build(ut__rt *rt);
+bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
+bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
+ut_status ut__grid_build(ut__rt *rt);
+bool      ut__grid_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
+bool      ut__grid_any(ut__tctx *tc, const ut__ray *r);
+void      ut__rt_free(ut__rt *rt);
+/* Closest hit / occlusion through the chosen accelerator (or all primitives). */
+bool      ut__rt_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
+bool      ut__rt_any(ut__tctx *tc, const ut__ray *r);
+
+/* Build the traceable scene for sc (patches tessellated uniformly, tess x tess per patch)
+ * and its accelerator; rt is zeroed first and freed by ut__rt_free even on failure. */
+ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
+                       ut__rt *rt);
+
+/* ut_render for UT_MODE_RAY: o resolved, img RGBA8 or RGBAF32 of o's size. */
+ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                         ut_image *img, ut_render_stats *stats);
+#endif
