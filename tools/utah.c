@@ -39,6 +39,9 @@ static const char usage_text[] =
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
     "  --lighting L         phong | phong-reflect | hw2\n"
     "  --zbits N --dither   fixed-path Z bits (16|24|32); ordered dither\n"
+    "  --depth-cue          wire/hidden: line intensity falls off with depth\n"
+    "  --line-offset F      hidden: slope factor of the faces' depth offset (default 1)\n"
+    "  --perspective-color  gouraud: perspective-correct colours (default: plane equations)\n"
     "  --accel A            bvh | grid | none (ray mode)\n"
     "  --spd                SPD timing protocol (ray mode)\n"
     "  --tess N | --tol E   patch tessellation\n"
@@ -228,12 +231,18 @@ static int parse_args(cli *c, int argc, char **argv)
             ok = parse_int(v, 1, 256, &c->o.threads);
         } else if (!strcmp(a, "--depth")) {
             ok = parse_int(v, 1, 64, &c->o.depth);
+        } else if (!strcmp(a, "--line-offset")) {
+            double f;
+            ok = parse_num(v, &f) && f > 0 && f <= 1000;
+            c->o.line_offset = (float)f;
         } else if (!strcmp(a, "--max-rmse")) {
             ok = parse_num(v, &c->max_rmse) && c->max_rmse >= 0;
             c->have_max_rmse = true;
         } else {
             takes = false;
             if (!strcmp(a, "--dither")) c->o.dither = true;
+            else if (!strcmp(a, "--depth-cue")) c->o.depth_cue = true;
+            else if (!strcmp(a, "--perspective-color")) c->o.perspective_color = true;
             else if (!strcmp(a, "--spd")) c->o.spd = true;
             else if (!strcmp(a, "--stats")) c->stats = true;
             else if (!strcmp(a, "--flip")) c->flip = true;

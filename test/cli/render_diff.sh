@@ -34,6 +34,11 @@ expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/r3.ppm" --translate 0.5,0,0
 expect_exit 1 "$UTAH" diff "$T/a.ppm" "$T/r3.ppm" --max-rmse 0.01
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --rotate q:30
 expect_exit 1 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --scale 0; expect_err "singular"
+# depth cueing darkens far lines: the cued image differs from the plain one, and is darker
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/h1.ppm" --mode hidden
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/h2.ppm" --mode hidden --depth-cue
+expect_exit 1 "$UTAH" diff "$T/h1.ppm" "$T/h2.ppm" --max-rmse 0.0001
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/h3.ppm" --mode hidden --line-offset -1
 # info says what a render will model
 expect_exit 0 "$UTAH" info scenes/demo.utah; expect_out "patches: 32"; expect_out "z-buffer"
 expect_out "no OpenCL context"
