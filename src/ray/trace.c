@@ -129,8 +129,8 @@ static ut_status add_object(ut__rt *rt, const ut_scene *sc, const ut__object *o,
             ut_vec3d w[3], vn[3];
             bool has_n = me->nrm_idx != NULL && have_nm;
             for (k = 0; k < 3; k++) {
-                w[k] = ut_m4d_apply_point(&o->xf, ut_v3d_from_f(me->positions[me->pos_idx[3 * i
-                                                                                           + k]]));
+                uint32_t pi = me->pos_idx[3 * i + k];
+                w[k] = ut_m4d_apply_point(&o->xf, ut_v3d_from_f(me->positions[pi]));
                 if (has_n) {
                     uint32_t ni = me->nrm_idx[3 * i + k];
                     if (ni == UT_NO_INDEX)
@@ -383,6 +383,9 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
         double eta = entering ? 1.0 / m->ior : m->ior;
         ut_vec3d n = nsf, tdir;
         if (!(ut_v3d_dot(dn, nsf) < 0))   /* shading normal turned away: the geometric one */
+            n = nf;
+        /* a shading normal may bend the ray back out of the face: use the geometric one */
+        if (ut__refract(dn, n, eta, &tdir) && !(ut_v3d_dot(tdir, nf) < 0))
             n = nf;
         if (!ut__refract(dn, n, eta, &tdir)) {  /* total internal reflection: T reflects */
             kr += kt;
