@@ -83,7 +83,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench install fuzz clean features contact-sheet
+.PHONY: all demo check test bench install fuzz clean features contact-sheet spd-sheet
 all: $(LIB) $(CLI)
 
 ifeq ($(V),1)
@@ -123,6 +123,15 @@ $(BUILD)/contact_sheet: examples/contact_sheet.c $(LIB)
 contact-sheet: $(BUILD)/contact_sheet
 	$(BUILD)/contact_sheet docs/contact-sheet.$(if $(filter png,$(FEATURES)),png,ppm) 200 150 $(CONTACT_SCENES)
 
+# The README's SPD sheet: the seven SPD benchmark scenes ray traced with --spd (512^2, shown
+# at 256^2 per tile), from ../shared/data/nff/bench (SPD_DIR=... to point elsewhere).
+SPD_DIR    ?= ../shared/data/nff/bench
+SPD_SCENES := $(sort $(wildcard $(SPD_DIR)/*.nff))
+$(BUILD)/spd_sheet: examples/spd_sheet.c $(LIB)
+	$(Q)$(CC) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude $< $(LIB) -o $@ $(LDLIBS)
+spd-sheet: $(BUILD)/spd_sheet
+	$(BUILD)/spd_sheet docs/spd-sheet.$(if $(filter png,$(FEATURES)),png,ppm) 256 4 $(SPD_SCENES)
+
 # ---- tests ------------------------------------------------------------------------------
 HAVE_CMOCKA := $(call have,cmocka)
 CMOCKA_CFLAGS := $(if $(HAVE_CMOCKA),$(shell $(PKG_CONFIG) --cflags cmocka))
@@ -158,6 +167,13 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 HAVE_OSMESA := $(call have,osmesa)
 BENCH_CFLAGS := $(if $(HAVE_OSMESA),-DUT_BENCH_OSMESA $(shell $(PKG_CONFIG) --cflags osmesa))
 BENCH_LIBS   := $(if $(HAVE_OSMESA),$(shell $(PKG_CONFIG) --libs osmesa))
+# The Embree 3 peer rows of bench_ray need its header and library (Debian libembree-dev, no
+# pkg-config file: a header check); without them the rows are skipped with a printed reason.
+# POV-Ray (Debian povray) is looked for at run time.
+HAVE_EMBREE  := $(shell printf '\043include <embree3/rtcore.h>\n' | \
+                  $(CC) -E -x c - >/dev/null 2>&1 && echo yes)
+BENCH_CFLAGS += $(if $(HAVE_EMBREE),-DUT_BENCH_EMBREE)
+BENCH_LIBS   += $(if $(HAVE_EMBREE),-lembree3)
 $(BUILD)/obj/bench/%.o: bench/%.c $(STAMP)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")

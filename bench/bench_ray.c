@@ -1,27 +1,44 @@
-/* bench/bench_ray.c: the Whitted ray tracer on the SPD scenes (../shared/data/nff):
- * (1) size-2 scenes at 256 x 256, one thread: BVH, grid, and no accelerator on the small
- * ones; (2) the SPD benchmark sizes under --spd (512 x 512, 513 x 513 corner rays, depth 5,
- * no cut-off), 2 threads: BVH, and the grid where it takes under a few seconds.  Each row:
- * median/min/max ms of a whole render (bench/bench.h), Mrays/s (eye + reflection +
- * refraction + shadow rays), the build time in the label, and the error against the BVH
- * image: the percentage of pixels that differ (must be 0: same closest hits). */
+/* bench/bench_ray.c: the Whitted ray tracer (issue #6 bench rows):
+ * (1) raw ray throughput on the teapot at about 1k, 10k, 100k and 1M triangles (uniform
+ * tessellation 4, 13, 40, 125 of scenes/teapot.bpt, BVH), one ray per pixel centre of a
+ * 512 x 512 view, 1 and 2 threads: primary rays (closest hit) and shadow rays (any hit)
+ * from the primary hits to the one light; Embree 3 as the peer row (rtcIntersect1 /
+ * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not);
+ * (2) size-2 SPD scenes at 256 x 256, one thread: BVH, grid, and no accelerator on the
+ * small ones; (3) the SPD benchmark sizes under --spd (512 x 512, 513 x 513 corner rays,
+ * depth 5, no cut-off) at 1 thread (BVH) and 2 threads (BVH, and the grid where it takes
+ * under a few seconds), then POV-Ray 3.7 on the same scenes (../shared/data/pov, one ray per
+ * pixel centre, AA off, its reported trace time) when installed.  Each row: median/min/max
+ * ms (bench/bench.h), Mrays/s, the build time in the label, and an error: against the BVH
+ * image, the percentage of pixels that differ (must be 0: same closest hits); for Embree,
+ * the percentage of rays whose hit primitive (or occlusion) differs from utah's.  The two
+ * issue targets are printed as met or not met with their numbers. */
 #include "bench.h"
 #include "utah.h"
+#include "ray/ray.h"
+#include <math.h>
+#include <unistd.h>
+#ifdef UT_BENCH_EMBREE
+#include <embree3/rtcore.h>
+#endif
 
-typedef struct row_scene { const char *file; int none; int grid; } row_scene;
+typedef struct row_scene { const char *file; int none; int grid; const char *pov; } row_scene;
 
 static const row_scene small[] = {
-    { "balls-s2.nff", 1, 1 }, { "teapot-s2.nff", 0, 1 }, { "gears-s1.nff", 0, 1 },
-    { "mount-s2.nff", 0, 1 }, { "rings-s2.nff", 0, 1 }, { "tetra-s2.nff", 1, 1 },
-    { "tree-s2.nff", 1, 1 },
+    { "balls-s2.nff", 1, 1, NULL }, { "teapot-s2.nff", 0, 1, NULL },
+    { "gears-s1.nff", 0, 1, NULL }, { "mount-s2.nff", 0, 1, NULL },
+    { "rings-s2.nff", 0, 1, NULL }, { "tetra-s2.nff", 1, 1, NULL },
+    { "tree-s2.nff", 1, 1, NULL },
 };
 /* grid off for balls and tree: their ground polygon makes the uniform grid a "teapot in a
  * stadium" (6 s and 24 s a frame; docs/rendering.md) */
 static const row_scene spd[] = {
-    { "bench/balls.nff", 0, 0 }, { "bench/gears.nff", 0, 1 }, { "bench/mount.nff", 0, 1 },
-    { "bench/rings.nff", 0, 1 }, { "bench/teapot-s12.nff", 0, 1 }, { "bench/tetra.nff", 0, 1 },
-    { "bench/tree.nff", 0, 0 },
+    { "bench/balls.nff", 0, 0, "balls-s4" }, { "bench/gears.nff", 0, 1, "gears-s4" },
+    { "bench/mount.nff", 0, 1, "mount-s6" }, { "bench/rings.nff", 0, 1, "rings-s7" },
+    { "bench/teapot-s12.nff", 0, 1, "teapot-s12" }, { "bench/tetra.nff", 0, 1, "tetra-s6" },
+    { "bench/tree.nff", 0, 0, "tree-s11" },
 };
+#define N_SPD (sizeof spd / sizeof spd[0])
 
 static const char *shared_root(void)
 {
@@ -29,14 +46,348 @@ static const char *shared_root(void)
     return r ? r : "../shared";
 }
 
+/* ---- raw ray throughput on the teapot ---- */
+
+#define RAY_W 512
+#define RAY_H 512
+static const int teapot_tess[4] = { 4, 13, 40, 125 };   /* 32 patches x 2 x tess^2 triangles */
+
+/* bench_raster's teapot scene (camera, light); the patches are tessellated by ut__rt_build */
+static const char teapot_fmt[] =
+    "size %d %d\ncamera from 0.4 3.6 9.6 at 0.25 1.2 0 up 0 1 0 angle 34\n"
+    "light directional -0.5 -0.7 -0.5 color 1 0.95 0.85\n"
+    "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
+    "rotate x -90\ninclude scenes/teapot.bpt\n";
+
+typedef struct rayjob {
+    const ut__rt *rt;
+    struct {                                     /* per worker, cache lines apart */
+        char pad0[64]; ut__tctx tc; ut__rcount c; char pad1[64];
+    } wk[2];
+    ut_vec3d      from, fwd, right, up, ldir;    /* ldir: unit, towards the light */
+    double        tan_h, aspect;
+    ut__hit      *hit;                           /* utah's primary hits, per pixel */
+    ut_vec3d     *org;                           /* shadow ray origins (hit pixels) */
+    uint8_t      *occl;                          /* utah's shadow results */
+    uint32_t     *prim_peer;                     /* the peer's hit primitive per pixel */
+    uint8_t      *occl_peer;
+#ifdef UT_BENCH_EMBREE
+    RTCScene      es;
+#endif
+} rayjob;
+
+/* The pinhole ray through pixel centre (x + 0.5, y + 0.5), as src/ray/trace.c makes it. */
+static void primary_dir(const rayjob *j, int x, int y, ut_vec3d *d)
+{
+    double nx = 2 * (x + 0.5) / RAY_W - 1, ny = 1 - 2 * (y + 0.5) / RAY_H;
+    *d = ut_v3d_normalize(ut_v3d_add(j->fwd,
+                                     ut_v3d_add(ut_v3d_scale(j->right, nx * j->tan_h * j->aspect),
+                                                ut_v3d_scale(j->up, ny * j->tan_h))));
+}
+
+static void utah_primary(void *user, size_t y, int wk)
+{
+    rayjob *j = user;
+    int x;
+    for (x = 0; x < RAY_W; x++) {
+        ut__ray r;
+        ut__hit *h = &j->hit[y * RAY_W + (size_t)x];
+        r.o = j->from;
+        primary_dir(j, x, (int)y, &r.d);
+        r.tmin = 0;
+        r.tmax = HUGE_VAL;
+        ut__ray_setup(&r);
+        h->t = r.tmax;
+        h->prim = UINT32_MAX;
+        ut__rt_closest(&j->wk[wk].tc, &r, h);
+    }
+}
+
+static void utah_shadow(void *user, size_t y, int wk)
+{
+    rayjob *j = user;
+    size_t i;
+    for (i = y * RAY_W; i < (y + 1) * RAY_W; i++) {
+        ut__ray r;
+        if (j->hit[i].prim == UINT32_MAX)
+            continue;
+        r.o = j->org[i];
+        r.d = j->ldir;
+        r.tmin = 0;
+        r.tmax = HUGE_VAL;
+        ut__ray_setup(&r);
+        j->occl[i] = ut__rt_any(&j->wk[wk].tc, &r);
+    }
+}
+
+/* Shadow origins: utah's hit points moved off the surface towards the light (untimed). */
+static size_t shadow_origins(rayjob *j)
+{
+    size_t n = 0;
+    int x, y;
+    for (y = 0; y < RAY_H; y++)
+        for (x = 0; x < RAY_W; x++) {
+            size_t i = (size_t)y * RAY_W + (size_t)x;
+            ut__ray r;
+            ut_vec3d p, ng, ns;
+            if (j->hit[i].prim == UINT32_MAX)
+                continue;
+            r.o = j->from;
+            primary_dir(j, x, y, &r.d);
+            r.tmin = 0;
+            r.tmax = HUGE_VAL;
+            ut__ray_setup(&r);
+            ut__prim_surface(j->rt, &r, &j->hit[i], &p, &ng, &ns);
+            if (ut_v3d_dot(ng, j->ldir) < 0)
+                ng = ut_v3d_scale(ng, -1);
+            j->org[i] = ut__offset(p, ng, j->rt->prims[j->hit[i].prim].scale);
+            n++;
+        }
+    return n;
+}
+
+static bench_result time_pass(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fn,
+                              rayjob *j)
+{
+    double t[64];
+    int r;
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        if (ut__parallel_for(ctx, threads, RAY_H, fn, j) != UT_OK) {
+            printf("ray: FAILED: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        t[r] = bench_now_ms() - t0;
+    }
+    return bench_stats(t, r);
+}
+
+#ifdef UT_BENCH_EMBREE
+static void embree_primary(void *user, size_t y, int wk)
+{
+    rayjob *j = user;
+    struct RTCIntersectContext ic;
+    int x;
+    (void)wk;
+    rtcInitIntersectContext(&ic);
+    for (x = 0; x < RAY_W; x++) {
+        struct RTCRayHit rh;
+        ut_vec3d d;
+        primary_dir(j, x, (int)y, &d);
+        rh.ray.org_x = (float)j->from.x;
+        rh.ray.org_y = (float)j->from.y;
+        rh.ray.org_z = (float)j->from.z;
+        rh.ray.dir_x = (float)d.x;
+        rh.ray.dir_y = (float)d.y;
+        rh.ray.dir_z = (float)d.z;
+        rh.ray.tnear = 0;
+        rh.ray.tfar = INFINITY;
+        rh.ray.time = 0;
+        rh.ray.mask = 0xffffffffu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(j->es, &ic, &rh);
+        j->prim_peer[y * RAY_W + (size_t)x] =
+            rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? UINT32_MAX : rh.hit.primID;
+    }
+}
+
+/* tnear 1e-4 (the teapot is about 6 units across): float hit points need an epsilon. */
+static void embree_shadow(void *user, size_t y, int wk)
+{
+    rayjob *j = user;
+    struct RTCIntersectContext ic;
+    size_t i;
+    (void)wk;
+    rtcInitIntersectContext(&ic);
+    for (i = y * RAY_W; i < (y + 1) * RAY_W; i++) {
+        struct RTCRay r;
+        if (j->hit[i].prim == UINT32_MAX)
+            continue;
+        r.org_x = (float)j->org[i].x;
+        r.org_y = (float)j->org[i].y;
+        r.org_z = (float)j->org[i].z;
+        r.dir_x = (float)j->ldir.x;
+        r.dir_y = (float)j->ldir.y;
+        r.dir_z = (float)j->ldir.z;
+        r.tnear = 1e-4f;
+        r.tfar = INFINITY;
+        r.time = 0;
+        r.mask = 0xffffffffu;
+        r.id = 0;
+        r.flags = 0;
+        rtcOccluded1(j->es, &ic, &r);
+        j->occl_peer[i] = r.tfar == -INFINITY;
+    }
+}
+
+/* The same world-space triangles as utah's (as floats), one Embree triangle geometry. */
+static int embree_build(const ut__rt *rt, RTCDevice dev, RTCScene *out, double *ms)
+{
+    double t0 = bench_now_ms();
+    RTCScene es = rtcNewScene(dev);
+    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                       3 * sizeof(float), 3 * rt->n_prims);
+    unsigned *ix = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                           3 * sizeof(unsigned), rt->n_prims);
+    size_t i;
+    int k;
+    *out = NULL;
+    if (!es || !g || !v || !ix) {
+        if (g)
+            rtcReleaseGeometry(g);
+        if (es)
+            rtcReleaseScene(es);
+        return 1;
+    }
+    for (i = 0; i < rt->n_prims; i++)
+        for (k = 0; k < 3; k++) {
+            v[9 * i + 3 * (size_t)k + 0] = (float)rt->prims[i].p[k].x;
+            v[9 * i + 3 * (size_t)k + 1] = (float)rt->prims[i].p[k].y;
+            v[9 * i + 3 * (size_t)k + 2] = (float)rt->prims[i].p[k].z;
+            ix[3 * i + (size_t)k] = (unsigned)(3 * i + (size_t)k);
+        }
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(es, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(es);
+    *ms = bench_now_ms() - t0;
+    *out = es;
+    return rtcGetDeviceError(dev) != RTC_ERROR_NONE;
+}
+#endif
+
+/* Per size and thread count: utah's and the peer's primary-ray Mrays/s, and the shadow rays. */
+typedef struct ray_rates { double utah[4][2], peer[4][2]; } ray_rates;
+
+static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
+{
+    rayjob j;
+    size_t npx = (size_t)RAY_W * RAY_H;
+    int s, th, rc = 0;
+#ifdef UT_BENCH_EMBREE
+    RTCDevice dev = rtcNewDevice(NULL);
+    if (!dev) {
+        printf("embree: skipped: rtcNewDevice failed\n");
+    }
+#endif
+    memset(rates, 0, sizeof *rates);
+    memset(&j, 0, sizeof j);
+    j.hit = malloc(npx * sizeof *j.hit);
+    j.org = malloc(npx * sizeof *j.org);
+    j.occl = malloc(npx);
+    j.prim_peer = malloc(npx * sizeof *j.prim_peer);
+    j.occl_peer = malloc(npx);
+    if (!j.hit || !j.org || !j.occl || !j.prim_peer || !j.occl_peer) {
+        printf("ray: out of memory\n");
+        rc = 1;
+    }
+    for (s = 0; s < 4 && rc == 0; s++) {
+        char text[1024], label[96];
+        ut_scene *sc = NULL;
+        ut_camera cam;
+        ut__rt rt;
+        size_t n_hit;
+        snprintf(text, sizeof text, teapot_fmt, RAY_W, RAY_H);
+        if (ut_scene_load_memory(ctx, "bench.utah", text, strlen(text), &sc) != UT_OK ||
+            ut_scene_view(sc, UT_VIEW_DEFAULT, (double)RAY_W / RAY_H, &cam) != UT_OK ||
+            ut__rt_build(ctx, sc, teapot_tess[s], UT_ACCEL_BVH, &rt) != UT_OK) {
+            printf("ray: teapot: %s\n", ut_last_error(ctx));
+            ut_scene_free(sc);
+            rc = 1;
+            break;
+        }
+        j.rt = &rt;
+        for (th = 0; th < 2; th++) {
+            j.wk[th].tc.rt = &rt;
+            j.wk[th].tc.cnt = &j.wk[th].c;
+        }
+        j.from = cam.from;
+        j.fwd = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
+        j.right = ut_v3d_normalize(ut_v3d_cross(j.fwd, cam.up));
+        j.up = ut_v3d_cross(j.right, j.fwd);
+        j.tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
+        j.aspect = (double)RAY_W / RAY_H;
+        j.ldir = ut_v3d_normalize(ut_v3d_scale(sc->lights[0].direction, -1));
+        for (th = 1; th <= 2; th++) {
+            bench_result r = time_pass(b, ctx, th, utah_primary, &j);
+            snprintf(label, sizeof label, "teapot %lu tri primary %dt (build %.0f ms)",
+                     (unsigned long)rt.n_prims, th, rt.build_ms);
+            bench_row(b, "ray", label, r, (double)npx / 1e6, "Mrays/s", -1, NULL);
+            rates->utah[s][th - 1] = (double)npx / 1e3 / r.median;
+        }
+        n_hit = shadow_origins(&j);
+        for (th = 1; th <= 2; th++) {
+            bench_result r = time_pass(b, ctx, th, utah_shadow, &j);
+            snprintf(label, sizeof label, "teapot %lu tri shadow %dt (%lu rays)",
+                     (unsigned long)rt.n_prims, th, (unsigned long)n_hit);
+            bench_row(b, "ray", label, r, (double)n_hit / 1e6, "Mrays/s", -1, NULL);
+        }
+#ifdef UT_BENCH_EMBREE
+        if (dev) {
+            double ems = 0;
+            if (embree_build(&rt, dev, &j.es, &ems) != 0) {
+                printf("embree: skipped: scene build failed (error %d)\n",
+                       (int)rtcGetDeviceError(dev));
+            } else {
+                for (th = 1; th <= 2; th++) {
+                    bench_result r = time_pass(b, ctx, th, embree_primary, &j);
+                    size_t i, diff = 0;
+                    for (i = 0; i < npx; i++)
+                        diff += j.prim_peer[i] != j.hit[i].prim;
+                    snprintf(label, sizeof label, "embree %lu tri primary %dt (build %.0f ms)",
+                             (unsigned long)rt.n_prims, th, ems);
+                    bench_row(b, "ray", label, r, (double)npx / 1e6, "Mrays/s",
+                              100.0 * (double)diff / (double)npx, "% rays");
+                    rates->peer[s][th - 1] = (double)npx / 1e3 / r.median;
+                }
+                for (th = 1; th <= 2; th++) {
+                    bench_result r = time_pass(b, ctx, th, embree_shadow, &j);
+                    size_t i, diff = 0;
+                    for (i = 0; i < npx; i++)
+                        diff += j.hit[i].prim != UINT32_MAX && j.occl_peer[i] != j.occl[i];
+                    snprintf(label, sizeof label, "embree %lu tri shadow %dt (%lu rays)",
+                             (unsigned long)rt.n_prims, th, (unsigned long)n_hit);
+                    bench_row(b, "ray", label, r, (double)n_hit / 1e6, "Mrays/s",
+                              n_hit ? 100.0 * (double)diff / (double)n_hit : 0, "% rays");
+                }
+                rtcReleaseScene(j.es);
+                j.es = NULL;
+            }
+        }
+#endif
+        ut__rt_free(&rt);
+        ut_scene_free(sc);
+    }
+#ifdef UT_BENCH_EMBREE
+    if (dev)
+        rtcReleaseDevice(dev);
+#else
+    printf("embree: skipped: built without Embree 3 (no <embree3/rtcore.h>; Debian "
+           "libembree-dev)\n");
+#endif
+    free(j.hit);
+    free(j.org);
+    free(j.occl);
+    free(j.prim_peer);
+    free(j.occl_peer);
+    return rc;
+}
+
+/* ---- whole renders of the SPD scenes ---- */
+
 static int run_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
                    ut_accel accel, bool is_spd, int size, int threads, ut_image *ref,
-                   ut_image *img)
+                   ut_image *img, double *median_ms)
 {
     ut_render_opts o;
     ut_render_stats rs;
     double t[64], err = 0, rays;
     char label[96];
+    bench_result res;
     int r;
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_RAY;
@@ -59,37 +410,46 @@ static int run_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char
         err = 100.0 * (double)d.pixels_differing / ((double)size * size);
     }
     rays = (double)(rs.rays_eye + rs.rays_reflect + rs.rays_refract + rs.rays_shadow);
-    snprintf(label, sizeof label, "%s %s (%lu prim, build %.1f ms)", name,
-             accel == UT_ACCEL_BVH ? "bvh" : accel == UT_ACCEL_GRID ? "grid" : "none",
+    snprintf(label, sizeof label, "%s %s %dt (%lu prim, build %.1f ms)", name,
+             accel == UT_ACCEL_BVH ? "bvh" : accel == UT_ACCEL_GRID ? "grid" : "none", threads,
              (unsigned long)rs.primitives, rs.accel_build_ms);
-    bench_row(b, "ray", label, bench_stats(t, r), rays / 1e6, "Mrays/s", err, "% px");
+    res = bench_stats(t, r);
+    bench_row(b, "ray", label, res, rays / 1e6, "Mrays/s", err, "% px");
+    if (median_ms && accel == UT_ACCEL_BVH)
+        *median_ms = res.median;
     return 0;
 }
 
+/* alt: also the grid and no-accelerator rows the table asks for; medians: the BVH row's
+ * median ms per scene, or NULL. */
 static int suite(bench_ctx *b, ut_context *ctx, const row_scene *rows, size_t n, bool is_spd,
-                 int size, int threads)
+                 int size, int threads, bool alt, double *medians)
 {
     ut_image *ref = NULL, *img = NULL;
     size_t i;
     int rc = 0;
     if (ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &ref) != UT_OK ||
-        ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &img) != UT_OK)
+        ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &img) != UT_OK) {
+        ut_image_free(ref);
         return 1;
+    }
     for (i = 0; i < n && rc == 0; i++) {
         char path[512];
         ut_scene *sc = NULL;
+        double *m = medians ? &medians[i] : NULL;
         snprintf(path, sizeof path, "%s/data/nff/%s", shared_root(), rows[i].file);
         if (ut_scene_load(ctx, path, &sc) != UT_OK) {
             printf("ray: %s skipped: %s\n", rows[i].file, ut_last_error(ctx));
             continue;
         }
-        rc = run_row(b, ctx, sc, rows[i].file, UT_ACCEL_BVH, is_spd, size, threads, ref, img);
-        if (rc == 0 && rows[i].grid)
+        rc = run_row(b, ctx, sc, rows[i].file, UT_ACCEL_BVH, is_spd, size, threads, ref, img,
+                     m);
+        if (rc == 0 && alt && rows[i].grid)
             rc = run_row(b, ctx, sc, rows[i].file, UT_ACCEL_GRID, is_spd, size, threads, ref,
-                         img);
-        if (rc == 0 && rows[i].none)
+                         img, NULL);
+        if (rc == 0 && alt && rows[i].none)
             rc = run_row(b, ctx, sc, rows[i].file, UT_ACCEL_NONE, is_spd, size, threads, ref,
-                         img);
+                         img, NULL);
         ut_scene_free(sc);
     }
     ut_image_free(ref);
@@ -97,20 +457,161 @@ static int suite(bench_ctx *b, ut_context *ctx, const row_scene *rows, size_t n,
     return rc;
 }
 
+/* ---- POV-Ray on the same scenes ---- */
+
+#define POV_REPS 3
+/* One POV-Ray run in dir: its reported trace time in ms, or < 0 on failure. */
+static double povray_once(const char *dir, const char *name, int threads)
+{
+    char cmd[1024], line[512];
+    double sec = -1;
+    FILE *p;
+    snprintf(cmd, sizeof cmd, "cd '%s' && povray +I%s.pov +O%s.png +FN +W512 +H512 -A -D "
+             "+WT%d 2>&1", dir, name, name, threads);
+    if (!(p = popen(cmd, "r")))
+        return -1;
+    while (fgets(line, sizeof line, p)) {
+        const char *q = strstr(line, "Trace Time:");
+        if (q && (q = strrchr(q, '(')) != NULL)
+            sec = atof(q + 1);
+    }
+    return pclose(p) == 0 ? sec * 1e3 : -1;
+}
+
+/* POV-Ray rows and the "faster than POV-Ray" target against utah's --spd BVH medians. */
+static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD])
+{
+    char dir[] = "/tmp/utah-bench-pov-XXXXXX", cmd[1024], path[600];
+    double pov_ms[2][N_SPD];
+    bench_ctx pb = *b;
+    size_t i;
+    int th, met[2] = { 0, 0 }, n[2] = { 0, 0 };
+    if (system("command -v povray >/dev/null 2>&1") != 0) {
+        printf("povray: skipped: povray not installed (Debian povray)\n"
+               "target: whole SPD renders faster than POV-Ray: not measured\n");
+        return;
+    }
+    if (!mkdtemp(dir)) {
+        printf("povray: skipped: cannot make a temporary folder\n");
+        return;
+    }
+    pb.reps = POV_REPS;
+    printf("povray: %d repetitions a row (0.5 to 3 s a run: 5 would take the bench past 3 "
+           "minutes); time = POV-Ray's reported trace time\n", POV_REPS);
+    for (th = 1; th <= 2; th++)
+        for (i = 0; i < N_SPD; i++) {
+            double t[POV_REPS];
+            char label[96];
+            int r;
+            pov_ms[th - 1][i] = -1;
+            snprintf(path, sizeof path, "%s/%s.pov", dir, spd[i].pov);
+            snprintf(cmd, sizeof cmd, "gunzip -c '%s/data/pov/%s.pov.gz' > '%s'", shared_root(),
+                     spd[i].pov, path);
+            if (system(cmd) != 0) {
+                printf("povray: %s skipped: cannot unpack it\n", spd[i].pov);
+                continue;
+            }
+            for (r = 0; r < POV_REPS; r++)
+                if ((t[r] = povray_once(dir, spd[i].pov, th)) < 0)
+                    break;
+            remove(path);
+            snprintf(path, sizeof path, "%s/%s.png", dir, spd[i].pov);
+            remove(path);
+            if (r < POV_REPS) {
+                printf("povray: %s failed\n", spd[i].pov);
+                continue;
+            }
+            snprintf(label, sizeof label, "povray %s %dt (+A off, 512^2 centres)", spd[i].pov,
+                     th);
+            {
+                bench_result res = bench_stats(t, POV_REPS);
+                bench_row(&pb, "ray", label, res, 512.0 * 512 / 1e6, "Meye/s", -1, NULL);
+                pov_ms[th - 1][i] = res.median;
+            }
+        }
+    rmdir(dir);
+    for (th = 0; th < 2; th++) {
+        printf("target: SPD --spd render faster than POV-Ray, %d thread%s:", th + 1,
+               th ? "s" : "");
+        for (i = 0; i < N_SPD; i++) {
+            if (pov_ms[th][i] < 0 || utah_ms[th][i] <= 0)
+                continue;
+            n[th]++;
+            met[th] += utah_ms[th][i] < pov_ms[th][i];
+            printf(" %s %.0f/%.0f ms", spd[i].pov, utah_ms[th][i], pov_ms[th][i]);
+        }
+        printf(" (utah/POV-Ray): %s (%d of %d faster)\n",
+               n[th] && met[th] == n[th] ? "MET" : "NOT MET", met[th], n[th]);
+    }
+}
+
+static void ray_target(const ray_rates *r)
+{
+#ifdef UT_BENCH_EMBREE
+    static const char *const sizes[4] = { "1k", "10k", "100k", "1M" };
+    int s, th, ok = 1, any = 0;
+    for (th = 0; th < 2; th++) {
+        printf("target: primary rays >= 1/2 of Embree rtcIntersect1, %d thread%s:", th + 1,
+               th ? "s" : "");
+        for (s = 0; s < 4; s++) {
+            if (r->peer[s][th] <= 0)
+                continue;
+            any = 1;
+            ok &= r->utah[s][th] >= 0.5 * r->peer[s][th];
+            printf(" %s %.2f/%.2f", sizes[s], r->utah[s][th], r->peer[s][th]);
+        }
+        printf(" Mrays/s (utah/Embree)\n");
+    }
+    printf("target: primary rays at least half of Embree's single-ray throughput: %s\n",
+           any ? (ok ? "MET" : "NOT MET") : "not measured");
+#else
+    (void)r;
+    printf("target: primary rays at least half of Embree's single-ray throughput: not "
+           "measured (no Embree)\n");
+#endif
+}
+
+/* --suite rays | spd (the SPD tables and POV-Ray): only that part (default: all). */
 int main(int argc, char **argv)
 {
     bench_ctx b;
     ut_context *ctx = NULL;
-    int rc;
+    ray_rates rates;
+    double spd_ms[2][N_SPD];
+    const char *only = "";
+    int rc = 0, i;
     bench_init(&b, argc, argv);
+    for (i = 1; i + 1 < argc; i++)
+        if (!strcmp(argv[i], "--suite"))
+            only = argv[i + 1];
+    memset(spd_ms, 0, sizeof spd_ms);
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
-    bench_header("ray: SPD scenes 256x256, 1 thread; error = % pixels != bvh");
-    rc = suite(&b, ctx, small, sizeof small / sizeof small[0], false, 256, 1);
-    if (rc == 0) {
-        bench_header("ray: SPD benchmark sizes, --spd 512x512 corners, depth 5, 2 threads");
-        rc = suite(&b, ctx, spd, sizeof spd / sizeof spd[0], true, 512, 2);
+    memset(&rates, 0, sizeof rates);
+    if (strcmp(only, "spd")) {
+        bench_header("ray: teapot, 512x512 rays, BVH; error = % rays != utah (Embree rows)");
+        rc = ray_suite(&b, ctx, &rates);
+        if (rc == 0 && !strcmp(only, "rays"))
+            ray_target(&rates);
     }
+    if (rc == 0 && strcmp(only, "rays")) {
+        bench_header("ray: SPD scenes 256x256, 1 thread; error = % pixels != bvh");
+        rc = suite(&b, ctx, small, sizeof small / sizeof small[0], false, 256, 1, true, NULL);
+    }
+    if (rc == 0 && strcmp(only, "rays")) {
+        bench_header("ray: SPD benchmark sizes, --spd 512x512 corners, depth 5, 1 thread");
+        rc = suite(&b, ctx, spd, N_SPD, true, 512, 1, false, spd_ms[0]);
+    }
+    if (rc == 0 && strcmp(only, "rays")) {
+        bench_header("ray: SPD benchmark sizes, --spd 512x512 corners, depth 5, 2 threads");
+        rc = suite(&b, ctx, spd, N_SPD, true, 512, 2, true, spd_ms[1]);
+    }
+    if (rc == 0 && strcmp(only, "rays")) {
+        bench_header("ray: POV-Ray 3.7 on the same SPD scenes, 512x512");
+        povray_suite(&b, (const double (*)[N_SPD])spd_ms);
+    }
+    if (rc == 0 && !strcmp(only, ""))
+        ray_target(&rates);      /* next to the POV-Ray target */
     ut_context_destroy(ctx);
     return rc;
 }

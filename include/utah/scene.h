@@ -154,6 +154,7 @@ typedef struct ut_scene_info {
     size_t   textures;                       /* textures loaded (.utah "texture") */
     size_t   transparent_materials;          /* transmit > 0 */
     size_t   reflective_materials;           /* ks > 0 */
+    size_t   curves, quadrics;               /* .utah bezier/bspline; quadric */
 } ut_scene_info;
 void ut_scene_get_info(const ut_scene *sc, ut_scene_info *out);
 /* Light i (0 <= i < lights), material i; false when out of range. */

@@ -142,4 +142,28 @@ double    ut__tess_screen_tol(const ut__object *o, const ut_camera *cam, int hei
 /* Adaptive tessellation to tol as a soup (the rasterizer's hook). */
 ut_status ut__tess_patches_tol(ut_context *ctx, const ut__patch_set *ps, double tol,
                                ut__tess *out);
+/* ---- modelling (model.c; docs/formats.md ".utah curve and surface statements") ---- */
+/* Revolve the profile (r, y) points about the y axis in seg steps (3..4096): position
+ * (r cos t, y, -r sin t).  Normals per profile segment (faceted along the profile, smooth
+ * around), or averaged at shared profile points when smooth.  Points with r = 0 close the
+ * surface with a fan. */
+ut_status ut__model_revolve(ut_context *ctx, const ut_vec2d *prof, size_t n, int seg,
+                            bool smooth, ut_mesh **out);
+/* Extrude loops[0] (the outer polygon, in the (x, z) plane) minus the holes loops[1..] from
+ * y = 0 to y = h: walls with flat normals and two caps (holes bridged in, ear-clipped). */
+ut_status ut__model_extrude(ut_context *ctx, const ut_vec2d *const *loops, const size_t *n,
+                            size_t n_loops, double h, ut_mesh **out);
+/* f and grad f of the quadric q = (a b c d e f g h j k). */
+double    ut__quadric_f(const double q[10], ut_vec3d p);
+ut_vec3d  ut__quadric_grad(const double q[10], ut_vec3d p);
+/* f = 0 inside [lo, hi] by marching tetrahedra on a grid of cubes (cells along the longest
+ * side, 1..512), vertices at the exact roots along the edges, gradient normals. */
+ut_status ut__model_quadric(ut_context *ctx, const double q[10], ut_vec3d lo, ut_vec3d hi,
+                            int cells, ut_mesh **out);
+/* A curve object as a polyline within tol (object units): a Bezier chain by flattening
+ * each cubic (other degrees by sampling), a B-spline by recursive bisection of each knot
+ * span until the mid point is within tol of the chord (at least 8 pieces a span).  *pts is
+ * allocated on ctx. */
+ut_status ut__curve_polyline(ut_context *ctx, const ut__curve *c, double tol, ut_vec3d **pts,
+                             size_t *n);
 #endif

@@ -6,6 +6,7 @@
 #include "geom.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define MAXD 8                 /* degree 7 + 1 */
@@ -350,16 +351,6 @@ static void make_side(builder *b, int s, side *out, int n)
     }
 }
 
-static int side_count(const builder *b, int s, double tol)
-{
-    ut_vec3d c[MAXD], e[MAXD];
-    int d = side_points(b->cp, b->du, b->dv, s, c), k;
-    bool rev = reversed(c, d);
-    for (k = 0; k <= d; k++)
-        e[k] = rev ? c[d - k] : c[k];
-    return count_for(d * (d - 1) * max_d2(e, d, 1) / 8, tol);
-}
-
 /* Triangulate the strip between an outer side (a[0..na]) and an inner row (in[0..ni-1] at
  * parameters (first + k) / nin): advance along whichever has the nearer next parameter. */
 static void zip(builder *b, const uint32_t *a, int na, const uint32_t *in, int ni, int nin)
@@ -378,42 +369,57 @@ static void zip(builder *b, const uint32_t *a, int na, const uint32_t *in, int n
     }
 }
 
-static ut_status patch_tess(builder *b, int n_uniform, double tol)
+/* The counts one patch needs on its own: grid nu x nv and per side the larger of the side
+ * curve's bound and the grid's count along it. */
+typedef struct plan {
+    int nu, nv, sn[4];
+} plan;
+
+static void plan_patch(const ut_vec3d *cp, int du, int dv, double tol, plan *pl)
+{
+    double muu = 0, mvv = 0, muv = 0;
+    int i, j, s;
+    for (j = 0; j <= dv; j++)
+        muu = fmax(muu, max_d2(cp + j, du, dv + 1));
+    for (i = 0; i <= du; i++)
+        mvv = fmax(mvv, max_d2(cp + i * (dv + 1), dv, 1));
+    for (i = 0; i < du; i++)
+        for (j = 0; j < dv; j++) {
+            const ut_vec3d *q = cp + i * (dv + 1) + j;
+            ut_vec3d t = ut_v3d_sub(ut_v3d_add(q[dv + 2], q[0]), ut_v3d_add(q[dv + 1], q[1]));
+            muv = fmax(muv, ut_v3d_length(t));
+        }
+    muu *= du * (du - 1);
+    mvv *= dv * (dv - 1);
+    muv *= du * dv;
+    /* (1/8)(Muu/nu^2 + 2 Muv/(nu nv) + Mvv/nv^2) <= tol with nu^2 >= (Muu+Muv)/(2 tol),
+     * nv^2 >= (Mvv+Muv)/(2 tol) (the bound of Filip, Magedson and Markot 1986 with
+     * |Q_uu| <= du(du-1) max|D2_u P|, |Q_uv| <= du dv max|D_u D_v P|, ...) */
+    pl->nu = count_for((muu + muv) / 2, tol);
+    pl->nv = count_for((mvv + muv) / 2, tol);
+    for (s = 0; s < 4; s++) {
+        ut_vec3d c[MAXD], e[MAXD];
+        int d = side_points(cp, du, dv, s, c), k, g = s < 2 ? pl->nv : pl->nu, n;
+        bool rev = reversed(c, d);
+        for (k = 0; k <= d; k++)
+            e[k] = rev ? c[d - k] : c[k];
+        n = count_for(d * (d - 1) * max_d2(e, d, 1) / 8, tol);
+        pl->sn[s] = n > g ? n : g;
+    }
+}
+
+static ut_status patch_tess(builder *b, const plan *pl)
 {
     ut__pmesh *m = b->m;
     const ut_vec3d *cp = b->cp;
-    int du = b->du, dv = b->dv, nu, nv, sn[4], s, a, c;
+    int du = b->du, dv = b->dv, nu = pl->nu, nv = pl->nv, sn[4], s, a, c;
     size_t nvert, ntri;
     side *sd = NULL;
     uint32_t *grid = NULL;
     ut_status st;
     bool plain;
-    if (n_uniform > 0) {
-        nu = nv = n_uniform;
-        sn[0] = sn[1] = sn[2] = sn[3] = n_uniform;
-    } else {
-        double muu = 0, mvv = 0, muv = 0;
-        int i, j;
-        for (j = 0; j <= dv; j++)
-            muu = fmax(muu, max_d2(cp + j, du, dv + 1));
-        for (i = 0; i <= du; i++)
-            mvv = fmax(mvv, max_d2(cp + i * (dv + 1), dv, 1));
-        for (i = 0; i < du; i++)
-            for (j = 0; j < dv; j++) {
-                ut_vec3d t = ut_v3d_sub(ut_v3d_add(cp[(i + 1) * (dv + 1) + j + 1], cp[i * (dv + 1) + j]),
-                                        ut_v3d_add(cp[(i + 1) * (dv + 1) + j], cp[i * (dv + 1) + j + 1]));
-                muv = fmax(muv, ut_v3d_length(t));
-            }
-        muu *= du * (du - 1);
-        mvv *= dv * (dv - 1);
-        muv *= du * dv;
-        /* (1/8)(Muu/nu^2 + 2 Muv/(nu nv) + Mvv/nv^2) <= tol with nu^2 >= (Muu+Muv)/(2 tol),
-         * nv^2 >= (Mvv+Muv)/(2 tol) (Filip, Magedson and Markot 1986) */
-        nu = count_for((muu + muv) / 2, tol);
-        nv = count_for((mvv + muv) / 2, tol);
-        for (s = 0; s < 4; s++)
-            sn[s] = side_count(b, s, tol);
-    }
+    for (s = 0; s < 4; s++)
+        sn[s] = pl->sn[s];
     /* A collapsed side (one point: a pole) makes no edges of its own (its triangles are
      * dropped), so its count is free: give it the grid's, so that each triangle of the fan
      * around the pole has a pole vertex with its own parameter. */
@@ -486,12 +492,68 @@ static ut_status patch_tess(builder *b, int n_uniform, double tol)
     return UT_OK;
 }
 
+/* A side as a sort key: its degree and canonical control points (-0 as +0). */
+typedef struct skey {
+    double   c[3 * MAXD + 1];
+    size_t   slot;                /* 4 * patch + side */
+} skey;
+
+static int cmp_skey(const void *x, const void *y)
+{
+    const skey *a = x, *b = y;
+    int i;
+    for (i = 0; i < 3 * MAXD + 1; i++)
+        if (a->c[i] != b->c[i])
+            return a->c[i] < b->c[i] ? -1 : 1;
+    return 0;
+}
+
+/* Patches sharing a side (the same canonical control points) all take the largest count any
+ * of them needs there: the count still depends only on the side's curve and the patches
+ * that share it, so both sides of a seam get the same vertices.  Sorting keeps it
+ * O(s log s) in the number of sides. */
+static ut_status share_sides(ut_context *ctx, const ut__patch_set *ps, plan *plans)
+{
+    skey *keys = ut__calloc(ctx, 4 * ps->n + 1, sizeof *keys);
+    size_t i, j, n = 4 * ps->n;
+    if (!keys)
+        return ut__nomem(ctx, "tessellation side keys");
+    for (i = 0; i < n; i++) {
+        ut_vec3d c[MAXD];
+        size_t k = i / 4;
+        int s = (int)(i % 4), d = side_points(ps->cp + ps->first[k], ps->du[k], ps->dv[k], s, c);
+        bool rev = reversed(c, d);
+        int q;
+        keys[i].c[0] = d;
+        for (q = 0; q <= d; q++) {
+            ut_vec3d e = rev ? c[d - q] : c[q];
+            keys[i].c[1 + 3 * q] = e.x + 0.0;
+            keys[i].c[2 + 3 * q] = e.y + 0.0;
+            keys[i].c[3 + 3 * q] = e.z + 0.0;
+        }
+        keys[i].slot = i;
+    }
+    qsort(keys, n, sizeof *keys, cmp_skey);
+    for (i = 0; i < n; i = j) {
+        int best = 0;
+        size_t q;
+        for (j = i; j < n && !cmp_skey(&keys[i], &keys[j]); j++)
+            best = plans[keys[j].slot / 4].sn[keys[j].slot % 4] > best
+                       ? plans[keys[j].slot / 4].sn[keys[j].slot % 4] : best;
+        for (q = i; q < j; q++)
+            plans[keys[q].slot / 4].sn[keys[q].slot % 4] = best;
+    }
+    ut__free(ctx, keys);
+    return UT_OK;
+}
+
 ut_status ut__pmesh_build(ut_context *ctx, const ut__patch_set *ps, int n, double tol, bool flip,
                           ut__pmesh *out)
 {
     size_t k;
     ut_status st = UT_OK;
     double ext = 0;
+    plan *plans = NULL;
     memset(out, 0, sizeof *out);
     out->ctx = ctx;
     if (n > UT__PATCH_MAX_N)
@@ -513,6 +575,18 @@ ut_status ut__pmesh_build(ut_context *ctx, const ut__patch_set *ps, int n, doubl
         }
         out->tol = tol;
     }
+    if (!(plans = ut__calloc(ctx, ps->n ? ps->n : 1, sizeof *plans)))
+        return ut__nomem(ctx, "tessellation plans");
+    for (k = 0; k < ps->n; k++) {
+        if (n > 0) {
+            plans[k].nu = plans[k].nv = n;
+            plans[k].sn[0] = plans[k].sn[1] = plans[k].sn[2] = plans[k].sn[3] = n;
+        } else {
+            plan_patch(ps->cp + ps->first[k], ps->du[k], ps->dv[k], tol, &plans[k]);
+        }
+    }
+    if (n <= 0)
+        st = share_sides(ctx, ps, plans);
     for (k = 0; k < ps->n && st == UT_OK; k++) {
         builder b;
         b.m = out;
@@ -521,8 +595,9 @@ ut_status ut__pmesh_build(ut_context *ctx, const ut__patch_set *ps, int n, doubl
         b.dv = ps->dv[k];
         b.patch = (uint32_t)k;
         b.flip = flip;
-        st = patch_tess(&b, n, tol);
+        st = patch_tess(&b, &plans[k]);
     }
+    ut__free(ctx, plans);
     if (st != UT_OK)
         ut__pmesh_free(out);
     return st;

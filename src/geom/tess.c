@@ -143,6 +143,27 @@ ut_status ut__tess_object(ut_context *ctx, const ut__object *o, int segments, ut
     case UT__OBJ_CONE:
         return ut__tess_cone(ctx, o->base, o->base_radius, o->apex, o->apex_radius, segments,
                              out);
+    case UT__OBJ_QUADRIC: {          /* its load-time tessellation, as a soup */
+        const ut_mesh *m = o->mesh;
+        size_t i;
+        if (!m->n_tris)
+            return UT_OK;
+        out->pos = ut__calloc(ctx, 3 * m->n_tris, sizeof *out->pos);
+        out->nrm = ut__calloc(ctx, 3 * m->n_tris, sizeof *out->nrm);
+        if (!out->pos || !out->nrm) {
+            ut__tess_free(out);
+            return ut__nomem(ctx, "quadric triangles");
+        }
+        for (i = 0; i < 3 * m->n_tris; i++) {
+            uint32_t ni = m->nrm_idx ? m->nrm_idx[i] : UT_NO_INDEX;
+            out->pos[i] = m->positions[m->pos_idx[i]];
+            if (ni != UT_NO_INDEX)
+                out->nrm[i] = m->normals[ni];
+        }
+        out->n_tris = m->n_tris;
+        out->cap = 3 * m->n_tris;
+        return UT_OK;
+    }
     default:
         return UT_OK;
     }

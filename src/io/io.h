@@ -86,6 +86,9 @@ ut_status ut__read_obj(ut__lex *lx, ut__read_state *rs);
 ut_status ut__read_nff(ut__lex *lx, ut__read_state *rs);
 ut_status ut__read_bpt(ut__lex *lx, ut__read_state *rs);
 ut_status ut__read_utah(ut__lex *lx, ut__read_state *rs);
+/* The curve and surface statements of .utah (rd_utah_geom.c): is kw one, and read it. */
+bool      ut__utah_geom_keyword(const char *kw);
+ut_status ut__read_utah_geom(ut__lex *lx, ut__read_state *rs, const char *kw);
 /* Read data (named name) by the extension of name into rs. */
 ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
                        ut__read_state *rs);

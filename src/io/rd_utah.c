@@ -579,11 +579,14 @@ static ut_status statement(utah_reader *r, const char *kw)
         st = st_texture(r);
     } else if (!strcmp(kw, "map")) {
         st = st_map(r);
+    } else if (ut__utah_geom_keyword(kw)) {      /* rd_utah_geom.c */
+        st = ut__read_utah_geom(lx, rs, kw);
     } else {
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a statement (size, background, ambient, "
                             "camera, objectview, light, material, use, identity, translate, "
                             "scale, rotate, shear, push, pop, include, sphere, triangle, render, "
-                            "texture, map), found '%s'", kw);
+                            "texture, map, bezier, bspline, bspatch, revolve, extrude, quadric), "
+                            "found '%s'", kw);
     }
     if (st != UT_OK)
         return st;

@@ -472,33 +472,35 @@ static void draw_engine(void *user, size_t e, int worker)
                      (int)e);
 }
 
-/* The separable pixel-level tent after the box resolve, clamped at the borders. */
-static ut_status tent_pass(ut_context *ctx, const ut__raster_desc *d, float *out)
+/* The separable pixel-level tent after the box resolve, clamped at the borders (raster.h). */
+ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba)
 {
     static const float k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
-    const float *kw = d->filter == UT__FILTER_TENT3 ? k3 : k5;
-    int r = d->filter == UT__FILTER_TENT3 ? 1 : 2, pass, x, y, i, c;
-    float norm = d->filter == UT__FILTER_TENT3 ? 4.0f : 10.0f;
-    size_t npx = (size_t)d->w * (size_t)d->h;
-    float *tmp = ut__calloc(ctx, npx, 4 * sizeof(float));
-    if (!tmp)
+    const float *kw = f == UT__FILTER_TENT3 ? k3 : k5;
+    int r = f == UT__FILTER_TENT3 ? 1 : 2, pass, x, y, i, c;
+    float norm = f == UT__FILTER_TENT3 ? 4.0f : 10.0f;
+    size_t npx = (size_t)w * (size_t)h;
+    float *tmp;
+    if (f == UT__FILTER_BOX || w < 1 || h < 1)
+        return UT_OK;
+    if (!(tmp = ut__calloc(ctx, npx, 4 * sizeof(float))))
         return ut__nomem(ctx, "the resolve filter buffer");
     for (pass = 0; pass < 2; pass++) {
-        const float *src = pass ? tmp : out;
-        float *dst = pass ? out : tmp;
-        for (y = 0; y < d->h; y++)
-            for (x = 0; x < d->w; x++)
+        const float *src = pass ? tmp : rgba;
+        float *dst = pass ? rgba : tmp;
+        for (y = 0; y < h; y++)
+            for (x = 0; x < w; x++)
                 for (c = 0; c < 4; c++) {
                     float acc = 0;
                     for (i = -r; i <= r; i++) {
                         int xx = pass ? x : x + i, yy = pass ? y + i : y;
                         if (xx < 0) xx = 0;
-                        if (xx >= d->w) xx = d->w - 1;
+                        if (xx >= w) xx = w - 1;
                         if (yy < 0) yy = 0;
-                        if (yy >= d->h) yy = d->h - 1;
-                        acc += kw[i + r] * src[4 * ((size_t)yy * d->w + xx) + c];
+                        if (yy >= h) yy = h - 1;
+                        acc += kw[i + r] * src[4 * ((size_t)yy * w + xx) + c];
                     }
-                    dst[4 * ((size_t)y * d->w + x) + c] = acc / norm;
+                    dst[4 * ((size_t)y * w + x) + c] = acc / norm;
                 }
     }
     ut__free(ctx, tmp);
@@ -618,7 +620,7 @@ static ut_status draw_interleaved(ut_context *ctx, job *j, int threads, ut__rast
     }
     counts->scratch_bytes = n * 5 * sizeof(float) + j->n_tris * sizeof *j->setups;
     if (d->filter != UT__FILTER_BOX && j->out)
-        st = tent_pass(ctx, d, j->out);
+        st = ut__resolve_tent(ctx, d->w, d->h, d->filter, j->out);
     return st;
 }
 
@@ -685,7 +687,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
                             n_tris * sizeof *j.setups +
                             (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
     if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
-        st = tent_pass(ctx, d, out);
+        st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
 done:
     ut__free(ctx, j.setups);
     ut__free(ctx, j.bin_tris);

@@ -110,6 +110,12 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
                           size_t n_tris, const ut__rline *lines, size_t n_lines, float *out,
                           ut__raster_counts *counts);
 
+/* The pixel-level tent after a box resolve, in place on rgba (w * h * 4 floats, row 0
+ * first): the separable (1 2 1)/4 (tent3) or (1 2 4 2 1)/10 (tent5) along rows, then along
+ * columns, the image clamped at its borders; box: nothing.  Used by ut__raster_draw and the
+ * ray tracer.  Allocates one w * h scratch image: UT_ERR_NOMEM if it cannot. */
+ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba);
+
 /* Test hook: add 1 to cover[y * w + x] for every pixel centre the triangle covers (the rule
  * ut__raster_draw uses, at ss = 1). */
 void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover);

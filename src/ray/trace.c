@@ -1,12 +1,14 @@
 /* src/ray/trace.c: the Whitted ray tracer (docs/rendering.md, "Ray tracing"): the scene
  * flattened into world-space primitives, the accelerator, eye rays through the rasterizer's
- * camera (pixel centres, N x N regular supersampling with the box filter; --spd: the 513 x
- * 513 pixel corners), local light from ut__light_eval with shadow rays, mirror reflection
- * weighted by Ks and Snell refraction weighted by T, 16 x 16 tiles on the worker pool.
+ * camera (pixel centres, N x N regular supersampling with the box filter, then the raster's
+ * tent3/tent5 pass if asked; --spd: the 513 x 513 pixel corners), local light from
+ * ut__light_eval with shadow rays, mirror reflection weighted by Ks and Snell refraction
+ * weighted by T, 16 x 16 tiles on the worker pool.
  * Every pixel depends on its own rays only: the image is the same for any thread count. */
 #include "ray.h"
 #include "../core/image_impl.h"
 #include "../geom/geom.h"
+#include "../raster/raster.h"
 #include "../render/light.h"
 #include <math.h>
 #include <string.h>
@@ -271,6 +273,7 @@ typedef struct worker {
     ut__rcount cnt;
     ut_light  *vis;               /* the lights a shadow ray reached (n_lights) */
     size_t     eye, eye_hit, reflect, refract, shadow;
+    char       pad[64];           /* keeps the next worker's tc off this one's counters */
 } worker;
 
 typedef struct job {
@@ -289,6 +292,7 @@ typedef struct job {
     double          hither, yon;
     int             tiles_x;
     float          *corners;      /* --spd: (W+1) x (H+1) RGB */
+    float          *pix;          /* tent filters: the box-resolved W x H RGBA, or NULL */
 } job;
 
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
@@ -444,21 +448,30 @@ static void sample(const job *jb, worker *w, double x, double y, double c[3])
     shade(jb, w, &r, 1, 1.0, c);
 }
 
-static void put_pixel(ut_image *img, int x, int y, const double c[3])
+static void store_pixel(ut_image *img, int x, int y, const float v[4])
 {
-    float v[4];
     int k;
-    v[0] = (float)c[0];
-    v[1] = (float)c[1];
-    v[2] = (float)c[2];
-    v[3] = 1;
     if (img->format == UT_PIXEL_RGBAF32) {
-        memcpy(img->data + (size_t)y * img->stride + (size_t)x * 16, v, sizeof v);
+        memcpy(img->data + (size_t)y * img->stride + (size_t)x * 16, v, 4 * sizeof *v);
     } else {
         uint8_t *d = img->data + (size_t)y * img->stride + (size_t)x * 4;
         for (k = 0; k < 4; k++)
             d[k] = ut__unorm8(v[k]);
     }
+}
+
+/* The box-resolved colour of pixel (x, y): into the image, or into jb->pix for the tent. */
+static void put_pixel(const job *jb, int x, int y, const double c[3])
+{
+    float v[4];
+    v[0] = (float)c[0];
+    v[1] = (float)c[1];
+    v[2] = (float)c[2];
+    v[3] = 1;
+    if (jb->pix)
+        memcpy(jb->pix + 4 * ((size_t)y * jb->o->width + x), v, sizeof v);
+    else
+        store_pixel(jb->img, x, y, v);
 }
 
 static void tile_task(void *user, size_t i, int wi)
@@ -480,7 +493,7 @@ static void tile_task(void *user, size_t i, int wi)
             acc[0] /= ss * ss;
             acc[1] /= ss * ss;
             acc[2] /= ss * ss;
-            put_pixel(jb->img, x, y, acc);
+            put_pixel(jb, x, y, acc);
         }
 }
 
@@ -523,8 +536,6 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     int tess = o->tess ? o->tess : 16;
     memset(&jb, 0, sizeof jb);
     memset(&rt, 0, sizeof rt);
-    if (o->filter != UT_FILTER_BOX)
-        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--mode ray filters with the box only");
     if ((st = ut_scene_view(sc, o->view, (double)o->width / o->height, &cam)) != UT_OK)
         return st;
     jb.from = cam.from;
@@ -591,6 +602,14 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         scratch += jb.n_lights * sizeof *w->vis +
                    (o->accel == UT_ACCEL_GRID ? rt.n_prims * sizeof *w->tc.mail : 0);
     }
+    if (o->filter == UT_FILTER_TENT3 || o->filter == UT_FILTER_TENT5) {
+        size_t n = (size_t)o->width * (size_t)o->height * 4;
+        if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix))) {
+            st = ut__nomem(ctx, "the tent filter's image");
+            goto done;
+        }
+        scratch += 2 * n * sizeof *jb.pix;
+    }
     if (o->spd) {
         size_t n = (size_t)(o->width + 1) * (size_t)(o->height + 1) * 3;
         if (!(jb.corners = ut__calloc(ctx, n, sizeof *jb.corners))) {
@@ -618,8 +637,17 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
                 double c[3];
                 for (k = 0; k < 3; k++)
                     c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
-                put_pixel(img, x, y, c);
+                put_pixel(&jb, x, y, c);
             }
+    }
+    if (st == UT_OK && jb.pix) {   /* the tent over the box-resolved pixels, as the raster */
+        int x, y;
+        st = ut__resolve_tent(ctx, o->width, o->height,
+                              o->filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
+                              jb.pix);
+        for (y = 0; st == UT_OK && y < o->height; y++)
+            for (x = 0; x < o->width; x++)
+                store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * o->width + x));
     }
     stats->render_ms = ut__now_ms() - t1;
     for (k = 0; k < threads; k++) {
@@ -653,6 +681,7 @@ done:
         }
     ut__free(ctx, jb.w);
     ut__free(ctx, jb.corners);
+    ut__free(ctx, jb.pix);
     ut__free(ctx, scaled);
     ut__rt_free(&rt);
     return st;

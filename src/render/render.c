@@ -17,8 +17,6 @@
 
 static const char *unsupported_reason(const ut_render_opts *o)
 {
-    if (o->mode == UT_MODE_RAY && o->filter != UT_FILTER_BOX)
-        return "--mode ray filters supersamples with the box only (--filter box)";
     if (o->mode == UT_MODE_RAY && o->hw != UT_HW_NONE)
         return "--hw models raster hardware: use a raster mode, not --mode ray";
     if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
@@ -41,6 +39,8 @@ static size_t object_tris(const ut__object *o, int tess)
     case UT__OBJ_SPHERE: return 2 * 32 * 15;
     case UT__OBJ_CONE: return 2 * 32;
     case UT__OBJ_PATCHES: return 2 * (size_t)tess * (size_t)tess * o->patches.n;
+    case UT__OBJ_CURVE: return 0;
+    case UT__OBJ_QUADRIC: return o->mesh->n_tris;
     }
     return 0;
 }
@@ -446,6 +446,50 @@ static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
     return UT_OK;
 }
 
+/* A curve object (issue #5) as lines in the object's colour: its polyline within the tolerance
+ * (--tol, else a tenth of a pixel), and its control polygon when asked; wire/hidden only. */
+static ut_status emit_curve(prep *pr, const ut__object *o)
+{
+    ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
+    double tol = pr->o.tol > 0 ? pr->o.tol : ut__tess_screen_tol(o, &pr->cam, pr->o.height);
+    ut_vec3d *pts = NULL;
+    size_t n = 0, i;
+    int pass;
+    ut_status st = ut__curve_polyline(pr->ctx, &o->curve, tol, &pts, &n);
+    for (pass = 0; pass < 2 && st == UT_OK; pass++) {
+        const ut_vec3d *q = pass ? o->curve.ctrl : pts;
+        size_t nq = pass ? (o->curve.control ? o->curve.n_ctrl : 0) : n;
+        for (i = 0; i + 1 < nq && st == UT_OK; i++) {
+            ut_vec3d a = ut_m4d_apply_point(&o->xf, q[i]), b = ut_m4d_apply_point(&o->xf, q[i + 1]);
+            ut__cvert ca, cb, out[2];
+            ut__rvert r0, r1;
+            ut__rline *l;
+            float f, shade = pass ? 0.5f : 1.0f;      /* the control polygon at half intensity */
+            set_pos(&ca, clip_of(pr, a));
+            set_pos(&cb, clip_of(pr, b));
+            ca.attr[0] = cue(pr, a);
+            cb.attr[0] = cue(pr, b);
+            if (!ut__clip_line(&ca, &cb, 1, out))
+                continue;
+            if ((st = ut__grow(pr->ctx, (void **)&pr->lines, &pr->cap_lines, pr->n_lines + 1,
+                               sizeof *pr->lines)) != UT_OK)
+                break;
+            l = &pr->lines[pr->n_lines++];
+            to_raster(pr, &out[0], &r0, 1);
+            to_raster(pr, &out[1], &r1, 1);
+            l->x[0] = r0.x; l->y[0] = r0.y; l->z[0] = r0.z;
+            l->x[1] = r1.x; l->y[1] = r1.y; l->z[1] = r1.z;
+            f = 0.5f * (r0.a[0] + r1.a[0]) * shade;
+            l->rgba[0] = m.color.x * f;
+            l->rgba[1] = m.color.y * f;
+            l->rgba[2] = m.color.z * f;
+            l->rgba[3] = 1;
+        }
+    }
+    ut__free(pr->ctx, pts);
+    return st;
+}
+
 /* One world-space triangle with optional vertex normals.  The front is the side its vertex
  * normals point to when it has them, else the counter-clockwise side; the side facing the
  * viewer is shaded (its colour, and normals flipped towards the viewer). */
@@ -714,6 +758,10 @@ static ut_status prep_scene(prep *pr)
             st = ut__tess_patches_tol(pr->ctx, &o->patches, pr->o.tol > 0 ? pr->o.tol
                                       : ut__tess_screen_tol(o, &pr->cam, pr->o.height),
                                       &tess[i]);
+        else if (o->kind == UT__OBJ_QUADRIC)
+            st = ut__tess_object(pr->ctx, o, 32, &tess[i]);
+        else if (o->kind == UT__OBJ_CURVE && serial)
+            st = emit_curve(pr, o);
         if (st != UT_OK)
             break;
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;

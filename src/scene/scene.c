@@ -180,6 +180,9 @@ void ut__object_release(ut_context *ctx, ut__object *o)
     ut__free(ctx, o->patches.first);
     ut__free(ctx, o->patches.cp);
     memset(&o->patches, 0, sizeof o->patches);
+    ut__free(ctx, o->curve.ctrl);
+    ut__free(ctx, o->curve.knots);
+    memset(&o->curve, 0, sizeof o->curve);
 }
 
 void ut_scene_free(ut_scene *sc)
@@ -403,6 +406,14 @@ bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
         for (i = 0; i < o->patches.n_cp; i++)
             grow_box(lo, hi, ut_m4d_apply_point(&o->xf, o->patches.cp[i]));
         break;
+    case UT__OBJ_CURVE:     /* the convex hull property again */
+        for (i = 0; i < o->curve.n_ctrl; i++)
+            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, o->curve.ctrl[i]));
+        break;
+    case UT__OBJ_QUADRIC:   /* its tessellation (the surface may not fill its box) */
+        for (i = 0; i < o->mesh->n_positions; i++)
+            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, ut_v3d_from_f(o->mesh->positions[i])));
+        break;
     }
     return lo->x <= hi->x;
 }
@@ -431,6 +442,11 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
         case UT__OBJ_PATCHES:
             inf->patch_sets++;
             inf->patches += o->patches.n;
+            break;
+        case UT__OBJ_CURVE: inf->curves++; break;
+        case UT__OBJ_QUADRIC:
+            inf->quadrics++;
+            inf->triangles += o->mesh->n_tris;
             break;
         }
         if (ut__object_bounds(o, &lo, &hi)) {

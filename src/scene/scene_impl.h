@@ -41,8 +41,20 @@ ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, cons
 ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out);
 
 typedef enum ut__obj_kind {
-    UT__OBJ_MESH = 1, UT__OBJ_SPHERE, UT__OBJ_CONE, UT__OBJ_PATCHES
+    UT__OBJ_MESH = 1, UT__OBJ_SPHERE, UT__OBJ_CONE, UT__OBJ_PATCHES,
+    UT__OBJ_CURVE,             /* a Bezier chain or B-spline, drawn as lines (issue #5) */
+    UT__OBJ_QUADRIC            /* f(x,y,z) = 0 in a box; mesh holds its tessellation */
 } ut__obj_kind;
+
+/* A curve (.utah "bezier" / "bspline"): degree, control points, and for a B-spline its
+ * n_ctrl + degree + 1 knots (NULL for a Bezier chain of 3k+1 points). */
+typedef struct ut__curve {
+    int       degree;
+    size_t    n_ctrl;
+    ut_vec3d *ctrl;
+    double   *knots;
+    bool      control;         /* also draw the control polygon */
+} ut__curve;
 
 /* Bezier patches of degree du x dv (1..7 each); control points row-major, (du+1)*(dv+1) per
  * patch, starting at cp[first[i]]. */
@@ -71,6 +83,12 @@ typedef struct ut__object {
     ut_vec3d  base, apex;      /* cone: NFF base/apex centres and radii */
     double    base_radius, apex_radius;
     ut__patch_set patches;     /* UT__OBJ_PATCHES (owned) */
+    ut__curve curve;           /* UT__OBJ_CURVE (owned); mesh is an empty mesh */
+    double    quadric[10];     /* UT__OBJ_QUADRIC: a b c d e f g h j k of f = ax^2 + by^2 +
+                                  cz^2 + 2dxy + 2eyz + 2fxz + 2gx + 2hy + 2jz + k, object
+                                  space, inside the box [q_lo, q_hi]; mesh (owned) is its
+                                  tessellation for the rasterizer */
+    ut_vec3d  q_lo, q_hi;
     ut__uv_map uv_map;         /* 0: none */
     int       uv_axis;         /* the map's axis: 0 x, 1 y, 2 z */
 } ut__object;

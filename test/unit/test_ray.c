@@ -1,8 +1,8 @@
 /* test/unit/test_ray.c: the ray tracer (src/ray) against analytic oracles: quadratic and
  * quadric roots, sphere hit distances and normals, Snell's law and total internal
  * reflection, a Lambert-lit sphere per pixel, glass of IOR 1 as if absent, ray counts of a
- * matte scene, identical images for every accelerator and thread count, and every SPD
- * scene rendering. */
+ * matte scene, identical images for every accelerator and thread count, the tent filters
+ * against the filtered box image, and every SPD scene rendering. */
 #include "helpers.h"
 #include "ray/ray.h"
 #include <math.h>
@@ -424,6 +424,66 @@ static void test_accels_and_threads_identical(void **state)
     ut_context_destroy(ctx);
 }
 
+/* --filter tent3 / tent5: the box-resolved image (same rays) filtered by the separable
+ * (1 2 1)/4 or (1 2 4 2 1)/10 over pixels, rows then columns, clamped at the borders; the
+ * expected image is computed here in double from the box render. */
+static void test_tent_filters(void **state)
+{
+    static const double k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
+    enum { W = 24, H = 20 };
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_render_opts o;
+    ut_render_stats rs;
+    ut_image *box, *tent;
+    int f;
+    (void)state;
+    assert_int_equal(ut_scene_load(ctx, "scenes/balls-s1.nff", &sc), UT_OK);
+    memset(&o, 0, sizeof o);
+    o.supersample = 2;
+    box = render(ctx, sc, &o, W, H, UT_PIXEL_RGBAF32, &rs);
+    for (f = 0; f < 2; f++) {
+        const double *k = f ? k5 : k3;
+        int r = f ? 2 : 1, x, y, c, i;
+        double norm = f ? 10 : 4, tmp[H][W][4], worst = 0;
+        o.filter = f ? UT_FILTER_TENT5 : UT_FILTER_TENT3;
+        tent = render(ctx, sc, &o, W, H, UT_PIXEL_RGBAF32, &rs);
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++)
+                for (c = 0; c < 4; c++) {
+                    double acc = 0;
+                    for (i = -r; i <= r; i++) {
+                        float v[4];
+                        int xx = x + i < 0 ? 0 : x + i >= W ? W - 1 : x + i;
+                        ut_image_get(box, xx, y, v);
+                        acc += k[i + r] * v[c];
+                    }
+                    tmp[y][x][c] = acc / norm;
+                }
+        for (y = 0; y < H; y++)
+            for (x = 0; x < W; x++) {
+                float v[4];
+                ut_image_get(tent, x, y, v);
+                for (c = 0; c < 4; c++) {
+                    double acc = 0, e;
+                    for (i = -r; i <= r; i++) {
+                        int yy = y + i < 0 ? 0 : y + i >= H ? H - 1 : y + i;
+                        acc += k[i + r] * tmp[yy][x][c];
+                    }
+                    e = fabs(acc / norm - v[c]);
+                    worst = e > worst ? e : worst;
+                }
+            }
+        print_message("tent%d: max |ray - filtered box| = %.3g\n", f ? 5 : 3, worst);
+        assert_true(worst < 1e-6);   /* float accumulation of at most 25 terms in [0, 1] */
+        assert_false(same_pixels(box, tent));
+        ut_image_free(tent);
+    }
+    ut_image_free(box);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 /* Every SPD scene of ../shared/data/nff at size 1 renders (32 x 32) and hits something. */
 static void test_every_spd_scene(void **state)
 {
@@ -467,6 +527,7 @@ int main(void)
         cmocka_unit_test(test_glass_ior_one),
         cmocka_unit_test(test_matte_counts),
         cmocka_unit_test(test_accels_and_threads_identical),
+        cmocka_unit_test(test_tent_filters),
         cmocka_unit_test(test_every_spd_scene),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
