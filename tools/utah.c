@@ -382,9 +382,10 @@ static int cmd_info(ut_context *ctx, cli *c)
     }
     ut_scene_get_info(sc, &inf);
     printf("scene: %s\n", c->scene);
-    printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu)\n",
-           (unsigned long)inf.objects, (unsigned long)inf.meshes, (unsigned long)inf.spheres,
-           (unsigned long)inf.cones, (unsigned long)inf.patch_sets);
+    printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu, curves %lu, "
+           "quadrics %lu)\n", (unsigned long)inf.objects, (unsigned long)inf.meshes,
+           (unsigned long)inf.spheres, (unsigned long)inf.cones, (unsigned long)inf.patch_sets,
+           (unsigned long)inf.curves, (unsigned long)inf.quadrics);
     printf("triangles: %lu, vertices: %lu, patches: %lu\n", (unsigned long)inf.triangles,
            (unsigned long)inf.vertices, (unsigned long)inf.patches);
     if (inf.bounds_min.x <= inf.bounds_max.x) {

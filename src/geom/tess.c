@@ -116,8 +116,10 @@ ut_status ut__tess_cone(ut_context *ctx, ut_vec3d base, double rb, ut_vec3d apex
         double slope = (rb - ra) / len;
         ut_vec3d n0 = ut_v3d_normalize(ut_v3d_add(d0, ut_v3d_scale(a, slope)));
         ut_vec3d n1 = ut_v3d_normalize(ut_v3d_add(d1, ut_v3d_scale(a, slope)));
-        ut_vec3d b0 = ut_v3d_add(base, ut_v3d_scale(d0, rb)), b1 = ut_v3d_add(base, ut_v3d_scale(d1, rb));
-        ut_vec3d t0 = ut_v3d_add(apex, ut_v3d_scale(d0, ra)), t1 = ut_v3d_add(apex, ut_v3d_scale(d1, ra));
+        ut_vec3d b0 = ut_v3d_add(base, ut_v3d_scale(d0, rb));
+        ut_vec3d b1 = ut_v3d_add(base, ut_v3d_scale(d1, rb));
+        ut_vec3d t0 = ut_v3d_add(apex, ut_v3d_scale(d0, ra));
+        ut_vec3d t1 = ut_v3d_add(apex, ut_v3d_scale(d1, ra));
         ut_vec3d tp[3], tn[3];
         if (rb > 0) {
             tp[0] = b0; tp[1] = b1; tp[2] = t1;

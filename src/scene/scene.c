@@ -447,6 +447,7 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
         case UT__OBJ_QUADRIC:
             inf->quadrics++;
             inf->triangles += o->mesh->n_tris;
+            inf->vertices += o->mesh->n_positions;
             break;
         }
         if (ut__object_bounds(o, &lo, &hi)) {

@@ -79,8 +79,8 @@ static void test_corners_coincide(void **state)
     for (i = 0; i < 4; i++)
         for (j = 0; j < 4; j++) {
             bool corner = (i == 0 || i == 3) && (j == 0 || j == 3);
-            cp[4 * i + j] = corner ? ut_v3d(0, 0, 0)
-                                   : ut_v3d(i - 1.5, j - 1.5, 1 + (i == 1 || i == 2) * (j % 3 != 0));
+            double z = 1 + (i == 1 || i == 2) * (j % 3 != 0);
+            cp[4 * i + j] = corner ? ut_v3d(0, 0, 0) : ut_v3d(i - 1.5, j - 1.5, z);
         }
     one_patch(&ps, cp, &du, &dv, &first);
     assert_int_equal(ut__pmesh_build(ctx, &ps, 0, 1e-3, false, &m), UT_OK);

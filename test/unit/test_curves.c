@@ -91,7 +91,8 @@ static rat rmid(rat a, rat b)           /* (a + b) / 2 exactly */
     return r;
 }
 
-/* Three levels of subdivision of integer points (up to 2^40; every product below < 2^62), every point compared as
+/* Three levels of subdivision of integer points (up to 2^40; every product below < 2^62),
+ * every point compared as
  * q / 8^level == the rational de Casteljau value: exact equality, no tolerance. */
 static void test_split_fixed_exact(void **state)
 {
