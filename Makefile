@@ -117,7 +117,8 @@ demo: $(CLI)
 	@echo "demo: wrote $(DEMO_OUT)$(if $(filter png,$(FEATURES)),, (PPM: libpng not built in; apt-get install libpng-dev for PNG))"
 
 # The README's contact sheet: every sample scene in every raster mode.
-CONTACT_SCENES := scenes/demo.utah scenes/cube.utah $(wildcard scenes/spot.utah)
+CONTACT_SCENES := scenes/demo.utah scenes/cube.utah scenes/spot.utah scenes/tube.utah \
+                  scenes/vase.utah scenes/building.utah scenes/quadric.utah
 $(BUILD)/contact_sheet: examples/contact_sheet.c $(LIB)
 	$(Q)$(CC) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude $< $(LIB) -o $@ $(LDLIBS)
 contact-sheet: $(BUILD)/contact_sheet
