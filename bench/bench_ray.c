@@ -12,7 +12,8 @@
  * ms (bench/bench.h), Mrays/s, the build time in the label, and an error: against the BVH
  * image, the percentage of pixels that differ (must be 0: same closest hits); for Embree,
  * the percentage of rays whose hit primitive (or occlusion) differs from utah's.  The two
- * issue targets are printed as met or not met with their numbers. */
+ * issue targets are printed as met or not met with their numbers.
+ * Usage: bench_ray [--csv FILE] [--reps N] [--suite rays | spd] */
 #include "bench.h"
 #include "utah.h"
 #include "ray/ray.h"
