@@ -43,6 +43,11 @@ const char *th_shared(const char *rel)
     const char *root = getenv("UT_SHARED");
     char *b = buf[k++ & 3];
     snprintf(b, sizeof buf[0], "%s/%s", root ? root : "../shared", rel);
+    if (access(b, R_OK) != 0) {
+        /* CI and sessions have ../shared beside the checkout; a bare clone may not */
+        print_message("SKIP: %s not found (the shared data folder; set UT_SHARED)\n", b);
+        skip();
+    }
     return b;
 }
 

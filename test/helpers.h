@@ -16,7 +16,8 @@ ut_status th_load(ut_context *ctx, const char *name, const char *text, ut_scene 
 /* Assert that loading text fails with status st and that the message contains want
  * (e.g. "x.tri:3:"), and that no scene is returned. */
 void th_expect_fail(const char *name, const char *text, ut_status st, const char *want);
-/* Path of a file in ../shared/data or scenes/ (the test runs from the repo root). */
+/* Path of a file below ../shared (or $UT_SHARED; the tests run from the repo root).  When it
+ * does not exist the test is skipped with a printed reason. */
 const char *th_shared(const char *rel);
 /* A temporary directory made for this process (removed by the runner). */
 const char *th_tmpdir(void);
