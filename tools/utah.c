@@ -24,7 +24,7 @@ static const char usage_text[] =
     "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]\n"
     "                                       tessellate patches and surfaces to an OBJ mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
-    "  utah bench [SUITE] [--csv F]         speed against error (see make bench)\n"
+    "  utah bench [SUITE] [--csv F]         speed against error (runs what make bench built)\n"
     "  utah --version | --help\n"
     "render/info options:\n"
     "  -W N -H N            size (default: the scene's, else 256 x 256)\n"
@@ -713,6 +713,59 @@ static int cmd_hw(int argc, char **argv)
     return 0;
 }
 
+/* utah bench [SUITE] [--csv F] [--reps N]: run the speed-against-error programs that
+ * `make bench` builds beside this binary (build/bench/bench_SUITE; all of them when SUITE is
+ * omitted), passing the options through.  Exit 3 when they are not built. */
+static int cmd_bench(int argc, char **argv)
+{
+    static const char *const suites[] = { "parse", "io", "raster", "visibility", "texture",
+                                          "tess", "ray", "hw", "fixed", "ref" };
+    const char *suite = argc > 2 && argv[2][0] != '-' ? argv[2] : NULL;
+    char dir[PATH_MAX], path[PATH_MAX + 64], cmd[4 * PATH_MAX];
+    const char *slash = strrchr(argv[0], '/');
+    size_t i, n = 0, ran = 0;
+    int k, rc = 0;
+    if (slash && (size_t)(slash - argv[0]) < sizeof dir) {
+        memcpy(dir, argv[0], (size_t)(slash - argv[0]));
+        dir[slash - argv[0]] = '\0';
+    } else {
+        strcpy(dir, ".");
+    }
+    for (i = 0; i < sizeof suites / sizeof suites[0]; i++) {
+        size_t len;
+        if (suite && strcmp(suite, suites[i]))
+            continue;
+        n++;
+        snprintf(path, sizeof path, "%s/bench/bench_%s", dir, suites[i]);
+        if (access(path, X_OK) != 0)
+            continue;
+        len = (size_t)snprintf(cmd, sizeof cmd, "'%s'", path);
+        for (k = suite ? 3 : 2; k < argc && len < sizeof cmd; k++) {
+            if (strchr(argv[k], '\'')) {
+                fprintf(stderr, "utah bench: quotes in arguments are not supported\n");
+                return EXIT_USAGE;
+            }
+            len += (size_t)snprintf(cmd + len, sizeof cmd - len, " '%s'", argv[k]);
+        }
+        if (len >= sizeof cmd)
+            return EXIT_USAGE;
+        ran++;
+        if (system(cmd) != 0)
+            rc = EXIT_BAD_INPUT;
+    }
+    if (suite && n == 0) {
+        fprintf(stderr, "utah bench: unknown suite '%s' (parse io raster visibility texture tess "
+                        "ray hw fixed ref)\n", suite);
+        return EXIT_USAGE;
+    }
+    if (ran == 0) {
+        fprintf(stderr, "utah bench: no bench programs beside %s: run 'make bench' first\n",
+                argv[0]);
+        return EXIT_MISSING;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     ut_context *ctx = NULL;
@@ -744,10 +797,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(c.cmd, "hw"))
         return cmd_hw(argc, argv);
-    if (!strcmp(c.cmd, "bench")) {
-        fprintf(stderr, "utah %s: not built yet (%s)\n", c.cmd, "run 'make bench'");
-        return EXIT_MISSING;
-    }
+    if (!strcmp(c.cmd, "bench"))
+        return cmd_bench(argc, argv);
     if ((rc = parse_args(&c, argc, argv)) != 0)
         return rc;
     memset(&desc, 0, sizeof desc);
