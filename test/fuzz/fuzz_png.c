@@ -1,5 +1,5 @@
 /* test/fuzz/fuzz_png.c: libFuzzer target for the PNG reader (ut__read_png, from memory, through
- * libpng).  Needs -DUT_HAVE_PNG and libpng (see docs/image-formats.md, "Fuzzing"); without
+ * libpng).  Needs -DUT_HAVE_PNG and libpng (see docs/formats.md, "Fuzzing"); without
  * them it is an empty target.  Contract checked: no crash, no leak, no libpng longjmp escaping,
  * a failure returns no image and records a message. */
 #include "io/io.h"
