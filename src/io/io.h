@@ -78,6 +78,10 @@ typedef struct ut__read_state {
     const char *dir;           /* directory of the including file, for relative includes */
 } ut__read_state;
 
+/* Finish mb into a mesh object with rs's transform and material and append it to rs->sc
+ * (on failure nothing is appended; mb is left for the caller to free). */
+ut_status ut__push_mesh(ut__mesh_builder *mb, const ut__read_state *rs);
+
 /* The per-format readers: parse lx's whole input into rs->sc.  On failure the scene may hold
  * objects already read; ut_scene_load discards the whole scene then. */
 ut_status ut__read_tri(ut__lex *lx, ut__read_state *rs);

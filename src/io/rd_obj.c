@@ -221,18 +221,12 @@ static ut_status read_all(obj_reader *r)
 ut_status ut__read_obj(ut__lex *lx, ut__read_state *rs)
 {
     obj_reader r;
-    ut__object o;
     ut_status st;
     memset(&r, 0, sizeof r);
     r.lx = lx;
     ut__mb_init(&r.mb, lx->ctx);
-    memset(&o, 0, sizeof o);
-    o.kind = UT__OBJ_MESH;
-    o.material = rs->material;
-    o.xf = rs->xf;
-    if ((st = read_all(&r)) == UT_OK && (st = ut__mb_finish(&r.mb, &o.mesh)) == UT_OK &&
-        (st = ut__scene_push(rs->sc, &o)) != UT_OK)
-        ut_mesh_free(o.mesh);
+    if ((st = read_all(&r)) == UT_OK)
+        st = ut__push_mesh(&r.mb, rs);
     ut__mb_free(&r.mb);
     ut__free(lx->ctx, r.fv);
     ut__free(lx->ctx, r.ft);

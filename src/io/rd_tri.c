@@ -116,16 +116,10 @@ static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
 ut_status ut__read_tri(ut__lex *lx, ut__read_state *rs)
 {
     ut__mesh_builder mb;
-    ut__object o;
     ut_status st;
     ut__mb_init(&mb, lx->ctx);
-    memset(&o, 0, sizeof o);
-    o.kind = UT__OBJ_MESH;
-    o.material = rs->material;
-    o.xf = rs->xf;
-    if ((st = read_all(lx, &mb)) == UT_OK && (st = ut__mb_finish(&mb, &o.mesh)) == UT_OK &&
-        (st = ut__scene_push(rs->sc, &o)) != UT_OK)
-        ut_mesh_free(o.mesh);
+    if ((st = read_all(lx, &mb)) == UT_OK)
+        st = ut__push_mesh(&mb, rs);
     ut__mb_free(&mb);
     return st;
 }
