@@ -10,6 +10,7 @@
 #include "../raster/raster.h"
 #include "../raster/texture.h"
 #include "light.h"
+#include "ref.h"
 #include "../hw/hw.h"
 #include "../ray/ray.h"
 #include <math.h>
@@ -22,6 +23,18 @@ static const char *unsupported_reason(const ut_render_opts *o)
     if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
         return "--mode hidden tests its lines against a Z-buffer of the faces: use "
                "--visibility zbuffer";
+    if (o->path == UT_PATH_REF) {          /* src/render/ref.c: the double-precision oracle */
+        if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT && o->mode != UT_MODE_GOURAUD &&
+            o->mode != UT_MODE_PHONG)
+            return "--path ref draws --mode unlit, flat, gouraud and phong only: use --path "
+                   "float";
+        if (o->visibility != UT_VIS_ZBUFFER)
+            return "--path ref resolves visibility with its Z-buffer only: use --visibility "
+                   "zbuffer";
+        if (o->fb > UT_FB_RGBA8 || o->hw != UT_HW_NONE || o->engine == UT_ENGINE_CL)
+            return "--path ref renders plain RGBA on the CPU: no --fb, --hw or --engine cl";
+        return NULL;
+    }
     if (o->path != UT_PATH_FLOAT)
         return "--path fixed and ref are not built yet (float only; issue #4)";
     if (o->engine == UT_ENGINE_CL)
@@ -935,6 +948,13 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         return st;
     if (!stats.plan.supported)
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", stats.plan.why_unsupported);
+    if (pr.o.path == UT_PATH_REF) {     /* src/render/ref.c */
+        stats.engine = "cpu";
+        st = ut__render_ref(ctx, sc, &pr.o, img, &stats);
+        if (stats_out)
+            *stats_out = stats;
+        return st;
+    }
     if (pr.o.mode == UT_MODE_RAY) {     /* src/ray/trace.c */
         stats.engine = "cpu";
         st = ut__render_ray(ctx, sc, &pr.o, img, &stats);

@@ -33,8 +33,8 @@ ut_status ut__mb_uv(ut__mesh_builder *mb, ut_vec2f t);
 ut_status ut__mb_tri(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *n,
                      const uint32_t *t, const ut_vec3f *front, const ut_vec3f *back);
 /* A simple polygon of k >= 3 corners (indices as in ut__mb_tri, k each), triangulated by
- * ear clipping in its best-fit plane (concave polygons are handled; a degenerate polygon is
- * fanned).  Returns the triangle count added through *added when non-NULL. */
+ * ear clipping in its best-fit (Newell) plane: k - 2 triangles keeping the winding;
+ * concave polygons are handled, a degenerate polygon is fanned. */
 ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, const uint32_t *n,
                          const uint32_t *t, const ut_vec3f *front, const ut_vec3f *back);
 /* Move the contents into a new ut_mesh (mb is left empty; free it anyway). */
