@@ -525,7 +525,8 @@ static int cmd_render(ut_context *ctx, cli *c)
                    "\"accel_build_ms\":%.3f,\"accel_bytes\":%lu,\"accel_nodes\":%lu,"
                    "\"rays_eye\":%lu,\"rays_eye_hit\":%lu,\"rays_reflect\":%lu,"
                    "\"rays_refract\":%lu,\"rays_shadow\":%lu,\"tests_triangle\":%lu,"
-                   "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"accel_node_tests\":%lu,",
+                   "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"tests_quadric\":%lu,"
+                   "\"accel_node_tests\":%lu,",
                    o.accel == UT_ACCEL_GRID ? "grid" : o.accel == UT_ACCEL_NONE ? "none" : "bvh",
                    o.spd ? "true" : "false", o.depth, (unsigned long)rs.primitives,
                    rs.accel_build_ms, (unsigned long)rs.accel_bytes,
@@ -533,12 +534,17 @@ static int cmd_render(ut_context *ctx, cli *c)
                    (unsigned long)rs.rays_eye_hit, (unsigned long)rs.rays_reflect,
                    (unsigned long)rs.rays_refract, (unsigned long)rs.rays_shadow,
                    (unsigned long)rs.tests_triangle, (unsigned long)rs.tests_sphere,
-                   (unsigned long)rs.tests_cone, (unsigned long)rs.accel_node_tests);
+                   (unsigned long)rs.tests_cone, (unsigned long)rs.tests_quadric,
+                   (unsigned long)rs.accel_node_tests);
         if (rs.hw.machine) {
             char hj[4096];
             ut_hw_report_json(&rs.hw, hj, sizeof hj);
             printf("\"hw\":%s,", hj);
         }
+        if (o.path == UT_PATH_FIXED)
+            printf("\"fixed_muls\":%lu,\"fixed_adds\":%lu,\"fixed_lookups\":%lu,",
+                   (unsigned long)rs.fixed_muls, (unsigned long)rs.fixed_adds,
+                   (unsigned long)rs.fixed_lookups);
         json_plan(&rs.plan);
         printf("}\n");
     }

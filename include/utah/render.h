@@ -128,12 +128,16 @@ typedef struct ut_render_stats {
     size_t rays_eye, rays_eye_hit;              /* eye rays traced, and those hitting */
     size_t rays_reflect, rays_refract, rays_shadow;
     size_t tests_triangle, tests_sphere, tests_cone;  /* ray-primitive intersection tests */
+    size_t tests_quadric;
     size_t accel_node_tests;      /* BVH nodes or grid cells visited */
     size_t accel_nodes;           /* BVH nodes or grid cells */
     size_t accel_bytes;           /* memory of the accelerator */
     double accel_build_ms;        /* accelerator build (part of setup_ms) */
     size_t primitives;            /* traced primitives: triangles, spheres, cones */
     ut_hw_report hw;              /* --hw: the cycle report of the frame (utah/hw.h) */
+    /* --path fixed: integer multiplications, additions and table look-ups of the frame
+     * (setup, span setup and stepping; docs/rendering.md, "Fixed-point path") */
+    size_t fixed_muls, fixed_adds, fixed_lookups;
 } ut_render_stats;
 
 /* Render sc into img (RGBA8 or RGBAF32; its size is the render size, and opts->width/height,

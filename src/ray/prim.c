@@ -206,6 +206,30 @@ static bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, double *t
     return true;
 }
 
+/* A quadric's roots in (tmin, tmax] whose points lie inside its object-space box (p[0] lo,
+ * p[1] hi): the surface is the part of f = 0 in the box, as the rasterizer's tessellation.
+ * The box test has a relative slack of 2^-40 so that a hit on a face of the box survives. */
+static int quadric_roots(const ut__quad *qd, const ut__prim *p, const ut__ray *r, ut_vec3d o,
+                         ut_vec3d d, double tmax, double t[2])
+{
+    ut__ray lr = *r;
+    double tt[2];
+    int n, i, m = 0;
+    lr.o = o;
+    lr.d = d;
+    lr.tmax = tmax;
+    n = ut__ray_quadric(qd->q, &lr, tt);
+    for (i = 0; i < n; i++) {
+        ut_vec3d x = ut_v3d_add(o, ut_v3d_scale(d, tt[i]));
+        double sl = 0x1p-40 * (fabs(p->p[0].x) + fabs(p->p[1].x) + fabs(p->p[0].y) +
+                               fabs(p->p[1].y) + fabs(p->p[0].z) + fabs(p->p[1].z));
+        if (x.x >= p->p[0].x - sl && x.x <= p->p[1].x + sl && x.y >= p->p[0].y - sl &&
+            x.y <= p->p[1].y + sl && x.z >= p->p[0].z - sl && x.z <= p->p[1].z + sl)
+            t[m++] = tt[i];
+    }
+    return m;
+}
+
 static int prim_roots(const ut__tctx *tc, const ut__prim *p, const ut__ray *r, double tmax,
                       double t[2], double b[3])
 {
@@ -216,6 +240,8 @@ static int prim_roots(const ut__tctx *tc, const ut__prim *p, const ut__ray *r, d
     to_object(tc->rt, p, r, &o, &d);
     if (p->kind == UT__PRIM_SPHERE)
         return keep_in(r, tmax, t, sphere_roots(o, d, p->p[0], p->r0, t));
+    if (p->kind == UT__PRIM_QUADRIC)
+        return quadric_roots(&tc->rt->quads[p->quad], p, r, o, d, tmax, t);
     return keep_in(r, tmax, t, cone_roots(p, o, d, t, true));
 }
 
@@ -269,7 +295,11 @@ void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_v
     }
     to_object(rt, p, r, &o, &d);
     q = ut_v3d_add(o, ut_v3d_scale(d, h->t));
-    if (p->kind == UT__PRIM_SPHERE) {       /* reproject: error ~ ulp(|centre| + r) */
+    if (p->kind == UT__PRIM_QUADRIC) {      /* the gradient, towards f > 0 */
+        n = ut_v3d_normalize(ut__quadric_normal(rt->quads[p->quad].q, q));
+        if (n.x == 0 && n.y == 0 && n.z == 0)  /* a singular point (a cone's apex) */
+            n = ut_v3d_normalize(ut_v3d_scale(d, -1));
+    } else if (p->kind == UT__PRIM_SPHERE) {       /* reproject: error ~ ulp(|centre| + r) */
         n = ut_v3d_normalize(ut_v3d_sub(q, p->p[0]));
         if (n.x == 0 && n.y == 0 && n.z == 0)
             n = ut_v3d(0, 0, 1);

@@ -30,8 +30,9 @@ int ut__ray_quadric(const double q[10], const ut__ray *r, double t[2]);
 /* The quadric's gradient (unnormalised outward normal) at p. */
 ut_vec3d ut__quadric_normal(const double q[10], ut_vec3d p);
 
-typedef enum ut__prim_kind { UT__PRIM_TRI = 0, UT__PRIM_SPHERE, UT__PRIM_CONE } ut__prim_kind;
-#define UT__PRIM_KINDS 3
+typedef enum ut__prim_kind { UT__PRIM_TRI = 0, UT__PRIM_SPHERE, UT__PRIM_CONE,
+                             UT__PRIM_QUADRIC } ut__prim_kind;
+#define UT__PRIM_KINDS 4
 
 /* One traceable primitive in world space (objects with a non-identity transform keep their
  * object-space sphere/cone and an index into the transforms). */
@@ -46,11 +47,15 @@ typedef struct ut__prim {
                                      p[1] apex (object space when xf >= 0) */
     ut_vec3f n[3];                /* triangle corner normals (world, unnormalised) */
     double   r0, r1;              /* sphere radius; cone base and apex radii */
+    int32_t  quad;                /* quadric: index into ut__rt.quads (its p[0], p[1] are the
+                                     object-space box lo, hi) */
     double   scale;               /* max |coordinate| of the world box: the offset scale */
     uint32_t obj;                 /* the scene object it came from */
 } ut__prim;
 
 typedef struct ut__xf { ut_mat4d fwd, inv; } ut__xf;
+/* Quadric coefficients in ut__ray_quadric's order (x^2 y^2 z^2 xy xz yz x y z 1). */
+typedef struct ut__quad { double q[10]; } ut__quad;
 
 typedef struct ut__bvh_node {
     double   lo[3], hi[3];
@@ -69,6 +74,7 @@ typedef struct ut__rt {
     ut_context   *ctx;
     ut__prim     *prims;   size_t n_prims, cap_prims;
     ut__xf       *xfs;     size_t n_xfs, cap_xfs;
+    ut__quad     *quads;   size_t n_quads, cap_quads;
     double       (*box)[6];      /* padded world box per primitive: lo xyz, hi xyz */
     double        lo[3], hi[3];  /* all primitives */
     ut_accel      accel;

@@ -79,16 +79,32 @@ static ut_status add_object(ut__rt *rt, const ut_scene *sc, const ut__object *o,
     ut_status st = UT_OK;
     size_t i;
     int k;
-    if (o->kind == UT__OBJ_SPHERE || o->kind == UT__OBJ_CONE) {
+    if (o->kind == UT__OBJ_CURVE)
+        return UT_OK;                     /* lines: nothing to trace */
+    if (o->kind == UT__OBJ_SPHERE || o->kind == UT__OBJ_CONE || o->kind == UT__OBJ_QUADRIC) {
         ut__prim p;
         memset(&p, 0, sizeof p);
-        p.kind = o->kind == UT__OBJ_SPHERE ? UT__PRIM_SPHERE : UT__PRIM_CONE;
+        p.kind = o->kind == UT__OBJ_SPHERE ? UT__PRIM_SPHERE
+                 : o->kind == UT__OBJ_CONE ? UT__PRIM_CONE : UT__PRIM_QUADRIC;
         p.material = o->material;
         p.front = p.back = m.color;
         p.xf = -1;
         if (o->kind == UT__OBJ_SPHERE) {
             p.p[0] = o->centre;
             p.r0 = o->radius;
+        } else if (o->kind == UT__OBJ_QUADRIC) {
+            /* f = a x^2 + b y^2 + c z^2 + 2d xy + 2e yz + 2f xz + 2g x + 2h y + 2j z + k
+             * (scene order a..k) into x^2 y^2 z^2 xy xz yz x y z 1 */
+            const double *c = o->quadric;
+            ut__quad qd = { { c[0], c[1], c[2], 2 * c[3], 2 * c[5], 2 * c[4], 2 * c[6],
+                              2 * c[7], 2 * c[8], c[9] } };
+            if ((st = ut__grow(rt->ctx, (void **)&rt->quads, &rt->cap_quads, rt->n_quads + 1,
+                               sizeof *rt->quads)) != UT_OK)
+                return st;
+            rt->quads[rt->n_quads] = qd;
+            p.quad = (int32_t)rt->n_quads++;
+            p.p[0] = o->q_lo;
+            p.p[1] = o->q_hi;
         } else {
             p.p[0] = o->base;
             p.p[1] = o->apex;
@@ -192,6 +208,7 @@ void ut__rt_free(ut__rt *rt)
 {
     ut__free(rt->ctx, rt->prims);
     ut__free(rt->ctx, rt->xfs);
+    ut__free(rt->ctx, rt->quads);
     ut__free(rt->ctx, rt->box);
     ut__free(rt->ctx, rt->nodes);
     ut__free(rt->ctx, rt->order);
@@ -660,6 +677,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         stats->tests_triangle += w->cnt.tests[UT__PRIM_TRI];
         stats->tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
         stats->tests_cone += w->cnt.tests[UT__PRIM_CONE];
+        stats->tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
         stats->accel_node_tests += w->cnt.node_tests;
     }
     for (i = 0; i < rt.n_prims; i++)

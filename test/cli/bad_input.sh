@@ -29,5 +29,5 @@ echo keep > "$T/keep.ppm"
 expect_exit 1 "$UTAH" render "$T/kw.utah" -o "$T/keep.ppm"
 [ "$(cat "$T/keep.ppm")" = keep ] || { echo "FAIL: existing output clobbered"; fails=$((fails + 1)); }
 # modes not built yet: exit 3 with a message
-expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --path fixed; expect_err "not built yet"; expect_no_file "$o"
+expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --engine cl; expect_err "engine cl"; expect_no_file "$o"
 finish

@@ -245,11 +245,11 @@ static void test_unsupported_modes(void **state)
     assert_int_equal(th_load(ctx, "t.utah", "triangle 0 0 0 1 0 0 0 1 0\n", &sc), UT_OK);
     assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_RGBAF32, &img), UT_OK);
     memset(&o, 0, sizeof o);
-    o.path = UT_PATH_FIXED;          /* not built yet (issue #4) */
+    o.engine = UT_ENGINE_CL;         /* not built yet (issue #7), or no OpenCL at all */
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_UNSUPPORTED);
     ut_image_get(img, 0, 0, c);
     assert_true(c[0] == 0 && c[3] == 0);        /* left untouched */
-    o.path = UT_PATH_DEFAULT;
+    o.engine = UT_ENGINE_DEFAULT;
     o.mode = UT_MODE_FLAT;
     o.subpixel_bits = 9;
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_RANGE);
