@@ -65,6 +65,41 @@ typedef struct ut__span {
 } ut__span;
 typedef void (*ut__span_fn)(void *user, const ut__span *s);
 
+/* Fixed-point lighting ("one time lighting", src/render/light_fixed.c; docs/rendering.md):
+ * lights and viewer at infinity for the frame, so every light vector L_i, halfway vector H_i
+ * and the view vector V are computed once per render and quantized to Q1.14; per normal,
+ * N.L_i and N.H_i (or R.V from N.L and N.V) are 3 multiplications and 2 additions each,
+ * (x)^n a look-up in the material's power table, colours a few multiplications.  Plain
+ * integers: the rasterizer evaluates it without knowing of scenes. */
+#define UT__LFX_LIGHTS 8
+#define UT__LFX_POW 4096                 /* power-table steps over [0, 1] */
+#define UT__LFX_RSQ 1024                 /* reciprocal-square-root table steps over [0, 1] */
+typedef struct ut__lightfx {
+    int       n_lights;
+    bool      reflect;                   /* (R.V)^n (hw2, phong-reflect), else (N.H)^n */
+    int32_t   L[UT__LFX_LIGHTS][3], H[UT__LFX_LIGHTS][3], V[3];   /* Q1.14 unit vectors */
+    int32_t   LV[UT__LFX_LIGHTS];        /* L.V, Q1.14 */
+    size_t    n_mat;                     /* materials + 1: the last is the default */
+    int32_t  *coef;                      /* per material: amb[3], kd[i][3], ks[i][3], Q.14,
+                                            light colour and attenuation folded in */
+    uint16_t *pow;                       /* per material: UT__LFX_POW + 1 entries, Q.14 */
+    int32_t   rsq[UT__LFX_RSQ + 1];      /* 1 / sqrt(i / UT__LFX_RSQ) in Q.14 (i >= 1) */
+} ut__lightfx;
+#define UT__LFX_COEF(nl) (3 + 6 * (nl))  /* int32 coefficients per material */
+
+/* out = the colour lit from unit normal n (Q1.14) and object colour C (Q.14), in units of
+ * 2^-16 / 255 (the fixed path's colour format), unclamped and >= 0.  Adds the operations
+ * it executes to c.  Integers only. */
+struct ut__raster_counts;
+void ut__lightfx_eval(const ut__lightfx *lf, uint32_t material, const int32_t n[3],
+                      const int32_t C[3], int64_t out[3], struct ut__raster_counts *c);
+/* Renormalise a Q1.14 vector with the reciprocal-square-root table and one Newton step; a
+ * zero vector stays zero.  Adds its operations to c. */
+void ut__lightfx_normalize(const ut__lightfx *lf, int32_t n[3], struct ut__raster_counts *c);
+
+typedef enum ut__fixed_light { UT__FL_NONE = 0, UT__FL_FLAT, UT__FL_GOURAUD, UT__FL_PHONG }
+    ut__fixed_light;
+
 typedef struct ut__raster_desc {
     int          w, h;              /* output size in pixels */
     int          ss;                /* N x N samples per pixel, 1..16 */
@@ -93,14 +128,21 @@ typedef struct ut__raster_desc {
                                        RGBA8 rows, round(clamp(c) * 255) */
     ut__progress_fn progress;       /* per finished band, on the calling thread, or NULL */
     void        *progress_user;
+    int          subpixel_bits;     /* fixed path: 4..8, 0 -> 8 */
+    int          zbits;             /* fixed path: 16, 24 or 32, 0 -> 24 */
+    const ut__lightfx *lightfx;     /* fixed path: light from attr[0..2] (the normal) and the
+                                       colour t->rgba per face, vertex or sample */
+    ut__fixed_light fixed_light;
 } ut__raster_desc;
 
-typedef struct ut__raster_counts {
+struct ut__raster_counts {
     size_t pixels_shaded;     /* samples written by triangles */
     size_t depth_tests, depth_passes, line_pixels;
     size_t tris_degenerate;   /* not drawn: zero area, not finite, or off screen */
     size_t scratch_bytes;     /* sample buffers of all workers, setups and bins */
-} ut__raster_counts;
+    size_t ops_mul, ops_add, ops_lookup;   /* fixed path: integer operations executed */
+};
+typedef struct ut__raster_counts ut__raster_counts;
 
 /* Draw tris then lines into out (w * h * 4 floats, row 0 first; may be NULL when d->out_u8
  * is set and the filter is box).  Work is split into
@@ -119,6 +161,21 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
 /* Test hook: add 1 to cover[y * w + x] for every pixel centre the triangle covers (the rule
  * ut__raster_draw uses, at ss = 1). */
 void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover);
+/* The fixed-point path (rast_fixed.c; docs/rendering.md, "Fixed-point path"): as
+ * ut__raster_draw, for triangles without a shader, flat (t->rgba) or with screen-affine colour
+ * attributes (color_attr), box or tent filter, span hook, bands only.  Vertices are snapped to
+ * 2^-subpixel_bits of a sample (|X|, |Y| < 2^26 grid units, else the triangle is rejected),
+ * edges, Z (zbits) and colours are integers from there on; RGBA8 samples, integer box resolve
+ * into d->out_u8 and/or out (bytes / 255).  Bit-identical for every thread count and machine.
+ * Lines, shaders, interleaves and depth offsets: UT_ERR_UNSUPPORTED.  Error bounds: Z and
+ * colours are the exact plane value rounded, except within 2^-8 of a rounding tie. */
+ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
+                                const ut__rtri *tris, size_t n_tris, const ut__rline *lines,
+                                size_t n_lines, float *out, ut__raster_counts *counts);
+/* Test hook: ut__raster_cover with the fixed path's snapping and integer edges (ss = 1). */
+void ut__raster_cover_fixed(const ut__rtri *tri, int w, int h, int subpixel_bits,
+                            uint32_t *cover);
+
 /* ---- visibility by drawing order (order.c) ----
  * Both take screen-space triangles in scene order and hand back a new array (*out, allocated
  * with the context's hooks; the caller frees it with ut__free) in back-to-front drawing order,

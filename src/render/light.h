@@ -3,6 +3,7 @@
 #ifndef UT_SRC_RENDER_LIGHT_H
 #define UT_SRC_RENDER_LIGHT_H
 #include "../scene/scene_impl.h"
+#include "../raster/raster.h"
 
 typedef struct ut__lightenv {
     const ut_light *lights;
@@ -16,4 +17,12 @@ typedef struct ut__lightenv {
  * formulas; out is linear RGB (not clamped) with alpha 1. */
 void ut__light_eval(const ut__lightenv *env, const ut_material *m, ut_vec3f C, ut_vec3d P,
                     ut_vec3d N, ut_vec3d V, float out[4]);
+/* The fixed path's lighting tables (light_fixed.c): frame-constant light, halfway and view
+ * vectors in Q1.14 (lights and viewer at infinity, seen from `at`; view = unit vector from
+ * `at` to the eye), per-material coefficients and power tables for mats[0..n_mats) plus the
+ * default material at index n_mats.  More than UT__LFX_LIGHTS lights: UT_ERR_UNSUPPORTED;
+ * UT_ERR_NOMEM leaves nothing allocated.  Free with ut__lightfx_free (NULL members: no-op). */
+ut_status ut__lightfx_build(ut_context *ctx, const ut__lightenv *env, const ut_material *mats,
+                            size_t n_mats, ut_vec3d at, ut_vec3d view, ut__lightfx *lf);
+void ut__lightfx_free(ut_context *ctx, ut__lightfx *lf);
 #endif

@@ -35,8 +35,19 @@ static const char *unsupported_reason(const ut_render_opts *o)
             return "--path ref renders plain RGBA on the CPU: no --fb, --hw or --engine cl";
         return NULL;
     }
-    if (o->path != UT_PATH_FLOAT)
-        return "--path fixed and ref are not built yet (float only; issue #4)";
+    if (o->path == UT_PATH_FIXED) {        /* src/raster/rast_fixed.c */
+        if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT && o->mode != UT_MODE_GOURAUD &&
+            o->mode != UT_MODE_PHONG)
+            return "--path fixed draws --mode unlit, flat, gouraud and phong only (wire, "
+                   "hidden and ray are not built on it yet; issue #4): use --path float";
+        if (o->perspective_color)
+            return "--path fixed interpolates gouraud colours screen-affine only: drop "
+                   "perspective colours or use --path float";
+        if (o->hw == UT_HW_SGI_GTX || o->engine == UT_ENGINE_CL)
+            return "--path fixed runs in bands on the CPU: no --hw sgi-gtx or --engine cl";
+    } else if (o->path != UT_PATH_FLOAT) {
+        return "--path ref is not built yet (issue #4)";
+    }
     if (o->engine == UT_ENGINE_CL)
         return ut_feature_available(UT_FEATURE_OPENCL)
                    ? "--engine cl is not built yet (issue #7)"
@@ -552,6 +563,19 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             vn[k] = ut_v3d_scale(vn[k], -1);
         set_pos(&cv[k], clip_of(pr, w[k]));
     }
+    if (pr->o.path == UT_PATH_FIXED && !tex &&
+        (mode == UT_MODE_FLAT || mode == UT_MODE_GOURAUD || mode == UT_MODE_PHONG)) {
+        /* fixed path: the normal (face or vertex) as attributes and the object colour; the
+         * rasterizer lights them in integers (src/render/light_fixed.c) */
+        for (k = 0; k < 3; k++) {
+            ut_vec3d n = mode == UT_MODE_FLAT ? ng : vn[k];
+            cv[k].attr[0] = (float)n.x;
+            cv[k].attr[1] = (float)n.y;
+            cv[k].attr[2] = (float)n.z;
+        }
+        rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
+        return emit_clipped(pr, cv, 3, rgba, prim);
+    }
     switch (mode) {
     case UT_MODE_WIRE:
         return emit_edges(pr, w, front);
@@ -928,6 +952,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     ut__raster_desc rd;
     ut__raster_counts rc;
     phong_env pe;
+    ut__lightfx lfx;
     float *out = NULL;
     ut__rtri *ordered = NULL;     /* painter/bsp: pr.tris in drawing order */
     ut__hw_run *hw = NULL;        /* --hw: the cycle model riding along (src/hw) */
@@ -940,6 +965,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: NULL argument");
     memset(&stats, 0, sizeof stats);
     memset(&pr, 0, sizeof pr);
+    memset(&lfx, 0, sizeof lfx);
     if (img->format != UT_PIXEL_RGBA8 && img->format != UT_PIXEL_RGBAF32)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: the target must be RGBA8 or RGBAF32");
     if ((st = resolve_request(ctx, sc, in, img, &pr.o)) != UT_OK)
@@ -999,7 +1025,19 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         rd.progress = band_progress;
         rd.progress_user = &pr.o;
     }
-    if (pr.o.mode == UT_MODE_GOURAUD) {
+    if (pr.o.path == UT_PATH_FIXED && !pr.textured && pr.o.mode != UT_MODE_UNLIT) {
+        /* fixed path: one time lighting from the normals emit_tri passes (light_fixed.c) */
+        ut_vec3d view = pr.ortho ? ut_v3d_scale(pr.view_dir, -1)
+                                 : ut_v3d_sub(pr.eye, pr.cam.at);
+        if ((st = ut__lightfx_build(ctx, &pr.env, sc->materials, sc->n_materials, pr.cam.at,
+                                    view, &lfx)) != UT_OK)
+            goto done;
+        rd.n_attr = 3;
+        rd.lightfx = &lfx;
+        rd.fixed_light = pr.o.mode == UT_MODE_FLAT      ? UT__FL_FLAT
+                         : pr.o.mode == UT_MODE_GOURAUD ? UT__FL_GOURAUD
+                                                        : UT__FL_PHONG;
+    } else if (pr.o.mode == UT_MODE_GOURAUD) {
         rd.n_attr = 3;
         rd.color_attr = true;
         rd.interp = pr.o.perspective_color ? UT__INTERP_PERSPECTIVE : UT__INTERP_AFFINE;
@@ -1070,7 +1108,16 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     }
     if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
         goto done;
-    st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
+    if (pr.o.path == UT_PATH_FIXED) {   /* integers from the snap on (rast_fixed.c) */
+        rd.subpixel_bits = pr.o.subpixel_bits;
+        rd.zbits = pr.o.zbits;
+        st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path fixed draws no textures "
+                                    "yet (issue #4): use --path float")
+                         : ut__raster_draw_fixed(ctx, &rd, draw_tris, n_draw, pr.lines,
+                                                 pr.n_lines, out, &rc);
+    } else {
+        st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
+    }
     if (st == UT_OK && out && img->format == UT_PIXEL_RGBA8) {
         size_t n = (size_t)rd.w * (size_t)rd.h * 4;
         for (i = 0; i < n; i++)
@@ -1087,6 +1134,9 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     stats.pixels_shaded = rc.pixels_shaded;
     stats.depth_tests = rc.depth_tests;
     stats.depth_passes = rc.depth_passes;
+    stats.fixed_muls = rc.ops_mul;
+    stats.fixed_adds = rc.ops_add;
+    stats.fixed_lookups = rc.ops_lookup;
     stats.bytes_allocated = (out && img->format == UT_PIXEL_RGBA8
                                  ? (size_t)rd.w * rd.h * 4 * sizeof(float) : 0) +
                             rc.scratch_bytes +
@@ -1095,6 +1145,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
                             (ordered ? n_draw * sizeof *ordered : 0);
 done:
     ut__hw_free(hw);
+    ut__lightfx_free(ctx, &lfx);
     ut__free(ctx, ordered);
     if (out && img->format != UT_PIXEL_RGBAF32)
         ut__free(ctx, out);
