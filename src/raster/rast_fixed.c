@@ -63,6 +63,22 @@ static i128 shl128(i128 a, int n)     /* 0 < n < 64 */
     return r;
 }
 
+#if defined(__SIZEOF_INT128__) && !defined(UT_NO_INT128)
+/* The compiler's 128-bit integers where it has them: the same exact value, much faster than
+ * the bit loop below (build with -DUT_NO_INT128 to run that one; the images are identical). */
+__extension__ typedef __int128 native128;
+static int64_t div128_round(i128 n, int64_t d)
+{
+    native128 v, q;
+    n = add128(n, mul128(d / 2, 1));
+    v = (native128)(((native128)(int64_t)n.hi * 65536 * 65536 * 65536 * 65536) +
+                    (native128)n.lo);
+    q = v / d;
+    if (v % d != 0 && v < 0)
+        q -= 1;
+    return q >= STEP_MAX ? STEP_MAX : q <= -STEP_MAX ? -STEP_MAX : (int64_t)q;
+}
+#else
 /* round(n / d) (ties up) for d > 0, saturated to +-STEP_MAX. */
 static int64_t div128_round(i128 n, int64_t d)
 {
@@ -89,6 +105,7 @@ static int64_t div128_round(i128 n, int64_t d)
         return -(int64_t)q.lo - (r != 0);
     return (int64_t)q.lo;
 }
+#endif
 
 static int64_t floor_div(int64_t a, int64_t b)   /* b > 0 */
 {
