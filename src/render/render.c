@@ -1,9 +1,10 @@
-/* src/render/render.c: ut_render for the raster modes: from a scene to screen-space
- * triangles and lines for src/raster.  Stages: resolve options, plan (what to model), camera,
- * per-object transform + tessellation, lighting in world space (flat: per face, gouraud: per
- * vertex, phong: per sample through a shader), homogeneous clipping, divide and viewport,
- * raster with supersampling and resolve.  Float path; painter/BSP, textures, the fixed and
- * ref paths, framebuffer formats, hardware models and OpenCL are later issues and say so. */
+/* src/render/render.c: ut_render: options, the plan (what to model), then the float raster
+ * path here — camera, per-object transform + tessellation, lighting in world space (flat: per
+ * face, gouraud: per vertex, phong: per sample through a shader), homogeneous clipping,
+ * divide and viewport, painter/BSP ordering when asked, raster with supersampling and
+ * resolve, framebuffer format and hardware models — or the ray tracer (src/ray), the
+ * reference path (ref.c) and the fixed-point raster (src/raster/rast_fixed.c).  OpenCL
+ * (issue #7) is refused with a message. */
 #include "../scene/scene_impl.h"
 #include "../core/image_impl.h"
 #include "../geom/geom.h"
@@ -18,6 +19,11 @@
 
 static const char *unsupported_reason(const ut_render_opts *o)
 {
+    if (o->engine == UT_ENGINE_CL)
+        return ut_feature_available(UT_FEATURE_OPENCL)
+                   ? "--engine cl is not built yet (issue #7)"
+                   : "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
+                     "pocl-opencl-icd and rebuild";
     if (o->mode == UT_MODE_RAY && o->hw != UT_HW_NONE)
         return "--hw models raster hardware: use a raster mode, not --mode ray";
     if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
@@ -31,8 +37,8 @@ static const char *unsupported_reason(const ut_render_opts *o)
         if (o->visibility != UT_VIS_ZBUFFER)
             return "--path ref resolves visibility with its Z-buffer only: use --visibility "
                    "zbuffer";
-        if (o->fb > UT_FB_RGBA8 || o->hw != UT_HW_NONE || o->engine == UT_ENGINE_CL)
-            return "--path ref renders plain RGBA on the CPU: no --fb, --hw or --engine cl";
+        if (o->fb > UT_FB_RGBA8 || o->hw != UT_HW_NONE)
+            return "--path ref renders plain RGBA: no --fb or --hw";
         return NULL;
     }
     if (o->path == UT_PATH_FIXED) {        /* src/raster/rast_fixed.c */
@@ -43,16 +49,10 @@ static const char *unsupported_reason(const ut_render_opts *o)
         if (o->perspective_color)
             return "--path fixed interpolates gouraud colours screen-affine only: drop "
                    "perspective colours or use --path float";
-        if (o->hw == UT_HW_SGI_GTX || o->engine == UT_ENGINE_CL)
-            return "--path fixed runs in bands on the CPU: no --hw sgi-gtx or --engine cl";
-    } else if (o->path != UT_PATH_FLOAT) {
-        return "--path ref is not built yet (issue #4)";
+        if (o->hw == UT_HW_SGI_GTX)
+            return "--path fixed runs in bands: no --hw sgi-gtx (its image-engine interleave "
+                   "is on the float path)";
     }
-    if (o->engine == UT_ENGINE_CL)
-        return ut_feature_available(UT_FEATURE_OPENCL)
-                   ? "--engine cl is not built yet (issue #7)"
-                   : "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
-                     "pocl-opencl-icd and rebuild";
     return NULL;
 }
 
