@@ -240,6 +240,14 @@ static ut_status extrude(ut__lex *lx, ut__read_state *rs, double *v)
     return push(rs, &o);
 }
 
+/* The fuzz build polygonises quadrics coarsely, so that each input stays fast (the parser,
+ * not the mesher's run time, is what it tests). */
+#ifdef UT_FUZZ
+#define QUADRIC_CELLS_CAP 6
+#else
+#define QUADRIC_CELLS_CAP 512
+#endif
+
 static ut_status quadric(ut__lex *lx, ut__read_state *rs, double *v)
 {
     ut__object o;
@@ -266,6 +274,8 @@ static ut_status quadric(ut__lex *lx, ut__read_state *rs, double *v)
     if (word_is(lx, "cells") &&
         (st = ut__lex_long(lx, false, 1, 512, &cells, "the cell count (1..512)")) != UT_OK)
         return st;
+    if (cells > QUADRIC_CELLS_CAP)
+        cells = QUADRIC_CELLS_CAP;
     if ((st = ut__model_quadric(lx->ctx, o.quadric, o.q_lo, o.q_hi, (int)cells, &o.mesh)))
         return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
     return push(rs, &o);
