@@ -12,6 +12,15 @@ ${CC:-cc} -std=c99 -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} examples/render
 expect_exit 0 "$T/render_min" "$T/min.ppm"
 cat "$T/out"
 [ -s "$T/min.ppm" ] || { echo "FAIL: no image written"; fails=$((fails + 1)); }
+# the README's library example compiles and renders a scene as it says
+awk '/^## Library example/ { f = 1 } f && /^```c/ { c = 1; next } c && /^```/ { exit } c' \
+  README.md > "$T/readme.c"
+[ -s "$T/readme.c" ] || { echo "FAIL: no C example in README.md"; fails=$((fails + 1)); }
+${CC:-cc} -std=c99 -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} "$T/readme.c" $flags \
+  -o "$T/readme" || { echo "FAIL: the README example does not build"; fails=$((fails + 1)); }
+expect_exit 0 "$T/readme" scenes/cube.utah "$T/readme.ppm"
+[ -s "$T/readme.ppm" ] || { echo "FAIL: the README example wrote nothing"; fails=$((fails + 1)); }
+expect_exit 1 "$T/readme" "$T/missing.tri" "$T/never.ppm"; expect_err "missing.tri"
 if command -v c++ >/dev/null 2>&1; then
   printf '#include <utah.h>\nint main() { ut_context *c = 0; return ut_context_create(0, &c) == UT_OK ? (ut_context_destroy(c), 0) : 1; }\n' > "$T/cxx.cpp"
   c++ -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} "$T/cxx.cpp" $flags -o "$T/cxx" || { echo "FAIL: header is not valid C++"; fails=$((fails + 1)); }
