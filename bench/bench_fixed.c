@@ -5,18 +5,9 @@
  *    gouraud (every S x Z) and flat / phong (S 8, Z 24);
  *  - bench_ref.c's z-fighting scene (near/far 1e4) for every Z at S = 8.
  * Usage: bench_fixed [--csv FILE] [--reps N] [--quick] */
-#include "bench.h"
-#include "utah.h"
-#include "geom/geom.h"
-#include <math.h>
+#include "bench_scenes.h"
 
 #define SUITE "fixed"
-
-static const char teapot_fmt[] =
-    "size %d %d\ncamera from 0.4 3.6 9.6 at 0.25 1.2 0 up 0 1 0 angle 34\n"
-    "light directional -0.5 -0.7 -0.5 color 1 0.95 0.85\n"
-    "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
-    "render tess %d\nrotate x -90\ninclude scenes/teapot.bpt\n";
 
 static const char zfight_fmt[] =
     "size %d %d\nbackground 0 0 0\ncamera from 0 0 50 at 0 0 0 up 0 1 0 angle 30 hither 0.1 "
@@ -24,50 +15,6 @@ static const char zfight_fmt[] =
     "use r\ntriangle -15 -15 0 15 -15 0 15 15 0\ntriangle -15 -15 0 15 15 0 -15 15 0\n"
     "use g\ntriangle -15 -15 -0.03 15 -15 0.03 15 15 0.03\n"
     "triangle -15 -15 -0.03 15 15 0.03 -15 15 -0.03\n";
-
-static ut_scene *load_text(ut_context *ctx, const char *text)
-{
-    ut_scene *sc = NULL;
-    if (ut_scene_load_memory(ctx, "bench.utah", text, strlen(text), &sc) != UT_OK) {
-        fprintf(stderr, "bench_fixed: %s\n", ut_last_error(ctx));
-        exit(1);
-    }
-    return sc;
-}
-
-/* The teapot tessellated once into a mesh with normals, as bench_raster.c does. */
-static ut_scene *teapot(ut_context *ctx, int size, int tess)
-{
-    char text[1024];
-    ut_scene *sc;
-    ut__tess t;
-    ut_mesh_desc md;
-    ut_mesh *mesh = NULL;
-    uint32_t *idx;
-    size_t i;
-    snprintf(text, sizeof text, teapot_fmt, size, size, tess);
-    sc = load_text(ctx, text);
-    if (ut__tess_patches(ctx, &sc->objects[0].patches, tess, &t) != UT_OK)
-        exit(1);
-    if (!(idx = malloc(3 * t.n_tris * sizeof *idx)))
-        exit(1);
-    for (i = 0; i < 3 * t.n_tris; i++)
-        idx[i] = (uint32_t)i;
-    memset(&md, 0, sizeof md);
-    md.n_positions = md.n_normals = 3 * t.n_tris;
-    md.positions = t.pos;
-    md.normals = t.nrm;
-    md.n_tris = t.n_tris;
-    md.pos_idx = md.nrm_idx = idx;
-    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
-        exit(1);
-    ut__object_release(ctx, &sc->objects[0]);
-    sc->objects[0].kind = UT__OBJ_MESH;
-    sc->objects[0].mesh = mesh;
-    free(idx);
-    ut__tess_free(&t);
-    return sc;
-}
 
 static bool time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
                         ut_image *img, bench_result *res)
@@ -87,31 +34,6 @@ static bool time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_o
     }
     *res = bench_stats(t, r);
     return true;
-}
-
-static void compare(const ut_image *a, const ut_image *b, double *rmse, double *max_abs,
-                    double *pct)
-{
-    int x, y, k, w = ut_image_width(a), h = ut_image_height(a);
-    double sum = 0;
-    size_t n = 0;
-    *max_abs = 0;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            float ca[4], cb[4];
-            int off = 0;
-            ut_image_get(a, x, y, ca);
-            ut_image_get(b, x, y, cb);
-            for (k = 0; k < 3; k++) {
-                double d = fabs((double)ca[k] - cb[k]);
-                sum += d * d;
-                *max_abs = d > *max_abs ? d : *max_abs;
-                off |= d > 1.0 / 255;
-            }
-            n += (size_t)off;
-        }
-    *rmse = sqrt(sum / (3.0 * w * h));
-    *pct = 100.0 * (double)n / ((double)w * h);
 }
 
 /* float and ref rows, then fixed rows for S in s_list x Z in z_list with their error
@@ -142,7 +64,7 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
     if (have_ref) {
         double rmse, mx, pct;
         bench_row(b, SUITE, row, r, tris / 1e6, "Mtri/s", -1, NULL);
-        compare(fl, ref, &rmse, &mx, &pct);
+        bench_compare(fl, ref, &rmse, &mx, &pct);
         printf("%-44s float vs ref: rmse %.4f, max abs %.3f, %.2f%% pixels off\n", "", rmse,
                mx, pct);
     } else {
@@ -160,11 +82,11 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
                 printf("%-44s skipped: %s\n", row, ut_last_error(ctx));
                 continue;
             }
-            compare(img, fl, &rmse, &mx, &pct);
+            bench_compare(img, fl, &rmse, &mx, &pct);
             bench_row(b, SUITE, row, r, tris / 1e6, "Mtri/s", rmse, "rmse/flt");
             printf("%-44s vs float: max abs %.3f, %.2f%% pixels off", "", mx, pct);
             if (have_ref) {
-                compare(img, ref, &rmse, &mx, &pct);
+                bench_compare(img, ref, &rmse, &mx, &pct);
                 printf("; vs ref: rmse %.4f, max abs %.3f, %.2f%% off", rmse, mx, pct);
             }
             printf("\n");
@@ -192,7 +114,7 @@ int main(int argc, char **argv)
     for (i = 0; i < (quick ? 1 : 2); i++) {
         char name[32];
         double tris = 2.0 * 32 * tess[i] * tess[i];
-        sc = teapot(ctx, 256, tess[i]);
+        sc = bench_teapot(ctx, 256, 256, tess[i]);
         snprintf(name, sizeof name, "teapot %zuk", (2 * 32 * (size_t)tess[i] * tess[i] + 500) /
                  1000);
         rows(&b, ctx, sc, name, UT_MODE_GOURAUD, 256, tris, s_all, 3, z_all, 3);
@@ -201,7 +123,7 @@ int main(int argc, char **argv)
         ut_scene_free(sc);
     }
     snprintf(text, sizeof text, zfight_fmt, 256, 256);
-    sc = load_text(ctx, text);
+    sc = bench_load(ctx, text);
     rows(&b, ctx, sc, "z-fight 1e4", UT_MODE_FLAT, 256, 4, s8, 1, z_all, 3);
     ut_scene_free(sc);
     ut_context_destroy(ctx);

@@ -6,10 +6,7 @@
  *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
  *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not).
  * Usage: bench_raster [--csv FILE] [--reps N] [--quick] */
-#include "bench.h"
-#include "utah.h"
-#include "geom/geom.h"
-#include <math.h>
+#include "bench_scenes.h"
 #include <sys/wait.h>
 #include <unistd.h>
 #ifdef UT_BENCH_OSMESA
@@ -17,74 +14,16 @@
 #include <GL/gl.h>
 #endif
 
-static const char scene_fmt[] =
-    "size %d %d\ncamera from 0.4 3.6 9.6 at 0.25 1.2 0 up 0 1 0 angle 34\n"
-    "light directional -0.5 -0.7 -0.5 color 1 0.95 0.85\n"
-    "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
-    "render tess %d\nrotate x -90\ninclude scenes/teapot.bpt\n";
-
-static ut_scene *teapot_patches(ut_context *ctx, int w, int h, int tess)
-{
-    char text[1024];
-    ut_scene *sc = NULL;
-    snprintf(text, sizeof text, scene_fmt, w, h, tess);
-    /* the include is relative to the working directory (make bench runs from the top) */
-    if (ut_scene_load_memory(ctx, "bench.utah", text, strlen(text), &sc) != UT_OK) {
-        fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
-        exit(1);
-    }
-    return sc;
-}
-
-/* Replace object 0 of sc by a mesh of the triangle soup t (positions and normals). */
-static void soup_to_mesh(ut_context *ctx, ut_scene *sc, ut__tess *t)
-{
-    ut__object *o = &sc->objects[0];
-    ut_mesh_desc md;
-    ut_mesh *mesh = NULL;
-    uint32_t *idx = malloc(3 * t->n_tris * sizeof *idx);
-    size_t i;
-    if (!idx)
-        exit(1);
-    for (i = 0; i < 3 * t->n_tris; i++)
-        idx[i] = (uint32_t)i;
-    memset(&md, 0, sizeof md);
-    md.n_positions = md.n_normals = 3 * t->n_tris;
-    md.positions = t->pos;
-    md.normals = t->nrm;
-    md.n_tris = t->n_tris;
-    md.pos_idx = md.nrm_idx = idx;
-    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
-        exit(1);
-    ut__object_release(ctx, o);     /* same transform, new geometry */
-    o->kind = UT__OBJ_MESH;
-    o->mesh = mesh;
-    free(idx);
-    ut__tess_free(t);
-}
-
-/* The teapot tessellated once into a triangle mesh with normals, so that a frame measures
- * what llvmpipe's frame does: transform, light, clip, rasterize (not patch evaluation). */
-static ut_scene *teapot(ut_context *ctx, int w, int h, int tess)
-{
-    ut_scene *sc = teapot_patches(ctx, w, h, tess);
-    ut__tess t;
-    if (ut__tess_patches(ctx, &sc->objects[0].patches, tess, &t) != UT_OK)
-        exit(1);
-    soup_to_mesh(ctx, sc, &t);
-    return sc;
-}
-
 /* A unit sphere as a latitude/longitude mesh of 2 * seg * (seg / 2) triangles, seen by the
  * teapot's camera (scaled and moved to where the teapot sits). */
 static ut_scene *sphere_scene(ut_context *ctx, int w, int h, int seg)
 {
-    ut_scene *sc = teapot_patches(ctx, w, h, 4);
+    ut_scene *sc = bench_teapot_patches(ctx, w, h, 4);
     ut__tess t;
     ut_mat4d s = ut_m4d_scale(2, 2, 2), tr = ut_m4d_translate(0.25, 1.2, 0);
     if (ut__tess_sphere(ctx, ut_v3d(0, 0, 0), 1, seg, &t) != UT_OK)
         exit(1);
-    soup_to_mesh(ctx, sc, &t);
+    bench_soup_to_mesh(ctx, sc, &t);
     sc->objects[0].xf = ut_m4d_mul(&tr, &s);
     return sc;
 }
@@ -122,7 +61,7 @@ static int peer_child(int tess, int size, int reps, int fd)
     bench_result br;
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
-    sc = teapot_patches(ctx, size, size, tess);
+    sc = bench_teapot_patches(ctx, size, size, tess);
     ps = sc->objects[0].patches;
     if (ut__tess_patches(ctx, &ps, tess, &t) != UT_OK)
         return 1;
@@ -215,7 +154,7 @@ int main(int argc, char **argv)
     bench_header("raster: teapot, ms per frame (Mtri/s; Mpix/s of shaded samples after the row)");
     for (i = 0; i < (quick ? 2 : 4); i++)
         for (s = 0; s < 2; s++) {
-            ut_scene *sc = teapot(ctx, sizes[s], sizes[s], tess[i]);
+            ut_scene *sc = bench_teapot(ctx, sizes[s], sizes[s], tess[i]);
             ut_image *img = NULL;
             if (ut_image_create(ctx, sizes[s], sizes[s], UT_PIXEL_RGBA8, &img) != UT_OK)
                 return 1;
@@ -283,7 +222,7 @@ int main(int argc, char **argv)
         static const ut_filter filters[3] = { UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_TENT5 };
         static const char *const fname[3] = { "box", "tent3", "tent5" };
         static const int ss[5] = { 1, 2, 3, 4, 8 };
-        ut_scene *sc = teapot(ctx, 256, 256, 13);
+        ut_scene *sc = bench_teapot(ctx, 256, 256, 13);
         ut_image *ref = NULL, *img = NULL;
         ut_render_opts o = { 0 };
         ut_render_stats st;

@@ -6,73 +6,16 @@
  *  - a z-fighting scene: two surfaces crossing at a grazing slope (1/500) 50 units away with
  *    near/far = 1e4 (hither 0.1, yon 1000), where float depth cannot separate them.
  * Usage: bench_ref [--csv FILE] [--reps N] [--quick] */
-#include "bench.h"
-#include "utah.h"
-#include "geom/geom.h"
-#include <math.h>
+#include "bench_scenes.h"
 
 #define SUITE "ref"
 
-static const char teapot_fmt[] =
-    "size %d %d\ncamera from 0.4 3.6 9.6 at 0.25 1.2 0 up 0 1 0 angle 34\n"
-    "light directional -0.5 -0.7 -0.5 color 1 0.95 0.85\n"
-    "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
-    "render tess %d\nrotate x -90\ninclude scenes/teapot.bpt\n";
-
-/* Red plane z = 0 and green plane z = x / 500, both 30 x 30, crossing at x = 0: left of the
- * crossing red is nearer, right of it green.  At 50 units the depth step between them one
- * pixel from the crossing is below a float's resolution of depth near 1. */
 static const char zfight_fmt[] =
     "size %d %d\nbackground 0 0 0\ncamera from 0 0 50 at 0 0 0 up 0 1 0 angle 30 hither 0.1 "
     "yon 1000\nmaterial r color 1 0 0\nmaterial g color 0 1 0\n"
     "use r\ntriangle -15 -15 0 15 -15 0 15 15 0\ntriangle -15 -15 0 15 15 0 -15 15 0\n"
     "use g\ntriangle -15 -15 -0.03 15 -15 0.03 15 15 0.03\n"
     "triangle -15 -15 -0.03 15 15 0.03 -15 15 -0.03\n";
-
-static ut_scene *load_text(ut_context *ctx, const char *text)
-{
-    ut_scene *sc = NULL;
-    if (ut_scene_load_memory(ctx, "bench.utah", text, strlen(text), &sc) != UT_OK) {
-        fprintf(stderr, "bench_ref: %s\n", ut_last_error(ctx));
-        exit(1);
-    }
-    return sc;
-}
-
-/* The teapot tessellated once into a mesh with normals (as bench_raster.c does), so that
- * every path sees the same triangles. */
-static ut_scene *teapot(ut_context *ctx, int size, int tess)
-{
-    char text[1024];
-    ut_scene *sc;
-    ut__tess t;
-    ut_mesh_desc md;
-    ut_mesh *mesh = NULL;
-    uint32_t *idx;
-    size_t i;
-    snprintf(text, sizeof text, teapot_fmt, size, size, tess);
-    sc = load_text(ctx, text);
-    if (ut__tess_patches(ctx, &sc->objects[0].patches, tess, &t) != UT_OK)
-        exit(1);
-    if (!(idx = malloc(3 * t.n_tris * sizeof *idx)))
-        exit(1);
-    for (i = 0; i < 3 * t.n_tris; i++)
-        idx[i] = (uint32_t)i;
-    memset(&md, 0, sizeof md);
-    md.n_positions = md.n_normals = 3 * t.n_tris;
-    md.positions = t.pos;
-    md.normals = t.nrm;
-    md.n_tris = t.n_tris;
-    md.pos_idx = md.nrm_idx = idx;
-    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK)
-        exit(1);
-    ut__object_release(ctx, &sc->objects[0]);
-    sc->objects[0].kind = UT__OBJ_MESH;
-    sc->objects[0].mesh = mesh;
-    free(idx);
-    ut__tess_free(&t);
-    return sc;
-}
 
 /* Median time of reps renders; false (nothing timed) if the path refuses the render. */
 static bool time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
@@ -96,31 +39,6 @@ static bool time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_o
 }
 
 /* RMSE and max abs over RGB; pct: pixels with a channel off by more than 1/255. */
-static void compare(const ut_image *a, const ut_image *b, double *rmse, double *max_abs,
-                    double *pct)
-{
-    int x, y, k, w = ut_image_width(a), h = ut_image_height(a);
-    double sum = 0;
-    size_t n = 0;
-    *max_abs = 0;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            float ca[4], cb[4];
-            int off = 0;
-            ut_image_get(a, x, y, ca);
-            ut_image_get(b, x, y, cb);
-            for (k = 0; k < 3; k++) {
-                double d = fabs((double)ca[k] - cb[k]);
-                sum += d * d;
-                *max_abs = d > *max_abs ? d : *max_abs;
-                off |= d > 1.0 / 255;
-            }
-            n += (size_t)off;
-        }
-    *rmse = sqrt(sum / (3.0 * w * h));
-    *pct = 100.0 * (double)n / ((double)w * h);
-}
-
 /* Rows for every path on one scene and mode: ref first (the yardstick), then the others with
  * their error against it. */
 static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, ut_mode mode,
@@ -147,7 +65,7 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
             continue;
         }
         if (p)
-            compare(img, ref, &rmse, &max_abs, &pct);
+            bench_compare(img, ref, &rmse, &max_abs, &pct);
         bench_row(b, SUITE, row, r, tris / 1e6, "Mtri/s", rmse, "rmse");
         if (p)
             printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255\n", "", max_abs, pct);
@@ -173,7 +91,7 @@ int main(int argc, char **argv)
     bench_header("number paths against ref (256^2, all threads)");
     for (i = 0; i < (quick ? 1 : 2); i++) {
         char name[32];
-        sc = teapot(ctx, 256, tess[i]);
+        sc = bench_teapot(ctx, 256, 256, tess[i]);
         snprintf(name, sizeof name, "teapot %zuk", (2 * 32 * (size_t)tess[i] * tess[i] + 500) /
                  1000);
         for (m = 0; m < 3; m++)
@@ -181,7 +99,7 @@ int main(int argc, char **argv)
         ut_scene_free(sc);
     }
     snprintf(text, sizeof text, zfight_fmt, 256, 256);
-    sc = load_text(ctx, text);
+    sc = bench_load(ctx, text);
     rows(&b, ctx, sc, "z-fight 1e4", UT_MODE_FLAT, 256, 4);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
