@@ -170,8 +170,8 @@ int main(int argc, char **argv)
                     if (i == 3 && modes[m] != UT_MODE_GOURAUD)
                         continue;
                     r = time_render(&b, ctx, sc, o, img, &st);
-                    snprintf(label, sizeof label, "%-7s %4zuk tris %4d^2 %dT", ut_mode_name(o.mode),
-                             st.triangles_in / 1000, sizes[s], th);
+                    snprintf(label, sizeof label, "%-7s %6.1fk tris %4d^2 %dT",
+                             ut_mode_name(o.mode), (double)st.triangles_in / 1000, sizes[s], th);
                     bench_row(&b, "raster", label, r, (double)st.triangles_in / 1e6, "Mtri/s", -1,
                               "");
                     printf("%-44s %10s %10s %10s %12.2f Mpix/s\n", "", "", "", "",
