@@ -79,6 +79,7 @@ typedef struct setup {
     edge  e[3];
     const ut__rvert *v[3];  /* in edge order: e[k] is opposite v[k] */
     float z[3];
+    double inv_area;        /* 1 / (w0 + w1 + w2): the edge values sum to the doubled area */
     int   x0, y0, x1, y1;   /* sample bounding box, inclusive */
     bool  valid;
 } setup;
@@ -107,6 +108,7 @@ static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setu
         ord[1] = 2;
         ord[2] = 1;
     }
+    st->inv_area = 1.0 / fabs(area);
     {
         float xo[3], yo[3];
         for (k = 0; k < 3; k++) {
@@ -212,7 +214,7 @@ static void interp_attr(const ut__raster_desc *d, const setup *s, float w0, floa
         for (k = 0; k < d->n_attr; k++)
             attr[k] = (q0 * s->v[0]->a[k] + q1 * s->v[1]->a[k] + q2 * s->v[2]->a[k]) * iq;
     } else {
-        float is = 1.0f / (w0 + w1 + w2);
+        float is = (float)s->inv_area;          /* affine: one reciprocal per triangle */
         for (k = 0; k < d->n_attr; k++)
             attr[k] = (w0 * s->v[0]->a[k] + w1 * s->v[1]->a[k] + w2 * s->v[2]->a[k]) * is;
     }
@@ -303,7 +305,7 @@ static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, f
                 first = x;
             last = x;
             covered++;
-            z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) / (w0 + w1 + w2));
+            z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
             o = (size_t)(y - row0) * (size_t)W + (size_t)x;
             if (d->depth_test) {
                 c->depth_tests++;
