@@ -9,33 +9,6 @@
 
 #define SUITE "fixed"
 
-static const char zfight_fmt[] =
-    "size %d %d\nbackground 0 0 0\ncamera from 0 0 50 at 0 0 0 up 0 1 0 angle 30 hither 0.1 "
-    "yon 1000\nmaterial r color 1 0 0\nmaterial g color 0 1 0\n"
-    "use r\ntriangle -15 -15 0 15 -15 0 15 15 0\ntriangle -15 -15 0 15 15 0 -15 15 0\n"
-    "use g\ntriangle -15 -15 -0.03 15 -15 0.03 15 15 0.03\n"
-    "triangle -15 -15 -0.03 15 15 0.03 -15 15 -0.03\n";
-
-static bool time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
-                        ut_image *img, bench_result *res)
-{
-    double t[64];
-    int r;
-    for (r = 0; r < b->reps && r < 64; r++) {
-        double t0 = bench_now_ms();
-        ut_status st = ut_render(ctx, sc, &o, img, NULL);
-        if (st == UT_ERR_UNSUPPORTED)
-            return false;
-        if (st != UT_OK) {
-            fprintf(stderr, "bench_fixed: %s\n", ut_last_error(ctx));
-            exit(1);
-        }
-        t[r] = bench_now_ms() - t0;
-    }
-    *res = bench_stats(t, r);
-    return true;
-}
-
 /* float and ref rows, then fixed rows for S in s_list x Z in z_list with their error
  * against float and against ref (when ref renders). */
 static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, ut_mode mode,
@@ -55,12 +28,12 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
     o.mode = mode;
     o.path = UT_PATH_FLOAT;
     snprintf(row, sizeof row, "%s %s float", name, ut_mode_name(mode));
-    if (!time_render(b, ctx, sc, o, fl, &r))
+    if (!bench_time_render(b, ctx, sc, o, fl, &r))
         exit(1);
     bench_row(b, SUITE, row, r, tris / 1e6, "Mtri/s", -1, NULL);
     o.path = UT_PATH_REF;
     snprintf(row, sizeof row, "%s %s ref", name, ut_mode_name(mode));
-    have_ref = time_render(b, ctx, sc, o, ref, &r);
+    have_ref = bench_time_render(b, ctx, sc, o, ref, &r);
     if (have_ref) {
         double rmse, mx, pct;
         bench_row(b, SUITE, row, r, tris / 1e6, "Mtri/s", -1, NULL);
@@ -78,7 +51,7 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
             o.zbits = z_list[j];
             snprintf(row, sizeof row, "%s %s fixed S%d Z%d", name, ut_mode_name(mode),
                      s_list[i], z_list[j]);
-            if (!time_render(b, ctx, sc, o, img, &r)) {
+            if (!bench_time_render(b, ctx, sc, o, img, &r)) {
                 printf("%-44s skipped: %s\n", row, ut_last_error(ctx));
                 continue;
             }
@@ -122,7 +95,7 @@ int main(int argc, char **argv)
         rows(&b, ctx, sc, name, UT_MODE_PHONG, 256, tris, s8, 1, z24, 1);
         ut_scene_free(sc);
     }
-    snprintf(text, sizeof text, zfight_fmt, 256, 256);
+    snprintf(text, sizeof text, bench_zfight_fmt, 256, 256);
     sc = bench_load(ctx, text);
     rows(&b, ctx, sc, "z-fight 1e4", UT_MODE_FLAT, 256, 4, s8, 1, z_all, 3);
     ut_scene_free(sc);

@@ -10,35 +10,6 @@
 
 #define SUITE "ref"
 
-static const char zfight_fmt[] =
-    "size %d %d\nbackground 0 0 0\ncamera from 0 0 50 at 0 0 0 up 0 1 0 angle 30 hither 0.1 "
-    "yon 1000\nmaterial r color 1 0 0\nmaterial g color 0 1 0\n"
-    "use r\ntriangle -15 -15 0 15 -15 0 15 15 0\ntriangle -15 -15 0 15 15 0 -15 15 0\n"
-    "use g\ntriangle -15 -15 -0.03 15 -15 0.03 15 15 0.03\n"
-    "triangle -15 -15 -0.03 15 15 0.03 -15 15 -0.03\n";
-
-/* Median time of reps renders; false (nothing timed) if the path refuses the render. */
-static bool time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
-                        ut_image *img, bench_result *res)
-{
-    double t[64];
-    int r;
-    for (r = 0; r < b->reps && r < 64; r++) {
-        double t0 = bench_now_ms();
-        ut_status st = ut_render(ctx, sc, &o, img, NULL);
-        if (st == UT_ERR_UNSUPPORTED)
-            return false;
-        if (st != UT_OK) {
-            fprintf(stderr, "bench_ref: %s\n", ut_last_error(ctx));
-            exit(1);
-        }
-        t[r] = bench_now_ms() - t0;
-    }
-    *res = bench_stats(t, r);
-    return true;
-}
-
-/* RMSE and max abs over RGB; pct: pixels with a channel off by more than 1/255. */
 /* Rows for every path on one scene and mode: ref first (the yardstick), then the others with
  * their error against it. */
 static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, ut_mode mode,
@@ -60,7 +31,7 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
         o.mode = mode;
         o.path = paths[p];
         snprintf(row, sizeof row, "%s %s %s", name, ut_mode_name(mode), pname[p]);
-        if (!time_render(b, ctx, sc, o, p ? img : ref, &r)) {
+        if (!bench_time_render(b, ctx, sc, o, p ? img : ref, &r)) {
             printf("%-44s skipped: %s\n", row, ut_last_error(ctx));
             continue;
         }
@@ -98,7 +69,7 @@ int main(int argc, char **argv)
             rows(&b, ctx, sc, name, modes[m], 256, 2.0 * 32 * tess[i] * tess[i]);
         ut_scene_free(sc);
     }
-    snprintf(text, sizeof text, zfight_fmt, 256, 256);
+    snprintf(text, sizeof text, bench_zfight_fmt, 256, 256);
     sc = bench_load(ctx, text);
     rows(&b, ctx, sc, "z-fight 1e4", UT_MODE_FLAT, 256, 4);
     ut_scene_free(sc);

@@ -16,6 +16,36 @@ static const char bench_teapot_fmt[] =
     "material porcelain color 0.92 0.88 0.78 ka 0.25 kd 0.85 ks 0.35 shine 60\n"
     "render tess %d\nrotate x -90\ninclude scenes/teapot.bpt\n";
 
+/* Two planes crossing at a shallow angle 50 units from the eye, near/far 1e4: z-fighting. */
+static const char bench_zfight_fmt[] =
+    "size %d %d\nbackground 0 0 0\ncamera from 0 0 50 at 0 0 0 up 0 1 0 angle 30 hither 0.1 "
+    "yon 1000\nmaterial r color 1 0 0\nmaterial g color 0 1 0\n"
+    "use r\ntriangle -15 -15 0 15 -15 0 15 15 0\ntriangle -15 -15 0 15 15 0 -15 15 0\n"
+    "use g\ntriangle -15 -15 -0.03 15 -15 0.03 15 15 0.03\n"
+    "triangle -15 -15 -0.03 15 15 0.03 -15 15 -0.03\n";
+
+/* Median time of reps renders into *res; false (nothing timed) when the render is refused
+ * as unsupported (a path or mode not built for this case); other errors exit. */
+static inline bool bench_time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc,
+                                     ut_render_opts o, ut_image *img, bench_result *res)
+{
+    double t[64];
+    int r;
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        ut_status st = ut_render(ctx, sc, &o, img, NULL);
+        if (st == UT_ERR_UNSUPPORTED)
+            return false;
+        if (st != UT_OK) {
+            fprintf(stderr, "bench: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        t[r] = bench_now_ms() - t0;
+    }
+    *res = bench_stats(t, r);
+    return true;
+}
+
 /* A scene from .utah text; exits with the message on failure (a bench, not a library). */
 static inline ut_scene *bench_load(ut_context *ctx, const char *text)
 {
