@@ -538,53 +538,58 @@ static bool line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int
     return true;
 }
 
-/* Counting sort of primitives into the bands they touch, keeping drawing order. */
-static ut_status bin(ut_context *ctx, job *j, int n_bands, bool lines, uint32_t **items,
-                     size_t **start)
+ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
+                  int rows_per_band, int n_bands, uint32_t **items, size_t **start)
 {
-    const ut__raster_desc *d = j->d;
-    size_t n = lines ? j->n_lines : j->n_tris, i, total = 0;
-    int rows = BAND_ROWS * d->ss, b;
-    size_t *fill;
+    size_t i, *fill;
+    int pass, b;
+    *items = NULL;
     *start = ut__calloc(ctx, (size_t)n_bands + 1, sizeof **start);
     fill = ut__calloc(ctx, (size_t)n_bands + 1, sizeof *fill);
     if (!*start || !fill) {
         ut__free(ctx, fill);
         return ut__nomem(ctx, "raster bins");
     }
-    for (i = 0; i < n; i++) {
-        int r0, r1;
-        if (lines ? !line_rows(d, &j->lines[i], &r0, &r1) : !j->setups[i].valid)
-            continue;
-        if (!lines) {
-            r0 = j->setups[i].y0;
-            r1 = j->setups[i].y1;
+    for (pass = 0; pass < 2; pass++) {      /* 0: count per band; 1: place in order */
+        if (pass == 1) {
+            for (b = 0; b < n_bands; b++)
+                (*start)[b + 1] += (*start)[b];
+            *items = ut__alloc_array(ctx, (*start)[n_bands] ? (*start)[n_bands] : 1,
+                                     sizeof **items);
+            if (!*items) {
+                ut__free(ctx, fill);
+                return ut__nomem(ctx, "raster bins");
+            }
+            memcpy(fill, *start, (size_t)n_bands * sizeof *fill);
         }
-        for (b = r0 / rows; b <= r1 / rows && b < n_bands; b++)
-            (*start)[b + 1]++;
-    }
-    for (b = 0; b < n_bands; b++)
-        (*start)[b + 1] += (*start)[b];
-    total = (*start)[n_bands];
-    *items = ut__calloc(ctx, total ? total : 1, sizeof **items);
-    if (!*items) {
-        ut__free(ctx, fill);
-        return ut__nomem(ctx, "raster bins");
-    }
-    memcpy(fill, *start, (size_t)n_bands * sizeof *fill);
-    for (i = 0; i < n; i++) {
-        int r0, r1;
-        if (lines ? !line_rows(d, &j->lines[i], &r0, &r1) : !j->setups[i].valid)
-            continue;
-        if (!lines) {
-            r0 = j->setups[i].y0;
-            r1 = j->setups[i].y1;
+        for (i = 0; i < n; i++) {
+            int r0, r1;
+            if (!rows(user, i, &r0, &r1))
+                continue;
+            for (b = r0 / rows_per_band; b <= r1 / rows_per_band && b < n_bands; b++) {
+                if (pass == 0)
+                    (*start)[b + 1]++;
+                else
+                    (*items)[fill[b]++] = (uint32_t)i;
+            }
         }
-        for (b = r0 / rows; b <= r1 / rows && b < n_bands; b++)
-            (*items)[fill[b]++] = (uint32_t)i;
     }
     ut__free(ctx, fill);
     return UT_OK;
+}
+
+static bool tri_rows(const void *user, size_t i, int *r0, int *r1)
+{
+    const setup *s = &((const job *)user)->setups[i];
+    *r0 = s->y0;
+    *r1 = s->y1;
+    return s->valid;
+}
+
+static bool line_rows_of(const void *user, size_t i, int *r0, int *r1)
+{
+    const job *j = user;
+    return line_rows(j->d, &j->lines[i], r0, r1);
 }
 
 /* The interleaved split: one full frame of samples, `engines` work items, then the lines
@@ -655,8 +660,10 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     }
     if ((st = ut__parallel_for(ctx, threads, (n_tris + SETUP_CHUNK - 1) / SETUP_CHUNK,
                                setup_chunk, &j)) != UT_OK ||
-        (st = bin(ctx, &j, n_bands, false, &j.bin_tris, &j.bin_tri_start)) != UT_OK ||
-        (st = bin(ctx, &j, n_bands, true, &j.bin_lines, &j.bin_line_start)) != UT_OK)
+        (st = ut__bin(ctx, n_tris, tri_rows, &j, BAND_ROWS * d->ss, n_bands, &j.bin_tris,
+                      &j.bin_tri_start)) != UT_OK ||
+        (st = ut__bin(ctx, n_lines, line_rows_of, &j, BAND_ROWS * d->ss, n_bands,
+                      &j.bin_lines, &j.bin_line_start)) != UT_OK)
         goto done;
     for (i = 0; i < n_tris; i++)
         counts->tris_degenerate += !j.setups[i].valid;

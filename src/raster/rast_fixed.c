@@ -531,35 +531,12 @@ static void draw_band(void *user, size_t band, int worker)
             }
 }
 
-static ut_status bin(ut_context *ctx, fjob *j, int n_bands)
+static bool tri_rows(const void *user, size_t i, int *r0, int *r1)
 {
-    int rows = BAND_ROWS * j->d->ss, b;
-    size_t i, *fill;
-    j->bin_start = ut__calloc(ctx, (size_t)n_bands + 1, sizeof *j->bin_start);
-    fill = ut__calloc(ctx, (size_t)n_bands + 1, sizeof *fill);
-    if (!j->bin_start || !fill) {
-        ut__free(ctx, fill);
-        return ut__nomem(ctx, "raster bins");
-    }
-    for (i = 0; i < j->n_tris; i++)
-        if (j->setups[i].valid)
-            for (b = j->setups[i].y0 / rows; b <= j->setups[i].y1 / rows && b < n_bands; b++)
-                j->bin_start[b + 1]++;
-    for (b = 0; b < n_bands; b++)
-        j->bin_start[b + 1] += j->bin_start[b];
-    j->bin_tris = ut__calloc(ctx, j->bin_start[n_bands] ? j->bin_start[n_bands] : 1,
-                             sizeof *j->bin_tris);
-    if (!j->bin_tris) {
-        ut__free(ctx, fill);
-        return ut__nomem(ctx, "raster bins");
-    }
-    memcpy(fill, j->bin_start, (size_t)n_bands * sizeof *fill);
-    for (i = 0; i < j->n_tris; i++)
-        if (j->setups[i].valid)
-            for (b = j->setups[i].y0 / rows; b <= j->setups[i].y1 / rows && b < n_bands; b++)
-                j->bin_tris[fill[b]++] = (uint32_t)i;
-    ut__free(ctx, fill);
-    return UT_OK;
+    const fsetup *s = &((const fjob *)user)->setups[i];
+    *r0 = s->y0;
+    *r1 = s->y1;
+    return s->valid;
 }
 
 ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
@@ -600,7 +577,8 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     }
     if ((st = ut__parallel_for(ctx, threads, (n_tris + SETUP_CHUNK - 1) / SETUP_CHUNK,
                                setup_chunk, &j)) != UT_OK ||
-        (st = bin(ctx, &j, n_bands)) != UT_OK)
+        (st = ut__bin(ctx, n_tris, tri_rows, &j, BAND_ROWS * d->ss, n_bands, &j.bin_tris,
+                      &j.bin_start)) != UT_OK)
         goto done;
     for (i = 0; i < n_tris; i++) {
         counts->tris_degenerate += !j.setups[i].valid;

@@ -144,6 +144,14 @@ struct ut__raster_counts {
 };
 typedef struct ut__raster_counts ut__raster_counts;
 
+/* Binning shared by the float and fixed rasterizers: a counting sort of n primitives into
+ * the n_bands bands of rows_per_band sample rows they touch, keeping drawing order.
+ * rows(user, i, &r0, &r1) gives primitive i's sample rows, or false to skip it.  *start gets
+ * n_bands + 1 offsets into *items (both allocated; the caller frees them). */
+typedef bool (*ut__rows_fn)(const void *user, size_t i, int *r0, int *r1);
+ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
+                  int rows_per_band, int n_bands, uint32_t **items, size_t **start);
+
 /* Draw tris then lines into out (w * h * 4 floats, row 0 first; may be NULL when d->out_u8
  * is set and the filter is box).  Work is split into
  * horizontal bands of 16 output rows run on the context's pool; each band is owned by one
