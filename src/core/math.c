@@ -1,6 +1,7 @@
 /* src/core/math.c: double vectors and 4x4 matrices (column vectors, m[row][col]).
  * Plain double arithmetic; the inverse is by cofactors (exact up to rounding, no pivoting). */
 #include "utah/core.h"
+#include "mat.h"
 #include <math.h>
 #include <string.h>
 
@@ -196,21 +197,8 @@ ut_vec4d ut_m4d_apply4(const ut_mat4d *a, ut_vec4d p)
     return r;
 }
 
-ut_vec3d ut_m4d_apply_point(const ut_mat4d *a, ut_vec3d p)
-{
-    ut_vec4d q = { p.x, p.y, p.z, 1 };
-    ut_vec4d r = ut_m4d_apply4(a, q);
-    if (r.w != 1 && r.w != 0)
-        return ut_v3d(r.x / r.w, r.y / r.w, r.z / r.w);
-    return ut_v3d(r.x, r.y, r.z);
-}
-
-ut_vec3d ut_m4d_apply_vector(const ut_mat4d *a, ut_vec3d v)
-{
-    ut_vec4d q = { v.x, v.y, v.z, 0 };
-    ut_vec4d r = ut_m4d_apply4(a, q);
-    return ut_v3d(r.x, r.y, r.z);
-}
+ut_vec3d ut_m4d_apply_point(const ut_mat4d *a, ut_vec3d p) { return ut__m4_point(a, p); }
+ut_vec3d ut_m4d_apply_vector(const ut_mat4d *a, ut_vec3d v) { return ut__m4_vector(a, v); }
 
 bool ut_m4d_look_at(ut_vec3d from, ut_vec3d at, ut_vec3d up, ut_mat4d *out)
 {

@@ -7,6 +7,7 @@
  * in canonical endpoint order, so shared edges agree exactly and stay watertight. */
 #include "ref.h"
 #include "../core/image_impl.h"
+#include "../core/mat.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
 #include "light.h"
@@ -88,13 +89,7 @@ static int clip(cv *poly, int n, int n_attr)
 
 static ut_vec4d clip_of(const ref *r, ut_vec3d w)
 {
-    const double (*a)[4] = r->vp.m;
-    ut_vec4d c;
-    c.x = a[0][0] * w.x + a[0][1] * w.y + a[0][2] * w.z + a[0][3];
-    c.y = a[1][0] * w.x + a[1][1] * w.y + a[1][2] * w.z + a[1][3];
-    c.z = a[2][0] * w.x + a[2][1] * w.y + a[2][2] * w.z + a[2][3];
-    c.w = a[3][0] * w.x + a[3][1] * w.y + a[3][2] * w.z + a[3][3];
-    return c;
+    return ut__m4_point4(&r->vp, w);
 }
 
 static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const ut_material *m,

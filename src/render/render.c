@@ -7,6 +7,7 @@
  * (issue #7) is refused with a message. */
 #include "../scene/scene_impl.h"
 #include "../core/image_impl.h"
+#include "../core/mat.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
 #include "../raster/texture.h"
@@ -320,42 +321,9 @@ static void phong_shade(const void *user, const ut__rtri *t, const float *a, con
     ut__light_eval(&pe->pr->env, m, c, p, n, to_eye(pe->pr, p), rgba);
 }
 
-/* Matrix times point / vector, here so that the per-vertex work inlines. */
-static ut_vec3d xf_point(const ut_mat4d *m, ut_vec3d p)
-{
-    const double (*a)[4] = m->m;
-    double w = a[3][0] * p.x + a[3][1] * p.y + a[3][2] * p.z + a[3][3];
-    ut_vec3d r;
-    r.x = a[0][0] * p.x + a[0][1] * p.y + a[0][2] * p.z + a[0][3];
-    r.y = a[1][0] * p.x + a[1][1] * p.y + a[1][2] * p.z + a[1][3];
-    r.z = a[2][0] * p.x + a[2][1] * p.y + a[2][2] * p.z + a[2][3];
-    if (w != 1 && w != 0) {
-        r.x /= w;
-        r.y /= w;
-        r.z /= w;
-    }
-    return r;
-}
-
-static ut_vec3d xf_vector(const ut_mat4d *m, ut_vec3d v)
-{
-    const double (*a)[4] = m->m;
-    ut_vec3d r;
-    r.x = a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z;
-    r.y = a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z;
-    r.z = a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z;
-    return r;
-}
-
 static ut_vec4d clip_of(const prep *pr, ut_vec3d w)
 {
-    const double (*a)[4] = pr->vp.m;
-    ut_vec4d c;
-    c.x = a[0][0] * w.x + a[0][1] * w.y + a[0][2] * w.z + a[0][3];
-    c.y = a[1][0] * w.x + a[1][1] * w.y + a[1][2] * w.z + a[1][3];
-    c.z = a[2][0] * w.x + a[2][1] * w.y + a[2][2] * w.z + a[2][3];
-    c.w = a[3][0] * w.x + a[3][1] * w.y + a[3][2] * w.z + a[3][3];
-    return c;
+    return ut__m4_point4(&pr->vp, w);
 }
 
 static void set_pos(ut__cvert *v, ut_vec4d c)
@@ -677,8 +645,8 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         if (!me) {
             for (k = 0; k < 3; k++) {
                 p[k] = ut_v3d_from_f(t->pos[3 * i + k]);
-                w[k] = xf_point(&o->xf, p[k]);
-                vn[k] = have_nm ? xf_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
+                w[k] = ut__m4_point(&o->xf, p[k]);
+                vn[k] = have_nm ? ut__m4_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
                                 : ut_v3d(0, 0, 0);
             }
             if (map)
@@ -691,7 +659,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         has_uv = pr->textured && me->uv_idx != NULL;
         for (k = 0; k < 3; k++) {
             p[k] = ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]);
-            w[k] = xf_point(&o->xf, p[k]);
+            w[k] = ut__m4_point(&o->xf, p[k]);
             if (has_uv) {        /* the mesh's own uvs win over a map */
                 uint32_t ti = me->uv_idx[3 * i + k];
                 if (ti == UT_NO_INDEX)
@@ -704,7 +672,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
                 if (ni == UT_NO_INDEX)
                     has_n = false;
                 else
-                    vn[k] = xf_vector(&nm, ut_v3d_from_f(me->normals[ni]));
+                    vn[k] = ut__m4_vector(&nm, ut_v3d_from_f(me->normals[ni]));
             }
         }
         if (!has_uv && map) {
