@@ -392,6 +392,37 @@ static float cue(const prep *pr, ut_vec3d p)
     return (float)(1 - 0.75 * t);
 }
 
+/* The world segment a-b as a clipped screen line of colour c times `shade` and the depth cue
+ * (nothing when it is clipped away). */
+static ut_status emit_line(prep *pr, ut_vec3d a, ut_vec3d b, ut_vec3f c, float shade)
+{
+    ut__cvert ca, cb, out[2];
+    ut__rvert r0, r1;
+    ut__rline *l;
+    ut_status st;
+    float f;
+    set_pos(&ca, clip_of(pr, a));
+    set_pos(&cb, clip_of(pr, b));
+    ca.attr[0] = cue(pr, a);
+    cb.attr[0] = cue(pr, b);
+    if (!ut__clip_line(&ca, &cb, 1, out))
+        return UT_OK;
+    if ((st = ut__grow(pr->ctx, (void **)&pr->lines, &pr->cap_lines, pr->n_lines + 1,
+                       sizeof *pr->lines)) != UT_OK)
+        return st;
+    l = &pr->lines[pr->n_lines++];
+    to_raster(pr, &out[0], &r0, 1);
+    to_raster(pr, &out[1], &r1, 1);
+    l->x[0] = r0.x; l->y[0] = r0.y; l->z[0] = r0.z;
+    l->x[1] = r1.x; l->y[1] = r1.y; l->z[1] = r1.z;
+    f = 0.5f * (r0.a[0] + r1.a[0]) * shade;
+    l->rgba[0] = c.x * f;
+    l->rgba[1] = c.y * f;
+    l->rgba[2] = c.z * f;
+    l->rgba[3] = 1;
+    return UT_OK;
+}
+
 /* The three edges of a world triangle as lines, each world edge once. */
 static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
 {
@@ -401,7 +432,6 @@ static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
         edge_key key;
         bool fresh;
         ut_status st;
-        ut__cvert ca, cb, out[2];
         uint32_t ka[3] = { fbits((float)a.x), fbits((float)a.y), fbits((float)a.z) };
         uint32_t kb[3] = { fbits((float)b.x), fbits((float)b.y), fbits((float)b.z) };
         bool swap = memcmp(ka, kb, sizeof ka) > 0;
@@ -409,37 +439,15 @@ static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
         memcpy(key.b + 3, swap ? ka : kb, sizeof ka);
         if ((st = edge_insert(pr->ctx, &pr->edges, &key, &fresh)) != UT_OK)
             return st;
-        if (!fresh)
-            continue;
-        set_pos(&ca, clip_of(pr, a));
-        set_pos(&cb, clip_of(pr, b));
-        ca.attr[0] = cue(pr, a);
-        cb.attr[0] = cue(pr, b);
-        if (!ut__clip_line(&ca, &cb, 1, out))
-            continue;
-        if ((st = ut__grow(pr->ctx, (void **)&pr->lines, &pr->cap_lines, pr->n_lines + 1,
-                           sizeof *pr->lines)) != UT_OK)
+        if (fresh && (st = emit_line(pr, a, b, c, 1.0f)) != UT_OK)
             return st;
-        {
-            ut__rline *l = &pr->lines[pr->n_lines++];
-            ut__rvert r0, r1;
-            float f;
-            to_raster(pr, &out[0], &r0, 1);
-            to_raster(pr, &out[1], &r1, 1);
-            l->x[0] = r0.x; l->y[0] = r0.y; l->z[0] = r0.z;
-            l->x[1] = r1.x; l->y[1] = r1.y; l->z[1] = r1.z;
-            f = 0.5f * (r0.a[0] + r1.a[0]);
-            l->rgba[0] = c.x * f;
-            l->rgba[1] = c.y * f;
-            l->rgba[2] = c.z * f;
-            l->rgba[3] = 1;
-        }
     }
     return UT_OK;
 }
 
 /* A curve object (issue #5) as lines in the object's colour: its polyline within the tolerance
- * (--tol, else a tenth of a pixel), and its control polygon when asked; wire/hidden only. */
+ * (--tol, else a tenth of a pixel), and its control polygon at half intensity when asked;
+ * wire/hidden only. */
 static ut_status emit_curve(prep *pr, const ut__object *o)
 {
     ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
@@ -451,32 +459,9 @@ static ut_status emit_curve(prep *pr, const ut__object *o)
     for (pass = 0; pass < 2 && st == UT_OK; pass++) {
         const ut_vec3d *q = pass ? o->curve.ctrl : pts;
         size_t nq = pass ? (o->curve.control ? o->curve.n_ctrl : 0) : n;
-        for (i = 0; i + 1 < nq && st == UT_OK; i++) {
-            ut_vec3d a = ut_m4d_apply_point(&o->xf, q[i]), b = ut_m4d_apply_point(&o->xf, q[i + 1]);
-            ut__cvert ca, cb, out[2];
-            ut__rvert r0, r1;
-            ut__rline *l;
-            float f, shade = pass ? 0.5f : 1.0f;      /* the control polygon at half intensity */
-            set_pos(&ca, clip_of(pr, a));
-            set_pos(&cb, clip_of(pr, b));
-            ca.attr[0] = cue(pr, a);
-            cb.attr[0] = cue(pr, b);
-            if (!ut__clip_line(&ca, &cb, 1, out))
-                continue;
-            if ((st = ut__grow(pr->ctx, (void **)&pr->lines, &pr->cap_lines, pr->n_lines + 1,
-                               sizeof *pr->lines)) != UT_OK)
-                break;
-            l = &pr->lines[pr->n_lines++];
-            to_raster(pr, &out[0], &r0, 1);
-            to_raster(pr, &out[1], &r1, 1);
-            l->x[0] = r0.x; l->y[0] = r0.y; l->z[0] = r0.z;
-            l->x[1] = r1.x; l->y[1] = r1.y; l->z[1] = r1.z;
-            f = 0.5f * (r0.a[0] + r1.a[0]) * shade;
-            l->rgba[0] = m.color.x * f;
-            l->rgba[1] = m.color.y * f;
-            l->rgba[2] = m.color.z * f;
-            l->rgba[3] = 1;
-        }
+        for (i = 0; i + 1 < nq && st == UT_OK; i++)
+            st = emit_line(pr, ut__m4_point(&o->xf, q[i]), ut__m4_point(&o->xf, q[i + 1]),
+                           m.color, pass ? 0.5f : 1.0f);
     }
     ut__free(pr->ctx, pts);
     return st;
