@@ -57,6 +57,9 @@ ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
  * absurd count (UT_ERR_RANGE) like any other count the file cannot hold; anything else that
  * is not an integer is a parse error. */
 ut_status ut__lex_count(ut__lex *lx, long *out, const char *what);
+/* UT_OK at the end of the line (blanks and a comment allowed), else "expected end of line
+ * after <after>, found '<token>'". */
+ut_status ut__lex_need_eol(ut__lex *lx, const char *after);
 /* ASCII case-insensitive equality of two words. */
 bool ut__word_is(const char *a, const char *b);
 /* Replace unprintable characters of s by '?' (for quoting input in messages). */

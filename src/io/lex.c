@@ -388,3 +388,13 @@ void ut__printable(char *s)
         if (*s < 32 || *s > 126)
             *s = '?';
 }
+
+ut_status ut__lex_need_eol(ut__lex *lx, const char *after)
+{
+    char tok[48];
+    if (ut__lex_eol(lx))
+        return UT_OK;
+    ut__lex_peek(lx, false, tok, sizeof tok);
+    ut__printable(tok);
+    return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after %s, found '%s'", after, tok);
+}

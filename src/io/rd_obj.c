@@ -17,17 +17,6 @@ typedef struct obj_reader {
     size_t            n_faces;
 } obj_reader;
 
-
-static ut_status need_eol(ut__lex *lx, const char *after)
-{
-    char tok[48];
-    if (ut__lex_eol(lx))
-        return UT_OK;
-    ut__lex_peek(lx, false, tok, sizeof tok);
-    ut__printable(tok);
-    return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after %s, found '%s'", after, tok);
-}
-
 /* "v x y z [w | r g b]": w (rational curves) and vertex colours (a common extension) are
  * checked as numbers and dropped. */
 static ut_status st_v(obj_reader *r)
@@ -46,7 +35,7 @@ static ut_status st_v(obj_reader *r)
             return st;
         extra++;
     }
-    if ((st = need_eol(lx, "'v' and its numbers")) != UT_OK)
+    if ((st = ut__lex_need_eol(lx, "'v' and its numbers")) != UT_OK)
         return st;
     return ut__mb_position(&r->mb, p);
 }
@@ -59,7 +48,7 @@ static ut_status st_vn(obj_reader *r)
     if ((st = ut__lex_float(lx, false, &n.x, "x after 'vn'")) != UT_OK ||
         (st = ut__lex_float(lx, false, &n.y, "y after 'vn'")) != UT_OK ||
         (st = ut__lex_float(lx, false, &n.z, "z after 'vn'")) != UT_OK ||
-        (st = need_eol(lx, "'vn x y z'")) != UT_OK)
+        (st = ut__lex_need_eol(lx, "'vn x y z'")) != UT_OK)
         return st;
     return ut__mb_normal(&r->mb, n);
 }
@@ -82,7 +71,7 @@ static ut_status st_vt(obj_reader *r)
                 return st;
         }
     }
-    if ((st = need_eol(lx, "'vt u v'")) != UT_OK)
+    if ((st = ut__lex_need_eol(lx, "'vt u v'")) != UT_OK)
         return st;
     return ut__mb_uv(&r->mb, t);
 }

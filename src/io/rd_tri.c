@@ -5,18 +5,6 @@
 #include "io.h"
 #include <string.h>
 
-
-
-static ut_status need_eol(ut__lex *lx, const char *after)
-{
-    char tok[48];
-    if (ut__lex_eol(lx))
-        return UT_OK;
-    ut__lex_peek(lx, false, tok, sizeof tok);
-    ut__printable(tok);
-    return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after %s, found '%s'", after, tok);
-}
-
 static ut_status colour(ut__lex *lx, ut_vec3f *c, const char *face)
 {
     static const char *const name[3] = { "red", "green", "blue" };
@@ -75,7 +63,7 @@ static ut_status corner(ut__lex *lx, int k, ut_vec3f *p, ut_vec3f *n)
     p->x = v[0]; p->y = v[1]; p->z = v[2];
     n->x = v[3]; n->y = v[4]; n->z = v[5];
     snprintf(what, sizeof what, "vertex %d of the triangle (6 numbers)", k + 1);
-    return need_eol(lx, what);
+    return ut__lex_need_eol(lx, what);
 }
 
 static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
@@ -94,7 +82,7 @@ static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
         }
         if ((st = colour(lx, &front, "front")) != UT_OK ||
             (st = colour(lx, &back, "back")) != UT_OK ||
-            (st = need_eol(lx, "'Triangle' and its 6 colours")) != UT_OK)
+            (st = ut__lex_need_eol(lx, "'Triangle' and its 6 colours")) != UT_OK)
             return st;
         /* Each block brings its own three corners; positions and normals share indices. */
         for (k = 0; k < 3; k++) {

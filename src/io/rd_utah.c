@@ -6,6 +6,7 @@
  * (docs/formats.md, ".utah texture statements"). */
 #include "io.h"
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define MAX_STACK 64
@@ -45,13 +46,14 @@ static ut_status colour(ut__lex *lx, ut_vec3f *c, const char *what)
     return UT_OK;
 }
 
+/* A statement ends at the end of its line. */
 static ut_status end_of_statement(ut__lex *lx, const char *kw)
 {
-    char tok[64];
+    char after[48];
     if (ut__lex_eol(lx))
         return UT_OK;
-    ut__lex_peek(lx, false, tok, sizeof tok);
-    return ut__lex_fail(lx, UT_ERR_PARSE, "expected end of line after '%s', found '%s'", kw, tok);
+    snprintf(after, sizeof after, "'%s'", kw);
+    return ut__lex_need_eol(lx, after);
 }
 
 static int find_material(const ut_scene *sc, const char *name)
