@@ -36,6 +36,34 @@ void th_expect_fail(const char *name, const char *text, ut_status st, const char
     ut_context_destroy(ctx);
 }
 
+ut_image *th_image(ut_context *ctx, int w, int h, ut_pixel_format fmt)
+{
+    ut_image *img = NULL;
+    assert_int_equal(ut_image_create(ctx, w, h, fmt, &img), UT_OK);
+    assert_non_null(img);
+    return img;
+}
+
+ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opts,
+                    ut_render_stats *stats)
+{
+    ut_scene *sc = NULL;
+    ut_image *img;
+    ut_render_opts o, res;
+    memset(&o, 0, sizeof o);
+    if (opts)
+        o = *opts;
+    if (th_load(ctx, "t.utah", text, &sc) != UT_OK)
+        fail_msg("load: %s", ut_last_error(ctx));
+    if (ut_render_opts_resolve(ctx, sc, &o, &res) != UT_OK)
+        fail_msg("options: %s", ut_last_error(ctx));
+    img = th_image(ctx, res.width, res.height, UT_PIXEL_RGBAF32);
+    if (ut_render(ctx, sc, &o, img, stats) != UT_OK)
+        fail_msg("render: %s", ut_last_error(ctx));
+    ut_scene_free(sc);
+    return img;
+}
+
 const char *th_shared(const char *rel)
 {
     static char buf[4][512];

@@ -16,6 +16,13 @@ ut_status th_load(ut_context *ctx, const char *name, const char *text, ut_scene 
 /* Assert that loading text fails with status st and that the message contains want
  * (e.g. "x.tri:3:"), and that no scene is returned. */
 void th_expect_fail(const char *name, const char *text, ut_status st, const char *want);
+/* A w x h image of fmt (fails the test on error). */
+ut_image *th_image(ut_context *ctx, int w, int h, ut_pixel_format fmt);
+/* Load .utah text and render it with opts (NULL: defaults) into a new RGBAF32 image of the
+ * resolved size (the scene's `size`, else 256 x 256); stats may be NULL.  Fails the test with
+ * the library's message on any error. */
+ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opts,
+                    ut_render_stats *stats);
 /* Path of a file below ../shared (or $UT_SHARED; the tests run from the repo root).  When it
  * does not exist the test is skipped with a printed reason. */
 const char *th_shared(const char *rel);

@@ -5,13 +5,6 @@
 #include <math.h>
 #include <string.h>
 
-static ut_image *make(ut_context *ctx, int w, int h, ut_pixel_format fmt)
-{
-    ut_image *img = NULL;
-    assert_int_equal(ut_image_create(ctx, w, h, fmt, &img), UT_OK);
-    return img;
-}
-
 /* Pixel values with variation in every channel, all well inside [0.1, 0.8]. */
 static void fill_pattern(ut_image *img)
 {
@@ -26,7 +19,7 @@ static void fill_pattern(ut_image *img)
 static void test_identity(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = make(ctx, 17, 9, UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, 17, 9, UT_PIXEL_RGBAF32);
     ut_diff d;
     int c;
     (void)state;
@@ -52,7 +45,7 @@ static void test_identity(void **state)
 static void test_constant_offset(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = make(ctx, 16, 8, UT_PIXEL_RGB565), *b = make(ctx, 16, 8, UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, 16, 8, UT_PIXEL_RGB565), *b = th_image(ctx, 16, 8, UT_PIXEL_RGBAF32);
     ut_diff d;
     int x, y;
     (void)state;
@@ -87,7 +80,7 @@ static void test_constant_offset(void **state)
 static void test_four_channels(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = make(ctx, 5, 5, UT_PIXEL_RGBAF32), *b = make(ctx, 5, 5, UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, 5, 5, UT_PIXEL_RGBAF32), *b = th_image(ctx, 5, 5, UT_PIXEL_RGBAF32);
     ut_diff d;
     static const float ca[4] = {0.25f, 0.5f, 0.75f, 0.5f}, cb[4] = {0.25f, 0.5f, 0.75f, 0.625f};
     (void)state;
@@ -107,7 +100,7 @@ static void test_four_channels(void **state)
 static void test_worst_location(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = make(ctx, 10, 8, UT_PIXEL_RGBAF32), *b = make(ctx, 10, 8, UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, 10, 8, UT_PIXEL_RGBAF32), *b = th_image(ctx, 10, 8, UT_PIXEL_RGBAF32);
     ut_diff d;
     float c[4] = {0.5f, 0.5f, 0.5f, 1.0f};
     (void)state;
@@ -134,8 +127,8 @@ static void test_worst_location(void **state)
 static void test_differing_threshold(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = make(ctx, 8, 4, UT_PIXEL_RGBA8), *b = make(ctx, 8, 4, UT_PIXEL_RGBA8);
-    ut_image *f = make(ctx, 2, 1, UT_PIXEL_RGBAF32), *g = make(ctx, 2, 1, UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, 8, 4, UT_PIXEL_RGBA8), *b = th_image(ctx, 8, 4, UT_PIXEL_RGBA8);
+    ut_image *f = th_image(ctx, 2, 1, UT_PIXEL_RGBAF32), *g = th_image(ctx, 2, 1, UT_PIXEL_RGBAF32);
     unsigned char *pb = ut_image_data(b);
     ut_diff d;
     float c[4] = {0, 0, 0, 0};
@@ -168,8 +161,8 @@ static void test_differing_threshold(void **state)
 static void test_errors_and_nan(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = make(ctx, 4, 3, UT_PIXEL_RGBAF32), *b = make(ctx, 3, 4, UT_PIXEL_RGBAF32);
-    ut_image *c2 = make(ctx, 4, 3, UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, 4, 3, UT_PIXEL_RGBAF32), *b = th_image(ctx, 3, 4, UT_PIXEL_RGBAF32);
+    ut_image *c2 = th_image(ctx, 4, 3, UT_PIXEL_RGBAF32);
     ut_diff d;
     float *p;
     (void)state;

@@ -5,14 +5,6 @@
 #include <math.h>
 #include <string.h>
 
-static ut_image *make(ut_context *ctx, int w, int h, ut_pixel_format fmt)
-{
-    ut_image *img = NULL;
-    assert_int_equal(ut_image_create(ctx, w, h, fmt, &img), UT_OK);
-    assert_non_null(img);
-    return img;
-}
-
 static void test_create_limits(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -26,7 +18,7 @@ static void test_create_limits(void **state)
     assert_int_equal(ut_image_create(ctx, 4, 4, (ut_pixel_format)99, &img), UT_ERR_RANGE);
     assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_RGBA8, NULL), UT_ERR_ARG);
     /* The default format is RGBA8; sizes and strides follow the pixel size; zero-filled. */
-    img = make(ctx, 3, 2, UT_PIXEL_DEFAULT);
+    img = th_image(ctx, 3, 2, UT_PIXEL_DEFAULT);
     assert_int_equal(ut_image_format(img), UT_PIXEL_RGBA8);
     assert_int_equal(ut_image_width(img), 3);
     assert_int_equal(ut_image_height(img), 2);
@@ -51,7 +43,7 @@ static void test_create_limits(void **state)
 static void test_rgba8_all_values(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = make(ctx, 256, 1, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, 256, 1, UT_PIXEL_RGBA8);
     const unsigned char *p = ut_image_cdata(img);
     int v;
     (void)state;
@@ -82,7 +74,7 @@ static void test_rgba8_all_values(void **state)
 static void test_rgba8_rounding(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = make(ctx, 1, 1, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, 1, 1, UT_PIXEL_RGBA8);
     const unsigned char *p = ut_image_cdata(img);
     int k;
     (void)state;
@@ -104,7 +96,7 @@ static void test_clamp_and_nan(void **state)
     int f;
     (void)state;
     for (f = 0; f < 3; f++) {
-        ut_image *img = make(ctx, 1, 1, fmts[f]);
+        ut_image *img = th_image(ctx, 1, 1, fmts[f]);
         float c[4] = {-0.5f, 7.0f, NAN, INFINITY}, g[4];
         ut_image_set(img, 0, 0, c);
         ut_image_get(img, 0, 0, g);
@@ -122,13 +114,13 @@ static void test_clamp_and_nan(void **state)
         ut_image_free(img);
     }
     {   /* float formats keep HDR and negative values, but not NaN */
-        ut_image *img = make(ctx, 1, 1, UT_PIXEL_RGBAF32);
+        ut_image *img = th_image(ctx, 1, 1, UT_PIXEL_RGBAF32);
         float c[4] = {-2.5f, 1e6f, NAN, 0.25f}, g[4];
         ut_image_set(img, 0, 0, c);
         ut_image_get(img, 0, 0, g);
         assert_true(g[0] == -2.5f && g[1] == 1e6f && g[2] == 0.0f && g[3] == 0.25f);
         ut_image_free(img);
-        img = make(ctx, 1, 1, UT_PIXEL_DEPTH32F);
+        img = th_image(ctx, 1, 1, UT_PIXEL_DEPTH32F);
         c[0] = 12.5f;
         ut_image_set(img, 0, 0, c);
         ut_image_get(img, 0, 0, g);
@@ -147,8 +139,8 @@ static void test_clamp_and_nan(void **state)
 static void test_packed_all_values(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *i555 = make(ctx, 64, 1, UT_PIXEL_RGB555);
-    ut_image *i565 = make(ctx, 64, 1, UT_PIXEL_RGB565);
+    ut_image *i555 = th_image(ctx, 64, 1, UT_PIXEL_RGB555);
+    ut_image *i565 = th_image(ctx, 64, 1, UT_PIXEL_RGB565);
     const uint16_t *p555 = ut_image_cdata(i555), *p565 = ut_image_cdata(i565);
     int v;
     (void)state;
@@ -211,7 +203,7 @@ static void test_packed_all_values(void **state)
 static void test_out_of_range_and_fill(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = make(ctx, 3, 2, UT_PIXEL_RGBAF32);
+    ut_image *img = th_image(ctx, 3, 2, UT_PIXEL_RGBAF32);
     float c[4] = {0.1f, 0.2f, 0.3f, 0.4f}, g[4] = {9, 9, 9, 9};
     int x, y;
     (void)state;
@@ -236,7 +228,7 @@ static void test_out_of_range_and_fill(void **state)
 static void test_layout(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = make(ctx, 5, 3, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, 5, 3, UT_PIXEL_RGBA8);
     const unsigned char *p = ut_image_cdata(img);
     float c[4] = {1, 0, 0, 1};
     (void)state;
@@ -252,7 +244,7 @@ static void test_layout(void **state)
 static void test_convert(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *src = make(ctx, 32, 2, UT_PIXEL_RGBA8), *f = NULL, *back = NULL, *p565 = NULL;
+    ut_image *src = th_image(ctx, 32, 2, UT_PIXEL_RGBA8), *f = NULL, *back = NULL, *p565 = NULL;
     const unsigned char *a, *b;
     int x, i;
     (void)state;

@@ -111,17 +111,10 @@ static void remove_tree(const char *dir)
     rmdir(dir);
 }
 
-static ut_image *make(ut_context *ctx, int w, int h, ut_pixel_format fmt)
-{
-    ut_image *img = NULL;
-    assert_int_equal(ut_image_create(ctx, w, h, fmt, &img), UT_OK);
-    return img;
-}
-
 /* A deterministic RGBA8 pattern that hits every byte value in every channel. */
 static ut_image *pattern8(ut_context *ctx, int w, int h)
 {
-    ut_image *img = make(ctx, w, h, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_RGBA8);
     unsigned char *p = ut_image_data(img);
     size_t i;
     for (i = 0; i < (size_t)w * h * 4; i++)
@@ -132,7 +125,7 @@ static ut_image *pattern8(ut_context *ctx, int w, int h)
 /* An HDR gradient with negative values and values above 1. */
 static ut_image *gradient_hdr(ut_context *ctx, int w, int h)
 {
-    ut_image *img = make(ctx, w, h, UT_PIXEL_RGBAF32);
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_RGBAF32);
     int x, y;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
@@ -278,7 +271,7 @@ static void test_rgbx_layout(void **state)
     ut_context *ctx = th_ctx();
     const char *dir = fresh_dir("rgbx");
     const char *path = join(dir, "a.rgbx");
-    ut_image *img = make(ctx, 2, 2, UT_PIXEL_RGBAF32), *rd = NULL;
+    ut_image *img = th_image(ctx, 2, 2, UT_PIXEL_RGBAF32), *rd = NULL;
     /* (0,0) red, (1,0) green, (0,1) blue, (1,1) a mix with a transparent alpha. */
     static const float px[4][4] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0.5f},
                                    {0.5f, 0.25f, 0.125f, 0}};
@@ -371,7 +364,7 @@ static void test_png_16bit(void **state)
         skip();
     ctx = th_ctx();
     dir = fresh_dir("png16");
-    img = make(ctx, 257, 9, UT_PIXEL_RGBAF32);
+    img = th_image(ctx, 257, 9, UT_PIXEL_RGBAF32);
     for (y = 0; y < 9; y++)
         for (x = 0; x < 257; x++) {
             float v[4] = {x / 256.0f, (float)y / 8, (float)((x * 7919 + y * 104729) % 65536) /
@@ -422,7 +415,7 @@ static void test_png_srgb(void **state)
         skip();
     ctx = th_ctx();
     dir = fresh_dir("pngsrgb");
-    img = make(ctx, 1, 1, UT_PIXEL_RGBAF32);
+    img = th_image(ctx, 1, 1, UT_PIXEL_RGBAF32);
     ut_image_set(img, 0, 0, lin);
     o.srgb = true;
     o.png_alpha = true;
@@ -603,7 +596,7 @@ static void test_png_bad_files(void **state)
                   "crc.png: bad PNG data");
     free(file);
     {   /* A 65536 x 65536 header on a tiny file is refused before allocating 16 GiB. */
-        ut_image *one = make(ctx, 1, 1, UT_PIXEL_RGBA8);
+        ut_image *one = th_image(ctx, 1, 1, UT_PIXEL_RGBA8);
         unsigned char *f;
         assert_int_equal(ut_image_write(one, join(dir, "one.png"), NULL), UT_OK);
         f = slurp(join(dir, "one.png"), &n);
@@ -744,7 +737,7 @@ static void test_exr_rgb_only(void **state)
         skip();
     ctx = th_ctx();
     dir = fresh_dir("exrrgb");
-    img = make(ctx, 3, 2, UT_PIXEL_RGB565);
+    img = th_image(ctx, 3, 2, UT_PIXEL_RGB565);
     {
         float v[4] = {1, 0, 1, 0};
         ut_image_set(img, 2, 1, v);

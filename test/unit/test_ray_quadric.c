@@ -8,15 +8,7 @@
 
 static ut_image *trace(ut_context *ctx, const char *text, ut_render_stats *st)
 {
-    ut_scene *sc = NULL;
-    ut_image *img = NULL;
-    if (th_load(ctx, "q.utah", text, &sc) != UT_OK)
-        fail_msg("load: %s", ut_last_error(ctx));
-    assert_int_equal(ut_image_create(ctx, 64, 64, UT_PIXEL_RGBAF32, &img), UT_OK);
-    if (ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_RAY }, img, st) != UT_OK)
-        fail_msg("render: %s", ut_last_error(ctx));
-    ut_scene_free(sc);
-    return img;
+    return th_render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_RAY }, st);
 }
 
 static const char head[] =

@@ -12,21 +12,11 @@
 static const char ortho_cam[] = "size 64 64\nbackground 0 0 0\n"
                                 "camera from 0 0 10 at 0 0 0 up 0 1 0 ortho 64 hither 1 yon 100\n";
 
+/* Render .utah text on the reference path. */
 static ut_image *render_text(ut_context *ctx, const char *text, ut_render_opts o)
 {
-    ut_scene *sc = NULL;
-    ut_image *img = NULL;
-    ut_render_opts res;
-    ut_status st = th_load(ctx, "r.utah", text, &sc);
-    if (st != UT_OK)
-        fail_msg("load: %s", ut_last_error(ctx));
     o.path = UT_PATH_REF;
-    assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &res), UT_OK);
-    assert_int_equal(ut_image_create(ctx, res.width, res.height, UT_PIXEL_RGBAF32, &img), UT_OK);
-    if ((st = ut_render(ctx, sc, &o, img, NULL)) != UT_OK)
-        fail_msg("render: %s", ut_last_error(ctx));
-    ut_scene_free(sc);
-    return img;
+    return th_render(ctx, text, &o, NULL);
 }
 
 /* The oracle: inside with the top-left rule, in exact arithmetic (the coordinates below are

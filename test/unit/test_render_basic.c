@@ -14,27 +14,6 @@
 static const char ortho_cam[] =
     "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 0 ortho 64 hither 1 yon 100\n";
 
-static ut_image *render(ut_context *ctx, const char *text, const ut_render_opts *o)
-{
-    ut_scene *sc = NULL;
-    ut_image *img = NULL;
-    ut_render_opts opts;
-    ut_render_opts res;
-    ut_status st = th_load(ctx, "t.utah", text, &sc);
-    if (st != UT_OK)
-        fail_msg("load: %s", ut_last_error(ctx));
-    memset(&opts, 0, sizeof opts);
-    if (o)
-        opts = *o;
-    assert_int_equal(ut_render_opts_resolve(ctx, sc, &opts, &res), UT_OK);
-    assert_int_equal(ut_image_create(ctx, res.width, res.height, UT_PIXEL_RGBAF32, &img), UT_OK);
-    st = ut_render(ctx, sc, &opts, img, NULL);
-    if (st != UT_OK)
-        fail_msg("render: %s", ut_last_error(ctx));
-    ut_scene_free(sc);
-    return img;
-}
-
 /* Exact inside test with the top-left rule, in double, for the raster-space triangle. */
 static bool inside_ref(const double x[3], const double y[3], double px, double py)
 {
@@ -69,7 +48,7 @@ static void test_coverage_exact(void **state)
     }
     snprintf(text, sizeof text, "%smaterial m color 1 1 1\ntriangle %g %g 0 %g %g 0 %g %g 0\n",
              ortho_cam, X[0], Y[0], X[1], Y[1], X[2], Y[2]);
-    img = render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_UNLIT });
+    img = th_render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_UNLIT }, NULL);
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
             float c[4];
@@ -111,8 +90,8 @@ static void test_depth_order(void **state)
              near_sq, far_sq);
     snprintf(b, sizeof b, "%smaterial near color 1 0 0\nmaterial far color 0 1 0\n%s%s", ortho_cam,
              far_sq, near_sq);
-    ia = render(ctx, a, &(ut_render_opts){ .mode = UT_MODE_UNLIT });
-    ib = render(ctx, b, &(ut_render_opts){ .mode = UT_MODE_UNLIT });
+    ia = th_render(ctx, a, &(ut_render_opts){ .mode = UT_MODE_UNLIT }, NULL);
+    ib = th_render(ctx, b, &(ut_render_opts){ .mode = UT_MODE_UNLIT }, NULL);
     assert_int_equal(ut_image_diff(ia, ib, &d), UT_OK);
     assert_true(d.max_abs_all == 0);
     ut_image_get(ia, 32 + 2, 32 - 2, c);    /* world (2, 2): both squares, near is red */
@@ -139,7 +118,7 @@ static void test_flat_lighting(void **state)
              "material m color 0.8 0.4 0.2 ka 0.2 kd 0.7 ks 0\n"
              "triangle -30 -30 0 30 -30 0 30 30 0\n",
              ortho_cam, -sin(60 * 3.14159265358979323846 / 180), -ndl);
-    img = render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_FLAT });
+    img = th_render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_FLAT }, NULL);
     ut_image_get(img, 50, 40, c);
     want_r = 0.5 * 0.2 * 0.8 + 0.7 * 0.8 * ndl;
     print_message("flat: got %.6f %.6f %.6f, want %.6f\n", c[0], c[1], c[2], want_r);
@@ -162,7 +141,7 @@ static void test_clip_behind_eye(void **state)
     int x, y, below = 0, above = 0;
     (void)state;
     snprintf(text, sizeof text, "%striangle -5 -1 -10 5 -1 -10 0 -1 30\n", cam);
-    img = render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_UNLIT });
+    img = th_render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_UNLIT }, NULL);
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
             float c[4];
@@ -177,7 +156,7 @@ static void test_clip_behind_eye(void **state)
     assert_int_equal(above, 0);
     ut_image_free(img);
     snprintf(text, sizeof text, "%striangle -5 -1 10 5 -1 10 0 3 30\n", cam);
-    img = render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_UNLIT });
+    img = th_render(ctx, text, &(ut_render_opts){ .mode = UT_MODE_UNLIT }, NULL);
     for (y = 0, above = 0; y < H; y++)
         for (x = 0; x < W; x++) {
             float c[4];
@@ -196,7 +175,7 @@ static void test_background_default(void **state)
     uint8_t *p;
     ut_image *img8 = NULL;
     (void)state;
-    img = render(ctx, "size 8 4\ncamera from 0 0 5 at 0 0 0\n", NULL);
+    img = th_render(ctx, "size 8 4\ncamera from 0 0 5 at 0 0 0\n", NULL, NULL);
     assert_int_equal(ut_image_width(img), 8);
     assert_int_equal(ut_image_height(img), 4);
     assert_int_equal(ut_image_convert(img, UT_PIXEL_RGBA8, &img8), UT_OK);
