@@ -605,23 +605,32 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     return st;
 }
 
-/* Triangles [a, b) of object o: a mesh's own, or those of its tessellation t. */
-static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b)
+/* The object-space box a uv map (planar/spherical/cylindrical) is taken over: the whole
+ * mesh's or tessellation's, computed once per object; false when no map applies. */
+static bool map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_vec3d box[2])
+{
+    if (!pr->textured || o->uv_map == UT__MAP_NONE)
+        return false;
+    if (t)
+        ut__points_box(t->pos, 3 * t->n_tris, &box[0], &box[1]);
+    else
+        ut__points_box(o->mesh->positions, o->mesh->n_positions, &box[0], &box[1]);
+    return true;
+}
+
+/* Triangles [a, b) of object o: a mesh's own, or those of its tessellation t; box is the
+ * uv map's box (map_box) or NULL. */
+static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b,
+                            const ut_vec3d *box)
 {
     ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
     const ut_mesh *me = t ? NULL : o->mesh;
     ut_mat4d nm;
     bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
-    bool map = pr->textured && o->uv_map != UT__MAP_NONE;
-    ut_vec3d lo, hi;
+    bool map = box != NULL;
+    ut_vec3d lo = map ? box[0] : ut_v3d(0, 0, 0), hi = map ? box[1] : ut_v3d(0, 0, 0);
     ut_status st = UT_OK;
     size_t i;
-    if (map) {
-        if (me)
-            ut__points_box(me->positions, me->n_positions, &lo, &hi);
-        else
-            ut__points_box(t->pos, 3 * t->n_tris, &lo, &hi);
-    }
     for (i = a; i < b && st == UT_OK; i++) {
         ut_vec3d w[3], vn[3], p[3];
         ut_vec2f uv[3];
@@ -683,6 +692,8 @@ typedef struct prep_work {
     const ut__object *o;
     const ut__tess   *t;          /* NULL: the mesh itself */
     size_t            a, b;
+    ut_vec3d          box[2];     /* the uv map's box */
+    bool              mapped;
     ut__rtri         *tris;       /* fixed capacity, allocated by the main thread */
     size_t            n_tris, cap;
     ut_render_stats   st;         /* the counters emit_* keep */
@@ -707,7 +718,7 @@ static void prep_chunk(void *user, size_t i, int worker)
     local.fixed_cap = true;
     local.overflow = false;
     local.stats = &w->st;
-    w->status = prep_range(&local, w->o, w->t, w->a, w->b);
+    w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
     w->n_tris = local.n_tris;
     w->overflow = local.overflow;
 }
@@ -737,6 +748,9 @@ static ut_status prep_scene(prep *pr)
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
         size_t n, a;
+        const ut__tess *ot;
+        ut_vec3d box[2] = { { 0, 0, 0 }, { 0, 0, 0 } };
+        bool mapped;
         if (o->kind == UT__OBJ_SPHERE)
             st = ut__tess_sphere(pr->ctx, o->centre, o->radius, 32, &tess[i]);
         else if (o->kind == UT__OBJ_CONE)
@@ -755,8 +769,10 @@ static ut_status prep_scene(prep *pr)
         if (st != UT_OK)
             break;
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
+        ot = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
+        mapped = map_box(pr, o, ot, box);
         if (serial) {
-            st = prep_range(pr, o, o->kind == UT__OBJ_MESH ? NULL : &tess[i], 0, n);
+            st = prep_range(pr, o, ot, 0, n, mapped ? box : NULL);
             continue;
         }
         for (a = 0; a < n && st == UT_OK; a += PREP_CHUNK) {
@@ -767,7 +783,10 @@ static ut_status prep_scene(prep *pr)
             w = &work[n_work++];
             memset(w, 0, sizeof *w);
             w->o = o;
-            w->t = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
+            w->t = ot;
+            w->mapped = mapped;
+            w->box[0] = box[0];
+            w->box[1] = box[1];
             w->a = a;
             w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
             /* most triangles stay one triangle; a clipped one becomes up to 7 */
@@ -791,7 +810,7 @@ static ut_status prep_scene(prep *pr)
                 memset(&w->st, 0, sizeof w->st);
                 local.stats = &w->st;
                 ut__free(pr->ctx, w->tris);
-                w->status = prep_range(&local, w->o, w->t, w->a, w->b);
+                w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
                 w->tris = local.tris;
                 w->n_tris = local.n_tris;
             }
