@@ -36,6 +36,31 @@ void th_expect_fail(const char *name, const char *text, ut_status st, const char
     ut_context_destroy(ctx);
 }
 
+bool th_inside_topleft(const double x[3], const double y[3], double px, double py,
+                       int *on_edge)
+{
+    double area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    int k;
+    for (k = 0; k < 3; k++) {
+        int a = (k + 1) % 3, b = (k + 2) % 3;
+        double ax = x[a], ay = y[a], bx = x[b], by = y[b], e, dx, dy;
+        if (area < 0) {       /* orient so that the interior is on the positive side */
+            double t = ax;
+            ax = bx; bx = t;
+            t = ay; ay = by; by = t;
+        }
+        dx = bx - ax;
+        dy = by - ay;
+        e = dx * (py - ay) - dy * (px - ax);
+        if (on_edge)
+            *on_edge += e == 0;
+        /* e == 0 is inside only on a top edge (dy == 0, dx > 0) or a left edge (dy < 0) */
+        if (e < 0 || (e == 0 && !(dy < 0 || (dy == 0 && dx > 0))))
+            return false;
+    }
+    return true;
+}
+
 ut_image *th_image(ut_context *ctx, int w, int h, ut_pixel_format fmt)
 {
     ut_image *img = NULL;

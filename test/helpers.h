@@ -16,6 +16,11 @@ ut_status th_load(ut_context *ctx, const char *name, const char *text, ut_scene 
 /* Assert that loading text fails with status st and that the message contains want
  * (e.g. "x.tri:3:"), and that no scene is returned. */
 void th_expect_fail(const char *name, const char *text, ut_status st, const char *want);
+/* The coverage oracle: is raster point (px, py) inside triangle (x, y) under the top-left
+ * rule (DESIGN.md), evaluated in double (exact when the inputs are small dyadic numbers)?
+ * *on_edge (may be NULL) is incremented for each edge the point lies exactly on. */
+bool th_inside_topleft(const double x[3], const double y[3], double px, double py,
+                       int *on_edge);
 /* A w x h image of fmt (fails the test on error). */
 ut_image *th_image(ut_context *ctx, int w, int h, ut_pixel_format fmt);
 /* Load .utah text and render it with opts (NULL: defaults) into a new RGBAF32 image of the

@@ -19,26 +19,6 @@ static ut_image *render_text(ut_context *ctx, const char *text, ut_render_opts o
     return th_render(ctx, text, &o, NULL);
 }
 
-/* The oracle: inside with the top-left rule, in exact arithmetic (the coordinates below are
- * multiples of 1/4 below 2^7, so every product and sum is exact in double). */
-static bool inside_exact(const double x[3], const double y[3], double px, double py, int *on)
-{
-    double area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-    int k;
-    for (k = 0; k < 3; k++) {
-        int a = (k + 1) % 3, b = (k + 2) % 3;
-        double ax = x[a], ay = y[a], bx = x[b], by = y[b], e, dx, dy;
-        if (area < 0) { double t = ax; ax = bx; bx = t; t = ay; ay = by; by = t; }
-        dx = bx - ax;
-        dy = by - ay;
-        e = dx * (py - ay) - dy * (px - ax);
-        *on += e == 0;
-        if (e < 0 || (e == 0 && !(dy < 0 || (dy == 0 && dx > 0))))
-            return false;
-    }
-    return true;
-}
-
 /* A triangle whose edges run through pixel centres (a vertical, a horizontal and a diagonal
  * edge), and one in general position: coverage equals the oracle at every pixel. */
 static void test_coverage_exact(void **state)
@@ -64,7 +44,7 @@ static void test_coverage_exact(void **state)
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++) {
                 float c[4];
-                bool want = inside_exact(rx, ry, x + 0.5, y + 0.5, &on);
+                bool want = th_inside_topleft(rx, ry, x + 0.5, y + 0.5, &on);
                 ut_image_get(img, x, y, c);
                 covered += c[0] > 0.5f;
                 bad += want != (c[0] > 0.5f);

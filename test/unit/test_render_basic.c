@@ -14,24 +14,6 @@
 static const char ortho_cam[] =
     "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 0 ortho 64 hither 1 yon 100\n";
 
-/* Exact inside test with the top-left rule, in double, for the raster-space triangle. */
-static bool inside_ref(const double x[3], const double y[3], double px, double py)
-{
-    double area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-    int k;
-    for (k = 0; k < 3; k++) {
-        int a = (k + 1) % 3, b = (k + 2) % 3;
-        double ax = x[a], ay = y[a], bx = x[b], by = y[b], e, dx, dy;
-        if (area < 0) { double t = ax; ax = bx; bx = t; t = ay; ay = by; by = t; }
-        dx = bx - ax;
-        dy = by - ay;
-        e = dx * (py - ay) - dy * (px - ax);
-        if (e < 0 || (e == 0 && !(dy < 0 || (dy == 0 && dx > 0))))
-            return false;
-    }
-    return true;
-}
-
 static void test_coverage_exact(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -52,7 +34,7 @@ static void test_coverage_exact(void **state)
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
             float c[4];
-            bool want = inside_ref(rx, ry, x + 0.5, y + 0.5), got;
+            bool want = th_inside_topleft(rx, ry, x + 0.5, y + 0.5, NULL), got;
             ut_image_get(img, x, y, c);
             got = c[0] > 0.5f;
             covered += got;
