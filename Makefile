@@ -75,6 +75,11 @@ ALL_LDFLAGS := $(SANFLAGS) $(LDFLAGS)
 
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
+# The OpenCL kernels, embedded as byte arrays (tools/embed.sh): a static link needs no files.
+CL_KERNELS := kernels/zbuf.cl kernels/ray.cl
+ifneq ($(filter cl,$(FEATURES)),)
+LIB_OBJ  += $(BUILD)/obj/gen/cl_sources.o
+endif
 LIB      := $(BUILD)/libutah.a
 CLI      := $(BUILD)/utah
 
@@ -94,6 +99,14 @@ endif
 $(BUILD)/obj/%.o: %.c $(STAMP)
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/gen/cl_sources.c: $(CL_KERNELS) tools/embed.sh
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  EMBED   $(CL_KERNELS)")
+	$(Q)sh tools/embed.sh $@ zbuf kernels/zbuf.cl ray kernels/ray.cl
+$(BUILD)/obj/gen/cl_sources.o: $(BUILD)/gen/cl_sources.c $(STAMP)
+	@mkdir -p $(dir $@)
 	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@
 
 $(LIB): $(LIB_OBJ)

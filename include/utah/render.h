@@ -52,7 +52,8 @@ typedef struct ut_render_opts {
     int           tess;            /* patches: uniform N x N per patch; 0 -> adaptive/8 */
     double        tol;             /* patches: adaptive tolerance, object units; 0 -> auto */
     ut_engine     engine;          /* 0 -> cpu */
-    int           cl_device;       /* OpenCL device index; 0 -> the first CPU device */
+    int           cl_device;       /* OpenCL device N + 1 (ut_cl_devices' numbering); 0 ->
+                                      UTAH_CL_DEVICE, else the first CPU device */
     int           threads;         /* 0 -> the context's */
     int           depth;           /* ray recursion depth counting the eye ray; 0 -> 5 */
     bool          srgb;            /* (for writers) */
@@ -122,7 +123,13 @@ typedef struct ut_render_stats {
     size_t order_splits;          /* painter/bsp: polygons split to resolve visibility */
     size_t bsp_nodes;             /* bsp: nodes of the tree */
     ut_render_plan plan;
-    const char *engine;           /* "cpu" or the OpenCL device that actually ran */
+    const char *engine;           /* "cpu" or the OpenCL device that actually ran (owned by
+                                     the context) */
+    /* --engine cl: program build or binary-cache load (0 when built earlier in this
+     * context), host-to-device and device-to-host copies, kernels (ms), and the binary
+     * cache: 0 not consulted, 1 hit, 2 miss (built from source, then stored) */
+    double cl_build_ms, cl_upload_ms, cl_kernel_ms, cl_download_ms;
+    int    cl_cache;
     /* ray mode (docs/rendering.md, "Ray tracing"); setup_ms is the preprocessing (scene
      * flattening, tessellation, accelerator build), render_ms the ray tracing */
     size_t rays_eye, rays_eye_hit;              /* eye rays traced, and those hitting */
@@ -145,6 +152,18 @@ typedef struct ut_render_stats {
  * UT_ERR_UNSUPPORTED and leaves img untouched. */
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
                     ut_image *img, ut_render_stats *stats);
+
+/* The OpenCL devices --engine cl can use, numbered as --cl-device N and UTAH_CL_DEVICE take
+ * them (from 0: platforms in the ICD loader's order, then their devices; the opts field
+ * cl_device holds N + 1, so that 0 stays "the default": the first CPU device).  Fills up to
+ * cap entries; *n gets the count.  Built without OpenCL, or no platform: UT_ERR_UNSUPPORTED
+ * naming what to install. */
+typedef struct ut_cl_device_info {
+    char name[128], platform[128], version[96], driver[96];
+    bool cpu;                     /* CL_DEVICE_TYPE_CPU (the default device kind) */
+    bool fp64;                    /* cl_khr_fp64: the float path and the ray kernels need it */
+} ut_cl_device_info;
+ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, size_t *n);
 
 #ifdef __cplusplus
 }

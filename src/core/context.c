@@ -59,6 +59,8 @@ void ut_context_destroy(ut_context *ctx)
 {
     if (!ctx)
         return;
+    if (ctx->cl_free)
+        ctx->cl_free(ctx);
     ut__pool_destroy(ctx);
     ctx->alloc.free_fn(ctx, ctx->alloc.user);
 }

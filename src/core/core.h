@@ -16,6 +16,9 @@ struct ut_context {
     void        *log_user;
     char         err[UT__ERR_CAP];
     ut__pool    *pool;                 /* created on first parallel call */
+    struct ut__cl *cl;                 /* OpenCL state, created on the first --engine cl
+                                          render (src/cl/cl.c) */
+    void       (*cl_free)(ut_context *ctx);   /* set with cl: releases it */
 };
 
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */

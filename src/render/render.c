@@ -15,16 +15,30 @@
 #include "ref.h"
 #include "../hw/hw.h"
 #include "../ray/ray.h"
+#include "../cl/cl.h"
 #include <math.h>
 #include <string.h>
 
 static const char *unsupported_reason(const ut_render_opts *o)
 {
-    if (o->engine == UT_ENGINE_CL)
-        return ut_feature_available(UT_FEATURE_OPENCL)
-                   ? "--engine cl is not built yet (issue #7)"
-                   : "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
-                     "pocl-opencl-icd and rebuild";
+    if (o->engine == UT_ENGINE_CL) {       /* src/cl: kernels/zbuf.cl and kernels/ray.cl */
+        if (!ut_feature_available(UT_FEATURE_OPENCL))
+            return "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
+                   "pocl-opencl-icd and rebuild";
+        if (o->hw != UT_HW_NONE)
+            return "--hw models run on --engine cpu (their span hooks and interleaves are C)";
+        if (o->mode == UT_MODE_RAY) {
+            if (o->accel != UT_ACCEL_BVH)
+                return "--engine cl traces a BVH: use --accel bvh (the default) or --engine "
+                       "cpu";
+        } else if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT &&
+                   o->mode != UT_MODE_GOURAUD && o->mode != UT_MODE_PHONG) {
+            return "--engine cl draws triangles (unlit, flat, gouraud, phong) and rays: --mode "
+                   "wire and hidden draw lines on --engine cpu";
+        } else if (o->path == UT_PATH_REF) {
+            return "--path ref is the CPU's double-precision oracle: use --engine cpu";
+        }
+    }
     if (o->mode == UT_MODE_RAY && o->hw != UT_HW_NONE)
         return "--hw models raster hardware: use a raster mode, not --mode ray";
     if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
@@ -953,9 +967,10 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
             *stats_out = stats;
         return st;
     }
-    if (pr.o.mode == UT_MODE_RAY) {     /* src/ray/trace.c */
+    if (pr.o.mode == UT_MODE_RAY) {     /* src/ray/trace.c, or src/cl/cl_ray.c */
         stats.engine = "cpu";
-        st = ut__render_ray(ctx, sc, &pr.o, img, &stats);
+        st = pr.o.engine == UT_ENGINE_CL ? ut__cl_render_ray(ctx, sc, &pr.o, img, &stats)
+                                         : ut__render_ray(ctx, sc, &pr.o, img, &stats);
         if (st == UT_OK)                /* the framebuffer format (src/hw/fmt555.c) */
             apply_fb(img, &pr.o);
         if (stats_out)

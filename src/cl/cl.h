@@ -1,0 +1,72 @@
+/* src/cl/cl.h: the OpenCL host side (docs/opencl.md).  The context's OpenCL state (platform,
+ * device, cl_context, queue and the built programs) hangs off ut_context and is created on the
+ * first render that asks for --engine cl ("model only what a scene needs"); programs are
+ * built from the sources embedded at build time (kernels/NAME.cl -> build/gen/cl_sources.c),
+ * through a binary cache keyed by source hash + device + driver version.  Every OpenCL return
+ * code becomes a ut_status with a message.  Without UT_HAVE_CL every entry point gives
+ * UT_ERR_UNSUPPORTED naming the packages to install.  Never installed. */
+#ifndef UT_SRC_CL_H
+#define UT_SRC_CL_H
+#include "../core/core.h"
+#include "utah/render.h"
+#ifdef UT_HAVE_CL
+#include <CL/cl.h>
+#endif
+
+typedef struct ut__cl ut__cl;
+
+/* The embedded programs: kernels/zbuf.cl and kernels/ray.cl. */
+typedef enum ut__cl_prog { UT__CL_PROG_ZBUF = 0, UT__CL_PROG_RAY, UT__CL_PROGS } ut__cl_prog;
+
+/* Timings and cache use of one render on the OpenCL engine (into ut_render_stats). */
+typedef struct ut__cl_times {
+    double build_ms;          /* program build or cache load (0: already built in this ctx) */
+    double upload_ms, kernel_ms, download_ms;
+    int    cache;             /* 0 not consulted, 1 hit, 2 miss (built, then stored) */
+} ut__cl_times;
+
+/* ctx's OpenCL state on device `dev` (ut_render_opts.cl_device: 0 = UTAH_CL_DEVICE if set,
+ * else the first CPU device, else the first device; N > 0 = device N - 1 of
+ * ut_cl_devices' list), created on first use; a different device replaces it.  No platform:
+ * UT_ERR_UNSUPPORTED with a message naming what to install. */
+ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out);
+/* The device's name as the driver reports it, e.g. "pthread-skylake-avx512-..." (owned by
+ * ctx; valid until ut_context_destroy or another device is acquired). */
+const char *ut__cl_device_name(const ut__cl *cl);
+bool ut__cl_fp64(const ut__cl *cl);          /* cl_khr_fp64 */
+/* Releases everything (ut_context_destroy calls it through ctx->cl_free). */
+void ut__cl_free(ut_context *ctx);
+
+/* Embedded sources (generated; each starts with a #line directive naming its file). */
+extern const char ut__cl_src_zbuf[];
+extern const char ut__cl_src_ray[];
+
+/* ut_render's OpenCL paths: the Z-buffer kernels (cl_raster.c) are reached through
+ * ut__raster_draw's description; the ray tracer (cl_ray.c) as ut__render_ray. */
+ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                            ut_image *img, ut_render_stats *stats);
+
+#ifdef UT_HAVE_CL
+cl_context       ut__cl_context(const ut__cl *cl);
+cl_command_queue ut__cl_queue(const ut__cl *cl);
+cl_device_id     ut__cl_device(const ut__cl *cl);
+/* The program `which`, built once per state: from the binary cache when it holds a binary
+ * for this source, device and driver, else from source (and stored).  A failed build gives
+ * UT_ERR_UNSUPPORTED with the build log's first lines (file:line of the kernel source).
+ * t may be NULL; its build_ms and cache are set. */
+ut_status ut__cl_program(ut_context *ctx, ut__cl *cl, ut__cl_prog which, cl_program *out,
+                         ut__cl_times *t);
+/* Test hook: build `src` (named `name` in messages) for cl's device, no cache. */
+ut_status ut__cl_build_source(ut_context *ctx, ut__cl *cl, const char *name, const char *src,
+                              cl_program *out);
+/* UT_OK when err is CL_SUCCESS, else a recorded failure "OpenCL: WHAT: CL_NAME (code)"
+ * (UT_ERR_NOMEM for the out-of-memory codes, UT_ERR_IO otherwise). */
+ut_status   ut__cl_check(ut_context *ctx, cl_int err, const char *what);
+const char *ut__cl_errname(cl_int err);
+/* A buffer of `bytes` (0 -> 1), filled from host when host != NULL (blocking write on cl's
+ * queue; its time is added to *ms when ms != NULL). */
+ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t bytes,
+                        const void *host, cl_mem *out, double *ms);
+void      ut__cl_release(cl_mem *m);       /* NULL-safe, sets *m = NULL */
+#endif
+#endif
