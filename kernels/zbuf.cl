@@ -1,2 +1,770 @@
-/* kernels/zbuf.cl: placeholder */
-__kernel void ut_zbuf_placeholder(__global int *x) { x[0] = 0; }
+/* kernels/zbuf.cl: the Z-buffer kernels of --engine cl (docs/opencl.md, "Z-buffer kernels").
+ * OpenCL C 1.2.  The host (src/cl/cl_raster.c) hands over the C path's own triangle setups,
+ * packed (src/raster/raster.h, "the OpenCL engine's view"), and its band bins.  One
+ * work-group per band of 16 output rows; one work-item per sample row of the band, walking
+ * the band's triangles in drawing order, exactly as the C loop does for that row (so the
+ * per-sample depth test sees the same order); a barrier; then one work-item per output row
+ * resolves the band.
+ *   ut_zbuf_fixed: the fixed-point path (src/raster/rast_fixed.c) line for line: integer
+ *     edges, the exact 128-bit row starts (64 x 64 products by mul_hi, 128 / 64 division
+ *     by Knuth's algorithm D in 32-bit digits, Hacker's Delight's divlu), integer Z and
+ *     colours, the fixed lighting tables: the image is bit-identical to the C fixed path.
+ *   ut_zbuf_float: the float path (src/raster/rast.c): edge functions in double from the
+ *     same canonical endpoints, attributes in float, the phong shader's lighting in double
+ *     (src/render/light.c); needs cl_khr_fp64.
+ * FP_CONTRACT is off so that no multiply-add is fused where the C code rounds twice. */
+#pragma OPENCL FP_CONTRACT OFF
+
+#define BAND_ROWS 16
+#define ZF 24
+#define CF 16
+#define NF 16
+#define STEP_MAX ((long)1 << 62)
+
+/* record offsets: must equal raster.h's UT__FXR_* and UT__FLR_* */
+#define FXR_A 0
+#define FXR_B 3
+#define FXR_C 6
+#define FXR_BIAS 9
+#define FXR_AREA2 12
+#define FXR_Z 13
+#define FXR_ZDX 16
+#define FXR_COL 17
+#define FXR_CDX 26
+#define FXR_NQ 29
+#define FXR_NDX 38
+#define FXR_CQ 41
+#define FXR_PRIM 44
+#define FXR_RGBA 45
+#define FXR_BOX 46
+#define FXR_N 50
+#define FLR_EDGE 0
+#define FLR_INV_AREA 15
+#define FLR_Z 16
+#define FLR_BOX 19
+#define FLR_RGBA 23
+#define FLR_PRIM 27
+#define FLR_VERT 28
+
+/* flags */
+#define F_DEPTH_TEST 1
+#define F_DEPTH_ONLY 2
+#define F_GOURAUD 4        /* fixed: smooth colours; float: colour attributes */
+#define F_PHONG 8
+#define F_PERSPECTIVE 16   /* float: attributes a/w over 1/w */
+
+/* counters per work-item */
+#define C_SHADED 0
+#define C_TESTS 1
+#define C_PASSES 2
+#define C_MUL 3
+#define C_ADD 4
+#define C_LOOK 5
+#define C_N 6
+
+/* the fixed lighting header (cl_raster.c packs ut__lightfx so) */
+#define LH_NL 0
+#define LH_REFLECT 1
+#define LH_NMAT 2
+#define LH_L 3
+#define LH_H 27
+#define LH_V 51
+#define LH_LV 54
+#define LH_RSQ 62
+#define LFX_LIGHTS 8
+#define LFX_POW 4096
+#define LFX_RSQ 1024
+#define LFX_COEF (3 + 6 * LFX_LIGHTS)
+
+/* ---- exact integer helpers ---- */
+typedef struct i128 { ulong hi, lo; } i128;
+
+static i128 mul128(long a, long b)
+{
+    i128 r;
+    r.lo = (ulong)a * (ulong)b;
+    r.hi = (ulong)mul_hi(a, b);
+    return r;
+}
+
+static i128 add128(i128 a, i128 b)
+{
+    i128 r;
+    r.lo = a.lo + b.lo;
+    r.hi = a.hi + b.hi + (r.lo < a.lo ? 1 : 0);
+    return r;
+}
+
+static i128 neg128(i128 a)
+{
+    i128 r;
+    r.lo = ~a.lo + 1;
+    r.hi = ~a.hi + (r.lo == 0 ? 1 : 0);
+    return r;
+}
+
+static i128 shl128(i128 a, int n)     /* 0 < n < 64 */
+{
+    i128 r;
+    r.hi = (a.hi << n) | (a.lo >> (64 - n));
+    r.lo = a.lo << n;
+    return r;
+}
+
+/* (u1 2^64 + u0) / v for u1 < v: quotient, *rem the remainder (Hacker's Delight, divlu) */
+static ulong divlu(ulong u1, ulong u0, ulong v, ulong *rem)
+{
+    const ulong b = (ulong)1 << 32;
+    ulong un1, un0, vn1, vn0, q1, q0, un32, un21, un10, rhat;
+    int s = (int)clz(v);
+    v <<= s;
+    vn1 = v >> 32;
+    vn0 = v & 0xffffffffUL;
+    un32 = s ? (u1 << s) | (u0 >> (64 - s)) : u1;
+    un10 = u0 << s;
+    un1 = un10 >> 32;
+    un0 = un10 & 0xffffffffUL;
+    q1 = un32 / vn1;
+    rhat = un32 - q1 * vn1;
+    while (q1 >= b || q1 * vn0 > b * rhat + un1) {
+        q1 -= 1;
+        rhat += vn1;
+        if (rhat >= b)
+            break;
+    }
+    un21 = un32 * b + un1 - q1 * v;
+    q0 = un21 / vn1;
+    rhat = un21 - q0 * vn1;
+    while (q0 >= b || q0 * vn0 > b * rhat + un0) {
+        q0 -= 1;
+        rhat += vn1;
+        if (rhat >= b)
+            break;
+    }
+    *rem = (un21 * b + un0 - q0 * v) >> s;
+    return q1 * b + q0;
+}
+
+/* round(n / d) (ties up) for d > 0, saturated to +-STEP_MAX: rast_fixed.c's div128_round */
+static long div128_round(i128 n, long d)
+{
+    i128 h;
+    ulong q, r = 0;
+    bool neg;
+    h.hi = 0;
+    h.lo = (ulong)(d / 2);
+    n = add128(n, h);
+    neg = (n.hi >> 63) != 0;
+    if (neg)
+        n = neg128(n);
+    if (n.hi >= (ulong)d)
+        return neg ? -STEP_MAX : STEP_MAX;
+    q = divlu(n.hi, n.lo, (ulong)d, &r);
+    if (q >= (ulong)STEP_MAX)
+        return neg ? -STEP_MAX : STEP_MAX;
+    if (neg)
+        return -(long)q - (r != 0 ? 1 : 0);
+    return (long)q;
+}
+
+static long floor_div(long a, long b)   /* b > 0 */
+{
+    long q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/* Test kernel: div128_round of (hi, lo) / d for the host's check against __int128. */
+__kernel void ut_zbuf_div_test(__global const ulong *num, __global const long *den,
+                               __global long *out)
+{
+    size_t i = get_global_id(0);
+    i128 n;
+    n.hi = num[2 * i];
+    n.lo = num[2 * i + 1];
+    out[i] = div128_round(n, den[i]);
+}
+
+/* ---- the fixed path ---- */
+
+static void row_span_fx(__global const long *s, int S, long yc, int *xa, int *xb)
+{
+    long lo = s[FXR_BOX + 0], hi = s[FXR_BOX + 2], hsub = (long)1 << (S - 1), one = (long)1 << S;
+    int k;
+    for (k = 0; k < 3; k++) {
+        long A = s[FXR_A + k], r = s[FXR_B + k] * yc + s[FXR_C + k], x;
+        if (A > 0) {
+            x = -floor_div(r, A);
+            x = -floor_div(-(x - hsub), one);
+            if (x > lo) lo = x;
+        } else if (A < 0) {
+            x = floor_div(r, -A);
+            x = floor_div(x - hsub, one);
+            if (x < hi) hi = x;
+        } else if (r < 0) {
+            lo = hi + 1;
+        }
+    }
+    *xa = lo > hi ? 1 : (int)lo;
+    *xb = lo > hi ? 0 : (int)hi;
+}
+
+static long plane_at_fx(__global const long *s, const long w[3], const long v[3], int shift)
+{
+    i128 acc = add128(add128(mul128(w[0] + s[FXR_BIAS + 0], v[0]),
+                             mul128(w[1] + s[FXR_BIAS + 1], v[1])),
+                      mul128(w[2] + s[FXR_BIAS + 2], v[2]));
+    if (shift)
+        acc = shl128(acc, shift);
+    return div128_round(acc, s[FXR_AREA2]);
+}
+
+static long sra(long v, int s)
+{
+    return floor_div(v, (long)1 << s);
+}
+
+/* light_fixed.c's ut__lightfx_eval */
+static void lfx_eval(__global const int *lh, __global const int *coef,
+                     __global const ushort *pow_all, uint material, const int n[3],
+                     const int C[3], long out[3], ulong *cnt)
+{
+    int n_mat = lh[LH_NMAT], nl = lh[LH_NL], k, c;
+    uint m = material < (uint)n_mat ? material : (uint)(n_mat - 1);
+    __global const int *cf = coef + (size_t)m * LFX_COEF;
+    __global const ushort *pw = pow_all + (size_t)m * (LFX_POW + 1);
+    long D[3] = { 0, 0, 0 }, Sp[3] = { 0, 0, 0 }, ndv = 0;
+    ulong mul = 0, add = 0, look = 0;
+    bool reflect = lh[LH_REFLECT] != 0;
+    if (reflect) {
+        ndv = sra((long)n[0] * lh[LH_V + 0] + (long)n[1] * lh[LH_V + 1] +
+                  (long)n[2] * lh[LH_V + 2], 14);
+        mul += 3;
+        add += 2;
+    }
+    for (k = 0; k < nl; k++) {
+        long ndl = sra((long)n[0] * lh[LH_L + 3 * k + 0] + (long)n[1] * lh[LH_L + 3 * k + 1] +
+                       (long)n[2] * lh[LH_L + 3 * k + 2], 14), x;
+        __global const int *kd = cf + 3 + 6 * k, *ks = kd + 3;
+        mul += 3;
+        add += 2;
+        if (ndl <= 0)
+            continue;
+        for (c = 0; c < 3; c++)
+            D[c] += ndl * kd[c];
+        mul += 3;
+        add += 3;
+        if (!(ks[0] | ks[1] | ks[2]))
+            continue;
+        if (reflect) {
+            x = sra(2 * ndl * ndv, 14) - lh[LH_LV + k];
+            mul += 2;
+            add += 1;
+        } else {
+            x = sra((long)n[0] * lh[LH_H + 3 * k + 0] + (long)n[1] * lh[LH_H + 3 * k + 1] +
+                    (long)n[2] * lh[LH_H + 3 * k + 2], 14);
+            mul += 3;
+            add += 2;
+        }
+        if (x <= 0)
+            continue;
+        if (x > 16384)
+            x = 16384;
+        {
+            long p = pw[(x * LFX_POW + 16384 / 2) / 16384];
+            look += 1;
+            for (c = 0; c < 3; c++)
+                Sp[c] += p * ks[c];
+            mul += 3;
+            add += 3;
+        }
+    }
+    for (c = 0; c < 3; c++) {
+        long I = (long)cf[c] * C[c] + sra(D[c], 14) * C[c] + Sp[c];
+        out[c] = I <= 0 ? 0 : (I * 255 + 2048) >> 12;
+    }
+    mul += 9;
+    add += 9;
+    cnt[C_MUL] += mul;
+    cnt[C_ADD] += add;
+    cnt[C_LOOK] += look;
+}
+
+/* light_fixed.c's ut__lightfx_normalize */
+static void lfx_normalize(__global const int *lh, int n[3], ulong *cnt)
+{
+    long n2 = (long)n[0] * n[0] + (long)n[1] * n[1] + (long)n[2] * n[2];
+    long idx, y, t;
+    int c, it;
+    if (n2 == 0)
+        return;
+    idx = (n2 * LFX_RSQ + ((long)1 << 27)) >> 28;
+    if (idx > LFX_RSQ)
+        idx = LFX_RSQ;
+    y = lh[LH_RSQ + idx];
+    for (it = 0; it < (idx < LFX_RSQ / 4 ? 2 : 1); it++) {
+        t = ((n2 * y) >> 14) * y >> 14;
+        y = (y * (((long)3 << 28) - t)) >> 29;
+        if (y < 0)
+            y = 0;
+        cnt[C_MUL] += 3;
+        cnt[C_ADD] += 1;
+    }
+    for (c = 0; c < 3; c++)
+        n[c] = (int)sra((long)n[c] * y + (1 << 13), 14);
+    cnt[C_MUL] += 3 + 3;
+    cnt[C_ADD] += 2 + 3;
+    cnt[C_LOOK] += 1;
+}
+
+static uchar clamp8(long v)
+{
+    return (uchar)(v > 255 ? 255 : v);
+}
+
+/* rast_fixed.c's draw_tri for one sample row y (buffer row y - row0). */
+static void fixed_row(__global const long *s, int S, int zbits, int flags, int y, int yb, int W,
+                      __global uchar *col, __global uint *dep, __global const int *lh,
+                      __global const int *coef, __global const ushort *pw, ulong *cnt)
+{
+    long hsub = (long)1 << (S - 1);
+    long yc = ((long)y << S) + hsub, xc, w[3], dw[3], z, cc[3] = { 0, 0, 0 },
+         nn[3] = { 0, 0, 0 };
+    uint zfar = (uint)(((ulong)1 << zbits) - 1);
+    bool gouraud = (flags & F_GOURAUD) != 0, phong = (flags & F_PHONG) != 0;
+    bool dtest = (flags & F_DEPTH_TEST) != 0;
+    int xa, xb, x, k;
+    uint rgba = (uint)s[FXR_RGBA];
+    row_span_fx(s, S, yc, &xa, &xb);
+    cnt[C_MUL] += 3;
+    cnt[C_ADD] += 3;
+    if (xa > xb)
+        return;
+    xc = ((long)xa << S) + hsub;
+    for (k = 0; k < 3; k++) {
+        w[k] = s[FXR_A + k] * xc + s[FXR_B + k] * yc + s[FXR_C + k];
+        dw[k] = s[FXR_A + k] * ((long)1 << S);
+    }
+    {
+        long v[3];
+        v[0] = s[FXR_Z + 0];
+        v[1] = s[FXR_Z + 1];
+        v[2] = s[FXR_Z + 2];
+        z = plane_at_fx(s, w, v, ZF);
+    }
+    cnt[C_MUL] += 6 + 3;
+    cnt[C_ADD] += 6 + 2;
+    if (gouraud) {
+        for (k = 0; k < 3; k++) {
+            long v[3];
+            v[0] = s[FXR_COL + 0 * 3 + k];
+            v[1] = s[FXR_COL + 1 * 3 + k];
+            v[2] = s[FXR_COL + 2 * 3 + k];
+            cc[k] = plane_at_fx(s, w, v, 0);
+        }
+        cnt[C_MUL] += 9;
+        cnt[C_ADD] += 6;
+    }
+    if (phong) {
+        for (k = 0; k < 3; k++) {
+            long v[3];
+            v[0] = s[FXR_NQ + 0 * 3 + k];
+            v[1] = s[FXR_NQ + 1 * 3 + k];
+            v[2] = s[FXR_NQ + 2 * 3 + k];
+            nn[k] = plane_at_fx(s, w, v, NF);
+        }
+        cnt[C_MUL] += 9;
+        cnt[C_ADD] += 6;
+    }
+    for (x = xa; x <= xb; x++) {
+        size_t o = (size_t)yb * (size_t)W + (size_t)x;
+        if ((w[0] | w[1] | w[2]) >= 0) {
+            long zr = z < 0 ? 0 : (z + ((long)1 << (ZF - 1))) >> ZF;
+            uint zi = zr > (long)zfar ? zfar : (uint)zr;
+            bool pass = true;
+            if (dtest) {
+                cnt[C_TESTS] += 1;
+                pass = zi < dep[o];
+            }
+            if (pass) {
+                __global uchar *p = col + 4 * o;
+                if (dtest) {
+                    cnt[C_PASSES] += 1;
+                    dep[o] = zi;
+                }
+                if (!(flags & F_DEPTH_ONLY)) {
+                    if (gouraud) {
+                        for (k = 0; k < 3; k++) {
+                            long v = cc[k] < 0 ? 0 : (cc[k] + ((long)1 << (CF - 1))) >> CF;
+                            p[k] = clamp8(v);
+                        }
+                        p[3] = (uchar)(rgba >> 24);
+                    } else if (phong) {
+                        int n[3], Cq[3];
+                        long o3[3];
+                        for (k = 0; k < 3; k++) {
+                            n[k] = (int)floor_div(nn[k] + ((long)1 << (NF - 1)), (long)1 << NF);
+                            Cq[k] = (int)s[FXR_CQ + k];
+                        }
+                        lfx_normalize(lh, n, cnt);
+                        lfx_eval(lh, coef, pw, (uint)s[FXR_PRIM], n, Cq, o3, cnt);
+                        for (k = 0; k < 3; k++) {
+                            long v = (o3[k] + ((long)1 << (CF - 1))) >> CF;
+                            p[k] = clamp8(v);
+                        }
+                        p[3] = (uchar)(rgba >> 24);
+                    } else {
+                        p[0] = (uchar)(rgba & 255);
+                        p[1] = (uchar)((rgba >> 8) & 255);
+                        p[2] = (uchar)((rgba >> 16) & 255);
+                        p[3] = (uchar)(rgba >> 24);
+                    }
+                    cnt[C_SHADED] += 1;
+                }
+            }
+        }
+        w[0] += dw[0];
+        w[1] += dw[1];
+        w[2] += dw[2];
+        z += s[FXR_ZDX];
+        cnt[C_ADD] += 4;
+        if (gouraud) {
+            cc[0] += s[FXR_CDX + 0];
+            cc[1] += s[FXR_CDX + 1];
+            cc[2] += s[FXR_CDX + 2];
+            cnt[C_ADD] += 3;
+        }
+        if (phong) {
+            nn[0] += s[FXR_NDX + 0];
+            nn[1] += s[FXR_NDX + 1];
+            nn[2] += s[FXR_NDX + 2];
+            cnt[C_ADD] += 3;
+        }
+    }
+}
+
+/* One band per work-group (band = band0 + group), one sample row per work-item; scratch
+ * slot = group.  out: w x h RGBA8. */
+__kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_tris,
+                            __global const uint *bin_start, int w, int h, int ss, int S,
+                            int zbits, int flags, int band0, uint bg,
+                            __global uchar *col_all, __global uint *dep_all,
+                            __global uchar *out, __global ulong *counts,
+                            __global const int *lh, __global const int *coef,
+                            __global const ushort *pw)
+{
+    int g = (int)get_group_id(0), lid = (int)get_local_id(0);
+    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
+    size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
+    __global uchar *col = col_all + (size_t)g * slot * 4;
+    __global uint *dep = dep_all + (size_t)g * slot;
+    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    uint zfar = (uint)(((ulong)1 << zbits) - 1), i;
+    int row0, row1, y, x, k;
+    if (prow1 > h)
+        prow1 = h;
+    row0 = prow0 * ss;
+    row1 = prow1 * ss;
+    y = row0 + lid;
+    if (y < row1) {
+        __global uchar *crow = col + (size_t)lid * W * 4;
+        __global uint *drow = dep + (size_t)lid * W;
+        for (x = 0; x < W; x++) {
+            crow[4 * x + 0] = (uchar)(bg & 255);
+            crow[4 * x + 1] = (uchar)((bg >> 8) & 255);
+            crow[4 * x + 2] = (uchar)((bg >> 16) & 255);
+            crow[4 * x + 3] = (uchar)(bg >> 24);
+            drow[x] = zfar;
+        }
+        for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
+            __global const long *s = rec + (size_t)bin_tris[i] * FXR_N;
+            if (y >= s[FXR_BOX + 1] && y <= s[FXR_BOX + 3])
+                fixed_row(s, S, zbits, flags, y, lid, W, col, dep, lh, coef, pw, cnt);
+        }
+    }
+    barrier(CLK_GLOBAL_MEM_FENCE);
+    if (lid < prow1 - prow0) {              /* integer box resolve of output row prow0 + lid */
+        int py = prow0 + lid, sx, sy;
+        uint n = (uint)(ss * ss);
+        for (x = 0; x < w; x++)
+            for (k = 0; k < 4; k++) {
+                uint sum = 0;
+                for (sy = 0; sy < ss; sy++)
+                    for (sx = 0; sx < ss; sx++)
+                        sum += col[4 * ((size_t)(lid * ss + sy) * W + x * ss + sx) + k];
+                out[4 * ((size_t)py * w + x) + k] = (uchar)((sum + n / 2) / n);
+            }
+    }
+    for (k = 0; k < C_N; k++)
+        counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
+}
+
+/* ---- the float path ---- */
+#ifdef cl_khr_fp64
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+
+static double edge_eval(__global const double *e, double px, double py)
+{
+    return e[3] * (e[0] * px + e[1] * py + e[2]);
+}
+
+static bool inside_e(__global const double *e, double v)
+{
+    return v > 0 || (v == 0 && e[4] != 0);
+}
+
+static void row_span_fl(__global const double *s, double py, int *xa, int *xb)
+{
+    int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], k;
+    double lo = x0, hi = x1 + 1.0;
+    for (k = 0; k < 3; k++) {
+        __global const double *e = s + FLR_EDGE + 5 * k;
+        double a = e[3] * e[0], r = e[3] * (e[1] * py + e[2]);
+        if (a > 0) {
+            double xm = -r / a - 0.5;
+            if (xm > lo) lo = xm;
+        } else if (a < 0) {
+            double xm = -r / a - 0.5;
+            if (xm < hi) hi = xm;
+        }
+    }
+    if (!(lo <= hi + 2)) {
+        *xa = 1;
+        *xb = 0;
+        return;
+    }
+    *xa = lo <= x0 ? x0 : lo >= x1 ? x1 : (int)floor(lo) - 1;
+    *xb = hi >= x1 ? x1 : hi <= x0 ? x0 : (int)ceil(hi) + 1;
+    if (*xa < x0) *xa = x0;
+    if (*xb > x1) *xb = x1;
+}
+
+/* light.c's unit(): 0 for zero or non-finite */
+static double3 unit3(double3 a)
+{
+    double l2 = a.x * a.x + a.y * a.y + a.z * a.z, s;
+    if (!(l2 > 0) || !(l2 < INFINITY))
+        return (double3)(0, 0, 0);
+    s = 1.0 / sqrt(l2);
+    return (double3)(a.x * s, a.y * s, a.z * s);
+}
+
+static double dot3(double3 a, double3 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+/* math.c's ut_v3d_normalize: a / |a|, 0 for zero or non-finite */
+static double3 normalize3(double3 a)
+{
+    double l = sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+    if (!(l > 0) || !isfinite(l))
+        return (double3)(0, 0, 0);
+    l = 1.0 / l;
+    return (double3)(a.x * l, a.y * l, a.z * l);
+}
+
+/* env: ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2, 3 phong-reflect),
+ * n_lights, n_materials; materials: ka kd ks shine (the last: the default material);
+ * lights: kind (0 point, 1 directional), position xyz, direction xyz, colour rgb, c1 c2 c3 */
+#define EV_ORTHO 0
+#define EV_EYE 1
+#define EV_VIEW 4
+#define EV_AMB 7
+#define EV_MODEL 8
+#define EV_NL 9
+#define EV_NMAT 10
+#define LT_N 13
+
+static double3 to_eye(__global const double *env, double3 p)
+{
+    if (env[EV_ORTHO] != 0)
+        return (double3)(-env[EV_VIEW + 0], -env[EV_VIEW + 1], -env[EV_VIEW + 2]);
+    return normalize3((double3)(env[EV_EYE + 0] - p.x, env[EV_EYE + 1] - p.y,
+                                env[EV_EYE + 2] - p.z));
+}
+
+/* light.c's ut__light_eval */
+static float4 light_eval(__global const double *env, __global const double *m,
+                         __global const double *lights, float3 C, double3 P, double3 N,
+                         double3 V)
+{
+    double r, g, b;
+    int i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
+    bool hw2 = model == 2;
+    double ka = m[0], kd = m[1], ks = m[2], shine = m[3];
+    if (hw2) {
+        r = 0.2 * C.x; g = 0.2 * C.y; b = 0.2 * C.z;
+    } else {
+        r = env[EV_AMB] * ka * C.x;
+        g = env[EV_AMB] * ka * C.y;
+        b = env[EV_AMB] * ka * C.z;
+    }
+    for (i = 0; i < nl; i++) {
+        __global const double *l = lights + (size_t)i * LT_N;
+        double3 L;
+        double att = 1, ndl, spec = 0, ir = l[7], ig = l[8], ib = l[9];
+        if (l[0] != 0) {
+            L = unit3((double3)(-l[4], -l[5], -l[6]));
+        } else {
+            double3 toL = (double3)(l[1] - P.x, l[2] - P.y, l[3] - P.z);
+            double d = sqrt(dot3(toL, toL));
+            L = unit3(toL);
+            if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
+                double den = l[10] + l[11] * d + l[12] * d * d;
+                att = den > 1 ? 1 / den : 1;
+            }
+        }
+        ndl = dot3(N, L);
+        if (!(ndl > 0))
+            continue;
+        if (hw2) {
+            double mx = fmax(ir, fmax(ig, ib));
+            double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
+            double rv = dot3(R, V);
+            if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
+            spec = rv > 0 ? 0.2 * pow(rv, shine) : 0;
+            r += att * (0.6 * C.x * ir * ndl + spec * ir);
+            g += att * (0.6 * C.y * ig * ndl + spec * ig);
+            b += att * (0.6 * C.z * ib * ndl + spec * ib);
+            continue;
+        }
+        if (ks > 0 && model == 3) {
+            double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
+            double rv = dot3(R, V);
+            spec = rv > 0 ? ks * pow(rv, shine) : 0;
+        } else if (ks > 0) {
+            double3 hh = unit3((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
+            double ndh = dot3(N, hh);
+            spec = ndh > 0 ? ks * pow(ndh, shine) : 0;
+        }
+        /* (float kd times float C first, as light.c's m->kd * C.x) */
+        r += att * ir * ((float)kd * C.x * ndl + spec);
+        g += att * ig * ((float)kd * C.y * ndl + spec);
+        b += att * ib * ((float)kd * C.z * ndl + spec);
+    }
+    return (float4)((float)r, (float)g, (float)b, 1.0f);
+}
+
+/* rast.c's draw_tri + shade_sample for one sample row y. */
+static void float_row(__global const double *s, int na, int flags, int y, int yb, int W,
+                      __global float4 *col, __global float *dep, __global const double *env,
+                      __global const double *mats, __global const double *lights,
+                      ulong *cnt)
+{
+    double py = y + 0.5;
+    int xa, xb, x, k;
+    __global const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
+    __global const double *v0 = s + FLR_VERT, *v1 = v0 + 1 + na, *v2 = v1 + 1 + na;
+    float4 flat = (float4)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1],
+                           (float)s[FLR_RGBA + 2], (float)s[FLR_RGBA + 3]);
+    bool dtest = (flags & F_DEPTH_TEST) != 0;
+    row_span_fl(s, py, &xa, &xb);
+    for (x = xa; x <= xb; x++) {
+        double px = x + 0.5, w0, w1, w2;
+        float z;
+        size_t o;
+        w0 = edge_eval(e0, px, py);
+        if (!inside_e(e0, w0))
+            continue;
+        w1 = edge_eval(e1, px, py);
+        if (!inside_e(e1, w1))
+            continue;
+        w2 = edge_eval(e2, px, py);
+        if (!inside_e(e2, w2))
+            continue;
+        z = (float)((w0 * s[FLR_Z + 0] + w1 * s[FLR_Z + 1] + w2 * s[FLR_Z + 2]) *
+                    s[FLR_INV_AREA]);
+        o = (size_t)yb * (size_t)W + (size_t)x;
+        if (dtest) {
+            cnt[C_TESTS] += 1;
+            if (!(z < dep[o]))
+                continue;
+            cnt[C_PASSES] += 1;
+            dep[o] = z;
+        }
+        if (flags & F_DEPTH_ONLY)
+            continue;
+        if (flags & (F_GOURAUD | F_PHONG)) {
+            float attr[8];
+            float fw0 = (float)w0, fw1 = (float)w1, fw2 = (float)w2;
+            if (flags & F_PERSPECTIVE) {
+                float q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
+                float iq = 1.0f / (q0 + q1 + q2);
+                for (k = 0; k < na; k++)
+                    attr[k] = (q0 * (float)v0[1 + k] + q1 * (float)v1[1 + k] +
+                               q2 * (float)v2[1 + k]) * iq;
+            } else {
+                float is = (float)s[FLR_INV_AREA];
+                for (k = 0; k < na; k++)
+                    attr[k] = (fw0 * (float)v0[1 + k] + fw1 * (float)v1[1 + k] +
+                               fw2 * (float)v2[1 + k]) * is;
+            }
+            if (flags & F_PHONG) {
+                uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
+                __global const double *m = mats + 4 * (size_t)(mi < nm ? mi : nm);
+                double3 n = normalize3((double3)(attr[0], attr[1], attr[2]));
+                double3 p = (double3)(attr[3], attr[4], attr[5]);
+                if (n.x == 0 && n.y == 0 && n.z == 0)
+                    n = to_eye(env, p);
+                col[o] = light_eval(env, m, lights, flat.xyz, p, n, to_eye(env, p));
+            } else {
+                col[o] = (float4)(attr[0], attr[1], attr[2], flat.w);
+            }
+        } else {
+            col[o] = flat;
+        }
+        cnt[C_SHADED] += 1;
+    }
+}
+
+__kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
+                            __global const uint *bin_tris, __global const uint *bin_start,
+                            int w, int h, int ss, int flags, int band0, float4 bg,
+                            __global float4 *col_all, __global float *dep_all,
+                            __global float4 *out, __global ulong *counts,
+                            __global const double *env, __global const double *mats,
+                            __global const double *lights)
+{
+    int g = (int)get_group_id(0), lid = (int)get_local_id(0);
+    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
+    size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
+    __global float4 *col = col_all + (size_t)g * slot;
+    __global float *dep = dep_all + (size_t)g * slot;
+    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    int row0, row1, y, x, k;
+    uint i;
+    if (prow1 > h)
+        prow1 = h;
+    row0 = prow0 * ss;
+    row1 = prow1 * ss;
+    y = row0 + lid;
+    if (y < row1) {
+        for (x = 0; x < W; x++) {
+            col[(size_t)lid * W + x] = bg;
+            dep[(size_t)lid * W + x] = 1.0f;
+        }
+        for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
+            __global const double *s = rec + (size_t)bin_tris[i] * (size_t)stride;
+            if (y >= (int)s[FLR_BOX + 1] && y <= (int)s[FLR_BOX + 3])
+                float_row(s, na, flags, y, lid, W, col, dep, env, mats, lights, cnt);
+        }
+    }
+    barrier(CLK_GLOBAL_MEM_FENCE);
+    if (lid < prow1 - prow0) {              /* box resolve, as rast.c's resolve_rows */
+        int py = prow0 + lid, sx, sy;
+        for (x = 0; x < w; x++) {
+            float4 acc = (float4)(0, 0, 0, 0);
+            if (ss == 1) {
+                out[(size_t)py * w + x] = col[(size_t)lid * W + x];
+                continue;
+            }
+            for (sy = 0; sy < ss; sy++)
+                for (sx = 0; sx < ss; sx++)
+                    acc += col[(size_t)(lid * ss + sy) * W + x * ss + sx];
+            out[(size_t)py * w + x] = acc / (float)(ss * ss);
+        }
+    }
+    for (k = 0; k < C_N; k++)
+        counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
+}
+#endif

@@ -46,6 +46,31 @@ extern const char ut__cl_src_ray[];
 ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
                             ut_image *img, ut_render_stats *stats);
 
+/* The float path's phong shading for the kernel (render.c fills it from its lighting
+ * environment): env = ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2,
+ * 3 phong-reflect), n_lights, n_materials; mats = ka kd ks shine per material, then the
+ * default; lights = kind (0 point, 1 directional), position, direction, colour, c1 c2 c3. */
+#define UT__CL_ENV 11
+#define UT__CL_MAT 4
+#define UT__CL_LIGHT 13
+typedef struct ut__cl_shading {
+    bool          phong;
+    double        env[UT__CL_ENV];
+    const double *mats;          /* (n_materials + 1) * UT__CL_MAT */
+    const double *lights;        /* n_lights * UT__CL_LIGHT */
+} ut__cl_shading;
+struct ut__raster_desc;
+struct ut__rtri;
+struct ut__raster_counts;
+/* The Z-buffer kernels (cl_raster.c): as ut__raster_draw_fixed (fixed) or ut__raster_draw
+ * (float: flat, colour attributes, or the phong shading sh; no other shader) for triangles
+ * in bands, no lines, spans or interleaves; the device that ran into *device. */
+ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
+                             const struct ut__raster_desc *d, const struct ut__rtri *tris,
+                             size_t n_tris, float *out, struct ut__raster_counts *counts,
+                             const ut__cl_shading *sh, ut__cl_times *times,
+                             const char **device);
+
 #ifdef UT_HAVE_CL
 cl_context       ut__cl_context(const ut__cl *cl);
 cl_command_queue ut__cl_queue(const ut__cl *cl);

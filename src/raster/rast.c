@@ -724,3 +724,98 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
                 cover[(size_t)y * (size_t)w + (size_t)x]++;
         }
 }
+
+/* ---- the OpenCL engine's records (raster.h, "the OpenCL engine's view") ---- */
+
+typedef struct pack_job {
+    job     *j;
+    double  *rec;
+    size_t   stride;
+} pack_job;
+
+static void pack_chunk(void *user, size_t chunk, int worker)
+{
+    const pack_job *pj = user;
+    const job *j = pj->j;
+    size_t i, end = (chunk + 1) * SETUP_CHUNK;
+    int k, a, na = j->d->n_attr;
+    (void)worker;
+    if (end > j->n_tris)
+        end = j->n_tris;
+    for (i = chunk * SETUP_CHUNK; i < end; i++) {
+        const setup *s = &j->setups[i];
+        double *r = pj->rec + i * pj->stride;
+        if (!s->valid)
+            continue;
+        for (k = 0; k < 3; k++) {
+            r[UT__FLR_EDGE + 5 * k + 0] = s->e[k].A;
+            r[UT__FLR_EDGE + 5 * k + 1] = s->e[k].B;
+            r[UT__FLR_EDGE + 5 * k + 2] = s->e[k].C;
+            r[UT__FLR_EDGE + 5 * k + 3] = s->e[k].sign;
+            r[UT__FLR_EDGE + 5 * k + 4] = s->e[k].top_left ? 1 : 0;
+            r[UT__FLR_Z + k] = s->z[k];
+            r[UT__FLR_VERT + (size_t)k * (1 + na)] = s->v[k]->inv_w;
+            for (a = 0; a < na; a++)
+                r[UT__FLR_VERT + (size_t)k * (1 + na) + 1 + a] = s->v[k]->a[a];
+        }
+        r[UT__FLR_INV_AREA] = s->inv_area;
+        r[UT__FLR_BOX + 0] = s->x0;
+        r[UT__FLR_BOX + 1] = s->y0;
+        r[UT__FLR_BOX + 2] = s->x1;
+        r[UT__FLR_BOX + 3] = s->y1;
+        for (k = 0; k < 4; k++)
+            r[UT__FLR_RGBA + k] = j->tris[i].rgba[k];
+        r[UT__FLR_PRIM] = j->tris[i].prim;
+    }
+}
+
+void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
+{
+    ut__free(ctx, p->rec);
+    ut__free(ctx, p->bin_tris);
+    ut__free(ctx, p->bin_start);
+    memset(p, 0, sizeof *p);
+}
+
+ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
+                                   const ut__rtri *tris, size_t n, ut__raster_prep *p)
+{
+    job j;
+    pack_job pj;
+    int threads = d->threads > 0 ? d->threads : ctx->threads;
+    size_t i, chunks = (n + SETUP_CHUNK - 1) / SETUP_CHUNK;
+    ut_status st;
+    memset(p, 0, sizeof *p);
+    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
+        d->n_attr > UT__RA_MAX || n >= UINT32_MAX)
+        return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
+    memset(&j, 0, sizeof j);
+    j.d = d;
+    j.tris = tris;
+    j.n_tris = n;
+    p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
+    p->stride = UT__FLR_VERT + 3 * (1 + (size_t)d->n_attr);
+    j.setups = ut__alloc_array(ctx, n ? n : 1, sizeof *j.setups);
+    p->rec = ut__calloc(ctx, n ? n : 1, p->stride * sizeof(double));
+    if (!j.setups || !p->rec) {
+        st = ut__nomem(ctx, "triangle setup");
+        goto done;
+    }
+    pj.j = &j;
+    pj.rec = p->rec;
+    pj.stride = p->stride;
+    if ((st = ut__parallel_for(ctx, threads, chunks, setup_chunk, &j)) != UT_OK ||
+        (st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &pj)) != UT_OK ||
+        (st = ut__bin(ctx, n, tri_rows, &j, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
+                      &p->bin_start)) != UT_OK)
+        goto done;
+    for (i = 0; i < n; i++)
+        p->n_degenerate += !j.setups[i].valid;
+    p->bytes = n * p->stride * sizeof(double) + p->bin_start[p->n_bands] * 4 +
+               ((size_t)p->n_bands + 1) * sizeof(size_t);
+done:
+    ut__free(ctx, j.setups);
+    if (st != UT_OK)
+        ut__raster_prep_free(ctx, p);
+    return st;
+}

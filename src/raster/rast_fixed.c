@@ -145,6 +145,7 @@ typedef struct fjob {
     uint8_t        *out_u8;
     float          *out;
     ut__raster_counts *counts;       /* per band */
+    int64_t        *rec;             /* OpenCL records (ut__raster_prepare_fixed) */
 } fjob;
 
 /* x * ss * 2^S rounded to the grid: both products are exact in double (a float times a small
@@ -620,6 +621,97 @@ done:
     ut__free(ctx, j.scratch_color);
     ut__free(ctx, j.scratch_depth);
     ut__free(ctx, j.counts);
+    return st;
+}
+
+/* ---- the OpenCL engine's records (raster.h, "the OpenCL engine's view") ---- */
+
+static void pack_chunk(void *user, size_t chunk, int worker)
+{
+    const fjob *j = user;
+    int64_t *rec = j->rec;
+    size_t i, end = (chunk + 1) * SETUP_CHUNK;
+    int k, c;
+    (void)worker;
+    if (end > j->n_tris)
+        end = j->n_tris;
+    for (i = chunk * SETUP_CHUNK; i < end; i++) {
+        const fsetup *s = &j->setups[i];
+        int64_t *r = rec + i * UT__FXR_N;
+        if (!s->valid)
+            continue;
+        for (k = 0; k < 3; k++) {
+            r[UT__FXR_A + k] = s->A[k];
+            r[UT__FXR_B + k] = s->B[k];
+            r[UT__FXR_C + k] = s->C[k];
+            r[UT__FXR_BIAS + k] = s->bias[k];
+            r[UT__FXR_Z + k] = s->Z[k];
+            r[UT__FXR_CDX + k] = s->cdx[k];
+            r[UT__FXR_NDX + k] = s->ndx[k];
+            r[UT__FXR_CQ + k] = s->Cq[k];
+            for (c = 0; c < 3; c++) {
+                r[UT__FXR_COL + 3 * k + c] = s->col[k][c];
+                r[UT__FXR_NQ + 3 * k + c] = s->nq[k][c];
+            }
+        }
+        r[UT__FXR_AREA2] = s->area2;
+        r[UT__FXR_ZDX] = s->zdx;
+        r[UT__FXR_PRIM] = s->prim;
+        r[UT__FXR_RGBA] = (int64_t)((uint32_t)s->rgba[0] | (uint32_t)s->rgba[1] << 8 |
+                                    (uint32_t)s->rgba[2] << 16 | (uint32_t)s->rgba[3] << 24);
+        r[UT__FXR_BOX + 0] = s->x0;
+        r[UT__FXR_BOX + 1] = s->y0;
+        r[UT__FXR_BOX + 2] = s->x1;
+        r[UT__FXR_BOX + 3] = s->y1;
+    }
+}
+
+ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
+                                   const ut__rtri *tris, size_t n, ut__raster_prep *p)
+{
+    fjob j;
+    int threads = d->threads > 0 ? d->threads : ctx->threads;
+    size_t i, chunks = (n + SETUP_CHUNK - 1) / SETUP_CHUNK;
+    bool extra = smooth(d) || (d->lightfx && d->fixed_light == UT__FL_PHONG);
+    ut_status st;
+    memset(p, 0, sizeof *p);
+    memset(&j, 0, sizeof j);
+    j.S = d->subpixel_bits ? d->subpixel_bits : 8;
+    j.zbits = d->zbits ? d->zbits : 24;
+    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || n >= UINT32_MAX || j.S < 4 ||
+        j.S > 8 || (j.zbits != 16 && j.zbits != 24 && j.zbits != 32))
+        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: bad description");
+    if (d->fixed_light != UT__FL_NONE && !d->lightfx)
+        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: lighting without its tables");
+    j.d = d;
+    j.tris = tris;
+    j.n_tris = n;
+    p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
+    p->stride = UT__FXR_N;
+    j.setups = ut__alloc_array(ctx, n ? n : 1, sizeof *j.setups);
+    p->rec = ut__calloc(ctx, n ? n : 1, UT__FXR_N * sizeof(int64_t));
+    if (!j.setups || !p->rec) {
+        st = ut__nomem(ctx, "triangle setup");
+        goto done;
+    }
+    j.rec = p->rec;
+    if ((st = ut__parallel_for(ctx, threads, chunks, setup_chunk, &j)) != UT_OK ||
+        (st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &j)) != UT_OK ||
+        (st = ut__bin(ctx, n, tri_rows, &j, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
+                      &p->bin_start)) != UT_OK)
+        goto done;
+    for (i = 0; i < n; i++) {
+        p->n_degenerate += !j.setups[i].valid;
+        p->ops_mul += SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0) + j.setups[i].op_mul;
+        p->ops_add += SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0) + j.setups[i].op_add;
+        p->ops_lookup += j.setups[i].op_look;
+    }
+    p->bytes = n * UT__FXR_N * sizeof(int64_t) + p->bin_start[p->n_bands] * 4 +
+               ((size_t)p->n_bands + 1) * sizeof(size_t);
+done:
+    ut__free(ctx, j.setups);
+    if (st != UT_OK)
+        ut__raster_prep_free(ctx, p);
     return st;
 }
 

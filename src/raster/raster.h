@@ -184,6 +184,42 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
 void ut__raster_cover_fixed(const ut__rtri *tri, int w, int h, int subpixel_bits,
                             uint32_t *cover);
 
+/* ---- the OpenCL engine's view (src/cl/cl_raster.c, kernels/zbuf.cl) ----
+ * The C setups packed into flat arrays the Z-buffer kernels read (so both engines start from
+ * the same bits), with the band bins of the C path.  Fixed path: UT__FXR_N int64 per
+ * triangle at the offsets below; float path: UT__FLR_VERT + 3 (1 + n_attr) doubles (edges
+ * A, B, C, sign, top-left per edge; 1 / area; z per vertex; the sample box; flat rgba;
+ * prim; then per vertex in edge order 1/w and the attributes).  kernels/zbuf.cl repeats
+ * these offsets. */
+enum {
+    UT__FXR_A = 0, UT__FXR_B = 3, UT__FXR_C = 6, UT__FXR_BIAS = 9, UT__FXR_AREA2 = 12,
+    UT__FXR_Z = 13, UT__FXR_ZDX = 16, UT__FXR_COL = 17, UT__FXR_CDX = 26, UT__FXR_NQ = 29,
+    UT__FXR_NDX = 38, UT__FXR_CQ = 41, UT__FXR_PRIM = 44, UT__FXR_RGBA = 45, UT__FXR_BOX = 46,
+    UT__FXR_N = 50
+};
+enum {
+    UT__FLR_EDGE = 0, UT__FLR_INV_AREA = 15, UT__FLR_Z = 16, UT__FLR_BOX = 19, UT__FLR_RGBA = 23,
+    UT__FLR_PRIM = 27, UT__FLR_VERT = 28
+};
+typedef struct ut__raster_prep {
+    void     *rec;            /* int64 (fixed) or double (float) records, stride words each */
+    size_t    stride;         /* 8-byte words per triangle */
+    uint32_t *bin_tris;       /* triangle indices by band, in drawing order */
+    size_t   *bin_start;      /* n_bands + 1 */
+    int       n_bands;        /* bands of 16 output rows */
+    size_t    n_degenerate;
+    size_t    ops_mul, ops_add, ops_lookup;   /* fixed path: operations of the setups */
+    size_t    bytes;          /* host memory of the records and bins */
+} ut__raster_prep;
+/* The setups and bins for d (checked as ut__raster_draw / _draw_fixed check it; lines,
+ * shaders other than none, interleaves: UT_ERR_UNSUPPORTED).  On failure nothing is left
+ * allocated. */
+ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
+                                   const ut__rtri *tris, size_t n, ut__raster_prep *p);
+ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
+                                   const ut__rtri *tris, size_t n, ut__raster_prep *p);
+void      ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p);
+
 /* ---- visibility by drawing order (order.c) ----
  * Both take screen-space triangles in scene order and hand back a new array (*out, allocated
  * with the context's hooks; the caller frees it with ut__free) in back-to-front drawing order,

@@ -914,6 +914,68 @@ static ut_status prep_camera(prep *pr)
 }
 
 /* The framebuffer format: quantise (dither) to 5-5-5 / 5-6-5 and expand back in place. */
+/* The Z-buffer kernels: the phong shading packed for the device (src/cl/cl.h). */
+static ut_status cl_draw(prep *pr, const ut__raster_desc *rd, const ut__rtri *tris, size_t n,
+                         float *out, ut__raster_counts *rc, ut_render_stats *stats)
+{
+    ut_context *ctx = pr->ctx;
+    const ut_scene *sc = pr->sc;
+    ut__cl_shading sh;
+    ut__cl_times t;
+    double *mats = NULL, *lights = NULL;
+    size_t i;
+    ut_status st;
+    memset(&sh, 0, sizeof sh);
+    memset(&t, 0, sizeof t);
+    if (rd->shade && pr->o.path != UT_PATH_FIXED) {
+        size_t nl = pr->env.n_lights;
+        mats = ut__calloc(ctx, sc->n_materials + 1, UT__CL_MAT * sizeof *mats);
+        lights = ut__calloc(ctx, nl ? nl : 1, UT__CL_LIGHT * sizeof *lights);
+        if (!mats || !lights) {
+            ut__free(ctx, mats);
+            ut__free(ctx, lights);
+            return ut__nomem(ctx, "the OpenCL shading tables");
+        }
+        for (i = 0; i <= sc->n_materials; i++) {
+            ut_material m = i < sc->n_materials ? sc->materials[i] : ut_material_default();
+            mats[UT__CL_MAT * i + 0] = m.ka;
+            mats[UT__CL_MAT * i + 1] = m.kd;
+            mats[UT__CL_MAT * i + 2] = m.ks;
+            mats[UT__CL_MAT * i + 3] = m.shine;
+        }
+        for (i = 0; i < nl; i++) {
+            const ut_light *l = &pr->env.lights[i];
+            double *o = lights + UT__CL_LIGHT * i;
+            o[0] = l->kind == UT_LIGHT_DIRECTIONAL;
+            o[1] = l->position.x; o[2] = l->position.y; o[3] = l->position.z;
+            o[4] = l->direction.x; o[5] = l->direction.y; o[6] = l->direction.z;
+            o[7] = l->color.x; o[8] = l->color.y; o[9] = l->color.z;
+            o[10] = l->c1; o[11] = l->c2; o[12] = l->c3;
+        }
+        sh.phong = true;
+        sh.env[0] = pr->ortho;
+        sh.env[1] = pr->eye.x; sh.env[2] = pr->eye.y; sh.env[3] = pr->eye.z;
+        sh.env[4] = pr->view_dir.x; sh.env[5] = pr->view_dir.y; sh.env[6] = pr->view_dir.z;
+        sh.env[7] = pr->env.ambient;
+        sh.env[8] = pr->env.model == UT_LIGHTING_HW2 ? 2
+                    : pr->env.model == UT_LIGHTING_PHONG_REFLECT ? 3 : 1;
+        sh.env[9] = (double)nl;
+        sh.env[10] = (double)sc->n_materials;
+        sh.mats = mats;
+        sh.lights = lights;
+    }
+    st = ut__cl_raster_draw(ctx, pr->o.cl_device, pr->o.path == UT_PATH_FIXED, rd, tris, n, out,
+                            rc, &sh, &t, &stats->engine);
+    stats->cl_build_ms = t.build_ms;
+    stats->cl_upload_ms = t.upload_ms;
+    stats->cl_kernel_ms = t.kernel_ms;
+    stats->cl_download_ms = t.download_ms;
+    stats->cl_cache = t.cache;
+    ut__free(ctx, mats);
+    ut__free(ctx, lights);
+    return st;
+}
+
 static void apply_fb(ut_image *img, const ut_render_opts *o)
 {
     if (img->format == UT_PIXEL_RGBA8)
@@ -1095,7 +1157,13 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     }
     if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
         goto done;
-    if (pr.o.path == UT_PATH_FIXED) {   /* integers from the snap on (rast_fixed.c) */
+    if (pr.o.engine == UT_ENGINE_CL) {  /* kernels/zbuf.cl (src/cl/cl_raster.c) */
+        rd.subpixel_bits = pr.o.subpixel_bits;
+        rd.zbits = pr.o.zbits;
+        st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl draws no textures "
+                                    "yet: use --engine cpu")
+                         : cl_draw(&pr, &rd, draw_tris, n_draw, out, &rc, &stats);
+    } else if (pr.o.path == UT_PATH_FIXED) {   /* integers from the snap on (rast_fixed.c) */
         rd.subpixel_bits = pr.o.subpixel_bits;
         rd.zbits = pr.o.zbits;
         st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path fixed draws no textures "

@@ -1,0 +1,323 @@
+/* src/cl/cl_raster.c: the Z-buffer kernels' host side (kernels/zbuf.cl; docs/opencl.md).
+ * The C rasterizer's own setups and band bins (ut__raster_prepare_*) go to the device; the
+ * kernels draw the bands in chunks small enough that the sample scratch stays under
+ * CHUNK_BYTES, the host sums the per-work-item counters, reads the image back, and applies
+ * the tent filters with the C path's ut__resolve_tent. */
+#include "cl.h"
+#include "../raster/raster.h"
+#include "../core/image_impl.h"
+#include <string.h>
+
+#ifndef UT_HAVE_CL
+ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
+                             const ut__raster_desc *d, const ut__rtri *tris, size_t n_tris,
+                             float *out, ut__raster_counts *counts, const ut__cl_shading *sh,
+                             ut__cl_times *times, const char **device)
+{
+    ut__cl *cl;
+    (void)fixed; (void)d; (void)tris; (void)n_tris; (void)out; (void)counts; (void)sh;
+    (void)times; (void)device;
+    return ut__cl_acquire(ctx, cl_device, &cl);
+}
+#else
+
+#define BAND_ROWS 16
+#define CHUNK_BYTES ((size_t)64 << 20)   /* sample scratch of one enqueue */
+#define N_COUNTS 6
+#define LH_RSQ 62                        /* kernels/zbuf.cl's fixed lighting header */
+#define F_DEPTH_TEST 1
+#define F_DEPTH_ONLY 2
+#define F_GOURAUD 4
+#define F_PHONG 8
+#define F_PERSPECTIVE 16
+
+typedef struct bufs {
+    cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, col, dep, counts;
+} bufs;
+
+static void release_all(bufs *b)
+{
+    ut__cl_release(&b->rec);
+    ut__cl_release(&b->bins);
+    ut__cl_release(&b->bin_start);
+    ut__cl_release(&b->lh);
+    ut__cl_release(&b->coef);
+    ut__cl_release(&b->pow);
+    ut__cl_release(&b->env);
+    ut__cl_release(&b->mats);
+    ut__cl_release(&b->lights);
+    ut__cl_release(&b->out);
+    ut__cl_release(&b->col);
+    ut__cl_release(&b->dep);
+    ut__cl_release(&b->counts);
+}
+
+/* ut__lightfx as the kernel's header: n_lights, reflect, n_mat, L, H, V, LV, rsq. */
+static void pack_lightfx(const ut__lightfx *lf, int32_t *h)
+{
+    int k, c;
+    h[0] = lf->n_lights;
+    h[1] = lf->reflect ? 1 : 0;
+    h[2] = (int32_t)lf->n_mat;
+    for (k = 0; k < UT__LFX_LIGHTS; k++)
+        for (c = 0; c < 3; c++) {
+            h[3 + 3 * k + c] = lf->L[k][c];
+            h[27 + 3 * k + c] = lf->H[k][c];
+        }
+    for (c = 0; c < 3; c++)
+        h[51 + c] = lf->V[c];
+    for (k = 0; k < UT__LFX_LIGHTS; k++)
+        h[54 + k] = lf->LV[k];
+    memcpy(h + LH_RSQ, lf->rsq, sizeof lf->rsq);
+}
+
+#define ARG(i, v) \
+    (err == CL_SUCCESS ? (err = clSetKernelArg(k, (i), sizeof(v), &(v))) : err)
+
+ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
+                             const ut__raster_desc *d, const ut__rtri *tris, size_t n_tris,
+                             float *out, ut__raster_counts *counts, const ut__cl_shading *sh,
+                             ut__cl_times *times, const char **device)
+{
+    ut__cl *cl;
+    cl_program prog;
+    cl_kernel k = NULL;
+    cl_command_queue q;
+    cl_int err = CL_SUCCESS;
+    ut__raster_prep p;
+    bufs b;
+    ut_status st;
+    uint32_t *bstart = NULL;
+    int32_t *lh = NULL;
+    uint64_t *cnt = NULL;
+    void *img = NULL;
+    size_t i, local, W, slot, px_bytes, per_band, chunk, n_px = (size_t)d->w * (size_t)d->h;
+    size_t wg = 0, scratch = 0;
+    int flags = 0, band0, S, zbits, na = d->n_attr, stride;
+    double t0;
+    memset(&p, 0, sizeof p);
+    memset(&b, 0, sizeof b);
+    memset(counts, 0, sizeof *counts);
+    if (n_tris >= UINT32_MAX || d->interleave != UT__IL_BANDS || d->span ||
+        (d->shade && !(sh && sh->phong)) || d->ss < 1 || d->ss > 16 || (!out && !d->out_u8))
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl: the Z-buffer kernels draw "
+                        "bands of triangles with flat, gouraud or phong shading only");
+    if (fixed && (d->color_attr && d->interp != UT__INTERP_AFFINE))
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path fixed interpolates colours "
+                        "screen-affine only");
+    if ((st = ut__cl_acquire(ctx, cl_device, &cl)) != UT_OK)
+        return st;
+    *device = ut__cl_device_name(cl);
+    if (!fixed && !ut__cl_fp64(cl))
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --path float needs double "
+                        "precision on the device (cl_khr_fp64; %s has none): the float "
+                        "path's exact edge functions are doubles; use --path fixed",
+                        ut__cl_device_name(cl));
+    if ((st = ut__cl_program(ctx, cl, UT__CL_PROG_ZBUF, &prog, times)) != UT_OK)
+        return st;
+    q = ut__cl_queue(cl);
+    S = d->subpixel_bits ? d->subpixel_bits : 8;
+    zbits = d->zbits ? d->zbits : 24;
+    t0 = ut__now_ms();
+    st = fixed ? ut__raster_prepare_fixed(ctx, d, tris, n_tris, &p)
+               : ut__raster_prepare_float(ctx, d, tris, n_tris, &p);
+    if (st != UT_OK)
+        return st;
+    counts->tris_degenerate = p.n_degenerate;
+    counts->ops_mul = p.ops_mul;
+    counts->ops_add = p.ops_add;
+    counts->ops_lookup = p.ops_lookup;
+    stride = (int)p.stride;
+    if (p.bin_start[p.n_bands] >= UINT32_MAX) {
+        st = ut__fail(ctx, UT_ERR_RANGE, "--engine cl: more than 2^32 binned triangles");
+        goto done;
+    }
+    if (!(bstart = ut__alloc_array(ctx, (size_t)p.n_bands + 1, sizeof *bstart))) {
+        st = ut__nomem(ctx, "the OpenCL bins");
+        goto done;
+    }
+    for (i = 0; i <= (size_t)p.n_bands; i++)
+        bstart[i] = (uint32_t)p.bin_start[i];
+    flags = (d->depth_test ? F_DEPTH_TEST : 0) | (d->tris_depth_only ? F_DEPTH_ONLY : 0);
+    if (fixed) {
+        flags |= d->color_attr || (d->lightfx && d->fixed_light == UT__FL_GOURAUD) ? F_GOURAUD
+                                                                                    : 0;
+        flags |= d->lightfx && d->fixed_light == UT__FL_PHONG ? F_PHONG : 0;
+    } else {
+        flags |= d->color_attr ? F_GOURAUD : 0;
+        flags |= d->shade ? F_PHONG : 0;
+        flags |= d->interp == UT__INTERP_PERSPECTIVE ? F_PERSPECTIVE : 0;
+    }
+    k = clCreateKernel(prog, fixed ? "ut_zbuf_fixed" : "ut_zbuf_float", &err);
+    if ((st = ut__cl_check(ctx, err, "clCreateKernel (Z-buffer)")) != UT_OK) {
+        k = NULL;
+        goto done;
+    }
+    local = (size_t)BAND_ROWS * (size_t)d->ss;
+    err = clGetKernelWorkGroupInfo(k, ut__cl_device(cl), CL_KERNEL_WORK_GROUP_SIZE, sizeof wg,
+                                   &wg, NULL);
+    if ((st = ut__cl_check(ctx, err, "clGetKernelWorkGroupInfo")) != UT_OK)
+        goto done;
+    if (wg < local) {
+        st = ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl: --ss %d needs work-groups of "
+                      "%lu items, the device allows %lu: use a smaller --ss", d->ss,
+                      (unsigned long)local, (unsigned long)wg);
+        goto done;
+    }
+    /* inputs */
+    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, n_tris * p.stride * 8, p.rec, &b.rec,
+                            &times->upload_ms)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, p.bin_start[p.n_bands] * 4, p.bin_tris,
+                            &b.bins, &times->upload_ms)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, ((size_t)p.n_bands + 1) * 4, bstart,
+                            &b.bin_start, &times->upload_ms)) != UT_OK)
+        goto done;
+    if (fixed) {
+        const ut__lightfx *lf = d->lightfx;
+        size_t nh = LH_RSQ + UT__LFX_RSQ + 1;
+        if (!(lh = ut__calloc(ctx, nh, sizeof *lh))) {
+            st = ut__nomem(ctx, "the OpenCL lighting header");
+            goto done;
+        }
+        if (lf)
+            pack_lightfx(lf, lh);
+        if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, nh * 4, lh, &b.lh,
+                                &times->upload_ms)) != UT_OK ||
+            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY,
+                                lf ? lf->n_mat * UT__LFX_COEF(UT__LFX_LIGHTS) * 4 : 4,
+                                lf ? lf->coef : NULL, &b.coef, &times->upload_ms)) != UT_OK ||
+            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY,
+                                lf ? lf->n_mat * (UT__LFX_POW + 1) * 2 : 2,
+                                lf ? lf->pow : NULL, &b.pow, &times->upload_ms)) != UT_OK)
+            goto done;
+    } else {
+        bool ph = sh && sh->phong;
+        size_t nm = ph ? (size_t)sh->env[10] + 1 : 1, nl = ph ? (size_t)sh->env[9] : 0;
+        if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, UT__CL_ENV * 8,
+                                ph ? sh->env : NULL, &b.env, &times->upload_ms)) != UT_OK ||
+            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, nm * UT__CL_MAT * 8,
+                                ph ? sh->mats : NULL, &b.mats, &times->upload_ms)) != UT_OK ||
+            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (nl ? nl : 1) * UT__CL_LIGHT * 8,
+                                nl ? sh->lights : NULL, &b.lights, &times->upload_ms)) != UT_OK)
+            goto done;
+    }
+    /* outputs and scratch: chunks of bands whose samples fit CHUNK_BYTES */
+    W = (size_t)d->w * (size_t)d->ss;
+    slot = local * W;
+    px_bytes = fixed ? 4 + 4 : 16 + 4;
+    per_band = slot * px_bytes;
+    chunk = CHUNK_BYTES / per_band;
+    if (chunk < 1)
+        chunk = 1;
+    if (chunk > (size_t)p.n_bands)
+        chunk = (size_t)p.n_bands;
+    if (d->progress && chunk > (size_t)(p.n_bands + 7) / 8)   /* a progress line: >= 8 steps */
+        chunk = (size_t)(p.n_bands + 7) / 8;
+    scratch = chunk * per_band;
+    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, n_px * (fixed ? 4 : 16), NULL, &b.out,
+                            NULL)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_WRITE, chunk * slot * (fixed ? 4 : 16), NULL,
+                            &b.col, NULL)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_WRITE, chunk * slot * 4, NULL, &b.dep,
+                            NULL)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, chunk * local * N_COUNTS * 8, NULL,
+                            &b.counts, NULL)) != UT_OK)
+        goto done;
+    if (!(cnt = ut__alloc_array(ctx, chunk * local * N_COUNTS, sizeof *cnt)) ||
+        !(img = ut__alloc_array(ctx, n_px, fixed ? 4 : 16))) {
+        st = ut__nomem(ctx, "the OpenCL read-back buffers");
+        goto done;
+    }
+    if (fixed) {
+        cl_uint bg = 0;
+        int c;
+        for (c = 0; c < 4; c++)
+            bg |= (cl_uint)ut__unorm8(d->background[c]) << (8 * c);
+        ARG(0, b.rec); ARG(1, b.bins); ARG(2, b.bin_start); ARG(3, d->w); ARG(4, d->h);
+        ARG(5, d->ss); ARG(6, S); ARG(7, zbits); ARG(8, flags); ARG(10, bg); ARG(11, b.col);
+        ARG(12, b.dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.lh); ARG(16, b.coef);
+        ARG(17, b.pow);
+    } else {
+        cl_float4 bg;
+        int c;
+        for (c = 0; c < 4; c++)
+            bg.s[c] = d->background[c];
+        ARG(0, b.rec); ARG(1, stride); ARG(2, na); ARG(3, b.bins); ARG(4, b.bin_start);
+        ARG(5, d->w); ARG(6, d->h); ARG(7, d->ss); ARG(8, flags); ARG(10, bg); ARG(11, b.col);
+        ARG(12, b.dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats);
+        ARG(17, b.lights);
+    }
+    if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
+        goto done;
+    for (band0 = 0; band0 < p.n_bands; band0 += (int)chunk) {
+        size_t groups = (size_t)p.n_bands - (size_t)band0 < chunk ? (size_t)p.n_bands - band0
+                                                                  : chunk;
+        size_t global = groups * local, j;
+        double tk = ut__now_ms();
+        if ((st = ut__cl_check(ctx, clSetKernelArg(k, 9, sizeof band0, &band0),
+                               "clSetKernelArg (band)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &local, 0,
+                                                           NULL, NULL),
+                               "clEnqueueNDRangeKernel (Z-buffer)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clFinish(q), "clFinish (Z-buffer)")) != UT_OK)
+            goto done;
+        times->kernel_ms += ut__now_ms() - tk;
+        tk = ut__now_ms();
+        if ((st = ut__cl_check(ctx, clEnqueueReadBuffer(q, b.counts, CL_TRUE, 0,
+                                                        global * N_COUNTS * 8, cnt, 0, NULL,
+                                                        NULL),
+                               "clEnqueueReadBuffer (counters)")) != UT_OK)
+            goto done;
+        times->download_ms += ut__now_ms() - tk;
+        for (j = 0; j < global; j++) {
+            const uint64_t *c = cnt + j * N_COUNTS;
+            counts->pixels_shaded += c[0];
+            counts->depth_tests += c[1];
+            counts->depth_passes += c[2];
+            counts->ops_mul += c[3];
+            counts->ops_add += c[4];
+            counts->ops_lookup += c[5];
+        }
+        if (d->progress)
+            d->progress(d->progress_user, (size_t)band0 + groups, (size_t)p.n_bands);
+    }
+    {
+        double tk = ut__now_ms();
+        if ((st = ut__cl_check(ctx, clEnqueueReadBuffer(q, b.out, CL_TRUE, 0,
+                                                        n_px * (fixed ? 4 : 16), img, 0,
+                                                        NULL, NULL),
+                               "clEnqueueReadBuffer (image)")) != UT_OK)
+            goto done;
+        times->download_ms += ut__now_ms() - tk;
+    }
+    if (fixed) {
+        const uint8_t *px = img;
+        if (d->out_u8)
+            memcpy(d->out_u8, px, n_px * 4);
+        if (out)
+            for (i = 0; i < n_px * 4; i++)
+                out[i] = (float)px[i] / 255.0f;
+    } else {
+        const float *px = img;
+        if (out)
+            memcpy(out, px, n_px * 16);
+        if (d->out_u8)
+            for (i = 0; i < n_px * 4; i++)
+                d->out_u8[i] = ut__unorm8(px[i]);
+    }
+    if (d->filter != UT__FILTER_BOX && out)
+        st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
+    counts->scratch_bytes = p.bytes + scratch + n_px * (fixed ? 4 : 16);
+    (void)t0;
+done:
+    if (k)
+        clReleaseKernel(k);
+    release_all(&b);
+    ut__raster_prep_free(ctx, &p);
+    ut__free(ctx, bstart);
+    ut__free(ctx, lh);
+    ut__free(ctx, cnt);
+    ut__free(ctx, img);
+    return st;
+}
+#endif
