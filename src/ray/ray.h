@@ -138,6 +138,29 @@ bool      ut__rt_any(ut__tctx *tc, const ut__ray *r);
 ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
                        ut__rt *rt);
 
+/* The view of a ray-traced frame, shared by the C tracer and the OpenCL engine: the eye-ray
+ * basis (as the rasterizer's camera), the background, and the lights (the scene's, scaled
+ * under --spd, or the headlight) with the ambient.  lights may point into v itself: do not
+ * copy a ut__rview.  Free with ut__rview_free (also after a failed setup). */
+typedef struct ut__rview {
+    ut_vec3d        from, fwd, right, up;
+    double          tan_h, aspect, half_h;   /* perspective: tan(fov/2); ortho: height/2 */
+    bool            ortho;
+    double          hither, yon;
+    ut_vec3d        bg;
+    double          ambient;
+    const ut_light *lights;
+    size_t          n_lights;
+    ut_light        head, *scaled;
+} ut__rview;
+ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                          ut__rview *v);
+void      ut__rview_free(ut_context *ctx, ut__rview *v);
+/* The image from traced colours (W x H pixels, or (W + 1) x (H + 1) corners under --spd,
+ * RGB floats): corner means, the tent filter if asked, stored as ut__render_ray does. */
+ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *rgb,
+                         ut_image *img);
+
 /* ut_render for UT_MODE_RAY: o resolved, img RGBA8 or RGBAF32 of o's size. */
 ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
                          ut_image *img, ut_render_stats *stats);

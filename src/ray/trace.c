@@ -533,10 +533,111 @@ static void corner_task(void *user, size_t i, int wi)
         }
 }
 
+/* The image from colours traced elsewhere (the OpenCL engine), as tile_task / corner_task
+ * and the passes after them would store them: rgb holds W x H box-resolved pixels or, under
+ * --spd, (W + 1) x (H + 1) corners, each already rounded to float. */
+ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *rgb,
+                         ut_image *img)
+{
+    job jb;
+    ut_status st = UT_OK;
+    int x, y, k, W1 = o->width + 1;
+    memset(&jb, 0, sizeof jb);
+    jb.o = o;
+    jb.img = img;
+    if (o->filter == UT_FILTER_TENT3 || o->filter == UT_FILTER_TENT5) {
+        size_t n = (size_t)o->width * (size_t)o->height * 4;
+        if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix)))
+            return ut__nomem(ctx, "the tent filter's image");
+    }
+    for (y = 0; y < o->height; y++)
+        for (x = 0; x < o->width; x++) {
+            double c[3];
+            if (o->spd) {
+                const float *a = rgb + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
+                for (k = 0; k < 3; k++)
+                    c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
+            } else {
+                const float *a = rgb + 3 * ((size_t)y * o->width + x);
+                for (k = 0; k < 3; k++)
+                    c[k] = a[k];
+            }
+            put_pixel(&jb, x, y, c);
+        }
+    if (jb.pix) {
+        st = ut__resolve_tent(ctx, o->width, o->height,
+                              o->filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
+                              jb.pix);
+        for (y = 0; st == UT_OK && y < o->height; y++)
+            for (x = 0; x < o->width; x++)
+                store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * o->width + x));
+    }
+    ut__free(ctx, jb.pix);
+    return st;
+}
+
 static void tile_progress(void *user, size_t done, size_t n)
 {
     const ut_render_opts *o = user;
     o->progress(o->progress_user, 0.1 + 0.9 * (double)done / (double)n);
+}
+
+ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                          ut__rview *v)
+{
+    ut_camera cam;
+    ut_status st;
+    size_t i;
+    memset(v, 0, sizeof *v);
+    if ((st = ut_scene_view(sc, o->view, (double)o->width / o->height, &cam)) != UT_OK)
+        return st;
+    v->from = cam.from;
+    v->fwd = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
+    v->right = ut_v3d_normalize(ut_v3d_cross(v->fwd, cam.up));
+    if (v->right.x == 0 && v->right.y == 0 && v->right.z == 0)
+        return ut__fail(ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to the "
+                        "view direction");
+    v->up = ut_v3d_cross(v->right, v->fwd);
+    v->ortho = cam.projection == UT_PROJ_ORTHO;
+    v->tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
+    v->half_h = cam.ortho_height / 2;
+    v->aspect = (double)o->width / o->height;
+    v->hither = cam.hither;
+    v->yon = cam.yon > cam.hither ? cam.yon : HUGE_VAL;
+    v->bg = sc->has_background ? ut_v3d_from_f(sc->background)
+                               : ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0);
+    v->ambient = sc->ambient;
+    if (sc->n_lights) {
+        v->lights = sc->lights;
+        v->n_lights = sc->n_lights;
+    } else {                    /* as the rasterizer: a white headlight along the view */
+        memset(&v->head, 0, sizeof v->head);
+        v->head.kind = UT_LIGHT_DIRECTIONAL;
+        v->head.direction = v->fwd;
+        v->head.color.x = v->head.color.y = v->head.color.z = 1;
+        v->lights = &v->head;
+        v->n_lights = 1;
+    }
+    if (o->spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
+        double f = sqrt((double)v->n_lights) / (2.0 * (double)v->n_lights);
+        if (!(v->scaled = ut__calloc(ctx, v->n_lights, sizeof *v->scaled)))
+            return ut__nomem(ctx, "the SPD lights");
+        for (i = 0; i < v->n_lights; i++) {
+            v->scaled[i] = v->lights[i];
+            v->scaled[i].color.x *= (float)f;
+            v->scaled[i].color.y *= (float)f;
+            v->scaled[i].color.z *= (float)f;
+        }
+        v->lights = v->scaled;
+        v->ambient = f;
+    }
+    return UT_OK;
+}
+
+void ut__rview_free(ut_context *ctx, ut__rview *v)
+{
+    ut__free(ctx, v->scaled);
+    memset(v, 0, sizeof *v);
 }
 
 ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
@@ -544,8 +645,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
 {
     ut__rt rt;
     job jb;
-    ut_camera cam;
-    ut_light head, *scaled = NULL;
+    ut__rview v;
     ut_status st;
     double t0 = ut__now_ms(), t1;
     int threads = o->threads, k;
@@ -553,51 +653,25 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     int tess = o->tess ? o->tess : 16;
     memset(&jb, 0, sizeof jb);
     memset(&rt, 0, sizeof rt);
-    if ((st = ut_scene_view(sc, o->view, (double)o->width / o->height, &cam)) != UT_OK)
+    if ((st = ut__rview_setup(ctx, sc, o, &v)) != UT_OK)
         return st;
-    jb.from = cam.from;
-    jb.fwd = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
-    jb.right = ut_v3d_normalize(ut_v3d_cross(jb.fwd, cam.up));
-    if (jb.right.x == 0 && jb.right.y == 0 && jb.right.z == 0)
-        return ut__fail(ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to the "
-                        "view direction");
-    jb.up = ut_v3d_cross(jb.right, jb.fwd);
-    jb.ortho = cam.projection == UT_PROJ_ORTHO;
-    jb.tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
-    jb.half_h = cam.ortho_height / 2;
-    jb.aspect = (double)o->width / o->height;
-    jb.hither = cam.hither;
-    jb.yon = cam.yon > cam.hither ? cam.yon : HUGE_VAL;
+    jb.from = v.from;
+    jb.fwd = v.fwd;
+    jb.right = v.right;
+    jb.up = v.up;
+    jb.ortho = v.ortho;
+    jb.tan_h = v.tan_h;
+    jb.half_h = v.half_h;
+    jb.aspect = v.aspect;
+    jb.hither = v.hither;
+    jb.yon = v.yon;
     jb.o = o;
     jb.sc = sc;
     jb.img = img;
-    jb.bg = sc->has_background ? ut_v3d_from_f(sc->background)
-                               : ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0);
-    jb.ambient = sc->ambient;
-    if (sc->n_lights) {
-        jb.lights = sc->lights;
-        jb.n_lights = sc->n_lights;
-    } else {                    /* as the rasterizer: a white headlight along the view */
-        memset(&head, 0, sizeof head);
-        head.kind = UT_LIGHT_DIRECTIONAL;
-        head.direction = jb.fwd;
-        head.color.x = head.color.y = head.color.z = 1;
-        jb.lights = &head;
-        jb.n_lights = 1;
-    }
-    if (o->spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
-        double f = sqrt((double)jb.n_lights) / (2.0 * (double)jb.n_lights);
-        if (!(scaled = ut__calloc(ctx, jb.n_lights, sizeof *scaled)))
-            return ut__nomem(ctx, "the SPD lights");
-        for (i = 0; i < jb.n_lights; i++) {
-            scaled[i] = jb.lights[i];
-            scaled[i].color.x *= (float)f;
-            scaled[i].color.y *= (float)f;
-            scaled[i].color.z *= (float)f;
-        }
-        jb.lights = scaled;
-        jb.ambient = f;
-    }
+    jb.bg = v.bg;
+    jb.ambient = v.ambient;
+    jb.lights = v.lights;
+    jb.n_lights = v.n_lights;
     if ((st = ut__rt_build(ctx, sc, tess, o->accel, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
@@ -700,7 +774,7 @@ done:
     ut__free(ctx, jb.w);
     ut__free(ctx, jb.corners);
     ut__free(ctx, jb.pix);
-    ut__free(ctx, scaled);
+    ut__rview_free(ctx, &v);
     ut__rt_free(&rt);
     return st;
 }
