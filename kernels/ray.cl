@@ -1,2 +1,864 @@
-/* kernels/ray.cl: placeholder */
-__kernel void ut_ray_placeholder(__global int *x) { x[0] = 0; }
+/* kernels/ray.cl: the Whitted ray tracer on OpenCL (docs/opencl.md, "Ray kernels").  One
+ * work-item = one pixel (ss x ss samples at sub-pixel centres, box mean) or, under --spd, one
+ * pixel corner.  Double precision throughout, no contraction, the formulas and their order of
+ * operations copied from src/ray/prim.c, bvh.c, trace.c and src/render/light.c, so a hit,
+ * a normal and a colour equal the C tracer's up to pow()'s ulps.  Shade()'s recursion becomes
+ * a loop over an explicit stack of pending rays, each with its depth and its weight (the
+ * product of the Ks / T factors above it), and the colour is accumulated as weight x local
+ * light, which only reorders additions.  The data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#pragma OPENCL FP_CONTRACT OFF
+
+#define PRIM_TRI 0
+#define PRIM_SPHERE 1
+#define PRIM_CONE 2
+#define PRIM_QUADRIC 3
+
+/* per-primitive ints */
+#define PI_N 8
+#define PI_KIND 0
+#define PI_HAS_N 1
+#define PI_FLIP 2
+#define PI_XF 3
+#define PI_MAT 4
+#define PI_QUAD 5
+/* per-primitive doubles */
+#define PD_N 28
+#define PD_SCALE 0
+#define PD_R0 1
+#define PD_R1 2
+#define PD_P 3              /* p[0..2], 9 */
+#define PD_NRM 12           /* n[0..2], 9 (the float normals, exact) */
+#define PD_FRONT 21
+#define PD_BACK 24
+#define MAT_N 8             /* ka kd ks shine transmit ior (floats, exact) */
+#define LIGHT_N 16          /* kind, position, direction, colour, c1 c2 c3 */
+#define XF_N 32             /* fwd, inv: row-major 4 x 4 */
+/* view doubles */
+#define V_FROM 0
+#define V_FWD 3
+#define V_RIGHT 6
+#define V_UP 9
+#define V_TAN_H 12
+#define V_ASPECT 13
+#define V_HALF_H 14
+#define V_HITHER 15
+#define V_YON 16
+#define V_BG 17
+#define V_AMBIENT 20
+/* config ints */
+#define C_WIDTH 0
+#define C_HEIGHT 1
+#define C_SS 2
+#define C_SPD 3
+#define C_DEPTH 4
+#define C_MODEL 5           /* 1 phong, 2 hw2, 3 phong-reflect (ut_lighting) */
+#define C_ORTHO 6
+#define C_NLIGHTS 7
+#define C_NNODES 8
+#define C_ROW 9             /* items per row: W, or W + 1 under --spd */
+#define C_ITEMS 10
+/* counters per work-item, summed per work-group */
+#define K_EYE 0
+#define K_EYE_HIT 1
+#define K_REFLECT 2
+#define K_REFRACT 3
+#define K_SHADOW 4
+#define K_TESTS 5           /* + primitive kind */
+#define K_NODES 9
+#define K_N 10
+
+#define BVH_STACK 128       /* as bvh.c: depth <= 48 + 64 */
+#define RAY_STACK 66        /* pending rays: at most one sibling per level, depth <= 64 */
+#define CUTOFF (1.0 / 256)
+#define LIGHTING_HW2 2
+#define LIGHTING_PHONG_REFLECT 3
+
+typedef struct scene {
+    __global const int    *pi;
+    __global const double *pd;
+    __global const double *node_d;
+    __global const uint   *node_u;
+    __global const uint   *order;
+    __global const double *quads;
+    __global const double *xfs;
+    __global const double *mats;
+    __global const double *lights;
+    __global const double *view;
+    __global const int    *cfg;
+} scene;
+
+typedef struct ray {
+    double3 o, d;
+    double  tmin, tmax;
+    int     kx, ky, kz;
+    double  sx, sy, sz;
+    double3 inv;
+} ray;
+
+typedef struct hit {
+    double t;
+    uint   prim;
+    double b[3];
+} hit;
+
+static double comp(double3 v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
+static double vdot(double3 a, double3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static double3 vcross(double3 a, double3 b)
+{
+    return (double3)(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static double vlength(double3 a) { return sqrt(vdot(a, a)); }
+/* ut_v3d_normalize */
+static double3 vnormalize(double3 a)
+{
+    double l = vlength(a);
+    if (!(l > 0) || !isfinite(l))
+        return (double3)(0, 0, 0);
+    return a * (1.0 / l);
+}
+/* light.c's unit() */
+static double3 lunit(double3 a)
+{
+    double l2 = a.x * a.x + a.y * a.y + a.z * a.z, s;
+    if (!(l2 > 0) || !(l2 < HUGE_VAL))
+        return (double3)(0, 0, 0);
+    s = 1.0 / sqrt(l2);
+    return a * s;
+}
+static bool vzero(double3 a) { return a.x == 0 && a.y == 0 && a.z == 0; }
+static double3 load3(__global const double *p) { return (double3)(p[0], p[1], p[2]); }
+
+/* ut__m4_point (divides by w' unless it is 1 or 0) and ut__m4_vector; m row-major */
+static double3 m_point(__global const double *a, double3 p)
+{
+    double3 r;
+    double w;
+    r.x = a[0] * p.x + a[1] * p.y + a[2] * p.z + a[3];
+    r.y = a[4] * p.x + a[5] * p.y + a[6] * p.z + a[7];
+    r.z = a[8] * p.x + a[9] * p.y + a[10] * p.z + a[11];
+    w = a[12] * p.x + a[13] * p.y + a[14] * p.z + a[15];
+    if (w != 1 && w != 0) {
+        r.x /= w;
+        r.y /= w;
+        r.z /= w;
+    }
+    return r;
+}
+static double3 m_vector(__global const double *a, double3 v)
+{
+    return (double3)(a[0] * v.x + a[1] * v.y + a[2] * v.z, a[4] * v.x + a[5] * v.y + a[6] * v.z,
+                     a[8] * v.x + a[9] * v.y + a[10] * v.z);
+}
+/* the transpose of a applied to v (the normal matrix from the inverse) */
+static double3 m_vector_t(__global const double *a, double3 v)
+{
+    return (double3)(a[0] * v.x + a[4] * v.y + a[8] * v.z, a[1] * v.x + a[5] * v.y + a[9] * v.z,
+                     a[2] * v.x + a[6] * v.y + a[10] * v.z);
+}
+
+static void ray_setup(ray *r)
+{
+    double3 d = r->d;
+    int t;
+    r->kz = fabs(d.x) >= fabs(d.y) ? (fabs(d.x) >= fabs(d.z) ? 0 : 2)
+                                   : (fabs(d.y) >= fabs(d.z) ? 1 : 2);
+    r->kx = (r->kz + 1) % 3;
+    r->ky = (r->kx + 1) % 3;
+    if (comp(d, r->kz) < 0) {
+        t = r->kx;
+        r->kx = r->ky;
+        r->ky = t;
+    }
+    r->sx = comp(d, r->kx) / comp(d, r->kz);
+    r->sy = comp(d, r->ky) / comp(d, r->kz);
+    r->sz = 1.0 / comp(d, r->kz);
+    r->inv.x = d.x != 0 ? 1.0 / d.x : (signbit(d.x) ? -HUGE_VAL : HUGE_VAL);
+    r->inv.y = d.y != 0 ? 1.0 / d.y : (signbit(d.y) ? -HUGE_VAL : HUGE_VAL);
+    r->inv.z = d.z != 0 ? 1.0 / d.z : (signbit(d.z) ? -HUGE_VAL : HUGE_VAL);
+}
+
+static int quadratic(double a, double b, double c, double t[2])
+{
+    double disc, q, s, t0, t1;
+    if (a == 0) {
+        if (b == 0)
+            return 0;
+        t[0] = -c / b;
+        return isfinite(t[0]) ? 1 : 0;
+    }
+    disc = b * b - 4 * a * c;
+    if (!(disc >= 0))
+        return 0;
+    s = sqrt(disc);
+    q = -0.5 * (b + (b < 0 ? -s : s));
+    if (q == 0) {
+        t[0] = 0;
+        return 1;
+    }
+    t0 = q / a;
+    t1 = c / q;
+    if (t0 > t1) {
+        s = t0;
+        t0 = t1;
+        t1 = s;
+    }
+    t[0] = t0;
+    t[1] = t1;
+    return t0 == t1 ? 1 : 2;
+}
+
+static int keep_in(double tmin, double tmax, double *t, int n)
+{
+    int i, m = 0;
+    for (i = 0; i < n; i++)
+        if (t[i] > tmin && t[i] <= tmax)
+            t[m++] = t[i];
+    return m;
+}
+
+static int ray_quadric(__global const double *q, double3 o, double3 d, double tmin, double tmax,
+                       double t[2])
+{
+    double a = q[0] * d.x * d.x + q[1] * d.y * d.y + q[2] * d.z * d.z + q[3] * d.x * d.y +
+               q[4] * d.x * d.z + q[5] * d.y * d.z;
+    double b = 2 * (q[0] * o.x * d.x + q[1] * o.y * d.y + q[2] * o.z * d.z) +
+               q[3] * (o.x * d.y + o.y * d.x) + q[4] * (o.x * d.z + o.z * d.x) +
+               q[5] * (o.y * d.z + o.z * d.y) + q[6] * d.x + q[7] * d.y + q[8] * d.z;
+    double c = q[0] * o.x * o.x + q[1] * o.y * o.y + q[2] * o.z * o.z + q[3] * o.x * o.y +
+               q[4] * o.x * o.z + q[5] * o.y * o.z + q[6] * o.x + q[7] * o.y + q[8] * o.z +
+               q[9];
+    return keep_in(tmin, tmax, t, quadratic(a, b, c, t));
+}
+
+static double3 quadric_normal(__global const double *q, double3 p)
+{
+    return (double3)(2 * q[0] * p.x + q[3] * p.y + q[4] * p.z + q[6],
+                     2 * q[1] * p.y + q[3] * p.x + q[5] * p.z + q[7],
+                     2 * q[2] * p.z + q[4] * p.x + q[5] * p.y + q[8]);
+}
+
+static int sphere_roots(double3 o, double3 d, double3 c, double rad, double t[2])
+{
+    double3 oc = o - c, l;
+    double a = vdot(d, d), b = vdot(oc, d), disc, q, cc, s;
+    if (!(a > 0))
+        return 0;
+    l = oc - d * (b / a);
+    disc = a * (rad * rad - vdot(l, l));
+    if (!(disc >= 0))
+        return 0;
+    if (disc == 0) {
+        t[0] = -b / a;
+        return 1;
+    }
+    cc = vdot(oc, oc) - rad * rad;
+    s = sqrt(disc);
+    q = -(b + (b < 0 ? -s : s));
+    if (q == 0) {
+        t[0] = 0;
+        return 1;
+    }
+    t[0] = q / a;
+    t[1] = cc / q;
+    if (t[0] > t[1]) {
+        s = t[0];
+        t[0] = t[1];
+        t[1] = s;
+    }
+    return t[0] == t[1] ? 1 : 2;
+}
+
+static int cone_roots(__global const double *pd, double3 o, double3 d, double t[2], bool clip)
+{
+    double3 p0 = load3(pd + PD_P), p1 = load3(pd + PD_P + 3);
+    double3 ax = p1 - p0, w, wp, dp;
+    double h = vlength(ax), k, wa, da, rw, ts[2], r0 = pd[PD_R0], r1 = pd[PD_R1];
+    int n, i, m = 0;
+    if (!(h > 0))
+        return 0;
+    ax = ax * (1 / h);
+    k = (r1 - r0) / h;
+    w = o - p0;
+    wa = vdot(w, ax);
+    da = vdot(d, ax);
+    wp = w - ax * wa;
+    dp = d - ax * da;
+    rw = r0 + k * wa;
+    n = quadratic(vdot(dp, dp) - k * k * da * da, 2 * (vdot(wp, dp) - k * rw * da),
+                  vdot(wp, wp) - rw * rw, ts);
+    for (i = 0; i < n; i++) {
+        double s = wa + ts[i] * da;
+        if (!clip || (s >= 0 && s <= h && r0 + k * s >= 0))
+            t[m++] = ts[i];
+    }
+    return m;
+}
+
+static void to_object(const scene *sc, int xf, const ray *r, double3 *o, double3 *d)
+{
+    if (xf < 0) {
+        *o = r->o;
+        *d = r->d;
+        return;
+    }
+    *o = m_point(sc->xfs + (size_t)xf * XF_N + 16, r->o);
+    *d = m_vector(sc->xfs + (size_t)xf * XF_N + 16, r->d);
+}
+
+static bool edge_owns(double px, double py, double qx, double qy)
+{
+    double dx = qx - px, dy = qy - py;
+    return dy > 0 || (dy == 0 && dx > 0);
+}
+
+static bool tri_test(__global const double *pd, const ray *r, double tmax, double *t_out,
+                     double b[3])
+{
+    __global const double *a = pd + PD_P, *bb = pd + PD_P + 3, *c = pd + PD_P + 6;
+    int kx = r->kx, ky = r->ky, kz = r->kz;
+    double ox = comp(r->o, kx), oy = comp(r->o, ky), oz = comp(r->o, kz);
+    double az = a[kz] - oz, bz = bb[kz] - oz, cz = c[kz] - oz;
+    double ax = a[kx] - ox - r->sx * az, ay = a[ky] - oy - r->sy * az;
+    double bx = bb[kx] - ox - r->sx * bz, by = bb[ky] - oy - r->sy * bz;
+    double cx = c[kx] - ox - r->sx * cz, cy = c[ky] - oy - r->sy * cz;
+    double U = cx * by - cy * bx, V = ax * cy - ay * cx, W = bx * ay - by * ax;
+    double det, T;
+    bool pos;
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0))
+        return false;
+    det = U + V + W;
+    if (det == 0 || !isfinite(det))
+        return false;
+    pos = det > 0;
+    if (U == 0 && !(pos ? edge_owns(bx, by, cx, cy) : edge_owns(cx, cy, bx, by)))
+        return false;
+    if (V == 0 && !(pos ? edge_owns(cx, cy, ax, ay) : edge_owns(ax, ay, cx, cy)))
+        return false;
+    if (W == 0 && !(pos ? edge_owns(ax, ay, bx, by) : edge_owns(bx, by, ax, ay)))
+        return false;
+    T = r->sz * (U * az + V * bz + W * cz);
+    *t_out = T / det;
+    if (!(*t_out > r->tmin && *t_out <= tmax))
+        return false;
+    b[0] = U / det;
+    b[1] = V / det;
+    b[2] = W / det;
+    return true;
+}
+
+static int quadric_roots(__global const double *q, __global const double *pd, const ray *r,
+                         double3 o, double3 d, double tmax, double t[2])
+{
+    double tt[2];
+    double3 lo = load3(pd + PD_P), hi = load3(pd + PD_P + 3);
+    int n = ray_quadric(q, o, d, r->tmin, tmax, tt), i, m = 0;
+    for (i = 0; i < n; i++) {
+        double3 x = o + d * tt[i];
+        double sl = 0x1p-40 * (fabs(lo.x) + fabs(hi.x) + fabs(lo.y) + fabs(hi.y) + fabs(lo.z) +
+                               fabs(hi.z));
+        if (x.x >= lo.x - sl && x.x <= hi.x + sl && x.y >= lo.y - sl && x.y <= hi.y + sl &&
+            x.z >= lo.z - sl && x.z <= hi.z + sl)
+            t[m++] = tt[i];
+    }
+    return m;
+}
+
+static int prim_roots(const scene *sc, uint *cnt, uint i, const ray *r, double tmax,
+                      double t[2], double b[3])
+{
+    __global const int *pi = sc->pi + (size_t)i * PI_N;
+    __global const double *pd = sc->pd + (size_t)i * PD_N;
+    int kind = pi[PI_KIND];
+    double3 o, d;
+    cnt[K_TESTS + kind]++;
+    if (kind == PRIM_TRI)
+        return tri_test(pd, r, tmax, t, b) ? 1 : 0;
+    to_object(sc, pi[PI_XF], r, &o, &d);
+    if (kind == PRIM_SPHERE)
+        return keep_in(r->tmin, tmax, t, sphere_roots(o, d, load3(pd + PD_P), pd[PD_R0], t));
+    if (kind == PRIM_QUADRIC)
+        return quadric_roots(sc->quads + (size_t)pi[PI_QUAD] * 10, pd, r, o, d, tmax, t);
+    return keep_in(r->tmin, tmax, t, cone_roots(pd, o, d, t, true));
+}
+
+static bool prim_hit(const scene *sc, uint *cnt, uint i, const ray *r, hit *h)
+{
+    double t[2], b[3] = { 0, 0, 0 };
+    int n = prim_roots(sc, cnt, i, r, h->t, t, b);
+    if (n == 0 || !(t[0] < h->t || (t[0] == h->t && i < h->prim)))
+        return false;
+    h->t = t[0];
+    h->prim = i;
+    h->b[0] = b[0];
+    h->b[1] = b[1];
+    h->b[2] = b[2];
+    return true;
+}
+
+static bool prim_any(const scene *sc, uint *cnt, uint i, const ray *r)
+{
+    double t[2], b[3];
+    int n = prim_roots(sc, cnt, i, r, r->tmax, t, b), k;
+    for (k = 0; k < n; k++)
+        if (t[k] < r->tmax)
+            return true;
+    return false;
+}
+
+/* bvh.c's slab(): the entry distance, or HUGE_VAL for a miss in (tmin, tmax] */
+static double slab(__global const double *nd, const ray *r, double tmax)
+{
+    double tn = r->tmin, tf = tmax;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double inv = comp(r->inv, k), o = comp(r->o, k);
+        double t0 = (nd[k] - o) * inv, t1 = (nd[3 + k] - o) * inv;
+        double a = t0 < t1 ? t0 : t1, b = t0 < t1 ? t1 : t0;
+        if (t0 != t0 || t1 != t1)
+            continue;
+        b *= 1 + 4 * DBL_EPSILON;
+        if (a > tn)
+            tn = a;
+        if (b < tf)
+            tf = b;
+    }
+    return tn <= tf ? tn : HUGE_VAL;
+}
+
+/* ut__bvh_closest: nearer child on top, a node pruned only when entered beyond the best t */
+static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
+{
+    uint stack[BVH_STACK];
+    double near[BVH_STACK];
+    int sp = 0;
+    bool any = false;
+    if (sc->cfg[C_NNODES] == 0)
+        return false;
+    cnt[K_NODES]++;
+    near[0] = slab(sc->node_d, r, h->t);
+    if (near[0] == HUGE_VAL)
+        return false;
+    stack[sp++] = 0;
+    while (sp > 0) {
+        uint ni, count;
+        sp--;
+        if (near[sp] > h->t)
+            continue;
+        ni = stack[sp];
+        count = sc->node_u[2 * ni + 1];
+        if (count) {
+            uint i, start = sc->node_u[2 * ni];
+            for (i = 0; i < count; i++)
+                any |= prim_hit(sc, cnt, sc->order[start + i], r, h);
+            continue;
+        }
+        {
+            uint l = ni + 1, rr = sc->node_u[2 * ni];
+            double tl, tr;
+            cnt[K_NODES] += 2;
+            tl = slab(sc->node_d + (size_t)l * 6, r, h->t);
+            tr = slab(sc->node_d + (size_t)rr * 6, r, h->t);
+            if (sp + 2 > BVH_STACK)      /* cannot happen (the build's depth bound) */
+                break;
+            if (tl <= tr) {
+                if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
+                if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
+            } else {
+                if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
+                if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
+            }
+        }
+    }
+    return any;
+}
+
+static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
+{
+    uint stack[BVH_STACK];
+    int sp = 0;
+    if (sc->cfg[C_NNODES] == 0)
+        return false;
+    cnt[K_NODES]++;
+    if (slab(sc->node_d, r, r->tmax) == HUGE_VAL)
+        return false;
+    stack[sp++] = 0;
+    while (sp > 0) {
+        uint ni = stack[--sp], count = sc->node_u[2 * ni + 1];
+        if (count) {
+            uint i, start = sc->node_u[2 * ni];
+            for (i = 0; i < count; i++)
+                if (prim_any(sc, cnt, sc->order[start + i], r))
+                    return true;
+            continue;
+        }
+        {
+            uint l = ni + 1, rr = sc->node_u[2 * ni];
+            cnt[K_NODES] += 2;
+            if (sp + 2 > BVH_STACK)
+                break;
+            if (slab(sc->node_d + (size_t)rr * 6, r, r->tmax) != HUGE_VAL)
+                stack[sp++] = rr;
+            if (slab(sc->node_d + (size_t)l * 6, r, r->tmax) != HUGE_VAL)
+                stack[sp++] = l;
+        }
+    }
+    return false;
+}
+
+/* ut__prim_surface */
+static void prim_surface(const scene *sc, const ray *r, const hit *h, double3 *pt, double3 *ng,
+                         double3 *ns)
+{
+    __global const int *pi = sc->pi + (size_t)h->prim * PI_N;
+    __global const double *pd = sc->pd + (size_t)h->prim * PD_N;
+    double3 p0 = load3(pd + PD_P), p1 = load3(pd + PD_P + 3), o, d, q, n;
+    int kind = pi[PI_KIND], xf = pi[PI_XF];
+    if (kind == PRIM_TRI) {
+        double3 p2 = load3(pd + PD_P + 6);
+        *pt = p0 * h->b[0] + p1 * h->b[1] + p2 * h->b[2];
+        *ng = vnormalize(vcross(p1 - p0, p2 - p0));
+        if (pi[PI_FLIP])
+            *ng = *ng * -1;
+        *ns = *ng;
+        if (pi[PI_HAS_N]) {
+            double3 m = load3(pd + PD_NRM) * h->b[0] + load3(pd + PD_NRM + 3) * h->b[1] +
+                        load3(pd + PD_NRM + 6) * h->b[2];
+            m = vnormalize(m);
+            if (!vzero(m))
+                *ns = m;
+        }
+        return;
+    }
+    to_object(sc, xf, r, &o, &d);
+    q = o + d * h->t;
+    if (kind == PRIM_QUADRIC) {
+        n = vnormalize(quadric_normal(sc->quads + (size_t)pi[PI_QUAD] * 10, q));
+        if (vzero(n))
+            n = vnormalize(d * -1);
+    } else if (kind == PRIM_SPHERE) {
+        n = vnormalize(q - p0);
+        if (vzero(n))
+            n = (double3)(0, 0, 1);
+        q = p0 + n * pd[PD_R0];
+    } else {
+        double t[2], r0 = pd[PD_R0], r1 = pd[PD_R1];
+        int k = cone_roots(pd, q, d, t, false);
+        double3 ax = vnormalize(p1 - p0), w;
+        double hgt = vlength(p1 - p0), s, rad;
+        if (k > 0) {
+            double best = k > 1 && fabs(t[1]) < fabs(t[0]) ? t[1] : t[0];
+            q = q + d * best;
+        }
+        w = q - p0;
+        s = vdot(w, ax);
+        rad = r0 + (r1 - r0) / hgt * s;
+        n = (w - ax * s) - ax * (rad * (r1 - r0) / hgt);
+        n = vnormalize(n);
+        if (vzero(n))
+            n = ax;
+    }
+    if (xf >= 0) {
+        __global const double *x = sc->xfs + (size_t)xf * XF_N;
+        q = m_point(x, q);
+        n = vnormalize(m_vector_t(x + 16, n));
+    }
+    *pt = q;
+    *ng = *ns = n;
+}
+
+static double3 offset(double3 p, double3 n, double scale)
+{
+    double m = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z)));
+    double s = fmax(m, scale) * 0x1p-40;
+    if (!(s > 0))
+        s = 0x1p-1000;
+    return p + n * s;
+}
+
+static bool refract(double3 d, double3 n, double eta, double3 *t)
+{
+    double ci = -vdot(d, n), k = 1 - eta * eta * (1 - ci * ci);
+    if (k < 0)
+        return false;
+    *t = vnormalize(d * eta + n * (eta * ci - sqrt(k)));
+    return true;
+}
+
+/* One light's term of ut__light_eval (P, unit N facing the viewer, unit V towards the eye),
+ * added to rgb; C the object colour (floats), m the material (ka kd ks shine transmit ior). */
+static void light_term(__global const double *l, __global const double *m, int model, double3 C,
+                       double3 P, double3 N, double3 V, double rgb[3])
+{
+    double3 L;
+    double att = 1, ndl, spec = 0, ir = l[7], ig = l[8], ib = l[9];
+    double ks = m[2], shine = m[3];
+    float kd = (float)m[1];
+    if (l[0] != 0) {                        /* directional */
+        L = lunit((double3)(-l[4], -l[5], -l[6]));
+    } else {
+        double3 toL = (double3)(l[1] - P.x, l[2] - P.y, l[3] - P.z);
+        double d = sqrt(vdot(toL, toL));
+        L = lunit(toL);
+        if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
+            double den = l[10] + l[11] * d + l[12] * d * d;
+            att = den > 1 ? 1 / den : 1;
+        }
+    }
+    ndl = vdot(N, L);
+    if (!(ndl > 0))
+        return;
+    if (model == LIGHTING_HW2) {
+        double mx = fmax(ir, fmax(ig, ib));
+        double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
+        double rv = vdot(R, V);
+        if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
+        spec = rv > 0 ? 0.2 * pow(rv, shine) : 0;
+        rgb[0] += att * (0.6 * C.x * ir * ndl + spec * ir);
+        rgb[1] += att * (0.6 * C.y * ig * ndl + spec * ig);
+        rgb[2] += att * (0.6 * C.z * ib * ndl + spec * ib);
+        return;
+    }
+    if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
+        double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
+        double rv = vdot(R, V);
+        spec = rv > 0 ? ks * pow(rv, shine) : 0;
+    } else if (ks > 0) {
+        double3 hv = lunit((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
+        double ndh = vdot(N, hv);
+        spec = ndh > 0 ? ks * pow(ndh, shine) : 0;
+    }
+    /* m->kd * C.x is a float product in light.c */
+    rgb[0] += att * ir * ((double)(kd * (float)C.x) * ndl + spec);
+    rgb[1] += att * ig * ((double)(kd * (float)C.y) * ndl + spec);
+    rgb[2] += att * ib * ((double)(kd * (float)C.z) * ndl + spec);
+}
+
+typedef struct pending {
+    double3 o, d;
+    double  tmin, tmax, weight;
+    int     depth;
+} pending;
+
+/* shade() of trace.c for one eye ray, its recursion unrolled through a stack of pending
+ * rays; the result is the sum over the ray tree of weight x (local light or background). */
+static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3])
+{
+    __global const double *vw = sc->view;
+    pending st[RAY_STACK];
+    int sp = 0, model = sc->cfg[C_MODEL], maxd = sc->cfg[C_DEPTH], spd = sc->cfg[C_SPD];
+    int nl = sc->cfg[C_NLIGHTS];
+    out[0] = out[1] = out[2] = 0;
+    st[0].o = eye->o;
+    st[0].d = eye->d;
+    st[0].tmin = eye->tmin;
+    st[0].tmax = eye->tmax;
+    st[0].weight = 1.0;
+    st[0].depth = 1;
+    sp = 1;
+    while (sp > 0) {
+        pending e = st[--sp];
+        ray r;
+        hit h;
+        double3 p, ng, ns, dn, nf, nsf, C, V;
+        __global const int *pi;
+        __global const double *pd, *m;
+        double rgb[3], kr, kt, scale, wt = e.weight;
+        bool entering;
+        int i, depth = e.depth;
+        r.o = e.o;
+        r.d = e.d;
+        r.tmin = e.tmin;
+        r.tmax = e.tmax;
+        ray_setup(&r);
+        h.t = r.tmax;
+        h.prim = 0xffffffffu;
+        if (!bvh_closest(sc, cnt, &r, &h)) {
+            out[0] += wt * vw[V_BG];
+            out[1] += wt * vw[V_BG + 1];
+            out[2] += wt * vw[V_BG + 2];
+            continue;
+        }
+        if (depth == 1)
+            cnt[K_EYE_HIT]++;
+        pi = sc->pi + (size_t)h.prim * PI_N;
+        pd = sc->pd + (size_t)h.prim * PD_N;
+        m = sc->mats + (size_t)pi[PI_MAT] * MAT_N;
+        scale = pd[PD_SCALE];
+        prim_surface(sc, &r, &h, &p, &ng, &ns);
+        dn = vnormalize(r.d);
+        entering = vdot(dn, ng) < 0;
+        nf = entering ? ng : ng * -1;
+        nsf = entering ? ns : ns * -1;
+        C = load3(pd + (entering ? PD_FRONT : PD_BACK));
+        V = dn * -1;
+        if (model == LIGHTING_HW2) {
+            rgb[0] = 0.2 * C.x; rgb[1] = 0.2 * C.y; rgb[2] = 0.2 * C.z;
+        } else {
+            rgb[0] = vw[V_AMBIENT] * m[0] * C.x;
+            rgb[1] = vw[V_AMBIENT] * m[0] * C.y;
+            rgb[2] = vw[V_AMBIENT] * m[0] * C.z;
+        }
+        for (i = 0; i < nl; i++) {
+            __global const double *l = sc->lights + (size_t)i * LIGHT_N;
+            bool dir = l[0] != 0;
+            double3 L = dir ? load3(l + 4) * -1 : load3(l + 1) - p;
+            ray s;
+            if (!(vdot(nsf, L) > 0))        /* facing away: no shadow ray (SPD rule 10) */
+                continue;
+            s.o = offset(p, vdot(L, nf) >= 0 ? nf : nf * -1, scale);
+            if (dir) {
+                s.d = vnormalize(L);
+                s.tmax = HUGE_VAL;
+            } else {
+                s.d = load3(l + 1) - s.o;
+                s.tmax = 1;
+            }
+            s.tmin = 0;
+            ray_setup(&s);
+            cnt[K_SHADOW]++;
+            if (!bvh_any(sc, cnt, &s))
+                light_term(l, m, model, C, p, nsf, V, rgb);
+        }
+        /* light.c returns floats */
+        out[0] += wt * (double)(float)rgb[0];
+        out[1] += wt * (double)(float)rgb[1];
+        out[2] += wt * (double)(float)rgb[2];
+        if (depth >= maxd)
+            continue;
+        kr = m[2];
+        kt = m[4];
+        if (kt > 0) {
+            double eta = entering ? 1.0 / m[5] : m[5];
+            double3 n = nsf, tdir;
+            if (!(vdot(dn, nsf) < 0))
+                n = nf;
+            if (refract(dn, n, eta, &tdir) && !(vdot(tdir, nf) < 0))
+                n = nf;
+            if (!refract(dn, n, eta, &tdir)) {
+                kr += kt;
+                kt = 0;
+            } else if (spd || wt * kt >= CUTOFF) {
+                cnt[K_REFRACT]++;
+                if (sp < RAY_STACK) {
+                    st[sp].o = offset(p, nf * -1, scale);
+                    st[sp].d = tdir;
+                    st[sp].tmin = 0;
+                    st[sp].tmax = HUGE_VAL;
+                    st[sp].weight = wt * kt;
+                    st[sp].depth = depth + 1;
+                    sp++;
+                }
+            }
+        }
+        if ((kr > 0 && (spd || wt * kr >= CUTOFF)) || (spd && m[4] > 0)) {
+            double3 rdir = dn - nsf * (2 * vdot(dn, nsf));
+            if (!(vdot(rdir, nf) > 0))
+                rdir = dn - nf * (2 * vdot(dn, nf));
+            cnt[K_REFLECT]++;
+            if (sp < RAY_STACK) {
+                st[sp].o = offset(p, nf, scale);
+                st[sp].d = vnormalize(rdir);
+                st[sp].tmin = 0;
+                st[sp].tmax = HUGE_VAL;
+                st[sp].weight = wt * kr;
+                st[sp].depth = depth + 1;
+                sp++;
+            }
+        }
+    }
+}
+
+/* trace.c's eye_ray: raster point (x, y), row 0 at the top */
+static void eye_ray(const scene *sc, double x, double y, ray *r)
+{
+    __global const double *v = sc->view;
+    double nx = 2 * x / sc->cfg[C_WIDTH] - 1, ny = 1 - 2 * y / sc->cfg[C_HEIGHT];
+    double3 from = load3(v + V_FROM), fwd = load3(v + V_FWD), right = load3(v + V_RIGHT);
+    double3 up = load3(v + V_UP);
+    if (sc->cfg[C_ORTHO]) {
+        r->o = from + (right * (nx * v[V_HALF_H] * v[V_ASPECT]) + up * (ny * v[V_HALF_H]));
+        r->d = fwd;
+        r->tmin = v[V_HITHER];
+        r->tmax = v[V_YON];
+    } else {
+        double3 d = fwd + (right * (nx * v[V_TAN_H] * v[V_ASPECT]) + up * (ny * v[V_TAN_H]));
+        double len = vlength(d);
+        r->o = from;
+        r->d = d * (1 / len);
+        r->tmin = v[V_HITHER] * len;
+        r->tmax = v[V_YON] * len;
+    }
+}
+
+/* Items first .. first + count - 1 (pixels, or corners under --spd, row-major); rgb: 3 floats
+ * per item; counts: K_N sums per work-group, at group (first / local size) + group id;
+ * scratch: K_N uints per work-item of the group. */
+__kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
+                             __global const double *node_d, __global const uint *node_u,
+                             __global const uint *order, __global const double *quads,
+                             __global const double *xfs, __global const double *mats,
+                             __global const double *lights, __global const double *view,
+                             __global const int *cfg, const int first, const int count,
+                             __global float *rgb, __global ulong *counts,
+                             __local uint *scratch)
+{
+    scene sc;
+    uint cnt[K_N];
+    int gid = (int)get_global_id(0), lid = (int)get_local_id(0), lsz = (int)get_local_size(0);
+    int item = first + gid, k;
+    sc.pi = pi;
+    sc.pd = pd;
+    sc.node_d = node_d;
+    sc.node_u = node_u;
+    sc.order = order;
+    sc.quads = quads;
+    sc.xfs = xfs;
+    sc.mats = mats;
+    sc.lights = lights;
+    sc.view = view;
+    sc.cfg = cfg;
+    for (k = 0; k < K_N; k++)
+        cnt[k] = 0;
+    if (gid < count && item < cfg[C_ITEMS]) {
+        int row = cfg[C_ROW], x = item % row, y = item / row;
+        double acc[3] = { 0, 0, 0 }, c[3];
+        ray r;
+        if (cfg[C_SPD]) {
+            eye_ray(&sc, x, y, &r);
+            cnt[K_EYE]++;
+            trace_tree(&sc, cnt, &r, acc);
+        } else {
+            int ss = cfg[C_SS], a, b;
+            for (b = 0; b < ss; b++)
+                for (a = 0; a < ss; a++) {
+                    eye_ray(&sc, x + (a + 0.5) / ss, y + (b + 0.5) / ss, &r);
+                    cnt[K_EYE]++;
+                    trace_tree(&sc, cnt, &r, c);
+                    acc[0] += c[0];
+                    acc[1] += c[1];
+                    acc[2] += c[2];
+                }
+            acc[0] /= ss * ss;
+            acc[1] /= ss * ss;
+            acc[2] /= ss * ss;
+        }
+        rgb[3 * (size_t)item] = (float)acc[0];
+        rgb[3 * (size_t)item + 1] = (float)acc[1];
+        rgb[3 * (size_t)item + 2] = (float)acc[2];
+    }
+    for (k = 0; k < K_N; k++)
+        scratch[lid * K_N + k] = cnt[k];
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (lid == 0) {
+        ulong sum[K_N];
+        int i;
+        for (k = 0; k < K_N; k++)
+            sum[k] = 0;
+        for (i = 0; i < lsz; i++)
+            for (k = 0; k < K_N; k++)
+                sum[k] += scratch[i * K_N + k];
+        for (k = 0; k < K_N; k++)
+            counts[(size_t)(first / lsz + (int)get_group_id(0)) * K_N + k] = sum[k];
+    }
+}

@@ -1,9 +1,342 @@
-/* src/cl/cl_ray.c: the ray tracer on OpenCL (kernels/ray.cl).  Placeholder. */
+/* src/cl/cl_ray.c: the ray tracer on OpenCL (kernels/ray.cl; docs/opencl.md, "Ray kernels").
+ * The host builds the traceable scene and its BVH with src/ray (ut__rt_build), flattens
+ * primitives, nodes, leaf order, quadrics, transforms, materials and lights into plain int /
+ * double arrays (the layout below, never a C struct: OpenCL's alignment of double3 and
+ * bool differs), traces rows of pixels (or --spd corners) in several enqueues, and finishes
+ * the image with the C tracer's own corner mean, tent filter and store (ut__ray_finish).
+ * Contract: the C tracer's image within 1/255 on >= 99.9% of pixels (test_cl_ray.c). */
 #include "cl.h"
+#include "../ray/ray.h"
+#include <math.h>
+#include <string.h>
+
+#ifndef UT_HAVE_CL
 
 ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
                             ut_image *img, ut_render_stats *stats)
 {
+    ut__cl *cl = NULL;
     (void)sc; (void)o; (void)img; (void)stats;
-    return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --mode ray is not built yet");
+    return ut__cl_acquire(ctx, 0, &cl);      /* UT_ERR_UNSUPPORTED naming the packages */
 }
+
+#else
+
+/* The layout shared with kernels/ray.cl (same names there). */
+enum { PI_N = 8, PI_KIND = 0, PI_HAS_N, PI_FLIP, PI_XF, PI_MAT, PI_QUAD };
+enum { PD_N = 28, PD_SCALE = 0, PD_R0 = 1, PD_R1 = 2, PD_P = 3, PD_NRM = 12, PD_FRONT = 21,
+       PD_BACK = 24 };
+enum { MAT_N = 8, LIGHT_N = 16, XF_N = 32, VIEW_N = 24, CFG_N = 16 };
+enum { V_FROM = 0, V_FWD = 3, V_RIGHT = 6, V_UP = 9, V_TAN_H = 12, V_ASPECT, V_HALF_H,
+       V_HITHER, V_YON, V_BG, V_AMBIENT = 20 };
+enum { C_WIDTH = 0, C_HEIGHT, C_SS, C_SPD, C_DEPTH, C_MODEL, C_ORTHO, C_NLIGHTS, C_NNODES,
+       C_ROW, C_ITEMS };
+enum { K_EYE = 0, K_EYE_HIT, K_REFLECT, K_REFRACT, K_SHADOW, K_TESTS, K_NODES = 9, K_N = 10 };
+enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS, BUF_MATS,
+       BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_IN, BUF_RGB = BUF_IN, BUF_COUNTS, BUF_N };
+
+#define LOCAL 64            /* work-group size: the counters are summed per group */
+#define CHUNK_ITEMS 16384   /* items per enqueue (a multiple of LOCAL): progress between */
+
+typedef struct flat {
+    int32_t  *pi;
+    double   *pd, *node_d, *quads, *xfs, *mats, *lights;
+    uint32_t *node_u;
+    double    view[VIEW_N];
+    int32_t   cfg[CFG_N];
+    size_t    n_mats;
+} flat;
+
+static void flat_free(ut_context *ctx, flat *f)
+{
+    ut__free(ctx, f->pi);
+    ut__free(ctx, f->pd);
+    ut__free(ctx, f->node_d);
+    ut__free(ctx, f->node_u);
+    ut__free(ctx, f->quads);
+    ut__free(ctx, f->xfs);
+    ut__free(ctx, f->mats);
+    ut__free(ctx, f->lights);
+}
+
+static void put3(double *d, ut_vec3d v)
+{
+    d[0] = v.x;
+    d[1] = v.y;
+    d[2] = v.z;
+}
+
+static void put3f(double *d, ut_vec3f v)
+{
+    d[0] = v.x;
+    d[1] = v.y;
+    d[2] = v.z;
+}
+
+static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                         const ut__rt *rt, const ut__rview *v, flat *f)
+{
+    size_t i, n = rt->n_prims;
+    int r, c;
+    memset(f, 0, sizeof *f);
+    f->n_mats = sc->n_materials;
+    f->pi = ut__calloc(ctx, n ? n : 1, PI_N * sizeof *f->pi);
+    f->pd = ut__calloc(ctx, n ? n : 1, PD_N * sizeof *f->pd);
+    f->node_d = ut__calloc(ctx, rt->n_nodes ? rt->n_nodes : 1, 6 * sizeof *f->node_d);
+    f->node_u = ut__calloc(ctx, rt->n_nodes ? rt->n_nodes : 1, 2 * sizeof *f->node_u);
+    f->quads = ut__calloc(ctx, rt->n_quads ? rt->n_quads : 1, 10 * sizeof *f->quads);
+    f->xfs = ut__calloc(ctx, rt->n_xfs ? rt->n_xfs : 1, XF_N * sizeof *f->xfs);
+    f->mats = ut__calloc(ctx, f->n_mats + 1, MAT_N * sizeof *f->mats);
+    f->lights = ut__calloc(ctx, v->n_lights ? v->n_lights : 1, LIGHT_N * sizeof *f->lights);
+    if (!f->pi || !f->pd || !f->node_d || !f->node_u || !f->quads || !f->xfs || !f->mats ||
+        !f->lights) {
+        flat_free(ctx, f);
+        return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
+    }
+    for (i = 0; i < n; i++) {
+        const ut__prim *p = &rt->prims[i];
+        int32_t *pi = f->pi + i * PI_N;
+        double *pd = f->pd + i * PD_N;
+        int k;
+        pi[PI_KIND] = p->kind;
+        pi[PI_HAS_N] = p->has_n;
+        pi[PI_FLIP] = p->flip_front;
+        pi[PI_XF] = p->xf;
+        /* trace.c: a material index outside the scene's is the default material, which
+         * sits after the scene's */
+        pi[PI_MAT] = p->material >= 0 && (size_t)p->material < f->n_mats ? p->material
+                                                                          : (int32_t)f->n_mats;
+        pi[PI_QUAD] = p->kind == UT__PRIM_QUADRIC ? p->quad : 0;
+        pd[PD_SCALE] = p->scale;
+        pd[PD_R0] = p->r0;
+        pd[PD_R1] = p->r1;
+        for (k = 0; k < 3; k++) {
+            put3(pd + PD_P + 3 * k, p->p[k]);
+            put3f(pd + PD_NRM + 3 * k, p->n[k]);
+        }
+        put3f(pd + PD_FRONT, p->front);
+        put3f(pd + PD_BACK, p->back);
+    }
+    for (i = 0; i < rt->n_nodes; i++) {
+        memcpy(f->node_d + 6 * i, rt->nodes[i].lo, 3 * sizeof(double));
+        memcpy(f->node_d + 6 * i + 3, rt->nodes[i].hi, 3 * sizeof(double));
+        f->node_u[2 * i] = rt->nodes[i].start;
+        f->node_u[2 * i + 1] = rt->nodes[i].count;
+    }
+    for (i = 0; i < rt->n_quads; i++)
+        memcpy(f->quads + 10 * i, rt->quads[i].q, 10 * sizeof(double));
+    for (i = 0; i < rt->n_xfs; i++)
+        for (r = 0; r < 4; r++)
+            for (c = 0; c < 4; c++) {
+                f->xfs[XF_N * i + 4 * r + c] = rt->xfs[i].fwd.m[r][c];
+                f->xfs[XF_N * i + 16 + 4 * r + c] = rt->xfs[i].inv.m[r][c];
+            }
+    for (i = 0; i <= f->n_mats; i++) {
+        ut_material m = i < f->n_mats ? sc->materials[i] : ut_material_default();
+        double *d = f->mats + MAT_N * i;
+        d[0] = m.ka;
+        d[1] = m.kd;
+        d[2] = m.ks;
+        d[3] = m.shine;
+        d[4] = m.transmit;
+        d[5] = m.ior;
+    }
+    for (i = 0; i < v->n_lights; i++) {
+        const ut_light *l = &v->lights[i];
+        double *d = f->lights + LIGHT_N * i;
+        d[0] = l->kind == UT_LIGHT_DIRECTIONAL ? 1 : 0;
+        put3(d + 1, l->position);
+        put3(d + 4, l->direction);
+        put3f(d + 7, l->color);
+        d[10] = l->c1;
+        d[11] = l->c2;
+        d[12] = l->c3;
+    }
+    put3(f->view + V_FROM, v->from);
+    put3(f->view + V_FWD, v->fwd);
+    put3(f->view + V_RIGHT, v->right);
+    put3(f->view + V_UP, v->up);
+    f->view[V_TAN_H] = v->tan_h;
+    f->view[V_ASPECT] = v->aspect;
+    f->view[V_HALF_H] = v->half_h;
+    f->view[V_HITHER] = v->hither;
+    f->view[V_YON] = v->yon;
+    put3(f->view + V_BG, v->bg);
+    f->view[V_AMBIENT] = v->ambient;
+    f->cfg[C_WIDTH] = o->width;
+    f->cfg[C_HEIGHT] = o->height;
+    f->cfg[C_SS] = o->supersample;
+    f->cfg[C_SPD] = o->spd;
+    f->cfg[C_DEPTH] = o->depth;
+    f->cfg[C_MODEL] = (int32_t)o->lighting;
+    f->cfg[C_ORTHO] = v->ortho;
+    f->cfg[C_NLIGHTS] = (int32_t)v->n_lights;
+    f->cfg[C_NNODES] = (int32_t)rt->n_nodes;
+    f->cfg[C_ROW] = o->spd ? o->width + 1 : o->width;
+    f->cfg[C_ITEMS] = f->cfg[C_ROW] * (o->spd ? o->height + 1 : o->height);
+    return UT_OK;
+}
+
+ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                            ut_image *img, ut_render_stats *stats)
+{
+    ut__cl *cl = NULL;
+    ut__cl_times tm;
+    ut__rt rt;
+    ut__rview v;
+    flat f;
+    cl_program prog;
+    cl_kernel kern = NULL;
+    cl_mem buf[BUF_N];
+    cl_int err;
+    ut_status st;
+    double t0 = ut__now_ms(), t1, t;
+    float *rgb = NULL;
+    cl_ulong *counts = NULL;
+    size_t n_items, n_groups, i, first, sizes[BUF_N];
+    int tess = o->tess ? o->tess : 16, k;
+    memset(&tm, 0, sizeof tm);
+    memset(&f, 0, sizeof f);
+    memset(buf, 0, sizeof buf);
+    memset(&rt, 0, sizeof rt);
+    if ((st = ut__cl_acquire(ctx, o->cl_device, &cl)) != UT_OK)
+        return st;
+    if (!ut__cl_fp64(cl))
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --mode ray needs double precision "
+                        "(cl_khr_fp64), which the OpenCL device '%s' lacks",
+                        ut__cl_device_name(cl));
+    stats->engine = ut__cl_device_name(cl);
+    if ((st = ut__cl_program(ctx, cl, UT__CL_PROG_RAY, &prog, &tm)) != UT_OK)
+        return st;
+    if ((st = ut__rview_setup(ctx, sc, o, &v)) != UT_OK)
+        goto done;
+    if ((st = ut__rt_build(ctx, sc, tess, UT_ACCEL_BVH, &rt)) != UT_OK)
+        goto done;
+    if ((st = flatten(ctx, sc, o, &rt, &v, &f)) != UT_OK)
+        goto done;
+    n_items = (size_t)f.cfg[C_ITEMS];
+    n_groups = (n_items + LOCAL - 1) / LOCAL;
+    rgb = ut__calloc(ctx, n_items, 3 * sizeof *rgb);
+    counts = ut__calloc(ctx, n_groups, K_N * sizeof *counts);
+    if (!rgb || !counts) {
+        st = ut__nomem(ctx, "the OpenCL ray tracer's output");
+        goto done;
+    }
+    kern = clCreateKernel(prog, "ut_k_ray_trace", &err);
+    if ((st = ut__cl_check(ctx, err, "clCreateKernel(ut_k_ray_trace)")) != UT_OK) {
+        kern = NULL;
+        goto done;
+    }
+    t1 = ut__now_ms();
+    stats->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
+    {
+        const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, rt.order, f.quads, f.xfs,
+                                    f.mats, f.lights, f.view, f.cfg, NULL, NULL };
+        size_t np = rt.n_prims ? rt.n_prims : 1, nn = rt.n_nodes ? rt.n_nodes : 1;
+        sizes[BUF_PI] = np * PI_N * sizeof *f.pi;
+        sizes[BUF_PD] = np * PD_N * sizeof *f.pd;
+        sizes[BUF_NODE_D] = nn * 6 * sizeof *f.node_d;
+        sizes[BUF_NODE_U] = nn * 2 * sizeof *f.node_u;
+        sizes[BUF_ORDER] = rt.order ? rt.n_prims * sizeof *rt.order : 0;
+        sizes[BUF_QUADS] = (rt.n_quads ? rt.n_quads : 1) * 10 * sizeof *f.quads;
+        sizes[BUF_XFS] = (rt.n_xfs ? rt.n_xfs : 1) * XF_N * sizeof *f.xfs;
+        sizes[BUF_MATS] = (f.n_mats + 1) * MAT_N * sizeof *f.mats;
+        sizes[BUF_LIGHTS] = (v.n_lights ? v.n_lights : 1) * LIGHT_N * sizeof *f.lights;
+        sizes[BUF_VIEW] = sizeof f.view;
+        sizes[BUF_CFG] = sizeof f.cfg;
+        sizes[BUF_RGB] = n_items * 3 * sizeof *rgb;
+        sizes[BUF_COUNTS] = n_groups * K_N * sizeof *counts;
+        for (k = 0; k < BUF_N; k++) {
+            cl_mem_flags fl = k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY;
+            if ((st = ut__cl_buffer(ctx, cl, fl, sizes[k], host[k], &buf[k],
+                                    &tm.upload_ms)) != UT_OK)
+                goto done;
+        }
+    }
+    for (k = 0; k <= BUF_CFG; k++)
+        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, (cl_uint)k, sizeof buf[k], &buf[k]),
+                               "clSetKernelArg")) != UT_OK)
+            goto done;
+    if ((st = ut__cl_check(ctx, clSetKernelArg(kern, 13, sizeof buf[BUF_RGB], &buf[BUF_RGB]),
+                           "clSetKernelArg(rgb)")) != UT_OK ||
+        (st = ut__cl_check(ctx, clSetKernelArg(kern, 14, sizeof buf[BUF_COUNTS],
+                                               &buf[BUF_COUNTS]), "clSetKernelArg(counts)"))
+            != UT_OK ||
+        (st = ut__cl_check(ctx, clSetKernelArg(kern, 15, LOCAL * K_N * sizeof(cl_uint), NULL),
+                           "clSetKernelArg(scratch)")) != UT_OK)
+        goto done;
+    if (o->progress)
+        o->progress(o->progress_user, 0.1);
+    for (first = 0; first < n_items; first += CHUNK_ITEMS) {
+        cl_int a_first = (cl_int)first;
+        cl_int a_count = (cl_int)(n_items - first < CHUNK_ITEMS ? n_items - first : CHUNK_ITEMS);
+        size_t global = ((size_t)a_count + LOCAL - 1) / LOCAL * LOCAL, local = LOCAL;
+        t = ut__now_ms();
+        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, 11, sizeof a_first, &a_first),
+                               "clSetKernelArg(first)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clSetKernelArg(kern, 12, sizeof a_count, &a_count),
+                               "clSetKernelArg(count)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(ut__cl_queue(cl), kern, 1, NULL,
+                                                           &global, &local, 0, NULL, NULL),
+                               "clEnqueueNDRangeKernel(ut_k_ray_trace)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish")) != UT_OK)
+            goto done;
+        tm.kernel_ms += ut__now_ms() - t;
+        if (o->progress)
+            o->progress(o->progress_user,
+                        0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)n_items);
+    }
+    t = ut__now_ms();
+    if ((st = ut__cl_check(ctx, clEnqueueReadBuffer(ut__cl_queue(cl), buf[BUF_RGB], CL_TRUE, 0,
+                                                    sizes[BUF_RGB], rgb, 0, NULL, NULL),
+                           "clEnqueueReadBuffer(rgb)")) != UT_OK ||
+        (st = ut__cl_check(ctx, clEnqueueReadBuffer(ut__cl_queue(cl), buf[BUF_COUNTS], CL_TRUE,
+                                                    0, sizes[BUF_COUNTS], counts, 0, NULL,
+                                                    NULL), "clEnqueueReadBuffer(counts)"))
+            != UT_OK)
+        goto done;
+    tm.download_ms += ut__now_ms() - t;
+    if ((st = ut__ray_finish(ctx, o, rgb, img)) != UT_OK)
+        goto done;
+    stats->render_ms = ut__now_ms() - t1;
+    for (i = 0; i < n_groups; i++) {
+        const cl_ulong *c = counts + K_N * i;
+        stats->rays_eye += c[K_EYE];
+        stats->rays_eye_hit += c[K_EYE_HIT];
+        stats->rays_reflect += c[K_REFLECT];
+        stats->rays_refract += c[K_REFRACT];
+        stats->rays_shadow += c[K_SHADOW];
+        stats->tests_triangle += c[K_TESTS + UT__PRIM_TRI];
+        stats->tests_sphere += c[K_TESTS + UT__PRIM_SPHERE];
+        stats->tests_cone += c[K_TESTS + UT__PRIM_CONE];
+        stats->tests_quadric += c[K_TESTS + UT__PRIM_QUADRIC];
+        stats->accel_node_tests += c[K_NODES];
+    }
+    for (i = 0; i < rt.n_prims; i++)
+        stats->triangles_in += rt.prims[i].kind == UT__PRIM_TRI;
+    stats->primitives = rt.n_prims;
+    stats->accel_nodes = rt.n_nodes;
+    stats->accel_bytes = rt.accel_bytes;
+    stats->accel_build_ms = rt.build_ms;
+    stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
+                             rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes;
+    for (k = 0; k < BUF_N; k++)
+        stats->bytes_allocated += 2 * sizes[k];   /* the host array and the device buffer */
+    stats->cl_build_ms = tm.build_ms;
+    stats->cl_upload_ms = tm.upload_ms;
+    stats->cl_kernel_ms = tm.kernel_ms;
+    stats->cl_download_ms = tm.download_ms;
+    stats->cl_cache = tm.cache;
+done:
+    for (k = 0; k < BUF_N; k++)
+        ut__cl_release(&buf[k]);
+    if (kern)
+        clReleaseKernel(kern);
+    ut__free(ctx, rgb);
+    ut__free(ctx, counts);
+    flat_free(ctx, &f);
+    ut__rt_free(&rt);
+    ut__rview_free(ctx, &v);
+    return st;
+}
+#endif

@@ -1,0 +1,303 @@
+/* test/unit/test_cl_ray.c: --engine cl --mode ray (kernels/ray.cl) against the C ray tracer
+ * (src/ray), the oracle: for SPD balls and teapot, cones and spheres under object transforms,
+ * quadrics, refraction with total internal reflection, shading normals, --spd, --ss 2, the
+ * tent filter and the phong-reflect / hw2 lighting, the two images agree within 1/255 on
+ * >= 99.9% of pixels (measured fraction and max difference printed) and every ray and test
+ * count is equal.  Without an OpenCL platform each test prints "SKIP: reason" and skips. */
+#include "helpers.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Skip (with the library's reason) unless --engine cl --mode ray runs here. */
+static void need_cl(ut_context *ctx)
+{
+    ut_scene *sc = NULL;
+    ut_image *img;
+    ut_render_opts o;
+    ut_status st;
+    assert_int_equal(th_load(ctx, "p.nff", "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\n"
+                             "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n", &sc), UT_OK);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.engine = UT_ENGINE_CL;
+    img = th_image(ctx, 4, 4, UT_PIXEL_RGBAF32);
+    st = ut_render(ctx, sc, &o, img, NULL);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    if (st == UT_ERR_UNSUPPORTED) {
+        print_message("SKIP: --engine cl --mode ray: %s\n", ut_last_error(ctx));
+        ut_context_destroy(ctx);
+        skip();
+    }
+    if (st != UT_OK)
+        fail_msg("probe render: %s", ut_last_error(ctx));
+}
+
+/* Render sc on both engines with o (mode ray) at w x h and compare. */
+static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_render_opts o,
+                    int w, int h)
+{
+    ut_image *a = th_image(ctx, w, h, UT_PIXEL_RGBAF32), *b = th_image(ctx, w, h,
+                                                                       UT_PIXEL_RGBAF32);
+    ut_render_stats sa, sb;
+    double worst = 0;
+    long bad = 0;
+    int x, y, c;
+    o.mode = UT_MODE_RAY;
+    o.width = w;
+    o.height = h;
+    o.engine = UT_ENGINE_CPU;
+    if (ut_render(ctx, sc, &o, a, &sa) != UT_OK)
+        fail_msg("%s, C: %s", name, ut_last_error(ctx));
+    o.engine = UT_ENGINE_CL;
+    if (ut_render(ctx, sc, &o, b, &sb) != UT_OK)
+        fail_msg("%s, CL: %s", name, ut_last_error(ctx));
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float ca[4], cb[4];
+            double e = 0;
+            ut_image_get(a, x, y, ca);
+            ut_image_get(b, x, y, cb);
+            for (c = 0; c < 4; c++)
+                e = fmax(e, fabs((double)ca[c] - cb[c]));
+            worst = fmax(worst, e);
+            bad += e > 1.0 / 255;
+        }
+    print_message("%-22s %dx%d on %s: %.4f%% within 1/255, max |diff| %.3g; eye %lu hit %lu "
+                  "shadow %lu reflect %lu refract %lu (C: %lu %lu %lu %lu %lu); kernel %.1f ms\n",
+                  name, w, h, sb.engine, 100.0 * (1 - (double)bad / ((double)w * h)), worst,
+                  (unsigned long)sb.rays_eye, (unsigned long)sb.rays_eye_hit,
+                  (unsigned long)sb.rays_shadow, (unsigned long)sb.rays_reflect,
+                  (unsigned long)sb.rays_refract, (unsigned long)sa.rays_eye,
+                  (unsigned long)sa.rays_eye_hit, (unsigned long)sa.rays_shadow,
+                  (unsigned long)sa.rays_reflect, (unsigned long)sa.rays_refract,
+                  sb.cl_kernel_ms);
+    assert_true((double)bad <= 0.001 * w * h);
+    assert_int_equal(sa.rays_eye, sb.rays_eye);
+    assert_int_equal(sa.rays_eye_hit, sb.rays_eye_hit);
+    assert_int_equal(sa.rays_shadow, sb.rays_shadow);
+    assert_int_equal(sa.rays_reflect, sb.rays_reflect);
+    assert_int_equal(sa.rays_refract, sb.rays_refract);
+    assert_int_equal(sa.tests_triangle, sb.tests_triangle);
+    assert_int_equal(sa.tests_sphere, sb.tests_sphere);
+    assert_int_equal(sa.tests_cone, sb.tests_cone);
+    assert_int_equal(sa.tests_quadric, sb.tests_quadric);
+    assert_int_equal(sa.accel_node_tests, sb.accel_node_tests);
+    assert_int_equal(sa.accel_nodes, sb.accel_nodes);
+    assert_int_equal(sa.primitives, sb.primitives);
+    assert_int_equal(sa.triangles_in, sb.triangles_in);
+    assert_true(sb.engine != NULL && strcmp(sb.engine, "cpu") != 0);
+    assert_true(sb.cl_kernel_ms > 0);
+    ut_image_free(a);
+    ut_image_free(b);
+}
+
+static ut_scene *load_file(ut_context *ctx, const char *path)
+{
+    ut_scene *sc = NULL;
+    if (ut_scene_load(ctx, path, &sc) != UT_OK)
+        fail_msg("load %s: %s", path, ut_last_error(ctx));
+    return sc;
+}
+
+static ut_scene *load_text(ut_context *ctx, const char *name, const char *text)
+{
+    ut_scene *sc = NULL;
+    if (th_load(ctx, name, text, &sc) != UT_OK)
+        fail_msg("load %s: %s", name, ut_last_error(ctx));
+    return sc;
+}
+
+/* SPD balls and teapot (size 1): plain, --spd, --ss 2, tent3, phong-reflect, hw2. */
+static void test_spd_scenes(void **state)
+{
+    static const char *const names[] = { "data/nff/balls-s1.nff", "data/nff/teapot-s1.nff" };
+    ut_context *ctx = th_ctx();
+    size_t i;
+    (void)state;
+    need_cl(ctx);
+    for (i = 0; i < 2; i++) {
+        ut_scene *sc = load_file(ctx, th_shared(names[i]));
+        ut_render_opts o;
+        char label[64];
+        const char *base = strrchr(names[i], '/') + 1;
+        memset(&o, 0, sizeof o);
+        snprintf(label, sizeof label, "%s", base);
+        compare(ctx, label, sc, o, 96, 96);
+        o.spd = true;
+        snprintf(label, sizeof label, "%s --spd", base);
+        compare(ctx, label, sc, o, 96, 96);
+        memset(&o, 0, sizeof o);
+        o.supersample = 2;
+        snprintf(label, sizeof label, "%s --ss 2", base);
+        compare(ctx, label, sc, o, 64, 48);
+        o.filter = UT_FILTER_TENT3;
+        snprintf(label, sizeof label, "%s --ss 2 tent3", base);
+        compare(ctx, label, sc, o, 64, 48);
+        memset(&o, 0, sizeof o);
+        o.lighting = UT_LIGHTING_PHONG_REFLECT;
+        snprintf(label, sizeof label, "%s phong-reflect", base);
+        compare(ctx, label, sc, o, 64, 64);
+        o.lighting = UT_LIGHTING_HW2;
+        snprintf(label, sizeof label, "%s hw2", base);
+        compare(ctx, label, sc, o, 64, 64);
+        ut_scene_free(sc);
+    }
+    ut_context_destroy(ctx);
+}
+
+/* NFF cones (open, two radii, one to a point) and spheres, plain and then under a rotation
+ * and a non-uniform scale (object transforms: rays to object space, normals back by the
+ * inverse transpose); a hexagon for the floor. */
+static void test_cones_spheres_transformed(void **state)
+{
+    static const char text[] =
+        "b 0.1 0.1 0.2\nv\nfrom 4 -6 3\nat 0 0 0.5\nup 0 0 1\nangle 40\nhither 0.1\n"
+        "l 5 -5 8\nl -4 -2 6 0.8 0.7 0.6\n"
+        "f 0.9 0.4 0.2 0.7 0.3 20 0 1\nc 0 0 0 0.8 0 0 1.6 0.2\nc 1.5 0 0 0.5 1.5 0 1.2 0\n"
+        "f 0.3 0.8 0.4 0.8 0.2 10 0 1\ns -1.4 0.5 0.6 0.6\ns 0.6 1.4 0.4 0.4\n"
+        "f 0.7 0.7 0.7 0.9 0 1 0 1\np 6\n3 0 -0.3\n1.5 2.6 -0.3\n-1.5 2.6 -0.3\n-3 0 -0.3\n"
+        "-1.5 -2.6 -0.3\n1.5 -2.6 -0.3\n";
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    ut_mat4d r, s, m;
+    (void)state;
+    need_cl(ctx);
+    sc = load_text(ctx, "c.nff", text);
+    memset(&o, 0, sizeof o);
+    compare(ctx, "cones, spheres", sc, o, 96, 80);
+    r = ut_m4d_rotate_z(25);
+    s = ut_m4d_scale(1.3, 0.8, 1.1);
+    m = ut_m4d_mul(&r, &s);
+    assert_int_equal(ut_scene_transform_objects(sc, &m), UT_OK);
+    compare(ctx, "cones, spheres xf", sc, o, 96, 80);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* .utah quadrics (an ellipsoid and a hyperboloid cut by their boxes), then a sphere and
+ * a quadric under a transform stack. */
+static void test_quadrics(void **state)
+{
+    static const char text[] =
+        "size 64 64\nbackground 0 0 0\ncamera from 0.5 2 8 at 0 0 0 up 0 1 0 angle 40\n"
+        "light point 4 6 8 color 1 1 1\nlight directional -1 -1 -0.5 color 0.3 0.3 0.4\n"
+        "material a color 0.8 0.3 0.2 ka 0.2 kd 0.7 ks 0.4 shine 30\n"
+        "material b color 0.2 0.7 0.3 ka 0.2 kd 0.7 ks 0.3 shine 12\nuse a\n"
+        "push\nrotate z 30\nscale 1 0.6 1\nsphere -1.5 1.2 0 0.9\n"
+        "quadric 1 -1 1 0 0 0 -2 0 0 3.5 bounds 0.4 -1.5 -1.6 3.6 1.5 1.6\npop\nuse b\n"
+        "quadric 0.25 1 1 0 0 0 0.5 0 0 0 bounds -4.1 -1.1 -1.1 0.1 1.1 1.1\n";
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    need_cl(ctx);
+    sc = load_file(ctx, "scenes/quadric.utah");
+    memset(&o, 0, sizeof o);
+    compare(ctx, "scenes/quadric.utah", sc, o, 100, 75);
+    ut_scene_free(sc);
+    sc = load_text(ctx, "q.utah", text);
+    compare(ctx, "quadrics, xf stack", sc, o, 80, 80);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* Glass: a sphere of IOR 1.5 and a glass slab seen at a grazing angle (total internal
+ * reflection inside it) over a chequer of polygons; --spd too (its rule 8 reflection rays of
+ * weight 0 from a transmitter with Ks = 0). */
+static void test_refraction_tir(void **state)
+{
+    char text[4096];
+    size_t n;
+    int i, j;
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    need_cl(ctx);
+    n = (size_t)snprintf(text, sizeof text,
+                         "b 0.2 0.3 0.5\nv\nfrom 0 -7 2.5\nat 0 0 0.3\nup 0 0 1\nangle 35\n"
+                         "hither 0.1\nl 3 -4 6\nl -5 -3 4\n"
+                         "f 0.9 0.9 0.9 0.1 0.1 30 0.9 1.5\ns -0.9 0 0.8 0.8\n"
+                         "f 0.8 0.9 1 0 0 1 0.95 1.33\n"
+                         "p 4\n0.3 -1 0.2\n2.5 -1 0.2\n2.5 1 1.4\n0.3 1 1.4\n"
+                         "p 4\n0.3 -1 0\n0.3 1 1.2\n2.5 1 1.2\n2.5 -1 0\n");
+    for (j = -3; j < 3 && n < sizeof text - 200; j++)
+        for (i = -3; i < 3; i++)
+            n += (size_t)snprintf(text + n, sizeof text - n,
+                                  "f %s 0.8 0 1 0 1\np 4\n%d %d -0.5\n%d %d -0.5\n%d %d -0.5\n"
+                                  "%d %d -0.5\n", (i + j) & 1 ? "0.9 0.2 0.2" : "0.9 0.9 0.8",
+                                  i, j, i + 1, j, i + 1, j + 1, i, j + 1);
+    sc = load_text(ctx, "g.nff", text);
+    memset(&o, 0, sizeof o);
+    compare(ctx, "glass, TIR", sc, o, 96, 72);
+    o.depth = 9;
+    compare(ctx, "glass, TIR depth 9", sc, o, 96, 72);
+    memset(&o, 0, sizeof o);
+    o.spd = true;
+    compare(ctx, "glass, TIR --spd", sc, o, 64, 48);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* Shading normals: the teapot from its Bezier patches (tessellated, vertex normals) in
+ * scenes/demo.utah, and an NFF pp mesh with normals that disagree with the faces. */
+static void test_shading_normals(void **state)
+{
+    static const char text[] =
+        "v\nfrom 0 -4 2\nat 0 0 0\nup 0 0 1\nangle 40\nl 2 -3 4\n"
+        "f 0.7 0.6 0.9 0.7 0.4 25 0 1\n"
+        "pp 3\n-1 0 0 -0.5 -0.4 0.8\n1 0 0 0.5 -0.4 0.8\n0 1 1.2 0 0.3 1\n"
+        "pp 3\n-1 0 0 -0.5 -0.4 0.8\n0 -1 1.2 0 -0.9 0.4\n1 0 0 0.5 -0.4 0.8\n"
+        "pp 4\n-2 -2 -0.3 0.2 0 1\n2 -2 -0.3 -0.2 0 1\n2 2 -0.3 -0.2 0.1 1\n-2 2 -0.3 0.2 0.1 1\n";
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    need_cl(ctx);
+    sc = load_file(ctx, "scenes/demo.utah");
+    memset(&o, 0, sizeof o);
+    o.tess = 6;
+    compare(ctx, "scenes/demo.utah", sc, o, 96, 72);
+    ut_scene_free(sc);
+    sc = load_text(ctx, "n.nff", text);
+    memset(&o, 0, sizeof o);
+    compare(ctx, "pp normals", sc, o, 64, 64);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* --accel grid (or none) with --engine cl is refused: the kernel traverses the BVH only. */
+static void test_accel_grid_refused(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = load_text(ctx, "p.nff", "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\n"
+                             "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n");
+    ut_image *img = th_image(ctx, 8, 8, UT_PIXEL_RGBAF32);
+    ut_render_opts o;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.engine = UT_ENGINE_CL;
+    o.accel = UT_ACCEL_GRID;
+    assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_UNSUPPORTED);
+    print_message("--accel grid --engine cl: %s\n", ut_last_error(ctx));
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_accel_grid_refused),
+        cmocka_unit_test(test_spd_scenes),
+        cmocka_unit_test(test_cones_spheres_transformed),
+        cmocka_unit_test(test_quadrics),
+        cmocka_unit_test(test_refraction_tir),
+        cmocka_unit_test(test_shading_normals),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
