@@ -20,6 +20,7 @@ static const char usage_text[] =
     "usage: utah COMMAND ...\n"
     "  utah render SCENE -o OUT [options]   render to OUT (.png .exr .ppm .rgbx)\n"
     "  utah info SCENE [options]            what the scene holds and what a render models\n"
+    "  utah info --devices                  the OpenCL devices --engine cl can use\n"
     "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
     "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]\n"
     "                                       tessellate patches and surfaces to an OBJ mesh\n"
@@ -45,7 +46,8 @@ static const char usage_text[] =
     "  --accel A            bvh | grid | none (ray mode)\n"
     "  --spd                SPD timing protocol (ray mode)\n"
     "  --tess N | --tol E   patch tessellation\n"
-    "  --engine cpu|cl      --cl-device N\n"
+    "  --engine cpu|cl      --cl-device N (from 0, as `utah info --devices` lists them;\n"
+    "                       default: UTAH_CL_DEVICE, else the first CPU device)\n"
     "  --threads N --depth N\n"
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
@@ -59,7 +61,7 @@ typedef struct cli {
     const char    *scene, *out, *second;
     ut_render_opts o;
     ut_write_opts  w;
-    bool           stats, progress, quiet;
+    bool           stats, progress, quiet, devices;
     bool           flip;           /* mesh: reverse the orientation */
     double         max_rmse;
     bool           have_max_rmse;
@@ -226,7 +228,9 @@ static int parse_args(cli *c, int argc, char **argv)
         } else if (!strcmp(a, "--tol")) {
             ok = parse_num(v, &c->o.tol) && c->o.tol > 0;
         } else if (!strcmp(a, "--cl-device")) {
-            ok = parse_int(v, 0, 1 << 16, &c->o.cl_device);
+            int dv;
+            ok = parse_int(v, 0, 63, &dv);      /* numbered from 0 as info --devices lists */
+            c->o.cl_device = dv + 1;
         } else if (!strcmp(a, "--threads")) {
             ok = parse_int(v, 1, 256, &c->o.threads);
         } else if (!strcmp(a, "--depth")) {
@@ -245,6 +249,7 @@ static int parse_args(cli *c, int argc, char **argv)
             else if (!strcmp(a, "--perspective-color")) c->o.perspective_color = true;
             else if (!strcmp(a, "--spd")) c->o.spd = true;
             else if (!strcmp(a, "--stats")) c->stats = true;
+            else if (!strcmp(a, "--devices")) c->devices = true;
             else if (!strcmp(a, "--flip")) c->flip = true;
             else if (!strcmp(a, "--progress")) c->progress = true;
             else if (!strcmp(a, "--quiet")) c->quiet = true;
@@ -372,8 +377,20 @@ static int cmd_info(ut_context *ctx, cli *c)
     ut_render_plan plan;
     ut_status st;
     size_t i;
+    if (c->devices && !c->scene) {       /* the OpenCL devices, numbered as --cl-device */
+        ut_cl_device_info dv[64];
+        size_t n = 0;
+        if ((st = ut_cl_devices(ctx, dv, 64, &n)) != UT_OK)
+            return fail(ctx, st);
+        for (i = 0; i < n && i < 64; i++)
+            printf("%lu: %s (%s; %s; driver %s)%s%s%s\n", (unsigned long)i, dv[i].name,
+                   dv[i].platform, dv[i].version, dv[i].driver, dv[i].cpu ? " cpu" : "",
+                   dv[i].fp64 ? " fp64" : " no-fp64 (--path fixed only, no ray kernels)",
+                   i == 0 || !dv[i].cpu ? "" : "");
+        return 0;
+    }
     if (!c->scene)
-        return usage_error("info", "needs a SCENE file%s", "");
+        return usage_error("info", "needs a SCENE file (or --devices)%s", "");
     if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
         return fail(ctx, st);
     if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
@@ -541,6 +558,11 @@ static int cmd_render(ut_context *ctx, cli *c)
             ut_hw_report_json(&rs.hw, hj, sizeof hj);
             printf("\"hw\":%s,", hj);
         }
+        if (o.engine == UT_ENGINE_CL)
+            printf("\"cl_build_ms\":%.3f,\"cl_cache\":\"%s\",\"cl_upload_ms\":%.3f,"
+                   "\"cl_kernel_ms\":%.3f,\"cl_download_ms\":%.3f,", rs.cl_build_ms,
+                   rs.cl_cache == 1 ? "hit" : rs.cl_cache == 2 ? "miss" : "unused",
+                   rs.cl_upload_ms, rs.cl_kernel_ms, rs.cl_download_ms);
         if (o.path == UT_PATH_FIXED)
             printf("\"fixed_muls\":%lu,\"fixed_adds\":%lu,\"fixed_lookups\":%lu,",
                    (unsigned long)rs.fixed_muls, (unsigned long)rs.fixed_adds,

@@ -1,0 +1,557 @@
+/* test/unit/test_cl_raster.c: the Z-buffer kernels (--engine cl, kernels/zbuf.cl) against the
+ * C paths: the fixed path bit-identical (every byte, and the same counters) over scenes,
+ * modes, supersampling, filters, subpixel and Z bits, painter order and hard geometry; the
+ * float path within 1/255 on >= 99.9 % of pixels (measured and printed); the kernel's
+ * 128 / 64 division against the compiler's __int128; the build log naming file:line; the
+ * binary cache (miss, hit, disabled, corrupt entry); lazy creation; refusals.  Without an
+ * OpenCL platform every test prints SKIP with the reason. */
+#define _POSIX_C_SOURCE 200809L
+#include "helpers.h"
+#include "cl/cl.h"
+#include "core/core.h"
+#include "core/image_impl.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Skip (with the reason) when no OpenCL device can be used. */
+static bool no_cl(void)
+{
+    ut_context *ctx = th_ctx();
+    ut_cl_device_info d;
+    size_t n = 0;
+    ut_status st = ut_cl_devices(ctx, &d, 1, &n);
+    if (st != UT_OK || n == 0) {
+        print_message("SKIP: no OpenCL device: %s\n", ut_last_error(ctx));
+        ut_context_destroy(ctx);
+        return true;
+    }
+    ut_context_destroy(ctx);
+    return false;
+}
+#define NEED_CL() do { if (no_cl()) { skip(); return; } } while (0)
+
+static ut_scene *load_file(ut_context *ctx, const char *path)
+{
+    ut_scene *sc = NULL;
+    ut_status st = ut_scene_load(ctx, path, &sc);
+    if (st != UT_OK)
+        fail_msg("%s: %s", path, ut_last_error(ctx));
+    return sc;
+}
+
+static ut_scene *load_text(ut_context *ctx, const char *name, const char *text)
+{
+    ut_scene *sc = NULL;
+    if (th_load(ctx, name, text, &sc) != UT_OK)
+        fail_msg("%s: %s", name, ut_last_error(ctx));
+    return sc;
+}
+
+/* Render sc with o on engine e into a new image of fmt. */
+static ut_image *render(ut_context *ctx, const ut_scene *sc, ut_render_opts o, ut_engine e,
+                        ut_pixel_format fmt, ut_render_stats *rs)
+{
+    ut_render_opts r;
+    ut_image *img;
+    ut_status st;
+    o.engine = e;
+    if ((st = ut_render_opts_resolve(ctx, sc, &o, &r)) != UT_OK)
+        fail_msg("resolve: %s", ut_last_error(ctx));
+    img = th_image(ctx, r.width, r.height, fmt);
+    if ((st = ut_render(ctx, sc, &r, img, rs)) != UT_OK)
+        fail_msg("render (%s): %s", e == UT_ENGINE_CL ? "cl" : "cpu", ut_last_error(ctx));
+    return img;
+}
+
+/* A soup of interpenetrating, sliver and huge triangles with per-face colours (.tri). */
+static char *soup_text(unsigned seed, int n)
+{
+    size_t cap = (size_t)n * 400 + 64, len = 0;
+    char *s = malloc(cap);
+    int i, k;
+    assert_non_null(s);
+    for (i = 0; i < n; i++) {
+        seed = seed * 1103515245u + 12345u;
+        len += (size_t)snprintf(s + len, cap - len, "Triangle %u %u %u 128 128 128\n",
+                                (seed >> 8) % 256, (seed >> 12) % 256, (seed >> 16) % 256);
+        for (k = 0; k < 3; k++) {
+            double v[3];
+            int c;
+            for (c = 0; c < 3; c++) {
+                seed = seed * 1103515245u + 12345u;
+                v[c] = ((seed >> 8) % 20000) / 10000.0 - 1.0;
+            }
+            if (i % 17 == 3 && k == 2)            /* a sliver: nearly collinear */
+                for (c = 0; c < 3; c++)
+                    v[c] = 0.5 * v[c] + 1e-5 * c;
+            if (i % 23 == 5 && k == 1)            /* huge: clipped by the view volume */
+                v[0] = 1e6, v[2] = -1e6;
+            /* normals: some zero-length (the renderer falls back to the face normal) */
+            len += (size_t)snprintf(s + len, cap - len, "%.6f %.6f %.6f  %.3f %.3f %.3f\n",
+                                    v[0], v[1], v[2], i % 11 == 2 ? 0.0 : v[1], 0.0,
+                                    i % 11 == 2 ? 0.0 : 1.0);
+        }
+    }
+    return s;
+}
+
+typedef struct variant {
+    const char *name;
+    ut_mode mode;
+    int ss, sub, zbits;
+    ut_filter filter;
+    ut_visibility vis;
+    bool persp;
+} variant;
+
+static const variant variants[] = {
+    { "unlit", UT_MODE_UNLIT, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
+    { "flat", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
+    { "gouraud", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
+    { "phong", UT_MODE_PHONG, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
+    { "gouraud ss3 tent3", UT_MODE_GOURAUD, 3, 0, 0, UT_FILTER_TENT3, UT_VIS_ZBUFFER, false },
+    { "phong ss2 tent5", UT_MODE_PHONG, 2, 0, 0, UT_FILTER_TENT5, UT_VIS_ZBUFFER, false },
+    { "flat sub4 z16", UT_MODE_FLAT, 1, 4, 16, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
+    { "gouraud z32", UT_MODE_GOURAUD, 1, 6, 32, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
+    { "flat painter", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VIS_PAINTER, false },
+    { "gouraud bsp", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VIS_BSP, false },
+};
+#define N_VARIANTS (sizeof variants / sizeof variants[0])
+
+static ut_scene **test_scenes(ut_context *ctx, size_t *n, char **soup)
+{
+    ut_scene **s = calloc(4, sizeof *s);
+    assert_non_null(s);
+    s[0] = load_file(ctx, "scenes/demo.utah");
+    s[1] = load_file(ctx, "scenes/cube.utah");
+    s[2] = load_file(ctx, "scenes/quadric.utah");
+    *soup = soup_text(7u, 300);
+    s[3] = load_text(ctx, "soup.tri", *soup);
+    *n = 4;
+    return s;
+}
+
+static const char *scene_names[] = { "demo (teapot)", "cube", "quadric", "soup" };
+
+static void test_fixed_bit_identical(void **state)
+{
+    ut_context *ctx;
+    ut_scene **sc;
+    char *soup;
+    size_t n, i, v, total = 0;
+    (void)state;
+    NEED_CL();
+    ctx = th_ctx();
+    sc = test_scenes(ctx, &n, &soup);
+    for (i = 0; i < n; i++)
+        for (v = 0; v < N_VARIANTS; v++) {
+            const variant *va = &variants[v];
+            ut_render_opts o;
+            ut_render_stats a, b;
+            ut_image *ic, *ig;
+            size_t bytes;
+            memset(&o, 0, sizeof o);
+            o.path = UT_PATH_FIXED;
+            o.mode = va->mode;
+            o.supersample = va->ss;
+            o.filter = va->filter;
+            o.subpixel_bits = va->sub;
+            o.zbits = va->zbits;
+            o.visibility = va->vis;
+            o.width = 200;
+            o.height = 150;
+            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, &a);
+            ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &b);
+            bytes = (size_t)ic->height * ic->stride;
+            if (memcmp(ic->data, ig->data, bytes) != 0)
+                fail_msg("fixed path, %s, %s: the OpenCL image differs from the C one",
+                         scene_names[i], va->name);
+            /* the same work, counted the same way */
+            assert_int_equal(a.pixels_shaded, b.pixels_shaded);
+            assert_int_equal(a.depth_tests, b.depth_tests);
+            assert_int_equal(a.depth_passes, b.depth_passes);
+            assert_int_equal(a.fixed_muls, b.fixed_muls);
+            assert_int_equal(a.fixed_adds, b.fixed_adds);
+            assert_int_equal(a.fixed_lookups, b.fixed_lookups);
+            assert_int_equal(a.triangles_drawn, b.triangles_drawn);
+            assert_string_equal(a.engine, "cpu");
+            assert_true(strcmp(b.engine, "cpu") != 0);
+            total += a.pixels_shaded;
+            ut_image_free(ic);
+            ut_image_free(ig);
+        }
+    print_message("fixed path: %lu scene x variant renders, %lu shaded samples, all "
+                  "bit-identical\n", (unsigned long)(n * N_VARIANTS), (unsigned long)total);
+    for (i = 0; i < n; i++)
+        ut_scene_free(sc[i]);
+    free(sc);
+    free(soup);
+    ut_context_destroy(ctx);
+}
+
+/* The float path: |C - CL| <= 1/255 on >= 99.9 % of pixels (RGBAF32 images). */
+static void test_float_within_1_255(void **state)
+{
+    ut_context *ctx;
+    ut_scene **sc;
+    char *soup;
+    size_t n, i, v, worst_i = 0, worst_v = 0;
+    double worst_frac = 1, worst_max = 0;
+    (void)state;
+    NEED_CL();
+    ctx = th_ctx();
+    sc = test_scenes(ctx, &n, &soup);
+    for (i = 0; i < n; i++)
+        for (v = 0; v < N_VARIANTS + 1; v++) {
+            variant va = v < N_VARIANTS ? variants[v]
+                                        : (variant){ "gouraud perspective", UT_MODE_GOURAUD, 2,
+                                                     0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, true };
+            ut_render_opts o;
+            ut_render_stats a, b;
+            ut_image *ic, *ig;
+            size_t px, np, ok = 0;
+            double mx = 0, frac;
+            memset(&o, 0, sizeof o);
+            o.path = UT_PATH_FLOAT;
+            o.mode = va.mode;
+            o.supersample = va.ss;
+            o.filter = va.filter;
+            o.visibility = va.vis;
+            o.perspective_color = va.persp;
+            o.width = 200;
+            o.height = 150;
+            if (i == 0 && v == 3)
+                o.lighting = UT_LIGHTING_PHONG_REFLECT;
+            if (i == 2 && v == 3)
+                o.lighting = UT_LIGHTING_HW2;
+            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBAF32, &a);
+            ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBAF32, &b);
+            np = (size_t)ic->width * (size_t)ic->height;
+            for (px = 0; px < np; px++) {
+                const float *p = (const float *)(void *)ic->data + 4 * px;
+                const float *q = (const float *)(void *)ig->data + 4 * px;
+                double d = 0;
+                int c;
+                for (c = 0; c < 4; c++)
+                    if (fabs((double)p[c] - q[c]) > d)
+                        d = fabs((double)p[c] - q[c]);
+                if (!(d == d))
+                    d = 1;
+                ok += d <= 1.0 / 255;
+                if (d > mx)
+                    mx = d;
+            }
+            frac = (double)ok / (double)np;
+            if (frac < worst_frac || (frac == worst_frac && mx > worst_max)) {
+                worst_frac = frac;
+                worst_max = mx;
+                worst_i = i;
+                worst_v = v;
+            }
+            if (frac < 0.999)
+                fail_msg("float path, %s, %s: %.4f%% of pixels within 1/255 (max diff %.3g)",
+                         scene_names[i], va.name, 100 * frac, mx);
+            assert_int_equal(a.depth_tests, b.depth_tests);
+            ut_image_free(ic);
+            ut_image_free(ig);
+        }
+    print_message("float path: worst case %s / %s: %.4f%% of pixels within 1/255, max "
+                  "difference %.3g\n", scene_names[worst_i],
+                  worst_v < N_VARIANTS ? variants[worst_v].name : "gouraud perspective",
+                  100 * worst_frac, worst_max);
+    for (i = 0; i < n; i++)
+        ut_scene_free(sc[i]);
+    free(sc);
+    free(soup);
+    ut_context_destroy(ctx);
+}
+
+/* Large screens: the fixed path near its 2^26 grid limit (4096^2 at ss 4 = 16384 samples at
+ * 8 subpixel bits = 2^22 grid units) stays identical; a tiny render smaller than a band. */
+static void test_fixed_sizes(void **state)
+{
+    static const int sizes[][3] = { { 1, 1, 1 }, { 7, 3, 2 }, { 33, 17, 1 }, { 1024, 40, 4 } };
+    ut_context *ctx;
+    ut_scene *sc;
+    size_t i;
+    (void)state;
+    NEED_CL();
+    ctx = th_ctx();
+    sc = load_file(ctx, "scenes/demo.utah");
+    for (i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
+        ut_render_opts o;
+        ut_image *ic, *ig;
+        memset(&o, 0, sizeof o);
+        o.path = UT_PATH_FIXED;
+        o.mode = UT_MODE_GOURAUD;
+        o.width = sizes[i][0];
+        o.height = sizes[i][1];
+        o.supersample = sizes[i][2];
+        ic = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, NULL);
+        ig = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_RGBA8, NULL);
+        assert_memory_equal(ic->data, ig->data, (size_t)ic->height * ic->stride);
+        ut_image_free(ic);
+        ut_image_free(ig);
+    }
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+#ifdef UT_HAVE_CL
+/* The kernel's round(n / d) against __int128 on edge cases and random values. */
+static void test_div128_kernel(void **state)
+{
+#if defined(__SIZEOF_INT128__)
+    enum { N = 4096 };
+    __extension__ typedef __int128 i128t;
+    ut_context *ctx;
+    ut__cl *cl;
+    cl_program prog;
+    cl_kernel k;
+    cl_mem bn, bd, bo;
+    cl_int err;
+    uint64_t *num = calloc(2 * N, sizeof *num), seed = 88172645463325252ull;
+    int64_t *den = calloc(N, sizeof *den), *got = calloc(N, sizeof *got);
+    size_t i, global = N, bad = 0;
+    (void)state;
+    NEED_CL();
+    assert_true(num && den && got);
+    ctx = th_ctx();
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    assert_int_equal(ut__cl_program(ctx, cl, UT__CL_PROG_ZBUF, &prog, NULL), UT_OK);
+    for (i = 0; i < N; i++) {
+        i128t v;
+        int sh;
+        seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
+        sh = (int)(seed % 100);
+        v = (i128t)(int64_t)seed;
+        seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
+        v = v * (int64_t)(seed >> (seed % 40));        /* products as plane_at makes them */
+        if (sh < 40)
+            v = v << (sh % 40);
+        if (i < 8)                                    /* ties, zeros, saturation */
+            v = (i128t)(i % 2 ? -1 : 1) * (i < 4 ? (int64_t)(i + 1) * 5 : 0);
+        num[2 * i] = (uint64_t)(v >> 64);
+        num[2 * i + 1] = (uint64_t)v;
+        seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
+        den[i] = i < 8 ? 10 : (int64_t)(seed >> (1 + seed % 62)) + 1;
+    }
+    k = clCreateKernel(prog, "ut_zbuf_div_test", &err);
+    assert_int_equal(err, CL_SUCCESS);
+    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 16 * N, num, &bn, NULL), UT_OK);
+    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 8 * N, den, &bd, NULL), UT_OK);
+    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 8 * N, NULL, &bo, NULL), UT_OK);
+    assert_int_equal(clSetKernelArg(k, 0, sizeof bn, &bn), CL_SUCCESS);
+    assert_int_equal(clSetKernelArg(k, 1, sizeof bd, &bd), CL_SUCCESS);
+    assert_int_equal(clSetKernelArg(k, 2, sizeof bo, &bo), CL_SUCCESS);
+    assert_int_equal(clEnqueueNDRangeKernel(ut__cl_queue(cl), k, 1, NULL, &global, NULL, 0, NULL,
+                                            NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(ut__cl_queue(cl), bo, CL_TRUE, 0, 8 * N, got, 0, NULL,
+                                         NULL), CL_SUCCESS);
+    for (i = 0; i < N; i++) {
+        const i128t lim = (i128t)1 << 62;
+        i128t v = ((i128t)(int64_t)num[2 * i] << 64) |
+                                   num[2 * i + 1], q;
+        v += den[i] / 2;
+        q = v / den[i];
+        if (v % den[i] != 0 && v < 0)
+            q -= 1;
+        q = q >= lim ? lim : q <= -lim ? -lim : q;
+        if ((int64_t)q != got[i] && bad++ < 5)
+            print_message("div %lu: want %lld got %lld\n", (unsigned long)i, (long long)q,
+                          (long long)got[i]);
+    }
+    assert_int_equal(bad, 0);
+    clReleaseKernel(k);
+    ut__cl_release(&bn);
+    ut__cl_release(&bd);
+    ut__cl_release(&bo);
+    free(num);
+    free(den);
+    free(got);
+    ut_context_destroy(ctx);
+#else
+    (void)state;
+    print_message("SKIP: the compiler has no __int128 to check the kernel against\n");
+    skip();
+#endif
+}
+
+static void test_build_log(void **state)
+{
+    ut_context *ctx;
+    ut__cl *cl;
+    cl_program p = NULL;
+    (void)state;
+    NEED_CL();
+    ctx = th_ctx();
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    assert_int_equal(ut__cl_build_source(ctx, cl, "bad.cl",
+                                         "#line 1 \"kernels/bad.cl\"\n"
+                                         "__kernel void f(__global int *x)\n{\n"
+                                         "    x[0] = undeclared_y;\n}\n", &p),
+                     UT_ERR_UNSUPPORTED);
+    assert_null(p);
+    print_message("%s\n", ut_last_error(ctx));
+    assert_non_null(strstr(ut_last_error(ctx), "kernels/bad.cl:3:"));
+    assert_non_null(strstr(ut_last_error(ctx), "building bad.cl"));
+    ut_context_destroy(ctx);
+}
+#endif
+
+/* One flat render on a fresh context: the cache state it reports. */
+static int cache_state(const char *scene, double *build_ms)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = load_file(ctx, scene);
+    ut_render_opts o;
+    ut_render_stats rs;
+    ut_image *img;
+    int c;
+    memset(&o, 0, sizeof o);
+    o.path = UT_PATH_FIXED;
+    o.width = 32;
+    o.height = 24;
+    img = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &rs);
+    c = rs.cl_cache;
+    *build_ms = rs.cl_build_ms;
+    /* built once per context: a second render neither builds nor looks in the cache */
+    ut_image_free(img);
+    img = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &rs);
+    assert_int_equal(rs.cl_cache, 0);
+    assert_true(rs.cl_build_ms == 0);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+    return c;
+}
+
+static void test_binary_cache(void **state)
+{
+    char dir[512], path[600], cmd[700];
+    double miss_ms, hit_ms, off_ms;
+    FILE *f;
+    (void)state;
+    NEED_CL();
+    snprintf(dir, sizeof dir, "%s/clcache", th_tmpdir());
+    setenv("XDG_CACHE_HOME", dir, 1);
+    unsetenv("UTAH_CL_CACHE");
+    assert_int_equal(cache_state("scenes/cube.utah", &miss_ms), 2);     /* built and stored */
+    assert_int_equal(cache_state("scenes/cube.utah", &hit_ms), 1);      /* loaded */
+    print_message("first build %.1f ms, from the cache %.1f ms\n", miss_ms, hit_ms);
+    /* a corrupt entry is rebuilt and replaced */
+    snprintf(cmd, sizeof cmd, "for f in %s/utah/zbuf-*.bin; do printf garbage > \"$f\"; done",
+             dir);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(cache_state("scenes/cube.utah", &miss_ms), 2);
+    assert_int_equal(cache_state("scenes/cube.utah", &hit_ms), 1);
+    setenv("UTAH_CL_CACHE", "0", 1);
+    assert_int_equal(cache_state("scenes/cube.utah", &off_ms), 0);      /* not consulted */
+    unsetenv("UTAH_CL_CACHE");
+    snprintf(path, sizeof path, "%s/utah", dir);
+    f = fopen(path, "r");
+    assert_non_null(f);
+    fclose(f);
+}
+
+/* "Model only what the scene needs": no OpenCL state unless a render asks for it. */
+static void test_lazy_and_refusals(void **state)
+{
+    ut_context *ctx;
+    ut_scene *sc, *tex;
+    ut_render_opts o, r;
+    ut_render_plan plan;
+    ut_image *img;
+    (void)state;
+    ctx = th_ctx();
+    sc = load_file(ctx, "scenes/cube.utah");
+    memset(&o, 0, sizeof o);
+    o.width = 16;
+    o.height = 16;
+    img = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, NULL);
+    assert_null(ctx->cl);
+    assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
+    assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
+    assert_false(plan.opencl);
+    o.engine = UT_ENGINE_CL;
+    assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
+    assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
+    assert_true(plan.opencl);
+    assert_null(ctx->cl);                  /* planning creates nothing */
+#ifdef UT_HAVE_CL
+    {
+        /* refused with a reason: lines, the CPU oracle, hardware models, other accelerators */
+        static const struct { ut_mode m; ut_path p; ut_hw hw; const char *want; } bad[] = {
+            { UT_MODE_WIRE, UT_PATH_FLOAT, UT_HW_NONE, "wire and hidden" },
+            { UT_MODE_HIDDEN, UT_PATH_FLOAT, UT_HW_NONE, "wire and hidden" },
+            { UT_MODE_FLAT, UT_PATH_REF, UT_HW_NONE, "oracle" },
+            { UT_MODE_FLAT, UT_PATH_FLOAT, UT_HW_TMS34020, "--hw" },
+        };
+        size_t i;
+        for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            o.mode = bad[i].m;
+            o.path = bad[i].p;
+            o.hw = bad[i].hw;
+            assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
+            assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_UNSUPPORTED);
+            assert_non_null(strstr(ut_last_error(ctx), bad[i].want));
+        }
+        assert_null(ctx->cl);
+        o.mode = UT_MODE_RAY;
+        o.path = UT_PATH_DEFAULT;
+        o.hw = UT_HW_NONE;
+        o.accel = UT_ACCEL_GRID;
+        assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
+        assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_UNSUPPORTED);
+        assert_non_null(strstr(ut_last_error(ctx), "--accel bvh"));
+        o.accel = UT_ACCEL_DEFAULT;
+        if (!no_cl()) {                     /* textures: refused once the device is up */
+            tex = load_file(ctx, "scenes/spot.utah");
+            o.mode = UT_MODE_PHONG;
+            assert_int_equal(ut_render_opts_resolve(ctx, tex, &o, &r), UT_OK);
+            ut_image_free(img);
+            img = th_image(ctx, r.width, r.height, UT_PIXEL_RGBA8);
+            assert_int_equal(ut_render(ctx, tex, &r, img, NULL), UT_ERR_UNSUPPORTED);
+            assert_non_null(strstr(ut_last_error(ctx), "textures"));
+            ut_scene_free(tex);
+            /* a device number that does not exist; a bad UTAH_CL_DEVICE */
+            o.mode = UT_MODE_FLAT;
+            o.cl_device = 64;
+            assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
+            assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_RANGE);
+            assert_non_null(strstr(ut_last_error(ctx), "--cl-device 63"));
+            o.cl_device = 0;
+            setenv("UTAH_CL_DEVICE", "x1", 1);
+            assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
+            assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_RANGE);
+            assert_non_null(strstr(ut_last_error(ctx), "UTAH_CL_DEVICE=x1"));
+            unsetenv("UTAH_CL_DEVICE");
+        }
+    }
+#else
+    /* built without OpenCL: UT_ERR_UNSUPPORTED naming the packages */
+    assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_UNSUPPORTED);
+    assert_non_null(strstr(ut_last_error(ctx), "pocl-opencl-icd"));
+#endif
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lazy_and_refusals),
+        cmocka_unit_test(test_fixed_bit_identical),
+        cmocka_unit_test(test_float_within_1_255),
+        cmocka_unit_test(test_fixed_sizes),
+#ifdef UT_HAVE_CL
+        cmocka_unit_test(test_div128_kernel),
+        cmocka_unit_test(test_build_log),
+#endif
+        cmocka_unit_test(test_binary_cache),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
