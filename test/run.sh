@@ -14,6 +14,10 @@ export UT_TEST_TMP
 trap 'rm -rf "$UT_TEST_TMP"' EXIT
 export UTAH="$BUILD/utah"
 export UT_SHARED="${UT_SHARED:-../shared}"
+# OpenCL program caches (utah's binary cache and PoCL's kernel cache) start empty for every
+# run and never touch the user's ~/.cache.
+export XDG_CACHE_HOME="$UT_TEST_TMP/cache"
+export POCL_CACHE_DIR="$UT_TEST_TMP/cache/pocl"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 

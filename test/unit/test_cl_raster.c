@@ -329,11 +329,12 @@ static void test_div128_kernel(void **state)
         v = (i128t)(int64_t)seed;
         seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
         v = v * (int64_t)(seed >> (seed % 40));        /* products as plane_at makes them */
-        if (sh < 40)
-            v = v << (sh % 40);
+        if (sh < 40 && v < ((i128t)1 << 80) && v > -((i128t)1 << 80))
+            v = v * ((i128t)1 << (sh % 40));
         if (i < 8)                                    /* ties, zeros, saturation */
             v = (i128t)(i % 2 ? -1 : 1) * (i < 4 ? (int64_t)(i + 1) * 5 : 0);
-        num[2 * i] = (uint64_t)(v >> 64);
+        num[2 * i] = (uint64_t)(int64_t)(v < 0 ? -((-v - 1) / ((i128t)1 << 64)) - 1
+                                               : v / ((i128t)1 << 64));
         num[2 * i + 1] = (uint64_t)v;
         seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
         den[i] = i < 8 ? 10 : (int64_t)(seed >> (1 + seed % 62)) + 1;
@@ -352,8 +353,8 @@ static void test_div128_kernel(void **state)
                                          NULL), CL_SUCCESS);
     for (i = 0; i < N; i++) {
         const i128t lim = (i128t)1 << 62;
-        i128t v = ((i128t)(int64_t)num[2 * i] << 64) |
-                                   num[2 * i + 1], q;
+        i128t v = (i128t)(int64_t)num[2 * i] * ((i128t)1 << 64) +
+                                   (i128t)num[2 * i + 1], q;
         v += den[i] / 2;
         q = v / den[i];
         if (v % den[i] != 0 && v < 0)
