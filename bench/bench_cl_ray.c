@@ -146,8 +146,10 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
               NULL);
     snprintf(row, sizeof row, "%s C 2 threads: setup", label);
     bench_row(b, "cl_ray", row, bench_stats(setup[0], reps), 0, "-", -1, NULL);
-    if (!have_cl)
+    if (!have_cl) {
+        printf("SKIP: %s CL rows: no OpenCL (the reason is printed above)\n", label);
         goto done;
+    }
     pixel_error(ref, img, W, H, &pct, &mx);
     snprintf(row, sizeof row, "%s CL: render", label);
     bench_row(b, "cl_ray", row, bench_stats(wall[1], reps), 513.0 * 513 / 1e6, "Meye/s", pct,
