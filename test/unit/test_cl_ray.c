@@ -178,7 +178,7 @@ static void test_cones_spheres_transformed(void **state)
 }
 
 /* .utah quadrics (an ellipsoid and a hyperboloid cut by their boxes), then a sphere and
- * a quadric under a transform stack. */
+ * a quadric under a transform stack, then spheres through an orthographic camera. */
 static void test_quadrics(void **state)
 {
     static const char text[] =
@@ -200,6 +200,11 @@ static void test_quadrics(void **state)
     ut_scene_free(sc);
     sc = load_text(ctx, "q.utah", text);
     compare(ctx, "quadrics, xf stack", sc, o, 80, 80);
+    ut_scene_free(sc);
+    sc = load_text(ctx, "o.utah", "size 64 48\ncamera from 1 2 6 at 0 0 0 up 0 1 0 ortho 4\n"
+                   "light point 3 4 5\nmaterial m color 0.9 0.6 0.3 ka 0.2 kd 0.8 ks 0.5 "
+                   "shine 20\nuse m\nsphere 0 0 0 1\nsphere 1.2 0.3 -1 0.7\n");
+    compare(ctx, "ortho camera", sc, o, 64, 48);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
