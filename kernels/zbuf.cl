@@ -1,10 +1,11 @@
 /* kernels/zbuf.cl: the Z-buffer kernels of --engine cl (docs/opencl.md, "Z-buffer kernels").
  * OpenCL C 1.2.  The host (src/cl/cl_raster.c) hands over the C path's own triangle setups,
  * packed (src/raster/raster.h, "the OpenCL engine's view"), and its band bins.  One
- * work-group per band of 16 output rows; one work-item per sample row of the band, walking
- * the band's triangles in drawing order, exactly as the C loop does for that row (so the
- * per-sample depth test sees the same order); a barrier; then one work-item per output row
- * resolves the band.
+ * work-group per band of 16 output rows; its L work-items split the band's sample rows
+ * (row r to item r mod L) and each walks the band's triangles in drawing order, doing for
+ * its rows exactly what the C loop does (so the per-sample depth test sees the same order);
+ * a barrier; then the items resolve the band's output rows.  L is 16 x ss on GPUs and 1 on
+ * CPU devices, where one item per band is the C loop itself and reads each triangle once.
  *   ut_zbuf_fixed: the fixed-point path (src/raster/rast_fixed.c) line for line: integer
  *     edges, the exact 128-bit row starts (64 x 64 products by mul_hi, 128 / 64 division
  *     by Knuth's algorithm D in 32-bit digits, Hacker's Delight's divlu), integer Z and
@@ -52,6 +53,7 @@
 #define F_GOURAUD 4        /* fixed: smooth colours; float: colour attributes */
 #define F_PHONG 8
 #define F_PERSPECTIVE 16   /* float: attributes a/w over 1/w */
+#define F_OUT8 32          /* float: write RGBA8 (round(clamp(c) 255)) instead of floats */
 
 /* counters per work-item */
 #define C_SHADED 0
@@ -452,8 +454,8 @@ __kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_t
                             __global const int *lh, __global const int *coef,
                             __global const ushort *pw)
 {
-    int g = (int)get_group_id(0), lid = (int)get_local_id(0);
-    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
+    int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
+    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
     __global uchar *col = col_all + (size_t)g * slot * 4;
     __global uint *dep = dep_all + (size_t)g * slot;
@@ -464,10 +466,9 @@ __kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_t
         prow1 = h;
     row0 = prow0 * ss;
     row1 = prow1 * ss;
-    y = row0 + lid;
-    if (y < row1) {
-        __global uchar *crow = col + (size_t)lid * W * 4;
-        __global uint *drow = dep + (size_t)lid * W;
+    for (y = lid; y < row1 - row0; y += L) {
+        __global uchar *crow = col + (size_t)y * W * 4;
+        __global uint *drow = dep + (size_t)y * W;
         for (x = 0; x < W; x++) {
             crow[4 * x + 0] = (uchar)(bg & 255);
             crow[4 * x + 1] = (uchar)((bg >> 8) & 255);
@@ -475,22 +476,24 @@ __kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_t
             crow[4 * x + 3] = (uchar)(bg >> 24);
             drow[x] = zfar;
         }
-        for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
-            __global const long *s = rec + (size_t)bin_tris[i] * FXR_N;
-            if (y >= s[FXR_BOX + 1] && y <= s[FXR_BOX + 3])
-                fixed_row(s, S, zbits, flags, y, lid, W, col, dep, lh, coef, pw, cnt);
-        }
+    }
+    for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
+        __global const long *s = rec + (size_t)bin_tris[i] * FXR_N;
+        int ya = (int)s[FXR_BOX + 1] > row0 ? (int)s[FXR_BOX + 1] : row0;
+        int yb = (int)s[FXR_BOX + 3] < row1 - 1 ? (int)s[FXR_BOX + 3] : row1 - 1;
+        for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
+            fixed_row(s, S, zbits, flags, y, y - row0, W, col, dep, lh, coef, pw, cnt);
     }
     barrier(CLK_GLOBAL_MEM_FENCE);
-    if (lid < prow1 - prow0) {              /* integer box resolve of output row prow0 + lid */
-        int py = prow0 + lid, sx, sy;
+    for (r = lid; r < prow1 - prow0; r += L) {   /* integer box resolve of output row */
+        int py = prow0 + r, sx, sy;
         uint n = (uint)(ss * ss);
         for (x = 0; x < w; x++)
             for (k = 0; k < 4; k++) {
                 uint sum = 0;
                 for (sy = 0; sy < ss; sy++)
                     for (sx = 0; sx < ss; sx++)
-                        sum += col[4 * ((size_t)(lid * ss + sy) * W + x * ss + sx) + k];
+                        sum += col[4 * ((size_t)(r * ss + sy) * W + x * ss + sx) + k];
                 out[4 * ((size_t)py * w + x) + k] = (uchar)((sum + n / 2) / n);
             }
     }
@@ -501,6 +504,16 @@ __kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_t
 /* ---- the float path ---- */
 #ifdef cl_khr_fp64
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
+
+/* round(clamp(c) * 255), as ut__unorm8: the product is exact in double */
+static uchar to_u8(float c)
+{
+    if (!(c > 0.0f))
+        return 0;
+    if (c >= 1.0f)
+        return 255;
+    return (uchar)((double)c * 255 + 0.5);
+}
 
 static double edge_eval(__global const double *e, double px, double py)
 {
@@ -721,12 +734,12 @@ __kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
                             __global const uint *bin_tris, __global const uint *bin_start,
                             int w, int h, int ss, int flags, int band0, float4 bg,
                             __global float4 *col_all, __global float *dep_all,
-                            __global float4 *out, __global ulong *counts,
-                            __global const double *env, __global const double *mats,
+                            __global float4 *out, __global uchar *out8,
+                            __global ulong *counts, __global const double *env, __global const double *mats,
                             __global const double *lights)
 {
-    int g = (int)get_group_id(0), lid = (int)get_local_id(0);
-    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
+    int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
+    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
     __global float4 *col = col_all + (size_t)g * slot;
     __global float *dep = dep_all + (size_t)g * slot;
@@ -737,31 +750,40 @@ __kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
         prow1 = h;
     row0 = prow0 * ss;
     row1 = prow1 * ss;
-    y = row0 + lid;
-    if (y < row1) {
+    for (y = lid; y < row1 - row0; y += L)
         for (x = 0; x < W; x++) {
-            col[(size_t)lid * W + x] = bg;
-            dep[(size_t)lid * W + x] = 1.0f;
+            col[(size_t)y * W + x] = bg;
+            dep[(size_t)y * W + x] = 1.0f;
         }
-        for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
-            __global const double *s = rec + (size_t)bin_tris[i] * (size_t)stride;
-            if (y >= (int)s[FLR_BOX + 1] && y <= (int)s[FLR_BOX + 3])
-                float_row(s, na, flags, y, lid, W, col, dep, env, mats, lights, cnt);
-        }
+    for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
+        __global const double *s = rec + (size_t)bin_tris[i] * (size_t)stride;
+        int ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
+        int yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
+        for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
+            float_row(s, na, flags, y, y - row0, W, col, dep, env, mats, lights, cnt);
     }
     barrier(CLK_GLOBAL_MEM_FENCE);
-    if (lid < prow1 - prow0) {              /* box resolve, as rast.c's resolve_rows */
-        int py = prow0 + lid, sx, sy;
+    for (r = lid; r < prow1 - prow0; r += L) {   /* box resolve, as rast.c's resolve_rows */
+        int py = prow0 + r, sx, sy;
         for (x = 0; x < w; x++) {
-            float4 acc = (float4)(0, 0, 0, 0);
+            float4 acc = (float4)(0, 0, 0, 0), v;
+            size_t o = (size_t)py * w + x;
             if (ss == 1) {
-                out[(size_t)py * w + x] = col[(size_t)lid * W + x];
-                continue;
+                v = col[(size_t)r * W + x];
+            } else {
+                for (sy = 0; sy < ss; sy++)
+                    for (sx = 0; sx < ss; sx++)
+                        acc += col[(size_t)(r * ss + sy) * W + x * ss + sx];
+                v = acc / (float)(ss * ss);
             }
-            for (sy = 0; sy < ss; sy++)
-                for (sx = 0; sx < ss; sx++)
-                    acc += col[(size_t)(lid * ss + sy) * W + x * ss + sx];
-            out[(size_t)py * w + x] = acc / (float)(ss * ss);
+            if (flags & F_OUT8) {
+                out8[4 * o + 0] = to_u8(v.x);
+                out8[4 * o + 1] = to_u8(v.y);
+                out8[4 * o + 2] = to_u8(v.z);
+                out8[4 * o + 3] = to_u8(v.w);
+            } else {
+                out[o] = v;
+            }
         }
     }
     for (k = 0; k < C_N; k++)

@@ -23,6 +23,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
 }
 const char *ut__cl_device_name(const ut__cl *cl) { (void)cl; return "none"; }
 bool ut__cl_fp64(const ut__cl *cl) { (void)cl; return false; }
+bool ut__cl_is_cpu(const ut__cl *cl) { (void)cl; return false; }
 void ut__cl_free(ut_context *ctx) { (void)ctx; }
 
 ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, size_t *n)
@@ -49,7 +50,11 @@ struct ut__cl {
     cl_context       context;
     cl_command_queue queue;
     cl_program       prog[UT__CL_PROGS];
-    bool             fp64;
+    bool             fp64, cpu;
+    void            *arena[UT__CL_KEEP];        /* host memory kept across renders */
+    size_t           arena_cap[UT__CL_KEEP];
+    cl_mem           keep[UT__CL_KEEP];         /* device buffers kept across renders */
+    size_t           keep_cap[UT__CL_KEEP];
     char             name[256], version[128], driver[128], platform_name[256];
 };
 
@@ -175,9 +180,14 @@ ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, siz
     return UT_OK;
 }
 
-static void release_state(ut__cl *cl)
+static void release_state(ut_context *ctx, ut__cl *cl)
 {
     int i;
+    for (i = 0; i < UT__CL_KEEP; i++) {
+        ut__free(ctx, cl->arena[i]);
+        if (cl->keep[i])
+            clReleaseMemObject(cl->keep[i]);
+    }
     for (i = 0; i < UT__CL_PROGS; i++)
         if (cl->prog[i])
             clReleaseProgram(cl->prog[i]);
@@ -191,7 +201,7 @@ void ut__cl_free(ut_context *ctx)
 {
     if (!ctx || !ctx->cl)
         return;
-    release_state(ctx->cl);
+    release_state(ctx, ctx->cl);
     ut__free(ctx, ctx->cl);
     ctx->cl = NULL;
 }
@@ -264,6 +274,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
                           cl->platform_name, NULL) != CL_SUCCESS)
         cl->platform_name[0] = 0;
     cl->fp64 = dev_fp64(cl->device);
+    cl->cpu = dev_is_cpu(cl->device);
     props[0] = CL_CONTEXT_PLATFORM;
     props[1] = (cl_context_properties)cl->platform;
     props[2] = 0;
@@ -273,7 +284,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
         st = ut__cl_check(ctx, err, "clCreateCommandQueue");
     }
     if (st != UT_OK) {
-        release_state(cl);
+        release_state(ctx, cl);
         ut__free(ctx, cl);
         return st;
     }
@@ -285,6 +296,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
 
 const char *ut__cl_device_name(const ut__cl *cl) { return cl->name; }
 bool ut__cl_fp64(const ut__cl *cl) { return cl->fp64; }
+bool ut__cl_is_cpu(const ut__cl *cl) { return cl->cpu; }
 cl_context ut__cl_context(const ut__cl *cl) { return cl->context; }
 cl_command_queue ut__cl_queue(const ut__cl *cl) { return cl->queue; }
 cl_device_id ut__cl_device(const ut__cl *cl) { return cl->device; }
@@ -507,12 +519,17 @@ ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t 
 {
     cl_int err;
     double t0 = ut__now_ms();
-    *out = clCreateBuffer(cl->context, flags, bytes ? bytes : 1, NULL, &err);
+    bool use = (flags & CL_MEM_USE_HOST_PTR) != 0;
+    if (use && (!host || !bytes))
+        flags &= ~(cl_mem_flags)CL_MEM_USE_HOST_PTR;
+    use = (flags & CL_MEM_USE_HOST_PTR) != 0;
+    *out = clCreateBuffer(cl->context, flags, bytes ? bytes : 1, use ? (void *)host : NULL,
+                          &err);
     if (err != CL_SUCCESS) {
         *out = NULL;
         return ut__cl_check(ctx, err, "clCreateBuffer");
     }
-    if (host && bytes) {
+    if (host && bytes && !use) {
         err = clEnqueueWriteBuffer(cl->queue, *out, CL_TRUE, 0, bytes, host, 0, NULL, NULL);
         if (err != CL_SUCCESS) {
             ut__cl_release(out);
@@ -521,6 +538,37 @@ ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t 
     }
     if (ms)
         *ms += ut__now_ms() - t0;
+    return UT_OK;
+}
+
+void *ut__cl_arena(ut_context *ctx, ut__cl *cl, int slot, size_t bytes)
+{
+    if (bytes > cl->arena_cap[slot]) {
+        size_t cap = bytes + bytes / 4;
+        void *p = ut__alloc(ctx, cap);
+        if (!p)
+            return NULL;
+        ut__free(ctx, cl->arena[slot]);
+        cl->arena[slot] = p;
+        cl->arena_cap[slot] = cap;
+    }
+    return cl->arena[slot];
+}
+
+ut_status ut__cl_keep(ut_context *ctx, ut__cl *cl, int slot, size_t bytes, cl_mem *out)
+{
+    if (bytes > cl->keep_cap[slot] || !cl->keep[slot]) {
+        size_t cap = bytes + bytes / 4;
+        cl_int err;
+        cl_mem m = clCreateBuffer(cl->context, CL_MEM_READ_WRITE, cap ? cap : 1, NULL, &err);
+        if (err != CL_SUCCESS)
+            return ut__cl_check(ctx, err, "clCreateBuffer (scratch)");
+        if (cl->keep[slot])
+            clReleaseMemObject(cl->keep[slot]);
+        cl->keep[slot] = m;
+        cl->keep_cap[slot] = cap;
+    }
+    *out = cl->keep[slot];
     return UT_OK;
 }
 

@@ -14,6 +14,7 @@
 #endif
 
 typedef struct ut__cl ut__cl;
+#define UT__CL_KEEP 4      /* slots of memory kept across renders (ut__cl_arena, _keep) */
 
 /* The embedded programs: kernels/zbuf.cl and kernels/ray.cl. */
 typedef enum ut__cl_prog { UT__CL_PROG_ZBUF = 0, UT__CL_PROG_RAY, UT__CL_PROGS } ut__cl_prog;
@@ -34,6 +35,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out);
  * ctx; valid until ut_context_destroy or another device is acquired). */
 const char *ut__cl_device_name(const ut__cl *cl);
 bool ut__cl_fp64(const ut__cl *cl);          /* cl_khr_fp64 */
+bool ut__cl_is_cpu(const ut__cl *cl);        /* CL_DEVICE_TYPE_CPU */
 /* Releases everything (ut_context_destroy calls it through ctx->cl_free). */
 void ut__cl_free(ut_context *ctx);
 
@@ -89,9 +91,15 @@ ut_status ut__cl_build_source(ut_context *ctx, ut__cl *cl, const char *name, con
 ut_status   ut__cl_check(ut_context *ctx, cl_int err, const char *what);
 const char *ut__cl_errname(cl_int err);
 /* A buffer of `bytes` (0 -> 1), filled from host when host != NULL (blocking write on cl's
- * queue; its time is added to *ms when ms != NULL). */
+ * queue; its time is added to *ms when ms != NULL).  With CL_MEM_USE_HOST_PTR in flags the
+ * buffer is host itself (zero-copy on CPU devices; read results back by mapping it). */
 ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t bytes,
                         const void *host, cl_mem *out, double *ms);
 void      ut__cl_release(cl_mem *m);       /* NULL-safe, sets *m = NULL */
+/* Scratch kept in cl across renders (grown, never shrunk; freed with the state): host
+ * memory (NULL if it cannot be had; not zeroed) and device buffers (owned by cl: do not
+ * release them).  Slots 0..UT__CL_KEEP-1; the Z-buffer kernels use 0 and 1 of each. */
+void     *ut__cl_arena(ut_context *ctx, ut__cl *cl, int slot, size_t bytes);
+ut_status ut__cl_keep(ut_context *ctx, ut__cl *cl, int slot, size_t bytes, cl_mem *out);
 #endif
 #endif

@@ -7,6 +7,8 @@
 #include "../raster/raster.h"
 #include "../core/image_impl.h"
 #include <string.h>
+#include <stdio.h>
+#include <stdlib.h>
 
 #ifndef UT_HAVE_CL
 ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
@@ -30,9 +32,10 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
 #define F_GOURAUD 4
 #define F_PHONG 8
 #define F_PERSPECTIVE 16
+#define F_OUT8 32
 
 typedef struct bufs {
-    cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, col, dep, counts;
+    cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, out8, counts;
 } bufs;
 
 static void release_all(bufs *b)
@@ -47,8 +50,7 @@ static void release_all(bufs *b)
     ut__cl_release(&b->mats);
     ut__cl_release(&b->lights);
     ut__cl_release(&b->out);
-    ut__cl_release(&b->col);
-    ut__cl_release(&b->dep);
+    ut__cl_release(&b->out8);
     ut__cl_release(&b->counts);
 }
 
@@ -82,6 +84,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     ut__cl *cl;
     cl_program prog;
     cl_kernel k = NULL;
+    cl_mem col = NULL, dep = NULL;           /* scratch kept by cl */
     cl_command_queue q;
     cl_int err = CL_SUCCESS;
     ut__raster_prep p;
@@ -90,7 +93,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     uint32_t *bstart = NULL;
     int32_t *lh = NULL;
     uint64_t *cnt = NULL;
-    void *img = NULL;
+    void *img = NULL, *direct = NULL;
+    size_t out_bytes = 0;
     size_t i, local, W, slot, px_bytes, per_band, chunk, n_px = (size_t)d->w * (size_t)d->h;
     size_t wg = 0, scratch = 0;
     int flags = 0, band0, S, zbits, na = d->n_attr, stride;
@@ -119,10 +123,17 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     S = d->subpixel_bits ? d->subpixel_bits : 8;
     zbits = d->zbits ? d->zbits : 24;
     t0 = ut__now_ms();
+    /* records into memory kept across renders (no page faults on the next frame) */
+    p.rec_cap = (n_tris ? n_tris : 1) * ut__raster_prep_stride(fixed, d) * 8;
+    p.rec = ut__cl_arena(ctx, cl, 0, p.rec_cap);
+    if (!p.rec)
+        p.rec_cap = 0;
     st = fixed ? ut__raster_prepare_fixed(ctx, d, tris, n_tris, &p)
                : ut__raster_prepare_float(ctx, d, tris, n_tris, &p);
     if (st != UT_OK)
         return st;
+    if (getenv("UT_CL_PROFILE"))
+        fprintf(stderr, "prepare %.1f ms\n", ut__now_ms() - t0);
     counts->tris_degenerate = p.n_degenerate;
     counts->ops_mul = p.ops_mul;
     counts->ops_add = p.ops_add;
@@ -153,7 +164,9 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         k = NULL;
         goto done;
     }
-    local = (size_t)BAND_ROWS * (size_t)d->ss;
+    /* CPU devices: one work-item per band (the C loop, each triangle read once); others: one
+     * per sample row of the band */
+    local = ut__cl_is_cpu(cl) ? 1 : (size_t)BAND_ROWS * (size_t)d->ss;
     err = clGetKernelWorkGroupInfo(k, ut__cl_device(cl), CL_KERNEL_WORK_GROUP_SIZE, sizeof wg,
                                    &wg, NULL);
     if ((st = ut__cl_check(ctx, err, "clGetKernelWorkGroupInfo")) != UT_OK)
@@ -165,9 +178,11 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         goto done;
     }
     /* inputs */
-    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, n_tris * p.stride * 8, p.rec, &b.rec,
+    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
+                            n_tris * p.stride * 8, p.rec, &b.rec,
                             &times->upload_ms)) != UT_OK ||
-        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, p.bin_start[p.n_bands] * 4, p.bin_tris,
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
+                            p.bin_start[p.n_bands] * 4, p.bin_tris,
                             &b.bins, &times->upload_ms)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, ((size_t)p.n_bands + 1) * 4, bstart,
                             &b.bin_start, &times->upload_ms)) != UT_OK)
@@ -201,9 +216,11 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                                 nl ? sh->lights : NULL, &b.lights, &times->upload_ms)) != UT_OK)
             goto done;
     }
+    if (getenv("UT_CL_PROFILE"))
+        fprintf(stderr, "to inputs %.1f ms (upload %.1f)\n", ut__now_ms() - t0, times->upload_ms);
     /* outputs and scratch: chunks of bands whose samples fit CHUNK_BYTES */
     W = (size_t)d->w * (size_t)d->ss;
-    slot = local * W;
+    slot = (size_t)BAND_ROWS * (size_t)d->ss * W;     /* samples of one band */
     px_bytes = fixed ? 4 + 4 : 16 + 4;
     per_band = slot * px_bytes;
     chunk = CHUNK_BYTES / per_band;
@@ -214,17 +231,31 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     if (d->progress && chunk > (size_t)(p.n_bands + 7) / 8)   /* a progress line: >= 8 steps */
         chunk = (size_t)(p.n_bands + 7) / 8;
     scratch = chunk * per_band;
-    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, n_px * (fixed ? 4 : 16), NULL, &b.out,
-                            NULL)) != UT_OK ||
-        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_WRITE, chunk * slot * (fixed ? 4 : 16), NULL,
-                            &b.col, NULL)) != UT_OK ||
-        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_WRITE, chunk * slot * 4, NULL, &b.dep,
-                            NULL)) != UT_OK ||
+    /* the image: straight into the caller's bytes (fixed, or float with RGBA8 out only) or
+     * floats (float path), else a host copy converted afterwards */
+    if (d->out_u8 && (fixed || !out)) {
+        direct = d->out_u8;
+        out_bytes = n_px * 4;
+        flags |= fixed ? 0 : F_OUT8;
+    } else if (!fixed) {
+        direct = out;
+        out_bytes = n_px * 16;
+    } else if (!(img = ut__alloc_array(ctx, n_px, 4))) {
+        st = ut__nomem(ctx, "the OpenCL read-back buffers");
+        goto done;
+    } else {
+        direct = img;
+        out_bytes = n_px * 4;
+    }
+    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, out_bytes, direct,
+                            &b.out, NULL)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 4, NULL, &b.out8, NULL)) != UT_OK ||
+        (st = ut__cl_keep(ctx, cl, 0, chunk * slot * (fixed ? 4 : 16), &col)) != UT_OK ||
+        (st = ut__cl_keep(ctx, cl, 1, chunk * slot * 4, &dep)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, chunk * local * N_COUNTS * 8, NULL,
                             &b.counts, NULL)) != UT_OK)
         goto done;
-    if (!(cnt = ut__alloc_array(ctx, chunk * local * N_COUNTS, sizeof *cnt)) ||
-        !(img = ut__alloc_array(ctx, n_px, fixed ? 4 : 16))) {
+    if (!(cnt = ut__alloc_array(ctx, chunk * local * N_COUNTS, sizeof *cnt))) {
         st = ut__nomem(ctx, "the OpenCL read-back buffers");
         goto done;
     }
@@ -234,8 +265,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         for (c = 0; c < 4; c++)
             bg |= (cl_uint)ut__unorm8(d->background[c]) << (8 * c);
         ARG(0, b.rec); ARG(1, b.bins); ARG(2, b.bin_start); ARG(3, d->w); ARG(4, d->h);
-        ARG(5, d->ss); ARG(6, S); ARG(7, zbits); ARG(8, flags); ARG(10, bg); ARG(11, b.col);
-        ARG(12, b.dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.lh); ARG(16, b.coef);
+        ARG(5, d->ss); ARG(6, S); ARG(7, zbits); ARG(8, flags); ARG(10, bg); ARG(11, col);
+        ARG(12, dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.lh); ARG(16, b.coef);
         ARG(17, b.pow);
     } else {
         cl_float4 bg;
@@ -243,12 +274,19 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         for (c = 0; c < 4; c++)
             bg.s[c] = d->background[c];
         ARG(0, b.rec); ARG(1, stride); ARG(2, na); ARG(3, b.bins); ARG(4, b.bin_start);
-        ARG(5, d->w); ARG(6, d->h); ARG(7, d->ss); ARG(8, flags); ARG(10, bg); ARG(11, b.col);
-        ARG(12, b.dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats);
-        ARG(17, b.lights);
+        ARG(5, d->w); ARG(6, d->h); ARG(7, d->ss); ARG(8, flags); ARG(10, bg); ARG(11, col);
+        ARG(12, dep);
+        if (flags & F_OUT8) {
+            ARG(13, b.out8); ARG(14, b.out);
+        } else {
+            ARG(13, b.out); ARG(14, b.out8);
+        }
+        ARG(15, b.counts); ARG(16, b.env); ARG(17, b.mats); ARG(18, b.lights);
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;
+    if (getenv("UT_CL_PROFILE"))
+        fprintf(stderr, "to kernel %.1f ms\n", ut__now_ms() - t0);
     for (band0 = 0; band0 < p.n_bands; band0 += (int)chunk) {
         size_t groups = (size_t)p.n_bands - (size_t)band0 < chunk ? (size_t)p.n_bands - band0
                                                                   : chunk;
@@ -282,32 +320,33 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             d->progress(d->progress_user, (size_t)band0 + groups, (size_t)p.n_bands);
     }
     {
+        /* map to make the device's writes visible in the host memory (no copy on CPUs) */
         double tk = ut__now_ms();
-        if ((st = ut__cl_check(ctx, clEnqueueReadBuffer(q, b.out, CL_TRUE, 0,
-                                                        n_px * (fixed ? 4 : 16), img, 0,
-                                                        NULL, NULL),
-                               "clEnqueueReadBuffer (image)")) != UT_OK)
+        void *m = clEnqueueMapBuffer(q, b.out, CL_TRUE, CL_MAP_READ, 0, out_bytes, 0, NULL,
+                                     NULL, &err);
+        if ((st = ut__cl_check(ctx, err, "clEnqueueMapBuffer (image)")) != UT_OK)
+            goto done;
+        if (m != direct)                 /* a driver that mapped a copy */
+            memcpy(direct, m, out_bytes);
+        if ((st = ut__cl_check(ctx, clEnqueueUnmapMemObject(q, b.out, m, 0, NULL, NULL),
+                               "clEnqueueUnmapMemObject (image)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clFinish(q), "clFinish (image)")) != UT_OK)
             goto done;
         times->download_ms += ut__now_ms() - tk;
     }
-    if (fixed) {
-        const uint8_t *px = img;
-        if (d->out_u8)
-            memcpy(d->out_u8, px, n_px * 4);
-        if (out)
-            for (i = 0; i < n_px * 4; i++)
-                out[i] = (float)px[i] / 255.0f;
-    } else {
-        const float *px = img;
-        if (out)
-            memcpy(out, px, n_px * 16);
-        if (d->out_u8)
-            for (i = 0; i < n_px * 4; i++)
-                d->out_u8[i] = ut__unorm8(px[i]);
+    if (fixed && out) {                  /* fixed path into floats: bytes / 255 */
+        const uint8_t *px = direct;
+        for (i = 0; i < n_px * 4; i++)
+            out[i] = (float)px[i] / 255.0f;
+    } else if (!fixed && out && d->out_u8) {
+        for (i = 0; i < n_px * 4; i++)
+            d->out_u8[i] = ut__unorm8(out[i]);
     }
     if (d->filter != UT__FILTER_BOX && out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
-    counts->scratch_bytes = p.bytes + scratch + n_px * (fixed ? 4 : 16);
+    if (getenv("UT_CL_PROFILE"))
+        fprintf(stderr, "all %.1f ms (kernel %.1f down %.1f)\n", ut__now_ms() - t0, times->kernel_ms, times->download_ms);
+    counts->scratch_bytes = p.bytes + scratch + (img ? n_px * 4 : 0);
     (void)t0;
 done:
     if (k)

@@ -769,9 +769,30 @@ static void pack_chunk(void *user, size_t chunk, int worker)
     }
 }
 
+size_t ut__raster_prep_stride(bool fixed, const ut__raster_desc *d)
+{
+    return fixed ? UT__FXR_N : UT__FLR_VERT + 3 * (1 + (size_t)d->n_attr);
+}
+
+/* p->rec: the caller's memory when big enough, else allocated (not zeroed: invalid
+ * triangles' records are never read) */
+void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n);
+void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n)
+{
+    void *mine = p->rec;
+    size_t cap = p->rec_cap;
+    if (mine && cap >= (n ? n : 1) * p->stride * 8) {
+        p->rec_owned = false;
+        return mine;
+    }
+    p->rec_owned = true;
+    return ut__alloc_array(ctx, n ? n : 1, p->stride * 8);
+}
+
 void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
 {
-    ut__free(ctx, p->rec);
+    if (p->rec_owned)
+        ut__free(ctx, p->rec);
     ut__free(ctx, p->bin_tris);
     ut__free(ctx, p->bin_start);
     memset(p, 0, sizeof *p);
@@ -785,18 +806,24 @@ ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
     int threads = d->threads > 0 ? d->threads : ctx->threads;
     size_t i, chunks = (n + SETUP_CHUNK - 1) / SETUP_CHUNK;
     ut_status st;
+    void *mine = p->rec;
+    size_t cap = p->rec_cap;
     memset(p, 0, sizeof *p);
+    p->rec = mine;
+    p->rec_cap = cap;
     if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
-        d->n_attr > UT__RA_MAX || n >= UINT32_MAX)
+        d->n_attr > UT__RA_MAX || n >= UINT32_MAX) {
+        p->rec = NULL;
         return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
+    }
     memset(&j, 0, sizeof j);
     j.d = d;
     j.tris = tris;
     j.n_tris = n;
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    p->stride = UT__FLR_VERT + 3 * (1 + (size_t)d->n_attr);
+    p->stride = ut__raster_prep_stride(false, d);
     j.setups = ut__alloc_array(ctx, n ? n : 1, sizeof *j.setups);
-    p->rec = ut__calloc(ctx, n ? n : 1, p->stride * sizeof(double));
+    p->rec = ut__raster_prep_rec(ctx, p, n);
     if (!j.setups || !p->rec) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;

@@ -666,6 +666,8 @@ static void pack_chunk(void *user, size_t chunk, int worker)
     }
 }
 
+void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n);   /* rast.c */
+
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p)
 {
@@ -674,6 +676,8 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
     size_t i, chunks = (n + SETUP_CHUNK - 1) / SETUP_CHUNK;
     bool extra = smooth(d) || (d->lightfx && d->fixed_light == UT__FL_PHONG);
     ut_status st;
+    void *mine = p->rec;
+    size_t cap = p->rec_cap;
     memset(p, 0, sizeof *p);
     memset(&j, 0, sizeof j);
     j.S = d->subpixel_bits ? d->subpixel_bits : 8;
@@ -683,13 +687,15 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
         return ut__fail(ctx, UT_ERR_ARG, "raster fixed: bad description");
     if (d->fixed_light != UT__FL_NONE && !d->lightfx)
         return ut__fail(ctx, UT_ERR_ARG, "raster fixed: lighting without its tables");
+    p->rec = mine;
+    p->rec_cap = cap;
     j.d = d;
     j.tris = tris;
     j.n_tris = n;
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
     p->stride = UT__FXR_N;
     j.setups = ut__alloc_array(ctx, n ? n : 1, sizeof *j.setups);
-    p->rec = ut__calloc(ctx, n ? n : 1, UT__FXR_N * sizeof(int64_t));
+    p->rec = ut__raster_prep_rec(ctx, p, n);
     if (!j.setups || !p->rec) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;

@@ -202,7 +202,11 @@ enum {
     UT__FLR_PRIM = 27, UT__FLR_VERT = 28
 };
 typedef struct ut__raster_prep {
-    void     *rec;            /* int64 (fixed) or double (float) records, stride words each */
+    void     *rec;            /* int64 (fixed) or double (float) records, stride words each;
+                                 on input: NULL, or memory of rec_cap bytes to fill (kept
+                                 by the caller) */
+    size_t    rec_cap;
+    bool      rec_owned;      /* rec was allocated here (freed by ut__raster_prep_free) */
     size_t    stride;         /* 8-byte words per triangle */
     uint32_t *bin_tris;       /* triangle indices by band, in drawing order */
     size_t   *bin_start;      /* n_bands + 1 */
@@ -211,9 +215,11 @@ typedef struct ut__raster_prep {
     size_t    ops_mul, ops_add, ops_lookup;   /* fixed path: operations of the setups */
     size_t    bytes;          /* host memory of the records and bins */
 } ut__raster_prep;
+/* 8-byte words per triangle record for d on the fixed or float path. */
+size_t    ut__raster_prep_stride(bool fixed, const ut__raster_desc *d);
 /* The setups and bins for d (checked as ut__raster_draw / _draw_fixed check it; lines,
- * shaders other than none, interleaves: UT_ERR_UNSUPPORTED).  On failure nothing is left
- * allocated. */
+ * shaders other than none, interleaves: UT_ERR_UNSUPPORTED).  p->rec and p->rec_cap as
+ * described above; every other field is output.  On failure nothing is left allocated. */
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p);
 ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
