@@ -7,6 +7,7 @@
 #include "ray.h"
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #define BINS 16
@@ -221,48 +222,79 @@ ut_status ut__bvh_build(ut__rt *rt)
     return st;
 }
 
-/* Entry distance of the ray into the node's box, or HUGE_VAL when it misses in
- * (tmin, tmax].  NaN slabs (0 * inf: the origin on a slab plane and d parallel to it) are
- * skipped, which keeps the test conservative. */
-static double slab(const ut__bvh_node *nd, const ut__ray *r, double tmax)
+/* The ray as the slab test reads it: origin, 1/d, and per axis the byte offset in a node
+ * of its near plane (nk: lo[k] where 1/d >= 0, else hi[k]) and of its far plane (fk). */
+typedef struct sray {
+    double o[3], inv[3], tmin;
+    size_t nk[3], fk[3];
+} sray;
+
+static void sray_init(sray *s, const ut__ray *r)
 {
-    const double *o = &r->o.x;
-    double tn = r->tmin, tf = tmax;
     int k;
     for (k = 0; k < 3; k++) {
-        double t0 = (nd->lo[k] - o[k]) * r->inv[k], t1 = (nd->hi[k] - o[k]) * r->inv[k];
-        double a = t0 < t1 ? t0 : t1, b = t0 < t1 ? t1 : t0;
-        if (t0 != t0 || t1 != t1)
-            continue;
-        b *= 1 + 4 * DBL_EPSILON;
-        if (a > tn)
-            tn = a;
-        if (b < tf)
-            tf = b;
+        s->o[k] = (&r->o.x)[k];
+        s->inv[k] = r->inv[k];
+        size_t lo = offsetof(ut__bvh_node, lo) + (size_t)k * sizeof(double);
+        size_t hi = offsetof(ut__bvh_node, hi) + (size_t)k * sizeof(double);
+        s->nk[k] = signbit(r->inv[k]) ? hi : lo;
+        s->fk[k] = signbit(r->inv[k]) ? lo : hi;
     }
+    s->tmin = r->tmin;
+}
+
+/* Entry distance of the ray into the node's box, or HUGE_VAL when it misses in
+ * (tmin, tmax].  NaN slabs (0 * inf: the origin on a slab plane and d parallel to it) are
+ * skipped, which keeps the test conservative: the comparisons below are false for a NaN.
+ * The near plane of an axis is picked by the sign of 1/d, so its distance is the lesser of
+ * the two; where one plane gives NaN the other gives an infinity that changes nothing (d is
+ * 0 on that axis), which is the same as skipping the axis.  The far distance is scaled up
+ * by 1 + 4 eps (Ize 2013) once, after the minimum: rounding is monotonic, so this is the
+ * value that scaling each axis gives. */
+static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
+{
+#define PLANE(off) (*(const double *)((const char *)nd + (off)))
+    double nx = (PLANE(s->nk[0]) - s->o[0]) * s->inv[0], fx = (PLANE(s->fk[0]) - s->o[0]) * s->inv[0];
+    double ny = (PLANE(s->nk[1]) - s->o[1]) * s->inv[1], fy = (PLANE(s->fk[1]) - s->o[1]) * s->inv[1];
+    double nz = (PLANE(s->nk[2]) - s->o[2]) * s->inv[2], fz = (PLANE(s->fk[2]) - s->o[2]) * s->inv[2];
+#undef PLANE
+    double tn = s->tmin, m = HUGE_VAL, tf;
+    tn = nx > tn ? nx : tn;
+    tn = ny > tn ? ny : tn;
+    tn = nz > tn ? nz : tn;
+    m = fx < m ? fx : m;
+    m = fy < m ? fy : m;
+    m = fz < m ? fz : m;
+    m *= 1 + 4 * DBL_EPSILON;
+    tf = m < tmax ? m : tmax;
     return tn <= tf ? tn : HUGE_VAL;
 }
 
 bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 {
     const ut__rt *rt = tc->rt;
+    const ut__bvh_node *nodes = rt->nodes;
     uint32_t stack[STACK];
     double near[STACK];
     int sp = 0;
+    size_t nt = 1;
     bool hit = false;
+    sray s;
     if (!rt->n_nodes)
         return false;
-    tc->cnt->node_tests++;
-    near[0] = slab(&rt->nodes[0], r, h->t);
-    if (near[0] == HUGE_VAL)
+    sray_init(&s, r);
+    near[0] = slab(&nodes[0], &s, h->t);
+    if (near[0] == HUGE_VAL) {
+        tc->cnt->node_tests += nt;
         return false;
+    }
     stack[sp++] = 0;
     while (sp > 0) {
         const ut__bvh_node *nd;
         sp--;
         if (near[sp] > h->t)      /* entered beyond the best hit found since the push */
             continue;
-        nd = &rt->nodes[stack[sp]];
+        nd = &nodes[stack[sp]];
         if (nd->count) {
             uint32_t i;
             for (i = 0; i < nd->count; i++)
@@ -270,11 +302,11 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
             continue;
         }
         {
-            uint32_t l = (uint32_t)(nd - rt->nodes) + 1, rr = nd->start;
+            uint32_t l = (uint32_t)(nd - nodes) + 1, rr = nd->start;
             double tl, tr;
-            tc->cnt->node_tests += 2;
-            tl = slab(&rt->nodes[l], r, h->t);
-            tr = slab(&rt->nodes[rr], r, h->t);
+            nt += 2;
+            tl = slab(&nodes[l], &s, h->t);
+            tr = slab(&nodes[rr], &s, h->t);
             /* the nearer child on top (depth <= DEPTH_SAH + 64 < STACK: no overflow) */
             if (tl <= tr) {
                 if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
@@ -285,37 +317,46 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
             }
         }
     }
+    tc->cnt->node_tests += nt;
     return hit;
 }
 
 bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
 {
     const ut__rt *rt = tc->rt;
+    const ut__bvh_node *nodes = rt->nodes;
     uint32_t stack[STACK];
     int sp = 0;
+    size_t nt = 1;
+    sray s;
     if (!rt->n_nodes)
         return false;
-    tc->cnt->node_tests++;
-    if (slab(&rt->nodes[0], r, r->tmax) == HUGE_VAL)
+    sray_init(&s, r);
+    if (slab(&nodes[0], &s, r->tmax) == HUGE_VAL) {
+        tc->cnt->node_tests += nt;
         return false;
+    }
     stack[sp++] = 0;
     while (sp > 0) {
-        const ut__bvh_node *nd = &rt->nodes[stack[--sp]];
+        const ut__bvh_node *nd = &nodes[stack[--sp]];
         if (nd->count) {
             uint32_t i;
             for (i = 0; i < nd->count; i++)
-                if (ut__prim_any(tc, rt->order[nd->start + i], r))
+                if (ut__prim_any(tc, rt->order[nd->start + i], r)) {
+                    tc->cnt->node_tests += nt;
                     return true;
+                }
             continue;
         }
         {
-            uint32_t l = (uint32_t)(nd - rt->nodes) + 1, rr = nd->start;
-            tc->cnt->node_tests += 2;
-            if (slab(&rt->nodes[rr], r, r->tmax) != HUGE_VAL)
+            uint32_t l = (uint32_t)(nd - nodes) + 1, rr = nd->start;
+            nt += 2;
+            if (slab(&nodes[rr], &s, r->tmax) != HUGE_VAL)
                 stack[sp++] = rr;
-            if (slab(&rt->nodes[l], r, r->tmax) != HUGE_VAL)
+            if (slab(&nodes[l], &s, r->tmax) != HUGE_VAL)
                 stack[sp++] = l;
         }
     }
+    tc->cnt->node_tests += nt;
     return false;
 }
