@@ -118,8 +118,11 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
         put3f(pd + PD_BACK, p->back);
     }
     for (i = 0; i < rt->n_nodes; i++) {
-        memcpy(f->node_d + 6 * i, rt->nodes[i].lo, 3 * sizeof(double));
-        memcpy(f->node_d + 6 * i + 3, rt->nodes[i].hi, 3 * sizeof(double));
+        int k;
+        for (k = 0; k < 3; k++) {          /* the float boxes, exactly, as bvh.c tests them */
+            f->node_d[6 * i + (size_t)k] = rt->nodes[i].lo[k];
+            f->node_d[6 * i + 3 + (size_t)k] = rt->nodes[i].hi[k];
+        }
         f->node_u[2 * i] = rt->nodes[i].start;
         f->node_u[2 * i + 1] = rt->nodes[i].count;
     }

@@ -1,6 +1,7 @@
 /* src/ray/bvh.c: bounding volume hierarchy, built top-down with the surface area heuristic
  * over 16 centroid bins per axis (Wald 2007), depth-first node order (left child next to
- * its parent).  Boxes are the primitives' padded boxes, so the slab test (with tfar scaled
+ * its parent).  Boxes are the primitives' padded boxes (stored in float, rounded outwards,
+ * 32-byte nodes), so the slab test (with tfar scaled
  * up by 1 + 4 eps, Ize 2013) never culls a primitive that the exhaustive loop would hit:
  * the same closest hit as --accel none.  Traversal prunes a node only when its entry is
  * strictly beyond the best t, so ties (resolved by primitive index) are seen. */
@@ -155,6 +156,20 @@ static size_t split(build *bd, size_t a, size_t b, int depth)
     return m;
 }
 
+/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
+ * Beyond the float range: the infinity on that side. */
+static float round_down(double x)
+{
+    float f = (float)x;
+    return (double)f > x ? nextafterf(f, -HUGE_VALF) : f;
+}
+
+static float round_up(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? nextafterf(f, HUGE_VALF) : f;
+}
+
 static ut_status node_new(build *bd, size_t *idx)
 {
     ut__rt *rt = bd->rt;
@@ -175,8 +190,10 @@ static ut_status build_rec(build *bd, size_t node, size_t a, size_t b, int depth
     box_empty(lo, hi);
     for (i = a; i < b; i++)
         box_add(lo, hi, rt->box[rt->order[i]]);
-    memcpy(rt->nodes[node].lo, lo, sizeof lo);
-    memcpy(rt->nodes[node].hi, hi, sizeof hi);
+    for (i = 0; i < 3; i++) {
+        rt->nodes[node].lo[i] = round_down(lo[i]);
+        rt->nodes[node].hi[i] = round_up(hi[i]);
+    }
     m = split(bd, a, b, depth);
     if (m >= b) {
         rt->nodes[node].start = (uint32_t)a;
@@ -235,8 +252,8 @@ static void sray_init(sray *s, const ut__ray *r)
     for (k = 0; k < 3; k++) {
         s->o[k] = (&r->o.x)[k];
         s->inv[k] = r->inv[k];
-        size_t lo = offsetof(ut__bvh_node, lo) + (size_t)k * sizeof(double);
-        size_t hi = offsetof(ut__bvh_node, hi) + (size_t)k * sizeof(double);
+        size_t lo = offsetof(ut__bvh_node, lo) + (size_t)k * sizeof(float);
+        size_t hi = offsetof(ut__bvh_node, hi) + (size_t)k * sizeof(float);
         s->nk[k] = signbit(r->inv[k]) ? hi : lo;
         s->fk[k] = signbit(r->inv[k]) ? lo : hi;
     }
@@ -253,7 +270,7 @@ static void sray_init(sray *s, const ut__ray *r)
  * value that scaling each axis gives. */
 static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
 {
-#define PLANE(off) (*(const double *)((const char *)nd + (off)))
+#define PLANE(off) ((double)*(const float *)((const char *)nd + (off)))
     double nx = (PLANE(s->nk[0]) - s->o[0]) * s->inv[0], fx = (PLANE(s->fk[0]) - s->o[0]) * s->inv[0];
     double ny = (PLANE(s->nk[1]) - s->o[1]) * s->inv[1], fy = (PLANE(s->fk[1]) - s->o[1]) * s->inv[1];
     double nz = (PLANE(s->nk[2]) - s->o[2]) * s->inv[2], fz = (PLANE(s->fk[2]) - s->o[2]) * s->inv[2];

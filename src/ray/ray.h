@@ -57,8 +57,10 @@ typedef struct ut__xf { ut_mat4d fwd, inv; } ut__xf;
 /* Quadric coefficients in ut__ray_quadric's order (x^2 y^2 z^2 xy xz yz x y z 1). */
 typedef struct ut__quad { double q[10]; } ut__quad;
 
+/* 32 bytes.  The box is stored in float, rounded outwards from the double box of the
+ * node's primitives (so it still holds them), and tested in double. */
 typedef struct ut__bvh_node {
-    double   lo[3], hi[3];
+    float    lo[3], hi[3];
     uint32_t start;               /* leaf: first index; interior: the right child */
     uint32_t count;               /* leaf: primitives (> 0); interior: 0 */
 } ut__bvh_node;
