@@ -446,13 +446,13 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
 
 /* One band per work-group (band = band0 + group), one sample row per work-item; scratch
  * slot = group.  out: w x h RGBA8. */
-__kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_tris,
+static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_tris,
                             __global const uint *bin_start, int w, int h, int ss, int S,
                             int zbits, int flags, int band0, uint bg,
                             __global uchar *col_all, __global uint *dep_all,
                             __global uchar *out, __global ulong *counts,
                             __global const int *lh, __global const int *coef,
-                            __global const ushort *pw)
+                            __global const ushort *pw, bool sync)
 {
     int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
     int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS, r;
@@ -484,7 +484,8 @@ __kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_t
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
             fixed_row(s, S, zbits, flags, y, y - row0, W, col, dep, lh, coef, pw, cnt);
     }
-    barrier(CLK_GLOBAL_MEM_FENCE);
+    if (sync)
+        barrier(CLK_GLOBAL_MEM_FENCE);
     for (r = lid; r < prow1 - prow0; r += L) {   /* integer box resolve of output row */
         int py = prow0 + r, sx, sy;
         uint n = (uint)(ss * ss);
@@ -499,6 +500,31 @@ __kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_t
     }
     for (k = 0; k < C_N; k++)
         counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
+}
+
+/* the kernel with the barrier (work-groups of 16 x ss items) and without (one item) */
+__kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_tris,
+                            __global const uint *bin_start, int w, int h, int ss, int S,
+                            int zbits, int flags, int band0, uint bg,
+                            __global uchar *col_all, __global uint *dep_all,
+                            __global uchar *out, __global ulong *counts,
+                            __global const int *lh, __global const int *coef,
+                            __global const ushort *pw)
+{
+    zbuf_fixed_body(rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all,
+                    dep_all, out, counts, lh, coef, pw, true);
+}
+
+__kernel void ut_zbuf_fixed1(__global const long *rec, __global const uint *bin_tris,
+                             __global const uint *bin_start, int w, int h, int ss, int S,
+                             int zbits, int flags, int band0, uint bg,
+                             __global uchar *col_all, __global uint *dep_all,
+                             __global uchar *out, __global ulong *counts,
+                             __global const int *lh, __global const int *coef,
+                             __global const ushort *pw)
+{
+    zbuf_fixed_body(rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all,
+                    dep_all, out, counts, lh, coef, pw, false);
 }
 
 /* ---- the float path ---- */
@@ -559,6 +585,14 @@ static double3 unit3(double3 a)
         return (double3)(0, 0, 0);
     s = 1.0 / sqrt(l2);
     return (double3)(a.x * s, a.y * s, a.z * s);
+}
+
+/* x^n for the specular term: pown when n is a whole number (the usual material), which
+ * PoCL evaluates by squaring, far faster than its general pow; both are within a few ulp of
+ * the exact power, as glibc's pow that the C path calls */
+static double spow(double x, double n)
+{
+    return n == floor(n) && fabs(n) < 1024 ? pown(x, (int)n) : pow(x, n);
 }
 
 static double dot3(double3 a, double3 b)
@@ -635,7 +669,7 @@ static float4 light_eval(__global const double *env, __global const double *m,
             double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
             double rv = dot3(R, V);
             if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
-            spec = rv > 0 ? 0.2 * pow(rv, shine) : 0;
+            spec = rv > 0 ? 0.2 * spow(rv, shine) : 0;
             r += att * (0.6 * C.x * ir * ndl + spec * ir);
             g += att * (0.6 * C.y * ig * ndl + spec * ig);
             b += att * (0.6 * C.z * ib * ndl + spec * ib);
@@ -644,11 +678,11 @@ static float4 light_eval(__global const double *env, __global const double *m,
         if (ks > 0 && model == 3) {
             double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
             double rv = dot3(R, V);
-            spec = rv > 0 ? ks * pow(rv, shine) : 0;
+            spec = rv > 0 ? ks * spow(rv, shine) : 0;
         } else if (ks > 0) {
             double3 hh = unit3((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
             double ndh = dot3(N, hh);
-            spec = ndh > 0 ? ks * pow(ndh, shine) : 0;
+            spec = ndh > 0 ? ks * spow(ndh, shine) : 0;
         }
         /* (float kd times float C first, as light.c's m->kd * C.x) */
         r += att * ir * ((float)kd * C.x * ndl + spec);
@@ -730,13 +764,14 @@ static void float_row(__global const double *s, int na, int flags, int y, int yb
     }
 }
 
-__kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
+static void zbuf_float_body(__global const double *rec, int stride, int na,
                             __global const uint *bin_tris, __global const uint *bin_start,
                             int w, int h, int ss, int flags, int band0, float4 bg,
                             __global float4 *col_all, __global float *dep_all,
                             __global float4 *out, __global uchar *out8,
-                            __global ulong *counts, __global const double *env, __global const double *mats,
-                            __global const double *lights)
+                            __global ulong *counts, __global const double *env,
+                            __global const double *mats,
+                            __global const double *lights, bool sync)
 {
     int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
     int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS, r;
@@ -762,7 +797,8 @@ __kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
             float_row(s, na, flags, y, y - row0, W, col, dep, env, mats, lights, cnt);
     }
-    barrier(CLK_GLOBAL_MEM_FENCE);
+    if (sync)
+        barrier(CLK_GLOBAL_MEM_FENCE);
     for (r = lid; r < prow1 - prow0; r += L) {   /* box resolve, as rast.c's resolve_rows */
         int py = prow0 + r, sx, sy;
         for (x = 0; x < w; x++) {
@@ -788,5 +824,32 @@ __kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
     }
     for (k = 0; k < C_N; k++)
         counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
+}
+
+/* the kernel with the barrier (work-groups of 16 x ss items) and without (one item) */
+__kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
+                            __global const uint *bin_tris, __global const uint *bin_start,
+                            int w, int h, int ss, int flags, int band0, float4 bg,
+                            __global float4 *col_all, __global float *dep_all,
+                            __global float4 *out, __global uchar *out8,
+                            __global ulong *counts, __global const double *env,
+                            __global const double *mats,
+                            __global const double *lights)
+{
+    zbuf_float_body(rec, stride, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
+                    dep_all, out, out8, counts, env, mats, lights, true);
+}
+
+__kernel void ut_zbuf_float1(__global const double *rec, int stride, int na,
+                             __global const uint *bin_tris, __global const uint *bin_start,
+                             int w, int h, int ss, int flags, int band0, float4 bg,
+                             __global float4 *col_all, __global float *dep_all,
+                             __global float4 *out, __global uchar *out8,
+                             __global ulong *counts, __global const double *env,
+                            __global const double *mats,
+                             __global const double *lights)
+{
+    zbuf_float_body(rec, stride, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
+                    dep_all, out, out8, counts, env, mats, lights, false);
 }
 #endif

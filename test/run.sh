@@ -19,6 +19,9 @@ export UT_SHARED="${UT_SHARED:-../shared}"
 export XDG_CACHE_HOME="$UT_TEST_TMP/cache"
 export POCL_CACHE_DIR="$UT_TEST_TMP/cache/pocl"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
+# LeakSanitizer: the OpenCL driver (PoCL and the LLVM it compiles kernels with) keeps
+# allocations to process exit; utah's own allocations are still checked (test/lsan.supp).
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(pwd)/test/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 if [ "${HAVE_CMOCKA:-}" != "yes" ]; then

@@ -35,7 +35,10 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out);
  * ctx; valid until ut_context_destroy or another device is acquired). */
 const char *ut__cl_device_name(const ut__cl *cl);
 bool ut__cl_fp64(const ut__cl *cl);          /* cl_khr_fp64 */
-bool ut__cl_is_cpu(const ut__cl *cl);        /* CL_DEVICE_TYPE_CPU */
+bool ut__cl_is_cpu(const ut__cl *cl);        /* CL_DEVICE_TYPE_CPU (and not the hook below) */
+/* Test hook: treat a CPU device as a GPU for the Z-buffer kernels' work split (work-groups
+ * of 16 x ss items with the barrier), so that variant runs in make check too. */
+void ut__cl_test_rows_split(ut__cl *cl, bool on);
 /* Releases everything (ut_context_destroy calls it through ctx->cl_free). */
 void ut__cl_free(ut_context *ctx);
 

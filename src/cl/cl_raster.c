@@ -7,8 +7,6 @@
 #include "../raster/raster.h"
 #include "../core/image_impl.h"
 #include <string.h>
-#include <stdio.h>
-#include <stdlib.h>
 
 #ifndef UT_HAVE_CL
 ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
@@ -98,7 +96,6 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     size_t i, local, W, slot, px_bytes, per_band, chunk, n_px = (size_t)d->w * (size_t)d->h;
     size_t wg = 0, scratch = 0;
     int flags = 0, band0, S, zbits, na = d->n_attr, stride;
-    double t0;
     memset(&p, 0, sizeof p);
     memset(&b, 0, sizeof b);
     memset(counts, 0, sizeof *counts);
@@ -122,7 +119,6 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     q = ut__cl_queue(cl);
     S = d->subpixel_bits ? d->subpixel_bits : 8;
     zbits = d->zbits ? d->zbits : 24;
-    t0 = ut__now_ms();
     /* records into memory kept across renders (no page faults on the next frame) */
     p.rec_cap = (n_tris ? n_tris : 1) * ut__raster_prep_stride(fixed, d) * 8;
     p.rec = ut__cl_arena(ctx, cl, 0, p.rec_cap);
@@ -132,8 +128,6 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                : ut__raster_prepare_float(ctx, d, tris, n_tris, &p);
     if (st != UT_OK)
         return st;
-    if (getenv("UT_CL_PROFILE"))
-        fprintf(stderr, "prepare %.1f ms\n", ut__now_ms() - t0);
     counts->tris_degenerate = p.n_degenerate;
     counts->ops_mul = p.ops_mul;
     counts->ops_add = p.ops_add;
@@ -159,14 +153,16 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         flags |= d->shade ? F_PHONG : 0;
         flags |= d->interp == UT__INTERP_PERSPECTIVE ? F_PERSPECTIVE : 0;
     }
-    k = clCreateKernel(prog, fixed ? "ut_zbuf_fixed" : "ut_zbuf_float", &err);
+    /* CPU devices: one work-item per band (the C loop, each triangle read once; the kernel
+     * variant without the barrier, which PoCL compiles into plain loops); others: one per
+     * sample row of the band */
+    local = ut__cl_is_cpu(cl) ? 1 : (size_t)BAND_ROWS * (size_t)d->ss;
+    k = clCreateKernel(prog, local == 1 ? (fixed ? "ut_zbuf_fixed1" : "ut_zbuf_float1")
+                                        : (fixed ? "ut_zbuf_fixed" : "ut_zbuf_float"), &err);
     if ((st = ut__cl_check(ctx, err, "clCreateKernel (Z-buffer)")) != UT_OK) {
         k = NULL;
         goto done;
     }
-    /* CPU devices: one work-item per band (the C loop, each triangle read once); others: one
-     * per sample row of the band */
-    local = ut__cl_is_cpu(cl) ? 1 : (size_t)BAND_ROWS * (size_t)d->ss;
     err = clGetKernelWorkGroupInfo(k, ut__cl_device(cl), CL_KERNEL_WORK_GROUP_SIZE, sizeof wg,
                                    &wg, NULL);
     if ((st = ut__cl_check(ctx, err, "clGetKernelWorkGroupInfo")) != UT_OK)
@@ -216,8 +212,6 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                                 nl ? sh->lights : NULL, &b.lights, &times->upload_ms)) != UT_OK)
             goto done;
     }
-    if (getenv("UT_CL_PROFILE"))
-        fprintf(stderr, "to inputs %.1f ms (upload %.1f)\n", ut__now_ms() - t0, times->upload_ms);
     /* outputs and scratch: chunks of bands whose samples fit CHUNK_BYTES */
     W = (size_t)d->w * (size_t)d->ss;
     slot = (size_t)BAND_ROWS * (size_t)d->ss * W;     /* samples of one band */
@@ -285,8 +279,6 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;
-    if (getenv("UT_CL_PROFILE"))
-        fprintf(stderr, "to kernel %.1f ms\n", ut__now_ms() - t0);
     for (band0 = 0; band0 < p.n_bands; band0 += (int)chunk) {
         size_t groups = (size_t)p.n_bands - (size_t)band0 < chunk ? (size_t)p.n_bands - band0
                                                                   : chunk;
@@ -344,10 +336,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     }
     if (d->filter != UT__FILTER_BOX && out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
-    if (getenv("UT_CL_PROFILE"))
-        fprintf(stderr, "all %.1f ms (kernel %.1f down %.1f)\n", ut__now_ms() - t0, times->kernel_ms, times->download_ms);
     counts->scratch_bytes = p.bytes + scratch + (img ? n_px * 4 : 0);
-    (void)t0;
 done:
     if (k)
         clReleaseKernel(k);

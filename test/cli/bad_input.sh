@@ -28,6 +28,6 @@ expect_exit 1 "$UTAH" render scenes/cube.utah -o "$T/nodir/o.ppm"; expect_err "c
 echo keep > "$T/keep.ppm"
 expect_exit 1 "$UTAH" render "$T/kw.utah" -o "$T/keep.ppm"
 [ "$(cat "$T/keep.ppm")" = keep ] || { echo "FAIL: existing output clobbered"; fails=$((fails + 1)); }
-# modes not built yet: exit 3 with a message
-expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --engine cl; expect_err "engine cl"; expect_no_file "$o"
+# what a build cannot do: exit 3 with a message (wire lines are not on the OpenCL kernels)
+expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --engine cl --mode wire; expect_err "engine cl"; expect_no_file "$o"
 finish

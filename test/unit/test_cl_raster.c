@@ -135,15 +135,19 @@ static ut_scene **test_scenes(ut_context *ctx, size_t *n, char **soup)
 
 static const char *scene_names[] = { "demo (teapot)", "cube", "quadric", "soup" };
 
-static void test_fixed_bit_identical(void **state)
+static void fixed_bit_identical(bool rows_split)
 {
     ut_context *ctx;
     ut_scene **sc;
     char *soup;
     size_t n, i, v, total = 0;
-    (void)state;
     NEED_CL();
     ctx = th_ctx();
+    if (rows_split) {
+        ut__cl *cl;
+        assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+        ut__cl_test_rows_split(cl, true);
+    }
     sc = test_scenes(ctx, &n, &soup);
     for (i = 0; i < n; i++)
         for (v = 0; v < N_VARIANTS; v++) {
@@ -182,8 +186,10 @@ static void test_fixed_bit_identical(void **state)
             ut_image_free(ic);
             ut_image_free(ig);
         }
-    print_message("fixed path: %lu scene x variant renders, %lu shaded samples, all "
-                  "bit-identical\n", (unsigned long)(n * N_VARIANTS), (unsigned long)total);
+    print_message("fixed path (%s): %lu scene x variant renders, %lu shaded samples, all "
+                  "bit-identical\n", rows_split ? "a work-item per sample row" :
+                  "a work-item per band", (unsigned long)(n * N_VARIANTS),
+                  (unsigned long)total);
     for (i = 0; i < n; i++)
         ut_scene_free(sc[i]);
     free(sc);
@@ -191,17 +197,35 @@ static void test_fixed_bit_identical(void **state)
     ut_context_destroy(ctx);
 }
 
-/* The float path: |C - CL| <= 1/255 on >= 99.9 % of pixels (RGBAF32 images). */
-static void test_float_within_1_255(void **state)
+static void test_fixed_bit_identical(void **state)
+{
+    (void)state;
+    fixed_bit_identical(false);
+}
+
+/* The GPU work split (16 x ss items per band, a barrier before the resolve), run on PoCL. */
+static void test_fixed_bit_identical_rows(void **state)
+{
+    (void)state;
+    fixed_bit_identical(true);
+}
+
+/* The float path: |C - CL| <= 1/255 on >= 99.9 % of pixels (RGBAF32 images); on the row
+ * split as well (the second pass) with RGBA8 targets. */
+static void float_within(bool rows_split)
 {
     ut_context *ctx;
     ut_scene **sc;
     char *soup;
     size_t n, i, v, worst_i = 0, worst_v = 0;
     double worst_frac = 1, worst_max = 0;
-    (void)state;
     NEED_CL();
     ctx = th_ctx();
+    if (rows_split) {
+        ut__cl *cl;
+        assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+        ut__cl_test_rows_split(cl, true);
+    }
     sc = test_scenes(ctx, &n, &soup);
     for (i = 0; i < n; i++)
         for (v = 0; v < N_VARIANTS + 1; v++) {
@@ -226,17 +250,26 @@ static void test_float_within_1_255(void **state)
                 o.lighting = UT_LIGHTING_PHONG_REFLECT;
             if (i == 2 && v == 3)
                 o.lighting = UT_LIGHTING_HW2;
-            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBAF32, &a);
-            ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBAF32, &b);
+            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, rows_split ? UT_PIXEL_RGBA8
+                                                                 : UT_PIXEL_RGBAF32, &a);
+            ig = render(ctx, sc[i], o, UT_ENGINE_CL, rows_split ? UT_PIXEL_RGBA8
+                                                                : UT_PIXEL_RGBAF32, &b);
             np = (size_t)ic->width * (size_t)ic->height;
             for (px = 0; px < np; px++) {
-                const float *p = (const float *)(void *)ic->data + 4 * px;
-                const float *q = (const float *)(void *)ig->data + 4 * px;
                 double d = 0;
                 int c;
-                for (c = 0; c < 4; c++)
-                    if (fabs((double)p[c] - q[c]) > d)
-                        d = fabs((double)p[c] - q[c]);
+                for (c = 0; c < 4; c++) {
+                    double pc, qc;
+                    if (rows_split) {
+                        pc = ic->data[4 * px + (size_t)c] / 255.0;
+                        qc = ig->data[4 * px + (size_t)c] / 255.0;
+                    } else {
+                        pc = ((const float *)(void *)ic->data)[4 * px + (size_t)c];
+                        qc = ((const float *)(void *)ig->data)[4 * px + (size_t)c];
+                    }
+                    if (fabs(pc - qc) > d)
+                        d = fabs(pc - qc);
+                }
                 if (!(d == d))
                     d = 1;
                 ok += d <= 1.0 / 255;
@@ -257,8 +290,9 @@ static void test_float_within_1_255(void **state)
             ut_image_free(ic);
             ut_image_free(ig);
         }
-    print_message("float path: worst case %s / %s: %.4f%% of pixels within 1/255, max "
-                  "difference %.3g\n", scene_names[worst_i],
+    print_message("float path (%s): worst case %s / %s: %.4f%% of pixels within 1/255, "
+                  "max difference %.3g\n", rows_split ? "row split, RGBA8" : "band, floats",
+                  scene_names[worst_i],
                   worst_v < N_VARIANTS ? variants[worst_v].name : "gouraud perspective",
                   100 * worst_frac, worst_max);
     for (i = 0; i < n; i++)
@@ -266,6 +300,18 @@ static void test_float_within_1_255(void **state)
     free(sc);
     free(soup);
     ut_context_destroy(ctx);
+}
+
+static void test_float_within_1_255(void **state)
+{
+    (void)state;
+    float_within(false);
+}
+
+static void test_float_within_1_255_rows(void **state)
+{
+    (void)state;
+    float_within(true);
 }
 
 /* Large screens: the fixed path near its 2^26 grid limit (4096^2 at ss 4 = 16384 samples at
@@ -546,7 +592,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lazy_and_refusals),
         cmocka_unit_test(test_fixed_bit_identical),
+        cmocka_unit_test(test_fixed_bit_identical_rows),
         cmocka_unit_test(test_float_within_1_255),
+        cmocka_unit_test(test_float_within_1_255_rows),
         cmocka_unit_test(test_fixed_sizes),
 #ifdef UT_HAVE_CL
         cmocka_unit_test(test_div128_kernel),

@@ -206,7 +206,8 @@ static void test_unsupported_modes(void **state)
     assert_int_equal(th_load(ctx, "t.utah", "triangle 0 0 0 1 0 0 0 1 0\n", &sc), UT_OK);
     assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_RGBAF32, &img), UT_OK);
     memset(&o, 0, sizeof o);
-    o.engine = UT_ENGINE_CL;         /* not built yet (issue #7), or no OpenCL at all */
+    o.engine = UT_ENGINE_CL;         /* lines do not go to the kernels (or no OpenCL at all) */
+    o.mode = UT_MODE_WIRE;
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_UNSUPPORTED);
     ut_image_get(img, 0, 0, c);
     assert_true(c[0] == 0 && c[3] == 0);        /* left untouched */
