@@ -33,4 +33,13 @@ expect_exit 1 "$UTAH" render scenes/cube.utah -o "$T/d.ppm" --engine cl --cl-dev
 expect_err "--cl-device 63"; expect_no_file "$T/d.ppm"
 expect_exit 1 env UTAH_CL_DEVICE=nope "$UTAH" render scenes/cube.utah -o "$T/d.ppm" --engine cl
 expect_err "UTAH_CL_DEVICE=nope"
+# no platform at all (the ICD loader pointed at an empty vendor directory): exit 3, the
+# package named, nothing written, never a silent CPU fallback
+mkdir -p "$T/noicd"
+expect_exit 3 env OCL_ICD_VENDORS="$T/noicd" "$UTAH" render scenes/cube.utah -o "$T/n.ppm" --engine cl
+expect_err "pocl-opencl-icd"; expect_no_file "$T/n.ppm"
+expect_exit 3 env OCL_ICD_VENDORS="$T/noicd" "$UTAH" render scenes/balls-s1.nff -o "$T/n.ppm" --engine cl -W 32 -H 32
+expect_err "no OpenCL platform"; expect_no_file "$T/n.ppm"
+expect_exit 3 env OCL_ICD_VENDORS="$T/noicd" "$UTAH" info --devices
+expect_err "no OpenCL platform"
 finish
