@@ -4,12 +4,26 @@
  * 32-byte nodes), so the slab test (with tfar scaled
  * up by 1 + 4 eps, Ize 2013) never culls a primitive that the exhaustive loop would hit:
  * the same closest hit as --accel none.  Traversal prunes a node only when its entry is
- * strictly beyond the best t, so ties (resolved by primitive index) are seen. */
+ * strictly beyond the best t, so ties (resolved by primitive index) are seen.  Traversal
+ * reads rt->pairs (both children's boxes in one cache line, the two slab tests in SSE2
+ * lanes where available, the same operations as the scalar test), in the same order as a
+ * walk of rt->nodes, which the OpenCL kernel does: the same visits and counts. */
 #include "ray.h"
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+
+/* Two adjacent floats (a plane of both children) as two doubles. */
+static inline __m128d plane2(const void *p)
+{
+    double d;
+    memcpy(&d, p, sizeof d);
+    return _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(d)));
+}
+#endif
 
 #define BINS 16
 #define LEAF_MAX 4
@@ -211,6 +225,49 @@ static ut_status build_rec(build *bd, size_t node, size_t a, size_t b, int depth
     return build_rec(bd, r, m, b, depth + 1);
 }
 
+/* rt->pairs from rt->nodes: the interior nodes in node (depth-first) order, so a left
+ * child's pair follows its parent's. */
+static ut_status pairs_build(ut__rt *rt)
+{
+    size_t n_int = 0, i;
+    uint32_t *pair_of = ut__calloc(rt->ctx, rt->n_nodes, sizeof *pair_of);
+    uintptr_t at;
+    if (!pair_of)
+        return ut__nomem(rt->ctx, "the BVH");
+    for (i = 0; i < rt->n_nodes; i++)
+        if (!rt->nodes[i].count)
+            pair_of[i] = (uint32_t)n_int++;
+    rt->pairs_mem = ut__calloc(rt->ctx, n_int + 1, sizeof *rt->pairs + 64);
+    if (!rt->pairs_mem) {
+        ut__free(rt->ctx, pair_of);
+        return ut__nomem(rt->ctx, "the BVH");
+    }
+    at = ((uintptr_t)rt->pairs_mem + 63) & ~(uintptr_t)63;
+    rt->pairs = (ut__bvh_pair *)at;
+    for (i = 0; i < rt->n_nodes; i++) {
+        const ut__bvh_node *nd = &rt->nodes[i];
+        ut__bvh_pair *pr;
+        size_t ch[2];
+        int c, k;
+        if (nd->count)
+            continue;
+        pr = &rt->pairs[pair_of[i]];
+        ch[0] = i + 1;
+        ch[1] = nd->start;
+        for (c = 0; c < 2; c++) {
+            const ut__bvh_node *cn = &rt->nodes[ch[c]];
+            for (k = 0; k < 3; k++) {
+                pr->b[k][c] = cn->lo[k];
+                pr->b[3 + k][c] = cn->hi[k];
+            }
+            pr->ref[c] = cn->count ? cn->start : pair_of[ch[c]];
+            pr->count[c] = cn->count;
+        }
+    }
+    ut__free(rt->ctx, pair_of);
+    return UT_OK;
+}
+
 ut_status ut__bvh_build(ut__rt *rt)
 {
     build bd;
@@ -235,29 +292,48 @@ ut_status ut__bvh_build(ut__rt *rt)
     if ((st = node_new(&bd, &root)) == UT_OK)
         st = build_rec(&bd, root, 0, rt->n_prims, 0);
     ut__free(rt->ctx, bd.cen);
-    rt->accel_bytes = bd.cap * sizeof *rt->nodes + rt->n_prims * sizeof *rt->order;
+    if (st == UT_OK)
+        st = pairs_build(rt);
+    rt->accel_bytes = bd.cap * sizeof *rt->nodes + rt->n_prims * sizeof *rt->order +
+                      (rt->n_nodes / 2 + 1) * sizeof *rt->pairs;
     return st;
 }
 
-/* The ray as the slab test reads it: origin, 1/d, and per axis the byte offset in a node
- * of its near plane (nk: lo[k] where 1/d >= 0, else hi[k]) and of its far plane (fk). */
+/* The ray as the slab tests read it: origin, 1/d, and per axis the byte offset of its near
+ * plane (lo[k] where 1/d >= 0, else hi[k]) and of its far plane, in a node (nk, fk) and in
+ * a pair (pnk, pfk). */
 typedef struct sray {
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    __m128d o2[3], inv2[3], tmin2;  /* the same, in both lanes */
+#endif
     double o[3], inv[3], tmin;
-    size_t nk[3], fk[3];
+    size_t nk[3], fk[3], pnk[3], pfk[3];
 } sray;
 
 static void sray_init(sray *s, const ut__ray *r)
 {
     int k;
     for (k = 0; k < 3; k++) {
-        s->o[k] = (&r->o.x)[k];
-        s->inv[k] = r->inv[k];
         size_t lo = offsetof(ut__bvh_node, lo) + (size_t)k * sizeof(float);
         size_t hi = offsetof(ut__bvh_node, hi) + (size_t)k * sizeof(float);
-        s->nk[k] = signbit(r->inv[k]) ? hi : lo;
-        s->fk[k] = signbit(r->inv[k]) ? lo : hi;
+        size_t plo = offsetof(ut__bvh_pair, b) + (size_t)k * 2 * sizeof(float);
+        size_t phi = plo + 3 * 2 * sizeof(float);
+        bool neg = signbit(r->inv[k]) != 0;
+        s->o[k] = (&r->o.x)[k];
+        s->inv[k] = r->inv[k];
+        s->nk[k] = neg ? hi : lo;
+        s->fk[k] = neg ? lo : hi;
+        s->pnk[k] = neg ? phi : plo;
+        s->pfk[k] = neg ? plo : phi;
     }
     s->tmin = r->tmin;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    for (k = 0; k < 3; k++) {
+        s->o2[k] = _mm_set1_pd(s->o[k]);
+        s->inv2[k] = _mm_set1_pd(s->inv[k]);
+    }
+    s->tmin2 = _mm_set1_pd(s->tmin);
+#endif
 }
 
 /* Entry distance of the ray into the node's box, or HUGE_VAL when it misses in
@@ -287,12 +363,64 @@ static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
     return tn <= tf ? tn : HUGE_VAL;
 }
 
+/* slab() for both children of a pair at once: t[c] as slab() gives it for child c, with
+ * the same operations in the same order (SSE2 lanes compute what the scalar code does:
+ * max_pd(a, b) is a > b ? a : b, min_pd(a, b) is a < b ? a : b). */
+static inline void slab2(const ut__bvh_pair *pr, const sray *s, double tmax, double *t0,
+                         double *t1)
+{
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#define PLANES(off) plane2((const char *)pr + (off))
+#define AXIS(k)                                                                           \
+    do {                                                                                  \
+        tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(PLANES(s->pnk[k]), s->o2[k]), s->inv2[k]), tn); \
+        m = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(PLANES(s->pfk[k]), s->o2[k]), s->inv2[k]), m);   \
+    } while (0)
+    __m128d tn = s->tmin2, m = _mm_set1_pd(HUGE_VAL), tf, hit;
+    AXIS(0);
+    AXIS(1);
+    AXIS(2);
+#undef AXIS
+#undef PLANES
+    m = _mm_mul_pd(m, _mm_set1_pd(1 + 4 * DBL_EPSILON));
+    tf = _mm_min_pd(m, _mm_set1_pd(tmax));
+    hit = _mm_cmple_pd(tn, tf);
+    tn = _mm_or_pd(_mm_and_pd(hit, tn), _mm_andnot_pd(hit, _mm_set1_pd(HUGE_VAL)));
+    *t0 = _mm_cvtsd_f64(tn);
+    *t1 = _mm_cvtsd_f64(_mm_unpackhi_pd(tn, tn));
+#else
+    double t[2];
+    int c, k;
+    for (c = 0; c < 2; c++) {
+        double tn = s->tmin, m = HUGE_VAL, tf;
+        for (k = 0; k < 3; k++) {
+            const float *pn = (const float *)((const char *)pr + s->pnk[k]);
+            const float *pf = (const float *)((const char *)pr + s->pfk[k]);
+            double n = ((double)pn[c] - s->o[k]) * s->inv[k];
+            double f = ((double)pf[c] - s->o[k]) * s->inv[k];
+            tn = n > tn ? n : tn;
+            m = f < m ? f : m;
+        }
+        m *= 1 + 4 * DBL_EPSILON;
+        tf = m < tmax ? m : tmax;
+        t[c] = tn <= tf ? tn : HUGE_VAL;
+    }
+    *t0 = t[0];
+    *t1 = t[1];
+#endif
+}
+
+/* A traversal stack entry: a pair (count 0) or a leaf, and the entry distance. */
+typedef struct entry {
+    uint32_t ref, count;
+    double   near;
+} entry;
+
 bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 {
     const ut__rt *rt = tc->rt;
-    const ut__bvh_node *nodes = rt->nodes;
-    uint32_t stack[STACK];
-    double near[STACK];
+    const ut__bvh_pair *pairs = rt->pairs;
+    entry stack[STACK];
     int sp = 0;
     size_t nt = 1;
     bool hit = false;
@@ -300,39 +428,40 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
     if (!rt->n_nodes)
         return false;
     sray_init(&s, r);
-    near[0] = slab(&nodes[0], &s, h->t);
-    if (near[0] == HUGE_VAL) {
+    stack[0].near = slab(&rt->nodes[0], &s, h->t);
+    if (stack[0].near == HUGE_VAL) {
         tc->cnt->node_tests += nt;
         return false;
     }
-    stack[sp++] = 0;
+    stack[0].ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
+    stack[0].count = rt->nodes[0].count;
+    sp = 1;
     while (sp > 0) {
-        const ut__bvh_node *nd;
+        const ut__bvh_pair *pr;
+        double tl, tr;
         sp--;
-        if (near[sp] > h->t)      /* entered beyond the best hit found since the push */
+        if (stack[sp].near > h->t)    /* entered beyond the best hit found since the push */
             continue;
-        nd = &nodes[stack[sp]];
-        if (nd->count) {
-            uint32_t i;
-            for (i = 0; i < nd->count; i++)
-                hit |= ut__prim_hit(tc, rt->order[nd->start + i], r, h);
+        if (stack[sp].count) {
+            uint32_t i, a = stack[sp].ref, n = stack[sp].count;
+            for (i = 0; i < n; i++)
+                hit |= ut__prim_hit(tc, rt->order[a + i], r, h);
             continue;
         }
-        {
-            uint32_t l = (uint32_t)(nd - nodes) + 1, rr = nd->start;
-            double tl, tr;
-            nt += 2;
-            tl = slab(&nodes[l], &s, h->t);
-            tr = slab(&nodes[rr], &s, h->t);
-            /* the nearer child on top (depth <= DEPTH_SAH + 64 < STACK: no overflow) */
-            if (tl <= tr) {
-                if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
-                if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
-            } else {
-                if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
-                if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
-            }
+        pr = &pairs[stack[sp].ref];
+        nt += 2;
+        slab2(pr, &s, h->t, &tl, &tr);
+        /* the nearer child on top (depth <= DEPTH_SAH + 64 < STACK: no overflow) */
+#define PUSH(c, t) do { stack[sp].ref = pr->ref[c]; stack[sp].count = pr->count[c];   \
+                        stack[sp++].near = (t); } while (0)
+        if (tl <= tr) {
+            if (tr != HUGE_VAL) PUSH(1, tr);
+            if (tl != HUGE_VAL) PUSH(0, tl);
+        } else {
+            if (tl != HUGE_VAL) PUSH(0, tl);
+            if (tr != HUGE_VAL) PUSH(1, tr);
         }
+#undef PUSH
     }
     tc->cnt->node_tests += nt;
     return hit;
@@ -341,37 +470,47 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
 {
     const ut__rt *rt = tc->rt;
-    const ut__bvh_node *nodes = rt->nodes;
-    uint32_t stack[STACK];
+    const ut__bvh_pair *pairs = rt->pairs;
+    entry stack[STACK];
     int sp = 0;
     size_t nt = 1;
     sray s;
     if (!rt->n_nodes)
         return false;
     sray_init(&s, r);
-    if (slab(&nodes[0], &s, r->tmax) == HUGE_VAL) {
+    if (slab(&rt->nodes[0], &s, r->tmax) == HUGE_VAL) {
         tc->cnt->node_tests += nt;
         return false;
     }
-    stack[sp++] = 0;
+    stack[0].ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
+    stack[0].count = rt->nodes[0].count;
+    sp = 1;
     while (sp > 0) {
-        const ut__bvh_node *nd = &nodes[stack[--sp]];
-        if (nd->count) {
-            uint32_t i;
-            for (i = 0; i < nd->count; i++)
-                if (ut__prim_any(tc, rt->order[nd->start + i], r)) {
+        const ut__bvh_pair *pr;
+        double tl, tr;
+        sp--;
+        if (stack[sp].count) {
+            uint32_t i, a = stack[sp].ref, n = stack[sp].count;
+            for (i = 0; i < n; i++)
+                if (ut__prim_any(tc, rt->order[a + i], r)) {
                     tc->cnt->node_tests += nt;
                     return true;
                 }
             continue;
         }
-        {
-            uint32_t l = (uint32_t)(nd - nodes) + 1, rr = nd->start;
-            nt += 2;
-            if (slab(&nodes[rr], &s, r->tmax) != HUGE_VAL)
-                stack[sp++] = rr;
-            if (slab(&nodes[l], &s, r->tmax) != HUGE_VAL)
-                stack[sp++] = l;
+        pr = &pairs[stack[sp].ref];
+        nt += 2;
+        slab2(pr, &s, r->tmax, &tl, &tr);
+        /* the right child below the left: the left is taken first */
+        if (tr != HUGE_VAL) {
+            stack[sp].ref = pr->ref[1];
+            stack[sp].count = pr->count[1];
+            sp++;
+        }
+        if (tl != HUGE_VAL) {
+            stack[sp].ref = pr->ref[0];
+            stack[sp].count = pr->count[0];
+            sp++;
         }
     }
     tc->cnt->node_tests += nt;

@@ -65,6 +65,17 @@ typedef struct ut__bvh_node {
     uint32_t count;               /* leaf: primitives (> 0); interior: 0 */
 } ut__bvh_node;
 
+/* What the C traversal reads (64 bytes, one cache line): an interior node's two children,
+ * their float boxes side by side (b[plane][child], planes lo x y z then hi x y z, child 0
+ * the left one) and per child a leaf's first rt->order slot and count, or an interior
+ * child's pair index and 0.  Pair 0 is the root's; a pair's left child, when interior, is
+ * the next pair.  The same boxes as rt->nodes (which the OpenCL engine flattens). */
+typedef struct ut__bvh_pair {
+    float    b[6][2];
+    uint32_t ref[2];
+    uint32_t count[2];
+} ut__bvh_pair;
+
 typedef struct ut__grid {
     double    lo[3], hi[3], cell[3], inv_cell[3];
     int       n[3];
@@ -82,6 +93,8 @@ typedef struct ut__rt {
     ut_accel      accel;
     ut__bvh_node *nodes;   size_t n_nodes;
     uint32_t     *order;         /* BVH leaf primitive indices */
+    ut__bvh_pair *pairs;         /* the interior nodes, for traversal (64-byte aligned) */
+    void         *pairs_mem;     /* the allocation that holds them */
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
