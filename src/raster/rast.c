@@ -733,40 +733,58 @@ typedef struct pack_job {
     size_t   stride;
 } pack_job;
 
+/* Setup and packing in one pass, no setup array: the record's box x0 = -1 marks a
+ * triangle that draws nothing (tri_rows_rec skips it). */
 static void pack_chunk(void *user, size_t chunk, int worker)
 {
     const pack_job *pj = user;
     const job *j = pj->j;
+    const ut__raster_desc *d = j->d;
     size_t i, end = (chunk + 1) * SETUP_CHUNK;
-    int k, a, na = j->d->n_attr;
+    int k, a, na = d->n_attr;
     (void)worker;
     if (end > j->n_tris)
         end = j->n_tris;
     for (i = chunk * SETUP_CHUNK; i < end; i++) {
-        const setup *s = &j->setups[i];
+        const ut__rtri *t = &j->tris[i];
+        float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
         double *r = pj->rec + i * pj->stride;
-        if (!s->valid)
+        setup s;
+        if (!tri_setup(t, (float)d->ss, d->w * d->ss, d->h * d->ss, zoff, &s)) {
+            r[UT__FLR_BOX + 0] = -1;
             continue;
-        for (k = 0; k < 3; k++) {
-            r[UT__FLR_EDGE + 5 * k + 0] = s->e[k].A;
-            r[UT__FLR_EDGE + 5 * k + 1] = s->e[k].B;
-            r[UT__FLR_EDGE + 5 * k + 2] = s->e[k].C;
-            r[UT__FLR_EDGE + 5 * k + 3] = s->e[k].sign;
-            r[UT__FLR_EDGE + 5 * k + 4] = s->e[k].top_left ? 1 : 0;
-            r[UT__FLR_Z + k] = s->z[k];
-            r[UT__FLR_VERT + (size_t)k * (1 + na)] = s->v[k]->inv_w;
-            for (a = 0; a < na; a++)
-                r[UT__FLR_VERT + (size_t)k * (1 + na) + 1 + a] = s->v[k]->a[a];
         }
-        r[UT__FLR_INV_AREA] = s->inv_area;
-        r[UT__FLR_BOX + 0] = s->x0;
-        r[UT__FLR_BOX + 1] = s->y0;
-        r[UT__FLR_BOX + 2] = s->x1;
-        r[UT__FLR_BOX + 3] = s->y1;
+        for (k = 0; k < 3; k++) {
+            r[UT__FLR_EDGE + 5 * k + 0] = s.e[k].A;
+            r[UT__FLR_EDGE + 5 * k + 1] = s.e[k].B;
+            r[UT__FLR_EDGE + 5 * k + 2] = s.e[k].C;
+            r[UT__FLR_EDGE + 5 * k + 3] = s.e[k].sign;
+            r[UT__FLR_EDGE + 5 * k + 4] = s.e[k].top_left ? 1 : 0;
+            r[UT__FLR_Z + k] = s.z[k];
+            r[UT__FLR_VERT + (size_t)k * (1 + na)] = s.v[k]->inv_w;
+            for (a = 0; a < na; a++)
+                r[UT__FLR_VERT + (size_t)k * (1 + na) + 1 + a] = s.v[k]->a[a];
+        }
+        r[UT__FLR_INV_AREA] = s.inv_area;
+        r[UT__FLR_BOX + 0] = s.x0;
+        r[UT__FLR_BOX + 1] = s.y0;
+        r[UT__FLR_BOX + 2] = s.x1;
+        r[UT__FLR_BOX + 3] = s.y1;
         for (k = 0; k < 4; k++)
-            r[UT__FLR_RGBA + k] = j->tris[i].rgba[k];
-        r[UT__FLR_PRIM] = j->tris[i].prim;
+            r[UT__FLR_RGBA + k] = t->rgba[k];
+        r[UT__FLR_PRIM] = t->prim;
     }
+}
+
+static bool tri_rows_rec(const void *user, size_t i, int *r0, int *r1)
+{
+    const pack_job *pj = user;
+    const double *r = pj->rec + i * pj->stride;
+    if (r[UT__FLR_BOX + 0] < 0)
+        return false;
+    *r0 = (int)r[UT__FLR_BOX + 1];
+    *r1 = (int)r[UT__FLR_BOX + 3];
+    return true;
 }
 
 size_t ut__raster_prep_stride(bool fixed, const ut__raster_desc *d)
@@ -822,22 +840,20 @@ ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
     j.n_tris = n;
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
     p->stride = ut__raster_prep_stride(false, d);
-    j.setups = ut__alloc_array(ctx, n ? n : 1, sizeof *j.setups);
     p->rec = ut__raster_prep_rec(ctx, p, n);
-    if (!j.setups || !p->rec) {
+    if (!p->rec) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;
     }
     pj.j = &j;
     pj.rec = p->rec;
     pj.stride = p->stride;
-    if ((st = ut__parallel_for(ctx, threads, chunks, setup_chunk, &j)) != UT_OK ||
-        (st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &pj)) != UT_OK ||
-        (st = ut__bin(ctx, n, tri_rows, &j, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
+    if ((st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &pj)) != UT_OK ||
+        (st = ut__bin(ctx, n, tri_rows_rec, &pj, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
                       &p->bin_start)) != UT_OK)
         goto done;
     for (i = 0; i < n; i++)
-        p->n_degenerate += !j.setups[i].valid;
+        p->n_degenerate += pj.rec[i * pj.stride + UT__FLR_BOX] < 0;
     p->bytes = n * p->stride * sizeof(double) + p->bin_start[p->n_bands] * 4 +
                ((size_t)p->n_bands + 1) * sizeof(size_t);
 done:

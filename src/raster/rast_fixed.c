@@ -146,6 +146,7 @@ typedef struct fjob {
     float          *out;
     ut__raster_counts *counts;       /* per band */
     int64_t        *rec;             /* OpenCL records (ut__raster_prepare_fixed) */
+    size_t         *chunk_ops;       /* their setup operations: mul, add, look-up per chunk */
 } fjob;
 
 /* x * ss * 2^S rounded to the grid: both products are exact in double (a float times a small
@@ -626,20 +627,29 @@ done:
 
 /* ---- the OpenCL engine's records (raster.h, "the OpenCL engine's view") ---- */
 
+/* Setup and packing in one pass, no setup array. */
 static void pack_chunk(void *user, size_t chunk, int worker)
 {
     const fjob *j = user;
     int64_t *rec = j->rec;
-    size_t i, end = (chunk + 1) * SETUP_CHUNK;
+    size_t i, end = (chunk + 1) * SETUP_CHUNK, *ops = j->chunk_ops + 3 * chunk;
     int k, c;
+    fsetup st;
+    const fsetup *s = &st;
     (void)worker;
     if (end > j->n_tris)
         end = j->n_tris;
+    ops[0] = ops[1] = ops[2] = 0;
     for (i = chunk * SETUP_CHUNK; i < end; i++) {
-        const fsetup *s = &j->setups[i];
         int64_t *r = rec + i * UT__FXR_N;
-        if (!s->valid)
+        tri_setup(j, &j->tris[i], &st);
+        ops[0] += st.op_mul;
+        ops[1] += st.op_add;
+        ops[2] += st.op_look;
+        if (!s->valid) {
+            r[UT__FXR_BOX + 0] = -1;     /* draws nothing (tri_rows_rec) */
             continue;
+        }
         for (k = 0; k < 3; k++) {
             r[UT__FXR_A + k] = s->A[k];
             r[UT__FXR_B + k] = s->B[k];
@@ -664,6 +674,16 @@ static void pack_chunk(void *user, size_t chunk, int worker)
         r[UT__FXR_BOX + 2] = s->x1;
         r[UT__FXR_BOX + 3] = s->y1;
     }
+}
+
+static bool tri_rows_rec(const void *user, size_t i, int *r0, int *r1)
+{
+    const int64_t *r = ((const fjob *)user)->rec + i * UT__FXR_N;
+    if (r[UT__FXR_BOX + 0] < 0)
+        return false;
+    *r0 = (int)r[UT__FXR_BOX + 1];
+    *r1 = (int)r[UT__FXR_BOX + 3];
+    return true;
 }
 
 void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n);   /* rast.c */
@@ -694,28 +714,31 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
     j.n_tris = n;
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
     p->stride = UT__FXR_N;
-    j.setups = ut__alloc_array(ctx, n ? n : 1, sizeof *j.setups);
     p->rec = ut__raster_prep_rec(ctx, p, n);
-    if (!j.setups || !p->rec) {
+    j.chunk_ops = ut__calloc(ctx, chunks ? 3 * chunks : 3, sizeof *j.chunk_ops);
+    if (!p->rec || !j.chunk_ops) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;
     }
     j.rec = p->rec;
-    if ((st = ut__parallel_for(ctx, threads, chunks, setup_chunk, &j)) != UT_OK ||
-        (st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &j)) != UT_OK ||
-        (st = ut__bin(ctx, n, tri_rows, &j, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
+    if ((st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &j)) != UT_OK ||
+        (st = ut__bin(ctx, n, tri_rows_rec, &j, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
                       &p->bin_start)) != UT_OK)
         goto done;
-    for (i = 0; i < n; i++) {
-        p->n_degenerate += !j.setups[i].valid;
-        p->ops_mul += SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0) + j.setups[i].op_mul;
-        p->ops_add += SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0) + j.setups[i].op_add;
-        p->ops_lookup += j.setups[i].op_look;
+    /* counted as the C path counts them: the setup of every triangle, drawn or not */
+    p->ops_mul = n * (SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0));
+    p->ops_add = n * (SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0));
+    for (i = 0; i < chunks; i++) {
+        p->ops_mul += j.chunk_ops[3 * i];
+        p->ops_add += j.chunk_ops[3 * i + 1];
+        p->ops_lookup += j.chunk_ops[3 * i + 2];
     }
+    for (i = 0; i < n; i++)
+        p->n_degenerate += p->rec && ((int64_t *)p->rec)[i * UT__FXR_N + UT__FXR_BOX] < 0;
     p->bytes = n * UT__FXR_N * sizeof(int64_t) + p->bin_start[p->n_bands] * 4 +
                ((size_t)p->n_bands + 1) * sizeof(size_t);
 done:
-    ut__free(ctx, j.setups);
+    ut__free(ctx, j.chunk_ops);
     if (st != UT_OK)
         ut__raster_prep_free(ctx, p);
     return st;
