@@ -416,11 +416,15 @@ typedef struct entry {
     double   near;
 } entry;
 
+/* Both walks go on into the nearer (closest) or left (any) child without a round trip
+ * through the stack; the order of visits is that of pushing both children (the nearer or
+ * the left on top) and popping. */
 bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 {
     const ut__rt *rt = tc->rt;
     const ut__bvh_pair *pairs = rt->pairs;
     entry stack[STACK];
+    uint32_t ref, count;
     int sp = 0;
     size_t nt = 1;
     bool hit = false;
@@ -428,43 +432,57 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
     if (!rt->n_nodes)
         return false;
     sray_init(&s, r);
-    stack[0].near = slab(&rt->nodes[0], &s, h->t);
-    if (stack[0].near == HUGE_VAL) {
+    if (slab(&rt->nodes[0], &s, h->t) == HUGE_VAL) {
         tc->cnt->node_tests += nt;
         return false;
     }
-    stack[0].ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
-    stack[0].count = rt->nodes[0].count;
-    sp = 1;
-    while (sp > 0) {
-        const ut__bvh_pair *pr;
-        double tl, tr;
-        sp--;
-        if (stack[sp].near > h->t)    /* entered beyond the best hit found since the push */
-            continue;
-        if (stack[sp].count) {
-            uint32_t i, a = stack[sp].ref, n = stack[sp].count;
-            for (i = 0; i < n; i++)
-                hit |= ut__prim_hit(tc, rt->order[a + i], r, h);
-            continue;
-        }
-        pr = &pairs[stack[sp].ref];
-        nt += 2;
-        slab2(pr, &s, h->t, &tl, &tr);
-        /* the nearer child on top (depth <= DEPTH_SAH + 64 < STACK: no overflow) */
-#define PUSH(c, t) do { stack[sp].ref = pr->ref[c]; stack[sp].count = pr->count[c];   \
-                        stack[sp++].near = (t); } while (0)
-        if (tl <= tr) {
-            if (tr != HUGE_VAL) PUSH(1, tr);
-            if (tl != HUGE_VAL) PUSH(0, tl);
+    ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
+    count = rt->nodes[0].count;
+    for (;;) {
+        if (count) {
+            uint32_t i;
+            for (i = 0; i < count; i++)
+                hit |= ut__prim_hit(tc, rt->order[ref + i], r, h);
         } else {
-            if (tl != HUGE_VAL) PUSH(0, tl);
-            if (tr != HUGE_VAL) PUSH(1, tr);
+            const ut__bvh_pair *pr = &pairs[ref];
+            double tl, tr;
+            nt += 2;
+            slab2(pr, &s, h->t, &tl, &tr);
+            /* Branches, not selects: the next node's address then does not wait for the
+             * slab tests (the branch predictor runs ahead). */
+#define TAKE(c) do { ref = pr->ref[c]; count = pr->count[c]; } while (0)
+#define WAIT(c, t) do { stack[sp].ref = pr->ref[c]; stack[sp].count = pr->count[c];    \
+                        stack[sp++].near = (t); } while (0)
+            if (tl != HUGE_VAL) {
+                if (tr == HUGE_VAL) {
+                    TAKE(0);
+                } else if (tl <= tr) {   /* the farther child waits (depth <= DEPTH_SAH + 64
+                                            < STACK: no overflow) */
+                    WAIT(1, tr);
+                    TAKE(0);
+                } else {
+                    WAIT(0, tl);
+                    TAKE(1);
+                }
+                continue;
+            }
+            if (tr != HUGE_VAL) {
+                TAKE(1);
+                continue;
+            }
+#undef TAKE
+#undef WAIT
         }
-#undef PUSH
+        do {        /* a node entered beyond the best hit found since its push is pruned */
+            if (sp == 0) {
+                tc->cnt->node_tests += nt;
+                return hit;
+            }
+            sp--;
+        } while (stack[sp].near > h->t);
+        ref = stack[sp].ref;
+        count = stack[sp].count;
     }
-    tc->cnt->node_tests += nt;
-    return hit;
 }
 
 bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
@@ -472,6 +490,7 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
     const ut__rt *rt = tc->rt;
     const ut__bvh_pair *pairs = rt->pairs;
     entry stack[STACK];
+    uint32_t ref, count;
     int sp = 0;
     size_t nt = 1;
     sray s;
@@ -482,37 +501,45 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
         tc->cnt->node_tests += nt;
         return false;
     }
-    stack[0].ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
-    stack[0].count = rt->nodes[0].count;
-    sp = 1;
-    while (sp > 0) {
-        const ut__bvh_pair *pr;
-        double tl, tr;
-        sp--;
-        if (stack[sp].count) {
-            uint32_t i, a = stack[sp].ref, n = stack[sp].count;
-            for (i = 0; i < n; i++)
-                if (ut__prim_any(tc, rt->order[a + i], r)) {
+    ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
+    count = rt->nodes[0].count;
+    for (;;) {
+        if (count) {
+            uint32_t i;
+            for (i = 0; i < count; i++)
+                if (ut__prim_any(tc, rt->order[ref + i], r)) {
                     tc->cnt->node_tests += nt;
                     return true;
                 }
-            continue;
+        } else {
+            const ut__bvh_pair *pr = &pairs[ref];
+            double tl, tr;
+            nt += 2;
+            slab2(pr, &s, r->tmax, &tl, &tr);
+            if (tr != HUGE_VAL) {
+                if (tl != HUGE_VAL) {              /* the right child waits */
+                    stack[sp].ref = pr->ref[1];
+                    stack[sp++].count = pr->count[1];
+                    ref = pr->ref[0];
+                    count = pr->count[0];
+                } else {
+                    ref = pr->ref[1];
+                    count = pr->count[1];
+                }
+                continue;
+            }
+            if (tl != HUGE_VAL) {
+                ref = pr->ref[0];
+                count = pr->count[0];
+                continue;
+            }
         }
-        pr = &pairs[stack[sp].ref];
-        nt += 2;
-        slab2(pr, &s, r->tmax, &tl, &tr);
-        /* the right child below the left: the left is taken first */
-        if (tr != HUGE_VAL) {
-            stack[sp].ref = pr->ref[1];
-            stack[sp].count = pr->count[1];
-            sp++;
+        if (sp == 0) {
+            tc->cnt->node_tests += nt;
+            return false;
         }
-        if (tl != HUGE_VAL) {
-            stack[sp].ref = pr->ref[0];
-            stack[sp].count = pr->count[0];
-            sp++;
-        }
+        sp--;
+        ref = stack[sp].ref;
+        count = stack[sp].count;
     }
-    tc->cnt->node_tests += nt;
-    return false;
 }
