@@ -44,7 +44,7 @@ static double area(const double lo[3], const double hi[3])
     return 2 * (x * y + y * z + z * x);
 }
 
-static void box_empty(double lo[3], double hi[3])
+static inline void box_empty(double lo[3], double hi[3])
 {
     int k;
     for (k = 0; k < 3; k++) {
@@ -53,7 +53,7 @@ static void box_empty(double lo[3], double hi[3])
     }
 }
 
-static void box_add(double lo[3], double hi[3], const double *b)
+static inline void box_add(double lo[3], double hi[3], const double *b)
 {
     int k;
     for (k = 0; k < 3; k++) {

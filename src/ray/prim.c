@@ -169,7 +169,7 @@ static bool edge_owns(double px, double py, double qx, double qy)
     return dy > 0 || (dy == 0 && dx > 0);
 }
 
-static bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, double *t_out,
+static inline bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, double *t_out,
                      double b[3])
 {
     const double *o = &r->o.x;
@@ -247,8 +247,15 @@ static int prim_roots(const ut__tctx *tc, const ut__prim *p, const ut__ray *r, d
 
 bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h)
 {
+    const ut__prim *p = &tc->rt->prims[i];
     double t[2], b[3] = { 0, 0, 0 };
-    int n = prim_roots(tc, &tc->rt->prims[i], r, h->t, t, b);
+    int n;
+    if (p->kind == UT__PRIM_TRI) {     /* the common case without prim_roots' dispatch */
+        tc->cnt->tests[UT__PRIM_TRI]++;
+        n = tri_test(p, r, h->t, t, b) ? 1 : 0;
+    } else {
+        n = prim_roots(tc, p, r, h->t, t, b);
+    }
     if (n == 0 || !(t[0] < h->t || (t[0] == h->t && i < h->prim)))
         return false;
     h->t = t[0];
@@ -261,8 +268,14 @@ bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h)
 
 bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
 {
+    const ut__prim *p = &tc->rt->prims[i];
     double t[2], b[3];
-    int n = prim_roots(tc, &tc->rt->prims[i], r, r->tmax, t, b), k;
+    int n, k;
+    if (p->kind == UT__PRIM_TRI) {
+        tc->cnt->tests[UT__PRIM_TRI]++;
+        return tri_test(p, r, r->tmax, t, b) && t[0] < r->tmax;
+    }
+    n = prim_roots(tc, p, r, r->tmax, t, b);
     for (k = 0; k < n; k++)
         if (t[k] < r->tmax)
             return true;
