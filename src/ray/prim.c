@@ -169,7 +169,29 @@ static bool edge_owns(double px, double py, double qx, double qy)
     return dy > 0 || (dy == 0 && dx > 0);
 }
 
-static inline bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, double *t_out,
+/* Zeros: the edge B->C (U), C->A (V), A->B (W), reversed when the triangle is negative;
+ * the ray is inside only where each zero lies on an edge the triangle owns. */
+#if defined(__GNUC__)
+#define HOT_INLINE inline __attribute__((always_inline))
+#define COLD __attribute__((noinline, cold))
+#else
+#define HOT_INLINE inline
+#define COLD
+#endif
+
+static COLD bool zeros_owned(bool pos, double U, double V, double W, double ax, double ay,
+                        double bx, double by, double cx, double cy)
+{
+    if (U == 0 && !(pos ? edge_owns(bx, by, cx, cy) : edge_owns(cx, cy, bx, by)))
+        return false;
+    if (V == 0 && !(pos ? edge_owns(cx, cy, ax, ay) : edge_owns(ax, ay, cx, cy)))
+        return false;
+    if (W == 0 && !(pos ? edge_owns(ax, ay, bx, by) : edge_owns(bx, by, ax, ay)))
+        return false;
+    return true;
+}
+
+static HOT_INLINE bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, double *t_out,
                      double b[3])
 {
     const double *o = &r->o.x;
@@ -187,12 +209,7 @@ static inline bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, do
     if (det == 0 || !isfinite(det))
         return false;
     pos = det > 0;
-    /* zeros: the edge B->C (U), C->A (V), A->B (W), reversed when the triangle is negative */
-    if (U == 0 && !(pos ? edge_owns(bx, by, cx, cy) : edge_owns(cx, cy, bx, by)))
-        return false;
-    if (V == 0 && !(pos ? edge_owns(cx, cy, ax, ay) : edge_owns(ax, ay, cx, cy)))
-        return false;
-    if (W == 0 && !(pos ? edge_owns(ax, ay, bx, by) : edge_owns(bx, by, ax, ay)))
+    if ((U == 0 || V == 0 || W == 0) && !zeros_owned(pos, U, V, W, ax, ay, bx, by, cx, cy))
         return false;
     T = r->sz * (U * az + V * bz + W * cz);
     /* t = T / det compared after the division: the comparison must be the same whichever
@@ -230,13 +247,12 @@ static int quadric_roots(const ut__quad *qd, const ut__prim *p, const ut__ray *r
     return m;
 }
 
+/* The roots of a sphere, cone or quadric (triangles go to tri_test). */
 static int prim_roots(const ut__tctx *tc, const ut__prim *p, const ut__ray *r, double tmax,
-                      double t[2], double b[3])
+                      double t[2])
 {
     ut_vec3d o, d;
     tc->cnt->tests[p->kind]++;
-    if (p->kind == UT__PRIM_TRI)
-        return tri_test(p, r, tmax, t, b) ? 1 : 0;
     to_object(tc->rt, p, r, &o, &d);
     if (p->kind == UT__PRIM_SPHERE)
         return keep_in(r, tmax, t, sphere_roots(o, d, p->p[0], p->r0, t));
@@ -254,7 +270,7 @@ bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h)
         tc->cnt->tests[UT__PRIM_TRI]++;
         n = tri_test(p, r, h->t, t, b) ? 1 : 0;
     } else {
-        n = prim_roots(tc, p, r, h->t, t, b);
+        n = prim_roots(tc, p, r, h->t, t);
     }
     if (n == 0 || !(t[0] < h->t || (t[0] == h->t && i < h->prim)))
         return false;
@@ -275,7 +291,7 @@ bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
         tc->cnt->tests[UT__PRIM_TRI]++;
         return tri_test(p, r, r->tmax, t, b) && t[0] < r->tmax;
     }
-    n = prim_roots(tc, p, r, r->tmax, t, b);
+    n = prim_roots(tc, p, r, r->tmax, t);
     for (k = 0; k < n; k++)
         if (t[k] < r->tmax)
             return true;
