@@ -363,11 +363,14 @@ static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
     return tn <= tf ? tn : HUGE_VAL;
 }
 
-/* slab() for both children of a pair at once: t[c] as slab() gives it for child c, with
- * the same operations in the same order (SSE2 lanes compute what the scalar code does:
- * max_pd(a, b) is a > b ? a : b, min_pd(a, b) is a < b ? a : b). */
-static inline void slab2(const ut__bvh_pair *pr, const sray *s, double tmax, double *t0,
-                         double *t1)
+/* slab() for both children of a pair at once, with the same operations in the same order
+ * (SSE2 lanes compute what the scalar code does: max_pd(a, b) is a > b ? a : b, min_pd(a,
+ * b) is a < b ? a : b).  Returns bit c set where child c is entered (slab() would give
+ * other than HUGE_VAL), and then *t0 / *t1 is its entry distance.  A lane's entry of
+ * +inf (the origin outside a slab that d is parallel to) is a miss, as in slab(): hence
+ * the far distance capped at DBL_MAX. */
+static inline int slab2(const ut__bvh_pair *pr, const sray *s, double tmax, double *t0,
+                        double *t1)
 {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
 #define PLANES(off) plane2((const char *)pr + (off))
@@ -376,18 +379,17 @@ static inline void slab2(const ut__bvh_pair *pr, const sray *s, double tmax, dou
         tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(PLANES(s->pnk[k]), s->o2[k]), s->inv2[k]), tn); \
         m = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(PLANES(s->pfk[k]), s->o2[k]), s->inv2[k]), m);   \
     } while (0)
-    __m128d tn = s->tmin2, m = _mm_set1_pd(HUGE_VAL), tf, hit;
+    __m128d tn = s->tmin2, m = _mm_set1_pd(HUGE_VAL), tf;
     AXIS(0);
     AXIS(1);
     AXIS(2);
 #undef AXIS
 #undef PLANES
     m = _mm_mul_pd(m, _mm_set1_pd(1 + 4 * DBL_EPSILON));
-    tf = _mm_min_pd(m, _mm_set1_pd(tmax));
-    hit = _mm_cmple_pd(tn, tf);
-    tn = _mm_or_pd(_mm_and_pd(hit, tn), _mm_andnot_pd(hit, _mm_set1_pd(HUGE_VAL)));
+    tf = _mm_min_pd(_mm_min_pd(m, _mm_set1_pd(tmax)), _mm_set1_pd(DBL_MAX));
     *t0 = _mm_cvtsd_f64(tn);
     *t1 = _mm_cvtsd_f64(_mm_unpackhi_pd(tn, tn));
+    return _mm_movemask_pd(_mm_cmple_pd(tn, tf));
 #else
     double t[2];
     int c, k;
@@ -407,6 +409,7 @@ static inline void slab2(const ut__bvh_pair *pr, const sray *s, double tmax, dou
     }
     *t0 = t[0];
     *t1 = t[1];
+    return (t[0] != HUGE_VAL) | (t[1] != HUGE_VAL) << 1;
 #endif
 }
 
@@ -446,18 +449,17 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
         } else {
             const ut__bvh_pair *pr = &pairs[ref];
             double tl, tr;
+            int mask;
             nt += 2;
-            slab2(pr, &s, h->t, &tl, &tr);
+            mask = slab2(pr, &s, h->t, &tl, &tr);
             /* Branches, not selects: the next node's address then does not wait for the
              * slab tests (the branch predictor runs ahead). */
 #define TAKE(c) do { ref = pr->ref[c]; count = pr->count[c]; } while (0)
 #define WAIT(c, t) do { stack[sp].ref = pr->ref[c]; stack[sp].count = pr->count[c];    \
                         stack[sp++].near = (t); } while (0)
-            if (tl != HUGE_VAL) {
-                if (tr == HUGE_VAL) {
-                    TAKE(0);
-                } else if (tl <= tr) {   /* the farther child waits (depth <= DEPTH_SAH + 64
-                                            < STACK: no overflow) */
+            if (mask == 3) {           /* the farther child waits (depth <= DEPTH_SAH + 64
+                                          < STACK: no overflow) */
+                if (tl <= tr) {
                     WAIT(1, tr);
                     TAKE(0);
                 } else {
@@ -466,7 +468,11 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
                 }
                 continue;
             }
-            if (tr != HUGE_VAL) {
+            if (mask == 1) {
+                TAKE(0);
+                continue;
+            }
+            if (mask == 2) {
                 TAKE(1);
                 continue;
             }
@@ -514,10 +520,13 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
         } else {
             const ut__bvh_pair *pr = &pairs[ref];
             double tl, tr;
+            int mask;
             nt += 2;
-            slab2(pr, &s, r->tmax, &tl, &tr);
-            if (tr != HUGE_VAL) {
-                if (tl != HUGE_VAL) {              /* the right child waits */
+            mask = slab2(pr, &s, r->tmax, &tl, &tr);
+            (void)tl;
+            (void)tr;
+            if (mask & 2) {
+                if (mask & 1) {                    /* the right child waits */
                     stack[sp].ref = pr->ref[1];
                     stack[sp++].count = pr->count[1];
                     ref = pr->ref[0];
@@ -528,7 +537,7 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
                 }
                 continue;
             }
-            if (tl != HUGE_VAL) {
+            if (mask) {
                 ref = pr->ref[0];
                 count = pr->count[0];
                 continue;
