@@ -268,6 +268,28 @@ static ut_status pairs_build(ut__rt *rt)
     return UT_OK;
 }
 
+/* rt->leaf: the leaf slots with their triangles' corners. */
+static ut_status leaf_build(ut__rt *rt)
+{
+    size_t i;
+    rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
+    if (!rt->leaf)
+        return ut__nomem(rt->ctx, "the BVH");
+    for (i = 0; i < rt->n_prims; i++) {
+        const ut__prim *p = &rt->prims[rt->order[i]];
+        int k;
+        rt->leaf[i].prim = rt->order[i];
+        rt->leaf[i].kind = p->kind;
+        if (p->kind == UT__PRIM_TRI)
+            for (k = 0; k < 3; k++) {
+                rt->leaf[i].v[3 * k] = p->p[k].x;
+                rt->leaf[i].v[3 * k + 1] = p->p[k].y;
+                rt->leaf[i].v[3 * k + 2] = p->p[k].z;
+            }
+    }
+    return UT_OK;
+}
+
 ut_status ut__bvh_build(ut__rt *rt)
 {
     build bd;
@@ -294,7 +316,9 @@ ut_status ut__bvh_build(ut__rt *rt)
     ut__free(rt->ctx, bd.cen);
     if (st == UT_OK)
         st = pairs_build(rt);
-    rt->accel_bytes = bd.cap * sizeof *rt->nodes + rt->n_prims * sizeof *rt->order +
+    if (st == UT_OK)
+        st = leaf_build(rt);
+    rt->accel_bytes = bd.cap * sizeof *rt->nodes + rt->n_prims * (sizeof *rt->order + sizeof *rt->leaf) +
                       (rt->n_nodes / 2 + 1) * sizeof *rt->pairs;
     return st;
 }
@@ -443,9 +467,7 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
     count = rt->nodes[0].count;
     for (;;) {
         if (count) {
-            uint32_t i;
-            for (i = 0; i < count; i++)
-                hit |= ut__prim_hit(tc, rt->order[ref + i], r, h);
+            hit |= ut__leaf_hit(tc, rt->leaf + ref, count, r, h);
         } else {
             const ut__bvh_pair *pr = &pairs[ref];
             double tl, tr;
@@ -511,12 +533,10 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
     count = rt->nodes[0].count;
     for (;;) {
         if (count) {
-            uint32_t i;
-            for (i = 0; i < count; i++)
-                if (ut__prim_any(tc, rt->order[ref + i], r)) {
-                    tc->cnt->node_tests += nt;
-                    return true;
-                }
+            if (ut__leaf_any(tc, rt->leaf + ref, count, r)) {
+                tc->cnt->node_tests += nt;
+                return true;
+            }
         } else {
             const ut__bvh_pair *pr = &pairs[ref];
             double tl, tr;

@@ -191,11 +191,10 @@ static COLD bool zeros_owned(bool pos, double U, double V, double W, double ax, 
     return true;
 }
 
-static HOT_INLINE bool tri_test(const ut__prim *p, const ut__ray *r, double tmax, double *t_out,
-                     double b[3])
+static HOT_INLINE bool tri_test(const double *a, const double *bb, const double *c,
+                                const ut__ray *r, double tmax, double *t_out, double b[3])
 {
     const double *o = &r->o.x;
-    const double *a = &p->p[0].x, *bb = &p->p[1].x, *c = &p->p[2].x;
     double az = a[r->kz] - o[r->kz], bz = bb[r->kz] - o[r->kz], cz = c[r->kz] - o[r->kz];
     double ax = a[r->kx] - o[r->kx] - r->sx * az, ay = a[r->ky] - o[r->ky] - r->sy * az;
     double bx = bb[r->kx] - o[r->kx] - r->sx * bz, by = bb[r->ky] - o[r->ky] - r->sy * bz;
@@ -268,7 +267,7 @@ bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h)
     int n;
     if (p->kind == UT__PRIM_TRI) {     /* the common case without prim_roots' dispatch */
         tc->cnt->tests[UT__PRIM_TRI]++;
-        n = tri_test(p, r, h->t, t, b) ? 1 : 0;
+        n = tri_test(&p->p[0].x, &p->p[1].x, &p->p[2].x, r, h->t, t, b) ? 1 : 0;
     } else {
         n = prim_roots(tc, p, r, h->t, t);
     }
@@ -289,13 +288,59 @@ bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
     int n, k;
     if (p->kind == UT__PRIM_TRI) {
         tc->cnt->tests[UT__PRIM_TRI]++;
-        return tri_test(p, r, r->tmax, t, b) && t[0] < r->tmax;
+        return tri_test(&p->p[0].x, &p->p[1].x, &p->p[2].x, r, r->tmax, t, b) &&
+               t[0] < r->tmax;
     }
     n = prim_roots(tc, p, r, r->tmax, t);
     for (k = 0; k < n; k++)
         if (t[k] < r->tmax)
             return true;
     return false;
+}
+
+bool ut__leaf_hit(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r,
+                  ut__hit *h)
+{
+    uint32_t j;
+    size_t tris = 0;
+    bool hit = false;
+    for (j = 0; j < n; j++) {
+        double t, b[3];
+        if (lp[j].kind != UT__PRIM_TRI) {
+            hit |= ut__prim_hit(tc, lp[j].prim, r, h);
+            continue;
+        }
+        tris++;
+        if (!tri_test(lp[j].v, lp[j].v + 3, lp[j].v + 6, r, h->t, &t, b) ||
+            !(t < h->t || (t == h->t && lp[j].prim < h->prim)))
+            continue;
+        h->t = t;
+        h->prim = lp[j].prim;
+        h->b[0] = b[0];
+        h->b[1] = b[1];
+        h->b[2] = b[2];
+        hit = true;
+    }
+    tc->cnt->tests[UT__PRIM_TRI] += tris;
+    return hit;
+}
+
+bool ut__leaf_any(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r)
+{
+    uint32_t j;
+    size_t tris = 0;
+    bool any = false;
+    for (j = 0; j < n && !any; j++) {
+        double t, b[3];
+        if (lp[j].kind != UT__PRIM_TRI) {
+            any = ut__prim_any(tc, lp[j].prim, r);
+            continue;
+        }
+        tris++;
+        any = tri_test(lp[j].v, lp[j].v + 3, lp[j].v + 6, r, r->tmax, &t, b) && t < r->tmax;
+    }
+    tc->cnt->tests[UT__PRIM_TRI] += tris;
+    return any;
 }
 
 void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *pt,

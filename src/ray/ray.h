@@ -65,6 +65,14 @@ typedef struct ut__bvh_node {
     uint32_t count;               /* leaf: primitives (> 0); interior: 0 */
 } ut__bvh_node;
 
+/* The BVH's leaf slots in order (one per rt->order entry): the primitive, its kind, and a
+ * triangle's corners copied (p[0..2] as 9 doubles), so a leaf reads one contiguous run. */
+typedef struct ut__bvh_prim {
+    double   v[9];
+    uint32_t prim;
+    uint32_t kind;                /* ut__prim_kind */
+} ut__bvh_prim;
+
 /* What the C traversal reads (64 bytes, one cache line): an interior node's two children,
  * their float boxes side by side (b[plane][child], planes lo x y z then hi x y z, child 0
  * the left one) and per child a leaf's first rt->order slot and count, or an interior
@@ -93,6 +101,7 @@ typedef struct ut__rt {
     ut_accel      accel;
     ut__bvh_node *nodes;   size_t n_nodes;
     uint32_t     *order;         /* BVH leaf primitive indices */
+    ut__bvh_prim *leaf;          /* the same slots with their triangles' corners */
     ut__bvh_pair *pairs;         /* the interior nodes, for traversal (64-byte aligned) */
     void         *pairs_mem;     /* the allocation that holds them */
     ut__grid      grid;
@@ -123,6 +132,10 @@ typedef struct ut__hit {
 bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h);
 /* Whether primitive i is hit in (tmin, tmax). */
 bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r);
+/* ut__prim_hit / ut__prim_any over the n BVH leaf slots lp[0..n-1], in order. */
+bool ut__leaf_hit(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r,
+                  ut__hit *h);
+bool ut__leaf_any(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r);
 /* World hit point (accurate: barycentric for triangles, reprojected for spheres, refined
  * for cones), unit geometric normal (outward / front side) and unit shading normal. */
 void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *p,
