@@ -237,7 +237,8 @@ static ut_status pairs_build(ut__rt *rt)
     for (i = 0; i < rt->n_nodes; i++)
         if (!rt->nodes[i].count)
             pair_of[i] = (uint32_t)n_int++;
-    rt->pairs_mem = ut__calloc(rt->ctx, n_int + 1, sizeof *rt->pairs + 64);
+    /* one pair more than needed: room to align to 64 bytes */
+    rt->pairs_mem = ut__calloc(rt->ctx, n_int + 2, sizeof *rt->pairs);
     if (!rt->pairs_mem) {
         ut__free(rt->ctx, pair_of);
         return ut__nomem(rt->ctx, "the BVH");
@@ -318,8 +319,9 @@ ut_status ut__bvh_build(ut__rt *rt)
         st = pairs_build(rt);
     if (st == UT_OK)
         st = leaf_build(rt);
-    rt->accel_bytes = bd.cap * sizeof *rt->nodes + rt->n_prims * (sizeof *rt->order + sizeof *rt->leaf) +
-                      (rt->n_nodes / 2 + 1) * sizeof *rt->pairs;
+    rt->accel_bytes = bd.cap * sizeof *rt->nodes +
+                      rt->n_prims * (sizeof *rt->order + sizeof *rt->leaf) +
+                      (rt->n_nodes / 2 + 2) * sizeof *rt->pairs;
     return st;
 }
 
