@@ -1,13 +1,14 @@
 /* src/ray/bvh.c: bounding volume hierarchy, built top-down with the surface area heuristic
  * over 16 centroid bins per axis (Wald 2007), depth-first node order (left child next to
- * its parent).  Boxes are the primitives' padded boxes (stored in float, rounded outwards,
- * 32-byte nodes), so the slab test (with tfar scaled
- * up by 1 + 4 eps, Ize 2013) never culls a primitive that the exhaustive loop would hit:
- * the same closest hit as --accel none.  Traversal prunes a node only when its entry is
- * strictly beyond the best t, so ties (resolved by primitive index) are seen.  Traversal
- * reads rt->pairs (both children's boxes in one cache line, the two slab tests in SSE2
- * lanes where available, the same operations as the scalar test), in the same order as a
- * walk of rt->nodes, which the OpenCL kernel does: the same visits and counts. */
+ * its parent).  Boxes are the primitives' padded boxes (stored in float, rounded outwards:
+ * 32-byte nodes), so the slab test (in double, with tfar scaled up by 1 + 4 eps, Ize 2013)
+ * never culls a primitive that the exhaustive loop would hit: the same closest hit as
+ * --accel none.  Traversal prunes a node only when its entry is strictly beyond the best
+ * t, so ties (resolved by primitive index) are seen.  Traversal reads rt->pairs (both
+ * children's boxes in one cache line, their two slab tests in SSE2 lanes where available,
+ * the scalar test's operations) and rt->leaf (triangles' corners in leaf order), in the
+ * order of a walk of rt->nodes and rt->order, which the OpenCL kernel does: the same
+ * visits and counts. */
 #include "ray.h"
 #include <float.h>
 #include <math.h>
@@ -372,11 +373,11 @@ static void sray_init(sray *s, const ut__ray *r)
  * value that scaling each axis gives. */
 static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
 {
-#define PLANE(off) ((double)*(const float *)((const char *)nd + (off)))
-    double nx = (PLANE(s->nk[0]) - s->o[0]) * s->inv[0], fx = (PLANE(s->fk[0]) - s->o[0]) * s->inv[0];
-    double ny = (PLANE(s->nk[1]) - s->o[1]) * s->inv[1], fy = (PLANE(s->fk[1]) - s->o[1]) * s->inv[1];
-    double nz = (PLANE(s->nk[2]) - s->o[2]) * s->inv[2], fz = (PLANE(s->fk[2]) - s->o[2]) * s->inv[2];
-#undef PLANE
+#define DIST(off, k) (((double)*(const float *)((const char *)nd + (off)) - s->o[k]) * s->inv[k])
+    double nx = DIST(s->nk[0], 0), fx = DIST(s->fk[0], 0);
+    double ny = DIST(s->nk[1], 1), fy = DIST(s->fk[1], 1);
+    double nz = DIST(s->nk[2], 2), fz = DIST(s->fk[2], 2);
+#undef DIST
     double tn = s->tmin, m = HUGE_VAL, tf;
     tn = nx > tn ? nx : tn;
     tn = ny > tn ? ny : tn;
