@@ -79,7 +79,7 @@ typedef struct scene {
     __global const double *pd;
     __global const double *node_d;
     __global const uint   *node_u;
-    __global const uint   *order;
+    __global const double *leaf;    /* per leaf slot: prim, kind, 0, triangle corners */
     __global const double *quads;
     __global const double *xfs;
     __global const double *mats;
@@ -94,6 +94,7 @@ typedef struct ray {
     int     kx, ky, kz;
     double  sx, sy, sz;
     double3 inv;
+    int     nk[3], fk[3];     /* per axis: the node's near and far plane (k or 3 + k) */
 } ray;
 
 typedef struct hit {
@@ -176,6 +177,11 @@ static void ray_setup(ray *r)
     r->inv.x = d.x != 0 ? 1.0 / d.x : (signbit(d.x) ? -HUGE_VAL : HUGE_VAL);
     r->inv.y = d.y != 0 ? 1.0 / d.y : (signbit(d.y) ? -HUGE_VAL : HUGE_VAL);
     r->inv.z = d.z != 0 ? 1.0 / d.z : (signbit(d.z) ? -HUGE_VAL : HUGE_VAL);
+    for (t = 0; t < 3; t++) {
+        bool neg = signbit(comp(r->inv, t)) != 0;
+        r->nk[t] = neg ? 3 + t : t;
+        r->fk[t] = neg ? t : 3 + t;
+    }
 }
 
 static int quadratic(double a, double b, double c, double t[2])
@@ -406,23 +412,80 @@ static bool prim_any(const scene *sc, uint *cnt, uint i, const ray *r)
     return false;
 }
 
-/* bvh.c's slab(): the entry distance, or HUGE_VAL for a miss in (tmin, tmax] */
+/* prim_hit / prim_any of a leaf slot: triangles straight from the slot's own copy of
+ * their corners (laid out as in pd, at PD_P), the other kinds through the primitive */
+#define LEAF_N 12
+#define LEAF_SPHERE 16      /* a sphere without transform: radius lp[2], centre at PD_P */
+static bool leaf_hit(const scene *sc, uint *cnt, __global const double *lp, const ray *r,
+                     hit *h)
+{
+    uint i = (uint)lp[0];
+    double t, b[3];
+    int kind = (int)lp[1];
+    if (kind == LEAF_SPHERE) {          /* prim_roots' sphere case, the ray in world space */
+        double ts[2];
+        int n;
+        cnt[K_TESTS + PRIM_SPHERE]++;
+        n = keep_in(r->tmin, h->t, ts, sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2], ts));
+        if (n == 0 || !(ts[0] < h->t || (ts[0] == h->t && i < h->prim)))
+            return false;
+        h->t = ts[0];
+        h->prim = i;
+        h->b[0] = h->b[1] = h->b[2] = 0;
+        return true;
+    }
+    if (kind != PRIM_TRI)
+        return prim_hit(sc, cnt, i, r, h);
+    cnt[K_TESTS + PRIM_TRI]++;
+    if (!tri_test(lp, r, h->t, &t, b) || !(t < h->t || (t == h->t && i < h->prim)))
+        return false;
+    h->t = t;
+    h->prim = i;
+    h->b[0] = b[0];
+    h->b[1] = b[1];
+    h->b[2] = b[2];
+    return true;
+}
+
+static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, const ray *r)
+{
+    double t, b[3];
+    int kind = (int)lp[1];
+    if (kind == LEAF_SPHERE) {
+        double ts[2];
+        int n, k;
+        cnt[K_TESTS + PRIM_SPHERE]++;
+        n = keep_in(r->tmin, r->tmax, ts,
+                    sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2], ts));
+        for (k = 0; k < n; k++)
+            if (ts[k] < r->tmax)
+                return true;
+        return false;
+    }
+    if (kind != PRIM_TRI)
+        return prim_any(sc, cnt, (uint)lp[0], r);
+    cnt[K_TESTS + PRIM_TRI]++;
+    return tri_test(lp, r, r->tmax, &t, b) && t < r->tmax;
+}
+
+/* bvh.c's slab(): the entry distance, or HUGE_VAL for a miss in (tmin, tmax].  The near
+ * plane of each axis is picked by the sign of 1/d; a NaN (0 * inf) distance loses every
+ * comparison, which skips the axis; the far distance is scaled by 1 + 4 eps once, after
+ * the minimum (the same value as scaling each axis: rounding is monotonic). */
 static double slab(__global const double *nd, const ray *r, double tmax)
 {
-    double tn = r->tmin, tf = tmax;
-    int k;
-    for (k = 0; k < 3; k++) {
-        double inv = comp(r->inv, k), o = comp(r->o, k);
-        double t0 = (nd[k] - o) * inv, t1 = (nd[3 + k] - o) * inv;
-        double a = t0 < t1 ? t0 : t1, b = t0 < t1 ? t1 : t0;
-        if (t0 != t0 || t1 != t1)
-            continue;
-        b *= 1 + 4 * DBL_EPSILON;
-        if (a > tn)
-            tn = a;
-        if (b < tf)
-            tf = b;
-    }
+    double nx = (nd[r->nk[0]] - r->o.x) * r->inv.x, fx = (nd[r->fk[0]] - r->o.x) * r->inv.x;
+    double ny = (nd[r->nk[1]] - r->o.y) * r->inv.y, fy = (nd[r->fk[1]] - r->o.y) * r->inv.y;
+    double nz = (nd[r->nk[2]] - r->o.z) * r->inv.z, fz = (nd[r->fk[2]] - r->o.z) * r->inv.z;
+    double tn = r->tmin, m = HUGE_VAL, tf;
+    tn = nx > tn ? nx : tn;
+    tn = ny > tn ? ny : tn;
+    tn = nz > tn ? nz : tn;
+    m = fx < m ? fx : m;
+    m = fy < m ? fy : m;
+    m = fz < m ? fz : m;
+    m *= 1 + 4 * DBL_EPSILON;
+    tf = m < tmax ? m : tmax;
     return tn <= tf ? tn : HUGE_VAL;
 }
 
@@ -450,7 +513,7 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
         if (count) {
             uint i, start = sc->node_u[2 * ni];
             for (i = 0; i < count; i++)
-                any |= prim_hit(sc, cnt, sc->order[start + i], r, h);
+                any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r, h);
             continue;
         }
         {
@@ -488,7 +551,7 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
         if (count) {
             uint i, start = sc->node_u[2 * ni];
             for (i = 0; i < count; i++)
-                if (prim_any(sc, cnt, sc->order[start + i], r))
+                if (leaf_any(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r))
                     return true;
             continue;
         }
@@ -796,7 +859,7 @@ static void eye_ray(const scene *sc, double x, double y, ray *r)
  * scratch: K_N uints per work-item of the group. */
 __kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
                              __global const double *node_d, __global const uint *node_u,
-                             __global const uint *order, __global const double *quads,
+                             __global const double *leaf, __global const double *quads,
                              __global const double *xfs, __global const double *mats,
                              __global const double *lights, __global const double *view,
                              __global const int *cfg, const int first, const int count,
@@ -811,7 +874,7 @@ __kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
     sc.pd = pd;
     sc.node_d = node_d;
     sc.node_u = node_u;
-    sc.order = order;
+    sc.leaf = leaf;
     sc.quads = quads;
     sc.xfs = xfs;
     sc.mats = mats;

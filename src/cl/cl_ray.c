@@ -26,6 +26,9 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
 enum { PI_N = 8, PI_KIND = 0, PI_HAS_N, PI_FLIP, PI_XF, PI_MAT, PI_QUAD };
 enum { PD_N = 28, PD_SCALE = 0, PD_R0 = 1, PD_R1 = 2, PD_P = 3, PD_NRM = 12, PD_FRONT = 21,
        PD_BACK = 24 };
+enum { LEAF_N = 12, LEAF_SPHERE = 16 };   /* leaf slot: prim, kind (LEAF_SPHERE: a sphere
+                                             without transform), radius, a triangle's
+                                             corners or the centre at PD_P as in pd */
 enum { MAT_N = 8, LIGHT_N = 16, XF_N = 32, VIEW_N = 24, CFG_N = 16 };
 enum { V_FROM = 0, V_FWD = 3, V_RIGHT = 6, V_UP = 9, V_TAN_H = 12, V_ASPECT, V_HALF_H,
        V_HITHER, V_YON, V_BG, V_AMBIENT = 20 };
@@ -41,6 +44,7 @@ enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS
 typedef struct flat {
     int32_t  *pi;
     double   *pd, *node_d, *quads, *xfs, *mats, *lights;
+    double   *leaf;           /* per BVH leaf slot: prim, kind, 0, a triangle's corners */
     uint32_t *node_u;
     double    view[VIEW_N];
     int32_t   cfg[CFG_N];
@@ -57,6 +61,7 @@ static void flat_free(ut_context *ctx, flat *f)
     ut__free(ctx, f->xfs);
     ut__free(ctx, f->mats);
     ut__free(ctx, f->lights);
+    ut__free(ctx, f->leaf);
 }
 
 static void put3(double *d, ut_vec3d v)
@@ -88,8 +93,9 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
     f->xfs = ut__calloc(ctx, rt->n_xfs ? rt->n_xfs : 1, XF_N * sizeof *f->xfs);
     f->mats = ut__calloc(ctx, f->n_mats + 1, MAT_N * sizeof *f->mats);
     f->lights = ut__calloc(ctx, v->n_lights ? v->n_lights : 1, LIGHT_N * sizeof *f->lights);
+    f->leaf = ut__calloc(ctx, n ? n : 1, LEAF_N * sizeof *f->leaf);
     if (!f->pi || !f->pd || !f->node_d || !f->node_u || !f->quads || !f->xfs || !f->mats ||
-        !f->lights) {
+        !f->lights || !f->leaf) {
         flat_free(ctx, f);
         return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
     }
@@ -116,6 +122,20 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
         }
         put3f(pd + PD_FRONT, p->front);
         put3f(pd + PD_BACK, p->back);
+    }
+    for (i = 0; rt->order && i < n; i++) {   /* leaf slots: one contiguous run per leaf */
+        const ut__prim *p = &rt->prims[rt->order[i]];
+        double *l = f->leaf + i * LEAF_N;
+        int k;
+        l[0] = rt->order[i];
+        l[1] = p->kind;
+        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
+            put3(l + PD_P + 3 * k, p->p[k]);
+        if (p->kind == UT__PRIM_SPHERE && p->xf < 0) {   /* world sphere: centre, radius */
+            l[1] = LEAF_SPHERE;
+            l[2] = p->r0;
+            put3(l + PD_P, p->p[0]);
+        }
     }
     for (i = 0; i < rt->n_nodes; i++) {
         int k;
@@ -233,14 +253,14 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     t1 = ut__now_ms();
     stats->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
     {
-        const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, rt.order, f.quads, f.xfs,
+        const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, f.leaf, f.quads, f.xfs,
                                     f.mats, f.lights, f.view, f.cfg, NULL, NULL };
         size_t np = rt.n_prims ? rt.n_prims : 1, nn = rt.n_nodes ? rt.n_nodes : 1;
         sizes[BUF_PI] = np * PI_N * sizeof *f.pi;
         sizes[BUF_PD] = np * PD_N * sizeof *f.pd;
         sizes[BUF_NODE_D] = nn * 6 * sizeof *f.node_d;
         sizes[BUF_NODE_U] = nn * 2 * sizeof *f.node_u;
-        sizes[BUF_ORDER] = rt.order ? rt.n_prims * sizeof *rt.order : 0;
+        sizes[BUF_ORDER] = rt.order ? rt.n_prims * LEAF_N * sizeof *f.leaf : 0;
         sizes[BUF_QUADS] = (rt.n_quads ? rt.n_quads : 1) * 10 * sizeof *f.quads;
         sizes[BUF_XFS] = (rt.n_xfs ? rt.n_xfs : 1) * XF_N * sizeof *f.xfs;
         sizes[BUF_MATS] = (f.n_mats + 1) * MAT_N * sizeof *f.mats;
