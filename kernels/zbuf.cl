@@ -587,12 +587,24 @@ static double3 unit3(double3 a)
     return (double3)(a.x * s, a.y * s, a.z * s);
 }
 
-/* x^n for the specular term: pown when n is a whole number (the usual material), which
- * PoCL evaluates by squaring, far faster than its general pow; both are within a few ulp of
- * the exact power, as glibc's pow that the C path calls */
+/* x^n for the specular term: by squaring when n is a whole number (the usual material;
+ * PoCL's pow and pown are general and several times slower), else pow.  Squaring rounds
+ * at each of its log2(n) + popcount(n) products: a relative error of about n 2^-53, far
+ * below the float output; glibc's pow, which the C path calls, is within 1 ulp. */
 static double spow(double x, double n)
 {
-    return n == floor(n) && fabs(n) < 1024 ? pown(x, (int)n) : pow(x, n);
+    if (n == floor(n) && n >= 0 && n < 65536) {
+        uint e = (uint)n;
+        double r = 1;
+        while (e) {
+            if (e & 1)
+                r *= x;
+            x *= x;
+            e >>= 1;
+        }
+        return r;
+    }
+    return pow(x, n);
 }
 
 static double dot3(double3 a, double3 b)
