@@ -541,22 +541,22 @@ static uchar to_u8(float c)
     return (uchar)((double)c * 255 + 0.5);
 }
 
-static double edge_eval(__global const double *e, double px, double py)
+static double edge_eval(const double *e, double px, double py)
 {
     return e[3] * (e[0] * px + e[1] * py + e[2]);
 }
 
-static bool inside_e(__global const double *e, double v)
+static bool inside_e(const double *e, double v)
 {
     return v > 0 || (v == 0 && e[4] != 0);
 }
 
-static void row_span_fl(__global const double *s, double py, int *xa, int *xb)
+static void row_span_fl(const double *s, double py, int *xa, int *xb)
 {
     int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], k;
     double lo = x0, hi = x1 + 1.0;
     for (k = 0; k < 3; k++) {
-        __global const double *e = s + FLR_EDGE + 5 * k;
+        const double *e = s + FLR_EDGE + 5 * k;
         double a = e[3] * e[0], r = e[3] * (e[1] * py + e[2]);
         if (a > 0) {
             double xm = -r / a - 0.5;
@@ -704,16 +704,83 @@ static float4 light_eval(__global const double *env, __global const double *m,
     return (float4)((float)r, (float)g, (float)b, 1.0f);
 }
 
+/* rast.c's tri_setup for the triangle t (the ut__rtri as 41 words: per vertex x y z 1/w
+ * and 8 attributes, then rgba and prim), into a private record with the layout of
+ * raster.h's UT__FLR_* (the vertices in edge order); false when it draws nothing.  Float
+ * where the C code is float, double where it is double, in the same order. */
+#define RT_N 41
+#define RT_RGBA 36
+#define RT_PRIM 40
+static bool setup_fl(__global const float *t, float sc, int W, int H, int na, double *r)
+{
+    float x[3], y[3], xo[3], yo[3], minx, maxx, miny, maxy;
+    double area;
+    int k, a, ord[3] = { 0, 1, 2 };
+    for (k = 0; k < 3; k++) {
+        x[k] = t[12 * k + 0] * sc;
+        y[k] = t[12 * k + 1] * sc;
+        if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t[12 * k + 2]))
+            return false;
+    }
+    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
+           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    if (area == 0 || !isfinite(area))
+        return false;
+    if (area < 0) {
+        ord[1] = 2;
+        ord[2] = 1;
+    }
+    r[FLR_INV_AREA] = 1.0 / fabs(area);
+    for (k = 0; k < 3; k++) {
+        __global const float *v = t + 12 * ord[k];
+        xo[k] = x[ord[k]];
+        yo[k] = y[ord[k]];
+        r[FLR_Z + k] = v[2] + 0.0f;
+        r[FLR_VERT + k * (1 + na)] = v[3];
+        for (a = 0; a < na; a++)
+            r[FLR_VERT + k * (1 + na) + 1 + a] = v[4 + a];
+    }
+    for (k = 0; k < 3; k++) {           /* edge k opposite vertex k, canonical endpoints */
+        int i0 = k == 0 ? 1 : k == 1 ? 2 : 0, i1 = k == 0 ? 2 : k == 1 ? 0 : 1;
+        float ax = xo[i0], ay = yo[i0], bx = xo[i1], by = yo[i1];
+        float dx = bx - ax, dy = by - ay;
+        double cax, cay, cbx, cby, *e = r + FLR_EDGE + 5 * k;
+        e[4] = dy < 0 || (dy == 0 && dx > 0) ? 1 : 0;
+        if (ax < bx || (ax == bx && ay < by)) {
+            cax = ax; cay = ay; cbx = bx; cby = by; e[3] = 1;
+        } else {
+            cax = bx; cay = by; cbx = ax; cby = ay; e[3] = -1;
+        }
+        e[0] = cay - cby;
+        e[1] = cbx - cax;
+        e[2] = (cby - cay) * cax - (cbx - cax) * cay;
+    }
+    minx = fmin(x[0], fmin(x[1], x[2]));
+    maxx = fmax(x[0], fmax(x[1], x[2]));
+    miny = fmin(y[0], fmin(y[1], y[2]));
+    maxy = fmax(y[0], fmax(y[1], y[2]));
+    if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
+        return false;
+    r[FLR_BOX + 0] = minx <= 0.5f ? 0 : (int)ceil(minx - 0.5f);
+    r[FLR_BOX + 1] = miny <= 0.5f ? 0 : (int)ceil(miny - 0.5f);
+    r[FLR_BOX + 2] = maxx >= W - 0.5f ? W - 1 : (int)floor(maxx - 0.5f);
+    r[FLR_BOX + 3] = maxy >= H - 0.5f ? H - 1 : (int)floor(maxy - 0.5f);
+    for (k = 0; k < 4; k++)
+        r[FLR_RGBA + k] = t[RT_RGBA + k];
+    r[FLR_PRIM] = as_uint(t[RT_PRIM]);
+    return r[FLR_BOX + 0] <= r[FLR_BOX + 2] && r[FLR_BOX + 1] <= r[FLR_BOX + 3];
+}
+
 /* rast.c's draw_tri + shade_sample for one sample row y. */
-static void float_row(__global const double *s, int na, int flags, int y, int yb, int W,
+static void float_row(const double *s, int na, int flags, int y, int yb, int W,
                       __global float4 *col, __global float *dep, __global const double *env,
                       __global const double *mats, __global const double *lights,
                       ulong *cnt)
 {
     double py = y + 0.5;
     int xa, xb, x, k;
-    __global const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
-    __global const double *v0 = s + FLR_VERT, *v1 = v0 + 1 + na, *v2 = v1 + 1 + na;
+    const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
+    const double *v0 = s + FLR_VERT, *v1 = v0 + 1 + na, *v2 = v1 + 1 + na;
     float4 flat = (float4)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1],
                            (float)s[FLR_RGBA + 2], (float)s[FLR_RGBA + 3]);
     bool dtest = (flags & F_DEPTH_TEST) != 0;
@@ -776,7 +843,7 @@ static void float_row(__global const double *s, int na, int flags, int y, int yb
     }
 }
 
-static void zbuf_float_body(__global const double *rec, int stride, int na,
+static void zbuf_float_body(__global const float *tris, int na,
                             __global const uint *bin_tris, __global const uint *bin_start,
                             int w, int h, int ss, int flags, int band0, float4 bg,
                             __global float4 *col_all, __global float *dep_all,
@@ -803,9 +870,12 @@ static void zbuf_float_body(__global const double *rec, int stride, int na,
             dep[(size_t)y * W + x] = 1.0f;
         }
     for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
-        __global const double *s = rec + (size_t)bin_tris[i] * (size_t)stride;
-        int ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
-        int yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
+        double s[FLR_VERT + 3 * 9];
+        int ya, yb;
+        if (!setup_fl(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, na, s))
+            continue;
+        ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
+        yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
             float_row(s, na, flags, y, y - row0, W, col, dep, env, mats, lights, cnt);
     }
@@ -839,7 +909,7 @@ static void zbuf_float_body(__global const double *rec, int stride, int na,
 }
 
 /* the kernel with the barrier (work-groups of 16 x ss items) and without (one item) */
-__kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
+__kernel void ut_zbuf_float(__global const float *tris, int na,
                             __global const uint *bin_tris, __global const uint *bin_start,
                             int w, int h, int ss, int flags, int band0, float4 bg,
                             __global float4 *col_all, __global float *dep_all,
@@ -848,11 +918,11 @@ __kernel void ut_zbuf_float(__global const double *rec, int stride, int na,
                             __global const double *mats,
                             __global const double *lights)
 {
-    zbuf_float_body(rec, stride, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
+    zbuf_float_body(tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
                     dep_all, out, out8, counts, env, mats, lights, true);
 }
 
-__kernel void ut_zbuf_float1(__global const double *rec, int stride, int na,
+__kernel void ut_zbuf_float1(__global const float *tris, int na,
                              __global const uint *bin_tris, __global const uint *bin_start,
                              int w, int h, int ss, int flags, int band0, float4 bg,
                              __global float4 *col_all, __global float *dep_all,
@@ -861,7 +931,7 @@ __kernel void ut_zbuf_float1(__global const double *rec, int stride, int na,
                             __global const double *mats,
                              __global const double *lights)
 {
-    zbuf_float_body(rec, stride, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
+    zbuf_float_body(tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
                     dep_all, out, out8, counts, env, mats, lights, false);
 }
 #endif

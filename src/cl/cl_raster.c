@@ -6,6 +6,7 @@
 #include "cl.h"
 #include "../raster/raster.h"
 #include "../core/image_impl.h"
+#include <stddef.h>
 #include <string.h>
 
 #ifndef UT_HAVE_CL
@@ -20,6 +21,10 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     return ut__cl_acquire(ctx, cl_device, &cl);
 }
 #else
+
+/* the float kernel reads ut__rtri as 41 4-byte words (kernels/zbuf.cl, RT_*) */
+typedef char rtri_is_41_words[sizeof(ut__rtri) == 41 * 4 &&
+                              offsetof(ut__rtri, prim) == 40 * 4 ? 1 : -1];
 
 #define BAND_ROWS 16
 #define CHUNK_BYTES ((size_t)64 << 20)   /* sample scratch of one enqueue */
@@ -95,7 +100,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     size_t out_bytes = 0;
     size_t i, local, W, slot, px_bytes, per_band, chunk, n_px = (size_t)d->w * (size_t)d->h;
     size_t wg = 0, scratch = 0;
-    int flags = 0, band0, S, zbits, na = d->n_attr, stride;
+    int flags = 0, band0, S, zbits, na = d->n_attr;
     memset(&p, 0, sizeof p);
     memset(&b, 0, sizeof b);
     memset(counts, 0, sizeof *counts);
@@ -119,11 +124,14 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     q = ut__cl_queue(cl);
     S = d->subpixel_bits ? d->subpixel_bits : 8;
     zbits = d->zbits ? d->zbits : 24;
-    /* records into memory kept across renders (no page faults on the next frame) */
-    p.rec_cap = (n_tris ? n_tris : 1) * ut__raster_prep_stride(fixed, d) * 8;
-    p.rec = ut__cl_arena(ctx, cl, 0, p.rec_cap);
-    if (!p.rec)
-        p.rec_cap = 0;
+    /* fixed: records into memory kept across renders (no page faults on the next frame);
+     * float: the kernel reads the triangles themselves */
+    if (fixed) {
+        p.rec_cap = (n_tris ? n_tris : 1) * ut__raster_prep_stride(fixed, d) * 8;
+        p.rec = ut__cl_arena(ctx, cl, 0, p.rec_cap);
+        if (!p.rec)
+            p.rec_cap = 0;
+    }
     st = fixed ? ut__raster_prepare_fixed(ctx, d, tris, n_tris, &p)
                : ut__raster_prepare_float(ctx, d, tris, n_tris, &p);
     if (st != UT_OK)
@@ -132,7 +140,6 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     counts->ops_mul = p.ops_mul;
     counts->ops_add = p.ops_add;
     counts->ops_lookup = p.ops_lookup;
-    stride = (int)p.stride;
     if (p.bin_start[p.n_bands] >= UINT32_MAX) {
         st = ut__fail(ctx, UT_ERR_RANGE, "--engine cl: more than 2^32 binned triangles");
         goto done;
@@ -175,7 +182,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     }
     /* inputs */
     if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
-                            n_tris * p.stride * 8, p.rec, &b.rec,
+                            fixed ? n_tris * p.stride * 8 : n_tris * sizeof *tris,
+                            fixed ? p.rec : (const void *)tris, &b.rec,
                             &times->upload_ms)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
                             p.bin_start[p.n_bands] * 4, p.bin_tris,
@@ -267,15 +275,15 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         int c;
         for (c = 0; c < 4; c++)
             bg.s[c] = d->background[c];
-        ARG(0, b.rec); ARG(1, stride); ARG(2, na); ARG(3, b.bins); ARG(4, b.bin_start);
-        ARG(5, d->w); ARG(6, d->h); ARG(7, d->ss); ARG(8, flags); ARG(10, bg); ARG(11, col);
-        ARG(12, dep);
+        ARG(0, b.rec); ARG(1, na); ARG(2, b.bins); ARG(3, b.bin_start);
+        ARG(4, d->w); ARG(5, d->h); ARG(6, d->ss); ARG(7, flags); ARG(9, bg); ARG(10, col);
+        ARG(11, dep);
         if (flags & F_OUT8) {
-            ARG(13, b.out8); ARG(14, b.out);
+            ARG(12, b.out8); ARG(13, b.out);
         } else {
-            ARG(13, b.out); ARG(14, b.out8);
+            ARG(12, b.out); ARG(13, b.out8);
         }
-        ARG(15, b.counts); ARG(16, b.env); ARG(17, b.mats); ARG(18, b.lights);
+        ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats); ARG(17, b.lights);
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;
@@ -284,7 +292,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                                                                   : chunk;
         size_t global = groups * local, j;
         double tk = ut__now_ms();
-        if ((st = ut__cl_check(ctx, clSetKernelArg(k, 9, sizeof band0, &band0),
+        if ((st = ut__cl_check(ctx, clSetKernelArg(k, fixed ? 9 : 8, sizeof band0, &band0),
                                "clSetKernelArg (band)")) != UT_OK ||
             (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &local, 0,
                                                            NULL, NULL),

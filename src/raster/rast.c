@@ -84,44 +84,25 @@ typedef struct setup {
     bool  valid;
 } setup;
 
-/* Scale the triangle by s (samples per pixel), orient it so that E01(v2) > 0, build its
- * edges and bounding box inside [0, W) x [0, H) samples; false if degenerate, not finite or
- * off screen. */
-static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
+/* The scaled corners of t (x, y times s samples per pixel), its doubled signed area and
+ * its sample box inside [0, W) x [0, H) (box[] = x0, y0, x1, y1): false if degenerate, not
+ * finite or off screen.  tri_setup's first half, and all the OpenCL engine's host needs of
+ * a triangle (its kernel does the rest, kernels/zbuf.cl). */
+static bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3], float y[3],
+                    double *area, int box[4])
 {
-    float x[3], y[3];
-    double area;
-    int k, ord[3] = { 0, 1, 2 };
     float minx, maxx, miny, maxy;
-    st->valid = false;
+    int k;
     for (k = 0; k < 3; k++) {
         x[k] = t->v[k].x * s;
         y[k] = t->v[k].y * s;
         if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t->v[k].z))
             return false;
     }
-    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
-           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
-    if (area == 0 || !isfinite(area))
+    *area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
+            ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    if (*area == 0 || !isfinite(*area))
         return false;
-    if (area < 0) {
-        ord[1] = 2;
-        ord[2] = 1;
-    }
-    st->inv_area = 1.0 / fabs(area);
-    {
-        float xo[3], yo[3];
-        for (k = 0; k < 3; k++) {
-            xo[k] = x[ord[k]];
-            yo[k] = y[ord[k]];
-            st->v[k] = &t->v[ord[k]];
-            st->z[k] = t->v[ord[k]].z + zoff;
-        }
-        /* edge k is opposite vertex k: e0 = v1->v2, e1 = v2->v0, e2 = v0->v1 */
-        edge_setup(&st->e[0], xo[1], yo[1], xo[2], yo[2]);
-        edge_setup(&st->e[1], xo[2], yo[2], xo[0], yo[0]);
-        edge_setup(&st->e[2], xo[0], yo[0], xo[1], yo[1]);
-    }
     minx = fminf(x[0], fminf(x[1], x[2]));
     maxx = fmaxf(x[0], fmaxf(x[1], x[2]));
     miny = fminf(y[0], fminf(y[1], y[2]));
@@ -129,12 +110,45 @@ static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setu
     /* centres px + 0.5 in [minx, maxx] */
     if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
         return false;
-    st->x0 = minx <= 0.5f ? 0 : (int)ceilf(minx - 0.5f);
-    st->y0 = miny <= 0.5f ? 0 : (int)ceilf(miny - 0.5f);
-    st->x1 = maxx >= W - 0.5f ? W - 1 : (int)floorf(maxx - 0.5f);
-    st->y1 = maxy >= H - 0.5f ? H - 1 : (int)floorf(maxy - 0.5f);
-    st->valid = st->x0 <= st->x1 && st->y0 <= st->y1;
-    return st->valid;
+    box[0] = minx <= 0.5f ? 0 : (int)ceilf(minx - 0.5f);
+    box[1] = miny <= 0.5f ? 0 : (int)ceilf(miny - 0.5f);
+    box[2] = maxx >= W - 0.5f ? W - 1 : (int)floorf(maxx - 0.5f);
+    box[3] = maxy >= H - 0.5f ? H - 1 : (int)floorf(maxy - 0.5f);
+    return box[0] <= box[2] && box[1] <= box[3];
+}
+
+/* Scale the triangle by s (samples per pixel), orient it so that E01(v2) > 0, build its
+ * edges and bounding box inside [0, W) x [0, H) samples; false if degenerate, not finite or
+ * off screen. */
+static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
+{
+    float x[3], y[3], xo[3], yo[3];
+    double area;
+    int k, ord[3] = { 0, 1, 2 }, box[4];
+    st->valid = false;
+    if (!tri_box(t, s, W, H, x, y, &area, box))
+        return false;
+    if (area < 0) {
+        ord[1] = 2;
+        ord[2] = 1;
+    }
+    st->inv_area = 1.0 / fabs(area);
+    for (k = 0; k < 3; k++) {
+        xo[k] = x[ord[k]];
+        yo[k] = y[ord[k]];
+        st->v[k] = &t->v[ord[k]];
+        st->z[k] = t->v[ord[k]].z + zoff;
+    }
+    /* edge k is opposite vertex k: e0 = v1->v2, e1 = v2->v0, e2 = v0->v1 */
+    edge_setup(&st->e[0], xo[1], yo[1], xo[2], yo[2]);
+    edge_setup(&st->e[1], xo[2], yo[2], xo[0], yo[0]);
+    edge_setup(&st->e[2], xo[0], yo[0], xo[1], yo[1]);
+    st->x0 = box[0];
+    st->y0 = box[1];
+    st->x1 = box[2];
+    st->y1 = box[3];
+    st->valid = true;
+    return true;
 }
 
 /* The samples of row py that can be inside: the interval where every edge function is >= 0,
@@ -725,66 +739,41 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
         }
 }
 
-/* ---- the OpenCL engine's records (raster.h, "the OpenCL engine's view") ---- */
+/* ---- the OpenCL engine's view (raster.h): the float path's kernel sets up triangles
+ * itself from the ut__rtri array; the host only bins them ---- */
 
-typedef struct pack_job {
-    job     *j;
-    double  *rec;
-    size_t   stride;
-} pack_job;
+typedef struct bin_job {
+    const ut__raster_desc *d;
+    const ut__rtri *tris;
+    size_t          n;
+    int32_t        *rows;        /* per triangle: first and last sample row, or -1 */
+} bin_job;
 
-/* Setup and packing in one pass, no setup array: the record's box x0 = -1 marks a
- * triangle that draws nothing (tri_rows_rec skips it). */
-static void pack_chunk(void *user, size_t chunk, int worker)
+static void box_chunk(void *user, size_t chunk, int worker)
 {
-    const pack_job *pj = user;
-    const job *j = pj->j;
-    const ut__raster_desc *d = j->d;
+    bin_job *bj = user;
+    const ut__raster_desc *d = bj->d;
     size_t i, end = (chunk + 1) * SETUP_CHUNK;
-    int k, a, na = d->n_attr;
     (void)worker;
-    if (end > j->n_tris)
-        end = j->n_tris;
+    if (end > bj->n)
+        end = bj->n;
     for (i = chunk * SETUP_CHUNK; i < end; i++) {
-        const ut__rtri *t = &j->tris[i];
-        float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
-        double *r = pj->rec + i * pj->stride;
-        setup s;
-        if (!tri_setup(t, (float)d->ss, d->w * d->ss, d->h * d->ss, zoff, &s)) {
-            r[UT__FLR_BOX + 0] = -1;
-            continue;
-        }
-        for (k = 0; k < 3; k++) {
-            r[UT__FLR_EDGE + 5 * k + 0] = s.e[k].A;
-            r[UT__FLR_EDGE + 5 * k + 1] = s.e[k].B;
-            r[UT__FLR_EDGE + 5 * k + 2] = s.e[k].C;
-            r[UT__FLR_EDGE + 5 * k + 3] = s.e[k].sign;
-            r[UT__FLR_EDGE + 5 * k + 4] = s.e[k].top_left ? 1 : 0;
-            r[UT__FLR_Z + k] = s.z[k];
-            r[UT__FLR_VERT + (size_t)k * (1 + na)] = s.v[k]->inv_w;
-            for (a = 0; a < na; a++)
-                r[UT__FLR_VERT + (size_t)k * (1 + na) + 1 + a] = s.v[k]->a[a];
-        }
-        r[UT__FLR_INV_AREA] = s.inv_area;
-        r[UT__FLR_BOX + 0] = s.x0;
-        r[UT__FLR_BOX + 1] = s.y0;
-        r[UT__FLR_BOX + 2] = s.x1;
-        r[UT__FLR_BOX + 3] = s.y1;
-        for (k = 0; k < 4; k++)
-            r[UT__FLR_RGBA + k] = t->rgba[k];
-        r[UT__FLR_PRIM] = t->prim;
+        float x[3], y[3];
+        double area;
+        int box[4];
+        bool ok = tri_box(&bj->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x, y, &area,
+                          box);
+        bj->rows[2 * i] = ok ? box[1] : -1;
+        bj->rows[2 * i + 1] = ok ? box[3] : -1;
     }
 }
 
-static bool tri_rows_rec(const void *user, size_t i, int *r0, int *r1)
+static bool tri_rows_box(const void *user, size_t i, int *r0, int *r1)
 {
-    const pack_job *pj = user;
-    const double *r = pj->rec + i * pj->stride;
-    if (r[UT__FLR_BOX + 0] < 0)
-        return false;
-    *r0 = (int)r[UT__FLR_BOX + 1];
-    *r1 = (int)r[UT__FLR_BOX + 3];
-    return true;
+    const bin_job *bj = user;
+    *r0 = bj->rows[2 * i];
+    *r1 = bj->rows[2 * i + 1];
+    return *r0 >= 0;
 }
 
 size_t ut__raster_prep_stride(bool fixed, const ut__raster_desc *d)
@@ -819,46 +808,33 @@ void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
 ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p)
 {
-    job j;
-    pack_job pj;
-    int threads = d->threads > 0 ? d->threads : ctx->threads;
-    size_t i, chunks = (n + SETUP_CHUNK - 1) / SETUP_CHUNK;
+    bin_job bj;
     ut_status st;
-    void *mine = p->rec;
-    size_t cap = p->rec_cap;
+    int threads = d->threads > 0 ? d->threads : ctx->threads;
+    size_t i;
     memset(p, 0, sizeof *p);
-    p->rec = mine;
-    p->rec_cap = cap;
     if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
-        d->n_attr > UT__RA_MAX || n >= UINT32_MAX) {
-        p->rec = NULL;
+        d->n_attr > UT__RA_MAX || n >= UINT32_MAX)
         return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
-    }
-    memset(&j, 0, sizeof j);
-    j.d = d;
-    j.tris = tris;
-    j.n_tris = n;
+    bj.d = d;
+    bj.tris = tris;
+    bj.n = n;
+    if (!(bj.rows = ut__alloc_array(ctx, n ? 2 * n : 2, sizeof *bj.rows)))
+        return ut__nomem(ctx, "raster bins");
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    p->stride = ut__raster_prep_stride(false, d);
-    p->rec = ut__raster_prep_rec(ctx, p, n);
-    if (!p->rec) {
-        st = ut__nomem(ctx, "triangle setup");
-        goto done;
-    }
-    pj.j = &j;
-    pj.rec = p->rec;
-    pj.stride = p->stride;
-    if ((st = ut__parallel_for(ctx, threads, chunks, pack_chunk, &pj)) != UT_OK ||
-        (st = ut__bin(ctx, n, tri_rows_rec, &pj, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
-                      &p->bin_start)) != UT_OK)
-        goto done;
-    for (i = 0; i < n; i++)
-        p->n_degenerate += pj.rec[i * pj.stride + UT__FLR_BOX] < 0;
-    p->bytes = n * p->stride * sizeof(double) + p->bin_start[p->n_bands] * 4 +
-               ((size_t)p->n_bands + 1) * sizeof(size_t);
-done:
-    ut__free(ctx, j.setups);
-    if (st != UT_OK)
+    p->stride = sizeof(ut__rtri) / 8;
+    if ((st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
+                               &bj)) != UT_OK ||
+        (st = ut__bin(ctx, n, tri_rows_box, &bj, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
+                      &p->bin_start)) != UT_OK) {
+        ut__free(ctx, bj.rows);
         ut__raster_prep_free(ctx, p);
-    return st;
+        return st;
+    }
+    for (i = 0; i < n; i++)
+        p->n_degenerate += bj.rows[2 * i] < 0;
+    ut__free(ctx, bj.rows);
+    p->bytes = p->bin_start[p->n_bands] * 4 + ((size_t)p->n_bands + 1) * sizeof(size_t) +
+               2 * n * sizeof *bj.rows;
+    return UT_OK;
 }

@@ -185,12 +185,14 @@ void ut__raster_cover_fixed(const ut__rtri *tri, int w, int h, int subpixel_bits
                             uint32_t *cover);
 
 /* ---- the OpenCL engine's view (src/cl/cl_raster.c, kernels/zbuf.cl) ----
- * The C setups packed into flat arrays the Z-buffer kernels read (so both engines start from
- * the same bits), with the band bins of the C path.  Fixed path: UT__FXR_N int64 per
- * triangle at the offsets below; float path: UT__FLR_VERT + 3 (1 + n_attr) doubles (edges
- * A, B, C, sign, top-left per edge; 1 / area; z per vertex; the sample box; flat rgba;
- * prim; then per vertex in edge order 1/w and the attributes).  kernels/zbuf.cl repeats
- * these offsets. */
+ * Fixed path: the C setups packed into flat arrays the kernel reads (so both engines start
+ * from the same bits), UT__FXR_N int64 per triangle at the offsets below.  Float path: the
+ * kernel reads the ut__rtri array itself (41 4-byte words per triangle: per vertex x y z
+ * 1/w and 8 attributes, rgba, prim) and sets each triangle up as tri_setup does, into a
+ * private record of UT__FLR_VERT + 3 (1 + n_attr) doubles (edges A, B, C, sign, top-left;
+ * 1 / area; z per vertex; the sample box; flat rgba; prim; then per vertex in edge order
+ * 1/w and the attributes).  Both come with the band bins of the C path.  kernels/zbuf.cl
+ * repeats these offsets. */
 enum {
     UT__FXR_A = 0, UT__FXR_B = 3, UT__FXR_C = 6, UT__FXR_BIAS = 9, UT__FXR_AREA2 = 12,
     UT__FXR_Z = 13, UT__FXR_ZDX = 16, UT__FXR_COL = 17, UT__FXR_CDX = 26, UT__FXR_NQ = 29,
@@ -217,7 +219,8 @@ typedef struct ut__raster_prep {
 } ut__raster_prep;
 /* 8-byte words per triangle record for d on the fixed or float path. */
 size_t    ut__raster_prep_stride(bool fixed, const ut__raster_desc *d);
-/* The setups and bins for d (checked as ut__raster_draw / _draw_fixed check it; lines,
+/* The setups (fixed path; none on the float path: p->rec stays as given) and bins for d
+ * (checked as ut__raster_draw / _draw_fixed check it; lines,
  * shaders other than none, interleaves: UT_ERR_UNSUPPORTED).  p->rec and p->rec_cap as
  * described above; every other field is output.  On failure nothing is left allocated. */
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
