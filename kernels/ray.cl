@@ -509,27 +509,35 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
         if (near[sp] > h->t)
             continue;
         ni = stack[sp];
-        count = sc->node_u[2 * ni + 1];
-        if (count) {
-            uint i, start = sc->node_u[2 * ni];
-            for (i = 0; i < count; i++)
-                any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r, h);
-            continue;
-        }
-        {
-            uint l = ni + 1, rr = sc->node_u[2 * ni];
+        /* descend: the nearer child that was entered goes on at once (pushing and popping
+         * it would test near <= h->t, which holds: nothing changed h in between) */
+        for (;;) {
+            uint l, rr;
             double tl, tr;
+            count = sc->node_u[2 * ni + 1];
+            if (count) {
+                uint i, start = sc->node_u[2 * ni];
+                for (i = 0; i < count; i++)
+                    any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r, h);
+                break;
+            }
+            l = ni + 1;
+            rr = sc->node_u[2 * ni];
             cnt[K_NODES] += 2;
             tl = slab(sc->node_d + (size_t)l * 6, r, h->t);
             tr = slab(sc->node_d + (size_t)rr * 6, r, h->t);
             if (sp + 2 > BVH_STACK)      /* cannot happen (the build's depth bound) */
-                break;
+                return any;
             if (tl <= tr) {
+                if (tl == HUGE_VAL)
+                    break;
                 if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
-                if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
+                ni = l;
             } else {
+                if (tr == HUGE_VAL)
+                    break;
                 if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
-                if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
+                ni = rr;
             }
         }
     }
@@ -547,23 +555,33 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
         return false;
     stack[sp++] = 0;
     while (sp > 0) {
-        uint ni = stack[--sp], count = sc->node_u[2 * ni + 1];
-        if (count) {
-            uint i, start = sc->node_u[2 * ni];
-            for (i = 0; i < count; i++)
-                if (leaf_any(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r))
-                    return true;
-            continue;
-        }
-        {
-            uint l = ni + 1, rr = sc->node_u[2 * ni];
+        uint ni = stack[--sp];
+        for (;;) {                       /* descend into the left child first, as before */
+            uint l, rr, count = sc->node_u[2 * ni + 1];
+            bool hl, hr;
+            if (count) {
+                uint i, start = sc->node_u[2 * ni];
+                for (i = 0; i < count; i++)
+                    if (leaf_any(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r))
+                        return true;
+                break;
+            }
+            l = ni + 1;
+            rr = sc->node_u[2 * ni];
             cnt[K_NODES] += 2;
             if (sp + 2 > BVH_STACK)
+                return false;
+            hr = slab(sc->node_d + (size_t)rr * 6, r, r->tmax) != HUGE_VAL;
+            hl = slab(sc->node_d + (size_t)l * 6, r, r->tmax) != HUGE_VAL;
+            if (hl) {
+                if (hr)
+                    stack[sp++] = rr;
+                ni = l;
+            } else if (hr) {
+                ni = rr;
+            } else {
                 break;
-            if (slab(sc->node_d + (size_t)rr * 6, r, r->tmax) != HUGE_VAL)
-                stack[sp++] = rr;
-            if (slab(sc->node_d + (size_t)l * 6, r, r->tmax) != HUGE_VAL)
-                stack[sp++] = l;
+            }
         }
     }
     return false;
