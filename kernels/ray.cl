@@ -77,7 +77,7 @@
 typedef struct scene {
     __global const int    *pi;
     __global const double *pd;
-    __global const double *node_d;
+    __global const float  *node_d;  /* node boxes lo, hi: the C BVH's floats */
     __global const uint   *node_u;
     __global const double *leaf;    /* per leaf slot: prim, kind, 0, triangle corners */
     __global const double *quads;
@@ -472,11 +472,14 @@ static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, cons
  * plane of each axis is picked by the sign of 1/d; a NaN (0 * inf) distance loses every
  * comparison, which skips the axis; the far distance is scaled by 1 + 4 eps once, after
  * the minimum (the same value as scaling each axis: rounding is monotonic). */
-static double slab(__global const double *nd, const ray *r, double tmax)
+static double slab(__global const float *nd, const ray *r, double tmax)
 {
-    double nx = (nd[r->nk[0]] - r->o.x) * r->inv.x, fx = (nd[r->fk[0]] - r->o.x) * r->inv.x;
-    double ny = (nd[r->nk[1]] - r->o.y) * r->inv.y, fy = (nd[r->fk[1]] - r->o.y) * r->inv.y;
-    double nz = (nd[r->nk[2]] - r->o.z) * r->inv.z, fz = (nd[r->fk[2]] - r->o.z) * r->inv.z;
+    double nx = ((double)nd[r->nk[0]] - r->o.x) * r->inv.x;
+    double fx = ((double)nd[r->fk[0]] - r->o.x) * r->inv.x;
+    double ny = ((double)nd[r->nk[1]] - r->o.y) * r->inv.y;
+    double fy = ((double)nd[r->fk[1]] - r->o.y) * r->inv.y;
+    double nz = ((double)nd[r->nk[2]] - r->o.z) * r->inv.z;
+    double fz = ((double)nd[r->fk[2]] - r->o.z) * r->inv.z;
     double tn = r->tmin, m = HUGE_VAL, tf;
     tn = nx > tn ? nx : tn;
     tn = ny > tn ? ny : tn;
@@ -876,7 +879,7 @@ static void eye_ray(const scene *sc, double x, double y, ray *r)
  * per item; counts: K_N sums per work-group, at group (first / local size) + group id;
  * scratch: K_N uints per work-item of the group. */
 __kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
-                             __global const double *node_d, __global const uint *node_u,
+                             __global const float *node_d, __global const uint *node_u,
                              __global const double *leaf, __global const double *quads,
                              __global const double *xfs, __global const double *mats,
                              __global const double *lights, __global const double *view,

@@ -43,7 +43,8 @@ enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS
 
 typedef struct flat {
     int32_t  *pi;
-    double   *pd, *node_d, *quads, *xfs, *mats, *lights;
+    double   *pd, *quads, *xfs, *mats, *lights;
+    float    *node_d;         /* the C BVH's float boxes as they are */
     double   *leaf;           /* per BVH leaf slot: prim, kind, 0, a triangle's corners */
     uint32_t *node_u;
     double    view[VIEW_N];
@@ -141,7 +142,7 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
         int k;
         for (k = 0; k < 3; k++) {          /* the float boxes, exactly, as bvh.c tests them */
             f->node_d[6 * i + (size_t)k] = rt->nodes[i].lo[k];
-            f->node_d[6 * i + 3 + (size_t)k] = rt->nodes[i].hi[k];
+            f->node_d[6 * i + 3 + (size_t)k] = rt->nodes[i].hi[k];   /* floats */
         }
         f->node_u[2 * i] = rt->nodes[i].start;
         f->node_u[2 * i + 1] = rt->nodes[i].count;
