@@ -671,6 +671,25 @@ static bool refract(double3 d, double3 n, double eta, double3 *t)
 
 /* One light's term of ut__light_eval (P, unit N facing the viewer, unit V towards the eye),
  * added to rgb; C the object colour (floats), m the material (ka kd ks shine transmit ior). */
+/* x^n for the specular term: by squaring when n is a whole number (PoCL's general pow is
+ * several times slower); the squaring's relative error, about n 2^-53, is far below the
+ * float output, as glibc's pow (1 ulp) that trace.c calls */
+static double spow(double x, double n)
+{
+    if (n == floor(n) && n >= 0 && n < 65536) {
+        uint e = (uint)n;
+        double r = 1;
+        while (e) {
+            if (e & 1)
+                r *= x;
+            x *= x;
+            e >>= 1;
+        }
+        return r;
+    }
+    return pow(x, n);
+}
+
 static void light_term(__global const double *l, __global const double *m, int model, double3 C,
                        double3 P, double3 N, double3 V, double rgb[3])
 {
@@ -697,7 +716,7 @@ static void light_term(__global const double *l, __global const double *m, int m
         double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
         double rv = vdot(R, V);
         if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
-        spec = rv > 0 ? 0.2 * pow(rv, shine) : 0;
+        spec = rv > 0 ? 0.2 * spow(rv, shine) : 0;
         rgb[0] += att * (0.6 * C.x * ir * ndl + spec * ir);
         rgb[1] += att * (0.6 * C.y * ig * ndl + spec * ig);
         rgb[2] += att * (0.6 * C.z * ib * ndl + spec * ib);
@@ -706,11 +725,11 @@ static void light_term(__global const double *l, __global const double *m, int m
     if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
         double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
         double rv = vdot(R, V);
-        spec = rv > 0 ? ks * pow(rv, shine) : 0;
+        spec = rv > 0 ? ks * spow(rv, shine) : 0;
     } else if (ks > 0) {
         double3 hv = lunit((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
         double ndh = vdot(N, hv);
-        spec = ndh > 0 ? ks * pow(ndh, shine) : 0;
+        spec = ndh > 0 ? ks * spow(ndh, shine) : 0;
     }
     /* m->kd * C.x is a float product in light.c */
     rgb[0] += att * ir * ((double)(kd * (float)C.x) * ndl + spec);
