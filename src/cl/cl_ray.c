@@ -39,7 +39,7 @@ enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS
        BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_IN, BUF_RGB = BUF_IN, BUF_COUNTS, BUF_N };
 
 #define LOCAL 64            /* work-group size: the counters are summed per group */
-#define CHUNK_ITEMS 16384   /* items per enqueue (a multiple of LOCAL): progress between */
+#define CHUNK_ITEMS 65536   /* items per enqueue (a multiple of LOCAL): progress between */
 
 typedef struct flat {
     int32_t  *pi;
