@@ -71,8 +71,6 @@
 #define BVH_STACK 128       /* as bvh.c: depth <= 48 + 64 */
 #define RAY_STACK 66        /* pending rays: at most one sibling per level, depth <= 64 */
 #define CUTOFF (1.0 / 256)
-#define LIGHTING_HW2 2
-#define LIGHTING_PHONG_REFLECT 3
 
 typedef struct scene {
     __global const int    *pi;
@@ -117,15 +115,6 @@ static double3 vnormalize(double3 a)
     if (!(l > 0) || !isfinite(l))
         return (double3)(0, 0, 0);
     return a * (1.0 / l);
-}
-/* light.c's unit() */
-static double3 lunit(double3 a)
-{
-    double l2 = a.x * a.x + a.y * a.y + a.z * a.z, s;
-    if (!(l2 > 0) || !(l2 < HUGE_VAL))
-        return (double3)(0, 0, 0);
-    s = 1.0 / sqrt(l2);
-    return a * s;
 }
 static bool vzero(double3 a) { return a.x == 0 && a.y == 0 && a.z == 0; }
 static double3 load3(__global const double *p) { return (double3)(p[0], p[1], p[2]); }
@@ -669,74 +658,6 @@ static bool refract(double3 d, double3 n, double eta, double3 *t)
     return true;
 }
 
-/* One light's term of ut__light_eval (P, unit N facing the viewer, unit V towards the eye),
- * added to rgb; C the object colour (floats), m the material (ka kd ks shine transmit ior). */
-/* x^n for the specular term: by squaring when n is a whole number (PoCL's general pow is
- * several times slower); the squaring's relative error, about n 2^-53, is far below the
- * float output, as glibc's pow (1 ulp) that trace.c calls */
-static double spow(double x, double n)
-{
-    if (n == floor(n) && n >= 0 && n < 65536) {
-        uint e = (uint)n;
-        double r = 1;
-        while (e) {
-            if (e & 1)
-                r *= x;
-            x *= x;
-            e >>= 1;
-        }
-        return r;
-    }
-    return pow(x, n);
-}
-
-static void light_term(__global const double *l, __global const double *m, int model, double3 C,
-                       double3 P, double3 N, double3 V, double rgb[3])
-{
-    double3 L;
-    double att = 1, ndl, spec = 0, ir = l[7], ig = l[8], ib = l[9];
-    double ks = m[2], shine = m[3];
-    float kd = (float)m[1];
-    if (l[0] != 0) {                        /* directional */
-        L = lunit((double3)(-l[4], -l[5], -l[6]));
-    } else {
-        double3 toL = (double3)(l[1] - P.x, l[2] - P.y, l[3] - P.z);
-        double d = sqrt(vdot(toL, toL));
-        L = lunit(toL);
-        if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
-            double den = l[10] + l[11] * d + l[12] * d * d;
-            att = den > 1 ? 1 / den : 1;
-        }
-    }
-    ndl = vdot(N, L);
-    if (!(ndl > 0))
-        return;
-    if (model == LIGHTING_HW2) {
-        double mx = fmax(ir, fmax(ig, ib));
-        double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
-        double rv = vdot(R, V);
-        if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
-        spec = rv > 0 ? 0.2 * spow(rv, shine) : 0;
-        rgb[0] += att * (0.6 * C.x * ir * ndl + spec * ir);
-        rgb[1] += att * (0.6 * C.y * ig * ndl + spec * ig);
-        rgb[2] += att * (0.6 * C.z * ib * ndl + spec * ib);
-        return;
-    }
-    if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
-        double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
-        double rv = vdot(R, V);
-        spec = rv > 0 ? ks * spow(rv, shine) : 0;
-    } else if (ks > 0) {
-        double3 hv = lunit((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
-        double ndh = vdot(N, hv);
-        spec = ndh > 0 ? ks * spow(ndh, shine) : 0;
-    }
-    /* m->kd * C.x is a float product in light.c */
-    rgb[0] += att * ir * ((double)(kd * (float)C.x) * ndl + spec);
-    rgb[1] += att * ig * ((double)(kd * (float)C.y) * ndl + spec);
-    rgb[2] += att * ib * ((double)(kd * (float)C.z) * ndl + spec);
-}
-
 typedef struct pending {
     double3 o, d;
     double  tmin, tmax, weight;
@@ -795,13 +716,7 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         nsf = entering ? ns : ns * -1;
         C = load3(pd + (entering ? PD_FRONT : PD_BACK));
         V = dn * -1;
-        if (model == LIGHTING_HW2) {
-            rgb[0] = 0.2 * C.x; rgb[1] = 0.2 * C.y; rgb[2] = 0.2 * C.z;
-        } else {
-            rgb[0] = vw[V_AMBIENT] * m[0] * C.x;
-            rgb[1] = vw[V_AMBIENT] * m[0] * C.y;
-            rgb[2] = vw[V_AMBIENT] * m[0] * C.z;
-        }
+        light_ambient(model, vw[V_AMBIENT], m, C, rgb);     /* kernels/light.cl */
         for (i = 0; i < nl; i++) {
             __global const double *l = sc->lights + (size_t)i * LIGHT_N;
             bool dir = l[0] != 0;

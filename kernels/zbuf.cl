@@ -577,41 +577,6 @@ static void row_span_fl(const double *s, double py, int *xa, int *xb)
     if (*xb > x1) *xb = x1;
 }
 
-/* light.c's unit(): 0 for zero or non-finite */
-static double3 unit3(double3 a)
-{
-    double l2 = a.x * a.x + a.y * a.y + a.z * a.z, s;
-    if (!(l2 > 0) || !(l2 < INFINITY))
-        return (double3)(0, 0, 0);
-    s = 1.0 / sqrt(l2);
-    return (double3)(a.x * s, a.y * s, a.z * s);
-}
-
-/* x^n for the specular term: by squaring when n is a whole number (the usual material;
- * PoCL's pow and pown are general and several times slower), else pow.  Squaring rounds
- * at each of its log2(n) + popcount(n) products: a relative error of about n 2^-53, far
- * below the float output; glibc's pow, which the C path calls, is within 1 ulp. */
-static double spow(double x, double n)
-{
-    if (n == floor(n) && n >= 0 && n < 65536) {
-        uint e = (uint)n;
-        double r = 1;
-        while (e) {
-            if (e & 1)
-                r *= x;
-            x *= x;
-            e >>= 1;
-        }
-        return r;
-    }
-    return pow(x, n);
-}
-
-static double dot3(double3 a, double3 b)
-{
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
 /* math.c's ut_v3d_normalize: a / |a|, 0 for zero or non-finite */
 static double3 normalize3(double3 a)
 {
@@ -642,66 +607,18 @@ static double3 to_eye(__global const double *env, double3 p)
                                 env[EV_EYE + 2] - p.z));
 }
 
-/* light.c's ut__light_eval */
+/* light.c's ut__light_eval (kernels/light.cl) */
 static float4 light_eval(__global const double *env, __global const double *m,
                          __global const double *lights, float3 C, double3 P, double3 N,
                          double3 V)
 {
-    double r, g, b;
+    double rgb[3];
+    double3 Cd = convert_double3(C);
     int i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
-    bool hw2 = model == 2;
-    double ka = m[0], kd = m[1], ks = m[2], shine = m[3];
-    if (hw2) {
-        r = 0.2 * C.x; g = 0.2 * C.y; b = 0.2 * C.z;
-    } else {
-        r = env[EV_AMB] * ka * C.x;
-        g = env[EV_AMB] * ka * C.y;
-        b = env[EV_AMB] * ka * C.z;
-    }
-    for (i = 0; i < nl; i++) {
-        __global const double *l = lights + (size_t)i * LT_N;
-        double3 L;
-        double att = 1, ndl, spec = 0, ir = l[7], ig = l[8], ib = l[9];
-        if (l[0] != 0) {
-            L = unit3((double3)(-l[4], -l[5], -l[6]));
-        } else {
-            double3 toL = (double3)(l[1] - P.x, l[2] - P.y, l[3] - P.z);
-            double d = sqrt(dot3(toL, toL));
-            L = unit3(toL);
-            if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
-                double den = l[10] + l[11] * d + l[12] * d * d;
-                att = den > 1 ? 1 / den : 1;
-            }
-        }
-        ndl = dot3(N, L);
-        if (!(ndl > 0))
-            continue;
-        if (hw2) {
-            double mx = fmax(ir, fmax(ig, ib));
-            double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
-            double rv = dot3(R, V);
-            if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
-            spec = rv > 0 ? 0.2 * spow(rv, shine) : 0;
-            r += att * (0.6 * C.x * ir * ndl + spec * ir);
-            g += att * (0.6 * C.y * ig * ndl + spec * ig);
-            b += att * (0.6 * C.z * ib * ndl + spec * ib);
-            continue;
-        }
-        if (ks > 0 && model == 3) {
-            double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
-            double rv = dot3(R, V);
-            spec = rv > 0 ? ks * spow(rv, shine) : 0;
-        } else if (ks > 0) {
-            double3 hh = unit3((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
-            double ndh = dot3(N, hh);
-            spec = ndh > 0 ? ks * spow(ndh, shine) : 0;
-        }
-        /* (float kd times float C first, as light.c's m->kd * C.x) */
-        r += att * ir * ((float)kd * C.x * ndl + spec);
-        g += att * ig * ((float)kd * C.y * ndl + spec);
-        b += att * ib * ((float)kd * C.z * ndl + spec);
-    }
-    return (float4)((float)r, (float)g, (float)b, 1.0f);
+    light_ambient(model, env[EV_AMB], m, Cd, rgb);
+    for (i = 0; i < nl; i++)
+        light_term(lights + (size_t)i * LT_N, m, model, Cd, P, N, V, rgb);
+    return (float4)((float)rgb[0], (float)rgb[1], (float)rgb[2], 1.0f);
 }
 
 /* rast.c's tri_setup for the triangle t (the ut__rtri as 41 words: per vertex x y z 1/w
