@@ -22,7 +22,8 @@
 #define NF 16
 #define STEP_MAX ((long)1 << 62)
 
-/* record offsets: must equal raster.h's UT__FXR_* and UT__FLR_* */
+/* record offsets: FXR_* must equal raster.h's UT__FXR_*; FLR_* is the float path's private
+ * per-triangle record (setup_fl) */
 #define FXR_A 0
 #define FXR_B 3
 #define FXR_C 6
@@ -622,8 +623,8 @@ static float4 light_eval(__global const double *env, __global const double *m,
 }
 
 /* rast.c's tri_setup for the triangle t (the ut__rtri as 41 words: per vertex x y z 1/w
- * and 8 attributes, then rgba and prim), into a private record with the layout of
- * raster.h's UT__FLR_* (the vertices in edge order); false when it draws nothing.  Float
+ * and 8 attributes, then rgba and prim), into a private record laid out by the
+ * FLR_* offsets above (the vertices in edge order); false when it draws nothing.  Float
  * where the C code is float, double where it is double, in the same order. */
 #define RT_N 41
 #define RT_RGBA 36

@@ -127,7 +127,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     /* fixed: records into memory kept across renders (no page faults on the next frame);
      * float: the kernel reads the triangles themselves */
     if (fixed) {
-        p.rec_cap = (n_tris ? n_tris : 1) * ut__raster_prep_stride(fixed, d) * 8;
+        p.rec_cap = (n_tris ? n_tris : 1) * UT__FXR_N * sizeof(int64_t);
         p.rec = ut__cl_arena(ctx, cl, 0, p.rec_cap);
         if (!p.rec)
             p.rec_cap = 0;
@@ -182,7 +182,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     }
     /* inputs */
     if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
-                            fixed ? n_tris * p.stride * 8 : n_tris * sizeof *tris,
+                            fixed ? n_tris * UT__FXR_N * sizeof(int64_t)
+                                  : n_tris * sizeof *tris,
                             fixed ? p.rec : (const void *)tris, &b.rec,
                             &times->upload_ms)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,

@@ -776,26 +776,6 @@ static bool tri_rows_box(const void *user, size_t i, int *r0, int *r1)
     return *r0 >= 0;
 }
 
-size_t ut__raster_prep_stride(bool fixed, const ut__raster_desc *d)
-{
-    return fixed ? UT__FXR_N : UT__FLR_VERT + 3 * (1 + (size_t)d->n_attr);
-}
-
-/* p->rec: the caller's memory when big enough, else allocated (not zeroed: invalid
- * triangles' records are never read) */
-void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n);
-void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n)
-{
-    void *mine = p->rec;
-    size_t cap = p->rec_cap;
-    if (mine && cap >= (n ? n : 1) * p->stride * 8) {
-        p->rec_owned = false;
-        return mine;
-    }
-    p->rec_owned = true;
-    return ut__alloc_array(ctx, n ? n : 1, p->stride * 8);
-}
-
 void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
 {
     if (p->rec_owned)
@@ -822,7 +802,6 @@ ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
     if (!(bj.rows = ut__alloc_array(ctx, n ? 2 * n : 2, sizeof *bj.rows)))
         return ut__nomem(ctx, "raster bins");
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    p->stride = sizeof(ut__rtri) / 8;
     if ((st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
                                &bj)) != UT_OK ||
         (st = ut__bin(ctx, n, tri_rows_box, &bj, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,

@@ -686,7 +686,17 @@ static bool tri_rows_rec(const void *user, size_t i, int *r0, int *r1)
     return true;
 }
 
-void *ut__raster_prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n);   /* rast.c */
+/* p->rec: the caller's memory when big enough, else allocated (not zeroed: every record is
+ * written, an invalid one marked by its box) */
+static int64_t *prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n)
+{
+    if (p->rec && p->rec_cap >= (n ? n : 1) * UT__FXR_N * sizeof(int64_t)) {
+        p->rec_owned = false;
+        return p->rec;
+    }
+    p->rec_owned = true;
+    return ut__alloc_array(ctx, n ? n : 1, UT__FXR_N * sizeof(int64_t));
+}
 
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p)
@@ -713,8 +723,7 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
     j.tris = tris;
     j.n_tris = n;
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    p->stride = UT__FXR_N;
-    p->rec = ut__raster_prep_rec(ctx, p, n);
+    p->rec = prep_rec(ctx, p, n);
     j.chunk_ops = ut__calloc(ctx, chunks ? 3 * chunks : 3, sizeof *j.chunk_ops);
     if (!p->rec || !j.chunk_ops) {
         st = ut__nomem(ctx, "triangle setup");
@@ -734,7 +743,7 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
         p->ops_lookup += j.chunk_ops[3 * i + 2];
     }
     for (i = 0; i < n; i++)
-        p->n_degenerate += p->rec && ((int64_t *)p->rec)[i * UT__FXR_N + UT__FXR_BOX] < 0;
+        p->n_degenerate += p->rec[i * UT__FXR_N + UT__FXR_BOX] < 0;
     p->bytes = n * UT__FXR_N * sizeof(int64_t) + p->bin_start[p->n_bands] * 4 +
                ((size_t)p->n_bands + 1) * sizeof(size_t);
 done:

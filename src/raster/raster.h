@@ -185,44 +185,33 @@ void ut__raster_cover_fixed(const ut__rtri *tri, int w, int h, int subpixel_bits
                             uint32_t *cover);
 
 /* ---- the OpenCL engine's view (src/cl/cl_raster.c, kernels/zbuf.cl) ----
- * Fixed path: the C setups packed into flat arrays the kernel reads (so both engines start
- * from the same bits), UT__FXR_N int64 per triangle at the offsets below.  Float path: the
- * kernel reads the ut__rtri array itself (41 4-byte words per triangle: per vertex x y z
- * 1/w and 8 attributes, rgba, prim) and sets each triangle up as tri_setup does, into a
- * private record of UT__FLR_VERT + 3 (1 + n_attr) doubles (edges A, B, C, sign, top-left;
- * 1 / area; z per vertex; the sample box; flat rgba; prim; then per vertex in edge order
- * 1/w and the attributes).  Both come with the band bins of the C path.  kernels/zbuf.cl
- * repeats these offsets. */
+ * Fixed path: the C setups packed into flat records the kernel reads (so both engines start
+ * from the same bits), UT__FXR_N int64 per triangle at the offsets below (kernels/zbuf.cl
+ * repeats them).  Float path: the kernel reads the ut__rtri array itself (41 4-byte words
+ * per triangle: per vertex x y z 1/w and 8 attributes, rgba, prim) and sets each triangle
+ * up as tri_setup does (its FLR_* record is private to the kernel).  Both come with the
+ * band bins of the C path. */
 enum {
     UT__FXR_A = 0, UT__FXR_B = 3, UT__FXR_C = 6, UT__FXR_BIAS = 9, UT__FXR_AREA2 = 12,
     UT__FXR_Z = 13, UT__FXR_ZDX = 16, UT__FXR_COL = 17, UT__FXR_CDX = 26, UT__FXR_NQ = 29,
     UT__FXR_NDX = 38, UT__FXR_CQ = 41, UT__FXR_PRIM = 44, UT__FXR_RGBA = 45, UT__FXR_BOX = 46,
     UT__FXR_N = 50
 };
-enum {
-    UT__FLR_EDGE = 0, UT__FLR_INV_AREA = 15, UT__FLR_Z = 16, UT__FLR_BOX = 19, UT__FLR_RGBA = 23,
-    UT__FLR_PRIM = 27, UT__FLR_VERT = 28
-};
 typedef struct ut__raster_prep {
-    void     *rec;            /* int64 (fixed) or double (float) records, stride words each;
-                                 on input: NULL, or memory of rec_cap bytes to fill (kept
-                                 by the caller) */
+    int64_t  *rec;            /* fixed path: UT__FXR_N words per triangle; on input NULL, or
+                                 memory of rec_cap bytes to fill (kept by the caller) */
     size_t    rec_cap;
     bool      rec_owned;      /* rec was allocated here (freed by ut__raster_prep_free) */
-    size_t    stride;         /* 8-byte words per triangle */
     uint32_t *bin_tris;       /* triangle indices by band, in drawing order */
     size_t   *bin_start;      /* n_bands + 1 */
     int       n_bands;        /* bands of 16 output rows */
-    size_t    n_degenerate;
+    size_t    n_degenerate;   /* triangles that draw nothing */
     size_t    ops_mul, ops_add, ops_lookup;   /* fixed path: operations of the setups */
     size_t    bytes;          /* host memory of the records and bins */
 } ut__raster_prep;
-/* 8-byte words per triangle record for d on the fixed or float path. */
-size_t    ut__raster_prep_stride(bool fixed, const ut__raster_desc *d);
-/* The setups (fixed path; none on the float path: p->rec stays as given) and bins for d
- * (checked as ut__raster_draw / _draw_fixed check it; lines,
- * shaders other than none, interleaves: UT_ERR_UNSUPPORTED).  p->rec and p->rec_cap as
- * described above; every other field is output.  On failure nothing is left allocated. */
+/* Fixed path: the records (into p->rec when it is big enough) and the bins; float path: the
+ * bins only.  d is checked as ut__raster_draw_fixed / ut__raster_draw check it.  On failure
+ * nothing is left allocated. */
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p);
 ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
