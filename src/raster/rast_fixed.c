@@ -541,6 +541,20 @@ static bool tri_rows(const void *user, size_t i, int *r0, int *r1)
     return s->valid;
 }
 
+/* The description checks both entry points make; sets j->S and j->zbits. */
+static ut_status check_desc(ut_context *ctx, const ut__raster_desc *d, size_t n_tris,
+                            fjob *j)
+{
+    j->S = d->subpixel_bits ? d->subpixel_bits : 8;
+    j->zbits = d->zbits ? d->zbits : 24;
+    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || n_tris >= UINT32_MAX ||
+        j->S < 4 || j->S > 8 || (j->zbits != 16 && j->zbits != 24 && j->zbits != 32))
+        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: bad description");
+    if (d->fixed_light != UT__FL_NONE && !d->lightfx)
+        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: lighting without its tables");
+    return UT_OK;
+}
+
 ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
                                 const ut__rtri *tris, size_t n_tris, const ut__rline *lines,
                                 size_t n_lines, float *out, ut__raster_counts *counts)
@@ -552,14 +566,10 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     (void)lines;
     memset(counts, 0, sizeof *counts);
     memset(&j, 0, sizeof j);
-    j.S = d->subpixel_bits ? d->subpixel_bits : 8;
-    j.zbits = d->zbits ? d->zbits : 24;
-    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || n_tris >= UINT32_MAX ||
-        j.S < 4 || j.S > 8 || (j.zbits != 16 && j.zbits != 24 && j.zbits != 32) ||
-        (!out && !d->out_u8))
+    if ((st = check_desc(ctx, d, n_tris, &j)) != UT_OK)
+        return st;
+    if (!out && !d->out_u8)
         return ut__fail(ctx, UT_ERR_ARG, "raster fixed: bad description");
-    if (d->fixed_light != UT__FL_NONE && !d->lightfx)
-        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: lighting without its tables");
     if (n_lines || d->shade || d->interleave != UT__IL_BANDS ||
         (d->color_attr && d->interp != UT__INTERP_AFFINE) || d->offset_factor != 0 ||
         d->offset_units != 0)
@@ -710,13 +720,8 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
     size_t cap = p->rec_cap;
     memset(p, 0, sizeof *p);
     memset(&j, 0, sizeof j);
-    j.S = d->subpixel_bits ? d->subpixel_bits : 8;
-    j.zbits = d->zbits ? d->zbits : 24;
-    if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || n >= UINT32_MAX || j.S < 4 ||
-        j.S > 8 || (j.zbits != 16 && j.zbits != 24 && j.zbits != 32))
-        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: bad description");
-    if (d->fixed_light != UT__FL_NONE && !d->lightfx)
-        return ut__fail(ctx, UT_ERR_ARG, "raster fixed: lighting without its tables");
+    if ((st = check_desc(ctx, d, n, &j)) != UT_OK)
+        return st;
     p->rec = mine;
     p->rec_cap = cap;
     j.d = d;

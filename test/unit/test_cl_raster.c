@@ -135,6 +135,45 @@ static ut_scene **test_scenes(ut_context *ctx, size_t *n, char **soup)
 
 static const char *scene_names[] = { "demo (teapot)", "cube", "quadric", "soup" };
 
+static void free_scenes(ut_scene **sc, size_t n, char *soup)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        ut_scene_free(sc[i]);
+    free(sc);
+    free(soup);
+}
+
+/* A context whose OpenCL state uses the GPU work split when rows_split is set. */
+static ut_context *cl_ctx(bool rows_split)
+{
+    ut_context *ctx = th_ctx();
+    if (rows_split) {
+        ut__cl *cl;
+        assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+        ut__cl_test_rows_split(cl, true);
+    }
+    return ctx;
+}
+
+/* The 200 x 150 render of variant va on path p. */
+static ut_render_opts variant_opts(const variant *va, ut_path p)
+{
+    ut_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.path = p;
+    o.mode = va->mode;
+    o.supersample = va->ss;
+    o.filter = va->filter;
+    o.subpixel_bits = p == UT_PATH_FIXED ? va->sub : 0;
+    o.zbits = p == UT_PATH_FIXED ? va->zbits : 0;
+    o.visibility = va->vis;
+    o.perspective_color = va->persp;
+    o.width = 200;
+    o.height = 150;
+    return o;
+}
+
 static void fixed_bit_identical(bool rows_split)
 {
     ut_context *ctx;
@@ -142,12 +181,7 @@ static void fixed_bit_identical(bool rows_split)
     char *soup;
     size_t n, i, v, total = 0;
     NEED_CL();
-    ctx = th_ctx();
-    if (rows_split) {
-        ut__cl *cl;
-        assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
-        ut__cl_test_rows_split(cl, true);
-    }
+    ctx = cl_ctx(rows_split);
     sc = test_scenes(ctx, &n, &soup);
     for (i = 0; i < n; i++)
         for (v = 0; v < N_VARIANTS; v++) {
@@ -156,16 +190,7 @@ static void fixed_bit_identical(bool rows_split)
             ut_render_stats a, b;
             ut_image *ic, *ig;
             size_t bytes;
-            memset(&o, 0, sizeof o);
-            o.path = UT_PATH_FIXED;
-            o.mode = va->mode;
-            o.supersample = va->ss;
-            o.filter = va->filter;
-            o.subpixel_bits = va->sub;
-            o.zbits = va->zbits;
-            o.visibility = va->vis;
-            o.width = 200;
-            o.height = 150;
+            o = variant_opts(va, UT_PATH_FIXED);
             ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, &a);
             ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &b);
             bytes = (size_t)ic->height * ic->stride;
@@ -190,10 +215,7 @@ static void fixed_bit_identical(bool rows_split)
                   "bit-identical\n", rows_split ? "a work-item per sample row" :
                   "a work-item per band", (unsigned long)(n * N_VARIANTS),
                   (unsigned long)total);
-    for (i = 0; i < n; i++)
-        ut_scene_free(sc[i]);
-    free(sc);
-    free(soup);
+    free_scenes(sc, n, soup);
     ut_context_destroy(ctx);
 }
 
@@ -220,12 +242,7 @@ static void float_within(bool rows_split)
     size_t n, i, v, worst_i = 0, worst_v = 0;
     double worst_frac = 1, worst_max = 0;
     NEED_CL();
-    ctx = th_ctx();
-    if (rows_split) {
-        ut__cl *cl;
-        assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
-        ut__cl_test_rows_split(cl, true);
-    }
+    ctx = cl_ctx(rows_split);
     sc = test_scenes(ctx, &n, &soup);
     for (i = 0; i < n; i++)
         for (v = 0; v < N_VARIANTS + 1; v++) {
@@ -237,15 +254,7 @@ static void float_within(bool rows_split)
             ut_image *ic, *ig;
             size_t px, np, ok = 0;
             double mx = 0, frac;
-            memset(&o, 0, sizeof o);
-            o.path = UT_PATH_FLOAT;
-            o.mode = va.mode;
-            o.supersample = va.ss;
-            o.filter = va.filter;
-            o.visibility = va.vis;
-            o.perspective_color = va.persp;
-            o.width = 200;
-            o.height = 150;
+            o = variant_opts(&va, UT_PATH_FLOAT);
             if (i == 0 && v == 3)
                 o.lighting = UT_LIGHTING_PHONG_REFLECT;
             if (i == 2 && v == 3)
@@ -295,10 +304,7 @@ static void float_within(bool rows_split)
                   scene_names[worst_i],
                   worst_v < N_VARIANTS ? variants[worst_v].name : "gouraud perspective",
                   100 * worst_frac, worst_max);
-    for (i = 0; i < n; i++)
-        ut_scene_free(sc[i]);
-    free(sc);
-    free(soup);
+    free_scenes(sc, n, soup);
     ut_context_destroy(ctx);
 }
 
@@ -314,8 +320,8 @@ static void test_float_within_1_255_rows(void **state)
     float_within(true);
 }
 
-/* Large screens: the fixed path near its 2^26 grid limit (4096^2 at ss 4 = 16384 samples at
- * 8 subpixel bits = 2^22 grid units) stays identical; a tiny render smaller than a band. */
+/* Sizes that do not fill bands: 1 x 1, 7 x 3 at ss 2, 33 x 17, and 1024 x 40 at ss 4 (the
+ * last band 8 rows of 16): the fixed path stays identical. */
 static void test_fixed_sizes(void **state)
 {
     static const int sizes[][3] = { { 1, 1, 1 }, { 7, 3, 2 }, { 33, 17, 1 }, { 1024, 40, 4 } };
