@@ -34,6 +34,15 @@ for t in "$@"; do
   out="$log_dir/$name.log"
   "$t" >"$out" 2>&1
   rc=$?
+  # LeakSanitizer's stop-the-world tracer sometimes dies ("Tracer caught signal 11") while
+  # the OpenCL driver's worker threads are still up at exit: an infrastructure failure, not
+  # a leak report and not a failed test.  Run such a binary once more, saying so.
+  if [ $rc -ne 0 ] && grep -q 'LeakSanitizer has encountered a fatal error' "$out" &&
+     ! grep -q 'detected memory leaks' "$out" && ! grep -q '^\[  FAILED  \]' "$out"; then
+    echo "note: $name: LeakSanitizer's tracer failed at exit; running it again"
+    "$t" >"$out" 2>&1
+    rc=$?
+  fi
   p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$out" | tail -1)
   f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$out" | tail -1)
   s=$(sed -n 's/^\[  SKIPPED \] \([0-9]*\) test.*/\1/p' "$out" | tail -1)
