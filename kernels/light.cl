@@ -31,7 +31,7 @@ static double3 lunit(double3 a)
 /* x^n for the specular term: by squaring when n is a whole number (PoCL's pow and pown are
  * general and several times slower), else pow.  Squaring rounds at each of its
  * log2(n) + popcount(n) products: a relative error of about n 2^-53, far below the float
- * output; glibc's pow, which the C paths call, is within 1 ulp. */
+ * output.  src/render/light.c has the same function, so both engines round alike. */
 static double spow(double x, double n)
 {
     if (n == floor(n) && n >= 0 && n < 65536) {

@@ -2,10 +2,10 @@
  * work-item = one pixel (ss x ss samples at sub-pixel centres, box mean) or, under --spd, one
  * pixel corner.  Double precision throughout, no contraction, the formulas and their order of
  * operations copied from src/ray/prim.c, bvh.c, trace.c and src/render/light.c, so a hit,
- * a normal and a colour equal the C tracer's up to pow()'s ulps.  Shade()'s recursion becomes
- * a loop over an explicit stack of pending rays, each with its depth and its weight (the
- * product of the Ks / T factors above it), and the colour is accumulated as weight x local
- * light, which only reorders additions.  The data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
+ * a normal and a colour equal the C tracer's (up to pow()'s ulps where a specular exponent is
+ * not a whole number).  Shade()'s recursion becomes a loop over an explicit stack of pending
+ * rays, each with its depth and its weight (the product of the Ks / T factors above it), and
+ * the colour is accumulated as weight x local light, which only reorders additions.  The data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #pragma OPENCL FP_CONTRACT OFF
 

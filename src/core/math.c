@@ -7,25 +7,16 @@
 
 #define UT_PI 3.14159265358979323846
 
-ut_vec3d ut_v3d(double x, double y, double z) { ut_vec3d v = { x, y, z }; return v; }
-ut_vec3d ut_v3d_add(ut_vec3d a, ut_vec3d b) { return ut_v3d(a.x + b.x, a.y + b.y, a.z + b.z); }
-ut_vec3d ut_v3d_sub(ut_vec3d a, ut_vec3d b) { return ut_v3d(a.x - b.x, a.y - b.y, a.z - b.z); }
-ut_vec3d ut_v3d_scale(ut_vec3d a, double s) { return ut_v3d(a.x * s, a.y * s, a.z * s); }
-double ut_v3d_dot(ut_vec3d a, ut_vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-ut_vec3d ut_v3d_cross(ut_vec3d a, ut_vec3d b)
-{
-    return ut_v3d(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
-}
-double ut_v3d_length(ut_vec3d a) { return sqrt(ut_v3d_dot(a, a)); }
-ut_vec3d ut_v3d_normalize(ut_vec3d a)
-{
-    double l = ut_v3d_length(a);
-    if (!(l > 0) || !isfinite(l))
-        return ut_v3d(0, 0, 0);
-    return ut_v3d_scale(a, 1.0 / l);
-}
+ut_vec3d ut_v3d(double x, double y, double z) { return ut__v3(x, y, z); }
+ut_vec3d ut_v3d_add(ut_vec3d a, ut_vec3d b) { return ut__v3_add(a, b); }
+ut_vec3d ut_v3d_sub(ut_vec3d a, ut_vec3d b) { return ut__v3_sub(a, b); }
+ut_vec3d ut_v3d_scale(ut_vec3d a, double s) { return ut__v3_scale(a, s); }
+double ut_v3d_dot(ut_vec3d a, ut_vec3d b) { return ut__v3_dot(a, b); }
+ut_vec3d ut_v3d_cross(ut_vec3d a, ut_vec3d b) { return ut__v3_cross(a, b); }
+double ut_v3d_length(ut_vec3d a) { return sqrt(ut__v3_dot(a, a)); }
+ut_vec3d ut_v3d_normalize(ut_vec3d a) { return ut__v3_normalize(a); }
 ut_vec3f ut_v3f_from_d(ut_vec3d a) { ut_vec3f v = { (float)a.x, (float)a.y, (float)a.z }; return v; }
-ut_vec3d ut_v3d_from_f(ut_vec3f a) { return ut_v3d(a.x, a.y, a.z); }
+ut_vec3d ut_v3d_from_f(ut_vec3f a) { return ut__v3_from_f(a); }
 
 ut_mat4d ut_m4d_identity(void)
 {

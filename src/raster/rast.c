@@ -5,14 +5,13 @@
 #include "../core/image_impl.h"
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 #define BAND_ROWS 16
+#define PREFETCH 6            /* triangles ahead */
 
-/* Edge a->b as E(p) = sign * (A px + B py + C) with A, B, C computed in double from the
- * endpoints in canonical (lexicographic) order: the triangle on the other side of a shared
- * edge computes the same A, B, C and the opposite sign, so the two values at any sample are
- * exact negations.  Products of float coordinates are exact in double; a sum rounds once,
- * so |E| errs by about 2^-52 of its terms (far below a sample at any coordinate < 2^24). */
 /* round(clamp(c) * 255), as ut__unorm8 (src/core/image.c), inlined for the resolve loop:
  * the product is exact in double, so floor(p + 0.5) rounds correctly (ties up). */
 static uint8_t to_u8(float c)
@@ -24,29 +23,70 @@ static uint8_t to_u8(float c)
     return (uint8_t)((double)c * 255 + 0.5);
 }
 
-/* Fill n RGBA samples with one colour: one sample, then doubling copies. */
-static void fill4(float *dst, const float rgba[4], size_t n)
+/* to_u8 over n floats (n a multiple of 4).  The SSE2 lanes compute what to_u8 does:
+ * max_ps(c, 0) is 0 for NaN (it returns its second operand then), the clamped value times
+ * 255 is exact in double, and truncating c 255 + 0.5 >= 0 is its floor. */
+static void to_u8_row(const float *src, uint8_t *dst, size_t n)
 {
+    size_t i = 0;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128d k255 = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
+    for (; i + 8 <= n; i += 8) {
+        __m128 a = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i), zero), one);
+        __m128 b = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i + 4), zero), one);
+        __m128i a0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(a), k255), half));
+        __m128i a1 = _mm_cvttpd_epi32(_mm_add_pd(
+            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(a, a)), k255), half));
+        __m128i b0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(b), k255), half));
+        __m128i b1 = _mm_cvttpd_epi32(_mm_add_pd(
+            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(b, b)), k255), half));
+        __m128i ia = _mm_unpacklo_epi64(a0, a1), ib = _mm_unpacklo_epi64(b0, b1);
+        __m128i p = _mm_packus_epi16(_mm_packs_epi32(ia, ib), _mm_setzero_si128());
+        _mm_storel_epi64((__m128i *)(void *)(dst + i), p);
+    }
+#endif
+    for (; i < n; i++)
+        dst[i] = to_u8(src[i]);
+}
+
+/* Fill n items of `size` bytes with copies of *item: one, then doubling copies. */
+static void fill_copies(void *dst, const void *item, size_t size, size_t n)
+{
+    char *d = dst;
     size_t done = 1;
     if (n == 0)
         return;
-    memcpy(dst, rgba, 4 * sizeof(float));
+    memcpy(d, item, size);
     while (done < n) {
         size_t k = done < n - done ? done : n - done;
-        memcpy(dst + 4 * done, dst, 4 * sizeof(float) * k);
+        memcpy(d + size * done, d, size * k);
         done += k;
     }
 }
 
+/* Fill n RGBA samples with one colour. */
+static void fill4(float *dst, const float rgba[4], size_t n)
+{
+    fill_copies(dst, rgba, 4 * sizeof(float), n);
+}
+
+/* Edge a->b as E(p) = (A px + B py) + C, evaluated in that order, with A, B, C computed in
+ * double from the endpoints in canonical (lexicographic) order and then multiplied by the
+ * sign (+1 if the triangle's edge runs as the canonical one, -1 if not).  The triangle on
+ * the other side of a shared edge computes the same canonical values and the opposite sign,
+ * and rounding to nearest is symmetric, so the two values at any sample are exact
+ * negations.  Products of float coordinates (and of centres x + 1/2) are exact in double, so
+ * B py may be computed once per row without changing a bit; a sum rounds once, so |E| errs
+ * by about 2^-52 of its terms (far below a sample at any coordinate < 2^24). */
 typedef struct edge {
     double A, B, C;
-    double sign;            /* +1 if the triangle's edge runs a->b, -1 if b->a */
     bool   top_left;        /* in the triangle's own direction */
 } edge;
 
 static double edge_eval(const edge *e, double px, double py)
 {
-    return e->sign * (e->A * px + e->B * py + e->C);
+    return e->A * px + e->B * py + e->C;
 }
 
 static bool lex_less(float ax, float ay, float bx, float by)
@@ -57,17 +97,17 @@ static bool lex_less(float ax, float ay, float bx, float by)
 static void edge_setup(edge *e, float ax, float ay, float bx, float by)
 {
     float dx = bx - ax, dy = by - ay;
-    double cax, cay, cbx, cby;
+    double cax, cay, cbx, cby, sign;
     e->top_left = dy < 0 || (dy == 0 && dx > 0);
     if (lex_less(ax, ay, bx, by)) {
-        cax = ax; cay = ay; cbx = bx; cby = by; e->sign = 1;
+        cax = ax; cay = ay; cbx = bx; cby = by; sign = 1;
     } else {
-        cax = bx; cay = by; cbx = ax; cby = ay; e->sign = -1;
+        cax = bx; cay = by; cbx = ax; cby = ay; sign = -1;
     }
     /* (b - a) x (p - a) = (cay - cby) px + (cbx - cax) py + ((cby - cay) cax - (cbx - cax) cay) */
-    e->A = cay - cby;
-    e->B = cbx - cax;
-    e->C = (cby - cay) * cax - (cbx - cax) * cay;
+    e->A = sign * (cay - cby);
+    e->B = sign * (cbx - cax);
+    e->C = sign * ((cby - cay) * cax - (cbx - cax) * cay);
 }
 
 static bool inside(const edge *e, double v)
@@ -75,14 +115,59 @@ static bool inside(const edge *e, double v)
     return v > 0 || (v == 0 && e->top_left);
 }
 
+/* The row span's bounds: the crossing of edge k with row py is about m py + q (centre
+ * x + 1/2 = -(B py + C) / A).  lo[k] holds (m, q) for an edge with A > 0 (it bounds the
+ * span on the left), else (0, -SPAN_FAR); hi[k] the same for A < 0 on the right.  An edge
+ * whose crossing may be more than a quarter sample off (see span_lines) bounds nothing:
+ * the exact tests at the span's ends decide. */
+#define SPAN_FAR 1e30
 typedef struct setup {
     edge  e[3];
+    double lo[3][2], hi[3][2];
     const ut__rvert *v[3];  /* in edge order: e[k] is opposite v[k] */
     float z[3];
     double inv_area;        /* 1 / (w0 + w1 + w2): the edge values sum to the doubled area */
     int   x0, y0, x1, y1;   /* sample bounding box, inclusive */
     bool  valid;
 } setup;
+
+/* Fill s->lo and s->hi from the edges (vertices xo, yo in edge order).  The crossing
+ * -(B py + C) / A rounds B py + C with an error of at most 2^-52 (|B py| + |C|) <= 2^-50 M^2
+ * for coordinates below M = max |x|, |y| + 1, and m py + q adds as much again, so it is
+ * within a quarter sample when |A| >= 2^-48 M^2 (a generous margin for the row span's one
+ * sample of widening).  Flatter edges, or M over 2^20, get no line. */
+static void span_lines(setup *s, const float *xo, const float *yo)
+{
+    double M = 1, lim;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double ax = fabs(xo[k]), ay = fabs(yo[k]);
+        M = ax + 1 > M ? ax + 1 : M;
+        M = ay + 1 > M ? ay + 1 : M;
+    }
+    lim = M * M * (1.0 / 281474976710656.0);        /* 2^-48 M^2 */
+    for (k = 0; k < 3; k++) {
+        const edge *e = &s->e[k];
+        double m = 0, q = 0;
+        bool line = M <= 1048576.0 && fabs(e->A) >= lim;
+        if (line) {
+            double ia = -1.0 / e->A;
+            m = e->B * ia;
+            q = e->C * ia - 0.5;
+        }
+        s->lo[k][0] = line && e->A > 0 ? m : 0;
+        s->lo[k][1] = line && e->A > 0 ? q : -SPAN_FAR;
+        s->hi[k][0] = line && e->A < 0 ? m : 0;
+        s->hi[k][1] = line && e->A < 0 ? q : SPAN_FAR;
+    }
+}
+
+/* ceilf(v) for 0 <= v < 2^31 */
+static int ceil_pos(float v)
+{
+    int i = (int)v;
+    return i + ((float)i < v);
+}
 
 /* The scaled corners of t (x, y times s samples per pixel), its doubled signed area and
  * its sample box inside [0, W) x [0, H) (box[] = x0, y0, x1, y1): false if degenerate, not
@@ -103,31 +188,36 @@ static bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3], float 
             ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
     if (*area == 0 || !isfinite(*area))
         return false;
-    minx = fminf(x[0], fminf(x[1], x[2]));
-    maxx = fmaxf(x[0], fmaxf(x[1], x[2]));
-    miny = fminf(y[0], fminf(y[1], y[2]));
-    maxy = fmaxf(y[0], fmaxf(y[1], y[2]));
+    /* finite: plain comparisons give fminf's and fmaxf's values, without their calls */
+    minx = x[0] < x[1] ? x[0] : x[1];
+    minx = x[2] < minx ? x[2] : minx;
+    maxx = x[0] > x[1] ? x[0] : x[1];
+    maxx = x[2] > maxx ? x[2] : maxx;
+    miny = y[0] < y[1] ? y[0] : y[1];
+    miny = y[2] < miny ? y[2] : miny;
+    maxy = y[0] > y[1] ? y[0] : y[1];
+    maxy = y[2] > maxy ? y[2] : maxy;
     /* centres px + 0.5 in [minx, maxx] */
     if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
         return false;
-    box[0] = minx <= 0.5f ? 0 : (int)ceilf(minx - 0.5f);
-    box[1] = miny <= 0.5f ? 0 : (int)ceilf(miny - 0.5f);
-    box[2] = maxx >= W - 0.5f ? W - 1 : (int)floorf(maxx - 0.5f);
-    box[3] = maxy >= H - 0.5f ? H - 1 : (int)floorf(maxy - 0.5f);
+    /* ceilf and floorf of values in (0, W) and [0, H): truncation does it (inline, where
+     * SSE2 has no rounding instruction) */
+    box[0] = minx <= 0.5f ? 0 : ceil_pos(minx - 0.5f);
+    box[1] = miny <= 0.5f ? 0 : ceil_pos(miny - 0.5f);
+    box[2] = maxx >= W - 0.5f ? W - 1 : (int)(maxx - 0.5f);
+    box[3] = maxy >= H - 0.5f ? H - 1 : (int)(maxy - 0.5f);
     return box[0] <= box[2] && box[1] <= box[3];
 }
 
 /* Scale the triangle by s (samples per pixel), orient it so that E01(v2) > 0, build its
  * edges and bounding box inside [0, W) x [0, H) samples; false if degenerate, not finite or
  * off screen. */
-static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
+/* tri_setup's second half: from tri_box's outputs. */
+static void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3], double area,
+                            const int box[4], float zoff, setup *st)
 {
-    float x[3], y[3], xo[3], yo[3];
-    double area;
-    int k, ord[3] = { 0, 1, 2 }, box[4];
-    st->valid = false;
-    if (!tri_box(t, s, W, H, x, y, &area, box))
-        return false;
+    float xo[3], yo[3];
+    int k, ord[3] = { 0, 1, 2 };
     if (area < 0) {
         ord[1] = 2;
         ord[2] = 1;
@@ -143,38 +233,47 @@ static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setu
     edge_setup(&st->e[0], xo[1], yo[1], xo[2], yo[2]);
     edge_setup(&st->e[1], xo[2], yo[2], xo[0], yo[0]);
     edge_setup(&st->e[2], xo[0], yo[0], xo[1], yo[1]);
+    span_lines(st, xo, yo);
     st->x0 = box[0];
     st->y0 = box[1];
     st->x1 = box[2];
     st->y1 = box[3];
     st->valid = true;
+}
+
+static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
+{
+    float x[3], y[3];
+    double area;
+    int box[4];
+    st->valid = false;
+    if (!tri_box(t, s, W, H, x, y, &area, box))
+        return false;
+    tri_setup_boxed(t, x, y, area, box, zoff, st);
     return true;
 }
 
 /* The samples of row py that can be inside: the interval where every edge function is >= 0,
- * widened by one sample on each side (the exact per-sample test decides). */
+ * widened by one sample on each side (the exact per-sample test decides, so the crossing
+ * may be found by a multiplication with -1/A, a few ulps off). */
 static void row_span(const setup *s, double py, int *xa, int *xb)
 {
-    double lo = s->x0, hi = s->x1 + 1.0;
+    double lo = s->x0, hi = s->x1 + 1.0, v;
     int k;
-    for (k = 0; k < 3; k++) {
-        const edge *e = &s->e[k];
-        double a = e->sign * e->A, r = e->sign * (e->B * py + e->C);
-        if (a > 0) {
-            double xm = -r / a - 0.5;         /* centre x + 0.5 >= -r / a */
-            if (xm > lo) lo = xm;
-        } else if (a < 0) {
-            double xm = -r / a - 0.5;
-            if (xm < hi) hi = xm;
-        }
+    for (k = 0; k < 3; k++) {         /* branch-free: max and min over the three lines */
+        v = s->lo[k][0] * py + s->lo[k][1];
+        lo = v > lo ? v : lo;
+        v = s->hi[k][0] * py + s->hi[k][1];
+        hi = v < hi ? v : hi;
     }
     if (!(lo <= hi + 2)) {              /* empty (or NaN) */
         *xa = 1;
         *xb = 0;
         return;
     }
-    *xa = lo <= s->x0 ? s->x0 : lo >= s->x1 ? s->x1 : (int)floor(lo) - 1;
-    *xb = hi >= s->x1 ? s->x1 : hi <= s->x0 ? s->x0 : (int)ceil(hi) + 1;
+    /* x0 <= lo and lo <= hi + 2 <= x1 + 3 here, so truncation is floor */
+    *xa = (int)lo - 1;
+    *xb = hi >= s->x1 ? s->x1 : (int)hi + 1;
     if (*xa < s->x0) *xa = s->x0;
     if (*xb > s->x1) *xb = s->x1;
 }
@@ -206,7 +305,13 @@ typedef struct job {
     size_t           n_lines;
     float           *out;            /* RGBA floats, or NULL */
     uint8_t         *out_u8;         /* RGBA bytes, or NULL */
-    setup           *setups;         /* one per triangle */
+    bool             direct8;        /* one sample per pixel, box, bytes only, no lines:
+                                        bands shade straight into out_u8 (what the resolve
+                                        would write: to_u8 of each sample) */
+    setup           *setups;         /* interleaves: one per triangle (every engine draws
+                                        every triangle); bands set up as they draw */
+    int32_t         *boxes;          /* per triangle: its sample box x0, y0, x1, y1, or
+                                        y0 = -1 when not drawn (binning and bands' setups) */
     uint32_t        *bin_tris;       /* triangle indices by band, in drawing order */
     size_t          *bin_tri_start;  /* n_bands + 1 */
     uint32_t        *bin_lines;
@@ -234,10 +339,26 @@ static void interp_attr(const ut__raster_desc *d, const setup *s, float w0, floa
     }
 }
 
+/* Gouraud's plane equations straight into the sample (interp_attr's arithmetic). */
+static inline void gouraud_sample(const setup *s, const ut__rtri *t, float w0, float w1,
+                                  float w2, float *dst)
+{
+    float is = (float)s->inv_area;
+    const float *a0 = s->v[0]->a, *a1 = s->v[1]->a, *a2 = s->v[2]->a;
+    dst[0] = (w0 * a0[0] + w1 * a1[0] + w2 * a2[0]) * is;
+    dst[1] = (w0 * a0[1] + w1 * a1[1] + w2 * a2[1]) * is;
+    dst[2] = (w0 * a0[2] + w1 * a1[2] + w2 * a2[2]) * is;
+    dst[3] = t->rgba[3];
+}
+
 static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t, float px,
                          float py, float w0, float w1, float w2, float *dst)
 {
     float attr[UT__RA_MAX];
+    if (!d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE) {
+        gouraud_sample(s, t, w0, w1, w2, dst);
+        return;
+    }
     if (d->n_attr > 0)
         interp_attr(d, s, w0, w1, w2, attr);
     if (d->shade) {
@@ -284,54 +405,178 @@ static bool owns(const ut__raster_desc *d, int e, int x, int y)
     }
 }
 
+/* Per-sample counters of one triangle. */
+typedef struct tri_counts { size_t tests, passes, shaded; } tri_counts;
+
+/* The covered sample x of a row (edge values w0, w1, w2): depth test, then shade. */
+static inline void draw_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t,
+                               int x, double py, double w0, double w1, double w2, float *crow,
+                               uint8_t *brow, float *drow, tri_counts *n)
+{
+    float z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
+    if (d->depth_test) {
+        n->tests++;
+        if (!(z < drow[x]))
+            return;
+        n->passes++;
+        drow[x] = z;
+    }
+    if (!d->tris_depth_only) {
+        if (brow) {           /* straight into the 8-bit image (job.direct8) */
+            float c[4];
+            if (!d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE)
+                gouraud_sample(s, t, (float)w0, (float)w1, (float)w2, c);   /* inline */
+            else
+                shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
+                             (float)w2, c);
+            brow[4 * x] = to_u8(c[0]);
+            brow[4 * x + 1] = to_u8(c[1]);
+            brow[4 * x + 2] = to_u8(c[2]);
+            brow[4 * x + 3] = to_u8(c[3]);
+        } else {
+            shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
+                         (float)w2, &crow[4 * x]);
+        }
+        n->shaded++;
+    }
+}
+
+/* Bit i set: sample xa + i of the row is inside all three edges (i < n <= NARROW); w[k][i]
+ * gets edge k's value there, (A_k (xa + i + 1/2) + B_k py) + C_k with r[k] = B_k py: the
+ * same exact product and sums, in the same order, as the per-sample test, and SSE2 lanes
+ * round as scalar code does.  Lanes past n may be set: the caller masks them. */
+#define NARROW 8
+static unsigned row_mask(const setup *s, int xa, int n, const double r[3],
+                         double w[3][NARROW])
+{
+    unsigned m = 0;
+    int i;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128d zero = _mm_setzero_pd(), two = _mm_set1_pd(2.0);
+    const __m128d a0 = _mm_set1_pd(s->e[0].A), a1 = _mm_set1_pd(s->e[1].A);
+    const __m128d a2 = _mm_set1_pd(s->e[2].A);
+    const __m128d b0 = _mm_set1_pd(r[0]), b1 = _mm_set1_pd(r[1]), b2 = _mm_set1_pd(r[2]);
+    const __m128d c0 = _mm_set1_pd(s->e[0].C), c1 = _mm_set1_pd(s->e[1].C);
+    const __m128d c2 = _mm_set1_pd(s->e[2].C);
+    const __m128d t0 = _mm_castsi128_pd(_mm_set1_epi32(s->e[0].top_left ? -1 : 0));
+    const __m128d t1 = _mm_castsi128_pd(_mm_set1_epi32(s->e[1].top_left ? -1 : 0));
+    const __m128d t2 = _mm_castsi128_pd(_mm_set1_epi32(s->e[2].top_left ? -1 : 0));
+    __m128d px = _mm_set_pd(xa + 1.5, xa + 0.5);
+    for (i = 0; i < n; i += 2) {          /* the three edges on two samples at a time */
+        __m128d e0 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a0, px), b0), c0);
+        __m128d e1 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a1, px), b1), c1);
+        __m128d e2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a2, px), b2), c2);
+        __m128d in0 = _mm_or_pd(_mm_cmpgt_pd(e0, zero), _mm_and_pd(_mm_cmpeq_pd(e0, zero), t0));
+        __m128d in1 = _mm_or_pd(_mm_cmpgt_pd(e1, zero), _mm_and_pd(_mm_cmpeq_pd(e1, zero), t1));
+        __m128d in2 = _mm_or_pd(_mm_cmpgt_pd(e2, zero), _mm_and_pd(_mm_cmpeq_pd(e2, zero), t2));
+        _mm_storeu_pd(&w[0][i], e0);
+        _mm_storeu_pd(&w[1][i], e1);
+        _mm_storeu_pd(&w[2][i], e2);
+        m |= (unsigned)_mm_movemask_pd(_mm_and_pd(_mm_and_pd(in0, in1), in2)) << i;
+        px = _mm_add_pd(px, two);
+    }
+#else
+    for (i = 0; i < n; i++) {
+        double px = xa + i + 0.5;
+        bool in = true;
+        int k;
+        for (k = 0; k < 3; k++) {
+            double e = s->e[k].A * px + r[k] + s->e[k].C;
+            w[k][i] = e;
+            in &= e > 0 || (e == 0 && s->e[k].top_left);
+        }
+        m |= (unsigned)in << i;
+    }
+#endif
+    return m;
+}
+
+static int lowest_bit(unsigned m)      /* m != 0 */
+{
+#ifdef __GNUC__
+    return __builtin_ctz(m);
+#else
+    int i = 0;
+    while (!(m & 1u)) {
+        m >>= 1;
+        i++;
+    }
+    return i;
+#endif
+}
+
 /* Draw triangle ti's samples in rows [row0, row1) (buffer row 0 = sample row row0); owner is
- * the band or, with an interleave, the engine (which then draws only its own samples). */
-static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, float *dep,
-                     ut__raster_counts *c, int owner)
+ * the band or, with an interleave, the engine (which then draws only its own samples).
+ * A row whose candidates (the box of a triangle at most NARROW samples wide, else the
+ * row span) number at most NARROW is tested all at once into a bit mask, without a branch
+ * per sample (most rows, in a fine mesh); a longer one finds the ends of its covered run
+ * and fills between. */
+static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row1, float *col,
+                     uint8_t *col8, float *dep, ut__raster_counts *c, int owner)
 {
     const ut__raster_desc *d = j->d;
-    const setup *s = &j->setups[ti];
     const ut__rtri *t = &j->tris[ti];
-    bool il = d->interleave != UT__IL_BANDS;
-    int x, y, ya, yb;
+    const edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
+    bool il = d->interleave != UT__IL_BANDS, narrow = s->x1 - s->x0 < NARROW;
+    tri_counts n = { 0, 0, 0 };
+#define INSIDE1(e, r, px) (((e)->A * (px) + (r) + (e)->C) > 0 || \
+                           (((e)->A * (px) + (r) + (e)->C) == 0 && (e)->top_left))
+#define INSIDE3(x) (INSIDE1(e0, r0, (x) + 0.5) & INSIDE1(e1, r1, (x) + 0.5) & \
+                    INSIDE1(e2, r2, (x) + 0.5))     /* one branch, not three */
+    int x, y, ya, yb, i;
     ya = s->y0 > row0 ? s->y0 : row0;
     yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
+        double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;     /* exact */
         int xa, xb, first = -1, last = -1, covered = 0;
-        row_span(s, py, &xa, &xb);
-        for (x = xa; x <= xb; x++) {
-            double px = x + 0.5, w0, w1, w2;
-            float z;
-            size_t o;
-            if (il && !owns(d, owner, x, y))
-                continue;
-            w0 = edge_eval(&s->e[0], px, py);
-            if (!inside(&s->e[0], w0))
-                continue;
-            w1 = edge_eval(&s->e[1], px, py);
-            if (!inside(&s->e[1], w1))
-                continue;
-            w2 = edge_eval(&s->e[2], px, py);
-            if (!inside(&s->e[2], w2))
-                continue;
-            if (first < 0)
-                first = x;
-            last = x;
-            covered++;
-            z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
-            o = (size_t)(y - row0) * (size_t)W + (size_t)x;
-            if (d->depth_test) {
-                c->depth_tests++;
-                if (!(z < dep[o]))
-                    continue;
-                c->depth_passes++;
-                dep[o] = z;
+        float *crow = col ? col + 4 * (size_t)(y - row0) * (size_t)W : NULL;
+        uint8_t *brow = col8 ? col8 + 4 * (size_t)(y - row0) * (size_t)W : NULL;
+        float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
+        if (narrow) {
+            xa = s->x0;
+            xb = s->x1;
+        } else {
+            row_span(s, py, &xa, &xb);
+        }
+        if (!il && xb - xa < NARROW) {
+            /* a short run: all its candidates at once, a branch per covered sample only */
+            double r[3], w[3][NARROW];
+            unsigned m;
+            r[0] = r0;
+            r[1] = r1;
+            r[2] = r2;
+            m = xa > xb ? 0 : row_mask(s, xa, xb - xa + 1, r, w) & ((2u << (xb - xa)) - 1);
+            while (m) {
+                i = lowest_bit(m);
+                m &= m - 1;
+                if (first < 0)
+                    first = xa + i;
+                last = xa + i;
+                covered++;
+                draw_sample(d, s, t, xa + i, py, w[0][i], w[1][i], w[2][i], crow, brow, drow,
+                            &n);
             }
-            if (!d->tris_depth_only) {
-                shade_sample(d, s, t, (float)px, (float)py, (float)w0, (float)w1, (float)w2,
-                             &col[4 * o]);
-                c->pixels_shaded++;
+        } else {
+            /* Each edge value is monotone along the row (an exact product, then two
+             * roundings, and rounding is monotone), so the covered samples form one
+             * interval: find its ends, and the samples between need no test. */
+            if (!il) {
+                while (xa <= xb && !INSIDE3(xa))
+                    xa++;
+                while (xb > xa && !INSIDE3(xb))
+                    xb--;
+            }
+            for (x = xa; x <= xb; x++) {
+                double px = x + 0.5;
+                if (il && (!owns(d, owner, x, y) || !INSIDE3(x)))
+                    continue;
+                if (first < 0)
+                    first = x;
+                last = x;
+                covered++;
+                draw_sample(d, s, t, x, py, e0->A * px + r0 + e0->C, e1->A * px + r1 + e1->C,
+                            e2->A * px + r2 + e2->C, crow, brow, drow, &n);
             }
         }
         if (d->span && covered) {
@@ -346,6 +591,11 @@ static void draw_tri(job *j, size_t ti, int W, int row0, int row1, float *col, f
             d->span(d->span_user, &sp);
         }
     }
+    c->depth_tests += n.tests;
+    c->depth_passes += n.passes;
+    c->pixels_shaded += n.shaded;
+#undef INSIDE3
+#undef INSIDE1
 }
 
 /* A line of one output pixel's width (ss samples) by a DDA over sample centres along its
@@ -423,8 +673,7 @@ static void resolve_rows(job *j, const float *col, int prow0, int prow1)
             if (fo)
                 memcpy(fo, src, 4 * sizeof(float) * (size_t)d->w);
             if (bo)
-                for (x = 0; x < 4 * d->w; x++)
-                    bo[x] = to_u8(src[x]);
+                to_u8_row(src, bo, 4 * (size_t)d->w);
             continue;
         }
         for (x = 0; x < d->w; x++) {
@@ -447,6 +696,35 @@ static void resolve_rows(job *j, const float *col, int prow0, int prow1)
     }
 }
 
+#define SETUP_CHUNK 4096
+
+/* Triangle i's setup, its depth offset included (false: not drawn). */
+static bool setup_of(const job *j, size_t i, setup *s)
+{
+    const ut__raster_desc *d = j->d;
+    const ut__rtri *t = &j->tris[i];
+    float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
+    return tri_setup(t, (float)d->ss, d->w * d->ss, d->h * d->ss, zoff, s);
+}
+
+/* The same for a band: the box from setup_chunk, the rest as tri_box computes it. */
+static void setup_in_band(const job *j, size_t i, setup *s)
+{
+    const ut__raster_desc *d = j->d;
+    const ut__rtri *t = &j->tris[i];
+    float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
+    float x[3], y[3], S = (float)d->ss;
+    double area;
+    int k;
+    for (k = 0; k < 3; k++) {
+        x[k] = t->v[k].x * S;
+        y[k] = t->v[k].y * S;
+    }
+    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
+           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    tri_setup_boxed(t, x, y, area, &j->boxes[4 * i], zoff, s);
+}
+
 static void draw_band(void *user, size_t band, int worker)
 {
     job *j = user;
@@ -455,19 +733,45 @@ static void draw_band(void *user, size_t band, int worker)
     int S = d->ss, W = d->w * S;
     int prow0 = (int)band * BAND_ROWS, prow1 = prow0 + BAND_ROWS;
     int row0, row1;
-    float *col = j->scratch_color + (size_t)worker * j->scratch_px * 4;
+    float *col = j->direct8 ? NULL : j->scratch_color + (size_t)worker * j->scratch_px * 4;
     float *dep = j->scratch_depth ? j->scratch_depth + (size_t)worker * j->scratch_px : NULL;
+    uint8_t *col8 = j->direct8 ? j->out_u8 + 4 * (size_t)prow0 * (size_t)d->w : NULL;
     size_t n, i;
     if (prow1 > d->h)
         prow1 = d->h;
     row0 = prow0 * S;
     row1 = prow1 * S;
     n = (size_t)(row1 - row0) * (size_t)W;
-    fill4(col, d->background, n);
-    for (i = 0; dep && i < n; i++)
-        dep[i] = 1.0f;
-    for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++)
-        draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c, (int)band);
+    if (col8) {
+        uint8_t bg[4];
+        for (i = 0; i < 4; i++)
+            bg[i] = to_u8(d->background[i]);
+        fill_copies(col8, bg, 4, n);
+    } else {
+        fill4(col, d->background, n);
+    }
+    if (dep) {
+        float one = 1.0f;
+        fill_copies(dep, &one, sizeof one, n);
+    }
+    for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++) {
+        setup s;
+#ifdef __GNUC__
+        /* a band's triangles lie all over the array: fetch a few ahead */
+        if (i + PREFETCH < j->bin_tri_start[band + 1]) {
+            const char *pt = (const char *)&j->tris[j->bin_tris[i + PREFETCH]];
+            __builtin_prefetch(pt);
+            __builtin_prefetch(pt + 64);
+            __builtin_prefetch(pt + 128);
+        }
+#endif
+        /* set up here, not in a per-triangle array: a triangle is small and most lie in
+         * one band, so this is about as much arithmetic and far less memory traffic */
+        setup_in_band(j, j->bin_tris[i], &s);
+        draw_tri(j, j->bin_tris[i], &s, W, row0, row1, col, col8, dep, c, (int)band);
+    }
+    if (col8)               /* direct8 has no lines, and its samples are the pixels */
+        return;
     for (i = j->bin_line_start[band]; i < j->bin_line_start[band + 1]; i++)
         draw_line(j, &j->lines[j->bin_lines[i]], W, row0, row1, col, dep, c);
     resolve_rows(j, col, prow0, prow1);
@@ -484,8 +788,8 @@ static void draw_engine(void *user, size_t e, int worker)
     (void)worker;
     for (i = 0; i < j->n_tris; i++)
         if (j->setups[i].valid)
-            draw_tri(j, i, W, 0, d->h * S, j->scratch_color, j->scratch_depth, &j->counts[e],
-                     (int)e);
+            draw_tri(j, i, &j->setups[i], W, 0, d->h * S, j->scratch_color, NULL,
+                     j->scratch_depth, &j->counts[e], (int)e);
 }
 
 /* The separable pixel-level tent after the box resolve, clamped at the borders (raster.h). */
@@ -523,8 +827,7 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
     return UT_OK;
 }
 
-#define SETUP_CHUNK 4096
-
+/* Each triangle's sample rows (for the bins) and, for interleaves, its setup. */
 static void setup_chunk(void *user, size_t chunk, int worker)
 {
     job *j = user;
@@ -534,16 +837,29 @@ static void setup_chunk(void *user, size_t chunk, int worker)
     if (end > j->n_tris)
         end = j->n_tris;
     for (i = chunk * SETUP_CHUNK; i < end; i++) {
-        const ut__rtri *t = &j->tris[i];
-        float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
-        tri_setup(t, (float)d->ss, d->w * d->ss, d->h * d->ss, zoff, &j->setups[i]);
+        float x[3], y[3];
+        double area;
+        int box[4];
+        bool ok = j->setups ? setup_of(j, i, &j->setups[i])
+                            : tri_box(&j->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x,
+                                      y, &area, box);
+        if (ok && j->setups) {
+            box[0] = j->setups[i].x0;
+            box[1] = j->setups[i].y0;
+            box[2] = j->setups[i].x1;
+            box[3] = j->setups[i].y1;
+        }
+        if (!ok)
+            box[1] = -1;
+        memcpy(&j->boxes[4 * i], box, sizeof box);
     }
 }
 
 /* Sample rows a line can touch: its y extent widened by its width. */
 static bool line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int *r1)
 {
-    float S = (float)d->ss, y0 = fminf(l->y[0], l->y[1]) * S - S, y1 = fmaxf(l->y[0], l->y[1]) * S + S;
+    float S = (float)d->ss;
+    float y0 = fminf(l->y[0], l->y[1]) * S - S, y1 = fmaxf(l->y[0], l->y[1]) * S + S;
     float H = (float)(d->h * d->ss);
     if (!(y1 >= 0) || !(y0 < H))
         return false;
@@ -594,10 +910,10 @@ ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
 
 static bool tri_rows(const void *user, size_t i, int *r0, int *r1)
 {
-    const setup *s = &((const job *)user)->setups[i];
-    *r0 = s->y0;
-    *r1 = s->y1;
-    return s->valid;
+    const int32_t *box = &((const job *)user)->boxes[4 * i];
+    *r0 = box[1];
+    *r1 = box[3];
+    return *r0 >= 0;
 }
 
 static bool line_rows_of(const void *user, size_t i, int *r0, int *r1)
@@ -639,7 +955,8 @@ static ut_status draw_interleaved(ut_context *ctx, job *j, int threads, ut__rast
         if (d->engine_samples && e < d->engines)
             d->engine_samples[e] = j->counts[e].pixels_shaded;
     }
-    counts->scratch_bytes = n * 5 * sizeof(float) + j->n_tris * sizeof *j->setups;
+    counts->scratch_bytes = n * 5 * sizeof(float) +
+                            j->n_tris * (sizeof *j->setups + 4 * sizeof *j->boxes);
     if (d->filter != UT__FILTER_BOX && j->out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, j->out);
     return st;
@@ -667,8 +984,13 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.out = out;
     j.out_u8 = d->out_u8;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    j.setups = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
-    if (!j.setups) {
+    if (d->interleave != UT__IL_BANDS &&
+        !(j.setups = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups))) {
+        st = ut__nomem(ctx, "triangle setup");
+        goto done;
+    }
+    j.boxes = ut__alloc_array(ctx, n_tris ? 4 * n_tris : 4, sizeof *j.boxes);
+    if (!j.boxes) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;
     }
@@ -680,7 +1002,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
                       &j.bin_lines, &j.bin_line_start)) != UT_OK)
         goto done;
     for (i = 0; i < n_tris; i++)
-        counts->tris_degenerate += !j.setups[i].valid;
+        counts->tris_degenerate += j.boxes[4 * i + 1] < 0;
     if (d->interleave != UT__IL_BANDS) {
         st = draw_interleaved(ctx, &j, threads, counts);
         goto done;
@@ -688,12 +1010,15 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     if (threads > n_bands)
         threads = n_bands;
     j.scratch_px = (size_t)d->w * d->ss * (size_t)BAND_ROWS * d->ss;
-    j.scratch_color = ut__alloc_array(ctx, (size_t)threads * j.scratch_px, 4 * sizeof(float));
+    j.direct8 = d->ss == 1 && d->filter == UT__FILTER_BOX && !out && j.out_u8 && !n_lines;
+    j.scratch_color = j.direct8 ? NULL
+                                : ut__alloc_array(ctx, (size_t)threads * j.scratch_px,
+                                                  4 * sizeof(float));
     j.scratch_depth = need_depth ? ut__alloc_array(ctx, (size_t)threads * j.scratch_px,
                                                    sizeof(float))
                                  : NULL;
     j.counts = ut__calloc(ctx, (size_t)n_bands, sizeof *j.counts);
-    if (!j.scratch_color || (need_depth && !j.scratch_depth) || !j.counts) {
+    if ((!j.direct8 && !j.scratch_color) || (need_depth && !j.scratch_depth) || !j.counts) {
         st = ut__nomem(ctx, "raster sample buffers");
         goto done;
     }
@@ -705,14 +1030,15 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
         counts->depth_passes += j.counts[b].depth_passes;
         counts->line_pixels += j.counts[b].line_pixels;
     }
-    counts->scratch_bytes = (size_t)threads * j.scratch_px * (4 + (need_depth ? 1 : 0)) *
-                                sizeof(float) +
-                            n_tris * sizeof *j.setups +
+    counts->scratch_bytes = (size_t)threads * j.scratch_px *
+                                ((j.direct8 ? 0 : 4) + (need_depth ? 1 : 0)) * sizeof(float) +
+                            n_tris * 4 * sizeof *j.boxes +
                             (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
     if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
 done:
     ut__free(ctx, j.setups);
+    ut__free(ctx, j.boxes);
     ut__free(ctx, j.bin_tris);
     ut__free(ctx, j.bin_tri_start);
     ut__free(ctx, j.bin_lines);

@@ -394,6 +394,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     env.n_lights = nv;
     env.ambient = jb->ambient;
     env.model = jb->o->lighting;
+    env.n_dirs = 0;
     ut__light_eval(&env, m, C, p, nsf, ut_v3d_scale(dn, -1), col);
     out[0] = col[0];
     out[1] = col[1];

@@ -5,12 +5,21 @@
 #include "../scene/scene_impl.h"
 #include "../raster/raster.h"
 
+#define UT__ENV_DIRS 8
 typedef struct ut__lightenv {
     const ut_light *lights;
     size_t          n_lights;
     double          ambient;        /* Ia, the scene's global ambient intensity */
     ut_lighting     model;          /* UT_LIGHTING_PHONG or UT_LIGHTING_HW2 */
+    /* lights[0 .. n_dirs) as ut__lightenv_dirs left them: dir[i] is the unit vector towards
+     * a directional light i (what ut__light_eval would compute for it each call); 0 or a
+     * zeroed env: none, computed per call */
+    size_t          n_dirs;
+    ut_vec3d        dir[UT__ENV_DIRS];
 } ut__lightenv;
+
+/* Fill env->dir for its first UT__ENV_DIRS lights (after lights and n_lights are set). */
+void ut__lightenv_dirs(ut__lightenv *env);
 
 /* Radiance leaving point P with unit normal N (facing the viewer) towards the unit vector V
  * (from P to the eye), for object colour C and material m.  docs/rendering.md gives the

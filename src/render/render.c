@@ -220,6 +220,66 @@ static ut_status edge_insert(ut_context *ctx, edge_set *s, const edge_key *k, bo
 
 /* ---- preparation ---- */
 
+/* The corner cache (a post-transform vertex cache, keyed by value).  A corner's world
+ * position, transformed normal (raw and unit) and clip-space position are functions of its
+ * object-space position and normal, for one object; its Gouraud colour adds the side the
+ * face shows and the face colour.  A tessellated surface repeats each vertex in up to six
+ * triangles of its triangle soup (an indexed mesh in as many), so a corner equal, bit for
+ * bit, to one seen a little earlier takes the stored results: the same bits as computing
+ * them again, so the image does not depend on hits.  Direct-mapped, one per worker. */
+#define CC_SLOTS 1024
+typedef struct cc_key {
+    const void *tag;            /* the object (its material and transform) */
+    uint32_t    b[7];           /* the bits of the object-space position and normal (0
+                                   without normals), and whether there is a normal */
+} cc_key;
+typedef struct cc_slot {
+    cc_key   key;
+    ut_vec3d w, vn, vu;         /* world position, transformed normal, its unit vector */
+    float    pos[4];            /* clip space */
+    float    col[2][3], colc[2][3];   /* Gouraud colour of the front (0) and back (1) side,
+                                         and the face colour it was lit with */
+    bool     lit[2], used;
+} cc_slot;
+
+static uint32_t cc_bits(float f)        /* all bits: -0 is not +0 here */
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+/* The key of a corner, built in place (whole words, hashed and compared as they are). */
+static void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
+{
+    k->tag = tag;
+    k->b[0] = cc_bits(p.x);
+    k->b[1] = cc_bits(p.y);
+    k->b[2] = cc_bits(p.z);
+    k->b[3] = n ? cc_bits(n->x) : 0;
+    k->b[4] = n ? cc_bits(n->y) : 0;
+    k->b[5] = n ? cc_bits(n->z) : 0;
+    k->b[6] = n != NULL;
+}
+
+static uint32_t cc_hash(const cc_key *k)
+{
+    uint32_t h = 2166136261u;
+    int i;
+    for (i = 0; i < 7; i++)
+        h = (h ^ k->b[i]) * 16777619u;
+    return (h ^ (h >> 15)) & (CC_SLOTS - 1);
+}
+
+static bool cc_equal(const cc_key *a, const cc_key *b)
+{
+    uint32_t diff = 0;
+    int i;
+    for (i = 0; i < 7; i++)
+        diff |= a->b[i] ^ b->b[i];
+    return diff == 0 && a->tag == b->tag;
+}
+
 typedef struct prep {
     ut_context     *ctx;
     const ut_scene *sc;
@@ -241,6 +301,7 @@ typedef struct prep {
     bool            fixed_cap;   /* a worker's chunk: tris has a fixed capacity (no allocation
                                     on workers); overflow is flagged and redone serially */
     bool            overflow;
+    cc_slot        *cc;          /* the corner cache (CC_SLOTS) of this thread, or NULL */
 } prep;
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */
@@ -311,7 +372,7 @@ static void tex_shade(const void *user, const ut__rtri *t, const float *a, const
 
 static ut_vec3d to_eye(const prep *pr, ut_vec3d p)
 {
-    return pr->ortho ? ut_v3d_scale(pr->view_dir, -1) : ut_v3d_normalize(ut_v3d_sub(pr->eye, p));
+    return pr->ortho ? ut__v3_scale(pr->view_dir, -1) : ut__v3_normalize(ut__v3_sub(pr->eye, p));
 }
 
 static void phong_shade(const void *user, const ut__rtri *t, const float *a, const float *dadx,
@@ -320,8 +381,8 @@ static void phong_shade(const void *user, const ut__rtri *t, const float *a, con
     const phong_env *pe = user;
     uint32_t mi = t->prim & ~TEX_PRIM;
     const ut_material *m = mi < pe->n_materials ? &pe->materials[mi] : &pe->fallback;
-    ut_vec3d n = ut_v3d_normalize(ut_v3d(a[0], a[1], a[2]));
-    ut_vec3d p = ut_v3d(a[3], a[4], a[5]);
+    ut_vec3d n = ut__v3_normalize(ut__v3(a[0], a[1], a[2]));
+    ut_vec3d p = ut__v3(a[3], a[4], a[5]);
     ut_vec3f c = { t->rgba[0], t->rgba[1], t->rgba[2] };
     if (t->prim & TEX_PRIM) {     /* C per sample */
         float tc[4];
@@ -340,12 +401,17 @@ static ut_vec4d clip_of(const prep *pr, ut_vec3d w)
     return ut__m4_point4(&pr->vp, w);
 }
 
+static void set_pos_f(float pos[4], ut_vec4d c)
+{
+    pos[0] = (float)c.x;
+    pos[1] = (float)c.y;
+    pos[2] = (float)c.z;
+    pos[3] = (float)c.w;
+}
+
 static void set_pos(ut__cvert *v, ut_vec4d c)
 {
-    v->pos[0] = (float)c.x;
-    v->pos[1] = (float)c.y;
-    v->pos[2] = (float)c.z;
-    v->pos[3] = (float)c.w;
+    set_pos_f(v->pos, c);
 }
 
 static void to_raster(const prep *pr, const ut__cvert *c, ut__rvert *r, int n_attr)
@@ -365,9 +431,13 @@ static void to_raster(const prep *pr, const ut__cvert *c, ut__rvert *r, int n_at
 static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float rgba[4],
                               uint32_t prim)
 {
-    ut__cvert out[UT__CLIP_MAX];
-    int k, n = ut__clip_polygon(in, 3, n_attr, out);
+    ut__cvert clipped[UT__CLIP_MAX];
+    const ut__cvert *out = in;
+    int k, n = 3;
     ut_status st;
+    /* most triangles lie inside every plane: they go straight through */
+    if (ut__clip_outcode(in[0].pos) | ut__clip_outcode(in[1].pos) | ut__clip_outcode(in[2].pos))
+        out = clipped, n = ut__clip_polygon(in, 3, n_attr, clipped);
     if (n == 0) {
         pr->stats->triangles_clipped_away++;
         return UT_OK;
@@ -399,8 +469,8 @@ static float cue(const prep *pr, ut_vec3d p)
     double d, t;
     if (!pr->o.depth_cue)
         return 1;
-    d = pr->ortho ? ut_v3d_dot(ut_v3d_sub(p, pr->eye), pr->view_dir)
-                  : ut_v3d_length(ut_v3d_sub(p, pr->eye));
+    d = pr->ortho ? ut__v3_dot(ut__v3_sub(p, pr->eye), pr->view_dir)
+                  : ut_v3d_length(ut__v3_sub(p, pr->eye));
     t = (d - pr->cue_near) / (pr->cue_far - pr->cue_near);
     t = t < 0 ? 0 : t > 1 ? 1 : t;
     return (float)(1 - 0.75 * t);
@@ -484,12 +554,13 @@ static ut_status emit_curve(prep *pr, const ut__object *o)
 /* One world-space triangle with optional vertex normals.  The front is the side its vertex
  * normals point to when it has them, else the counter-clockwise side; the side facing the
  * viewer is shaded (its colour, and normals flipped towards the viewer). */
+/* sl: the corners' cache slots (prep_range filled w, vn and pos in them), or NULL */
 static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
                           const ut_material *m, ut_vec3f front, ut_vec3f back,
-                          const ut_vec2f *uv)
+                          const ut_vec2f *uv, cc_slot *const *sl)
 {
-    ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
-    ut_vec3d cen = ut_v3d_scale(ut_v3d_add(ut_v3d_add(w[0], w[1]), w[2]), 1.0 / 3);
+    ut_vec3d ng = ut__v3_cross(ut__v3_sub(w[1], w[0]), ut__v3_sub(w[2], w[0]));
+    ut_vec3d cen = ut__v3_scale(ut__v3_add(ut__v3_add(w[0], w[1]), w[2]), 1.0 / 3);
     ut_vec3d vn[3];
     ut__cvert cv[3];
     ut_mode mode = pr->o.mode;
@@ -510,25 +581,28 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             pr->stats->triangles_culled++;
             return UT_OK;
         }
-    ng = ut_v3d_normalize(ng);
+    ng = ut__v3_normalize(ng);
     if (vn_in) {
-        ut_vec3d avg = ut_v3d_add(ut_v3d_add(vn_in[0], vn_in[1]), vn_in[2]);
-        if (ut_v3d_dot(avg, ng) < 0)
-            ng = ut_v3d_scale(ng, -1);
+        ut_vec3d avg = ut__v3_add(ut__v3_add(vn_in[0], vn_in[1]), vn_in[2]);
+        if (ut__v3_dot(avg, ng) < 0)
+            ng = ut__v3_scale(ng, -1);
     }
-    facing = pr->ortho ? ut_v3d_dot(ng, pr->view_dir) <= 0
-                       : ut_v3d_dot(ng, ut_v3d_sub(pr->eye, cen)) >= 0;
+    facing = pr->ortho ? ut__v3_dot(ng, pr->view_dir) <= 0
+                       : ut__v3_dot(ng, ut__v3_sub(pr->eye, cen)) >= 0;
     if (!facing)
-        ng = ut_v3d_scale(ng, -1);
+        ng = ut__v3_scale(ng, -1);
     c = facing ? front : back;
     for (k = 0; k < 3; k++) {
         /* zero-length or NaN vertex normals fall back to the face normal: no NaN pixels */
-        vn[k] = vn_in ? ut_v3d_normalize(vn_in[k]) : ng;
+        vn[k] = !vn_in ? ng : sl && sl[k] ? sl[k]->vu : ut__v3_normalize(vn_in[k]);
         if (vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0)
             vn[k] = ng;
         else if (!facing)
-            vn[k] = ut_v3d_scale(vn[k], -1);
-        set_pos(&cv[k], clip_of(pr, w[k]));
+            vn[k] = ut__v3_scale(vn[k], -1);
+        if (sl && sl[k])
+            memcpy(cv[k].pos, sl[k]->pos, sizeof cv[k].pos);
+        else
+            set_pos(&cv[k], clip_of(pr, w[k]));
     }
     if (pr->o.path == UT_PATH_FIXED && !tex &&
         (mode == UT_MODE_FLAT || mode == UT_MODE_GOURAUD || mode == UT_MODE_PHONG)) {
@@ -562,10 +636,32 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         for (k = 0; k < 3; k++) {
             float col[4];
             ut_vec3f white = { 1, 1, 1 };
+            int side = !facing;
+            cc_slot *slot = NULL;
+            /* cacheable: untextured, and the corner's own normal (not the face's) */
+            if (sl && sl[k] && !tex && vn_in && sl[k]->vu.x == vn[k].x * (facing ? 1 : -1) &&
+                sl[k]->vu.y == vn[k].y * (facing ? 1 : -1) &&
+                sl[k]->vu.z == vn[k].z * (facing ? 1 : -1)) {
+                slot = sl[k];
+                if (slot->lit[side] && slot->colc[side][0] == c.x &&
+                    slot->colc[side][1] == c.y && slot->colc[side][2] == c.z) {
+                    cv[k].attr[0] = slot->col[side][0];
+                    cv[k].attr[1] = slot->col[side][1];
+                    cv[k].attr[2] = slot->col[side][2];
+                    continue;
+                }
+            }
             ut__light_eval(&pr->env, m, tex ? white : c, w[k], vn[k], to_eye(pr, w[k]), col);
             cv[k].attr[0] = col[0];
             cv[k].attr[1] = col[1];
             cv[k].attr[2] = col[2];
+            if (slot) {
+                slot->lit[side] = true;
+                memcpy(slot->col[side], col, sizeof slot->col[side]);
+                slot->colc[side][0] = c.x;
+                slot->colc[side][1] = c.y;
+                slot->colc[side][2] = c.z;
+            }
             if (tex) {    /* (u, v, 1); made (u/w, v/w, 1/w) below when screen-linear */
                 cv[k].attr[3] = uv[k].x;
                 cv[k].attr[4] = uv[k].y;
@@ -632,6 +728,43 @@ static bool map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_v
     return true;
 }
 
+/* Corner k of a triangle: its world position *w and transformed normal *vn (when nf is not
+ * NULL) from object-space pf and nf, through the corner cache when there is one (the slot
+ * is returned, with pos filled too), else computed (NULL).  sl[0 .. k) are the slots the
+ * triangle's earlier corners hold: a different corner mapping there is not cached. */
+static cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm, ut_vec3f pf,
+                       const ut_vec3f *nf, cc_slot *const *sl, int k, ut_vec3d *w,
+                       ut_vec3d *vn)
+{
+    cc_key key;
+    cc_slot *slot = NULL;
+    int i;
+    if (pr->cc) {
+        cc_make(&key, o, pf, nf);
+        slot = &pr->cc[cc_hash(&key)];
+        if (slot->used && cc_equal(&slot->key, &key)) {
+            *w = slot->w;
+            *vn = slot->vn;
+            return slot;
+        }
+        for (i = 0; i < k; i++)
+            if (sl[i] == slot)
+                slot = NULL;
+    }
+    *w = ut__m4_point(&o->xf, ut__v3_from_f(pf));
+    *vn = nf ? ut__m4_vector(nm, ut__v3_from_f(*nf)) : ut__v3(0, 0, 0);
+    if (!pr->cc || !slot)
+        return NULL;
+    slot->key = key;
+    slot->w = *w;
+    slot->vn = *vn;
+    slot->vu = ut__v3_normalize(*vn);
+    set_pos_f(slot->pos, clip_of(pr, *w));
+    slot->lit[0] = slot->lit[1] = false;
+    slot->used = true;
+    return slot;
+}
+
 /* Triangles [a, b) of object o: a mesh's own, or those of its tessellation t; box is the
  * uv map's box (map_box) or NULL. */
 static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b,
@@ -642,7 +775,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
     ut_mat4d nm;
     bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
     bool map = box != NULL;
-    ut_vec3d lo = map ? box[0] : ut_v3d(0, 0, 0), hi = map ? box[1] : ut_v3d(0, 0, 0);
+    ut_vec3d lo = map ? box[0] : ut__v3(0, 0, 0), hi = map ? box[1] : ut__v3(0, 0, 0);
     ut_status st = UT_OK;
     size_t i;
     for (i = a; i < b && st == UT_OK; i++) {
@@ -650,24 +783,25 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         ut_vec2f uv[3];
         bool has_n, has_uv = false;
         int k;
+        cc_slot *sl[3] = { NULL, NULL, NULL };
         if (!me) {
             for (k = 0; k < 3; k++) {
-                p[k] = ut_v3d_from_f(t->pos[3 * i + k]);
-                w[k] = ut__m4_point(&o->xf, p[k]);
-                vn[k] = have_nm ? ut__m4_vector(&nm, ut_v3d_from_f(t->nrm[3 * i + k]))
-                                : ut_v3d(0, 0, 0);
+                p[k] = ut__v3_from_f(t->pos[3 * i + k]);
+                sl[k] = corner(pr, o, &nm, t->pos[3 * i + k],
+                               have_nm && t->nrm ? &t->nrm[3 * i + k] : NULL, sl, k, &w[k],
+                               &vn[k]);
             }
             if (map)
                 ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
             st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, &m, m.color, m.color,
-                          map ? uv : NULL);
+                          map ? uv : NULL, sl);
             continue;
         }
         has_n = me->nrm_idx != NULL && have_nm;
         has_uv = pr->textured && me->uv_idx != NULL;
         for (k = 0; k < 3; k++) {
-            p[k] = ut_v3d_from_f(me->positions[me->pos_idx[3 * i + k]]);
-            w[k] = ut__m4_point(&o->xf, p[k]);
+            const ut_vec3f *nf = NULL;
+            p[k] = ut__v3_from_f(me->positions[me->pos_idx[3 * i + k]]);
             if (has_uv) {        /* the mesh's own uvs win over a map */
                 uint32_t ti = me->uv_idx[3 * i + k];
                 if (ti == UT_NO_INDEX)
@@ -680,8 +814,10 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
                 if (ni == UT_NO_INDEX)
                     has_n = false;
                 else
-                    vn[k] = ut__m4_vector(&nm, ut_v3d_from_f(me->normals[ni]));
+                    nf = &me->normals[ni];
             }
+            sl[k] = corner(pr, o, &nm, me->positions[me->pos_idx[3 * i + k]], nf, sl, k,
+                           &w[k], &vn[k]);
         }
         if (!has_uv && map) {
             ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
@@ -690,10 +826,10 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         /* A material set on the object (.utah "use") wins over per-face colours. */
         if (me->front && o->material < 0)
             st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, me->front[i],
-                          me->back ? me->back[i] : me->front[i], has_uv ? uv : NULL);
+                          me->back ? me->back[i] : me->front[i], has_uv ? uv : NULL, sl);
         else
             st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color,
-                          has_uv ? uv : NULL);
+                          has_uv ? uv : NULL, sl);
     }
     return st;
 }
@@ -711,6 +847,7 @@ typedef struct prep_work {
     ut__rtri         *tris;       /* fixed capacity, allocated by the main thread */
     size_t            n_tris, cap;
     ut_render_stats   st;         /* the counters emit_* keep */
+    size_t            dst;        /* where its triangles go in pr->tris */
     ut_status         status;
     bool              overflow;
 } prep_work;
@@ -718,6 +855,7 @@ typedef struct prep_work {
 typedef struct prep_job {
     const prep *pr;
     prep_work  *w;
+    cc_slot    *cc;            /* threads x CC_SLOTS, or NULL */
 } prep_job;
 
 static void prep_chunk(void *user, size_t i, int worker)
@@ -725,16 +863,25 @@ static void prep_chunk(void *user, size_t i, int worker)
     prep_job *j = user;
     prep_work *w = &j->w[i];
     prep local = *j->pr;
-    (void)worker;
     local.tris = w->tris;
     local.n_tris = 0;
     local.cap_tris = w->cap;
     local.fixed_cap = true;
     local.overflow = false;
     local.stats = &w->st;
+    local.cc = j->cc ? j->cc + (size_t)worker * CC_SLOTS : NULL;
     w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
     w->n_tris = local.n_tris;
     w->overflow = local.overflow;
+}
+
+static void place_chunk(void *user, size_t i, int worker)
+{
+    prep_job *j = user;
+    const prep_work *w = &j->w[i];
+    (void)worker;
+    if (w->n_tris)
+        memcpy(j->pr->tris + w->dst, w->tris, w->n_tris * sizeof *w->tris);
 }
 
 static void add_counts(ut_render_stats *to, const ut_render_stats *from)
@@ -746,19 +893,30 @@ static void add_counts(ut_render_stats *to, const ut_render_stats *from)
 }
 
 /* Every object's triangles into pr->tris, in scene order.  Wire and hidden modes (one shared
- * edge set) run on the calling thread; the others in chunks on the pool, concatenated in
- * order, so the result does not depend on the thread count. */
+ * edge set) and one-thread renders run on the calling thread, straight into pr->tris; the
+ * others in chunks on the pool, then copied into place in order (in parallel too), so the
+ * result does not depend on the thread count. */
 static ut_status prep_scene(prep *pr)
 {
     const ut_scene *sc = pr->sc;
     ut__tess *tess = NULL;
+    cc_slot *cc = NULL;
     prep_work *work = NULL;
     size_t n_work = 0, cap_work = 0, i, total = 0;
     ut_status st = UT_OK;
-    bool serial = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
+    bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
+    bool serial = serial_edges || pr->o.threads <= 1;
     tess = ut__calloc(pr->ctx, sc->n_objects ? sc->n_objects : 1, sizeof *tess);
     if (!tess)
         return ut__nomem(pr->ctx, "tessellations");
+    /* the corner caches, one per thread (workers may not allocate); not for textures
+     * (corners there carry uvs too) nor the edge modes */
+    if (!pr->textured && !serial_edges &&
+        !(cc = ut__calloc(pr->ctx, (size_t)pr->o.threads * CC_SLOTS, sizeof *cc))) {
+        ut__free(pr->ctx, tess);
+        return ut__nomem(pr->ctx, "the corner cache");
+    }
+    pr->cc = serial ? cc : NULL;
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
         size_t n, a;
@@ -785,8 +943,10 @@ static ut_status prep_scene(prep *pr)
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
         ot = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
         mapped = map_box(pr, o, ot, box);
-        if (serial) {
-            st = prep_range(pr, o, ot, 0, n, mapped ? box : NULL);
+        if (serial) {     /* room for all, most triangles staying one: no regrowth */
+            if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
+                               pr->n_tris + n + n / 8 + 16, sizeof *pr->tris)) == UT_OK)
+                st = prep_range(pr, o, ot, 0, n, mapped ? box : NULL);
             continue;
         }
         for (a = 0; a < n && st == UT_OK; a += PREP_CHUNK) {
@@ -813,6 +973,7 @@ static ut_status prep_scene(prep *pr)
         prep_job job;
         job.pr = pr;
         job.w = work;
+        job.cc = cc;
         st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, prep_chunk, &job);
         /* chunks that overflowed their array are redone here, growing as needed */
         for (i = 0; i < n_work && st == UT_OK; i++) {
@@ -836,15 +997,18 @@ static ut_status prep_scene(prep *pr)
             st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
                           sizeof *pr->tris);
         for (i = 0; i < n_work && st == UT_OK; i++) {
-            if (work[i].n_tris)
-                memcpy(pr->tris + pr->n_tris, work[i].tris, work[i].n_tris * sizeof *pr->tris);
+            work[i].dst = pr->n_tris;
             pr->n_tris += work[i].n_tris;
             add_counts(pr->stats, &work[i].st);
         }
+        if (st == UT_OK)
+            st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
     }
     for (i = 0; i < n_work; i++)
         ut__free(pr->ctx, work[i].tris);
     ut__free(pr->ctx, work);
+    ut__free(pr->ctx, cc);
+    pr->cc = NULL;
     for (i = 0; i < sc->n_objects; i++)
         ut__tess_free(&tess[i]);
     ut__free(pr->ctx, tess);
@@ -885,7 +1049,7 @@ static ut_status prep_camera(prep *pr)
                      : ut_m4d_perspective(pr->cam.fov_deg, aspect, pr->cam.hither, pr->cam.yon);
     pr->vp = ut_m4d_mul(&proj, &view);
     pr->eye = pr->cam.from;
-    pr->view_dir = ut_v3d_normalize(ut_v3d_sub(pr->cam.at, pr->cam.from));
+    pr->view_dir = ut__v3_normalize(ut__v3_sub(pr->cam.at, pr->cam.from));
     /* No lights in the scene: a white headlight along the view direction. */
     memset(&pr->headlight, 0, sizeof pr->headlight);
     pr->headlight.kind = UT_LIGHT_DIRECTIONAL;
@@ -895,15 +1059,16 @@ static ut_status prep_camera(prep *pr)
     pr->env.n_lights = pr->sc->n_lights ? pr->sc->n_lights : 1;
     pr->env.ambient = pr->sc->ambient;
     pr->env.model = pr->o.lighting;
+    ut__lightenv_dirs(&pr->env);
     /* depth cueing over the scene's bounding sphere (bounds cost a pass over every vertex:
      * only when asked) */
     if (pr->o.depth_cue)
         ut_scene_get_info(pr->sc, &inf);
     if (pr->o.depth_cue && inf.bounds_min.x <= inf.bounds_max.x) {
-        ut_vec3d c = ut_v3d_scale(ut_v3d_add(inf.bounds_min, inf.bounds_max), 0.5);
-        double r = 0.5 * ut_v3d_length(ut_v3d_sub(inf.bounds_max, inf.bounds_min));
-        double d = pr->ortho ? ut_v3d_dot(ut_v3d_sub(c, pr->eye), pr->view_dir)
-                             : ut_v3d_length(ut_v3d_sub(c, pr->eye));
+        ut_vec3d c = ut__v3_scale(ut__v3_add(inf.bounds_min, inf.bounds_max), 0.5);
+        double r = 0.5 * ut_v3d_length(ut__v3_sub(inf.bounds_max, inf.bounds_min));
+        double d = pr->ortho ? ut__v3_dot(ut__v3_sub(c, pr->eye), pr->view_dir)
+                             : ut_v3d_length(ut__v3_sub(c, pr->eye));
         pr->cue_near = d - r > 0 ? d - r : 0;
         pr->cue_far = d + r > pr->cue_near ? d + r : pr->cue_near + 1;
     } else {
@@ -1076,8 +1241,8 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     }
     if (pr.o.path == UT_PATH_FIXED && !pr.textured && pr.o.mode != UT_MODE_UNLIT) {
         /* fixed path: one time lighting from the normals emit_tri passes (light_fixed.c) */
-        ut_vec3d view = pr.ortho ? ut_v3d_scale(pr.view_dir, -1)
-                                 : ut_v3d_sub(pr.eye, pr.cam.at);
+        ut_vec3d view = pr.ortho ? ut__v3_scale(pr.view_dir, -1)
+                                 : ut__v3_sub(pr.eye, pr.cam.at);
         if ((st = ut__lightfx_build(ctx, &pr.env, sc->materials, sc->n_materials, pr.cam.at,
                                     view, &lfx)) != UT_OK)
             goto done;
@@ -1122,7 +1287,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         }
     }
     bg = sc->has_background ? sc->background
-                            : ut_v3f_from_d(ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0));
+                            : ut_v3f_from_d(ut__v3(20 / 255.0, 92 / 255.0, 192 / 255.0));
     rd.background[0] = bg.x;
     rd.background[1] = bg.y;
     rd.background[2] = bg.z;
