@@ -525,7 +525,7 @@ static int cmd_render(ut_context *ctx, cli *c)
                "\"parse_ms\":%.3f,\"setup_ms\":%.3f,\"render_ms\":%.3f,\"write_ms\":%.3f,"
                "\"triangles_in\":%lu,\"triangles_clipped_away\":%lu,\"triangles_split\":%lu,"
                "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"lines_drawn\":%lu,"
-               "\"pixels_shaded\":%lu,"
+               "\"corners_reused\":%lu,\"pixels_shaded\":%lu,"
                "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,"
                "\"order_splits\":%lu,\"bsp_nodes\":%lu,",
                c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
@@ -533,7 +533,8 @@ static int cmd_render(ut_context *ctx, cli *c)
                t_parse, rs.setup_ms, rs.render_ms, t_write, (unsigned long)rs.triangles_in,
                (unsigned long)rs.triangles_clipped_away, (unsigned long)rs.triangles_split,
                (unsigned long)rs.triangles_culled, (unsigned long)rs.triangles_drawn,
-               (unsigned long)rs.lines_drawn, (unsigned long)rs.pixels_shaded,
+               (unsigned long)rs.lines_drawn, (unsigned long)rs.corners_reused,
+               (unsigned long)rs.pixels_shaded,
                (unsigned long)rs.depth_tests,
                (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated,
                (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);

@@ -117,6 +117,9 @@ typedef struct ut_render_stats {
     double setup_ms, render_ms;   /* scene preparation (transform, tessellate); rasterize/trace */
     size_t triangles_in, triangles_clipped_away, triangles_culled, triangles_drawn;
     size_t triangles_split;       /* extra triangles the clipper produced */
+    size_t corners_reused;        /* raster modes: triangle corners whose transform (and
+                                     Gouraud light) came from the corner cache, equal to
+                                     an earlier corner bit for bit */
     size_t lines_drawn;           /* wire/hidden: unique edges that survived clipping */
     size_t pixels_shaded, depth_tests, depth_passes;
     size_t bytes_allocated;       /* peak transient memory of the render */

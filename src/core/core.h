@@ -19,7 +19,13 @@ struct ut_context {
     struct ut__cl *cl;                 /* OpenCL state, created on the first --engine cl
                                           render (src/cl/cl.c) */
     void       (*cl_free)(ut_context *ctx);   /* set with cl: releases it */
+    bool         test_no_corner_cache;  /* test hook (ut__test_corner_cache): renders
+                                           compute every corner (src/render/render.c) */
 };
+
+/* Test hook: on = false makes ctx's renders skip the corner cache, so that a test can
+ * compare images made with and without it. */
+void ut__test_corner_cache(ut_context *ctx, bool on);
 
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */
 void *ut__alloc(ut_context *ctx, size_t n);

@@ -1049,7 +1049,47 @@ done:
     return st;
 }
 
+/* ut__raster_cover's span hook: each run adds 1 over [first, last]; a run whose covered
+ * count is not its length (a hole: impossible for one triangle) adds 1000 more at its
+ * first sample, so that the caller's "covered once" check fails. */
+typedef struct cover_job { uint32_t *cover; int w; } cover_job;
+static void cover_span(void *user, const ut__span *sp)
+{
+    const cover_job *cj = user;
+    uint32_t *row = cj->cover + (size_t)sp->y * (size_t)cj->w;
+    int x;
+    for (x = sp->first; x <= sp->last; x++)
+        row[x]++;
+    if (sp->covered != sp->last - sp->first + 1)
+        row[sp->first] += 1000;
+}
+
 void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
+{
+    ut__raster_desc d;
+    cover_job cj;
+    job j;
+    setup s;
+    ut__raster_counts c;
+    memset(&d, 0, sizeof d);
+    memset(&j, 0, sizeof j);
+    memset(&c, 0, sizeof c);
+    d.w = w;
+    d.h = h;
+    d.ss = 1;
+    d.tris_depth_only = true;          /* no depth test: nothing written but the spans */
+    d.span = cover_span;
+    d.span_user = &cj;
+    cj.cover = cover;
+    cj.w = w;
+    j.d = &d;
+    j.tris = tri;
+    j.n_tris = 1;
+    if (tri_setup(tri, 1.0f, w, h, 0, &s))
+        draw_tri(&j, 0, &s, w, 0, h, NULL, NULL, NULL, &c, 0);
+}
+
+void ut__raster_cover_ref(const ut__rtri *tri, int w, int h, uint32_t *cover)
 {
     setup s;
     int x, y;
@@ -1063,6 +1103,11 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
                 inside(&s.e[2], edge_eval(&s.e[2], px, py)))
                 cover[(size_t)y * (size_t)w + (size_t)x]++;
         }
+}
+
+void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n)
+{
+    to_u8_row(src, dst, n);
 }
 
 /* ---- the OpenCL engine's view (raster.h): the float path's kernel sets up triangles

@@ -166,9 +166,14 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
  * ray tracer.  Allocates one w * h scratch image: UT_ERR_NOMEM if it cannot. */
 ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba);
 
-/* Test hook: add 1 to cover[y * w + x] for every pixel centre the triangle covers (the rule
- * ut__raster_draw uses, at ss = 1). */
+/* Test hooks.  ut__raster_cover adds 1 to cover[y * w + x] for every pixel centre the
+ * triangle covers, through ut__raster_draw's own band loop (its row masks, spans and run
+ * ends) at ss = 1; ut__raster_cover_ref does the same by testing every sample of the box
+ * against the three edges, the rule stated (the two must agree everywhere).
+ * ut__raster_test_u8 is the resolve's float -> byte conversion of n values. */
 void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover);
+void ut__raster_cover_ref(const ut__rtri *tri, int w, int h, uint32_t *cover);
+void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n);
 /* The fixed-point path (rast_fixed.c; docs/rendering.md, "Fixed-point path"): as
  * ut__raster_draw, for triangles without a shader, flat (t->rgba) or with screen-affine colour
  * attributes (color_attr), box or tent filter, span hook, bands only.  Vertices are snapped to

@@ -262,14 +262,19 @@ static void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
     k->b[6] = n != NULL;
 }
 
+/* The slot: the top bits of 64-bit multiplications (low bits of a product see only the
+ * low bits of its factors, and floats such as 0.5 have none set). */
 static uint32_t cc_hash(const cc_key *k)
 {
-    uint32_t h = 2166136261u;
+    uint64_t h = 0;
     int i;
-    for (i = 0; i < 7; i++)
-        h = (h ^ k->b[i]) * 16777619u;
-    return (h ^ (h >> 15)) & (CC_SLOTS - 1);
+    for (i = 0; i < 7; i++) {
+        h = (h ^ k->b[i]) * 0x9E3779B97F4A7C15ull;
+        h ^= h >> 32;
+    }
+    return (uint32_t)((h * 0x9E3779B97F4A7C15ull) >> 54);      /* 10 bits: CC_SLOTS */
 }
+typedef char cc_slots_are_2_to_the_10[CC_SLOTS == 1024 ? 1 : -1];
 
 static bool cc_equal(const cc_key *a, const cc_key *b)
 {
@@ -745,6 +750,7 @@ static cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm, ut_vec
         if (slot->used && cc_equal(&slot->key, &key)) {
             *w = slot->w;
             *vn = slot->vn;
+            pr->stats->corners_reused++;
             return slot;
         }
         for (i = 0; i < k; i++)
@@ -889,6 +895,7 @@ static void add_counts(ut_render_stats *to, const ut_render_stats *from)
     to->triangles_in += from->triangles_in;
     to->triangles_clipped_away += from->triangles_clipped_away;
     to->triangles_split += from->triangles_split;
+    to->corners_reused += from->corners_reused;
     to->triangles_culled += from->triangles_culled;
 }
 
@@ -911,7 +918,7 @@ static ut_status prep_scene(prep *pr)
         return ut__nomem(pr->ctx, "tessellations");
     /* the corner caches, one per thread (workers may not allocate); not for textures
      * (corners there carry uvs too) nor the edge modes */
-    if (!pr->textured && !serial_edges &&
+    if (!pr->textured && !serial_edges && !pr->ctx->test_no_corner_cache &&
         !(cc = ut__calloc(pr->ctx, (size_t)pr->o.threads * CC_SLOTS, sizeof *cc))) {
         ut__free(pr->ctx, tess);
         return ut__nomem(pr->ctx, "the corner cache");
@@ -1013,6 +1020,11 @@ static ut_status prep_scene(prep *pr)
         ut__tess_free(&tess[i]);
     ut__free(pr->ctx, tess);
     return st;
+}
+
+void ut__test_corner_cache(ut_context *ctx, bool on)
+{
+    ctx->test_no_corner_cache = !on;
 }
 
 static ut_status resolve_request(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,

@@ -1,8 +1,11 @@
 /* test/hard/test_watertight.c: shared edges cover every pixel exactly once in the float
  * path (DESIGN.md, top-left rule).  Oracles: exact point-in-polygon (a convex fan) and
- * point-in-rectangle (a jittered grid), evaluated in double at pixel centres. */
+ * point-in-rectangle (a jittered grid), evaluated in double at pixel centres; and the rule
+ * itself (every sample of the box tested against the three edges, ut__raster_cover_ref),
+ * which the rasterizer's row masks, spans and run ends (ut__raster_cover) must match. */
 #include "helpers.h"
 #include "raster/raster.h"
+#include "core/image_impl.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,21 +69,24 @@ static void fan_case(int n, double cx, double cy, double r, double rot, const in
         }
 }
 
+/* Fans of radius 10 to 35 (triangles wider than a row mask: runs found by their ends) and,
+ * from case 40 on, of radius 2 to 6 (narrow: row masks). */
 static void test_fan_watertight(void **state)
 {
     uint64_t seed = 12345;
     int k;
     (void)state;
-    for (k = 0; k < 40; k++) {
+    for (k = 0; k < 80; k++) {
         int doubles, holes, outside;
         int n = 3 + (int)(rnd(&seed) * 40);
         double cx = 30 + rnd(&seed) * 36, cy = 30 + rnd(&seed) * 36;
+        double r = k < 40 ? 10 + rnd(&seed) * 25 : 2 + rnd(&seed) * 4;
         /* every 4th case: the centre exactly on a pixel centre, the worst case for ties */
         if (k % 4 == 0) {
             cx = floor(cx) + 0.5;
             cy = floor(cy) + 0.5;
         }
-        fan_case(n, cx, cy, 10 + rnd(&seed) * 25, rnd(&seed), NULL, &doubles, &holes, &outside);
+        fan_case(n, cx, cy, r, rnd(&seed), NULL, &doubles, &holes, &outside);
         if (doubles || holes || outside)
             fail_msg("fan %d (n=%d): %d doubles, %d holes, %d outside", k, n, doubles, holes,
                      outside);
@@ -113,27 +119,26 @@ static void test_fan_through_centres(void **state)
     assert_int_equal(total, 0);
 }
 
-/* A jittered grid of vertices split into triangles (both diagonals), integer and half-
- * integer corners included: every pixel of the rectangle once, nothing outside. */
-static void test_grid_watertight(void **state)
+/* A jittered grid of N x N cells of `cell` pixels split into triangles (both diagonals),
+ * integer and half-integer corners included: every pixel of the rectangle once, nothing
+ * outside.  Returns the pixels that are wrong. */
+#define GRID_MAX 40
+static int grid_case(int N, double cell, double jitter, uint64_t seed)
 {
-    enum { N = 9 };
-    double gx[N + 1][N + 1], gy[N + 1][N + 1];
+    double gx[GRID_MAX + 1][GRID_MAX + 1], gy[GRID_MAX + 1][GRID_MAX + 1];
     uint32_t cover[W * H];
-    uint64_t seed = 777;
     int i, j, x, y, bad = 0;
-    (void)state;
     memset(cover, 0, sizeof cover);
     for (i = 0; i <= N; i++)
         for (j = 0; j <= N; j++) {
-            double jx = (i == 0 || i == N) ? 0 : (rnd(&seed) - 0.5) * 6;
-            double jy = (j == 0 || j == N) ? 0 : (rnd(&seed) - 0.5) * 6;
-            if ((i + j) % 5 == 0 && i > 0 && i < N && j > 0 && j < N) {
+            double jx = (i == 0 || i == N) ? 0 : (rnd(&seed) - 0.5) * jitter;
+            double jy = (j == 0 || j == N) ? 0 : (rnd(&seed) - 0.5) * jitter;
+            if (jitter >= 2 && (i + j) % 5 == 0 && i > 0 && i < N && j > 0 && j < N) {
                 jx = floor(jx) + 0.5;     /* interior vertices on pixel centres and edges */
                 jy = floor(jy);
             }
-            gx[i][j] = 4 + i * 9.5 + jx;
-            gy[i][j] = 3 + j * 9.5 + jy;
+            gx[i][j] = 4 + i * cell + jx;
+            gy[i][j] = 3 + j * cell + jy;
         }
     for (i = 0; i < N; i++)
         for (j = 0; j < N; j++) {
@@ -161,12 +166,112 @@ static void test_grid_watertight(void **state)
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
             double qx = x + 0.5, qy = y + 0.5;
-            /* rectangle [4, 4 + 9.5 N) x [3, 3 + 9.5 N): left and top edges inclusive */
-            bool in = qx >= 4 && qx < 4 + 9.5 * N && qy >= 3 && qy < 3 + 9.5 * N;
+            /* rectangle [4, 4 + cell N) x [3, 3 + cell N): left and top edges inclusive */
+            bool in = qx >= 4 && qx < 4 + cell * N && qy >= 3 && qy < 3 + cell * N;
             if (cover[y * W + x] != (uint32_t)in)
                 bad++;
         }
+    return bad;
+}
+
+/* 9.5-pixel cells (wider than a row mask), and cells of 2.25 pixels (jittered by at most
+ * 0.4, so that every quad stays convex), 2 (integer corners) and 2.5 (corners alternately
+ * on pixel edges and centres), which row masks draw. */
+static void test_grid_watertight(void **state)
+{
+    (void)state;
+    assert_int_equal(grid_case(9, 9.5, 6, 777), 0);
+    assert_int_equal(grid_case(GRID_MAX, 2.25, 0.8, 778), 0);
+    assert_int_equal(grid_case(GRID_MAX, 2.0, 0, 779), 0);
+    assert_int_equal(grid_case(36, 2.5, 0, 780), 0);
+}
+
+/* The rasterizer against the rule: random triangles of every shape (tiny, narrow, wide,
+ * slivers, horizontal and vertical edges, corners on pixel centres and edges, corners far
+ * outside the image, a million pixels away) cover exactly the pixels the per-sample edge
+ * test gives. */
+static void test_draw_matches_rule(void **state)
+{
+    static uint32_t a[W * H], b[W * H];
+    uint64_t seed = 4242;
+    int k, i, bad = 0;
+    (void)state;
+    for (k = 0; k < 6000; k++) {
+        ut__rtri t;
+        double cx = -10 + rnd(&seed) * (W + 20), cy = -10 + rnd(&seed) * (H + 20);
+        double size = k % 3 == 0 ? rnd(&seed) * 3 : k % 3 == 1 ? rnd(&seed) * 12
+                                                                : rnd(&seed) * 150;
+        int v;
+        memset(&t, 0, sizeof t);
+        for (v = 0; v < 3; v++) {
+            double x = cx + (rnd(&seed) - 0.5) * size, y = cy + (rnd(&seed) - 0.5) * size;
+            if (k % 7 == 0 && v > 0)        /* sliver: nearly on the line of v0 and v1 */
+                x = t.v[0].x + (t.v[1].x - t.v[0].x) * 2 + rnd(&seed) * 0.01, y = cy;
+            if (k % 5 == 0) {               /* on pixel centres or edges */
+                x = floor(x) + (v & 1 ? 0.5 : 0);
+                y = floor(y) + (v == 2 ? 0.5 : 0);
+            }
+            if (k % 11 == 0 && v == 1)      /* an edge exactly horizontal */
+                y = t.v[0].y;
+            if (k % 13 == 0 && v == 2)      /* an edge exactly vertical */
+                x = t.v[1].x;
+            if (k % 17 == 0 && v == 2)      /* far away */
+                x = cx + (rnd(&seed) - 0.5) * 2e6;
+            t.v[v].x = (float)x;
+            t.v[v].y = (float)y;
+        }
+        memset(a, 0, sizeof a);
+        memset(b, 0, sizeof b);
+        ut__raster_cover(&t, W, H, a);
+        ut__raster_cover_ref(&t, W, H, b);
+        for (i = 0; i < W * H; i++)
+            if (a[i] != b[i]) {
+                if (bad < 5)
+                    print_error("triangle %d (%.9g %.9g, %.9g %.9g, %.9g %.9g): pixel %d %d "
+                                "drawn %u times, the rule says %u\n", k, t.v[0].x, t.v[0].y,
+                                t.v[1].x, t.v[1].y, t.v[2].x, t.v[2].y, i % W, i / W, a[i],
+                                b[i]);
+                bad++;
+            }
+    }
     assert_int_equal(bad, 0);
+}
+
+/* The resolve's float -> byte conversion against ut__unorm8 (round(clamp(c) * 255), NaN
+ * to 0): the rounding ties k + 1/2 and their float neighbours, specials, and a sweep. */
+static void test_u8_conversion(void **state)
+{
+    enum { N = 4096 };
+    static float src[N];
+    static uint8_t dst[N];
+    size_t n = 0, i;
+    int k;
+    (void)state;
+    for (k = 0; k < 255 && n + 3 <= N; k++) {
+        float tie = (float)((k + 0.5) / 255.0);
+        src[n++] = tie;
+        src[n++] = nextafterf(tie, 0);
+        src[n++] = nextafterf(tie, 1);
+    }
+    src[n++] = NAN;
+    src[n++] = INFINITY;
+    src[n++] = -INFINITY;
+    src[n++] = -0.0f;
+    src[n++] = 1.0f;
+    src[n++] = nextafterf(1.0f, 0);
+    src[n++] = 1e-40f;
+    src[n++] = 3.5f;
+    while (n < N) {
+        src[n] = (float)((double)n / (N - 300) * 1.2 - 0.1);
+        n++;
+    }
+    for (k = 0; k < 3; k++) {          /* every alignment and tail length */
+        ut__raster_test_u8(src + k, dst + k, N - 2 * (size_t)k - 1);
+        for (i = (size_t)k; i < N - (size_t)k - 1; i++)
+            if (dst[i] != ut__unorm8(src[i]))
+                fail_msg("u8(%.9g) = %u, ut__unorm8 says %u", src[i], dst[i],
+                         ut__unorm8(src[i]));
+    }
 }
 
 /* Zero-area and NaN triangles cover nothing and do not crash. */
@@ -196,6 +301,8 @@ int main(void)
         cmocka_unit_test(test_fan_through_centres),
         cmocka_unit_test(test_grid_watertight),
         cmocka_unit_test(test_degenerate),
+        cmocka_unit_test(test_draw_matches_rule),
+        cmocka_unit_test(test_u8_conversion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,6 +3,8 @@
  * raster y = 32 - Y), plus perspective-correct interpolation checked by reprojection. */
 #include "helpers.h"
 #include "raster/raster.h"
+#include "core/core.h"
+#include "core/image_impl.h"
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -257,6 +259,141 @@ static void test_supersampling(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The corner cache (src/render/render.c) changes nothing: every raster mode renders the
+ * same floats with and without it, at 1 and 2 threads.  The scene repeats corners in every
+ * way the cache keys on: the teapot's triangle soup (each vertex in up to six triangles),
+ * drawn twice (equal object-space corners in two objects with different transforms); a
+ * wavy indexed sheet seen from both sides (one corner lit as front and as back) with
+ * zero-length normals in it (the face-normal fallback); two .tri triangles sharing corners
+ * but not their face colours; and a cube (one position, three normals). */
+static void test_corner_cache_invisible(void **state)
+{
+    static const ut_mode modes[4] = { UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
+                                      UT_MODE_PHONG };
+    char obj[512], tri[512], text[2048];
+    FILE *f;
+    int i, j, m, th, fixed;
+    (void)state;
+    snprintf(obj, sizeof obj, "%s/sheet.obj", th_tmpdir());
+    snprintf(tri, sizeof tri, "%s/pair.tri", th_tmpdir());
+    f = fopen(obj, "w");
+    assert_non_null(f);
+    for (j = 0; j <= 10; j++)              /* z = 0.9 sin 4x: steep enough to show backs */
+        for (i = 0; i <= 10; i++) {
+            double x = i * 0.2 - 1, y = j * 0.2 - 1, dz = 3.6 * cos(4 * x);
+            bool zero = (i + j) % 7 == 0;
+            fprintf(f, "v %.9g %.9g %.9g\nvn %.9g 0 %.9g\n", x, y, 0.9 * sin(4 * x),
+                    zero ? 0.0 : -dz, zero ? 0.0 : 1.0);
+        }
+    for (j = 0; j < 10; j++)
+        for (i = 0; i < 10; i++) {
+            int a = j * 11 + i + 1, b = a + 1, c = a + 11, d = c + 1;
+            fprintf(f, "f %d//%d %d//%d %d//%d\nf %d//%d %d//%d %d//%d\n", a, a, b, b, d, d,
+                    a, a, d, d, c, c);
+        }
+    fclose(f);
+    f = fopen(tri, "w");
+    assert_non_null(f);
+    fprintf(f, "Triangle 250 40 40 40 40 250\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n"
+               "Triangle 40 250 40 250 250 40\n0 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n");
+    fclose(f);
+    /* the .tri objects come before the first material, which would override their face
+     * colours; transforms apply in reading order */
+    snprintf(text, sizeof text,
+             "size 96 80\ncamera from 0 1.5 5 at 0 0 0 up 0 1 0 angle 50\n"
+             "light directional -0.3 -1 -0.4 color 1 0.9 0.8\n"
+             "light point 2 3 2 color 0.5 0.6 0.9 atten 1 0.1 0.02\nambient 0.3\n"
+             "push\nscale 0.8\ntranslate -1.9 0.6 0\ninclude %s\npop\n"
+             "push\nscale 0.6\nrotate y 30\ntranslate 1.6 0.8 0\ninclude scenes/cube.tri\n"
+             "pop\nmaterial porcelain color 0.9 0.85 0.8 ka 0.2 kd 0.8 ks 0.4 shine 30\n"
+             "material blue color 0.2 0.3 0.9 ks 0.5 shine 7.5\nrender tess 6\n"
+             "push\nuse porcelain\nrotate x -90\nscale 0.35\ntranslate -1.4 -1.2 0\n"
+             "include scenes/teapot.bpt\npop\n"
+             "push\nuse porcelain\nrotate x -90\nscale 0.3\ntranslate 1.3 -1.2 0\n"
+             "include scenes/teapot.bpt\npop\n"
+             "push\nuse blue\nscale 0.8\nrotate y 60\ntranslate 0 -0.1 0\ninclude %s\npop\n",
+             tri, obj);
+    for (fixed = 0; fixed < 2; fixed++)
+        for (m = 0; m < 4; m++)
+            for (th = 1; th <= 2; th++) {
+                ut_render_opts o = { 0 };
+                ut_render_stats st_on, st_off;
+                ut_context *ctx = th_ctx();
+                ut_image *on, *off;
+                size_t diff = 0;
+                int x, y;
+                o.mode = modes[m];
+                o.threads = th;
+                o.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
+                on = th_render(ctx, text, &o, &st_on);
+                ut__test_corner_cache(ctx, false);
+                off = th_render(ctx, text, &o, &st_off);
+                for (y = 0; y < 80; y++)
+                    for (x = 0; x < 96; x++) {
+                        float a[4], b[4];
+                        ut_image_get(on, x, y, a);
+                        ut_image_get(off, x, y, b);
+                        diff += memcmp(a, b, sizeof a) != 0;
+                    }
+                print_message("%s %s %dT: %zu of %zu corners reused, %zu pixels differ\n",
+                              fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
+                              st_on.corners_reused, 3 * st_on.triangles_in, diff);
+                assert_true(st_on.corners_reused > st_on.triangles_in);   /* it is used */
+                assert_int_equal(st_off.corners_reused, 0);
+                assert_int_equal(diff, 0);
+                assert_int_equal(st_on.pixels_shaded, st_off.pixels_shaded);
+                ut_image_free(on);
+                ut_image_free(off);
+                ut_context_destroy(ctx);
+            }
+}
+
+/* One sample per pixel into RGBA8 shades straight into the bytes (no float buffer): the
+ * bytes equal ut__unorm8 of the same render into RGBAF32, colour overflow (a light of
+ * intensity 3) and the background included. */
+static void test_rgba8_equals_float(void **state)
+{
+    static const char text[] =
+        "size 90 70\nbackground 0.3 0.6 0.9\ncamera from 0 1 4 at 0 0 0 up 0 1 0 angle 45\n"
+        "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess 5\nrotate x -90\n"
+        "include scenes/teapot.bpt\n";
+    static const ut_mode modes[3] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
+    int m, ss;
+    (void)state;
+    for (m = 0; m < 3; m++)
+        for (ss = 1; ss <= 2; ss++) {
+            ut_context *ctx = th_ctx();
+            ut_scene *sc = NULL;
+            ut_image *f32 = th_image(ctx, 90, 70, UT_PIXEL_RGBAF32);
+            ut_image *u8 = th_image(ctx, 90, 70, UT_PIXEL_RGBA8);
+            ut_render_opts o = { 0 };
+            int x, y, k, bad = 0, saturated = 0;
+            o.mode = modes[m];
+            o.supersample = ss;
+            assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
+            assert_int_equal(ut_render(ctx, sc, &o, f32, NULL), UT_OK);
+            assert_int_equal(ut_render(ctx, sc, &o, u8, NULL), UT_OK);
+            for (y = 0; y < 70; y++)
+                for (x = 0; x < 90; x++) {
+                    float c[4], b[4];
+                    ut_image_get(f32, x, y, c);
+                    ut_image_get(u8, x, y, b);
+                    for (k = 0; k < 4; k++) {
+                        saturated += c[k] > 1;
+                        bad += (int)lrintf(b[k] * 255) != ut__unorm8(c[k]);
+                    }
+                }
+            print_message("%s ss %d: %d channels over 1, %d bytes differ\n",
+                          ut_mode_name(o.mode), ss, saturated, bad);
+            assert_true(saturated > 0);
+            assert_int_equal(bad, 0);
+            ut_image_free(f32);
+            ut_image_free(u8);
+            ut_scene_free(sc);
+            ut_context_destroy(ctx);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -265,6 +402,8 @@ int main(void)
         cmocka_unit_test(test_perspective_correct),
         cmocka_unit_test(test_wire_and_hidden),
         cmocka_unit_test(test_supersampling),
+        cmocka_unit_test(test_corner_cache_invisible),
+        cmocka_unit_test(test_rgba8_equals_float),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
