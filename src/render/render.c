@@ -228,6 +228,7 @@ static ut_status edge_insert(ut_context *ctx, edge_set *s, const edge_key *k, bo
  * bit, to one seen a little earlier takes the stored results: the same bits as computing
  * them again, so the image does not depend on hits.  Direct-mapped, one per worker. */
 #define CC_SLOTS 1024
+#define CC_BITS 10             /* log2 CC_SLOTS */
 typedef struct cc_key {
     const void *tag;            /* the object (its material and transform) */
     uint32_t    b[7];           /* the bits of the object-space position and normal (0
@@ -237,6 +238,8 @@ typedef struct cc_slot {
     cc_key   key;
     ut_vec3d w, vn, vu;         /* world position, transformed normal, its unit vector */
     float    pos[4];            /* clip space */
+    float    xyzw[4];           /* raster x, y, z, 1/w (raster_pos) */
+    unsigned outcode;           /* ut__clip_outcode(pos) */
     float    col[2][3], colc[2][3];   /* Gouraud colour of the front (0) and back (1) side,
                                          and the face colour it was lit with */
     bool     lit[2], used;
@@ -272,9 +275,9 @@ static uint32_t cc_hash(const cc_key *k)
         h = (h ^ k->b[i]) * 0x9E3779B97F4A7C15ull;
         h ^= h >> 32;
     }
-    return (uint32_t)((h * 0x9E3779B97F4A7C15ull) >> 54);      /* 10 bits: CC_SLOTS */
+    return (uint32_t)((h * 0x9E3779B97F4A7C15ull) >> (64 - CC_BITS));
 }
-typedef char cc_slots_are_2_to_the_10[CC_SLOTS == 1024 ? 1 : -1];
+typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
 
 static bool cc_equal(const cc_key *a, const cc_key *b)
 {
@@ -419,30 +422,61 @@ static void set_pos(ut__cvert *v, ut_vec4d c)
     set_pos_f(v->pos, c);
 }
 
-static void to_raster(const prep *pr, const ut__cvert *c, ut__rvert *r, int n_attr)
+/* Raster x, y, z and 1/w of clip-space pos (xyzw[4]). */
+static void raster_pos(const prep *pr, const float pos[4], float xyzw[4])
 {
-    float iw = 1.0f / c->pos[3];
+    float iw = 1.0f / pos[3];
+    xyzw[0] = (pos[0] * iw + 1.0f) * 0.5f * (float)pr->o.width;
+    xyzw[1] = (1.0f - pos[1] * iw) * 0.5f * (float)pr->o.height;
+    xyzw[2] = pos[2] * iw * 0.5f + 0.5f;
+    xyzw[3] = iw;
+}
+
+/* The raster vertex of c: its position as raster_pos gives it (xyzw, when not NULL, holds
+ * that already) and its attributes. */
+static void to_raster(const prep *pr, const ut__cvert *c, const float *xyzw, ut__rvert *r,
+                      int n_attr)
+{
+    float p[4];
     int k;
-    r->x = (c->pos[0] * iw + 1.0f) * 0.5f * (float)pr->o.width;
-    r->y = (1.0f - c->pos[1] * iw) * 0.5f * (float)pr->o.height;
-    r->z = c->pos[2] * iw * 0.5f + 0.5f;
-    r->inv_w = iw;
+    if (!xyzw) {
+        raster_pos(pr, c->pos, p);
+        xyzw = p;
+    }
+    r->x = xyzw[0];
+    r->y = xyzw[1];
+    r->z = xyzw[2];
+    r->inv_w = xyzw[3];
     for (k = 0; k < n_attr; k++)
         r->a[k] = c->attr[k];
     for (; k < UT__RA_MAX; k++)
         r->a[k] = 0;
 }
 
+/* sl: the corners' cache slots (their outcodes and raster positions), or NULL */
 static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float rgba[4],
-                              uint32_t prim)
+                              uint32_t prim, cc_slot *const *sl)
 {
     ut__cvert clipped[UT__CLIP_MAX];
     const ut__cvert *out = in;
+    const float *xyzw[3] = { NULL, NULL, NULL };
+    unsigned codes = 0;
     int k, n = 3;
     ut_status st;
+    for (k = 0; k < 3; k++) {
+        if (sl && sl[k]) {
+            codes |= sl[k]->outcode;
+            xyzw[k] = sl[k]->xyzw;
+        } else {
+            codes |= ut__clip_outcode(in[k].pos);
+        }
+    }
     /* most triangles lie inside every plane: they go straight through */
-    if (ut__clip_outcode(in[0].pos) | ut__clip_outcode(in[1].pos) | ut__clip_outcode(in[2].pos))
-        out = clipped, n = ut__clip_polygon(in, 3, n_attr, clipped);
+    if (codes) {
+        out = clipped;
+        n = ut__clip_polygon(in, 3, n_attr, clipped);
+        xyzw[0] = xyzw[1] = xyzw[2] = NULL;
+    }
     if (n == 0) {
         pr->stats->triangles_clipped_away++;
         return UT_OK;
@@ -460,9 +494,9 @@ static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float
     }
     for (k = 1; k + 1 < n; k++) {
         ut__rtri *t = &pr->tris[pr->n_tris++];
-        to_raster(pr, &out[0], &t->v[0], n_attr);
-        to_raster(pr, &out[k], &t->v[1], n_attr);
-        to_raster(pr, &out[k + 1], &t->v[2], n_attr);
+        to_raster(pr, &out[0], xyzw[0], &t->v[0], n_attr);
+        to_raster(pr, &out[k], n == 3 ? xyzw[1] : NULL, &t->v[1], n_attr);
+        to_raster(pr, &out[k + 1], n == 3 ? xyzw[2] : NULL, &t->v[2], n_attr);
         memcpy(t->rgba, rgba, sizeof t->rgba);
         t->prim = prim;
     }
@@ -500,8 +534,8 @@ static ut_status emit_line(prep *pr, ut_vec3d a, ut_vec3d b, ut_vec3f c, float s
                        sizeof *pr->lines)) != UT_OK)
         return st;
     l = &pr->lines[pr->n_lines++];
-    to_raster(pr, &out[0], &r0, 1);
-    to_raster(pr, &out[1], &r1, 1);
+    to_raster(pr, &out[0], NULL, &r0, 1);
+    to_raster(pr, &out[1], NULL, &r1, 1);
     l->x[0] = r0.x; l->y[0] = r0.y; l->z[0] = r0.z;
     l->x[1] = r1.x; l->y[1] = r1.y; l->z[1] = r1.z;
     f = 0.5f * (r0.a[0] + r1.a[0]) * shade;
@@ -620,7 +654,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             cv[k].attr[2] = (float)n.z;
         }
         rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
-        return emit_clipped(pr, cv, 3, rgba, prim);
+        return emit_clipped(pr, cv, 3, rgba, prim, sl);
     }
     switch (mode) {
     case UT_MODE_WIRE:
@@ -708,7 +742,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         ut__light_eval(&pr->env, m, c, cen, ng, to_eye(pr, cen), rgba);
         break;
     }
-    st = emit_clipped(pr, cv, n_attr, rgba, prim);
+    st = emit_clipped(pr, cv, n_attr, rgba, prim, sl);
     if (tex && mode == UT_MODE_GOURAUD && !pr->o.perspective_color)
         for (i = n_before; i < pr->n_tris; i++)
             for (k = 0; k < 3; k++) {
@@ -766,6 +800,8 @@ static cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm, ut_vec
     slot->vn = *vn;
     slot->vu = ut__v3_normalize(*vn);
     set_pos_f(slot->pos, clip_of(pr, *w));
+    raster_pos(pr, slot->pos, slot->xyzw);
+    slot->outcode = ut__clip_outcode(slot->pos);
     slot->lit[0] = slot->lit[1] = false;
     slot->used = true;
     return slot;
