@@ -4,8 +4,11 @@
  *  - every --ss / --filter setting on the 10k teapot at 256^2 with its RMSE against a 16 x 16
  *    box-filtered reference;
  *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
- *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not).
- * Usage: bench_raster [--csv FILE] [--reps N] [--quick] */
+ *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not);
+ *  - the issue #3 target (gouraud, the 100k teapot at 1024^2, utah vs llvmpipe at 1 and 2
+ *    threads) as alternating rounds, so that both sides sample the same phases of a noisy
+ *    machine: ROUNDS x (utah reps, llvmpipe reps), medians of the round medians.
+ * Usage: bench_raster [--csv FILE] [--reps N] [--quick | --target] */
 #include "bench_scenes.h"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -108,32 +111,87 @@ static int peer_child(int tess, int size, int reps, int fd)
     return 0;
 }
 
-static void peer_row(bench_ctx *b, int tess, int size, int threads, size_t tris)
+/* llvmpipe's frame times (median, min, max of reps) in a fresh child; false if it failed. */
+static bool peer_run(int tess, int size, int threads, int reps, bench_result *br)
 {
     int fds[2], status;
     pid_t pid;
-    bench_result br;
-    char label[96];
-    snprintf(label, sizeof label, "llvmpipe gouraud %zuk tris %d^2 %dT", tris / 1000, size, threads);
+    bool ok;
     if (pipe(fds) != 0)
-        return;
+        return false;
     pid = fork();
     if (pid == 0) {
         char n[8];
         snprintf(n, sizeof n, "%d", threads);
         setenv("LP_NUM_THREADS", n, 1);
         close(fds[0]);
-        _exit(peer_child(tess, size, b->reps, fds[1]));
+        _exit(peer_child(tess, size, reps, fds[1]));
     }
     close(fds[1]);
-    if (pid < 0 || read(fds[0], &br, sizeof br) != (ssize_t)sizeof br) {
-        printf("%-44s skipped: the OSMesa child failed\n", label);
-    } else {
-        bench_row(b, "raster", label, br, (double)tris / 1e6, "Mtri/s", -1, "");
-    }
+    ok = pid >= 0 && read(fds[0], br, sizeof *br) == (ssize_t)sizeof *br;
     close(fds[0]);
     if (pid > 0)
         waitpid(pid, &status, 0);
+    return ok;
+}
+
+static void peer_row(bench_ctx *b, int tess, int size, int threads, size_t tris)
+{
+    bench_result br;
+    char label[96];
+    snprintf(label, sizeof label, "llvmpipe gouraud %zuk tris %d^2 %dT", tris / 1000, size, threads);
+    if (!peer_run(tess, size, threads, b->reps, &br))
+        printf("%-44s skipped: the OSMesa child failed\n", label);
+    else
+        bench_row(b, "raster", label, br, (double)tris / 1e6, "Mtri/s", -1, "");
+}
+
+/* The issue #3 target in alternating rounds (see the top of the file). */
+#define ROUNDS 5
+static void target_rounds(bench_ctx *b, ut_context *ctx)
+{
+    ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
+    ut_image *img = NULL;
+    size_t tris = 2 * 32 * 40 * 40;
+    int th, r;
+    bool met = true;
+    bench_header("raster: target, gouraud 102k tris 1024^2, utah and llvmpipe in alternating "
+                 "rounds (medians of round medians)");
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+        exit(1);
+    for (th = 1; th <= 2; th++) {
+        double mu[ROUNDS], ml[ROUNDS];
+        bench_result ru, rl;
+        char label[96];
+        for (r = 0; r < ROUNDS; r++) {
+            ut_render_opts o = { 0 };
+            ut_render_stats st;
+            bench_result x;
+            o.mode = UT_MODE_GOURAUD;
+            o.threads = th;
+            mu[r] = time_render(b, ctx, sc, o, img, &st).median;
+            if (!peer_run(40, 1024, th, b->reps, &x)) {
+                printf("llvmpipe target rounds: skipped: the OSMesa child failed\n");
+                ut_image_free(img);
+                ut_scene_free(sc);
+                return;
+            }
+            ml[r] = x.median;
+        }
+        ru = bench_stats(mu, ROUNDS);
+        rl = bench_stats(ml, ROUNDS);
+        snprintf(label, sizeof label, "utah gouraud 102k tris 1024^2 %dT", th);
+        bench_row(b, "raster", label, ru, (double)tris / 1e6, "Mtri/s", -1, "");
+        snprintf(label, sizeof label, "llvmpipe gouraud 102k tris 1024^2 %dT", th);
+        bench_row(b, "raster", label, rl, (double)tris / 1e6, "Mtri/s", -1, "");
+        printf("target %dT: utah %.1f ms, llvmpipe %.1f ms: utah is %.2fx llvmpipe's speed\n",
+               th, ru.median, rl.median, rl.median / ru.median);
+        met &= ru.median <= rl.median;
+    }
+    printf("target: the float Gouraud path at least as fast as llvmpipe (100k teapot, "
+           "1024^2, equal threads): %s\n", met ? "MET" : "NOT MET");
+    ut_image_free(img);
+    ut_scene_free(sc);
 }
 #endif
 
@@ -145,12 +203,23 @@ int main(int argc, char **argv)
     ut_context *ctx = NULL;
     ut_context_desc cd = { { 0 }, 2, 0, 0 };
     int i, s, m, th, k;
-    bool quick = false;
-    for (i = 1; i < argc; i++)
+    bool quick = false, target_only = false;
+    for (i = 1; i < argc; i++) {
         quick |= !strcmp(argv[i], "--quick");
+        target_only |= !strcmp(argv[i], "--target");
+    }
     bench_init(&b, argc, argv);
     if (ut_context_create(&cd, &ctx) != UT_OK)
         return 1;
+    if (target_only) {
+#ifdef UT_BENCH_OSMESA
+        target_rounds(&b, ctx);
+#else
+        printf("target rounds: skipped: built without OSMesa (apt-get install libosmesa6-dev)\n");
+#endif
+        ut_context_destroy(ctx);
+        return 0;
+    }
     bench_header("raster: teapot, ms per frame (Mtri/s; Mpix/s of shaded samples after the row)");
     for (i = 0; i < (quick ? 2 : 4); i++)
         for (s = 0; s < 2; s++) {
@@ -190,6 +259,11 @@ int main(int argc, char **argv)
             ut_image_free(img);
             ut_scene_free(sc);
         }
+
+#ifdef UT_BENCH_OSMESA
+    if (!quick)
+        target_rounds(&b, ctx);
+#endif
 
     bench_header("raster: sphere, gouraud, 1024^2");
     {

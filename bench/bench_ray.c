@@ -163,6 +163,31 @@ static bench_result time_pass(bench_ctx *b, ut_context *ctx, int threads, ut__ta
     return bench_stats(t, r);
 }
 
+/* time_pass for two passes in alternation (a, b, a, b, ...), so that both sample the same
+ * phases of a noisy machine: the peer rows' comparison is made so. */
+static void time_pair(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fa,
+                      ut__task_fn fb, rayjob *j, bench_result *ra, bench_result *rb)
+{
+    double ta[64], tb[64];
+    int r;
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        if (ut__parallel_for(ctx, threads, RAY_H, fa, j) != UT_OK) {
+            printf("ray: FAILED: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        ta[r] = bench_now_ms() - t0;
+        t0 = bench_now_ms();
+        if (ut__parallel_for(ctx, threads, RAY_H, fb, j) != UT_OK) {
+            printf("ray: FAILED: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        tb[r] = bench_now_ms() - t0;
+    }
+    *ra = bench_stats(ta, r);
+    *rb = bench_stats(tb, r);
+}
+
 #ifdef UT_BENCH_EMBREE
 static void embree_primary(void *user, size_t y, int wk)
 {
@@ -313,53 +338,74 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
         j.tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
         j.aspect = (double)RAY_W / RAY_H;
         j.ldir = ut_v3d_normalize(ut_v3d_scale(sc->lights[0].direction, -1));
-        for (th = 1; th <= 2; th++) {
-            bench_result r = time_pass(b, ctx, th, utah_primary, &j);
-            snprintf(label, sizeof label, "teapot %lu tri primary %dt (build %.0f ms)",
-                     (unsigned long)rt.n_prims, th, rt.build_ms);
-            bench_row(b, "ray", label, r, (double)npx / 1e6, "Mrays/s", -1, NULL);
-            rates->utah[s][th - 1] = (double)npx / 1e3 / r.median;
-        }
-        n_hit = shadow_origins(&j);
-        for (th = 1; th <= 2; th++) {
-            bench_result r = time_pass(b, ctx, th, utah_shadow, &j);
-            snprintf(label, sizeof label, "teapot %lu tri shadow %dt (%lu rays)",
-                     (unsigned long)rt.n_prims, th, (unsigned long)n_hit);
-            bench_row(b, "ray", label, r, (double)n_hit / 1e6, "Mrays/s", -1, NULL);
-        }
-#ifdef UT_BENCH_EMBREE
-        if (dev) {
+        {
+            bool peer = false;
             double ems = 0;
-            if (embree_build(&rt, dev, &j.es, &ems) != 0) {
+            bench_result pu[2], pp[2], su[2], sp[2];
+#ifdef UT_BENCH_EMBREE
+            if (dev && embree_build(&rt, dev, &j.es, &ems) != 0)
                 printf("embree: skipped: scene build failed (error %d)\n",
                        (int)rtcGetDeviceError(dev));
-            } else {
-                for (th = 1; th <= 2; th++) {
-                    bench_result r = time_pass(b, ctx, th, embree_primary, &j);
-                    size_t i, diff = 0;
-                    for (i = 0; i < npx; i++)
-                        diff += j.prim_peer[i] != j.hit[i].prim;
-                    snprintf(label, sizeof label, "embree %lu tri primary %dt (build %.0f ms)",
-                             (unsigned long)rt.n_prims, th, ems);
-                    bench_row(b, "ray", label, r, (double)npx / 1e6, "Mrays/s",
-                              100.0 * (double)diff / (double)npx, "% rays");
-                    rates->peer[s][th - 1] = (double)npx / 1e3 / r.median;
-                }
-                for (th = 1; th <= 2; th++) {
-                    bench_result r = time_pass(b, ctx, th, embree_shadow, &j);
-                    size_t i, diff = 0;
-                    for (i = 0; i < npx; i++)
-                        diff += j.hit[i].prim != UINT32_MAX && j.occl_peer[i] != j.occl[i];
-                    snprintf(label, sizeof label, "embree %lu tri shadow %dt (%lu rays)",
-                             (unsigned long)rt.n_prims, th, (unsigned long)n_hit);
-                    bench_row(b, "ray", label, r, (double)n_hit / 1e6, "Mrays/s",
-                              n_hit ? 100.0 * (double)diff / (double)n_hit : 0, "% rays");
-                }
+            else
+                peer = dev != NULL;
+#endif
+            /* utah and the peer alternate rep by rep (time_pair) */
+            for (th = 1; th <= 2; th++) {
+#ifdef UT_BENCH_EMBREE
+                if (peer)
+                    time_pair(b, ctx, th, utah_primary, embree_primary, &j, &pu[th - 1],
+                              &pp[th - 1]);
+                else
+#endif
+                    pu[th - 1] = time_pass(b, ctx, th, utah_primary, &j);
+                snprintf(label, sizeof label, "teapot %lu tri primary %dt (build %.0f ms)",
+                         (unsigned long)rt.n_prims, th, rt.build_ms);
+                bench_row(b, "ray", label, pu[th - 1], (double)npx / 1e6, "Mrays/s", -1, NULL);
+                rates->utah[s][th - 1] = (double)npx / 1e3 / pu[th - 1].median;
+            }
+            n_hit = shadow_origins(&j);
+            for (th = 1; th <= 2; th++) {
+#ifdef UT_BENCH_EMBREE
+                if (peer)
+                    time_pair(b, ctx, th, utah_shadow, embree_shadow, &j, &su[th - 1],
+                              &sp[th - 1]);
+                else
+#endif
+                    su[th - 1] = time_pass(b, ctx, th, utah_shadow, &j);
+                snprintf(label, sizeof label, "teapot %lu tri shadow %dt (%lu rays)",
+                         (unsigned long)rt.n_prims, th, (unsigned long)n_hit);
+                bench_row(b, "ray", label, su[th - 1], (double)n_hit / 1e6, "Mrays/s", -1,
+                          NULL);
+            }
+            for (th = 1; peer && th <= 2; th++) {
+                size_t i, diff = 0;
+                for (i = 0; i < npx; i++)
+                    diff += j.prim_peer[i] != j.hit[i].prim;
+                snprintf(label, sizeof label, "embree %lu tri primary %dt (build %.0f ms)",
+                         (unsigned long)rt.n_prims, th, ems);
+                bench_row(b, "ray", label, pp[th - 1], (double)npx / 1e6, "Mrays/s",
+                          100.0 * (double)diff / (double)npx, "% rays");
+                rates->peer[s][th - 1] = (double)npx / 1e3 / pp[th - 1].median;
+            }
+            for (th = 1; peer && th <= 2; th++) {
+                size_t i, diff = 0;
+                for (i = 0; i < npx; i++)
+                    diff += j.hit[i].prim != UINT32_MAX && j.occl_peer[i] != j.occl[i];
+                snprintf(label, sizeof label, "embree %lu tri shadow %dt (%lu rays)",
+                         (unsigned long)rt.n_prims, th, (unsigned long)n_hit);
+                bench_row(b, "ray", label, sp[th - 1], (double)n_hit / 1e6, "Mrays/s",
+                          n_hit ? 100.0 * (double)diff / (double)n_hit : 0, "% rays");
+            }
+#ifdef UT_BENCH_EMBREE
+            if (peer) {
                 rtcReleaseScene(j.es);
                 j.es = NULL;
             }
-        }
 #endif
+            (void)ems;
+            (void)pp;
+            (void)sp;
+        }
         ut__rt_free(&rt);
         ut_scene_free(sc);
     }

@@ -270,10 +270,41 @@ static ut_status pairs_build(ut__rt *rt)
     return UT_OK;
 }
 
-/* rt->leaf: the leaf slots with their triangles' corners. */
+static bool is_float(double v)
+{
+    return (double)(float)v == v;
+}
+
+/* rt->leaf or rt->leaf_f: the leaf slots with their triangles' corners (floats when every
+ * corner is a float exactly). */
 static ut_status leaf_build(ut__rt *rt)
 {
     size_t i;
+    bool exact = true;
+    for (i = 0; i < rt->n_prims && exact; i++) {
+        const ut__prim *p = &rt->prims[i];
+        int k;
+        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
+            exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
+    }
+    if (exact) {
+        rt->leaf_f = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
+        if (!rt->leaf_f)
+            return ut__nomem(rt->ctx, "the BVH");
+        for (i = 0; i < rt->n_prims; i++) {
+            const ut__prim *p = &rt->prims[rt->order[i]];
+            int k;
+            rt->leaf_f[i].prim = rt->order[i];
+            rt->leaf_f[i].kind = p->kind;
+            if (p->kind == UT__PRIM_TRI)
+                for (k = 0; k < 3; k++) {
+                    rt->leaf_f[i].v[3 * k] = (float)p->p[k].x;
+                    rt->leaf_f[i].v[3 * k + 1] = (float)p->p[k].y;
+                    rt->leaf_f[i].v[3 * k + 2] = (float)p->p[k].z;
+                }
+        }
+        return UT_OK;
+    }
     rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
     if (!rt->leaf)
         return ut__nomem(rt->ctx, "the BVH");
@@ -321,7 +352,8 @@ ut_status ut__bvh_build(ut__rt *rt)
     if (st == UT_OK)
         st = leaf_build(rt);
     rt->accel_bytes = bd.cap * sizeof *rt->nodes +
-                      rt->n_prims * (sizeof *rt->order + sizeof *rt->leaf) +
+                      rt->n_prims * (sizeof *rt->order +
+                                     (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +
                       (rt->n_nodes / 2 + 2) * sizeof *rt->pairs;
     return st;
 }
@@ -440,6 +472,17 @@ static inline int slab2(const ut__bvh_pair *pr, const sray *s, double tmax, doub
 #endif
 }
 
+/* Start fetching what a node waiting on the stack will read: its pair, or its leaf slots
+ * (large scenes do not fit in the caches, and a popped node's data is then on its way). */
+#ifdef __GNUC__
+#define PREFETCH_NODE(rt, ref, count)                                                      \
+    ((count) ? __builtin_prefetch((rt)->leaf_f ? (const void *)((rt)->leaf_f + (ref))      \
+                                               : (const void *)((rt)->leaf + (ref)))       \
+             : __builtin_prefetch(&(rt)->pairs[ref]))
+#else
+#define PREFETCH_NODE(rt, ref, count) ((void)0)
+#endif
+
 /* A traversal stack entry: a pair (count 0) or a leaf, and the entry distance. */
 typedef struct entry {
     uint32_t ref, count;
@@ -470,7 +513,8 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
     count = rt->nodes[0].count;
     for (;;) {
         if (count) {
-            hit |= ut__leaf_hit(tc, rt->leaf + ref, count, r, h);
+            hit |= rt->leaf_f ? ut__leaf_hit_f(tc, rt->leaf_f + ref, count, r, h)
+                              : ut__leaf_hit(tc, rt->leaf + ref, count, r, h);
         } else {
             const ut__bvh_pair *pr = &pairs[ref];
             double tl, tr;
@@ -481,7 +525,8 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
              * slab tests (the branch predictor runs ahead). */
 #define TAKE(c) do { ref = pr->ref[c]; count = pr->count[c]; } while (0)
 #define WAIT(c, t) do { stack[sp].ref = pr->ref[c]; stack[sp].count = pr->count[c];    \
-                        stack[sp++].near = (t); } while (0)
+                        stack[sp++].near = (t); PREFETCH_NODE(rt, pr->ref[c], pr->count[c]); \
+                      } while (0)
             if (mask == 3) {           /* the farther child waits (depth <= DEPTH_SAH + 64
                                           < STACK: no overflow) */
                 if (tl <= tr) {
@@ -536,7 +581,8 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
     count = rt->nodes[0].count;
     for (;;) {
         if (count) {
-            if (ut__leaf_any(tc, rt->leaf + ref, count, r)) {
+            if (rt->leaf_f ? ut__leaf_any_f(tc, rt->leaf_f + ref, count, r)
+                           : ut__leaf_any(tc, rt->leaf + ref, count, r)) {
                 tc->cnt->node_tests += nt;
                 return true;
             }

@@ -298,29 +298,51 @@ bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
     return false;
 }
 
+/* One leaf slot (corners v, for a triangle) for ut__leaf_hit / _any, and their float
+ * twins (the corners widened to double first: the same numbers). */
+static HOT_INLINE bool slot_hit(const ut__tctx *tc, const double *v, uint32_t prim,
+                                uint32_t kind, const ut__ray *r, ut__hit *h, size_t *tris)
+{
+    double t, b[3];
+    if (kind != UT__PRIM_TRI)
+        return ut__prim_hit(tc, prim, r, h);
+    (*tris)++;
+    if (!tri_test(v, v + 3, v + 6, r, h->t, &t, b) ||
+        !(t < h->t || (t == h->t && prim < h->prim)))
+        return false;
+    h->t = t;
+    h->prim = prim;
+    h->b[0] = b[0];
+    h->b[1] = b[1];
+    h->b[2] = b[2];
+    return true;
+}
+
+static HOT_INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t prim,
+                                uint32_t kind, const ut__ray *r, size_t *tris)
+{
+    double t, b[3];
+    if (kind != UT__PRIM_TRI)
+        return ut__prim_any(tc, prim, r);
+    (*tris)++;
+    return tri_test(v, v + 3, v + 6, r, r->tmax, &t, b) && t < r->tmax;
+}
+
+static HOT_INLINE void widen(const float *f, double *v)
+{
+    int k;
+    for (k = 0; k < 9; k++)
+        v[k] = f[k];
+}
+
 bool ut__leaf_hit(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r,
                   ut__hit *h)
 {
     uint32_t j;
     size_t tris = 0;
     bool hit = false;
-    for (j = 0; j < n; j++) {
-        double t, b[3];
-        if (lp[j].kind != UT__PRIM_TRI) {
-            hit |= ut__prim_hit(tc, lp[j].prim, r, h);
-            continue;
-        }
-        tris++;
-        if (!tri_test(lp[j].v, lp[j].v + 3, lp[j].v + 6, r, h->t, &t, b) ||
-            !(t < h->t || (t == h->t && lp[j].prim < h->prim)))
-            continue;
-        h->t = t;
-        h->prim = lp[j].prim;
-        h->b[0] = b[0];
-        h->b[1] = b[1];
-        h->b[2] = b[2];
-        hit = true;
-    }
+    for (j = 0; j < n; j++)
+        hit |= slot_hit(tc, lp[j].v, lp[j].prim, lp[j].kind, r, h, &tris);
     tc->cnt->tests[UT__PRIM_TRI] += tris;
     return hit;
 }
@@ -330,14 +352,37 @@ bool ut__leaf_any(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const 
     uint32_t j;
     size_t tris = 0;
     bool any = false;
+    for (j = 0; j < n && !any; j++)
+        any = slot_any(tc, lp[j].v, lp[j].prim, lp[j].kind, r, &tris);
+    tc->cnt->tests[UT__PRIM_TRI] += tris;
+    return any;
+}
+
+bool ut__leaf_hit_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
+                    const ut__ray *r, ut__hit *h)
+{
+    uint32_t j;
+    size_t tris = 0;
+    bool hit = false;
+    for (j = 0; j < n; j++) {
+        double v[9];
+        widen(lp[j].v, v);
+        hit |= slot_hit(tc, v, lp[j].prim, lp[j].kind, r, h, &tris);
+    }
+    tc->cnt->tests[UT__PRIM_TRI] += tris;
+    return hit;
+}
+
+bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
+                    const ut__ray *r)
+{
+    uint32_t j;
+    size_t tris = 0;
+    bool any = false;
     for (j = 0; j < n && !any; j++) {
-        double t, b[3];
-        if (lp[j].kind != UT__PRIM_TRI) {
-            any = ut__prim_any(tc, lp[j].prim, r);
-            continue;
-        }
-        tris++;
-        any = tri_test(lp[j].v, lp[j].v + 3, lp[j].v + 6, r, r->tmax, &t, b) && t < r->tmax;
+        double v[9];
+        widen(lp[j].v, v);
+        any = slot_any(tc, v, lp[j].prim, lp[j].kind, r, &tris);
     }
     tc->cnt->tests[UT__PRIM_TRI] += tris;
     return any;

@@ -72,6 +72,15 @@ typedef struct ut__bvh_prim {
     uint32_t prim;
     uint32_t kind;                /* ut__prim_kind */
 } ut__bvh_prim;
+/* The same in 44 bytes instead of 80, used when every triangle's world corners are floats
+ * exactly (meshes and tessellations under transforms that keep them so: none, or whole
+ * multiples of 90 degrees): read back as doubles they are the same numbers, so tests,
+ * hits and counts are those of ut__bvh_prim. */
+typedef struct ut__bvh_primf {
+    float    v[9];
+    uint32_t prim;
+    uint32_t kind;
+} ut__bvh_primf;
 
 /* What the C traversal reads (64 bytes, one cache line): an interior node's two children,
  * their float boxes side by side (b[plane][child], planes lo x y z then hi x y z, child 0
@@ -101,7 +110,8 @@ typedef struct ut__rt {
     ut_accel      accel;
     ut__bvh_node *nodes;   size_t n_nodes;
     uint32_t     *order;         /* BVH leaf primitive indices */
-    ut__bvh_prim *leaf;          /* the same slots with their triangles' corners */
+    ut__bvh_prim *leaf;          /* the same slots with their triangles' corners, or NULL */
+    ut__bvh_primf *leaf_f;       /* instead of leaf when all corners are floats exactly */
     ut__bvh_pair *pairs;         /* the interior nodes, for traversal (64-byte aligned) */
     void         *pairs_mem;     /* the allocation that holds them */
     ut__grid      grid;
@@ -136,6 +146,10 @@ bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r);
 bool ut__leaf_hit(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r,
                   ut__hit *h);
 bool ut__leaf_any(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r);
+bool ut__leaf_hit_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
+                    const ut__ray *r, ut__hit *h);
+bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
+                    const ut__ray *r);
 /* World hit point (accurate: barycentric for triangles, reprojected for spheres, refined
  * for cones), unit geometric normal (outward / front side) and unit shading normal. */
 void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *p,

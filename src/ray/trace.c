@@ -213,6 +213,7 @@ void ut__rt_free(ut__rt *rt)
     ut__free(rt->ctx, rt->nodes);
     ut__free(rt->ctx, rt->order);
     ut__free(rt->ctx, rt->leaf);
+    ut__free(rt->ctx, rt->leaf_f);
     ut__free(rt->ctx, rt->pairs_mem);
     ut__free(rt->ctx, rt->grid.start);
     ut__free(rt->ctx, rt->grid.refs);

@@ -424,6 +424,53 @@ static void test_accels_and_threads_identical(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The BVH keeps its triangles' corners as floats when every corner is a float exactly
+ * (the teapot turned by a whole multiple of 90 degrees), else as doubles (turned by 37):
+ * either way the image equals --accel none's (which reads the primitives' double corners)
+ * and its shadow-ray count too, and the float records take 36 bytes less per triangle. */
+static void test_bvh_leaf_formats(void **state)
+{
+    static const char fmt[] =
+        "size 48 40\ncamera from 0 4 9 at 0 1 0 up 0 1 0 angle 35\n"
+        "light point 4 8 6\nmaterial m color 0.9 0.8 0.7 kd 0.7 ks 0.3 shine 20\n"
+        "render tess 6\nrotate x %d\ninclude scenes/teapot.bpt\n";
+    static const int angles[2] = { -90, -37 };
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        ut_context *ctx = th_ctx();
+        ut_scene *sc = NULL;
+        ut__rt rt;
+        ut_render_opts o;
+        ut_render_stats r0, r1;
+        ut_image *ref, *img;
+        char text[512];
+        snprintf(text, sizeof text, fmt, angles[k]);
+        assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
+        assert_int_equal(ut__rt_build(ctx, sc, 6, UT_ACCEL_BVH, &rt), UT_OK);
+        assert_true(rt.n_prims > 1000);
+        if (k == 0)
+            assert_true(rt.leaf_f != NULL && rt.leaf == NULL);
+        else
+            assert_true(rt.leaf_f == NULL && rt.leaf != NULL);
+        ut__rt_free(&rt);
+        memset(&o, 0, sizeof o);
+        o.accel = UT_ACCEL_NONE;
+        ref = render(ctx, sc, &o, 48, 40, UT_PIXEL_RGBAF32, &r0);
+        o.accel = UT_ACCEL_BVH;
+        img = render(ctx, sc, &o, 48, 40, UT_PIXEL_RGBAF32, &r1);
+        assert_true(same_pixels(ref, img));
+        assert_int_equal(r0.rays_shadow, r1.rays_shadow);
+        assert_int_equal(r0.rays_eye_hit, r1.rays_eye_hit);
+        print_message("rotate %d: %s leaf records, %lu eye hits, identical to --accel none\n",
+                      angles[k], k == 0 ? "float" : "double", (unsigned long)r1.rays_eye_hit);
+        ut_image_free(ref);
+        ut_image_free(img);
+        ut_scene_free(sc);
+        ut_context_destroy(ctx);
+    }
+}
+
 /* --filter tent3 / tent5: the box-resolved image (same rays) filtered by the separable
  * (1 2 1)/4 or (1 2 4 2 1)/10 over pixels, rows then columns, clamped at the borders; the
  * expected image is computed here in double from the box render. */
@@ -527,6 +574,7 @@ int main(void)
         cmocka_unit_test(test_glass_ior_one),
         cmocka_unit_test(test_matte_counts),
         cmocka_unit_test(test_accels_and_threads_identical),
+        cmocka_unit_test(test_bvh_leaf_formats),
         cmocka_unit_test(test_tent_filters),
         cmocka_unit_test(test_every_spd_scene),
     };
