@@ -10,6 +10,7 @@
 #endif
 
 #define BAND_ROWS 16
+#define NARROW 8              /* row masks: at most this many candidates (draw_tri) */
 #define PREFETCH 6            /* triangles ahead */
 
 /* round(clamp(c) * 255), as ut__unorm8 (src/core/image.c), inlined for the resolve loop:
@@ -233,7 +234,8 @@ static void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3
     edge_setup(&st->e[0], xo[1], yo[1], xo[2], yo[2]);
     edge_setup(&st->e[1], xo[2], yo[2], xo[0], yo[0]);
     edge_setup(&st->e[2], xo[0], yo[0], xo[1], yo[1]);
-    span_lines(st, xo, yo);
+    if (box[2] - box[0] >= NARROW)      /* narrower ones use their box, not row spans */
+        span_lines(st, xo, yo);
     st->x0 = box[0];
     st->y0 = box[1];
     st->x1 = box[2];
@@ -445,7 +447,6 @@ static inline void draw_sample(const ut__raster_desc *d, const setup *s, const u
  * gets edge k's value there, (A_k (xa + i + 1/2) + B_k py) + C_k with r[k] = B_k py: the
  * same exact product and sums, in the same order, as the per-sample test, and SSE2 lanes
  * round as scalar code does.  Lanes past n may be set: the caller masks them. */
-#define NARROW 8
 static unsigned row_mask(const setup *s, int xa, int n, const double r[3],
                          double w[3][NARROW])
 {
