@@ -164,11 +164,13 @@ static bench_result time_pass(bench_ctx *b, ut_context *ctx, int threads, ut__ta
 }
 
 /* time_pass for two passes in alternation (a, b, a, b, ...), so that both sample the same
- * phases of a noisy machine: the peer rows' comparison is made so. */
+ * phases of a noisy machine; *ratio (may be NULL) gets the median over the reps of
+ * time(b) / time(a), each pair taken a moment apart: the peer comparison is made so. */
 static void time_pair(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fa,
-                      ut__task_fn fb, rayjob *j, bench_result *ra, bench_result *rb)
+                      ut__task_fn fb, rayjob *j, bench_result *ra, bench_result *rb,
+                      double *ratio)
 {
-    double ta[64], tb[64];
+    double ta[64], tb[64], q[64];
     int r;
     for (r = 0; r < b->reps && r < 64; r++) {
         double t0 = bench_now_ms();
@@ -183,7 +185,10 @@ static void time_pair(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fa
             exit(1);
         }
         tb[r] = bench_now_ms() - t0;
+        q[r] = ta[r] > 0 ? tb[r] / ta[r] : 0;
     }
+    if (ratio)
+        *ratio = bench_stats(q, r).median;
     *ra = bench_stats(ta, r);
     *rb = bench_stats(tb, r);
 }
@@ -287,7 +292,8 @@ static int embree_build(const ut__rt *rt, RTCDevice dev, RTCScene *out, double *
 #endif
 
 /* Per size and thread count: utah's and the peer's primary-ray Mrays/s, and the shadow rays. */
-typedef struct ray_rates { double utah[4][2], peer[4][2]; } ray_rates;
+/* ratio: utah's speed over the peer's, the median of rep-by-rep pairs (time_pair) */
+typedef struct ray_rates { double utah[4][2], peer[4][2], ratio[4][2]; } ray_rates;
 
 static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
 {
@@ -354,7 +360,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
 #ifdef UT_BENCH_EMBREE
                 if (peer)
                     time_pair(b, ctx, th, utah_primary, embree_primary, &j, &pu[th - 1],
-                              &pp[th - 1]);
+                              &pp[th - 1], &rates->ratio[s][th - 1]);
                 else
 #endif
                     pu[th - 1] = time_pass(b, ctx, th, utah_primary, &j);
@@ -368,7 +374,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
 #ifdef UT_BENCH_EMBREE
                 if (peer)
                     time_pair(b, ctx, th, utah_shadow, embree_shadow, &j, &su[th - 1],
-                              &sp[th - 1]);
+                              &sp[th - 1], NULL);
                 else
 #endif
                     su[th - 1] = time_pass(b, ctx, th, utah_shadow, &j);
@@ -604,10 +610,13 @@ static void ray_target(const ray_rates *r)
             if (r->peer[s][th] <= 0)
                 continue;
             any = 1;
-            ok &= r->utah[s][th] >= 0.5 * r->peer[s][th];
-            printf(" %s %.2f/%.2f", sizes[s], r->utah[s][th], r->peer[s][th]);
+            ok &= r->ratio[s][th] >= 0.5;
+            printf(" %s %.2f/%.2f (%.2f)", sizes[s], r->utah[s][th], r->peer[s][th],
+                   r->ratio[s][th]);
         }
-        printf(" Mrays/s (utah/Embree)\n");
+        printf(" Mrays/s (utah/Embree, and in brackets the median of utah/Embree over the\n"
+               "  reps, each taken a moment after the other: the ratio the target is judged "
+               "by)\n");
     }
     printf("target: primary rays at least half of Embree's single-ray throughput: %s\n",
            any ? (ok ? "MET" : "NOT MET") : "not measured");

@@ -280,7 +280,7 @@ static bool is_float(double v)
 static ut_status leaf_build(ut__rt *rt)
 {
     size_t i;
-    bool exact = true;
+    bool exact = rt->n_prims < (size_t)1 << UT__PK_SHIFT;
     for (i = 0; i < rt->n_prims && exact; i++) {
         const ut__prim *p = &rt->prims[i];
         int k;
@@ -294,8 +294,7 @@ static ut_status leaf_build(ut__rt *rt)
         for (i = 0; i < rt->n_prims; i++) {
             const ut__prim *p = &rt->prims[rt->order[i]];
             int k;
-            rt->leaf_f[i].prim = rt->order[i];
-            rt->leaf_f[i].kind = p->kind;
+            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
             if (p->kind == UT__PRIM_TRI)
                 for (k = 0; k < 3; k++) {
                     rt->leaf_f[i].v[3 * k] = (float)p->p[k].x;

@@ -367,7 +367,8 @@ bool ut__leaf_hit_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
     for (j = 0; j < n; j++) {
         double v[9];
         widen(lp[j].v, v);
-        hit |= slot_hit(tc, v, lp[j].prim, lp[j].kind, r, h, &tris);
+        hit |= slot_hit(tc, v, lp[j].pk & ((1u << UT__PK_SHIFT) - 1),
+                        lp[j].pk >> UT__PK_SHIFT, r, h, &tris);
     }
     tc->cnt->tests[UT__PRIM_TRI] += tris;
     return hit;
@@ -382,7 +383,8 @@ bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
     for (j = 0; j < n && !any; j++) {
         double v[9];
         widen(lp[j].v, v);
-        any = slot_any(tc, v, lp[j].prim, lp[j].kind, r, &tris);
+        any = slot_any(tc, v, lp[j].pk & ((1u << UT__PK_SHIFT) - 1), lp[j].pk >> UT__PK_SHIFT,
+                       r, &tris);
     }
     tc->cnt->tests[UT__PRIM_TRI] += tris;
     return any;

@@ -72,15 +72,16 @@ typedef struct ut__bvh_prim {
     uint32_t prim;
     uint32_t kind;                /* ut__prim_kind */
 } ut__bvh_prim;
-/* The same in 44 bytes instead of 80, used when every triangle's world corners are floats
+/* The same in 40 bytes instead of 80, used when every triangle's world corners are floats
  * exactly (meshes and tessellations under transforms that keep them so: none, or whole
- * multiples of 90 degrees): read back as doubles they are the same numbers, so tests,
- * hits and counts are those of ut__bvh_prim. */
+ * multiples of 90 degrees) and there are fewer than 2^28 primitives: read back as doubles
+ * they are the same numbers, so tests, hits and counts are those of ut__bvh_prim.  pk is
+ * the primitive index with its kind in the top 4 bits. */
 typedef struct ut__bvh_primf {
     float    v[9];
-    uint32_t prim;
-    uint32_t kind;
+    uint32_t pk;
 } ut__bvh_primf;
+#define UT__PK_SHIFT 28
 
 /* What the C traversal reads (64 bytes, one cache line): an interior node's two children,
  * their float boxes side by side (b[plane][child], planes lo x y z then hi x y z, child 0
