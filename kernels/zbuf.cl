@@ -542,9 +542,10 @@ static uchar to_u8(float c)
     return (uchar)((double)c * 255 + 0.5);
 }
 
+/* rast.c's edges: A, B, C carry the sign (e[3] stays for the record), E = (A px + B py) + C */
 static double edge_eval(const double *e, double px, double py)
 {
-    return e[3] * (e[0] * px + e[1] * py + e[2]);
+    return e[0] * px + e[1] * py + e[2];
 }
 
 static bool inside_e(const double *e, double v)
@@ -558,7 +559,7 @@ static void row_span_fl(const double *s, double py, int *xa, int *xb)
     double lo = x0, hi = x1 + 1.0;
     for (k = 0; k < 3; k++) {
         const double *e = s + FLR_EDGE + 5 * k;
-        double a = e[3] * e[0], r = e[3] * (e[1] * py + e[2]);
+        double a = e[0], r = e[1] * py + e[2];
         if (a > 0) {
             double xm = -r / a - 0.5;
             if (xm > lo) lo = xm;
@@ -669,9 +670,9 @@ static bool setup_fl(__global const float *t, float sc, int W, int H, int na, do
         } else {
             cax = bx; cay = by; cbx = ax; cby = ay; e[3] = -1;
         }
-        e[0] = cay - cby;
-        e[1] = cbx - cax;
-        e[2] = (cby - cay) * cax - (cbx - cax) * cay;
+        e[0] = e[3] * (cay - cby);
+        e[1] = e[3] * (cbx - cax);
+        e[2] = e[3] * ((cby - cay) * cax - (cbx - cax) * cay);
     }
     minx = fmin(x[0], fmin(x[1], x[2]));
     maxx = fmax(x[0], fmax(x[1], x[2]));
@@ -689,76 +690,130 @@ static bool setup_fl(__global const float *t, float sc, int W, int H, int na, do
     return r[FLR_BOX + 0] <= r[FLR_BOX + 2] && r[FLR_BOX + 1] <= r[FLR_BOX + 3];
 }
 
-/* rast.c's draw_tri + shade_sample for one sample row y. */
-static void float_row(const double *s, int na, int flags, int y, int yb, int W,
-                      __global float4 *col, __global float *dep, __global const double *env,
-                      __global const double *mats, __global const double *lights,
-                      ulong *cnt)
+/* rast.c's draw_sample + shade_sample: the covered sample x of row yb (edge values w0, w1,
+ * w2): depth test, then shade into col (floats) or, with out8 (one sample per pixel, RGBA8
+ * out: rast.c's direct8), straight into the image bytes. */
+static void float_sample(const double *s, int na, int flags, int x, int yb, int W, double w0,
+                         double w1, double w2, __global float4 *col, __global uchar *out8,
+                         __global float *dep, __global const double *env,
+                         __global const double *mats, __global const double *lights,
+                         ulong *cnt)
 {
-    double py = y + 0.5;
-    int xa, xb, x, k;
-    const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
     const double *v0 = s + FLR_VERT, *v1 = v0 + 1 + na, *v2 = v1 + 1 + na;
     float4 flat = (float4)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1],
                            (float)s[FLR_RGBA + 2], (float)s[FLR_RGBA + 3]);
-    bool dtest = (flags & F_DEPTH_TEST) != 0;
-    row_span_fl(s, py, &xa, &xb);
-    for (x = xa; x <= xb; x++) {
-        double px = x + 0.5, w0, w1, w2;
-        float z;
-        size_t o;
-        w0 = edge_eval(e0, px, py);
-        if (!inside_e(e0, w0))
-            continue;
-        w1 = edge_eval(e1, px, py);
-        if (!inside_e(e1, w1))
-            continue;
-        w2 = edge_eval(e2, px, py);
-        if (!inside_e(e2, w2))
-            continue;
-        z = (float)((w0 * s[FLR_Z + 0] + w1 * s[FLR_Z + 1] + w2 * s[FLR_Z + 2]) *
-                    s[FLR_INV_AREA]);
-        o = (size_t)yb * (size_t)W + (size_t)x;
-        if (dtest) {
-            cnt[C_TESTS] += 1;
-            if (!(z < dep[o]))
-                continue;
-            cnt[C_PASSES] += 1;
-            dep[o] = z;
-        }
-        if (flags & F_DEPTH_ONLY)
-            continue;
-        if (flags & (F_GOURAUD | F_PHONG)) {
-            float attr[8];
-            float fw0 = (float)w0, fw1 = (float)w1, fw2 = (float)w2;
-            if (flags & F_PERSPECTIVE) {
-                float q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
-                float iq = 1.0f / (q0 + q1 + q2);
-                for (k = 0; k < na; k++)
-                    attr[k] = (q0 * (float)v0[1 + k] + q1 * (float)v1[1 + k] +
-                               q2 * (float)v2[1 + k]) * iq;
-            } else {
-                float is = (float)s[FLR_INV_AREA];
-                for (k = 0; k < na; k++)
-                    attr[k] = (fw0 * (float)v0[1 + k] + fw1 * (float)v1[1 + k] +
-                               fw2 * (float)v2[1 + k]) * is;
-            }
-            if (flags & F_PHONG) {
-                uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
-                __global const double *m = mats + 4 * (size_t)(mi < nm ? mi : nm);
-                double3 n = normalize3((double3)(attr[0], attr[1], attr[2]));
-                double3 p = (double3)(attr[3], attr[4], attr[5]);
-                if (n.x == 0 && n.y == 0 && n.z == 0)
-                    n = to_eye(env, p);
-                col[o] = light_eval(env, m, lights, flat.xyz, p, n, to_eye(env, p));
-            } else {
-                col[o] = (float4)(attr[0], attr[1], attr[2], flat.w);
-            }
-        } else {
-            col[o] = flat;
-        }
-        cnt[C_SHADED] += 1;
+    float4 c;
+    float z;
+    size_t o = (size_t)yb * (size_t)W + (size_t)x;
+    int k;
+    z = (float)((w0 * s[FLR_Z + 0] + w1 * s[FLR_Z + 1] + w2 * s[FLR_Z + 2]) *
+                s[FLR_INV_AREA]);
+    if (flags & F_DEPTH_TEST) {
+        cnt[C_TESTS] += 1;
+        if (!(z < dep[o]))
+            return;
+        cnt[C_PASSES] += 1;
+        dep[o] = z;
     }
+    if (flags & F_DEPTH_ONLY)
+        return;
+    if (flags & (F_GOURAUD | F_PHONG)) {
+        float attr[8];
+        float fw0 = (float)w0, fw1 = (float)w1, fw2 = (float)w2;
+        if (flags & F_PERSPECTIVE) {
+            float q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
+            float iq = 1.0f / (q0 + q1 + q2);
+            for (k = 0; k < na; k++)
+                attr[k] = (q0 * (float)v0[1 + k] + q1 * (float)v1[1 + k] +
+                           q2 * (float)v2[1 + k]) * iq;
+        } else {
+            float is = (float)s[FLR_INV_AREA];
+            for (k = 0; k < na; k++)
+                attr[k] = (fw0 * (float)v0[1 + k] + fw1 * (float)v1[1 + k] +
+                           fw2 * (float)v2[1 + k]) * is;
+        }
+        if (flags & F_PHONG) {
+            uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
+            __global const double *m = mats + 4 * (size_t)(mi < nm ? mi : nm);
+            double3 n = normalize3((double3)(attr[0], attr[1], attr[2]));
+            double3 p = (double3)(attr[3], attr[4], attr[5]);
+            if (n.x == 0 && n.y == 0 && n.z == 0)
+                n = to_eye(env, p);
+            c = light_eval(env, m, lights, flat.xyz, p, n, to_eye(env, p));
+        } else {
+            c = (float4)(attr[0], attr[1], attr[2], flat.w);
+        }
+    } else {
+        c = flat;
+    }
+    if (out8) {
+        out8[4 * o + 0] = to_u8(c.x);
+        out8[4 * o + 1] = to_u8(c.y);
+        out8[4 * o + 2] = to_u8(c.z);
+        out8[4 * o + 3] = to_u8(c.w);
+    } else {
+        col[o] = c;
+    }
+    cnt[C_SHADED] += 1;
+}
+
+/* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most NARROW
+ * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
+ * edge value is monotone along the row, so everything between is inside).  The edge values
+ * are the per-sample test's: (A px + B py) + C with B py computed once (an exact product). */
+#define NARROW 8
+static void float_row(const double *s, int na, int flags, int y, int yb, int W,
+                      __global float4 *col, __global uchar *out8, __global float *dep,
+                      __global const double *env, __global const double *mats,
+                      __global const double *lights, ulong *cnt)
+{
+    double py = y + 0.5;
+    const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
+    double r0 = e0[1] * py, r1 = e1[1] * py, r2 = e2[1] * py;
+    int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], xa, xb, x, i;
+    bool tl0 = e0[4] != 0, tl1 = e1[4] != 0, tl2 = e2[4] != 0;
+#define IN1(e, r, tl, px) ((e)[0] * (px) + (r) + (e)[2] > 0 ||                                \
+                           ((e)[0] * (px) + (r) + (e)[2] == 0 && (tl)))
+#define IN3(x) (IN1(e0, r0, tl0, (x) + 0.5) & IN1(e1, r1, tl1, (x) + 0.5) &                \
+                IN1(e2, r2, tl2, (x) + 0.5))
+    if (x1 - x0 < NARROW) {
+        xa = x0;
+        xb = x1;
+    } else {
+        row_span_fl(s, py, &xa, &xb);
+    }
+    if (xb - xa < NARROW) {
+        double w[3][NARROW];
+        uint m = 0;
+        for (i = 0; i <= xb - xa; i++) {
+            double px = xa + i + 0.5;
+            double a0 = e0[0] * px + r0 + e0[2], a1 = e1[0] * px + r1 + e1[2];
+            double a2 = e2[0] * px + r2 + e2[2];
+            w[0][i] = a0;
+            w[1][i] = a1;
+            w[2][i] = a2;
+            m |= (uint)((a0 > 0 || (a0 == 0 && tl0)) & (a1 > 0 || (a1 == 0 && tl1)) &
+                        (a2 > 0 || (a2 == 0 && tl2))) << i;
+        }
+        while (m) {
+            i = 31 - clz(m & -m);
+            m &= m - 1;
+            float_sample(s, na, flags, xa + i, yb, W, w[0][i], w[1][i], w[2][i], col, out8,
+                         dep, env, mats, lights, cnt);
+        }
+        return;
+    }
+    while (xa <= xb && !IN3(xa))
+        xa++;
+    while (xb > xa && !IN3(xb))
+        xb--;
+    for (x = xa; x <= xb; x++) {
+        double px = x + 0.5;
+        float_sample(s, na, flags, x, yb, W, e0[0] * px + r0 + e0[2], e1[0] * px + r1 + e1[2],
+                     e2[0] * px + r2 + e2[2], col, out8, dep, env, mats, lights, cnt);
+    }
+#undef IN3
+#undef IN1
 }
 
 static void zbuf_float_body(__global const float *tris, int na,
@@ -778,13 +833,20 @@ static void zbuf_float_body(__global const float *tris, int na,
     ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
     int row0, row1, y, x, k;
     uint i;
+    /* one sample per pixel into bytes: shade straight into the image (rast.c's direct8) */
+    bool direct8 = ss == 1 && (flags & F_OUT8) != 0;
+    __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
+    uchar4 bg8 = (uchar4)(to_u8(bg.x), to_u8(bg.y), to_u8(bg.z), to_u8(bg.w));
     if (prow1 > h)
         prow1 = h;
     row0 = prow0 * ss;
     row1 = prow1 * ss;
     for (y = lid; y < row1 - row0; y += L)
         for (x = 0; x < W; x++) {
-            col[(size_t)y * W + x] = bg;
+            if (direct8)
+                vstore4(bg8, (size_t)y * W + x, band8);
+            else
+                col[(size_t)y * W + x] = bg;
             dep[(size_t)y * W + x] = 1.0f;
         }
     for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
@@ -795,11 +857,12 @@ static void zbuf_float_body(__global const float *tris, int na,
         ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
         yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
-            float_row(s, na, flags, y, y - row0, W, col, dep, env, mats, lights, cnt);
+            float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights, cnt);
     }
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
-    for (r = lid; r < prow1 - prow0; r += L) {   /* box resolve, as rast.c's resolve_rows */
+    for (r = direct8 ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {
+        /* box resolve, as rast.c's resolve_rows (none for direct8) */
         int py = prow0 + r, sx, sy;
         for (x = 0; x < w; x++) {
             float4 acc = (float4)(0, 0, 0, 0), v;

@@ -232,7 +232,8 @@ static void test_fixed_bit_identical_rows(void **state)
     fixed_bit_identical(true);
 }
 
-/* The float path: |C - CL| <= 1/255 on >= 99.9 % of pixels (RGBAF32 images); on the row
+/* The float path: |C - CL| <= 1/255 on >= 99.9 % of pixels, into RGBAF32 and RGBA8 images
+ * (RGBA8 at one sample per pixel: both engines shade straight into the bytes); on the row
  * split as well (the second pass) with RGBA8 targets. */
 static void float_within(bool rows_split)
 {
@@ -240,10 +241,12 @@ static void float_within(bool rows_split)
     ut_scene **sc;
     char *soup;
     size_t n, i, v, worst_i = 0, worst_v = 0;
+    int eight;
     double worst_frac = 1, worst_max = 0;
     NEED_CL();
     ctx = cl_ctx(rows_split);
     sc = test_scenes(ctx, &n, &soup);
+    for (eight = rows_split; eight <= 1; eight++)
     for (i = 0; i < n; i++)
         for (v = 0; v < N_VARIANTS + 1; v++) {
             variant va = v < N_VARIANTS ? variants[v]
@@ -259,17 +262,17 @@ static void float_within(bool rows_split)
                 o.lighting = UT_LIGHTING_PHONG_REFLECT;
             if (i == 2 && v == 3)
                 o.lighting = UT_LIGHTING_HW2;
-            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, rows_split ? UT_PIXEL_RGBA8
-                                                                 : UT_PIXEL_RGBAF32, &a);
-            ig = render(ctx, sc[i], o, UT_ENGINE_CL, rows_split ? UT_PIXEL_RGBA8
-                                                                : UT_PIXEL_RGBAF32, &b);
+            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, eight ? UT_PIXEL_RGBA8
+                                                            : UT_PIXEL_RGBAF32, &a);
+            ig = render(ctx, sc[i], o, UT_ENGINE_CL, eight ? UT_PIXEL_RGBA8
+                                                           : UT_PIXEL_RGBAF32, &b);
             np = (size_t)ic->width * (size_t)ic->height;
             for (px = 0; px < np; px++) {
                 double d = 0;
                 int c;
                 for (c = 0; c < 4; c++) {
                     double pc, qc;
-                    if (rows_split) {
+                    if (eight) {
                         pc = ic->data[4 * px + (size_t)c] / 255.0;
                         qc = ig->data[4 * px + (size_t)c] / 255.0;
                     } else {
@@ -300,7 +303,8 @@ static void float_within(bool rows_split)
             ut_image_free(ig);
         }
     print_message("float path (%s): worst case %s / %s: %.4f%% of pixels within 1/255, "
-                  "max difference %.3g\n", rows_split ? "row split, RGBA8" : "band, floats",
+                  "max difference %.3g\n", rows_split ? "row split, RGBA8"
+                                                       : "band, floats and RGBA8",
                   scene_names[worst_i],
                   worst_v < N_VARIANTS ? variants[worst_v].name : "gouraud perspective",
                   100 * worst_frac, worst_max);
