@@ -353,6 +353,42 @@ static inline void gouraud_sample(const setup *s, const ut__rtri *t, float w0, f
     dst[3] = t->rgba[3];
 }
 
+/* gouraud_sample then to_u8 of each channel, into dst[0..3]; in SSE2 lanes where available,
+ * which do the same single-precision products and sums in the same order (and to_u8_row's
+ * conversion). */
+static inline void gouraud_u8(const setup *s, const ut__rtri *t, float w0, float w1, float w2,
+                              uint8_t *dst)
+{
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128d k255 = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
+    const __m128 rgb = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+    __m128 c = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(w0), _mm_loadu_ps(s->v[0]->a)),
+                                     _mm_mul_ps(_mm_set1_ps(w1), _mm_loadu_ps(s->v[1]->a))),
+                          _mm_mul_ps(_mm_set1_ps(w2), _mm_loadu_ps(s->v[2]->a)));
+    __m128i lo, hi, p;
+    c = _mm_mul_ps(c, _mm_set1_ps((float)s->inv_area));
+    c = _mm_or_ps(_mm_and_ps(rgb, c), _mm_andnot_ps(rgb, _mm_set1_ps(t->rgba[3])));
+    c = _mm_min_ps(_mm_max_ps(c, zero), one);
+    lo = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(c), k255), half));
+    hi = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(c, c)), k255),
+                                     half));
+    p = _mm_packs_epi32(_mm_unpacklo_epi64(lo, hi), _mm_setzero_si128());
+    p = _mm_packus_epi16(p, _mm_setzero_si128());
+    {
+        int32_t v = _mm_cvtsi128_si32(p);
+        memcpy(dst, &v, 4);
+    }
+#else
+    float c[4];
+    gouraud_sample(s, t, w0, w1, w2, c);
+    dst[0] = to_u8(c[0]);
+    dst[1] = to_u8(c[1]);
+    dst[2] = to_u8(c[2]);
+    dst[3] = to_u8(c[3]);
+#endif
+}
+
 static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t, float px,
                          float py, float w0, float w1, float w2, float *dst)
 {
@@ -426,15 +462,16 @@ static inline void draw_sample(const ut__raster_desc *d, const setup *s, const u
     if (!d->tris_depth_only) {
         if (brow) {           /* straight into the 8-bit image (job.direct8) */
             float c[4];
-            if (!d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE)
-                gouraud_sample(s, t, (float)w0, (float)w1, (float)w2, c);   /* inline */
-            else
+            if (!d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE) {
+                gouraud_u8(s, t, (float)w0, (float)w1, (float)w2, &brow[4 * x]);
+            } else {
                 shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
                              (float)w2, c);
-            brow[4 * x] = to_u8(c[0]);
-            brow[4 * x + 1] = to_u8(c[1]);
-            brow[4 * x + 2] = to_u8(c[2]);
-            brow[4 * x + 3] = to_u8(c[3]);
+                brow[4 * x] = to_u8(c[0]);
+                brow[4 * x + 1] = to_u8(c[1]);
+                brow[4 * x + 2] = to_u8(c[2]);
+                brow[4 * x + 3] = to_u8(c[3]);
+            }
         } else {
             shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
                          (float)w2, &crow[4 * x]);
