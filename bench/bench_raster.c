@@ -139,7 +139,8 @@ static void peer_row(bench_ctx *b, int tess, int size, int threads, size_t tris)
 {
     bench_result br;
     char label[96];
-    snprintf(label, sizeof label, "llvmpipe gouraud %zuk tris %d^2 %dT", tris / 1000, size, threads);
+    snprintf(label, sizeof label, "llvmpipe gouraud %zuk tris %d^2 %dT", tris / 1000, size,
+             threads);
     if (!peer_run(tess, size, threads, b->reps, &br))
         printf("%-44s skipped: the OSMesa child failed\n", label);
     else

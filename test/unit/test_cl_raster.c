@@ -246,62 +246,64 @@ static void float_within(bool rows_split)
     NEED_CL();
     ctx = cl_ctx(rows_split);
     sc = test_scenes(ctx, &n, &soup);
-    for (eight = rows_split; eight <= 1; eight++)
-    for (i = 0; i < n; i++)
-        for (v = 0; v < N_VARIANTS + 1; v++) {
-            variant va = v < N_VARIANTS ? variants[v]
-                                        : (variant){ "gouraud perspective", UT_MODE_GOURAUD, 2,
-                                                     0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, true };
-            ut_render_opts o;
-            ut_render_stats a, b;
-            ut_image *ic, *ig;
-            size_t px, np, ok = 0;
-            double mx = 0, frac;
-            o = variant_opts(&va, UT_PATH_FLOAT);
-            if (i == 0 && v == 3)
-                o.lighting = UT_LIGHTING_PHONG_REFLECT;
-            if (i == 2 && v == 3)
-                o.lighting = UT_LIGHTING_HW2;
-            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, eight ? UT_PIXEL_RGBA8
-                                                            : UT_PIXEL_RGBAF32, &a);
-            ig = render(ctx, sc[i], o, UT_ENGINE_CL, eight ? UT_PIXEL_RGBA8
-                                                           : UT_PIXEL_RGBAF32, &b);
-            np = (size_t)ic->width * (size_t)ic->height;
-            for (px = 0; px < np; px++) {
-                double d = 0;
-                int c;
-                for (c = 0; c < 4; c++) {
-                    double pc, qc;
-                    if (eight) {
-                        pc = ic->data[4 * px + (size_t)c] / 255.0;
-                        qc = ig->data[4 * px + (size_t)c] / 255.0;
-                    } else {
-                        pc = ((const float *)(void *)ic->data)[4 * px + (size_t)c];
-                        qc = ((const float *)(void *)ig->data)[4 * px + (size_t)c];
+    for (eight = rows_split; eight <= 1; eight++) {
+        for (i = 0; i < n; i++)
+            for (v = 0; v < N_VARIANTS + 1; v++) {
+                variant va = v < N_VARIANTS
+                                 ? variants[v]
+                                 : (variant){ "gouraud perspective", UT_MODE_GOURAUD, 2, 0, 0,
+                                              UT_FILTER_BOX, UT_VIS_ZBUFFER, true };
+                ut_render_opts o;
+                ut_render_stats a, b;
+                ut_image *ic, *ig;
+                size_t px, np, ok = 0;
+                double mx = 0, frac;
+                o = variant_opts(&va, UT_PATH_FLOAT);
+                if (i == 0 && v == 3)
+                    o.lighting = UT_LIGHTING_PHONG_REFLECT;
+                if (i == 2 && v == 3)
+                    o.lighting = UT_LIGHTING_HW2;
+                ic = render(ctx, sc[i], o, UT_ENGINE_CPU, eight ? UT_PIXEL_RGBA8
+                                                                : UT_PIXEL_RGBAF32, &a);
+                ig = render(ctx, sc[i], o, UT_ENGINE_CL, eight ? UT_PIXEL_RGBA8
+                                                               : UT_PIXEL_RGBAF32, &b);
+                np = (size_t)ic->width * (size_t)ic->height;
+                for (px = 0; px < np; px++) {
+                    double d = 0;
+                    int c;
+                    for (c = 0; c < 4; c++) {
+                        double pc, qc;
+                        if (eight) {
+                            pc = ic->data[4 * px + (size_t)c] / 255.0;
+                            qc = ig->data[4 * px + (size_t)c] / 255.0;
+                        } else {
+                            pc = ((const float *)(void *)ic->data)[4 * px + (size_t)c];
+                            qc = ((const float *)(void *)ig->data)[4 * px + (size_t)c];
+                        }
+                        if (fabs(pc - qc) > d)
+                            d = fabs(pc - qc);
                     }
-                    if (fabs(pc - qc) > d)
-                        d = fabs(pc - qc);
+                    if (!(d == d))
+                        d = 1;
+                    ok += d <= 1.0 / 255;
+                    if (d > mx)
+                        mx = d;
                 }
-                if (!(d == d))
-                    d = 1;
-                ok += d <= 1.0 / 255;
-                if (d > mx)
-                    mx = d;
+                frac = (double)ok / (double)np;
+                if (frac < worst_frac || (frac == worst_frac && mx > worst_max)) {
+                    worst_frac = frac;
+                    worst_max = mx;
+                    worst_i = i;
+                    worst_v = v;
+                }
+                if (frac < 0.999)
+                    fail_msg("float path, %s, %s: %.4f%% of pixels within 1/255 (max diff %.3g)",
+                             scene_names[i], va.name, 100 * frac, mx);
+                assert_int_equal(a.depth_tests, b.depth_tests);
+                ut_image_free(ic);
+                ut_image_free(ig);
             }
-            frac = (double)ok / (double)np;
-            if (frac < worst_frac || (frac == worst_frac && mx > worst_max)) {
-                worst_frac = frac;
-                worst_max = mx;
-                worst_i = i;
-                worst_v = v;
-            }
-            if (frac < 0.999)
-                fail_msg("float path, %s, %s: %.4f%% of pixels within 1/255 (max diff %.3g)",
-                         scene_names[i], va.name, 100 * frac, mx);
-            assert_int_equal(a.depth_tests, b.depth_tests);
-            ut_image_free(ic);
-            ut_image_free(ig);
-        }
+    }
     print_message("float path (%s): worst case %s / %s: %.4f%% of pixels within 1/255, "
                   "max difference %.3g\n", rows_split ? "row split, RGBA8"
                                                        : "band, floats and RGBA8",
