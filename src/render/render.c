@@ -269,12 +269,12 @@ static void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
  * low bits of its factors, and floats such as 0.5 have none set). */
 static uint32_t cc_hash(const cc_key *k)
 {
-    uint64_t h = 0;
-    int i;
-    for (i = 0; i < 7; i++) {
-        h = (h ^ k->b[i]) * 0x9E3779B97F4A7C15ull;
-        h ^= h >> 32;
-    }
+    /* a multilinear sum (independent products, no chain through the words), then a mix */
+    uint64_t h = k->b[0] * 0x9E3779B97F4A7C15ull + k->b[1] * 0xC2B2AE3D27D4EB4Full +
+                 k->b[2] * 0x165667B19E3779F9ull + k->b[3] * 0xD6E8FEB86659FD93ull +
+                 k->b[4] * 0xFF51AFD7ED558CCDull + k->b[5] * 0xC4CEB9FE1A85EC53ull +
+                 k->b[6] * 0x94D049BB133111EBull;
+    h ^= h >> 31;
     return (uint32_t)((h * 0x9E3779B97F4A7C15ull) >> (64 - CC_BITS));
 }
 typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
