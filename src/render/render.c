@@ -948,18 +948,19 @@ static ut_status prep_scene(prep *pr)
     size_t n_work = 0, cap_work = 0, i, total = 0;
     ut_status st = UT_OK;
     bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
-    bool serial = serial_edges || pr->o.threads <= 1;
+    bool serial = serial_edges || pr->o.threads <= 1, use_cc;
     tess = ut__calloc(pr->ctx, sc->n_objects ? sc->n_objects : 1, sizeof *tess);
     if (!tess)
         return ut__nomem(pr->ctx, "tessellations");
-    /* the corner caches, one per thread (workers may not allocate); not for textures
-     * (corners there carry uvs too) nor the edge modes */
-    if (!pr->textured && !serial_edges && !pr->ctx->test_no_corner_cache &&
-        !(cc = ut__calloc(pr->ctx, (size_t)pr->o.threads * CC_SLOTS, sizeof *cc))) {
+    /* the corner caches, one per thread (workers may not allocate; the parallel case
+     * allocates them below, one per worker that runs); not for textures (corners there
+     * carry uvs too) nor the edge modes */
+    use_cc = !pr->textured && !serial_edges && !pr->ctx->test_no_corner_cache;
+    if (use_cc && serial && !(cc = ut__calloc(pr->ctx, CC_SLOTS, sizeof *cc))) {
         ut__free(pr->ctx, tess);
         return ut__nomem(pr->ctx, "the corner cache");
     }
-    pr->cc = serial ? cc : NULL;
+    pr->cc = cc;
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
         size_t n, a;
@@ -1014,10 +1015,16 @@ static ut_status prep_scene(prep *pr)
     }
     if (st == UT_OK && n_work) {
         prep_job job;
+        /* workers beyond the chunks would idle: as many threads as chunks, at most */
+        int nth = (size_t)pr->o.threads < n_work ? pr->o.threads : (int)n_work;
         job.pr = pr;
         job.w = work;
+        job.cc = NULL;
+        if (use_cc && !(cc = ut__calloc(pr->ctx, (size_t)nth * CC_SLOTS, sizeof *cc)))
+            st = ut__nomem(pr->ctx, "the corner cache");
         job.cc = cc;
-        st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, prep_chunk, &job);
+        if (st == UT_OK)
+            st = ut__parallel_for(pr->ctx, nth, n_work, prep_chunk, &job);
         /* chunks that overflowed their array are redone here, growing as needed */
         for (i = 0; i < n_work && st == UT_OK; i++) {
             prep_work *w = &work[i];
