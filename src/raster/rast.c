@@ -132,11 +132,12 @@ typedef struct setup {
     bool  valid;
 } setup;
 
-/* Fill s->lo and s->hi from the edges (vertices xo, yo in edge order).  The crossing
- * -(B py + C) / A rounds B py + C with an error of at most 2^-52 (|B py| + |C|) <= 2^-50 M^2
- * for coordinates below M = max |x|, |y| + 1, and m py + q adds as much again, so it is
- * within a quarter sample when |A| >= 2^-48 M^2 (a generous margin for the row span's one
- * sample of widening).  Flatter edges, or M over 2^20, get no line. */
+/* Fill s->lo and s->hi from the edges (vertices xo, yo in edge order).  For coordinates
+ * below M = max |x|, |y| + 1, |B| <= 2M, |py| <= M and |C| <= 4 M^2, so the crossing
+ * -(B py + C) / A rounds B py + C with an error of at most 2^-52 (|B py| + |C|) < 2^-49 M^2,
+ * and m py + q adds about as much again: under 2^-48 M^2 / |A| in all, a quarter sample when
+ * |A| >= 2^-46 M^2 (inside the row span's one sample of widening).  Flatter edges, or M
+ * over 2^20, get no line. */
 static void span_lines(setup *s, const float *xo, const float *yo)
 {
     double M = 1, lim;
@@ -146,7 +147,7 @@ static void span_lines(setup *s, const float *xo, const float *yo)
         M = ax + 1 > M ? ax + 1 : M;
         M = ay + 1 > M ? ay + 1 : M;
     }
-    lim = M * M * (1.0 / 281474976710656.0);        /* 2^-48 M^2 */
+    lim = M * M * (1.0 / 70368744177664.0);         /* 2^-46 M^2 */
     for (k = 0; k < 3; k++) {
         const edge *e = &s->e[k];
         double m = 0, q = 0;
