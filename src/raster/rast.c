@@ -175,19 +175,26 @@ static int ceil_pos(float v)
  * its sample box inside [0, W) x [0, H) (box[] = x0, y0, x1, y1): false if degenerate, not
  * finite or off screen.  tri_setup's first half, and all the OpenCL engine's host needs of
  * a triangle (its kernel does the rest, kernels/zbuf.cl). */
+static double tri_scaled(const ut__rtri *t, float s, float x[3], float y[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        x[k] = t->v[k].x * s;
+        y[k] = t->v[k].y * s;
+    }
+    return ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
+           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+}
+
 static bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3], float y[3],
                     double *area, int box[4])
 {
     float minx, maxx, miny, maxy;
     int k;
-    for (k = 0; k < 3; k++) {
-        x[k] = t->v[k].x * s;
-        y[k] = t->v[k].y * s;
+    *area = tri_scaled(t, s, x, y);
+    for (k = 0; k < 3; k++)
         if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t->v[k].z))
             return false;
-    }
-    *area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
-            ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
     if (*area == 0 || !isfinite(*area))
         return false;
     /* finite: plain comparisons give fminf's and fmaxf's values, without their calls */
@@ -211,10 +218,8 @@ static bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3], float 
     return box[0] <= box[2] && box[1] <= box[3];
 }
 
-/* Scale the triangle by s (samples per pixel), orient it so that E01(v2) > 0, build its
- * edges and bounding box inside [0, W) x [0, H) samples; false if degenerate, not finite or
- * off screen. */
-/* tri_setup's second half: from tri_box's outputs. */
+/* tri_setup's second half, from tri_box's outputs: orient the triangle so that E01(v2) > 0,
+ * build its edges (and, when wider than a row mask, its row-span lines). */
 static void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3], double area,
                             const int box[4], float zoff, setup *st)
 {
@@ -244,6 +249,8 @@ static void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3
     st->valid = true;
 }
 
+/* Scale the triangle by s (samples per pixel), orient it, build its edges and bounding box
+ * inside [0, W) x [0, H) samples; false if degenerate, not finite or off screen. */
 static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setup *st)
 {
     float x[3], y[3];
@@ -308,6 +315,8 @@ typedef struct job {
     size_t           n_lines;
     float           *out;            /* RGBA floats, or NULL */
     uint8_t         *out_u8;         /* RGBA bytes, or NULL */
+    bool             plain_gouraud;  /* screen-linear colour attributes, no shader: the
+                                        samples take gouraud_sample / gouraud_u8 */
     bool             direct8;        /* one sample per pixel, box, bytes only, no lines:
                                         bands shade straight into out_u8 (what the resolve
                                         would write: to_u8 of each sample) */
@@ -394,10 +403,6 @@ static void shade_sample(const ut__raster_desc *d, const setup *s, const ut__rtr
                          float py, float w0, float w1, float w2, float *dst)
 {
     float attr[UT__RA_MAX];
-    if (!d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE) {
-        gouraud_sample(s, t, w0, w1, w2, dst);
-        return;
-    }
     if (d->n_attr > 0)
         interp_attr(d, s, w0, w1, w2, attr);
     if (d->shade) {
@@ -448,10 +453,11 @@ static bool owns(const ut__raster_desc *d, int e, int x, int y)
 typedef struct tri_counts { size_t tests, passes, shaded; } tri_counts;
 
 /* The covered sample x of a row (edge values w0, w1, w2): depth test, then shade. */
-static inline void draw_sample(const ut__raster_desc *d, const setup *s, const ut__rtri *t,
-                               int x, double py, double w0, double w1, double w2, float *crow,
+static inline void draw_sample(const job *j, const setup *s, const ut__rtri *t, int x,
+                               double py, double w0, double w1, double w2, float *crow,
                                uint8_t *brow, float *drow, tri_counts *n)
 {
+    const ut__raster_desc *d = j->d;
     float z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
     if (d->depth_test) {
         n->tests++;
@@ -463,7 +469,7 @@ static inline void draw_sample(const ut__raster_desc *d, const setup *s, const u
     if (!d->tris_depth_only) {
         if (brow) {           /* straight into the 8-bit image (job.direct8) */
             float c[4];
-            if (!d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE) {
+            if (j->plain_gouraud) {
                 gouraud_u8(s, t, (float)w0, (float)w1, (float)w2, &brow[4 * x]);
             } else {
                 shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
@@ -473,6 +479,8 @@ static inline void draw_sample(const ut__raster_desc *d, const setup *s, const u
                 brow[4 * x + 2] = to_u8(c[2]);
                 brow[4 * x + 3] = to_u8(c[3]);
             }
+        } else if (j->plain_gouraud) {
+            gouraud_sample(s, t, (float)w0, (float)w1, (float)w2, &crow[4 * x]);
         } else {
             shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
                          (float)w2, &crow[4 * x]);
@@ -593,7 +601,7 @@ static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row
                     first = xa + i;
                 last = xa + i;
                 covered++;
-                draw_sample(d, s, t, xa + i, py, w[0][i], w[1][i], w[2][i], crow, brow, drow,
+                draw_sample(j, s, t, xa + i, py, w[0][i], w[1][i], w[2][i], crow, brow, drow,
                             &n);
             }
         } else {
@@ -614,7 +622,7 @@ static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row
                     first = x;
                 last = x;
                 covered++;
-                draw_sample(d, s, t, x, py, e0->A * px + r0 + e0->C, e1->A * px + r1 + e1->C,
+                draw_sample(j, s, t, x, py, e0->A * px + r0 + e0->C, e1->A * px + r1 + e1->C,
                             e2->A * px + r2 + e2->C, crow, brow, drow, &n);
             }
         }
@@ -737,30 +745,14 @@ static void resolve_rows(job *j, const float *col, int prow0, int prow1)
 
 #define SETUP_CHUNK 4096
 
-/* Triangle i's setup, its depth offset included (false: not drawn). */
-static bool setup_of(const job *j, size_t i, setup *s)
+/* Triangle i's setup (it is drawn: j->boxes has its box), its depth offset included. */
+static void setup_of(const job *j, size_t i, setup *s)
 {
     const ut__raster_desc *d = j->d;
     const ut__rtri *t = &j->tris[i];
     float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
-    return tri_setup(t, (float)d->ss, d->w * d->ss, d->h * d->ss, zoff, s);
-}
-
-/* The same for a band: the box from setup_chunk, the rest as tri_box computes it. */
-static void setup_in_band(const job *j, size_t i, setup *s)
-{
-    const ut__raster_desc *d = j->d;
-    const ut__rtri *t = &j->tris[i];
-    float zoff = d->depth_test ? depth_offset(t, d->offset_factor, d->offset_units) : 0;
-    float x[3], y[3], S = (float)d->ss;
-    double area;
-    int k;
-    for (k = 0; k < 3; k++) {
-        x[k] = t->v[k].x * S;
-        y[k] = t->v[k].y * S;
-    }
-    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
-           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    float x[3], y[3];
+    double area = tri_scaled(t, (float)d->ss, x, y);
     tri_setup_boxed(t, x, y, area, &j->boxes[4 * i], zoff, s);
 }
 
@@ -806,7 +798,7 @@ static void draw_band(void *user, size_t band, int worker)
 #endif
         /* set up here, not in a per-triangle array: a triangle is small and most lie in
          * one band, so this is about as much arithmetic and far less memory traffic */
-        setup_in_band(j, j->bin_tris[i], &s);
+        setup_of(j, j->bin_tris[i], &s);
         draw_tri(j, j->bin_tris[i], &s, W, row0, row1, col, col8, dep, c, (int)band);
     }
     if (col8)               /* direct8 has no lines, and its samples are the pixels */
@@ -866,32 +858,88 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
     return UT_OK;
 }
 
-/* Each triangle's sample rows (for the bins) and, for interleaves, its setup. */
+/* Interleaves: every triangle's setup (every engine draws every triangle). */
 static void setup_chunk(void *user, size_t chunk, int worker)
 {
     job *j = user;
-    const ut__raster_desc *d = j->d;
     size_t i, end = (chunk + 1) * SETUP_CHUNK;
     (void)worker;
     if (end > j->n_tris)
         end = j->n_tris;
     for (i = chunk * SETUP_CHUNK; i < end; i++) {
+        j->setups[i].valid = j->boxes[4 * i + 1] >= 0;
+        if (j->setups[i].valid)
+            setup_of(j, i, &j->setups[i]);
+    }
+}
+
+/* The box pass shared by both engines' float paths: each triangle's sample box (box[1] = -1
+ * when it is not drawn), then the bins of the bands its rows touch. */
+typedef struct box_job {
+    const ut__raster_desc *d;
+    const ut__rtri *tris;
+    size_t          n;
+    int32_t        *boxes;       /* 4 per triangle */
+} box_job;
+
+static void box_chunk(void *user, size_t chunk, int worker)
+{
+    box_job *bj = user;
+    const ut__raster_desc *d = bj->d;
+    size_t i, end = (chunk + 1) * SETUP_CHUNK;
+    (void)worker;
+    if (end > bj->n)
+        end = bj->n;
+    for (i = chunk * SETUP_CHUNK; i < end; i++) {
         float x[3], y[3];
         double area;
         int box[4];
-        bool ok = j->setups ? setup_of(j, i, &j->setups[i])
-                            : tri_box(&j->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x,
-                                      y, &area, box);
-        if (ok && j->setups) {
-            box[0] = j->setups[i].x0;
-            box[1] = j->setups[i].y0;
-            box[2] = j->setups[i].x1;
-            box[3] = j->setups[i].y1;
-        }
-        if (!ok)
+        if (!tri_box(&bj->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x, y, &area, box))
             box[1] = -1;
-        memcpy(&j->boxes[4 * i], box, sizeof box);
+        memcpy(&bj->boxes[4 * i], box, sizeof box);
     }
+}
+
+static bool box_rows(const void *user, size_t i, int *r0, int *r1)
+{
+    const int32_t *box = &((const box_job *)user)->boxes[4 * i];
+    *r0 = box[1];
+    *r1 = box[3];
+    return *r0 >= 0;
+}
+
+/* *boxes (allocated: free it) and the bins of the n triangles; *n_skipped counts those not
+ * drawn.  On failure nothing is left allocated. */
+static ut_status box_and_bin(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
+                             size_t n, int threads, int n_bands, int32_t **boxes,
+                             uint32_t **items, size_t **start, size_t *n_skipped)
+{
+    box_job bj;
+    ut_status st;
+    size_t i;
+    *items = NULL;
+    *start = NULL;
+    bj.d = d;
+    bj.tris = tris;
+    bj.n = n;
+    if (!(bj.boxes = *boxes = ut__alloc_array(ctx, n ? 4 * n : 4, sizeof **boxes)))
+        return ut__nomem(ctx, "raster bins");
+    if ((st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
+                               &bj)) != UT_OK ||
+        (st = ut__bin(ctx, n, box_rows, &bj, BAND_ROWS * d->ss, n_bands, items, start)) !=
+            UT_OK) {
+        ut__free(ctx, *boxes);
+        ut__free(ctx, *items);
+        ut__free(ctx, *start);
+        *boxes = NULL;
+        *items = NULL;
+        *start = NULL;
+        return st;
+    }
+    *n_skipped = 0;
+    for (i = 0; i < n; i++)
+        *n_skipped += bj.boxes[4 * i + 1] < 0;
+    return UT_OK;
 }
 
 /* Sample rows a line can touch: its y extent widened by its width. */
@@ -947,14 +995,6 @@ ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
     return UT_OK;
 }
 
-static bool tri_rows(const void *user, size_t i, int *r0, int *r1)
-{
-    const int32_t *box = &((const job *)user)->boxes[4 * i];
-    *r0 = box[1];
-    *r1 = box[3];
-    return *r0 >= 0;
-}
-
 static bool line_rows_of(const void *user, size_t i, int *r0, int *r1)
 {
     const job *j = user;
@@ -1008,7 +1048,6 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     job j;
     int b, n_bands, threads = d->threads > 0 ? d->threads : ctx->threads;
     ut_status st;
-    size_t i;
     bool need_depth = d->depth_test || d->lines_depth_test;
     memset(counts, 0, sizeof *counts);
     if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
@@ -1022,27 +1061,21 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.n_lines = n_lines;
     j.out = out;
     j.out_u8 = d->out_u8;
+    j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    if (d->interleave != UT__IL_BANDS &&
-        !(j.setups = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups))) {
-        st = ut__nomem(ctx, "triangle setup");
-        goto done;
-    }
-    j.boxes = ut__alloc_array(ctx, n_tris ? 4 * n_tris : 4, sizeof *j.boxes);
-    if (!j.boxes) {
-        st = ut__nomem(ctx, "triangle setup");
-        goto done;
-    }
-    if ((st = ut__parallel_for(ctx, threads, (n_tris + SETUP_CHUNK - 1) / SETUP_CHUNK,
-                               setup_chunk, &j)) != UT_OK ||
-        (st = ut__bin(ctx, n_tris, tri_rows, &j, BAND_ROWS * d->ss, n_bands, &j.bin_tris,
-                      &j.bin_tri_start)) != UT_OK ||
+    if ((st = box_and_bin(ctx, d, tris, n_tris, threads, n_bands, &j.boxes, &j.bin_tris,
+                          &j.bin_tri_start, &counts->tris_degenerate)) != UT_OK ||
         (st = ut__bin(ctx, n_lines, line_rows_of, &j, BAND_ROWS * d->ss, n_bands,
                       &j.bin_lines, &j.bin_line_start)) != UT_OK)
         goto done;
-    for (i = 0; i < n_tris; i++)
-        counts->tris_degenerate += j.boxes[4 * i + 1] < 0;
     if (d->interleave != UT__IL_BANDS) {
+        if (!(j.setups = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups))) {
+            st = ut__nomem(ctx, "triangle setup");
+            goto done;
+        }
+        if ((st = ut__parallel_for(ctx, threads, (n_tris + SETUP_CHUNK - 1) / SETUP_CHUNK,
+                                   setup_chunk, &j)) != UT_OK)
+            goto done;
         st = draw_interleaved(ctx, &j, threads, counts);
         goto done;
     }
@@ -1152,40 +1185,6 @@ void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n)
 /* ---- the OpenCL engine's view (raster.h): the float path's kernel sets up triangles
  * itself from the ut__rtri array; the host only bins them ---- */
 
-typedef struct bin_job {
-    const ut__raster_desc *d;
-    const ut__rtri *tris;
-    size_t          n;
-    int32_t        *rows;        /* per triangle: first and last sample row, or -1 */
-} bin_job;
-
-static void box_chunk(void *user, size_t chunk, int worker)
-{
-    bin_job *bj = user;
-    const ut__raster_desc *d = bj->d;
-    size_t i, end = (chunk + 1) * SETUP_CHUNK;
-    (void)worker;
-    if (end > bj->n)
-        end = bj->n;
-    for (i = chunk * SETUP_CHUNK; i < end; i++) {
-        float x[3], y[3];
-        double area;
-        int box[4];
-        bool ok = tri_box(&bj->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x, y, &area,
-                          box);
-        bj->rows[2 * i] = ok ? box[1] : -1;
-        bj->rows[2 * i + 1] = ok ? box[3] : -1;
-    }
-}
-
-static bool tri_rows_box(const void *user, size_t i, int *r0, int *r1)
-{
-    const bin_job *bj = user;
-    *r0 = bj->rows[2 * i];
-    *r1 = bj->rows[2 * i + 1];
-    return *r0 >= 0;
-}
-
 void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
 {
     if (p->rec_owned)
@@ -1198,32 +1197,19 @@ void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
 ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p)
 {
-    bin_job bj;
+    int32_t *boxes;
     ut_status st;
     int threads = d->threads > 0 ? d->threads : ctx->threads;
-    size_t i;
     memset(p, 0, sizeof *p);
     if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
         d->n_attr > UT__RA_MAX || n >= UINT32_MAX)
         return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
-    bj.d = d;
-    bj.tris = tris;
-    bj.n = n;
-    if (!(bj.rows = ut__alloc_array(ctx, n ? 2 * n : 2, sizeof *bj.rows)))
-        return ut__nomem(ctx, "raster bins");
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    if ((st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
-                               &bj)) != UT_OK ||
-        (st = ut__bin(ctx, n, tri_rows_box, &bj, BAND_ROWS * d->ss, p->n_bands, &p->bin_tris,
-                      &p->bin_start)) != UT_OK) {
-        ut__free(ctx, bj.rows);
-        ut__raster_prep_free(ctx, p);
+    if ((st = box_and_bin(ctx, d, tris, n, threads, p->n_bands, &boxes, &p->bin_tris,
+                          &p->bin_start, &p->n_degenerate)) != UT_OK)
         return st;
-    }
-    for (i = 0; i < n; i++)
-        p->n_degenerate += bj.rows[2 * i] < 0;
-    ut__free(ctx, bj.rows);
+    ut__free(ctx, boxes);
     p->bytes = p->bin_start[p->n_bands] * 4 + ((size_t)p->n_bands + 1) * sizeof(size_t) +
-               2 * n * sizeof *bj.rows;
+               4 * n * sizeof *boxes;
     return UT_OK;
 }
