@@ -121,7 +121,9 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
     c = facing ? front : back;
     for (k = 0; k < 3; k++) {
         ut_vec4d p = clip_of(r, w[k]);
-        vn[k] = vn_in ? ut_v3d_normalize(vn_in[k]) : ng;
+        /* the corner's own normal, turned to the viewer's side; else the face normal,
+         * which already faces the viewer */
+        vn[k] = vn_in ? ut_v3d_normalize(vn_in[k]) : ut_v3d(0, 0, 0);
         if (vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0)
             vn[k] = ng;
         else if (!facing)

@@ -601,6 +601,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     ut_vec3d ng = ut__v3_cross(ut__v3_sub(w[1], w[0]), ut__v3_sub(w[2], w[0]));
     ut_vec3d cen = ut__v3_scale(ut__v3_add(ut__v3_add(w[0], w[1]), w[2]), 1.0 / 3);
     ut_vec3d vn[3];
+    bool own_n[3];                /* vn[k] is the corner's own unit normal, not the face's */
     ut__cvert cv[3];
     ut_mode mode = pr->o.mode;
     ut_vec3f c;
@@ -632,9 +633,11 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         ng = ut__v3_scale(ng, -1);
     c = facing ? front : back;
     for (k = 0; k < 3; k++) {
-        /* zero-length or NaN vertex normals fall back to the face normal: no NaN pixels */
+        /* zero-length or NaN vertex normals, or none, fall back to the face normal (which
+         * already faces the viewer: it is not turned again): no NaN pixels */
         vn[k] = !vn_in ? ng : sl && sl[k] ? sl[k]->vu : ut__v3_normalize(vn_in[k]);
-        if (vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0)
+        own_n[k] = vn_in && !(vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0);
+        if (!own_n[k])
             vn[k] = ng;
         else if (!facing)
             vn[k] = ut__v3_scale(vn[k], -1);
@@ -678,9 +681,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             int side = !facing;
             cc_slot *slot = NULL;
             /* cacheable: untextured, and the corner's own normal (not the face's) */
-            if (sl && sl[k] && !tex && vn_in && sl[k]->vu.x == vn[k].x * (facing ? 1 : -1) &&
-                sl[k]->vu.y == vn[k].y * (facing ? 1 : -1) &&
-                sl[k]->vu.z == vn[k].z * (facing ? 1 : -1)) {
+            if (sl && sl[k] && !tex && own_n[k]) {
                 slot = sl[k];
                 if (slot->lit[side] && slot->colc[side][0] == c.x &&
                     slot->colc[side][1] == c.y && slot->colc[side][2] == c.z) {

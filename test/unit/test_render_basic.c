@@ -221,6 +221,51 @@ static void test_unsupported_modes(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A triangle without vertex normals is shaded with its face normal turned to the viewer,
+ * whichever side is seen: from behind, Gouraud and Phong give the colour flat mode gives
+ * (the face is flat, the light is the headlight along the view), and the colour seen from
+ * the front; on the float and the reference paths.  (The corner normal used to be turned a
+ * second time, so a back face without normals was lit from behind: ambient only.) */
+static void test_back_face_without_normals(void **state)
+{
+    static const char fmt[] =
+        "size 64 64\nbackground 0 0 0\ncamera from 0 0 %d at 0 0 0 up 0 1 0 ortho 64 "
+        "hither 1 yon 100\nmaterial m color 0.8 0.6 0.4 ka 0.3 kd 0.7 ks 0.4 shine 8\n"
+        "triangle -20 -15 0 20 -15 0 0 18 0\n";
+    static const ut_mode modes[3] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
+    static const ut_path paths[2] = { UT_PATH_FLOAT, UT_PATH_REF };
+    int p, m, side;
+    (void)state;
+    for (p = 0; p < 2; p++) {
+        float want[4] = { 0, 0, 0, 0 };
+        for (side = 0; side < 2; side++)
+            for (m = 0; m < 3; m++) {
+                ut_context *ctx = th_ctx();
+                char text[512];
+                ut_render_opts o = { 0 };
+                ut_image *img;
+                float c[4];
+                int k;
+                snprintf(text, sizeof text, fmt, side ? -10 : 10);
+                o.mode = modes[m];
+                o.path = paths[p];
+                img = th_render(ctx, text, &o, NULL);
+                ut_image_get(img, 32, 32, c);
+                if (side == 0 && m == 0)
+                    memcpy(want, c, sizeof want);
+                for (k = 0; k < 3; k++)
+                    if (fabsf(c[k] - want[k]) > 1e-5f)
+                        fail_msg("%s path, %s seen from the %s: channel %d is %g, the front's "
+                                 "flat colour is %g", p ? "ref" : "float",
+                                 ut_mode_name(o.mode), side ? "back" : "front", k, c[k],
+                                 want[k]);
+                ut_image_free(img);
+                ut_context_destroy(ctx);
+            }
+        assert_true(want[0] > 0.5f);        /* lit, not ambient only (0.3 x 0.8) */
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -231,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_background_default),
         cmocka_unit_test(test_threads_deterministic),
         cmocka_unit_test(test_unsupported_modes),
+        cmocka_unit_test(test_back_face_without_normals),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
