@@ -287,37 +287,29 @@ static ut_status leaf_build(ut__rt *rt)
         for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
             exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
     }
-    if (exact) {
+    if (exact)
         rt->leaf_f = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
-        if (!rt->leaf_f)
-            return ut__nomem(rt->ctx, "the BVH");
-        for (i = 0; i < rt->n_prims; i++) {
-            const ut__prim *p = &rt->prims[rt->order[i]];
-            int k;
-            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
-            if (p->kind == UT__PRIM_TRI)
-                for (k = 0; k < 3; k++) {
-                    rt->leaf_f[i].v[3 * k] = (float)p->p[k].x;
-                    rt->leaf_f[i].v[3 * k + 1] = (float)p->p[k].y;
-                    rt->leaf_f[i].v[3 * k + 2] = (float)p->p[k].z;
-                }
-        }
-        return UT_OK;
-    }
-    rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
-    if (!rt->leaf)
+    else
+        rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
+    if (!rt->leaf_f && !rt->leaf)
         return ut__nomem(rt->ctx, "the BVH");
     for (i = 0; i < rt->n_prims; i++) {
         const ut__prim *p = &rt->prims[rt->order[i]];
         int k;
-        rt->leaf[i].prim = rt->order[i];
-        rt->leaf[i].kind = p->kind;
-        if (p->kind == UT__PRIM_TRI)
-            for (k = 0; k < 3; k++) {
-                rt->leaf[i].v[3 * k] = p->p[k].x;
-                rt->leaf[i].v[3 * k + 1] = p->p[k].y;
-                rt->leaf[i].v[3 * k + 2] = p->p[k].z;
-            }
+        if (exact)
+            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
+        else {
+            rt->leaf[i].prim = rt->order[i];
+            rt->leaf[i].kind = p->kind;
+        }
+        for (k = 0; k < 9 && p->kind == UT__PRIM_TRI; k++) {
+            ut_vec3d c = p->p[k / 3];                 /* corner k / 3, axis k % 3 */
+            double v = k % 3 == 0 ? c.x : k % 3 == 1 ? c.y : c.z;
+            if (exact)
+                rt->leaf_f[i].v[k] = (float)v;
+            else
+                rt->leaf[i].v[k] = v;
+        }
     }
     return UT_OK;
 }
