@@ -503,30 +503,18 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
         counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
 }
 
-/* the kernel with the barrier (work-groups of 16 x ss items) and without (one item) */
-__kernel void ut_zbuf_fixed(__global const long *rec, __global const uint *bin_tris,
-                            __global const uint *bin_start, int w, int h, int ss, int S,
-                            int zbits, int flags, int band0, uint bg,
-                            __global uchar *col_all, __global uint *dep_all,
-                            __global uchar *out, __global ulong *counts,
-                            __global const int *lh, __global const int *coef,
-                            __global const ushort *pw)
-{
-    zbuf_fixed_body(rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all,
-                    dep_all, out, counts, lh, coef, pw, true);
-}
-
-__kernel void ut_zbuf_fixed1(__global const long *rec, __global const uint *bin_tris,
-                             __global const uint *bin_start, int w, int h, int ss, int S,
-                             int zbits, int flags, int band0, uint bg,
-                             __global uchar *col_all, __global uint *dep_all,
-                             __global uchar *out, __global ulong *counts,
-                             __global const int *lh, __global const int *coef,
-                             __global const ushort *pw)
-{
-    zbuf_fixed_body(rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all,
-                    dep_all, out, counts, lh, coef, pw, false);
-}
+/* The two entry points, with the barrier (work-groups of 16 x ss items, for GPUs) and
+ * without (one item per band, for CPU devices): the same body. */
+#define FIXED_PARAMS                                                                      \
+    __global const long *rec, __global const uint *bin_tris, __global const uint *bin_start, \
+        int w, int h, int ss, int S, int zbits, int flags, int band0, uint bg,           \
+        __global uchar *col_all, __global uint *dep_all, __global uchar *out,             \
+        __global ulong *counts, __global const int *lh, __global const int *coef,         \
+        __global const ushort *pw
+#define FIXED_ARGS rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
+                   dep_all, out, counts, lh, coef, pw
+__kernel void ut_zbuf_fixed(FIXED_PARAMS) { zbuf_fixed_body(FIXED_ARGS, true); }
+__kernel void ut_zbuf_fixed1(FIXED_PARAMS) { zbuf_fixed_body(FIXED_ARGS, false); }
 
 /* ---- the float path ---- */
 #ifdef cl_khr_fp64
@@ -889,30 +877,15 @@ static void zbuf_float_body(__global const float *tris, int na,
         counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
 }
 
-/* the kernel with the barrier (work-groups of 16 x ss items) and without (one item) */
-__kernel void ut_zbuf_float(__global const float *tris, int na,
-                            __global const uint *bin_tris, __global const uint *bin_start,
-                            int w, int h, int ss, int flags, int band0, float4 bg,
-                            __global float4 *col_all, __global float *dep_all,
-                            __global float4 *out, __global uchar *out8,
-                            __global ulong *counts, __global const double *env,
-                            __global const double *mats,
-                            __global const double *lights)
-{
-    zbuf_float_body(tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
-                    dep_all, out, out8, counts, env, mats, lights, true);
-}
-
-__kernel void ut_zbuf_float1(__global const float *tris, int na,
-                             __global const uint *bin_tris, __global const uint *bin_start,
-                             int w, int h, int ss, int flags, int band0, float4 bg,
-                             __global float4 *col_all, __global float *dep_all,
-                             __global float4 *out, __global uchar *out8,
-                             __global ulong *counts, __global const double *env,
-                            __global const double *mats,
-                             __global const double *lights)
-{
-    zbuf_float_body(tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all,
-                    dep_all, out, out8, counts, env, mats, lights, false);
-}
+/* the two entry points, as for the fixed path */
+#define FLOAT_PARAMS                                                                      \
+    __global const float *tris, int na, __global const uint *bin_tris,                    \
+        __global const uint *bin_start, int w, int h, int ss, int flags, int band0,       \
+        float4 bg, __global float4 *col_all, __global float *dep_all, __global float4 *out, \
+        __global uchar *out8, __global ulong *counts, __global const double *env,         \
+        __global const double *mats, __global const double *lights
+#define FLOAT_ARGS tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all, dep_all, \
+                   out, out8, counts, env, mats, lights
+__kernel void ut_zbuf_float(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, true); }
+__kernel void ut_zbuf_float1(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, false); }
 #endif
