@@ -10,8 +10,7 @@
  * percentage of pixels more than 1/255 from the C image, and the max difference.  Without
  * an OpenCL platform every CL row is skipped with the reason printed.
  * Usage: bench_cl_ray [--csv FILE] [--reps N] */
-#include "bench.h"
-#include "utah.h"
+#include "bench_scenes.h"
 #include <math.h>
 #include <unistd.h>
 
@@ -68,27 +67,6 @@ static bool first_build(const char *dir, double *build_ms, double *first_ms, int
     return st == UT_OK;
 }
 
-/* fraction of pixels over 1/255 (percent) and the max difference */
-static void pixel_error(const ut_image *a, const ut_image *b, int w, int h, double *pct,
-                        double *mx)
-{
-    long bad = 0;
-    int x, y, c;
-    *mx = 0;
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            float ca[4], cb[4];
-            double e = 0;
-            ut_image_get(a, x, y, ca);
-            ut_image_get(b, x, y, cb);
-            for (c = 0; c < 4; c++)
-                e = fmax(e, fabs((double)ca[c] - cb[c]));
-            *mx = fmax(*mx, e);
-            bad += e > 1.0 / 255;
-        }
-    *pct = 100.0 * (double)bad / ((double)w * h);
-}
-
 #define MAX_REPS 64
 
 /* C vs CL on one SPD scene; returns 0, or 1 on a library failure (no OpenCL is a skip). */
@@ -100,7 +78,7 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
     ut_scene *sc = NULL;
     ut_image *ref = NULL, *img = NULL;
     double wall[2][MAX_REPS], kern[MAX_REPS], xfer[MAX_REPS], setup[2][MAX_REPS];
-    double pct = 0, mx = 0;
+    double pct = 0, mx = 0, rmse = 0;
     int reps = b->reps < MAX_REPS ? b->reps : MAX_REPS, e, i, rc = 0;
     snprintf(path, sizeof path, "%s/data/nff/bench/%s", shared_root(), file);
     if (access(path, R_OK) != 0) {
@@ -150,7 +128,7 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
         printf("SKIP: %s CL rows: no OpenCL (the reason is printed above)\n", label);
         goto done;
     }
-    pixel_error(ref, img, W, H, &pct, &mx);
+    bench_compare(ref, img, &rmse, &mx, &pct);
     snprintf(row, sizeof row, "%s CL: render", label);
     bench_row(b, "cl_ray", row, bench_stats(wall[1], reps), 513.0 * 513 / 1e6, "Meye/s", pct,
               "%>1/255");
