@@ -68,14 +68,14 @@
 #define K_NODES 9
 #define K_N 10
 
-#define BVH_STACK 128       /* as bvh.c: depth <= 48 + 64 */
+#define BVH_STACK 340       /* as bvh.c: 3 waiting per quad, depth <= 48 + 64 */
 #define RAY_STACK 66        /* pending rays: at most one sibling per level, depth <= 64 */
 #define CUTOFF (1.0 / 256)
 
 typedef struct scene {
     __global const int    *pi;
     __global const double *pd;
-    __global const float  *node_d;  /* node boxes lo, hi: the C BVH's floats */
+    __global const float  *node_d;  /* root box, quad boxes: the C BVH's floats */
     __global const uint   *node_u;
     __global const double *leaf;    /* per leaf slot: prim, kind, 0, triangle corners */
     __global const double *quads;
@@ -457,18 +457,21 @@ static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, cons
     return tri_test(lp, r, r->tmax, &t, b) && t < r->tmax;
 }
 
-/* bvh.c's slab(): the entry distance, or HUGE_VAL for a miss in (tmin, tmax].  The near
- * plane of each axis is picked by the sign of 1/d; a NaN (0 * inf) distance loses every
- * comparison, which skips the axis; the far distance is scaled by 1 + 4 eps once, after
- * the minimum (the same value as scaling each axis: rounding is monotonic). */
-static double slab(__global const float *nd, const ray *r, double tmax)
+/* bvh.c's slab() and slab4(): the entry distance, or HUGE_VAL for a miss in (tmin, tmax],
+ * of the box whose plane p (lo x y z, hi x y z) is nd[p * stride]: the root (stride 1) or
+ * child c of a quad (nd = the quad's planes + c, stride 4).  The near plane of each axis
+ * is picked by the sign of 1/d; a NaN (0 * inf) distance loses every comparison, which
+ * skips the axis; the far distance is scaled by 1 + 4 eps once, after the minimum (the same
+ * value as scaling each axis: rounding is monotonic).  An entry of +inf (an unused slot's
+ * empty box) returns HUGE_VAL, a miss, as slab4's cap at DBL_MAX makes it. */
+static double slab(__global const float *nd, int stride, const ray *r, double tmax)
 {
-    double nx = ((double)nd[r->nk[0]] - r->o.x) * r->inv.x;
-    double fx = ((double)nd[r->fk[0]] - r->o.x) * r->inv.x;
-    double ny = ((double)nd[r->nk[1]] - r->o.y) * r->inv.y;
-    double fy = ((double)nd[r->fk[1]] - r->o.y) * r->inv.y;
-    double nz = ((double)nd[r->nk[2]] - r->o.z) * r->inv.z;
-    double fz = ((double)nd[r->fk[2]] - r->o.z) * r->inv.z;
+    double nx = ((double)nd[stride * r->nk[0]] - r->o.x) * r->inv.x;
+    double fx = ((double)nd[stride * r->fk[0]] - r->o.x) * r->inv.x;
+    double ny = ((double)nd[stride * r->nk[1]] - r->o.y) * r->inv.y;
+    double fy = ((double)nd[stride * r->fk[1]] - r->o.y) * r->inv.y;
+    double nz = ((double)nd[stride * r->nk[2]] - r->o.z) * r->inv.z;
+    double fz = ((double)nd[stride * r->fk[2]] - r->o.z) * r->inv.z;
     double tn = r->tmin, m = HUGE_VAL, tf;
     tn = nx > tn ? nx : tn;
     tn = ny > tn ? ny : tn;
@@ -481,102 +484,119 @@ static double slab(__global const float *nd, const ray *r, double tmax)
     return tn <= tf ? tn : HUGE_VAL;
 }
 
-/* ut__bvh_closest: nearer child on top, a node pruned only when entered beyond the best t */
+/* The 4-wide BVH of bvh.c (ut__bvh_quad): node_d holds the root's box, then 24 floats per
+ * quad; node_u the root's leaf start and count (0 0: quad 0), then per quad ref[4] and
+ * count[4] (QUAD_EMPTY: an unused slot; unused slots come last). */
+#define QUAD_EMPTY 0xffffffffu
+#define QD(sc, q) ((sc)->node_d + 6 + (size_t)(q) * 24)
+#define QU(sc, q) ((sc)->node_u + 2 + (size_t)(q) * 8)
+
+/* ut__bvh_closest: of a quad's children entered, the nearest (ties: the lower slot) is gone
+ * on into and the others wait, farthest deepest; a node is pruned only when entered beyond
+ * the best t */
 static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
 {
-    uint stack[BVH_STACK];
+    uint sref[BVH_STACK], scount[BVH_STACK];
     double near[BVH_STACK];
+    uint ref, count;
     int sp = 0;
     bool any = false;
     if (sc->cfg[C_NNODES] == 0)
         return false;
     cnt[K_NODES]++;
-    near[0] = slab(sc->node_d, r, h->t);
-    if (near[0] == HUGE_VAL)
+    if (slab(sc->node_d, 1, r, h->t) == HUGE_VAL)
         return false;
-    stack[sp++] = 0;
-    while (sp > 0) {
-        uint ni, count;
-        sp--;
-        if (near[sp] > h->t)
-            continue;
-        ni = stack[sp];
-        /* descend: the nearer child that was entered goes on at once (pushing and popping
-         * it would test near <= h->t, which holds: nothing changed h in between) */
-        for (;;) {
-            uint l, rr;
-            double tl, tr;
-            count = sc->node_u[2 * ni + 1];
-            if (count) {
-                uint i, start = sc->node_u[2 * ni];
-                for (i = 0; i < count; i++)
-                    any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r, h);
-                break;
+    ref = sc->node_u[0];
+    count = sc->node_u[1];
+    for (;;) {
+        if (count) {
+            uint i;
+            for (i = 0; i < count; i++)
+                any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r, h);
+        } else {
+            __global const float *qd = QD(sc, ref);
+            __global const uint *qu = QU(sc, ref);
+            double t[4];
+            int o[4], n = 0, c, j;
+            for (c = 0; c < 4 && qu[4 + c] != QUAD_EMPTY; c++) {
+                cnt[K_NODES]++;
+                t[c] = slab(qd + c, 4, r, h->t);
+                if (t[c] != HUGE_VAL) {          /* insertion in distance order, stable */
+                    for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
+                        o[j] = o[j - 1];
+                    o[j] = c;
+                    n++;
+                }
             }
-            l = ni + 1;
-            rr = sc->node_u[2 * ni];
-            cnt[K_NODES] += 2;
-            tl = slab(sc->node_d + (size_t)l * 6, r, h->t);
-            tr = slab(sc->node_d + (size_t)rr * 6, r, h->t);
-            if (sp + 2 > BVH_STACK)      /* cannot happen (the build's depth bound) */
-                return any;
-            if (tl <= tr) {
-                if (tl == HUGE_VAL)
-                    break;
-                if (tr != HUGE_VAL) { near[sp] = tr; stack[sp++] = rr; }
-                ni = l;
-            } else {
-                if (tr == HUGE_VAL)
-                    break;
-                if (tl != HUGE_VAL) { near[sp] = tl; stack[sp++] = l; }
-                ni = rr;
+            if (n > 0) {
+                if (sp + 3 > BVH_STACK)          /* cannot happen (the build's depth bound) */
+                    return any;
+                for (j = n - 1; j > 0; j--) {
+                    sref[sp] = qu[o[j]];
+                    scount[sp] = qu[4 + o[j]];
+                    near[sp++] = t[o[j]];
+                }
+                ref = qu[o[0]];
+                count = qu[4 + o[0]];
+                continue;
             }
         }
+        do {
+            if (sp == 0)
+                return any;
+            sp--;
+        } while (near[sp] > h->t);
+        ref = sref[sp];
+        count = scount[sp];
     }
-    return any;
 }
 
+/* ut__bvh_any: the lowest slot entered first, the others waiting in slot order */
 static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
 {
-    uint stack[BVH_STACK];
+    uint sref[BVH_STACK], scount[BVH_STACK];
+    uint ref, count;
     int sp = 0;
     if (sc->cfg[C_NNODES] == 0)
         return false;
     cnt[K_NODES]++;
-    if (slab(sc->node_d, r, r->tmax) == HUGE_VAL)
+    if (slab(sc->node_d, 1, r, r->tmax) == HUGE_VAL)
         return false;
-    stack[sp++] = 0;
-    while (sp > 0) {
-        uint ni = stack[--sp];
-        for (;;) {                       /* descend into the left child first, as before */
-            uint l, rr, count = sc->node_u[2 * ni + 1];
-            bool hl, hr;
-            if (count) {
-                uint i, start = sc->node_u[2 * ni];
-                for (i = 0; i < count; i++)
-                    if (leaf_any(sc, cnt, sc->leaf + (size_t)(start + i) * LEAF_N, r))
-                        return true;
-                break;
+    ref = sc->node_u[0];
+    count = sc->node_u[1];
+    for (;;) {
+        if (count) {
+            uint i;
+            for (i = 0; i < count; i++)
+                if (leaf_any(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r))
+                    return true;
+        } else {
+            __global const float *qd = QD(sc, ref);
+            __global const uint *qu = QU(sc, ref);
+            int e[4], n = 0, c, j;
+            for (c = 0; c < 4 && qu[4 + c] != QUAD_EMPTY; c++) {
+                cnt[K_NODES]++;
+                if (slab(qd + c, 4, r, r->tmax) != HUGE_VAL)
+                    e[n++] = c;
             }
-            l = ni + 1;
-            rr = sc->node_u[2 * ni];
-            cnt[K_NODES] += 2;
-            if (sp + 2 > BVH_STACK)
-                return false;
-            hr = slab(sc->node_d + (size_t)rr * 6, r, r->tmax) != HUGE_VAL;
-            hl = slab(sc->node_d + (size_t)l * 6, r, r->tmax) != HUGE_VAL;
-            if (hl) {
-                if (hr)
-                    stack[sp++] = rr;
-                ni = l;
-            } else if (hr) {
-                ni = rr;
-            } else {
-                break;
+            if (n > 0) {
+                if (sp + 3 > BVH_STACK)
+                    return false;
+                for (j = n - 1; j > 0; j--) {
+                    sref[sp] = qu[e[j]];
+                    scount[sp++] = qu[4 + e[j]];
+                }
+                ref = qu[e[0]];
+                count = qu[4 + e[0]];
+                continue;
             }
         }
+        if (sp == 0)
+            return false;
+        sp--;
+        ref = sref[sp];
+        count = scount[sp];
     }
-    return false;
 }
 
 /* ut__prim_surface */

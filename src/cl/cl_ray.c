@@ -38,13 +38,17 @@ enum { K_EYE = 0, K_EYE_HIT, K_REFLECT, K_REFRACT, K_SHADOW, K_TESTS, K_NODES = 
 enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS, BUF_MATS,
        BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_IN, BUF_RGB = BUF_IN, BUF_COUNTS, BUF_N };
 
+/* node_d / node_u entries: the root's box (6 floats) / leaf start and count (0 0 for a quad),
+ * then per quad of rt->bvh4 its 24 floats b[plane][child] / ref[4] then count[4] */
+#define NODE_D(nq) (6 + 24 * (nq))
+#define NODE_U(nq) (2 + 8 * (nq))
 #define LOCAL 64            /* work-group size: the counters are summed per group */
 #define CHUNK_ITEMS 65536   /* items per enqueue (a multiple of LOCAL): progress between */
 
 typedef struct flat {
     int32_t  *pi;
     double   *pd, *quads, *xfs, *mats, *lights;
-    float    *node_d;         /* the C BVH's float boxes as they are */
+    float    *node_d;         /* the C BVH's float boxes as they are: root, then per quad */
     double   *leaf;           /* per BVH leaf slot: prim, kind, 0, a triangle's corners */
     uint32_t *node_u;
     double    view[VIEW_N];
@@ -88,8 +92,8 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
     f->n_mats = sc->n_materials;
     f->pi = ut__calloc(ctx, n ? n : 1, PI_N * sizeof *f->pi);
     f->pd = ut__calloc(ctx, n ? n : 1, PD_N * sizeof *f->pd);
-    f->node_d = ut__calloc(ctx, rt->n_nodes ? rt->n_nodes : 1, 6 * sizeof *f->node_d);
-    f->node_u = ut__calloc(ctx, rt->n_nodes ? rt->n_nodes : 1, 2 * sizeof *f->node_u);
+    f->node_d = ut__calloc(ctx, NODE_D(rt->n_bvh4), sizeof *f->node_d);
+    f->node_u = ut__calloc(ctx, NODE_U(rt->n_bvh4), sizeof *f->node_u);
     f->quads = ut__calloc(ctx, rt->n_quads ? rt->n_quads : 1, 10 * sizeof *f->quads);
     f->xfs = ut__calloc(ctx, rt->n_xfs ? rt->n_xfs : 1, XF_N * sizeof *f->xfs);
     f->mats = ut__calloc(ctx, f->n_mats + 1, MAT_N * sizeof *f->mats);
@@ -138,14 +142,24 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
             put3(l + PD_P, p->p[0]);
         }
     }
-    for (i = 0; i < rt->n_nodes; i++) {
+    if (rt->n_nodes) {
         int k;
         for (k = 0; k < 3; k++) {          /* the float boxes, exactly, as bvh.c tests them */
-            f->node_d[6 * i + (size_t)k] = rt->nodes[i].lo[k];
-            f->node_d[6 * i + 3 + (size_t)k] = rt->nodes[i].hi[k];   /* floats */
+            f->node_d[k] = rt->nodes[0].lo[k];
+            f->node_d[3 + k] = rt->nodes[0].hi[k];
         }
-        f->node_u[2 * i] = rt->nodes[i].start;
-        f->node_u[2 * i + 1] = rt->nodes[i].count;
+        f->node_u[0] = rt->nodes[0].count ? rt->nodes[0].start : 0;
+        f->node_u[1] = rt->nodes[0].count;
+    }
+    for (i = 0; i < rt->n_bvh4; i++) {
+        const ut__bvh_quad *q = &rt->bvh4[i];
+        int k;
+        for (k = 0; k < 24; k++)
+            f->node_d[6 + 24 * i + (size_t)k] = q->b[k / 4][k % 4];
+        for (k = 0; k < 4; k++) {
+            f->node_u[2 + 8 * i + (size_t)k] = q->ref[k];
+            f->node_u[2 + 8 * i + 4 + (size_t)k] = q->count[k];
+        }
     }
     for (i = 0; i < rt->n_quads; i++)
         memcpy(f->quads + 10 * i, rt->quads[i].q, 10 * sizeof(double));
@@ -256,11 +270,11 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     {
         const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, f.leaf, f.quads, f.xfs,
                                     f.mats, f.lights, f.view, f.cfg, NULL, NULL };
-        size_t np = rt.n_prims ? rt.n_prims : 1, nn = rt.n_nodes ? rt.n_nodes : 1;
+        size_t np = rt.n_prims ? rt.n_prims : 1;
         sizes[BUF_PI] = np * PI_N * sizeof *f.pi;
         sizes[BUF_PD] = np * PD_N * sizeof *f.pd;
-        sizes[BUF_NODE_D] = nn * 6 * sizeof *f.node_d;
-        sizes[BUF_NODE_U] = nn * 2 * sizeof *f.node_u;
+        sizes[BUF_NODE_D] = NODE_D(rt.n_bvh4) * sizeof *f.node_d;
+        sizes[BUF_NODE_U] = NODE_U(rt.n_bvh4) * sizeof *f.node_u;
         sizes[BUF_ORDER] = rt.order ? rt.n_prims * LEAF_N * sizeof *f.leaf : 0;
         sizes[BUF_QUADS] = (rt.n_quads ? rt.n_quads : 1) * 10 * sizeof *f.quads;
         sizes[BUF_XFS] = (rt.n_xfs ? rt.n_xfs : 1) * XF_N * sizeof *f.xfs;
@@ -339,7 +353,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     for (i = 0; i < rt.n_prims; i++)
         stats->triangles_in += rt.prims[i].kind == UT__PRIM_TRI;
     stats->primitives = rt.n_prims;
-    stats->accel_nodes = rt.n_nodes;
+    stats->accel_nodes = ut__bvh_size(&rt);
     stats->accel_bytes = rt.accel_bytes;
     stats->accel_build_ms = rt.build_ms;
     stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +

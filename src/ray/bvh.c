@@ -4,11 +4,11 @@
  * 32-byte nodes), so the slab test (in double, with tfar scaled up by 1 + 4 eps, Ize 2013)
  * never culls a primitive that the exhaustive loop would hit: the same closest hit as
  * --accel none.  Traversal prunes a node only when its entry is strictly beyond the best
- * t, so ties (resolved by primitive index) are seen.  Traversal reads rt->pairs (both
- * children's boxes in one cache line, their two slab tests in SSE2 lanes where available,
- * the scalar test's operations) and rt->leaf (triangles' corners in leaf order), in the
- * order of a walk of rt->nodes and rt->order, which the OpenCL kernel does: the same
- * visits and counts. */
+ * t, so ties (resolved by primitive index) are seen.  The binary tree is then collapsed
+ * into a 4-wide one, rt->bvh4 (four children's boxes in two cache lines, their slab tests
+ * in SSE2 lanes where available, the scalar test's operations), which traversal reads with
+ * rt->leaf or rt->leaf_f (triangles' corners in leaf order); the OpenCL kernel walks the
+ * same quads in the same order: the same visits and counts. */
 #include "ray.h"
 #include <float.h>
 #include <math.h>
@@ -16,20 +16,12 @@
 #include <string.h>
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
 #include <emmintrin.h>
-
-/* Two adjacent floats (a plane of both children) as two doubles. */
-static inline __m128d plane2(const void *p)
-{
-    double d;
-    memcpy(&d, p, sizeof d);
-    return _mm_cvtps_pd(_mm_castpd_ps(_mm_set_sd(d)));
-}
 #endif
 
 #define BINS 16
 #define LEAF_MAX 4
 #define DEPTH_SAH 48          /* below this depth: median splits (depth stays O(log n)) */
-#define STACK 128
+#define STACK (3 * (DEPTH_SAH + 64) + 4)   /* 3 waiting per quad (see ut__bvh_closest) */
 
 typedef struct build {
     ut__rt   *rt;
@@ -226,48 +218,83 @@ static ut_status build_rec(build *bd, size_t node, size_t a, size_t b, int depth
     return build_rec(bd, r, m, b, depth + 1);
 }
 
-/* rt->pairs from rt->nodes: the interior nodes in node (depth-first) order, so a left
- * child's pair follows its parent's. */
-static ut_status pairs_build(ut__rt *rt)
+static double float_area(const ut__bvh_node *nd)
+{
+    double lo[3], hi[3];
+    int k;
+    for (k = 0; k < 3; k++) {
+        lo[k] = nd->lo[k];
+        hi[k] = nd->hi[k];
+    }
+    return area(lo, hi);
+}
+
+/* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
+ * in slot order (depth first).  The recursion is as deep as rt->nodes (<= DEPTH_SAH + 64). */
+static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
+{
+    ut__bvh_quad *q = &rt->bvh4[*next];
+    size_t ch[4];
+    int n = 2, c, k;
+    (*next)++;
+    ch[0] = node + 1;
+    ch[1] = rt->nodes[node].start;
+    while (n < 4) {
+        int best = -1, j;
+        double ba = -1;
+        for (c = 0; c < n; c++) {
+            double a = rt->nodes[ch[c]].count ? -1 : float_area(&rt->nodes[ch[c]]);
+            if (a > ba) {
+                ba = a;
+                best = c;
+            }
+        }
+        if (best < 0)
+            break;
+        for (j = n; j > best + 1; j--)        /* its children in its place, in order */
+            ch[j] = ch[j - 1];
+        ch[best + 1] = rt->nodes[ch[best]].start;
+        ch[best] = ch[best] + 1;
+        n++;
+    }
+    for (c = 0; c < 4; c++) {
+        for (k = 0; k < 3; k++) {
+            q->b[k][c] = c < n ? rt->nodes[ch[c]].lo[k] : HUGE_VALF;
+            q->b[3 + k][c] = c < n ? rt->nodes[ch[c]].hi[k] : -HUGE_VALF;
+        }
+        q->count[c] = c < n ? rt->nodes[ch[c]].count : UT__QUAD_EMPTY;
+        q->ref[c] = c < n && rt->nodes[ch[c]].count ? rt->nodes[ch[c]].start : 0;
+    }
+    for (c = 0; c < n; c++)
+        if (!rt->nodes[ch[c]].count) {
+            q->ref[c] = *next;
+            quad_build(rt, ch[c], next);
+        }
+}
+
+/* rt->bvh4 from rt->nodes: at most one quad per interior node. */
+static ut_status quads_build(ut__rt *rt)
 {
     size_t n_int = 0, i;
-    uint32_t *pair_of = ut__calloc(rt->ctx, rt->n_nodes, sizeof *pair_of);
+    uint32_t next = 0;
     uintptr_t at;
-    if (!pair_of)
-        return ut__nomem(rt->ctx, "the BVH");
     for (i = 0; i < rt->n_nodes; i++)
-        if (!rt->nodes[i].count)
-            pair_of[i] = (uint32_t)n_int++;
-    /* one pair more than needed: room to align to 64 bytes */
-    rt->pairs_mem = ut__calloc(rt->ctx, n_int + 2, sizeof *rt->pairs);
-    if (!rt->pairs_mem) {
-        ut__free(rt->ctx, pair_of);
+        n_int += !rt->nodes[i].count;
+    /* one quad more than needed: room to align to 64 bytes */
+    rt->bvh4_mem = ut__calloc(rt->ctx, n_int + 2, sizeof *rt->bvh4);
+    if (!rt->bvh4_mem)
         return ut__nomem(rt->ctx, "the BVH");
-    }
-    at = ((uintptr_t)rt->pairs_mem + 63) & ~(uintptr_t)63;
-    rt->pairs = (ut__bvh_pair *)at;
-    for (i = 0; i < rt->n_nodes; i++) {
-        const ut__bvh_node *nd = &rt->nodes[i];
-        ut__bvh_pair *pr;
-        size_t ch[2];
-        int c, k;
-        if (nd->count)
-            continue;
-        pr = &rt->pairs[pair_of[i]];
-        ch[0] = i + 1;
-        ch[1] = nd->start;
-        for (c = 0; c < 2; c++) {
-            const ut__bvh_node *cn = &rt->nodes[ch[c]];
-            for (k = 0; k < 3; k++) {
-                pr->b[k][c] = cn->lo[k];
-                pr->b[3 + k][c] = cn->hi[k];
-            }
-            pr->ref[c] = cn->count ? cn->start : pair_of[ch[c]];
-            pr->count[c] = cn->count;
-        }
-    }
-    ut__free(rt->ctx, pair_of);
+    at = ((uintptr_t)rt->bvh4_mem + 63) & ~(uintptr_t)63;
+    rt->bvh4 = (ut__bvh_quad *)at;
+    if (!rt->nodes[0].count)
+        quad_build(rt, 0, &next);
+    rt->n_bvh4 = next;
     return UT_OK;
+}
+
+size_t ut__bvh_size(const ut__rt *rt)
+{
+    return rt->n_nodes ? rt->n_bvh4 + (rt->n_nodes + 1) / 2 : 0;
 }
 
 static bool is_float(double v)
@@ -339,25 +366,25 @@ ut_status ut__bvh_build(ut__rt *rt)
         st = build_rec(&bd, root, 0, rt->n_prims, 0);
     ut__free(rt->ctx, bd.cen);
     if (st == UT_OK)
-        st = pairs_build(rt);
+        st = quads_build(rt);
     if (st == UT_OK)
         st = leaf_build(rt);
     rt->accel_bytes = bd.cap * sizeof *rt->nodes +
                       rt->n_prims * (sizeof *rt->order +
                                      (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +
-                      (rt->n_nodes / 2 + 2) * sizeof *rt->pairs;
+                      (rt->n_bvh4 + 2) * sizeof *rt->bvh4;
     return st;
 }
 
 /* The ray as the slab tests read it: origin, 1/d, and per axis the byte offset of its near
  * plane (lo[k] where 1/d >= 0, else hi[k]) and of its far plane, in a node (nk, fk) and in
- * a pair (pnk, pfk). */
+ * a quad (qnk, qfk). */
 typedef struct sray {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     __m128d o2[3], inv2[3], tmin2;  /* the same, in both lanes */
 #endif
     double o[3], inv[3], tmin;
-    size_t nk[3], fk[3], pnk[3], pfk[3];
+    size_t nk[3], fk[3], qnk[3], qfk[3];
 } sray;
 
 static void sray_init(sray *s, const ut__ray *r)
@@ -366,15 +393,15 @@ static void sray_init(sray *s, const ut__ray *r)
     for (k = 0; k < 3; k++) {
         size_t lo = offsetof(ut__bvh_node, lo) + (size_t)k * sizeof(float);
         size_t hi = offsetof(ut__bvh_node, hi) + (size_t)k * sizeof(float);
-        size_t plo = offsetof(ut__bvh_pair, b) + (size_t)k * 2 * sizeof(float);
-        size_t phi = plo + 3 * 2 * sizeof(float);
+        size_t qlo = offsetof(ut__bvh_quad, b) + (size_t)k * 4 * sizeof(float);
+        size_t qhi = qlo + 3 * 4 * sizeof(float);
         bool neg = signbit(r->inv[k]) != 0;
         s->o[k] = (&r->o.x)[k];
         s->inv[k] = r->inv[k];
         s->nk[k] = neg ? hi : lo;
         s->fk[k] = neg ? lo : hi;
-        s->pnk[k] = neg ? phi : plo;
-        s->pfk[k] = neg ? plo : phi;
+        s->qnk[k] = neg ? qhi : qlo;
+        s->qfk[k] = neg ? qlo : qhi;
     }
     s->tmin = r->tmin;
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
@@ -413,41 +440,41 @@ static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
     return tn <= tf ? tn : HUGE_VAL;
 }
 
-/* slab() for both children of a pair at once, with the same operations in the same order
- * (SSE2 lanes compute what the scalar code does: max_pd(a, b) is a > b ? a : b, min_pd(a,
- * b) is a < b ? a : b).  Returns bit c set where child c is entered (slab() would give
- * other than HUGE_VAL), and then *t0 / *t1 is its entry distance.  A lane's entry of
- * +inf (the origin outside a slab that d is parallel to) is a miss, as in slab(): hence
- * the far distance capped at DBL_MAX. */
-static inline int slab2(const ut__bvh_pair *pr, const sray *s, double tmax, double *t0,
-                        double *t1)
+/* slab() for the four children of a quad at once, with the same operations in the same
+ * order (SSE2 lanes compute what the scalar code does: max_pd(a, b) is a > b ? a : b,
+ * min_pd(a, b) is a < b ? a : b).  Returns bit c set where child c is entered (slab()
+ * would give other than HUGE_VAL), and then t[c] is its entry distance.  A lane's entry of
+ * +inf (the origin outside a slab that d is parallel to, or an unused slot's empty box) is
+ * a miss, as in slab(): hence the far distance capped at DBL_MAX. */
+static inline int slab4(const ut__bvh_quad *q, const sray *s, double tmax, double t[4])
 {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
-#define PLANES(off) plane2((const char *)pr + (off))
-#define AXIS(k)                                                                           \
-    do {                                                                                  \
-        tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(PLANES(s->pnk[k]), s->o2[k]), s->inv2[k]), tn); \
-        m = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(PLANES(s->pfk[k]), s->o2[k]), s->inv2[k]), m);   \
-    } while (0)
-    __m128d tn = s->tmin2, m = _mm_set1_pd(HUGE_VAL), tf;
-    AXIS(0);
-    AXIS(1);
-    AXIS(2);
-#undef AXIS
-#undef PLANES
-    m = _mm_mul_pd(m, _mm_set1_pd(1 + 4 * DBL_EPSILON));
-    tf = _mm_min_pd(_mm_min_pd(m, _mm_set1_pd(tmax)), _mm_set1_pd(DBL_MAX));
-    *t0 = _mm_cvtsd_f64(tn);
-    *t1 = _mm_cvtsd_f64(_mm_unpackhi_pd(tn, tn));
-    return _mm_movemask_pd(_mm_cmple_pd(tn, tf));
+    __m128d tn0 = s->tmin2, tn1 = s->tmin2, m0 = _mm_set1_pd(HUGE_VAL), m1 = m0, e, c;
+    int k;
+    for (k = 0; k < 3; k++) {
+        __m128 n4 = _mm_load_ps((const float *)((const char *)q + s->qnk[k]));
+        __m128 f4 = _mm_load_ps((const float *)((const char *)q + s->qfk[k]));
+        tn0 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(n4), s->o2[k]), s->inv2[k]), tn0);
+        tn1 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(_mm_movehl_ps(n4, n4)), s->o2[k]),
+                                    s->inv2[k]), tn1);
+        m0 = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(f4), s->o2[k]), s->inv2[k]), m0);
+        m1 = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(_mm_movehl_ps(f4, f4)), s->o2[k]),
+                                   s->inv2[k]), m1);
+    }
+    e = _mm_set1_pd(1 + 4 * DBL_EPSILON);
+    c = _mm_min_pd(_mm_set1_pd(tmax), _mm_set1_pd(DBL_MAX));
+    m0 = _mm_min_pd(_mm_mul_pd(m0, e), c);
+    m1 = _mm_min_pd(_mm_mul_pd(m1, e), c);
+    _mm_storeu_pd(t, tn0);
+    _mm_storeu_pd(t + 2, tn1);
+    return _mm_movemask_pd(_mm_cmple_pd(tn0, m0)) | _mm_movemask_pd(_mm_cmple_pd(tn1, m1)) << 2;
 #else
-    double t[2];
-    int c, k;
-    for (c = 0; c < 2; c++) {
+    int c, k, mask = 0;
+    for (c = 0; c < 4; c++) {
         double tn = s->tmin, m = HUGE_VAL, tf;
         for (k = 0; k < 3; k++) {
-            const float *pn = (const float *)((const char *)pr + s->pnk[k]);
-            const float *pf = (const float *)((const char *)pr + s->pfk[k]);
+            const float *pn = (const float *)((const char *)q + s->qnk[k]);
+            const float *pf = (const float *)((const char *)q + s->qfk[k]);
             double n = ((double)pn[c] - s->o[k]) * s->inv[k];
             double f = ((double)pf[c] - s->o[k]) * s->inv[k];
             tn = n > tn ? n : tn;
@@ -455,38 +482,49 @@ static inline int slab2(const ut__bvh_pair *pr, const sray *s, double tmax, doub
         }
         m *= 1 + 4 * DBL_EPSILON;
         tf = m < tmax ? m : tmax;
-        t[c] = tn <= tf ? tn : HUGE_VAL;
+        t[c] = tn;
+        mask |= (tn <= tf) << c;
     }
-    *t0 = t[0];
-    *t1 = t[1];
-    return (t[0] != HUGE_VAL) | (t[1] != HUGE_VAL) << 1;
+    return mask;
 #endif
 }
 
-/* Start fetching what a node waiting on the stack will read: its pair, or its leaf slots
- * (large scenes do not fit in the caches, and a popped node's data is then on its way). */
+/* The children a quad has (slots 0 and 1 always; the rest until the first unused one). */
+static inline size_t quad_children(const ut__bvh_quad *q)
+{
+    return 2 + (size_t)(q->count[2] != UT__QUAD_EMPTY) + (size_t)(q->count[3] != UT__QUAD_EMPTY);
+}
+
+/* Start fetching what a node waiting on the stack will read: its quad (two lines), or its
+ * leaf slots (large scenes do not fit in the caches, and a popped node's data is then on
+ * its way). */
 #ifdef __GNUC__
 #define PREFETCH_NODE(rt, ref, count)                                                      \
     ((count) ? __builtin_prefetch((rt)->leaf_f ? (const void *)((rt)->leaf_f + (ref))      \
                                                : (const void *)((rt)->leaf + (ref)))       \
-             : __builtin_prefetch(&(rt)->pairs[ref]))
+             : (__builtin_prefetch(&(rt)->bvh4[ref]),                                     \
+                __builtin_prefetch((const char *)&(rt)->bvh4[ref] + 64)))
 #else
 #define PREFETCH_NODE(rt, ref, count) ((void)0)
 #endif
 
-/* A traversal stack entry: a pair (count 0) or a leaf, and the entry distance. */
+/* A traversal stack entry: a quad (count 0) or a leaf, and the entry distance. */
 typedef struct entry {
     uint32_t ref, count;
     double   near;
 } entry;
 
-/* Both walks go on into the nearer (closest) or left (any) child without a round trip
- * through the stack; the order of visits is that of pushing both children (the nearer or
- * the left on top) and popping. */
+/* Closest hit: of the children entered, the nearest (ties: the lower slot) is gone on into
+ * at once and the others wait, the farthest deepest, so they are popped nearest first: the
+ * order of pushing them all sorted and popping.  Any hit: the lowest slot entered is gone
+ * into and the others wait in slot order.  A quad costs one box test per child it has, in
+ * node_tests (and the root's box one).  A quad leaves at most 3 entries waiting, and a
+ * walk passes through at most DEPTH_SAH + 64 quads (each spans one binary level or more):
+ * under STACK. */
 bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 {
     const ut__rt *rt = tc->rt;
-    const ut__bvh_pair *pairs = rt->pairs;
+    const ut__bvh_quad *quads = rt->bvh4;
     entry stack[STACK];
     uint32_t ref, count;
     int sp = 0;
@@ -507,36 +545,48 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
             hit |= rt->leaf_f ? ut__leaf_hit_f(tc, rt->leaf_f + ref, count, r, h)
                               : ut__leaf_hit(tc, rt->leaf + ref, count, r, h);
         } else {
-            const ut__bvh_pair *pr = &pairs[ref];
-            double tl, tr;
+            const ut__bvh_quad *q = &quads[ref];
+            double t[4];
             int mask;
-            nt += 2;
-            mask = slab2(pr, &s, h->t, &tl, &tr);
-            /* Branches, not selects: the next node's address then does not wait for the
-             * slab tests (the branch predictor runs ahead). */
-#define TAKE(c) do { ref = pr->ref[c]; count = pr->count[c]; } while (0)
-#define WAIT(c, t) do { stack[sp].ref = pr->ref[c]; stack[sp].count = pr->count[c];    \
-                        stack[sp++].near = (t); PREFETCH_NODE(rt, pr->ref[c], pr->count[c]); \
-                      } while (0)
-            if (mask == 3) {           /* the farther child waits (depth <= DEPTH_SAH + 64
-                                          < STACK: no overflow) */
-                if (tl <= tr) {
-                    WAIT(1, tr);
-                    TAKE(0);
-                } else {
-                    WAIT(0, tl);
-                    TAKE(1);
-                }
+            nt += quad_children(q);
+            mask = slab4(q, &s, h->t, t);
+#define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
+#define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp].count = q->count[c];         \
+                     stack[sp++].near = t[c]; PREFETCH_NODE(rt, q->ref[c], q->count[c]); \
+                   } while (0)
+#define TWO(a, b) do { if (t[a] <= t[b]) { WAIT(b); TAKE(a); } else { WAIT(a); TAKE(b); } \
+                     } while (0)
+            /* Branches, not selects or look-ups: each case names its children as
+             * constants, so the next node's address does not wait for the slab tests
+             * (the branch predictor runs ahead into it). */
+            switch (mask) {
+            case 0x1: TAKE(0); continue;
+            case 0x2: TAKE(1); continue;
+            case 0x4: TAKE(2); continue;
+            case 0x8: TAKE(3); continue;
+            case 0x3: TWO(0, 1); continue;
+            case 0x5: TWO(0, 2); continue;
+            case 0x6: TWO(1, 2); continue;
+            case 0x9: TWO(0, 3); continue;
+            case 0xa: TWO(1, 3); continue;
+            case 0xc: TWO(2, 3); continue;
+            case 0x0: break;
+            default: {                                 /* three or four: sort them */
+                int o[4], n = 0, i, j;
+                for (i = 0; i < 4; i++)
+                    if (mask >> i & 1) {
+                        for (j = n; j > 0 && t[o[j - 1]] > t[i]; j--)
+                            o[j] = o[j - 1];
+                        o[j] = i;
+                        n++;
+                    }
+                for (i = n - 1; i > 0; i--)
+                    WAIT(o[i]);
+                TAKE(o[0]);
                 continue;
             }
-            if (mask == 1) {
-                TAKE(0);
-                continue;
             }
-            if (mask == 2) {
-                TAKE(1);
-                continue;
-            }
+#undef TWO
 #undef TAKE
 #undef WAIT
         }
@@ -555,7 +605,7 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
 {
     const ut__rt *rt = tc->rt;
-    const ut__bvh_pair *pairs = rt->pairs;
+    const ut__bvh_quad *quads = rt->bvh4;
     entry stack[STACK];
     uint32_t ref, count;
     int sp = 0;
@@ -578,30 +628,33 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
                 return true;
             }
         } else {
-            const ut__bvh_pair *pr = &pairs[ref];
-            double tl, tr;
+            const ut__bvh_quad *q = &quads[ref];
+            double t[4];
             int mask;
-            nt += 2;
-            mask = slab2(pr, &s, r->tmax, &tl, &tr);
-            (void)tl;
-            (void)tr;
-            if (mask & 2) {
-                if (mask & 1) {                    /* the right child waits */
-                    stack[sp].ref = pr->ref[1];
-                    stack[sp++].count = pr->count[1];
-                    ref = pr->ref[0];
-                    count = pr->count[0];
-                } else {
-                    ref = pr->ref[1];
-                    count = pr->count[1];
-                }
-                continue;
+            nt += quad_children(q);
+            mask = slab4(q, &s, r->tmax, t);
+#define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
+#define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp++].count = q->count[c]; } while (0)
+            switch (mask) {                     /* as in ut__bvh_closest */
+            case 0x1: TAKE(0); continue;
+            case 0x2: TAKE(1); continue;
+            case 0x4: TAKE(2); continue;
+            case 0x8: TAKE(3); continue;
+            case 0x3: WAIT(1); TAKE(0); continue;
+            case 0x5: WAIT(2); TAKE(0); continue;
+            case 0x6: WAIT(2); TAKE(1); continue;
+            case 0x9: WAIT(3); TAKE(0); continue;
+            case 0xa: WAIT(3); TAKE(1); continue;
+            case 0xc: WAIT(3); TAKE(2); continue;
+            case 0x7: WAIT(2); WAIT(1); TAKE(0); continue;
+            case 0xb: WAIT(3); WAIT(1); TAKE(0); continue;
+            case 0xd: WAIT(3); WAIT(2); TAKE(0); continue;
+            case 0xe: WAIT(3); WAIT(2); TAKE(1); continue;
+            case 0xf: WAIT(3); WAIT(2); WAIT(1); TAKE(0); continue;
+            default: break;
             }
-            if (mask) {
-                ref = pr->ref[0];
-                count = pr->count[0];
-                continue;
-            }
+#undef TAKE
+#undef WAIT
         }
         if (sp == 0) {
             tc->cnt->node_tests += nt;

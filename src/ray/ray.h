@@ -83,16 +83,22 @@ typedef struct ut__bvh_primf {
 } ut__bvh_primf;
 #define UT__PK_SHIFT 28
 
-/* What the C traversal reads (64 bytes, one cache line): an interior node's two children,
- * their float boxes side by side (b[plane][child], planes lo x y z then hi x y z, child 0
- * the left one) and per child a leaf's first rt->order slot and count, or an interior
- * child's pair index and 0.  Pair 0 is the root's; a pair's left child, when interior, is
- * the next pair.  The same boxes as rt->nodes (which the OpenCL engine flattens). */
-typedef struct ut__bvh_pair {
-    float    b[6][2];
-    uint32_t ref[2];
-    uint32_t count[2];
-} ut__bvh_pair;
+/* What both traversals read (the C one and the OpenCL kernel): the BVH with up to four
+ * children per interior node, from collapsing rt->nodes (a node's two children, then, while
+ * there are fewer than four, the interior child with the largest box area replaced in
+ * place by its two).  128 bytes (two cache lines, 64-byte aligned): the children's float
+ * boxes side by side (b[plane][child], planes lo x y z then hi x y z, the boxes of
+ * rt->nodes), and per child a leaf's first rt->order slot and count, or an interior
+ * child's quad index and count 0.  Children fill slots 0, 1, ... in the left-to-right order
+ * of the binary tree; an unused slot has count UT__QUAD_EMPTY and an empty box (lo +inf,
+ * hi -inf), which the slab test never enters.  Quad 0 is the root's, in depth-first
+ * order. */
+typedef struct ut__bvh_quad {
+    float    b[6][4];
+    uint32_t ref[4];
+    uint32_t count[4];
+} ut__bvh_quad;
+#define UT__QUAD_EMPTY 0xffffffffu
 
 typedef struct ut__grid {
     double    lo[3], hi[3], cell[3], inv_cell[3];
@@ -113,8 +119,9 @@ typedef struct ut__rt {
     uint32_t     *order;         /* BVH leaf primitive indices */
     ut__bvh_prim *leaf;          /* the same slots with their triangles' corners, or NULL */
     ut__bvh_primf *leaf_f;       /* instead of leaf when all corners are floats exactly */
-    ut__bvh_pair *pairs;         /* the interior nodes, for traversal (64-byte aligned) */
-    void         *pairs_mem;     /* the allocation that holds them */
+    ut__bvh_quad *bvh4;          /* the 4-wide BVH that is walked (64-byte aligned) */
+    size_t        n_bvh4;
+    void         *bvh4_mem;      /* the allocation that holds it */
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
@@ -166,6 +173,7 @@ bool ut__refract(ut_vec3d d, ut_vec3d n, double eta, ut_vec3d *t);
 
 /* Scene flattening (trace.c) and accelerators. */
 ut_status ut__bvh_build(ut__rt *rt);
+size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
 ut_status ut__grid_build(ut__rt *rt);

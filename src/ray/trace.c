@@ -214,7 +214,7 @@ void ut__rt_free(ut__rt *rt)
     ut__free(rt->ctx, rt->order);
     ut__free(rt->ctx, rt->leaf);
     ut__free(rt->ctx, rt->leaf_f);
-    ut__free(rt->ctx, rt->pairs_mem);
+    ut__free(rt->ctx, rt->bvh4_mem);
     ut__free(rt->ctx, rt->grid.start);
     ut__free(rt->ctx, rt->grid.refs);
     memset(rt, 0, sizeof *rt);
@@ -761,7 +761,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     for (i = 0; i < rt.n_prims; i++)
         stats->triangles_in += rt.prims[i].kind == UT__PRIM_TRI;
     stats->primitives = rt.n_prims;
-    stats->accel_nodes = o->accel == UT_ACCEL_BVH ? rt.n_nodes
+    stats->accel_nodes = o->accel == UT_ACCEL_BVH ? ut__bvh_size(&rt)
                          : o->accel == UT_ACCEL_GRID
                              ? (size_t)rt.grid.n[0] * rt.grid.n[1] * rt.grid.n[2] : 0;
     stats->accel_bytes = rt.accel_bytes;

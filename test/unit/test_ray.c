@@ -7,6 +7,7 @@
 #include "ray/ray.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static ut__ray mkray(ut_vec3d o, ut_vec3d d)
@@ -471,6 +472,141 @@ static void test_bvh_leaf_formats(void **state)
     }
 }
 
+/* The 4-wide BVH (rt.bvh4) walked from the root: every leaf slot is under exactly one
+ * child, every child's float box holds the padded boxes of all primitives under it, slots
+ * 0 and 1 are used and the unused ones come last with an empty box, quads come after their
+ * parent (depth-first order) and each is reached once; then a scene of one sphere (the
+ * root a leaf, no quads) traced as with --accel none. */
+typedef struct q4_walk { const ut__rt *rt; unsigned char *slot; unsigned char *seen; int depth; } q4_walk;
+
+static void q4_box_holds(const ut__rt *rt, const float lo[3], const float hi[3], size_t a,
+                         size_t n)
+{
+    size_t i;
+    int k;
+    for (i = a; i < a + n; i++)
+        for (k = 0; k < 3; k++) {
+            assert_true((double)lo[k] <= rt->box[rt->order[i]][k]);
+            assert_true((double)hi[k] >= rt->box[rt->order[i]][3 + k]);
+        }
+}
+
+/* the first and one-past-last leaf slot under quad qi */
+static void q4_visit(q4_walk *w, uint32_t qi, int depth, size_t *first, size_t *end)
+{
+    const ut__bvh_quad *q = &w->rt->bvh4[qi];
+    int c, k, n = 0;
+    assert_true(qi < w->rt->n_bvh4);
+    assert_false(w->seen[qi]);
+    w->seen[qi] = 1;
+    assert_true(depth <= 48 + 64);
+    if (depth > w->depth)
+        w->depth = depth;
+    *first = SIZE_MAX;
+    *end = 0;
+    for (c = 0; c < 4; c++) {
+        float lo[3], hi[3];
+        size_t a, b, i;
+        if (q->count[c] == UT__QUAD_EMPTY) {
+            assert_true(c >= 2);
+            for (k = 0; k < 3; k++)
+                assert_true(q->b[k][c] == HUGE_VALF && q->b[3 + k][c] == -HUGE_VALF);
+            continue;
+        }
+        assert_int_equal(n, c);           /* no used slot after an unused one */
+        n++;
+        for (k = 0; k < 3; k++) {
+            lo[k] = q->b[k][c];
+            hi[k] = q->b[3 + k][c];
+        }
+        if (q->count[c]) {
+            assert_true(q->count[c] <= 4);
+            a = q->ref[c];
+            b = a + q->count[c];
+            assert_true(b <= w->rt->n_prims);
+            for (i = a; i < b; i++) {
+                assert_false(w->slot[i]);
+                w->slot[i] = 1;
+            }
+        } else {
+            assert_true(q->ref[c] > qi);
+            q4_visit(w, q->ref[c], depth + 1, &a, &b);
+        }
+        q4_box_holds(w->rt, lo, hi, a, b - a);
+        if (a < *first)
+            *first = a;
+        if (b > *end)
+            *end = b;
+    }
+    assert_true(n >= 2);
+}
+
+static void test_bvh4_structure(void **state)
+{
+    static const char teapot[] =
+        "size 48 40\ncamera from 0 4 9 at 0 1 0 up 0 1 0 angle 35\n"
+        "light point 4 8 6\nrender tess 6\nrotate x -37\ninclude scenes/teapot.bpt\n";
+    static const char one[] =
+        "v\nfrom 0 0 6\nat 0 0 0\nup 0 1 0\nangle 40\nhither 1\nresolution 32 32\n"
+        "b 0 0 0\nl 3 3 6\nf 1 0.5 0.2 0.7 0.3 20 0 1\ns 0 0 0 1\n";
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut__rt rt;
+    q4_walk w;
+    size_t i, a, b, n4 = 0;
+    (void)state;
+    assert_int_equal(th_load(ctx, "t.utah", teapot, &sc), UT_OK);
+    assert_int_equal(ut__rt_build(ctx, sc, 6, UT_ACCEL_BVH, &rt), UT_OK);
+    assert_true(rt.n_prims > 1000 && rt.n_bvh4 > 0);
+    assert_int_equal(rt.nodes[0].count, 0);
+    memset(&w, 0, sizeof w);
+    w.rt = &rt;
+    w.slot = calloc(rt.n_prims, 1);
+    w.seen = calloc(rt.n_bvh4, 1);
+    assert_non_null(w.slot);
+    assert_non_null(w.seen);
+    q4_visit(&w, 0, 0, &a, &b);
+    assert_true(a == 0 && b == rt.n_prims);
+    for (i = 0; i < rt.n_prims; i++)
+        assert_true(w.slot[i]);
+    for (i = 0; i < rt.n_bvh4; i++) {
+        assert_true(w.seen[i]);
+        n4 += rt.bvh4[i].count[3] != UT__QUAD_EMPTY;
+    }
+    print_message("%lu primitives: %lu quads (%lu with 4 children) from %lu binary nodes, "
+                  "depth %d\n", (unsigned long)rt.n_prims, (unsigned long)rt.n_bvh4,
+                  (unsigned long)n4, (unsigned long)rt.n_nodes, w.depth);
+    assert_true(rt.n_bvh4 <= rt.n_nodes / 2);
+    free(w.slot);
+    free(w.seen);
+    ut__rt_free(&rt);
+    ut_scene_free(sc);
+    sc = NULL;
+    assert_int_equal(th_load(ctx, "one.nff", one, &sc), UT_OK);
+    assert_int_equal(ut__rt_build(ctx, sc, 0, UT_ACCEL_BVH, &rt), UT_OK);
+    assert_int_equal(rt.n_prims, 1);
+    assert_int_equal(rt.n_bvh4, 0);
+    assert_int_equal(rt.nodes[0].count, 1);
+    assert_int_equal(ut__bvh_size(&rt), 1);
+    ut__rt_free(&rt);
+    {
+        ut_render_opts o;
+        ut_render_stats r0, r1;
+        ut_image *ref, *img;
+        memset(&o, 0, sizeof o);
+        o.accel = UT_ACCEL_NONE;
+        ref = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &r0);
+        o.accel = UT_ACCEL_BVH;
+        img = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &r1);
+        assert_true(same_pixels(ref, img));
+        assert_true(r1.rays_eye_hit > 0);
+        ut_image_free(ref);
+        ut_image_free(img);
+    }
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 /* --filter tent3 / tent5: the box-resolved image (same rays) filtered by the separable
  * (1 2 1)/4 or (1 2 4 2 1)/10 over pixels, rows then columns, clamped at the borders; the
  * expected image is computed here in double from the box render. */
@@ -575,6 +711,7 @@ int main(void)
         cmocka_unit_test(test_matte_counts),
         cmocka_unit_test(test_accels_and_threads_identical),
         cmocka_unit_test(test_bvh_leaf_formats),
+        cmocka_unit_test(test_bvh4_structure),
         cmocka_unit_test(test_tent_filters),
         cmocka_unit_test(test_every_spd_scene),
     };
