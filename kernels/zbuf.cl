@@ -745,13 +745,40 @@ static void float_sample(const double *s, int na, int flags, int x, int yb, int 
     cnt[C_SHADED] += 1;
 }
 
+/* float_sample for the common case, flags F_DEPTH_TEST | F_GOURAUD with bytes out (a
+ * Gouraud render, one sample per pixel, RGBA8: rast.c's gouraud_u8): the same operations
+ * in the same order, the three colour channels as float4 lanes, small enough to inline.
+ * g holds the corners' colours (g[k].xyz, edge order) and g[3] = (1/area as a float,
+ * alpha, 0, 0). */
+static void gouraud8_sample(const double *s, const float4 *g, int x, int yb, int W,
+                            double w0, double w1, double w2, __global uchar *out8,
+                            __global float *dep, ulong *cnt)
+{
+    size_t o = (size_t)yb * (size_t)W + (size_t)x;
+    float z = (float)((w0 * s[FLR_Z + 0] + w1 * s[FLR_Z + 1] + w2 * s[FLR_Z + 2]) *
+                      s[FLR_INV_AREA]);
+    float4 c;
+    cnt[C_TESTS] += 1;
+    if (!(z < dep[o]))
+        return;
+    cnt[C_PASSES] += 1;
+    dep[o] = z;
+    c = ((float)w0 * g[0] + (float)w1 * g[1] + (float)w2 * g[2]) * g[3].x;
+    out8[4 * o + 0] = to_u8(c.x);
+    out8[4 * o + 1] = to_u8(c.y);
+    out8[4 * o + 2] = to_u8(c.z);
+    out8[4 * o + 3] = to_u8(g[3].y);
+    cnt[C_SHADED] += 1;
+}
+
 /* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most NARROW
  * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
  * edge value is monotone along the row, so everything between is inside).  The edge values
  * are the per-sample test's: (A px + B py) + C with B py computed once (an exact product). */
 #define NARROW 8
-static void float_row(const double *s, int na, int flags, int y, int yb, int W,
-                      __global float4 *col, __global uchar *out8, __global float *dep,
+static void float_row(const double *s, const float4 *g, bool g8, int na, int flags, int y,
+                      int yb, int W, __global float4 *col, __global uchar *out8,
+                      __global float *dep,
                       __global const double *env, __global const double *mats,
                       __global const double *lights, ulong *cnt)
 {
@@ -760,6 +787,14 @@ static void float_row(const double *s, int na, int flags, int y, int yb, int W,
     double r0 = e0[1] * py, r1 = e1[1] * py, r2 = e2[1] * py;
     int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], xa, xb, x, i;
     bool tl0 = e0[4] != 0, tl1 = e1[4] != 0, tl2 = e2[4] != 0;
+#define SAMPLE(x, w0, w1, w2)                                                             \
+    do {                                                                                  \
+        if (g8)                                                                           \
+            gouraud8_sample(s, g, x, yb, W, w0, w1, w2, out8, dep, cnt);                  \
+        else                                                                              \
+            float_sample(s, na, flags, x, yb, W, w0, w1, w2, col, out8, dep, env, mats,   \
+                         lights, cnt);                                                    \
+    } while (0)
 #define IN1(e, r, tl, px) ((e)[0] * (px) + (r) + (e)[2] > 0 ||                                \
                            ((e)[0] * (px) + (r) + (e)[2] == 0 && (tl)))
 #define IN3(x) (IN1(e0, r0, tl0, (x) + 0.5) & IN1(e1, r1, tl1, (x) + 0.5) &                \
@@ -771,23 +806,25 @@ static void float_row(const double *s, int na, int flags, int y, int yb, int W,
         row_span_fl(s, py, &xa, &xb);
     }
     if (xb - xa < NARROW) {
+        /* the C row mask's sums, eight lanes at once (the same per-lane operations, in the
+         * same order; FP_CONTRACT is off); lanes past the run are masked off */
         double w[3][NARROW];
-        uint m = 0;
-        for (i = 0; i <= xb - xa; i++) {
-            double px = xa + i + 0.5;
-            double a0 = e0[0] * px + r0 + e0[2], a1 = e1[0] * px + r1 + e1[2];
-            double a2 = e2[0] * px + r2 + e2[2];
-            w[0][i] = a0;
-            w[1][i] = a1;
-            w[2][i] = a2;
-            m |= (uint)((a0 > 0 || (a0 == 0 && tl0)) & (a1 > 0 || (a1 == 0 && tl1)) &
-                        (a2 > 0 || (a2 == 0 && tl2))) << i;
-        }
+        double8 px = (double)xa + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
+        double8 a0 = e0[0] * px + r0 + e0[2], a1 = e1[0] * px + r1 + e1[2];
+        double8 a2 = e2[0] * px + r2 + e2[2];
+        long8 in = ((a0 > 0) | ((a0 == 0) & (long8)(tl0 ? -1 : 0))) &
+                   ((a1 > 0) | ((a1 == 0) & (long8)(tl1 ? -1 : 0))) &
+                   ((a2 > 0) | ((a2 == 0) & (long8)(tl2 ? -1 : 0))) &
+                   ((long8)(0, 1, 2, 3, 4, 5, 6, 7) <= (long8)(xb - xa)) &
+                   (long8)(1, 2, 4, 8, 16, 32, 64, 128);
+        uint m = (uint)(in.s0 | in.s1 | in.s2 | in.s3 | in.s4 | in.s5 | in.s6 | in.s7);
+        vstore8(a0, 0, w[0]);
+        vstore8(a1, 0, w[1]);
+        vstore8(a2, 0, w[2]);
         while (m) {
             i = 31 - clz(m & -m);
             m &= m - 1;
-            float_sample(s, na, flags, xa + i, yb, W, w[0][i], w[1][i], w[2][i], col, out8,
-                         dep, env, mats, lights, cnt);
+            SAMPLE(xa + i, w[0][i], w[1][i], w[2][i]);
         }
         return;
     }
@@ -797,13 +834,19 @@ static void float_row(const double *s, int na, int flags, int y, int yb, int W,
         xb--;
     for (x = xa; x <= xb; x++) {
         double px = x + 0.5;
-        float_sample(s, na, flags, x, yb, W, e0[0] * px + r0 + e0[2], e1[0] * px + r1 + e1[2],
-                     e2[0] * px + r2 + e2[2], col, out8, dep, env, mats, lights, cnt);
+        SAMPLE(x, e0[0] * px + r0 + e0[2], e1[0] * px + r1 + e1[2], e2[0] * px + r2 + e2[2]);
     }
+#undef SAMPLE
 #undef IN3
 #undef IN1
 }
 
+#define PREFETCH_TRIS 6
+#ifdef __clang__
+#define PREFETCH_G(p) __builtin_prefetch((p))
+#else
+#define PREFETCH_G(p) prefetch((p), RT_N)
+#endif
 static void zbuf_float_body(__global const float *tris, int na,
                             __global const uint *bin_tris, __global const uint *bin_start,
                             int w, int h, int ss, int flags, int band0, float4 bg,
@@ -825,6 +868,10 @@ static void zbuf_float_body(__global const float *tris, int na,
     bool direct8 = ss == 1 && (flags & F_OUT8) != 0;
     __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
     uchar4 bg8 = (uchar4)(to_u8(bg.x), to_u8(bg.y), to_u8(bg.z), to_u8(bg.w));
+    /* the common case's sample (gouraud8_sample) and its per-triangle colours */
+    bool g8 = direct8 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD | F_PHONG |
+                                   F_PERSPECTIVE)) == (F_DEPTH_TEST | F_GOURAUD);
+    float4 gc[4];
     if (prow1 > h)
         prow1 = h;
     row0 = prow0 * ss;
@@ -840,12 +887,22 @@ static void zbuf_float_body(__global const float *tris, int na,
     for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
         double s[FLR_VERT + 3 * 9];
         int ya, yb;
+        if (i + PREFETCH_TRIS < bin_start[band + 1])  /* a band's triangles lie all over */
+            PREFETCH_G(tris + (size_t)bin_tris[i + PREFETCH_TRIS] * RT_N);
         if (!setup_fl(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, na, s))
             continue;
+        if (g8) {
+            const double *v = s + FLR_VERT;
+            for (k = 0; k < 3; k++)
+                gc[k] = (float4)((float)v[k * (1 + na) + 1], (float)v[k * (1 + na) + 2],
+                                (float)v[k * (1 + na) + 3], 0);
+            gc[3] = (float4)((float)s[FLR_INV_AREA], (float)s[FLR_RGBA + 3], 0, 0);
+        }
         ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
         yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
-            float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights, cnt);
+            float_row(s, gc, g8, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
+                      cnt);
     }
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
