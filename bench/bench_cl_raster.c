@@ -2,7 +2,8 @@
  *  - the 100k-triangle teapot at 1024^2, fixed and float Gouraud, float Phong, fixed Phong:
  *    the whole render on the C path at 1 and 2 threads and on --engine cl (PoCL uses every
  *    core: 2 here), and for the kernels the kernel, transfer (upload + download) and host
- *    setup time, each with its error against the C image;
+ *    setup time, each with its error against the C image; the C 2-thread and OpenCL renders
+ *    alternate rep by rep, and the target line gives the median of their per-rep ratios;
  *  - the first program build with an empty binary cache (and an empty PoCL kernel cache, in a
  *    fresh process) and with a warm one.
  * Without an OpenCL device the rows are skipped with the reason.
@@ -91,6 +92,8 @@ int main(int argc, char **argv)
     ut_scene *sc;
     ut_cl_device_info dev;
     size_t nd = 0, c;
+    double ratio[4] = { 0, 0, 0, 0 };
+    int met = 0;
     char tmpl[] = "/tmp/utah-bench-cl.XXXXXX", row[160];
     const int size = 1024;
     bench_init(&b, argc, argv);
@@ -121,11 +124,11 @@ int main(int argc, char **argv)
     printf("device 0: %s (%s)\n", dev.name, dev.driver);
     sc = bench_teapot(ctx, size, size, 40);
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        ut_render_opts o, r;
+        ut_render_opts o, r, r2;
         ut_render_stats rs;
         ut_image *ref = NULL, *img = NULL;
-        double t[64], kern[64], xfer[64], setup[64], rmse, mx, pct;
-        int rep, th;
+        double t[64], tc[64], q[64], kern[64], xfer[64], setup[64], rmse, mx, pct;
+        int rep;
         bench_result br;
         memset(&o, 0, sizeof o);
         o.mode = cases[c].mode;
@@ -134,33 +137,43 @@ int main(int argc, char **argv)
         if (ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &ref) != UT_OK ||
             ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &img) != UT_OK)
             return 1;
-        for (th = 1; th <= 2; th++) {        /* the C path */
-            o.threads = th;
-            o.engine = UT_ENGINE_CPU;
-            ut_render_opts_resolve(ctx, sc, &o, &r);
-            render_once(ctx, sc, r, ref, &rs);  /* warm-up */
-            for (rep = 0; rep < b.reps && rep < 64; rep++) {
-                double t0 = bench_now_ms();
-                render_once(ctx, sc, r, ref, &rs);
-                t[rep] = bench_now_ms() - t0;
-            }
-            br = bench_stats(t, rep);
-            snprintf(row, sizeof row, "%s, C %dT", cases[c].name, th);
-            bench_row(&b, SUITE, row, br, 100000.0 / 1e6, "Mtri/s", -1, NULL);
+        /* the C path at 1 thread; then the C path at 2 threads and the OpenCL engine in
+         * alternation, rep by rep, so that both sample the same phases of a noisy machine:
+         * the target is judged by the median of the per-rep ratios */
+        o.threads = 1;
+        o.engine = UT_ENGINE_CPU;
+        ut_render_opts_resolve(ctx, sc, &o, &r);
+        render_once(ctx, sc, r, ref, &rs);  /* warm-up */
+        for (rep = 0; rep < b.reps && rep < 64; rep++) {
+            double t0 = bench_now_ms();
+            render_once(ctx, sc, r, ref, &rs);
+            t[rep] = bench_now_ms() - t0;
         }
+        br = bench_stats(t, rep);
+        snprintf(row, sizeof row, "%s, C 1T", cases[c].name);
+        bench_row(&b, SUITE, row, br, 100000.0 / 1e6, "Mtri/s", -1, NULL);
         o.threads = 2;
+        ut_render_opts_resolve(ctx, sc, &o, &r2);
         o.engine = UT_ENGINE_CL;
         ut_render_opts_resolve(ctx, sc, &o, &r);
+        render_once(ctx, sc, r2, ref, &rs);
         render_once(ctx, sc, r, img, &rs);      /* warm-up: builds the program */
         for (rep = 0; rep < b.reps && rep < 64; rep++) {
             double t0 = bench_now_ms();
+            render_once(ctx, sc, r2, ref, &rs);
+            tc[rep] = bench_now_ms() - t0;
+            t0 = bench_now_ms();
             render_once(ctx, sc, r, img, &rs);
             t[rep] = bench_now_ms() - t0;
+            q[rep] = t[rep] / tc[rep];
             kern[rep] = rs.cl_kernel_ms;
             xfer[rep] = rs.cl_upload_ms + rs.cl_download_ms;
             setup[rep] = rs.setup_ms + (rs.render_ms - rs.cl_kernel_ms - rs.cl_upload_ms -
                                         rs.cl_download_ms);
         }
+        br = bench_stats(tc, rep);
+        snprintf(row, sizeof row, "%s, C 2T", cases[c].name);
+        bench_row(&b, SUITE, row, br, 100000.0 / 1e6, "Mtri/s", -1, NULL);
         bench_compare(ref, img, &rmse, &mx, &pct);
         br = bench_stats(t, rep);
         snprintf(row, sizeof row, "%s, OpenCL (PoCL, all cores)", cases[c].name);
@@ -174,9 +187,18 @@ int main(int argc, char **argv)
         br = bench_stats(setup, rep);
         snprintf(row, sizeof row, "  %s, host setup + packing", cases[c].name);
         bench_row(&b, SUITE, row, br, 0, "-", -1, NULL);
+        ratio[c] = bench_stats(q, rep).median;
         ut_image_free(ref);
         ut_image_free(img);
     }
+    printf("target: OpenCL whole render no slower than C at 2 threads (the median of the "
+           "per-rep ratios OpenCL / C, each pair taken a moment apart):");
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        printf(" %s %.2f", cases[c].name, ratio[c]);
+        met += ratio[c] <= 1.0;
+    }
+    printf(": %s (%d of %d)\n", met == (int)(sizeof cases / sizeof cases[0]) ? "MET" : "NOT MET",
+           met, (int)(sizeof cases / sizeof cases[0]));
     ut_scene_free(sc);
     ut_context_destroy(ctx);
     return 0;
