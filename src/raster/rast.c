@@ -452,8 +452,15 @@ static bool owns(const ut__raster_desc *d, int e, int x, int y)
 /* Per-sample counters of one triangle. */
 typedef struct tri_counts { size_t tests, passes, shaded; } tri_counts;
 
-/* The covered sample x of a row (edge values w0, w1, w2): depth test, then shade. */
-static inline void draw_sample(const job *j, const setup *s, const ut__rtri *t, int x,
+/* The covered sample x of a row (edge values w0, w1, w2): depth test, then shade.  Inlined
+ * into both of draw_tri's loops (a call per sample cost about 5 % of a frame's
+ * instructions). */
+#ifdef __GNUC__
+#define SAMPLE_INLINE inline __attribute__((always_inline))
+#else
+#define SAMPLE_INLINE inline
+#endif
+static SAMPLE_INLINE void draw_sample(const job *j, const setup *s, const ut__rtri *t, int x,
                                double py, double w0, double w1, double w2, float *crow,
                                uint8_t *brow, float *drow, tri_counts *n)
 {

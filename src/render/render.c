@@ -447,10 +447,9 @@ static void to_raster(const prep *pr, const ut__cvert *c, const float *xyzw, ut_
     r->y = xyzw[1];
     r->z = xyzw[2];
     r->inv_w = xyzw[3];
+    memset(r->a, 0, sizeof r->a);       /* a fixed size: a few stores, no loop */
     for (k = 0; k < n_attr; k++)
         r->a[k] = c->attr[k];
-    for (; k < UT__RA_MAX; k++)
-        r->a[k] = 0;
 }
 
 /* sl: the corners' cache slots (their outcodes and raster positions), or NULL */
