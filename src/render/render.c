@@ -281,10 +281,10 @@ typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
 
 static bool cc_equal(const cc_key *a, const cc_key *b)
 {
-    uint32_t diff = 0;
-    int i;
-    for (i = 0; i < 7; i++)
-        diff |= a->b[i] ^ b->b[i];
+    /* written out: -O2 keeps the 7-word loop a loop, at 3 times the instructions */
+    uint32_t diff = (a->b[0] ^ b->b[0]) | (a->b[1] ^ b->b[1]) | (a->b[2] ^ b->b[2]) |
+                    (a->b[3] ^ b->b[3]) | (a->b[4] ^ b->b[4]) | (a->b[5] ^ b->b[5]) |
+                    (a->b[6] ^ b->b[6]);
     return diff == 0 && a->tag == b->tag;
 }
 
@@ -771,9 +771,14 @@ static bool map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_v
  * NULL) from object-space pf and nf, through the corner cache when there is one (the slot
  * is returned, with pos filled too), else computed (NULL).  sl[0 .. k) are the slots the
  * triangle's earlier corners hold: a different corner mapping there is not cached. */
-static cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm, ut_vec3f pf,
-                       const ut_vec3f *nf, cc_slot *const *sl, int k, ut_vec3d *w,
-                       ut_vec3d *vn)
+#ifdef __GNUC__
+#define CORNER_INLINE inline __attribute__((always_inline))
+#else
+#define CORNER_INLINE inline
+#endif
+static CORNER_INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm,
+                                     ut_vec3f pf, const ut_vec3f *nf, cc_slot *const *sl,
+                                     int k, ut_vec3d *w, ut_vec3d *vn)
 {
     cc_key key;
     cc_slot *slot = NULL;
