@@ -901,6 +901,14 @@ static void box_chunk(void *user, size_t chunk, int worker)
         float x[3], y[3];
         double area;
         int box[4];
+#ifdef __GNUC__
+        if (i + 2 * PREFETCH < end) {    /* a stream the hardware may not run far enough ahead on */
+            const char *pt = (const char *)&bj->tris[i + 2 * PREFETCH];
+            __builtin_prefetch(pt);
+            __builtin_prefetch(pt + 64);
+            __builtin_prefetch(pt + 128);
+        }
+#endif
         if (!tri_box(&bj->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x, y, &area, box))
             box[1] = -1;
         memcpy(&bj->boxes[4 * i], box, sizeof box);

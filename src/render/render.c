@@ -812,6 +812,8 @@ static CORNER_INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat
     return slot;
 }
 
+#define PREP_AHEAD 8           /* triangles */
+
 /* Triangles [a, b) of object o: a mesh's own, or those of its tessellation t; box is the
  * uv map's box (map_box) or NULL. */
 static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b,
@@ -844,6 +846,15 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
                           map ? uv : NULL, sl);
             continue;
         }
+#ifdef __GNUC__
+        if (i + PREP_AHEAD < b) {     /* streams the hardware prefetcher runs too short on */
+            __builtin_prefetch(&me->positions[me->pos_idx[3 * (i + PREP_AHEAD)]]);
+            if (me->nrm_idx)
+                __builtin_prefetch(&me->normals[me->nrm_idx[3 * (i + PREP_AHEAD)]]);
+        }
+        if (pr->n_tris + PREP_AHEAD < pr->cap_tris)
+            __builtin_prefetch((const char *)&pr->tris[pr->n_tris + PREP_AHEAD], 1);
+#endif
         has_n = me->nrm_idx != NULL && have_nm;
         has_uv = pr->textured && me->uv_idx != NULL;
         for (k = 0; k < 3; k++) {
