@@ -974,8 +974,11 @@ ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
                   int rows_per_band, int n_bands, uint32_t **items, size_t **start)
 {
     size_t i, *fill;
-    int pass, b;
+    int pass, b, shift = -1;
     *items = NULL;
+    for (b = 0; b < 30; b++)
+        if (rows_per_band == 1 << b)
+            shift = b;
     *start = ut__calloc(ctx, (size_t)n_bands + 1, sizeof **start);
     fill = ut__calloc(ctx, (size_t)n_bands + 1, sizeof *fill);
     if (!*start || !fill) {
@@ -995,10 +998,16 @@ ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
             memcpy(fill, *start, (size_t)n_bands * sizeof *fill);
         }
         for (i = 0; i < n; i++) {
-            int r0, r1;
+            int r0, r1, b1;
             if (!rows(user, i, &r0, &r1))
                 continue;
-            for (b = r0 / rows_per_band; b <= r1 / rows_per_band && b < n_bands; b++) {
+            /* a shift where the band height is a power of two (an integer division costs
+             * more than the rest of this loop); rows above the screen go to band 0 */
+            r0 = r0 < 0 ? 0 : r0;
+            r1 = r1 < 0 ? 0 : r1;
+            b = shift >= 0 ? r0 >> shift : r0 / rows_per_band;
+            b1 = shift >= 0 ? r1 >> shift : r1 / rows_per_band;
+            for (; b <= b1 && b < n_bands; b++) {
                 if (pass == 0)
                     (*start)[b + 1]++;
                 else

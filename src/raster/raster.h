@@ -146,7 +146,8 @@ typedef struct ut__raster_counts ut__raster_counts;
 
 /* Binning shared by the float and fixed rasterizers: a counting sort of n primitives into
  * the n_bands bands of rows_per_band sample rows they touch, keeping drawing order.
- * rows(user, i, &r0, &r1) gives primitive i's sample rows, or false to skip it.  *start gets
+ * rows(user, i, &r0, &r1) gives primitive i's sample rows, or false to skip it (rows above
+ * the screen count as row 0).  *start gets
  * n_bands + 1 offsets into *items (both allocated; the caller frees them). */
 typedef bool (*ut__rows_fn)(const void *user, size_t i, int *r0, int *r1);
 ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
