@@ -6,8 +6,9 @@
  *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
  *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not);
  *  - the issue #3 target (gouraud, the 100k teapot at 1024^2, utah vs llvmpipe at 1 and 2
- *    threads) as alternating rounds, so that both sides sample the same phases of a noisy
- *    machine: ROUNDS x (utah reps, llvmpipe reps), medians of the round medians.
+ *    threads) frame by frame, so that both sides sample the same phases of a noisy machine:
+ *    PAIRS x (a utah frame, an llvmpipe frame), judged by the median of the pairs' ratios;
+ *    and, for reference, in alternating rounds of each side's frames back to back.
  * Usage: bench_raster [--csv FILE] [--reps N] [--quick | --target] */
 #include "bench_scenes.h"
 #include <sys/wait.h>
@@ -49,9 +50,11 @@ static bench_result time_render(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_
 
 #ifdef UT_BENCH_OSMESA
 /* The peer: the same tessellated teapot drawn by llvmpipe with fixed-function Gouraud
- * lighting.  Runs in a child so that LP_NUM_THREADS applies to a fresh driver; the child
- * writes its median, min and max ms to the pipe. */
-static int peer_child(int tess, int size, int reps, int fd)
+ * lighting.  Runs in a child so that LP_NUM_THREADS applies to a fresh driver.  With
+ * cmd < 0 the child draws reps frames and writes their median, min and max ms to fd;
+ * otherwise it draws one frame per byte read from cmd and writes that frame's ms (a double)
+ * to fd, until cmd closes. */
+static int peer_child(int tess, int size, int reps, int fd, int cmd)
 {
     ut_context *ctx = NULL;
     ut_scene *sc;
@@ -93,15 +96,21 @@ static int peer_child(int tess, int size, int reps, int fd)
     glEnableClientState(GL_NORMAL_ARRAY);
     glVertexPointer(3, GL_FLOAT, 0, t.pos);
     glNormalPointer(GL_FLOAT, 0, t.nrm);
-    for (r = 0; r < reps && r < 64; r++) {
-        double t0 = bench_now_ms();
+    for (r = 0; cmd >= 0 || (r < reps && r < 64); r++) {
+        double t0;
+        char c;
+        if (cmd >= 0 && read(cmd, &c, 1) != 1)
+            break;
+        t0 = bench_now_ms();
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         glDrawArrays(GL_TRIANGLES, 0, (GLsizei)(3 * t.n_tris));
         glFinish();
-        times[r] = bench_now_ms() - t0;
+        times[r % 64] = bench_now_ms() - t0;
+        if (cmd >= 0 && write(fd, &times[r % 64], sizeof times[0]) != (ssize_t)sizeof times[0])
+            return 1;
     }
-    br = bench_stats(times, r);
-    if (write(fd, &br, sizeof br) != (ssize_t)sizeof br)
+    br = bench_stats(times, r < 64 ? r : 64);
+    if (cmd < 0 && write(fd, &br, sizeof br) != (ssize_t)sizeof br)
         return 1;
     OSMesaDestroyContext(om);
     free(buf);
@@ -125,7 +134,7 @@ static bool peer_run(int tess, int size, int threads, int reps, bench_result *br
         snprintf(n, sizeof n, "%d", threads);
         setenv("LP_NUM_THREADS", n, 1);
         close(fds[0]);
-        _exit(peer_child(tess, size, reps, fds[1]));
+        _exit(peer_child(tess, size, reps, fds[1], -1));
     }
     close(fds[1]);
     ok = pid >= 0 && read(fds[0], br, sizeof *br) == (ssize_t)sizeof *br;
@@ -147,7 +156,9 @@ static void peer_row(bench_ctx *b, int tess, int size, int threads, size_t tris)
         bench_row(b, "raster", label, br, (double)tris / 1e6, "Mtri/s", -1, "");
 }
 
-/* The issue #3 target in alternating rounds (see the top of the file). */
+/* The same comparison in alternating rounds (each side's frames back to back, so with warm
+ * caches): ROUNDS x (utah reps, llvmpipe reps in a fresh child), medians of the round
+ * medians.  Printed for reference; the target is judged by the pairs (below). */
 #define ROUNDS 5
 static void target_rounds(bench_ctx *b, ut_context *ctx)
 {
@@ -155,7 +166,6 @@ static void target_rounds(bench_ctx *b, ut_context *ctx)
     ut_image *img = NULL;
     size_t tris = 2 * 32 * 40 * 40;
     int th, r;
-    bool met = true;
     bench_header("raster: target, gouraud 102k tris 1024^2, utah and llvmpipe in alternating "
                  "rounds (medians of round medians)");
     if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
@@ -185,9 +195,99 @@ static void target_rounds(bench_ctx *b, ut_context *ctx)
         bench_row(b, "raster", label, ru, (double)tris / 1e6, "Mtri/s", -1, "");
         snprintf(label, sizeof label, "llvmpipe gouraud 102k tris 1024^2 %dT", th);
         bench_row(b, "raster", label, rl, (double)tris / 1e6, "Mtri/s", -1, "");
-        printf("target %dT: utah %.1f ms, llvmpipe %.1f ms: utah is %.2fx llvmpipe's speed\n",
+        printf("rounds %dT: utah %.1f ms, llvmpipe %.1f ms: utah is %.2fx llvmpipe's speed\n",
                th, ru.median, rl.median, rl.median / ru.median);
-        met &= ru.median <= rl.median;
+    }
+    ut_image_free(img);
+    ut_scene_free(sc);
+}
+/* The issue #3 target in pairs (see the top of the file): llvmpipe in a child that draws a
+ * frame when told, utah's frame then llvmpipe's, PAIRS times; the target is judged by the
+ * median over the pairs of llvmpipe's time / utah's (utah's speed relative to llvmpipe's),
+ * each pair taken a moment apart, which a phase change of the machine moves far less than
+ * a ratio of medians taken minutes apart. */
+#define PAIRS 21
+static bool peer_pairs(int tess, int size, int threads, ut_context *ctx, ut_scene *sc,
+                       ut_render_opts o, ut_image *img, double *tu, double *tl, double *q)
+{
+    int to[2], from[2], status, r;
+    pid_t pid;
+    bool ok = true;
+    char go = 1;
+    if (pipe(to) != 0)
+        return false;
+    if (pipe(from) != 0) {
+        close(to[0]);
+        close(to[1]);
+        return false;
+    }
+    pid = fork();
+    if (pid == 0) {
+        char n[8];
+        snprintf(n, sizeof n, "%d", threads);
+        setenv("LP_NUM_THREADS", n, 1);
+        close(to[1]);
+        close(from[0]);
+        _exit(peer_child(tess, size, 0, from[1], to[0]));
+    }
+    close(to[0]);
+    close(from[1]);
+    for (r = -2; ok && pid >= 0 && r < PAIRS; r++) {    /* two warm-up pairs */
+        double t0 = bench_now_ms(), ms;
+        if (ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
+            fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        ms = bench_now_ms() - t0;
+        ok = write(to[1], &go, 1) == 1 && read(from[0], &t0, sizeof t0) == (ssize_t)sizeof t0;
+        if (ok && r >= 0) {
+            tu[r] = ms;
+            tl[r] = t0;
+            q[r] = t0 / ms;
+        }
+    }
+    close(to[1]);
+    close(from[0]);
+    if (pid > 0)
+        waitpid(pid, &status, 0);
+    return ok && pid >= 0;
+}
+
+static void target_pairs(bench_ctx *b, ut_context *ctx)
+{
+    ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
+    ut_image *img = NULL;
+    size_t tris = 2 * 32 * 40 * 40;
+    int th;
+    bool met = true;
+    bench_header("raster: target, gouraud 102k tris 1024^2, utah and llvmpipe frame by frame "
+                 "(the ratio: the median over the pairs)");
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+        exit(1);
+    for (th = 1; th <= 2; th++) {
+        double tu[PAIRS], tl[PAIRS], q[PAIRS], ratio;
+        bench_result ru, rl;
+        ut_render_opts o = { 0 };
+        char label[96];
+        o.mode = UT_MODE_GOURAUD;
+        o.threads = th;
+        if (!peer_pairs(40, 1024, th, ctx, sc, o, img, tu, tl, q)) {
+            printf("llvmpipe target pairs: skipped: the OSMesa child failed\n");
+            ut_image_free(img);
+            ut_scene_free(sc);
+            return;
+        }
+        ru = bench_stats(tu, PAIRS);
+        rl = bench_stats(tl, PAIRS);
+        ratio = bench_stats(q, PAIRS).median;
+        snprintf(label, sizeof label, "utah gouraud 102k tris 1024^2 %dT", th);
+        bench_row(b, "raster", label, ru, (double)tris / 1e6, "Mtri/s", -1, "");
+        snprintf(label, sizeof label, "llvmpipe gouraud 102k tris 1024^2 %dT", th);
+        bench_row(b, "raster", label, rl, (double)tris / 1e6, "Mtri/s", -1, "");
+        printf("target %dT: utah %.1f ms, llvmpipe %.1f ms (medians); utah is %.2fx "
+               "llvmpipe's speed (the median of %d pairs)\n", th, ru.median, rl.median, ratio,
+               PAIRS);
+        met &= ratio >= 1.0;
     }
     printf("target: the float Gouraud path at least as fast as llvmpipe (100k teapot, "
            "1024^2, equal threads): %s\n", met ? "MET" : "NOT MET");
@@ -215,8 +315,9 @@ int main(int argc, char **argv)
     if (target_only) {
 #ifdef UT_BENCH_OSMESA
         target_rounds(&b, ctx);
+        target_pairs(&b, ctx);
 #else
-        printf("target rounds: skipped: built without OSMesa (apt-get install libosmesa6-dev)\n");
+        printf("target: skipped: built without OSMesa (apt-get install libosmesa6-dev)\n");
 #endif
         ut_context_destroy(ctx);
         return 0;
@@ -262,8 +363,10 @@ int main(int argc, char **argv)
         }
 
 #ifdef UT_BENCH_OSMESA
-    if (!quick)
+    if (!quick) {
         target_rounds(&b, ctx);
+        target_pairs(&b, ctx);
+    }
 #endif
 
     bench_header("raster: sphere, gouraud, 1024^2");

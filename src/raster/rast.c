@@ -322,8 +322,9 @@ typedef struct job {
                                         would write: to_u8 of each sample) */
     setup           *setups;         /* interleaves: one per triangle (every engine draws
                                         every triangle); bands set up as they draw */
-    int32_t         *boxes;          /* per triangle: its sample box x0, y0, x1, y1, or
+    const int32_t   *boxes;          /* per triangle: its sample box x0, y0, x1, y1, or
                                         y0 = -1 when not drawn (binning and bands' setups) */
+    int32_t         *own_boxes;      /* boxes, when made here (else the caller's) */
     uint32_t        *bin_tris;       /* triangle indices by band, in drawing order */
     size_t          *bin_tri_start;  /* n_bands + 1 */
     uint32_t        *bin_lines;
@@ -880,6 +881,27 @@ static void setup_chunk(void *user, size_t chunk, int worker)
     }
 }
 
+void ut__raster_boxes(const ut__rtri *tris, size_t n, int w, int h, int ss, int32_t *boxes)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        float x[3], y[3];
+        double area;
+        int box[4];
+#ifdef __GNUC__
+        if (i + 2 * PREFETCH < n) {    /* a stream the hardware may not run far enough ahead on */
+            const char *pt = (const char *)&tris[i + 2 * PREFETCH];
+            __builtin_prefetch(pt);
+            __builtin_prefetch(pt + 64);
+            __builtin_prefetch(pt + 128);
+        }
+#endif
+        if (!tri_box(&tris[i], (float)ss, w * ss, h * ss, x, y, &area, box))
+            box[1] = -1;
+        memcpy(&boxes[4 * i], box, sizeof box);
+    }
+}
+
 /* The box pass shared by both engines' float paths: each triangle's sample box (box[1] = -1
  * when it is not drawn), then the bins of the bands its rows touch. */
 typedef struct box_job {
@@ -887,73 +909,69 @@ typedef struct box_job {
     const ut__rtri *tris;
     size_t          n;
     int32_t        *boxes;       /* 4 per triangle */
+    const int32_t  *use;         /* the boxes binned: boxes, or the caller's d->boxes */
 } box_job;
 
 static void box_chunk(void *user, size_t chunk, int worker)
 {
     box_job *bj = user;
-    const ut__raster_desc *d = bj->d;
-    size_t i, end = (chunk + 1) * SETUP_CHUNK;
+    size_t a = chunk * SETUP_CHUNK, end = a + SETUP_CHUNK;
     (void)worker;
     if (end > bj->n)
         end = bj->n;
-    for (i = chunk * SETUP_CHUNK; i < end; i++) {
-        float x[3], y[3];
-        double area;
-        int box[4];
-#ifdef __GNUC__
-        if (i + 2 * PREFETCH < end) {    /* a stream the hardware may not run far enough ahead on */
-            const char *pt = (const char *)&bj->tris[i + 2 * PREFETCH];
-            __builtin_prefetch(pt);
-            __builtin_prefetch(pt + 64);
-            __builtin_prefetch(pt + 128);
-        }
-#endif
-        if (!tri_box(&bj->tris[i], (float)d->ss, d->w * d->ss, d->h * d->ss, x, y, &area, box))
-            box[1] = -1;
-        memcpy(&bj->boxes[4 * i], box, sizeof box);
-    }
+    ut__raster_boxes(bj->tris + a, end - a, bj->d->w, bj->d->h, bj->d->ss, bj->boxes + 4 * a);
 }
 
 static bool box_rows(const void *user, size_t i, int *r0, int *r1)
 {
-    const int32_t *box = &((const box_job *)user)->boxes[4 * i];
+    const int32_t *box = &((const box_job *)user)->use[4 * i];
     *r0 = box[1];
     *r1 = box[3];
     return *r0 >= 0;
 }
 
-/* *boxes (allocated: free it) and the bins of the n triangles; *n_skipped counts those not
- * drawn.  On failure nothing is left allocated. */
+/* *boxes (d->boxes, or made here: then also *owned, which the caller frees) and the bins of
+ * the n triangles; *n_skipped counts those not drawn.  On failure nothing is left
+ * allocated. */
 static ut_status box_and_bin(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
-                             size_t n, int threads, int n_bands, int32_t **boxes,
-                             uint32_t **items, size_t **start, size_t *n_skipped)
+                             size_t n, int threads, int n_bands, const int32_t **boxes,
+                             int32_t **owned, uint32_t **items, size_t **start,
+                             size_t *n_skipped)
 {
     box_job bj;
-    ut_status st;
+    ut_status st = UT_OK;
     size_t i;
     *items = NULL;
     *start = NULL;
+    *owned = NULL;
     bj.d = d;
     bj.tris = tris;
     bj.n = n;
-    if (!(bj.boxes = *boxes = ut__alloc_array(ctx, n ? 4 * n : 4, sizeof **boxes)))
-        return ut__nomem(ctx, "raster bins");
-    if ((st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
-                               &bj)) != UT_OK ||
+    bj.boxes = NULL;
+    if (d->boxes) {
+        bj.use = d->boxes;
+    } else {
+        if (!(bj.boxes = *owned = ut__alloc_array(ctx, n ? 4 * n : 4, sizeof **owned)))
+            return ut__nomem(ctx, "raster bins");
+        bj.use = bj.boxes;
+        st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
+                              &bj);
+    }
+    if (st != UT_OK ||
         (st = ut__bin(ctx, n, box_rows, &bj, BAND_ROWS * d->ss, n_bands, items, start)) !=
             UT_OK) {
-        ut__free(ctx, *boxes);
+        ut__free(ctx, *owned);
         ut__free(ctx, *items);
         ut__free(ctx, *start);
-        *boxes = NULL;
+        *owned = NULL;
         *items = NULL;
         *start = NULL;
         return st;
     }
+    *boxes = bj.use;
     *n_skipped = 0;
     for (i = 0; i < n; i++)
-        *n_skipped += bj.boxes[4 * i + 1] < 0;
+        *n_skipped += bj.use[4 * i + 1] < 0;
     return UT_OK;
 }
 
@@ -1059,7 +1077,8 @@ static ut_status draw_interleaved(ut_context *ctx, job *j, int threads, ut__rast
             d->engine_samples[e] = j->counts[e].pixels_shaded;
     }
     counts->scratch_bytes = n * 5 * sizeof(float) +
-                            j->n_tris * (sizeof *j->setups + 4 * sizeof *j->boxes);
+                            j->n_tris * (sizeof *j->setups +
+                                         (j->own_boxes ? 4 * sizeof *j->boxes : 0));
     if (d->filter != UT__FILTER_BOX && j->out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, j->out);
     return st;
@@ -1087,8 +1106,8 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.out_u8 = d->out_u8;
     j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    if ((st = box_and_bin(ctx, d, tris, n_tris, threads, n_bands, &j.boxes, &j.bin_tris,
-                          &j.bin_tri_start, &counts->tris_degenerate)) != UT_OK ||
+    if ((st = box_and_bin(ctx, d, tris, n_tris, threads, n_bands, &j.boxes, &j.own_boxes,
+                          &j.bin_tris, &j.bin_tri_start, &counts->tris_degenerate)) != UT_OK ||
         (st = ut__bin(ctx, n_lines, line_rows_of, &j, BAND_ROWS * d->ss, n_bands,
                       &j.bin_lines, &j.bin_line_start)) != UT_OK)
         goto done;
@@ -1128,13 +1147,13 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     }
     counts->scratch_bytes = (size_t)threads * j.scratch_px *
                                 ((j.direct8 ? 0 : 4) + (need_depth ? 1 : 0)) * sizeof(float) +
-                            n_tris * 4 * sizeof *j.boxes +
+                            (j.own_boxes ? n_tris * 4 * sizeof *j.boxes : 0) +
                             (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
     if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
 done:
     ut__free(ctx, j.setups);
-    ut__free(ctx, j.boxes);
+    ut__free(ctx, j.own_boxes);
     ut__free(ctx, j.bin_tris);
     ut__free(ctx, j.bin_tri_start);
     ut__free(ctx, j.bin_lines);
@@ -1221,7 +1240,8 @@ void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
 ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p)
 {
-    int32_t *boxes;
+    const int32_t *boxes;
+    int32_t *owned;
     ut_status st;
     int threads = d->threads > 0 ? d->threads : ctx->threads;
     memset(p, 0, sizeof *p);
@@ -1229,10 +1249,10 @@ ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
         d->n_attr > UT__RA_MAX || n >= UINT32_MAX)
         return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
     p->n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
-    if ((st = box_and_bin(ctx, d, tris, n, threads, p->n_bands, &boxes, &p->bin_tris,
+    if ((st = box_and_bin(ctx, d, tris, n, threads, p->n_bands, &boxes, &owned, &p->bin_tris,
                           &p->bin_start, &p->n_degenerate)) != UT_OK)
         return st;
-    ut__free(ctx, boxes);
+    ut__free(ctx, owned);
     p->bytes = p->bin_start[p->n_bands] * 4 + ((size_t)p->n_bands + 1) * sizeof(size_t) +
                4 * n * sizeof *boxes;
     return UT_OK;

@@ -133,6 +133,9 @@ typedef struct ut__raster_desc {
     const ut__lightfx *lightfx;     /* fixed path: light from attr[0..2] (the normal) and the
                                        colour t->rgba per face, vertex or sample */
     ut__fixed_light fixed_light;
+    const int32_t *boxes;           /* float path, optional: ut__raster_boxes of the
+                                       triangles for this w, h and ss, made by the caller
+                                       while they were in its cache; NULL: made here */
 } ut__raster_desc;
 
 struct ut__raster_counts {
@@ -147,11 +150,17 @@ typedef struct ut__raster_counts ut__raster_counts;
 /* Binning shared by the float and fixed rasterizers: a counting sort of n primitives into
  * the n_bands bands of rows_per_band sample rows they touch, keeping drawing order.
  * rows(user, i, &r0, &r1) gives primitive i's sample rows, or false to skip it (rows above
- * the screen count as row 0).  *start gets
- * n_bands + 1 offsets into *items (both allocated; the caller frees them). */
+ * the screen count as row 0).  *start gets n_bands + 1 offsets into *items (both
+ * allocated; the caller frees them). */
 typedef bool (*ut__rows_fn)(const void *user, size_t i, int *r0, int *r1);
 ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
                   int rows_per_band, int n_bands, uint32_t **items, size_t **start);
+
+/* The float path's sample box of each of tris[0 .. n) for a w x h image of ss x ss samples
+ * per pixel (x0, y0, x1, y1 in samples, inclusive; y0 = -1 for a triangle not drawn: zero
+ * area, not finite or off screen), 4 per triangle into boxes: what ut__raster_draw bins by
+ * and sets triangles up from. */
+void ut__raster_boxes(const ut__rtri *tris, size_t n, int w, int h, int ss, int32_t *boxes);
 
 /* Draw tris then lines into out (w * h * 4 floats, row 0 first; may be NULL when d->out_u8
  * is set and the filter is box).  Work is split into

@@ -310,6 +310,10 @@ typedef struct prep {
                                     on workers); overflow is flagged and redone serially */
     bool            overflow;
     cc_slot        *cc;          /* the corner cache (CC_SLOTS) of this thread, or NULL */
+    bool            want_boxes;  /* the float rasterizer bins tris in this order: make
+                                    their boxes (ut__raster_boxes) while they are hot */
+    int32_t        *boxes;       /* 4 per triangle of tris[0 .. n_boxed) */
+    size_t          n_boxed, cap_boxes;
 } prep;
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */
@@ -895,6 +899,22 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
 /* ---- preparation in parallel: chunks of triangles, each into its own fixed array ---- */
 
 #define PREP_CHUNK 8192
+#define BOX_BLOCK 2048          /* triangles prepared, then boxed while in the cache */
+
+/* The boxes of tris[n_boxed .. n_tris) (pr->boxes grown to hold them). */
+static ut_status box_new(prep *pr)
+{
+    ut_status st;
+    if (!pr->want_boxes || pr->n_boxed == pr->n_tris)
+        return UT_OK;
+    if ((st = ut__grow(pr->ctx, (void **)&pr->boxes, &pr->cap_boxes, 4 * pr->n_tris,
+                       sizeof *pr->boxes)) != UT_OK)
+        return st;
+    ut__raster_boxes(pr->tris + pr->n_boxed, pr->n_tris - pr->n_boxed, pr->o.width,
+                     pr->o.height, pr->o.supersample, pr->boxes + 4 * pr->n_boxed);
+    pr->n_boxed = pr->n_tris;
+    return UT_OK;
+}
 
 typedef struct prep_work {
     const ut__object *o;
@@ -903,6 +923,7 @@ typedef struct prep_work {
     ut_vec3d          box[2];     /* the uv map's box */
     bool              mapped;
     ut__rtri         *tris;       /* fixed capacity, allocated by the main thread */
+    int32_t          *boxes;      /* 4 per triangle, the same capacity (want_boxes) */
     size_t            n_tris, cap;
     ut_render_stats   st;         /* the counters emit_* keep */
     size_t            dst;        /* where its triangles go in pr->tris */
@@ -931,6 +952,9 @@ static void prep_chunk(void *user, size_t i, int worker)
     w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
     w->n_tris = local.n_tris;
     w->overflow = local.overflow;
+    if (w->status == UT_OK && w->boxes)      /* hot: just written */
+        ut__raster_boxes(w->tris, w->n_tris, local.o.width, local.o.height,
+                         local.o.supersample, w->boxes);
 }
 
 static void place_chunk(void *user, size_t i, int worker)
@@ -940,6 +964,8 @@ static void place_chunk(void *user, size_t i, int worker)
     (void)worker;
     if (w->n_tris)
         memcpy(j->pr->tris + w->dst, w->tris, w->n_tris * sizeof *w->tris);
+    if (w->n_tris && w->boxes)
+        memcpy(j->pr->boxes + 4 * w->dst, w->boxes, 4 * w->n_tris * sizeof *w->boxes);
 }
 
 static void add_counts(ut_render_stats *to, const ut_render_stats *from)
@@ -1005,8 +1031,12 @@ static ut_status prep_scene(prep *pr)
         mapped = map_box(pr, o, ot, box);
         if (serial) {     /* room for all, most triangles staying one: no regrowth */
             if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
-                               pr->n_tris + n + n / 8 + 16, sizeof *pr->tris)) == UT_OK)
-                st = prep_range(pr, o, ot, 0, n, mapped ? box : NULL);
+                               pr->n_tris + n + n / 8 + 16, sizeof *pr->tris)) != UT_OK)
+                break;
+            for (a = 0; a < n && st == UT_OK; a += BOX_BLOCK)   /* boxes while hot */
+                if ((st = prep_range(pr, o, ot, a, a + BOX_BLOCK < n ? a + BOX_BLOCK : n,
+                                     mapped ? box : NULL)) == UT_OK)
+                    st = box_new(pr);
             continue;
         }
         for (a = 0; a < n && st == UT_OK; a += PREP_CHUNK) {
@@ -1025,7 +1055,9 @@ static ut_status prep_scene(prep *pr)
             w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
             /* most triangles stay one triangle; a clipped one becomes up to 7 */
             w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
-            if (!(w->tris = ut__alloc_array(pr->ctx, w->cap, sizeof *w->tris)))
+            if (!(w->tris = ut__alloc_array(pr->ctx, w->cap, sizeof *w->tris)) ||
+                (pr->want_boxes &&
+                 !(w->boxes = ut__alloc_array(pr->ctx, 4 * w->cap, sizeof *w->boxes))))
                 st = ut__nomem(pr->ctx, "prepared triangles");
         }
     }
@@ -1050,18 +1082,34 @@ static ut_status prep_scene(prep *pr)
                 local.n_tris = local.cap_tris = 0;
                 memset(&w->st, 0, sizeof w->st);
                 local.stats = &w->st;
+                local.want_boxes = false;
                 ut__free(pr->ctx, w->tris);
                 w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
                 w->tris = local.tris;
                 w->n_tris = local.n_tris;
+                ut__free(pr->ctx, w->boxes);
+                w->boxes = NULL;
+                if (w->status == UT_OK && pr->want_boxes) {
+                    if (!(w->boxes = ut__alloc_array(pr->ctx, w->n_tris ? 4 * w->n_tris : 4,
+                                                     sizeof *w->boxes)))
+                        w->status = ut__nomem(pr->ctx, "prepared triangles");
+                    else
+                        ut__raster_boxes(w->tris, w->n_tris, pr->o.width, pr->o.height,
+                                         pr->o.supersample, w->boxes);
+                }
             }
             if (w->status != UT_OK)
                 st = w->status;
             total += w->n_tris;
         }
         if (st == UT_OK)
+            st = box_new(pr);            /* what came before the chunks (none in practice) */
+        if (st == UT_OK)
             st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
                           sizeof *pr->tris);
+        if (st == UT_OK && pr->want_boxes)
+            st = ut__grow(pr->ctx, (void **)&pr->boxes, &pr->cap_boxes,
+                          4 * (pr->n_tris + total), sizeof *pr->boxes);
         for (i = 0; i < n_work && st == UT_OK; i++) {
             work[i].dst = pr->n_tris;
             pr->n_tris += work[i].n_tris;
@@ -1069,9 +1117,14 @@ static ut_status prep_scene(prep *pr)
         }
         if (st == UT_OK)
             st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
+        pr->n_boxed = pr->want_boxes ? pr->n_tris : 0;
     }
-    for (i = 0; i < n_work; i++)
+    if (st == UT_OK)
+        st = box_new(pr);                /* any left (curves emitted serially) */
+    for (i = 0; i < n_work; i++) {
         ut__free(pr->ctx, work[i].tris);
+        ut__free(pr->ctx, work[i].boxes);
+    }
     ut__free(pr->ctx, work);
     ut__free(pr->ctx, cc);
     pr->cc = NULL;
@@ -1285,6 +1338,10 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
                    pr.o.mode == UT_MODE_GOURAUD || pr.o.mode == UT_MODE_PHONG;
     if ((st = prep_camera(&pr)) != UT_OK)
         return st;
+    /* the float rasterizer (either engine) bins the triangles in emitted order: their boxes
+     * are made as they are emitted (painter and BSP reorder and split them) */
+    pr.want_boxes = pr.o.path != UT_PATH_FIXED && pr.o.mode != UT_MODE_WIRE &&
+                    pr.o.visibility != UT_VIS_PAINTER && pr.o.visibility != UT_VIS_BSP;
     if ((st = prep_scene(&pr)) != UT_OK)
         goto done;
     t1 = ut__now_ms();
@@ -1393,6 +1450,9 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     }
     if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
         goto done;
+    if (pr.want_boxes && draw_tris == pr.tris && pr.n_boxed == n_draw &&
+        rd.w == pr.o.width && rd.h == pr.o.height && rd.ss == pr.o.supersample)
+        rd.boxes = pr.boxes;
     if (pr.o.engine == UT_ENGINE_CL) {  /* kernels/zbuf.cl (src/cl/cl_raster.c) */
         rd.subpixel_bits = pr.o.subpixel_bits;
         rd.zbits = pr.o.zbits;
@@ -1431,7 +1491,8 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     stats.bytes_allocated = (out && img->format == UT_PIXEL_RGBA8
                                  ? (size_t)rd.w * rd.h * 4 * sizeof(float) : 0) +
                             rc.scratch_bytes +
-                            pr.cap_tris * sizeof *pr.tris + pr.cap_lines * sizeof *pr.lines +
+                            pr.cap_tris * sizeof *pr.tris + pr.cap_boxes * sizeof *pr.boxes +
+                            pr.cap_lines * sizeof *pr.lines +
                             pr.edges.cap * (sizeof(edge_key) + 1) +
                             (ordered ? n_draw * sizeof *ordered : 0);
 done:
@@ -1441,6 +1502,7 @@ done:
     if (out && img->format != UT_PIXEL_RGBAF32)
         ut__free(ctx, out);
     ut__free(ctx, pr.tris);
+    ut__free(ctx, pr.boxes);
     ut__free(ctx, pr.lines);
     ut__free(ctx, pr.edges.keys);
     ut__free(ctx, pr.edges.used);
