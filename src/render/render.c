@@ -310,8 +310,9 @@ typedef struct prep {
                                     on workers); overflow is flagged and redone serially */
     bool            overflow;
     cc_slot        *cc;          /* the corner cache (CC_SLOTS) of this thread, or NULL */
-    bool            want_boxes;  /* the float rasterizer bins tris in this order: make
-                                    their boxes (ut__raster_boxes) while they are hot */
+    bool            want_boxes;  /* the float rasterizer bins tris in this order and the
+                                    preparation is serial: make their boxes
+                                    (ut__raster_boxes) in blocks while they are hot */
     int32_t        *boxes;       /* 4 per triangle of tris[0 .. n_boxed) */
     size_t          n_boxed, cap_boxes;
 } prep;
@@ -923,7 +924,6 @@ typedef struct prep_work {
     ut_vec3d          box[2];     /* the uv map's box */
     bool              mapped;
     ut__rtri         *tris;       /* fixed capacity, allocated by the main thread */
-    int32_t          *boxes;      /* 4 per triangle, the same capacity (want_boxes) */
     size_t            n_tris, cap;
     ut_render_stats   st;         /* the counters emit_* keep */
     size_t            dst;        /* where its triangles go in pr->tris */
@@ -952,9 +952,6 @@ static void prep_chunk(void *user, size_t i, int worker)
     w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
     w->n_tris = local.n_tris;
     w->overflow = local.overflow;
-    if (w->status == UT_OK && w->boxes)      /* hot: just written */
-        ut__raster_boxes(w->tris, w->n_tris, local.o.width, local.o.height,
-                         local.o.supersample, w->boxes);
 }
 
 static void place_chunk(void *user, size_t i, int worker)
@@ -964,8 +961,6 @@ static void place_chunk(void *user, size_t i, int worker)
     (void)worker;
     if (w->n_tris)
         memcpy(j->pr->tris + w->dst, w->tris, w->n_tris * sizeof *w->tris);
-    if (w->n_tris && w->boxes)
-        memcpy(j->pr->boxes + 4 * w->dst, w->boxes, 4 * w->n_tris * sizeof *w->boxes);
 }
 
 static void add_counts(ut_render_stats *to, const ut_render_stats *from)
@@ -994,6 +989,10 @@ static ut_status prep_scene(prep *pr)
     tess = ut__calloc(pr->ctx, sc->n_objects ? sc->n_objects : 1, sizeof *tess);
     if (!tess)
         return ut__nomem(pr->ctx, "tessellations");
+    /* boxes at emit time on the serial path only: on the pool the raster's box pass runs in
+     * parallel anyway, and a per-chunk box array there changed the allocator's choices so
+     * that every frame faulted in fresh pages (7000 more faults a frame, 2 threads) */
+    pr->want_boxes &= serial;
     /* the corner caches, one per thread (workers may not allocate; the parallel case
      * allocates them below, one per worker that runs); not for textures (corners there
      * carry uvs too) nor the edge modes */
@@ -1055,9 +1054,7 @@ static ut_status prep_scene(prep *pr)
             w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
             /* most triangles stay one triangle; a clipped one becomes up to 7 */
             w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
-            if (!(w->tris = ut__alloc_array(pr->ctx, w->cap, sizeof *w->tris)) ||
-                (pr->want_boxes &&
-                 !(w->boxes = ut__alloc_array(pr->ctx, 4 * w->cap, sizeof *w->boxes))))
+            if (!(w->tris = ut__alloc_array(pr->ctx, w->cap, sizeof *w->tris)))
                 st = ut__nomem(pr->ctx, "prepared triangles");
         }
     }
@@ -1082,34 +1079,18 @@ static ut_status prep_scene(prep *pr)
                 local.n_tris = local.cap_tris = 0;
                 memset(&w->st, 0, sizeof w->st);
                 local.stats = &w->st;
-                local.want_boxes = false;
                 ut__free(pr->ctx, w->tris);
                 w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
                 w->tris = local.tris;
                 w->n_tris = local.n_tris;
-                ut__free(pr->ctx, w->boxes);
-                w->boxes = NULL;
-                if (w->status == UT_OK && pr->want_boxes) {
-                    if (!(w->boxes = ut__alloc_array(pr->ctx, w->n_tris ? 4 * w->n_tris : 4,
-                                                     sizeof *w->boxes)))
-                        w->status = ut__nomem(pr->ctx, "prepared triangles");
-                    else
-                        ut__raster_boxes(w->tris, w->n_tris, pr->o.width, pr->o.height,
-                                         pr->o.supersample, w->boxes);
-                }
             }
             if (w->status != UT_OK)
                 st = w->status;
             total += w->n_tris;
         }
         if (st == UT_OK)
-            st = box_new(pr);            /* what came before the chunks (none in practice) */
-        if (st == UT_OK)
             st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
                           sizeof *pr->tris);
-        if (st == UT_OK && pr->want_boxes)
-            st = ut__grow(pr->ctx, (void **)&pr->boxes, &pr->cap_boxes,
-                          4 * (pr->n_tris + total), sizeof *pr->boxes);
         for (i = 0; i < n_work && st == UT_OK; i++) {
             work[i].dst = pr->n_tris;
             pr->n_tris += work[i].n_tris;
@@ -1117,14 +1098,11 @@ static ut_status prep_scene(prep *pr)
         }
         if (st == UT_OK)
             st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
-        pr->n_boxed = pr->want_boxes ? pr->n_tris : 0;
     }
     if (st == UT_OK)
-        st = box_new(pr);                /* any left (curves emitted serially) */
-    for (i = 0; i < n_work; i++) {
+        st = box_new(pr);                /* any left (curves) */
+    for (i = 0; i < n_work; i++)
         ut__free(pr->ctx, work[i].tris);
-        ut__free(pr->ctx, work[i].boxes);
-    }
     ut__free(pr->ctx, work);
     ut__free(pr->ctx, cc);
     pr->cc = NULL;
