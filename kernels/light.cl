@@ -28,10 +28,65 @@ static double3 lunit(double3 a)
     return a * s;
 }
 
-/* x^n for the specular term: by squaring when n is a whole number (PoCL's pow and pown are
- * general and several times slower), else pow.  Squaring rounds at each of its
- * log2(n) + popcount(n) products: a relative error of about n 2^-53, far below the float
- * output.  src/render/light.c has the same function, so both engines round alike. */
+/* x^n = exp(n log x) for 0 < x < inf, in a few dozen operations: PoCL's pow is general and
+ * took a fifth of the SPD teapot's ray kernel (a Shine of 4.81884).  log x from
+ * x = m 2^e, m in [sqrt(1/2), sqrt(2)): 2 atanh(s), s = (m - 1) / (m + 1), |s| < 0.172, by
+ * its series to s^21 (the next term is under 2^-60 of the sum), plus e ln 2 (ln 2 in two
+ * parts, Cody & Waite); exp y as 2^k exp(r), r = y - k ln 2, |r| <= ln 2 / 2, by Taylor to
+ * r^14 (the next term under 2^-59).  Relative error a few ulps times (1 + |n log x|):
+ * about 1e-15 for specular bases and exponents, where the C path's pow() is within an
+ * ulp; the images are compared within 1/255 and are measured equal. */
+static double pow_pos(double x, double n)
+{
+    const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    int e, k;
+    double m = frexp(x, &e), s, s2, l, y, r, p;
+    if (m < M_SQRT1_2) {
+        m *= 2;
+        e--;
+    }
+    s = (m - 1) / (m + 1);
+    s2 = s * s;
+    p = 1.0 / 21;
+    p = p * s2 + 1.0 / 19;
+    p = p * s2 + 1.0 / 17;
+    p = p * s2 + 1.0 / 15;
+    p = p * s2 + 1.0 / 13;
+    p = p * s2 + 1.0 / 11;
+    p = p * s2 + 1.0 / 9;
+    p = p * s2 + 1.0 / 7;
+    p = p * s2 + 1.0 / 5;
+    p = p * s2 + 1.0 / 3;
+    l = 2 * s * (p * s2 + 1);             /* log m */
+    y = n * (e * ln2_hi + (e * ln2_lo + l));
+    if (!(y > -746))
+        return 0;
+    if (y > 709)
+        return HUGE_VAL;
+    k = (int)floor(y / M_LN2 + 0.5);
+    r = (y - k * ln2_hi) - k * ln2_lo;
+    p = 1.0 / 87178291200.0;              /* 1/14! */
+    p = p * r + 1.0 / 6227020800.0;
+    p = p * r + 1.0 / 479001600.0;
+    p = p * r + 1.0 / 39916800.0;
+    p = p * r + 1.0 / 3628800.0;
+    p = p * r + 1.0 / 362880.0;
+    p = p * r + 1.0 / 40320.0;
+    p = p * r + 1.0 / 5040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1;
+    p = p * r + 1;                        /* exp r */
+    return ldexp(p, k);
+}
+
+/* x^n for the specular term: by squaring when n is a whole number, else pow_pos (x > 0
+ * finite) or pow.  Squaring rounds at each of its log2(n) + popcount(n) products: a
+ * relative error of about n 2^-53, far below the float output.  src/render/light.c has the
+ * same function for whole n (with pow otherwise), so both engines round alike there. */
 static double spow(double x, double n)
 {
     if (n == floor(n) && n >= 0 && n < 65536) {
@@ -45,6 +100,8 @@ static double spow(double x, double n)
         }
         return r;
     }
+    if (x > 0 && x < HUGE_VAL && n == n && fabs(n) < 65536)
+        return pow_pos(x, n);
     return pow(x, n);
 }
 

@@ -484,6 +484,33 @@ static double slab(__global const float *nd, int stride, const ray *r, double tm
     return tn <= tf ? tn : HUGE_VAL;
 }
 
+/* slab() for the four children of a quad at once (bvh.c's slab4): the same per-lane
+ * operations in the same order (FP_CONTRACT is off), as double4 lanes.  t gets each
+ * child's entry distance, HUGE_VAL where slab() would give it: a miss, or an entry of +inf
+ * (an unused slot's empty box). */
+static double4 slab_quad(__global const float *q, const ray *r, double tmax)
+{
+    double4 ox = (double4)(r->o.x), oy = (double4)(r->o.y), oz = (double4)(r->o.z);
+    double4 ix = (double4)(r->inv.x), iy = (double4)(r->inv.y), iz = (double4)(r->inv.z);
+    double4 nx = (convert_double4(vload4(r->nk[0], q)) - ox) * ix;
+    double4 fx = (convert_double4(vload4(r->fk[0], q)) - ox) * ix;
+    double4 ny = (convert_double4(vload4(r->nk[1], q)) - oy) * iy;
+    double4 fy = (convert_double4(vload4(r->fk[1], q)) - oy) * iy;
+    double4 nz = (convert_double4(vload4(r->nk[2], q)) - oz) * iz;
+    double4 fz = (convert_double4(vload4(r->fk[2], q)) - oz) * iz;
+    double4 tn = (double4)(r->tmin), m = (double4)(HUGE_VAL), tf;
+    /* select(b, a, c): a where c, else b: a > tn ? a : tn, and NaN loses */
+    tn = select(tn, nx, nx > tn);
+    tn = select(tn, ny, ny > tn);
+    tn = select(tn, nz, nz > tn);
+    m = select(m, fx, fx < m);
+    m = select(m, fy, fy < m);
+    m = select(m, fz, fz < m);
+    m *= 1 + 4 * DBL_EPSILON;
+    tf = select((double4)(tmax), m, m < tmax);
+    return select((double4)(HUGE_VAL), tn, tn <= tf);
+}
+
 /* The 4-wide BVH of bvh.c (ut__bvh_quad): node_d holds the root's box, then 24 floats per
  * quad; node_u the root's leaf start and count (0 0: quad 0), then per quad ref[4] and
  * count[4] (QUAD_EMPTY: an unused slot; unused slots come last). */
@@ -518,9 +545,9 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
             __global const uint *qu = QU(sc, ref);
             double t[4];
             int o[4], n = 0, c, j;
+            vstore4(slab_quad(qd, r, h->t), 0, t);
             for (c = 0; c < 4 && qu[4 + c] != QUAD_EMPTY; c++) {
                 cnt[K_NODES]++;
-                t[c] = slab(qd + c, 4, r, h->t);
                 if (t[c] != HUGE_VAL) {          /* insertion in distance order, stable */
                     for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
                         o[j] = o[j - 1];
@@ -573,10 +600,12 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
         } else {
             __global const float *qd = QD(sc, ref);
             __global const uint *qu = QU(sc, ref);
+            double t[4];
             int e[4], n = 0, c, j;
+            vstore4(slab_quad(qd, r, r->tmax), 0, t);
             for (c = 0; c < 4 && qu[4 + c] != QUAD_EMPTY; c++) {
                 cnt[K_NODES]++;
-                if (slab(qd + c, 4, r, r->tmax) != HUGE_VAL)
+                if (t[c] != HUGE_VAL)
                     e[n++] = c;
             }
             if (n > 0) {
@@ -899,4 +928,12 @@ __kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
         for (k = 0; k < K_N; k++)
             counts[(size_t)(first / lsz + (int)get_group_id(0)) * K_N + k] = sum[k];
     }
+}
+
+/* Test kernel: light.cl's spow(x[i], n[i]) for the host's check against pow(). */
+__kernel void ut_ray_pow_test(__global const double *x, __global const double *n,
+                              __global double *out)
+{
+    size_t i = get_global_id(0);
+    out[i] = spow(x[i], n[i]);
 }

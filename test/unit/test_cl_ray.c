@@ -5,8 +5,13 @@
  * >= 99.9% of pixels (measured fraction and max difference printed) and every ray and test
  * count is equal.  Without an OpenCL platform each test prints "SKIP: reason" and skips. */
 #include "helpers.h"
+#ifdef UT_HAVE_CL
+#include "cl/cl.h"
+#endif
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Skip (with the library's reason) unless --engine cl --mode ray runs here. */
@@ -275,6 +280,88 @@ static void test_shading_normals(void **state)
 }
 
 /* --accel grid (or none) with --engine cl is refused: the kernel traverses the BVH only. */
+/* light.cl's spow (whole exponents by squaring, others by its own exp(n log x)) against
+ * the C library's pow() on specular bases and exponents and beyond: within a few ulps times
+ * (1 + |n log x|), the bound its comment states. */
+static void test_kernel_pow(void **state)
+{
+#ifdef UT_HAVE_CL
+    static const double ns[] = { 4.81884, 3.0827, 0.5, 1e-3, 1.5, 7.25, 20.0, 60.0, 100.25,
+                                 1000.7, 3.0, 0.0, 2.0000001, 64.5 };
+    enum { NX = 512 };
+    enum { N = NX * (int)(sizeof ns / sizeof ns[0]) };
+    ut_context *ctx = th_ctx();
+    ut__cl *cl;
+    cl_program prog;
+    cl_kernel k;
+    cl_mem bx, bn, bo;
+    cl_int err;
+    double *x = calloc(N, sizeof *x), *n = calloc(N, sizeof *n), *got = calloc(N, sizeof *got);
+    double worst = 0;
+    size_t i, global = N, bad = 0;
+    ut_status st;
+    (void)state;
+    assert_true(x && n && got);
+    st = ut__cl_acquire(ctx, 0, &cl);
+    if (st == UT_OK)
+        st = ut__cl_program(ctx, cl, UT__CL_PROG_RAY, &prog, NULL);
+    if (st != UT_OK) {
+        print_message("SKIP: the ray program: %s\n", ut_last_error(ctx));
+        free(x);
+        free(n);
+        free(got);
+        ut_context_destroy(ctx);
+        skip();
+        return;
+    }
+    for (i = 0; i < N; i++) {
+        size_t j = i % NX;
+        /* bases: a log-spaced sweep of (0, 1], dense next to 1 (cosines of small angles),
+         * and some above 1 (rounding past 1, and far) */
+        x[i] = j < 256 ? pow(10, -30.0 * (double)j / 255) : j < 448 ? 1 - (double)(j - 255) * 1e-3
+               : 1 + (double)(j - 447) * 0.05;
+        n[i] = ns[i / NX];
+    }
+    k = clCreateKernel(prog, "ut_ray_pow_test", &err);
+    assert_int_equal(err, CL_SUCCESS);
+    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 8 * N, x, &bx, NULL), UT_OK);
+    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 8 * N, n, &bn, NULL), UT_OK);
+    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 8 * N, NULL, &bo, NULL), UT_OK);
+    assert_int_equal(clSetKernelArg(k, 0, sizeof bx, &bx), CL_SUCCESS);
+    assert_int_equal(clSetKernelArg(k, 1, sizeof bn, &bn), CL_SUCCESS);
+    assert_int_equal(clSetKernelArg(k, 2, sizeof bo, &bo), CL_SUCCESS);
+    assert_int_equal(clEnqueueNDRangeKernel(ut__cl_queue(cl), k, 1, NULL, &global, NULL, 0, NULL,
+                                            NULL), CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(ut__cl_queue(cl), bo, CL_TRUE, 0, 8 * N, got, 0, NULL,
+                                         NULL), CL_SUCCESS);
+    for (i = 0; i < N; i++) {
+        double want = pow(x[i], n[i]);
+        double tol = 8 * DBL_EPSILON * (1 + fabs(n[i] * log(x[i]))) * want + DBL_MIN;
+        double rel = want > DBL_MIN ? fabs(got[i] - want) / want : 0;
+        if (rel > worst && want > DBL_MIN)
+            worst = rel;
+        if (!(want == HUGE_VAL ? got[i] == HUGE_VAL : fabs(got[i] - want) <= tol) &&
+            bad++ < 5)
+            print_message("pow(%.17g, %.17g): want %.17g got %.17g\n", x[i], n[i], want, got[i]);
+    }
+    print_message("%d bases x %d exponents: worst relative error %.3g against pow()\n", NX,
+                  (int)(sizeof ns / sizeof ns[0]), worst);
+    assert_int_equal(bad, 0);
+    clReleaseKernel(k);
+    ut__cl_release(&bx);
+    ut__cl_release(&bn);
+    ut__cl_release(&bo);
+    free(x);
+    free(n);
+    free(got);
+    ut_context_destroy(ctx);
+#else
+    (void)state;
+    print_message("SKIP: built without OpenCL\n");
+    skip();
+#endif
+}
+
 static void test_accel_grid_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -298,6 +385,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_accel_grid_refused),
+        cmocka_unit_test(test_kernel_pow),
         cmocka_unit_test(test_spd_scenes),
         cmocka_unit_test(test_cones_spheres_transformed),
         cmocka_unit_test(test_quadrics),
