@@ -71,13 +71,13 @@ static bool first_build(const char *dir, double *build_ms, double *first_ms, int
 
 /* C vs CL on one SPD scene; returns 0, or 1 on a library failure (no OpenCL is a skip). */
 static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const char *label,
-                      bool have_cl)
+                      bool have_cl, double *ratio)
 {
     enum { W = 512, H = 512 };
     char path[1024], row[96];
     ut_scene *sc = NULL;
     ut_image *ref = NULL, *img = NULL;
-    double wall[2][MAX_REPS], kern[MAX_REPS], xfer[MAX_REPS], setup[2][MAX_REPS];
+    double wall[2][MAX_REPS], kern[MAX_REPS], xfer[MAX_REPS], setup[2][MAX_REPS], q[MAX_REPS];
     double pct = 0, mx = 0, rmse = 0;
     int reps = b->reps < MAX_REPS ? b->reps : MAX_REPS, e, i, rc = 0;
     snprintf(path, sizeof path, "%s/data/nff/bench/%s", shared_root(), file);
@@ -92,18 +92,22 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
         rc = 1;
         goto done;
     }
-    for (e = 0; e < (have_cl ? 2 : 1); e++) {
-        ut_render_opts o;
-        memset(&o, 0, sizeof o);
-        o.mode = UT_MODE_RAY;
-        o.spd = true;
-        o.width = W;
-        o.height = H;
-        o.threads = 2;
-        o.engine = e ? UT_ENGINE_CL : UT_ENGINE_CPU;
-        for (i = -1; i < reps; i++) {     /* one warm-up run (PoCL's code generation) */
+    /* C and CL in alternation, rep by rep (one warm-up pair: PoCL's code generation), so
+     * both sample the same phases of a noisy machine; the target is judged by the median
+     * of the per-rep ratios of the whole render (setup included) */
+    for (i = -1; i < reps; i++)
+        for (e = 0; e < (have_cl ? 2 : 1); e++) {
+            ut_render_opts o;
             ut_render_stats rs;
-            double t0 = bench_now_ms();
+            double t0;
+            memset(&o, 0, sizeof o);
+            o.mode = UT_MODE_RAY;
+            o.spd = true;
+            o.width = W;
+            o.height = H;
+            o.threads = 2;
+            o.engine = e ? UT_ENGINE_CL : UT_ENGINE_CPU;
+            t0 = bench_now_ms();
             if (ut_render(ctx, sc, &o, e ? img : ref, &rs) != UT_OK) {
                 fprintf(stderr, "bench_cl_ray: %s: %s\n", file, ut_last_error(ctx));
                 rc = 1;
@@ -116,9 +120,9 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
             if (e) {
                 kern[i] = rs.cl_kernel_ms;
                 xfer[i] = rs.cl_upload_ms + rs.cl_download_ms;
+                q[i] = wall[1][i] / wall[0][i];
             }
         }
-    }
     snprintf(row, sizeof row, "%s C 2 threads: render", label);
     bench_row(b, "cl_ray", row, bench_stats(wall[0], reps), 513.0 * 513 / 1e6, "Meye/s", -1,
               NULL);
@@ -139,6 +143,7 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
     bench_row(b, "cl_ray", row, bench_stats(xfer, reps), 0, "-", -1, NULL);
     snprintf(row, sizeof row, "%s CL: setup", label);
     bench_row(b, "cl_ray", row, bench_stats(setup[1], reps), 0, "-", -1, NULL);
+    *ratio = bench_stats(q, reps).median;
 done:
     ut_image_free(img);
     ut_image_free(ref);
@@ -152,6 +157,7 @@ int main(int argc, char **argv)
     ut_context *ctx = NULL;
     char dir[] = "/tmp/utah-bench-cl-XXXXXX", cmd[128];
     bool have_cl = false;
+    double ratio[2] = { 0, 0 };
     int rc = 0, k;
     bench_init(&b, argc, argv);
     if (!mkdtemp(dir)) {
@@ -193,9 +199,14 @@ int main(int argc, char **argv)
         goto done;
     }
     bench_header("cl_ray: --spd 512x512 (513x513 corners), depth 5: C (2 threads) vs CL");
-    rc = scene_rows(&b, ctx, "balls.nff", "balls", have_cl);
+    rc = scene_rows(&b, ctx, "balls.nff", "balls", have_cl, &ratio[0]);
     if (rc == 0)
-        rc = scene_rows(&b, ctx, "teapot-s12.nff", "teapot", have_cl);
+        rc = scene_rows(&b, ctx, "teapot-s12.nff", "teapot", have_cl, &ratio[1]);
+    if (rc == 0 && have_cl && ratio[0] > 0 && ratio[1] > 0)
+        printf("target: the OpenCL ray render no slower than C at 2 threads (the median of the "
+               "per-rep ratios OpenCL / C, each pair taken a moment apart): balls %.2f teapot "
+               "%.2f: %s\n", ratio[0], ratio[1],
+               ratio[0] <= 1 && ratio[1] <= 1 ? "MET" : "NOT MET");
     ut_context_destroy(ctx);
 done:
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
