@@ -39,8 +39,12 @@ static double3 lunit(double3 a)
 static double pow_pos(double x, double n)
 {
     const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
-    int e, k;
-    double m = frexp(x, &e), s, s2, l, y, r, p;
+    long bits = as_long(x);
+    int e = (int)((bits >> 52) & 0x7ff) - 1022, k;    /* x = m 2^e, m in [1/2, 1): frexp */
+    double m = as_double((bits & 0x800fffffffffffffL) | 0x3fe0000000000000L), s, s2, l, y, r,
+           p;
+    if (e == -1022)                       /* subnormal x (frexp's bits are not these) */
+        return pow(x, n);
     if (m < M_SQRT1_2) {
         m *= 2;
         e--;
@@ -63,7 +67,7 @@ static double pow_pos(double x, double n)
         return 0;
     if (y > 709)
         return HUGE_VAL;
-    k = (int)floor(y / M_LN2 + 0.5);
+    k = (int)floor(y * M_LOG2E + 0.5);    /* any integer near y / ln 2 will do */
     r = (y - k * ln2_hi) - k * ln2_lo;
     p = 1.0 / 87178291200.0;              /* 1/14! */
     p = p * r + 1.0 / 6227020800.0;
@@ -80,6 +84,8 @@ static double pow_pos(double x, double n)
     p = p * r + 0.5;
     p = p * r + 1;
     p = p * r + 1;                        /* exp r */
+    if (k > -1022 && k < 1023)            /* 2^k from its bits: ldexp */
+        return p * as_double((long)(k + 1023) << 52);
     return ldexp(p, k);
 }
 

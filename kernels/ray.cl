@@ -517,6 +517,8 @@ static double4 slab_quad(__global const float *q, const ray *r, double tmax)
 #define QUAD_EMPTY 0xffffffffu
 #define QD(sc, q) ((sc)->node_d + 6 + (size_t)(q) * 24)
 #define QU(sc, q) ((sc)->node_u + 2 + (size_t)(q) * 8)
+/* the children a quad has: slots 0 and 1, then up to the first unused one */
+#define QUAD_CHILDREN(qu) (2 + ((qu)[6] != QUAD_EMPTY) + ((qu)[7] != QUAD_EMPTY))
 
 /* ut__bvh_closest: of a quad's children entered, the nearest (ties: the lower slot) is gone
  * on into and the others wait, farthest deepest; a node is pruned only when entered beyond
@@ -544,10 +546,10 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
             __global const float *qd = QD(sc, ref);
             __global const uint *qu = QU(sc, ref);
             double t[4];
-            int o[4], n = 0, c, j;
+            int o[4], n = 0, c, j, nc = QUAD_CHILDREN(qu);
             vstore4(slab_quad(qd, r, h->t), 0, t);
-            for (c = 0; c < 4 && qu[4 + c] != QUAD_EMPTY; c++) {
-                cnt[K_NODES]++;
+            cnt[K_NODES] += (uint)nc;
+            for (c = 0; c < nc; c++) {
                 if (t[c] != HUGE_VAL) {          /* insertion in distance order, stable */
                     for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
                         o[j] = o[j - 1];
@@ -601,13 +603,12 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
             __global const float *qd = QD(sc, ref);
             __global const uint *qu = QU(sc, ref);
             double t[4];
-            int e[4], n = 0, c, j;
+            int e[4], n = 0, c, j, nc = QUAD_CHILDREN(qu);
             vstore4(slab_quad(qd, r, r->tmax), 0, t);
-            for (c = 0; c < 4 && qu[4 + c] != QUAD_EMPTY; c++) {
-                cnt[K_NODES]++;
+            cnt[K_NODES] += (uint)nc;
+            for (c = 0; c < nc; c++)
                 if (t[c] != HUGE_VAL)
                     e[n++] = c;
-            }
             if (n > 0) {
                 if (sp + 3 > BVH_STACK)
                     return false;
