@@ -922,74 +922,16 @@ static void box_chunk(void *user, size_t chunk, int worker)
     ut__raster_boxes(bj->tris + a, end - a, bj->d->w, bj->d->h, bj->d->ss, bj->boxes + 4 * a);
 }
 
-static bool box_rows(const void *user, size_t i, int *r0, int *r1)
-{
-    const int32_t *box = &((const box_job *)user)->use[4 * i];
-    *r0 = box[1];
-    *r1 = box[3];
-    return *r0 >= 0;
-}
-
-/* *boxes (d->boxes, or made here: then also *owned, which the caller frees) and the bins of
- * the n triangles; *n_skipped counts those not drawn.  On failure nothing is left
- * allocated. */
-static ut_status box_and_bin(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
-                             size_t n, int threads, int n_bands, const int32_t **boxes,
-                             int32_t **owned, uint32_t **items, size_t **start,
-                             size_t *n_skipped)
-{
-    box_job bj;
-    ut_status st = UT_OK;
-    size_t i;
-    *items = NULL;
-    *start = NULL;
-    *owned = NULL;
-    bj.d = d;
-    bj.tris = tris;
-    bj.n = n;
-    bj.boxes = NULL;
-    if (d->boxes) {
-        bj.use = d->boxes;
-    } else {
-        if (!(bj.boxes = *owned = ut__alloc_array(ctx, n ? 4 * n : 4, sizeof **owned)))
-            return ut__nomem(ctx, "raster bins");
-        bj.use = bj.boxes;
-        st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
-                              &bj);
-    }
-    if (st != UT_OK ||
-        (st = ut__bin(ctx, n, box_rows, &bj, BAND_ROWS * d->ss, n_bands, items, start)) !=
-            UT_OK) {
-        ut__free(ctx, *owned);
-        ut__free(ctx, *items);
-        ut__free(ctx, *start);
-        *owned = NULL;
-        *items = NULL;
-        *start = NULL;
-        return st;
-    }
-    *boxes = bj.use;
-    *n_skipped = 0;
-    for (i = 0; i < n; i++)
-        *n_skipped += bj.use[4 * i + 1] < 0;
-    return UT_OK;
-}
-
-/* Sample rows a line can touch: its y extent widened by its width. */
-static bool line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int *r1)
-{
-    float S = (float)d->ss;
-    float y0 = fminf(l->y[0], l->y[1]) * S - S, y1 = fmaxf(l->y[0], l->y[1]) * S + S;
-    float H = (float)(d->h * d->ss);
-    if (!(y1 >= 0) || !(y0 < H))
-        return false;
-    *r0 = y0 <= 0 ? 0 : (int)y0;
-    *r1 = y1 >= H ? d->h * d->ss - 1 : (int)y1;
-    return true;
-}
-
-ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
-                  int rows_per_band, int n_bands, uint32_t **items, size_t **start)
+/* ut__bin's body, inlined where rows is a known function (the triangles' box_rows: a call
+ * per triangle and pass cost about as much as the rest of the loop) */
+#ifdef __GNUC__
+#define BIN_INLINE inline __attribute__((always_inline))
+#else
+#define BIN_INLINE inline
+#endif
+static BIN_INLINE ut_status bin_impl(ut_context *ctx, size_t n, ut__rows_fn rows,
+                                     const void *user, int rows_per_band, int n_bands,
+                                     uint32_t **items, size_t **start)
 {
     size_t i, *fill;
     int pass, b, shift = -1;
@@ -1035,6 +977,78 @@ ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
     }
     ut__free(ctx, fill);
     return UT_OK;
+}
+
+static bool box_rows(const void *user, size_t i, int *r0, int *r1)
+{
+    const int32_t *box = &((const box_job *)user)->use[4 * i];
+    *r0 = box[1];
+    *r1 = box[3];
+    return *r0 >= 0;
+}
+
+/* *boxes (d->boxes, or made here: then also *owned, which the caller frees) and the bins of
+ * the n triangles; *n_skipped counts those not drawn.  On failure nothing is left
+ * allocated. */
+static ut_status box_and_bin(ut_context *ctx, const ut__raster_desc *d, const ut__rtri *tris,
+                             size_t n, int threads, int n_bands, const int32_t **boxes,
+                             int32_t **owned, uint32_t **items, size_t **start,
+                             size_t *n_skipped)
+{
+    box_job bj;
+    ut_status st = UT_OK;
+    size_t i;
+    *items = NULL;
+    *start = NULL;
+    *owned = NULL;
+    bj.d = d;
+    bj.tris = tris;
+    bj.n = n;
+    bj.boxes = NULL;
+    if (d->boxes) {
+        bj.use = d->boxes;
+    } else {
+        if (!(bj.boxes = *owned = ut__alloc_array(ctx, n ? 4 * n : 4, sizeof **owned)))
+            return ut__nomem(ctx, "raster bins");
+        bj.use = bj.boxes;
+        st = ut__parallel_for(ctx, threads, (n + SETUP_CHUNK - 1) / SETUP_CHUNK, box_chunk,
+                              &bj);
+    }
+    if (st != UT_OK ||
+        (st = bin_impl(ctx, n, box_rows, &bj, BAND_ROWS * d->ss, n_bands, items, start)) !=
+            UT_OK) {
+        ut__free(ctx, *owned);
+        ut__free(ctx, *items);
+        ut__free(ctx, *start);
+        *owned = NULL;
+        *items = NULL;
+        *start = NULL;
+        return st;
+    }
+    *boxes = bj.use;
+    *n_skipped = 0;
+    for (i = 0; i < n; i++)
+        *n_skipped += bj.use[4 * i + 1] < 0;
+    return UT_OK;
+}
+
+/* Sample rows a line can touch: its y extent widened by its width. */
+static bool line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int *r1)
+{
+    float S = (float)d->ss;
+    float y0 = fminf(l->y[0], l->y[1]) * S - S, y1 = fmaxf(l->y[0], l->y[1]) * S + S;
+    float H = (float)(d->h * d->ss);
+    if (!(y1 >= 0) || !(y0 < H))
+        return false;
+    *r0 = y0 <= 0 ? 0 : (int)y0;
+    *r1 = y1 >= H ? d->h * d->ss - 1 : (int)y1;
+    return true;
+}
+
+ut_status ut__bin(ut_context *ctx, size_t n, ut__rows_fn rows, const void *user,
+                  int rows_per_band, int n_bands, uint32_t **items, size_t **start)
+{
+    return bin_impl(ctx, n, rows, user, rows_per_band, n_bands, items, start);
 }
 
 static bool line_rows_of(const void *user, size_t i, int *r0, int *r1)
