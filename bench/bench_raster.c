@@ -109,9 +109,11 @@ static int peer_child(int tess, int size, int reps, int fd, int cmd)
         if (cmd >= 0 && write(fd, &times[r % 64], sizeof times[0]) != (ssize_t)sizeof times[0])
             return 1;
     }
-    br = bench_stats(times, r < 64 ? r : 64);
-    if (cmd < 0 && write(fd, &br, sizeof br) != (ssize_t)sizeof br)
-        return 1;
+    if (cmd < 0) {
+        br = bench_stats(times, r);
+        if (write(fd, &br, sizeof br) != (ssize_t)sizeof br)
+            return 1;
+    }
     OSMesaDestroyContext(om);
     free(buf);
     ut__tess_free(&t);
