@@ -11,6 +11,7 @@
  *    and, for reference, in alternating rounds of each side's frames back to back.
  * Usage: bench_raster [--csv FILE] [--reps N] [--quick | --target] */
 #include "bench_scenes.h"
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #ifdef UT_BENCH_OSMESA
@@ -216,6 +217,7 @@ static bool peer_pairs(int tess, int size, int threads, ut_context *ctx, ut_scen
     pid_t pid;
     bool ok = true;
     char go = 1;
+    signal(SIGPIPE, SIG_IGN);     /* a child that died: a failed write, not a killed bench */
     if (pipe(to) != 0)
         return false;
     if (pipe(from) != 0) {

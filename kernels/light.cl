@@ -35,7 +35,8 @@ static double3 lunit(double3 a)
  * parts, Cody & Waite); exp y as 2^k exp(r), r = y - k ln 2, |r| <= ln 2 / 2, by Taylor to
  * r^14 (the next term under 2^-59).  Relative error a few ulps times (1 + |n log x|):
  * about 1e-15 for specular bases and exponents, where the C path's pow() is within an
- * ulp; the images are compared within 1/255 and are measured equal. */
+ * ulp (results in the subnormal range keep only their absolute error, as pow's do); the
+ * images are compared within 1/255 and are measured equal. */
 static double pow_pos(double x, double n)
 {
     const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
@@ -65,7 +66,7 @@ static double pow_pos(double x, double n)
     y = n * (e * ln2_hi + (e * ln2_lo + l));
     if (!(y > -746))
         return 0;
-    if (y > 709)
+    if (y > 709.782712893384)             /* log(DBL_MAX) */
         return HUGE_VAL;
     k = (int)floor(y * M_LOG2E + 0.5);    /* any integer near y / ln 2 will do */
     r = (y - k * ln2_hi) - k * ln2_lo;

@@ -896,8 +896,10 @@ void ut__raster_boxes(const ut__rtri *tris, size_t n, int w, int h, int ss, int3
             __builtin_prefetch(pt + 128);
         }
 #endif
-        if (!tri_box(&tris[i], (float)ss, w * ss, h * ss, x, y, &area, box))
+        if (!tri_box(&tris[i], (float)ss, w * ss, h * ss, x, y, &area, box)) {
+            box[0] = box[2] = box[3] = 0;
             box[1] = -1;
+        }
         memcpy(&boxes[4 * i], box, sizeof box);
     }
 }
@@ -1266,8 +1268,8 @@ ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
     if ((st = box_and_bin(ctx, d, tris, n, threads, p->n_bands, &boxes, &owned, &p->bin_tris,
                           &p->bin_start, &p->n_degenerate)) != UT_OK)
         return st;
-    ut__free(ctx, owned);
     p->bytes = p->bin_start[p->n_bands] * 4 + ((size_t)p->n_bands + 1) * sizeof(size_t) +
-               4 * n * sizeof *boxes;
+               (owned ? 4 * n * sizeof *boxes : 0);
+    ut__free(ctx, owned);
     return UT_OK;
 }

@@ -289,6 +289,7 @@ static ut_status quads_build(ut__rt *rt)
     if (!rt->nodes[0].count)
         quad_build(rt, 0, &next);
     rt->n_bvh4 = next;
+    rt->cap_bvh4 = n_int + 2;
     return UT_OK;
 }
 
@@ -372,7 +373,7 @@ ut_status ut__bvh_build(ut__rt *rt)
     rt->accel_bytes = bd.cap * sizeof *rt->nodes +
                       rt->n_prims * (sizeof *rt->order +
                                      (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +
-                      (rt->n_bvh4 + 2) * sizeof *rt->bvh4;
+                      rt->cap_bvh4 * sizeof *rt->bvh4;
     return st;
 }
 
@@ -482,6 +483,7 @@ static inline int slab4(const ut__bvh_quad *q, const sray *s, double tmax, doubl
         }
         m *= 1 + 4 * DBL_EPSILON;
         tf = m < tmax ? m : tmax;
+        tf = tf < DBL_MAX ? tf : DBL_MAX;       /* as the SSE2 lanes: +inf entry misses */
         t[c] = tn;
         mask |= (tn <= tf) << c;
     }

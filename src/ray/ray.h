@@ -120,7 +120,7 @@ typedef struct ut__rt {
     ut__bvh_prim *leaf;          /* the same slots with their triangles' corners, or NULL */
     ut__bvh_primf *leaf_f;       /* instead of leaf when all corners are floats exactly */
     ut__bvh_quad *bvh4;          /* the 4-wide BVH that is walked (64-byte aligned) */
-    size_t        n_bvh4;
+    size_t        n_bvh4, cap_bvh4;  /* quads used, allocated */
     void         *bvh4_mem;      /* the allocation that holds it */
     ut__grid      grid;
     size_t        accel_bytes;

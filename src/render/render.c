@@ -854,7 +854,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
 #ifdef __GNUC__
         if (i + PREP_AHEAD < b) {     /* streams the hardware prefetcher runs too short on */
             __builtin_prefetch(&me->positions[me->pos_idx[3 * (i + PREP_AHEAD)]]);
-            if (me->nrm_idx)
+            if (me->nrm_idx && me->nrm_idx[3 * (i + PREP_AHEAD)] != UT_NO_INDEX)
                 __builtin_prefetch(&me->normals[me->nrm_idx[3 * (i + PREP_AHEAD)]]);
         }
         if (pr->n_tris + PREP_AHEAD < pr->cap_tris)

@@ -319,7 +319,8 @@ static void test_kernel_pow(void **state)
         /* bases: a log-spaced sweep of (0, 1], dense next to 1 (cosines of small angles),
          * and some above 1 (rounding past 1, and far) */
         x[i] = j < 256 ? pow(10, -30.0 * (double)j / 255) : j < 448 ? 1 - (double)(j - 255) * 1e-3
-               : 1 + (double)(j - 447) * 0.05;
+               : j < 509 ? 1 + (double)(j - 447) * 0.05
+                         : 2.0309 + (double)(j - 509) * 0.0007;   /* x^1000.7 near DBL_MAX */
         n[i] = ns[i / NX];
     }
     k = clCreateKernel(prog, "ut_ray_pow_test", &err);
