@@ -165,14 +165,16 @@ static bench_result time_pass(bench_ctx *b, ut_context *ctx, int threads, ut__ta
 
 /* time_pass for two passes in alternation (a, b, a, b, ...), so that both sample the same
  * phases of a noisy machine; *ratio (may be NULL) gets the median over the reps of
- * time(b) / time(a), each pair taken a moment apart: the peer comparison is made so. */
+ * time(b) / time(a), each pair taken a moment apart: the peer comparison is made so, over
+ * at least PAIR_REPS pairs (a median of 5 pairs moved by several hundredths between runs). */
+#define PAIR_REPS 11
 static void time_pair(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fa,
                       ut__task_fn fb, rayjob *j, bench_result *ra, bench_result *rb,
                       double *ratio)
 {
     double ta[64], tb[64], q[64];
-    int r;
-    for (r = 0; r < b->reps && r < 64; r++) {
+    int r, reps = b->reps > PAIR_REPS ? b->reps : PAIR_REPS;
+    for (r = 0; r < reps && r < 64; r++) {
         double t0 = bench_now_ms();
         if (ut__parallel_for(ctx, threads, RAY_H, fa, j) != UT_OK) {
             printf("ray: FAILED: %s\n", ut_last_error(ctx));
