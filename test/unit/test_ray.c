@@ -477,7 +477,11 @@ static void test_bvh_leaf_formats(void **state)
  * 0 and 1 are used and the unused ones come last with an empty box, quads come after their
  * parent (depth-first order) and each is reached once; then a scene of one sphere (the
  * root a leaf, no quads) traced as with --accel none. */
-typedef struct q4_walk { const ut__rt *rt; unsigned char *slot; unsigned char *seen; int depth; } q4_walk;
+typedef struct q4_walk {
+    const ut__rt  *rt;
+    unsigned char *slot, *seen;   /* leaf slots and quads reached */
+    int            depth;         /* the deepest quad reached */
+} q4_walk;
 
 static void q4_box_holds(const ut__rt *rt, const float lo[3], const float hi[3], size_t a,
                          size_t n)
