@@ -245,6 +245,13 @@ typedef struct cc_slot {
     bool     lit[2], used;
 } cc_slot;
 
+/* the corner cache's small functions and corner() itself, inlined into prep_range */
+#ifdef __GNUC__
+#define CORNER_INLINE inline __attribute__((always_inline))
+#else
+#define CORNER_INLINE inline
+#endif
+
 static uint32_t cc_bits(float f)        /* all bits: -0 is not +0 here */
 {
     uint32_t u;
@@ -253,7 +260,7 @@ static uint32_t cc_bits(float f)        /* all bits: -0 is not +0 here */
 }
 
 /* The key of a corner, built in place (whole words, hashed and compared as they are). */
-static void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
+static CORNER_INLINE void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
 {
     k->tag = tag;
     k->b[0] = cc_bits(p.x);
@@ -267,7 +274,7 @@ static void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
 
 /* The slot: the top bits of 64-bit multiplications (low bits of a product see only the
  * low bits of its factors, and floats such as 0.5 have none set). */
-static uint32_t cc_hash(const cc_key *k)
+static CORNER_INLINE uint32_t cc_hash(const cc_key *k)
 {
     /* a multilinear sum (independent products, no chain through the words), then a mix */
     uint64_t h = k->b[0] * 0x9E3779B97F4A7C15ull + k->b[1] * 0xC2B2AE3D27D4EB4Full +
@@ -279,7 +286,7 @@ static uint32_t cc_hash(const cc_key *k)
 }
 typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
 
-static bool cc_equal(const cc_key *a, const cc_key *b)
+static CORNER_INLINE bool cc_equal(const cc_key *a, const cc_key *b)
 {
     /* written out: -O2 keeps the 7-word loop a loop, at 3 times the instructions */
     uint32_t diff = (a->b[0] ^ b->b[0]) | (a->b[1] ^ b->b[1]) | (a->b[2] ^ b->b[2]) |
@@ -776,11 +783,6 @@ static bool map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_v
  * NULL) from object-space pf and nf, through the corner cache when there is one (the slot
  * is returned, with pos filled too), else computed (NULL).  sl[0 .. k) are the slots the
  * triangle's earlier corners hold: a different corner mapping there is not cached. */
-#ifdef __GNUC__
-#define CORNER_INLINE inline __attribute__((always_inline))
-#else
-#define CORNER_INLINE inline
-#endif
 static CORNER_INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm,
                                      ut_vec3f pf, const ut_vec3f *nf, cc_slot *const *sl,
                                      int k, ut_vec3d *w, ut_vec3d *vn)
