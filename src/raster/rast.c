@@ -95,7 +95,14 @@ static bool lex_less(float ax, float ay, float bx, float by)
     return ax < bx || (ax == bx && ay < by);
 }
 
-static void edge_setup(edge *e, float ax, float ay, float bx, float by)
+/* per-triangle setup pieces, inlined into their one or two callers (1.5 % of a frame's
+ * instructions were the calls) */
+#ifdef __GNUC__
+#define SETUP_INLINE inline __attribute__((always_inline))
+#else
+#define SETUP_INLINE inline
+#endif
+static SETUP_INLINE void edge_setup(edge *e, float ax, float ay, float bx, float by)
 {
     float dx = bx - ax, dy = by - ay;
     double cax, cay, cbx, cby, sign;
@@ -175,7 +182,7 @@ static int ceil_pos(float v)
  * its sample box inside [0, W) x [0, H) (box[] = x0, y0, x1, y1): false if degenerate, not
  * finite or off screen.  tri_setup's first half, and all the OpenCL engine's host needs of
  * a triangle (its kernel does the rest, kernels/zbuf.cl). */
-static double tri_scaled(const ut__rtri *t, float s, float x[3], float y[3])
+static SETUP_INLINE double tri_scaled(const ut__rtri *t, float s, float x[3], float y[3])
 {
     int k;
     for (k = 0; k < 3; k++) {
@@ -186,8 +193,8 @@ static double tri_scaled(const ut__rtri *t, float s, float x[3], float y[3])
            ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
 }
 
-static bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3], float y[3],
-                    double *area, int box[4])
+static SETUP_INLINE bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3],
+                                 float y[3], double *area, int box[4])
 {
     float minx, maxx, miny, maxy;
     int k;
