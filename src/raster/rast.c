@@ -227,8 +227,8 @@ static SETUP_INLINE bool tri_box(const ut__rtri *t, float s, int W, int H, float
 
 /* tri_setup's second half, from tri_box's outputs: orient the triangle so that E01(v2) > 0,
  * build its edges (and, when wider than a row mask, its row-span lines). */
-static void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3], double area,
-                            const int box[4], float zoff, setup *st)
+static SETUP_INLINE void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3],
+                                         double area, const int box[4], float zoff, setup *st)
 {
     float xo[3], yo[3];
     int k, ord[3] = { 0, 1, 2 };

@@ -245,7 +245,8 @@ typedef struct cc_slot {
     bool     lit[2], used;
 } cc_slot;
 
-/* the corner cache's small functions and corner() itself, inlined into prep_range */
+/* small hot functions of the vertex stage (the corner cache, corner(), to_raster), inlined
+ * into their callers: -O2 left them calls inside the larger prep_range and emit_clipped */
 #ifdef __GNUC__
 #define CORNER_INLINE inline __attribute__((always_inline))
 #else
@@ -446,8 +447,8 @@ static void raster_pos(const prep *pr, const float pos[4], float xyzw[4])
 
 /* The raster vertex of c: its position as raster_pos gives it (xyzw, when not NULL, holds
  * that already) and its attributes. */
-static void to_raster(const prep *pr, const ut__cvert *c, const float *xyzw, ut__rvert *r,
-                      int n_attr)
+static CORNER_INLINE void to_raster(const prep *pr, const ut__cvert *c, const float *xyzw,
+                                    ut__rvert *r, int n_attr)
 {
     float p[4];
     int k;
