@@ -500,7 +500,8 @@ static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float
             pr->overflow = true;
             return UT_ERR_NOMEM;         /* not recorded: the chunk is redone serially */
         }
-    } else if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
+    } else if (pr->n_tris + (size_t)(n - 2) > pr->cap_tris &&   /* (room reserved: no call) */
+               (st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
                               pr->n_tris + (size_t)(n - 2), sizeof *pr->tris)) != UT_OK) {
         return st;
     }
