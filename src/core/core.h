@@ -7,6 +7,17 @@
 
 #define UT__ERR_CAP 1024
 
+/* Small functions of hot loops that -O2 leaves as calls inside their larger callers: forced
+ * inline where the compiler takes the attribute (GCC, clang), a plain hint elsewhere; and a
+ * rarely taken path kept out of line. */
+#if defined(__GNUC__)
+#define UT__INLINE inline __attribute__((always_inline))
+#define UT__COLD __attribute__((noinline, cold))
+#else
+#define UT__INLINE inline
+#define UT__COLD
+#endif
+
 typedef struct ut__pool ut__pool;
 
 struct ut_context {

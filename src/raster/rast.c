@@ -97,12 +97,7 @@ static bool lex_less(float ax, float ay, float bx, float by)
 
 /* per-triangle setup pieces, inlined into their one or two callers (1.5 % of a frame's
  * instructions were the calls) */
-#ifdef __GNUC__
-#define SETUP_INLINE inline __attribute__((always_inline))
-#else
-#define SETUP_INLINE inline
-#endif
-static SETUP_INLINE void edge_setup(edge *e, float ax, float ay, float bx, float by)
+static UT__INLINE void edge_setup(edge *e, float ax, float ay, float bx, float by)
 {
     float dx = bx - ax, dy = by - ay;
     double cax, cay, cbx, cby, sign;
@@ -182,7 +177,7 @@ static int ceil_pos(float v)
  * its sample box inside [0, W) x [0, H) (box[] = x0, y0, x1, y1): false if degenerate, not
  * finite or off screen.  tri_setup's first half, and all the OpenCL engine's host needs of
  * a triangle (its kernel does the rest, kernels/zbuf.cl). */
-static SETUP_INLINE double tri_scaled(const ut__rtri *t, float s, float x[3], float y[3])
+static UT__INLINE double tri_scaled(const ut__rtri *t, float s, float x[3], float y[3])
 {
     int k;
     for (k = 0; k < 3; k++) {
@@ -193,8 +188,8 @@ static SETUP_INLINE double tri_scaled(const ut__rtri *t, float s, float x[3], fl
            ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
 }
 
-static SETUP_INLINE bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3],
-                                 float y[3], double *area, int box[4])
+static UT__INLINE bool tri_box(const ut__rtri *t, float s, int W, int H, float x[3],
+                               float y[3], double *area, int box[4])
 {
     float minx, maxx, miny, maxy;
     int k;
@@ -227,8 +222,8 @@ static SETUP_INLINE bool tri_box(const ut__rtri *t, float s, int W, int H, float
 
 /* tri_setup's second half, from tri_box's outputs: orient the triangle so that E01(v2) > 0,
  * build its edges (and, when wider than a row mask, its row-span lines). */
-static SETUP_INLINE void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3],
-                                         double area, const int box[4], float zoff, setup *st)
+static UT__INLINE void tri_setup_boxed(const ut__rtri *t, const float x[3], const float y[3],
+                                       double area, const int box[4], float zoff, setup *st)
 {
     float xo[3], yo[3];
     int k, ord[3] = { 0, 1, 2 };
@@ -463,14 +458,9 @@ typedef struct tri_counts { size_t tests, passes, shaded; } tri_counts;
 /* The covered sample x of a row (edge values w0, w1, w2): depth test, then shade.  Inlined
  * into both of draw_tri's loops (a call per sample cost about 5 % of a frame's
  * instructions). */
-#ifdef __GNUC__
-#define SAMPLE_INLINE inline __attribute__((always_inline))
-#else
-#define SAMPLE_INLINE inline
-#endif
-static SAMPLE_INLINE void draw_sample(const job *j, const setup *s, const ut__rtri *t, int x,
-                               double py, double w0, double w1, double w2, float *crow,
-                               uint8_t *brow, float *drow, tri_counts *n)
+static UT__INLINE void draw_sample(const job *j, const setup *s, const ut__rtri *t, int x,
+                                   double py, double w0, double w1, double w2, float *crow,
+                                   uint8_t *brow, float *drow, tri_counts *n)
 {
     const ut__raster_desc *d = j->d;
     float z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
@@ -933,14 +923,9 @@ static void box_chunk(void *user, size_t chunk, int worker)
 
 /* ut__bin's body, inlined where rows is a known function (the triangles' box_rows: a call
  * per triangle and pass cost about as much as the rest of the loop) */
-#ifdef __GNUC__
-#define BIN_INLINE inline __attribute__((always_inline))
-#else
-#define BIN_INLINE inline
-#endif
-static BIN_INLINE ut_status bin_impl(ut_context *ctx, size_t n, ut__rows_fn rows,
-                                     const void *user, int rows_per_band, int n_bands,
-                                     uint32_t **items, size_t **start)
+static UT__INLINE ut_status bin_impl(ut_context *ctx, size_t n, ut__rows_fn rows,
+                                    const void *user, int rows_per_band, int n_bands,
+                                    uint32_t **items, size_t **start)
 {
     size_t i, *fill;
     int pass, b, shift = -1;

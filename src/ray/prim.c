@@ -171,16 +171,8 @@ static bool edge_owns(double px, double py, double qx, double qy)
 
 /* Zeros: the edge B->C (U), C->A (V), A->B (W), reversed when the triangle is negative;
  * the ray is inside only where each zero lies on an edge the triangle owns. */
-#if defined(__GNUC__)
-#define HOT_INLINE inline __attribute__((always_inline))
-#define COLD __attribute__((noinline, cold))
-#else
-#define HOT_INLINE inline
-#define COLD
-#endif
-
-static COLD bool zeros_owned(bool pos, double U, double V, double W, double ax, double ay,
-                        double bx, double by, double cx, double cy)
+static UT__COLD bool zeros_owned(bool pos, double U, double V, double W, double ax,
+                                 double ay, double bx, double by, double cx, double cy)
 {
     if (U == 0 && !(pos ? edge_owns(bx, by, cx, cy) : edge_owns(cx, cy, bx, by)))
         return false;
@@ -191,7 +183,7 @@ static COLD bool zeros_owned(bool pos, double U, double V, double W, double ax, 
     return true;
 }
 
-static HOT_INLINE bool tri_test(const double *a, const double *bb, const double *c,
+static UT__INLINE bool tri_test(const double *a, const double *bb, const double *c,
                                 const ut__ray *r, double tmax, double *t_out, double b[3])
 {
     const double *o = &r->o.x;
@@ -300,7 +292,7 @@ bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
 
 /* One leaf slot (corners v, for a triangle) for ut__leaf_hit / _any, and their float
  * twins (the corners widened to double first: the same numbers). */
-static HOT_INLINE bool slot_hit(const ut__tctx *tc, const double *v, uint32_t prim,
+static UT__INLINE bool slot_hit(const ut__tctx *tc, const double *v, uint32_t prim,
                                 uint32_t kind, const ut__ray *r, ut__hit *h, size_t *tris)
 {
     double t, b[3];
@@ -318,7 +310,7 @@ static HOT_INLINE bool slot_hit(const ut__tctx *tc, const double *v, uint32_t pr
     return true;
 }
 
-static HOT_INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t prim,
+static UT__INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t prim,
                                 uint32_t kind, const ut__ray *r, size_t *tris)
 {
     double t, b[3];
@@ -328,7 +320,7 @@ static HOT_INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t pr
     return tri_test(v, v + 3, v + 6, r, r->tmax, &t, b) && t < r->tmax;
 }
 
-static HOT_INLINE void widen(const float *f, double *v)
+static UT__INLINE void widen(const float *f, double *v)
 {
     int k;
     for (k = 0; k < 9; k++)

@@ -245,13 +245,8 @@ typedef struct cc_slot {
     bool     lit[2], used;
 } cc_slot;
 
-/* small hot functions of the vertex stage (the corner cache, corner(), to_raster), inlined
- * into their callers: -O2 left them calls inside the larger prep_range and emit_clipped */
-#ifdef __GNUC__
-#define CORNER_INLINE inline __attribute__((always_inline))
-#else
-#define CORNER_INLINE inline
-#endif
+/* The vertex stage's small hot functions (the corner cache's, corner(), to_raster) are
+ * UT__INLINE: -O2 left them calls inside the larger prep_range and emit_clipped. */
 
 static uint32_t cc_bits(float f)        /* all bits: -0 is not +0 here */
 {
@@ -261,7 +256,7 @@ static uint32_t cc_bits(float f)        /* all bits: -0 is not +0 here */
 }
 
 /* The key of a corner, built in place (whole words, hashed and compared as they are). */
-static CORNER_INLINE void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
+static UT__INLINE void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
 {
     k->tag = tag;
     k->b[0] = cc_bits(p.x);
@@ -275,7 +270,7 @@ static CORNER_INLINE void cc_make(cc_key *k, const void *tag, ut_vec3f p, const 
 
 /* The slot: the top bits of 64-bit multiplications (low bits of a product see only the
  * low bits of its factors, and floats such as 0.5 have none set). */
-static CORNER_INLINE uint32_t cc_hash(const cc_key *k)
+static UT__INLINE uint32_t cc_hash(const cc_key *k)
 {
     /* a multilinear sum (independent products, no chain through the words), then a mix */
     uint64_t h = k->b[0] * 0x9E3779B97F4A7C15ull + k->b[1] * 0xC2B2AE3D27D4EB4Full +
@@ -287,7 +282,7 @@ static CORNER_INLINE uint32_t cc_hash(const cc_key *k)
 }
 typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
 
-static CORNER_INLINE bool cc_equal(const cc_key *a, const cc_key *b)
+static UT__INLINE bool cc_equal(const cc_key *a, const cc_key *b)
 {
     /* written out: -O2 keeps the 7-word loop a loop, at 3 times the instructions */
     uint32_t diff = (a->b[0] ^ b->b[0]) | (a->b[1] ^ b->b[1]) | (a->b[2] ^ b->b[2]) |
@@ -447,8 +442,8 @@ static void raster_pos(const prep *pr, const float pos[4], float xyzw[4])
 
 /* The raster vertex of c: its position as raster_pos gives it (xyzw, when not NULL, holds
  * that already) and its attributes. */
-static CORNER_INLINE void to_raster(const prep *pr, const ut__cvert *c, const float *xyzw,
-                                    ut__rvert *r, int n_attr)
+static UT__INLINE void to_raster(const prep *pr, const ut__cvert *c, const float *xyzw,
+                                 ut__rvert *r, int n_attr)
 {
     float p[4];
     int k;
@@ -785,9 +780,9 @@ static bool map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_v
  * NULL) from object-space pf and nf, through the corner cache when there is one (the slot
  * is returned, with pos filled too), else computed (NULL).  sl[0 .. k) are the slots the
  * triangle's earlier corners hold: a different corner mapping there is not cached. */
-static CORNER_INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm,
-                                     ut_vec3f pf, const ut_vec3f *nf, cc_slot *const *sl,
-                                     int k, ut_vec3d *w, ut_vec3d *vn)
+static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm,
+                                  ut_vec3f pf, const ut_vec3f *nf, cc_slot *const *sl,
+                                  int k, ut_vec3d *w, ut_vec3d *vn)
 {
     cc_key key;
     cc_slot *slot = NULL;
