@@ -130,6 +130,7 @@ typedef struct setup {
     const ut__rvert *v[3];  /* in edge order: e[k] is opposite v[k] */
     float z[3];
     double inv_area;        /* 1 / (w0 + w1 + w2): the edge values sum to the doubled area */
+    float inv_area_f;       /* (float)inv_area, for the float attribute interpolation */
     int   x0, y0, x1, y1;   /* sample bounding box, inclusive */
     bool  valid;
 } setup;
@@ -232,6 +233,7 @@ static UT__INLINE void tri_setup_boxed(const ut__rtri *t, const float x[3], cons
         ord[2] = 1;
     }
     st->inv_area = 1.0 / fabs(area);
+    st->inv_area_f = (float)st->inv_area;
     for (k = 0; k < 3; k++) {
         xo[k] = x[ord[k]];
         yo[k] = y[ord[k]];
@@ -348,7 +350,7 @@ static void interp_attr(const ut__raster_desc *d, const setup *s, float w0, floa
         for (k = 0; k < d->n_attr; k++)
             attr[k] = (q0 * s->v[0]->a[k] + q1 * s->v[1]->a[k] + q2 * s->v[2]->a[k]) * iq;
     } else {
-        float is = (float)s->inv_area;          /* affine: one reciprocal per triangle */
+        float is = s->inv_area_f;               /* affine: one reciprocal per triangle */
         for (k = 0; k < d->n_attr; k++)
             attr[k] = (w0 * s->v[0]->a[k] + w1 * s->v[1]->a[k] + w2 * s->v[2]->a[k]) * is;
     }
@@ -358,7 +360,7 @@ static void interp_attr(const ut__raster_desc *d, const setup *s, float w0, floa
 static inline void gouraud_sample(const setup *s, const ut__rtri *t, float w0, float w1,
                                   float w2, float *dst)
 {
-    float is = (float)s->inv_area;
+    float is = s->inv_area_f;
     const float *a0 = s->v[0]->a, *a1 = s->v[1]->a, *a2 = s->v[2]->a;
     dst[0] = (w0 * a0[0] + w1 * a1[0] + w2 * a2[0]) * is;
     dst[1] = (w0 * a0[1] + w1 * a1[1] + w2 * a2[1]) * is;
@@ -380,7 +382,7 @@ static inline void gouraud_u8(const setup *s, const ut__rtri *t, float w0, float
                                      _mm_mul_ps(_mm_set1_ps(w1), _mm_loadu_ps(s->v[1]->a))),
                           _mm_mul_ps(_mm_set1_ps(w2), _mm_loadu_ps(s->v[2]->a)));
     __m128i lo, hi, p;
-    c = _mm_mul_ps(c, _mm_set1_ps((float)s->inv_area));
+    c = _mm_mul_ps(c, _mm_set1_ps(s->inv_area_f));
     c = _mm_or_ps(_mm_and_ps(rgb, c), _mm_andnot_ps(rgb, _mm_set1_ps(t->rgba[3])));
     c = _mm_min_ps(_mm_max_ps(c, zero), one);
     lo = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(c), k255), half));
@@ -395,10 +397,7 @@ static inline void gouraud_u8(const setup *s, const ut__rtri *t, float w0, float
 #else
     float c[4];
     gouraud_sample(s, t, w0, w1, w2, c);
-    dst[0] = to_u8(c[0]);
-    dst[1] = to_u8(c[1]);
-    dst[2] = to_u8(c[2]);
-    dst[3] = to_u8(c[3]);
+    to_u8_row(c, dst, 4);
 #endif
 }
 
@@ -479,10 +478,7 @@ static UT__INLINE void draw_sample(const job *j, const setup *s, const ut__rtri 
             } else {
                 shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
                              (float)w2, c);
-                brow[4 * x] = to_u8(c[0]);
-                brow[4 * x + 1] = to_u8(c[1]);
-                brow[4 * x + 2] = to_u8(c[2]);
-                brow[4 * x + 3] = to_u8(c[3]);
+                to_u8_row(c, &brow[4 * x], 4);
             }
         } else if (j->plain_gouraud) {
             gouraud_sample(s, t, (float)w0, (float)w1, (float)w2, &crow[4 * x]);
@@ -535,7 +531,7 @@ static unsigned row_mask(const setup *s, int xa, int n, const double r[3],
         for (k = 0; k < 3; k++) {
             double e = s->e[k].A * px + r[k] + s->e[k].C;
             w[k][i] = e;
-            in &= e > 0 || (e == 0 && s->e[k].top_left);
+            in &= inside(&s->e[k], e);
         }
         m |= (unsigned)in << i;
     }
@@ -571,8 +567,7 @@ static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row
     const edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
     bool il = d->interleave != UT__IL_BANDS, narrow = s->x1 - s->x0 < NARROW;
     tri_counts n = { 0, 0, 0 };
-#define INSIDE1(e, r, px) (((e)->A * (px) + (r) + (e)->C) > 0 || \
-                           (((e)->A * (px) + (r) + (e)->C) == 0 && (e)->top_left))
+#define INSIDE1(e, r, px) inside((e), (e)->A * (px) + (r) + (e)->C)
 #define INSIDE3(x) (INSIDE1(e0, r0, (x) + 0.5) & INSIDE1(e1, r1, (x) + 0.5) & \
                     INSIDE1(e2, r2, (x) + 0.5))     /* one branch, not three */
     int x, y, ya, yb, i;
@@ -750,6 +745,19 @@ static void resolve_rows(job *j, const float *col, int prow0, int prow1)
 
 #define SETUP_CHUNK 4096
 
+/* Start fetching a triangle's three cache lines (172 bytes). */
+static void prefetch_tri(const ut__rtri *t)
+{
+#ifdef __GNUC__
+    const char *p = (const char *)t;
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 64);
+    __builtin_prefetch(p + 128);
+#else
+    (void)t;
+#endif
+}
+
 /* Triangle i's setup (it is drawn: j->boxes has its box), its depth offset included. */
 static void setup_of(const job *j, size_t i, setup *s)
 {
@@ -792,15 +800,9 @@ static void draw_band(void *user, size_t band, int worker)
     }
     for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++) {
         setup s;
-#ifdef __GNUC__
         /* a band's triangles lie all over the array: fetch a few ahead */
-        if (i + PREFETCH < j->bin_tri_start[band + 1]) {
-            const char *pt = (const char *)&j->tris[j->bin_tris[i + PREFETCH]];
-            __builtin_prefetch(pt);
-            __builtin_prefetch(pt + 64);
-            __builtin_prefetch(pt + 128);
-        }
-#endif
+        if (i + PREFETCH < j->bin_tri_start[band + 1])
+            prefetch_tri(&j->tris[j->bin_tris[i + PREFETCH]]);
         /* set up here, not in a per-triangle array: a triangle is small and most lie in
          * one band, so this is about as much arithmetic and far less memory traffic */
         setup_of(j, j->bin_tris[i], &s);
@@ -885,14 +887,8 @@ void ut__raster_boxes(const ut__rtri *tris, size_t n, int w, int h, int ss, int3
         float x[3], y[3];
         double area;
         int box[4];
-#ifdef __GNUC__
-        if (i + 2 * PREFETCH < n) {    /* a stream the hardware may not run far enough ahead on */
-            const char *pt = (const char *)&tris[i + 2 * PREFETCH];
-            __builtin_prefetch(pt);
-            __builtin_prefetch(pt + 64);
-            __builtin_prefetch(pt + 128);
-        }
-#endif
+        if (i + 2 * PREFETCH < n)   /* a stream the hardware may not run far enough ahead on */
+            prefetch_tri(&tris[i + 2 * PREFETCH]);
         if (!tri_box(&tris[i], (float)ss, w * ss, h * ss, x, y, &area, box)) {
             box[0] = box[2] = box[3] = 0;
             box[1] = -1;
