@@ -520,6 +520,18 @@ static double4 slab_quad(__global const float *q, const ray *r, double tmax)
 /* the children a quad has: slots 0 and 1, then up to the first unused one */
 #define QUAD_CHILDREN(qu) (2 + ((qu)[6] != QUAD_EMPTY) + ((qu)[7] != QUAD_EMPTY))
 
+/* Quad q's box tests, counted once per child it has (*nc): t[c] is child c's entry
+ * distance, HUGE_VAL where it is not entered.  Returns the quad's ref[4], count[4]. */
+static __global const uint *quad_test(const scene *sc, uint *cnt, uint q, const ray *r,
+                                      double tmax, double t[4], int *nc)
+{
+    __global const uint *qu = QU(sc, q);
+    vstore4(slab_quad(QD(sc, q), r, tmax), 0, t);
+    *nc = QUAD_CHILDREN(qu);
+    cnt[K_NODES] += (uint)*nc;
+    return qu;
+}
+
 /* ut__bvh_closest: of a quad's children entered, the nearest (ties: the lower slot) is gone
  * on into and the others wait, farthest deepest; a node is pruned only when entered beyond
  * the best t */
@@ -543,12 +555,9 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
             for (i = 0; i < count; i++)
                 any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r, h);
         } else {
-            __global const float *qd = QD(sc, ref);
-            __global const uint *qu = QU(sc, ref);
             double t[4];
-            int o[4], n = 0, c, j, nc = QUAD_CHILDREN(qu);
-            vstore4(slab_quad(qd, r, h->t), 0, t);
-            cnt[K_NODES] += (uint)nc;
+            int o[4], n = 0, c, j, nc;
+            __global const uint *qu = quad_test(sc, cnt, ref, r, h->t, t, &nc);
             for (c = 0; c < nc; c++) {
                 if (t[c] != HUGE_VAL) {          /* insertion in distance order, stable */
                     for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
@@ -600,12 +609,9 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
                 if (leaf_any(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r))
                     return true;
         } else {
-            __global const float *qd = QD(sc, ref);
-            __global const uint *qu = QU(sc, ref);
             double t[4];
-            int e[4], n = 0, c, j, nc = QUAD_CHILDREN(qu);
-            vstore4(slab_quad(qd, r, r->tmax), 0, t);
-            cnt[K_NODES] += (uint)nc;
+            int e[4], n = 0, c, j, nc;
+            __global const uint *qu = quad_test(sc, cnt, ref, r, r->tmax, t, &nc);
             for (c = 0; c < nc; c++)
                 if (t[c] != HUGE_VAL)
                     e[n++] = c;
