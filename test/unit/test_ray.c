@@ -384,6 +384,26 @@ static bool same_pixels(const ut_image *a, const ut_image *b)
 
 /* bvh, grid and none give the same image (same closest hits); 1 and 2 threads too; the
  * counts of rays do not depend on either. */
+/* sc traced at w x h with the BVH equals its trace with --accel none, pixel for pixel and
+ * in shadow rays and eye hits; returns the eye hits. */
+static size_t bvh_as_none(ut_context *ctx, const ut_scene *sc, int w, int h)
+{
+    ut_render_opts o;
+    ut_render_stats r0, r1;
+    ut_image *ref, *img;
+    memset(&o, 0, sizeof o);
+    o.accel = UT_ACCEL_NONE;
+    ref = render(ctx, sc, &o, w, h, UT_PIXEL_RGBAF32, &r0);
+    o.accel = UT_ACCEL_BVH;
+    img = render(ctx, sc, &o, w, h, UT_PIXEL_RGBAF32, &r1);
+    assert_true(same_pixels(ref, img));
+    assert_int_equal(r0.rays_shadow, r1.rays_shadow);
+    assert_int_equal(r0.rays_eye_hit, r1.rays_eye_hit);
+    ut_image_free(ref);
+    ut_image_free(img);
+    return r1.rays_eye_hit;
+}
+
 static void test_accels_and_threads_identical(void **state)
 {
     static const char *const scenes[] = { "scenes/balls-s1.nff", "scenes/teapot-s1.nff",
@@ -442,9 +462,7 @@ static void test_bvh_leaf_formats(void **state)
         ut_context *ctx = th_ctx();
         ut_scene *sc = NULL;
         ut__rt rt;
-        ut_render_opts o;
-        ut_render_stats r0, r1;
-        ut_image *ref, *img;
+        size_t hits;
         char text[512];
         snprintf(text, sizeof text, fmt, angles[k]);
         assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
@@ -455,18 +473,9 @@ static void test_bvh_leaf_formats(void **state)
         else
             assert_true(rt.leaf_f == NULL && rt.leaf != NULL);
         ut__rt_free(&rt);
-        memset(&o, 0, sizeof o);
-        o.accel = UT_ACCEL_NONE;
-        ref = render(ctx, sc, &o, 48, 40, UT_PIXEL_RGBAF32, &r0);
-        o.accel = UT_ACCEL_BVH;
-        img = render(ctx, sc, &o, 48, 40, UT_PIXEL_RGBAF32, &r1);
-        assert_true(same_pixels(ref, img));
-        assert_int_equal(r0.rays_shadow, r1.rays_shadow);
-        assert_int_equal(r0.rays_eye_hit, r1.rays_eye_hit);
+        hits = bvh_as_none(ctx, sc, 48, 40);
         print_message("rotate %d: %s leaf records, %lu eye hits, identical to --accel none\n",
-                      angles[k], k == 0 ? "float" : "double", (unsigned long)r1.rays_eye_hit);
-        ut_image_free(ref);
-        ut_image_free(img);
+                      angles[k], k == 0 ? "float" : "double", (unsigned long)hits);
         ut_scene_free(sc);
         ut_context_destroy(ctx);
     }
@@ -593,20 +602,7 @@ static void test_bvh4_structure(void **state)
     assert_int_equal(rt.nodes[0].count, 1);
     assert_int_equal(ut__bvh_size(&rt), 1);
     ut__rt_free(&rt);
-    {
-        ut_render_opts o;
-        ut_render_stats r0, r1;
-        ut_image *ref, *img;
-        memset(&o, 0, sizeof o);
-        o.accel = UT_ACCEL_NONE;
-        ref = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &r0);
-        o.accel = UT_ACCEL_BVH;
-        img = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &r1);
-        assert_true(same_pixels(ref, img));
-        assert_true(r1.rays_eye_hit > 0);
-        ut_image_free(ref);
-        ut_image_free(img);
-    }
+    assert_true(bvh_as_none(ctx, sc, 32, 32) > 0);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
