@@ -124,6 +124,25 @@ static int peer_child(int tess, int size, int reps, int fd, int cmd)
 }
 
 /* llvmpipe's frame times (median, min, max of reps) in a fresh child; false if it failed. */
+/* Fork the peer child with LP_NUM_THREADS = threads: peer_child(..., fd, cmd), after
+ * closing the n_shut descriptors shut (the parent's pipe ends).  Returns the pid (< 0:
+ * failed). */
+static pid_t peer_fork(int tess, int size, int threads, int reps, int fd, int cmd,
+                       const int *shut, int n_shut)
+{
+    pid_t pid = fork();
+    if (pid == 0) {
+        char n[8];
+        int i;
+        snprintf(n, sizeof n, "%d", threads);
+        setenv("LP_NUM_THREADS", n, 1);
+        for (i = 0; i < n_shut; i++)
+            close(shut[i]);
+        _exit(peer_child(tess, size, reps, fd, cmd));
+    }
+    return pid;
+}
+
 static bool peer_run(int tess, int size, int threads, int reps, bench_result *br)
 {
     int fds[2], status;
@@ -131,14 +150,7 @@ static bool peer_run(int tess, int size, int threads, int reps, bench_result *br
     bool ok;
     if (pipe(fds) != 0)
         return false;
-    pid = fork();
-    if (pid == 0) {
-        char n[8];
-        snprintf(n, sizeof n, "%d", threads);
-        setenv("LP_NUM_THREADS", n, 1);
-        close(fds[0]);
-        _exit(peer_child(tess, size, reps, fds[1], -1));
-    }
+    pid = peer_fork(tess, size, threads, reps, fds[1], -1, &fds[0], 1);
     close(fds[1]);
     ok = pid >= 0 && read(fds[0], br, sizeof *br) == (ssize_t)sizeof *br;
     close(fds[0]);
@@ -225,14 +237,11 @@ static bool peer_pairs(int tess, int size, int threads, ut_context *ctx, ut_scen
         close(to[1]);
         return false;
     }
-    pid = fork();
-    if (pid == 0) {
-        char n[8];
-        snprintf(n, sizeof n, "%d", threads);
-        setenv("LP_NUM_THREADS", n, 1);
-        close(to[1]);
-        close(from[0]);
-        _exit(peer_child(tess, size, 0, from[1], to[0]));
+    {
+        int shut[2];
+        shut[0] = to[1];
+        shut[1] = from[0];
+        pid = peer_fork(tess, size, threads, 0, from[1], to[0], shut, 2);
     }
     close(to[0]);
     close(from[1]);
