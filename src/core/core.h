@@ -32,11 +32,18 @@ struct ut_context {
     void       (*cl_free)(ut_context *ctx);   /* set with cl: releases it */
     bool         test_no_corner_cache;  /* test hook (ut__test_corner_cache): renders
                                            compute every corner (src/render/render.c) */
+    bool         test_no_wide;         /* test hook (ut__test_wide_raster): the float
+                                          rasterizer keeps to its SSE2 rows */
 };
 
 /* Test hook: on = false makes ctx's renders skip the corner cache, so that a test can
  * compare images made with and without it. */
 void ut__test_corner_cache(ut_context *ctx, bool on);
+/* Test hook: on = false keeps ctx's float rasterization off its AVX-512 rows
+ * (src/raster/rast.c), so that a test can compare the two; ut__raster_wide() says whether
+ * this build and CPU have them at all. */
+void ut__test_wide_raster(ut_context *ctx, bool on);
+bool ut__raster_wide(void);
 
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */
 void *ut__alloc(ut_context *ctx, size_t n);

@@ -8,6 +8,19 @@
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
 #include <emmintrin.h>
 #endif
+/* UT__WIDE: an AVX-512 row loop, compiled for that target alone and chosen at run time
+ * (wide_available), where GNU C on x86-64 can do both; see draw_tri_wide. */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__SSE2__) && !defined(UT_NO_SIMD) && \
+    !defined(UT_NO_WIDE)
+#define UT__WIDE 1
+#include <immintrin.h>
+#define UT__TARGET_WIDE __attribute__((target("avx512f")))
+#endif
+/* No fused multiply-adds anywhere here (the AVX-512 target has FMA): clang contracts
+ * a * b + c within an expression unless told not to; GCC does not under -std=c99. */
+#ifdef __clang__
+#pragma STDC FP_CONTRACT OFF
+#endif
 
 #define BAND_ROWS 16
 #define NARROW 8              /* row masks: at most this many candidates (draw_tri) */
@@ -269,8 +282,9 @@ static bool tri_setup(const ut__rtri *t, float s, int W, int H, float zoff, setu
 
 /* The samples of row py that can be inside: the interval where every edge function is >= 0,
  * widened by one sample on each side (the exact per-sample test decides, so the crossing
- * may be found by a multiplication with -1/A, a few ulps off). */
-static void row_span(const setup *s, double py, int *xa, int *xb)
+ * may be found by a multiplication with -1/A, a few ulps off).  Inlined: draw_tri_wide's
+ * call into SSE2 code with the AVX-512 registers in use cost a fifth of a frame. */
+static UT__INLINE void row_span(const setup *s, double py, int *xa, int *xb)
 {
     double lo = s->x0, hi = s->x1 + 1.0, v;
     int k;
@@ -321,6 +335,7 @@ typedef struct job {
     uint8_t         *out_u8;         /* RGBA bytes, or NULL */
     bool             plain_gouraud;  /* screen-linear colour attributes, no shader: the
                                         samples take gouraud_sample / gouraud_u8 */
+    bool             wide;           /* draw_tri_wide may run (the CPU has AVX-512) */
     bool             direct8;        /* one sample per pixel, box, bytes only, no lines:
                                         bands shade straight into out_u8 (what the resolve
                                         would write: to_u8 of each sample) */
@@ -451,6 +466,21 @@ static bool owns(const ut__raster_desc *d, int e, int x, int y)
     }
 }
 
+/* Hand the description's span hook triangle ti's covered run of row y. */
+static void report_span(const ut__raster_desc *d, int y, int first, int last, int covered,
+                        size_t ti, int owner)
+{
+    ut__span sp;
+    sp.y = y;
+    sp.first = first;
+    sp.last = last;
+    sp.covered = covered;
+    sp.tri = (uint32_t)ti;
+    sp.flat = !d->shade && !d->color_attr;
+    sp.owner = owner;
+    d->span(d->span_user, &sp);
+}
+
 /* Per-sample counters of one triangle. */
 typedef struct tri_counts { size_t tests, passes, shaded; } tri_counts;
 
@@ -553,6 +583,152 @@ static int lowest_bit(unsigned m)      /* m != 0 */
 #endif
 }
 
+#ifdef UT__WIDE
+/* Can this CPU, under this OS, run draw_tri_wide?  (The compiler's run-time check reads
+ * CPUID and whether the OS saves the AVX-512 registers.) */
+static bool wide_available(void)
+{
+    return __builtin_cpu_supports("avx512f") != 0;
+}
+
+#define WIDE_RN (_MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)
+#define WADD(a, b) _mm512_add_round_pd((a), (b), WIDE_RN)
+#define WMUL(a, b) _mm512_mul_round_pd((a), (b), WIDE_RN)
+#define WADDF(a, b) _mm512_add_round_ps((a), (b), WIDE_RN)
+#define WMULF(a, b) _mm512_mul_round_ps((a), (b), WIDE_RN)
+
+/* Bit i set: lane i of e is inside the edge (> 0, or == 0 on a top-left edge). */
+UT__TARGET_WIDE static inline unsigned wide_inside(__m512d e, unsigned tl)
+{
+    const __m512d zero = _mm512_setzero_pd();
+    return (unsigned)_mm512_cmp_pd_mask(e, zero, _CMP_GT_OQ) |
+           ((unsigned)_mm512_cmp_pd_mask(e, zero, _CMP_EQ_OQ) & tl);
+}
+
+/* draw_tri where a row's samples can go eight at a time through AVX-512 lanes: bands (no
+ * interleave), and triangles that write depth only, or one sample per pixel straight into
+ * RGBA8 (job.direct8) with a flat or a plain Gouraud colour.  Each lane does what draw_tri
+ * does for its sample, in the same order: the edge values (A px + B py) + C, the depth
+ * (float)((w0 z0 + w1 z1 + w2 z2) / area2) and its "less" test, gouraud_u8's float sums and
+ * to_u8's rounding.  The sums and products are the embedded round-to-nearest forms, which
+ * a compiler cannot contract into fused multiply-adds (this target has FMA, SSE2 has not),
+ * so the image is bit-identical to draw_tri's.  Lanes past the row's run, outside an edge
+ * or failing the depth test are masked off, and masked loads and stores do not touch their
+ * memory.  Covered samples form one run per row (the edge values are monotone along it),
+ * so first / last / covered are the span hook's as draw_tri finds them. */
+UT__TARGET_WIDE static void draw_tri_wide(const job *j, size_t ti, const setup *s, int W,
+                                          int row0, int row1, uint8_t *col8, float *dep,
+                                          ut__raster_counts *c, int owner)
+{
+    const ut__raster_desc *d = j->d;
+    const ut__rtri *t = &j->tris[ti];
+    const bool narrow = s->x1 - s->x0 < NARROW, depth = d->depth_test && dep;
+    const int kind = !col8 || d->tris_depth_only ? 0 : j->plain_gouraud ? 2 : 1;
+    const __m512d offs = _mm512_set_pd(7.5, 6.5, 5.5, 4.5, 3.5, 2.5, 1.5, 0.5);
+    const __m512d A0 = _mm512_set1_pd(s->e[0].A), A1 = _mm512_set1_pd(s->e[1].A);
+    const __m512d A2 = _mm512_set1_pd(s->e[2].A);
+    const __m512d C0 = _mm512_set1_pd(s->e[0].C), C1 = _mm512_set1_pd(s->e[1].C);
+    const __m512d C2 = _mm512_set1_pd(s->e[2].C);
+    const __m512d Z0 = _mm512_set1_pd((double)s->z[0]), Z1 = _mm512_set1_pd((double)s->z[1]);
+    const __m512d Z2 = _mm512_set1_pd((double)s->z[2]), IA = _mm512_set1_pd(s->inv_area);
+    const __m512d k255 = _mm512_set1_pd(255.0), half = _mm512_set1_pd(0.5);
+    const __m512 fzero = _mm512_setzero_ps(), fone = _mm512_set1_ps(1.0f);
+    const __m512 gis = _mm512_set1_ps(s->inv_area_f);
+    const unsigned tl0 = s->e[0].top_left ? 0xFFu : 0, tl1 = s->e[1].top_left ? 0xFFu : 0;
+    const unsigned tl2 = s->e[2].top_left ? 0xFFu : 0;
+    __m512 g[3][3];                 /* Gouraud: corner k's channel ch, edge order */
+    uint32_t word = 0;              /* flat: the RGBA8 colour; Gouraud: alpha << 24 */
+    size_t tests = 0, passes = 0, shaded = 0;
+    int y, ya, yb, k, ch;
+    for (k = 0; k < 3; k++)
+        for (ch = 0; ch < 3; ch++)
+            g[k][ch] = _mm512_set1_ps(kind == 2 ? s->v[k]->a[ch] : 0.0f);
+    if (kind == 1)
+        word = (uint32_t)to_u8(t->rgba[0]) | (uint32_t)to_u8(t->rgba[1]) << 8 |
+               (uint32_t)to_u8(t->rgba[2]) << 16 | (uint32_t)to_u8(t->rgba[3]) << 24;
+    else if (kind == 2)
+        word = (uint32_t)to_u8(t->rgba[3]) << 24;
+    ya = s->y0 > row0 ? s->y0 : row0;
+    yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
+    for (y = ya; y <= yb; y++) {
+        double py = y + 0.5;
+        const __m512d R0 = _mm512_set1_pd(s->e[0].B * py), R1 = _mm512_set1_pd(s->e[1].B * py);
+        const __m512d R2 = _mm512_set1_pd(s->e[2].B * py);
+        uint8_t *brow = col8 ? col8 + 4 * (size_t)(y - row0) * (size_t)W : NULL;
+        float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
+        int xa, xb, xs, first = -1, last = -1, covered = 0;
+        if (narrow) {
+            xa = s->x0;
+            xb = s->x1;
+        } else {
+            row_span(s, py, &xa, &xb);
+        }
+        /* chunks from the run's first sample: a narrow triangle's row is one chunk (chunks
+         * at columns 8 k, whose depth loads a store could forward to, made more of them
+         * and measured slower) */
+        for (xs = xa; xs <= xb; xs += 8) {
+            __m512d px = WADD(_mm512_set1_pd((double)xs), offs);
+            __m512d w0 = WADD(WADD(WMUL(A0, px), R0), C0);
+            __m512d w1 = WADD(WADD(WMUL(A1, px), R1), C1);
+            __m512d w2 = WADD(WADD(WMUL(A2, px), R2), C2);
+            unsigned m = xb - xs >= 7 ? 0xFFu : (1u << (xb - xs + 1)) - 1, pass;
+            m &= wide_inside(w0, tl0) & wide_inside(w1, tl1) & wide_inside(w2, tl2);
+            if (!m)
+                continue;
+            if (first < 0)
+                first = xs + __builtin_ctz(m);
+            last = xs + 31 - __builtin_clz(m);
+            covered += __builtin_popcount(m);
+            pass = m;
+            if (depth) {
+                __m512d zd = WMUL(WADD(WADD(WMUL(w0, Z0), WMUL(w1, Z1)), WMUL(w2, Z2)), IA);
+                __m512 z = _mm512_castps256_ps512(_mm512_cvt_roundpd_ps(zd, WIDE_RN));
+                __m512 old = _mm512_maskz_loadu_ps((__mmask16)m, drow + xs);
+                pass = (unsigned)_mm512_mask_cmp_ps_mask((__mmask16)m, z, old, _CMP_LT_OQ);
+                _mm512_mask_storeu_ps(drow + xs, (__mmask16)pass, z);
+                tests += (size_t)__builtin_popcount(m);
+                passes += (size_t)__builtin_popcount(pass);
+            }
+            if (kind && pass) {
+                __m256i px8 = _mm256_set1_epi32((int)word);
+                if (kind == 2) {
+                    __m512 f0 = _mm512_castps256_ps512(_mm512_cvt_roundpd_ps(w0, WIDE_RN));
+                    __m512 f1 = _mm512_castps256_ps512(_mm512_cvt_roundpd_ps(w1, WIDE_RN));
+                    __m512 f2 = _mm512_castps256_ps512(_mm512_cvt_roundpd_ps(w2, WIDE_RN));
+                    for (ch = 0; ch < 3; ch++) {
+                        __m512 v = WMULF(WADDF(WADDF(WMULF(f0, g[0][ch]), WMULF(f1, g[1][ch])),
+                                               WMULF(f2, g[2][ch])), gis);
+                        __m512d dv;
+                        __m256i b;
+                        v = _mm512_min_ps(_mm512_max_ps(v, fzero), fone);  /* NaN -> 0 */
+                        dv = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
+                        b = _mm512_cvttpd_epi32(WADD(WMUL(dv, k255), half));
+                        px8 = _mm256_or_si256(px8, _mm256_slli_epi32(b, 8 * ch));
+                    }
+                }
+                _mm512_mask_storeu_epi32(brow + 4 * xs, (__mmask16)pass,
+                                         _mm512_castsi256_si512(px8));
+                shaded += (size_t)__builtin_popcount(pass);
+            }
+        }
+        if (d->span && covered)
+            report_span(d, y, first, last, covered, ti, owner);
+    }
+    c->depth_tests += tests;
+    c->depth_passes += passes;
+    c->pixels_shaded += shaded;
+}
+#undef WADD
+#undef WMUL
+#undef WADDF
+#undef WMULF
+#else
+static bool wide_available(void)
+{
+    return false;
+}
+#endif
+
 /* Draw triangle ti's samples in rows [row0, row1) (buffer row 0 = sample row row0); owner is
  * the band or, with an interleave, the engine (which then draws only its own samples).
  * A row whose candidates (the box of a triangle at most NARROW samples wide, else the
@@ -567,6 +743,13 @@ static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row
     const edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
     bool il = d->interleave != UT__IL_BANDS, narrow = s->x1 - s->x0 < NARROW;
     tri_counts n = { 0, 0, 0 };
+#ifdef UT__WIDE
+    if (j->wide && !il &&
+        (d->tris_depth_only || (col8 && !d->shade && (j->plain_gouraud || !d->color_attr)))) {
+        draw_tri_wide(j, ti, s, W, row0, row1, col8, dep, c, owner);
+        return;
+    }
+#endif
 #define INSIDE1(e, r, px) inside((e), (e)->A * (px) + (r) + (e)->C)
 #define INSIDE3(x) (INSIDE1(e0, r0, (x) + 0.5) & INSIDE1(e1, r1, (x) + 0.5) & \
                     INSIDE1(e2, r2, (x) + 0.5))     /* one branch, not three */
@@ -626,17 +809,8 @@ static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row
                             e2->A * px + r2 + e2->C, crow, brow, drow, &n);
             }
         }
-        if (d->span && covered) {
-            ut__span sp;
-            sp.y = y;
-            sp.first = first;
-            sp.last = last;
-            sp.covered = covered;
-            sp.tri = (uint32_t)ti;
-            sp.flat = !d->shade && !d->color_attr;
-            sp.owner = owner;
-            d->span(d->span_user, &sp);
-        }
+        if (d->span && covered)
+            report_span(d, y, first, last, covered, ti, owner);
     }
     c->depth_tests += n.tests;
     c->depth_passes += n.passes;
@@ -1109,6 +1283,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.out = out;
     j.out_u8 = d->out_u8;
     j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
+    j.wide = wide_available() && !ctx->test_no_wide;
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
     if ((st = box_and_bin(ctx, d, tris, n_tris, threads, n_bands, &j.boxes, &j.own_boxes,
                           &j.bin_tris, &j.bin_tri_start, &counts->tris_degenerate)) != UT_OK ||
@@ -1183,7 +1358,17 @@ static void cover_span(void *user, const ut__span *sp)
         row[sp->first] += 1000;
 }
 
-void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
+void ut__test_wide_raster(ut_context *ctx, bool on)
+{
+    ctx->test_no_wide = !on;
+}
+
+bool ut__raster_wide(void)
+{
+    return wide_available();
+}
+
+void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *cover)
 {
     ut__raster_desc d;
     cover_job cj;
@@ -1204,6 +1389,7 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover)
     j.d = &d;
     j.tris = tri;
     j.n_tris = 1;
+    j.wide = wide && wide_available();
     if (tri_setup(tri, 1.0f, w, h, 0, &s))
         draw_tri(&j, 0, &s, w, 0, h, NULL, NULL, NULL, &c, 0);
 }

@@ -178,10 +178,10 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
 
 /* Test hooks.  ut__raster_cover adds 1 to cover[y * w + x] for every pixel centre the
  * triangle covers, through ut__raster_draw's own band loop (its row masks, spans and run
- * ends) at ss = 1; ut__raster_cover_ref does the same by testing every sample of the box
+ * ends; with wide, its AVX-512 rows where ut__raster_wide() says they run) at ss = 1; ut__raster_cover_ref does the same by testing every sample of the box
  * against the three edges, the rule stated (the two must agree everywhere).
  * ut__raster_test_u8 is the resolve's float -> byte conversion of n values. */
-void ut__raster_cover(const ut__rtri *tri, int w, int h, uint32_t *cover);
+void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *cover);
 void ut__raster_cover_ref(const ut__rtri *tri, int w, int h, uint32_t *cover);
 void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n);
 /* The fixed-point path (rast_fixed.c; docs/rendering.md, "Fixed-point path"): as

@@ -2,7 +2,9 @@
  * path (DESIGN.md, top-left rule).  Oracles: exact point-in-polygon (a convex fan) and
  * point-in-rectangle (a jittered grid), evaluated in double at pixel centres; and the rule
  * itself (every sample of the box tested against the three edges, ut__raster_cover_ref),
- * which the rasterizer's row masks, spans and run ends (ut__raster_cover) must match. */
+ * which the rasterizer's row masks, spans and run ends (ut__raster_cover) must match.  Every
+ * case runs through both row loops: the SSE2 (or scalar) rows and, where the CPU has
+ * AVX-512 (ut__raster_wide), the wide rows; elsewhere the second run repeats the first. */
 #include "helpers.h"
 #include "raster/raster.h"
 #include "core/image_impl.h"
@@ -21,8 +23,8 @@ static double rnd(uint64_t *s)
 }
 
 /* Rim points of a fan: n points on a circle (dirs NULL), or along integer directions. */
-static void fan_case(int n, double cx, double cy, double r, double rot, const int (*dirs)[2],
-                     int *doubles, int *holes, int *outside)
+static void fan_case(bool wide, int n, double cx, double cy, double r, double rot,
+                     const int (*dirs)[2], int *doubles, int *holes, int *outside)
 {
     uint32_t cover[W * H];
     double px[64], py[64];
@@ -47,7 +49,7 @@ static void fan_case(int n, double cx, double cy, double r, double rot, const in
         t.v[0].x = (float)cx; t.v[0].y = (float)cy;
         t.v[1].x = (float)px[i]; t.v[1].y = (float)py[i];
         t.v[2].x = (float)px[j]; t.v[2].y = (float)py[j];
-        ut__raster_cover(&t, W, H, cover);
+        ut__raster_cover(&t, W, H, wide, cover);
     }
     *doubles = *holes = *outside = 0;
     for (y = 0; y < H; y++)
@@ -86,10 +88,14 @@ static void test_fan_watertight(void **state)
             cx = floor(cx) + 0.5;
             cy = floor(cy) + 0.5;
         }
-        fan_case(n, cx, cy, r, rnd(&seed), NULL, &doubles, &holes, &outside);
-        if (doubles || holes || outside)
-            fail_msg("fan %d (n=%d): %d doubles, %d holes, %d outside", k, n, doubles, holes,
-                     outside);
+        double rot = rnd(&seed);
+        int wide;
+        for (wide = 0; wide < 2; wide++) {
+            fan_case(wide, n, cx, cy, r, rot, NULL, &doubles, &holes, &outside);
+            if (doubles || holes || outside)
+                fail_msg("fan %d (n=%d, %s rows): %d doubles, %d holes, %d outside", k, n,
+                         wide ? "wide" : "SSE2", doubles, holes, outside);
+        }
     }
 }
 
@@ -107,10 +113,10 @@ static void test_fan_through_centres(void **state)
     };
     int k, total = 0;
     (void)state;
-    for (k = 0; k < 6; k++) {
+    for (k = 0; k < 12; k++) {
         int doubles, holes, outside;
-        double r = 20.3 + 4.1 * k, c = 47.5 + (k % 3);
-        fan_case(24, c, c, r, 0, dirs, &doubles, &holes, &outside);
+        double r = 20.3 + 4.1 * (k / 2), c = 47.5 + ((k / 2) % 3);
+        fan_case(k & 1, 24, c, c, r, 0, dirs, &doubles, &holes, &outside);
         total += doubles + holes + outside;
         if (doubles || holes || outside)
             print_error("fan through centres r=%g: %d doubles, %d holes, %d outside\n", r,
@@ -123,7 +129,7 @@ static void test_fan_through_centres(void **state)
  * integer and half-integer corners included: every pixel of the rectangle once, nothing
  * outside.  Returns the pixels that are wrong. */
 #define GRID_MAX 40
-static int grid_case(int N, double cell, double jitter, uint64_t seed)
+static int grid_case(bool wide, int N, double cell, double jitter, uint64_t seed)
 {
     double gx[GRID_MAX + 1][GRID_MAX + 1], gy[GRID_MAX + 1][GRID_MAX + 1];
     uint32_t cover[W * H];
@@ -160,8 +166,8 @@ static int grid_case(int N, double cell, double jitter, uint64_t seed)
                 b.v[1].x = (float)gx[i + 1][j + 1]; b.v[1].y = (float)gy[i + 1][j + 1];
                 b.v[2].x = (float)gx[i][j + 1]; b.v[2].y = (float)gy[i][j + 1];
             }
-            ut__raster_cover(&a, W, H, cover);
-            ut__raster_cover(&b, W, H, cover);
+            ut__raster_cover(&a, W, H, wide, cover);
+            ut__raster_cover(&b, W, H, wide, cover);
         }
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
@@ -179,11 +185,14 @@ static int grid_case(int N, double cell, double jitter, uint64_t seed)
  * on pixel edges and centres), which row masks draw. */
 static void test_grid_watertight(void **state)
 {
+    int wide;
     (void)state;
-    assert_int_equal(grid_case(9, 9.5, 6, 777), 0);
-    assert_int_equal(grid_case(GRID_MAX, 2.25, 0.8, 778), 0);
-    assert_int_equal(grid_case(GRID_MAX, 2.0, 0, 779), 0);
-    assert_int_equal(grid_case(36, 2.5, 0, 780), 0);
+    for (wide = 0; wide < 2; wide++) {
+        assert_int_equal(grid_case(wide, 9, 9.5, 6, 777), 0);
+        assert_int_equal(grid_case(wide, GRID_MAX, 2.25, 0.8, 778), 0);
+        assert_int_equal(grid_case(wide, GRID_MAX, 2.0, 0, 779), 0);
+        assert_int_equal(grid_case(wide, 36, 2.5, 0, 780), 0);
+    }
 }
 
 /* The rasterizer against the rule: random triangles of every shape (tiny, narrow, wide,
@@ -194,8 +203,10 @@ static void test_draw_matches_rule(void **state)
 {
     static uint32_t a[W * H], b[W * H];
     uint64_t seed = 4242;
-    int k, i, bad = 0;
+    int k, i, wide, bad = 0;
     (void)state;
+    print_message("AVX-512 rows %s\n", ut__raster_wide() ? "available: both row loops "
+                  "checked" : "not on this CPU or build: the SSE2 (or scalar) rows only");
     for (k = 0; k < 6000; k++) {
         ut__rtri t;
         double cx = -10 + rnd(&seed) * (W + 20), cy = -10 + rnd(&seed) * (H + 20);
@@ -220,19 +231,22 @@ static void test_draw_matches_rule(void **state)
             t.v[v].x = (float)x;
             t.v[v].y = (float)y;
         }
-        memset(a, 0, sizeof a);
         memset(b, 0, sizeof b);
-        ut__raster_cover(&t, W, H, a);
         ut__raster_cover_ref(&t, W, H, b);
-        for (i = 0; i < W * H; i++)
-            if (a[i] != b[i]) {
-                if (bad < 5)
-                    print_error("triangle %d (%.9g %.9g, %.9g %.9g, %.9g %.9g): pixel %d %d "
-                                "drawn %u times, the rule says %u\n", k, t.v[0].x, t.v[0].y,
-                                t.v[1].x, t.v[1].y, t.v[2].x, t.v[2].y, i % W, i / W, a[i],
-                                b[i]);
-                bad++;
-            }
+        for (wide = 0; wide < 2; wide++) {
+            memset(a, 0, sizeof a);
+            ut__raster_cover(&t, W, H, wide, a);
+            for (i = 0; i < W * H; i++)
+                if (a[i] != b[i]) {
+                    if (bad < 5)
+                        print_error("triangle %d (%.9g %.9g, %.9g %.9g, %.9g %.9g), %s rows: "
+                                    "pixel %d %d drawn %u times, the rule says %u\n", k,
+                                    t.v[0].x, t.v[0].y, t.v[1].x, t.v[1].y, t.v[2].x,
+                                    t.v[2].y, wide ? "wide" : "SSE2", i % W, i / W, a[i],
+                                    b[i]);
+                    bad++;
+                }
+        }
     }
     assert_int_equal(bad, 0);
 }
@@ -279,18 +293,21 @@ static void test_degenerate(void **state)
 {
     uint32_t cover[W * H];
     ut__rtri t;
-    int i, sum = 0;
+    int i, sum = 0, wide;
     (void)state;
-    memset(cover, 0, sizeof cover);
-    memset(&t, 0, sizeof t);
-    t.v[0].x = 10; t.v[0].y = 10; t.v[1].x = 50; t.v[1].y = 50; t.v[2].x = 30; t.v[2].y = 30;
-    ut__raster_cover(&t, W, H, cover);
-    t.v[2].x = NAN;
-    ut__raster_cover(&t, W, H, cover);
-    t.v[2].x = 1e30f; t.v[2].y = -1e30f;
-    ut__raster_cover(&t, W, H, cover);
-    for (i = 0; i < W * H; i++)
-        sum += (int)cover[i] > 1;
+    for (wide = 0; wide < 2; wide++) {
+        memset(cover, 0, sizeof cover);
+        memset(&t, 0, sizeof t);
+        t.v[0].x = 10; t.v[0].y = 10; t.v[1].x = 50; t.v[1].y = 50;
+        t.v[2].x = 30; t.v[2].y = 30;
+        ut__raster_cover(&t, W, H, wide, cover);
+        t.v[2].x = NAN;
+        ut__raster_cover(&t, W, H, wide, cover);
+        t.v[2].x = 1e30f; t.v[2].y = -1e30f;
+        ut__raster_cover(&t, W, H, wide, cover);
+        for (i = 0; i < W * H; i++)
+            sum += (int)cover[i] > 1;
+    }
     assert_int_equal(sum, 0);
 }
 

@@ -259,6 +259,21 @@ static void test_supersampling(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Pixels of a and b (the same size) that differ in any bit. */
+static size_t pixels_differ(const ut_image *a, const ut_image *b)
+{
+    size_t n = 0;
+    int x, y;
+    for (y = 0; y < ut_image_height(a); y++)
+        for (x = 0; x < ut_image_width(a); x++) {
+            float ca[4], cb[4];
+            ut_image_get(a, x, y, ca);
+            ut_image_get(b, x, y, cb);
+            n += memcmp(ca, cb, sizeof ca) != 0;
+        }
+    return n;
+}
+
 /* The corner cache (src/render/render.c) changes nothing: every raster mode renders the
  * same floats with and without it, at 1 and 2 threads.  The scene repeats corners in every
  * way the cache keys on: the teapot's triangle soup (each vertex in up to six triangles),
@@ -321,20 +336,13 @@ static void test_corner_cache_invisible(void **state)
                 ut_context *ctx = th_ctx();
                 ut_image *on, *off;
                 size_t diff = 0;
-                int x, y;
                 o.mode = modes[m];
                 o.threads = th;
                 o.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
                 on = th_render(ctx, text, &o, &st_on);
                 ut__test_corner_cache(ctx, false);
                 off = th_render(ctx, text, &o, &st_off);
-                for (y = 0; y < 80; y++)
-                    for (x = 0; x < 96; x++) {
-                        float a[4], b[4];
-                        ut_image_get(on, x, y, a);
-                        ut_image_get(off, x, y, b);
-                        diff += memcmp(a, b, sizeof a) != 0;
-                    }
+                diff = pixels_differ(on, off);
                 print_message("%s %s %dT: %zu of %zu corners reused, %zu pixels differ\n",
                               fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
                               st_on.corners_reused, 3 * st_on.triangles_in, diff);
@@ -394,6 +402,68 @@ static void test_rgba8_equals_float(void **state)
         }
 }
 
+/* The AVX-512 rows (src/raster/rast.c, draw_tri_wide) give the image the SSE2 rows give,
+ * byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of
+ * intensity 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only),
+ * the Z-buffer and, but for hidden lines, painter's order (no depth test), coarse (long rows) and fine (row
+ * masks) tessellations, 1 and 2 threads.  Where the CPU has no AVX-512 both renders take
+ * the SSE2 rows and the test says so. */
+static void test_wide_rows_identical(void **state)
+{
+    static const ut_mode modes[4] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_UNLIT,
+                                      UT_MODE_HIDDEN };
+    static const int tess[2] = { 2, 12 };
+    char text[512];
+    int m, v, t, th, n_cases = 0;
+    (void)state;
+    print_message("AVX-512 rows %s\n", ut__raster_wide() ? "available: compared with the "
+                  "SSE2 rows" : "not on this CPU or build: both renders take the SSE2 rows");
+    for (t = 0; t < 2; t++)
+        for (m = 0; m < 4; m++)
+            for (v = 0; v < 2; v++)
+                for (th = 1; th <= 2; th++) {
+                    ut_context *ctx;
+                    ut_scene *sc = NULL;
+                    ut_image *on, *off;
+                    ut_render_opts o = { 0 };
+                    ut_render_stats st_on, st_off;
+                    size_t diff = 0;
+                    if (modes[m] == UT_MODE_HIDDEN && v)
+                        continue;        /* hidden lines need the Z-buffer */
+                    ctx = th_ctx();
+                    on = th_image(ctx, 150, 110, UT_PIXEL_RGBA8);
+                    off = th_image(ctx, 150, 110, UT_PIXEL_RGBA8);
+                    snprintf(text, sizeof text,
+                             "size 150 110\nbackground 0.1 0.2 0.3\n"
+                             "camera from 0 1 4 at 0 0.1 0 up 0 1 0 angle 40\n"
+                             "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess %d\n"
+                             "rotate x -90\ninclude scenes/teapot.bpt\n", tess[t]);
+                    o.mode = modes[m];
+                    o.visibility = v ? UT_VIS_PAINTER : UT_VIS_ZBUFFER;
+                    o.threads = th;
+                    assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
+                    if (ut_render(ctx, sc, &o, on, &st_on) != UT_OK)
+                        fail_msg("%s: %s", ut_mode_name(o.mode), ut_last_error(ctx));
+                    ut__test_wide_raster(ctx, false);
+                    assert_int_equal(ut_render(ctx, sc, &o, off, &st_off), UT_OK);
+                    diff = pixels_differ(on, off);
+                    if (diff)
+                        print_error("%s %s tess %d %dT: %zu pixels differ\n",
+                                    ut_mode_name(o.mode), v ? "painter" : "zbuffer", tess[t],
+                                    th, diff);
+                    assert_int_equal(diff, 0);
+                    assert_int_equal(st_on.pixels_shaded, st_off.pixels_shaded);
+                    assert_int_equal(st_on.depth_tests, st_off.depth_tests);
+                    assert_true(st_on.pixels_shaded + st_on.depth_tests > 1000);
+                    n_cases++;
+                    ut_image_free(on);
+                    ut_image_free(off);
+                    ut_scene_free(sc);
+                    ut_context_destroy(ctx);
+                }
+    print_message("%d renders compared\n", n_cases);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -404,6 +474,7 @@ int main(void)
         cmocka_unit_test(test_supersampling),
         cmocka_unit_test(test_corner_cache_invisible),
         cmocka_unit_test(test_rgba8_equals_float),
+        cmocka_unit_test(test_wide_rows_identical),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
