@@ -34,6 +34,8 @@ struct ut_context {
                                            compute every corner (src/render/render.c) */
     bool         test_no_wide;         /* test hook (ut__test_wide_raster): the float
                                           rasterizer keeps to its SSE2 rows */
+    bool         test_no_immediate;    /* test hook (ut__test_immediate): one-thread
+                                          renders bin into bands as others do */
 };
 
 /* Test hook: on = false makes ctx's renders skip the corner cache, so that a test can
@@ -43,6 +45,9 @@ void ut__test_corner_cache(ut_context *ctx, bool on);
  * (src/raster/rast.c), so that a test can compare the two; ut__raster_wide() says whether
  * this build and CPU have them at all. */
 void ut__test_wide_raster(ut_context *ctx, bool on);
+/* Test hook: on = false makes ctx's one-thread renders draw through the bands
+ * (ut__raster_draw) instead of immediately (ut__raster_imm_*, src/render/render.c). */
+void ut__test_immediate(ut_context *ctx, bool on);
 bool ut__raster_wide(void);
 
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */

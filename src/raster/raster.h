@@ -170,6 +170,21 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
                           size_t n_tris, const ut__rline *lines, size_t n_lines, float *out,
                           ut__raster_counts *counts);
 
+/* Immediate drawing, for one thread, one sample per pixel, the box filter and RGBA8 only
+ * (d->out_u8; no floats), no lines, depth-only triangles, span hook or interleave
+ * (ut__raster_imm_ok says whether d qualifies): the caller hands the triangles in drawing
+ * order, a block at a time, and each is set up and drawn at once into d->out_u8 and a
+ * full-frame depth buffer, with the same setup, rows and samples as the bands of
+ * ut__raster_draw, so the image and the counters are those ut__raster_draw gives for all
+ * of them; nothing is kept, boxed or binned.  begin fills the image with the background;
+ * end hands back the counters (scratch_bytes: the depth buffer) and frees. */
+typedef struct ut__raster_imm ut__raster_imm;
+bool ut__raster_imm_ok(const ut__raster_desc *d, int threads);
+ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d,
+                               ut__raster_imm **out);
+void ut__raster_imm_draw(ut__raster_imm *im, const ut__rtri *tris, size_t n);
+void ut__raster_imm_end(ut_context *ctx, ut__raster_imm *im, ut__raster_counts *counts);
+
 /* The pixel-level tent after a box resolve, in place on rgba (w * h * 4 floats, row 0
  * first): the separable (1 2 1)/4 (tent3) or (1 2 4 2 1)/10 (tent5) along rows, then along
  * columns, the image clamped at its borders; box: nothing.  Used by ut__raster_draw and the
@@ -178,9 +193,10 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
 
 /* Test hooks.  ut__raster_cover adds 1 to cover[y * w + x] for every pixel centre the
  * triangle covers, through ut__raster_draw's own band loop (its row masks, spans and run
- * ends; with wide, its AVX-512 rows where ut__raster_wide() says they run) at ss = 1; ut__raster_cover_ref does the same by testing every sample of the box
- * against the three edges, the rule stated (the two must agree everywhere).
- * ut__raster_test_u8 is the resolve's float -> byte conversion of n values. */
+ * ends; with wide, its AVX-512 rows where ut__raster_wide() says they run) at ss = 1;
+ * ut__raster_cover_ref does the same by testing every sample of the box against the three
+ * edges, the rule stated (the two must agree everywhere).  ut__raster_test_u8 is the
+ * resolve's float -> byte conversion of n values. */
 void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *cover);
 void ut__raster_cover_ref(const ut__rtri *tri, int w, int h, uint32_t *cover);
 void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n);

@@ -318,6 +318,9 @@ typedef struct prep {
                                     (ut__raster_boxes) in blocks while they are hot */
     int32_t        *boxes;       /* 4 per triangle of tris[0 .. n_boxed) */
     size_t          n_boxed, cap_boxes;
+    ut__raster_imm *imm;         /* immediate drawing: tris holds one block at a time, drawn
+                                    and dropped (imm_flush); n_imm counts those drawn */
+    size_t          n_imm;
 } prep;
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */
@@ -916,6 +919,14 @@ static ut_status box_new(prep *pr)
     return UT_OK;
 }
 
+/* Immediate drawing: tris[0 .. n_tris) drawn now, then dropped. */
+static void imm_flush(prep *pr)
+{
+    ut__raster_imm_draw(pr->imm, pr->tris, pr->n_tris);
+    pr->n_imm += pr->n_tris;
+    pr->n_tris = 0;
+}
+
 typedef struct prep_work {
     const ut__object *o;
     const ut__tess   *t;          /* NULL: the mesh itself */
@@ -1027,14 +1038,24 @@ static ut_status prep_scene(prep *pr)
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
         ot = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
         mapped = map_box(pr, o, ot, box);
-        if (serial) {     /* room for all, most triangles staying one: no regrowth */
+        if (serial) {     /* room for all (or a block), most triangles staying one */
+            size_t m = pr->imm ? (n < BOX_BLOCK ? n : BOX_BLOCK) : n;
             if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
-                               pr->n_tris + n + n / 8 + 16, sizeof *pr->tris)) != UT_OK)
+                               pr->n_tris + m + m / 8 + 16, sizeof *pr->tris)) != UT_OK)
                 break;
-            for (a = 0; a < n && st == UT_OK; a += BOX_BLOCK)   /* boxes while hot */
-                if ((st = prep_range(pr, o, ot, a, a + BOX_BLOCK < n ? a + BOX_BLOCK : n,
-                                     mapped ? box : NULL)) == UT_OK)
+            for (a = 0; a < n && st == UT_OK; a += BOX_BLOCK) {  /* boxed or drawn while hot */
+                size_t b = a + BOX_BLOCK < n ? a + BOX_BLOCK : n;
+                if ((st = prep_range(pr, o, ot, a, b, mapped ? box : NULL)) != UT_OK)
+                    break;
+                if (!pr->imm) {
                     st = box_new(pr);
+                    continue;
+                }
+                imm_flush(pr);
+                if (pr->o.progress)       /* objects done, and this one's share */
+                    pr->o.progress(pr->o.progress_user, ((double)i + (double)b / (double)n) /
+                                                            (double)sc->n_objects);
+            }
             continue;
         }
         for (a = 0; a < n && st == UT_OK; a += PREP_CHUNK) {
@@ -1098,7 +1119,9 @@ static ut_status prep_scene(prep *pr)
         if (st == UT_OK)
             st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
     }
-    if (st == UT_OK)
+    if (st == UT_OK && pr->imm)
+        imm_flush(pr);
+    else if (st == UT_OK)
         st = box_new(pr);                /* any left (curves) */
     for (i = 0; i < n_work; i++)
         ut__free(pr->ctx, work[i].tris);
@@ -1250,6 +1273,25 @@ static void apply_fb(ut_image *img, const ut_render_opts *o)
         ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb, o->dither);
 }
 
+static bool has_curves(const ut_scene *sc)
+{
+    size_t i;
+    for (i = 0; i < sc->n_objects; i++)
+        if (sc->objects[i].kind == UT__OBJ_CURVE)
+            return true;
+    return false;
+}
+
+static bool uses_hw(const ut_render_opts *o)     /* ut__hw_begin's test */
+{
+    return o->hw == UT_HW_TMS34020 || o->hw == UT_HW_SGI_GTX || o->hw == UT_HW_I860;
+}
+
+void ut__test_immediate(ut_context *ctx, bool on)
+{
+    ctx->test_no_immediate = !on;
+}
+
 /* Band progress -> the caller's fraction: setup counts as the first 10%. */
 static void band_progress(void *user, size_t done, size_t n)
 {
@@ -1319,11 +1361,6 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
      * are made as they are emitted (painter and BSP reorder and split them) */
     pr.want_boxes = pr.o.path != UT_PATH_FIXED && pr.o.mode != UT_MODE_WIRE &&
                     pr.o.visibility != UT_VIS_PAINTER && pr.o.visibility != UT_VIS_BSP;
-    if ((st = prep_scene(&pr)) != UT_OK)
-        goto done;
-    t1 = ut__now_ms();
-    stats.setup_ms = t1 - t0;
-
     memset(&rd, 0, sizeof rd);
     rd.w = pr.o.width;
     rd.h = pr.o.height;
@@ -1339,11 +1376,6 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         rd.offset_units = 4;
     }
     rd.threads = pr.o.threads;
-    if (pr.o.progress) {
-        pr.o.progress(pr.o.progress_user, 0.1);
-        rd.progress = band_progress;
-        rd.progress_user = &pr.o;
-    }
     if (pr.o.path == UT_PATH_FIXED && !pr.textured && pr.o.mode != UT_MODE_UNLIT) {
         /* fixed path: one time lighting from the normals emit_tri passes (light_fixed.c) */
         ut_vec3d view = pr.ortho ? ut__v3_scale(pr.view_dir, -1)
@@ -1407,44 +1439,73 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         st = ut__nomem(ctx, "the colour buffer");
         goto done;
     }
-    draw_tris = pr.tris;
-    n_draw = pr.n_tris;
-    if (pr.o.mode != UT_MODE_WIRE &&
-        (pr.o.visibility == UT_VIS_PAINTER || pr.o.visibility == UT_VIS_BSP)) {
-        /* visibility by drawing order (src/raster/order.c): no Z-buffer */
-        ut__order_stats os;
-        st = pr.o.visibility == UT_VIS_PAINTER
-                 ? ut__order_painter(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr, &ordered,
-                                     &n_draw, &os)
-                 : ut__order_bsp(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr,
-                                 pr.o.bsp_heuristic, &ordered, &n_draw, &os);
-        if (st != UT_OK)
+    /* one thread, one sample per pixel into RGBA8, Z-buffer, no lines: the triangles are
+     * drawn as they are prepared, a block at a time while in the cache (nothing kept,
+     * boxed or binned; the image and counters are the bands', raster.h) */
+    if (pr.o.engine != UT_ENGINE_CL && pr.o.path == UT_PATH_FLOAT && !out &&
+        pr.o.mode != UT_MODE_WIRE && pr.o.mode != UT_MODE_HIDDEN &&
+        pr.o.visibility != UT_VIS_PAINTER && pr.o.visibility != UT_VIS_BSP &&
+        !uses_hw(&pr.o) && !has_curves(sc) && !ctx->test_no_immediate &&
+        ut__raster_imm_ok(&rd, pr.o.threads)) {
+        if ((st = ut__raster_imm_begin(ctx, &rd, &pr.imm)) != UT_OK)
             goto done;
-        draw_tris = ordered;
-        rd.depth_test = false;
-        stats.order_splits = os.splits;
-        stats.bsp_nodes = os.nodes;
+        pr.want_boxes = false;
     }
-    if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
+    if ((st = prep_scene(&pr)) != UT_OK)
         goto done;
-    if (pr.want_boxes && draw_tris == pr.tris && pr.n_boxed == n_draw &&
-        rd.w == pr.o.width && rd.h == pr.o.height && rd.ss == pr.o.supersample)
-        rd.boxes = pr.boxes;
-    if (pr.o.engine == UT_ENGINE_CL) {  /* kernels/zbuf.cl (src/cl/cl_raster.c) */
-        rd.subpixel_bits = pr.o.subpixel_bits;
-        rd.zbits = pr.o.zbits;
-        st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl draws no textures "
-                                    "yet: use --engine cpu")
-                         : cl_draw(&pr, &rd, draw_tris, n_draw, out, &rc, &stats);
-    } else if (pr.o.path == UT_PATH_FIXED) {   /* integers from the snap on (rast_fixed.c) */
-        rd.subpixel_bits = pr.o.subpixel_bits;
-        rd.zbits = pr.o.zbits;
-        st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path fixed draws no textures "
-                                    "yet (issue #4): use --path float")
-                         : ut__raster_draw_fixed(ctx, &rd, draw_tris, n_draw, pr.lines,
-                                                 pr.n_lines, out, &rc);
+    t1 = ut__now_ms();
+    stats.setup_ms = t1 - t0;
+    if (pr.o.progress && !pr.imm) {
+        pr.o.progress(pr.o.progress_user, 0.1);
+        rd.progress = band_progress;
+        rd.progress_user = &pr.o;
+    }
+
+    if (pr.imm) {            /* drawn as they were prepared */
+        ut__raster_imm_end(ctx, pr.imm, &rc);
+        pr.imm = NULL;
+        draw_tris = NULL;
+        n_draw = pr.n_imm;
     } else {
-        st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
+        draw_tris = pr.tris;
+        n_draw = pr.n_tris;
+        if (pr.o.mode != UT_MODE_WIRE &&
+            (pr.o.visibility == UT_VIS_PAINTER || pr.o.visibility == UT_VIS_BSP)) {
+            /* visibility by drawing order (src/raster/order.c): no Z-buffer */
+            ut__order_stats os;
+            st = pr.o.visibility == UT_VIS_PAINTER
+                     ? ut__order_painter(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr,
+                                         &ordered, &n_draw, &os)
+                     : ut__order_bsp(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr,
+                                     pr.o.bsp_heuristic, &ordered, &n_draw, &os);
+            if (st != UT_OK)
+                goto done;
+            draw_tris = ordered;
+            rd.depth_test = false;
+            stats.order_splits = os.splits;
+            stats.bsp_nodes = os.nodes;
+        }
+        if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
+            goto done;
+        if (pr.want_boxes && draw_tris == pr.tris && pr.n_boxed == n_draw &&
+            rd.w == pr.o.width && rd.h == pr.o.height && rd.ss == pr.o.supersample)
+            rd.boxes = pr.boxes;
+        if (pr.o.engine == UT_ENGINE_CL) {  /* kernels/zbuf.cl (src/cl/cl_raster.c) */
+            rd.subpixel_bits = pr.o.subpixel_bits;
+            rd.zbits = pr.o.zbits;
+            st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl draws no "
+                                        "textures yet: use --engine cpu")
+                             : cl_draw(&pr, &rd, draw_tris, n_draw, out, &rc, &stats);
+        } else if (pr.o.path == UT_PATH_FIXED) {  /* integers from the snap (rast_fixed.c) */
+            rd.subpixel_bits = pr.o.subpixel_bits;
+            rd.zbits = pr.o.zbits;
+            st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path fixed draws no "
+                                        "textures yet (issue #4): use --path float")
+                             : ut__raster_draw_fixed(ctx, &rd, draw_tris, n_draw, pr.lines,
+                                                     pr.n_lines, out, &rc);
+        } else {
+            st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
+        }
     }
     if (st == UT_OK && out && img->format == UT_PIXEL_RGBA8) {
         size_t n = (size_t)rd.w * (size_t)rd.h * 4;
@@ -1473,6 +1534,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
                             pr.edges.cap * (sizeof(edge_key) + 1) +
                             (ordered ? n_draw * sizeof *ordered : 0);
 done:
+    ut__raster_imm_end(ctx, pr.imm, NULL);
     ut__hw_free(hw);
     ut__lightfx_free(ctx, &lfx);
     ut__free(ctx, ordered);

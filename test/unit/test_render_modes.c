@@ -405,9 +405,9 @@ static void test_rgba8_equals_float(void **state)
 /* The AVX-512 rows (src/raster/rast.c, draw_tri_wide) give the image the SSE2 rows give,
  * byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of
  * intensity 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only),
- * the Z-buffer and, but for hidden lines, painter's order (no depth test), coarse (long rows) and fine (row
- * masks) tessellations, 1 and 2 threads.  Where the CPU has no AVX-512 both renders take
- * the SSE2 rows and the test says so. */
+ * the Z-buffer and, but for hidden lines, painter's order (no depth test), coarse (long
+ * rows) and fine (row masks) tessellations, 1 and 2 threads.  Where the CPU has no AVX-512
+ * both renders take the SSE2 rows and the test says so. */
 static void test_wide_rows_identical(void **state)
 {
     static const ut_mode modes[4] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_UNLIT,
@@ -464,6 +464,69 @@ static void test_wide_rows_identical(void **state)
     print_message("%d renders compared\n", n_cases);
 }
 
+/* One-thread renders into RGBA8 draw each block of triangles as it is prepared
+ * (ut__raster_imm_*); that gives the image the bands give, byte for byte, with the same
+ * counters: every shading mode (textured Spot in Phong, Gouraud and unlit with its
+ * trilinear texture; the teapot with perspective-correct colour and near-plane clipping)
+ * and the Z-buffer, against the same render through the bands (ut__test_immediate). */
+static void test_immediate_identical(void **state)
+{
+    static const ut_mode modes[4] = { UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
+                                      UT_MODE_PHONG };
+    static const char *const teapot =
+        "size 120 90\ncamera from 0 0.4 1.2 at 0 0.4 0 up 0 1 0 angle 70\n"
+        "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess 10\n"
+        "rotate x -90\ninclude scenes/teapot.bpt\n";
+    int sc_i, m, persp, n_cases = 0;
+    (void)state;
+    for (sc_i = 0; sc_i < 2; sc_i++)
+        for (m = 0; m < 4; m++)
+            for (persp = 0; persp < 2; persp++) {
+                ut_context *ctx = th_ctx();
+                ut_scene *sc = NULL;
+                ut_image *imm, *bands;
+                ut_render_opts o = { 0 };
+                ut_render_stats a, b;
+                size_t diff;
+                if (persp && modes[m] != UT_MODE_GOURAUD)
+                    continue;
+                if (sc_i == 0)
+                    assert_int_equal(th_load(ctx, "t.utah", teapot, &sc), UT_OK);
+                else
+                    assert_int_equal(ut_scene_load(ctx, "scenes/spot.utah", &sc), UT_OK);
+                o.mode = modes[m];
+                o.threads = 1;
+                o.width = 128;
+                o.height = 96;
+                o.perspective_color = persp != 0;
+                imm = th_image(ctx, 128, 96, UT_PIXEL_RGBA8);
+                bands = th_image(ctx, 128, 96, UT_PIXEL_RGBA8);
+                assert_int_equal(ut_render(ctx, sc, &o, imm, &a), UT_OK);
+                ut__test_immediate(ctx, false);
+                assert_int_equal(ut_render(ctx, sc, &o, bands, &b), UT_OK);
+                diff = pixels_differ(imm, bands);
+                print_message("%s %s%s: %zu pixels differ, %zu shaded, %zu and %zu bytes "
+                              "allocated\n", sc_i ? "spot" : "teapot", ut_mode_name(o.mode),
+                              persp ? " perspective colour" : "", diff, a.pixels_shaded,
+                              a.bytes_allocated, b.bytes_allocated);
+                assert_int_equal(diff, 0);
+                assert_int_equal(a.pixels_shaded, b.pixels_shaded);
+                assert_int_equal(a.depth_tests, b.depth_tests);
+                assert_int_equal(a.depth_passes, b.depth_passes);
+                assert_int_equal(a.triangles_drawn, b.triangles_drawn);
+                assert_int_equal(a.triangles_split, b.triangles_split);
+                assert_true(a.pixels_shaded > 1000);
+                if (sc_i == 0)            /* the camera inside the teapot's rim: clipped */
+                    assert_true(a.triangles_split > 0 && a.triangles_clipped_away > 0);
+                n_cases++;
+                ut_image_free(imm);
+                ut_image_free(bands);
+                ut_scene_free(sc);
+                ut_context_destroy(ctx);
+            }
+    assert_int_equal(n_cases, 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -475,6 +538,7 @@ int main(void)
         cmocka_unit_test(test_corner_cache_invisible),
         cmocka_unit_test(test_rgba8_equals_float),
         cmocka_unit_test(test_wide_rows_identical),
+        cmocka_unit_test(test_immediate_identical),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
