@@ -8,7 +8,8 @@
  *  - the issue #3 target (gouraud, the 100k teapot at 1024^2, utah vs llvmpipe at 1 and 2
  *    threads) frame by frame, so that both sides sample the same phases of a noisy machine:
  *    PAIRS x (a utah frame, an llvmpipe frame), judged by the median of the pairs' ratios;
- *    and, for reference, in alternating rounds of each side's frames back to back.
+ *    and, for reference, in alternating rounds of each side's frames back to back;
+ *  - the one-thread paths (bands or immediate drawing, SSE2 or AVX-512 rows) side by side.
  * Usage: bench_raster [--csv FILE] [--reps N] [--quick | --target] */
 #include "bench_scenes.h"
 #include <signal.h>
@@ -309,6 +310,55 @@ static void target_pairs(bench_ctx *b, ut_context *ctx)
 }
 #endif
 
+/* The one-thread float path's two speed-ups, each off and on, taken in turn frame by frame
+ * (the images are byte-identical: test_render_modes): the triangles drawn through 16-row
+ * bands or immediately as they are prepared, and rows of SSE2 or AVX-512 lanes. */
+static void path_rows(bench_ctx *b, ut_context *ctx)
+{
+    static const char *const names[4] = { "bands, SSE2 rows", "bands, AVX-512 rows",
+                                          "immediate, SSE2 rows", "immediate, AVX-512 rows" };
+    ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
+    ut_image *img = NULL;
+    double t[4][64];
+    int v, r, n = b->reps < 64 ? b->reps : 64;
+    bench_header("raster: the 1-thread paths, gouraud 102k tris 1024^2 (identical images)");
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+        exit(1);
+    if (!ut__raster_wide())
+        printf("AVX-512 rows: not on this CPU or build: those rows take the SSE2 rows\n");
+    /* two rounds of each variant's frames in a block after two untimed ones: a variant's
+     * first frames after another's pay for the allocator's change of mind (the bands keep
+     * 17.5 MB of triangles, immediate drawing a 4 MB depth buffer) */
+    for (r = 0; r < n; r += (n + 1) / 2)
+        for (v = 0; v < 4; v++) {
+            int k;
+            ut_render_opts o = { 0 };
+            o.mode = UT_MODE_GOURAUD;
+            o.threads = 1;
+            ut__test_immediate(ctx, v >= 2);
+            ut__test_wide_raster(ctx, v & 1);
+            for (k = -2; k < (n + 1) / 2 && r + k < n; k++) {
+                double t0 = bench_now_ms();
+                if (ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
+                    fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
+                    exit(1);
+                }
+                if (k >= 0)
+                    t[v][r + k] = bench_now_ms() - t0;
+            }
+        }
+    ut__test_immediate(ctx, true);
+    ut__test_wide_raster(ctx, true);
+    for (v = 0; v < 4; v++) {
+        char label[96];
+        snprintf(label, sizeof label, "gouraud 1T %s", names[v]);
+        bench_row(b, "raster", label, bench_stats(t[v], n), 2 * 32 * 40 * 40 / 1e6, "Mtri/s",
+                  -1, "");
+    }
+    ut_image_free(img);
+    ut_scene_free(sc);
+}
+
 int main(int argc, char **argv)
 {
     static const int tess[4] = { 4, 13, 40, 125 }, sizes[2] = { 256, 1024 };
@@ -326,6 +376,7 @@ int main(int argc, char **argv)
     if (ut_context_create(&cd, &ctx) != UT_OK)
         return 1;
     if (target_only) {
+        path_rows(&b, ctx);
 #ifdef UT_BENCH_OSMESA
         target_rounds(&b, ctx);
         target_pairs(&b, ctx);
@@ -375,6 +426,8 @@ int main(int argc, char **argv)
             ut_scene_free(sc);
         }
 
+    if (!quick)
+        path_rows(&b, ctx);
 #ifdef UT_BENCH_OSMESA
     if (!quick) {
         target_rounds(&b, ctx);
