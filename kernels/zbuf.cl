@@ -541,28 +541,57 @@ static bool inside_e(const double *e, double v)
     return v > 0 || (v == 0 && e[4] != 0);
 }
 
+/* rast.c's span_lines: per edge the row crossing m py + q (lo for A > 0, hi for A < 0) at
+ * FLR_SPAN, or no bound where the crossing may be more than a quarter sample off (flat
+ * edges, or coordinates over 2^20): the division once per triangle, not per row */
+#define FLR_SPAN (FLR_VERT + 3 * 9)
+#define SPAN_FAR 1e30
+#define NARROW 8              /* rows of at most this many candidates: one mask */
+static void span_lines_fl(double *s, const float *xo, const float *yo)
+{
+    double M = 1, lim;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double ax = fabs((double)xo[k]), ay = fabs((double)yo[k]);
+        M = ax + 1 > M ? ax + 1 : M;
+        M = ay + 1 > M ? ay + 1 : M;
+    }
+    lim = M * M * (1.0 / 70368744177664.0);         /* 2^-46 M^2 */
+    for (k = 0; k < 3; k++) {
+        const double *e = s + FLR_EDGE + 5 * k;
+        double m = 0, q = 0, *l = s + FLR_SPAN + 4 * k;
+        bool line = M <= 1048576.0 && fabs(e[0]) >= lim;
+        if (line) {
+            double ia = -1.0 / e[0];
+            m = e[1] * ia;
+            q = e[2] * ia - 0.5;
+        }
+        l[0] = line && e[0] > 0 ? m : 0;
+        l[1] = line && e[0] > 0 ? q : -SPAN_FAR;
+        l[2] = line && e[0] < 0 ? m : 0;
+        l[3] = line && e[0] < 0 ? q : SPAN_FAR;
+    }
+}
+
+/* rast.c's row_span: the candidates of row py, the lines' interval widened by a sample */
 static void row_span_fl(const double *s, double py, int *xa, int *xb)
 {
     int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], k;
-    double lo = x0, hi = x1 + 1.0;
+    double lo = x0, hi = x1 + 1.0, v;
     for (k = 0; k < 3; k++) {
-        const double *e = s + FLR_EDGE + 5 * k;
-        double a = e[0], r = e[1] * py + e[2];
-        if (a > 0) {
-            double xm = -r / a - 0.5;
-            if (xm > lo) lo = xm;
-        } else if (a < 0) {
-            double xm = -r / a - 0.5;
-            if (xm < hi) hi = xm;
-        }
+        const double *l = s + FLR_SPAN + 4 * k;
+        v = l[0] * py + l[1];
+        lo = v > lo ? v : lo;
+        v = l[2] * py + l[3];
+        hi = v < hi ? v : hi;
     }
     if (!(lo <= hi + 2)) {
         *xa = 1;
         *xb = 0;
         return;
     }
-    *xa = lo <= x0 ? x0 : lo >= x1 ? x1 : (int)floor(lo) - 1;
-    *xb = hi >= x1 ? x1 : hi <= x0 ? x0 : (int)ceil(hi) + 1;
+    *xa = (int)lo - 1;
+    *xb = hi >= x1 ? x1 : (int)hi + 1;
     if (*xa < x0) *xa = x0;
     if (*xb > x1) *xb = x1;
 }
@@ -675,6 +704,8 @@ static bool setup_fl(__global const float *t, float sc, int W, int H, int na, do
     for (k = 0; k < 4; k++)
         r[FLR_RGBA + k] = t[RT_RGBA + k];
     r[FLR_PRIM] = as_uint(t[RT_PRIM]);
+    if (r[FLR_BOX + 2] - r[FLR_BOX + 0] >= NARROW)  /* narrower ones use their box */
+        span_lines_fl(r, xo, yo);
     return r[FLR_BOX + 0] <= r[FLR_BOX + 2] && r[FLR_BOX + 1] <= r[FLR_BOX + 3];
 }
 
@@ -745,40 +776,205 @@ static void float_sample(const double *s, int na, int flags, int x, int yb, int 
     cnt[C_SHADED] += 1;
 }
 
-/* float_sample for the common case, flags F_DEPTH_TEST | F_GOURAUD with bytes out (a
- * Gouraud render, one sample per pixel, RGBA8: rast.c's gouraud_u8): the same operations
- * in the same order, the three colour channels as float4 lanes, small enough to inline.
- * g holds the corners' colours (g[k].xyz, edge order) and g[3] = (1/area as a float,
- * alpha, 0, 0). */
-static void gouraud8_sample(const double *s, const float4 *g, int x, int yb, int W,
-                            double w0, double w1, double w2, __global uchar *out8,
-                            __global float *dep, ulong *cnt)
+/* Lanes set (-1) in m. */
+static int lanes8(int8 m)
 {
-    size_t o = (size_t)yb * (size_t)W + (size_t)x;
-    float z = (float)((w0 * s[FLR_Z + 0] + w1 * s[FLR_Z + 1] + w2 * s[FLR_Z + 2]) *
-                      s[FLR_INV_AREA]);
-    float4 c;
-    cnt[C_TESTS] += 1;
-    if (!(z < dep[o]))
-        return;
-    cnt[C_PASSES] += 1;
-    dep[o] = z;
-    c = ((float)w0 * g[0] + (float)w1 * g[1] + (float)w2 * g[2]) * g[3].x;
-    out8[4 * o + 0] = to_u8(c.x);
-    out8[4 * o + 1] = to_u8(c.y);
-    out8[4 * o + 2] = to_u8(c.z);
-    out8[4 * o + 3] = to_u8(g[3].y);
-    cnt[C_SHADED] += 1;
+    return -(m.s0 + m.s1 + m.s2 + m.s3 + m.s4 + m.s5 + m.s6 + m.s7);
+}
+
+/* to_u8 of eight floats: fmax(NaN, 0) is 0, and the clamped value times 255 is exact in
+ * double, so truncating it + 1/2 (the conversion's default rounding) is to_u8's. */
+static uint8 u8x8(float8 c)
+{
+    double8 d = convert_double8(fmin(fmax(c, 0.0f), 1.0f)) * 255.0 + 0.5;
+    return convert_uint8(d);
+}
+
+/* The common case's triangle (depth test, Gouraud, one sample per pixel into RGBA8: rast.c's
+ * gouraud_u8): what g8_row needs of setup_fl's record, as named fields that stay in
+ * registers (the record is an array indexed at run time, which stays in memory: its setup
+ * took most of the kernel's time). */
+typedef struct g8tri {
+    double A[3], B[3], C[3];
+    long   tl[3];
+    double z[3], ia;
+    float4 c[3];
+    float  isf, alpha;
+    int    x0, y0, x1, y1;
+    double lo[3][2], hi[3][2];     /* rast.c's span lines, when x1 - x0 >= NARROW */
+} g8tri;
+
+/* setup_fl for g8tri: the same operations in the same order */
+static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
+{
+    float x[3], y[3], xo[3], yo[3], minx, maxx, miny, maxy;
+    __global const float *v[3];
+    double area, M = 1, lim;
+    bool flip;
+    int k;
+    for (k = 0; k < 3; k++) {
+        x[k] = t[12 * k + 0] * sc;
+        y[k] = t[12 * k + 1] * sc;
+        if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t[12 * k + 2]))
+            return false;
+    }
+    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
+           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    if (area == 0 || !isfinite(area))
+        return false;
+    minx = fmin(x[0], fmin(x[1], x[2]));
+    maxx = fmax(x[0], fmax(x[1], x[2]));
+    miny = fmin(y[0], fmin(y[1], y[2]));
+    maxy = fmax(y[0], fmax(y[1], y[2]));
+    if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
+        return false;
+    q->x0 = minx <= 0.5f ? 0 : (int)ceil(minx - 0.5f);
+    q->y0 = miny <= 0.5f ? 0 : (int)ceil(miny - 0.5f);
+    q->x1 = maxx >= W - 0.5f ? W - 1 : (int)floor(maxx - 0.5f);
+    q->y1 = maxy >= H - 0.5f ? H - 1 : (int)floor(maxy - 0.5f);
+    if (q->x0 > q->x1 || q->y0 > q->y1)
+        return false;
+    flip = area < 0;                    /* setup_fl's ord: 0, 2, 1 */
+    xo[0] = x[0]; yo[0] = y[0]; v[0] = t;
+    xo[1] = flip ? x[2] : x[1]; yo[1] = flip ? y[2] : y[1]; v[1] = t + (flip ? 24 : 12);
+    xo[2] = flip ? x[1] : x[2]; yo[2] = flip ? y[1] : y[2]; v[2] = t + (flip ? 12 : 24);
+    q->ia = 1.0 / fabs(area);
+    q->isf = (float)q->ia;
+    q->alpha = t[RT_RGBA + 3];
+    for (k = 0; k < 3; k++) {
+        q->z[k] = v[k][2] + 0.0f;
+        q->c[k] = (float4)(v[k][4], v[k][5], v[k][6], 0);
+    }
+    for (k = 0; k < 3; k++) {           /* edge k opposite vertex k, canonical endpoints */
+        int i0 = k == 0 ? 1 : k == 1 ? 2 : 0, i1 = k == 0 ? 2 : k == 1 ? 0 : 1;
+        float ax = xo[i0], ay = yo[i0], bx = xo[i1], by = yo[i1];
+        float dx = bx - ax, dy = by - ay;
+        double cax, cay, cbx, cby, sg;
+        q->tl[k] = dy < 0 || (dy == 0 && dx > 0) ? -1 : 0;
+        if (ax < bx || (ax == bx && ay < by)) {
+            cax = ax; cay = ay; cbx = bx; cby = by; sg = 1;
+        } else {
+            cax = bx; cay = by; cbx = ax; cby = ay; sg = -1;
+        }
+        q->A[k] = sg * (cay - cby);
+        q->B[k] = sg * (cbx - cax);
+        q->C[k] = sg * ((cby - cay) * cax - (cbx - cax) * cay);
+    }
+    if (q->x1 - q->x0 < NARROW)         /* narrow ones use their box */
+        return true;
+    for (k = 0; k < 3; k++) {           /* span_lines_fl */
+        double ax = fabs((double)xo[k]), ay = fabs((double)yo[k]);
+        M = ax + 1 > M ? ax + 1 : M;
+        M = ay + 1 > M ? ay + 1 : M;
+    }
+    lim = M * M * (1.0 / 70368744177664.0);
+    for (k = 0; k < 3; k++) {
+        double m = 0, qq = 0;
+        bool line = M <= 1048576.0 && fabs(q->A[k]) >= lim;
+        if (line) {
+            double ia = -1.0 / q->A[k];
+            m = q->B[k] * ia;
+            qq = q->C[k] * ia - 0.5;
+        }
+        q->lo[k][0] = line && q->A[k] > 0 ? m : 0;
+        q->lo[k][1] = line && q->A[k] > 0 ? qq : -SPAN_FAR;
+        q->hi[k][0] = line && q->A[k] < 0 ? m : 0;
+        q->hi[k][1] = line && q->A[k] < 0 ? qq : SPAN_FAR;
+    }
+    return true;
+}
+
+/* float_row for the common case, eight samples at a time as lanes, as rast.c's
+ * draw_tri_wide: each lane does gouraud_u8's operations in its order.  A chunk inside
+ * the row is loaded, tested and stored whole (its lanes outside the run, or failing the
+ * test, keep what they held); the row's last, partial chunk goes sample by sample. */
+static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
+                   __global float *dep, ulong *cnt, int8 *vtests, int8 *vpasses)
+{
+    double py = y + 0.5;
+    double r0 = q->B[0] * py, r1 = q->B[1] * py, r2 = q->B[2] * py;
+    __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
+    __global float *drow = dep + (size_t)yb * (size_t)W;
+    uint alpha = (uint)to_u8(q->alpha) << 24;
+    int xa, xb, xs, i;
+    if (q->x1 - q->x0 < NARROW) {
+        xa = q->x0;
+        xb = q->x1;
+    } else {                            /* rast.c's row_span */
+        double lo = q->x0, hi = q->x1 + 1.0, v;
+        int k;
+        for (k = 0; k < 3; k++) {
+            v = q->lo[k][0] * py + q->lo[k][1];
+            lo = v > lo ? v : lo;
+            v = q->hi[k][0] * py + q->hi[k][1];
+            hi = v < hi ? v : hi;
+        }
+        if (!(lo <= hi + 2))
+            return;
+        xa = (int)lo - 1;
+        xb = hi >= q->x1 ? q->x1 : (int)hi + 1;
+        if (xa < q->x0) xa = q->x0;
+        if (xb > q->x1) xb = q->x1;
+    }
+    for (xs = xa; xs <= xb; xs += 8) {
+        double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
+        double8 a0 = q->A[0] * px + r0 + q->C[0], a1 = q->A[1] * px + r1 + q->C[1];
+        double8 a2 = q->A[2] * px + r2 + q->C[2];
+        long8 in = ((a0 > 0) | ((a0 == 0) & (long8)q->tl[0])) &
+                   ((a1 > 0) | ((a1 == 0) & (long8)q->tl[1])) &
+                   ((a2 > 0) | ((a2 == 0) & (long8)q->tl[2])) &
+                   ((long8)(0, 1, 2, 3, 4, 5, 6, 7) <= (long8)(xb - xs));
+        double8 zd;
+        float8 z, f0, f1, f2, cr, cg, cb;
+        if (!any(in))
+            continue;
+        zd = (a0 * q->z[0] + a1 * q->z[1] + a2 * q->z[2]) * q->ia;
+        z = convert_float8(zd);
+        f0 = convert_float8(a0);
+        f1 = convert_float8(a1);
+        f2 = convert_float8(a2);
+        cr = (f0 * q->c[0].x + f1 * q->c[1].x + f2 * q->c[2].x) * q->isf;
+        cg = (f0 * q->c[0].y + f1 * q->c[1].y + f2 * q->c[2].y) * q->isf;
+        cb = (f0 * q->c[0].z + f1 * q->c[1].z + f2 * q->c[2].z) * q->isf;
+        if (xs + 8 <= W) {
+            float8 old = vload8(0, drow + xs);
+            int8 pass = convert_int8(in) & (z < old);
+            uint8 c8 = u8x8(cr) | (u8x8(cg) << 8) | (u8x8(cb) << 16) | (uint8)alpha;
+            vstore8(select(old, z, pass), 0, drow + xs);
+            vstore8(select(vload8(0, row8 + xs), c8, pass), 0, row8 + xs);
+            *vtests -= convert_int8(in);      /* lanes are -1 or 0: summed at the end */
+            *vpasses -= pass;
+        } else {                        /* the row's end: lane by lane */
+            float zz[8], rr[8], gg[8], bb[8];
+            long m[8];
+            vstore8(z, 0, zz);
+            vstore8(cr, 0, rr);
+            vstore8(cg, 0, gg);
+            vstore8(cb, 0, bb);
+            vstore8(in, 0, m);
+            for (i = 0; i < 8; i++) {
+                size_t o = (size_t)(xs + i);
+                if (!m[i])
+                    continue;
+                cnt[C_TESTS] += 1;
+                if (!(zz[i] < drow[o]))
+                    continue;
+                cnt[C_PASSES] += 1;
+                cnt[C_SHADED] += 1;
+                drow[o] = zz[i];
+                row8[o] = (uint)to_u8(rr[i]) | (uint)to_u8(gg[i]) << 8 |
+                          (uint)to_u8(bb[i]) << 16 | alpha;
+            }
+        }
+    }
 }
 
 /* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most NARROW
  * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
  * edge value is monotone along the row, so everything between is inside).  The edge values
  * are the per-sample test's: (A px + B py) + C with B py computed once (an exact product). */
-#define NARROW 8
-static void float_row(const double *s, const float4 *g, bool g8, int na, int flags, int y,
-                      int yb, int W, __global float4 *col, __global uchar *out8,
-                      __global float *dep,
+static void float_row(const double *s, int na, int flags, int y, int yb, int W,
+                      __global float4 *col, __global uchar *out8, __global float *dep,
                       __global const double *env, __global const double *mats,
                       __global const double *lights, ulong *cnt)
 {
@@ -788,13 +984,7 @@ static void float_row(const double *s, const float4 *g, bool g8, int na, int fla
     int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], xa, xb, x, i;
     bool tl0 = e0[4] != 0, tl1 = e1[4] != 0, tl2 = e2[4] != 0;
 #define SAMPLE(x, w0, w1, w2)                                                             \
-    do {                                                                                  \
-        if (g8)                                                                           \
-            gouraud8_sample(s, g, x, yb, W, w0, w1, w2, out8, dep, cnt);                  \
-        else                                                                              \
-            float_sample(s, na, flags, x, yb, W, w0, w1, w2, col, out8, dep, env, mats,   \
-                         lights, cnt);                                                    \
-    } while (0)
+    float_sample(s, na, flags, x, yb, W, w0, w1, w2, col, out8, dep, env, mats, lights, cnt)
 #define IN1(e, r, tl, px) ((e)[0] * (px) + (r) + (e)[2] > 0 ||                                \
                            ((e)[0] * (px) + (r) + (e)[2] == 0 && (tl)))
 #define IN3(x) (IN1(e0, r0, tl0, (x) + 0.5) & IN1(e1, r1, tl1, (x) + 0.5) &                \
@@ -868,10 +1058,10 @@ static void zbuf_float_body(__global const float *tris, int na,
     bool direct8 = ss == 1 && (flags & F_OUT8) != 0;
     __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
     uchar4 bg8 = (uchar4)(to_u8(bg.x), to_u8(bg.y), to_u8(bg.z), to_u8(bg.w));
-    /* the common case's sample (gouraud8_sample) and its per-triangle colours */
+    /* the common case: its own setup and rows (setup_g8, g8_row) */
+    int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's counters, per lane */
     bool g8 = direct8 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD | F_PHONG |
                                    F_PERSPECTIVE)) == (F_DEPTH_TEST | F_GOURAUD);
-    float4 gc[4];
     if (prow1 > h)
         prow1 = h;
     row0 = prow0 * ss;
@@ -885,25 +1075,37 @@ static void zbuf_float_body(__global const float *tris, int na,
             dep[(size_t)y * W + x] = 1.0f;
         }
     for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
-        double s[FLR_VERT + 3 * 9];
+        double s[FLR_SPAN + 12];
         int ya, yb;
-        if (i + PREFETCH_TRIS < bin_start[band + 1])  /* a band's triangles lie all over */
-            PREFETCH_G(tris + (size_t)bin_tris[i + PREFETCH_TRIS] * RT_N);
+        if (i + PREFETCH_TRIS < bin_start[band + 1]) {  /* a band's triangles lie all over */
+            /* all three cache lines of the 164-byte record (clang's prefetch takes one) */
+            __global const float *pf = tris + (size_t)bin_tris[i + PREFETCH_TRIS] * RT_N;
+            PREFETCH_G(pf);
+            PREFETCH_G(pf + 16);
+            PREFETCH_G(pf + 32);
+        }
+        if (g8) {
+            g8tri q;
+            if (!setup_g8(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, &q))
+                continue;
+            ya = q.y0 > row0 ? q.y0 : row0;
+            yb = q.y1 < row1 - 1 ? q.y1 : row1 - 1;
+            /* this item's first row (L rows apart; one item per band on CPUs) */
+            y = L == 1 ? ya : ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L);
+            for (; y <= yb; y += L)
+                g8_row(&q, y, y - row0, W, band8, dep, cnt, &vtests, &vpasses);
+            continue;
+        }
         if (!setup_fl(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, na, s))
             continue;
-        if (g8) {
-            const double *v = s + FLR_VERT;
-            for (k = 0; k < 3; k++)
-                gc[k] = (float4)((float)v[k * (1 + na) + 1], (float)v[k * (1 + na) + 2],
-                                (float)v[k * (1 + na) + 3], 0);
-            gc[3] = (float4)((float)s[FLR_INV_AREA], (float)s[FLR_RGBA + 3], 0, 0);
-        }
         ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
         yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
-            float_row(s, gc, g8, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
-                      cnt);
+            float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights, cnt);
     }
+    cnt[C_TESTS] += (ulong)lanes8(-vtests);
+    cnt[C_PASSES] += (ulong)lanes8(-vpasses);
+    cnt[C_SHADED] += (ulong)lanes8(-vpasses);
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
     for (r = direct8 ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {

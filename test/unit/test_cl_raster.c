@@ -299,7 +299,10 @@ static void float_within(bool rows_split)
                 if (frac < 0.999)
                     fail_msg("float path, %s, %s: %.4f%% of pixels within 1/255 (max diff %.3g)",
                              scene_names[i], va.name, 100 * frac, mx);
+                /* the same edge and depth arithmetic: the same samples tested and passed */
                 assert_int_equal(a.depth_tests, b.depth_tests);
+                assert_int_equal(a.depth_passes, b.depth_passes);
+                assert_int_equal(a.pixels_shaded, b.pixels_shaded);
                 ut_image_free(ic);
                 ut_image_free(ig);
             }
