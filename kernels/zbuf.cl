@@ -445,7 +445,7 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
     }
 }
 
-/* One band per work-group (band = band0 + group), one sample row per work-item; scratch
+/* One band per work-group (band = order[band0 + group]), one sample row per work-item; scratch
  * slot = group.  out: w x h RGBA8. */
 static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_tris,
                             __global const uint *bin_start, int w, int h, int ss, int S,
@@ -453,10 +453,12 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
                             __global uchar *col_all, __global uint *dep_all,
                             __global uchar *out, __global ulong *counts,
                             __global const int *lh, __global const int *coef,
-                            __global const ushort *pw, bool sync)
+                            __global const ushort *pw, __global const uint *order,
+                            bool sync)
 {
     int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
-    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS, r;
+    int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
+    int prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
     __global uchar *col = col_all + (size_t)g * slot * 4;
     __global uint *dep = dep_all + (size_t)g * slot;
@@ -510,9 +512,9 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
         int w, int h, int ss, int S, int zbits, int flags, int band0, uint bg,           \
         __global uchar *col_all, __global uint *dep_all, __global uchar *out,             \
         __global ulong *counts, __global const int *lh, __global const int *coef,         \
-        __global const ushort *pw
+        __global const ushort *pw, __global const uint *order
 #define FIXED_ARGS rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
-                   dep_all, out, counts, lh, coef, pw
+                   dep_all, out, counts, lh, coef, pw, order
 __kernel void ut_zbuf_fixed(FIXED_PARAMS) { zbuf_fixed_body(FIXED_ARGS, true); }
 __kernel void ut_zbuf_fixed1(FIXED_PARAMS) { zbuf_fixed_body(FIXED_ARGS, false); }
 
@@ -782,6 +784,15 @@ static int lanes8(int8 m)
     return -(m.s0 + m.s1 + m.s2 + m.s3 + m.s4 + m.s5 + m.s6 + m.s7);
 }
 
+/* Bit i set: lane i of m is set (-1): an OR tree, no branch per lane. */
+static uint bits8(int8 m)
+{
+    int8 b = m & (int8)(1, 2, 4, 8, 16, 32, 64, 128);
+    int4 h = b.lo | b.hi;
+    int2 q = h.lo | h.hi;
+    return (uint)(q.x | q.y);
+}
+
 /* to_u8 of eight floats: fmax(NaN, 0) is 0, and the clamped value times 255 is exact in
  * double, so truncating it + 1/2 (the conversion's default rounding) is to_u8's. */
 static uint8 u8x8(float8 c)
@@ -799,7 +810,8 @@ typedef struct g8tri {
     long   tl[3];
     double z[3], ia;
     float4 c[3];
-    float  isf, alpha;
+    float  isf;
+    uint   alpha;                  /* to_u8 of alpha, << 24 */
     int    x0, y0, x1, y1;
     double lo[3][2], hi[3][2];     /* rast.c's span lines, when x1 - x0 >= NARROW */
 } g8tri;
@@ -840,7 +852,7 @@ static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
     xo[2] = flip ? x[1] : x[2]; yo[2] = flip ? y[1] : y[2]; v[2] = t + (flip ? 12 : 24);
     q->ia = 1.0 / fabs(area);
     q->isf = (float)q->ia;
-    q->alpha = t[RT_RGBA + 3];
+    q->alpha = (uint)to_u8(t[RT_RGBA + 3]) << 24;
     for (k = 0; k < 3; k++) {
         q->z[k] = v[k][2] + 0.0f;
         q->c[k] = (float4)(v[k][4], v[k][5], v[k][6], 0);
@@ -884,6 +896,16 @@ static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
     return true;
 }
 
+/* gouraud_u8's colour channels of eight samples from their edge values */
+static void g8_colour(const g8tri *q, double8 a0, double8 a1, double8 a2, float8 *cr,
+                      float8 *cg, float8 *cb)
+{
+    float8 f0 = convert_float8(a0), f1 = convert_float8(a1), f2 = convert_float8(a2);
+    *cr = (f0 * q->c[0].x + f1 * q->c[1].x + f2 * q->c[2].x) * q->isf;
+    *cg = (f0 * q->c[0].y + f1 * q->c[1].y + f2 * q->c[2].y) * q->isf;
+    *cb = (f0 * q->c[0].z + f1 * q->c[1].z + f2 * q->c[2].z) * q->isf;
+}
+
 /* float_row for the common case, eight samples at a time as lanes, as rast.c's
  * draw_tri_wide: each lane does gouraud_u8's operations in its order.  A chunk inside
  * the row is loaded, tested and stored whole (its lanes outside the run, or failing the
@@ -895,7 +917,7 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
     double r0 = q->B[0] * py, r1 = q->B[1] * py, r2 = q->B[2] * py;
     __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
     __global float *drow = dep + (size_t)yb * (size_t)W;
-    uint alpha = (uint)to_u8(q->alpha) << 24;
+    uint alpha = q->alpha;
     int xa, xb, xs, i;
     if (q->x1 - q->x0 < NARROW) {
         xa = q->x0;
@@ -920,33 +942,32 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
         double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
         double8 a0 = q->A[0] * px + r0 + q->C[0], a1 = q->A[1] * px + r1 + q->C[1];
         double8 a2 = q->A[2] * px + r2 + q->C[2];
-        long8 in = ((a0 > 0) | ((a0 == 0) & (long8)q->tl[0])) &
-                   ((a1 > 0) | ((a1 == 0) & (long8)q->tl[1])) &
-                   ((a2 > 0) | ((a2 == 0) & (long8)q->tl[2])) &
-                   ((long8)(0, 1, 2, 3, 4, 5, 6, 7) <= (long8)(xb - xs));
+        /* the lanes as 32-bit masks; no test of them here (a row's chunk is rarely
+         * empty, and PoCL's any() is a branch per lane) */
+        int8 in = convert_int8(((a0 > 0) | ((a0 == 0) & (long8)q->tl[0])) &
+                               ((a1 > 0) | ((a1 == 0) & (long8)q->tl[1])) &
+                               ((a2 > 0) | ((a2 == 0) & (long8)q->tl[2]))) &
+                  ((int8)(0, 1, 2, 3, 4, 5, 6, 7) <= (int8)(xb - xs));
         double8 zd;
-        float8 z, f0, f1, f2, cr, cg, cb;
-        if (!any(in))
-            continue;
+        float8 z, cr, cg, cb;
         zd = (a0 * q->z[0] + a1 * q->z[1] + a2 * q->z[2]) * q->ia;
         z = convert_float8(zd);
-        f0 = convert_float8(a0);
-        f1 = convert_float8(a1);
-        f2 = convert_float8(a2);
-        cr = (f0 * q->c[0].x + f1 * q->c[1].x + f2 * q->c[2].x) * q->isf;
-        cg = (f0 * q->c[0].y + f1 * q->c[1].y + f2 * q->c[2].y) * q->isf;
-        cb = (f0 * q->c[0].z + f1 * q->c[1].z + f2 * q->c[2].z) * q->isf;
         if (xs + 8 <= W) {
             float8 old = vload8(0, drow + xs);
-            int8 pass = convert_int8(in) & (z < old);
-            uint8 c8 = u8x8(cr) | (u8x8(cg) << 8) | (u8x8(cb) << 16) | (uint8)alpha;
+            int8 pass = in & (z < old);
+            uint8 c8;
+            *vtests -= in;                    /* lanes are -1 or 0: summed at the end */
+            if (!bits8(pass))
+                continue;
+            *vpasses -= pass;
+            g8_colour(q, a0, a1, a2, &cr, &cg, &cb);
+            c8 = u8x8(cr) | (u8x8(cg) << 8) | (u8x8(cb) << 16) | (uint8)alpha;
             vstore8(select(old, z, pass), 0, drow + xs);
             vstore8(select(vload8(0, row8 + xs), c8, pass), 0, row8 + xs);
-            *vtests -= convert_int8(in);      /* lanes are -1 or 0: summed at the end */
-            *vpasses -= pass;
         } else {                        /* the row's end: lane by lane */
             float zz[8], rr[8], gg[8], bb[8];
-            long m[8];
+            int m[8];
+            g8_colour(q, a0, a1, a2, &cr, &cg, &cb);
             vstore8(z, 0, zz);
             vstore8(cr, 0, rr);
             vstore8(cg, 0, gg);
@@ -1044,10 +1065,12 @@ static void zbuf_float_body(__global const float *tris, int na,
                             __global float4 *out, __global uchar *out8,
                             __global ulong *counts, __global const double *env,
                             __global const double *mats,
-                            __global const double *lights, bool sync)
+                            __global const double *lights, __global const uint *order,
+                            bool sync)
 {
     int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
-    int band = band0 + g, W = w * ss, prow0 = band * BAND_ROWS, prow1 = prow0 + BAND_ROWS, r;
+    int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
+    int prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
     __global float4 *col = col_all + (size_t)g * slot;
     __global float *dep = dep_all + (size_t)g * slot;
@@ -1142,9 +1165,10 @@ static void zbuf_float_body(__global const float *tris, int na,
         __global const uint *bin_start, int w, int h, int ss, int flags, int band0,       \
         float4 bg, __global float4 *col_all, __global float *dep_all, __global float4 *out, \
         __global uchar *out8, __global ulong *counts, __global const double *env,         \
-        __global const double *mats, __global const double *lights
+        __global const double *mats, __global const double *lights,                     \
+        __global const uint *order
 #define FLOAT_ARGS tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all, dep_all, \
-                   out, out8, counts, env, mats, lights
+                   out, out8, counts, env, mats, lights, order
 __kernel void ut_zbuf_float(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, true); }
 __kernel void ut_zbuf_float1(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, false); }
 #endif

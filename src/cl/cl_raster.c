@@ -38,7 +38,7 @@ typedef char rtri_is_41_words[sizeof(ut__rtri) == 41 * 4 &&
 #define F_OUT8 32
 
 typedef struct bufs {
-    cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, out8, counts;
+    cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, out8, counts, order;
 } bufs;
 
 static void release_all(bufs *b)
@@ -46,6 +46,7 @@ static void release_all(bufs *b)
     ut__cl_release(&b->rec);
     ut__cl_release(&b->bins);
     ut__cl_release(&b->bin_start);
+    ut__cl_release(&b->order);
     ut__cl_release(&b->lh);
     ut__cl_release(&b->coef);
     ut__cl_release(&b->pow);
@@ -74,6 +75,24 @@ static void pack_lightfx(const ut__lightfx *lf, int32_t *h)
     for (k = 0; k < UT__LFX_LIGHTS; k++)
         h[54 + k] = lf->LV[k];
     memcpy(h + LH_RSQ, lf->rsq, sizeof lf->rsq);
+}
+
+/* The bands in the order the work-groups take them: bit-reversed (0, n/2, n/4, 3n/4, ...
+ * for n a power of two; others skipped).  PoCL's scheduler deals each of its threads a
+ * contiguous run of work-groups: in band order the teapot's busy middle rows fell to one
+ * thread (2 threads drew 1.3-1.5 times as fast as one); spread, every run gets its share. */
+static void band_order(uint32_t *order, int n)
+{
+    int bits = 0, v, k = 0;
+    while ((1 << bits) < n)
+        bits++;
+    for (v = 0; v < (1 << bits); v++) {
+        int r = 0, b;
+        for (b = 0; b < bits; b++)
+            r |= ((v >> b) & 1) << (bits - 1 - b);
+        if (r < n)
+            order[k++] = (uint32_t)r;
+    }
 }
 
 #define ARG(i, v) \
@@ -144,12 +163,13 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         st = ut__fail(ctx, UT_ERR_RANGE, "--engine cl: more than 2^32 binned triangles");
         goto done;
     }
-    if (!(bstart = ut__alloc_array(ctx, (size_t)p.n_bands + 1, sizeof *bstart))) {
+    if (!(bstart = ut__alloc_array(ctx, 2 * (size_t)p.n_bands + 1, sizeof *bstart))) {
         st = ut__nomem(ctx, "the OpenCL bins");
         goto done;
     }
     for (i = 0; i <= (size_t)p.n_bands; i++)
         bstart[i] = (uint32_t)p.bin_start[i];
+    band_order(bstart + p.n_bands + 1, p.n_bands);
     flags = (d->depth_test ? F_DEPTH_TEST : 0) | (d->tris_depth_only ? F_DEPTH_ONLY : 0);
     if (fixed) {
         flags |= d->color_attr || (d->lightfx && d->fixed_light == UT__FL_GOURAUD) ? F_GOURAUD
@@ -190,7 +210,9 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                             p.bin_start[p.n_bands] * 4, p.bin_tris,
                             &b.bins, &times->upload_ms)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, ((size_t)p.n_bands + 1) * 4, bstart,
-                            &b.bin_start, &times->upload_ms)) != UT_OK)
+                            &b.bin_start, &times->upload_ms)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (size_t)p.n_bands * 4,
+                            bstart + p.n_bands + 1, &b.order, &times->upload_ms)) != UT_OK)
         goto done;
     if (fixed) {
         const ut__lightfx *lf = d->lightfx;
@@ -270,7 +292,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         ARG(0, b.rec); ARG(1, b.bins); ARG(2, b.bin_start); ARG(3, d->w); ARG(4, d->h);
         ARG(5, d->ss); ARG(6, S); ARG(7, zbits); ARG(8, flags); ARG(10, bg); ARG(11, col);
         ARG(12, dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.lh); ARG(16, b.coef);
-        ARG(17, b.pow);
+        ARG(17, b.pow); ARG(18, b.order);
     } else {
         cl_float4 bg;
         int c;
@@ -285,6 +307,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             ARG(12, b.out); ARG(13, b.out8);
         }
         ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats); ARG(17, b.lights);
+        ARG(18, b.order);
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;
