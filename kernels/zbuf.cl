@@ -456,7 +456,10 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
                             __global const ushort *pw, __global const uint *order,
                             bool sync)
 {
-    int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
+    /* without the barrier the host runs one item per group (CPU devices): L = 1 known
+     * here lets the compiler drop the row interleave's arithmetic */
+    int g = (int)get_group_id(0), lid = sync ? (int)get_local_id(0) : 0;
+    int L = sync ? (int)get_local_size(0) : 1;
     int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
     int prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
@@ -816,10 +819,12 @@ typedef struct g8tri {
     double lo[3][2], hi[3][2];     /* rast.c's span lines, when x1 - x0 >= NARROW */
 } g8tri;
 
-/* setup_fl for g8tri: the same operations in the same order */
-static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
+/* setup_fl for g8tri: the same operations in the same order, the sample box (x0, y0, x1,
+ * y1) from the host's ut__raster_boxes, which the triangle was binned by (a triangle
+ * that box rejected, degenerate, not finite or off screen, is in no bin) */
+static void setup_g8(__global const float *t, __global const int *box, float sc, g8tri *q)
 {
-    float x[3], y[3], xo[3], yo[3], minx, maxx, miny, maxy;
+    float x[3], y[3], xo[3], yo[3];
     __global const float *v[3];
     double area, M = 1, lim;
     bool flip;
@@ -827,25 +832,13 @@ static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
     for (k = 0; k < 3; k++) {
         x[k] = t[12 * k + 0] * sc;
         y[k] = t[12 * k + 1] * sc;
-        if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t[12 * k + 2]))
-            return false;
     }
     area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
            ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
-    if (area == 0 || !isfinite(area))
-        return false;
-    minx = fmin(x[0], fmin(x[1], x[2]));
-    maxx = fmax(x[0], fmax(x[1], x[2]));
-    miny = fmin(y[0], fmin(y[1], y[2]));
-    maxy = fmax(y[0], fmax(y[1], y[2]));
-    if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
-        return false;
-    q->x0 = minx <= 0.5f ? 0 : (int)ceil(minx - 0.5f);
-    q->y0 = miny <= 0.5f ? 0 : (int)ceil(miny - 0.5f);
-    q->x1 = maxx >= W - 0.5f ? W - 1 : (int)floor(maxx - 0.5f);
-    q->y1 = maxy >= H - 0.5f ? H - 1 : (int)floor(maxy - 0.5f);
-    if (q->x0 > q->x1 || q->y0 > q->y1)
-        return false;
+    q->x0 = box[0];
+    q->y0 = box[1];
+    q->x1 = box[2];
+    q->y1 = box[3];
     flip = area < 0;                    /* setup_fl's ord: 0, 2, 1 */
     xo[0] = x[0]; yo[0] = y[0]; v[0] = t;
     xo[1] = flip ? x[2] : x[1]; yo[1] = flip ? y[2] : y[1]; v[1] = t + (flip ? 24 : 12);
@@ -873,7 +866,7 @@ static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
         q->C[k] = sg * ((cby - cay) * cax - (cbx - cax) * cay);
     }
     if (q->x1 - q->x0 < NARROW)         /* narrow ones use their box */
-        return true;
+        return;
     for (k = 0; k < 3; k++) {           /* span_lines_fl */
         double ax = fabs((double)xo[k]), ay = fabs((double)yo[k]);
         M = ax + 1 > M ? ax + 1 : M;
@@ -893,7 +886,6 @@ static bool setup_g8(__global const float *t, float sc, int W, int H, g8tri *q)
         q->hi[k][0] = line && q->A[k] < 0 ? m : 0;
         q->hi[k][1] = line && q->A[k] < 0 ? qq : SPAN_FAR;
     }
-    return true;
 }
 
 /* gouraud_u8's colour channels of eight samples from their edge values */
@@ -942,11 +934,11 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
         double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
         double8 a0 = q->A[0] * px + r0 + q->C[0], a1 = q->A[1] * px + r1 + q->C[1];
         double8 a2 = q->A[2] * px + r2 + q->C[2];
-        /* the lanes as 32-bit masks; no test of them here (a row's chunk is rarely
-         * empty, and PoCL's any() is a branch per lane) */
-        int8 in = convert_int8(((a0 > 0) | ((a0 == 0) & (long8)q->tl[0])) &
-                               ((a1 > 0) | ((a1 == 0) & (long8)q->tl[1])) &
-                               ((a2 > 0) | ((a2 == 0) & (long8)q->tl[2]))) &
+        /* inside: > 0, or >= 0 on a top-left edge; the lanes as 32-bit masks, untested
+         * here (a row's chunk is rarely empty, and PoCL's any() is a branch per lane) */
+        int8 in = convert_int8(select(a0 > 0, a0 >= 0, (long8)q->tl[0]) &
+                               select(a1 > 0, a1 >= 0, (long8)q->tl[1]) &
+                               select(a2 > 0, a2 >= 0, (long8)q->tl[2])) &
                   ((int8)(0, 1, 2, 3, 4, 5, 6, 7) <= (int8)(xb - xs));
         double8 zd;
         float8 z, cr, cg, cb;
@@ -1066,9 +1058,12 @@ static void zbuf_float_body(__global const float *tris, int na,
                             __global ulong *counts, __global const double *env,
                             __global const double *mats,
                             __global const double *lights, __global const uint *order,
-                            bool sync)
+                            __global const int *boxes, bool sync)
 {
-    int g = (int)get_group_id(0), lid = (int)get_local_id(0), L = (int)get_local_size(0);
+    /* without the barrier the host runs one item per group (CPU devices): L = 1 known
+     * here lets the compiler drop the row interleave's arithmetic */
+    int g = (int)get_group_id(0), lid = sync ? (int)get_local_id(0) : 0;
+    int L = sync ? (int)get_local_size(0) : 1;
     int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
     int prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
@@ -1109,8 +1104,8 @@ static void zbuf_float_body(__global const float *tris, int na,
         }
         if (g8) {
             g8tri q;
-            if (!setup_g8(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, &q))
-                continue;
+            setup_g8(tris + (size_t)bin_tris[i] * RT_N, boxes + 4 * (size_t)bin_tris[i],
+                     (float)ss, &q);
             ya = q.y0 > row0 ? q.y0 : row0;
             yb = q.y1 < row1 - 1 ? q.y1 : row1 - 1;
             /* this item's first row (L rows apart; one item per band on CPUs) */
@@ -1166,9 +1161,9 @@ static void zbuf_float_body(__global const float *tris, int na,
         float4 bg, __global float4 *col_all, __global float *dep_all, __global float4 *out, \
         __global uchar *out8, __global ulong *counts, __global const double *env,         \
         __global const double *mats, __global const double *lights,                     \
-        __global const uint *order
+        __global const uint *order, __global const int *boxes
 #define FLOAT_ARGS tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all, dep_all, \
-                   out, out8, counts, env, mats, lights, order
+                   out, out8, counts, env, mats, lights, order, boxes
 __kernel void ut_zbuf_float(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, true); }
 __kernel void ut_zbuf_float1(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, false); }
 #endif

@@ -39,6 +39,7 @@ typedef char rtri_is_41_words[sizeof(ut__rtri) == 41 * 4 &&
 
 typedef struct bufs {
     cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, out8, counts, order;
+    cl_mem boxes;
 } bufs;
 
 static void release_all(bufs *b)
@@ -47,6 +48,7 @@ static void release_all(bufs *b)
     ut__cl_release(&b->bins);
     ut__cl_release(&b->bin_start);
     ut__cl_release(&b->order);
+    ut__cl_release(&b->boxes);
     ut__cl_release(&b->lh);
     ut__cl_release(&b->coef);
     ut__cl_release(&b->pow);
@@ -212,7 +214,10 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, ((size_t)p.n_bands + 1) * 4, bstart,
                             &b.bin_start, &times->upload_ms)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (size_t)p.n_bands * 4,
-                            bstart + p.n_bands + 1, &b.order, &times->upload_ms)) != UT_OK)
+                            bstart + p.n_bands + 1, &b.order, &times->upload_ms)) != UT_OK ||
+        (!fixed && (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
+                                       (n_tris ? n_tris : 1) * 4 * sizeof *p.boxes, p.boxes,
+                                       &b.boxes, &times->upload_ms)) != UT_OK))
         goto done;
     if (fixed) {
         const ut__lightfx *lf = d->lightfx;
@@ -307,7 +312,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             ARG(12, b.out); ARG(13, b.out8);
         }
         ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats); ARG(17, b.lights);
-        ARG(18, b.order);
+        ARG(18, b.order); ARG(19, b.boxes);
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;

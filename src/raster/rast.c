@@ -1501,6 +1501,7 @@ void ut__raster_prep_free(ut_context *ctx, ut__raster_prep *p)
         ut__free(ctx, p->rec);
     ut__free(ctx, p->bin_tris);
     ut__free(ctx, p->bin_start);
+    ut__free(ctx, p->boxes_owned);
     memset(p, 0, sizeof *p);
 }
 
@@ -1521,6 +1522,7 @@ ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,
         return st;
     p->bytes = p->bin_start[p->n_bands] * 4 + ((size_t)p->n_bands + 1) * sizeof(size_t) +
                (owned ? 4 * n * sizeof *boxes : 0);
-    ut__free(ctx, owned);
+    p->boxes = boxes;
+    p->boxes_owned = owned;
     return UT_OK;
 }

@@ -239,9 +239,11 @@ typedef struct ut__raster_prep {
     size_t    n_degenerate;   /* triangles that draw nothing */
     size_t    ops_mul, ops_add, ops_lookup;   /* fixed path: operations of the setups */
     size_t    bytes;          /* host memory of the records and bins */
+    const int32_t *boxes;     /* float path: ut__raster_boxes of the triangles, binned by */
+    int32_t  *boxes_owned;    /* boxes, when made here (freed by ut__raster_prep_free) */
 } ut__raster_prep;
 /* Fixed path: the records (into p->rec when it is big enough) and the bins; float path: the
- * bins only.  d is checked as ut__raster_draw_fixed / ut__raster_draw check it.  On failure
+ * boxes (d->boxes, or made here) and the bins.  d is checked as ut__raster_draw_fixed / ut__raster_draw check it.  On failure
  * nothing is left allocated. */
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p);
