@@ -13,6 +13,9 @@
 #include <unistd.h>
 
 #define SUITE "cl_raster"
+/* the C / OpenCL pairs the target is judged by: at least this many (a median of 5 pairs
+ * moved by several hundredths between runs) */
+#define PAIR_REPS 15
 
 static void render_once(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_image *img,
                         ut_render_stats *rs)
@@ -158,7 +161,7 @@ int main(int argc, char **argv)
         ut_render_opts_resolve(ctx, sc, &o, &r);
         render_once(ctx, sc, r2, ref, &rs);
         render_once(ctx, sc, r, img, &rs);      /* warm-up: builds the program */
-        for (rep = 0; rep < b.reps && rep < 64; rep++) {
+        for (rep = 0; rep < (b.reps > PAIR_REPS ? b.reps : PAIR_REPS) && rep < 64; rep++) {
             double t0 = bench_now_ms();
             render_once(ctx, sc, r2, ref, &rs);
             tc[rep] = bench_now_ms() - t0;

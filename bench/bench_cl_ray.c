@@ -68,6 +68,9 @@ static bool first_build(const char *dir, double *build_ms, double *first_ms, int
 }
 
 #define MAX_REPS 64
+/* the C / OpenCL pairs the target is judged by: at least this many (a median of 5 pairs
+ * moved by several hundredths between runs) */
+#define PAIR_REPS 11
 
 /* C vs CL on one SPD scene; returns 0, or 1 on a library failure (no OpenCL is a skip). */
 static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const char *label,
@@ -79,7 +82,8 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
     ut_image *ref = NULL, *img = NULL;
     double wall[2][MAX_REPS], kern[MAX_REPS], xfer[MAX_REPS], setup[2][MAX_REPS], q[MAX_REPS];
     double pct = 0, mx = 0, rmse = 0;
-    int reps = b->reps < MAX_REPS ? b->reps : MAX_REPS, e, i, rc = 0;
+    int reps = b->reps > PAIR_REPS ? (b->reps < MAX_REPS ? b->reps : MAX_REPS) : PAIR_REPS;
+    int e, i, rc = 0;
     snprintf(path, sizeof path, "%s/data/nff/bench/%s", shared_root(), file);
     if (access(path, R_OK) != 0) {
         printf("SKIP: %s not found (the shared data folder; set UT_SHARED)\n", path);

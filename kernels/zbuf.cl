@@ -982,6 +982,253 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
     }
 }
 
+/* ---- Phong into RGBA8, eight samples as lanes: float_sample's F_PHONG | F_PERSPECTIVE
+ * case with its lighting (kernels/light.cl) done lane by lane, each lane with the scalar
+ * code's operations in its order (sqrt and division are correctly rounded in double;
+ * lanes that a test rules out compute and are then discarded by select) ---- */
+
+typedef struct v3x8 { double8 x, y, z; } v3x8;
+
+static double8 dot8(v3x8 a, v3x8 b)
+{
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+static v3x8 sel3(v3x8 a, v3x8 b, long8 c)     /* c ? b : a, lane by lane */
+{
+    v3x8 r;
+    r.x = select(a.x, b.x, c);
+    r.y = select(a.y, b.y, c);
+    r.z = select(a.z, b.z, c);
+    return r;
+}
+
+static v3x8 bcast3(double3 a)
+{
+    v3x8 r;
+    r.x = (double8)a.x;
+    r.y = (double8)a.y;
+    r.z = (double8)a.z;
+    return r;
+}
+
+/* normalize3 */
+static v3x8 normalize8(v3x8 a)
+{
+    double8 l = sqrt(a.x * a.x + a.y * a.y + a.z * a.z), il = 1.0 / l;
+    v3x8 r, zero = bcast3((double3)(0, 0, 0));
+    r.x = a.x * il;
+    r.y = a.y * il;
+    r.z = a.z * il;
+    return sel3(zero, r, (l > 0) & isfinite(l));
+}
+
+/* light.cl's lunit */
+static v3x8 lunit8(v3x8 a)
+{
+    double8 l2 = a.x * a.x + a.y * a.y + a.z * a.z, s = 1.0 / sqrt(l2);
+    v3x8 r, zero = bcast3((double3)(0, 0, 0));
+    r.x = a.x * s;
+    r.y = a.y * s;
+    r.z = a.z * s;
+    return sel3(zero, r, (l2 > 0) & (l2 < HUGE_VAL));
+}
+
+/* to_eye */
+static v3x8 to_eye8(__global const double *env, v3x8 p)
+{
+    v3x8 d;
+    if (env[EV_ORTHO] != 0)
+        return bcast3((double3)(-env[EV_VIEW + 0], -env[EV_VIEW + 1], -env[EV_VIEW + 2]));
+    d.x = env[EV_EYE + 0] - p.x;
+    d.y = env[EV_EYE + 1] - p.y;
+    d.z = env[EV_EYE + 2] - p.z;
+    return normalize8(d);
+}
+
+/* spow: by squaring (the same for every lane) when n is a whole number, else lane by
+ * lane */
+static double8 spow8(double8 x, double n)
+{
+    if (n == floor(n) && n >= 0 && n < 65536) {
+        uint e = (uint)n;
+        double8 r = (double8)1;
+        while (e) {
+            if (e & 1)
+                r *= x;
+            x *= x;
+            e >>= 1;
+        }
+        return r;
+    } else {
+        double xs[8], rs[8];
+        int i;
+        vstore8(x, 0, xs);
+        for (i = 0; i < 8; i++)
+            rs[i] = spow(xs[i], n);
+        return vload8(0, rs);
+    }
+}
+
+/* light_term: lanes whose N.L is not positive add nothing */
+static void light_term8(__global const double *l, __global const double *m, int model,
+                        double3 C, v3x8 P, v3x8 N, v3x8 V, double8 *rgb)
+{
+    v3x8 L;
+    double8 att = (double8)1, ndl, spec = (double8)0;
+    double ir = l[7], ig = l[8], ib = l[9], ks = m[2], shine = m[3];
+    float kd = (float)m[1];
+    long8 on;
+    if (l[0] != 0) {                        /* directional */
+        L = bcast3(lunit((double3)(-l[4], -l[5], -l[6])));
+    } else {
+        v3x8 toL;
+        double8 d;
+        toL.x = l[1] - P.x;
+        toL.y = l[2] - P.y;
+        toL.z = l[3] - P.z;
+        d = sqrt(dot8(toL, toL));
+        L = lunit8(toL);
+        if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
+            double8 den = l[10] + l[11] * d + l[12] * d * d;
+            att = select((double8)1, 1 / den, den > 1);
+        }
+    }
+    ndl = dot8(N, L);
+    on = ndl > 0;
+    if (model == LIGHTING_HW2) {
+        double mx = fmax(ir, fmax(ig, ib));
+        v3x8 R;
+        double8 rv;
+        R.x = 2 * ndl * N.x - L.x;
+        R.y = 2 * ndl * N.y - L.y;
+        R.z = 2 * ndl * N.z - L.z;
+        rv = dot8(R, V);
+        if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
+        spec = select((double8)0, 0.2 * spow8(rv, shine), rv > 0);
+        rgb[0] = select(rgb[0], rgb[0] + att * (0.6 * C.x * ir * ndl + spec * ir), on);
+        rgb[1] = select(rgb[1], rgb[1] + att * (0.6 * C.y * ig * ndl + spec * ig), on);
+        rgb[2] = select(rgb[2], rgb[2] + att * (0.6 * C.z * ib * ndl + spec * ib), on);
+        return;
+    }
+    if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
+        v3x8 R;
+        double8 rv;
+        R.x = 2 * ndl * N.x - L.x;
+        R.y = 2 * ndl * N.y - L.y;
+        R.z = 2 * ndl * N.z - L.z;
+        rv = dot8(R, V);
+        spec = select((double8)0, ks * spow8(rv, shine), rv > 0);
+    } else if (ks > 0) {
+        v3x8 hv, lv;
+        double8 ndh;
+        lv.x = L.x + V.x;
+        lv.y = L.y + V.y;
+        lv.z = L.z + V.z;
+        hv = lunit8(lv);
+        ndh = dot8(N, hv);
+        spec = select((double8)0, ks * spow8(ndh, shine), ndh > 0);
+    }
+    rgb[0] = select(rgb[0], rgb[0] + att * ir * ((double)(kd * (float)C.x) * ndl + spec), on);
+    rgb[1] = select(rgb[1], rgb[1] + att * ig * ((double)(kd * (float)C.y) * ndl + spec), on);
+    rgb[2] = select(rgb[2], rgb[2] + att * ib * ((double)(kd * (float)C.z) * ndl + spec), on);
+}
+
+/* float_sample's Phong colour for eight samples (edge values a0, a1, a2) of the triangle
+ * record s (6 attributes: the normal, then the world position), as RGBA8 words */
+static uint8 phong8_colour(const double *s, double8 a0, double8 a1, double8 a2,
+                           __global const double *env, __global const double *mats,
+                           __global const double *lights)
+{
+    const double *v0 = s + FLR_VERT, *v1 = v0 + 7, *v2 = v1 + 7;
+    float8 fw0 = convert_float8(a0), fw1 = convert_float8(a1), fw2 = convert_float8(a2);
+    float8 q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
+    float8 iq = 1.0f / (q0 + q1 + q2), at[6];
+    uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
+    __global const double *m = mats + 4 * (size_t)(mi < nm ? mi : nm);
+    int k, i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
+    double3 C = (double3)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1],
+                          (float)s[FLR_RGBA + 2]);
+    double8 rgb[3];
+    v3x8 N, P, V;
+    double amb[3];
+    for (k = 0; k < 6; k++)
+        at[k] = (q0 * (float)v0[1 + k] + q1 * (float)v1[1 + k] + q2 * (float)v2[1 + k]) * iq;
+    N.x = convert_double8(at[0]);
+    N.y = convert_double8(at[1]);
+    N.z = convert_double8(at[2]);
+    P.x = convert_double8(at[3]);
+    P.y = convert_double8(at[4]);
+    P.z = convert_double8(at[5]);
+    N = normalize8(N);
+    V = to_eye8(env, P);
+    N = sel3(N, V, (N.x == 0) & (N.y == 0) & (N.z == 0));
+    light_ambient(model, env[EV_AMB], m, C, amb);
+    for (k = 0; k < 3; k++)
+        rgb[k] = (double8)amb[k];
+    for (i = 0; i < nl; i++)
+        light_term8(lights + (size_t)i * LT_N, m, model, C, P, N, V, rgb);
+    return u8x8(convert_float8(rgb[0])) | (u8x8(convert_float8(rgb[1])) << 8) |
+           (u8x8(convert_float8(rgb[2])) << 16) | (uint8)((uint)to_u8(1.0f) << 24);
+}
+
+/* float_row for Phong into RGBA8 (depth test, one sample per pixel): eight samples at a
+ * time as g8_row does, the row's partial end through float_sample */
+static void p8_row(const double *s, int y, int yb, int W, __global uchar *out8,
+                   __global float *dep, __global const double *env,
+                   __global const double *mats, __global const double *lights, ulong *cnt,
+                   int8 *vtests, int8 *vpasses)
+{
+    double py = y + 0.5;
+    const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
+    double r0 = e0[1] * py, r1 = e1[1] * py, r2 = e2[1] * py;
+    long8 tl0 = (long8)(e0[4] != 0 ? -1 : 0), tl1 = (long8)(e1[4] != 0 ? -1 : 0);
+    long8 tl2 = (long8)(e2[4] != 0 ? -1 : 0);
+    double z0 = s[FLR_Z + 0], z1 = s[FLR_Z + 1], z2 = s[FLR_Z + 2], ia = s[FLR_INV_AREA];
+    __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
+    __global float *drow = dep + (size_t)yb * (size_t)W;
+    int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], xa, xb, xs, i;
+    if (x1 - x0 < NARROW) {
+        xa = x0;
+        xb = x1;
+    } else {
+        row_span_fl(s, py, &xa, &xb);
+    }
+    for (xs = xa; xs <= xb; xs += 8) {
+        double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
+        double8 a0 = e0[0] * px + r0 + e0[2], a1 = e1[0] * px + r1 + e1[2];
+        double8 a2 = e2[0] * px + r2 + e2[2];
+        int8 in = convert_int8(select(a0 > 0, a0 >= 0, tl0) & select(a1 > 0, a1 >= 0, tl1) &
+                               select(a2 > 0, a2 >= 0, tl2)) &
+                  ((int8)(0, 1, 2, 3, 4, 5, 6, 7) <= (int8)(xb - xs));
+        if (xs + 8 <= W) {
+            float8 z = convert_float8((a0 * z0 + a1 * z1 + a2 * z2) * ia);
+            float8 old = vload8(0, drow + xs);
+            int8 pass = in & (z < old);
+            *vtests -= in;
+            if (!bits8(pass))
+                continue;
+            *vpasses -= pass;
+            vstore8(select(old, z, pass), 0, drow + xs);
+            vstore8(select(vload8(0, row8 + xs),
+                           phong8_colour(s, a0, a1, a2, env, mats, lights), pass),
+                    0, row8 + xs);
+        } else {                        /* the row's end: float_sample, lane by lane */
+            double w[3][8];
+            int m[8];
+            vstore8(a0, 0, w[0]);
+            vstore8(a1, 0, w[1]);
+            vstore8(a2, 0, w[2]);
+            vstore8(in, 0, m);
+            for (i = 0; i < 8; i++)
+                if (m[i])
+                    float_sample(s, 6, F_DEPTH_TEST | F_PHONG | F_PERSPECTIVE, xs + i, yb, W,
+                                 w[0][i], w[1][i], w[2][i], NULL, out8, dep, env, mats,
+                                 lights, cnt);
+        }
+    }
+}
+
 /* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most NARROW
  * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
  * edge value is monotone along the row, so everything between is inside).  The edge values
@@ -1077,7 +1324,11 @@ static void zbuf_float_body(__global const float *tris, int na,
     __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
     uchar4 bg8 = (uchar4)(to_u8(bg.x), to_u8(bg.y), to_u8(bg.z), to_u8(bg.w));
     /* the common case: its own setup and rows (setup_g8, g8_row) */
-    int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's counters, per lane */
+    int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's, p8_row's counters */
+    /* Phong into bytes, eight samples as lanes (p8_row) */
+    bool p8 = direct8 && na == 6 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD |
+                                              F_PHONG | F_PERSPECTIVE)) ==
+                                        (F_DEPTH_TEST | F_PHONG | F_PERSPECTIVE);
     bool g8 = direct8 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD | F_PHONG |
                                    F_PERSPECTIVE)) == (F_DEPTH_TEST | F_GOURAUD);
     if (prow1 > h)
@@ -1119,7 +1370,12 @@ static void zbuf_float_body(__global const float *tris, int na,
         ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
         yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
-            float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights, cnt);
+            if (p8)
+                p8_row(s, y, y - row0, W, band8, dep, env, mats, lights, cnt, &vtests,
+                       &vpasses);
+            else
+                float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
+                          cnt);
     }
     cnt[C_TESTS] += (ulong)lanes8(-vtests);
     cnt[C_PASSES] += (ulong)lanes8(-vpasses);
