@@ -43,7 +43,10 @@ enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS
 #define NODE_D(nq) (6 + 24 * (nq))
 #define NODE_U(nq) (2 + 8 * (nq))
 #define LOCAL 64            /* work-group size: the counters are summed per group */
-#define CHUNK_ITEMS 65536   /* items per enqueue (a multiple of LOCAL): progress between */
+#define CHUNK_ITEMS 131072  /* items per enqueue at most (progress between): the runs split
+                               evenly, each a multiple of LOCAL.  Each enqueue ends with a
+                               thread idle while the other finishes its last share of
+                               work-groups; fewer, larger ones lose less */
 
 typedef struct flat {
     int32_t  *pi;
@@ -215,6 +218,25 @@ static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_op
     return UT_OK;
 }
 
+/* The kernel's writes to buffer b (made over host, bytes long, USE_HOST_PTR) visible in
+ * host: mapped (no copy on CPU devices; from a driver that maps a copy of its own, copied),
+ * then unmapped. */
+static ut_status read_back(ut_context *ctx, ut__cl *cl, cl_mem b, size_t bytes, void *host)
+{
+    cl_int err;
+    ut_status st;
+    void *m = clEnqueueMapBuffer(ut__cl_queue(cl), b, CL_TRUE, CL_MAP_READ, 0, bytes, 0, NULL,
+                                 NULL, &err);
+    if ((st = ut__cl_check(ctx, err, "clEnqueueMapBuffer (ray output)")) != UT_OK)
+        return st;
+    if (m != host)
+        memcpy(host, m, bytes);
+    if ((st = ut__cl_check(ctx, clEnqueueUnmapMemObject(ut__cl_queue(cl), b, m, 0, NULL, NULL),
+                           "clEnqueueUnmapMemObject (ray output)")) != UT_OK)
+        return st;
+    return ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish (ray output)");
+}
+
 ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
                             ut_image *img, ut_render_stats *stats)
 {
@@ -231,7 +253,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     double t0 = ut__now_ms(), t1, t;
     float *rgb = NULL;
     cl_ulong *counts = NULL;
-    size_t n_items, n_groups, i, first, sizes[BUF_N];
+    size_t n_items, n_groups, i, first, n_runs, run, sizes[BUF_N];
     int tess = o->tess ? o->tess : 16, k;
     memset(&tm, 0, sizeof tm);
     memset(&f, 0, sizeof f);
@@ -268,8 +290,10 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     t1 = ut__now_ms();
     stats->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
     {
+        /* every buffer over its host array (USE_HOST_PTR): no copy on a CPU device, and
+         * the output read back by mapping (read_back) */
         const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, f.leaf, f.quads, f.xfs,
-                                    f.mats, f.lights, f.view, f.cfg, NULL, NULL };
+                                    f.mats, f.lights, f.view, f.cfg, rgb, counts };
         size_t np = rt.n_prims ? rt.n_prims : 1;
         sizes[BUF_PI] = np * PI_N * sizeof *f.pi;
         sizes[BUF_PD] = np * PD_N * sizeof *f.pd;
@@ -285,7 +309,8 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         sizes[BUF_RGB] = n_items * 3 * sizeof *rgb;
         sizes[BUF_COUNTS] = n_groups * K_N * sizeof *counts;
         for (k = 0; k < BUF_N; k++) {
-            cl_mem_flags fl = k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY;
+            cl_mem_flags fl = (k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY) |
+                              CL_MEM_USE_HOST_PTR;
             if ((st = ut__cl_buffer(ctx, cl, fl, sizes[k], host[k], &buf[k],
                                     &tm.upload_ms)) != UT_OK)
                 goto done;
@@ -305,9 +330,11 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         goto done;
     if (o->progress)
         o->progress(o->progress_user, 0.1);
-    for (first = 0; first < n_items; first += CHUNK_ITEMS) {
+    n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
+    run = ((n_items + n_runs - 1) / n_runs + LOCAL - 1) / LOCAL * LOCAL;
+    for (first = 0; first < n_items; first += run) {
         cl_int a_first = (cl_int)first;
-        cl_int a_count = (cl_int)(n_items - first < CHUNK_ITEMS ? n_items - first : CHUNK_ITEMS);
+        cl_int a_count = (cl_int)(n_items - first < run ? n_items - first : run);
         size_t global = ((size_t)a_count + LOCAL - 1) / LOCAL * LOCAL, local = LOCAL;
         t = ut__now_ms();
         if ((st = ut__cl_check(ctx, clSetKernelArg(kern, 11, sizeof a_first, &a_first),
@@ -325,13 +352,8 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
                         0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)n_items);
     }
     t = ut__now_ms();
-    if ((st = ut__cl_check(ctx, clEnqueueReadBuffer(ut__cl_queue(cl), buf[BUF_RGB], CL_TRUE, 0,
-                                                    sizes[BUF_RGB], rgb, 0, NULL, NULL),
-                           "clEnqueueReadBuffer(rgb)")) != UT_OK ||
-        (st = ut__cl_check(ctx, clEnqueueReadBuffer(ut__cl_queue(cl), buf[BUF_COUNTS], CL_TRUE,
-                                                    0, sizes[BUF_COUNTS], counts, 0, NULL,
-                                                    NULL), "clEnqueueReadBuffer(counts)"))
-            != UT_OK)
+    if ((st = read_back(ctx, cl, buf[BUF_RGB], sizes[BUF_RGB], rgb)) != UT_OK ||
+        (st = read_back(ctx, cl, buf[BUF_COUNTS], sizes[BUF_COUNTS], counts)) != UT_OK)
         goto done;
     tm.download_ms += ut__now_ms() - t;
     if ((st = ut__ray_finish(ctx, o, rgb, img)) != UT_OK)
