@@ -482,7 +482,7 @@ static void test_immediate_identical(void **state)
     for (sc_i = 0; sc_i < 2; sc_i++)
         for (m = 0; m < 4; m++)
             for (persp = 0; persp < 2; persp++) {
-                ut_context *ctx = th_ctx();
+                ut_context *ctx;
                 ut_scene *sc = NULL;
                 ut_image *imm, *bands;
                 ut_render_opts o = { 0 };
@@ -490,6 +490,7 @@ static void test_immediate_identical(void **state)
                 size_t diff;
                 if (persp && modes[m] != UT_MODE_GOURAUD)
                     continue;
+                ctx = th_ctx();
                 if (sc_i == 0)
                     assert_int_equal(th_load(ctx, "t.utah", teapot, &sc), UT_OK);
                 else
