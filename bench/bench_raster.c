@@ -320,16 +320,17 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
     ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
     ut_image *img = NULL;
     double t[4][64];
-    int v, r, n = b->reps < 64 ? b->reps : 64;
+    int v, r, n = b->reps < 12 ? 12 : b->reps < 64 ? b->reps & ~1 : 64;
     bench_header("raster: the 1-thread paths, gouraud 102k tris 1024^2 (identical images)");
     if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
         exit(1);
     if (!ut__raster_wide())
         printf("AVX-512 rows: not on this CPU or build: those rows take the SSE2 rows\n");
-    /* two rounds of each variant's frames in a block after two untimed ones: a variant's
-     * first frames after another's pay for the allocator's change of mind (the bands keep
-     * 17.5 MB of triangles, immediate drawing a 4 MB depth buffer) */
-    for (r = 0; r < n; r += (n + 1) / 2)
+    /* rounds of each variant's frames, 2 in a block after an untimed one (a variant's
+     * first frame after another's pays for the allocator's change of mind: the bands keep
+     * 17.5 MB of triangles, immediate drawing a 4 MB depth buffer), so that every variant
+     * samples every phase of a noisy machine */
+    for (r = 0; r + 1 < n || r == 0; r += 2)
         for (v = 0; v < 4; v++) {
             int k;
             ut_render_opts o = { 0 };
@@ -337,7 +338,7 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
             o.threads = 1;
             ut__test_immediate(ctx, v >= 2);
             ut__test_wide_raster(ctx, v & 1);
-            for (k = -2; k < (n + 1) / 2 && r + k < n; k++) {
+            for (k = -1; k < 2 && r + k < n; k++) {
                 double t0 = bench_now_ms();
                 if (ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
                     fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
