@@ -335,10 +335,12 @@ static void print_vec(const char *label, ut_vec3d v)
 
 static void json_plan(const ut_render_plan *p)
 {
-    printf("\"model\":{\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"sample_buffer_bytes\":%lu,"
+    printf("\"model\":{\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"immediate\":%s,"
+           "\"sample_buffer_bytes\":%lu,"
            "\"lighting\":%s,\"lights\":%lu,\"shadow_rays\":%s,\"secondary_rays\":%s,"
            "\"opencl\":%s,\"tessellation\":%s}",
            p->zbuffer ? "true" : "false", (unsigned long)p->zbuffer_bytes,
+           p->immediate ? "true" : "false",
            (unsigned long)p->sample_buffer_bytes, p->lighting ? "true" : "false",
            (unsigned long)p->lights_used, p->shadow_rays ? "true" : "false",
            p->secondary_rays ? "true" : "false", p->opencl ? "true" : "false",
@@ -351,7 +353,7 @@ static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const u
            o->height, ut_mode_name(o->mode), ut_visibility_name(o->visibility),
            ut_view_name(o->view), ut_path_name(o->path), o->threads);
     printf("models: ");
-    if (p->zbuffer)
+    if (p->zbuffer)     /* the CLI renders into floats: bands, never immediate drawing */
         printf("z-buffer (%lu bytes)", (unsigned long)p->zbuffer_bytes);
     else
         printf("no z-buffer");

@@ -100,6 +100,13 @@ typedef struct ut_render_plan {
     bool   supported;             /* false: this mode/path/engine is not built yet */
     bool   zbuffer;               /* a depth buffer is allocated */
     size_t zbuffer_bytes;
+    bool   immediate;             /* one thread, one sample per pixel, box filter, Z-buffer,
+                                     C float path, no lines, curves or --hw: rendered into
+                                     an RGBA8 image, the triangles are drawn as they are
+                                     prepared (no bins) with one full-frame depth buffer.
+                                     The plan cannot see the image: zbuffer_bytes is the
+                                     bands' figure; ut_render's stats.plan says what ran
+                                     (then zbuffer_bytes = width x height floats) */
     size_t sample_buffer_bytes;   /* colour samples (supersampling) */
     bool   lighting;              /* lights are evaluated */
     size_t lights_used;

@@ -84,6 +84,20 @@ static size_t object_tris(const ut__object *o, int tess)
     return 0;
 }
 
+static bool has_curves(const ut_scene *sc)
+{
+    size_t i;
+    for (i = 0; i < sc->n_objects; i++)
+        if (sc->objects[i].kind == UT__OBJ_CURVE)
+            return true;
+    return false;
+}
+
+static bool uses_hw(const ut_render_opts *o)     /* ut__hw_begin's test */
+{
+    return o->hw == UT_HW_TMS34020 || o->hw == UT_HW_SGI_GTX || o->hw == UT_HW_I860;
+}
+
 ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                               ut_render_plan *p)
 {
@@ -106,6 +120,11 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
         p->zbuffer_bytes = (size_t)o.width * 16 * samples * sizeof(float) *
                            (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
                                                                       : (o.height + 15) / 16);
+    /* ut_render's test for immediate drawing, less the image format it cannot see here */
+    p->immediate = p->zbuffer && o.threads == 1 && o.supersample == 1 &&
+                   o.filter == UT_FILTER_BOX && o.path == UT_PATH_FLOAT &&
+                   o.engine != UT_ENGINE_CL && o.mode != UT_MODE_HIDDEN && !uses_hw(&o) &&
+                   !(sc && has_curves(sc));
     if (raster)
         p->sample_buffer_bytes = (size_t)o.width * 16 * samples * 4 * sizeof(float) *
                                  (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
@@ -1273,20 +1292,6 @@ static void apply_fb(ut_image *img, const ut_render_opts *o)
         ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb, o->dither);
 }
 
-static bool has_curves(const ut_scene *sc)
-{
-    size_t i;
-    for (i = 0; i < sc->n_objects; i++)
-        if (sc->objects[i].kind == UT__OBJ_CURVE)
-            return true;
-    return false;
-}
-
-static bool uses_hw(const ut_render_opts *o)     /* ut__hw_begin's test */
-{
-    return o->hw == UT_HW_TMS34020 || o->hw == UT_HW_SGI_GTX || o->hw == UT_HW_I860;
-}
-
 void ut__test_immediate(ut_context *ctx, bool on)
 {
     ctx->test_no_immediate = !on;
@@ -1450,7 +1455,9 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         if ((st = ut__raster_imm_begin(ctx, &rd, &pr.imm)) != UT_OK)
             goto done;
         pr.want_boxes = false;
+        stats.plan.zbuffer_bytes = (size_t)rd.w * (size_t)rd.h * sizeof(float);
     }
+    stats.plan.immediate = pr.imm != NULL;      /* what runs (the plan cannot see img) */
     if ((st = prep_scene(&pr)) != UT_OK)
         goto done;
     t1 = ut__now_ms();

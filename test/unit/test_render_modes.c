@@ -517,6 +517,11 @@ static void test_immediate_identical(void **state)
                 assert_int_equal(a.triangles_drawn, b.triangles_drawn);
                 assert_int_equal(a.triangles_split, b.triangles_split);
                 assert_true(a.pixels_shaded > 1000);
+                /* the stats say what ran: one full-frame depth buffer, or the bands' */
+                assert_true(a.plan.immediate);
+                assert_false(b.plan.immediate);
+                assert_int_equal(a.plan.zbuffer_bytes, 128 * 96 * sizeof(float));
+                assert_int_equal(b.plan.zbuffer_bytes, 128 * 16 * sizeof(float));
                 if (sc_i == 0)            /* the camera inside the teapot's rim: clipped */
                     assert_true(a.triangles_split > 0 && a.triangles_clipped_away > 0);
                 n_cases++;
