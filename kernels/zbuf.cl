@@ -1070,6 +1070,16 @@ static double8 spow8(double8 x, double n)
     }
 }
 
+/* R = 2 (N.L) N - L, the mirror of L about N */
+static v3x8 mirror8(double8 ndl, v3x8 N, v3x8 L)
+{
+    v3x8 R;
+    R.x = 2 * ndl * N.x - L.x;
+    R.y = 2 * ndl * N.y - L.y;
+    R.z = 2 * ndl * N.z - L.z;
+    return R;
+}
+
 /* light_term: lanes whose N.L is not positive add nothing */
 static void light_term8(__global const double *l, __global const double *m, int model,
                         double3 C, v3x8 P, v3x8 N, v3x8 V, double8 *rgb)
@@ -1097,13 +1107,8 @@ static void light_term8(__global const double *l, __global const double *m, int 
     ndl = dot8(N, L);
     on = ndl > 0;
     if (model == LIGHTING_HW2) {
+        double8 rv = dot8(mirror8(ndl, N, L), V);
         double mx = fmax(ir, fmax(ig, ib));
-        v3x8 R;
-        double8 rv;
-        R.x = 2 * ndl * N.x - L.x;
-        R.y = 2 * ndl * N.y - L.y;
-        R.z = 2 * ndl * N.z - L.z;
-        rv = dot8(R, V);
         if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
         spec = select((double8)0, 0.2 * spow8(rv, shine), rv > 0);
         rgb[0] = select(rgb[0], rgb[0] + att * (0.6 * C.x * ir * ndl + spec * ir), on);
@@ -1112,12 +1117,7 @@ static void light_term8(__global const double *l, __global const double *m, int 
         return;
     }
     if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
-        v3x8 R;
-        double8 rv;
-        R.x = 2 * ndl * N.x - L.x;
-        R.y = 2 * ndl * N.y - L.y;
-        R.z = 2 * ndl * N.z - L.z;
-        rv = dot8(R, V);
+        double8 rv = dot8(mirror8(ndl, N, L), V);
         spec = select((double8)0, ks * spow8(rv, shine), rv > 0);
     } else if (ks > 0) {
         v3x8 hv, lv;
