@@ -11,7 +11,7 @@
 /* UT__WIDE: an AVX-512 row loop, compiled for that target alone and chosen at run time
  * (wide_available), where GNU C on x86-64 can do both; see draw_tri_wide. */
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__SSE2__) && !defined(UT_NO_SIMD) && \
-    !defined(UT_NO_WIDE)
+    !defined(UT_NO_WIDE) && !defined(_WIN32)     /* (MinGW: no 64-byte stack alignment) */
 #define UT__WIDE 1
 #include <immintrin.h>
 #define UT__TARGET_WIDE __attribute__((target("avx512f")))
@@ -585,10 +585,12 @@ static int lowest_bit(unsigned m)      /* m != 0 */
 
 #ifdef UT__WIDE
 /* Can this CPU, under this OS, run draw_tri_wide?  (The compiler's run-time check reads
- * CPUID and whether the OS saves the AVX-512 registers.) */
+ * CPUID and whether the OS saves the AVX-512 registers.)  And is the rounding mode
+ * round-to-nearest (MXCSR.RC = 0)?  The wide lanes round to nearest whatever the mode;
+ * the scalar and SSE2 code follow it, so under another mode only they run. */
 static bool wide_available(void)
 {
-    return __builtin_cpu_supports("avx512f") != 0;
+    return __builtin_cpu_supports("avx512f") != 0 && (_mm_getcsr() & 0x6000u) == 0;
 }
 
 #define WIDE_RN (_MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)

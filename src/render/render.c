@@ -1452,10 +1452,14 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         pr.o.visibility != UT_VIS_PAINTER && pr.o.visibility != UT_VIS_BSP &&
         !uses_hw(&pr.o) && !has_curves(sc) && !ctx->test_no_immediate &&
         ut__raster_imm_ok(&rd, pr.o.threads)) {
-        if ((st = ut__raster_imm_begin(ctx, &rd, &pr.imm)) != UT_OK)
+        /* its full-frame depth buffer may not fit where the bands' would: then the bands */
+        if ((st = ut__raster_imm_begin(ctx, &rd, &pr.imm)) != UT_OK && st != UT_ERR_NOMEM)
             goto done;
-        pr.want_boxes = false;
-        stats.plan.zbuffer_bytes = (size_t)rd.w * (size_t)rd.h * sizeof(float);
+        st = UT_OK;
+        if (pr.imm) {
+            pr.want_boxes = false;
+            stats.plan.zbuffer_bytes = (size_t)rd.w * (size_t)rd.h * sizeof(float);
+        }
     }
     stats.plan.immediate = pr.imm != NULL;      /* what runs (the plan cannot see img) */
     if ((st = prep_scene(&pr)) != UT_OK)
@@ -1466,6 +1470,8 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         pr.o.progress(pr.o.progress_user, 0.1);
         rd.progress = band_progress;
         rd.progress_user = &pr.o;
+    } else if (pr.o.progress) {      /* drawn: the blocks reported their share as they went */
+        pr.o.progress(pr.o.progress_user, 1.0);
     }
 
     if (pr.imm) {            /* drawn as they were prepared */

@@ -5,6 +5,7 @@
 #include "raster/raster.h"
 #include "core/core.h"
 #include "core/image_impl.h"
+#include <fenv.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -462,6 +463,18 @@ static void test_wide_rows_identical(void **state)
                     ut_context_destroy(ctx);
                 }
     print_message("%d renders compared\n", n_cases);
+    {
+        /* the wide lanes round to nearest whatever the mode; under another mode (which the
+         * scalar and SSE2 code follow) they stand down */
+        bool nearest = ut__raster_wide(), upward;
+        assert_int_equal(fesetround(FE_UPWARD), 0);
+        upward = ut__raster_wide();
+        fesetround(FE_TONEAREST);
+        print_message("wide rows: %s to nearest, %s rounding upward\n",
+                      nearest ? "on" : "off", upward ? "on" : "off");
+        assert_false(upward);
+        assert_true(ut__raster_wide() == nearest);
+    }
 }
 
 /* One-thread renders into RGBA8 draw each block of triangles as it is prepared
