@@ -43,6 +43,8 @@ enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS
 #define NODE_D(nq) (6 + 24 * (nq))
 #define NODE_U(nq) (2 + 8 * (nq))
 #define LOCAL 64            /* work-group size: the counters are summed per group */
+#define ARENA_RGB 1         /* ut__cl_arena slots (0: the fixed Z-buffer's records) */
+#define ARENA_COUNTS 2
 #define CHUNK_ITEMS 131072  /* items per enqueue at most (progress between): the runs split
                                evenly, each a multiple of LOCAL.  Each enqueue ends with a
                                thread idle while the other finishes its last share of
@@ -276,8 +278,13 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         goto done;
     n_items = (size_t)f.cfg[C_ITEMS];
     n_groups = (n_items + LOCAL - 1) / LOCAL;
-    rgb = ut__calloc(ctx, n_items, 3 * sizeof *rgb);
-    counts = ut__calloc(ctx, n_groups, K_N * sizeof *counts);
+    /* kept across renders (no fresh pages to fault in each frame); every item writes its
+     * colour and every group its counters, so neither needs clearing */
+    rgb = n_items <= SIZE_MAX / (3 * sizeof *rgb)
+              ? ut__cl_arena(ctx, cl, ARENA_RGB, n_items * 3 * sizeof *rgb) : NULL;
+    counts = n_groups <= SIZE_MAX / (K_N * sizeof *counts)
+                 ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_groups * K_N * sizeof *counts)
+                 : NULL;
     if (!rgb || !counts) {
         st = ut__nomem(ctx, "the OpenCL ray tracer's output");
         goto done;
@@ -392,8 +399,6 @@ done:
         ut__cl_release(&buf[k]);
     if (kern)
         clReleaseKernel(kern);
-    ut__free(ctx, rgb);
-    ut__free(ctx, counts);
     flat_free(ctx, &f);
     ut__rt_free(&rt);
     ut__rview_free(ctx, &v);
