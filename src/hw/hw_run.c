@@ -19,12 +19,17 @@ static void on_span(void *user, const ut__span *s)
     }
 }
 
+bool ut__hw_models(const ut_render_opts *o)
+{
+    return o->hw == UT_HW_TMS34020 || o->hw == UT_HW_SGI_GTX || o->hw == UT_HW_I860;
+}
+
 ut_status ut__hw_begin(ut_context *ctx, const ut_render_opts *o, ut__raster_desc *rd,
                        ut__hw_run **out)
 {
     ut__hw_run *run;
     *out = NULL;
-    if (o->hw != UT_HW_TMS34020 && o->hw != UT_HW_SGI_GTX && o->hw != UT_HW_I860)
+    if (!ut__hw_models(o))
         return UT_OK;
     if (!(run = ut__calloc(ctx, 1, sizeof *run)))
         return ut__nomem(ctx, "the hardware model");

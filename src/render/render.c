@@ -93,9 +93,13 @@ static bool has_curves(const ut_scene *sc)
     return false;
 }
 
-static bool uses_hw(const ut_render_opts *o)     /* ut__hw_begin's test */
+/* Options and scene that allow immediate drawing (raster.h), given a Z-buffer: what is
+ * left to check is the image (RGBA8, box resolve) in ut__raster_imm_ok. */
+static bool immediate_candidate(const ut_render_opts *o, const ut_scene *sc)
 {
-    return o->hw == UT_HW_TMS34020 || o->hw == UT_HW_SGI_GTX || o->hw == UT_HW_I860;
+    return o->threads == 1 && o->supersample == 1 && o->filter == UT_FILTER_BOX &&
+           o->path == UT_PATH_FLOAT && o->engine != UT_ENGINE_CL && o->mode != UT_MODE_HIDDEN &&
+           !ut__hw_models(o) && !(sc && has_curves(sc));
 }
 
 ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
@@ -120,11 +124,7 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
         p->zbuffer_bytes = (size_t)o.width * 16 * samples * sizeof(float) *
                            (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
                                                                       : (o.height + 15) / 16);
-    /* ut_render's test for immediate drawing, less the image format it cannot see here */
-    p->immediate = p->zbuffer && o.threads == 1 && o.supersample == 1 &&
-                   o.filter == UT_FILTER_BOX && o.path == UT_PATH_FLOAT &&
-                   o.engine != UT_ENGINE_CL && o.mode != UT_MODE_HIDDEN && !uses_hw(&o) &&
-                   !(sc && has_curves(sc));
+    p->immediate = p->zbuffer && immediate_candidate(&o, sc);   /* the image unseen */
     if (raster)
         p->sample_buffer_bytes = (size_t)o.width * 16 * samples * 4 * sizeof(float) *
                                  (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
@@ -1447,10 +1447,7 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
     /* one thread, one sample per pixel into RGBA8, Z-buffer, no lines: the triangles are
      * drawn as they are prepared, a block at a time while in the cache (nothing kept,
      * boxed or binned; the image and counters are the bands', raster.h) */
-    if (pr.o.engine != UT_ENGINE_CL && pr.o.path == UT_PATH_FLOAT && !out &&
-        pr.o.mode != UT_MODE_WIRE && pr.o.mode != UT_MODE_HIDDEN &&
-        pr.o.visibility != UT_VIS_PAINTER && pr.o.visibility != UT_VIS_BSP &&
-        !uses_hw(&pr.o) && !has_curves(sc) && !ctx->test_no_immediate &&
+    if (stats.plan.immediate && !out && !ctx->test_no_immediate &&
         ut__raster_imm_ok(&rd, pr.o.threads)) {
         /* its full-frame depth buffer may not fit where the bands' would: then the bands */
         if ((st = ut__raster_imm_begin(ctx, &rd, &pr.imm)) != UT_OK && st != UT_ERR_NOMEM)
