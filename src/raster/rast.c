@@ -466,9 +466,8 @@ static bool owns(const ut__raster_desc *d, int e, int x, int y)
     }
 }
 
-/* Hand the description's span hook triangle ti's covered run of row y. */
-static void report_span(const ut__raster_desc *d, int y, int first, int last, int covered,
-                        size_t ti, int owner)
+void ut__span_report(const ut__raster_desc *d, int y, int first, int last, int covered,
+                     size_t ti, bool flat, int owner)
 {
     ut__span sp;
     sp.y = y;
@@ -476,7 +475,7 @@ static void report_span(const ut__raster_desc *d, int y, int first, int last, in
     sp.last = last;
     sp.covered = covered;
     sp.tri = (uint32_t)ti;
-    sp.flat = !d->shade && !d->color_attr;
+    sp.flat = flat;
     sp.owner = owner;
     d->span(d->span_user, &sp);
 }
@@ -714,7 +713,8 @@ UT__TARGET_WIDE static void draw_tri_wide(const job *j, size_t ti, const setup *
             }
         }
         if (d->span && covered)
-            report_span(d, y, first, last, covered, ti, owner);
+            ut__span_report(d, y, first, last, covered, ti, !d->shade && !d->color_attr,
+                            owner);
     }
     c->depth_tests += tests;
     c->depth_passes += passes;
@@ -812,7 +812,8 @@ static void draw_tri(job *j, size_t ti, const setup *s, int W, int row0, int row
             }
         }
         if (d->span && covered)
-            report_span(d, y, first, last, covered, ti, owner);
+            ut__span_report(d, y, first, last, covered, ti, !d->shade && !d->color_attr,
+                            owner);
     }
     c->depth_tests += n.tests;
     c->depth_passes += n.passes;

@@ -477,17 +477,8 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
                 c->ops_add += 3;
             }
         }
-        if (d->span && covered) {
-            ut__span sp;
-            sp.y = y;
-            sp.first = first;
-            sp.last = last;
-            sp.covered = covered;
-            sp.tri = (uint32_t)ti;
-            sp.flat = !gouraud && !phong;
-            sp.owner = band;
-            d->span(d->span_user, &sp);
-        }
+        if (d->span && covered)
+            ut__span_report(d, y, first, last, covered, ti, !gouraud && !phong, band);
     }
 }
 

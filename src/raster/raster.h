@@ -64,6 +64,10 @@ typedef struct ut__span {
     int      owner;
 } ut__span;
 typedef void (*ut__span_fn)(void *user, const ut__span *s);
+struct ut__raster_desc;
+/* Hand d->span the covered run first..last (covered samples) of triangle ti in row y. */
+void ut__span_report(const struct ut__raster_desc *d, int y, int first, int last, int covered,
+                     size_t ti, bool flat, int owner);
 
 /* Fixed-point lighting ("one time lighting", src/render/light_fixed.c; docs/rendering.md):
  * lights and viewer at infinity for the frame, so every light vector L_i, halfway vector H_i
