@@ -1134,24 +1134,42 @@ static void light_term8(__global const double *l, __global const double *m, int 
     rgb[2] = select(rgb[2], rgb[2] + att * ib * ((double)(kd * (float)C.z) * ndl + spec), on);
 }
 
+/* A triangle's Phong constants: its material, object colour and ambient term, made once
+ * per triangle (float_sample makes them per sample; the values are the same) */
+typedef struct p8mat {
+    __global const double *m;
+    double3 C;
+    double8 amb[3];
+} p8mat;
+
+static p8mat phong8_material(const double *s, __global const double *env,
+                             __global const double *mats)
+{
+    p8mat q;
+    uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
+    double amb[3];
+    int k;
+    q.m = mats + 4 * (size_t)(mi < nm ? mi : nm);
+    q.C = (double3)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1], (float)s[FLR_RGBA + 2]);
+    light_ambient((int)env[EV_MODEL], env[EV_AMB], q.m, q.C, amb);
+    for (k = 0; k < 3; k++)
+        q.amb[k] = (double8)amb[k];
+    return q;
+}
+
 /* float_sample's Phong colour for eight samples (edge values a0, a1, a2) of the triangle
  * record s (6 attributes: the normal, then the world position), as RGBA8 words */
-static uint8 phong8_colour(const double *s, double8 a0, double8 a1, double8 a2,
-                           __global const double *env, __global const double *mats,
+static uint8 phong8_colour(const double *s, const p8mat *pm, double8 a0, double8 a1,
+                           double8 a2, __global const double *env,
                            __global const double *lights)
 {
     const double *v0 = s + FLR_VERT, *v1 = v0 + 7, *v2 = v1 + 7;
     float8 fw0 = convert_float8(a0), fw1 = convert_float8(a1), fw2 = convert_float8(a2);
     float8 q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
     float8 iq = 1.0f / (q0 + q1 + q2), at[6];
-    uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
-    __global const double *m = mats + 4 * (size_t)(mi < nm ? mi : nm);
     int k, i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
-    double3 C = (double3)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1],
-                          (float)s[FLR_RGBA + 2]);
     double8 rgb[3];
     v3x8 N, P, V;
-    double amb[3];
     for (k = 0; k < 6; k++)
         at[k] = (q0 * (float)v0[1 + k] + q1 * (float)v1[1 + k] + q2 * (float)v2[1 + k]) * iq;
     N.x = convert_double8(at[0]);
@@ -1163,19 +1181,18 @@ static uint8 phong8_colour(const double *s, double8 a0, double8 a1, double8 a2,
     N = normalize8(N);
     V = to_eye8(env, P);
     N = sel3(N, V, (N.x == 0) & (N.y == 0) & (N.z == 0));
-    light_ambient(model, env[EV_AMB], m, C, amb);
     for (k = 0; k < 3; k++)
-        rgb[k] = (double8)amb[k];
+        rgb[k] = pm->amb[k];
     for (i = 0; i < nl; i++)
-        light_term8(lights + (size_t)i * LT_N, m, model, C, P, N, V, rgb);
+        light_term8(lights + (size_t)i * LT_N, pm->m, model, pm->C, P, N, V, rgb);
     return u8x8(convert_float8(rgb[0])) | (u8x8(convert_float8(rgb[1])) << 8) |
            (u8x8(convert_float8(rgb[2])) << 16) | (uint8)((uint)to_u8(1.0f) << 24);
 }
 
 /* float_row for Phong into RGBA8 (depth test, one sample per pixel): eight samples at a
  * time as g8_row does, the row's partial end through float_sample */
-static void p8_row(const double *s, int y, int yb, int W, __global uchar *out8,
-                   __global float *dep, __global const double *env,
+static void p8_row(const double *s, const p8mat *pm, int y, int yb, int W,
+                   __global uchar *out8, __global float *dep, __global const double *env,
                    __global const double *mats, __global const double *lights, ulong *cnt,
                    int8 *vtests, int8 *vpasses)
 {
@@ -1211,7 +1228,7 @@ static void p8_row(const double *s, int y, int yb, int W, __global uchar *out8,
             *vpasses -= pass;
             vstore8(select(old, z, pass), 0, drow + xs);
             vstore8(select(vload8(0, row8 + xs),
-                           phong8_colour(s, a0, a1, a2, env, mats, lights), pass),
+                           phong8_colour(s, pm, a0, a1, a2, env, lights), pass),
                     0, row8 + xs);
         } else {                        /* the row's end: float_sample, lane by lane */
             double w[3][8];
@@ -1325,6 +1342,7 @@ static void zbuf_float_body(__global const float *tris, int na,
     uchar4 bg8 = (uchar4)(to_u8(bg.x), to_u8(bg.y), to_u8(bg.z), to_u8(bg.w));
     /* the common case: its own setup and rows (setup_g8, g8_row) */
     int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's, p8_row's counters */
+    p8mat pm;                                        /* p8_row's triangle constants */
     /* Phong into bytes, eight samples as lanes (p8_row) */
     bool p8 = direct8 && na == 6 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD |
                                               F_PHONG | F_PERSPECTIVE)) ==
@@ -1369,9 +1387,11 @@ static void zbuf_float_body(__global const float *tris, int na,
             continue;
         ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
         yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
+        if (p8)
+            pm = phong8_material(s, env, mats);
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
             if (p8)
-                p8_row(s, y, y - row0, W, band8, dep, env, mats, lights, cnt, &vtests,
+                p8_row(s, &pm, y, y - row0, W, band8, dep, env, mats, lights, cnt, &vtests,
                        &vpasses);
             else
                 float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
