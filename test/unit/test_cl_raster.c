@@ -7,6 +7,7 @@
  * OpenCL platform every test prints SKIP with the reason. */
 #define _POSIX_C_SOURCE 200809L
 #include "helpers.h"
+#include "cl_helpers.h"
 #include "cl/cl.h"
 #include "core/core.h"
 #include "core/image_impl.h"
@@ -370,9 +371,6 @@ static void test_div128_kernel(void **state)
     ut_context *ctx;
     ut__cl *cl;
     cl_program prog;
-    cl_kernel k;
-    cl_mem bn, bd, bo;
-    cl_int err;
     uint64_t *num = calloc(2 * N, sizeof *num), seed = 88172645463325252ull;
     int64_t *den = calloc(N, sizeof *den), *got = calloc(N, sizeof *got);
     size_t i, global = N, bad = 0;
@@ -400,18 +398,7 @@ static void test_div128_kernel(void **state)
         seed ^= seed << 13; seed ^= seed >> 7; seed ^= seed << 17;
         den[i] = i < 8 ? 10 : (int64_t)(seed >> (1 + seed % 62)) + 1;
     }
-    k = clCreateKernel(prog, "ut_zbuf_div_test", &err);
-    assert_int_equal(err, CL_SUCCESS);
-    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 16 * N, num, &bn, NULL), UT_OK);
-    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 8 * N, den, &bd, NULL), UT_OK);
-    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 8 * N, NULL, &bo, NULL), UT_OK);
-    assert_int_equal(clSetKernelArg(k, 0, sizeof bn, &bn), CL_SUCCESS);
-    assert_int_equal(clSetKernelArg(k, 1, sizeof bd, &bd), CL_SUCCESS);
-    assert_int_equal(clSetKernelArg(k, 2, sizeof bo, &bo), CL_SUCCESS);
-    assert_int_equal(clEnqueueNDRangeKernel(ut__cl_queue(cl), k, 1, NULL, &global, NULL, 0, NULL,
-                                            NULL), CL_SUCCESS);
-    assert_int_equal(clEnqueueReadBuffer(ut__cl_queue(cl), bo, CL_TRUE, 0, 8 * N, got, 0, NULL,
-                                         NULL), CL_SUCCESS);
+    th_cl_run3(ctx, cl, prog, "ut_zbuf_div_test", global, num, 16 * N, den, 8 * N, got, 8 * N);
     for (i = 0; i < N; i++) {
         const i128t lim = (i128t)1 << 62;
         i128t v = (i128t)(int64_t)num[2 * i] * ((i128t)1 << 64) +
@@ -426,10 +413,6 @@ static void test_div128_kernel(void **state)
                           (long long)got[i]);
     }
     assert_int_equal(bad, 0);
-    clReleaseKernel(k);
-    ut__cl_release(&bn);
-    ut__cl_release(&bd);
-    ut__cl_release(&bo);
     free(num);
     free(den);
     free(got);

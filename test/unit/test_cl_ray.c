@@ -5,6 +5,7 @@
  * >= 99.9% of pixels (measured fraction and max difference printed) and every ray and test
  * count is equal.  Without an OpenCL platform each test prints "SKIP: reason" and skips. */
 #include "helpers.h"
+#include "cl_helpers.h"
 #ifdef UT_HAVE_CL
 #include "cl/cl.h"
 #endif
@@ -293,9 +294,6 @@ static void test_kernel_pow(void **state)
     ut_context *ctx = th_ctx();
     ut__cl *cl;
     cl_program prog;
-    cl_kernel k;
-    cl_mem bx, bn, bo;
-    cl_int err;
     double *x = calloc(N, sizeof *x), *n = calloc(N, sizeof *n), *got = calloc(N, sizeof *got);
     double worst = 0;
     size_t i, global = N, bad = 0;
@@ -323,18 +321,7 @@ static void test_kernel_pow(void **state)
                          : 2.0309 + (double)(j - 509) * 0.0007;   /* x^1000.7 near DBL_MAX */
         n[i] = ns[i / NX];
     }
-    k = clCreateKernel(prog, "ut_ray_pow_test", &err);
-    assert_int_equal(err, CL_SUCCESS);
-    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 8 * N, x, &bx, NULL), UT_OK);
-    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, 8 * N, n, &bn, NULL), UT_OK);
-    assert_int_equal(ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 8 * N, NULL, &bo, NULL), UT_OK);
-    assert_int_equal(clSetKernelArg(k, 0, sizeof bx, &bx), CL_SUCCESS);
-    assert_int_equal(clSetKernelArg(k, 1, sizeof bn, &bn), CL_SUCCESS);
-    assert_int_equal(clSetKernelArg(k, 2, sizeof bo, &bo), CL_SUCCESS);
-    assert_int_equal(clEnqueueNDRangeKernel(ut__cl_queue(cl), k, 1, NULL, &global, NULL, 0, NULL,
-                                            NULL), CL_SUCCESS);
-    assert_int_equal(clEnqueueReadBuffer(ut__cl_queue(cl), bo, CL_TRUE, 0, 8 * N, got, 0, NULL,
-                                         NULL), CL_SUCCESS);
+    th_cl_run3(ctx, cl, prog, "ut_ray_pow_test", global, x, 8 * N, n, 8 * N, got, 8 * N);
     for (i = 0; i < N; i++) {
         double want = pow(x[i], n[i]);
         double tol = 8 * DBL_EPSILON * (1 + fabs(n[i] * log(x[i]))) * want + DBL_MIN;
@@ -348,10 +335,6 @@ static void test_kernel_pow(void **state)
     print_message("%d bases x %d exponents: worst relative error %.3g against pow()\n", NX,
                   (int)(sizeof ns / sizeof ns[0]), worst);
     assert_int_equal(bad, 0);
-    clReleaseKernel(k);
-    ut__cl_release(&bx);
-    ut__cl_release(&bn);
-    ut__cl_release(&bo);
     free(x);
     free(n);
     free(got);
