@@ -532,6 +532,21 @@ static __global const uint *quad_test(const scene *sc, uint *cnt, uint q, const 
     return qu;
 }
 
+/* Both walks' start: false when there is no tree or the ray misses the root box before
+ * tmax; else the root's ref and count (a leaf when count > 0), its box test counted */
+static bool bvh_root(const scene *sc, uint *cnt, const ray *r, double tmax, uint *ref,
+                     uint *count)
+{
+    if (sc->cfg[C_NNODES] == 0)
+        return false;
+    cnt[K_NODES]++;
+    if (slab(sc->node_d, 1, r, tmax) == HUGE_VAL)
+        return false;
+    *ref = sc->node_u[0];
+    *count = sc->node_u[1];
+    return true;
+}
+
 /* ut__bvh_closest: of a quad's children entered, the nearest (ties: the lower slot) is gone
  * on into and the others wait, farthest deepest; a node is pruned only when entered beyond
  * the best t */
@@ -542,13 +557,8 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
     uint ref, count;
     int sp = 0;
     bool any = false;
-    if (sc->cfg[C_NNODES] == 0)
+    if (!bvh_root(sc, cnt, r, h->t, &ref, &count))
         return false;
-    cnt[K_NODES]++;
-    if (slab(sc->node_d, 1, r, h->t) == HUGE_VAL)
-        return false;
-    ref = sc->node_u[0];
-    count = sc->node_u[1];
     for (;;) {
         if (count) {
             uint i;
@@ -595,13 +605,8 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
     uint sref[BVH_STACK], scount[BVH_STACK];
     uint ref, count;
     int sp = 0;
-    if (sc->cfg[C_NNODES] == 0)
+    if (!bvh_root(sc, cnt, r, r->tmax, &ref, &count))
         return false;
-    cnt[K_NODES]++;
-    if (slab(sc->node_d, 1, r, r->tmax) == HUGE_VAL)
-        return false;
-    ref = sc->node_u[0];
-    count = sc->node_u[1];
     for (;;) {
         if (count) {
             uint i;
