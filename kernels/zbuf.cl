@@ -1050,7 +1050,7 @@ static v3x8 to_eye8(__global const double *env, v3x8 p)
  * lane */
 static double8 spow8(double8 x, double n)
 {
-    if (n == floor(n) && n >= 0 && n < 65536) {
+    if (n >= 0 && n < 65536 && n == (double)(uint)n) {     /* whole, as spow */
         uint e = (uint)n;
         double8 r = (double8)1;
         while (e) {

@@ -289,7 +289,7 @@ static void test_kernel_pow(void **state)
 #ifdef UT_HAVE_CL
     static const double ns[] = { 4.81884, 3.0827, 0.5, 1e-3, 1.5, 7.25, 20.0, 60.0, 100.25,
                                  1000.7, 3.0, 0.0, 2.0000001, 64.5 };
-    enum { NX = 512 };
+    enum { NX = 768 };
     enum { N = NX * (int)(sizeof ns / sizeof ns[0]) };
     ut_context *ctx = th_ctx();
     ut__cl *cl;
@@ -315,10 +315,12 @@ static void test_kernel_pow(void **state)
     for (i = 0; i < N; i++) {
         size_t j = i % NX;
         /* bases: a log-spaced sweep of (0, 1], dense next to 1 (cosines of small angles),
-         * and some above 1 (rounding past 1, and far) */
+         * some above 1 (rounding past 1, and far), and two in each of pow_pos's 128 table
+         * buckets of [0.75, 1.5), scaled by 1, 1/2 or 1/4 in turn */
         x[i] = j < 256 ? pow(10, -30.0 * (double)j / 255) : j < 448 ? 1 - (double)(j - 255) * 1e-3
                : j < 509 ? 1 + (double)(j - 447) * 0.05
-                         : 2.0309 + (double)(j - 509) * 0.0007;   /* x^1000.7 near DBL_MAX */
+               : j < 512 ? 2.0309 + (double)(j - 509) * 0.0007   /* x^1000.7 near DBL_MAX */
+                         : ldexp(0.75 + ((double)(j - 512) + 0.5) * (0.75 / 256), -(int)(j % 3));
         n[i] = ns[i / NX];
     }
     th_cl_run3(ctx, cl, prog, "ut_ray_pow_test", global, x, 8 * N, n, 8 * N, got, 8 * N);
