@@ -870,15 +870,53 @@ static void eye_ray(const scene *sc, double x, double y, ray *r)
     }
 }
 
-/* Items first .. first + count - 1 (pixels, or corners under --spd, row-major); rgb: 3 floats
- * per item; counts: K_N sums per work-group, at group (first / local size) + group id;
- * scratch: K_N uints per work-item of the group. */
-__kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
-                             __global const float *node_d, __global const uint *node_u,
-                             __global const double *leaf, __global const double *quads,
-                             __global const double *xfs, __global const double *mats,
-                             __global const double *lights, __global const double *view,
-                             __global const int *cfg, const int first, const int count,
+/* One item (a pixel, or a corner under --spd; row-major): its colour into rgb (3 floats
+ * per item), its rays and tests counted in cnt. */
+static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb)
+{
+    int row = sc->cfg[C_ROW], x = item % row, y = item / row;
+    double acc[3] = { 0, 0, 0 }, c[3];
+    ray r;
+    if (sc->cfg[C_SPD]) {
+        eye_ray(sc, x, y, &r);
+        cnt[K_EYE]++;
+        trace_tree(sc, cnt, &r, acc);
+    } else {
+        int ss = sc->cfg[C_SS], a, b;
+        for (b = 0; b < ss; b++)
+            for (a = 0; a < ss; a++) {
+                eye_ray(sc, x + (a + 0.5) / ss, y + (b + 0.5) / ss, &r);
+                cnt[K_EYE]++;
+                trace_tree(sc, cnt, &r, c);
+                acc[0] += c[0];
+                acc[1] += c[1];
+                acc[2] += c[2];
+            }
+        acc[0] /= ss * ss;
+        acc[1] /= ss * ss;
+        acc[2] /= ss * ss;
+    }
+    rgb[3 * (size_t)item] = (float)acc[0];
+    rgb[3 * (size_t)item + 1] = (float)acc[1];
+    rgb[3 * (size_t)item + 2] = (float)acc[2];
+}
+
+#define SCENE_ARGS                                                                         \
+    __global const int *pi, __global const double *pd, __global const float *node_d,      \
+        __global const uint *node_u, __global const double *leaf,                          \
+        __global const double *quads, __global const double *xfs,                          \
+        __global const double *mats, __global const double *lights,                        \
+        __global const double *view, __global const int *cfg
+#define SCENE_INIT(sc)                                                                     \
+    do {                                                                                   \
+        (sc).pi = pi; (sc).pd = pd; (sc).node_d = node_d; (sc).node_u = node_u;            \
+        (sc).leaf = leaf; (sc).quads = quads; (sc).xfs = xfs; (sc).mats = mats;            \
+        (sc).lights = lights; (sc).view = view; (sc).cfg = cfg;                            \
+    } while (0)
+
+/* Items first .. first + count - 1, one per work-item; counts: K_N sums per work-group, at
+ * group (first / local size) + group id; scratch: K_N uints per work-item of the group. */
+__kernel void ut_k_ray_trace(SCENE_ARGS, const int first, const int count,
                              __global float *rgb, __global ulong *counts,
                              __local uint *scratch)
 {
@@ -886,46 +924,11 @@ __kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
     uint cnt[K_N];
     int gid = (int)get_global_id(0), lid = (int)get_local_id(0), lsz = (int)get_local_size(0);
     int item = first + gid, k;
-    sc.pi = pi;
-    sc.pd = pd;
-    sc.node_d = node_d;
-    sc.node_u = node_u;
-    sc.leaf = leaf;
-    sc.quads = quads;
-    sc.xfs = xfs;
-    sc.mats = mats;
-    sc.lights = lights;
-    sc.view = view;
-    sc.cfg = cfg;
+    SCENE_INIT(sc);
     for (k = 0; k < K_N; k++)
         cnt[k] = 0;
-    if (gid < count && item < cfg[C_ITEMS]) {
-        int row = cfg[C_ROW], x = item % row, y = item / row;
-        double acc[3] = { 0, 0, 0 }, c[3];
-        ray r;
-        if (cfg[C_SPD]) {
-            eye_ray(&sc, x, y, &r);
-            cnt[K_EYE]++;
-            trace_tree(&sc, cnt, &r, acc);
-        } else {
-            int ss = cfg[C_SS], a, b;
-            for (b = 0; b < ss; b++)
-                for (a = 0; a < ss; a++) {
-                    eye_ray(&sc, x + (a + 0.5) / ss, y + (b + 0.5) / ss, &r);
-                    cnt[K_EYE]++;
-                    trace_tree(&sc, cnt, &r, c);
-                    acc[0] += c[0];
-                    acc[1] += c[1];
-                    acc[2] += c[2];
-                }
-            acc[0] /= ss * ss;
-            acc[1] /= ss * ss;
-            acc[2] /= ss * ss;
-        }
-        rgb[3 * (size_t)item] = (float)acc[0];
-        rgb[3 * (size_t)item + 1] = (float)acc[1];
-        rgb[3 * (size_t)item + 2] = (float)acc[2];
-    }
+    if (gid < count && item < cfg[C_ITEMS])
+        trace_item(&sc, cnt, item, rgb);
     for (k = 0; k < K_N; k++)
         scratch[lid * K_N + k] = cnt[k];
     barrier(CLK_LOCAL_MEM_FENCE);
@@ -940,6 +943,34 @@ __kernel void ut_k_ray_trace(__global const int *pi, __global const double *pd,
         for (k = 0; k < K_N; k++)
             counts[(size_t)(first / lsz + (int)get_group_id(0)) * K_N + k] = sum[k];
     }
+}
+
+/* CPU devices: enqueue `run` of a render, a few work-items (one per compute unit), each
+ * taking blocks of `block` items of first .. first + count - 1 from the shared counter
+ * next[run] (0 at the start) until none is left, so the threads finish within a block of
+ * each other.  counts: K_N sums per work-item, at slot run * global size + global id. */
+__kernel void ut_k_ray_trace_blocks(SCENE_ARGS, const int first, const int count,
+                                    __global float *rgb, __global ulong *counts,
+                                    __global int *next, const int block, const int run)
+{
+    scene sc;
+    ulong sum[K_N];
+    int k, b, n_blocks = (count + block - 1) / block;
+    SCENE_INIT(sc);
+    for (k = 0; k < K_N; k++)
+        sum[k] = 0;
+    while ((b = atomic_inc(next + run)) < n_blocks) {
+        uint cnt[K_N];              /* a block's counts: no uint overflows in one block */
+        int i0 = first + b * block, i1 = min(i0 + block, first + count), item;
+        for (k = 0; k < K_N; k++)
+            cnt[k] = 0;
+        for (item = i0; item < i1; item++)
+            trace_item(&sc, cnt, item, rgb);
+        for (k = 0; k < K_N; k++)
+            sum[k] += cnt[k];
+    }
+    for (k = 0; k < K_N; k++)
+        counts[((size_t)run * get_global_size(0) + get_global_id(0)) * K_N + k] = sum[k];
 }
 
 /* Test kernel: light.cl's spow(x[i], n[i]) for the host's check against pow(). */

@@ -24,7 +24,8 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
 const char *ut__cl_device_name(const ut__cl *cl) { (void)cl; return "none"; }
 bool ut__cl_fp64(const ut__cl *cl) { (void)cl; return false; }
 bool ut__cl_is_cpu(const ut__cl *cl) { (void)cl; return false; }
-void ut__cl_test_rows_split(ut__cl *cl, bool on) { (void)cl; (void)on; }
+unsigned ut__cl_units(const ut__cl *cl) { (void)cl; return 1; }
+void ut__cl_test_gpu_split(ut__cl *cl, bool on) { (void)cl; (void)on; }
 void ut__cl_free(ut_context *ctx) { (void)ctx; }
 
 ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, size_t *n)
@@ -52,7 +53,8 @@ struct ut__cl {
     cl_command_queue queue;
     cl_program       prog[UT__CL_PROGS];
     bool             fp64, cpu;
-    bool             rows_split;                /* test hook: the GPU work split on a CPU */
+    unsigned         units;                     /* CL_DEVICE_MAX_COMPUTE_UNITS, >= 1 */
+    bool             gpu_split;                 /* test hook: the GPU work splits on a CPU */
     void            *arena[UT__CL_KEEP];        /* host memory kept across renders */
     size_t           arena_cap[UT__CL_KEEP];
     cl_mem           keep[UT__CL_KEEP];         /* device buffers kept across renders */
@@ -277,6 +279,11 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
         cl->platform_name[0] = 0;
     cl->fp64 = dev_fp64(cl->device);
     cl->cpu = dev_is_cpu(cl->device);
+    {
+        cl_uint u = 0;
+        cl->units = clGetDeviceInfo(cl->device, CL_DEVICE_MAX_COMPUTE_UNITS, sizeof u, &u,
+                                    NULL) == CL_SUCCESS && u > 0 ? u : 1;
+    }
     props[0] = CL_CONTEXT_PLATFORM;
     props[1] = (cl_context_properties)cl->platform;
     props[2] = 0;
@@ -298,8 +305,9 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
 
 const char *ut__cl_device_name(const ut__cl *cl) { return cl->name; }
 bool ut__cl_fp64(const ut__cl *cl) { return cl->fp64; }
-bool ut__cl_is_cpu(const ut__cl *cl) { return cl->cpu && !cl->rows_split; }
-void ut__cl_test_rows_split(ut__cl *cl, bool on) { cl->rows_split = on; }
+bool ut__cl_is_cpu(const ut__cl *cl) { return cl->cpu && !cl->gpu_split; }
+unsigned ut__cl_units(const ut__cl *cl) { return cl->units; }
+void ut__cl_test_gpu_split(ut__cl *cl, bool on) { cl->gpu_split = on; }
 cl_context ut__cl_context(const ut__cl *cl) { return cl->context; }
 cl_command_queue ut__cl_queue(const ut__cl *cl) { return cl->queue; }
 cl_device_id ut__cl_device(const ut__cl *cl) { return cl->device; }

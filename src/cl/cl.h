@@ -36,9 +36,11 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out);
 const char *ut__cl_device_name(const ut__cl *cl);
 bool ut__cl_fp64(const ut__cl *cl);          /* cl_khr_fp64 */
 bool ut__cl_is_cpu(const ut__cl *cl);        /* CL_DEVICE_TYPE_CPU (and not the hook below) */
-/* Test hook: treat a CPU device as a GPU for the Z-buffer kernels' work split (work-groups
- * of 16 x ss items with the barrier), so that variant runs in make check too. */
-void ut__cl_test_rows_split(ut__cl *cl, bool on);
+unsigned ut__cl_units(const ut__cl *cl);     /* CL_DEVICE_MAX_COMPUTE_UNITS (at least 1) */
+/* Test hook: treat a CPU device as a GPU for the kernels' work splits, so those variants
+ * run in make check too: the Z-buffer kernels' work-groups of 16 x ss items with the
+ * barrier, the ray tracer's work-item per item (ut_k_ray_trace, not _blocks). */
+void ut__cl_test_gpu_split(ut__cl *cl, bool on);
 /* Releases everything (ut_context_destroy calls it through ctx->cl_free). */
 void ut__cl_free(ut_context *ctx);
 

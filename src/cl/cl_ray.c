@@ -36,19 +36,21 @@ enum { C_WIDTH = 0, C_HEIGHT, C_SS, C_SPD, C_DEPTH, C_MODEL, C_ORTHO, C_NLIGHTS,
        C_ROW, C_ITEMS };
 enum { K_EYE = 0, K_EYE_HIT, K_REFLECT, K_REFRACT, K_SHADOW, K_TESTS, K_NODES = 9, K_N = 10 };
 enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS, BUF_MATS,
-       BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_IN, BUF_RGB = BUF_IN, BUF_COUNTS, BUF_N };
+       BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_IN, BUF_RGB = BUF_IN, BUF_COUNTS, BUF_NEXT, BUF_N };
+/* kernel arguments after the buffers BUF_PI .. BUF_CFG (0-10) */
+enum { ARG_FIRST = 11, ARG_COUNT, ARG_RGB, ARG_COUNTS, ARG_SCRATCH, ARG_NEXT = ARG_SCRATCH,
+       ARG_BLOCK, ARG_RUN };
 
 /* node_d / node_u entries: the root's box (6 floats) / leaf start and count (0 0 for a quad),
  * then per quad of rt->bvh4 its 24 floats b[plane][child] / ref[4] then count[4] */
 #define NODE_D(nq) (6 + 24 * (nq))
 #define NODE_U(nq) (2 + 8 * (nq))
 #define LOCAL 64            /* work-group size: the counters are summed per group */
+#define BLOCK 32            /* CPU devices: items per take from the shared counter */
 #define ARENA_RGB 1         /* ut__cl_arena slots (0: the fixed Z-buffer's records) */
 #define ARENA_COUNTS 2
 #define CHUNK_ITEMS 131072  /* items per enqueue at most (progress between): the runs split
-                               evenly, each a multiple of LOCAL.  Each enqueue ends with a
-                               thread idle while the other finishes its last share of
-                               work-groups; fewer, larger ones lose less */
+                               evenly, each a multiple of LOCAL */
 
 typedef struct flat {
     int32_t  *pi;
@@ -255,7 +257,9 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     double t0 = ut__now_ms(), t1, t;
     float *rgb = NULL;
     cl_ulong *counts = NULL;
-    size_t n_items, n_groups, i, first, n_runs, run, sizes[BUF_N];
+    cl_int *next = NULL;
+    size_t n_items, n_slots, i, first, n_runs, run, sizes[BUF_N], units = 0, r_i;
+    bool blocks;
     int tess = o->tess ? o->tess : 16, k;
     memset(&tm, 0, sizeof tm);
     memset(&f, 0, sizeof f);
@@ -277,19 +281,27 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     if ((st = flatten(ctx, sc, o, &rt, &v, &f)) != UT_OK)
         goto done;
     n_items = (size_t)f.cfg[C_ITEMS];
-    n_groups = (n_items + LOCAL - 1) / LOCAL;
+    n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
+    run = ((n_items + n_runs - 1) / n_runs + LOCAL - 1) / LOCAL * LOCAL;
+    /* CPU devices: one work-item per compute unit taking blocks of items from a counter
+     * (ut_k_ray_trace_blocks), counters summed per work-item and enqueue; others: one
+     * work-item per item, counters summed per work-group (ut_k_ray_trace) */
+    blocks = ut__cl_is_cpu(cl);
+    units = ut__cl_units(cl);
+    n_slots = blocks ? n_runs * units : (n_items + LOCAL - 1) / LOCAL;
     /* kept across renders (no fresh pages to fault in each frame); every item writes its
-     * colour and every group its counters, so neither needs clearing */
+     * colour and every group or work-item its counters, so neither needs clearing */
     rgb = n_items <= SIZE_MAX / (3 * sizeof *rgb)
               ? ut__cl_arena(ctx, cl, ARENA_RGB, n_items * 3 * sizeof *rgb) : NULL;
-    counts = n_groups <= SIZE_MAX / (K_N * sizeof *counts)
-                 ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_groups * K_N * sizeof *counts)
+    counts = n_slots <= SIZE_MAX / (K_N * sizeof *counts)
+                 ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_slots * K_N * sizeof *counts)
                  : NULL;
-    if (!rgb || !counts) {
+    next = ut__calloc(ctx, n_runs, sizeof *next);     /* one counter per enqueue, from 0 */
+    if (!rgb || !counts || !next) {
         st = ut__nomem(ctx, "the OpenCL ray tracer's output");
         goto done;
     }
-    kern = clCreateKernel(prog, "ut_k_ray_trace", &err);
+    kern = clCreateKernel(prog, blocks ? "ut_k_ray_trace_blocks" : "ut_k_ray_trace", &err);
     if ((st = ut__cl_check(ctx, err, "clCreateKernel(ut_k_ray_trace)")) != UT_OK) {
         kern = NULL;
         goto done;
@@ -300,7 +312,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         /* every buffer over its host array (USE_HOST_PTR): no copy on a CPU device, and
          * the output read back by mapping (read_back) */
         const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, f.leaf, f.quads, f.xfs,
-                                    f.mats, f.lights, f.view, f.cfg, rgb, counts };
+                                    f.mats, f.lights, f.view, f.cfg, rgb, counts, next };
         size_t np = rt.n_prims ? rt.n_prims : 1;
         sizes[BUF_PI] = np * PI_N * sizeof *f.pi;
         sizes[BUF_PD] = np * PD_N * sizeof *f.pd;
@@ -314,9 +326,11 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         sizes[BUF_VIEW] = sizeof f.view;
         sizes[BUF_CFG] = sizeof f.cfg;
         sizes[BUF_RGB] = n_items * 3 * sizeof *rgb;
-        sizes[BUF_COUNTS] = n_groups * K_N * sizeof *counts;
-        for (k = 0; k < BUF_N; k++) {
-            cl_mem_flags fl = (k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY) |
+        sizes[BUF_COUNTS] = n_slots * K_N * sizeof *counts;
+        sizes[BUF_NEXT] = n_runs * sizeof *next;
+        for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++) {
+            cl_mem_flags fl = (k == BUF_NEXT ? CL_MEM_READ_WRITE
+                               : k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY) |
                               CL_MEM_USE_HOST_PTR;
             if ((st = ut__cl_buffer(ctx, cl, fl, sizes[k], host[k], &buf[k],
                                     &tm.upload_ms)) != UT_OK)
@@ -327,27 +341,40 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         if ((st = ut__cl_check(ctx, clSetKernelArg(kern, (cl_uint)k, sizeof buf[k], &buf[k]),
                                "clSetKernelArg")) != UT_OK)
             goto done;
-    if ((st = ut__cl_check(ctx, clSetKernelArg(kern, 13, sizeof buf[BUF_RGB], &buf[BUF_RGB]),
-                           "clSetKernelArg(rgb)")) != UT_OK ||
-        (st = ut__cl_check(ctx, clSetKernelArg(kern, 14, sizeof buf[BUF_COUNTS],
+    if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_RGB, sizeof buf[BUF_RGB],
+                                               &buf[BUF_RGB]), "clSetKernelArg(rgb)")) != UT_OK ||
+        (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_COUNTS, sizeof buf[BUF_COUNTS],
                                                &buf[BUF_COUNTS]), "clSetKernelArg(counts)"))
-            != UT_OK ||
-        (st = ut__cl_check(ctx, clSetKernelArg(kern, 15, LOCAL * K_N * sizeof(cl_uint), NULL),
-                           "clSetKernelArg(scratch)")) != UT_OK)
+            != UT_OK)
         goto done;
+    if (blocks) {
+        cl_int a_block = BLOCK;
+        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_NEXT, sizeof buf[BUF_NEXT],
+                                                   &buf[BUF_NEXT]), "clSetKernelArg(next)"))
+                != UT_OK ||
+            (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_BLOCK, sizeof a_block, &a_block),
+                               "clSetKernelArg(block)")) != UT_OK)
+            goto done;
+    } else if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_SCRATCH,
+                                                      LOCAL * K_N * sizeof(cl_uint), NULL),
+                                  "clSetKernelArg(scratch)")) != UT_OK) {
+        goto done;
+    }
     if (o->progress)
         o->progress(o->progress_user, 0.1);
-    n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
-    run = ((n_items + n_runs - 1) / n_runs + LOCAL - 1) / LOCAL * LOCAL;
-    for (first = 0; first < n_items; first += run) {
-        cl_int a_first = (cl_int)first;
+    for (first = 0, r_i = 0; first < n_items; first += run, r_i++) {
+        cl_int a_first = (cl_int)first, a_run = (cl_int)r_i;
         cl_int a_count = (cl_int)(n_items - first < run ? n_items - first : run);
-        size_t global = ((size_t)a_count + LOCAL - 1) / LOCAL * LOCAL, local = LOCAL;
+        size_t global = blocks ? units : ((size_t)a_count + LOCAL - 1) / LOCAL * LOCAL;
+        size_t local = blocks ? 1 : LOCAL;
         t = ut__now_ms();
-        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, 11, sizeof a_first, &a_first),
+        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_FIRST, sizeof a_first, &a_first),
                                "clSetKernelArg(first)")) != UT_OK ||
-            (st = ut__cl_check(ctx, clSetKernelArg(kern, 12, sizeof a_count, &a_count),
+            (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_COUNT, sizeof a_count, &a_count),
                                "clSetKernelArg(count)")) != UT_OK ||
+            (blocks && (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_RUN, sizeof a_run,
+                                                              &a_run),
+                                          "clSetKernelArg(run)")) != UT_OK) ||
             (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(ut__cl_queue(cl), kern, 1, NULL,
                                                            &global, &local, 0, NULL, NULL),
                                "clEnqueueNDRangeKernel(ut_k_ray_trace)")) != UT_OK ||
@@ -366,7 +393,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     if ((st = ut__ray_finish(ctx, o, rgb, img)) != UT_OK)
         goto done;
     stats->render_ms = ut__now_ms() - t1;
-    for (i = 0; i < n_groups; i++) {
+    for (i = 0; i < n_slots; i++) {
         const cl_ulong *c = counts + K_N * i;
         stats->rays_eye += c[K_EYE];
         stats->rays_eye_hit += c[K_EYE_HIT];
@@ -400,6 +427,7 @@ done:
     if (kern)
         clReleaseKernel(kern);
     flat_free(ctx, &f);
+    ut__free(ctx, next);
     ut__rt_free(&rt);
     ut__rview_free(ctx, &v);
     return st;

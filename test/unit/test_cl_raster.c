@@ -152,7 +152,7 @@ static ut_context *cl_ctx(bool rows_split)
     if (rows_split) {
         ut__cl *cl;
         assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
-        ut__cl_test_rows_split(cl, true);
+        ut__cl_test_gpu_split(cl, true);
     }
     return ctx;
 }

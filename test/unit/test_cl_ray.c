@@ -253,6 +253,48 @@ static void test_refraction_tir(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Both work splits of the kernel: on a CPU device the blocks taken from a counter
+ * (ut_k_ray_trace_blocks), and, through the test hook, a work-item per item
+ * (ut_k_ray_trace, as on a GPU).  Each at a size of two enqueues (over 131072 corners under
+ * --spd: the second enqueue's counter and counter slots), and on small frames. */
+static void test_work_splits(void **state)
+{
+#ifdef UT_HAVE_CL
+    ut_context *ctx = th_ctx();
+    ut_scene *balls, *teapot;
+    ut_render_opts o;
+    ut__cl *cl;
+    int gpu;
+    (void)state;
+    need_cl(ctx);
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    balls = load_file(ctx, th_shared("data/nff/balls-s1.nff"));
+    teapot = load_file(ctx, th_shared("data/nff/teapot-s1.nff"));
+    for (gpu = 0; gpu < 2; gpu++) {
+        ut__cl_test_gpu_split(cl, gpu != 0);
+        print_message("%s\n", ut__cl_is_cpu(cl) ? "blocks from a counter (CPU device)"
+                                                 : "a work-item per item");
+        memset(&o, 0, sizeof o);
+        o.spd = true;
+        compare(ctx, gpu ? "balls 2 runs, per item" : "balls 2 runs, blocks", balls, o, 368,
+                360);
+        compare(ctx, gpu ? "teapot --spd, per item" : "teapot --spd, blocks", teapot, o, 96,
+                96);
+        memset(&o, 0, sizeof o);
+        o.supersample = 2;
+        compare(ctx, gpu ? "teapot --ss 2, per item" : "teapot --ss 2, blocks", teapot, o, 64,
+                48);
+    }
+    ut_scene_free(balls);
+    ut_scene_free(teapot);
+    ut_context_destroy(ctx);
+#else
+    (void)state;
+    print_message("SKIP: built without OpenCL\n");
+    skip();
+#endif
+}
+
 /* Shading normals: the teapot from its Bezier patches (tessellated, vertex normals) in
  * scenes/demo.utah, and an NFF pp mesh with normals that disagree with the faces. */
 static void test_shading_normals(void **state)
@@ -280,7 +322,6 @@ static void test_shading_normals(void **state)
     ut_context_destroy(ctx);
 }
 
-/* --accel grid (or none) with --engine cl is refused: the kernel traverses the BVH only. */
 /* light.cl's spow (whole exponents by squaring, others by its own exp(n log x)) against
  * the C library's pow() on specular bases and exponents and beyond: within a few ulps times
  * (1 + |n log x|), the bound its comment states. */
@@ -348,6 +389,7 @@ static void test_kernel_pow(void **state)
 #endif
 }
 
+/* --accel grid (or none) with --engine cl is refused: the kernel traverses the BVH only. */
 static void test_accel_grid_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -377,6 +419,7 @@ int main(void)
         cmocka_unit_test(test_quadrics),
         cmocka_unit_test(test_refraction_tir),
         cmocka_unit_test(test_shading_normals),
+        cmocka_unit_test(test_work_splits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
