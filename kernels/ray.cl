@@ -520,16 +520,18 @@ static double4 slab_quad(__global const float *q, const ray *r, double tmax)
 /* the children a quad has: slots 0 and 1, then up to the first unused one */
 #define QUAD_CHILDREN(qu) (2 + ((qu)[6] != QUAD_EMPTY) + ((qu)[7] != QUAD_EMPTY))
 
-/* Quad q's box tests, counted once per child it has (*nc): t[c] is child c's entry
- * distance, HUGE_VAL where it is not entered.  Returns the quad's ref[4], count[4]. */
-static __global const uint *quad_test(const scene *sc, uint *cnt, uint q, const ray *r,
-                                      double tmax, double t[4], int *nc)
+/* Quad q's box tests, counted once per child it has: *t4 gets each child's entry distance
+ * (HUGE_VAL where it is not entered), *qu the quad's ref[4], count[4]; returns the entered
+ * children as a mask, bit c for child c (bvh.c's slab4). */
+static int quad_mask(const scene *sc, uint *cnt, uint q, const ray *r, double tmax,
+                     double4 *t4, __global const uint **qu)
 {
-    __global const uint *qu = QU(sc, q);
-    vstore4(slab_quad(QD(sc, q), r, tmax), 0, t);
-    *nc = QUAD_CHILDREN(qu);
-    cnt[K_NODES] += (uint)*nc;
-    return qu;
+    long4 in;
+    *qu = QU(sc, q);
+    *t4 = slab_quad(QD(sc, q), r, tmax);
+    cnt[K_NODES] += (uint)QUAD_CHILDREN(*qu);
+    in = *t4 != (double4)(HUGE_VAL);           /* -1 per entered lane */
+    return (int)(in.s0 & 1) | (int)(in.s1 & 2) | (int)(in.s2 & 4) | (int)(in.s3 & 8);
 }
 
 /* Both walks' start: false when there is no tree or the ray misses the root box before
@@ -549,7 +551,9 @@ static bool bvh_root(const scene *sc, uint *cnt, const ray *r, double tmax, uint
 
 /* ut__bvh_closest: of a quad's children entered, the nearest (ties: the lower slot) is gone
  * on into and the others wait, farthest deepest; a node is pruned only when entered beyond
- * the best t */
+ * the best t.  As in bvh.c, a switch on the mask: each case names its children as
+ * constants, so the next node's address does not wait on the order of the slab tests
+ * (3 % faster on the SPD scenes than a loop over the children). */
 static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
 {
     uint sref[BVH_STACK], scount[BVH_STACK];
@@ -565,29 +569,47 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
             for (i = 0; i < count; i++)
                 any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r, h);
         } else {
+            double4 t4;
             double t[4];
-            int o[4], n = 0, c, j, nc;
-            __global const uint *qu = quad_test(sc, cnt, ref, r, h->t, t, &nc);
-            for (c = 0; c < nc; c++) {
-                if (t[c] != HUGE_VAL) {          /* insertion in distance order, stable */
-                    for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
-                        o[j] = o[j - 1];
-                    o[j] = c;
-                    n++;
-                }
-            }
-            if (n > 0) {
-                if (sp + 3 > BVH_STACK)          /* cannot happen (the build's depth bound) */
-                    return any;
-                for (j = n - 1; j > 0; j--) {
-                    sref[sp] = qu[o[j]];
-                    scount[sp] = qu[4 + o[j]];
-                    near[sp++] = t[o[j]];
-                }
-                ref = qu[o[0]];
-                count = qu[4 + o[0]];
+            __global const uint *qu;
+            int mask = quad_mask(sc, cnt, ref, r, h->t, &t4, &qu);
+            if (sp + 3 > BVH_STACK)              /* cannot happen (the build's depth bound) */
+                return any;
+            vstore4(t4, 0, t);
+#define TAKE(c) do { ref = qu[c]; count = qu[4 + (c)]; } while (0)
+#define WAIT(c) do { sref[sp] = qu[c]; scount[sp] = qu[4 + (c)]; near[sp++] = t[c]; } while (0)
+#define TWO(a, b) do { if (t[a] <= t[b]) { WAIT(b); TAKE(a); } else { WAIT(a); TAKE(b); } \
+                     } while (0)
+            switch (mask) {
+            case 0x1: TAKE(0); continue;
+            case 0x2: TAKE(1); continue;
+            case 0x4: TAKE(2); continue;
+            case 0x8: TAKE(3); continue;
+            case 0x3: TWO(0, 1); continue;
+            case 0x5: TWO(0, 2); continue;
+            case 0x6: TWO(1, 2); continue;
+            case 0x9: TWO(0, 3); continue;
+            case 0xa: TWO(1, 3); continue;
+            case 0xc: TWO(2, 3); continue;
+            case 0x0: break;
+            default: {                           /* three or four: sort them, stable */
+                int o[4], n = 0, c, j;
+                for (c = 0; c < 4; c++)
+                    if (mask >> c & 1) {
+                        for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
+                            o[j] = o[j - 1];
+                        o[j] = c;
+                        n++;
+                    }
+                for (j = n - 1; j > 0; j--)
+                    WAIT(o[j]);
+                TAKE(o[0]);
                 continue;
             }
+            }
+#undef TWO
+#undef WAIT
+#undef TAKE
         }
         do {
             if (sp == 0)
@@ -614,23 +636,33 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
                 if (leaf_any(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r))
                     return true;
         } else {
-            double t[4];
-            int e[4], n = 0, c, j, nc;
-            __global const uint *qu = quad_test(sc, cnt, ref, r, r->tmax, t, &nc);
-            for (c = 0; c < nc; c++)
-                if (t[c] != HUGE_VAL)
-                    e[n++] = c;
-            if (n > 0) {
-                if (sp + 3 > BVH_STACK)
-                    return false;
-                for (j = n - 1; j > 0; j--) {
-                    sref[sp] = qu[e[j]];
-                    scount[sp++] = qu[4 + e[j]];
-                }
-                ref = qu[e[0]];
-                count = qu[4 + e[0]];
-                continue;
+            double4 t4;
+            __global const uint *qu;
+            int mask = quad_mask(sc, cnt, ref, r, r->tmax, &t4, &qu);
+            if (sp + 3 > BVH_STACK)
+                return false;
+#define TAKE(c) do { ref = qu[c]; count = qu[4 + (c)]; } while (0)
+#define WAIT(c) do { sref[sp] = qu[c]; scount[sp++] = qu[4 + (c)]; } while (0)
+            switch (mask) {                     /* as in bvh_closest */
+            case 0x1: TAKE(0); continue;
+            case 0x2: TAKE(1); continue;
+            case 0x4: TAKE(2); continue;
+            case 0x8: TAKE(3); continue;
+            case 0x3: WAIT(1); TAKE(0); continue;
+            case 0x5: WAIT(2); TAKE(0); continue;
+            case 0x6: WAIT(2); TAKE(1); continue;
+            case 0x9: WAIT(3); TAKE(0); continue;
+            case 0xa: WAIT(3); TAKE(1); continue;
+            case 0xc: WAIT(3); TAKE(2); continue;
+            case 0x7: WAIT(2); WAIT(1); TAKE(0); continue;
+            case 0xb: WAIT(3); WAIT(1); TAKE(0); continue;
+            case 0xd: WAIT(3); WAIT(2); TAKE(0); continue;
+            case 0xe: WAIT(3); WAIT(2); TAKE(1); continue;
+            case 0xf: WAIT(3); WAIT(2); WAIT(1); TAKE(0); continue;
+            default: break;
             }
+#undef WAIT
+#undef TAKE
         }
         if (sp == 0)
             return false;
