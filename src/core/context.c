@@ -57,11 +57,14 @@ ut_status ut_context_create(const ut_context_desc *desc, ut_context **out)
 
 void ut_context_destroy(ut_context *ctx)
 {
+    int i;
     if (!ctx)
         return;
     if (ctx->cl_free)
         ctx->cl_free(ctx);
     ut__pool_destroy(ctx);
+    for (i = 0; i < UT__KEEP_N; i++)
+        ut__free(ctx, ctx->keep[i]);
     ctx->alloc.free_fn(ctx, ctx->alloc.user);
 }
 
@@ -111,6 +114,28 @@ char *ut__strdup(ut_context *ctx, const char *s)
     if (d)
         memcpy(d, s, n);
     return d;
+}
+
+void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes)
+{
+    void *p = ctx->keep[slot];
+    *bytes = p ? ctx->keep_bytes[slot] : 0;
+    ctx->keep[slot] = NULL;
+    ctx->keep_bytes[slot] = 0;
+    return p;
+}
+
+void ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes)
+{
+    ut__free(ctx, ctx->keep[slot]);
+    ctx->keep[slot] = NULL;
+    ctx->keep_bytes[slot] = 0;
+    if (p && bytes <= UT__KEEP_MAX) {
+        ctx->keep[slot] = p;
+        ctx->keep_bytes[slot] = bytes;
+    } else {
+        ut__free(ctx, p);
+    }
 }
 
 ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem)

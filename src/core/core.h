@@ -20,6 +20,14 @@
 
 typedef struct ut__pool ut__pool;
 
+/* Scratch kept across renders (ut__keep_take / ut__keep_give): a render's large arrays,
+ * which would otherwise come back as fresh pages to fault in every frame whenever the C
+ * library returns freed memory to the system.  Blocks over UT__KEEP_MAX are not kept. */
+enum { UT__KEEP_TRIS = 0,        /* render.c: the prepared triangles (pr->tris) */
+       UT__KEEP_CHUNKS,          /* render.c: the prepared triangles' per-chunk arrays */
+       UT__KEEP_N };
+#define UT__KEEP_MAX ((size_t)256 << 20)
+
 struct ut_context {
     ut_allocator alloc;
     int          threads;              /* resolved: >= 1 */
@@ -36,6 +44,8 @@ struct ut_context {
                                           rasterizer keeps to its SSE2 rows */
     bool         test_no_immediate;    /* test hook (ut__test_immediate): one-thread
                                           renders bin into bands as others do */
+    void        *keep[UT__KEEP_N];     /* scratch kept across renders, or NULL */
+    size_t       keep_bytes[UT__KEEP_N];
 };
 
 /* Test hook: on = false makes ctx's renders skip the corner cache, so that a test can
@@ -58,6 +68,13 @@ void *ut__realloc(ut_context *ctx, void *p, size_t n);
 void *ut__alloc_array(ut_context *ctx, size_t n, size_t size);
 void  ut__free(ut_context *ctx, void *p);
 char *ut__strdup(ut_context *ctx, const char *s);
+
+/* The block kept in slot (NULL and *bytes 0 when there is none), now the caller's: the slot
+ * is empty until ut__keep_give.  Its contents are whatever was last written there. */
+void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes);
+/* Hands block p (bytes long, from ut__alloc/realloc, or NULL) to slot, to be taken by the
+ * next render; what the slot held is freed, and so is p if it is over UT__KEEP_MAX. */
+void  ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes);
 
 /* Record a message on ctx (printf format), hand it to the log hook, return st. */
 ut_status ut__fail(ut_context *ctx, ut_status st, const char *fmt, ...)

@@ -952,8 +952,9 @@ typedef struct prep_work {
     size_t            a, b;
     ut_vec3d          box[2];     /* the uv map's box */
     bool              mapped;
-    ut__rtri         *tris;       /* fixed capacity, allocated by the main thread */
+    ut__rtri         *tris;       /* fixed capacity, in the main thread's block */
     size_t            n_tris, cap;
+    bool              own;        /* tris its own allocation (an overflow redone) */
     ut_render_stats   st;         /* the counters emit_* keep */
     size_t            dst;        /* where its triangles go in pr->tris */
     ut_status         status;
@@ -1011,13 +1012,20 @@ static ut_status prep_scene(prep *pr)
     ut__tess *tess = NULL;
     cc_slot *cc = NULL;
     prep_work *work = NULL;
-    size_t n_work = 0, cap_work = 0, i, total = 0;
+    ut__rtri *block = NULL;       /* every chunk's array, one kept block (UT__KEEP_CHUNKS) */
+    size_t n_work = 0, cap_work = 0, i, total = 0, block_bytes = 0, need = 0;
     ut_status st = UT_OK;
     bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
     bool serial = serial_edges || pr->o.threads <= 1, use_cc;
     tess = ut__calloc(pr->ctx, sc->n_objects ? sc->n_objects : 1, sizeof *tess);
     if (!tess)
         return ut__nomem(pr->ctx, "tessellations");
+    /* the triangle array of the last render, kept (ut__keep_give in ut_render) */
+    if (!pr->tris) {
+        size_t bytes;
+        pr->tris = ut__keep_take(pr->ctx, UT__KEEP_TRIS, &bytes);
+        pr->cap_tris = bytes / sizeof *pr->tris;
+    }
     /* boxes at emit time on the serial path only: on the pool the raster's box pass runs in
      * parallel anyway, and a per-chunk box array there changed the allocator's choices so
      * that every frame faulted in fresh pages (7000 more faults a frame, 2 threads) */
@@ -1093,8 +1101,23 @@ static ut_status prep_scene(prep *pr)
             w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
             /* most triangles stay one triangle; a clipped one becomes up to 7 */
             w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
-            if (!(w->tris = ut__alloc_array(pr->ctx, w->cap, sizeof *w->tris)))
+            need += w->cap;
+        }
+    }
+    if (st == UT_OK && n_work) {        /* the chunks' arrays: parts of one kept block */
+        size_t at = 0;
+        block = ut__keep_take(pr->ctx, UT__KEEP_CHUNKS, &block_bytes);
+        if (block_bytes / sizeof *block < need) {
+            ut__free(pr->ctx, block);
+            block_bytes = need * sizeof *block;
+            if (!(block = ut__alloc_array(pr->ctx, need, sizeof *block))) {
+                block_bytes = 0;
                 st = ut__nomem(pr->ctx, "prepared triangles");
+            }
+        }
+        for (i = 0; i < n_work && st == UT_OK; i++) {
+            work[i].tris = block + at;
+            at += work[i].cap;
         }
     }
     if (st == UT_OK && n_work) {
@@ -1118,9 +1141,9 @@ static ut_status prep_scene(prep *pr)
                 local.n_tris = local.cap_tris = 0;
                 memset(&w->st, 0, sizeof w->st);
                 local.stats = &w->st;
-                ut__free(pr->ctx, w->tris);
                 w->status = prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
                 w->tris = local.tris;
+                w->own = true;
                 w->n_tris = local.n_tris;
             }
             if (w->status != UT_OK)
@@ -1143,7 +1166,9 @@ static ut_status prep_scene(prep *pr)
     else if (st == UT_OK)
         st = box_new(pr);                /* any left (curves) */
     for (i = 0; i < n_work; i++)
-        ut__free(pr->ctx, work[i].tris);
+        if (work[i].own)
+            ut__free(pr->ctx, work[i].tris);
+    ut__keep_give(pr->ctx, UT__KEEP_CHUNKS, block, block_bytes);
     ut__free(pr->ctx, work);
     ut__free(pr->ctx, cc);
     pr->cc = NULL;
@@ -1550,7 +1575,7 @@ done:
     ut__free(ctx, ordered);
     if (out && img->format != UT_PIXEL_RGBAF32)
         ut__free(ctx, out);
-    ut__free(ctx, pr.tris);
+    ut__keep_give(ctx, UT__KEEP_TRIS, pr.tris, pr.cap_tris * sizeof *pr.tris);
     ut__free(ctx, pr.boxes);
     ut__free(ctx, pr.lines);
     ut__free(ctx, pr.edges.keys);

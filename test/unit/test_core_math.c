@@ -1,5 +1,7 @@
-/* test/unit/test_core_math.c: vectors and matrices against analytic values. */
+/* test/unit/test_core_math.c: vectors and matrices against analytic values; the context's
+ * allocation hooks and the scratch it keeps across renders. */
 #include "helpers.h"
+#include "core/image_impl.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -136,6 +138,83 @@ static void test_context_hooks(void **state)
     assert_int_equal(live, 0);    /* every allocation went through the hooks and came back */
 }
 
+/* Scratch kept across renders (ut__keep_take / ut__keep_give): a slot hands its block over
+ * once, a block over UT__KEEP_MAX and a replaced one are freed, the destroy frees what is
+ * kept; a render takes the last render's triangle array and chunk block and gives them back
+ * (the same blocks: no new allocation for an equal scene), and what they held does not
+ * reach the next image (A, then B, then A again gives A's bytes). */
+static void test_kept_scratch(void **state)
+{
+    static const char a_text[] = "camera from 0 0 6 at 0 0 0 up 0 1 0 angle 40\n"
+                                 "light point 3 4 6\n"
+                                 "sphere 0 0 0 1.5\nsphere 1.2 0.8 1 0.6\n";
+    static const char b_text[] = "camera from 0 0 6 at 0 0 0 up 0 1 0 angle 40\n"
+                                 "light point -3 4 6\n"
+                                 "sphere 0.5 -0.3 0 1.2\n";
+    int live = 0, before;
+    size_t bytes = 7;
+    ut_context_desc d;
+    ut_context *ctx = NULL;
+    ut_scene *a = NULL, *b = NULL;
+    ut_image *a1, *a2, *bi;
+    ut_render_opts o;
+    void *p, *tris, *chunks;
+    (void)state;
+    memset(&d, 0, sizeof d);
+    d.allocator.alloc_fn = count_alloc;
+    d.allocator.realloc_fn = count_realloc;
+    d.allocator.free_fn = count_free;
+    d.allocator.user = &live;
+    d.threads = 2;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    /* the slots */
+    assert_null(ut__keep_take(ctx, UT__KEEP_TRIS, &bytes));
+    assert_int_equal(bytes, 0);
+    p = ut__alloc(ctx, 100);
+    assert_non_null(p);
+    ut__keep_give(ctx, UT__KEEP_TRIS, p, 100);
+    assert_ptr_equal(ut__keep_take(ctx, UT__KEEP_TRIS, &bytes), p);
+    assert_int_equal(bytes, 100);
+    assert_null(ut__keep_take(ctx, UT__KEEP_TRIS, &bytes));
+    ut__keep_give(ctx, UT__KEEP_TRIS, p, 100);
+    before = live;
+    ut__keep_give(ctx, UT__KEEP_TRIS, ut__alloc(ctx, 8), 8);      /* replaces p: freed */
+    assert_int_equal(live, before);
+    ut__keep_give(ctx, UT__KEEP_CHUNKS, ut__alloc(ctx, 8), UT__KEEP_MAX + 1);   /* too big */
+    assert_int_equal(live, before);
+    assert_null(ut__keep_take(ctx, UT__KEEP_CHUNKS, &bytes));
+    /* renders */
+    assert_int_equal(th_load(ctx, "a.utah", a_text, &a), UT_OK);
+    assert_int_equal(th_load(ctx, "b.utah", b_text, &b), UT_OK);
+    a1 = th_image(ctx, 96, 72, UT_PIXEL_RGBA8);
+    a2 = th_image(ctx, 96, 72, UT_PIXEL_RGBA8);
+    bi = th_image(ctx, 96, 72, UT_PIXEL_RGBA8);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_GOURAUD;
+    o.threads = 2;
+    assert_int_equal(ut_render(ctx, a, &o, a1, NULL), UT_OK);
+    tris = ctx->keep[UT__KEEP_TRIS];
+    chunks = ctx->keep[UT__KEEP_CHUNKS];
+    assert_non_null(tris);
+    assert_non_null(chunks);
+    assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
+    assert_ptr_equal(ctx->keep[UT__KEEP_TRIS], tris);
+    assert_ptr_equal(ctx->keep[UT__KEEP_CHUNKS], chunks);
+    assert_int_equal(ut_render(ctx, b, &o, bi, NULL), UT_OK);
+    memset(a2->data, 0, (size_t)a2->stride * (size_t)a2->height);
+    assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
+    assert_memory_equal(a1->data, a2->data, (size_t)a1->stride * (size_t)a1->height);
+    assert_memory_not_equal(a1->data, bi->data, (size_t)a1->stride * (size_t)a1->height);
+    ut_image_free(a1);
+    ut_image_free(a2);
+    ut_image_free(bi);
+    ut_scene_free(a);
+    ut_scene_free(b);
+    assert_true(live > 0);        /* the kept blocks (and the pool) */
+    ut_context_destroy(ctx);
+    assert_int_equal(live, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -145,6 +224,7 @@ int main(void)
         cmocka_unit_test(test_camera_matrices),
         cmocka_unit_test(test_normalize_zero),
         cmocka_unit_test(test_context_hooks),
+        cmocka_unit_test(test_kept_scratch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
