@@ -466,7 +466,7 @@ ut_status ut__cl_program(ut_context *ctx, ut__cl *cl, ut__cl_prog which, cl_prog
     const char *src = prog_source(which);
     char dir[1024], path[1200];
     double t0 = ut__now_ms();
-    bool cached = cache_dir(dir, sizeof dir);
+    bool cached;
     cl_int err;
     ut_status st;
     if (t) {
@@ -477,6 +477,7 @@ ut_status ut__cl_program(ut_context *ctx, ut__cl *cl, ut__cl_prog which, cl_prog
         *out = cl->prog[which];
         return UT_OK;
     }
+    cached = cache_dir(dir, sizeof dir);      /* (its mkdirs: at the first build only) */
     if (cached) {
         uint64_t h = 0xcbf29ce484222325ull;
         size_t len = 0;
