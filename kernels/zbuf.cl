@@ -454,18 +454,18 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
                             __global uchar *out, __global ulong *counts,
                             __global const int *lh, __global const int *coef,
                             __global const ushort *pw, __global const uint *order,
-                            bool sync)
+                            int g, int si, ulong *cnt, bool sync)
 {
-    /* without the barrier the host runs one item per group (CPU devices): L = 1 known
-     * here lets the compiler drop the row interleave's arithmetic */
-    int g = (int)get_group_id(0), lid = sync ? (int)get_local_id(0) : 0;
+    /* band order[band0 + g] with scratch slot si, its counters added to cnt; without the
+     * barrier one item draws the band (CPU devices): L = 1 known here lets the compiler
+     * drop the row interleave's arithmetic */
+    int lid = sync ? (int)get_local_id(0) : 0;
     int L = sync ? (int)get_local_size(0) : 1;
     int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
     int prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
-    __global uchar *col = col_all + (size_t)g * slot * 4;
-    __global uint *dep = dep_all + (size_t)g * slot;
-    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    __global uchar *col = col_all + (size_t)si * slot * 4;
+    __global uint *dep = dep_all + (size_t)si * slot;
     uint zfar = (uint)(((ulong)1 << zbits) - 1), i;
     int row0, row1, y, x, k;
     if (prow1 > h)
@@ -504,22 +504,39 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
                 out[4 * ((size_t)py * w + x) + k] = (uchar)((sum + n / 2) / n);
             }
     }
-    for (k = 0; k < C_N; k++)
-        counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
 }
 
-/* The two entry points, with the barrier (work-groups of 16 x ss items, for GPUs) and
- * without (one item per band, for CPU devices): the same body. */
+/* The two entry points, with the barrier (work-groups of 16 x ss items, a group per band,
+ * for GPUs) and without (CPU devices: one item per compute unit, each drawing the bands it
+ * takes from the counter next[band0] until the groups bands from band0 are all taken, so
+ * that the threads finish within a band of each other): the same body.  counts: C_N sums
+ * per work-item. */
 #define FIXED_PARAMS                                                                      \
     __global const long *rec, __global const uint *bin_tris, __global const uint *bin_start, \
         int w, int h, int ss, int S, int zbits, int flags, int band0, uint bg,           \
         __global uchar *col_all, __global uint *dep_all, __global uchar *out,             \
         __global ulong *counts, __global const int *lh, __global const int *coef,         \
-        __global const ushort *pw, __global const uint *order
+        __global const ushort *pw, __global const uint *order, __global int *next,        \
+        int groups
 #define FIXED_ARGS rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
                    dep_all, out, counts, lh, coef, pw, order
-__kernel void ut_zbuf_fixed(FIXED_PARAMS) { zbuf_fixed_body(FIXED_ARGS, true); }
-__kernel void ut_zbuf_fixed1(FIXED_PARAMS) { zbuf_fixed_body(FIXED_ARGS, false); }
+__kernel void ut_zbuf_fixed(FIXED_PARAMS)
+{
+    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    int k, g = (int)get_group_id(0);
+    zbuf_fixed_body(FIXED_ARGS, g, g, cnt, true);
+    for (k = 0; k < C_N; k++)
+        counts[get_global_id(0) * C_N + k] = cnt[k];
+}
+__kernel void ut_zbuf_fixed1(FIXED_PARAMS)
+{
+    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    int k, b, si = (int)get_global_id(0);
+    while ((b = atomic_inc(next + band0)) < groups)
+        zbuf_fixed_body(FIXED_ARGS, b, si, cnt, false);
+    for (k = 0; k < C_N; k++)
+        counts[get_global_id(0) * C_N + k] = cnt[k];
+}
 
 /* ---- the float path ---- */
 #ifdef cl_khr_fp64
@@ -1322,18 +1339,17 @@ static void zbuf_float_body(__global const float *tris, int na,
                             __global ulong *counts, __global const double *env,
                             __global const double *mats,
                             __global const double *lights, __global const uint *order,
-                            __global const int *boxes, bool sync)
+                            __global const int *boxes, int g, int si, ulong *cnt,
+                            bool sync)
 {
-    /* without the barrier the host runs one item per group (CPU devices): L = 1 known
-     * here lets the compiler drop the row interleave's arithmetic */
-    int g = (int)get_group_id(0), lid = sync ? (int)get_local_id(0) : 0;
+    /* as zbuf_fixed_body: band order[band0 + g], scratch slot si, counters added to cnt */
+    int lid = sync ? (int)get_local_id(0) : 0;
     int L = sync ? (int)get_local_size(0) : 1;
     int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
     int prow1 = prow0 + BAND_ROWS, r;
     size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
-    __global float4 *col = col_all + (size_t)g * slot;
-    __global float *dep = dep_all + (size_t)g * slot;
-    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    __global float4 *col = col_all + (size_t)si * slot;
+    __global float *dep = dep_all + (size_t)si * slot;
     int row0, row1, y, x, k;
     uint i;
     /* one sample per pixel into bytes: shade straight into the image (rast.c's direct8) */
@@ -1426,8 +1442,6 @@ static void zbuf_float_body(__global const float *tris, int na,
             }
         }
     }
-    for (k = 0; k < C_N; k++)
-        counts[(size_t)get_global_id(0) * C_N + k] = cnt[k];
 }
 
 /* the two entry points, as for the fixed path */
@@ -1437,9 +1451,25 @@ static void zbuf_float_body(__global const float *tris, int na,
         float4 bg, __global float4 *col_all, __global float *dep_all, __global float4 *out, \
         __global uchar *out8, __global ulong *counts, __global const double *env,         \
         __global const double *mats, __global const double *lights,                     \
-        __global const uint *order, __global const int *boxes
+        __global const uint *order, __global const int *boxes, __global int *next,       \
+        int groups
 #define FLOAT_ARGS tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all, dep_all, \
                    out, out8, counts, env, mats, lights, order, boxes
-__kernel void ut_zbuf_float(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, true); }
-__kernel void ut_zbuf_float1(FLOAT_PARAMS) { zbuf_float_body(FLOAT_ARGS, false); }
+__kernel void ut_zbuf_float(FLOAT_PARAMS)
+{
+    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    int k, g = (int)get_group_id(0);
+    zbuf_float_body(FLOAT_ARGS, g, g, cnt, true);
+    for (k = 0; k < C_N; k++)
+        counts[get_global_id(0) * C_N + k] = cnt[k];
+}
+__kernel void ut_zbuf_float1(FLOAT_PARAMS)
+{
+    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    int k, b, si = (int)get_global_id(0);
+    while ((b = atomic_inc(next + band0)) < groups)
+        zbuf_float_body(FLOAT_ARGS, b, si, cnt, false);
+    for (k = 0; k < C_N; k++)
+        counts[get_global_id(0) * C_N + k] = cnt[k];
+}
 #endif

@@ -39,7 +39,7 @@ typedef char rtri_is_41_words[sizeof(ut__rtri) == 41 * 4 &&
 
 typedef struct bufs {
     cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, out8, counts, order;
-    cl_mem boxes;
+    cl_mem boxes, next;
 } bufs;
 
 static void release_all(bufs *b)
@@ -58,6 +58,7 @@ static void release_all(bufs *b)
     ut__cl_release(&b->out);
     ut__cl_release(&b->out8);
     ut__cl_release(&b->counts);
+    ut__cl_release(&b->next);
 }
 
 /* ut__lightfx as the kernel's header: n_lights, reflect, n_mat, L, H, V, LV, rsq. */
@@ -79,10 +80,11 @@ static void pack_lightfx(const ut__lightfx *lf, int32_t *h)
     memcpy(h + LH_RSQ, lf->rsq, sizeof lf->rsq);
 }
 
-/* The bands in the order the work-groups take them: bit-reversed (0, n/2, n/4, 3n/4, ...
- * for n a power of two; others skipped).  PoCL's scheduler deals each of its threads a
- * contiguous run of work-groups: in band order the teapot's busy middle rows fell to one
- * thread (2 threads drew 1.3-1.5 times as fast as one); spread, every run gets its share. */
+/* The bands in the order they are taken: bit-reversed (0, n/2, n/4, 3n/4, ... for n a
+ * power of two; others skipped).  PoCL's scheduler deals each of its threads a contiguous
+ * run of work-groups: in band order the teapot's busy middle rows fell to one thread
+ * (2 threads drew 1.3-1.5 times as fast as one); spread, every run gets its share.  (On
+ * CPU devices the items now take bands from a counter, this order.) */
 static void band_order(uint32_t *order, int n)
 {
     int bits = 0, v, k = 0;
@@ -115,12 +117,12 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     bufs b;
     ut_status st;
     uint32_t *bstart = NULL;
-    int32_t *lh = NULL;
+    int32_t *lh = NULL, *zeros = NULL;
     uint64_t *cnt = NULL;
     void *img = NULL, *direct = NULL;
     size_t out_bytes = 0;
     size_t i, local, W, slot, px_bytes, per_band, chunk, n_px = (size_t)d->w * (size_t)d->h;
-    size_t wg = 0, scratch = 0;
+    size_t wg = 0, scratch = 0, slots, items, units;
     int flags = 0, band0, S, zbits, na = d->n_attr;
     memset(&p, 0, sizeof p);
     memset(&b, 0, sizeof b);
@@ -182,10 +184,12 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         flags |= d->shade ? F_PHONG : 0;
         flags |= d->interp == UT__INTERP_PERSPECTIVE ? F_PERSPECTIVE : 0;
     }
-    /* CPU devices: one work-item per band (the C loop, each triangle read once; the kernel
-     * variant without the barrier, which PoCL compiles into plain loops); others: one per
-     * sample row of the band */
+    /* CPU devices: one work-item per compute unit, each drawing whole bands (the C loop,
+     * each triangle read once; the kernel variant without the barrier, which PoCL compiles
+     * into plain loops) that it takes from a counter; others: a work-group per band, an
+     * item per sample row */
     local = ut__cl_is_cpu(cl) ? 1 : (size_t)BAND_ROWS * (size_t)d->ss;
+    units = ut__cl_units(cl);
     k = clCreateKernel(prog, local == 1 ? (fixed ? "ut_zbuf_fixed1" : "ut_zbuf_float1")
                                         : (fixed ? "ut_zbuf_fixed" : "ut_zbuf_float"), &err);
     if ((st = ut__cl_check(ctx, err, "clCreateKernel (Z-buffer)")) != UT_OK) {
@@ -260,7 +264,9 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         chunk = (size_t)p.n_bands;
     if (d->progress && chunk > (size_t)(p.n_bands + 7) / 8)   /* a progress line: >= 8 steps */
         chunk = (size_t)(p.n_bands + 7) / 8;
-    scratch = chunk * per_band;
+    slots = local == 1 && units < chunk ? units : chunk;   /* bands drawn at once */
+    items = local == 1 ? units : chunk * local;
+    scratch = slots * per_band;
     /* the image: straight into the caller's bytes (fixed, or float with RGBA8 out only) or
      * floats (float path), else a host copy converted afterwards */
     if (d->out_u8 && (fixed || !out)) {
@@ -280,15 +286,20 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     if ((st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, out_bytes, direct,
                             &b.out, NULL)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 4, NULL, &b.out8, NULL)) != UT_OK ||
-        (st = ut__cl_keep(ctx, cl, 0, chunk * slot * (fixed ? 4 : 16), &col)) != UT_OK ||
-        (st = ut__cl_keep(ctx, cl, 1, chunk * slot * 4, &dep)) != UT_OK ||
-        (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, chunk * local * N_COUNTS * 8, NULL,
+        (st = ut__cl_keep(ctx, cl, 0, slots * slot * (fixed ? 4 : 16), &col)) != UT_OK ||
+        (st = ut__cl_keep(ctx, cl, 1, slots * slot * 4, &dep)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, items * N_COUNTS * 8, NULL,
                             &b.counts, NULL)) != UT_OK)
         goto done;
-    if (!(cnt = ut__alloc_array(ctx, chunk * local * N_COUNTS, sizeof *cnt))) {
+    if (!(cnt = ut__alloc_array(ctx, items * N_COUNTS, sizeof *cnt)) ||
+        !(zeros = ut__calloc(ctx, (size_t)p.n_bands, sizeof *zeros))) {
         st = ut__nomem(ctx, "the OpenCL read-back buffers");
         goto done;
     }
+    /* the band counters, one per enqueue (at its first band), from 0 */
+    if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_WRITE, (size_t)p.n_bands * sizeof *zeros,
+                            zeros, &b.next, &times->upload_ms)) != UT_OK)
+        goto done;
     if (fixed) {
         cl_uint bg = 0;
         int c;
@@ -297,7 +308,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         ARG(0, b.rec); ARG(1, b.bins); ARG(2, b.bin_start); ARG(3, d->w); ARG(4, d->h);
         ARG(5, d->ss); ARG(6, S); ARG(7, zbits); ARG(8, flags); ARG(10, bg); ARG(11, col);
         ARG(12, dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.lh); ARG(16, b.coef);
-        ARG(17, b.pow); ARG(18, b.order);
+        ARG(17, b.pow); ARG(18, b.order); ARG(19, b.next);
     } else {
         cl_float4 bg;
         int c;
@@ -312,17 +323,21 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             ARG(12, b.out); ARG(13, b.out8);
         }
         ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats); ARG(17, b.lights);
-        ARG(18, b.order); ARG(19, b.boxes);
+        ARG(18, b.order); ARG(19, b.boxes); ARG(20, b.next);
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;
     for (band0 = 0; band0 < p.n_bands; band0 += (int)chunk) {
         size_t groups = (size_t)p.n_bands - (size_t)band0 < chunk ? (size_t)p.n_bands - band0
                                                                   : chunk;
-        size_t global = groups * local, j;
+        size_t global = local == 1 ? units : groups * local, j;
+        cl_int n_groups = (cl_int)groups;
         double tk = ut__now_ms();
         if ((st = ut__cl_check(ctx, clSetKernelArg(k, fixed ? 9 : 8, sizeof band0, &band0),
                                "clSetKernelArg (band)")) != UT_OK ||
+            (st = ut__cl_check(ctx, clSetKernelArg(k, fixed ? 20 : 21, sizeof n_groups,
+                                                   &n_groups),
+                               "clSetKernelArg (groups)")) != UT_OK ||
             (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &local, 0,
                                                            NULL, NULL),
                                "clEnqueueNDRangeKernel (Z-buffer)")) != UT_OK ||
@@ -381,6 +396,7 @@ done:
     ut__raster_prep_free(ctx, &p);
     ut__free(ctx, bstart);
     ut__free(ctx, lh);
+    ut__free(ctx, zeros);
     ut__free(ctx, cnt);
     ut__free(ctx, img);
     return st;

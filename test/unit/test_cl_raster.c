@@ -157,6 +157,14 @@ static ut_context *cl_ctx(bool rows_split)
     return ctx;
 }
 
+/* A progress hook: with one, the OpenCL engine draws the bands in 8 or more enqueues (the
+ * counters and band counters of each), without it in one. */
+static void no_progress(void *user, double fraction)
+{
+    (void)user;
+    (void)fraction;
+}
+
 /* The 200 x 150 render of variant va on path p. */
 static ut_render_opts variant_opts(const variant *va, ut_path p)
 {
@@ -192,6 +200,8 @@ static void fixed_bit_identical(bool rows_split)
             ut_image *ic, *ig;
             size_t bytes;
             o = variant_opts(va, UT_PATH_FIXED);
+            if (v & 1)
+                o.progress = no_progress;
             ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, &a);
             ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &b);
             bytes = (size_t)ic->height * ic->stride;
@@ -214,7 +224,7 @@ static void fixed_bit_identical(bool rows_split)
         }
     print_message("fixed path (%s): %lu scene x variant renders, %lu shaded samples, all "
                   "bit-identical\n", rows_split ? "a work-item per sample row" :
-                  "a work-item per band", (unsigned long)(n * N_VARIANTS),
+                  "bands from a counter", (unsigned long)(n * N_VARIANTS),
                   (unsigned long)total);
     free_scenes(sc, n, soup);
     ut_context_destroy(ctx);
@@ -260,6 +270,8 @@ static void float_within(bool rows_split)
                 size_t px, np, ok = 0;
                 double mx = 0, frac;
                 o = variant_opts(&va, UT_PATH_FLOAT);
+                if (v & 1)
+                    o.progress = no_progress;
                 if (i == 0 && v == 3)
                     o.lighting = UT_LIGHTING_PHONG_REFLECT;
                 if (i == 2 && v == 3)
