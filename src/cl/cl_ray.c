@@ -49,6 +49,7 @@ enum { ARG_FIRST = 11, ARG_COUNT, ARG_RGB, ARG_COUNTS, ARG_SCRATCH, ARG_NEXT = A
 #define BLOCK 32            /* CPU devices: items per take from the shared counter */
 #define ARENA_RGB 1         /* ut__cl_arena slots (0: the fixed Z-buffer's records) */
 #define ARENA_COUNTS 2
+#define ARENA_FLAT 3        /* flatten's arrays, one block */
 #define CHUNK_ITEMS 131072  /* items per enqueue at most (progress between): the runs split
                                evenly, each a multiple of LOCAL */
 
@@ -63,18 +64,8 @@ typedef struct flat {
     size_t    n_mats;
 } flat;
 
-static void flat_free(ut_context *ctx, flat *f)
-{
-    ut__free(ctx, f->pi);
-    ut__free(ctx, f->pd);
-    ut__free(ctx, f->node_d);
-    ut__free(ctx, f->node_u);
-    ut__free(ctx, f->quads);
-    ut__free(ctx, f->xfs);
-    ut__free(ctx, f->mats);
-    ut__free(ctx, f->lights);
-    ut__free(ctx, f->leaf);
-}
+/* b rounded up to a multiple of 64 (each array of the flat block on its own cache lines) */
+static size_t up64(size_t b) { return (b + 63) & ~(size_t)63; }
 
 static void put3(double *d, ut_vec3d v)
 {
@@ -90,27 +81,46 @@ static void put3f(double *d, ut_vec3f v)
     d[2] = v.z;
 }
 
-static ut_status flatten(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                         const ut__rt *rt, const ut__rview *v, flat *f)
+/* The arrays, in one zeroed block kept in cl across renders (ARENA_FLAT: a frame's
+ * fresh calloc'd pages had been 30 % of its page faults). */
+static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
+                         const ut_render_opts *o, const ut__rt *rt, const ut__rview *v,
+                         flat *f)
 {
-    size_t i, n = rt->n_prims;
+    size_t i, n = rt->n_prims, np = n ? n : 1, sz[9], at[9], total = 0;
+    unsigned char *block;
     int r, c;
     memset(f, 0, sizeof *f);
     f->n_mats = sc->n_materials;
-    f->pi = ut__calloc(ctx, n ? n : 1, PI_N * sizeof *f->pi);
-    f->pd = ut__calloc(ctx, n ? n : 1, PD_N * sizeof *f->pd);
-    f->node_d = ut__calloc(ctx, NODE_D(rt->n_bvh4), sizeof *f->node_d);
-    f->node_u = ut__calloc(ctx, NODE_U(rt->n_bvh4), sizeof *f->node_u);
-    f->quads = ut__calloc(ctx, rt->n_quads ? rt->n_quads : 1, 10 * sizeof *f->quads);
-    f->xfs = ut__calloc(ctx, rt->n_xfs ? rt->n_xfs : 1, XF_N * sizeof *f->xfs);
-    f->mats = ut__calloc(ctx, f->n_mats + 1, MAT_N * sizeof *f->mats);
-    f->lights = ut__calloc(ctx, v->n_lights ? v->n_lights : 1, LIGHT_N * sizeof *f->lights);
-    f->leaf = ut__calloc(ctx, n ? n : 1, LEAF_N * sizeof *f->leaf);
-    if (!f->pi || !f->pd || !f->node_d || !f->node_u || !f->quads || !f->xfs || !f->mats ||
-        !f->lights || !f->leaf) {
-        flat_free(ctx, f);
+    if (np > SIZE_MAX / 1024 || rt->n_bvh4 > SIZE_MAX / 1024 || rt->n_quads > SIZE_MAX / 1024 ||
+        rt->n_xfs > SIZE_MAX / 1024 || f->n_mats > SIZE_MAX / 1024 ||
+        v->n_lights > SIZE_MAX / 1024)
         return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
+    sz[0] = np * PI_N * sizeof *f->pi;
+    sz[1] = np * PD_N * sizeof *f->pd;
+    sz[2] = NODE_D(rt->n_bvh4) * sizeof *f->node_d;
+    sz[3] = NODE_U(rt->n_bvh4) * sizeof *f->node_u;
+    sz[4] = (rt->n_quads ? rt->n_quads : 1) * 10 * sizeof *f->quads;
+    sz[5] = (rt->n_xfs ? rt->n_xfs : 1) * XF_N * sizeof *f->xfs;
+    sz[6] = (f->n_mats + 1) * MAT_N * sizeof *f->mats;
+    sz[7] = (v->n_lights ? v->n_lights : 1) * LIGHT_N * sizeof *f->lights;
+    sz[8] = np * LEAF_N * sizeof *f->leaf;
+    for (i = 0; i < 9; i++) {
+        at[i] = total;
+        total += up64(sz[i]);
     }
+    if (!(block = ut__cl_arena(ctx, cl, ARENA_FLAT, total)))
+        return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
+    memset(block, 0, total);
+    f->pi = (int32_t *)(void *)(block + at[0]);
+    f->pd = (double *)(void *)(block + at[1]);
+    f->node_d = (float *)(void *)(block + at[2]);
+    f->node_u = (uint32_t *)(void *)(block + at[3]);
+    f->quads = (double *)(void *)(block + at[4]);
+    f->xfs = (double *)(void *)(block + at[5]);
+    f->mats = (double *)(void *)(block + at[6]);
+    f->lights = (double *)(void *)(block + at[7]);
+    f->leaf = (double *)(void *)(block + at[8]);
     for (i = 0; i < n; i++) {
         const ut__prim *p = &rt->prims[i];
         int32_t *pi = f->pi + i * PI_N;
@@ -278,7 +288,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         goto done;
     if ((st = ut__rt_build(ctx, sc, tess, UT_ACCEL_BVH, &rt)) != UT_OK)
         goto done;
-    if ((st = flatten(ctx, sc, o, &rt, &v, &f)) != UT_OK)
+    if ((st = flatten(ctx, cl, sc, o, &rt, &v, &f)) != UT_OK)
         goto done;
     n_items = (size_t)f.cfg[C_ITEMS];
     n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
@@ -426,7 +436,6 @@ done:
         ut__cl_release(&buf[k]);
     if (kern)
         clReleaseKernel(kern);
-    flat_free(ctx, &f);
     ut__free(ctx, next);
     ut__rt_free(&rt);
     ut__rview_free(ctx, &v);

@@ -25,6 +25,7 @@ typedef struct ut__pool ut__pool;
  * library returns freed memory to the system.  Blocks over UT__KEEP_MAX are not kept. */
 enum { UT__KEEP_TRIS = 0,        /* render.c: the prepared triangles (pr->tris) */
        UT__KEEP_CHUNKS,          /* render.c: the prepared triangles' per-chunk arrays */
+       UT__KEEP_CORNERS,         /* ray/trace.c: the --spd corner colours */
        UT__KEEP_N };
 #define UT__KEEP_MAX ((size_t)256 << 20)
 

@@ -142,7 +142,8 @@ static void test_context_hooks(void **state)
  * once, a block over UT__KEEP_MAX and a replaced one are freed, the destroy frees what is
  * kept; a render takes the last render's triangle array and chunk block and gives them back
  * (the same blocks: no new allocation for an equal scene), and what they held does not
- * reach the next image (A, then B, then A again gives A's bytes). */
+ * reach the next image (A, then B, then A again gives A's bytes; also for the ray tracer's
+ * kept --spd corners). */
 static void test_kept_scratch(void **state)
 {
     static const char a_text[] = "camera from 0 0 6 at 0 0 0 up 0 1 0 angle 40\n"
@@ -205,6 +206,19 @@ static void test_kept_scratch(void **state)
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
     assert_memory_equal(a1->data, a2->data, (size_t)a1->stride * (size_t)a1->height);
     assert_memory_not_equal(a1->data, bi->data, (size_t)a1->stride * (size_t)a1->height);
+    /* the ray tracer's --spd corners: A, B at another size, A */
+    o.mode = UT_MODE_RAY;
+    o.spd = true;
+    assert_int_equal(ut_render(ctx, a, &o, a1, NULL), UT_OK);
+    assert_non_null(ctx->keep[UT__KEEP_CORNERS]);
+    {
+        ut_image *small = th_image(ctx, 40, 30, UT_PIXEL_RGBA8);
+        assert_int_equal(ut_render(ctx, b, &o, small, NULL), UT_OK);
+        ut_image_free(small);
+    }
+    memset(a2->data, 0, (size_t)a2->stride * (size_t)a2->height);
+    assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
+    assert_memory_equal(a1->data, a2->data, (size_t)a1->stride * (size_t)a1->height);
     ut_image_free(a1);
     ut_image_free(a2);
     ut_image_free(bi);
