@@ -49,8 +49,11 @@ typedef struct ut_context_desc {
 } ut_context_desc;
 
 /* The context owns the allocator, the worker-thread pool (started lazily, on the first
- * parallel render), lazily created subsystems (OpenCL) and the last error message.  Use one
- * context from one thread at a time; separate contexts are independent.
+ * parallel render), lazily created subsystems (OpenCL), the last error message and the
+ * scratch a render keeps for the next one (its prepared triangles and a few large arrays,
+ * up to 256 MB each, so that a frame does not fault in fresh pages; freed by
+ * ut_context_destroy).  Use one context from one thread at a time; separate contexts are
+ * independent.
  * On failure *out is NULL and the status says why. */
 typedef struct ut_context ut_context;
 ut_status   ut_context_create(const ut_context_desc *desc, ut_context **out);
