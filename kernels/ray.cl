@@ -1,11 +1,13 @@
-/* kernels/ray.cl: the Whitted ray tracer on OpenCL (docs/opencl.md, "Ray kernels").  One
- * work-item = one pixel (ss x ss samples at sub-pixel centres, box mean) or, under --spd, one
- * pixel corner.  Double precision throughout, no contraction, the formulas and their order of
+/* kernels/ray.cl: the Whitted ray tracer on OpenCL (docs/opencl.md, "Ray kernels").  An item
+ * is one pixel (ss x ss samples at sub-pixel centres, box mean) or, under --spd, one pixel
+ * corner: one per work-item (ut_k_ray_trace), or on CPU devices blocks of them taken from a
+ * counter by one work-item per compute unit (ut_k_ray_trace_blocks).  Double precision throughout, no contraction, the formulas and their order of
  * operations copied from src/ray/prim.c, bvh.c, trace.c and src/render/light.c, so a hit,
  * a normal and a colour equal the C tracer's (up to pow()'s ulps where a specular exponent is
  * not a whole number).  Shade()'s recursion becomes a loop over an explicit stack of pending
  * rays, each with its depth and its weight (the product of the Ks / T factors above it), and
- * the colour is accumulated as weight x local light, which only reorders additions.  The data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
+ * the colour is accumulated as weight x local light, which only reorders additions.  The
+ * data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #pragma OPENCL FP_CONTRACT OFF
 
@@ -992,14 +994,15 @@ __kernel void ut_k_ray_trace_blocks(SCENE_ARGS, const int first, const int count
     for (k = 0; k < K_N; k++)
         sum[k] = 0;
     while ((b = atomic_inc(next + run)) < n_blocks) {
-        uint cnt[K_N];              /* a block's counts: no uint overflows in one block */
         int i0 = first + b * block, i1 = min(i0 + block, first + count), item;
-        for (k = 0; k < K_N; k++)
-            cnt[k] = 0;
-        for (item = i0; item < i1; item++)
+        for (item = i0; item < i1; item++) {
+            uint cnt[K_N];          /* an item's counts, as ut_k_ray_trace's work-items */
+            for (k = 0; k < K_N; k++)
+                cnt[k] = 0;
             trace_item(&sc, cnt, item, rgb);
-        for (k = 0; k < K_N; k++)
-            sum[k] += cnt[k];
+            for (k = 0; k < K_N; k++)
+                sum[k] += cnt[k];
+        }
     }
     for (k = 0; k < K_N; k++)
         counts[((size_t)run * get_global_size(0) + get_global_id(0)) * K_N + k] = sum[k];

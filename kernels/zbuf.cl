@@ -1,11 +1,12 @@
 /* kernels/zbuf.cl: the Z-buffer kernels of --engine cl (docs/opencl.md, "Z-buffer kernels").
  * OpenCL C 1.2.  The host (src/cl/cl_raster.c) hands over the C path's own triangle setups,
- * packed (src/raster/raster.h, "the OpenCL engine's view"), and its band bins.  One
- * work-group per band of 16 output rows; its L work-items split the band's sample rows
- * (row r to item r mod L) and each walks the band's triangles in drawing order, doing for
- * its rows exactly what the C loop does (so the per-sample depth test sees the same order);
- * a barrier; then the items resolve the band's output rows.  L is 16 x ss on GPUs and 1 on
- * CPU devices, where one item per band is the C loop itself and reads each triangle once.
+ * packed (src/raster/raster.h, "the OpenCL engine's view"), and its band bins.  On GPUs
+ * (ut_zbuf_fixed, ut_zbuf_float) one work-group per band of 16 output rows; its L = 16 x ss
+ * work-items split the band's sample rows (row r to item r mod L) and each walks the band's
+ * triangles in drawing order, doing for its rows exactly what the C loop does (so the
+ * per-sample depth test sees the same order); a barrier; then the items resolve the band's
+ * output rows.  On CPU devices (ut_zbuf_fixed1, ut_zbuf_float1) one work-item per compute
+ * unit draws whole bands, taken from a counter: the C loop itself, each triangle read once.
  *   ut_zbuf_fixed: the fixed-point path (src/raster/rast_fixed.c) line for line: integer
  *     edges, the exact 128-bit row starts (64 x 64 products by mul_hi, 128 / 64 division
  *     by Knuth's algorithm D in 32-bit digits, Hacker's Delight's divlu), integer Z and
@@ -445,8 +446,8 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
     }
 }
 
-/* One band per work-group (band = order[band0 + group]), one sample row per work-item; scratch
- * slot = group.  out: w x h RGBA8. */
+/* Band order[band0 + g] into scratch slot si (L work-items of a group splitting its sample
+ * rows, or one item drawing it all), its counters added to cnt.  out: w x h RGBA8. */
 static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_tris,
                             __global const uint *bin_start, int w, int h, int ss, int S,
                             int zbits, int flags, int band0, uint bg,

@@ -262,10 +262,12 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         chunk = 1;
     if (chunk > (size_t)p.n_bands)
         chunk = (size_t)p.n_bands;
-    if (d->progress && chunk > (size_t)(p.n_bands + 7) / 8)   /* a progress line: >= 8 steps */
+    if (d->progress && chunk > (size_t)(p.n_bands + 7) / 8)   /* a progress line: up to 8 steps */
         chunk = (size_t)(p.n_bands + 7) / 8;
-    slots = local == 1 && units < chunk ? units : chunk;   /* bands drawn at once */
-    items = local == 1 ? units : chunk * local;
+    /* bands drawn at once: CPU devices run one item per slot (no more items than the
+     * enqueue's bands, nor than compute units), each with its own band of scratch */
+    slots = local == 1 && units < chunk ? units : chunk;
+    items = local == 1 ? slots : chunk * local;
     scratch = slots * per_band;
     /* the image: straight into the caller's bytes (fixed, or float with RGBA8 out only) or
      * floats (float path), else a host copy converted afterwards */
@@ -330,7 +332,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     for (band0 = 0; band0 < p.n_bands; band0 += (int)chunk) {
         size_t groups = (size_t)p.n_bands - (size_t)band0 < chunk ? (size_t)p.n_bands - band0
                                                                   : chunk;
-        size_t global = local == 1 ? units : groups * local, j;
+        size_t global = local == 1 ? slots : groups * local, j;
         cl_int n_groups = (cl_int)groups;
         double tk = ut__now_ms();
         if ((st = ut__cl_check(ctx, clSetKernelArg(k, fixed ? 9 : 8, sizeof band0, &band0),

@@ -106,6 +106,8 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     sz[7] = (v->n_lights ? v->n_lights : 1) * LIGHT_N * sizeof *f->lights;
     sz[8] = np * LEAF_N * sizeof *f->leaf;
     for (i = 0; i < 9; i++) {
+        if (up64(sz[i]) > SIZE_MAX / 2 - total)
+            return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
         at[i] = total;
         total += up64(sz[i]);
     }
@@ -424,7 +426,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     stats->accel_build_ms = rt.build_ms;
     stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
                              rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes;
-    for (k = 0; k < BUF_N; k++)
+    for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++)
         stats->bytes_allocated += 2 * sizes[k];   /* the host array and the device buffer */
     stats->cl_build_ms = tm.build_ms;
     stats->cl_upload_ms = tm.upload_ms;

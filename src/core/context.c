@@ -127,10 +127,12 @@ void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes)
 
 void ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes)
 {
+    if (!p || p == ctx->keep[slot])    /* nothing new (a render that took none) */
+        return;
     ut__free(ctx, ctx->keep[slot]);
     ctx->keep[slot] = NULL;
     ctx->keep_bytes[slot] = 0;
-    if (p && bytes <= UT__KEEP_MAX) {
+    if (bytes <= UT__KEEP_MAX) {
         ctx->keep[slot] = p;
         ctx->keep_bytes[slot] = bytes;
     } else {

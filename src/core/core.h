@@ -73,8 +73,9 @@ char *ut__strdup(ut_context *ctx, const char *s);
 /* The block kept in slot (NULL and *bytes 0 when there is none), now the caller's: the slot
  * is empty until ut__keep_give.  Its contents are whatever was last written there. */
 void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes);
-/* Hands block p (bytes long, from ut__alloc/realloc, or NULL) to slot, to be taken by the
- * next render; what the slot held is freed, and so is p if it is over UT__KEEP_MAX. */
+/* Hands block p (bytes long, from ut__alloc/realloc) to slot, to be taken by the next
+ * render; what the slot held is freed, and so is p if it is over UT__KEEP_MAX.  p NULL (a
+ * render that took nothing, or lost what it took) or the slot's own block: no change. */
 void  ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes);
 
 /* Record a message on ctx (printf format), hand it to the log hook, return st. */

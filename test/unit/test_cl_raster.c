@@ -157,8 +157,9 @@ static ut_context *cl_ctx(bool rows_split)
     return ctx;
 }
 
-/* A progress hook: with one, the OpenCL engine draws the bands in 8 or more enqueues (the
- * counters and band counters of each), without it in one. */
+/* A progress hook: with one, the OpenCL engine draws the bands in chunks of ceil(bands / 8)
+ * (5 enqueues for these frames' 10 bands, each with its counters and band counter),
+ * without it in one. */
 static void no_progress(void *user, double fraction)
 {
     (void)user;

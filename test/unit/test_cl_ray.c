@@ -356,8 +356,8 @@ static void test_kernel_pow(void **state)
     for (i = 0; i < N; i++) {
         size_t j = i % NX;
         /* bases: a log-spaced sweep of (0, 1], dense next to 1 (cosines of small angles),
-         * some above 1 (rounding past 1, and far), and two in each of pow_pos's 128 table
-         * buckets of [0.75, 1.5), scaled by 1, 1/2 or 1/4 in turn */
+         * some above 1 (rounding past 1, and far), and 256 spread over pow_pos's 128 table
+         * buckets of [0.75, 1.5) (one to three in each), scaled by 1, 1/2 or 1/4 in turn */
         x[i] = j < 256 ? pow(10, -30.0 * (double)j / 255) : j < 448 ? 1 - (double)(j - 255) * 1e-3
                : j < 509 ? 1 + (double)(j - 447) * 0.05
                : j < 512 ? 2.0309 + (double)(j - 509) * 0.0007   /* x^1000.7 near DBL_MAX */

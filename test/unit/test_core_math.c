@@ -139,11 +139,12 @@ static void test_context_hooks(void **state)
 }
 
 /* Scratch kept across renders (ut__keep_take / ut__keep_give): a slot hands its block over
- * once, a block over UT__KEEP_MAX and a replaced one are freed, the destroy frees what is
- * kept; a render takes the last render's triangle array and chunk block and gives them back
- * (the same blocks: no new allocation for an equal scene), and what they held does not
- * reach the next image (A, then B, then A again gives A's bytes; also for the ray tracer's
- * kept --spd corners). */
+ * once, a block over UT__KEEP_MAX and a replaced one are freed, giving nothing or the
+ * slot's own block changes nothing, the destroy frees what is kept; a render takes the
+ * last render's triangle array and chunk block and gives them back (the same blocks: no
+ * new allocation for an equal scene), and what they held does not reach the next image
+ * (A, then B, then A again gives A's bytes; also for the ray tracer's kept --spd corners,
+ * which a render without --spd leaves kept). */
 static void test_kept_scratch(void **state)
 {
     static const char a_text[] = "camera from 0 0 6 at 0 0 0 up 0 1 0 angle 40\n"
@@ -184,6 +185,11 @@ static void test_kept_scratch(void **state)
     ut__keep_give(ctx, UT__KEEP_CHUNKS, ut__alloc(ctx, 8), UT__KEEP_MAX + 1);   /* too big */
     assert_int_equal(live, before);
     assert_null(ut__keep_take(ctx, UT__KEEP_CHUNKS, &bytes));
+    p = ctx->keep[UT__KEEP_TRIS];
+    ut__keep_give(ctx, UT__KEEP_TRIS, NULL, 0);         /* nothing given: kept as it is */
+    ut__keep_give(ctx, UT__KEEP_TRIS, p, 8);            /* its own block: no double free */
+    assert_ptr_equal(ctx->keep[UT__KEEP_TRIS], p);
+    assert_int_equal(live, before);
     /* renders */
     assert_int_equal(th_load(ctx, "a.utah", a_text, &a), UT_OK);
     assert_int_equal(th_load(ctx, "b.utah", b_text, &b), UT_OK);
@@ -219,6 +225,10 @@ static void test_kept_scratch(void **state)
     memset(a2->data, 0, (size_t)a2->stride * (size_t)a2->height);
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
     assert_memory_equal(a1->data, a2->data, (size_t)a1->stride * (size_t)a1->height);
+    p = ctx->keep[UT__KEEP_CORNERS];
+    o.spd = false;                  /* a render that takes no corners leaves them kept */
+    assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
+    assert_ptr_equal(ctx->keep[UT__KEEP_CORNERS], p);
     ut_image_free(a1);
     ut_image_free(a2);
     ut_image_free(bi);
