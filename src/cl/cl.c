@@ -55,8 +55,6 @@ struct ut__cl {
     bool             fp64, cpu;
     unsigned         units;                     /* CL_DEVICE_MAX_COMPUTE_UNITS, >= 1 */
     bool             gpu_split;                 /* test hook: the GPU work splits on a CPU */
-    void            *arena[UT__CL_KEEP];        /* host memory kept across renders */
-    size_t           arena_cap[UT__CL_KEEP];
     cl_mem           keep[UT__CL_KEEP];         /* device buffers kept across renders */
     size_t           keep_cap[UT__CL_KEEP];
     char             name[256], version[128], driver[128], platform_name[256];
@@ -184,14 +182,12 @@ ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, siz
     return UT_OK;
 }
 
-static void release_state(ut_context *ctx, ut__cl *cl)
+static void release_state(ut__cl *cl)
 {
     int i;
-    for (i = 0; i < UT__CL_KEEP; i++) {
-        ut__free(ctx, cl->arena[i]);
+    for (i = 0; i < UT__CL_KEEP; i++)
         if (cl->keep[i])
             clReleaseMemObject(cl->keep[i]);
-    }
     for (i = 0; i < UT__CL_PROGS; i++)
         if (cl->prog[i])
             clReleaseProgram(cl->prog[i]);
@@ -205,7 +201,7 @@ void ut__cl_free(ut_context *ctx)
 {
     if (!ctx || !ctx->cl)
         return;
-    release_state(ctx, ctx->cl);
+    release_state(ctx->cl);
     ut__free(ctx, ctx->cl);
     ctx->cl = NULL;
 }
@@ -293,7 +289,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
         st = ut__cl_check(ctx, err, "clCreateCommandQueue");
     }
     if (st != UT_OK) {
-        release_state(ctx, cl);
+        release_state(cl);
         ut__free(ctx, cl);
         return st;
     }
@@ -555,16 +551,8 @@ ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t 
 
 void *ut__cl_arena(ut_context *ctx, ut__cl *cl, int slot, size_t bytes)
 {
-    if (bytes > cl->arena_cap[slot]) {
-        size_t cap = bytes + bytes / 4;
-        void *p = ut__alloc(ctx, cap);
-        if (!p)
-            return NULL;
-        ut__free(ctx, cl->arena[slot]);
-        cl->arena[slot] = p;
-        cl->arena_cap[slot] = cap;
-    }
-    return cl->arena[slot];
+    (void)cl;
+    return ut__keep_arena(ctx, UT__KEEP_CL + slot, bytes);
 }
 
 ut_status ut__cl_keep(ut_context *ctx, ut__cl *cl, int slot, size_t bytes, cl_mem *out)

@@ -14,7 +14,7 @@
 #endif
 
 typedef struct ut__cl ut__cl;
-#define UT__CL_KEEP 4      /* slots of memory kept across renders (ut__cl_arena, _keep) */
+#define UT__CL_KEEP UT__KEEP_CL_N   /* slots kept across renders (ut__cl_arena, _keep) */
 
 /* The embedded programs: kernels/zbuf.cl and kernels/ray.cl. */
 typedef enum ut__cl_prog { UT__CL_PROG_ZBUF = 0, UT__CL_PROG_RAY, UT__CL_PROGS } ut__cl_prog;
@@ -101,9 +101,11 @@ const char *ut__cl_errname(cl_int err);
 ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t bytes,
                         const void *host, cl_mem *out, double *ms);
 void      ut__cl_release(cl_mem *m);       /* NULL-safe, sets *m = NULL */
-/* Scratch kept in cl across renders (grown, never shrunk; freed with the state): host
- * memory (NULL if it cannot be had; not zeroed) and device buffers (owned by cl: do not
- * release them).  Slots 0..UT__CL_KEEP-1; the Z-buffer kernels use 0 and 1 of each. */
+/* Scratch kept across renders: host memory (ut__keep_arena's slots UT__KEEP_CL + slot,
+ * kept by the context; NULL if it cannot be had; not zeroed) and device buffers (kept in
+ * cl, grown, never shrunk, freed with the state: do not release them).  Slots
+ * 0..UT__CL_KEEP-1 of each; the Z-buffer kernels use 0 and 1, the ray tracer host
+ * slots 1-3 (cl_ray.c). */
 void     *ut__cl_arena(ut_context *ctx, ut__cl *cl, int slot, size_t bytes);
 ut_status ut__cl_keep(ut_context *ctx, ut__cl *cl, int slot, size_t bytes, cl_mem *out);
 #endif

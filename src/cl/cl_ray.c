@@ -81,7 +81,7 @@ static void put3f(double *d, ut_vec3f v)
     d[2] = v.z;
 }
 
-/* The arrays, in one zeroed block kept in cl across renders (ARENA_FLAT: a frame's
+/* The arrays, in one zeroed block kept across renders (ARENA_FLAT: a frame's
  * fresh calloc'd pages had been 30 % of its page faults). */
 static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
                          const ut_render_opts *o, const ut__rt *rt, const ut__rview *v,

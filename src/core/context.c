@@ -130,14 +130,33 @@ void ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes)
     if (!p || p == ctx->keep[slot])    /* nothing new (a render that took none) */
         return;
     ut__free(ctx, ctx->keep[slot]);
-    ctx->keep[slot] = NULL;
-    ctx->keep_bytes[slot] = 0;
-    if (bytes <= UT__KEEP_MAX) {
+    ctx->keep[slot] = p;
+    ctx->keep_bytes[slot] = bytes;
+}
+
+void *ut__keep_arena(ut_context *ctx, int slot, size_t bytes)
+{
+    if (!ctx->keep[slot] || bytes > ctx->keep_bytes[slot]) {
+        size_t cap = bytes + bytes / 4;     /* room for a somewhat larger next frame */
+        void *p = ut__alloc(ctx, cap >= bytes ? cap : bytes);
+        if (!p)
+            return NULL;
+        ut__free(ctx, ctx->keep[slot]);
         ctx->keep[slot] = p;
-        ctx->keep_bytes[slot] = bytes;
-    } else {
-        ut__free(ctx, p);
+        ctx->keep_bytes[slot] = cap >= bytes ? cap : bytes;
     }
+    return ctx->keep[slot];
+}
+
+void ut__keep_trim(ut_context *ctx)
+{
+    int i;
+    for (i = 0; i < UT__KEEP_N; i++)
+        if (ctx->keep[i] && ctx->keep_bytes[i] > UT__KEEP_MAX) {
+            ut__free(ctx, ctx->keep[i]);
+            ctx->keep[i] = NULL;
+            ctx->keep_bytes[i] = 0;
+        }
 }
 
 ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem)

@@ -20,13 +20,16 @@
 
 typedef struct ut__pool ut__pool;
 
-/* Scratch kept across renders (ut__keep_take / ut__keep_give): a render's large arrays,
- * which would otherwise come back as fresh pages to fault in every frame whenever the C
- * library returns freed memory to the system.  Blocks over UT__KEEP_MAX are not kept. */
+/* Scratch kept across renders (ut__keep_arena, ut__keep_take / ut__keep_give): a render's
+ * large arrays, which would otherwise come back as fresh pages to fault in every frame
+ * whenever the C library returns freed memory to the system.  ut_render frees the blocks
+ * over UT__KEEP_MAX as it returns (ut__keep_trim). */
+#define UT__KEEP_CL_N 4          /* the OpenCL engine's slots (ut__cl_arena) */
 enum { UT__KEEP_TRIS = 0,        /* render.c: the prepared triangles (pr->tris) */
        UT__KEEP_CHUNKS,          /* render.c: the prepared triangles' per-chunk arrays */
        UT__KEEP_CORNERS,         /* ray/trace.c: the --spd corner colours */
-       UT__KEEP_N };
+       UT__KEEP_CL,              /* .. UT__KEEP_CL + UT__KEEP_CL_N - 1: src/cl */
+       UT__KEEP_N = UT__KEEP_CL + UT__KEEP_CL_N };
 #define UT__KEEP_MAX ((size_t)256 << 20)
 
 struct ut_context {
@@ -70,13 +73,18 @@ void *ut__alloc_array(ut_context *ctx, size_t n, size_t size);
 void  ut__free(ut_context *ctx, void *p);
 char *ut__strdup(ut_context *ctx, const char *s);
 
-/* The block kept in slot (NULL and *bytes 0 when there is none), now the caller's: the slot
- * is empty until ut__keep_give.  Its contents are whatever was last written there. */
+/* Slot's block, at least bytes long (replaced by a new one, contents lost, when shorter),
+ * staying in the slot for the next render; NULL when it cannot be had.  Its contents are
+ * whatever was last written there. */
+void *ut__keep_arena(ut_context *ctx, int slot, size_t bytes);
+/* For an array that grows by ut__grow: the block kept in slot (NULL and *bytes 0 when
+ * there is none), now the caller's, the slot empty until ut__keep_give hands it (or its
+ * reallocation, bytes long) back.  Giving NULL (a render that took nothing, or lost what
+ * it took) or the slot's own block changes nothing; otherwise what the slot held is freed. */
 void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes);
-/* Hands block p (bytes long, from ut__alloc/realloc) to slot, to be taken by the next
- * render; what the slot held is freed, and so is p if it is over UT__KEEP_MAX.  p NULL (a
- * render that took nothing, or lost what it took) or the slot's own block: no change. */
 void  ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes);
+/* Frees every kept block over UT__KEEP_MAX. */
+void  ut__keep_trim(ut_context *ctx);
 
 /* Record a message on ctx (printf format), hand it to the log hook, return st. */
 ut_status ut__fail(ut_context *ctx, ut_status st, const char *fmt, ...)

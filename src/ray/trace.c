@@ -653,7 +653,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     ut_status st;
     double t0 = ut__now_ms(), t1;
     int threads = o->threads, k;
-    size_t i, n_tiles, scratch = 0, corner_bytes = 0;
+    size_t i, n_tiles, scratch = 0;
     int tess = o->tess ? o->tess : 16;
     memset(&jb, 0, sizeof jb);
     memset(&rt, 0, sizeof rt);
@@ -706,17 +706,12 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         scratch += 2 * n * sizeof *jb.pix;
     }
     if (o->spd) {
-        /* kept across renders (ut__keep_take): every corner is written before it is read */
+        /* kept across renders (ut__keep_arena): every corner is written before it is read */
         size_t n = (size_t)(o->width + 1) * (size_t)(o->height + 1) * 3;
-        jb.corners = ut__keep_take(ctx, UT__KEEP_CORNERS, &corner_bytes);
-        if (corner_bytes < n * sizeof *jb.corners) {
-            ut__keep_give(ctx, UT__KEEP_CORNERS, jb.corners, corner_bytes);
-            corner_bytes = n * sizeof *jb.corners;
-            if (!(jb.corners = ut__alloc_array(ctx, n, sizeof *jb.corners))) {
-                corner_bytes = 0;
-                st = ut__nomem(ctx, "the SPD corner colours");
-                goto done;
-            }
+        if (n > (size_t)-1 / sizeof *jb.corners ||
+            !(jb.corners = ut__keep_arena(ctx, UT__KEEP_CORNERS, n * sizeof *jb.corners))) {
+            st = ut__nomem(ctx, "the SPD corner colours");
+            goto done;
         }
         scratch += n * sizeof *jb.corners;
         jb.tiles_x = (o->width + 1 + TILE - 1) / TILE;
@@ -783,7 +778,6 @@ done:
             ut__free(ctx, jb.w[k].tc.mail);
         }
     ut__free(ctx, jb.w);
-    ut__keep_give(ctx, UT__KEEP_CORNERS, jb.corners, corner_bytes);
     ut__free(ctx, jb.pix);
     ut__rview_free(ctx, &v);
     ut__rt_free(&rt);

@@ -1013,7 +1013,7 @@ static ut_status prep_scene(prep *pr)
     cc_slot *cc = NULL;
     prep_work *work = NULL;
     ut__rtri *block = NULL;       /* every chunk's array, one kept block (UT__KEEP_CHUNKS) */
-    size_t n_work = 0, cap_work = 0, i, total = 0, block_bytes = 0, need = 0;
+    size_t n_work = 0, cap_work = 0, i, total = 0, need = 0;
     ut_status st = UT_OK;
     bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
     bool serial = serial_edges || pr->o.threads <= 1, use_cc;
@@ -1106,15 +1106,9 @@ static ut_status prep_scene(prep *pr)
     }
     if (st == UT_OK && n_work) {        /* the chunks' arrays: parts of one kept block */
         size_t at = 0;
-        block = ut__keep_take(pr->ctx, UT__KEEP_CHUNKS, &block_bytes);
-        if (block_bytes / sizeof *block < need) {
-            ut__free(pr->ctx, block);
-            block_bytes = need * sizeof *block;
-            if (!(block = ut__alloc_array(pr->ctx, need, sizeof *block))) {
-                block_bytes = 0;
-                st = ut__nomem(pr->ctx, "prepared triangles");
-            }
-        }
+        if (need > (size_t)-1 / sizeof *block ||
+            !(block = ut__keep_arena(pr->ctx, UT__KEEP_CHUNKS, need * sizeof *block)))
+            st = ut__nomem(pr->ctx, "prepared triangles");
         for (i = 0; i < n_work && st == UT_OK; i++) {
             work[i].tris = block + at;
             at += work[i].cap;
@@ -1168,7 +1162,6 @@ static ut_status prep_scene(prep *pr)
     for (i = 0; i < n_work; i++)
         if (work[i].own)
             ut__free(pr->ctx, work[i].tris);
-    ut__keep_give(pr->ctx, UT__KEEP_CHUNKS, block, block_bytes);
     ut__free(pr->ctx, work);
     ut__free(pr->ctx, cc);
     pr->cc = NULL;
@@ -1329,8 +1322,20 @@ static void band_progress(void *user, size_t done, size_t n)
     o->progress(o->progress_user, 0.1 + 0.9 * (double)done / (double)n);
 }
 
+static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
+                        ut_image *img, ut_render_stats *stats_out);
+
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in, ut_image *img,
                     ut_render_stats *stats_out)
+{
+    ut_status st = render(ctx, sc, in, img, stats_out);
+    if (ctx)
+        ut__keep_trim(ctx);          /* a huge scene's scratch is not kept */
+    return st;
+}
+
+static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
+                        ut_image *img, ut_render_stats *stats_out)
 {
     prep pr;
     ut_render_stats stats;

@@ -138,13 +138,14 @@ static void test_context_hooks(void **state)
     assert_int_equal(live, 0);    /* every allocation went through the hooks and came back */
 }
 
-/* Scratch kept across renders (ut__keep_take / ut__keep_give): a slot hands its block over
- * once, a block over UT__KEEP_MAX and a replaced one are freed, giving nothing or the
- * slot's own block changes nothing, the destroy frees what is kept; a render takes the
- * last render's triangle array and chunk block and gives them back (the same blocks: no
- * new allocation for an equal scene), and what they held does not reach the next image
- * (A, then B, then A again gives A's bytes; also for the ray tracer's kept --spd corners,
- * which a render without --spd leaves kept). */
+/* Scratch kept across renders (ut__keep_arena, ut__keep_take / ut__keep_give): an arena
+ * slot keeps its block while it is long enough and replaces it when not; a take/give slot
+ * hands its block over once, a replaced block is freed, giving nothing or the slot's own
+ * block changes nothing; ut__keep_trim frees the blocks over UT__KEEP_MAX; the destroy
+ * frees what is kept.  Renders reuse the last render's triangle array and chunk block (the
+ * same blocks: no new allocation for an equal scene), and what they held does not reach
+ * the next image (A, then B, then A again gives A's bytes; also for the ray tracer's kept
+ * --spd corners, which a render without --spd leaves kept). */
 static void test_kept_scratch(void **state)
 {
     static const char a_text[] = "camera from 0 0 6 at 0 0 0 up 0 1 0 angle 40\n"
@@ -182,9 +183,17 @@ static void test_kept_scratch(void **state)
     before = live;
     ut__keep_give(ctx, UT__KEEP_TRIS, ut__alloc(ctx, 8), 8);      /* replaces p: freed */
     assert_int_equal(live, before);
-    ut__keep_give(ctx, UT__KEEP_CHUNKS, ut__alloc(ctx, 8), UT__KEEP_MAX + 1);   /* too big */
+    p = ut__keep_arena(ctx, UT__KEEP_CHUNKS, 64);
+    assert_non_null(p);
+    assert_ptr_equal(ut__keep_arena(ctx, UT__KEEP_CHUNKS, 32), p);    /* long enough */
+    assert_int_equal(live, before + 1);
+    assert_true(ut__keep_arena(ctx, UT__KEEP_CHUNKS, 4096) != NULL);  /* replaced */
+    assert_int_equal(live, before + 1);
+    ctx->keep_bytes[UT__KEEP_CHUNKS] = UT__KEEP_MAX + 1;   /* as a huge scene's would be */
+    ut__keep_trim(ctx);
     assert_int_equal(live, before);
-    assert_null(ut__keep_take(ctx, UT__KEEP_CHUNKS, &bytes));
+    assert_null(ctx->keep[UT__KEEP_CHUNKS]);
+    assert_non_null(ctx->keep[UT__KEEP_TRIS]);             /* small: kept */
     p = ctx->keep[UT__KEEP_TRIS];
     ut__keep_give(ctx, UT__KEEP_TRIS, NULL, 0);         /* nothing given: kept as it is */
     ut__keep_give(ctx, UT__KEEP_TRIS, p, 8);            /* its own block: no double free */
