@@ -150,7 +150,8 @@ __constant double pow_exp2t[32] = {
  * exp y: y = m ln 2 / 32 + e, |e| <= ln 2 / 64, exp e by Taylor to e^6 (the next term
  *   under 2^-58), times exp2t[j] = 2^(j/32) and 2^q, where m = 32 q + j.
  * The polynomials are split in halves (Estrin) so their products overlap.  Relative error a
- * few ulps times (1 + |n log x|): 3e-15 at worst for specular bases and exponents, where
+ * few ulps times (1 + |n log x|): test_kernel_pow measures 2e-15 at worst for specular
+ * bases and exponents (x in [0.3, 1], n in [1, 10]; 1.27e-13 over all its cases), where
  * the C path's pow() is within an ulp (results in the subnormal range keep only their
  * absolute error, as pow's do); the images are compared within 1/255 and measured equal. */
 static double pow_pos(double x, double n)
@@ -191,9 +192,16 @@ static double pow_pos(double x, double n)
  * finite) or pow.  Squaring rounds at each of its log2(n) + popcount(n) products: a
  * relative error of about n 2^-53, far below the float output.  src/render/light.c has the
  * same function for whole n (with pow otherwise), so both engines round alike there. */
+/* spow's and spow8's test for raising by squaring: n a whole number in [0, 65536) (the
+ * conversion, not floor(), which PoCL compiles into a dozen instructions) */
+static bool spow_whole(double n)
+{
+    return n >= 0 && n < 65536 && n == (double)(uint)n;
+}
+
 static double spow(double x, double n)
 {
-    if (n >= 0 && n < 65536 && n == (double)(uint)n) {     /* whole: floor() is slow */
+    if (spow_whole(n)) {
         uint e = (uint)n;
         double r = 1;
         while (e) {

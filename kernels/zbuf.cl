@@ -521,22 +521,28 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
         int groups
 #define FIXED_ARGS rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
                    dep_all, out, counts, lh, coef, pw, order
+/* Every entry point's end: this work-item's counters to its slot of counts. */
+static void put_counts(__global ulong *counts, const ulong *cnt)
+{
+    int k;
+    for (k = 0; k < C_N; k++)
+        counts[get_global_id(0) * C_N + k] = cnt[k];
+}
+
 __kernel void ut_zbuf_fixed(FIXED_PARAMS)
 {
     ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
-    int k, g = (int)get_group_id(0);
+    int g = (int)get_group_id(0);
     zbuf_fixed_body(FIXED_ARGS, g, g, cnt, true);
-    for (k = 0; k < C_N; k++)
-        counts[get_global_id(0) * C_N + k] = cnt[k];
+    put_counts(counts, cnt);
 }
 __kernel void ut_zbuf_fixed1(FIXED_PARAMS)
 {
     ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
-    int k, b, si = (int)get_global_id(0);
+    int b, si = (int)get_global_id(0);
     while ((b = atomic_inc(next + band0)) < groups)
         zbuf_fixed_body(FIXED_ARGS, b, si, cnt, false);
-    for (k = 0; k < C_N; k++)
-        counts[get_global_id(0) * C_N + k] = cnt[k];
+    put_counts(counts, cnt);
 }
 
 /* ---- the float path ---- */
@@ -1068,7 +1074,7 @@ static v3x8 to_eye8(__global const double *env, v3x8 p)
  * lane */
 static double8 spow8(double8 x, double n)
 {
-    if (n >= 0 && n < 65536 && n == (double)(uint)n) {     /* whole, as spow */
+    if (spow_whole(n)) {
         uint e = (uint)n;
         double8 r = (double8)1;
         while (e) {
@@ -1459,18 +1465,16 @@ static void zbuf_float_body(__global const float *tris, int na,
 __kernel void ut_zbuf_float(FLOAT_PARAMS)
 {
     ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
-    int k, g = (int)get_group_id(0);
+    int g = (int)get_group_id(0);
     zbuf_float_body(FLOAT_ARGS, g, g, cnt, true);
-    for (k = 0; k < C_N; k++)
-        counts[get_global_id(0) * C_N + k] = cnt[k];
+    put_counts(counts, cnt);
 }
 __kernel void ut_zbuf_float1(FLOAT_PARAMS)
 {
     ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
-    int k, b, si = (int)get_global_id(0);
+    int b, si = (int)get_global_id(0);
     while ((b = atomic_inc(next + band0)) < groups)
         zbuf_float_body(FLOAT_ARGS, b, si, cnt, false);
-    for (k = 0; k < C_N; k++)
-        counts[get_global_id(0) * C_N + k] = cnt[k];
+    put_counts(counts, cnt);
 }
 #endif

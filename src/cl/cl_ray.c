@@ -270,7 +270,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     float *rgb = NULL;
     cl_ulong *counts = NULL;
     cl_int *next = NULL;
-    size_t n_items, n_slots, i, first, n_runs, run, sizes[BUF_N], units = 0, r_i;
+    size_t n_items, n_slots, i, first, n_runs, per_run, sizes[BUF_N], units = 0, run;
     bool blocks;
     int tess = o->tess ? o->tess : 16, k;
     memset(&tm, 0, sizeof tm);
@@ -294,7 +294,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         goto done;
     n_items = (size_t)f.cfg[C_ITEMS];
     n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
-    run = ((n_items + n_runs - 1) / n_runs + LOCAL - 1) / LOCAL * LOCAL;
+    per_run = ((n_items + n_runs - 1) / n_runs + LOCAL - 1) / LOCAL * LOCAL;
     /* CPU devices: one work-item per compute unit taking blocks of items from a counter
      * (ut_k_ray_trace_blocks), counters summed per work-item and enqueue; others: one
      * work-item per item, counters summed per work-group (ut_k_ray_trace) */
@@ -308,8 +308,9 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     counts = n_slots <= SIZE_MAX / (K_N * sizeof *counts)
                  ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_slots * K_N * sizeof *counts)
                  : NULL;
-    next = ut__calloc(ctx, n_runs, sizeof *next);     /* one counter per enqueue, from 0 */
-    if (!rgb || !counts || !next) {
+    if (blocks)
+        next = ut__calloc(ctx, n_runs, sizeof *next);  /* one counter per enqueue, from 0 */
+    if (!rgb || !counts || (blocks && !next)) {
         st = ut__nomem(ctx, "the OpenCL ray tracer's output");
         goto done;
     }
@@ -374,9 +375,9 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     }
     if (o->progress)
         o->progress(o->progress_user, 0.1);
-    for (first = 0, r_i = 0; first < n_items; first += run, r_i++) {
-        cl_int a_first = (cl_int)first, a_run = (cl_int)r_i;
-        cl_int a_count = (cl_int)(n_items - first < run ? n_items - first : run);
+    for (first = 0, run = 0; first < n_items; first += per_run, run++) {
+        cl_int a_first = (cl_int)first, a_run = (cl_int)run;
+        cl_int a_count = (cl_int)(n_items - first < per_run ? n_items - first : per_run);
         size_t global = blocks ? units : ((size_t)a_count + LOCAL - 1) / LOCAL * LOCAL;
         size_t local = blocks ? 1 : LOCAL;
         t = ut__now_ms();

@@ -336,7 +336,7 @@ static void test_kernel_pow(void **state)
     ut__cl *cl;
     cl_program prog;
     double *x = calloc(N, sizeof *x), *n = calloc(N, sizeof *n), *got = calloc(N, sizeof *got);
-    double worst = 0;
+    double worst = 0, worst_spec = 0;     /* all; specular: x in [0.3, 1], n in [1, 10] */
     size_t i, global = N, bad = 0;
     ut_status st;
     (void)state;
@@ -371,12 +371,15 @@ static void test_kernel_pow(void **state)
         double rel = want > DBL_MIN ? fabs(got[i] - want) / want : 0;
         if (rel > worst && want > DBL_MIN)
             worst = rel;
+        if (x[i] >= 0.3 && x[i] <= 1 && n[i] >= 1 && n[i] <= 10 && rel > worst_spec)
+            worst_spec = rel;
         if (!(want == HUGE_VAL ? got[i] == HUGE_VAL : fabs(got[i] - want) <= tol) &&
             bad++ < 5)
             print_message("pow(%.17g, %.17g): want %.17g got %.17g\n", x[i], n[i], want, got[i]);
     }
-    print_message("%d bases x %d exponents: worst relative error %.3g against pow()\n", NX,
-                  (int)(sizeof ns / sizeof ns[0]), worst);
+    print_message("%d bases x %d exponents: worst relative error %.3g against pow(), %.3g "
+                  "for specular bases and exponents\n", NX, (int)(sizeof ns / sizeof ns[0]),
+                  worst, worst_spec);
     assert_int_equal(bad, 0);
     free(x);
     free(n);
