@@ -116,7 +116,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     ut__raster_prep p;
     bufs b;
     ut_status st;
-    uint32_t *bstart = NULL;
+    uint32_t *bstart = NULL, *order = NULL;
     int32_t *lh = NULL, *zeros = NULL;
     uint64_t *cnt = NULL;
     void *img = NULL, *direct = NULL;
@@ -167,13 +167,14 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         st = ut__fail(ctx, UT_ERR_RANGE, "--engine cl: more than 2^32 binned triangles");
         goto done;
     }
-    if (!(bstart = ut__alloc_array(ctx, 2 * (size_t)p.n_bands + 1, sizeof *bstart))) {
+    if (!(bstart = ut__alloc_array(ctx, (size_t)p.n_bands + 1, sizeof *bstart)) ||
+        !(order = ut__alloc_array(ctx, (size_t)p.n_bands, sizeof *order))) {
         st = ut__nomem(ctx, "the OpenCL bins");
         goto done;
     }
     for (i = 0; i <= (size_t)p.n_bands; i++)
         bstart[i] = (uint32_t)p.bin_start[i];
-    band_order(bstart + p.n_bands + 1, p.n_bands);
+    band_order(order, p.n_bands);
     flags = (d->depth_test ? F_DEPTH_TEST : 0) | (d->tris_depth_only ? F_DEPTH_ONLY : 0);
     if (fixed) {
         flags |= d->color_attr || (d->lightfx && d->fixed_light == UT__FL_GOURAUD) ? F_GOURAUD
@@ -217,8 +218,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                             &b.bins, &times->upload_ms)) != UT_OK ||
         (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, ((size_t)p.n_bands + 1) * 4, bstart,
                             &b.bin_start, &times->upload_ms)) != UT_OK ||
-        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (size_t)p.n_bands * 4,
-                            bstart + p.n_bands + 1, &b.order, &times->upload_ms)) != UT_OK ||
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (size_t)p.n_bands * 4, order,
+                            &b.order, &times->upload_ms)) != UT_OK ||
         (!fixed && (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
                                        (n_tris ? n_tris : 1) * 4 * sizeof *p.boxes, p.boxes,
                                        &b.boxes, &times->upload_ms)) != UT_OK))
@@ -397,6 +398,7 @@ done:
     release_all(&b);
     ut__raster_prep_free(ctx, &p);
     ut__free(ctx, bstart);
+    ut__free(ctx, order);
     ut__free(ctx, lh);
     ut__free(ctx, zeros);
     ut__free(ctx, cnt);
