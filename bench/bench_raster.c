@@ -124,7 +124,6 @@ static int peer_child(int tess, int size, int reps, int fd, int cmd)
     return 0;
 }
 
-/* llvmpipe's frame times (median, min, max of reps) in a fresh child; false if it failed. */
 /* Fork the peer child with LP_NUM_THREADS = threads: peer_child(..., fd, cmd), after
  * closing the n_shut descriptors shut (the parent's pipe ends).  Returns the pid (< 0:
  * failed). */
@@ -144,6 +143,7 @@ static pid_t peer_fork(int tess, int size, int threads, int reps, int fd, int cm
     return pid;
 }
 
+/* llvmpipe's frame times (median, min, max of reps) in a fresh child; false if it failed. */
 static bool peer_run(int tess, int size, int threads, int reps, bench_result *br)
 {
     int fds[2], status;
