@@ -55,6 +55,7 @@ struct ut__cl {
     bool             fp64, cpu;
     unsigned         units;                     /* CL_DEVICE_MAX_COMPUTE_UNITS, >= 1 */
     bool             gpu_split;                 /* test hook: the GPU work splits on a CPU */
+    const char      *last_kernel;               /* ut__cl_kernel's last name (tests) */
     cl_mem           keep[UT__CL_KEEP];         /* device buffers kept across renders */
     size_t           keep_cap[UT__CL_KEEP];
     char             name[256], version[128], driver[128], platform_name[256];
@@ -548,6 +549,23 @@ ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t 
         *ms += ut__now_ms() - t0;
     return UT_OK;
 }
+
+ut_status ut__cl_kernel(ut_context *ctx, ut__cl *cl, cl_program prog, const char *name,
+                        cl_kernel *out)
+{
+    cl_int err;
+    char what[96];
+    *out = clCreateKernel(prog, name, &err);
+    if (err != CL_SUCCESS) {
+        *out = NULL;
+        snprintf(what, sizeof what, "clCreateKernel(%s)", name);
+        return ut__cl_check(ctx, err, what);
+    }
+    cl->last_kernel = name;
+    return UT_OK;
+}
+
+const char *ut__cl_test_last_kernel(const ut__cl *cl) { return cl->last_kernel; }
 
 void *ut__cl_arena(ut_context *ctx, ut__cl *cl, int slot, size_t bytes)
 {

@@ -101,6 +101,11 @@ const char *ut__cl_errname(cl_int err);
 ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t bytes,
                         const void *host, cl_mem *out, double *ms);
 void      ut__cl_release(cl_mem *m);       /* NULL-safe, sets *m = NULL */
+/* Kernel `name` of prog into *out (NULL on failure, with the status naming it); cl
+ * remembers the name for tests (ut__cl_test_last_kernel). */
+ut_status ut__cl_kernel(ut_context *ctx, ut__cl *cl, cl_program prog, const char *name,
+                        cl_kernel *out);
+const char *ut__cl_test_last_kernel(const ut__cl *cl);
 /* Scratch kept across renders: host memory (ut__keep_arena's slots UT__KEEP_CL + slot,
  * kept by the context; NULL if it cannot be had; not zeroed) and device buffers (kept in
  * cl, grown, never shrunk, freed with the state: do not release them).  Slots

@@ -191,12 +191,11 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
      * item per sample row */
     local = ut__cl_is_cpu(cl) ? 1 : (size_t)BAND_ROWS * (size_t)d->ss;
     units = ut__cl_units(cl);
-    k = clCreateKernel(prog, local == 1 ? (fixed ? "ut_zbuf_fixed1" : "ut_zbuf_float1")
-                                        : (fixed ? "ut_zbuf_fixed" : "ut_zbuf_float"), &err);
-    if ((st = ut__cl_check(ctx, err, "clCreateKernel (Z-buffer)")) != UT_OK) {
-        k = NULL;
+    if ((st = ut__cl_kernel(ctx, cl, prog,
+                            local == 1 ? (fixed ? "ut_zbuf_fixed1" : "ut_zbuf_float1")
+                                       : (fixed ? "ut_zbuf_fixed" : "ut_zbuf_float"),
+                            &k)) != UT_OK)
         goto done;
-    }
     err = clGetKernelWorkGroupInfo(k, ut__cl_device(cl), CL_KERNEL_WORK_GROUP_SIZE, sizeof wg,
                                    &wg, NULL);
     if ((st = ut__cl_check(ctx, err, "clGetKernelWorkGroupInfo")) != UT_OK)

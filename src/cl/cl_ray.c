@@ -264,7 +264,6 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     cl_program prog;
     cl_kernel kern = NULL;
     cl_mem buf[BUF_N];
-    cl_int err;
     ut_status st;
     double t0 = ut__now_ms(), t1, t;
     float *rgb = NULL;
@@ -314,11 +313,9 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         st = ut__nomem(ctx, "the OpenCL ray tracer's output");
         goto done;
     }
-    kern = clCreateKernel(prog, blocks ? "ut_k_ray_trace_blocks" : "ut_k_ray_trace", &err);
-    if ((st = ut__cl_check(ctx, err, "clCreateKernel(ut_k_ray_trace)")) != UT_OK) {
-        kern = NULL;
+    if ((st = ut__cl_kernel(ctx, cl, prog, blocks ? "ut_k_ray_trace_blocks" : "ut_k_ray_trace",
+                            &kern)) != UT_OK)
         goto done;
-    }
     t1 = ut__now_ms();
     stats->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
     {

@@ -157,6 +157,17 @@ static ut_context *cl_ctx(bool rows_split)
     return ctx;
 }
 
+/* The kernel the last OpenCL render of ctx ran: the one-item-per-compute-unit variant
+ * (bands from a counter) on a CPU device unless the hook asks for the GPU split. */
+static void expect_kernel(ut_context *ctx, bool fixed)
+{
+    ut__cl *cl;
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    assert_string_equal(ut__cl_test_last_kernel(cl),
+                        ut__cl_is_cpu(cl) ? (fixed ? "ut_zbuf_fixed1" : "ut_zbuf_float1")
+                                          : (fixed ? "ut_zbuf_fixed" : "ut_zbuf_float"));
+}
+
 /* A progress hook: with one, the OpenCL engine draws the bands in chunks of ceil(bands / 8)
  * (5 enqueues for these frames' 10 bands, each with its counters and band counter),
  * without it in one. */
@@ -205,6 +216,7 @@ static void fixed_bit_identical(bool rows_split)
                 o.progress = no_progress;
             ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, &a);
             ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &b);
+            expect_kernel(ctx, true);
             bytes = (size_t)ic->height * ic->stride;
             if (memcmp(ic->data, ig->data, bytes) != 0)
                 fail_msg("fixed path, %s, %s: the OpenCL image differs from the C one",
@@ -281,6 +293,7 @@ static void float_within(bool rows_split)
                                                                 : UT_PIXEL_RGBAF32, &a);
                 ig = render(ctx, sc[i], o, UT_ENGINE_CL, eight ? UT_PIXEL_RGBA8
                                                                : UT_PIXEL_RGBAF32, &b);
+                expect_kernel(ctx, false);
                 np = (size_t)ic->width * (size_t)ic->height;
                 for (px = 0; px < np; px++) {
                     double d = 0;

@@ -278,6 +278,12 @@ static void test_work_splits(void **state)
         o.spd = true;
         compare(ctx, gpu ? "balls 2 runs, per item" : "balls 2 runs, blocks", balls, o, 368,
                 360);
+        /* the kernel that ran: blocks on a CPU device unless the hook is on */
+        assert_string_equal(ut__cl_test_last_kernel(cl), ut__cl_is_cpu(cl)
+                                                             ? "ut_k_ray_trace_blocks"
+                                                             : "ut_k_ray_trace");
+        if (!gpu && strstr(ut__cl_device_name(cl), "pthread"))   /* PoCL's CPU device */
+            assert_true(ut__cl_is_cpu(cl));
         compare(ctx, gpu ? "teapot --spd, per item" : "teapot --spd, blocks", teapot, o, 96,
                 96);
         memset(&o, 0, sizeof o);
