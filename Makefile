@@ -88,7 +88,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench install fuzz clean features contact-sheet spd-sheet
+.PHONY: all demo check test bench install fuzz clean features contact-sheet spd-sheet regress
 all: $(LIB) $(CLI)
 
 ifeq ($(V),1)
@@ -172,6 +172,22 @@ check: all $(UNIT_BIN)
 	  FEATURES="$(FEATURES)" STAGE=$(abspath $(STAGE)) PKG_CONFIG=$(PKG_CONFIG) MAKE="$(MAKE)" \
 	  sh test/run.sh $(UNIT_BIN)
 test: check
+
+# ---- image regression ------------------------------------------------------------------
+# make regress: the cases of tools/regress.sh rendered by REGRESS_BASE (a git revision,
+# default HEAD, built from `git archive` under build/regress) and by this tree's CLI, byte
+# for byte.  REGRESS_CLI=PATH compares with a CLI built elsewhere instead (a build variant).
+REGRESS_BASE ?= HEAD
+REGRESS_DIR  := build/regress
+regress: $(CLI)
+ifeq ($(REGRESS_CLI),)
+	@rm -rf $(REGRESS_DIR)/src && mkdir -p $(REGRESS_DIR)/src
+	git archive $(REGRESS_BASE) | tar -x -C $(REGRESS_DIR)/src
+	$(MAKE) --no-print-directory -C $(REGRESS_DIR)/src FEATURES="$(FEATURES)" build/utah >/dev/null
+	sh tools/regress.sh $(REGRESS_ARGS) $(REGRESS_DIR) $(REGRESS_DIR)/src/build/utah $(CLI)
+else
+	sh tools/regress.sh $(REGRESS_ARGS) $(REGRESS_DIR) $(REGRESS_CLI) $(CLI)
+endif
 
 # ---- bench ------------------------------------------------------------------------------
 BENCH_SRC := $(sort $(wildcard bench/*.c))

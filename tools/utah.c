@@ -52,6 +52,8 @@ static const char usage_text[] =
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
+    "  --target rgbaf32|rgba8   the pixels ut_render draws into (default rgbaf32: floats,\n"
+    "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
     "  --stats              one JSON line of timings, counts and what was modelled\n"
     "  --progress | --quiet\n"
     "exit status: 0 ok, 1 bad input or failed check, 2 bad usage, 3 missing feature\n";
@@ -61,6 +63,7 @@ typedef struct cli {
     const char    *scene, *out, *second;
     ut_render_opts o;
     ut_write_opts  w;
+    ut_pixel_format target;        /* render: the image ut_render draws into */
     bool           stats, progress, quiet, devices;
     bool           flip;           /* mesh: reverse the orientation */
     double         max_rmse;
@@ -239,6 +242,10 @@ static int parse_args(cli *c, int argc, char **argv)
             double f;
             ok = parse_num(v, &f) && f > 0 && f <= 1000;
             c->o.line_offset = (float)f;
+        } else if (!strcmp(a, "--target")) {
+            ok = v && (!strcmp(v, "rgbaf32") || !strcmp(v, "rgba8"));
+            if (ok)
+                c->target = !strcmp(v, "rgba8") ? UT_PIXEL_RGBA8 : UT_PIXEL_RGBAF32;
         } else if (!strcmp(a, "--max-rmse")) {
             ok = parse_num(v, &c->max_rmse) && c->max_rmse >= 0;
             c->have_max_rmse = true;
@@ -504,7 +511,8 @@ static int cmd_render(ut_context *ctx, cli *c)
     if (verbose)
         fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
                 t_parse, o.width, o.height, ut_mode_name(o.mode));
-    if ((st = ut_image_create(ctx, o.width, o.height, UT_PIXEL_RGBAF32, &img)) != UT_OK)
+    if ((st = ut_image_create(ctx, o.width, o.height,
+                               c->target ? c->target : UT_PIXEL_RGBAF32, &img)) != UT_OK)
         goto out;
     if (verbose) {
         o.progress = show_progress;
