@@ -266,4 +266,4 @@ clean:
 	rm -rf build out
 
 -include $(wildcard $(FUZZ_BUILD)/obj/src/*/*.d)
--include $(LIB_OBJ:.o=.d) $(wildcard $(BUILD)/obj/test/*/*.d $(BUILD)/obj/tools/*.d $(BUILD)/obj/bench/*.d)
+-include $(LIB_OBJ:.o=.d) $(wildcard $(BUILD)/obj/test/*.d $(BUILD)/obj/test/*/*.d $(BUILD)/obj/tools/*.d $(BUILD)/obj/bench/*.d)

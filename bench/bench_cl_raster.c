@@ -36,12 +36,15 @@ static int build_child(const char *dir, int fd)
     ut_render_opts o;
     ut_render_stats rs;
     ut_image *img = NULL;
-    char pocl[600];
+    char pocl[600], cache[600];
+    ut_context_desc cd;
     double ms;
     snprintf(pocl, sizeof pocl, "%s/pocl", dir);
-    setenv("XDG_CACHE_HOME", dir, 1);
+    snprintf(cache, sizeof cache, "%s/utah", dir);
     setenv("POCL_CACHE_DIR", pocl, 1);
-    if (ut_context_create(NULL, &ctx) != UT_OK)
+    memset(&cd, 0, sizeof cd);
+    cd.cl_cache_dir = cache;
+    if (ut_context_create(&cd, &ctx) != UT_OK)
         return 1;
     sc = bench_teapot(ctx, 64, 64, 4);
     memset(&o, 0, sizeof o);

@@ -1,7 +1,7 @@
-/* bench/bench_cl_ray.c: the C ray tracer against --engine cl (kernels/ray.cl, issue #7 bench
- * rows).  (1) First program build with a cold binary cache (UTAH_CL_CACHE unset,
- * XDG_CACHE_HOME a fresh temporary folder, so PoCL's own kernel cache is cold too, a fresh
- * context) and then warm (a fresh context again): the build (or cache load) and the whole
+/* bench/bench_cl_ray.c: the C ray tracer against --engine cl (kernels/ray.cl).  (1) First
+ * program build with a cold binary cache (the context's cl_cache_dir and POCL_CACHE_DIR in a
+ * fresh temporary folder, so PoCL's own kernel cache is cold too, a fresh context) and then
+ * warm (a fresh context again): the build (or cache load) and the whole
  * first render of a 16 x 16 frame, which includes PoCL's code generation for the work-group
  * size.  (2) SPD balls and teapot (../shared/data/nff/bench) ray traced under --spd at
  * 512 x 512 (513 x 513 corners, depth 5): the C engine on 2 threads, the OpenCL engine on
@@ -34,9 +34,13 @@ static bool first_build(const char *dir, double *build_ms, double *first_ms, int
     ut_render_stats rs;
     ut_status st;
     double t0;
-    char path[1200];
+    char path[1200], cache_dir[1100];
+    ut_context_desc cd;
     FILE *f;
-    if (ut_context_create(NULL, &ctx) != UT_OK)
+    memset(&cd, 0, sizeof cd);
+    snprintf(cache_dir, sizeof cache_dir, "%s/utah", dir);
+    cd.cl_cache_dir = cache_dir;
+    if (ut_context_create(&cd, &ctx) != UT_OK)
         return false;
     snprintf(path, sizeof path, "%s/tiny.nff", dir);
     if (!(f = fopen(path, "w"))) {
@@ -168,8 +172,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_cl_ray: cannot make a temporary folder\n");
         return 1;
     }
-    unsetenv("UTAH_CL_CACHE");
-    setenv("XDG_CACHE_HOME", dir, 1);       /* before anything touches OpenCL */
+    setenv("POCL_CACHE_DIR", dir, 1);       /* PoCL's own cache cold too, before OpenCL starts */
     bench_header("cl_ray: first build of kernels/ray.cl, fresh context, 16x16 first render");
     for (k = 0; k < 2; k++) {
         double build[MAX_REPS], first[MAX_REPS];

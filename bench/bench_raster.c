@@ -12,6 +12,7 @@
  *  - the one-thread paths (bands or immediate drawing, SSE2 or AVX-512 rows) side by side.
  * Usage: bench_raster [--csv FILE] [--reps N] [--quick | --target] */
 #include "bench_scenes.h"
+#include "raster/raster.h"
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -336,8 +337,8 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
             ut_render_opts o = { 0 };
             o.mode = UT_MODE_GOURAUD;
             o.threads = 1;
-            ut__test_immediate(ctx, v >= 2);
-            ut__test_wide_raster(ctx, v & 1);
+            ut__test_switch(ctx, "immediate", v >= 2);
+            ut__test_switch(ctx, "wide-rows", v & 1);
             for (k = -1; k < 2 && r + k < n; k++) {
                 double t0 = bench_now_ms();
                 if (ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
@@ -348,8 +349,8 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
                     t[v][r + k] = bench_now_ms() - t0;
             }
         }
-    ut__test_immediate(ctx, true);
-    ut__test_wide_raster(ctx, true);
+    ut__test_switch(ctx, "immediate", true);
+    ut__test_switch(ctx, "wide-rows", true);
     for (v = 0; v < 4; v++) {
         char label[96];
         snprintf(label, sizeof label, "gouraud 1T %s", names[v]);
@@ -366,9 +367,11 @@ int main(int argc, char **argv)
     static const ut_mode modes[3] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
     bench_ctx b;
     ut_context *ctx = NULL;
-    ut_context_desc cd = { { 0 }, 2, 0, 0 };
+    ut_context_desc cd;
     int i, s, m, th, k;
     bool quick = false, target_only = false;
+    memset(&cd, 0, sizeof cd);
+    cd.threads = 2;
     for (i = 1; i < argc; i++) {
         quick |= !strcmp(argv[i], "--quick");
         target_only |= !strcmp(argv[i], "--target");

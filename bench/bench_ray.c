@@ -163,6 +163,7 @@ static bench_result time_pass(bench_ctx *b, ut_context *ctx, int threads, ut__ta
     return bench_stats(t, r);
 }
 
+#ifdef UT_BENCH_EMBREE
 /* time_pass for two passes in alternation (a, b, a, b, ...), so that both sample the same
  * phases of a noisy machine; *ratio (may be NULL) gets the median over the reps of
  * time(b) / time(a), each pair taken a moment apart: the peer comparison is made so, over
@@ -195,7 +196,6 @@ static void time_pair(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fa
     *rb = bench_stats(tb, r);
 }
 
-#ifdef UT_BENCH_EMBREE
 static void embree_primary(void *user, size_t y, int wk)
 {
     rayjob *j = user;

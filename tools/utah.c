@@ -805,10 +805,40 @@ static int cmd_bench(int argc, char **argv)
     return rc;
 }
 
+/* The environment's part of the context: UTAH_CL_DEVICE (the default --cl-device) and the
+ * OpenCL binary cache in $XDG_CACHE_HOME/utah, else ~/.cache/utah, none when
+ * UTAH_CL_CACHE=0.  Returns 0 or an exit code. */
+static int env_config(ut_context_desc *d, char *cache, size_t cap)
+{
+    const char *dev = getenv("UTAH_CL_DEVICE"), *off = getenv("UTAH_CL_CACHE");
+    const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
+    int n = -1;
+    if (dev && *dev) {
+        if (!parse_int(dev, 0, 63, &n)) {
+            fprintf(stderr, "utah: UTAH_CL_DEVICE=%s: expected a device number 0..63 "
+                            "(utah info --devices lists them)\n", dev);
+            return EXIT_BAD_INPUT;
+        }
+        d->cl_device = n + 1;
+    }
+    if (off && !strcmp(off, "0"))
+        return 0;
+    if (xdg && *xdg)
+        n = snprintf(cache, cap, "%s/utah", xdg);
+    else if (home && *home)
+        n = snprintf(cache, cap, "%s/.cache/utah", home);
+    else
+        return 0;
+    if (n > 0 && (size_t)n < cap)
+        d->cl_cache_dir = cache;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     ut_context *ctx = NULL;
     ut_context_desc desc;
+    char cache[PATH_MAX];
     cli c;
     int rc;
     if (argc < 2) {
@@ -842,6 +872,8 @@ int main(int argc, char **argv)
         return rc;
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
+    if ((rc = env_config(&desc, cache, sizeof cache)) != 0)
+        return rc;
     if (ut_context_create(&desc, &ctx) != UT_OK) {
         fprintf(stderr, "utah: cannot create a context\n");
         return EXIT_BAD_INPUT;

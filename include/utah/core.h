@@ -39,13 +39,22 @@ typedef struct ut_allocator {
 } ut_allocator;
 
 /* Context description; the zero value (or a NULL pointer) means: default allocator, as many
- * worker threads as cores, no log hook.  log_fn, if set, receives every error message as it
- * is recorded (the library itself never prints). */
+ * worker threads as cores, no log hook, the first CPU OpenCL device, no kernel binary
+ * cache.  log_fn, if set, receives every failure's message as it happens (the library
+ * itself never prints).  The library reads no environment variables: the CLI maps
+ * UTAH_CL_DEVICE, UTAH_CL_CACHE and XDG_CACHE_HOME onto cl_device and cl_cache_dir. */
 typedef struct ut_context_desc {
     ut_allocator allocator;
     int   threads;                              /* 0 -> all cores; 1 -> no worker threads */
     void (*log_fn)(void *user, const char *line);
     void *log_user;
+    /* --engine cl: the device N + 1, N numbered as ut_cl_devices lists them (0: the first
+     * CPU device, else the first device); a render's own cl_device option wins over it */
+    int   cl_device;
+    /* --engine cl: a folder for built kernel binaries, keyed by source, device and driver
+     * (created when missing; the string is copied).  NULL or "": no cache, every context
+     * builds its programs from source on first use. */
+    const char *cl_cache_dir;
 } ut_context_desc;
 
 /* The context owns the allocator, the worker-thread pool (started lazily, on the first
@@ -58,8 +67,14 @@ typedef struct ut_context_desc {
 typedef struct ut_context ut_context;
 ut_status   ut_context_create(const ut_context_desc *desc, ut_context **out);
 void        ut_context_destroy(ut_context *ctx);          /* NULL: no-op */
-/* The message of the last failed call on ctx: "" if none.  Valid until the next call. */
-const char *ut_last_error(const ut_context *ctx);
+/* Errors are sticky: the message of the first failure on ctx since the last read or clear
+ * ("" if none; "FILE:LINE: expected X, found Y" for bad input), so a failure deep in a call
+ * is not overwritten by the failures it causes on the way out.  Reading it clears the
+ * pending state (the next failure records its own message); the text stays valid until
+ * the next call on ctx. */
+const char *ut_last_error(ut_context *ctx);
+/* Forget the pending failure: the next one is recorded. */
+void        ut_clear_error(ut_context *ctx);
 /* Worker threads the context will use (after resolving 0 to the core count). */
 int         ut_context_threads(const ut_context *ctx);
 

@@ -26,7 +26,8 @@ bool ut__cl_fp64(const ut__cl *cl) { (void)cl; return false; }
 bool ut__cl_is_cpu(const ut__cl *cl) { (void)cl; return false; }
 unsigned ut__cl_units(const ut__cl *cl) { (void)cl; return 1; }
 void ut__cl_test_gpu_split(ut__cl *cl, bool on) { (void)cl; (void)on; }
-void ut__cl_free(ut_context *ctx) { (void)ctx; }
+const char *ut__cl_test_last_kernel(const ut__cl *cl) { (void)cl; return NULL; }
+bool ut__cl_created(const ut_context *ctx) { (void)ctx; return false; }
 
 ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, size_t *n)
 {
@@ -198,34 +199,25 @@ static void release_state(ut__cl *cl)
         clReleaseContext(cl->context);
 }
 
-void ut__cl_free(ut_context *ctx)
+static void cl_destroy(ut_context *ctx, void *state)
 {
-    if (!ctx || !ctx->cl)
-        return;
-    release_state(ctx->cl);
-    ut__free(ctx, ctx->cl);
-    ctx->cl = NULL;
+    release_state(state);
+    ut__free(ctx, state);
 }
 
-/* The index asked for: dev > 0 names device dev - 1; 0: UTAH_CL_DEVICE, else -1 (the
- * first CPU device). */
+/* The context's OpenCL state, created by ut__cl_acquire. */
+static const ut__ext_class cl_class = { "the OpenCL state", cl_destroy };
+
+/* The index asked for: dev > 0 names device dev - 1; 0: the context's choice
+ * (ut_context_desc.cl_device), else -1 (the first CPU device). */
 static ut_status wanted_index(ut_context *ctx, int dev, int *idx)
 {
-    const char *env;
-    if (dev > 0) {
-        *idx = dev - 1;
-        return UT_OK;
-    }
-    *idx = -1;
-    env = getenv("UTAH_CL_DEVICE");
-    if (env && *env) {
-        char *end;
-        long v = strtol(env, &end, 10);
-        if (*end || v < 0 || v >= MAX_DEVICES)
-            return ut__fail(ctx, UT_ERR_RANGE, "UTAH_CL_DEVICE=%s: expected a device number "
-                            "0..%d (utah info --devices lists them)", env, MAX_DEVICES - 1);
-        *idx = (int)v;
-    }
+    if (dev <= 0)
+        dev = ctx->cl_device;
+    *idx = dev > 0 ? dev - 1 : -1;
+    if (*idx >= MAX_DEVICES)
+        return ut__fail(ctx, UT_ERR_RANGE, "OpenCL device %d: expected a device number 0..%d "
+                        "(utah info --devices lists them)", *idx, MAX_DEVICES - 1);
     return UT_OK;
 }
 
@@ -242,8 +234,8 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
     *out = NULL;
     if ((st = wanted_index(ctx, dev, &idx)) != UT_OK)
         return st;
-    if (ctx->cl && ctx->cl->requested == idx) {
-        *out = ctx->cl;
+    if ((cl = ut__ext_get(ctx, &cl_class)) != NULL && cl->requested == idx) {
+        *out = cl;
         return UT_OK;
     }
     if ((st = list_devices(ctx, plat, devs, &nd)) != UT_OK)
@@ -261,7 +253,7 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
                 break;
             }
     }
-    ut__cl_free(ctx);
+    ut__ext_set(ctx, &cl_class, NULL);       /* another device: the old state goes */
     if (!(cl = ut__calloc(ctx, 1, sizeof *cl)))
         return ut__nomem(ctx, "the OpenCL state");
     cl->index = idx;
@@ -294,13 +286,14 @@ ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out)
         ut__free(ctx, cl);
         return st;
     }
-    ctx->cl = cl;
-    ctx->cl_free = ut__cl_free;
+    if ((st = ut__ext_set(ctx, &cl_class, cl)) != UT_OK)
+        return st;
     *out = cl;
     return UT_OK;
 }
 
 const char *ut__cl_device_name(const ut__cl *cl) { return cl->name; }
+bool ut__cl_created(const ut_context *ctx) { return ut__ext_get(ctx, &cl_class) != NULL; }
 bool ut__cl_fp64(const ut__cl *cl) { return cl->fp64; }
 bool ut__cl_is_cpu(const ut__cl *cl) { return cl->cpu && !cl->gpu_split; }
 unsigned ut__cl_units(const ut__cl *cl) { return cl->units; }
@@ -397,20 +390,14 @@ static bool mkdirs(char *path)
     return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
 }
 
-/* $XDG_CACHE_HOME/utah or ~/.cache/utah (created), or false: no cache. */
-static bool cache_dir(char *buf, size_t cap)
+/* The context's cache folder (ut_context_desc.cl_cache_dir, created), or false: no cache. */
+static bool cache_dir(const ut_context *ctx, char *buf, size_t cap)
 {
-    const char *x = getenv("XDG_CACHE_HOME"), *home = getenv("HOME"), *off = getenv("UTAH_CL_CACHE");
     int n;
-    if (off && strcmp(off, "0") == 0)
+    if (!ctx->cl_cache_dir)
         return false;
-    if (x && *x)
-        n = snprintf(buf, cap, "%s/utah", x);
-    else if (home && *home)
-        n = snprintf(buf, cap, "%s/.cache/utah", home);
-    else
-        return false;
-    if (n < 0 || (size_t)n >= cap)
+    n = snprintf(buf, cap, "%s", ctx->cl_cache_dir);
+    if (n < 1 || (size_t)n >= cap)
         return false;
     return mkdirs(buf);
 }
@@ -474,7 +461,7 @@ ut_status ut__cl_program(ut_context *ctx, ut__cl *cl, ut__cl_prog which, cl_prog
         *out = cl->prog[which];
         return UT_OK;
     }
-    cached = cache_dir(dir, sizeof dir);      /* (its mkdirs: at the first build only) */
+    cached = cache_dir(ctx, dir, sizeof dir);      /* (its mkdirs: at the first build only) */
     if (cached) {
         uint64_t h = 0xcbf29ce484222325ull;
         size_t len = 0;
@@ -567,10 +554,16 @@ ut_status ut__cl_kernel(ut_context *ctx, ut__cl *cl, cl_program prog, const char
 
 const char *ut__cl_test_last_kernel(const ut__cl *cl) { return cl->last_kernel; }
 
+/* ut__cl_arena's blocks, kept by the context */
+static const ut__keep_tag arena_tag[UT__CL_KEEP] = {
+    { "OpenCL host scratch 0" }, { "OpenCL host scratch 1" }, { "OpenCL host scratch 2" },
+    { "OpenCL host scratch 3" }
+};
+
 void *ut__cl_arena(ut_context *ctx, ut__cl *cl, int slot, size_t bytes)
 {
     (void)cl;
-    return ut__keep_arena(ctx, UT__KEEP_CL + slot, bytes);
+    return ut__keep_arena(ctx, &arena_tag[slot], bytes);
 }
 
 ut_status ut__cl_keep(ut_context *ctx, ut__cl *cl, int slot, size_t bytes, cl_mem *out)

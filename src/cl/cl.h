@@ -14,7 +14,7 @@
 #endif
 
 typedef struct ut__cl ut__cl;
-#define UT__CL_KEEP UT__KEEP_CL_N   /* slots kept across renders (ut__cl_arena, _keep) */
+#define UT__CL_KEEP 4     /* slots kept across renders (ut__cl_arena, ut__cl_keep) */
 
 /* The embedded programs: kernels/zbuf.cl and kernels/ray.cl. */
 typedef enum ut__cl_prog { UT__CL_PROG_ZBUF = 0, UT__CL_PROG_RAY, UT__CL_PROGS } ut__cl_prog;
@@ -26,14 +26,16 @@ typedef struct ut__cl_times {
     int    cache;             /* 0 not consulted, 1 hit, 2 miss (built, then stored) */
 } ut__cl_times;
 
-/* ctx's OpenCL state on device `dev` (ut_render_opts.cl_device: 0 = UTAH_CL_DEVICE if set,
- * else the first CPU device, else the first device; N > 0 = device N - 1 of
- * ut_cl_devices' list), created on first use; a different device replaces it.  No platform:
+/* ctx's OpenCL state on device `dev` (N > 0: device N - 1 of ut_cl_devices' list; 0: the
+ * context's ut_context_desc.cl_device, else the first CPU device, else the first device),
+ * created on first use and kept by the context; a different device replaces it.  No platform:
  * UT_ERR_UNSUPPORTED with a message naming what to install. */
 ut_status ut__cl_acquire(ut_context *ctx, int dev, ut__cl **out);
 /* The device's name as the driver reports it, e.g. "pthread-skylake-avx512-..." (owned by
  * ctx; valid until ut_context_destroy or another device is acquired). */
 const char *ut__cl_device_name(const ut__cl *cl);
+/* Whether ctx holds an OpenCL state (created by a render that asked for one). */
+bool ut__cl_created(const ut_context *ctx);
 bool ut__cl_fp64(const ut__cl *cl);          /* cl_khr_fp64 */
 bool ut__cl_is_cpu(const ut__cl *cl);        /* CL_DEVICE_TYPE_CPU (and not the hook below) */
 unsigned ut__cl_units(const ut__cl *cl);     /* CL_DEVICE_MAX_COMPUTE_UNITS (at least 1) */
@@ -41,8 +43,9 @@ unsigned ut__cl_units(const ut__cl *cl);     /* CL_DEVICE_MAX_COMPUTE_UNITS (at 
  * run in make check too: the Z-buffer kernels' work-groups of 16 x ss items with the
  * barrier, the ray tracer's work-item per item (ut_k_ray_trace, not _blocks). */
 void ut__cl_test_gpu_split(ut__cl *cl, bool on);
-/* Releases everything (ut_context_destroy calls it through ctx->cl_free). */
-void ut__cl_free(ut_context *ctx);
+/* The name of the kernel ut__cl_kernel last created on cl (tests assert which variant
+ * ran); NULL before the first, and always without OpenCL. */
+const char *ut__cl_test_last_kernel(const ut__cl *cl);
 
 /* Embedded sources (generated; each starts with a #line directive naming its file). */
 extern const char ut__cl_src_zbuf[];
@@ -102,10 +105,9 @@ ut_status ut__cl_buffer(ut_context *ctx, ut__cl *cl, cl_mem_flags flags, size_t 
                         const void *host, cl_mem *out, double *ms);
 void      ut__cl_release(cl_mem *m);       /* NULL-safe, sets *m = NULL */
 /* Kernel `name` of prog into *out (NULL on failure, with the status naming it); cl
- * remembers the name for tests (ut__cl_test_last_kernel). */
+ * remembers the name (ut__cl_test_last_kernel). */
 ut_status ut__cl_kernel(ut_context *ctx, ut__cl *cl, cl_program prog, const char *name,
                         cl_kernel *out);
-const char *ut__cl_test_last_kernel(const ut__cl *cl);
 /* Scratch kept across renders: host memory (ut__keep_arena's slots UT__KEEP_CL + slot,
  * kept by the context; NULL if it cannot be had; not zeroed) and device buffers (kept in
  * cl, grown, never shrunk, freed with the state: do not release them).  Slots

@@ -41,7 +41,7 @@ ut_status ut_context_create(const ut_context_desc *desc, ut_context **out)
             d.allocator.user = NULL;
         }
     }
-    if (d.threads < 0 || d.threads > 256)
+    if (d.threads < 0 || d.threads > 256 || d.cl_device < 0)
         return UT_ERR_RANGE;
     ctx = d.allocator.alloc_fn(sizeof *ctx, d.allocator.user);
     if (!ctx)
@@ -51,6 +51,11 @@ ut_status ut_context_create(const ut_context_desc *desc, ut_context **out)
     ctx->threads = d.threads ? d.threads : core_count();
     ctx->log_fn = d.log_fn;
     ctx->log_user = d.log_user;
+    ctx->cl_device = d.cl_device;
+    if (d.cl_cache_dir && *d.cl_cache_dir && !(ctx->cl_cache_dir = ut__strdup(ctx, d.cl_cache_dir))) {
+        ctx->alloc.free_fn(ctx, ctx->alloc.user);
+        return UT_ERR_NOMEM;
+    }
     *out = ctx;
     return UT_OK;
 }
@@ -60,11 +65,13 @@ void ut_context_destroy(ut_context *ctx)
     int i;
     if (!ctx)
         return;
-    if (ctx->cl_free)
-        ctx->cl_free(ctx);
+    for (i = 0; i < UT__EXT_SLOTS; i++)
+        if (ctx->ext[i].cls && ctx->ext[i].state)
+            ctx->ext[i].cls->destroy(ctx, ctx->ext[i].state);
     ut__pool_destroy(ctx);
-    for (i = 0; i < UT__KEEP_N; i++)
-        ut__free(ctx, ctx->keep[i]);
+    for (i = 0; i < UT__KEEP_SLOTS; i++)
+        ut__free(ctx, ctx->keep[i].p);
+    ut__free(ctx, ctx->cl_cache_dir);
     ctx->alloc.free_fn(ctx, ctx->alloc.user);
 }
 
@@ -116,47 +123,155 @@ char *ut__strdup(ut_context *ctx, const char *s)
     return d;
 }
 
-void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes)
+/* The slot kept for tag, or NULL. */
+static ut__keep *keep_find(ut_context *ctx, const ut__keep_tag *tag)
 {
-    void *p = ctx->keep[slot];
-    *bytes = p ? ctx->keep_bytes[slot] : 0;
-    ctx->keep[slot] = NULL;
-    ctx->keep_bytes[slot] = 0;
+    int i;
+    for (i = 0; i < UT__KEEP_SLOTS; i++)
+        if (ctx->keep[i].tag == tag)
+            return &ctx->keep[i];
+    return NULL;
+}
+
+/* The slot kept for tag, else a free one given to tag, else NULL. */
+static ut__keep *keep_slot(ut_context *ctx, const ut__keep_tag *tag)
+{
+    ut__keep *k = keep_find(ctx, tag);
+    if (!k && (k = keep_find(ctx, NULL)) != NULL) {
+        k->tag = tag;
+        k->p = NULL;
+        k->bytes = 0;
+    }
+    return k;
+}
+
+void *ut__keep_take(ut_context *ctx, const ut__keep_tag *tag, size_t *bytes)
+{
+    ut__keep *k = keep_find(ctx, tag);
+    void *p = k ? k->p : NULL;
+    *bytes = p ? k->bytes : 0;
+    if (k) {                          /* the slot is free until the block comes back */
+        k->tag = NULL;
+        k->p = NULL;
+        k->bytes = 0;
+    }
     return p;
 }
 
-void ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes)
+void ut__keep_give(ut_context *ctx, const ut__keep_tag *tag, void *p, size_t bytes)
 {
-    if (!p || p == ctx->keep[slot])    /* nothing new (a render that took none) */
+    ut__keep *k;
+    if (!p)                           /* nothing new (a render that took none) */
         return;
-    ut__free(ctx, ctx->keep[slot]);
-    ctx->keep[slot] = p;
-    ctx->keep_bytes[slot] = bytes;
+    if (!(k = keep_slot(ctx, tag))) {
+        ut__free(ctx, p);
+        return;
+    }
+    if (p == k->p)
+        return;
+    ut__free(ctx, k->p);
+    k->p = p;
+    k->bytes = bytes;
 }
 
-void *ut__keep_arena(ut_context *ctx, int slot, size_t bytes)
+void *ut__keep_arena(ut_context *ctx, const ut__keep_tag *tag, size_t bytes)
 {
-    if (!ctx->keep[slot] || bytes > ctx->keep_bytes[slot]) {
+    ut__keep *k = keep_slot(ctx, tag);
+    if (!k)
+        return NULL;
+    if (!k->p || bytes > k->bytes) {
         size_t cap = bytes + bytes / 4;     /* room for a somewhat larger next frame */
         void *p = ut__alloc(ctx, cap >= bytes ? cap : bytes);
         if (!p)
             return NULL;
-        ut__free(ctx, ctx->keep[slot]);
-        ctx->keep[slot] = p;
-        ctx->keep_bytes[slot] = cap >= bytes ? cap : bytes;
+        ut__free(ctx, k->p);
+        k->p = p;
+        k->bytes = cap >= bytes ? cap : bytes;
     }
-    return ctx->keep[slot];
+    return k->p;
+}
+
+void *ut__keep_find(const ut_context *ctx, const char *what)
+{
+    int i;
+    for (i = 0; i < UT__KEEP_SLOTS; i++)
+        if (ctx->keep[i].tag && !strcmp(ctx->keep[i].tag->what, what))
+            return ctx->keep[i].p;
+    return NULL;
 }
 
 void ut__keep_trim(ut_context *ctx)
 {
     int i;
-    for (i = 0; i < UT__KEEP_N; i++)
-        if (ctx->keep[i] && ctx->keep_bytes[i] > UT__KEEP_MAX) {
-            ut__free(ctx, ctx->keep[i]);
-            ctx->keep[i] = NULL;
-            ctx->keep_bytes[i] = 0;
+    for (i = 0; i < UT__KEEP_SLOTS; i++)
+        if (ctx->keep[i].p && ctx->keep[i].bytes > UT__KEEP_MAX) {
+            ut__free(ctx, ctx->keep[i].p);
+            ctx->keep[i].tag = NULL;
+            ctx->keep[i].p = NULL;
+            ctx->keep[i].bytes = 0;
         }
+}
+
+void *ut__ext_get(const ut_context *ctx, const ut__ext_class *cls)
+{
+    int i;
+    for (i = 0; i < UT__EXT_SLOTS; i++)
+        if (ctx->ext[i].cls == cls)
+            return ctx->ext[i].state;
+    return NULL;
+}
+
+ut_status ut__ext_set(ut_context *ctx, const ut__ext_class *cls, void *state)
+{
+    int i, free_slot = -1;
+    for (i = 0; i < UT__EXT_SLOTS; i++) {
+        if (ctx->ext[i].cls == cls) {
+            void *old = ctx->ext[i].state;
+            ctx->ext[i].state = NULL;
+            if (old && old != state)
+                cls->destroy(ctx, old);
+            ctx->ext[i].state = state;
+            if (!state)
+                ctx->ext[i].cls = NULL;
+            return UT_OK;
+        }
+        if (!ctx->ext[i].cls && free_slot < 0)
+            free_slot = i;
+    }
+    if (!state)
+        return UT_OK;
+    if (free_slot < 0) {
+        cls->destroy(ctx, state);
+        return ut__nomem(ctx, cls->name);
+    }
+    ctx->ext[free_slot].cls = cls;
+    ctx->ext[free_slot].state = state;
+    return UT_OK;
+}
+
+void ut__test_switch(ut_context *ctx, const char *name, bool on)
+{
+    int i, free_slot = -1;
+    for (i = 0; i < UT__TEST_SWITCHES; i++) {
+        if (ctx->test_off[i] && !strcmp(ctx->test_off[i], name)) {
+            if (on)
+                ctx->test_off[i] = NULL;
+            return;
+        }
+        if (!ctx->test_off[i] && free_slot < 0)
+            free_slot = i;
+    }
+    if (!on && free_slot >= 0)
+        ctx->test_off[free_slot] = name;
+}
+
+bool ut__test_off(const ut_context *ctx, const char *name)
+{
+    int i;
+    for (i = 0; i < UT__TEST_SWITCHES; i++)
+        if (ctx->test_off[i] && !strcmp(ctx->test_off[i], name))
+            return true;
+    return false;
 }
 
 ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem)

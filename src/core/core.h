@@ -1,5 +1,6 @@
 /* src/core/core.h: library-internal core: the context struct, allocation through the hooks,
- * error recording, growable arrays and the worker pool.  Never installed. */
+ * error recording, kept scratch, subsystems created on first use, growable arrays and the
+ * worker pool.  Never installed. */
 #ifndef UT_SRC_CORE_H
 #define UT_SRC_CORE_H
 #include "utah/core.h"
@@ -20,49 +21,59 @@
 
 typedef struct ut__pool ut__pool;
 
-/* Scratch kept across renders (ut__keep_arena, ut__keep_take / ut__keep_give): a render's
- * large arrays, which would otherwise come back as fresh pages to fault in every frame
- * whenever the C library returns freed memory to the system.  ut_render frees the blocks
- * over UT__KEEP_MAX as it returns (ut__keep_trim). */
-#define UT__KEEP_CL_N 4          /* the OpenCL engine's slots (ut__cl_arena) */
-enum { UT__KEEP_TRIS = 0,        /* render.c: the prepared triangles (pr->tris) */
-       UT__KEEP_CHUNKS,          /* render.c: the prepared triangles' per-chunk arrays */
-       UT__KEEP_CORNERS,         /* ray/trace.c: the --spd corner colours */
-       UT__KEEP_CL,              /* .. UT__KEEP_CL + UT__KEEP_CL_N - 1: src/cl */
-       UT__KEEP_N = UT__KEEP_CL + UT__KEEP_CL_N };
+/* Scratch kept across renders (ut__keep_arena, ut__keep_take / ut__keep_give): large arrays
+ * that would otherwise come back as fresh pages to fault in every frame whenever the C
+ * library returns freed memory to the system.  A client names its block by the address of a
+ * tag of its own (a static const ut__keep_tag); the context holds up to UT__KEEP_SLOTS of
+ * them.  ut__keep_trim (called as ut_render returns) frees the blocks over UT__KEEP_MAX. */
+typedef struct ut__keep_tag { const char *what; } ut__keep_tag;
+#define UT__KEEP_SLOTS 16
 #define UT__KEEP_MAX ((size_t)256 << 20)
+typedef struct ut__keep {
+    const ut__keep_tag *tag;           /* NULL: a free slot */
+    void               *p;
+    size_t              bytes;
+} ut__keep;
+
+/* A subsystem created on first use and destroyed with the context (the OpenCL state): its
+ * class, a static const of the module that owns it, names it and says how to release it. */
+typedef struct ut__ext_class {
+    const char *name;
+    void      (*destroy)(ut_context *ctx, void *state);
+} ut__ext_class;
+#define UT__EXT_SLOTS 4
+
+/* Test switches: named internal fast paths a test can turn off to compare the results with
+ * and without them (ut__test_switch); the module that owns a path documents its name. */
+#define UT__TEST_SWITCHES 8
 
 struct ut_context {
     ut_allocator alloc;
     int          threads;              /* resolved: >= 1 */
     void       (*log_fn)(void *user, const char *line);
     void        *log_user;
-    char         err[UT__ERR_CAP];
+    char         err[UT__ERR_CAP];     /* the first unread failure, or the last one read */
+    bool         err_pending;          /* err holds a failure not yet read or cleared */
+    int          cl_device;            /* ut_context_desc.cl_device */
+    char        *cl_cache_dir;         /* ut_context_desc.cl_cache_dir (a copy), or NULL */
     ut__pool    *pool;                 /* created on first parallel call */
-    struct ut__cl *cl;                 /* OpenCL state, created on the first --engine cl
-                                          render (src/cl/cl.c) */
-    void       (*cl_free)(ut_context *ctx);   /* set with cl: releases it */
-    bool         test_no_corner_cache;  /* test hook (ut__test_corner_cache): renders
-                                           compute every corner (src/render/render.c) */
-    bool         test_no_wide;         /* test hook (ut__test_wide_raster): the float
-                                          rasterizer keeps to its SSE2 rows */
-    bool         test_no_immediate;    /* test hook (ut__test_immediate): one-thread
-                                          renders bin into bands as others do */
-    void        *keep[UT__KEEP_N];     /* scratch kept across renders, or NULL */
-    size_t       keep_bytes[UT__KEEP_N];
+    struct { const ut__ext_class *cls; void *state; } ext[UT__EXT_SLOTS];
+    const char  *test_off[UT__TEST_SWITCHES];   /* switched-off paths, by name */
+    ut__keep     keep[UT__KEEP_SLOTS];
 };
 
-/* Test hook: on = false makes ctx's renders skip the corner cache, so that a test can
- * compare images made with and without it. */
-void ut__test_corner_cache(ut_context *ctx, bool on);
-/* Test hook: on = false keeps ctx's float rasterization off its AVX-512 rows
- * (src/raster/rast.c), so that a test can compare the two; ut__raster_wide() says whether
- * this build and CPU have them at all. */
-void ut__test_wide_raster(ut_context *ctx, bool on);
-/* Test hook: on = false makes ctx's one-thread renders draw through the bands
- * (ut__raster_draw) instead of immediately (ut__raster_imm_*, src/render/render.c). */
-void ut__test_immediate(ut_context *ctx, bool on);
-bool ut__raster_wide(void);
+/* Test hook: on = false switches off the fast path `name` for ctx's later calls (so a
+ * test can compare the results with and without it); on = true switches it back.  name
+ * must be a string constant (it is kept, not copied). */
+void ut__test_switch(ut_context *ctx, const char *name, bool on);
+/* Whether the path `name` is switched off on ctx. */
+bool ut__test_off(const ut_context *ctx, const char *name);
+
+/* The state of subsystem cls on ctx, or NULL when it has not been created. */
+void *ut__ext_get(const ut_context *ctx, const ut__ext_class *cls);
+/* Make state (NULL: none) the state of cls on ctx, destroying the one it replaces.
+ * UT_ERR_NOMEM when every slot is taken by another class (state is then destroyed). */
+ut_status ut__ext_set(ut_context *ctx, const ut__ext_class *cls, void *state);
 
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */
 void *ut__alloc(ut_context *ctx, size_t n);
@@ -73,20 +84,25 @@ void *ut__alloc_array(ut_context *ctx, size_t n, size_t size);
 void  ut__free(ut_context *ctx, void *p);
 char *ut__strdup(ut_context *ctx, const char *s);
 
-/* Slot's block, at least bytes long (replaced by a new one, contents lost, when shorter),
- * staying in the slot for the next render; NULL when it cannot be had.  Its contents are
- * whatever was last written there. */
-void *ut__keep_arena(ut_context *ctx, int slot, size_t bytes);
-/* For an array that grows by ut__grow: the block kept in slot (NULL and *bytes 0 when
- * there is none), now the caller's, the slot empty until ut__keep_give hands it (or its
- * reallocation, bytes long) back.  Giving NULL (a render that took nothing, or lost what
- * it took) or the slot's own block changes nothing; otherwise what the slot held is freed. */
-void *ut__keep_take(ut_context *ctx, int slot, size_t *bytes);
-void  ut__keep_give(ut_context *ctx, int slot, void *p, size_t bytes);
+/* tag's block, at least bytes long (replaced by a new one, contents lost, when shorter),
+ * staying with the context for the next render; NULL when it cannot be had (no memory, or
+ * every slot held by other tags).  Its contents are whatever was last written there. */
+void *ut__keep_arena(ut_context *ctx, const ut__keep_tag *tag, size_t bytes);
+/* For an array that grows by ut__grow: the block kept for tag (NULL and *bytes 0 when
+ * there is none), now the caller's, until ut__keep_give hands it (or its reallocation,
+ * bytes long) back.  Giving NULL (a render that took nothing, or lost what it took) or the
+ * block kept already changes nothing; otherwise what was kept is freed.  A block that
+ * finds no free slot is freed. */
+void *ut__keep_take(ut_context *ctx, const ut__keep_tag *tag, size_t *bytes);
+void  ut__keep_give(ut_context *ctx, const ut__keep_tag *tag, void *p, size_t bytes);
+/* The block kept for the tag whose `what` is what (tests), or NULL. */
+void *ut__keep_find(const ut_context *ctx, const char *what);
 /* Frees every kept block over UT__KEEP_MAX. */
 void  ut__keep_trim(ut_context *ctx);
 
-/* Record a message on ctx (printf format), hand it to the log hook, return st. */
+/* Record a failure on ctx (printf format) and return st.  The message is kept only when no
+ * failure is pending (unread): the first failure of a chain is the one the caller reads.
+ * Every message, kept or not, goes to the log hook. */
 ut_status ut__fail(ut_context *ctx, ut_status st, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
@@ -95,7 +111,14 @@ ut_status ut__fail(ut_context *ctx, ut_status st, const char *fmt, ...)
 ut_status ut__vfail(ut_context *ctx, ut_status st, const char *fmt, va_list ap);
 /* UT_ERR_NOMEM with a message naming what was being allocated. */
 ut_status ut__nomem(ut_context *ctx, const char *what);
-void      ut__clear_error(ut_context *ctx);
+/* The pending message ("" if none), left pending. */
+const char *ut__error_peek(const ut_context *ctx);
+/* The pending message into buf (cap bytes, NUL-terminated) and no longer pending, for a
+ * caller that fails again with it wrapped ("X (included from F:L)"). */
+void      ut__error_take(ut_context *ctx, char *buf, size_t cap);
+/* Forget a pending failure that the library has handled itself (a fallback taken). */
+void      ut__error_drop(ut_context *ctx);
+bool      ut__error_pending(const ut_context *ctx);
 
 /* Make room for need elements of size elem in *p (capacity *cap, grown geometrically).
  * On failure *p and *cap are untouched and UT_ERR_NOMEM is recorded. */

@@ -19,11 +19,16 @@ const char *ut_status_name(ut_status st)
 
 ut_status ut__vfail(ut_context *ctx, ut_status st, const char *fmt, va_list ap)
 {
+    char msg[UT__ERR_CAP];
     if (!ctx)
         return st;
-    vsnprintf(ctx->err, sizeof ctx->err, fmt, ap);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    if (!ctx->err_pending) {          /* the first failure since the last read is kept */
+        memcpy(ctx->err, msg, sizeof msg);
+        ctx->err_pending = true;
+    }
     if (ctx->log_fn)
-        ctx->log_fn(ctx->log_user, ctx->err);
+        ctx->log_fn(ctx->log_user, msg);
     return st;
 }
 
@@ -41,13 +46,48 @@ ut_status ut__nomem(ut_context *ctx, const char *what)
     return ut__fail(ctx, UT_ERR_NOMEM, "out of memory allocating %s", what);
 }
 
-void ut__clear_error(ut_context *ctx)
+const char *ut__error_peek(const ut_context *ctx)
 {
-    if (ctx)
-        ctx->err[0] = '\0';
+    return ctx && ctx->err_pending ? ctx->err : "";
 }
 
-const char *ut_last_error(const ut_context *ctx)
+void ut__error_take(ut_context *ctx, char *buf, size_t cap)
 {
-    return ctx ? ctx->err : "no context";
+    const char *m = ut__error_peek(ctx);
+    size_t n = strlen(m);
+    if (cap == 0)
+        return;
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(buf, m, n);
+    buf[n] = '\0';
+    if (ctx)
+        ctx->err_pending = false;
+}
+
+void ut__error_drop(ut_context *ctx)
+{
+    if (ctx)
+        ctx->err_pending = false;
+}
+
+bool ut__error_pending(const ut_context *ctx)
+{
+    return ctx && ctx->err_pending;
+}
+
+void ut_clear_error(ut_context *ctx)
+{
+    if (ctx) {
+        ctx->err[0] = '\0';
+        ctx->err_pending = false;
+    }
+}
+
+const char *ut_last_error(ut_context *ctx)
+{
+    if (!ctx)
+        return "no context";
+    ctx->err_pending = false;         /* read: the next failure records its own message */
+    return ctx->err;
 }

@@ -93,7 +93,7 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
     ctx->log_fn = log_fn;
     if (st != UT_OK) {
         char msg[UT__ERR_CAP];
-        snprintf(msg, sizeof msg, "%s", ctx->err);
+        ut__error_take(ctx, msg, sizeof msg);
         ut__out_abort(&of);
         return ut__fail(ctx, st, "%s: %s", path, msg);
     }

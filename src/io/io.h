@@ -53,6 +53,8 @@ ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+/* The pending failure (a callee's, without a place) again as "NAME:LINE: message". */
+ut_status ut__lex_rewrap(ut__lex *lx, ut_status st);
 /* A declared count (an integer on this or a following line).  Digits beyond a long are an
  * absurd count (UT_ERR_RANGE) like any other count the file cannot hold; anything else that
  * is not an integer is a parse error. */

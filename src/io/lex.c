@@ -32,6 +32,13 @@ ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
     return ut__fail(lx->ctx, st, "%s:%d: %s", lx->name, lx->line, msg);
 }
 
+ut_status ut__lex_rewrap(ut__lex *lx, ut_status st)
+{
+    char inner[UT__ERR_CAP];
+    ut__error_take(lx->ctx, inner, sizeof inner);
+    return ut__lex_fail(lx, st, "%s", inner);
+}
+
 size_t ut__lex_left(const ut__lex *lx)
 {
     return (size_t)(lx->end - lx->p);

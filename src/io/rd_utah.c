@@ -135,8 +135,7 @@ static ut_status st_texture(utah_reader *r)
     ut__free(lx->ctx, full);
     if (st != UT_OK) {
         char inner[UT__ERR_CAP];
-        strncpy(inner, ut_last_error(lx->ctx), sizeof inner - 1);
-        inner[sizeof inner - 1] = '\0';
+        ut__error_take(lx->ctx, inner, sizeof inner);
         return ut__lex_fail(lx, st, "expected a readable texture image for '%s', found: %s",
                             name, inner);
     }
@@ -230,7 +229,7 @@ static ut_status st_camera(utah_reader *r)
             cam.yon = d * 1e3 > cam.hither * 10 ? d * 1e3 : cam.hither * 1e6;
     }
     if ((st = ut_scene_set_camera(r->rs->sc, &cam)) != UT_OK)
-        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+        return ut__lex_rewrap(lx, st);
     return UT_OK;
 }
 
@@ -275,7 +274,7 @@ static ut_status st_light(utah_reader *r)
             return st;
     }
     if ((st = ut_scene_add_light(r->rs->sc, &l)) != UT_OK)
-        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+        return ut__lex_rewrap(lx, st);
     return UT_OK;
 }
 
@@ -558,8 +557,7 @@ static ut_status statement(utah_reader *r, const char *kw)
         if ((st = ut__read_path(lx->ctx, path, rs)) != UT_OK) {
             /* keep the inner message, and say where it was included from */
             char inner[UT__ERR_CAP];
-            strncpy(inner, ut_last_error(lx->ctx), sizeof inner - 1);
-            inner[sizeof inner - 1] = '\0';
+            ut__error_take(lx->ctx, inner, sizeof inner);
             return ut__fail(lx->ctx, st, "%s (included from %s:%d)", inner, lx->name, lx->line);
         }
         return UT_OK;

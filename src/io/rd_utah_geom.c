@@ -203,7 +203,7 @@ static ut_status revolve(ut__lex *lx, ut__read_state *rs, double *v)
     obj_init(rs, &o, UT__OBJ_MESH);
     if ((st = ut__model_revolve(lx->ctx, (const ut_vec2d *)(const void *)v, n / 2, (int)seg,
                                 smooth, &o.mesh)) != UT_OK)
-        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+        return ut__lex_rewrap(lx, st);
     return push(rs, &o);
 }
 
@@ -236,7 +236,7 @@ static ut_status extrude(ut__lex *lx, ut__read_state *rs, double *v)
     } while (word_is(lx, "hole"));
     obj_init(rs, &o, UT__OBJ_MESH);
     if ((st = ut__model_extrude(lx->ctx, loops, n, n_loops, h, &o.mesh)) != UT_OK)
-        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+        return ut__lex_rewrap(lx, st);
     return push(rs, &o);
 }
 
@@ -277,7 +277,7 @@ static ut_status quadric(ut__lex *lx, ut__read_state *rs, double *v)
     if (cells > QUADRIC_CELLS_CAP)
         cells = QUADRIC_CELLS_CAP;
     if ((st = ut__model_quadric(lx->ctx, o.quadric, o.q_lo, o.q_hi, (int)cells, &o.mesh)))
-        return ut__lex_fail(lx, st, "%s", ut_last_error(lx->ctx));
+        return ut__lex_rewrap(lx, st);
     return push(rs, &o);
 }
 

@@ -1286,7 +1286,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.out = out;
     j.out_u8 = d->out_u8;
     j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
-    j.wide = wide_available() && !ctx->test_no_wide;
+    j.wide = wide_available() && !ut__test_off(ctx, "wide-rows");
     n_bands = (d->h + BAND_ROWS - 1) / BAND_ROWS;
     if ((st = box_and_bin(ctx, d, tris, n_tris, threads, n_bands, &j.boxes, &j.own_boxes,
                           &j.bin_tris, &j.bin_tri_start, &counts->tris_degenerate)) != UT_OK ||
@@ -1381,7 +1381,7 @@ ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d, ut__ra
     im->j.out_u8 = d->out_u8;
     im->j.direct8 = true;
     im->j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
-    im->j.wide = wide_available() && !ctx->test_no_wide;
+    im->j.wide = wide_available() && !ut__test_off(ctx, "wide-rows");
     for (k = 0; k < 4; k++)
         bg[k] = to_u8(d->background[k]);
     fill_copies(d->out_u8, bg, 4, n);
@@ -1436,11 +1436,6 @@ static void cover_span(void *user, const ut__span *sp)
         row[x]++;
     if (sp->covered != sp->last - sp->first + 1)
         row[sp->first] += 1000;
-}
-
-void ut__test_wide_raster(ut_context *ctx, bool on)
-{
-    ctx->test_no_wide = !on;
 }
 
 bool ut__raster_wide(void)

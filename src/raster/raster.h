@@ -204,6 +204,9 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
 void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *cover);
 void ut__raster_cover_ref(const ut__rtri *tri, int w, int h, uint32_t *cover);
 void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n);
+/* Whether this build and CPU have the AVX-512 rows (ut__test_switch name "wide-rows" keeps a
+ * context's renders off them). */
+bool ut__raster_wide(void);
 /* The fixed-point path (rast_fixed.c; docs/rendering.md, "Fixed-point path"): as
  * ut__raster_draw, for triangles without a shader, flat (t->rgba) or with screen-affine colour
  * attributes (color_attr), box or tent filter, span hook, bands only.  Vertices are snapped to

@@ -14,6 +14,8 @@
 #include <string.h>
 
 #define TILE 16
+/* the --spd corner colours, kept across renders (ut__keep_arena) */
+static const ut__keep_tag keep_corners = { "the SPD corner colours" };
 #define CUTOFF (1.0 / 256)     /* a ray whose weight is below this is not traced (not --spd) */
 
 /* ---- building the traceable scene ---- */
@@ -709,7 +711,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         /* kept across renders (ut__keep_arena): every corner is written before it is read */
         size_t n = (size_t)(o->width + 1) * (size_t)(o->height + 1) * 3;
         if (n > (size_t)-1 / sizeof *jb.corners ||
-            !(jb.corners = ut__keep_arena(ctx, UT__KEEP_CORNERS, n * sizeof *jb.corners))) {
+            !(jb.corners = ut__keep_arena(ctx, &keep_corners, n * sizeof *jb.corners))) {
             st = ut__nomem(ctx, "the SPD corner colours");
             goto done;
         }

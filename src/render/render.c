@@ -921,6 +921,10 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
 /* ---- preparation in parallel: chunks of triangles, each into its own fixed array ---- */
 
 #define PREP_CHUNK 8192
+
+/* Kept across renders (ut__keep_*): the prepared triangles, and the chunks' arrays. */
+static const ut__keep_tag keep_tris = { "prepared triangles" };
+static const ut__keep_tag keep_chunks = { "prepared triangles' chunks" };
 #define BOX_BLOCK 2048          /* triangles prepared, then boxed while in the cache */
 
 /* The boxes of tris[n_boxed .. n_tris) (pr->boxes grown to hold them). */
@@ -1012,7 +1016,7 @@ static ut_status prep_scene(prep *pr)
     ut__tess *tess = NULL;
     cc_slot *cc = NULL;
     prep_work *work = NULL;
-    ut__rtri *block = NULL;       /* every chunk's array, one kept block (UT__KEEP_CHUNKS) */
+    ut__rtri *block = NULL;       /* every chunk's array, one kept block (keep_chunks) */
     size_t n_work = 0, cap_work = 0, i, total = 0, need = 0;
     ut_status st = UT_OK;
     bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
@@ -1023,7 +1027,7 @@ static ut_status prep_scene(prep *pr)
     /* the triangle array of the last render, kept (ut__keep_give in ut_render) */
     if (!pr->tris) {
         size_t bytes;
-        pr->tris = ut__keep_take(pr->ctx, UT__KEEP_TRIS, &bytes);
+        pr->tris = ut__keep_take(pr->ctx, &keep_tris, &bytes);
         pr->cap_tris = bytes / sizeof *pr->tris;
     }
     /* boxes at emit time on the serial path only: on the pool the raster's box pass runs in
@@ -1033,7 +1037,7 @@ static ut_status prep_scene(prep *pr)
     /* the corner caches, one per thread (workers may not allocate; the parallel case
      * allocates them below, one per worker that runs); not for textures (corners there
      * carry uvs too) nor the edge modes */
-    use_cc = !pr->textured && !serial_edges && !pr->ctx->test_no_corner_cache;
+    use_cc = !pr->textured && !serial_edges && !ut__test_off(pr->ctx, "corner-cache");
     if (use_cc && serial && !(cc = ut__calloc(pr->ctx, CC_SLOTS, sizeof *cc))) {
         ut__free(pr->ctx, tess);
         return ut__nomem(pr->ctx, "the corner cache");
@@ -1107,7 +1111,7 @@ static ut_status prep_scene(prep *pr)
     if (st == UT_OK && n_work) {        /* the chunks' arrays: parts of one kept block */
         size_t at = 0;
         if (need > (size_t)-1 / sizeof *block ||
-            !(block = ut__keep_arena(pr->ctx, UT__KEEP_CHUNKS, need * sizeof *block)))
+            !(block = ut__keep_arena(pr->ctx, &keep_chunks, need * sizeof *block)))
             st = ut__nomem(pr->ctx, "prepared triangles");
         for (i = 0; i < n_work && st == UT_OK; i++) {
             work[i].tris = block + at;
@@ -1169,11 +1173,6 @@ static ut_status prep_scene(prep *pr)
         ut__tess_free(&tess[i]);
     ut__free(pr->ctx, tess);
     return st;
-}
-
-void ut__test_corner_cache(ut_context *ctx, bool on)
-{
-    ctx->test_no_corner_cache = !on;
 }
 
 static ut_status resolve_request(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
@@ -1308,11 +1307,6 @@ static void apply_fb(ut_image *img, const ut_render_opts *o)
         ut__fb_apply_u8(img->data, img->width, img->height, o->fb, o->dither);
     else
         ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb, o->dither);
-}
-
-void ut__test_immediate(ut_context *ctx, bool on)
-{
-    ctx->test_no_immediate = !on;
 }
 
 /* Band progress -> the caller's fraction: setup counts as the first 10%. */
@@ -1477,11 +1471,14 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     /* one thread, one sample per pixel into RGBA8, Z-buffer, no lines: the triangles are
      * drawn as they are prepared, a block at a time while in the cache (nothing kept,
      * boxed or binned; the image and counters are the bands', raster.h) */
-    if (stats.plan.immediate && !out && !ctx->test_no_immediate &&
+    if (stats.plan.immediate && !out && !ut__test_off(ctx, "immediate") &&
         ut__raster_imm_ok(&rd, pr.o.threads)) {
         /* its full-frame depth buffer may not fit where the bands' would: then the bands */
+        bool had = ut__error_pending(ctx);
         if ((st = ut__raster_imm_begin(ctx, &rd, &pr.imm)) != UT_OK && st != UT_ERR_NOMEM)
             goto done;
+        if (st != UT_OK && !had)
+            ut__error_drop(ctx);
         st = UT_OK;
         if (pr.imm) {
             pr.want_boxes = false;
@@ -1580,7 +1577,7 @@ done:
     ut__free(ctx, ordered);
     if (out && img->format != UT_PIXEL_RGBAF32)
         ut__free(ctx, out);
-    ut__keep_give(ctx, UT__KEEP_TRIS, pr.tris, pr.cap_tris * sizeof *pr.tris);
+    ut__keep_give(ctx, &keep_tris, pr.tris, pr.cap_tris * sizeof *pr.tris);
     ut__free(ctx, pr.boxes);
     ut__free(ctx, pr.lines);
     ut__free(ctx, pr.edges.keys);

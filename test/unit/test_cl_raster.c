@@ -472,15 +472,22 @@ static void test_build_log(void **state)
 }
 #endif
 
-/* One flat render on a fresh context: the cache state it reports. */
-static int cache_state(const char *scene, double *build_ms)
+/* One flat render on a fresh context whose binary cache is cache_dir (NULL: none): the
+ * cache state it reports. */
+static int cache_state(const char *scene, const char *cache_dir, double *build_ms)
 {
-    ut_context *ctx = th_ctx();
-    ut_scene *sc = load_file(ctx, scene);
+    ut_context *ctx = NULL;
+    ut_context_desc d;
+    ut_scene *sc;
     ut_render_opts o;
     ut_render_stats rs;
     ut_image *img;
     int c;
+    memset(&d, 0, sizeof d);
+    d.threads = 1;
+    d.cl_cache_dir = cache_dir;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    sc = load_file(ctx, scene);
     memset(&o, 0, sizeof o);
     o.path = UT_PATH_FIXED;
     o.width = 32;
@@ -507,21 +514,17 @@ static void test_binary_cache(void **state)
     (void)state;
     NEED_CL();
     snprintf(dir, sizeof dir, "%s/clcache", th_tmpdir());
-    setenv("XDG_CACHE_HOME", dir, 1);
-    unsetenv("UTAH_CL_CACHE");
-    assert_int_equal(cache_state("scenes/cube.utah", &miss_ms), 2);     /* built and stored */
-    assert_int_equal(cache_state("scenes/cube.utah", &hit_ms), 1);      /* loaded */
+    snprintf(path, sizeof path, "%s/utah", dir);        /* made by the first build */
+    assert_int_equal(cache_state("scenes/cube.utah", path, &miss_ms), 2);  /* built, stored */
+    assert_int_equal(cache_state("scenes/cube.utah", path, &hit_ms), 1);   /* loaded */
     print_message("first build %.1f ms, from the cache %.1f ms\n", miss_ms, hit_ms);
     /* a corrupt entry is rebuilt and replaced */
     snprintf(cmd, sizeof cmd, "for f in %s/utah/zbuf-*.bin; do printf garbage > \"$f\"; done",
              dir);
     assert_int_equal(system(cmd), 0);
-    assert_int_equal(cache_state("scenes/cube.utah", &miss_ms), 2);
-    assert_int_equal(cache_state("scenes/cube.utah", &hit_ms), 1);
-    setenv("UTAH_CL_CACHE", "0", 1);
-    assert_int_equal(cache_state("scenes/cube.utah", &off_ms), 0);      /* not consulted */
-    unsetenv("UTAH_CL_CACHE");
-    snprintf(path, sizeof path, "%s/utah", dir);
+    assert_int_equal(cache_state("scenes/cube.utah", path, &miss_ms), 2);
+    assert_int_equal(cache_state("scenes/cube.utah", path, &hit_ms), 1);
+    assert_int_equal(cache_state("scenes/cube.utah", NULL, &off_ms), 0);  /* no cache */
     f = fopen(path, "r");
     assert_non_null(f);
     fclose(f);
@@ -542,7 +545,7 @@ static void test_lazy_and_refusals(void **state)
     o.width = 16;
     o.height = 16;
     img = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, NULL);
-    assert_null(ctx->cl);
+    assert_false(ut__cl_created(ctx));
     assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
     assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
     assert_false(plan.opencl);
@@ -550,7 +553,7 @@ static void test_lazy_and_refusals(void **state)
     assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
     assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
     assert_true(plan.opencl);
-    assert_null(ctx->cl);                  /* planning creates nothing */
+    assert_false(ut__cl_created(ctx));                  /* planning creates nothing */
 #ifdef UT_HAVE_CL
     {
         /* refused with a reason: lines, the CPU oracle, hardware models, other accelerators */
@@ -569,7 +572,7 @@ static void test_lazy_and_refusals(void **state)
             assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_UNSUPPORTED);
             assert_non_null(strstr(ut_last_error(ctx), bad[i].want));
         }
-        assert_null(ctx->cl);
+        assert_false(ut__cl_created(ctx));
         o.mode = UT_MODE_RAY;
         o.path = UT_PATH_DEFAULT;
         o.hw = UT_HW_NONE;
@@ -587,18 +590,24 @@ static void test_lazy_and_refusals(void **state)
             assert_int_equal(ut_render(ctx, tex, &r, img, NULL), UT_ERR_UNSUPPORTED);
             assert_non_null(strstr(ut_last_error(ctx), "textures"));
             ut_scene_free(tex);
-            /* a device number that does not exist; a bad UTAH_CL_DEVICE */
+            /* a device number that does not exist, as an option and as the context's */
             o.mode = UT_MODE_FLAT;
             o.cl_device = 64;
             assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
             assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_RANGE);
             assert_non_null(strstr(ut_last_error(ctx), "--cl-device 63"));
             o.cl_device = 0;
-            setenv("UTAH_CL_DEVICE", "x1", 1);
-            assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
-            assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_RANGE);
-            assert_non_null(strstr(ut_last_error(ctx), "UTAH_CL_DEVICE=x1"));
-            unsetenv("UTAH_CL_DEVICE");
+            {
+                ut_context *c2 = NULL;
+                ut_context_desc d;
+                memset(&d, 0, sizeof d);
+                d.cl_device = 65;
+                assert_int_equal(ut_context_create(&d, &c2), UT_OK);
+                assert_int_equal(ut_render_opts_resolve(c2, sc, &o, &r), UT_OK);
+                assert_int_equal(ut_render(c2, sc, &r, img, NULL), UT_ERR_RANGE);
+                assert_non_null(strstr(ut_last_error(c2), "OpenCL device 64"));
+                ut_context_destroy(c2);
+            }
         }
     }
 #else

@@ -154,7 +154,8 @@ static void test_kept_scratch(void **state)
     static const char b_text[] = "camera from 0 0 6 at 0 0 0 up 0 1 0 angle 40\n"
                                  "light point -3 4 6\n"
                                  "sphere 0.5 -0.3 0 1.2\n";
-    int live = 0, before;
+    static const ut__keep_tag tag_a = { "test a" }, tag_b = { "test b" };
+    int live = 0, before, i;
     size_t bytes = 7;
     ut_context_desc d;
     ut_context *ctx = NULL;
@@ -170,35 +171,55 @@ static void test_kept_scratch(void **state)
     d.allocator.user = &live;
     d.threads = 2;
     assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
-    /* the slots */
-    assert_null(ut__keep_take(ctx, UT__KEEP_TRIS, &bytes));
+    /* the mechanism, with tags of this test's own */
+    assert_null(ut__keep_take(ctx, &tag_a, &bytes));
     assert_int_equal(bytes, 0);
     p = ut__alloc(ctx, 100);
     assert_non_null(p);
-    ut__keep_give(ctx, UT__KEEP_TRIS, p, 100);
-    assert_ptr_equal(ut__keep_take(ctx, UT__KEEP_TRIS, &bytes), p);
+    ut__keep_give(ctx, &tag_a, p, 100);
+    assert_ptr_equal(ut__keep_take(ctx, &tag_a, &bytes), p);
     assert_int_equal(bytes, 100);
-    assert_null(ut__keep_take(ctx, UT__KEEP_TRIS, &bytes));
-    ut__keep_give(ctx, UT__KEEP_TRIS, p, 100);
+    assert_null(ut__keep_take(ctx, &tag_a, &bytes));
+    ut__keep_give(ctx, &tag_a, p, 100);
     before = live;
-    ut__keep_give(ctx, UT__KEEP_TRIS, ut__alloc(ctx, 8), 8);      /* replaces p: freed */
+    ut__keep_give(ctx, &tag_a, ut__alloc(ctx, 8), 8);      /* replaces p: freed */
     assert_int_equal(live, before);
-    p = ut__keep_arena(ctx, UT__KEEP_CHUNKS, 64);
+    p = ut__keep_arena(ctx, &tag_b, 64);
     assert_non_null(p);
-    assert_ptr_equal(ut__keep_arena(ctx, UT__KEEP_CHUNKS, 32), p);    /* long enough */
+    assert_ptr_equal(ut__keep_arena(ctx, &tag_b, 32), p);    /* long enough */
     assert_int_equal(live, before + 1);
-    assert_true(ut__keep_arena(ctx, UT__KEEP_CHUNKS, 4096) != NULL);  /* replaced */
+    assert_true(ut__keep_arena(ctx, &tag_b, 4096) != NULL);  /* replaced */
     assert_int_equal(live, before + 1);
-    ctx->keep_bytes[UT__KEEP_CHUNKS] = UT__KEEP_MAX + 1;   /* as a huge scene's would be */
+    for (i = 0; i < UT__KEEP_SLOTS; i++)      /* as a huge scene's would be */
+        if (ctx->keep[i].tag == &tag_b)
+            ctx->keep[i].bytes = UT__KEEP_MAX + 1;
     ut__keep_trim(ctx);
     assert_int_equal(live, before);
-    assert_null(ctx->keep[UT__KEEP_CHUNKS]);
-    assert_non_null(ctx->keep[UT__KEEP_TRIS]);             /* small: kept */
-    p = ctx->keep[UT__KEEP_TRIS];
-    ut__keep_give(ctx, UT__KEEP_TRIS, NULL, 0);         /* nothing given: kept as it is */
-    ut__keep_give(ctx, UT__KEEP_TRIS, p, 8);            /* its own block: no double free */
-    assert_ptr_equal(ctx->keep[UT__KEEP_TRIS], p);
+    assert_null(ut__keep_find(ctx, "test b"));
+    p = ut__keep_find(ctx, "test a");              /* small: kept */
+    assert_non_null(p);
+    ut__keep_give(ctx, &tag_a, NULL, 0);         /* nothing given: kept as it is */
+    ut__keep_give(ctx, &tag_a, p, 8);            /* its own block: no double free */
+    assert_ptr_equal(ut__keep_find(ctx, "test a"), p);
     assert_int_equal(live, before);
+    /* every slot taken: a block given for one more tag is freed, an arena not had */
+    {
+        static const ut__keep_tag many[UT__KEEP_SLOTS] = { { "m" } };
+        int taken = 0;
+        for (i = 0; i < UT__KEEP_SLOTS; i++)
+            if (ut__keep_arena(ctx, &many[i], 16))
+                taken++;
+        assert_int_equal(taken, UT__KEEP_SLOTS - 1);   /* tag_a holds the one left */
+        before = live;
+        ut__keep_give(ctx, &tag_b, ut__alloc(ctx, 8), 8);
+        assert_int_equal(live, before);
+        for (i = 0; i < UT__KEEP_SLOTS; i++)
+            if (ctx->keep[i].tag != &tag_a) {
+                ut__free(ctx, ctx->keep[i].p);
+                ctx->keep[i].tag = NULL;
+                ctx->keep[i].p = NULL;
+            }
+    }
     /* renders */
     assert_int_equal(th_load(ctx, "a.utah", a_text, &a), UT_OK);
     assert_int_equal(th_load(ctx, "b.utah", b_text, &b), UT_OK);
@@ -209,13 +230,13 @@ static void test_kept_scratch(void **state)
     o.mode = UT_MODE_GOURAUD;
     o.threads = 2;
     assert_int_equal(ut_render(ctx, a, &o, a1, NULL), UT_OK);
-    tris = ctx->keep[UT__KEEP_TRIS];
-    chunks = ctx->keep[UT__KEEP_CHUNKS];
+    tris = ut__keep_find(ctx, "prepared triangles");
+    chunks = ut__keep_find(ctx, "prepared triangles' chunks");
     assert_non_null(tris);
     assert_non_null(chunks);
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
-    assert_ptr_equal(ctx->keep[UT__KEEP_TRIS], tris);
-    assert_ptr_equal(ctx->keep[UT__KEEP_CHUNKS], chunks);
+    assert_ptr_equal(ut__keep_find(ctx, "prepared triangles"), tris);
+    assert_ptr_equal(ut__keep_find(ctx, "prepared triangles' chunks"), chunks);
     assert_int_equal(ut_render(ctx, b, &o, bi, NULL), UT_OK);
     memset(a2->data, 0, (size_t)a2->stride * (size_t)a2->height);
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
@@ -225,7 +246,7 @@ static void test_kept_scratch(void **state)
     o.mode = UT_MODE_RAY;
     o.spd = true;
     assert_int_equal(ut_render(ctx, a, &o, a1, NULL), UT_OK);
-    assert_non_null(ctx->keep[UT__KEEP_CORNERS]);
+    assert_non_null(ut__keep_find(ctx, "the SPD corner colours"));
     {
         ut_image *small = th_image(ctx, 40, 30, UT_PIXEL_RGBA8);
         assert_int_equal(ut_render(ctx, b, &o, small, NULL), UT_OK);
@@ -234,10 +255,10 @@ static void test_kept_scratch(void **state)
     memset(a2->data, 0, (size_t)a2->stride * (size_t)a2->height);
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
     assert_memory_equal(a1->data, a2->data, (size_t)a1->stride * (size_t)a1->height);
-    p = ctx->keep[UT__KEEP_CORNERS];
+    p = ut__keep_find(ctx, "the SPD corner colours");
     o.spd = false;                  /* a render that takes no corners leaves them kept */
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
-    assert_ptr_equal(ctx->keep[UT__KEEP_CORNERS], p);
+    assert_ptr_equal(ut__keep_find(ctx, "the SPD corner colours"), p);
     ut_image_free(a1);
     ut_image_free(a2);
     ut_image_free(bi);
@@ -246,6 +267,49 @@ static void test_kept_scratch(void **state)
     assert_true(live > 0);        /* the kept blocks (and the pool) */
     ut_context_destroy(ctx);
     assert_int_equal(live, 0);
+}
+
+/* Errors are sticky: the first failure's message stays until it is read or cleared. */
+static void test_sticky_error(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    (void)state;
+    assert_string_equal(ut_last_error(ctx), "");
+    assert_int_equal(th_load(ctx, "first.utah", "bogus\n", &sc), UT_ERR_PARSE);
+    assert_int_equal(th_load(ctx, "second.utah", "bogus\n", &sc), UT_ERR_PARSE);
+    assert_non_null(strstr(ut_last_error(ctx), "first.utah:1:"));   /* not overwritten */
+    assert_non_null(strstr(ut_last_error(ctx), "first.utah:1:"));   /* still readable */
+    assert_int_equal(th_load(ctx, "third.utah", "bogus\n", &sc), UT_ERR_PARSE);
+    assert_non_null(strstr(ut_last_error(ctx), "third.utah:1:"));   /* read: recorded anew */
+    assert_int_equal(th_load(ctx, "fourth.utah", "bogus\n", &sc), UT_ERR_PARSE);
+    ut_clear_error(ctx);
+    assert_string_equal(ut_last_error(ctx), "");
+    assert_int_equal(th_load(ctx, "fifth.utah", "bogus\n", &sc), UT_ERR_PARSE);
+    assert_non_null(strstr(ut_last_error(ctx), "fifth.utah:1:"));
+    ut_context_destroy(ctx);
+}
+
+/* The context's description: a negative OpenCL device is out of range; the cache folder
+ * is copied (the caller's string may go away). */
+static void test_context_desc(void **state)
+{
+    ut_context *ctx = NULL;
+    ut_context_desc d;
+    char dir[64];
+    (void)state;
+    memset(&d, 0, sizeof d);
+    d.cl_device = -1;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_ERR_RANGE);
+    assert_null(ctx);
+    d.cl_device = 3;
+    strcpy(dir, "/tmp/somewhere");
+    d.cl_cache_dir = dir;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    dir[0] = 'X';
+    assert_string_equal(ctx->cl_cache_dir, "/tmp/somewhere");
+    assert_int_equal(ctx->cl_device, 3);
+    ut_context_destroy(ctx);
 }
 
 int main(void)
@@ -257,6 +321,8 @@ int main(void)
         cmocka_unit_test(test_camera_matrices),
         cmocka_unit_test(test_normalize_zero),
         cmocka_unit_test(test_context_hooks),
+        cmocka_unit_test(test_sticky_error),
+        cmocka_unit_test(test_context_desc),
         cmocka_unit_test(test_kept_scratch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -209,6 +209,8 @@ static void test_unsupported_modes(void **state)
     o.engine = UT_ENGINE_CL;         /* lines do not go to the kernels (or no OpenCL at all) */
     o.mode = UT_MODE_WIRE;
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_UNSUPPORTED);
+    assert_non_null(strstr(ut_last_error(ctx), "OpenCL") ? strstr(ut_last_error(ctx), "OpenCL")
+                                                          : strstr(ut_last_error(ctx), "wire"));
     ut_image_get(img, 0, 0, c);
     assert_true(c[0] == 0 && c[3] == 0);        /* left untouched */
     o.engine = UT_ENGINE_DEFAULT;

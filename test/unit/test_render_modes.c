@@ -341,7 +341,7 @@ static void test_corner_cache_invisible(void **state)
                 o.threads = th;
                 o.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
                 on = th_render(ctx, text, &o, &st_on);
-                ut__test_corner_cache(ctx, false);
+                ut__test_switch(ctx, "corner-cache", false);
                 off = th_render(ctx, text, &o, &st_off);
                 diff = pixels_differ(on, off);
                 print_message("%s %s %dT: %zu of %zu corners reused, %zu pixels differ\n",
@@ -445,7 +445,7 @@ static void test_wide_rows_identical(void **state)
                     assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
                     if (ut_render(ctx, sc, &o, on, &st_on) != UT_OK)
                         fail_msg("%s: %s", ut_mode_name(o.mode), ut_last_error(ctx));
-                    ut__test_wide_raster(ctx, false);
+                    ut__test_switch(ctx, "wide-rows", false);
                     assert_int_equal(ut_render(ctx, sc, &o, off, &st_off), UT_OK);
                     diff = pixels_differ(on, off);
                     if (diff)
@@ -481,7 +481,7 @@ static void test_wide_rows_identical(void **state)
  * (ut__raster_imm_*); that gives the image the bands give, byte for byte, with the same
  * counters: every shading mode (textured Spot in Phong, Gouraud and unlit with its
  * trilinear texture; the teapot with perspective-correct colour and near-plane clipping)
- * and the Z-buffer, against the same render through the bands (ut__test_immediate). */
+ * and the Z-buffer, against the same render through the bands (ut__test_switch "immediate"). */
 static void test_immediate_identical(void **state)
 {
     static const ut_mode modes[4] = { UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
@@ -516,7 +516,7 @@ static void test_immediate_identical(void **state)
                 imm = th_image(ctx, 128, 96, UT_PIXEL_RGBA8);
                 bands = th_image(ctx, 128, 96, UT_PIXEL_RGBA8);
                 assert_int_equal(ut_render(ctx, sc, &o, imm, &a), UT_OK);
-                ut__test_immediate(ctx, false);
+                ut__test_switch(ctx, "immediate", false);
                 assert_int_equal(ut_render(ctx, sc, &o, bands, &b), UT_OK);
                 diff = pixels_differ(imm, bands);
                 print_message("%s %s%s: %zu pixels differ, %zu shaded, %zu and %zu bytes "
