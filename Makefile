@@ -76,7 +76,7 @@ ALL_LDFLAGS := $(SANFLAGS) $(LDFLAGS)
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 # The OpenCL kernels, embedded as byte arrays (tools/embed.sh): a static link needs no files.
-CL_KERNELS := kernels/light.cl kernels/zbuf.cl kernels/ray.cl
+CL_KERNELS := kernels/zbuf.cl kernels/ray.cl
 ifneq ($(filter cl,$(FEATURES)),)
 LIB_OBJ  += $(BUILD)/obj/gen/cl_sources.o
 endif
@@ -104,7 +104,9 @@ $(BUILD)/obj/%.o: %.c $(STAMP)
 $(BUILD)/gen/cl_sources.c: $(CL_KERNELS) tools/embed.sh
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  EMBED   $(CL_KERNELS)")
-	$(Q)sh tools/embed.sh $@ zbuf=kernels/light.cl,kernels/zbuf.cl ray=kernels/light.cl,kernels/ray.cl
+	$(Q)sh tools/embed.sh $@ zbuf=kernels/zbuf.cl ray=kernels/ray.cl
+# (cl_sources.c.d: the shared headers the kernels include, written by embed.sh)
+-include $(BUILD)/gen/cl_sources.c.d
 $(BUILD)/obj/gen/cl_sources.o: $(BUILD)/gen/cl_sources.c $(STAMP)
 	@mkdir -p $(dir $@)
 	$(Q)$(CC) $(ALL_CFLAGS) -c $< -o $@

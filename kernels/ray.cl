@@ -2,7 +2,7 @@
  * is one pixel (ss x ss samples at sub-pixel centres, box mean) or, under --spd, one pixel
  * corner: one per work-item (ut_k_ray_trace), or on CPU devices blocks of them taken from a
  * counter by one work-item per compute unit (ut_k_ray_trace_blocks).  Double precision throughout, no contraction, the formulas and their order of
- * operations copied from src/ray/prim.c, bvh.c, trace.c and src/render/light.c, so a hit,
+ * operations copied from src/ray/prim.c, bvh.c and trace.c, the lighting src/shade/phong.h itself, so a hit,
  * a normal and a colour equal the C tracer's (up to pow()'s ulps where a specular exponent is
  * not a whole number).  Shade()'s recursion becomes a loop over an explicit stack of pending
  * rays, each with its depth and its weight (the product of the Ks / T factors above it), and
@@ -10,6 +10,8 @@
  * data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #pragma OPENCL FP_CONTRACT OFF
+#include "../src/core/clc.h"
+#include "../src/shade/phong.h"
 
 #define PRIM_TRI 0
 #define PRIM_SPHERE 1
@@ -33,8 +35,8 @@
 #define PD_NRM 12           /* n[0..2], 9 (the float normals, exact) */
 #define PD_FRONT 21
 #define PD_BACK 24
-#define MAT_N 8             /* ka kd ks shine transmit ior (floats, exact) */
-#define LIGHT_N 16          /* kind, position, direction, colour, c1 c2 c3 */
+#define MAT_N UT_MT_N       /* the records of src/shade/phong.h */
+#define LIGHT_N UT_LT_N
 #define XF_N 32             /* fwd, inv: row-major 4 x 4 */
 /* view doubles */
 #define V_FROM 0
@@ -811,11 +813,11 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         nsf = entering ? ns : ns * -1;
         C = load3(pd + (entering ? PD_FRONT : PD_BACK));
         V = dn * -1;
-        light_ambient(model, vw[V_AMBIENT], m, C, rgb);     /* kernels/light.cl */
+        ut__light_ambient(model, vw[V_AMBIENT], m, C, rgb);     /* src/shade/phong.h */
         for (i = 0; i < nl; i++) {
             __global const double *l = sc->lights + (size_t)i * LIGHT_N;
-            bool dir = l[0] != 0;
-            double3 L = dir ? load3(l + 4) * -1 : load3(l + 1) - p;
+            bool dir = l[UT_LT_KIND] != 0;
+            double3 L = dir ? load3(l + UT_LT_DIR) * -1 : load3(l + UT_LT_POS) - p;
             ray s;
             if (!(vdot(nsf, L) > 0))        /* facing away: no shadow ray (SPD rule 10) */
                 continue;
@@ -824,14 +826,14 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
                 s.d = vnormalize(L);
                 s.tmax = HUGE_VAL;
             } else {
-                s.d = load3(l + 1) - s.o;
+                s.d = load3(l + UT_LT_POS) - s.o;
                 s.tmax = 1;
             }
             s.tmin = 0;
             ray_setup(&s);
             cnt[K_SHADOW]++;
             if (!bvh_any(sc, cnt, &s))
-                light_term(l, m, model, C, p, nsf, V, rgb);
+                ut__light_term(l, m, model, C, p, nsf, V, rgb);
         }
         /* light.c returns floats */
         out[0] += wt * (double)(float)rgb[0];
@@ -839,10 +841,10 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         out[2] += wt * (double)(float)rgb[2];
         if (depth >= maxd)
             continue;
-        kr = m[2];
-        kt = m[4];
+        kr = m[UT_MT_KS];
+        kt = m[UT_MT_TRANSMIT];
         if (kt > 0) {
-            double eta = entering ? 1.0 / m[5] : m[5];
+            double eta = entering ? 1.0 / m[UT_MT_IOR] : m[UT_MT_IOR];
             double3 n = nsf, tdir;
             if (!(vdot(dn, nsf) < 0))
                 n = nf;
@@ -864,7 +866,7 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
                 }
             }
         }
-        if ((kr > 0 && (spd || wt * kr >= CUTOFF)) || (spd && m[4] > 0)) {
+        if ((kr > 0 && (spd || wt * kr >= CUTOFF)) || (spd && m[UT_MT_TRANSMIT] > 0)) {
             double3 rdir = dn - nsf * (2 * vdot(dn, nsf));
             if (!(vdot(rdir, nf) > 0))
                 rdir = dn - nf * (2 * vdot(dn, nf));
@@ -1008,10 +1010,10 @@ __kernel void ut_k_ray_trace_blocks(SCENE_ARGS, const int first, const int count
         counts[((size_t)run * get_global_size(0) + get_global_id(0)) * K_N + k] = sum[k];
 }
 
-/* Test kernel: light.cl's spow(x[i], n[i]) for the host's check against pow(). */
+/* Test kernel: ut__spow(x[i], n[i]) (src/shade/phong.h) for the host's check against pow(). */
 __kernel void ut_ray_pow_test(__global const double *x, __global const double *n,
                               __global double *out)
 {
     size_t i = get_global_id(0);
-    out[i] = spow(x[i], n[i]);
+    out[i] = ut__spow(x[i], n[i]);
 }

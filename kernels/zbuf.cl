@@ -13,9 +13,12 @@
  *     colours, the fixed lighting tables: the image is bit-identical to the C fixed path.
  *   ut_zbuf_float: the float path (src/raster/rast.c): edge functions in double from the
  *     same canonical endpoints, attributes in float, the phong shader's lighting in double
- *     (src/render/light.c); needs cl_khr_fp64.
+ *     (src/shade/phong.h); needs cl_khr_fp64.
  * FP_CONTRACT is off so that no multiply-add is fused where the C code rounds twice. */
 #pragma OPENCL FP_CONTRACT OFF
+#include "../src/core/clc.h"
+#include "../src/shade/fixed.h"
+#include "../src/shade/phong.h"
 
 #define BAND_ROWS 16
 #define ZF 24
@@ -66,115 +69,11 @@
 #define C_LOOK 5
 #define C_N 6
 
-/* the fixed lighting header (cl_raster.c packs ut__lightfx so) */
-#define LH_NL 0
-#define LH_REFLECT 1
-#define LH_NMAT 2
-#define LH_L 3
-#define LH_H 27
-#define LH_V 51
-#define LH_LV 54
-#define LH_RSQ 62
-#define LFX_LIGHTS 8
-#define LFX_POW 4096
-#define LFX_RSQ 1024
-#define LFX_COEF (3 + 6 * LFX_LIGHTS)
+/* ---- exact integer helpers (src/core/clc.h) ---- */
 
-/* ---- exact integer helpers ---- */
-typedef struct i128 { ulong hi, lo; } i128;
-
-static i128 mul128(long a, long b)
+static long div128_round(ut__i128 n, long d)
 {
-    i128 r;
-    r.lo = (ulong)a * (ulong)b;
-    r.hi = (ulong)mul_hi(a, b);
-    return r;
-}
-
-static i128 add128(i128 a, i128 b)
-{
-    i128 r;
-    r.lo = a.lo + b.lo;
-    r.hi = a.hi + b.hi + (r.lo < a.lo ? 1 : 0);
-    return r;
-}
-
-static i128 neg128(i128 a)
-{
-    i128 r;
-    r.lo = ~a.lo + 1;
-    r.hi = ~a.hi + (r.lo == 0 ? 1 : 0);
-    return r;
-}
-
-static i128 shl128(i128 a, int n)     /* 0 < n < 64 */
-{
-    i128 r;
-    r.hi = (a.hi << n) | (a.lo >> (64 - n));
-    r.lo = a.lo << n;
-    return r;
-}
-
-/* (u1 2^64 + u0) / v for u1 < v: quotient, *rem the remainder (Hacker's Delight, divlu) */
-static ulong divlu(ulong u1, ulong u0, ulong v, ulong *rem)
-{
-    const ulong b = (ulong)1 << 32;
-    ulong un1, un0, vn1, vn0, q1, q0, un32, un21, un10, rhat;
-    int s = (int)clz(v);
-    v <<= s;
-    vn1 = v >> 32;
-    vn0 = v & 0xffffffffUL;
-    un32 = s ? (u1 << s) | (u0 >> (64 - s)) : u1;
-    un10 = u0 << s;
-    un1 = un10 >> 32;
-    un0 = un10 & 0xffffffffUL;
-    q1 = un32 / vn1;
-    rhat = un32 - q1 * vn1;
-    while (q1 >= b || q1 * vn0 > b * rhat + un1) {
-        q1 -= 1;
-        rhat += vn1;
-        if (rhat >= b)
-            break;
-    }
-    un21 = un32 * b + un1 - q1 * v;
-    q0 = un21 / vn1;
-    rhat = un21 - q0 * vn1;
-    while (q0 >= b || q0 * vn0 > b * rhat + un0) {
-        q0 -= 1;
-        rhat += vn1;
-        if (rhat >= b)
-            break;
-    }
-    *rem = (un21 * b + un0 - q0 * v) >> s;
-    return q1 * b + q0;
-}
-
-/* round(n / d) (ties up) for d > 0, saturated to +-STEP_MAX: rast_fixed.c's div128_round */
-static long div128_round(i128 n, long d)
-{
-    i128 h;
-    ulong q, r = 0;
-    bool neg;
-    h.hi = 0;
-    h.lo = (ulong)(d / 2);
-    n = add128(n, h);
-    neg = (n.hi >> 63) != 0;
-    if (neg)
-        n = neg128(n);
-    if (n.hi >= (ulong)d)
-        return neg ? -STEP_MAX : STEP_MAX;
-    q = divlu(n.hi, n.lo, (ulong)d, &r);
-    if (q >= (ulong)STEP_MAX)
-        return neg ? -STEP_MAX : STEP_MAX;
-    if (neg)
-        return -(long)q - (r != 0 ? 1 : 0);
-    return (long)q;
-}
-
-static long floor_div(long a, long b)   /* b > 0 */
-{
-    long q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
+    return ut__div128_round(n, d, STEP_MAX);
 }
 
 /* Test kernel: div128_round of (hi, lo) / d for the host's check against __int128. */
@@ -182,7 +81,7 @@ __kernel void ut_zbuf_div_test(__global const ulong *num, __global const long *d
                                __global long *out)
 {
     size_t i = get_global_id(0);
-    i128 n;
+    ut__i128 n;
     n.hi = num[2 * i];
     n.lo = num[2 * i + 1];
     out[i] = div128_round(n, den[i]);
@@ -197,12 +96,12 @@ static void row_span_fx(__global const long *s, int S, long yc, int *xa, int *xb
     for (k = 0; k < 3; k++) {
         long A = s[FXR_A + k], r = s[FXR_B + k] * yc + s[FXR_C + k], x;
         if (A > 0) {
-            x = -floor_div(r, A);
-            x = -floor_div(-(x - hsub), one);
+            x = -ut__floor_div(r, A);
+            x = -ut__floor_div(-(x - hsub), one);
             if (x > lo) lo = x;
         } else if (A < 0) {
-            x = floor_div(r, -A);
-            x = floor_div(x - hsub, one);
+            x = ut__floor_div(r, -A);
+            x = ut__floor_div(x - hsub, one);
             if (x < hi) hi = x;
         } else if (r < 0) {
             lo = hi + 1;
@@ -214,110 +113,12 @@ static void row_span_fx(__global const long *s, int S, long yc, int *xa, int *xb
 
 static long plane_at_fx(__global const long *s, const long w[3], const long v[3], int shift)
 {
-    i128 acc = add128(add128(mul128(w[0] + s[FXR_BIAS + 0], v[0]),
-                             mul128(w[1] + s[FXR_BIAS + 1], v[1])),
-                      mul128(w[2] + s[FXR_BIAS + 2], v[2]));
+    ut__i128 acc = ut__add128(ut__add128(ut__mul128(w[0] + s[FXR_BIAS + 0], v[0]),
+                             ut__mul128(w[1] + s[FXR_BIAS + 1], v[1])),
+                      ut__mul128(w[2] + s[FXR_BIAS + 2], v[2]));
     if (shift)
-        acc = shl128(acc, shift);
+        acc = ut__shl128(acc, shift);
     return div128_round(acc, s[FXR_AREA2]);
-}
-
-static long sra(long v, int s)
-{
-    return floor_div(v, (long)1 << s);
-}
-
-/* light_fixed.c's ut__lightfx_eval */
-static void lfx_eval(__global const int *lh, __global const int *coef,
-                     __global const ushort *pow_all, uint material, const int n[3],
-                     const int C[3], long out[3], ulong *cnt)
-{
-    int n_mat = lh[LH_NMAT], nl = lh[LH_NL], k, c;
-    uint m = material < (uint)n_mat ? material : (uint)(n_mat - 1);
-    __global const int *cf = coef + (size_t)m * LFX_COEF;
-    __global const ushort *pw = pow_all + (size_t)m * (LFX_POW + 1);
-    long D[3] = { 0, 0, 0 }, Sp[3] = { 0, 0, 0 }, ndv = 0;
-    ulong mul = 0, add = 0, look = 0;
-    bool reflect = lh[LH_REFLECT] != 0;
-    if (reflect) {
-        ndv = sra((long)n[0] * lh[LH_V + 0] + (long)n[1] * lh[LH_V + 1] +
-                  (long)n[2] * lh[LH_V + 2], 14);
-        mul += 3;
-        add += 2;
-    }
-    for (k = 0; k < nl; k++) {
-        long ndl = sra((long)n[0] * lh[LH_L + 3 * k + 0] + (long)n[1] * lh[LH_L + 3 * k + 1] +
-                       (long)n[2] * lh[LH_L + 3 * k + 2], 14), x;
-        __global const int *kd = cf + 3 + 6 * k, *ks = kd + 3;
-        mul += 3;
-        add += 2;
-        if (ndl <= 0)
-            continue;
-        for (c = 0; c < 3; c++)
-            D[c] += ndl * kd[c];
-        mul += 3;
-        add += 3;
-        if (!(ks[0] | ks[1] | ks[2]))
-            continue;
-        if (reflect) {
-            x = sra(2 * ndl * ndv, 14) - lh[LH_LV + k];
-            mul += 2;
-            add += 1;
-        } else {
-            x = sra((long)n[0] * lh[LH_H + 3 * k + 0] + (long)n[1] * lh[LH_H + 3 * k + 1] +
-                    (long)n[2] * lh[LH_H + 3 * k + 2], 14);
-            mul += 3;
-            add += 2;
-        }
-        if (x <= 0)
-            continue;
-        if (x > 16384)
-            x = 16384;
-        {
-            long p = pw[(x * LFX_POW + 16384 / 2) / 16384];
-            look += 1;
-            for (c = 0; c < 3; c++)
-                Sp[c] += p * ks[c];
-            mul += 3;
-            add += 3;
-        }
-    }
-    for (c = 0; c < 3; c++) {
-        long I = (long)cf[c] * C[c] + sra(D[c], 14) * C[c] + Sp[c];
-        out[c] = I <= 0 ? 0 : (I * 255 + 2048) >> 12;
-    }
-    mul += 9;
-    add += 9;
-    cnt[C_MUL] += mul;
-    cnt[C_ADD] += add;
-    cnt[C_LOOK] += look;
-}
-
-/* light_fixed.c's ut__lightfx_normalize */
-static void lfx_normalize(__global const int *lh, int n[3], ulong *cnt)
-{
-    long n2 = (long)n[0] * n[0] + (long)n[1] * n[1] + (long)n[2] * n[2];
-    long idx, y, t;
-    int c, it;
-    if (n2 == 0)
-        return;
-    idx = (n2 * LFX_RSQ + ((long)1 << 27)) >> 28;
-    if (idx > LFX_RSQ)
-        idx = LFX_RSQ;
-    y = lh[LH_RSQ + idx];
-    for (it = 0; it < (idx < LFX_RSQ / 4 ? 2 : 1); it++) {
-        t = ((n2 * y) >> 14) * y >> 14;
-        y = (y * (((long)3 << 28) - t)) >> 29;
-        if (y < 0)
-            y = 0;
-        cnt[C_MUL] += 3;
-        cnt[C_ADD] += 1;
-    }
-    for (c = 0; c < 3; c++)
-        n[c] = (int)sra((long)n[c] * y + (1 << 13), 14);
-    cnt[C_MUL] += 3 + 3;
-    cnt[C_ADD] += 2 + 3;
-    cnt[C_LOOK] += 1;
 }
 
 static uchar clamp8(long v)
@@ -406,11 +207,11 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
                         int n[3], Cq[3];
                         long o3[3];
                         for (k = 0; k < 3; k++) {
-                            n[k] = (int)floor_div(nn[k] + ((long)1 << (NF - 1)), (long)1 << NF);
+                            n[k] = (int)ut__floor_div(nn[k] + ((long)1 << (NF - 1)), (long)1 << NF);
                             Cq[k] = (int)s[FXR_CQ + k];
                         }
-                        lfx_normalize(lh, n, cnt);
-                        lfx_eval(lh, coef, pw, (uint)s[FXR_PRIM], n, Cq, o3, cnt);
+                        ut__lfx_normalize(lh, n, cnt + C_MUL);
+                        ut__lfx_eval(lh, coef, pw, (uint)s[FXR_PRIM], n, Cq, o3, cnt + C_MUL);
                         for (k = 0; k < 3; k++) {
                             long v = (o3[k] + ((long)1 << (CF - 1))) >> CF;
                             p[k] = clamp8(v);
@@ -625,16 +426,6 @@ static void row_span_fl(const double *s, double py, int *xa, int *xb)
     if (*xb > x1) *xb = x1;
 }
 
-/* math.c's ut_v3d_normalize: a / |a|, 0 for zero or non-finite */
-static double3 normalize3(double3 a)
-{
-    double l = sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
-    if (!(l > 0) || !isfinite(l))
-        return (double3)(0, 0, 0);
-    l = 1.0 / l;
-    return (double3)(a.x * l, a.y * l, a.z * l);
-}
-
 /* env: ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2, 3 phong-reflect),
  * n_lights, n_materials; materials: ka kd ks shine (the last: the default material);
  * lights: kind (0 point, 1 directional), position xyz, direction xyz, colour rgb, c1 c2 c3 */
@@ -645,17 +436,16 @@ static double3 normalize3(double3 a)
 #define EV_MODEL 8
 #define EV_NL 9
 #define EV_NMAT 10
-#define LT_N 13
 
 static double3 to_eye(__global const double *env, double3 p)
 {
     if (env[EV_ORTHO] != 0)
         return (double3)(-env[EV_VIEW + 0], -env[EV_VIEW + 1], -env[EV_VIEW + 2]);
-    return normalize3((double3)(env[EV_EYE + 0] - p.x, env[EV_EYE + 1] - p.y,
+    return ut__v3_normalize((double3)(env[EV_EYE + 0] - p.x, env[EV_EYE + 1] - p.y,
                                 env[EV_EYE + 2] - p.z));
 }
 
-/* light.c's ut__light_eval (kernels/light.cl) */
+/* shade/light.c's ut__light_eval, from the terms of src/shade/phong.h */
 static float4 light_eval(__global const double *env, __global const double *m,
                          __global const double *lights, float3 C, double3 P, double3 N,
                          double3 V)
@@ -663,9 +453,9 @@ static float4 light_eval(__global const double *env, __global const double *m,
     double rgb[3];
     double3 Cd = convert_double3(C);
     int i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
-    light_ambient(model, env[EV_AMB], m, Cd, rgb);
+    ut__light_ambient(model, env[EV_AMB], m, Cd, rgb);
     for (i = 0; i < nl; i++)
-        light_term(lights + (size_t)i * LT_N, m, model, Cd, P, N, V, rgb);
+        ut__light_term(lights + (size_t)i * UT_LT_N, m, model, Cd, P, N, V, rgb);
     return (float4)((float)rgb[0], (float)rgb[1], (float)rgb[2], 1.0f);
 }
 
@@ -782,8 +572,8 @@ static void float_sample(const double *s, int na, int flags, int x, int yb, int 
         }
         if (flags & F_PHONG) {
             uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
-            __global const double *m = mats + 4 * (size_t)(mi < nm ? mi : nm);
-            double3 n = normalize3((double3)(attr[0], attr[1], attr[2]));
+            __global const double *m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
+            double3 n = ut__v3_normalize((double3)(attr[0], attr[1], attr[2]));
             double3 p = (double3)(attr[3], attr[4], attr[5]);
             if (n.x == 0 && n.y == 0 && n.z == 0)
                 n = to_eye(env, p);
@@ -1007,7 +797,7 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
 }
 
 /* ---- Phong into RGBA8, eight samples as lanes: float_sample's F_PHONG | F_PERSPECTIVE
- * case with its lighting (kernels/light.cl) done lane by lane, each lane with the scalar
+ * case with its lighting (src/shade/phong.h) done lane by lane, each lane with the scalar
  * code's operations in its order (sqrt and division are correctly rounded in double;
  * lanes that a test rules out compute and are then discarded by select) ---- */
 
@@ -1036,7 +826,7 @@ static v3x8 bcast3(double3 a)
     return r;
 }
 
-/* normalize3 */
+/* ut__v3_normalize */
 static v3x8 normalize8(v3x8 a)
 {
     double8 l = sqrt(a.x * a.x + a.y * a.y + a.z * a.z), il = 1.0 / l;
@@ -1047,7 +837,7 @@ static v3x8 normalize8(v3x8 a)
     return sel3(zero, r, (l > 0) & isfinite(l));
 }
 
-/* light.cl's lunit */
+/* ut__lunit (src/shade/phong.h) */
 static v3x8 lunit8(v3x8 a)
 {
     double8 l2 = a.x * a.x + a.y * a.y + a.z * a.z, s = 1.0 / sqrt(l2);
@@ -1074,7 +864,7 @@ static v3x8 to_eye8(__global const double *env, v3x8 p)
  * lane */
 static double8 spow8(double8 x, double n)
 {
-    if (spow_whole(n)) {
+    if (ut__spow_whole(n)) {
         uint e = (uint)n;
         double8 r = (double8)1;
         while (e) {
@@ -1089,7 +879,7 @@ static double8 spow8(double8 x, double n)
         int i;
         vstore8(x, 0, xs);
         for (i = 0; i < 8; i++)
-            rs[i] = spow(xs[i], n);
+            rs[i] = ut__spow(xs[i], n);
         return vload8(0, rs);
     }
 }
@@ -1110,27 +900,28 @@ static void light_term8(__global const double *l, __global const double *m, int 
 {
     v3x8 L;
     double8 att = (double8)1, ndl, spec = (double8)0;
-    double ir = l[7], ig = l[8], ib = l[9], ks = m[2], shine = m[3];
-    float kd = (float)m[1];
+    double ir = l[UT_LT_COLOR], ig = l[UT_LT_COLOR + 1], ib = l[UT_LT_COLOR + 2];
+    double ks = m[UT_MT_KS], shine = m[UT_MT_SHINE];
+    float kd = (float)m[UT_MT_KD];
     long8 on;
-    if (l[0] != 0) {                        /* directional */
-        L = bcast3(lunit((double3)(-l[4], -l[5], -l[6])));
+    if (l[UT_LT_KIND] != 0) {               /* directional */
+        L = bcast3(ut__v3_load(l + UT_LT_TO));
     } else {
         v3x8 toL;
         double8 d;
-        toL.x = l[1] - P.x;
-        toL.y = l[2] - P.y;
-        toL.z = l[3] - P.z;
+        toL.x = l[UT_LT_POS] - P.x;
+        toL.y = l[UT_LT_POS + 1] - P.y;
+        toL.z = l[UT_LT_POS + 2] - P.z;
         d = sqrt(dot8(toL, toL));
         L = lunit8(toL);
-        if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
-            double8 den = l[10] + l[11] * d + l[12] * d * d;
+        if (l[UT_LT_C1] > 0 || l[UT_LT_C2] > 0 || l[UT_LT_C3] > 0) {
+            double8 den = l[UT_LT_C1] + l[UT_LT_C2] * d + l[UT_LT_C3] * d * d;
             att = select((double8)1, 1 / den, den > 1);
         }
     }
     ndl = dot8(N, L);
     on = ndl > 0;
-    if (model == LIGHTING_HW2) {
+    if (model == UT_LM_HW2) {
         double8 rv = dot8(mirror8(ndl, N, L), V);
         double mx = fmax(ir, fmax(ig, ib));
         if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
@@ -1140,7 +931,7 @@ static void light_term8(__global const double *l, __global const double *m, int 
         rgb[2] = select(rgb[2], rgb[2] + att * (0.6 * C.z * ib * ndl + spec * ib), on);
         return;
     }
-    if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
+    if (ks > 0 && model == UT_LM_PHONG_REFLECT) {
         double8 rv = dot8(mirror8(ndl, N, L), V);
         spec = select((double8)0, ks * spow8(rv, shine), rv > 0);
     } else if (ks > 0) {
@@ -1173,9 +964,9 @@ static p8mat phong8_material(const double *s, __global const double *env,
     uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
     double amb[3];
     int k;
-    q.m = mats + 4 * (size_t)(mi < nm ? mi : nm);
+    q.m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
     q.C = (double3)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1], (float)s[FLR_RGBA + 2]);
-    light_ambient((int)env[EV_MODEL], env[EV_AMB], q.m, q.C, amb);
+    ut__light_ambient((int)env[EV_MODEL], env[EV_AMB], q.m, q.C, amb);
     for (k = 0; k < 3; k++)
         q.amb[k] = (double8)amb[k];
     return q;
@@ -1208,7 +999,7 @@ static uint8 phong8_colour(const double *s, const p8mat *pm, double8 a0, double8
     for (k = 0; k < 3; k++)
         rgb[k] = pm->amb[k];
     for (i = 0; i < nl; i++)
-        light_term8(lights + (size_t)i * LT_N, pm->m, model, pm->C, P, N, V, rgb);
+        light_term8(lights + (size_t)i * UT_LT_N, pm->m, model, pm->C, P, N, V, rgb);
     return u8x8(convert_float8(rgb[0])) | (u8x8(convert_float8(rgb[1])) << 8) |
            (u8x8(convert_float8(rgb[2])) << 16) | (uint8)((uint)to_u8(1.0f) << 24);
 }

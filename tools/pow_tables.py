@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-# tools/pow_tables.py: prints the tables of pow_pos (kernels/light.cl), each value the double
-# nearest the exact one (mpmath at 200 bits).  Not part of the build: the output is pasted
-# into light.cl, and test_kernel_pow (test/unit/test_cl_ray.c) checks the function against
-# the C library's pow() over every table entry.
+# tools/pow_tables.py: prints the tables of ut__pow_pos (src/shade/pow.h), each value the
+# double nearest the exact one (mpmath at 200 bits).  Not part of the build: the output is
+# pasted into pow.h, and test_pow_c and test_kernel_pow (test/unit/test_cl_ray.c) check the
+# function against the C library's pow() over every table entry.
 #   invc[i], logc[i]: bucket i of z in [0.75, 1.5), 128 runs of equal bit patterns
 #   (z's bits minus 0.75's, shifted right by 45); c the bucket's midpoint, invc the double
 #   nearest 1/c, logc the double nearest -log(invc) (so log z = logc + log1p(z invc - 1)).

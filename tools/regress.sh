@@ -160,10 +160,8 @@ if [ $# -ne 3 ]; then
   exit 2
 fi
 dir=$1; cli_a=$2; cli_b=$3
-rm -rf "$dir/a" "$dir/b"
-mkdir -p "$dir/a" "$dir/b" "$dir/cache"
-# the OpenCL program caches (utah's and PoCL's) of this run only
-export XDG_CACHE_HOME="$dir/cache" POCL_CACHE_DIR="$dir/cache/pocl"
+rm -rf "$dir/a" "$dir/b" "$dir/cache-a" "$dir/cache-b"
+mkdir -p "$dir/a" "$dir/b" "$dir/cache-a" "$dir/cache-b"
 
 # One case with CLI $1 into folder $2 (its variables are rc_*, out, id and stats): the outputs, the exit status, stdout with the host
 # timings and the output folder taken out, stderr with the folder taken out.
@@ -173,8 +171,11 @@ run_case() {
   rc_args=$(echo "$*" | sed "s|@|$out/$id|g")
   stats=""
   case "$1" in render) stats="--stats --quiet" ;; esac
+  # each build with OpenCL program caches (utah's and PoCL's) of its own, empty at the start
   # shellcheck disable=SC2086
-  "$rc_cli" $rc_args $stats >"$out/$id.stdout" 2>"$out/$id.stderr" </dev/null
+  XDG_CACHE_HOME="$out/../cache-$(basename "$out")" \
+  POCL_CACHE_DIR="$out/../cache-$(basename "$out")/pocl" \
+    "$rc_cli" $rc_args $stats >"$out/$id.stdout" 2>"$out/$id.stderr" </dev/null
   echo $? >"$out/$id.rc"
   # not compared: host timings, the OpenCL cache's state, memory figures, and the corner
   # cache's hits (with several threads they depend on which worker drew which chunk)

@@ -58,16 +58,14 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
 
 /* The float path's phong shading for the kernel (render.c fills it from its lighting
  * environment): env = ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2,
- * 3 phong-reflect), n_lights, n_materials; mats = ka kd ks shine per material, then the
- * default; lights = kind (0 point, 1 directional), position, direction, colour, c1 c2 c3. */
+ * 3 phong-reflect), n_lights, n_materials; mats and lights: the records of
+ * src/shade/phong.h (the default material last). */
 #define UT__CL_ENV 11
-#define UT__CL_MAT 4
-#define UT__CL_LIGHT 13
 typedef struct ut__cl_shading {
     bool          phong;
     double        env[UT__CL_ENV];
-    const double *mats;          /* (n_materials + 1) * UT__CL_MAT */
-    const double *lights;        /* n_lights * UT__CL_LIGHT */
+    const double *mats;          /* (n_materials + 1) * UT_MT_N */
+    const double *lights;        /* n_lights * UT_LT_N */
 } ut__cl_shading;
 struct ut__raster_desc;
 struct ut__rtri;

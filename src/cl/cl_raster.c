@@ -29,7 +29,6 @@ typedef char rtri_is_41_words[sizeof(ut__rtri) == 41 * 4 &&
 #define BAND_ROWS 16
 #define CHUNK_BYTES ((size_t)64 << 20)   /* sample scratch of one enqueue */
 #define N_COUNTS 6
-#define LH_RSQ 62                        /* kernels/zbuf.cl's fixed lighting header */
 #define F_DEPTH_TEST 1
 #define F_DEPTH_ONLY 2
 #define F_GOURAUD 4
@@ -59,25 +58,6 @@ static void release_all(bufs *b)
     ut__cl_release(&b->out8);
     ut__cl_release(&b->counts);
     ut__cl_release(&b->next);
-}
-
-/* ut__lightfx as the kernel's header: n_lights, reflect, n_mat, L, H, V, LV, rsq. */
-static void pack_lightfx(const ut__lightfx *lf, int32_t *h)
-{
-    int k, c;
-    h[0] = lf->n_lights;
-    h[1] = lf->reflect ? 1 : 0;
-    h[2] = (int32_t)lf->n_mat;
-    for (k = 0; k < UT__LFX_LIGHTS; k++)
-        for (c = 0; c < 3; c++) {
-            h[3 + 3 * k + c] = lf->L[k][c];
-            h[27 + 3 * k + c] = lf->H[k][c];
-        }
-    for (c = 0; c < 3; c++)
-        h[51 + c] = lf->V[c];
-    for (k = 0; k < UT__LFX_LIGHTS; k++)
-        h[54 + k] = lf->LV[k];
-    memcpy(h + LH_RSQ, lf->rsq, sizeof lf->rsq);
 }
 
 /* The bands in the order they are taken: bit-reversed (0, n/2, n/4, 3n/4, ... for n a
@@ -160,9 +140,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     if (st != UT_OK)
         return st;
     counts->tris_degenerate = p.n_degenerate;
-    counts->ops_mul = p.ops_mul;
-    counts->ops_add = p.ops_add;
-    counts->ops_lookup = p.ops_lookup;
+    memcpy(counts->ops, p.ops, sizeof counts->ops);
     if (p.bin_start[p.n_bands] >= UINT32_MAX) {
         st = ut__fail(ctx, UT_ERR_RANGE, "--engine cl: more than 2^32 binned triangles");
         goto done;
@@ -225,20 +203,20 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         goto done;
     if (fixed) {
         const ut__lightfx *lf = d->lightfx;
-        size_t nh = LH_RSQ + UT__LFX_RSQ + 1;
+        size_t nh = UT_LFX_H_N;
         if (!(lh = ut__calloc(ctx, nh, sizeof *lh))) {
             st = ut__nomem(ctx, "the OpenCL lighting header");
             goto done;
         }
         if (lf)
-            pack_lightfx(lf, lh);
+            memcpy(lh, lf->hdr, sizeof lf->hdr);
         if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, nh * 4, lh, &b.lh,
                                 &times->upload_ms)) != UT_OK ||
             (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY,
-                                lf ? lf->n_mat * UT__LFX_COEF(UT__LFX_LIGHTS) * 4 : 4,
+                                lf ? lf->n_mat * UT_LFX_COEF * 4 : 4,
                                 lf ? lf->coef : NULL, &b.coef, &times->upload_ms)) != UT_OK ||
             (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY,
-                                lf ? lf->n_mat * (UT__LFX_POW + 1) * 2 : 2,
+                                lf ? lf->n_mat * (UT_LFX_POW + 1) * 2 : 2,
                                 lf ? lf->pow : NULL, &b.pow, &times->upload_ms)) != UT_OK)
             goto done;
     } else {
@@ -246,9 +224,9 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         size_t nm = ph ? (size_t)sh->env[10] + 1 : 1, nl = ph ? (size_t)sh->env[9] : 0;
         if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, UT__CL_ENV * 8,
                                 ph ? sh->env : NULL, &b.env, &times->upload_ms)) != UT_OK ||
-            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, nm * UT__CL_MAT * 8,
+            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, nm * UT_MT_N * 8,
                                 ph ? sh->mats : NULL, &b.mats, &times->upload_ms)) != UT_OK ||
-            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (nl ? nl : 1) * UT__CL_LIGHT * 8,
+            (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (nl ? nl : 1) * UT_LT_N * 8,
                                 nl ? sh->lights : NULL, &b.lights, &times->upload_ms)) != UT_OK)
             goto done;
     }
@@ -358,9 +336,9 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             counts->pixels_shaded += c[0];
             counts->depth_tests += c[1];
             counts->depth_passes += c[2];
-            counts->ops_mul += c[3];
-            counts->ops_add += c[4];
-            counts->ops_lookup += c[5];
+            counts->ops[UT_OPS_MUL] += c[3];
+            counts->ops[UT_OPS_ADD] += c[4];
+            counts->ops[UT_OPS_LOOK] += c[5];
         }
         if (d->progress)
             d->progress(d->progress_user, (size_t)band0 + groups, (size_t)p.n_bands);

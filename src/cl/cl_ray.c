@@ -7,6 +7,7 @@
  * Contract: the C tracer's image within 1/255 on >= 99.9% of pixels (test_cl_ray.c). */
 #include "cl.h"
 #include "../ray/ray.h"
+#include "../shade/shade.h"
 #include <math.h>
 #include <string.h>
 
@@ -29,7 +30,7 @@ enum { PD_N = 28, PD_SCALE = 0, PD_R0 = 1, PD_R1 = 2, PD_P = 3, PD_NRM = 12, PD_
 enum { LEAF_N = 12, LEAF_SPHERE = 16 };   /* leaf slot: prim, kind (LEAF_SPHERE: a sphere
                                              without transform), radius, a triangle's
                                              corners or the centre at PD_P as in pd */
-enum { MAT_N = 8, LIGHT_N = 16, XF_N = 32, VIEW_N = 24, CFG_N = 16 };
+enum { MAT_N = UT_MT_N, LIGHT_N = UT_LT_N, XF_N = 32, VIEW_N = 24, CFG_N = 16 };
 enum { V_FROM = 0, V_FWD = 3, V_RIGHT = 6, V_UP = 9, V_TAN_H = 12, V_ASPECT, V_HALF_H,
        V_HITHER, V_YON, V_BG, V_AMBIENT = 20 };
 enum { C_WIDTH = 0, C_HEIGHT, C_SS, C_SPD, C_DEPTH, C_MODEL, C_ORTHO, C_NLIGHTS, C_NNODES,
@@ -188,27 +189,12 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
                 f->xfs[XF_N * i + 4 * r + c] = rt->xfs[i].fwd.m[r][c];
                 f->xfs[XF_N * i + 16 + 4 * r + c] = rt->xfs[i].inv.m[r][c];
             }
-    for (i = 0; i <= f->n_mats; i++) {
+    for (i = 0; i <= f->n_mats; i++) {      /* the records of src/shade/phong.h */
         ut_material m = i < f->n_mats ? sc->materials[i] : ut_material_default();
-        double *d = f->mats + MAT_N * i;
-        d[0] = m.ka;
-        d[1] = m.kd;
-        d[2] = m.ks;
-        d[3] = m.shine;
-        d[4] = m.transmit;
-        d[5] = m.ior;
+        ut__material_pack(&m, f->mats + MAT_N * i);
     }
-    for (i = 0; i < v->n_lights; i++) {
-        const ut_light *l = &v->lights[i];
-        double *d = f->lights + LIGHT_N * i;
-        d[0] = l->kind == UT_LIGHT_DIRECTIONAL ? 1 : 0;
-        put3(d + 1, l->position);
-        put3(d + 4, l->direction);
-        put3f(d + 7, l->color);
-        d[10] = l->c1;
-        d[11] = l->c2;
-        d[12] = l->c3;
-    }
+    for (i = 0; i < v->n_lights; i++)
+        ut__light_pack(&v->lights[i], f->lights + LIGHT_N * i);
     put3(f->view + V_FROM, v->from);
     put3(f->view + V_FWD, v->fwd);
     put3(f->view + V_RIGHT, v->right);

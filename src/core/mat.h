@@ -1,48 +1,11 @@
-/* src/core/mat.h: double vectors and 4x4 matrix times point / vector as inline functions,
- * for the per-vertex loops of the renderers (the public ut_v3d_* and ut_m4d_apply_* in
- * math.c are these, so both give the same bits).  Never installed. */
+/* src/core/mat.h: 4x4 matrix times point / vector as inline functions, for the per-vertex
+ * loops of the renderers, over the double vectors of clc.h (the public ut_v3d_* and
+ * ut_m4d_apply_* in math.c are these, so both give the same bits).  Never installed. */
 #ifndef UT_SRC_CORE_MAT_H
 #define UT_SRC_CORE_MAT_H
-#include "utah/core.h"
-#include <math.h>
+#include "clc.h"
 
-static inline ut_vec3d ut__v3(double x, double y, double z)
-{
-    ut_vec3d v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    return v;
-}
-static inline ut_vec3d ut__v3_add(ut_vec3d a, ut_vec3d b)
-{
-    return ut__v3(a.x + b.x, a.y + b.y, a.z + b.z);
-}
-static inline ut_vec3d ut__v3_sub(ut_vec3d a, ut_vec3d b)
-{
-    return ut__v3(a.x - b.x, a.y - b.y, a.z - b.z);
-}
-static inline ut_vec3d ut__v3_scale(ut_vec3d a, double s)
-{
-    return ut__v3(a.x * s, a.y * s, a.z * s);
-}
-static inline double ut__v3_dot(ut_vec3d a, ut_vec3d b)
-{
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-static inline ut_vec3d ut__v3_cross(ut_vec3d a, ut_vec3d b)
-{
-    return ut__v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
-}
 static inline ut_vec3d ut__v3_from_f(ut_vec3f a) { return ut__v3(a.x, a.y, a.z); }
-/* a / |a|, or 0 for a zero, infinite or NaN vector. */
-static inline ut_vec3d ut__v3_normalize(ut_vec3d a)
-{
-    double l = sqrt(ut__v3_dot(a, a));
-    if (!(l > 0) || !isfinite(l))
-        return ut__v3(0, 0, 0);
-    return ut__v3_scale(a, 1.0 / l);
-}
 
 /* M (x, y, z, 1): the homogeneous result, no divide. */
 static inline ut_vec4d ut__m4_point4(const ut_mat4d *m, ut_vec3d p)

@@ -22,95 +22,10 @@
 #define STEP_MAX ((int64_t)1 << 62)
 #define NF 16                  /* extra fractional bits of stepped Q1.14 normals (Phong) */
 
-/* ---- a small signed 128-bit integer for the exact per-row starts ---- */
-typedef struct i128 { uint64_t hi, lo; } i128;
-
-static i128 neg128(i128 a)
+/* The exact per-row starts and steps: 128-bit products and round(n / d) (src/core/clc.h). */
+static int64_t div128_round(ut__i128 n, int64_t d)
 {
-    i128 r;
-    r.lo = ~a.lo + 1;
-    r.hi = ~a.hi + (r.lo == 0);
-    return r;
-}
-
-static i128 add128(i128 a, i128 b)
-{
-    i128 r;
-    r.lo = a.lo + b.lo;
-    r.hi = a.hi + b.hi + (r.lo < a.lo);
-    return r;
-}
-
-static i128 mul128(int64_t a, int64_t b)
-{
-    bool neg = (a < 0) != (b < 0);
-    uint64_t ua = a < 0 ? 0 - (uint64_t)a : (uint64_t)a, ub = b < 0 ? 0 - (uint64_t)b
-                                                                   : (uint64_t)b;
-    uint64_t a0 = ua & 0xffffffffu, a1 = ua >> 32, b0 = ub & 0xffffffffu, b1 = ub >> 32;
-    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
-    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
-    i128 r;
-    r.lo = (mid << 32) | (p00 & 0xffffffffu);
-    r.hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
-    return neg ? neg128(r) : r;
-}
-
-static i128 shl128(i128 a, int n)     /* 0 < n < 64 */
-{
-    i128 r;
-    r.hi = (a.hi << n) | (a.lo >> (64 - n));
-    r.lo = a.lo << n;
-    return r;
-}
-
-#if defined(__SIZEOF_INT128__) && !defined(UT_NO_INT128)
-/* The compiler's 128-bit integers where it has them: the same exact value, much faster than
- * the bit loop below (build with -DUT_NO_INT128 to run that one; the images are identical). */
-__extension__ typedef __int128 native128;
-static int64_t div128_round(i128 n, int64_t d)
-{
-    native128 v, q;
-    n = add128(n, mul128(d / 2, 1));
-    v = (native128)(((native128)(int64_t)n.hi * 65536 * 65536 * 65536 * 65536) +
-                    (native128)n.lo);
-    q = v / d;
-    if (v % d != 0 && v < 0)
-        q -= 1;
-    return q >= STEP_MAX ? STEP_MAX : q <= -STEP_MAX ? -STEP_MAX : (int64_t)q;
-}
-#else
-/* round(n / d) (ties up) for d > 0, saturated to +-STEP_MAX. */
-static int64_t div128_round(i128 n, int64_t d)
-{
-    bool neg;
-    uint64_t r = 0, ud = (uint64_t)d;
-    i128 q = { 0, 0 };
-    int i;
-    n = add128(n, mul128(d / 2, 1));
-    neg = (n.hi >> 63) != 0;
-    if (neg)
-        n = neg128(n);
-    for (i = 127; i >= 0; i--) {          /* restoring division, bit by bit; r < d < 2^63 */
-        uint64_t bit = i >= 64 ? (n.hi >> (i - 64)) & 1 : (n.lo >> i) & 1;
-        r = (r << 1) | bit;
-        q = shl128(q, 1);
-        if (r >= ud) {
-            r -= ud;
-            q.lo |= 1;
-        }
-    }
-    if (q.hi || q.lo >= (uint64_t)STEP_MAX)
-        return neg ? -STEP_MAX : STEP_MAX;
-    if (neg)                              /* floor of a negative quotient */
-        return -(int64_t)q.lo - (r != 0);
-    return (int64_t)q.lo;
-}
-#endif
-
-static int64_t floor_div(int64_t a, int64_t b)   /* b > 0 */
-{
-    int64_t q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
+    return ut__div128_round(n, d, STEP_MAX);
 }
 
 typedef struct fsetup {
@@ -210,28 +125,29 @@ static int32_t q14_normal(float v)
 /* Fixed-point lighting at setup: flat (once per face) or Gouraud (once per vertex). */
 static void light_setup(const ut__raster_desc *d, const ut__rtri *t, fsetup *s)
 {
-    ut__raster_counts c;
+    uint64_t ops[UT_OPS_N] = { 0, 0, 0 };
     int64_t out[3];
     int k, ch;
-    memset(&c, 0, sizeof c);
     for (ch = 0; ch < 3; ch++)
         s->Cq[ch] = (int32_t)quant_unit(t->rgba[ch], 16384.0, 4 * 16384);
     if (d->fixed_light == UT__FL_FLAT) {
-        ut__lightfx_eval(d->lightfx, t->prim, s->nq[0], s->Cq, out, &c);
+        ut__lfx_eval(d->lightfx->hdr, d->lightfx->coef, d->lightfx->pow, t->prim, s->nq[0], s->Cq, out,
+                     ops);
         for (ch = 0; ch < 3; ch++) {
             int64_t v = (out[ch] + ((int64_t)1 << (CF - 1))) >> CF;
             s->rgba[ch] = (uint8_t)(v > 255 ? 255 : v);
         }
     } else if (d->fixed_light == UT__FL_GOURAUD) {
         for (k = 0; k < 3; k++) {
-            ut__lightfx_eval(d->lightfx, t->prim, s->nq[k], s->Cq, out, &c);
+            ut__lfx_eval(d->lightfx->hdr, d->lightfx->coef, d->lightfx->pow, t->prim, s->nq[k],
+                         s->Cq, out, ops);
             for (ch = 0; ch < 3; ch++)
                 s->col[k][ch] = out[ch] > C_MAX ? C_MAX : out[ch];
         }
     }
-    s->op_mul = (uint32_t)c.ops_mul;
-    s->op_add = (uint32_t)c.ops_add;
-    s->op_look = (uint32_t)c.ops_lookup;
+    s->op_mul = (uint32_t)ops[UT_OPS_MUL];
+    s->op_add = (uint32_t)ops[UT_OPS_ADD];
+    s->op_look = (uint32_t)ops[UT_OPS_LOOK];
 }
 
 static void tri_setup(const fjob *j, const ut__rtri *t, fsetup *s)
@@ -240,7 +156,7 @@ static void tri_setup(const fjob *j, const ut__rtri *t, fsetup *s)
     int S = j->S, W = d->w * d->ss, H = d->h * d->ss, k, c, ord[3] = { 0, 1, 2 };
     int64_t X[3], Y[3], Xo[3], Yo[3], minx, maxx, miny, maxy, half = (int64_t)1 << (S - 1);
     int64_t zmax = (int64_t)(((uint64_t)1 << j->zbits) - 1);
-    i128 acc;
+    ut__i128 acc;
     memset(s, 0, sizeof *s);
     for (k = 0; k < 3; k++)
         if (!snap(t->v[k].x, d->ss, S, &X[k]) || !snap(t->v[k].y, d->ss, S, &Y[k]) ||
@@ -274,18 +190,18 @@ static void tri_setup(const fjob *j, const ut__rtri *t, fsetup *s)
     edge_setup(s, 1, Xo[2], Yo[2], Xo[0], Yo[0]);
     edge_setup(s, 2, Xo[0], Yo[0], Xo[1], Yo[1]);
     /* dz per sample = sum A_k Z_k 2^S / area2, |num| < 3 2^59 2^(S+ZF) < 2^93 */
-    acc = add128(add128(mul128(s->A[0], s->Z[0]), mul128(s->A[1], s->Z[1])),
-                 mul128(s->A[2], s->Z[2]));
-    s->zdx = div128_round(shl128(acc, S + ZF), s->area2);
+    acc = ut__add128(ut__add128(ut__mul128(s->A[0], s->Z[0]), ut__mul128(s->A[1], s->Z[1])),
+                 ut__mul128(s->A[2], s->Z[2]));
+    s->zdx = div128_round(ut__shl128(acc, S + ZF), s->area2);
     for (c = 0; c < 3 && smooth(d); c++) {
-        acc = add128(add128(mul128(s->A[0], s->col[0][c]), mul128(s->A[1], s->col[1][c])),
-                     mul128(s->A[2], s->col[2][c]));
-        s->cdx[c] = div128_round(shl128(acc, S), s->area2);
+        acc = ut__add128(ut__add128(ut__mul128(s->A[0], s->col[0][c]), ut__mul128(s->A[1], s->col[1][c])),
+                     ut__mul128(s->A[2], s->col[2][c]));
+        s->cdx[c] = div128_round(ut__shl128(acc, S), s->area2);
     }
     for (c = 0; c < 3 && d->lightfx && d->fixed_light == UT__FL_PHONG; c++) {
-        acc = add128(add128(mul128(s->A[0], s->nq[0][c]), mul128(s->A[1], s->nq[1][c])),
-                     mul128(s->A[2], s->nq[2][c]));
-        s->ndx[c] = div128_round(shl128(acc, S + NF), s->area2);
+        acc = ut__add128(ut__add128(ut__mul128(s->A[0], s->nq[0][c]), ut__mul128(s->A[1], s->nq[1][c])),
+                     ut__mul128(s->A[2], s->nq[2][c]));
+        s->ndx[c] = div128_round(ut__shl128(acc, S + NF), s->area2);
     }
     minx = maxx = X[0];
     miny = maxy = Y[0];
@@ -296,10 +212,10 @@ static void tri_setup(const fjob *j, const ut__rtri *t, fsetup *s)
         if (Y[k] > maxy) maxy = Y[k];
     }
     /* samples whose centre (x << S) + half lies in [min, max] */
-    minx = -floor_div(-(minx - half), (int64_t)1 << S);
-    miny = -floor_div(-(miny - half), (int64_t)1 << S);
-    maxx = floor_div(maxx - half, (int64_t)1 << S);
-    maxy = floor_div(maxy - half, (int64_t)1 << S);
+    minx = -ut__floor_div(-(minx - half), (int64_t)1 << S);
+    miny = -ut__floor_div(-(miny - half), (int64_t)1 << S);
+    maxx = ut__floor_div(maxx - half, (int64_t)1 << S);
+    maxy = ut__floor_div(maxy - half, (int64_t)1 << S);
     if (minx < 0) minx = 0;
     if (miny < 0) miny = 0;
     if (maxx > W - 1) maxx = W - 1;
@@ -340,12 +256,12 @@ static void row_span(const fsetup *s, int S, int64_t yc, int *xa, int *xb)
     for (k = 0; k < 3; k++) {
         int64_t A = s->A[k], r = s->B[k] * yc + s->C[k], x;
         if (A > 0) {                      /* Xc >= ceil(-r / A) */
-            x = -floor_div(r, A);
-            x = -floor_div(-(x - half), one);
+            x = -ut__floor_div(r, A);
+            x = -ut__floor_div(-(x - half), one);
             if (x > lo) lo = x;
         } else if (A < 0) {               /* Xc <= floor(r / -A) */
-            x = floor_div(r, -A);
-            x = floor_div(x - half, one);
+            x = ut__floor_div(r, -A);
+            x = ut__floor_div(x - half, one);
             if (x < hi) hi = x;
         } else if (r < 0) {
             lo = hi + 1;
@@ -359,10 +275,10 @@ static void row_span(const fsetup *s, int S, int64_t yc, int *xa, int *xb)
  * values, rounded: exact up to the final rounding (|num| < 3 2^56 2^32 2^24 < 2^115). */
 static int64_t plane_at(const fsetup *s, const int64_t w[3], const int64_t v[3], int shift)
 {
-    i128 acc = add128(add128(mul128(w[0] + s->bias[0], v[0]), mul128(w[1] + s->bias[1], v[1])),
-                      mul128(w[2] + s->bias[2], v[2]));
+    ut__i128 acc = ut__add128(ut__add128(ut__mul128(w[0] + s->bias[0], v[0]), ut__mul128(w[1] + s->bias[1], v[1])),
+                      ut__mul128(w[2] + s->bias[2], v[2]));
     if (shift)
-        acc = shl128(acc, shift);
+        acc = ut__shl128(acc, shift);
     return div128_round(acc, s->area2);
 }
 
@@ -382,8 +298,8 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
         int64_t nn[3] = { 0, 0, 0 };
         int xa, xb, x, covered = 0, first = -1, last = -1;
         row_span(s, S, yc, &xa, &xb);
-        c->ops_mul += 3;
-        c->ops_add += 3;
+        c->ops[UT_OPS_MUL] += 3;
+        c->ops[UT_OPS_ADD] += 3;
         if (xa > xb)
             continue;
         xc = ((int64_t)xa << S) + half;
@@ -392,8 +308,8 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
             dw[k] = s->A[k] * ((int64_t)1 << S);
         }
         z = plane_at(s, w, s->Z, ZF);
-        c->ops_mul += 6 + 3;
-        c->ops_add += 6 + 2;
+        c->ops[UT_OPS_MUL] += 6 + 3;
+        c->ops[UT_OPS_ADD] += 6 + 2;
         if (gouraud) {
             for (k = 0; k < 3; k++) {
                 int64_t v[3];
@@ -402,8 +318,8 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
                 v[2] = s->col[2][k];
                 cc[k] = plane_at(s, w, v, 0);
             }
-            c->ops_mul += 9;
-            c->ops_add += 6;
+            c->ops[UT_OPS_MUL] += 9;
+            c->ops[UT_OPS_ADD] += 6;
         }
         if (phong) {
             for (k = 0; k < 3; k++) {
@@ -413,8 +329,8 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
                 v[2] = s->nq[2][k];
                 nn[k] = plane_at(s, w, v, NF);
             }
-            c->ops_mul += 9;
-            c->ops_add += 6;
+            c->ops[UT_OPS_MUL] += 9;
+            c->ops[UT_OPS_ADD] += 6;
         }
         for (x = xa; x <= xb; x++) {
             size_t o = (size_t)(y - row0) * (size_t)W + (size_t)x;
@@ -443,10 +359,11 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
                             int32_t n[3];
                             int64_t o3[3];
                             for (k = 0; k < 3; k++)
-                                n[k] = (int32_t)floor_div(nn[k] + ((int64_t)1 << (NF - 1)),
+                                n[k] = (int32_t)ut__floor_div(nn[k] + ((int64_t)1 << (NF - 1)),
                                                           (int64_t)1 << NF);
-                            ut__lightfx_normalize(d->lightfx, n, c);
-                            ut__lightfx_eval(d->lightfx, s->prim, n, s->Cq, o3, c);
+                            ut__lfx_normalize(d->lightfx->hdr, n, c->ops);
+                            ut__lfx_eval(d->lightfx->hdr, d->lightfx->coef, d->lightfx->pow,
+                                         s->prim, n, s->Cq, o3, c->ops);
                             for (k = 0; k < 3; k++) {
                                 int64_t v = (o3[k] + ((int64_t)1 << (CF - 1))) >> CF;
                                 p[k] = (uint8_t)(v > 255 ? 255 : v);
@@ -463,18 +380,18 @@ static void draw_tri(fjob *j, size_t ti, int W, int row0, int row1, uint8_t *col
             w[1] += dw[1];
             w[2] += dw[2];
             z += s->zdx;
-            c->ops_add += 4;
+            c->ops[UT_OPS_ADD] += 4;
             if (gouraud) {
                 cc[0] += s->cdx[0];
                 cc[1] += s->cdx[1];
                 cc[2] += s->cdx[2];
-                c->ops_add += 3;
+                c->ops[UT_OPS_ADD] += 3;
             }
             if (phong) {
                 nn[0] += s->ndx[0];
                 nn[1] += s->ndx[1];
                 nn[2] += s->ndx[2];
-                c->ops_add += 3;
+                c->ops[UT_OPS_ADD] += 3;
             }
         }
         if (d->span && covered)
@@ -586,9 +503,9 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     for (i = 0; i < n_tris; i++) {
         counts->tris_degenerate += !j.setups[i].valid;
         bool extra = smooth(d) || (d->lightfx && d->fixed_light == UT__FL_PHONG);
-        counts->ops_mul += SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0) + j.setups[i].op_mul;
-        counts->ops_add += SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0) + j.setups[i].op_add;
-        counts->ops_lookup += j.setups[i].op_look;
+        counts->ops[UT_OPS_MUL] += SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0) + j.setups[i].op_mul;
+        counts->ops[UT_OPS_ADD] += SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0) + j.setups[i].op_add;
+        counts->ops[UT_OPS_LOOK] += j.setups[i].op_look;
     }
     if (threads > n_bands)
         threads = n_bands;
@@ -608,9 +525,9 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
         counts->pixels_shaded += j.counts[b].pixels_shaded;
         counts->depth_tests += j.counts[b].depth_tests;
         counts->depth_passes += j.counts[b].depth_passes;
-        counts->ops_mul += j.counts[b].ops_mul;
-        counts->ops_add += j.counts[b].ops_add;
-        counts->ops_lookup += j.counts[b].ops_lookup;
+        counts->ops[UT_OPS_MUL] += j.counts[b].ops[UT_OPS_MUL];
+        counts->ops[UT_OPS_ADD] += j.counts[b].ops[UT_OPS_ADD];
+        counts->ops[UT_OPS_LOOK] += j.counts[b].ops[UT_OPS_LOOK];
     }
     counts->scratch_bytes = (size_t)threads * j.scratch_px * 8 + n_tris * sizeof *j.setups +
                             j.bin_start[n_bands] * 4;
@@ -731,12 +648,12 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                       &p->bin_start)) != UT_OK)
         goto done;
     /* counted as the C path counts them: the setup of every triangle, drawn or not */
-    p->ops_mul = n * (SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0));
-    p->ops_add = n * (SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0));
+    p->ops[UT_OPS_MUL] = n * (SETUP_MUL + (extra ? SETUP_MUL_GOURAUD : 0));
+    p->ops[UT_OPS_ADD] = n * (SETUP_ADD + (extra ? SETUP_ADD_GOURAUD : 0));
     for (i = 0; i < chunks; i++) {
-        p->ops_mul += j.chunk_ops[3 * i];
-        p->ops_add += j.chunk_ops[3 * i + 1];
-        p->ops_lookup += j.chunk_ops[3 * i + 2];
+        p->ops[UT_OPS_MUL] += j.chunk_ops[3 * i];
+        p->ops[UT_OPS_ADD] += j.chunk_ops[3 * i + 1];
+        p->ops[UT_OPS_LOOK] += j.chunk_ops[3 * i + 2];
     }
     for (i = 0; i < n; i++)
         p->n_degenerate += p->rec[i * UT__FXR_N + UT__FXR_BOX] < 0;

@@ -7,6 +7,7 @@
 #ifndef UT_SRC_RASTER_H
 #define UT_SRC_RASTER_H
 #include "../core/core.h"
+#include "../shade/shade.h"
 
 #define UT__RA_MAX 8          /* interpolated attributes per vertex */
 
@@ -69,38 +70,6 @@ struct ut__raster_desc;
 void ut__span_report(const struct ut__raster_desc *d, int y, int first, int last, int covered,
                      size_t ti, bool flat, int owner);
 
-/* Fixed-point lighting ("one time lighting", src/render/light_fixed.c; docs/rendering.md):
- * lights and viewer at infinity for the frame, so every light vector L_i, halfway vector H_i
- * and the view vector V are computed once per render and quantized to Q1.14; per normal,
- * N.L_i and N.H_i (or R.V from N.L and N.V) are 3 multiplications and 2 additions each,
- * (x)^n a look-up in the material's power table, colours a few multiplications.  Plain
- * integers: the rasterizer evaluates it without knowing of scenes. */
-#define UT__LFX_LIGHTS 8
-#define UT__LFX_POW 4096                 /* power-table steps over [0, 1] */
-#define UT__LFX_RSQ 1024                 /* reciprocal-square-root table steps over [0, 1] */
-typedef struct ut__lightfx {
-    int       n_lights;
-    bool      reflect;                   /* (R.V)^n (hw2, phong-reflect), else (N.H)^n */
-    int32_t   L[UT__LFX_LIGHTS][3], H[UT__LFX_LIGHTS][3], V[3];   /* Q1.14 unit vectors */
-    int32_t   LV[UT__LFX_LIGHTS];        /* L.V, Q1.14 */
-    size_t    n_mat;                     /* materials + 1: the last is the default */
-    int32_t  *coef;                      /* per material: amb[3], kd[i][3], ks[i][3], Q.14,
-                                            light colour and attenuation folded in */
-    uint16_t *pow;                       /* per material: UT__LFX_POW + 1 entries, Q.14 */
-    int32_t   rsq[UT__LFX_RSQ + 1];      /* 1 / sqrt(i / UT__LFX_RSQ) in Q.14 (i >= 1) */
-} ut__lightfx;
-#define UT__LFX_COEF(nl) (3 + 6 * (nl))  /* int32 coefficients per material */
-
-/* out = the colour lit from unit normal n (Q1.14) and object colour C (Q.14), in units of
- * 2^-16 / 255 (the fixed path's colour format), unclamped and >= 0.  Adds the operations
- * it executes to c.  Integers only. */
-struct ut__raster_counts;
-void ut__lightfx_eval(const ut__lightfx *lf, uint32_t material, const int32_t n[3],
-                      const int32_t C[3], int64_t out[3], struct ut__raster_counts *c);
-/* Renormalise a Q1.14 vector with the reciprocal-square-root table and one Newton step; a
- * zero vector stays zero.  Adds its operations to c. */
-void ut__lightfx_normalize(const ut__lightfx *lf, int32_t n[3], struct ut__raster_counts *c);
-
 typedef enum ut__fixed_light { UT__FL_NONE = 0, UT__FL_FLAT, UT__FL_GOURAUD, UT__FL_PHONG }
     ut__fixed_light;
 
@@ -147,7 +116,7 @@ struct ut__raster_counts {
     size_t depth_tests, depth_passes, line_pixels;
     size_t tris_degenerate;   /* not drawn: zero area, not finite, or off screen */
     size_t scratch_bytes;     /* sample buffers of all workers, setups and bins */
-    size_t ops_mul, ops_add, ops_lookup;   /* fixed path: integer operations executed */
+    uint64_t ops[UT_OPS_N];   /* fixed path: integer operations executed (shade/fixed.h) */
 };
 typedef struct ut__raster_counts ut__raster_counts;
 
@@ -244,7 +213,7 @@ typedef struct ut__raster_prep {
     size_t   *bin_start;      /* n_bands + 1 */
     int       n_bands;        /* bands of 16 output rows */
     size_t    n_degenerate;   /* triangles that draw nothing */
-    size_t    ops_mul, ops_add, ops_lookup;   /* fixed path: operations of the setups */
+    uint64_t  ops[UT_OPS_N];  /* fixed path: operations of the setups */
     size_t    bytes;          /* host memory of the records and bins */
     const int32_t *boxes;     /* float path: ut__raster_boxes of the triangles, binned by */
     int32_t  *boxes_owned;    /* boxes, when made here (freed by ut__raster_prep_free) */

@@ -9,7 +9,7 @@
 #include "../core/image_impl.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
-#include "../render/light.h"
+#include "../shade/shade.h"
 #include <math.h>
 #include <string.h>
 
@@ -293,7 +293,7 @@ bool ut__rt_any(ut__tctx *tc, const ut__ray *r)
 typedef struct worker {
     ut__tctx   tc;
     ut__rcount cnt;
-    ut_light  *vis;               /* the lights a shadow ray reached (n_lights) */
+    uint32_t  *vis;               /* the lights a shadow ray reached (n_lights) */
     size_t     eye, eye_hit, reflect, refract, shadow;
     char       pad[64];           /* keeps the next worker's tc off this one's counters */
 } worker;
@@ -306,7 +306,7 @@ typedef struct job {
     worker         *w;
     const ut_light *lights;       /* the scene's, scaled under --spd, or the headlight */
     size_t          n_lights;
-    double          ambient;
+    ut__lightenv    env;          /* the same lights and the materials as records */
     ut_vec3d        bg;
     ut_vec3d        from, fwd, right, up;
     double          tan_h, aspect, half_h;   /* perspective: tan(fov/2); ortho: height/2 */
@@ -333,18 +333,16 @@ static void spawn(const job *jb, worker *w, ut_vec3d p, ut_vec3d side, double sc
 }
 
 /* Whitted: I = Ia ka C + sum over lights reached (N.L > 0, shadow ray unblocked) of
- * Il (kd C N.L + ks (N.H)^shine) [ut__light_eval] + ks I(reflected) + T I(refracted). */
+ * Il (kd C N.L + ks (N.H)^shine) [src/shade/phong.h] + ks I(reflected) + T I(refracted). */
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
                   double out[3])
 {
     const ut__rt *rt = jb->rt;
     const ut__prim *pr;
-    const ut_material *m;
-    ut_material def;
+    const double *m;
     ut__hit h;
-    ut_vec3d p, ng, ns, dn, nf, nsf;
+    ut_vec3d p, ng, ns, dn, nf, nsf, V;
     ut_vec3f C;
-    ut__lightenv env;
     float col[4];
     double kr, kt;
     bool entering;
@@ -365,12 +363,8 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     entering = ut_v3d_dot(dn, ng) < 0;
     nf = entering ? ng : ut_v3d_scale(ng, -1);        /* faces the incoming ray */
     nsf = entering ? ns : ut_v3d_scale(ns, -1);
-    if (pr->material >= 0 && (size_t)pr->material < jb->sc->n_materials) {
-        m = &jb->sc->materials[pr->material];
-    } else {
-        def = ut_material_default();
-        m = &def;
-    }
+    V = ut_v3d_scale(dn, -1);
+    m = ut__lightenv_material(&jb->env, pr->material);
     C = entering ? pr->front : pr->back;
     for (i = 0; i < jb->n_lights; i++) {
         const ut_light *l = &jb->lights[i];
@@ -391,23 +385,19 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
         ut__ray_setup(&s);
         w->shadow++;
         if (!ut__rt_any(&w->tc, &s))
-            w->vis[nv++] = *l;
+            w->vis[nv++] = (uint32_t)i;
     }
-    env.lights = w->vis;
-    env.n_lights = nv;
-    env.ambient = jb->ambient;
-    env.model = jb->o->lighting;
-    env.n_dirs = 0;
-    ut__light_eval(&env, m, C, p, nsf, ut_v3d_scale(dn, -1), col);
+    /* the local light of the lights reached (phong.h), a float colour */
+    ut__light_eval_some(&jb->env, m, C, p, nsf, V, w->vis, nv, col);
     out[0] = col[0];
     out[1] = col[1];
     out[2] = col[2];
     if (depth >= jb->o->depth)
         return;
-    kr = m->ks;
-    kt = m->transmit;
+    kr = m[UT_MT_KS];
+    kt = m[UT_MT_TRANSMIT];
     if (kt > 0) {
-        double eta = entering ? 1.0 / m->ior : m->ior;
+        double eta = entering ? 1.0 / m[UT_MT_IOR] : m[UT_MT_IOR];
         ut_vec3d n = nsf, tdir;
         if (!(ut_v3d_dot(dn, nsf) < 0))   /* shading normal turned away: the geometric one */
             n = nf;
@@ -427,7 +417,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     }
     /* SPD rule 8: rays hitting reflective or transmitting surfaces spawn reflection rays,
      * so under --spd a transmitter with Ks = 0 spawns one too (of weight 0) */
-    if ((kr > 0 && (jb->o->spd || weight * kr >= CUTOFF)) || (jb->o->spd && m->transmit > 0)) {
+    if ((kr > 0 && (jb->o->spd || weight * kr >= CUTOFF)) || (jb->o->spd && m[UT_MT_TRANSMIT] > 0)) {
         ut_vec3d rdir = ut_v3d_sub(dn, ut_v3d_scale(nsf, 2 * ut_v3d_dot(dn, nsf)));
         double c3[3];
         if (!(ut_v3d_dot(rdir, nf) > 0))   /* below the surface: mirror about the face */
@@ -675,10 +665,11 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     jb.sc = sc;
     jb.img = img;
     jb.bg = v.bg;
-    jb.ambient = v.ambient;
     jb.lights = v.lights;
     jb.n_lights = v.n_lights;
-    if ((st = ut__rt_build(ctx, sc, tess, o->accel, &rt)) != UT_OK)
+    if ((st = ut__lightenv_init(ctx, &jb.env, v.lights, v.n_lights, sc->materials,
+                                sc->n_materials, v.ambient, o->lighting)) != UT_OK ||
+        (st = ut__rt_build(ctx, sc, tess, o->accel, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
     if (!(jb.w = ut__calloc(ctx, (size_t)threads, sizeof *jb.w))) {
@@ -779,6 +770,7 @@ done:
             ut__free(ctx, jb.w[k].vis);
             ut__free(ctx, jb.w[k].tc.mail);
         }
+    ut__lightenv_free(ctx, &jb.env);
     ut__free(ctx, jb.w);
     ut__free(ctx, jb.pix);
     ut__rview_free(ctx, &v);

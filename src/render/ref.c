@@ -10,7 +10,7 @@
 #include "../core/mat.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
-#include "light.h"
+#include "../shade/shade.h"
 #include <math.h>
 #include <string.h>
 
@@ -22,7 +22,7 @@ typedef struct cv { double p[4], a[NA]; } cv;             /* a clip-space vertex
 typedef struct tri {                                      /* a screen-space triangle */
     double x[3], y[3], z[3], iw[3], a[3][NA];             /* x, y in samples */
     double rgba[4];
-    const ut_material *m;
+    const double *m;                                      /* material record (shade.h) */
     int    x0, y0, x1, y1;                                /* sample bounding box */
 } tri;
 
@@ -35,7 +35,6 @@ typedef struct ref {
     bool            ortho;
     ut_light        headlight;
     ut__lightenv    env;
-    ut_material     fallback;
     tri            *t;
     size_t          n, cap;
     double         *col, *dep;                            /* per worker band buffers */
@@ -92,7 +91,7 @@ static ut_vec4d clip_of(const ref *r, ut_vec3d w)
     return ut__m4_point4(&r->vp, w);
 }
 
-static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const ut_material *m,
+static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const double *m,
                       ut_vec3f front, ut_vec3f back)
 {
     ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
@@ -194,12 +193,14 @@ static ut_status walk_scene(ref *r)
     const ut_scene *sc = r->sc;
     ut_camera cam;
     ut_status st = UT_OK;
+    ut_material def = ut_material_default();
     size_t i, k;
     if ((st = ut_scene_view(sc, r->o.view, (double)r->o.width / r->o.height, &cam)) != UT_OK)
         return st;
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
-        const ut_material *m = o->material >= 0 ? &sc->materials[o->material] : &r->fallback;
+        const ut_material *mat = o->material >= 0 ? &sc->materials[o->material] : &def;
+        const double *m = ut__lightenv_material(&r->env, o->material);
         const ut_mesh *me = o->kind == UT__OBJ_MESH ? o->mesh : NULL;
         ut__tess t;
         ut_mat4d nm;
@@ -231,7 +232,7 @@ static ut_status walk_scene(ref *r)
                 st = emit(r, w, has_n ? vn : NULL, m, me->front[k],
                           me->back ? me->back[k] : me->front[k]);
             else
-                st = emit(r, w, has_n ? vn : NULL, m, m->color, m->color);
+                st = emit(r, w, has_n ? vn : NULL, m, mat->color, mat->color);
         }
         ut__tess_free(&t);
     }
@@ -374,12 +375,9 @@ static ut_status setup_camera(ref *r)
     r->headlight.kind = UT_LIGHT_DIRECTIONAL;       /* no lights: a white headlight */
     r->headlight.direction = r->view_dir;
     r->headlight.color.x = r->headlight.color.y = r->headlight.color.z = 1;
-    r->env.lights = r->sc->n_lights ? r->sc->lights : &r->headlight;
-    r->env.n_lights = r->sc->n_lights ? r->sc->n_lights : 1;
-    r->env.ambient = r->sc->ambient;
-    r->env.model = r->o.lighting;
-    r->fallback = ut_material_default();
-    return UT_OK;
+    return ut__lightenv_init(r->ctx, &r->env, r->sc->n_lights ? r->sc->lights : &r->headlight,
+                             r->sc->n_lights ? r->sc->n_lights : 1, r->sc->materials,
+                             r->sc->n_materials, r->sc->ambient, r->o.lighting);
 }
 
 ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
@@ -442,5 +440,6 @@ done:
     ut__free(ctx, r.dep);
     ut__free(ctx, r.shaded);
     ut__free(ctx, r.t);
+    ut__lightenv_free(ctx, &r.env);
     return st;
 }

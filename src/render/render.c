@@ -10,8 +10,7 @@
 #include "../core/mat.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
-#include "../raster/texture.h"
-#include "light.h"
+#include "../shade/shade.h"
 #include "ref.h"
 #include "../hw/hw.h"
 #include "../ray/ray.h"
@@ -344,10 +343,7 @@ typedef struct prep {
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */
 typedef struct phong_env {
-    const prep     *pr;
-    const ut_material *materials;   /* prim = material index; n_materials means the default */
-    size_t          n_materials;
-    ut_material     fallback;
+    const prep     *pr;             /* prim = material index; n_materials means the default */
     float           fp_scale;       /* texture footprint per sample: 1 / supersampling */
 } phong_env;
 
@@ -418,7 +414,7 @@ static void phong_shade(const void *user, const ut__rtri *t, const float *a, con
 {
     const phong_env *pe = user;
     uint32_t mi = t->prim & ~TEX_PRIM;
-    const ut_material *m = mi < pe->n_materials ? &pe->materials[mi] : &pe->fallback;
+    const double *m = ut__lightenv_material(&pe->pr->env, (long)mi);
     ut_vec3d n = ut__v3_normalize(ut__v3(a[0], a[1], a[2]));
     ut_vec3d p = ut__v3(a[3], a[4], a[5]);
     ut_vec3f c = { t->rgba[0], t->rgba[1], t->rgba[2] };
@@ -625,7 +621,7 @@ static ut_status emit_curve(prep *pr, const ut__object *o)
  * viewer is shaded (its colour, and normals flipped towards the viewer). */
 /* sl: the corners' cache slots (prep_range filled w, vn and pos in them), or NULL */
 static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
-                          const ut_material *m, ut_vec3f front, ut_vec3f back,
+                          const double *m, ut_vec3f front, ut_vec3f back,
                           const ut_vec2f *uv, cc_slot *const *sl)
 {
     ut_vec3d ng = ut__v3_cross(ut__v3_sub(w[1], w[0]), ut__v3_sub(w[2], w[0]));
@@ -679,7 +675,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     if (pr->o.path == UT_PATH_FIXED && !tex &&
         (mode == UT_MODE_FLAT || mode == UT_MODE_GOURAUD || mode == UT_MODE_PHONG)) {
         /* fixed path: the normal (face or vertex) as attributes and the object colour; the
-         * rasterizer lights them in integers (src/render/light_fixed.c) */
+         * rasterizer lights them in integers (src/shade/fixed.h) */
         for (k = 0; k < 3; k++) {
             ut_vec3d n = mode == UT_MODE_FLAT ? ng : vn[k];
             cv[k].attr[0] = (float)n.x;
@@ -845,7 +841,9 @@ static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d 
 static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b,
                             const ut_vec3d *box)
 {
-    ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
+    ut_material mat = o->material >= 0 ? pr->sc->materials[o->material]
+                                       : ut_material_default();
+    const double *m = ut__lightenv_material(&pr->env, o->material);
     const ut_mesh *me = t ? NULL : o->mesh;
     ut_mat4d nm;
     bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
@@ -868,7 +866,7 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
             }
             if (map)
                 ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
-            st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, &m, m.color, m.color,
+            st = emit_tri(pr, w, t->nrm ? vn : NULL, o->material, m, mat.color, mat.color,
                           map ? uv : NULL, sl);
             continue;
         }
@@ -909,10 +907,10 @@ static ut_status prep_range(prep *pr, const ut__object *o, const ut__tess *t, si
         }
         /* A material set on the object (.utah "use") wins over per-face colours. */
         if (me->front && o->material < 0)
-            st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, me->front[i],
+            st = emit_tri(pr, w, has_n ? vn : NULL, o->material, m, me->front[i],
                           me->back ? me->back[i] : me->front[i], has_uv ? uv : NULL, sl);
         else
-            st = emit_tri(pr, w, has_n ? vn : NULL, o->material, &m, m.color, m.color,
+            st = emit_tri(pr, w, has_n ? vn : NULL, o->material, m, mat.color, mat.color,
                           has_uv ? uv : NULL, sl);
     }
     return st;
@@ -1215,11 +1213,11 @@ static ut_status prep_camera(prep *pr)
     pr->headlight.kind = UT_LIGHT_DIRECTIONAL;
     pr->headlight.direction = pr->view_dir;
     pr->headlight.color.x = pr->headlight.color.y = pr->headlight.color.z = 1;
-    pr->env.lights = pr->sc->n_lights ? pr->sc->lights : &pr->headlight;
-    pr->env.n_lights = pr->sc->n_lights ? pr->sc->n_lights : 1;
-    pr->env.ambient = pr->sc->ambient;
-    pr->env.model = pr->o.lighting;
-    ut__lightenv_dirs(&pr->env);
+    if ((st = ut__lightenv_init(pr->ctx, &pr->env, pr->sc->n_lights ? pr->sc->lights
+                                                                    : &pr->headlight,
+                                pr->sc->n_lights ? pr->sc->n_lights : 1, pr->sc->materials,
+                                pr->sc->n_materials, pr->sc->ambient, pr->o.lighting)) != UT_OK)
+        return st;
     /* depth cueing over the scene's bounding sphere (bounds cost a pass over every vertex:
      * only when asked) */
     if (pr->o.depth_cue)
@@ -1247,36 +1245,14 @@ static ut_status cl_draw(prep *pr, const ut__raster_desc *rd, const ut__rtri *tr
     const ut_scene *sc = pr->sc;
     ut__cl_shading sh;
     ut__cl_times t;
-    double *mats = NULL, *lights = NULL;
-    size_t i;
+    const double *mats = NULL, *lights = NULL;
     ut_status st;
     memset(&sh, 0, sizeof sh);
     memset(&t, 0, sizeof t);
     if (rd->shade && pr->o.path != UT_PATH_FIXED) {
         size_t nl = pr->env.n_lights;
-        mats = ut__calloc(ctx, sc->n_materials + 1, UT__CL_MAT * sizeof *mats);
-        lights = ut__calloc(ctx, nl ? nl : 1, UT__CL_LIGHT * sizeof *lights);
-        if (!mats || !lights) {
-            ut__free(ctx, mats);
-            ut__free(ctx, lights);
-            return ut__nomem(ctx, "the OpenCL shading tables");
-        }
-        for (i = 0; i <= sc->n_materials; i++) {
-            ut_material m = i < sc->n_materials ? sc->materials[i] : ut_material_default();
-            mats[UT__CL_MAT * i + 0] = m.ka;
-            mats[UT__CL_MAT * i + 1] = m.kd;
-            mats[UT__CL_MAT * i + 2] = m.ks;
-            mats[UT__CL_MAT * i + 3] = m.shine;
-        }
-        for (i = 0; i < nl; i++) {
-            const ut_light *l = &pr->env.lights[i];
-            double *o = lights + UT__CL_LIGHT * i;
-            o[0] = l->kind == UT_LIGHT_DIRECTIONAL;
-            o[1] = l->position.x; o[2] = l->position.y; o[3] = l->position.z;
-            o[4] = l->direction.x; o[5] = l->direction.y; o[6] = l->direction.z;
-            o[7] = l->color.x; o[8] = l->color.y; o[9] = l->color.z;
-            o[10] = l->c1; o[11] = l->c2; o[12] = l->c3;
-        }
+        mats = pr->env.materials;
+        lights = pr->env.lights;
         sh.phong = true;
         sh.env[0] = pr->ortho;
         sh.env[1] = pr->eye.x; sh.env[2] = pr->eye.y; sh.env[3] = pr->eye.z;
@@ -1296,8 +1272,6 @@ static ut_status cl_draw(prep *pr, const ut__raster_desc *rd, const ut__rtri *tr
     stats->cl_kernel_ms = t.kernel_ms;
     stats->cl_download_ms = t.download_ms;
     stats->cl_cache = t.cache;
-    ut__free(ctx, mats);
-    ut__free(ctx, lights);
     return st;
 }
 
@@ -1406,10 +1380,10 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     }
     rd.threads = pr.o.threads;
     if (pr.o.path == UT_PATH_FIXED && !pr.textured && pr.o.mode != UT_MODE_UNLIT) {
-        /* fixed path: one time lighting from the normals emit_tri passes (light_fixed.c) */
+        /* fixed path: one time lighting from the normals emit_tri passes (src/shade) */
         ut_vec3d view = pr.ortho ? ut__v3_scale(pr.view_dir, -1)
                                  : ut__v3_sub(pr.eye, pr.cam.at);
-        if ((st = ut__lightfx_build(ctx, &pr.env, sc->materials, sc->n_materials, pr.cam.at,
+        if ((st = ut__lightfx_build(ctx, &pr.env, pr.cam.at,
                                     view, &lfx)) != UT_OK)
             goto done;
         rd.n_attr = 3;
@@ -1425,17 +1399,11 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         rd.n_attr = 6;
         rd.interp = UT__INTERP_PERSPECTIVE;
         pe.pr = &pr;
-        pe.materials = sc->materials;
-        pe.n_materials = sc->n_materials;
-        pe.fallback = ut_material_default();
         rd.shade = phong_shade;
         rd.shade_user = &pe;
     }
     if (pr.textured && pr.o.mode != UT_MODE_FLAT) {   /* uvs, a sampling shader, footprints */
         pe.pr = &pr;
-        pe.materials = sc->materials;
-        pe.n_materials = sc->n_materials;
-        pe.fallback = ut_material_default();
         pe.fp_scale = 1.0f / (float)pr.o.supersample;
         for (i = 0; i < sc->n_textures; i++)    /* nearest and bilinear need no footprint */
             rd.derivs |= ut__texture_filter(sc->textures[i]) >= UT_TEX_TRILINEAR;
@@ -1560,9 +1528,9 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     stats.pixels_shaded = rc.pixels_shaded;
     stats.depth_tests = rc.depth_tests;
     stats.depth_passes = rc.depth_passes;
-    stats.fixed_muls = rc.ops_mul;
-    stats.fixed_adds = rc.ops_add;
-    stats.fixed_lookups = rc.ops_lookup;
+    stats.fixed_muls = rc.ops[UT_OPS_MUL];
+    stats.fixed_adds = rc.ops[UT_OPS_ADD];
+    stats.fixed_lookups = rc.ops[UT_OPS_LOOK];
     stats.bytes_allocated = (out && img->format == UT_PIXEL_RGBA8
                                  ? (size_t)rd.w * rd.h * 4 * sizeof(float) : 0) +
                             rc.scratch_bytes +
@@ -1574,6 +1542,7 @@ done:
     ut__raster_imm_end(ctx, pr.imm, NULL);
     ut__hw_free(hw);
     ut__lightfx_free(ctx, &lfx);
+    ut__lightenv_free(ctx, &pr.env);
     ut__free(ctx, ordered);
     if (out && img->format != UT_PIXEL_RGBAF32)
         ut__free(ctx, out);

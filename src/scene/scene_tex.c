@@ -1,10 +1,10 @@
 /* src/scene/scene_tex.c: a scene's textures and the material -> texture table.  The scene
- * owns its textures (src/raster/texture.c); materials refer to them through a table parallel
+ * owns its textures (src/scene/texture.c); materials refer to them through a table parallel
  * to the materials holding texture index + 1, so that 0 (and a table shorter than the
  * material list) means "no texture" and ut_material keeps its public layout.  Also the
  * .utah "map" formulas (docs/formats.md), which the renderer applies per triangle. */
 #include "scene_impl.h"
-#include "../raster/texture.h"
+#include "texture.h"
 #include <math.h>
 #include <string.h>
 

@@ -8,6 +8,7 @@
 #include "cl_helpers.h"
 #ifdef UT_HAVE_CL
 #include "cl/cl.h"
+#include "shade/shade.h"
 #endif
 #include <float.h>
 #include <math.h>
@@ -328,22 +329,88 @@ static void test_shading_normals(void **state)
     ut_context_destroy(ctx);
 }
 
-/* light.cl's spow (whole exponents by squaring, others by its own exp(n log x)) against
- * the C library's pow() on specular bases and exponents and beyond: within a few ulps times
- * (1 + |n log x|), the bound its comment states. */
+/* The specular power's inputs: every exponent of ns with NX bases each: a log-spaced sweep
+ * of (0, 1], dense next to 1 (cosines of small angles), some above 1 (rounding past 1, and
+ * far), and 256 spread over ut__pow_pos's 128 table buckets of [0.75, 1.5) (one to three
+ * in each), scaled by 1, 1/2 or 1/4 in turn. */
+static const double pow_ns[] = { 4.81884, 3.0827, 0.5, 1e-3, 1.5, 7.25, 20.0, 60.0, 100.25,
+                                 1000.7, 3.0, 0.0, 2.0000001, 64.5 };
+enum { POW_NX = 768, POW_N = POW_NX * (int)(sizeof pow_ns / sizeof pow_ns[0]) };
+static void pow_inputs(double *x, double *n)
+{
+    size_t i;
+    for (i = 0; i < POW_N; i++) {
+        size_t j = i % POW_NX;
+        x[i] = j < 256 ? pow(10, -30.0 * (double)j / 255) : j < 448 ? 1 - (double)(j - 255) * 1e-3
+               : j < 509 ? 1 + (double)(j - 447) * 0.05
+               : j < 512 ? 2.0309 + (double)(j - 509) * 0.0007   /* x^1000.7 near DBL_MAX */
+                         : ldexp(0.75 + ((double)(j - 512) + 0.5) * (0.75 / 256), -(int)(j % 3));
+        n[i] = pow_ns[i / POW_NX];
+    }
+}
+
+/* What the kernels' ut__spow gives (src/shade/phong.h): squaring for whole exponents,
+ * ut__pow_pos for the others (x > 0 finite), as compiled in C. */
+static double kernel_spow(double x, double n)
+{
+    if (ut__spow_whole(n) || !(x > 0 && x < HUGE_VAL && fabs(n) < 65536))
+        return ut__spow(x, n);
+    return ut__pow_pos_c(x, n);
+}
+
+/* got against pow() within a few ulps times (1 + |n log x|); the worst relative errors (all
+ * cases, and specular bases and exponents: x in [0.3, 1], n in [1, 10]) are printed. */
+static void check_pow(const char *what, const double *x, const double *n, const double *got)
+{
+    double worst = 0, worst_spec = 0;
+    size_t i, bad = 0;
+    for (i = 0; i < POW_N; i++) {
+        double want = pow(x[i], n[i]);
+        double tol = 8 * DBL_EPSILON * (1 + fabs(n[i] * log(x[i]))) * want + DBL_MIN;
+        double rel = want > DBL_MIN ? fabs(got[i] - want) / want : 0;
+        if (rel > worst && want > DBL_MIN)
+            worst = rel;
+        if (x[i] >= 0.3 && x[i] <= 1 && n[i] >= 1 && n[i] <= 10 && rel > worst_spec)
+            worst_spec = rel;
+        if (!(want == HUGE_VAL ? got[i] == HUGE_VAL : fabs(got[i] - want) <= tol) &&
+            bad++ < 5)
+            print_message("%s: pow(%.17g, %.17g): want %.17g got %.17g\n", what, x[i], n[i],
+                          want, got[i]);
+    }
+    print_message("%s: %d bases x %d exponents: worst relative error %.3g against pow(), "
+                  "%.3g for specular bases and exponents\n", what, POW_NX,
+                  (int)(sizeof pow_ns / sizeof pow_ns[0]), worst, worst_spec);
+    assert_int_equal(bad, 0);
+}
+
+/* ut__pow_pos compiled as C: within a few ulps of the C library's pow(). */
+static void test_pow_c(void **state)
+{
+    double *x = calloc(POW_N, sizeof *x), *n = calloc(POW_N, sizeof *n);
+    double *got = calloc(POW_N, sizeof *got);
+    size_t i;
+    (void)state;
+    assert_true(x && n && got);
+    pow_inputs(x, n);
+    for (i = 0; i < POW_N; i++)
+        got[i] = kernel_spow(x[i], n[i]);
+    check_pow("C", x, n, got);
+    free(x);
+    free(n);
+    free(got);
+}
+
+/* The kernel's ut__spow: the C compilation's bits exactly (one source), so also within a
+ * few ulps of pow(). */
 static void test_kernel_pow(void **state)
 {
 #ifdef UT_HAVE_CL
-    static const double ns[] = { 4.81884, 3.0827, 0.5, 1e-3, 1.5, 7.25, 20.0, 60.0, 100.25,
-                                 1000.7, 3.0, 0.0, 2.0000001, 64.5 };
-    enum { NX = 768 };
-    enum { N = NX * (int)(sizeof ns / sizeof ns[0]) };
     ut_context *ctx = th_ctx();
     ut__cl *cl;
     cl_program prog;
-    double *x = calloc(N, sizeof *x), *n = calloc(N, sizeof *n), *got = calloc(N, sizeof *got);
-    double worst = 0, worst_spec = 0;     /* all; specular: x in [0.3, 1], n in [1, 10] */
-    size_t i, global = N, bad = 0;
+    double *x = calloc(POW_N, sizeof *x), *n = calloc(POW_N, sizeof *n);
+    double *got = calloc(POW_N, sizeof *got);
+    size_t i, global = POW_N, differ = 0;
     ut_status st;
     (void)state;
     assert_true(x && n && got);
@@ -359,34 +426,16 @@ static void test_kernel_pow(void **state)
         skip();
         return;
     }
-    for (i = 0; i < N; i++) {
-        size_t j = i % NX;
-        /* bases: a log-spaced sweep of (0, 1], dense next to 1 (cosines of small angles),
-         * some above 1 (rounding past 1, and far), and 256 spread over pow_pos's 128 table
-         * buckets of [0.75, 1.5) (one to three in each), scaled by 1, 1/2 or 1/4 in turn */
-        x[i] = j < 256 ? pow(10, -30.0 * (double)j / 255) : j < 448 ? 1 - (double)(j - 255) * 1e-3
-               : j < 509 ? 1 + (double)(j - 447) * 0.05
-               : j < 512 ? 2.0309 + (double)(j - 509) * 0.0007   /* x^1000.7 near DBL_MAX */
-                         : ldexp(0.75 + ((double)(j - 512) + 0.5) * (0.75 / 256), -(int)(j % 3));
-        n[i] = ns[i / NX];
+    pow_inputs(x, n);
+    th_cl_run3(ctx, cl, prog, "ut_ray_pow_test", global, x, 8 * POW_N, n, 8 * POW_N, got,
+               8 * POW_N);
+    for (i = 0; i < POW_N; i++) {
+        double c = kernel_spow(x[i], n[i]);
+        if (memcmp(&c, &got[i], sizeof c) != 0 && differ++ < 5)
+            print_message("spow(%.17g, %.17g): C %.17g, kernel %.17g\n", x[i], n[i], c, got[i]);
     }
-    th_cl_run3(ctx, cl, prog, "ut_ray_pow_test", global, x, 8 * N, n, 8 * N, got, 8 * N);
-    for (i = 0; i < N; i++) {
-        double want = pow(x[i], n[i]);
-        double tol = 8 * DBL_EPSILON * (1 + fabs(n[i] * log(x[i]))) * want + DBL_MIN;
-        double rel = want > DBL_MIN ? fabs(got[i] - want) / want : 0;
-        if (rel > worst && want > DBL_MIN)
-            worst = rel;
-        if (x[i] >= 0.3 && x[i] <= 1 && n[i] >= 1 && n[i] <= 10 && rel > worst_spec)
-            worst_spec = rel;
-        if (!(want == HUGE_VAL ? got[i] == HUGE_VAL : fabs(got[i] - want) <= tol) &&
-            bad++ < 5)
-            print_message("pow(%.17g, %.17g): want %.17g got %.17g\n", x[i], n[i], want, got[i]);
-    }
-    print_message("%d bases x %d exponents: worst relative error %.3g against pow(), %.3g "
-                  "for specular bases and exponents\n", NX, (int)(sizeof ns / sizeof ns[0]),
-                  worst, worst_spec);
-    assert_int_equal(bad, 0);
+    assert_int_equal(differ, 0);
+    check_pow("kernel", x, n, got);
     free(x);
     free(n);
     free(got);
@@ -422,6 +471,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_accel_grid_refused),
+        cmocka_unit_test(test_pow_c),
         cmocka_unit_test(test_kernel_pow),
         cmocka_unit_test(test_spd_scenes),
         cmocka_unit_test(test_cones_spheres_transformed),

@@ -2,7 +2,7 @@
  * ambient, diffuse, attenuation (1/d^2 form and the clamped c1 + c2 d + c3 d^2 form),
  * halfway and mirror specular, several coloured lights, the hw2 preset, lights behind. */
 #include "helpers.h"
-#include "render/light.h"
+#include "shade/shade.h"
 #include <math.h>
 #include <string.h>
 
@@ -16,6 +16,28 @@ static ut_light point(double x, double y, double z, float r, float g, float b)
     return l;
 }
 
+/* The lights of a test, with the ambient and the model. */
+typedef struct lenv {
+    const ut_light *lights;
+    size_t          n;
+    double          ambient;
+    ut_lighting     model;
+} lenv;
+
+/* ut__light_eval through the records ut__lightenv_init packs (material m as the scene's
+ * only material). */
+static void eval(const lenv *e, const ut_material *m, ut_vec3f C, ut_vec3d P, ut_vec3d N,
+                 ut_vec3d V, float out[4])
+{
+    ut_context *ctx = th_ctx();
+    ut__lightenv env;
+    assert_int_equal(ut__lightenv_init(ctx, &env, e->lights, e->n, m, 1, e->ambient, e->model),
+                     UT_OK);
+    ut__light_eval(&env, ut__lightenv_material(&env, 0), C, P, N, V, out);
+    ut__lightenv_free(ctx, &env);
+    ut_context_destroy(ctx);
+}
+
 static void near(double got, double want, const char *what)
 {
     if (fabs(got - want) > 1e-6 * (1 + fabs(want)))
@@ -25,7 +47,7 @@ static void near(double got, double want, const char *what)
 static void test_phong_terms(void **state)
 {
     ut_light l = point(0, 3, 4, 1, 0.5f, 0.25f);       /* distance 5 from the origin */
-    ut__lightenv env = { &l, 1, 0.5, UT_LIGHTING_PHONG };
+    lenv env = { &l, 1, 0.5, UT_LIGHTING_PHONG };
     ut_material m = ut_material_default();
     ut_vec3f C = { 0.8f, 0.6f, 0.4f };
     ut_vec3d P = ut_v3d(0, 0, 0), N = ut_v3d(0, 0, 1), V = ut_v3d(0, 0, 1);
@@ -36,36 +58,36 @@ static void test_phong_terms(void **state)
     /* H = normalize(L + V) = normalize((0, 0.6, 0.8) + (0, 0, 1)) */
     Hl = sqrt(0.36 + 1.8 * 1.8);
     ndh = 1.8 / Hl;
-    ut__light_eval(&env, &m, C, P, N, V, out);
+    eval(&env, &m, C, P, N, V, out);
     near(out[0], 0.5 * 0.2 * 0.8 + 1.0 * (0.7 * 0.8 * ndl + 0.5 * pow(ndh, 10)), "red");
     near(out[1], 0.5 * 0.2 * 0.6 + 0.5 * (0.7 * 0.6 * ndl + 0.5 * pow(ndh, 10)), "green");
     /* mirror form: R = 2 (N.L) N - L = (0, -0.6, 0.8); R.V = 0.8 */
     env.model = UT_LIGHTING_PHONG_REFLECT;
-    ut__light_eval(&env, &m, C, P, N, V, out);
+    eval(&env, &m, C, P, N, V, out);
     near(out[0], 0.5 * 0.2 * 0.8 + (0.7 * 0.8 * ndl + 0.5 * pow(0.8, 10)), "red, R.V");
     /* attenuation: 1/d^2 is c3 = 1 (f = 1/25); the clamped form never exceeds 1 */
     env.model = UT_LIGHTING_PHONG;
     m.ks = 0;
     l.c3 = 1;
-    ut__light_eval(&env, &m, C, P, N, V, out);
+    eval(&env, &m, C, P, N, V, out);
     near(out[0], 0.5 * 0.2 * 0.8 + (0.7 * 0.8 * ndl) / 25, "1/d^2");
     l.c3 = 0;
     l.c1 = 0.1;                                  /* 1 / 0.1 = 10, clamped to 1 */
-    ut__light_eval(&env, &m, C, P, N, V, out);
+    eval(&env, &m, C, P, N, V, out);
     near(out[0], 0.5 * 0.2 * 0.8 + 0.7 * 0.8 * ndl, "clamped");
     l.c1 = 1; l.c2 = 0.2; l.c3 = 0.04;            /* 1 + 1 + 1 = 3 */
-    ut__light_eval(&env, &m, C, P, N, V, out);
+    eval(&env, &m, C, P, N, V, out);
     near(out[0], 0.5 * 0.2 * 0.8 + 0.7 * 0.8 * ndl / 3, "c1 + c2 d + c3 d^2");
     /* a light behind the surface adds nothing */
     l = point(0, 0, -4, 1, 1, 1);
-    ut__light_eval(&env, &m, C, P, N, V, out);
+    eval(&env, &m, C, P, N, V, out);
     near(out[0], 0.5 * 0.2 * 0.8, "behind");
 }
 
 static void test_several_lights(void **state)
 {
     ut_light ls[3];
-    ut__lightenv env = { ls, 3, 0, UT_LIGHTING_PHONG };
+    lenv env = { ls, 3, 0, UT_LIGHTING_PHONG };
     ut_material m = ut_material_default();
     ut_vec3f C = { 1, 1, 1 };
     float out[4];
@@ -77,7 +99,7 @@ static void test_several_lights(void **state)
     ls[2].kind = UT_LIGHT_DIRECTIONAL;
     ls[2].direction = ut_v3d(0, -1, -1);         /* travels down and in: N.L = 1/sqrt 2 */
     ls[2].color.z = 1;
-    ut__light_eval(&env, &m, C, ut_v3d(0, 0, 0), ut_v3d(0, 0, 1), ut_v3d(0, 0, 1), out);
+    eval(&env, &m, C, ut_v3d(0, 0, 0), ut_v3d(0, 0, 1), ut_v3d(0, 0, 1), out);
     near(out[0], 1, "light 1");
     near(out[1], 1 / sqrt(2.0), "light 2");
     near(out[2], 1 / sqrt(2.0), "light 3");
@@ -88,14 +110,14 @@ static void test_several_lights(void **state)
 static void test_hw2(void **state)
 {
     ut_light l = point(0, 3, 4, 0.5f, 0.25f, 0.125f);     /* Ip = (1, 0.5, 0.25) */
-    ut__lightenv env = { &l, 1, 7, UT_LIGHTING_HW2 };       /* Ia of the scene is ignored */
+    lenv env = { &l, 1, 7, UT_LIGHTING_HW2 };       /* Ia of the scene is ignored */
     ut_material m = ut_material_default();
     ut_vec3f C = { 0.8f, 0.6f, 0.4f };
     float out[4];
     double ndl = 0.8, rv = 0.8, n = 20;
     (void)state;
     m.shine = (float)n;
-    ut__light_eval(&env, &m, C, ut_v3d(0, 0, 0), ut_v3d(0, 0, 1), ut_v3d(0, 0, 1), out);
+    eval(&env, &m, C, ut_v3d(0, 0, 0), ut_v3d(0, 0, 1), ut_v3d(0, 0, 1), out);
     near(out[0], 0.2 * 0.8 + 0.6 * 0.8 * 1 * ndl + 0.2 * 1 * pow(rv, n), "hw2 red");
     near(out[1], 0.2 * 0.6 + 0.6 * 0.6 * 0.5 * ndl + 0.2 * 0.5 * pow(rv, n), "hw2 green");
     near(out[2], 0.2 * 0.4 + 0.6 * 0.4 * 0.25 * ndl + 0.2 * 0.25 * pow(rv, n), "hw2 blue");

@@ -5,7 +5,7 @@
  * camera (1 texel = 1 pixel), perspective correctness against the texel at each pixel ray's
  * analytic hit, uv maps, the .utah errors, and Spot with its real texture. */
 #include "helpers.h"
-#include "raster/texture.h"
+#include "shade/shade.h"
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -1,35 +1,35 @@
-/* kernels/light.cl: src/render/light.c's ut__light_eval for both kernel programs (the
- * Z-buffer kernels' phong shading and the ray tracer's local light); tools/embed.sh puts
- * it in front of kernels/zbuf.cl and kernels/ray.cl.  Double precision, the C operand
- * order, FP_CONTRACT off; compiled only where the device has doubles (the fixed-point
- * Z-buffer kernels need none).  Lights are LIGHT_FIELDS doubles at the
- * front of the caller's light record: kind (0 point, 1 directional), position xyz,
- * direction xyz, colour rgb, c1 c2 c3; materials start ka kd ks shine. */
-#pragma OPENCL FP_CONTRACT OFF
-#define LIGHTING_PHONG 1
-#define LIGHTING_HW2 2
-#define LIGHTING_PHONG_REFLECT 3
+/* src/shade/pow.h: x^n = exp(n log x) for 0 < x < inf from three small tables, the
+ * specular power of the OpenCL kernels for exponents that are not whole numbers (the C path
+ * uses the C library's pow()).  Shared with the kernels (src/core/clc.h); tools/pow_tables.py
+ * made the tables.  Accuracy: test_kernel_pow measures this function, compiled as C and as a
+ * kernel, against pow(). */
+#ifndef UT_SRC_SHADE_POW_H
+#define UT_SRC_SHADE_POW_H
+#include "../core/clc.h"
+#ifdef UT_HAVE_F64
 
-#ifdef cl_khr_fp64
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-
-static double ldot(double3 a, double3 b)
+/* the bits of a double and back (as_ulong / as_double in a kernel) */
+#ifdef UT__CL
+UT_INL ut_u64 ut__f64_bits(double x) { return as_ulong(x); }
+UT_INL double ut__f64_from_bits(ut_u64 b) { return as_double(b); }
+#else
+#include <string.h>
+UT_INL ut_u64 ut__f64_bits(double x)
 {
-    return a.x * b.x + a.y * b.y + a.z * b.z;
+    ut_u64 b;
+    memcpy(&b, &x, sizeof b);
+    return b;
 }
-
-/* light.c's unit(): a / |a|, 0 for a zero or non-finite vector */
-static double3 lunit(double3 a)
+UT_INL double ut__f64_from_bits(ut_u64 b)
 {
-    double l2 = a.x * a.x + a.y * a.y + a.z * a.z, s;
-    if (!(l2 > 0) || !(l2 < HUGE_VAL))
-        return (double3)(0, 0, 0);
-    s = 1.0 / sqrt(l2);
-    return a * s;
+    double x;
+    memcpy(&x, &b, sizeof x);
+    return x;
 }
+#endif
 
-/* pow_pos's tables (tools/pow_tables.py: the doubles nearest the exact values) */
-__constant double pow_invc[128] = {
+/* the tables (tools/pow_tables.py: the doubles nearest the exact values) */
+UT_K double ut__pow_invc[128] = {
     0x1.54725e6bb82fep+0, 0x1.52aff56a8054bp+0, 0x1.50f22e111c4c5p+0,
     0x1.4f38f62dd4c9bp+0, 0x1.4d843bedc2c4cp+0, 0x1.4bd3edda68fe1p+0,
     0x1.4a27fad76014ap+0, 0x1.4880522014880p+0, 0x1.46dce34596066p+0,
@@ -74,7 +74,7 @@ __constant double pow_invc[128] = {
     0x1.5d867c3ece2a5p-1, 0x1.5babcc647fa91p-1, 0x1.59d61f123ccaap-1,
     0x1.5805601580560p-1, 0x1.56397ba7c52e2p-1,
 };
-__constant double pow_logc[128] = {
+UT_K double ut__pow_logc[128] = {
     -0x1.23ec5991eba49p-2, -0x1.1e9e1678899f5p-2, -0x1.1956d3b9bc2f9p-2,
     -0x1.14167ef367784p-2, -0x1.0edd060b78082p-2, -0x1.09aa572e6c6d4p-2,
     -0x1.047e60cde83b7p-2, -0x1.feb2233ea07cbp-3, -0x1.f474b134df228p-3,
@@ -119,7 +119,7 @@ __constant double pow_logc[128] = {
     0x1.86e919a330ba1p-2, 0x1.8c5b7c858b48bp-2, 0x1.91c67eb45a83ep-2,
     0x1.972a341135159p-2, 0x1.9c86b02dc0862p-2,
 };
-__constant double pow_exp2t[32] = {
+UT_K double ut__pow_exp2t[32] = {
     0x1.0000000000000p+0, 0x1.059b0d3158574p+0, 0x1.0b5586cf9890fp+0,
     0x1.11301d0125b51p+0, 0x1.172b83c7d517bp+0, 0x1.1d4873168b9aap+0,
     0x1.2387a6e756238p+0, 0x1.29e9df51fdee1p+0, 0x1.306fe0a31b715p+0,
@@ -133,16 +133,14 @@ __constant double pow_exp2t[32] = {
     0x1.ea4afa2a490dap+0, 0x1.f50765b6e4540p+0,
 };
 
-#define POW_LN2_HI 0x1.62e42fee00000p-1
-#define POW_LN2_LO 0x1.a39ef35793c76p-33
-#define POW_L32_HI 0x1.62e42fefa0000p-6
-#define POW_L32_LO 0x1.cf79abc9e3b3ap-45
-#define POW_INV_L32 0x1.71547652b82fep+5
+#define UT__POW_LN2_HI 0x1.62e42fee00000p-1
+#define UT__POW_LN2_LO 0x1.a39ef35793c76p-33
+#define UT__POW_L32_HI 0x1.62e42fefa0000p-6
+#define UT__POW_L32_LO 0x1.cf79abc9e3b3ap-45
+#define UT__POW_INV_L32 0x1.71547652b82fep+5
 
-/* x^n = exp(n log x) for 0 < x < inf, in about 30 operations and three table reads: PoCL's
- * pow is general and took a fifth of the SPD teapot's ray kernel (a Shine of 4.81884), and
- * session 4's table-free series (to s^21 and r^14, one long dependent chain) still took a
- * tenth.  The tables are tools/pow_tables.py's.
+/* x^n = exp(n log x) for 0 < x < inf, in about 30 operations and three table reads (an
+ * OpenCL driver's pow() is general: several times that).
  * log x: x = 2^k z, z in [0.75, 1.5), from the bits, and z in bucket i (the buckets meet
  *   at 1); log z = logc[i] + log1p(r), r = z invc[i] - 1 by one fma (correctly rounded,
  *   so r keeps its relative precision next to 1), |r| <= 2^-8, log1p to r^7 (the next
@@ -152,130 +150,41 @@ __constant double pow_exp2t[32] = {
  * The polynomials are split in halves (Estrin) so their products overlap.  Relative error a
  * few ulps times (1 + |n log x|): test_kernel_pow measures 2e-15 at worst for specular
  * bases and exponents (x in [0.3, 1], n in [1, 10]; 1.27e-13 over all its cases), where
- * the C path's pow() is within an ulp (results in the subnormal range keep only their
- * absolute error, as pow's do); the images are compared within 1/255 and measured equal. */
-static double pow_pos(double x, double n)
+ * the C library's pow() is within an ulp (results in the subnormal range keep only their
+ * absolute error, as pow's do). */
+UT_INL double ut__pow_pos(double x, double n)
 {
-    ulong bits = as_ulong(x);
+    ut_u64 bits = ut__f64_bits(x);
     /* x = 2^(E - 1023) M, M in [1, 2): k = E - 1023, or E - 1022 when M >= 1.5 (its top
      * mantissa bit), z = x 2^-k; i: bits 45-51 of x's bits minus 0.75's (shifts and
      * masks of unsigned values only) */
     int k = (int)(bits >> 52) - 1023 + (int)((bits >> 51) & 1), q, j;
-    int i = (int)(((bits - 0x3fe8000000000000UL) >> 45) & 127);
-    double z = as_double(bits - ((ulong)(long)k << 52));
-    double r = fma(z, pow_invc[i], -1.0), r2 = r * r, r4 = r2 * r2, p, y, m, e, e2;
+    int i = (int)(((bits - (ut_u64)0x3fe8000000000000u) >> 45) & 127);
+    double z = ut__f64_from_bits(bits - ((ut_u64)(ut_i64)k << 52));
+    double r = fma(z, ut__pow_invc[i], -1.0), r2 = r * r, r4 = r2 * r2, p, y, m, e, e2;
     if ((bits >> 52) == 0)                /* subnormal x (its bits are not 2^k z) */
         return pow(x, n);
     p = r + r2 * (((-0.5 + r * (1.0 / 3)) + r2 * (-0.25 + r * 0.2)) +
                   r4 * (-1.0 / 6 + r * (1.0 / 7)));                  /* log1p r */
-    y = n * ((k * POW_LN2_HI + pow_logc[i]) + (k * POW_LN2_LO + p));
+    y = n * ((k * UT__POW_LN2_HI + ut__pow_logc[i]) + (k * UT__POW_LN2_LO + p));
     if (!(y > -746))
         return 0;
     if (y > 709.782712893384)             /* log(DBL_MAX) */
         return HUGE_VAL;
     /* m: y 32 / ln 2 rounded to an integer by adding and taking away 1.5 2^52 (round to
-     * nearest, FP_CONTRACT off; PoCL's floor() takes a dozen instructions) */
-    m = (y * POW_INV_L32 + 0x1.8p52) - 0x1.8p52;
-    e = (y - m * POW_L32_HI) - m * POW_L32_LO;
+     * nearest, no contraction; cheaper than floor() in a kernel) */
+    m = (y * UT__POW_INV_L32 + 0x1.8p52) - 0x1.8p52;
+    e = (y - m * UT__POW_L32_HI) - m * UT__POW_L32_LO;
     e2 = e * e;
     p = (1 + e) + e2 * ((0.5 + e * (1.0 / 6)) +
                         e2 * ((1.0 / 24 + e * (1.0 / 120)) + e2 * (1.0 / 720)));  /* exp e */
     j = (int)m & 31;                      /* m = 32 q + j, 0 <= j < 32 */
     q = ((int)m - j) / 32;                /* exact: no shift of a negative value */
-    p *= pow_exp2t[j];
+    p *= ut__pow_exp2t[j];
     if (q > -1022 && q < 1023)            /* 2^q from its bits: ldexp */
-        return p * as_double((ulong)(q + 1023) << 52);
+        return p * ut__f64_from_bits((ut_u64)(q + 1023) << 52);
     return ldexp(p, q);
 }
 
-/* x^n for the specular term: by squaring when n is a whole number, else pow_pos (x > 0
- * finite) or pow.  Squaring rounds at each of its log2(n) + popcount(n) products: a
- * relative error of about n 2^-53, far below the float output.  src/render/light.c has the
- * same function for whole n (with pow otherwise), so both engines round alike there. */
-/* spow's and spow8's test for raising by squaring: n a whole number in [0, 65536) (the
- * conversion, not floor(), which PoCL compiles into a dozen instructions) */
-static bool spow_whole(double n)
-{
-    return n >= 0 && n < 65536 && n == (double)(uint)n;
-}
-
-static double spow(double x, double n)
-{
-    if (spow_whole(n)) {
-        uint e = (uint)n;
-        double r = 1;
-        while (e) {
-            if (e & 1)
-                r *= x;
-            x *= x;
-            e >>= 1;
-        }
-        return r;
-    }
-    if (x > 0 && x < HUGE_VAL && n == n && fabs(n) < 65536)
-        return pow_pos(x, n);
-    return pow(x, n);
-}
-
-/* The ambient start of ut__light_eval into rgb: 0.2 C (hw2), else Ia ka C. */
-static void light_ambient(int model, double ambient, __global const double *m, double3 C,
-                          double rgb[3])
-{
-    if (model == LIGHTING_HW2) {
-        rgb[0] = 0.2 * C.x; rgb[1] = 0.2 * C.y; rgb[2] = 0.2 * C.z;
-    } else {
-        rgb[0] = ambient * m[0] * C.x;
-        rgb[1] = ambient * m[0] * C.y;
-        rgb[2] = ambient * m[0] * C.z;
-    }
-}
-
-/* One light's term of ut__light_eval added to rgb: P the point, N the unit normal facing
- * the viewer, V the unit vector to the eye, C the object colour (float values). */
-static void light_term(__global const double *l, __global const double *m, int model,
-                       double3 C, double3 P, double3 N, double3 V, double rgb[3])
-{
-    double3 L;
-    double att = 1, ndl, spec = 0, ir = l[7], ig = l[8], ib = l[9];
-    double ks = m[2], shine = m[3];
-    float kd = (float)m[1];
-    if (l[0] != 0) {                        /* directional */
-        L = lunit((double3)(-l[4], -l[5], -l[6]));
-    } else {
-        double3 toL = (double3)(l[1] - P.x, l[2] - P.y, l[3] - P.z);
-        double d = sqrt(ldot(toL, toL));
-        L = lunit(toL);
-        if (l[10] > 0 || l[11] > 0 || l[12] > 0) {
-            double den = l[10] + l[11] * d + l[12] * d * d;
-            att = den > 1 ? 1 / den : 1;
-        }
-    }
-    ndl = ldot(N, L);
-    if (!(ndl > 0))
-        return;
-    if (model == LIGHTING_HW2) {
-        double mx = fmax(ir, fmax(ig, ib));
-        double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
-        double rv = ldot(R, V);
-        if (mx > 0) { ir /= mx; ig /= mx; ib /= mx; }
-        spec = rv > 0 ? 0.2 * spow(rv, shine) : 0;
-        rgb[0] += att * (0.6 * C.x * ir * ndl + spec * ir);
-        rgb[1] += att * (0.6 * C.y * ig * ndl + spec * ig);
-        rgb[2] += att * (0.6 * C.z * ib * ndl + spec * ib);
-        return;
-    }
-    if (ks > 0 && model == LIGHTING_PHONG_REFLECT) {
-        double3 R = (double3)(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
-        double rv = ldot(R, V);
-        spec = rv > 0 ? ks * spow(rv, shine) : 0;
-    } else if (ks > 0) {
-        double3 hv = lunit((double3)(L.x + V.x, L.y + V.y, L.z + V.z));
-        double ndh = ldot(N, hv);
-        spec = ndh > 0 ? ks * spow(ndh, shine) : 0;
-    }
-    /* m->kd * C.x is a float product in light.c */
-    rgb[0] += att * ir * ((double)(kd * (float)C.x) * ndl + spec);
-    rgb[1] += att * ig * ((double)(kd * (float)C.y) * ndl + spec);
-    rgb[2] += att * ib * ((double)(kd * (float)C.z) * ndl + spec);
-}
+#endif
 #endif
