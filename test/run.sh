@@ -1,6 +1,7 @@
 #!/bin/sh
 # test/run.sh: the runner behind `make check`.  Runs every unit/hard-case binary given as
-# arguments (cmocka; each test case counts), then the CLI tests test/cli/*.sh (each counts;
+# arguments (cmocka; each test case counts), the source checks (tools/layers.sh; each
+# counts), then the CLI tests test/cli/*.sh (each counts;
 # exit 77 = skipped with the reason on its last line), then the static-link example.
 # Ends with one summary line: "check: N passed, N failed, N skipped".
 # Environment (from the Makefile): BUILD, STAGE, CC, SANFLAGS, HAVE_CMOCKA, FEATURES, PKG_CONFIG.
@@ -57,6 +58,15 @@ for t in "$@"; do
     echo "ok:   $name ($p passed${s:+, $s skipped})"
   fi
   grep '^SKIP:' "$out" | sed "s/^/      $name: /"
+done
+
+# source checks: the include layers (tools/layers.sh)
+for t in tools/layers.sh; do
+  name=$(basename "$t" .sh)
+  out="$log_dir/tools-$name.log"
+  if sh "$t" >"$out" 2>&1; then pass=$((pass + 1)); echo "ok:   tools/$name"
+  else fail=$((fail + 1)); failed="$failed tools/$name"; echo "FAIL: tools/$name (log $out)"; tail -15 "$out"
+  fi
 done
 
 for t in test/cli/*.sh; do

@@ -4,7 +4,6 @@
  * tile the polygon), degenerate or self-intersecting ones fall back to a fan or to clipping the
  * most convex corner, so every input gives some triangulation and none is rejected. */
 #include "scene_impl.h"
-#include "../io/io.h"
 #include <math.h>
 #include <string.h>
 
@@ -545,19 +544,4 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
     ut__mb_init(mb, ctx);
     *out = m;
     return UT_OK;
-}
-
-ut_status ut__push_mesh(ut__mesh_builder *mb, const ut__read_state *rs)
-{
-    ut__object o;
-    ut_status st;
-    memset(&o, 0, sizeof o);
-    o.kind = UT__OBJ_MESH;
-    o.material = rs->material;
-    o.xf = rs->xf;
-    if ((st = ut__mb_finish(mb, &o.mesh)) != UT_OK)
-        return st;
-    if ((st = ut__scene_push(rs->sc, &o)) != UT_OK)
-        ut_mesh_free(o.mesh);
-    return st;
 }
