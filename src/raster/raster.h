@@ -120,6 +120,35 @@ struct ut__raster_counts {
 };
 typedef struct ut__raster_counts ut__raster_counts;
 
+/* ---- the bands: the work split of both number paths (bands.c) ----
+ * Horizontal bands of UT_BAND_ROWS output rows (src/raster/edges.h), each drawn by one
+ * worker into its own scratch of sample colours and depths (of the sizes the path asks
+ * for), with its own counters; bands are independent, so the image does not depend on the
+ * thread count. */
+typedef struct ut__bands {
+    int     n_bands, threads;     /* threads: at most one per band, at least 1 */
+    size_t  px;                   /* samples of one band */
+    size_t  color_size, depth_size;   /* bytes per sample of the scratch (0: none) */
+    void   *color, *depth;        /* threads x px samples each, or NULL */
+    struct ut__raster_counts *counts;   /* per band */
+} ut__bands;
+/* The bands of d for up to threads workers (0: the context's), with their scratch (not
+ * cleared: each band clears its own) and counters.  UT_ERR_NOMEM leaves nothing allocated. */
+ut_status ut__bands_init(ut_context *ctx, const struct ut__raster_desc *d, int threads,
+                         size_t color_size, size_t depth_size, ut__bands *b);
+/* fn(job, band, worker) for every band on the pool, d->progress after each. */
+ut_status ut__bands_run(ut_context *ctx, const struct ut__raster_desc *d, ut__bands *b,
+                        ut__task_fn fn, void *job);
+/* The sum of the bands' counters into total (its scratch_bytes: the bands' scratch) and
+ * everything freed. */
+void      ut__bands_finish(ut_context *ctx, ut__bands *b, struct ut__raster_counts *total);
+/* Band band's output rows [prow0, prow1) and sample rows [row0, row1); its scratch of
+ * worker `worker`. */
+void  ut__band_rows(const struct ut__raster_desc *d, size_t band, int *prow0, int *prow1,
+                    int *row0, int *row1);
+void *ut__band_color(const ut__bands *b, int worker);
+void *ut__band_depth(const ut__bands *b, int worker);
+
 /* Binning shared by the float and fixed rasterizers: a counting sort of n primitives into
  * the n_bands bands of rows_per_band sample rows they touch, keeping drawing order.
  * rows(user, i, &r0, &r1) gives primitive i's sample rows, or false to skip it (rows above

@@ -1,0 +1,82 @@
+/* src/raster/bands.c: the band driver both number paths draw through (raster.h, "the
+ * bands"): per-worker scratch, the bands on the pool with the caller's progress, and the
+ * sum of the per-band counters. */
+#include "raster.h"
+#include "edges.h"
+#include <string.h>
+
+void ut__band_rows(const ut__raster_desc *d, size_t band, int *prow0, int *prow1, int *row0,
+                   int *row1)
+{
+    *prow0 = (int)band * UT_BAND_ROWS;
+    *prow1 = *prow0 + UT_BAND_ROWS;
+    if (*prow1 > d->h)
+        *prow1 = d->h;
+    *row0 = *prow0 * d->ss;
+    *row1 = *prow1 * d->ss;
+}
+
+void *ut__band_color(const ut__bands *b, int worker)
+{
+    return b->color ? (char *)b->color + (size_t)worker * b->px * b->color_size : NULL;
+}
+
+void *ut__band_depth(const ut__bands *b, int worker)
+{
+    return b->depth ? (char *)b->depth + (size_t)worker * b->px * b->depth_size : NULL;
+}
+
+ut_status ut__bands_init(ut_context *ctx, const ut__raster_desc *d, int threads,
+                         size_t color_size, size_t depth_size, ut__bands *b)
+{
+    memset(b, 0, sizeof *b);
+    b->n_bands = (d->h + UT_BAND_ROWS - 1) / UT_BAND_ROWS;
+    b->threads = threads > 0 ? threads : ctx->threads;
+    if (b->threads > b->n_bands)          /* workers beyond the bands would idle */
+        b->threads = b->n_bands;
+    if (b->threads < 1)
+        b->threads = 1;
+    b->px = (size_t)d->w * d->ss * (size_t)UT_BAND_ROWS * d->ss;
+    b->color_size = color_size;
+    b->depth_size = depth_size;
+    if (color_size && !(b->color = ut__alloc_array(ctx, (size_t)b->threads * b->px,
+                                                   color_size)))
+        goto nomem;
+    if (depth_size && !(b->depth = ut__alloc_array(ctx, (size_t)b->threads * b->px,
+                                                   depth_size)))
+        goto nomem;
+    if (!(b->counts = ut__calloc(ctx, (size_t)b->n_bands, sizeof *b->counts)))
+        goto nomem;
+    return UT_OK;
+nomem:
+    ut__free(ctx, b->color);
+    ut__free(ctx, b->depth);
+    memset(b, 0, sizeof *b);
+    return ut__nomem(ctx, "raster sample buffers");
+}
+
+ut_status ut__bands_run(ut_context *ctx, const ut__raster_desc *d, ut__bands *b,
+                        ut__task_fn fn, void *job)
+{
+    return ut__parallel_for_progress(ctx, b->threads, (size_t)b->n_bands, fn, job,
+                                     d->progress, d->progress_user);
+}
+
+void ut__bands_finish(ut_context *ctx, ut__bands *b, ut__raster_counts *total)
+{
+    int i, k;
+    for (i = 0; b->counts && i < b->n_bands; i++) {
+        const ut__raster_counts *c = &b->counts[i];
+        total->pixels_shaded += c->pixels_shaded;
+        total->depth_tests += c->depth_tests;
+        total->depth_passes += c->depth_passes;
+        total->line_pixels += c->line_pixels;
+        for (k = 0; k < UT_OPS_N; k++)
+            total->ops[k] += c->ops[k];
+    }
+    total->scratch_bytes = (size_t)b->threads * b->px * (b->color_size + b->depth_size);
+    ut__free(ctx, b->color);
+    ut__free(ctx, b->depth);
+    ut__free(ctx, b->counts);
+    memset(b, 0, sizeof *b);
+}

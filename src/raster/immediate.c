@@ -1,0 +1,80 @@
+/* src/raster/immediate.c: immediate drawing (raster.h): one thread, each triangle set up
+ * and drawn as it comes into RGBA8 and one full-frame depth buffer, with the bands' setup,
+ * rows and samples. */
+#include "rast_impl.h"
+
+struct ut__raster_imm {
+    ut__rast_job      j;           /* the description and the band state draw_tri reads */
+    float            *depth;       /* w * h, or NULL without a depth test */
+    ut__raster_counts counts;
+};
+
+bool ut__raster_imm_ok(const ut__raster_desc *d, int threads)
+{
+    return threads == 1 && d->ss == 1 && d->filter == UT__FILTER_BOX && d->out_u8 &&
+           d->interleave == UT__IL_BANDS && !d->span && !d->tris_depth_only &&
+           !d->lines_depth_test && d->w >= 1 && d->h >= 1 && d->n_attr >= 0 &&
+           d->n_attr <= UT__RA_MAX;
+}
+
+ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d, ut__raster_imm **out)
+{
+    ut__raster_imm *im;
+    size_t n = (size_t)d->w * (size_t)d->h;
+    uint8_t bg[4];
+    int k;
+    *out = NULL;
+    if (!ut__raster_imm_ok(d, 1))
+        return ut__fail(ctx, UT_ERR_ARG, "raster: no immediate drawing for this description");
+    if (!(im = ut__calloc(ctx, 1, sizeof *im)))
+        return ut__nomem(ctx, "the immediate rasterizer");
+    if (d->depth_test && !(im->depth = ut__alloc_array(ctx, n, sizeof *im->depth))) {
+        ut__free(ctx, im);
+        return ut__nomem(ctx, "the depth buffer");
+    }
+    im->j.d = d;
+    im->j.out_u8 = d->out_u8;
+    im->j.direct8 = true;
+    im->j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
+    im->j.wide = ut__rast_wide_available() && !ut__test_off(ctx, "wide-rows");
+    for (k = 0; k < 4; k++)
+        bg[k] = ut__to_u8(d->background[k]);
+    ut__rast_fill(d->out_u8, bg, 4, n);
+    if (im->depth) {
+        float one = 1.0f;
+        ut__rast_fill(im->depth, &one, sizeof one, n);
+    }
+    im->counts.scratch_bytes = im->depth ? n * sizeof *im->depth : 0;
+    *out = im;
+    return UT_OK;
+}
+
+void ut__raster_imm_draw(ut__raster_imm *im, const ut__rtri *tris, size_t n)
+{
+    const ut__raster_desc *d = im->j.d;
+    size_t i;
+    im->j.tris = tris;
+    im->j.n_tris = n;
+    for (i = 0; i < n; i++) {
+        /* setup_of's setup from tri_box's box, which is what the bands bin by */
+        float zoff = d->depth_test ? ut__rast_depth_offset(&tris[i], d->offset_factor, d->offset_units)
+                                   : 0;
+        ut__rast_setup s;
+        if (!ut__rast_setup_tri(&tris[i], 1.0f, d->w, d->h, zoff, &s)) {
+            im->counts.tris_degenerate++;
+            continue;
+        }
+        ut__rast_draw_tri(&im->j, i, &s, d->w, 0, d->h, NULL, d->out_u8, im->depth, &im->counts, 0);
+    }
+}
+
+void ut__raster_imm_end(ut_context *ctx, ut__raster_imm *im, ut__raster_counts *counts)
+{
+    if (!im)
+        return;
+    if (counts)
+        *counts = im->counts;
+    ut__free(ctx, im->depth);
+    ut__free(ctx, im);
+}
+

@@ -1,0 +1,208 @@
+/* src/raster/rast_impl.h: the float rasterizer's own state, shared by its stage files:
+ * triangle setup (this header, setup.c), binning (bin.c), the bands (bands.c, rast.c), the
+ * row loops (rows.c, and rows_avx512.c where the CPU has AVX-512), lines (lines.c) and the
+ * resolve (resolve.c).  The leaf arithmetic is src/raster/edges.h's, which the kernels run
+ * too.  Never installed. */
+#ifndef UT_SRC_RASTER_RAST_IMPL_H
+#define UT_SRC_RASTER_RAST_IMPL_H
+#include "raster.h"
+#include "edges.h"
+#include <math.h>
+#include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
+/* UT__WIDE: an AVX-512 row loop (rows_avx512.c), compiled for that target alone and chosen
+ * at run time (ut__rast_wide_available), where GNU C on x86-64 can do both. */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__SSE2__) && !defined(UT_NO_SIMD) && \
+    !defined(UT_NO_WIDE) && !defined(_WIN32)     /* (MinGW: no 64-byte stack alignment) */
+#define UT__WIDE 1
+#endif
+
+#define UT__PREFETCH 6          /* triangles ahead */
+#define UT__SETUP_CHUNK 4096    /* triangles per work item of the setup and box passes */
+
+/* A triangle set up for drawing: its edges (e[k] opposite corner v[k]), the row-span
+ * lines (edges.h) of one wider than a row mask, depths, the reciprocal doubled area and
+ * the sample box. */
+typedef struct ut__rast_setup {
+    ut__edge e[3];
+    double   span[12];
+    const ut__rvert *v[3];      /* in edge order */
+    float    z[3];
+    double   inv_area;          /* 1 / (w0 + w1 + w2): the edge values sum to the doubled area */
+    float    inv_area_f;        /* (float)inv_area, for the float attribute interpolation */
+    int      x0, y0, x1, y1;    /* sample bounding box, inclusive */
+    bool     valid;
+} ut__rast_setup;
+
+/* One ut__raster_draw (or immediate drawing): what the band and row loops read. */
+typedef struct ut__rast_job {
+    const ut__raster_desc *d;
+    const ut__rtri  *tris;
+    size_t           n_tris;
+    const ut__rline *lines;
+    size_t           n_lines;
+    float           *out;            /* RGBA floats, or NULL */
+    uint8_t         *out_u8;         /* RGBA bytes, or NULL */
+    bool             plain_gouraud;  /* screen-linear colour attributes, no shader: the
+                                        samples take the Gouraud plane equations directly */
+    bool             wide;           /* the AVX-512 rows may run (rows_avx512.c) */
+    bool             direct8;        /* one sample per pixel, box, bytes only, no lines:
+                                        bands shade straight into out_u8 (what the resolve
+                                        would write: to_u8 of each sample) */
+    ut__rast_setup  *setups;         /* interleaves: one per triangle (every engine draws
+                                        every triangle); bands set up as they draw */
+    const int32_t   *boxes;          /* per triangle: its sample box x0, y0, x1, y1, or
+                                        y0 = -1 when not drawn (binning and bands' setups) */
+    int32_t         *own_boxes;      /* boxes, when made here (else the caller's) */
+    uint32_t        *bin_tris;       /* triangle indices by band, in drawing order */
+    size_t          *bin_tri_start;  /* n_bands + 1 */
+    uint32_t        *bin_lines;
+    size_t          *bin_line_start;
+    float           *frame_color;    /* interleaves: the full frame of samples */
+    float           *frame_depth;
+    ut__raster_counts *counts;       /* interleaves: per engine (+ 1 for the lines) */
+    ut__bands        bands;          /* bands: their scratch and counters (bands.c) */
+} ut__rast_job;
+
+/* ---- setup (inlined into the band loop: a call per triangle costs about 1.5 % of a
+ * frame's instructions) ---- */
+
+/* The scaled corners of t (x, y times s samples per pixel) and its doubled signed area. */
+static UT__INLINE double ut__rast_scaled(const ut__rtri *t, float s, float x[3], float y[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        x[k] = t->v[k].x * s;
+        y[k] = t->v[k].y * s;
+    }
+    return ut__tri_area2(x, y);
+}
+
+/* The scaled corners, doubled area and sample box inside [0, W) x [0, H) of t: false if
+ * it is degenerate, not finite or off screen. */
+static UT__INLINE bool ut__rast_box(const ut__rtri *t, float s, int W, int H, float x[3],
+                                    float y[3], double *area, int box[4])
+{
+    int k;
+    *area = ut__rast_scaled(t, s, x, y);
+    for (k = 0; k < 3; k++)
+        if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t->v[k].z))
+            return false;
+    if (*area == 0 || !isfinite(*area))
+        return false;
+    return ut__tri_box(x, y, W, H, box);
+}
+
+/* The rest of the setup from ut__rast_box's outputs: the corners in edge order, the
+ * edges, and the row-span lines of a triangle wider than a row mask. */
+static UT__INLINE void ut__rast_setup_boxed(const ut__rtri *t, const float x[3],
+                                            const float y[3], double area, const int box[4],
+                                            float zoff, ut__rast_setup *st)
+{
+    float xo[3], yo[3];
+    int k, ord[3];
+    ut__tri_order(area, ord);
+    st->inv_area = 1.0 / fabs(area);
+    st->inv_area_f = (float)st->inv_area;
+    for (k = 0; k < 3; k++) {
+        xo[k] = x[ord[k]];
+        yo[k] = y[ord[k]];
+        st->v[k] = &t->v[ord[k]];
+        st->z[k] = t->v[ord[k]].z + zoff;
+    }
+    ut__tri_edges(xo, yo, st->e);
+    if (box[2] - box[0] >= UT_NARROW)   /* narrower ones use their box, not row spans */
+        ut__span_lines(xo, yo, st->e, st->span);
+    st->x0 = box[0];
+    st->y0 = box[1];
+    st->x1 = box[2];
+    st->y1 = box[3];
+    st->valid = true;
+}
+
+/* The whole setup at s samples per pixel; false if degenerate, not finite or off screen. */
+static inline bool ut__rast_setup_tri(const ut__rtri *t, float s, int W, int H, float zoff,
+                                      ut__rast_setup *st)
+{
+    float x[3], y[3];
+    double area;
+    int box[4];
+    st->valid = false;
+    if (!ut__rast_box(t, s, W, H, x, y, &area, box))
+        return false;
+    ut__rast_setup_boxed(t, x, y, area, box, zoff, st);
+    return true;
+}
+
+static inline double ut__rast_edge_eval(const ut__edge *e, double px, double py)
+{
+    return e->A * px + e->B * py + e->C;
+}
+
+/* Slope-scaled depth offset (glPolygonOffset's form): factor * max(|dz/dx|, |dz/dy|) per
+ * output pixel + units * 2^-23 (the float depth resolution just below 1). */
+static inline float ut__rast_depth_offset(const ut__rtri *t, float factor, float units)
+{
+    float x1 = t->v[1].x - t->v[0].x, y1 = t->v[1].y - t->v[0].y;
+    float x2 = t->v[2].x - t->v[0].x, y2 = t->v[2].y - t->v[0].y;
+    float z1 = t->v[1].z - t->v[0].z, z2 = t->v[2].z - t->v[0].z;
+    float area = x1 * y2 - y1 * x2, dzdx, dzdy, m;
+    if (factor == 0 && units == 0)
+        return 0;
+    if (area == 0 || !isfinite(area))
+        return units * (1.0f / 8388608.0f);
+    dzdx = (z1 * y2 - z2 * y1) / area;
+    dzdy = (z2 * x1 - z1 * x2) / area;
+    m = fmaxf(fabsf(dzdx), fabsf(dzdy));
+    return factor * m + units * (1.0f / 8388608.0f);
+}
+
+/* Start fetching a triangle's three cache lines (172 bytes). */
+static inline void ut__rast_prefetch(const ut__rtri *t)
+{
+#ifdef __GNUC__
+    const char *p = (const char *)t;
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + 64);
+    __builtin_prefetch(p + 128);
+#else
+    (void)t;
+#endif
+}
+
+/* ---- the stages' entry points ---- */
+
+/* rows.c: triangle ti's samples in sample rows [row0, row1) (buffer row 0 = row0) of a
+ * W-sample-wide buffer: floats col, or bytes col8 (direct8), and depth dep; owner is the
+ * band or, with an interleave, the engine (which then draws only its own samples). */
+void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s, int W,
+                       int row0, int row1, float *col, uint8_t *col8, float *dep,
+                       ut__raster_counts *c, int owner);
+/* rows_avx512.c: whether the AVX-512 rows can run on this CPU in this rounding mode, and
+ * those rows (for bands: triangles that write depth only, or RGBA8 with a flat or a plain
+ * Gouraud colour); the same samples, values and counts as ut__rast_draw_tri. */
+bool ut__rast_wide_available(void);
+#ifdef UT__WIDE
+void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti, const ut__rast_setup *s, int W,
+                            int row0, int row1, uint8_t *col8, float *dep,
+                            ut__raster_counts *c, int owner);
+#endif
+/* lines.c: a line into a band's rows [row0, row1); the sample rows a line can touch. */
+void ut__rast_draw_line(const ut__rast_job *j, const ut__rline *l, int W, int row0, int row1,
+                        float *col, float *dep, ut__raster_counts *c);
+bool ut__rast_line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int *r1);
+/* resolve.c: to_u8 over n floats (n a multiple of 4); n copies of an item of size bytes;
+ * the box resolve of output rows [prow0, prow1) whose samples start at col. */
+void ut__rast_to_u8_row(const float *src, uint8_t *dst, size_t n);
+void ut__rast_fill(void *dst, const void *item, size_t size, size_t n);
+void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, int prow1);
+/* bin.c: the boxes of the n triangles (d->boxes, or made here: then also *owned, which the
+ * caller frees) and the bins of the bands their rows touch; *n_skipped counts those not
+ * drawn.  On failure nothing is left allocated. */
+ut_status ut__rast_box_and_bin(ut_context *ctx, const ut__raster_desc *d,
+                               const ut__rtri *tris, size_t n, int threads, int n_bands,
+                               const int32_t **boxes, int32_t **owned, uint32_t **items,
+                               size_t **start, size_t *n_skipped);
+#endif

@@ -1,0 +1,124 @@
+/* src/raster/resolve.c: from samples to pixels: the box resolve of a band's rows into floats
+ * or straight into 8-bit RGBA, the separable tent filters over the image, and the float to
+ * byte conversion, round(clamp(c) * 255), in SSE2 lanes where available. */
+#include "rast_impl.h"
+
+/* to_u8 over n floats (n a multiple of 4).  The SSE2 lanes compute what to_u8 does:
+ * max_ps(c, 0) is 0 for NaN (it returns its second operand then), the clamped value times
+ * 255 is exact in double, and truncating c 255 + 0.5 >= 0 is its floor. */
+void ut__rast_to_u8_row(const float *src, uint8_t *dst, size_t n)
+{
+    size_t i = 0;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128d k255 = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
+    for (; i + 8 <= n; i += 8) {
+        __m128 a = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i), zero), one);
+        __m128 b = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i + 4), zero), one);
+        __m128i a0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(a), k255), half));
+        __m128i a1 = _mm_cvttpd_epi32(_mm_add_pd(
+            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(a, a)), k255), half));
+        __m128i b0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(b), k255), half));
+        __m128i b1 = _mm_cvttpd_epi32(_mm_add_pd(
+            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(b, b)), k255), half));
+        __m128i ia = _mm_unpacklo_epi64(a0, a1), ib = _mm_unpacklo_epi64(b0, b1);
+        __m128i p = _mm_packus_epi16(_mm_packs_epi32(ia, ib), _mm_setzero_si128());
+        _mm_storel_epi64((__m128i *)(void *)(dst + i), p);
+    }
+#endif
+    for (; i < n; i++)
+        dst[i] = ut__to_u8(src[i]);
+}
+
+/* Fill n items of `size` bytes with copies of *item: one, then doubling copies. */
+void ut__rast_fill(void *dst, const void *item, size_t size, size_t n)
+{
+    char *d = dst;
+    size_t done = 1;
+    if (n == 0)
+        return;
+    memcpy(d, item, size);
+    while (done < n) {
+        size_t k = done < n - done ? done : n - done;
+        memcpy(d + size * done, d, size * k);
+        done += k;
+    }
+}
+
+/* Box resolve of output rows [prow0, prow1) whose samples start at col: the mean of each
+ * pixel's S x S samples, into floats or straight into 8-bit RGBA (round(clamp(c) * 255),
+ * ut__unorm8) while the rows are still in cache. */
+void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, int prow1)
+{
+    const ut__raster_desc *d = j->d;
+    int S = d->ss, W = d->w * S, x, y, k;
+    for (y = prow0; y < prow1; y++) {
+        float *fo = j->out ? j->out + 4 * (size_t)y * (size_t)d->w : NULL;
+        uint8_t *bo = j->out_u8 ? j->out_u8 + 4 * (size_t)y * (size_t)d->w : NULL;
+        const float *src = &col[4 * (size_t)((y - prow0) * S) * (size_t)W];
+        if (S == 1) {
+            if (fo)
+                memcpy(fo, src, 4 * sizeof(float) * (size_t)d->w);
+            if (bo)
+                ut__rast_to_u8_row(src, bo, 4 * (size_t)d->w);
+            continue;
+        }
+        for (x = 0; x < d->w; x++) {
+            float acc[4] = { 0, 0, 0, 0 };
+            int sy, sx;
+            for (sy = 0; sy < S; sy++)
+                for (sx = 0; sx < S; sx++) {
+                    const float *p = &col[4 * ((size_t)((y - prow0) * S + sy) * W + x * S + sx)];
+                    for (k = 0; k < 4; k++)
+                        acc[k] += p[k];
+                }
+            for (k = 0; k < 4; k++) {
+                float v = acc[k] / (float)(S * S);
+                if (fo)
+                    fo[4 * x + k] = v;
+                if (bo)
+                    bo[4 * x + k] = ut__to_u8(v);
+            }
+        }
+    }
+}
+
+/* The separable pixel-level tent after the box resolve, clamped at the borders (raster.h). */
+ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba)
+{
+    static const float k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
+    const float *kw = f == UT__FILTER_TENT3 ? k3 : k5;
+    int r = f == UT__FILTER_TENT3 ? 1 : 2, pass, x, y, i, c;
+    float norm = f == UT__FILTER_TENT3 ? 4.0f : 10.0f;
+    size_t npx = (size_t)w * (size_t)h;
+    float *tmp;
+    if (f == UT__FILTER_BOX || w < 1 || h < 1)
+        return UT_OK;
+    if (!(tmp = ut__calloc(ctx, npx, 4 * sizeof(float))))
+        return ut__nomem(ctx, "the resolve filter buffer");
+    for (pass = 0; pass < 2; pass++) {
+        const float *src = pass ? tmp : rgba;
+        float *dst = pass ? rgba : tmp;
+        for (y = 0; y < h; y++)
+            for (x = 0; x < w; x++)
+                for (c = 0; c < 4; c++) {
+                    float acc = 0;
+                    for (i = -r; i <= r; i++) {
+                        int xx = pass ? x : x + i, yy = pass ? y + i : y;
+                        if (xx < 0) xx = 0;
+                        if (xx >= w) xx = w - 1;
+                        if (yy < 0) yy = 0;
+                        if (yy >= h) yy = h - 1;
+                        acc += kw[i + r] * src[4 * ((size_t)yy * w + xx) + c];
+                    }
+                    dst[4 * ((size_t)y * w + x) + c] = acc / norm;
+                }
+    }
+    ut__free(ctx, tmp);
+    return UT_OK;
+}
+
+void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n)
+{
+    ut__rast_to_u8_row(src, dst, n);
+}
