@@ -19,15 +19,15 @@
 #include "../src/core/clc.h"
 #include "../src/shade/fixed.h"
 #include "../src/shade/phong.h"
+#include "../src/raster/edges.h"
 
-#define BAND_ROWS 16
-#define ZF 24
-#define CF 16
-#define NF 16
-#define STEP_MAX ((long)1 << 62)
+#define BAND_ROWS UT_BAND_ROWS
+#define ZF UT_FX_ZF
+#define CF UT_FX_CF
+#define NF UT_FX_NF
+#define NARROW UT_NARROW
 
-/* record offsets: FXR_* must equal raster.h's UT__FXR_*; FLR_* is the float path's private
- * per-triangle record (setup_fl) */
+/* record offsets: FXR_* must equal raster.h's UT__FXR_* */
 #define FXR_A 0
 #define FXR_B 3
 #define FXR_C 6
@@ -44,14 +44,6 @@
 #define FXR_RGBA 45
 #define FXR_BOX 46
 #define FXR_N 50
-#define FLR_EDGE 0
-#define FLR_INV_AREA 15
-#define FLR_Z 16
-#define FLR_BOX 19
-#define FLR_RGBA 23
-#define FLR_PRIM 27
-#define FLR_VERT 28
-
 /* flags */
 #define F_DEPTH_TEST 1
 #define F_DEPTH_ONLY 2
@@ -73,7 +65,7 @@
 
 static long div128_round(ut__i128 n, long d)
 {
-    return ut__div128_round(n, d, STEP_MAX);
+    return ut__div128_round(n, d, UT_FX_STEP_MAX);
 }
 
 /* Test kernel: div128_round of (hi, lo) / d for the host's check against __int128. */
@@ -89,44 +81,7 @@ __kernel void ut_zbuf_div_test(__global const ulong *num, __global const long *d
 
 /* ---- the fixed path ---- */
 
-static void row_span_fx(__global const long *s, int S, long yc, int *xa, int *xb)
-{
-    long lo = s[FXR_BOX + 0], hi = s[FXR_BOX + 2], hsub = (long)1 << (S - 1), one = (long)1 << S;
-    int k;
-    for (k = 0; k < 3; k++) {
-        long A = s[FXR_A + k], r = s[FXR_B + k] * yc + s[FXR_C + k], x;
-        if (A > 0) {
-            x = -ut__floor_div(r, A);
-            x = -ut__floor_div(-(x - hsub), one);
-            if (x > lo) lo = x;
-        } else if (A < 0) {
-            x = ut__floor_div(r, -A);
-            x = ut__floor_div(x - hsub, one);
-            if (x < hi) hi = x;
-        } else if (r < 0) {
-            lo = hi + 1;
-        }
-    }
-    *xa = lo > hi ? 1 : (int)lo;
-    *xb = lo > hi ? 0 : (int)hi;
-}
-
-static long plane_at_fx(__global const long *s, const long w[3], const long v[3], int shift)
-{
-    ut__i128 acc = ut__add128(ut__add128(ut__mul128(w[0] + s[FXR_BIAS + 0], v[0]),
-                             ut__mul128(w[1] + s[FXR_BIAS + 1], v[1])),
-                      ut__mul128(w[2] + s[FXR_BIAS + 2], v[2]));
-    if (shift)
-        acc = ut__shl128(acc, shift);
-    return div128_round(acc, s[FXR_AREA2]);
-}
-
-static uchar clamp8(long v)
-{
-    return (uchar)(v > 255 ? 255 : v);
-}
-
-/* rast_fixed.c's draw_tri for one sample row y (buffer row y - row0). */
+/* fixed.c's draw_tri for one sample row y (buffer row y - row0). */
 static void fixed_row(__global const long *s, int S, int zbits, int flags, int y, int yb, int W,
                       __global uchar *col, __global uint *dep, __global const int *lh,
                       __global const int *coef, __global const ushort *pw, ulong *cnt)
@@ -139,7 +94,8 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
     bool dtest = (flags & F_DEPTH_TEST) != 0;
     int xa, xb, x, k;
     uint rgba = (uint)s[FXR_RGBA];
-    row_span_fx(s, S, yc, &xa, &xb);
+    ut__fx_row_span(s + FXR_A, s + FXR_B, s + FXR_C, s[FXR_BOX + 0], s[FXR_BOX + 2], S, yc,
+                    &xa, &xb);
     cnt[C_MUL] += 3;
     cnt[C_ADD] += 3;
     if (xa > xb)
@@ -154,7 +110,7 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
         v[0] = s[FXR_Z + 0];
         v[1] = s[FXR_Z + 1];
         v[2] = s[FXR_Z + 2];
-        z = plane_at_fx(s, w, v, ZF);
+        z = ut__fx_plane_at(w, s + FXR_BIAS, v, ZF, s[FXR_AREA2]);
     }
     cnt[C_MUL] += 6 + 3;
     cnt[C_ADD] += 6 + 2;
@@ -164,7 +120,7 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
             v[0] = s[FXR_COL + 0 * 3 + k];
             v[1] = s[FXR_COL + 1 * 3 + k];
             v[2] = s[FXR_COL + 2 * 3 + k];
-            cc[k] = plane_at_fx(s, w, v, 0);
+            cc[k] = ut__fx_plane_at(w, s + FXR_BIAS, v, 0, s[FXR_AREA2]);
         }
         cnt[C_MUL] += 9;
         cnt[C_ADD] += 6;
@@ -175,7 +131,7 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
             v[0] = s[FXR_NQ + 0 * 3 + k];
             v[1] = s[FXR_NQ + 1 * 3 + k];
             v[2] = s[FXR_NQ + 2 * 3 + k];
-            nn[k] = plane_at_fx(s, w, v, NF);
+            nn[k] = ut__fx_plane_at(w, s + FXR_BIAS, v, NF, s[FXR_AREA2]);
         }
         cnt[C_MUL] += 9;
         cnt[C_ADD] += 6;
@@ -198,10 +154,8 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
                 }
                 if (!(flags & F_DEPTH_ONLY)) {
                     if (gouraud) {
-                        for (k = 0; k < 3; k++) {
-                            long v = cc[k] < 0 ? 0 : (cc[k] + ((long)1 << (CF - 1))) >> CF;
-                            p[k] = clamp8(v);
-                        }
+                        for (k = 0; k < 3; k++)
+                            p[k] = ut__fx_u8(cc[k]);
                         p[3] = (uchar)(rgba >> 24);
                     } else if (phong) {
                         int n[3], Cq[3];
@@ -212,10 +166,8 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
                         }
                         ut__lfx_normalize(lh, n, cnt + C_MUL);
                         ut__lfx_eval(lh, coef, pw, (uint)s[FXR_PRIM], n, Cq, o3, cnt + C_MUL);
-                        for (k = 0; k < 3; k++) {
-                            long v = (o3[k] + ((long)1 << (CF - 1))) >> CF;
-                            p[k] = clamp8(v);
-                        }
+                        for (k = 0; k < 3; k++)
+                            p[k] = ut__fx_u8(o3[k]);
                         p[3] = (uchar)(rgba >> 24);
                     } else {
                         p[0] = (uchar)(rgba & 255);
@@ -350,82 +302,6 @@ __kernel void ut_zbuf_fixed1(FIXED_PARAMS)
 #ifdef cl_khr_fp64
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 
-/* round(clamp(c) * 255), as ut__unorm8: the product is exact in double */
-static uchar to_u8(float c)
-{
-    if (!(c > 0.0f))
-        return 0;
-    if (c >= 1.0f)
-        return 255;
-    return (uchar)((double)c * 255 + 0.5);
-}
-
-/* rast.c's edges: A, B, C carry the sign (e[3] stays for the record), E = (A px + B py) + C */
-static double edge_eval(const double *e, double px, double py)
-{
-    return e[0] * px + e[1] * py + e[2];
-}
-
-static bool inside_e(const double *e, double v)
-{
-    return v > 0 || (v == 0 && e[4] != 0);
-}
-
-/* rast.c's span_lines: per edge the row crossing m py + q (lo for A > 0, hi for A < 0) at
- * FLR_SPAN, or no bound where the crossing may be more than a quarter sample off (flat
- * edges, or coordinates over 2^20): the division once per triangle, not per row */
-#define FLR_SPAN (FLR_VERT + 3 * 9)
-#define SPAN_FAR 1e30
-#define NARROW 8              /* rows of at most this many candidates: one mask */
-static void span_lines_fl(double *s, const float *xo, const float *yo)
-{
-    double M = 1, lim;
-    int k;
-    for (k = 0; k < 3; k++) {
-        double ax = fabs((double)xo[k]), ay = fabs((double)yo[k]);
-        M = ax + 1 > M ? ax + 1 : M;
-        M = ay + 1 > M ? ay + 1 : M;
-    }
-    lim = M * M * (1.0 / 70368744177664.0);         /* 2^-46 M^2 */
-    for (k = 0; k < 3; k++) {
-        const double *e = s + FLR_EDGE + 5 * k;
-        double m = 0, q = 0, *l = s + FLR_SPAN + 4 * k;
-        bool line = M <= 1048576.0 && fabs(e[0]) >= lim;
-        if (line) {
-            double ia = -1.0 / e[0];
-            m = e[1] * ia;
-            q = e[2] * ia - 0.5;
-        }
-        l[0] = line && e[0] > 0 ? m : 0;
-        l[1] = line && e[0] > 0 ? q : -SPAN_FAR;
-        l[2] = line && e[0] < 0 ? m : 0;
-        l[3] = line && e[0] < 0 ? q : SPAN_FAR;
-    }
-}
-
-/* rast.c's row_span: the candidates of row py, the lines' interval widened by a sample */
-static void row_span_fl(const double *s, double py, int *xa, int *xb)
-{
-    int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], k;
-    double lo = x0, hi = x1 + 1.0, v;
-    for (k = 0; k < 3; k++) {
-        const double *l = s + FLR_SPAN + 4 * k;
-        v = l[0] * py + l[1];
-        lo = v > lo ? v : lo;
-        v = l[2] * py + l[3];
-        hi = v < hi ? v : hi;
-    }
-    if (!(lo <= hi + 2)) {
-        *xa = 1;
-        *xb = 0;
-        return;
-    }
-    *xa = (int)lo - 1;
-    *xb = hi >= x1 ? x1 : (int)hi + 1;
-    if (*xa < x0) *xa = x0;
-    if (*xb > x1) *xb = x1;
-}
-
 /* env: ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2, 3 phong-reflect),
  * n_lights, n_materials; materials: ka kd ks shine (the last: the default material);
  * lights: kind (0 point, 1 directional), position xyz, direction xyz, colour rgb, c1 c2 c3 */
@@ -459,93 +335,79 @@ static float4 light_eval(__global const double *env, __global const double *m,
     return (float4)((float)rgb[0], (float)rgb[1], (float)rgb[2], 1.0f);
 }
 
-/* rast.c's tri_setup for the triangle t (the ut__rtri as 41 words: per vertex x y z 1/w
- * and 8 attributes, then rgba and prim), into a private record laid out by the
- * FLR_* offsets above (the vertices in edge order); false when it draws nothing.  Float
- * where the C code is float, double where it is double, in the same order. */
+/* The float path's triangle: rast_impl.h's setup, the edge arithmetic src/raster/edges.h's;
+ * the corners in edge order, each with 1/w and its attributes as doubles. */
+typedef struct flsetup {
+    ut__edge e[3];
+    double   span[12];
+    double   inv_area, z[3];
+    int      x0, y0, x1, y1;
+    float4   rgba;
+    uint     prim;
+    double   vert[3][9];
+} flsetup;
+
+/* ut__rast_setup_tri for the triangle t (the ut__rtri as 41 words: per vertex x y z 1/w
+ * and 8 attributes, then rgba and prim) at sc samples per pixel; false when it draws
+ * nothing.  Float where the C code is float, double where it is double, in its order. */
 #define RT_N 41
 #define RT_RGBA 36
 #define RT_PRIM 40
-static bool setup_fl(__global const float *t, float sc, int W, int H, int na, double *r)
+static bool setup_fl(__global const float *t, float sc, int W, int H, int na, flsetup *r)
 {
-    float x[3], y[3], xo[3], yo[3], minx, maxx, miny, maxy;
+    float x[3], y[3], xo[3], yo[3];
     double area;
-    int k, a, ord[3] = { 0, 1, 2 };
+    int k, a, ord[3], box[4];
     for (k = 0; k < 3; k++) {
         x[k] = t[12 * k + 0] * sc;
         y[k] = t[12 * k + 1] * sc;
         if (!isfinite(x[k]) || !isfinite(y[k]) || !isfinite(t[12 * k + 2]))
             return false;
     }
-    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
-           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    area = ut__tri_area2(x, y);
     if (area == 0 || !isfinite(area))
         return false;
-    if (area < 0) {
-        ord[1] = 2;
-        ord[2] = 1;
-    }
-    r[FLR_INV_AREA] = 1.0 / fabs(area);
+    ut__tri_order(area, ord);
+    r->inv_area = 1.0 / fabs(area);
     for (k = 0; k < 3; k++) {
         __global const float *v = t + 12 * ord[k];
         xo[k] = x[ord[k]];
         yo[k] = y[ord[k]];
-        r[FLR_Z + k] = v[2] + 0.0f;
-        r[FLR_VERT + k * (1 + na)] = v[3];
+        r->z[k] = v[2] + 0.0f;
+        r->vert[k][0] = v[3];
         for (a = 0; a < na; a++)
-            r[FLR_VERT + k * (1 + na) + 1 + a] = v[4 + a];
+            r->vert[k][1 + a] = v[4 + a];
     }
-    for (k = 0; k < 3; k++) {           /* edge k opposite vertex k, canonical endpoints */
-        int i0 = k == 0 ? 1 : k == 1 ? 2 : 0, i1 = k == 0 ? 2 : k == 1 ? 0 : 1;
-        float ax = xo[i0], ay = yo[i0], bx = xo[i1], by = yo[i1];
-        float dx = bx - ax, dy = by - ay;
-        double cax, cay, cbx, cby, *e = r + FLR_EDGE + 5 * k;
-        e[4] = dy < 0 || (dy == 0 && dx > 0) ? 1 : 0;
-        if (ax < bx || (ax == bx && ay < by)) {
-            cax = ax; cay = ay; cbx = bx; cby = by; e[3] = 1;
-        } else {
-            cax = bx; cay = by; cbx = ax; cby = ay; e[3] = -1;
-        }
-        e[0] = e[3] * (cay - cby);
-        e[1] = e[3] * (cbx - cax);
-        e[2] = e[3] * ((cby - cay) * cax - (cbx - cax) * cay);
-    }
-    minx = fmin(x[0], fmin(x[1], x[2]));
-    maxx = fmax(x[0], fmax(x[1], x[2]));
-    miny = fmin(y[0], fmin(y[1], y[2]));
-    maxy = fmax(y[0], fmax(y[1], y[2]));
-    if (maxx < 0.5f || maxy < 0.5f || minx > W - 0.5f || miny > H - 0.5f)
+    ut__tri_edges(xo, yo, r->e);
+    if (!ut__tri_box(x, y, W, H, box))
         return false;
-    r[FLR_BOX + 0] = minx <= 0.5f ? 0 : (int)ceil(minx - 0.5f);
-    r[FLR_BOX + 1] = miny <= 0.5f ? 0 : (int)ceil(miny - 0.5f);
-    r[FLR_BOX + 2] = maxx >= W - 0.5f ? W - 1 : (int)floor(maxx - 0.5f);
-    r[FLR_BOX + 3] = maxy >= H - 0.5f ? H - 1 : (int)floor(maxy - 0.5f);
-    for (k = 0; k < 4; k++)
-        r[FLR_RGBA + k] = t[RT_RGBA + k];
-    r[FLR_PRIM] = as_uint(t[RT_PRIM]);
-    if (r[FLR_BOX + 2] - r[FLR_BOX + 0] >= NARROW)  /* narrower ones use their box */
-        span_lines_fl(r, xo, yo);
-    return r[FLR_BOX + 0] <= r[FLR_BOX + 2] && r[FLR_BOX + 1] <= r[FLR_BOX + 3];
+    r->x0 = box[0];
+    r->y0 = box[1];
+    r->x1 = box[2];
+    r->y1 = box[3];
+    r->rgba = vload4(0, t + RT_RGBA);
+    r->prim = as_uint(t[RT_PRIM]);
+    if (r->x1 - r->x0 >= NARROW)        /* narrower ones use their box */
+        ut__span_lines(xo, yo, r->e, r->span);
+    return true;
 }
 
 /* rast.c's draw_sample + shade_sample: the covered sample x of row yb (edge values w0, w1,
  * w2): depth test, then shade into col (floats) or, with out8 (one sample per pixel, RGBA8
  * out: rast.c's direct8), straight into the image bytes. */
-static void float_sample(const double *s, int na, int flags, int x, int yb, int W, double w0,
+static void float_sample(const flsetup *s, int na, int flags, int x, int yb, int W, double w0,
                          double w1, double w2, __global float4 *col, __global uchar *out8,
                          __global float *dep, __global const double *env,
                          __global const double *mats, __global const double *lights,
                          ulong *cnt)
 {
-    const double *v0 = s + FLR_VERT, *v1 = v0 + 1 + na, *v2 = v1 + 1 + na;
-    float4 flat = (float4)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1],
-                           (float)s[FLR_RGBA + 2], (float)s[FLR_RGBA + 3]);
+    const double *v0 = s->vert[0], *v1 = s->vert[1], *v2 = s->vert[2];
+    float4 flat = s->rgba;
     float4 c;
     float z;
     size_t o = (size_t)yb * (size_t)W + (size_t)x;
     int k;
-    z = (float)((w0 * s[FLR_Z + 0] + w1 * s[FLR_Z + 1] + w2 * s[FLR_Z + 2]) *
-                s[FLR_INV_AREA]);
+    z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
     if (flags & F_DEPTH_TEST) {
         cnt[C_TESTS] += 1;
         if (!(z < dep[o]))
@@ -565,13 +427,13 @@ static void float_sample(const double *s, int na, int flags, int x, int yb, int 
                 attr[k] = (q0 * (float)v0[1 + k] + q1 * (float)v1[1 + k] +
                            q2 * (float)v2[1 + k]) * iq;
         } else {
-            float is = (float)s[FLR_INV_AREA];
+            float is = (float)s->inv_area;
             for (k = 0; k < na; k++)
                 attr[k] = (fw0 * (float)v0[1 + k] + fw1 * (float)v1[1 + k] +
                            fw2 * (float)v2[1 + k]) * is;
         }
         if (flags & F_PHONG) {
-            uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
+            uint mi = s->prim, nm = (uint)env[EV_NMAT];
             __global const double *m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
             double3 n = ut__v3_normalize((double3)(attr[0], attr[1], attr[2]));
             double3 p = (double3)(attr[3], attr[4], attr[5]);
@@ -585,10 +447,10 @@ static void float_sample(const double *s, int na, int flags, int x, int yb, int 
         c = flat;
     }
     if (out8) {
-        out8[4 * o + 0] = to_u8(c.x);
-        out8[4 * o + 1] = to_u8(c.y);
-        out8[4 * o + 2] = to_u8(c.z);
-        out8[4 * o + 3] = to_u8(c.w);
+        out8[4 * o + 0] = ut__to_u8(c.x);
+        out8[4 * o + 1] = ut__to_u8(c.y);
+        out8[4 * o + 2] = ut__to_u8(c.z);
+        out8[4 * o + 3] = ut__to_u8(c.w);
     } else {
         col[o] = c;
     }
@@ -630,7 +492,7 @@ typedef struct g8tri {
     float  isf;
     uint   alpha;                  /* to_u8 of alpha, << 24 */
     int    x0, y0, x1, y1;
-    double lo[3][2], hi[3][2];     /* rast.c's span lines, when x1 - x0 >= NARROW */
+    double span[12];               /* the row-span lines, when x1 - x0 >= NARROW */
 } g8tri;
 
 /* setup_fl for g8tri: the same operations in the same order, the sample box (x0, y0, x1,
@@ -640,66 +502,40 @@ static void setup_g8(__global const float *t, __global const int *box, float sc,
 {
     float x[3], y[3], xo[3], yo[3];
     __global const float *v[3];
-    double area, M = 1, lim;
-    bool flip;
-    int k;
+    ut__edge e[3];
+    double area;
+    int k, ord[3];
     for (k = 0; k < 3; k++) {
         x[k] = t[12 * k + 0] * sc;
         y[k] = t[12 * k + 1] * sc;
     }
-    area = ((double)x[1] - x[0]) * ((double)y[2] - y[0]) -
-           ((double)y[1] - y[0]) * ((double)x[2] - x[0]);
+    area = ut__tri_area2(x, y);
     q->x0 = box[0];
     q->y0 = box[1];
     q->x1 = box[2];
     q->y1 = box[3];
-    flip = area < 0;                    /* setup_fl's ord: 0, 2, 1 */
-    xo[0] = x[0]; yo[0] = y[0]; v[0] = t;
-    xo[1] = flip ? x[2] : x[1]; yo[1] = flip ? y[2] : y[1]; v[1] = t + (flip ? 24 : 12);
-    xo[2] = flip ? x[1] : x[2]; yo[2] = flip ? y[1] : y[2]; v[2] = t + (flip ? 12 : 24);
+    ut__tri_order(area, ord);
+    for (k = 0; k < 3; k++) {
+        xo[k] = x[ord[k]];
+        yo[k] = y[ord[k]];
+        v[k] = t + 12 * ord[k];
+    }
     q->ia = 1.0 / fabs(area);
     q->isf = (float)q->ia;
-    q->alpha = (uint)to_u8(t[RT_RGBA + 3]) << 24;
+    q->alpha = (uint)ut__to_u8(t[RT_RGBA + 3]) << 24;
     for (k = 0; k < 3; k++) {
         q->z[k] = v[k][2] + 0.0f;
         q->c[k] = (float4)(v[k][4], v[k][5], v[k][6], 0);
     }
-    for (k = 0; k < 3; k++) {           /* edge k opposite vertex k, canonical endpoints */
-        int i0 = k == 0 ? 1 : k == 1 ? 2 : 0, i1 = k == 0 ? 2 : k == 1 ? 0 : 1;
-        float ax = xo[i0], ay = yo[i0], bx = xo[i1], by = yo[i1];
-        float dx = bx - ax, dy = by - ay;
-        double cax, cay, cbx, cby, sg;
-        q->tl[k] = dy < 0 || (dy == 0 && dx > 0) ? -1 : 0;
-        if (ax < bx || (ax == bx && ay < by)) {
-            cax = ax; cay = ay; cbx = bx; cby = by; sg = 1;
-        } else {
-            cax = bx; cay = by; cbx = ax; cby = ay; sg = -1;
-        }
-        q->A[k] = sg * (cay - cby);
-        q->B[k] = sg * (cbx - cax);
-        q->C[k] = sg * ((cby - cay) * cax - (cbx - cax) * cay);
+    ut__tri_edges(xo, yo, e);
+    for (k = 0; k < 3; k++) {           /* as named fields (the mask wants -1 or 0) */
+        q->A[k] = e[k].A;
+        q->B[k] = e[k].B;
+        q->C[k] = e[k].C;
+        q->tl[k] = e[k].top_left ? -1 : 0;
     }
-    if (q->x1 - q->x0 < NARROW)         /* narrow ones use their box */
-        return;
-    for (k = 0; k < 3; k++) {           /* span_lines_fl */
-        double ax = fabs((double)xo[k]), ay = fabs((double)yo[k]);
-        M = ax + 1 > M ? ax + 1 : M;
-        M = ay + 1 > M ? ay + 1 : M;
-    }
-    lim = M * M * (1.0 / 70368744177664.0);
-    for (k = 0; k < 3; k++) {
-        double m = 0, qq = 0;
-        bool line = M <= 1048576.0 && fabs(q->A[k]) >= lim;
-        if (line) {
-            double ia = -1.0 / q->A[k];
-            m = q->B[k] * ia;
-            qq = q->C[k] * ia - 0.5;
-        }
-        q->lo[k][0] = line && q->A[k] > 0 ? m : 0;
-        q->lo[k][1] = line && q->A[k] > 0 ? qq : -SPAN_FAR;
-        q->hi[k][0] = line && q->A[k] < 0 ? m : 0;
-        q->hi[k][1] = line && q->A[k] < 0 ? qq : SPAN_FAR;
-    }
+    if (q->x1 - q->x0 >= NARROW)        /* narrow ones use their box */
+        ut__span_lines(xo, yo, e, q->span);
 }
 
 /* gouraud_u8's colour channels of eight samples from their edge values */
@@ -728,21 +564,8 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
     if (q->x1 - q->x0 < NARROW) {
         xa = q->x0;
         xb = q->x1;
-    } else {                            /* rast.c's row_span */
-        double lo = q->x0, hi = q->x1 + 1.0, v;
-        int k;
-        for (k = 0; k < 3; k++) {
-            v = q->lo[k][0] * py + q->lo[k][1];
-            lo = v > lo ? v : lo;
-            v = q->hi[k][0] * py + q->hi[k][1];
-            hi = v < hi ? v : hi;
-        }
-        if (!(lo <= hi + 2))
-            return;
-        xa = (int)lo - 1;
-        xb = hi >= q->x1 ? q->x1 : (int)hi + 1;
-        if (xa < q->x0) xa = q->x0;
-        if (xb > q->x1) xb = q->x1;
+    } else {
+        ut__row_span(q->span, q->x0, q->x1, py, &xa, &xb);
     }
     for (xs = xa; xs <= xb; xs += 8) {
         double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
@@ -789,8 +612,8 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
                 cnt[C_PASSES] += 1;
                 cnt[C_SHADED] += 1;
                 drow[o] = zz[i];
-                row8[o] = (uint)to_u8(rr[i]) | (uint)to_u8(gg[i]) << 8 |
-                          (uint)to_u8(bb[i]) << 16 | alpha;
+                row8[o] = (uint)ut__to_u8(rr[i]) | (uint)ut__to_u8(gg[i]) << 8 |
+                          (uint)ut__to_u8(bb[i]) << 16 | alpha;
             }
         }
     }
@@ -957,15 +780,15 @@ typedef struct p8mat {
     double8 amb[3];
 } p8mat;
 
-static p8mat phong8_material(const double *s, __global const double *env,
+static p8mat phong8_material(const flsetup *s, __global const double *env,
                              __global const double *mats)
 {
     p8mat q;
-    uint mi = (uint)s[FLR_PRIM], nm = (uint)env[EV_NMAT];
+    uint mi = s->prim, nm = (uint)env[EV_NMAT];
     double amb[3];
     int k;
     q.m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
-    q.C = (double3)((float)s[FLR_RGBA + 0], (float)s[FLR_RGBA + 1], (float)s[FLR_RGBA + 2]);
+    q.C = convert_double3(s->rgba.xyz);
     ut__light_ambient((int)env[EV_MODEL], env[EV_AMB], q.m, q.C, amb);
     for (k = 0; k < 3; k++)
         q.amb[k] = (double8)amb[k];
@@ -974,11 +797,11 @@ static p8mat phong8_material(const double *s, __global const double *env,
 
 /* float_sample's Phong colour for eight samples (edge values a0, a1, a2) of the triangle
  * record s (6 attributes: the normal, then the world position), as RGBA8 words */
-static uint8 phong8_colour(const double *s, const p8mat *pm, double8 a0, double8 a1,
+static uint8 phong8_colour(const flsetup *s, const p8mat *pm, double8 a0, double8 a1,
                            double8 a2, __global const double *env,
                            __global const double *lights)
 {
-    const double *v0 = s + FLR_VERT, *v1 = v0 + 7, *v2 = v1 + 7;
+    const double *v0 = s->vert[0], *v1 = s->vert[1], *v2 = s->vert[2];
     float8 fw0 = convert_float8(a0), fw1 = convert_float8(a1), fw2 = convert_float8(a2);
     float8 q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
     float8 iq = 1.0f / (q0 + q1 + q2), at[6];
@@ -1001,35 +824,35 @@ static uint8 phong8_colour(const double *s, const p8mat *pm, double8 a0, double8
     for (i = 0; i < nl; i++)
         light_term8(lights + (size_t)i * UT_LT_N, pm->m, model, pm->C, P, N, V, rgb);
     return u8x8(convert_float8(rgb[0])) | (u8x8(convert_float8(rgb[1])) << 8) |
-           (u8x8(convert_float8(rgb[2])) << 16) | (uint8)((uint)to_u8(1.0f) << 24);
+           (u8x8(convert_float8(rgb[2])) << 16) | (uint8)((uint)ut__to_u8(1.0f) << 24);
 }
 
 /* float_row for Phong into RGBA8 (depth test, one sample per pixel): eight samples at a
  * time as g8_row does, the row's partial end through float_sample */
-static void p8_row(const double *s, const p8mat *pm, int y, int yb, int W,
+static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
                    __global uchar *out8, __global float *dep, __global const double *env,
                    __global const double *mats, __global const double *lights, ulong *cnt,
                    int8 *vtests, int8 *vpasses)
 {
     double py = y + 0.5;
-    const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
-    double r0 = e0[1] * py, r1 = e1[1] * py, r2 = e2[1] * py;
-    long8 tl0 = (long8)(e0[4] != 0 ? -1 : 0), tl1 = (long8)(e1[4] != 0 ? -1 : 0);
-    long8 tl2 = (long8)(e2[4] != 0 ? -1 : 0);
-    double z0 = s[FLR_Z + 0], z1 = s[FLR_Z + 1], z2 = s[FLR_Z + 2], ia = s[FLR_INV_AREA];
+    const ut__edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
+    double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;
+    long8 tl0 = (long8)(e0->top_left ? -1 : 0), tl1 = (long8)(e1->top_left ? -1 : 0);
+    long8 tl2 = (long8)(e2->top_left ? -1 : 0);
+    double z0 = s->z[0], z1 = s->z[1], z2 = s->z[2], ia = s->inv_area;
     __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
     __global float *drow = dep + (size_t)yb * (size_t)W;
-    int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], xa, xb, xs, i;
+    int x0 = s->x0, x1 = s->x1, xa, xb, xs, i;
     if (x1 - x0 < NARROW) {
         xa = x0;
         xb = x1;
     } else {
-        row_span_fl(s, py, &xa, &xb);
+        ut__row_span(s->span, x0, x1, py, &xa, &xb);
     }
     for (xs = xa; xs <= xb; xs += 8) {
         double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
-        double8 a0 = e0[0] * px + r0 + e0[2], a1 = e1[0] * px + r1 + e1[2];
-        double8 a2 = e2[0] * px + r2 + e2[2];
+        double8 a0 = e0->A * px + r0 + e0->C, a1 = e1->A * px + r1 + e1->C;
+        double8 a2 = e2->A * px + r2 + e2->C;
         int8 in = convert_int8(select(a0 > 0, a0 >= 0, tl0) & select(a1 > 0, a1 >= 0, tl1) &
                                select(a2 > 0, a2 >= 0, tl2)) &
                   ((int8)(0, 1, 2, 3, 4, 5, 6, 7) <= (int8)(xb - xs));
@@ -1065,35 +888,34 @@ static void p8_row(const double *s, const p8mat *pm, int y, int yb, int W,
  * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
  * edge value is monotone along the row, so everything between is inside).  The edge values
  * are the per-sample test's: (A px + B py) + C with B py computed once (an exact product). */
-static void float_row(const double *s, int na, int flags, int y, int yb, int W,
+static void float_row(const flsetup *s, int na, int flags, int y, int yb, int W,
                       __global float4 *col, __global uchar *out8, __global float *dep,
                       __global const double *env, __global const double *mats,
                       __global const double *lights, ulong *cnt)
 {
     double py = y + 0.5;
-    const double *e0 = s + FLR_EDGE, *e1 = e0 + 5, *e2 = e0 + 10;
-    double r0 = e0[1] * py, r1 = e1[1] * py, r2 = e2[1] * py;
-    int x0 = (int)s[FLR_BOX + 0], x1 = (int)s[FLR_BOX + 2], xa, xb, x, i;
-    bool tl0 = e0[4] != 0, tl1 = e1[4] != 0, tl2 = e2[4] != 0;
+    const ut__edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
+    double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;
+    int x0 = s->x0, x1 = s->x1, xa, xb, x, i;
+    bool tl0 = e0->top_left, tl1 = e1->top_left, tl2 = e2->top_left;
 #define SAMPLE(x, w0, w1, w2)                                                             \
     float_sample(s, na, flags, x, yb, W, w0, w1, w2, col, out8, dep, env, mats, lights, cnt)
-#define IN1(e, r, tl, px) ((e)[0] * (px) + (r) + (e)[2] > 0 ||                                \
-                           ((e)[0] * (px) + (r) + (e)[2] == 0 && (tl)))
+#define IN1(e, r, tl, px) ut__inside((e)->A * (px) + (r) + (e)->C, (tl))
 #define IN3(x) (IN1(e0, r0, tl0, (x) + 0.5) & IN1(e1, r1, tl1, (x) + 0.5) &                \
                 IN1(e2, r2, tl2, (x) + 0.5))
     if (x1 - x0 < NARROW) {
         xa = x0;
         xb = x1;
     } else {
-        row_span_fl(s, py, &xa, &xb);
+        ut__row_span(s->span, x0, x1, py, &xa, &xb);
     }
     if (xb - xa < NARROW) {
         /* the C row mask's sums, eight lanes at once (the same per-lane operations, in the
          * same order; FP_CONTRACT is off); lanes past the run are masked off */
         double w[3][NARROW];
         double8 px = (double)xa + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
-        double8 a0 = e0[0] * px + r0 + e0[2], a1 = e1[0] * px + r1 + e1[2];
-        double8 a2 = e2[0] * px + r2 + e2[2];
+        double8 a0 = e0->A * px + r0 + e0->C, a1 = e1->A * px + r1 + e1->C;
+        double8 a2 = e2->A * px + r2 + e2->C;
         long8 in = ((a0 > 0) | ((a0 == 0) & (long8)(tl0 ? -1 : 0))) &
                    ((a1 > 0) | ((a1 == 0) & (long8)(tl1 ? -1 : 0))) &
                    ((a2 > 0) | ((a2 == 0) & (long8)(tl2 ? -1 : 0))) &
@@ -1116,7 +938,7 @@ static void float_row(const double *s, int na, int flags, int y, int yb, int W,
         xb--;
     for (x = xa; x <= xb; x++) {
         double px = x + 0.5;
-        SAMPLE(x, e0[0] * px + r0 + e0[2], e1[0] * px + r1 + e1[2], e2[0] * px + r2 + e2[2]);
+        SAMPLE(x, e0->A * px + r0 + e0->C, e1->A * px + r1 + e1->C, e2->A * px + r2 + e2->C);
     }
 #undef SAMPLE
 #undef IN3
@@ -1153,7 +975,7 @@ static void zbuf_float_body(__global const float *tris, int na,
     /* one sample per pixel into bytes: shade straight into the image (rast.c's direct8) */
     bool direct8 = ss == 1 && (flags & F_OUT8) != 0;
     __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
-    uchar4 bg8 = (uchar4)(to_u8(bg.x), to_u8(bg.y), to_u8(bg.z), to_u8(bg.w));
+    uchar4 bg8 = (uchar4)(ut__to_u8(bg.x), ut__to_u8(bg.y), ut__to_u8(bg.z), ut__to_u8(bg.w));
     /* the common case: its own setup and rows (setup_g8, g8_row) */
     int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's, p8_row's counters */
     p8mat pm;                                        /* p8_row's triangle constants */
@@ -1176,7 +998,7 @@ static void zbuf_float_body(__global const float *tris, int na,
             dep[(size_t)y * W + x] = 1.0f;
         }
     for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
-        double s[FLR_SPAN + 12];
+        flsetup s;
         int ya, yb;
         if (i + PREFETCH_TRIS < bin_start[band + 1]) {  /* a band's triangles lie all over */
             /* all three cache lines of the 164-byte record (clang's prefetch takes one) */
@@ -1197,18 +1019,18 @@ static void zbuf_float_body(__global const float *tris, int na,
                 g8_row(&q, y, y - row0, W, band8, dep, cnt, &vtests, &vpasses);
             continue;
         }
-        if (!setup_fl(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, na, s))
+        if (!setup_fl(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, na, &s))
             continue;
-        ya = (int)s[FLR_BOX + 1] > row0 ? (int)s[FLR_BOX + 1] : row0;
-        yb = (int)s[FLR_BOX + 3] < row1 - 1 ? (int)s[FLR_BOX + 3] : row1 - 1;
+        ya = s.y0 > row0 ? s.y0 : row0;
+        yb = s.y1 < row1 - 1 ? s.y1 : row1 - 1;
         if (p8)
-            pm = phong8_material(s, env, mats);
+            pm = phong8_material(&s, env, mats);
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
             if (p8)
-                p8_row(s, &pm, y, y - row0, W, band8, dep, env, mats, lights, cnt, &vtests,
+                p8_row(&s, &pm, y, y - row0, W, band8, dep, env, mats, lights, cnt, &vtests,
                        &vpasses);
             else
-                float_row(s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
+                float_row(&s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
                           cnt);
     }
     cnt[C_TESTS] += (ulong)lanes8(-vtests);
@@ -1231,10 +1053,10 @@ static void zbuf_float_body(__global const float *tris, int na,
                 v = acc / (float)(ss * ss);
             }
             if (flags & F_OUT8) {
-                out8[4 * o + 0] = to_u8(v.x);
-                out8[4 * o + 1] = to_u8(v.y);
-                out8[4 * o + 2] = to_u8(v.z);
-                out8[4 * o + 3] = to_u8(v.w);
+                out8[4 * o + 0] = ut__to_u8(v.x);
+                out8[4 * o + 1] = ut__to_u8(v.y);
+                out8[4 * o + 2] = ut__to_u8(v.z);
+                out8[4 * o + 3] = ut__to_u8(v.w);
             } else {
                 out[o] = v;
             }

@@ -187,17 +187,17 @@ UT_INL void ut__row_span(const double span[12], int x0, int x1, double py, int *
 UT_INL void ut__fx_row_span(UT_G const ut_i64 *A, UT_G const ut_i64 *B, UT_G const ut_i64 *C,
                             ut_i64 x0, ut_i64 x1, int S, ut_i64 yc, int *xa, int *xb)
 {
-    ut_i64 lo = x0, hi = x1, half = (ut_i64)1 << (S - 1), one = (ut_i64)1 << S;
+    ut_i64 lo = x0, hi = x1, hs = (ut_i64)1 << (S - 1), one = (ut_i64)1 << S;
     int k;
     for (k = 0; k < 3; k++) {
         ut_i64 a = A[k], r = B[k] * yc + C[k], x;
         if (a > 0) {                      /* Xc >= ceil(-r / A) */
             x = -ut__floor_div(r, a);
-            x = -ut__floor_div(-(x - half), one);
+            x = -ut__floor_div(-(x - hs), one);
             if (x > lo) lo = x;
         } else if (a < 0) {               /* Xc <= floor(r / -A) */
             x = ut__floor_div(r, -a);
-            x = ut__floor_div(x - half, one);
+            x = ut__floor_div(x - hs, one);
             if (x < hi) hi = x;
         } else if (r < 0) {
             lo = hi + 1;
