@@ -12,6 +12,7 @@
 #pragma OPENCL FP_CONTRACT OFF
 #include "../src/core/clc.h"
 #include "../src/shade/phong.h"
+#include "../src/ray/isect.h"
 
 #define PRIM_TRI 0
 #define PRIM_SPHERE 1
@@ -90,210 +91,17 @@ typedef struct scene {
     __global const int    *cfg;
 } scene;
 
-typedef struct ray {
-    double3 o, d;
-    double  tmin, tmax;
-    int     kx, ky, kz;
-    double  sx, sy, sz;
-    double3 inv;
-    int     nk[3], fk[3];     /* per axis: the node's near and far plane (k or 3 + k) */
-} ray;
-
 typedef struct hit {
     double t;
     uint   prim;
     double b[3];
 } hit;
 
-static double comp(double3 v, int k) { return k == 0 ? v.x : (k == 1 ? v.y : v.z); }
-static double vdot(double3 a, double3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static double3 vcross(double3 a, double3 b)
-{
-    return (double3)(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
-}
-static double vlength(double3 a) { return sqrt(vdot(a, a)); }
-/* ut_v3d_normalize */
-static double3 vnormalize(double3 a)
-{
-    double l = vlength(a);
-    if (!(l > 0) || !isfinite(l))
-        return (double3)(0, 0, 0);
-    return a * (1.0 / l);
-}
-static bool vzero(double3 a) { return a.x == 0 && a.y == 0 && a.z == 0; }
-static double3 load3(__global const double *p) { return (double3)(p[0], p[1], p[2]); }
+typedef ut__ray ray;
 
-/* ut__m4_point (divides by w' unless it is 1 or 0) and ut__m4_vector; m row-major */
-static double3 m_point(__global const double *a, double3 p)
-{
-    double3 r;
-    double w;
-    r.x = a[0] * p.x + a[1] * p.y + a[2] * p.z + a[3];
-    r.y = a[4] * p.x + a[5] * p.y + a[6] * p.z + a[7];
-    r.z = a[8] * p.x + a[9] * p.y + a[10] * p.z + a[11];
-    w = a[12] * p.x + a[13] * p.y + a[14] * p.z + a[15];
-    if (w != 1 && w != 0) {
-        r.x /= w;
-        r.y /= w;
-        r.z /= w;
-    }
-    return r;
-}
-static double3 m_vector(__global const double *a, double3 v)
-{
-    return (double3)(a[0] * v.x + a[1] * v.y + a[2] * v.z, a[4] * v.x + a[5] * v.y + a[6] * v.z,
-                     a[8] * v.x + a[9] * v.y + a[10] * v.z);
-}
-/* the transpose of a applied to v (the normal matrix from the inverse) */
-static double3 m_vector_t(__global const double *a, double3 v)
-{
-    return (double3)(a[0] * v.x + a[4] * v.y + a[8] * v.z, a[1] * v.x + a[5] * v.y + a[9] * v.z,
-                     a[2] * v.x + a[6] * v.y + a[10] * v.z);
-}
+static double3 load3(__global const double *p) { return ut__v3_load(p); }
 
-static void ray_setup(ray *r)
-{
-    double3 d = r->d;
-    int t;
-    r->kz = fabs(d.x) >= fabs(d.y) ? (fabs(d.x) >= fabs(d.z) ? 0 : 2)
-                                   : (fabs(d.y) >= fabs(d.z) ? 1 : 2);
-    r->kx = (r->kz + 1) % 3;
-    r->ky = (r->kx + 1) % 3;
-    if (comp(d, r->kz) < 0) {
-        t = r->kx;
-        r->kx = r->ky;
-        r->ky = t;
-    }
-    r->sx = comp(d, r->kx) / comp(d, r->kz);
-    r->sy = comp(d, r->ky) / comp(d, r->kz);
-    r->sz = 1.0 / comp(d, r->kz);
-    r->inv.x = d.x != 0 ? 1.0 / d.x : (signbit(d.x) ? -HUGE_VAL : HUGE_VAL);
-    r->inv.y = d.y != 0 ? 1.0 / d.y : (signbit(d.y) ? -HUGE_VAL : HUGE_VAL);
-    r->inv.z = d.z != 0 ? 1.0 / d.z : (signbit(d.z) ? -HUGE_VAL : HUGE_VAL);
-    for (t = 0; t < 3; t++) {
-        bool neg = signbit(comp(r->inv, t)) != 0;
-        r->nk[t] = neg ? 3 + t : t;
-        r->fk[t] = neg ? t : 3 + t;
-    }
-}
-
-static int quadratic(double a, double b, double c, double t[2])
-{
-    double disc, q, s, t0, t1;
-    if (a == 0) {
-        if (b == 0)
-            return 0;
-        t[0] = -c / b;
-        return isfinite(t[0]) ? 1 : 0;
-    }
-    disc = b * b - 4 * a * c;
-    if (!(disc >= 0))
-        return 0;
-    s = sqrt(disc);
-    q = -0.5 * (b + (b < 0 ? -s : s));
-    if (q == 0) {
-        t[0] = 0;
-        return 1;
-    }
-    t0 = q / a;
-    t1 = c / q;
-    if (t0 > t1) {
-        s = t0;
-        t0 = t1;
-        t1 = s;
-    }
-    t[0] = t0;
-    t[1] = t1;
-    return t0 == t1 ? 1 : 2;
-}
-
-static int keep_in(double tmin, double tmax, double *t, int n)
-{
-    int i, m = 0;
-    for (i = 0; i < n; i++)
-        if (t[i] > tmin && t[i] <= tmax)
-            t[m++] = t[i];
-    return m;
-}
-
-static int ray_quadric(__global const double *q, double3 o, double3 d, double tmin, double tmax,
-                       double t[2])
-{
-    double a = q[0] * d.x * d.x + q[1] * d.y * d.y + q[2] * d.z * d.z + q[3] * d.x * d.y +
-               q[4] * d.x * d.z + q[5] * d.y * d.z;
-    double b = 2 * (q[0] * o.x * d.x + q[1] * o.y * d.y + q[2] * o.z * d.z) +
-               q[3] * (o.x * d.y + o.y * d.x) + q[4] * (o.x * d.z + o.z * d.x) +
-               q[5] * (o.y * d.z + o.z * d.y) + q[6] * d.x + q[7] * d.y + q[8] * d.z;
-    double c = q[0] * o.x * o.x + q[1] * o.y * o.y + q[2] * o.z * o.z + q[3] * o.x * o.y +
-               q[4] * o.x * o.z + q[5] * o.y * o.z + q[6] * o.x + q[7] * o.y + q[8] * o.z +
-               q[9];
-    return keep_in(tmin, tmax, t, quadratic(a, b, c, t));
-}
-
-static double3 quadric_normal(__global const double *q, double3 p)
-{
-    return (double3)(2 * q[0] * p.x + q[3] * p.y + q[4] * p.z + q[6],
-                     2 * q[1] * p.y + q[3] * p.x + q[5] * p.z + q[7],
-                     2 * q[2] * p.z + q[4] * p.x + q[5] * p.y + q[8]);
-}
-
-static int sphere_roots(double3 o, double3 d, double3 c, double rad, double t[2])
-{
-    double3 oc = o - c, l;
-    double a = vdot(d, d), b = vdot(oc, d), disc, q, cc, s;
-    if (!(a > 0))
-        return 0;
-    l = oc - d * (b / a);
-    disc = a * (rad * rad - vdot(l, l));
-    if (!(disc >= 0))
-        return 0;
-    if (disc == 0) {
-        t[0] = -b / a;
-        return 1;
-    }
-    cc = vdot(oc, oc) - rad * rad;
-    s = sqrt(disc);
-    q = -(b + (b < 0 ? -s : s));
-    if (q == 0) {
-        t[0] = 0;
-        return 1;
-    }
-    t[0] = q / a;
-    t[1] = cc / q;
-    if (t[0] > t[1]) {
-        s = t[0];
-        t[0] = t[1];
-        t[1] = s;
-    }
-    return t[0] == t[1] ? 1 : 2;
-}
-
-static int cone_roots(__global const double *pd, double3 o, double3 d, double t[2], bool clip)
-{
-    double3 p0 = load3(pd + PD_P), p1 = load3(pd + PD_P + 3);
-    double3 ax = p1 - p0, w, wp, dp;
-    double h = vlength(ax), k, wa, da, rw, ts[2], r0 = pd[PD_R0], r1 = pd[PD_R1];
-    int n, i, m = 0;
-    if (!(h > 0))
-        return 0;
-    ax = ax * (1 / h);
-    k = (r1 - r0) / h;
-    w = o - p0;
-    wa = vdot(w, ax);
-    da = vdot(d, ax);
-    wp = w - ax * wa;
-    dp = d - ax * da;
-    rw = r0 + k * wa;
-    n = quadratic(vdot(dp, dp) - k * k * da * da, 2 * (vdot(wp, dp) - k * rw * da),
-                  vdot(wp, wp) - rw * rw, ts);
-    for (i = 0; i < n; i++) {
-        double s = wa + ts[i] * da;
-        if (!clip || (s >= 0 && s <= h && r0 + k * s >= 0))
-            t[m++] = ts[i];
-    }
-    return m;
-}
-
+/* the ray in object space for transform xf (its inverse), or as it is (xf < 0) */
 static void to_object(const scene *sc, int xf, const ray *r, double3 *o, double3 *d)
 {
     if (xf < 0) {
@@ -301,68 +109,11 @@ static void to_object(const scene *sc, int xf, const ray *r, double3 *o, double3
         *d = r->d;
         return;
     }
-    *o = m_point(sc->xfs + (size_t)xf * XF_N + 16, r->o);
-    *d = m_vector(sc->xfs + (size_t)xf * XF_N + 16, r->d);
+    *o = ut__m4_point_rows(sc->xfs + (size_t)xf * XF_N + 16, r->o);
+    *d = ut__m4_vector_rows(sc->xfs + (size_t)xf * XF_N + 16, r->d);
 }
 
-static bool edge_owns(double px, double py, double qx, double qy)
-{
-    double dx = qx - px, dy = qy - py;
-    return dy > 0 || (dy == 0 && dx > 0);
-}
-
-static bool tri_test(__global const double *pd, const ray *r, double tmax, double *t_out,
-                     double b[3])
-{
-    __global const double *a = pd + PD_P, *bb = pd + PD_P + 3, *c = pd + PD_P + 6;
-    int kx = r->kx, ky = r->ky, kz = r->kz;
-    double ox = comp(r->o, kx), oy = comp(r->o, ky), oz = comp(r->o, kz);
-    double az = a[kz] - oz, bz = bb[kz] - oz, cz = c[kz] - oz;
-    double ax = a[kx] - ox - r->sx * az, ay = a[ky] - oy - r->sy * az;
-    double bx = bb[kx] - ox - r->sx * bz, by = bb[ky] - oy - r->sy * bz;
-    double cx = c[kx] - ox - r->sx * cz, cy = c[ky] - oy - r->sy * cz;
-    double U = cx * by - cy * bx, V = ax * cy - ay * cx, W = bx * ay - by * ax;
-    double det, T;
-    bool pos;
-    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0))
-        return false;
-    det = U + V + W;
-    if (det == 0 || !isfinite(det))
-        return false;
-    pos = det > 0;
-    if (U == 0 && !(pos ? edge_owns(bx, by, cx, cy) : edge_owns(cx, cy, bx, by)))
-        return false;
-    if (V == 0 && !(pos ? edge_owns(cx, cy, ax, ay) : edge_owns(ax, ay, cx, cy)))
-        return false;
-    if (W == 0 && !(pos ? edge_owns(ax, ay, bx, by) : edge_owns(bx, by, ax, ay)))
-        return false;
-    T = r->sz * (U * az + V * bz + W * cz);
-    *t_out = T / det;
-    if (!(*t_out > r->tmin && *t_out <= tmax))
-        return false;
-    b[0] = U / det;
-    b[1] = V / det;
-    b[2] = W / det;
-    return true;
-}
-
-static int quadric_roots(__global const double *q, __global const double *pd, const ray *r,
-                         double3 o, double3 d, double tmax, double t[2])
-{
-    double tt[2];
-    double3 lo = load3(pd + PD_P), hi = load3(pd + PD_P + 3);
-    int n = ray_quadric(q, o, d, r->tmin, tmax, tt), i, m = 0;
-    for (i = 0; i < n; i++) {
-        double3 x = o + d * tt[i];
-        double sl = 0x1p-40 * (fabs(lo.x) + fabs(hi.x) + fabs(lo.y) + fabs(hi.y) + fabs(lo.z) +
-                               fabs(hi.z));
-        if (x.x >= lo.x - sl && x.x <= hi.x + sl && x.y >= lo.y - sl && x.y <= hi.y + sl &&
-            x.z >= lo.z - sl && x.z <= hi.z + sl)
-            t[m++] = tt[i];
-    }
-    return m;
-}
-
+/* prim.c's prim_roots and ut__prim_hit's triangle case */
 static int prim_roots(const scene *sc, uint *cnt, uint i, const ray *r, double tmax,
                       double t[2], double b[3])
 {
@@ -372,13 +123,17 @@ static int prim_roots(const scene *sc, uint *cnt, uint i, const ray *r, double t
     double3 o, d;
     cnt[K_TESTS + kind]++;
     if (kind == PRIM_TRI)
-        return tri_test(pd, r, tmax, t, b) ? 1 : 0;
+        return ut__tri_test(pd + PD_P, pd + PD_P + 3, pd + PD_P + 6, r, tmax, t, b) ? 1 : 0;
     to_object(sc, pi[PI_XF], r, &o, &d);
     if (kind == PRIM_SPHERE)
-        return keep_in(r->tmin, tmax, t, sphere_roots(o, d, load3(pd + PD_P), pd[PD_R0], t));
+        return ut__keep_in(r->tmin, tmax, t,
+                           ut__sphere_roots(o, d, load3(pd + PD_P), pd[PD_R0], t));
     if (kind == PRIM_QUADRIC)
-        return quadric_roots(sc->quads + (size_t)pi[PI_QUAD] * 10, pd, r, o, d, tmax, t);
-    return keep_in(r->tmin, tmax, t, cone_roots(pd, o, d, t, true));
+        return ut__quadric_box_roots(sc->quads + (size_t)pi[PI_QUAD] * 10, load3(pd + PD_P),
+                                     load3(pd + PD_P + 3), o, d, r->tmin, tmax, t);
+    return ut__keep_in(r->tmin, tmax, t,
+                       ut__cone_roots(load3(pd + PD_P), load3(pd + PD_P + 3), pd[PD_R0],
+                                      pd[PD_R1], o, d, t, true));
 }
 
 static bool prim_hit(const scene *sc, uint *cnt, uint i, const ray *r, hit *h)
@@ -419,7 +174,8 @@ static bool leaf_hit(const scene *sc, uint *cnt, __global const double *lp, cons
         double ts[2];
         int n;
         cnt[K_TESTS + PRIM_SPHERE]++;
-        n = keep_in(r->tmin, h->t, ts, sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2], ts));
+        n = ut__keep_in(r->tmin, h->t, ts, ut__sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2],
+                                                            ts));
         if (n == 0 || !(ts[0] < h->t || (ts[0] == h->t && i < h->prim)))
             return false;
         h->t = ts[0];
@@ -430,7 +186,8 @@ static bool leaf_hit(const scene *sc, uint *cnt, __global const double *lp, cons
     if (kind != PRIM_TRI)
         return prim_hit(sc, cnt, i, r, h);
     cnt[K_TESTS + PRIM_TRI]++;
-    if (!tri_test(lp, r, h->t, &t, b) || !(t < h->t || (t == h->t && i < h->prim)))
+    if (!ut__tri_test(lp + PD_P, lp + PD_P + 3, lp + PD_P + 6, r, h->t, &t, b) ||
+        !(t < h->t || (t == h->t && i < h->prim)))
         return false;
     h->t = t;
     h->prim = i;
@@ -448,8 +205,8 @@ static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, cons
         double ts[2];
         int n, k;
         cnt[K_TESTS + PRIM_SPHERE]++;
-        n = keep_in(r->tmin, r->tmax, ts,
-                    sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2], ts));
+        n = ut__keep_in(r->tmin, r->tmax, ts,
+                        ut__sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2], ts));
         for (k = 0; k < n; k++)
             if (ts[k] < r->tmax)
                 return true;
@@ -458,44 +215,18 @@ static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, cons
     if (kind != PRIM_TRI)
         return prim_any(sc, cnt, (uint)lp[0], r);
     cnt[K_TESTS + PRIM_TRI]++;
-    return tri_test(lp, r, r->tmax, &t, b) && t < r->tmax;
+    return ut__tri_test(lp + PD_P, lp + PD_P + 3, lp + PD_P + 6, r, r->tmax, &t, b) &&
+           t < r->tmax;
 }
 
-/* bvh.c's slab() and slab4(): the entry distance, or HUGE_VAL for a miss in (tmin, tmax],
- * of the box whose plane p (lo x y z, hi x y z) is nd[p * stride]: the root (stride 1) or
- * child c of a quad (nd = the quad's planes + c, stride 4).  The near plane of each axis
- * is picked by the sign of 1/d; a NaN (0 * inf) distance loses every comparison, which
- * skips the axis; the far distance is scaled by 1 + 4 eps once, after the minimum (the same
- * value as scaling each axis: rounding is monotonic).  An entry of +inf (an unused slot's
- * empty box) returns HUGE_VAL, a miss, as slab4's cap at DBL_MAX makes it. */
-static double slab(__global const float *nd, int stride, const ray *r, double tmax)
-{
-    double nx = ((double)nd[stride * r->nk[0]] - r->o.x) * r->inv.x;
-    double fx = ((double)nd[stride * r->fk[0]] - r->o.x) * r->inv.x;
-    double ny = ((double)nd[stride * r->nk[1]] - r->o.y) * r->inv.y;
-    double fy = ((double)nd[stride * r->fk[1]] - r->o.y) * r->inv.y;
-    double nz = ((double)nd[stride * r->nk[2]] - r->o.z) * r->inv.z;
-    double fz = ((double)nd[stride * r->fk[2]] - r->o.z) * r->inv.z;
-    double tn = r->tmin, m = HUGE_VAL, tf;
-    tn = nx > tn ? nx : tn;
-    tn = ny > tn ? ny : tn;
-    tn = nz > tn ? nz : tn;
-    m = fx < m ? fx : m;
-    m = fy < m ? fy : m;
-    m = fz < m ? fz : m;
-    m *= 1 + 4 * DBL_EPSILON;
-    tf = m < tmax ? m : tmax;
-    return tn <= tf ? tn : HUGE_VAL;
-}
-
-/* slab() for the four children of a quad at once (bvh.c's slab4): the same per-lane
- * operations in the same order (FP_CONTRACT is off), as double4 lanes.  t gets each
- * child's entry distance, HUGE_VAL where slab() would give it: a miss, or an entry of +inf
- * (an unused slot's empty box). */
+/* ut__slab (src/ray/isect.h) for the four children of a quad at once (bvh.c's slab4): the
+ * same per-lane operations in the same order (FP_CONTRACT is off), as double4 lanes.  t
+ * gets each child's entry distance, HUGE_VAL where ut__slab would give it: a miss, or an
+ * entry of +inf (an unused slot's empty box). */
 static double4 slab_quad(__global const float *q, const ray *r, double tmax)
 {
     double4 ox = (double4)(r->o.x), oy = (double4)(r->o.y), oz = (double4)(r->o.z);
-    double4 ix = (double4)(r->inv.x), iy = (double4)(r->inv.y), iz = (double4)(r->inv.z);
+    double4 ix = (double4)(r->inv[0]), iy = (double4)(r->inv[1]), iz = (double4)(r->inv[2]);
     double4 nx = (convert_double4(vload4(r->nk[0], q)) - ox) * ix;
     double4 fx = (convert_double4(vload4(r->fk[0], q)) - ox) * ix;
     double4 ny = (convert_double4(vload4(r->nk[1], q)) - oy) * iy;
@@ -546,7 +277,7 @@ static bool bvh_root(const scene *sc, uint *cnt, const ray *r, double tmax, uint
     if (sc->cfg[C_NNODES] == 0)
         return false;
     cnt[K_NODES]++;
-    if (slab(sc->node_d, 1, r, tmax) == HUGE_VAL)
+    if (ut__slab(sc->node_d, 1, r, tmax) == HUGE_VAL)
         return false;
     *ref = sc->node_u[0];
     *count = sc->node_u[1];
@@ -584,33 +315,7 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
 #define WAIT(c) do { sref[sp] = qu[c]; scount[sp] = qu[4 + (c)]; near[sp++] = t[c]; } while (0)
 #define TWO(a, b) do { if (t[a] <= t[b]) { WAIT(b); TAKE(a); } else { WAIT(a); TAKE(b); } \
                      } while (0)
-            switch (mask) {
-            case 0x1: TAKE(0); continue;
-            case 0x2: TAKE(1); continue;
-            case 0x4: TAKE(2); continue;
-            case 0x8: TAKE(3); continue;
-            case 0x3: TWO(0, 1); continue;
-            case 0x5: TWO(0, 2); continue;
-            case 0x6: TWO(1, 2); continue;
-            case 0x9: TWO(0, 3); continue;
-            case 0xa: TWO(1, 3); continue;
-            case 0xc: TWO(2, 3); continue;
-            case 0x0: break;
-            default: {                           /* three or four: sort them, stable */
-                int o[4], n = 0, c, j;
-                for (c = 0; c < 4; c++)
-                    if (mask >> c & 1) {
-                        for (j = n; j > 0 && t[o[j - 1]] > t[c]; j--)
-                            o[j] = o[j - 1];
-                        o[j] = c;
-                        n++;
-                    }
-                for (j = n - 1; j > 0; j--)
-                    WAIT(o[j]);
-                TAKE(o[0]);
-                continue;
-            }
-            }
+            UT__QUAD_CLOSEST_SWITCH(mask, t)          /* src/ray/isect.h */
 #undef TWO
 #undef WAIT
 #undef TAKE
@@ -647,24 +352,7 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
                 return false;
 #define TAKE(c) do { ref = qu[c]; count = qu[4 + (c)]; } while (0)
 #define WAIT(c) do { sref[sp] = qu[c]; scount[sp++] = qu[4 + (c)]; } while (0)
-            switch (mask) {                     /* as in bvh_closest */
-            case 0x1: TAKE(0); continue;
-            case 0x2: TAKE(1); continue;
-            case 0x4: TAKE(2); continue;
-            case 0x8: TAKE(3); continue;
-            case 0x3: WAIT(1); TAKE(0); continue;
-            case 0x5: WAIT(2); TAKE(0); continue;
-            case 0x6: WAIT(2); TAKE(1); continue;
-            case 0x9: WAIT(3); TAKE(0); continue;
-            case 0xa: WAIT(3); TAKE(1); continue;
-            case 0xc: WAIT(3); TAKE(2); continue;
-            case 0x7: WAIT(2); WAIT(1); TAKE(0); continue;
-            case 0xb: WAIT(3); WAIT(1); TAKE(0); continue;
-            case 0xd: WAIT(3); WAIT(2); TAKE(0); continue;
-            case 0xe: WAIT(3); WAIT(2); TAKE(1); continue;
-            case 0xf: WAIT(3); WAIT(2); WAIT(1); TAKE(0); continue;
-            default: break;
-            }
+            UT__QUAD_ANY_SWITCH(mask)
 #undef WAIT
 #undef TAKE
         }
@@ -676,7 +364,7 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
     }
 }
 
-/* ut__prim_surface */
+/* ut__prim_surface (prim.c) */
 static void prim_surface(const scene *sc, const ray *r, const hit *h, double3 *pt, double3 *ng,
                          double3 *ns)
 {
@@ -685,74 +373,26 @@ static void prim_surface(const scene *sc, const ray *r, const hit *h, double3 *p
     double3 p0 = load3(pd + PD_P), p1 = load3(pd + PD_P + 3), o, d, q, n;
     int kind = pi[PI_KIND], xf = pi[PI_XF];
     if (kind == PRIM_TRI) {
-        double3 p2 = load3(pd + PD_P + 6);
-        *pt = p0 * h->b[0] + p1 * h->b[1] + p2 * h->b[2];
-        *ng = vnormalize(vcross(p1 - p0, p2 - p0));
-        if (pi[PI_FLIP])
-            *ng = *ng * -1;
-        *ns = *ng;
-        if (pi[PI_HAS_N]) {
-            double3 m = load3(pd + PD_NRM) * h->b[0] + load3(pd + PD_NRM + 3) * h->b[1] +
-                        load3(pd + PD_NRM + 6) * h->b[2];
-            m = vnormalize(m);
-            if (!vzero(m))
-                *ns = m;
-        }
+        ut__tri_surface(p0, p1, load3(pd + PD_P + 6), pi[PI_FLIP] != 0, pi[PI_HAS_N] != 0,
+                        load3(pd + PD_NRM), load3(pd + PD_NRM + 3), load3(pd + PD_NRM + 6),
+                        h->b, pt, ng, ns);
         return;
     }
     to_object(sc, xf, r, &o, &d);
-    q = o + d * h->t;
-    if (kind == PRIM_QUADRIC) {
-        n = vnormalize(quadric_normal(sc->quads + (size_t)pi[PI_QUAD] * 10, q));
-        if (vzero(n))
-            n = vnormalize(d * -1);
-    } else if (kind == PRIM_SPHERE) {
-        n = vnormalize(q - p0);
-        if (vzero(n))
-            n = (double3)(0, 0, 1);
-        q = p0 + n * pd[PD_R0];
-    } else {
-        double t[2], r0 = pd[PD_R0], r1 = pd[PD_R1];
-        int k = cone_roots(pd, q, d, t, false);
-        double3 ax = vnormalize(p1 - p0), w;
-        double hgt = vlength(p1 - p0), s, rad;
-        if (k > 0) {
-            double best = k > 1 && fabs(t[1]) < fabs(t[0]) ? t[1] : t[0];
-            q = q + d * best;
-        }
-        w = q - p0;
-        s = vdot(w, ax);
-        rad = r0 + (r1 - r0) / hgt * s;
-        n = (w - ax * s) - ax * (rad * (r1 - r0) / hgt);
-        n = vnormalize(n);
-        if (vzero(n))
-            n = ax;
-    }
+    q = ut__v3_add(o, ut__v3_scale(d, h->t));
+    if (kind == PRIM_QUADRIC)
+        n = ut__quadric_surface(sc->quads + (size_t)pi[PI_QUAD] * 10, d, q);
+    else if (kind == PRIM_SPHERE)
+        n = ut__sphere_surface(p0, pd[PD_R0], &q);
+    else
+        n = ut__cone_surface(p0, p1, pd[PD_R0], pd[PD_R1], d, &q);
     if (xf >= 0) {
         __global const double *x = sc->xfs + (size_t)xf * XF_N;
-        q = m_point(x, q);
-        n = vnormalize(m_vector_t(x + 16, n));
+        q = ut__m4_point_rows(x, q);
+        n = ut__v3_normalize(ut__m4_vector_t_rows(x + 16, n));
     }
     *pt = q;
     *ng = *ns = n;
-}
-
-static double3 offset(double3 p, double3 n, double scale)
-{
-    double m = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z)));
-    double s = fmax(m, scale) * 0x1p-40;
-    if (!(s > 0))
-        s = 0x1p-1000;
-    return p + n * s;
-}
-
-static bool refract(double3 d, double3 n, double eta, double3 *t)
-{
-    double ci = -vdot(d, n), k = 1 - eta * eta * (1 - ci * ci);
-    if (k < 0)
-        return false;
-    *t = vnormalize(d * eta + n * (eta * ci - sqrt(k)));
-    return true;
 }
 
 typedef struct pending {
@@ -791,7 +431,7 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         r.d = e.d;
         r.tmin = e.tmin;
         r.tmax = e.tmax;
-        ray_setup(&r);
+        ut__ray_setup(&r);
         h.t = r.tmax;
         h.prim = 0xffffffffu;
         if (!bvh_closest(sc, cnt, &r, &h)) {
@@ -807,8 +447,8 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         m = sc->mats + (size_t)pi[PI_MAT] * MAT_N;
         scale = pd[PD_SCALE];
         prim_surface(sc, &r, &h, &p, &ng, &ns);
-        dn = vnormalize(r.d);
-        entering = vdot(dn, ng) < 0;
+        dn = ut__v3_normalize(r.d);
+        entering = ut__v3_dot(dn, ng) < 0;
         nf = entering ? ng : ng * -1;
         nsf = entering ? ns : ns * -1;
         C = load3(pd + (entering ? PD_FRONT : PD_BACK));
@@ -819,18 +459,18 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
             bool dir = l[UT_LT_KIND] != 0;
             double3 L = dir ? load3(l + UT_LT_DIR) * -1 : load3(l + UT_LT_POS) - p;
             ray s;
-            if (!(vdot(nsf, L) > 0))        /* facing away: no shadow ray (SPD rule 10) */
+            if (!(ut__v3_dot(nsf, L) > 0))        /* facing away: no shadow ray (SPD rule 10) */
                 continue;
-            s.o = offset(p, vdot(L, nf) >= 0 ? nf : nf * -1, scale);
+            s.o = ut__offset(p, ut__v3_dot(L, nf) >= 0 ? nf : nf * -1, scale);
             if (dir) {
-                s.d = vnormalize(L);
+                s.d = ut__v3_normalize(L);
                 s.tmax = HUGE_VAL;
             } else {
                 s.d = load3(l + UT_LT_POS) - s.o;
                 s.tmax = 1;
             }
             s.tmin = 0;
-            ray_setup(&s);
+            ut__ray_setup(&s);
             cnt[K_SHADOW]++;
             if (!bvh_any(sc, cnt, &s))
                 ut__light_term(l, m, model, C, p, nsf, V, rgb);
@@ -845,18 +485,14 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         kt = m[UT_MT_TRANSMIT];
         if (kt > 0) {
             double eta = entering ? 1.0 / m[UT_MT_IOR] : m[UT_MT_IOR];
-            double3 n = nsf, tdir;
-            if (!(vdot(dn, nsf) < 0))
-                n = nf;
-            if (refract(dn, n, eta, &tdir) && !(vdot(tdir, nf) < 0))
-                n = nf;
-            if (!refract(dn, n, eta, &tdir)) {
+            double3 tdir;
+            if (!ut__transmit_dir(dn, nsf, nf, eta, &tdir)) {
                 kr += kt;
                 kt = 0;
             } else if (spd || wt * kt >= CUTOFF) {
                 cnt[K_REFRACT]++;
                 if (sp < RAY_STACK) {
-                    st[sp].o = offset(p, nf * -1, scale);
+                    st[sp].o = ut__offset(p, nf * -1, scale);
                     st[sp].d = tdir;
                     st[sp].tmin = 0;
                     st[sp].tmax = HUGE_VAL;
@@ -867,13 +503,10 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
             }
         }
         if ((kr > 0 && (spd || wt * kr >= CUTOFF)) || (spd && m[UT_MT_TRANSMIT] > 0)) {
-            double3 rdir = dn - nsf * (2 * vdot(dn, nsf));
-            if (!(vdot(rdir, nf) > 0))
-                rdir = dn - nf * (2 * vdot(dn, nf));
             cnt[K_REFLECT]++;
             if (sp < RAY_STACK) {
-                st[sp].o = offset(p, nf, scale);
-                st[sp].d = vnormalize(rdir);
+                st[sp].o = ut__offset(p, nf, scale);
+                st[sp].d = ut__reflect_dir(dn, nsf, nf);
                 st[sp].tmin = 0;
                 st[sp].tmax = HUGE_VAL;
                 st[sp].weight = wt * kr;
@@ -898,7 +531,7 @@ static void eye_ray(const scene *sc, double x, double y, ray *r)
         r->tmax = v[V_YON];
     } else {
         double3 d = fwd + (right * (nx * v[V_TAN_H] * v[V_ASPECT]) + up * (ny * v[V_TAN_H]));
-        double len = vlength(d);
+        double len = ut__v3_length(d);
         r->o = from;
         r->d = d * (1 / len);
         r->tmin = v[V_HITHER] * len;

@@ -81,6 +81,11 @@ rm -f "$out.deps"
     echo "0 };"
   done
 } > "$tmp"
+if grep -q '0x[89a-f][0-9a-f]' "$tmp"; then   # (a char array holds 0..127 portably)
+  echo "embed.sh: a kernel source or shared header holds a byte over 127: keep them ASCII" >&2
+  rm -f "$tmp" "$out.deps"
+  exit 1
+fi
 { printf '%s:' "$out"; sort -u "$out.deps" | tr '\n' ' '; echo; } > "$out.d"
 rm -f "$out.deps"
 mv "$tmp" "$out"

@@ -31,6 +31,8 @@ typedef ulong ut_u64;
 #define UT_G __global
 #define UT_K __constant
 #define UT_INL static inline
+#define UT_INL_HOT static inline
+#define UT_INL_COLD static inline
 #else
 #include <math.h>
 #include <stdbool.h>
@@ -51,6 +53,14 @@ typedef uint64_t ut_u64;
 #define UT_G
 #define UT_K static const
 #define UT_INL static inline
+/* in C with GNU attributes: a hot leaf forced inline, a rarely taken one kept out of line */
+#if defined(__GNUC__)
+#define UT_INL_HOT static inline __attribute__((always_inline))
+#define UT_INL_COLD static __attribute__((noinline, cold, unused))
+#else
+#define UT_INL_HOT static inline
+#define UT_INL_COLD static inline
+#endif
 #endif
 
 /* ---- double 3-vectors: double3 in a kernel, ut_vec3d in C ---- */

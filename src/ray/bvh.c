@@ -377,30 +377,25 @@ ut_status ut__bvh_build(ut__rt *rt)
     return st;
 }
 
-/* The ray as the slab tests read it: origin, 1/d, and per axis the byte offset of its near
- * plane (lo[k] where 1/d >= 0, else hi[k]) and of its far plane, in a node (nk, fk) and in
- * a quad (qnk, qfk). */
+/* The ray as the quad's slab tests read it: origin, 1/d, and per axis the byte offset in a
+ * quad of its near plane (lo[k] where 1/d >= 0, else hi[k]) and of its far plane. */
 typedef struct sray {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     __m128d o2[3], inv2[3], tmin2;  /* the same, in both lanes */
 #endif
     double o[3], inv[3], tmin;
-    size_t nk[3], fk[3], qnk[3], qfk[3];
+    size_t qnk[3], qfk[3];
 } sray;
 
 static void sray_init(sray *s, const ut__ray *r)
 {
     int k;
     for (k = 0; k < 3; k++) {
-        size_t lo = offsetof(ut__bvh_node, lo) + (size_t)k * sizeof(float);
-        size_t hi = offsetof(ut__bvh_node, hi) + (size_t)k * sizeof(float);
         size_t qlo = offsetof(ut__bvh_quad, b) + (size_t)k * 4 * sizeof(float);
         size_t qhi = qlo + 3 * 4 * sizeof(float);
         bool neg = signbit(r->inv[k]) != 0;
-        s->o[k] = (&r->o.x)[k];
+        s->o[k] = ut__v3_comp(r->o, k);
         s->inv[k] = r->inv[k];
-        s->nk[k] = neg ? hi : lo;
-        s->fk[k] = neg ? lo : hi;
         s->qnk[k] = neg ? qhi : qlo;
         s->qfk[k] = neg ? qlo : qhi;
     }
@@ -414,44 +409,19 @@ static void sray_init(sray *s, const ut__ray *r)
 #endif
 }
 
-/* Entry distance of the ray into the node's box, or HUGE_VAL when it misses in
- * (tmin, tmax].  NaN slabs (0 * inf: the origin on a slab plane and d parallel to it) are
- * skipped, which keeps the test conservative: the comparisons below are false for a NaN.
- * The near plane of an axis is picked by the sign of 1/d, so its distance is the lesser of
- * the two; where one plane gives NaN the other gives an infinity that changes nothing (d is
- * 0 on that axis), which is the same as skipping the axis.  The far distance is scaled up
- * by 1 + 4 eps (Ize 2013) once, after the minimum: rounding is monotonic, so this is the
- * value that scaling each axis gives. */
-static inline double slab(const ut__bvh_node *nd, const sray *s, double tmax)
-{
-#define DIST(off, k) (((double)*(const float *)((const char *)nd + (off)) - s->o[k]) * s->inv[k])
-    double nx = DIST(s->nk[0], 0), fx = DIST(s->fk[0], 0);
-    double ny = DIST(s->nk[1], 1), fy = DIST(s->fk[1], 1);
-    double nz = DIST(s->nk[2], 2), fz = DIST(s->fk[2], 2);
-#undef DIST
-    double tn = s->tmin, m = HUGE_VAL, tf;
-    tn = nx > tn ? nx : tn;
-    tn = ny > tn ? ny : tn;
-    tn = nz > tn ? nz : tn;
-    m = fx < m ? fx : m;
-    m = fy < m ? fy : m;
-    m = fz < m ? fz : m;
-    m *= 1 + 4 * DBL_EPSILON;
-    tf = m < tmax ? m : tmax;
-    return tn <= tf ? tn : HUGE_VAL;
-}
-
-/* slab() for the four children of a quad at once, with the same operations in the same
- * order (SSE2 lanes compute what the scalar code does: max_pd(a, b) is a > b ? a : b,
- * min_pd(a, b) is a < b ? a : b).  Returns bit c set where child c is entered (slab()
- * would give other than HUGE_VAL), and then t[c] is its entry distance.  A lane's entry of
- * +inf (the origin outside a slab that d is parallel to, or an unused slot's empty box) is
- * a miss, as in slab(): hence the far distance capped at DBL_MAX. */
-static inline int slab4(const ut__bvh_quad *q, const sray *s, double tmax, double t[4])
+/* ut__slab (isect.h) for the four children of a quad at once, with the same operations in
+ * the same order (SSE2 lanes compute what the scalar code does: max_pd(a, b) is
+ * a > b ? a : b, min_pd(a, b) is a < b ? a : b).  Returns bit c set where child c is
+ * entered (ut__slab would give other than HUGE_VAL), and then t[c] is its entry distance.
+ * A lane's entry of +inf (the origin outside a slab that d is parallel to, or an unused
+ * slot's empty box) is a miss, as in ut__slab: hence the far distance capped at DBL_MAX. */
+static inline int slab4(const ut__bvh_quad *q, const sray *s, const ut__ray *r, double tmax,
+                        double t[4])
 {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     __m128d tn0 = s->tmin2, tn1 = s->tmin2, m0 = _mm_set1_pd(HUGE_VAL), m1 = m0, e, c;
     int k;
+    (void)r;
     for (k = 0; k < 3; k++) {
         __m128 n4 = _mm_load_ps((const float *)((const char *)q + s->qnk[k]));
         __m128 f4 = _mm_load_ps((const float *)((const char *)q + s->qfk[k]));
@@ -470,23 +440,12 @@ static inline int slab4(const ut__bvh_quad *q, const sray *s, double tmax, doubl
     _mm_storeu_pd(t + 2, tn1);
     return _mm_movemask_pd(_mm_cmple_pd(tn0, m0)) | _mm_movemask_pd(_mm_cmple_pd(tn1, m1)) << 2;
 #else
-    int c, k, mask = 0;
-    for (c = 0; c < 4; c++) {
-        double tn = s->tmin, m = HUGE_VAL, tf;
-        for (k = 0; k < 3; k++) {
-            const float *pn = (const float *)((const char *)q + s->qnk[k]);
-            const float *pf = (const float *)((const char *)q + s->qfk[k]);
-            double n = ((double)pn[c] - s->o[k]) * s->inv[k];
-            double f = ((double)pf[c] - s->o[k]) * s->inv[k];
-            tn = n > tn ? n : tn;
-            m = f < m ? f : m;
-        }
-        m *= 1 + 4 * DBL_EPSILON;
-        tf = m < tmax ? m : tmax;
-        tf = tf < DBL_MAX ? tf : DBL_MAX;       /* as the SSE2 lanes: +inf entry misses */
-        t[c] = tn;
-        mask |= (tn <= tf) << c;
+    int c, mask = 0;
+    for (c = 0; c < 4; c++) {             /* child c's planes: b[p][c], 4 floats apart */
+        t[c] = ut__slab(&q->b[0][c], 4, r, tmax);
+        mask |= (t[c] != HUGE_VAL) << c;
     }
+    (void)s;
     return mask;
 #endif
 }
@@ -536,7 +495,7 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
     if (!rt->n_nodes)
         return false;
     sray_init(&s, r);
-    if (slab(&rt->nodes[0], &s, h->t) == HUGE_VAL) {
+    if (ut__slab(rt->nodes[0].lo, 1, r, h->t) == HUGE_VAL) {
         tc->cnt->node_tests += nt;
         return false;
     }
@@ -551,43 +510,14 @@ bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
             double t[4];
             int mask;
             nt += quad_children(q);
-            mask = slab4(q, &s, h->t, t);
+            mask = slab4(q, &s, r, h->t, t);
 #define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
 #define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp].count = q->count[c];         \
                      stack[sp++].near = t[c]; PREFETCH_NODE(rt, q->ref[c], q->count[c]); \
                    } while (0)
 #define TWO(a, b) do { if (t[a] <= t[b]) { WAIT(b); TAKE(a); } else { WAIT(a); TAKE(b); } \
                      } while (0)
-            /* Branches, not selects or look-ups: each case names its children as
-             * constants, so the next node's address does not wait for the slab tests
-             * (the branch predictor runs ahead into it). */
-            switch (mask) {
-            case 0x1: TAKE(0); continue;
-            case 0x2: TAKE(1); continue;
-            case 0x4: TAKE(2); continue;
-            case 0x8: TAKE(3); continue;
-            case 0x3: TWO(0, 1); continue;
-            case 0x5: TWO(0, 2); continue;
-            case 0x6: TWO(1, 2); continue;
-            case 0x9: TWO(0, 3); continue;
-            case 0xa: TWO(1, 3); continue;
-            case 0xc: TWO(2, 3); continue;
-            case 0x0: break;
-            default: {                                 /* three or four: sort them */
-                int o[4], n = 0, i, j;
-                for (i = 0; i < 4; i++)
-                    if (mask >> i & 1) {
-                        for (j = n; j > 0 && t[o[j - 1]] > t[i]; j--)
-                            o[j] = o[j - 1];
-                        o[j] = i;
-                        n++;
-                    }
-                for (i = n - 1; i > 0; i--)
-                    WAIT(o[i]);
-                TAKE(o[0]);
-                continue;
-            }
-            }
+            UT__QUAD_CLOSEST_SWITCH(mask, t)          /* isect.h: the visiting order */
 #undef TWO
 #undef TAKE
 #undef WAIT
@@ -616,7 +546,7 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
     if (!rt->n_nodes)
         return false;
     sray_init(&s, r);
-    if (slab(&rt->nodes[0], &s, r->tmax) == HUGE_VAL) {
+    if (ut__slab(rt->nodes[0].lo, 1, r, r->tmax) == HUGE_VAL) {
         tc->cnt->node_tests += nt;
         return false;
     }
@@ -634,27 +564,10 @@ bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
             double t[4];
             int mask;
             nt += quad_children(q);
-            mask = slab4(q, &s, r->tmax, t);
+            mask = slab4(q, &s, r, r->tmax, t);
 #define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
 #define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp++].count = q->count[c]; } while (0)
-            switch (mask) {                     /* as in ut__bvh_closest */
-            case 0x1: TAKE(0); continue;
-            case 0x2: TAKE(1); continue;
-            case 0x4: TAKE(2); continue;
-            case 0x8: TAKE(3); continue;
-            case 0x3: WAIT(1); TAKE(0); continue;
-            case 0x5: WAIT(2); TAKE(0); continue;
-            case 0x6: WAIT(2); TAKE(1); continue;
-            case 0x9: WAIT(3); TAKE(0); continue;
-            case 0xa: WAIT(3); TAKE(1); continue;
-            case 0xc: WAIT(3); TAKE(2); continue;
-            case 0x7: WAIT(2); WAIT(1); TAKE(0); continue;
-            case 0xb: WAIT(3); WAIT(1); TAKE(0); continue;
-            case 0xd: WAIT(3); WAIT(2); TAKE(0); continue;
-            case 0xe: WAIT(3); WAIT(2); TAKE(1); continue;
-            case 0xf: WAIT(3); WAIT(2); WAIT(1); TAKE(0); continue;
-            default: break;
-            }
+            UT__QUAD_ANY_SWITCH(mask)
 #undef TAKE
 #undef WAIT
         }

@@ -7,28 +7,12 @@
 #ifndef UT_SRC_RAY_H
 #define UT_SRC_RAY_H
 #include "../scene/scene_impl.h"
+#include "isect.h"
 
-/* A ray o + t d, t in (tmin, tmax]; d need not be unit.  ut__ray_setup fills the rest. */
-typedef struct ut__ray {
-    ut_vec3d o, d;
-    double   tmin, tmax;
-    int      kx, ky, kz;          /* watertight triangle test: axes, kz = max |d| */
-    double   sx, sy, sz;          /* shear constants */
-    double   inv[3];              /* 1/d per axis (+-HUGE_VAL for 0) */
-} ut__ray;
-void ut__ray_setup(ut__ray *r);
+/* The ray, the primitive tests and the slab test: isect.h (shared with the kernel). */
 
-/* Real roots of a t^2 + b t + c = 0, ascending, by q = -(b + sign(b) sqrt(disc)) / 2,
- * t = q/a and c/q (no cancellation); a == 0: the linear root -c/b.  Returns the count (0, 1
- * or 2); a double root counts once. */
-int ut__quadratic(double a, double b, double c, double t[2]);
-/* Roots t in (tmin, tmax] of the quadric A x^2 + B y^2 + C z^2 + D xy + E xz + F yz + G x +
- * H y + I z + J = 0 (q[0..9] = A..J) along the ray, ascending; returns the count.  The
- * degenerate linear case (the quadratic term vanishing along d: planes, a ray parallel to a
- * cone's side) gives one root. */
+/* Roots t in (tmin, tmax] of the quadric q (isect.h's ut__quadric_roots) along r. */
 int ut__ray_quadric(const double q[10], const ut__ray *r, double t[2]);
-/* The quadric's gradient (unnormalised outward normal) at p. */
-ut_vec3d ut__quadric_normal(const double q[10], ut_vec3d p);
 
 typedef enum ut__prim_kind { UT__PRIM_TRI = 0, UT__PRIM_SPHERE, UT__PRIM_CONE,
                              UT__PRIM_QUADRIC } ut__prim_kind;
@@ -162,15 +146,6 @@ bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
  * for cones), unit geometric normal (outward / front side) and unit shading normal. */
 void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *p,
                       ut_vec3d *ng, ut_vec3d *ns);
-/* Wächter & Binder (2019): p moved off its surface along unit n by an amount proportional to
- * the magnitude of the coordinates involved (scale), 2^-40 of it: about 4000 times the
- * double rounding error of the hit point, so no self-hit, without a global epsilon. */
-ut_vec3d ut__offset(ut_vec3d p, ut_vec3d n, double scale);
-
-/* Snell's law: the unit direction refracted from unit d at unit normal n (facing against
- * d), eta = n1 / n2.  false: total internal reflection (*t untouched). */
-bool ut__refract(ut_vec3d d, ut_vec3d n, double eta, ut_vec3d *t);
-
 /* Scene flattening (trace.c) and accelerators. */
 ut_status ut__bvh_build(ut__rt *rt);
 size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */

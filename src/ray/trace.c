@@ -398,13 +398,8 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     kt = m[UT_MT_TRANSMIT];
     if (kt > 0) {
         double eta = entering ? 1.0 / m[UT_MT_IOR] : m[UT_MT_IOR];
-        ut_vec3d n = nsf, tdir;
-        if (!(ut_v3d_dot(dn, nsf) < 0))   /* shading normal turned away: the geometric one */
-            n = nf;
-        /* a shading normal may bend the ray back out of the face: use the geometric one */
-        if (ut__refract(dn, n, eta, &tdir) && !(ut_v3d_dot(tdir, nf) < 0))
-            n = nf;
-        if (!ut__refract(dn, n, eta, &tdir)) {  /* total internal reflection: T reflects */
+        ut_vec3d tdir;
+        if (!ut__transmit_dir(dn, nsf, nf, eta, &tdir)) {  /* total internal reflection */
             kr += kt;
             kt = 0;
         } else if (jb->o->spd || weight * kt >= CUTOFF) {
@@ -417,13 +412,12 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     }
     /* SPD rule 8: rays hitting reflective or transmitting surfaces spawn reflection rays,
      * so under --spd a transmitter with Ks = 0 spawns one too (of weight 0) */
-    if ((kr > 0 && (jb->o->spd || weight * kr >= CUTOFF)) || (jb->o->spd && m[UT_MT_TRANSMIT] > 0)) {
-        ut_vec3d rdir = ut_v3d_sub(dn, ut_v3d_scale(nsf, 2 * ut_v3d_dot(dn, nsf)));
+    if ((kr > 0 && (jb->o->spd || weight * kr >= CUTOFF)) ||
+        (jb->o->spd && m[UT_MT_TRANSMIT] > 0)) {
         double c3[3];
-        if (!(ut_v3d_dot(rdir, nf) > 0))   /* below the surface: mirror about the face */
-            rdir = ut_v3d_sub(dn, ut_v3d_scale(nf, 2 * ut_v3d_dot(dn, nf)));
         w->reflect++;
-        spawn(jb, w, p, nf, pr->scale, ut_v3d_normalize(rdir), depth + 1, weight * kr, c3);
+        spawn(jb, w, p, nf, pr->scale, ut__reflect_dir(dn, nsf, nf), depth + 1, weight * kr,
+              c3);
         for (i = 0; i < 3; i++)
             out[i] += kr * c3[i];
     }

@@ -145,7 +145,7 @@ static void test_snell_and_tir(void **state)
     (void)state;
     for (i = 0; i < 90; i++) {
         double a = i * 3.14159265358979323846 / 180;
-        ut_vec3d d = ut_v3d(sin(a), -cos(a), 0), n = ut_v3d(0, 1, 0), t;
+        ut_vec3d d = ut_v3d(sin(a), -cos(a), 0), n = ut_v3d(0, 1, 0), t = ut_v3d(0, 0, 0);
         assert_true(ut__refract(d, n, 1 / 1.5, &t));         /* air into glass: always */
         assert_true(fabs(t.x - sin(a) / 1.5) < 1e-12 && t.y < 0 && t.z == 0);
         if (a < crit - 1e-9) {                               /* glass into air */
