@@ -91,11 +91,7 @@ typedef struct scene {
     __global const int    *cfg;
 } scene;
 
-typedef struct hit {
-    double t;
-    uint   prim;
-    double b[3];
-} hit;
+typedef ut__hit hit;
 
 typedef ut__ray ray;
 
@@ -140,14 +136,7 @@ static bool prim_hit(const scene *sc, uint *cnt, uint i, const ray *r, hit *h)
 {
     double t[2], b[3] = { 0, 0, 0 };
     int n = prim_roots(sc, cnt, i, r, h->t, t, b);
-    if (n == 0 || !(t[0] < h->t || (t[0] == h->t && i < h->prim)))
-        return false;
-    h->t = t[0];
-    h->prim = i;
-    h->b[0] = b[0];
-    h->b[1] = b[1];
-    h->b[2] = b[2];
-    return true;
+    return n > 0 && ut__hit_update(h, t[0], i, b);
 }
 
 static bool prim_any(const scene *sc, uint *cnt, uint i, const ray *r)
@@ -171,30 +160,18 @@ static bool leaf_hit(const scene *sc, uint *cnt, __global const double *lp, cons
     double t, b[3];
     int kind = (int)lp[1];
     if (kind == LEAF_SPHERE) {          /* prim_roots' sphere case, the ray in world space */
-        double ts[2];
+        double ts[2], zero[3] = { 0, 0, 0 };
         int n;
         cnt[K_TESTS + PRIM_SPHERE]++;
         n = ut__keep_in(r->tmin, h->t, ts, ut__sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2],
                                                             ts));
-        if (n == 0 || !(ts[0] < h->t || (ts[0] == h->t && i < h->prim)))
-            return false;
-        h->t = ts[0];
-        h->prim = i;
-        h->b[0] = h->b[1] = h->b[2] = 0;
-        return true;
+        return n > 0 && ut__hit_update(h, ts[0], i, zero);
     }
     if (kind != PRIM_TRI)
         return prim_hit(sc, cnt, i, r, h);
     cnt[K_TESTS + PRIM_TRI]++;
-    if (!ut__tri_test(lp + PD_P, lp + PD_P + 3, lp + PD_P + 6, r, h->t, &t, b) ||
-        !(t < h->t || (t == h->t && i < h->prim)))
-        return false;
-    h->t = t;
-    h->prim = i;
-    h->b[0] = b[0];
-    h->b[1] = b[1];
-    h->b[2] = b[2];
-    return true;
+    return ut__tri_test(lp + PD_P, lp + PD_P + 3, lp + PD_P + 6, r, h->t, &t, b) &&
+           ut__hit_update(h, t, i, b);
 }
 
 static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, const ray *r)

@@ -690,12 +690,7 @@ static double8 spow8(double8 x, double n)
     if (ut__spow_whole(n)) {
         uint e = (uint)n;
         double8 r = (double8)1;
-        while (e) {
-            if (e & 1)
-                r *= x;
-            x *= x;
-            e >>= 1;
-        }
+        UT__POW_BY_SQUARING(r, x, e);
         return r;
     } else {
         double xs[8], rs[8];

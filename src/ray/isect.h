@@ -53,6 +53,29 @@ UT_INL void ut__ray_setup(ut__ray *r)
     }
 }
 
+/* The closest hit so far: its distance, primitive and a triangle's barycentrics of its
+ * corners p[0], p[1], p[2]. */
+typedef struct ut__hit {
+    double t;
+    ut_u32 prim;                /* 0xffffffff: none */
+    double b[3];
+} ut__hit;
+
+/* The closest-hit rule of every accelerator and of the kernel: a root t of primitive prim
+ * replaces h when it is nearer, or as near with a smaller primitive index, so that ties
+ * resolve the same whatever order primitives are met in.  Returns whether h changed. */
+UT_INL bool ut__hit_update(ut__hit *h, double t, ut_u32 prim, const double b[3])
+{
+    if (!(t < h->t || (t == h->t && prim < h->prim)))
+        return false;
+    h->t = t;
+    h->prim = prim;
+    h->b[0] = b[0];
+    h->b[1] = b[1];
+    h->b[2] = b[2];
+    return true;
+}
+
 /* Real roots of a t^2 + b t + c = 0, ascending, by q = -(b + sign(b) sqrt(disc)) / 2,
  * t = q/a and c/q (no cancellation); a == 0: the linear root -c/b.  Returns the count (0, 1
  * or 2); a double root counts once. */

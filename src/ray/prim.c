@@ -49,14 +49,7 @@ bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h)
     } else {
         n = prim_roots(tc, p, r, h->t, t);
     }
-    if (n == 0 || !(t[0] < h->t || (t[0] == h->t && i < h->prim)))
-        return false;
-    h->t = t[0];
-    h->prim = i;
-    h->b[0] = b[0];
-    h->b[1] = b[1];
-    h->b[2] = b[2];
-    return true;
+    return n > 0 && ut__hit_update(h, t[0], i, b);
 }
 
 bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
@@ -85,15 +78,7 @@ static UT__INLINE bool slot_hit(const ut__tctx *tc, const double *v, uint32_t pr
     if (kind != UT__PRIM_TRI)
         return ut__prim_hit(tc, prim, r, h);
     (*tris)++;
-    if (!ut__tri_test(v, v + 3, v + 6, r, h->t, &t, b) ||
-        !(t < h->t || (t == h->t && prim < h->prim)))
-        return false;
-    h->t = t;
-    h->prim = prim;
-    h->b[0] = b[0];
-    h->b[1] = b[1];
-    h->b[2] = b[2];
-    return true;
+    return ut__tri_test(v, v + 3, v + 6, r, h->t, &t, b) && ut__hit_update(h, t, prim, b);
 }
 
 static UT__INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t prim,

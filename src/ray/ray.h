@@ -123,12 +123,6 @@ typedef struct ut__tctx {
     uint32_t      ray_id;
 } ut__tctx;
 
-typedef struct ut__hit {
-    double   t;
-    uint32_t prim;                /* UINT32_MAX: none */
-    double   b[3];                /* triangle barycentrics of p[0], p[1], p[2] */
-} ut__hit;
-
 /* Intersect primitive i; update h when it is hit in (tmin, h->t] and closer than h, or as
  * close with a smaller index.  Returns whether h changed. */
 bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h);

@@ -64,6 +64,18 @@ UT_INL bool ut__spow_whole(double n)
     return n >= 0 && n < 65536 && n == (double)(ut_u32)n;
 }
 
+/* r = x^e by squaring, for whole e >= 0 (x and r of any arithmetic type, scalar or vector;
+ * x is consumed): the products ut__spow rounds, in its order. */
+#define UT__POW_BY_SQUARING(r, x, e)                                                        \
+    do {                                                                                  \
+        while (e) {                                                                       \
+            if (e & 1)                                                                    \
+                r *= x;                                                                   \
+            x *= x;                                                                       \
+            e >>= 1;                                                                      \
+        }                                                                                 \
+    } while (0)
+
 /* x^n for the specular term: by squaring when n is a whole number (log2(n) + popcount(n)
  * products, each rounded: a relative error of about n 2^-53); else the C library's pow() in
  * C and ut__pow_pos (src/shade/pow.h) in a kernel, within a few ulps of each other. */
@@ -72,12 +84,7 @@ UT_INL double ut__spow(double x, double n)
     if (ut__spow_whole(n)) {
         ut_u32 e = (ut_u32)n;
         double r = 1;
-        while (e) {
-            if (e & 1)
-                r *= x;
-            x *= x;
-            e >>= 1;
-        }
+        UT__POW_BY_SQUARING(r, x, e);
         return r;
     }
 #ifdef UT__CL
