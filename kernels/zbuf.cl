@@ -20,46 +20,14 @@
 #include "../src/shade/fixed.h"
 #include "../src/shade/phong.h"
 #include "../src/raster/edges.h"
+#include "../src/raster/records.h"
+#include "../src/cl/zbuf_abi.h"
 
-#define BAND_ROWS UT_BAND_ROWS
-#define ZF UT_FX_ZF
-#define CF UT_FX_CF
-#define NF UT_FX_NF
-#define NARROW UT_NARROW
 
 /* record offsets: FXR_* must equal raster.h's UT__FXR_* */
-#define FXR_A 0
-#define FXR_B 3
-#define FXR_C 6
-#define FXR_BIAS 9
-#define FXR_AREA2 12
-#define FXR_Z 13
-#define FXR_ZDX 16
-#define FXR_COL 17
-#define FXR_CDX 26
-#define FXR_NQ 29
-#define FXR_NDX 38
-#define FXR_CQ 41
-#define FXR_PRIM 44
-#define FXR_RGBA 45
-#define FXR_BOX 46
-#define FXR_N 50
 /* flags */
-#define F_DEPTH_TEST 1
-#define F_DEPTH_ONLY 2
-#define F_GOURAUD 4        /* fixed: smooth colours; float: colour attributes */
-#define F_PHONG 8
-#define F_PERSPECTIVE 16   /* float: attributes a/w over 1/w */
-#define F_OUT8 32          /* float: write RGBA8 (round(clamp(c) 255)) instead of floats */
 
 /* counters per work-item */
-#define C_SHADED 0
-#define C_TESTS 1
-#define C_PASSES 2
-#define C_MUL 3
-#define C_ADD 4
-#define C_LOOK 5
-#define C_N 6
 
 /* ---- exact integer helpers (src/core/clc.h) ---- */
 
@@ -90,69 +58,69 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
     long yc = ((long)y << S) + hsub, xc, w[3], dw[3], z, cc[3] = { 0, 0, 0 },
          nn[3] = { 0, 0, 0 };
     uint zfar = (uint)(((ulong)1 << zbits) - 1);
-    bool gouraud = (flags & F_GOURAUD) != 0, phong = (flags & F_PHONG) != 0;
-    bool dtest = (flags & F_DEPTH_TEST) != 0;
+    bool gouraud = (flags & UT_ZB_F_GOURAUD) != 0, phong = (flags & UT_ZB_F_PHONG) != 0;
+    bool dtest = (flags & UT_ZB_F_DEPTH_TEST) != 0;
     int xa, xb, x, k;
-    uint rgba = (uint)s[FXR_RGBA];
-    ut__fx_row_span(s + FXR_A, s + FXR_B, s + FXR_C, s[FXR_BOX + 0], s[FXR_BOX + 2], S, yc,
+    uint rgba = (uint)s[UT_FXR_RGBA];
+    ut__fx_row_span(s + UT_FXR_A, s + UT_FXR_B, s + UT_FXR_C, s[UT_FXR_BOX + 0], s[UT_FXR_BOX + 2], S, yc,
                     &xa, &xb);
-    cnt[C_MUL] += 3;
-    cnt[C_ADD] += 3;
+    cnt[UT_ZB_C_MUL] += 3;
+    cnt[UT_ZB_C_ADD] += 3;
     if (xa > xb)
         return;
     xc = ((long)xa << S) + hsub;
     for (k = 0; k < 3; k++) {
-        w[k] = s[FXR_A + k] * xc + s[FXR_B + k] * yc + s[FXR_C + k];
-        dw[k] = s[FXR_A + k] * ((long)1 << S);
+        w[k] = s[UT_FXR_A + k] * xc + s[UT_FXR_B + k] * yc + s[UT_FXR_C + k];
+        dw[k] = s[UT_FXR_A + k] * ((long)1 << S);
     }
     {
         long v[3];
-        v[0] = s[FXR_Z + 0];
-        v[1] = s[FXR_Z + 1];
-        v[2] = s[FXR_Z + 2];
-        z = ut__fx_plane_at(w, s + FXR_BIAS, v, ZF, s[FXR_AREA2]);
+        v[0] = s[UT_FXR_Z + 0];
+        v[1] = s[UT_FXR_Z + 1];
+        v[2] = s[UT_FXR_Z + 2];
+        z = ut__fx_plane_at(w, s + UT_FXR_BIAS, v, UT_FX_ZF, s[UT_FXR_AREA2]);
     }
-    cnt[C_MUL] += 6 + 3;
-    cnt[C_ADD] += 6 + 2;
+    cnt[UT_ZB_C_MUL] += 6 + 3;
+    cnt[UT_ZB_C_ADD] += 6 + 2;
     if (gouraud) {
         for (k = 0; k < 3; k++) {
             long v[3];
-            v[0] = s[FXR_COL + 0 * 3 + k];
-            v[1] = s[FXR_COL + 1 * 3 + k];
-            v[2] = s[FXR_COL + 2 * 3 + k];
-            cc[k] = ut__fx_plane_at(w, s + FXR_BIAS, v, 0, s[FXR_AREA2]);
+            v[0] = s[UT_FXR_COL + 0 * 3 + k];
+            v[1] = s[UT_FXR_COL + 1 * 3 + k];
+            v[2] = s[UT_FXR_COL + 2 * 3 + k];
+            cc[k] = ut__fx_plane_at(w, s + UT_FXR_BIAS, v, 0, s[UT_FXR_AREA2]);
         }
-        cnt[C_MUL] += 9;
-        cnt[C_ADD] += 6;
+        cnt[UT_ZB_C_MUL] += 9;
+        cnt[UT_ZB_C_ADD] += 6;
     }
     if (phong) {
         for (k = 0; k < 3; k++) {
             long v[3];
-            v[0] = s[FXR_NQ + 0 * 3 + k];
-            v[1] = s[FXR_NQ + 1 * 3 + k];
-            v[2] = s[FXR_NQ + 2 * 3 + k];
-            nn[k] = ut__fx_plane_at(w, s + FXR_BIAS, v, NF, s[FXR_AREA2]);
+            v[0] = s[UT_FXR_NQ + 0 * 3 + k];
+            v[1] = s[UT_FXR_NQ + 1 * 3 + k];
+            v[2] = s[UT_FXR_NQ + 2 * 3 + k];
+            nn[k] = ut__fx_plane_at(w, s + UT_FXR_BIAS, v, UT_FX_NF, s[UT_FXR_AREA2]);
         }
-        cnt[C_MUL] += 9;
-        cnt[C_ADD] += 6;
+        cnt[UT_ZB_C_MUL] += 9;
+        cnt[UT_ZB_C_ADD] += 6;
     }
     for (x = xa; x <= xb; x++) {
         size_t o = (size_t)yb * (size_t)W + (size_t)x;
         if ((w[0] | w[1] | w[2]) >= 0) {
-            long zr = z < 0 ? 0 : (z + ((long)1 << (ZF - 1))) >> ZF;
+            long zr = z < 0 ? 0 : (z + ((long)1 << (UT_FX_ZF - 1))) >> UT_FX_ZF;
             uint zi = zr > (long)zfar ? zfar : (uint)zr;
             bool pass = true;
             if (dtest) {
-                cnt[C_TESTS] += 1;
+                cnt[UT_ZB_C_TESTS] += 1;
                 pass = zi < dep[o];
             }
             if (pass) {
                 __global uchar *p = col + 4 * o;
                 if (dtest) {
-                    cnt[C_PASSES] += 1;
+                    cnt[UT_ZB_C_PASSES] += 1;
                     dep[o] = zi;
                 }
-                if (!(flags & F_DEPTH_ONLY)) {
+                if (!(flags & UT_ZB_F_DEPTH_ONLY)) {
                     if (gouraud) {
                         for (k = 0; k < 3; k++)
                             p[k] = ut__fx_u8(cc[k]);
@@ -161,11 +129,11 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
                         int n[3], Cq[3];
                         long o3[3];
                         for (k = 0; k < 3; k++) {
-                            n[k] = (int)ut__floor_div(nn[k] + ((long)1 << (NF - 1)), (long)1 << NF);
-                            Cq[k] = (int)s[FXR_CQ + k];
+                            n[k] = (int)ut__floor_div(nn[k] + ((long)1 << (UT_FX_NF - 1)), (long)1 << UT_FX_NF);
+                            Cq[k] = (int)s[UT_FXR_CQ + k];
                         }
-                        ut__lfx_normalize(lh, n, cnt + C_MUL);
-                        ut__lfx_eval(lh, coef, pw, (uint)s[FXR_PRIM], n, Cq, o3, cnt + C_MUL);
+                        ut__lfx_normalize(lh, n, cnt + UT_ZB_C_MUL);
+                        ut__lfx_eval(lh, coef, pw, (uint)s[UT_FXR_PRIM], n, Cq, o3, cnt + UT_ZB_C_MUL);
                         for (k = 0; k < 3; k++)
                             p[k] = ut__fx_u8(o3[k]);
                         p[3] = (uchar)(rgba >> 24);
@@ -175,26 +143,26 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
                         p[2] = (uchar)((rgba >> 16) & 255);
                         p[3] = (uchar)(rgba >> 24);
                     }
-                    cnt[C_SHADED] += 1;
+                    cnt[UT_ZB_C_SHADED] += 1;
                 }
             }
         }
         w[0] += dw[0];
         w[1] += dw[1];
         w[2] += dw[2];
-        z += s[FXR_ZDX];
-        cnt[C_ADD] += 4;
+        z += s[UT_FXR_ZDX];
+        cnt[UT_ZB_C_ADD] += 4;
         if (gouraud) {
-            cc[0] += s[FXR_CDX + 0];
-            cc[1] += s[FXR_CDX + 1];
-            cc[2] += s[FXR_CDX + 2];
-            cnt[C_ADD] += 3;
+            cc[0] += s[UT_FXR_CDX + 0];
+            cc[1] += s[UT_FXR_CDX + 1];
+            cc[2] += s[UT_FXR_CDX + 2];
+            cnt[UT_ZB_C_ADD] += 3;
         }
         if (phong) {
-            nn[0] += s[FXR_NDX + 0];
-            nn[1] += s[FXR_NDX + 1];
-            nn[2] += s[FXR_NDX + 2];
-            cnt[C_ADD] += 3;
+            nn[0] += s[UT_FXR_NDX + 0];
+            nn[1] += s[UT_FXR_NDX + 1];
+            nn[2] += s[UT_FXR_NDX + 2];
+            cnt[UT_ZB_C_ADD] += 3;
         }
     }
 }
@@ -215,9 +183,9 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
      * drop the row interleave's arithmetic */
     int lid = sync ? (int)get_local_id(0) : 0;
     int L = sync ? (int)get_local_size(0) : 1;
-    int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
-    int prow1 = prow0 + BAND_ROWS, r;
-    size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
+    int band = (int)order[band0 + g], W = w * ss, prow0 = band * UT_BAND_ROWS;
+    int prow1 = prow0 + UT_BAND_ROWS, r;
+    size_t slot = (size_t)UT_BAND_ROWS * ss * (size_t)W;
     __global uchar *col = col_all + (size_t)si * slot * 4;
     __global uint *dep = dep_all + (size_t)si * slot;
     uint zfar = (uint)(((ulong)1 << zbits) - 1), i;
@@ -238,9 +206,9 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
         }
     }
     for (i = bin_start[band]; i < bin_start[band + 1]; i++) {
-        __global const long *s = rec + (size_t)bin_tris[i] * FXR_N;
-        int ya = (int)s[FXR_BOX + 1] > row0 ? (int)s[FXR_BOX + 1] : row0;
-        int yb = (int)s[FXR_BOX + 3] < row1 - 1 ? (int)s[FXR_BOX + 3] : row1 - 1;
+        __global const long *s = rec + (size_t)bin_tris[i] * UT_FXR_N;
+        int ya = (int)s[UT_FXR_BOX + 1] > row0 ? (int)s[UT_FXR_BOX + 1] : row0;
+        int yb = (int)s[UT_FXR_BOX + 3] < row1 - 1 ? (int)s[UT_FXR_BOX + 3] : row1 - 1;
         for (y = ya + (int)((uint)(lid - (ya - row0) % L + L) % (uint)L); y <= yb; y += L)
             fixed_row(s, S, zbits, flags, y, y - row0, W, col, dep, lh, coef, pw, cnt);
     }
@@ -263,35 +231,29 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
 /* The two entry points, with the barrier (work-groups of 16 x ss items, a group per band,
  * for GPUs) and without (CPU devices: one item per compute unit, each drawing the bands it
  * takes from the counter next[band0] until the groups bands from band0 are all taken, so
- * that the threads finish within a band of each other): the same body.  counts: C_N sums
+ * that the threads finish within a band of each other): the same body.  counts: UT_ZB_C_N sums
  * per work-item. */
-#define FIXED_PARAMS                                                                      \
-    __global const long *rec, __global const uint *bin_tris, __global const uint *bin_start, \
-        int w, int h, int ss, int S, int zbits, int flags, int band0, uint bg,           \
-        __global uchar *col_all, __global uint *dep_all, __global uchar *out,             \
-        __global ulong *counts, __global const int *lh, __global const int *coef,         \
-        __global const ushort *pw, __global const uint *order, __global int *next,        \
-        int groups
-#define FIXED_ARGS rec, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
+#define FIXED_PARAMS UT_ZB_FIXED_ARGS(UT_ZB_PARAM, UT_ZB_COMMA)
+#define FIXED_ARGS tris, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
                    dep_all, out, counts, lh, coef, pw, order
 /* Every entry point's end: this work-item's counters to its slot of counts. */
 static void put_counts(__global ulong *counts, const ulong *cnt)
 {
     int k;
-    for (k = 0; k < C_N; k++)
-        counts[get_global_id(0) * C_N + k] = cnt[k];
+    for (k = 0; k < UT_ZB_C_N; k++)
+        counts[get_global_id(0) * UT_ZB_C_N + k] = cnt[k];
 }
 
 __kernel void ut_zbuf_fixed(FIXED_PARAMS)
 {
-    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    ulong cnt[UT_ZB_C_N] = { 0, 0, 0, 0, 0, 0 };
     int g = (int)get_group_id(0);
     zbuf_fixed_body(FIXED_ARGS, g, g, cnt, true);
     put_counts(counts, cnt);
 }
 __kernel void ut_zbuf_fixed1(FIXED_PARAMS)
 {
-    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    ulong cnt[UT_ZB_C_N] = { 0, 0, 0, 0, 0, 0 };
     int b, si = (int)get_global_id(0);
     while ((b = atomic_inc(next + band0)) < groups)
         zbuf_fixed_body(FIXED_ARGS, b, si, cnt, false);
@@ -305,20 +267,13 @@ __kernel void ut_zbuf_fixed1(FIXED_PARAMS)
 /* env: ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2, 3 phong-reflect),
  * n_lights, n_materials; materials: ka kd ks shine (the last: the default material);
  * lights: kind (0 point, 1 directional), position xyz, direction xyz, colour rgb, c1 c2 c3 */
-#define EV_ORTHO 0
-#define EV_EYE 1
-#define EV_VIEW 4
-#define EV_AMB 7
-#define EV_MODEL 8
-#define EV_NL 9
-#define EV_NMAT 10
 
 static double3 to_eye(__global const double *env, double3 p)
 {
-    if (env[EV_ORTHO] != 0)
-        return (double3)(-env[EV_VIEW + 0], -env[EV_VIEW + 1], -env[EV_VIEW + 2]);
-    return ut__v3_normalize((double3)(env[EV_EYE + 0] - p.x, env[EV_EYE + 1] - p.y,
-                                env[EV_EYE + 2] - p.z));
+    if (env[UT_ZB_EV_ORTHO] != 0)
+        return (double3)(-env[UT_ZB_EV_VIEW + 0], -env[UT_ZB_EV_VIEW + 1], -env[UT_ZB_EV_VIEW + 2]);
+    return ut__v3_normalize((double3)(env[UT_ZB_EV_EYE + 0] - p.x, env[UT_ZB_EV_EYE + 1] - p.y,
+                                env[UT_ZB_EV_EYE + 2] - p.z));
 }
 
 /* shade/light.c's ut__light_eval, from the terms of src/shade/phong.h */
@@ -328,8 +283,8 @@ static float4 light_eval(__global const double *env, __global const double *m,
 {
     double rgb[3];
     double3 Cd = convert_double3(C);
-    int i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
-    ut__light_ambient(model, env[EV_AMB], m, Cd, rgb);
+    int i, nl = (int)env[UT_ZB_EV_NL], model = (int)env[UT_ZB_EV_MODEL];
+    ut__light_ambient(model, env[UT_ZB_EV_AMB], m, Cd, rgb);
     for (i = 0; i < nl; i++)
         ut__light_term(lights + (size_t)i * UT_LT_N, m, model, Cd, P, N, V, rgb);
     return (float4)((float)rgb[0], (float)rgb[1], (float)rgb[2], 1.0f);
@@ -350,9 +305,6 @@ typedef struct flsetup {
 /* ut__rast_setup_tri for the triangle t (the ut__rtri as 41 words: per vertex x y z 1/w
  * and 8 attributes, then rgba and prim) at sc samples per pixel; false when it draws
  * nothing.  Float where the C code is float, double where it is double, in its order. */
-#define RT_N 41
-#define RT_RGBA 36
-#define RT_PRIM 40
 static bool setup_fl(__global const float *t, float sc, int W, int H, int na, flsetup *r)
 {
     float x[3], y[3], xo[3], yo[3];
@@ -385,9 +337,9 @@ static bool setup_fl(__global const float *t, float sc, int W, int H, int na, fl
     r->y0 = box[1];
     r->x1 = box[2];
     r->y1 = box[3];
-    r->rgba = vload4(0, t + RT_RGBA);
-    r->prim = as_uint(t[RT_PRIM]);
-    if (r->x1 - r->x0 >= NARROW)        /* narrower ones use their box */
+    r->rgba = vload4(0, t + UT_RT_RGBA);
+    r->prim = as_uint(t[UT_RT_PRIM]);
+    if (r->x1 - r->x0 >= UT_NARROW)        /* narrower ones use their box */
         ut__span_lines(xo, yo, r->e, r->span);
     return true;
 }
@@ -408,19 +360,19 @@ static void float_sample(const flsetup *s, int na, int flags, int x, int yb, int
     size_t o = (size_t)yb * (size_t)W + (size_t)x;
     int k;
     z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);
-    if (flags & F_DEPTH_TEST) {
-        cnt[C_TESTS] += 1;
+    if (flags & UT_ZB_F_DEPTH_TEST) {
+        cnt[UT_ZB_C_TESTS] += 1;
         if (!(z < dep[o]))
             return;
-        cnt[C_PASSES] += 1;
+        cnt[UT_ZB_C_PASSES] += 1;
         dep[o] = z;
     }
-    if (flags & F_DEPTH_ONLY)
+    if (flags & UT_ZB_F_DEPTH_ONLY)
         return;
-    if (flags & (F_GOURAUD | F_PHONG)) {
+    if (flags & (UT_ZB_F_GOURAUD | UT_ZB_F_PHONG)) {
         float attr[8];
         float fw0 = (float)w0, fw1 = (float)w1, fw2 = (float)w2;
-        if (flags & F_PERSPECTIVE) {
+        if (flags & UT_ZB_F_PERSPECTIVE) {
             float q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
             float iq = 1.0f / (q0 + q1 + q2);
             for (k = 0; k < na; k++)
@@ -432,8 +384,8 @@ static void float_sample(const flsetup *s, int na, int flags, int x, int yb, int
                 attr[k] = (fw0 * (float)v0[1 + k] + fw1 * (float)v1[1 + k] +
                            fw2 * (float)v2[1 + k]) * is;
         }
-        if (flags & F_PHONG) {
-            uint mi = s->prim, nm = (uint)env[EV_NMAT];
+        if (flags & UT_ZB_F_PHONG) {
+            uint mi = s->prim, nm = (uint)env[UT_ZB_EV_NMAT];
             __global const double *m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
             double3 n = ut__v3_normalize((double3)(attr[0], attr[1], attr[2]));
             double3 p = (double3)(attr[3], attr[4], attr[5]);
@@ -454,7 +406,7 @@ static void float_sample(const flsetup *s, int na, int flags, int x, int yb, int
     } else {
         col[o] = c;
     }
-    cnt[C_SHADED] += 1;
+    cnt[UT_ZB_C_SHADED] += 1;
 }
 
 /* Lanes set (-1) in m. */
@@ -492,7 +444,7 @@ typedef struct g8tri {
     float  isf;
     uint   alpha;                  /* to_u8 of alpha, << 24 */
     int    x0, y0, x1, y1;
-    double span[12];               /* the row-span lines, when x1 - x0 >= NARROW */
+    double span[12];               /* the row-span lines, when x1 - x0 >= UT_NARROW */
 } g8tri;
 
 /* setup_fl for g8tri: the same operations in the same order, the sample box (x0, y0, x1,
@@ -522,7 +474,7 @@ static void setup_g8(__global const float *t, __global const int *box, float sc,
     }
     q->ia = 1.0 / fabs(area);
     q->isf = (float)q->ia;
-    q->alpha = (uint)ut__to_u8(t[RT_RGBA + 3]) << 24;
+    q->alpha = (uint)ut__to_u8(t[UT_RT_RGBA + 3]) << 24;
     for (k = 0; k < 3; k++) {
         q->z[k] = v[k][2] + 0.0f;
         q->c[k] = (float4)(v[k][4], v[k][5], v[k][6], 0);
@@ -534,7 +486,7 @@ static void setup_g8(__global const float *t, __global const int *box, float sc,
         q->C[k] = e[k].C;
         q->tl[k] = e[k].top_left ? -1 : 0;
     }
-    if (q->x1 - q->x0 >= NARROW)        /* narrow ones use their box */
+    if (q->x1 - q->x0 >= UT_NARROW)        /* narrow ones use their box */
         ut__span_lines(xo, yo, e, q->span);
 }
 
@@ -561,7 +513,7 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
     __global float *drow = dep + (size_t)yb * (size_t)W;
     uint alpha = q->alpha;
     int xa, xb, xs, i;
-    if (q->x1 - q->x0 < NARROW) {
+    if (q->x1 - q->x0 < UT_NARROW) {
         xa = q->x0;
         xb = q->x1;
     } else {
@@ -606,11 +558,11 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
                 size_t o = (size_t)(xs + i);
                 if (!m[i])
                     continue;
-                cnt[C_TESTS] += 1;
+                cnt[UT_ZB_C_TESTS] += 1;
                 if (!(zz[i] < drow[o]))
                     continue;
-                cnt[C_PASSES] += 1;
-                cnt[C_SHADED] += 1;
+                cnt[UT_ZB_C_PASSES] += 1;
+                cnt[UT_ZB_C_SHADED] += 1;
                 drow[o] = zz[i];
                 row8[o] = (uint)ut__to_u8(rr[i]) | (uint)ut__to_u8(gg[i]) << 8 |
                           (uint)ut__to_u8(bb[i]) << 16 | alpha;
@@ -619,7 +571,7 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
     }
 }
 
-/* ---- Phong into RGBA8, eight samples as lanes: float_sample's F_PHONG | F_PERSPECTIVE
+/* ---- Phong into RGBA8, eight samples as lanes: float_sample's UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE
  * case with its lighting (src/shade/phong.h) done lane by lane, each lane with the scalar
  * code's operations in its order (sqrt and division are correctly rounded in double;
  * lanes that a test rules out compute and are then discarded by select) ---- */
@@ -675,11 +627,11 @@ static v3x8 lunit8(v3x8 a)
 static v3x8 to_eye8(__global const double *env, v3x8 p)
 {
     v3x8 d;
-    if (env[EV_ORTHO] != 0)
-        return bcast3((double3)(-env[EV_VIEW + 0], -env[EV_VIEW + 1], -env[EV_VIEW + 2]));
-    d.x = env[EV_EYE + 0] - p.x;
-    d.y = env[EV_EYE + 1] - p.y;
-    d.z = env[EV_EYE + 2] - p.z;
+    if (env[UT_ZB_EV_ORTHO] != 0)
+        return bcast3((double3)(-env[UT_ZB_EV_VIEW + 0], -env[UT_ZB_EV_VIEW + 1], -env[UT_ZB_EV_VIEW + 2]));
+    d.x = env[UT_ZB_EV_EYE + 0] - p.x;
+    d.y = env[UT_ZB_EV_EYE + 1] - p.y;
+    d.z = env[UT_ZB_EV_EYE + 2] - p.z;
     return normalize8(d);
 }
 
@@ -779,12 +731,12 @@ static p8mat phong8_material(const flsetup *s, __global const double *env,
                              __global const double *mats)
 {
     p8mat q;
-    uint mi = s->prim, nm = (uint)env[EV_NMAT];
+    uint mi = s->prim, nm = (uint)env[UT_ZB_EV_NMAT];
     double amb[3];
     int k;
     q.m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
     q.C = convert_double3(s->rgba.xyz);
-    ut__light_ambient((int)env[EV_MODEL], env[EV_AMB], q.m, q.C, amb);
+    ut__light_ambient((int)env[UT_ZB_EV_MODEL], env[UT_ZB_EV_AMB], q.m, q.C, amb);
     for (k = 0; k < 3; k++)
         q.amb[k] = (double8)amb[k];
     return q;
@@ -800,7 +752,7 @@ static uint8 phong8_colour(const flsetup *s, const p8mat *pm, double8 a0, double
     float8 fw0 = convert_float8(a0), fw1 = convert_float8(a1), fw2 = convert_float8(a2);
     float8 q0 = fw0 * (float)v0[0], q1 = fw1 * (float)v1[0], q2 = fw2 * (float)v2[0];
     float8 iq = 1.0f / (q0 + q1 + q2), at[6];
-    int k, i, nl = (int)env[EV_NL], model = (int)env[EV_MODEL];
+    int k, i, nl = (int)env[UT_ZB_EV_NL], model = (int)env[UT_ZB_EV_MODEL];
     double8 rgb[3];
     v3x8 N, P, V;
     for (k = 0; k < 6; k++)
@@ -838,7 +790,7 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
     __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
     __global float *drow = dep + (size_t)yb * (size_t)W;
     int x0 = s->x0, x1 = s->x1, xa, xb, xs, i;
-    if (x1 - x0 < NARROW) {
+    if (x1 - x0 < UT_NARROW) {
         xa = x0;
         xb = x1;
     } else {
@@ -872,14 +824,14 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
             vstore8(in, 0, m);
             for (i = 0; i < 8; i++)
                 if (m[i])
-                    float_sample(s, 6, F_DEPTH_TEST | F_PHONG | F_PERSPECTIVE, xs + i, yb, W,
+                    float_sample(s, 6, UT_ZB_F_DEPTH_TEST | UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE, xs + i, yb, W,
                                  w[0][i], w[1][i], w[2][i], NULL, out8, dep, env, mats,
                                  lights, cnt);
         }
     }
 }
 
-/* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most NARROW
+/* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most UT_NARROW
  * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
  * edge value is monotone along the row, so everything between is inside).  The edge values
  * are the per-sample test's: (A px + B py) + C with B py computed once (an exact product). */
@@ -898,16 +850,16 @@ static void float_row(const flsetup *s, int na, int flags, int y, int yb, int W,
 #define IN1(e, r, tl, px) ut__inside((e)->A * (px) + (r) + (e)->C, (tl))
 #define IN3(x) (IN1(e0, r0, tl0, (x) + 0.5) & IN1(e1, r1, tl1, (x) + 0.5) &                \
                 IN1(e2, r2, tl2, (x) + 0.5))
-    if (x1 - x0 < NARROW) {
+    if (x1 - x0 < UT_NARROW) {
         xa = x0;
         xb = x1;
     } else {
         ut__row_span(s->span, x0, x1, py, &xa, &xb);
     }
-    if (xb - xa < NARROW) {
+    if (xb - xa < UT_NARROW) {
         /* the C row mask's sums, eight lanes at once (the same per-lane operations, in the
          * same order; FP_CONTRACT is off); lanes past the run are masked off */
-        double w[3][NARROW];
+        double w[3][UT_NARROW];
         double8 px = (double)xa + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
         double8 a0 = e0->A * px + r0 + e0->C, a1 = e1->A * px + r1 + e1->C;
         double8 a2 = e2->A * px + r2 + e2->C;
@@ -944,7 +896,7 @@ static void float_row(const flsetup *s, int na, int flags, int y, int yb, int W,
 #ifdef __clang__
 #define PREFETCH_G(p) __builtin_prefetch((p))
 #else
-#define PREFETCH_G(p) prefetch((p), RT_N)
+#define PREFETCH_G(p) prefetch((p), UT_RT_N)
 #endif
 static void zbuf_float_body(__global const float *tris, int na,
                             __global const uint *bin_tris, __global const uint *bin_start,
@@ -960,26 +912,26 @@ static void zbuf_float_body(__global const float *tris, int na,
     /* as zbuf_fixed_body: band order[band0 + g], scratch slot si, counters added to cnt */
     int lid = sync ? (int)get_local_id(0) : 0;
     int L = sync ? (int)get_local_size(0) : 1;
-    int band = (int)order[band0 + g], W = w * ss, prow0 = band * BAND_ROWS;
-    int prow1 = prow0 + BAND_ROWS, r;
-    size_t slot = (size_t)BAND_ROWS * ss * (size_t)W;
+    int band = (int)order[band0 + g], W = w * ss, prow0 = band * UT_BAND_ROWS;
+    int prow1 = prow0 + UT_BAND_ROWS, r;
+    size_t slot = (size_t)UT_BAND_ROWS * ss * (size_t)W;
     __global float4 *col = col_all + (size_t)si * slot;
     __global float *dep = dep_all + (size_t)si * slot;
     int row0, row1, y, x, k;
     uint i;
     /* one sample per pixel into bytes: shade straight into the image (rast.c's direct8) */
-    bool direct8 = ss == 1 && (flags & F_OUT8) != 0;
+    bool direct8 = ss == 1 && (flags & UT_ZB_F_OUT8) != 0;
     __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
     uchar4 bg8 = (uchar4)(ut__to_u8(bg.x), ut__to_u8(bg.y), ut__to_u8(bg.z), ut__to_u8(bg.w));
     /* the common case: its own setup and rows (setup_g8, g8_row) */
     int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's, p8_row's counters */
     p8mat pm;                                        /* p8_row's triangle constants */
     /* Phong into bytes, eight samples as lanes (p8_row) */
-    bool p8 = direct8 && na == 6 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD |
-                                              F_PHONG | F_PERSPECTIVE)) ==
-                                        (F_DEPTH_TEST | F_PHONG | F_PERSPECTIVE);
-    bool g8 = direct8 && (flags & (F_DEPTH_TEST | F_DEPTH_ONLY | F_GOURAUD | F_PHONG |
-                                   F_PERSPECTIVE)) == (F_DEPTH_TEST | F_GOURAUD);
+    bool p8 = direct8 && na == 6 && (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD |
+                                              UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE)) ==
+                                        (UT_ZB_F_DEPTH_TEST | UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE);
+    bool g8 = direct8 && (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD | UT_ZB_F_PHONG |
+                                   UT_ZB_F_PERSPECTIVE)) == (UT_ZB_F_DEPTH_TEST | UT_ZB_F_GOURAUD);
     if (prow1 > h)
         prow1 = h;
     row0 = prow0 * ss;
@@ -997,14 +949,14 @@ static void zbuf_float_body(__global const float *tris, int na,
         int ya, yb;
         if (i + PREFETCH_TRIS < bin_start[band + 1]) {  /* a band's triangles lie all over */
             /* all three cache lines of the 164-byte record (clang's prefetch takes one) */
-            __global const float *pf = tris + (size_t)bin_tris[i + PREFETCH_TRIS] * RT_N;
+            __global const float *pf = tris + (size_t)bin_tris[i + PREFETCH_TRIS] * UT_RT_N;
             PREFETCH_G(pf);
             PREFETCH_G(pf + 16);
             PREFETCH_G(pf + 32);
         }
         if (g8) {
             g8tri q;
-            setup_g8(tris + (size_t)bin_tris[i] * RT_N, boxes + 4 * (size_t)bin_tris[i],
+            setup_g8(tris + (size_t)bin_tris[i] * UT_RT_N, boxes + 4 * (size_t)bin_tris[i],
                      (float)ss, &q);
             ya = q.y0 > row0 ? q.y0 : row0;
             yb = q.y1 < row1 - 1 ? q.y1 : row1 - 1;
@@ -1014,7 +966,7 @@ static void zbuf_float_body(__global const float *tris, int na,
                 g8_row(&q, y, y - row0, W, band8, dep, cnt, &vtests, &vpasses);
             continue;
         }
-        if (!setup_fl(tris + (size_t)bin_tris[i] * RT_N, (float)ss, W, h * ss, na, &s))
+        if (!setup_fl(tris + (size_t)bin_tris[i] * UT_RT_N, (float)ss, W, h * ss, na, &s))
             continue;
         ya = s.y0 > row0 ? s.y0 : row0;
         yb = s.y1 < row1 - 1 ? s.y1 : row1 - 1;
@@ -1028,9 +980,9 @@ static void zbuf_float_body(__global const float *tris, int na,
                 float_row(&s, na, flags, y, y - row0, W, col, band8, dep, env, mats, lights,
                           cnt);
     }
-    cnt[C_TESTS] += (ulong)lanes8(-vtests);
-    cnt[C_PASSES] += (ulong)lanes8(-vpasses);
-    cnt[C_SHADED] += (ulong)lanes8(-vpasses);
+    cnt[UT_ZB_C_TESTS] += (ulong)lanes8(-vtests);
+    cnt[UT_ZB_C_PASSES] += (ulong)lanes8(-vpasses);
+    cnt[UT_ZB_C_SHADED] += (ulong)lanes8(-vpasses);
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
     for (r = direct8 ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {
@@ -1047,7 +999,7 @@ static void zbuf_float_body(__global const float *tris, int na,
                         acc += col[(size_t)(r * ss + sy) * W + x * ss + sx];
                 v = acc / (float)(ss * ss);
             }
-            if (flags & F_OUT8) {
+            if (flags & UT_ZB_F_OUT8) {
                 out8[4 * o + 0] = ut__to_u8(v.x);
                 out8[4 * o + 1] = ut__to_u8(v.y);
                 out8[4 * o + 2] = ut__to_u8(v.z);
@@ -1060,26 +1012,19 @@ static void zbuf_float_body(__global const float *tris, int na,
 }
 
 /* the two entry points, as for the fixed path */
-#define FLOAT_PARAMS                                                                      \
-    __global const float *tris, int na, __global const uint *bin_tris,                    \
-        __global const uint *bin_start, int w, int h, int ss, int flags, int band0,       \
-        float4 bg, __global float4 *col_all, __global float *dep_all, __global float4 *out, \
-        __global uchar *out8, __global ulong *counts, __global const double *env,         \
-        __global const double *mats, __global const double *lights,                     \
-        __global const uint *order, __global const int *boxes, __global int *next,       \
-        int groups
+#define FLOAT_PARAMS UT_ZB_FLOAT_ARGS(UT_ZB_PARAM, UT_ZB_COMMA)
 #define FLOAT_ARGS tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all, dep_all, \
                    out, out8, counts, env, mats, lights, order, boxes
 __kernel void ut_zbuf_float(FLOAT_PARAMS)
 {
-    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    ulong cnt[UT_ZB_C_N] = { 0, 0, 0, 0, 0, 0 };
     int g = (int)get_group_id(0);
     zbuf_float_body(FLOAT_ARGS, g, g, cnt, true);
     put_counts(counts, cnt);
 }
 __kernel void ut_zbuf_float1(FLOAT_PARAMS)
 {
-    ulong cnt[C_N] = { 0, 0, 0, 0, 0, 0 };
+    ulong cnt[UT_ZB_C_N] = { 0, 0, 0, 0, 0, 0 };
     int b, si = (int)get_global_id(0);
     while ((b = atomic_inc(next + band0)) < groups)
         zbuf_float_body(FLOAT_ARGS, b, si, cnt, false);

@@ -8,6 +8,7 @@
 #ifndef UT_SRC_CL_H
 #define UT_SRC_CL_H
 #include "../core/core.h"
+#include "../shade/shade.h"
 #include "utah/render.h"
 #ifdef UT_HAVE_CL
 #include <CL/cl.h>
@@ -56,16 +57,13 @@ extern const char ut__cl_src_ray[];
 ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
                             ut_image *img, ut_render_stats *stats);
 
-/* The float path's phong shading for the kernel (render.c fills it from its lighting
- * environment): env = ortho, eye xyz, view_dir xyz, ambient, model (1 phong, 2 hw2,
- * 3 phong-reflect), n_lights, n_materials; mats and lights: the records of
- * src/shade/phong.h (the default material last). */
-#define UT__CL_ENV 11
+/* The float path's phong shading for the kernel: the viewer (orthographic: along view_dir;
+ * else from eye) and the frame's lighting records (src/shade). */
 typedef struct ut__cl_shading {
-    bool          phong;
-    double        env[UT__CL_ENV];
-    const double *mats;          /* (n_materials + 1) * UT_MT_N */
-    const double *lights;        /* n_lights * UT_LT_N */
+    bool                phong;
+    bool                ortho;
+    ut_vec3d            eye, view_dir;
+    const ut__lightenv *env;
 } ut__cl_shading;
 struct ut__raster_desc;
 struct ut__rtri;

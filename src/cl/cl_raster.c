@@ -4,7 +4,9 @@
  * CHUNK_BYTES, the host sums the per-work-item counters, reads the image back, and applies
  * the tent filters with the C path's ut__resolve_tent. */
 #include "cl.h"
+#include "zbuf_abi.h"
 #include "../raster/raster.h"
+#include "../raster/edges.h"
 #include "../core/image_impl.h"
 #include <stddef.h>
 #include <string.h>
@@ -22,19 +24,16 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
 }
 #else
 
-/* the float kernel reads ut__rtri as 41 4-byte words (kernels/zbuf.cl, RT_*) */
-typedef char rtri_is_41_words[sizeof(ut__rtri) == 41 * 4 &&
-                              offsetof(ut__rtri, prim) == 40 * 4 ? 1 : -1];
+/* the float kernel reads ut__rtri as the words of src/raster/records.h */
+typedef char rtri_is_its_words[sizeof(ut__rtri) == UT_RT_N * 4 &&
+                               offsetof(ut__rtri, v[1]) == UT_RT_VERT * 4 &&
+                               offsetof(ut__rtri, rgba) == UT_RT_RGBA * 4 &&
+                               offsetof(ut__rtri, prim) == UT_RT_PRIM * 4 ? 1 : -1];
+/* the fixed kernel's lighting tables are src/shade/fixed.h's, counted in its order */
+typedef char ops_in_order[UT_ZB_C_ADD - UT_ZB_C_MUL == UT_OPS_ADD - UT_OPS_MUL &&
+                          UT_ZB_C_LOOK - UT_ZB_C_MUL == UT_OPS_LOOK - UT_OPS_MUL ? 1 : -1];
 
-#define BAND_ROWS 16
 #define CHUNK_BYTES ((size_t)64 << 20)   /* sample scratch of one enqueue */
-#define N_COUNTS 6
-#define F_DEPTH_TEST 1
-#define F_DEPTH_ONLY 2
-#define F_GOURAUD 4
-#define F_PHONG 8
-#define F_PERSPECTIVE 16
-#define F_OUT8 32
 
 typedef struct bufs {
     cl_mem rec, bins, bin_start, lh, coef, pow, env, mats, lights, out, out8, counts, order;
@@ -81,6 +80,9 @@ static void band_order(uint32_t *order, int n)
 
 #define ARG(i, v) \
     (err == CL_SUCCESS ? (err = clSetKernelArg(k, (i), sizeof(v), &(v))) : err)
+/* the common arguments have the same index in both kernels */
+typedef char common_args_match[(int)UT_ZB_FIXED_GROUPS == (int)UT_ZB_FLOAT_GROUPS &&
+                               (int)UT_ZB_FIXED_OUT == (int)UT_ZB_FLOAT_OUT ? 1 : -1];
 
 ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                              const ut__raster_desc *d, const ut__rtri *tris, size_t n_tris,
@@ -130,7 +132,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     /* fixed: records into memory kept across renders (no page faults on the next frame);
      * float: the kernel reads the triangles themselves */
     if (fixed) {
-        p.rec_cap = (n_tris ? n_tris : 1) * UT__FXR_N * sizeof(int64_t);
+        p.rec_cap = (n_tris ? n_tris : 1) * UT_FXR_N * sizeof(int64_t);
         p.rec = ut__cl_arena(ctx, cl, 0, p.rec_cap);
         if (!p.rec)
             p.rec_cap = 0;
@@ -153,21 +155,21 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     for (i = 0; i <= (size_t)p.n_bands; i++)
         bstart[i] = (uint32_t)p.bin_start[i];
     band_order(order, p.n_bands);
-    flags = (d->depth_test ? F_DEPTH_TEST : 0) | (d->tris_depth_only ? F_DEPTH_ONLY : 0);
+    flags = (d->depth_test ? UT_ZB_F_DEPTH_TEST : 0) | (d->tris_depth_only ? UT_ZB_F_DEPTH_ONLY : 0);
     if (fixed) {
-        flags |= d->color_attr || (d->lightfx && d->fixed_light == UT__FL_GOURAUD) ? F_GOURAUD
+        flags |= d->color_attr || (d->lightfx && d->fixed_light == UT__FL_GOURAUD) ? UT_ZB_F_GOURAUD
                                                                                     : 0;
-        flags |= d->lightfx && d->fixed_light == UT__FL_PHONG ? F_PHONG : 0;
+        flags |= d->lightfx && d->fixed_light == UT__FL_PHONG ? UT_ZB_F_PHONG : 0;
     } else {
-        flags |= d->color_attr ? F_GOURAUD : 0;
-        flags |= d->shade ? F_PHONG : 0;
-        flags |= d->interp == UT__INTERP_PERSPECTIVE ? F_PERSPECTIVE : 0;
+        flags |= d->color_attr ? UT_ZB_F_GOURAUD : 0;
+        flags |= d->shade ? UT_ZB_F_PHONG : 0;
+        flags |= d->interp == UT__INTERP_PERSPECTIVE ? UT_ZB_F_PERSPECTIVE : 0;
     }
     /* CPU devices: one work-item per compute unit, each drawing whole bands (the C loop,
      * each triangle read once; the kernel variant without the barrier, which PoCL compiles
      * into plain loops) that it takes from a counter; others: a work-group per band, an
      * item per sample row */
-    local = ut__cl_is_cpu(cl) ? 1 : (size_t)BAND_ROWS * (size_t)d->ss;
+    local = ut__cl_is_cpu(cl) ? 1 : (size_t)UT_BAND_ROWS * (size_t)d->ss;
     units = ut__cl_units(cl);
     if ((st = ut__cl_kernel(ctx, cl, prog,
                             local == 1 ? (fixed ? "ut_zbuf_fixed1" : "ut_zbuf_float1")
@@ -186,7 +188,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     }
     /* inputs */
     if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR,
-                            fixed ? n_tris * UT__FXR_N * sizeof(int64_t)
+                            fixed ? n_tris * UT_FXR_N * sizeof(int64_t)
                                   : n_tris * sizeof *tris,
                             fixed ? p.rec : (const void *)tris, &b.rec,
                             &times->upload_ms)) != UT_OK ||
@@ -221,18 +223,35 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             goto done;
     } else {
         bool ph = sh && sh->phong;
-        size_t nm = ph ? (size_t)sh->env[10] + 1 : 1, nl = ph ? (size_t)sh->env[9] : 0;
-        if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, UT__CL_ENV * 8,
-                                ph ? sh->env : NULL, &b.env, &times->upload_ms)) != UT_OK ||
+        size_t nm = ph ? sh->env->n_materials + 1 : 1, nl = ph ? sh->env->n_lights : 0;
+        double ev[UT_ZB_EV_N];
+        memset(ev, 0, sizeof ev);
+        if (ph) {                            /* the shading header (zbuf_abi.h) */
+            ev[UT_ZB_EV_ORTHO] = sh->ortho;
+            ev[UT_ZB_EV_EYE] = sh->eye.x;
+            ev[UT_ZB_EV_EYE + 1] = sh->eye.y;
+            ev[UT_ZB_EV_EYE + 2] = sh->eye.z;
+            ev[UT_ZB_EV_VIEW] = sh->view_dir.x;
+            ev[UT_ZB_EV_VIEW + 1] = sh->view_dir.y;
+            ev[UT_ZB_EV_VIEW + 2] = sh->view_dir.z;
+            ev[UT_ZB_EV_AMB] = sh->env->ambient;
+            ev[UT_ZB_EV_MODEL] = (double)sh->env->model;
+            ev[UT_ZB_EV_NL] = (double)nl;
+            ev[UT_ZB_EV_NMAT] = (double)sh->env->n_materials;
+        }
+        if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, UT_ZB_EV_N * 8,
+                                ph ? ev : NULL, &b.env, &times->upload_ms)) != UT_OK ||
             (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, nm * UT_MT_N * 8,
-                                ph ? sh->mats : NULL, &b.mats, &times->upload_ms)) != UT_OK ||
+                                ph ? sh->env->materials : NULL, &b.mats,
+                                &times->upload_ms)) != UT_OK ||
             (st = ut__cl_buffer(ctx, cl, CL_MEM_READ_ONLY, (nl ? nl : 1) * UT_LT_N * 8,
-                                nl ? sh->lights : NULL, &b.lights, &times->upload_ms)) != UT_OK)
+                                nl ? sh->env->lights : NULL, &b.lights,
+                                &times->upload_ms)) != UT_OK)
             goto done;
     }
     /* outputs and scratch: chunks of bands whose samples fit CHUNK_BYTES */
     W = (size_t)d->w * (size_t)d->ss;
-    slot = (size_t)BAND_ROWS * (size_t)d->ss * W;     /* samples of one band */
+    slot = (size_t)UT_BAND_ROWS * (size_t)d->ss * W;     /* samples of one band */
     px_bytes = fixed ? 4 + 4 : 16 + 4;
     per_band = slot * px_bytes;
     chunk = CHUNK_BYTES / per_band;
@@ -252,7 +271,7 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     if (d->out_u8 && (fixed || !out)) {
         direct = d->out_u8;
         out_bytes = n_px * 4;
-        flags |= fixed ? 0 : F_OUT8;
+        flags |= fixed ? 0 : UT_ZB_F_OUT8;
     } else if (!fixed) {
         direct = out;
         out_bytes = n_px * 16;
@@ -268,10 +287,10 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, 4, NULL, &b.out8, NULL)) != UT_OK ||
         (st = ut__cl_keep(ctx, cl, 0, slots * slot * (fixed ? 4 : 16), &col)) != UT_OK ||
         (st = ut__cl_keep(ctx, cl, 1, slots * slot * 4, &dep)) != UT_OK ||
-        (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, items * N_COUNTS * 8, NULL,
+        (st = ut__cl_buffer(ctx, cl, CL_MEM_WRITE_ONLY, items * UT_ZB_C_N * 8, NULL,
                             &b.counts, NULL)) != UT_OK)
         goto done;
-    if (!(cnt = ut__alloc_array(ctx, items * N_COUNTS, sizeof *cnt)) ||
+    if (!(cnt = ut__alloc_array(ctx, items * UT_ZB_C_N, sizeof *cnt)) ||
         !(zeros = ut__calloc(ctx, (size_t)p.n_bands, sizeof *zeros))) {
         st = ut__nomem(ctx, "the OpenCL read-back buffers");
         goto done;
@@ -280,30 +299,35 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     if ((st = ut__cl_buffer(ctx, cl, CL_MEM_READ_WRITE, (size_t)p.n_bands * sizeof *zeros,
                             zeros, &b.next, &times->upload_ms)) != UT_OK)
         goto done;
+    /* the arguments common to both paths (src/cl/zbuf_abi.h) at the same indices */
+    ARG(UT_ZB_FIXED_TRIS, b.rec); ARG(UT_ZB_FIXED_BINS, b.bins);
+    ARG(UT_ZB_FIXED_BIN_START, b.bin_start); ARG(UT_ZB_FIXED_W, d->w);
+    ARG(UT_ZB_FIXED_H, d->h); ARG(UT_ZB_FIXED_SS, d->ss); ARG(UT_ZB_FIXED_FLAGS, flags);
+    ARG(UT_ZB_FIXED_COL, col); ARG(UT_ZB_FIXED_DEP, dep);
+    ARG(UT_ZB_FIXED_COUNTS, b.counts); ARG(UT_ZB_FIXED_ORDER, b.order);
+    ARG(UT_ZB_FIXED_NEXT, b.next);
     if (fixed) {
         cl_uint bg = 0;
         int c;
         for (c = 0; c < 4; c++)
             bg |= (cl_uint)ut__unorm8(d->background[c]) << (8 * c);
-        ARG(0, b.rec); ARG(1, b.bins); ARG(2, b.bin_start); ARG(3, d->w); ARG(4, d->h);
-        ARG(5, d->ss); ARG(6, S); ARG(7, zbits); ARG(8, flags); ARG(10, bg); ARG(11, col);
-        ARG(12, dep); ARG(13, b.out); ARG(14, b.counts); ARG(15, b.lh); ARG(16, b.coef);
-        ARG(17, b.pow); ARG(18, b.order); ARG(19, b.next);
+        ARG(UT_ZB_FIXED_BG, bg); ARG(UT_ZB_FIXED_OUT, b.out); ARG(UT_ZB_FIXED_SUBPIXEL, S);
+        ARG(UT_ZB_FIXED_ZBITS, zbits); ARG(UT_ZB_FIXED_LH, b.lh); ARG(UT_ZB_FIXED_COEF, b.coef);
+        ARG(UT_ZB_FIXED_POW, b.pow);
     } else {
         cl_float4 bg;
         int c;
+        cl_mem img_f, img_8;
         for (c = 0; c < 4; c++)
             bg.s[c] = d->background[c];
-        ARG(0, b.rec); ARG(1, na); ARG(2, b.bins); ARG(3, b.bin_start);
-        ARG(4, d->w); ARG(5, d->h); ARG(6, d->ss); ARG(7, flags); ARG(9, bg); ARG(10, col);
-        ARG(11, dep);
-        if (flags & F_OUT8) {
-            ARG(12, b.out8); ARG(13, b.out);
-        } else {
-            ARG(12, b.out); ARG(13, b.out8);
-        }
-        ARG(14, b.counts); ARG(15, b.env); ARG(16, b.mats); ARG(17, b.lights);
-        ARG(18, b.order); ARG(19, b.boxes); ARG(20, b.next);
+        ARG(UT_ZB_FLOAT_BG, bg); ARG(UT_ZB_FLOAT_NA, na);
+        img_f = (flags & UT_ZB_F_OUT8) ? b.out8 : b.out;
+        img_8 = (flags & UT_ZB_F_OUT8) ? b.out : b.out8;
+        /* with UT_ZB_F_OUT8 the image is bytes, in OUT8; OUT is then the dummy */
+        ARG(UT_ZB_FLOAT_OUT, img_f);
+        ARG(UT_ZB_FLOAT_OUT8, img_8);
+        ARG(UT_ZB_FLOAT_ENV, b.env); ARG(UT_ZB_FLOAT_MATS, b.mats);
+        ARG(UT_ZB_FLOAT_LIGHTS, b.lights); ARG(UT_ZB_FLOAT_BOXES, b.boxes);
     }
     if ((st = ut__cl_check(ctx, err, "clSetKernelArg (Z-buffer)")) != UT_OK)
         goto done;
@@ -313,9 +337,9 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         size_t global = local == 1 ? slots : groups * local, j;
         cl_int n_groups = (cl_int)groups;
         double tk = ut__now_ms();
-        if ((st = ut__cl_check(ctx, clSetKernelArg(k, fixed ? 9 : 8, sizeof band0, &band0),
+        if ((st = ut__cl_check(ctx, clSetKernelArg(k, UT_ZB_FIXED_BAND0, sizeof band0, &band0),
                                "clSetKernelArg (band)")) != UT_OK ||
-            (st = ut__cl_check(ctx, clSetKernelArg(k, fixed ? 20 : 21, sizeof n_groups,
+            (st = ut__cl_check(ctx, clSetKernelArg(k, UT_ZB_FIXED_GROUPS, sizeof n_groups,
                                                    &n_groups),
                                "clSetKernelArg (groups)")) != UT_OK ||
             (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(q, k, 1, NULL, &global, &local, 0,
@@ -326,13 +350,13 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
         times->kernel_ms += ut__now_ms() - tk;
         tk = ut__now_ms();
         if ((st = ut__cl_check(ctx, clEnqueueReadBuffer(q, b.counts, CL_TRUE, 0,
-                                                        global * N_COUNTS * 8, cnt, 0, NULL,
+                                                        global * UT_ZB_C_N * 8, cnt, 0, NULL,
                                                         NULL),
                                "clEnqueueReadBuffer (counters)")) != UT_OK)
             goto done;
         times->download_ms += ut__now_ms() - tk;
         for (j = 0; j < global; j++) {
-            const uint64_t *c = cnt + j * N_COUNTS;
+            const uint64_t *c = cnt + j * UT_ZB_C_N;
             counts->pixels_shaded += c[0];
             counts->depth_tests += c[1];
             counts->depth_passes += c[2];

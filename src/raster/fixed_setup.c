@@ -198,48 +198,48 @@ static void pack_chunk(void *user, size_t chunk, int worker)
         end = j->n_tris;
     ops[0] = ops[1] = ops[2] = 0;
     for (i = chunk * UT__FX_SETUP_CHUNK; i < end; i++) {
-        int64_t *r = rec + i * UT__FXR_N;
+        int64_t *r = rec + i * UT_FXR_N;
         ut__fx_tri_setup(j, &j->tris[i], &st);
         ops[0] += st.op_mul;
         ops[1] += st.op_add;
         ops[2] += st.op_look;
         if (!s->valid) {
-            r[UT__FXR_BOX + 0] = -1;     /* draws nothing (tri_rows_rec) */
+            r[UT_FXR_BOX + 0] = -1;     /* draws nothing (tri_rows_rec) */
             continue;
         }
         for (k = 0; k < 3; k++) {
-            r[UT__FXR_A + k] = s->A[k];
-            r[UT__FXR_B + k] = s->B[k];
-            r[UT__FXR_C + k] = s->C[k];
-            r[UT__FXR_BIAS + k] = s->bias[k];
-            r[UT__FXR_Z + k] = s->Z[k];
-            r[UT__FXR_CDX + k] = s->cdx[k];
-            r[UT__FXR_NDX + k] = s->ndx[k];
-            r[UT__FXR_CQ + k] = s->Cq[k];
+            r[UT_FXR_A + k] = s->A[k];
+            r[UT_FXR_B + k] = s->B[k];
+            r[UT_FXR_C + k] = s->C[k];
+            r[UT_FXR_BIAS + k] = s->bias[k];
+            r[UT_FXR_Z + k] = s->Z[k];
+            r[UT_FXR_CDX + k] = s->cdx[k];
+            r[UT_FXR_NDX + k] = s->ndx[k];
+            r[UT_FXR_CQ + k] = s->Cq[k];
             for (c = 0; c < 3; c++) {
-                r[UT__FXR_COL + 3 * k + c] = s->col[k][c];
-                r[UT__FXR_NQ + 3 * k + c] = s->nq[k][c];
+                r[UT_FXR_COL + 3 * k + c] = s->col[k][c];
+                r[UT_FXR_NQ + 3 * k + c] = s->nq[k][c];
             }
         }
-        r[UT__FXR_AREA2] = s->area2;
-        r[UT__FXR_ZDX] = s->zdx;
-        r[UT__FXR_PRIM] = s->prim;
-        r[UT__FXR_RGBA] = (int64_t)((uint32_t)s->rgba[0] | (uint32_t)s->rgba[1] << 8 |
+        r[UT_FXR_AREA2] = s->area2;
+        r[UT_FXR_ZDX] = s->zdx;
+        r[UT_FXR_PRIM] = s->prim;
+        r[UT_FXR_RGBA] = (int64_t)((uint32_t)s->rgba[0] | (uint32_t)s->rgba[1] << 8 |
                                     (uint32_t)s->rgba[2] << 16 | (uint32_t)s->rgba[3] << 24);
-        r[UT__FXR_BOX + 0] = s->x0;
-        r[UT__FXR_BOX + 1] = s->y0;
-        r[UT__FXR_BOX + 2] = s->x1;
-        r[UT__FXR_BOX + 3] = s->y1;
+        r[UT_FXR_BOX + 0] = s->x0;
+        r[UT_FXR_BOX + 1] = s->y0;
+        r[UT_FXR_BOX + 2] = s->x1;
+        r[UT_FXR_BOX + 3] = s->y1;
     }
 }
 
 static bool tri_rows_rec(const void *user, size_t i, int *r0, int *r1)
 {
-    const int64_t *r = ((const ut__fx_job *)user)->rec + i * UT__FXR_N;
-    if (r[UT__FXR_BOX + 0] < 0)
+    const int64_t *r = ((const ut__fx_job *)user)->rec + i * UT_FXR_N;
+    if (r[UT_FXR_BOX + 0] < 0)
         return false;
-    *r0 = (int)r[UT__FXR_BOX + 1];
-    *r1 = (int)r[UT__FXR_BOX + 3];
+    *r0 = (int)r[UT_FXR_BOX + 1];
+    *r1 = (int)r[UT_FXR_BOX + 3];
     return true;
 }
 
@@ -247,12 +247,12 @@ static bool tri_rows_rec(const void *user, size_t i, int *r0, int *r1)
  * written, an invalid one marked by its box) */
 static int64_t *prep_rec(ut_context *ctx, ut__raster_prep *p, size_t n)
 {
-    if (p->rec && p->rec_cap >= (n ? n : 1) * UT__FXR_N * sizeof(int64_t)) {
+    if (p->rec && p->rec_cap >= (n ? n : 1) * UT_FXR_N * sizeof(int64_t)) {
         p->rec_owned = false;
         return p->rec;
     }
     p->rec_owned = true;
-    return ut__alloc_array(ctx, n ? n : 1, UT__FXR_N * sizeof(int64_t));
+    return ut__alloc_array(ctx, n ? n : 1, UT_FXR_N * sizeof(int64_t));
 }
 
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
@@ -295,8 +295,8 @@ ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
         p->ops[UT_OPS_LOOK] += j.chunk_ops[3 * i + 2];
     }
     for (i = 0; i < n; i++)
-        p->n_degenerate += p->rec[i * UT__FXR_N + UT__FXR_BOX] < 0;
-    p->bytes = n * UT__FXR_N * sizeof(int64_t) + p->bin_start[p->n_bands] * 4 +
+        p->n_degenerate += p->rec[i * UT_FXR_N + UT_FXR_BOX] < 0;
+    p->bytes = n * UT_FXR_N * sizeof(int64_t) + p->bin_start[p->n_bands] * 4 +
                ((size_t)p->n_bands + 1) * sizeof(size_t);
 done:
     ut__free(ctx, j.chunk_ops);

@@ -8,6 +8,7 @@
 #define UT_SRC_RASTER_H
 #include "../core/core.h"
 #include "../shade/shade.h"
+#include "records.h"
 
 #define UT__RA_MAX 8          /* interpolated attributes per vertex */
 
@@ -221,20 +222,12 @@ void ut__raster_cover_fixed(const ut__rtri *tri, int w, int h, int subpixel_bits
                             uint32_t *cover);
 
 /* ---- the OpenCL engine's view (src/cl/cl_raster.c, kernels/zbuf.cl) ----
- * Fixed path: the C setups packed into flat records the kernel reads (so both engines start
- * from the same bits), UT__FXR_N int64 per triangle at the offsets below (kernels/zbuf.cl
- * repeats them).  Float path: the kernel reads the ut__rtri array itself (41 4-byte words
- * per triangle: per vertex x y z 1/w and 8 attributes, rgba, prim) and sets each triangle
- * up as tri_setup does (its FLR_* record is private to the kernel).  Both come with the
- * band bins of the C path. */
-enum {
-    UT__FXR_A = 0, UT__FXR_B = 3, UT__FXR_C = 6, UT__FXR_BIAS = 9, UT__FXR_AREA2 = 12,
-    UT__FXR_Z = 13, UT__FXR_ZDX = 16, UT__FXR_COL = 17, UT__FXR_CDX = 26, UT__FXR_NQ = 29,
-    UT__FXR_NDX = 38, UT__FXR_CQ = 41, UT__FXR_PRIM = 44, UT__FXR_RGBA = 45, UT__FXR_BOX = 46,
-    UT__FXR_N = 50
-};
+ * Fixed path: the C setups packed into the records the kernel reads (records.h), so both
+ * engines start from the same bits.  Float path: the kernel reads the ut__rtri array itself
+ * (records.h's UT_RT_*) and sets each triangle up with the arithmetic of edges.h.  Both
+ * come with the band bins of the C path. */
 typedef struct ut__raster_prep {
-    int64_t  *rec;            /* fixed path: UT__FXR_N words per triangle; on input NULL, or
+    int64_t  *rec;            /* fixed path: UT_FXR_N words per triangle; on input NULL, or
                                  memory of rec_cap bytes to fill (kept by the caller) */
     size_t    rec_cap;
     bool      rec_owned;      /* rec was allocated here (freed by ut__raster_prep_free) */

@@ -1242,28 +1242,17 @@ static ut_status cl_draw(prep *pr, const ut__raster_desc *rd, const ut__rtri *tr
                          float *out, ut__raster_counts *rc, ut_render_stats *stats)
 {
     ut_context *ctx = pr->ctx;
-    const ut_scene *sc = pr->sc;
     ut__cl_shading sh;
     ut__cl_times t;
-    const double *mats = NULL, *lights = NULL;
     ut_status st;
     memset(&sh, 0, sizeof sh);
     memset(&t, 0, sizeof t);
     if (rd->shade && pr->o.path != UT_PATH_FIXED) {
-        size_t nl = pr->env.n_lights;
-        mats = pr->env.materials;
-        lights = pr->env.lights;
         sh.phong = true;
-        sh.env[0] = pr->ortho;
-        sh.env[1] = pr->eye.x; sh.env[2] = pr->eye.y; sh.env[3] = pr->eye.z;
-        sh.env[4] = pr->view_dir.x; sh.env[5] = pr->view_dir.y; sh.env[6] = pr->view_dir.z;
-        sh.env[7] = pr->env.ambient;
-        sh.env[8] = pr->env.model == UT_LIGHTING_HW2 ? 2
-                    : pr->env.model == UT_LIGHTING_PHONG_REFLECT ? 3 : 1;
-        sh.env[9] = (double)nl;
-        sh.env[10] = (double)sc->n_materials;
-        sh.mats = mats;
-        sh.lights = lights;
+        sh.ortho = pr->ortho;
+        sh.eye = pr->eye;
+        sh.view_dir = pr->view_dir;
+        sh.env = &pr->env;
     }
     st = ut__cl_raster_draw(ctx, pr->o.cl_device, pr->o.path == UT_PATH_FIXED, rd, tris, n, out,
                             rc, &sh, &t, &stats->engine);
