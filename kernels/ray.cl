@@ -1,81 +1,22 @@
 /* kernels/ray.cl: the Whitted ray tracer on OpenCL (docs/opencl.md, "Ray kernels").  An item
  * is one pixel (ss x ss samples at sub-pixel centres, box mean) or, under --spd, one pixel
  * corner: one per work-item (ut_k_ray_trace), or on CPU devices blocks of them taken from a
- * counter by one work-item per compute unit (ut_k_ray_trace_blocks).  Double precision throughout, no contraction, the formulas and their order of
- * operations copied from src/ray/prim.c, bvh.c and trace.c, the lighting src/shade/phong.h itself, so a hit,
- * a normal and a colour equal the C tracer's (up to pow()'s ulps where a specular exponent is
+ * counter by one work-item per compute unit (ut_k_ray_trace_blocks).  Double precision
+ * throughout, no contraction; the primitive tests, hit points, normals, offsets and slab
+ * tests are src/ray/isect.h's and the lighting src/shade/phong.h's, the code the C tracer
+ * runs, and the walks keep bvh.c's and trace.c's order of operations, so a hit, a normal
+ * and a colour equal the C tracer's (up to pow()'s ulps where a specular exponent is
  * not a whole number).  Shade()'s recursion becomes a loop over an explicit stack of pending
  * rays, each with its depth and its weight (the product of the Ks / T factors above it), and
  * the colour is accumulated as weight x local light, which only reorders additions.  The
- * data layout is in src/cl/cl_ray.c (PI_*, PD_*). */
+ * data layout and the arguments are src/cl/ray_abi.h's. */
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #pragma OPENCL FP_CONTRACT OFF
 #include "../src/core/clc.h"
 #include "../src/shade/phong.h"
 #include "../src/ray/isect.h"
+#include "../src/cl/ray_abi.h"
 
-#define PRIM_TRI 0
-#define PRIM_SPHERE 1
-#define PRIM_CONE 2
-#define PRIM_QUADRIC 3
-
-/* per-primitive ints */
-#define PI_N 8
-#define PI_KIND 0
-#define PI_HAS_N 1
-#define PI_FLIP 2
-#define PI_XF 3
-#define PI_MAT 4
-#define PI_QUAD 5
-/* per-primitive doubles */
-#define PD_N 28
-#define PD_SCALE 0
-#define PD_R0 1
-#define PD_R1 2
-#define PD_P 3              /* p[0..2], 9 */
-#define PD_NRM 12           /* n[0..2], 9 (the float normals, exact) */
-#define PD_FRONT 21
-#define PD_BACK 24
-#define MAT_N UT_MT_N       /* the records of src/shade/phong.h */
-#define LIGHT_N UT_LT_N
-#define XF_N 32             /* fwd, inv: row-major 4 x 4 */
-/* view doubles */
-#define V_FROM 0
-#define V_FWD 3
-#define V_RIGHT 6
-#define V_UP 9
-#define V_TAN_H 12
-#define V_ASPECT 13
-#define V_HALF_H 14
-#define V_HITHER 15
-#define V_YON 16
-#define V_BG 17
-#define V_AMBIENT 20
-/* config ints */
-#define C_WIDTH 0
-#define C_HEIGHT 1
-#define C_SS 2
-#define C_SPD 3
-#define C_DEPTH 4
-#define C_MODEL 5           /* 1 phong, 2 hw2, 3 phong-reflect (ut_lighting) */
-#define C_ORTHO 6
-#define C_NLIGHTS 7
-#define C_NNODES 8
-#define C_ROW 9             /* items per row: W, or W + 1 under --spd */
-#define C_ITEMS 10
-/* counters per work-item, summed per work-group */
-#define K_EYE 0
-#define K_EYE_HIT 1
-#define K_REFLECT 2
-#define K_REFRACT 3
-#define K_SHADOW 4
-#define K_TESTS 5           /* + primitive kind */
-#define K_NODES 9
-#define K_N 10
-
-#define BVH_STACK 340       /* as bvh.c: 3 waiting per quad, depth <= 48 + 64 */
-#define RAY_STACK 66        /* pending rays: at most one sibling per level, depth <= 64 */
-#define CUTOFF (1.0 / 256)
 
 typedef struct scene {
     __global const int    *pi;
@@ -105,31 +46,33 @@ static void to_object(const scene *sc, int xf, const ray *r, double3 *o, double3
         *d = r->d;
         return;
     }
-    *o = ut__m4_point_rows(sc->xfs + (size_t)xf * XF_N + 16, r->o);
-    *d = ut__m4_vector_rows(sc->xfs + (size_t)xf * XF_N + 16, r->d);
+    *o = ut__m4_point_rows(sc->xfs + (size_t)xf * UT_RY_XF_N + 16, r->o);
+    *d = ut__m4_vector_rows(sc->xfs + (size_t)xf * UT_RY_XF_N + 16, r->d);
 }
 
 /* prim.c's prim_roots and ut__prim_hit's triangle case */
 static int prim_roots(const scene *sc, uint *cnt, uint i, const ray *r, double tmax,
                       double t[2], double b[3])
 {
-    __global const int *pi = sc->pi + (size_t)i * PI_N;
-    __global const double *pd = sc->pd + (size_t)i * PD_N;
-    int kind = pi[PI_KIND];
+    __global const int *pi = sc->pi + (size_t)i * UT_RY_PI_N;
+    __global const double *pd = sc->pd + (size_t)i * UT_RY_PD_N;
+    int kind = pi[UT_RY_PI_KIND];
     double3 o, d;
-    cnt[K_TESTS + kind]++;
-    if (kind == PRIM_TRI)
-        return ut__tri_test(pd + PD_P, pd + PD_P + 3, pd + PD_P + 6, r, tmax, t, b) ? 1 : 0;
-    to_object(sc, pi[PI_XF], r, &o, &d);
-    if (kind == PRIM_SPHERE)
+    cnt[UT_RY_K_TESTS + kind]++;
+    if (kind == UT__PRIM_TRI)
+        return ut__tri_test(pd + UT_RY_PD_P, pd + UT_RY_PD_P + 3, pd + UT_RY_PD_P + 6, r, tmax,
+                            t, b) ? 1 : 0;
+    to_object(sc, pi[UT_RY_PI_XF], r, &o, &d);
+    if (kind == UT__PRIM_SPHERE)
         return ut__keep_in(r->tmin, tmax, t,
-                           ut__sphere_roots(o, d, load3(pd + PD_P), pd[PD_R0], t));
-    if (kind == PRIM_QUADRIC)
-        return ut__quadric_box_roots(sc->quads + (size_t)pi[PI_QUAD] * 10, load3(pd + PD_P),
-                                     load3(pd + PD_P + 3), o, d, r->tmin, tmax, t);
+                           ut__sphere_roots(o, d, load3(pd + UT_RY_PD_P), pd[UT_RY_PD_R0], t));
+    if (kind == UT__PRIM_QUADRIC)
+        return ut__quadric_box_roots(sc->quads + (size_t)pi[UT_RY_PI_QUAD] * 10,
+                                     load3(pd + UT_RY_PD_P), load3(pd + UT_RY_PD_P + 3), o, d,
+                                     r->tmin, tmax, t);
     return ut__keep_in(r->tmin, tmax, t,
-                       ut__cone_roots(load3(pd + PD_P), load3(pd + PD_P + 3), pd[PD_R0],
-                                      pd[PD_R1], o, d, t, true));
+                       ut__cone_roots(load3(pd + UT_RY_PD_P), load3(pd + UT_RY_PD_P + 3),
+                                      pd[UT_RY_PD_R0], pd[UT_RY_PD_R1], o, d, t, true));
 }
 
 static bool prim_hit(const scene *sc, uint *cnt, uint i, const ray *r, hit *h)
@@ -150,50 +93,48 @@ static bool prim_any(const scene *sc, uint *cnt, uint i, const ray *r)
 }
 
 /* prim_hit / prim_any of a leaf slot: triangles straight from the slot's own copy of
- * their corners (laid out as in pd, at PD_P), the other kinds through the primitive */
-#define LEAF_N 12
-#define LEAF_SPHERE 16      /* a sphere without transform: radius lp[2], centre at PD_P */
+ * their corners (laid out as in pd, at UT_RY_PD_P), the other kinds through the primitive */
 static bool leaf_hit(const scene *sc, uint *cnt, __global const double *lp, const ray *r,
                      hit *h)
 {
     uint i = (uint)lp[0];
     double t, b[3];
     int kind = (int)lp[1];
-    if (kind == LEAF_SPHERE) {          /* prim_roots' sphere case, the ray in world space */
+    if (kind == UT_RY_LEAF_SPHERE) {   /* prim_roots' sphere case, the ray in world space */
         double ts[2], zero[3] = { 0, 0, 0 };
         int n;
-        cnt[K_TESTS + PRIM_SPHERE]++;
-        n = ut__keep_in(r->tmin, h->t, ts, ut__sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2],
-                                                            ts));
+        cnt[UT_RY_K_TESTS + UT__PRIM_SPHERE]++;
+        n = ut__keep_in(r->tmin, h->t, ts,
+                        ut__sphere_roots(r->o, r->d, load3(lp + UT_RY_PD_P), lp[2], ts));
         return n > 0 && ut__hit_update(h, ts[0], i, zero);
     }
-    if (kind != PRIM_TRI)
+    if (kind != UT__PRIM_TRI)
         return prim_hit(sc, cnt, i, r, h);
-    cnt[K_TESTS + PRIM_TRI]++;
-    return ut__tri_test(lp + PD_P, lp + PD_P + 3, lp + PD_P + 6, r, h->t, &t, b) &&
-           ut__hit_update(h, t, i, b);
+    cnt[UT_RY_K_TESTS + UT__PRIM_TRI]++;
+    return ut__tri_test(lp + UT_RY_PD_P, lp + UT_RY_PD_P + 3, lp + UT_RY_PD_P + 6, r, h->t, &t,
+                        b) && ut__hit_update(h, t, i, b);
 }
 
 static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, const ray *r)
 {
     double t, b[3];
     int kind = (int)lp[1];
-    if (kind == LEAF_SPHERE) {
+    if (kind == UT_RY_LEAF_SPHERE) {
         double ts[2];
         int n, k;
-        cnt[K_TESTS + PRIM_SPHERE]++;
+        cnt[UT_RY_K_TESTS + UT__PRIM_SPHERE]++;
         n = ut__keep_in(r->tmin, r->tmax, ts,
-                        ut__sphere_roots(r->o, r->d, load3(lp + PD_P), lp[2], ts));
+                        ut__sphere_roots(r->o, r->d, load3(lp + UT_RY_PD_P), lp[2], ts));
         for (k = 0; k < n; k++)
             if (ts[k] < r->tmax)
                 return true;
         return false;
     }
-    if (kind != PRIM_TRI)
+    if (kind != UT__PRIM_TRI)
         return prim_any(sc, cnt, (uint)lp[0], r);
-    cnt[K_TESTS + PRIM_TRI]++;
-    return ut__tri_test(lp + PD_P, lp + PD_P + 3, lp + PD_P + 6, r, r->tmax, &t, b) &&
-           t < r->tmax;
+    cnt[UT_RY_K_TESTS + UT__PRIM_TRI]++;
+    return ut__tri_test(lp + UT_RY_PD_P, lp + UT_RY_PD_P + 3, lp + UT_RY_PD_P + 6, r, r->tmax,
+                        &t, b) && t < r->tmax;
 }
 
 /* ut__slab (src/ray/isect.h) for the four children of a quad at once (bvh.c's slab4): the
@@ -225,12 +166,11 @@ static double4 slab_quad(__global const float *q, const ray *r, double tmax)
 
 /* The 4-wide BVH of bvh.c (ut__bvh_quad): node_d holds the root's box, then 24 floats per
  * quad; node_u the root's leaf start and count (0 0: quad 0), then per quad ref[4] and
- * count[4] (QUAD_EMPTY: an unused slot; unused slots come last). */
-#define QUAD_EMPTY 0xffffffffu
-#define QD(sc, q) ((sc)->node_d + 6 + (size_t)(q) * 24)
-#define QU(sc, q) ((sc)->node_u + 2 + (size_t)(q) * 8)
+ * count[4] (UT__QUAD_EMPTY: an unused slot; unused slots come last). */
+#define QD(sc, q) ((sc)->node_d + UT_RY_NODE_D((size_t)(q)))
+#define QU(sc, q) ((sc)->node_u + UT_RY_NODE_U((size_t)(q)))
 /* the children a quad has: slots 0 and 1, then up to the first unused one */
-#define QUAD_CHILDREN(qu) (2 + ((qu)[6] != QUAD_EMPTY) + ((qu)[7] != QUAD_EMPTY))
+#define QUAD_CHILDREN(qu) (2 + ((qu)[6] != UT__QUAD_EMPTY) + ((qu)[7] != UT__QUAD_EMPTY))
 
 /* Quad q's box tests, counted once per child it has: *t4 gets each child's entry distance
  * (HUGE_VAL where it is not entered), *qu the quad's ref[4], count[4]; returns the entered
@@ -241,7 +181,7 @@ static int quad_mask(const scene *sc, uint *cnt, uint q, const ray *r, double tm
     long4 in;
     *qu = QU(sc, q);
     *t4 = slab_quad(QD(sc, q), r, tmax);
-    cnt[K_NODES] += (uint)QUAD_CHILDREN(*qu);
+    cnt[UT_RY_K_NODES] += (uint)QUAD_CHILDREN(*qu);
     in = *t4 != (double4)(HUGE_VAL);           /* -1 per entered lane */
     return (int)(in.s0 & 1) | (int)(in.s1 & 2) | (int)(in.s2 & 4) | (int)(in.s3 & 8);
 }
@@ -251,9 +191,9 @@ static int quad_mask(const scene *sc, uint *cnt, uint q, const ray *r, double tm
 static bool bvh_root(const scene *sc, uint *cnt, const ray *r, double tmax, uint *ref,
                      uint *count)
 {
-    if (sc->cfg[C_NNODES] == 0)
+    if (sc->cfg[UT_RY_C_NNODES] == 0)
         return false;
-    cnt[K_NODES]++;
+    cnt[UT_RY_K_NODES]++;
     if (ut__slab(sc->node_d, 1, r, tmax) == HUGE_VAL)
         return false;
     *ref = sc->node_u[0];
@@ -268,8 +208,8 @@ static bool bvh_root(const scene *sc, uint *cnt, const ray *r, double tmax, uint
  * (3 % faster on the SPD scenes than a loop over the children). */
 static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
 {
-    uint sref[BVH_STACK], scount[BVH_STACK];
-    double near[BVH_STACK];
+    uint sref[UT__BVH_STACK], scount[UT__BVH_STACK];
+    double near[UT__BVH_STACK];
     uint ref, count;
     int sp = 0;
     bool any = false;
@@ -279,13 +219,13 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
         if (count) {
             uint i;
             for (i = 0; i < count; i++)
-                any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r, h);
+                any |= leaf_hit(sc, cnt, sc->leaf + (size_t)(ref + i) * UT_RY_LEAF_N, r, h);
         } else {
             double4 t4;
             double t[4];
             __global const uint *qu;
             int mask = quad_mask(sc, cnt, ref, r, h->t, &t4, &qu);
-            if (sp + 3 > BVH_STACK)              /* cannot happen (the build's depth bound) */
+            if (sp + 3 > UT__BVH_STACK)              /* cannot happen (the build's depth bound) */
                 return any;
             vstore4(t4, 0, t);
 #define TAKE(c) do { ref = qu[c]; count = qu[4 + (c)]; } while (0)
@@ -310,7 +250,7 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
 /* ut__bvh_any: the lowest slot entered first, the others waiting in slot order */
 static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
 {
-    uint sref[BVH_STACK], scount[BVH_STACK];
+    uint sref[UT__BVH_STACK], scount[UT__BVH_STACK];
     uint ref, count;
     int sp = 0;
     if (!bvh_root(sc, cnt, r, r->tmax, &ref, &count))
@@ -319,13 +259,13 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
         if (count) {
             uint i;
             for (i = 0; i < count; i++)
-                if (leaf_any(sc, cnt, sc->leaf + (size_t)(ref + i) * LEAF_N, r))
+                if (leaf_any(sc, cnt, sc->leaf + (size_t)(ref + i) * UT_RY_LEAF_N, r))
                     return true;
         } else {
             double4 t4;
             __global const uint *qu;
             int mask = quad_mask(sc, cnt, ref, r, r->tmax, &t4, &qu);
-            if (sp + 3 > BVH_STACK)
+            if (sp + 3 > UT__BVH_STACK)
                 return false;
 #define TAKE(c) do { ref = qu[c]; count = qu[4 + (c)]; } while (0)
 #define WAIT(c) do { sref[sp] = qu[c]; scount[sp++] = qu[4 + (c)]; } while (0)
@@ -345,26 +285,27 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
 static void prim_surface(const scene *sc, const ray *r, const hit *h, double3 *pt, double3 *ng,
                          double3 *ns)
 {
-    __global const int *pi = sc->pi + (size_t)h->prim * PI_N;
-    __global const double *pd = sc->pd + (size_t)h->prim * PD_N;
-    double3 p0 = load3(pd + PD_P), p1 = load3(pd + PD_P + 3), o, d, q, n;
-    int kind = pi[PI_KIND], xf = pi[PI_XF];
-    if (kind == PRIM_TRI) {
-        ut__tri_surface(p0, p1, load3(pd + PD_P + 6), pi[PI_FLIP] != 0, pi[PI_HAS_N] != 0,
-                        load3(pd + PD_NRM), load3(pd + PD_NRM + 3), load3(pd + PD_NRM + 6),
-                        h->b, pt, ng, ns);
+    __global const int *pi = sc->pi + (size_t)h->prim * UT_RY_PI_N;
+    __global const double *pd = sc->pd + (size_t)h->prim * UT_RY_PD_N;
+    double3 p0 = load3(pd + UT_RY_PD_P), p1 = load3(pd + UT_RY_PD_P + 3), o, d, q, n;
+    int kind = pi[UT_RY_PI_KIND], xf = pi[UT_RY_PI_XF];
+    if (kind == UT__PRIM_TRI) {
+        ut__tri_surface(p0, p1, load3(pd + UT_RY_PD_P + 6), pi[UT_RY_PI_FLIP] != 0,
+                        pi[UT_RY_PI_HAS_N] != 0, load3(pd + UT_RY_PD_NRM),
+                        load3(pd + UT_RY_PD_NRM + 3), load3(pd + UT_RY_PD_NRM + 6), h->b, pt, ng,
+                        ns);
         return;
     }
     to_object(sc, xf, r, &o, &d);
     q = ut__v3_add(o, ut__v3_scale(d, h->t));
-    if (kind == PRIM_QUADRIC)
-        n = ut__quadric_surface(sc->quads + (size_t)pi[PI_QUAD] * 10, d, q);
-    else if (kind == PRIM_SPHERE)
-        n = ut__sphere_surface(p0, pd[PD_R0], &q);
+    if (kind == UT__PRIM_QUADRIC)
+        n = ut__quadric_surface(sc->quads + (size_t)pi[UT_RY_PI_QUAD] * 10, d, q);
+    else if (kind == UT__PRIM_SPHERE)
+        n = ut__sphere_surface(p0, pd[UT_RY_PD_R0], &q);
     else
-        n = ut__cone_surface(p0, p1, pd[PD_R0], pd[PD_R1], d, &q);
+        n = ut__cone_surface(p0, p1, pd[UT_RY_PD_R0], pd[UT_RY_PD_R1], d, &q);
     if (xf >= 0) {
-        __global const double *x = sc->xfs + (size_t)xf * XF_N;
+        __global const double *x = sc->xfs + (size_t)xf * UT_RY_XF_N;
         q = ut__m4_point_rows(x, q);
         n = ut__v3_normalize(ut__m4_vector_t_rows(x + 16, n));
     }
@@ -383,9 +324,10 @@ typedef struct pending {
 static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3])
 {
     __global const double *vw = sc->view;
-    pending st[RAY_STACK];
-    int sp = 0, model = sc->cfg[C_MODEL], maxd = sc->cfg[C_DEPTH], spd = sc->cfg[C_SPD];
-    int nl = sc->cfg[C_NLIGHTS];
+    pending st[UT__RAY_STACK];
+    int sp = 0, model = sc->cfg[UT_RY_C_MODEL], maxd = sc->cfg[UT_RY_C_DEPTH];
+    int spd = sc->cfg[UT_RY_C_SPD];
+    int nl = sc->cfg[UT_RY_C_NLIGHTS];
     out[0] = out[1] = out[2] = 0;
     st[0].o = eye->o;
     st[0].d = eye->d;
@@ -412,27 +354,27 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
         h.t = r.tmax;
         h.prim = 0xffffffffu;
         if (!bvh_closest(sc, cnt, &r, &h)) {
-            out[0] += wt * vw[V_BG];
-            out[1] += wt * vw[V_BG + 1];
-            out[2] += wt * vw[V_BG + 2];
+            out[0] += wt * vw[UT_RY_V_BG];
+            out[1] += wt * vw[UT_RY_V_BG + 1];
+            out[2] += wt * vw[UT_RY_V_BG + 2];
             continue;
         }
         if (depth == 1)
-            cnt[K_EYE_HIT]++;
-        pi = sc->pi + (size_t)h.prim * PI_N;
-        pd = sc->pd + (size_t)h.prim * PD_N;
-        m = sc->mats + (size_t)pi[PI_MAT] * MAT_N;
-        scale = pd[PD_SCALE];
+            cnt[UT_RY_K_EYE_HIT]++;
+        pi = sc->pi + (size_t)h.prim * UT_RY_PI_N;
+        pd = sc->pd + (size_t)h.prim * UT_RY_PD_N;
+        m = sc->mats + (size_t)pi[UT_RY_PI_MAT] * UT_MT_N;
+        scale = pd[UT_RY_PD_SCALE];
         prim_surface(sc, &r, &h, &p, &ng, &ns);
         dn = ut__v3_normalize(r.d);
         entering = ut__v3_dot(dn, ng) < 0;
         nf = entering ? ng : ng * -1;
         nsf = entering ? ns : ns * -1;
-        C = load3(pd + (entering ? PD_FRONT : PD_BACK));
+        C = load3(pd + (entering ? UT_RY_PD_FRONT : UT_RY_PD_BACK));
         V = dn * -1;
-        ut__light_ambient(model, vw[V_AMBIENT], m, C, rgb);     /* src/shade/phong.h */
+        ut__light_ambient(model, vw[UT_RY_V_AMBIENT], m, C, rgb);     /* src/shade/phong.h */
         for (i = 0; i < nl; i++) {
-            __global const double *l = sc->lights + (size_t)i * LIGHT_N;
+            __global const double *l = sc->lights + (size_t)i * UT_LT_N;
             bool dir = l[UT_LT_KIND] != 0;
             double3 L = dir ? load3(l + UT_LT_DIR) * -1 : load3(l + UT_LT_POS) - p;
             ray s;
@@ -448,7 +390,7 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
             }
             s.tmin = 0;
             ut__ray_setup(&s);
-            cnt[K_SHADOW]++;
+            cnt[UT_RY_K_SHADOW]++;
             if (!bvh_any(sc, cnt, &s))
                 ut__light_term(l, m, model, C, p, nsf, V, rgb);
         }
@@ -466,9 +408,9 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
             if (!ut__transmit_dir(dn, nsf, nf, eta, &tdir)) {
                 kr += kt;
                 kt = 0;
-            } else if (spd || wt * kt >= CUTOFF) {
-                cnt[K_REFRACT]++;
-                if (sp < RAY_STACK) {
+            } else if (spd || wt * kt >= UT__RAY_CUTOFF) {
+                cnt[UT_RY_K_REFRACT]++;
+                if (sp < UT__RAY_STACK) {
                     st[sp].o = ut__offset(p, nf * -1, scale);
                     st[sp].d = tdir;
                     st[sp].tmin = 0;
@@ -479,9 +421,9 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
                 }
             }
         }
-        if ((kr > 0 && (spd || wt * kr >= CUTOFF)) || (spd && m[UT_MT_TRANSMIT] > 0)) {
-            cnt[K_REFLECT]++;
-            if (sp < RAY_STACK) {
+        if ((kr > 0 && (spd || wt * kr >= UT__RAY_CUTOFF)) || (spd && m[UT_MT_TRANSMIT] > 0)) {
+            cnt[UT_RY_K_REFLECT]++;
+            if (sp < UT__RAY_STACK) {
                 st[sp].o = ut__offset(p, nf, scale);
                 st[sp].d = ut__reflect_dir(dn, nsf, nf);
                 st[sp].tmin = 0;
@@ -498,21 +440,23 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
 static void eye_ray(const scene *sc, double x, double y, ray *r)
 {
     __global const double *v = sc->view;
-    double nx = 2 * x / sc->cfg[C_WIDTH] - 1, ny = 1 - 2 * y / sc->cfg[C_HEIGHT];
-    double3 from = load3(v + V_FROM), fwd = load3(v + V_FWD), right = load3(v + V_RIGHT);
-    double3 up = load3(v + V_UP);
-    if (sc->cfg[C_ORTHO]) {
-        r->o = from + (right * (nx * v[V_HALF_H] * v[V_ASPECT]) + up * (ny * v[V_HALF_H]));
+    double nx = 2 * x / sc->cfg[UT_RY_C_WIDTH] - 1, ny = 1 - 2 * y / sc->cfg[UT_RY_C_HEIGHT];
+    double3 from = load3(v + UT_RY_V_FROM), fwd = load3(v + UT_RY_V_FWD);
+    double3 right = load3(v + UT_RY_V_RIGHT), up = load3(v + UT_RY_V_UP);
+    if (sc->cfg[UT_RY_C_ORTHO]) {
+        r->o = from + (right * (nx * v[UT_RY_V_HALF_H] * v[UT_RY_V_ASPECT]) +
+                       up * (ny * v[UT_RY_V_HALF_H]));
         r->d = fwd;
-        r->tmin = v[V_HITHER];
-        r->tmax = v[V_YON];
+        r->tmin = v[UT_RY_V_HITHER];
+        r->tmax = v[UT_RY_V_YON];
     } else {
-        double3 d = fwd + (right * (nx * v[V_TAN_H] * v[V_ASPECT]) + up * (ny * v[V_TAN_H]));
+        double3 d = fwd + (right * (nx * v[UT_RY_V_TAN_H] * v[UT_RY_V_ASPECT]) +
+                           up * (ny * v[UT_RY_V_TAN_H]));
         double len = ut__v3_length(d);
         r->o = from;
         r->d = d * (1 / len);
-        r->tmin = v[V_HITHER] * len;
-        r->tmax = v[V_YON] * len;
+        r->tmin = v[UT_RY_V_HITHER] * len;
+        r->tmax = v[UT_RY_V_YON] * len;
     }
 }
 
@@ -520,19 +464,19 @@ static void eye_ray(const scene *sc, double x, double y, ray *r)
  * per item), its rays and tests counted in cnt. */
 static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb)
 {
-    int row = sc->cfg[C_ROW], x = item % row, y = item / row;
+    int row = sc->cfg[UT_RY_C_ROW], x = item % row, y = item / row;
     double acc[3] = { 0, 0, 0 }, c[3];
     ray r;
-    if (sc->cfg[C_SPD]) {
+    if (sc->cfg[UT_RY_C_SPD]) {
         eye_ray(sc, x, y, &r);
-        cnt[K_EYE]++;
+        cnt[UT_RY_K_EYE]++;
         trace_tree(sc, cnt, &r, acc);
     } else {
-        int ss = sc->cfg[C_SS], a, b;
+        int ss = sc->cfg[UT_RY_C_SS], a, b;
         for (b = 0; b < ss; b++)
             for (a = 0; a < ss; a++) {
                 eye_ray(sc, x + (a + 0.5) / ss, y + (b + 0.5) / ss, &r);
-                cnt[K_EYE]++;
+                cnt[UT_RY_K_EYE]++;
                 trace_tree(sc, cnt, &r, c);
                 acc[0] += c[0];
                 acc[1] += c[1];
@@ -547,12 +491,6 @@ static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb
     rgb[3 * (size_t)item + 2] = (float)acc[2];
 }
 
-#define SCENE_ARGS                                                                         \
-    __global const int *pi, __global const double *pd, __global const float *node_d,      \
-        __global const uint *node_u, __global const double *leaf,                          \
-        __global const double *quads, __global const double *xfs,                          \
-        __global const double *mats, __global const double *lights,                        \
-        __global const double *view, __global const int *cfg
 #define SCENE_INIT(sc)                                                                     \
     do {                                                                                   \
         (sc).pi = pi; (sc).pd = pd; (sc).node_d = node_d; (sc).node_u = node_u;            \
@@ -560,64 +498,60 @@ static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb
         (sc).lights = lights; (sc).view = view; (sc).cfg = cfg;                            \
     } while (0)
 
-/* Items first .. first + count - 1, one per work-item; counts: K_N sums per work-group, at
- * group (first / local size) + group id; scratch: K_N uints per work-item of the group. */
-__kernel void ut_k_ray_trace(SCENE_ARGS, const int first, const int count,
-                             __global float *rgb, __global ulong *counts,
-                             __local uint *scratch)
+/* Items first .. first + count - 1, one per work-item; counts: UT_RY_K_N sums per work-group, at
+ * group (first / local size) + group id; scratch: UT_RY_K_N uints per work-item of the group. */
+__kernel void ut_k_ray_trace(UT_RY_TRACE_ARGS(UT_RY_PARAM, UT_RY_COMMA))
 {
     scene sc;
-    uint cnt[K_N];
+    uint cnt[UT_RY_K_N];
     int gid = (int)get_global_id(0), lid = (int)get_local_id(0), lsz = (int)get_local_size(0);
     int item = first + gid, k;
     SCENE_INIT(sc);
-    for (k = 0; k < K_N; k++)
+    for (k = 0; k < UT_RY_K_N; k++)
         cnt[k] = 0;
-    if (gid < count && item < cfg[C_ITEMS])
+    if (gid < count && item < cfg[UT_RY_C_ITEMS])
         trace_item(&sc, cnt, item, rgb);
-    for (k = 0; k < K_N; k++)
-        scratch[lid * K_N + k] = cnt[k];
+    for (k = 0; k < UT_RY_K_N; k++)
+        scratch[lid * UT_RY_K_N + k] = cnt[k];
     barrier(CLK_LOCAL_MEM_FENCE);
     if (lid == 0) {
-        ulong sum[K_N];
+        ulong sum[UT_RY_K_N];
         int i;
-        for (k = 0; k < K_N; k++)
+        for (k = 0; k < UT_RY_K_N; k++)
             sum[k] = 0;
         for (i = 0; i < lsz; i++)
-            for (k = 0; k < K_N; k++)
-                sum[k] += scratch[i * K_N + k];
-        for (k = 0; k < K_N; k++)
-            counts[(size_t)(first / lsz + (int)get_group_id(0)) * K_N + k] = sum[k];
+            for (k = 0; k < UT_RY_K_N; k++)
+                sum[k] += scratch[i * UT_RY_K_N + k];
+        for (k = 0; k < UT_RY_K_N; k++)
+            counts[(size_t)(first / lsz + (int)get_group_id(0)) * UT_RY_K_N + k] = sum[k];
     }
 }
 
 /* CPU devices: enqueue `run` of a render, a few work-items (one per compute unit), each
  * taking blocks of `block` items of first .. first + count - 1 from the shared counter
  * next[run] (0 at the start) until none is left, so the threads finish within a block of
- * each other.  counts: K_N sums per work-item, at slot run * global size + global id. */
-__kernel void ut_k_ray_trace_blocks(SCENE_ARGS, const int first, const int count,
-                                    __global float *rgb, __global ulong *counts,
-                                    __global int *next, const int block, const int run)
+ * each other.  counts: UT_RY_K_N sums per work-item, at slot run * global size + global id. */
+__kernel void ut_k_ray_trace_blocks(UT_RY_BLOCKS_ARGS(UT_RY_PARAM, UT_RY_COMMA))
 {
     scene sc;
-    ulong sum[K_N];
+    ulong sum[UT_RY_K_N];
     int k, b, n_blocks = (count + block - 1) / block;
     SCENE_INIT(sc);
-    for (k = 0; k < K_N; k++)
+    for (k = 0; k < UT_RY_K_N; k++)
         sum[k] = 0;
     while ((b = atomic_inc(next + run)) < n_blocks) {
         int i0 = first + b * block, i1 = min(i0 + block, first + count), item;
         for (item = i0; item < i1; item++) {
-            uint cnt[K_N];          /* an item's counts, as ut_k_ray_trace's work-items */
-            for (k = 0; k < K_N; k++)
+            uint cnt[UT_RY_K_N];          /* an item's counts, as ut_k_ray_trace's work-items */
+            for (k = 0; k < UT_RY_K_N; k++)
                 cnt[k] = 0;
             trace_item(&sc, cnt, item, rgb);
-            for (k = 0; k < K_N; k++)
+            for (k = 0; k < UT_RY_K_N; k++)
                 sum[k] += cnt[k];
         }
     }
-    for (k = 0; k < K_N; k++)
-        counts[((size_t)run * get_global_size(0) + get_global_id(0)) * K_N + k] = sum[k];
+    for (k = 0; k < UT_RY_K_N; k++)
+        counts[((size_t)run * get_global_size(0) + get_global_id(0)) * UT_RY_K_N + k] = sum[k];
 }
 
 /* Test kernel: ut__spow(x[i], n[i]) (src/shade/phong.h) for the host's check against pow(). */

@@ -62,8 +62,8 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
     bool dtest = (flags & UT_ZB_F_DEPTH_TEST) != 0;
     int xa, xb, x, k;
     uint rgba = (uint)s[UT_FXR_RGBA];
-    ut__fx_row_span(s + UT_FXR_A, s + UT_FXR_B, s + UT_FXR_C, s[UT_FXR_BOX + 0], s[UT_FXR_BOX + 2], S, yc,
-                    &xa, &xb);
+    ut__fx_row_span(s + UT_FXR_A, s + UT_FXR_B, s + UT_FXR_C, s[UT_FXR_BOX + 0], s[UT_FXR_BOX + 2],
+                    S, yc, &xa, &xb);
     cnt[UT_ZB_C_MUL] += 3;
     cnt[UT_ZB_C_ADD] += 3;
     if (xa > xb)
@@ -129,11 +129,13 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
                         int n[3], Cq[3];
                         long o3[3];
                         for (k = 0; k < 3; k++) {
-                            n[k] = (int)ut__floor_div(nn[k] + ((long)1 << (UT_FX_NF - 1)), (long)1 << UT_FX_NF);
+                            n[k] = (int)ut__floor_div(nn[k] + ((long)1 << (UT_FX_NF - 1)),
+                                                      (long)1 << UT_FX_NF);
                             Cq[k] = (int)s[UT_FXR_CQ + k];
                         }
                         ut__lfx_normalize(lh, n, cnt + UT_ZB_C_MUL);
-                        ut__lfx_eval(lh, coef, pw, (uint)s[UT_FXR_PRIM], n, Cq, o3, cnt + UT_ZB_C_MUL);
+                        ut__lfx_eval(lh, coef, pw, (uint)s[UT_FXR_PRIM], n, Cq, o3,
+                                     cnt + UT_ZB_C_MUL);
                         for (k = 0; k < 3; k++)
                             p[k] = ut__fx_u8(o3[k]);
                         p[3] = (uchar)(rgba >> 24);
@@ -628,7 +630,8 @@ static v3x8 to_eye8(__global const double *env, v3x8 p)
 {
     v3x8 d;
     if (env[UT_ZB_EV_ORTHO] != 0)
-        return bcast3((double3)(-env[UT_ZB_EV_VIEW + 0], -env[UT_ZB_EV_VIEW + 1], -env[UT_ZB_EV_VIEW + 2]));
+        return bcast3(
+            (double3)(-env[UT_ZB_EV_VIEW + 0], -env[UT_ZB_EV_VIEW + 1], -env[UT_ZB_EV_VIEW + 2]));
     d.x = env[UT_ZB_EV_EYE + 0] - p.x;
     d.y = env[UT_ZB_EV_EYE + 1] - p.y;
     d.z = env[UT_ZB_EV_EYE + 2] - p.z;
@@ -824,9 +827,9 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
             vstore8(in, 0, m);
             for (i = 0; i < 8; i++)
                 if (m[i])
-                    float_sample(s, 6, UT_ZB_F_DEPTH_TEST | UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE, xs + i, yb, W,
-                                 w[0][i], w[1][i], w[2][i], NULL, out8, dep, env, mats,
-                                 lights, cnt);
+                    float_sample(s, 6, UT_ZB_F_DEPTH_TEST | UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE,
+                                 xs + i, yb, W, w[0][i], w[1][i], w[2][i], NULL, out8, dep, env,
+                                 mats, lights, cnt);
         }
     }
 }
@@ -927,11 +930,13 @@ static void zbuf_float_body(__global const float *tris, int na,
     int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's, p8_row's counters */
     p8mat pm;                                        /* p8_row's triangle constants */
     /* Phong into bytes, eight samples as lanes (p8_row) */
-    bool p8 = direct8 && na == 6 && (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD |
-                                              UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE)) ==
-                                        (UT_ZB_F_DEPTH_TEST | UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE);
-    bool g8 = direct8 && (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD | UT_ZB_F_PHONG |
-                                   UT_ZB_F_PERSPECTIVE)) == (UT_ZB_F_DEPTH_TEST | UT_ZB_F_GOURAUD);
+    bool p8 = direct8 && na == 6 &&
+              (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD | UT_ZB_F_PHONG |
+                        UT_ZB_F_PERSPECTIVE)) ==
+                  (UT_ZB_F_DEPTH_TEST | UT_ZB_F_PHONG | UT_ZB_F_PERSPECTIVE);
+    bool g8 = direct8 &&
+              (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD | UT_ZB_F_PHONG |
+                        UT_ZB_F_PERSPECTIVE)) == (UT_ZB_F_DEPTH_TEST | UT_ZB_F_GOURAUD);
     if (prow1 > h)
         prow1 = h;
     row0 = prow0 * ss;

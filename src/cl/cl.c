@@ -96,6 +96,17 @@ ut_status ut__cl_check(ut_context *ctx, cl_int err, const char *what)
                     "OpenCL: %s: %s (%d)", what, ut__cl_errname(err), (int)err);
 }
 
+ut_status ut__cl_arg(ut_context *ctx, cl_kernel k, int index, size_t size, const void *v,
+                     const char *what)
+{
+    cl_int err = clSetKernelArg(k, (cl_uint)index, size, v);
+    if (err == CL_SUCCESS)
+        return UT_OK;
+    return ut__fail(ctx, err == CL_OUT_OF_HOST_MEMORY ? UT_ERR_NOMEM : UT_ERR_IO,
+                    "OpenCL: clSetKernelArg(%d, %s): %s (%d)", index, what, ut__cl_errname(err),
+                    (int)err);
+}
+
 /* The flattened device list: platforms in ICD order, then their devices. */
 static ut_status list_devices(ut_context *ctx, cl_platform_id *plat, cl_device_id *dev,
                               size_t *n)

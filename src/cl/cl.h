@@ -93,6 +93,9 @@ ut_status ut__cl_build_source(ut_context *ctx, ut__cl *cl, const char *name, con
 /* UT_OK when err is CL_SUCCESS, else a recorded failure "OpenCL: WHAT: CL_NAME (code)"
  * (UT_ERR_NOMEM for the out-of-memory codes, UT_ERR_IO otherwise). */
 ut_status   ut__cl_check(ut_context *ctx, cl_int err, const char *what);
+/* clSetKernelArg(k, index, size, v), the failure naming the argument `what` */
+ut_status   ut__cl_arg(ut_context *ctx, cl_kernel k, int index, size_t size, const void *v,
+                       const char *what);
 const char *ut__cl_errname(cl_int err);
 /* A buffer of `bytes` (0 -> 1), filled from host when host != NULL (blocking write on cl's
  * queue; its time is added to *ms when ms != NULL).  With CL_MEM_USE_HOST_PTR in flags the

@@ -155,7 +155,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     for (i = 0; i <= (size_t)p.n_bands; i++)
         bstart[i] = (uint32_t)p.bin_start[i];
     band_order(order, p.n_bands);
-    flags = (d->depth_test ? UT_ZB_F_DEPTH_TEST : 0) | (d->tris_depth_only ? UT_ZB_F_DEPTH_ONLY : 0);
+    flags =
+        (d->depth_test ? UT_ZB_F_DEPTH_TEST : 0) | (d->tris_depth_only ? UT_ZB_F_DEPTH_ONLY : 0);
     if (fixed) {
         flags |= d->color_attr || (d->lightfx && d->fixed_light == UT__FL_GOURAUD) ? UT_ZB_F_GOURAUD
                                                                                     : 0;

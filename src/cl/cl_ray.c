@@ -8,6 +8,7 @@
 #include "cl.h"
 #include "../ray/ray.h"
 #include "../shade/shade.h"
+#include "ray_abi.h"
 #include <math.h>
 #include <string.h>
 
@@ -23,36 +24,25 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
 
 #else
 
-/* The layout shared with kernels/ray.cl (same names there). */
-enum { PI_N = 8, PI_KIND = 0, PI_HAS_N, PI_FLIP, PI_XF, PI_MAT, PI_QUAD };
-enum { PD_N = 28, PD_SCALE = 0, PD_R0 = 1, PD_R1 = 2, PD_P = 3, PD_NRM = 12, PD_FRONT = 21,
-       PD_BACK = 24 };
-enum { LEAF_N = 12, LEAF_SPHERE = 16 };   /* leaf slot: prim, kind (LEAF_SPHERE: a sphere
-                                             without transform), radius, a triangle's
-                                             corners or the centre at PD_P as in pd */
-enum { MAT_N = UT_MT_N, LIGHT_N = UT_LT_N, XF_N = 32, VIEW_N = 24, CFG_N = 16 };
-enum { V_FROM = 0, V_FWD = 3, V_RIGHT = 6, V_UP = 9, V_TAN_H = 12, V_ASPECT, V_HALF_H,
-       V_HITHER, V_YON, V_BG, V_AMBIENT = 20 };
-enum { C_WIDTH = 0, C_HEIGHT, C_SS, C_SPD, C_DEPTH, C_MODEL, C_ORTHO, C_NLIGHTS, C_NNODES,
-       C_ROW, C_ITEMS };
-enum { K_EYE = 0, K_EYE_HIT, K_REFLECT, K_REFRACT, K_SHADOW, K_TESTS, K_NODES = 9, K_N = 10 };
-enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_ORDER, BUF_QUADS, BUF_XFS, BUF_MATS,
-       BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_IN, BUF_RGB = BUF_IN, BUF_COUNTS, BUF_NEXT, BUF_N };
-/* kernel arguments after the buffers BUF_PI .. BUF_CFG (0-10) */
-enum { ARG_FIRST = 11, ARG_COUNT, ARG_RGB, ARG_COUNTS, ARG_SCRATCH, ARG_NEXT = ARG_SCRATCH,
-       ARG_BLOCK, ARG_RUN };
+/* The buffers: the scene arrays (the kernels' first arguments, in order), the colours, the
+ * counters and the block counters (ut_k_ray_trace_blocks only). */
+enum { BUF_PI = 0, BUF_PD, BUF_NODE_D, BUF_NODE_U, BUF_LEAF, BUF_QUADS, BUF_XFS, BUF_MATS,
+       BUF_LIGHTS, BUF_VIEW, BUF_CFG, BUF_RGB, BUF_COUNTS, BUF_NEXT, BUF_N };
+/* C99 static checks: the buffers' indices are both kernels' argument indices */
+typedef char ut__ry_check_scene[((int)BUF_CFG == (int)UT_RY_TRACE_CFG &&
+                                 (int)BUF_CFG == (int)UT_RY_BLOCKS_CFG &&
+                                 (int)BUF_PI == (int)UT_RY_TRACE_PI &&
+                                 (int)BUF_LEAF == (int)UT_RY_TRACE_LEAF) ? 1 : -1];
+typedef char ut__ry_check_tail[((int)UT_RY_TRACE_COUNTS == (int)UT_RY_BLOCKS_COUNTS &&
+                                (int)UT_RY_TRACE_RGB == (int)UT_RY_BLOCKS_RGB &&
+                                (int)UT_RY_TRACE_FIRST == (int)UT_RY_BLOCKS_FIRST &&
+                                (int)UT_RY_TRACE_COUNT == (int)UT_RY_BLOCKS_COUNT) ? 1 : -1];
 
-/* node_d / node_u entries: the root's box (6 floats) / leaf start and count (0 0 for a quad),
- * then per quad of rt->bvh4 its 24 floats b[plane][child] / ref[4] then count[4] */
-#define NODE_D(nq) (6 + 24 * (nq))
-#define NODE_U(nq) (2 + 8 * (nq))
-#define LOCAL 64            /* work-group size: the counters are summed per group */
-#define BLOCK 32            /* CPU devices: items per take from the shared counter */
 #define ARENA_RGB 1         /* ut__cl_arena slots (0: the fixed Z-buffer's records) */
 #define ARENA_COUNTS 2
 #define ARENA_FLAT 3        /* flatten's arrays, one block */
 #define CHUNK_ITEMS 131072  /* items per enqueue at most (progress between): the runs split
-                               evenly, each a multiple of LOCAL */
+                               evenly, each a multiple of UT_RY_LOCAL */
 
 typedef struct flat {
     int32_t  *pi;
@@ -60,8 +50,8 @@ typedef struct flat {
     float    *node_d;         /* the C BVH's float boxes as they are: root, then per quad */
     double   *leaf;           /* per BVH leaf slot: prim, kind, 0, a triangle's corners */
     uint32_t *node_u;
-    double    view[VIEW_N];
-    int32_t   cfg[CFG_N];
+    double    view[UT_RY_VIEW_N];
+    int32_t   cfg[UT_RY_CFG_N];
     size_t    n_mats;
 } flat;
 
@@ -97,15 +87,15 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
         rt->n_xfs > SIZE_MAX / 1024 || f->n_mats > SIZE_MAX / 1024 ||
         v->n_lights > SIZE_MAX / 1024)
         return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
-    sz[0] = np * PI_N * sizeof *f->pi;
-    sz[1] = np * PD_N * sizeof *f->pd;
-    sz[2] = NODE_D(rt->n_bvh4) * sizeof *f->node_d;
-    sz[3] = NODE_U(rt->n_bvh4) * sizeof *f->node_u;
+    sz[0] = np * UT_RY_PI_N * sizeof *f->pi;
+    sz[1] = np * UT_RY_PD_N * sizeof *f->pd;
+    sz[2] = UT_RY_NODE_D(rt->n_bvh4) * sizeof *f->node_d;
+    sz[3] = UT_RY_NODE_U(rt->n_bvh4) * sizeof *f->node_u;
     sz[4] = (rt->n_quads ? rt->n_quads : 1) * 10 * sizeof *f->quads;
-    sz[5] = (rt->n_xfs ? rt->n_xfs : 1) * XF_N * sizeof *f->xfs;
-    sz[6] = (f->n_mats + 1) * MAT_N * sizeof *f->mats;
-    sz[7] = (v->n_lights ? v->n_lights : 1) * LIGHT_N * sizeof *f->lights;
-    sz[8] = np * LEAF_N * sizeof *f->leaf;
+    sz[5] = (rt->n_xfs ? rt->n_xfs : 1) * UT_RY_XF_N * sizeof *f->xfs;
+    sz[6] = (f->n_mats + 1) * UT_MT_N * sizeof *f->mats;
+    sz[7] = (v->n_lights ? v->n_lights : 1) * UT_LT_N * sizeof *f->lights;
+    sz[8] = np * UT_RY_LEAF_N * sizeof *f->leaf;
     for (i = 0; i < 9; i++) {
         if (up64(sz[i]) > SIZE_MAX / 2 - total)
             return ut__nomem(ctx, "the OpenCL ray tracer's scene arrays");
@@ -126,40 +116,40 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->leaf = (double *)(void *)(block + at[8]);
     for (i = 0; i < n; i++) {
         const ut__prim *p = &rt->prims[i];
-        int32_t *pi = f->pi + i * PI_N;
-        double *pd = f->pd + i * PD_N;
+        int32_t *pi = f->pi + i * UT_RY_PI_N;
+        double *pd = f->pd + i * UT_RY_PD_N;
         int k;
-        pi[PI_KIND] = p->kind;
-        pi[PI_HAS_N] = p->has_n;
-        pi[PI_FLIP] = p->flip_front;
-        pi[PI_XF] = p->xf;
+        pi[UT_RY_PI_KIND] = p->kind;
+        pi[UT_RY_PI_HAS_N] = p->has_n;
+        pi[UT_RY_PI_FLIP] = p->flip_front;
+        pi[UT_RY_PI_XF] = p->xf;
         /* trace.c: a material index outside the scene's is the default material, which
          * sits after the scene's */
-        pi[PI_MAT] = p->material >= 0 && (size_t)p->material < f->n_mats ? p->material
+        pi[UT_RY_PI_MAT] = p->material >= 0 && (size_t)p->material < f->n_mats ? p->material
                                                                           : (int32_t)f->n_mats;
-        pi[PI_QUAD] = p->kind == UT__PRIM_QUADRIC ? p->quad : 0;
-        pd[PD_SCALE] = p->scale;
-        pd[PD_R0] = p->r0;
-        pd[PD_R1] = p->r1;
+        pi[UT_RY_PI_QUAD] = p->kind == UT__PRIM_QUADRIC ? p->quad : 0;
+        pd[UT_RY_PD_SCALE] = p->scale;
+        pd[UT_RY_PD_R0] = p->r0;
+        pd[UT_RY_PD_R1] = p->r1;
         for (k = 0; k < 3; k++) {
-            put3(pd + PD_P + 3 * k, p->p[k]);
-            put3f(pd + PD_NRM + 3 * k, p->n[k]);
+            put3(pd + UT_RY_PD_P + 3 * k, p->p[k]);
+            put3f(pd + UT_RY_PD_NRM + 3 * k, p->n[k]);
         }
-        put3f(pd + PD_FRONT, p->front);
-        put3f(pd + PD_BACK, p->back);
+        put3f(pd + UT_RY_PD_FRONT, p->front);
+        put3f(pd + UT_RY_PD_BACK, p->back);
     }
     for (i = 0; rt->order && i < n; i++) {   /* leaf slots: one contiguous run per leaf */
         const ut__prim *p = &rt->prims[rt->order[i]];
-        double *l = f->leaf + i * LEAF_N;
+        double *l = f->leaf + i * UT_RY_LEAF_N;
         int k;
         l[0] = rt->order[i];
         l[1] = p->kind;
         for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
-            put3(l + PD_P + 3 * k, p->p[k]);
+            put3(l + UT_RY_PD_P + 3 * k, p->p[k]);
         if (p->kind == UT__PRIM_SPHERE && p->xf < 0) {   /* world sphere: centre, radius */
-            l[1] = LEAF_SPHERE;
+            l[1] = UT_RY_LEAF_SPHERE;
             l[2] = p->r0;
-            put3(l + PD_P, p->p[0]);
+            put3(l + UT_RY_PD_P, p->p[0]);
         }
     }
     if (rt->n_nodes) {
@@ -175,10 +165,10 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
         const ut__bvh_quad *q = &rt->bvh4[i];
         int k;
         for (k = 0; k < 24; k++)
-            f->node_d[6 + 24 * i + (size_t)k] = q->b[k / 4][k % 4];
+            f->node_d[UT_RY_NODE_D(i) + (size_t)k] = q->b[k / 4][k % 4];
         for (k = 0; k < 4; k++) {
-            f->node_u[2 + 8 * i + (size_t)k] = q->ref[k];
-            f->node_u[2 + 8 * i + 4 + (size_t)k] = q->count[k];
+            f->node_u[UT_RY_NODE_U(i) + (size_t)k] = q->ref[k];
+            f->node_u[UT_RY_NODE_U(i) + 4 + (size_t)k] = q->count[k];
         }
     }
     for (i = 0; i < rt->n_quads; i++)
@@ -186,37 +176,37 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     for (i = 0; i < rt->n_xfs; i++)
         for (r = 0; r < 4; r++)
             for (c = 0; c < 4; c++) {
-                f->xfs[XF_N * i + 4 * r + c] = rt->xfs[i].fwd.m[r][c];
-                f->xfs[XF_N * i + 16 + 4 * r + c] = rt->xfs[i].inv.m[r][c];
+                f->xfs[UT_RY_XF_N * i + 4 * r + c] = rt->xfs[i].fwd.m[r][c];
+                f->xfs[UT_RY_XF_N * i + 16 + 4 * r + c] = rt->xfs[i].inv.m[r][c];
             }
     for (i = 0; i <= f->n_mats; i++) {      /* the records of src/shade/phong.h */
         ut_material m = i < f->n_mats ? sc->materials[i] : ut_material_default();
-        ut__material_pack(&m, f->mats + MAT_N * i);
+        ut__material_pack(&m, f->mats + UT_MT_N * i);
     }
     for (i = 0; i < v->n_lights; i++)
-        ut__light_pack(&v->lights[i], f->lights + LIGHT_N * i);
-    put3(f->view + V_FROM, v->from);
-    put3(f->view + V_FWD, v->fwd);
-    put3(f->view + V_RIGHT, v->right);
-    put3(f->view + V_UP, v->up);
-    f->view[V_TAN_H] = v->tan_h;
-    f->view[V_ASPECT] = v->aspect;
-    f->view[V_HALF_H] = v->half_h;
-    f->view[V_HITHER] = v->hither;
-    f->view[V_YON] = v->yon;
-    put3(f->view + V_BG, v->bg);
-    f->view[V_AMBIENT] = v->ambient;
-    f->cfg[C_WIDTH] = o->width;
-    f->cfg[C_HEIGHT] = o->height;
-    f->cfg[C_SS] = o->supersample;
-    f->cfg[C_SPD] = o->spd;
-    f->cfg[C_DEPTH] = o->depth;
-    f->cfg[C_MODEL] = (int32_t)o->lighting;
-    f->cfg[C_ORTHO] = v->ortho;
-    f->cfg[C_NLIGHTS] = (int32_t)v->n_lights;
-    f->cfg[C_NNODES] = (int32_t)rt->n_nodes;
-    f->cfg[C_ROW] = o->spd ? o->width + 1 : o->width;
-    f->cfg[C_ITEMS] = f->cfg[C_ROW] * (o->spd ? o->height + 1 : o->height);
+        ut__light_pack(&v->lights[i], f->lights + UT_LT_N * i);
+    put3(f->view + UT_RY_V_FROM, v->from);
+    put3(f->view + UT_RY_V_FWD, v->fwd);
+    put3(f->view + UT_RY_V_RIGHT, v->right);
+    put3(f->view + UT_RY_V_UP, v->up);
+    f->view[UT_RY_V_TAN_H] = v->tan_h;
+    f->view[UT_RY_V_ASPECT] = v->aspect;
+    f->view[UT_RY_V_HALF_H] = v->half_h;
+    f->view[UT_RY_V_HITHER] = v->hither;
+    f->view[UT_RY_V_YON] = v->yon;
+    put3(f->view + UT_RY_V_BG, v->bg);
+    f->view[UT_RY_V_AMBIENT] = v->ambient;
+    f->cfg[UT_RY_C_WIDTH] = o->width;
+    f->cfg[UT_RY_C_HEIGHT] = o->height;
+    f->cfg[UT_RY_C_SS] = o->supersample;
+    f->cfg[UT_RY_C_SPD] = o->spd;
+    f->cfg[UT_RY_C_DEPTH] = o->depth;
+    f->cfg[UT_RY_C_MODEL] = (int32_t)o->lighting;
+    f->cfg[UT_RY_C_ORTHO] = v->ortho;
+    f->cfg[UT_RY_C_NLIGHTS] = (int32_t)v->n_lights;
+    f->cfg[UT_RY_C_NNODES] = (int32_t)rt->n_nodes;
+    f->cfg[UT_RY_C_ROW] = o->spd ? o->width + 1 : o->width;
+    f->cfg[UT_RY_C_ITEMS] = f->cfg[UT_RY_C_ROW] * (o->spd ? o->height + 1 : o->height);
     return UT_OK;
 }
 
@@ -277,21 +267,21 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         goto done;
     if ((st = flatten(ctx, cl, sc, o, &rt, &v, &f)) != UT_OK)
         goto done;
-    n_items = (size_t)f.cfg[C_ITEMS];
+    n_items = (size_t)f.cfg[UT_RY_C_ITEMS];
     n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
-    per_run = ((n_items + n_runs - 1) / n_runs + LOCAL - 1) / LOCAL * LOCAL;
+    per_run = ((n_items + n_runs - 1) / n_runs + UT_RY_LOCAL - 1) / UT_RY_LOCAL * UT_RY_LOCAL;
     /* CPU devices: one work-item per compute unit taking blocks of items from a counter
      * (ut_k_ray_trace_blocks), counters summed per work-item and enqueue; others: one
      * work-item per item, counters summed per work-group (ut_k_ray_trace) */
     blocks = ut__cl_is_cpu(cl);
     units = ut__cl_units(cl);
-    n_slots = blocks ? n_runs * units : (n_items + LOCAL - 1) / LOCAL;
+    n_slots = blocks ? n_runs * units : (n_items + UT_RY_LOCAL - 1) / UT_RY_LOCAL;
     /* kept across renders (no fresh pages to fault in each frame); every item writes its
      * colour and every group or work-item its counters, so neither needs clearing */
     rgb = n_items <= SIZE_MAX / (3 * sizeof *rgb)
               ? ut__cl_arena(ctx, cl, ARENA_RGB, n_items * 3 * sizeof *rgb) : NULL;
-    counts = n_slots <= SIZE_MAX / (K_N * sizeof *counts)
-                 ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_slots * K_N * sizeof *counts)
+    counts = n_slots <= SIZE_MAX / (UT_RY_K_N * sizeof *counts)
+                 ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_slots * UT_RY_K_N * sizeof *counts)
                  : NULL;
     if (blocks)
         next = ut__calloc(ctx, n_runs, sizeof *next);  /* one counter per enqueue, from 0 */
@@ -310,19 +300,19 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, f.leaf, f.quads, f.xfs,
                                     f.mats, f.lights, f.view, f.cfg, rgb, counts, next };
         size_t np = rt.n_prims ? rt.n_prims : 1;
-        sizes[BUF_PI] = np * PI_N * sizeof *f.pi;
-        sizes[BUF_PD] = np * PD_N * sizeof *f.pd;
-        sizes[BUF_NODE_D] = NODE_D(rt.n_bvh4) * sizeof *f.node_d;
-        sizes[BUF_NODE_U] = NODE_U(rt.n_bvh4) * sizeof *f.node_u;
-        sizes[BUF_ORDER] = rt.order ? rt.n_prims * LEAF_N * sizeof *f.leaf : 0;
+        sizes[BUF_PI] = np * UT_RY_PI_N * sizeof *f.pi;
+        sizes[BUF_PD] = np * UT_RY_PD_N * sizeof *f.pd;
+        sizes[BUF_NODE_D] = UT_RY_NODE_D(rt.n_bvh4) * sizeof *f.node_d;
+        sizes[BUF_NODE_U] = UT_RY_NODE_U(rt.n_bvh4) * sizeof *f.node_u;
+        sizes[BUF_LEAF] = rt.order ? rt.n_prims * UT_RY_LEAF_N * sizeof *f.leaf : 0;
         sizes[BUF_QUADS] = (rt.n_quads ? rt.n_quads : 1) * 10 * sizeof *f.quads;
-        sizes[BUF_XFS] = (rt.n_xfs ? rt.n_xfs : 1) * XF_N * sizeof *f.xfs;
-        sizes[BUF_MATS] = (f.n_mats + 1) * MAT_N * sizeof *f.mats;
-        sizes[BUF_LIGHTS] = (v.n_lights ? v.n_lights : 1) * LIGHT_N * sizeof *f.lights;
+        sizes[BUF_XFS] = (rt.n_xfs ? rt.n_xfs : 1) * UT_RY_XF_N * sizeof *f.xfs;
+        sizes[BUF_MATS] = (f.n_mats + 1) * UT_MT_N * sizeof *f.mats;
+        sizes[BUF_LIGHTS] = (v.n_lights ? v.n_lights : 1) * UT_LT_N * sizeof *f.lights;
         sizes[BUF_VIEW] = sizeof f.view;
         sizes[BUF_CFG] = sizeof f.cfg;
         sizes[BUF_RGB] = n_items * 3 * sizeof *rgb;
-        sizes[BUF_COUNTS] = n_slots * K_N * sizeof *counts;
+        sizes[BUF_COUNTS] = n_slots * UT_RY_K_N * sizeof *counts;
         sizes[BUF_NEXT] = n_runs * sizeof *next;
         for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++) {
             cl_mem_flags fl = (k == BUF_NEXT ? CL_MEM_READ_WRITE
@@ -334,26 +324,23 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         }
     }
     for (k = 0; k <= BUF_CFG; k++)
-        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, (cl_uint)k, sizeof buf[k], &buf[k]),
-                               "clSetKernelArg")) != UT_OK)
+        if ((st = ut__cl_arg(ctx, kern, k, sizeof buf[k], &buf[k], "scene")) != UT_OK)
             goto done;
-    if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_RGB, sizeof buf[BUF_RGB],
-                                               &buf[BUF_RGB]), "clSetKernelArg(rgb)")) != UT_OK ||
-        (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_COUNTS, sizeof buf[BUF_COUNTS],
-                                               &buf[BUF_COUNTS]), "clSetKernelArg(counts)"))
-            != UT_OK)
+    if ((st = ut__cl_arg(ctx, kern, UT_RY_TRACE_RGB, sizeof buf[BUF_RGB], &buf[BUF_RGB],
+                         "rgb")) != UT_OK ||
+        (st = ut__cl_arg(ctx, kern, UT_RY_TRACE_COUNTS, sizeof buf[BUF_COUNTS],
+                         &buf[BUF_COUNTS], "counts")) != UT_OK)
         goto done;
     if (blocks) {
-        cl_int a_block = BLOCK;
-        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_NEXT, sizeof buf[BUF_NEXT],
-                                                   &buf[BUF_NEXT]), "clSetKernelArg(next)"))
-                != UT_OK ||
-            (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_BLOCK, sizeof a_block, &a_block),
-                               "clSetKernelArg(block)")) != UT_OK)
+        cl_int a_block = UT_RY_BLOCK;
+        if ((st = ut__cl_arg(ctx, kern, UT_RY_BLOCKS_NEXT, sizeof buf[BUF_NEXT], &buf[BUF_NEXT],
+                             "next")) != UT_OK ||
+            (st = ut__cl_arg(ctx, kern, UT_RY_BLOCKS_BLOCK, sizeof a_block, &a_block,
+                             "block")) != UT_OK)
             goto done;
-    } else if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_SCRATCH,
-                                                      LOCAL * K_N * sizeof(cl_uint), NULL),
-                                  "clSetKernelArg(scratch)")) != UT_OK) {
+    } else if ((st = ut__cl_arg(ctx, kern, UT_RY_TRACE_SCRATCH,
+                                UT_RY_LOCAL * UT_RY_K_N * sizeof(cl_uint), NULL, "scratch"))
+               != UT_OK) {
         goto done;
     }
     if (o->progress)
@@ -361,16 +348,16 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     for (first = 0, run = 0; first < n_items; first += per_run, run++) {
         cl_int a_first = (cl_int)first, a_run = (cl_int)run;
         cl_int a_count = (cl_int)(n_items - first < per_run ? n_items - first : per_run);
-        size_t global = blocks ? units : ((size_t)a_count + LOCAL - 1) / LOCAL * LOCAL;
-        size_t local = blocks ? 1 : LOCAL;
+        size_t global = blocks ? units
+                               : ((size_t)a_count + UT_RY_LOCAL - 1) / UT_RY_LOCAL * UT_RY_LOCAL;
+        size_t local = blocks ? 1 : UT_RY_LOCAL;
         t = ut__now_ms();
-        if ((st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_FIRST, sizeof a_first, &a_first),
-                               "clSetKernelArg(first)")) != UT_OK ||
-            (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_COUNT, sizeof a_count, &a_count),
-                               "clSetKernelArg(count)")) != UT_OK ||
-            (blocks && (st = ut__cl_check(ctx, clSetKernelArg(kern, ARG_RUN, sizeof a_run,
-                                                              &a_run),
-                                          "clSetKernelArg(run)")) != UT_OK) ||
+        if ((st = ut__cl_arg(ctx, kern, UT_RY_TRACE_FIRST, sizeof a_first, &a_first,
+                             "first")) != UT_OK ||
+            (st = ut__cl_arg(ctx, kern, UT_RY_TRACE_COUNT, sizeof a_count, &a_count,
+                             "count")) != UT_OK ||
+            (blocks && (st = ut__cl_arg(ctx, kern, UT_RY_BLOCKS_RUN, sizeof a_run, &a_run,
+                                        "run")) != UT_OK) ||
             (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(ut__cl_queue(cl), kern, 1, NULL,
                                                            &global, &local, 0, NULL, NULL),
                                "clEnqueueNDRangeKernel(ut_k_ray_trace)")) != UT_OK ||
@@ -390,17 +377,17 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         goto done;
     stats->render_ms = ut__now_ms() - t1;
     for (i = 0; i < n_slots; i++) {
-        const cl_ulong *c = counts + K_N * i;
-        stats->rays_eye += c[K_EYE];
-        stats->rays_eye_hit += c[K_EYE_HIT];
-        stats->rays_reflect += c[K_REFLECT];
-        stats->rays_refract += c[K_REFRACT];
-        stats->rays_shadow += c[K_SHADOW];
-        stats->tests_triangle += c[K_TESTS + UT__PRIM_TRI];
-        stats->tests_sphere += c[K_TESTS + UT__PRIM_SPHERE];
-        stats->tests_cone += c[K_TESTS + UT__PRIM_CONE];
-        stats->tests_quadric += c[K_TESTS + UT__PRIM_QUADRIC];
-        stats->accel_node_tests += c[K_NODES];
+        const cl_ulong *c = counts + UT_RY_K_N * i;
+        stats->rays_eye += c[UT_RY_K_EYE];
+        stats->rays_eye_hit += c[UT_RY_K_EYE_HIT];
+        stats->rays_reflect += c[UT_RY_K_REFLECT];
+        stats->rays_refract += c[UT_RY_K_REFRACT];
+        stats->rays_shadow += c[UT_RY_K_SHADOW];
+        stats->tests_triangle += c[UT_RY_K_TESTS + UT__PRIM_TRI];
+        stats->tests_sphere += c[UT_RY_K_TESTS + UT__PRIM_SPHERE];
+        stats->tests_cone += c[UT_RY_K_TESTS + UT__PRIM_CONE];
+        stats->tests_quadric += c[UT_RY_K_TESTS + UT__PRIM_QUADRIC];
+        stats->accel_node_tests += c[UT_RY_K_NODES];
     }
     for (i = 0; i < rt.n_prims; i++)
         stats->triangles_in += rt.prims[i].kind == UT__PRIM_TRI;

@@ -52,7 +52,8 @@ ut_status ut_context_create(const ut_context_desc *desc, ut_context **out)
     ctx->log_fn = d.log_fn;
     ctx->log_user = d.log_user;
     ctx->cl_device = d.cl_device;
-    if (d.cl_cache_dir && *d.cl_cache_dir && !(ctx->cl_cache_dir = ut__strdup(ctx, d.cl_cache_dir))) {
+    if (d.cl_cache_dir && *d.cl_cache_dir &&
+        !(ctx->cl_cache_dir = ut__strdup(ctx, d.cl_cache_dir))) {
         ctx->alloc.free_fn(ctx, ctx->alloc.user);
         return UT_ERR_NOMEM;
     }

@@ -15,7 +15,11 @@ double ut_v3d_dot(ut_vec3d a, ut_vec3d b) { return ut__v3_dot(a, b); }
 ut_vec3d ut_v3d_cross(ut_vec3d a, ut_vec3d b) { return ut__v3_cross(a, b); }
 double ut_v3d_length(ut_vec3d a) { return sqrt(ut__v3_dot(a, a)); }
 ut_vec3d ut_v3d_normalize(ut_vec3d a) { return ut__v3_normalize(a); }
-ut_vec3f ut_v3f_from_d(ut_vec3d a) { ut_vec3f v = { (float)a.x, (float)a.y, (float)a.z }; return v; }
+ut_vec3f ut_v3f_from_d(ut_vec3d a)
+{
+    ut_vec3f v = { (float)a.x, (float)a.y, (float)a.z };
+    return v;
+}
 ut_vec3d ut_v3d_from_f(ut_vec3f a) { return ut__v3_from_f(a); }
 
 ut_mat4d ut_m4d_identity(void)

@@ -44,7 +44,10 @@ size_t ut__lex_left(const ut__lex *lx)
     return (size_t)(lx->end - lx->p);
 }
 
-static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+static bool is_blank(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 void ut__lex_skip(ut__lex *lx, bool cross_lines)
 {

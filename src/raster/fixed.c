@@ -90,8 +90,8 @@ static void draw_tri(ut__fx_job *j, size_t ti, int W, int row0, int row1, uint8_
                             int32_t n[3];
                             int64_t o3[3];
                             for (k = 0; k < 3; k++)
-                                n[k] = (int32_t)ut__floor_div(nn[k] + ((int64_t)1 << (UT_FX_NF - 1)),
-                                                              (int64_t)1 << UT_FX_NF);
+                                n[k] = (int32_t)ut__floor_div(
+                                    nn[k] + ((int64_t)1 << (UT_FX_NF - 1)), (int64_t)1 << UT_FX_NF);
                             ut__lfx_normalize(d->lightfx->hdr, n, c->ops);
                             ut__lfx_eval(d->lightfx->hdr, d->lightfx->coef, d->lightfx->pow,
                                          s->prim, n, s->Cq, o3, c->ops);

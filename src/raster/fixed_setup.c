@@ -70,8 +70,8 @@ static void light_setup(const ut__raster_desc *d, const ut__rtri *t, ut__fx_setu
     for (ch = 0; ch < 3; ch++)
         s->Cq[ch] = (int32_t)quant_unit(t->rgba[ch], 16384.0, 4 * 16384);
     if (d->fixed_light == UT__FL_FLAT) {
-        ut__lfx_eval(d->lightfx->hdr, d->lightfx->coef, d->lightfx->pow, t->prim, s->nq[0], s->Cq, out,
-                     ops);
+        ut__lfx_eval(d->lightfx->hdr, d->lightfx->coef, d->lightfx->pow, t->prim, s->nq[0], s->Cq,
+                     out, ops);
         for (ch = 0; ch < 3; ch++) {
             int64_t v = (out[ch] + ((int64_t)1 << (UT_FX_CF - 1))) >> UT_FX_CF;
             s->rgba[ch] = (uint8_t)(v > 255 ? 255 : v);
@@ -116,7 +116,8 @@ void ut__fx_tri_setup(const ut__fx_job *j, const ut__rtri *t, ut__fx_setup *s)
         /* Z = round(z (2^zbits - 1)), clamped: exact in double for zbits <= 32 */
         s->Z[k] = quant_unit(v->z, (double)zmax, zmax);
         for (c = 0; c < 3; c++) {
-            s->col[k][c] = d->color_attr ? quant_unit(v->a[c], 255.0 * (1 << UT_FX_CF), UT__FX_C_MAX) : 0;
+            s->col[k][c] =
+                d->color_attr ? quant_unit(v->a[c], 255.0 * (1 << UT_FX_CF), UT__FX_C_MAX) : 0;
             s->nq[k][c] = d->lightfx ? q14_normal(v->a[c]) : 0;
         }
     }
@@ -133,13 +134,15 @@ void ut__fx_tri_setup(const ut__fx_job *j, const ut__rtri *t, ut__fx_setup *s)
                  ut__mul128(s->A[2], s->Z[2]));
     s->zdx = ut__div128_round(ut__shl128(acc, S + UT_FX_ZF), s->area2, UT_FX_STEP_MAX);
     for (c = 0; c < 3 && ut__fx_smooth(d); c++) {
-        acc = ut__add128(ut__add128(ut__mul128(s->A[0], s->col[0][c]), ut__mul128(s->A[1], s->col[1][c])),
-                     ut__mul128(s->A[2], s->col[2][c]));
+        acc = ut__add128(
+            ut__add128(ut__mul128(s->A[0], s->col[0][c]), ut__mul128(s->A[1], s->col[1][c])),
+            ut__mul128(s->A[2], s->col[2][c]));
         s->cdx[c] = ut__div128_round(ut__shl128(acc, S), s->area2, UT_FX_STEP_MAX);
     }
     for (c = 0; c < 3 && d->lightfx && d->fixed_light == UT__FL_PHONG; c++) {
-        acc = ut__add128(ut__add128(ut__mul128(s->A[0], s->nq[0][c]), ut__mul128(s->A[1], s->nq[1][c])),
-                     ut__mul128(s->A[2], s->nq[2][c]));
+        acc = ut__add128(
+            ut__add128(ut__mul128(s->A[0], s->nq[0][c]), ut__mul128(s->A[1], s->nq[1][c])),
+            ut__mul128(s->A[2], s->nq[2][c]));
         s->ndx[c] = ut__div128_round(ut__shl128(acc, S + UT_FX_NF), s->area2, UT_FX_STEP_MAX);
     }
     minx = maxx = X[0];

@@ -57,8 +57,8 @@ void ut__raster_imm_draw(ut__raster_imm *im, const ut__rtri *tris, size_t n)
     im->j.n_tris = n;
     for (i = 0; i < n; i++) {
         /* setup_of's setup from tri_box's box, which is what the bands bin by */
-        float zoff = d->depth_test ? ut__rast_depth_offset(&tris[i], d->offset_factor, d->offset_units)
-                                   : 0;
+        float zoff =
+            d->depth_test ? ut__rast_depth_offset(&tris[i], d->offset_factor, d->offset_units) : 0;
         ut__rast_setup s;
         if (!ut__rast_setup_tri(&tris[i], 1.0f, d->w, d->h, zoff, &s)) {
             im->counts.tris_degenerate++;

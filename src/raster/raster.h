@@ -241,8 +241,8 @@ typedef struct ut__raster_prep {
     int32_t  *boxes_owned;    /* boxes, when made here (freed by ut__raster_prep_free) */
 } ut__raster_prep;
 /* Fixed path: the records (into p->rec when it is big enough) and the bins; float path: the
- * boxes (d->boxes, or made here) and the bins.  d is checked as ut__raster_draw_fixed / ut__raster_draw check it.  On failure
- * nothing is left allocated. */
+ * boxes (d->boxes, or made here) and the bins.  d is checked as ut__raster_draw_fixed /
+ * ut__raster_draw check it.  On failure nothing is left allocated. */
 ut_status ut__raster_prepare_fixed(ut_context *ctx, const ut__raster_desc *d,
                                    const ut__rtri *tris, size_t n, ut__raster_prep *p);
 ut_status ut__raster_prepare_float(ut_context *ctx, const ut__raster_desc *d,

@@ -5,8 +5,8 @@
 #include "rast_impl.h"
 
 /* Attributes at sample position (px, py) from its edge values w0, w1, w2. */
-static void interp_attr(const ut__raster_desc *d, const ut__rast_setup *s, float w0, float w1, float w2,
-                        float *attr)
+static void interp_attr(const ut__raster_desc *d, const ut__rast_setup *s, float w0, float w1,
+                        float w2, float *attr)
 {
     int k;
     if (d->interp == UT__INTERP_PERSPECTIVE) {
@@ -36,8 +36,8 @@ static inline void gouraud_sample(const ut__rast_setup *s, const ut__rtri *t, fl
 /* gouraud_sample then to_u8 of each channel, into dst[0..3]; in SSE2 lanes where available,
  * which do the same single-precision products and sums in the same order (and to_u8_row's
  * conversion). */
-static inline void gouraud_u8(const ut__rast_setup *s, const ut__rtri *t, float w0, float w1, float w2,
-                              uint8_t *dst)
+static inline void gouraud_u8(const ut__rast_setup *s, const ut__rtri *t, float w0, float w1,
+                              float w2, uint8_t *dst)
 {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
@@ -66,8 +66,8 @@ static inline void gouraud_u8(const ut__rast_setup *s, const ut__rtri *t, float 
 #endif
 }
 
-static void shade_sample(const ut__raster_desc *d, const ut__rast_setup *s, const ut__rtri *t, float px,
-                         float py, float w0, float w1, float w2, float *dst)
+static void shade_sample(const ut__raster_desc *d, const ut__rast_setup *s, const ut__rtri *t,
+                         float px, float py, float w0, float w1, float w2, float *dst)
 {
     float attr[UT__RA_MAX];
     if (d->n_attr > 0)
@@ -78,9 +78,11 @@ static void shade_sample(const ut__raster_desc *d, const ut__rast_setup *s, cons
         if (d->derivs && d->n_attr > 0) {
             /* one output pixel over = ss samples; the interpolant is exact off the triangle */
             float S = (float)d->ss;
-            interp_attr(d, s, ut__rast_edge_eval(&s->e[0], px + S, py), ut__rast_edge_eval(&s->e[1], px + S, py),
+            interp_attr(d, s, ut__rast_edge_eval(&s->e[0], px + S, py),
+                        ut__rast_edge_eval(&s->e[1], px + S, py),
                         ut__rast_edge_eval(&s->e[2], px + S, py), ax);
-            interp_attr(d, s, ut__rast_edge_eval(&s->e[0], px, py + S), ut__rast_edge_eval(&s->e[1], px, py + S),
+            interp_attr(d, s, ut__rast_edge_eval(&s->e[0], px, py + S),
+                        ut__rast_edge_eval(&s->e[1], px, py + S),
                         ut__rast_edge_eval(&s->e[2], px, py + S), ay);
             for (k = 0; k < d->n_attr; k++) {
                 ax[k] -= attr[k];
@@ -136,9 +138,10 @@ typedef struct tri_counts { size_t tests, passes, shaded; } tri_counts;
 /* The covered sample x of a row (edge values w0, w1, w2): depth test, then shade.  Inlined
  * into both of draw_tri's loops (a call per sample cost about 5 % of a frame's
  * instructions). */
-static UT__INLINE void draw_sample(const ut__rast_job *j, const ut__rast_setup *s, const ut__rtri *t, int x,
-                                   double py, double w0, double w1, double w2, float *crow,
-                                   uint8_t *brow, float *drow, tri_counts *n)
+static UT__INLINE void draw_sample(const ut__rast_job *j, const ut__rast_setup *s,
+                                   const ut__rtri *t, int x, double py, double w0, double w1,
+                                   double w2, float *crow, uint8_t *brow, float *drow,
+                                   tri_counts *n)
 {
     const ut__raster_desc *d = j->d;
     float z = (float)((w0 * s->z[0] + w1 * s->z[1] + w2 * s->z[2]) * s->inv_area);

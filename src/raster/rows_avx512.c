@@ -47,9 +47,10 @@ UT__TARGET_WIDE static inline unsigned wide_inside(__m512d e, unsigned tl)
  * or failing the depth test are masked off, and masked loads and stores do not touch their
  * memory.  Covered samples form one run per row (the edge values are monotone along it),
  * so first / last / covered are the span hook's as draw_tri finds them. */
-UT__TARGET_WIDE void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti, const ut__rast_setup *s, int W,
-                                          int row0, int row1, uint8_t *col8, float *dep,
-                                          ut__raster_counts *c, int owner)
+UT__TARGET_WIDE void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti,
+                                            const ut__rast_setup *s, int W, int row0, int row1,
+                                            uint8_t *col8, float *dep, ut__raster_counts *c,
+                                            int owner)
 {
     const ut__raster_desc *d = j->d;
     const ut__rtri *t = &j->tris[ti];

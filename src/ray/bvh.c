@@ -20,8 +20,8 @@
 
 #define BINS 16
 #define LEAF_MAX 4
-#define DEPTH_SAH 48          /* below this depth: median splits (depth stays O(log n)) */
-#define STACK (3 * (DEPTH_SAH + 64) + 4)   /* 3 waiting per quad (see ut__bvh_closest) */
+#define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
+#define STACK UT__BVH_STACK
 
 typedef struct build {
     ut__rt   *rt;
@@ -146,14 +146,17 @@ static size_t split(build *bd, size_t a, size_t b, int depth)
     }
     if (n <= LEAF_MAX)
         return b;
-    /* median split by index order along the widest centroid axis (keeps leaves small) */
+    /* The fallback (depth >= DEPTH_SAH, or no SAH split that separates the range): split
+     * at the middle slot, m = a + n / 2, so each such level halves the range and the tree
+     * stays within DEPTH_SAH + 64 levels.  A range of at most 64 primitives is first put in
+     * centroid order along its widest centroid axis (insertion sort); a longer one is split
+     * in the order the levels above left it, which bounds the depth but not the quality. */
     axis = chi[0] - clo[0] >= chi[1] - clo[1] ? (chi[0] - clo[0] >= chi[2] - clo[2] ? 0 : 2)
                                               : (chi[1] - clo[1] >= chi[2] - clo[2] ? 1 : 2);
     m = a + n / 2;
-    {
-        /* nth_element by a simple selection would be O(n^2); sort the range instead */
+    if (n <= 64) {
         size_t x, y;
-        for (x = a + 1; x < b && n <= 64; x++)
+        for (x = a + 1; x < b; x++)
             for (y = x; y > a && bd->cen[ord[y]][axis] < bd->cen[ord[y - 1]][axis]; y--) {
                 uint32_t t = ord[y];
                 ord[y] = ord[y - 1];

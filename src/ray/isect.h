@@ -15,6 +15,25 @@
 #include <float.h>
 #endif
 
+/* The primitive kinds (the C tracer's ut__prim.kind, the kernel's PI_KIND). */
+typedef enum ut__prim_kind { UT__PRIM_TRI = 0, UT__PRIM_SPHERE, UT__PRIM_CONE,
+                             UT__PRIM_QUADRIC } ut__prim_kind;
+#define UT__PRIM_KINDS 4
+
+/* Bounds both tracers keep: the recursion depth (ut_render_opts.depth <= 64), the binary
+ * BVH's depth (SAH splits above UT__BVH_DEPTH_SAH, median splits below, at most 64 more
+ * levels), the 4-wide walk's stack (three children wait per quad), the explicit ray stack
+ * of the kernel (one pending sibling per level) and the weight below which a secondary ray
+ * is not traced (except under --spd).  An unused child slot of a 4-wide node has count
+ * UT__QUAD_EMPTY. */
+#define UT__TRACE_DEPTH_MAX 64
+#define UT__BVH_DEPTH_SAH 48
+#define UT__BVH_DEPTH_MAX (UT__BVH_DEPTH_SAH + 64)
+#define UT__BVH_STACK (3 * UT__BVH_DEPTH_MAX + 4)
+#define UT__RAY_STACK (UT__TRACE_DEPTH_MAX + 2)
+#define UT__RAY_CUTOFF (1.0 / 256)
+#define UT__QUAD_EMPTY 0xffffffffu
+
 /* A ray o + t d, t in (tmin, tmax]; d need not be unit.  ut__ray_setup fills the rest. */
 typedef struct ut__ray {
     ut__d3 o, d;

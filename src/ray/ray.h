@@ -14,9 +14,6 @@
 /* Roots t in (tmin, tmax] of the quadric q (isect.h's ut__quadric_roots) along r. */
 int ut__ray_quadric(const double q[10], const ut__ray *r, double t[2]);
 
-typedef enum ut__prim_kind { UT__PRIM_TRI = 0, UT__PRIM_SPHERE, UT__PRIM_CONE,
-                             UT__PRIM_QUADRIC } ut__prim_kind;
-#define UT__PRIM_KINDS 4
 
 /* One traceable primitive in world space (objects with a non-identity transform keep their
  * object-space sphere/cone and an index into the transforms). */
@@ -82,7 +79,6 @@ typedef struct ut__bvh_quad {
     uint32_t ref[4];
     uint32_t count[4];
 } ut__bvh_quad;
-#define UT__QUAD_EMPTY 0xffffffffu
 
 typedef struct ut__grid {
     double    lo[3], hi[3], cell[3], inv_cell[3];

@@ -16,7 +16,6 @@
 #define TILE 16
 /* the --spd corner colours, kept across renders (ut__keep_arena) */
 static const ut__keep_tag keep_corners = { "the SPD corner colours" };
-#define CUTOFF (1.0 / 256)     /* a ray whose weight is below this is not traced (not --spd) */
 
 /* ---- building the traceable scene ---- */
 
@@ -402,7 +401,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
         if (!ut__transmit_dir(dn, nsf, nf, eta, &tdir)) {  /* total internal reflection */
             kr += kt;
             kt = 0;
-        } else if (jb->o->spd || weight * kt >= CUTOFF) {
+        } else if (jb->o->spd || weight * kt >= UT__RAY_CUTOFF) {
             double c3[3];
             w->refract++;
             spawn(jb, w, p, ut_v3d_scale(nf, -1), pr->scale, tdir, depth + 1, weight * kt, c3);
@@ -412,7 +411,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     }
     /* SPD rule 8: rays hitting reflective or transmitting surfaces spawn reflection rays,
      * so under --spd a transmitter with Ks = 0 spawns one too (of weight 0) */
-    if ((kr > 0 && (jb->o->spd || weight * kr >= CUTOFF)) ||
+    if ((kr > 0 && (jb->o->spd || weight * kr >= UT__RAY_CUTOFF)) ||
         (jb->o->spd && m[UT_MT_TRANSMIT] > 0)) {
         double c3[3];
         w->reflect++;

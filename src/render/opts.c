@@ -1,6 +1,7 @@
 /* src/render/opts.c: render options: CLI spellings of the enums, default resolution and range
  * checks (zero means default; an impossible value is UT_ERR_RANGE naming the field). */
 #include "../scene/scene_impl.h"
+#include "../ray/isect.h"
 #include <math.h>
 #include <string.h>
 
@@ -163,7 +164,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
         return bad(ctx, "subpixel_bits", o.subpixel_bits, "4..8");
     if (o.supersample < 1 || o.supersample > 16)
         return bad(ctx, "supersample", o.supersample, "1..16");
-    if ((int)o.filter < 0 || o.filter > UT_FILTER_TENT5) return bad(ctx, "filter", o.filter, "enum");
+    if ((int)o.filter < 0 || o.filter > UT_FILTER_TENT5)
+        return bad(ctx, "filter", o.filter, "enum");
     if ((int)o.fb < 0 || o.fb > UT_FB_RGB565) return bad(ctx, "fb", o.fb, "enum");
     if ((int)o.hw < 0 || o.hw > UT_HW_I860) return bad(ctx, "hw", o.hw, "enum");
     if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_PHONG_REFLECT)
@@ -173,7 +175,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if ((int)o.accel < 0 || o.accel > UT_ACCEL_NONE) return bad(ctx, "accel", o.accel, "enum");
     if ((int)o.engine < 0 || o.engine > UT_ENGINE_CL) return bad(ctx, "engine", o.engine, "enum");
     if (o.threads < 1 || o.threads > 256) return bad(ctx, "threads", o.threads, "1..256");
-    if (o.depth < 1 || o.depth > 64) return bad(ctx, "depth", o.depth, "1..64");
+    if (o.depth < 1 || o.depth > UT__TRACE_DEPTH_MAX) return bad(ctx, "depth", o.depth, "1..64");
     if (o.tess < 0 || o.tess > 1024) return bad(ctx, "tess", o.tess, "1..1024");
     if (o.cl_device < 0) return bad(ctx, "cl_device", o.cl_device, ">= 0");
     if (o.bsp_heuristic < 0 || o.bsp_heuristic > 1)
