@@ -49,13 +49,13 @@ static int build_child(const char *dir, int fd)
     sc = bench_teapot(ctx, 64, 64, 4);
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_GOURAUD;
-    o.path = UT_PATH_FIXED;
-    o.engine = UT_ENGINE_CL;
+    o.raster.path = UT_PATH_FIXED;
+    o.engine.kind = UT_ENGINE_CL;
     o.width = o.height = 64;
-    if (ut_image_create(ctx, 64, 64, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, 64, 64, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         return 1;
     render_once(ctx, sc, o, img, &rs);
-    ms = rs.cl_build_ms;
+    ms = rs.cl.build_ms;
     if (write(fd, &ms, sizeof ms) != (ssize_t)sizeof ms)
         return 1;
     ut_image_free(img);
@@ -138,16 +138,16 @@ int main(int argc, char **argv)
         bench_result br;
         memset(&o, 0, sizeof o);
         o.mode = cases[c].mode;
-        o.path = cases[c].path;
+        o.raster.path = cases[c].path;
         o.width = o.height = size;
-        if (ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &ref) != UT_OK ||
-            ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &img) != UT_OK)
+        if (ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &ref) != UT_OK ||
+            ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
             return 1;
         /* the C path at 1 thread; then the C path at 2 threads and the OpenCL engine in
          * alternation, rep by rep, so that both sample the same phases of a noisy machine:
          * the target is judged by the median of the per-rep ratios */
         o.threads = 1;
-        o.engine = UT_ENGINE_CPU;
+        o.engine.kind = UT_ENGINE_CPU;
         ut_render_opts_resolve(ctx, sc, &o, &r);
         render_once(ctx, sc, r, ref, &rs);  /* warm-up */
         for (rep = 0; rep < b.reps && rep < 64; rep++) {
@@ -160,7 +160,7 @@ int main(int argc, char **argv)
         bench_row(&b, SUITE, row, br, 100000.0 / 1e6, "Mtri/s", -1, NULL);
         o.threads = 2;
         ut_render_opts_resolve(ctx, sc, &o, &r2);
-        o.engine = UT_ENGINE_CL;
+        o.engine.kind = UT_ENGINE_CL;
         ut_render_opts_resolve(ctx, sc, &o, &r);
         render_once(ctx, sc, r2, ref, &rs);
         render_once(ctx, sc, r, img, &rs);      /* warm-up: builds the program */
@@ -172,10 +172,10 @@ int main(int argc, char **argv)
             render_once(ctx, sc, r, img, &rs);
             t[rep] = bench_now_ms() - t0;
             q[rep] = t[rep] / tc[rep];
-            kern[rep] = rs.cl_kernel_ms;
-            xfer[rep] = rs.cl_upload_ms + rs.cl_download_ms;
-            setup[rep] = rs.setup_ms + (rs.render_ms - rs.cl_kernel_ms - rs.cl_upload_ms -
-                                        rs.cl_download_ms);
+            kern[rep] = rs.cl.kernel_ms;
+            xfer[rep] = rs.cl.upload_ms + rs.cl.download_ms;
+            setup[rep] = rs.setup_ms + (rs.render_ms - rs.cl.kernel_ms - rs.cl.upload_ms -
+                                        rs.cl.download_ms);
         }
         br = bench_stats(tc, rep);
         snprintf(row, sizeof row, "%s, C 2T", cases[c].name);

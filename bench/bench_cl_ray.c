@@ -50,19 +50,19 @@ static bool first_build(const char *dir, double *build_ms, double *first_ms, int
     fputs(tiny, f);
     fclose(f);
     if (ut_scene_load(ctx, path, &sc) != UT_OK ||
-        ut_image_create(ctx, 16, 16, UT_PIXEL_RGBAF32, &img) != UT_OK) {
+        ut_image_create(ctx, 16, 16, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK) {
         ut_scene_free(sc);
         ut_context_destroy(ctx);
         return false;
     }
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_RAY;
-    o.engine = UT_ENGINE_CL;
+    o.engine.kind = UT_ENGINE_CL;
     t0 = bench_now_ms();
     st = ut_render(ctx, sc, &o, img, &rs);
     *first_ms = bench_now_ms() - t0;
-    *build_ms = rs.cl_build_ms;
-    *cache = rs.cl_cache;
+    *build_ms = rs.cl.build_ms;
+    *cache = rs.cl.cache;
     if (st != UT_OK)
         printf("SKIP: --engine cl --mode ray: %s\n", ut_last_error(ctx));
     ut_image_free(img);
@@ -94,8 +94,8 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
         return 0;
     }
     if (ut_scene_load(ctx, path, &sc) != UT_OK ||
-        ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &ref) != UT_OK ||
-        ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img) != UT_OK) {
+        ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &ref) != UT_OK ||
+        ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK) {
         fprintf(stderr, "bench_cl_ray: %s: %s\n", file, ut_last_error(ctx));
         rc = 1;
         goto done;
@@ -110,11 +110,11 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
             double t0;
             memset(&o, 0, sizeof o);
             o.mode = UT_MODE_RAY;
-            o.spd = true;
+            o.ray.spd = true;
             o.width = W;
             o.height = H;
             o.threads = 2;
-            o.engine = e ? UT_ENGINE_CL : UT_ENGINE_CPU;
+            o.engine.kind = e ? UT_ENGINE_CL : UT_ENGINE_CPU;
             t0 = bench_now_ms();
             if (ut_render(ctx, sc, &o, e ? img : ref, &rs) != UT_OK) {
                 fprintf(stderr, "bench_cl_ray: %s: %s\n", file, ut_last_error(ctx));
@@ -126,8 +126,8 @@ static int scene_rows(bench_ctx *b, ut_context *ctx, const char *file, const cha
             wall[e][i] = bench_now_ms() - t0;
             setup[e][i] = rs.setup_ms;
             if (e) {
-                kern[i] = rs.cl_kernel_ms;
-                xfer[i] = rs.cl_upload_ms + rs.cl_download_ms;
+                kern[i] = rs.cl.kernel_ms;
+                xfer[i] = rs.cl.upload_ms + rs.cl.download_ms;
                 q[i] = wall[1][i] / wall[0][i];
             }
         }

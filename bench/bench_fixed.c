@@ -20,18 +20,18 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
     char row[128];
     bool have_ref;
     int i, j;
-    if (ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &fl) != UT_OK ||
-        ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &ref) != UT_OK ||
-        ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &fl) != UT_OK ||
+        ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &ref) != UT_OK ||
+        ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         exit(1);
     memset(&o, 0, sizeof o);
     o.mode = mode;
-    o.path = UT_PATH_FLOAT;
+    o.raster.path = UT_PATH_FLOAT;
     snprintf(row, sizeof row, "%s %s float", name, ut_mode_name(mode));
     if (!bench_time_render(b, ctx, sc, o, fl, &r))
         exit(1);
     bench_row(b, SUITE, row, r, tris / 1e6, "Mtri/s", -1, NULL);
-    o.path = UT_PATH_REF;
+    o.raster.path = UT_PATH_REF;
     snprintf(row, sizeof row, "%s %s ref", name, ut_mode_name(mode));
     have_ref = bench_time_render(b, ctx, sc, o, ref, &r);
     if (have_ref) {
@@ -46,9 +46,9 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
     for (i = 0; i < ns; i++)
         for (j = 0; j < nz; j++) {
             double rmse, mx, pct;
-            o.path = UT_PATH_FIXED;
-            o.subpixel_bits = s_list[i];
-            o.zbits = z_list[j];
+            o.raster.path = UT_PATH_FIXED;
+            o.fixed.subpixel_bits = s_list[i];
+            o.fixed.zbits = z_list[j];
             snprintf(row, sizeof row, "%s %s fixed S%d Z%d", name, ut_mode_name(mode),
                      s_list[i], z_list[j]);
             if (!bench_time_render(b, ctx, sc, o, img, &r)) {

@@ -9,15 +9,15 @@
 typedef struct row { const char *name; ut_fb_format fb; bool dither; ut_hw hw; } row;
 
 static const row rows[] = {
-    { "rgba8", UT_FB_RGBA8, false, UT_HW_NONE },
-    { "rgb555", UT_FB_RGB555, false, UT_HW_NONE },
-    { "rgb555 dither", UT_FB_RGB555, true, UT_HW_NONE },
-    { "rgb565", UT_FB_RGB565, false, UT_HW_NONE },
-    { "rgb565 dither", UT_FB_RGB565, true, UT_HW_NONE },
-    { "hw tms34020 (8 bpp, double-buffered)", UT_FB_RGBA8, false, UT_HW_TMS34020 },
-    { "hw tms34020 (16 bpp, 5-5-5)", UT_FB_RGB555, false, UT_HW_TMS34020 },
-    { "hw sgi-gtx (20 engines, 4x5)", UT_FB_RGBA8, false, UT_HW_SGI_GTX },
-    { "hw i860 (8 bpp)", UT_FB_RGBA8, false, UT_HW_I860 },
+    { "rgba8", UT_FB_FORMAT_RGBA8, false, UT_HW_NONE },
+    { "rgb555", UT_FB_FORMAT_RGB555, false, UT_HW_NONE },
+    { "rgb555 dither", UT_FB_FORMAT_RGB555, true, UT_HW_NONE },
+    { "rgb565", UT_FB_FORMAT_RGB565, false, UT_HW_NONE },
+    { "rgb565 dither", UT_FB_FORMAT_RGB565, true, UT_HW_NONE },
+    { "hw tms34020 (8 bpp, double-buffered)", UT_FB_FORMAT_RGBA8, false, UT_HW_TMS34020 },
+    { "hw tms34020 (16 bpp, 5-5-5)", UT_FB_FORMAT_RGB555, false, UT_HW_TMS34020 },
+    { "hw sgi-gtx (20 engines, 4x5)", UT_FB_FORMAT_RGBA8, false, UT_HW_SGI_GTX },
+    { "hw i860 (8 bpp)", UT_FB_FORMAT_RGBA8, false, UT_HW_I860 },
 };
 
 int main(int argc, char **argv)
@@ -36,8 +36,8 @@ int main(int argc, char **argv)
         ut_context_destroy(ctx);
         return 0;
     }
-    if (ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &ref) != UT_OK ||
-        ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &ref) != UT_OK ||
+        ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         return 1;
     bench_header("hw: teapot 640x480 gouraud, 2 threads; error = RMSE vs rgba8 (8-bit steps) "
                  "or emulated ms");
@@ -52,9 +52,9 @@ int main(int argc, char **argv)
         o.height = H;
         o.mode = UT_MODE_GOURAUD;
         o.threads = 2;
-        o.fb = w->fb;
-        o.dither = w->dither;
-        o.hw = w->hw;
+        o.fb.format = w->fb;
+        o.fb.dither = w->dither;
+        o.fb.hw = w->hw;
         for (r = 0; r < b.reps && r < 64; r++) {
             double t0 = bench_now_ms();
             if (ut_render(ctx, sc, &o, ri == 0 ? ref : img, &rs) != UT_OK) {

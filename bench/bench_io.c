@@ -85,13 +85,13 @@ int main(int argc, char **argv)
     }
     t = malloc(sizeof *t * (size_t)b.reps);
     if (!t || ut_context_create(NULL, &ctx) != UT_OK ||
-        ut_image_create(ctx, N, N, UT_PIXEL_RGBAF32, &imgf) != UT_OK) {
+        ut_image_create(ctx, N, N, UT_PIXEL_FORMAT_RGBAF32, &imgf) != UT_OK) {
         fprintf(stderr, "bench_io: setup failed\n");
         rmdir(dir);
         return 1;
     }
     fill(imgf);
-    if (ut_image_convert(imgf, UT_PIXEL_RGBA8, &img8) != UT_OK) {
+    if (ut_image_convert(imgf, UT_PIXEL_FORMAT_RGBA8, &img8) != UT_OK) {
         fprintf(stderr, "bench_io: %s\n", ut_last_error(ctx));
         rmdir(dir);
         return 1;

@@ -185,7 +185,7 @@ static void target_rounds(bench_ctx *b, ut_context *ctx)
     int th, r;
     bench_header("raster: target, gouraud 102k tris 1024^2, utah and llvmpipe in alternating "
                  "rounds (medians of round medians)");
-    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         exit(1);
     for (th = 1; th <= 2; th++) {
         double mu[ROUNDS], ml[ROUNDS];
@@ -277,7 +277,7 @@ static void target_pairs(bench_ctx *b, ut_context *ctx)
     bool met = true;
     bench_header("raster: target, gouraud 102k tris 1024^2, utah and llvmpipe frame by frame "
                  "(the ratio: the median over the pairs)");
-    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         exit(1);
     for (th = 1; th <= 2; th++) {
         double tu[PAIRS], tl[PAIRS], q[PAIRS], ratio;
@@ -323,7 +323,7 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
     double t[4][64];
     int v, r, n = b->reps < 12 ? 12 : b->reps < 64 ? b->reps & ~1 : 64;
     bench_header("raster: the 1-thread paths, gouraud 102k tris 1024^2 (identical images)");
-    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         exit(1);
     if (!ut__raster_wide())
         printf("AVX-512 rows: not on this CPU or build: those rows take the SSE2 rows\n");
@@ -395,7 +395,7 @@ int main(int argc, char **argv)
         for (s = 0; s < 2; s++) {
             ut_scene *sc = bench_teapot(ctx, sizes[s], sizes[s], tess[i]);
             ut_image *img = NULL;
-            if (ut_image_create(ctx, sizes[s], sizes[s], UT_PIXEL_RGBA8, &img) != UT_OK)
+            if (ut_image_create(ctx, sizes[s], sizes[s], UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
                 return 1;
             for (m = 0; m < 3; m++)
                 for (th = 1; th <= 2; th++) {
@@ -410,11 +410,11 @@ int main(int argc, char **argv)
                         continue;
                     r = time_render(&b, ctx, sc, o, img, &st);
                     snprintf(label, sizeof label, "%-7s %6.1fk tris %4d^2 %dT",
-                             ut_mode_name(o.mode), (double)st.triangles_in / 1000, sizes[s], th);
-                    bench_row(&b, "raster", label, r, (double)st.triangles_in / 1e6, "Mtri/s", -1,
+                             ut_mode_name(o.mode), (double)st.raster.triangles_in / 1000, sizes[s], th);
+                    bench_row(&b, "raster", label, r, (double)st.raster.triangles_in / 1e6, "Mtri/s", -1,
                               "");
                     printf("%-44s %10s %10s %10s %12.2f Mpix/s\n", "", "", "", "",
-                           (double)st.pixels_shaded / 1e6 / (r.median / 1e3));
+                           (double)st.raster.pixels_shaded / 1e6 / (r.median / 1e3));
                 }
 #ifdef UT_BENCH_OSMESA
             if (i == 2 || i == 3)
@@ -445,7 +445,7 @@ int main(int argc, char **argv)
         for (i = 0; i < (quick ? 2 : 3); i++) {
             ut_scene *sc = sphere_scene(ctx, 1024, 1024, segs[i]);
             ut_image *img = NULL;
-            if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_RGBA8, &img) != UT_OK)
+            if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
                 return 1;
             for (th = 1; th <= 2; th++) {
                 ut_render_stats st;
@@ -456,8 +456,8 @@ int main(int argc, char **argv)
                 o.threads = th;
                 r = time_render(&b, ctx, sc, o, img, &st);
                 snprintf(label, sizeof label, "sphere  %6.1fk tris 1024^2 %dT",
-                         (double)st.triangles_in / 1000, th);
-                bench_row(&b, "raster", label, r, (double)st.triangles_in / 1e6, "Mtri/s", -1,
+                         (double)st.raster.triangles_in / 1000, th);
+                bench_row(&b, "raster", label, r, (double)st.raster.triangles_in / 1e6, "Mtri/s", -1,
                           "");
             }
             ut_image_free(img);
@@ -475,9 +475,9 @@ int main(int argc, char **argv)
         ut_render_opts o = { 0 };
         ut_render_stats st;
         o.mode = UT_MODE_GOURAUD;
-        o.supersample = 16;
-        if (ut_image_create(ctx, 256, 256, UT_PIXEL_RGBAF32, &ref) != UT_OK ||
-            ut_image_create(ctx, 256, 256, UT_PIXEL_RGBAF32, &img) != UT_OK ||
+        o.raster.supersample = 16;
+        if (ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &ref) != UT_OK ||
+            ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK ||
             ut_render(ctx, sc, &o, ref, &st) != UT_OK)
             return 1;
         for (k = 0; k < 5; k++)
@@ -485,8 +485,8 @@ int main(int argc, char **argv)
                 ut_diff d;
                 char label[96];
                 bench_result r;
-                o.supersample = ss[k];
-                o.filter = filters[m];
+                o.raster.supersample = ss[k];
+                o.raster.filter = filters[m];
                 r = time_render(&b, ctx, sc, o, img, &st);
                 if (ut_image_diff(img, ref, &d) != UT_OK)
                     return 1;

@@ -446,8 +446,8 @@ static int run_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char
     int r;
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_RAY;
-    o.accel = accel;
-    o.spd = is_spd;
+    o.ray.accel = accel;
+    o.ray.spd = is_spd;
     o.threads = threads;
     o.width = o.height = size;
     for (r = 0; r < b->reps && r < 64; r++) {
@@ -464,10 +464,10 @@ static int run_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char
             return 1;
         err = 100.0 * (double)d.pixels_differing / ((double)size * size);
     }
-    rays = (double)(rs.rays_eye + rs.rays_reflect + rs.rays_refract + rs.rays_shadow);
+    rays = (double)(rs.ray.eye + rs.ray.reflect + rs.ray.refract + rs.ray.shadow);
     snprintf(label, sizeof label, "%s %s %dt (%lu prim, build %.1f ms)", name,
              accel == UT_ACCEL_BVH ? "bvh" : accel == UT_ACCEL_GRID ? "grid" : "none", threads,
-             (unsigned long)rs.primitives, rs.accel_build_ms);
+             (unsigned long)rs.ray.primitives, rs.ray.build_ms);
     res = bench_stats(t, r);
     bench_row(b, "ray", label, res, rays / 1e6, "Mrays/s", err, "% px");
     if (median_ms && accel == UT_ACCEL_BVH)
@@ -483,8 +483,8 @@ static int suite(bench_ctx *b, ut_context *ctx, const row_scene *rows, size_t n,
     ut_image *ref = NULL, *img = NULL;
     size_t i;
     int rc = 0;
-    if (ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &ref) != UT_OK ||
-        ut_image_create(ctx, size, size, UT_PIXEL_RGBA8, &img) != UT_OK) {
+    if (ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &ref) != UT_OK ||
+        ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK) {
         ut_image_free(ref);
         return 1;
     }

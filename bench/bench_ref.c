@@ -19,8 +19,8 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
     static const char *const pname[3] = { "ref", "float", "fixed" };
     ut_image *ref = NULL, *img = NULL;
     int p;
-    if (ut_image_create(ctx, size, size, UT_PIXEL_RGBAF32, &ref) != UT_OK ||
-        ut_image_create(ctx, size, size, UT_PIXEL_RGBAF32, &img) != UT_OK)
+    if (ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBAF32, &ref) != UT_OK ||
+        ut_image_create(ctx, size, size, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK)
         exit(1);
     for (p = 0; p < 3; p++) {
         ut_render_opts o;
@@ -29,7 +29,7 @@ static void rows(bench_ctx *b, ut_context *ctx, ut_scene *sc, const char *name, 
         double rmse = 0, max_abs = 0, pct = 0;
         memset(&o, 0, sizeof o);
         o.mode = mode;
-        o.path = paths[p];
+        o.raster.path = paths[p];
         snprintf(row, sizeof row, "%s %s %s", name, ut_mode_name(mode), pname[p]);
         if (!bench_time_render(b, ctx, sc, o, p ? img : ref, &r)) {
             printf("%-44s skipped: %s\n", row, ut_last_error(ctx));

@@ -34,7 +34,7 @@ static ut_scene *spot(ut_context *ctx, const char *filter, bool textured)
 static ut_image *image(ut_context *ctx, int n)
 {
     ut_image *img = NULL;
-    if (ut_image_create(ctx, n, n, UT_PIXEL_RGBAF32, &img) != UT_OK) {
+    if (ut_image_create(ctx, n, n, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK) {
         fprintf(stderr, "bench_texture: %s\n", ut_last_error(ctx));
         exit(1);
     }
@@ -46,7 +46,7 @@ static void render(ut_context *ctx, const ut_scene *sc, int ss, int threads, ut_
     ut_render_opts o;
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_UNLIT;
-    o.supersample = ss;
+    o.raster.supersample = ss;
     o.threads = threads;
     if (ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
         fprintf(stderr, "bench_texture: %s\n", ut_last_error(ctx));

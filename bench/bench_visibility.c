@@ -9,10 +9,10 @@
 typedef struct method { const char *name; ut_visibility vis; int heuristic; } method;
 
 static const method methods[] = {
-    { "zbuffer", UT_VIS_ZBUFFER, 0 },
-    { "painter", UT_VIS_PAINTER, 0 },
-    { "bsp h0", UT_VIS_BSP, 0 },
-    { "bsp h1", UT_VIS_BSP, 1 },
+    { "zbuffer", UT_VISIBILITY_ZBUFFER, 0 },
+    { "painter", UT_VISIBILITY_PAINTER, 0 },
+    { "bsp h0", UT_VISIBILITY_BSP, 0 },
+    { "bsp h1", UT_VISIBILITY_BSP, 1 },
 };
 
 int main(int argc, char **argv)
@@ -36,8 +36,8 @@ int main(int argc, char **argv)
         ut_context_destroy(ctx);
         return 0;
     }
-    if (ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &ref) != UT_OK ||
-        ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &ref) != UT_OK ||
+        ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         return 1;
     bench_header("visibility: teapot 512x384 flat, 1 thread; error = % pixels != zbuffer");
     for (ti = 0; ti < 2; ti++)
@@ -51,36 +51,36 @@ int main(int argc, char **argv)
             memset(&o, 0, sizeof o);
             o.width = W;
             o.height = H;
-            o.tess = tess[ti];
+            o.tess.n = tess[ti];
             o.threads = 1;
-            o.visibility = m->vis;
-            o.bsp_heuristic = m->heuristic;
+            o.raster.visibility = m->vis;
+            o.raster.bsp_root = m->heuristic ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
             for (r = 0; r < b.reps && r < 64; r++) {
                 double t0 = bench_now_ms();
-                if (ut_render(ctx, sc, &o, m->vis == UT_VIS_ZBUFFER ? ref : img, &rs) != UT_OK) {
+                if (ut_render(ctx, sc, &o, m->vis == UT_VISIBILITY_ZBUFFER ? ref : img, &rs) != UT_OK) {
                     printf("visibility: FAILED: %s\n", ut_last_error(ctx));
                     return 1;
                 }
                 t[r] = bench_now_ms() - t0;
             }
-            if (m->vis != UT_VIS_ZBUFFER) {
+            if (m->vis != UT_VISIBILITY_ZBUFFER) {
                 ut_diff d;
                 if (ut_image_diff(ref, img, &d) != UT_OK)
                     return 1;
                 err = 100.0 * (double)d.pixels_differing / ((double)W * H);
             }
-            if (m->vis == UT_VIS_ZBUFFER) {
+            if (m->vis == UT_VISIBILITY_ZBUFFER) {
                 snprintf(label, sizeof label, "tess %d (%lu tri) %s", tess[ti],
-                         (unsigned long)rs.triangles_in, m->name);
+                         (unsigned long)rs.raster.triangles_in, m->name);
                 err = -1;      /* the reference */
-            } else if (m->vis == UT_VIS_PAINTER) {
+            } else if (m->vis == UT_VISIBILITY_PAINTER) {
                 snprintf(label, sizeof label, "tess %d %s (%lu splits)", tess[ti], m->name,
-                         (unsigned long)rs.order_splits);
+                         (unsigned long)rs.raster.order_splits);
             } else {
                 snprintf(label, sizeof label, "tess %d %s (%lu splits, %lu nodes)", tess[ti],
-                         m->name, (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);
+                         m->name, (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_nodes);
             }
-            bench_row(&b, "visibility", label, bench_stats(t, r), (double)rs.triangles_in / 1e6,
+            bench_row(&b, "visibility", label, bench_stats(t, r), (double)rs.raster.triangles_in / 1e6,
                       "Mtri/s", err, "% px");
         }
     ut_image_free(ref);

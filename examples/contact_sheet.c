@@ -24,8 +24,8 @@ int main(int argc, char **argv)
     th = atoi(argv[3]);
     n_scenes = argc - 4;
     if (tw < 8 || th < 8 || ut_context_create(NULL, &ctx) != UT_OK ||
-        ut_image_create(ctx, tw * N_MODES, th * n_scenes, UT_PIXEL_RGBAF32, &sheet) != UT_OK ||
-        ut_image_create(ctx, tw, th, UT_PIXEL_RGBAF32, &tile) != UT_OK)
+        ut_image_create(ctx, tw * N_MODES, th * n_scenes, UT_PIXEL_FORMAT_RGBAF32, &sheet) != UT_OK ||
+        ut_image_create(ctx, tw, th, UT_PIXEL_FORMAT_RGBAF32, &tile) != UT_OK)
         return 1;
     ut_image_fill(sheet, dark);
     for (s = 0; s < n_scenes; s++) {
@@ -37,7 +37,7 @@ int main(int argc, char **argv)
         for (m = 0; m < N_MODES; m++) {
             ut_render_opts o = { 0 };
             o.mode = modes[m];
-            o.supersample = 2;
+            o.raster.supersample = 2;
             if (ut_render(ctx, sc, &o, tile, NULL) != UT_OK) {
                 fprintf(stderr, "contact_sheet: %s: %s\n", argv[4 + s], ut_last_error(ctx));
                 continue;

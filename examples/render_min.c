@@ -26,7 +26,7 @@ int main(int argc, char **argv)
         return 1;
     md.n_positions = 4; md.positions = pos; md.n_tris = 2; md.pos_idx = idx;
     m.color.x = m.color.y = m.color.z = 0.5f;
-    sun.kind = UT_LIGHT_DIRECTIONAL;
+    sun.kind = UT_LIGHT_KIND_DIRECTIONAL;
     sun.direction = ut_v3d(0, 0, -1);
     sun.color.x = sun.color.y = sun.color.z = 1;
     cam.from = ut_v3d(0, 0, 4); cam.at = ut_v3d(0, 0, 0); cam.up = ut_v3d(0, 1, 0);
@@ -34,7 +34,7 @@ int main(int argc, char **argv)
     if (ut_scene_create(ctx, &sc) || ut_mesh_create(ctx, &md, &quad) ||
         ut_scene_add_material(sc, &m, &mat) || ut_scene_add_mesh(sc, quad, mat, NULL) ||
         ut_scene_add_light(sc, &sun) || ut_scene_set_camera(sc, &cam) ||
-        ut_image_create(ctx, 64, 64, UT_PIXEL_RGBAF32, &img) ||
+        ut_image_create(ctx, 64, 64, UT_PIXEL_FORMAT_RGBAF32, &img) ||
         ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_FLAT }, img, NULL) ||
         (argc > 1 && ut_image_write(img, argv[1], NULL))) {
         fprintf(stderr, "render_min: %s\n", ut_last_error(ctx));

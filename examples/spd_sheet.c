@@ -30,8 +30,8 @@ int main(int argc, char **argv)
     rows = (n_scenes + cols - 1) / cols;
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
-    if (ut_image_create(ctx, tile * cols, tile * rows, UT_PIXEL_RGBAF32, &sheet) != UT_OK ||
-        ut_image_create(ctx, SPD_SIZE, SPD_SIZE, UT_PIXEL_RGBAF32, &img) != UT_OK) {
+    if (ut_image_create(ctx, tile * cols, tile * rows, UT_PIXEL_FORMAT_RGBAF32, &sheet) != UT_OK ||
+        ut_image_create(ctx, SPD_SIZE, SPD_SIZE, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK) {
         fprintf(stderr, "spd_sheet: %s\n", ut_last_error(ctx));
         ut_image_free(sheet);
         ut_context_destroy(ctx);
@@ -44,7 +44,7 @@ int main(int argc, char **argv)
         ut_render_stats st;
         int ox = (s % cols) * tile, oy = (s / cols) * tile;
         o.mode = UT_MODE_RAY;
-        o.spd = true;
+        o.ray.spd = true;
         if (ut_scene_load(ctx, argv[4 + s], &sc) != UT_OK ||
             ut_render(ctx, sc, &o, img, &st) != UT_OK) {
             fprintf(stderr, "spd_sheet: %s: %s\n", argv[4 + s], ut_last_error(ctx));

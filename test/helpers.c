@@ -82,7 +82,7 @@ ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opt
         fail_msg("load: %s", ut_last_error(ctx));
     if (ut_render_opts_resolve(ctx, sc, &o, &res) != UT_OK)
         fail_msg("options: %s", ut_last_error(ctx));
-    img = th_image(ctx, res.width, res.height, UT_PIXEL_RGBAF32);
+    img = th_image(ctx, res.width, res.height, UT_PIXEL_FORMAT_RGBAF32);
     if (ut_render(ctx, sc, &o, img, stats) != UT_OK)
         fail_msg("render: %s", ut_last_error(ctx));
     ut_scene_free(sc);

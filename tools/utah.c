@@ -187,15 +187,15 @@ static int parse_args(cli *c, int argc, char **argv)
         continue;                                                         \
     }
         ENUM_OPT("--mode", ut_mode_parse, mode)
-        ENUM_OPT("--visibility", ut_visibility_parse, visibility)
+        ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility)
         ENUM_OPT("--view", ut_view_parse, view)
-        ENUM_OPT("--path", ut_path_parse, path)
-        ENUM_OPT("--filter", ut_filter_parse, filter)
-        ENUM_OPT("--fb", ut_fb_parse, fb)
-        ENUM_OPT("--hw", ut_hw_parse, hw)
+        ENUM_OPT("--path", ut_path_parse, raster.path)
+        ENUM_OPT("--filter", ut_filter_parse, raster.filter)
+        ENUM_OPT("--fb", ut_fb_format_parse, fb.format)
+        ENUM_OPT("--hw", ut_hw_parse, fb.hw)
         ENUM_OPT("--lighting", ut_lighting_parse, lighting)
-        ENUM_OPT("--accel", ut_accel_parse, accel)
-        ENUM_OPT("--engine", ut_engine_parse, engine)
+        ENUM_OPT("--accel", ut_accel_parse, ray.accel)
+        ENUM_OPT("--engine", ut_engine_parse, engine.kind)
 #undef ENUM_OPT
         if (!strcmp(a, "--rotate") || !strcmp(a, "--translate") || !strcmp(a, "--scale") ||
             !strcmp(a, "--shear")) {
@@ -218,43 +218,45 @@ static int parse_args(cli *c, int argc, char **argv)
         } else if (!strcmp(a, "-H")) {
             ok = parse_int(v, 1, 65536, &c->o.height);
         } else if (!strcmp(a, "--subpixel-bits")) {
-            ok = parse_int(v, 4, 8, &c->o.subpixel_bits);
+            ok = parse_int(v, 4, 8, &c->o.fixed.subpixel_bits);
         } else if (!strcmp(a, "--ss")) {
-            ok = parse_int(v, 1, 16, &c->o.supersample);
+            ok = parse_int(v, 1, 16, &c->o.raster.supersample);
         } else if (!strcmp(a, "--zbits")) {
-            ok = parse_int(v, 16, 32, &c->o.zbits) &&
-                 (c->o.zbits == 16 || c->o.zbits == 24 || c->o.zbits == 32);
+            ok = parse_int(v, 16, 32, &c->o.fixed.zbits) &&
+                 (c->o.fixed.zbits == 16 || c->o.fixed.zbits == 24 || c->o.fixed.zbits == 32);
         } else if (!strcmp(a, "--bsp-heuristic")) {
-            ok = parse_int(v, 0, 1, &c->o.bsp_heuristic);
+            int h = 0;
+            ok = parse_int(v, 0, 1, &h);
+            c->o.raster.bsp_root = h ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
         } else if (!strcmp(a, "--tess")) {
-            ok = parse_int(v, 1, 1024, &c->o.tess);
+            ok = parse_int(v, 1, 1024, &c->o.tess.n);
         } else if (!strcmp(a, "--tol")) {
-            ok = parse_num(v, &c->o.tol) && c->o.tol > 0;
+            ok = parse_num(v, &c->o.tess.tol) && c->o.tess.tol > 0;
         } else if (!strcmp(a, "--cl-device")) {
             int dv;
             ok = parse_int(v, 0, 63, &dv);      /* numbered from 0 as info --devices lists */
-            c->o.cl_device = dv + 1;
+            c->o.engine.cl_device = dv + 1;
         } else if (!strcmp(a, "--threads")) {
             ok = parse_int(v, 1, 256, &c->o.threads);
         } else if (!strcmp(a, "--depth")) {
-            ok = parse_int(v, 1, 64, &c->o.depth);
+            ok = parse_int(v, 1, 64, &c->o.ray.depth);
         } else if (!strcmp(a, "--line-offset")) {
             double f;
             ok = parse_num(v, &f) && f > 0 && f <= 1000;
-            c->o.line_offset = (float)f;
+            c->o.lines.offset = (float)f;
         } else if (!strcmp(a, "--target")) {
             ok = v && (!strcmp(v, "rgbaf32") || !strcmp(v, "rgba8"));
             if (ok)
-                c->target = !strcmp(v, "rgba8") ? UT_PIXEL_RGBA8 : UT_PIXEL_RGBAF32;
+                c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
         } else if (!strcmp(a, "--max-rmse")) {
             ok = parse_num(v, &c->max_rmse) && c->max_rmse >= 0;
             c->have_max_rmse = true;
         } else {
             takes = false;
-            if (!strcmp(a, "--dither")) c->o.dither = true;
-            else if (!strcmp(a, "--depth-cue")) c->o.depth_cue = true;
-            else if (!strcmp(a, "--perspective-color")) c->o.perspective_color = true;
-            else if (!strcmp(a, "--spd")) c->o.spd = true;
+            if (!strcmp(a, "--dither")) c->o.fb.dither = true;
+            else if (!strcmp(a, "--depth-cue")) c->o.lines.depth_cue = true;
+            else if (!strcmp(a, "--perspective-color")) c->o.raster.perspective_color = true;
+            else if (!strcmp(a, "--spd")) c->o.ray.spd = true;
             else if (!strcmp(a, "--stats")) c->stats = true;
             else if (!strcmp(a, "--devices")) c->devices = true;
             else if (!strcmp(a, "--flip")) c->flip = true;
@@ -262,7 +264,7 @@ static int parse_args(cli *c, int argc, char **argv)
             else if (!strcmp(a, "--quiet")) c->quiet = true;
             else if (!strcmp(a, "--png16")) c->w.png_bits = 16;
             else if (!strcmp(a, "--exr-float")) c->w.exr_float = true;
-            else if (!strcmp(a, "--srgb")) c->w.srgb = c->o.srgb = true;
+            else if (!strcmp(a, "--srgb")) c->w.srgb = true;
             else if (a[0] == '-' && a[1])
                 return usage_error(c->cmd, "unknown option '%s'", a);
             else if (!c->scene) c->scene = a;
@@ -301,17 +303,17 @@ static int check_output(const char *cmd, const char *out)
     ut_file_format f = ut_file_format_from_path(out);
     char dir[PATH_MAX];
     const char *slash = strrchr(out, '/');
-    if (f == UT_FILE_DEFAULT) {
+    if (f == UT_FILE_FORMAT_DEFAULT) {
         fprintf(stderr, "utah %s: %s: unknown output extension (expected .png .exr .ppm .rgbx)\n",
                 cmd, out);
         return EXIT_USAGE;
     }
-    if (f == UT_FILE_PNG && !ut_feature_available(UT_FEATURE_PNG)) {
+    if (f == UT_FILE_FORMAT_PNG && !ut_feature_available(UT_FEATURE_PNG)) {
         fprintf(stderr, "utah: %s: PNG output needs libpng, which this build lacks: install %s "
                         "and rebuild (or write .ppm)\n", out, ut_feature_package(UT_FEATURE_PNG));
         return EXIT_MISSING;
     }
-    if (f == UT_FILE_EXR && !ut_feature_available(UT_FEATURE_EXR)) {
+    if (f == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR)) {
         fprintf(stderr, "utah: %s: EXR output needs OpenEXR, which this build lacks: install %s "
                         "and rebuild\n", out, ut_feature_package(UT_FEATURE_EXR));
         return EXIT_MISSING;
@@ -357,8 +359,8 @@ static void json_plan(const ut_render_plan *p)
 static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const ut_scene_info *inf)
 {
     printf("render: %dx%d, mode %s, visibility %s, view %s, path %s, %d thread(s)\n", o->width,
-           o->height, ut_mode_name(o->mode), ut_visibility_name(o->visibility),
-           ut_view_name(o->view), ut_path_name(o->path), o->threads);
+           o->height, ut_mode_name(o->mode), ut_visibility_name(o->raster.visibility),
+           ut_view_name(o->view), ut_path_name(o->raster.path), o->threads);
     printf("models: ");
     if (p->zbuffer)     /* the CLI renders into floats: bands, never immediate drawing */
         printf("z-buffer (%lu bytes)", (unsigned long)p->zbuffer_bytes);
@@ -436,8 +438,8 @@ static int cmd_info(ut_context *ctx, cli *c)
         ut_light l;
         ut_scene_get_light(sc, i, &l);
         printf("  light %lu: %s ", (unsigned long)i,
-               l.kind == UT_LIGHT_POINT ? "point" : "directional");
-        print_vec("", l.kind == UT_LIGHT_POINT ? l.position : l.direction);
+               l.kind == UT_LIGHT_KIND_POINT ? "point" : "directional");
+        print_vec("", l.kind == UT_LIGHT_KIND_POINT ? l.position : l.direction);
         printf(" colour %g %g %g\n", l.color.x, l.color.y, l.color.z);
     }
     printf("materials: %lu (%lu specular, %lu transparent), textures: %lu\n",
@@ -512,11 +514,11 @@ static int cmd_render(ut_context *ctx, cli *c)
         fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
                 t_parse, o.width, o.height, ut_mode_name(o.mode));
     if ((st = ut_image_create(ctx, o.width, o.height,
-                               c->target ? c->target : UT_PIXEL_RGBAF32, &img)) != UT_OK)
+                               c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &img)) != UT_OK)
         goto out;
     if (verbose) {
-        o.progress = show_progress;
-        o.progress_user = &ps;
+        o.progress.fn = show_progress;
+        o.progress.user = &ps;
     }
     if ((st = ut_render(ctx, sc, &o, img, &rs)) != UT_OK)
         goto out;
@@ -539,15 +541,16 @@ static int cmd_render(ut_context *ctx, cli *c)
                "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,"
                "\"order_splits\":%lu,\"bsp_nodes\":%lu,",
                c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
-               ut_visibility_name(o.visibility), ut_path_name(o.path), rs.engine, o.threads,
-               t_parse, rs.setup_ms, rs.render_ms, t_write, (unsigned long)rs.triangles_in,
-               (unsigned long)rs.triangles_clipped_away, (unsigned long)rs.triangles_split,
-               (unsigned long)rs.triangles_culled, (unsigned long)rs.triangles_drawn,
-               (unsigned long)rs.lines_drawn, (unsigned long)rs.corners_reused,
-               (unsigned long)rs.pixels_shaded,
-               (unsigned long)rs.depth_tests,
-               (unsigned long)rs.depth_passes, (unsigned long)rs.bytes_allocated,
-               (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);
+               ut_visibility_name(o.raster.visibility), ut_path_name(o.raster.path), rs.engine, o.threads,
+               t_parse, rs.setup_ms, rs.render_ms, t_write,
+               (unsigned long)(o.mode == UT_MODE_RAY ? rs.ray.triangles : rs.raster.triangles_in),
+               (unsigned long)rs.raster.triangles_clipped_away, (unsigned long)rs.raster.triangles_split,
+               (unsigned long)rs.raster.triangles_culled, (unsigned long)rs.raster.triangles_drawn,
+               (unsigned long)rs.raster.lines_drawn, (unsigned long)rs.raster.corners_reused,
+               (unsigned long)rs.raster.pixels_shaded,
+               (unsigned long)rs.raster.depth_tests,
+               (unsigned long)rs.raster.depth_passes, (unsigned long)rs.bytes_allocated,
+               (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_nodes);
         if (o.mode == UT_MODE_RAY)
             printf("\"accel\":\"%s\",\"spd\":%s,\"depth\":%d,\"primitives\":%lu,"
                    "\"accel_build_ms\":%.3f,\"accel_bytes\":%lu,\"accel_nodes\":%lu,"
@@ -555,29 +558,29 @@ static int cmd_render(ut_context *ctx, cli *c)
                    "\"rays_refract\":%lu,\"rays_shadow\":%lu,\"tests_triangle\":%lu,"
                    "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"tests_quadric\":%lu,"
                    "\"accel_node_tests\":%lu,",
-                   o.accel == UT_ACCEL_GRID ? "grid" : o.accel == UT_ACCEL_NONE ? "none" : "bvh",
-                   o.spd ? "true" : "false", o.depth, (unsigned long)rs.primitives,
-                   rs.accel_build_ms, (unsigned long)rs.accel_bytes,
-                   (unsigned long)rs.accel_nodes, (unsigned long)rs.rays_eye,
-                   (unsigned long)rs.rays_eye_hit, (unsigned long)rs.rays_reflect,
-                   (unsigned long)rs.rays_refract, (unsigned long)rs.rays_shadow,
-                   (unsigned long)rs.tests_triangle, (unsigned long)rs.tests_sphere,
-                   (unsigned long)rs.tests_cone, (unsigned long)rs.tests_quadric,
-                   (unsigned long)rs.accel_node_tests);
+                   o.ray.accel == UT_ACCEL_GRID ? "grid" : o.ray.accel == UT_ACCEL_NONE ? "none" : "bvh",
+                   o.ray.spd ? "true" : "false", o.ray.depth, (unsigned long)rs.ray.primitives,
+                   rs.ray.build_ms, (unsigned long)rs.ray.accel_bytes,
+                   (unsigned long)rs.ray.nodes, (unsigned long)rs.ray.eye,
+                   (unsigned long)rs.ray.eye_hit, (unsigned long)rs.ray.reflect,
+                   (unsigned long)rs.ray.refract, (unsigned long)rs.ray.shadow,
+                   (unsigned long)rs.ray.tests_triangle, (unsigned long)rs.ray.tests_sphere,
+                   (unsigned long)rs.ray.tests_cone, (unsigned long)rs.ray.tests_quadric,
+                   (unsigned long)rs.ray.node_tests);
         if (rs.hw.machine) {
             char hj[4096];
             ut_hw_report_json(&rs.hw, hj, sizeof hj);
             printf("\"hw\":%s,", hj);
         }
-        if (o.engine == UT_ENGINE_CL)
+        if (o.engine.kind == UT_ENGINE_CL)
             printf("\"cl_build_ms\":%.3f,\"cl_cache\":\"%s\",\"cl_upload_ms\":%.3f,"
-                   "\"cl_kernel_ms\":%.3f,\"cl_download_ms\":%.3f,", rs.cl_build_ms,
-                   rs.cl_cache == 1 ? "hit" : rs.cl_cache == 2 ? "miss" : "unused",
-                   rs.cl_upload_ms, rs.cl_kernel_ms, rs.cl_download_ms);
-        if (o.path == UT_PATH_FIXED)
+                   "\"cl_kernel_ms\":%.3f,\"cl_download_ms\":%.3f,", rs.cl.build_ms,
+                   rs.cl.cache == 1 ? "hit" : rs.cl.cache == 2 ? "miss" : "unused",
+                   rs.cl.upload_ms, rs.cl.kernel_ms, rs.cl.download_ms);
+        if (o.raster.path == UT_PATH_FIXED)
             printf("\"fixed_muls\":%lu,\"fixed_adds\":%lu,\"fixed_lookups\":%lu,",
-                   (unsigned long)rs.fixed_muls, (unsigned long)rs.fixed_adds,
-                   (unsigned long)rs.fixed_lookups);
+                   (unsigned long)rs.raster.fixed_muls, (unsigned long)rs.raster.fixed_adds,
+                   (unsigned long)rs.raster.fixed_lookups);
         json_plan(&rs.plan);
         printf("}\n");
     }
@@ -594,7 +597,7 @@ out:
 
 static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_image **out)
 {
-    if (ut_file_format_from_path(path) == UT_FILE_RGBX) {
+    if (ut_file_format_from_path(path) == UT_FILE_FORMAT_RGBX) {
         if (!c->o.width || !c->o.height)
             return ut_image_read_rgbx(ctx, path, 0, 0, out);
         return ut_image_read_rgbx(ctx, path, c->o.width, c->o.height, out);
@@ -616,7 +619,7 @@ static int cmd_mesh(ut_context *ctx, cli *c)
         return usage_error(c->cmd, "needs IN and -o OUT.obj%s", "");
     if (n < 4 || strcmp(c->out + n - 4, ".obj"))
         return usage_error(c->cmd, "the output must be a .obj file, not '%s'", c->out);
-    if (c->o.tess && c->o.tol > 0)
+    if (c->o.tess.n && c->o.tess.tol > 0)
         return usage_error(c->cmd, "give --tess or --tol, not both%s", "");
     if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
         return fail(ctx, st);
@@ -625,8 +628,8 @@ static int cmd_mesh(ut_context *ctx, cli *c)
         return fail(ctx, st);
     }
     memset(&to, 0, sizeof to);
-    to.tess = c->o.tess;
-    to.tol = c->o.tol;
+    to.tess = c->o.tess.n;
+    to.tol = c->o.tess.tol;
     to.flip = c->flip;
     to.measure = c->stats;
     st = ut_scene_tessellate(ctx, sc, &to, &m, &ts);
@@ -645,7 +648,7 @@ static int cmd_mesh(ut_context *ctx, cli *c)
                "\"max_error\":%.6g,\"rms_error\":%.6g,\"max_normal_deg\":%.6g,"
                "\"samples\":%lu,\"tess_ms\":%.3f}\n", c->scene, c->out,
                (unsigned long)ts.triangles, (unsigned long)ts.vertices,
-               (unsigned long)ts.patches, c->o.tess, ts.tol, ts.tol_clamped ? "true" : "false",
+               (unsigned long)ts.patches, c->o.tess.n, ts.tol, ts.tol_clamped ? "true" : "false",
                ts.max_error, ts.rms_error, ts.max_normal_deg, (unsigned long)ts.samples, ts.ms);
     return 0;
 }

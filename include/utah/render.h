@@ -15,13 +15,19 @@ typedef enum ut_mode {
     UT_MODE_WIRE, UT_MODE_HIDDEN, UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
     UT_MODE_PHONG, UT_MODE_RAY
 } ut_mode;
-typedef enum ut_visibility { UT_VIS_DEFAULT = 0, UT_VIS_ZBUFFER, UT_VIS_PAINTER, UT_VIS_BSP }
-    ut_visibility;
+typedef enum ut_visibility {
+    UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP
+} ut_visibility;
 typedef enum ut_path { UT_PATH_DEFAULT = 0, UT_PATH_FLOAT, UT_PATH_FIXED, UT_PATH_REF } ut_path;
 typedef enum ut_filter { UT_FILTER_DEFAULT = 0, UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_TENT5 }
     ut_filter;
-typedef enum ut_fb_format { UT_FB_DEFAULT = 0, UT_FB_RGBA8, UT_FB_RGB555, UT_FB_RGB565 }
-    ut_fb_format;
+/* the BSP tree's root at each level: the lowest-numbered polygon, or the one of 8 sampled
+ * candidates that splits the fewest others */
+typedef enum ut_bsp_root { UT_BSP_ROOT_DEFAULT = 0, UT_BSP_ROOT_FIRST, UT_BSP_ROOT_FEWEST_SPLITS }
+    ut_bsp_root;
+typedef enum ut_fb_format {
+    UT_FB_FORMAT_DEFAULT = 0, UT_FB_FORMAT_RGBA8, UT_FB_FORMAT_RGB555, UT_FB_FORMAT_RGB565
+} ut_fb_format;
 typedef enum ut_hw { UT_HW_DEFAULT = 0, UT_HW_NONE, UT_HW_TMS34020, UT_HW_SGI_GTX, UT_HW_I860 }
     ut_hw;
 /* phong: specular by the halfway vector, ks (N.H)^n; phong-reflect: by the mirror vector,
@@ -32,41 +38,71 @@ typedef enum ut_accel { UT_ACCEL_DEFAULT = 0, UT_ACCEL_BVH, UT_ACCEL_GRID, UT_AC
     ut_accel;
 typedef enum ut_engine { UT_ENGINE_DEFAULT = 0, UT_ENGINE_CPU, UT_ENGINE_CL } ut_engine;
 
-/* Every field: 0 = the documented default (ut_render_opts_resolve fills them in). */
-typedef struct ut_render_opts {
-    int           width, height;   /* px; 0 -> the scene's size, else 256 x 256 */
-    ut_mode       mode;            /* 0 -> the scene's, else flat */
+/* The raster modes' choices. */
+typedef struct ut_raster_opts {
     ut_visibility visibility;      /* 0 -> zbuffer */
-    ut_view       view;            /* 0 -> camera if the scene has one, else object */
     ut_path       path;            /* 0 -> float */
-    int           subpixel_bits;   /* fixed path; 0 -> 8; outside 4..8 -> UT_ERR_RANGE */
     int           supersample;     /* N x N samples per pixel; 0 -> 1; 1..16 */
-    ut_filter     filter;          /* 0 -> box */
-    ut_fb_format  fb;              /* 0 -> rgba8 */
-    ut_hw         hw;              /* 0 -> none */
-    ut_lighting   lighting;        /* 0 -> phong */
-    int           zbits;           /* fixed path; 0 -> 24; 16, 24 or 32 */
-    bool          dither;
-    ut_accel      accel;           /* ray mode; 0 -> bvh */
-    bool          spd;             /* SPD timing protocol (ray mode) */
-    int           tess;            /* patches: uniform N x N per patch; 0 -> adaptive/8 */
-    double        tol;             /* patches: adaptive tolerance, object units; 0 -> auto */
-    ut_engine     engine;          /* 0 -> cpu */
-    int           cl_device;       /* OpenCL device N + 1 (ut_cl_devices' numbering); 0 ->
-                                      UTAH_CL_DEVICE, else the first CPU device */
-    int           threads;         /* 0 -> the context's */
-    int           depth;           /* ray recursion depth counting the eye ray; 0 -> 5 */
-    bool          srgb;            /* (for writers) */
+    ut_filter     filter;          /* resolve of the samples; 0 -> box */
     bool          perspective_color; /* gouraud: perspective-correct colours (default: screen-
                                         linear plane equations, c = Ax + By + C, as Gouraud) */
-    bool          depth_cue;       /* hidden/wire: line intensity falls off with depth */
-    float         line_offset;     /* hidden: slope factor of the faces' depth offset; 0 -> 1 */
-    int           bsp_heuristic;   /* bsp root choice: 0 the lowest-numbered polygon, 1 the
-                                      fewest splits among 8 sampled candidates */
-    /* Progress: called on the thread that called ut_render, with the fraction done in
-     * [0, 1], a few hundred times at most per render.  NULL: none. */
-    void        (*progress)(void *user, double fraction);
-    void         *progress_user;
+    ut_bsp_root   bsp_root;        /* 0 -> first */
+} ut_raster_opts;
+/* The fixed-point path's precision. */
+typedef struct ut_fixed_opts {
+    int subpixel_bits;             /* 0 -> 8; 4..8 */
+    int zbits;                     /* 0 -> 24; 16, 24 or 32 */
+} ut_fixed_opts;
+/* The line modes (wire, hidden). */
+typedef struct ut_line_opts {
+    bool  depth_cue;               /* line intensity falls off with depth */
+    float offset;                  /* hidden: slope factor of the faces' depth offset; 0 -> 1 */
+} ut_line_opts;
+/* The framebuffer the image is quantised to, and the hardware whose drawing is modelled. */
+typedef struct ut_fb_opts {
+    ut_fb_format format;           /* 0 -> rgba8 */
+    bool         dither;           /* ordered 4 x 4 dither before a 5-bit quantisation */
+    ut_hw        hw;               /* 0 -> none */
+} ut_fb_opts;
+/* The ray tracer's choices. */
+typedef struct ut_ray_opts {
+    ut_accel accel;                /* 0 -> bvh */
+    int      depth;                /* recursion depth counting the eye ray; 0 -> 5; 1..64 */
+    bool     spd;                  /* the SPD timing protocol */
+} ut_ray_opts;
+/* Tessellation of patches (and of the raster modes' spheres and cones: fixed). */
+typedef struct ut_render_tess_opts {
+    int    n;                      /* uniform N x N per patch; 0 -> adaptive (raster) / 16 (ray) */
+    double tol;                    /* adaptive tolerance, object units; 0 -> auto */
+} ut_render_tess_opts;
+/* Where the render runs. */
+typedef struct ut_engine_opts {
+    ut_engine kind;                /* 0 -> cpu */
+    int       cl_device;           /* OpenCL device N + 1 (ut_cl_devices' numbering); 0 -> the
+                                      context's (ut_context_desc.cl_device) */
+} ut_engine_opts;
+/* Progress: called on the thread that called ut_render, with the fraction done in [0, 1],
+ * a few hundred times at most per render.  fn NULL: none. */
+typedef struct ut_progress {
+    void (*fn)(void *user, double fraction);
+    void  *user;
+} ut_progress;
+
+/* Every field: 0 = the documented default (ut_render_opts_resolve fills them in). */
+typedef struct ut_render_opts {
+    int            width, height;  /* px; 0 -> the scene's size, else 256 x 256 */
+    ut_mode        mode;           /* 0 -> the scene's, else flat */
+    ut_view        view;           /* 0 -> camera if the scene has one, else object */
+    ut_lighting    lighting;       /* 0 -> phong */
+    int            threads;        /* 0 -> the context's */
+    ut_raster_opts raster;
+    ut_fixed_opts  fixed;
+    ut_line_opts   lines;
+    ut_fb_opts     fb;
+    ut_ray_opts    ray;
+    ut_render_tess_opts tess;
+    ut_engine_opts engine;
+    ut_progress    progress;
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
@@ -88,7 +124,8 @@ bool ut_visibility_parse(const char *s, ut_visibility *out);
 bool ut_path_parse(const char *s, ut_path *out);
 bool ut_view_parse(const char *s, ut_view *out);
 bool ut_filter_parse(const char *s, ut_filter *out);
-bool ut_fb_parse(const char *s, ut_fb_format *out);
+bool ut_fb_format_parse(const char *s, ut_fb_format *out);
+bool ut_bsp_root_parse(const char *s, ut_bsp_root *out);   /* "first", "fewest-splits" */
 bool ut_hw_parse(const char *s, ut_hw *out);
 bool ut_lighting_parse(const char *s, ut_lighting *out);
 bool ut_accel_parse(const char *s, ut_accel *out);
@@ -120,41 +157,54 @@ typedef struct ut_render_plan {
 ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
                               ut_render_plan *out);
 
-typedef struct ut_render_stats {
-    double setup_ms, render_ms;   /* scene preparation (transform, tessellate); rasterize/trace */
-    size_t triangles_in, triangles_clipped_away, triangles_culled, triangles_drawn;
+/* The raster modes' counts (docs/rendering.md). */
+typedef struct ut_raster_stats {
+    size_t triangles_in;          /* triangles the front end receives before clipping */
+    size_t triangles_clipped_away, triangles_culled, triangles_drawn;
     size_t triangles_split;       /* extra triangles the clipper produced */
-    size_t corners_reused;        /* raster modes: triangle corners whose transform (and
-                                     Gouraud light) came from the corner cache, equal to
-                                     an earlier corner bit for bit */
+    size_t corners_reused;        /* triangle corners whose transform (and Gouraud light) came
+                                     from the corner cache, equal to an earlier corner bit for
+                                     bit */
     size_t lines_drawn;           /* wire/hidden: unique edges that survived clipping */
     size_t pixels_shaded, depth_tests, depth_passes;
-    size_t bytes_allocated;       /* peak transient memory of the render */
     size_t order_splits;          /* painter/bsp: polygons split to resolve visibility */
     size_t bsp_nodes;             /* bsp: nodes of the tree */
-    ut_render_plan plan;
-    const char *engine;           /* "cpu" or the OpenCL device that actually ran (owned by
-                                     the context) */
-    /* --engine cl: program build or binary-cache load (0 when built earlier in this
-     * context), host-to-device and device-to-host copies, kernels (ms), and the binary
-     * cache: 0 not consulted, 1 hit, 2 miss (built from source, then stored) */
-    double cl_build_ms, cl_upload_ms, cl_kernel_ms, cl_download_ms;
-    int    cl_cache;
-    /* ray mode (docs/rendering.md, "Ray tracing"); setup_ms is the preprocessing (scene
-     * flattening, tessellation, accelerator build), render_ms the ray tracing */
-    size_t rays_eye, rays_eye_hit;              /* eye rays traced, and those hitting */
-    size_t rays_reflect, rays_refract, rays_shadow;
-    size_t tests_triangle, tests_sphere, tests_cone;  /* ray-primitive intersection tests */
-    size_t tests_quadric;
-    size_t accel_node_tests;      /* BVH nodes or grid cells visited */
-    size_t accel_nodes;           /* BVH nodes or grid cells */
-    size_t accel_bytes;           /* memory of the accelerator */
-    double accel_build_ms;        /* accelerator build (part of setup_ms) */
-    size_t primitives;            /* traced primitives: triangles, spheres, cones */
-    ut_hw_report hw;              /* --hw: the cycle report of the frame (utah/hw.h) */
-    /* --path fixed: integer multiplications, additions and table look-ups of the frame
+    /* the fixed path: integer multiplications, additions and table look-ups of the frame
      * (setup, span setup and stepping; docs/rendering.md, "Fixed-point path") */
     size_t fixed_muls, fixed_adds, fixed_lookups;
+} ut_raster_stats;
+/* The ray tracer's counts (docs/rendering.md, "Ray tracing"). */
+typedef struct ut_ray_stats {
+    size_t primitives;            /* traced primitives: triangles, spheres, cones, quadrics */
+    size_t triangles;             /* of which triangles (patches tessellated, meshes) */
+    size_t eye, eye_hit;          /* eye rays traced, and those hitting */
+    size_t reflect, refract, shadow;
+    size_t tests_triangle, tests_sphere, tests_cone, tests_quadric;  /* intersection tests */
+    size_t node_tests;            /* BVH nodes or grid cells visited */
+    size_t nodes;                 /* BVH nodes or grid cells */
+    size_t accel_bytes;           /* memory of the accelerator */
+    double build_ms;              /* accelerator build (part of setup_ms) */
+} ut_ray_stats;
+/* --engine cl: program build or binary-cache load (0 when built earlier in this context),
+ * host-to-device and device-to-host copies, kernels (ms), and the binary cache: 0 not
+ * consulted, 1 hit, 2 miss (built from source, then stored). */
+typedef struct ut_cl_stats {
+    double build_ms, upload_ms, kernel_ms, download_ms;
+    int    cache;
+} ut_cl_stats;
+
+typedef struct ut_render_stats {
+    ut_render_plan  plan;         /* what the render modelled */
+    const char     *engine;       /* "cpu" or the OpenCL device that ran (owned by the
+                                     context) */
+    double          setup_ms;     /* scene preparation: transform, tessellate; ray mode: scene
+                                     flattening, tessellation, accelerator build */
+    double          render_ms;    /* rasterize or trace */
+    size_t          bytes_allocated;  /* peak transient memory of the render */
+    ut_raster_stats raster;
+    ut_ray_stats    ray;
+    ut_cl_stats     cl;
+    ut_hw_report    hw;           /* --hw: the cycle report of the frame (utah/hw.h) */
 } ut_render_stats;
 
 /* Render sc into img (RGBA8 or RGBAF32; its size is the render size, and opts->width/height,

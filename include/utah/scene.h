@@ -45,7 +45,7 @@ typedef struct ut_material {
 /* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1. */
 ut_material ut_material_default(void);
 
-typedef enum ut_light_kind { UT_LIGHT_POINT = 0, UT_LIGHT_DIRECTIONAL } ut_light_kind;
+typedef enum ut_light_kind { UT_LIGHT_KIND_POINT = 0, UT_LIGHT_KIND_DIRECTIONAL } ut_light_kind;
 typedef struct ut_light {
     ut_light_kind kind;
     ut_vec3d position;       /* point lights */
@@ -55,7 +55,7 @@ typedef struct ut_light {
     double   c1, c2, c3;
 } ut_light;
 
-typedef enum ut_projection { UT_PROJ_PERSPECTIVE = 0, UT_PROJ_ORTHO } ut_projection;
+typedef enum ut_projection { UT_PROJECTION_PERSPECTIVE = 0, UT_PROJECTION_ORTHO } ut_projection;
 typedef struct ut_camera {
     ut_vec3d from, at, up;
     double   fov_deg;        /* full vertical angle (perspective) */
@@ -99,18 +99,18 @@ void      ut_scene_set_size(ut_scene *sc, int width, int height);
  * its centre is at u = (i + 0.5) / W, v = 1 - (j + 0.5) / H. */
 typedef enum ut_tex_filter {
     UT_TEX_FILTER_DEFAULT = 0,   /* trilinear */
-    UT_TEX_NEAREST,              /* the texel containing (s, t) */
-    UT_TEX_BILINEAR,             /* the 4 nearest texel centres, level 0 only */
-    UT_TEX_TRILINEAR,            /* bilinear in the two mip levels around the footprint's
+    UT_TEX_FILTER_NEAREST,              /* the texel containing (s, t) */
+    UT_TEX_FILTER_BILINEAR,             /* the 4 nearest texel centres, level 0 only */
+    UT_TEX_FILTER_TRILINEAR,            /* bilinear in the two mip levels around the footprint's
                                     lambda = log2(max |d(s,t)/d(x,y)|), blended linearly */
-    UT_TEX_AREA                  /* the exact mean of the texels under the footprint's
+    UT_TEX_FILTER_AREA                  /* the exact mean of the texels under the footprint's
                                     bounding box, fractional texels weighted by their overlap
                                     (summed-area table) */
 } ut_tex_filter;
 typedef enum ut_tex_wrap {
     UT_TEX_WRAP_DEFAULT = 0,     /* repeat */
-    UT_TEX_REPEAT,               /* the image tiles the plane */
-    UT_TEX_CLAMP                 /* the edge texels extend outwards (clamp to edge) */
+    UT_TEX_WRAP_REPEAT,               /* the image tiles the plane */
+    UT_TEX_WRAP_CLAMP                 /* the edge texels extend outwards (clamp to edge) */
 } ut_tex_wrap;
 typedef struct ut_texture_opts { /* every field: 0 = the documented default */
     ut_tex_filter filter;

@@ -198,15 +198,15 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->view[UT_RY_V_AMBIENT] = v->ambient;
     f->cfg[UT_RY_C_WIDTH] = o->width;
     f->cfg[UT_RY_C_HEIGHT] = o->height;
-    f->cfg[UT_RY_C_SS] = o->supersample;
-    f->cfg[UT_RY_C_SPD] = o->spd;
-    f->cfg[UT_RY_C_DEPTH] = o->depth;
+    f->cfg[UT_RY_C_SS] = o->raster.supersample;
+    f->cfg[UT_RY_C_SPD] = o->ray.spd;
+    f->cfg[UT_RY_C_DEPTH] = o->ray.depth;
     f->cfg[UT_RY_C_MODEL] = (int32_t)o->lighting;
     f->cfg[UT_RY_C_ORTHO] = v->ortho;
     f->cfg[UT_RY_C_NLIGHTS] = (int32_t)v->n_lights;
     f->cfg[UT_RY_C_NNODES] = (int32_t)rt->n_nodes;
-    f->cfg[UT_RY_C_ROW] = o->spd ? o->width + 1 : o->width;
-    f->cfg[UT_RY_C_ITEMS] = f->cfg[UT_RY_C_ROW] * (o->spd ? o->height + 1 : o->height);
+    f->cfg[UT_RY_C_ROW] = o->ray.spd ? o->width + 1 : o->width;
+    f->cfg[UT_RY_C_ITEMS] = f->cfg[UT_RY_C_ROW] * (o->ray.spd ? o->height + 1 : o->height);
     return UT_OK;
 }
 
@@ -247,12 +247,12 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     cl_int *next = NULL;
     size_t n_items, n_slots, i, first, n_runs, per_run, sizes[BUF_N], units = 0, run;
     bool blocks;
-    int tess = o->tess ? o->tess : 16, k;
+    int tess = o->tess.n ? o->tess.n : 16, k;
     memset(&tm, 0, sizeof tm);
     memset(&f, 0, sizeof f);
     memset(buf, 0, sizeof buf);
     memset(&rt, 0, sizeof rt);
-    if ((st = ut__cl_acquire(ctx, o->cl_device, &cl)) != UT_OK)
+    if ((st = ut__cl_acquire(ctx, o->engine.cl_device, &cl)) != UT_OK)
         return st;
     if (!ut__cl_fp64(cl))
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --mode ray needs double precision "
@@ -343,8 +343,8 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
                != UT_OK) {
         goto done;
     }
-    if (o->progress)
-        o->progress(o->progress_user, 0.1);
+    if (o->progress.fn)
+        o->progress.fn(o->progress.user, 0.1);
     for (first = 0, run = 0; first < n_items; first += per_run, run++) {
         cl_int a_first = (cl_int)first, a_run = (cl_int)run;
         cl_int a_count = (cl_int)(n_items - first < per_run ? n_items - first : per_run);
@@ -364,8 +364,8 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
             (st = ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish")) != UT_OK)
             goto done;
         tm.kernel_ms += ut__now_ms() - t;
-        if (o->progress)
-            o->progress(o->progress_user,
+        if (o->progress.fn)
+            o->progress.fn(o->progress.user,
                         0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)n_items);
     }
     t = ut__now_ms();
@@ -378,32 +378,32 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     stats->render_ms = ut__now_ms() - t1;
     for (i = 0; i < n_slots; i++) {
         const cl_ulong *c = counts + UT_RY_K_N * i;
-        stats->rays_eye += c[UT_RY_K_EYE];
-        stats->rays_eye_hit += c[UT_RY_K_EYE_HIT];
-        stats->rays_reflect += c[UT_RY_K_REFLECT];
-        stats->rays_refract += c[UT_RY_K_REFRACT];
-        stats->rays_shadow += c[UT_RY_K_SHADOW];
-        stats->tests_triangle += c[UT_RY_K_TESTS + UT__PRIM_TRI];
-        stats->tests_sphere += c[UT_RY_K_TESTS + UT__PRIM_SPHERE];
-        stats->tests_cone += c[UT_RY_K_TESTS + UT__PRIM_CONE];
-        stats->tests_quadric += c[UT_RY_K_TESTS + UT__PRIM_QUADRIC];
-        stats->accel_node_tests += c[UT_RY_K_NODES];
+        stats->ray.eye += c[UT_RY_K_EYE];
+        stats->ray.eye_hit += c[UT_RY_K_EYE_HIT];
+        stats->ray.reflect += c[UT_RY_K_REFLECT];
+        stats->ray.refract += c[UT_RY_K_REFRACT];
+        stats->ray.shadow += c[UT_RY_K_SHADOW];
+        stats->ray.tests_triangle += c[UT_RY_K_TESTS + UT__PRIM_TRI];
+        stats->ray.tests_sphere += c[UT_RY_K_TESTS + UT__PRIM_SPHERE];
+        stats->ray.tests_cone += c[UT_RY_K_TESTS + UT__PRIM_CONE];
+        stats->ray.tests_quadric += c[UT_RY_K_TESTS + UT__PRIM_QUADRIC];
+        stats->ray.node_tests += c[UT_RY_K_NODES];
     }
     for (i = 0; i < rt.n_prims; i++)
-        stats->triangles_in += rt.prims[i].kind == UT__PRIM_TRI;
-    stats->primitives = rt.n_prims;
-    stats->accel_nodes = ut__bvh_size(&rt);
-    stats->accel_bytes = rt.accel_bytes;
-    stats->accel_build_ms = rt.build_ms;
+        stats->ray.triangles += rt.prims[i].kind == UT__PRIM_TRI;
+    stats->ray.primitives = rt.n_prims;
+    stats->ray.nodes = ut__bvh_size(&rt);
+    stats->ray.accel_bytes = rt.accel_bytes;
+    stats->ray.build_ms = rt.build_ms;
     stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
                              rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes;
     for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++)
         stats->bytes_allocated += 2 * sizes[k];   /* the host array and the device buffer */
-    stats->cl_build_ms = tm.build_ms;
-    stats->cl_upload_ms = tm.upload_ms;
-    stats->cl_kernel_ms = tm.kernel_ms;
-    stats->cl_download_ms = tm.download_ms;
-    stats->cl_cache = tm.cache;
+    stats->cl.build_ms = tm.build_ms;
+    stats->cl.upload_ms = tm.upload_ms;
+    stats->cl.kernel_ms = tm.kernel_ms;
+    stats->cl.download_ms = tm.download_ms;
+    stats->cl.cache = tm.cache;
 done:
     for (k = 0; k < BUF_N; k++)
         ut__cl_release(&buf[k]);

@@ -8,19 +8,19 @@
 size_t ut_image_pixel_size(ut_pixel_format fmt)
 {
     switch (fmt) {
-    case UT_PIXEL_RGBA8: return 4;
-    case UT_PIXEL_RGB555: return 2;
-    case UT_PIXEL_RGB565: return 2;
-    case UT_PIXEL_RGBAF32: return 16;
-    case UT_PIXEL_DEPTH32F: return 4;
-    case UT_PIXEL_DEFAULT: break;
+    case UT_PIXEL_FORMAT_RGBA8: return 4;
+    case UT_PIXEL_FORMAT_RGB555: return 2;
+    case UT_PIXEL_FORMAT_RGB565: return 2;
+    case UT_PIXEL_FORMAT_RGBAF32: return 16;
+    case UT_PIXEL_FORMAT_DEPTH32F: return 4;
+    case UT_PIXEL_FORMAT_DEFAULT: break;
     }
     return 0;
 }
 
 bool ut__image_has_alpha(ut_pixel_format fmt)
 {
-    return fmt == UT_PIXEL_RGBA8 || fmt == UT_PIXEL_RGBAF32;
+    return fmt == UT_PIXEL_FORMAT_RGBA8 || fmt == UT_PIXEL_FORMAT_RGBAF32;
 }
 
 ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_format fmt,
@@ -33,8 +33,8 @@ ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_forma
     *out = NULL;
     if (!ctx)
         return UT_ERR_ARG;
-    if (fmt == UT_PIXEL_DEFAULT)
-        fmt = UT_PIXEL_RGBA8;
+    if (fmt == UT_PIXEL_FORMAT_DEFAULT)
+        fmt = UT_PIXEL_FORMAT_RGBA8;
     px = ut_image_pixel_size(fmt);
     if (px == 0)
         return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: fmt %d is not a pixel format",
@@ -79,7 +79,7 @@ int ut_image_width(const ut_image *img) { return img ? img->width : 0; }
 int ut_image_height(const ut_image *img) { return img ? img->height : 0; }
 ut_pixel_format ut_image_format(const ut_image *img)
 {
-    return img ? img->format : UT_PIXEL_DEFAULT;
+    return img ? img->format : UT_PIXEL_FORMAT_DEFAULT;
 }
 size_t ut_image_stride(const ut_image *img) { return img ? img->stride : 0; }
 void *ut_image_data(ut_image *img) { return img ? img->data : NULL; }
@@ -118,17 +118,17 @@ static float expand6(unsigned c) { return (float)((c << 2) | (c >> 4)) / 255.0f;
 static void get_px(const ut_image *img, const unsigned char *p, float rgba[4])
 {
     switch (img->format) {
-    case UT_PIXEL_RGBA8:
+    case UT_PIXEL_FORMAT_RGBA8:
         rgba[0] = p[0] / 255.0f;
         rgba[1] = p[1] / 255.0f;
         rgba[2] = p[2] / 255.0f;
         rgba[3] = p[3] / 255.0f;
         break;
-    case UT_PIXEL_RGB555:
-    case UT_PIXEL_RGB565: {
+    case UT_PIXEL_FORMAT_RGB555:
+    case UT_PIXEL_FORMAT_RGB565: {
         uint16_t v;
         memcpy(&v, p, 2);
-        if (img->format == UT_PIXEL_RGB555) {
+        if (img->format == UT_PIXEL_FORMAT_RGB555) {
             rgba[0] = expand5((v >> 10) & 31);
             rgba[1] = expand5((v >> 5) & 31);
         } else {
@@ -139,15 +139,15 @@ static void get_px(const ut_image *img, const unsigned char *p, float rgba[4])
         rgba[3] = 1.0f;
         break;
     }
-    case UT_PIXEL_RGBAF32:
+    case UT_PIXEL_FORMAT_RGBAF32:
         memcpy(rgba, p, 16);
         break;
-    case UT_PIXEL_DEPTH32F:
+    case UT_PIXEL_FORMAT_DEPTH32F:
         memcpy(&rgba[0], p, 4);
         rgba[1] = rgba[2] = rgba[0];
         rgba[3] = 1.0f;
         break;
-    case UT_PIXEL_DEFAULT:
+    case UT_PIXEL_FORMAT_DEFAULT:
         rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
         break;
     }
@@ -159,25 +159,25 @@ static float finite_or_zero(float c) { return c != c ? 0.0f : c; }
 static void set_px(const ut_image *img, unsigned char *p, const float rgba[4])
 {
     switch (img->format) {
-    case UT_PIXEL_RGBA8:
+    case UT_PIXEL_FORMAT_RGBA8:
         p[0] = ut__unorm8(rgba[0]);
         p[1] = ut__unorm8(rgba[1]);
         p[2] = ut__unorm8(rgba[2]);
         p[3] = ut__unorm8(rgba[3]);
         break;
-    case UT_PIXEL_RGB555: {
+    case UT_PIXEL_FORMAT_RGB555: {
         uint16_t v = (uint16_t)(quantize(rgba[0], 31) << 10 | quantize(rgba[1], 31) << 5 |
                                 quantize(rgba[2], 31));
         memcpy(p, &v, 2);
         break;
     }
-    case UT_PIXEL_RGB565: {
+    case UT_PIXEL_FORMAT_RGB565: {
         uint16_t v = (uint16_t)(quantize(rgba[0], 31) << 11 | quantize(rgba[1], 63) << 5 |
                                 quantize(rgba[2], 31));
         memcpy(p, &v, 2);
         break;
     }
-    case UT_PIXEL_RGBAF32: {
+    case UT_PIXEL_FORMAT_RGBAF32: {
         float f[4];
         int i;
         for (i = 0; i < 4; i++)
@@ -185,12 +185,12 @@ static void set_px(const ut_image *img, unsigned char *p, const float rgba[4])
         memcpy(p, f, 16);
         break;
     }
-    case UT_PIXEL_DEPTH32F: {
+    case UT_PIXEL_FORMAT_DEPTH32F: {
         float d = finite_or_zero(rgba[0]);
         memcpy(p, &d, 4);
         break;
     }
-    case UT_PIXEL_DEFAULT:
+    case UT_PIXEL_FORMAT_DEFAULT:
         break;
     }
 }
@@ -218,7 +218,7 @@ void ut__image_row_rgba(const ut_image *img, int y, float *rgba)
     size_t px = ut_image_pixel_size(img->format);
     const unsigned char *p = img->data + (size_t)y * img->stride;
     int x;
-    if (img->format == UT_PIXEL_RGBAF32) {
+    if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
         memcpy(rgba, p, (size_t)img->width * 16);
         return;
     }
@@ -231,7 +231,7 @@ void ut__image_row_u8(const ut_image *img, int y, bool srgb, uint8_t *rgba)
     size_t px = ut_image_pixel_size(img->format);
     const unsigned char *p = img->data + (size_t)y * img->stride;
     int x, i;
-    if (img->format == UT_PIXEL_RGBA8 && !srgb) {
+    if (img->format == UT_PIXEL_FORMAT_RGBA8 && !srgb) {
         memcpy(rgba, p, (size_t)img->width * 4);
         return;
     }

@@ -10,7 +10,7 @@
 struct ut_image {
     ut_context     *ctx;
     int             width, height;   /* 1..65536 each */
-    ut_pixel_format format;          /* never UT_PIXEL_DEFAULT */
+    ut_pixel_format format;          /* never UT_PIXEL_FORMAT_DEFAULT */
     size_t          stride;          /* bytes per row = width * ut_image_pixel_size(format) */
     unsigned char  *data;            /* height * stride bytes, row 0 (the top row) first */
 };

@@ -724,7 +724,7 @@ double ut__tess_screen_tol(const ut__object *o, const ut_camera *cam, int height
     q.y = fmin(fmax(cam->from.y, lo.y), hi.y);
     q.z = fmin(fmax(cam->from.z, lo.z), hi.z);
     d = fmax(ut_v3d_length(ut_v3d_sub(q, cam->from)), cam->hither);
-    px = cam->projection == UT_PROJ_ORTHO
+    px = cam->projection == UT_PROJECTION_ORTHO
              ? cam->ortho_height / height
              : 2 * d * tan(cam->fov_deg * (3.14159265358979323846 / 360)) / height;
     px /= max_stretch(&o->xf);

@@ -47,7 +47,7 @@ uint16_t ut__fb_pack(const float rgb[3], ut_fb_format fmt, bool dither, int x, i
 {
     unsigned r = ut__fb_quantize(rgb[0], 5, dither, x, y);
     unsigned b = ut__fb_quantize(rgb[2], 5, dither, x, y);
-    if (fmt == UT_FB_RGB565)
+    if (fmt == UT_FB_FORMAT_RGB565)
         return (uint16_t)(r << 11 | ut__fb_quantize(rgb[1], 6, dither, x, y) << 5 | b);
     return (uint16_t)(r << 10 | ut__fb_quantize(rgb[1], 5, dither, x, y) << 5 | b);
 }
@@ -55,7 +55,7 @@ uint16_t ut__fb_pack(const float rgb[3], ut_fb_format fmt, bool dither, int x, i
 /* The three 8-bit channels a framebuffer word shows. */
 static void unpack8(uint16_t v, ut_fb_format fmt, unsigned out[3])
 {
-    if (fmt == UT_FB_RGB565) {
+    if (fmt == UT_FB_FORMAT_RGB565) {
         out[0] = ut__fb_expand((v >> 11) & 31, 5);
         out[1] = ut__fb_expand((v >> 5) & 63, 6);
     } else {
@@ -71,7 +71,7 @@ void ut__fb_apply_u8(uint8_t *rgba, int w, int h, ut_fb_format fmt, bool dither)
 {
     uint8_t lut5[16][256], lut6[16][256];
     int x, y, k, v, b;
-    if (fmt != UT_FB_RGB555 && fmt != UT_FB_RGB565)
+    if (fmt != UT_FB_FORMAT_RGB555 && fmt != UT_FB_FORMAT_RGB565)
         return;
     for (b = 0; b < (dither ? 16 : 1); b++)
         for (v = 0; v < 256; v++) {
@@ -85,14 +85,14 @@ void ut__fb_apply_u8(uint8_t *rgba, int w, int h, ut_fb_format fmt, bool dither)
             uint8_t *p = rgba + 4 * ((size_t)y * (size_t)w + (size_t)x);
             b = dither ? (y & 3) * 4 + (x & 3) : 0;
             for (k = 0; k < 3; k++)
-                p[k] = k == 1 && fmt == UT_FB_RGB565 ? lut6[b][p[k]] : lut5[b][p[k]];
+                p[k] = k == 1 && fmt == UT_FB_FORMAT_RGB565 ? lut6[b][p[k]] : lut5[b][p[k]];
         }
 }
 
 void ut__fb_apply_f32(float *rgba, int w, int h, ut_fb_format fmt, bool dither)
 {
     int x, y, k;
-    if (fmt != UT_FB_RGB555 && fmt != UT_FB_RGB565)
+    if (fmt != UT_FB_FORMAT_RGB555 && fmt != UT_FB_FORMAT_RGB565)
         return;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {

@@ -21,7 +21,7 @@ static void on_span(void *user, const ut__span *s)
 
 bool ut__hw_models(const ut_render_opts *o)
 {
-    return o->hw == UT_HW_TMS34020 || o->hw == UT_HW_SGI_GTX || o->hw == UT_HW_I860;
+    return o->fb.hw == UT_HW_TMS34020 || o->fb.hw == UT_HW_SGI_GTX || o->fb.hw == UT_HW_I860;
 }
 
 ut_status ut__hw_begin(ut_context *ctx, const ut_render_opts *o, ut__raster_desc *rd,
@@ -34,25 +34,25 @@ ut_status ut__hw_begin(ut_context *ctx, const ut_render_opts *o, ut__raster_desc
     if (!(run = ut__calloc(ctx, 1, sizeof *run)))
         return ut__nomem(ctx, "the hardware model");
     run->ctx = ctx;
-    run->hw = o->hw;
+    run->hw = o->fb.hw;
     run->w = rd->w;
     run->h = rd->h;
     run->ss = rd->ss;
     run->zbuffer = rd->depth_test;
-    run->bpp = o->hw == UT_HW_SGI_GTX ? 24
-               : (o->fb == UT_FB_RGB555 || o->fb == UT_FB_RGB565) ? 16 : 8;
+    run->bpp = o->fb.hw == UT_HW_SGI_GTX ? 24
+               : (o->fb.format == UT_FB_FORMAT_RGB555 || o->fb.format == UT_FB_FORMAT_RGB565) ? 16 : 8;
     /* owners: 16-row bands of output rows, or the 20 engines */
-    run->n_owners = o->hw == UT_HW_SGI_GTX ? 20 : (rd->h + 15) / 16 + 1;
+    run->n_owners = o->fb.hw == UT_HW_SGI_GTX ? 20 : (rd->h + 15) / 16 + 1;
     run->own = ut__calloc(ctx, (size_t)run->n_owners, sizeof *run->own);
-    if (run->own && o->hw == UT_HW_SGI_GTX)
+    if (run->own && o->fb.hw == UT_HW_SGI_GTX)
         run->cover = ut__calloc(ctx, (size_t)rd->w * (size_t)rd->h, sizeof *run->cover);
-    if (!run->own || (o->hw == UT_HW_SGI_GTX && !run->cover)) {
+    if (!run->own || (o->fb.hw == UT_HW_SGI_GTX && !run->cover)) {
         ut__hw_free(run);
         return ut__nomem(ctx, "the hardware model's counters");
     }
     rd->span = on_span;
     rd->span_user = run;
-    if (o->hw == UT_HW_SGI_GTX) {
+    if (o->fb.hw == UT_HW_SGI_GTX) {
         rd->interleave = UT__IL_SGI;
         rd->engines = 20;
         rd->engine_samples = run->engine_samples;

@@ -14,12 +14,12 @@ static const char *const expected_out = "(expected .png .exr .ppm .rgbx)";
 ut_file_format ut_file_format_from_path(const char *path)
 {
     if (!path)
-        return UT_FILE_DEFAULT;
-    if (ut__has_ext(path, "png")) return UT_FILE_PNG;
-    if (ut__has_ext(path, "exr")) return UT_FILE_EXR;
-    if (ut__has_ext(path, "ppm")) return UT_FILE_PPM;
-    if (ut__has_ext(path, "rgbx")) return UT_FILE_RGBX;
-    return UT_FILE_DEFAULT;
+        return UT_FILE_FORMAT_DEFAULT;
+    if (ut__has_ext(path, "png")) return UT_FILE_FORMAT_PNG;
+    if (ut__has_ext(path, "exr")) return UT_FILE_FORMAT_EXR;
+    if (ut__has_ext(path, "ppm")) return UT_FILE_FORMAT_PPM;
+    if (ut__has_ext(path, "rgbx")) return UT_FILE_FORMAT_RGBX;
+    return UT_FILE_FORMAT_DEFAULT;
 }
 
 /* The extension of path for messages ("" if none). */
@@ -54,9 +54,9 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
     memset(&o, 0, sizeof o);
     if (opts)
         o = *opts;
-    if (o.format == UT_FILE_DEFAULT) {
+    if (o.format == UT_FILE_FORMAT_DEFAULT) {
         o.format = ut_file_format_from_path(path);
-        if (o.format == UT_FILE_DEFAULT) {
+        if (o.format == UT_FILE_FORMAT_DEFAULT) {
             const char *ext = extension(path);
             if (!ext[0])
                 return ut__fail(ctx, UT_ERR_ARG, "%s: no output extension %s", path,
@@ -64,18 +64,18 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
             return ut__fail(ctx, UT_ERR_ARG, "%s: unknown output extension '%s' %s", path, ext,
                             expected_out);
         }
-    } else if (o.format < UT_FILE_PNG || o.format > UT_FILE_RGBX) {
+    } else if (o.format < UT_FILE_FORMAT_PNG || o.format > UT_FILE_FORMAT_RGBX) {
         return ut__fail(ctx, UT_ERR_RANGE, "%s: format is %d, not a ut_file_format", path,
                         (int)o.format);
     }
-    if (o.format == UT_FILE_PNG) {
+    if (o.format == UT_FILE_FORMAT_PNG) {
         if (!ut_feature_available(UT_FEATURE_PNG))
             return missing_feature(ctx, path, UT_FEATURE_PNG, "PNG output");
         if (o.png_bits != 0 && o.png_bits != 8 && o.png_bits != 16)
             return ut__fail(ctx, UT_ERR_RANGE, "%s: png_bits is %d, expected 8 or 16", path,
                             o.png_bits);
     }
-    if (o.format == UT_FILE_EXR && !ut_feature_available(UT_FEATURE_EXR))
+    if (o.format == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR))
         return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR output");
 
     if ((st = ut__out_open(ctx, path, &of)) != UT_OK)
@@ -85,9 +85,9 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
     log_fn = ctx->log_fn;
     ctx->log_fn = NULL;
     switch (o.format) {
-    case UT_FILE_PNG: st = ut__write_png(img, of.fp, &o); break;
-    case UT_FILE_EXR: st = ut__write_exr(img, of.tmp, &o); break;
-    case UT_FILE_PPM: st = ut__write_ppm(img, of.fp, &o); break;
+    case UT_FILE_FORMAT_PNG: st = ut__write_png(img, of.fp, &o); break;
+    case UT_FILE_FORMAT_EXR: st = ut__write_exr(img, of.tmp, &o); break;
+    case UT_FILE_FORMAT_PPM: st = ut__write_ppm(img, of.fp, &o); break;
     default: st = ut__write_rgbx(img, of.fp, &o); break;
     }
     ctx->log_fn = log_fn;
@@ -115,17 +115,17 @@ ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
         return ut__fail(ctx, UT_ERR_ARG, "ut_image_read: path is NULL or empty");
     f = ut_file_format_from_path(path);
     switch (f) {
-    case UT_FILE_PNG:
+    case UT_FILE_FORMAT_PNG:
         if (!ut_feature_available(UT_FEATURE_PNG))
             return missing_feature(ctx, path, UT_FEATURE_PNG, "PNG input");
         break;
-    case UT_FILE_EXR:
+    case UT_FILE_FORMAT_EXR:
         if (!ut_feature_available(UT_FEATURE_EXR))
             return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR input");
         return ut__read_exr(ctx, path, out);
-    case UT_FILE_PPM:
+    case UT_FILE_FORMAT_PPM:
         break;
-    case UT_FILE_RGBX:
+    case UT_FILE_FORMAT_RGBX:
         return ut__fail(ctx, UT_ERR_ARG, "%s: raw RGBx files have no header: read them with "
                         "ut_image_read_rgbx and the size", path);
     default:
@@ -134,7 +134,7 @@ ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
     }
     if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
         return st;
-    if (f == UT_FILE_PNG)
+    if (f == UT_FILE_FORMAT_PNG)
         st = ut__read_png(ctx, path, (const unsigned char *)data, n, out);
     else
         st = ut__read_ppm(ctx, path, (const unsigned char *)data, n, out);
@@ -175,7 +175,7 @@ ut_status ut_image_read_rgbx(ut_context *ctx, const char *path, int width, int h
         return ut__fail(ctx, UT_ERR_PARSE, "%s: expected %zu bytes of raw RGBx data (%d x %d x "
                         "4), found %zu", path, want, width, height, n);
     }
-    if ((st = ut_image_create(ctx, width, height, UT_PIXEL_RGBA8, &img)) != UT_OK) {
+    if ((st = ut_image_create(ctx, width, height, UT_PIXEL_FORMAT_RGBA8, &img)) != UT_OK) {
         ut__free(ctx, data);
         return st;
     }

@@ -265,7 +265,7 @@ static ut_status read_exr(exr_rd *r)
                             cl->num_channels == 1 ? "" : "s");
         r->grey = true;
     }
-    if ((st = ut_image_create(r->ctx, (int)w, (int)h, UT_PIXEL_RGBAF32, &r->img)) != UT_OK)
+    if ((st = ut_image_create(r->ctx, (int)w, (int)h, UT_PIXEL_FORMAT_RGBAF32, &r->img)) != UT_OK)
         return st;
     {
         float *f = (float *)(void *)r->img->data;

@@ -103,7 +103,7 @@ static ut_status ent_view(nff_reader *r)
     ut_status st;
     double d;
     memset(c, 0, sizeof *c);
-    c->projection = UT_PROJ_PERSPECTIVE;
+    c->projection = UT_PROJECTION_PERSPECTIVE;
     r->has_yon = false;
     if ((st = keyword(r, "from")) != UT_OK || (st = vec3(r, &c->from, "'from'")) ||
         (st = keyword(r, "at")) != UT_OK || (st = vec3(r, &c->at, "'at'")) ||
@@ -164,7 +164,7 @@ static ut_status ent_light(nff_reader *r)
     char w[48];
     double d;
     memset(&l, 0, sizeof l);
-    l.kind = UT_LIGHT_POINT;
+    l.kind = UT_LIGHT_KIND_POINT;
     l.color.x = l.color.y = l.color.z = 1.0f;
     if ((st = vec3(r, &l.position, "the light position")) != UT_OK)
         return st;

@@ -103,16 +103,16 @@ static ut_status st_texture(utah_reader *r)
                                "a wrap mode")) != UT_OK)
             return st;
         if (kw[0] == 'f') {
-            if (!strcmp(val, "nearest")) o.filter = UT_TEX_NEAREST;
-            else if (!strcmp(val, "bilinear")) o.filter = UT_TEX_BILINEAR;
-            else if (!strcmp(val, "trilinear")) o.filter = UT_TEX_TRILINEAR;
-            else if (!strcmp(val, "area")) o.filter = UT_TEX_AREA;
+            if (!strcmp(val, "nearest")) o.filter = UT_TEX_FILTER_NEAREST;
+            else if (!strcmp(val, "bilinear")) o.filter = UT_TEX_FILTER_BILINEAR;
+            else if (!strcmp(val, "trilinear")) o.filter = UT_TEX_FILTER_TRILINEAR;
+            else if (!strcmp(val, "area")) o.filter = UT_TEX_FILTER_AREA;
             else
                 return ut__lex_fail(lx, UT_ERR_PARSE, "expected nearest, bilinear, trilinear or "
                                     "area after 'filter', found '%s'", val);
         } else {
-            if (!strcmp(val, "repeat")) o.wrap = UT_TEX_REPEAT;
-            else if (!strcmp(val, "clamp")) o.wrap = UT_TEX_CLAMP;
+            if (!strcmp(val, "repeat")) o.wrap = UT_TEX_WRAP_REPEAT;
+            else if (!strcmp(val, "clamp")) o.wrap = UT_TEX_WRAP_CLAMP;
             else
                 return ut__lex_fail(lx, UT_ERR_PARSE, "expected repeat or clamp after 'wrap', "
                                     "found '%s'", val);
@@ -210,7 +210,7 @@ static ut_status st_camera(utah_reader *r)
         } else if (!strcmp(kw, "yon")) {
             st = ut__lex_double(lx, false, &cam.yon, "the yon distance");
         } else if (!strcmp(kw, "ortho")) {
-            cam.projection = UT_PROJ_ORTHO;
+            cam.projection = UT_PROJECTION_ORTHO;
             st = ut__lex_double(lx, false, &cam.ortho_height, "the ortho view height");
         } else {
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected from, at, up, angle, hither, yon or "
@@ -244,11 +244,11 @@ static ut_status st_light(utah_reader *r)
     if ((st = ut__lex_word(lx, false, kw, sizeof kw, "'point' or 'directional'")) != UT_OK)
         return st;
     if (!strcmp(kw, "point")) {
-        l.kind = UT_LIGHT_POINT;
+        l.kind = UT_LIGHT_KIND_POINT;
         st = vec3(lx, &l.position, "the light position (3 numbers)");
         l.position = ut_m4d_apply_point(&r->rs->xf, l.position);
     } else if (!strcmp(kw, "directional")) {
-        l.kind = UT_LIGHT_DIRECTIONAL;
+        l.kind = UT_LIGHT_KIND_DIRECTIONAL;
         st = vec3(lx, &l.direction, "the light direction (3 numbers)");
         l.direction = ut_m4d_apply_vector(&r->rs->xf, l.direction);
     } else {
@@ -406,38 +406,38 @@ static ut_status st_render(utah_reader *r)
     if ((st = ut__lex_word(lx, false, key, sizeof key, "a render setting")) != UT_OK)
         return st;
     if (!strcmp(key, "dither")) {
-        o->dither = true;
+        o->fb.dither = true;
         return UT_OK;
     }
     if (!strcmp(key, "ss") || !strcmp(key, "subpixel-bits") || !strcmp(key, "zbits") ||
         !strcmp(key, "depth") || !strcmp(key, "tess")) {
         if ((st = ut__lex_long(lx, false, 0, 1 << 16, &n, key)) != UT_OK)
             return st;
-        if (!strcmp(key, "ss")) o->supersample = (int)n;
-        else if (!strcmp(key, "subpixel-bits")) o->subpixel_bits = (int)n;
-        else if (!strcmp(key, "zbits")) o->zbits = (int)n;
-        else if (!strcmp(key, "depth")) o->depth = (int)n;
-        else o->tess = (int)n;
+        if (!strcmp(key, "ss")) o->raster.supersample = (int)n;
+        else if (!strcmp(key, "subpixel-bits")) o->fixed.subpixel_bits = (int)n;
+        else if (!strcmp(key, "zbits")) o->fixed.zbits = (int)n;
+        else if (!strcmp(key, "depth")) o->ray.depth = (int)n;
+        else o->tess.n = (int)n;
         return UT_OK;
     }
     if (!strcmp(key, "bsp-heuristic")) {
         if ((st = ut__lex_long(lx, false, 0, 1, &n, "the BSP heuristic (0 or 1)")) != UT_OK)
             return st;
-        o->bsp_heuristic = (int)n;
+        o->raster.bsp_root = n ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
         return UT_OK;
     }
     if (!strcmp(key, "tol"))
-        return ut__lex_double(lx, false, &o->tol, "the tolerance");
+        return ut__lex_double(lx, false, &o->tess.tol, "the tolerance");
     if ((st = ut__lex_word(lx, false, val, sizeof val, "a value")) != UT_OK)
         return st;
     if (!strcmp(key, "mode")) ok = ut_mode_parse(val, &o->mode);
-    else if (!strcmp(key, "visibility")) ok = ut_visibility_parse(val, &o->visibility);
+    else if (!strcmp(key, "visibility")) ok = ut_visibility_parse(val, &o->raster.visibility);
     else if (!strcmp(key, "view")) ok = ut_view_parse(val, &o->view);
-    else if (!strcmp(key, "path")) ok = ut_path_parse(val, &o->path);
-    else if (!strcmp(key, "filter")) ok = ut_filter_parse(val, &o->filter);
-    else if (!strcmp(key, "fb")) ok = ut_fb_parse(val, &o->fb);
+    else if (!strcmp(key, "path")) ok = ut_path_parse(val, &o->raster.path);
+    else if (!strcmp(key, "filter")) ok = ut_filter_parse(val, &o->raster.filter);
+    else if (!strcmp(key, "fb")) ok = ut_fb_format_parse(val, &o->fb.format);
     else if (!strcmp(key, "lighting")) ok = ut_lighting_parse(val, &o->lighting);
-    else if (!strcmp(key, "accel")) ok = ut_accel_parse(val, &o->accel);
+    else if (!strcmp(key, "accel")) ok = ut_accel_parse(val, &o->ray.accel);
     else
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
                             "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "

@@ -368,12 +368,12 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     for (i = 0; i < jb->n_lights; i++) {
         const ut_light *l = &jb->lights[i];
         ut__ray s;
-        ut_vec3d L = l->kind == UT_LIGHT_DIRECTIONAL ? ut_v3d_scale(l->direction, -1)
+        ut_vec3d L = l->kind == UT_LIGHT_KIND_DIRECTIONAL ? ut_v3d_scale(l->direction, -1)
                                                      : ut_v3d_sub(l->position, p);
         if (!(ut_v3d_dot(nsf, L) > 0))    /* facing away: no shadow ray (SPD rule 10) */
             continue;
         s.o = ut__offset(p, ut_v3d_dot(L, nf) >= 0 ? nf : ut_v3d_scale(nf, -1), pr->scale);
-        if (l->kind == UT_LIGHT_DIRECTIONAL) {
+        if (l->kind == UT_LIGHT_KIND_DIRECTIONAL) {
             s.d = ut_v3d_normalize(L);
             s.tmax = HUGE_VAL;
         } else {
@@ -391,7 +391,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     out[0] = col[0];
     out[1] = col[1];
     out[2] = col[2];
-    if (depth >= jb->o->depth)
+    if (depth >= jb->o->ray.depth)
         return;
     kr = m[UT_MT_KS];
     kt = m[UT_MT_TRANSMIT];
@@ -401,7 +401,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
         if (!ut__transmit_dir(dn, nsf, nf, eta, &tdir)) {  /* total internal reflection */
             kr += kt;
             kt = 0;
-        } else if (jb->o->spd || weight * kt >= UT__RAY_CUTOFF) {
+        } else if (jb->o->ray.spd || weight * kt >= UT__RAY_CUTOFF) {
             double c3[3];
             w->refract++;
             spawn(jb, w, p, ut_v3d_scale(nf, -1), pr->scale, tdir, depth + 1, weight * kt, c3);
@@ -411,8 +411,8 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     }
     /* SPD rule 8: rays hitting reflective or transmitting surfaces spawn reflection rays,
      * so under --spd a transmitter with Ks = 0 spawns one too (of weight 0) */
-    if ((kr > 0 && (jb->o->spd || weight * kr >= UT__RAY_CUTOFF)) ||
-        (jb->o->spd && m[UT_MT_TRANSMIT] > 0)) {
+    if ((kr > 0 && (jb->o->ray.spd || weight * kr >= UT__RAY_CUTOFF)) ||
+        (jb->o->ray.spd && m[UT_MT_TRANSMIT] > 0)) {
         double c3[3];
         w->reflect++;
         spawn(jb, w, p, nf, pr->scale, ut__reflect_dir(dn, nsf, nf), depth + 1, weight * kr,
@@ -457,7 +457,7 @@ static void sample(const job *jb, worker *w, double x, double y, double c[3])
 static void store_pixel(ut_image *img, int x, int y, const float v[4])
 {
     int k;
-    if (img->format == UT_PIXEL_RGBAF32) {
+    if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
         memcpy(img->data + (size_t)y * img->stride + (size_t)x * 16, v, 4 * sizeof *v);
     } else {
         uint8_t *d = img->data + (size_t)y * img->stride + (size_t)x * 4;
@@ -485,7 +485,7 @@ static void tile_task(void *user, size_t i, int wi)
     const job *jb = user;
     worker *w = &jb->w[wi];
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
-    int ss = jb->o->supersample, x, y, a, b;
+    int ss = jb->o->raster.supersample, x, y, a, b;
     for (y = ty; y < ty + TILE && y < jb->o->height; y++)
         for (x = tx; x < tx + TILE && x < jb->o->width; x++) {
             double acc[3] = { 0, 0, 0 }, c[3];
@@ -534,7 +534,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *
     memset(&jb, 0, sizeof jb);
     jb.o = o;
     jb.img = img;
-    if (o->filter == UT_FILTER_TENT3 || o->filter == UT_FILTER_TENT5) {
+    if (o->raster.filter == UT_FILTER_TENT3 || o->raster.filter == UT_FILTER_TENT5) {
         size_t n = (size_t)o->width * (size_t)o->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix)))
             return ut__nomem(ctx, "the tent filter's image");
@@ -542,7 +542,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *
     for (y = 0; y < o->height; y++)
         for (x = 0; x < o->width; x++) {
             double c[3];
-            if (o->spd) {
+            if (o->ray.spd) {
                 const float *a = rgb + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
                 for (k = 0; k < 3; k++)
                     c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
@@ -555,7 +555,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *
         }
     if (jb.pix) {
         st = ut__resolve_tent(ctx, o->width, o->height,
-                              o->filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
+                              o->raster.filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
                               jb.pix);
         for (y = 0; st == UT_OK && y < o->height; y++)
             for (x = 0; x < o->width; x++)
@@ -568,7 +568,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *
 static void tile_progress(void *user, size_t done, size_t n)
 {
     const ut_render_opts *o = user;
-    o->progress(o->progress_user, 0.1 + 0.9 * (double)done / (double)n);
+    o->progress.fn(o->progress.user, 0.1 + 0.9 * (double)done / (double)n);
 }
 
 ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
@@ -587,7 +587,7 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_o
         return ut__fail(ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to the "
                         "view direction");
     v->up = ut_v3d_cross(v->right, v->fwd);
-    v->ortho = cam.projection == UT_PROJ_ORTHO;
+    v->ortho = cam.projection == UT_PROJECTION_ORTHO;
     v->tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
     v->half_h = cam.ortho_height / 2;
     v->aspect = (double)o->width / o->height;
@@ -601,13 +601,13 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_o
         v->n_lights = sc->n_lights;
     } else {                    /* as the rasterizer: a white headlight along the view */
         memset(&v->head, 0, sizeof v->head);
-        v->head.kind = UT_LIGHT_DIRECTIONAL;
+        v->head.kind = UT_LIGHT_KIND_DIRECTIONAL;
         v->head.direction = v->fwd;
         v->head.color.x = v->head.color.y = v->head.color.z = 1;
         v->lights = &v->head;
         v->n_lights = 1;
     }
-    if (o->spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
+    if (o->ray.spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
         double f = sqrt((double)v->n_lights) / (2.0 * (double)v->n_lights);
         if (!(v->scaled = ut__calloc(ctx, v->n_lights, sizeof *v->scaled)))
             return ut__nomem(ctx, "the SPD lights");
@@ -639,7 +639,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     double t0 = ut__now_ms(), t1;
     int threads = o->threads, k;
     size_t i, n_tiles, scratch = 0;
-    int tess = o->tess ? o->tess : 16;
+    int tess = o->tess.n ? o->tess.n : 16;
     memset(&jb, 0, sizeof jb);
     memset(&rt, 0, sizeof rt);
     if ((st = ut__rview_setup(ctx, sc, o, &v)) != UT_OK)
@@ -662,7 +662,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     jb.n_lights = v.n_lights;
     if ((st = ut__lightenv_init(ctx, &jb.env, v.lights, v.n_lights, sc->materials,
                                 sc->n_materials, v.ambient, o->lighting)) != UT_OK ||
-        (st = ut__rt_build(ctx, sc, tess, o->accel, &rt)) != UT_OK)
+        (st = ut__rt_build(ctx, sc, tess, o->ray.accel, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
     if (!(jb.w = ut__calloc(ctx, (size_t)threads, sizeof *jb.w))) {
@@ -674,16 +674,16 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         w->tc.rt = &rt;
         w->tc.cnt = &w->cnt;
         w->vis = ut__calloc(ctx, jb.n_lights, sizeof *w->vis);
-        if (o->accel == UT_ACCEL_GRID)
+        if (o->ray.accel == UT_ACCEL_GRID)
             w->tc.mail = ut__calloc(ctx, rt.n_prims ? rt.n_prims : 1, sizeof *w->tc.mail);
-        if (!w->vis || (o->accel == UT_ACCEL_GRID && !w->tc.mail)) {
+        if (!w->vis || (o->ray.accel == UT_ACCEL_GRID && !w->tc.mail)) {
             st = ut__nomem(ctx, "ray worker scratch");
             goto done;
         }
         scratch += jb.n_lights * sizeof *w->vis +
-                   (o->accel == UT_ACCEL_GRID ? rt.n_prims * sizeof *w->tc.mail : 0);
+                   (o->ray.accel == UT_ACCEL_GRID ? rt.n_prims * sizeof *w->tc.mail : 0);
     }
-    if (o->filter == UT_FILTER_TENT3 || o->filter == UT_FILTER_TENT5) {
+    if (o->raster.filter == UT_FILTER_TENT3 || o->raster.filter == UT_FILTER_TENT5) {
         size_t n = (size_t)o->width * (size_t)o->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix))) {
             st = ut__nomem(ctx, "the tent filter's image");
@@ -691,7 +691,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         }
         scratch += 2 * n * sizeof *jb.pix;
     }
-    if (o->spd) {
+    if (o->ray.spd) {
         /* kept across renders (ut__keep_arena): every corner is written before it is read */
         size_t n = (size_t)(o->width + 1) * (size_t)(o->height + 1) * 3;
         if (n > (size_t)-1 / sizeof *jb.corners ||
@@ -708,11 +708,11 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     }
     t1 = ut__now_ms();
     stats->setup_ms = t1 - t0;
-    if (o->progress)
-        o->progress(o->progress_user, 0.1);
-    st = ut__parallel_for_progress(ctx, threads, n_tiles, o->spd ? corner_task : tile_task, &jb,
-                                   o->progress ? tile_progress : NULL, (void *)o);
-    if (st == UT_OK && o->spd) {   /* each pixel: the mean of its four corners */
+    if (o->progress.fn)
+        o->progress.fn(o->progress.user, 0.1);
+    st = ut__parallel_for_progress(ctx, threads, n_tiles, o->ray.spd ? corner_task : tile_task, &jb,
+                                   o->progress.fn ? tile_progress : NULL, (void *)o);
+    if (st == UT_OK && o->ray.spd) {   /* each pixel: the mean of its four corners */
         int x, y, W1 = o->width + 1;
         for (y = 0; y < o->height; y++)
             for (x = 0; x < o->width; x++) {
@@ -726,7 +726,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     if (st == UT_OK && jb.pix) {   /* the tent over the box-resolved pixels, as the raster */
         int x, y;
         st = ut__resolve_tent(ctx, o->width, o->height,
-                              o->filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
+                              o->raster.filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
                               jb.pix);
         for (y = 0; st == UT_OK && y < o->height; y++)
             for (x = 0; x < o->width; x++)
@@ -735,25 +735,25 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     stats->render_ms = ut__now_ms() - t1;
     for (k = 0; k < threads; k++) {
         const worker *w = &jb.w[k];
-        stats->rays_eye += w->eye;
-        stats->rays_eye_hit += w->eye_hit;
-        stats->rays_reflect += w->reflect;
-        stats->rays_refract += w->refract;
-        stats->rays_shadow += w->shadow;
-        stats->tests_triangle += w->cnt.tests[UT__PRIM_TRI];
-        stats->tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
-        stats->tests_cone += w->cnt.tests[UT__PRIM_CONE];
-        stats->tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
-        stats->accel_node_tests += w->cnt.node_tests;
+        stats->ray.eye += w->eye;
+        stats->ray.eye_hit += w->eye_hit;
+        stats->ray.reflect += w->reflect;
+        stats->ray.refract += w->refract;
+        stats->ray.shadow += w->shadow;
+        stats->ray.tests_triangle += w->cnt.tests[UT__PRIM_TRI];
+        stats->ray.tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
+        stats->ray.tests_cone += w->cnt.tests[UT__PRIM_CONE];
+        stats->ray.tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
+        stats->ray.node_tests += w->cnt.node_tests;
     }
     for (i = 0; i < rt.n_prims; i++)
-        stats->triangles_in += rt.prims[i].kind == UT__PRIM_TRI;
-    stats->primitives = rt.n_prims;
-    stats->accel_nodes = o->accel == UT_ACCEL_BVH ? ut__bvh_size(&rt)
-                         : o->accel == UT_ACCEL_GRID
+        stats->ray.triangles += rt.prims[i].kind == UT__PRIM_TRI;
+    stats->ray.primitives = rt.n_prims;
+    stats->ray.nodes = o->ray.accel == UT_ACCEL_BVH ? ut__bvh_size(&rt)
+                         : o->ray.accel == UT_ACCEL_GRID
                              ? (size_t)rt.grid.n[0] * rt.grid.n[1] * rt.grid.n[2] : 0;
-    stats->accel_bytes = rt.accel_bytes;
-    stats->accel_build_ms = rt.build_ms;
+    stats->ray.accel_bytes = rt.accel_bytes;
+    stats->ray.build_ms = rt.build_ms;
     stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
                              rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes + scratch +
                              (size_t)threads * sizeof *jb.w;

@@ -13,8 +13,8 @@ static const name_map modes[] = {
     { "ray", UT_MODE_RAY }, { NULL, 0 }
 };
 static const name_map visibilities[] = {
-    { "zbuffer", UT_VIS_ZBUFFER }, { "painter", UT_VIS_PAINTER }, { "bsp", UT_VIS_BSP },
-    { NULL, 0 }
+    { "zbuffer", UT_VISIBILITY_ZBUFFER }, { "painter", UT_VISIBILITY_PAINTER },
+    { "bsp", UT_VISIBILITY_BSP }, { NULL, 0 }
 };
 static const name_map paths[] = {
     { "float", UT_PATH_FLOAT }, { "fixed", UT_PATH_FIXED }, { "ref", UT_PATH_REF }, { NULL, 0 }
@@ -27,7 +27,11 @@ static const name_map filters[] = {
     { NULL, 0 }
 };
 static const name_map fbs[] = {
-    { "rgba8", UT_FB_RGBA8 }, { "rgb555", UT_FB_RGB555 }, { "rgb565", UT_FB_RGB565 }, { NULL, 0 }
+    { "rgba8", UT_FB_FORMAT_RGBA8 }, { "rgb555", UT_FB_FORMAT_RGB555 },
+    { "rgb565", UT_FB_FORMAT_RGB565 }, { NULL, 0 }
+};
+static const name_map bsp_roots[] = {
+    { "first", UT_BSP_ROOT_FIRST }, { "fewest-splits", UT_BSP_ROOT_FEWEST_SPLITS }, { NULL, 0 }
 };
 static const name_map hws[] = {
     { "none", UT_HW_NONE }, { "tms34020", UT_HW_TMS34020 }, { "sgi-gtx", UT_HW_SGI_GTX },
@@ -76,7 +80,8 @@ PARSER(ut_visibility_parse, ut_visibility, visibilities)
 PARSER(ut_path_parse, ut_path, paths)
 PARSER(ut_view_parse, ut_view, views)
 PARSER(ut_filter_parse, ut_filter, filters)
-PARSER(ut_fb_parse, ut_fb_format, fbs)
+PARSER(ut_fb_format_parse, ut_fb_format, fbs)
+PARSER(ut_bsp_root_parse, ut_bsp_root, bsp_roots)
 PARSER(ut_hw_parse, ut_hw, hws)
 PARSER(ut_lighting_parse, ut_lighting, lightings)
 PARSER(ut_accel_parse, ut_accel, accels)
@@ -118,13 +123,14 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     ut_scene_render_settings(sc, &s);
     /* the caller's fields win; the scene's settings fill the rest; then the defaults */
 #define FILL(f) if (!o.f) o.f = s.f
-    FILL(mode); FILL(visibility); FILL(view); FILL(path); FILL(subpixel_bits);
-    FILL(supersample); FILL(filter); FILL(fb); FILL(hw); FILL(lighting); FILL(zbits);
-    FILL(accel); FILL(tess); FILL(engine); FILL(depth); FILL(bsp_heuristic);
-    if (!o.dither) o.dither = s.dither;
-    if (!(o.tol > 0)) o.tol = s.tol;
+    FILL(mode); FILL(view); FILL(lighting);
+    FILL(raster.visibility); FILL(raster.path); FILL(raster.supersample); FILL(raster.filter);
+    FILL(raster.bsp_root); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
+    FILL(fb.format); FILL(fb.dither); FILL(fb.hw);
+    FILL(ray.accel); FILL(ray.depth); FILL(tess.n); FILL(engine.kind);
+    if (!(o.tess.tol > 0)) o.tess.tol = s.tess.tol;
 #undef FILL
-    if (!o.width && !o.height && o.spd)     /* the SPD timing protocol renders 512 x 512 */
+    if (!o.width && !o.height && o.ray.spd)   /* the SPD timing protocol renders 512 x 512 */
         o.width = o.height = 512;
     if (!o.width && !o.height) {
         o.width = s.width;
@@ -141,47 +147,57 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     else if (!o.height)
         o.height = o.width;
     if (!o.mode) o.mode = UT_MODE_FLAT;
-    if (!o.visibility) o.visibility = UT_VIS_ZBUFFER;
     if (!o.view) o.view = (sc && sc->has_camera) ? UT_VIEW_CAMERA : UT_VIEW_OBJECT;
-    if (!o.path) o.path = UT_PATH_FLOAT;
-    if (!o.subpixel_bits) o.subpixel_bits = 8;
-    if (!o.supersample) o.supersample = 1;
-    if (!o.filter) o.filter = UT_FILTER_BOX;
-    if (!o.fb) o.fb = UT_FB_RGBA8;
-    if (!o.hw) o.hw = UT_HW_NONE;
     if (!o.lighting) o.lighting = UT_LIGHTING_PHONG;
-    if (!o.zbits) o.zbits = 24;
-    if (!o.accel) o.accel = UT_ACCEL_BVH;
-    if (!o.engine) o.engine = UT_ENGINE_CPU;
     if (!o.threads) o.threads = ut_context_threads(ctx);
-    if (!o.depth) o.depth = 5;
+    if (!o.raster.visibility) o.raster.visibility = UT_VISIBILITY_ZBUFFER;
+    if (!o.raster.path) o.raster.path = UT_PATH_FLOAT;
+    if (!o.raster.supersample) o.raster.supersample = 1;
+    if (!o.raster.filter) o.raster.filter = UT_FILTER_BOX;
+    if (!o.raster.bsp_root) o.raster.bsp_root = UT_BSP_ROOT_FIRST;
+    if (!o.fixed.subpixel_bits) o.fixed.subpixel_bits = 8;
+    if (!o.fixed.zbits) o.fixed.zbits = 24;
+    if (!o.fb.format) o.fb.format = UT_FB_FORMAT_RGBA8;
+    if (!o.fb.hw) o.fb.hw = UT_HW_NONE;
+    if (!o.ray.accel) o.ray.accel = UT_ACCEL_BVH;
+    if (!o.ray.depth) o.ray.depth = 5;
+    if (!o.engine.kind) o.engine.kind = UT_ENGINE_CPU;
     if ((int)o.mode < 0 || o.mode > UT_MODE_RAY) return bad(ctx, "mode", o.mode, "enum");
-    if ((int)o.visibility < 0 || o.visibility > UT_VIS_BSP)
-        return bad(ctx, "visibility", o.visibility, "enum");
     if ((int)o.view < 0 || o.view > UT_VIEW_CAMERA) return bad(ctx, "view", o.view, "enum");
-    if ((int)o.path < 0 || o.path > UT_PATH_REF) return bad(ctx, "path", o.path, "enum");
-    if (o.subpixel_bits < 4 || o.subpixel_bits > 8)
-        return bad(ctx, "subpixel_bits", o.subpixel_bits, "4..8");
-    if (o.supersample < 1 || o.supersample > 16)
-        return bad(ctx, "supersample", o.supersample, "1..16");
-    if ((int)o.filter < 0 || o.filter > UT_FILTER_TENT5)
-        return bad(ctx, "filter", o.filter, "enum");
-    if ((int)o.fb < 0 || o.fb > UT_FB_RGB565) return bad(ctx, "fb", o.fb, "enum");
-    if ((int)o.hw < 0 || o.hw > UT_HW_I860) return bad(ctx, "hw", o.hw, "enum");
     if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_PHONG_REFLECT)
         return bad(ctx, "lighting", o.lighting, "enum");
-    if (o.zbits != 16 && o.zbits != 24 && o.zbits != 32)
-        return bad(ctx, "zbits", o.zbits, "16, 24 or 32");
-    if ((int)o.accel < 0 || o.accel > UT_ACCEL_NONE) return bad(ctx, "accel", o.accel, "enum");
-    if ((int)o.engine < 0 || o.engine > UT_ENGINE_CL) return bad(ctx, "engine", o.engine, "enum");
     if (o.threads < 1 || o.threads > 256) return bad(ctx, "threads", o.threads, "1..256");
-    if (o.depth < 1 || o.depth > UT__TRACE_DEPTH_MAX) return bad(ctx, "depth", o.depth, "1..64");
-    if (o.tess < 0 || o.tess > 1024) return bad(ctx, "tess", o.tess, "1..1024");
-    if (o.cl_device < 0) return bad(ctx, "cl_device", o.cl_device, ">= 0");
-    if (o.bsp_heuristic < 0 || o.bsp_heuristic > 1)
-        return bad(ctx, "bsp_heuristic", o.bsp_heuristic, "0 or 1");
-    if (o.tol < 0 || !isfinite(o.tol))
-        return ut__fail(ctx, UT_ERR_RANGE, "render option tol = %g must be >= 0", o.tol);
+    if ((int)o.raster.visibility < 0 || o.raster.visibility > UT_VISIBILITY_BSP)
+        return bad(ctx, "raster.visibility", o.raster.visibility, "enum");
+    if ((int)o.raster.path < 0 || o.raster.path > UT_PATH_REF)
+        return bad(ctx, "raster.path", o.raster.path, "enum");
+    if (o.raster.supersample < 1 || o.raster.supersample > 16)
+        return bad(ctx, "raster.supersample", o.raster.supersample, "1..16");
+    if ((int)o.raster.filter < 0 || o.raster.filter > UT_FILTER_TENT5)
+        return bad(ctx, "raster.filter", o.raster.filter, "enum");
+    if ((int)o.raster.bsp_root < 0 || o.raster.bsp_root > UT_BSP_ROOT_FEWEST_SPLITS)
+        return bad(ctx, "raster.bsp_root", o.raster.bsp_root, "enum");
+    if (o.fixed.subpixel_bits < 4 || o.fixed.subpixel_bits > 8)
+        return bad(ctx, "fixed.subpixel_bits", o.fixed.subpixel_bits, "4..8");
+    if (o.fixed.zbits != 16 && o.fixed.zbits != 24 && o.fixed.zbits != 32)
+        return bad(ctx, "fixed.zbits", o.fixed.zbits, "16, 24 or 32");
+    if (!(o.lines.offset >= 0) || !isfinite(o.lines.offset))
+        return ut__fail(ctx, UT_ERR_RANGE, "render option lines.offset = %g must be >= 0",
+                        (double)o.lines.offset);
+    if ((int)o.fb.format < 0 || o.fb.format > UT_FB_FORMAT_RGB565)
+        return bad(ctx, "fb.format", o.fb.format, "enum");
+    if ((int)o.fb.hw < 0 || o.fb.hw > UT_HW_I860) return bad(ctx, "fb.hw", o.fb.hw, "enum");
+    if ((int)o.ray.accel < 0 || o.ray.accel > UT_ACCEL_NONE)
+        return bad(ctx, "ray.accel", o.ray.accel, "enum");
+    if (o.ray.depth < 1 || o.ray.depth > UT__TRACE_DEPTH_MAX)
+        return bad(ctx, "ray.depth", o.ray.depth, "1..64");
+    if (o.tess.n < 0 || o.tess.n > 1024) return bad(ctx, "tess.n", o.tess.n, "1..1024");
+    if (o.tess.tol < 0 || !isfinite(o.tess.tol))
+        return ut__fail(ctx, UT_ERR_RANGE, "render option tess.tol = %g must be >= 0",
+                        o.tess.tol);
+    if ((int)o.engine.kind < 0 || o.engine.kind > UT_ENGINE_CL)
+        return bad(ctx, "engine.kind", o.engine.kind, "enum");
+    if (o.engine.cl_device < 0) return bad(ctx, "engine.cl_device", o.engine.cl_device, ">= 0");
     *out = o;
     return UT_OK;
 }

@@ -96,7 +96,7 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
 {
     ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
     ut_vec3d cen = ut_v3d_scale(ut_v3d_add(ut_v3d_add(w[0], w[1]), w[2]), 1.0 / 3), vn[3];
-    double S = r->o.supersample, rgba[4] = { 0, 0, 0, 1 };
+    double S = r->o.raster.supersample, rgba[4] = { 0, 0, 0, 1 };
     cv poly[UT__CLIP_MAX];
     ut_vec3f c;
     float col[4];
@@ -104,10 +104,10 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
     int k, j, n, n_attr = r->o.mode == UT_MODE_GOURAUD ? 3 : r->o.mode == UT_MODE_PHONG ? 6 : 0;
     ut_status st;
     memset(poly, 0, sizeof poly);
-    r->st->triangles_in++;
+    r->st->raster.triangles_in++;
     for (k = 0; k < 3; k++)
         if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
-            r->st->triangles_culled++;
+            r->st->raster.triangles_culled++;
             return UT_OK;
         }
     ng = ut_v3d_normalize(ng);
@@ -150,10 +150,10 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
         rgba[2] = c.z;
     }
     if (!(n = clip(poly, 3, n_attr))) {
-        r->st->triangles_clipped_away++;
+        r->st->raster.triangles_clipped_away++;
         return UT_OK;
     }
-    r->st->triangles_split += (size_t)(n - 3);
+    r->st->raster.triangles_split += (size_t)(n - 3);
     if ((st = ut__grow(r->ctx, (void **)&r->t, &r->cap, r->n + (size_t)(n - 2),
                        sizeof *r->t)) != UT_OK)
         return st;
@@ -161,7 +161,7 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
         tri *t = &r->t[r->n];
         const cv *v[3] = { &poly[0], &poly[k], &poly[k + 1] };
         double lox = INFINITY, hix = -INFINITY, loy = INFINITY, hiy = -INFINITY;
-        int W = r->o.width * r->o.supersample, H = r->o.height * r->o.supersample;
+        int W = r->o.width * r->o.raster.supersample, H = r->o.height * r->o.raster.supersample;
         for (j = 0; j < 3; j++) {
             double iw = 1 / v[j]->p[3];
             t->x[j] = (v[j]->p[0] * iw + 1) * 0.5 * r->o.width * S;
@@ -206,10 +206,10 @@ static ut_status walk_scene(ref *r)
         ut_mat4d nm;
         bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
         memset(&t, 0, sizeof t);
-        if (o->kind == UT__OBJ_PATCHES && r->o.tess > 0)
-            st = ut__tess_patches(r->ctx, &o->patches, r->o.tess, &t);
+        if (o->kind == UT__OBJ_PATCHES && r->o.tess.n > 0)
+            st = ut__tess_patches(r->ctx, &o->patches, r->o.tess.n, &t);
         else if (o->kind == UT__OBJ_PATCHES)
-            st = ut__tess_patches_tol(r->ctx, &o->patches, r->o.tol > 0 ? r->o.tol
+            st = ut__tess_patches_tol(r->ctx, &o->patches, r->o.tess.tol > 0 ? r->o.tess.tol
                                       : ut__tess_screen_tol(o, &cam, r->o.height), &t);
         else if (o->kind != UT__OBJ_MESH && o->kind != UT__OBJ_CURVE)
             st = ut__tess_object(r->ctx, o, 32, &t);
@@ -263,7 +263,7 @@ static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
 {
     double a[NA], q[3], s = 0;
     int k, j;
-    bool persp = r->o.mode == UT_MODE_PHONG || r->o.perspective_color;
+    bool persp = r->o.mode == UT_MODE_PHONG || r->o.raster.perspective_color;
     for (k = 0; k < 3; k++)
         s += q[k] = persp ? l[k] * t->iw[k] : l[k];
     for (j = 0; j < NA; j++)
@@ -288,7 +288,7 @@ static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
 static void draw_band(void *user, size_t band, int worker)
 {
     ref *r = user;
-    int S = r->o.supersample, W = r->o.width * S, H = r->o.height * S;
+    int S = r->o.raster.supersample, W = r->o.width * S, H = r->o.height * S;
     int y0 = (int)band * BAND * S, y1 = y0 + BAND * S > H ? H : y0 + BAND * S, x, y, k;
     double *col = r->col + (size_t)worker * r->band_samples * 4;
     double *dep = r->dep + (size_t)worker * r->band_samples;
@@ -366,13 +366,13 @@ static ut_status setup_camera(ref *r)
     if (!ut_m4d_look_at(cam.from, cam.at, cam.up, &view))
         return ut__fail(r->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
                         "the view direction");
-    r->ortho = cam.projection == UT_PROJ_ORTHO;
+    r->ortho = cam.projection == UT_PROJECTION_ORTHO;
     proj = r->ortho ? ut_m4d_ortho(cam.ortho_height, aspect, cam.hither, cam.yon)
                     : ut_m4d_perspective(cam.fov_deg, aspect, cam.hither, cam.yon);
     r->vp = ut_m4d_mul(&proj, &view);
     r->eye = cam.from;
     r->view_dir = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
-    r->headlight.kind = UT_LIGHT_DIRECTIONAL;       /* no lights: a white headlight */
+    r->headlight.kind = UT_LIGHT_KIND_DIRECTIONAL;       /* no lights: a white headlight */
     r->headlight.direction = r->view_dir;
     r->headlight.color.x = r->headlight.color.y = r->headlight.color.z = 1;
     return ut__lightenv_init(r->ctx, &r->env, r->sc->n_lights ? r->sc->lights : &r->headlight,
@@ -402,11 +402,11 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut_render_op
     t1 = ut__now_ms();
     stats->setup_ms = t1 - t0;
     px = (size_t)o->width * (size_t)o->height;
-    r.band_samples = (size_t)o->width * o->supersample * BAND * o->supersample;
+    r.band_samples = (size_t)o->width * o->raster.supersample * BAND * o->raster.supersample;
     r.col = ut__alloc_array(ctx, r.band_samples * 4 * (size_t)threads, sizeof *r.col);
     r.dep = ut__alloc_array(ctx, r.band_samples * (size_t)threads, sizeof *r.dep);
     r.shaded = ut__calloc(ctx, 3 * n_bands, sizeof *r.shaded);
-    r.out = img->format == UT_PIXEL_RGBAF32 ? (float *)(void *)img->data
+    r.out = img->format == UT_PIXEL_FORMAT_RGBAF32 ? (float *)(void *)img->data
                                             : ut__alloc_array(ctx, px * 4, sizeof *r.out);
     if (!r.col || !r.dep || !r.shaded || !r.out) {
         st = ut__nomem(ctx, "the reference path's buffers");
@@ -416,25 +416,25 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut_render_op
     r.passes = r.tests + n_bands;
     if ((st = ut__parallel_for(ctx, threads, n_bands, draw_band, &r)) != UT_OK)
         goto done;
-    if (o->filter != UT_FILTER_BOX &&
-        (st = ut__resolve_tent(ctx, o->width, o->height, o->filter == UT_FILTER_TENT3
+    if (o->raster.filter != UT_FILTER_BOX &&
+        (st = ut__resolve_tent(ctx, o->width, o->height, o->raster.filter == UT_FILTER_TENT3
                                ? UT__FILTER_TENT3 : UT__FILTER_TENT5, r.out)) != UT_OK)
         goto done;
-    if (img->format == UT_PIXEL_RGBA8)
+    if (img->format == UT_PIXEL_FORMAT_RGBA8)
         for (i = 0; i < 4 * px; i++)
             img->data[i] = ut__unorm8(r.out[i]);
     for (i = 0; i < n_bands; i++) {
-        stats->pixels_shaded += r.shaded[i];
-        stats->depth_tests += r.tests[i];
-        stats->depth_passes += r.passes[i];
+        stats->raster.pixels_shaded += r.shaded[i];
+        stats->raster.depth_tests += r.tests[i];
+        stats->raster.depth_passes += r.passes[i];
     }
-    stats->triangles_drawn = r.n;
+    stats->raster.triangles_drawn = r.n;
     stats->render_ms = ut__now_ms() - t1;
     stats->bytes_allocated = r.cap * sizeof *r.t + r.band_samples * 5 * (size_t)threads *
                              sizeof(double) + 3 * n_bands * sizeof(size_t) +
-                             (img->format == UT_PIXEL_RGBA8 ? px * 4 * sizeof(float) : 0);
+                             (img->format == UT_PIXEL_FORMAT_RGBA8 ? px * 4 * sizeof(float) : 0);
 done:
-    if (r.out && img->format != UT_PIXEL_RGBAF32)
+    if (r.out && img->format != UT_PIXEL_FORMAT_RGBAF32)
         ut__free(ctx, r.out);
     ut__free(ctx, r.col);
     ut__free(ctx, r.dep);

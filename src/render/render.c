@@ -20,50 +20,50 @@
 
 static const char *unsupported_reason(const ut_render_opts *o)
 {
-    if (o->engine == UT_ENGINE_CL) {       /* src/cl: kernels/zbuf.cl and kernels/ray.cl */
+    if (o->engine.kind == UT_ENGINE_CL) {       /* src/cl: kernels/zbuf.cl and kernels/ray.cl */
         if (!ut_feature_available(UT_FEATURE_OPENCL))
             return "--engine cl needs OpenCL: install ocl-icd-opencl-dev opencl-headers "
                    "pocl-opencl-icd and rebuild";
-        if (o->hw != UT_HW_NONE)
+        if (o->fb.hw != UT_HW_NONE)
             return "--hw models run on --engine cpu (their span hooks and interleaves are C)";
         if (o->mode == UT_MODE_RAY) {
-            if (o->accel != UT_ACCEL_BVH)
+            if (o->ray.accel != UT_ACCEL_BVH)
                 return "--engine cl traces a BVH: use --accel bvh (the default) or --engine "
                        "cpu";
         } else if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT &&
                    o->mode != UT_MODE_GOURAUD && o->mode != UT_MODE_PHONG) {
             return "--engine cl draws triangles (unlit, flat, gouraud, phong) and rays: --mode "
                    "wire and hidden draw lines on --engine cpu";
-        } else if (o->path == UT_PATH_REF) {
+        } else if (o->raster.path == UT_PATH_REF) {
             return "--path ref is the CPU's double-precision oracle: use --engine cpu";
         }
     }
-    if (o->mode == UT_MODE_RAY && o->hw != UT_HW_NONE)
+    if (o->mode == UT_MODE_RAY && o->fb.hw != UT_HW_NONE)
         return "--hw models raster hardware: use a raster mode, not --mode ray";
-    if (o->visibility != UT_VIS_ZBUFFER && o->mode == UT_MODE_HIDDEN)
+    if (o->raster.visibility != UT_VISIBILITY_ZBUFFER && o->mode == UT_MODE_HIDDEN)
         return "--mode hidden tests its lines against a Z-buffer of the faces: use "
                "--visibility zbuffer";
-    if (o->path == UT_PATH_REF) {          /* src/render/ref.c: the double-precision oracle */
+    if (o->raster.path == UT_PATH_REF) {          /* src/render/ref.c: the double-precision oracle */
         if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT && o->mode != UT_MODE_GOURAUD &&
             o->mode != UT_MODE_PHONG)
             return "--path ref draws --mode unlit, flat, gouraud and phong only: use --path "
                    "float";
-        if (o->visibility != UT_VIS_ZBUFFER)
+        if (o->raster.visibility != UT_VISIBILITY_ZBUFFER)
             return "--path ref resolves visibility with its Z-buffer only: use --visibility "
                    "zbuffer";
-        if (o->fb > UT_FB_RGBA8 || o->hw != UT_HW_NONE)
+        if (o->fb.format > UT_FB_FORMAT_RGBA8 || o->fb.hw != UT_HW_NONE)
             return "--path ref renders plain RGBA: no --fb or --hw";
         return NULL;
     }
-    if (o->path == UT_PATH_FIXED) {        /* src/raster/rast_fixed.c */
+    if (o->raster.path == UT_PATH_FIXED) {        /* src/raster/rast_fixed.c */
         if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT && o->mode != UT_MODE_GOURAUD &&
             o->mode != UT_MODE_PHONG)
             return "--path fixed draws --mode unlit, flat, gouraud and phong only (wire, "
                    "hidden and ray are not built on it yet; issue #4): use --path float";
-        if (o->perspective_color)
+        if (o->raster.perspective_color)
             return "--path fixed interpolates gouraud colours screen-affine only: drop "
                    "perspective colours or use --path float";
-        if (o->hw == UT_HW_SGI_GTX)
+        if (o->fb.hw == UT_HW_SGI_GTX)
             return "--path fixed runs in bands: no --hw sgi-gtx (its image-engine interleave "
                    "is on the float path)";
     }
@@ -96,8 +96,8 @@ static bool has_curves(const ut_scene *sc)
  * left to check is the image (RGBA8, box resolve) in ut__raster_imm_ok. */
 static bool immediate_candidate(const ut_render_opts *o, const ut_scene *sc)
 {
-    return o->threads == 1 && o->supersample == 1 && o->filter == UT_FILTER_BOX &&
-           o->path == UT_PATH_FLOAT && o->engine != UT_ENGINE_CL && o->mode != UT_MODE_HIDDEN &&
+    return o->threads == 1 && o->raster.supersample == 1 && o->raster.filter == UT_FILTER_BOX &&
+           o->raster.path == UT_PATH_FLOAT && o->engine.kind != UT_ENGINE_CL && o->mode != UT_MODE_HIDDEN &&
            !ut__hw_models(o) && !(sc && has_curves(sc));
 }
 
@@ -116,9 +116,9 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
     p->why_unsupported = unsupported_reason(&o);
     p->supported = p->why_unsupported == NULL;
     raster = o.mode != UT_MODE_RAY;
-    samples = (size_t)o.supersample * (size_t)o.supersample;
+    samples = (size_t)o.raster.supersample * (size_t)o.raster.supersample;
     /* Wire needs no depth; painter and BSP draw in order (no Z-buffer). */
-    p->zbuffer = raster && o.mode != UT_MODE_WIRE && o.visibility == UT_VIS_ZBUFFER;
+    p->zbuffer = raster && o.mode != UT_MODE_WIRE && o.raster.visibility == UT_VISIBILITY_ZBUFFER;
     if (p->zbuffer)   /* per worker band: 16 rows of samples */
         p->zbuffer_bytes = (size_t)o.width * 16 * samples * sizeof(float) *
                            (size_t)(o.threads < (o.height + 15) / 16 ? o.threads
@@ -131,12 +131,12 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
     p->lighting = o.mode == UT_MODE_FLAT || o.mode == UT_MODE_GOURAUD ||
                   o.mode == UT_MODE_PHONG || o.mode == UT_MODE_RAY;
     p->lights_used = p->lighting ? (sc && sc->n_lights ? sc->n_lights : 1) : 0;
-    p->opencl = o.engine == UT_ENGINE_CL;
+    p->opencl = o.engine.kind == UT_ENGINE_CL;
     if (sc)
         for (i = 0; i < sc->n_objects; i++) {
             if (o.mode != UT_MODE_RAY || sc->objects[i].kind == UT__OBJ_MESH ||
                 sc->objects[i].kind == UT__OBJ_PATCHES)   /* ray: spheres, cones analytic */
-                p->triangles_in += object_tris(&sc->objects[i], o.tess ? o.tess
+                p->triangles_in += object_tris(&sc->objects[i], o.tess.n ? o.tess.n
                                                : o.mode == UT_MODE_RAY ? 16 : 8);
             if (sc->objects[i].kind != UT__OBJ_MESH)
                 p->tessellation = true;
@@ -146,7 +146,7 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
          * none); secondary rays only if a material some object uses has ks or T > 0 */
         p->tessellation = false;
         p->shadow_rays = sc->n_objects > 0;
-        p->sample_buffer_bytes = o.spd ? (size_t)(o.width + 1) * (size_t)(o.height + 1) * 3 *
+        p->sample_buffer_bytes = o.ray.spd ? (size_t)(o.width + 1) * (size_t)(o.height + 1) * 3 *
                                          sizeof(float) : 0;
         for (i = 0; i < sc->n_objects; i++) {
             int mi = sc->objects[i].material;
@@ -157,7 +157,7 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
             if (m.ks > 0 || m.transmit > 0)
                 p->secondary_rays = true;
         }
-        if (o.depth <= 1)
+        if (o.ray.depth <= 1)
             p->secondary_rays = false;
     }
     return UT_OK;
@@ -503,11 +503,11 @@ static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float
         xyzw[0] = xyzw[1] = xyzw[2] = NULL;
     }
     if (n == 0) {
-        pr->stats->triangles_clipped_away++;
+        pr->stats->raster.triangles_clipped_away++;
         return UT_OK;
     }
     if (n > 3)
-        pr->stats->triangles_split += (size_t)(n - 3);
+        pr->stats->raster.triangles_split += (size_t)(n - 3);
     if (pr->fixed_cap) {
         if (pr->n_tris + (size_t)(n - 2) > pr->cap_tris) {
             pr->overflow = true;
@@ -532,7 +532,7 @@ static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float
 static float cue(const prep *pr, ut_vec3d p)
 {
     double d, t;
-    if (!pr->o.depth_cue)
+    if (!pr->o.lines.depth_cue)
         return 1;
     d = pr->ortho ? ut__v3_dot(ut__v3_sub(p, pr->eye), pr->view_dir)
                   : ut_v3d_length(ut__v3_sub(p, pr->eye));
@@ -600,7 +600,7 @@ static ut_status emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
 static ut_status emit_curve(prep *pr, const ut__object *o)
 {
     ut_material m = o->material >= 0 ? pr->sc->materials[o->material] : ut_material_default();
-    double tol = pr->o.tol > 0 ? pr->o.tol : ut__tess_screen_tol(o, &pr->cam, pr->o.height);
+    double tol = pr->o.tess.tol > 0 ? pr->o.tess.tol : ut__tess_screen_tol(o, &pr->cam, pr->o.height);
     ut_vec3d *pts = NULL;
     size_t n = 0, i;
     int pass;
@@ -641,10 +641,10 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     ut_status st;
     if (tex)
         prim |= TEX_PRIM;
-    pr->stats->triangles_in++;
+    pr->stats->raster.triangles_in++;
     for (k = 0; k < 3; k++)
         if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
-            pr->stats->triangles_culled++;
+            pr->stats->raster.triangles_culled++;
             return UT_OK;
         }
     ng = ut__v3_normalize(ng);
@@ -672,7 +672,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         else
             set_pos(&cv[k], clip_of(pr, w[k]));
     }
-    if (pr->o.path == UT_PATH_FIXED && !tex &&
+    if (pr->o.raster.path == UT_PATH_FIXED && !tex &&
         (mode == UT_MODE_FLAT || mode == UT_MODE_GOURAUD || mode == UT_MODE_PHONG)) {
         /* fixed path: the normal (face or vertex) as attributes and the object colour; the
          * rasterizer lights them in integers (src/shade/fixed.h) */
@@ -770,7 +770,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         break;
     }
     st = emit_clipped(pr, cv, n_attr, rgba, prim, sl);
-    if (tex && mode == UT_MODE_GOURAUD && !pr->o.perspective_color)
+    if (tex && mode == UT_MODE_GOURAUD && !pr->o.raster.perspective_color)
         for (i = n_before; i < pr->n_tris; i++)
             for (k = 0; k < 3; k++) {
                 ut__rvert *r = &pr->tris[i].v[k];
@@ -811,7 +811,7 @@ static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d 
         if (slot->used && cc_equal(&slot->key, &key)) {
             *w = slot->w;
             *vn = slot->vn;
-            pr->stats->corners_reused++;
+            pr->stats->raster.corners_reused++;
             return slot;
         }
         for (i = 0; i < k; i++)
@@ -935,7 +935,7 @@ static ut_status box_new(prep *pr)
                        sizeof *pr->boxes)) != UT_OK)
         return st;
     ut__raster_boxes(pr->tris + pr->n_boxed, pr->n_tris - pr->n_boxed, pr->o.width,
-                     pr->o.height, pr->o.supersample, pr->boxes + 4 * pr->n_boxed);
+                     pr->o.height, pr->o.raster.supersample, pr->boxes + 4 * pr->n_boxed);
     pr->n_boxed = pr->n_tris;
     return UT_OK;
 }
@@ -997,11 +997,11 @@ static void place_chunk(void *user, size_t i, int worker)
 
 static void add_counts(ut_render_stats *to, const ut_render_stats *from)
 {
-    to->triangles_in += from->triangles_in;
-    to->triangles_clipped_away += from->triangles_clipped_away;
-    to->triangles_split += from->triangles_split;
-    to->corners_reused += from->corners_reused;
-    to->triangles_culled += from->triangles_culled;
+    to->raster.triangles_in += from->raster.triangles_in;
+    to->raster.triangles_clipped_away += from->raster.triangles_clipped_away;
+    to->raster.triangles_split += from->raster.triangles_split;
+    to->raster.corners_reused += from->raster.corners_reused;
+    to->raster.triangles_culled += from->raster.triangles_culled;
 }
 
 /* Every object's triangles into pr->tris, in scene order.  Wire and hidden modes (one shared
@@ -1052,10 +1052,10 @@ static ut_status prep_scene(prep *pr)
         else if (o->kind == UT__OBJ_CONE)
             st = ut__tess_cone(pr->ctx, o->base, o->base_radius, o->apex, o->apex_radius, 32,
                                &tess[i]);
-        else if (o->kind == UT__OBJ_PATCHES && pr->o.tess > 0)      /* uniform N x N */
-            st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess, &tess[i]);
+        else if (o->kind == UT__OBJ_PATCHES && pr->o.tess.n > 0)      /* uniform N x N */
+            st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess.n, &tess[i]);
         else if (o->kind == UT__OBJ_PATCHES)      /* adaptive: --tol, else 0.1 px (issue #5) */
-            st = ut__tess_patches_tol(pr->ctx, &o->patches, pr->o.tol > 0 ? pr->o.tol
+            st = ut__tess_patches_tol(pr->ctx, &o->patches, pr->o.tess.tol > 0 ? pr->o.tess.tol
                                       : ut__tess_screen_tol(o, &pr->cam, pr->o.height),
                                       &tess[i]);
         else if (o->kind == UT__OBJ_QUADRIC)
@@ -1081,8 +1081,8 @@ static ut_status prep_scene(prep *pr)
                     continue;
                 }
                 imm_flush(pr);
-                if (pr->o.progress)       /* objects done, and this one's share */
-                    pr->o.progress(pr->o.progress_user, ((double)i + (double)b / (double)n) /
+                if (pr->o.progress.fn)       /* objects done, and this one's share */
+                    pr->o.progress.fn(pr->o.progress.user, ((double)i + (double)b / (double)n) /
                                                             (double)sc->n_objects);
             }
             continue;
@@ -1202,7 +1202,7 @@ static ut_status prep_camera(prep *pr)
     if (!ut_m4d_look_at(pr->cam.from, pr->cam.at, pr->cam.up, &view))
         return ut__fail(pr->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
                         "the view direction");
-    pr->ortho = pr->cam.projection == UT_PROJ_ORTHO;
+    pr->ortho = pr->cam.projection == UT_PROJECTION_ORTHO;
     proj = pr->ortho ? ut_m4d_ortho(pr->cam.ortho_height, aspect, pr->cam.hither, pr->cam.yon)
                      : ut_m4d_perspective(pr->cam.fov_deg, aspect, pr->cam.hither, pr->cam.yon);
     pr->vp = ut_m4d_mul(&proj, &view);
@@ -1210,7 +1210,7 @@ static ut_status prep_camera(prep *pr)
     pr->view_dir = ut__v3_normalize(ut__v3_sub(pr->cam.at, pr->cam.from));
     /* No lights in the scene: a white headlight along the view direction. */
     memset(&pr->headlight, 0, sizeof pr->headlight);
-    pr->headlight.kind = UT_LIGHT_DIRECTIONAL;
+    pr->headlight.kind = UT_LIGHT_KIND_DIRECTIONAL;
     pr->headlight.direction = pr->view_dir;
     pr->headlight.color.x = pr->headlight.color.y = pr->headlight.color.z = 1;
     if ((st = ut__lightenv_init(pr->ctx, &pr->env, pr->sc->n_lights ? pr->sc->lights
@@ -1220,9 +1220,9 @@ static ut_status prep_camera(prep *pr)
         return st;
     /* depth cueing over the scene's bounding sphere (bounds cost a pass over every vertex:
      * only when asked) */
-    if (pr->o.depth_cue)
+    if (pr->o.lines.depth_cue)
         ut_scene_get_info(pr->sc, &inf);
-    if (pr->o.depth_cue && inf.bounds_min.x <= inf.bounds_max.x) {
+    if (pr->o.lines.depth_cue && inf.bounds_min.x <= inf.bounds_max.x) {
         ut_vec3d c = ut__v3_scale(ut__v3_add(inf.bounds_min, inf.bounds_max), 0.5);
         double r = 0.5 * ut_v3d_length(ut__v3_sub(inf.bounds_max, inf.bounds_min));
         double d = pr->ortho ? ut__v3_dot(ut__v3_sub(c, pr->eye), pr->view_dir)
@@ -1247,36 +1247,36 @@ static ut_status cl_draw(prep *pr, const ut__raster_desc *rd, const ut__rtri *tr
     ut_status st;
     memset(&sh, 0, sizeof sh);
     memset(&t, 0, sizeof t);
-    if (rd->shade && pr->o.path != UT_PATH_FIXED) {
+    if (rd->shade && pr->o.raster.path != UT_PATH_FIXED) {
         sh.phong = true;
         sh.ortho = pr->ortho;
         sh.eye = pr->eye;
         sh.view_dir = pr->view_dir;
         sh.env = &pr->env;
     }
-    st = ut__cl_raster_draw(ctx, pr->o.cl_device, pr->o.path == UT_PATH_FIXED, rd, tris, n, out,
+    st = ut__cl_raster_draw(ctx, pr->o.engine.cl_device, pr->o.raster.path == UT_PATH_FIXED, rd, tris, n, out,
                             rc, &sh, &t, &stats->engine);
-    stats->cl_build_ms = t.build_ms;
-    stats->cl_upload_ms = t.upload_ms;
-    stats->cl_kernel_ms = t.kernel_ms;
-    stats->cl_download_ms = t.download_ms;
-    stats->cl_cache = t.cache;
+    stats->cl.build_ms = t.build_ms;
+    stats->cl.upload_ms = t.upload_ms;
+    stats->cl.kernel_ms = t.kernel_ms;
+    stats->cl.download_ms = t.download_ms;
+    stats->cl.cache = t.cache;
     return st;
 }
 
 static void apply_fb(ut_image *img, const ut_render_opts *o)
 {
-    if (img->format == UT_PIXEL_RGBA8)
-        ut__fb_apply_u8(img->data, img->width, img->height, o->fb, o->dither);
+    if (img->format == UT_PIXEL_FORMAT_RGBA8)
+        ut__fb_apply_u8(img->data, img->width, img->height, o->fb.format, o->fb.dither);
     else
-        ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb, o->dither);
+        ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb.format, o->fb.dither);
 }
 
 /* Band progress -> the caller's fraction: setup counts as the first 10%. */
 static void band_progress(void *user, size_t done, size_t n)
 {
     const ut_render_opts *o = user;
-    o->progress(o->progress_user, 0.1 + 0.9 * (double)done / (double)n);
+    o->progress.fn(o->progress.user, 0.1 + 0.9 * (double)done / (double)n);
 }
 
 static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
@@ -1314,7 +1314,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     memset(&stats, 0, sizeof stats);
     memset(&pr, 0, sizeof pr);
     memset(&lfx, 0, sizeof lfx);
-    if (img->format != UT_PIXEL_RGBA8 && img->format != UT_PIXEL_RGBAF32)
+    if (img->format != UT_PIXEL_FORMAT_RGBA8 && img->format != UT_PIXEL_FORMAT_RGBAF32)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: the target must be RGBA8 or RGBAF32");
     if ((st = resolve_request(ctx, sc, in, img, &pr.o)) != UT_OK)
         return st;
@@ -1322,7 +1322,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         return st;
     if (!stats.plan.supported)
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", stats.plan.why_unsupported);
-    if (pr.o.path == UT_PATH_REF) {     /* src/render/ref.c */
+    if (pr.o.raster.path == UT_PATH_REF) {     /* src/render/ref.c */
         stats.engine = "cpu";
         st = ut__render_ref(ctx, sc, &pr.o, img, &stats);
         if (stats_out)
@@ -1331,7 +1331,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     }
     if (pr.o.mode == UT_MODE_RAY) {     /* src/ray/trace.c, or src/cl/cl_ray.c */
         stats.engine = "cpu";
-        st = pr.o.engine == UT_ENGINE_CL ? ut__cl_render_ray(ctx, sc, &pr.o, img, &stats)
+        st = pr.o.engine.kind == UT_ENGINE_CL ? ut__cl_render_ray(ctx, sc, &pr.o, img, &stats)
                                          : ut__render_ray(ctx, sc, &pr.o, img, &stats);
         if (st == UT_OK)                /* the framebuffer format (src/hw/fmt555.c) */
             apply_fb(img, &pr.o);
@@ -1351,24 +1351,24 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         return st;
     /* the float rasterizer (either engine) bins the triangles in emitted order: their boxes
      * are made as they are emitted (painter and BSP reorder and split them) */
-    pr.want_boxes = pr.o.path != UT_PATH_FIXED && pr.o.mode != UT_MODE_WIRE &&
-                    pr.o.visibility != UT_VIS_PAINTER && pr.o.visibility != UT_VIS_BSP;
+    pr.want_boxes = pr.o.raster.path != UT_PATH_FIXED && pr.o.mode != UT_MODE_WIRE &&
+                    pr.o.raster.visibility != UT_VISIBILITY_PAINTER && pr.o.raster.visibility != UT_VISIBILITY_BSP;
     memset(&rd, 0, sizeof rd);
     rd.w = pr.o.width;
     rd.h = pr.o.height;
-    rd.ss = pr.o.supersample;
-    rd.filter = pr.o.filter == UT_FILTER_TENT3   ? UT__FILTER_TENT3
-                : pr.o.filter == UT_FILTER_TENT5 ? UT__FILTER_TENT5
+    rd.ss = pr.o.raster.supersample;
+    rd.filter = pr.o.raster.filter == UT_FILTER_TENT3   ? UT__FILTER_TENT3
+                : pr.o.raster.filter == UT_FILTER_TENT5 ? UT__FILTER_TENT5
                                                  : UT__FILTER_BOX;
     rd.depth_test = stats.plan.zbuffer;
     rd.tris_depth_only = pr.o.mode == UT_MODE_HIDDEN;
     rd.lines_depth_test = pr.o.mode == UT_MODE_HIDDEN;
     if (pr.o.mode == UT_MODE_HIDDEN) {
-        rd.offset_factor = pr.o.line_offset > 0 ? pr.o.line_offset : 1.0f;
+        rd.offset_factor = pr.o.lines.offset > 0 ? pr.o.lines.offset : 1.0f;
         rd.offset_units = 4;
     }
     rd.threads = pr.o.threads;
-    if (pr.o.path == UT_PATH_FIXED && !pr.textured && pr.o.mode != UT_MODE_UNLIT) {
+    if (pr.o.raster.path == UT_PATH_FIXED && !pr.textured && pr.o.mode != UT_MODE_UNLIT) {
         /* fixed path: one time lighting from the normals emit_tri passes (src/shade) */
         ut_vec3d view = pr.ortho ? ut__v3_scale(pr.view_dir, -1)
                                  : ut__v3_sub(pr.eye, pr.cam.at);
@@ -1383,7 +1383,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     } else if (pr.o.mode == UT_MODE_GOURAUD) {
         rd.n_attr = 3;
         rd.color_attr = true;
-        rd.interp = pr.o.perspective_color ? UT__INTERP_PERSPECTIVE : UT__INTERP_AFFINE;
+        rd.interp = pr.o.raster.perspective_color ? UT__INTERP_PERSPECTIVE : UT__INTERP_AFFINE;
     } else if (pr.o.mode == UT_MODE_PHONG) {
         rd.n_attr = 6;
         rd.interp = UT__INTERP_PERSPECTIVE;
@@ -1393,9 +1393,9 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     }
     if (pr.textured && pr.o.mode != UT_MODE_FLAT) {   /* uvs, a sampling shader, footprints */
         pe.pr = &pr;
-        pe.fp_scale = 1.0f / (float)pr.o.supersample;
+        pe.fp_scale = 1.0f / (float)pr.o.raster.supersample;
         for (i = 0; i < sc->n_textures; i++)    /* nearest and bilinear need no footprint */
-            rd.derivs |= ut__texture_filter(sc->textures[i]) >= UT_TEX_TRILINEAR;
+            rd.derivs |= ut__texture_filter(sc->textures[i]) >= UT_TEX_FILTER_TRILINEAR;
         rd.shade_user = &pe;
         if (pr.o.mode == UT_MODE_UNLIT) {
             rd.n_attr = 2;
@@ -1417,7 +1417,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     rd.background[3] = 1;
     /* The raster resolves straight into the image: floats for RGBAF32, bytes for RGBA8 (a
      * float buffer only for the tent filters, which need the neighbouring pixels). */
-    if (img->format == UT_PIXEL_RGBAF32) {
+    if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
         out = (float *)(void *)img->data;
     } else if (rd.filter == UT__FILTER_BOX) {
         rd.out_u8 = img->data;
@@ -1447,12 +1447,12 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         goto done;
     t1 = ut__now_ms();
     stats.setup_ms = t1 - t0;
-    if (pr.o.progress && !pr.imm) {
-        pr.o.progress(pr.o.progress_user, 0.1);
+    if (pr.o.progress.fn && !pr.imm) {
+        pr.o.progress.fn(pr.o.progress.user, 0.1);
         rd.progress = band_progress;
         rd.progress_user = &pr.o;
-    } else if (pr.o.progress) {      /* drawn: the blocks reported their share as they went */
-        pr.o.progress(pr.o.progress_user, 1.0);
+    } else if (pr.o.progress.fn) {      /* drawn: the blocks reported their share as they went */
+        pr.o.progress.fn(pr.o.progress.user, 1.0);
     }
 
     if (pr.imm) {            /* drawn as they were prepared */
@@ -1464,35 +1464,35 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         draw_tris = pr.tris;
         n_draw = pr.n_tris;
         if (pr.o.mode != UT_MODE_WIRE &&
-            (pr.o.visibility == UT_VIS_PAINTER || pr.o.visibility == UT_VIS_BSP)) {
+            (pr.o.raster.visibility == UT_VISIBILITY_PAINTER || pr.o.raster.visibility == UT_VISIBILITY_BSP)) {
             /* visibility by drawing order (src/raster/order.c): no Z-buffer */
             ut__order_stats os;
-            st = pr.o.visibility == UT_VIS_PAINTER
+            st = pr.o.raster.visibility == UT_VISIBILITY_PAINTER
                      ? ut__order_painter(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr,
                                          &ordered, &n_draw, &os)
                      : ut__order_bsp(ctx, pr.tris, pr.n_tris, rd.interp, rd.n_attr,
-                                     pr.o.bsp_heuristic, &ordered, &n_draw, &os);
+                                     pr.o.raster.bsp_root == UT_BSP_ROOT_FEWEST_SPLITS, &ordered, &n_draw, &os);
             if (st != UT_OK)
                 goto done;
             draw_tris = ordered;
             rd.depth_test = false;
-            stats.order_splits = os.splits;
-            stats.bsp_nodes = os.nodes;
+            stats.raster.order_splits = os.splits;
+            stats.raster.bsp_nodes = os.nodes;
         }
         if ((st = ut__hw_begin(ctx, &pr.o, &rd, &hw)) != UT_OK)    /* span hook, interleave */
             goto done;
         if (pr.want_boxes && draw_tris == pr.tris && pr.n_boxed == n_draw &&
-            rd.w == pr.o.width && rd.h == pr.o.height && rd.ss == pr.o.supersample)
+            rd.w == pr.o.width && rd.h == pr.o.height && rd.ss == pr.o.raster.supersample)
             rd.boxes = pr.boxes;
-        if (pr.o.engine == UT_ENGINE_CL) {  /* kernels/zbuf.cl (src/cl/cl_raster.c) */
-            rd.subpixel_bits = pr.o.subpixel_bits;
-            rd.zbits = pr.o.zbits;
+        if (pr.o.engine.kind == UT_ENGINE_CL) {  /* kernels/zbuf.cl (src/cl/cl_raster.c) */
+            rd.subpixel_bits = pr.o.fixed.subpixel_bits;
+            rd.zbits = pr.o.fixed.zbits;
             st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl draws no "
                                         "textures yet: use --engine cpu")
                              : cl_draw(&pr, &rd, draw_tris, n_draw, out, &rc, &stats);
-        } else if (pr.o.path == UT_PATH_FIXED) {  /* integers from the snap (rast_fixed.c) */
-            rd.subpixel_bits = pr.o.subpixel_bits;
-            rd.zbits = pr.o.zbits;
+        } else if (pr.o.raster.path == UT_PATH_FIXED) {  /* integers from the snap (rast_fixed.c) */
+            rd.subpixel_bits = pr.o.fixed.subpixel_bits;
+            rd.zbits = pr.o.fixed.zbits;
             st = pr.textured ? ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path fixed draws no "
                                         "textures yet (issue #4): use --path float")
                              : ut__raster_draw_fixed(ctx, &rd, draw_tris, n_draw, pr.lines,
@@ -1501,7 +1501,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
             st = ut__raster_draw(ctx, &rd, draw_tris, n_draw, pr.lines, pr.n_lines, out, &rc);
         }
     }
-    if (st == UT_OK && out && img->format == UT_PIXEL_RGBA8) {
+    if (st == UT_OK && out && img->format == UT_PIXEL_FORMAT_RGBA8) {
         size_t n = (size_t)rd.w * (size_t)rd.h * 4;
         for (i = 0; i < n; i++)
             img->data[i] = ut__unorm8(out[i]);
@@ -1512,15 +1512,15 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
                    stats.plan.lighting ? (int)stats.plan.lights_used : 0, &stats.hw);
     }
     stats.render_ms = ut__now_ms() - t1;
-    stats.triangles_drawn = n_draw - rc.tris_degenerate;
-    stats.lines_drawn = pr.n_lines;
-    stats.pixels_shaded = rc.pixels_shaded;
-    stats.depth_tests = rc.depth_tests;
-    stats.depth_passes = rc.depth_passes;
-    stats.fixed_muls = rc.ops[UT_OPS_MUL];
-    stats.fixed_adds = rc.ops[UT_OPS_ADD];
-    stats.fixed_lookups = rc.ops[UT_OPS_LOOK];
-    stats.bytes_allocated = (out && img->format == UT_PIXEL_RGBA8
+    stats.raster.triangles_drawn = n_draw - rc.tris_degenerate;
+    stats.raster.lines_drawn = pr.n_lines;
+    stats.raster.pixels_shaded = rc.pixels_shaded;
+    stats.raster.depth_tests = rc.depth_tests;
+    stats.raster.depth_passes = rc.depth_passes;
+    stats.raster.fixed_muls = rc.ops[UT_OPS_MUL];
+    stats.raster.fixed_adds = rc.ops[UT_OPS_ADD];
+    stats.raster.fixed_lookups = rc.ops[UT_OPS_LOOK];
+    stats.bytes_allocated = (out && img->format == UT_PIXEL_FORMAT_RGBA8
                                  ? (size_t)rd.w * rd.h * 4 * sizeof(float) : 0) +
                             rc.scratch_bytes +
                             pr.cap_tris * sizeof *pr.tris + pr.cap_boxes * sizeof *pr.boxes +
@@ -1533,7 +1533,7 @@ done:
     ut__lightfx_free(ctx, &lfx);
     ut__lightenv_free(ctx, &pr.env);
     ut__free(ctx, ordered);
-    if (out && img->format != UT_PIXEL_RGBAF32)
+    if (out && img->format != UT_PIXEL_FORMAT_RGBAF32)
         ut__free(ctx, out);
     ut__keep_give(ctx, &keep_tris, pr.tris, pr.cap_tris * sizeof *pr.tris);
     ut__free(ctx, pr.boxes);

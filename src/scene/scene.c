@@ -290,7 +290,7 @@ ut_status ut_scene_add_light(ut_scene *sc, const ut_light *l)
     ut_status st;
     if (!sc || !l)
         return UT_ERR_ARG;
-    if (l->kind == UT_LIGHT_DIRECTIONAL && ut_v3d_length(l->direction) == 0)
+    if (l->kind == UT_LIGHT_KIND_DIRECTIONAL && ut_v3d_length(l->direction) == 0)
         return ut__fail(sc->ctx, UT_ERR_RANGE, "directional light with a zero direction");
     if (l->c1 < 0 || l->c2 < 0 || l->c3 < 0)
         return ut__fail(sc->ctx, UT_ERR_RANGE, "light attenuation coefficients must be >= 0");
@@ -310,10 +310,10 @@ ut_status ut_scene_set_camera(ut_scene *sc, const ut_camera *cam)
     if (!ut_m4d_look_at(cam->from, cam->at, cam->up, &m))
         return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
                         "the view direction");
-    if (cam->projection == UT_PROJ_PERSPECTIVE && !(cam->fov_deg > 0 && cam->fov_deg < 180))
+    if (cam->projection == UT_PROJECTION_PERSPECTIVE && !(cam->fov_deg > 0 && cam->fov_deg < 180))
         return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: angle must be in (0, 180) degrees, "
                         "found %g", cam->fov_deg);
-    if (cam->projection == UT_PROJ_ORTHO && !(cam->ortho_height > 0))
+    if (cam->projection == UT_PROJECTION_ORTHO && !(cam->ortho_height > 0))
         return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: ortho height must be > 0");
     if (!(cam->hither > 0) || !(cam->yon > cam->hither))
         return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: need 0 < hither < yon, found hither %g "
@@ -529,6 +529,6 @@ ut_status ut_scene_view(const ut_scene *sc, ut_view view, double aspect, ut_came
     out->ortho_height = 2 * r / 0.9;
     out->hither = (dist - r) * 0.5 > dist * 1e-4 ? (dist - r) * 0.5 : dist * 1e-4;
     out->yon = (dist + r) * 1.5;
-    out->projection = UT_PROJ_PERSPECTIVE;
+    out->projection = UT_PROJECTION_PERSPECTIVE;
     return UT_OK;
 }

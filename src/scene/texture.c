@@ -121,10 +121,10 @@ static ut_status build_sat(ut__texture *t)
 
 static ut_status check_opts(ut_context *ctx, const ut_texture_opts *o)
 {
-    if (o && (o->filter < UT_TEX_FILTER_DEFAULT || o->filter > UT_TEX_AREA))
+    if (o && (o->filter < UT_TEX_FILTER_DEFAULT || o->filter > UT_TEX_FILTER_AREA))
         return ut__fail(ctx, UT_ERR_RANGE, "texture: filter %d is not a ut_tex_filter",
                         (int)o->filter);
-    if (o && (o->wrap < UT_TEX_WRAP_DEFAULT || o->wrap > UT_TEX_CLAMP))
+    if (o && (o->wrap < UT_TEX_WRAP_DEFAULT || o->wrap > UT_TEX_WRAP_CLAMP))
         return ut__fail(ctx, UT_ERR_RANGE, "texture: wrap %d is not a ut_tex_wrap", (int)o->wrap);
     return UT_OK;
 }
@@ -148,14 +148,14 @@ ut_status ut__texture_create_levels(ut_context *ctx, const ut_image *const *leve
     if (!(t = ut__calloc(ctx, 1, sizeof *t)))
         return ut__nomem(ctx, "a texture");
     t->ctx = ctx;
-    t->filter = o && o->filter ? o->filter : UT_TEX_TRILINEAR;
+    t->filter = o && o->filter ? o->filter : UT_TEX_FILTER_TRILINEAR;
     if (n > 1)
-        t->filter = UT_TEX_TRILINEAR;
-    t->repeat = !(o && o->wrap == UT_TEX_CLAMP);
+        t->filter = UT_TEX_FILTER_TRILINEAR;
+    t->repeat = !(o && o->wrap == UT_TEX_WRAP_CLAMP);
     W = ut_image_width(levels[0]);
     H = ut_image_height(levels[0]);
     t->n_levels = 1;
-    if (t->filter == UT_TEX_TRILINEAR)
+    if (t->filter == UT_TEX_FILTER_TRILINEAR)
         while ((W >> t->n_levels) > 0 || (H >> t->n_levels) > 0)
             t->n_levels++;
     if (n > t->n_levels) {
@@ -186,7 +186,7 @@ ut_status ut__texture_create_levels(ut_context *ctx, const ut_image *const *leve
             return st;
         }
     }
-    if (t->filter == UT_TEX_AREA && (st = build_sat(t)) != UT_OK) {
+    if (t->filter == UT_TEX_FILTER_AREA && (st = build_sat(t)) != UT_OK) {
         ut__texture_free(t);
         return st;
     }

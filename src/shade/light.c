@@ -12,7 +12,7 @@ void ut__light_pack(const ut_light *l, double rec[UT_LT_N])
 {
     ut__d3 to = ut__lunit(ut__v3(-l->direction.x, -l->direction.y, -l->direction.z));
     memset(rec, 0, UT_LT_N * sizeof *rec);
-    rec[UT_LT_KIND] = l->kind == UT_LIGHT_DIRECTIONAL ? 1 : 0;
+    rec[UT_LT_KIND] = l->kind == UT_LIGHT_KIND_DIRECTIONAL ? 1 : 0;
     rec[UT_LT_POS] = l->position.x;
     rec[UT_LT_POS + 1] = l->position.y;
     rec[UT_LT_POS + 2] = l->position.z;

@@ -91,7 +91,7 @@ void ut__texture_sample(const ut__texture *t, float u, float v, const float *d, 
  * F(s, t) over [0, s] x [0, t] is the bilinear interpolation of the table (exact, since F is
  * bilinear within each texel), extended periodically for repeat (k whole periods plus the
  * remainder: a box across the edge is split at it) or by the edge texels for clamp.
- * Only for textures built with UT_TEX_AREA (others: the direct sum, any box size). */
+ * Only for textures built with UT_TEX_FILTER_AREA (others: the direct sum, any box size). */
 void ut__texture_box(const ut__texture *t, double s0, double t0, double s1, double t1,
                      float rgba[4]);
 #endif

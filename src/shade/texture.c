@@ -199,10 +199,10 @@ void ut__texture_sample(const ut__texture *t, float u, float v, const float *d, 
     double out[4], W = t->w[0], H = t->h[0];
     int c;
     switch (t->filter) {
-    case UT_TEX_NEAREST:
+    case UT_TEX_FILTER_NEAREST:
         nearest(t, u, v, rgba);
         return;
-    case UT_TEX_AREA: {
+    case UT_TEX_FILTER_AREA: {
         double hs = 0.5, ht = 0.5, s, tt;
         if (finite_fp(d)) {
             hs = 0.5 * W * (fabs(d[0]) + fabs(d[2]));
@@ -221,7 +221,7 @@ void ut__texture_sample(const ut__texture *t, float u, float v, const float *d, 
         ut__texture_box(t, s - hs, tt - ht, s + hs, tt + ht, rgba);
         return;
     }
-    case UT_TEX_TRILINEAR: {
+    case UT_TEX_FILTER_TRILINEAR: {
         double rho = 0, lambda, f, lo[4], hi[4];
         int l0;
         if (finite_fp(d))

@@ -25,7 +25,7 @@ static void test_round_trip_every_value(void **state)
         assert_int_equal(ut__fb_quantize(ut__fb_expand((unsigned)v, 5) / 255.0f, 5, false, 0, 0),
                          v);
     for (f = 0; f < 2; f++) {
-        ut_fb_format fmt = f ? UT_FB_RGB565 : UT_FB_RGB555;
+        ut_fb_format fmt = f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555;
         for (v = 0; v < 256; v++) {
             px[4 * v] = px[4 * v + 1] = px[4 * v + 2] = (uint8_t)v;
             px[4 * v + 3] = (uint8_t)(255 - v);
@@ -34,16 +34,16 @@ static void test_round_trip_every_value(void **state)
         for (v = 0; v < 256; v++) {
             unsigned q5 = (unsigned)(v * 31 + 127) / 255, q6 = (unsigned)(v * 63 + 127) / 255;
             assert_int_equal(px[4 * v], (q5 << 3) | (q5 >> 2));
-            assert_int_equal(px[4 * v + 1], fmt == UT_FB_RGB565 ? (q6 << 2) | (q6 >> 4)
+            assert_int_equal(px[4 * v + 1], fmt == UT_FB_FORMAT_RGB565 ? (q6 << 2) | (q6 >> 4)
                                                                 : (q5 << 3) | (q5 >> 2));
             assert_int_equal(px[4 * v + 2], (q5 << 3) | (q5 >> 2));
             assert_int_equal(px[4 * v + 3], 255 - v);       /* alpha is kept */
         }
     }
     /* the packed words: 0RRRRRGGGGGBBBBB and RRRRRGGGGGGBBBBB */
-    assert_int_equal(ut__fb_pack((const float[3]){ 1, 0, 0 }, UT_FB_RGB555, false, 0, 0), 0x7c00);
-    assert_int_equal(ut__fb_pack((const float[3]){ 0, 1, 0 }, UT_FB_RGB565, false, 0, 0), 0x07e0);
-    assert_int_equal(ut__fb_pack((const float[3]){ 0, 0, 1 }, UT_FB_RGB555, false, 0, 0), 0x001f);
+    assert_int_equal(ut__fb_pack((const float[3]){ 1, 0, 0 }, UT_FB_FORMAT_RGB555, false, 0, 0), 0x7c00);
+    assert_int_equal(ut__fb_pack((const float[3]){ 0, 1, 0 }, UT_FB_FORMAT_RGB565, false, 0, 0), 0x07e0);
+    assert_int_equal(ut__fb_pack((const float[3]){ 0, 0, 1 }, UT_FB_FORMAT_RGB555, false, 0, 0), 0x001f);
 }
 
 /* Ordered dither keeps the mean: a 64 x 64 constant image of every 8-bit value v, dithered
@@ -62,7 +62,7 @@ static void test_dither_keeps_mean(void **state)
                 img[4 * i] = img[4 * i + 1] = img[4 * i + 2] = (float)v / 255.0f;
                 img[4 * i + 3] = 1;
             }
-            ut__fb_apply_f32(img, 64, 64, f ? UT_FB_RGB565 : UT_FB_RGB555, true);
+            ut__fb_apply_f32(img, 64, 64, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
             for (i = 0; i < 64 * 64; i++)
                 sum += img[4 * i + (f ? 1 : 0)] * 255.0;
             mean = sum / (64 * 64);
@@ -99,8 +99,8 @@ static void test_u8_equals_f32(void **state)
             b8[i] = (uint8_t)((i / 4 + i % 4 * 77) % 256);
             bf[i] = (float)b8[i] / 255.0f;
         }
-        ut__fb_apply_u8(b8, 256, 8, f ? UT_FB_RGB565 : UT_FB_RGB555, true);
-        ut__fb_apply_f32(bf, 256, 8, f ? UT_FB_RGB565 : UT_FB_RGB555, true);
+        ut__fb_apply_u8(b8, 256, 8, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
+        ut__fb_apply_f32(bf, 256, 8, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
         for (i = 0; i < 256 * 8 * 4; i++)
             if (i % 4 != 3)
                 assert_int_equal(b8[i], lrintf(bf[i] * 255));
@@ -128,15 +128,15 @@ static void test_render_fb(void **state)
     size_t i, n = 96 * 72 * 4, differ = 0;
     (void)state;
     assert_int_equal(ut_scene_load(ctx, "scenes/cube.utah", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 96, 72, UT_PIXEL_RGBA8, &a), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 96, 72, UT_PIXEL_RGBA8, &b), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 96, 72, UT_PIXEL_RGBA8, &c8), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 96, 72, UT_PIXEL_FORMAT_RGBA8, &a), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 96, 72, UT_PIXEL_FORMAT_RGBA8, &b), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 96, 72, UT_PIXEL_FORMAT_RGBA8, &c8), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_GOURAUD }, c8, NULL),
                      UT_OK);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb = UT_FB_RGB555,
+    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb.format = UT_FB_FORMAT_RGB555,
                                                            .mode = UT_MODE_GOURAUD }, a, NULL),
                      UT_OK);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb = UT_FB_RGB555, .dither = true,
+    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb.format = UT_FB_FORMAT_RGB555, .fb.dither = true,
                                                            .mode = UT_MODE_GOURAUD }, b, NULL),
                      UT_OK);
     for (i = 0; i < n; i++) {

@@ -25,8 +25,8 @@ static counts render_count(const char *text, ut_mode mode, int ss)
     int x, y;
     if (th_load(ctx, "h.utah", text, &sc) != UT_OK)
         fail_msg("load: %s", ut_last_error(ctx));
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img), UT_OK);
-    if (ut_render(ctx, sc, &(ut_render_opts){ .mode = mode, .supersample = ss }, img, NULL) !=
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
+    if (ut_render(ctx, sc, &(ut_render_opts){ .mode = mode, .raster.supersample = ss }, img, NULL) !=
         UT_OK)
         fail_msg("render: %s", ut_last_error(ctx));
     for (y = 0; y < H; y++)
@@ -158,7 +158,7 @@ static void test_colour_overflow(void **state)
              "light directional 0 0 -1 color 5 0.1 1\nmaterial m color 1 1 1 ka 0 kd 1\n"
              "triangle -30 -30 0 30 -30 0 0 30 0\n", ortho_cam);
     assert_int_equal(th_load(ctx, "o.utah", text, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, NULL, img, NULL), UT_OK);
     p = (const uint8_t *)ut_image_data(img) + 4 * (40 * W + 32);
     assert_int_equal(p[0], 255);

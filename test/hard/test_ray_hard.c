@@ -263,7 +263,7 @@ static void test_light_on_surface(void **state)
                              "l 0 0 0\nf 1 1 1 1 0 1 0 1\np 4 -3 0 -3 -3 0 3 3 0 3 3 0 -3\n"
                              "s 0 1.5 0 0.5\n", &sc), UT_OK);
     sc->materials[0].ka = 0;
-    assert_int_equal(ut_image_create(ctx, 32, 32, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 32, 32, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_RAY;
     assert_int_equal(ut_render(ctx, sc, &o, img, &rs), UT_OK);
@@ -273,7 +273,7 @@ static void test_light_on_surface(void **state)
             ut_image_get(img, x, y, c);
             assert_true(isfinite(c[0]) && isfinite(c[1]) && isfinite(c[2]));
         }
-    assert_true(rs.rays_eye_hit > 0);
+    assert_true(rs.ray.eye_hit > 0);
     ut_image_free(img);
     ut_scene_free(sc);
     ut_context_destroy(ctx);

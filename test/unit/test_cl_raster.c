@@ -57,7 +57,7 @@ static ut_image *render(ut_context *ctx, const ut_scene *sc, ut_render_opts o, u
     ut_render_opts r;
     ut_image *img;
     ut_status st;
-    o.engine = e;
+    o.engine.kind = e;
     if ((st = ut_render_opts_resolve(ctx, sc, &o, &r)) != UT_OK)
         fail_msg("resolve: %s", ut_last_error(ctx));
     img = th_image(ctx, r.width, r.height, fmt);
@@ -108,16 +108,16 @@ typedef struct variant {
 } variant;
 
 static const variant variants[] = {
-    { "unlit", UT_MODE_UNLIT, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
-    { "flat", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
-    { "gouraud", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
-    { "phong", UT_MODE_PHONG, 1, 0, 0, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
-    { "gouraud ss3 tent3", UT_MODE_GOURAUD, 3, 0, 0, UT_FILTER_TENT3, UT_VIS_ZBUFFER, false },
-    { "phong ss2 tent5", UT_MODE_PHONG, 2, 0, 0, UT_FILTER_TENT5, UT_VIS_ZBUFFER, false },
-    { "flat sub4 z16", UT_MODE_FLAT, 1, 4, 16, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
-    { "gouraud z32", UT_MODE_GOURAUD, 1, 6, 32, UT_FILTER_BOX, UT_VIS_ZBUFFER, false },
-    { "flat painter", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VIS_PAINTER, false },
-    { "gouraud bsp", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VIS_BSP, false },
+    { "unlit", UT_MODE_UNLIT, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
+    { "flat", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
+    { "gouraud", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
+    { "phong", UT_MODE_PHONG, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
+    { "gouraud ss3 tent3", UT_MODE_GOURAUD, 3, 0, 0, UT_FILTER_TENT3, UT_VISIBILITY_ZBUFFER, false },
+    { "phong ss2 tent5", UT_MODE_PHONG, 2, 0, 0, UT_FILTER_TENT5, UT_VISIBILITY_ZBUFFER, false },
+    { "flat sub4 z16", UT_MODE_FLAT, 1, 4, 16, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
+    { "gouraud z32", UT_MODE_GOURAUD, 1, 6, 32, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
+    { "flat painter", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_PAINTER, false },
+    { "gouraud bsp", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_BSP, false },
 };
 #define N_VARIANTS (sizeof variants / sizeof variants[0])
 
@@ -182,14 +182,14 @@ static ut_render_opts variant_opts(const variant *va, ut_path p)
 {
     ut_render_opts o;
     memset(&o, 0, sizeof o);
-    o.path = p;
+    o.raster.path = p;
     o.mode = va->mode;
-    o.supersample = va->ss;
-    o.filter = va->filter;
-    o.subpixel_bits = p == UT_PATH_FIXED ? va->sub : 0;
-    o.zbits = p == UT_PATH_FIXED ? va->zbits : 0;
-    o.visibility = va->vis;
-    o.perspective_color = va->persp;
+    o.raster.supersample = va->ss;
+    o.raster.filter = va->filter;
+    o.fixed.subpixel_bits = p == UT_PATH_FIXED ? va->sub : 0;
+    o.fixed.zbits = p == UT_PATH_FIXED ? va->zbits : 0;
+    o.raster.visibility = va->vis;
+    o.raster.perspective_color = va->persp;
     o.width = 200;
     o.height = 150;
     return o;
@@ -213,25 +213,25 @@ static void fixed_bit_identical(bool rows_split)
             size_t bytes;
             o = variant_opts(va, UT_PATH_FIXED);
             if (v & 1)
-                o.progress = no_progress;
-            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, &a);
-            ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &b);
+                o.progress.fn = no_progress;
+            ic = render(ctx, sc[i], o, UT_ENGINE_CPU, UT_PIXEL_FORMAT_RGBA8, &a);
+            ig = render(ctx, sc[i], o, UT_ENGINE_CL, UT_PIXEL_FORMAT_RGBA8, &b);
             expect_kernel(ctx, true);
             bytes = (size_t)ic->height * ic->stride;
             if (memcmp(ic->data, ig->data, bytes) != 0)
                 fail_msg("fixed path, %s, %s: the OpenCL image differs from the C one",
                          scene_names[i], va->name);
             /* the same work, counted the same way */
-            assert_int_equal(a.pixels_shaded, b.pixels_shaded);
-            assert_int_equal(a.depth_tests, b.depth_tests);
-            assert_int_equal(a.depth_passes, b.depth_passes);
-            assert_int_equal(a.fixed_muls, b.fixed_muls);
-            assert_int_equal(a.fixed_adds, b.fixed_adds);
-            assert_int_equal(a.fixed_lookups, b.fixed_lookups);
-            assert_int_equal(a.triangles_drawn, b.triangles_drawn);
+            assert_int_equal(a.raster.pixels_shaded, b.raster.pixels_shaded);
+            assert_int_equal(a.raster.depth_tests, b.raster.depth_tests);
+            assert_int_equal(a.raster.depth_passes, b.raster.depth_passes);
+            assert_int_equal(a.raster.fixed_muls, b.raster.fixed_muls);
+            assert_int_equal(a.raster.fixed_adds, b.raster.fixed_adds);
+            assert_int_equal(a.raster.fixed_lookups, b.raster.fixed_lookups);
+            assert_int_equal(a.raster.triangles_drawn, b.raster.triangles_drawn);
             assert_string_equal(a.engine, "cpu");
             assert_true(strcmp(b.engine, "cpu") != 0);
-            total += a.pixels_shaded;
+            total += a.raster.pixels_shaded;
             ut_image_free(ic);
             ut_image_free(ig);
         }
@@ -276,7 +276,7 @@ static void float_within(bool rows_split)
                 variant va = v < N_VARIANTS
                                  ? variants[v]
                                  : (variant){ "gouraud perspective", UT_MODE_GOURAUD, 2, 0, 0,
-                                              UT_FILTER_BOX, UT_VIS_ZBUFFER, true };
+                                              UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, true };
                 ut_render_opts o;
                 ut_render_stats a, b;
                 ut_image *ic, *ig;
@@ -284,15 +284,15 @@ static void float_within(bool rows_split)
                 double mx = 0, frac;
                 o = variant_opts(&va, UT_PATH_FLOAT);
                 if (v & 1)
-                    o.progress = no_progress;
+                    o.progress.fn = no_progress;
                 if (i == 0 && v == 3)
                     o.lighting = UT_LIGHTING_PHONG_REFLECT;
                 if (i == 2 && v == 3)
                     o.lighting = UT_LIGHTING_HW2;
-                ic = render(ctx, sc[i], o, UT_ENGINE_CPU, eight ? UT_PIXEL_RGBA8
-                                                                : UT_PIXEL_RGBAF32, &a);
-                ig = render(ctx, sc[i], o, UT_ENGINE_CL, eight ? UT_PIXEL_RGBA8
-                                                               : UT_PIXEL_RGBAF32, &b);
+                ic = render(ctx, sc[i], o, UT_ENGINE_CPU, eight ? UT_PIXEL_FORMAT_RGBA8
+                                                                : UT_PIXEL_FORMAT_RGBAF32, &a);
+                ig = render(ctx, sc[i], o, UT_ENGINE_CL, eight ? UT_PIXEL_FORMAT_RGBA8
+                                                               : UT_PIXEL_FORMAT_RGBAF32, &b);
                 expect_kernel(ctx, false);
                 np = (size_t)ic->width * (size_t)ic->height;
                 for (px = 0; px < np; px++) {
@@ -327,9 +327,9 @@ static void float_within(bool rows_split)
                     fail_msg("float path, %s, %s: %.4f%% of pixels within 1/255 (max diff %.3g)",
                              scene_names[i], va.name, 100 * frac, mx);
                 /* the same edge and depth arithmetic: the same samples tested and passed */
-                assert_int_equal(a.depth_tests, b.depth_tests);
-                assert_int_equal(a.depth_passes, b.depth_passes);
-                assert_int_equal(a.pixels_shaded, b.pixels_shaded);
+                assert_int_equal(a.raster.depth_tests, b.raster.depth_tests);
+                assert_int_equal(a.raster.depth_passes, b.raster.depth_passes);
+                assert_int_equal(a.raster.pixels_shaded, b.raster.pixels_shaded);
                 ut_image_free(ic);
                 ut_image_free(ig);
             }
@@ -372,13 +372,13 @@ static void test_fixed_sizes(void **state)
         ut_render_opts o;
         ut_image *ic, *ig;
         memset(&o, 0, sizeof o);
-        o.path = UT_PATH_FIXED;
+        o.raster.path = UT_PATH_FIXED;
         o.mode = UT_MODE_GOURAUD;
         o.width = sizes[i][0];
         o.height = sizes[i][1];
-        o.supersample = sizes[i][2];
-        ic = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, NULL);
-        ig = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_RGBA8, NULL);
+        o.raster.supersample = sizes[i][2];
+        ic = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_FORMAT_RGBA8, NULL);
+        ig = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_FORMAT_RGBA8, NULL);
         assert_memory_equal(ic->data, ig->data, (size_t)ic->height * ic->stride);
         ut_image_free(ic);
         ut_image_free(ig);
@@ -489,17 +489,17 @@ static int cache_state(const char *scene, const char *cache_dir, double *build_m
     assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
     sc = load_file(ctx, scene);
     memset(&o, 0, sizeof o);
-    o.path = UT_PATH_FIXED;
+    o.raster.path = UT_PATH_FIXED;
     o.width = 32;
     o.height = 24;
-    img = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &rs);
-    c = rs.cl_cache;
-    *build_ms = rs.cl_build_ms;
+    img = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_FORMAT_RGBA8, &rs);
+    c = rs.cl.cache;
+    *build_ms = rs.cl.build_ms;
     /* built once per context: a second render neither builds nor looks in the cache */
     ut_image_free(img);
-    img = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_RGBA8, &rs);
-    assert_int_equal(rs.cl_cache, 0);
-    assert_true(rs.cl_build_ms == 0);
+    img = render(ctx, sc, o, UT_ENGINE_CL, UT_PIXEL_FORMAT_RGBA8, &rs);
+    assert_int_equal(rs.cl.cache, 0);
+    assert_true(rs.cl.build_ms == 0);
     ut_image_free(img);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
@@ -544,12 +544,12 @@ static void test_lazy_and_refusals(void **state)
     memset(&o, 0, sizeof o);
     o.width = 16;
     o.height = 16;
-    img = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_RGBA8, NULL);
+    img = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_FORMAT_RGBA8, NULL);
     assert_false(ut__cl_created(ctx));
     assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
     assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
     assert_false(plan.opencl);
-    o.engine = UT_ENGINE_CL;
+    o.engine.kind = UT_ENGINE_CL;
     assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
     assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
     assert_true(plan.opencl);
@@ -566,37 +566,37 @@ static void test_lazy_and_refusals(void **state)
         size_t i;
         for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
             o.mode = bad[i].m;
-            o.path = bad[i].p;
-            o.hw = bad[i].hw;
+            o.raster.path = bad[i].p;
+            o.fb.hw = bad[i].hw;
             assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
             assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_UNSUPPORTED);
             assert_non_null(strstr(ut_last_error(ctx), bad[i].want));
         }
         assert_false(ut__cl_created(ctx));
         o.mode = UT_MODE_RAY;
-        o.path = UT_PATH_DEFAULT;
-        o.hw = UT_HW_NONE;
-        o.accel = UT_ACCEL_GRID;
+        o.raster.path = UT_PATH_DEFAULT;
+        o.fb.hw = UT_HW_NONE;
+        o.ray.accel = UT_ACCEL_GRID;
         assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
         assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_UNSUPPORTED);
         assert_non_null(strstr(ut_last_error(ctx), "--accel bvh"));
-        o.accel = UT_ACCEL_DEFAULT;
+        o.ray.accel = UT_ACCEL_DEFAULT;
         if (!no_cl()) {                     /* textures: refused once the device is up */
             tex = load_file(ctx, "scenes/spot.utah");
             o.mode = UT_MODE_PHONG;
             assert_int_equal(ut_render_opts_resolve(ctx, tex, &o, &r), UT_OK);
             ut_image_free(img);
-            img = th_image(ctx, r.width, r.height, UT_PIXEL_RGBA8);
+            img = th_image(ctx, r.width, r.height, UT_PIXEL_FORMAT_RGBA8);
             assert_int_equal(ut_render(ctx, tex, &r, img, NULL), UT_ERR_UNSUPPORTED);
             assert_non_null(strstr(ut_last_error(ctx), "textures"));
             ut_scene_free(tex);
             /* a device number that does not exist, as an option and as the context's */
             o.mode = UT_MODE_FLAT;
-            o.cl_device = 64;
+            o.engine.cl_device = 64;
             assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
             assert_int_equal(ut_render(ctx, sc, &r, img, NULL), UT_ERR_RANGE);
             assert_non_null(strstr(ut_last_error(ctx), "--cl-device 63"));
-            o.cl_device = 0;
+            o.engine.cl_device = 0;
             {
                 ut_context *c2 = NULL;
                 ut_context_desc d;

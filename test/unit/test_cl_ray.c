@@ -27,8 +27,8 @@ static void need_cl(ut_context *ctx)
                              "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n", &sc), UT_OK);
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_RAY;
-    o.engine = UT_ENGINE_CL;
-    img = th_image(ctx, 4, 4, UT_PIXEL_RGBAF32);
+    o.engine.kind = UT_ENGINE_CL;
+    img = th_image(ctx, 4, 4, UT_PIXEL_FORMAT_RGBAF32);
     st = ut_render(ctx, sc, &o, img, NULL);
     ut_image_free(img);
     ut_scene_free(sc);
@@ -45,8 +45,8 @@ static void need_cl(ut_context *ctx)
 static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_render_opts o,
                     int w, int h)
 {
-    ut_image *a = th_image(ctx, w, h, UT_PIXEL_RGBAF32), *b = th_image(ctx, w, h,
-                                                                       UT_PIXEL_RGBAF32);
+    ut_image *a = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32), *b = th_image(ctx, w, h,
+                                                                       UT_PIXEL_FORMAT_RGBAF32);
     ut_render_stats sa, sb;
     double worst = 0;
     long bad = 0;
@@ -54,10 +54,10 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     o.mode = UT_MODE_RAY;
     o.width = w;
     o.height = h;
-    o.engine = UT_ENGINE_CPU;
+    o.engine.kind = UT_ENGINE_CPU;
     if (ut_render(ctx, sc, &o, a, &sa) != UT_OK)
         fail_msg("%s, C: %s", name, ut_last_error(ctx));
-    o.engine = UT_ENGINE_CL;
+    o.engine.kind = UT_ENGINE_CL;
     if (ut_render(ctx, sc, &o, b, &sb) != UT_OK)
         fail_msg("%s, CL: %s", name, ut_last_error(ctx));
     for (y = 0; y < h; y++)
@@ -74,28 +74,28 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     print_message("%-22s %dx%d on %s: %.4f%% within 1/255, max |diff| %.3g; eye %lu hit %lu "
                   "shadow %lu reflect %lu refract %lu (C: %lu %lu %lu %lu %lu); kernel %.1f ms\n",
                   name, w, h, sb.engine, 100.0 * (1 - (double)bad / ((double)w * h)), worst,
-                  (unsigned long)sb.rays_eye, (unsigned long)sb.rays_eye_hit,
-                  (unsigned long)sb.rays_shadow, (unsigned long)sb.rays_reflect,
-                  (unsigned long)sb.rays_refract, (unsigned long)sa.rays_eye,
-                  (unsigned long)sa.rays_eye_hit, (unsigned long)sa.rays_shadow,
-                  (unsigned long)sa.rays_reflect, (unsigned long)sa.rays_refract,
-                  sb.cl_kernel_ms);
+                  (unsigned long)sb.ray.eye, (unsigned long)sb.ray.eye_hit,
+                  (unsigned long)sb.ray.shadow, (unsigned long)sb.ray.reflect,
+                  (unsigned long)sb.ray.refract, (unsigned long)sa.ray.eye,
+                  (unsigned long)sa.ray.eye_hit, (unsigned long)sa.ray.shadow,
+                  (unsigned long)sa.ray.reflect, (unsigned long)sa.ray.refract,
+                  sb.cl.kernel_ms);
     assert_true((double)bad <= 0.001 * w * h);
-    assert_int_equal(sa.rays_eye, sb.rays_eye);
-    assert_int_equal(sa.rays_eye_hit, sb.rays_eye_hit);
-    assert_int_equal(sa.rays_shadow, sb.rays_shadow);
-    assert_int_equal(sa.rays_reflect, sb.rays_reflect);
-    assert_int_equal(sa.rays_refract, sb.rays_refract);
-    assert_int_equal(sa.tests_triangle, sb.tests_triangle);
-    assert_int_equal(sa.tests_sphere, sb.tests_sphere);
-    assert_int_equal(sa.tests_cone, sb.tests_cone);
-    assert_int_equal(sa.tests_quadric, sb.tests_quadric);
-    assert_int_equal(sa.accel_node_tests, sb.accel_node_tests);
-    assert_int_equal(sa.accel_nodes, sb.accel_nodes);
-    assert_int_equal(sa.primitives, sb.primitives);
-    assert_int_equal(sa.triangles_in, sb.triangles_in);
+    assert_int_equal(sa.ray.eye, sb.ray.eye);
+    assert_int_equal(sa.ray.eye_hit, sb.ray.eye_hit);
+    assert_int_equal(sa.ray.shadow, sb.ray.shadow);
+    assert_int_equal(sa.ray.reflect, sb.ray.reflect);
+    assert_int_equal(sa.ray.refract, sb.ray.refract);
+    assert_int_equal(sa.ray.tests_triangle, sb.ray.tests_triangle);
+    assert_int_equal(sa.ray.tests_sphere, sb.ray.tests_sphere);
+    assert_int_equal(sa.ray.tests_cone, sb.ray.tests_cone);
+    assert_int_equal(sa.ray.tests_quadric, sb.ray.tests_quadric);
+    assert_int_equal(sa.ray.node_tests, sb.ray.node_tests);
+    assert_int_equal(sa.ray.nodes, sb.ray.nodes);
+    assert_int_equal(sa.ray.primitives, sb.ray.primitives);
+    assert_int_equal(sa.ray.triangles, sb.ray.triangles);
     assert_true(sb.engine != NULL && strcmp(sb.engine, "cpu") != 0);
-    assert_true(sb.cl_kernel_ms > 0);
+    assert_true(sb.cl.kernel_ms > 0);
     ut_image_free(a);
     ut_image_free(b);
 }
@@ -132,14 +132,14 @@ static void test_spd_scenes(void **state)
         memset(&o, 0, sizeof o);
         snprintf(label, sizeof label, "%s", base);
         compare(ctx, label, sc, o, 96, 96);
-        o.spd = true;
+        o.ray.spd = true;
         snprintf(label, sizeof label, "%s --spd", base);
         compare(ctx, label, sc, o, 96, 96);
         memset(&o, 0, sizeof o);
-        o.supersample = 2;
+        o.raster.supersample = 2;
         snprintf(label, sizeof label, "%s --ss 2", base);
         compare(ctx, label, sc, o, 64, 48);
-        o.filter = UT_FILTER_TENT3;
+        o.raster.filter = UT_FILTER_TENT3;
         snprintf(label, sizeof label, "%s --ss 2 tent3", base);
         compare(ctx, label, sc, o, 64, 48);
         memset(&o, 0, sizeof o);
@@ -245,10 +245,10 @@ static void test_refraction_tir(void **state)
     sc = load_text(ctx, "g.nff", text);
     memset(&o, 0, sizeof o);
     compare(ctx, "glass, TIR", sc, o, 96, 72);
-    o.depth = 9;
+    o.ray.depth = 9;
     compare(ctx, "glass, TIR depth 9", sc, o, 96, 72);
     memset(&o, 0, sizeof o);
-    o.spd = true;
+    o.ray.spd = true;
     compare(ctx, "glass, TIR --spd", sc, o, 64, 48);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
@@ -276,7 +276,7 @@ static void test_work_splits(void **state)
         print_message("%s\n", ut__cl_is_cpu(cl) ? "blocks from a counter (CPU device)"
                                                  : "a work-item per item");
         memset(&o, 0, sizeof o);
-        o.spd = true;
+        o.ray.spd = true;
         compare(ctx, gpu ? "balls 2 runs, per item" : "balls 2 runs, blocks", balls, o, 368,
                 360);
         /* the kernel that ran: blocks on a CPU device unless the hook is on */
@@ -288,7 +288,7 @@ static void test_work_splits(void **state)
         compare(ctx, gpu ? "teapot --spd, per item" : "teapot --spd, blocks", teapot, o, 96,
                 96);
         memset(&o, 0, sizeof o);
-        o.supersample = 2;
+        o.raster.supersample = 2;
         compare(ctx, gpu ? "teapot --ss 2, per item" : "teapot --ss 2, blocks", teapot, o, 64,
                 48);
     }
@@ -319,7 +319,7 @@ static void test_shading_normals(void **state)
     need_cl(ctx);
     sc = load_file(ctx, "scenes/demo.utah");
     memset(&o, 0, sizeof o);
-    o.tess = 6;
+    o.tess.n = 6;
     compare(ctx, "scenes/demo.utah", sc, o, 96, 72);
     ut_scene_free(sc);
     sc = load_text(ctx, "n.nff", text);
@@ -453,13 +453,13 @@ static void test_accel_grid_refused(void **state)
     ut_context *ctx = th_ctx();
     ut_scene *sc = load_text(ctx, "p.nff", "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\n"
                              "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n");
-    ut_image *img = th_image(ctx, 8, 8, UT_PIXEL_RGBAF32);
+    ut_image *img = th_image(ctx, 8, 8, UT_PIXEL_FORMAT_RGBAF32);
     ut_render_opts o;
     (void)state;
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_RAY;
-    o.engine = UT_ENGINE_CL;
-    o.accel = UT_ACCEL_GRID;
+    o.engine.kind = UT_ENGINE_CL;
+    o.ray.accel = UT_ACCEL_GRID;
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_UNSUPPORTED);
     print_message("--accel grid --engine cl: %s\n", ut_last_error(ctx));
     ut_image_free(img);

@@ -223,9 +223,9 @@ static void test_kept_scratch(void **state)
     /* renders */
     assert_int_equal(th_load(ctx, "a.utah", a_text, &a), UT_OK);
     assert_int_equal(th_load(ctx, "b.utah", b_text, &b), UT_OK);
-    a1 = th_image(ctx, 96, 72, UT_PIXEL_RGBA8);
-    a2 = th_image(ctx, 96, 72, UT_PIXEL_RGBA8);
-    bi = th_image(ctx, 96, 72, UT_PIXEL_RGBA8);
+    a1 = th_image(ctx, 96, 72, UT_PIXEL_FORMAT_RGBA8);
+    a2 = th_image(ctx, 96, 72, UT_PIXEL_FORMAT_RGBA8);
+    bi = th_image(ctx, 96, 72, UT_PIXEL_FORMAT_RGBA8);
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_GOURAUD;
     o.threads = 2;
@@ -244,11 +244,11 @@ static void test_kept_scratch(void **state)
     assert_memory_not_equal(a1->data, bi->data, (size_t)a1->stride * (size_t)a1->height);
     /* the ray tracer's --spd corners: A, B at another size, A */
     o.mode = UT_MODE_RAY;
-    o.spd = true;
+    o.ray.spd = true;
     assert_int_equal(ut_render(ctx, a, &o, a1, NULL), UT_OK);
     assert_non_null(ut__keep_find(ctx, "the SPD corner colours"));
     {
-        ut_image *small = th_image(ctx, 40, 30, UT_PIXEL_RGBA8);
+        ut_image *small = th_image(ctx, 40, 30, UT_PIXEL_FORMAT_RGBA8);
         assert_int_equal(ut_render(ctx, b, &o, small, NULL), UT_OK);
         ut_image_free(small);
     }
@@ -256,7 +256,7 @@ static void test_kept_scratch(void **state)
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
     assert_memory_equal(a1->data, a2->data, (size_t)a1->stride * (size_t)a1->height);
     p = ut__keep_find(ctx, "the SPD corner colours");
-    o.spd = false;                  /* a render that takes no corners leaves them kept */
+    o.ray.spd = false;                  /* a render that takes no corners leaves them kept */
     assert_int_equal(ut_render(ctx, a, &o, a2, NULL), UT_OK);
     assert_ptr_equal(ut__keep_find(ctx, "the SPD corner colours"), p);
     ut_image_free(a1);

@@ -92,8 +92,8 @@ static void run_model(ut_hw hw, ut_fb_format fb, bool shaded, bool zbuf, const u
         d.n_attr = 3;
         d.color_attr = true;
     }
-    o.hw = hw;
-    o.fb = fb;
+    o.fb.hw = hw;
+    o.fb.format = fb;
     assert_int_equal(ut__hw_begin(ctx, &o, &d, &run), UT_OK);
     assert_non_null(run);
     assert_int_equal(ut__raster_draw(ctx, &d, t, n, NULL, 0, img, &rc), UT_OK);
@@ -113,7 +113,7 @@ static void test_tms_full_screen(void **state)
     ut_hw_report r;
     (void)state;
     screen_tri(&t, SW, SH);
-    run_model(UT_HW_TMS34020, UT_FB_RGBA8, false, false, &t, 1, SW, SH, &r);
+    run_model(UT_HW_TMS34020, UT_FB_FORMAT_RGBA8, false, false, &t, 1, SW, SH, &r);
     assert_string_equal(r.machine, "tms34020");
     assert_int_equal(r.bpp, 8);
     assert_int_equal(r.spans, SH);
@@ -126,11 +126,11 @@ static void test_tms_full_screen(void **state)
     near_rel(r.time_ms, 944 * 100e-6, 1e-9);
     assert_int_equal(r.pixels, SW * SH);
     /* 16 bpp (5-5-5): 8 pixels per block write */
-    run_model(UT_HW_TMS34020, UT_FB_RGB555, false, false, &t, 1, SW, SH, &r);
+    run_model(UT_HW_TMS34020, UT_FB_FORMAT_RGB555, false, false, &t, 1, SW, SH, &r);
     assert_int_equal(r.bpp, 16);
     assert_int_equal(r.block_writes, 32 * 8 + 32 * 8);
     /* Gouraud: per-pixel writes */
-    run_model(UT_HW_TMS34020, UT_FB_RGBA8, true, false, &t, 1, SW, SH, &r);
+    run_model(UT_HW_TMS34020, UT_FB_FORMAT_RGBA8, true, false, &t, 1, SW, SH, &r);
     assert_int_equal(r.flat_spans, 0);
     assert_int_equal(r.pixel_writes, SW * SH);
     assert_int_equal(r.block_writes, 32 * 4);
@@ -146,7 +146,7 @@ static void test_sgi_full_screen(void **state)
     int e;
     (void)state;
     screen_tri(&t, 100, 60);
-    run_model(UT_HW_SGI_GTX, UT_FB_RGBA8, true, true, &t, 1, 100, 60, &r);
+    run_model(UT_HW_SGI_GTX, UT_FB_FORMAT_RGBA8, true, true, &t, 1, 100, 60, &r);
     assert_string_equal(r.machine, "sgi-gtx");
     assert_int_equal(r.engines, 20);
     for (e = 0; e < 20; e++)
@@ -178,7 +178,7 @@ static void test_sgi_thin_triangles(void **state)
         t[i].v[0].inv_w = t[i].v[1].inv_w = t[i].v[2].inv_w = 1;
         t[i].rgba[3] = 1;
     }
-    run_model(UT_HW_SGI_GTX, UT_FB_RGBA8, false, true, t, 60, 320, 240, &r);
+    run_model(UT_HW_SGI_GTX, UT_FB_FORMAT_RGBA8, false, true, t, 60, 320, 240, &r);
     print_message("thin triangles: imbalance 4x5 %.3f, scanline %.3f, tiles %.3f\n",
                   r.imbalance, r.imbalance_scanline, r.imbalance_tiles);
     assert_true(r.pixels > 1000);
@@ -218,7 +218,7 @@ static void test_i860_full_screen(void **state)
     ut_hw_report r;
     (void)state;
     screen_tri(&t, SW, SH);
-    run_model(UT_HW_I860, UT_FB_RGBA8, false, false, &t, 1, SW, SH, &r);
+    run_model(UT_HW_I860, UT_FB_FORMAT_RGBA8, false, false, &t, 1, SW, SH, &r);
     assert_string_equal(r.machine, "i860");
     assert_int_equal(r.flops, 3 * 42 + 47);
     assert_int_equal(r.vertices, 3);
@@ -236,16 +236,16 @@ static void test_render_report(void **state)
     char buf[4096];
     (void)state;
     assert_int_equal(ut_scene_load(ctx, "scenes/cube.utah", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 64, 48, UT_PIXEL_RGBA8, &img), UT_OK);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .hw = UT_HW_SGI_GTX }, img, &st),
+    assert_int_equal(ut_image_create(ctx, 64, 48, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb.hw = UT_HW_SGI_GTX }, img, &st),
                      UT_OK);
     assert_string_equal(st.hw.machine, "sgi-gtx");
-    assert_int_equal(st.hw.pixels, st.depth_tests);
+    assert_int_equal(st.hw.pixels, st.raster.depth_tests);
     assert_true(ut_hw_report_json(&st.hw, buf, sizeof buf) < sizeof buf);
     assert_non_null(strstr(buf, "\"engine_pixels\":["));
     assert_true(ut_hw_report_text(&st.hw, buf, sizeof buf) > 0);
     assert_non_null(strstr(buf, "imbalance"));
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .hw = UT_HW_TMS34020 }, img, &st),
+    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb.hw = UT_HW_TMS34020 }, img, &st),
                      UT_OK);
     assert_string_equal(st.hw.machine, "tms34020");
     assert_true(st.hw.block_writes > 0);

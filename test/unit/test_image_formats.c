@@ -10,16 +10,16 @@ static void test_create_limits(void **state)
     ut_context *ctx = th_ctx();
     ut_image *img = (ut_image *)1;
     (void)state;
-    assert_int_equal(ut_image_create(ctx, 0, 4, UT_PIXEL_RGBA8, &img), UT_ERR_RANGE);
+    assert_int_equal(ut_image_create(ctx, 0, 4, UT_PIXEL_FORMAT_RGBA8, &img), UT_ERR_RANGE);
     assert_null(img);
     assert_non_null(strstr(ut_last_error(ctx), "width"));
-    assert_int_equal(ut_image_create(ctx, 4, 65537, UT_PIXEL_RGBA8, &img), UT_ERR_RANGE);
+    assert_int_equal(ut_image_create(ctx, 4, 65537, UT_PIXEL_FORMAT_RGBA8, &img), UT_ERR_RANGE);
     assert_non_null(strstr(ut_last_error(ctx), "height"));
     assert_int_equal(ut_image_create(ctx, 4, 4, (ut_pixel_format)99, &img), UT_ERR_RANGE);
-    assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_RGBA8, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_FORMAT_RGBA8, NULL), UT_ERR_ARG);
     /* The default format is RGBA8; sizes and strides follow the pixel size; zero-filled. */
-    img = th_image(ctx, 3, 2, UT_PIXEL_DEFAULT);
-    assert_int_equal(ut_image_format(img), UT_PIXEL_RGBA8);
+    img = th_image(ctx, 3, 2, UT_PIXEL_FORMAT_DEFAULT);
+    assert_int_equal(ut_image_format(img), UT_PIXEL_FORMAT_RGBA8);
     assert_int_equal(ut_image_width(img), 3);
     assert_int_equal(ut_image_height(img), 2);
     assert_int_equal(ut_image_stride(img), 12);
@@ -30,11 +30,11 @@ static void test_create_limits(void **state)
             assert_int_equal(p[i], 0);
     }
     ut_image_free(img);
-    assert_int_equal(ut_image_pixel_size(UT_PIXEL_RGB555), 2);
-    assert_int_equal(ut_image_pixel_size(UT_PIXEL_RGB565), 2);
-    assert_int_equal(ut_image_pixel_size(UT_PIXEL_RGBAF32), 16);
-    assert_int_equal(ut_image_pixel_size(UT_PIXEL_DEPTH32F), 4);
-    assert_int_equal(ut_image_pixel_size(UT_PIXEL_DEFAULT), 0);
+    assert_int_equal(ut_image_pixel_size(UT_PIXEL_FORMAT_RGB555), 2);
+    assert_int_equal(ut_image_pixel_size(UT_PIXEL_FORMAT_RGB565), 2);
+    assert_int_equal(ut_image_pixel_size(UT_PIXEL_FORMAT_RGBAF32), 16);
+    assert_int_equal(ut_image_pixel_size(UT_PIXEL_FORMAT_DEPTH32F), 4);
+    assert_int_equal(ut_image_pixel_size(UT_PIXEL_FORMAT_DEFAULT), 0);
     ut_image_free(NULL);
     ut_context_destroy(ctx);
 }
@@ -43,7 +43,7 @@ static void test_create_limits(void **state)
 static void test_rgba8_all_values(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = th_image(ctx, 256, 1, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, 256, 1, UT_PIXEL_FORMAT_RGBA8);
     const unsigned char *p = ut_image_cdata(img);
     int v;
     (void)state;
@@ -74,7 +74,7 @@ static void test_rgba8_all_values(void **state)
 static void test_rgba8_rounding(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = th_image(ctx, 1, 1, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, 1, 1, UT_PIXEL_FORMAT_RGBA8);
     const unsigned char *p = ut_image_cdata(img);
     int k;
     (void)state;
@@ -92,7 +92,7 @@ static void test_rgba8_rounding(void **state)
 static void test_clamp_and_nan(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_pixel_format fmts[3] = {UT_PIXEL_RGBA8, UT_PIXEL_RGB555, UT_PIXEL_RGB565};
+    ut_pixel_format fmts[3] = {UT_PIXEL_FORMAT_RGBA8, UT_PIXEL_FORMAT_RGB555, UT_PIXEL_FORMAT_RGB565};
     int f;
     (void)state;
     for (f = 0; f < 3; f++) {
@@ -103,7 +103,7 @@ static void test_clamp_and_nan(void **state)
         assert_true(g[0] == 0.0f);               /* clamped below */
         assert_true(g[1] == 1.0f);               /* clamped above */
         assert_true(g[2] == 0.0f);               /* NaN stores as 0 */
-        if (fmts[f] == UT_PIXEL_RGBA8)
+        if (fmts[f] == UT_PIXEL_FORMAT_RGBA8)
             assert_true(g[3] == 1.0f);           /* +Inf clamps to 1 */
         else
             assert_true(g[3] == 1.0f);           /* no alpha: reads as 1 */
@@ -114,13 +114,13 @@ static void test_clamp_and_nan(void **state)
         ut_image_free(img);
     }
     {   /* float formats keep HDR and negative values, but not NaN */
-        ut_image *img = th_image(ctx, 1, 1, UT_PIXEL_RGBAF32);
+        ut_image *img = th_image(ctx, 1, 1, UT_PIXEL_FORMAT_RGBAF32);
         float c[4] = {-2.5f, 1e6f, NAN, 0.25f}, g[4];
         ut_image_set(img, 0, 0, c);
         ut_image_get(img, 0, 0, g);
         assert_true(g[0] == -2.5f && g[1] == 1e6f && g[2] == 0.0f && g[3] == 0.25f);
         ut_image_free(img);
-        img = th_image(ctx, 1, 1, UT_PIXEL_DEPTH32F);
+        img = th_image(ctx, 1, 1, UT_PIXEL_FORMAT_DEPTH32F);
         c[0] = 12.5f;
         ut_image_set(img, 0, 0, c);
         ut_image_get(img, 0, 0, g);
@@ -139,8 +139,8 @@ static void test_clamp_and_nan(void **state)
 static void test_packed_all_values(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *i555 = th_image(ctx, 64, 1, UT_PIXEL_RGB555);
-    ut_image *i565 = th_image(ctx, 64, 1, UT_PIXEL_RGB565);
+    ut_image *i555 = th_image(ctx, 64, 1, UT_PIXEL_FORMAT_RGB555);
+    ut_image *i565 = th_image(ctx, 64, 1, UT_PIXEL_FORMAT_RGB565);
     const uint16_t *p555 = ut_image_cdata(i555), *p565 = ut_image_cdata(i565);
     int v;
     (void)state;
@@ -203,7 +203,7 @@ static void test_packed_all_values(void **state)
 static void test_out_of_range_and_fill(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = th_image(ctx, 3, 2, UT_PIXEL_RGBAF32);
+    ut_image *img = th_image(ctx, 3, 2, UT_PIXEL_FORMAT_RGBAF32);
     float c[4] = {0.1f, 0.2f, 0.3f, 0.4f}, g[4] = {9, 9, 9, 9};
     int x, y;
     (void)state;
@@ -228,7 +228,7 @@ static void test_out_of_range_and_fill(void **state)
 static void test_layout(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = th_image(ctx, 5, 3, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, 5, 3, UT_PIXEL_FORMAT_RGBA8);
     const unsigned char *p = ut_image_cdata(img);
     float c[4] = {1, 0, 0, 1};
     (void)state;
@@ -244,7 +244,7 @@ static void test_layout(void **state)
 static void test_convert(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *src = th_image(ctx, 32, 2, UT_PIXEL_RGBA8), *f = NULL, *back = NULL, *p565 = NULL;
+    ut_image *src = th_image(ctx, 32, 2, UT_PIXEL_FORMAT_RGBA8), *f = NULL, *back = NULL, *p565 = NULL;
     const unsigned char *a, *b;
     int x, i;
     (void)state;
@@ -253,15 +253,15 @@ static void test_convert(void **state)
         ut_image_set(src, x, 0, c);
         ut_image_set(src, x, 1, c);
     }
-    assert_int_equal(ut_image_convert(src, UT_PIXEL_RGBAF32, &f), UT_OK);
-    assert_int_equal(ut_image_format(f), UT_PIXEL_RGBAF32);
-    assert_int_equal(ut_image_convert(f, UT_PIXEL_RGBA8, &back), UT_OK);
+    assert_int_equal(ut_image_convert(src, UT_PIXEL_FORMAT_RGBAF32, &f), UT_OK);
+    assert_int_equal(ut_image_format(f), UT_PIXEL_FORMAT_RGBAF32);
+    assert_int_equal(ut_image_convert(f, UT_PIXEL_FORMAT_RGBA8, &back), UT_OK);
     a = ut_image_cdata(src);
     b = ut_image_cdata(back);
     for (i = 0; i < 32 * 2 * 4; i++)
         assert_int_equal(a[i], b[i]);            /* 8 -> float -> 8 is exact */
     /* RGBA8 -> RGB565: each field is round(v8 / 255 * 31), alpha is lost (reads 1). */
-    assert_int_equal(ut_image_convert(src, UT_PIXEL_RGB565, &p565), UT_OK);
+    assert_int_equal(ut_image_convert(src, UT_PIXEL_FORMAT_RGB565, &p565), UT_OK);
     for (x = 0; x < 32; x++) {
         float g[4];
         uint16_t v = ((const uint16_t *)ut_image_cdata(p565))[x];

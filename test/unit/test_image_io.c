@@ -114,7 +114,7 @@ static void remove_tree(const char *dir)
 /* A deterministic RGBA8 pattern that hits every byte value in every channel. */
 static ut_image *pattern8(ut_context *ctx, int w, int h)
 {
-    ut_image *img = th_image(ctx, w, h, UT_PIXEL_RGBA8);
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBA8);
     unsigned char *p = ut_image_data(img);
     size_t i;
     for (i = 0; i < (size_t)w * h * 4; i++)
@@ -125,7 +125,7 @@ static ut_image *pattern8(ut_context *ctx, int w, int h)
 /* An HDR gradient with negative values and values above 1. */
 static ut_image *gradient_hdr(ut_context *ctx, int w, int h)
 {
-    ut_image *img = th_image(ctx, w, h, UT_PIXEL_RGBAF32);
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32);
     int x, y;
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
@@ -170,7 +170,7 @@ static void test_ppm_round_trip(void **state)
         assert_memory_equal(file + sizeof head - 1 + 3 * i, a + 4 * i, 3);
     free(file);
     assert_int_equal(ut_image_read(ctx, path, &rd), UT_OK);
-    assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBA8);
+    assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBA8);
     assert_int_equal(ut_image_width(rd), 13);
     assert_int_equal(ut_image_height(rd), 7);
     b = ut_image_cdata(rd);
@@ -203,7 +203,7 @@ static void test_ppm_reader(void **state)
         static const char f[] = "P6 # a comment\r\n# another\n 2\t1\n#c\n15\n"
                                 "\x0f\x00\x05\x01\x02\x03";
         assert_int_equal(read_bytes(ctx, dir, "c.ppm", f, sizeof f - 1, &img), UT_OK);
-        assert_int_equal(ut_image_format(img), UT_PIXEL_RGBAF32);
+        assert_int_equal(ut_image_format(img), UT_PIXEL_FORMAT_RGBAF32);
         ut_image_get(img, 0, 0, c);
         assert_true(c[0] == 1.0f && c[1] == 0.0f && c[2] == 5.0f / 15.0f && c[3] == 1.0f);
         ut_image_get(img, 1, 0, c);
@@ -271,7 +271,7 @@ static void test_rgbx_layout(void **state)
     ut_context *ctx = th_ctx();
     const char *dir = fresh_dir("rgbx");
     const char *path = join(dir, "a.rgbx");
-    ut_image *img = th_image(ctx, 2, 2, UT_PIXEL_RGBAF32), *rd = NULL;
+    ut_image *img = th_image(ctx, 2, 2, UT_PIXEL_FORMAT_RGBAF32), *rd = NULL;
     /* (0,0) red, (1,0) green, (0,1) blue, (1,1) a mix with a transparent alpha. */
     static const float px[4][4] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0.5f},
                                    {0.5f, 0.25f, 0.125f, 0}};
@@ -292,7 +292,7 @@ static void test_rgbx_layout(void **state)
     assert_memory_equal(file, want, 16);
     free(file);
     assert_int_equal(ut_image_read_rgbx(ctx, path, 2, 2, &rd), UT_OK);
-    assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBA8);
+    assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBA8);
     assert_memory_equal(ut_image_cdata(rd), want, 16);
     ut_image_free(rd);
     expect_status(ctx, ut_image_read_rgbx(ctx, path, 3, 2, &rd), UT_ERR_PARSE,
@@ -303,7 +303,7 @@ static void test_rgbx_layout(void **state)
     /* The explicit format wins over the extension. */
     {
         ut_write_opts o = {0};
-        o.format = UT_FILE_RGBX;
+        o.format = UT_FILE_FORMAT_RGBX;
         assert_int_equal(ut_image_write(img, join(dir, "raw.bin"), &o), UT_OK);
         file = slurp(join(dir, "raw.bin"), &n);
         assert_int_equal(n, 16);
@@ -337,7 +337,7 @@ static void test_png_8bit_exact(void **state)
         o.png_alpha = alpha;
         assert_int_equal(ut_image_write(img, join(dir, "a.png"), &o), UT_OK);
         assert_int_equal(ut_image_read(ctx, join(dir, "a.png"), &rd), UT_OK);
-        assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBA8);
+        assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBA8);
         assert_int_equal(ut_image_width(rd), 61);
         assert_int_equal(ut_image_height(rd), 17);
         b = ut_image_cdata(rd);
@@ -364,7 +364,7 @@ static void test_png_16bit(void **state)
         skip();
     ctx = th_ctx();
     dir = fresh_dir("png16");
-    img = th_image(ctx, 257, 9, UT_PIXEL_RGBAF32);
+    img = th_image(ctx, 257, 9, UT_PIXEL_FORMAT_RGBAF32);
     for (y = 0; y < 9; y++)
         for (x = 0; x < 257; x++) {
             float v[4] = {x / 256.0f, (float)y / 8, (float)((x * 7919 + y * 104729) % 65536) /
@@ -375,7 +375,7 @@ static void test_png_16bit(void **state)
     o.png_alpha = true;
     assert_int_equal(ut_image_write(img, join(dir, "a.png"), &o), UT_OK);
     assert_int_equal(ut_image_read(ctx, join(dir, "a.png"), &rd), UT_OK);
-    assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBAF32);
+    assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBAF32);
     for (y = 0; y < 9; y++)
         for (x = 0; x < 257; x++) {
             float a[4], b[4];
@@ -415,7 +415,7 @@ static void test_png_srgb(void **state)
         skip();
     ctx = th_ctx();
     dir = fresh_dir("pngsrgb");
-    img = th_image(ctx, 1, 1, UT_PIXEL_RGBAF32);
+    img = th_image(ctx, 1, 1, UT_PIXEL_FORMAT_RGBAF32);
     ut_image_set(img, 0, 0, lin);
     o.srgb = true;
     o.png_alpha = true;
@@ -496,7 +496,7 @@ static void test_png_reader_variants(void **state)
         png_direct(join(dir, "g8.png"), 3, 2, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, rows,
                    3, NULL, 0, NULL, 0);
         assert_int_equal(ut_image_read(ctx, join(dir, "g8.png"), &rd), UT_OK);
-        assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBA8);
+        assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBA8);
         b = ut_image_cdata(rd);
         for (i = 0; i < 6; i++) {
             assert_int_equal(b[4 * i], rows[i]);
@@ -523,7 +523,7 @@ static void test_png_reader_variants(void **state)
         png_direct(join(dir, "ga16.png"), 1, 1, 16, PNG_COLOR_TYPE_GRAY_ALPHA,
                    PNG_INTERLACE_NONE, rows, 4, NULL, 0, NULL, 0);
         assert_int_equal(ut_image_read(ctx, join(dir, "ga16.png"), &rd), UT_OK);
-        assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBAF32);
+        assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBAF32);
         ut_image_get(rd, 0, 0, c);
         assert_true(c[0] == (float)(0x1234 / 65535.0) && c[1] == c[0] && c[2] == c[0]);
         assert_true(c[3] == (float)(0xff00 / 65535.0));
@@ -536,7 +536,7 @@ static void test_png_reader_variants(void **state)
         png_direct(join(dir, "pal.png"), 3, 1, 8, PNG_COLOR_TYPE_PALETTE, PNG_INTERLACE_NONE,
                    rows, 3, pal, 3, trns, 2);
         assert_int_equal(ut_image_read(ctx, join(dir, "pal.png"), &rd), UT_OK);
-        assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBA8);
+        assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBA8);
         b = ut_image_cdata(rd);
         {
             static const unsigned char want[12] = {10, 20, 30, 255, 40, 50, 60, 128,
@@ -596,7 +596,7 @@ static void test_png_bad_files(void **state)
                   "crc.png: bad PNG data");
     free(file);
     {   /* A 65536 x 65536 header on a tiny file is refused before allocating 16 GiB. */
-        ut_image *one = th_image(ctx, 1, 1, UT_PIXEL_RGBA8);
+        ut_image *one = th_image(ctx, 1, 1, UT_PIXEL_FORMAT_RGBA8);
         unsigned char *f;
         assert_int_equal(ut_image_write(one, join(dir, "one.png"), NULL), UT_OK);
         f = slurp(join(dir, "one.png"), &n);
@@ -683,7 +683,7 @@ static void check_exr_round_trip(bool use_float)
     assert_int_equal(ut_image_write(img, join(dir, "a.exr"), &o), UT_OK);
     assert_int_equal(count_entries(dir), 1);
     assert_int_equal(ut_image_read(ctx, join(dir, "a.exr"), &rd), UT_OK);
-    assert_int_equal(ut_image_format(rd), UT_PIXEL_RGBAF32);
+    assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBAF32);
     assert_int_equal(ut_image_width(rd), 67);
     assert_int_equal(ut_image_height(rd), 35);
     for (y = 0; y < 35; y++)
@@ -737,7 +737,7 @@ static void test_exr_rgb_only(void **state)
         skip();
     ctx = th_ctx();
     dir = fresh_dir("exrrgb");
-    img = th_image(ctx, 3, 2, UT_PIXEL_RGB565);
+    img = th_image(ctx, 3, 2, UT_PIXEL_FORMAT_RGB565);
     {
         float v[4] = {1, 0, 1, 0};
         ut_image_set(img, 2, 1, v);
@@ -977,7 +977,7 @@ static void test_write_missing_dir(void **state)
                   "noext: no output extension (expected .png .exr .ppm .rgbx)");
     {
         ut_write_opts o = {0};
-        o.format = UT_FILE_PPM;
+        o.format = UT_FILE_FORMAT_PPM;
         snprintf(path, sizeof path, "%s/", dir);
         expect_status(ctx, ut_image_write(img, path, &o), UT_ERR_IO,
                       "cannot write: is a directory");
@@ -1131,7 +1131,7 @@ static void test_write_alloc_failures(void **state)
         d.allocator.free_fn = fa_free;
         d.allocator.user = &fa;
         assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
-        assert_int_equal(ut_image_create(ctx, 9, 7, UT_PIXEL_RGBAF32, &img), UT_OK);
+        assert_int_equal(ut_image_create(ctx, 9, 7, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
         o.png_bits = 16;
         write_bytes(path, old_content, sizeof old_content - 1);
         for (k = 1; k < 10000; k++) {
@@ -1185,7 +1185,7 @@ static void test_write_log_once(void **state)
     d.allocator.free_fn = fa_free;
     d.allocator.user = &fa;
     assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 9, 7, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 9, 7, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     fa.count = 0;
     fa.fail_at = 3;                        /* path, temp name, then the PPM row buffer */
     assert_int_equal(ut_image_write(img, join(dir, "x.ppm"), NULL), UT_ERR_NOMEM);
@@ -1201,15 +1201,15 @@ static void test_write_log_once(void **state)
 static void test_format_from_path(void **state)
 {
     (void)state;
-    assert_int_equal(ut_file_format_from_path("a.png"), UT_FILE_PNG);
-    assert_int_equal(ut_file_format_from_path("dir.x/A.PNG"), UT_FILE_PNG);
-    assert_int_equal(ut_file_format_from_path("a.Exr"), UT_FILE_EXR);
-    assert_int_equal(ut_file_format_from_path("a.ppm"), UT_FILE_PPM);
-    assert_int_equal(ut_file_format_from_path("a.rgbx"), UT_FILE_RGBX);
-    assert_int_equal(ut_file_format_from_path("a.jpg"), UT_FILE_DEFAULT);
-    assert_int_equal(ut_file_format_from_path("png"), UT_FILE_DEFAULT);
-    assert_int_equal(ut_file_format_from_path("x.png/file"), UT_FILE_DEFAULT);
-    assert_int_equal(ut_file_format_from_path(NULL), UT_FILE_DEFAULT);
+    assert_int_equal(ut_file_format_from_path("a.png"), UT_FILE_FORMAT_PNG);
+    assert_int_equal(ut_file_format_from_path("dir.x/A.PNG"), UT_FILE_FORMAT_PNG);
+    assert_int_equal(ut_file_format_from_path("a.Exr"), UT_FILE_FORMAT_EXR);
+    assert_int_equal(ut_file_format_from_path("a.ppm"), UT_FILE_FORMAT_PPM);
+    assert_int_equal(ut_file_format_from_path("a.rgbx"), UT_FILE_FORMAT_RGBX);
+    assert_int_equal(ut_file_format_from_path("a.jpg"), UT_FILE_FORMAT_DEFAULT);
+    assert_int_equal(ut_file_format_from_path("png"), UT_FILE_FORMAT_DEFAULT);
+    assert_int_equal(ut_file_format_from_path("x.png/file"), UT_FILE_FORMAT_DEFAULT);
+    assert_int_equal(ut_file_format_from_path(NULL), UT_FILE_FORMAT_DEFAULT);
 }
 
 int main(void)

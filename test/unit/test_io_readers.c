@@ -289,10 +289,10 @@ static void test_nff_values(void **state)
     assert_true(sc->camera.fov_deg == 45);             /* NFF angle = full vertical angle */
     assert_true(sc->camera.hither == 0.25);
     assert_true(sc->camera.yon > sc->camera.hither);
-    assert_true(sc->camera.projection == UT_PROJ_PERSPECTIVE);
+    assert_true(sc->camera.projection == UT_PROJECTION_PERSPECTIVE);
     /* lights: white without a colour */
     assert_true(ut_scene_get_light(sc, 0, &l));
-    assert_true(l.kind == UT_LIGHT_POINT && l.position.x == 4 && l.position.z == 6);
+    assert_true(l.kind == UT_LIGHT_KIND_POINT && l.position.x == 4 && l.position.z == 6);
     assert_true(v3_eq(l.color, 1, 1, 1));
     assert_true(ut_scene_get_light(sc, 1, &l));
     assert_true(v3_eq(l.color, 0.5f, 0.25f, 1));

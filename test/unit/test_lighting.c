@@ -10,7 +10,7 @@ static ut_light point(double x, double y, double z, float r, float g, float b)
 {
     ut_light l;
     memset(&l, 0, sizeof l);
-    l.kind = UT_LIGHT_POINT;
+    l.kind = UT_LIGHT_KIND_POINT;
     l.position = ut_v3d(x, y, z);
     l.color.x = r; l.color.y = g; l.color.z = b;
     return l;
@@ -96,7 +96,7 @@ static void test_several_lights(void **state)
     ls[0] = point(0, 0, 10, 1, 0, 0);
     ls[1] = point(10, 0, 10, 0, 1, 0);           /* 45 degrees: N.L = 1/sqrt 2 */
     memset(&ls[2], 0, sizeof ls[2]);
-    ls[2].kind = UT_LIGHT_DIRECTIONAL;
+    ls[2].kind = UT_LIGHT_KIND_DIRECTIONAL;
     ls[2].direction = ut_v3d(0, -1, -1);         /* travels down and in: N.L = 1/sqrt 2 */
     ls[2].color.z = 1;
     eval(&env, &m, C, ut_v3d(0, 0, 0), ut_v3d(0, 0, 1), ut_v3d(0, 0, 1), out);

@@ -133,10 +133,10 @@ static void test_curve_render_and_obj(void **state)
     ut_tess_stats ts;
     char path[600];
     (void)state;
-    assert_int_equal(ut_image_create(ctx, 64, 48, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 64, 48, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_WIRE }, img, &rs),
                      UT_OK);
-    assert_true(rs.lines_drawn > 3 + 10);
+    assert_true(rs.raster.lines_drawn > 3 + 10);
     assert_int_equal(ut_scene_tessellate(ctx, sc, NULL, &m, &ts), UT_OK);
     assert_int_equal(ts.triangles, 8 + 16 + 8);     /* fans at r = 0 */
     snprintf(path, sizeof path, "%s/m.obj", th_tmpdir());

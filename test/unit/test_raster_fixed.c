@@ -233,7 +233,7 @@ static ut_status render_scene(ut_context *ctx, const ut_scene *sc, ut_mode m, ut
     ut_render_opts o;
     memset(&o, 0, sizeof o);
     o.mode = m;
-    o.path = p;
+    o.raster.path = p;
     o.width = ut_image_width(img);
     o.height = ut_image_height(img);
     o.threads = threads;
@@ -254,8 +254,8 @@ static void test_teapot_fixed_vs_float(void **state)
     int k;
     (void)state;
     assert_int_equal(ut_scene_load(ctx, "scenes/demo.utah", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 120, 90, UT_PIXEL_RGBA8, &a), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 120, 90, UT_PIXEL_RGBA8, &b), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 120, 90, UT_PIXEL_FORMAT_RGBA8, &a), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 120, 90, UT_PIXEL_FORMAT_RGBA8, &b), UT_OK);
     for (k = 0; k < 4; k++) {
         uint64_t h[3];
         int mx, th;
@@ -276,7 +276,7 @@ static void test_teapot_fixed_vs_float(void **state)
         ut_render_opts o;
         memset(&o, 0, sizeof o);
         o.mode = UT_MODE_WIRE;
-        o.path = UT_PATH_FIXED;
+        o.raster.path = UT_PATH_FIXED;
         assert_int_equal(ut_render(ctx, sc, &o, a, NULL), UT_ERR_UNSUPPORTED);
         assert_non_null(strstr(ut_last_error(ctx), "--path fixed"));
     }
@@ -331,15 +331,15 @@ static void test_op_counts(void **state)
              "up 0 1 0 ortho 64 hither 1 yon 100\nlight directional 0 0 -1\nmaterial m color "
              "1 0.5 0.25 ka 0.1 kd 0.7 ks 0.3 shine 8\ninclude %s\n", path);
     assert_int_equal(th_load(ctx, "grid.utah", utah, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 64, 64, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 64, 64, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     for (m = 0; m < 3; m++) {
         static const ut_mode modes[3] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
         ut_render_stats st;
         double NA, mul_model, add_model, look_model;
         assert_int_equal(render_scene(ctx, sc, modes[m], UT_PATH_FIXED, 2, img, &st), UT_OK);
-        NA = (double)st.pixels_shaded;
+        NA = (double)st.raster.pixels_shaded;
         assert_true(fabs(NA - N * A) < 1);          /* the grid covers 64 x 64 once */
-        assert_int_equal(st.triangles_drawn, (size_t)N);
+        assert_int_equal(st.raster.triangles_drawn, (size_t)N);
         if (m == 0) {
             mul_model = N * (21 + 11) + R * 12;
             add_model = N * (19 + 19) + R * 11 + NA * 4;
@@ -354,12 +354,12 @@ static void test_op_counts(void **state)
             look_model = 2 * NA;
         }
         print_message("ops %s: mul %lu (model %.0f), add %lu (model %.0f), look-up %lu "
-                      "(model %.0f)\n", ut_mode_name(modes[m]), (unsigned long)st.fixed_muls,
-                      mul_model, (unsigned long)st.fixed_adds, add_model,
-                      (unsigned long)st.fixed_lookups, look_model);
-        assert_true(fabs((double)st.fixed_lookups - look_model) < 0.5);
-        assert_true(fabs((double)st.fixed_muls - mul_model) < 0.15 * mul_model);
-        assert_true(fabs((double)st.fixed_adds - add_model) < 0.15 * add_model);
+                      "(model %.0f)\n", ut_mode_name(modes[m]), (unsigned long)st.raster.fixed_muls,
+                      mul_model, (unsigned long)st.raster.fixed_adds, add_model,
+                      (unsigned long)st.raster.fixed_lookups, look_model);
+        assert_true(fabs((double)st.raster.fixed_lookups - look_model) < 0.5);
+        assert_true(fabs((double)st.raster.fixed_muls - mul_model) < 0.15 * mul_model);
+        assert_true(fabs((double)st.raster.fixed_adds - add_model) < 0.15 * add_model);
     }
     ut_image_free(img);
     ut_scene_free(sc);

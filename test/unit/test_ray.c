@@ -210,7 +210,7 @@ static void test_lambert_far_from_origin(void **state)
     bc.x += 0.3;
     assert_int_equal(ut_scene_add_sphere(sc, bc, B, 0, NULL), UT_OK);
     memset(&l, 0, sizeof l);
-    l.kind = UT_LIGHT_POINT;
+    l.kind = UT_LIGHT_KIND_POINT;
     l.position = Lp;
     l.color = ut_v3f_from_d(ut_v3d(1, 1, 1));
     assert_int_equal(ut_scene_add_light(sc, &l), UT_OK);
@@ -218,14 +218,14 @@ static void test_lambert_far_from_origin(void **state)
     cam.from = ut_v3d(C, C, C + 10);
     cam.at = ut_v3d(C, C, C);
     cam.up = ut_v3d(0, 1, 0);
-    cam.projection = UT_PROJ_ORTHO;
+    cam.projection = UT_PROJECTION_ORTHO;
     cam.ortho_height = 2.5;
     cam.hither = 0.5;
     cam.yon = 100;
     cam.fov_deg = 30;
     assert_int_equal(ut_scene_set_camera(sc, &cam), UT_OK);
     memset(&o, 0, sizeof o);
-    img = render(ctx, sc, &o, 64, 64, UT_PIXEL_RGBAF32, &rs);
+    img = render(ctx, sc, &o, 64, 64, UT_PIXEL_FORMAT_RGBAF32, &rs);
     for (y = 0; y < 64; y++)
         for (x = 0; x < 64; x++) {
             double dx = (2 * (x + 0.5) / 64 - 1) * 1.25, dy = (1 - 2 * (y + 0.5) / 64) * 1.25;
@@ -308,11 +308,11 @@ static void test_glass_ior_one(void **state)
     (void)state;
     memset(&o, 0, sizeof o);
     sc = glass_scene(ctx, "1.0");
-    a = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &rs);
-    assert_true(rs.rays_refract > 100);
+    a = render(ctx, sc, &o, 32, 32, UT_PIXEL_FORMAT_RGBAF32, &rs);
+    assert_true(rs.ray.refract > 100);
     ut_scene_free(sc);
     sc = glass_scene(ctx, NULL);
-    b = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &rs);
+    b = render(ctx, sc, &o, 32, 32, UT_PIXEL_FORMAT_RGBAF32, &rs);
     ut_scene_free(sc);
     for (y = 0; y < 32; y++)
         for (x = 0; x < 32; x++) {
@@ -324,7 +324,7 @@ static void test_glass_ior_one(void **state)
         }
     ut_image_free(a);
     sc = glass_scene(ctx, "1.5");
-    a = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBAF32, &rs);
+    a = render(ctx, sc, &o, 32, 32, UT_PIXEL_FORMAT_RGBAF32, &rs);
     for (y = 0; y < 32; y++)
         for (x = 0; x < 32; x++) {
             float ca[4], cb[4];
@@ -352,24 +352,24 @@ static void test_matte_counts(void **state)
     assert_int_equal(th_load(ctx, "m.nff", "v\nfrom 0 0 8\nat 0 0 0\nup 0 1 0\nangle 40\n"
                              "l 5 5 5\nl -5 5 5\nf 1 1 1 1 0 1 0 1\ns 0 0 0 1.5\n", &sc), UT_OK);
     memset(&o, 0, sizeof o);
-    img = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBA8, &rs);
+    img = render(ctx, sc, &o, 32, 32, UT_PIXEL_FORMAT_RGBA8, &rs);
     print_message("matte: eye %lu hit %lu shadow %lu reflect %lu refract %lu\n",
-                  (unsigned long)rs.rays_eye, (unsigned long)rs.rays_eye_hit,
-                  (unsigned long)rs.rays_shadow, (unsigned long)rs.rays_reflect,
-                  (unsigned long)rs.rays_refract);
-    assert_int_equal(rs.rays_eye, 32 * 32);
-    assert_true(rs.rays_eye_hit > 100 && rs.rays_eye_hit < 1024);
-    assert_true(rs.rays_shadow > 0 && rs.rays_shadow <= 2 * rs.rays_eye_hit);
-    assert_int_equal(rs.rays_reflect, 0);
-    assert_int_equal(rs.rays_refract, 0);
+                  (unsigned long)rs.ray.eye, (unsigned long)rs.ray.eye_hit,
+                  (unsigned long)rs.ray.shadow, (unsigned long)rs.ray.reflect,
+                  (unsigned long)rs.ray.refract);
+    assert_int_equal(rs.ray.eye, 32 * 32);
+    assert_true(rs.ray.eye_hit > 100 && rs.ray.eye_hit < 1024);
+    assert_true(rs.ray.shadow > 0 && rs.ray.shadow <= 2 * rs.ray.eye_hit);
+    assert_int_equal(rs.ray.reflect, 0);
+    assert_int_equal(rs.ray.refract, 0);
     assert_false(rs.plan.secondary_rays);
     assert_true(rs.plan.shadow_rays);
-    assert_true(rs.tests_sphere > 0);
+    assert_true(rs.ray.tests_sphere > 0);
     ut_image_free(img);
     /* --spd: 513 x 513 corner rays for 512 x 512 */
-    o.spd = true;
-    img = render(ctx, sc, &o, 512, 512, UT_PIXEL_RGBA8, &rs);
-    assert_int_equal(rs.rays_eye, 513 * 513);
+    o.ray.spd = true;
+    img = render(ctx, sc, &o, 512, 512, UT_PIXEL_FORMAT_RGBA8, &rs);
+    assert_int_equal(rs.ray.eye, 513 * 513);
     ut_image_free(img);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
@@ -392,16 +392,16 @@ static size_t bvh_as_none(ut_context *ctx, const ut_scene *sc, int w, int h)
     ut_render_stats r0, r1;
     ut_image *ref, *img;
     memset(&o, 0, sizeof o);
-    o.accel = UT_ACCEL_NONE;
-    ref = render(ctx, sc, &o, w, h, UT_PIXEL_RGBAF32, &r0);
-    o.accel = UT_ACCEL_BVH;
-    img = render(ctx, sc, &o, w, h, UT_PIXEL_RGBAF32, &r1);
+    o.ray.accel = UT_ACCEL_NONE;
+    ref = render(ctx, sc, &o, w, h, UT_PIXEL_FORMAT_RGBAF32, &r0);
+    o.ray.accel = UT_ACCEL_BVH;
+    img = render(ctx, sc, &o, w, h, UT_PIXEL_FORMAT_RGBAF32, &r1);
     assert_true(same_pixels(ref, img));
-    assert_int_equal(r0.rays_shadow, r1.rays_shadow);
-    assert_int_equal(r0.rays_eye_hit, r1.rays_eye_hit);
+    assert_int_equal(r0.ray.shadow, r1.ray.shadow);
+    assert_int_equal(r0.ray.eye_hit, r1.ray.eye_hit);
     ut_image_free(ref);
     ut_image_free(img);
-    return r1.rays_eye_hit;
+    return r1.ray.eye_hit;
 }
 
 static void test_accels_and_threads_identical(void **state)
@@ -419,26 +419,26 @@ static void test_accels_and_threads_identical(void **state)
         int a;
         assert_int_equal(ut_scene_load(ctx, scenes[s], &sc), UT_OK);
         memset(&o, 0, sizeof o);
-        o.accel = UT_ACCEL_NONE;
+        o.ray.accel = UT_ACCEL_NONE;
         o.threads = 1;
-        ref = render(ctx, sc, &o, 40, 40, UT_PIXEL_RGBAF32, &r0);
+        ref = render(ctx, sc, &o, 40, 40, UT_PIXEL_FORMAT_RGBAF32, &r0);
         for (a = 0; a < 3; a++) {
-            o.accel = a == 0 ? UT_ACCEL_BVH : UT_ACCEL_GRID;
+            o.ray.accel = a == 0 ? UT_ACCEL_BVH : UT_ACCEL_GRID;
             o.threads = a == 2 ? 2 : 1;
-            img = render(ctx, sc, &o, 40, 40, UT_PIXEL_RGBAF32, &r1);
+            img = render(ctx, sc, &o, 40, 40, UT_PIXEL_FORMAT_RGBAF32, &r1);
             assert_true(same_pixels(ref, img));
-            assert_int_equal(r0.rays_eye_hit, r1.rays_eye_hit);
-            assert_int_equal(r0.rays_shadow, r1.rays_shadow);
-            assert_int_equal(r0.rays_reflect, r1.rays_reflect);
-            assert_int_equal(r0.rays_refract, r1.rays_refract);
+            assert_int_equal(r0.ray.eye_hit, r1.ray.eye_hit);
+            assert_int_equal(r0.ray.shadow, r1.ray.shadow);
+            assert_int_equal(r0.ray.reflect, r1.ray.reflect);
+            assert_int_equal(r0.ray.refract, r1.ray.refract);
             if (a == 0)
-                assert_true(r1.tests_sphere + r1.tests_triangle + r1.tests_cone <
-                            r0.tests_sphere + r0.tests_triangle + r0.tests_cone);
+                assert_true(r1.ray.tests_sphere + r1.ray.tests_triangle + r1.ray.tests_cone <
+                            r0.ray.tests_sphere + r0.ray.tests_triangle + r0.ray.tests_cone);
             ut_image_free(img);
         }
         print_message("%s: hit %lu reflect %lu refract %lu shadow %lu: identical\n", scenes[s],
-                      (unsigned long)r0.rays_eye_hit, (unsigned long)r0.rays_reflect,
-                      (unsigned long)r0.rays_refract, (unsigned long)r0.rays_shadow);
+                      (unsigned long)r0.ray.eye_hit, (unsigned long)r0.ray.reflect,
+                      (unsigned long)r0.ray.refract, (unsigned long)r0.ray.shadow);
         ut_image_free(ref);
         ut_scene_free(sc);
     }
@@ -623,14 +623,14 @@ static void test_tent_filters(void **state)
     (void)state;
     assert_int_equal(ut_scene_load(ctx, "scenes/balls-s1.nff", &sc), UT_OK);
     memset(&o, 0, sizeof o);
-    o.supersample = 2;
-    box = render(ctx, sc, &o, W, H, UT_PIXEL_RGBAF32, &rs);
+    o.raster.supersample = 2;
+    box = render(ctx, sc, &o, W, H, UT_PIXEL_FORMAT_RGBAF32, &rs);
     for (f = 0; f < 2; f++) {
         const double *k = f ? k5 : k3;
         int r = f ? 2 : 1, x, y, c, i;
         double norm = f ? 10 : 4, tmp[H][W][4], worst = 0;
-        o.filter = f ? UT_FILTER_TENT5 : UT_FILTER_TENT3;
-        tent = render(ctx, sc, &o, W, H, UT_PIXEL_RGBAF32, &rs);
+        o.raster.filter = f ? UT_FILTER_TENT5 : UT_FILTER_TENT3;
+        tent = render(ctx, sc, &o, W, H, UT_PIXEL_FORMAT_RGBAF32, &rs);
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++)
                 for (c = 0; c < 4; c++) {
@@ -688,8 +688,8 @@ static void test_every_spd_scene(void **state)
         fclose(f);
         assert_int_equal(ut_scene_load(ctx, th_shared(rel), &sc), UT_OK);
         memset(&o, 0, sizeof o);
-        img = render(ctx, sc, &o, 32, 32, UT_PIXEL_RGBA8, &rs);
-        assert_true(rs.rays_eye_hit > 0);
+        img = render(ctx, sc, &o, 32, 32, UT_PIXEL_FORMAT_RGBA8, &rs);
+        assert_true(rs.ray.eye_hit > 0);
         ut_image_free(img);
         ut_scene_free(sc);
         done++;

@@ -29,11 +29,11 @@ static void test_quadric_sphere_is_a_sphere(void **state)
     ib = trace(ctx, b, &sb);
     assert_int_equal(ut_image_diff(ia, ib, &d), UT_OK);
     print_message("quadric vs sphere: max abs %.3g, %lu quadric tests, %lu triangle tests\n",
-                  d.max_abs_all, (unsigned long)sa.tests_quadric,
-                  (unsigned long)sa.tests_triangle);
+                  d.max_abs_all, (unsigned long)sa.ray.tests_quadric,
+                  (unsigned long)sa.ray.tests_triangle);
     assert_true(d.max_abs_all < 1e-5);
-    assert_true(sa.tests_quadric > 0);
-    assert_int_equal(sa.tests_triangle, 0);        /* not its tessellation */
+    assert_true(sa.ray.tests_quadric > 0);
+    assert_int_equal(sa.ray.tests_triangle, 0);        /* not its tessellation */
     ut_image_free(ia);
     ut_image_free(ib);
     ut_context_destroy(ctx);

@@ -15,7 +15,7 @@ static const char ortho_cam[] = "size 64 64\nbackground 0 0 0\n"
 /* Render .utah text on the reference path. */
 static ut_image *render_text(ut_context *ctx, const char *text, ut_render_opts o)
 {
-    o.path = UT_PATH_REF;
+    o.raster.path = UT_PATH_REF;
     return th_render(ctx, text, &o, NULL);
 }
 
@@ -194,14 +194,14 @@ static void test_supersampling(void **state)
     (void)state;
     snprintf(text, sizeof text, "%smaterial m color 1 1 1\ntriangle -40 -60 0 -11.75 -60 0 "
              "-11.75 60 0\ntriangle -40 -60 0 -11.75 60 0 -40 60 0\n", ortho_cam);
-    img = render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .supersample = 4 });
+    img = render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4 });
     ut_image_get(img, 20, 30, c);
     assert_true(c[0] == 0.25f);
     ut_image_get(img, 19, 30, c);
     assert_true(c[0] == 1.0f);
     ut_image_free(img);
-    img = render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .supersample = 4,
-                                                   .filter = UT_FILTER_TENT3 });
+    img = render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4,
+                                                   .raster.filter = UT_FILTER_TENT3 });
     ut_image_get(img, 20, 30, c);
     assert_true(fabsf(c[0] - 0.375f) < 1e-7f);
     ut_image_get(img, 21, 30, c);
@@ -217,15 +217,15 @@ static void test_refused(void **state)
     ut_scene *sc = NULL;
     ut_image *img = NULL;
     static const ut_render_opts bad[] = {
-        { .mode = UT_MODE_WIRE, .path = UT_PATH_REF },
-        { .mode = UT_MODE_FLAT, .visibility = UT_VIS_PAINTER, .path = UT_PATH_REF },
-        { .mode = UT_MODE_FLAT, .fb = UT_FB_RGB555, .path = UT_PATH_REF },
-        { .mode = UT_MODE_FLAT, .hw = UT_HW_TMS34020, .path = UT_PATH_REF },
+        { .mode = UT_MODE_WIRE, .raster.path = UT_PATH_REF },
+        { .mode = UT_MODE_FLAT, .raster.visibility = UT_VISIBILITY_PAINTER, .raster.path = UT_PATH_REF },
+        { .mode = UT_MODE_FLAT, .fb.format = UT_FB_FORMAT_RGB555, .raster.path = UT_PATH_REF },
+        { .mode = UT_MODE_FLAT, .fb.hw = UT_HW_TMS34020, .raster.path = UT_PATH_REF },
     };
     size_t i;
     (void)state;
     assert_int_equal(th_load(ctx, "x.utah", ortho_cam, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         assert_int_equal(ut_render(ctx, sc, &bad[i], img, NULL), UT_ERR_UNSUPPORTED);
         assert_non_null(strstr(ut_last_error(ctx), "--path ref"));
@@ -281,17 +281,17 @@ static void test_float_vs_ref_teapot(void **state)
     int i;
     (void)state;
     assert_int_equal(ut_scene_load(ctx, "scenes/demo.utah", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_RGBAF32, &f), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_RGBAF32, &r), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_RGBAF32, &r1), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_FORMAT_RGBAF32, &f), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_FORMAT_RGBAF32, &r), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_FORMAT_RGBAF32, &r1), UT_OK);
     for (i = 0; i < 3; i++) {
         err e;
         assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = modes[i],
-                                   .path = UT_PATH_FLOAT }, f, NULL), UT_OK);
+                                   .raster.path = UT_PATH_FLOAT }, f, NULL), UT_OK);
         assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = modes[i],
-                                   .path = UT_PATH_REF, .threads = 3 }, r, NULL), UT_OK);
+                                   .raster.path = UT_PATH_REF, .threads = 3 }, r, NULL), UT_OK);
         assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = modes[i],
-                                   .path = UT_PATH_REF, .threads = 1 }, r1, NULL), UT_OK);
+                                   .raster.path = UT_PATH_REF, .threads = 1 }, r1, NULL), UT_OK);
         assert_int_equal(ut_image_diff(r, r1, &d), UT_OK);
         assert_true(d.max_abs_all == 0);
         e = compare(f, r);

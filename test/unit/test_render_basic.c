@@ -160,7 +160,7 @@ static void test_background_default(void **state)
     img = th_render(ctx, "size 8 4\ncamera from 0 0 5 at 0 0 0\n", NULL, NULL);
     assert_int_equal(ut_image_width(img), 8);
     assert_int_equal(ut_image_height(img), 4);
-    assert_int_equal(ut_image_convert(img, UT_PIXEL_RGBA8, &img8), UT_OK);
+    assert_int_equal(ut_image_convert(img, UT_PIXEL_FORMAT_RGBA8, &img8), UT_OK);
     p = ut_image_data(img8);
     assert_int_equal(p[0], 20);
     assert_int_equal(p[1], 92);
@@ -183,8 +183,8 @@ static void test_threads_deterministic(void **state)
     d.threads = 2;
     assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
     assert_int_equal(ut_scene_load(ctx, "scenes/demo.utah", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_RGBAF32, &a), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_RGBAF32, &b), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_FORMAT_RGBAF32, &a), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 160, 120, UT_PIXEL_FORMAT_RGBAF32, &b), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .threads = 1 }, a, NULL), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .threads = 2 }, b, NULL), UT_OK);
     assert_int_equal(ut_image_diff(a, b, &df), UT_OK);
@@ -204,18 +204,18 @@ static void test_unsupported_modes(void **state)
     float c[4];
     (void)state;
     assert_int_equal(th_load(ctx, "t.utah", "triangle 0 0 0 1 0 0 0 1 0\n", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, 4, 4, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     memset(&o, 0, sizeof o);
-    o.engine = UT_ENGINE_CL;         /* lines do not go to the kernels (or no OpenCL at all) */
+    o.engine.kind = UT_ENGINE_CL;         /* lines do not go to the kernels (or no OpenCL at all) */
     o.mode = UT_MODE_WIRE;
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_UNSUPPORTED);
     assert_non_null(strstr(ut_last_error(ctx), "OpenCL") ? strstr(ut_last_error(ctx), "OpenCL")
                                                           : strstr(ut_last_error(ctx), "wire"));
     ut_image_get(img, 0, 0, c);
     assert_true(c[0] == 0 && c[3] == 0);        /* left untouched */
-    o.engine = UT_ENGINE_DEFAULT;
+    o.engine.kind = UT_ENGINE_DEFAULT;
     o.mode = UT_MODE_FLAT;
-    o.subpixel_bits = 9;
+    o.fixed.subpixel_bits = 9;
     assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_ERR_RANGE);
     assert_non_null(strstr(ut_last_error(ctx), "subpixel_bits"));
     ut_image_free(img);
@@ -250,7 +250,7 @@ static void test_back_face_without_normals(void **state)
                 int k;
                 snprintf(text, sizeof text, fmt, side ? -10 : 10);
                 o.mode = modes[m];
-                o.path = paths[p];
+                o.raster.path = paths[p];
                 img = th_render(ctx, text, &o, NULL);
                 ut_image_get(img, 32, 32, c);
                 if (side == 0 && m == 0)

@@ -42,7 +42,7 @@ static void test_gouraud_plane_equations(void **state)
     snprintf(utah, sizeof utah, "%slight directional 0 0 -1\nmaterial m color 1 0.5 0.25 ka 0 "
              "kd 0.8 ks 0\ninclude %s\n", ortho_cam, path);
     assert_int_equal(th_load(ctx, "g.utah", utah, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_GOURAUD }, img, NULL),
                      UT_OK);
     for (y = 0; y < H; y++)
@@ -85,7 +85,7 @@ static void test_phong_per_pixel(void **state)
              "triangle -32 -32 0 32 -32 0 32 32 0\ntriangle -32 -32 0 32 32 0 -32 32 0\n",
              ortho_cam);
     assert_int_equal(th_load(ctx, "p.utah", text, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_PHONG }, img, NULL),
                      UT_OK);
     for (y = 0; y < H; y += 3)
@@ -187,10 +187,10 @@ static void test_wire_and_hidden(void **state)
     snprintf(text, sizeof text, "%smaterial m color 1 1 1\ntriangle -20 -20 0 20 -20 0 20 20 0\n"
              "triangle -20 -20 0 20 20 0 -20 20 0\n", ortho_cam);
     assert_int_equal(th_load(ctx, "w.utah", text, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_WIRE }, img, &st),
                      UT_OK);
-    assert_int_equal(st.lines_drawn, 5);
+    assert_int_equal(st.raster.lines_drawn, 5);
     assert_false(st.plan.zbuffer);               /* wire models no Z-buffer */
     ut_image_free(img);
     ut_scene_free(sc);
@@ -199,10 +199,10 @@ static void test_wire_and_hidden(void **state)
      * light clearly fewer pixels than wire (which draws all 18), yet more than a third. */
     assert_int_equal(th_load(ctx, "c.utah", "size 64 64\nbackground 0 0 0\ncamera from 3 2.5 4 "
                              "at 0 0 0 angle 40\ninclude scenes/cube.tri\n", &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_WIRE }, img, &st),
                      UT_OK);
-    assert_int_equal(st.lines_drawn, 18);
+    assert_int_equal(st.raster.lines_drawn, 18);
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {
             float c[4];
@@ -239,17 +239,17 @@ static void test_supersampling(void **state)
     snprintf(text, sizeof text, "%smaterial m color 1 1 1\ntriangle -40 -60 0 -11.75 -60 0 "
              "-11.75 60 0\ntriangle -40 -60 0 -11.75 60 0 -40 60 0\n", ortho_cam);
     assert_int_equal(th_load(ctx, "s.utah", text, &sc), UT_OK);
-    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_UNLIT,
-                                                           .supersample = 4 }, img, NULL), UT_OK);
+                                                           .raster.supersample = 4 }, img, NULL), UT_OK);
     ut_image_get(img, 20, 30, c);
     assert_true(c[0] == 0.25f);
     ut_image_get(img, 19, 30, c);
     assert_true(c[0] == 1.0f);
     ut_image_get(img, 21, 30, c);
     assert_true(c[0] == 0.0f);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_UNLIT, .supersample = 4,
-                                                           .filter = UT_FILTER_TENT3 }, img, NULL),
+    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4,
+                                                           .raster.filter = UT_FILTER_TENT3 }, img, NULL),
                      UT_OK);
     ut_image_get(img, 20, 30, c);
     assert_true(fabsf(c[0] - 0.375f) < 1e-7f);
@@ -339,18 +339,18 @@ static void test_corner_cache_invisible(void **state)
                 size_t diff = 0;
                 o.mode = modes[m];
                 o.threads = th;
-                o.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
+                o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
                 on = th_render(ctx, text, &o, &st_on);
                 ut__test_switch(ctx, "corner-cache", false);
                 off = th_render(ctx, text, &o, &st_off);
                 diff = pixels_differ(on, off);
                 print_message("%s %s %dT: %zu of %zu corners reused, %zu pixels differ\n",
                               fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
-                              st_on.corners_reused, 3 * st_on.triangles_in, diff);
-                assert_true(st_on.corners_reused > st_on.triangles_in);   /* it is used */
-                assert_int_equal(st_off.corners_reused, 0);
+                              st_on.raster.corners_reused, 3 * st_on.raster.triangles_in, diff);
+                assert_true(st_on.raster.corners_reused > st_on.raster.triangles_in);   /* it is used */
+                assert_int_equal(st_off.raster.corners_reused, 0);
                 assert_int_equal(diff, 0);
-                assert_int_equal(st_on.pixels_shaded, st_off.pixels_shaded);
+                assert_int_equal(st_on.raster.pixels_shaded, st_off.raster.pixels_shaded);
                 ut_image_free(on);
                 ut_image_free(off);
                 ut_context_destroy(ctx);
@@ -373,12 +373,12 @@ static void test_rgba8_equals_float(void **state)
         for (ss = 1; ss <= 2; ss++) {
             ut_context *ctx = th_ctx();
             ut_scene *sc = NULL;
-            ut_image *f32 = th_image(ctx, 90, 70, UT_PIXEL_RGBAF32);
-            ut_image *u8 = th_image(ctx, 90, 70, UT_PIXEL_RGBA8);
+            ut_image *f32 = th_image(ctx, 90, 70, UT_PIXEL_FORMAT_RGBAF32);
+            ut_image *u8 = th_image(ctx, 90, 70, UT_PIXEL_FORMAT_RGBA8);
             ut_render_opts o = { 0 };
             int x, y, k, bad = 0, saturated = 0;
             o.mode = modes[m];
-            o.supersample = ss;
+            o.raster.supersample = ss;
             assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
             assert_int_equal(ut_render(ctx, sc, &o, f32, NULL), UT_OK);
             assert_int_equal(ut_render(ctx, sc, &o, u8, NULL), UT_OK);
@@ -432,15 +432,15 @@ static void test_wide_rows_identical(void **state)
                     if (modes[m] == UT_MODE_HIDDEN && v)
                         continue;        /* hidden lines need the Z-buffer */
                     ctx = th_ctx();
-                    on = th_image(ctx, 150, 110, UT_PIXEL_RGBA8);
-                    off = th_image(ctx, 150, 110, UT_PIXEL_RGBA8);
+                    on = th_image(ctx, 150, 110, UT_PIXEL_FORMAT_RGBA8);
+                    off = th_image(ctx, 150, 110, UT_PIXEL_FORMAT_RGBA8);
                     snprintf(text, sizeof text,
                              "size 150 110\nbackground 0.1 0.2 0.3\n"
                              "camera from 0 1 4 at 0 0.1 0 up 0 1 0 angle 40\n"
                              "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess %d\n"
                              "rotate x -90\ninclude scenes/teapot.bpt\n", tess[t]);
                     o.mode = modes[m];
-                    o.visibility = v ? UT_VIS_PAINTER : UT_VIS_ZBUFFER;
+                    o.raster.visibility = v ? UT_VISIBILITY_PAINTER : UT_VISIBILITY_ZBUFFER;
                     o.threads = th;
                     assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
                     if (ut_render(ctx, sc, &o, on, &st_on) != UT_OK)
@@ -453,9 +453,9 @@ static void test_wide_rows_identical(void **state)
                                     ut_mode_name(o.mode), v ? "painter" : "zbuffer", tess[t],
                                     th, diff);
                     assert_int_equal(diff, 0);
-                    assert_int_equal(st_on.pixels_shaded, st_off.pixels_shaded);
-                    assert_int_equal(st_on.depth_tests, st_off.depth_tests);
-                    assert_true(st_on.pixels_shaded + st_on.depth_tests > 1000);
+                    assert_int_equal(st_on.raster.pixels_shaded, st_off.raster.pixels_shaded);
+                    assert_int_equal(st_on.raster.depth_tests, st_off.raster.depth_tests);
+                    assert_true(st_on.raster.pixels_shaded + st_on.raster.depth_tests > 1000);
                     n_cases++;
                     ut_image_free(on);
                     ut_image_free(off);
@@ -512,31 +512,31 @@ static void test_immediate_identical(void **state)
                 o.threads = 1;
                 o.width = 128;
                 o.height = 96;
-                o.perspective_color = persp != 0;
-                imm = th_image(ctx, 128, 96, UT_PIXEL_RGBA8);
-                bands = th_image(ctx, 128, 96, UT_PIXEL_RGBA8);
+                o.raster.perspective_color = persp != 0;
+                imm = th_image(ctx, 128, 96, UT_PIXEL_FORMAT_RGBA8);
+                bands = th_image(ctx, 128, 96, UT_PIXEL_FORMAT_RGBA8);
                 assert_int_equal(ut_render(ctx, sc, &o, imm, &a), UT_OK);
                 ut__test_switch(ctx, "immediate", false);
                 assert_int_equal(ut_render(ctx, sc, &o, bands, &b), UT_OK);
                 diff = pixels_differ(imm, bands);
                 print_message("%s %s%s: %zu pixels differ, %zu shaded, %zu and %zu bytes "
                               "allocated\n", sc_i ? "spot" : "teapot", ut_mode_name(o.mode),
-                              persp ? " perspective colour" : "", diff, a.pixels_shaded,
+                              persp ? " perspective colour" : "", diff, a.raster.pixels_shaded,
                               a.bytes_allocated, b.bytes_allocated);
                 assert_int_equal(diff, 0);
-                assert_int_equal(a.pixels_shaded, b.pixels_shaded);
-                assert_int_equal(a.depth_tests, b.depth_tests);
-                assert_int_equal(a.depth_passes, b.depth_passes);
-                assert_int_equal(a.triangles_drawn, b.triangles_drawn);
-                assert_int_equal(a.triangles_split, b.triangles_split);
-                assert_true(a.pixels_shaded > 1000);
+                assert_int_equal(a.raster.pixels_shaded, b.raster.pixels_shaded);
+                assert_int_equal(a.raster.depth_tests, b.raster.depth_tests);
+                assert_int_equal(a.raster.depth_passes, b.raster.depth_passes);
+                assert_int_equal(a.raster.triangles_drawn, b.raster.triangles_drawn);
+                assert_int_equal(a.raster.triangles_split, b.raster.triangles_split);
+                assert_true(a.raster.pixels_shaded > 1000);
                 /* the stats say what ran: one full-frame depth buffer, or the bands' */
                 assert_true(a.plan.immediate);
                 assert_false(b.plan.immediate);
                 assert_int_equal(a.plan.zbuffer_bytes, 128 * 96 * sizeof(float));
                 assert_int_equal(b.plan.zbuffer_bytes, 128 * 16 * sizeof(float));
                 if (sc_i == 0)            /* the camera inside the teapot's rim: clipped */
-                    assert_true(a.triangles_split > 0 && a.triangles_clipped_away > 0);
+                    assert_true(a.raster.triangles_split > 0 && a.raster.triangles_clipped_away > 0);
                 n_cases++;
                 ut_image_free(imm);
                 ut_image_free(bands);

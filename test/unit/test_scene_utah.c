@@ -69,13 +69,13 @@ static void test_statements(void **state)
     assert_int_equal(inf.width, 320);
     assert_true(inf.has_background && fabsf(inf.background.z - 0.3f) < 1e-7f);
     assert_true(ut_scene_get_material(sc, 0, &m) && m.color.x == 1 && fabsf(m.ks - 0.2f) < 1e-7f);
-    assert_true(ut_scene_get_light(sc, 0, &l) && l.c2 == 0.1 && l.kind == UT_LIGHT_POINT);
-    assert_true(ut_scene_get_light(sc, 1, &l) && l.kind == UT_LIGHT_DIRECTIONAL);
+    assert_true(ut_scene_get_light(sc, 0, &l) && l.c2 == 0.1 && l.kind == UT_LIGHT_KIND_POINT);
+    assert_true(ut_scene_get_light(sc, 1, &l) && l.kind == UT_LIGHT_KIND_DIRECTIONAL);
     assert_int_equal(ut_scene_view(sc, UT_VIEW_CAMERA, 1.6, &cam), UT_OK);
     assert_true(cam.fov_deg == 40 && cam.hither == 0.5 && cam.yon == 50);
     ut_scene_render_settings(sc, &o);
     assert_int_equal(o.mode, UT_MODE_UNLIT);
-    assert_int_equal(o.supersample, 2);
+    assert_int_equal(o.raster.supersample, 2);
     assert_int_equal(o.view, UT_VIEW_OBJECT);
     assert_int_equal(o.width, 320);
     assert_int_equal(o.height, 200);

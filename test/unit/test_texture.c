@@ -63,10 +63,10 @@ static void test_nearest_bilinear(void **state)
 {
     ut_context *ctx = th_ctx();
     const int W = 8, H = 4;
-    ut_image *img = make_image(ctx, W, H, UT_PIXEL_RGBAF32);
-    ut__texture *tn = make_tex(ctx, img, UT_TEX_NEAREST, UT_TEX_REPEAT);
-    ut__texture *tb = make_tex(ctx, img, UT_TEX_BILINEAR, UT_TEX_REPEAT);
-    ut__texture *tc = make_tex(ctx, img, UT_TEX_BILINEAR, UT_TEX_CLAMP);
+    ut_image *img = make_image(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32);
+    ut__texture *tn = make_tex(ctx, img, UT_TEX_FILTER_NEAREST, UT_TEX_WRAP_REPEAT);
+    ut__texture *tb = make_tex(ctx, img, UT_TEX_FILTER_BILINEAR, UT_TEX_WRAP_REPEAT);
+    ut__texture *tc = make_tex(ctx, img, UT_TEX_FILTER_BILINEAR, UT_TEX_WRAP_CLAMP);
     int i, j, c;
     float rgba[4];
     (void)state;
@@ -125,10 +125,10 @@ static void test_nearest_bilinear(void **state)
 static void test_mip_pyramid(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = make_image(ctx, 8, 8, UT_PIXEL_RGBAF32);
-    ut_image *odd = make_image(ctx, 6, 3, UT_PIXEL_RGBAF32);
-    ut__texture *t = make_tex(ctx, img, UT_TEX_TRILINEAR, UT_TEX_REPEAT);
-    ut__texture *to = make_tex(ctx, odd, UT_TEX_TRILINEAR, UT_TEX_REPEAT);
+    ut_image *img = make_image(ctx, 8, 8, UT_PIXEL_FORMAT_RGBAF32);
+    ut_image *odd = make_image(ctx, 6, 3, UT_PIXEL_FORMAT_RGBAF32);
+    ut__texture *t = make_tex(ctx, img, UT_TEX_FILTER_TRILINEAR, UT_TEX_WRAP_REPEAT);
+    ut__texture *to = make_tex(ctx, odd, UT_TEX_FILTER_TRILINEAR, UT_TEX_WRAP_REPEAT);
     const float *l1, *l3;
     int w, h, i, j, c, di, dj;
     (void)state;
@@ -184,7 +184,7 @@ static void test_trilinear_level(void **state)
     (void)state;
     for (k = 0; k < 7; k++) {
         float c[4] = { k / 8.0f, 1 - k / 8.0f, 0.5f, 1 };
-        assert_int_equal(ut_image_create(ctx, 64 >> k, 64 >> k, UT_PIXEL_RGBAF32, &lv[k]), UT_OK);
+        assert_int_equal(ut_image_create(ctx, 64 >> k, 64 >> k, UT_PIXEL_FORMAT_RGBAF32, &lv[k]), UT_OK);
         ut_image_fill(lv[k], c);
     }
     assert_int_equal(ut__texture_create_levels(ctx, (const ut_image *const *)lv, 7, NULL, &t),
@@ -236,9 +236,9 @@ static void test_area_box(void **state)
 {
     ut_context *ctx = th_ctx();
     const int W = 8, H = 8;
-    ut_image *img = make_image(ctx, W, H, UT_PIXEL_RGBAF32);
-    ut__texture *tr = make_tex(ctx, img, UT_TEX_AREA, UT_TEX_REPEAT);
-    ut__texture *tc = make_tex(ctx, img, UT_TEX_AREA, UT_TEX_CLAMP);
+    ut_image *img = make_image(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32);
+    ut__texture *tr = make_tex(ctx, img, UT_TEX_FILTER_AREA, UT_TEX_WRAP_REPEAT);
+    ut__texture *tc = make_tex(ctx, img, UT_TEX_FILTER_AREA, UT_TEX_WRAP_CLAMP);
     static const double boxes[][4] = {
         { 0.5, 1.5, 6.25, 7 }, { 0, 0, 8, 8 }, { 1.3, 0.2, 4.9, 2.7 },     /* inside */
         { -1.5, 6, 2.5, 10 }, { 6.5, -3.25, 9.75, 1.5 },                  /* across edges */
@@ -303,7 +303,7 @@ static const char *write_tex(ut_context *ctx, const char *name, int w, int h)
     static char path[4][600];
     static int k;
     char *p = path[k++ & 3];
-    ut_image *img = make_image(ctx, w, h, UT_PIXEL_RGBA8);
+    ut_image *img = make_image(ctx, w, h, UT_PIXEL_FORMAT_RGBA8);
     snprintf(p, sizeof path[0], "%s/%s", th_tmpdir(), name);
     assert_int_equal(ut_image_write(img, p, NULL), UT_OK);
     ut_image_free(img);
@@ -340,7 +340,7 @@ static ut_image *render(ut_context *ctx, const ut_scene *sc, ut_mode mode, int w
     ut_render_opts o;
     memset(&o, 0, sizeof o);
     o.mode = mode;
-    assert_int_equal(ut_image_create(ctx, w, h, UT_PIXEL_RGBAF32, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
     if (ut_render(ctx, sc, &o, img, NULL) != UT_OK)
         fail_msg("%s", ut_last_error(ctx));
     return img;
@@ -412,7 +412,7 @@ static void test_ortho_reproduces(void **state)
 static void test_trilinear_quarter_scale(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *img = make_image(ctx, 64, 64, UT_PIXEL_RGBA8), *out;
+    ut_image *img = make_image(ctx, 64, 64, UT_PIXEL_FORMAT_RGBA8), *out;
     ut_scene *sc = NULL;
     ut_mesh *mesh = NULL;
     ut_mesh_desc md;
@@ -427,7 +427,7 @@ static void test_trilinear_quarter_scale(void **state)
     (void)state;
     assert_int_equal(ut_scene_create(ctx, &sc), UT_OK);
     memset(&to, 0, sizeof to);
-    to.filter = UT_TEX_TRILINEAR;
+    to.filter = UT_TEX_FILTER_TRILINEAR;
     assert_int_equal(ut_scene_add_texture(sc, img, &to, &ti), UT_OK);
     assert_int_equal(ut_scene_add_material(sc, &mat, &mi), UT_OK);
     assert_int_equal(ut_scene_material_texture(sc, (size_t)mi), -1);
@@ -445,7 +445,7 @@ static void test_trilinear_quarter_scale(void **state)
     cam.from = ut_v3d(16, 16, 10);
     cam.at = ut_v3d(16, 16, 0);
     cam.up = ut_v3d(0, 1, 0);
-    cam.projection = UT_PROJ_ORTHO;
+    cam.projection = UT_PROJECTION_ORTHO;
     cam.ortho_height = 32;
     cam.hither = 1;
     cam.yon = 100;

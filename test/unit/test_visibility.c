@@ -18,7 +18,7 @@ static ut_image *render8(ut_context *ctx, const ut_scene *sc, ut_render_opts o, 
 {
     ut_image *img = NULL;
     ut_status st;
-    assert_int_equal(ut_image_create(ctx, w, h, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(ut_image_create(ctx, w, h, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     o.width = w;
     o.height = h;
     st = ut_render(ctx, sc, &o, img, rs);
@@ -38,7 +38,7 @@ static uint8_t *wire_mask(ut_context *ctx, const ut_scene *sc, ut_render_opts o,
     assert_non_null(m);
     assert_non_null(d);
     o.mode = UT_MODE_WIRE;
-    o.visibility = UT_VIS_ZBUFFER;
+    o.raster.visibility = UT_VISIBILITY_ZBUFFER;
     img = render8(ctx, sc, o, w, h, NULL);
     px = ut_image_cdata(img);
     for (i = 0; i < w * h; i++)
@@ -84,7 +84,7 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
     ut_image *ref, *img;
     size_t painter_splits = 0;
     int v, heur;
-    o.visibility = UT_VIS_ZBUFFER;
+    o.raster.visibility = UT_VISIBILITY_ZBUFFER;
     ref = render8(ctx, sc, o, w, h, &rs);
     assert_true(rs.plan.zbuffer);
     {
@@ -94,28 +94,28 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
         print_message("%s: the edge mask holds %.1f%% of the pixels\n", label,
                       100.0 * (double)on / ((double)w * h));
     }
-    for (v = UT_VIS_PAINTER; v <= UT_VIS_BSP; v++)
-        for (heur = 0; heur <= (v == UT_VIS_BSP); heur++) {
+    for (v = UT_VISIBILITY_PAINTER; v <= UT_VISIBILITY_BSP; v++)
+        for (heur = 0; heur <= (v == UT_VISIBILITY_BSP); heur++) {
             cmp c;
-            o.visibility = (ut_visibility)v;
-            o.bsp_heuristic = heur;
+            o.raster.visibility = (ut_visibility)v;
+            o.raster.bsp_root = heur ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
             img = render8(ctx, sc, o, w, h, &rs);
             c = compare8(ref, img, mask);
             print_message("%s %s%s: %lu of %lu pixels differ (%.4f%%), %lu off the edges; "
                           "%lu splits, %lu nodes\n", label, vis_name[v],
-                          v == UT_VIS_BSP ? (heur ? " h1" : " h0") : "",
+                          v == UT_VISIBILITY_BSP ? (heur ? " h1" : " h0") : "",
                           (unsigned long)c.differ, (unsigned long)c.total,
                           100.0 * (double)c.differ / (double)c.total, (unsigned long)c.off_edge,
-                          (unsigned long)rs.order_splits, (unsigned long)rs.bsp_nodes);
+                          (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_nodes);
             assert_false(rs.plan.zbuffer);
             assert_int_equal(rs.plan.zbuffer_bytes, 0);
-            assert_int_equal(rs.depth_tests, 0);
+            assert_int_equal(rs.raster.depth_tests, 0);
             assert_int_equal(c.off_edge, 0);
             assert_true((double)c.differ <= max_frac * (double)c.total);
-            if (v == UT_VIS_PAINTER)
-                painter_splits = rs.order_splits;
+            if (v == UT_VISIBILITY_PAINTER)
+                painter_splits = rs.raster.order_splits;
             else if (heur == 0 && bsp_splits)
-                *bsp_splits = rs.order_splits;
+                *bsp_splits = rs.raster.order_splits;
             ut_image_free(img);
         }
     ut_image_free(ref);
@@ -207,7 +207,7 @@ static void test_cycle(void **state)
         ut_image *img;
         const uint8_t *p;
         int cnt[3] = { 0, 0, 0 }, i;
-        o.visibility = UT_VIS_PAINTER;
+        o.raster.visibility = UT_VISIBILITY_PAINTER;
         img = render8(ctx, sc, o, 128, 128, NULL);
         p = ut_image_cdata(img);
         for (i = 0; i < 128 * 128; i++)
@@ -240,7 +240,7 @@ static void test_sample_scenes(void **state)
     ut_scene_free(sc);
     if (ut_scene_load(ctx, "scenes/demo.utah", &sc) != UT_OK)
         fail_msg("%s", ut_last_error(ctx));
-    o.tess = 6;
+    o.tess.n = 6;
     mask = wire_mask(ctx, sc, o, 160, 120, sky);
     check_scene(ctx, "teapot tess 6 160x120 flat", sc, o, 160, 120, mask, 0.01, NULL);
     o.mode = UT_MODE_PHONG;
@@ -508,9 +508,9 @@ static void test_coplanar_winner(void **state)
         img = render8(ctx, sc, o, 64, 64, NULL);
         both = count_lit(img, -1);
         ut_image_free(img);
-        for (v = UT_VIS_ZBUFFER; v <= UT_VIS_BSP; v++) {
+        for (v = UT_VISIBILITY_ZBUFFER; v <= UT_VISIBILITY_BSP; v++) {
             int red, green;
-            o.visibility = (ut_visibility)v;
+            o.raster.visibility = (ut_visibility)v;
             img = render8(ctx, sc, o, 64, 64, NULL);
             red = count_lit(img, 0);
             green = count_lit(img, 1);
@@ -518,7 +518,7 @@ static void test_coplanar_winner(void **state)
                           "red (first) %d, green %d\n", first ? "B" : "A", vis_name[v], alone,
                           both, red, green);
             assert_int_equal(red + green, both);
-            if (v != UT_VIS_ZBUFFER)     /* the Z-buffer's winner is rounding noise */
+            if (v != UT_VISIBILITY_ZBUFFER)     /* the Z-buffer's winner is rounding noise */
                 assert_int_equal(red, alone);
             ut_image_free(img);
         }
@@ -647,7 +647,7 @@ static void test_alloc_failure(void **state)
     }
 }
 
-/* Options: bsp_heuristic is range-checked, .utah "render bsp-heuristic N" sets it (0..1),
+/* Options: raster.bsp_root is range-checked, .utah "render bsp-heuristic N" sets it (0..1),
  * hidden lines need the Z-buffer. */
 static void test_options(void **state)
 {
@@ -656,15 +656,15 @@ static void test_options(void **state)
     ut_render_opts o;
     ut_image *img = NULL;
     (void)state;
-    assert_int_equal(ut_render_opts_resolve(ctx, NULL, &(ut_render_opts){ .bsp_heuristic = 2 },
+    assert_int_equal(ut_render_opts_resolve(ctx, NULL, &(ut_render_opts){ .raster.bsp_root = 3 },
                                             &o), UT_ERR_RANGE);
-    assert_non_null(strstr(ut_last_error(ctx), "bsp_heuristic"));
+    assert_non_null(strstr(ut_last_error(ctx), "raster.bsp_root"));
     assert_int_equal(th_load(ctx, "o.utah", "render visibility bsp\nrender bsp-heuristic 1\n"
                              "triangle 0 0 0 1 0 0 0 1 0\n", &sc), UT_OK);
     assert_int_equal(ut_render_opts_resolve(ctx, sc, NULL, &o), UT_OK);
-    assert_int_equal(o.bsp_heuristic, 1);
-    assert_int_equal(o.visibility, UT_VIS_BSP);
-    assert_int_equal(ut_image_create(ctx, 16, 16, UT_PIXEL_RGBA8, &img), UT_OK);
+    assert_int_equal(o.raster.bsp_root, UT_BSP_ROOT_FEWEST_SPLITS);
+    assert_int_equal(o.raster.visibility, UT_VISIBILITY_BSP);
+    assert_int_equal(ut_image_create(ctx, 16, 16, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     assert_int_equal(ut_render(ctx, sc, NULL, img, NULL), UT_OK);
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_HIDDEN }, img, NULL),
                      UT_ERR_UNSUPPORTED);
