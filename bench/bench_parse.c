@@ -30,8 +30,9 @@ static long write_file(const char *path, const char *fmt)
             }
     } else {
         if (!strcmp(fmt, "nff"))
-            fprintf(f, "v\nfrom 3.5 3.5 10\nat 3.5 3.5 0\nup 0 1 0\nangle 45\nhither 1\n"
-                       "resolution 256 256\nb 0.1 0.1 0.1\nl 0 0 10\nf 0.8 0.8 0.8 0.7 0.3 10 0 1\n");
+            fprintf(f,
+                    "v\nfrom 3.5 3.5 10\nat 3.5 3.5 0\nup 0 1 0\nangle 45\nhither 1\n"
+                    "resolution 256 256\nb 0.1 0.1 0.1\nl 0 0 10\nf 0.8 0.8 0.8 0.7 0.3 10 0 1\n");
         for (j = 0; j < GY; j++)
             for (i = 0; i < GX; i++) {
                 int t;

@@ -410,9 +410,10 @@ int main(int argc, char **argv)
                         continue;
                     r = time_render(&b, ctx, sc, o, img, &st);
                     snprintf(label, sizeof label, "%-7s %6.1fk tris %4d^2 %dT",
-                             ut_mode_name(o.mode), (double)st.raster.triangles_in / 1000, sizes[s], th);
-                    bench_row(&b, "raster", label, r, (double)st.raster.triangles_in / 1e6, "Mtri/s", -1,
-                              "");
+                             ut_mode_name(o.mode), (double)st.raster.triangles_in / 1000, sizes[s],
+                             th);
+                    bench_row(&b, "raster", label, r, (double)st.raster.triangles_in / 1e6,
+                              "Mtri/s", -1, "");
                     printf("%-44s %10s %10s %10s %12.2f Mpix/s\n", "", "", "", "",
                            (double)st.raster.pixels_shaded / 1e6 / (r.median / 1e3));
                 }
@@ -457,8 +458,8 @@ int main(int argc, char **argv)
                 r = time_render(&b, ctx, sc, o, img, &st);
                 snprintf(label, sizeof label, "sphere  %6.1fk tris 1024^2 %dT",
                          (double)st.raster.triangles_in / 1000, th);
-                bench_row(&b, "raster", label, r, (double)st.raster.triangles_in / 1e6, "Mtri/s", -1,
-                          "");
+                bench_row(&b, "raster", label, r, (double)st.raster.triangles_in / 1e6, "Mtri/s",
+                          -1, "");
             }
             ut_image_free(img);
             ut_scene_free(sc);

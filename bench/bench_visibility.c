@@ -57,7 +57,8 @@ int main(int argc, char **argv)
             o.raster.bsp_root = m->heuristic ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
             for (r = 0; r < b.reps && r < 64; r++) {
                 double t0 = bench_now_ms();
-                if (ut_render(ctx, sc, &o, m->vis == UT_VISIBILITY_ZBUFFER ? ref : img, &rs) != UT_OK) {
+                if (ut_render(ctx, sc, &o, m->vis == UT_VISIBILITY_ZBUFFER ? ref : img, &rs) !=
+                    UT_OK) {
                     printf("visibility: FAILED: %s\n", ut_last_error(ctx));
                     return 1;
                 }
@@ -78,10 +79,11 @@ int main(int argc, char **argv)
                          (unsigned long)rs.raster.order_splits);
             } else {
                 snprintf(label, sizeof label, "tess %d %s (%lu splits, %lu nodes)", tess[ti],
-                         m->name, (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_nodes);
+                         m->name, (unsigned long)rs.raster.order_splits,
+                         (unsigned long)rs.raster.bsp_nodes);
             }
-            bench_row(&b, "visibility", label, bench_stats(t, r), (double)rs.raster.triangles_in / 1e6,
-                      "Mtri/s", err, "% px");
+            bench_row(&b, "visibility", label, bench_stats(t, r),
+                      (double)rs.raster.triangles_in / 1e6, "Mtri/s", err, "% px");
         }
     ut_image_free(ref);
     ut_image_free(img);

@@ -24,7 +24,8 @@ int main(int argc, char **argv)
     th = atoi(argv[3]);
     n_scenes = argc - 4;
     if (tw < 8 || th < 8 || ut_context_create(NULL, &ctx) != UT_OK ||
-        ut_image_create(ctx, tw * N_MODES, th * n_scenes, UT_PIXEL_FORMAT_RGBAF32, &sheet) != UT_OK ||
+        ut_image_create(ctx, tw * N_MODES, th * n_scenes, UT_PIXEL_FORMAT_RGBAF32, &sheet) !=
+            UT_OK ||
         ut_image_create(ctx, tw, th, UT_PIXEL_FORMAT_RGBAF32, &tile) != UT_OK)
         return 1;
     ut_image_fill(sheet, dark);

@@ -7,11 +7,11 @@
  * per-sample depth test sees the same order); a barrier; then the items resolve the band's
  * output rows.  On CPU devices (ut_zbuf_fixed1, ut_zbuf_float1) one work-item per compute
  * unit draws whole bands, taken from a counter: the C loop itself, each triangle read once.
- *   ut_zbuf_fixed: the fixed-point path (src/raster/rast_fixed.c) line for line: integer
+ *   ut_zbuf_fixed: the fixed-point path (src/raster/fixed.c) line for line: integer
  *     edges, the exact 128-bit row starts (64 x 64 products by mul_hi, 128 / 64 division
  *     by Knuth's algorithm D in 32-bit digits, Hacker's Delight's divlu), integer Z and
  *     colours, the fixed lighting tables: the image is bit-identical to the C fixed path.
- *   ut_zbuf_float: the float path (src/raster/rast.c): edge functions in double from the
+ *   ut_zbuf_float: the float path (src/raster/rows.c): edge functions in double from the
  *     same canonical endpoints, attributes in float, the phong shader's lighting in double
  *     (src/shade/phong.h); needs cl_khr_fp64.
  * FP_CONTRACT is off so that no multiply-add is fused where the C code rounds twice. */
@@ -346,9 +346,9 @@ static bool setup_fl(__global const float *t, float sc, int W, int H, int na, fl
     return true;
 }
 
-/* rast.c's draw_sample + shade_sample: the covered sample x of row yb (edge values w0, w1,
+/* rows.c's draw_sample + shade_sample: the covered sample x of row yb (edge values w0, w1,
  * w2): depth test, then shade into col (floats) or, with out8 (one sample per pixel, RGBA8
- * out: rast.c's direct8), straight into the image bytes. */
+ * out: rows.c's direct8), straight into the image bytes. */
 static void float_sample(const flsetup *s, int na, int flags, int x, int yb, int W, double w0,
                          double w1, double w2, __global float4 *col, __global uchar *out8,
                          __global float *dep, __global const double *env,
@@ -434,7 +434,7 @@ static uint8 u8x8(float8 c)
     return convert_uint8(d);
 }
 
-/* The common case's triangle (depth test, Gouraud, one sample per pixel into RGBA8: rast.c's
+/* The common case's triangle (depth test, Gouraud, one sample per pixel into RGBA8: rows.c's
  * gouraud_u8): what g8_row needs of setup_fl's record, as named fields that stay in
  * registers (the record is an array indexed at run time, which stays in memory: its setup
  * took most of the kernel's time). */
@@ -502,7 +502,7 @@ static void g8_colour(const g8tri *q, double8 a0, double8 a1, double8 a2, float8
     *cb = (f0 * q->c[0].z + f1 * q->c[1].z + f2 * q->c[2].z) * q->isf;
 }
 
-/* float_row for the common case, eight samples at a time as lanes, as rast.c's
+/* float_row for the common case, eight samples at a time as lanes, as rows.c's
  * draw_tri_wide: each lane does gouraud_u8's operations in its order.  A chunk inside
  * the row is loaded, tested and stored whole (its lanes outside the run, or failing the
  * test, keep what they held); the row's last, partial chunk goes sample by sample. */
@@ -834,7 +834,7 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
     }
 }
 
-/* rast.c's draw_tri for one sample row y (buffer row yb): a run of at most UT_NARROW
+/* rows.c's ut__rast_draw_tri for one sample row y (buffer row yb): a run of at most UT_NARROW
  * candidates is tested whole into a bit mask; a longer one is narrowed from its ends (each
  * edge value is monotone along the row, so everything between is inside).  The edge values
  * are the per-sample test's: (A px + B py) + C with B py computed once (an exact product). */
@@ -922,7 +922,7 @@ static void zbuf_float_body(__global const float *tris, int na,
     __global float *dep = dep_all + (size_t)si * slot;
     int row0, row1, y, x, k;
     uint i;
-    /* one sample per pixel into bytes: shade straight into the image (rast.c's direct8) */
+    /* one sample per pixel into bytes: shade straight into the image (rows.c's direct8) */
     bool direct8 = ss == 1 && (flags & UT_ZB_F_OUT8) != 0;
     __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
     uchar4 bg8 = (uchar4)(ut__to_u8(bg.x), ut__to_u8(bg.y), ut__to_u8(bg.z), ut__to_u8(bg.w));
@@ -991,7 +991,7 @@ static void zbuf_float_body(__global const float *tris, int na,
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
     for (r = direct8 ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {
-        /* box resolve, as rast.c's resolve_rows (none for direct8) */
+        /* box resolve, as resolve.c's ut__rast_resolve_rows (none for direct8) */
         int py = prow0 + r, sx, sy;
         for (x = 0; x < w; x++) {
             float4 acc = (float4)(0, 0, 0, 0), v;

@@ -344,11 +344,11 @@ static void print_vec(const char *label, ut_vec3d v)
 
 static void json_plan(const ut_render_plan *p)
 {
-    printf("\"model\":{\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"immediate\":%s,"
+    printf("\"model\":{\"renderer\":\"%s\",\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"immediate\":%s,"
            "\"sample_buffer_bytes\":%lu,"
            "\"lighting\":%s,\"lights\":%lu,\"shadow_rays\":%s,\"secondary_rays\":%s,"
            "\"opencl\":%s,\"tessellation\":%s}",
-           p->zbuffer ? "true" : "false", (unsigned long)p->zbuffer_bytes,
+           p->renderer, p->zbuffer ? "true" : "false", (unsigned long)p->zbuffer_bytes,
            p->immediate ? "true" : "false",
            (unsigned long)p->sample_buffer_bytes, p->lighting ? "true" : "false",
            (unsigned long)p->lights_used, p->shadow_rays ? "true" : "false",
@@ -361,9 +361,11 @@ static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const u
     printf("render: %dx%d, mode %s, visibility %s, view %s, path %s, %d thread(s)\n", o->width,
            o->height, ut_mode_name(o->mode), ut_visibility_name(o->raster.visibility),
            ut_view_name(o->view), ut_path_name(o->raster.path), o->threads);
+    printf("renderer: %s on %s\n", p->renderer, p->opencl ? "OpenCL" : "the CPU");
     printf("models: ");
-    if (p->zbuffer)     /* the CLI renders into floats: bands, never immediate drawing */
-        printf("z-buffer (%lu bytes)", (unsigned long)p->zbuffer_bytes);
+    if (p->zbuffer)
+        printf("z-buffer (%lu bytes%s)", (unsigned long)p->zbuffer_bytes,
+               p->immediate ? ", immediate drawing" : "");
     else
         printf("no z-buffer");
     if (p->lighting)
@@ -450,7 +452,8 @@ static int cmd_info(ut_context *ctx, cli *c)
     if (inf.width)
         printf("size: %d x %d\n", inf.width, inf.height);
     if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK ||
-        (st = ut_render_plan_make(ctx, sc, &o, &plan)) != UT_OK) {
+        (st = ut_render_plan_make(ctx, sc, &o, c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32,
+                                   &plan)) != UT_OK) {
         ut_scene_free(sc);
         return fail(ctx, st);
     }
@@ -502,7 +505,8 @@ static int cmd_render(ut_context *ctx, cli *c)
         goto out;
     {
         ut_render_plan plan;
-        if ((st = ut_render_plan_make(ctx, sc, &o, &plan)) != UT_OK)
+        if ((st = ut_render_plan_make(ctx, sc, &o, c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32,
+                                       &plan)) != UT_OK)
             goto out;
         if (!plan.supported) {
             fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
@@ -541,16 +545,16 @@ static int cmd_render(ut_context *ctx, cli *c)
                "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,"
                "\"order_splits\":%lu,\"bsp_nodes\":%lu,",
                c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
-               ut_visibility_name(o.raster.visibility), ut_path_name(o.raster.path), rs.engine, o.threads,
-               t_parse, rs.setup_ms, rs.render_ms, t_write,
+               ut_visibility_name(o.raster.visibility), ut_path_name(o.raster.path), rs.engine,
+               o.threads, t_parse, rs.setup_ms, rs.render_ms, t_write,
                (unsigned long)(o.mode == UT_MODE_RAY ? rs.ray.triangles : rs.raster.triangles_in),
-               (unsigned long)rs.raster.triangles_clipped_away, (unsigned long)rs.raster.triangles_split,
-               (unsigned long)rs.raster.triangles_culled, (unsigned long)rs.raster.triangles_drawn,
-               (unsigned long)rs.raster.lines_drawn, (unsigned long)rs.raster.corners_reused,
-               (unsigned long)rs.raster.pixels_shaded,
-               (unsigned long)rs.raster.depth_tests,
-               (unsigned long)rs.raster.depth_passes, (unsigned long)rs.bytes_allocated,
-               (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_nodes);
+               (unsigned long)rs.raster.triangles_clipped_away,
+               (unsigned long)rs.raster.triangles_split, (unsigned long)rs.raster.triangles_culled,
+               (unsigned long)rs.raster.triangles_drawn, (unsigned long)rs.raster.lines_drawn,
+               (unsigned long)rs.raster.corners_reused, (unsigned long)rs.raster.pixels_shaded,
+               (unsigned long)rs.raster.depth_tests, (unsigned long)rs.raster.depth_passes,
+               (unsigned long)rs.bytes_allocated, (unsigned long)rs.raster.order_splits,
+               (unsigned long)rs.raster.bsp_nodes);
         if (o.mode == UT_MODE_RAY)
             printf("\"accel\":\"%s\",\"spd\":%s,\"depth\":%d,\"primitives\":%lu,"
                    "\"accel_build_ms\":%.3f,\"accel_bytes\":%lu,\"accel_nodes\":%lu,"
@@ -558,15 +562,16 @@ static int cmd_render(ut_context *ctx, cli *c)
                    "\"rays_refract\":%lu,\"rays_shadow\":%lu,\"tests_triangle\":%lu,"
                    "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"tests_quadric\":%lu,"
                    "\"accel_node_tests\":%lu,",
-                   o.ray.accel == UT_ACCEL_GRID ? "grid" : o.ray.accel == UT_ACCEL_NONE ? "none" : "bvh",
+                   o.ray.accel == UT_ACCEL_GRID   ? "grid"
+                   : o.ray.accel == UT_ACCEL_NONE ? "none"
+                                                  : "bvh",
                    o.ray.spd ? "true" : "false", o.ray.depth, (unsigned long)rs.ray.primitives,
-                   rs.ray.build_ms, (unsigned long)rs.ray.accel_bytes,
-                   (unsigned long)rs.ray.nodes, (unsigned long)rs.ray.eye,
-                   (unsigned long)rs.ray.eye_hit, (unsigned long)rs.ray.reflect,
-                   (unsigned long)rs.ray.refract, (unsigned long)rs.ray.shadow,
-                   (unsigned long)rs.ray.tests_triangle, (unsigned long)rs.ray.tests_sphere,
-                   (unsigned long)rs.ray.tests_cone, (unsigned long)rs.ray.tests_quadric,
-                   (unsigned long)rs.ray.node_tests);
+                   rs.ray.build_ms, (unsigned long)rs.ray.accel_bytes, (unsigned long)rs.ray.nodes,
+                   (unsigned long)rs.ray.eye, (unsigned long)rs.ray.eye_hit,
+                   (unsigned long)rs.ray.reflect, (unsigned long)rs.ray.refract,
+                   (unsigned long)rs.ray.shadow, (unsigned long)rs.ray.tests_triangle,
+                   (unsigned long)rs.ray.tests_sphere, (unsigned long)rs.ray.tests_cone,
+                   (unsigned long)rs.ray.tests_quadric, (unsigned long)rs.ray.node_tests);
         if (rs.hw.machine) {
             char hj[4096];
             ut_hw_report_json(&rs.hw, hj, sizeof hj);

@@ -9,12 +9,12 @@ extern "C" {
 #endif
 
 typedef enum ut_pixel_format {
-    UT_PIXEL_FORMAT_DEFAULT = 0,  /* in ut_image_create: RGBA8 */
-    UT_PIXEL_FORMAT_RGBA8,        /* 4 bytes: R, G, B, A */
-    UT_PIXEL_FORMAT_RGB555,       /* uint16: 0RRRRRGGGGGBBBBB (bit 15 unused) */
-    UT_PIXEL_FORMAT_RGB565,       /* uint16: RRRRRGGGGGGBBBBB */
-    UT_PIXEL_FORMAT_RGBAF32,      /* 4 floats: linear R, G, B, A (the "rgbf32" format, with alpha) */
-    UT_PIXEL_FORMAT_DEPTH32F      /* 1 float: depth, smaller is nearer */
+    UT_PIXEL_FORMAT_DEFAULT = 0, /* in ut_image_create: RGBA8 */
+    UT_PIXEL_FORMAT_RGBA8, /* 4 bytes: R, G, B, A */
+    UT_PIXEL_FORMAT_RGB555, /* uint16: 0RRRRRGGGGGBBBBB (bit 15 unused) */
+    UT_PIXEL_FORMAT_RGB565, /* uint16: RRRRRGGGGGGBBBBB */
+    UT_PIXEL_FORMAT_RGBAF32, /* 4 floats: linear R, G, B, A (the "rgbf32" format, with alpha) */
+    UT_PIXEL_FORMAT_DEPTH32F /* 1 float: depth, smaller is nearer */
 } ut_pixel_format;
 
 /* Opaque image; pixel rows are contiguous, stride = width * bytes per pixel. */
@@ -45,7 +45,8 @@ ut_status ut_image_convert(const ut_image *img, ut_pixel_format fmt, ut_image **
 
 /* ---- files ---- */
 typedef enum ut_file_format {
-    UT_FILE_FORMAT_DEFAULT = 0,   /* from the path's extension: .png .exr .ppm .rgbx (case-insensitive) */
+    UT_FILE_FORMAT_DEFAULT =
+        0, /* from the path's extension: .png .exr .ppm .rgbx (case-insensitive) */
     UT_FILE_FORMAT_PNG,
     UT_FILE_FORMAT_EXR,
     UT_FILE_FORMAT_PPM,

@@ -135,15 +135,16 @@ bool ut_engine_parse(const char *s, ut_engine *out);
  * needs"): the state and passes it will allocate and run. */
 typedef struct ut_render_plan {
     bool   supported;             /* false: this mode/path/engine is not built yet */
+    const char *renderer;         /* "raster-float", "raster-fixed", "reference" or "ray" */
     bool   zbuffer;               /* a depth buffer is allocated */
     size_t zbuffer_bytes;
     bool   immediate;             /* one thread, one sample per pixel, box filter, Z-buffer,
-                                     C float path, no lines, curves or --hw: rendered into
-                                     an RGBA8 image, the triangles are drawn as they are
-                                     prepared (no bins) with one full-frame depth buffer.
-                                     The plan cannot see the image: zbuffer_bytes is the
-                                     bands' figure; ut_render's stats.plan says what ran
-                                     (then zbuffer_bytes = width x height floats) */
+                                     C float path, no lines, curves or --hw, into an RGBA8
+                                     target: the triangles are drawn as they are prepared
+                                     (no bins) with one full-frame depth buffer (then
+                                     zbuffer_bytes = width x height floats).  ut_render
+                                     falls back to bands when that buffer cannot be had, and
+                                     its stats.plan says so */
     size_t sample_buffer_bytes;   /* colour samples (supersampling) */
     bool   lighting;              /* lights are evaluated */
     size_t lights_used;
@@ -154,8 +155,10 @@ typedef struct ut_render_plan {
     size_t triangles_in;          /* triangles the rasterizer receives before clipping */
     const char *why_unsupported;  /* when !supported: what is missing */
 } ut_render_plan;
+/* The plan of rendering sc with opts into an image of pixel format target (RGBA8, RGBAF32;
+ * 0: RGBA8): what ut_render would model, decided as ut_render decides it. */
 ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
-                              ut_render_plan *out);
+                              ut_pixel_format target, ut_render_plan *out);
 
 /* The raster modes' counts (docs/rendering.md). */
 typedef struct ut_raster_stats {

@@ -9,6 +9,7 @@
 #define UT_SRC_CL_H
 #include "../core/core.h"
 #include "../shade/shade.h"
+#include "../ray/ray.h"
 #include "utah/render.h"
 #ifdef UT_HAVE_CL
 #include <CL/cl.h>
@@ -54,8 +55,8 @@ extern const char ut__cl_src_ray[];
 
 /* ut_render's OpenCL paths: the Z-buffer kernels (cl_raster.c) are reached through
  * ut__raster_draw's description; the ray tracer (cl_ray.c) as ut__render_ray. */
-ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                            ut_image *img, ut_render_stats *stats);
+ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
+                            ut_image *img, ut_ray_stats *stats, ut__report *rep);
 
 /* The float path's phong shading for the kernel: the viewer (orthographic: along view_dir;
  * else from eye) and the frame's lighting records (src/shade). */

@@ -14,11 +14,11 @@
 
 #ifndef UT_HAVE_CL
 
-ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                            ut_image *img, ut_render_stats *stats)
+ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
+                            ut_image *img, ut_ray_stats *stats, ut__report *rep)
 {
     ut__cl *cl = NULL;
-    (void)sc; (void)o; (void)img; (void)stats;
+    (void)sc; (void)d; (void)img; (void)stats; (void)rep;
     return ut__cl_acquire(ctx, 0, &cl);      /* UT_ERR_UNSUPPORTED naming the packages */
 }
 
@@ -75,7 +75,7 @@ static void put3f(double *d, ut_vec3f v)
 /* The arrays, in one zeroed block kept across renders (ARENA_FLAT: a frame's
  * fresh calloc'd pages had been 30 % of its page faults). */
 static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
-                         const ut_render_opts *o, const ut__rt *rt, const ut__rview *v,
+                         const ut__ray_desc *d, const ut__rt *rt, const ut__rview *v,
                          flat *f)
 {
     size_t i, n = rt->n_prims, np = n ? n : 1, sz[9], at[9], total = 0;
@@ -196,17 +196,17 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->view[UT_RY_V_YON] = v->yon;
     put3(f->view + UT_RY_V_BG, v->bg);
     f->view[UT_RY_V_AMBIENT] = v->ambient;
-    f->cfg[UT_RY_C_WIDTH] = o->width;
-    f->cfg[UT_RY_C_HEIGHT] = o->height;
-    f->cfg[UT_RY_C_SS] = o->raster.supersample;
-    f->cfg[UT_RY_C_SPD] = o->ray.spd;
-    f->cfg[UT_RY_C_DEPTH] = o->ray.depth;
-    f->cfg[UT_RY_C_MODEL] = (int32_t)o->lighting;
+    f->cfg[UT_RY_C_WIDTH] = d->width;
+    f->cfg[UT_RY_C_HEIGHT] = d->height;
+    f->cfg[UT_RY_C_SS] = d->ss;
+    f->cfg[UT_RY_C_SPD] = d->spd;
+    f->cfg[UT_RY_C_DEPTH] = d->depth;
+    f->cfg[UT_RY_C_MODEL] = (int32_t)d->lighting;
     f->cfg[UT_RY_C_ORTHO] = v->ortho;
     f->cfg[UT_RY_C_NLIGHTS] = (int32_t)v->n_lights;
     f->cfg[UT_RY_C_NNODES] = (int32_t)rt->n_nodes;
-    f->cfg[UT_RY_C_ROW] = o->ray.spd ? o->width + 1 : o->width;
-    f->cfg[UT_RY_C_ITEMS] = f->cfg[UT_RY_C_ROW] * (o->ray.spd ? o->height + 1 : o->height);
+    f->cfg[UT_RY_C_ROW] = d->spd ? d->width + 1 : d->width;
+    f->cfg[UT_RY_C_ITEMS] = f->cfg[UT_RY_C_ROW] * (d->spd ? d->height + 1 : d->height);
     return UT_OK;
 }
 
@@ -229,8 +229,8 @@ static ut_status read_back(ut_context *ctx, ut__cl *cl, cl_mem b, size_t bytes, 
     return ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish (ray output)");
 }
 
-ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                            ut_image *img, ut_render_stats *stats)
+ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
+                            ut_image *img, ut_ray_stats *stats, ut__report *rep)
 {
     ut__cl *cl = NULL;
     ut__cl_times tm;
@@ -247,25 +247,25 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
     cl_int *next = NULL;
     size_t n_items, n_slots, i, first, n_runs, per_run, sizes[BUF_N], units = 0, run;
     bool blocks;
-    int tess = o->tess.n ? o->tess.n : 16, k;
+    int tess = d->tess ? d->tess : 16, k;
     memset(&tm, 0, sizeof tm);
     memset(&f, 0, sizeof f);
     memset(buf, 0, sizeof buf);
     memset(&rt, 0, sizeof rt);
-    if ((st = ut__cl_acquire(ctx, o->engine.cl_device, &cl)) != UT_OK)
+    if ((st = ut__cl_acquire(ctx, d->cl_device, &cl)) != UT_OK)
         return st;
     if (!ut__cl_fp64(cl))
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --mode ray needs double precision "
                         "(cl_khr_fp64), which the OpenCL device '%s' lacks",
                         ut__cl_device_name(cl));
-    stats->engine = ut__cl_device_name(cl);
+    rep->engine = ut__cl_device_name(cl);
     if ((st = ut__cl_program(ctx, cl, UT__CL_PROG_RAY, &prog, &tm)) != UT_OK)
         return st;
-    if ((st = ut__rview_setup(ctx, sc, o, &v)) != UT_OK)
+    if ((st = ut__rview_setup(ctx, sc, d, &v)) != UT_OK)
         goto done;
     if ((st = ut__rt_build(ctx, sc, tess, UT_ACCEL_BVH, &rt)) != UT_OK)
         goto done;
-    if ((st = flatten(ctx, cl, sc, o, &rt, &v, &f)) != UT_OK)
+    if ((st = flatten(ctx, cl, sc, d, &rt, &v, &f)) != UT_OK)
         goto done;
     n_items = (size_t)f.cfg[UT_RY_C_ITEMS];
     n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
@@ -293,7 +293,7 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
                             &kern)) != UT_OK)
         goto done;
     t1 = ut__now_ms();
-    stats->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
+    rep->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
     {
         /* every buffer over its host array (USE_HOST_PTR): no copy on a CPU device, and
          * the output read back by mapping (read_back) */
@@ -343,8 +343,8 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
                != UT_OK) {
         goto done;
     }
-    if (o->progress.fn)
-        o->progress.fn(o->progress.user, 0.1);
+    if (d->progress.fn)
+        d->progress.fn(d->progress.user, 0.1);
     for (first = 0, run = 0; first < n_items; first += per_run, run++) {
         cl_int a_first = (cl_int)first, a_run = (cl_int)run;
         cl_int a_count = (cl_int)(n_items - first < per_run ? n_items - first : per_run);
@@ -364,8 +364,8 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
             (st = ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish")) != UT_OK)
             goto done;
         tm.kernel_ms += ut__now_ms() - t;
-        if (o->progress.fn)
-            o->progress.fn(o->progress.user,
+        if (d->progress.fn)
+            d->progress.fn(d->progress.user,
                         0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)n_items);
     }
     t = ut__now_ms();
@@ -373,37 +373,37 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut_render
         (st = read_back(ctx, cl, buf[BUF_COUNTS], sizes[BUF_COUNTS], counts)) != UT_OK)
         goto done;
     tm.download_ms += ut__now_ms() - t;
-    if ((st = ut__ray_finish(ctx, o, rgb, img)) != UT_OK)
+    if ((st = ut__ray_finish(ctx, d, rgb, img)) != UT_OK)
         goto done;
-    stats->render_ms = ut__now_ms() - t1;
+    rep->render_ms = ut__now_ms() - t1;
     for (i = 0; i < n_slots; i++) {
         const cl_ulong *c = counts + UT_RY_K_N * i;
-        stats->ray.eye += c[UT_RY_K_EYE];
-        stats->ray.eye_hit += c[UT_RY_K_EYE_HIT];
-        stats->ray.reflect += c[UT_RY_K_REFLECT];
-        stats->ray.refract += c[UT_RY_K_REFRACT];
-        stats->ray.shadow += c[UT_RY_K_SHADOW];
-        stats->ray.tests_triangle += c[UT_RY_K_TESTS + UT__PRIM_TRI];
-        stats->ray.tests_sphere += c[UT_RY_K_TESTS + UT__PRIM_SPHERE];
-        stats->ray.tests_cone += c[UT_RY_K_TESTS + UT__PRIM_CONE];
-        stats->ray.tests_quadric += c[UT_RY_K_TESTS + UT__PRIM_QUADRIC];
-        stats->ray.node_tests += c[UT_RY_K_NODES];
+        stats->eye += c[UT_RY_K_EYE];
+        stats->eye_hit += c[UT_RY_K_EYE_HIT];
+        stats->reflect += c[UT_RY_K_REFLECT];
+        stats->refract += c[UT_RY_K_REFRACT];
+        stats->shadow += c[UT_RY_K_SHADOW];
+        stats->tests_triangle += c[UT_RY_K_TESTS + UT__PRIM_TRI];
+        stats->tests_sphere += c[UT_RY_K_TESTS + UT__PRIM_SPHERE];
+        stats->tests_cone += c[UT_RY_K_TESTS + UT__PRIM_CONE];
+        stats->tests_quadric += c[UT_RY_K_TESTS + UT__PRIM_QUADRIC];
+        stats->node_tests += c[UT_RY_K_NODES];
     }
     for (i = 0; i < rt.n_prims; i++)
-        stats->ray.triangles += rt.prims[i].kind == UT__PRIM_TRI;
-    stats->ray.primitives = rt.n_prims;
-    stats->ray.nodes = ut__bvh_size(&rt);
-    stats->ray.accel_bytes = rt.accel_bytes;
-    stats->ray.build_ms = rt.build_ms;
-    stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
+        stats->triangles += rt.prims[i].kind == UT__PRIM_TRI;
+    stats->primitives = rt.n_prims;
+    stats->nodes = ut__bvh_size(&rt);
+    stats->accel_bytes = rt.accel_bytes;
+    stats->build_ms = rt.build_ms;
+    rep->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
                              rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes;
     for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++)
-        stats->bytes_allocated += 2 * sizes[k];   /* the host array and the device buffer */
-    stats->cl.build_ms = tm.build_ms;
-    stats->cl.upload_ms = tm.upload_ms;
-    stats->cl.kernel_ms = tm.kernel_ms;
-    stats->cl.download_ms = tm.download_ms;
-    stats->cl.cache = tm.cache;
+        rep->bytes_allocated += 2 * sizes[k];   /* the host array and the device buffer */
+    rep->cl.build_ms = tm.build_ms;
+    rep->cl.upload_ms = tm.upload_ms;
+    rep->cl.kernel_ms = tm.kernel_ms;
+    rep->cl.download_ms = tm.download_ms;
+    rep->cl.cache = tm.cache;
 done:
     for (k = 0; k < BUF_N; k++)
         ut__cl_release(&buf[k]);

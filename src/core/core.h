@@ -4,6 +4,7 @@
 #ifndef UT_SRC_CORE_H
 #define UT_SRC_CORE_H
 #include "utah/core.h"
+#include "utah/render.h"
 #include <stdarg.h>
 
 #define UT__ERR_CAP 1024
@@ -137,6 +138,16 @@ typedef void (*ut__progress_fn)(void *user, size_t done, size_t n);
 ut_status ut__parallel_for_progress(ut_context *ctx, int threads, size_t n, ut__task_fn fn,
                                     void *user, ut__progress_fn progress, void *progress_user);
 void      ut__pool_destroy(ut_context *ctx);
+
+/* What a renderer reports besides its own counters: its setup and drawing times, its peak
+ * transient memory and, on the OpenCL engine, the device that ran (owned by the context;
+ * NULL: the CPU) and its timings. */
+typedef struct ut__report {
+    double      setup_ms, render_ms;
+    size_t      bytes_allocated;
+    const char *engine;
+    ut_cl_stats cl;
+} ut__report;
 
 /* Monotonic wall-clock milliseconds. */
 double ut__now_ms(void);

@@ -5,6 +5,7 @@
 #ifndef UT_SRC_IMAGE_IMPL_H
 #define UT_SRC_IMAGE_IMPL_H
 #include "utah/image.h"
+#include "utah/render.h"
 #include "core.h"
 
 struct ut_image {
@@ -22,6 +23,17 @@ struct ut_image {
 #else
 #define UT__MAX_READ_PIXELS ((uint64_t)65536 * 65536)
 #endif
+
+/* How samples become pixels: box, the mean of a pixel's samples; tent3 / tent5, then the
+ * separable (1 2 1)/4 or (1 2 4 2 1)/10 over pixels. */
+typedef enum ut__filter { UT__FILTER_BOX = 0, UT__FILTER_TENT3, UT__FILTER_TENT5 } ut__filter;
+/* The filter a public choice names (UT_FILTER_DEFAULT: box). */
+ut__filter ut__filter_of(ut_filter f);
+/* The pixel-level tent after a box resolve, in place on rgba (w * h * 4 floats, row 0
+ * first): along rows, then along columns, the image clamped at its borders; box: nothing.
+ * Used by the rasterizers and the ray tracer.  Allocates one w * h scratch image:
+ * UT_ERR_NOMEM if it cannot. */
+ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba);
 
 /* round(clamp(c) * 255) (NaN -> 0), and the same with 65535, 31 and 63. */
 uint8_t  ut__unorm8(float c);

@@ -50,11 +50,12 @@ typedef struct ut__hw_run {
     size_t         engine_samples[UT_HW_ENGINES_MAX];
 } ut__hw_run;
 
-/* Does o ask for a machine model (TMS34020, SGI 4D/GTX or i860)? */
-bool ut__hw_models(const ut_render_opts *o);
+/* Is hw a machine model (TMS34020, SGI 4D/GTX or i860)? */
+bool ut__hw_models(ut_hw hw);
 /* Set the span hook (and for sgi-gtx the 4 x 5 interleave over 20 engines) on rd for the
- * machine o->hw; *out is NULL when o->hw is none.  UT_ERR_NOMEM leaves nothing allocated. */
-ut_status ut__hw_begin(ut_context *ctx, const ut_render_opts *o, ut__raster_desc *rd,
+ * machine hw drawing into framebuffer format fb; *out is NULL when hw models nothing.
+ * UT_ERR_NOMEM leaves nothing allocated. */
+ut_status ut__hw_begin(ut_context *ctx, ut_hw hw, ut_fb_format fb, ut__raster_desc *rd,
                        ut__hw_run **out);
 /* After ut__raster_draw: the report for the frame (tris are what was drawn; lights the
  * lights evaluated per vertex, 0 for unlit modes). */

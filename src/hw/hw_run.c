@@ -19,40 +19,40 @@ static void on_span(void *user, const ut__span *s)
     }
 }
 
-bool ut__hw_models(const ut_render_opts *o)
+bool ut__hw_models(ut_hw hw)
 {
-    return o->fb.hw == UT_HW_TMS34020 || o->fb.hw == UT_HW_SGI_GTX || o->fb.hw == UT_HW_I860;
+    return hw == UT_HW_TMS34020 || hw == UT_HW_SGI_GTX || hw == UT_HW_I860;
 }
 
-ut_status ut__hw_begin(ut_context *ctx, const ut_render_opts *o, ut__raster_desc *rd,
+ut_status ut__hw_begin(ut_context *ctx, ut_hw hw, ut_fb_format fb, ut__raster_desc *rd,
                        ut__hw_run **out)
 {
     ut__hw_run *run;
     *out = NULL;
-    if (!ut__hw_models(o))
+    if (!ut__hw_models(hw))
         return UT_OK;
     if (!(run = ut__calloc(ctx, 1, sizeof *run)))
         return ut__nomem(ctx, "the hardware model");
     run->ctx = ctx;
-    run->hw = o->fb.hw;
+    run->hw = hw;
     run->w = rd->w;
     run->h = rd->h;
     run->ss = rd->ss;
     run->zbuffer = rd->depth_test;
-    run->bpp = o->fb.hw == UT_HW_SGI_GTX ? 24
-               : (o->fb.format == UT_FB_FORMAT_RGB555 || o->fb.format == UT_FB_FORMAT_RGB565) ? 16 : 8;
+    run->bpp = hw == UT_HW_SGI_GTX ? 24
+               : (fb == UT_FB_FORMAT_RGB555 || fb == UT_FB_FORMAT_RGB565) ? 16 : 8;
     /* owners: 16-row bands of output rows, or the 20 engines */
-    run->n_owners = o->fb.hw == UT_HW_SGI_GTX ? 20 : (rd->h + 15) / 16 + 1;
+    run->n_owners = hw == UT_HW_SGI_GTX ? 20 : (rd->h + 15) / 16 + 1;
     run->own = ut__calloc(ctx, (size_t)run->n_owners, sizeof *run->own);
-    if (run->own && o->fb.hw == UT_HW_SGI_GTX)
+    if (run->own && hw == UT_HW_SGI_GTX)
         run->cover = ut__calloc(ctx, (size_t)rd->w * (size_t)rd->h, sizeof *run->cover);
-    if (!run->own || (o->fb.hw == UT_HW_SGI_GTX && !run->cover)) {
+    if (!run->own || (hw == UT_HW_SGI_GTX && !run->cover)) {
         ut__hw_free(run);
         return ut__nomem(ctx, "the hardware model's counters");
     }
     rd->span = on_span;
     rd->span_user = run;
-    if (o->fb.hw == UT_HW_SGI_GTX) {
+    if (hw == UT_HW_SGI_GTX) {
         rd->interleave = UT__IL_SGI;
         rd->engines = 20;
         rd->engine_samples = run->engine_samples;

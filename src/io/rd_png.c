@@ -128,7 +128,8 @@ static bool decode(png_in *pi, png_structp png, png_infop info)
     if (png_get_channels(png, info) != 4 || (bits != 8 && bits != 16) ||
         png_get_rowbytes(png, info) != (size_t)w * 4 * ((size_t)bits / 8))
         png_error(png, "unexpected layout after expansion");
-    if (ut_image_create(pi->ctx, (int)w, (int)h, bits == 8 ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32,
+    if (ut_image_create(pi->ctx, (int)w, (int)h,
+                        bits == 8 ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32,
                         &pi->img) != UT_OK) {
         pi->nomem = true;                 /* the size is within limits: memory ran out */
         png_error(png, "out of memory");

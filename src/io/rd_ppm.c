@@ -125,8 +125,8 @@ ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *d
     if ((uint64_t)left < need)
         return ut__fail(ctx, UT_ERR_PARSE, "%s: expected %llu bytes of pixel data, found %zu",
                         name, (unsigned long long)need, left);
-    st = ut_image_create(ctx, (int)w, (int)h, maxval == 255 ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32,
-                         &img);
+    st = ut_image_create(ctx, (int)w, (int)h,
+                         maxval == 255 ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32, &img);
     if (st != UT_OK)
         return st;
     if (maxval == 255) {

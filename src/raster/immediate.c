@@ -11,7 +11,7 @@ struct ut__raster_imm {
 
 bool ut__raster_imm_ok(const ut__raster_desc *d, int threads)
 {
-    return threads == 1 && d->ss == 1 && d->filter == UT__FILTER_BOX && d->out_u8 &&
+    return threads == 1 && d->ss == 1 && d->filter == UT__FILTER_BOX &&
            d->interleave == UT__IL_BANDS && !d->span && !d->tris_depth_only &&
            !d->lines_depth_test && d->w >= 1 && d->h >= 1 && d->n_attr >= 0 &&
            d->n_attr <= UT__RA_MAX;
@@ -24,7 +24,7 @@ ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d, ut__ra
     uint8_t bg[4];
     int k;
     *out = NULL;
-    if (!ut__raster_imm_ok(d, 1))
+    if (!ut__raster_imm_ok(d, 1) || !d->out_u8)
         return ut__fail(ctx, UT_ERR_ARG, "raster: no immediate drawing for this description");
     if (!(im = ut__calloc(ctx, 1, sizeof *im)))
         return ut__nomem(ctx, "the immediate rasterizer");

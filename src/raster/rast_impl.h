@@ -1,5 +1,5 @@
 /* src/raster/rast_impl.h: the float rasterizer's own state, shared by its stage files:
- * triangle setup (this header, setup.c), binning (bin.c), the bands (bands.c, rast.c), the
+ * triangle setup (this header), binning (bin.c), the bands (bands.c, rast.c), the
  * row loops (rows.c, and rows_avx512.c where the CPU has AVX-512), lines (lines.c) and the
  * resolve (resolve.c).  The leaf arithmetic is src/raster/edges.h's, which the kernels run
  * too.  Never installed. */

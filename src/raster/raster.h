@@ -7,6 +7,7 @@
 #ifndef UT_SRC_RASTER_H
 #define UT_SRC_RASTER_H
 #include "../core/core.h"
+#include "../core/image_impl.h"
 #include "../shade/shade.h"
 #include "records.h"
 
@@ -43,8 +44,6 @@ typedef enum ut__interp {
     UT__INTERP_AFFINE = 0,    /* screen-linear: Gouraud's plane equations c = Ax + By + C */
     UT__INTERP_PERSPECTIVE    /* a/w and 1/w interpolated, divided per sample */
 } ut__interp;
-
-typedef enum ut__filter { UT__FILTER_BOX = 0, UT__FILTER_TENT3, UT__FILTER_TENT5 } ut__filter;
 
 /* How pixel work is split among workers.  BANDS (the default): 16-row bands.  The others
  * model a machine's image engines (src/hw): `engines` owners, pixel (x, y) belonging to
@@ -174,10 +173,10 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
                           ut__raster_counts *counts);
 
 /* Immediate drawing, for one thread, one sample per pixel, the box filter and RGBA8 only
- * (d->out_u8; no floats), no lines, depth-only triangles, span hook or interleave
- * (ut__raster_imm_ok says whether d qualifies): the caller hands the triangles in drawing
- * order, a block at a time, and each is set up and drawn at once into d->out_u8 and a
- * full-frame depth buffer, with the same setup, rows and samples as the bands of
+ * (d->out_u8, which begin requires; no floats), no lines, depth-only triangles, span hook or
+ * interleave (ut__raster_imm_ok says whether d, out_u8 aside, qualifies): the caller hands the
+ * triangles in drawing order, a block at a time, and each is set up and drawn at once into
+ * d->out_u8 and a full-frame depth buffer, with the same setup, rows and samples as the bands of
  * ut__raster_draw, so the image and the counters are those ut__raster_draw gives for all
  * of them; nothing is kept, boxed or binned.  begin fills the image with the background;
  * end hands back the counters (scratch_bytes: the depth buffer) and frees. */
@@ -187,12 +186,6 @@ ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d,
                                ut__raster_imm **out);
 void ut__raster_imm_draw(ut__raster_imm *im, const ut__rtri *tris, size_t n);
 void ut__raster_imm_end(ut_context *ctx, ut__raster_imm *im, ut__raster_counts *counts);
-
-/* The pixel-level tent after a box resolve, in place on rgba (w * h * 4 floats, row 0
- * first): the separable (1 2 1)/4 (tent3) or (1 2 4 2 1)/10 (tent5) along rows, then along
- * columns, the image clamped at its borders; box: nothing.  Used by ut__raster_draw and the
- * ray tracer.  Allocates one w * h scratch image: UT_ERR_NOMEM if it cannot. */
-ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba);
 
 /* Test hooks.  ut__raster_cover adds 1 to cover[y * w + x] for every pixel centre the
  * triangle covers, through ut__raster_draw's own band loop (its row masks, spans and run
@@ -206,7 +199,7 @@ void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n);
 /* Whether this build and CPU have the AVX-512 rows (ut__test_switch name "wide-rows" keeps a
  * context's renders off them). */
 bool ut__raster_wide(void);
-/* The fixed-point path (rast_fixed.c; docs/rendering.md, "Fixed-point path"): as
+/* The fixed-point path (fixed_setup.c, fixed.c; docs/rendering.md, "Fixed-point path"): as
  * ut__raster_draw, for triangles without a shader, flat (t->rgba) or with screen-affine colour
  * attributes (color_attr), box or tent filter, span hook, bands only.  Vertices are snapped to
  * 2^-subpixel_bits of a sample (|X|, |Y| < 2^26 grid units, else the triangle is rejected),

@@ -8,8 +8,26 @@
 #define UT_SRC_RAY_H
 #include "../scene/scene_impl.h"
 #include "isect.h"
+#include "../core/image_impl.h"
 
 /* The ray, the primitive tests and the slab test: isect.h (shared with the kernel). */
+
+/* What a ray render is asked for (the render layer fills it from its frame descriptor). */
+typedef struct ut__ray_desc {
+    int         width, height;
+    int         ss;               /* ss x ss eye rays per pixel (not under spd) */
+    ut__filter  filter;           /* after the box mean of the samples */
+    bool        spd;              /* the SPD protocol: pixel corners, scaled lights, every
+                                     secondary ray whatever its weight */
+    int         depth;            /* recursion depth counting the eye ray, 1..64 */
+    ut_accel    accel;
+    int         tess;             /* patches: tess x tess per patch */
+    int         threads;
+    ut_lighting lighting;
+    ut_view     view;
+    int         cl_device;        /* the OpenCL engine's device, N + 1 (0: the context's) */
+    ut_progress progress;
+} ut__ray_desc;
 
 /* Roots t in (tmin, tmax] of the quadric q (isect.h's ut__quadric_roots) along r. */
 int ut__ray_quadric(const double q[10], const ut__ray *r, double t[2]);
@@ -169,15 +187,16 @@ typedef struct ut__rview {
     size_t          n_lights;
     ut_light        head, *scaled;
 } ut__rview;
-ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
                           ut__rview *v);
 void      ut__rview_free(ut_context *ctx, ut__rview *v);
 /* The image from traced colours (W x H pixels, or (W + 1) x (H + 1) corners under --spd,
  * RGB floats): corner means, the tent filter if asked, stored as ut__render_ray does. */
-ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *rgb,
+ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rgb,
                          ut_image *img);
 
-/* ut_render for UT_MODE_RAY: o resolved, img RGBA8 or RGBAF32 of o's size. */
-ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                         ut_image *img, ut_render_stats *stats);
+/* The ray renderer: img RGBA8 or RGBAF32 of d's size; the counters into *stats (zeroed by
+ * the caller), the times and scratch into *rep. */
+ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
+                         ut_image *img, ut_ray_stats *stats, ut__report *rep);
 #endif

@@ -8,7 +8,6 @@
 #include "ray.h"
 #include "../core/image_impl.h"
 #include "../geom/geom.h"
-#include "../raster/raster.h"
 #include "../shade/shade.h"
 #include <math.h>
 #include <string.h>
@@ -300,7 +299,7 @@ typedef struct worker {
 typedef struct job {
     const ut__rt   *rt;
     const ut_scene *sc;
-    const ut_render_opts *o;
+    const ut__ray_desc *d;
     ut_image       *img;
     worker         *w;
     const ut_light *lights;       /* the scene's, scaled under --spd, or the headlight */
@@ -391,7 +390,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     out[0] = col[0];
     out[1] = col[1];
     out[2] = col[2];
-    if (depth >= jb->o->ray.depth)
+    if (depth >= jb->d->depth)
         return;
     kr = m[UT_MT_KS];
     kt = m[UT_MT_TRANSMIT];
@@ -401,7 +400,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
         if (!ut__transmit_dir(dn, nsf, nf, eta, &tdir)) {  /* total internal reflection */
             kr += kt;
             kt = 0;
-        } else if (jb->o->ray.spd || weight * kt >= UT__RAY_CUTOFF) {
+        } else if (jb->d->spd || weight * kt >= UT__RAY_CUTOFF) {
             double c3[3];
             w->refract++;
             spawn(jb, w, p, ut_v3d_scale(nf, -1), pr->scale, tdir, depth + 1, weight * kt, c3);
@@ -411,8 +410,8 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     }
     /* SPD rule 8: rays hitting reflective or transmitting surfaces spawn reflection rays,
      * so under --spd a transmitter with Ks = 0 spawns one too (of weight 0) */
-    if ((kr > 0 && (jb->o->ray.spd || weight * kr >= UT__RAY_CUTOFF)) ||
-        (jb->o->ray.spd && m[UT_MT_TRANSMIT] > 0)) {
+    if ((kr > 0 && (jb->d->spd || weight * kr >= UT__RAY_CUTOFF)) ||
+        (jb->d->spd && m[UT_MT_TRANSMIT] > 0)) {
         double c3[3];
         w->reflect++;
         spawn(jb, w, p, nf, pr->scale, ut__reflect_dir(dn, nsf, nf), depth + 1, weight * kr,
@@ -425,7 +424,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
 /* The eye ray through raster point (x, y) (row 0 at the top), as the rasterizer's camera. */
 static void eye_ray(const job *jb, double x, double y, ut__ray *r)
 {
-    double nx = 2 * x / jb->o->width - 1, ny = 1 - 2 * y / jb->o->height;
+    double nx = 2 * x / jb->d->width - 1, ny = 1 - 2 * y / jb->d->height;
     if (jb->ortho) {
         r->o = ut_v3d_add(jb->from, ut_v3d_add(ut_v3d_scale(jb->right, nx * jb->half_h *
                                                                         jb->aspect),
@@ -475,7 +474,7 @@ static void put_pixel(const job *jb, int x, int y, const double c[3])
     v[2] = (float)c[2];
     v[3] = 1;
     if (jb->pix)
-        memcpy(jb->pix + 4 * ((size_t)y * jb->o->width + x), v, sizeof v);
+        memcpy(jb->pix + 4 * ((size_t)y * jb->d->width + x), v, sizeof v);
     else
         store_pixel(jb->img, x, y, v);
 }
@@ -485,9 +484,9 @@ static void tile_task(void *user, size_t i, int wi)
     const job *jb = user;
     worker *w = &jb->w[wi];
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
-    int ss = jb->o->raster.supersample, x, y, a, b;
-    for (y = ty; y < ty + TILE && y < jb->o->height; y++)
-        for (x = tx; x < tx + TILE && x < jb->o->width; x++) {
+    int ss = jb->d->ss, x, y, a, b;
+    for (y = ty; y < ty + TILE && y < jb->d->height; y++)
+        for (x = tx; x < tx + TILE && x < jb->d->width; x++) {
             double acc[3] = { 0, 0, 0 }, c[3];
             for (b = 0; b < ss; b++)
                 for (a = 0; a < ss; a++) {
@@ -508,7 +507,7 @@ static void corner_task(void *user, size_t i, int wi)
 {
     const job *jb = user;
     worker *w = &jb->w[wi];
-    int W1 = jb->o->width + 1, H1 = jb->o->height + 1;
+    int W1 = jb->d->width + 1, H1 = jb->d->height + 1;
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
     int x, y;
     for (y = ty; y < ty + TILE && y < H1; y++)
@@ -525,41 +524,41 @@ static void corner_task(void *user, size_t i, int wi)
 /* The image from colours traced elsewhere (the OpenCL engine), as tile_task / corner_task
  * and the passes after them would store them: rgb holds W x H box-resolved pixels or, under
  * --spd, (W + 1) x (H + 1) corners, each already rounded to float. */
-ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *rgb,
+ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rgb,
                          ut_image *img)
 {
     job jb;
     ut_status st = UT_OK;
-    int x, y, k, W1 = o->width + 1;
+    int x, y, k, W1 = d->width + 1;
     memset(&jb, 0, sizeof jb);
-    jb.o = o;
+    jb.d = d;
     jb.img = img;
-    if (o->raster.filter == UT_FILTER_TENT3 || o->raster.filter == UT_FILTER_TENT5) {
-        size_t n = (size_t)o->width * (size_t)o->height * 4;
+    if (d->filter != UT__FILTER_BOX) {
+        size_t n = (size_t)d->width * (size_t)d->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix)))
             return ut__nomem(ctx, "the tent filter's image");
     }
-    for (y = 0; y < o->height; y++)
-        for (x = 0; x < o->width; x++) {
+    for (y = 0; y < d->height; y++)
+        for (x = 0; x < d->width; x++) {
             double c[3];
-            if (o->ray.spd) {
+            if (d->spd) {
                 const float *a = rgb + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
                 for (k = 0; k < 3; k++)
                     c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
             } else {
-                const float *a = rgb + 3 * ((size_t)y * o->width + x);
+                const float *a = rgb + 3 * ((size_t)y * d->width + x);
                 for (k = 0; k < 3; k++)
                     c[k] = a[k];
             }
             put_pixel(&jb, x, y, c);
         }
     if (jb.pix) {
-        st = ut__resolve_tent(ctx, o->width, o->height,
-                              o->raster.filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
+        st = ut__resolve_tent(ctx, d->width, d->height,
+                              d->filter,
                               jb.pix);
-        for (y = 0; st == UT_OK && y < o->height; y++)
-            for (x = 0; x < o->width; x++)
-                store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * o->width + x));
+        for (y = 0; st == UT_OK && y < d->height; y++)
+            for (x = 0; x < d->width; x++)
+                store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * d->width + x));
     }
     ut__free(ctx, jb.pix);
     return st;
@@ -567,18 +566,18 @@ ut_status ut__ray_finish(ut_context *ctx, const ut_render_opts *o, const float *
 
 static void tile_progress(void *user, size_t done, size_t n)
 {
-    const ut_render_opts *o = user;
-    o->progress.fn(o->progress.user, 0.1 + 0.9 * (double)done / (double)n);
+    const ut__ray_desc *d = user;
+    d->progress.fn(d->progress.user, 0.1 + 0.9 * (double)done / (double)n);
 }
 
-ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
                           ut__rview *v)
 {
     ut_camera cam;
     ut_status st;
     size_t i;
     memset(v, 0, sizeof *v);
-    if ((st = ut_scene_view(sc, o->view, (double)o->width / o->height, &cam)) != UT_OK)
+    if ((st = ut_scene_view(sc, d->view, (double)d->width / d->height, &cam)) != UT_OK)
         return st;
     v->from = cam.from;
     v->fwd = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
@@ -590,7 +589,7 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_o
     v->ortho = cam.projection == UT_PROJECTION_ORTHO;
     v->tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
     v->half_h = cam.ortho_height / 2;
-    v->aspect = (double)o->width / o->height;
+    v->aspect = (double)d->width / d->height;
     v->hither = cam.hither;
     v->yon = cam.yon > cam.hither ? cam.yon : HUGE_VAL;
     v->bg = sc->has_background ? ut_v3d_from_f(sc->background)
@@ -607,7 +606,7 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut_render_o
         v->lights = &v->head;
         v->n_lights = 1;
     }
-    if (o->ray.spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
+    if (d->spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
         double f = sqrt((double)v->n_lights) / (2.0 * (double)v->n_lights);
         if (!(v->scaled = ut__calloc(ctx, v->n_lights, sizeof *v->scaled)))
             return ut__nomem(ctx, "the SPD lights");
@@ -629,20 +628,20 @@ void ut__rview_free(ut_context *ctx, ut__rview *v)
     memset(v, 0, sizeof *v);
 }
 
-ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                         ut_image *img, ut_render_stats *stats)
+ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
+                         ut_image *img, ut_ray_stats *stats, ut__report *rep)
 {
     ut__rt rt;
     job jb;
     ut__rview v;
     ut_status st;
     double t0 = ut__now_ms(), t1;
-    int threads = o->threads, k;
+    int threads = d->threads, k;
     size_t i, n_tiles, scratch = 0;
-    int tess = o->tess.n ? o->tess.n : 16;
+    int tess = d->tess ? d->tess : 16;
     memset(&jb, 0, sizeof jb);
     memset(&rt, 0, sizeof rt);
-    if ((st = ut__rview_setup(ctx, sc, o, &v)) != UT_OK)
+    if ((st = ut__rview_setup(ctx, sc, d, &v)) != UT_OK)
         return st;
     jb.from = v.from;
     jb.fwd = v.fwd;
@@ -654,15 +653,15 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     jb.aspect = v.aspect;
     jb.hither = v.hither;
     jb.yon = v.yon;
-    jb.o = o;
+    jb.d = d;
     jb.sc = sc;
     jb.img = img;
     jb.bg = v.bg;
     jb.lights = v.lights;
     jb.n_lights = v.n_lights;
     if ((st = ut__lightenv_init(ctx, &jb.env, v.lights, v.n_lights, sc->materials,
-                                sc->n_materials, v.ambient, o->lighting)) != UT_OK ||
-        (st = ut__rt_build(ctx, sc, tess, o->ray.accel, &rt)) != UT_OK)
+                                sc->n_materials, v.ambient, d->lighting)) != UT_OK ||
+        (st = ut__rt_build(ctx, sc, tess, d->accel, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
     if (!(jb.w = ut__calloc(ctx, (size_t)threads, sizeof *jb.w))) {
@@ -674,48 +673,48 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
         w->tc.rt = &rt;
         w->tc.cnt = &w->cnt;
         w->vis = ut__calloc(ctx, jb.n_lights, sizeof *w->vis);
-        if (o->ray.accel == UT_ACCEL_GRID)
+        if (d->accel == UT_ACCEL_GRID)
             w->tc.mail = ut__calloc(ctx, rt.n_prims ? rt.n_prims : 1, sizeof *w->tc.mail);
-        if (!w->vis || (o->ray.accel == UT_ACCEL_GRID && !w->tc.mail)) {
+        if (!w->vis || (d->accel == UT_ACCEL_GRID && !w->tc.mail)) {
             st = ut__nomem(ctx, "ray worker scratch");
             goto done;
         }
         scratch += jb.n_lights * sizeof *w->vis +
-                   (o->ray.accel == UT_ACCEL_GRID ? rt.n_prims * sizeof *w->tc.mail : 0);
+                   (d->accel == UT_ACCEL_GRID ? rt.n_prims * sizeof *w->tc.mail : 0);
     }
-    if (o->raster.filter == UT_FILTER_TENT3 || o->raster.filter == UT_FILTER_TENT5) {
-        size_t n = (size_t)o->width * (size_t)o->height * 4;
+    if (d->filter != UT__FILTER_BOX) {
+        size_t n = (size_t)d->width * (size_t)d->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix))) {
             st = ut__nomem(ctx, "the tent filter's image");
             goto done;
         }
         scratch += 2 * n * sizeof *jb.pix;
     }
-    if (o->ray.spd) {
+    if (d->spd) {
         /* kept across renders (ut__keep_arena): every corner is written before it is read */
-        size_t n = (size_t)(o->width + 1) * (size_t)(o->height + 1) * 3;
+        size_t n = (size_t)(d->width + 1) * (size_t)(d->height + 1) * 3;
         if (n > (size_t)-1 / sizeof *jb.corners ||
             !(jb.corners = ut__keep_arena(ctx, &keep_corners, n * sizeof *jb.corners))) {
             st = ut__nomem(ctx, "the SPD corner colours");
             goto done;
         }
         scratch += n * sizeof *jb.corners;
-        jb.tiles_x = (o->width + 1 + TILE - 1) / TILE;
-        n_tiles = (size_t)jb.tiles_x * (size_t)((o->height + 1 + TILE - 1) / TILE);
+        jb.tiles_x = (d->width + 1 + TILE - 1) / TILE;
+        n_tiles = (size_t)jb.tiles_x * (size_t)((d->height + 1 + TILE - 1) / TILE);
     } else {
-        jb.tiles_x = (o->width + TILE - 1) / TILE;
-        n_tiles = (size_t)jb.tiles_x * (size_t)((o->height + TILE - 1) / TILE);
+        jb.tiles_x = (d->width + TILE - 1) / TILE;
+        n_tiles = (size_t)jb.tiles_x * (size_t)((d->height + TILE - 1) / TILE);
     }
     t1 = ut__now_ms();
-    stats->setup_ms = t1 - t0;
-    if (o->progress.fn)
-        o->progress.fn(o->progress.user, 0.1);
-    st = ut__parallel_for_progress(ctx, threads, n_tiles, o->ray.spd ? corner_task : tile_task, &jb,
-                                   o->progress.fn ? tile_progress : NULL, (void *)o);
-    if (st == UT_OK && o->ray.spd) {   /* each pixel: the mean of its four corners */
-        int x, y, W1 = o->width + 1;
-        for (y = 0; y < o->height; y++)
-            for (x = 0; x < o->width; x++) {
+    rep->setup_ms = t1 - t0;
+    if (d->progress.fn)
+        d->progress.fn(d->progress.user, 0.1);
+    st = ut__parallel_for_progress(ctx, threads, n_tiles, d->spd ? corner_task : tile_task, &jb,
+                                   d->progress.fn ? tile_progress : NULL, (void *)d);
+    if (st == UT_OK && d->spd) {   /* each pixel: the mean of its four corners */
+        int x, y, W1 = d->width + 1;
+        for (y = 0; y < d->height; y++)
+            for (x = 0; x < d->width; x++) {
                 const float *a = jb.corners + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
                 double c[3];
                 for (k = 0; k < 3; k++)
@@ -725,36 +724,36 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut_render_op
     }
     if (st == UT_OK && jb.pix) {   /* the tent over the box-resolved pixels, as the raster */
         int x, y;
-        st = ut__resolve_tent(ctx, o->width, o->height,
-                              o->raster.filter == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : UT__FILTER_TENT5,
+        st = ut__resolve_tent(ctx, d->width, d->height,
+                              d->filter,
                               jb.pix);
-        for (y = 0; st == UT_OK && y < o->height; y++)
-            for (x = 0; x < o->width; x++)
-                store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * o->width + x));
+        for (y = 0; st == UT_OK && y < d->height; y++)
+            for (x = 0; x < d->width; x++)
+                store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * d->width + x));
     }
-    stats->render_ms = ut__now_ms() - t1;
+    rep->render_ms = ut__now_ms() - t1;
     for (k = 0; k < threads; k++) {
         const worker *w = &jb.w[k];
-        stats->ray.eye += w->eye;
-        stats->ray.eye_hit += w->eye_hit;
-        stats->ray.reflect += w->reflect;
-        stats->ray.refract += w->refract;
-        stats->ray.shadow += w->shadow;
-        stats->ray.tests_triangle += w->cnt.tests[UT__PRIM_TRI];
-        stats->ray.tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
-        stats->ray.tests_cone += w->cnt.tests[UT__PRIM_CONE];
-        stats->ray.tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
-        stats->ray.node_tests += w->cnt.node_tests;
+        stats->eye += w->eye;
+        stats->eye_hit += w->eye_hit;
+        stats->reflect += w->reflect;
+        stats->refract += w->refract;
+        stats->shadow += w->shadow;
+        stats->tests_triangle += w->cnt.tests[UT__PRIM_TRI];
+        stats->tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
+        stats->tests_cone += w->cnt.tests[UT__PRIM_CONE];
+        stats->tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
+        stats->node_tests += w->cnt.node_tests;
     }
     for (i = 0; i < rt.n_prims; i++)
-        stats->ray.triangles += rt.prims[i].kind == UT__PRIM_TRI;
-    stats->ray.primitives = rt.n_prims;
-    stats->ray.nodes = o->ray.accel == UT_ACCEL_BVH ? ut__bvh_size(&rt)
-                         : o->ray.accel == UT_ACCEL_GRID
+        stats->triangles += rt.prims[i].kind == UT__PRIM_TRI;
+    stats->primitives = rt.n_prims;
+    stats->nodes = d->accel == UT_ACCEL_BVH ? ut__bvh_size(&rt)
+                         : d->accel == UT_ACCEL_GRID
                              ? (size_t)rt.grid.n[0] * rt.grid.n[1] * rt.grid.n[2] : 0;
-    stats->ray.accel_bytes = rt.accel_bytes;
-    stats->ray.build_ms = rt.build_ms;
-    stats->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
+    stats->accel_bytes = rt.accel_bytes;
+    stats->build_ms = rt.build_ms;
+    rep->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
                              rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes + scratch +
                              (size_t)threads * sizeof *jb.w;
 done:

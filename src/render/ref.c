@@ -29,7 +29,7 @@ typedef struct tri {                                      /* a screen-space tria
 typedef struct ref {
     ut_context     *ctx;
     const ut_scene *sc;
-    ut_render_opts  o;
+    ut__ref_desc    d;
     ut_mat4d        vp;                                   /* world -> clip */
     ut_vec3d        eye, view_dir;
     bool            ortho;
@@ -40,7 +40,7 @@ typedef struct ref {
     double         *col, *dep;                            /* per worker band buffers */
     size_t          band_samples;
     float          *out;                                  /* w * h RGBA */
-    ut_render_stats *st;
+    ut_raster_stats *st;
     size_t         *shaded, *tests, *passes;              /* per band */
 } ref;
 
@@ -84,7 +84,7 @@ static int clip(cv *poly, int n, int n_attr)
     return n < 3 ? 0 : n;
 }
 
-/* ---- one world triangle: facing, colour, lighting (as render.c emit_tri), clip, divide ---- */
+/* ---- one world triangle: facing, colour, lighting (as vertex.c's emit_tri), clip, divide ---- */
 
 static ut_vec4d clip_of(const ref *r, ut_vec3d w)
 {
@@ -96,18 +96,18 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
 {
     ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
     ut_vec3d cen = ut_v3d_scale(ut_v3d_add(ut_v3d_add(w[0], w[1]), w[2]), 1.0 / 3), vn[3];
-    double S = r->o.raster.supersample, rgba[4] = { 0, 0, 0, 1 };
+    double S = r->d.ss, rgba[4] = { 0, 0, 0, 1 };
     cv poly[UT__CLIP_MAX];
     ut_vec3f c;
     float col[4];
     bool facing;
-    int k, j, n, n_attr = r->o.mode == UT_MODE_GOURAUD ? 3 : r->o.mode == UT_MODE_PHONG ? 6 : 0;
+    int k, j, n, n_attr = r->d.mode == UT_MODE_GOURAUD ? 3 : r->d.mode == UT_MODE_PHONG ? 6 : 0;
     ut_status st;
     memset(poly, 0, sizeof poly);
-    r->st->raster.triangles_in++;
+    r->st->triangles_in++;
     for (k = 0; k < 3; k++)
         if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
-            r->st->raster.triangles_culled++;
+            r->st->triangles_culled++;
             return UT_OK;
         }
     ng = ut_v3d_normalize(ng);
@@ -131,29 +131,29 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
         poly[k].p[1] = p.y;
         poly[k].p[2] = p.z;
         poly[k].p[3] = p.w;
-        if (r->o.mode == UT_MODE_GOURAUD) {
+        if (r->d.mode == UT_MODE_GOURAUD) {
             ut__light_eval(&r->env, m, c, w[k], vn[k], to_eye(r, w[k]), col);
             for (j = 0; j < 3; j++)
                 poly[k].a[j] = col[j];
-        } else if (r->o.mode == UT_MODE_PHONG) {
+        } else if (r->d.mode == UT_MODE_PHONG) {
             double q[6] = { vn[k].x, vn[k].y, vn[k].z, w[k].x, w[k].y, w[k].z };
             memcpy(poly[k].a, q, sizeof q);
         }
     }
-    if (r->o.mode == UT_MODE_FLAT) {       /* once per face at the centroid */
+    if (r->d.mode == UT_MODE_FLAT) {       /* once per face at the centroid */
         ut__light_eval(&r->env, m, c, cen, ng, to_eye(r, cen), col);
         for (j = 0; j < 3; j++)
             rgba[j] = col[j];
-    } else if (r->o.mode != UT_MODE_GOURAUD) {
+    } else if (r->d.mode != UT_MODE_GOURAUD) {
         rgba[0] = c.x;
         rgba[1] = c.y;
         rgba[2] = c.z;
     }
     if (!(n = clip(poly, 3, n_attr))) {
-        r->st->raster.triangles_clipped_away++;
+        r->st->triangles_clipped_away++;
         return UT_OK;
     }
-    r->st->raster.triangles_split += (size_t)(n - 3);
+    r->st->triangles_split += (size_t)(n - 3);
     if ((st = ut__grow(r->ctx, (void **)&r->t, &r->cap, r->n + (size_t)(n - 2),
                        sizeof *r->t)) != UT_OK)
         return st;
@@ -161,11 +161,11 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
         tri *t = &r->t[r->n];
         const cv *v[3] = { &poly[0], &poly[k], &poly[k + 1] };
         double lox = INFINITY, hix = -INFINITY, loy = INFINITY, hiy = -INFINITY;
-        int W = r->o.width * r->o.raster.supersample, H = r->o.height * r->o.raster.supersample;
+        int W = r->d.width * r->d.ss, H = r->d.height * r->d.ss;
         for (j = 0; j < 3; j++) {
             double iw = 1 / v[j]->p[3];
-            t->x[j] = (v[j]->p[0] * iw + 1) * 0.5 * r->o.width * S;
-            t->y[j] = (1 - v[j]->p[1] * iw) * 0.5 * r->o.height * S;
+            t->x[j] = (v[j]->p[0] * iw + 1) * 0.5 * r->d.width * S;
+            t->y[j] = (1 - v[j]->p[1] * iw) * 0.5 * r->d.height * S;
             t->z[j] = v[j]->p[2] * iw * 0.5 + 0.5;
             t->iw[j] = iw;
             memcpy(t->a[j], v[j]->a, sizeof t->a[j]);
@@ -187,7 +187,7 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
     return UT_OK;
 }
 
-/* Every object's triangles, tessellated as render.c prep_scene does for the same options. */
+/* Every object's triangles, tessellated as prepare.c's ut__prep_scene does for the same options. */
 static ut_status walk_scene(ref *r)
 {
     const ut_scene *sc = r->sc;
@@ -195,7 +195,7 @@ static ut_status walk_scene(ref *r)
     ut_status st = UT_OK;
     ut_material def = ut_material_default();
     size_t i, k;
-    if ((st = ut_scene_view(sc, r->o.view, (double)r->o.width / r->o.height, &cam)) != UT_OK)
+    if ((st = ut_scene_view(sc, r->d.view, (double)r->d.width / r->d.height, &cam)) != UT_OK)
         return st;
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
@@ -206,11 +206,11 @@ static ut_status walk_scene(ref *r)
         ut_mat4d nm;
         bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
         memset(&t, 0, sizeof t);
-        if (o->kind == UT__OBJ_PATCHES && r->o.tess.n > 0)
-            st = ut__tess_patches(r->ctx, &o->patches, r->o.tess.n, &t);
+        if (o->kind == UT__OBJ_PATCHES && r->d.tess > 0)
+            st = ut__tess_patches(r->ctx, &o->patches, r->d.tess, &t);
         else if (o->kind == UT__OBJ_PATCHES)
-            st = ut__tess_patches_tol(r->ctx, &o->patches, r->o.tess.tol > 0 ? r->o.tess.tol
-                                      : ut__tess_screen_tol(o, &cam, r->o.height), &t);
+            st = ut__tess_patches_tol(r->ctx, &o->patches, r->d.tol > 0 ? r->d.tol
+                                      : ut__tess_screen_tol(o, &cam, r->d.height), &t);
         else if (o->kind != UT__OBJ_MESH && o->kind != UT__OBJ_CURVE)
             st = ut__tess_object(r->ctx, o, 32, &t);
         for (k = 0; st == UT_OK && k < (me ? me->n_tris : t.n_tris); k++) {
@@ -263,17 +263,17 @@ static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
 {
     double a[NA], q[3], s = 0;
     int k, j;
-    bool persp = r->o.mode == UT_MODE_PHONG || r->o.raster.perspective_color;
+    bool persp = r->d.mode == UT_MODE_PHONG || r->d.perspective_color;
     for (k = 0; k < 3; k++)
         s += q[k] = persp ? l[k] * t->iw[k] : l[k];
     for (j = 0; j < NA; j++)
         a[j] = (q[0] * t->a[0][j] + q[1] * t->a[1][j] + q[2] * t->a[2][j]) / s;
     memcpy(rgba, t->rgba, 4 * sizeof(double));
-    if (r->o.mode == UT_MODE_GOURAUD) {
+    if (r->d.mode == UT_MODE_GOURAUD) {
         rgba[0] = a[0];
         rgba[1] = a[1];
         rgba[2] = a[2];
-    } else if (r->o.mode == UT_MODE_PHONG) {
+    } else if (r->d.mode == UT_MODE_PHONG) {
         ut_vec3d n = ut_v3d_normalize(ut_v3d(a[0], a[1], a[2])), p = ut_v3d(a[3], a[4], a[5]);
         ut_vec3f c = { (float)t->rgba[0], (float)t->rgba[1], (float)t->rgba[2] };
         float f[4];
@@ -288,7 +288,7 @@ static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
 static void draw_band(void *user, size_t band, int worker)
 {
     ref *r = user;
-    int S = r->o.raster.supersample, W = r->o.width * S, H = r->o.height * S;
+    int S = r->d.ss, W = r->d.width * S, H = r->d.height * S;
     int y0 = (int)band * BAND * S, y1 = y0 + BAND * S > H ? H : y0 + BAND * S, x, y, k;
     double *col = r->col + (size_t)worker * r->band_samples * 4;
     double *dep = r->dep + (size_t)worker * r->band_samples;
@@ -341,14 +341,14 @@ static void draw_band(void *user, size_t band, int worker)
     }
     /* box resolve: the mean of each pixel's S x S samples */
     for (y = y0 / S; y < y1 / S; y++)
-        for (x = 0; x < r->o.width; x++)
+        for (x = 0; x < r->d.width; x++)
             for (k = 0; k < 4; k++) {
                 double acc = 0;
                 int sx, sy;
                 for (sy = 0; sy < S; sy++)
                     for (sx = 0; sx < S; sx++)
                         acc += col[4 * ((size_t)(y * S + sy - y0) * W + x * S + sx) + k];
-                r->out[4 * ((size_t)y * r->o.width + x) + k] = (float)(acc / (S * S));
+                r->out[4 * ((size_t)y * r->d.width + x) + k] = (float)(acc / (S * S));
             }
     r->shaded[band] = shaded;
     r->tests[band] = tests;
@@ -359,9 +359,9 @@ static ut_status setup_camera(ref *r)
 {
     ut_camera cam;
     ut_mat4d view, proj;
-    double aspect = (double)r->o.width / r->o.height;
+    double aspect = (double)r->d.width / r->d.height;
     ut_status st;
-    if ((st = ut_scene_view(r->sc, r->o.view, aspect, &cam)) != UT_OK)
+    if ((st = ut_scene_view(r->sc, r->d.view, aspect, &cam)) != UT_OK)
         return st;
     if (!ut_m4d_look_at(cam.from, cam.at, cam.up, &view))
         return ut__fail(r->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
@@ -377,32 +377,28 @@ static ut_status setup_camera(ref *r)
     r->headlight.color.x = r->headlight.color.y = r->headlight.color.z = 1;
     return ut__lightenv_init(r->ctx, &r->env, r->sc->n_lights ? r->sc->lights : &r->headlight,
                              r->sc->n_lights ? r->sc->n_lights : 1, r->sc->materials,
-                             r->sc->n_materials, r->sc->ambient, r->o.lighting);
+                             r->sc->n_materials, r->sc->ambient, r->d.lighting);
 }
 
-ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                         ut_image *img, ut_render_stats *stats)
+ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc *d,
+                         ut_image *img, ut_raster_stats *stats, ut__report *rep)
 {
     ref r;
-    size_t i, n_bands = ((size_t)o->height + BAND - 1) / BAND, px;
-    int threads = o->threads > 0 ? o->threads : 1;
+    size_t i, n_bands = ((size_t)d->height + BAND - 1) / BAND, px;
+    int threads = d->threads > 0 ? d->threads : 1;
     double t0 = ut__now_ms(), t1;
     ut_status st;
     memset(&r, 0, sizeof r);
-    for (i = 0; i < sc->n_materials; i++)
-        if (ut_scene_material_texture(sc, i) >= 0)
-            return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--path ref does not sample textures: "
-                            "use --path float for a textured scene");
     r.ctx = ctx;
     r.sc = sc;
-    r.o = *o;
+    r.d = *d;
     r.st = stats;
     if ((st = setup_camera(&r)) != UT_OK || (st = walk_scene(&r)) != UT_OK)
         goto done;
     t1 = ut__now_ms();
-    stats->setup_ms = t1 - t0;
-    px = (size_t)o->width * (size_t)o->height;
-    r.band_samples = (size_t)o->width * o->raster.supersample * BAND * o->raster.supersample;
+    rep->setup_ms = t1 - t0;
+    px = (size_t)d->width * (size_t)d->height;
+    r.band_samples = (size_t)d->width * d->ss * BAND * d->ss;
     r.col = ut__alloc_array(ctx, r.band_samples * 4 * (size_t)threads, sizeof *r.col);
     r.dep = ut__alloc_array(ctx, r.band_samples * (size_t)threads, sizeof *r.dep);
     r.shaded = ut__calloc(ctx, 3 * n_bands, sizeof *r.shaded);
@@ -416,21 +412,19 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut_render_op
     r.passes = r.tests + n_bands;
     if ((st = ut__parallel_for(ctx, threads, n_bands, draw_band, &r)) != UT_OK)
         goto done;
-    if (o->raster.filter != UT_FILTER_BOX &&
-        (st = ut__resolve_tent(ctx, o->width, o->height, o->raster.filter == UT_FILTER_TENT3
-                               ? UT__FILTER_TENT3 : UT__FILTER_TENT5, r.out)) != UT_OK)
+    if ((st = ut__resolve_tent(ctx, d->width, d->height, d->filter, r.out)) != UT_OK)
         goto done;
     if (img->format == UT_PIXEL_FORMAT_RGBA8)
         for (i = 0; i < 4 * px; i++)
             img->data[i] = ut__unorm8(r.out[i]);
     for (i = 0; i < n_bands; i++) {
-        stats->raster.pixels_shaded += r.shaded[i];
-        stats->raster.depth_tests += r.tests[i];
-        stats->raster.depth_passes += r.passes[i];
+        stats->pixels_shaded += r.shaded[i];
+        stats->depth_tests += r.tests[i];
+        stats->depth_passes += r.passes[i];
     }
-    stats->raster.triangles_drawn = r.n;
-    stats->render_ms = ut__now_ms() - t1;
-    stats->bytes_allocated = r.cap * sizeof *r.t + r.band_samples * 5 * (size_t)threads *
+    stats->triangles_drawn = r.n;
+    rep->render_ms = ut__now_ms() - t1;
+    rep->bytes_allocated = r.cap * sizeof *r.t + r.band_samples * 5 * (size_t)threads *
                              sizeof(double) + 3 * n_bands * sizeof(size_t) +
                              (img->format == UT_PIXEL_FORMAT_RGBA8 ? px * 4 * sizeof(float) : 0);
 done:

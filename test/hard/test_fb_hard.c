@@ -41,9 +41,12 @@ static void test_round_trip_every_value(void **state)
         }
     }
     /* the packed words: 0RRRRRGGGGGBBBBB and RRRRRGGGGGGBBBBB */
-    assert_int_equal(ut__fb_pack((const float[3]){ 1, 0, 0 }, UT_FB_FORMAT_RGB555, false, 0, 0), 0x7c00);
-    assert_int_equal(ut__fb_pack((const float[3]){ 0, 1, 0 }, UT_FB_FORMAT_RGB565, false, 0, 0), 0x07e0);
-    assert_int_equal(ut__fb_pack((const float[3]){ 0, 0, 1 }, UT_FB_FORMAT_RGB555, false, 0, 0), 0x001f);
+    assert_int_equal(ut__fb_pack((const float[3]){ 1, 0, 0 }, UT_FB_FORMAT_RGB555, false, 0, 0),
+                     0x7c00);
+    assert_int_equal(ut__fb_pack((const float[3]){ 0, 1, 0 }, UT_FB_FORMAT_RGB565, false, 0, 0),
+                     0x07e0);
+    assert_int_equal(ut__fb_pack((const float[3]){ 0, 0, 1 }, UT_FB_FORMAT_RGB555, false, 0, 0),
+                     0x001f);
 }
 
 /* Ordered dither keeps the mean: a 64 x 64 constant image of every 8-bit value v, dithered
@@ -136,8 +139,11 @@ static void test_render_fb(void **state)
     assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb.format = UT_FB_FORMAT_RGB555,
                                                            .mode = UT_MODE_GOURAUD }, a, NULL),
                      UT_OK);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .fb.format = UT_FB_FORMAT_RGB555, .fb.dither = true,
-                                                           .mode = UT_MODE_GOURAUD }, b, NULL),
+    assert_int_equal(ut_render(ctx, sc,
+                               &(ut_render_opts){ .fb.format = UT_FB_FORMAT_RGB555,
+                                                  .fb.dither = true,
+                                                  .mode = UT_MODE_GOURAUD },
+                               b, NULL),
                      UT_OK);
     for (i = 0; i < n; i++) {
         float ca[4], cb[4], c[4];

@@ -9,10 +9,10 @@
 
 #define W 64
 #define H 64
-static const char ortho_cam[] =
-    "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 0 ortho 64 hither 1 yon 100\n";
-static const char persp_cam[] =
-    "size 64 64\nbackground 0 0 0\ncamera from 0 0 0 at 0 0 -1 up 0 1 0 angle 90 hither 0.1 yon 1e7\n";
+static const char ortho_cam[] = "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 "
+                                "0 ortho 64 hither 1 yon 100\n";
+static const char persp_cam[] = "size 64 64\nbackground 0 0 0\ncamera from 0 0 0 at 0 0 -1 up 0 1 "
+                                "0 angle 90 hither 0.1 yon 1e7\n";
 
 typedef struct counts { int lit, nan, red, green; } counts;
 
@@ -26,8 +26,8 @@ static counts render_count(const char *text, ut_mode mode, int ss)
     if (th_load(ctx, "h.utah", text, &sc) != UT_OK)
         fail_msg("load: %s", ut_last_error(ctx));
     assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
-    if (ut_render(ctx, sc, &(ut_render_opts){ .mode = mode, .raster.supersample = ss }, img, NULL) !=
-        UT_OK)
+    if (ut_render(ctx, sc, &(ut_render_opts){ .mode = mode, .raster.supersample = ss }, img,
+                  NULL) != UT_OK)
         fail_msg("render: %s", ut_last_error(ctx));
     for (y = 0; y < H; y++)
         for (x = 0; x < W; x++) {

@@ -112,7 +112,8 @@ static const variant variants[] = {
     { "flat", UT_MODE_FLAT, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
     { "gouraud", UT_MODE_GOURAUD, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
     { "phong", UT_MODE_PHONG, 1, 0, 0, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
-    { "gouraud ss3 tent3", UT_MODE_GOURAUD, 3, 0, 0, UT_FILTER_TENT3, UT_VISIBILITY_ZBUFFER, false },
+    { "gouraud ss3 tent3", UT_MODE_GOURAUD, 3, 0, 0, UT_FILTER_TENT3, UT_VISIBILITY_ZBUFFER,
+      false },
     { "phong ss2 tent5", UT_MODE_PHONG, 2, 0, 0, UT_FILTER_TENT5, UT_VISIBILITY_ZBUFFER, false },
     { "flat sub4 z16", UT_MODE_FLAT, 1, 4, 16, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
     { "gouraud z32", UT_MODE_GOURAUD, 1, 6, 32, UT_FILTER_BOX, UT_VISIBILITY_ZBUFFER, false },
@@ -547,11 +548,11 @@ static void test_lazy_and_refusals(void **state)
     img = render(ctx, sc, o, UT_ENGINE_CPU, UT_PIXEL_FORMAT_RGBA8, NULL);
     assert_false(ut__cl_created(ctx));
     assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
-    assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
+    assert_int_equal(ut_render_plan_make(ctx, sc, &r, UT_PIXEL_FORMAT_RGBA8, &plan), UT_OK);
     assert_false(plan.opencl);
     o.engine.kind = UT_ENGINE_CL;
     assert_int_equal(ut_render_opts_resolve(ctx, sc, &o, &r), UT_OK);
-    assert_int_equal(ut_render_plan_make(ctx, sc, &r, &plan), UT_OK);
+    assert_int_equal(ut_render_plan_make(ctx, sc, &r, UT_PIXEL_FORMAT_RGBA8, &plan), UT_OK);
     assert_true(plan.opencl);
     assert_false(ut__cl_created(ctx));                  /* planning creates nothing */
 #ifdef UT_HAVE_CL

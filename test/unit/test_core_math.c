@@ -109,7 +109,12 @@ static void test_normalize_zero(void **state)
 }
 
 static void *count_alloc(size_t n, void *u) { (*(int *)u)++; return malloc(n); }
-static void *count_realloc(void *p, size_t n, void *u) { if (!p) (*(int *)u)++; return realloc(p, n); }
+static void *count_realloc(void *p, size_t n, void *u)
+{
+    if (!p)
+        (*(int *)u)++;
+    return realloc(p, n);
+}
 static void count_free(void *p, void *u) { if (p) (*(int *)u)--; free(p); }
 
 static void test_context_hooks(void **state)

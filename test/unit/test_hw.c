@@ -94,7 +94,7 @@ static void run_model(ut_hw hw, ut_fb_format fb, bool shaded, bool zbuf, const u
     }
     o.fb.hw = hw;
     o.fb.format = fb;
-    assert_int_equal(ut__hw_begin(ctx, &o, &d, &run), UT_OK);
+    assert_int_equal(ut__hw_begin(ctx, o.fb.hw, o.fb.format, &d, &run), UT_OK);
     assert_non_null(run);
     assert_int_equal(ut__raster_draw(ctx, &d, t, n, NULL, 0, img, &rc), UT_OK);
     ut__hw_end(run, t, n, &rc, 0, r);

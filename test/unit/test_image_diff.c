@@ -45,7 +45,8 @@ static void test_identity(void **state)
 static void test_constant_offset(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = th_image(ctx, 16, 8, UT_PIXEL_FORMAT_RGB565), *b = th_image(ctx, 16, 8, UT_PIXEL_FORMAT_RGBAF32);
+    ut_image *a = th_image(ctx, 16, 8, UT_PIXEL_FORMAT_RGB565),
+             *b = th_image(ctx, 16, 8, UT_PIXEL_FORMAT_RGBAF32);
     ut_diff d;
     int x, y;
     (void)state;
@@ -80,7 +81,8 @@ static void test_constant_offset(void **state)
 static void test_four_channels(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = th_image(ctx, 5, 5, UT_PIXEL_FORMAT_RGBAF32), *b = th_image(ctx, 5, 5, UT_PIXEL_FORMAT_RGBAF32);
+    ut_image *a = th_image(ctx, 5, 5, UT_PIXEL_FORMAT_RGBAF32),
+             *b = th_image(ctx, 5, 5, UT_PIXEL_FORMAT_RGBAF32);
     ut_diff d;
     static const float ca[4] = {0.25f, 0.5f, 0.75f, 0.5f}, cb[4] = {0.25f, 0.5f, 0.75f, 0.625f};
     (void)state;
@@ -100,7 +102,8 @@ static void test_four_channels(void **state)
 static void test_worst_location(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = th_image(ctx, 10, 8, UT_PIXEL_FORMAT_RGBAF32), *b = th_image(ctx, 10, 8, UT_PIXEL_FORMAT_RGBAF32);
+    ut_image *a = th_image(ctx, 10, 8, UT_PIXEL_FORMAT_RGBAF32),
+             *b = th_image(ctx, 10, 8, UT_PIXEL_FORMAT_RGBAF32);
     ut_diff d;
     float c[4] = {0.5f, 0.5f, 0.5f, 1.0f};
     (void)state;
@@ -127,8 +130,10 @@ static void test_worst_location(void **state)
 static void test_differing_threshold(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = th_image(ctx, 8, 4, UT_PIXEL_FORMAT_RGBA8), *b = th_image(ctx, 8, 4, UT_PIXEL_FORMAT_RGBA8);
-    ut_image *f = th_image(ctx, 2, 1, UT_PIXEL_FORMAT_RGBAF32), *g = th_image(ctx, 2, 1, UT_PIXEL_FORMAT_RGBAF32);
+    ut_image *a = th_image(ctx, 8, 4, UT_PIXEL_FORMAT_RGBA8),
+             *b = th_image(ctx, 8, 4, UT_PIXEL_FORMAT_RGBA8);
+    ut_image *f = th_image(ctx, 2, 1, UT_PIXEL_FORMAT_RGBAF32),
+             *g = th_image(ctx, 2, 1, UT_PIXEL_FORMAT_RGBAF32);
     unsigned char *pb = ut_image_data(b);
     ut_diff d;
     float c[4] = {0, 0, 0, 0};
@@ -161,7 +166,8 @@ static void test_differing_threshold(void **state)
 static void test_errors_and_nan(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *a = th_image(ctx, 4, 3, UT_PIXEL_FORMAT_RGBAF32), *b = th_image(ctx, 3, 4, UT_PIXEL_FORMAT_RGBAF32);
+    ut_image *a = th_image(ctx, 4, 3, UT_PIXEL_FORMAT_RGBAF32),
+             *b = th_image(ctx, 3, 4, UT_PIXEL_FORMAT_RGBAF32);
     ut_image *c2 = th_image(ctx, 4, 3, UT_PIXEL_FORMAT_RGBAF32);
     ut_diff d;
     float *p;

@@ -92,7 +92,8 @@ static void test_rgba8_rounding(void **state)
 static void test_clamp_and_nan(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_pixel_format fmts[3] = {UT_PIXEL_FORMAT_RGBA8, UT_PIXEL_FORMAT_RGB555, UT_PIXEL_FORMAT_RGB565};
+    ut_pixel_format fmts[3] = { UT_PIXEL_FORMAT_RGBA8, UT_PIXEL_FORMAT_RGB555,
+                                UT_PIXEL_FORMAT_RGB565 };
     int f;
     (void)state;
     for (f = 0; f < 3; f++) {
@@ -244,7 +245,8 @@ static void test_layout(void **state)
 static void test_convert(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_image *src = th_image(ctx, 32, 2, UT_PIXEL_FORMAT_RGBA8), *f = NULL, *back = NULL, *p565 = NULL;
+    ut_image *src = th_image(ctx, 32, 2, UT_PIXEL_FORMAT_RGBA8), *f = NULL, *back = NULL,
+             *p565 = NULL;
     const unsigned char *a, *b;
     int x, i;
     (void)state;

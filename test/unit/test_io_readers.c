@@ -681,7 +681,9 @@ static void test_earclip_degenerate(void **state)
     assert_int_equal(ut__mb_polygon(&mb, 6, idx, NULL, NULL, NULL, NULL), UT_OK);
     assert_int_equal(mb.n_tris, 4);
     for (i = 0; i < 6; i++) {                    /* a bow tie: self-intersecting */
-        static const float xy[6][2] = { { 0, 0 }, { 4, 4 }, { 4, 0 }, { 0, 4 }, { 2, 5 }, { 1, 6 } };
+        static const float xy[6][2] = {
+            { 0, 0 }, { 4, 4 }, { 4, 0 }, { 0, 4 }, { 2, 5 }, { 1, 6 }
+        };
         ut_vec3f v = { xy[i][0], xy[i][1], 1 };
         assert_int_equal(ut__mb_position(&mb, v), UT_OK);
         idx[i] = (uint32_t)(6 + i);
@@ -721,7 +723,8 @@ static void test_earclip_gear(void **state)
             idx[i] = (uint32_t)i;
         }
         for (i = 0; i < 144; i++) {
-            ut_vec3d a = ut_v3d_from_f(mb.positions[i]), b = ut_v3d_from_f(mb.positions[(i + 1) % 144]);
+            ut_vec3d a = ut_v3d_from_f(mb.positions[i]),
+                     b = ut_v3d_from_f(mb.positions[(i + 1) % 144]);
             nw = ut_v3d_add(nw, ut_v3d_cross(a, b));
         }
         assert_int_equal(ut__mb_polygon(&mb, 144, idx, NULL, NULL, NULL, NULL), UT_OK);

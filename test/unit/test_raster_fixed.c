@@ -1,4 +1,4 @@
-/* test/unit/test_raster_fixed.c: the fixed-point path (--path fixed, src/raster/rast_fixed.c).
+/* test/unit/test_raster_fixed.c: the fixed-point path (--path fixed, src/raster/fixed.c).
  * A pinned checksum whose expected image the test computes itself with integers (snap,
  * top-left coverage, constant-depth Z), bit-identity over 1, 2 and 3 threads, Gouraud plane
  * equations within one 8-bit step of the exact barycentric blend, fixed against float on the
@@ -288,7 +288,7 @@ static void test_teapot_fixed_vs_float(void **state)
 
 /* Operation counts against the course's model on a grid of N equal right triangles of area
  * A = 32 px (8 x 8 cells, h = 8 rows each, R = N h rows), lit by one directional light along
- * the view (N.L = N.H = 1).  Constants (counted as rast_fixed.c / light_fixed.c execute):
+ * the view (N.L = N.H = 1).  Constants (counted as fixed.c / light_fixed.c execute):
  *   lighting L (one light, specular): 21 multiplications, 19 additions, 1 look-up;
  *   setup 11 mul 19 add (+ 9 mul 6 add with colour or normal planes);
  *   per row 12 mul 11 add (+ 9 mul 6 add); per sample 4 adds (+ 3 per plane stepped);

@@ -194,7 +194,8 @@ static void test_supersampling(void **state)
     (void)state;
     snprintf(text, sizeof text, "%smaterial m color 1 1 1\ntriangle -40 -60 0 -11.75 -60 0 "
              "-11.75 60 0\ntriangle -40 -60 0 -11.75 60 0 -40 60 0\n", ortho_cam);
-    img = render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4 });
+    img =
+        render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4 });
     ut_image_get(img, 20, 30, c);
     assert_true(c[0] == 0.25f);
     ut_image_get(img, 19, 30, c);
@@ -218,7 +219,9 @@ static void test_refused(void **state)
     ut_image *img = NULL;
     static const ut_render_opts bad[] = {
         { .mode = UT_MODE_WIRE, .raster.path = UT_PATH_REF },
-        { .mode = UT_MODE_FLAT, .raster.visibility = UT_VISIBILITY_PAINTER, .raster.path = UT_PATH_REF },
+        { .mode = UT_MODE_FLAT,
+          .raster.visibility = UT_VISIBILITY_PAINTER,
+          .raster.path = UT_PATH_REF },
         { .mode = UT_MODE_FLAT, .fb.format = UT_FB_FORMAT_RGB555, .raster.path = UT_PATH_REF },
         { .mode = UT_MODE_FLAT, .fb.hw = UT_HW_TMS34020, .raster.path = UT_PATH_REF },
     };

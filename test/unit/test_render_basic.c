@@ -11,8 +11,8 @@
 
 /* Orthographic camera on +z looking at the origin, view height 64: raster x = X + 32,
  * raster y = 32 - Y. */
-static const char ortho_cam[] =
-    "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 0 ortho 64 hither 1 yon 100\n";
+static const char ortho_cam[] = "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 "
+                                "0 ortho 64 hither 1 yon 100\n";
 
 static void test_coverage_exact(void **state)
 {
@@ -61,8 +61,10 @@ static void test_coverage_exact(void **state)
 static void test_depth_order(void **state)
 {
     ut_context *ctx = th_ctx();
-    const char *near_sq = "use near\ntriangle -10 -10 2 10 -10 2 10 10 2\ntriangle -10 -10 2 10 10 2 -10 10 2\n";
-    const char *far_sq = "use far\ntriangle -5 -5 -3 25 -5 -3 25 25 -3\ntriangle -5 -5 -3 25 25 -3 -5 25 -3\n";
+    const char *near_sq =
+        "use near\ntriangle -10 -10 2 10 -10 2 10 10 2\ntriangle -10 -10 2 10 10 2 -10 10 2\n";
+    const char *far_sq =
+        "use far\ntriangle -5 -5 -3 25 -5 -3 25 25 -3\ntriangle -5 -5 -3 25 25 -3 -5 25 -3\n";
     char a[1024], b[1024];
     ut_image *ia, *ib;
     ut_diff d;
@@ -117,7 +119,8 @@ static void test_flat_lighting(void **state)
 static void test_clip_behind_eye(void **state)
 {
     ut_context *ctx = th_ctx();
-    const char *cam = "size 64 64\nbackground 0 0 0\ncamera from 0 0 0 at 0 0 -1 up 0 1 0 angle 90 hither 0.1 yon 1000\nmaterial m color 1 1 1\n";
+    const char *cam = "size 64 64\nbackground 0 0 0\ncamera from 0 0 0 at 0 0 -1 up 0 1 0 angle 90 "
+                      "hither 0.1 yon 1000\nmaterial m color 1 1 1\n";
     char text[1024];
     ut_image *img;
     int x, y, below = 0, above = 0;

@@ -12,8 +12,8 @@
 
 #define W 64
 #define H 64
-static const char ortho_cam[] =
-    "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 0 ortho 64 hither 1 yon 100\n";
+static const char ortho_cam[] = "size 64 64\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 0 up 0 1 "
+                                "0 ortho 64 hither 1 yon 100\n";
 
 /* Gouraud: colours are screen-linear plane equations of the vertex colours.  Vertex normals
  * tilt per corner (an .obj with vn); the light is directional along -z, ka = 0, ambient 1:
@@ -240,16 +240,21 @@ static void test_supersampling(void **state)
              "-11.75 60 0\ntriangle -40 -60 0 -11.75 60 0 -40 60 0\n", ortho_cam);
     assert_int_equal(th_load(ctx, "s.utah", text, &sc), UT_OK);
     assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_UNLIT,
-                                                           .raster.supersample = 4 }, img, NULL), UT_OK);
+    assert_int_equal(ut_render(ctx, sc,
+                               &(ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4 },
+                               img, NULL),
+                     UT_OK);
     ut_image_get(img, 20, 30, c);
     assert_true(c[0] == 0.25f);
     ut_image_get(img, 19, 30, c);
     assert_true(c[0] == 1.0f);
     ut_image_get(img, 21, 30, c);
     assert_true(c[0] == 0.0f);
-    assert_int_equal(ut_render(ctx, sc, &(ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4,
-                                                           .raster.filter = UT_FILTER_TENT3 }, img, NULL),
+    assert_int_equal(ut_render(ctx, sc,
+                               &(ut_render_opts){ .mode = UT_MODE_UNLIT,
+                                                  .raster.supersample = 4,
+                                                  .raster.filter = UT_FILTER_TENT3 },
+                               img, NULL),
                      UT_OK);
     ut_image_get(img, 20, 30, c);
     assert_true(fabsf(c[0] - 0.375f) < 1e-7f);
@@ -275,7 +280,7 @@ static size_t pixels_differ(const ut_image *a, const ut_image *b)
     return n;
 }
 
-/* The corner cache (src/render/render.c) changes nothing: every raster mode renders the
+/* The corner cache (src/render/vertex.c) changes nothing: every raster mode renders the
  * same floats with and without it, at 1 and 2 threads.  The scene repeats corners in every
  * way the cache keys on: the teapot's triangle soup (each vertex in up to six triangles),
  * drawn twice (equal object-space corners in two objects with different transforms); a
@@ -347,7 +352,8 @@ static void test_corner_cache_invisible(void **state)
                 print_message("%s %s %dT: %zu of %zu corners reused, %zu pixels differ\n",
                               fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
                               st_on.raster.corners_reused, 3 * st_on.raster.triangles_in, diff);
-                assert_true(st_on.raster.corners_reused > st_on.raster.triangles_in);   /* it is used */
+                assert_true(st_on.raster.corners_reused >
+                            st_on.raster.triangles_in); /* it is used */
                 assert_int_equal(st_off.raster.corners_reused, 0);
                 assert_int_equal(diff, 0);
                 assert_int_equal(st_on.raster.pixels_shaded, st_off.raster.pixels_shaded);
@@ -403,7 +409,7 @@ static void test_rgba8_equals_float(void **state)
         }
 }
 
-/* The AVX-512 rows (src/raster/rast.c, draw_tri_wide) give the image the SSE2 rows give,
+/* The AVX-512 rows (src/raster/rows_avx512.c, ut__rast_draw_tri_wide) give the image the SSE2 rows give,
  * byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of
  * intensity 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only),
  * the Z-buffer and, but for hidden lines, painter's order (no depth test), coarse (long
@@ -536,7 +542,8 @@ static void test_immediate_identical(void **state)
                 assert_int_equal(a.plan.zbuffer_bytes, 128 * 96 * sizeof(float));
                 assert_int_equal(b.plan.zbuffer_bytes, 128 * 16 * sizeof(float));
                 if (sc_i == 0)            /* the camera inside the teapot's rim: clipped */
-                    assert_true(a.raster.triangles_split > 0 && a.raster.triangles_clipped_away > 0);
+                    assert_true(a.raster.triangles_split > 0 &&
+                                a.raster.triangles_clipped_away > 0);
                 n_cases++;
                 ut_image_free(imm);
                 ut_image_free(bands);

@@ -39,8 +39,9 @@ static void test_transform_order(void **state)
     bounds_of("translate 1 0 0\nscale 2\ntriangle 1 0 0 1 1 0 1 0 1\n", &lo, &hi);
     assert_true(lo.x == 4);
     /* rotate z 90 takes +x to +y; push/pop restores */
-    bounds_of("push\nrotate z 90\ntriangle 1 0 0 1 0 0.5 1 0 1\npop\ntriangle 5 0 0 5 0 1 5 0.5 0\n",
-              &lo, &hi);
+    bounds_of(
+        "push\nrotate z 90\ntriangle 1 0 0 1 0 0.5 1 0 1\npop\ntriangle 5 0 0 5 0 1 5 0.5 0\n", &lo,
+        &hi);
     assert_true(fabs(lo.x) < 1e-15 && hi.x == 5 && fabs(lo.y - 0) < 1e-15 && hi.y == 1);
 }
 
@@ -133,22 +134,27 @@ static void test_include(void **state)
 static void test_errors(void **state)
 {
     (void)state;
-    th_expect_fail("e.utah", "size 10 10\nfrobnicate 1\n", UT_ERR_PARSE, "e.utah:2: expected a statement");
-    th_expect_fail("e.utah", "sphere 0 0 x 1\n", UT_ERR_PARSE, "e.utah:1: expected the sphere centre");
+    th_expect_fail("e.utah", "size 10 10\nfrobnicate 1\n", UT_ERR_PARSE,
+                   "e.utah:2: expected a statement");
+    th_expect_fail("e.utah", "sphere 0 0 x 1\n", UT_ERR_PARSE,
+                   "e.utah:1: expected the sphere centre");
     th_expect_fail("e.utah", "sphere 0 0 0 nan\n", UT_ERR_PARSE, "e.utah:1:");
     th_expect_fail("e.utah", "sphere 0 0 0 inf\n", UT_ERR_PARSE, "e.utah:1:");
     th_expect_fail("e.utah", "sphere 0 0 0 1e999\n", UT_ERR_PARSE, "e.utah:1:");
     th_expect_fail("e.utah", "sphere 0 0 0 -1\n", UT_ERR_PARSE, "expected a radius > 0");
-    th_expect_fail("e.utah", "use nothing\n", UT_ERR_PARSE, "e.utah:1: expected a defined material");
+    th_expect_fail("e.utah", "use nothing\n", UT_ERR_PARSE,
+                   "e.utah:1: expected a defined material");
     th_expect_fail("e.utah", "pop\n", UT_ERR_PARSE, "e.utah:1: expected a 'push'");
     th_expect_fail("e.utah", "size 10 10 10\n", UT_ERR_PARSE, "expected end of line after 'size'");
-    th_expect_fail("e.utah", "size 0 10\n", UT_ERR_RANGE, "e.utah:1: expected the width in 1..65536");
+    th_expect_fail("e.utah", "size 0 10\n", UT_ERR_RANGE,
+                   "e.utah:1: expected the width in 1..65536");
     th_expect_fail("e.utah", "render mode sideways\n", UT_ERR_PARSE, "e.utah:1:");
     th_expect_fail("e.utah", "render colour red\n", UT_ERR_PARSE, "expected a render setting");
     th_expect_fail("e.utah", "camera from 0 0 0 at 0 0 0\n", UT_ERR_RANGE, "e.utah:1:");
     th_expect_fail("e.utah", "camera at 0 0 0\n", UT_ERR_PARSE, "expected 'from X Y Z'");
     th_expect_fail("e.utah", "light spot 0 0 0\n", UT_ERR_PARSE, "e.utah:1:");
-    th_expect_fail("e.utah", "\n\ntriangle 0 0 0 1 1\n", UT_ERR_PARSE, "e.utah:3: expected 9 numbers");
+    th_expect_fail("e.utah", "\n\ntriangle 0 0 0 1 1\n", UT_ERR_PARSE,
+                   "e.utah:3: expected 9 numbers");
     th_expect_fail("e.utah", "include a.xyz\n", UT_ERR_ARG, "unknown scene extension");
     th_expect_fail("e.xyz", "", UT_ERR_ARG, "unknown scene extension");
 }

@@ -184,7 +184,8 @@ static void test_trilinear_level(void **state)
     (void)state;
     for (k = 0; k < 7; k++) {
         float c[4] = { k / 8.0f, 1 - k / 8.0f, 0.5f, 1 };
-        assert_int_equal(ut_image_create(ctx, 64 >> k, 64 >> k, UT_PIXEL_FORMAT_RGBAF32, &lv[k]), UT_OK);
+        assert_int_equal(ut_image_create(ctx, 64 >> k, 64 >> k, UT_PIXEL_FORMAT_RGBAF32, &lv[k]),
+                         UT_OK);
         ut_image_fill(lv[k], c);
     }
     assert_int_equal(ut__texture_create_levels(ctx, (const ut_image *const *)lv, 7, NULL, &t),

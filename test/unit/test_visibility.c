@@ -102,11 +102,12 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
             img = render8(ctx, sc, o, w, h, &rs);
             c = compare8(ref, img, mask);
             print_message("%s %s%s: %lu of %lu pixels differ (%.4f%%), %lu off the edges; "
-                          "%lu splits, %lu nodes\n", label, vis_name[v],
-                          v == UT_VISIBILITY_BSP ? (heur ? " h1" : " h0") : "",
+                          "%lu splits, %lu nodes\n",
+                          label, vis_name[v], v == UT_VISIBILITY_BSP ? (heur ? " h1" : " h0") : "",
                           (unsigned long)c.differ, (unsigned long)c.total,
                           100.0 * (double)c.differ / (double)c.total, (unsigned long)c.off_edge,
-                          (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_nodes);
+                          (unsigned long)rs.raster.order_splits,
+                          (unsigned long)rs.raster.bsp_nodes);
             assert_false(rs.plan.zbuffer);
             assert_int_equal(rs.plan.zbuffer_bytes, 0);
             assert_int_equal(rs.raster.depth_tests, 0);

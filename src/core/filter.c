@@ -1,0 +1,45 @@
+/* src/core/filter.c: the pixel-level tent filters both the rasterizers and the ray tracer
+ * apply after a box resolve. */
+#include "image_impl.h"
+
+/* The separable pixel-level tent after the box resolve, clamped at the borders
+ * (image_impl.h). */
+ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba)
+{
+    static const float k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
+    const float *kw = f == UT__FILTER_TENT3 ? k3 : k5;
+    int r = f == UT__FILTER_TENT3 ? 1 : 2, pass, x, y, i, c;
+    float norm = f == UT__FILTER_TENT3 ? 4.0f : 10.0f;
+    size_t npx = (size_t)w * (size_t)h;
+    float *tmp;
+    if (f == UT__FILTER_BOX || w < 1 || h < 1)
+        return UT_OK;
+    if (!(tmp = ut__calloc(ctx, npx, 4 * sizeof(float))))
+        return ut__nomem(ctx, "the resolve filter buffer");
+    for (pass = 0; pass < 2; pass++) {
+        const float *src = pass ? tmp : rgba;
+        float *dst = pass ? rgba : tmp;
+        for (y = 0; y < h; y++)
+            for (x = 0; x < w; x++)
+                for (c = 0; c < 4; c++) {
+                    float acc = 0;
+                    for (i = -r; i <= r; i++) {
+                        int xx = pass ? x : x + i, yy = pass ? y + i : y;
+                        if (xx < 0) xx = 0;
+                        if (xx >= w) xx = w - 1;
+                        if (yy < 0) yy = 0;
+                        if (yy >= h) yy = h - 1;
+                        acc += kw[i + r] * src[4 * ((size_t)yy * w + xx) + c];
+                    }
+                    dst[4 * ((size_t)y * w + x) + c] = acc / norm;
+                }
+    }
+    ut__free(ctx, tmp);
+    return UT_OK;
+}
+
+ut__filter ut__filter_of(ut_filter f)
+{
+    return f == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : f == UT_FILTER_TENT5 ? UT__FILTER_TENT5
+                                                                           : UT__FILTER_BOX;
+}

@@ -1,0 +1,133 @@
+/* src/render/frame.c: ut_render: the options resolved into a frame descriptor for the target
+ * image (plan.c), the frame handed to its renderer (the raster frame: draw.c; the reference:
+ * ref.c; the ray tracer: src/ray, or its kernels: src/cl), the framebuffer format applied,
+ * and the statistics with the frame's decisions as the public plan. */
+#include "frame.h"
+#include "ref.h"
+#include "../hw/hw.h"
+#include "../ray/ray.h"
+#include "../cl/cl.h"
+#include <string.h>
+
+ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f,
+                               ut_image *img, ut_render_stats *stats, ut__report *rep)
+{
+    ut__ref_desc d;
+    memset(&d, 0, sizeof d);
+    d.width = f->o.width;
+    d.height = f->o.height;
+    d.ss = f->o.raster.supersample;
+    d.filter = ut__filter_of(f->o.raster.filter);
+    d.mode = f->o.mode;
+    d.view = f->o.view;
+    d.lighting = f->o.lighting;
+    d.perspective_color = f->o.raster.perspective_color;
+    d.tess = f->o.tess.n;
+    d.tol = f->o.tess.tol;
+    d.threads = f->o.threads;
+    return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
+}
+
+static void ray_desc(const ut__frame *f, ut__ray_desc *d)
+{
+    memset(d, 0, sizeof *d);
+    d->width = f->o.width;
+    d->height = f->o.height;
+    d->ss = f->o.raster.supersample;
+    d->filter = ut__filter_of(f->o.raster.filter);
+    d->spd = f->o.ray.spd;
+    d->depth = f->o.ray.depth;
+    d->accel = f->o.ray.accel;
+    d->tess = f->o.tess.n ? f->o.tess.n : 16;
+    d->threads = f->o.threads;
+    d->lighting = f->o.lighting;
+    d->view = f->o.view;
+    d->cl_device = f->o.engine.cl_device;
+    d->progress = f->o.progress;
+}
+
+ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
+                             ut_render_stats *stats, ut__report *rep)
+{
+    ut__ray_desc d;
+    ray_desc(f, &d);
+    return ut__render_ray(ctx, sc, &d, img, &stats->ray, rep);
+}
+
+ut_status ut__render_ray_cl(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
+                            ut_render_stats *stats, ut__report *rep)
+{
+    ut__ray_desc d;
+    ray_desc(f, &d);
+    return ut__cl_render_ray(ctx, sc, &d, img, &stats->ray, rep);
+}
+
+/* The framebuffer format: quantise (dither) to 5-5-5 / 5-6-5 and expand back in place. */
+static void apply_fb(ut_image *img, const ut_render_opts *o)
+{
+    if (img->format == UT_PIXEL_FORMAT_RGBA8)
+        ut__fb_apply_u8(img->data, img->width, img->height, o->fb.format, o->fb.dither);
+    else
+        ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb.format,
+                         o->fb.dither);
+}
+
+/* The caller's options with the image's size (a size they set must match it). */
+static ut_status request(ut_context *ctx, const ut_render_opts *in, const ut_image *img,
+                         ut_render_opts *req)
+{
+    memset(req, 0, sizeof *req);
+    if (in)
+        *req = *in;
+    if (req->width && req->width != img->width)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts width %d differs from the image's %d",
+                        req->width, img->width);
+    if (req->height && req->height != img->height)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts height %d differs from the image's %d",
+                        req->height, img->height);
+    req->width = img->width;
+    req->height = img->height;
+    return UT_OK;
+}
+
+static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
+                        ut_image *img, ut_render_stats *stats_out)
+{
+    ut__frame f;
+    ut_render_opts req;
+    ut_render_stats stats;
+    ut__report rep;
+    ut_status st;
+    if (!ctx || !sc || !img)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: NULL argument");
+    if (img->format != UT_PIXEL_FORMAT_RGBA8 && img->format != UT_PIXEL_FORMAT_RGBAF32)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: the target must be RGBA8 or RGBAF32");
+    if ((st = request(ctx, in, img, &req)) != UT_OK ||
+        (st = ut__frame_plan(ctx, sc, &req, img->format, &f)) != UT_OK)
+        return st;
+    if (!f.renderer)
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", f.why_unsupported);
+    memset(&stats, 0, sizeof stats);
+    memset(&rep, 0, sizeof rep);
+    st = f.renderer->render(ctx, sc, &f, img, &stats, &rep);
+    if (st == UT_OK && f.renderer->render != ut__render_reference)
+        apply_fb(img, &f.o);      /* the framebuffer format (src/hw/fmt555.c) */
+    stats.plan = f.plan;          /* the decisions as the frame ran */
+    stats.engine = rep.engine ? rep.engine : "cpu";
+    stats.setup_ms = rep.setup_ms;
+    stats.render_ms = rep.render_ms;
+    stats.bytes_allocated = rep.bytes_allocated;
+    stats.cl = rep.cl;
+    if (stats_out)
+        *stats_out = stats;
+    return st;
+}
+
+ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in, ut_image *img,
+                    ut_render_stats *stats_out)
+{
+    ut_status st = render(ctx, sc, in, img, stats_out);
+    if (ctx)
+        ut__keep_trim(ctx);          /* a huge scene's scratch is not kept */
+    return st;
+}
