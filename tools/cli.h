@@ -1,0 +1,46 @@
+/* tools/cli.h: what the utah command's files share: the parsed command line, the exit
+ * codes, the helpers of tools/utah.c and the commands. */
+#ifndef UTAH_TOOLS_CLI_H
+#define UTAH_TOOLS_CLI_H
+#define _POSIX_C_SOURCE 200809L
+#include "utah.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define EXIT_BAD_INPUT 1
+#define EXIT_USAGE 2
+#define EXIT_MISSING 3
+
+typedef struct cli {
+    const char    *cmd;
+    const char    *scene, *out, *second;
+    ut_render_opts o;
+    ut_write_opts  w;
+    ut_pixel_format target;        /* render: the image ut_render draws into */
+    bool           stats, progress, quiet, devices;
+    bool           flip;           /* mesh: reverse the orientation */
+    double         max_rmse;
+    bool           have_max_rmse;
+    ut_mat4d       xf;             /* --rotate/--translate/--scale/--shear, in order */
+    bool           have_xf;
+} cli;
+
+/* tools/utah.c */
+double now_ms(void);
+int    usage_error(const char *cmd, const char *fmt, const char *arg);
+bool   parse_int(const char *s, long lo, long hi, int *out);
+bool   parse_num(const char *s, double *out);
+int    exit_for(ut_status st);
+int    fail(ut_context *ctx, ut_status st);   /* the context's error on stderr, the exit code */
+int    check_output(const char *cmd, const char *out);
+/* tools/cli_scene.c */
+int    cmd_info(ut_context *ctx, cli *c);
+int    cmd_render(ut_context *ctx, cli *c);
+int    cmd_mesh(ut_context *ctx, cli *c);
+int    cmd_diff(ut_context *ctx, cli *c);
+/* tools/cli_tools.c */
+int    cmd_hw(int argc, char **argv);
+int    cmd_bench(int argc, char **argv);
+#endif

@@ -1,0 +1,371 @@
+/* tools/cli_scene.c: the utah commands over scenes and images: info (what a scene holds and
+ * what a render of it models), render, mesh (patches and surfaces to OBJ) and diff. */
+#include "cli.h"
+#include <unistd.h>
+
+static void print_vec(const char *label, ut_vec3d v)
+{
+    printf("%s%.6g %.6g %.6g", label, v.x, v.y, v.z);
+}
+
+static void json_plan(const ut_render_plan *p)
+{
+    printf("\"model\":{\"renderer\":\"%s\",\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"immediate\":%s,"
+           "\"sample_buffer_bytes\":%lu,"
+           "\"lighting\":%s,\"lights\":%lu,\"shadow_rays\":%s,\"secondary_rays\":%s,"
+           "\"opencl\":%s,\"tessellation\":%s}",
+           p->renderer, p->zbuffer ? "true" : "false", (unsigned long)p->zbuffer_bytes,
+           p->immediate ? "true" : "false",
+           (unsigned long)p->sample_buffer_bytes, p->lighting ? "true" : "false",
+           (unsigned long)p->lights_used, p->shadow_rays ? "true" : "false",
+           p->secondary_rays ? "true" : "false", p->opencl ? "true" : "false",
+           p->tessellation ? "true" : "false");
+}
+
+static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const ut_scene_info *inf)
+{
+    printf("render: %dx%d, mode %s, visibility %s, view %s, path %s, %d thread(s)\n", o->width,
+           o->height, ut_mode_name(o->mode), ut_visibility_name(o->raster.visibility),
+           ut_view_name(o->view), ut_path_name(o->raster.path), o->threads);
+    printf("renderer: %s on %s\n", p->renderer, p->opencl ? "OpenCL" : "the CPU");
+    printf("models: ");
+    if (p->zbuffer)
+        printf("z-buffer (%lu bytes%s)", (unsigned long)p->zbuffer_bytes,
+               p->immediate ? ", immediate drawing" : "");
+    else
+        printf("no z-buffer");
+    if (p->lighting)
+        printf(", lighting with %lu light(s)%s", (unsigned long)p->lights_used,
+               inf->lights ? "" : " (no lights in the scene: a white headlight)");
+    else
+        printf(", no lighting");
+    printf(", %s", p->tessellation ? "tessellation of primitives/patches" : "no tessellation");
+    printf(", %s", o->mode == UT_MODE_RAY
+                       ? (p->secondary_rays ? "secondary rays" : "no secondary rays")
+                       : "no rays");
+    printf(", %s\n", p->opencl ? "an OpenCL context" : "no OpenCL context");
+    if (!p->supported)
+        printf("not supported in this build: %s\n", p->why_unsupported);
+}
+
+int cmd_info(ut_context *ctx, cli *c)
+{
+    ut_scene *sc = NULL;
+    ut_scene_info inf;
+    ut_render_opts o;
+    ut_render_plan plan;
+    ut_status st;
+    size_t i;
+    if (c->devices && !c->scene) {       /* the OpenCL devices, numbered as --cl-device */
+        ut_cl_device_info dv[64];
+        size_t n = 0;
+        if ((st = ut_cl_devices(ctx, dv, 64, &n)) != UT_OK)
+            return fail(ctx, st);
+        for (i = 0; i < n && i < 64; i++)
+            printf("%lu: %s (%s; %s; driver %s)%s%s%s\n", (unsigned long)i, dv[i].name,
+                   dv[i].platform, dv[i].version, dv[i].driver, dv[i].cpu ? " cpu" : "",
+                   dv[i].fp64 ? " fp64" : " no-fp64 (--path fixed only, no ray kernels)",
+                   i == 0 || !dv[i].cpu ? "" : "");
+        return 0;
+    }
+    if (!c->scene)
+        return usage_error("info", "needs a SCENE file (or --devices)%s", "");
+    if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
+        return fail(ctx, st);
+    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    ut_scene_get_info(sc, &inf);
+    printf("scene: %s\n", c->scene);
+    printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu, curves %lu, "
+           "quadrics %lu)\n", (unsigned long)inf.objects, (unsigned long)inf.meshes,
+           (unsigned long)inf.spheres, (unsigned long)inf.cones, (unsigned long)inf.patch_sets,
+           (unsigned long)inf.curves, (unsigned long)inf.quadrics);
+    printf("triangles: %lu, vertices: %lu, patches: %lu\n", (unsigned long)inf.triangles,
+           (unsigned long)inf.vertices, (unsigned long)inf.patches);
+    if (inf.bounds_min.x <= inf.bounds_max.x) {
+        print_vec("bounds: ", inf.bounds_min);
+        print_vec(" .. ", inf.bounds_max);
+        printf("\n");
+    } else {
+        printf("bounds: empty\n");
+    }
+    printf("views: object%s\n", inf.has_camera ? ", camera" : " (no camera in the scene)");
+    if (inf.has_camera) {
+        ut_camera cam;
+        if (ut_scene_view(sc, UT_VIEW_CAMERA, 1, &cam) == UT_OK) {
+            print_vec("camera: from ", cam.from);
+            print_vec(" at ", cam.at);
+            print_vec(" up ", cam.up);
+            printf(" angle %g hither %g\n", cam.fov_deg, cam.hither);
+        }
+    }
+    printf("lights: %lu\n", (unsigned long)inf.lights);
+    for (i = 0; i < inf.lights; i++) {
+        ut_light l;
+        ut_scene_get_light(sc, i, &l);
+        printf("  light %lu: %s ", (unsigned long)i,
+               l.kind == UT_LIGHT_KIND_POINT ? "point" : "directional");
+        print_vec("", l.kind == UT_LIGHT_KIND_POINT ? l.position : l.direction);
+        printf(" colour %g %g %g\n", l.color.x, l.color.y, l.color.z);
+    }
+    printf("materials: %lu (%lu specular, %lu transparent), textures: %lu\n",
+           (unsigned long)inf.materials, (unsigned long)inf.reflective_materials,
+           (unsigned long)inf.transparent_materials, (unsigned long)inf.textures);
+    printf("background: %g %g %g%s\n", inf.background.x, inf.background.y, inf.background.z,
+           inf.has_background ? "" : " (sky default)");
+    if (inf.width)
+        printf("size: %d x %d\n", inf.width, inf.height);
+    if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK ||
+        (st = ut_render_plan_make(ctx, sc, &o, c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32,
+                                   &plan)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    print_plan(&o, &plan, &inf);
+    ut_scene_free(sc);
+    return 0;
+}
+
+/* "\rutah: rendering  45%" on stderr, at most once per percent. */
+typedef struct progress_state { int last; } progress_state;
+static void show_progress(void *user, double f)
+{
+    progress_state *p = user;
+    int pc = (int)(f * 100);
+    if (pc == p->last)
+        return;
+    p->last = pc;
+    fprintf(stderr, "\rutah: rendering %3d%%", pc);
+    if (pc >= 100)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+int cmd_render(ut_context *ctx, cli *c)
+{
+    progress_state ps = { -1 };
+    ut_scene *sc = NULL;
+    ut_image *img = NULL;
+    ut_render_opts o;
+    ut_render_stats rs;
+    ut_status st;
+    double t_parse, t_write = 0, t1;
+    int rc;
+    bool verbose = !c->quiet && (c->progress || isatty(2));
+    if (!c->scene)
+        return usage_error("render", "needs a SCENE file%s", "");
+    if (!c->out)
+        return usage_error("render", "needs -o OUT (.png .exr .ppm .rgbx)%s", "");
+    if ((rc = check_output("render", c->out)) != 0)
+        return rc;
+    t_parse = now_ms();
+    st = ut_scene_load(ctx, c->scene, &sc);
+    t_parse = now_ms() - t_parse;
+    if (st != UT_OK)
+        return fail(ctx, st);
+    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK)
+        goto out;
+    if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK)
+        goto out;
+    {
+        ut_render_plan plan;
+        if ((st = ut_render_plan_make(ctx, sc, &o, c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32,
+                                       &plan)) != UT_OK)
+            goto out;
+        if (!plan.supported) {
+            fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
+            ut_scene_free(sc);
+            return EXIT_MISSING;
+        }
+    }
+    if (verbose)
+        fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
+                t_parse, o.width, o.height, ut_mode_name(o.mode));
+    if ((st = ut_image_create(ctx, o.width, o.height,
+                               c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &img)) != UT_OK)
+        goto out;
+    if (verbose) {
+        o.progress.fn = show_progress;
+        o.progress.user = &ps;
+    }
+    if ((st = ut_render(ctx, sc, &o, img, &rs)) != UT_OK)
+        goto out;
+    t_write = now_ms();
+    st = ut_image_write(img, c->out, &c->w);
+    t_write = now_ms() - t_write;
+    if (st != UT_OK)
+        goto out;
+    t1 = t_parse + rs.setup_ms + rs.render_ms + t_write;
+    if (verbose)
+        fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, o.width, o.height,
+                t1);
+    if (c->stats) {
+        printf("{\"scene\":\"%s\",\"output\":\"%s\",\"width\":%d,\"height\":%d,\"mode\":\"%s\","
+               "\"visibility\":\"%s\",\"path\":\"%s\",\"engine\":\"%s\",\"threads\":%d,"
+               "\"parse_ms\":%.3f,\"setup_ms\":%.3f,\"render_ms\":%.3f,\"write_ms\":%.3f,"
+               "\"triangles_in\":%lu,\"triangles_clipped_away\":%lu,\"triangles_split\":%lu,"
+               "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"lines_drawn\":%lu,"
+               "\"corners_reused\":%lu,\"pixels_shaded\":%lu,"
+               "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,"
+               "\"order_splits\":%lu,\"bsp_nodes\":%lu,",
+               c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
+               ut_visibility_name(o.raster.visibility), ut_path_name(o.raster.path), rs.engine,
+               o.threads, t_parse, rs.setup_ms, rs.render_ms, t_write,
+               (unsigned long)(o.mode == UT_MODE_RAY ? rs.ray.triangles : rs.raster.triangles_in),
+               (unsigned long)rs.raster.triangles_clipped_away,
+               (unsigned long)rs.raster.triangles_split, (unsigned long)rs.raster.triangles_culled,
+               (unsigned long)rs.raster.triangles_drawn, (unsigned long)rs.raster.lines_drawn,
+               (unsigned long)rs.raster.corners_reused, (unsigned long)rs.raster.pixels_shaded,
+               (unsigned long)rs.raster.depth_tests, (unsigned long)rs.raster.depth_passes,
+               (unsigned long)rs.bytes_allocated, (unsigned long)rs.raster.order_splits,
+               (unsigned long)rs.raster.bsp_nodes);
+        if (o.mode == UT_MODE_RAY)
+            printf("\"accel\":\"%s\",\"spd\":%s,\"depth\":%d,\"primitives\":%lu,"
+                   "\"accel_build_ms\":%.3f,\"accel_bytes\":%lu,\"accel_nodes\":%lu,"
+                   "\"rays_eye\":%lu,\"rays_eye_hit\":%lu,\"rays_reflect\":%lu,"
+                   "\"rays_refract\":%lu,\"rays_shadow\":%lu,\"tests_triangle\":%lu,"
+                   "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"tests_quadric\":%lu,"
+                   "\"accel_node_tests\":%lu,",
+                   o.ray.accel == UT_ACCEL_GRID   ? "grid"
+                   : o.ray.accel == UT_ACCEL_NONE ? "none"
+                                                  : "bvh",
+                   o.ray.spd ? "true" : "false", o.ray.depth, (unsigned long)rs.ray.primitives,
+                   rs.ray.build_ms, (unsigned long)rs.ray.accel_bytes, (unsigned long)rs.ray.nodes,
+                   (unsigned long)rs.ray.eye, (unsigned long)rs.ray.eye_hit,
+                   (unsigned long)rs.ray.reflect, (unsigned long)rs.ray.refract,
+                   (unsigned long)rs.ray.shadow, (unsigned long)rs.ray.tests_triangle,
+                   (unsigned long)rs.ray.tests_sphere, (unsigned long)rs.ray.tests_cone,
+                   (unsigned long)rs.ray.tests_quadric, (unsigned long)rs.ray.node_tests);
+        if (rs.hw.machine) {
+            char hj[4096];
+            ut_hw_report_json(&rs.hw, hj, sizeof hj);
+            printf("\"hw\":%s,", hj);
+        }
+        if (o.engine.kind == UT_ENGINE_CL)
+            printf("\"cl_build_ms\":%.3f,\"cl_cache\":\"%s\",\"cl_upload_ms\":%.3f,"
+                   "\"cl_kernel_ms\":%.3f,\"cl_download_ms\":%.3f,", rs.cl.build_ms,
+                   rs.cl.cache == 1 ? "hit" : rs.cl.cache == 2 ? "miss" : "unused",
+                   rs.cl.upload_ms, rs.cl.kernel_ms, rs.cl.download_ms);
+        if (o.raster.path == UT_PATH_FIXED)
+            printf("\"fixed_muls\":%lu,\"fixed_adds\":%lu,\"fixed_lookups\":%lu,",
+                   (unsigned long)rs.raster.fixed_muls, (unsigned long)rs.raster.fixed_adds,
+                   (unsigned long)rs.raster.fixed_lookups);
+        json_plan(&rs.plan);
+        printf("}\n");
+    }
+    if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
+        char ht[4096];
+        ut_hw_report_text(&rs.hw, ht, sizeof ht);
+        fputs(ht, stderr);
+    }
+out:
+    ut_image_free(img);
+    ut_scene_free(sc);
+    return st == UT_OK ? 0 : fail(ctx, st);
+}
+
+static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_image **out)
+{
+    if (ut_file_format_from_path(path) == UT_FILE_FORMAT_RGBX) {
+        if (!c->o.width || !c->o.height)
+            return ut_image_read_rgbx(ctx, path, 0, 0, out);
+        return ut_image_read_rgbx(ctx, path, c->o.width, c->o.height, out);
+    }
+    return ut_image_read(ctx, path, out);
+}
+
+/* utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]: every object of IN as
+ * one OBJ mesh; --stats prints one JSON line with the triangle count and the error. */
+int cmd_mesh(ut_context *ctx, cli *c)
+{
+    ut_scene *sc = NULL;
+    ut_mesh *m = NULL;
+    ut_tess_opts to;
+    ut_tess_stats ts;
+    ut_status st;
+    size_t n = c->out ? strlen(c->out) : 0;
+    if (!c->scene || !c->out)
+        return usage_error(c->cmd, "needs IN and -o OUT.obj%s", "");
+    if (n < 4 || strcmp(c->out + n - 4, ".obj"))
+        return usage_error(c->cmd, "the output must be a .obj file, not '%s'", c->out);
+    if (c->o.tess.n && c->o.tess.tol > 0)
+        return usage_error(c->cmd, "give --tess or --tol, not both%s", "");
+    if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
+        return fail(ctx, st);
+    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    memset(&to, 0, sizeof to);
+    to.tess = c->o.tess.n;
+    to.tol = c->o.tess.tol;
+    to.flip = c->flip;
+    to.measure = c->stats;
+    st = ut_scene_tessellate(ctx, sc, &to, &m, &ts);
+    ut_scene_free(sc);
+    if (st == UT_OK)
+        st = ut_mesh_write_obj(ctx, m, c->out);
+    ut_mesh_free(m);
+    if (st != UT_OK)
+        return fail(ctx, st);
+    if (ts.tol_clamped && !c->quiet)
+        fprintf(stderr, "utah mesh: warning: the tolerance is below float resolution; "
+                "clamped to %g\n", ts.tol);
+    if (c->stats)
+        printf("{\"input\":\"%s\",\"output\":\"%s\",\"triangles\":%lu,\"vertices\":%lu,"
+               "\"patches\":%lu,\"tess\":%d,\"tol\":%.6g,\"tol_clamped\":%s,"
+               "\"max_error\":%.6g,\"rms_error\":%.6g,\"max_normal_deg\":%.6g,"
+               "\"samples\":%lu,\"tess_ms\":%.3f}\n", c->scene, c->out,
+               (unsigned long)ts.triangles, (unsigned long)ts.vertices,
+               (unsigned long)ts.patches, c->o.tess.n, ts.tol, ts.tol_clamped ? "true" : "false",
+               ts.max_error, ts.rms_error, ts.max_normal_deg, (unsigned long)ts.samples, ts.ms);
+    return 0;
+}
+
+int cmd_diff(ut_context *ctx, cli *c)
+{
+    ut_image *a = NULL, *b = NULL;
+    ut_diff d;
+    ut_status st;
+    int i, rc = 0;
+    static const char *const ch[4] = { "R", "G", "B", "A" };
+    if (!c->scene || !c->second)
+        return usage_error("diff", "needs two images: utah diff A B [--max-rmse X]%s", "");
+    if ((st = read_image(ctx, c->scene, c, &a)) != UT_OK ||
+        (st = read_image(ctx, c->second, c, &b)) != UT_OK) {
+        ut_image_free(a);
+        return fail(ctx, st);
+    }
+    st = ut_image_diff(a, b, &d);
+    if (st != UT_OK) {
+        rc = fail(ctx, st);
+        if (rc == EXIT_USAGE)
+            rc = EXIT_BAD_INPUT;    /* size mismatch: a failed check, not bad usage */
+        goto out;
+    }
+    printf("%-8s %12s %12s\n", "channel", "rmse", "max_abs");
+    for (i = 0; i < d.channels; i++)
+        printf("%-8s %12.6f %12.6f\n", ch[i], d.rmse[i], d.max_abs[i]);
+    printf("%-8s %12.6f %12.6f\n", "all", d.rmse_all, d.max_abs_all);
+    if (isinf(d.psnr))
+        printf("psnr     inf dB (identical)\n");
+    else
+        printf("psnr     %.3f dB\n", d.psnr);
+    printf("pixels differing (> 1/510): %lu of %lu (%.4f%%); worst at (%d, %d)\n",
+           (unsigned long)d.pixels_differing,
+           (unsigned long)ut_image_width(a) * (unsigned long)ut_image_height(a),
+           100.0 * (double)d.pixels_differing /
+               ((double)ut_image_width(a) * ut_image_height(a)),
+           d.worst_x, d.worst_y);
+    if (c->have_max_rmse && d.rmse_all > c->max_rmse) {
+        fprintf(stderr, "utah diff: rmse %.6f is above --max-rmse %g\n", d.rmse_all,
+                c->max_rmse);
+        rc = EXIT_BAD_INPUT;
+    }
+out:
+    ut_image_free(a);
+    ut_image_free(b);
+    return rc;
+}
