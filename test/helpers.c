@@ -1,6 +1,9 @@
 /* test/helpers.c: see helpers.h. */
 #define _POSIX_C_SOURCE 200809L
 #include "helpers.h"
+#include "scene/scene_impl.h"
+#include <dirent.h>
+#include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -114,4 +117,163 @@ const char *th_tmpdir(void)
             fail_msg("mkdtemp failed");
     }
     return dir;
+}
+
+/* ---- files and images for the image I/O tests ---- */
+
+bool th_need(ut_feature f, const char *test)
+{
+    if (ut_feature_available(f))
+        return true;
+    printf("SKIP: %s: %s not built in (install %s and rebuild)\n", test,
+           f == UT_FEATURE_PNG ? "libpng" : "OpenEXR", ut_feature_package(f));
+    return false;
+}
+
+/* A fresh directory under the test tmpdir. */
+const char *th_fresh_dir(const char *name)
+{
+    static char buf[8][512];
+    static int k;
+    char *d = buf[k++ & 7];
+    snprintf(d, sizeof buf[0], "%s/%s", th_tmpdir(), name);
+    mkdir(th_tmpdir(), 0777);
+    assert_int_equal(mkdir(d, 0777), 0);
+    return d;
+}
+
+const char *th_join(const char *dir, const char *file)
+{
+    static char buf[8][1024];
+    static int k;
+    char *p = buf[k++ & 7];
+    snprintf(p, sizeof buf[0], "%s/%s", dir, file);
+    return p;
+}
+
+int th_count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    assert_non_null(d);
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            n++;
+    closedir(d);
+    return n;
+}
+
+void th_write_bytes(const char *path, const void *data, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(data, 1, n, fp), n);
+    assert_int_equal(fclose(fp), 0);
+}
+
+/* The whole file (malloc'd); *n its size. */
+unsigned char *th_slurp(const char *path, size_t *n)
+{
+    FILE *fp = fopen(path, "rb");
+    unsigned char *buf;
+    long len;
+    if (!fp)
+        fail_msg("cannot open %s", path);
+    fseek(fp, 0, SEEK_END);
+    len = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    buf = malloc((size_t)len + 1);
+    assert_non_null(buf);
+    assert_int_equal(fread(buf, 1, (size_t)len, fp), (size_t)len);
+    buf[len] = '\0';
+    fclose(fp);
+    if (n)
+        *n = (size_t)len;
+    return buf;
+}
+
+void th_remove_tree(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    if (!d)
+        return;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            remove(th_join(dir, e->d_name));
+    closedir(d);
+    rmdir(dir);
+}
+
+/* A deterministic RGBA8 pattern that hits every byte value in every channel. */
+ut_image *th_pattern8(ut_context *ctx, int w, int h)
+{
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBA8);
+    unsigned char *p = ut_image_data(img);
+    size_t i;
+    for (i = 0; i < (size_t)w * h * 4; i++)
+        p[i] = (unsigned char)((i * 37u + (i >> 8) * 11u) & 255);
+    return img;
+}
+
+/* An HDR gradient with negative values and values above 1. */
+ut_image *th_gradient_hdr(ut_context *ctx, int w, int h)
+{
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32);
+    int x, y;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float c[4];
+            c[0] = -2.0f + 6.0f * x / (w - 1);                 /* -2 .. 4 */
+            c[1] = 100.0f * y / (h - 1) - 0.37f;               /* up to ~100 */
+            c[2] = 0.001f * (x + 1) * (y + 1);
+            c[3] = (float)(x + y) / (w + h);
+            ut_image_set(img, x, y, c);
+        }
+    return img;
+}
+
+void th_expect_status(ut_context *ctx, ut_status got, ut_status want, const char *msg)
+{
+    if (got != want || !strstr(ut_last_error(ctx), msg))
+        print_error("got %s '%s', wanted %s containing '%s'\n", ut_status_name(got),
+                    ut_last_error(ctx), ut_status_name(want), msg);
+    assert_int_equal(got, want);
+    assert_non_null(strstr(ut_last_error(ctx), msg));
+}
+
+ut_status th_read_bytes(ut_context *ctx, const char *dir, const char *name,
+                        const void *data, size_t n, ut_image **out)
+{
+    const char *p = th_join(dir, name);
+    th_write_bytes(p, data, n);
+    return ut_image_read(ctx, p, out);
+}
+
+ut_scene *th_load_ok(ut_context *ctx, const char *name, const char *text)
+{
+    ut_scene *sc = NULL;
+    if (th_load(ctx, name, text, &sc) != UT_OK)
+        fail_msg("loading %s: %s", name, ut_last_error(ctx));
+    assert_non_null(sc);
+    return sc;
+}
+
+const ut_mesh *th_only_mesh(const ut_scene *sc)
+{
+    const ut_mesh *m = NULL;
+    size_t i;
+    for (i = 0; i < sc->n_objects; i++)
+        if (sc->objects[i].kind == UT__OBJ_MESH) {
+            assert_null(m);
+            m = sc->objects[i].mesh;
+        }
+    assert_non_null(m);
+    return m;
+}
+
+bool th_v3_eq(ut_vec3f a, float x, float y, float z)
+{
+    return a.x == x && a.y == y && a.z == z;
 }

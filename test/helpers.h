@@ -33,4 +33,30 @@ ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opt
 const char *th_shared(const char *rel);
 /* A temporary directory made for this process (removed by the runner). */
 const char *th_tmpdir(void);
+/* The image I/O tests' helpers.  th_need: is feature f built in (else prints "SKIP: test:
+ * ..." and returns false)?  th_fresh_dir: a new directory name under th_tmpdir (made);
+ * th_join: dir/file (a rotating static buffer); th_count_entries: the directory's entries;
+ * th_write_bytes / th_slurp: a whole file (th_slurp's buffer malloc'd and 0-terminated, *n
+ * (may be NULL) its size);
+ * th_remove_tree: a directory and its files.  th_pattern8: an RGBA8 pattern that hits every
+ * byte value in every channel; th_gradient_hdr: an RGBAF32 gradient with negative values and
+ * values above 1.  th_expect_status: got == want and the context's message contains msg. */
+bool           th_need(ut_feature f, const char *test);
+const char    *th_fresh_dir(const char *name);
+const char    *th_join(const char *dir, const char *file);
+int            th_count_entries(const char *dir);
+void           th_write_bytes(const char *path, const void *data, size_t n);
+unsigned char *th_slurp(const char *path, size_t *n);
+void           th_remove_tree(const char *dir);
+ut_image      *th_pattern8(ut_context *ctx, int w, int h);
+ut_image      *th_gradient_hdr(ut_context *ctx, int w, int h);
+void           th_expect_status(ut_context *ctx, ut_status got, ut_status want, const char *msg);
+/* dir/name written with data[0 .. n), then read back by ut_image_read. */
+ut_status      th_read_bytes(ut_context *ctx, const char *dir, const char *name, const void *data,
+                             size_t n, ut_image **out);
+/* th_load_ok: th_load that fails the test on error; th_only_mesh: the one mesh object of a
+ * scene (fails unless there is exactly one); th_v3_eq: a == (x, y, z) exactly. */
+ut_scene      *th_load_ok(ut_context *ctx, const char *name, const char *text);
+const ut_mesh *th_only_mesh(const ut_scene *sc);
+bool           th_v3_eq(ut_vec3f a, float x, float y, float z);
 #endif
