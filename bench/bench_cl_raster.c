@@ -85,6 +85,8 @@ static double build_ms(const char *dir)
     return ms;
 }
 
+/* The tables in the order they are printed (long: one row after another, each a few lines of
+ * options, a timing and an error). */
 int main(int argc, char **argv)
 {
     static const struct { const char *name; ut_mode mode; ut_path path; } cases[] = {

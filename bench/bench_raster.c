@@ -361,6 +361,8 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
     ut_scene_free(sc);
 }
 
+/* The tables in the order they are printed (long: one row after another, each a few lines of
+ * options, a timing and an error). */
 int main(int argc, char **argv)
 {
     static const int tess[4] = { 4, 13, 40, 125 }, sizes[2] = { 256, 1024 };

@@ -297,6 +297,7 @@ static int embree_build(const ut__rt *rt, RTCDevice dev, RTCScene *out, double *
 /* ratio: utah's speed over the peer's, the median of rep-by-rep pairs (time_pair) */
 typedef struct ray_rates { double utah[4][2], peer[4][2], ratio[4][2]; } ray_rates;
 
+/* The suite's rows (long: one table row after another, in the order printed). */
 static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
 {
     rayjob j;

@@ -1,8 +1,8 @@
 #!/bin/sh
 # test/run.sh: the runner behind `make check`.  Runs every unit/hard-case binary given as
-# arguments (cmocka; each test case counts), the source checks (tools/layers.sh; each
-# counts), then the CLI tests test/cli/*.sh (each counts;
-# exit 77 = skipped with the reason on its last line), then the static-link example.
+# arguments (cmocka; each test case counts), the source checks (tools/layers.sh,
+# tools/sizes.sh; each counts), then the CLI tests test/cli/*.sh (each counts; exit 77 =
+# skipped with the reason on its last line), then the static-link example.
 # Ends with one summary line: "check: N passed, N failed, N skipped".
 # Environment (from the Makefile): BUILD, STAGE, CC, SANFLAGS, HAVE_CMOCKA, FEATURES, PKG_CONFIG.
 set -u
@@ -60,8 +60,8 @@ for t in "$@"; do
   grep '^SKIP:' "$out" | sed "s/^/      $name: /"
 done
 
-# source checks: the include layers (tools/layers.sh)
-for t in tools/layers.sh; do
+# source checks: the include layers and the size rule
+for t in tools/layers.sh tools/sizes.sh; do
   name=$(basename "$t" .sh)
   out="$log_dir/tools-$name.log"
   if sh "$t" >"$out" 2>&1; then pass=$((pass + 1)); echo "ok:   tools/$name"

@@ -72,6 +72,75 @@ static void put3f(double *d, ut_vec3f v)
     d[2] = v.z;
 }
 
+/* The primitives (pi, pd) and the BVH leaf slots (leaf), in the layouts of ray_abi.h. */
+static void flatten_prims(const ut__rt *rt, flat *f)
+{
+    size_t i, n = rt->n_prims;
+    for (i = 0; i < n; i++) {
+        const ut__prim *p = &rt->prims[i];
+        int32_t *pi = f->pi + i * UT_RY_PI_N;
+        double *pd = f->pd + i * UT_RY_PD_N;
+        int k;
+        pi[UT_RY_PI_KIND] = p->kind;
+        pi[UT_RY_PI_HAS_N] = p->has_n;
+        pi[UT_RY_PI_FLIP] = p->flip_front;
+        pi[UT_RY_PI_XF] = p->xf;
+        /* trace.c: a material index outside the scene's is the default material, which
+         * sits after the scene's */
+        pi[UT_RY_PI_MAT] = p->material >= 0 && (size_t)p->material < f->n_mats ? p->material
+                                                                          : (int32_t)f->n_mats;
+        pi[UT_RY_PI_QUAD] = p->kind == UT__PRIM_QUADRIC ? p->quad : 0;
+        pd[UT_RY_PD_SCALE] = p->scale;
+        pd[UT_RY_PD_R0] = p->r0;
+        pd[UT_RY_PD_R1] = p->r1;
+        for (k = 0; k < 3; k++) {
+            put3(pd + UT_RY_PD_P + 3 * k, p->p[k]);
+            put3f(pd + UT_RY_PD_NRM + 3 * k, p->n[k]);
+        }
+        put3f(pd + UT_RY_PD_FRONT, p->front);
+        put3f(pd + UT_RY_PD_BACK, p->back);
+    }
+    for (i = 0; rt->order && i < n; i++) {   /* leaf slots: one contiguous run per leaf */
+        const ut__prim *p = &rt->prims[rt->order[i]];
+        double *l = f->leaf + i * UT_RY_LEAF_N;
+        int k;
+        l[0] = rt->order[i];
+        l[1] = p->kind;
+        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
+            put3(l + UT_RY_PD_P + 3 * k, p->p[k]);
+        if (p->kind == UT__PRIM_SPHERE && p->xf < 0) {   /* world sphere: centre, radius */
+            l[1] = UT_RY_LEAF_SPHERE;
+            l[2] = p->r0;
+            put3(l + UT_RY_PD_P, p->p[0]);
+        }
+    }
+}
+
+/* The BVH: the root's box and leaf run, then the 4-wide quads as bvh.c holds them. */
+static void flatten_nodes(const ut__rt *rt, flat *f)
+{
+    size_t i;
+    if (rt->n_nodes) {
+        int k;
+        for (k = 0; k < 3; k++) {          /* the float boxes, exactly, as bvh.c tests them */
+            f->node_d[k] = rt->nodes[0].lo[k];
+            f->node_d[3 + k] = rt->nodes[0].hi[k];
+        }
+        f->node_u[0] = rt->nodes[0].count ? rt->nodes[0].start : 0;
+        f->node_u[1] = rt->nodes[0].count;
+    }
+    for (i = 0; i < rt->n_bvh4; i++) {
+        const ut__bvh_quad *q = &rt->bvh4[i];
+        int k;
+        for (k = 0; k < 24; k++)
+            f->node_d[UT_RY_NODE_D(i) + (size_t)k] = q->b[k / 4][k % 4];
+        for (k = 0; k < 4; k++) {
+            f->node_u[UT_RY_NODE_U(i) + (size_t)k] = q->ref[k];
+            f->node_u[UT_RY_NODE_U(i) + 4 + (size_t)k] = q->count[k];
+        }
+    }
+}
+
 /* The arrays, in one zeroed block kept across renders (ARENA_FLAT: a frame's
  * fresh calloc'd pages had been 30 % of its page faults). */
 static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
@@ -114,63 +183,8 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->mats = (double *)(void *)(block + at[6]);
     f->lights = (double *)(void *)(block + at[7]);
     f->leaf = (double *)(void *)(block + at[8]);
-    for (i = 0; i < n; i++) {
-        const ut__prim *p = &rt->prims[i];
-        int32_t *pi = f->pi + i * UT_RY_PI_N;
-        double *pd = f->pd + i * UT_RY_PD_N;
-        int k;
-        pi[UT_RY_PI_KIND] = p->kind;
-        pi[UT_RY_PI_HAS_N] = p->has_n;
-        pi[UT_RY_PI_FLIP] = p->flip_front;
-        pi[UT_RY_PI_XF] = p->xf;
-        /* trace.c: a material index outside the scene's is the default material, which
-         * sits after the scene's */
-        pi[UT_RY_PI_MAT] = p->material >= 0 && (size_t)p->material < f->n_mats ? p->material
-                                                                          : (int32_t)f->n_mats;
-        pi[UT_RY_PI_QUAD] = p->kind == UT__PRIM_QUADRIC ? p->quad : 0;
-        pd[UT_RY_PD_SCALE] = p->scale;
-        pd[UT_RY_PD_R0] = p->r0;
-        pd[UT_RY_PD_R1] = p->r1;
-        for (k = 0; k < 3; k++) {
-            put3(pd + UT_RY_PD_P + 3 * k, p->p[k]);
-            put3f(pd + UT_RY_PD_NRM + 3 * k, p->n[k]);
-        }
-        put3f(pd + UT_RY_PD_FRONT, p->front);
-        put3f(pd + UT_RY_PD_BACK, p->back);
-    }
-    for (i = 0; rt->order && i < n; i++) {   /* leaf slots: one contiguous run per leaf */
-        const ut__prim *p = &rt->prims[rt->order[i]];
-        double *l = f->leaf + i * UT_RY_LEAF_N;
-        int k;
-        l[0] = rt->order[i];
-        l[1] = p->kind;
-        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
-            put3(l + UT_RY_PD_P + 3 * k, p->p[k]);
-        if (p->kind == UT__PRIM_SPHERE && p->xf < 0) {   /* world sphere: centre, radius */
-            l[1] = UT_RY_LEAF_SPHERE;
-            l[2] = p->r0;
-            put3(l + UT_RY_PD_P, p->p[0]);
-        }
-    }
-    if (rt->n_nodes) {
-        int k;
-        for (k = 0; k < 3; k++) {          /* the float boxes, exactly, as bvh.c tests them */
-            f->node_d[k] = rt->nodes[0].lo[k];
-            f->node_d[3 + k] = rt->nodes[0].hi[k];
-        }
-        f->node_u[0] = rt->nodes[0].count ? rt->nodes[0].start : 0;
-        f->node_u[1] = rt->nodes[0].count;
-    }
-    for (i = 0; i < rt->n_bvh4; i++) {
-        const ut__bvh_quad *q = &rt->bvh4[i];
-        int k;
-        for (k = 0; k < 24; k++)
-            f->node_d[UT_RY_NODE_D(i) + (size_t)k] = q->b[k / 4][k % 4];
-        for (k = 0; k < 4; k++) {
-            f->node_u[UT_RY_NODE_U(i) + (size_t)k] = q->ref[k];
-            f->node_u[UT_RY_NODE_U(i) + 4 + (size_t)k] = q->count[k];
-        }
-    }
+    flatten_prims(rt, f);
+    flatten_nodes(rt, f);
     for (i = 0; i < rt->n_quads; i++)
         memcpy(f->quads + 10 * i, rt->quads[i].q, 10 * sizeof(double));
     for (i = 0; i < rt->n_xfs; i++)
@@ -229,155 +243,156 @@ static ut_status read_back(ut_context *ctx, ut__cl *cl, cl_mem b, size_t bytes, 
     return ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish (ray output)");
 }
 
-ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
-                            ut_image *img, ut_ray_stats *stats, ut__report *rep)
-{
-    ut__cl *cl = NULL;
+/* One ray render on the device: the scene arrays, the output, the kernel and its sizes. */
+typedef struct trace {
+    ut_context *ctx;
+    ut__cl     *cl;
+    flat        f;
+    cl_kernel   kern;
+    cl_mem      buf[BUF_N];
+    size_t      sizes[BUF_N];
+    float      *rgb;
+    cl_ulong   *counts;
+    cl_int     *next;
+    size_t      n_items, n_slots, n_runs, per_run, units;
+    bool        blocks;        /* CPU devices: ut_k_ray_trace_blocks */
     ut__cl_times tm;
-    ut__rt rt;
-    ut__rview v;
-    flat f;
-    cl_program prog;
-    cl_kernel kern = NULL;
-    cl_mem buf[BUF_N];
-    ut_status st;
-    double t0 = ut__now_ms(), t1, t;
-    float *rgb = NULL;
-    cl_ulong *counts = NULL;
-    cl_int *next = NULL;
-    size_t n_items, n_slots, i, first, n_runs, per_run, sizes[BUF_N], units = 0, run;
-    bool blocks;
-    int tess = d->tess ? d->tess : 16, k;
-    memset(&tm, 0, sizeof tm);
-    memset(&f, 0, sizeof f);
-    memset(buf, 0, sizeof buf);
-    memset(&rt, 0, sizeof rt);
-    if ((st = ut__cl_acquire(ctx, d->cl_device, &cl)) != UT_OK)
-        return st;
-    if (!ut__cl_fp64(cl))
-        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --mode ray needs double precision "
-                        "(cl_khr_fp64), which the OpenCL device '%s' lacks",
-                        ut__cl_device_name(cl));
-    rep->engine = ut__cl_device_name(cl);
-    if ((st = ut__cl_program(ctx, cl, UT__CL_PROG_RAY, &prog, &tm)) != UT_OK)
-        return st;
-    if ((st = ut__rview_setup(ctx, sc, d, &v)) != UT_OK)
-        goto done;
-    if ((st = ut__rt_build(ctx, sc, tess, UT_ACCEL_BVH, &rt)) != UT_OK)
-        goto done;
-    if ((st = flatten(ctx, cl, sc, d, &rt, &v, &f)) != UT_OK)
-        goto done;
-    n_items = (size_t)f.cfg[UT_RY_C_ITEMS];
-    n_runs = (n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
-    per_run = ((n_items + n_runs - 1) / n_runs + UT_RY_LOCAL - 1) / UT_RY_LOCAL * UT_RY_LOCAL;
-    /* CPU devices: one work-item per compute unit taking blocks of items from a counter
-     * (ut_k_ray_trace_blocks), counters summed per work-item and enqueue; others: one
-     * work-item per item, counters summed per work-group (ut_k_ray_trace) */
-    blocks = ut__cl_is_cpu(cl);
-    units = ut__cl_units(cl);
-    n_slots = blocks ? n_runs * units : (n_items + UT_RY_LOCAL - 1) / UT_RY_LOCAL;
-    /* kept across renders (no fresh pages to fault in each frame); every item writes its
-     * colour and every group or work-item its counters, so neither needs clearing */
-    rgb = n_items <= SIZE_MAX / (3 * sizeof *rgb)
-              ? ut__cl_arena(ctx, cl, ARENA_RGB, n_items * 3 * sizeof *rgb) : NULL;
-    counts = n_slots <= SIZE_MAX / (UT_RY_K_N * sizeof *counts)
-                 ? ut__cl_arena(ctx, cl, ARENA_COUNTS, n_slots * UT_RY_K_N * sizeof *counts)
+} trace;
+
+/* The work split and the output arrays.  CPU devices: one work-item per compute unit taking
+ * blocks of items from a counter (ut_k_ray_trace_blocks), counters summed per work-item and
+ * enqueue; others: one work-item per item, counters summed per work-group (ut_k_ray_trace).
+ * The colours and counters are kept across renders (no fresh pages to fault in each frame);
+ * every item writes its colour and every group or work-item its counters, so neither needs
+ * clearing. */
+static ut_status outputs(trace *t)
+{
+    t->n_items = (size_t)t->f.cfg[UT_RY_C_ITEMS];
+    t->n_runs = (t->n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
+    t->per_run = ((t->n_items + t->n_runs - 1) / t->n_runs + UT_RY_LOCAL - 1) / UT_RY_LOCAL *
+                 UT_RY_LOCAL;
+    t->blocks = ut__cl_is_cpu(t->cl);
+    t->units = ut__cl_units(t->cl);
+    t->n_slots = t->blocks ? t->n_runs * t->units : (t->n_items + UT_RY_LOCAL - 1) / UT_RY_LOCAL;
+    t->rgb = t->n_items <= SIZE_MAX / (3 * sizeof *t->rgb)
+                 ? ut__cl_arena(t->ctx, t->cl, ARENA_RGB, t->n_items * 3 * sizeof *t->rgb)
                  : NULL;
-    if (blocks)
-        next = ut__calloc(ctx, n_runs, sizeof *next);  /* one counter per enqueue, from 0 */
-    if (!rgb || !counts || (blocks && !next)) {
-        st = ut__nomem(ctx, "the OpenCL ray tracer's output");
-        goto done;
-    }
-    if ((st = ut__cl_kernel(ctx, cl, prog, blocks ? "ut_k_ray_trace_blocks" : "ut_k_ray_trace",
-                            &kern)) != UT_OK)
-        goto done;
-    t1 = ut__now_ms();
-    rep->setup_ms = t1 - t0 - tm.build_ms;   /* the build is reported on its own */
-    {
-        /* every buffer over its host array (USE_HOST_PTR): no copy on a CPU device, and
-         * the output read back by mapping (read_back) */
-        const void *host[BUF_N] = { f.pi, f.pd, f.node_d, f.node_u, f.leaf, f.quads, f.xfs,
-                                    f.mats, f.lights, f.view, f.cfg, rgb, counts, next };
-        size_t np = rt.n_prims ? rt.n_prims : 1;
-        sizes[BUF_PI] = np * UT_RY_PI_N * sizeof *f.pi;
-        sizes[BUF_PD] = np * UT_RY_PD_N * sizeof *f.pd;
-        sizes[BUF_NODE_D] = UT_RY_NODE_D(rt.n_bvh4) * sizeof *f.node_d;
-        sizes[BUF_NODE_U] = UT_RY_NODE_U(rt.n_bvh4) * sizeof *f.node_u;
-        sizes[BUF_LEAF] = rt.order ? rt.n_prims * UT_RY_LEAF_N * sizeof *f.leaf : 0;
-        sizes[BUF_QUADS] = (rt.n_quads ? rt.n_quads : 1) * 10 * sizeof *f.quads;
-        sizes[BUF_XFS] = (rt.n_xfs ? rt.n_xfs : 1) * UT_RY_XF_N * sizeof *f.xfs;
-        sizes[BUF_MATS] = (f.n_mats + 1) * UT_MT_N * sizeof *f.mats;
-        sizes[BUF_LIGHTS] = (v.n_lights ? v.n_lights : 1) * UT_LT_N * sizeof *f.lights;
-        sizes[BUF_VIEW] = sizeof f.view;
-        sizes[BUF_CFG] = sizeof f.cfg;
-        sizes[BUF_RGB] = n_items * 3 * sizeof *rgb;
-        sizes[BUF_COUNTS] = n_slots * UT_RY_K_N * sizeof *counts;
-        sizes[BUF_NEXT] = n_runs * sizeof *next;
-        for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++) {
-            cl_mem_flags fl = (k == BUF_NEXT ? CL_MEM_READ_WRITE
-                               : k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY) |
-                              CL_MEM_USE_HOST_PTR;
-            if ((st = ut__cl_buffer(ctx, cl, fl, sizes[k], host[k], &buf[k],
-                                    &tm.upload_ms)) != UT_OK)
-                goto done;
-        }
+    t->counts = t->n_slots <= SIZE_MAX / (UT_RY_K_N * sizeof *t->counts)
+                    ? ut__cl_arena(t->ctx, t->cl, ARENA_COUNTS,
+                                   t->n_slots * UT_RY_K_N * sizeof *t->counts)
+                    : NULL;
+    if (t->blocks)        /* one counter per enqueue, from 0 */
+        t->next = ut__calloc(t->ctx, t->n_runs, sizeof *t->next);
+    if (!t->rgb || !t->counts || (t->blocks && !t->next))
+        return ut__nomem(t->ctx, "the OpenCL ray tracer's output");
+    return UT_OK;
+}
+
+/* Every buffer over its host array (USE_HOST_PTR: no copy on a CPU device, the output read
+ * back by mapping), then the arguments but the enqueue's own. */
+static ut_status upload(trace *t, const ut__rt *rt, const ut__rview *v)
+{
+    const flat *f = &t->f;
+    const void *host[BUF_N] = { f->pi, f->pd, f->node_d, f->node_u, f->leaf, f->quads,
+                                f->xfs, f->mats, f->lights, f->view, f->cfg, t->rgb,
+                                t->counts, t->next };
+    size_t np = rt->n_prims ? rt->n_prims : 1, *sizes = t->sizes;
+    cl_mem *buf = t->buf;
+    ut_status st;
+    int k;
+    sizes[BUF_PI] = np * UT_RY_PI_N * sizeof *f->pi;
+    sizes[BUF_PD] = np * UT_RY_PD_N * sizeof *f->pd;
+    sizes[BUF_NODE_D] = UT_RY_NODE_D(rt->n_bvh4) * sizeof *f->node_d;
+    sizes[BUF_NODE_U] = UT_RY_NODE_U(rt->n_bvh4) * sizeof *f->node_u;
+    sizes[BUF_LEAF] = rt->order ? rt->n_prims * UT_RY_LEAF_N * sizeof *f->leaf : 0;
+    sizes[BUF_QUADS] = (rt->n_quads ? rt->n_quads : 1) * 10 * sizeof *f->quads;
+    sizes[BUF_XFS] = (rt->n_xfs ? rt->n_xfs : 1) * UT_RY_XF_N * sizeof *f->xfs;
+    sizes[BUF_MATS] = (f->n_mats + 1) * UT_MT_N * sizeof *f->mats;
+    sizes[BUF_LIGHTS] = (v->n_lights ? v->n_lights : 1) * UT_LT_N * sizeof *f->lights;
+    sizes[BUF_VIEW] = sizeof f->view;
+    sizes[BUF_CFG] = sizeof f->cfg;
+    sizes[BUF_RGB] = t->n_items * 3 * sizeof *t->rgb;
+    sizes[BUF_COUNTS] = t->n_slots * UT_RY_K_N * sizeof *t->counts;
+    sizes[BUF_NEXT] = t->n_runs * sizeof *t->next;
+    for (k = 0; k < (t->blocks ? BUF_N : BUF_NEXT); k++) {
+        cl_mem_flags fl = (k == BUF_NEXT ? CL_MEM_READ_WRITE
+                           : k >= BUF_RGB ? CL_MEM_WRITE_ONLY : CL_MEM_READ_ONLY) |
+                          CL_MEM_USE_HOST_PTR;
+        if ((st = ut__cl_buffer(t->ctx, t->cl, fl, sizes[k], host[k], &buf[k],
+                                &t->tm.upload_ms)) != UT_OK)
+            return st;
     }
     for (k = 0; k <= BUF_CFG; k++)
-        if ((st = ut__cl_arg(ctx, kern, k, sizeof buf[k], &buf[k], "scene")) != UT_OK)
-            goto done;
-    if ((st = ut__cl_arg(ctx, kern, UT_RY_TRACE_RGB, sizeof buf[BUF_RGB], &buf[BUF_RGB],
+        if ((st = ut__cl_arg(t->ctx, t->kern, k, sizeof buf[k], &buf[k], "scene")) != UT_OK)
+            return st;
+    if ((st = ut__cl_arg(t->ctx, t->kern, UT_RY_TRACE_RGB, sizeof buf[BUF_RGB], &buf[BUF_RGB],
                          "rgb")) != UT_OK ||
-        (st = ut__cl_arg(ctx, kern, UT_RY_TRACE_COUNTS, sizeof buf[BUF_COUNTS],
+        (st = ut__cl_arg(t->ctx, t->kern, UT_RY_TRACE_COUNTS, sizeof buf[BUF_COUNTS],
                          &buf[BUF_COUNTS], "counts")) != UT_OK)
-        goto done;
-    if (blocks) {
+        return st;
+    if (t->blocks) {
         cl_int a_block = UT_RY_BLOCK;
-        if ((st = ut__cl_arg(ctx, kern, UT_RY_BLOCKS_NEXT, sizeof buf[BUF_NEXT], &buf[BUF_NEXT],
-                             "next")) != UT_OK ||
-            (st = ut__cl_arg(ctx, kern, UT_RY_BLOCKS_BLOCK, sizeof a_block, &a_block,
-                             "block")) != UT_OK)
-            goto done;
-    } else if ((st = ut__cl_arg(ctx, kern, UT_RY_TRACE_SCRATCH,
-                                UT_RY_LOCAL * UT_RY_K_N * sizeof(cl_uint), NULL, "scratch"))
-               != UT_OK) {
-        goto done;
+        if ((st = ut__cl_arg(t->ctx, t->kern, UT_RY_BLOCKS_NEXT, sizeof buf[BUF_NEXT],
+                             &buf[BUF_NEXT], "next")) != UT_OK)
+            return st;
+        return ut__cl_arg(t->ctx, t->kern, UT_RY_BLOCKS_BLOCK, sizeof a_block, &a_block,
+                          "block");
     }
+    return ut__cl_arg(t->ctx, t->kern, UT_RY_TRACE_SCRATCH,
+                      UT_RY_LOCAL * UT_RY_K_N * sizeof(cl_uint), NULL, "scratch");
+}
+
+/* The enqueues, per_run items each (progress between them), then the colours and the
+ * counters read back. */
+static ut_status run(trace *t, const ut__ray_desc *d)
+{
+    size_t first, r;
+    double t0;
+    ut_status st;
     if (d->progress.fn)
         d->progress.fn(d->progress.user, 0.1);
-    for (first = 0, run = 0; first < n_items; first += per_run, run++) {
-        cl_int a_first = (cl_int)first, a_run = (cl_int)run;
-        cl_int a_count = (cl_int)(n_items - first < per_run ? n_items - first : per_run);
-        size_t global = blocks ? units
-                               : ((size_t)a_count + UT_RY_LOCAL - 1) / UT_RY_LOCAL * UT_RY_LOCAL;
-        size_t local = blocks ? 1 : UT_RY_LOCAL;
-        t = ut__now_ms();
-        if ((st = ut__cl_arg(ctx, kern, UT_RY_TRACE_FIRST, sizeof a_first, &a_first,
+    for (first = 0, r = 0; first < t->n_items; first += t->per_run, r++) {
+        cl_int a_first = (cl_int)first, a_run = (cl_int)r;
+        cl_int a_count = (cl_int)(t->n_items - first < t->per_run ? t->n_items - first
+                                                                  : t->per_run);
+        size_t global = t->blocks ? t->units
+                                  : ((size_t)a_count + UT_RY_LOCAL - 1) / UT_RY_LOCAL *
+                                        UT_RY_LOCAL;
+        size_t local = t->blocks ? 1 : UT_RY_LOCAL;
+        t0 = ut__now_ms();
+        if ((st = ut__cl_arg(t->ctx, t->kern, UT_RY_TRACE_FIRST, sizeof a_first, &a_first,
                              "first")) != UT_OK ||
-            (st = ut__cl_arg(ctx, kern, UT_RY_TRACE_COUNT, sizeof a_count, &a_count,
+            (st = ut__cl_arg(t->ctx, t->kern, UT_RY_TRACE_COUNT, sizeof a_count, &a_count,
                              "count")) != UT_OK ||
-            (blocks && (st = ut__cl_arg(ctx, kern, UT_RY_BLOCKS_RUN, sizeof a_run, &a_run,
-                                        "run")) != UT_OK) ||
-            (st = ut__cl_check(ctx, clEnqueueNDRangeKernel(ut__cl_queue(cl), kern, 1, NULL,
-                                                           &global, &local, 0, NULL, NULL),
+            (t->blocks && (st = ut__cl_arg(t->ctx, t->kern, UT_RY_BLOCKS_RUN, sizeof a_run,
+                                           &a_run, "run")) != UT_OK) ||
+            (st = ut__cl_check(t->ctx, clEnqueueNDRangeKernel(ut__cl_queue(t->cl), t->kern, 1,
+                                                              NULL, &global, &local, 0, NULL,
+                                                              NULL),
                                "clEnqueueNDRangeKernel(ut_k_ray_trace)")) != UT_OK ||
-            (st = ut__cl_check(ctx, clFinish(ut__cl_queue(cl)), "clFinish")) != UT_OK)
-            goto done;
-        tm.kernel_ms += ut__now_ms() - t;
+            (st = ut__cl_check(t->ctx, clFinish(ut__cl_queue(t->cl)), "clFinish")) != UT_OK)
+            return st;
+        t->tm.kernel_ms += ut__now_ms() - t0;
         if (d->progress.fn)
             d->progress.fn(d->progress.user,
-                        0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)n_items);
+                           0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)t->n_items);
     }
-    t = ut__now_ms();
-    if ((st = read_back(ctx, cl, buf[BUF_RGB], sizes[BUF_RGB], rgb)) != UT_OK ||
-        (st = read_back(ctx, cl, buf[BUF_COUNTS], sizes[BUF_COUNTS], counts)) != UT_OK)
-        goto done;
-    tm.download_ms += ut__now_ms() - t;
-    if ((st = ut__ray_finish(ctx, d, rgb, img)) != UT_OK)
-        goto done;
-    rep->render_ms = ut__now_ms() - t1;
-    for (i = 0; i < n_slots; i++) {
-        const cl_ulong *c = counts + UT_RY_K_N * i;
+    t0 = ut__now_ms();
+    if ((st = read_back(t->ctx, t->cl, t->buf[BUF_RGB], t->sizes[BUF_RGB], t->rgb)) != UT_OK ||
+        (st = read_back(t->ctx, t->cl, t->buf[BUF_COUNTS], t->sizes[BUF_COUNTS], t->counts)) !=
+            UT_OK)
+        return st;
+    t->tm.download_ms += ut__now_ms() - t0;
+    return UT_OK;
+}
+
+/* The counters summed, the scene's figures, the memory and the device's timings. */
+static void report(const trace *t, const ut__rt *rt, ut_ray_stats *stats, ut__report *rep)
+{
+    size_t i;
+    int k;
+    for (i = 0; i < t->n_slots; i++) {
+        const cl_ulong *c = t->counts + UT_RY_K_N * i;
         stats->eye += c[UT_RY_K_EYE];
         stats->eye_hit += c[UT_RY_K_EYE_HIT];
         stats->reflect += c[UT_RY_K_REFLECT];
@@ -389,27 +404,66 @@ ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_d
         stats->tests_quadric += c[UT_RY_K_TESTS + UT__PRIM_QUADRIC];
         stats->node_tests += c[UT_RY_K_NODES];
     }
-    for (i = 0; i < rt.n_prims; i++)
-        stats->triangles += rt.prims[i].kind == UT__PRIM_TRI;
-    stats->primitives = rt.n_prims;
-    stats->nodes = ut__bvh_size(&rt);
-    stats->accel_bytes = rt.accel_bytes;
-    stats->build_ms = rt.build_ms;
-    rep->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
-                             rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes;
-    for (k = 0; k < (blocks ? BUF_N : BUF_NEXT); k++)
-        rep->bytes_allocated += 2 * sizes[k];   /* the host array and the device buffer */
-    rep->cl.build_ms = tm.build_ms;
-    rep->cl.upload_ms = tm.upload_ms;
-    rep->cl.kernel_ms = tm.kernel_ms;
-    rep->cl.download_ms = tm.download_ms;
-    rep->cl.cache = tm.cache;
-done:
+    for (i = 0; i < rt->n_prims; i++)
+        stats->triangles += rt->prims[i].kind == UT__PRIM_TRI;
+    stats->primitives = rt->n_prims;
+    stats->nodes = ut__bvh_size(rt);
+    stats->accel_bytes = rt->accel_bytes;
+    stats->build_ms = rt->build_ms;
+    rep->bytes_allocated = rt->cap_prims * sizeof *rt->prims + rt->n_prims * sizeof *rt->box +
+                           rt->cap_xfs * sizeof *rt->xfs + rt->accel_bytes;
+    for (k = 0; k < (t->blocks ? BUF_N : BUF_NEXT); k++)
+        rep->bytes_allocated += 2 * t->sizes[k];   /* the host array and the device buffer */
+    rep->cl.build_ms = t->tm.build_ms;
+    rep->cl.upload_ms = t->tm.upload_ms;
+    rep->cl.kernel_ms = t->tm.kernel_ms;
+    rep->cl.download_ms = t->tm.download_ms;
+    rep->cl.cache = t->tm.cache;
+}
+
+ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
+                            ut_image *img, ut_ray_stats *stats, ut__report *rep)
+{
+    trace t;
+    ut__rt rt;
+    ut__rview v;
+    cl_program prog;
+    ut_status st;
+    double t0 = ut__now_ms(), t1;
+    int k;
+    memset(&t, 0, sizeof t);
+    memset(&rt, 0, sizeof rt);
+    memset(&v, 0, sizeof v);
+    t.ctx = ctx;
+    if ((st = ut__cl_acquire(ctx, d->cl_device, &t.cl)) != UT_OK)
+        return st;
+    if (!ut__cl_fp64(t.cl))
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "--engine cl --mode ray needs double precision "
+                        "(cl_khr_fp64), which the OpenCL device '%s' lacks",
+                        ut__cl_device_name(t.cl));
+    rep->engine = ut__cl_device_name(t.cl);
+    if ((st = ut__cl_program(ctx, t.cl, UT__CL_PROG_RAY, &prog, &t.tm)) != UT_OK)
+        return st;
+    if ((st = ut__rview_setup(ctx, sc, d, &v)) == UT_OK &&
+        (st = ut__rt_build(ctx, sc, d->tess ? d->tess : 16, UT_ACCEL_BVH, &rt)) == UT_OK &&
+        (st = flatten(ctx, t.cl, sc, d, &rt, &v, &t.f)) == UT_OK &&
+        (st = outputs(&t)) == UT_OK &&
+        (st = ut__cl_kernel(ctx, t.cl, prog,
+                            t.blocks ? "ut_k_ray_trace_blocks" : "ut_k_ray_trace", &t.kern)) ==
+            UT_OK) {
+        t1 = ut__now_ms();
+        rep->setup_ms = t1 - t0 - t.tm.build_ms;   /* the build is reported on its own */
+        if ((st = upload(&t, &rt, &v)) == UT_OK && (st = run(&t, d)) == UT_OK &&
+            (st = ut__ray_finish(ctx, d, t.rgb, img)) == UT_OK) {
+            rep->render_ms = ut__now_ms() - t1;
+            report(&t, &rt, stats, rep);
+        }
+    }
     for (k = 0; k < BUF_N; k++)
-        ut__cl_release(&buf[k]);
-    if (kern)
-        clReleaseKernel(kern);
-    ut__free(ctx, next);
+        ut__cl_release(&t.buf[k]);
+    if (t.kern)
+        clReleaseKernel(t.kern);
+    ut__free(ctx, t.next);
     ut__rt_free(&rt);
     ut__rview_free(ctx, &v);
     return st;

@@ -628,6 +628,59 @@ void ut__rview_free(ut_context *ctx, ut__rview *v)
     memset(v, 0, sizeof *v);
 }
 
+/* The workers' scratch: the lights a shadow ray reached and, for the grid, the mailboxes;
+ * *scratch grows by their bytes. */
+static ut_status workers(ut_context *ctx, job *jb, const ut__rt *rt, int threads,
+                         size_t *scratch)
+{
+    int k;
+    if (!(jb->w = ut__calloc(ctx, (size_t)threads, sizeof *jb->w)))
+        return ut__nomem(ctx, "ray workers");
+    for (k = 0; k < threads; k++) {
+        worker *w = &jb->w[k];
+        w->tc.rt = rt;
+        w->tc.cnt = &w->cnt;
+        w->vis = ut__calloc(ctx, jb->n_lights, sizeof *w->vis);
+        if (jb->d->accel == UT_ACCEL_GRID)
+            w->tc.mail = ut__calloc(ctx, rt->n_prims ? rt->n_prims : 1, sizeof *w->tc.mail);
+        if (!w->vis || (jb->d->accel == UT_ACCEL_GRID && !w->tc.mail))
+            return ut__nomem(ctx, "ray worker scratch");
+        *scratch += jb->n_lights * sizeof *w->vis +
+                    (jb->d->accel == UT_ACCEL_GRID ? rt->n_prims * sizeof *w->tc.mail : 0);
+    }
+    return UT_OK;
+}
+
+/* The workers' counters summed, and the scene's and the accelerator's figures. */
+static void count(const job *jb, const ut__rt *rt, int threads, ut_ray_stats *stats)
+{
+    const ut__ray_desc *d = jb->d;
+    size_t i;
+    int k;
+    for (k = 0; k < threads; k++) {
+        const worker *w = &jb->w[k];
+        stats->eye += w->eye;
+        stats->eye_hit += w->eye_hit;
+        stats->reflect += w->reflect;
+        stats->refract += w->refract;
+        stats->shadow += w->shadow;
+        stats->tests_triangle += w->cnt.tests[UT__PRIM_TRI];
+        stats->tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
+        stats->tests_cone += w->cnt.tests[UT__PRIM_CONE];
+        stats->tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
+        stats->node_tests += w->cnt.node_tests;
+    }
+    for (i = 0; i < rt->n_prims; i++)
+        stats->triangles += rt->prims[i].kind == UT__PRIM_TRI;
+    stats->primitives = rt->n_prims;
+    stats->nodes = d->accel == UT_ACCEL_BVH    ? ut__bvh_size(rt)
+                   : d->accel == UT_ACCEL_GRID ? (size_t)rt->grid.n[0] * rt->grid.n[1] *
+                                                     rt->grid.n[2]
+                                               : 0;
+    stats->accel_bytes = rt->accel_bytes;
+    stats->build_ms = rt->build_ms;
+}
+
 ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
                          ut_image *img, ut_ray_stats *stats, ut__report *rep)
 {
@@ -637,7 +690,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
     ut_status st;
     double t0 = ut__now_ms(), t1;
     int threads = d->threads, k;
-    size_t i, n_tiles, scratch = 0;
+    size_t n_tiles, scratch = 0;
     int tess = d->tess ? d->tess : 16;
     memset(&jb, 0, sizeof jb);
     memset(&rt, 0, sizeof rt);
@@ -664,24 +717,8 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
         (st = ut__rt_build(ctx, sc, tess, d->accel, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
-    if (!(jb.w = ut__calloc(ctx, (size_t)threads, sizeof *jb.w))) {
-        st = ut__nomem(ctx, "ray workers");
+    if ((st = workers(ctx, &jb, &rt, threads, &scratch)) != UT_OK)
         goto done;
-    }
-    for (k = 0; k < threads; k++) {
-        worker *w = &jb.w[k];
-        w->tc.rt = &rt;
-        w->tc.cnt = &w->cnt;
-        w->vis = ut__calloc(ctx, jb.n_lights, sizeof *w->vis);
-        if (d->accel == UT_ACCEL_GRID)
-            w->tc.mail = ut__calloc(ctx, rt.n_prims ? rt.n_prims : 1, sizeof *w->tc.mail);
-        if (!w->vis || (d->accel == UT_ACCEL_GRID && !w->tc.mail)) {
-            st = ut__nomem(ctx, "ray worker scratch");
-            goto done;
-        }
-        scratch += jb.n_lights * sizeof *w->vis +
-                   (d->accel == UT_ACCEL_GRID ? rt.n_prims * sizeof *w->tc.mail : 0);
-    }
     if (d->filter != UT__FILTER_BOX) {
         size_t n = (size_t)d->width * (size_t)d->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix))) {
@@ -732,27 +769,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
                 store_pixel(img, x, y, jb.pix + 4 * ((size_t)y * d->width + x));
     }
     rep->render_ms = ut__now_ms() - t1;
-    for (k = 0; k < threads; k++) {
-        const worker *w = &jb.w[k];
-        stats->eye += w->eye;
-        stats->eye_hit += w->eye_hit;
-        stats->reflect += w->reflect;
-        stats->refract += w->refract;
-        stats->shadow += w->shadow;
-        stats->tests_triangle += w->cnt.tests[UT__PRIM_TRI];
-        stats->tests_sphere += w->cnt.tests[UT__PRIM_SPHERE];
-        stats->tests_cone += w->cnt.tests[UT__PRIM_CONE];
-        stats->tests_quadric += w->cnt.tests[UT__PRIM_QUADRIC];
-        stats->node_tests += w->cnt.node_tests;
-    }
-    for (i = 0; i < rt.n_prims; i++)
-        stats->triangles += rt.prims[i].kind == UT__PRIM_TRI;
-    stats->primitives = rt.n_prims;
-    stats->nodes = d->accel == UT_ACCEL_BVH ? ut__bvh_size(&rt)
-                         : d->accel == UT_ACCEL_GRID
-                             ? (size_t)rt.grid.n[0] * rt.grid.n[1] * rt.grid.n[2] : 0;
-    stats->accel_bytes = rt.accel_bytes;
-    stats->build_ms = rt.build_ms;
+    count(&jb, &rt, threads, stats);
     rep->bytes_allocated = rt.cap_prims * sizeof *rt.prims + rt.n_prims * sizeof *rt.box +
                              rt.cap_xfs * sizeof *rt.xfs + rt.accel_bytes + scratch +
                              (size_t)threads * sizeof *jb.w;

@@ -91,18 +91,160 @@ static void add_counts(ut__prep_counts *to, const ut__prep_counts *from)
     to->culled += from->culled;
 }
 
+/* Object o's tessellation into *t: spheres, cones and quadrics at fixed resolutions,
+ * patches uniform (--tess) or adaptive (--tol, else a tenth of a pixel); curves emit their
+ * lines here (serial preparation only: they are wire and hidden objects). */
+static ut_status tessellate(prep *pr, const ut__object *o, bool serial, ut__tess *t)
+{
+    switch (o->kind) {
+    case UT__OBJ_SPHERE:
+        return ut__tess_sphere(pr->ctx, o->centre, o->radius, 32, t);
+    case UT__OBJ_CONE:
+        return ut__tess_cone(pr->ctx, o->base, o->base_radius, o->apex, o->apex_radius, 32, t);
+    case UT__OBJ_PATCHES:
+        if (pr->o.tess.n > 0)
+            return ut__tess_patches(pr->ctx, &o->patches, pr->o.tess.n, t);
+        return ut__tess_patches_tol(pr->ctx, &o->patches,
+                                    pr->o.tess.tol > 0
+                                        ? pr->o.tess.tol
+                                        : ut__tess_screen_tol(o, &pr->cam, pr->o.height),
+                                    t);
+    case UT__OBJ_QUADRIC:
+        return ut__tess_object(pr->ctx, o, 32, t);
+    case UT__OBJ_CURVE:
+        return serial ? ut__emit_curve(pr, o) : UT_OK;
+    case UT__OBJ_MESH:
+        break;
+    }
+    return UT_OK;
+}
+
+/* Object i's n triangles straight into pr->tris, BOX_BLOCK at a time: boxed, or under
+ * immediate drawing drawn, while they are in the cache. */
+static ut_status prep_serial(prep *pr, size_t i, const ut__object *o, const ut__tess *ot,
+                             size_t n, const ut_vec3d *box)
+{
+    size_t m = pr->imm ? (n < BOX_BLOCK ? n : BOX_BLOCK) : n, a;
+    ut_status st;
+    /* room for all (or a block), most triangles staying one */
+    if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + m + m / 8 + 16,
+                       sizeof *pr->tris)) != UT_OK)
+        return st;
+    for (a = 0; a < n; a += BOX_BLOCK) {
+        size_t b = a + BOX_BLOCK < n ? a + BOX_BLOCK : n;
+        if ((st = ut__prep_range(pr, o, ot, a, b, box)) != UT_OK)
+            return st;
+        if (!pr->imm) {
+            if ((st = box_new(pr)) != UT_OK)
+                return st;
+            continue;
+        }
+        imm_flush(pr);
+        if (pr->o.progress.fn)       /* objects done, and this one's share */
+            pr->o.progress.fn(pr->o.progress.user,
+                              ((double)i + (double)b / (double)n) / (double)pr->sc->n_objects);
+    }
+    return UT_OK;
+}
+
+/* Object o's n triangles as chunks of PREP_CHUNK appended to *work; *need grows by their
+ * capacities. */
+static ut_status add_chunks(prep *pr, const ut__object *o, const ut__tess *ot, size_t n,
+                            const ut_vec3d *box, prep_work **work, size_t *n_work,
+                            size_t *cap_work, size_t *need)
+{
+    size_t a;
+    ut_status st;
+    for (a = 0; a < n; a += PREP_CHUNK) {
+        prep_work *w;
+        if ((st = ut__grow(pr->ctx, (void **)work, cap_work, *n_work + 1, sizeof **work)) !=
+            UT_OK)
+            return st;
+        w = &(*work)[(*n_work)++];
+        memset(w, 0, sizeof *w);
+        w->o = o;
+        w->t = ot;
+        w->mapped = box != NULL;
+        if (box) {
+            w->box[0] = box[0];
+            w->box[1] = box[1];
+        }
+        w->a = a;
+        w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
+        /* most triangles stay one triangle; a clipped one becomes up to 7 */
+        w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
+        *need += w->cap;
+    }
+    return UT_OK;
+}
+
+/* The chunks on the pool, each into its part of one kept block (keep_chunks) with a corner
+ * cache per worker when use_cc; those that overflowed their part redone here, growing as
+ * needed; then all copied into pr->tris in order, in parallel too. */
+static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t need, bool use_cc)
+{
+    ut__rtri *block;
+    cc_slot *cc = NULL;
+    prep_job job;
+    size_t i, at = 0, total = 0;
+    ut_status st = UT_OK;
+    /* workers beyond the chunks would idle: as many threads as chunks, at most */
+    int nth = (size_t)pr->o.threads < n_work ? pr->o.threads : (int)n_work;
+    if (need > (size_t)-1 / sizeof *block ||
+        !(block = ut__keep_arena(pr->ctx, &keep_chunks, need * sizeof *block)))
+        return ut__nomem(pr->ctx, "prepared triangles");
+    for (i = 0; i < n_work; i++) {
+        work[i].tris = block + at;
+        at += work[i].cap;
+    }
+    if (use_cc && !(cc = ut__calloc(pr->ctx, (size_t)nth * CC_SLOTS, sizeof *cc)))
+        return ut__nomem(pr->ctx, "the corner cache");
+    job.pr = pr;
+    job.w = work;
+    job.cc = cc;
+    st = ut__parallel_for(pr->ctx, nth, n_work, prep_chunk, &job);
+    for (i = 0; i < n_work && st == UT_OK; i++) {
+        prep_work *w = &work[i];
+        if (w->overflow) {
+            prep local = *pr;
+            local.tris = NULL;
+            local.n_tris = local.cap_tris = 0;
+            memset(&w->counts, 0, sizeof w->counts);
+            local.counts = &w->counts;
+            w->status = ut__prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
+            w->tris = local.tris;
+            w->own = true;
+            w->n_tris = local.n_tris;
+        }
+        if (w->status != UT_OK)
+            st = w->status;
+        total += w->n_tris;
+    }
+    if (st == UT_OK)
+        st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
+                      sizeof *pr->tris);
+    for (i = 0; i < n_work && st == UT_OK; i++) {
+        work[i].dst = pr->n_tris;
+        pr->n_tris += work[i].n_tris;
+        add_counts(pr->counts, &work[i].counts);
+    }
+    if (st == UT_OK)
+        st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
+    ut__free(pr->ctx, cc);
+    return st;
+}
+
 /* Every object's triangles into pr->tris, in scene order.  Wire and hidden modes (one shared
  * edge set) and one-thread renders run on the calling thread, straight into pr->tris; the
- * others in chunks on the pool, then copied into place in order (in parallel too), so the
- * result does not depend on the thread count. */
+ * others in chunks on the pool, then copied into place in order, so the result does not
+ * depend on the thread count. */
 ut_status ut__prep_scene(prep *pr)
 {
     const ut_scene *sc = pr->sc;
-    ut__tess *tess = NULL;
+    ut__tess *tess;
     cc_slot *cc = NULL;
     prep_work *work = NULL;
-    ut__rtri *block = NULL;       /* every chunk's array, one kept block (keep_chunks) */
-    size_t n_work = 0, cap_work = 0, i, total = 0, need = 0;
+    size_t n_work = 0, cap_work = 0, i, need = 0;
     ut_status st = UT_OK;
     bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
     bool serial = serial_edges || pr->o.threads <= 1, use_cc;
@@ -116,13 +258,12 @@ ut_status ut__prep_scene(prep *pr)
         pr->cap_tris = bytes / sizeof *pr->tris;
     }
     /* boxes at emit time on the serial path only: on the pool the raster's box pass runs in
-     * parallel anyway, and a per-chunk box array there changed the allocator's choices so
-     * that every frame faulted in fresh pages (7000 more faults a frame, 2 threads) */
+     * parallel anyway, and a box array per chunk there would change the allocator's choices
+     * so that every frame faults in fresh pages */
     pr->want_boxes &= serial;
-    /* the corner caches, one per thread (workers may not allocate; the parallel case
-     * allocates them below, one per worker that runs); not for textures (corners there
-     * carry uvs too) nor the edge modes */
-    use_cc = !pr->textured && !serial_edges && !ut__test_off(pr->ctx, "corner-cache");
+    /* the corner caches, one per thread (workers may not allocate: run_chunks makes one per
+     * worker that runs); not for textures (corners there carry uvs too) nor the edge modes */
+    use_cc = pr->f->corner_cache && !ut__test_off(pr->ctx, "corner-cache");
     if (use_cc && serial && !(cc = ut__calloc(pr->ctx, CC_SLOTS, sizeof *cc))) {
         ut__free(pr->ctx, tess);
         return ut__nomem(pr->ctx, "the corner cache");
@@ -130,121 +271,20 @@ ut_status ut__prep_scene(prep *pr)
     pr->cc = cc;
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
-        size_t n, a;
-        const ut__tess *ot;
+        const ut__tess *ot = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
         ut_vec3d box[2] = { { 0, 0, 0 }, { 0, 0, 0 } };
+        size_t n;
         bool mapped;
-        if (o->kind == UT__OBJ_SPHERE)
-            st = ut__tess_sphere(pr->ctx, o->centre, o->radius, 32, &tess[i]);
-        else if (o->kind == UT__OBJ_CONE)
-            st = ut__tess_cone(pr->ctx, o->base, o->base_radius, o->apex, o->apex_radius, 32,
-                               &tess[i]);
-        else if (o->kind == UT__OBJ_PATCHES && pr->o.tess.n > 0)      /* uniform N x N */
-            st = ut__tess_patches(pr->ctx, &o->patches, pr->o.tess.n, &tess[i]);
-        else if (o->kind == UT__OBJ_PATCHES)      /* adaptive: --tol, else 0.1 px */
-            st = ut__tess_patches_tol(pr->ctx, &o->patches, pr->o.tess.tol > 0 ? pr->o.tess.tol
-                                      : ut__tess_screen_tol(o, &pr->cam, pr->o.height),
-                                      &tess[i]);
-        else if (o->kind == UT__OBJ_QUADRIC)
-            st = ut__tess_object(pr->ctx, o, 32, &tess[i]);
-        else if (o->kind == UT__OBJ_CURVE && serial)
-            st = ut__emit_curve(pr, o);
-        if (st != UT_OK)
+        if ((st = tessellate(pr, o, serial, &tess[i])) != UT_OK)
             break;
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
-        ot = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
         mapped = ut__map_box(pr, o, ot, box);
-        if (serial) {     /* room for all (or a block), most triangles staying one */
-            size_t m = pr->imm ? (n < BOX_BLOCK ? n : BOX_BLOCK) : n;
-            if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris,
-                               pr->n_tris + m + m / 8 + 16, sizeof *pr->tris)) != UT_OK)
-                break;
-            for (a = 0; a < n && st == UT_OK; a += BOX_BLOCK) {  /* boxed or drawn while hot */
-                size_t b = a + BOX_BLOCK < n ? a + BOX_BLOCK : n;
-                if ((st = ut__prep_range(pr, o, ot, a, b, mapped ? box : NULL)) != UT_OK)
-                    break;
-                if (!pr->imm) {
-                    st = box_new(pr);
-                    continue;
-                }
-                imm_flush(pr);
-                if (pr->o.progress.fn)       /* objects done, and this one's share */
-                    pr->o.progress.fn(pr->o.progress.user, ((double)i + (double)b / (double)n) /
-                                                            (double)sc->n_objects);
-            }
-            continue;
-        }
-        for (a = 0; a < n && st == UT_OK; a += PREP_CHUNK) {
-            prep_work *w;
-            if ((st = ut__grow(pr->ctx, (void **)&work, &cap_work, n_work + 1,
-                               sizeof *work)) != UT_OK)
-                break;
-            w = &work[n_work++];
-            memset(w, 0, sizeof *w);
-            w->o = o;
-            w->t = ot;
-            w->mapped = mapped;
-            w->box[0] = box[0];
-            w->box[1] = box[1];
-            w->a = a;
-            w->b = a + PREP_CHUNK < n ? a + PREP_CHUNK : n;
-            /* most triangles stay one triangle; a clipped one becomes up to 7 */
-            w->cap = (w->b - w->a) + (w->b - w->a) / 4 + 16;
-            need += w->cap;
-        }
+        st = serial ? prep_serial(pr, i, o, ot, n, mapped ? box : NULL)
+                    : add_chunks(pr, o, ot, n, mapped ? box : NULL, &work, &n_work, &cap_work,
+                                 &need);
     }
-    if (st == UT_OK && n_work) {        /* the chunks' arrays: parts of one kept block */
-        size_t at = 0;
-        if (need > (size_t)-1 / sizeof *block ||
-            !(block = ut__keep_arena(pr->ctx, &keep_chunks, need * sizeof *block)))
-            st = ut__nomem(pr->ctx, "prepared triangles");
-        for (i = 0; i < n_work && st == UT_OK; i++) {
-            work[i].tris = block + at;
-            at += work[i].cap;
-        }
-    }
-    if (st == UT_OK && n_work) {
-        prep_job job;
-        /* workers beyond the chunks would idle: as many threads as chunks, at most */
-        int nth = (size_t)pr->o.threads < n_work ? pr->o.threads : (int)n_work;
-        job.pr = pr;
-        job.w = work;
-        job.cc = NULL;
-        if (use_cc && !(cc = ut__calloc(pr->ctx, (size_t)nth * CC_SLOTS, sizeof *cc)))
-            st = ut__nomem(pr->ctx, "the corner cache");
-        job.cc = cc;
-        if (st == UT_OK)
-            st = ut__parallel_for(pr->ctx, nth, n_work, prep_chunk, &job);
-        /* chunks that overflowed their array are redone here, growing as needed */
-        for (i = 0; i < n_work && st == UT_OK; i++) {
-            prep_work *w = &work[i];
-            if (w->overflow) {
-                prep local = *pr;
-                local.tris = NULL;
-                local.n_tris = local.cap_tris = 0;
-                memset(&w->counts, 0, sizeof w->counts);
-                local.counts = &w->counts;
-                w->status =
-                    ut__prep_range(&local, w->o, w->t, w->a, w->b, w->mapped ? w->box : NULL);
-                w->tris = local.tris;
-                w->own = true;
-                w->n_tris = local.n_tris;
-            }
-            if (w->status != UT_OK)
-                st = w->status;
-            total += w->n_tris;
-        }
-        if (st == UT_OK)
-            st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + total,
-                          sizeof *pr->tris);
-        for (i = 0; i < n_work && st == UT_OK; i++) {
-            work[i].dst = pr->n_tris;
-            pr->n_tris += work[i].n_tris;
-            add_counts(pr->counts, &work[i].counts);
-        }
-        if (st == UT_OK)
-            st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
-    }
+    if (st == UT_OK && n_work)
+        st = run_chunks(pr, work, n_work, need, use_cc);
     if (st == UT_OK && pr->imm)
         imm_flush(pr);
     else if (st == UT_OK)

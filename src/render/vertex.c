@@ -150,6 +150,72 @@ static ut_status emit_clipped(prep *pr, ut__cvert in[3], int n_attr, const float
 }
 
 
+/* A corner's Gouraud colour into cv->attr[0..2]: lit with the face colour c (white under a
+ * texture, which multiplies per sample) on the side it shows, or taken from its cache slot
+ * when the slot holds that side lit with the same colour (then stored there). */
+static UT__INLINE void gouraud_corner(prep *pr, const double *m, ut_vec3f c, bool textured,
+                                      int side, ut_vec3d w, ut_vec3d vn, cc_slot *slot,
+                                      ut__cvert *cv)
+{
+    float col[4];
+    ut_vec3f white = { 1, 1, 1 };
+    if (slot && slot->lit[side] && slot->colc[side][0] == c.x && slot->colc[side][1] == c.y &&
+        slot->colc[side][2] == c.z) {
+        cv->attr[0] = slot->col[side][0];
+        cv->attr[1] = slot->col[side][1];
+        cv->attr[2] = slot->col[side][2];
+        return;
+    }
+    ut__light_eval(&pr->env, m, textured ? white : c, w, vn, to_eye(pr, w), col);
+    cv->attr[0] = col[0];
+    cv->attr[1] = col[1];
+    cv->attr[2] = col[2];
+    if (slot) {
+        slot->lit[side] = true;
+        memcpy(slot->col[side], col, sizeof slot->col[side]);
+        slot->colc[side][0] = c.x;
+        slot->colc[side][1] = c.y;
+        slot->colc[side][2] = c.z;
+    }
+}
+
+/* Flat mode's texture colour: the texture at the centroid's uv, its footprint the face's uv
+ * extent. */
+static ut_vec3f flat_texture(const ut__texture *tex, const ut_vec2f *uv)
+{
+    float fp[4] = { 0, 0, 0, 0 }, tc[4];
+    float u0 = fminf(uv[0].x, fminf(uv[1].x, uv[2].x));
+    float v0 = fminf(uv[0].y, fminf(uv[1].y, uv[2].y));
+    ut_vec3f c;
+    fp[0] = fmaxf(uv[0].x, fmaxf(uv[1].x, uv[2].x)) - u0;
+    fp[3] = fmaxf(uv[0].y, fmaxf(uv[1].y, uv[2].y)) - v0;
+    ut__texture_sample(tex, (uv[0].x + uv[1].x + uv[2].x) / 3, (uv[0].y + uv[1].y + uv[2].y) / 3,
+                       fp, tc);
+    c.x = tc[0];
+    c.y = tc[1];
+    c.z = tc[2];
+    return c;
+}
+
+/* The fixed path's triangle: the normal (the face's, or the corners' vn) as attributes and
+ * the object colour; the rasterizer lights them in integers (src/shade/fixed.h). */
+static ut_status emit_normals(prep *pr, ut__cvert cv[3], const ut_vec3d *vn, ut_vec3d ng,
+                              ut_vec3f c, uint32_t prim, cc_slot *const *sl)
+{
+    float rgba[4] = { 0, 0, 0, 1 };
+    int k;
+    for (k = 0; k < 3; k++) {
+        ut_vec3d n = vn ? vn[k] : ng;
+        cv[k].attr[0] = (float)n.x;
+        cv[k].attr[1] = (float)n.y;
+        cv[k].attr[2] = (float)n.z;
+    }
+    rgba[0] = c.x;
+    rgba[1] = c.y;
+    rgba[2] = c.z;
+    return emit_clipped(pr, cv, 3, rgba, prim, sl);
+}
+
 /* One world-space triangle with optional vertex normals.  The front is the side its vertex
  * normals point to when it has them, else the counter-clockwise side; the side facing the
  * viewer is shaded (its colour, and normals flipped towards the viewer). */
@@ -206,19 +272,8 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         else
             set_pos(&cv[k], clip_of(pr, w[k]));
     }
-    if (pr->o.raster.path == UT_PATH_FIXED && !tex &&
-        (mode == UT_MODE_FLAT || mode == UT_MODE_GOURAUD || mode == UT_MODE_PHONG)) {
-        /* fixed path: the normal (face or vertex) as attributes and the object colour; the
-         * rasterizer lights them in integers (src/shade/fixed.h) */
-        for (k = 0; k < 3; k++) {
-            ut_vec3d n = mode == UT_MODE_FLAT ? ng : vn[k];
-            cv[k].attr[0] = (float)n.x;
-            cv[k].attr[1] = (float)n.y;
-            cv[k].attr[2] = (float)n.z;
-        }
-        rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
-        return emit_clipped(pr, cv, 3, rgba, prim, sl);
-    }
+    if (pr->f->fixed_light)
+        return emit_normals(pr, cv, mode == UT_MODE_FLAT ? NULL : vn, ng, c, prim, sl);
     switch (mode) {
     case UT_MODE_WIRE:
         return ut__emit_edges(pr, w, front);
@@ -236,32 +291,9 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         break;
     case UT_MODE_GOURAUD:
         for (k = 0; k < 3; k++) {
-            float col[4];
-            ut_vec3f white = { 1, 1, 1 };
-            int side = !facing;
-            cc_slot *slot = NULL;
             /* cacheable: untextured, and the corner's own normal (not the face's) */
-            if (sl && sl[k] && !tex && own_n[k]) {
-                slot = sl[k];
-                if (slot->lit[side] && slot->colc[side][0] == c.x &&
-                    slot->colc[side][1] == c.y && slot->colc[side][2] == c.z) {
-                    cv[k].attr[0] = slot->col[side][0];
-                    cv[k].attr[1] = slot->col[side][1];
-                    cv[k].attr[2] = slot->col[side][2];
-                    continue;
-                }
-            }
-            ut__light_eval(&pr->env, m, tex ? white : c, w[k], vn[k], to_eye(pr, w[k]), col);
-            cv[k].attr[0] = col[0];
-            cv[k].attr[1] = col[1];
-            cv[k].attr[2] = col[2];
-            if (slot) {
-                slot->lit[side] = true;
-                memcpy(slot->col[side], col, sizeof slot->col[side]);
-                slot->colc[side][0] = c.x;
-                slot->colc[side][1] = c.y;
-                slot->colc[side][2] = c.z;
-            }
+            gouraud_corner(pr, m, c, tex != NULL, !facing, w[k], vn[k],
+                           sl && sl[k] && !tex && own_n[k] ? sl[k] : NULL, &cv[k]);
             if (tex) {    /* (u, v, 1); made (u/w, v/w, 1/w) below when screen-linear */
                 cv[k].attr[3] = uv[k].x;
                 cv[k].attr[4] = uv[k].y;
@@ -287,19 +319,8 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         n_attr = tex ? 8 : 6;
         break;
     default:   /* flat: once per face at the centroid with the face normal */
-        if (tex) {
-            /* C = the texture at the centroid's uv, its footprint the face's uv extent */
-            float fp[4] = { 0, 0, 0, 0 }, tc[4];
-            float u0 = fminf(uv[0].x, fminf(uv[1].x, uv[2].x));
-            float v0 = fminf(uv[0].y, fminf(uv[1].y, uv[2].y));
-            fp[0] = fmaxf(uv[0].x, fmaxf(uv[1].x, uv[2].x)) - u0;
-            fp[3] = fmaxf(uv[0].y, fmaxf(uv[1].y, uv[2].y)) - v0;
-            ut__texture_sample(tex, (uv[0].x + uv[1].x + uv[2].x) / 3,
-                               (uv[0].y + uv[1].y + uv[2].y) / 3, fp, tc);
-            c.x = tc[0];
-            c.y = tc[1];
-            c.z = tc[2];
-        }
+        if (tex)
+            c = flat_texture(tex, uv);
         ut__light_eval(&pr->env, m, c, cen, ng, to_eye(pr, cen), rgba);
         break;
     }
