@@ -1,8 +1,9 @@
 #!/bin/sh
 # tools/sizes.sh: the size rule of the sources: no file under src/, kernels/, include/, tools/,
-# test/ or bench/ over 800 lines, and no C function (a body from a "{" in column 0 to its "}")
-# over 120 lines unless the comment above it says why, with "(long: REASON)".  Prints each
-# breach and exits 1 if there is one; run by make check (test/run.sh).
+# test/, bench/ or examples/ over 800 lines, no line over 100 columns, and no C function (a
+# body from a "{" in column 0 to its "}") over 120 lines unless the comment above it says
+# why, with "(long: REASON)".  Prints each breach and exits 1 if there is one; run by make
+# check (test/run.sh).
 set -u
 cd "$(dirname "$0")/.." || exit 2
 status=0
@@ -15,6 +16,12 @@ for f in $files; do
     status=1
   fi
 done
+long=$(awk 'length > 100 { printf "sizes: %s:%d: %d columns (at most 100)\n", FILENAME, FNR, \
+                               length }' $files)
+if [ -n "$long" ]; then
+  echo "$long"
+  status=1
+fi
 # functions: awk remembers the last comment block before a body
 out=$(awk '
   FNR == 1 { comment = ""; inbody = 0 }

@@ -93,8 +93,9 @@ static void test_ppm_reader(void **state)
                   UT_ERR_PARSE, "p3.ppm:1: expected the binary PPM magic number P6, found P3");
     th_expect_status(ctx, th_read_bytes(ctx, dir, "z.ppm", "P6\n1 1\n0\n\0\0\0", 12, &img),
                   UT_ERR_PARSE, "z.ppm:3: expected a maxval in 1..65535, found 0");
-    th_expect_status(ctx, th_read_bytes(ctx, dir, "m.ppm", "P6\n1 1\n65536\n\0\0\0\0\0\0", 19, &img),
-                  UT_ERR_PARSE, "m.ppm:3: expected a maxval");
+    th_expect_status(ctx,
+                     th_read_bytes(ctx, dir, "m.ppm", "P6\n1 1\n65536\n\0\0\0\0\0\0", 19, &img),
+                     UT_ERR_PARSE, "m.ppm:3: expected a maxval");
     th_expect_status(ctx, th_read_bytes(ctx, dir, "big.ppm", "P6\n70000 1\n255\n", 15, &img),
                   UT_ERR_RANGE, "big.ppm:2: expected a width in 1..65536, found 70000");
     th_expect_status(ctx, th_read_bytes(ctx, dir, "ov.ppm", "P6\n99999999999999999999 1\n255\n", 31,
@@ -234,7 +235,8 @@ static void test_write_keeps_old_file(void **state)
     const char *dir = th_fresh_dir("keep");
     ut_image *img = th_pattern8(ctx, 4, 4);
     ut_write_opts o = {0};
-    const char *xyz = th_join(dir, "a.xyz"), *png = th_join(dir, "a.png"), *exr = th_join(dir, "a.exr");
+    const char *xyz = th_join(dir, "a.xyz"), *png = th_join(dir, "a.png"),
+               *exr = th_join(dir, "a.exr");
     (void)state;
     th_write_bytes(xyz, old_content, sizeof old_content - 1);
     th_expect_status(ctx, ut_image_write(img, xyz, NULL), UT_ERR_ARG,

@@ -409,12 +409,12 @@ static void test_rgba8_equals_float(void **state)
         }
 }
 
-/* The AVX-512 rows (src/raster/rows_avx512.c, ut__rast_draw_tri_wide) give the image the SSE2 rows give,
- * byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of
- * intensity 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only),
- * the Z-buffer and, but for hidden lines, painter's order (no depth test), coarse (long
- * rows) and fine (row masks) tessellations, 1 and 2 threads.  Where the CPU has no AVX-512
- * both renders take the SSE2 rows and the test says so. */
+/* The AVX-512 rows (src/raster/rows_avx512.c, ut__rast_draw_tri_wide) give the image the SSE2 rows
+ * give, byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of intensity
+ * 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only), the Z-buffer and,
+ * but for hidden lines, painter's order (no depth test), coarse (long rows) and fine (row masks)
+ * tessellations, 1 and 2 threads.  Where the CPU has no AVX-512 both renders take the SSE2 rows and
+ * the test says so. */
 static void test_wide_rows_identical(void **state)
 {
     static const ut_mode modes[4] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_UNLIT,
