@@ -1,6 +1,7 @@
-# utah: GNU Makefile.  Targets: all (default), demo, check, bench, install PREFIX=DIR, fuzz,
-# clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in build/san),
-# FEATURES="png exr cl" (default: whatever pkg-config finds), CC, PREFIX, FUZZ_SECONDS.
+# utah: GNU Makefile.  Targets: all (default), demo, check, bench, regress, install
+# PREFIX=DIR, fuzz, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
+# build/san), FEATURES="png exr cl" (default: whatever pkg-config finds), VARIANT (a plain C
+# twin, in build/VARIANT: nosimd, nowide, noint128), CC, PREFIX, FUZZ_SECONDS.
 .SUFFIXES:
 .DELETE_ON_ERROR:
 .SECONDARY:
@@ -9,6 +10,19 @@ CC         ?= cc
 PKG_CONFIG ?= pkg-config
 PREFIX     ?= /usr/local
 FUZZ_SECONDS ?= 60
+
+# The plain C twins of the run-time-chosen paths: nosimd (-DUT_NO_SIMD: no SSE2 or AVX-512
+# code at all), nowide (-DUT_NO_WIDE: no AVX-512 rows), noint128 (-DUT_NO_INT128: the fixed
+# path's 128-bit products and divisions in 64-bit pieces, as the kernels do them).
+VARIANT_nosimd   := -DUT_NO_SIMD
+VARIANT_nowide   := -DUT_NO_WIDE
+VARIANT_noint128 := -DUT_NO_INT128
+ifneq ($(VARIANT),)
+ifeq ($(VARIANT_$(VARIANT)),)
+$(error VARIANT may be nosimd, nowide or noint128, not '$(VARIANT)')
+endif
+BUILD      ?= build/$(VARIANT)$(if $(filter 1,$(SAN)),-san)
+endif
 
 ifeq ($(SAN),1)
 BUILD      ?= build/san
@@ -69,7 +83,8 @@ endif
 
 WARN     := -std=c99 -Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 CFLAGS   ?= $(OPT)
-ALL_CFLAGS := $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc $(FEAT_CFLAGS) -MMD -MP
+ALL_CFLAGS := $(WARN) $(CFLAGS) $(VARIANT_$(VARIANT)) $(SANFLAGS) -Iinclude -Isrc $(FEAT_CFLAGS) \
+              -MMD -MP
 LDLIBS   := $(FEAT_LIBS) -lpthread -lm
 ALL_LDFLAGS := $(SANFLAGS) $(LDFLAGS)
 
@@ -153,6 +168,12 @@ spd-sheet: $(BUILD)/spd_sheet
 HAVE_CMOCKA := $(call have,cmocka)
 CMOCKA_CFLAGS := $(if $(HAVE_CMOCKA),$(shell $(PKG_CONFIG) --cflags cmocka))
 CMOCKA_LIBS   := $(if $(HAVE_CMOCKA),$(shell $(PKG_CONFIG) --libs cmocka))
+ifeq ($(HAVE_CMOCKA),)
+# without pkg-config (or its cmocka.pc): the header and -lcmocka where the compiler looks
+HAVE_CMOCKA := $(shell printf '\043include <stdarg.h>\n\043include <stddef.h>\n\043include <stdint.h>\n\043include <setjmp.h>\n\043include <cmocka.h>\nint main(void) { return 0; }\n' | \
+                 $(CC) -x c - -lcmocka -o /dev/null >/dev/null 2>&1 && echo yes)
+CMOCKA_LIBS := $(if $(HAVE_CMOCKA),-lcmocka)
+endif
 UNIT_SRC  := $(sort $(wildcard test/unit/*.c test/hard/*.c))
 UNIT_BIN  := $(if $(HAVE_CMOCKA),$(UNIT_SRC:test/%.c=$(BUILD)/test/%))
 TEST_HELPER_OBJ := $(BUILD)/obj/test/helpers.o

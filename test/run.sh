@@ -26,7 +26,7 @@ export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(pwd)/test/lsan.supp:print_su
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 if [ "${HAVE_CMOCKA:-}" != "yes" ]; then
-  echo "SKIP: unit tests: cmocka not found by pkg-config (apt-get install libcmocka-dev)"
+  echo "SKIP: unit tests: cmocka not found (neither by pkg-config nor as cmocka.h and -lcmocka; apt-get install libcmocka-dev)"
   skip=$((skip + 1))
 fi
 

@@ -8,8 +8,9 @@
 # usage: tools/regress.sh [--allow-missing] DIR CLI_A CLI_B
 #        tools/regress.sh --list
 #   DIR            scratch folder (DIR/a and DIR/b hold each build's outputs)
-#   --allow-missing  a case that one build refuses with exit 3 (a feature it lacks) is
-#                  skipped instead of counted as a difference (builds with other FEATURES)
+#   --allow-missing  a case that one build refuses with exit 3 (a feature it lacks), or whose
+#                  `utah info` plan it cannot run, is skipped instead of counted as a
+#                  difference (builds with other FEATURES)
 # Prints one line per differing case and a summary "regress: N same, N differ, N skipped";
 # exits 1 when any case differs.  Cases that need ../shared/data are skipped without it.
 # `make regress` builds REGRESS_BASE (default HEAD) beside the working tree and runs this.
@@ -201,6 +202,11 @@ while IFS="$tab" read -r id args; do
     skipped=$((skipped + 1)); continue
   fi
   if [ "$ra" = 3 ] && [ "$rb" = 3 ] && [ $allow_missing -eq 1 ]; then
+    skipped=$((skipped + 1)); continue
+  fi
+  # `utah info` reports a plan one build cannot run (exit 0, "not supported in this build")
+  if [ $allow_missing -eq 1 ] &&
+     grep -q '^not supported in this build' "$dir/a/$id.out" "$dir/b/$id.out"; then
     skipped=$((skipped + 1)); continue
   fi
   bad=""

@@ -1,9 +1,22 @@
 # The static-link check: examples/render_min.c, using only utah.h, built against the installed
-# libutah.a through `pkg-config --static --libs utah` (installed by `make check` into $STAGE).
+# libutah.a through `pkg-config --static --libs utah` (installed by `make check` into $STAGE);
+# without pkg-config, through the flags utah.pc writes out (Cflags, Libs, Libs.private), as a
+# Makefile without pkg-config would use them.
 . test/cli_lib.sh
 PC="${PKG_CONFIG:-pkg-config}"
-flags=$(PKG_CONFIG_PATH="$STAGE/lib/pkgconfig" $PC --static --cflags --libs utah) || {
-  echo "FAIL: pkg-config cannot read $STAGE/lib/pkgconfig/utah.pc"; exit 1; }
+pc="$STAGE/lib/pkgconfig/utah.pc"
+if $PC --version >/dev/null 2>&1; then
+  flags=$(PKG_CONFIG_PATH="$STAGE/lib/pkgconfig" $PC --static --cflags --libs utah) || {
+    echo "FAIL: pkg-config cannot read $pc"; exit 1; }
+else
+  [ -f "$pc" ] || { echo "FAIL: no $pc"; exit 1; }
+  if grep -q '^Requires.private: *[^ ]' "$pc"; then
+    echo "FAIL: $pc requires other packages, which only pkg-config can resolve"; exit 1
+  fi
+  prefix=$(sed -n 's/^prefix=//p' "$pc")
+  flags=$(sed -n 's/^\(Cflags\|Libs\|Libs.private\): *//p' "$pc" | \
+          sed -e "s|\${includedir}|$prefix/include|g" -e "s|\${libdir}|$prefix/lib|g" | tr '\n' ' ')
+fi
 echo "flags: $flags"
 case "$flags" in *"$STAGE/lib"*) ;; *) echo "FAIL: flags do not point at the stage"; exit 1;; esac
 # -std=c99 -pedantic: the header is plain C99; and it also compiles as C++.

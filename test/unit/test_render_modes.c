@@ -509,6 +509,12 @@ static void test_immediate_identical(void **state)
                 size_t diff;
                 if (persp && modes[m] != UT_MODE_GOURAUD)
                     continue;
+                if (sc_i == 1 && !ut_feature_available(UT_FEATURE_PNG)) {
+                    if (m == 0)
+                        print_message("SKIP: immediate drawing of the textured Spot: PNG "
+                                      "support is off (libpng-dev)\n");
+                    continue;
+                }
                 ctx = th_ctx();
                 if (sc_i == 0)
                     assert_int_equal(th_load(ctx, "t.utah", teapot, &sc), UT_OK);
@@ -550,7 +556,7 @@ static void test_immediate_identical(void **state)
                 ut_scene_free(sc);
                 ut_context_destroy(ctx);
             }
-    assert_int_equal(n_cases, 10);
+    assert_int_equal(n_cases, ut_feature_available(UT_FEATURE_PNG) ? 10 : 5);
 }
 
 int main(void)
