@@ -139,7 +139,7 @@ typedef struct ut_render_plan {
     bool   zbuffer;               /* a depth buffer is allocated */
     size_t zbuffer_bytes;
     bool   immediate;             /* one thread, one sample per pixel, box filter, Z-buffer,
-                                     C float path, no lines, curves or --hw, into an RGBA8
+                                     C float path, no lines or --hw, into an RGBA8
                                      target: the triangles are drawn as they are prepared
                                      (no bins) with one full-frame depth buffer (then
                                      zbuffer_bytes = width x height floats).  ut_render

@@ -126,15 +126,6 @@ static size_t object_tris(const ut__object *o, int tess)
     return 0;
 }
 
-static bool has_curves(const ut_scene *sc)
-{
-    size_t i;
-    for (i = 0; sc && i < sc->n_objects; i++)
-        if (sc->objects[i].kind == UT__OBJ_CURVE)
-            return true;
-    return false;
-}
-
 /* The raster decisions: visibility, lines, attributes, shading and the rasterizer's
  * description. */
 static void plan_raster(const ut_scene *sc, ut__frame *f)
@@ -208,10 +199,10 @@ static void plan_raster(const ut_scene *sc, ut__frame *f)
     rd->background[2] = bg.z;
     rd->background[3] = 1;
     /* one thread, one sample per pixel into RGBA8, a Z-buffer, the C float path and no
-     * lines, curves or machine model: the triangles are drawn as they are prepared */
+     * lines or machine model: the triangles are drawn as they are prepared */
     f->immediate = rd->depth_test && f->target == UT_PIXEL_FORMAT_RGBA8 && !fixed &&
                    o->engine.kind != UT_ENGINE_CL && o->mode != UT_MODE_HIDDEN && !f->hw &&
-                   !has_curves(sc) && ut__raster_imm_ok(rd, o->threads);
+                   ut__raster_imm_ok(rd, o->threads);
 }
 
 /* The buffers of f->plan from the decisions. */

@@ -93,8 +93,8 @@ static void add_counts(ut__prep_counts *to, const ut__prep_counts *from)
 
 /* Object o's tessellation into *t: spheres, cones and quadrics at fixed resolutions,
  * patches uniform (--tess) or adaptive (--tol, else a tenth of a pixel); curves emit their
- * lines here (serial preparation only: they are wire and hidden objects). */
-static ut_status tessellate(prep *pr, const ut__object *o, bool serial, ut__tess *t)
+ * lines here in wire and hidden modes (prepared serially) and draw nothing in the others. */
+static ut_status tessellate(prep *pr, const ut__object *o, ut__tess *t)
 {
     switch (o->kind) {
     case UT__OBJ_SPHERE:
@@ -112,7 +112,7 @@ static ut_status tessellate(prep *pr, const ut__object *o, bool serial, ut__tess
     case UT__OBJ_QUADRIC:
         return ut__tess_object(pr->ctx, o, 32, t);
     case UT__OBJ_CURVE:
-        return serial ? ut__emit_curve(pr, o) : UT_OK;
+        return pr->f->edges ? ut__emit_curve(pr, o) : UT_OK;
     case UT__OBJ_MESH:
         break;
     }
@@ -275,7 +275,7 @@ ut_status ut__prep_scene(prep *pr)
         ut_vec3d box[2] = { { 0, 0, 0 }, { 0, 0, 0 } };
         size_t n;
         bool mapped;
-        if ((st = tessellate(pr, o, serial, &tess[i])) != UT_OK)
+        if ((st = tessellate(pr, o, &tess[i])) != UT_OK)
             break;
         n = o->kind == UT__OBJ_MESH ? o->mesh->n_tris : tess[i].n_tris;
         mapped = ut__map_box(pr, o, ot, box);

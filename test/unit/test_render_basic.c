@@ -198,6 +198,60 @@ static void test_threads_deterministic(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Curves are lines of wire and hidden modes: the other modes draw none of them, whatever the
+ * thread count and number path (a scene of a triangle and a curve across it renders as the
+ * triangle alone, at 1 and 2 threads, on the float and the fixed paths); wire draws them. */
+static void test_curves_only_in_line_modes(void **state)
+{
+    static const char text[] = "size 48 32\nbackground 0 0 0\n"
+                               "camera from 0 0 10 at 0 0 0 up 0 1 0 ortho 32 hither 1 yon 100\n"
+                               "triangle -10 -10 0 10 -10 0 0 10 0\n"
+                               "bezier -20 0 1 -5 12 1 5 -12 1 20 0 1\n";
+    static const char plain[] = "size 48 32\nbackground 0 0 0\n"
+                                "camera from 0 0 10 at 0 0 0 up 0 1 0 ortho 32 hither 1 yon 100\n"
+                                "triangle -10 -10 0 10 -10 0 0 10 0\n";
+    static const ut_path paths[2] = { UT_PATH_FLOAT, UT_PATH_FIXED };
+    static const ut_mode modes[3] = { UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD };
+    ut_context *ctx = NULL;
+    ut_context_desc d;
+    int p, m, t;
+    (void)state;
+    memset(&d, 0, sizeof d);
+    d.threads = 2;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    for (p = 0; p < 2; p++)
+        for (m = 0; m < 3; m++)
+            for (t = 1; t <= 2; t++) {
+                ut_render_opts o;
+                ut_image *a, *b;
+                ut_diff df;
+                memset(&o, 0, sizeof o);
+                o.mode = modes[m];
+                o.threads = t;
+                o.raster.path = paths[p];
+                a = th_render(ctx, text, &o, NULL);
+                b = th_render(ctx, plain, &o, NULL);
+                assert_int_equal(ut_image_diff(a, b, &df), UT_OK);
+                assert_true(df.max_abs_all == 0);
+                ut_image_free(a);
+                ut_image_free(b);
+            }
+    {
+        ut_render_opts o;
+        ut_image *a, *b;
+        ut_diff df;
+        memset(&o, 0, sizeof o);
+        o.mode = UT_MODE_WIRE;
+        a = th_render(ctx, text, &o, NULL);
+        b = th_render(ctx, plain, &o, NULL);
+        assert_int_equal(ut_image_diff(a, b, &df), UT_OK);
+        assert_true(df.max_abs_all > 0.5);      /* the curve's lines are drawn */
+        ut_image_free(a);
+        ut_image_free(b);
+    }
+    ut_context_destroy(ctx);
+}
+
 static void test_unsupported_modes(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -280,6 +334,7 @@ int main(void)
         cmocka_unit_test(test_clip_behind_eye),
         cmocka_unit_test(test_background_default),
         cmocka_unit_test(test_threads_deterministic),
+        cmocka_unit_test(test_curves_only_in_line_modes),
         cmocka_unit_test(test_unsupported_modes),
         cmocka_unit_test(test_back_face_without_normals),
     };
