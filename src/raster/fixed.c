@@ -174,11 +174,14 @@ static bool tri_rows(const void *user, size_t i, int *r0, int *r1)
     return s->valid;
 }
 
+static const ut__keep_tag keep_setups = { "the fixed path's triangle setups" };
+
 ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
                                 const ut__rtri *tris, size_t n_tris, const ut__rline *lines,
                                 size_t n_lines, float *out, ut__raster_counts *counts)
 {
     ut__fx_job j;
+    ut__fx_setup *owned = NULL;
     int n_bands, threads = d->threads > 0 ? d->threads : ctx->threads;
     ut_status st;
     size_t i;
@@ -202,7 +205,13 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     j.out = out;
     j.out_u8 = d->out_u8;
     n_bands = (d->h + UT_BAND_ROWS - 1) / UT_BAND_ROWS;
-    j.setups = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
+    /* kept across renders (each setup is written whole before it is read): no fresh pages
+     * to fault in every frame; an array of its own when no kept block can be had */
+    j.setups = (n_tris ? n_tris : 1) <= SIZE_MAX / sizeof *j.setups
+                   ? ut__keep_arena(ctx, &keep_setups, (n_tris ? n_tris : 1) * sizeof *j.setups)
+                   : NULL;
+    if (!j.setups)
+        j.setups = owned = ut__alloc_array(ctx, n_tris ? n_tris : 1, sizeof *j.setups);
     if (!j.setups) {
         st = ut__nomem(ctx, "triangle setup");
         goto done;
@@ -230,7 +239,7 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
         st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
 done:
-    ut__free(ctx, j.setups);
+    ut__free(ctx, owned);
     ut__free(ctx, j.bin_tris);
     ut__free(ctx, j.bin_start);
     return st;

@@ -380,6 +380,9 @@ static ut_status setup_camera(ref *r)
                              r->sc->n_materials, r->sc->ambient, r->d.lighting);
 }
 
+/* Kept across renders (ut__keep_take / ut__keep_give): the screen triangles. */
+static const ut__keep_tag keep_tris = { "the reference path's triangles" };
+
 ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc *d,
                          ut_image *img, ut_raster_stats *stats, ut__report *rep)
 {
@@ -393,6 +396,11 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
     r.sc = sc;
     r.d = *d;
     r.st = stats;
+    {   /* the triangle array of the last render, kept (given back below) */
+        size_t bytes;
+        r.t = ut__keep_take(ctx, &keep_tris, &bytes);
+        r.cap = bytes / sizeof *r.t;
+    }
     if ((st = setup_camera(&r)) != UT_OK || (st = walk_scene(&r)) != UT_OK)
         goto done;
     t1 = ut__now_ms();
@@ -433,7 +441,7 @@ done:
     ut__free(ctx, r.col);
     ut__free(ctx, r.dep);
     ut__free(ctx, r.shaded);
-    ut__free(ctx, r.t);
+    ut__keep_give(ctx, &keep_tris, r.t, r.cap * sizeof *r.t);
     ut__lightenv_free(ctx, &r.env);
     return st;
 }
