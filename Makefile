@@ -103,7 +103,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench install fuzz clean features contact-sheet spd-sheet regress
+.PHONY: all demo check test bench bench-report install fuzz clean features contact-sheet spd-sheet regress
 all: $(LIB) $(CLI)
 
 ifeq ($(V),1)
@@ -238,6 +238,11 @@ $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIB)
 	$(Q)$(CC) $(ALL_LDFLAGS) -o $@ $^ $(BENCH_LIBS) $(LDLIBS)
 bench: $(BENCH_BIN) $(CLI)
 	@for b in $(BENCH_BIN); do $$b $(BENCH_ARGS) || exit 1; done
+# make bench-report: the same tables into docs/bench/YYYY-MM-DD.md, headed by the machine,
+# compiler, commit and features, and docs/bench/README.md (the index the README links).
+BENCH_REPORT ?= docs/bench/$(shell date +%Y-%m-%d).md
+bench-report: $(BENCH_BIN) $(CLI)
+	@BENCH_ARGS="$(BENCH_ARGS)" CC="$(CC)" sh tools/bench_report.sh $(BENCH_REPORT) $(CLI) $(BENCH_BIN)
 
 # ---- install ----------------------------------------------------------------------------
 install: $(LIB) $(CLI)

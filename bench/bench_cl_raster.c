@@ -1,4 +1,4 @@
-/* bench/bench_cl_raster.c: the Z-buffer kernels against the C rasterizer (issue #7 bench rows).
+/* bench/bench_cl_raster.c: the Z-buffer kernels against the C rasterizer.
  *  - the 100k-triangle teapot at 1024^2, fixed and float Gouraud, float Phong, fixed Phong:
  *    the whole render on the C path at 1 and 2 threads and on --engine cl (PoCL uses every
  *    core: 2 here), and for the kernels the kernel, transfer (upload + download) and host

@@ -1,6 +1,6 @@
-/* bench/bench_fixed.c: the fixed-point path against float (and ref, when built) (issue #4
- * bench rows): ms per frame and error (RMSE, max abs, % of pixels with a channel off by more
- * than 1/255) for subpixel bits 4, 6, 8 x Z bits 16, 24, 32 on
+/* bench/bench_fixed.c: the fixed-point path against float (and ref, when built): ms per frame and
+ * error (RMSE, max abs, % of pixels with a channel off by more than 1/255) for subpixel bits 4, 6,
+ * 8 x Z bits 16, 24, 32 on
  *  - the teapot as a mesh of 10k and 100k triangles (uniform --tess 13 and 40), 256^2,
  *    gouraud (every S x Z) and flat / phong (S 8, Z 24);
  *  - bench_ref.c's z-fighting scene (near/far 1e4) for every Z at S = 8.

@@ -1,11 +1,11 @@
-/* bench/bench_raster.c: rasterizer speed against error (issue #3 bench rows).
+/* bench/bench_raster.c: rasterizer speed against error.
  *  - the teapot at about 1k, 10k, 100k and 1M triangles (uniform --tess 4, 13, 40, 125),
  *    256^2 and 1024^2, flat / gouraud / phong, 1 and 2 threads: ms per frame, Mtri/s, Mpix/s;
  *  - every --ss / --filter setting on the 10k teapot at 256^2 with its RMSE against a 16 x 16
  *    box-filtered reference;
  *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
  *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not);
- *  - the issue #3 target (gouraud, the 100k teapot at 1024^2, utah vs llvmpipe at 1 and 2
+ *  - the llvmpipe target (gouraud, the 100k teapot at 1024^2, utah vs llvmpipe at 1 and 2
  *    threads) frame by frame, so that both sides sample the same phases of a noisy machine:
  *    PAIRS x (a utah frame, an llvmpipe frame), judged by the median of the pairs' ratios;
  *    and, for reference, in alternating rounds of each side's frames back to back;
@@ -218,7 +218,7 @@ static void target_rounds(bench_ctx *b, ut_context *ctx)
     ut_image_free(img);
     ut_scene_free(sc);
 }
-/* The issue #3 target in pairs (see the top of the file): llvmpipe in a child that draws a
+/* The llvmpipe target in pairs (see the top of the file): llvmpipe in a child that draws a
  * frame when told, utah's frame then llvmpipe's, PAIRS times; the target is judged by the
  * median over the pairs of llvmpipe's time / utah's (utah's speed relative to llvmpipe's),
  * each pair taken a moment apart, which a phase change of the machine moves far less than

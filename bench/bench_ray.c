@@ -1,4 +1,4 @@
-/* bench/bench_ray.c: the Whitted ray tracer (issue #6 bench rows):
+/* bench/bench_ray.c: the Whitted ray tracer:
  * (1) raw ray throughput on the teapot at about 1k, 10k, 100k and 1M triangles (uniform
  * tessellation 4, 13, 40, 125 of scenes/teapot.bpt, BVH), one ray per pixel centre of a
  * 512 x 512 view, 1 and 2 threads: primary rays (closest hit) and shadow rays (any hit)

@@ -1,5 +1,5 @@
-/* bench/bench_ref.c: the number paths against the double-precision reference (issue #4 bench
- * rows): ms per frame of the float, fixed (when built) and ref paths, and each fast path's
+/* bench/bench_ref.c: the number paths against the double-precision reference:
+ * ms per frame of the float, fixed (when built) and ref paths, and each fast path's
  * error against ref (RMSE, max abs, % of pixels with a channel off by more than 1/255), on
  *  - the teapot as a mesh of 10k and 100k triangles (uniform --tess 13 and 40), 256^2,
  *    flat / gouraud / phong;

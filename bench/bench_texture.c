@@ -1,12 +1,11 @@
-/* bench/bench_texture.c: texture filtering speed against error (issue #3, Textures).  Spot
- * with its 1024^2 texture (scenes/spot.utah's view), unlit so that only the texture varies,
- * at 512^2 (texels about 1:1 to 4:1 minified) and 128^2 (strongly minified), 1 thread: for
- * each filter the median ms per frame and the RMSE against a 16 x 16-supersampled render
- * with the area filter (each sample averaging its own 1/16-pixel footprint: the box-filtered
- * pixel of the box-reconstructed texture).  The full-image RMSE includes the silhouette
- * aliasing every 1-sample render shares; the "interior" rows count only pixels whose 3 x 3
- * neighbourhood is covered by Spot, which isolates the filter.
- * Usage: bench_texture [--csv FILE] [--reps N] */
+/* bench/bench_texture.c: texture filtering speed against error (docs/rendering.md, "Textures").
+ * Spot with its 1024^2 texture (scenes/spot.utah's view), unlit so that only the texture varies, at
+ * 512^2 (texels about 1:1 to 4:1 minified) and 128^2 (strongly minified), 1 thread: for each filter
+ * the median ms per frame and the RMSE against a 16 x 16-supersampled render with the area filter
+ * (each sample averaging its own 1/16-pixel footprint: the box-filtered pixel of the
+ * box-reconstructed texture).  The full-image RMSE includes the silhouette aliasing every 1-sample
+ * render shares; the "interior" rows count only pixels whose 3 x 3 neighbourhood is covered by
+ * Spot, which isolates the filter. Usage: bench_texture [--csv FILE] [--reps N] */
 #include "bench.h"
 #include "utah.h"
 #include <math.h>

@@ -108,7 +108,7 @@ void      ut__cl_release(cl_mem *m);       /* NULL-safe, sets *m = NULL */
  * remembers the name (ut__cl_test_last_kernel). */
 ut_status ut__cl_kernel(ut_context *ctx, ut__cl *cl, cl_program prog, const char *name,
                         cl_kernel *out);
-/* Scratch kept across renders: host memory (ut__keep_arena's slots UT__KEEP_CL + slot,
+/* Scratch kept across renders: host memory (ut__keep_arena under cl.c's tags, one per slot,
  * kept by the context; NULL if it cannot be had; not zeroed) and device buffers (kept in
  * cl, grown, never shrunk, freed with the state: do not release them).  Slots
  * 0..UT__CL_KEEP-1 of each; the Z-buffer kernels use 0 and 1, the ray tracer host

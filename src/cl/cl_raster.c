@@ -60,10 +60,10 @@ static void release_all(bufs *b)
 }
 
 /* The bands in the order they are taken: bit-reversed (0, n/2, n/4, 3n/4, ... for n a
- * power of two; others skipped).  PoCL's scheduler deals each of its threads a contiguous
- * run of work-groups: in band order the teapot's busy middle rows fell to one thread
- * (2 threads drew 1.3-1.5 times as fast as one); spread, every run gets its share.  (On
- * CPU devices the items now take bands from a counter, this order.) */
+ * power of two; others skipped).  A scheduler that deals each thread a contiguous run of
+ * work-groups (PoCL's) would give a scene's busy middle rows to one thread in band order;
+ * spread, every run gets its share.  CPU devices' work-items take bands from a counter in
+ * this order. */
 static void band_order(uint32_t *order, int n)
 {
     int bits = 0, v, k = 0;

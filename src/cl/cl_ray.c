@@ -141,8 +141,8 @@ static void flatten_nodes(const ut__rt *rt, flat *f)
     }
 }
 
-/* The arrays, in one zeroed block kept across renders (ARENA_FLAT: a frame's
- * fresh calloc'd pages had been 30 % of its page faults). */
+/* The arrays, in one zeroed block kept across renders (ARENA_FLAT), so that a frame does
+ * not fault in fresh pages for them. */
 static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
                          const ut__ray_desc *d, const ut__rt *rt, const ut__rview *v,
                          flat *f)

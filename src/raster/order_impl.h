@@ -13,9 +13,8 @@
 #define NIL ((size_t)-1)
 /* Each screen coordinate is taken to be off by up to 2 EPS S (S: the largest magnitude on that
  * axis), 4 to 8 float spacings: they come from a few float operations (divide, viewport).  A
- * looser band orders nearly touching surfaces by index instead of depth: at 2^-19 the teapot
- * differs from the Z-buffer on 0.1 % (painter) and 0.5 % (BSP) of its pixels, at 2^-22 on
- * 0.003 % and 0.016 % (docs/rendering.md). */
+ * looser band orders more nearly touching surfaces by index instead of depth, so more pixels
+ * differ from the Z-buffer image (test/unit/test_visibility.c bounds the fraction). */
 #define EPS (1.0 / 4194304.0)
 #define FRONT_BIT 1           /* some vertex strictly on the viewer's side */
 #define BACK_BIT 2            /* some vertex strictly on the far side */

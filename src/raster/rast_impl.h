@@ -159,7 +159,7 @@ static inline float ut__rast_depth_offset(const ut__rtri *t, float factor, float
     return factor * m + units * (1.0f / 8388608.0f);
 }
 
-/* Start fetching a triangle's three cache lines (172 bytes). */
+/* Start fetching a triangle's three cache lines (164 bytes). */
 static inline void ut__rast_prefetch(const ut__rtri *t)
 {
 #ifdef __GNUC__

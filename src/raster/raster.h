@@ -1,9 +1,10 @@
 /* src/raster/raster.h: the rasterizer's interface.  It knows nothing of scenes: it takes
  * screen-space triangles and lines and writes an RGBA float image (DESIGN.md: row 0 on top,
  * samples at pixel centres, top-left rule, depth "less").  Never installed.
- * Precision (float path): edge functions in float on coordinates < 2^16 px carry a relative
- * error of about 2^-22 of |E|; shared edges are evaluated identically from both sides
- * (canonical endpoint order), which is what watertightness needs (test_watertight.c). */
+ * Precision (float path): edge functions in double from the float corners (src/raster/edges.h:
+ * exact products, one rounding per sum, so |E| errs by about 2^-52 of its terms); a shared
+ * edge is evaluated from its canonical endpoint order on both sides, so the two values are
+ * exact negations, which is what watertightness needs (test_watertight.c). */
 #ifndef UT_SRC_RASTER_H
 #define UT_SRC_RASTER_H
 #include "../core/core.h"

@@ -42,7 +42,7 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out);
 
 typedef enum ut__obj_kind {
     UT__OBJ_MESH = 1, UT__OBJ_SPHERE, UT__OBJ_CONE, UT__OBJ_PATCHES,
-    UT__OBJ_CURVE,             /* a Bezier chain or B-spline, drawn as lines (issue #5) */
+    UT__OBJ_CURVE,             /* a Bezier chain or B-spline, drawn as lines */
     UT__OBJ_QUADRIC            /* f(x,y,z) = 0 in a box; mesh holds its tessellation */
 } ut__obj_kind;
 

@@ -1,4 +1,4 @@
-/* test/hard/test_fixed_hard.c: the fixed path's hard cases (issue #4): watertight fans and
+/* test/hard/test_fixed_hard.c: the fixed path's hard cases: watertight fans and
  * grids at every subpixel setting 4..8 (oracle: exact integer point-in-polygon on vertices
  * the test snaps itself), coordinates at the edge of the fixed range (exact or rejected,
  * never wrapped), and Z precision at 16 and 24 bits with near/far = 1e4 (z-fighting

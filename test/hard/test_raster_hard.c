@@ -1,4 +1,4 @@
-/* test/hard/test_raster_hard.c: the rasterizer's hard cases (issue #3): huge coordinates
+/* test/hard/test_raster_hard.c: the rasterizer's hard cases: huge coordinates
  * (clipped, never wrapped), near-plane crossings, edge-on and zero-area and sliver
  * triangles, coplanar overlapping faces (deterministic winner), NaN and zero-length normals
  * (no NaN pixels), colour overflow (saturates).  Oracles are analytic. */

@@ -1,7 +1,7 @@
-/* test/hard/test_surface_hard.c: the hard cases of issue #5: coincident control points, a
- * patch whose corners all coincide, cusps, parameters exactly at knots and at 1.0, very
- * small and very large patches (1e-6 and 1e6 units), and a tolerance below float
- * resolution (clamped with a warning; it terminates). */
+/* test/hard/test_surface_hard.c: the hard cases of curves and surfaces: coincident control points,
+ * a patch whose corners all coincide, cusps, parameters exactly at knots and at 1.0, very small and
+ * very large patches (1e-6 and 1e6 units), and a tolerance below float resolution (clamped with a
+ * warning; it terminates). */
 #include "helpers.h"
 #include "geom/geom.h"
 #include <math.h>

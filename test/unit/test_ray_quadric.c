@@ -1,5 +1,5 @@
-/* test/unit/test_ray_quadric.c: the ray tracer intersects .utah quadrics directly (issue #5:
- * "the ray tracer intersects them directly"): a quadric sphere traces like the sphere
+/* test/unit/test_ray_quadric.c: the ray tracer intersects .utah quadrics directly, not
+ * through a tessellation: a quadric sphere traces like the sphere
  * primitive, and the surface is exactly the part of f = 0 inside the object's box. */
 #include "helpers.h"
 #include <math.h>

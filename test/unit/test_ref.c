@@ -267,12 +267,12 @@ static err compare(const ut_image *a, const ut_image *b)
 }
 
 /* The float path's error on the teapot (scenes/demo.utah at 160 x 120, float images), per
- * mode, and the ref path's independence of the thread count.  Measured (docs/rendering.md,
- * "Reference path"): flat 0 (both light once per face in double and every coverage decision
- * agrees), gouraud RMSE 1.6e-7 and max 8.0e-6, phong 1.6e-7 and 8.6e-6 (float interpolation
- * and float vertices), no pixel beyond 1/255.  The bounds leave ten times that: RMSE < 2e-6,
- * max < 1e-4, and still no pixel beyond 1/255 (a sample that flips coverage on the silhouette
- * would break all three: the float path then no longer agrees with exact coverage here). */
+ * mode, and the ref path's independence of the thread count.  Measured: flat 0 (both light once per
+ * face in double and every coverage decision agrees), gouraud RMSE 1.6e-7 and max 8.0e-6,
+ * phong 1.6e-7 and 8.6e-6 (float interpolation and float vertices), no pixel beyond 1/255.  The
+ * bounds leave ten times that: RMSE < 2e-6, max < 1e-4, and still no pixel beyond 1/255 (a sample
+ * that flips coverage on the silhouette would break all three: the float path then no longer agrees
+ * with exact coverage here). */
 static void test_float_vs_ref_teapot(void **state)
 {
     static const ut_mode modes[3] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
