@@ -475,16 +475,12 @@ static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb
         int ss = sc->cfg[UT_RY_C_SS], a, b;
         for (b = 0; b < ss; b++)
             for (a = 0; a < ss; a++) {
-                eye_ray(sc, x + (a + 0.5) / ss, y + (b + 0.5) / ss, &r);
+                eye_ray(sc, ut__subsample(x, a, ss), ut__subsample(y, b, ss), &r);
                 cnt[UT_RY_K_EYE]++;
                 trace_tree(sc, cnt, &r, c);
-                acc[0] += c[0];
-                acc[1] += c[1];
-                acc[2] += c[2];
+                ut__acc3(acc, c);
             }
-        acc[0] /= ss * ss;
-        acc[1] /= ss * ss;
-        acc[2] /= ss * ss;
+        ut__div3(acc, ss * ss);
     }
     rgb[3 * (size_t)item] = (float)acc[0];
     rgb[3 * (size_t)item + 1] = (float)acc[1];

@@ -454,10 +454,7 @@ static void float_row(const flsetup *s, int na, int flags, int y, int yb, int W,
         }
         return;
     }
-    while (xa <= xb && !IN3(xa))
-        xa++;
-    while (xb > xa && !IN3(xb))
-        xb--;
+    UT__NARROW_RUN(xa, xb, IN3);
     for (x = xa; x <= xb; x++) {
         double px = x + 0.5;
         SAMPLE(x, e0->A * px + r0 + e0->C, e1->A * px + r1 + e1->C, e2->A * px + r2 + e2->C);

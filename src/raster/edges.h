@@ -227,4 +227,16 @@ UT_INL ut_u8 ut__fx_u8(ut_i64 c)
     ut_i64 v = c < 0 ? 0 : (c + ((ut_i64)1 << (UT_FX_CF - 1))) >> UT_FX_CF;
     return (ut_u8)(v > 255 ? 255 : v);
 }
+
+/* Narrow the candidate run [xa, xb] of a row from its ends to the first and last sample that
+ * INSIDE(x) accepts: each edge value is monotone along a row, so the samples between are
+ * inside too (the float rows of rows.c and kernels/zbuf.cl). */
+#define UT__NARROW_RUN(xa, xb, INSIDE)                                                      \
+    do {                                                                                    \
+        while ((xa) <= (xb) && !INSIDE(xa))                                                 \
+            (xa)++;                                                                         \
+        while ((xb) > (xa) && !INSIDE(xb))                                                  \
+            (xb)--;                                                                         \
+    } while (0)
+
 #endif

@@ -298,12 +298,8 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
             /* Each edge value is monotone along the row (an exact product, then two
              * roundings, and rounding is monotone), so the covered samples form one
              * interval: find its ends, and the samples between need no test. */
-            if (!il) {
-                while (xa <= xb && !INSIDE3(xa))
-                    xa++;
-                while (xb > xa && !INSIDE3(xb))
-                    xb--;
-            }
+            if (!il)
+                UT__NARROW_RUN(xa, xb, INSIDE3);
             for (x = xa; x <= xb; x++) {
                 double px = x + 0.5;
                 if (il && (!owns(d, owner, x, y) || !INSIDE3(x)))

@@ -402,6 +402,28 @@ UT_INL ut__d3 ut__quadric_surface(UT_G const double *q, ut__d3 d, ut__d3 p)
     return n;
 }
 
+/* Supersampling (not under --spd): sample a of ss across the pixel from x sits at the centre
+ * of its 1/ss part; a pixel is the box mean of its ss x ss samples, summed in row order then
+ * divided once. */
+UT_INL double ut__subsample(int x, int a, int ss)
+{
+    return x + (a + 0.5) / ss;
+}
+
+UT_INL void ut__acc3(double acc[3], const double c[3])
+{
+    acc[0] += c[0];
+    acc[1] += c[1];
+    acc[2] += c[2];
+}
+
+UT_INL void ut__div3(double acc[3], int n)
+{
+    acc[0] /= n;
+    acc[1] /= n;
+    acc[2] /= n;
+}
+
 /* p moved off its surface along unit n by an amount proportional to the magnitude of the
  * coordinates involved (scale), 2^-40 of it: about 4000 times the double rounding error of
  * the hit point, so no self-hit, without a global epsilon. */

@@ -490,14 +490,10 @@ static void tile_task(void *user, size_t i, int wi)
             double acc[3] = { 0, 0, 0 }, c[3];
             for (b = 0; b < ss; b++)
                 for (a = 0; a < ss; a++) {
-                    sample(jb, w, x + (a + 0.5) / ss, y + (b + 0.5) / ss, c);
-                    acc[0] += c[0];
-                    acc[1] += c[1];
-                    acc[2] += c[2];
+                    sample(jb, w, ut__subsample(x, a, ss), ut__subsample(y, b, ss), c);
+                    ut__acc3(acc, c);
                 }
-            acc[0] /= ss * ss;
-            acc[1] /= ss * ss;
-            acc[2] /= ss * ss;
+            ut__div3(acc, ss * ss);
             put_pixel(jb, x, y, acc);
         }
 }
