@@ -1,6 +1,6 @@
 # utah: GNU Makefile.  Targets: all (default), demo, check, bench, regress, install
 # PREFIX=DIR, fuzz, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
-# build/san), FEATURES="png exr cl" (default: whatever pkg-config finds), VARIANT (a plain C
+# build/san), FEATURES="png exr cl assimp" (default: whatever pkg-config finds), VARIANT (a plain C
 # twin, in build/VARIANT: nosimd, nowide, noint128), CC, PREFIX, FUZZ_SECONDS.
 .SUFFIXES:
 .DELETE_ON_ERROR:
@@ -37,11 +37,11 @@ endif
 # ---- optional features, found by pkg-config -------------------------------------------
 have = $(shell $(PKG_CONFIG) --exists $(1) 2>/dev/null && echo yes)
 AUTO_FEATURES := $(if $(call have,libpng),png) $(if $(call have,OpenEXR),exr) \
-                 $(if $(call have,OpenCL),cl)
+                 $(if $(call have,OpenCL),cl) $(if $(call have,assimp),assimp)
 FEATURES   ?= $(strip $(AUTO_FEATURES))
 override FEATURES := $(sort $(FEATURES))
-ifneq ($(filter-out png exr cl,$(FEATURES)),)
-$(error FEATURES may hold png, exr and cl only, not '$(filter-out png exr cl,$(FEATURES))')
+ifneq ($(filter-out png exr cl assimp,$(FEATURES)),)
+$(error FEATURES may hold png, exr, cl and assimp only, not '$(filter-out png exr cl assimp,$(FEATURES))')
 endif
 FEAT_CFLAGS :=
 FEAT_LIBS   :=
@@ -66,7 +66,7 @@ EXR_LIBS    := $(shell $(PKG_CONFIG) --libs OpenEXR | tr ' ' '\n' | grep -E '^-L
 # -isystem: OpenEXR's headers use anonymous unions, which -pedantic C99 would warn about.
 FEAT_CFLAGS += -DUT_HAVE_EXR $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags-only-I OpenEXR))
 FEAT_LIBS   += $(EXR_LIBS)
-PC_LIBS     += $(EXR_LIBS)
+PC_REQUIRES += OpenEXR
 else
 $(info utah: feature exr is OFF (OpenEXR not found or not in FEATURES): EXR output disabled; apt-get install libopenexr-dev)
 endif
@@ -79,6 +79,16 @@ FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs OpenCL)
 PC_REQUIRES += OpenCL
 else
 $(info utah: feature cl is OFF (OpenCL not found or not in FEATURES): --engine cl disabled; apt-get install ocl-icd-opencl-dev opencl-headers pocl-opencl-icd)
+endif
+ifneq ($(filter assimp,$(FEATURES)),)
+ifneq ($(call have,assimp),yes)
+$(error FEATURES names assimp but pkg-config finds no assimp: apt-get install libassimp-dev)
+endif
+FEAT_CFLAGS += -DUT_HAVE_ASSIMP $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags assimp))
+FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs assimp)
+PC_REQUIRES += assimp
+else
+$(info utah: feature assimp is OFF (assimp not found or not in FEATURES): glTF, Collada, 3DS, FBX ... not read; apt-get install libassimp-dev)
 endif
 
 WARN     := -std=c99 -Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
@@ -131,7 +141,8 @@ $(LIB): $(LIB_OBJ)
 	@$(if $(Q),echo "  AR      $@")
 	$(Q)ar rcs $@ $^
 
-CLI_OBJ  := $(BUILD)/obj/tools/utah.o $(BUILD)/obj/tools/cli_scene.o $(BUILD)/obj/tools/cli_tools.o
+CLI_OBJ  := $(BUILD)/obj/tools/utah.o $(BUILD)/obj/tools/cli_scene.o $(BUILD)/obj/tools/cli_tools.o \
+            $(BUILD)/obj/tools/cli_stats.o $(BUILD)/obj/tools/json.o
 $(CLI): $(CLI_OBJ) $(LIB)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)

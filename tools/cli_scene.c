@@ -8,20 +8,6 @@ static void print_vec(const char *label, ut_vec3d v)
     printf("%s%.6g %.6g %.6g", label, v.x, v.y, v.z);
 }
 
-static void json_plan(const ut_render_plan *p)
-{
-    printf("\"model\":{\"renderer\":\"%s\",\"zbuffer\":%s,\"zbuffer_bytes\":%lu,\"immediate\":%s,"
-           "\"sample_buffer_bytes\":%lu,"
-           "\"lighting\":%s,\"lights\":%lu,\"shadow_rays\":%s,\"secondary_rays\":%s,"
-           "\"opencl\":%s,\"tessellation\":%s}",
-           p->renderer, p->zbuffer ? "true" : "false", (unsigned long)p->zbuffer_bytes,
-           p->immediate ? "true" : "false",
-           (unsigned long)p->sample_buffer_bytes, p->lighting ? "true" : "false",
-           (unsigned long)p->lights_used, p->shadow_rays ? "true" : "false",
-           p->secondary_rays ? "true" : "false", p->opencl ? "true" : "false",
-           p->tessellation ? "true" : "false");
-}
-
 static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const ut_scene_info *inf)
 {
     printf("render: %dx%d, mode %s, visibility %s, view %s, path %s, %d thread(s)\n", o->width,
@@ -48,6 +34,24 @@ static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const u
         printf("not supported in this build: %s\n", p->why_unsupported);
 }
 
+int scene_setup(ut_context *ctx, const cli *c, ut_scene *sc)
+{
+    ut_status st = UT_OK;
+    const char *w;
+    size_t i;
+    for (i = 0; !c->quiet && (w = ut_scene_warning(sc, i)) != NULL; i++)
+        fprintf(stderr, "utah: warning: %s\n", w);
+    if (c->have_crease)
+        st = ut_scene_set_crease(sc, c->crease);
+    if (st == UT_OK && c->have_xf)
+        st = ut_scene_transform_objects(sc, &c->xf);
+    if (st != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    return 0;
+}
+
 int cmd_info(ut_context *ctx, cli *c)
 {
     ut_scene *sc = NULL;
@@ -56,6 +60,7 @@ int cmd_info(ut_context *ctx, cli *c)
     ut_render_plan plan;
     ut_status st;
     size_t i;
+    int rc;
     if (c->devices && !c->scene) {       /* the OpenCL devices, numbered as --cl-device */
         ut_cl_device_info dv[64];
         size_t n = 0;
@@ -72,10 +77,8 @@ int cmd_info(ut_context *ctx, cli *c)
         return usage_error("info", "needs a SCENE file (or --devices)%s", "");
     if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
         return fail(ctx, st);
-    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
-        ut_scene_free(sc);
-        return fail(ctx, st);
-    }
+    if ((rc = scene_setup(ctx, c, sc)) != 0)
+        return rc;
     ut_scene_get_info(sc, &inf);
     printf("scene: %s\n", c->scene);
     printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu, curves %lu, "
@@ -84,6 +87,10 @@ int cmd_info(ut_context *ctx, cli *c)
            (unsigned long)inf.curves, (unsigned long)inf.quadrics);
     printf("triangles: %lu, vertices: %lu, patches: %lu\n", (unsigned long)inf.triangles,
            (unsigned long)inf.vertices, (unsigned long)inf.patches);
+    if (inf.smoothed_meshes || inf.repaired_normals)
+        printf("normals: %lu generated in %lu mesh(es), %lu zero-length given ones "
+               "replaced\n", (unsigned long)inf.generated_normals,
+               (unsigned long)inf.smoothed_meshes, (unsigned long)inf.repaired_normals);
     if (inf.bounds_min.x <= inf.bounds_max.x) {
         print_vec("bounds: ", inf.bounds_min);
         print_vec(" .. ", inf.bounds_max);
@@ -128,24 +135,31 @@ int cmd_info(ut_context *ctx, cli *c)
     return 0;
 }
 
-/* "\rutah: rendering  45%" on stderr, at most once per percent. */
-typedef struct progress_state { int last; } progress_state;
-static void show_progress(void *user, double f)
+/* "\rutah: rendering  45%  ETA 12 s" on stderr, at most once per percent; the estimate
+ * (elapsed time scaled by what is left) once a second has passed; 100% ends the line with the
+ * time taken. */
+typedef struct progress_state { int last; double t0; } progress_state;
+static bool show_progress(void *user, double f)
 {
     progress_state *p = user;
     int pc = (int)(f * 100);
+    double el = (now_ms() - p->t0) / 1000;
     if (pc == p->last)
-        return;
+        return true;
     p->last = pc;
-    fprintf(stderr, "\rutah: rendering %3d%%", pc);
     if (pc >= 100)
-        fputc('\n', stderr);
+        fprintf(stderr, "\rutah: rendering 100%%  (%.1f s)          \n", el);
+    else if (el >= 1 && f > 0.01)
+        fprintf(stderr, "\rutah: rendering %3d%%  ETA %.0f s     ", pc, el * (1 - f) / f);
+    else
+        fprintf(stderr, "\rutah: rendering %3d%%", pc);
     fflush(stderr);
+    return true;
 }
 
 int cmd_render(ut_context *ctx, cli *c)
 {
-    progress_state ps = { -1 };
+    progress_state ps = { -1, 0 };
     ut_scene *sc = NULL;
     ut_image *img = NULL;
     ut_render_opts o;
@@ -165,8 +179,8 @@ int cmd_render(ut_context *ctx, cli *c)
     t_parse = now_ms() - t_parse;
     if (st != UT_OK)
         return fail(ctx, st);
-    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK)
-        goto out;
+    if ((rc = scene_setup(ctx, c, sc)) != 0)
+        return rc;
     if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK)
         goto out;
     {
@@ -187,11 +201,14 @@ int cmd_render(ut_context *ctx, cli *c)
                                c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &img)) != UT_OK)
         goto out;
     if (verbose) {
+        ps.t0 = now_ms();
         o.progress.fn = show_progress;
         o.progress.user = &ps;
     }
     if ((st = ut_render(ctx, sc, &o, img, &rs)) != UT_OK)
         goto out;
+    if (rs.warning && !c->quiet)
+        fprintf(stderr, "utah: warning: %s: %s\n", c->scene, rs.warning);
     t_write = now_ms();
     st = ut_image_write(img, c->out, &c->w);
     t_write = now_ms() - t_write;
@@ -201,60 +218,8 @@ int cmd_render(ut_context *ctx, cli *c)
     if (verbose)
         fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, o.width, o.height,
                 t1);
-    if (c->stats) {
-        printf("{\"scene\":\"%s\",\"output\":\"%s\",\"width\":%d,\"height\":%d,\"mode\":\"%s\","
-               "\"visibility\":\"%s\",\"path\":\"%s\",\"engine\":\"%s\",\"threads\":%d,"
-               "\"parse_ms\":%.3f,\"setup_ms\":%.3f,\"render_ms\":%.3f,\"write_ms\":%.3f,"
-               "\"triangles_in\":%lu,\"triangles_clipped_away\":%lu,\"triangles_split\":%lu,"
-               "\"triangles_culled\":%lu,\"triangles_drawn\":%lu,\"lines_drawn\":%lu,"
-               "\"corners_reused\":%lu,\"pixels_shaded\":%lu,"
-               "\"depth_tests\":%lu,\"depth_passes\":%lu,\"bytes_allocated\":%lu,"
-               "\"order_splits\":%lu,\"bsp_nodes\":%lu,",
-               c->scene, c->out, o.width, o.height, ut_mode_name(o.mode),
-               ut_visibility_name(o.raster.visibility), ut_path_name(o.raster.path), rs.engine,
-               o.threads, t_parse, rs.setup_ms, rs.render_ms, t_write,
-               (unsigned long)(o.mode == UT_MODE_RAY ? rs.ray.triangles : rs.raster.triangles_in),
-               (unsigned long)rs.raster.triangles_clipped_away,
-               (unsigned long)rs.raster.triangles_split, (unsigned long)rs.raster.triangles_culled,
-               (unsigned long)rs.raster.triangles_drawn, (unsigned long)rs.raster.lines_drawn,
-               (unsigned long)rs.raster.corners_reused, (unsigned long)rs.raster.pixels_shaded,
-               (unsigned long)rs.raster.depth_tests, (unsigned long)rs.raster.depth_passes,
-               (unsigned long)rs.bytes_allocated, (unsigned long)rs.raster.order_splits,
-               (unsigned long)rs.raster.bsp_nodes);
-        if (o.mode == UT_MODE_RAY)
-            printf("\"accel\":\"%s\",\"spd\":%s,\"depth\":%d,\"primitives\":%lu,"
-                   "\"accel_build_ms\":%.3f,\"accel_bytes\":%lu,\"accel_nodes\":%lu,"
-                   "\"rays_eye\":%lu,\"rays_eye_hit\":%lu,\"rays_reflect\":%lu,"
-                   "\"rays_refract\":%lu,\"rays_shadow\":%lu,\"tests_triangle\":%lu,"
-                   "\"tests_sphere\":%lu,\"tests_cone\":%lu,\"tests_quadric\":%lu,"
-                   "\"accel_node_tests\":%lu,",
-                   o.ray.accel == UT_ACCEL_GRID   ? "grid"
-                   : o.ray.accel == UT_ACCEL_NONE ? "none"
-                                                  : "bvh",
-                   o.ray.spd ? "true" : "false", o.ray.depth, (unsigned long)rs.ray.primitives,
-                   rs.ray.build_ms, (unsigned long)rs.ray.accel_bytes, (unsigned long)rs.ray.nodes,
-                   (unsigned long)rs.ray.eye, (unsigned long)rs.ray.eye_hit,
-                   (unsigned long)rs.ray.reflect, (unsigned long)rs.ray.refract,
-                   (unsigned long)rs.ray.shadow, (unsigned long)rs.ray.tests_triangle,
-                   (unsigned long)rs.ray.tests_sphere, (unsigned long)rs.ray.tests_cone,
-                   (unsigned long)rs.ray.tests_quadric, (unsigned long)rs.ray.node_tests);
-        if (rs.hw.machine) {
-            char hj[4096];
-            ut_hw_report_json(&rs.hw, hj, sizeof hj);
-            printf("\"hw\":%s,", hj);
-        }
-        if (o.engine.kind == UT_ENGINE_CL)
-            printf("\"cl_build_ms\":%.3f,\"cl_cache\":\"%s\",\"cl_upload_ms\":%.3f,"
-                   "\"cl_kernel_ms\":%.3f,\"cl_download_ms\":%.3f,", rs.cl.build_ms,
-                   rs.cl.cache == 1 ? "hit" : rs.cl.cache == 2 ? "miss" : "unused",
-                   rs.cl.upload_ms, rs.cl.kernel_ms, rs.cl.download_ms);
-        if (o.raster.path == UT_PATH_FIXED)
-            printf("\"fixed_muls\":%lu,\"fixed_adds\":%lu,\"fixed_lookups\":%lu,",
-                   (unsigned long)rs.raster.fixed_muls, (unsigned long)rs.raster.fixed_adds,
-                   (unsigned long)rs.raster.fixed_lookups);
-        json_plan(&rs.plan);
-        printf("}\n");
-    }
+    if (c->stats)
+        print_render_stats(c, &o, &rs, t_parse, t_write);
     if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
         char ht[4096];
         ut_hw_report_text(&rs.hw, ht, sizeof ht);
@@ -285,6 +250,7 @@ int cmd_mesh(ut_context *ctx, cli *c)
     ut_tess_opts to;
     ut_tess_stats ts;
     ut_status st;
+    int rc;
     size_t n = c->out ? strlen(c->out) : 0;
     if (!c->scene || !c->out)
         return usage_error(c->cmd, "needs IN and -o OUT.obj%s", "");
@@ -294,10 +260,8 @@ int cmd_mesh(ut_context *ctx, cli *c)
         return usage_error(c->cmd, "give --tess or --tol, not both%s", "");
     if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
         return fail(ctx, st);
-    if (c->have_xf && (st = ut_scene_transform_objects(sc, &c->xf)) != UT_OK) {
-        ut_scene_free(sc);
-        return fail(ctx, st);
-    }
+    if ((rc = scene_setup(ctx, c, sc)) != 0)
+        return rc;
     memset(&to, 0, sizeof to);
     to.tess = c->o.tess.n;
     to.tol = c->o.tess.tol;
@@ -313,14 +277,24 @@ int cmd_mesh(ut_context *ctx, cli *c)
     if (ts.tol_clamped && !c->quiet)
         fprintf(stderr, "utah mesh: warning: the tolerance is below float resolution; "
                 "clamped to %g\n", ts.tol);
-    if (c->stats)
-        printf("{\"input\":\"%s\",\"output\":\"%s\",\"triangles\":%lu,\"vertices\":%lu,"
-               "\"patches\":%lu,\"tess\":%d,\"tol\":%.6g,\"tol_clamped\":%s,"
-               "\"max_error\":%.6g,\"rms_error\":%.6g,\"max_normal_deg\":%.6g,"
-               "\"samples\":%lu,\"tess_ms\":%.3f}\n", c->scene, c->out,
-               (unsigned long)ts.triangles, (unsigned long)ts.vertices,
-               (unsigned long)ts.patches, c->o.tess.n, ts.tol, ts.tol_clamped ? "true" : "false",
-               ts.max_error, ts.rms_error, ts.max_normal_deg, (unsigned long)ts.samples, ts.ms);
+    if (c->stats) {
+        jw w;
+        jw_begin(&w, stdout);
+        jw_str(&w, "input", c->scene);
+        jw_str(&w, "output", c->out);
+        jw_int(&w, "triangles", (unsigned long)ts.triangles);
+        jw_int(&w, "vertices", (unsigned long)ts.vertices);
+        jw_int(&w, "patches", (unsigned long)ts.patches);
+        jw_sint(&w, "tess", c->o.tess.n);
+        jw_numg(&w, "tol", ts.tol);
+        jw_bool(&w, "tol_clamped", ts.tol_clamped);
+        jw_numg(&w, "max_error", ts.max_error);
+        jw_numg(&w, "rms_error", ts.rms_error);
+        jw_numg(&w, "max_normal_deg", ts.max_normal_deg);
+        jw_int(&w, "samples", (unsigned long)ts.samples);
+        jw_num(&w, "tess_ms", ts.ms, 3);
+        jw_end(&w);
+    }
     return 0;
 }
 

@@ -17,6 +17,10 @@ int cmd_hw(int argc, char **argv)
     memset(&vd, 0, sizeof vd);
     if (!m || m[0] == '-')
         return usage_error("hw", "needs a report: tms34020 | sgi-gtx | i860 | vram%s", "");
+    if (argc > 3 && strcmp(m, "vram") && (!strcmp(m, "tms34020") || !strcmp(m, "sgi-gtx") ||
+                                          !strcmp(m, "i860")))
+        return usage_error("hw", "the %s report takes no options: its figures are the published "
+                           "cases (-W -H --bpp --hz are for the vram report)", m);
     for (k = 3; k < argc; k++) {
         const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
         char *end = NULL;

@@ -8,19 +8,22 @@
 #include <time.h>
 #include <unistd.h>
 
-static const char usage_text[] =
-    "usage: utah COMMAND ...\n"
+static const char commands_text[] =
     "  utah render SCENE -o OUT [options]   render to OUT (.png .exr .ppm .rgbx)\n"
     "  utah info SCENE [options]            what the scene holds and what a render models\n"
     "  utah info --devices                  the OpenCL devices --engine cl can use\n"
     "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
-    "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]\n"
+    "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease D] [--flip] [--stats]\n"
     "                                       tessellate patches and surfaces to an OBJ mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
+    "                                       (only vram takes options)\n"
     "  utah bench [SUITE] [--csv F]         speed against error (runs what make bench built)\n"
-    "  utah --version | --help\n"
-    "render/info options:\n"
-    "  -W N -H N            size (default: the scene's, else 256 x 256)\n"
+    "  utah --version | --help | COMMAND --help\n"
+    ;
+static const char options_text[] =
+    "options (render, info; --opt=value and -W640 forms too; -- ends the options):\n"
+    "  -W N -H N            size (default: the scene's, else 256 x 256; one alone keeps\n"
+    "                       the scene's aspect)\n"
     "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray\n"
     "  --visibility V       zbuffer | painter | bsp\n"
     "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits\n"
@@ -38,6 +41,8 @@ static const char usage_text[] =
     "  --accel A            bvh | grid | none (ray mode)\n"
     "  --spd                SPD timing protocol (ray mode)\n"
     "  --tess N | --tol E   patch tessellation\n"
+    "  --crease DEG|off     vertex normals for meshes without them: faces within DEG\n"
+    "                       (0..180) are smoothed together (default 60, or the scene's)\n"
     "  --engine cpu|cl      --cl-device N (from 0, as `utah info --devices` lists them;\n"
     "                       default: UTAH_CL_DEVICE, else the first CPU device)\n"
     "  --threads N --depth N\n"
@@ -48,8 +53,55 @@ static const char usage_text[] =
     "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
     "  --stats              one JSON line of timings, counts and what was modelled\n"
     "  --progress | --quiet\n"
+    ;
+static const char exit_text[] =
     "exit status: 0 ok, 1 bad input or failed check, 2 bad usage, 3 missing feature\n";
 
+/* utah CMD --help: the command's usage, and the options it takes. */
+static const struct { const char *cmd, *text; bool options; } help_text[] = {
+    { "render", "usage: utah render SCENE -o OUT [options]\n"
+                "  render SCENE to OUT (.png .exr .ppm .rgbx, by extension)\n", true },
+    { "info", "usage: utah info SCENE [options]\n"
+              "  what SCENE holds and what a render with these options models\n"
+              "usage: utah info --devices\n"
+              "  the OpenCL devices --engine cl can use, numbered for --cl-device\n", true },
+    { "diff", "usage: utah diff A B [--max-rmse X] [-W N -H N]\n"
+              "  per-channel and overall RMSE, PSNR and max abs error of two images; with\n"
+              "  --max-rmse, exit 1 when the overall RMSE exceeds X; -W/-H give the size of\n"
+              "  raw .rgbx inputs\n", false },
+    { "mesh", "usage: utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease DEG|off] [--flip] "
+              "[--stats]\n"
+              "  every object of IN (patches and surfaces tessellated) as one OBJ mesh; --stats\n"
+              "  prints one JSON line with the triangle count and the tessellation error\n",
+      false },
+    { "hw", "usage: utah hw tms34020|sgi-gtx|i860\n"
+            "       utah hw vram [-W N -H N --bpp N --hz F]\n"
+            "  a machine model's headline figures beside the published ones (docs/hardware.md);\n"
+            "  the tms34020, sgi-gtx and i860 figures are the published cases and take no\n"
+            "  options; -W -H --bpp --hz set the screen and refresh rate of the vram report\n",
+      false },
+    { "bench", "usage: utah bench [SUITE] [--csv F] [--reps N]\n"
+               "  run the speed-against-error programs `make bench` built beside this binary\n"
+               "  SUITE: parse io raster visibility texture tess ray hw fixed ref (default: all)\n",
+      false },
+};
+
+static void print_help(FILE *f, const char *cmd)
+{
+    size_t i;
+    for (i = 0; i < sizeof help_text / sizeof help_text[0]; i++)
+        if (!strcmp(help_text[i].cmd, cmd)) {
+            fputs(help_text[i].text, f);
+            if (help_text[i].options)
+                fputs(options_text, f);
+            fputs(exit_text, f);
+            return;
+        }
+    fputs("usage: utah COMMAND ...\n", f);
+    fputs(commands_text, f);
+    fputs(options_text, f);
+    fputs(exit_text, f);
+}
 
 double now_ms(void)
 {
@@ -62,7 +114,7 @@ int usage_error(const char *cmd, const char *fmt, const char *arg)
 {
     fprintf(stderr, "utah %s: ", cmd);
     fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\n(utah --help lists the options)\n");
+    fprintf(stderr, "\n(utah %s --help lists its options)\n", cmd);
     return EXIT_USAGE;
 }
 
@@ -150,31 +202,144 @@ static bool parse_xf(const char *flag, const char *v, ut_mat4d *m)
     return true;
 }
 
-/* Parse argv[2..] into c; returns 0 or an exit code. */
-static int parse_args(cli *c, int argc, char **argv)
+/* The options that take a value (as the next word, "--opt=value" or "-W640"). */
+static const char *const value_opts[] = {
+    "-o", "-W", "-H", "--mode", "--visibility", "--view", "--path", "--filter", "--fb", "--hw",
+    "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
+    "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
+    "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
+    "--reps", "--bpp", "--hz"
+};
+
+static bool takes_value(const char *opt, size_t len)
+{
+    size_t i;
+    for (i = 0; i < sizeof value_opts / sizeof value_opts[0]; i++)
+        if (strlen(value_opts[i]) == len && !strncmp(value_opts[i], opt, len))
+            return true;
+    return false;
+}
+
+int normalize_args(int argc, char **argv, argvec *av)
 {
     int i;
-    for (i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        bool ok = true, takes = true;
-#define ENUM_OPT(flag, parser, field)                                     \
-    if (!strcmp(a, flag)) {                                               \
-        if (!v || !parser(v, &c->o.field))                                \
-            return usage_error(c->cmd, "unknown value for " flag ": '%s'", v ? v : "(none)"); \
-        i++;                                                              \
-        continue;                                                         \
+    bool ended = false;
+    av->n = 0;
+    av->v = malloc((size_t)(2 * argc + 1) * sizeof *av->v);
+    av->operand = calloc((size_t)(2 * argc + 1), sizeof *av->operand);
+    av->own = malloc((size_t)(argc + 1) * sizeof *av->own);
+    av->n_own = 0;
+    if (!av->v || !av->operand || !av->own) {
+        fprintf(stderr, "utah: out of memory\n");
+        return EXIT_BAD_INPUT;
     }
-        ENUM_OPT("--mode", ut_mode_parse, mode)
-        ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility)
-        ENUM_OPT("--view", ut_view_parse, view)
-        ENUM_OPT("--path", ut_path_parse, raster.path)
-        ENUM_OPT("--filter", ut_filter_parse, raster.filter)
-        ENUM_OPT("--fb", ut_fb_format_parse, fb.format)
-        ENUM_OPT("--hw", ut_hw_parse, fb.hw)
-        ENUM_OPT("--lighting", ut_lighting_parse, lighting)
-        ENUM_OPT("--accel", ut_accel_parse, ray.accel)
-        ENUM_OPT("--engine", ut_engine_parse, engine.kind)
+    for (i = 0; i < argc; i++) {
+        char *a = argv[i];
+        const char *eq = strchr(a, '=');
+        if (i < 2 || ended || a[0] != '-' || !a[1]) {
+            av->operand[av->n] = i >= 2 && (ended || a[0] != '-' || !a[1]);
+            av->v[av->n++] = a;
+        } else if (!strcmp(a, "--")) {
+            ended = true;
+        } else if (a[1] == '-' && eq) {               /* --opt=value */
+            size_t len = (size_t)(eq - a);
+            char *name;
+            if (!takes_value(a, len)) {
+                fprintf(stderr, "utah %s: option '%.*s' takes no value\n(utah %s --help lists "
+                        "its options)\n", argv[1], (int)len, a, argv[1]);
+                return EXIT_USAGE;
+            }
+            if (!(name = malloc(len + 1))) {
+                fprintf(stderr, "utah: out of memory\n");
+                return EXIT_BAD_INPUT;
+            }
+            memcpy(name, a, len);
+            name[len] = '\0';
+            av->own[av->n_own++] = name;
+            av->v[av->n++] = name;
+            av->v[av->n++] = (char *)eq + 1;
+        } else if (a[1] != '-' && a[2] && takes_value(a, 2)) {   /* -W640 */
+            char *name = malloc(3);
+            if (!name) {
+                fprintf(stderr, "utah: out of memory\n");
+                return EXIT_BAD_INPUT;
+            }
+            memcpy(name, a, 2);
+            name[2] = '\0';
+            av->own[av->n_own++] = name;
+            av->v[av->n++] = name;
+            av->v[av->n++] = a + 2;
+        } else {
+            av->v[av->n++] = a;
+        }
+    }
+    av->v[av->n] = NULL;
+    return 0;
+}
+
+void free_args(argvec *av)
+{
+    int i;
+    for (i = 0; av->own && i < av->n_own; i++)
+        free(av->own[i]);
+    free(av->own);
+    free(av->v);
+    free(av->operand);
+}
+
+/* A flag without a value: set it in c; false if a is none. */
+static bool flag_opt(cli *c, const char *a)
+{
+    if (!strcmp(a, "--dither")) c->o.fb.dither = true;
+    else if (!strcmp(a, "--depth-cue")) c->o.lines.depth_cue = true;
+    else if (!strcmp(a, "--perspective-color")) c->o.raster.perspective_color = true;
+    else if (!strcmp(a, "--spd")) c->o.ray.spd = true;
+    else if (!strcmp(a, "--stats")) c->stats = true;
+    else if (!strcmp(a, "--devices")) c->devices = true;
+    else if (!strcmp(a, "--flip")) c->flip = true;
+    else if (!strcmp(a, "--progress")) c->progress = true;
+    else if (!strcmp(a, "--quiet")) c->quiet = true;
+    else if (!strcmp(a, "--png16")) c->w.png_bits = 16;
+    else if (!strcmp(a, "--exr-float")) c->w.exr_float = true;
+    else if (!strcmp(a, "--srgb")) c->w.srgb = true;
+    else return false;
+    return true;
+}
+
+/* Parse the words after the command into c; returns 0 or an exit code. */
+static int parse_args(cli *c, const argvec *av)
+{
+    int i;
+    for (i = 2; i < av->n; i++) {
+        const char *a = av->v[i];
+        const char *v = i + 1 < av->n ? av->v[i + 1] : NULL;
+        bool ok = true, takes = true;
+        if (av->operand[i]) {
+            if (!c->scene) c->scene = a;
+            else if (!c->second) c->second = a;
+            else return usage_error(c->cmd, "unexpected argument '%s'", a);
+            continue;
+        }
+#define ENUM_OPT(flag, parser, field, allowed)                                  \
+    if (!strcmp(a, flag)) {                                                     \
+        if (!v || !parser(v, &c->o.field)) {                                    \
+            fprintf(stderr, "utah %s: unknown value for " flag ": '%s' (expected one of: " \
+                    allowed ")\n", c->cmd, v ? v : "(none)");                  \
+            return EXIT_USAGE;                                                  \
+        }                                                                       \
+        i++;                                                                    \
+        continue;                                                               \
+    }
+        ENUM_OPT("--mode", ut_mode_parse, mode, "wire hidden unlit flat gouraud phong ray")
+        ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, "zbuffer painter bsp")
+        ENUM_OPT("--view", ut_view_parse, view, "object camera")
+        ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
+        ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5")
+        ENUM_OPT("--fb", ut_fb_format_parse, fb.format, "rgba8 rgb555 rgb565")
+        ENUM_OPT("--hw", ut_hw_parse, fb.hw, "none tms34020 sgi-gtx i860")
+        ENUM_OPT("--lighting", ut_lighting_parse, lighting, "phong phong-reflect hw2")
+        ENUM_OPT("--accel", ut_accel_parse, ray.accel, "bvh grid none")
+        ENUM_OPT("--engine", ut_engine_parse, engine.kind, "cpu cl")
 #undef ENUM_OPT
         if (!strcmp(a, "--rotate") || !strcmp(a, "--translate") || !strcmp(a, "--scale") ||
             !strcmp(a, "--shear")) {
@@ -209,6 +374,13 @@ static int parse_args(cli *c, int argc, char **argv)
             c->o.raster.bsp_root = h ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
         } else if (!strcmp(a, "--tess")) {
             ok = parse_int(v, 1, 1024, &c->o.tess.n);
+        } else if (!strcmp(a, "--crease")) {
+            c->have_crease = true;
+            if (v && !strcmp(v, "off"))
+                c->crease = UT_CREASE_OFF;
+            else if (!parse_num(v, &c->crease) || c->crease < 0 || c->crease > 180)
+                return usage_error(c->cmd, "bad value for --crease: '%s' (expected degrees "
+                                   "0..180, or off)", v ? v : "(none)");
         } else if (!strcmp(a, "--tol")) {
             ok = parse_num(v, &c->o.tess.tol) && c->o.tess.tol > 0;
         } else if (!strcmp(a, "--cl-device")) {
@@ -224,35 +396,29 @@ static int parse_args(cli *c, int argc, char **argv)
             ok = parse_num(v, &f) && f > 0 && f <= 1000;
             c->o.lines.offset = (float)f;
         } else if (!strcmp(a, "--target")) {
-            ok = v && (!strcmp(v, "rgbaf32") || !strcmp(v, "rgba8"));
-            if (ok)
-                c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+            if (!v || (strcmp(v, "rgbaf32") && strcmp(v, "rgba8")))
+                return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
+                                   "rgbaf32 rgba8)", v ? v : "(none)");
+            c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
         } else if (!strcmp(a, "--max-rmse")) {
             ok = parse_num(v, &c->max_rmse) && c->max_rmse >= 0;
             c->have_max_rmse = true;
         } else {
             takes = false;
-            if (!strcmp(a, "--dither")) c->o.fb.dither = true;
-            else if (!strcmp(a, "--depth-cue")) c->o.lines.depth_cue = true;
-            else if (!strcmp(a, "--perspective-color")) c->o.raster.perspective_color = true;
-            else if (!strcmp(a, "--spd")) c->o.ray.spd = true;
-            else if (!strcmp(a, "--stats")) c->stats = true;
-            else if (!strcmp(a, "--devices")) c->devices = true;
-            else if (!strcmp(a, "--flip")) c->flip = true;
-            else if (!strcmp(a, "--progress")) c->progress = true;
-            else if (!strcmp(a, "--quiet")) c->quiet = true;
-            else if (!strcmp(a, "--png16")) c->w.png_bits = 16;
-            else if (!strcmp(a, "--exr-float")) c->w.exr_float = true;
-            else if (!strcmp(a, "--srgb")) c->w.srgb = true;
-            else if (a[0] == '-' && a[1])
+            if (!flag_opt(c, a))
                 return usage_error(c->cmd, "unknown option '%s'", a);
-            else if (!c->scene) c->scene = a;
-            else if (!c->second) c->second = a;
-            else return usage_error(c->cmd, "unexpected argument '%s'", a);
         }
         if (takes) {
-            if (!ok)
-                return usage_error(c->cmd, "bad value for %s", a);
+            if (!v) {
+                fprintf(stderr, "utah %s: %s needs a value\n(utah %s --help lists its "
+                        "options)\n", c->cmd, a, c->cmd);
+                return EXIT_USAGE;
+            }
+            if (!ok) {
+                fprintf(stderr, "utah %s: bad value for %s: '%s'\n(utah %s --help lists its "
+                        "options)\n", c->cmd, a, v, c->cmd);
+                return EXIT_USAGE;
+            }
             i++;
         }
     }
@@ -345,41 +511,41 @@ static int env_config(ut_context_desc *d, char *cache, size_t cap)
     return 0;
 }
 
-int main(int argc, char **argv)
+/* Is --help or -h among the options (not after --)? */
+static bool wants_help(const argvec *av)
+{
+    int i;
+    for (i = 2; i < av->n; i++)
+        if (!av->operand[i] && (!strcmp(av->v[i], "--help") || !strcmp(av->v[i], "-h")))
+            return true;
+    return false;
+}
+
+static int run(argvec *av)
 {
     ut_context *ctx = NULL;
     ut_context_desc desc;
     char cache[PATH_MAX];
     cli c;
     int rc;
-    if (argc < 2) {
-        fputs(usage_text, stderr);
-        return EXIT_USAGE;
-    }
-    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-        fputs(usage_text, stdout);
-        return 0;
-    }
-    if (!strcmp(argv[1], "--version")) {
-        printf("utah %s (features:%s%s%s)\n", UT_VERSION_STRING,
-               ut_feature_available(UT_FEATURE_PNG) ? " png" : "",
-               ut_feature_available(UT_FEATURE_EXR) ? " exr" : "",
-               ut_feature_available(UT_FEATURE_OPENCL) ? " cl" : "");
-        return 0;
-    }
     memset(&c, 0, sizeof c);
-    c.cmd = argv[1];
+    c.cmd = av->v[1];
     c.xf = ut_m4d_identity();
     if (strcmp(c.cmd, "render") && strcmp(c.cmd, "info") && strcmp(c.cmd, "diff") &&
         strcmp(c.cmd, "mesh") && strcmp(c.cmd, "hw") && strcmp(c.cmd, "bench")) {
-        fprintf(stderr, "utah: unknown command '%s'\n%s", c.cmd, usage_text);
+        fprintf(stderr, "utah: unknown command '%s'\n", c.cmd);
+        print_help(stderr, "");
         return EXIT_USAGE;
     }
+    if (wants_help(av)) {                /* only helps: never runs the command */
+        print_help(stdout, c.cmd);
+        return 0;
+    }
     if (!strcmp(c.cmd, "hw"))
-        return cmd_hw(argc, argv);
+        return cmd_hw(av->n, av->v);
     if (!strcmp(c.cmd, "bench"))
-        return cmd_bench(argc, argv);
-    if ((rc = parse_args(&c, argc, argv)) != 0)
+        return cmd_bench(av->n, av->v);
+    if ((rc = parse_args(&c, av)) != 0)
         return rc;
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
@@ -398,5 +564,34 @@ int main(int argc, char **argv)
     else
         rc = cmd_diff(ctx, &c);
     ut_context_destroy(ctx);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    argvec av;
+    int rc;
+    if (argc < 2) {
+        fputs("usage: utah COMMAND ...\n", stderr);
+        fputs(commands_text, stderr);
+        return EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        print_help(stdout, argc > 2 ? argv[2] : "");
+        return 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("utah %s (library %s; features:%s%s%s%s)\n", UT_VERSION_STRING, ut_version(),
+               ut_feature_available(UT_FEATURE_PNG) ? " png" : "",
+               ut_feature_available(UT_FEATURE_EXR) ? " exr" : "",
+               ut_feature_available(UT_FEATURE_OPENCL) ? " cl" : "",
+               ut_feature_available(UT_FEATURE_ASSIMP) ? " assimp" : "");
+        return 0;
+    }
+    memset(&av, 0, sizeof av);
+    rc = normalize_args(argc, argv, &av);
+    if (rc == 0)
+        rc = run(&av);
+    free_args(&av);
     return rc;
 }

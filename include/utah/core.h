@@ -14,6 +14,10 @@ extern "C" {
 #define UT_VERSION_MINOR 1
 #define UT_VERSION_PATCH 0
 #define UT_VERSION_STRING "0.1.0"
+/* The version of the library linked in (the header's macros say what was compiled against):
+ * "MAJOR.MINOR.PATCH", and MAJOR * 10000 + MINOR * 100 + PATCH. */
+const char *ut_version(void);
+int         ut_version_number(void);
 
 /* Every fallible call returns one of these; ut_last_error(ctx) holds the message. */
 typedef enum ut_status {
@@ -23,7 +27,8 @@ typedef enum ut_status {
     UT_ERR_NOMEM,        /* an allocation failed; nothing was left half-built */
     UT_ERR_RANGE,        /* an option or value outside its documented range (names the field) */
     UT_ERR_UNSUPPORTED,  /* feature not built in (libpng, OpenEXR, OpenCL) or not implemented yet */
-    UT_ERR_IO            /* open, read, write or rename failed (the message has errno's text) */
+    UT_ERR_IO,           /* open, read, write or rename failed (the message has errno's text) */
+    UT_ERR_CANCELLED     /* the progress callback asked to stop (ut_render) */
 } ut_status;
 
 /* A short constant name for st ("UT_ERR_PARSE"); never NULL. */
@@ -82,7 +87,8 @@ int         ut_context_threads(const ut_context *ctx);
 typedef enum ut_feature {
     UT_FEATURE_PNG = 1,      /* libpng: .png read and write */
     UT_FEATURE_EXR = 2,      /* OpenEXR's C library (OpenEXRCore): .exr read and write */
-    UT_FEATURE_OPENCL = 4    /* OpenCL ICD loader: --engine cl */
+    UT_FEATURE_OPENCL = 4,   /* OpenCL ICD loader: --engine cl */
+    UT_FEATURE_ASSIMP = 8    /* assimp: glTF, Collada, 3DS, FBX ... scene files */
 } ut_feature;
 bool        ut_feature_available(ut_feature f);
 /* The Debian package that provides f ("libpng-dev"), for "install X" messages. */

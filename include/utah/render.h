@@ -81,16 +81,20 @@ typedef struct ut_engine_opts {
     int       cl_device;           /* OpenCL device N + 1 (ut_cl_devices' numbering); 0 -> the
                                       context's (ut_context_desc.cl_device) */
 } ut_engine_opts;
-/* Progress: called on the thread that called ut_render, with the fraction done in [0, 1],
- * a few hundred times at most per render.  fn NULL: none. */
+/* Progress: called on the thread that called ut_render, with the fraction done in [0, 1]
+ * (never decreasing, the last call 1 on success), a few hundred times at most per render.
+ * Return true to go on, false to cancel: the CPU engines stop within a band, tile or
+ * preparation chunk (the OpenCL engines after their current enqueue), ut_render returns
+ * UT_ERR_CANCELLED and the image's contents are unspecified.  fn NULL: none. */
 typedef struct ut_progress {
-    void (*fn)(void *user, double fraction);
+    bool (*fn)(void *user, double fraction);
     void  *user;
 } ut_progress;
 
 /* Every field: 0 = the documented default (ut_render_opts_resolve fills them in). */
 typedef struct ut_render_opts {
-    int            width, height;  /* px; 0 -> the scene's size, else 256 x 256 */
+    int            width, height;  /* px; both 0 -> the scene's size, else 256 x 256; one
+                                      0 -> from the other at the scene's aspect (else 1) */
     ut_mode        mode;           /* 0 -> the scene's, else flat */
     ut_view        view;           /* 0 -> camera if the scene has one, else object */
     ut_lighting    lighting;       /* 0 -> phong */
@@ -208,6 +212,9 @@ typedef struct ut_render_stats {
     ut_ray_stats    ray;
     ut_cl_stats     cl;
     ut_hw_report    hw;           /* --hw: the cycle report of the frame (utah/hw.h) */
+    /* Why a render of a scene with geometry drew nothing (every triangle clipped away, edge-on
+     * or below the sample spacing; no eye ray hit), or NULL.  A static string. */
+    const char     *warning;
 } ut_render_stats;
 
 /* Render sc into img (RGBA8 or RGBAF32; its size is the render size, and opts->width/height,

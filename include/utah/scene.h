@@ -1,6 +1,7 @@
 /* utah/scene.h: meshes, primitives, materials, lights, cameras and scenes, and loading
- * scene files (.tri .idx .obj .nff .bpt .utah; docs/formats.md).  World space is
- * right-handed; a camera is from/at/up, a full vertical field of view and a near plane. */
+ * scene files (.tri .idx .obj .nff .bpt .utah .ply .stl .off; docs/formats.md).  World
+ * space is right-handed; a camera is from/at/up, a full vertical field of view and a near
+ * plane. */
 #ifndef UTAH_SCENE_H
 #define UTAH_SCENE_H
 #include "core.h"
@@ -33,6 +34,17 @@ typedef struct ut_mesh_desc {
 ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *desc, ut_mesh **out);
 void      ut_mesh_free(ut_mesh *mesh);                   /* NULL: no-op */
 void      ut_mesh_get(const ut_mesh *mesh, ut_mesh_desc *out);
+
+/* Vertex normals for a mesh's corners that have none (docs/formats.md, "Vertex normals"):
+ * the angle-weighted mean of the unit normals of the faces around the vertex (welded by
+ * exact position) whose normals are within crease_deg of the corner's own face normal, so
+ * edges sharper than the crease stay sharp.  0 keeps every edge sharp, 180 smooths them
+ * all.  Given normals are kept; zero-length ones are replaced.  Corners whose face has no
+ * neighbour within the crease keep the face normal.  A crease outside [0, 180] gives
+ * UT_ERR_RANGE.  The result is a new mesh (the input is unchanged). */
+#define UT_CREASE_DEFAULT 60.0
+#define UT_CREASE_OFF     (-1.0)
+ut_status ut_mesh_smooth_normals(const ut_mesh *mesh, double crease_deg, ut_mesh **out);
 
 /* ---- materials, lights, cameras (plain data) ---- */
 typedef struct ut_material {
@@ -69,8 +81,10 @@ typedef struct ut_scene ut_scene;
 ut_status ut_scene_create(ut_context *ctx, ut_scene **out);
 void      ut_scene_free(ut_scene *sc);                   /* NULL: no-op */
 
-/* Load a scene file, choosing the reader by extension (.tri .idx .obj .nff .bpt .utah, case-
- * insensitive).  Errors read "FILE:LINE: expected X, found Y"; nothing is returned on failure. */
+/* Load a scene file, choosing the reader by extension (.tri .idx .obj .nff .bpt .utah .ply
+ * .stl .off, case-insensitive).  Errors read "FILE:LINE: expected X, found Y" ("FILE: byte
+ * N: ..." in a binary body); nothing is returned on failure.  Input that is read but cannot
+ * be honoured as written is reported by ut_scene_warning. */
 ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out);
 /* The same, from memory; name is used in messages and picks the reader by its extension. */
 ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *data, size_t size,
@@ -91,6 +105,12 @@ void      ut_scene_set_background(ut_scene *sc, ut_vec3f rgb);
 ut_status ut_scene_transform_objects(ut_scene *sc, const ut_mat4d *m);
 /* The scene's own image size (0, 0: none). */
 void      ut_scene_set_size(ut_scene *sc, int width, int height);
+/* The crease angle of every mesh object whose vertex normals utah generates (not NFF
+ * polygons, whose format says they are flat), overriding the files' "crease" statements,
+ * and of meshes added later; their normals are generated again.  crease_deg in [0, 180],
+ * or UT_CREASE_OFF: no generated normals (faceted, as the file gives them).  Anything else
+ * gives UT_ERR_RANGE and changes nothing.  The default is UT_CREASE_DEFAULT. */
+ut_status ut_scene_set_crease(ut_scene *sc, double crease_deg);
 
 /* ---- textures (docs/rendering.md, "Textures") ----
  * Texture coordinates (u, v) have v up, as .obj "vt": (0, 0) is the bottom-left corner of the
@@ -155,8 +175,16 @@ typedef struct ut_scene_info {
     size_t   transparent_materials;          /* transmit > 0 */
     size_t   reflective_materials;           /* ks > 0 */
     size_t   curves, quadrics;               /* .utah bezier/bspline; quadric */
+    size_t   smoothed_meshes;                /* mesh objects with generated vertex normals */
+    size_t   generated_normals;              /* normals generated in them */
+    size_t   repaired_normals;               /* zero-length given normals replaced */
 } ut_scene_info;
 void ut_scene_get_info(const ut_scene *sc, ut_scene_info *out);
+/* Warning i of the scene (0, 1, ... until NULL): what loading read but could not honour as
+ * written, e.g. "a.obj:2: material library 'a.mtl' not found: the faces use the default
+ * material".  At most 64 are kept; then one more says that later ones were dropped.  The
+ * strings live as long as the scene. */
+const char *ut_scene_warning(const ut_scene *sc, size_t i);
 /* Light i (0 <= i < lights), material i; false when out of range. */
 bool ut_scene_get_light(const ut_scene *sc, size_t i, ut_light *out);
 bool ut_scene_get_material(const ut_scene *sc, size_t i, ut_material *out);

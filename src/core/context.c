@@ -334,6 +334,12 @@ bool ut_feature_available(ut_feature f)
 #else
         return false;
 #endif
+    case UT_FEATURE_ASSIMP:
+#ifdef UT_HAVE_ASSIMP
+        return true;
+#else
+        return false;
+#endif
     }
     return false;
 }
@@ -344,6 +350,14 @@ const char *ut_feature_package(ut_feature f)
     case UT_FEATURE_PNG: return "libpng-dev";
     case UT_FEATURE_EXR: return "libopenexr-dev";
     case UT_FEATURE_OPENCL: return "ocl-icd-opencl-dev opencl-headers pocl-opencl-icd";
+    case UT_FEATURE_ASSIMP: return "libassimp-dev";
     }
     return "?";
+}
+
+const char *ut_version(void) { return UT_VERSION_STRING; }
+
+int ut_version_number(void)
+{
+    return UT_VERSION_MAJOR * 10000 + UT_VERSION_MINOR * 100 + UT_VERSION_PATCH;
 }

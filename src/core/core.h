@@ -61,7 +61,13 @@ struct ut_context {
     struct { const ut__ext_class *cls; void *state; } ext[UT__EXT_SLOTS];
     const char  *test_off[UT__TEST_SWITCHES];   /* switched-off paths, by name */
     ut__keep     keep[UT__KEEP_SLOTS];
+    bool         cancelled;            /* a render's progress callback asked to stop */
 };
+
+/* Stop handing out the items of parallel loops (a cancelled render): the running ones
+ * finish, the rest are skipped, until ut__cancel_reset.  Calling thread only. */
+void ut__cancel(ut_context *ctx);
+void ut__cancel_reset(ut_context *ctx);
 
 /* Test hook: on = false switches off the fast path `name` for ctx's later calls (so a
  * test can compare the results with and without it); on = true switches it back.  name

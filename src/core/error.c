@@ -13,6 +13,7 @@ const char *ut_status_name(ut_status st)
     case UT_ERR_RANGE: return "UT_ERR_RANGE";
     case UT_ERR_UNSUPPORTED: return "UT_ERR_UNSUPPORTED";
     case UT_ERR_IO: return "UT_ERR_IO";
+    case UT_ERR_CANCELLED: return "UT_ERR_CANCELLED";
     }
     return "UT_ERR_UNKNOWN";
 }

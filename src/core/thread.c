@@ -137,13 +137,15 @@ ut_status ut__parallel_for_progress(ut_context *ctx, int threads, size_t n, ut__
     if (threads <= 0)
         threads = ctx->threads;
     if (threads <= 1 || n <= 1) {
-        for (i = 0; i < n; i++) {
+        for (i = 0; i < n && !ctx->cancelled; i++) {
             fn(user, i, 0);
             if (progress)
                 progress(progress_user, i + 1, n);
         }
         return UT_OK;
     }
+    if (ctx->cancelled)
+        return UT_OK;
     if (!ctx->pool) {
         ut_status st = pool_create(ctx, ctx->threads > threads ? ctx->threads - 1 : threads - 1);
         if (st != UT_OK)
@@ -166,5 +168,26 @@ ut_status ut__parallel_for_progress(ut_context *ctx, int threads, size_t n, ut__
     while (pl->finished < pl->n)
         pthread_cond_wait(&pl->done, &pl->mu);
     pthread_mutex_unlock(&pl->mu);
+    if (progress && !ctx->cancelled)       /* the last items may have finished on workers */
+        progress(progress_user, n, n);
     return UT_OK;
+}
+
+void ut__cancel(ut_context *ctx)
+{
+    ut__pool *pl = ctx->pool;
+    ctx->cancelled = true;
+    if (!pl)
+        return;
+    pthread_mutex_lock(&pl->mu);
+    if (pl->next < pl->n)
+        pl->n = pl->next;                  /* the job is the items handed out so far */
+    if (pl->finished >= pl->n)
+        pthread_cond_broadcast(&pl->done);
+    pthread_mutex_unlock(&pl->mu);
+}
+
+void ut__cancel_reset(ut_context *ctx)
+{
+    ctx->cancelled = false;
 }

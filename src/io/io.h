@@ -32,6 +32,9 @@ void ut__lex_next_line(ut__lex *lx);
  * token is copied NUL-terminated into buf (cap bytes; longer tokens are an error).  On end
  * of line/input: error "expected <what>, found end of line/file". */
 ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, const char *what);
+/* The rest of the line up to a comment, blanks trimmed, into buf (may be empty; unprintable
+ * characters replaced by '?'); longer than cap - 1 is an error naming what. */
+ut_status ut__lex_rest(ut__lex *lx, char *buf, size_t cap, const char *what);
 /* Peek the next token without consuming it (same rules); false at end of line/input. */
 bool ut__lex_peek(ut__lex *lx, bool cross_lines, char *buf, size_t cap);
 /* A finite decimal number; NaN, Inf, overflow or trailing junk are errors naming what. */
@@ -79,12 +82,14 @@ typedef struct ut__read_state {
     ut_scene   *sc;
     ut_mat4d    xf;            /* object to world for objects read now */
     int         material;      /* -1: the file's own colours or the default material */
+    double      crease;        /* for meshes read now (.utah "crease"; UT_CREASE_OFF: none) */
     int         depth;         /* include depth */
     const char *dir;           /* directory of the including file, for relative includes */
 } ut__read_state;
 
-/* Finish mb into a mesh object with rs's transform and material and append it to rs->sc
- * (on failure nothing is appended; mb is left for the caller to free). */
+/* Finish mb into a mesh object with rs's transform, material and crease (its missing vertex
+ * normals generated) and append it to rs->sc (on failure nothing is appended; mb is left
+ * for the caller to free). */
 ut_status ut__push_mesh(ut__mesh_builder *mb, const ut__read_state *rs);
 
 /* The per-format readers: parse lx's whole input into rs->sc.  On failure the scene may hold
@@ -95,9 +100,25 @@ ut_status ut__read_obj(ut__lex *lx, ut__read_state *rs);
 ut_status ut__read_nff(ut__lex *lx, ut__read_state *rs);
 ut_status ut__read_bpt(ut__lex *lx, ut__read_state *rs);
 ut_status ut__read_utah(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_ply(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_stl(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_off(ut__lex *lx, ut__read_state *rs);
+/* The formats read through assimp (rd_assimp.c): is name's extension one, and read it (from
+ * path itself when data is NULL, so that its side files are found; else from memory).
+ * Without the assimp feature: UT_ERR_UNSUPPORTED naming the package. */
+bool      ut__assimp_ext(const char *name);
+ut_status ut__read_assimp(ut_context *ctx, const char *path, const char *data, size_t n,
+                          ut__read_state *rs);
 /* The curve and surface statements of .utah (rd_utah_geom.c): is kw one, and read it. */
 bool      ut__utah_geom_keyword(const char *kw);
 ut_status ut__read_utah_geom(ut__lex *lx, ut__read_state *rs, const char *kw);
+/* A material library (rd_mtl.c): its materials added to rs->sc under their names (found
+ * with ut__find_material), textures relative to the library's folder. */
+ut_status ut__read_mtl(ut_context *ctx, const char *path, ut__read_state *rs);
+/* The latest material named name, or -2 when there is none. */
+int       ut__find_material(const ut_scene *sc, const char *name);
+/* dir/file, or file when it is absolute or dir is empty (NULL: no memory). */
+char     *ut__path_join(ut_context *ctx, const char *dir, const char *file);
 /* Read data (named name) by the extension of name into rs. */
 ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
                        ut__read_state *rs);

@@ -89,6 +89,25 @@ void ut__lex_next_line(ut__lex *lx)
     }
 }
 
+ut_status ut__lex_rest(ut__lex *lx, char *buf, size_t cap, const char *what)
+{
+    const char *a, *b;
+    ut__lex_skip(lx, false);
+    a = b = lx->p;
+    while (b < lx->end && *b != '\n' && (!lx->comment || *b != lx->comment))
+        b++;
+    lx->p = b;
+    while (b > a && (b[-1] == ' ' || b[-1] == '\t' || b[-1] == '\r'))
+        b--;
+    if ((size_t)(b - a) >= cap)
+        return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s of at most %lu characters", what,
+                            (unsigned long)cap - 1);
+    memcpy(buf, a, (size_t)(b - a));
+    buf[b - a] = '\0';
+    ut__printable(buf);
+    return UT_OK;
+}
+
 static size_t token_len(const ut__lex *lx)
 {
     const char *q = lx->p;

@@ -1,9 +1,12 @@
-/* src/io/load.c: scene loading: the reader for a file's extension (.tri .idx .obj .nff .bpt
- * .utah), include files resolved against the including file's folder, nested at most
- * UT__MAX_INCLUDE_DEPTH deep, and whole scenes from a path or from memory.  A failed load
- * frees everything it read. */
+/* src/io/load.c: scene loading: the reader for a file's extension (UT__SCENE_EXTS), include
+ * files resolved against the including file's folder, nested at most UT__MAX_INCLUDE_DEPTH
+ * deep, and whole scenes from a path or from memory.  A failed load frees everything it
+ * read. */
 #include "io.h"
 #include <string.h>
+
+#define UT__SCENE_EXTS \
+    ".tri .idx .obj .nff .bpt .utah .ply .stl .off, or through assimp .gltf .glb .dae .3ds .fbx ..."
 
 ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
                        ut__read_state *rs)
@@ -22,18 +25,27 @@ ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size
         return ut__read_bpt(&lx, rs);
     if (ut__has_ext(name, "utah"))
         return ut__read_utah(&lx, rs);
-    return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected .tri .idx .obj .nff "
-                    ".bpt .utah)", name);
+    if (ut__has_ext(name, "ply"))
+        return ut__read_ply(&lx, rs);
+    if (ut__has_ext(name, "stl"))
+        return ut__read_stl(&lx, rs);
+    if (ut__has_ext(name, "off"))
+        return ut__read_off(&lx, rs);
+    if (ut__assimp_ext(name))
+        return ut__read_assimp(ctx, name, data, n, rs);
+    return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected " UT__SCENE_EXTS
+                    ")", name);
 }
 
 static bool known_scene_ext(const char *name)
 {
-    static const char *const ext[] = { "tri", "idx", "obj", "nff", "bpt", "utah" };
+    static const char *const ext[] = { "tri", "idx", "obj", "nff", "bpt", "utah", "ply", "stl",
+                                       "off" };
     size_t i;
     for (i = 0; i < sizeof ext / sizeof ext[0]; i++)
         if (ut__has_ext(name, ext[i]))
             return true;
-    return false;
+    return ut__assimp_ext(name);
 }
 
 ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
@@ -47,8 +59,8 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
         return ut__fail(ctx, UT_ERR_RANGE, "%s: includes nested deeper than %d (a cycle?)",
                         path, UT__MAX_INCLUDE_DEPTH);
     if (!known_scene_ext(path))
-        return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected .tri .idx .obj "
-                        ".nff .bpt .utah)", path);
+        return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected " UT__SCENE_EXTS
+                        ")", path);
     if (path[0] != '/' && rs->dir && rs->dir[0]) {
         size_t ld = strlen(rs->dir), lp = strlen(path);
         full = ut__alloc(ctx, ld + lp + 2);
@@ -73,7 +85,10 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
     sub = *rs;
     sub.depth = rs->depth + 1;
     sub.dir = dir;
-    st = ut__read_any(ctx, use, data, n, &sub);
+    if (ut__assimp_ext(use))         /* assimp opens the file itself, for its side files */
+        st = ut__read_assimp(ctx, use, NULL, 0, &sub);
+    else
+        st = ut__read_any(ctx, use, data, n, &sub);
 done:
     ut__free(ctx, dir);
     ut__free(ctx, data);
@@ -87,6 +102,7 @@ static void state_init(ut__read_state *rs, ut_scene *sc)
     rs->sc = sc;
     rs->xf = ut_m4d_identity();
     rs->material = -1;
+    rs->crease = sc->crease;
     rs->dir = "";
 }
 
@@ -143,9 +159,12 @@ ut_status ut__push_mesh(ut__mesh_builder *mb, const ut__read_state *rs)
     o.kind = UT__OBJ_MESH;
     o.material = rs->material;
     o.xf = rs->xf;
+    o.smooth = true;
+    o.crease = rs->crease;
     if ((st = ut__mb_finish(mb, &o.mesh)) != UT_OK)
         return st;
-    if ((st = ut__scene_push(rs->sc, &o)) != UT_OK)
+    o.n_given_normals = o.mesh->n_normals;
+    if ((st = ut__object_smooth(&o)) != UT_OK || (st = ut__scene_push(rs->sc, &o)) != UT_OK)
         ut_mesh_free(o.mesh);
     return st;
 }

@@ -376,6 +376,13 @@ static ut_status read_all(nff_reader *r)
 {
     ut__lex *lx = r->lx;
     ut_status st;
+    char first[16];
+    ut__lex_skip(lx, true);
+    if (ut__lex_peek(lx, true, first, sizeof first) && ut__word_is(first, "nff"))
+        return ut__lex_fail(lx, UT_ERR_UNSUPPORTED, "expected Eric Haines' NFF (the SPD format: "
+                            "v, b, l, f, c, s, p, pp), found the header 'nff' of Sense8's "
+                            "WorldToolKit NFF, a different format that utah does not read "
+                            "(convert it to .obj, e.g. with assimp)");
     while (!ut__lex_eof(lx)) {
         char kw[16];
         if ((st = ut__lex_word(lx, true, kw, sizeof kw, "an NFF entity")) != UT_OK)
@@ -414,16 +421,37 @@ static ut_status read_all(nff_reader *r)
     return r->has_view ? set_camera(r) : UT_OK;
 }
 
+/* The SPD README's light scaling, the NFF default (NFF gives no intensities): each of the
+ * file's n lights, and the scene's ambient Ia, at sqrt(n) / (2 n), so that n lights sum to
+ * sqrt(n) / 2 and a plain render does not saturate. */
+static void scale_lights(ut_scene *sc, size_t first)
+{
+    size_t i, n = sc->n_lights - first;
+    double f;
+    if (n == 0)
+        return;
+    f = sqrt((double)n) / (2.0 * (double)n);
+    for (i = first; i < sc->n_lights; i++) {
+        sc->lights[i].color.x *= (float)f;
+        sc->lights[i].color.y *= (float)f;
+        sc->lights[i].color.z *= (float)f;
+    }
+    sc->ambient = f;
+}
+
 ut_status ut__read_nff(ut__lex *lx, ut__read_state *rs)
 {
     nff_reader r;
     ut_status st;
+    size_t first_light = rs->sc->n_lights;
     memset(&r, 0, sizeof r);
     r.lx = lx;
     r.rs = rs;
     r.material = r.mb_material = rs->material;
     ut__mb_init(&r.mb, lx->ctx);
     st = read_all(&r);
+    if (st == UT_OK)
+        scale_lights(rs->sc, first_light);
     ut__mb_free(&r.mb);
     ut__free(lx->ctx, r.pv);
     ut__free(lx->ctx, r.pn);

@@ -1,9 +1,9 @@
-/* src/io/rd_obj.c: Wavefront .obj geometry (docs/formats.md, ".obj"): v, vt, vn and f with
- * every corner form (v, v/t, v//n, v/t/n), 1-based and negative (relative) indices, polygons
- * ear-clipped into triangles.  One mesh per file.  Statements other than v/vt/vn/f (o, g, s,
- * usemtl, mtllib, l, p, curves ...) are skipped, as OBJ readers conventionally do; but a
- * malformed number or index in v/vt/vn/f is an error, and so is an index of 0 or outside
- * the elements defined so far. */
+/* src/io/rd_obj.c: Wavefront .obj geometry (docs/formats.md, ".obj"): v (with optional vertex
+ * colours), vt, vn and f with every corner form (v, v/t, v//n, v/t/n), 1-based and negative
+ * (relative) indices, polygons ear-clipped into triangles; mtllib and usemtl (materials from
+ * rd_mtl.c).  One mesh per material used.  Other statements (o, g, s, l, p, curves ...) are
+ * skipped, as OBJ readers conventionally do; but a malformed number or index in v/vt/vn/f is
+ * an error, and so is an index of 0 or outside the elements defined so far. */
 #include "io.h"
 #include <string.h>
 
@@ -11,33 +11,79 @@
 
 typedef struct obj_reader {
     ut__lex          *lx;
+    ut__read_state   *rs;
     ut__mesh_builder  mb;
     uint32_t         *fv, *ft, *fn;          /* the current face's corners */
     size_t            cap_fv, cap_ft, cap_fn;
     size_t            n_faces;
+    ut_vec3f         *vcol;                  /* per position, when has_vcol */
+    bool             *vcol_set;
+    size_t            cap_vcol, cap_vcol_set;
+    bool              has_vcol;
+    int               material;              /* usemtl's, or -1 */
+    int              *tri_mat;               /* per triangle */
+    size_t            cap_tri_mat;
 } obj_reader;
 
-/* "v x y z [w | r g b]": w (rational curves) and vertex colours (a common extension) are
- * checked as numbers and dropped. */
+/* "v x y z [w]" or "v x y z r g b [a]": w (rational curves) is checked and dropped; a vertex
+ * colour (0..1, or 0..255 when a component is above 1) colours the faces around it. */
 static ut_status st_v(obj_reader *r)
 {
     ut__lex *lx = r->lx;
     ut_vec3f p;
     ut_status st;
+    double e[4];
     int extra = 0;
     if ((st = ut__lex_float(lx, false, &p.x, "x after 'v'")) != UT_OK ||
         (st = ut__lex_float(lx, false, &p.y, "y after 'v'")) != UT_OK ||
         (st = ut__lex_float(lx, false, &p.z, "z after 'v'")) != UT_OK)
         return st;
     while (extra < 4 && !ut__lex_eol(lx)) {
-        double d;
-        if ((st = ut__lex_double(lx, false, &d, "w or a colour after 'v x y z'")) != UT_OK)
+        if ((st = ut__lex_double(lx, false, &e[extra], "w or a colour after 'v x y z'")) != UT_OK)
             return st;
         extra++;
     }
     if ((st = ut__lex_need_eol(lx, "'v' and its numbers")) != UT_OK)
         return st;
-    return ut__mb_position(&r->mb, p);
+    if ((st = ut__mb_position(&r->mb, p)) != UT_OK)
+        return st;
+    if (extra >= 3) {
+        size_t i = r->mb.n_positions - 1;
+        bool big = e[0] > 1 || e[1] > 1 || e[2] > 1;
+        int k;
+        if ((st = ut__grow(lx->ctx, (void **)&r->vcol, &r->cap_vcol, i + 1, sizeof *r->vcol)) ||
+            (st = ut__grow(lx->ctx, (void **)&r->vcol_set, &r->cap_vcol_set, i + 1,
+                           sizeof *r->vcol_set)))
+            return st;
+        for (k = 0; k < 3; k++) {
+            double c = big ? e[k] / 255 : e[k];
+            if (!(c >= 0 && c <= 1))
+                return ut__lex_fail(lx, UT_ERR_RANGE, "expected a vertex colour in 0..1 (or "
+                                    "0..255), found %g", e[k]);
+            (&r->vcol[i].x)[k] = (float)c;
+        }
+        r->vcol_set[i] = true;
+        r->has_vcol = true;
+    }
+    return UT_OK;
+}
+
+/* The colour of a face: the mean of its corners' vertex colours, when they all have one. */
+static bool face_colour(const obj_reader *r, size_t k, ut_vec3f *c)
+{
+    size_t i;
+    if (!r->has_vcol)
+        return false;
+    *c = (ut_vec3f){ 0, 0, 0 };
+    for (i = 0; i < k; i++) {
+        uint32_t v = r->fv[i];
+        if (v >= r->cap_vcol || v >= r->cap_vcol_set || !r->vcol_set[v])
+            return false;
+        c->x += r->vcol[v].x / (float)k;
+        c->y += r->vcol[v].y / (float)k;
+        c->z += r->vcol[v].z / (float)k;
+    }
+    return true;
 }
 
 static ut_status st_vn(obj_reader *r)
@@ -182,7 +228,67 @@ static ut_status st_f(obj_reader *r)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected at least 3 vertices after 'f', found %lu",
                             (unsigned long)k);
     r->n_faces++;
-    return ut__mb_polygon(mb, k, r->fv, any_n ? r->fn : NULL, any_t ? r->ft : NULL, NULL, NULL);
+    {
+        size_t t0 = mb->n_tris, t;
+        ut_vec3f c;
+        bool coloured = face_colour(r, k, &c);
+        if ((st = ut__mb_polygon(mb, k, r->fv, any_n ? r->fn : NULL, any_t ? r->ft : NULL,
+                                 coloured ? &c : NULL, coloured ? &c : NULL)) != UT_OK)
+            return st;
+        if ((st = ut__grow(lx->ctx, (void **)&r->tri_mat, &r->cap_tri_mat, mb->n_tris,
+                           sizeof *r->tri_mat)) != UT_OK)
+            return st;
+        for (t = t0; t < mb->n_tris; t++)
+            r->tri_mat[t] = r->material;
+    }
+    return UT_OK;
+}
+
+/* "mtllib FILE ...": each library relative to the OBJ's folder; a missing one is a warning. */
+static ut_status st_mtllib(obj_reader *r)
+{
+    ut__lex *lx = r->lx;
+    ut_status st;
+    while (!ut__lex_eol(lx)) {
+        char file[1024], *path;
+        if ((st = ut__lex_word(lx, false, file, sizeof file, "a material library")) != UT_OK)
+            return st;
+        if (!(path = ut__path_join(lx->ctx, r->rs->dir, file)))
+            return ut__nomem(lx->ctx, "a path");
+        st = ut__read_mtl(lx->ctx, path, r->rs);
+        if (st == UT_ERR_IO) {
+            char inner[UT__ERR_CAP];
+            ut__error_take(lx->ctx, inner, sizeof inner);
+            ut__scene_warn(r->rs->sc, "%s:%d: material library not read (%s): its materials "
+                           "are the default material", lx->name, lx->line, inner);
+            st = UT_OK;
+        }
+        ut__free(lx->ctx, path);
+        if (st != UT_OK) {
+            char inner[UT__ERR_CAP];
+            ut__error_take(lx->ctx, inner, sizeof inner);
+            return ut__fail(lx->ctx, st, "%s (mtllib at %s:%d)", inner, lx->name, lx->line);
+        }
+    }
+    return UT_OK;
+}
+
+/* "usemtl NAME" (the rest of the line, spaces allowed): the material of the faces after it
+ * (an unknown name: the default, warned). */
+static ut_status st_usemtl(obj_reader *r)
+{
+    ut__lex *lx = r->lx;
+    char name[256];
+    ut_status st;
+    if ((st = ut__lex_rest(lx, name, sizeof name, "a material name")) != UT_OK)
+        return st;
+    r->material = ut__find_material(r->rs->sc, name);
+    if (r->material < 0) {
+        r->material = -1;
+        ut__scene_warn(r->rs->sc, "%s:%d: usemtl '%s': no mtllib read defines it: the faces "
+                       "use the default material", lx->name, lx->line, name);
+    }
+    return UT_OK;
 }
 
 static ut_status read_all(obj_reader *r)
@@ -198,6 +304,10 @@ static ut_status read_all(obj_reader *r)
                  st_f(r);
             if (st != UT_OK)
                 return st;
+        } else if (!strcmp(kw, "mtllib") || !strcmp(kw, "usemtl")) {
+            ut__lex_word(lx, false, kw, sizeof kw, "a statement");
+            if ((st = kw[0] == 'm' ? st_mtllib(r) : st_usemtl(r)) != UT_OK)
+                return st;
         }
         ut__lex_next_line(lx);           /* unknown statements: skipped whole */
     }
@@ -207,18 +317,115 @@ static ut_status read_all(obj_reader *r)
     return UT_OK;
 }
 
+/* The triangles of material m as their own mesh (the elements they use, renumbered). */
+static ut_status push_part(obj_reader *r, int m, uint32_t *map_p, uint32_t *map_n,
+                           uint32_t *map_t)
+{
+    const ut__mesh_builder *all = &r->mb;
+    ut__mesh_builder mb;
+    ut__read_state sub = *r->rs;
+    size_t t;
+    int k;
+    ut_status st = UT_OK;
+    ut__mb_init(&mb, r->lx->ctx);
+    memset(map_p, 0xff, all->n_positions * sizeof *map_p);
+    if (map_n)
+        memset(map_n, 0xff, all->n_normals * sizeof *map_n);
+    if (map_t)
+        memset(map_t, 0xff, all->n_uvs * sizeof *map_t);
+    for (t = 0; t < all->n_tris && st == UT_OK; t++) {
+        uint32_t v[3], n[3], u[3];
+        bool has_n = all->nrm_idx && map_n, has_t = all->uv_idx && map_t;
+        if (r->tri_mat[t] != m)
+            continue;
+        for (k = 0; k < 3 && st == UT_OK; k++) {
+            uint32_t pi = all->pos_idx[3 * t + (size_t)k];
+            uint32_t ni = has_n ? all->nrm_idx[3 * t + (size_t)k] : UT_NO_INDEX;
+            uint32_t ti = has_t ? all->uv_idx[3 * t + (size_t)k] : UT_NO_INDEX;
+            if (map_p[pi] == UT_NO_INDEX) {
+                map_p[pi] = (uint32_t)mb.n_positions;
+                st = ut__mb_position(&mb, all->positions[pi]);
+            }
+            if (st == UT_OK && ni != UT_NO_INDEX && map_n[ni] == UT_NO_INDEX) {
+                map_n[ni] = (uint32_t)mb.n_normals;
+                st = ut__mb_normal(&mb, all->normals[ni]);
+            }
+            if (st == UT_OK && ti != UT_NO_INDEX && map_t[ti] == UT_NO_INDEX) {
+                map_t[ti] = (uint32_t)mb.n_uvs;
+                st = ut__mb_uv(&mb, all->uvs[ti]);
+            }
+            v[k] = map_p[pi];
+            n[k] = ni == UT_NO_INDEX ? UT_NO_INDEX : map_n[ni];
+            u[k] = ti == UT_NO_INDEX ? UT_NO_INDEX : map_t[ti];
+        }
+        if (st == UT_OK)                   /* colours matter only without a material */
+            st = ut__mb_tri(&mb, v, has_n ? n : NULL, has_t ? u : NULL,
+                            m < 0 && all->has_colors ? &all->front[t] : NULL,
+                            m < 0 && all->has_colors ? &all->back[t] : NULL);
+    }
+    sub.material = m;
+    if (st == UT_OK)
+        st = ut__push_mesh(&mb, &sub);
+    ut__mb_free(&mb);
+    return st;
+}
+
+/* One mesh per material the faces use, in order of first use (a material set by an including
+ * .utah file wins over usemtl: then one mesh). */
+static ut_status push_meshes(obj_reader *r)
+{
+    ut_context *ctx = r->lx->ctx;
+    const ut__mesh_builder *mb = &r->mb;
+    uint32_t *map_p = NULL, *map_n = NULL, *map_t = NULL;
+    bool *done;
+    size_t t, n_mat = r->rs->sc->n_materials + 1;
+    ut_status st = UT_OK;
+    bool several = false;
+    for (t = 1; t < mb->n_tris && !several; t++)
+        several = r->tri_mat[t] != r->tri_mat[0];
+    if (r->rs->material >= 0 || !several) {
+        ut__read_state sub = *r->rs;
+        if (r->rs->material < 0)
+            sub.material = r->tri_mat[0];
+        return ut__push_mesh(&r->mb, &sub);
+    }
+    done = ut__calloc(ctx, n_mat, sizeof *done);
+    map_p = ut__alloc_array(ctx, mb->n_positions, sizeof *map_p);
+    map_n = mb->n_normals ? ut__alloc_array(ctx, mb->n_normals, sizeof *map_n) : NULL;
+    map_t = mb->n_uvs ? ut__alloc_array(ctx, mb->n_uvs, sizeof *map_t) : NULL;
+    if (!done || !map_p || (mb->n_normals && !map_n) || (mb->n_uvs && !map_t))
+        st = ut__nomem(ctx, "the OBJ material groups");
+    for (t = 0; t < mb->n_tris && st == UT_OK; t++) {
+        int m = r->tri_mat[t];
+        if (done[m + 1])
+            continue;
+        done[m + 1] = true;
+        st = push_part(r, m, map_p, map_n, map_t);
+    }
+    ut__free(ctx, done);
+    ut__free(ctx, map_p);
+    ut__free(ctx, map_n);
+    ut__free(ctx, map_t);
+    return st;
+}
+
 ut_status ut__read_obj(ut__lex *lx, ut__read_state *rs)
 {
     obj_reader r;
     ut_status st;
     memset(&r, 0, sizeof r);
     r.lx = lx;
+    r.rs = rs;
+    r.material = -1;
     ut__mb_init(&r.mb, lx->ctx);
     if ((st = read_all(&r)) == UT_OK)
-        st = ut__push_mesh(&r.mb, rs);
+        st = push_meshes(&r);
     ut__mb_free(&r.mb);
     ut__free(lx->ctx, r.fv);
     ut__free(lx->ctx, r.ft);
     ut__free(lx->ctx, r.fn);
+    ut__free(lx->ctx, r.vcol);
+    ut__free(lx->ctx, r.vcol_set);
+    ut__free(lx->ctx, r.tri_mat);
     return st;
 }

@@ -56,15 +56,6 @@ static ut_status end_of_statement(ut__lex *lx, const char *kw)
     return ut__lex_need_eol(lx, after);
 }
 
-static int find_material(const ut_scene *sc, const char *name)
-{
-    size_t i;
-    for (i = sc->n_materials; i-- > 0;)
-        if (sc->material_names[i] && !strcmp(sc->material_names[i], name))
-            return (int)i;
-    return -2;
-}
-
 static int find_texture(const ut_scene *sc, const char *name)
 {
     size_t i;
@@ -448,11 +439,32 @@ static ut_status st_render(utah_reader *r)
     return UT_OK;
 }
 
+/* crease DEG | off: the crease angle of the meshes read after it (included files too). */
+static ut_status st_crease(utah_reader *r)
+{
+    ut__lex *lx = r->lx;
+    char w[32];
+    double d;
+    ut_status st;
+    if (ut__lex_peek(lx, false, w, sizeof w) && !strcmp(w, "off")) {
+        ut__lex_word(lx, false, w, sizeof w, "off");
+        r->rs->crease = UT_CREASE_OFF;
+        return UT_OK;
+    }
+    if ((st = ut__lex_double(lx, false, &d, "a crease angle in degrees (0..180) or 'off'")) !=
+        UT_OK)
+        return st;
+    if (!(d >= 0 && d <= 180))
+        return ut__lex_fail(lx, UT_ERR_RANGE, "expected a crease angle in 0..180 degrees, "
+                            "found %g", d);
+    r->rs->crease = d;
+    return UT_OK;
+}
+
 static ut_status st_triangle(utah_reader *r)
 {
     ut__lex *lx = r->lx;
     ut__mesh_builder mb;
-    ut__object o;
     ut_status st = UT_OK;
     uint32_t v[3] = { 0, 1, 2 };
     int i;
@@ -464,15 +476,9 @@ static ut_status st_triangle(utah_reader *r)
     }
     if (st == UT_OK)
         st = ut__mb_tri(&mb, v, NULL, NULL, NULL, NULL);
-    memset(&o, 0, sizeof o);
-    o.kind = UT__OBJ_MESH;
-    o.material = r->rs->material;
-    o.xf = r->rs->xf;
     if (st == UT_OK)
-        st = ut__mb_finish(&mb, &o.mesh);
+        st = ut__push_mesh(&mb, r->rs);
     ut__mb_free(&mb);
-    if (st == UT_OK && (st = ut__scene_push(r->rs->sc, &o)) != UT_OK)
-        ut_mesh_free(o.mesh);
     return st;
 }
 
@@ -524,7 +530,7 @@ static ut_status statement(utah_reader *r, const char *kw)
         int idx;
         if ((st = ut__lex_word(lx, false, name, sizeof name, "a material name")) != UT_OK)
             return st;
-        idx = strcmp(name, "default") ? find_material(sc, name) : -1;
+        idx = strcmp(name, "default") ? ut__find_material(sc, name) : -1;
         if (idx == -2)
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected a defined material name after 'use', "
                                 "found '%s'", name);
@@ -575,6 +581,8 @@ static ut_status statement(utah_reader *r, const char *kw)
         st = st_triangle(r);
     } else if (!strcmp(kw, "render")) {
         st = st_render(r);
+    } else if (!strcmp(kw, "crease")) {
+        st = st_crease(r);
     } else if (!strcmp(kw, "texture")) {
         st = st_texture(r);
     } else if (!strcmp(kw, "map")) {
@@ -585,6 +593,7 @@ static ut_status statement(utah_reader *r, const char *kw)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a statement (size, background, ambient, "
                             "camera, objectview, light, material, use, identity, translate, "
                             "scale, rotate, shear, push, pop, include, sphere, triangle, render, "
+                            "crease, "
                             "texture, map, bezier, bspline, bspatch, revolve, extrude, quadric), "
                             "found '%s'", kw);
     }

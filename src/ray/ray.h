@@ -17,8 +17,8 @@ typedef struct ut__ray_desc {
     int         width, height;
     int         ss;               /* ss x ss eye rays per pixel (not under spd) */
     ut__filter  filter;           /* after the box mean of the samples */
-    bool        spd;              /* the SPD protocol: pixel corners, scaled lights, every
-                                     secondary ray whatever its weight */
+    bool        spd;              /* the SPD protocol: pixel corners, every secondary ray
+                                     whatever its weight (NFF lights are scaled at load) */
     int         depth;            /* recursion depth counting the eye ray, 1..64 */
     ut_accel    accel;
     int         tess;             /* patches: tess x tess per patch */
@@ -173,9 +173,9 @@ ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel a
                        ut__rt *rt);
 
 /* The view of a ray-traced frame, shared by the C tracer and the OpenCL engine: the eye-ray
- * basis (as the rasterizer's camera), the background, and the lights (the scene's, scaled
- * under --spd, or the headlight) with the ambient.  lights may point into v itself: do not
- * copy a ut__rview.  Free with ut__rview_free (also after a failed setup). */
+ * basis (as the rasterizer's camera), the background, and the lights (the scene's, or the
+ * headlight) with the ambient.  lights may point into v itself: do not copy a ut__rview.
+ * Free with ut__rview_free (also after a failed setup). */
 typedef struct ut__rview {
     ut_vec3d        from, fwd, right, up;
     double          tan_h, aspect, half_h;   /* perspective: tan(fov/2); ortho: height/2 */
@@ -185,7 +185,7 @@ typedef struct ut__rview {
     double          ambient;
     const ut_light *lights;
     size_t          n_lights;
-    ut_light        head, *scaled;
+    ut_light        head;
 } ut__rview;
 ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
                           ut__rview *v);

@@ -302,7 +302,7 @@ typedef struct job {
     const ut__ray_desc *d;
     ut_image       *img;
     worker         *w;
-    const ut_light *lights;       /* the scene's, scaled under --spd, or the headlight */
+    const ut_light *lights;       /* the scene's, or the headlight */
     size_t          n_lights;
     ut__lightenv    env;          /* the same lights and the materials as records */
     ut_vec3d        bg;
@@ -571,7 +571,6 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_des
 {
     ut_camera cam;
     ut_status st;
-    size_t i;
     memset(v, 0, sizeof *v);
     if ((st = ut_scene_view(sc, d->view, (double)d->width / d->height, &cam)) != UT_OK)
         return st;
@@ -602,25 +601,12 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_des
         v->lights = &v->head;
         v->n_lights = 1;
     }
-    if (d->spd) {               /* SPD: each light and the ambient at sqrt(n) / (2 n) */
-        double f = sqrt((double)v->n_lights) / (2.0 * (double)v->n_lights);
-        if (!(v->scaled = ut__calloc(ctx, v->n_lights, sizeof *v->scaled)))
-            return ut__nomem(ctx, "the SPD lights");
-        for (i = 0; i < v->n_lights; i++) {
-            v->scaled[i] = v->lights[i];
-            v->scaled[i].color.x *= (float)f;
-            v->scaled[i].color.y *= (float)f;
-            v->scaled[i].color.z *= (float)f;
-        }
-        v->lights = v->scaled;
-        v->ambient = f;
-    }
     return UT_OK;
 }
 
 void ut__rview_free(ut_context *ctx, ut__rview *v)
 {
-    ut__free(ctx, v->scaled);
+    (void)ctx;
     memset(v, 0, sizeof *v);
 }
 

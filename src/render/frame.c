@@ -90,9 +90,51 @@ static ut_status request(ut_context *ctx, const ut_render_opts *in, const ut_ima
     return UT_OK;
 }
 
+/* The caller's progress callback behind one that keeps the fractions rising, turns a false
+ * return into a cancelled render, and remembers the last fraction. */
+typedef struct progress_wrap {
+    ut_context *ctx;
+    ut_progress user;
+    double      last;
+} progress_wrap;
+
+static bool wrapped_progress(void *u, double f)
+{
+    progress_wrap *w = u;
+    if (w->ctx->cancelled)
+        return false;
+    if (!(f > w->last))
+        return true;
+    w->last = f > 1 ? 1 : f;
+    if (!w->user.fn(w->user.user, w->last)) {
+        ut__cancel(w->ctx);
+        return false;
+    }
+    return true;
+}
+
+/* Why a frame with geometry drew nothing, or NULL. */
+static const char *empty_frame_warning(const ut__frame *f, const ut_render_stats *s)
+{
+    const ut_raster_stats *r = &s->raster;
+    if (f->o.mode == UT_MODE_RAY)
+        return s->ray.primitives > 0 && s->ray.eye > 0 && s->ray.eye_hit == 0
+                   ? "no eye ray hit an object: the objects are behind the eye or outside the "
+                     "view (try --view object)"
+                   : NULL;
+    if (r->triangles_in == 0 || r->pixels_shaded > 0 || r->lines_drawn > 0)
+        return NULL;
+    if (r->triangles_clipped_away >= r->triangles_in)
+        return "every triangle is outside the view volume (behind the eye, beyond the near or "
+               "far plane, or off screen): check the camera, or try --view object";
+    return "no triangle covers a pixel sample: the geometry is edge-on to the view or smaller "
+           "than a pixel (try --rotate or another view)";
+}
+
 static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                         ut_image *img, ut_render_stats *stats_out)
 {
+    progress_wrap pw;
     ut__frame f;
     ut_render_opts req;
     ut_render_stats stats;
@@ -102,22 +144,40 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: NULL argument");
     if (img->format != UT_PIXEL_FORMAT_RGBA8 && img->format != UT_PIXEL_FORMAT_RGBAF32)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: the target must be RGBA8 or RGBAF32");
-    if ((st = request(ctx, in, img, &req)) != UT_OK ||
-        (st = ut__frame_plan(ctx, sc, &req, img->format, &f)) != UT_OK)
+    if ((st = request(ctx, in, img, &req)) != UT_OK)
+        return st;
+    ut__cancel_reset(ctx);
+    memset(&pw, 0, sizeof pw);
+    if (req.progress.fn) {
+        pw.ctx = ctx;
+        pw.user = req.progress;
+        req.progress.fn = wrapped_progress;
+        req.progress.user = &pw;
+    }
+    if ((st = ut__frame_plan(ctx, sc, &req, img->format, &f)) != UT_OK)
         return st;
     if (!f.renderer)
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", f.why_unsupported);
     memset(&stats, 0, sizeof stats);
     memset(&rep, 0, sizeof rep);
     st = f.renderer->render(ctx, sc, &f, img, &stats, &rep);
+    if (ctx->cancelled) {
+        ut__cancel_reset(ctx);
+        if (st == UT_OK)
+            st = ut__fail(ctx, UT_ERR_CANCELLED, "ut_render: cancelled by the progress callback "
+                          "at %.0f%%", 100 * pw.last);
+    }
     if (st == UT_OK && f.renderer->render != ut__render_reference)
         apply_fb(img, &f.o);      /* the framebuffer format (src/hw/fmt555.c) */
+    if (st == UT_OK && pw.user.fn && pw.last < 1)
+        (void)pw.user.fn(pw.user.user, 1.0);
     stats.plan = f.plan;          /* the decisions as the frame ran */
     stats.engine = rep.engine ? rep.engine : "cpu";
     stats.setup_ms = rep.setup_ms;
     stats.render_ms = rep.render_ms;
     stats.bytes_allocated = rep.bytes_allocated;
     stats.cl = rep.cl;
+    stats.warning = st == UT_OK ? empty_frame_warning(&f, &stats) : NULL;
     if (stats_out)
         *stats_out = stats;
     return st;

@@ -140,12 +140,18 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
         return bad(ctx, "width", o.width, "1..65536");
     if (o.height < 0 || o.height > 65536)
         return bad(ctx, "height", o.height, "1..65536");
-    if (!o.width && !o.height)
+    /* one side given: the other keeps the scene's aspect (else the square), rounded, >= 1 */
+    if (!o.width && !o.height) {
         o.width = o.height = 256;
-    else if (!o.width)
-        o.width = o.height;
-    else if (!o.height)
-        o.height = o.width;
+    } else if (!o.width || !o.height) {
+        double aspect = s.width > 0 && s.height > 0 ? (double)s.width / s.height : 1;
+        long v = o.width ? lround(o.width / aspect) : lround(o.height * aspect);
+        v = v < 1 ? 1 : v > 65536 ? 65536 : v;
+        if (!o.width)
+            o.width = (int)v;
+        else
+            o.height = (int)v;
+    }
     if (!o.mode) o.mode = UT_MODE_FLAT;
     if (!o.view) o.view = (sc && sc->has_camera) ? UT_VIEW_CAMERA : UT_VIEW_OBJECT;
     if (!o.lighting) o.lighting = UT_LIGHTING_PHONG;

@@ -2,6 +2,8 @@
  * A scene owns its objects; a failed load returns no scene at all (nothing half-built). */
 #include "scene_impl.h"
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 ut_material ut_material_default(void)
@@ -154,6 +156,7 @@ ut_status ut__scene_new(ut_context *ctx, ut_scene **out)
     sc->objview_dir = ut_v3d(0, 0, 1);
     sc->objview_up = ut_v3d(0, 1, 0);
     sc->ambient = 1.0;
+    sc->crease = UT_CREASE_DEFAULT;
     *out = sc;
     return UT_OK;
 }
@@ -200,7 +203,42 @@ void ut_scene_free(ut_scene *sc)
     ut__free(ctx, sc->materials);
     ut__free(ctx, sc->lights);
     ut__scene_free_textures(sc);
+    for (i = 0; i < sc->n_warnings; i++)
+        ut__free(ctx, sc->warnings[i]);
+    ut__free(ctx, sc->warnings);
     ut__free(ctx, sc);
+}
+
+void ut__scene_warn(ut_scene *sc, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    char *copy;
+    if (sc->n_warnings >= UT__MAX_WARNINGS) {
+        sc->dropped_warnings++;
+        return;
+    }
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (ut__grow(sc->ctx, (void **)&sc->warnings, &sc->cap_warnings, sc->n_warnings + 1,
+                 sizeof *sc->warnings) != UT_OK || !(copy = ut__strdup(sc->ctx, msg))) {
+        ut__error_drop(sc->ctx);           /* a warning that cannot be kept is counted */
+        sc->dropped_warnings++;
+        return;
+    }
+    sc->warnings[sc->n_warnings++] = copy;
+}
+
+const char *ut_scene_warning(const ut_scene *sc, size_t i)
+{
+    if (!sc)
+        return NULL;
+    if (i < sc->n_warnings)
+        return sc->warnings[i];
+    if (i == sc->n_warnings && sc->dropped_warnings)
+        return "more warnings were dropped";
+    return NULL;
 }
 
 ut_status ut__scene_push(ut_scene *sc, const ut__object *obj)
@@ -243,6 +281,18 @@ static ut_status check_material_index(ut_scene *sc, int material)
     return UT_OK;
 }
 
+ut_status ut__object_smooth(ut__object *o)
+{
+    ut__smooth_report rep;
+    ut_status st;
+    if (o->kind != UT__OBJ_MESH || !o->smooth || o->crease < 0)
+        return UT_OK;
+    if ((st = ut__mesh_smooth(o->mesh, o->n_given_normals, o->crease, &rep)) != UT_OK)
+        return st;
+    o->repaired_normals = rep.repaired;
+    return UT_OK;
+}
+
 ut_status ut_scene_add_mesh(ut_scene *sc, const ut_mesh *mesh, int material, const ut_mat4d *xf)
 {
     ut__object o;
@@ -256,12 +306,41 @@ ut_status ut_scene_add_mesh(ut_scene *sc, const ut_mesh *mesh, int material, con
     o.kind = UT__OBJ_MESH;
     o.material = material;
     o.xf = xf ? *xf : ut_m4d_identity();
+    o.smooth = true;
+    o.crease = sc->crease;
+    o.n_given_normals = mesh->n_normals;
     ut_mesh_get(mesh, &d);
     if ((st = ut_mesh_create(sc->ctx, &d, &o.mesh)) != UT_OK)
         return st;
-    if ((st = ut__scene_push(sc, &o)) != UT_OK)
+    if ((st = ut__object_smooth(&o)) != UT_OK || (st = ut__scene_push(sc, &o)) != UT_OK)
         ut_mesh_free(o.mesh);
     return st;
+}
+
+ut_status ut_scene_set_crease(ut_scene *sc, double crease_deg)
+{
+    size_t i;
+    if (!sc)
+        return UT_ERR_ARG;
+    if (crease_deg != UT_CREASE_OFF && !(crease_deg >= 0 && crease_deg <= 180))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "crease angle: expected 0..180 degrees or off, "
+                        "found %g", crease_deg);
+    sc->crease = crease_deg;
+    for (i = 0; i < sc->n_objects; i++) {
+        ut__object *o = &sc->objects[i];
+        ut_status st;
+        if (o->kind != UT__OBJ_MESH || !o->smooth)
+            continue;
+        o->crease = crease_deg;
+        if (crease_deg < 0) {                 /* off: back to the normals the file gave */
+            ut__mesh_unsmooth(o->mesh, o->n_given_normals);
+            o->repaired_normals = 0;
+            continue;
+        }
+        if ((st = ut__object_smooth(o)) != UT_OK)
+            return st;
+    }
+    return UT_OK;
 }
 
 ut_status ut_scene_add_sphere(ut_scene *sc, ut_vec3d centre, double radius, int material,
@@ -435,6 +514,11 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
             inf->meshes++;
             inf->triangles += o->mesh->n_tris;
             inf->vertices += o->mesh->n_positions;
+            if (o->mesh->n_normals > o->n_given_normals) {
+                inf->smoothed_meshes++;
+                inf->generated_normals += o->mesh->n_normals - o->n_given_normals;
+            }
+            inf->repaired_normals += o->repaired_normals;
             break;
         case UT__OBJ_SPHERE: inf->spheres++; break;
         case UT__OBJ_CONE: inf->cones++; break;

@@ -40,6 +40,16 @@ ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, cons
 /* Move the contents into a new ut_mesh (mb is left empty; free it anyway). */
 ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out);
 
+/* Vertex normals (normals.c): m's corners without a usable normal -- none, an index >=
+ * n_given (generated before), or a zero-length given one -- get the angle-weighted normal
+ * of the faces within crease_deg of their own, in place.  Normals [0, n_given) are kept
+ * and keep their indices.  rep (may be NULL) counts repaired zero normals and crowded
+ * vertices left faceted. */
+typedef struct ut__smooth_report { size_t repaired, crowded; } ut__smooth_report;
+ut_status ut__mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg, ut__smooth_report *rep);
+/* Drop the generated normals again (corners using them have none). */
+void      ut__mesh_unsmooth(ut_mesh *m, size_t n_given);
+
 typedef enum ut__obj_kind {
     UT__OBJ_MESH = 1, UT__OBJ_SPHERE, UT__OBJ_CONE, UT__OBJ_PATCHES,
     UT__OBJ_CURVE,             /* a Bezier chain or B-spline, drawn as lines */
@@ -91,6 +101,12 @@ typedef struct ut__object {
     ut_vec3d  q_lo, q_hi;
     ut__uv_map uv_map;         /* 0: none */
     int       uv_axis;         /* the map's axis: 0 x, 1 y, 2 z */
+    /* UT__OBJ_MESH vertex normals: smooth (the format lets utah generate them: not NFF),
+     * the crease they were generated with (negative: off, the file's faces stay flat), the
+     * mesh's normals [0, n_given) that came with it, and repaired zero-length ones */
+    bool      smooth;
+    double    crease;
+    size_t    n_given_normals, repaired_normals;
 } ut__object;
 
 struct ut_scene {
@@ -104,6 +120,7 @@ struct ut_scene {
     ut_vec3d     objview_dir, objview_up;    /* object view: direction from centre to eye */
     ut_vec3f     background; bool has_background;
     double       ambient;                    /* global ambient intensity Ia (default 1) */
+    double       crease;                     /* for meshes added later (UT_CREASE_DEFAULT) */
     int          width, height;
     ut_render_opts settings;                 /* from "render" statements; unset fields 0 */
     /* textures (src/scene/scene_tex.c): owned, immutable, read by the render workers */
@@ -112,12 +129,26 @@ struct ut_scene {
     size_t       cap_texture_names;
     int         *material_tex;               /* per material: texture index + 1, 0 = none; */
     size_t       n_material_tex, cap_material_tex;   /* materials >= n_material_tex: none */
+    char       **warnings;                   /* what loading could not honour (owned) */
+    size_t       n_warnings, cap_warnings, dropped_warnings;
 };
+
+/* At most this many warnings are kept; later ones are counted. */
+#define UT__MAX_WARNINGS 64
+/* Record a warning on the scene (printf format): input that was read but cannot be honoured
+ * as written (a missing material library, an unreadable texture). */
+void      ut__scene_warn(ut_scene *sc, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
 
 ut_status ut__scene_new(ut_context *ctx, ut_scene **out);
 /* Append an object; on success the scene owns obj's mesh / patches / name (on failure the
  * caller still does). */
 ut_status ut__scene_push(ut_scene *sc, const ut__object *obj);
+/* A mesh object's vertex normals, generated with its crease (obj->smooth only). */
+ut_status ut__object_smooth(ut__object *obj);
 /* Free what an object owns (not the object itself). */
 void      ut__object_release(ut_context *ctx, ut__object *obj);
 /* Free the scene's textures (ut_scene_free calls it). */

@@ -3,7 +3,8 @@
  * promise, aborting (a libFuzzer crash) when a promise is broken:
  *  - success: every mesh index in range, every position and normal finite, every patch's
  *    control points inside the set;
- *  - failure: UT_ERR_PARSE or UT_ERR_RANGE, no scene, a message "NAME:LINE: expected ...". */
+ *  - failure: UT_ERR_PARSE, UT_ERR_RANGE or UT_ERR_UNSUPPORTED, no scene, a message
+ *    "NAME:LINE: expected ..." (or "NAME: byte N: expected ..." in a binary body). */
 #ifndef UT_FUZZ_READER_H
 #define UT_FUZZ_READER_H
 #include "utah.h"
@@ -81,9 +82,12 @@ static int fuzz_load(const char *name, const uint8_t *data, size_t size)
     } else {
         const char *msg = ut_last_error(ctx);
         size_t n = strlen(name);
-        if (sc || (st != UT_ERR_PARSE && st != UT_ERR_RANGE))
+        const char *at = msg + n + 1;
+        if (sc || (st != UT_ERR_PARSE && st != UT_ERR_RANGE && st != UT_ERR_UNSUPPORTED))
             abort();
-        if (strncmp(msg, name, n) != 0 || msg[n] != ':' || msg[n + 1] < '1' || msg[n + 1] > '9' ||
+        if (strncmp(msg, name, n) == 0 && msg[n] == ':' && !strncmp(at, " byte ", 6))
+            at += 6;
+        if (strncmp(msg, name, n) != 0 || msg[n] != ':' || *at < '0' || *at > '9' ||
             !strstr(msg, ": expected "))
             abort();
     }

@@ -172,10 +172,11 @@ static void expect_kernel(ut_context *ctx, bool fixed)
 /* A progress hook: with one, the OpenCL engine draws the bands in chunks of ceil(bands / 8)
  * (5 enqueues for these frames' 10 bands, each with its counters and band counter),
  * without it in one. */
-static void no_progress(void *user, double fraction)
+static bool no_progress(void *user, double fraction)
 {
     (void)user;
     (void)fraction;
+    return true;
 }
 
 /* The 200 x 150 render of variant va on path p. */

@@ -130,6 +130,8 @@ static void test_obj_index_forms(void **state)
                  "f 1//2 2//2 3//1\n"             /* v//n */
                  "f 1/4/1 2/3/2 3/2/1\n"          /* v/t/n */
                  "f -4/-4/-2 -3/-3/-1 -2/-2/-2 -1/-1/-1\n"); /* relative, a quad */
+    /* the normals as the file gives them: none generated */
+    assert_int_equal(ut_scene_set_crease(sc, UT_CREASE_OFF), UT_OK);
     m = th_only_mesh(sc);
     assert_int_equal(m->n_positions, 4);
     assert_int_equal(m->n_uvs, 4);
@@ -241,12 +243,17 @@ static void test_nff_values(void **state)
     assert_true(sc->camera.hither == 0.25);
     assert_true(sc->camera.yon > sc->camera.hither);
     assert_true(sc->camera.projection == UT_PROJECTION_PERSPECTIVE);
-    /* lights: white without a colour */
+    /* lights: white without a colour; both scaled by sqrt(2) / (2 * 2) (the SPD README's
+     * scaling), and the ambient with them */
     assert_true(ut_scene_get_light(sc, 0, &l));
     assert_true(l.kind == UT_LIGHT_KIND_POINT && l.position.x == 4 && l.position.z == 6);
-    assert_true(th_v3_eq(l.color, 1, 1, 1));
-    assert_true(ut_scene_get_light(sc, 1, &l));
-    assert_true(th_v3_eq(l.color, 0.5f, 0.25f, 1));
+    {
+        float f = (float)(sqrt(2.0) / 4);
+        assert_true(th_v3_eq(l.color, f, f, f));
+        assert_true(ut_scene_get_light(sc, 1, &l));
+        assert_true(th_v3_eq(l.color, 0.5f * f, 0.25f * f, f));
+        assert_true(fabs(sc->ambient - sqrt(2.0) / 4) < 1e-15);
+    }
     /* material: colour Kd Ks Shine T ior; ior 0 reads as 1 */
     assert_true(ut_scene_get_material(sc, 0, &mat));
     assert_true(th_v3_eq(mat.color, 1, 0.5f, 0));
@@ -400,6 +407,36 @@ static void test_nff_zero_area(void **state)
 
 /* ---- .bpt ---- */
 
+/* A plain render of SPD balls (3 lights, scaled at load) is not saturated: at most 2 % of its
+ * pixels are pure white (unscaled, 14 % were). */
+static void test_nff_light_scaling(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_render_opts o;
+    ut_image *img;
+    size_t white = 0;
+    int x, y;
+    (void)state;
+    assert_int_equal(ut_scene_load(ctx, "scenes/balls-s1.nff", &sc), UT_OK);
+    memset(&o, 0, sizeof o);
+    o.width = o.height = 96;
+    o.mode = UT_MODE_RAY;
+    img = th_image(ctx, 96, 96, UT_PIXEL_FORMAT_RGBAF32);
+    assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_OK);
+    for (y = 0; y < 96; y++)
+        for (x = 0; x < 96; x++) {
+            float p[4];
+            ut_image_get(img, x, y, p);
+            white += p[0] >= 1 && p[1] >= 1 && p[2] >= 1;
+        }
+    printf("  pure white: %lu of %d pixels\n", (unsigned long)white, 96 * 96);
+    assert_true(white <= 96 * 96 / 50);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_bpt_shared(void **state)
 {
     static const struct { const char *rel; size_t n; } files[] = {
@@ -460,6 +497,7 @@ int main(void)
         cmocka_unit_test(test_nff_values),
         cmocka_unit_test(test_nff_shared_files),
         cmocka_unit_test(test_nff_zero_area),
+        cmocka_unit_test(test_nff_light_scaling),
         cmocka_unit_test(test_bpt_shared),
         cmocka_unit_test(test_bpt_degrees),
     };

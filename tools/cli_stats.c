@@ -1,0 +1,98 @@
+/* tools/cli_stats.c: the one JSON line of `utah render --stats`: timings, counts, the ray,
+ * machine-model, OpenCL and fixed-path figures that apply, and what the render modelled. */
+#include "cli.h"
+
+static void plan_json(jw *w, const ut_render_plan *p)
+{
+    jw_object(w, "model");
+    jw_str(w, "renderer", p->renderer);
+    jw_bool(w, "zbuffer", p->zbuffer);
+    jw_int(w, "zbuffer_bytes", (unsigned long)p->zbuffer_bytes);
+    jw_bool(w, "immediate", p->immediate);
+    jw_int(w, "sample_buffer_bytes", (unsigned long)p->sample_buffer_bytes);
+    jw_bool(w, "lighting", p->lighting);
+    jw_int(w, "lights", (unsigned long)p->lights_used);
+    jw_bool(w, "shadow_rays", p->shadow_rays);
+    jw_bool(w, "secondary_rays", p->secondary_rays);
+    jw_bool(w, "opencl", p->opencl);
+    jw_bool(w, "tessellation", p->tessellation);
+    jw_end(w);
+}
+
+static void ray_json(jw *w, const ut_render_opts *o, const ut_render_stats *rs)
+{
+    jw_str(w, "accel", o->ray.accel == UT_ACCEL_GRID ? "grid"
+                       : o->ray.accel == UT_ACCEL_NONE ? "none" : "bvh");
+    jw_bool(w, "spd", o->ray.spd);
+    jw_sint(w, "depth", o->ray.depth);
+    jw_int(w, "primitives", (unsigned long)rs->ray.primitives);
+    jw_num(w, "accel_build_ms", rs->ray.build_ms, 3);
+    jw_int(w, "accel_bytes", (unsigned long)rs->ray.accel_bytes);
+    jw_int(w, "accel_nodes", (unsigned long)rs->ray.nodes);
+    jw_int(w, "rays_eye", (unsigned long)rs->ray.eye);
+    jw_int(w, "rays_eye_hit", (unsigned long)rs->ray.eye_hit);
+    jw_int(w, "rays_reflect", (unsigned long)rs->ray.reflect);
+    jw_int(w, "rays_refract", (unsigned long)rs->ray.refract);
+    jw_int(w, "rays_shadow", (unsigned long)rs->ray.shadow);
+    jw_int(w, "tests_triangle", (unsigned long)rs->ray.tests_triangle);
+    jw_int(w, "tests_sphere", (unsigned long)rs->ray.tests_sphere);
+    jw_int(w, "tests_cone", (unsigned long)rs->ray.tests_cone);
+    jw_int(w, "tests_quadric", (unsigned long)rs->ray.tests_quadric);
+    jw_int(w, "accel_node_tests", (unsigned long)rs->ray.node_tests);
+}
+
+void print_render_stats(const cli *c, const ut_render_opts *o, const ut_render_stats *rs,
+                        double t_parse, double t_write)
+{
+    jw w;
+    jw_begin(&w, stdout);
+    jw_str(&w, "scene", c->scene);
+    jw_str(&w, "output", c->out);
+    jw_sint(&w, "width", o->width);
+    jw_sint(&w, "height", o->height);
+    jw_str(&w, "mode", ut_mode_name(o->mode));
+    jw_str(&w, "visibility", ut_visibility_name(o->raster.visibility));
+    jw_str(&w, "path", ut_path_name(o->raster.path));
+    jw_str(&w, "engine", rs->engine);
+    jw_sint(&w, "threads", o->threads);
+    jw_num(&w, "parse_ms", t_parse, 3);
+    jw_num(&w, "setup_ms", rs->setup_ms, 3);
+    jw_num(&w, "render_ms", rs->render_ms, 3);
+    jw_num(&w, "write_ms", t_write, 3);
+    jw_int(&w, "triangles_in", (unsigned long)(o->mode == UT_MODE_RAY ? rs->ray.triangles
+                                                                       : rs->raster.triangles_in));
+    jw_int(&w, "triangles_clipped_away", (unsigned long)rs->raster.triangles_clipped_away);
+    jw_int(&w, "triangles_split", (unsigned long)rs->raster.triangles_split);
+    jw_int(&w, "triangles_culled", (unsigned long)rs->raster.triangles_culled);
+    jw_int(&w, "triangles_drawn", (unsigned long)rs->raster.triangles_drawn);
+    jw_int(&w, "lines_drawn", (unsigned long)rs->raster.lines_drawn);
+    jw_int(&w, "corners_reused", (unsigned long)rs->raster.corners_reused);
+    jw_int(&w, "pixels_shaded", (unsigned long)rs->raster.pixels_shaded);
+    jw_int(&w, "depth_tests", (unsigned long)rs->raster.depth_tests);
+    jw_int(&w, "depth_passes", (unsigned long)rs->raster.depth_passes);
+    jw_int(&w, "bytes_allocated", (unsigned long)rs->bytes_allocated);
+    jw_int(&w, "order_splits", (unsigned long)rs->raster.order_splits);
+    jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
+    if (o->mode == UT_MODE_RAY)
+        ray_json(&w, o, rs);
+    if (rs->hw.machine) {
+        char hj[4096];
+        ut_hw_report_json(&rs->hw, hj, sizeof hj);
+        jw_raw(&w, "hw", hj);
+    }
+    if (o->engine.kind == UT_ENGINE_CL) {
+        jw_num(&w, "cl_build_ms", rs->cl.build_ms, 3);
+        jw_str(&w, "cl_cache", rs->cl.cache == 1 ? "hit" : rs->cl.cache == 2 ? "miss"
+                                                                              : "unused");
+        jw_num(&w, "cl_upload_ms", rs->cl.upload_ms, 3);
+        jw_num(&w, "cl_kernel_ms", rs->cl.kernel_ms, 3);
+        jw_num(&w, "cl_download_ms", rs->cl.download_ms, 3);
+    }
+    if (o->raster.path == UT_PATH_FIXED) {
+        jw_int(&w, "fixed_muls", (unsigned long)rs->raster.fixed_muls);
+        jw_int(&w, "fixed_adds", (unsigned long)rs->raster.fixed_adds);
+        jw_int(&w, "fixed_lookups", (unsigned long)rs->raster.fixed_lookups);
+    }
+    plan_json(&w, &rs->plan);
+    jw_end(&w);
+}
