@@ -98,10 +98,15 @@ const char *th_shared(const char *rel)
     static int k;
     const char *root = getenv("UT_SHARED");
     char *b = buf[k++ & 3];
+    /* the copies in test/data (test/data/PROVENANCE.md) first: "data/x" is test/data/x */
+    snprintf(b, sizeof buf[0], "test/%s", rel);
+    if (!strncmp(rel, "data/", 5) && access(b, R_OK) == 0)
+        return b;
     snprintf(b, sizeof buf[0], "%s/%s", root ? root : "../shared", rel);
     if (access(b, R_OK) != 0) {
-        /* CI and sessions have ../shared beside the checkout; a bare clone may not */
-        print_message("SKIP: %s not found (the shared data folder; set UT_SHARED)\n", b);
+        /* only what may not be copied (the bunny) is left outside test/data */
+        print_message("SKIP: %s not found (not copied into test/data: it stays in the shared "
+                      "data folder, ../shared or $UT_SHARED)\n", b);
         skip();
     }
     return b;

@@ -28,8 +28,10 @@ ut_image *th_image(ut_context *ctx, int w, int h, ut_pixel_format fmt);
  * the library's message on any error. */
 ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opts,
                     ut_render_stats *stats);
-/* Path of a file below ../shared (or $UT_SHARED; the tests run from the repo root).  When it
- * does not exist the test is skipped with a printed reason. */
+/* Path of a test data file named as below ../shared ("data/nff/balls-s1.nff"): the copy in
+ * test/data when there is one (test/data/PROVENANCE.md), else ../shared (or $UT_SHARED; the
+ * tests run from the repo root).  When neither exists the test is skipped with a printed
+ * reason (only the bunny, which may not be copied, lives outside test/data). */
 const char *th_shared(const char *rel);
 /* A temporary directory made for this process (removed by the runner). */
 const char *th_tmpdir(void);

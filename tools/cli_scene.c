@@ -269,6 +269,16 @@ int cmd_mesh(ut_context *ctx, cli *c)
     to.measure = c->stats;
     st = ut_scene_tessellate(ctx, sc, &to, &m, &ts);
     ut_scene_free(sc);
+    if (st == UT_OK) {
+        ut_mesh_desc md;
+        ut_mesh_get(m, &md);
+        if (md.n_tris == 0) {
+            fprintf(stderr, "utah mesh: %s: no surface to tessellate (the scene holds no "
+                    "triangles, patches or surfaces; curves are lines)\n", c->scene);
+            ut_mesh_free(m);
+            return EXIT_BAD_INPUT;
+        }
+    }
     if (st == UT_OK)
         st = ut_mesh_write_obj(ctx, m, c->out);
     ut_mesh_free(m);

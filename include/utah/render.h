@@ -213,7 +213,8 @@ typedef struct ut_render_stats {
     ut_cl_stats     cl;
     ut_hw_report    hw;           /* --hw: the cycle report of the frame (utah/hw.h) */
     /* Why a render of a scene with geometry drew nothing (every triangle clipped away, edge-on
-     * or below the sample spacing; no eye ray hit), or NULL.  A static string. */
+     * or below the sample spacing; no eye ray hit), else what it left out (curves in a filled
+     * mode; textures on analytic primitives in ray mode), or NULL.  A static string. */
     const char     *warning;
 } ut_render_stats;
 

@@ -39,12 +39,14 @@ typedef struct ut__prim {
     uint8_t  kind;                /* ut__prim_kind */
     uint8_t  has_n;               /* triangle: corner normals */
     uint8_t  flip_front;          /* triangle: the front is the clockwise side */
+    uint8_t  has_uv;              /* triangle: corner uvs for its material's texture */
     int32_t  xf;                  /* sphere/cone: index into ut__rt.xfs, or -1 */
     int32_t  material;            /* scene material index, or -1 */
     ut_vec3f front, back;         /* colours of the front and back side */
     ut_vec3d p[3];                /* triangle corners; sphere p[0] centre; cone p[0] base,
                                      p[1] apex (object space when xf >= 0) */
     ut_vec3f n[3];                /* triangle corner normals (world, unnormalised) */
+    ut_vec2f uv[3];               /* triangle corner texture coordinates (has_uv) */
     double   r0, r1;              /* sphere radius; cone base and apex radii */
     int32_t  quad;                /* quadric: index into ut__rt.quads (its p[0], p[1] are the
                                      object-space box lo, hi) */

@@ -1,13 +1,12 @@
-/* src/ray/trace.c: the Whitted ray tracer (docs/rendering.md, "Ray tracing"): the scene
- * flattened into world-space primitives, the accelerator, eye rays through the rasterizer's
- * camera (pixel centres, N x N regular supersampling with the box filter, then the raster's
- * tent3/tent5 pass if asked; --spd: the 513 x 513 pixel corners), local light from
- * ut__light_eval with shadow rays, mirror reflection weighted by Ks and Snell refraction
+/* src/ray/trace.c: the Whitted ray tracer (docs/rendering.md, "Ray tracing") over the
+ * traceable scene of rt_scene.c: eye rays through the rasterizer's camera (pixel centres,
+ * N x N regular supersampling with the box filter, then the raster's tent3/tent5 pass if
+ * asked; --spd: the 513 x 513 pixel corners), local light from ut__light_eval with shadow
+ * rays, textures on textured triangles, mirror reflection weighted by Ks and Snell refraction
  * weighted by T, 16 x 16 tiles on the worker pool.
  * Every pixel depends on its own rays only: the image is the same for any thread count. */
 #include "ray.h"
 #include "../core/image_impl.h"
-#include "../geom/geom.h"
 #include "../shade/shade.h"
 #include <math.h>
 #include <string.h>
@@ -15,276 +14,6 @@
 #define TILE 16
 /* the --spd corner colours, kept across renders (ut__keep_arena) */
 static const ut__keep_tag keep_corners = { "the SPD corner colours" };
-
-/* ---- building the traceable scene ---- */
-
-static ut_status push_prim(ut__rt *rt, const ut__prim *p)
-{
-    ut_status st = ut__grow(rt->ctx, (void **)&rt->prims, &rt->cap_prims, rt->n_prims + 1,
-                            sizeof *rt->prims);
-    if (st != UT_OK)
-        return st;
-    rt->prims[rt->n_prims++] = *p;
-    return UT_OK;
-}
-
-static bool is_identity(const ut_mat4d *m)
-{
-    int i, j;
-    for (i = 0; i < 4; i++)
-        for (j = 0; j < 4; j++)
-            if (m->m[i][j] != (i == j ? 1.0 : 0.0))
-                return false;
-    return true;
-}
-
-static bool finite3(ut_vec3d v)
-{
-    return isfinite(v.x) && isfinite(v.y) && isfinite(v.z);
-}
-
-/* One world triangle; vn may be NULL.  Non-finite corners are dropped. */
-static ut_status add_tri(ut__rt *rt, const ut_vec3d w[3], const ut_vec3d *vn, int material,
-                         ut_vec3f front, ut_vec3f back)
-{
-    ut__prim p;
-    int k;
-    memset(&p, 0, sizeof p);
-    for (k = 0; k < 3; k++) {
-        if (!finite3(w[k]))
-            return UT_OK;
-        p.p[k] = w[k];
-    }
-    p.kind = UT__PRIM_TRI;
-    p.xf = -1;
-    p.material = material;
-    p.front = front;
-    p.back = back;
-    if (vn) {
-        ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
-        ut_vec3d avg = ut_v3d_add(ut_v3d_add(vn[0], vn[1]), vn[2]);
-        p.has_n = 1;
-        for (k = 0; k < 3; k++)
-            p.n[k] = ut_v3f_from_d(vn[k]);
-        p.flip_front = ut_v3d_dot(avg, ng) < 0;
-    }
-    return push_prim(rt, &p);
-}
-
-static ut_status add_object(ut__rt *rt, const ut_scene *sc, const ut__object *o, int tess)
-{
-    ut_material m = o->material >= 0 ? sc->materials[o->material] : ut_material_default();
-    ut_mat4d nm;
-    bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
-    ut_status st = UT_OK;
-    size_t i;
-    int k;
-    if (o->kind == UT__OBJ_CURVE)
-        return UT_OK;                     /* lines: nothing to trace */
-    if (o->kind == UT__OBJ_SPHERE || o->kind == UT__OBJ_CONE || o->kind == UT__OBJ_QUADRIC) {
-        ut__prim p;
-        memset(&p, 0, sizeof p);
-        p.kind = o->kind == UT__OBJ_SPHERE ? UT__PRIM_SPHERE
-                 : o->kind == UT__OBJ_CONE ? UT__PRIM_CONE : UT__PRIM_QUADRIC;
-        p.material = o->material;
-        p.front = p.back = m.color;
-        p.xf = -1;
-        if (o->kind == UT__OBJ_SPHERE) {
-            p.p[0] = o->centre;
-            p.r0 = o->radius;
-        } else if (o->kind == UT__OBJ_QUADRIC) {
-            /* f = a x^2 + b y^2 + c z^2 + 2d xy + 2e yz + 2f xz + 2g x + 2h y + 2j z + k
-             * (scene order a..k) into x^2 y^2 z^2 xy xz yz x y z 1 */
-            const double *c = o->quadric;
-            ut__quad qd = { { c[0], c[1], c[2], 2 * c[3], 2 * c[5], 2 * c[4], 2 * c[6],
-                              2 * c[7], 2 * c[8], c[9] } };
-            if ((st = ut__grow(rt->ctx, (void **)&rt->quads, &rt->cap_quads, rt->n_quads + 1,
-                               sizeof *rt->quads)) != UT_OK)
-                return st;
-            rt->quads[rt->n_quads] = qd;
-            p.quad = (int32_t)rt->n_quads++;
-            p.p[0] = o->q_lo;
-            p.p[1] = o->q_hi;
-        } else {
-            p.p[0] = o->base;
-            p.p[1] = o->apex;
-            p.r0 = o->base_radius;
-            p.r1 = o->apex_radius;
-        }
-        if (!is_identity(&o->xf)) {
-            ut__xf x;
-            x.fwd = o->xf;
-            if (!ut_m4d_invert(&o->xf, &x.inv))
-                return ut__fail(rt->ctx, UT_ERR_RANGE, "ray: an object's transform is "
-                                "singular");
-            if ((st = ut__grow(rt->ctx, (void **)&rt->xfs, &rt->cap_xfs, rt->n_xfs + 1,
-                               sizeof *rt->xfs)) != UT_OK)
-                return st;
-            rt->xfs[rt->n_xfs] = x;
-            p.xf = (int32_t)rt->n_xfs++;
-        }
-        return push_prim(rt, &p);
-    }
-    if (o->kind == UT__OBJ_PATCHES) {
-        ut__tess t;
-        if ((st = ut__tess_patches(rt->ctx, &o->patches, tess, &t)) != UT_OK)
-            return st;
-        for (i = 0; i < t.n_tris && st == UT_OK; i++) {
-            ut_vec3d w[3], vn[3];
-            for (k = 0; k < 3; k++) {
-                w[k] = ut_m4d_apply_point(&o->xf, ut_v3d_from_f(t.pos[3 * i + k]));
-                if (t.nrm && have_nm)
-                    vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(t.nrm[3 * i + k]));
-            }
-            st = add_tri(rt, w, t.nrm && have_nm ? vn : NULL, o->material, m.color, m.color);
-        }
-        ut__tess_free(&t);
-        return st;
-    }
-    {
-        const ut_mesh *me = o->mesh;
-        for (i = 0; i < me->n_tris && st == UT_OK; i++) {
-            ut_vec3d w[3], vn[3];
-            bool has_n = me->nrm_idx != NULL && have_nm;
-            for (k = 0; k < 3; k++) {
-                uint32_t pi = me->pos_idx[3 * i + k];
-                w[k] = ut_m4d_apply_point(&o->xf, ut_v3d_from_f(me->positions[pi]));
-                if (has_n) {
-                    uint32_t ni = me->nrm_idx[3 * i + k];
-                    if (ni == UT_NO_INDEX)
-                        has_n = false;
-                    else
-                        vn[k] = ut_m4d_apply_vector(&nm, ut_v3d_from_f(me->normals[ni]));
-                }
-            }
-            /* a material set on the object wins over per-face colours (as the rasterizer) */
-            if (me->front && o->material < 0)
-                st = add_tri(rt, w, has_n ? vn : NULL, o->material, me->front[i],
-                             me->back ? me->back[i] : me->front[i]);
-            else
-                st = add_tri(rt, w, has_n ? vn : NULL, o->material, m.color, m.color);
-        }
-    }
-    return st;
-}
-
-/* Padded world box of primitive i: 2^-30 of the largest coordinate, far above the rounding
- * of any box or slab computation, so accelerators never lose a hit the exhaustive loop
- * finds.  Sets the primitive's offset scale. */
-static void prim_box(ut__rt *rt, const ut__object *o, size_t i)
-{
-    ut__prim *p = &rt->prims[i];
-    ut_vec3d lo, hi;
-    double s, pad;
-    int k;
-    if (p->kind == UT__PRIM_TRI) {
-        lo = hi = p->p[0];
-        for (k = 1; k < 3; k++) {
-            lo = ut_v3d(fmin(lo.x, p->p[k].x), fmin(lo.y, p->p[k].y), fmin(lo.z, p->p[k].z));
-            hi = ut_v3d(fmax(hi.x, p->p[k].x), fmax(hi.y, p->p[k].y), fmax(hi.z, p->p[k].z));
-        }
-    } else {
-        ut__object_bounds(o, &lo, &hi);
-    }
-    s = fmax(fmax(fmax(fabs(lo.x), fabs(lo.y)), fmax(fabs(lo.z), fabs(hi.x))),
-             fmax(fabs(hi.y), fabs(hi.z)));
-    p->scale = s;
-    pad = s * 0x1p-30 + 0x1p-900;
-    rt->box[i][0] = lo.x - pad;
-    rt->box[i][1] = lo.y - pad;
-    rt->box[i][2] = lo.z - pad;
-    rt->box[i][3] = hi.x + pad;
-    rt->box[i][4] = hi.y + pad;
-    rt->box[i][5] = hi.z + pad;
-    for (k = 0; k < 3; k++) {
-        if (rt->box[i][k] < rt->lo[k])
-            rt->lo[k] = rt->box[i][k];
-        if (rt->box[i][3 + k] > rt->hi[k])
-            rt->hi[k] = rt->box[i][3 + k];
-    }
-}
-
-void ut__rt_free(ut__rt *rt)
-{
-    ut__free(rt->ctx, rt->prims);
-    ut__free(rt->ctx, rt->xfs);
-    ut__free(rt->ctx, rt->quads);
-    ut__free(rt->ctx, rt->box);
-    ut__free(rt->ctx, rt->nodes);
-    ut__free(rt->ctx, rt->order);
-    ut__free(rt->ctx, rt->leaf);
-    ut__free(rt->ctx, rt->leaf_f);
-    ut__free(rt->ctx, rt->bvh4_mem);
-    ut__free(rt->ctx, rt->grid.start);
-    ut__free(rt->ctx, rt->grid.refs);
-    memset(rt, 0, sizeof *rt);
-}
-
-ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
-                       ut__rt *rt)
-{
-    size_t i;
-    ut_status st = UT_OK;
-    double t0;
-    int k;
-    memset(rt, 0, sizeof *rt);
-    rt->ctx = ctx;
-    rt->accel = accel;
-    for (k = 0; k < 3; k++) {
-        rt->lo[k] = HUGE_VAL;
-        rt->hi[k] = -HUGE_VAL;
-    }
-    for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
-        size_t before = rt->n_prims, j;
-        st = add_object(rt, sc, &sc->objects[i], tess);
-        for (j = before; j < rt->n_prims; j++)
-            rt->prims[j].obj = (uint32_t)i;
-    }
-    if (st != UT_OK)
-        return st;
-    if (rt->n_prims >= UINT32_MAX)
-        return ut__fail(ctx, UT_ERR_RANGE, "ray: more than 2^32 primitives");
-    rt->box = ut__calloc(ctx, rt->n_prims ? rt->n_prims : 1, sizeof *rt->box);
-    if (!rt->box)
-        return ut__nomem(ctx, "primitive boxes");
-    for (i = 0; i < rt->n_prims; i++)
-        prim_box(rt, &sc->objects[rt->prims[i].obj], i);
-    t0 = ut__now_ms();
-    if (accel == UT_ACCEL_BVH)
-        st = ut__bvh_build(rt);
-    else if (accel == UT_ACCEL_GRID)
-        st = ut__grid_build(rt);
-    rt->build_ms = ut__now_ms() - t0;
-    return st;
-}
-
-bool ut__rt_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h)
-{
-    const ut__rt *rt = tc->rt;
-    uint32_t i;
-    bool hit = false;
-    if (rt->accel == UT_ACCEL_BVH)
-        return ut__bvh_closest(tc, r, h);
-    if (rt->accel == UT_ACCEL_GRID)
-        return ut__grid_closest(tc, r, h);
-    for (i = 0; i < rt->n_prims; i++)
-        hit |= ut__prim_hit(tc, i, r, h);
-    return hit;
-}
-
-bool ut__rt_any(ut__tctx *tc, const ut__ray *r)
-{
-    const ut__rt *rt = tc->rt;
-    uint32_t i;
-    if (rt->accel == UT_ACCEL_BVH)
-        return ut__bvh_any(tc, r);
-    if (rt->accel == UT_ACCEL_GRID)
-        return ut__grid_any(tc, r);
-    for (i = 0; i < rt->n_prims; i++)
-        if (ut__prim_any(tc, i, r))
-            return true;
-    return false;
-}
 
 /* ---- shading ---- */
 
@@ -330,6 +59,50 @@ static void spawn(const job *jb, worker *w, ut_vec3d p, ut_vec3d side, double sc
     shade(jb, w, &s, depth, weight, out);
 }
 
+/* The texture colour of a textured triangle hit (as the rasterizer: the texture's colour is C).
+ * Eye rays filter over a ray-cone footprint: the pixel's spread at the hit distance (the
+ * sample's under supersampling), widened by 1 / |cos| of the incidence, times the lengths of
+ * the uv gradients in the triangle's plane (isotropic); secondary rays sample at a point. */
+static ut_vec3f texel(const job *jb, const ut__hit *h, const ut__prim *pr, int depth,
+                      ut_vec3d dn, ut_vec3d ng, ut_vec3f C)
+{
+    const ut__texture *t = ut__scene_material_texture(jb->sc, pr->material);
+    const double *b = h->b;
+    float u, v, d[4], rgba[4];
+    bool point = depth > 1;
+    if (!t)
+        return C;
+    u = (float)(b[0] * pr->uv[0].x + b[1] * pr->uv[1].x + b[2] * pr->uv[2].x);
+    v = (float)(b[0] * pr->uv[0].y + b[1] * pr->uv[1].y + b[2] * pr->uv[2].y);
+    if (!point) {
+        ut_vec3d e1 = ut_v3d_sub(pr->p[1], pr->p[0]), e2 = ut_v3d_sub(pr->p[2], pr->p[0]);
+        double a = ut_v3d_dot(e1, e1), c = ut_v3d_dot(e2, e2), bb = ut_v3d_dot(e1, e2);
+        double det = a * c - bb * bb, du1 = pr->uv[1].x - pr->uv[0].x;
+        double du2 = pr->uv[2].x - pr->uv[0].x, dv1 = pr->uv[1].y - pr->uv[0].y;
+        double dv2 = pr->uv[2].y - pr->uv[0].y, n = jb->d->spd ? 1 : jb->d->ss > 1 ? jb->d->ss : 1;
+        double spread = (jb->ortho ? 2 * jb->half_h : 2 * jb->tan_h * h->t) /
+                        (jb->d->height * n);
+        double cosv = fabs(ut_v3d_dot(dn, ng)), wdt = spread / (cosv > 0.05 ? cosv : 0.05);
+        ut_vec3d gu, gv;
+        if (!(det > 0)) {
+            point = true;
+        } else {
+            gu = ut_v3d_scale(ut_v3d_add(ut_v3d_scale(e1, du1 * c - du2 * bb),
+                                         ut_v3d_scale(e2, du2 * a - du1 * bb)), 1 / det);
+            gv = ut_v3d_scale(ut_v3d_add(ut_v3d_scale(e1, dv1 * c - dv2 * bb),
+                                         ut_v3d_scale(e2, dv2 * a - dv1 * bb)), 1 / det);
+            d[0] = (float)(wdt * ut_v3d_length(gu));
+            d[1] = d[2] = 0;
+            d[3] = (float)(wdt * ut_v3d_length(gv));
+        }
+    }
+    ut__texture_sample(t, u, v, point ? NULL : d, rgba);
+    C.x = rgba[0];
+    C.y = rgba[1];
+    C.z = rgba[2];
+    return C;
+}
+
 /* Whitted: I = Ia ka C + sum over lights reached (N.L > 0, shadow ray unblocked) of
  * Il (kd C N.L + ks (N.H)^shine) [src/shade/phong.h] + ks I(reflected) + T I(refracted). */
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
@@ -364,6 +137,8 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     V = ut_v3d_scale(dn, -1);
     m = ut__lightenv_material(&jb->env, pr->material);
     C = entering ? pr->front : pr->back;
+    if (pr->has_uv)
+        C = texel(jb, &h, pr, depth, dn, ng, C);
     for (i = 0; i < jb->n_lights; i++) {
         const ut_light *l = &jb->lights[i];
         ut__ray s;

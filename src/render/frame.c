@@ -113,17 +113,37 @@ static bool wrapped_progress(void *u, double f)
     return true;
 }
 
-/* Why a frame with geometry drew nothing, or NULL. */
-static const char *empty_frame_warning(const ut__frame *f, const ut_render_stats *s)
+/* What the frame drew of the scene but not as asked: curves in a filled mode, textures on
+ * analytic primitives in ray mode; or NULL. */
+static const char *scene_warning(const ut__frame *f, const ut_scene *sc)
+{
+    bool filled = f->o.mode != UT_MODE_WIRE && f->o.mode != UT_MODE_HIDDEN;
+    size_t i;
+    for (i = 0; i < sc->n_objects; i++) {
+        const ut__object *o = &sc->objects[i];
+        if (filled && o->kind == UT__OBJ_CURVE)
+            return "the scene's curves are drawn only by --mode wire and hidden";
+        if (f->o.mode == UT_MODE_RAY && o->uv_map != UT__MAP_NONE &&
+            (o->kind == UT__OBJ_SPHERE || o->kind == UT__OBJ_CONE ||
+             o->kind == UT__OBJ_QUADRIC) && ut__scene_material_texture(sc, o->material))
+            return "--mode ray does not sample textures on analytic spheres, cones and "
+                   "quadrics: they show their material colour";
+    }
+    return NULL;
+}
+
+/* Why a frame with geometry drew nothing (or what it left out), or NULL. */
+static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
+                                 const ut_render_stats *s)
 {
     const ut_raster_stats *r = &s->raster;
     if (f->o.mode == UT_MODE_RAY)
         return s->ray.primitives > 0 && s->ray.eye > 0 && s->ray.eye_hit == 0
                    ? "no eye ray hit an object: the objects are behind the eye or outside the "
                      "view (try --view object)"
-                   : NULL;
+                   : scene_warning(f, sc);
     if (r->triangles_in == 0 || r->pixels_shaded > 0 || r->lines_drawn > 0)
-        return NULL;
+        return scene_warning(f, sc);
     if (r->triangles_clipped_away >= r->triangles_in)
         return "every triangle is outside the view volume (behind the eye, beyond the near or "
                "far plane, or off screen): check the camera, or try --view object";
@@ -177,7 +197,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     stats.render_ms = rep.render_ms;
     stats.bytes_allocated = rep.bytes_allocated;
     stats.cl = rep.cl;
-    stats.warning = st == UT_OK ? empty_frame_warning(&f, &stats) : NULL;
+    stats.warning = st == UT_OK ? frame_warning(&f, sc, &stats) : NULL;
     if (stats_out)
         *stats_out = stats;
     return st;

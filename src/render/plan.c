@@ -247,6 +247,16 @@ static void plan_ray(const ut_scene *sc, ut__frame *f)
         p->secondary_rays = false;
 }
 
+/* Does the scene hold curves and nothing else? */
+static bool only_curves(const ut_scene *sc)
+{
+    size_t i;
+    for (i = 0; i < sc->n_objects; i++)
+        if (sc->objects[i].kind != UT__OBJ_CURVE)
+            return false;
+    return sc->n_objects > 0;
+}
+
 ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                          ut_pixel_format target, ut__frame *f)
 {
@@ -261,7 +271,7 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     f->renderer = choose(o, &f->why_unsupported);
     for (i = 0; sc && i < sc->n_materials; i++)
         f->textured |= ut_scene_material_texture(sc, i) >= 0;
-    f->textured &= triangle_mode(o->mode);
+    f->textured &= triangle_mode(o->mode) || o->mode == UT_MODE_RAY;
     if (o->mode != UT_MODE_RAY && o->raster.path != UT_PATH_REF) {
         plan_raster(sc, f);
         if (f->immediate && ut__test_off(ctx, "immediate"))
@@ -269,11 +279,17 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     }
     if (!f->why_unsupported && f->textured && o->engine.kind == UT_ENGINE_CL)
         f->why_unsupported = "--engine cl draws no textures yet: use --engine cpu";
-    else if (!f->why_unsupported && f->textured && o->raster.path == UT_PATH_FIXED)
+    else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
+             o->raster.path == UT_PATH_FIXED)
         f->why_unsupported = "--path fixed draws no textures yet: use --path float";
-    else if (!f->why_unsupported && f->textured && o->raster.path == UT_PATH_REF)
+    else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
+             o->raster.path == UT_PATH_REF)
         f->why_unsupported = "--path ref does not sample textures: use --path float for a "
                              "textured scene";
+    if (!f->why_unsupported && sc && o->mode != UT_MODE_WIRE && o->mode != UT_MODE_HIDDEN &&
+        only_curves(sc))
+        f->why_unsupported = "the scene holds only curves, which --mode wire and hidden draw "
+                             "as lines: a filled mode has nothing to draw";
     if (f->why_unsupported)
         f->renderer = NULL;
     p->supported = f->renderer != NULL;

@@ -65,6 +65,15 @@ expect_exit 0 "$UTAH" render "$T/edge.utah" -o "$o" --quiet
 [ -s "$T/err" ] && { echo "FAIL: --quiet printed"; cat "$T/err"; fails=$((fails + 1)); }
 printf 'camera from 0 0 5 at 0 0 10\ntriangle 0 0 0 1 0 0 0 1 0\n' > "$T/behind.utah"
 expect_exit 0 "$UTAH" render "$T/behind.utah" -o "$o"; expect_err "outside the view volume"
+# curves alone: a filled mode refuses them (exit 3, saying to use wire or hidden), utah mesh
+# has no surface to write; wire draws them
+rm -f "$o"
+expect_exit 3 "$UTAH" render scenes/curves.utah -o "$o" --mode flat; expect_err "only curves"
+expect_no_file "$o"
+expect_exit 0 "$UTAH" render scenes/curves.utah -o "$o" --mode wire
+expect_exit 1 "$UTAH" mesh scenes/curves.utah -o "$T/c.obj"; expect_err "no surface"
+expect_no_file "$T/c.obj"
+rm -f "$o"
 # input that cannot be honoured is a warning naming it
 printf 'mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$T/m.obj"
 expect_exit 0 "$UTAH" render "$T/m.obj" -o "$o"; expect_err "m.obj:1: material library not read"

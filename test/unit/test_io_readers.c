@@ -180,7 +180,7 @@ static void test_obj_spot(void **state)
     const ut_mesh *m;
     ut_scene_info inf;
     (void)state;
-    sc = load_path(ctx, th_shared("data/spot/spot_triangulated.obj"));
+    sc = load_path(ctx, "scenes/spot_triangulated.obj");     /* the copy in scenes/ */
     m = th_only_mesh(sc);
     assert_int_equal(m->n_positions, 2930);
     assert_int_equal(m->n_uvs, 3225);

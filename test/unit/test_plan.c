@@ -137,6 +137,14 @@ static void test_textured_fixed_refused(void **state)
     o.raster.path = UT_PATH_FLOAT;              /* the float path samples them */
     assert_int_equal(ut_render_plan_make(ctx, sc, &o, 0, &p), UT_OK);
     assert_true(p.supported);
+    o.mode = UT_MODE_RAY;                       /* so does the C ray tracer, */
+    assert_int_equal(ut_render_plan_make(ctx, sc, &o, 0, &p), UT_OK);
+    assert_true(p.supported);
+    o.engine.kind = UT_ENGINE_CL;               /* not the ray kernels: refused, not dropped */
+    assert_int_equal(ut_render_plan_make(ctx, sc, &o, 0, &p), UT_OK);
+    assert_false(p.supported);
+    if (ut_feature_available(UT_FEATURE_OPENCL))  /* else it says OpenCL is missing */
+        assert_non_null(strstr(p.why_unsupported, "textures"));
     ut_image_free(img);
     ut_image_free(tex);
     ut_scene_free(sc);

@@ -200,7 +200,8 @@ static void test_threads_deterministic(void **state)
 
 /* Curves are lines of wire and hidden modes: the other modes draw none of them, whatever the
  * thread count and number path (a scene of a triangle and a curve across it renders as the
- * triangle alone, at 1 and 2 threads, on the float and the fixed paths); wire draws them. */
+ * triangle alone, at 1 and 2 threads, on the float and the fixed paths), and say so in
+ * stats.warning; a scene of curves alone is refused in them; wire draws them. */
 static void test_curves_only_in_line_modes(void **state)
 {
     static const char text[] = "size 48 32\nbackground 0 0 0\n"
@@ -248,6 +249,29 @@ static void test_curves_only_in_line_modes(void **state)
         assert_true(df.max_abs_all > 0.5);      /* the curve's lines are drawn */
         ut_image_free(a);
         ut_image_free(b);
+    }
+    {   /* said, not silent: a filled mode warns that it left the curve out, and refuses a
+         * scene of curves alone */
+        ut_render_opts o;
+        ut_render_stats st;
+        ut_render_plan pl;
+        ut_scene *sc = NULL;
+        ut_image *a;
+        memset(&o, 0, sizeof o);
+        o.mode = UT_MODE_FLAT;
+        a = th_render(ctx, text, &o, &st);
+        assert_non_null(st.warning);
+        assert_non_null(strstr(st.warning, "curves"));
+        ut_image_free(a);
+        assert_int_equal(th_load(ctx, "c.utah", "bezier -20 0 1 -5 12 1 5 -12 1 20 0 1\n", &sc),
+                         UT_OK);
+        assert_int_equal(ut_render_plan_make(ctx, sc, &o, 0, &pl), UT_OK);
+        assert_false(pl.supported);
+        assert_non_null(strstr(pl.why_unsupported, "only curves"));
+        o.mode = UT_MODE_WIRE;
+        assert_int_equal(ut_render_plan_make(ctx, sc, &o, 0, &pl), UT_OK);
+        assert_true(pl.supported);
+        ut_scene_free(sc);
     }
     ut_context_destroy(ctx);
 }

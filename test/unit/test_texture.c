@@ -349,9 +349,9 @@ static ut_image *render(ut_context *ctx, const ut_scene *sc, ut_mode mode, int w
 
 /* A 64 x 64 texture on the quad [-32, 32]^2 under the orthographic camera: pixel (x, y) is
  * sampled at u = (x + .5) / 64, v = 1 - (y + .5) / 64, the centre of texel (x, y).  Unlit
- * with nearest reproduces the texture exactly; so do gouraud and phong, whose lighting under
- * the headlight (N.L = 1, ka + kd = 1) is exactly 1; flat shows the texel at each face's
- * centroid uv; "map planar" on the same quad without uvs gives the same image. */
+ * with nearest reproduces the texture exactly; so do gouraud, phong and the ray tracer, whose
+ * lighting under the headlight (N.L = 1, ka + kd = 1) is exactly 1; flat shows the texel at
+ * each face's centroid uv; "map planar" on the same quad without uvs gives the same image. */
 static void test_ortho_reproduces(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -363,13 +363,14 @@ static void test_ortho_reproduces(void **state)
                                    "v -32 32 0\nf 1 2 3\nf 1 3 4\n");
     char fmt[1024];
     ut_scene *sc, *sp;
-    static const ut_mode modes[3] = { UT_MODE_UNLIT, UT_MODE_GOURAUD, UT_MODE_PHONG };
+    static const ut_mode modes[4] = { UT_MODE_UNLIT, UT_MODE_GOURAUD, UT_MODE_PHONG,
+                                      UT_MODE_RAY };
     int m, x, y, c, bad = 0;
     (void)state;
     snprintf(fmt, sizeof fmt, "%stexture t %%s filter nearest\nmaterial m texture t\n"
              "include %%s\n", ortho_cam);
     sc = load_scene(ctx, fmt, tex, obj);
-    for (m = 0; m < 3; m++) {
+    for (m = 0; m < 4; m++) {
         ut_image *img = render(ctx, sc, modes[m], 64, 64);
         for (y = 0; y < 64; y++)
             for (x = 0; x < 64; x++) {
@@ -408,8 +409,9 @@ static void test_ortho_reproduces(void **state)
 }
 
 /* A quad drawn at 1/4 scale (16 x 16 pixels for 64 x 64 texels) reads mip level 2 under
- * trilinear: each pixel centre falls on a level-2 texel centre, so the pixel is the mean of
- * its 4 x 4 texel block exactly (the oracle sums the block).  Built through the public API. */
+ * trilinear, in the rasterizer and through the ray tracer's eye-ray footprint: each pixel
+ * centre falls on a level-2 texel centre, so the pixel is the mean of its 4 x 4 texel block
+ * exactly (the oracle sums the block).  Built through the public API. */
 static void test_trilinear_quarter_scale(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -451,22 +453,27 @@ static void test_trilinear_quarter_scale(void **state)
     cam.hither = 1;
     cam.yon = 100;
     assert_int_equal(ut_scene_set_camera(sc, &cam), UT_OK);
-    out = render(ctx, sc, UT_MODE_UNLIT, 32, 32);
-    for (y = 16; y < 32; y++)
-        for (x = 0; x < 16; x++) {
-            float p[4];
-            ut_image_get(out, x, y, p);
-            for (c = 0; c < 3; c++) {
-                double m = 0;
-                for (dy = 0; dy < 4; dy++)
-                    for (dx = 0; dx < 4; dx++)
-                        m += texel_val(4 * x + dx, 4 * (y - 16) + dy, c) / 16.0;
-                worst = fmax(worst, fabs(p[c] - m));
+    /* unlit, and the ray tracer's eye-ray footprint (lit by the headlight: exactly 1) */
+    for (mi = 0; mi < 2; mi++) {
+        out = render(ctx, sc, mi ? UT_MODE_RAY : UT_MODE_UNLIT, 32, 32);
+        worst = 0;
+        for (y = 16; y < 32; y++)
+            for (x = 0; x < 16; x++) {
+                float p[4];
+                ut_image_get(out, x, y, p);
+                for (c = 0; c < 3; c++) {
+                    double m = 0;
+                    for (dy = 0; dy < 4; dy++)
+                        for (dx = 0; dx < 4; dx++)
+                            m += texel_val(4 * x + dx, 4 * (y - 16) + dy, c) / 16.0;
+                    worst = fmax(worst, fabs(p[c] - m));
+                }
             }
-        }
-    print_message("trilinear at 1/4 scale: worst error against the 4 x 4 means %.2e\n", worst);
-    assert_true(worst < 2e-5);
-    ut_image_free(out);
+        print_message("trilinear at 1/4 scale (%s): worst error against the 4 x 4 means "
+                      "%.2e\n", mi ? "ray" : "unlit", worst);
+        assert_true(worst < 2e-5);
+        ut_image_free(out);
+    }
     ut_mesh_free(mesh);
     ut_image_free(img);
     ut_scene_free(sc);
@@ -573,8 +580,8 @@ static void test_spot_smoke(void **state)
 {
     ut_context *ctx;
     ut_scene *sc = NULL, *plain = NULL;
-    static const ut_mode modes[4] = { UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
-                                      UT_MODE_PHONG };
+    static const ut_mode modes[5] = { UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
+                                      UT_MODE_PHONG, UT_MODE_RAY };
     int m;
     (void)state;
     if (!ut_feature_available(UT_FEATURE_PNG)) {
@@ -586,7 +593,7 @@ static void test_spot_smoke(void **state)
         fail_msg("%s", ut_last_error(ctx));
     plain = load_scene(ctx, "size 96 96\ncamera from -2.3 0.9 -2.1 at 0 0.12 0.15 angle 36\n"
                        "include scenes/spot_triangulated.obj%s%s\n", "", "");
-    for (m = 0; m < 4; m++) {
+    for (m = 0; m < 5; m++) {
         ut_image *a = render(ctx, sc, modes[m], 96, 96), *b = render(ctx, plain, modes[m], 96, 96);
         ut_diff d;
         assert_int_equal(ut_image_diff(a, b, &d), UT_OK);
