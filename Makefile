@@ -93,8 +93,9 @@ endif
 
 WARN     := -std=c99 -Wall -Wextra -pedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 CFLAGS   ?= $(OPT)
-ALL_CFLAGS := $(WARN) $(CFLAGS) $(VARIANT_$(VARIANT)) $(SANFLAGS) -Iinclude -Isrc $(FEAT_CFLAGS) \
-              -MMD -MP
+# -fPIC: the same objects make the static and the shared library.
+ALL_CFLAGS := $(WARN) $(CFLAGS) $(VARIANT_$(VARIANT)) $(SANFLAGS) -fPIC -Iinclude -Isrc \
+              $(FEAT_CFLAGS) -MMD -MP
 LDLIBS   := $(FEAT_LIBS) -lpthread -lm
 ALL_LDFLAGS := $(SANFLAGS) $(LDFLAGS)
 
@@ -106,6 +107,11 @@ ifneq ($(filter cl,$(FEATURES)),)
 LIB_OBJ  += $(BUILD)/obj/gen/cl_sources.o
 endif
 LIB      := $(BUILD)/libutah.a
+# The shared library: libutah.so.VERSION with the soname libutah.so.SOVERSION (raised whenever
+# a release breaks the binary interface).
+VERSION   := 0.1.0
+SOVERSION := 0
+LIB_SO   := $(BUILD)/libutah.so.$(VERSION)
 CLI      := $(BUILD)/utah
 
 # Rebuild everything when the feature set or flags change.
@@ -114,7 +120,7 @@ CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
 .PHONY: all demo check test bench bench-report install fuzz clean features contact-sheet spd-sheet regress
-all: $(LIB) $(CLI)
+all: $(LIB) $(LIB_SO) $(CLI)
 
 ifeq ($(V),1)
 Q :=
@@ -140,6 +146,11 @@ $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	@$(if $(Q),echo "  AR      $@")
 	$(Q)ar rcs $@ $^
+
+$(LIB_SO): $(LIB_OBJ)
+	@$(if $(Q),echo "  LINK    $@")
+	$(Q)$(CC) -shared $(ALL_LDFLAGS) -Wl,-soname,libutah.so.$(SOVERSION) -o $@ $(LIB_OBJ) \
+	  $(LDLIBS)
 
 CLI_OBJ  := $(BUILD)/obj/tools/utah.o $(BUILD)/obj/tools/cli_scene.o $(BUILD)/obj/tools/cli_tools.o \
             $(BUILD)/obj/tools/cli_stats.o $(BUILD)/obj/tools/json.o
@@ -256,15 +267,18 @@ bench-report: $(BENCH_BIN) $(CLI)
 	@BENCH_ARGS="$(BENCH_ARGS)" CC="$(CC)" sh tools/bench_report.sh $(BENCH_REPORT) $(CLI) $(BENCH_BIN)
 
 # ---- install ----------------------------------------------------------------------------
-install: $(LIB) $(CLI)
+install: $(LIB) $(LIB_SO) $(CLI)
 	mkdir -p $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/utah $(DESTDIR)$(PREFIX)/bin
 	cp $(LIB) $(DESTDIR)$(PREFIX)/lib/libutah.a
+	cp $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/libutah.so.$(VERSION)
+	ln -sf libutah.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libutah.so.$(SOVERSION)
+	ln -sf libutah.so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/libutah.so
 	cp include/utah.h $(DESTDIR)$(PREFIX)/include/utah.h
 	cp include/utah/*.h $(DESTDIR)$(PREFIX)/include/utah/
 	cp $(CLI) $(DESTDIR)$(PREFIX)/bin/utah
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
 	  'Name: utah' 'Description: plain C99 rendering library (raster, ray tracing, old hardware)' \
-	  'Version: 0.1.0' 'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lutah' \
+	  'Version: $(VERSION)' 'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lutah' \
 	  'Libs.private: $(strip $(PC_LIBS)) -lpthread -lm' 'Requires.private: $(strip $(PC_REQUIRES))' \
 	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/utah.pc
 

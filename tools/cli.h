@@ -22,6 +22,7 @@ typedef struct cli {
     ut_pixel_format target;        /* render: the image ut_render draws into */
     bool           stats, progress, quiet, devices;
     bool           flip;           /* mesh: reverse the orientation */
+    bool           alpha;          /* --alpha: coverage in alpha */
     double         max_rmse;
     bool           have_max_rmse;
     ut_mat4d       xf;             /* --rotate/--translate/--scale/--shear, in order */

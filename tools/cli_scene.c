@@ -181,6 +181,13 @@ int cmd_render(ut_context *ctx, cli *c)
         return fail(ctx, st);
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
+    /* --alpha: coverage in alpha, premultiplied colour (EXR's convention; PNG gets RGBA with
+     * straight alpha) */
+    if (c->alpha) {
+        c->o.alpha = true;
+        c->w.premultiplied = true;
+        c->w.png_alpha = true;
+    }
     if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK)
         goto out;
     {

@@ -49,6 +49,8 @@ static const char options_text[] =
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
+    "  --alpha              coverage in alpha over a transparent background (PNG: RGBA,\n"
+    "                       straight alpha; EXR: premultiplied)\n"
     "  --target rgbaf32|rgba8   the pixels ut_render draws into (default rgbaf32: floats,\n"
     "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
     "  --stats              one JSON line of timings, counts and what was modelled\n"
@@ -302,6 +304,7 @@ static bool flag_opt(cli *c, const char *a)
     else if (!strcmp(a, "--png16")) c->w.png_bits = 16;
     else if (!strcmp(a, "--exr-float")) c->w.exr_float = true;
     else if (!strcmp(a, "--srgb")) c->w.srgb = true;
+    else if (!strcmp(a, "--alpha")) c->alpha = true;
     else return false;
     return true;
 }

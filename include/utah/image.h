@@ -17,13 +17,22 @@ typedef enum ut_pixel_format {
     UT_PIXEL_FORMAT_DEPTH32F /* 1 float: depth, smaller is nearer */
 } ut_pixel_format;
 
-/* Opaque image; pixel rows are contiguous, stride = width * bytes per pixel. */
+/* Opaque image; row y starts y * stride bytes after row 0 (stride = width * bytes per pixel
+ * for images utah allocates, possibly more for wrapped ones). */
 typedef struct ut_image ut_image;
 
 /* A width x height image of format fmt, cleared to zero.  1 <= width, height <= 65536 and
  * width * height * pixel size must fit in memory, else UT_ERR_RANGE / UT_ERR_NOMEM. */
 ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_format fmt,
                           ut_image **out);
+/* An image over the caller's own pixel buffer (a window's, a texture upload's, OSMesa
+ * style): width x height of fmt, row y at pixels + y * stride (stride 0: width * pixel size;
+ * at least that, a multiple of the channel size, pixels aligned to it, else UT_ERR_RANGE).
+ * Nothing is copied or cleared; the buffer must outlive the image, and ut_image_free leaves
+ * it alone.  Every image call works on it; ut_render draws into it (through a contiguous
+ * copy when the stride pads the rows, so a failed render leaves the buffer as it was). */
+ut_status ut_image_wrap(ut_context *ctx, int width, int height, ut_pixel_format fmt,
+                        void *pixels, size_t stride, ut_image **out);
 void      ut_image_free(ut_image *img);                  /* NULL: no-op */
 int       ut_image_width(const ut_image *img);
 int       ut_image_height(const ut_image *img);
@@ -62,6 +71,10 @@ typedef struct ut_write_opts {
     bool exr_float;         /* false: EXR channels are half; true: 32-bit float */
     bool srgb;              /* encode 8/16-bit outputs with the sRGB curve (default linear) */
     bool png_alpha;         /* write RGBA PNG (default RGB) */
+    bool premultiplied;     /* the colours are premultiplied by alpha (ut_render's alpha
+                               option): PNG, whose alpha is straight, divides them by it
+                               (alpha 0: black); EXR, premultiplied by convention, and the
+                               raw formats store them as they are */
 } ut_write_opts;
 
 /* Write img to path.  The data goes to a temporary file in the same directory, which is
@@ -69,6 +82,12 @@ typedef struct ut_write_opts {
  * file at path is untouched.  PNG needs UT_FEATURE_PNG and EXR UT_FEATURE_EXR, else
  * UT_ERR_UNSUPPORTED naming the package.  opts may be NULL. */
 ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_opts *opts);
+/* The bytes ut_image_write would put in a file of opts->format (which must be set), into
+ * *data (*size bytes) from the image's context's allocator: free them with ut_buffer_free.
+ * The same features are needed (UT_ERR_UNSUPPORTED otherwise); on failure *data is NULL. */
+ut_status ut_image_encode(const ut_image *img, const ut_write_opts *opts, void **data,
+                          size_t *size);
+void      ut_buffer_free(ut_context *ctx, void *data);       /* NULL: no-op */
 
 /* Read a PNG (8/16 bit, grey/RGB/RGBA/palette), EXR (any RGB(A) half/float/uint scanline or
  * tiled image) or binary PPM (P6, maxval 1..65535) file.  The result is RGBA8 for 8-bit PNG

@@ -99,6 +99,12 @@ typedef struct ut_render_opts {
     ut_view        view;           /* 0 -> camera if the scene has one, else object */
     ut_lighting    lighting;       /* 0 -> phong */
     int            threads;        /* 0 -> the context's */
+    /* Coverage in alpha, for compositing: the background is transparent black, so a pixel's
+     * alpha is the fraction of its samples that the scene covers and its colour is
+     * premultiplied by it (eye rays that miss count as uncovered; reflections still see the
+     * background).  false: an opaque background, alpha 1 everywhere.  Not with --spd or the
+     * OpenCL ray engine (refused). */
+    bool           alpha;
     ut_raster_opts raster;
     ut_fixed_opts  fixed;
     ut_line_opts   lines;

@@ -57,6 +57,7 @@ ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_forma
     img->height = height;
     img->format = fmt;
     img->stride = stride;
+    img->borrowed = false;
     img->data = ut__calloc(ctx, (size_t)height, stride);
     if (!img->data) {
         ut__free(ctx, img);
@@ -67,11 +68,63 @@ ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_forma
     return UT_OK;
 }
 
+ut_status ut_image_wrap(ut_context *ctx, int width, int height, ut_pixel_format fmt,
+                        void *pixels, size_t stride, ut_image **out)
+{
+    ut_image *img;
+    size_t px;
+    if (!out)
+        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_wrap: out is NULL") : UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx)
+        return UT_ERR_ARG;
+    if (!pixels)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_image_wrap: pixels is NULL");
+    if (fmt == UT_PIXEL_FORMAT_DEFAULT)
+        fmt = UT_PIXEL_FORMAT_RGBA8;
+    if ((px = ut_image_pixel_size(fmt)) == 0)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: fmt %d is not a pixel format",
+                        (int)fmt);
+    if (width < 1 || width > 65536 || height < 1 || height > 65536)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: %d x %d outside 1..65536", width,
+                        height);
+    if (stride == 0)
+        stride = (size_t)width * px;
+    if (stride < (size_t)width * px)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: stride %lu is less than a row "
+                        "(%d pixels of %lu bytes)", (unsigned long)stride, width,
+                        (unsigned long)px);
+    /* channels: 1 byte (RGBA8), 2 (the packed 16-bit formats), 4 (float formats) */
+    if (stride % (fmt == UT_PIXEL_FORMAT_RGBA8 ? 1 : px == 2 ? 2 : 4))
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: stride %lu is not a multiple of "
+                        "the channel size", (unsigned long)stride);
+    if ((uintptr_t)pixels % (fmt == UT_PIXEL_FORMAT_RGBA8 ? 1 : px == 2 ? 2 : 4))
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: pixels are not aligned to the "
+                        "channel size");
+    if (!(img = ut__alloc(ctx, sizeof *img)))
+        return ut__nomem(ctx, "an image");
+    img->ctx = ctx;
+    img->width = width;
+    img->height = height;
+    img->format = fmt;
+    img->stride = stride;
+    img->data = pixels;
+    img->borrowed = true;
+    *out = img;
+    return UT_OK;
+}
+
+bool ut__image_contiguous(const ut_image *img)
+{
+    return img->stride == (size_t)img->width * ut_image_pixel_size(img->format);
+}
+
 void ut_image_free(ut_image *img)
 {
     if (!img)
         return;
-    ut__free(img->ctx, img->data);
+    if (!img->borrowed)
+        ut__free(img->ctx, img->data);
     ut__free(img->ctx, img);
 }
 
@@ -254,9 +307,11 @@ void ut_image_fill(ut_image *img, const float rgba[4])
     px = ut_image_pixel_size(img->format);
     p = img->data;
     set_px(img, p, rgba);
-    n = (size_t)img->width * (size_t)img->height;
+    n = (size_t)img->width;
     for (i = 1; i < n; i++)
         memcpy(p + i * px, p, px);
+    for (i = 1; i < (size_t)img->height; i++)
+        memcpy(p + i * img->stride, p, n * px);
 }
 
 ut_status ut_image_convert(const ut_image *img, ut_pixel_format fmt, ut_image **out)
@@ -273,7 +328,9 @@ ut_status ut_image_convert(const ut_image *img, ut_pixel_format fmt, ut_image **
     if ((st = ut_image_create(img->ctx, img->width, img->height, fmt, &dst)) != UT_OK)
         return st;
     if (dst->format == img->format) {
-        memcpy(dst->data, img->data, (size_t)img->height * img->stride);
+        for (y = 0; y < img->height; y++)
+            memcpy(dst->data + (size_t)y * dst->stride, img->data + (size_t)y * img->stride,
+                   dst->stride);
     } else {
         for (y = 0; y < img->height; y++)
             for (x = 0; x < img->width; x++) {

@@ -12,9 +12,14 @@ struct ut_image {
     ut_context     *ctx;
     int             width, height;   /* 1..65536 each */
     ut_pixel_format format;          /* never UT_PIXEL_FORMAT_DEFAULT */
-    size_t          stride;          /* bytes per row = width * ut_image_pixel_size(format) */
+    size_t          stride;          /* bytes per row: width * ut_image_pixel_size(format),
+                                        or more for a wrapped image (ut_image_wrap) */
     unsigned char  *data;            /* height * stride bytes, row 0 (the top row) first */
+    bool            borrowed;        /* data is the caller's (ut_image_wrap): not freed */
 };
+/* Are img's rows contiguous (stride == width * pixel size)?  The renderers draw only into
+ * such images; ut_render gives them a contiguous copy of a padded wrapped image. */
+bool ut__image_contiguous(const ut_image *img);
 
 /* Largest pixel count a file reader accepts; the fuzz build lowers it so a tiny file that
  * declares a huge image cannot exhaust memory. */

@@ -1,11 +1,12 @@
 /* src/io/image_file.c: the public image file calls: pick the codec by format or extension,
  * check the feature before any file is created, write through an atomic output file (temp +
- * rename, src/io/out.c), and read by extension (a file that is not what its extension says is
- * a UT_ERR_PARSE naming it). */
+ * rename, src/io/out.c) or encode to memory (the same codecs into a memory stream), and read
+ * by extension (a file that is not what its extension says is a UT_ERR_PARSE naming it). */
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
 #include "../core/image_impl.h"
 #include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -39,6 +40,87 @@ static ut_status missing_feature(ut_context *ctx, const char *path, ut_feature f
                     pkg);
 }
 
+/* The options of a write or encode checked: the format (from path's extension when unset)
+ * known and built in, the PNG depth valid. */
+static ut_status check_opts(ut_context *ctx, const char *path, ut_write_opts *o)
+{
+    if (o->format == UT_FILE_FORMAT_DEFAULT) {
+        o->format = ut_file_format_from_path(path);
+        if (o->format == UT_FILE_FORMAT_DEFAULT) {
+            const char *ext = extension(path);
+            if (!ext[0])
+                return ut__fail(ctx, UT_ERR_ARG, "%s: no output extension %s", path,
+                                expected_out);
+            return ut__fail(ctx, UT_ERR_ARG, "%s: unknown output extension '%s' %s", path, ext,
+                            expected_out);
+        }
+    } else if (o->format < UT_FILE_FORMAT_PNG || o->format > UT_FILE_FORMAT_RGBX) {
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: format is %d, not a ut_file_format", path,
+                        (int)o->format);
+    }
+    if (o->format == UT_FILE_FORMAT_PNG) {
+        if (!ut_feature_available(UT_FEATURE_PNG))
+            return missing_feature(ctx, path, UT_FEATURE_PNG, "PNG output");
+        if (o->png_bits != 0 && o->png_bits != 8 && o->png_bits != 16)
+            return ut__fail(ctx, UT_ERR_RANGE, "%s: png_bits is %d, expected 8 or 16", path,
+                            o->png_bits);
+    }
+    if (o->format == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR))
+        return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR output");
+    return UT_OK;
+}
+
+ut_status ut_image_encode(const ut_image *img, const ut_write_opts *opts, void **data,
+                          size_t *size)
+{
+    ut_write_opts o;
+    ut_context *ctx;
+    ut_status st;
+    char *mem = NULL;
+    size_t n = 0;
+    FILE *fp;
+    if (data)
+        *data = NULL;
+    if (size)
+        *size = 0;
+    if (!img)
+        return UT_ERR_ARG;
+    ctx = img->ctx;
+    if (!opts || !data || !size)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_image_encode: NULL argument");
+    o = *opts;
+    if (o.format == UT_FILE_FORMAT_DEFAULT)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_image_encode: opts.format must name the format");
+    if ((st = check_opts(ctx, "ut_image_encode", &o)) != UT_OK)
+        return st;
+    if (o.format == UT_FILE_FORMAT_EXR)
+        return ut__encode_exr(img, &o, (unsigned char **)data, size);
+    if (!(fp = open_memstream(&mem, &n)))
+        return ut__fail(ctx, UT_ERR_NOMEM, "ut_image_encode: no memory stream: %s",
+                        strerror(errno));
+    st = o.format == UT_FILE_FORMAT_PNG ? ut__write_png(img, fp, &o)
+         : o.format == UT_FILE_FORMAT_PPM ? ut__write_ppm(img, fp, &o)
+                                          : ut__write_rgbx(img, fp, &o);
+    if (fclose(fp) != 0 && st == UT_OK)
+        st = ut__fail(ctx, UT_ERR_NOMEM, "ut_image_encode: the memory stream failed");
+    if (st == UT_OK) {              /* into the context's allocator, as the caller frees it */
+        if (!(*data = ut__alloc(ctx, n ? n : 1)))
+            st = ut__nomem(ctx, "the encoded image");
+        else {
+            memcpy(*data, mem, n);
+            *size = n;
+        }
+    }
+    free(mem);
+    return st;
+}
+
+void ut_buffer_free(ut_context *ctx, void *data)
+{
+    if (ctx)
+        ut__free(ctx, data);
+}
+
 ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_opts *opts)
 {
     ut_write_opts o;
@@ -54,29 +136,8 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
     memset(&o, 0, sizeof o);
     if (opts)
         o = *opts;
-    if (o.format == UT_FILE_FORMAT_DEFAULT) {
-        o.format = ut_file_format_from_path(path);
-        if (o.format == UT_FILE_FORMAT_DEFAULT) {
-            const char *ext = extension(path);
-            if (!ext[0])
-                return ut__fail(ctx, UT_ERR_ARG, "%s: no output extension %s", path,
-                                expected_out);
-            return ut__fail(ctx, UT_ERR_ARG, "%s: unknown output extension '%s' %s", path, ext,
-                            expected_out);
-        }
-    } else if (o.format < UT_FILE_FORMAT_PNG || o.format > UT_FILE_FORMAT_RGBX) {
-        return ut__fail(ctx, UT_ERR_RANGE, "%s: format is %d, not a ut_file_format", path,
-                        (int)o.format);
-    }
-    if (o.format == UT_FILE_FORMAT_PNG) {
-        if (!ut_feature_available(UT_FEATURE_PNG))
-            return missing_feature(ctx, path, UT_FEATURE_PNG, "PNG output");
-        if (o.png_bits != 0 && o.png_bits != 8 && o.png_bits != 16)
-            return ut__fail(ctx, UT_ERR_RANGE, "%s: png_bits is %d, expected 8 or 16", path,
-                            o.png_bits);
-    }
-    if (o.format == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR))
-        return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR output");
+    if ((st = check_opts(ctx, path, &o)) != UT_OK)
+        return st;
 
     if ((st = ut__out_open(ctx, path, &of)) != UT_OK)
         return st;

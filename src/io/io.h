@@ -143,6 +143,9 @@ ut_status ut__write_ppm(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_rgbx(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_write_opts *o);
+/* The EXR file's bytes in memory (*data from the context's allocator). */
+ut_status ut__encode_exr(const ut_image *img, const ut_write_opts *o, unsigned char **data,
+                         size_t *size);
 ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
                        ut_image **out);
 ut_status ut__read_png(ut_context *ctx, const char *name, const unsigned char *data, size_t n,

@@ -18,6 +18,14 @@ ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_writ
                     "(apt-get install %s) and rebuild", ut_feature_package(UT_FEATURE_EXR),
                     ut_feature_package(UT_FEATURE_EXR));
 }
+
+ut_status ut__encode_exr(const ut_image *img, const ut_write_opts *o, unsigned char **data,
+                         size_t *size)
+{
+    (void)data;
+    (void)size;
+    return ut__write_exr(img, NULL, o);
+}
 #else
 #include <fcntl.h>
 #include <unistd.h>
@@ -32,9 +40,14 @@ ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_writ
 #pragma GCC diagnostic pop
 #endif
 
+/* Where the bytes go: a file (fd), or memory (mem, grown to the furthest byte written). */
 typedef struct exr_sink {
     int fd;
     int write_errno;
+    ut_context *ctx;
+    unsigned char *mem;
+    size_t mem_size, mem_cap;
+    bool nomem;
 } exr_sink;
 
 /* Write-mode contexts hold a lock while they report errors, so the handler must not call back
@@ -54,6 +67,19 @@ static int64_t on_write(exr_const_context_t ec, void *user, const void *buf, uin
     uint64_t done = 0;
     (void)ec;
     (void)error_cb;
+    if (s->fd < 0) {                           /* memory */
+        size_t end = (size_t)(offset + sz);
+        if (end < offset || ut__grow(s->ctx, (void **)&s->mem, &s->mem_cap, end, 1) != UT_OK) {
+            s->nomem = true;
+            return -1;
+        }
+        if (offset > s->mem_size)
+            memset(s->mem + s->mem_size, 0, (size_t)offset - s->mem_size);
+        memcpy(s->mem + offset, buf, (size_t)sz);
+        if (end > s->mem_size)
+            s->mem_size = end;
+        return (int64_t)sz;
+    }
     while (done < sz) {
         ssize_t n = pwrite(s->fd, p + done, (size_t)(sz - done), (off_t)(offset + done));
         if (n < 0 && errno == EINTR)
@@ -78,6 +104,8 @@ static int channel_index(const char *name)
 
 static ut_status exr_fail(ut_context *ctx, const exr_sink *s, exr_result_t rv, const char *what)
 {
+    if (s->nomem)
+        return ut__nomem(ctx, "the EXR bytes");
     if (s->write_errno)
         return ut__fail(ctx, UT_ERR_IO, "cannot write: %s", strerror(s->write_errno));
     if (rv == EXR_ERR_OUT_OF_MEMORY)
@@ -85,14 +113,51 @@ static ut_status exr_fail(ut_context *ctx, const exr_sink *s, exr_result_t rv, c
     return ut__fail(ctx, UT_ERR_IO, "EXR: %s: %s", what, exr_get_default_error_message(rv));
 }
 
+/* The file, or (sink->fd < 0) memory, through the sink. */
+static ut_status write_exr_sink(const ut_image *img, const char *name, exr_sink *sink,
+                                const ut_write_opts *o);
+
 ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_write_opts *o)
+{
+    exr_sink sink;
+    ut_status st;
+    memset(&sink, 0, sizeof sink);
+    sink.fd = open(tmp_path, O_WRONLY | O_TRUNC);
+    if (sink.fd < 0)
+        return ut__fail(img->ctx, UT_ERR_IO, "cannot write: %s", strerror(errno));
+    st = write_exr_sink(img, tmp_path, &sink, o);
+    if (close(sink.fd) != 0 && st == UT_OK)
+        st = ut__fail(img->ctx, UT_ERR_IO, "cannot write: %s", strerror(errno));
+    return st;
+}
+
+ut_status ut__encode_exr(const ut_image *img, const ut_write_opts *o, unsigned char **data,
+                         size_t *size)
+{
+    exr_sink sink;
+    ut_status st;
+    memset(&sink, 0, sizeof sink);
+    sink.fd = -1;
+    sink.ctx = img->ctx;
+    st = write_exr_sink(img, "memory", &sink, o);
+    if (st != UT_OK) {
+        ut__free(img->ctx, sink.mem);
+        return st;
+    }
+    *data = sink.mem;
+    *size = sink.mem_size;
+    return UT_OK;
+}
+
+static ut_status write_exr_sink(const ut_image *img, const char *name, exr_sink *sink_in,
+                                const ut_write_opts *o)
 {
     ut_context *ctx = img->ctx;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     exr_context_t ec = NULL;
     exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
     exr_pixel_type_t type = o->exr_float ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
-    exr_sink sink;
+    exr_sink sink = *sink_in;
     exr_result_t rv;
     ut_status st = UT_OK;
     const char *what = "start";
@@ -103,13 +168,10 @@ ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_writ
     static const char *const names[4] = {"R", "G", "B", "A"};
 
     sink.write_errno = 0;
-    sink.fd = open(tmp_path, O_WRONLY | O_TRUNC);
-    if (sink.fd < 0)
-        return ut__fail(ctx, UT_ERR_IO, "cannot write: %s", strerror(errno));
     init.error_handler_fn = on_error;
     init.user_data = &sink;
     init.write_fn = on_write;
-    rv = exr_start_write(&ec, tmp_path, EXR_WRITE_FILE_DIRECTLY, &init);
+    rv = exr_start_write(&ec, name, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv == EXR_ERR_SUCCESS) {
         what = "header";
         rv = exr_add_part(ec, "rgba", EXR_STORAGE_SCANLINE, &part);
@@ -181,9 +243,8 @@ done:
     rv = exr_finish(&ec);
     if (st == UT_OK && rv != EXR_ERR_SUCCESS)
         st = exr_fail(ctx, &sink, rv, "offset table");
-    if (close(sink.fd) != 0 && st == UT_OK)
-        st = ut__fail(ctx, UT_ERR_IO, "cannot write: %s", strerror(errno));
     ut__free(ctx, buf);
+    *sink_in = sink;
     return st;
 }
 #endif

@@ -76,7 +76,8 @@ static void pack_row(const ut_image *img, int y, const ut_write_opts *o, int bit
                      float *frow, unsigned char *out)
 {
     int x, i;
-    if (bits == 8) {
+    bool straight = o->premultiplied && chans == 4;
+    if (bits == 8 && !straight) {
         ut__image_row_u8(img, y, o->srgb, out);
         if (chans == 3)
             for (x = 1; x < img->width; x++)
@@ -84,14 +85,23 @@ static void pack_row(const ut_image *img, int y, const ut_write_opts *o, int bit
         return;
     }
     ut__image_row_rgba(img, y, frow);
-    for (x = 0; x < img->width; x++)
+    for (x = 0; x < img->width; x++) {
+        float a = frow[4 * (size_t)x + 3];
         for (i = 0; i < chans; i++) {
             float c = frow[4 * (size_t)x + i];
-            uint16_t v = ut__unorm16(o->srgb && i < 3 ? ut__srgb_encode(c) : c);
-            unsigned char *q = out + ((size_t)x * chans + i) * 2;
-            q[0] = (unsigned char)(v >> 8);
-            q[1] = (unsigned char)(v & 255);
+            if (straight && i < 3)             /* PNG stores straight alpha */
+                c = a > 0 ? c / a : 0;
+            c = o->srgb && i < 3 ? ut__srgb_encode(c) : c;
+            if (bits == 8) {
+                out[(size_t)x * chans + i] = ut__unorm8(c);
+            } else {
+                uint16_t v = ut__unorm16(c);
+                unsigned char *q = out + ((size_t)x * chans + i) * 2;
+                q[0] = (unsigned char)(v >> 8);
+                q[1] = (unsigned char)(v & 255);
+            }
         }
+    }
 }
 
 /* The libpng calls, with setjmp here and all state in po (the caller's frame), so no

@@ -20,6 +20,7 @@ typedef struct ut__ray_desc {
     bool        spd;              /* the SPD protocol: pixel corners, every secondary ray
                                      whatever its weight (NFF lights are scaled at load) */
     int         depth;            /* recursion depth counting the eye ray, 1..64 */
+    bool        alpha;            /* eye rays that miss: transparent black (coverage) */
     ut_accel    accel;
     int         tess;             /* patches: tess x tess per patch */
     int         threads;

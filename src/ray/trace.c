@@ -220,12 +220,19 @@ static void eye_ray(const job *jb, double x, double y, ut__ray *r)
     ut__ray_setup(r);
 }
 
-static void sample(const job *jb, worker *w, double x, double y, double c[3])
+/* One eye ray's colour; returns whether it hit (under alpha a miss is transparent black). */
+static bool sample(const job *jb, worker *w, double x, double y, double c[3])
 {
     ut__ray r;
+    size_t hits = w->eye_hit;
     eye_ray(jb, x, y, &r);
     w->eye++;
     shade(jb, w, &r, 1, 1.0, c);
+    if (w->eye_hit != hits)
+        return true;
+    if (jb->d->alpha)
+        c[0] = c[1] = c[2] = 0;
+    return false;
 }
 
 static void store_pixel(ut_image *img, int x, int y, const float v[4])
@@ -240,14 +247,15 @@ static void store_pixel(ut_image *img, int x, int y, const float v[4])
     }
 }
 
-/* The box-resolved colour of pixel (x, y): into the image, or into jb->pix for the tent. */
-static void put_pixel(const job *jb, int x, int y, const double c[3])
+/* The box-resolved colour and alpha of pixel (x, y): into the image, or into jb->pix for the
+ * tent. */
+static void put_pixel(const job *jb, int x, int y, const double c[3], double alpha)
 {
     float v[4];
     v[0] = (float)c[0];
     v[1] = (float)c[1];
     v[2] = (float)c[2];
-    v[3] = 1;
+    v[3] = (float)alpha;
     if (jb->pix)
         memcpy(jb->pix + 4 * ((size_t)y * jb->d->width + x), v, sizeof v);
     else
@@ -263,13 +271,14 @@ static void tile_task(void *user, size_t i, int wi)
     for (y = ty; y < ty + TILE && y < jb->d->height; y++)
         for (x = tx; x < tx + TILE && x < jb->d->width; x++) {
             double acc[3] = { 0, 0, 0 }, c[3];
+            int hit = 0;
             for (b = 0; b < ss; b++)
                 for (a = 0; a < ss; a++) {
-                    sample(jb, w, ut__subsample(x, a, ss), ut__subsample(y, b, ss), c);
+                    hit += sample(jb, w, ut__subsample(x, a, ss), ut__subsample(y, b, ss), c);
                     ut__acc3(acc, c);
                 }
             ut__div3(acc, ss * ss);
-            put_pixel(jb, x, y, acc);
+            put_pixel(jb, x, y, acc, jb->d->alpha ? (double)hit / (ss * ss) : 1);
         }
 }
 
@@ -285,7 +294,7 @@ static void corner_task(void *user, size_t i, int wi)
         for (x = tx; x < tx + TILE && x < W1; x++) {
             double c[3];
             float *d = jb->corners + 3 * ((size_t)y * W1 + x);
-            sample(jb, w, x, y, c);
+            (void)sample(jb, w, x, y, c);        /* --spd: no alpha (refused) */
             d[0] = (float)c[0];
             d[1] = (float)c[1];
             d[2] = (float)c[2];
@@ -321,7 +330,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rg
                 for (k = 0; k < 3; k++)
                     c[k] = a[k];
             }
-            put_pixel(&jb, x, y, c);
+            put_pixel(&jb, x, y, c, 1);
         }
     if (jb.pix) {
         st = ut__resolve_tent(ctx, d->width, d->height,
@@ -513,7 +522,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
                 double c[3];
                 for (k = 0; k < 3; k++)
                     c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
-                put_pixel(&jb, x, y, c);
+                put_pixel(&jb, x, y, c, 1);
             }
     }
     if (st == UT_OK && jb.pix) {   /* the tent over the box-resolved pixels, as the raster */

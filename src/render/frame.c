@@ -25,6 +25,7 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
     d.tess = f->o.tess.n;
     d.tol = f->o.tess.tol;
     d.threads = f->o.threads;
+    d.alpha = f->o.alpha;
     return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
 }
 
@@ -44,6 +45,7 @@ static void ray_desc(const ut__frame *f, ut__ray_desc *d)
     d->view = f->o.view;
     d->cl_device = f->o.engine.cl_device;
     d->progress = f->o.progress;
+    d->alpha = f->o.alpha;
 }
 
 ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
@@ -206,7 +208,21 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in, ut_image *img,
                     ut_render_stats *stats_out)
 {
-    ut_status st = render(ctx, sc, in, img, stats_out);
+    ut_status st;
+    if (img && !ut__image_contiguous(img)) {   /* a wrapped image with padded rows */
+        ut_image *tmp = NULL;
+        int y;
+        if ((st = ut_image_create(img->ctx, img->width, img->height, img->format, &tmp)) !=
+            UT_OK)
+            return st;
+        st = render(ctx, sc, in, tmp, stats_out);
+        for (y = 0; st == UT_OK && y < img->height; y++)
+            memcpy(img->data + (size_t)y * img->stride, tmp->data + (size_t)y * tmp->stride,
+                   tmp->stride);
+        ut_image_free(tmp);
+    } else {
+        st = render(ctx, sc, in, img, stats_out);
+    }
     if (ctx)
         ut__keep_trim(ctx);          /* a huge scene's scratch is not kept */
     return st;

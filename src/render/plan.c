@@ -194,10 +194,10 @@ static void plan_raster(const ut_scene *sc, ut__frame *f)
     }
     bg = sc && sc->has_background ? sc->background
                                   : ut_v3f_from_d(ut__v3(20 / 255.0, 92 / 255.0, 192 / 255.0));
-    rd->background[0] = bg.x;
-    rd->background[1] = bg.y;
-    rd->background[2] = bg.z;
-    rd->background[3] = 1;
+    rd->background[0] = o->alpha ? 0 : bg.x;   /* alpha: transparent black, coverage */
+    rd->background[1] = o->alpha ? 0 : bg.y;
+    rd->background[2] = o->alpha ? 0 : bg.z;
+    rd->background[3] = o->alpha ? 0 : 1;
     /* one thread, one sample per pixel into RGBA8, a Z-buffer, the C float path and no
      * lines or machine model: the triangles are drawn as they are prepared */
     f->immediate = rd->depth_test && f->target == UT_PIXEL_FORMAT_RGBA8 && !fixed &&
@@ -286,6 +286,11 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
              o->raster.path == UT_PATH_REF)
         f->why_unsupported = "--path ref does not sample textures: use --path float for a "
                              "textured scene";
+    if (!f->why_unsupported && o->alpha && o->mode == UT_MODE_RAY &&
+        (o->ray.spd || o->engine.kind == UT_ENGINE_CL))
+        f->why_unsupported = o->ray.spd ? "alpha (coverage) is not drawn under --spd"
+                                        : "alpha (coverage) is not drawn by the OpenCL ray "
+                                          "kernels yet: use --engine cpu";
     if (!f->why_unsupported && sc && o->mode != UT_MODE_WIRE && o->mode != UT_MODE_HIDDEN &&
         only_curves(sc))
         f->why_unsupported = "the scene holds only curves, which --mode wire and hidden draw "

@@ -296,10 +296,10 @@ static void draw_band(void *user, size_t band, int worker)
     double sky[3] = { 20 / 255.0, 92 / 255.0, 192 / 255.0 };
     size_t i, o, shaded = 0, tests = 0, passes = 0;
     for (o = 0; o < (size_t)(y1 - y0) * (size_t)W; o++) {
-        col[4 * o + 0] = r->sc->has_background ? bg->x : (float)sky[0];
-        col[4 * o + 1] = r->sc->has_background ? bg->y : (float)sky[1];
-        col[4 * o + 2] = r->sc->has_background ? bg->z : (float)sky[2];
-        col[4 * o + 3] = 1;
+        col[4 * o + 0] = r->d.alpha ? 0 : r->sc->has_background ? bg->x : (float)sky[0];
+        col[4 * o + 1] = r->d.alpha ? 0 : r->sc->has_background ? bg->y : (float)sky[1];
+        col[4 * o + 2] = r->d.alpha ? 0 : r->sc->has_background ? bg->z : (float)sky[2];
+        col[4 * o + 3] = r->d.alpha ? 0 : 1;
         dep[o] = 1;
     }
     for (i = 0; i < r->n; i++) {

@@ -18,6 +18,7 @@ typedef struct ut__ref_desc {
     int         tess;             /* patches: uniform tess x tess, 0: adaptive by tol */
     double      tol;              /* 0: a tenth of a pixel */
     int         threads;
+    bool        alpha;            /* a transparent background: alpha is coverage */
 } ut__ref_desc;
 
 /* Render sc into img (RGBA8 or RGBAF32 of d's size) in double precision: the raster modes

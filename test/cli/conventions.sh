@@ -77,6 +77,17 @@ rm -f "$o"
 # input that cannot be honoured is a warning naming it
 printf 'mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > "$T/m.obj"
 expect_exit 0 "$UTAH" render "$T/m.obj" -o "$o"; expect_err "m.obj:1: material library not read"
+# --alpha: an RGBA PNG whose alpha is the coverage (the object view's sphere: opaque centre,
+# transparent corner); without it the corner is the opaque background
+if has_feature png && has_feature exr; then
+  printf 'sphere 0 0 0 1\n' > "$T/s.utah"
+  expect_exit 0 "$UTAH" render "$T/s.utah" -W 32 -H 32 --alpha -o "$T/a.png" --quiet
+  expect_exit 0 "$UTAH" render "$T/s.utah" -W 32 -H 32 --alpha -o "$T/a.exr" --quiet
+  expect_exit 0 "$UTAH" render "$T/s.utah" -W 32 -H 32 -o "$T/o.png" --quiet
+  # alpha-aware difference: the transparent corner differs from the opaque one
+  expect_exit 1 "$UTAH" diff "$T/a.png" "$T/o.png" --max-rmse 0.01
+  expect_exit 0 "$UTAH" diff "$T/a.png" "$T/a.exr" --max-rmse 0.2
+fi
 # formats read through assimp: exit 3 naming the package when this build lacks it
 if ! has_feature assimp; then
   printf '{}' > "$T/x.gltf"

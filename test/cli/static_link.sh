@@ -1,7 +1,8 @@
-# The static-link check: examples/render_min.c, using only utah.h, built against the installed
+# The link checks: examples/render_min.c, using only utah.h, built against the installed
 # libutah.a through `pkg-config --static --libs utah` (installed by `make check` into $STAGE);
 # without pkg-config, through the flags utah.pc writes out (Cflags, Libs, Libs.private), as a
-# Makefile without pkg-config would use them.
+# Makefile without pkg-config would use them.  Then the shared library: its soname, and the
+# example linked against it and run.
 . test/cli_lib.sh
 PC="${PKG_CONFIG:-pkg-config}"
 pc="$STAGE/lib/pkgconfig/utah.pc"
@@ -19,6 +20,23 @@ else
 fi
 echo "flags: $flags"
 case "$flags" in *"$STAGE/lib"*) ;; *) echo "FAIL: flags do not point at the stage"; exit 1;; esac
+# the shared library's soname and links, checked before -lutah is pinned to the archive
+so="$STAGE/lib/libutah.so"
+[ -L "$so" ] && [ -L "$so.0" ] && [ -f "$(readlink -f "$so")" ] ||
+  { echo "FAIL: no libutah.so -> libutah.so.0 -> libutah.so.VERSION in $STAGE/lib"; fails=$((fails + 1)); }
+if command -v objdump >/dev/null 2>&1; then
+  objdump -p "$so" | grep -q 'SONAME *libutah\.so\.0$' ||
+    { echo "FAIL: libutah.so has no soname libutah.so.0"; fails=$((fails + 1)); }
+fi
+${CC:-cc} -std=c99 -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} examples/render_min.c $flags \
+  -Wl,-rpath,"$STAGE/lib" -o "$T/render_min_so" || { echo "FAIL: example does not build against libutah.so"; exit 1; }
+expect_exit 0 "$T/render_min_so" "$T/min_so.ppm"
+if command -v ldd >/dev/null 2>&1; then
+  ldd "$T/render_min_so" | grep -q "libutah\.so\.0 => $STAGE/lib" ||
+    { echo "FAIL: the shared example does not load libutah.so.0 from the stage"; ldd "$T/render_min_so"; fails=$((fails + 1)); }
+fi
+# from here on, static: -lutah names the archive
+flags=$(echo " $flags " | sed "s| -lutah | $STAGE/lib/libutah.a |")
 # -std=c99 -pedantic: the header is plain C99; and it also compiles as C++.
 ${CC:-cc} -std=c99 -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} examples/render_min.c $flags \
   -o "$T/render_min" || { echo "FAIL: example does not build"; exit 1; }
