@@ -17,8 +17,8 @@ typedef struct obj_reader {
     size_t            cap_fv, cap_ft, cap_fn;
     size_t            n_faces;
     ut_vec3f         *vcol;                  /* per position, when has_vcol */
-    bool             *vcol_set;
-    size_t            cap_vcol, cap_vcol_set;
+    bool             *vcol_set;              /* [0, n_vcol_set): has this position one */
+    size_t            cap_vcol, cap_vcol_set, n_vcol_set;
     bool              has_vcol;
     int               material;              /* usemtl's, or -1 */
     int              *tri_mat;               /* per triangle */
@@ -62,7 +62,10 @@ static ut_status st_v(obj_reader *r)
                                     "0..255), found %g", e[k]);
             (&r->vcol[i].x)[k] = (float)c;
         }
+        while (r->n_vcol_set < i)                /* the positions before it have none */
+            r->vcol_set[r->n_vcol_set++] = false;
         r->vcol_set[i] = true;
+        r->n_vcol_set = i + 1;
         r->has_vcol = true;
     }
     return UT_OK;
@@ -77,7 +80,7 @@ static bool face_colour(const obj_reader *r, size_t k, ut_vec3f *c)
     *c = (ut_vec3f){ 0, 0, 0 };
     for (i = 0; i < k; i++) {
         uint32_t v = r->fv[i];
-        if (v >= r->cap_vcol || v >= r->cap_vcol_set || !r->vcol_set[v])
+        if (v >= r->n_vcol_set || !r->vcol_set[v])
             return false;
         c->x += r->vcol[v].x / (float)k;
         c->y += r->vcol[v].y / (float)k;

@@ -514,7 +514,7 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
             inf->meshes++;
             inf->triangles += o->mesh->n_tris;
             inf->vertices += o->mesh->n_positions;
-            if (o->mesh->n_normals > o->n_given_normals) {
+            if (o->smooth && o->mesh->n_normals > o->n_given_normals) {
                 inf->smoothed_meshes++;
                 inf->generated_normals += o->mesh->n_normals - o->n_given_normals;
             }

@@ -424,6 +424,12 @@ static void test_loader_crease(void **state)
     snprintf(text, sizeof text, "crease 75\ntriangle 0 0 0 1 0 0 0 1 0\n");
     sc = th_load_ok(ctx, "c.utah", text);
     ut_scene_free(sc);
+    /* a surface of revolution brings its own normals: none counted as generated */
+    sc = th_load_ok(ctx, "r.utah", "revolve 12 0.8 0 1 0 1 2 0.8 2 0.8 0\n");
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.smoothed_meshes, 0);
+    assert_int_equal(inf.generated_normals, 0);
+    ut_scene_free(sc);
     th_expect_fail("c.utah", "crease 190\n", UT_ERR_RANGE, "c.utah:1:");
     th_expect_fail("c.utah", "crease soft\n", UT_ERR_PARSE, "c.utah:1:");
     /* NFF "p" polygons are flat by the format: no normals even at 180 */

@@ -199,6 +199,11 @@ static void test_vertex_colours(void **state)
     assert_true(fabsf(m->front[0].x - 1.0f / 3) < 1e-6f && fabsf(m->front[0].z - 1.0f / 3) < 1e-6f);
     assert_true(fabsf(m->front[1].x - 1.0f / 3) < 1e-6f && fabsf(m->front[1].y - 2.0f / 3) < 1e-6f);
     ut_scene_free(sc);
+    /* a face with a corner of no colour has none: the mesh keeps the material's */
+    sc = th_load_ok(ctx, "d.obj", "v 0 0 0\nv 1 0 0 1 0 0\nv 0 1 0 0 1 0\nv 1 1 0\n"
+                    "f 1 2 3\nf 2 4 3\n");
+    assert_null(th_only_mesh(sc)->front);
+    ut_scene_free(sc);
     th_expect_fail("c.obj", "v 0 0 0 1 0 300\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", UT_ERR_RANGE,
                    "c.obj:1:");
     ut_context_destroy(ctx);
