@@ -131,7 +131,8 @@ bool th_need(ut_feature f, const char *test)
     if (ut_feature_available(f))
         return true;
     printf("SKIP: %s: %s not built in (install %s and rebuild)\n", test,
-           f == UT_FEATURE_PNG ? "libpng" : "OpenEXR", ut_feature_package(f));
+           f == UT_FEATURE_PNG ? "libpng" : f == UT_FEATURE_EXR ? "OpenEXR"
+           : f == UT_FEATURE_ASSIMP ? "assimp" : "OpenCL", ut_feature_package(f));
     return false;
 }
 

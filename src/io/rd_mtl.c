@@ -248,6 +248,10 @@ ut_status ut__read_mtl(ut_context *ctx, const char *path, ut__read_state *rs)
     mtl_entry e;
     bool open = false;
     ut_status st;
+#ifdef UT_FUZZ
+    /* the fuzz build reads no side files: an OBJ's libraries are missing (a warning) */
+    return ut__fail(ctx, UT_ERR_IO, "%s: side files are not read in the fuzz build", path);
+#endif
     if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
         return st;
     if (!(dir = ut__strdup(ctx, path))) {

@@ -144,9 +144,9 @@ static ut_status header_element(ply_reader *r)
         UT_OK)
         return st;
     if ((size_t)n > ut__lex_left(lx))
-        return ut__lex_fail(lx, UT_ERR_RANGE, "element '%s' declares %ld items, more than the "
-                            "%lu bytes left in the file can hold", e->name, n,
-                            (unsigned long)ut__lex_left(lx));
+        return ut__lex_fail(lx, UT_ERR_RANGE, "expected a count the %lu bytes left in the file "
+                            "can hold for element '%s', found %ld",
+                            (unsigned long)ut__lex_left(lx), e->name, n);
     e->count = (size_t)n;
     e->is_vertex = !strcmp(e->name, "vertex");
     e->is_face = !strcmp(e->name, "face");
