@@ -2,9 +2,11 @@
  * assimp's C API, when the build has it (FEATURES=assimp, docs/formats.md "Formats through
  * assimp").  The node tree is walked with its transforms; each mesh instance becomes a mesh
  * object (triangles only: assimp triangulates, points and lines are dropped) with its
- * material mapped onto utah's; vertex colours become face colours.  Without assimp, these
+ * material mapped onto utah's, its texture a file or embedded (PNG, PPM or raw texels);
+ * vertex colours become face colours.  Without assimp, these
  * extensions fail with UT_ERR_UNSUPPORTED naming the package. */
 #include "io.h"
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const assimp_ext[] = {
@@ -70,13 +72,50 @@ static bool float_key(const struct aiMaterial *m, const char *key, unsigned type
     return isfinite(*out);
 }
 
-/* The diffuse texture of m, relative to the file's folder (embedded ones: a warning). */
+/* An embedded texture ("*N"): a PNG or PPM file's bytes (mHeight 0), or raw BGRA texels. */
+static ut_status embedded(ai_reader *r, const char *ref, ut_image **img)
+{
+    const struct aiScene *s = r->scene;
+    char *end;
+    unsigned long k = strtoul(ref + 1, &end, 10);
+    const struct aiTexture *t;
+    unsigned x, y;
+    ut_status st;
+    if (*end || end == ref + 1 || k >= s->mNumTextures || !s->mTextures[k])
+        return ut__fail(r->ctx, UT_ERR_PARSE, "no embedded texture %s", ref);
+    t = s->mTextures[k];
+    if (t->mHeight == 0) {
+        const unsigned char *bytes = (const unsigned char *)(const void *)t->pcData;
+        if (!strcmp(t->achFormatHint, "png"))
+            return ut__read_png(r->ctx, ref, bytes, t->mWidth, img);
+        if (t->mWidth >= 2 && bytes[0] == 'P' && bytes[1] == '6')
+            return ut__read_ppm(r->ctx, ref, bytes, t->mWidth, img);
+        return ut__fail(r->ctx, UT_ERR_UNSUPPORTED, "embedded texture %s is '%s' (utah reads "
+                        "PNG and PPM)", ref, t->achFormatHint);
+    }
+    if ((st = ut_image_create(r->ctx, (int)t->mWidth, (int)t->mHeight, UT_PIXEL_FORMAT_RGBA8,
+                              img)) != UT_OK)
+        return st;
+    for (y = 0; y < t->mHeight; y++)
+        for (x = 0; x < t->mWidth; x++) {
+            const struct aiTexel *p = &t->pcData[(size_t)y * t->mWidth + x];
+            float c[4];
+            c[0] = p->r / 255.0f;
+            c[1] = p->g / 255.0f;
+            c[2] = p->b / 255.0f;
+            c[3] = p->a / 255.0f;
+            ut_image_set(*img, (int)x, (int)y, c);
+        }
+    return UT_OK;
+}
+
+/* The diffuse texture of m: embedded, or a file relative to the file's folder. */
 static void texture(ai_reader *r, const struct aiMaterial *m, const char *dir, int idx)
 {
     struct aiString p;
     ut_image *img = NULL;
     ut_texture_opts o;
-    char *full;
+    char *full = NULL;
     ut_status st;
     int ti;
     if (aiGetMaterialTexture(m, aiTextureType_DIFFUSE, 0, &p, NULL, NULL, NULL, NULL, NULL,
@@ -84,15 +123,14 @@ static void texture(ai_reader *r, const struct aiMaterial *m, const char *dir, i
         aiGetMaterialTexture(m, aiTextureType_BASE_COLOR, 0, &p, NULL, NULL, NULL, NULL, NULL,
                              NULL) != aiReturn_SUCCESS)
         return;
-    if (p.data[0] == '*') {
-        ut__scene_warn(r->rs->sc, "%s: material %d: embedded texture %s is not read: the "
-                       "material uses its diffuse colour", r->path, idx, p.data);
-        return;
-    }
-    if (!(full = ut__path_join(r->ctx, dir, p.data)))
-        return;
     memset(&o, 0, sizeof o);
-    st = ut_image_read(r->ctx, full, &img);
+    if (p.data[0] == '*') {
+        st = embedded(r, p.data, &img);
+    } else {
+        if (!(full = ut__path_join(r->ctx, dir, p.data)))
+            return;
+        st = ut_image_read(r->ctx, full, &img);
+    }
     if (st == UT_OK && (st = ut_scene_add_texture(r->rs->sc, img, &o, &ti)) == UT_OK)
         st = ut_scene_set_material_texture(r->rs->sc, idx, ti);
     ut_image_free(img);

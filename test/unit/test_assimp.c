@@ -1,6 +1,6 @@
 /* test/unit/test_assimp.c: formats read through assimp (FEATURES=assimp) on Debian's
  * assimp-testmodels: a glTF 2.0 box (text and binary: 12 triangles, unit-cube bounds, its
- * texture, or a warning for the binary file's embedded one), a Collada duck and a 3DS and
+ * texture from beside the file or embedded in it), a Collada duck and a 3DS and
  * FBX cube, and bad input failing with the file's name.
  * Without the feature, a .gltf fails with UT_ERR_UNSUPPORTED naming the package. */
 #include "helpers.h"
@@ -64,12 +64,12 @@ static void test_gltf(void **state)
         /* the box spans -0.5 .. 0.5 on every axis (the node transforms applied) */
         assert_true(fabs(inf.bounds_min.x + 0.5) < 1e-6 && fabs(inf.bounds_max.y - 0.5) < 1e-6);
         assert_true(fabs(inf.bounds_max.z - 0.5) < 1e-6);
-        /* the texture (a PNG beside the .gltf) is attached to the box's material when this
-         * build reads PNG; the .glb embeds it, which is a warning */
-        if (i == 1) {
+        /* the texture (a PNG beside the .gltf, embedded in the .glb) is attached to the box's
+         * material when this build reads PNG, else a warning says why not */
+        if (!ut_feature_available(UT_FEATURE_PNG)) {
             assert_int_equal(inf.textures, 0);
-            assert_non_null(strstr(ut_scene_warning(sc, 0), "embedded texture"));
-        } else if (ut_feature_available(UT_FEATURE_PNG)) {
+            assert_non_null(ut_scene_warning(sc, 0));
+        } else {
             assert_int_equal(inf.textures, 1);
             assert_true(sc->objects[0].material >= 0);
             assert_int_equal(ut_scene_material_texture(sc, (size_t)sc->objects[0].material), 0);
