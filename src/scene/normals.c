@@ -8,6 +8,7 @@
  * a triangle whose three corners all do so keeps no normals (the renderers use its face
  * normal, exactly as before).  Degenerate (zero-area) faces contribute nothing. */
 #include "scene_impl.h"
+#include "../core/clc.h"
 #include <math.h>
 #include <string.h>
 
@@ -25,12 +26,13 @@ typedef struct smooth {
     size_t      n_given;       /* normals [0, n_given) are given, the rest generated */
     double      cos_crease;
     ut_vec3d   *fn;            /* unit face normals; zero for degenerate faces */
+    unsigned char *valid;      /* per face: not degenerate */
     float      *angle;         /* corner angles (radians) */
     uint32_t   *weld;          /* position -> its welded representative */
     size_t     *first;         /* CSR of corners by welded vertex: first[v] .. first[v+1] */
     uint32_t   *corners;
     bool       *need;          /* per corner: no usable given normal */
-    ut_vec3d   *gen;           /* per corner: the generated normal */
+    ut_vec3f   *gen;           /* per corner: the generated normal (stored in float) */
     bool       *lone;          /* per corner: no face but its own within the crease */
     ut_vec3f   *normals;       /* the new normal array */
     size_t      n_normals, cap_normals;
@@ -97,12 +99,13 @@ static void faces(smooth *s)
         double len;
         for (k = 0; k < 3; k++)
             p[k] = v3d(m->positions[m->pos_idx[3 * t + k]]);
-        n = ut_v3d_cross(ut_v3d_sub(p[1], p[0]), ut_v3d_sub(p[2], p[0]));
-        len = ut_v3d_length(n);
-        s->fn[t] = len > 0 && isfinite(len) ? ut_v3d_scale(n, 1 / len) : ut_v3d(0, 0, 0);
+        n = ut__v3_cross(ut__v3_sub(p[1], p[0]), ut__v3_sub(p[2], p[0]));
+        len = ut__v3_length(n);
+        s->valid[t] = len > 0 && isfinite(len);
+        s->fn[t] = s->valid[t] ? ut__v3_scale(n, 1 / len) : ut__v3(0, 0, 0);
         for (k = 0; k < 3; k++) {
-            ut_vec3d a = ut_v3d_sub(p[(k + 1) % 3], p[k]), b = ut_v3d_sub(p[(k + 2) % 3], p[k]);
-            double c = ut_v3d_length(ut_v3d_cross(a, b)), d = ut_v3d_dot(a, b);
+            ut_vec3d a = ut__v3_sub(p[(k + 1) % 3], p[k]), b = ut__v3_sub(p[(k + 2) % 3], p[k]);
+            double c = ut__v3_length(ut__v3_cross(a, b)), d = ut__v3_dot(a, b);
             s->angle[3 * t + k] = (float)(c > 0 || d != 0 ? atan2(c, d) : 0);
         }
     }
@@ -110,7 +113,7 @@ static void faces(smooth *s)
 
 static bool valid_face(const smooth *s, size_t t)
 {
-    return s->fn[t].x != 0 || s->fn[t].y != 0 || s->fn[t].z != 0;
+    return s->valid[t] != 0;
 }
 
 /* Corners by welded vertex (counting sort). */
@@ -136,20 +139,20 @@ static void smooth_vertex(smooth *s, const uint32_t *cs, size_t k)
 {
     size_t i, j;
     if (k > CROWDED) {
-        ut_vec3d mean = ut_v3d(0, 0, 0);
+        ut_vec3d mean = ut__v3(0, 0, 0);
         double cos_half = cos(acos(s->cos_crease < -1 ? -1 : s->cos_crease) / 2) - COS_SLACK;
         bool tight = true;
         for (j = 0; j < k; j++)
-            mean = ut_v3d_add(mean, ut_v3d_scale(s->fn[cs[j] / 3], s->angle[cs[j]]));
-        if (ut_v3d_length(mean) > 0) {
-            mean = ut_v3d_normalize(mean);
+            mean = ut__v3_add(mean, ut__v3_scale(s->fn[cs[j] / 3], s->angle[cs[j]]));
+        if (ut__v3_length(mean) > 0) {
+            mean = ut__v3_normalize(mean);
             for (j = 0; j < k && tight; j++)
-                tight = !valid_face(s, cs[j] / 3) || ut_v3d_dot(mean, s->fn[cs[j] / 3]) >= cos_half;
+                tight = !valid_face(s, cs[j] / 3) || ut__v3_dot(mean, s->fn[cs[j] / 3]) >= cos_half;
         } else {
             tight = false;
         }
         for (i = 0; i < k; i++) {
-            s->gen[cs[i]] = tight ? mean : s->fn[cs[i] / 3];
+            s->gen[cs[i]] = ut_v3f_from_d(tight ? mean : s->fn[cs[i] / 3]);
             s->lone[cs[i]] = !tight;
         }
         s->crowded += !tight;
@@ -157,22 +160,22 @@ static void smooth_vertex(smooth *s, const uint32_t *cs, size_t k)
     }
     for (i = 0; i < k; i++) {
         size_t c = cs[i], t = c / 3, others = 0;
-        ut_vec3d sum = ut_v3d(0, 0, 0);
+        ut_vec3d sum = ut__v3(0, 0, 0);
         if (!s->need[c] || !valid_face(s, t))
             continue;
         for (j = 0; j < k; j++) {
             size_t u = cs[j] / 3;
-            if (!valid_face(s, u) || ut_v3d_dot(s->fn[t], s->fn[u]) < s->cos_crease)
+            if (!valid_face(s, u) || ut__v3_dot(s->fn[t], s->fn[u]) < s->cos_crease)
                 continue;
-            sum = ut_v3d_add(sum, ut_v3d_scale(s->fn[u], s->angle[cs[j]]));
+            sum = ut__v3_add(sum, ut__v3_scale(s->fn[u], s->angle[cs[j]]));
             others += u != t;
         }
-        s->lone[c] = others == 0 || !(ut_v3d_length(sum) > 0);
-        s->gen[c] = s->lone[c] ? s->fn[t] : ut_v3d_normalize(sum);
+        s->lone[c] = others == 0 || !(ut__v3_length(sum) > 0);
+        s->gen[c] = ut_v3f_from_d(s->lone[c] ? s->fn[t] : ut__v3_normalize(sum));
     }
 }
 
-static ut_status add_normal(smooth *s, ut_vec3d n, uint32_t *out)
+static ut_status add_normal(smooth *s, ut_vec3f n, uint32_t *out)
 {
     ut_status st;
     if (s->n_normals >= (size_t)UT_NO_INDEX - 1)
@@ -181,7 +184,7 @@ static ut_status add_normal(smooth *s, ut_vec3d n, uint32_t *out)
                   sizeof *s->normals);
     if (st != UT_OK)
         return st;
-    s->normals[s->n_normals] = ut_v3f_from_d(n);
+    s->normals[s->n_normals] = n;
     *out = (uint32_t)s->n_normals++;
     return UT_OK;
 }
@@ -200,7 +203,7 @@ static bool takes_normals(const smooth *s, size_t t)
     return valid_face(s, t) && (any_given || any_smooth);
 }
 
-static bool same_v3d(ut_vec3d a, ut_vec3d b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+static bool same_v3f(ut_vec3f a, ut_vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
 /* New normal indices around one welded vertex: given ones kept, generated ones appended,
  * equal ones shared (searched among the last DEDUP corners, which covers every ordinary
@@ -222,7 +225,7 @@ static ut_status assign_vertex(smooth *s, const uint32_t *cs, size_t k)
             continue;
         for (j = i; j > 0 && i - j < DEDUP; j--) {
             size_t d = cs[j - 1];
-            if (s->need[d] && s->nidx[d] != UT_NO_INDEX && same_v3d(s->gen[d], s->gen[c])) {
+            if (s->need[d] && s->nidx[d] != UT_NO_INDEX && same_v3f(s->gen[d], s->gen[c])) {
                 s->nidx[c] = s->nidx[d];
                 break;
             }
@@ -243,7 +246,7 @@ static ut_status mark_needs(smooth *s, size_t *n_need)
         return ut__nomem(s->ctx, "vertex normals");
     for (i = 0; i < s->n_given; i++) {
         uint32_t dummy;
-        ut_status st = add_normal(s, v3d(m->normals[i]), &dummy);
+        ut_status st = add_normal(s, m->normals[i], &dummy);
         if (st != UT_OK)
             return st;
     }
@@ -262,6 +265,7 @@ static void smooth_free(smooth *s)
 {
     ut_context *ctx = s->ctx;
     ut__free(ctx, s->fn);
+    ut__free(ctx, s->valid);
     ut__free(ctx, s->angle);
     ut__free(ctx, s->weld);
     ut__free(ctx, s->first);
@@ -283,6 +287,7 @@ static ut_status smooth_run(smooth *s)
     if (n_need == 0)
         return UT_OK;
     s->fn = ut__alloc_array(s->ctx, m->n_tris, sizeof *s->fn);
+    s->valid = ut__alloc_array(s->ctx, m->n_tris, sizeof *s->valid);
     s->angle = ut__alloc_array(s->ctx, n, sizeof *s->angle);
     s->weld = ut__alloc_array(s->ctx, m->n_positions, sizeof *s->weld);
     s->first = ut__alloc_array(s->ctx, m->n_positions + 1, sizeof *s->first);
@@ -290,7 +295,7 @@ static ut_status smooth_run(smooth *s)
     s->gen = ut__calloc(s->ctx, n, sizeof *s->gen);
     s->lone = ut__calloc(s->ctx, n, sizeof *s->lone);
     s->nidx = ut__alloc_array(s->ctx, n, sizeof *s->nidx);
-    if (!s->fn || !s->angle || !s->weld || !s->first || !s->corners || !s->gen || !s->lone ||
+    if (!s->fn || !s->valid || !s->angle || !s->weld || !s->first || !s->corners || !s->gen || !s->lone ||
         !s->nidx)
         return ut__nomem(s->ctx, "vertex normals");
     if ((st = weld_positions(s)) != UT_OK)
