@@ -295,8 +295,8 @@ static ut_status smooth_run(smooth *s)
     s->gen = ut__calloc(s->ctx, n, sizeof *s->gen);
     s->lone = ut__calloc(s->ctx, n, sizeof *s->lone);
     s->nidx = ut__alloc_array(s->ctx, n, sizeof *s->nidx);
-    if (!s->fn || !s->valid || !s->angle || !s->weld || !s->first || !s->corners || !s->gen || !s->lone ||
-        !s->nidx)
+    if (!s->fn || !s->valid || !s->angle || !s->weld || !s->first || !s->corners || !s->gen ||
+        !s->lone || !s->nidx)
         return ut__nomem(s->ctx, "vertex normals");
     if ((st = weld_positions(s)) != UT_OK)
         return st;
