@@ -5,7 +5,9 @@
  * column, RMS and the max normal angle in the label.  For tol >= 1e-3 a second line gives the
  * smallest uniform N reaching the same max error and the triangle ratio uniform/adaptive.
  * Then curve evaluation: Bernstein, matrix and de Casteljau forms, Mpoints/s, with their
- * error against a long double evaluation. */
+ * error against a long double evaluation.  Then generated vertex normals
+ * (ut_mesh_smooth_normals, crease 60) on latitude-longitude unit spheres, shared and repeated
+ * (STL-like) corners: time, ktriangles/s and the largest angle to the analytic normal. */
 #include "bench.h"
 #include "utah.h"
 #include "geom/geom.h"
@@ -135,6 +137,96 @@ static void curve_rows(bench_ctx *b)
     }
 }
 
+/* A rings x 2 rings lat-long unit sphere: poles single vertices; soup: every corner its own
+ * position (the normals then rest on welding). */
+static ut_mesh *sphere(ut_context *ctx, int rings, bool soup)
+{
+    int m = 2 * rings, i, j;
+    size_t np = (size_t)(rings - 1) * (size_t)m + 2, nt = 2 * (size_t)m * (size_t)(rings - 1), t = 0;
+    ut_vec3f *p = malloc(np * sizeof *p), *q = malloc(3 * nt * sizeof *q);
+    uint32_t *idx = malloc(3 * nt * sizeof *idx), *seq = malloc(3 * nt * sizeof *seq);
+    ut_mesh_desc d;
+    ut_mesh *me = NULL;
+    if (!p || !q || !idx || !seq)
+        exit(1);
+    p[0] = (ut_vec3f){ 0, 1, 0 };
+    p[np - 1] = (ut_vec3f){ 0, -1, 0 };
+    for (i = 1; i < rings; i++)
+        for (j = 0; j < m; j++) {
+            double th = 3.14159265358979323846 * i / rings, ph = 6.28318530717958647692 * j / m;
+            p[1 + (size_t)(i - 1) * (size_t)m + (size_t)j] = (ut_vec3f){
+                (float)(sin(th) * cos(ph)), (float)cos(th), (float)(-sin(th) * sin(ph)) };
+        }
+#define R(i, j) (uint32_t)(1 + (size_t)((i) - 1) * (size_t)m + (size_t)((j) % m))
+    for (j = 0; j < m; j++) {
+        uint32_t a[6] = { 0, R(1, j), R(1, j + 1), (uint32_t)(np - 1), R(rings - 1, j + 1),
+                          R(rings - 1, j) };
+        memcpy(&idx[3 * t], a, sizeof a);
+        t += 2;
+    }
+    for (i = 1; i < rings - 1; i++)
+        for (j = 0; j < m; j++) {
+            uint32_t a[6] = { R(i, j), R(i + 1, j), R(i + 1, j + 1), R(i, j), R(i + 1, j + 1),
+                              R(i, j + 1) };
+            memcpy(&idx[3 * t], a, sizeof a);
+            t += 2;
+        }
+#undef R
+    for (t = 0; t < 3 * nt; t++) {
+        q[t] = p[idx[t]];
+        seq[t] = (uint32_t)t;
+    }
+    memset(&d, 0, sizeof d);
+    d.n_positions = soup ? 3 * nt : np;
+    d.positions = soup ? q : p;
+    d.n_tris = nt;
+    d.pos_idx = soup ? seq : idx;
+    if (ut_mesh_create(ctx, &d, &me) != UT_OK)
+        exit(1);
+    free(p);
+    free(q);
+    free(idx);
+    free(seq);
+    return me;
+}
+
+static void normal_rows(bench_ctx *b, ut_context *ctx)
+{
+    static const int rings[] = { 16, 64, 256 };
+    size_t i;
+    int soup;
+    for (soup = 0; soup < 2; soup++)
+        for (i = 0; i < 3; i++) {
+            ut_mesh *me = sphere(ctx, rings[i], soup != 0), *out = NULL;
+            ut_mesh_desc d;
+            double t[64], worst = 0;
+            char label[96];
+            size_t c;
+            int r;
+            for (r = 0; r < b->reps && r < 64; r++) {
+                double t0 = bench_now_ms();
+                if (ut_mesh_smooth_normals(me, 60, &out) != UT_OK)
+                    exit(1);
+                t[r] = bench_now_ms() - t0;
+                if (r + 1 < b->reps && r + 1 < 64)
+                    ut_mesh_free(out);
+            }
+            ut_mesh_get(out, &d);
+            for (c = 0; c < 3 * d.n_tris; c++) {      /* the analytic normal is the position */
+                ut_vec3f n = d.normals[d.nrm_idx[c]], p = d.positions[d.pos_idx[c]];
+                double dot = ((double)n.x * p.x + (double)n.y * p.y + (double)n.z * p.z) /
+                             sqrt((double)p.x * p.x + (double)p.y * p.y + (double)p.z * p.z);
+                worst = fmax(worst, acos(fmin(1, dot)) * 180 / 3.14159265358979323846);
+            }
+            snprintf(label, sizeof label, "sphere %dx%d %s: %lu tris", rings[i], 2 * rings[i],
+                     soup ? "soup" : "shared", (unsigned long)d.n_tris);
+            bench_row(b, "normals", label, bench_stats(t, r), (double)d.n_tris / 1e3, "ktri/s",
+                      worst, "deg");
+            ut_mesh_free(out);
+            ut_mesh_free(me);
+        }
+}
+
 int main(int argc, char **argv)
 {
     static const double tols[] = { 1e-1, 1e-2, 1e-3, 1e-4 };
@@ -168,6 +260,8 @@ int main(int argc, char **argv)
     }
     bench_header("curve: 1M evaluations of one cubic; error against long double");
     curve_rows(&b);
+    bench_header("normals: generated, crease 60, 1 thread; error = max angle to the analytic");
+    normal_rows(&b, ctx);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
     return 0;
