@@ -142,7 +142,8 @@ static void curve_rows(bench_ctx *b)
 static ut_mesh *sphere(ut_context *ctx, int rings, bool soup)
 {
     int m = 2 * rings, i, j;
-    size_t np = (size_t)(rings - 1) * (size_t)m + 2, nt = 2 * (size_t)m * (size_t)(rings - 1), t = 0;
+    size_t np = (size_t)(rings - 1) * (size_t)m + 2, t = 0;
+    size_t nt = 2 * (size_t)m * (size_t)(rings - 1);
     ut_vec3f *p = malloc(np * sizeof *p), *q = malloc(3 * nt * sizeof *q);
     uint32_t *idx = malloc(3 * nt * sizeof *idx), *seq = malloc(3 * nt * sizeof *seq);
     ut_mesh_desc d;
