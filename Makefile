@@ -147,10 +147,10 @@ $(LIB): $(LIB_OBJ)
 	@$(if $(Q),echo "  AR      $@")
 	$(Q)ar rcs $@ $^
 
-$(LIB_SO): $(LIB_OBJ)
+$(LIB_SO): $(LIB_OBJ) tools/libutah.map
 	@$(if $(Q),echo "  LINK    $@")
-	$(Q)$(CC) -shared $(ALL_LDFLAGS) -Wl,-soname,libutah.so.$(SOVERSION) -o $@ $(LIB_OBJ) \
-	  $(LDLIBS)
+	$(Q)$(CC) -shared $(ALL_LDFLAGS) -Wl,-soname,libutah.so.$(SOVERSION) \
+	  -Wl,--version-script,tools/libutah.map -o $@ $(LIB_OBJ) $(LDLIBS)
 
 CLI_OBJ  := $(BUILD)/obj/tools/utah.o $(BUILD)/obj/tools/cli_scene.o $(BUILD)/obj/tools/cli_tools.o \
             $(BUILD)/obj/tools/cli_stats.o $(BUILD)/obj/tools/json.o

@@ -1,8 +1,8 @@
 # The link checks: examples/render_min.c, using only utah.h, built against the installed
 # libutah.a through `pkg-config --static --libs utah` (installed by `make check` into $STAGE);
 # without pkg-config, through the flags utah.pc writes out (Cflags, Libs, Libs.private), as a
-# Makefile without pkg-config would use them.  Then the shared library: its soname, and the
-# example linked against it and run.
+# Makefile without pkg-config would use them.  Then the shared library: its soname, its
+# exports (the public ut_ API only), and the example linked against it and run.
 . test/cli_lib.sh
 PC="${PKG_CONFIG:-pkg-config}"
 pc="$STAGE/lib/pkgconfig/utah.pc"
@@ -27,6 +27,12 @@ so="$STAGE/lib/libutah.so"
 if command -v objdump >/dev/null 2>&1; then
   objdump -p "$so" | grep -q 'SONAME *libutah\.so\.0$' ||
     { echo "FAIL: libutah.so has no soname libutah.so.0"; fails=$((fails + 1)); }
+fi
+if command -v nm >/dev/null 2>&1; then     # only the public API is exported
+  nm -D --defined-only "$so" | awk '{ print $3 }' | grep -q '^ut__' &&
+    { echo "FAIL: libutah.so exports internal ut__ symbols"; fails=$((fails + 1)); }
+  nm -D --defined-only "$so" | awk '{ print $3 }' | grep -Eq '^ut_render(@|$)' ||
+    { echo "FAIL: libutah.so does not export ut_render"; fails=$((fails + 1)); }
 fi
 ${CC:-cc} -std=c99 -Wall -Wextra -pedantic -Werror ${SANFLAGS:-} examples/render_min.c $flags \
   -Wl,-rpath,"$STAGE/lib" -o "$T/render_min_so" || { echo "FAIL: example does not build against libutah.so"; exit 1; }
