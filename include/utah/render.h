@@ -102,8 +102,9 @@ typedef struct ut_render_opts {
     /* Coverage in alpha, for compositing: the background is transparent black, so a pixel's
      * alpha is the fraction of its samples that the scene covers and its colour is
      * premultiplied by it (eye rays that miss count as uncovered; reflections still see the
-     * background).  false: an opaque background, alpha 1 everywhere.  Not with --spd or the
-     * OpenCL ray engine (refused). */
+     * background; under --spd, the fraction of the pixel's four corner rays that hit).
+     * false: an opaque background, alpha 1 everywhere.  Not on the OpenCL ray engine
+     * (refused). */
     bool           alpha;
     ut_raster_opts raster;
     ut_fixed_opts  fixed;

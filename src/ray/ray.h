@@ -20,7 +20,8 @@ typedef struct ut__ray_desc {
     bool        spd;              /* the SPD protocol: pixel corners, every secondary ray
                                      whatever its weight (NFF lights are scaled at load) */
     int         depth;            /* recursion depth counting the eye ray, 1..64 */
-    bool        alpha;            /* eye rays that miss: transparent black (coverage) */
+    bool        alpha;            /* eye rays that miss: transparent black (coverage; under
+                                     spd, a pixel's alpha is its four corners' hit fraction) */
     ut_accel    accel;
     int         tess;             /* patches: tess x tess per patch */
     int         threads;

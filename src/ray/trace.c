@@ -40,7 +40,8 @@ typedef struct job {
     bool            ortho;
     double          hither, yon;
     int             tiles_x;
-    float          *corners;      /* --spd: (W+1) x (H+1) RGB */
+    float          *corners;      /* --spd: (W+1) x (H+1) RGB, or RGB and hit under alpha */
+    int             cs;           /* floats a corner: 3, or 4 under alpha */
     float          *pix;          /* tent filters: the box-resolved W x H RGBA, or NULL */
 } job;
 
@@ -293,11 +294,13 @@ static void corner_task(void *user, size_t i, int wi)
     for (y = ty; y < ty + TILE && y < H1; y++)
         for (x = tx; x < tx + TILE && x < W1; x++) {
             double c[3];
-            float *d = jb->corners + 3 * ((size_t)y * W1 + x);
-            (void)sample(jb, w, x, y, c);        /* --spd: no alpha (refused) */
+            float *d = jb->corners + (size_t)jb->cs * ((size_t)y * W1 + x);
+            bool hit = sample(jb, w, x, y, c);
             d[0] = (float)c[0];
             d[1] = (float)c[1];
             d[2] = (float)c[2];
+            if (jb->cs == 4)
+                d[3] = hit ? 1.0f : 0.0f;
         }
 }
 
@@ -495,7 +498,9 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
     }
     if (d->spd) {
         /* kept across renders (ut__keep_arena): every corner is written before it is read */
-        size_t n = (size_t)(d->width + 1) * (size_t)(d->height + 1) * 3;
+        size_t n;
+        jb.cs = d->alpha ? 4 : 3;
+        n = (size_t)(d->width + 1) * (size_t)(d->height + 1) * (size_t)jb.cs;
         if (n > (size_t)-1 / sizeof *jb.corners ||
             !(jb.corners = ut__keep_arena(ctx, &keep_corners, n * sizeof *jb.corners))) {
             st = ut__nomem(ctx, "the SPD corner colours");
@@ -518,11 +523,15 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
         int x, y, W1 = d->width + 1;
         for (y = 0; y < d->height; y++)
             for (x = 0; x < d->width; x++) {
-                const float *a = jb.corners + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
+                const float *a = jb.corners + (size_t)jb.cs * ((size_t)y * W1 + x);
+                const float *b = a + (size_t)jb.cs * W1;
+                int cs = jb.cs;
                 double c[3];
                 for (k = 0; k < 3; k++)
-                    c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
-                put_pixel(&jb, x, y, c, 1);
+                    c[k] = 0.25 * ((double)a[k] + a[k + cs] + b[k] + b[k + cs]);
+                /* alpha: the fraction of the pixel's four corner rays that hit */
+                put_pixel(&jb, x, y, c, cs == 4 ? 0.25 * ((double)a[3] + a[7] + b[3] + b[7])
+                                                : 1);
             }
     }
     if (st == UT_OK && jb.pix) {   /* the tent over the box-resolved pixels, as the raster */

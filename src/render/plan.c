@@ -287,10 +287,9 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
         f->why_unsupported = "--path ref does not sample textures: use --path float for a "
                              "textured scene";
     if (!f->why_unsupported && o->alpha && o->mode == UT_MODE_RAY &&
-        (o->ray.spd || o->engine.kind == UT_ENGINE_CL))
-        f->why_unsupported = o->ray.spd ? "alpha (coverage) is not drawn under --spd"
-                                        : "alpha (coverage) is not drawn by the OpenCL ray "
-                                          "kernels yet: use --engine cpu";
+        o->engine.kind == UT_ENGINE_CL)
+        f->why_unsupported = "alpha (coverage) is not drawn by the OpenCL ray kernels yet: use "
+                             "--engine cpu";
     if (!f->why_unsupported && sc && o->mode != UT_MODE_WIRE && o->mode != UT_MODE_HIDDEN &&
         only_curves(sc))
         f->why_unsupported = "the scene holds only curves, which --mode wire and hidden draw "

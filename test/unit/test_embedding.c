@@ -142,16 +142,18 @@ static const char quad_scene[] =
 
 /* The quad covers x < 0.25 in world units: pixels 0..3 of each row (x in [-4, 0)), and of
  * pixel 4 ([0, 1)) the first of its 4 x 4 sample columns (0.125): alpha 1, 1/4, then 0, the
- * colour premultiplied (unlit: the material colour times alpha). */
+ * colour premultiplied (unlit: the material colour times alpha); under --spd the ray tracer
+ * counts the pixel's corner rays instead. */
 static void test_alpha_coverage(void **state)
 {
-    static const struct { ut_mode mode; ut_path path; ut_engine engine; } runs[] = {
-        { UT_MODE_UNLIT, UT_PATH_FLOAT, UT_ENGINE_CPU },
-        { UT_MODE_UNLIT, UT_PATH_FIXED, UT_ENGINE_CPU },
-        { UT_MODE_UNLIT, UT_PATH_REF, UT_ENGINE_CPU },
-        { UT_MODE_RAY, UT_PATH_FLOAT, UT_ENGINE_CPU },
-        { UT_MODE_UNLIT, UT_PATH_FLOAT, UT_ENGINE_CL },
-        { UT_MODE_UNLIT, UT_PATH_FIXED, UT_ENGINE_CL }
+    static const struct { ut_mode mode; ut_path path; ut_engine engine; bool spd; } runs[] = {
+        { UT_MODE_UNLIT, UT_PATH_FLOAT, UT_ENGINE_CPU, false },
+        { UT_MODE_UNLIT, UT_PATH_FIXED, UT_ENGINE_CPU, false },
+        { UT_MODE_UNLIT, UT_PATH_REF, UT_ENGINE_CPU, false },
+        { UT_MODE_RAY, UT_PATH_FLOAT, UT_ENGINE_CPU, false },
+        { UT_MODE_RAY, UT_PATH_FLOAT, UT_ENGINE_CPU, true },
+        { UT_MODE_UNLIT, UT_PATH_FLOAT, UT_ENGINE_CL, false },
+        { UT_MODE_UNLIT, UT_PATH_FIXED, UT_ENGINE_CL, false }
     };
     ut_context *ctx = th_ctx();
     ut_scene *sc = NULL;
@@ -171,13 +173,16 @@ static void test_alpha_coverage(void **state)
         o.raster.path = runs[r].path;
         o.raster.supersample = 4;
         o.engine.kind = runs[r].engine;
+        o.ray.spd = runs[r].spd;
+        o.width = o.height = 8;
         o.alpha = true;
         /* the ray tracer lights: ka 1 with the scene's ambient 1 and kd 0 is the colour */
         if (ut_render(ctx, sc, &o, img, NULL) != UT_OK)
             fail_msg("run %lu: %s", (unsigned long)r, ut_last_error(ctx));
         for (y = 0; y < 8; y++)
             for (x = 0; x < 8; x++) {
-                float p[4], a = x < 4 ? 1.0f : x == 4 ? 0.25f : 0.0f;
+                /* --spd: pixel 4's corners at x = 0 (inside) and 1 (outside): 2 of 4 hit */
+                float p[4], a = x < 4 ? 1.0f : x == 4 ? (runs[r].spd ? 0.5f : 0.25f) : 0.0f;
                 float tol = runs[r].path == UT_PATH_FIXED ? 1.5f / 255 : 1e-6f;
                 ut_image_get(img, x, y, p);
                 if (fabsf(p[3] - a) > tol || fabsf(p[0] - 0.5f * a) > tol ||
