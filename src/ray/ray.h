@@ -49,6 +49,8 @@ typedef struct ut__prim {
                                      p[1] apex (object space when xf >= 0) */
     ut_vec3f n[3];                /* triangle corner normals (world, unnormalised) */
     ut_vec2f uv[3];               /* triangle corner texture coordinates (has_uv) */
+    float    uv_grad[2];          /* |grad u|, |grad v| in the triangle's plane (per world
+                                     unit; 0 for a degenerate triangle) */
     double   r0, r1;              /* sphere radius; cone base and apex radii */
     int32_t  quad;                /* quadric: index into ut__rt.quads (its p[0], p[1] are the
                                      object-space box lo, hi) */

@@ -46,9 +46,22 @@ static ut_status add_tri(ut__rt *rt, const ut_vec3d w[3], const ut_vec3d *vn,
             return UT_OK;
         p.p[k] = w[k];
     }
-    if (uv) {
+    if (uv) {                     /* the uv gradients in the plane, for texture footprints */
+        ut_vec3d e1 = ut_v3d_sub(w[1], w[0]), e2 = ut_v3d_sub(w[2], w[0]);
+        double a = ut_v3d_dot(e1, e1), c = ut_v3d_dot(e2, e2), b = ut_v3d_dot(e1, e2);
+        double det = a * c - b * b;
+        double du1 = uv[1].x - uv[0].x, du2 = uv[2].x - uv[0].x;
+        double dv1 = uv[1].y - uv[0].y, dv2 = uv[2].y - uv[0].y;
         p.has_uv = 1;
         memcpy(p.uv, uv, sizeof p.uv);
+        if (det > 0) {
+            ut_vec3d gu = ut_v3d_add(ut_v3d_scale(e1, du1 * c - du2 * b),
+                                     ut_v3d_scale(e2, du2 * a - du1 * b));
+            ut_vec3d gv = ut_v3d_add(ut_v3d_scale(e1, dv1 * c - dv2 * b),
+                                     ut_v3d_scale(e2, dv2 * a - dv1 * b));
+            p.uv_grad[0] = (float)(ut_v3d_length(gu) / det);
+            p.uv_grad[1] = (float)(ut_v3d_length(gv) / det);
+        }
     }
     p.kind = UT__PRIM_TRI;
     p.xf = -1;

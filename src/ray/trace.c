@@ -75,27 +75,15 @@ static ut_vec3f texel(const job *jb, const ut__hit *h, const ut__prim *pr, int d
         return C;
     u = (float)(b[0] * pr->uv[0].x + b[1] * pr->uv[1].x + b[2] * pr->uv[2].x);
     v = (float)(b[0] * pr->uv[0].y + b[1] * pr->uv[1].y + b[2] * pr->uv[2].y);
-    if (!point) {
-        ut_vec3d e1 = ut_v3d_sub(pr->p[1], pr->p[0]), e2 = ut_v3d_sub(pr->p[2], pr->p[0]);
-        double a = ut_v3d_dot(e1, e1), c = ut_v3d_dot(e2, e2), bb = ut_v3d_dot(e1, e2);
-        double det = a * c - bb * bb, du1 = pr->uv[1].x - pr->uv[0].x;
-        double du2 = pr->uv[2].x - pr->uv[0].x, dv1 = pr->uv[1].y - pr->uv[0].y;
-        double dv2 = pr->uv[2].y - pr->uv[0].y, n = jb->d->spd ? 1 : jb->d->ss > 1 ? jb->d->ss : 1;
+    point |= pr->uv_grad[0] == 0 && pr->uv_grad[1] == 0;     /* degenerate: no footprint */
+    if (!point) {                 /* the gradients are the triangle's (rt_scene.c add_tri) */
+        double n = jb->d->spd ? 1 : jb->d->ss > 1 ? jb->d->ss : 1;
         double spread = (jb->ortho ? 2 * jb->half_h : 2 * jb->tan_h * h->t) /
                         (jb->d->height * n);
         double cosv = fabs(ut_v3d_dot(dn, ng)), wdt = spread / (cosv > 0.05 ? cosv : 0.05);
-        ut_vec3d gu, gv;
-        if (!(det > 0)) {
-            point = true;
-        } else {
-            gu = ut_v3d_scale(ut_v3d_add(ut_v3d_scale(e1, du1 * c - du2 * bb),
-                                         ut_v3d_scale(e2, du2 * a - du1 * bb)), 1 / det);
-            gv = ut_v3d_scale(ut_v3d_add(ut_v3d_scale(e1, dv1 * c - dv2 * bb),
-                                         ut_v3d_scale(e2, dv2 * a - dv1 * bb)), 1 / det);
-            d[0] = (float)(wdt * ut_v3d_length(gu));
-            d[1] = d[2] = 0;
-            d[3] = (float)(wdt * ut_v3d_length(gv));
-        }
+        d[0] = (float)(wdt * pr->uv_grad[0]);
+        d[1] = d[2] = 0;
+        d[3] = (float)(wdt * pr->uv_grad[1]);
     }
     ut__texture_sample(t, u, v, point ? NULL : d, rgba);
     C.x = rgba[0];
