@@ -23,48 +23,63 @@ bool ut__image_has_alpha(ut_pixel_format fmt)
     return fmt == UT_PIXEL_FORMAT_RGBA8 || fmt == UT_PIXEL_FORMAT_RGBAF32;
 }
 
-ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_format fmt,
-                          ut_image **out)
+/* What ut_image_create and ut_image_wrap share: the arguments checked (fn names the call in
+ * messages), the default format resolved, and a new image header with no pixels yet. */
+static ut_status image_header(ut_context *ctx, const char *fn, int width, int height,
+                              ut_pixel_format fmt, ut_image **out)
 {
     ut_image *img;
-    size_t px, stride;
+    size_t px;
     if (!out)
-        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_create: out is NULL") : UT_ERR_ARG;
+        return ctx ? ut__fail(ctx, UT_ERR_ARG, "%s: out is NULL", fn) : UT_ERR_ARG;
     *out = NULL;
     if (!ctx)
         return UT_ERR_ARG;
     if (fmt == UT_PIXEL_FORMAT_DEFAULT)
         fmt = UT_PIXEL_FORMAT_RGBA8;
-    px = ut_image_pixel_size(fmt);
-    if (px == 0)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: fmt %d is not a pixel format",
-                        (int)fmt);
+    if ((px = ut_image_pixel_size(fmt)) == 0)
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: fmt %d is not a pixel format", fn, (int)fmt);
     if (width < 1 || width > 65536)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: width %d outside 1..65536", width);
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: width %d outside 1..65536", fn, width);
     if (height < 1 || height > 65536)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_create: height %d outside 1..65536",
-                        height);
-    /* stride <= 2^16 * 16 always fits; the total may not on a 32-bit size_t. */
-    stride = (size_t)width * px;
-    if ((size_t)height > (size_t)-1 / stride)
-        return ut__fail(ctx, UT_ERR_NOMEM, "ut_image_create: %d x %d pixels of %zu bytes do "
-                        "not fit in memory", width, height, px);
-    img = ut__alloc(ctx, sizeof *img);
-    if (!img)
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: height %d outside 1..65536", fn, height);
+    if (!(img = ut__alloc(ctx, sizeof *img)))
         return ut__nomem(ctx, "an image");
     img->ctx = ctx;
     img->width = width;
     img->height = height;
     img->format = fmt;
-    img->stride = stride;
+    img->stride = (size_t)width * px;      /* <= 2^16 * 16: always fits */
+    img->data = NULL;
     img->borrowed = false;
-    img->data = ut__calloc(ctx, (size_t)height, stride);
-    if (!img->data) {
-        ut__free(ctx, img);
-        return ut__fail(ctx, UT_ERR_NOMEM, "out of memory allocating a %d x %d image (%zu "
-                        "bytes)", width, height, (size_t)height * stride);
-    }
     *out = img;
+    return UT_OK;
+}
+
+ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_format fmt,
+                          ut_image **out)
+{
+    ut_image *img;
+    ut_status st;
+    if ((st = image_header(ctx, "ut_image_create", width, height, fmt, out)) != UT_OK)
+        return st;
+    img = *out;
+    /* the total may not fit on a 32-bit size_t */
+    if ((size_t)height > (size_t)-1 / img->stride) {
+        size_t px = ut_image_pixel_size(img->format);
+        ut__free(ctx, img);
+        *out = NULL;
+        return ut__fail(ctx, UT_ERR_NOMEM, "ut_image_create: %d x %d pixels of %zu bytes do "
+                        "not fit in memory", width, height, px);
+    }
+    img->data = ut__calloc(ctx, (size_t)height, img->stride);
+    if (!img->data) {
+        size_t bytes = (size_t)height * img->stride;
+        ut__free(ctx, img);
+        *out = NULL;
+        return ut__fail(ctx, UT_ERR_NOMEM, "out of memory allocating a %d x %d image (%zu "
+                        "bytes)", width, height, bytes);
+    }
     return UT_OK;
 }
 
@@ -72,45 +87,30 @@ ut_status ut_image_wrap(ut_context *ctx, int width, int height, ut_pixel_format 
                         void *pixels, size_t stride, ut_image **out)
 {
     ut_image *img;
-    size_t px;
-    if (!out)
-        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_wrap: out is NULL") : UT_ERR_ARG;
-    *out = NULL;
-    if (!ctx)
-        return UT_ERR_ARG;
-    if (!pixels)
+    ut_status st;
+    size_t chan;
+    if (out)
+        *out = NULL;
+    if (ctx && !pixels)
         return ut__fail(ctx, UT_ERR_ARG, "ut_image_wrap: pixels is NULL");
-    if (fmt == UT_PIXEL_FORMAT_DEFAULT)
-        fmt = UT_PIXEL_FORMAT_RGBA8;
-    if ((px = ut_image_pixel_size(fmt)) == 0)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: fmt %d is not a pixel format",
-                        (int)fmt);
-    if (width < 1 || width > 65536 || height < 1 || height > 65536)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: %d x %d outside 1..65536", width,
-                        height);
-    if (stride == 0)
-        stride = (size_t)width * px;
-    if (stride < (size_t)width * px)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: stride %lu is less than a row "
-                        "(%d pixels of %lu bytes)", (unsigned long)stride, width,
-                        (unsigned long)px);
+    if ((st = image_header(ctx, "ut_image_wrap", width, height, fmt, out)) != UT_OK)
+        return st;
+    img = *out;
     /* channels: 1 byte (RGBA8), 2 (the packed 16-bit formats), 4 (float formats) */
-    if (stride % (fmt == UT_PIXEL_FORMAT_RGBA8 ? 1 : px == 2 ? 2 : 4))
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: stride %lu is not a multiple of "
-                        "the channel size", (unsigned long)stride);
-    if ((uintptr_t)pixels % (fmt == UT_PIXEL_FORMAT_RGBA8 ? 1 : px == 2 ? 2 : 4))
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: pixels are not aligned to the "
-                        "channel size");
-    if (!(img = ut__alloc(ctx, sizeof *img)))
-        return ut__nomem(ctx, "an image");
-    img->ctx = ctx;
-    img->width = width;
-    img->height = height;
-    img->format = fmt;
+    chan = img->format == UT_PIXEL_FORMAT_RGBA8 ? 1 : img->stride / (size_t)width == 2 ? 2 : 4;
+    if (stride == 0)
+        stride = img->stride;
+    if (stride < img->stride || stride % chan || (uintptr_t)pixels % chan) {
+        size_t row = img->stride;
+        ut__free(ctx, img);
+        *out = NULL;
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_image_wrap: stride %lu (a row is %lu bytes) or "
+                        "the pixels' address is not a multiple of the channel size %lu",
+                        (unsigned long)stride, (unsigned long)row, (unsigned long)chan);
+    }
     img->stride = stride;
     img->data = pixels;
     img->borrowed = true;
-    *out = img;
     return UT_OK;
 }
 
