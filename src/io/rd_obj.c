@@ -77,15 +77,10 @@ static bool face_colour(const obj_reader *r, size_t k, ut_vec3f *c)
     size_t i;
     if (!r->has_vcol)
         return false;
-    *c = (ut_vec3f){ 0, 0, 0 };
-    for (i = 0; i < k; i++) {
-        uint32_t v = r->fv[i];
-        if (v >= r->n_vcol_set || !r->vcol_set[v])
+    for (i = 0; i < k; i++)
+        if (r->fv[i] >= r->n_vcol_set || !r->vcol_set[r->fv[i]])
             return false;
-        c->x += r->vcol[v].x / (float)k;
-        c->y += r->vcol[v].y / (float)k;
-        c->z += r->vcol[v].z / (float)k;
-    }
+    *c = ut__mean_colour(r->vcol, r->fv, k);
     return true;
 }
 

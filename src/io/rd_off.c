@@ -126,11 +126,7 @@ static ut_status face(off_reader *r)
     if ((st = colour(r, &col, &have)) != UT_OK)
         return st;
     if (r->c && !have) {
-        for (j = 0; j < k; j++) {
-            col.x += r->vcol[r->fv[j]].x / (float)k;
-            col.y += r->vcol[r->fv[j]].y / (float)k;
-            col.z += r->vcol[r->fv[j]].z / (float)k;
-        }
+        col = ut__mean_colour(r->vcol, r->fv, (size_t)k);
         have = true;
     }
     if ((st = ut__lex_need_eol(lx, "the face")) != UT_OK)

@@ -324,18 +324,11 @@ typedef struct item {
 static ut_status face_end(ply_reader *r, size_t k, const item *it)
 {
     ut_vec3f col = it->col;
-    size_t i;
     if (k < 3)
         return body_fail(r, UT_ERR_PARSE, "expected at least 3 %s in a face, found %g",
                          "vertex indices", (double)k);
-    if (r->has_vcol) {
-        col = (ut_vec3f){ 0, 0, 0 };
-        for (i = 0; i < k; i++) {
-            col.x += r->vcol[r->fv[i]].x / (float)k;
-            col.y += r->vcol[r->fv[i]].y / (float)k;
-            col.z += r->vcol[r->fv[i]].z / (float)k;
-        }
-    }
+    if (r->has_vcol)
+        col = ut__mean_colour(r->vcol, r->fv, k);
     r->n_faces++;
     return ut__mb_polygon(&r->mb, k, r->fv, r->has_n ? r->fv : NULL, r->has_uv ? r->fv : NULL,
                           r->has_vcol || r->has_fcol ? &col : NULL,

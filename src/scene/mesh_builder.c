@@ -170,6 +170,18 @@ ut_status ut__mb_tri(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *
     return UT_OK;
 }
 
+ut_vec3f ut__mean_colour(const ut_vec3f *vcol, const uint32_t *idx, size_t k)
+{
+    ut_vec3f c = { 0, 0, 0 };
+    size_t i;
+    for (i = 0; i < k; i++) {
+        c.x += vcol[idx[i]].x / (float)k;
+        c.y += vcol[idx[i]].y / (float)k;
+        c.z += vcol[idx[i]].z / (float)k;
+    }
+    return c;
+}
+
 /* ---- polygons ---- */
 
 typedef struct pt2 { double x, y; } pt2;

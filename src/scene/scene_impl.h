@@ -37,6 +37,9 @@ ut_status ut__mb_tri(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *
  * concave polygons are handled, a degenerate polygon is fanned. */
 ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, const uint32_t *n,
                          const uint32_t *t, const ut_vec3f *front, const ut_vec3f *back);
+/* The colour of a polygon from its corners' vertex colours: the mean of vcol[idx[0 .. k)]
+ * (the meshes hold colours per face).  The readers' one rule for vertex colours. */
+ut_vec3f  ut__mean_colour(const ut_vec3f *vcol, const uint32_t *idx, size_t k);
 /* Move the contents into a new ut_mesh (mb is left empty; free it anyway). */
 ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out);
 
