@@ -29,6 +29,7 @@ typedef struct cli {
     bool           have_xf;
     double         crease;         /* --crease DEG | off */
     bool           have_crease;
+    size_t         max_memory;     /* --max-memory (0: the library's default) */
 } cli;
 
 /* The command line in getopt_long style: "--opt=value" and "-W640" split into two words,
@@ -60,8 +61,8 @@ int    cmd_render(ut_context *ctx, cli *c);
 int    cmd_mesh(ut_context *ctx, cli *c);
 int    cmd_diff(ut_context *ctx, cli *c);
 /* tools/cli_stats.c: the --stats line of utah render (tools/json.h's writer) */
-void   print_render_stats(const cli *c, const ut_render_opts *o, const ut_render_stats *rs,
-                          double t_parse, double t_write);
+void   print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
+                          const ut_render_stats *rs, double t_parse, double t_write);
 /* tools/cli_tools.c */
 int    cmd_hw(int argc, char **argv);
 int    cmd_bench(int argc, char **argv);

@@ -226,7 +226,7 @@ int cmd_render(ut_context *ctx, cli *c)
         fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, o.width, o.height,
                 t1);
     if (c->stats)
-        print_render_stats(c, &o, &rs, t_parse, t_write);
+        print_render_stats(ctx, c, &o, &rs, t_parse, t_write);
     if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
         char ht[4096];
         ut_hw_report_text(&rs.hw, ht, sizeof ht);

@@ -41,10 +41,11 @@ static void ray_json(jw *w, const ut_render_opts *o, const ut_render_stats *rs)
     jw_int(w, "accel_node_tests", (unsigned long)rs->ray.node_tests);
 }
 
-void print_render_stats(const cli *c, const ut_render_opts *o, const ut_render_stats *rs,
-                        double t_parse, double t_write)
+void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
+                        const ut_render_stats *rs, double t_parse, double t_write)
 {
     jw w;
+    ut_memory_info mem;
     jw_begin(&w, stdout);
     jw_str(&w, "scene", c->scene);
     jw_str(&w, "output", c->out);
@@ -71,6 +72,11 @@ void print_render_stats(const cli *c, const ut_render_opts *o, const ut_render_s
     jw_int(&w, "depth_tests", (unsigned long)rs->raster.depth_tests);
     jw_int(&w, "depth_passes", (unsigned long)rs->raster.depth_passes);
     jw_int(&w, "bytes_allocated", (unsigned long)rs->bytes_allocated);
+    if (ut_context_memory(ctx, &mem) == UT_OK) {
+        jw_num(&w, "memory_peak_mib", (double)mem.peak / 1048576.0, 3);
+        jw_num(&w, "memory_budget_mib", mem.budget == (size_t)-1 ? -1.0
+                                        : (double)mem.budget / 1048576.0, 0);
+    }
     jw_int(&w, "order_splits", (unsigned long)rs->raster.order_splits);
     jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
     if (o->mode == UT_MODE_RAY)

@@ -46,6 +46,8 @@ static const char options_text[] =
     "  --engine cpu|cl      --cl-device N (from 0, as `utah info --devices` lists them;\n"
     "                       default: UTAH_CL_DEVICE, else the first CPU device)\n"
     "  --threads N --depth N\n"
+    "  --max-memory SIZE    memory budget: 512M, 2G ... or none (default: half the\n"
+    "                       memory this process may use)\n"
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
@@ -210,7 +212,7 @@ static const char *const value_opts[] = {
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
-    "--reps", "--bpp", "--hz"
+    "--reps", "--bpp", "--hz", "--max-memory"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -309,6 +311,39 @@ static bool flag_opt(cli *c, const char *a)
     return true;
 }
 
+/* A memory size: a number with an optional K, M, G or T (powers of 1024; none: bytes),
+ * or "none" (no budget).  Zero and sizes under 1 MiB are refused. */
+static bool parse_size(const char *s, size_t *out)
+{
+    double v, unit = 1;
+    char *end;
+    if (!s)
+        return false;
+    if (!strcmp(s, "none")) {
+        *out = (size_t)-1;
+        return true;
+    }
+    v = strtod(s, &end);
+    if (end == s || !(v > 0))
+        return false;
+    switch (*end) {
+    case 'K': case 'k': unit = 1024.0; end++; break;
+    case 'M': case 'm': unit = 1048576.0; end++; break;
+    case 'G': case 'g': unit = 1073741824.0; end++; break;
+    case 'T': case 't': unit = 1099511627776.0; end++; break;
+    default: break;
+    }
+    if (*end == 'i' && unit > 1)
+        end++;
+    if (*end == 'B' || *end == 'b')
+        end++;
+    v *= unit;
+    if (*end || v < 1048576.0 || v >= 18446744073709551615.0)
+        return false;
+    *out = (size_t)v;
+    return true;
+}
+
 /* Parse the words after the command into c; returns 0 or an exit code. */
 static int parse_args(cli *c, const argvec *av)
 {
@@ -403,6 +438,8 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
                                    "rgbaf32 rgba8)", v ? v : "(none)");
             c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+        } else if (!strcmp(a, "--max-memory")) {
+            ok = parse_size(v, &c->max_memory);
         } else if (!strcmp(a, "--max-rmse")) {
             ok = parse_num(v, &c->max_rmse) && c->max_rmse >= 0;
             c->have_max_rmse = true;
@@ -552,6 +589,7 @@ static int run(argvec *av)
         return rc;
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
+    desc.max_memory = c.max_memory;
     if ((rc = env_config(&desc, cache, sizeof cache)) != 0)
         return rc;
     if (ut_context_create(&desc, &ctx) != UT_OK) {

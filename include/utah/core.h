@@ -60,6 +60,16 @@ typedef struct ut_context_desc {
      * (created when missing; the string is copied).  NULL or "": no cache, every context
      * builds its programs from source on first use. */
     const char *cl_cache_dir;
+    /* The memory budget, in bytes.  Every block the library allocates on the context
+     * counts against it (images, scenes, textures, tessellations, render buffers, kept
+     * scratch); a step whose size is known in advance (an image of W x H, a texture from
+     * its file header, a tessellation, a render's sample buffers) is refused before it
+     * starts, and any other allocation that would pass the budget is refused where it
+     * happens.  Either way the call fails with UT_ERR_NOMEM and a message that names the
+     * need and the budget in MiB.  0: the default, half of the memory the process may use
+     * (the least of the machine's physical memory, the cgroup's memory.max and RLIMIT_AS),
+     * at least 64 MiB; (size_t)-1: no budget. */
+    size_t max_memory;
 } ut_context_desc;
 
 /* The context owns the allocator, the worker-thread pool (started lazily, on the first
@@ -80,6 +90,11 @@ void        ut_context_destroy(ut_context *ctx);          /* NULL: no-op */
 const char *ut_last_error(ut_context *ctx);
 /* Forget the pending failure: the next one is recorded. */
 void        ut_clear_error(ut_context *ctx);
+/* The context's memory: bytes allocated and not yet freed, their maximum since creation
+ * (or ut_context_reset_peak), and the budget ((size_t)-1: none). */
+typedef struct ut_memory_info { size_t live, peak, budget; } ut_memory_info;
+ut_status   ut_context_memory(const ut_context *ctx, ut_memory_info *out);
+void        ut_context_reset_peak(ut_context *ctx);     /* NULL: no-op */
 /* Worker threads the context will use (after resolving 0 to the core count). */
 int         ut_context_threads(const ut_context *ctx);
 

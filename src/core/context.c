@@ -52,6 +52,7 @@ ut_status ut_context_create(const ut_context_desc *desc, ut_context **out)
     ctx->log_fn = d.log_fn;
     ctx->log_user = d.log_user;
     ctx->cl_device = d.cl_device;
+    ctx->mem_budget = d.max_memory ? d.max_memory : ut__mem_default_budget();
     if (d.cl_cache_dir && *d.cl_cache_dir &&
         !(ctx->cl_cache_dir = ut__strdup(ctx, d.cl_cache_dir))) {
         ctx->alloc.free_fn(ctx, ctx->alloc.user);
@@ -79,40 +80,6 @@ void ut_context_destroy(ut_context *ctx)
 int ut_context_threads(const ut_context *ctx)
 {
     return ctx ? ctx->threads : 1;
-}
-
-void *ut__alloc(ut_context *ctx, size_t n)
-{
-    return ctx->alloc.alloc_fn(n ? n : 1, ctx->alloc.user);
-}
-
-void *ut__calloc(ut_context *ctx, size_t n, size_t size)
-{
-    void *p;
-    if (size && n > (size_t)-1 / size)
-        return NULL;
-    p = ut__alloc(ctx, n * size);
-    if (p)
-        memset(p, 0, (n * size) != 0 ? n * size : 1);
-    return p;
-}
-
-void *ut__alloc_array(ut_context *ctx, size_t n, size_t size)
-{
-    if (size && n > (size_t)-1 / size)
-        return NULL;
-    return ut__alloc(ctx, n * size);
-}
-
-void *ut__realloc(ut_context *ctx, void *p, size_t n)
-{
-    return ctx->alloc.realloc_fn(p, n ? n : 1, ctx->alloc.user);
-}
-
-void ut__free(ut_context *ctx, void *p)
-{
-    if (p)
-        ctx->alloc.free_fn(p, ctx->alloc.user);
 }
 
 char *ut__strdup(ut_context *ctx, const char *s)

@@ -62,6 +62,10 @@ struct ut_context {
     const char  *test_off[UT__TEST_SWITCHES];   /* switched-off paths, by name */
     ut__keep     keep[UT__KEEP_SLOTS];
     bool         cancelled;            /* a render's progress callback asked to stop */
+    size_t       mem_budget;           /* bytes; (size_t)-1: none */
+    size_t       mem_live, mem_peak;   /* bytes handed out and not freed; their maximum */
+    bool         mem_refused;          /* an allocation was refused by the budget ... */
+    size_t       mem_refused_ask, mem_refused_live;   /* ... asking this with this live */
 };
 
 /* Stop handing out the items of parallel loops (a cancelled render): the running ones
@@ -90,6 +94,17 @@ void *ut__realloc(ut_context *ctx, void *p, size_t n);
 void *ut__alloc_array(ut_context *ctx, size_t n, size_t size);
 void  ut__free(ut_context *ctx, void *p);
 char *ut__strdup(ut_context *ctx, const char *s);
+
+/* The memory budget (memory.c).  ut__mem_check: UT_OK when bytes more fit in the budget,
+ * else UT_ERR_NOMEM recorded as "WHAT needs N MiB, and the memory budget of B MiB has F
+ * MiB free: ..." (call it before a large allocation whose size is known from a header or
+ * the options, so that the job stops before it starts).  ut__mem_refusal: when the
+ * budget refused an allocation since the last call, its explanation into buf ("needs N
+ * MiB more with L MiB in use, over the memory budget of B MiB: ...") and true.
+ * ut__mem_default_budget: ut_context_desc.max_memory's default. */
+ut_status ut__mem_check(ut_context *ctx, double bytes, const char *what);
+bool      ut__mem_refusal(ut_context *ctx, char *buf, size_t cap);
+size_t    ut__mem_default_budget(void);
 
 /* tag's block, at least bytes long (replaced by a new one, contents lost, when shorter),
  * staying with the context for the next render; NULL when it cannot be had (no memory, or

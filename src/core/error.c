@@ -20,10 +20,14 @@ const char *ut_status_name(ut_status st)
 
 ut_status ut__vfail(ut_context *ctx, ut_status st, const char *fmt, va_list ap)
 {
-    char msg[UT__ERR_CAP];
+    char msg[UT__ERR_CAP], why[400];
     if (!ctx)
         return st;
     vsnprintf(msg, sizeof msg, fmt, ap);
+    if (st == UT_ERR_NOMEM && ut__mem_refusal(ctx, why, sizeof why)) {
+        size_t n = strlen(msg);
+        snprintf(msg + n, sizeof msg - n, " (%s)", why);
+    }
     if (!ctx->err_pending) {          /* the first failure since the last read is kept */
         memcpy(ctx->err, msg, sizeof msg);
         ctx->err_pending = true;
@@ -44,6 +48,9 @@ ut_status ut__fail(ut_context *ctx, ut_status st, const char *fmt, ...)
 
 ut_status ut__nomem(ut_context *ctx, const char *what)
 {
+    char why[400];
+    if (ctx && ut__mem_refusal(ctx, why, sizeof why))
+        return ut__fail(ctx, UT_ERR_NOMEM, "%s %s", what, why);
     return ut__fail(ctx, UT_ERR_NOMEM, "out of memory allocating %s", what);
 }
 

@@ -2,6 +2,7 @@
  * DESIGN.md "Coordinates and images": row 0 on top, colour linear in [0, 1], 8-bit values are
  * round(clamp(c) * 255).  Exact: an 8-bit (5-, 6-bit) value survives get -> set unchanged. */
 #include "image_impl.h"
+#include <stdio.h>
 #include <math.h>
 #include <string.h>
 
@@ -71,6 +72,16 @@ ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_forma
         *out = NULL;
         return ut__fail(ctx, UT_ERR_NOMEM, "ut_image_create: %d x %d pixels of %zu bytes do "
                         "not fit in memory", width, height, px);
+    }
+    {
+        char what[96];
+        snprintf(what, sizeof what, "a %d x %d image of %zu-byte pixels", width, height,
+                 ut_image_pixel_size(img->format));
+        if ((st = ut__mem_check(ctx, (double)height * (double)img->stride, what)) != UT_OK) {
+            ut__free(ctx, img);
+            *out = NULL;
+            return st;
+        }
     }
     img->data = ut__calloc(ctx, (size_t)height, img->stride);
     if (!img->data) {

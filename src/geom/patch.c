@@ -587,6 +587,18 @@ ut_status ut__pmesh_build(ut_context *ctx, const ut__patch_set *ps, int n, doubl
     }
     if (n <= 0)
         st = share_sides(ctx, ps, plans);
+    if (st == UT_OK) {
+        /* what the mesh and its triangle soup will take: per vertex a position, normal,
+         * uv and patch; per triangle three indices and, in the soup, three corners */
+        double bytes = 0;
+        for (k = 0; k < ps->n; k++) {
+            double nv = (plans[k].nu + 1.0) * (plans[k].nv + 1.0);
+            double nt = 2.0 * plans[k].nu * plans[k].nv;
+            bytes += nv * (2 * sizeof(ut_vec3f) + sizeof(ut_vec2d) + 4) +
+                     nt * (3 * 4 + 3 * 2 * sizeof(ut_vec3f));
+        }
+        st = ut__mem_check(ctx, bytes, "the tessellation");
+    }
     for (k = 0; k < ps->n && st == UT_OK; k++) {
         builder b;
         b.m = out;

@@ -353,9 +353,23 @@ ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *
         return ut__fail(ctx, UT_ERR_IO, "%s: is a directory, expected a file", path);
     if (!S_ISREG(sb.st_mode))   /* a FIFO or device could block or never end */
         return ut__fail(ctx, UT_ERR_IO, "%s: is not a regular file", path);
+    {
+        char what[300];
+        snprintf(what, sizeof what, "%s: reading the file", path);
+        if (ut__mem_check(ctx, (double)sb.st_size + 65537.0, what) != UT_OK)
+            return UT_ERR_NOMEM;
+    }
     fp = fopen(path, "rb");
     if (!fp)
         return ut__fail(ctx, UT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    if (sb.st_size > 0 && (double)sb.st_size < (double)((size_t)-1 / 2)) {
+        /* the whole file and room to see its end in one block (it may still grow) */
+        cap = (size_t)sb.st_size + 65537;
+        if (!(buf = ut__alloc(ctx, cap))) {
+            fclose(fp);
+            return ut__nomem(ctx, path);
+        }
+    }
     for (;;) {
         size_t got;
         if (ut__grow(ctx, (void **)&buf, &cap, len + 65536 + 1, 1) != UT_OK) {

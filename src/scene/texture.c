@@ -4,6 +4,7 @@
 #include "texture.h"
 #include "../core/image_impl.h"
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 
@@ -164,9 +165,22 @@ ut_status ut__texture_create_levels(ut_context *ctx, const ut_image *const *leve
         return ut__fail(ctx, UT_ERR_ARG, "texture: %d levels given, a %d x %d image has %d",
                         n, W, H, have);
     }
-    for (k = 0; k < t->n_levels; k++) {
-        t->w[k] = W >> k > 0 ? W >> k : 1;
-        t->h[k] = H >> k > 0 ? H >> k : 1;
+    {
+        double bytes = 0;
+        char what[96];
+        for (k = 0; k < t->n_levels; k++) {
+            t->w[k] = W >> k > 0 ? W >> k : 1;
+            t->h[k] = H >> k > 0 ? H >> k : 1;
+            bytes += (double)t->w[k] * t->h[k] * 4 * sizeof(float);
+        }
+        if (t->filter == UT_TEX_FILTER_AREA)     /* the summed-area table, in double */
+            bytes += ((double)W + 1) * ((double)H + 1) * 4 * sizeof(double);
+        snprintf(what, sizeof what, "a %d x %d texture (float texels%s)", W, H,
+                 t->n_levels > 1 ? " and mipmaps" : "");
+        if ((st = ut__mem_check(ctx, bytes, what)) != UT_OK) {
+            ut__texture_free(t);
+            return st;
+        }
     }
     for (k = 0; k < t->n_levels; k++) {
         if (k < n) {

@@ -1,5 +1,5 @@
 /* test/unit/test_core_math.c: vectors and matrices against analytic values; the context's
- * allocation hooks and the scratch it keeps across renders. */
+ * allocation hooks, its memory budget and the scratch it keeps across renders. */
 #include "helpers.h"
 #include "core/image_impl.h"
 #include <math.h>
@@ -317,9 +317,120 @@ static void test_context_desc(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Bytes the hooks hold (each block's size in a header of the test's own). */
+static void *bytes_alloc(size_t n, void *u)
+{
+    size_t *p = malloc(n + 16);
+    if (!p)
+        return NULL;
+    *p = n;
+    *(size_t *)u += n;
+    return (char *)p + 16;
+}
+static void bytes_free(void *p, void *u)
+{
+    if (p) {
+        size_t *b = (size_t *)((char *)p - 16);
+        *(size_t *)u -= *b;
+        free(b);
+    }
+}
+static void *bytes_realloc(void *p, size_t n, void *u)
+{
+    void *q = bytes_alloc(n, u);
+    if (q && p) {
+        size_t old = *(size_t *)((char *)p - 16);
+        memcpy(q, p, old < n ? old : n);
+        bytes_free(p, u);
+    }
+    return q;
+}
+
+/* The memory budget: live and peak bytes follow every allocation, reallocation and free
+ * (the hooks' own count agrees, less the library's 16-byte headers); a request past the
+ * budget fails before the hooks see it, with the need and the budget in the message; an
+ * image larger than the budget is refused before it is allocated; (size_t)-1 is no
+ * budget and 0 the default (at least 64 MiB). */
+static void test_memory_budget(void **state)
+{
+    size_t held = 0, held0;
+    ut_context_desc d;
+    ut_context *ctx = NULL;
+    ut_memory_info mi;
+    ut_image *img = NULL;
+    void *a, *b;
+    (void)state;
+    memset(&d, 0, sizeof d);
+    d.allocator.alloc_fn = bytes_alloc;
+    d.allocator.realloc_fn = bytes_realloc;
+    d.allocator.free_fn = bytes_free;
+    d.allocator.user = &held;
+    d.max_memory = (size_t)4 << 20;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    held0 = held;                                /* the context itself */
+    assert_int_equal(ut_context_memory(ctx, &mi), UT_OK);
+    assert_int_equal(mi.live, 0);
+    assert_int_equal(mi.budget, (size_t)4 << 20);
+    a = ut__alloc(ctx, 1000);
+    b = ut__alloc(ctx, (size_t)2 << 20);
+    assert_non_null(a);
+    assert_non_null(b);
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.live, 1000 + ((size_t)2 << 20));
+    assert_int_equal(held - held0, mi.live + 2 * 16);
+    a = ut__realloc(ctx, a, 5000);               /* grows by 4000 */
+    assert_non_null(a);
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.live, 5000 + ((size_t)2 << 20));
+    assert_null(ut__alloc(ctx, (size_t)2 << 20));  /* 2 MiB more would pass 4 MiB */
+    assert_null(ut__realloc(ctx, b, (size_t)5 << 20));
+    assert_int_equal(ut__nomem(ctx, "a test block"), UT_ERR_NOMEM);
+    assert_non_null(strstr(ut_last_error(ctx), "a test block needs 3 MiB more"));
+    assert_non_null(strstr(ut_last_error(ctx), "memory budget of 4 MiB"));
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.live, 5000 + ((size_t)2 << 20));   /* the refusals took nothing */
+    assert_int_equal(mi.peak, mi.live);
+    ut__free(ctx, b);
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.live, 5000);
+    assert_int_equal(mi.peak, 5000 + ((size_t)2 << 20));
+    ut_context_reset_peak(ctx);
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.peak, 5000);
+    a = ut__realloc(ctx, a, 10);                 /* shrinking gives back */
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.live, 10);
+    /* an image of 1024 x 1024 floats is 16 MiB: refused before allocating */
+    assert_int_equal(ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBAF32, &img),
+                     UT_ERR_NOMEM);
+    assert_null(img);
+    assert_non_null(strstr(ut_last_error(ctx), "a 1024 x 1024 image of 16-byte pixels needs "
+                                               "16 MiB"));
+    assert_int_equal(ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
+    ut_image_free(img);
+    ut__free(ctx, a);
+    ut_context_memory(ctx, &mi);
+    assert_int_equal(mi.live, 0);
+    assert_int_equal(held, held0);
+    ut_context_destroy(ctx);
+    assert_int_equal(held, 0);
+    d.max_memory = (size_t)-1;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    assert_non_null(a = ut__alloc(ctx, (size_t)64 << 20));
+    ut__free(ctx, a);
+    ut_context_destroy(ctx);
+    d.max_memory = 0;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    ut_context_memory(ctx, &mi);
+    assert_true(mi.budget >= (size_t)64 << 20);
+    ut_context_destroy(ctx);
+    assert_int_equal(ut_context_memory(NULL, &mi), UT_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_memory_budget),
         cmocka_unit_test(test_rotations),
         cmocka_unit_test(test_inverse),
         cmocka_unit_test(test_normal_matrix),
