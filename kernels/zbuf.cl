@@ -102,7 +102,7 @@ static void fixed_row(__global const long *s, int S, int zbits, int flags, int y
         size_t o = (size_t)yb * (size_t)W + (size_t)x;
         if ((w[0] | w[1] | w[2]) >= 0) {
             long zr = z < 0 ? 0 : (z + ((long)1 << (UT_FX_ZF - 1))) >> UT_FX_ZF;
-            uint zi = zr > (long)zfar ? zfar : (uint)zr;
+            uint zi = zr >= (long)zfar ? zfar - 1 : (uint)zr;
             bool pass = true;
             if (dtest) {
                 cnt[UT_ZB_C_TESTS] += 1;

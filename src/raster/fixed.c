@@ -70,7 +70,7 @@ static void draw_tri(ut__fx_job *j, size_t ti, int W, int row0, int row1, uint8_
             size_t o = (size_t)(y - row0) * (size_t)W + (size_t)x;
             if ((w[0] | w[1] | w[2]) >= 0) {        /* all three >= 0: inside */
                 int64_t zr = z < 0 ? 0 : (z + ((int64_t)1 << (UT_FX_ZF - 1))) >> UT_FX_ZF;
-                uint32_t zi = zr > (int64_t)zfar ? zfar : (uint32_t)zr;
+                uint32_t zi = zr >= (int64_t)zfar ? zfar - 1 : (uint32_t)zr;
                 covered++;
                 if (first < 0)
                     first = x;

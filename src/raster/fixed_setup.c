@@ -113,8 +113,16 @@ void ut__fx_tri_setup(const ut__fx_job *j, const ut__rtri *t, ut__fx_setup *s)
         const ut__rvert *v = &t->v[ord[k]];
         Xo[k] = X[ord[k]];
         Yo[k] = Y[ord[k]];
-        /* Z = round(z (2^zbits - 1)), clamped: exact in double for zbits <= 32 */
-        s->Z[k] = quant_unit(v->z, (double)zmax, zmax);
+        /* Z = round(z (2^zbits - 1)), exact in double for zbits <= 32, at most 2^zbits - 2
+         * (the clear's value stays farther than anything inside the frustum); z from 1/w
+         * under perspective, where the float z near 1 keeps only 24 bits */
+        if (d->z_hither > 0) {
+            double z = d->z_scale * (1.0 - d->z_hither * (double)v->inv_w);
+            z = floor(z * (double)zmax + 0.5);
+            s->Z[k] = !(z > 0) ? 0 : z >= (double)(zmax - 1) ? zmax - 1 : (int64_t)z;
+        } else {
+            s->Z[k] = quant_unit(v->z, (double)zmax, zmax - 1);
+        }
         for (c = 0; c < 3; c++) {
             s->col[k][c] =
                 d->color_attr ? quant_unit(v->a[c], 255.0 * (1 << UT_FX_CF), UT__FX_C_MAX) : 0;

@@ -15,8 +15,10 @@
 #define UT__RA_MAX 8          /* interpolated attributes per vertex */
 
 /* A screen-space vertex: raster x, y in pixels (x right, y down) of the OUTPUT image (the
- * rasterizer scales by the supersampling factor itself), depth z in [0, 1] (affine in screen
- * space), 1/w of clip space (for perspective-correct attributes) and attributes. */
+ * rasterizer scales by the supersampling factor itself), depth z (smaller is nearer, affine
+ * in screen space: window z in [0, 1], or the float Z-buffer's key -hither / w in [-1, 0)
+ * under perspective), 1/w of clip space (for perspective-correct attributes and the fixed
+ * path's Z) and attributes. */
 typedef struct ut__rvert {
     float x, y, z, inv_w;
     float a[UT__RA_MAX];
@@ -104,6 +106,9 @@ typedef struct ut__raster_desc {
     void        *progress_user;
     int          subpixel_bits;     /* fixed path: 4..8, 0 -> 8 */
     int          zbits;             /* fixed path: 16, 24 or 32, 0 -> 24 */
+    double       z_hither, z_scale; /* fixed path, perspective (z_hither > 0): window z from
+                                       1/w in double, z_scale (1 - z_hither / w), not from
+                                       the vertex's float z; 0: from z (orthographic) */
     const ut__lightfx *lightfx;     /* fixed path: light from attr[0..2] (the normal) and the
                                        colour t->rgba per face, vertex or sample */
     ut__fixed_light fixed_light;

@@ -126,6 +126,12 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     pr.textured = f->textured;
     if ((st = ut__prep_camera(&pr)) != UT_OK)
         goto done;
+    if (!pr.ortho && rd.depth_test && f->o.raster.path != UT_PATH_FIXED)
+        pr.depth_key = pr.cam.hither;            /* the float Z-buffer: -hither / w */
+    if (!pr.ortho && f->o.raster.path == UT_PATH_FIXED) {
+        rd.z_hither = pr.cam.hither;             /* the fixed setup: Z from 1/w in double */
+        rd.z_scale = pr.cam.yon / (pr.cam.yon - pr.cam.hither);
+    }
     if (f->fixed_light) {
         /* the fixed path: one time lighting from the normals the vertex stage passes */
         ut_vec3d view = pr.ortho ? ut__v3_scale(pr.view_dir, -1)

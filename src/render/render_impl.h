@@ -60,6 +60,8 @@ typedef struct prep {
     ut_mat4d        vp;          /* world -> clip */
     ut_vec3d        eye, view_dir;
     bool            ortho;
+    double          depth_key;   /* > 0: raster z is the float Z-buffer's key -depth_key / w
+                                    (depth_key = hither), else window z (raster_pos) */
     ut_light        headlight;   /* used when the scene has no lights */
     ut__lightenv    env;
     double          cue_near, cue_far;   /* depth cueing range (eye distance) */
@@ -124,7 +126,10 @@ static UT__INLINE void raster_pos(const prep *pr, const float pos[4], float xyzw
     float iw = 1.0f / pos[3];
     xyzw[0] = (pos[0] * iw + 1.0f) * 0.5f * (float)pr->o.width;
     xyzw[1] = (1.0f - pos[1] * iw) * 0.5f * (float)pr->o.height;
-    xyzw[2] = pos[2] * iw * 0.5f + 0.5f;
+    /* the key is formed from w alone, in double: clip-space z of a far vertex has lost the
+     * hither offset to float rounding (z_clip = w - 2 hither when yon >> hither) */
+    xyzw[2] = pr->depth_key > 0 ? (float)(-pr->depth_key * (double)iw)
+                                : pos[2] * iw * 0.5f + 0.5f;
     xyzw[3] = iw;
 }
 

@@ -66,6 +66,91 @@ static void test_huge_coordinates(void **state)
     assert_int_equal(c.nan, 0);
 }
 
+/* Render text unlit with the given path and engine into a W x H image (NULL when the
+ * engine is not built in). */
+static ut_image *render_with(ut_context *ctx, const char *text, ut_path path, ut_engine engine)
+{
+    ut_scene *sc = NULL;
+    ut_image *img = NULL;
+    ut_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_UNLIT;
+    o.raster.path = path;
+    o.engine.kind = engine;
+    if (engine == UT_ENGINE_CL && !ut_feature_available(UT_FEATURE_OPENCL))
+        return NULL;
+    if (th_load(ctx, "g.utah", text, &sc) != UT_OK)
+        fail_msg("load: %s", ut_last_error(ctx));
+    assert_int_equal(ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32, &img), UT_OK);
+    if (ut_render(ctx, sc, &o, img, NULL) != UT_OK)
+        fail_msg("render: %s", ut_last_error(ctx));
+    ut_scene_free(sc);
+    return img;
+}
+
+/* Pixels of a and b whose channel ch differs by more than half; *lit_b: b's pixels with
+ * that channel above half. */
+static int channel_differs(const ut_image *a, const ut_image *b, int ch, int *lit_b)
+{
+    int x, y, n = 0;
+    *lit_b = 0;
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            float p[4], q[4];
+            ut_image_get(a, x, y, p);
+            ut_image_get(b, x, y, q);
+            n += fabsf(p[ch] - q[ch]) > 0.5f;
+            *lit_b += q[ch] > 0.5f;
+        }
+    return n;
+}
+
+/* A ground plane of +-1e4 seen from 0.1 above it, at hither/yon pairs from 1e-4/1e9 (a
+ * ratio of 1e13) to 1/1e3: every raster path (float, fixed, the OpenCL engine) draws it
+ * where the double-precision reference does, but for the pixels the horizon grazes.
+ * Window z in float is 1 from about hither * 2^24 on; the float Z-buffer's key -hither / w
+ * keeps 24 bits at any distance, so a red wedge 0.001 above the ground shows in front of
+ * it out to 1e4 units as in the reference.  The fixed path's integer Z tells distances d
+ * apart by d^2 / (hither 2^zbits): far out the wedge ties with the ground, and it may
+ * lose some of its pixels there (never the ground its own). */
+static void test_ground_any_hither_yon(void **state)
+{
+    static const double hy[][2] = { { 1e-4, 1e6 }, { 1e-4, 1e9 }, { 1e-2, 1e4 }, { 1, 1e3 } };
+    ut_context *ctx = th_ctx();
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof hy / sizeof hy[0]; i++) {
+        char text[1024];
+        ut_image *ref, *img;
+        int k, n, lit, nr, red;
+        snprintf(text, sizeof text, "size 64 64\nbackground 0 0 0\ncamera from 0 0.1 0 at 10 0 0 "
+                 "up 0 1 0 angle 60 hither %g yon %g\nmaterial g color 0 1 0\n"
+                 "material r color 1 0 0\nuse g\ntriangle -1e4 0 -1e4  -1e4 0 1e4  1e4 0 1e4\n"
+                 "triangle -1e4 0 -1e4  1e4 0 1e4  1e4 0 -1e4\nuse r\n"
+                 "triangle 0.3 0.001 -0.1  0.3 0.001 0.1  1e4 0.001 500\n"
+                 "triangle 0.3 0.001 -0.1  1e4 0.001 500  1e4 0.001 -500\n", hy[i][0], hy[i][1]);
+        ref = render_with(ctx, text, UT_PATH_REF, UT_ENGINE_CPU);
+        for (k = 0; k < 3; k++) {
+            ut_path path = k == 1 ? UT_PATH_FIXED : UT_PATH_FLOAT;
+            if (!(img = render_with(ctx, text, path, k == 2 ? UT_ENGINE_CL : UT_ENGINE_CPU)))
+                continue;
+            n = channel_differs(ref, img, 1, &lit);
+            nr = channel_differs(ref, img, 0, &red);
+            print_message("hither %g yon %g %s: %d ground, %d wedge pixels differ from the "
+                          "reference (%d, %d lit)\n", hy[i][0], hy[i][1],
+                          k == 0 ? "float" : k == 1 ? "fixed" : "cl", n, nr, lit, red);
+            assert_true(lit > 300 && red > 50);
+            if (k == 0)
+                assert_true(n <= W / 2 && nr <= W / 2);
+            else
+                assert_true(n + nr <= W / 2 || nr >= n);
+            ut_image_free(img);
+        }
+        ut_image_free(ref);
+    }
+    ut_context_destroy(ctx);
+}
+
 /* Edge-on: a triangle in a plane containing the view direction covers nothing; a sliver
  * 1e-4 px wide covers at most a line of pixels; a zero-area one nothing; none crash. */
 static void test_degenerate_and_edge_on(void **state)
@@ -173,6 +258,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_huge_coordinates),
+        cmocka_unit_test(test_ground_any_hither_yon),
         cmocka_unit_test(test_degenerate_and_edge_on),
         cmocka_unit_test(test_near_plane_crossing),
         cmocka_unit_test(test_coplanar_first_wins),
