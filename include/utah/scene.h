@@ -29,6 +29,10 @@ typedef struct ut_mesh_desc {
     const uint32_t *uv_idx;          /* 3 per triangle or NULL; UT_NO_INDEX allowed */
     const ut_vec3f *front;           /* per-triangle front-face colour, or NULL */
     const ut_vec3f *back;            /* per-triangle back-face colour, or NULL */
+    /* positions are relative to origin (in double): a mesh far from the world origin keeps
+     * its shape to float precision of its own size.  The readers set it to the box centre
+     * of a mesh that lies farther out than 1024 times its size (else (0, 0, 0)). */
+    ut_vec3d        origin;
 } ut_mesh_desc;
 /* Copies desc's arrays.  An index out of range, or a NaN/Inf value, gives UT_ERR_RANGE. */
 ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *desc, ut_mesh **out);

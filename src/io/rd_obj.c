@@ -342,7 +342,7 @@ static ut_status push_part(obj_reader *r, int m, uint32_t *map_p, uint32_t *map_
             uint32_t ti = has_t ? all->uv_idx[3 * t + (size_t)k] : UT_NO_INDEX;
             if (map_p[pi] == UT_NO_INDEX) {
                 map_p[pi] = (uint32_t)mb.n_positions;
-                st = ut__mb_position(&mb, all->positions[pi]);
+                st = ut__mb_position_d(&mb, all->positions[pi]);
             }
             if (st == UT_OK && ni != UT_NO_INDEX && map_n[ni] == UT_NO_INDEX) {
                 map_n[ni] = (uint32_t)mb.n_normals;

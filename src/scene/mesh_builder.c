@@ -45,6 +45,11 @@ static ut_status too_many(ut__mesh_builder *mb, const char *what)
 
 ut_status ut__mb_position(ut__mesh_builder *mb, ut_vec3f p)
 {
+    return ut__mb_position_d(mb, ut_v3d_from_f(p));
+}
+
+ut_status ut__mb_position_d(ut__mesh_builder *mb, ut_vec3d p)
+{
     ut_status st;
     if (mb->n_positions >= (size_t)UT_NO_INDEX - 1)
         return too_many(mb, "positions");
@@ -408,10 +413,10 @@ ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, cons
 
     /* Newell's normal: exact for planar polygons, the least-squares plane's normal
      * direction otherwise (Sutherland, Sproull & Schumacker 1974; Tampieri, Graphics Gems III). */
-    lo = hi = ut_v3d_from_f(mb->positions[v[0]]);
+    lo = hi = mb->positions[v[0]];
     for (i = 0; i < k; i++) {
-        ut_vec3d a = ut_v3d_from_f(mb->positions[v[i]]);
-        ut_vec3d b = ut_v3d_from_f(mb->positions[v[i + 1 < k ? i + 1 : 0]]);
+        ut_vec3d a = mb->positions[v[i]];
+        ut_vec3d b = mb->positions[v[i + 1 < k ? i + 1 : 0]];
         nx += (a.y - b.y) * (a.z + b.z);
         ny += (a.z - b.z) * (a.x + b.x);
         nz += (a.x - b.x) * (a.y + b.y);
@@ -469,7 +474,7 @@ ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, cons
     {
         double sgn = (axis == 0 ? nx : axis == 1 ? ny : nz) < 0 ? -1.0 : 1.0;
         for (i = 0; i < k; i++) {
-            ut_vec3f q = mb->positions[v[i]];
+            ut_vec3d q = mb->positions[v[i]];
             double c[3];
             c[0] = q.x; c[1] = q.y; c[2] = q.z;
             es.p[i].x = c[u_ax];
@@ -506,11 +511,34 @@ static void *shrink(ut_context *ctx, void *p, size_t n, size_t elem)
     return q ? q : p;
 }
 
+/* The origin a mesh's float positions are relative to: (0, 0, 0) unless the mesh lies
+ * farther from the world origin than 1024 times its own size, where float positions would
+ * keep fewer than 14 bits of its shape; then its box centre (in double). */
+static ut_vec3d local_origin(const ut_vec3d *p, size_t n)
+{
+    ut_vec3d lo, hi;
+    double ext, far_;
+    size_t i;
+    if (!n)
+        return ut_v3d(0, 0, 0);
+    lo = hi = p[0];
+    for (i = 1; i < n; i++) {
+        lo.x = fmin(lo.x, p[i].x); lo.y = fmin(lo.y, p[i].y); lo.z = fmin(lo.z, p[i].z);
+        hi.x = fmax(hi.x, p[i].x); hi.y = fmax(hi.y, p[i].y); hi.z = fmax(hi.z, p[i].z);
+    }
+    ext = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+    far_ = fmax(fmax(fabs(lo.x), fabs(hi.x)), fmax(fmax(fabs(lo.y), fabs(hi.y)),
+                                                   fmax(fabs(lo.z), fabs(hi.z))));
+    if (!(far_ > 1024.0 * ext) || far_ < 1024.0)
+        return ut_v3d(0, 0, 0);
+    return ut_v3d(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z));
+}
+
 ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
 {
     ut_context *ctx = mb->ctx;
     ut_mesh *m;
-    size_t nt = mb->n_tris;
+    size_t nt = mb->n_tris, i;
     *out = NULL;
     m = ut__calloc(ctx, 1, sizeof *m);
     if (!m)
@@ -520,7 +548,15 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
     m->n_normals = mb->n_normals;
     m->n_uvs = mb->n_uvs;
     m->n_tris = nt;
-    m->positions = shrink(ctx, mb->positions, mb->n_positions, sizeof(ut_vec3f));
+    if (mb->n_positions &&
+        !(m->positions = ut__alloc_array(ctx, mb->n_positions, sizeof *m->positions))) {
+        ut__free(ctx, m);
+        return ut__nomem(ctx, "mesh positions");
+    }
+    m->origin = local_origin(mb->positions, mb->n_positions);
+    for (i = 0; i < mb->n_positions; i++)
+        m->positions[i] = ut_v3f_from_d(ut_v3d_sub(mb->positions[i], m->origin));
+    ut__free(ctx, mb->positions);
     m->normals = shrink(ctx, mb->normals, mb->n_normals, sizeof(ut_vec3f));
     m->uvs = shrink(ctx, mb->uvs, mb->n_uvs, sizeof(ut_vec2f));
     m->pos_idx = shrink(ctx, mb->pos_idx, 3 * nt, sizeof(uint32_t));

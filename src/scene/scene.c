@@ -88,6 +88,8 @@ ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
         return ut__fail(ctx, UT_ERR_ARG, "ut_mesh_create: a count without its array");
     if (d->n_positions >= UT_NO_INDEX || d->n_normals >= UT_NO_INDEX || d->n_uvs >= UT_NO_INDEX)
         return ut__fail(ctx, UT_ERR_RANGE, "ut_mesh_create: more than 2^32-1 vertices");
+    if (!isfinite(d->origin.x) || !isfinite(d->origin.y) || !isfinite(d->origin.z))
+        return ut__fail(ctx, UT_ERR_RANGE, "mesh: the origin is not finite");
     for (i = 0; i < d->n_positions; i++)
         if (!finite3(d->positions[i]))
             return ut__fail(ctx, UT_ERR_RANGE, "mesh: position %lu is not finite",
@@ -108,6 +110,7 @@ ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
     m->n_normals = d->n_normals;
     m->n_uvs = d->n_uvs;
     m->n_tris = d->n_tris;
+    m->origin = d->origin;
     m->positions = dup_array(ctx, d->positions, d->n_positions, sizeof(ut_vec3f), &fail);
     m->normals = dup_array(ctx, d->normals, d->n_normals, sizeof(ut_vec3f), &fail);
     m->uvs = dup_array(ctx, d->uvs, d->n_uvs, sizeof(ut_vec2f), &fail);
@@ -141,6 +144,7 @@ void ut_mesh_get(const ut_mesh *m, ut_mesh_desc *d)
     d->uv_idx = m->uv_idx;
     d->front = m->front;
     d->back = m->back;
+    d->origin = m->origin;
 }
 
 /* ---- scenes ---- */
@@ -245,9 +249,19 @@ ut_status ut__scene_push(ut_scene *sc, const ut__object *obj)
 {
     ut_status st = ut__grow(sc->ctx, (void **)&sc->objects, &sc->cap_objects, sc->n_objects + 1,
                             sizeof *sc->objects);
+    ut__object *o;
     if (st != UT_OK)
         return st;
-    sc->objects[sc->n_objects++] = *obj;
+    o = &sc->objects[sc->n_objects++];
+    *o = *obj;
+    if (o->kind == UT__OBJ_MESH && o->mesh &&
+        (o->mesh->origin.x != 0 || o->mesh->origin.y != 0 || o->mesh->origin.z != 0)) {
+        /* the object's transform takes the mesh's relative positions: xf T(origin), in
+         * double, so every consumer of xf sees them where they are */
+        ut_mat4d t = ut_m4d_translate(o->mesh->origin.x, o->mesh->origin.y,
+                                      o->mesh->origin.z);
+        o->xf = ut_m4d_mul(&o->xf, &t);
+    }
     return UT_OK;
 }
 

@@ -12,12 +12,13 @@ struct ut_mesh {
     ut_vec2f *uvs;
     uint32_t *pos_idx, *nrm_idx, *uv_idx;  /* 3 per triangle; nrm/uv NULL when absent */
     ut_vec3f *front, *back;                /* per triangle, NULL when absent */
+    ut_vec3d  origin;                      /* positions are relative to it (ut_mesh_desc) */
 };
 
 /* A growable mesh that readers fill and then turn into a ut_mesh (ut__mb_finish). */
 typedef struct ut__mesh_builder {
     ut_context *ctx;
-    ut_vec3f *positions, *normals; size_t n_positions, n_normals, cap_p, cap_n;
+    ut_vec3d *positions; ut_vec3f *normals; size_t n_positions, n_normals, cap_p, cap_n;
     ut_vec2f *uvs; size_t n_uvs, cap_t;
     uint32_t *pos_idx, *nrm_idx, *uv_idx; size_t n_tris, cap_i, cap_ni, cap_ti;
     ut_vec3f *front, *back; size_t cap_f, cap_b;
@@ -25,7 +26,10 @@ typedef struct ut__mesh_builder {
 } ut__mesh_builder;
 void      ut__mb_init(ut__mesh_builder *mb, ut_context *ctx);
 void      ut__mb_free(ut__mesh_builder *mb);
+/* A position; the builder keeps them in double until ut__mb_finish makes them float,
+ * relative to the mesh's origin. */
 ut_status ut__mb_position(ut__mesh_builder *mb, ut_vec3f p);
+ut_status ut__mb_position_d(ut__mesh_builder *mb, ut_vec3d p);
 ut_status ut__mb_normal(ut__mesh_builder *mb, ut_vec3f n);
 ut_status ut__mb_uv(ut__mesh_builder *mb, ut_vec2f t);
 /* One triangle; n and t may be NULL (no normals / uvs at its corners); front and back may

@@ -71,8 +71,8 @@ static void check_polygon(const poly2 *p, bool reversed)
     assert_int_equal(ut__mb_polygon(&mb, (size_t)p->k, idx, NULL, NULL, NULL, NULL), UT_OK);
     assert_int_equal(mb.n_tris, (size_t)p->k - 2);
     for (t = 0; t < mb.n_tris; t++) {
-        ut_vec3f a = mb.positions[mb.pos_idx[3 * t]], b = mb.positions[mb.pos_idx[3 * t + 1]];
-        ut_vec3f c = mb.positions[mb.pos_idx[3 * t + 2]];
+        ut_vec3d a = mb.positions[mb.pos_idx[3 * t]], b = mb.positions[mb.pos_idx[3 * t + 1]];
+        ut_vec3d c = mb.positions[mb.pos_idx[3 * t + 2]];
         double o = orient2(a.x, a.y, b.x, b.y, c.x, c.y);
         if (reversed)
             o = -o;
@@ -91,9 +91,9 @@ static void check_polygon(const poly2 *p, bool reversed)
             int hits = 0;
             bool edge = false;
             for (t = 0; t < mb.n_tris; t++) {
-                ut_vec3f a = mb.positions[mb.pos_idx[3 * t]];
-                ut_vec3f b = mb.positions[mb.pos_idx[3 * t + 1]];
-                ut_vec3f c = mb.positions[mb.pos_idx[3 * t + 2]];
+                ut_vec3d a = mb.positions[mb.pos_idx[3 * t]];
+                ut_vec3d b = mb.positions[mb.pos_idx[3 * t + 1]];
+                ut_vec3d c = mb.positions[mb.pos_idx[3 * t + 2]];
                 double w0 = orient2(a.x, a.y, b.x, b.y, sx, sy);
                 double w1 = orient2(b.x, b.y, c.x, c.y, sx, sy);
                 double w2 = orient2(c.x, c.y, a.x, a.y, sx, sy);
@@ -231,16 +231,16 @@ static void test_earclip_gear(void **state)
             idx[i] = (uint32_t)i;
         }
         for (i = 0; i < 144; i++) {
-            ut_vec3d a = ut_v3d_from_f(mb.positions[i]),
-                     b = ut_v3d_from_f(mb.positions[(i + 1) % 144]);
+            ut_vec3d a = mb.positions[i],
+                     b = mb.positions[(i + 1) % 144];
             nw = ut_v3d_add(nw, ut_v3d_cross(a, b));
         }
         assert_int_equal(ut__mb_polygon(&mb, 144, idx, NULL, NULL, NULL, NULL), UT_OK);
         assert_int_equal(mb.n_tris, 142);
         for (t = 0; t < mb.n_tris; t++) {
-            ut_vec3d a = ut_v3d_from_f(mb.positions[mb.pos_idx[3 * t]]);
-            ut_vec3d b = ut_v3d_from_f(mb.positions[mb.pos_idx[3 * t + 1]]);
-            ut_vec3d c = ut_v3d_from_f(mb.positions[mb.pos_idx[3 * t + 2]]);
+            ut_vec3d a = mb.positions[mb.pos_idx[3 * t]];
+            ut_vec3d b = mb.positions[mb.pos_idx[3 * t + 1]];
+            ut_vec3d c = mb.positions[mb.pos_idx[3 * t + 2]];
             ut_vec3d n = ut_v3d_cross(ut_v3d_sub(b, a), ut_v3d_sub(c, a));
             assert_true(ut_v3d_dot(n, nw) >= 0);        /* winding kept */
             area += 0.5 * ut_v3d_length(n);
