@@ -46,6 +46,12 @@ ut_status ut_scene_tessellate(ut_context *ctx, const ut_scene *sc, const ut_tess
  * atomically: a temporary file renamed over path at the end (UT_ERR_IO on failure, and no
  * partial file is left). */
 ut_status ut_mesh_write_obj(ut_context *ctx, const ut_mesh *mesh, const char *path);
+/* ut_mesh_write_obj with the output-file fields of opts (may be NULL): force, temp_fn and
+ * temp_user, as ut_image_write takes them; its other fields are ignored.  An existing file
+ * at path keeps its permission bits, and one that is not writable is replaced only with
+ * force (else UT_ERR_IO). */
+ut_status ut_mesh_write_obj_opts(ut_context *ctx, const ut_mesh *mesh, const char *path,
+                                 const ut_write_opts *opts);
 
 #ifdef __cplusplus
 }

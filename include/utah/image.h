@@ -75,12 +75,25 @@ typedef struct ut_write_opts {
                                option): PNG, whose alpha is straight, divides them by it
                                (alpha 0: black); EXR, premultiplied by convention, and the
                                raw formats store them as they are */
+    bool force;             /* replace an existing file at path that is not writable (this
+                               user may not write it, or no one has its write bit); without
+                               it such a file is left alone and the write is UT_ERR_IO */
+    /* The temporary-file hook: called with the temporary's path right after it is created,
+     * and with NULL once it has been renamed over path or removed, so that a program can
+     * remove it when it is killed mid-write (a signal handler keeps a copy of the path: the
+     * string is valid only during the call).  NULL: no hook. */
+    void (*temp_fn)(void *user, const char *tmp_path);
+    void  *temp_user;
 } ut_write_opts;
 
-/* Write img to path.  The data goes to a temporary file in the same directory, which is
- * renamed over path only when complete: on any failure nothing is left behind and an existing
- * file at path is untouched.  PNG needs UT_FEATURE_PNG and EXR UT_FEATURE_EXR, else
- * UT_ERR_UNSUPPORTED naming the package.  opts may be NULL. */
+/* Write img to path.  The data goes to a temporary file ".NAME.tmp-XXXXXX" in the same
+ * directory (NAME shortened so that the temporary's name fits the directory's NAME_MAX: any
+ * legal output name works), which is renamed over path only when complete: on any failure
+ * nothing is left behind and an existing file at path is untouched.  A new file gets the
+ * mode 0666 less the umask; a replaced one keeps its permission bits; one that is not
+ * writable is not replaced unless opts->force (UT_ERR_IO naming it).  PNG needs
+ * UT_FEATURE_PNG and EXR UT_FEATURE_EXR, else UT_ERR_UNSUPPORTED naming the package.  opts
+ * may be NULL. */
 ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_opts *opts);
 /* The bytes ut_image_write would put in a file of opts->format (which must be set), into
  * *data (*size bytes) from the image's context's allocator: free them with ut_buffer_free.

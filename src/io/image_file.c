@@ -139,7 +139,7 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
     if ((st = check_opts(ctx, path, &o)) != UT_OK)
         return st;
 
-    if ((st = ut__out_open(ctx, path, &of)) != UT_OK)
+    if ((st = ut__out_open(ctx, path, &o, &of)) != UT_OK)
         return st;
     /* The codecs record messages without the path; the log hook should see only the final
      * "PATH: ..." message, so it is held back while they run (one thread per context). */

@@ -126,14 +126,23 @@ ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size
 ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs);
 
 /* ---- atomic output ---- */
-/* Output goes to "<dir>/.<base>.tmp-XXXXXX" (mkstemp) and is renamed over path on commit;
- * abort removes the temporary.  The directory must exist and be writable (else UT_ERR_IO). */
+/* Output goes to "<dir>/.<base>.tmp-XXXXXX" (mkstemp; the base shortened to fit NAME_MAX)
+ * and is renamed over path on commit; abort removes the temporary.  The directory must exist
+ * and be writable (else UT_ERR_IO).  w (may be NULL) gives force (replace a file that is not
+ * writable; else UT_ERR_IO and nothing is created) and the temporary-file hook, called with
+ * the temporary's path once it exists and with NULL once it is renamed or removed.  A
+ * replaced file's permission bits go to the new one. */
 typedef struct ut__outfile {
     ut_context *ctx;
     FILE *fp;
     char *path, *tmp;
+    bool keep_mode;                /* path existed: give the new file its mode */
+    unsigned mode;                 /* its permission bits */
+    void (*temp_fn)(void *user, const char *tmp_path);
+    void *temp_user;
 } ut__outfile;
-ut_status ut__out_open(ut_context *ctx, const char *path, ut__outfile *of);
+ut_status ut__out_open(ut_context *ctx, const char *path, const ut_write_opts *w,
+                       ut__outfile *of);
 /* fflush + fsync-free close, check every error, rename; on failure the temp file is removed. */
 ut_status ut__out_commit(ut__outfile *of);
 void      ut__out_abort(ut__outfile *of);

@@ -1,7 +1,9 @@
 /* src/io/out.c: atomic output files (DESIGN.md: "an output file is written to a temporary name
- * and renamed at the end").  The temporary lives beside the target, "<dir>/.<base>.tmp-XXXXXX",
- * so the final rename(2) stays inside one file system and is atomic; until then an existing
- * target is untouched, and on any failure the temporary is removed. */
+ * and renamed at the end").  The temporary lives beside the target, "<dir>/.<base>.tmp-XXXXXX"
+ * (the base shortened so that the name fits the directory's NAME_MAX), so the final rename(2)
+ * stays inside one file system and is atomic; until then an existing target is untouched, and
+ * on any failure the temporary is removed.  A replaced file keeps its permission bits; one
+ * that is not writable is replaced only when the caller forces it. */
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
 #include <errno.h>
@@ -10,6 +12,12 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <unistd.h>
+
+/* ".tmp-XXXXXX" and the leading dot: what the temporary adds to the base name */
+#define TMP_SUFFIX ".tmp-XXXXXX"
+#define TMP_EXTRA (sizeof TMP_SUFFIX)          /* the suffix, and the dot in front */
+/* NAME_MAX where pathconf cannot say (POSIX file systems and Linux's all allow 255) */
+#define NAME_MAX_FALLBACK 255
 
 /* The process umask, read without changing it where /proc allows (umask(2) can only be read
  * by setting it, which races with other threads creating files); elsewhere the set-and-restore
@@ -51,10 +59,40 @@ static void out_free(ut__outfile *of)
     of->path = of->tmp = NULL;
 }
 
-ut_status ut__out_open(ut_context *ctx, const char *path, ut__outfile *of)
+/* The temporary is gone (renamed or removed): tell the caller's hook. */
+static void temp_gone(ut__outfile *of)
+{
+    if (of->temp_fn)
+        of->temp_fn(of->temp_user, NULL);
+}
+
+/* NAME_MAX of the directory dir ("" for the current one). */
+static size_t name_max(const char *dir)
+{
+    long v;
+    errno = 0;
+    v = pathconf(dir[0] ? dir : ".", _PC_NAME_MAX);
+    return v > (long)TMP_EXTRA && v < 65536 ? (size_t)v : NAME_MAX_FALLBACK;
+}
+
+/* An existing regular file at path: its permission bits into *mode, and whether it may be
+ * replaced (writable for this user and, since root may write anything, with a write bit for
+ * someone).  *exists is false when there is no such file. */
+static void existing_file(const char *path, bool *exists, mode_t *mode, bool *writable)
+{
+    struct stat sb;
+    *exists = stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+    *mode = *exists ? sb.st_mode & 0777 : 0;
+    *writable = !*exists || ((sb.st_mode & 0222) && access(path, W_OK) == 0);
+}
+
+ut_status ut__out_open(ut_context *ctx, const char *path, const ut_write_opts *w,
+                       ut__outfile *of)
 {
     const char *slash, *base;
-    size_t dir_len, n;
+    size_t dir_len, n, keep, max;
+    bool exists, writable;
+    mode_t old_mode, mode;
     int fd, e;
     memset(of, 0, sizeof *of);
     of->ctx = ctx;
@@ -64,8 +102,13 @@ ut_status ut__out_open(ut_context *ctx, const char *path, ut__outfile *of)
     base = slash ? slash + 1 : path;
     if (!base[0] || !strcmp(base, ".") || !strcmp(base, ".."))
         return ut__fail(ctx, UT_ERR_IO, "%s: cannot write: is a directory", path);
+    existing_file(path, &exists, &old_mode, &writable);
+    if (!writable && !(w && w->force))
+        return ut__fail(ctx, UT_ERR_IO, "%s: not replaced: the file is not writable (force "
+                        "replaces it)", path);
     dir_len = slash ? (size_t)(slash - path) + 1 : 0;        /* keeps the '/' */
-    n = strlen(path) + sizeof ".tmp-XXXXXX" + 1;
+    keep = strlen(base);
+    n = dir_len + keep + TMP_EXTRA + 1;
     of->path = ut__strdup(ctx, path);
     of->tmp = ut__alloc(ctx, n);
     if (!of->path || !of->tmp) {
@@ -73,19 +116,39 @@ ut_status ut__out_open(ut_context *ctx, const char *path, ut__outfile *of)
         return ut__fail(ctx, UT_ERR_NOMEM, "%s: out of memory allocating the temporary name",
                         path);
     }
+    /* ".<base>.tmp-XXXXXX" within NAME_MAX: the base cut (at a UTF-8 character boundary)
+     * when it is too long; the random part keeps names apart */
     memcpy(of->tmp, path, dir_len);
-    snprintf(of->tmp + dir_len, n - dir_len, ".%s.tmp-XXXXXX", base);
+    of->tmp[dir_len] = '\0';
+    max = name_max(of->tmp);
+    if (keep + TMP_EXTRA > max) {
+        keep = max - TMP_EXTRA;
+        while (keep > 0 && ((unsigned char)base[keep] & 0xC0) == 0x80)
+            keep--;
+    }
+    snprintf(of->tmp + dir_len, n - dir_len, ".%.*s" TMP_SUFFIX, (int)keep, base);
     fd = mkstemp(of->tmp);
     if (fd < 0) {
         e = errno;
         out_free(of);
         return out_fail(ctx, path, e);
     }
-    /* mkstemp creates 0600; give the file the mode open(2) would give a new one. */
-    if (fchmod(fd, 0666 & ~current_umask()) != 0 || !(of->fp = fdopen(fd, "wb"))) {
+    if (w && w->temp_fn) {
+        of->temp_fn = w->temp_fn;
+        of->temp_user = w->temp_user;
+        of->temp_fn(of->temp_user, of->tmp);
+    }
+    /* mkstemp creates 0600.  A new file gets the mode open(2) would give it; a replaced one
+     * its old mode, with the owner's write bit until the commit (the EXR writer opens the
+     * temporary again by name). */
+    of->keep_mode = exists;
+    of->mode = (unsigned)old_mode;
+    mode = exists ? old_mode | S_IWUSR : 0666 & ~current_umask();
+    if (fchmod(fd, mode) != 0 || !(of->fp = fdopen(fd, "wb"))) {
         e = errno;
         close(fd);
         remove(of->tmp);
+        temp_gone(of);
         out_free(of);
         return out_fail(ctx, path, e);
     }
@@ -102,6 +165,8 @@ ut_status ut__out_commit(ut__outfile *of)
     errno = 0;
     if (fflush(of->fp) != 0 || ferror(of->fp))
         e = errno ? errno : EIO;
+    if (!e && of->keep_mode && fchmod(fileno(of->fp), (mode_t)of->mode) != 0)
+        e = errno;
     if (fclose(of->fp) != 0 && !e)
         e = errno ? errno : EIO;
     of->fp = NULL;
@@ -110,9 +175,11 @@ ut_status ut__out_commit(ut__outfile *of)
     if (e) {
         ut_status st = out_fail(of->ctx, of->path, e);
         remove(of->tmp);
+        temp_gone(of);
         out_free(of);
         return st;
     }
+    temp_gone(of);
     out_free(of);
     return UT_OK;
 }
@@ -122,7 +189,9 @@ void ut__out_abort(ut__outfile *of)
     if (of->fp)
         fclose(of->fp);
     of->fp = NULL;
-    if (of->tmp)
+    if (of->tmp) {
         remove(of->tmp);
+        temp_gone(of);
+    }
     out_free(of);
 }

@@ -7,12 +7,18 @@
 
 ut_status ut_mesh_write_obj(ut_context *ctx, const ut_mesh *m, const char *path)
 {
+    return ut_mesh_write_obj_opts(ctx, m, path, NULL);
+}
+
+ut_status ut_mesh_write_obj_opts(ut_context *ctx, const ut_mesh *m, const char *path,
+                                 const ut_write_opts *opts)
+{
     ut__outfile of;
     ut_status st;
     size_t i;
     if (!ctx || !m || !path)
         return ut__fail(ctx, UT_ERR_ARG, "ut_mesh_write_obj: NULL argument");
-    if ((st = ut__out_open(ctx, path, &of)) != UT_OK)
+    if ((st = ut__out_open(ctx, path, opts, &of)) != UT_OK)
         return st;
     fprintf(of.fp, "# utah mesh: %lu vertices, %lu normals, %lu triangles\n",
             (unsigned long)m->n_positions, (unsigned long)m->n_normals, (unsigned long)m->n_tris);
