@@ -50,7 +50,8 @@ bool   parse_int(const char *s, long lo, long hi, int *out);
 bool   parse_num(const char *s, double *out);
 int    exit_for(ut_status st);
 int    fail(ut_context *ctx, ut_status st);   /* the context's error on stderr, the exit code */
-int    check_output(const char *cmd, const char *out);
+int    check_target(const char *out, bool force);
+int    check_output(const char *cmd, const char *out, bool force);
 /* tools/cli_scene.c */
 /* The command line's changes to a loaded scene (--crease, then the transforms); 0 or an
  * exit code (the scene is freed then). */
@@ -62,6 +63,11 @@ int    cmd_diff(ut_context *ctx, cli *c);
 /* tools/cli_stats.c: the --stats line of utah render (tools/json.h's writer) */
 void   print_render_stats(const cli *c, const ut_render_opts *o, const ut_render_stats *rs,
                           double t_parse, double t_write);
+/* tools/cli_signal.c: remove the temporary output file on SIGINT, SIGTERM and SIGHUP.
+ * cli_temp_hook is ut_write_opts' temp_fn; cli_signals_install sets the handlers (signals
+ * ignored on entry stay ignored). */
+void   cli_temp_hook(void *user, const char *path);
+void   cli_signals_install(void);
 /* tools/cli_tools.c */
 int    cmd_hw(int argc, char **argv);
 int    cmd_bench(int argc, char **argv);

@@ -172,7 +172,7 @@ int cmd_render(ut_context *ctx, cli *c)
         return usage_error("render", "needs a SCENE file%s", "");
     if (!c->out)
         return usage_error("render", "needs -o OUT (.png .exr .ppm .rgbx)%s", "");
-    if ((rc = check_output("render", c->out)) != 0)
+    if ((rc = check_output("render", c->out, c->w.force)) != 0)
         return rc;
     t_parse = now_ms();
     st = ut_scene_load(ctx, c->scene, &sc);
@@ -217,6 +217,7 @@ int cmd_render(ut_context *ctx, cli *c)
     if (rs.warning && !c->quiet)
         fprintf(stderr, "utah: warning: %s: %s\n", c->scene, rs.warning);
     t_write = now_ms();
+    c->w.temp_fn = cli_temp_hook;          /* a signal mid-write removes the temporary */
     st = ut_image_write(img, c->out, &c->w);
     t_write = now_ms() - t_write;
     if (st != UT_OK)
@@ -240,11 +241,8 @@ out:
 
 static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_image **out)
 {
-    if (ut_file_format_from_path(path) == UT_FILE_FORMAT_RGBX) {
-        if (!c->o.width || !c->o.height)
-            return ut_image_read_rgbx(ctx, path, 0, 0, out);
+    if (ut_file_format_from_path(path) == UT_FILE_FORMAT_RGBX)
         return ut_image_read_rgbx(ctx, path, c->o.width, c->o.height, out);
-    }
     return ut_image_read(ctx, path, out);
 }
 
@@ -265,6 +263,8 @@ int cmd_mesh(ut_context *ctx, cli *c)
         return usage_error(c->cmd, "the output must be a .obj file, not '%s'", c->out);
     if (c->o.tess.n && c->o.tess.tol > 0)
         return usage_error(c->cmd, "give --tess or --tol, not both%s", "");
+    if ((rc = check_target(c->out, c->w.force)) != 0)
+        return rc;
     if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
         return fail(ctx, st);
     if ((rc = scene_setup(ctx, c, sc)) != 0)
@@ -286,8 +286,10 @@ int cmd_mesh(ut_context *ctx, cli *c)
             return EXIT_BAD_INPUT;
         }
     }
-    if (st == UT_OK)
-        st = ut_mesh_write_obj(ctx, m, c->out);
+    if (st == UT_OK) {
+        c->w.temp_fn = cli_temp_hook;      /* a signal mid-write removes the temporary */
+        st = ut_mesh_write_obj_opts(ctx, m, c->out, &c->w);
+    }
     ut_mesh_free(m);
     if (st != UT_OK)
         return fail(ctx, st);
@@ -324,6 +326,12 @@ int cmd_diff(ut_context *ctx, cli *c)
     static const char *const ch[4] = { "R", "G", "B", "A" };
     if (!c->scene || !c->second)
         return usage_error("diff", "needs two images: utah diff A B [--max-rmse X]%s", "");
+    for (i = 0; i < 2; i++) {       /* raw RGBx has no header: the size must be given */
+        const char *p = i ? c->second : c->scene;
+        if (ut_file_format_from_path(p) == UT_FILE_FORMAT_RGBX && (!c->o.width || !c->o.height))
+            return usage_error("diff", "%s is raw RGBx, which has no header: give its size "
+                               "with -W N -H N", p);
+    }
     if ((st = read_image(ctx, c->scene, c, &a)) != UT_OK ||
         (st = read_image(ctx, c->second, c, &b)) != UT_OK) {
         ut_image_free(a);

@@ -43,10 +43,8 @@ int cmd_hw(int argc, char **argv)
     st = ut_hw_model_figures(m, &vd, &f);
     if (st == UT_ERR_ARG)
         return usage_error("hw", "unknown report '%s' (tms34020 | sgi-gtx | i860 | vram)", m);
-    if (st != UT_OK) {
-        fprintf(stderr, "utah hw: %s: size, bpp or rate out of range\n", m);
-        return EXIT_BAD_INPUT;
-    }
+    if (st != UT_OK)                    /* the flags' values: bad usage, as any bad value */
+        return usage_error("hw", "%s: -W, -H, --bpp or --hz out of range for the model", m);
     printf("%-60s %14s %-9s %14s %8s\n", m, "model", "unit", "seed", "diff");
     for (i = 0; i < f.n; i++) {
         const ut_hw_figure *g = &f.f[i];

@@ -5,6 +5,7 @@
 #include "cli.h"
 #include <errno.h>
 #include <limits.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -13,7 +14,7 @@ static const char commands_text[] =
     "  utah info SCENE [options]            what the scene holds and what a render models\n"
     "  utah info --devices                  the OpenCL devices --engine cl can use\n"
     "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
-    "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease D] [--flip] [--stats]\n"
+    "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease D] [--flip] [--stats] [--force]\n"
     "                                       tessellate patches and surfaces to an OBJ mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
     "                                       (only vram takes options)\n"
@@ -49,6 +50,7 @@ static const char options_text[] =
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
+    "  --force              replace an existing OUT that is not writable (read-only)\n"
     "  --alpha              coverage in alpha over a transparent background (PNG: RGBA,\n"
     "                       straight alpha; EXR: premultiplied)\n"
     "  --target rgbaf32|rgba8   the pixels ut_render draws into (default rgbaf32: floats,\n"
@@ -72,9 +74,10 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
               "  --max-rmse, exit 1 when the overall RMSE exceeds X; -W/-H give the size of\n"
               "  raw .rgbx inputs\n", false },
     { "mesh", "usage: utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease DEG|off] [--flip] "
-              "[--stats]\n"
+              "[--stats] [--force]\n"
               "  every object of IN (patches and surfaces tessellated) as one OBJ mesh; --stats\n"
-              "  prints one JSON line with the triangle count and the tessellation error\n",
+              "  prints one JSON line with the triangle count and the tessellation error;\n"
+              "  --force replaces an OUT.obj that is not writable\n",
       false },
     { "hw", "usage: utah hw tms34020|sgi-gtx|i860\n"
             "       utah hw vram [-W N -H N --bpp N --hz F]\n"
@@ -305,6 +308,7 @@ static bool flag_opt(cli *c, const char *a)
     else if (!strcmp(a, "--exr-float")) c->w.exr_float = true;
     else if (!strcmp(a, "--srgb")) c->w.srgb = true;
     else if (!strcmp(a, "--alpha")) c->alpha = true;
+    else if (!strcmp(a, "--force")) c->w.force = true;
     else return false;
     return true;
 }
@@ -317,10 +321,10 @@ static int parse_args(cli *c, const argvec *av)
         const char *a = av->v[i];
         const char *v = i + 1 < av->n ? av->v[i + 1] : NULL;
         bool ok = true, takes = true;
-        if (av->operand[i]) {
+        if (av->operand[i]) {         /* diff takes two operands, the others one */
             if (!c->scene) c->scene = a;
-            else if (!c->second) c->second = a;
-            else return usage_error(c->cmd, "unexpected argument '%s'", a);
+            else if (!c->second && !strcmp(c->cmd, "diff")) c->second = a;
+            else return usage_error(c->cmd, "unexpected extra argument '%s'", a);
             continue;
         }
 #define ENUM_OPT(flag, parser, field, allowed)                                  \
@@ -346,11 +350,16 @@ static int parse_args(cli *c, const argvec *av)
 #undef ENUM_OPT
         if (!strcmp(a, "--rotate") || !strcmp(a, "--translate") || !strcmp(a, "--scale") ||
             !strcmp(a, "--shear")) {
-            ut_mat4d m;
+            ut_mat4d m, inv;
             if (!parse_xf(a, v, &m))
                 return usage_error(c->cmd, "bad value for the transform flag '%s' (--rotate "
                                    "x:30 or 1,1,0:45, --translate 1,0,0, --scale 2 or 1,2,1, "
                                    "--shear xy,xz,yx,yz,zx,zy)", a);
+            if (!ut_m4d_invert(&m, &inv)) {      /* --scale 0, a shear that flattens */
+                fprintf(stderr, "utah %s: bad value for %s: '%s' (the transform must be "
+                        "invertible)\n(utah %s --help lists its options)\n", c->cmd, a, v, c->cmd);
+                return EXIT_USAGE;
+            }
             c->xf = ut_m4d_mul(&m, &c->xf);      /* each flag applies after the ones before */
             c->have_xf = true;
             i++;
@@ -444,28 +453,13 @@ int fail(ut_context *ctx, ut_status st)
     return exit_for(st);
 }
 
-/* Check before rendering that OUT can be written: a known extension whose feature is built
- * in, and an existing writable directory. */
-int check_output(const char *cmd, const char *out)
+/* Check before the work that OUT can be written: an existing writable directory, and no
+ * existing file there that is not writable (unless --force). */
+int check_target(const char *out, bool force)
 {
-    ut_file_format f = ut_file_format_from_path(out);
     char dir[PATH_MAX];
     const char *slash = strrchr(out, '/');
-    if (f == UT_FILE_FORMAT_DEFAULT) {
-        fprintf(stderr, "utah %s: %s: unknown output extension (expected .png .exr .ppm .rgbx)\n",
-                cmd, out);
-        return EXIT_USAGE;
-    }
-    if (f == UT_FILE_FORMAT_PNG && !ut_feature_available(UT_FEATURE_PNG)) {
-        fprintf(stderr, "utah: %s: PNG output needs libpng, which this build lacks: install %s "
-                        "and rebuild (or write .ppm)\n", out, ut_feature_package(UT_FEATURE_PNG));
-        return EXIT_MISSING;
-    }
-    if (f == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR)) {
-        fprintf(stderr, "utah: %s: EXR output needs OpenEXR, which this build lacks: install %s "
-                        "and rebuild\n", out, ut_feature_package(UT_FEATURE_EXR));
-        return EXIT_MISSING;
-    }
+    struct stat sb;
     if (slash) {
         size_t n = (size_t)(slash - out);
         if (n >= sizeof dir)
@@ -482,7 +476,37 @@ int check_output(const char *cmd, const char *out)
                 strerror(errno));
         return EXIT_BAD_INPUT;
     }
+    /* root may write any file: a file with no write bit for anyone counts as read-only */
+    if (!force && stat(out, &sb) == 0 && S_ISREG(sb.st_mode) &&
+        (!(sb.st_mode & 0222) || access(out, W_OK) != 0)) {
+        fprintf(stderr, "utah: %s: not replaced: the file is not writable (--force replaces "
+                "it)\n", out);
+        return EXIT_BAD_INPUT;
+    }
     return 0;
+}
+
+/* Check before rendering that OUT can be written: a known extension whose feature is built
+ * in, and check_target. */
+int check_output(const char *cmd, const char *out, bool force)
+{
+    ut_file_format f = ut_file_format_from_path(out);
+    if (f == UT_FILE_FORMAT_DEFAULT) {
+        fprintf(stderr, "utah %s: %s: unknown output extension (expected .png .exr .ppm .rgbx)\n",
+                cmd, out);
+        return EXIT_USAGE;
+    }
+    if (f == UT_FILE_FORMAT_PNG && !ut_feature_available(UT_FEATURE_PNG)) {
+        fprintf(stderr, "utah: %s: PNG output needs libpng, which this build lacks: install %s "
+                        "and rebuild (or write .ppm)\n", out, ut_feature_package(UT_FEATURE_PNG));
+        return EXIT_MISSING;
+    }
+    if (f == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR)) {
+        fprintf(stderr, "utah: %s: EXR output needs OpenEXR, which this build lacks: install %s "
+                        "and rebuild\n", out, ut_feature_package(UT_FEATURE_EXR));
+        return EXIT_MISSING;
+    }
+    return check_target(out, force);
 }
 
 /* The environment's part of the context: UTAH_CL_DEVICE (the default --cl-device) and the
@@ -592,6 +616,7 @@ int main(int argc, char **argv)
         return 0;
     }
     memset(&av, 0, sizeof av);
+    cli_signals_install();
     rc = normalize_args(argc, argv, &av);
     if (rc == 0)
         rc = run(&av);

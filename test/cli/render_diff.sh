@@ -33,7 +33,8 @@ expect_exit 0 "$UTAH" diff "$T/r1.ppm" "$T/r2.ppm" --max-rmse 0.002
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/r3.ppm" --translate 0.5,0,0
 expect_exit 1 "$UTAH" diff "$T/a.ppm" "$T/r3.ppm" --max-rmse 0.01
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --rotate q:30
-expect_exit 1 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --scale 0; expect_err "singular"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --scale 0; expect_err "bad value for --scale: '0'"; expect_err "invertible"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/r4.ppm" --shear 1,0,1,0,0,0; expect_err "bad value for --shear"
 # depth cueing darkens far lines: the cued image differs from the plain one, and is darker
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/h1.ppm" --mode hidden
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/h2.ppm" --mode hidden --depth-cue
