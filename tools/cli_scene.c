@@ -179,6 +179,16 @@ int cmd_render(ut_context *ctx, cli *c)
     t_parse = now_ms() - t_parse;
     if (st != UT_OK)
         return fail(ctx, st);
+    {
+        ut_scene_info inf;
+        ut_scene_get_info(sc, &inf);
+        if (inf.objects == 0 && !inf.has_camera) {  /* nothing to draw and nowhere to look */
+            fprintf(stderr, "utah: %s: expected at least one object (or a camera), found an "
+                    "empty scene\n", c->scene);
+            ut_scene_free(sc);
+            return EXIT_BAD_INPUT;
+        }
+    }
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
     /* --alpha: coverage in alpha, premultiplied colour (EXR's convention; PNG gets RGBA with

@@ -76,6 +76,17 @@ size_t ut__lex_left(const ut__lex *lx);
  * Missing file, a directory, or a read error give UT_ERR_IO with the path and errno text. */
 ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *n);
 
+/* One file of a load on the include stack: the file that included it, where, and its
+ * identity (device and inode), so that an include cycle is found as a cycle. */
+typedef struct ut__include {
+    struct ut__include *up;    /* the including file; NULL for the top file */
+    const char *name;          /* the path as opened (the top file: as given) */
+    int         line;          /* the line of up's include statement */
+    bool        have_id;       /* dev and ino are known (not for a scene from memory) */
+    unsigned long long dev, ino;
+    bool        reported;      /* an error inside already names the include chain */
+} ut__include;
+
 /* What a scene reader appends to: the scene, and the state a .utah file sets for the objects
  * it includes (the current object transform and material). */
 typedef struct ut__read_state {
@@ -85,6 +96,8 @@ typedef struct ut__read_state {
     double      crease;        /* for meshes read now (.utah "crease"; UT_CREASE_OFF: none) */
     int         depth;         /* include depth */
     const char *dir;           /* directory of the including file, for relative includes */
+    ut__include *inc;          /* the file being read (NULL before the top file is opened) */
+    int         at_line;       /* the line of the include statement ut__read_path reads for */
 } ut__read_state;
 
 /* Finish mb into a mesh object with rs's transform, material and crease (its missing vertex
@@ -122,7 +135,10 @@ char     *ut__path_join(ut_context *ctx, const char *dir, const char *file);
 /* Read data (named name) by the extension of name into rs. */
 ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
                        ut__read_state *rs);
-/* Read the file at path (relative to rs->dir unless absolute) into rs. */
+/* Read the file at path (relative to rs->dir unless absolute) into rs.  Below the top file
+ * (an include at line rs->at_line of rs->inc), an unknown extension, an include cycle or
+ * nesting deeper than UT__MAX_INCLUDE_DEPTH is an error at that line, and an error inside
+ * the file gets the include chain appended once: "(included from B:3 <- A:1)". */
 ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs);
 
 /* ---- atomic output ---- */

@@ -1,9 +1,11 @@
 /* src/io/load.c: scene loading: the reader for a file's extension (UT__SCENE_EXTS), include
  * files resolved against the including file's folder, nested at most UT__MAX_INCLUDE_DEPTH
- * deep, and whole scenes from a path or from memory.  A failed load frees everything it
- * read. */
+ * deep, on a stack of open files (device and inode) that finds a cycle as a cycle, errors
+ * inside an include given the include chain once, and whole scenes from a path or from
+ * memory.  A failed load frees everything it read. */
 #include "io.h"
 #include <string.h>
+#include <sys/stat.h>
 
 #define UT__SCENE_EXTS \
     ".tri .idx .obj .nff .bpt .utah .ply .stl .off, or through assimp .gltf .glb .dae .3ds .fbx ..."
@@ -48,6 +50,100 @@ static bool known_scene_ext(const char *name)
     return ut__assimp_ext(name);
 }
 
+/* The chain of includes above f, innermost first, into buf: "B:3 <- A:1", at most 6
+ * places (the first three and the last three, with the count left out between them). */
+static void chain_text(const ut__include *f, char *buf, size_t cap)
+{
+    const ut__include *g;
+    size_t len = 0, n = 0, i = 0;
+    buf[0] = '\0';
+    for (g = f; g->up; g = g->up)
+        n++;
+    for (g = f; g->up && len < cap; g = g->up, i++) {
+        int k = 0;
+        if (n > 6 && i == 3)
+            k = snprintf(buf + len, cap - len, " <- ... (%lu more)", (unsigned long)(n - 6));
+        if (n <= 6 || i < 3 || i >= n - 3)
+            k = snprintf(buf + len, cap - len, "%s%s:%d", i ? " <- " : "", g->up->name, g->line);
+        if (k > 0)
+            len += (size_t)k;
+    }
+}
+
+/* The files from the top one down to f, then name: "A -> B -> C" (compacted as above). */
+static void stack_text(const ut__include *f, const char *name, char *buf, size_t cap)
+{
+    const ut__include *g, *files[UT__MAX_INCLUDE_DEPTH + 2];
+    size_t n = 0, len = 0, i;
+    for (g = f; g && n < sizeof files / sizeof files[0]; g = g->up)
+        files[n++] = g;
+    buf[0] = '\0';
+    for (i = n; i-- > 0 && len < cap;) {
+        size_t at = n - 1 - i;                   /* from the top */
+        int k = 0;
+        if (n > 6 && at == 3)
+            k = snprintf(buf + len, cap - len, "... (%lu more) -> ", (unsigned long)(n - 6));
+        if (n <= 6 || at < 3 || at >= n - 3)
+            k = snprintf(buf + len, cap - len, "%s -> ", files[i]->name);
+        if (k > 0)
+            len += (size_t)k;
+    }
+    if (len < cap)
+        snprintf(buf + len, cap - len, "%s", name);
+}
+
+/* Mark f and every file above it: the message names the chain already. */
+static void mark_reported(ut__include *f)
+{
+    for (; f; f = f->up)
+        f->reported = true;
+}
+
+/* A failure at the include statement (line rs->at_line of the file rs->inc): "FILE:LINE:
+ * msg", then the chain above that file once. */
+static ut_status include_fail(ut_context *ctx, const ut__read_state *rs, ut_status st,
+                              const char *msg)
+{
+    char chain[512];
+    chain_text(rs->inc, chain, sizeof chain);
+    mark_reported(rs->inc);
+    if (chain[0])
+        return ut__fail(ctx, st, "%s:%d: %s (included from %s)", rs->inc->name, rs->at_line,
+                        msg, chain);
+    return ut__fail(ctx, st, "%s:%d: %s", rs->inc->name, rs->at_line, msg);
+}
+
+/* Is the file f (its identity known) open already, above it on the stack? */
+static bool on_stack(const ut__include *f)
+{
+    const ut__include *g;
+    for (g = f->up; g && f->have_id; g = g->up)
+        if (g->have_id && g->dev == f->dev && g->ino == f->ino)
+            return true;
+    return false;
+}
+
+/* The checks of an include before its file is read: extension, cycle, depth. */
+static ut_status include_check(ut_context *ctx, const char *path, const ut__include *f,
+                               const ut__read_state *rs)
+{
+    char msg[UT__ERR_CAP - 64], files[UT__ERR_CAP - 128];
+    if (!known_scene_ext(path)) {
+        snprintf(msg, sizeof msg, "expected a scene file (" UT__SCENE_EXTS "), found '%s'", path);
+        return include_fail(ctx, rs, UT_ERR_PARSE, msg);
+    }
+    if (!on_stack(f) && rs->depth < UT__MAX_INCLUDE_DEPTH)
+        return UT_OK;
+    stack_text(rs->inc, f->name, files, sizeof files);
+    mark_reported(rs->inc);
+    if (on_stack(f))
+        return ut__fail(ctx, UT_ERR_PARSE, "%s:%d: include cycle: %s", rs->inc->name,
+                        rs->at_line, files);
+    return ut__fail(ctx, UT_ERR_RANGE, "%s:%d: expected includes nested at most %d deep, found "
+                    "%d: %s", rs->inc->name, rs->at_line, UT__MAX_INCLUDE_DEPTH, rs->depth + 1,
+                    files);
+}
+
 ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
 {
     char *full = NULL, *data = NULL, *dir = NULL, *slash;
@@ -55,10 +151,9 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
     size_t n;
     ut_status st;
     ut__read_state sub;
-    if (rs->depth > UT__MAX_INCLUDE_DEPTH)
-        return ut__fail(ctx, UT_ERR_RANGE, "%s: includes nested deeper than %d (a cycle?)",
-                        path, UT__MAX_INCLUDE_DEPTH);
-    if (!known_scene_ext(path))
+    ut__include f;
+    struct stat sb;
+    if (!rs->inc && !known_scene_ext(path))       /* the top file: the caller named it */
         return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected " UT__SCENE_EXTS
                         ")", path);
     if (path[0] != '/' && rs->dir && rs->dir[0]) {
@@ -71,8 +166,19 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
         memcpy(full + ld + 1, path, lp + 1);
         use = full;
     }
-    if ((st = ut__read_file(ctx, use, &data, &n)) != UT_OK)
+    memset(&f, 0, sizeof f);
+    f.up = rs->inc;
+    f.name = use;
+    f.line = rs->at_line;
+    if (stat(use, &sb) == 0) {
+        f.have_id = true;
+        f.dev = (unsigned long long)sb.st_dev;
+        f.ino = (unsigned long long)sb.st_ino;
+    }
+    if (rs->inc && (st = include_check(ctx, path, &f, rs)) != UT_OK)
         goto done;
+    if ((st = ut__read_file(ctx, use, &data, &n)) != UT_OK)
+        goto fail;
     if (!(dir = ut__strdup(ctx, use))) {
         st = ut__nomem(ctx, "a path");
         goto done;
@@ -83,12 +189,25 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
     else
         dir[0] = '\0';
     sub = *rs;
-    sub.depth = rs->depth + 1;
+    sub.depth = rs->depth + (rs->inc != NULL);
     sub.dir = dir;
+    sub.inc = &f;
+    sub.at_line = 0;
     if (ut__assimp_ext(use))         /* assimp opens the file itself, for its side files */
         st = ut__read_assimp(ctx, use, NULL, 0, &sub);
     else
         st = ut__read_any(ctx, use, data, n, &sub);
+fail:
+    if (st == UT_ERR_ARG)            /* a callee's complaint about the file's content */
+        st = UT_ERR_PARSE;
+    /* an error inside an included file: the chain of includes once, innermost first */
+    if (st != UT_OK && rs->inc && !f.reported) {
+        char inner[UT__ERR_CAP], chain[512];
+        ut__error_take(ctx, inner, sizeof inner);
+        chain_text(&f, chain, sizeof chain);
+        mark_reported(&f);
+        st = ut__fail(ctx, st, "%s (included from %s)", inner, chain);
+    }
 done:
     ut__free(ctx, dir);
     ut__free(ctx, data);
@@ -119,7 +238,6 @@ ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out)
     if ((st = ut__scene_new(ctx, &sc)) != UT_OK)
         return st;
     state_init(&rs, sc);
-    rs.depth = 0;
     if ((st = ut__read_path(ctx, path, &rs)) != UT_OK) {
         ut_scene_free(sc);
         return st;
@@ -133,6 +251,7 @@ ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *da
 {
     ut_scene *sc = NULL;
     ut__read_state rs;
+    ut__include top;
     ut_status st;
     if (!out)
         return UT_ERR_ARG;
@@ -142,6 +261,9 @@ ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *da
     if ((st = ut__scene_new(ctx, &sc)) != UT_OK)
         return st;
     state_init(&rs, sc);
+    memset(&top, 0, sizeof top);
+    top.name = name;                 /* no identity: a file may include its namesake */
+    rs.inc = &top;
     if ((st = ut__read_any(ctx, name, data ? data : "", n, &rs)) != UT_OK) {
         ut_scene_free(sc);
         return st;

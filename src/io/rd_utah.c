@@ -23,12 +23,23 @@ typedef struct utah_reader {
     int             map_axis;
 } utah_reader;
 
+/* A number of a statement: finite and within float range (positions, colours and the
+ * material fields become floats; the rest is held to the same rule, so that no statement
+ * takes a number the others refuse). */
+static ut_status num(ut__lex *lx, double *out, const char *what)
+{
+    ut_status st = ut__lex_double(lx, false, out, what);
+    if (st == UT_OK && fabs(*out) > 3.0e38)        /* as ut__lex_float */
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s, found %g (beyond float range)",
+                            what, *out);
+    return st;
+}
+
 static ut_status vec3(ut__lex *lx, ut_vec3d *v, const char *what)
 {
     ut_status st;
-    if ((st = ut__lex_double(lx, false, &v->x, what)) != UT_OK ||
-        (st = ut__lex_double(lx, false, &v->y, what)) != UT_OK ||
-        (st = ut__lex_double(lx, false, &v->z, what)) != UT_OK)
+    if ((st = num(lx, &v->x, what)) != UT_OK || (st = num(lx, &v->y, what)) != UT_OK ||
+        (st = num(lx, &v->z, what)) != UT_OK)
         return st;
     return UT_OK;
 }
@@ -127,8 +138,9 @@ static ut_status st_texture(utah_reader *r)
     if (st != UT_OK) {
         char inner[UT__ERR_CAP];
         ut__error_take(lx->ctx, inner, sizeof inner);
-        return ut__lex_fail(lx, st, "expected a readable texture image for '%s', found: %s",
-                            name, inner);
+        /* a file name the image reader does not take is bad input here, not bad usage */
+        return ut__lex_fail(lx, st == UT_ERR_ARG ? UT_ERR_PARSE : st, "expected a readable "
+                            "texture image for '%s', found: %s", name, inner);
     }
     if (!(sc->texture_names[idx] = ut__strdup(lx->ctx, name)))
         return ut__nomem(lx->ctx, "a texture name");
@@ -195,14 +207,14 @@ static ut_status st_camera(utah_reader *r)
         } else if (!strcmp(kw, "up")) {
             st = vec3(lx, &cam.up, "3 numbers after 'up'");
         } else if (!strcmp(kw, "angle")) {
-            st = ut__lex_double(lx, false, &cam.fov_deg, "the angle in degrees");
+            st = num(lx, &cam.fov_deg, "the angle in degrees");
         } else if (!strcmp(kw, "hither")) {
-            st = ut__lex_double(lx, false, &cam.hither, "the hither distance");
+            st = num(lx, &cam.hither, "the hither distance");
         } else if (!strcmp(kw, "yon")) {
-            st = ut__lex_double(lx, false, &cam.yon, "the yon distance");
+            st = num(lx, &cam.yon, "the yon distance");
         } else if (!strcmp(kw, "ortho")) {
             cam.projection = UT_PROJECTION_ORTHO;
-            st = ut__lex_double(lx, false, &cam.ortho_height, "the ortho view height");
+            st = num(lx, &cam.ortho_height, "the ortho view height");
         } else {
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected from, at, up, angle, hither, yon or "
                                 "ortho in 'camera', found '%s'", kw);
@@ -254,9 +266,9 @@ static ut_status st_light(utah_reader *r)
         if (!strcmp(kw, "color")) {
             st = colour(lx, &l.color, "the light colour (3 numbers)");
         } else if (!strcmp(kw, "atten")) {
-            if ((st = ut__lex_double(lx, false, &l.c1, "c1")) == UT_OK &&
-                (st = ut__lex_double(lx, false, &l.c2, "c2")) == UT_OK)
-                st = ut__lex_double(lx, false, &l.c3, "c3");
+            if ((st = num(lx, &l.c1, "c1")) == UT_OK &&
+                (st = num(lx, &l.c2, "c2")) == UT_OK)
+                st = num(lx, &l.c3, "c3");
         } else {
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'color' or 'atten' in 'light', "
                                 "found '%s'", kw);
@@ -343,7 +355,7 @@ static ut_status st_transform(utah_reader *r, const char *kw)
         double s[3];
         int n = 0;
         while (n < 3 && !ut__lex_eol(lx))
-            if ((st = ut__lex_double(lx, false, &s[n++], "a scale factor")) != UT_OK)
+            if ((st = num(lx, &s[n++], "a scale factor")) != UT_OK)
                 return st;
         if (n != 1 && n != 3)
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected 1 or 3 numbers after 'scale', "
@@ -359,14 +371,14 @@ static ut_status st_transform(utah_reader *r, const char *kw)
                                 "found end of line");
         if (!strcmp(ax, "x") || !strcmp(ax, "y") || !strcmp(ax, "z")) {
             ut__lex_word(lx, false, ax, sizeof ax, "an axis");
-            if ((st = ut__lex_double(lx, false, &deg, "the angle in degrees")) != UT_OK)
+            if ((st = num(lx, &deg, "the angle in degrees")) != UT_OK)
                 return st;
             m = ax[0] == 'x' ? ut_m4d_rotate_x(deg) : ax[0] == 'y' ? ut_m4d_rotate_y(deg)
                                                                     : ut_m4d_rotate_z(deg);
         } else {
             ut_vec3d a;
             if ((st = vec3(lx, &a, "x, y, z or 3 numbers (an axis) after 'rotate'")) != UT_OK ||
-                (st = ut__lex_double(lx, false, &deg, "the angle in degrees")) != UT_OK)
+                (st = num(lx, &deg, "the angle in degrees")) != UT_OK)
                 return st;
             if (ut_v3d_length(a) == 0)
                 return ut__lex_fail(lx, UT_ERR_PARSE, "expected a non-zero rotation axis, "
@@ -377,7 +389,7 @@ static ut_status st_transform(utah_reader *r, const char *kw)
         double s[6];
         int i;
         for (i = 0; i < 6; i++)
-            if ((st = ut__lex_double(lx, false, &s[i], "6 numbers after 'shear' (xy xz yx yz zx "
+            if ((st = num(lx, &s[i], "6 numbers after 'shear' (xy xz yx yz zx "
                                      "zy)")) != UT_OK)
                 return st;
         m = ut_m4d_shear(s[0], s[1], s[2], s[3], s[4], s[5]);
@@ -418,7 +430,7 @@ static ut_status st_render(utah_reader *r)
         return UT_OK;
     }
     if (!strcmp(key, "tol"))
-        return ut__lex_double(lx, false, &o->tess.tol, "the tolerance");
+        return num(lx, &o->tess.tol, "the tolerance");
     if ((st = ut__lex_word(lx, false, val, sizeof val, "a value")) != UT_OK)
         return st;
     if (!strcmp(key, "mode")) ok = ut_mode_parse(val, &o->mode);
@@ -451,7 +463,7 @@ static ut_status st_crease(utah_reader *r)
         r->rs->crease = UT_CREASE_OFF;
         return UT_OK;
     }
-    if ((st = ut__lex_double(lx, false, &d, "a crease angle in degrees (0..180) or 'off'")) !=
+    if ((st = num(lx, &d, "a crease angle in degrees (0..180) or 'off'")) !=
         UT_OK)
         return st;
     if (!(d >= 0 && d <= 180))
@@ -468,12 +480,12 @@ static ut_status st_triangle(utah_reader *r)
     ut_status st = UT_OK;
     uint32_t v[3] = { 0, 1, 2 };
     int i;
+    ut_vec3d p[3];
     ut__mb_init(&mb, lx->ctx);
-    for (i = 0; i < 3 && st == UT_OK; i++) {
-        ut_vec3d p;
-        if ((st = vec3(lx, &p, "9 numbers after 'triangle'")) == UT_OK)
-            st = ut__mb_position(&mb, ut_v3f_from_d(p));
-    }
+    for (i = 0; i < 3 && st == UT_OK; i++)
+        if ((st = vec3(lx, &p[i], "9 numbers after 'triangle'")) == UT_OK)
+            st = ut__mb_position(&mb, ut_v3f_from_d(p[i]));
+
     if (st == UT_OK)
         st = ut__mb_tri(&mb, v, NULL, NULL, NULL, NULL);
     if (st == UT_OK)
@@ -500,7 +512,7 @@ static ut_status statement(utah_reader *r, const char *kw)
             return st;
         ut_scene_set_background(sc, c);
     } else if (!strcmp(kw, "ambient")) {
-        if ((st = ut__lex_double(lx, false, &sc->ambient, "the ambient intensity")) != UT_OK)
+        if ((st = num(lx, &sc->ambient, "the ambient intensity")) != UT_OK)
             return st;
         if (sc->ambient < 0)
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected ambient >= 0, found %g", sc->ambient);
@@ -560,18 +572,14 @@ static ut_status statement(utah_reader *r, const char *kw)
             return st;
         if ((st = end_of_statement(lx, kw)) != UT_OK)
             return st;
-        if ((st = ut__read_path(lx->ctx, path, rs)) != UT_OK) {
-            /* keep the inner message, and say where it was included from */
-            char inner[UT__ERR_CAP];
-            ut__error_take(lx->ctx, inner, sizeof inner);
-            return ut__fail(lx->ctx, st, "%s (included from %s:%d)", inner, lx->name, lx->line);
-        }
-        return UT_OK;
+        /* an error inside names this line once, with the chain above it (load.c) */
+        rs->at_line = lx->line;
+        return ut__read_path(lx->ctx, path, rs);
     } else if (!strcmp(kw, "sphere")) {
         ut_vec3d c;
         double rad;
         if ((st = vec3(lx, &c, "the sphere centre (3 numbers)")) != UT_OK ||
-            (st = ut__lex_double(lx, false, &rad, "the sphere radius")) != UT_OK)
+            (st = num(lx, &rad, "the sphere radius")) != UT_OK)
             return st;
         if (!(rad > 0))
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected a radius > 0, found %g", rad);

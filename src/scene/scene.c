@@ -386,17 +386,24 @@ ut_status ut_scene_set_camera(ut_scene *sc, const ut_camera *cam)
     ut_mat4d m;
     if (!sc || !cam)
         return UT_ERR_ARG;
-    if (!ut_m4d_look_at(cam->from, cam->at, cam->up, &m))
-        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to "
-                        "the view direction");
+    if (!ut_m4d_look_at(cam->from, cam->at, cam->up, &m)) {
+        ut_vec3d d = ut_v3d_sub(cam->at, cam->from);
+        if (!(ut_v3d_length(d) > 0))
+            return ut__fail(sc->ctx, UT_ERR_RANGE, "expected a camera 'at' apart from 'from', "
+                            "found both %g %g %g", cam->at.x, cam->at.y, cam->at.z);
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "expected a camera 'up' not parallel to the view "
+                        "direction, found up %g %g %g along at - from = %g %g %g", cam->up.x,
+                        cam->up.y, cam->up.z, d.x, d.y, d.z);
+    }
     if (cam->projection == UT_PROJECTION_PERSPECTIVE && !(cam->fov_deg > 0 && cam->fov_deg < 180))
-        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: angle must be in (0, 180) degrees, "
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "expected a camera angle in (0, 180) degrees, "
                         "found %g", cam->fov_deg);
     if (cam->projection == UT_PROJECTION_ORTHO && !(cam->ortho_height > 0))
-        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: ortho height must be > 0");
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "expected an ortho view height > 0, found %g",
+                        cam->ortho_height);
     if (!(cam->hither > 0) || !(cam->yon > cam->hither))
-        return ut__fail(sc->ctx, UT_ERR_RANGE, "camera: need 0 < hither < yon, found hither %g "
-                        "yon %g", cam->hither, cam->yon);
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "expected camera distances 0 < hither < yon, "
+                        "found hither %g, yon %g", cam->hither, cam->yon);
     sc->camera = *cam;
     sc->has_camera = true;
     return UT_OK;
@@ -580,8 +587,12 @@ ut_status ut_scene_view(const ut_scene *sc, ut_view view, double aspect, ut_came
         return UT_ERR_ARG;
     if (!(aspect > 0) || !isfinite(aspect))
         return ut__fail(sc->ctx, UT_ERR_RANGE, "view: aspect must be > 0");
-    if (view == UT_VIEW_DEFAULT)
+    if (view == UT_VIEW_DEFAULT) {
+        if (!sc->has_camera && sc->n_objects == 0)
+            return ut__fail(sc->ctx, UT_ERR_RANGE, "expected a scene with objects or a camera, "
+                            "found neither: nothing to view");
         view = sc->has_camera ? UT_VIEW_CAMERA : UT_VIEW_OBJECT;
+    }
     if (view == UT_VIEW_CAMERA) {
         if (!sc->has_camera)
             return ut__fail(sc->ctx, UT_ERR_ARG, "--view camera: the scene has no camera "
@@ -591,7 +602,8 @@ ut_status ut_scene_view(const ut_scene *sc, ut_view view, double aspect, ut_came
     }
     ut_scene_get_info(sc, &inf);
     if (!(inf.bounds_min.x <= inf.bounds_max.x))
-        return ut__fail(sc->ctx, UT_ERR_ARG, "--view object: the scene has no objects to frame");
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "the object view: expected objects to frame, "
+                        "found none");
     c = ut_v3d_scale(ut_v3d_add(inf.bounds_min, inf.bounds_max), 0.5);
     r = 0.5 * ut_v3d_length(ut_v3d_sub(inf.bounds_max, inf.bounds_min));
     if (!(r > 0))

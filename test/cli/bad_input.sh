@@ -28,6 +28,38 @@ expect_exit 1 "$UTAH" render scenes/cube.utah -o "$T/nodir/o.ppm"; expect_err "c
 echo keep > "$T/keep.ppm"
 expect_exit 1 "$UTAH" render "$T/kw.utah" -o "$T/keep.ppm"
 [ "$(cat "$T/keep.ppm")" = keep ] || { echo "FAIL: existing output clobbered"; fails=$((fails + 1)); }
+# inside a scene file: an include or texture the readers do not take, an empty scene, a
+# camera, hole or modelling statement that cannot be, a number beyond float range: bad input
+printf 'sphere 0 0 0 1\ninclude part.xyz\n' > "$T/inc.utah"
+expect_exit 1 "$UTAH" render "$T/inc.utah" -o "$o"; expect_err "inc.utah:2: expected a scene file"; expect_err "found 'part.xyz'"; expect_no_file "$o"
+printf 'sphere 0 0 0 1\ntexture t pic.xyz\n' > "$T/tex.utah"
+expect_exit 1 "$UTAH" render "$T/tex.utah" -o "$o"; expect_err "tex.utah:2: expected a readable texture image"; expect_no_file "$o"
+printf '# nothing here\n' > "$T/empty.utah"
+expect_exit 1 "$UTAH" render "$T/empty.utah" -o "$o"; expect_err "empty.utah: expected at least one object"; expect_no_file "$o"
+grep -q -- '--view' "$T/err" && { echo "FAIL: the empty-scene message cites --view"; fails=$((fails + 1)); }
+printf 'sphere 0 0 0 1\n\ncamera from 1 1 1 at 1 1 1\n' > "$T/cam.utah"
+expect_exit 1 "$UTAH" render "$T/cam.utah" -o "$o"; expect_err "cam.utah:3: expected a camera 'at' apart from 'from', found both 1 1 1"
+printf 'sphere 0 0 0 1\ncamera from 0 0 5 at 0 0 0 angle 200\n' > "$T/cam.utah"
+expect_exit 1 "$UTAH" render "$T/cam.utah" -o "$o"; expect_err "cam.utah:2: expected a camera angle in (0, 180) degrees, found 200"
+printf 'extrude 1 0 0 4 0 4 4 0 4 hole 5 5 6 5 6 6\n' > "$T/hole.utah"
+expect_exit 1 "$UTAH" render "$T/hole.utah" -o "$o"; expect_err "hole.utah:1: expected hole 1 inside the outline, found"
+printf 'revolve 8 0 0 0 0\n' > "$T/rev.utah"
+expect_exit 1 "$UTAH" render "$T/rev.utah" -o "$o"; expect_err "rev.utah:1: expected a profile"
+printf 'triangle 1e39 0 0 1 0 0 0 1 0\n' > "$T/big.utah"
+expect_exit 1 "$UTAH" render "$T/big.utah" -o "$o"; expect_err "big.utah:1: expected 9 numbers after 'triangle', found 1e+39 (beyond float range)"
+# include cycles are named once as a cycle; too deep a chain gives one compact line
+printf 'sphere 0 0 0 1\ninclude b.utah\n' > "$T/a.utah"; printf '\n\ninclude a.utah\n' > "$T/b.utah"
+expect_exit 1 "$UTAH" render "$T/a.utah" -o "$o"; expect_err "b.utah:3: include cycle: $T/a.utah -> $T/b.utah -> $T/a.utah"
+[ "$(grep -c 'included from' "$T/err")" -eq 0 ] || { echo "FAIL: cycle message repeats the chain"; fails=$((fails + 1)); }
+i=0; while [ $i -lt 20 ]; do printf 'include d%d.utah\n' $((i + 1)) > "$T/d$i.utah"; i=$((i + 1)); done
+printf 'sphere 0 0 0 1\n' > "$T/d20.utah"
+expect_exit 1 "$UTAH" render "$T/d0.utah" -o "$o"; expect_err "d16.utah:1: expected includes nested at most 16 deep, found 17"
+[ "$(wc -l < "$T/err")" -eq 1 ] && ! grep -q 'included from' "$T/err" || { echo "FAIL: depth message not one line"; cat "$T/err"; fails=$((fails + 1)); }
+# more bad usage: an extra argument, raw RGBx without its size
+expect_exit 2 "$UTAH" render scenes/cube.utah extra.utah -o "$o"; expect_err "unexpected extra argument 'extra.utah'"; expect_no_file "$o"
+expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/a.rgbx" -W 8 -H 8
+expect_exit 2 "$UTAH" diff "$T/a.rgbx" "$T/a.rgbx"; expect_err "give its size with -W N -H N"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --scale 0; expect_err "bad value for --scale"; expect_no_file "$o"
 # what a build cannot do: exit 3 with a message (wire lines are not on the OpenCL kernels)
 expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --engine cl --mode wire; expect_err "engine cl"; expect_no_file "$o"
 finish

@@ -10,7 +10,7 @@ expect_exit 0 "$UTAH" hw sgi-gtx; expect_out "quads/s"
 expect_exit 0 "$UTAH" hw i860; expect_out "vector transformations"
 expect_exit 2 "$UTAH" hw vax; expect_err "unknown report"
 expect_exit 2 "$UTAH" hw vram --bpp x
-expect_exit 1 "$UTAH" hw vram --bpp 64
+expect_exit 2 "$UTAH" hw vram --bpp 64; expect_err "out of range"   # a bad flag value, as --bpp x
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/g.ppm" -W 80 -H 60 --hw sgi-gtx --progress
 expect_err "sgi-gtx: "; expect_err "engine pixels"; expect_err "imbalance"
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/t.ppm" -W 80 -H 60 --hw tms34020 --stats \

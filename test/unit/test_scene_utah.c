@@ -1,5 +1,6 @@
 /* test/unit/test_scene_utah.c: the .utah scene format: statements, transform order,
- * push/pop, materials, includes, render settings, and its errors (FILE:LINE). */
+ * push/pop, materials, includes (cycles, depth, the include chain in messages), render
+ * settings, and its errors (FILE:LINE), numbers beyond float range and camera errors. */
 #include "helpers.h"
 #include <math.h>
 #include <stdio.h>
@@ -96,7 +97,7 @@ static void test_statements(void **state)
 
 static void test_include(void **state)
 {
-    char dir[512], sub[600], path[700], text[800];
+    char dir[512], sub[600], path[700], text[2400];
     ut_context *ctx = th_ctx();
     ut_scene *sc = NULL;
     ut_scene_info inf;
@@ -116,18 +117,83 @@ static void test_include(void **state)
     assert_int_equal(inf.triangles, 3);
     assert_true(inf.bounds_min.x == 0 && inf.bounds_max.x == 101 && inf.bounds_min.z == -7);
     ut_scene_free(sc);
-    /* a cycle is stopped by the depth limit, with the file named */
+    /* a file including itself is a cycle, found at once and named once */
     snprintf(path, sizeof path, "%s/loop.utah", dir);
     write_file(path, "include loop.utah\n");
-    assert_int_equal(ut_scene_load(ctx, path, &sc), UT_ERR_RANGE);
+    assert_int_equal(ut_scene_load(ctx, path, &sc), UT_ERR_PARSE);
     assert_null(sc);
-    assert_non_null(strstr(ut_last_error(ctx), "loop.utah"));
+    snprintf(text, sizeof text, "%s:1: include cycle: %s -> %s/loop.utah", path, path, dir);
+    assert_string_equal(ut_last_error(ctx), text);
     /* a missing include names the including file and line */
     snprintf(path, sizeof path, "%s/missing.utah", dir);
     write_file(path, "\n\ninclude nowhere.tri\n");
     assert_int_equal(ut_scene_load(ctx, path, &sc), UT_ERR_IO);
     snprintf(text, sizeof text, "missing.utah:3");
     assert_non_null(strstr(ut_last_error(ctx), text));
+    ut_context_destroy(ctx);
+}
+
+/* Occurrences of needle in hay. */
+static int count_of(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (; (hay = strstr(hay, needle)) != NULL; hay++)
+        n++;
+    return n;
+}
+
+/* The include stack in messages: a cycle through two files is named as a cycle, an error
+ * three files down gives the chain once (innermost first), and 17 distinct nested files
+ * exceed the depth with one compact chain line. */
+static void test_include_chain(void **state)
+{
+    char dir[512], a[600], b[600], c[600], want[4096];
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    const char *msg;
+    int i;
+    (void)state;
+    snprintf(dir, sizeof dir, "%s/chain", th_tmpdir());
+    snprintf(a, sizeof a, "mkdir -p %s", dir);
+    assert_int_equal(system(a), 0);
+    snprintf(a, sizeof a, "%s/a.utah", dir);
+    snprintf(b, sizeof b, "%s/b.utah", dir);
+    snprintf(c, sizeof c, "%s/c.utah", dir);
+    write_file(a, "sphere 0 0 0 1\ninclude b.utah\n");
+    write_file(b, "# b\n\ninclude a.utah\n");
+    assert_int_equal(ut_scene_load(ctx, a, &sc), UT_ERR_PARSE);
+    assert_null(sc);
+    snprintf(want, sizeof want, "%s:3: include cycle: %s -> %s -> %s", b, a, b, a);
+    assert_string_equal(ut_last_error(ctx), want);
+    /* an error in c, included by b (line 3), included by a (line 2) */
+    write_file(b, "# b\n\ninclude c.utah\n");
+    write_file(c, "sphere 0 0 0 1\nsphere 0 0 0 -1\n");
+    assert_int_equal(ut_scene_load(ctx, a, &sc), UT_ERR_PARSE);
+    msg = ut_last_error(ctx);
+    snprintf(want, sizeof want, "%s:2: expected a radius > 0, found -1 (included from %s:3 <- "
+             "%s:2)", c, b, a);
+    assert_string_equal(msg, want);
+    /* l0 includes l1 ... l17: the 17th include is one too deep */
+    for (i = 0; i < 18; i++) {
+        char f[600], t[64];
+        snprintf(f, sizeof f, "%s/l%d.utah", dir, i);
+        snprintf(t, sizeof t, i < 17 ? "include l%d.utah\n" : "sphere 0 0 0 %d\n", i + 1);
+        write_file(f, t);
+    }
+    snprintf(a, sizeof a, "%s/l0.utah", dir);
+    assert_int_equal(ut_scene_load(ctx, a, &sc), UT_ERR_RANGE);
+    msg = ut_last_error(ctx);
+    snprintf(want, sizeof want, "%s/l16.utah:1: expected includes nested at most 16 deep, found "
+             "17: %s/l0.utah -> ", dir, dir);
+    assert_int_equal(strncmp(msg, want, strlen(want)), 0);
+    assert_non_null(strstr(msg, "-> ... (11 more) -> "));
+    assert_int_equal(count_of(msg, " -> "), 7);          /* six files, the ellipsis, l17 */
+    assert_int_equal(count_of(msg, "included from"), 0);
+    assert_int_equal(count_of(msg, "\n"), 0);
+    /* 16 deep is allowed */
+    snprintf(a, sizeof a, "%s/l1.utah", dir);
+    assert_int_equal(ut_scene_load(ctx, a, &sc), UT_OK);
+    ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
 
@@ -155,7 +221,28 @@ static void test_errors(void **state)
     th_expect_fail("e.utah", "light spot 0 0 0\n", UT_ERR_PARSE, "e.utah:1:");
     th_expect_fail("e.utah", "\n\ntriangle 0 0 0 1 1\n", UT_ERR_PARSE,
                    "e.utah:3: expected 9 numbers");
-    th_expect_fail("e.utah", "include a.xyz\n", UT_ERR_ARG, "unknown scene extension");
+    th_expect_fail("e.utah", "\ninclude a.xyz\n", UT_ERR_PARSE, "e.utah:2: expected a scene file");
+    th_expect_fail("e.utah", "triangle 0 0 0 1e39 0 0 0 1 0\n", UT_ERR_PARSE,
+                   "e.utah:1: expected 9 numbers after 'triangle', found 1e+39 (beyond float");
+    th_expect_fail("e.utah", "sphere 0 0 0 1\nbackground 1 4e38 0\n", UT_ERR_PARSE,
+                   "e.utah:2: expected the background colour (3 numbers), found 4e+38");
+    th_expect_fail("e.utah", "sphere 0 0 0 1\nlight point 0 0 0 color 1 1 -1e39\n",
+                   UT_ERR_PARSE, "e.utah:2: expected the light colour");
+    th_expect_fail("e.utah", "camera from 0 0 0 at 0 0 -1e39\n", UT_ERR_PARSE,
+                   "e.utah:1: expected 3 numbers after 'at', found -1e+39 (beyond float range)");
+    th_expect_fail("e.utah", "scale 4e38\n", UT_ERR_PARSE, "e.utah:1: expected a scale factor");
+    /* camera errors, at the camera's line */
+    th_expect_fail("e.utah", "\ncamera from 1 2 3 at 1 2 3\n", UT_ERR_RANGE,
+                   "e.utah:2: expected a camera 'at' apart from 'from', found both 1 2 3");
+    th_expect_fail("e.utah", "camera from 0 0 0 at 0 5 0 up 0 -1 0\n", UT_ERR_RANGE,
+                   "e.utah:1: expected a camera 'up' not parallel to the view direction, found "
+                   "up 0 -1 0");
+    th_expect_fail("e.utah", "camera from 0 0 1 at 0 0 0 angle 180\n", UT_ERR_RANGE,
+                   "e.utah:1: expected a camera angle in (0, 180) degrees, found 180");
+    th_expect_fail("e.utah", "camera from 0 0 1 at 0 0 0 angle 0\n", UT_ERR_RANGE,
+                   "e.utah:1: expected a camera angle in (0, 180) degrees, found 0");
+    th_expect_fail("e.utah", "camera from 0 0 1 at 0 0 0 ortho -2\n", UT_ERR_RANGE,
+                   "e.utah:1: expected an ortho view height > 0, found -2");
     th_expect_fail("e.xyz", "", UT_ERR_ARG, "unknown scene extension");
 }
 
@@ -165,6 +252,7 @@ int main(void)
         cmocka_unit_test(test_transform_order),
         cmocka_unit_test(test_statements),
         cmocka_unit_test(test_include),
+        cmocka_unit_test(test_include_chain),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
