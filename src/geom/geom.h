@@ -146,18 +146,21 @@ ut_status ut__tess_patches_tol(ut_context *ctx, const ut__patch_set *ps, double 
 /* Revolve the profile (r, y) points about the y axis in seg steps (3..4096): position
  * (r cos t, y, -r sin t).  Normals per profile segment (faceted along the profile, smooth
  * around), or averaged at shared profile points when smooth.  Points with r = 0 close the
- * surface with a fan. */
+ * surface with a fan.  A profile with no segment of non-zero length off the axis sweeps no
+ * surface: UT_ERR_RANGE ("expected a profile ..., found ..."). */
 ut_status ut__model_revolve(ut_context *ctx, const ut_vec2d *prof, size_t n, int seg,
                             bool smooth, ut_mesh **out);
 /* Extrude loops[0] (the outer polygon, in the (x, z) plane) minus the holes loops[1..] from
- * y = 0 to y = h: walls with flat normals and two caps (holes bridged in, ear-clipped). */
+ * y = 0 to y = h: walls with flat normals and two caps (holes bridged in, ear-clipped).  A
+ * loop of zero area, or a hole with a point outside the outline, is UT_ERR_RANGE. */
 ut_status ut__model_extrude(ut_context *ctx, const ut_vec2d *const *loops, const size_t *n,
                             size_t n_loops, double h, ut_mesh **out);
 /* f and grad f of the quadric q = (a b c d e f g h j k). */
 double    ut__quadric_f(const double q[10], ut_vec3d p);
 ut_vec3d  ut__quadric_grad(const double q[10], ut_vec3d p);
 /* f = 0 inside [lo, hi] by marching tetrahedra on a grid of cubes (cells along the longest
- * side, 1..512), vertices at the exact roots along the edges, gradient normals. */
+ * side, 1..512), vertices at the exact roots along the edges, gradient normals.  No
+ * crossing of f = 0 on the grid (an empty mesh) is UT_ERR_RANGE. */
 ut_status ut__model_quadric(ut_context *ctx, const double q[10], ut_vec3d lo, ut_vec3d hi,
                             int cells, ut_mesh **out);
 /* A curve object as a polyline within tol (object units): a Bezier chain by flattening

@@ -42,6 +42,15 @@ ut_status ut__model_revolve(ut_context *ctx, const ut_vec2d *prof, size_t n, int
     if (n < 2 || seg < 3 || seg > 4096)
         return ut__fail(ctx, UT_ERR_RANGE, "revolve: need >= 2 profile points and 3..4096 "
                         "segments");
+    /* a segment sweeps an area when it has a length and is not on the axis */
+    for (i = 0; i + 1 < n; i++)
+        if ((prof[i].x != 0 || prof[i + 1].x != 0) &&
+            (prof[i].x != prof[i + 1].x || prof[i].y != prof[i + 1].y))
+            break;
+    if (i + 1 >= n)
+        return ut__fail(ctx, UT_ERR_RANGE, "expected a profile with a segment of non-zero "
+                        "length off the axis (r > 0), found %lu points that sweep no surface",
+                        (unsigned long)n);
     ut__mb_init(&mb, ctx);
     for (i = 0; i + 1 < n && st == UT_OK; i++) {
         ut_vec2d a = prof[i], b = prof[i + 1];
@@ -105,6 +114,19 @@ static bool seg_cross(ut_vec2d a, ut_vec2d b, ut_vec2d c, ut_vec2d d)
     return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
+/* Is p inside the polygon (crossing number; a point on an edge may go either way)? */
+static bool point_inside(ut_vec2d p, const ut_vec2d *poly, size_t n)
+{
+    bool in = false;
+    size_t i, j;
+    for (i = 0, j = n - 1; i < n; j = i++)
+        if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+            p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) +
+                      poly[i].x)
+            in = !in;
+    return in;
+}
+
 /* loops[0] is the outer polygon, the others holes; counts in n[].  Caps: the holes are
  * bridged into the outer loop (from each hole's vertex of largest x to the nearest outer
  * vertex the bridge reaches without crossing an edge), then ear-clipped by the mesh
@@ -124,6 +146,16 @@ ut_status ut__model_extrude(ut_context *ctx, const ut_vec2d *const *loops, const
     for (l = 0; l < n_loops; l++) {
         if (n[l] < 3)
             return ut__fail(ctx, UT_ERR_RANGE, "extrude: a hole needs >= 3 points");
+        if (!(fabs(area2(loops[l], n[l])) > 0))       /* collinear or repeated points */
+            return ut__fail(ctx, UT_ERR_RANGE, l ? "expected hole %lu of non-zero area, found "
+                            "area 0 (its points are collinear)" : "expected an outline of "
+                            "non-zero area, found area 0 (its points are collinear)",
+                            (unsigned long)l);
+        for (i = 0; l > 0 && i < n[l]; i++)
+            if (!point_inside(loops[l][i], loops[0], n[0]))
+                return ut__fail(ctx, UT_ERR_RANGE, "expected hole %lu inside the outline, found "
+                                "its point %lu (%g %g) outside", (unsigned long)l,
+                                (unsigned long)i + 1, loops[l][i].x, loops[l][i].y);
         total += n[l] + 2;
     }
     ut__mb_init(&mb, ctx);
@@ -175,8 +207,9 @@ ut_status ut__model_extrude(ut_context *ctx, const ut_vec2d *const *loops, const
                 }
             }
             if (best == (size_t)-1) {
-                st = ut__fail(ctx, UT_ERR_RANGE, "extrude: hole %lu is not inside the outer "
-                              "loop", (unsigned long)l);
+                st = ut__fail(ctx, UT_ERR_RANGE, "expected hole %lu inside the outline, found "
+                              "it outside (no bridge from it reaches the outline)",
+                              (unsigned long)l);
                 break;
             }
             /* ring[..best], hole from m around (clockwise), hole[m], ring[best], rest */
@@ -336,6 +369,9 @@ ut_status ut__model_quadric(ut_context *ctx, const double q[10], ut_vec3d lo, ut
                     }
                 }
             }
+    if (st == UT_OK && mb.n_tris == 0)
+        st = ut__fail(ctx, UT_ERR_RANGE, "expected the quadric's surface f = 0 to cross the "
+                      "bounds, found no crossing on the %d x %d x %d grid", nx, ny, nz);
     if (st == UT_OK)
         st = ut__mb_finish(&mb, out);
     ut__mb_free(&mb);

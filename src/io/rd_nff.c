@@ -62,7 +62,10 @@ static ut_status colour(nff_reader *r, bool cross_lines, ut_vec3f *c, const char
         snprintf(name, sizeof name, "%s of %s", part[i], what);
         if ((st = ut__lex_double(r->lx, cross_lines, &v[i], name)) != UT_OK)
             return st;
-        if (v[i] < 0 || v[i] > 3.0e38)
+        if (v[i] > 3.0e38)
+            return ut__lex_fail(r->lx, UT_ERR_RANGE, "expected %s, found %g (beyond float "
+                                "range)", name, v[i]);
+        if (v[i] < 0)
             return ut__lex_fail(r->lx, UT_ERR_RANGE, "expected %s >= 0, found %g", name, v[i]);
     }
     c->x = (float)v[0];

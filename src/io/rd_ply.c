@@ -384,6 +384,17 @@ static ut_status read_item(ply_reader *r, const pelem *e)
         }
         if ((st = value(r, pr->type, &d, "a property value")) != UT_OK)
             return st;
+        if (pr->role >= R_X && pr->role <= R_V && pr->role != R_RED && pr->role != R_GREEN &&
+            pr->role != R_BLUE && fabs(d) > 3.0e38) {     /* it becomes a float */
+            static const char *const names[] = { "", "x", "y", "z", "nx", "ny", "nz", "", "",
+                                                 "", "u", "v" };
+            char what[48];
+            snprintf(what, sizeof what, "vertex %s", names[pr->role]);
+            if (r->format != F_ASCII)
+                r->p -= types[pr->type].size;            /* name the value's own offset */
+            return body_fail(r, UT_ERR_RANGE, "expected a %s within float range, found %g",
+                             what, d);
+        }
         switch (pr->role) {
         case R_X: it.p.x = (float)d; break;
         case R_Y: it.p.y = (float)d; break;
@@ -405,9 +416,6 @@ static ut_status read_item(ply_reader *r, const pelem *e)
         return face_end(r, k, &it);
     if (!e->is_vertex)
         return UT_OK;
-    if (!isfinite(it.p.x) || !isfinite(it.p.y) || !isfinite(it.p.z))
-        return body_fail(r, UT_ERR_RANGE, "expected a %s within float range, found %g",
-                         "vertex position", (double)it.p.x);
     if ((st = ut__mb_position(&r->mb, it.p)) != UT_OK)
         return st;
     if (r->has_n && (st = ut__mb_normal(&r->mb, it.n)) != UT_OK)

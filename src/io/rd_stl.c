@@ -26,6 +26,13 @@ static ut_status read_binary(ut__lex *lx, ut__mesh_builder *mb, size_t n)
     for (i = 0; i < n; i++) {
         const unsigned char *t = b + 84 + 50 * i;
         uint32_t v[3];
+        float nn[3];
+        for (j = 0; j < 3; j++)
+            nn[j] = le_float(t + 4 * j);
+        if (!isfinite(nn[0]) || !isfinite(nn[1]) || !isfinite(nn[2]))
+            return ut__fail(lx->ctx, UT_ERR_PARSE, "%s: byte %lu: expected a finite facet normal "
+                            "in triangle %lu, found %g %g %g", lx->name,
+                            (unsigned long)(84 + 50 * i), (unsigned long)i, nn[0], nn[1], nn[2]);
         for (k = 0; k < 3; k++) {
             ut_vec3f p;
             ut_status st;
@@ -71,14 +78,14 @@ static ut_status keyword(ut__lex *lx, const char *want)
 
 static ut_status facet(ut__lex *lx, ut__mesh_builder *mb)
 {
-    double nn[3];
+    float nn[3];
     uint32_t v[3];
     ut_status st;
     int k, j;
     if ((st = keyword(lx, "normal")) != UT_OK)
         return st;
     for (j = 0; j < 3; j++)
-        if ((st = ut__lex_double(lx, false, &nn[j], "a facet normal component")) != UT_OK)
+        if ((st = ut__lex_float(lx, false, &nn[j], "a facet normal component")) != UT_OK)
             return st;
     if ((st = keyword(lx, "outer")) != UT_OK || (st = keyword(lx, "loop")) != UT_OK)
         return st;

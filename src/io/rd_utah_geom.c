@@ -67,6 +67,31 @@ static ut_status empty_mesh(ut_context *ctx, ut_mesh **m)
     return ut_mesh_create(ctx, &d, m);
 }
 
+/* Do the n points v (x y z triples) all coincide? */
+static bool all_same(const double *v, size_t n)
+{
+    size_t i;
+    for (i = 3; i < 3 * n; i++)
+        if (v[i] != v[i % 3])
+            return false;
+    return true;
+}
+
+/* Do the n points v (x y z triples) lie on one line (or coincide)? */
+static bool collinear(const double *v, size_t n)
+{
+    ut_vec3d a = ut_v3d(v[0], v[1], v[2]), d = ut_v3d(0, 0, 0);
+    size_t i;
+    for (i = 1; i < n; i++) {
+        ut_vec3d e = ut_v3d_sub(ut_v3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]), a);
+        if (ut_v3d_length(d) == 0)
+            d = e;
+        else if (ut_v3d_length(ut_v3d_cross(d, e)) > 0)
+            return false;
+    }
+    return true;
+}
+
 static ut_status curve(ut__lex *lx, ut__read_state *rs, bool bspline, double *v)
 {
     ut_context *ctx = lx->ctx;
@@ -107,6 +132,12 @@ static ut_status curve(ut__lex *lx, ut__read_state *rs, bool bspline, double *v)
         st = ut__lex_fail(lx, UT_ERR_PARSE, bspline ? "expected control points as x y z "
                           "triples, found %lu numbers" : "expected 3k+1 control points (x y z "
                           "each; 4 for one cubic), found %lu numbers", (unsigned long)n);
+        goto fail;
+    }
+    if (all_same(v, n / 3)) {
+        st = ut__lex_fail(lx, UT_ERR_PARSE, "expected control points that are not all the "
+                          "same, found %lu copies of %g %g %g", (unsigned long)(n / 3), v[0],
+                          v[1], v[2]);
         goto fail;
     }
     o.curve.n_ctrl = n / 3;
@@ -167,6 +198,9 @@ static ut_status bspatch(ut__lex *lx, ut__read_state *rs, double *v)
     if (n != 48)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected 16 control points (48 numbers) after "
                             "'bspatch', found %lu numbers", (unsigned long)n);
+    if (collinear(v, 16))
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected 16 control points that span a surface, "
+                            "found them all on one line");
     for (i = 0; i < 16; i++)
         g[i] = ut_v3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
     obj_init(rs, &o, UT__OBJ_PATCHES);

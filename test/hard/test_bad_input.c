@@ -1,12 +1,15 @@
 /* test/hard/test_bad_input.c: bad input for every geometry reader (.tri .idx .obj .nff
  * .bpt): empty files, truncated blocks, non-numbers, NaN/Inf, indices 0 / out of range /
- * negative beyond the list, short polygons, absurd counts.  Each case checks the status,
+ * negative beyond the list, short polygons, absurd counts; degenerate .utah modelling
+ * statements; numbers beyond float range in the text readers (.utah .nff .stl .off .ply)
+ * and inf/NaN floats in binary PLY and STL (byte offsets).  Each case checks the status,
  * that the message starts with "NAME:LINE:" at the right line, and that no scene comes
  * back.  Every input is handed over in a heap block of exactly its size with no NUL after
  * it, so AddressSanitizer (make check SAN=1) catches any read past the end.  Inputs the
  * fuzz targets (test/fuzz) find go at the end of each table (none so far: 5 x 30 s clean). */
 #include "helpers.h"
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -253,6 +256,131 @@ static void test_bad_bpt(void **state)
     run_cases(cases, sizeof cases / sizeof cases[0]);
 }
 
+/* Degenerate modelling statements: each would make an object with no surface (or a curve
+ * with no length), so each is an error at its line. */
+static void test_bad_utah_models(void **state)
+{
+    static const bad_case cases[] = {
+        { "r.utah", "revolve 8 0 0 0 0\n", UT_ERR_RANGE, 1,
+          "expected a profile with a segment of non-zero length off the axis" },
+        { "r.utah", "\nrevolve 8 0 0 0 1 0 2\n", UT_ERR_RANGE, 2, "found 3 points" },
+        { "r.utah", "revolve 8 1 1 1 1\n", UT_ERR_RANGE, 1, "sweep no surface" },
+        { "x.utah", "extrude 1 0 0 1 1 2 2\n", UT_ERR_RANGE, 1,
+          "expected an outline of non-zero area, found area 0" },
+        { "x.utah", "extrude 1 0 0 4 0 4 4 hole 1 1 1 1 1 1\n", UT_ERR_RANGE, 1,
+          "expected hole 1 of non-zero area" },
+        { "x.utah", "extrude 1 0 0 4 0 4 4 0 4 hole 5 5 6 5 6 6\n", UT_ERR_RANGE, 1,
+          "expected hole 1 inside the outline, found its point 1 (5 5) outside" },
+        { "x.utah", "extrude 1 0 0 4 0 4 4 0 4 hole 1 1 2 1 9 2\n", UT_ERR_RANGE, 1,
+          "found its point 3 (9 2) outside" },
+        { "q.utah", "quadric 1 1 1 0 0 0 0 0 0 1 bounds -1 -1 -1 1 1 1\n", UT_ERR_RANGE, 1,
+          "expected the quadric's surface f = 0 to cross the bounds, found no crossing" },
+        { "q.utah", "quadric 1 1 1 0 0 0 0 0 0 -1 bounds 2 2 2 3 3 3\n", UT_ERR_RANGE, 1,
+          "found no crossing" },
+        { "c.utah", "bezier 1 2 3 1 2 3 1 2 3 1 2 3\n", UT_ERR_PARSE, 1,
+          "expected control points that are not all the same, found 4 copies of 1 2 3" },
+        { "c.utah", "bspline 1 uniform points 0 0 0 0 0 0\n", UT_ERR_PARSE, 1,
+          "found 2 copies of 0 0 0" },
+        { "p.utah", "bspatch 0 0 0 1 0 0 2 0 0 3 0 0 4 0 0 5 0 0 6 0 0 7 0 0 8 0 0 9 0 0 "
+          "10 0 0 11 0 0 12 0 0 13 0 0 14 0 0 15 0 0\n", UT_ERR_PARSE, 1,
+          "expected 16 control points that span a surface, found them all on one line" },
+    };
+    (void)state;
+    run_cases(cases, sizeof cases / sizeof cases[0]);
+}
+
+/* Numbers beyond float range, in every text reader that stores floats, rejected at their
+ * line with the value shown. */
+static void test_beyond_float(void **state)
+{
+    static const bad_case cases[] = {
+        { "f.utah", "sphere 0 0 0 1\ntriangle 1e39 0 0 1 0 0 0 1 0\n", UT_ERR_PARSE, 2,
+          "found 1e+39 (beyond float range)" },
+        { "f.utah", "material m color 1 1 1 shine 1e39\n", UT_ERR_PARSE, 1, "float range" },
+        { "f.nff", "f 1e39 0 0 0 0 0 0 0\ns 0 0 0 1\n", UT_ERR_RANGE, 1,
+          "expected red of the fill colour, found 1e+39 (beyond float range)" },
+        { "f.stl", "solid x\nfacet normal 0 0 4e38\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+          "vertex 0 1 0\nendloop\nendfacet\nendsolid x\n", UT_ERR_PARSE, 2,
+          "expected a facet normal component, found 4e+38 (beyond float range)" },
+        { "f.off", "OFF\n3 1 0\n0 0 0\n1 0 -1e39\n0 1 0\n3 0 1 2\n", UT_ERR_PARSE, 4,
+          "beyond float range" },
+        { "f.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+          "property float z\nproperty float u\nproperty float v\nelement face 1\n"
+          "property list uchar int vertex_indices\nend_header\n0 0 0 0 0\n1 0 0 0 -5e38\n"
+          "0 1 0 0 0\n3 0 1 2\n", UT_ERR_RANGE, 13,
+          "expected a vertex v within float range, found -5e+38" },
+        { "f.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+          "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+          "end_header\n0 0 1e39\n1 0 0\n0 1 0\n3 0 1 2\n", UT_ERR_RANGE, 10,
+          "expected a vertex z within float range, found 1e+39" },
+    };
+    (void)state;
+    run_cases(cases, sizeof cases / sizeof cases[0]);
+}
+
+/* Binary PLY and STL: an inf or NaN float (or a double beyond float range) is rejected
+ * with the byte offset of the value (or of the facet). */
+static void expect_binary_fail(const char *name, const unsigned char *data, size_t n,
+                               const char *want)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    char *buf = malloc(n);
+    ut_status got;
+    assert_non_null(buf);
+    memcpy(buf, data, n);
+    got = ut_scene_load_memory(ctx, name, buf, n, &sc);
+    if (got != UT_ERR_PARSE && got != UT_ERR_RANGE)
+        print_error("%s: got %s '%s'\n", name, ut_status_name(got), ut_last_error(ctx));
+    assert_true(got == UT_ERR_PARSE || got == UT_ERR_RANGE);
+    assert_null(sc);
+    if (!strstr(ut_last_error(ctx), want))
+        print_error("%s: '%s' lacks '%s'\n", name, ut_last_error(ctx), want);
+    assert_non_null(strstr(ut_last_error(ctx), want));
+    free(buf);
+    ut_context_destroy(ctx);
+}
+
+static void put_f32(unsigned char *p, float f)
+{
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    p[0] = (unsigned char)u; p[1] = (unsigned char)(u >> 8);
+    p[2] = (unsigned char)(u >> 16); p[3] = (unsigned char)(u >> 24);
+}
+
+static void test_binary_floats(void **state)
+{
+    static const char ply_head[] = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+        "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+        "property list uchar int vertex_indices\nend_header\n";
+    unsigned char stl[134], ply[256];
+    size_t h = sizeof ply_head - 1, i;
+    char want[64];
+    (void)state;
+    memset(stl, 0, sizeof stl);
+    stl[80] = 1;                                 /* one triangle */
+    put_f32(stl + 84 + 12 + 12 + 4, 1.0f);       /* corners (0 0 0) (0 1 0) (0 0 0) */
+    put_f32(stl + 84 + 8, (float)NAN);           /* the normal's z */
+    expect_binary_fail("n.stl", stl, sizeof stl, "n.stl: byte 84: expected a finite facet "
+                       "normal in triangle 0");
+    put_f32(stl + 84 + 8, 1.0f);
+    put_f32(stl + 84 + 12 + 24 + 4, (float)INFINITY);   /* the third corner's y */
+    expect_binary_fail("v.stl", stl, sizeof stl, "v.stl: byte 120: expected a finite vertex "
+                       "coordinate in triangle 0");
+    memcpy(ply, ply_head, h);
+    for (i = 0; i < 9; i++)
+        put_f32(ply + h + 4 * i, (float)(i == 4));
+    put_f32(ply + h + 4 * 7, (float)NAN);        /* vertex 2's y */
+    ply[h + 36] = 3;
+    memset(ply + h + 37, 0, 12);
+    ply[h + 41] = 1;
+    ply[h + 45] = 2;
+    snprintf(want, sizeof want, "n.ply: byte %lu: expected a finite number",
+             (unsigned long)(h + 28));
+    expect_binary_fail("n.ply", ply, h + 49, want);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -261,6 +389,9 @@ int main(void)
         cmocka_unit_test(test_bad_obj),
         cmocka_unit_test(test_bad_nff),
         cmocka_unit_test(test_bad_bpt),
+        cmocka_unit_test(test_bad_utah_models),
+        cmocka_unit_test(test_beyond_float),
+        cmocka_unit_test(test_binary_floats),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
