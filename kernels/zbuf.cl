@@ -383,7 +383,8 @@ static void float_sample(const flsetup *s, int na, int flags, int x, int yb, int
             uint mi = s->prim, nm = (uint)env[UT_ZB_EV_NMAT];
             __global const double *m = mats + UT_MT_N * (size_t)(mi < nm ? mi : nm);
             double3 n = ut__v3_normalize((double3)(attr[0], attr[1], attr[2]));
-            double3 p = (double3)(attr[3], attr[4], attr[5]);
+            double3 p = (double3)(env[UT_ZB_EV_EYE + 0] + attr[3], env[UT_ZB_EV_EYE + 1] + attr[4],
+                                  env[UT_ZB_EV_EYE + 2] + attr[5]);
             if (n.x == 0 && n.y == 0 && n.z == 0)
                 n = to_eye(env, p);
             c = light_eval(env, m, lights, flat.xyz, p, n, to_eye(env, p));

@@ -339,7 +339,8 @@ static p8mat phong8_material(const flsetup *s, __global const double *env,
 }
 
 /* float_sample's Phong colour for eight samples (edge values a0, a1, a2) of the triangle
- * record s (6 attributes: the normal, then the world position), as RGBA8 words */
+ * record s (6 attributes: the normal, then the position relative to the eye), as RGBA8
+ * words */
 static uint8 phong8_colour(const flsetup *s, const p8mat *pm, double8 a0, double8 a1,
                            double8 a2, __global const double *env,
                            __global const double *lights)
@@ -356,9 +357,9 @@ static uint8 phong8_colour(const flsetup *s, const p8mat *pm, double8 a0, double
     N.x = convert_double8(at[0]);
     N.y = convert_double8(at[1]);
     N.z = convert_double8(at[2]);
-    P.x = convert_double8(at[3]);
-    P.y = convert_double8(at[4]);
-    P.z = convert_double8(at[5]);
+    P.x = env[UT_ZB_EV_EYE + 0] + convert_double8(at[3]);   /* eye-relative in the record */
+    P.y = env[UT_ZB_EV_EYE + 1] + convert_double8(at[4]);
+    P.z = env[UT_ZB_EV_EYE + 2] + convert_double8(at[5]);
     N = normalize8(N);
     V = to_eye8(env, P);
     N = sel3(N, V, (N.x == 0) & (N.y == 0) & (N.z == 0));

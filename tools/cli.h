@@ -30,6 +30,7 @@ typedef struct cli {
     double         crease;         /* --crease DEG | off */
     bool           have_crease;
     size_t         max_memory;     /* --max-memory (0: the library's default) */
+    double         line_offset;    /* --line-offset as given */
 } cli;
 
 /* The command line in getopt_long style: "--opt=value" and "-W640" split into two words,

@@ -39,12 +39,12 @@ int scene_setup(ut_context *ctx, const cli *c, ut_scene *sc)
     ut_status st = UT_OK;
     const char *w;
     size_t i;
-    for (i = 0; !c->quiet && (w = ut_scene_warning(sc, i)) != NULL; i++)
-        fprintf(stderr, "utah: warning: %s\n", w);
     if (c->have_crease)
         st = ut_scene_set_crease(sc, c->crease);
     if (st == UT_OK && c->have_xf)
         st = ut_scene_transform_objects(sc, &c->xf);
+    for (i = 0; st == UT_OK && !c->quiet && (w = ut_scene_warning(sc, i)) != NULL; i++)
+        fprintf(stderr, "utah: warning: %s\n", w);
     if (st != UT_OK) {
         ut_scene_free(sc);
         return fail(ctx, st);

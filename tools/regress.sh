@@ -183,6 +183,7 @@ run_case() {
   sed -e "s|$out/||g" \
       -e 's/"\(parse\|setup\|render\|write\|cl_build\|cl_upload\|cl_kernel\|cl_download\|accel_build\|tess\)_ms":[0-9.e+-]*,\{0,1\}//g' \
       -e 's/"cl_cache":"[a-z]*",//g' -e 's/"bytes_allocated":[0-9]*,//g' \
+      -e 's/"memory_\(peak\|budget\)_mib":[0-9.e+-]*,//g' \
       -e 's/"corners_reused":[0-9]*,//g' \
       -e 's/ in [0-9.]* ms//g' -e 's/[0-9.]* ms (/ms (/g' \
       "$out/$id.stdout" >"$out/$id.out"

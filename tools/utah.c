@@ -439,9 +439,8 @@ static int parse_args(cli *c, const argvec *av)
         } else if (!strcmp(a, "--depth")) {
             ok = parse_int(v, 1, 64, &c->o.ray.depth);
         } else if (!strcmp(a, "--line-offset")) {
-            double f;
-            ok = parse_num(v, &f) && f > 0 && f <= 1000;
-            c->o.lines.offset = (float)f;
+            ok = parse_num(v, &c->line_offset) && c->line_offset > 0 && c->line_offset <= 1000;
+            c->o.lines.offset = (float)c->line_offset;
         } else if (!strcmp(a, "--target")) {
             if (!v || (strcmp(v, "rgbaf32") && strcmp(v, "rgba8")))
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "

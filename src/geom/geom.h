@@ -31,6 +31,8 @@ unsigned ut__clip_outcode(const float pos[4]);
 /* A triangle soup in object space, with optional per-corner normals. */
 typedef struct ut__tess {
     ut_context *ctx;
+    ut_vec3d origin;      /* pos is relative to it (a sphere's centre or a cone's base when
+                             they lie farther out than 1024 times their size, else 0) */
     ut_vec3f *pos;        /* 3 per triangle */
     ut_vec3f *nrm;        /* 3 per triangle, or NULL */
     size_t n_tris, cap;

@@ -216,9 +216,13 @@ ut_status ut_scene_tessellate(ut_context *ctx, const ut_scene *sc, const ut_tess
             st = add_tris(&a, ob, pm.n_t, pm.pos, pm.nrm, pm.tri, pm.tri);
             ut__pmesh_free(&pm);
         } else {
+            ut__object at = *ob;           /* the soup is relative to its origin */
             st = ut__tess_object(ctx, ob, 32, &soup);
-            if (st == UT_OK)
-                st = add_tris(&a, ob, soup.n_tris, soup.pos, soup.nrm, NULL, NULL);
+            if (st == UT_OK) {
+                ut_mat4d to = ut_m4d_translate(soup.origin.x, soup.origin.y, soup.origin.z);
+                at.xf = ut_m4d_mul(&ob->xf, &to);
+                st = add_tris(&a, &at, soup.n_tris, soup.pos, soup.nrm, NULL, NULL);
+            }
             ut__tess_free(&soup);
         }
     }

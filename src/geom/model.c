@@ -24,7 +24,7 @@ static ut_status tri_n(ut__mesh_builder *mb, const ut_vec3d p[3], const ut_vec3d
     for (k = 0; k < 3; k++) {
         v[k] = (uint32_t)mb->n_positions;
         w[k] = (uint32_t)mb->n_normals;
-        if ((st = ut__mb_position(mb, ut_v3f_from_d(p[o[k]]))) != UT_OK ||
+        if ((st = ut__mb_position_d(mb, p[o[k]])) != UT_OK ||
             (st = ut__mb_normal(mb, ut_v3f_from_d(ut_v3d_normalize(n[o[k]])))) != UT_OK)
             return st;
     }
@@ -238,7 +238,7 @@ ut_status ut__model_extrude(ut_context *ctx, const ut_vec2d *const *loops, const
             size_t r = cap_side ? n_ring - 1 - i : i;
             idx[i] = (uint32_t)(base + i);
             nid[i] = (uint32_t)mb.n_normals;
-            st = ut__mb_position(&mb, ut_v3f_from_d(ut_v3d(ring[r].x, y, ring[r].y)));
+            st = ut__mb_position_d(&mb, ut_v3d(ring[r].x, y, ring[r].y));
             if (st == UT_OK)
                 st = ut__mb_normal(&mb, ut_v3f_from_d(ut_v3d(0, cap_side ? 1 : -1, 0)));
         }

@@ -40,6 +40,9 @@ bool ut__lex_peek(ut__lex *lx, bool cross_lines, char *buf, size_t cap);
 /* A finite decimal number; NaN, Inf, overflow or trailing junk are errors naming what. */
 ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what);
 ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what);
+/* A position coordinate: ut__lex_float's checks, kept in double (mesh builders hold
+ * positions in double until they pick the mesh's origin). */
+ut_status ut__lex_coord(ut__lex *lx, bool cross_lines, double *out, const char *what);
 /* The fast path of the hot loops: read n finite numbers within float range (the first may
  * cross lines when cross_first, the others stay on its line) and return true; on anything
  * else restore the lexer and return false, recording nothing, so that the caller can re-read

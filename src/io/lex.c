@@ -310,6 +310,19 @@ ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *w
     return UT_OK;
 }
 
+ut_status ut__lex_coord(ut__lex *lx, bool cross_lines, double *out, const char *what)
+{
+    double d;
+    ut_status st = ut__lex_double(lx, cross_lines, &d, what);
+    if (st != UT_OK)
+        return st;
+    if (fabs(d) > 3.0e38)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s, found %g (beyond float range)",
+                            what, d);
+    *out = d;
+    return UT_OK;
+}
+
 ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
                        const char *what)
 {

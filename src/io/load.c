@@ -242,6 +242,7 @@ ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out)
         ut_scene_free(sc);
         return st;
     }
+    ut__scene_check_far(sc);
     *out = sc;
     return UT_OK;
 }
@@ -268,6 +269,7 @@ ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *da
         ut_scene_free(sc);
         return st;
     }
+    ut__scene_check_far(sc);
     *out = sc;
     return UT_OK;
 }

@@ -158,8 +158,8 @@ static ut_status vertex_line(idx_reader *r, const idx_line *ln, uint32_t label)
 {
     static const char *const axis[3] = { "x", "y", "z" };
     ut_status st;
-    ut_vec3f p;
-    float v[3];
+    ut_vec3d p;
+    double v[3];
     int i;
     if (r->section == 2 && (st = close_section(r)) != UT_OK)
         return st;
@@ -170,7 +170,7 @@ static ut_status vertex_line(idx_reader *r, const idx_line *ln, uint32_t label)
         if (!ut__parse_double(ln->tok[1 + i], &d) || d > 3.0e38 || d < -3.0e38)
             return ut__lex_fail(r->lx, UT_ERR_PARSE, "expected %s of vertex %lu (a finite number), "
                                 "found '%s'", axis[i], (unsigned long)label, ln->tok[1 + i]);
-        v[i] = (float)d;
+        v[i] = d;
     }
     p.x = v[0]; p.y = v[1]; p.z = v[2];
     if (r->n_verts >= UT__MAX_ELEMENTS)
@@ -182,7 +182,7 @@ static ut_status vertex_line(idx_reader *r, const idx_line *ln, uint32_t label)
     r->verts[r->n_verts].label = label;
     r->verts[r->n_verts].index = (uint32_t)r->mb.n_positions;
     r->verts[r->n_verts].line = r->lx->line;
-    if ((st = ut__mb_position(&r->mb, p)) != UT_OK)
+    if ((st = ut__mb_position_d(&r->mb, p)) != UT_OK)
         return st;
     r->n_verts++;
     if (r->section == 1)

@@ -313,7 +313,7 @@ static ut_status ent_poly(nff_reader *r, bool patch)
                 return st;
         }
         r->pv[i] = (uint32_t)mb->n_positions;
-        if ((st = ut__mb_position(mb, ut_v3f_from_d(p))) != UT_OK)
+        if ((st = ut__mb_position_d(mb, p)) != UT_OK)
             return st;
         if (patch && ut__lex_try_numbers(lx, true, fast, 3)) {
             nn = ut_v3d(fast[0], fast[1], fast[2]);

@@ -30,13 +30,13 @@ typedef struct obj_reader {
 static ut_status st_v(obj_reader *r)
 {
     ut__lex *lx = r->lx;
-    ut_vec3f p;
+    ut_vec3d p;
     ut_status st;
     double e[4];
     int extra = 0;
-    if ((st = ut__lex_float(lx, false, &p.x, "x after 'v'")) != UT_OK ||
-        (st = ut__lex_float(lx, false, &p.y, "y after 'v'")) != UT_OK ||
-        (st = ut__lex_float(lx, false, &p.z, "z after 'v'")) != UT_OK)
+    if ((st = ut__lex_coord(lx, false, &p.x, "x after 'v'")) != UT_OK ||
+        (st = ut__lex_coord(lx, false, &p.y, "y after 'v'")) != UT_OK ||
+        (st = ut__lex_coord(lx, false, &p.z, "z after 'v'")) != UT_OK)
         return st;
     while (extra < 4 && !ut__lex_eol(lx)) {
         if ((st = ut__lex_double(lx, false, &e[extra], "w or a colour after 'v x y z'")) != UT_OK)
@@ -45,7 +45,7 @@ static ut_status st_v(obj_reader *r)
     }
     if ((st = ut__lex_need_eol(lx, "'v' and its numbers")) != UT_OK)
         return st;
-    if ((st = ut__mb_position(&r->mb, p)) != UT_OK)
+    if ((st = ut__mb_position_d(&r->mb, p)) != UT_OK)
         return st;
     if (extra >= 3) {
         size_t i = r->mb.n_positions - 1;

@@ -51,15 +51,16 @@ static ut_status colour(off_reader *r, ut_vec3f *c, bool *have)
 static ut_status vertex(off_reader *r, size_t i)
 {
     ut__lex *lx = r->lx;
-    ut_vec3f p, n;
+    ut_vec3d p;
+    ut_vec3f n;
     double v[8];
     int rem = 0, want_st = r->st ? 2 : 0, nc, k;
     bool big = false;
     ut_status st;
-    if ((st = ut__lex_float(lx, true, &p.x, "a vertex x")) != UT_OK ||
-        (st = ut__lex_float(lx, false, &p.y, "the vertex y")) != UT_OK ||
-        (st = ut__lex_float(lx, false, &p.z, "the vertex z")) != UT_OK ||
-        (st = ut__mb_position(&r->mb, p)) != UT_OK)
+    if ((st = ut__lex_coord(lx, true, &p.x, "a vertex x")) != UT_OK ||
+        (st = ut__lex_coord(lx, false, &p.y, "the vertex y")) != UT_OK ||
+        (st = ut__lex_coord(lx, false, &p.z, "the vertex z")) != UT_OK ||
+        (st = ut__mb_position_d(&r->mb, p)) != UT_OK)
         return st;
     if (r->n) {
         if ((st = ut__lex_float(lx, false, &n.x, "the normal x")) != UT_OK ||

@@ -90,14 +90,14 @@ static ut_status facet(ut__lex *lx, ut__mesh_builder *mb)
     if ((st = keyword(lx, "outer")) != UT_OK || (st = keyword(lx, "loop")) != UT_OK)
         return st;
     for (k = 0; k < 3; k++) {
-        ut_vec3f p;
+        ut_vec3d p;
         if ((st = keyword(lx, "vertex")) != UT_OK ||
-            (st = ut__lex_float(lx, false, &p.x, "x after 'vertex'")) != UT_OK ||
-            (st = ut__lex_float(lx, false, &p.y, "y after 'vertex'")) != UT_OK ||
-            (st = ut__lex_float(lx, false, &p.z, "z after 'vertex'")) != UT_OK)
+            (st = ut__lex_coord(lx, false, &p.x, "x after 'vertex'")) != UT_OK ||
+            (st = ut__lex_coord(lx, false, &p.y, "y after 'vertex'")) != UT_OK ||
+            (st = ut__lex_coord(lx, false, &p.z, "z after 'vertex'")) != UT_OK)
             return st;
         v[k] = (uint32_t)mb->n_positions;
-        if ((st = ut__mb_position(mb, p)) != UT_OK)
+        if ((st = ut__mb_position_d(mb, p)) != UT_OK)
             return st;
     }
     if ((st = keyword(lx, "endloop")) != UT_OK || (st = keyword(lx, "endfacet")) != UT_OK)

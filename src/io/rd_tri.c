@@ -40,16 +40,16 @@ static ut_status colour(ut__lex *lx, ut_vec3f *c, const char *face)
 
 /* One corner line: the first number may be preceded by blank and comment lines (so a
  * truncated block reports "found end of file"); the other five share its line. */
-static ut_status corner(ut__lex *lx, int k, ut_vec3f *p, ut_vec3f *n)
+static ut_status corner(ut__lex *lx, int k, ut_vec3d *p, ut_vec3f *n)
 {
     static const char *const name[6] = { "x", "y", "z", "nx", "ny", "nz" };
-    float v[6];
+    double v[6];
     char what[64];
     double fast[6];
     ut__lex save = *lx;
     int i;
     if (ut__lex_try_numbers(lx, true, fast, 6) && ut__lex_eol(lx)) {
-        p->x = (float)fast[0]; p->y = (float)fast[1]; p->z = (float)fast[2];
+        p->x = fast[0]; p->y = fast[1]; p->z = fast[2];
         n->x = (float)fast[3]; n->y = (float)fast[4]; n->z = (float)fast[5];
         return UT_OK;
     }
@@ -57,11 +57,11 @@ static ut_status corner(ut__lex *lx, int k, ut_vec3f *p, ut_vec3f *n)
     for (i = 0; i < 6; i++) {
         ut_status st;
         snprintf(what, sizeof what, "%s of vertex %d of the triangle", name[i], k + 1);
-        if ((st = ut__lex_float(lx, i == 0, &v[i], what)) != UT_OK)
+        if ((st = ut__lex_coord(lx, i == 0, &v[i], what)) != UT_OK)
             return st;
     }
     p->x = v[0]; p->y = v[1]; p->z = v[2];
-    n->x = v[3]; n->y = v[4]; n->z = v[5];
+    n->x = (float)v[3]; n->y = (float)v[4]; n->z = (float)v[5];
     snprintf(what, sizeof what, "vertex %d of the triangle (6 numbers)", k + 1);
     return ut__lex_need_eol(lx, what);
 }
@@ -86,11 +86,12 @@ static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
             return st;
         /* Each block brings its own three corners; positions and normals share indices. */
         for (k = 0; k < 3; k++) {
-            ut_vec3f p, n;
+            ut_vec3d p;
+            ut_vec3f n;
             if ((st = corner(lx, k, &p, &n)) != UT_OK)
                 return st;
             idx[k] = (uint32_t)mb->n_positions;
-            if ((st = ut__mb_position(mb, p)) != UT_OK || (st = ut__mb_normal(mb, n)) != UT_OK)
+            if ((st = ut__mb_position_d(mb, p)) != UT_OK || (st = ut__mb_normal(mb, n)) != UT_OK)
                 return st;
         }
         if ((st = ut__mb_tri(mb, idx, idx, NULL, &front, &back)) != UT_OK)

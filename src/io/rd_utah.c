@@ -484,7 +484,7 @@ static ut_status st_triangle(utah_reader *r)
     ut__mb_init(&mb, lx->ctx);
     for (i = 0; i < 3 && st == UT_OK; i++)
         if ((st = vec3(lx, &p[i], "9 numbers after 'triangle'")) == UT_OK)
-            st = ut__mb_position(&mb, ut_v3f_from_d(p[i]));
+            st = ut__mb_position_d(&mb, p[i]);
 
     if (st == UT_OK)
         st = ut__mb_tri(&mb, v, NULL, NULL, NULL, NULL);

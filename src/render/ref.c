@@ -220,7 +220,8 @@ static ut_status walk_scene(ref *r)
             for (j = 0; j < 3; j++) {
                 uint32_t ni = me && me->nrm_idx ? me->nrm_idx[3 * k + j] : UT_NO_INDEX;
                 ut_vec3f p = me ? me->positions[me->pos_idx[3 * k + j]] : t.pos[3 * k + j];
-                w[j] = ut_m4d_apply_point(&o->xf, ut_v3d_from_f(p));
+                w[j] = ut_m4d_apply_point(&o->xf, me ? ut_v3d_from_f(p)
+                                                      : ut_v3d_add(t.origin, ut_v3d_from_f(p)));
                 vn[j] = ut_v3d(0, 0, 0);
                 if (me && ni == UT_NO_INDEX)
                     has_n = false;

@@ -62,7 +62,7 @@ void ut__phong_shade(const void *user, const ut__rtri *t, const float *a, const 
     uint32_t mi = t->prim & ~TEX_PRIM;
     const double *m = ut__lightenv_material(&pe->pr->env, (long)mi);
     ut_vec3d n = ut__v3_normalize(ut__v3(a[0], a[1], a[2]));
-    ut_vec3d p = ut__v3(a[3], a[4], a[5]);
+    ut_vec3d p = ut__v3(pe->pr->eye.x + a[3], pe->pr->eye.y + a[4], pe->pr->eye.z + a[5]);
     ut_vec3f c = { t->rgba[0], t->rgba[1], t->rgba[2] };
     if (t->prim & TEX_PRIM) {     /* C per sample */
         float tc[4];

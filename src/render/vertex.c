@@ -307,9 +307,11 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             cv[k].attr[0] = (float)vn[k].x;
             cv[k].attr[1] = (float)vn[k].y;
             cv[k].attr[2] = (float)vn[k].z;
-            cv[k].attr[3] = (float)w[k].x;
-            cv[k].attr[4] = (float)w[k].y;
-            cv[k].attr[5] = (float)w[k].z;
+            /* the position relative to the eye: float keeps it to the scene's own size
+             * wherever the scene lies (the shader adds the eye back in double) */
+            cv[k].attr[3] = (float)(w[k].x - pr->eye.x);
+            cv[k].attr[4] = (float)(w[k].y - pr->eye.y);
+            cv[k].attr[5] = (float)(w[k].z - pr->eye.z);
             if (tex) {
                 cv[k].attr[6] = uv[k].x;
                 cv[k].attr[7] = uv[k].y;
@@ -353,9 +355,9 @@ bool ut__map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_vec3
  * NULL) from object-space pf and nf, through the corner cache when there is one (the slot
  * is returned, with pos filled too), else computed (NULL).  sl[0 .. k) are the slots the
  * triangle's earlier corners hold: a different corner mapping there is not cached. */
-static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *nm,
-                                  ut_vec3f pf, const ut_vec3f *nf, cc_slot *const *sl,
-                                  int k, ut_vec3d *w, ut_vec3d *vn)
+static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d *xf,
+                                  const ut_mat4d *nm, ut_vec3f pf, const ut_vec3f *nf,
+                                  cc_slot *const *sl, int k, ut_vec3d *w, ut_vec3d *vn)
 {
     cc_key key;
     cc_slot *slot = NULL;
@@ -373,7 +375,7 @@ static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d 
             if (sl[i] == slot)
                 slot = NULL;
     }
-    *w = ut__m4_point(&o->xf, ut__v3_from_f(pf));
+    *w = ut__m4_point(xf, ut__v3_from_f(pf));
     *vn = nf ? ut__m4_vector(nm, ut__v3_from_f(*nf)) : ut__v3(0, 0, 0);
     if (!pr->cc || !slot)
         return NULL;
@@ -400,12 +402,16 @@ ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_
                                        : ut_material_default();
     const double *m = ut__lightenv_material(&pr->env, o->material);
     const ut_mesh *me = t ? NULL : o->mesh;
-    ut_mat4d nm;
+    ut_mat4d nm, xf = o->xf;
     bool have_nm = ut_m4d_normal_matrix(&o->xf, &nm);
     bool map = box != NULL;
     ut_vec3d lo = map ? box[0] : ut__v3(0, 0, 0), hi = map ? box[1] : ut__v3(0, 0, 0);
     ut_status st = UT_OK;
     size_t i;
+    if (t && (t->origin.x != 0 || t->origin.y != 0 || t->origin.z != 0)) {
+        ut_mat4d to = ut_m4d_translate(t->origin.x, t->origin.y, t->origin.z);
+        xf = ut_m4d_mul(&o->xf, &to);             /* the tessellation's relative positions */
+    }
     for (i = a; i < b && st == UT_OK; i++) {
         ut_vec3d w[3], vn[3], p[3];
         ut_vec2f uv[3];
@@ -415,7 +421,7 @@ ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_
         if (!me) {
             for (k = 0; k < 3; k++) {
                 p[k] = ut__v3_from_f(t->pos[3 * i + k]);
-                sl[k] = corner(pr, o, &nm, t->pos[3 * i + k],
+                sl[k] = corner(pr, o, &xf, &nm, t->pos[3 * i + k],
                                have_nm && t->nrm ? &t->nrm[3 * i + k] : NULL, sl, k, &w[k],
                                &vn[k]);
             }
@@ -453,7 +459,7 @@ ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_
                 else
                     nf = &me->normals[ni];
             }
-            sl[k] = corner(pr, o, &nm, me->positions[me->pos_idx[3 * i + k]], nf, sl, k,
+            sl[k] = corner(pr, o, &xf, &nm, me->positions[me->pos_idx[3 * i + k]], nf, sl, k,
                            &w[k], &vn[k]);
         }
         if (!has_uv && map) {

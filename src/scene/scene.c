@@ -446,7 +446,27 @@ ut_status ut_scene_transform_objects(ut_scene *sc, const ut_mat4d *m)
         return ut__fail(sc->ctx, UT_ERR_RANGE, "scene transform: singular matrix");
     for (i = 0; i < sc->n_objects; i++)
         sc->objects[i].xf = ut_m4d_mul(m, &sc->objects[i].xf);
+    ut__scene_check_far(sc);
     return UT_OK;
+}
+
+void ut__scene_check_far(ut_scene *sc)
+{
+    ut_scene_info inf;
+    double e, d;
+    if (sc->far_warned || !sc->n_objects)
+        return;
+    ut_scene_get_info(sc, &inf);
+    if (!(inf.bounds_min.x <= inf.bounds_max.x))
+        return;
+    e = ut_v3d_length(ut_v3d_sub(inf.bounds_max, inf.bounds_min));
+    d = 0.5 * ut_v3d_length(ut_v3d_add(inf.bounds_min, inf.bounds_max));
+    if (d > UT__FAR_RATIO * e) {
+        sc->far_warned = true;
+        ut__scene_warn(sc, "the scene lies %.3g times its own size (%.3g) from the world "
+                       "origin: beyond 2^26 times its size, its shape keeps less than float "
+                       "precision; translate it nearer the origin", e > 0 ? d / e : d, e);
+    }
 }
 
 void ut_scene_set_size(ut_scene *sc, int w, int h)

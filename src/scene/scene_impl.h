@@ -138,6 +138,7 @@ struct ut_scene {
     size_t       n_material_tex, cap_material_tex;   /* materials >= n_material_tex: none */
     char       **warnings;                   /* what loading could not honour (owned) */
     size_t       n_warnings, cap_warnings, dropped_warnings;
+    bool         far_warned;       /* ut__scene_check_far has warned */
 };
 
 /* At most this many warnings are kept; later ones are counted. */
@@ -153,6 +154,11 @@ void      ut__scene_warn(ut_scene *sc, const char *fmt, ...)
 ut_status ut__scene_new(ut_context *ctx, ut_scene **out);
 /* Append an object; on success the scene owns obj's mesh / patches / name (on failure the
  * caller still does). */
+/* Warn (once) when the scene's box lies farther from the world origin than
+ * UT__FAR_RATIO times its diagonal: transforms in double then keep less than float
+ * precision of its shape (docs/rendering.md, "Far from the origin"). */
+#define UT__FAR_RATIO 67108864.0              /* 2^26 */
+void      ut__scene_check_far(ut_scene *sc);
 ut_status ut__scene_push(ut_scene *sc, const ut__object *obj);
 /* A mesh object's vertex normals, generated with its crease (obj->smooth only). */
 ut_status ut__object_smooth(ut__object *obj);
