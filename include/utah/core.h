@@ -19,7 +19,11 @@ extern "C" {
 const char *ut_version(void);
 int         ut_version_number(void);
 
-/* Every fallible call returns one of these; ut_last_error(ctx) holds the message. */
+/* Every fallible call returns one of these; ut_last_error(ctx) holds the message.  A call
+ * that returns a status and is given NULL for a pointer that its paragraph does not say may
+ * be NULL returns UT_ERR_ARG (recorded on the context, when it has one) and sets its out
+ * pointer, when that is not the NULL one, to NULL.  Calls that return no status say what
+ * they do with NULL. */
 typedef enum ut_status {
     UT_OK = 0,
     UT_ERR_ARG,          /* a NULL or inconsistent argument (a programming error) */
@@ -76,11 +80,11 @@ void        ut_context_destroy(ut_context *ctx);          /* NULL: no-op */
  * ("" if none; "FILE:LINE: expected X, found Y" for bad input), so a failure deep in a call
  * is not overwritten by the failures it causes on the way out.  Reading it clears the
  * pending state (the next failure records its own message); the text stays valid until
- * the next call on ctx. */
+ * the next call on ctx.  A NULL ctx gives the constant "no context". */
 const char *ut_last_error(ut_context *ctx);
-/* Forget the pending failure: the next one is recorded. */
+/* Forget the pending failure: the next one is recorded (NULL: no-op). */
 void        ut_clear_error(ut_context *ctx);
-/* Worker threads the context will use (after resolving 0 to the core count). */
+/* Worker threads the context will use (after resolving 0 to the core count); NULL: 1. */
 int         ut_context_threads(const ut_context *ctx);
 
 /* Optional features, decided at build time by pkg-config (see the Makefile). */
@@ -94,7 +98,10 @@ bool        ut_feature_available(ut_feature f);
 /* The Debian package that provides f ("libpng-dev"), for "install X" messages. */
 const char *ut_feature_package(ut_feature f);
 
-/* ---- vectors and matrices (plain data) ---- */
+/* ---- vectors and matrices (plain data) ----
+ * NULL pointers: a NULL matrix argument reads as the identity (as an object's transform does
+ * in ut_scene_add_mesh), so ut_m4d_mul(NULL, b) is *b and ut_m4d_apply_point(NULL, p) is p;
+ * the functions that return bool return false, and write nothing, when out is NULL. */
 typedef struct ut_vec2f { float x, y; } ut_vec2f;
 typedef struct ut_vec3f { float x, y, z; } ut_vec3f;
 typedef struct ut_vec4f { float x, y, z, w; } ut_vec4f;

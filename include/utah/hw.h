@@ -76,11 +76,12 @@ ut_status ut_hw_model_figures(const char *machine, const ut_hw_vram_desc *vram,
                               ut_hw_figures *out);
 
 /* Relative difference of a figure from its seed: 0 inside the seed range, else
- * (model - nearest bound) / nearest bound; 0 without a seed. */
+ * (model - nearest bound) / nearest bound; 0 without a seed (or for a NULL f). */
 double ut_hw_figure_rel_diff(const ut_hw_figure *f);
 
 /* The report as text lines ("tms34020: ...\n") or as one JSON object, into buf (always
- * NUL-terminated when cap > 0).  Returns the length the full text needs (as snprintf). */
+ * NUL-terminated when cap > 0).  Returns the length the full text needs (as snprintf).  A
+ * NULL r, or one whose machine is NULL, gives "" and "null"; a NULL buf only counts. */
 size_t ut_hw_report_text(const ut_hw_report *r, char *buf, size_t cap);
 size_t ut_hw_report_json(const ut_hw_report *r, char *buf, size_t cap);
 

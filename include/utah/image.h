@@ -34,6 +34,8 @@ ut_status ut_image_create(ut_context *ctx, int width, int height, ut_pixel_forma
 ut_status ut_image_wrap(ut_context *ctx, int width, int height, ut_pixel_format fmt,
                         void *pixels, size_t stride, ut_image **out);
 void      ut_image_free(ut_image *img);                  /* NULL: no-op */
+/* The image's size, format, row stride and pixels; for a NULL img: 0, 0,
+ * UT_PIXEL_FORMAT_DEFAULT, 0 and NULL. */
 int       ut_image_width(const ut_image *img);
 int       ut_image_height(const ut_image *img);
 ut_pixel_format ut_image_format(const ut_image *img);
@@ -43,11 +45,12 @@ void     *ut_image_data(ut_image *img);                  /* row 0 first */
 const void *ut_image_cdata(const ut_image *img);
 /* Read pixel (x, y) as linear RGBA floats (8-bit and packed formats expanded: 5-bit c maps
  * to (c << 3 | c >> 2) / 255, replicating the high bits; depth gives (d, d, d, 1)).
- * Out-of-range x, y give (0, 0, 0, 0). */
+ * Out-of-range x, y (or a NULL img) give (0, 0, 0, 0); a NULL rgba: no-op. */
 void      ut_image_get(const ut_image *img, int x, int y, float rgba[4]);
-/* Store linear RGBA (clamped to [0, 1] and rounded for integer formats). Out of range: no-op. */
+/* Store linear RGBA (clamped to [0, 1] and rounded for integer formats).  Out of range, or
+ * img or rgba NULL: no-op. */
 void      ut_image_set(ut_image *img, int x, int y, const float rgba[4]);
-/* Fill every pixel with rgba. */
+/* Fill every pixel with rgba (img or rgba NULL: no-op). */
 void      ut_image_fill(ut_image *img, const float rgba[4]);
 /* A new image of format fmt holding img's pixels converted by ut_image_get/ut_image_set. */
 ut_status ut_image_convert(const ut_image *img, ut_pixel_format fmt, ut_image **out);
@@ -87,7 +90,9 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
  * The same features are needed (UT_ERR_UNSUPPORTED otherwise); on failure *data is NULL. */
 ut_status ut_image_encode(const ut_image *img, const ut_write_opts *opts, void **data,
                           size_t *size);
-void      ut_buffer_free(ut_context *ctx, void *data);       /* NULL: no-op */
+/* Free data from ut_image_encode; ctx must be the image's context (data NULL: no-op; ctx
+ * NULL: nothing is freed). */
+void      ut_buffer_free(ut_context *ctx, void *data);
 
 /* Read a PNG (8/16 bit, grey/RGB/RGBA/palette), EXR (any RGB(A) half/float/uint scanline or
  * tiled image) or binary PPM (P6, maxval 1..65535) file.  The result is RGBA8 for 8-bit PNG

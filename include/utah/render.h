@@ -117,11 +117,13 @@ typedef struct ut_render_opts {
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
- * checked: an impossible value gives UT_ERR_RANGE naming the field.  in may be NULL. */
+ * checked: an impossible value gives UT_ERR_RANGE naming the field.  in may be NULL; so may
+ * ctx (threads 0 then resolves to 1, and a failure is not recorded). */
 ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                                  ut_render_opts *out);
 /* The render settings stored in the scene (from .utah "render" statements, NFF resolution),
- * as an opts struct whose unset fields are 0. */
+ * as an opts struct whose unset fields are 0 (all of them for a NULL sc; a NULL out:
+ * no-op). */
 void ut_scene_render_settings(const ut_scene *sc, ut_render_opts *out);
 
 /* Names for the enums, as the CLI spells them ("zbuffer", "flat", ...). */
@@ -129,7 +131,8 @@ const char *ut_mode_name(ut_mode m);
 const char *ut_visibility_name(ut_visibility v);
 const char *ut_path_name(ut_path p);
 const char *ut_view_name(ut_view v);
-/* Parse a CLI spelling into an enum value; false if unknown. */
+/* Parse a CLI spelling into an enum value; false (and *out untouched) if unknown or s or
+ * out is NULL. */
 bool ut_mode_parse(const char *s, ut_mode *out);
 bool ut_visibility_parse(const char *s, ut_visibility *out);
 bool ut_path_parse(const char *s, ut_path *out);
@@ -166,8 +169,8 @@ typedef struct ut_render_plan {
     size_t triangles_in;          /* triangles the rasterizer receives before clipping */
     const char *why_unsupported;  /* when !supported: what is missing */
 } ut_render_plan;
-/* The plan of rendering sc with opts into an image of pixel format target (RGBA8, RGBAF32;
- * 0: RGBA8): what ut_render would model, decided as ut_render decides it. */
+/* The plan of rendering sc with opts (may be NULL) into an image of pixel format target
+ * (RGBA8, RGBAF32; 0: RGBA8): what ut_render would model, decided as ut_render decides it. */
 ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
                               ut_pixel_format target, ut_render_plan *out);
 
@@ -234,8 +237,8 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o
 /* The OpenCL devices --engine cl can use, numbered as --cl-device N and UTAH_CL_DEVICE take
  * them (from 0: platforms in the ICD loader's order, then their devices; the opts field
  * cl_device holds N + 1, so that 0 stays "the default": the first CPU device).  Fills up to
- * cap entries; *n gets the count.  Built without OpenCL, or no platform: UT_ERR_UNSUPPORTED
- * naming what to install. */
+ * cap entries (out may be NULL when cap is 0); *n gets the count.  Built without OpenCL, or
+ * no platform: UT_ERR_UNSUPPORTED naming what to install. */
 typedef struct ut_cl_device_info {
     char name[128], platform[128], version[96], driver[96];
     bool cpu;                     /* CL_DEVICE_TYPE_CPU (the default device kind) */

@@ -33,6 +33,7 @@ typedef struct ut_mesh_desc {
 /* Copies desc's arrays.  An index out of range, or a NaN/Inf value, gives UT_ERR_RANGE. */
 ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *desc, ut_mesh **out);
 void      ut_mesh_free(ut_mesh *mesh);                   /* NULL: no-op */
+/* *out = the mesh's arrays (a NULL mesh gives a zero desc; a NULL out: no-op). */
 void      ut_mesh_get(const ut_mesh *mesh, ut_mesh_desc *out);
 
 /* Vertex normals for a mesh's corners that have none (docs/formats.md, "Vertex normals"):
@@ -86,12 +87,14 @@ void      ut_scene_free(ut_scene *sc);                   /* NULL: no-op */
  * N: ..." in a binary body); nothing is returned on failure.  Input that is read but cannot
  * be honoured as written is reported by ut_scene_warning. */
 ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out);
-/* The same, from memory; name is used in messages and picks the reader by its extension. */
+/* The same, from memory; name is used in messages and picks the reader by its extension.
+ * data may be NULL when size is 0 (an empty file). */
 ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *data, size_t size,
                                ut_scene **out);
 
-/* Building a scene.  Material indices come from ut_scene_add_material; -1 means the default
- * material.  xf is the object-to-world transform (NULL: identity).  Meshes are copied. */
+/* Building a scene.  Material indices come from ut_scene_add_material (index_out may be
+ * NULL); -1 means the default material.  xf is the object-to-world transform (NULL:
+ * identity).  Meshes are copied.  The calls that return no status are no-ops on a NULL sc. */
 ut_status ut_scene_add_material(ut_scene *sc, const ut_material *m, int *index_out);
 ut_status ut_scene_add_mesh(ut_scene *sc, const ut_mesh *mesh, int material, const ut_mat4d *xf);
 ut_status ut_scene_add_sphere(ut_scene *sc, ut_vec3d centre, double radius, int material,
@@ -152,7 +155,7 @@ ut_status ut_scene_add_texture(ut_scene *sc, const ut_image *img, const ut_textu
  * the surface point wherever the triangle has texture coordinates (a mesh's uvs, or a .utah
  * "map"); elsewhere it is the material's color.  Out-of-range indices give UT_ERR_RANGE. */
 ut_status ut_scene_set_material_texture(ut_scene *sc, int material, int texture);
-/* The texture attached to material i, or -1 (none, or i out of range). */
+/* The texture attached to material i, or -1 (none, i out of range, or sc NULL). */
 int       ut_scene_material_texture(const ut_scene *sc, size_t i);
 
 typedef enum ut_view { UT_VIEW_DEFAULT = 0, UT_VIEW_OBJECT, UT_VIEW_CAMERA } ut_view;
@@ -179,13 +182,15 @@ typedef struct ut_scene_info {
     size_t   generated_normals;              /* normals generated in them */
     size_t   repaired_normals;               /* zero-length given normals replaced */
 } ut_scene_info;
+/* *out = the counts, bounds and settings of sc (a NULL sc gives an empty scene's info; a
+ * NULL out: no-op). */
 void ut_scene_get_info(const ut_scene *sc, ut_scene_info *out);
-/* Warning i of the scene (0, 1, ... until NULL): what loading read but could not honour as
- * written, e.g. "a.obj:2: material library 'a.mtl' not found: the faces use the default
- * material".  At most 64 are kept; then one more says that later ones were dropped.  The
- * strings live as long as the scene. */
+/* Warning i of the scene (0, 1, ... until NULL; NULL for a NULL sc): what loading read but
+ * could not honour as written, e.g. "a.obj:2: material library 'a.mtl' not found: the
+ * faces use the default material".  At most 64 are kept; then one more says that later
+ * ones were dropped.  The strings live as long as the scene. */
 const char *ut_scene_warning(const ut_scene *sc, size_t i);
-/* Light i (0 <= i < lights), material i; false when out of range. */
+/* Light i (0 <= i < lights), material i; false when out of range or sc or out is NULL. */
 bool ut_scene_get_light(const ut_scene *sc, size_t i, ut_light *out);
 bool ut_scene_get_material(const ut_scene *sc, size_t i, ut_material *out);
 

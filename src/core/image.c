@@ -250,6 +250,8 @@ static void set_px(const ut_image *img, unsigned char *p, const float rgba[4])
 
 void ut_image_get(const ut_image *img, int x, int y, float rgba[4])
 {
+    if (!rgba)
+        return;
     if (!img || x < 0 || y < 0 || x >= img->width || y >= img->height) {
         rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
         return;
@@ -260,7 +262,7 @@ void ut_image_get(const ut_image *img, int x, int y, float rgba[4])
 
 void ut_image_set(ut_image *img, int x, int y, const float rgba[4])
 {
-    if (!img || x < 0 || y < 0 || x >= img->width || y >= img->height)
+    if (!img || !rgba || x < 0 || y < 0 || x >= img->width || y >= img->height)
         return;
     set_px(img, img->data + (size_t)y * img->stride +
                     (size_t)x * ut_image_pixel_size(img->format), rgba);
@@ -301,7 +303,7 @@ void ut_image_fill(ut_image *img, const float rgba[4])
 {
     size_t px, i, n;
     unsigned char *p;
-    if (!img)
+    if (!img || !rgba)
         return;
     /* Encode one pixel, then copy its bytes: every pixel gets exactly what ut_image_set gives. */
     px = ut_image_pixel_size(img->format);

@@ -30,10 +30,21 @@ ut_mat4d ut_m4d_identity(void)
     return m;
 }
 
+/* The public functions' rule (utah/core.h): a NULL matrix reads as the identity. */
+static const ut_mat4d *or_identity(const ut_mat4d *a, ut_mat4d *id)
+{
+    if (a)
+        return a;
+    *id = ut_m4d_identity();
+    return id;
+}
+
 ut_mat4d ut_m4d_mul(const ut_mat4d *a, const ut_mat4d *b)
 {
     ut_mat4d r;
     int i, j, k;
+    if (!a || !b)
+        return *or_identity(a ? a : b, &r);
     for (i = 0; i < 4; i++)
         for (j = 0; j < 4; j++) {
             double s = 0;
@@ -118,6 +129,8 @@ ut_mat4d ut_m4d_transpose(const ut_mat4d *a)
 {
     ut_mat4d r;
     int i, j;
+    if (!a)
+        return ut_m4d_identity();
     for (i = 0; i < 4; i++)
         for (j = 0; j < 4; j++)
             r.m[i][j] = a->m[j][i];
@@ -126,9 +139,13 @@ ut_mat4d ut_m4d_transpose(const ut_mat4d *a)
 
 bool ut_m4d_invert(const ut_mat4d *a, ut_mat4d *out)
 {
-    const double *m = &a->m[0][0];
+    ut_mat4d id;
+    const double *m;
     double inv[16], det;
     int i;
+    if (!out)
+        return false;
+    m = &or_identity(a, &id)->m[0][0];
     inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] +
              m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
     inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] -
@@ -171,8 +188,11 @@ bool ut_m4d_invert(const ut_mat4d *a, ut_mat4d *out)
 
 bool ut_m4d_normal_matrix(const ut_mat4d *a, ut_mat4d *out)
 {
-    ut_mat4d l = *a, inv;
+    ut_mat4d l, inv;
     int i;
+    if (!out)
+        return false;
+    l = *or_identity(a, &inv);
     for (i = 0; i < 3; i++)
         l.m[i][3] = l.m[3][i] = 0;
     l.m[3][3] = 1;
@@ -185,6 +205,8 @@ bool ut_m4d_normal_matrix(const ut_mat4d *a, ut_mat4d *out)
 ut_vec4d ut_m4d_apply4(const ut_mat4d *a, ut_vec4d p)
 {
     ut_vec4d r;
+    if (!a)
+        return p;
     r.x = a->m[0][0] * p.x + a->m[0][1] * p.y + a->m[0][2] * p.z + a->m[0][3] * p.w;
     r.y = a->m[1][0] * p.x + a->m[1][1] * p.y + a->m[1][2] * p.z + a->m[1][3] * p.w;
     r.z = a->m[2][0] * p.x + a->m[2][1] * p.y + a->m[2][2] * p.z + a->m[2][3] * p.w;
@@ -192,8 +214,14 @@ ut_vec4d ut_m4d_apply4(const ut_mat4d *a, ut_vec4d p)
     return r;
 }
 
-ut_vec3d ut_m4d_apply_point(const ut_mat4d *a, ut_vec3d p) { return ut__m4_point(a, p); }
-ut_vec3d ut_m4d_apply_vector(const ut_mat4d *a, ut_vec3d v) { return ut__m4_vector(a, v); }
+ut_vec3d ut_m4d_apply_point(const ut_mat4d *a, ut_vec3d p)
+{
+    return a ? ut__m4_point(a, p) : p;
+}
+ut_vec3d ut_m4d_apply_vector(const ut_mat4d *a, ut_vec3d v)
+{
+    return a ? ut__m4_vector(a, v) : v;
+}
 
 bool ut_m4d_look_at(ut_vec3d from, ut_vec3d at, ut_vec3d up, ut_mat4d *out)
 {
@@ -201,7 +229,7 @@ bool ut_m4d_look_at(ut_vec3d from, ut_vec3d at, ut_vec3d up, ut_mat4d *out)
     ut_vec3d s = ut_v3d_normalize(ut_v3d_cross(f, up));
     ut_vec3d u;
     ut_mat4d m = ut_m4d_identity();
-    if (ut_v3d_length(f) == 0 || ut_v3d_length(s) == 0)
+    if (!out || ut_v3d_length(f) == 0 || ut_v3d_length(s) == 0)
         return false;
     u = ut_v3d_cross(s, f);
     m.m[0][0] = s.x; m.m[0][1] = s.y; m.m[0][2] = s.z;
@@ -239,8 +267,10 @@ ut_mat4d ut_m4d_ortho(double h, double aspect, double n, double f)
 
 ut_mat4f ut_m4f_from_d(const ut_mat4d *a)
 {
+    ut_mat4d id;
     ut_mat4f r;
     int i, j;
+    a = or_identity(a, &id);
     for (i = 0; i < 4; i++)
         for (j = 0; j < 4; j++)
             r.m[i][j] = (float)a->m[i][j];

@@ -178,6 +178,8 @@ size_t ut_hw_report_text(const ut_hw_report *r, char *buf, size_t cap)
 {
     size_t len = 0;
     int e;
+    if (!buf)                         /* count only */
+        cap = 0;
     if (cap)
         buf[0] = 0;
     if (!r || !r->machine)
@@ -218,6 +220,8 @@ size_t ut_hw_report_json(const ut_hw_report *r, char *buf, size_t cap)
 {
     size_t len = 0;
     int e;
+    if (!buf)                         /* count only */
+        cap = 0;
     if (cap)
         buf[0] = 0;
     if (!r || !r->machine) {

@@ -70,7 +70,7 @@ static const char *name_of(const name_map *m, int v)
     bool fn(const char *s, type *out)                   \
     {                                                   \
         int v;                                          \
-        if (!parse(table, s, &v))                       \
+        if (!s || !out || !parse(table, s, &v))         \
             return false;                               \
         *out = (type)v;                                 \
         return true;                                    \
@@ -95,6 +95,8 @@ const char *ut_view_name(ut_view v) { return name_of(views, v); }
 
 void ut_scene_render_settings(const ut_scene *sc, ut_render_opts *out)
 {
+    if (!out)
+        return;
     memset(out, 0, sizeof *out);
     if (!sc)
         return;

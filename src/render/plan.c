@@ -334,6 +334,8 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
     if (!out)
         return UT_ERR_ARG;
     memset(out, 0, sizeof *out);
+    if (!ctx || !sc)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render_plan_make: NULL argument");
     if (target != UT_PIXEL_FORMAT_DEFAULT && target != UT_PIXEL_FORMAT_RGBA8 &&
         target != UT_PIXEL_FORMAT_RGBAF32)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render_plan_make: the target must be RGBA8 or "

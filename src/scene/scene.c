@@ -126,6 +126,8 @@ ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
 
 void ut_mesh_get(const ut_mesh *m, ut_mesh_desc *d)
 {
+    if (!d)
+        return;
     memset(d, 0, sizeof *d);
     if (!m)
         return;
@@ -499,6 +501,8 @@ bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
 void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
 {
     size_t i;
+    if (!inf)
+        return;
     memset(inf, 0, sizeof *inf);
     inf->bounds_min = ut_v3d(HUGE_VAL, HUGE_VAL, HUGE_VAL);
     inf->bounds_max = ut_v3d(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
@@ -557,7 +561,7 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
 
 bool ut_scene_get_light(const ut_scene *sc, size_t i, ut_light *out)
 {
-    if (!sc || i >= sc->n_lights)
+    if (!sc || !out || i >= sc->n_lights)
         return false;
     *out = sc->lights[i];
     return true;
@@ -565,7 +569,7 @@ bool ut_scene_get_light(const ut_scene *sc, size_t i, ut_light *out)
 
 bool ut_scene_get_material(const ut_scene *sc, size_t i, ut_material *out)
 {
-    if (!sc || i >= sc->n_materials)
+    if (!sc || !out || i >= sc->n_materials)
         return false;
     *out = sc->materials[i];
     return true;
