@@ -1,5 +1,5 @@
 # utah: GNU Makefile.  Targets: all (default), demo, check, bench, regress, install
-# PREFIX=DIR, fuzz, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
+# PREFIX=DIR, fuzz, fuzz-long, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
 # build/san), FEATURES="png exr cl assimp" (default: whatever pkg-config finds), VARIANT (a plain C
 # twin, in build/VARIANT: nosimd, nowide, noint128), CC, PREFIX, FUZZ_SECONDS.
 .SUFFIXES:
@@ -119,7 +119,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench bench-report install fuzz clean features contact-sheet spd-sheet regress
+.PHONY: all demo check test bench bench-report install fuzz fuzz-long clean features contact-sheet spd-sheet regress
 all: $(LIB) $(LIB_SO) $(CLI)
 
 ifeq ($(V),1)
@@ -303,18 +303,34 @@ $(FUZZ_BUILD)/obj/%.o: %.c
 $(FUZZ_BUILD)/libutah-fuzz.a: $(FUZZ_OBJ)
 	@rm -f $@
 	@ar rcs $@ $^
-$(FUZZ_BUILD)/fuzz_%: test/fuzz/fuzz_%.c $(FUZZ_BUILD)/libutah-fuzz.a
+$(FUZZ_BUILD)/fuzz_%: test/fuzz/fuzz_%.c test/fuzz/fuzz_reader.h $(FUZZ_BUILD)/libutah-fuzz.a
 	@echo "  FUZZLD  $@"
 	@$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer,address,undefined $< \
 	  $(FUZZ_BUILD)/libutah-fuzz.a -o $@ $(FUZZ_FEAT_LIBS) -lpthread -lm
-fuzz: $(FUZZ_BIN)
-	@set -e; for f in $(FUZZ_BIN); do n=$$(basename $$f); \
+# Every target for $(1) seconds from its seeds (test/fuzz/seeds/FMT) and its corpus (kept in
+# build/fuzz/corpus-NAME across runs); a failing input is saved as build/fuzz/NAME-crash-*.
+# $(2) = 1: go on past a failing target and fail at the end (fuzz-long), else stop there.
+define fuzz_run
+	@fails=""; for f in $(FUZZ_BIN); do n=$$(basename $$f); \
 	  mkdir -p $(FUZZ_BUILD)/corpus-$$n; \
-	  echo "fuzz: $$n for $(FUZZ_SECONDS) s"; \
-	  $$f -max_total_time=$(FUZZ_SECONDS) -max_len=65536 \
-	    $(FUZZ_BUILD)/corpus-$$n test/fuzz/seeds/$${n#fuzz_} > $(FUZZ_BUILD)/$$n.log 2>&1 \
-	    || { tail -40 $(FUZZ_BUILD)/$$n.log; echo "fuzz: $$n FAILED (crash input saved by libFuzzer)"; exit 1; }; \
-	  grep -E '^Done|stat::number_of_executed_units' $(FUZZ_BUILD)/$$n.log | tail -1; done
+	  echo "fuzz: $$n for $(1) s"; \
+	  if $$f -max_total_time=$(1) -max_len=65536 -artifact_prefix=$(FUZZ_BUILD)/$$n- \
+	    $(FUZZ_BUILD)/corpus-$$n test/fuzz/seeds/$${n#fuzz_} > $(FUZZ_BUILD)/$$n.log 2>&1; then \
+	    grep -E '^Done|stat::number_of_executed_units' $(FUZZ_BUILD)/$$n.log | tail -1; \
+	  else tail -40 $(FUZZ_BUILD)/$$n.log; \
+	    echo "fuzz: $$n FAILED (input saved as $(FUZZ_BUILD)/$$n-crash-*; log $(FUZZ_BUILD)/$$n.log)"; \
+	    fails="$$fails $$n"; [ "$(2)" = 1 ] || exit 1; fi; done; \
+	[ -z "$$fails" ] || { echo "fuzz: failed:$$fails"; exit 1; }
+endef
+# make fuzz: FUZZ_SECONDS (default 60) per target, stopping at the first failure (CI runs it
+# with 3 s, so that the targets keep building and the seeds keep passing).
+fuzz: $(FUZZ_BIN)
+	$(call fuzz_run,$(FUZZ_SECONDS))
+# make fuzz-long: every target for FUZZ_SECONDS each, 600 unless given (two hours and more
+# for the thirteen targets), reporting every failing target at the end.
+FUZZ_LONG_SECONDS := $(if $(filter command line environment,$(origin FUZZ_SECONDS)),$(FUZZ_SECONDS),600)
+fuzz-long: $(FUZZ_BIN)
+	$(call fuzz_run,$(FUZZ_LONG_SECONDS),1)
 
 clean:
 	rm -rf build out

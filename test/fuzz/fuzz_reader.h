@@ -4,13 +4,17 @@
  *  - success: every mesh index in range, every position and normal finite, every patch's
  *    control points inside the set;
  *  - failure: UT_ERR_PARSE, UT_ERR_RANGE or UT_ERR_UNSUPPORTED, no scene, a message
- *    "NAME:LINE: expected ..." (or "NAME: byte N: expected ..." in a binary body). */
+ *    "NAME:LINE: expected ..." (or "NAME: byte N: expected ..." in a binary body); a failure
+ *    inside an included file adds " (included from NAME:LINE)" (fuzz_failure_ok).
+ * Every scene target (fuzz_<fmt>.c) is fuzz_load with its extension, nothing more. */
 #ifndef UT_FUZZ_READER_H
 #define UT_FUZZ_READER_H
 #include "utah.h"
 #include "scene/scene_impl.h"
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -64,6 +68,54 @@ static void fuzz_check_scene(const ut_scene *sc)
     ut_scene_get_info(sc, &inf);             /* walks every object's bounds */
 }
 
+/* Does msg begin "FILE:LINE: " or "FILE: byte N: " (FILE == file when file is not NULL) and
+ * go on to say "expected ..."? */
+static bool fuzz_located(const char *msg, const char *file)
+{
+    const char *colon = strchr(msg, ':');
+    const char *at;
+    if (!colon || colon == msg)
+        return false;
+    if (file && ((size_t)(colon - msg) != strlen(file) || strncmp(msg, file, strlen(file))))
+        return false;
+    at = colon + 1;
+    if (!strncmp(at, " byte ", 6))
+        at += 6;
+    if (*at < '0' || *at > '9')
+        return false;
+    while (*at >= '0' && *at <= '9')
+        at++;
+    return *at == ':' && strstr(at, ": expected ") != NULL;
+}
+
+/* The failure contract of a scene reader given the input `name`: UT_ERR_PARSE, UT_ERR_RANGE
+ * or UT_ERR_UNSUPPORTED with a message located in name (fuzz_located).  A failure in a file
+ * that name includes (.utah "include") reads "INNER (included from NAME:LINE)", INNER either
+ * located in the included file or, with UT_ERR_IO, "PATH: why" (the file could not be
+ * read: "cannot open: ...", "is a directory, expected a file"). */
+static bool fuzz_failure_ok(ut_status st, const char *msg, const char *name)
+{
+    static const char tail[] = " (included from ";
+    const char *inc = strstr(msg, tail);
+    size_t n = strlen(name);
+    char inner[1024];
+    if (!inc)
+        return (st == UT_ERR_PARSE || st == UT_ERR_RANGE || st == UT_ERR_UNSUPPORTED) &&
+               fuzz_located(msg, name);
+    /* the outermost include is the last suffix: "... (included from NAME:LINE)" at the end */
+    while (strstr(inc + 1, tail))
+        inc = strstr(inc + 1, tail);
+    if (strncmp(inc + sizeof tail - 1, name, n) || inc[sizeof tail - 1 + n] != ':' ||
+        msg[strlen(msg) - 1] != ')' || (size_t)(inc - msg) >= sizeof inner)
+        return false;
+    memcpy(inner, msg, (size_t)(inc - msg));
+    inner[inc - msg] = '\0';
+    if (st == UT_ERR_IO)                 /* "PATH: cannot open: ...", "PATH: is a directory" */
+        return inner[0] != ':' && strstr(inner, ": ") != NULL;
+    return (st == UT_ERR_PARSE || st == UT_ERR_RANGE || st == UT_ERR_UNSUPPORTED) &&
+           fuzz_located(inner, NULL);
+}
+
 static int fuzz_load(const char *name, const uint8_t *data, size_t size)
 {
     ut_context *ctx = NULL;
@@ -81,15 +133,11 @@ static int fuzz_load(const char *name, const uint8_t *data, size_t size)
         fuzz_check_scene(sc);
     } else {
         const char *msg = ut_last_error(ctx);
-        size_t n = strlen(name);
-        const char *at = msg + n + 1;
-        if (sc || (st != UT_ERR_PARSE && st != UT_ERR_RANGE && st != UT_ERR_UNSUPPORTED))
+        if (sc || !fuzz_failure_ok(st, msg, name)) {
+            fprintf(stderr, "fuzz contract broken: %s%s, message '%s'\n", ut_status_name(st),
+                    sc ? " with a scene" : "", msg);
             abort();
-        if (strncmp(msg, name, n) == 0 && msg[n] == ':' && !strncmp(at, " byte ", 6))
-            at += 6;
-        if (strncmp(msg, name, n) != 0 || msg[n] != ':' || *at < '0' || *at > '9' ||
-            !strstr(msg, ": expected "))
-            abort();
+        }
     }
     ut_scene_free(sc);
     ut_context_destroy(ctx);
