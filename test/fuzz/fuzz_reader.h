@@ -3,7 +3,7 @@
  * promise, aborting (a libFuzzer crash) when a promise is broken:
  *  - success: every mesh index in range, every position and normal finite, every patch's
  *    control points inside the set;
- *  - failure: UT_ERR_PARSE, UT_ERR_RANGE or UT_ERR_UNSUPPORTED, no scene, a message
+ *  - failure: UT_ERR_PARSE, UT_ERR_RANGE, UT_ERR_UNSUPPORTED or UT_ERR_IO, no scene, a message
  *    "NAME:LINE: expected ..." (or "NAME: byte N: expected ..." in a binary body); a failure
  *    inside an included file adds " (included from NAME:LINE)" (fuzz_failure_ok).
  * Every scene target (fuzz_<fmt>.c) is fuzz_load with its extension, nothing more. */
@@ -88,11 +88,18 @@ static bool fuzz_located(const char *msg, const char *file)
     return *at == ':' && strstr(at, ": expected ") != NULL;
 }
 
-/* The failure contract of a scene reader given the input `name`: UT_ERR_PARSE, UT_ERR_RANGE
- * or UT_ERR_UNSUPPORTED with a message located in name (fuzz_located).  A failure in a file
+/* The failure contract of a scene reader given the input `name`: UT_ERR_PARSE, UT_ERR_RANGE,
+ * UT_ERR_UNSUPPORTED or (a file the input names, such as a .utah texture, could not be
+ * read) UT_ERR_IO, with a message located in name (fuzz_located).  A failure in a file
  * that name includes (.utah "include") reads "INNER (included from NAME:LINE)", INNER either
  * located in the included file or, with UT_ERR_IO, "PATH: why" (the file could not be
  * read: "cannot open: ...", "is a directory, expected a file"). */
+static bool fuzz_input_status(ut_status st)
+{
+    return st == UT_ERR_PARSE || st == UT_ERR_RANGE || st == UT_ERR_UNSUPPORTED ||
+           st == UT_ERR_IO;
+}
+
 static bool fuzz_failure_ok(ut_status st, const char *msg, const char *name)
 {
     static const char tail[] = " (included from ";
@@ -100,8 +107,7 @@ static bool fuzz_failure_ok(ut_status st, const char *msg, const char *name)
     size_t n = strlen(name);
     char inner[1024];
     if (!inc)
-        return (st == UT_ERR_PARSE || st == UT_ERR_RANGE || st == UT_ERR_UNSUPPORTED) &&
-               fuzz_located(msg, name);
+        return fuzz_input_status(st) && fuzz_located(msg, name);
     /* the outermost include is the last suffix: "... (included from NAME:LINE)" at the end */
     while (strstr(inc + 1, tail))
         inc = strstr(inc + 1, tail);
@@ -112,8 +118,7 @@ static bool fuzz_failure_ok(ut_status st, const char *msg, const char *name)
     inner[inc - msg] = '\0';
     if (st == UT_ERR_IO)                 /* "PATH: cannot open: ...", "PATH: is a directory" */
         return inner[0] != ':' && strstr(inner, ": ") != NULL;
-    return (st == UT_ERR_PARSE || st == UT_ERR_RANGE || st == UT_ERR_UNSUPPORTED) &&
-           fuzz_located(inner, NULL);
+    return fuzz_input_status(st) && fuzz_located(inner, NULL);
 }
 
 static int fuzz_load(const char *name, const uint8_t *data, size_t size)
