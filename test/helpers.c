@@ -284,109 +284,11 @@ bool th_v3_eq(ut_vec3f a, float x, float y, float z)
     return a.x == x && a.y == y && a.z == z;
 }
 
-/* ---- the counting allocator ---- */
-
-/* Each block carries its size in front, in a header aligned for any type. */
-typedef union th_block { size_t n; long double ld; void *p; long long ll; } th_block;
-
-static bool counting_fails(th_counting *c)
-{
-    if (c->fail_at > 0 && ++c->calls == c->fail_at) {
-        c->failed = true;
-        return true;
-    }
-    return false;
-}
-
-static void counting_add(th_counting *c, long blocks, size_t plus, size_t minus)
-{
-    c->live += blocks;
-    c->live_bytes = c->live_bytes + plus - minus;
-    if (c->live_bytes > c->peak_bytes)
-        c->peak_bytes = c->live_bytes;
-}
-
-static void *counting_alloc(size_t n, void *user)
-{
-    th_counting *c = user;
-    th_block *b = NULL;
-    pthread_mutex_lock(&c->lock);
-    if (!counting_fails(c) && n <= (size_t)-1 - sizeof *b && (b = malloc(sizeof *b + n))) {
-        b->n = n;
-        counting_add(c, 1, n, 0);
-    }
-    pthread_mutex_unlock(&c->lock);
-    return b ? b + 1 : NULL;
-}
-
-static void *counting_realloc(void *p, size_t n, void *user)
-{
-    th_counting *c = user;
-    th_block *old = p ? (th_block *)p - 1 : NULL, *b = NULL;
-    size_t was;
-    if (!p)
-        return counting_alloc(n, user);
-    pthread_mutex_lock(&c->lock);
-    was = old->n;
-    if (n <= was || !counting_fails(c)) {
-        if (n <= (size_t)-1 - sizeof *b && (b = realloc(old, sizeof *b + n))) {
-            b->n = n;
-            counting_add(c, 0, n, was);
-        }
-    }
-    pthread_mutex_unlock(&c->lock);
-    return b ? b + 1 : NULL;
-}
-
-static void counting_free(void *p, void *user)
-{
-    th_counting *c = user;
-    th_block *b = p ? (th_block *)p - 1 : NULL;
-    if (!b)
-        return;
-    pthread_mutex_lock(&c->lock);
-    counting_add(c, -1, 0, b->n);
-    pthread_mutex_unlock(&c->lock);
-    free(b);
-}
-
-void th_counting_init(th_counting *c)
-{
-    memset(c, 0, sizeof *c);
-    assert_int_equal(pthread_mutex_init(&c->lock, NULL), 0);
-}
-
-void th_counting_arm(th_counting *c, long fail_at)
-{
-    pthread_mutex_lock(&c->lock);
-    c->calls = 0;
-    c->fail_at = fail_at;
-    if (fail_at > 0)
-        c->failed = false;
-    pthread_mutex_unlock(&c->lock);
-}
-
 ut_context *th_counting_ctx(th_counting *c, int threads)
 {
-    ut_context_desc d;
+    ut_context_desc d = th_counting_desc(c, threads);
     ut_context *ctx = NULL;
-    memset(&d, 0, sizeof d);
-    d.threads = threads;
-    d.allocator.alloc_fn = counting_alloc;
-    d.allocator.realloc_fn = counting_realloc;
-    d.allocator.free_fn = counting_free;
-    d.allocator.user = c;
+    assert_true(th_counting_init(c));
     assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
     return ctx;
-}
-
-long th_counting_live(th_counting *c, size_t *bytes)
-{
-    long live;
-    pthread_mutex_lock(&c->lock);
-    live = c->live;
-    if (bytes)
-        *bytes = c->live_bytes;
-    pthread_mutex_unlock(&c->lock);
-    return live;
 }

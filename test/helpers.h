@@ -5,9 +5,9 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
-#include <pthread.h>
 #include <cmocka.h>
 #include "utah.h"
+#include "counting.h"
 
 /* A fresh context with 1 worker thread (fails the test on error). */
 ut_context *th_ctx(void);
@@ -63,22 +63,7 @@ ut_scene      *th_load_ok(ut_context *ctx, const char *name, const char *text);
 const ut_mesh *th_only_mesh(const ut_scene *sc);
 bool           th_v3_eq(ut_vec3f a, float x, float y, float z);
 
-/* A counting allocator for ut_context_desc.allocator, safe from worker threads (one mutex):
- * the blocks and bytes live (live_bytes counts what was asked for; peak_bytes its largest
- * value), and failure injection: once armed with fail_at = N > 0, the N-th allocation call
- * after th_counting_arm (alloc_fn, or realloc_fn growing or moving a block) returns NULL,
- * and failed says that it happened; every other call succeeds.  th_counting_ctx: a context
- * of `threads` worker threads on c's hooks (fails the test on error). */
-typedef struct th_counting {
-    pthread_mutex_t lock;
-    long   calls, fail_at;
-    bool   failed;
-    long   live;
-    size_t live_bytes, peak_bytes;
-} th_counting;
-void        th_counting_init(th_counting *c);
-void        th_counting_arm(th_counting *c, long fail_at);   /* 0: disarm */
-ut_context *th_counting_ctx(th_counting *c, int threads);
-/* The same, reading the counters under the lock (worker threads may still be freeing). */
-long        th_counting_live(th_counting *c, size_t *bytes);
+/* A context of `threads` worker threads on the counting allocator c (test/counting.h; c
+ * initialised here), failing the test on error. */
+ut_context    *th_counting_ctx(th_counting *c, int threads);
 #endif

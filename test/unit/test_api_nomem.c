@@ -64,7 +64,6 @@ static long run_sweep(const char *name, op_fn op, const void *arg, int threads)
         ut_status st;
         bool hit;
         size_t bytes;
-        th_counting_init(&sw.cnt);
         sw.ctx = th_counting_ctx(&sw.cnt, threads);
         st = op(&sw, arg);
         disarm(&sw);
@@ -85,6 +84,7 @@ static long run_sweep(const char *name, op_fn op, const void *arg, int threads)
         if (th_counting_live(&sw.cnt, &bytes) != 0 || bytes != 0)
             fail_msg("%s: allocation %ld failing: %ld blocks (%lu bytes) leaked", name, sw.n,
                      sw.cnt.live, (unsigned long)bytes);
+        th_counting_fini(&sw.cnt);
         if (th_count_entries(sw.dir) != 0)
             fail_msg("%s: allocation %ld failing: a file was left behind", name, sw.n);
         if (sw.n > 0 && !hit)
