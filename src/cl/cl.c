@@ -31,10 +31,10 @@ bool ut__cl_created(const ut_context *ctx) { (void)ctx; return false; }
 
 ut_status ut_cl_devices(ut_context *ctx, ut_cl_device_info *out, size_t cap, size_t *n)
 {
-    (void)out;
-    (void)cap;
     if (n)
         *n = 0;
+    if (!ctx || !n || (cap && !out))
+        return ut__fail(ctx, UT_ERR_ARG, "ut_cl_devices: NULL argument");
     return ut__fail(ctx, UT_ERR_UNSUPPORTED, NEED_CL);
 }
 
