@@ -283,3 +283,12 @@ bool th_v3_eq(ut_vec3f a, float x, float y, float z)
 {
     return a.x == x && a.y == y && a.z == z;
 }
+
+ut_context *th_counting_ctx(th_counting *c, int threads)
+{
+    ut_context_desc d = th_counting_desc(c, threads);
+    ut_context *ctx = NULL;
+    assert_true(th_counting_init(c));
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    return ctx;
+}

@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include "utah.h"
+#include "counting.h"
 
 /* A fresh context with 1 worker thread (fails the test on error). */
 ut_context *th_ctx(void);
@@ -61,4 +62,8 @@ ut_status      th_read_bytes(ut_context *ctx, const char *dir, const char *name,
 ut_scene      *th_load_ok(ut_context *ctx, const char *name, const char *text);
 const ut_mesh *th_only_mesh(const ut_scene *sc);
 bool           th_v3_eq(ut_vec3f a, float x, float y, float z);
+
+/* A context of `threads` worker threads on the counting allocator c (test/counting.h; c
+ * initialised here), failing the test on error. */
+ut_context    *th_counting_ctx(th_counting *c, int threads);
 #endif
