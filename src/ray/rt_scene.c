@@ -168,6 +168,28 @@ static ut_status add_mesh_tris(ut__rt *rt, const ut_scene *sc, const ut__object 
     return st;
 }
 
+/* A sphere, cone or quadric under a singular transform (one that flattens it): its
+ * rasterizer tessellation in world space, with face normals, so that ray mode draws the
+ * flattened shape the raster modes draw. */
+static ut_status add_flattened(ut__rt *rt, const ut__object *o, ut_vec3f colour)
+{
+    ut__tess t;
+    ut_mat4d to, xf;
+    ut_status st = ut__tess_object(rt->ctx, o, 32, &t);
+    size_t i;
+    int k;
+    to = ut_m4d_translate(t.origin.x, t.origin.y, t.origin.z);
+    xf = ut_m4d_mul(&o->xf, &to);
+    for (i = 0; i < t.n_tris && st == UT_OK; i++) {
+        ut_vec3d w[3];
+        for (k = 0; k < 3; k++)
+            w[k] = ut_m4d_apply_point(&xf, ut_v3d_from_f(t.pos[3 * i + k]));
+        st = add_tri(rt, w, NULL, NULL, o->material, colour, colour);
+    }
+    ut__tess_free(&t);
+    return st;
+}
+
 static ut_status add_object(ut__rt *rt, const ut_scene *sc, const ut__object *o, int tess)
 {
     ut_material m = o->material >= 0 ? sc->materials[o->material] : ut_material_default();
@@ -176,6 +198,9 @@ static ut_status add_object(ut__rt *rt, const ut_scene *sc, const ut__object *o,
     ut_status st = UT_OK;
     if (o->kind == UT__OBJ_CURVE)
         return UT_OK;                     /* lines: nothing to trace */
+    if ((o->kind == UT__OBJ_SPHERE || o->kind == UT__OBJ_CONE || o->kind == UT__OBJ_QUADRIC) &&
+        !have_nm)
+        return add_flattened(rt, o, m.color);
     if (o->kind == UT__OBJ_SPHERE || o->kind == UT__OBJ_CONE || o->kind == UT__OBJ_QUADRIC) {
         ut__prim p;
         memset(&p, 0, sizeof p);

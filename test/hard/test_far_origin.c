@@ -1,11 +1,15 @@
-/* test/hard/test_far_origin.c: scenes far from the world origin.  The same scene (camera,
+/* test/hard/test_far_origin.c: scenes far from the world origin, and singular transforms.
+ * The same scene (camera,
  * light, a cube of triangles, a sphere; in .utah and in NFF with a cone and a polygon)
  * moved by D along every axis renders as it does at the origin on every path (float,
  * fixed, reference, ray, painter, BSP, the OpenCL engine) while D is at most 2^26 times
  * the scene's size; beyond that the scene carries a warning.  The oracle is the scene's
- * own image at D = 0. */
+ * own image at D = 0.  A transform that flattens (scale 0 along an axis) flattens spheres,
+ * cones, quadrics and meshes alike in every mode: ray mode traces the flattened
+ * tessellation the rasterizer draws. */
 #include "helpers.h"
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -141,11 +145,74 @@ static void test_far_scene_warning(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Pixels of a that differ from the background colour bg by more than 1/255. */
+static int covered(const ut_image *a, const float bg[3])
+{
+    int x, y, n = 0;
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            float p[4];
+            ut_image_get(a, x, y, p);
+            n += fabsf(p[0] - bg[0]) > 1.0f / 255 || fabsf(p[1] - bg[1]) > 1.0f / 255 ||
+                 fabsf(p[2] - bg[2]) > 1.0f / 255;
+        }
+    return n;
+}
+
+static void test_singular_transform_alike(void **state)
+{
+    static const path_case cases[] = {
+        { "flat", UT_MODE_FLAT, UT_PATH_FLOAT, UT_VISIBILITY_ZBUFFER, UT_ENGINE_CPU },
+        { "phong", UT_MODE_PHONG, UT_PATH_FLOAT, UT_VISIBILITY_ZBUFFER, UT_ENGINE_CPU },
+        { "fixed", UT_MODE_GOURAUD, UT_PATH_FIXED, UT_VISIBILITY_ZBUFFER, UT_ENGINE_CPU },
+        { "ref", UT_MODE_PHONG, UT_PATH_REF, UT_VISIBILITY_ZBUFFER, UT_ENGINE_CPU },
+        { "bsp", UT_MODE_FLAT, UT_PATH_FLOAT, UT_VISIBILITY_BSP, UT_ENGINE_CPU },
+        { "ray", UT_MODE_RAY, UT_PATH_FLOAT, UT_VISIBILITY_ZBUFFER, UT_ENGINE_CPU },
+        { "cl ray", UT_MODE_RAY, UT_PATH_FLOAT, UT_VISIBILITY_ZBUFFER, UT_ENGINE_CL },
+    };
+    static const char text[] =
+        "size 64 48\nbackground 0 0 0\ncamera from 1 1.5 5 at 0 0 0 up 0 1 0 angle 50\n"
+        "light directional -1 -2 -1\nambient 0.3\nmaterial m color 0.9 0.6 0.3\nuse m\n"
+        "scale 1 1 0\nsphere -0.8 0.5 0 0.7\ntriangle 0.2 0 -1.6 1.2 0 -1.6 0.7 2 -0.9\n"
+        "quadric 1 0 1 0 0 0 -0.8 0 0 0.48 bounds 0.3 -1 -0.5 1.3 1 0.5\n";
+    static const float bg[3] = { 0, 0, 0 };
+    ut_context *ctx = th_ctx();
+    ut_image *base = NULL;
+    int n0 = 0;
+    size_t c;
+    (void)state;
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ut_image *img;
+        ut_diff d;
+        int n;
+        if (cases[c].engine == UT_ENGINE_CL && !ut_feature_available(UT_FEATURE_OPENCL))
+            continue;
+        img = render_case(ctx, "flat.utah", text, &cases[c]);
+        n = covered(img, bg);
+        print_message("singular %s: %d pixels covered\n", cases[c].name, n);
+        if (!base) {
+            base = img;
+            n0 = n;
+            assert_true(n0 > 100);
+            continue;
+        }
+        /* the same flattened shapes: coverage within the edge pixels, colours within the
+         * shading models' differences (face normals everywhere, no NaN) */
+        assert_true(abs(n - n0) <= n0 / 20);
+        assert_int_equal(ut_image_diff(base, img, &d), UT_OK);
+        assert_true(d.pixels_differing <= (size_t)(n0 / 10));
+        ut_image_free(img);
+    }
+    ut_image_free(base);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_far_scene_renders_as_at_origin),
         cmocka_unit_test(test_far_scene_warning),
+        cmocka_unit_test(test_singular_transform_alike),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
