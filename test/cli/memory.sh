@@ -22,6 +22,12 @@ rm -f "$T/o.ppm"
 # utah diff of images larger than the budget
 expect_exit 1 "$UTAH" diff "$T/big.ppm" "$T/big.ppm" --max-memory 16M
 expect_err "big.ppm"; expect_err "memory budget of 16 MiB"
+# a PNG whose pixels would not fit: refused from its header, before any row is decoded
+if has_feature png; then
+  expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/big.png" -W 2500 -H 2500 --quiet
+  expect_exit 1 "$UTAH" diff "$T/big.png" "$T/big.png" --max-memory 16M
+  expect_err "a 2500 x 2500 image of 4-byte pixels needs 24 MiB"; expect_err "budget of 16 MiB"
+fi
 # one face line of 300000 corners: the reader's and triangulator's arrays are budgeted
 awk 'BEGIN { n = 300000; for (i = 0; i < n; i++) printf "v %.6f %.6f 0\n", cos(6.2831853 * i / n), sin(6.2831853 * i / n);
              printf "f"; for (i = 1; i <= n; i++) printf " %d", i; printf "\n" }' > "$T/face.obj"
