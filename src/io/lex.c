@@ -297,19 +297,6 @@ bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
     return false;
 }
 
-ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what)
-{
-    double d;
-    ut_status st = ut__lex_double(lx, cross_lines, &d, what);
-    if (st != UT_OK)
-        return st;
-    if (fabs(d) > 3.0e38)
-        return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s, found %g (beyond float range)",
-                            what, d);
-    *out = (float)d;
-    return UT_OK;
-}
-
 ut_status ut__lex_coord(ut__lex *lx, bool cross_lines, double *out, const char *what)
 {
     double d;
@@ -321,6 +308,15 @@ ut_status ut__lex_coord(ut__lex *lx, bool cross_lines, double *out, const char *
                             what, d);
     *out = d;
     return UT_OK;
+}
+
+ut_status ut__lex_float(ut__lex *lx, bool cross_lines, float *out, const char *what)
+{
+    double d;
+    ut_status st = ut__lex_coord(lx, cross_lines, &d, what);
+    if (st == UT_OK)
+        *out = (float)d;
+    return st;
 }
 
 ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
