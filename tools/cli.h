@@ -31,7 +31,22 @@ typedef struct cli {
     bool           have_crease;
     size_t         max_memory;     /* --max-memory (0: the library's default) */
     double         line_offset;    /* --line-offset as given */
+    bool           have_frames, have_frame;   /* --frames A-B[/STEP], --frame N */
+    long           frame_a, frame_b, frame_step, frame_n;
+    long           cur_frame;      /* render: the frame being rendered */
+    bool           have_region;    /* --region X0,Y0,X1,Y1 (pixels, end exclusive) */
+    int            region[4];
+    const char    *deps;           /* --deps FILE.d */
+    bool           md;             /* -MD: OUT's name with .d for its extension */
 } cli;
+
+/* What one render of a sequence keeps for the next: the scene and the image it drew (a
+ * scene whose numbers read neither clock nor frame draws the same image every frame). */
+typedef struct frame_keep {
+    ut_scene      *sc;
+    ut_image      *img;
+    ut_render_opts o;
+} frame_keep;
 
 /* The command line in getopt_long style: "--opt=value" and "-W640" split into two words,
  * "--" ending the options (the words after it are operands even when they start with '-'). */
@@ -59,7 +74,9 @@ int    check_output(const char *cmd, const char *out, bool force);
  * exit code (the scene is freed then). */
 int    scene_setup(ut_context *ctx, const cli *c, ut_scene *sc);
 int    cmd_info(ut_context *ctx, cli *c);
-int    cmd_render(ut_context *ctx, cli *c);
+/* One frame (t: its time, NULL for a still) to c->out, keeping the scene and image in k
+ * (freed by the caller with ut_scene_free/ut_image_free); 0 or an exit code. */
+int    render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k);
 int    cmd_mesh(ut_context *ctx, cli *c);
 int    cmd_diff(ut_context *ctx, cli *c);
 /* tools/cli_stats.c: the --stats line of utah render (tools/json.h's writer) */
@@ -70,6 +87,12 @@ void   print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o
  * ignored on entry stay ignored). */
 void   cli_temp_hook(void *user, const char *path);
 void   cli_signals_install(void);
+/* tools/cli_batch.c: --frames, --frame, --region, --deps/-MD and utah stitch.  batch_opt
+ * parses one of its options (-1: a is none of them; else 0 or an exit code, *used = 1
+ * when it took the value v). */
+int    batch_opt(cli *c, const char *a, const char *v, int *used);
+int    cmd_render(ut_context *ctx, cli *c);
+int    cmd_stitch(ut_context *ctx, int argc, char **argv);
 /* tools/cli_tools.c */
 int    cmd_hw(int argc, char **argv);
 int    cmd_bench(int argc, char **argv);

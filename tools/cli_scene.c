@@ -75,8 +75,13 @@ int cmd_info(ut_context *ctx, cli *c)
     }
     if (!c->scene)
         return usage_error("info", "needs a SCENE file (or --devices)%s", "");
-    if ((st = ut_scene_load(ctx, c->scene, &sc)) != UT_OK)
-        return fail(ctx, st);
+    {
+        ut_scene_time t = { 0.0, c->have_frame ? c->frame_n : c->frame_a };
+        if (c->have_frames && c->frame_b > c->frame_a)
+            t.clock = (double)(t.frame - c->frame_a) / (double)(c->frame_b - c->frame_a);
+        if ((st = ut_scene_load_frame(ctx, c->scene, &t, &sc)) != UT_OK)
+            return fail(ctx, st);
+    }
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
     ut_scene_get_info(sc, &inf);
@@ -98,6 +103,10 @@ int cmd_info(ut_context *ctx, cli *c)
     } else {
         printf("bounds: empty\n");
     }
+    if (inf.animated)
+        printf("animated: clock %g, frame %ld\n", c->have_frames && c->frame_b > c->frame_a ?
+               (double)((c->have_frame ? c->frame_n : c->frame_a) - c->frame_a) /
+               (double)(c->frame_b - c->frame_a) : 0.0, c->have_frame ? c->frame_n : c->frame_a);
     printf("views: object%s\n", inf.has_camera ? ", camera" : " (no camera in the scene)");
     if (inf.has_camera) {
         ut_camera cam;
@@ -157,39 +166,102 @@ static bool show_progress(void *user, double f)
     return true;
 }
 
-int cmd_render(ut_context *ctx, cli *c)
+/* The part of img that --region names, or img itself (*out NULL then). */
+static ut_status crop(ut_context *ctx, const cli *c, const ut_image *img, ut_image **out)
 {
-    progress_state ps = { -1, 0 };
-    ut_scene *sc = NULL;
-    ut_image *img = NULL;
-    ut_render_opts o;
-    ut_render_stats rs;
+    int y, w = c->region[2] - c->region[0], h = c->region[3] - c->region[1];
+    size_t px = ut_image_pixel_size(ut_image_format(img));
     ut_status st;
-    double t_parse, t_write = 0, t1;
+    *out = NULL;
+    if (!c->have_region)
+        return UT_OK;
+    if ((st = ut_image_create(ctx, w, h, ut_image_format(img), out)) != UT_OK)
+        return st;
+    for (y = 0; y < h; y++)
+        memcpy((char *)ut_image_data(*out) + (size_t)y * ut_image_stride(*out),
+               (const char *)ut_image_cdata(img) + (size_t)(y + c->region[1]) *
+               ut_image_stride(img) + (size_t)c->region[0] * px, (size_t)w * px);
+    return UT_OK;
+}
+
+/* Load (at time t), set up and render the scene into k; the scene and image of a frame
+ * before are reused when its numbers read neither clock nor frame. */
+static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
+                ut_render_stats *rs, double *t_parse, bool verbose, progress_state *ps)
+{
+    ut_scene_info inf;
+    ut_render_plan plan;
+    ut_status st;
     int rc;
-    bool verbose = !c->quiet && (c->progress || isatty(2));
-    if (!c->scene)
-        return usage_error("render", "needs a SCENE file%s", "");
-    if (!c->out)
-        return usage_error("render", "needs -o OUT (.png .exr .ppm .rgbx)%s", "");
-    if ((rc = check_output("render", c->out, c->w.force)) != 0)
-        return rc;
-    t_parse = now_ms();
-    st = ut_scene_load(ctx, c->scene, &sc);
-    t_parse = now_ms() - t_parse;
-    if (st != UT_OK)
-        return fail(ctx, st);
-    {
-        ut_scene_info inf;
-        ut_scene_get_info(sc, &inf);
-        if (inf.objects == 0 && !inf.has_camera) {  /* nothing to draw and nowhere to look */
-            fprintf(stderr, "utah: %s: expected at least one object (or a camera), found an "
-                    "empty scene\n", c->scene);
-            ut_scene_free(sc);
-            return EXIT_BAD_INPUT;
+    if (k->sc) {
+        ut_scene_get_info(k->sc, &inf);
+        if (!inf.animated) {
+            memset(rs, 0, sizeof *rs);
+            return -1;                       /* the same image as the frame before */
         }
     }
-    if ((rc = scene_setup(ctx, c, sc)) != 0)
+    ut_image_free(k->img);
+    ut_scene_free(k->sc);
+    k->img = NULL;
+    k->sc = NULL;
+    *t_parse = now_ms();
+    st = ut_scene_load_frame(ctx, c->scene, t, &k->sc);
+    *t_parse = now_ms() - *t_parse;
+    if (st != UT_OK)
+        return fail(ctx, st);
+    ut_scene_get_info(k->sc, &inf);
+    if (inf.objects == 0 && !inf.has_camera) {  /* nothing to draw and nowhere to look */
+        fprintf(stderr, "utah: %s: expected at least one object (or a camera), found an "
+                "empty scene\n", c->scene);
+        return EXIT_BAD_INPUT;
+    }
+    if ((rc = scene_setup(ctx, c, k->sc)) != 0) {
+        k->sc = NULL;                        /* scene_setup freed it */
+        return rc;
+    }
+    if ((st = ut_render_opts_resolve(ctx, k->sc, &c->o, &k->o)) != UT_OK ||
+        (st = ut_render_plan_make(ctx, k->sc, &k->o, c->target ? c->target
+                                  : UT_PIXEL_FORMAT_RGBAF32, &plan)) != UT_OK)
+        return fail(ctx, st);
+    if (!plan.supported) {
+        fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
+        return EXIT_MISSING;
+    }
+    if (c->have_region && (c->region[2] > k->o.width || c->region[3] > k->o.height)) {
+        fprintf(stderr, "utah render: --region %d,%d,%d,%d lies outside the %d x %d frame\n"
+                "(utah render --help lists its options)\n", c->region[0], c->region[1],
+                c->region[2], c->region[3], k->o.width, k->o.height);
+        return EXIT_USAGE;
+    }
+    if (verbose)
+        fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
+                *t_parse, k->o.width, k->o.height, ut_mode_name(k->o.mode));
+    if ((st = ut_image_create(ctx, k->o.width, k->o.height,
+                               c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &k->img)) != UT_OK)
+        return fail(ctx, st);
+    if (verbose) {
+        ps->t0 = now_ms();
+        k->o.progress.fn = show_progress;
+        k->o.progress.user = ps;
+    }
+    if ((st = ut_render(ctx, k->sc, &k->o, k->img, rs)) != UT_OK)
+        return fail(ctx, st);
+    k->o.progress.fn = NULL;
+    if (rs->warning && !c->quiet)
+        fprintf(stderr, "utah: warning: %s: %s\n", c->scene, rs->warning);
+    return 0;
+}
+
+int render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k)
+{
+    progress_state ps = { -1, 0 };
+    ut_image *part = NULL;
+    ut_render_stats rs;
+    ut_status st;
+    double t_parse = 0, t_write, t1;
+    int rc;
+    bool verbose = !c->quiet && (c->progress || isatty(2));
+    if ((rc = check_output("render", c->out, c->w.force)) != 0)
         return rc;
     /* --alpha: coverage in alpha, premultiplied colour (EXR's convention; PNG gets RGBA with
      * straight alpha) */
@@ -198,55 +270,28 @@ int cmd_render(ut_context *ctx, cli *c)
         c->w.premultiplied = true;
         c->w.png_alpha = true;
     }
-    if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK)
-        goto out;
-    {
-        ut_render_plan plan;
-        if ((st = ut_render_plan_make(ctx, sc, &o, c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32,
-                                       &plan)) != UT_OK)
-            goto out;
-        if (!plan.supported) {
-            fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
-            ut_scene_free(sc);
-            return EXIT_MISSING;
-        }
-    }
-    if (verbose)
-        fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
-                t_parse, o.width, o.height, ut_mode_name(o.mode));
-    if ((st = ut_image_create(ctx, o.width, o.height,
-                               c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &img)) != UT_OK)
-        goto out;
-    if (verbose) {
-        ps.t0 = now_ms();
-        o.progress.fn = show_progress;
-        o.progress.user = &ps;
-    }
-    if ((st = ut_render(ctx, sc, &o, img, &rs)) != UT_OK)
-        goto out;
-    if (rs.warning && !c->quiet)
-        fprintf(stderr, "utah: warning: %s: %s\n", c->scene, rs.warning);
+    if ((rc = draw(ctx, c, t, k, &rs, &t_parse, verbose, &ps)) > 0)
+        return rc;
     t_write = now_ms();
     c->w.temp_fn = cli_temp_hook;          /* a signal mid-write removes the temporary */
-    st = ut_image_write(img, c->out, &c->w);
+    if ((st = crop(ctx, c, k->img, &part)) == UT_OK)
+        st = ut_image_write(part ? part : k->img, c->out, &c->w);
+    ut_image_free(part);
     t_write = now_ms() - t_write;
     if (st != UT_OK)
-        goto out;
+        return fail(ctx, st);
     t1 = t_parse + rs.setup_ms + rs.render_ms + t_write;
     if (verbose)
-        fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, o.width, o.height,
-                t1);
+        fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, k->o.width,
+                k->o.height, t1);
     if (c->stats)
-        print_render_stats(ctx, c, &o, &rs, t_parse, t_write);
+        print_render_stats(ctx, c, &k->o, &rs, t_parse, t_write);
     if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
         char ht[4096];
         ut_hw_report_text(&rs.hw, ht, sizeof ht);
         fputs(ht, stderr);
     }
-out:
-    ut_image_free(img);
-    ut_scene_free(sc);
-    return st == UT_OK ? 0 : fail(ctx, st);
+    return 0;
 }
 
 static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_image **out)

@@ -49,6 +49,14 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     jw_begin(&w, stdout);
     jw_str(&w, "scene", c->scene);
     jw_str(&w, "output", c->out);
+    if (c->have_frames || c->have_frame)
+        jw_sint(&w, "frame", (int)c->cur_frame);
+    if (c->have_region) {
+        char r[64];
+        snprintf(r, sizeof r, "%d,%d,%d,%d", c->region[0], c->region[1], c->region[2],
+                 c->region[3]);
+        jw_str(&w, "region", r);
+    }
     jw_sint(&w, "width", o->width);
     jw_sint(&w, "height", o->height);
     jw_str(&w, "mode", ut_mode_name(o->mode));

@@ -18,6 +18,7 @@ static const char commands_text[] =
     "                                       tessellate patches and surfaces to an OBJ mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
     "                                       (only vram takes options)\n"
+    "  utah stitch OUT PART... [--force]    assemble --region parts into the full image\n"
     "  utah bench [SUITE] [--csv F]         speed against error (runs what make bench built)\n"
     "  utah --version | --help | COMMAND --help\n"
     ;
@@ -57,6 +58,13 @@ static const char options_text[] =
     "                       straight alpha; EXR: premultiplied)\n"
     "  --target rgbaf32|rgba8   the pixels ut_render draws into (default rgbaf32: floats,\n"
     "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
+    "  --frames A-B[/STEP]  render frames A, A+STEP .. B in one process; -o holds %d or\n"
+    "                       %04d for the frame number; clock runs 0..1 from A to B\n"
+    "  --frame N            only frame N (of the --frames range, for its clock)\n"
+    "  --region X0,Y0,X1,Y1 only these pixels of the full frame (X1, Y1 exclusive), the\n"
+    "                       same as the full render's; their place in OUT.region\n"
+    "  --deps FILE.d | -MD  a make rule: the outputs depend on every file read (-MD:\n"
+    "                       OUT's name with .d)\n"
     "  --stats              one JSON line of timings, counts and what was modelled\n"
     "  --progress | --quiet\n"
     ;
@@ -87,6 +95,10 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
             "  the tms34020, sgi-gtx and i860 figures are the published cases and take no\n"
             "  options; -W -H --bpp --hz set the screen and refresh rate of the vram report\n",
       false },
+    { "stitch", "usage: utah stitch OUT PART... [--force] [--png16] [--exr-float]\n"
+                "  the parts utah render --region wrote (each with its PART.region) as one\n"
+                "  image; exit 1 naming the parts when they overlap, leave pixels missing,\n"
+                "  belong to frames of other sizes or do not match their regions\n", false },
     { "bench", "usage: utah bench [SUITE] [--csv F] [--reps N]\n"
                "  run the speed-against-error programs `make bench` built beside this binary\n"
                "  SUITE: parse io raster visibility texture tess ray hw fixed ref (default: all)\n",
@@ -215,7 +227,7 @@ static const char *const value_opts[] = {
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
-    "--reps", "--bpp", "--hz", "--max-memory"
+    "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -348,10 +360,28 @@ static bool parse_size(const char *s, size_t *out)
     return true;
 }
 
+/* A transform flag (--rotate, --translate, --scale, --shear) with value v into c->xf. */
+static int xf_opt(cli *c, const char *a, const char *v)
+{
+    ut_mat4d m, inv;
+    if (!parse_xf(a, v, &m))
+        return usage_error(c->cmd, "bad value for the transform flag '%s' (--rotate "
+                           "x:30 or 1,1,0:45, --translate 1,0,0, --scale 2 or 1,2,1, "
+                           "--shear xy,xz,yx,yz,zx,zy)", a);
+    if (!ut_m4d_invert(&m, &inv)) {      /* --scale 0, a shear that flattens */
+        fprintf(stderr, "utah %s: bad value for %s: '%s' (the transform must be "
+                "invertible)\n(utah %s --help lists its options)\n", c->cmd, a, v, c->cmd);
+        return EXIT_USAGE;
+    }
+    c->xf = ut_m4d_mul(&m, &c->xf);      /* each flag applies after the ones before */
+    c->have_xf = true;
+    return 0;
+}
+
 /* Parse the words after the command into c; returns 0 or an exit code. */
 static int parse_args(cli *c, const argvec *av)
 {
-    int i;
+    int i, rc, used;
     for (i = 2; i < av->n; i++) {
         const char *a = av->v[i];
         const char *v = i + 1 < av->n ? av->v[i + 1] : NULL;
@@ -383,20 +413,16 @@ static int parse_args(cli *c, const argvec *av)
         ENUM_OPT("--accel", ut_accel_parse, ray.accel, "bvh grid none")
         ENUM_OPT("--engine", ut_engine_parse, engine.kind, "cpu cl")
 #undef ENUM_OPT
+        if ((rc = batch_opt(c, a, v, &used)) >= 0) {   /* --frames --region --deps ... */
+            if (rc)
+                return rc;
+            i += used;
+            continue;
+        }
         if (!strcmp(a, "--rotate") || !strcmp(a, "--translate") || !strcmp(a, "--scale") ||
             !strcmp(a, "--shear")) {
-            ut_mat4d m, inv;
-            if (!parse_xf(a, v, &m))
-                return usage_error(c->cmd, "bad value for the transform flag '%s' (--rotate "
-                                   "x:30 or 1,1,0:45, --translate 1,0,0, --scale 2 or 1,2,1, "
-                                   "--shear xy,xz,yx,yz,zx,zy)", a);
-            if (!ut_m4d_invert(&m, &inv)) {      /* --scale 0, a shear that flattens */
-                fprintf(stderr, "utah %s: bad value for %s: '%s' (the transform must be "
-                        "invertible)\n(utah %s --help lists its options)\n", c->cmd, a, v, c->cmd);
-                return EXIT_USAGE;
-            }
-            c->xf = ut_m4d_mul(&m, &c->xf);      /* each flag applies after the ones before */
-            c->have_xf = true;
+            if ((rc = xf_opt(c, a, v)) != 0)
+                return rc;
             i++;
             continue;
         }
@@ -595,7 +621,8 @@ static int run(argvec *av)
     c.cmd = av->v[1];
     c.xf = ut_m4d_identity();
     if (strcmp(c.cmd, "render") && strcmp(c.cmd, "info") && strcmp(c.cmd, "diff") &&
-        strcmp(c.cmd, "mesh") && strcmp(c.cmd, "hw") && strcmp(c.cmd, "bench")) {
+        strcmp(c.cmd, "mesh") && strcmp(c.cmd, "hw") && strcmp(c.cmd, "bench") &&
+        strcmp(c.cmd, "stitch")) {
         fprintf(stderr, "utah: unknown command '%s'\n", c.cmd);
         print_help(stderr, "");
         return EXIT_USAGE;
@@ -608,7 +635,7 @@ static int run(argvec *av)
         return cmd_hw(av->n, av->v);
     if (!strcmp(c.cmd, "bench"))
         return cmd_bench(av->n, av->v);
-    if ((rc = parse_args(&c, av)) != 0)
+    if (strcmp(c.cmd, "stitch") && (rc = parse_args(&c, av)) != 0)
         return rc;
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
@@ -625,6 +652,8 @@ static int run(argvec *av)
         rc = cmd_info(ctx, &c);
     else if (!strcmp(c.cmd, "mesh"))
         rc = cmd_mesh(ctx, &c);
+    else if (!strcmp(c.cmd, "stitch"))
+        rc = cmd_stitch(ctx, av->n, av->v);
     else
         rc = cmd_diff(ctx, &c);
     ut_context_destroy(ctx);

@@ -96,6 +96,23 @@ ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out);
 ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *data, size_t size,
                                ut_scene **out);
 
+/* The moment of an animation a .utah scene is loaded at: its expressions read clock (0 at
+ * the first frame of the sequence, 1 at the last) and frame (the frame number); see
+ * docs/formats.md, "Expressions".  The zero value is clock 0, frame 0. */
+typedef struct ut_scene_time {
+    double clock;
+    long   frame;
+} ut_scene_time;
+/* ut_scene_load at time t (NULL: the zero time, as ut_scene_load).  The result records
+ * whether an expression read clock or frame (ut_scene_info.animated). */
+ut_status ut_scene_load_frame(ut_context *ctx, const char *path, const ut_scene_time *t,
+                              ut_scene **out);
+/* File i (0, 1, ... until NULL) that loading sc read: the scene file, its includes, material
+ * libraries and textures, each once, as opened (relative names stay relative to the working
+ * directory).  NULL for a NULL sc, a scene built through the API, or past the end.  The
+ * string lives as long as sc. */
+const char *ut_scene_file(const ut_scene *sc, size_t i);
+
 /* Building a scene.  Material indices come from ut_scene_add_material (index_out may be
  * NULL); -1 means the default material.  xf is the object-to-world transform (NULL:
  * identity).  Meshes are copied.  The calls that return no status are no-ops on a NULL sc. */
@@ -185,6 +202,7 @@ typedef struct ut_scene_info {
     size_t   smoothed_meshes;                /* mesh objects with generated vertex normals */
     size_t   generated_normals;              /* normals generated in them */
     size_t   repaired_normals;               /* zero-length given normals replaced */
+    bool     animated;                       /* a .utah expression read clock or frame */
 } ut_scene_info;
 /* *out = the counts, bounds and settings of sc (a NULL sc gives an empty scene's info; a
  * NULL out: no-op). */

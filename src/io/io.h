@@ -12,16 +12,30 @@
 #define UT__MAX_ELEMENTS  (1u << 28)
 #define UT__MAX_INCLUDE_DEPTH 16
 
+/* The animation variables of a load (.utah expressions): clock (0..1 over the sequence) and
+ * the frame number; used is set when an expression reads either. */
+typedef struct ut__expr_vars {
+    double clock, frame;
+    bool   used;
+} ut__expr_vars;
+
 typedef struct ut__lex {
     ut_context *ctx;
     const char *name;           /* file name for messages */
     const char *p, *end;        /* cursor and end of input (no NUL terminator needed) */
     int         line;           /* 1-based line of *p */
     char        comment;        /* comment character ('#'), or 0 for none */
+    const char *start;          /* start of input (for columns) */
+    ut__expr_vars *vars;        /* non-NULL: numbers may be expressions (.utah) */
 } ut__lex;
 
 void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *data, size_t n,
                   char comment);
+/* The 1-based column of q (a pointer into the line lx is on). */
+int  ut__lex_column(const ut__lex *lx, const char *q);
+/* Evaluate the expression s[0..n) (docs/formats.md, "Expressions") with lx->vars; errors
+ * read "FILE:LINE:COLUMN: expected X, found Y". */
+ut_status ut__expr_eval(ut__lex *lx, const char *s, size_t n, double *out);
 /* Skip blanks (spaces, tabs, \r) and comments; newlines too when cross_lines. */
 void ut__lex_skip(ut__lex *lx, bool cross_lines);
 bool ut__lex_eof(ut__lex *lx);                 /* after skipping blanks, lines and comments */
@@ -101,6 +115,7 @@ typedef struct ut__read_state {
     const char *dir;           /* directory of the including file, for relative includes */
     ut__include *inc;          /* the file being read (NULL before the top file is opened) */
     int         at_line;       /* the line of the include statement ut__read_path reads for */
+    ut__expr_vars *vars;       /* clock and frame for .utah expressions (never NULL in a load) */
 } ut__read_state;
 
 /* Finish mb into a mesh object with rs's transform, material and crease (its missing vertex

@@ -20,6 +20,16 @@ void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *da
     lx->end = data + n;
     lx->line = 1;
     lx->comment = comment;
+    lx->start = data;
+    lx->vars = NULL;
+}
+
+int ut__lex_column(const ut__lex *lx, const char *q)
+{
+    const char *a = q;
+    while (a > lx->start && a[-1] != '\n')
+        a--;
+    return (int)(q - a) + 1;
 }
 
 ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
@@ -108,11 +118,20 @@ ut_status ut__lex_rest(ut__lex *lx, char *buf, size_t cap, const char *what)
     return UT_OK;
 }
 
+/* A token: a run of non-blank characters; where numbers may be expressions (lx->vars),
+ * blanks inside parentheses do not end it. */
 static size_t token_len(const ut__lex *lx)
 {
     const char *q = lx->p;
-    while (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment))
+    int depth = 0;
+    while (q < lx->end && *q != '\n' && !(lx->comment && *q == lx->comment) &&
+           (depth > 0 || !is_blank(*q))) {
+        if (lx->vars && *q == '(')
+            depth++;
+        else if (lx->vars && *q == ')' && depth > 0)
+            depth--;
         q++;
+    }
     return (size_t)(q - lx->p);
 }
 
@@ -252,6 +271,25 @@ bool ut__parse_double(const char *s, double *out)
     return true;
 }
 
+/* An expression rather than a malformed number: an operator or parenthesis after the first
+ * character, or a name the expressions know at the start (anything else keeps the plain
+ * "expected a number" message). */
+static bool looks_like_expr(const char *s, size_t n)
+{
+    static const char *const names[] = { "clock", "frame", "pi", "sin", "cos", "sqrt", "lerp" };
+    size_t i;
+    if (n > 0 && s[0] == '(')
+        return true;
+    for (i = 1; i < n; i++)
+        if (s[i] == '(' || s[i] == ')' || s[i] == '*' || s[i] == '/' ||
+            ((s[i] == '+' || s[i] == '-') && s[i - 1] != 'e' && s[i - 1] != 'E'))
+            return true;
+    for (i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (n >= strlen(names[i]) && !strncmp(s, names[i], strlen(names[i])))
+            return true;
+    return false;
+}
+
 ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what)
 {
     char buf[80], shown[64];
@@ -267,6 +305,12 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
             lx->p += n;
             return UT_OK;
         }
+    }
+    if (lx->vars && looks_like_expr(lx->p, n)) {   /* .utah: an expression (src/io/expr.c) */
+        ut_status st = ut__expr_eval(lx, lx->p, n, out);
+        if (st == UT_OK)
+            lx->p += n;
+        return st;
     }
     show_token(lx->p, n, shown, sizeof shown);
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (a finite number), found %s", what, shown);

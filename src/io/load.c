@@ -4,6 +4,7 @@
  * inside an include given the include chain once, and whole scenes from a path or from
  * memory.  A failed load frees everything it read. */
 #include "io.h"
+#include <math.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -177,7 +178,8 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
     }
     if (rs->inc && (st = include_check(ctx, path, &f, rs)) != UT_OK)
         goto done;
-    if ((st = ut__read_file(ctx, use, &data, &n)) != UT_OK)
+    if ((st = ut__read_file(ctx, use, &data, &n)) != UT_OK ||
+        (st = ut__scene_add_file(rs->sc, use)) != UT_OK)
         goto fail;
     if (!(dir = ut__strdup(ctx, use))) {
         st = ut__nomem(ctx, "a path");
@@ -215,9 +217,10 @@ done:
     return st;
 }
 
-static void state_init(ut__read_state *rs, ut_scene *sc)
+static void state_init(ut__read_state *rs, ut_scene *sc, ut__expr_vars *vars)
 {
     memset(rs, 0, sizeof *rs);
+    rs->vars = vars;
     rs->sc = sc;
     rs->xf = ut_m4d_identity();
     rs->material = -1;
@@ -225,26 +228,41 @@ static void state_init(ut__read_state *rs, ut_scene *sc)
     rs->dir = "";
 }
 
-ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out)
+ut_status ut_scene_load_frame(ut_context *ctx, const char *path, const ut_scene_time *t,
+                              ut_scene **out)
 {
     ut_scene *sc = NULL;
     ut__read_state rs;
+    ut__expr_vars vars;
     ut_status st;
     if (!out)
         return UT_ERR_ARG;
     *out = NULL;
     if (!ctx || !path)
         return ut__fail(ctx, UT_ERR_ARG, "ut_scene_load: NULL argument");
+    memset(&vars, 0, sizeof vars);
+    if (t) {
+        if (!isfinite(t->clock))
+            return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_load_frame: clock is not finite");
+        vars.clock = t->clock;
+        vars.frame = (double)t->frame;
+    }
     if ((st = ut__scene_new(ctx, &sc)) != UT_OK)
         return st;
-    state_init(&rs, sc);
+    state_init(&rs, sc, &vars);
     if ((st = ut__read_path(ctx, path, &rs)) != UT_OK) {
         ut_scene_free(sc);
         return st;
     }
+    sc->animated = vars.used;
     ut__scene_check_far(sc);
     *out = sc;
     return UT_OK;
+}
+
+ut_status ut_scene_load(ut_context *ctx, const char *path, ut_scene **out)
+{
+    return ut_scene_load_frame(ctx, path, NULL, out);
 }
 
 ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *data, size_t n,
@@ -252,6 +270,7 @@ ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *da
 {
     ut_scene *sc = NULL;
     ut__read_state rs;
+    ut__expr_vars vars;
     ut__include top;
     ut_status st;
     if (!out)
@@ -261,7 +280,8 @@ ut_status ut_scene_load_memory(ut_context *ctx, const char *name, const char *da
         return ut__fail(ctx, UT_ERR_ARG, "ut_scene_load_memory: NULL argument");
     if ((st = ut__scene_new(ctx, &sc)) != UT_OK)
         return st;
-    state_init(&rs, sc);
+    memset(&vars, 0, sizeof vars);
+    state_init(&rs, sc, &vars);
     memset(&top, 0, sizeof top);
     top.name = name;                 /* no identity: a file may include its namesake */
     rs.inc = &top;

@@ -130,6 +130,8 @@ static void texture(ai_reader *r, const struct aiMaterial *m, const char *dir, i
         if (!(full = ut__path_join(r->ctx, dir, p.data)))
             return;
         st = ut_image_read(r->ctx, full, &img);
+        if (st == UT_OK)
+            st = ut__scene_add_file(r->rs->sc, full);
     }
     if (st == UT_OK && (st = ut_scene_add_texture(r->rs->sc, img, &o, &ti)) == UT_OK)
         st = ut_scene_set_material_texture(r->rs->sc, idx, ti);

@@ -162,6 +162,8 @@ static ut_status commit(ut__lex *lx, ut__read_state *rs, const char *dir, const 
         memset(&o, 0, sizeof o);
         o.wrap = e->clamp ? UT_TEX_WRAP_CLAMP : UT_TEX_WRAP_REPEAT;
         st = ut_image_read(lx->ctx, path, &img);
+        if (st == UT_OK)
+            st = ut__scene_add_file(sc, path);
         if (st == UT_OK && (st = ut_scene_add_texture(sc, img, &o, &ti)) == UT_OK)
             st = ut_scene_set_material_texture(sc, idx, ti);
         ut_image_free(img);
@@ -254,7 +256,7 @@ ut_status ut__read_mtl(ut_context *ctx, const char *path, ut__read_state *rs)
 #endif
     if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
         return st;
-    if (!(dir = ut__strdup(ctx, path))) {
+    if ((st = ut__scene_add_file(rs->sc, path)) != UT_OK || !(dir = ut__strdup(ctx, path))) {
         ut__free(ctx, data);
         return ut__nomem(ctx, "a path");
     }

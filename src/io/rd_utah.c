@@ -132,6 +132,8 @@ static ut_status st_texture(utah_reader *r)
     }
     st = ut_image_read(lx->ctx, use, &img);
     if (st == UT_OK)
+        st = ut__scene_add_file(sc, use);
+    if (st == UT_OK)
         st = ut_scene_add_texture(sc, img, &o, &idx);
     ut_image_free(img);
     ut__free(lx->ctx, full);
@@ -618,6 +620,7 @@ ut_status ut__read_utah(ut__lex *lx, ut__read_state *rs)
     memset(&r, 0, sizeof r);
     r.lx = lx;
     r.rs = rs;
+    lx->vars = rs->vars;           /* numbers may be expressions of clock and frame */
     while (!ut__lex_eof(lx)) {
         size_t i, n0 = rs->sc->n_objects;
         if ((st = ut__lex_word(lx, false, kw, sizeof kw, "a statement")) != UT_OK)

@@ -212,7 +212,29 @@ void ut_scene_free(ut_scene *sc)
     for (i = 0; i < sc->n_warnings; i++)
         ut__free(ctx, sc->warnings[i]);
     ut__free(ctx, sc->warnings);
+    for (i = 0; i < sc->n_files; i++)
+        ut__free(ctx, sc->files[i]);
+    ut__free(ctx, sc->files);
     ut__free(ctx, sc);
+}
+
+ut_status ut__scene_add_file(ut_scene *sc, const char *path)
+{
+    size_t i;
+    char *copy;
+    for (i = 0; i < sc->n_files; i++)
+        if (!strcmp(sc->files[i], path))
+            return UT_OK;
+    if (ut__grow(sc->ctx, (void **)&sc->files, &sc->cap_files, sc->n_files + 1,
+                 sizeof *sc->files) != UT_OK || !(copy = ut__strdup(sc->ctx, path)))
+        return ut__nomem(sc->ctx, "the list of files read");
+    sc->files[sc->n_files++] = copy;
+    return UT_OK;
+}
+
+const char *ut_scene_file(const ut_scene *sc, size_t i)
+{
+    return sc && i < sc->n_files ? sc->files[i] : NULL;
 }
 
 void ut__scene_warn(ut_scene *sc, const char *fmt, ...)
@@ -551,6 +573,7 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
     if (!sc)
         return;
     inf->objects = sc->n_objects;
+    inf->animated = sc->animated;
     for (i = 0; i < sc->n_objects; i++) {
         const ut__object *o = &sc->objects[i];
         ut_vec3d lo, hi;

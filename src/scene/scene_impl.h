@@ -139,6 +139,9 @@ struct ut_scene {
     char       **warnings;                   /* what loading could not honour (owned) */
     size_t       n_warnings, cap_warnings, dropped_warnings;
     bool         far_warned;       /* ut__scene_check_far has warned */
+    char       **files;                      /* every file loading read, once each (owned) */
+    size_t       n_files, cap_files;
+    bool         animated;                   /* a .utah expression read clock or frame */
 };
 
 /* At most this many warnings are kept; later ones are counted. */
@@ -152,6 +155,8 @@ void      ut__scene_warn(ut_scene *sc, const char *fmt, ...)
     ;
 
 ut_status ut__scene_new(ut_context *ctx, ut_scene **out);
+/* Record path as a file the load read (once; ut_scene_file lists them). */
+ut_status ut__scene_add_file(ut_scene *sc, const char *path);
 /* Append an object; on success the scene owns obj's mesh / patches / name (on failure the
  * caller still does). */
 /* Warn (once) when the scene's box lies farther from the world origin than

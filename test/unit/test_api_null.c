@@ -249,6 +249,14 @@ static void test_scene_load(void **state)
     assert_null(out);
     assert_int_equal(ut_scene_load(ctx, "a.utah", NULL), UT_ERR_ARG);
     out = (ut_scene *)1;
+    assert_int_equal(ut_scene_load_frame(NULL, "a.utah", NULL, &out), UT_ERR_ARG);
+    assert_null(out);
+    out = (ut_scene *)1;
+    assert_int_equal(ut_scene_load_frame(ctx, NULL, NULL, &out), UT_ERR_ARG);
+    assert_null(out);
+    assert_int_equal(ut_scene_load_frame(ctx, "a.utah", NULL, NULL), UT_ERR_ARG);
+    assert_null(ut_scene_file(NULL, 0));
+    out = (ut_scene *)1;
     assert_int_equal(ut_scene_load_memory(NULL, "a.utah", scene_text, sizeof scene_text - 1,
                                           &out), UT_ERR_ARG);
     assert_null(out);
