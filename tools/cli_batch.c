@@ -460,6 +460,7 @@ int cmd_stitch(ut_context *ctx, int argc, char **argv)
         if (!strcmp(argv[i], "--force")) w.force = true;
         else if (!strcmp(argv[i], "--png16")) w.png_bits = 16;
         else if (!strcmp(argv[i], "--exr-float")) w.exr_float = true;
+        else if (!strcmp(argv[i], "--alpha")) w.png_alpha = true;
         else if (argv[i][0] == '-' && argv[i][1]) {
             free(ps);
             return usage_error("stitch", "unknown option '%s'", argv[i]);

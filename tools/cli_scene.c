@@ -166,24 +166,6 @@ static bool show_progress(void *user, double f)
     return true;
 }
 
-/* The part of img that --region names, or img itself (*out NULL then). */
-static ut_status crop(ut_context *ctx, const cli *c, const ut_image *img, ut_image **out)
-{
-    int y, w = c->region[2] - c->region[0], h = c->region[3] - c->region[1];
-    size_t px = ut_image_pixel_size(ut_image_format(img));
-    ut_status st;
-    *out = NULL;
-    if (!c->have_region)
-        return UT_OK;
-    if ((st = ut_image_create(ctx, w, h, ut_image_format(img), out)) != UT_OK)
-        return st;
-    for (y = 0; y < h; y++)
-        memcpy((char *)ut_image_data(*out) + (size_t)y * ut_image_stride(*out),
-               (const char *)ut_image_cdata(img) + (size_t)(y + c->region[1]) *
-               ut_image_stride(img) + (size_t)c->region[0] * px, (size_t)w * px);
-    return UT_OK;
-}
-
 /* Load (at time t), set up and render the scene into k; the scene and image of a frame
  * before are reused when its numbers read neither clock nor frame. */
 static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
@@ -233,10 +215,17 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
                 c->region[2], c->region[3], k->o.width, k->o.height);
         return EXIT_USAGE;
     }
+    if (c->have_region) {                /* only these pixels, into an image their size */
+        k->o.region.x0 = c->region[0];
+        k->o.region.y0 = c->region[1];
+        k->o.region.x1 = c->region[2];
+        k->o.region.y1 = c->region[3];
+    }
     if (verbose)
         fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,
                 *t_parse, k->o.width, k->o.height, ut_mode_name(k->o.mode));
-    if ((st = ut_image_create(ctx, k->o.width, k->o.height,
+    if ((st = ut_image_create(ctx, c->have_region ? c->region[2] - c->region[0] : k->o.width,
+                               c->have_region ? c->region[3] - c->region[1] : k->o.height,
                                c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &k->img)) != UT_OK)
         return fail(ctx, st);
     if (verbose) {
@@ -255,7 +244,6 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
 int render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k)
 {
     progress_state ps = { -1, 0 };
-    ut_image *part = NULL;
     ut_render_stats rs;
     ut_status st;
     double t_parse = 0, t_write, t1;
@@ -274,9 +262,7 @@ int render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k)
         return rc;
     t_write = now_ms();
     c->w.temp_fn = cli_temp_hook;          /* a signal mid-write removes the temporary */
-    if ((st = crop(ctx, c, k->img, &part)) == UT_OK)
-        st = ut_image_write(part ? part : k->img, c->out, &c->w);
-    ut_image_free(part);
+    st = ut_image_write(k->img, c->out, &c->w);
     t_write = now_ms() - t_write;
     if (st != UT_OK)
         return fail(ctx, st);

@@ -95,10 +95,11 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
             "  the tms34020, sgi-gtx and i860 figures are the published cases and take no\n"
             "  options; -W -H --bpp --hz set the screen and refresh rate of the vram report\n",
       false },
-    { "stitch", "usage: utah stitch OUT PART... [--force] [--png16] [--exr-float]\n"
+    { "stitch", "usage: utah stitch OUT PART... [--force] [--png16] [--exr-float] [--alpha]\n"
                 "  the parts utah render --region wrote (each with its PART.region) as one\n"
                 "  image; exit 1 naming the parts when they overlap, leave pixels missing,\n"
-                "  belong to frames of other sizes or do not match their regions\n", false },
+                "  belong to frames of other sizes or do not match their regions; give the\n"
+                "  encoding options the parts were rendered with (--alpha: RGBA PNG)\n", false },
     { "bench", "usage: utah bench [SUITE] [--csv F] [--reps N]\n"
                "  run the speed-against-error programs `make bench` built beside this binary\n"
                "  SUITE: parse io raster visibility texture tess ray hw fixed ref (default: all)\n",

@@ -92,6 +92,9 @@ typedef struct ut_progress {
 } ut_progress;
 
 /* Every field: 0 = the documented default (ut_render_opts_resolve fills them in). */
+/* A part of the frame in pixels: columns x0 .. x1 - 1, rows y0 .. y1 - 1 (row 0 the top). */
+typedef struct ut_region { int x0, y0, x1, y1; } ut_region;
+
 typedef struct ut_render_opts {
     int            width, height;  /* px; both 0 -> the scene's size, else 256 x 256; one
                                       0 -> from the other at the scene's aspect (else 1) */
@@ -114,6 +117,12 @@ typedef struct ut_render_opts {
     ut_render_tess_opts tess;
     ut_engine_opts engine;
     ut_progress    progress;
+    /* Only this part of the width x height frame, drawn into an image of its size with the
+     * same values as those pixels of the whole frame (width and height must then be set:
+     * they name the whole frame).  The CPU ray tracer traces only the region's rays; the
+     * other renderers draw the whole frame into scratch and copy the region out.  All 0:
+     * the whole frame; outside it or empty: UT_ERR_RANGE naming "region". */
+    ut_region      region;
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
@@ -229,8 +238,9 @@ typedef struct ut_render_stats {
 } ut_render_stats;
 
 /* Render sc into img (RGBA8 or RGBAF32; its size is the render size, and opts->width/height,
- * if set, must match).  opts may be NULL; stats may be NULL.  A mode not built yet gives
- * UT_ERR_UNSUPPORTED and leaves img untouched. */
+ * if set, must match; with opts->region, img is the region's size).  opts may be NULL;
+ * stats may be NULL.  A mode not built yet gives UT_ERR_UNSUPPORTED and leaves img
+ * untouched. */
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
                     ut_image *img, ut_render_stats *stats);
 

@@ -14,7 +14,9 @@
 
 /* What a ray render is asked for (the render layer fills it from its frame descriptor). */
 typedef struct ut__ray_desc {
-    int         width, height;
+    int         width, height;    /* the image drawn: the whole frame, or a region of it */
+    int         full_w, full_h;   /* a region's frame (0: width x height, no region) */
+    int         off_x, off_y;     /* the region's first pixel in the frame */
     int         ss;               /* ss x ss eye rays per pixel (not under spd) */
     ut__filter  filter;           /* after the box mean of the samples */
     bool        spd;              /* the SPD protocol: pixel corners, every secondary ray

@@ -79,7 +79,7 @@ static ut_vec3f texel(const job *jb, const ut__hit *h, const ut__prim *pr, int d
     if (!point) {                 /* the gradients are the triangle's (rt_scene.c add_tri) */
         double n = jb->d->spd ? 1 : jb->d->ss > 1 ? jb->d->ss : 1;
         double spread = (jb->ortho ? 2 * jb->half_h : 2 * jb->tan_h * h->t) /
-                        (jb->d->height * n);
+                        ((jb->d->full_h ? jb->d->full_h : jb->d->height) * n);
         double cosv = fabs(ut_v3d_dot(dn, ng)), wdt = spread / (cosv > 0.05 ? cosv : 0.05);
         d[0] = (float)(wdt * pr->uv_grad[0]);
         d[1] = d[2] = 0;
@@ -188,7 +188,9 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
 /* The eye ray through raster point (x, y) (row 0 at the top), as the rasterizer's camera. */
 static void eye_ray(const job *jb, double x, double y, ut__ray *r)
 {
-    double nx = 2 * x / jb->d->width - 1, ny = 1 - 2 * y / jb->d->height;
+    const ut__ray_desc *rd = jb->d;    /* x, y: raster points of the whole frame */
+    double nx = 2 * x / (rd->full_w ? rd->full_w : rd->width) - 1;
+    double ny = 1 - 2 * y / (rd->full_h ? rd->full_h : rd->height);
     if (jb->ortho) {
         r->o = ut_v3d_add(jb->from, ut_v3d_add(ut_v3d_scale(jb->right, nx * jb->half_h *
                                                                         jb->aspect),
@@ -263,7 +265,8 @@ static void tile_task(void *user, size_t i, int wi)
             int hit = 0;
             for (b = 0; b < ss; b++)
                 for (a = 0; a < ss; a++) {
-                    hit += sample(jb, w, ut__subsample(x, a, ss), ut__subsample(y, b, ss), c);
+                    hit += sample(jb, w, ut__subsample(x + jb->d->off_x, a, ss),
+                                  ut__subsample(y + jb->d->off_y, b, ss), c);
                     ut__acc3(acc, c);
                 }
             ut__div3(acc, ss * ss);
@@ -283,7 +286,7 @@ static void corner_task(void *user, size_t i, int wi)
         for (x = tx; x < tx + TILE && x < W1; x++) {
             double c[3];
             float *d = jb->corners + (size_t)jb->cs * ((size_t)y * W1 + x);
-            bool hit = sample(jb, w, x, y, c);
+            bool hit = sample(jb, w, x + jb->d->off_x, y + jb->d->off_y, c);
             d[0] = (float)c[0];
             d[1] = (float)c[1];
             d[2] = (float)c[2];
@@ -346,8 +349,9 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_des
 {
     ut_camera cam;
     ut_status st;
+    int fw = d->full_w ? d->full_w : d->width, fh = d->full_h ? d->full_h : d->height;
     memset(v, 0, sizeof *v);
-    if ((st = ut_scene_view(sc, d->view, (double)d->width / d->height, &cam)) != UT_OK)
+    if ((st = ut_scene_view(sc, d->view, (double)fw / fh, &cam)) != UT_OK)
         return st;
     v->from = cam.from;
     v->fwd = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
@@ -359,7 +363,7 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_des
     v->ortho = cam.projection == UT_PROJECTION_ORTHO;
     v->tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
     v->half_h = cam.ortho_height / 2;
-    v->aspect = (double)d->width / d->height;
+    v->aspect = (double)fw / fh;
     v->hither = cam.hither;
     v->yon = cam.yon > cam.hither ? cam.yon : HUGE_VAL;
     v->bg = sc->has_background ? ut_v3d_from_f(sc->background)

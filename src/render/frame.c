@@ -46,6 +46,14 @@ static void ray_desc(const ut__frame *f, ut__ray_desc *d)
     d->cl_device = f->o.engine.cl_device;
     d->progress = f->o.progress;
     d->alpha = f->o.alpha;
+    if (ut__has_region(&f->o)) {        /* only the region's rays (frame.c render) */
+        d->full_w = f->o.width;
+        d->full_h = f->o.height;
+        d->off_x = f->o.region.x0;
+        d->off_y = f->o.region.y0;
+        d->width = f->o.region.x1 - f->o.region.x0;
+        d->height = f->o.region.y1 - f->o.region.y0;
+    }
 }
 
 ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
@@ -74,6 +82,29 @@ static void apply_fb(ut_image *img, const ut_render_opts *o)
                          o->fb.dither);
 }
 
+bool ut__has_region(const ut_render_opts *o)
+{
+    const ut_region *r = &o->region;
+    return r->x0 || r->y0 || r->x1 || r->y1;
+}
+
+/* A region: inside the frame the caller sized, and the image its size. */
+static ut_status request_region(ut_context *ctx, const ut_render_opts *in, const ut_image *img)
+{
+    const ut_region *r = &in->region;
+    if (!in->width || !in->height)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: a region needs opts width and height "
+                        "(the whole frame's size)");
+    if (r->x0 < 0 || r->y0 < 0 || r->x1 <= r->x0 || r->y1 <= r->y0 || r->x1 > in->width ||
+        r->y1 > in->height)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_render: region %d,%d,%d,%d is empty or outside "
+                        "the %d x %d frame", r->x0, r->y0, r->x1, r->y1, in->width, in->height);
+    if (img->width != r->x1 - r->x0 || img->height != r->y1 - r->y0)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_render: the image is %d x %d, its region %d x %d",
+                        img->width, img->height, r->x1 - r->x0, r->y1 - r->y0);
+    return UT_OK;
+}
+
 /* The caller's options with the image's size (a size they set must match it). */
 static ut_status request(ut_context *ctx, const ut_render_opts *in, const ut_image *img,
                          ut_render_opts *req)
@@ -81,6 +112,8 @@ static ut_status request(ut_context *ctx, const ut_render_opts *in, const ut_ima
     memset(req, 0, sizeof *req);
     if (in)
         *req = *in;
+    if (in && ut__has_region(in))
+        return request_region(ctx, in, img);
     if (req->width && req->width != img->width)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: opts width %d differs from the image's %d",
                         req->width, img->width);
@@ -90,6 +123,16 @@ static ut_status request(ut_context *ctx, const ut_render_opts *in, const ut_ima
     req->width = img->width;
     req->height = img->height;
     return UT_OK;
+}
+
+static void copy_region(const ut_image *full, const ut_region *r, ut_image *img)
+{
+    size_t px = ut_image_pixel_size(img->format);
+    int y;
+    for (y = r->y0; y < r->y1; y++)
+        memcpy(img->data + (size_t)(y - r->y0) * img->stride,
+               full->data + (size_t)y * full->stride + (size_t)r->x0 * px,
+               (size_t)(r->x1 - r->x0) * px);
 }
 
 /* The caller's progress callback behind one that keeps the fractions rising, turns a false
@@ -153,6 +196,47 @@ static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
            "than a pixel (try --rotate or another view)";
 }
 
+/* A region of the frame.  The CPU ray tracer traces the region grown by the pixel tent's
+ * reach (1 for tent3, 2 for tent5; clamped to the frame, whose borders the tent clamps at
+ * too), so that every pixel kept sees the neighbours it sees in the whole frame; the other
+ * renderers, and framebuffer formats (whose dither pattern follows frame positions), draw
+ * the whole frame.  The kept pixels are then the whole frame's, bit for bit. */
+static ut_status render_region(ut_context *ctx, const ut_scene *sc, ut__frame *f,
+                               ut_image *img, ut_render_stats *stats, ut__report *rep)
+{
+    ut_region r = f->o.region, g;
+    ut__filter flt = ut__filter_of(f->o.raster.filter);
+    int reach = flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
+    ut_image *tmp = NULL;
+    ut_status st;
+    bool whole = f->renderer->render != ut__render_ray_cpu ||
+                 f->o.fb.format == UT_FB_FORMAT_RGB555 || f->o.fb.format == UT_FB_FORMAT_RGB565;
+    g.x0 = whole || r.x0 < reach ? 0 : r.x0 - reach;
+    g.y0 = whole || r.y0 < reach ? 0 : r.y0 - reach;
+    g.x1 = whole || r.x1 + reach > f->o.width ? f->o.width : r.x1 + reach;
+    g.y1 = whole || r.y1 + reach > f->o.height ? f->o.height : r.y1 + reach;
+    if (!memcmp(&g, &r, sizeof g))
+        return f->renderer->render(ctx, sc, f, img, stats, rep);
+    if ((st = ut_image_create(ctx, g.x1 - g.x0, g.y1 - g.y0, img->format, &tmp)) != UT_OK)
+        return st;
+    if (whole)
+        memset(&f->o.region, 0, sizeof f->o.region);     /* the renderer draws it all */
+    else
+        f->o.region = g;
+    if ((st = f->renderer->render(ctx, sc, f, tmp, stats, rep)) == UT_OK && !ctx->cancelled &&
+        f->renderer->render != ut__render_reference)
+        apply_fb(tmp, &f->o);
+    r.x0 -= g.x0;
+    r.x1 -= g.x0;
+    r.y0 -= g.y0;
+    r.y1 -= g.y0;
+    if (st == UT_OK)
+        copy_region(tmp, &r, img);
+    ut_image_free(tmp);
+    f->o.fb.format = UT_FB_FORMAT_DEFAULT;        /* applied */
+    return st;
+}
+
 static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                         ut_image *img, ut_render_stats *stats_out)
 {
@@ -182,7 +266,10 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", f.why_unsupported);
     memset(&stats, 0, sizeof stats);
     memset(&rep, 0, sizeof rep);
-    st = f.renderer->render(ctx, sc, &f, img, &stats, &rep);
+    if (ut__has_region(&f.o))
+        st = render_region(ctx, sc, &f, img, &stats, &rep);
+    else
+        st = f.renderer->render(ctx, sc, &f, img, &stats, &rep);
     if (ctx->cancelled) {
         ut__cancel_reset(ctx);
         if (st == UT_OK)

@@ -85,14 +85,22 @@ tiles() {   # tiles NAME EXT W H OPTIONS...: full render, 4 uneven parts, stitch
       -o "$S/$name-p$i.$x"
     i=$((i + 1))
   done
+  alpha=$(echo "$*" | grep -o -- --alpha)
   expect_exit 0 "$UTAH" stitch "$S/$name-st.$x" "$S/$name-p0.$x" "$S/$name-p1.$x" \
-    "$S/$name-p2.$x" "$S/$name-p3.$x"
+    "$S/$name-p2.$x" "$S/$name-p3.$x" $alpha
   cmp -s "$S/$name-st.$x" "$S/$name-full.$x" || { echo "FAIL: $name stitched differs"; fails=$((fails + 1)); }
 }
 tiles plain $X 80 60
 tiles tent $X 80 60 --ss 3 --filter tent3
 tiles ray $X 80 60 --mode ray --ss 2
 tiles phong ppm 80 60 --mode phong --ss 2 --filter tent5
+tiles raytent $X 80 60 --mode ray --ss 2 --filter tent5 --alpha
+tiles spd $X 80 60 --mode ray --spd --filter tent3
+tiles dither $X 80 60 --mode ray --fb rgb565 --dither
+# ray mode traces only the region's eye rays
+expect_exit 0 "$UTAH" render scenes/demo.utah -W 80 -H 60 --mode ray --ss 2 --region 10,5,30,20 \
+  -o "$S/rays.$X" --stats
+expect_out '"rays_eye":1200,'   # 20 x 15 pixels, 2 x 2 rays each
 grep -q "^region 37 29 80 60" "$S/plain-p3.$X.region" || { echo "FAIL: sidecar"; fails=$((fails + 1)); }
 # stitch refuses: a missing part, an overlap, a part of the wrong size, another frame's part
 expect_exit 1 "$UTAH" stitch "$S/st.$X" "$S/plain-p0.$X" "$S/plain-p1.$X" "$S/plain-p2.$X"

@@ -1,0 +1,140 @@
+/* test/unit/test_render_region.c: ut_render_opts.region.  A region's image holds exactly the
+ * whole frame's pixels there (bit for bit, RGBAF32), for every renderer and the filters that
+ * reach across pixels, for regions at the frame's edges, inside it and one pixel small; the
+ * CPU ray tracer traces only the region's eye rays (its count is w * h * ss^2); bad regions
+ * are refused. */
+#include "helpers.h"
+#include <string.h>
+
+#define W 48
+#define H 36
+
+static const char scene[] =
+    "background 0.1 0.2 0.3\n"
+    "camera from 0.5 1.5 6 at 0 0.3 0 angle 40\n"
+    "light point 3 4 5\n"
+    "material red color 0.9 0.2 0.1 ks 0.5 shine 20\n"
+    "sphere -0.6 0.2 0 0.8\n"
+    "material blue color 0.1 0.3 0.9 transmit 0.4 ior 1.3\n"
+    "sphere 0.8 0.4 -0.5 0.6\n"
+    "triangle -3 -1 -3  3 -1 -3  0 -1 3\n";
+
+static const ut_region regions[] = {
+    { 0, 0, W, H }, { 0, 0, 17, 11 }, { 17, 0, W, 11 }, { 5, 9, 29, 30 }, { 47, 35, 48, 36 },
+    { 20, 20, 21, 21 }, { 0, 12, W, 13 },
+};
+
+/* Region r of full equals part, pixel for pixel, bit for bit. */
+static void same_pixels(const ut_image *full, const ut_image *part, const ut_region *r)
+{
+    int y;
+    size_t row = (size_t)(r->x1 - r->x0) * 16;
+    for (y = r->y0; y < r->y1; y++)
+        assert_memory_equal((const char *)ut_image_cdata(full) + (size_t)y *
+                            ut_image_stride(full) + (size_t)r->x0 * 16,
+                            (const char *)ut_image_cdata(part) + (size_t)(y - r->y0) *
+                            ut_image_stride(part), row);
+}
+
+static void check_opts(ut_context *ctx, ut_scene *sc, ut_render_opts o)
+{
+    ut_image *full = th_image(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32);
+    size_t i;
+    o.width = W;
+    o.height = H;
+    assert_int_equal(ut_render(ctx, sc, &o, full, NULL), UT_OK);
+    for (i = 0; i < sizeof regions / sizeof regions[0]; i++) {
+        const ut_region *r = &regions[i];
+        ut_image *part = th_image(ctx, r->x1 - r->x0, r->y1 - r->y0, UT_PIXEL_FORMAT_RGBAF32);
+        ut_render_stats rs;
+        o.region = *r;
+        assert_int_equal(ut_render(ctx, sc, &o, part, &rs), UT_OK);
+        same_pixels(full, part, r);
+        if (o.mode == UT_MODE_RAY && !o.ray.spd && o.raster.filter <= UT_FILTER_BOX &&
+            !o.fb.format) {              /* a framebuffer format draws the whole frame */
+            int ss = o.raster.supersample ? o.raster.supersample : 1;
+            assert_int_equal(rs.ray.eye, (size_t)(r->x1 - r->x0) * (size_t)(r->y1 - r->y0) *
+                                         (size_t)(ss * ss));
+        }
+        ut_image_free(part);
+    }
+    ut_image_free(full);
+}
+
+static void test_region_every_renderer(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "r.utah", scene);
+    ut_render_opts o;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_GOURAUD;
+    check_opts(ctx, sc, o);
+    o.raster.supersample = 3;
+    o.raster.filter = UT_FILTER_TENT5;
+    check_opts(ctx, sc, o);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_PHONG;
+    o.raster.path = UT_PATH_FIXED;
+    check_opts(ctx, sc, o);
+    o.raster.path = UT_PATH_REF;
+    check_opts(ctx, sc, o);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    check_opts(ctx, sc, o);
+    o.raster.supersample = 2;
+    check_opts(ctx, sc, o);
+    o.raster.filter = UT_FILTER_TENT3;
+    check_opts(ctx, sc, o);
+    o.raster.filter = UT_FILTER_TENT5;
+    o.alpha = true;
+    check_opts(ctx, sc, o);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.ray.spd = true;
+    o.raster.filter = UT_FILTER_TENT3;
+    check_opts(ctx, sc, o);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.fb.format = UT_FB_FORMAT_RGB565;
+    o.fb.dither = true;
+    check_opts(ctx, sc, o);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+static void test_region_refused(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "r.utah", scene);
+    ut_image *img = th_image(ctx, 10, 10, UT_PIXEL_FORMAT_RGBAF32);
+    ut_render_opts o;
+    static const ut_region bad[] = { { 0, 0, 0, 10 }, { 5, 0, 4, 10 }, { -1, 0, 9, 10 },
+                                     { 40, 0, 50, 10 }, { 0, 30, 10, 40 } };
+    size_t i;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.width = W;
+    o.height = H;
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        o.region = bad[i];
+        th_expect_status(ctx, ut_render(ctx, sc, &o, img, NULL), UT_ERR_RANGE, "region");
+    }
+    o.region = (ut_region){ 0, 0, 10, 9 };           /* the image is not the region's size */
+    th_expect_status(ctx, ut_render(ctx, sc, &o, img, NULL), UT_ERR_ARG, "its region");
+    o.width = 0;                                      /* the frame's size is not given */
+    o.region = (ut_region){ 0, 0, 10, 10 };
+    th_expect_status(ctx, ut_render(ctx, sc, &o, img, NULL), UT_ERR_ARG, "width and height");
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_region_every_renderer),
+        cmocka_unit_test(test_region_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
