@@ -402,7 +402,8 @@ static int check_parts(const part *ps, int n)
     return 0;
 }
 
-/* Read every part, check it, and copy it into *out (the first part's pixel format). */
+/* Check the parts' regions, then read each part in turn, check it and copy it into *out
+ * (the first part's pixel format): the full image and one part in memory at a time. */
 static int assemble(ut_context *ctx, part *ps, int n, ut_image **out)
 {
     ut_status st;
@@ -414,6 +415,7 @@ static int assemble(ut_context *ctx, part *ps, int n, ut_image **out)
         return rc;
     for (i = 0; i < n; i++) {
         int w = ps[i].r[2] - ps[i].r[0], h = ps[i].r[3] - ps[i].r[1];
+        size_t px;
         if ((st = ut_image_read(ctx, ps[i].path, &ps[i].img)) != UT_OK)
             return fail(ctx, st);
         if (ut_image_width(ps[i].img) != w || ut_image_height(ps[i].img) != h) {
@@ -422,24 +424,23 @@ static int assemble(ut_context *ctx, part *ps, int n, ut_image **out)
                     ps[i].r[0], ps[i].r[1], ps[i].r[2], ps[i].r[3], w, h);
             return EXIT_BAD_INPUT;
         }
-        if (i && ut_image_format(ps[i].img) != ut_image_format(ps[0].img)) {
+        if (!*out && (st = ut_image_create(ctx, ps[0].full[0], ps[0].full[1],
+                                           ut_image_format(ps[i].img), out)) != UT_OK)
+            return fail(ctx, st);
+        if (ut_image_format(ps[i].img) != ut_image_format(*out)) {
             ut_image *cv = NULL;
-            if ((st = ut_image_convert(ps[i].img, ut_image_format(ps[0].img), &cv)) != UT_OK)
+            if ((st = ut_image_convert(ps[i].img, ut_image_format(*out), &cv)) != UT_OK)
                 return fail(ctx, st);
             ut_image_free(ps[i].img);
             ps[i].img = cv;
         }
-    }
-    if ((st = ut_image_create(ctx, ps[0].full[0], ps[0].full[1], ut_image_format(ps[0].img),
-                              out)) != UT_OK)
-        return fail(ctx, st);
-    for (i = 0; i < n; i++) {
-        size_t px = ut_image_pixel_size(ut_image_format(ps[i].img));
+        px = ut_image_pixel_size(ut_image_format(*out));
         for (y = ps[i].r[1]; y < ps[i].r[3]; y++)
             memcpy((char *)ut_image_data(*out) + (size_t)y * ut_image_stride(*out) +
                    (size_t)ps[i].r[0] * px, (const char *)ut_image_cdata(ps[i].img) +
-                   (size_t)(y - ps[i].r[1]) * ut_image_stride(ps[i].img),
-                   (size_t)(ps[i].r[2] - ps[i].r[0]) * px);
+                   (size_t)(y - ps[i].r[1]) * ut_image_stride(ps[i].img), (size_t)w * px);
+        ut_image_free(ps[i].img);
+        ps[i].img = NULL;
     }
     return 0;
 }

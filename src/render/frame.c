@@ -286,7 +286,9 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     stats.render_ms = rep.render_ms;
     stats.bytes_allocated = rep.bytes_allocated;
     stats.cl = rep.cl;
-    stats.warning = st == UT_OK ? frame_warning(&f, sc, &stats) : NULL;
+    /* a region may well miss every object: only the whole frame's emptiness is news */
+    stats.warning = st != UT_OK ? NULL : ut__has_region(&req) ? scene_warning(&f, sc)
+                                                               : frame_warning(&f, sc, &stats);
     if (stats_out)
         *stats_out = stats;
     return st;
