@@ -31,8 +31,8 @@ typedef struct cli {
     bool           have_crease;
     size_t         max_memory;     /* --max-memory (0: the library's default) */
     double         line_offset;    /* --line-offset as given */
-    bool           have_frames, have_frame;   /* --frames A-B[/STEP], --frame N */
-    long           frame_a, frame_b, frame_step, frame_n;
+    bool           have_frames, have_frame;   /* --frames A-B[/STEP], --frame N[-M] */
+    long           frame_a, frame_b, frame_step, frame_n, frame_m;
     long           cur_frame;      /* render: the frame being rendered */
     bool           have_region;    /* --region X0,Y0,X1,Y1 (pixels, end exclusive) */
     int            region[4];

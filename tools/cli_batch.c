@@ -1,5 +1,5 @@
 /* tools/cli_batch.c: the batch side of utah render (docs/batch.md): --frames A-B[/STEP] and
- * --frame N (one process renders a sequence; frames are the same bits either way),
+ * --frame N[-M] (one process renders a sequence or a block of it; the same bits either way),
  * --region X0,Y0,X1,Y1 (a part of the full frame, its place in a sidecar OUT.region),
  * --deps FILE.d and -MD (a make rule naming every file the render read), and utah stitch
  * (regions back into the full image, refusing missing, overlapping or mismatched parts). */
@@ -91,9 +91,15 @@ int batch_opt(cli *c, const char *a, const char *v, int *used)
         c->deps = v;
         return 0;
     }
-    if (!frame_num(v, strlen(v), &c->frame_n))
-        return usage_error("render", "bad value for --frame: '%s' (expected a frame number "
-                           "0..999999999)", v);
+    {
+        const char *dash = strchr(v, '-');
+        size_t n = dash ? (size_t)(dash - v) : strlen(v);
+        if (!frame_num(v, n, &c->frame_n) ||
+            !frame_num(dash ? dash + 1 : v, dash ? strlen(dash + 1) : n, &c->frame_m) ||
+            c->frame_m < c->frame_n)
+            return usage_error("render", "bad value for --frame: '%s' (expected a frame number "
+                               "0..999999999, or N-M with N <= M)", v);
+    }
     c->have_frame = true;
     return 0;
 }
@@ -259,7 +265,7 @@ static int render_all(ut_context *ctx, cli *c, const char *pat, char **outs, lon
     int rc = 0;
     for (i = 0; i < n && rc == 0; i++) {
         ut_scene_time t;
-        long f = c->have_frame ? c->frame_n : c->frame_a + i * c->frame_step;
+        long f = c->have_frame ? c->frame_n + i : c->frame_a + i * c->frame_step;
         t.frame = f;
         t.clock = c->have_frames && c->frame_b > c->frame_a
                       ? (double)(f - c->frame_a) / (double)(c->frame_b - c->frame_a) : 0.0;
@@ -290,10 +296,12 @@ int cmd_render(ut_context *ctx, cli *c)
     if (!c->out)
         return usage_error("render", "needs -o OUT (.png .exr .ppm .rgbx)%s", "");
     if (c->have_frame && c->have_frames &&
-        (c->frame_n < c->frame_a || c->frame_n > c->frame_b))
+        (c->frame_n < c->frame_a || c->frame_m > c->frame_b))
         return usage_error("render", "--frame lies outside the --frames range%s", "");
     if (c->have_frames && !c->have_frame)
         n = (c->frame_b - c->frame_a) / c->frame_step + 1;
+    else if (c->have_frame)
+        n = c->frame_m - c->frame_n + 1;
     if ((fields = frame_fields(pat)) < 0 || fields > 1)
         return usage_error("render", "-o %s: the name may hold one frame field (%%d, %%04d), "
                            "and %%%% for a '%%', nothing else", pat);

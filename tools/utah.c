@@ -1,7 +1,8 @@
 /* tools/utah.c: the utah command line (DESIGN.md "CLI contract").  Thin: parses flags, calls
  * the library, maps statuses to exit codes: 0 ok, 1 bad input or failed check, 2 bad usage,
  * 3 missing feature or not built yet.  This file: usage, flags, the environment, main; the
- * commands: cli_scene.c (info, render, mesh, diff) and cli_tools.c (hw, bench). */
+ * commands: cli_scene.c (info, a frame of render, mesh, diff), cli_batch.c (render's frames,
+ * regions and make rules; stitch) and cli_tools.c (hw, bench). */
 #include "cli.h"
 #include <errno.h>
 #include <limits.h>
@@ -60,7 +61,7 @@ static const char options_text[] =
     "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
     "  --frames A-B[/STEP]  render frames A, A+STEP .. B in one process; -o holds %d or\n"
     "                       %04d for the frame number; clock runs 0..1 from A to B\n"
-    "  --frame N            only frame N (of the --frames range, for its clock)\n"
+    "  --frame N[-M]        only frame N (to M) of the --frames range (its clock)\n"
     "  --region X0,Y0,X1,Y1 only these pixels of the full frame (X1, Y1 exclusive), the\n"
     "                       same as the full render's; their place in OUT.region\n"
     "  --deps FILE.d | -MD  a make rule: the outputs depend on every file read (-MD:\n"

@@ -56,6 +56,12 @@ for f in 1 4 7; do
   cmp -s "$S/seq$n.$X" "$S/one$n.$X" || { echo "FAIL: frame $f differs"; fails=$((fails + 1)); }
 done
 cmp -s "$S/seq001.$X" "$S/seq004.$X" && { echo "FAIL: frames 1 and 4 are the same"; fails=$((fails + 1)); }
+# a block of the sequence in one process (--frame N-M): the same frames again
+expect_exit 0 "$UTAH" render $A -W 96 -H 72 --frames 1-7 --frame 4-7 -o "$S/blk%03d.$X"
+cmp -s "$S/blk004.$X" "$S/one004.$X" && cmp -s "$S/blk007.$X" "$S/one007.$X" ||
+  { echo "FAIL: --frame 4-7 differs"; fails=$((fails + 1)); }
+[ -e "$S/blk005.$X" ] && [ ! -e "$S/blk003.$X" ] || { echo "FAIL: --frame 4-7 frames"; fails=$((fails + 1)); }
+expect_exit 2 "$UTAH" render $A --frames 1-7 --frame 6-4 -o "$S/r%d.$X"
 # a scene without clock or frame: every frame the same image as a single render
 expect_exit 0 "$UTAH" render scenes/cube.utah -W 40 -H 30 --frames 0-2 -o "$S/still%d.$X"
 expect_exit 0 "$UTAH" render scenes/cube.utah -W 40 -H 30 -o "$S/still.$X"

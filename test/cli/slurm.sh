@@ -72,11 +72,15 @@ cd "$C/run"
 j1=$(SCENE=$SC/teapot_turn.utah OUT=$C/run/frames/f%04d.ppm UTAH=$U ARGS="-W 64 -H 48" \
      sbatch --parsable --export=ALL --array=1-4 "$EX/frames.sbatch") ||
   { echo "FAIL: sbatch frames"; exit 1; }
+# the same frames two per task
+j2=$(SCENE=$SC/teapot_turn.utah OUT=$C/run/blocks/f%04d.ppm UTAH=$U ARGS="-W 64 -H 48" \
+     FRAMES=1-4 BLOCK=2 sbatch --parsable --export=ALL --array=0-1 "$EX/frames.sbatch") ||
+  { echo "FAIL: sbatch frames in blocks"; exit 1; }
 # the tiles array and the stitch job that waits for it
 jobs=$(UTAH=$U EXT=ppm ARGS="--ss 2 --filter tent3" \
        sh "$EX/submit-tiles.sh" "$SC/demo.utah" 90 60 3 2 "$C/run/parts" "$C/run/stitched.ppm") ||
   { echo "FAIL: submit-tiles.sh"; exit 1; }
-ids="${j1%%;*},$(echo "$jobs" | tr ' ' ',')"
+ids="${j1%%;*},${j2%%;*},$(echo "$jobs" | tr ' ' ',')"
 i=0
 while [ -n "$(squeue -h -j "$ids" 2>/dev/null)" ]; do
   i=$((i + 1))
@@ -91,6 +95,8 @@ expect_exit 0 "$UTAH" render scenes/teapot_turn.utah -W 64 -H 48 --frames 1-4 -o
 for n in 0001 0002 0003 0004; do
   cmp -s "$C/run/frames/f$n.ppm" "$T/f$n.ppm" ||
     { echo "FAIL: Slurm frame $n differs or is missing"; cat "$C"/run/*.log; fails=$((fails + 1)); }
+  cmp -s "$C/run/blocks/f$n.ppm" "$T/f$n.ppm" ||
+    { echo "FAIL: Slurm block frame $n differs or is missing"; cat "$C"/run/*.log; fails=$((fails + 1)); }
 done
 expect_exit 0 "$UTAH" render scenes/demo.utah -W 90 -H 60 --ss 2 --filter tent3 -o "$T/full.ppm"
 cmp -s "$C/run/stitched.ppm" "$T/full.ppm" ||
