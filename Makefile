@@ -1,4 +1,4 @@
-# utah: GNU Makefile.  Targets: all (default), demo, check, bench, regress, install
+# utah: GNU Makefile.  Targets: all (default), demo, check, bench, report, regress, install
 # PREFIX=DIR, fuzz, fuzz-long, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
 # build/san), FEATURES="png exr cl assimp" (default: whatever pkg-config finds), VARIANT (a plain C
 # twin, in build/VARIANT: nosimd, nowide, noint128), CC, PREFIX, FUZZ_SECONDS.
@@ -119,7 +119,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench bench-report install fuzz fuzz-long clean features contact-sheet spd-sheet regress
+.PHONY: all demo check test bench bench-report report install fuzz fuzz-long clean features contact-sheet spd-sheet regress
 all: $(LIB) $(LIB_SO) $(CLI)
 
 ifeq ($(V),1)
@@ -266,6 +266,20 @@ bench: $(BENCH_BIN) $(CLI)
 BENCH_REPORT ?= docs/bench/$(shell date +%Y-%m-%d).md
 bench-report: $(BENCH_BIN) $(CLI)
 	@BENCH_ARGS="$(BENCH_ARGS)" CC="$(CC)" sh tools/bench_report.sh $(BENCH_REPORT) $(CLI) $(BENCH_BIN)
+
+# make report: make bench's rows as CSV ($(BUILD)/bench.csv, made afresh unless REPORT_CSV
+# names one), drawn by tools/report.sh (gnuplot) into docs/bench/YYYY-MM-DD-plots.md and its
+# PNG plots beside it.
+REPORT     ?= docs/bench/$(shell date +%Y-%m-%d)-plots.md
+REPORT_CSV ?=
+report: $(if $(REPORT_CSV),,$(BENCH_BIN) $(CLI))
+ifeq ($(REPORT_CSV),)
+	@rm -f $(BUILD)/bench.csv
+	@for b in $(BENCH_BIN); do $$b --csv $(BUILD)/bench.csv $(BENCH_ARGS) || exit 1; done
+	@sh tools/report.sh $(BUILD)/bench.csv $(REPORT)
+else
+	@sh tools/report.sh $(REPORT_CSV) $(REPORT)
+endif
 
 # ---- install ----------------------------------------------------------------------------
 install: $(LIB) $(LIB_SO) $(CLI)

@@ -1,5 +1,6 @@
 /* bench/bench.h: the timing harness of `make bench`: each row is the median, min and max of
- * at least 5 repetitions, printed as a table row and appended to --csv FILE if given.
+ * at least 5 repetitions, printed as a table row and appended to --csv FILE if given (RFC 4180
+ * CSV; tools/report.sh plots it).
  * Header-only (static functions) so each bench program is one file. */
 #ifndef UT_BENCH_H
 #define UT_BENCH_H
@@ -73,6 +74,25 @@ static void bench_header(const char *suite)
            "min ms", "max ms", "throughput", "unit", "error");
 }
 
+/* A CSV field, then sep (0: none): quoted when it holds a comma, a quote or a newline, a
+ * quote doubled (RFC 4180; row names such as "fixed gouraud, C 1T" hold commas). */
+static void bench_csv_field(FILE *f, const char *s, int sep)
+{
+    if (strpbrk(s, ",\"\n")) {
+        fputc('"', f);
+        for (; *s; s++) {
+            if (*s == '"')
+                fputc('"', f);
+            fputc(*s, f);
+        }
+        fputc('"', f);
+    } else {
+        fputs(s, f);
+    }
+    if (sep)
+        fputc(sep, f);
+}
+
 /* One row: work = units of work per repetition for throughput (e.g. MB): thr = work/median s.
  * err < 0 prints "-" (no error figure applies, e.g. lossless I/O). */
 static void bench_row(bench_ctx *b, const char *suite, const char *row, bench_result r,
@@ -86,9 +106,14 @@ static void bench_row(bench_ctx *b, const char *suite, const char *row, bench_re
         snprintf(e, sizeof e, "%.3g %s", err, err_unit);
     printf("%-44s %10.3f %10.3f %10.3f %12.2f %-8s %12s\n", row, r.median, r.min, r.max, thr,
            unit, e);
-    if (b->csv)
-        fprintf(b->csv, "%s,%s,%.4f,%.4f,%.4f,%d,%.4f,%s,%.6g,%s\n", suite, row, r.median, r.min,
-                r.max, b->reps, thr, unit, err, err_unit ? err_unit : "");
+    if (b->csv) {
+        bench_csv_field(b->csv, suite, ',');
+        bench_csv_field(b->csv, row, ',');
+        fprintf(b->csv, "%.4f,%.4f,%.4f,%d,%.4f,", r.median, r.min, r.max, b->reps, thr);
+        bench_csv_field(b->csv, unit, ',');
+        fprintf(b->csv, "%.6g,", err);
+        bench_csv_field(b->csv, err_unit ? err_unit : "", '\n');
+    }
     fflush(stdout);
 }
 #endif
