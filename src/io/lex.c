@@ -118,21 +118,26 @@ ut_status ut__lex_rest(ut__lex *lx, char *buf, size_t cap, const char *what)
     return UT_OK;
 }
 
-/* A token: a run of non-blank characters; where numbers may be expressions (lx->vars),
- * blanks inside parentheses do not end it. */
-static size_t token_len(const ut__lex *lx)
+/* A token: a run of non-blank characters; a number that may be an expression (expr) also
+ * runs over blanks inside parentheses. */
+static size_t token_len_in(const ut__lex *lx, bool expr)
 {
     const char *q = lx->p;
     int depth = 0;
     while (q < lx->end && *q != '\n' && !(lx->comment && *q == lx->comment) &&
            (depth > 0 || !is_blank(*q))) {
-        if (lx->vars && *q == '(')
+        if (expr && *q == '(')
             depth++;
-        else if (lx->vars && *q == ')' && depth > 0)
+        else if (expr && *q == ')' && depth > 0)
             depth--;
         q++;
     }
     return (size_t)(q - lx->p);
+}
+
+static size_t token_len(const ut__lex *lx)
+{
+    return token_len_in(lx, false);
 }
 
 /* Show a token in a message: printable, at most 40 characters. */
@@ -297,7 +302,7 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
         return fail_end(lx, what);
-    n = token_len(lx);
+    n = token_len_in(lx, lx->vars != NULL);
     if (n < sizeof buf) {
         memcpy(buf, lx->p, n);
         buf[n] = '\0';
