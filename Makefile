@@ -280,6 +280,7 @@ ifeq ($(REPORT_CSV),)
 else
 	@sh tools/report.sh $(REPORT_CSV) $(REPORT)
 endif
+	@case $(REPORT) in docs/bench/*) sh tools/bench_report.sh --index docs/bench ;; esac
 
 # ---- install ----------------------------------------------------------------------------
 install: $(LIB) $(LIB_SO) $(CLI)

@@ -6,7 +6,28 @@
 # and renamed when every program has finished: a failed run leaves the old report.
 #
 # usage: tools/bench_report.sh REPORT CLI BENCH_PROGRAM... (BENCH_ARGS from the environment)
+#        tools/bench_report.sh --index DIR   (only rewrite DIR/README.md: after make report)
 set -eu
+index() {   # DIR/README.md: the dated reports and plot pages, newest first
+  {
+    echo "# Benchmark reports"
+    echo
+    echo "Each report holds the tables of one \`make bench-report\` run, with the machine it ran"
+    echo "on; the plot pages (\`make report\`) draw one run's tables; newest first."
+    echo
+    for r in $(ls "$1" | grep -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}(-plots)?\.md$' | sort -r); do
+      case $r in
+        *-plots.md) echo "- [${r%.md}]($r): plots; $(sed -n 's/^- machine: //p' "$1/$r" | head -1)" ;;
+        *) echo "- [${r%.md}]($r): $(sed -n 's/^- machine: //p' "$1/$r" | head -1)" ;;
+      esac
+    done
+  } >"$1/README.md.tmp"
+  mv "$1/README.md.tmp" "$1/README.md"
+}
+if [ "$1" = "--index" ]; then
+  index "$2"
+  exit 0
+fi
 report=$1; cli=$2; shift 2
 dir=$(dirname "$report")
 mkdir -p "$dir"
@@ -45,15 +66,5 @@ fi
 } >"$tmp"
 mv "$tmp" "$report"
 trap - EXIT
-{
-  echo "# Benchmark reports"
-  echo
-  echo "Each report holds the tables of one \`make bench-report\` run, with the machine it ran"
-  echo "on; newest first."
-  echo
-  for r in $(ls "$dir" | grep -E '^[0-9]{4}-[0-9]{2}-[0-9]{2}\.md$' | sort -r); do
-    echo "- [${r%.md}]($r): $(sed -n 's/^- machine: //p' "$dir/$r" | head -1)"
-  done
-} >"$dir/README.md.tmp"
-mv "$dir/README.md.tmp" "$dir/README.md"
+index "$dir"
 echo "bench-report: wrote $report"

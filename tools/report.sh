@@ -54,6 +54,10 @@ plots=0
   echo "Drawn by \`make report\` (tools/report.sh, gnuplot) from \`$(basename "$csv")\`, the CSV of"
   echo "\`make bench\`: per suite, each row's median time (the whiskers: min and max over the"
   echo "repetitions) and, where rows carry an error figure, speed against error."
+  echo
+  echo "- machine: $(sed -n 's/^model name[ \t]*: //p' /proc/cpuinfo 2>/dev/null | head -1 |
+                 sed 's/^$/unknown CPU/'), $(nproc 2>/dev/null || echo '?') cores"
+  echo "- commit: $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 } >"$work/page.md"
 n=0
 while IFS= read -r suite; do
