@@ -56,6 +56,11 @@ for f in 1 4 7; do
   cmp -s "$S/seq$n.$X" "$S/one$n.$X" || { echo "FAIL: frame $f differs"; fails=$((fails + 1)); }
 done
 cmp -s "$S/seq001.$X" "$S/seq004.$X" && { echo "FAIL: frames 1 and 4 are the same"; fails=$((fails + 1)); }
+# ray mode: the camera flight, in one process or alone
+expect_exit 0 "$UTAH" render scenes/balls_fly.utah -W 32 -H 32 --frames 1-3 -o "$S/fly%d.$X"
+expect_exit 0 "$UTAH" render scenes/balls_fly.utah -W 32 -H 32 --frames 1-3 --frame 3 -o "$S/fly.$X"
+cmp -s "$S/fly3.$X" "$S/fly.$X" || { echo "FAIL: ray frame 3 differs"; fails=$((fails + 1)); }
+cmp -s "$S/fly1.$X" "$S/fly3.$X" && { echo "FAIL: the camera did not move"; fails=$((fails + 1)); }
 # a block of the sequence in one process (--frame N-M): the same frames again
 expect_exit 0 "$UTAH" render $A -W 96 -H 72 --frames 1-7 --frame 4-7 -o "$S/blk%03d.$X"
 cmp -s "$S/blk004.$X" "$S/one004.$X" && cmp -s "$S/blk007.$X" "$S/one007.$X" ||
