@@ -149,19 +149,24 @@ static bool frame_name(const char *pat, long frame, char *buf, size_t cap)
     return n > 0 && (size_t)n < cap;
 }
 
-/* Write a file atomically: to a temporary beside it, renamed when complete. */
+/* Write a file atomically: to a temporary beside it (removed on SIGINT, SIGTERM or SIGHUP
+ * by cli_signal.c), renamed when complete. */
 static FILE *open_temp(const char *path, char *tmp, size_t cap)
 {
     int n = snprintf(tmp, cap, "%s.tmp-%ld", path, (long)getpid());
-    if (n <= 0 || (size_t)n >= cap)
+    FILE *fp;
+    if (n <= 0 || (size_t)n >= cap || !(fp = fopen(tmp, "w")))
         return NULL;
-    return fopen(tmp, "w");
+    cli_temp_hook(NULL, tmp);
+    return fp;
 }
 
 static int commit_temp(FILE *fp, const char *tmp, const char *path)
 {
     int bad = ferror(fp);
-    if (fclose(fp) != 0 || bad || rename(tmp, path) != 0) {
+    bool ok = fclose(fp) == 0 && !bad && rename(tmp, path) == 0;
+    cli_temp_hook(NULL, NULL);
+    if (!ok) {
         fprintf(stderr, "utah: %s: cannot write: %s\n", path, strerror(errno));
         remove(tmp);
         return EXIT_BAD_INPUT;
