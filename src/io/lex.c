@@ -20,6 +20,16 @@ void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *da
     lx->end = data + n;
     lx->line = 1;
     lx->comment = comment;
+    lx->start = data;
+    lx->vars = NULL;
+}
+
+int ut__lex_column(const ut__lex *lx, const char *q)
+{
+    const char *a = q;
+    while (a > lx->start && a[-1] != '\n')
+        a--;
+    return (int)(q - a) + 1;
 }
 
 ut_status ut__lex_fail(ut__lex *lx, ut_status st, const char *fmt, ...)
@@ -108,12 +118,26 @@ ut_status ut__lex_rest(ut__lex *lx, char *buf, size_t cap, const char *what)
     return UT_OK;
 }
 
-static size_t token_len(const ut__lex *lx)
+/* A token: a run of non-blank characters; a number that may be an expression (expr) also
+ * runs over blanks inside parentheses. */
+static size_t token_len_in(const ut__lex *lx, bool expr)
 {
     const char *q = lx->p;
-    while (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment))
+    int depth = 0;
+    while (q < lx->end && *q != '\n' && !(lx->comment && *q == lx->comment) &&
+           (depth > 0 || !is_blank(*q))) {
+        if (expr && *q == '(')
+            depth++;
+        else if (expr && *q == ')' && depth > 0)
+            depth--;
         q++;
+    }
     return (size_t)(q - lx->p);
+}
+
+static size_t token_len(const ut__lex *lx)
+{
+    return token_len_in(lx, false);
 }
 
 /* Show a token in a message: printable, at most 40 characters. */
@@ -252,6 +276,25 @@ bool ut__parse_double(const char *s, double *out)
     return true;
 }
 
+/* An expression rather than a malformed number: an operator or parenthesis after the first
+ * character, or a name the expressions know at the start (anything else keeps the plain
+ * "expected a number" message). */
+static bool looks_like_expr(const char *s, size_t n)
+{
+    static const char *const names[] = { "clock", "frame", "pi", "sin", "cos", "sqrt", "lerp" };
+    size_t i;
+    if (n > 0 && s[0] == '(')
+        return true;
+    for (i = 1; i < n; i++)
+        if (s[i] == '(' || s[i] == ')' || s[i] == '*' || s[i] == '/' ||
+            ((s[i] == '+' || s[i] == '-') && s[i - 1] != 'e' && s[i - 1] != 'E'))
+            return true;
+    for (i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (n >= strlen(names[i]) && !strncmp(s, names[i], strlen(names[i])))
+            return true;
+    return false;
+}
+
 ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what)
 {
     char buf[80], shown[64];
@@ -259,7 +302,7 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
         return fail_end(lx, what);
-    n = token_len(lx);
+    n = token_len_in(lx, lx->vars != NULL);
     if (n < sizeof buf) {
         memcpy(buf, lx->p, n);
         buf[n] = '\0';
@@ -267,6 +310,12 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
             lx->p += n;
             return UT_OK;
         }
+    }
+    if (lx->vars && looks_like_expr(lx->p, n)) {   /* .utah: an expression (src/io/expr.c) */
+        ut_status st = ut__expr_eval(lx, lx->p, n, out);
+        if (st == UT_OK)
+            lx->p += n;
+        return st;
     }
     show_token(lx->p, n, shown, sizeof shown);
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (a finite number), found %s", what, shown);
