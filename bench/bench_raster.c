@@ -363,6 +363,62 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
 
 /* The tables in the order they are printed (long: one row after another, each a few lines of
  * options, a timing and an error). */
+/* The supersampling rows: the in-pixel weights at each N (tent3 and tent5 differ only at
+ * N = 5), and the whole-pixel blurs after a box resolve. */
+typedef struct ss_row { int ss; ut_filter f; const char *name; } ss_row;
+static const ss_row ss_all[] = {
+    { 1, UT_FILTER_BOX, "box" }, { 1, UT_FILTER_BLUR3, "blur3" },
+    { 1, UT_FILTER_BLUR5, "blur5" }, { 2, UT_FILTER_BOX, "box" },
+    { 3, UT_FILTER_BOX, "box" }, { 3, UT_FILTER_TENT3, "tent3" },
+    { 4, UT_FILTER_BOX, "box" }, { 4, UT_FILTER_TENT3, "tent3" },
+    { 4, UT_FILTER_BLUR3, "blur3" }, { 4, UT_FILTER_BLUR5, "blur5" },
+    { 5, UT_FILTER_BOX, "box" }, { 5, UT_FILTER_TENT3, "tent3" },
+    { 5, UT_FILTER_TENT5, "tent5" }, { 8, UT_FILTER_BOX, "box" },
+    { 8, UT_FILTER_TENT3, "tent3" },
+};
+static const ss_row ss_tent[] = {
+    { 3, UT_FILTER_TENT3, "tent3" }, { 4, UT_FILTER_TENT3, "tent3" },
+    { 5, UT_FILTER_TENT3, "tent3" }, { 5, UT_FILTER_TENT5, "tent5" },
+    { 8, UT_FILTER_TENT3, "tent3" },
+};
+
+/* rows[0..n) on the 10k teapot, each with its RMSE against --ss 16 with ref_filter */
+static int ss_rows(bench_ctx *b, ut_context *ctx, ut_filter ref_filter, const ss_row *rows,
+                   size_t n)
+{
+    ut_scene *sc = bench_teapot(ctx, 256, 256, 13);
+    ut_image *ref = NULL, *img = NULL;
+    ut_render_opts o = { 0 };
+    ut_render_stats st;
+    size_t k;
+    int rc = 1;
+    o.mode = UT_MODE_GOURAUD;
+    o.raster.supersample = 16;
+    o.raster.filter = ref_filter;
+    if (!sc || ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &ref) != UT_OK ||
+        ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK ||
+        ut_render(ctx, sc, &o, ref, &st) != UT_OK)
+        goto done;
+    for (k = 0; k < n; k++) {
+        ut_diff d;
+        char label[96];
+        bench_result r;
+        o.raster.supersample = rows[k].ss;
+        o.raster.filter = rows[k].f;
+        r = time_render(b, ctx, sc, o, img, &st);
+        if (ut_image_diff(img, ref, &d) != UT_OK)
+            goto done;
+        snprintf(label, sizeof label, "--ss %d --filter %s", rows[k].ss, rows[k].name);
+        bench_row(b, "supersample", label, r, 256.0 * 256 / 1e6, "Mpix/s", d.rmse_all, "rmse");
+    }
+    rc = 0;
+done:
+    ut_image_free(ref);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     static const int tess[4] = { 4, 13, 40, 125 }, sizes[2] = { 256, 1024 };
@@ -370,7 +426,7 @@ int main(int argc, char **argv)
     bench_ctx b;
     ut_context *ctx = NULL;
     ut_context_desc cd;
-    int i, s, m, th, k;
+    int i, s, m, th;
     bool quick = false, target_only = false;
     memset(&cd, 0, sizeof cd);
     cd.threads = 2;
@@ -469,38 +525,12 @@ int main(int argc, char **argv)
     }
 
     bench_header("raster: supersampling, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 box");
-    {
-        static const ut_filter filters[3] = { UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_TENT5 };
-        static const char *const fname[3] = { "box", "tent3", "tent5" };
-        static const int ss[5] = { 1, 2, 3, 4, 8 };
-        ut_scene *sc = bench_teapot(ctx, 256, 256, 13);
-        ut_image *ref = NULL, *img = NULL;
-        ut_render_opts o = { 0 };
-        ut_render_stats st;
-        o.mode = UT_MODE_GOURAUD;
-        o.raster.supersample = 16;
-        if (ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &ref) != UT_OK ||
-            ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK ||
-            ut_render(ctx, sc, &o, ref, &st) != UT_OK)
-            return 1;
-        for (k = 0; k < 5; k++)
-            for (m = 0; m < 3; m++) {
-                ut_diff d;
-                char label[96];
-                bench_result r;
-                o.raster.supersample = ss[k];
-                o.raster.filter = filters[m];
-                r = time_render(&b, ctx, sc, o, img, &st);
-                if (ut_image_diff(img, ref, &d) != UT_OK)
-                    return 1;
-                snprintf(label, sizeof label, "--ss %d --filter %s", ss[k], fname[m]);
-                bench_row(&b, "supersample", label, r, 256.0 * 256 / 1e6, "Mpix/s", d.rmse_all,
-                          "rmse");
-            }
-        ut_image_free(ref);
-        ut_image_free(img);
-        ut_scene_free(sc);
-    }
+    if (ss_rows(&b, ctx, UT_FILTER_BOX, ss_all, sizeof ss_all / sizeof ss_all[0]) != 0)
+        return 1;
+    /* a weighted filter converges to its own continuous kernel, not to the box area */
+    bench_header("raster: tent filters, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 tent3");
+    if (ss_rows(&b, ctx, UT_FILTER_TENT3, ss_tent, sizeof ss_tent / sizeof ss_tent[0]) != 0)
+        return 1;
     ut_context_destroy(ctx);
     return 0;
 }

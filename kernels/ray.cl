@@ -472,15 +472,16 @@ static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb
         cnt[UT_RY_K_EYE]++;
         trace_tree(sc, cnt, &r, acc);
     } else {
-        int ss = sc->cfg[UT_RY_C_SS], a, b;
+        int ss = sc->cfg[UT_RY_C_SS], f = sc->cfg[UT_RY_C_FILTER], a, b;
+        int tw = ut__tent_sum(f, ss);
         for (b = 0; b < ss; b++)
             for (a = 0; a < ss; a++) {
                 eye_ray(sc, ut__subsample(x, a, ss), ut__subsample(y, b, ss), &r);
                 cnt[UT_RY_K_EYE]++;
                 trace_tree(sc, cnt, &r, c);
-                ut__acc3(acc, c);
+                ut__acc3(acc, c, ut__tent_w(f, ss, b) * ut__tent_w(f, ss, a));
             }
-        ut__div3(acc, ss * ss);
+        ut__div3(acc, tw * tw);
     }
     rgb[3 * (size_t)item] = (float)acc[0];
     rgb[3 * (size_t)item + 1] = (float)acc[1];

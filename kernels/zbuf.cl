@@ -17,6 +17,7 @@
  * FP_CONTRACT is off so that no multiply-add is fused where the C code rounds twice. */
 #pragma OPENCL FP_CONTRACT OFF
 #include "../src/core/clc.h"
+#include "../src/core/tent.h"
 #include "../src/shade/fixed.h"
 #include "../src/shade/phong.h"
 #include "../src/raster/edges.h"
@@ -210,15 +211,16 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
     }
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
-    for (r = lid; r < prow1 - prow0; r += L) {   /* integer box resolve of output row */
-        int py = prow0 + r, sx, sy;
-        uint n = (uint)(ss * ss);
+    for (r = lid; r < prow1 - prow0; r += L) {   /* integer weighted resolve of output row */
+        int py = prow0 + r, sx, sy, f = flags >> UT_ZB_F_FILTER_SHIFT;
+        uint n = (uint)(ut__tent_sum(f, ss) * ut__tent_sum(f, ss));
         for (x = 0; x < w; x++)
             for (k = 0; k < 4; k++) {
                 uint sum = 0;
                 for (sy = 0; sy < ss; sy++)
                     for (sx = 0; sx < ss; sx++)
-                        sum += col[4 * ((size_t)(r * ss + sy) * W + x * ss + sx) + k];
+                        sum += (uint)(ut__tent_w(f, ss, sy) * ut__tent_w(f, ss, sx)) *
+                               col[4 * ((size_t)(r * ss + sy) * W + x * ss + sx) + k];
                 out[4 * ((size_t)py * w + x) + k] = (uchar)((sum + n / 2) / n);
             }
     }
@@ -561,8 +563,9 @@ static void zbuf_float_body(__global const float *tris, int na,
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
     for (r = direct8 ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {
-        /* box resolve, as resolve.c's ut__rast_resolve_rows (none for direct8) */
-        int py = prow0 + r, sx, sy;
+        /* weighted resolve, as resolve.c's ut__rast_resolve_rows (none for direct8) */
+        int py = prow0 + r, sx, sy, f = flags >> UT_ZB_F_FILTER_SHIFT;
+        float tot = (float)(ut__tent_sum(f, ss) * ut__tent_sum(f, ss));
         for (x = 0; x < w; x++) {
             float4 acc = (float4)(0, 0, 0, 0), v;
             size_t o = (size_t)py * w + x;
@@ -571,8 +574,9 @@ static void zbuf_float_body(__global const float *tris, int na,
             } else {
                 for (sy = 0; sy < ss; sy++)
                     for (sx = 0; sx < ss; sx++)
-                        acc += col[(size_t)(r * ss + sy) * W + x * ss + sx];
-                v = acc / (float)(ss * ss);
+                        acc += (float)(ut__tent_w(f, ss, sy) * ut__tent_w(f, ss, sx)) *
+                               col[(size_t)(r * ss + sy) * W + x * ss + sx];
+                v = acc / tot;
             }
             if (flags & UT_ZB_F_OUT8) {
                 out8[4 * o + 0] = ut__to_u8(v.x);

@@ -43,19 +43,20 @@ cases() {
     for z in 16 32; do
       echo "cube-fixed-$m-z$z	render scenes/cube.utah -o @.ppm $W --mode $m --path fixed --zbits $z --target rgba8"
     done
-    echo "demo-fixed-$m-ss2	render scenes/demo.utah -o @.ppm $W --mode $m --path fixed --ss 2 --filter tent3"
+    echo "demo-fixed-$m-ss3	render scenes/demo.utah -o @.ppm $W --mode $m --path fixed --ss 3 --filter tent3"
     echo "demo-fixed-$m-t1	render scenes/demo.utah -o @.ppm $W --mode $m --path fixed --threads 1 --target rgba8"
     echo "demo-ref-$m	render scenes/demo.utah -o @.ppm -W 48 -H 36 --mode $m --path ref"
-    echo "demo-ref-$m-ss2	render scenes/demo.utah -o @.ppm -W 48 -H 36 --mode $m --path ref --ss 2 --filter tent5"
+    echo "demo-ref-$m-ss5	render scenes/demo.utah -o @.ppm -W 48 -H 36 --mode $m --path ref --ss 5 --filter tent5"
   done
   # supersampling and filters
-  for ss in 2 3; do
-    for f in box tent3 tent5; do
+  for ss in 2 3 5; do
+    for f in box tent3 tent5 blur3; do
       echo "demo-ss$ss-$f	render scenes/demo.utah -o @.ppm $W --mode gouraud --ss $ss --filter $f"
       echo "spot-ss$ss-$f-8	render scenes/spot.utah -o @.ppm $W --ss $ss --filter $f --target rgba8"
     done
   done
   echo "demo-tent3-8	render scenes/demo.utah -o @.ppm $W --mode phong --filter tent3 --target rgba8"
+  echo "demo-blur3-8	render scenes/demo.utah -o @.ppm $W --mode phong --filter blur3 --target rgba8"
   # framebuffer formats, dither and the hardware models
   for fb in rgb555 rgb565; do
     echo "demo-$fb	render scenes/demo.utah -o @.ppm $W --mode gouraud --fb $fb"
@@ -115,7 +116,7 @@ cases() {
     echo "$s-ray-spd	render scenes/$s.nff -o @.ppm -W 64 -H 64 --mode ray --spd"
     echo "$s-ray-info	info scenes/$s.nff --mode ray"
   done
-  echo "balls-ray-d2-ss2	render scenes/balls-s1.nff -o @.ppm -W 64 -H 64 --mode ray --depth 2 --ss 2 --filter tent3"
+  echo "balls-ray-d2-ss3	render scenes/balls-s1.nff -o @.ppm -W 64 -H 64 --mode ray --depth 2 --ss 3 --filter tent3"
   echo "teapot-ray-t1	render scenes/teapot-s1.nff -o @.ppm -W 64 -H 64 --mode ray --threads 1 --target rgba8"
   echo "balls-ray-exr	render scenes/balls-s1.nff -o @.exr -W 64 -H 64 --mode ray --exr-float"
   echo "balls-ray-fb	render scenes/balls-s1.nff -o @.ppm -W 64 -H 64 --mode ray --fb rgb565 --dither"
@@ -129,7 +130,7 @@ cases() {
     echo "cl-demo-$m-8	render scenes/demo.utah -o @.ppm $W --mode $m --engine cl --target rgba8"
     echo "cl-demo-fixed-$m	render scenes/demo.utah -o @.ppm $W --mode $m --engine cl --path fixed"
   done
-  echo "cl-demo-ss2	render scenes/demo.utah -o @.ppm $W --mode gouraud --engine cl --ss 2 --filter tent3"
+  echo "cl-demo-ss3	render scenes/demo.utah -o @.ppm $W --mode gouraud --engine cl --ss 3 --filter tent3"
   echo "cl-demo-fixed-ss2	render scenes/demo.utah -o @.ppm $W --mode phong --engine cl --path fixed --ss 2"
   echo "cl-demo-exr	render scenes/demo.utah -o @.exr $W --mode phong --engine cl --exr-float"
   echo "cl-demo-fixed-exr	render scenes/demo.utah -o @.exr $W --mode gouraud --engine cl --path fixed --exr-float"
@@ -140,7 +141,7 @@ cases() {
     echo "cl-$s-ray-spd	render scenes/$s.nff -o @.ppm -W 64 -H 64 --mode ray --engine cl --spd"
   done
   echo "cl-quadric-ray	render scenes/quadric.utah -o @.ppm $W --mode ray --engine cl"
-  echo "cl-balls-ray-ss2	render scenes/balls-s1.nff -o @.ppm -W 64 -H 64 --mode ray --engine cl --ss 2 --filter tent5"
+  echo "cl-balls-ray-ss3	render scenes/balls-s1.nff -o @.ppm -W 64 -H 64 --mode ray --engine cl --ss 3 --filter tent3"
   echo "cl-info	info scenes/demo.utah --engine cl --mode phong"
   # refusals: the same message and exit status
   echo "no-ref-wire	render scenes/demo.utah -o @.ppm $W --mode wire --path ref"

@@ -31,7 +31,8 @@ static const char options_text[] =
     "  --view object|camera which of the scene's two views\n"
     "  --path float|fixed|ref   number path\n"
     "  --subpixel-bits N    fixed path snapping (4..8)\n"
-    "  --ss N --filter F    N x N supersampling; box | tent3 | tent5\n"
+    "  --ss N --filter F    N x N supersampling; box | tent3 | tent5 (weights over a pixel's\n"
+    "                       own samples) | blur3 | blur5 (box, then a blur over pixels)\n"
     "  --fb F               rgba8 | rgb555 | rgb565\n"
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
     "  --lighting L         phong | phong-reflect | hw2\n"
@@ -376,7 +377,7 @@ static int parse_args(cli *c, const argvec *av)
         ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, "zbuffer painter bsp")
         ENUM_OPT("--view", ut_view_parse, view, "object camera")
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
-        ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5")
+        ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5 blur3 blur5")
         ENUM_OPT("--fb", ut_fb_format_parse, fb.format, "rgba8 rgb555 rgb565")
         ENUM_OPT("--hw", ut_hw_parse, fb.hw, "none tms34020 sgi-gtx i860")
         ENUM_OPT("--lighting", ut_lighting_parse, lighting, "phong phong-reflect hw2")

@@ -19,8 +19,15 @@ typedef enum ut_visibility {
     UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP
 } ut_visibility;
 typedef enum ut_path { UT_PATH_DEFAULT = 0, UT_PATH_FLOAT, UT_PATH_FIXED, UT_PATH_REF } ut_path;
-typedef enum ut_filter { UT_FILTER_DEFAULT = 0, UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_TENT5 }
-    ut_filter;
+/* how a pixel's N x N samples become its colour: box, their mean; tent3 / tent5, their mean
+ * weighted by a separable tent over the pixel's own samples, (1 2 1) x (1 2 1) / 16 at N = 3,
+ * (1 2 4 2 1) x (1 2 4 2 1) / 100 for tent5 at N = 5, min(i + 1, N - i) per axis at other N
+ * (docs/rendering.md, "Resolve filters"); blur3 / blur5, the box mean, then (1 2 1) / 4 or
+ * (1 2 4 2 1) / 10 over whole neighbouring pixels */
+typedef enum ut_filter {
+    UT_FILTER_DEFAULT = 0, UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_TENT5, UT_FILTER_BLUR3,
+    UT_FILTER_BLUR5
+} ut_filter;
 /* the BSP tree's root at each level: the lowest-numbered polygon, or the one of 8 sampled
  * candidates that splits the fewest others */
 typedef enum ut_bsp_root { UT_BSP_ROOT_DEFAULT = 0, UT_BSP_ROOT_FIRST, UT_BSP_ROOT_FEWEST_SPLITS }

@@ -2,7 +2,7 @@
  * The C rasterizer's own setups and band bins (ut__raster_prepare_*) go to the device; the
  * kernels draw the bands in chunks small enough that the sample scratch stays under
  * CHUNK_BYTES, the host sums the per-work-item counters, reads the image back, and applies
- * the tent filters with the C path's ut__resolve_tent. */
+ * the whole-pixel blurs with the C path's ut__resolve_blur. */
 #include "cl.h"
 #include "zbuf_abi.h"
 #include "../raster/raster.h"
@@ -133,7 +133,7 @@ static int zbuf_flags(bool fixed, const ut__raster_desc *d)
         flags |= d->shade ? UT_ZB_F_PHONG : 0;
         flags |= d->interp == UT__INTERP_PERSPECTIVE ? UT_ZB_F_PERSPECTIVE : 0;
     }
-    return flags;
+    return flags | (int)d->filter << UT_ZB_F_FILTER_SHIFT;
 }
 
 /* The C rasterizer's setups (fixed: into records kept across renders, no page faults on
@@ -476,8 +476,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
             for (i = 0; i < j.n_px * 4; i++)
                 d->out_u8[i] = ut__unorm8(out[i]);
         }
-        if (d->filter != UT__FILTER_BOX && out)
-            st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
+        if (ut__filter_blurs(d->filter) && out)
+            st = ut__resolve_blur(ctx, d->w, d->h, d->filter, out);
         counts->scratch_bytes = j.p.bytes + j.scratch + (j.img ? j.n_px * 4 : 0);
     }
     if (j.k)

@@ -213,6 +213,7 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->cfg[UT_RY_C_WIDTH] = d->width;
     f->cfg[UT_RY_C_HEIGHT] = d->height;
     f->cfg[UT_RY_C_SS] = d->ss;
+    f->cfg[UT_RY_C_FILTER] = (int)d->filter;
     f->cfg[UT_RY_C_SPD] = d->spd;
     f->cfg[UT_RY_C_DEPTH] = d->depth;
     f->cfg[UT_RY_C_MODEL] = (int32_t)d->lighting;

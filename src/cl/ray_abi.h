@@ -59,7 +59,7 @@
 
 /* cfg: ints: image size, supersampling, --spd, depth, lighting model (src/shade/phong.h's
  * UT_LM_*), orthographic, lights, binary BVH nodes, items per row (W, or W + 1 corners
- * under --spd) and items in all */
+ * under --spd), items in all and the resolve filter (image_impl.h's ut__filter) */
 #define UT_RY_CFG_N 16
 #define UT_RY_C_WIDTH 0
 #define UT_RY_C_HEIGHT 1
@@ -72,6 +72,7 @@
 #define UT_RY_C_NNODES 8
 #define UT_RY_C_ROW 9
 #define UT_RY_C_ITEMS 10
+#define UT_RY_C_FILTER 11
 
 /* counters (uints per item, ulongs per slot): eye rays, eye rays that hit, reflected,
  * refracted and shadow rays, tests per primitive kind, BVH node tests */

@@ -12,6 +12,7 @@
 #define UT_ZB_F_PHONG 8
 #define UT_ZB_F_PERSPECTIVE 16   /* float: attributes a/w over 1/w */
 #define UT_ZB_F_OUT8 32          /* float: write RGBA8 (round(clamp(c) 255)) instead of floats */
+#define UT_ZB_F_FILTER_SHIFT 6   /* the bits from here: the resolve filter (ut__filter) */
 
 /* counters per work-item (ulong), summed by the host; MUL..LOOK are src/shade/fixed.h's
  * ops in that order */

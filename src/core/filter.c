@@ -1,18 +1,18 @@
-/* src/core/filter.c: the pixel-level tent filters both the rasterizers and the ray tracer
- * apply after a box resolve. */
+/* src/core/filter.c: the whole-pixel blurs (blur3, blur5) both the rasterizers and the ray
+ * tracer apply after a resolve, and the public filter names' internal values (the weights
+ * over a pixel's own samples: src/core/tent.h). */
 #include "image_impl.h"
 
-/* The separable pixel-level tent after the box resolve, clamped at the borders
- * (image_impl.h). */
-ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba)
+/* The separable pixel-level blur after the resolve, clamped at the borders (image_impl.h). */
+ut_status ut__resolve_blur(ut_context *ctx, int w, int h, ut__filter f, float *rgba)
 {
     static const float k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
-    const float *kw = f == UT__FILTER_TENT3 ? k3 : k5;
-    int r = f == UT__FILTER_TENT3 ? 1 : 2, pass, x, y, i, c;
-    float norm = f == UT__FILTER_TENT3 ? 4.0f : 10.0f;
+    const float *kw = f == UT__FILTER_BLUR3 ? k3 : k5;
+    int r = f == UT__FILTER_BLUR3 ? 1 : 2, pass, x, y, i, c;
+    float norm = f == UT__FILTER_BLUR3 ? 4.0f : 10.0f;
     size_t npx = (size_t)w * (size_t)h;
     float *tmp;
-    if (f == UT__FILTER_BOX || w < 1 || h < 1)
+    if (!ut__filter_blurs(f) || w < 1 || h < 1)
         return UT_OK;
     if (!(tmp = ut__calloc(ctx, npx, 4 * sizeof(float))))
         return ut__nomem(ctx, "the resolve filter buffer");
@@ -40,6 +40,16 @@ ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *r
 
 ut__filter ut__filter_of(ut_filter f)
 {
-    return f == UT_FILTER_TENT3 ? UT__FILTER_TENT3 : f == UT_FILTER_TENT5 ? UT__FILTER_TENT5
-                                                                           : UT__FILTER_BOX;
+    switch (f) {
+    case UT_FILTER_TENT3: return UT__FILTER_TENT3;
+    case UT_FILTER_TENT5: return UT__FILTER_TENT5;
+    case UT_FILTER_BLUR3: return UT__FILTER_BLUR3;
+    case UT_FILTER_BLUR5: return UT__FILTER_BLUR5;
+    default: return UT__FILTER_BOX;
+    }
+}
+
+bool ut__filter_blurs(ut__filter f)
+{
+    return f == UT__FILTER_BLUR3 || f == UT__FILTER_BLUR5;
 }

@@ -29,16 +29,22 @@ bool ut__image_contiguous(const ut_image *img);
 #define UT__MAX_READ_PIXELS ((uint64_t)65536 * 65536)
 #endif
 
-/* How samples become pixels: box, the mean of a pixel's samples; tent3 / tent5, then the
- * separable (1 2 1)/4 or (1 2 4 2 1)/10 over pixels. */
-typedef enum ut__filter { UT__FILTER_BOX = 0, UT__FILTER_TENT3, UT__FILTER_TENT5 } ut__filter;
+/* How samples become pixels: box, the mean of a pixel's samples; tent3 / tent5, their mean
+ * weighted by src/core/tent.h (the values are that header's UT__TENT_*); blur3 / blur5, the
+ * box mean, then the separable (1 2 1)/4 or (1 2 4 2 1)/10 over whole pixels. */
+typedef enum ut__filter {
+    UT__FILTER_BOX = 0, UT__FILTER_TENT3 = 1, UT__FILTER_TENT5 = 2, UT__FILTER_BLUR3,
+    UT__FILTER_BLUR5
+} ut__filter;
 /* The filter a public choice names (UT_FILTER_DEFAULT: box). */
 ut__filter ut__filter_of(ut_filter f);
-/* The pixel-level tent after a box resolve, in place on rgba (w * h * 4 floats, row 0
- * first): along rows, then along columns, the image clamped at its borders; box: nothing.
- * Used by the rasterizers and the ray tracer.  Allocates one w * h scratch image:
+/* Whether f is a whole-pixel blur (run after the resolve, on a float image). */
+bool ut__filter_blurs(ut__filter f);
+/* The pixel-level blur after a resolve, in place on rgba (w * h * 4 floats, row 0 first):
+ * along rows, then along columns, the image clamped at its borders; any other filter:
+ * nothing.  Used by the rasterizers and the ray tracer.  Allocates one w * h scratch image:
  * UT_ERR_NOMEM if it cannot. */
-ut_status ut__resolve_tent(ut_context *ctx, int w, int h, ut__filter f, float *rgba);
+ut_status ut__resolve_blur(ut_context *ctx, int w, int h, ut__filter f, float *rgba);
 
 /* round(clamp(c) * 255) (NaN -> 0), and the same with 65535, 31 and 63. */
 uint8_t  ut__unorm8(float c);

@@ -2,8 +2,9 @@
  * the setups (fixed_setup.c) binned into bands of integer RGBA8 samples and integer depths
  * (the band driver of bands.c), each row's exact span and its starting plane values
  * (src/raster/edges.h) then stepped along the row, the fixed Phong lighting per sample, and
- * an integer box resolve. */
+ * an integer resolve weighted by the filter (src/core/tent.h). */
 #include "fixed_impl.h"
+#include "../core/tent.h"
 
 static void setup_chunk(void *user, size_t chunk, int worker)
 {
@@ -134,6 +135,7 @@ static void draw_band(void *user, size_t band, int worker)
     const ut__raster_desc *d = j->d;
     ut__raster_counts *c = &j->bands.counts[band];
     int S = d->ss, W = d->w * S, x, y, k, sx, sy, prow0, prow1, row0, row1;
+    int tw = ut__tent_sum((int)d->filter, S);
     uint8_t *col = ut__band_color(&j->bands, worker);
     uint32_t *dep = ut__band_depth(&j->bands, worker);
     uint8_t bg[4];
@@ -149,15 +151,18 @@ static void draw_band(void *user, size_t band, int worker)
     }
     for (i = j->bin_start[band]; i < j->bin_start[band + 1]; i++)
         draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c, (int)band);
-    /* integer box resolve: (sum + n/2) / n per channel */
+    /* integer resolve: (sum w c + n/2) / n per channel, w the filter's w_x w_y and n their
+     * total (src/core/tent.h; box: w = 1, n = S^2) */
     for (y = prow0; y < prow1; y++)
         for (x = 0; x < d->w; x++)
             for (k = 0; k < 4; k++) {
-                unsigned sum = 0, cnt = (unsigned)(S * S), v;
+                unsigned sum = 0, cnt = (unsigned)(tw * tw), v;
                 size_t o = 4 * ((size_t)y * (size_t)d->w + (size_t)x) + (size_t)k;
                 for (sy = 0; sy < S; sy++)
                     for (sx = 0; sx < S; sx++)
-                        sum += col[4 * ((size_t)((y - prow0) * S + sy) * W + x * S + sx) + k];
+                        sum += (unsigned)(ut__tent_w((int)d->filter, S, sy) *
+                                          ut__tent_w((int)d->filter, S, sx)) *
+                               col[4 * ((size_t)((y - prow0) * S + sy) * W + x * S + sx) + k];
                 v = (sum + cnt / 2) / cnt;
                 if (j->out_u8)
                     j->out_u8[o] = (uint8_t)v;
@@ -236,8 +241,8 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     st = ut__bands_run(ctx, d, &j.bands, draw_band, &j);
     ut__bands_finish(ctx, &j.bands, counts);
     counts->scratch_bytes += n_tris * sizeof *j.setups + j.bin_start[n_bands] * 4;
-    if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
-        st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
+    if (st == UT_OK && ut__filter_blurs(d->filter) && out)
+        st = ut__resolve_blur(ctx, d->w, d->h, d->filter, out);
 done:
     ut__free(ctx, owned);
     ut__free(ctx, j.bin_tris);

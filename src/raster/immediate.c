@@ -11,7 +11,7 @@ struct ut__raster_imm {
 
 bool ut__raster_imm_ok(const ut__raster_desc *d, int threads)
 {
-    return threads == 1 && d->ss == 1 && d->filter == UT__FILTER_BOX &&
+    return threads == 1 && d->ss == 1 && !ut__filter_blurs(d->filter) &&
            d->interleave == UT__IL_BANDS && !d->span && !d->tris_depth_only &&
            !d->lines_depth_test && d->w >= 1 && d->h >= 1 && d->n_attr >= 0 &&
            d->n_attr <= UT__RA_MAX;

@@ -140,8 +140,8 @@ static ut_status draw_interleaved(ut_context *ctx, ut__rast_job *j, int threads,
     counts->scratch_bytes = n * 5 * sizeof(float) +
                             j->n_tris * (sizeof *j->setups +
                                          (j->own_boxes ? 4 * sizeof *j->boxes : 0));
-    if (d->filter != UT__FILTER_BOX && j->out)
-        st = ut__resolve_tent(ctx, d->w, d->h, d->filter, j->out);
+    if (ut__filter_blurs(d->filter) && j->out)
+        st = ut__resolve_blur(ctx, d->w, d->h, d->filter, j->out);
     return st;
 }
 
@@ -184,7 +184,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
         st = draw_interleaved(ctx, &j, threads, counts);
         goto done;
     }
-    j.direct8 = d->ss == 1 && d->filter == UT__FILTER_BOX && !out && j.out_u8 && !n_lines;
+    j.direct8 = d->ss == 1 && !ut__filter_blurs(d->filter) && !out && j.out_u8 && !n_lines;
     if ((st = ut__bands_init(ctx, d, threads, j.direct8 ? 0 : 4 * sizeof(float),
                              need_depth ? sizeof(float) : 0, &j.bands)) != UT_OK)
         goto done;
@@ -192,8 +192,8 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     ut__bands_finish(ctx, &j.bands, counts);
     counts->scratch_bytes += (j.own_boxes ? n_tris * 4 * sizeof *j.boxes : 0) +
                              (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
-    if (st == UT_OK && d->filter != UT__FILTER_BOX && out)
-        st = ut__resolve_tent(ctx, d->w, d->h, d->filter, out);
+    if (st == UT_OK && ut__filter_blurs(d->filter) && out)
+        st = ut__resolve_blur(ctx, d->w, d->h, d->filter, out);
 done:
     ut__free(ctx, j.setups);
     ut__free(ctx, j.own_boxes);

@@ -1,7 +1,9 @@
-/* src/raster/resolve.c: from samples to pixels: the box resolve of a band's rows into floats
- * or straight into 8-bit RGBA (the tent filters over the image after it: src/core/filter.c),
- * and the float to byte conversion, round(clamp(c) * 255), in SSE2 lanes where available. */
+/* src/raster/resolve.c: from samples to pixels: the weighted mean (box or tent,
+ * src/core/tent.h) of a band's rows into floats or straight into 8-bit RGBA (the whole-pixel
+ * blurs after it: src/core/filter.c), and the float to byte conversion, round(clamp(c) * 255),
+ * in SSE2 lanes where available. */
 #include "rast_impl.h"
+#include "../core/tent.h"
 
 /* to_u8 over n floats (n a multiple of 4).  The SSE2 lanes compute what to_u8 does:
  * max_ps(c, 0) is 0 for NaN (it returns its second operand then), the clamped value times
@@ -45,13 +47,20 @@ void ut__rast_fill(void *dst, const void *item, size_t size, size_t n)
     }
 }
 
-/* Box resolve of output rows [prow0, prow1) whose samples start at col: the mean of each
- * pixel's S x S samples, into floats or straight into 8-bit RGBA (round(clamp(c) * 255),
- * ut__unorm8) while the rows are still in cache. */
+/* Resolve of output rows [prow0, prow1) whose samples start at col: each pixel's S x S
+ * samples weighted by the filter's w_x w_y (src/core/tent.h; exact small integers, so box is
+ * the plain sum) in row order, divided once by the weights' total, into floats or straight
+ * into 8-bit RGBA (round(clamp(c) * 255), ut__unorm8) while the rows are still in cache. */
 void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, int prow1)
 {
     const ut__raster_desc *d = j->d;
-    int S = d->ss, W = d->w * S, x, y, k;
+    int S = d->ss, W = d->w * S, x, y, k, sy, sx;
+    float wt[16 * 16], tot;
+    for (sy = 0; sy < S; sy++)
+        for (sx = 0; sx < S; sx++)
+            wt[sy * S + sx] = (float)(ut__tent_w((int)d->filter, S, sy) *
+                                      ut__tent_w((int)d->filter, S, sx));
+    tot = (float)(ut__tent_sum((int)d->filter, S) * ut__tent_sum((int)d->filter, S));
     for (y = prow0; y < prow1; y++) {
         float *fo = j->out ? j->out + 4 * (size_t)y * (size_t)d->w : NULL;
         uint8_t *bo = j->out_u8 ? j->out_u8 + 4 * (size_t)y * (size_t)d->w : NULL;
@@ -65,15 +74,14 @@ void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, i
         }
         for (x = 0; x < d->w; x++) {
             float acc[4] = { 0, 0, 0, 0 };
-            int sy, sx;
             for (sy = 0; sy < S; sy++)
                 for (sx = 0; sx < S; sx++) {
                     const float *p = &col[4 * ((size_t)((y - prow0) * S + sy) * W + x * S + sx)];
                     for (k = 0; k < 4; k++)
-                        acc[k] += p[k];
+                        acc[k] += wt[sy * S + sx] * p[k];
                 }
             for (k = 0; k < 4; k++) {
-                float v = acc[k] / (float)(S * S);
+                float v = acc[k] / tot;
                 if (fo)
                     fo[4 * x + k] = v;
                 if (bo)

@@ -10,6 +10,7 @@
 #ifndef UT_SRC_RAY_ISECT_H
 #define UT_SRC_RAY_ISECT_H
 #include "../core/clc.h"
+#include "../core/tent.h"
 #ifdef UT_HAVE_F64
 #ifndef UT__CL
 #include <float.h>
@@ -403,18 +404,20 @@ UT_INL ut__d3 ut__quadric_surface(UT_G const double *q, ut__d3 d, ut__d3 p)
 }
 
 /* Supersampling (not under --spd): sample a of ss across the pixel from x sits at the centre
- * of its 1/ss part; a pixel is the box mean of its ss x ss samples, summed in row order then
- * divided once. */
+ * of its 1/ss part; a pixel is the mean of its ss x ss samples weighted by the filter's
+ * w_x w_y (src/core/tent.h; box: all 1), summed in row order then divided once by the
+ * weights' total. */
 UT_INL double ut__subsample(int x, int a, int ss)
 {
     return x + (a + 0.5) / ss;
 }
 
-UT_INL void ut__acc3(double acc[3], const double c[3])
+/* acc += w c, w the sample's exact integer weight */
+UT_INL void ut__acc3(double acc[3], const double c[3], int w)
 {
-    acc[0] += c[0];
-    acc[1] += c[1];
-    acc[2] += c[2];
+    acc[0] += w * c[0];
+    acc[1] += w * c[1];
+    acc[2] += w * c[2];
 }
 
 UT_INL void ut__div3(double acc[3], int n)

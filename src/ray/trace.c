@@ -256,18 +256,20 @@ static void tile_task(void *user, size_t i, int wi)
     const job *jb = user;
     worker *w = &jb->w[wi];
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
-    int ss = jb->d->ss, x, y, a, b;
+    int ss = jb->d->ss, f = (int)jb->d->filter, tw = ut__tent_sum(f, ss), x, y, a, b;
     for (y = ty; y < ty + TILE && y < jb->d->height; y++)
         for (x = tx; x < tx + TILE && x < jb->d->width; x++) {
             double acc[3] = { 0, 0, 0 }, c[3];
             int hit = 0;
             for (b = 0; b < ss; b++)
                 for (a = 0; a < ss; a++) {
-                    hit += sample(jb, w, ut__subsample(x, a, ss), ut__subsample(y, b, ss), c);
-                    ut__acc3(acc, c);
+                    int wab = ut__tent_w(f, ss, b) * ut__tent_w(f, ss, a);
+                    hit += wab * sample(jb, w, ut__subsample(x, a, ss),
+                                        ut__subsample(y, b, ss), c);
+                    ut__acc3(acc, c, wab);
                 }
-            ut__div3(acc, ss * ss);
-            put_pixel(jb, x, y, acc, jb->d->alpha ? (double)hit / (ss * ss) : 1);
+            ut__div3(acc, tw * tw);
+            put_pixel(jb, x, y, acc, jb->d->alpha ? (double)hit / (tw * tw) : 1);
         }
 }
 
@@ -304,7 +306,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rg
     memset(&jb, 0, sizeof jb);
     jb.d = d;
     jb.img = img;
-    if (d->filter != UT__FILTER_BOX) {
+    if (ut__filter_blurs(d->filter)) {
         size_t n = (size_t)d->width * (size_t)d->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix)))
             return ut__nomem(ctx, "the tent filter's image");
@@ -324,7 +326,7 @@ ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rg
             put_pixel(&jb, x, y, c, 1);
         }
     if (jb.pix) {
-        st = ut__resolve_tent(ctx, d->width, d->height,
+        st = ut__resolve_blur(ctx, d->width, d->height,
                               d->filter,
                               jb.pix);
         for (y = 0; st == UT_OK && y < d->height; y++)
@@ -476,7 +478,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
     jb.rt = &rt;
     if ((st = workers(ctx, &jb, &rt, threads, &scratch)) != UT_OK)
         goto done;
-    if (d->filter != UT__FILTER_BOX) {
+    if (ut__filter_blurs(d->filter)) {
         size_t n = (size_t)d->width * (size_t)d->height * 4;
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix))) {
             st = ut__nomem(ctx, "the tent filter's image");
@@ -524,7 +526,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
     }
     if (st == UT_OK && jb.pix) {   /* the tent over the box-resolved pixels, as the raster */
         int x, y;
-        st = ut__resolve_tent(ctx, d->width, d->height,
+        st = ut__resolve_blur(ctx, d->width, d->height,
                               d->filter,
                               jb.pix);
         for (y = 0; st == UT_OK && y < d->height; y++)

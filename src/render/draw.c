@@ -150,7 +150,7 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
      * float buffer only for the tent filters, which need the neighbouring pixels). */
     if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
         out = (float *)(void *)img->data;
-    } else if (rd.filter == UT__FILTER_BOX) {
+    } else if (!ut__filter_blurs(rd.filter)) {
         rd.out_u8 = img->data;
     } else if (!(out = ut__calloc(ctx, (size_t)rd.w * (size_t)rd.h, 4 * sizeof(float)))) {
         st = ut__nomem(ctx, "the colour buffer");

@@ -24,7 +24,7 @@ static const name_map views[] = {
 };
 static const name_map filters[] = {
     { "box", UT_FILTER_BOX }, { "tent3", UT_FILTER_TENT3 }, { "tent5", UT_FILTER_TENT5 },
-    { NULL, 0 }
+    { "blur3", UT_FILTER_BLUR3 }, { "blur5", UT_FILTER_BLUR5 }, { NULL, 0 }
 };
 static const name_map fbs[] = {
     { "rgba8", UT_FB_FORMAT_RGBA8 }, { "rgb555", UT_FB_FORMAT_RGB555 },
@@ -181,7 +181,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
         return bad(ctx, "raster.path", o.raster.path, "enum");
     if (o.raster.supersample < 1 || o.raster.supersample > 16)
         return bad(ctx, "raster.supersample", o.raster.supersample, "1..16");
-    if ((int)o.raster.filter < 0 || o.raster.filter > UT_FILTER_TENT5)
+    if ((int)o.raster.filter < 0 || o.raster.filter > UT_FILTER_BLUR5)
         return bad(ctx, "raster.filter", o.raster.filter, "enum");
     if ((int)o.raster.bsp_root < 0 || o.raster.bsp_root > UT_BSP_ROOT_FEWEST_SPLITS)
         return bad(ctx, "raster.bsp_root", o.raster.bsp_root, "enum");

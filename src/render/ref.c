@@ -8,6 +8,7 @@
 #include "ref.h"
 #include "../core/image_impl.h"
 #include "../core/mat.h"
+#include "../core/tent.h"
 #include "../geom/geom.h"
 #include "../raster/raster.h"
 #include "../shade/shade.h"
@@ -340,16 +341,19 @@ static void draw_band(void *user, size_t band, int worker)
                 shaded++;
             }
     }
-    /* box resolve: the mean of each pixel's S x S samples */
+    /* resolve: the mean of each pixel's S x S samples weighted by the filter's w_x w_y
+     * (src/core/tent.h; box: all 1) */
     for (y = y0 / S; y < y1 / S; y++)
         for (x = 0; x < r->d.width; x++)
             for (k = 0; k < 4; k++) {
-                double acc = 0;
+                double acc = 0, tot = ut__tent_sum((int)r->d.filter, S);
                 int sx, sy;
                 for (sy = 0; sy < S; sy++)
                     for (sx = 0; sx < S; sx++)
-                        acc += col[4 * ((size_t)(y * S + sy - y0) * W + x * S + sx) + k];
-                r->out[4 * ((size_t)y * r->d.width + x) + k] = (float)(acc / (S * S));
+                        acc += ut__tent_w((int)r->d.filter, S, sy) *
+                               ut__tent_w((int)r->d.filter, S, sx) *
+                               col[4 * ((size_t)(y * S + sy - y0) * W + x * S + sx) + k];
+                r->out[4 * ((size_t)y * r->d.width + x) + k] = (float)(acc / (tot * tot));
             }
     r->shaded[band] = shaded;
     r->tests[band] = tests;
@@ -421,7 +425,7 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
     r.passes = r.tests + n_bands;
     if ((st = ut__parallel_for(ctx, threads, n_bands, draw_band, &r)) != UT_OK)
         goto done;
-    if ((st = ut__resolve_tent(ctx, d->width, d->height, d->filter, r.out)) != UT_OK)
+    if ((st = ut__resolve_blur(ctx, d->width, d->height, d->filter, r.out)) != UT_OK)
         goto done;
     if (img->format == UT_PIXEL_FORMAT_RGBA8)
         for (i = 0; i < 4 * px; i++)

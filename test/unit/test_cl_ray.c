@@ -1,7 +1,7 @@
 /* test/unit/test_cl_ray.c: --engine cl --mode ray (kernels/ray.cl) against the C ray tracer
  * (src/ray), the oracle: for SPD balls and teapot, cones and spheres under object transforms,
  * quadrics, refraction with total internal reflection, shading normals, --spd, --ss 2, the
- * tent filter and the phong-reflect / hw2 lighting, the two images agree within 1/255 on
+ * tent3 filter and the phong-reflect / hw2 lighting, the two images agree within 1/255 on
  * >= 99.9% of pixels (measured fraction and max difference printed) and every ray and test
  * count is equal.  Without an OpenCL platform each test prints "SKIP: reason" and skips. */
 #include "helpers.h"
@@ -139,8 +139,9 @@ static void test_spd_scenes(void **state)
         o.raster.supersample = 2;
         snprintf(label, sizeof label, "%s --ss 2", base);
         compare(ctx, label, sc, o, 64, 48);
+        o.raster.supersample = 3;
         o.raster.filter = UT_FILTER_TENT3;
-        snprintf(label, sizeof label, "%s --ss 2 tent3", base);
+        snprintf(label, sizeof label, "%s --ss 3 tent3", base);
         compare(ctx, label, sc, o, 64, 48);
         memset(&o, 0, sizeof o);
         o.lighting = UT_LIGHTING_PHONG_REFLECT;

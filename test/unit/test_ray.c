@@ -1,7 +1,7 @@
 /* test/unit/test_ray.c: the ray tracer (src/ray) against analytic oracles: quadratic and
  * quadric roots, sphere hit distances and normals, Snell's law and total internal
  * reflection, a Lambert-lit sphere per pixel, glass of IOR 1 as if absent, ray counts of a
- * matte scene, identical images for every accelerator and thread count, the tent filters
+ * matte scene, identical images for every accelerator and thread count, the blur filters
  * against the filtered box image, and every SPD scene rendering. */
 #include "helpers.h"
 #include "ray/ray.h"
@@ -607,10 +607,10 @@ static void test_bvh4_structure(void **state)
     ut_context_destroy(ctx);
 }
 
-/* --filter tent3 / tent5: the box-resolved image (same rays) filtered by the separable
+/* --filter blur3 / blur5: the box-resolved image (same rays) filtered by the separable
  * (1 2 1)/4 or (1 2 4 2 1)/10 over pixels, rows then columns, clamped at the borders; the
  * expected image is computed here in double from the box render. */
-static void test_tent_filters(void **state)
+static void test_blur_filters(void **state)
 {
     static const double k3[3] = { 1, 2, 1 }, k5[5] = { 1, 2, 4, 2, 1 };
     enum { W = 24, H = 20 };
@@ -629,7 +629,7 @@ static void test_tent_filters(void **state)
         const double *k = f ? k5 : k3;
         int r = f ? 2 : 1, x, y, c, i;
         double norm = f ? 10 : 4, tmp[H][W][4], worst = 0;
-        o.raster.filter = f ? UT_FILTER_TENT5 : UT_FILTER_TENT3;
+        o.raster.filter = f ? UT_FILTER_BLUR5 : UT_FILTER_BLUR3;
         tent = render(ctx, sc, &o, W, H, UT_PIXEL_FORMAT_RGBAF32, &rs);
         for (y = 0; y < H; y++)
             for (x = 0; x < W; x++)
@@ -657,7 +657,7 @@ static void test_tent_filters(void **state)
                     worst = e > worst ? e : worst;
                 }
             }
-        print_message("tent%d: max |ray - filtered box| = %.3g\n", f ? 5 : 3, worst);
+        print_message("blur%d: max |ray - filtered box| = %.3g\n", f ? 5 : 3, worst);
         assert_true(worst < 1e-6);   /* float accumulation of at most 25 terms in [0, 1] */
         assert_false(same_pixels(box, tent));
         ut_image_free(tent);
@@ -712,7 +712,7 @@ int main(void)
         cmocka_unit_test(test_accels_and_threads_identical),
         cmocka_unit_test(test_bvh_leaf_formats),
         cmocka_unit_test(test_bvh4_structure),
-        cmocka_unit_test(test_tent_filters),
+        cmocka_unit_test(test_blur_filters),
         cmocka_unit_test(test_every_spd_scene),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -184,7 +184,7 @@ static void test_clip_behind_eye(void **state)
     ut_context_destroy(ctx);
 }
 
-/* 4 x 4 samples: a pixel a quarter covered is 0.25 (box), tent3 blends its neighbours. */
+/* 4 x 4 samples: a pixel a quarter covered is 0.25 (box), blur3 blends its neighbours. */
 static void test_supersampling(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -202,7 +202,7 @@ static void test_supersampling(void **state)
     assert_true(c[0] == 1.0f);
     ut_image_free(img);
     img = render_text(ctx, text, (ut_render_opts){ .mode = UT_MODE_UNLIT, .raster.supersample = 4,
-                                                   .raster.filter = UT_FILTER_TENT3 });
+                                                   .raster.filter = UT_FILTER_BLUR3 });
     ut_image_get(img, 20, 30, c);
     assert_true(fabsf(c[0] - 0.375f) < 1e-7f);
     ut_image_get(img, 21, 30, c);

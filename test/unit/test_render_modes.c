@@ -227,7 +227,7 @@ static void test_wire_and_hidden(void **state)
 
 /* Supersampling: a vertical edge at X = 20.25 - 32 (raster 20.25).  With 4 x 4 box samples
  * (at 20.125, 20.375, ...) pixel column 20 sees 1 of 4 sample columns: 0.25 exactly; the
- * tent3 resolve then blends columns 19, 20, 21 as (1 2 1)/4: (1 + 0.5 + 0) / 4 = 0.375. */
+ * blur3 then blends columns 19, 20, 21 as (1 2 1)/4: (1 + 0.5 + 0) / 4 = 0.375. */
 static void test_supersampling(void **state)
 {
     char text[512];
@@ -253,7 +253,7 @@ static void test_supersampling(void **state)
     assert_int_equal(ut_render(ctx, sc,
                                &(ut_render_opts){ .mode = UT_MODE_UNLIT,
                                                   .raster.supersample = 4,
-                                                  .raster.filter = UT_FILTER_TENT3 },
+                                                  .raster.filter = UT_FILTER_BLUR3 },
                                img, NULL),
                      UT_OK);
     ut_image_get(img, 20, 30, c);
