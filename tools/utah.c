@@ -36,6 +36,7 @@ static const char options_text[] =
     "  --fb F               rgba8 | rgb555 | rgb565\n"
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
     "  --lighting L         phong | phong-reflect | hw2\n"
+    "  --range LO:HI        output levels LO..HI of 255 (the course's 32:230)\n"
     "  --zbits N --dither   fixed-path Z bits (16|24|32); ordered dither\n"
     "  --depth-cue          wire/hidden: line intensity falls off with depth\n"
     "  --line-offset F      hidden: slope factor of the faces' depth offset (default 1)\n"
@@ -210,13 +211,27 @@ static bool parse_xf(const char *flag, const char *v, ut_mat4d *m)
     return true;
 }
 
+/* --range LO:HI, 0 <= LO < HI <= 255 */
+static bool parse_range(const char *v, int *lo_out, int *hi_out)
+{
+    char *end = NULL;
+    long lo = v ? strtol(v, &end, 10) : -1, hi = -1;
+    if (end && *end == ':')
+        hi = strtol(end + 1, &end, 10);
+    if (!end || *end || lo < 0 || lo >= hi || hi > 255)
+        return false;
+    *lo_out = (int)lo;
+    *hi_out = (int)hi;
+    return true;
+}
+
 /* The options that take a value (as the next word, "--opt=value" or "-W640"). */
 static const char *const value_opts[] = {
     "-o", "-W", "-H", "--mode", "--visibility", "--view", "--path", "--filter", "--fb", "--hw",
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
-    "--reps", "--bpp", "--hz", "--max-memory"
+    "--reps", "--bpp", "--hz", "--max-memory", "--range"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -405,10 +420,8 @@ static int parse_args(cli *c, const argvec *av)
             if (!v)
                 return usage_error(c->cmd, "-o needs a file name%s", "");
             c->out = v;
-        } else if (!strcmp(a, "-W")) {
-            ok = parse_int(v, 1, 65536, &c->o.width);
-        } else if (!strcmp(a, "-H")) {
-            ok = parse_int(v, 1, 65536, &c->o.height);
+        } else if (!strcmp(a, "-W") || !strcmp(a, "-H")) {
+            ok = parse_int(v, 1, 65536, a[1] == 'W' ? &c->o.width : &c->o.height);
         } else if (!strcmp(a, "--subpixel-bits")) {
             ok = parse_int(v, 4, 8, &c->o.fixed.subpixel_bits);
         } else if (!strcmp(a, "--ss")) {
@@ -447,6 +460,8 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
                                    "rgbaf32 rgba8)", v ? v : "(none)");
             c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+        } else if (!strcmp(a, "--range")) {
+            ok = parse_range(v, &c->o.fb.range_lo, &c->o.fb.range_hi);
         } else if (!strcmp(a, "--max-memory")) {
             ok = parse_size(v, &c->max_memory);
         } else if (!strcmp(a, "--max-rmse")) {

@@ -70,6 +70,12 @@ typedef struct ut_fb_opts {
     ut_fb_format format;           /* 0 -> rgba8 */
     bool         dither;           /* ordered 4 x 4 dither before a 5-bit quantisation */
     ut_hw        hw;               /* 0 -> none */
+    /* The output range in 8-bit levels: each colour channel c (alpha kept) becomes
+     * (lo + clamp(c, 0, 1) (hi - lo)) / 255, on an RGBA8 target round(lo + v (hi - lo) / 255)
+     * of the byte v the render gives, before the framebuffer format; the course's "better
+     * results" range is 32, 230.  Both 0 -> 0, 255 (no mapping); hi 0 -> 255;
+     * 0 <= lo < hi <= 255. */
+    int          range_lo, range_hi;
 } ut_fb_opts;
 /* The ray tracer's choices. */
 typedef struct ut_ray_opts {

@@ -429,6 +429,17 @@ static ut_status st_render(utah_reader *r)
         o->raster.bsp_root = n ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
         return UT_OK;
     }
+    if (!strcmp(key, "range")) {          /* LO HI: the output levels (ut_fb_opts) */
+        long hi;
+        if ((st = ut__lex_long(lx, false, 0, 254, &n, "the range's low level (0..254)")) !=
+                UT_OK ||
+            (st = ut__lex_long(lx, false, n + 1, 255, &hi, "the range's high level (above the "
+                               "low one, at most 255)")) != UT_OK)
+            return st;
+        o->fb.range_lo = (int)n;
+        o->fb.range_hi = (int)hi;
+        return UT_OK;
+    }
     if (!strcmp(key, "tol"))
         return num(lx, &o->tess.tol, "the tolerance");
     if ((st = ut__lex_word(lx, false, val, sizeof val, "a value")) != UT_OK)
@@ -444,7 +455,7 @@ static ut_status st_render(utah_reader *r)
     else
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
                             "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "
-                            "depth, tess, tol, bsp-heuristic), found '%s'", key);
+                            "depth, tess, tol, bsp-heuristic, range), found '%s'", key);
     if (!ok)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a value for 'render %s', found '%s'", key,
                             val);

@@ -74,6 +74,33 @@ static void apply_fb(ut_image *img, const ut_render_opts *o)
                          o->fb.dither);
 }
 
+/* The output range (ut_fb_opts.range_lo/hi): colour channels to [lo, hi] of 255, alpha kept;
+ * bytes by round(lo + v (hi - lo) / 255) in integers, ties up. */
+static void apply_range(ut_image *img, const ut_render_opts *o)
+{
+    int lo = o->fb.range_lo, hi = o->fb.range_hi;
+    size_t n = (size_t)img->width * (size_t)img->height, i;
+    int k;
+    if (lo == 0 && hi == 255)
+        return;
+    if (img->format == UT_PIXEL_FORMAT_RGBA8) {
+        uint8_t map[256];
+        for (i = 0; i < 256; i++)
+            map[i] = (uint8_t)((2 * (255 * lo + (int)i * (hi - lo)) + 255) / 510);
+        for (i = 0; i < n; i++)
+            for (k = 0; k < 3; k++)
+                img->data[4 * i + k] = map[img->data[4 * i + k]];
+    } else {
+        float *p = (float *)(void *)img->data;
+        for (i = 0; i < n; i++)
+            for (k = 0; k < 3; k++) {
+                float c = p[4 * i + k];
+                c = c > 0 ? (c < 1 ? c : 1) : 0;   /* NaN -> 0 */
+                p[4 * i + k] = (float)((lo + (double)c * (hi - lo)) / 255);
+            }
+    }
+}
+
 /* The caller's options with the image's size (a size they set must match it). */
 static ut_status request(ut_context *ctx, const ut_render_opts *in, const ut_image *img,
                          ut_render_opts *req)
@@ -189,6 +216,8 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
             st = ut__fail(ctx, UT_ERR_CANCELLED, "ut_render: cancelled by the progress callback "
                           "at %.0f%%", 100 * pw.last);
     }
+    if (st == UT_OK)
+        apply_range(img, &f.o);
     if (st == UT_OK && f.renderer->render != ut__render_reference)
         apply_fb(img, &f.o);      /* the framebuffer format (src/hw/fmt555.c) */
     if (st == UT_OK && pw.user.fn && pw.last < 1)

@@ -129,6 +129,10 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     FILL(raster.visibility); FILL(raster.path); FILL(raster.supersample); FILL(raster.filter);
     FILL(raster.bsp_root); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
     FILL(fb.format); FILL(fb.dither); FILL(fb.hw);
+    if (!o.fb.range_lo && !o.fb.range_hi) {
+        o.fb.range_lo = s.fb.range_lo;
+        o.fb.range_hi = s.fb.range_hi;
+    }
     FILL(ray.accel); FILL(ray.depth); FILL(tess.n); FILL(engine.kind);
     if (!(o.tess.tol > 0)) o.tess.tol = s.tess.tol;
 #undef FILL
@@ -167,6 +171,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.fixed.zbits) o.fixed.zbits = 24;
     if (!o.fb.format) o.fb.format = UT_FB_FORMAT_RGBA8;
     if (!o.fb.hw) o.fb.hw = UT_HW_NONE;
+    if (!o.fb.range_hi) o.fb.range_hi = 255;
     if (!o.ray.accel) o.ray.accel = UT_ACCEL_BVH;
     if (!o.ray.depth) o.ray.depth = 5;
     if (!o.engine.kind) o.engine.kind = UT_ENGINE_CPU;
@@ -195,6 +200,11 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if ((int)o.fb.format < 0 || o.fb.format > UT_FB_FORMAT_RGB565)
         return bad(ctx, "fb.format", o.fb.format, "enum");
     if ((int)o.fb.hw < 0 || o.fb.hw > UT_HW_I860) return bad(ctx, "fb.hw", o.fb.hw, "enum");
+    if (o.fb.range_hi < 1 || o.fb.range_hi > 255)
+        return bad(ctx, "fb.range_hi", o.fb.range_hi, "1..255");
+    if (o.fb.range_lo < 0 || o.fb.range_lo >= o.fb.range_hi)
+        return ut__fail(ctx, UT_ERR_RANGE, "render option fb.range_lo = %d must be in 0..%d "
+                        "(below fb.range_hi)", o.fb.range_lo, o.fb.range_hi - 1);
     if ((int)o.ray.accel < 0 || o.ray.accel > UT_ACCEL_NONE)
         return bad(ctx, "ray.accel", o.ray.accel, "enum");
     if (o.ray.depth < 1 || o.ray.depth > UT__TRACE_DEPTH_MAX)

@@ -119,9 +119,8 @@ ut_status ut__lightfx_build(ut_context *ctx, const ut__lightenv *env, ut_vec3d a
         for (k = 0; k < (int)env->n_lights; k++) {
             const double *l = env->lights + (size_t)k * UT_LT_N;
             double ip[3] = { l[UT_LT_COLOR], l[UT_LT_COLOR + 1], l[UT_LT_COLOR + 2] };
-            double mx = fmax(ip[0], fmax(ip[1], ip[2]));
             for (c = 0; c < 3; c++) {
-                double I = hw2 && mx > 0 ? ip[c] / mx : ip[c];
+                double I = ip[c];   /* hw2 too: Ip = RGB / MAX, MAX = 1 (phong.h) */
                 cf[3 + 6 * k + c] = coef(att[k] * I * (hw2 ? 0.6 : mt[UT_MT_KD]));
                 cf[6 + 6 * k + c] = coef(att[k] * I * (hw2 ? 0.2 : mt[UT_MT_KS]));
             }

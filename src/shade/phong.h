@@ -6,8 +6,9 @@
  *   phong:         I = Ia ka C + sum f_att Ip (kd C max(0, N.L) + ks (N.H)^n), H the unit
  *                  halfway vector of L and V;
  *   phong-reflect: the same with ks (R.V)^n, R = 2 (N.L) N - L;
- *   hw2 (the course's homework 2): I = 0.2 C + sum f_att (0.6 C Ip' N.L + 0.2 Ip' (R.V)^n),
- *                  Ip' = light RGB / max(R, G, B).
+ *   hw2 (the course's homework 2): I = 0.2 C + sum f_att (0.6 C Ip N.L + 0.2 Ip (R.V)^n),
+ *                  Ip = (R/MAX, G/MAX, B/MAX) = the light's RGB, colours being stored with
+ *                  MAX = 1 (docs/rendering.md, "Lighting").
  * f_att = 1 / (c1 + c2 d + c3 d^2), at most 1 (1 when c1 = c2 = c3 = 0); kd C is a float
  * product (the material and colour are floats).  Nothing is clamped here: saturation
  * happens at output.  docs/rendering.md, "Lighting". */
@@ -134,14 +135,8 @@ UT_INL void ut__light_term(UT_G const double *l, UT_G const double *m, int model
     if (!(ndl > 0))
         return;
     if (model == UT_LM_HW2) {
-        double mx = fmax(ir, fmax(ig, ib));
         ut__d3 R = ut__v3(2 * ndl * N.x - L.x, 2 * ndl * N.y - L.y, 2 * ndl * N.z - L.z);
         double rv = ut__v3_dot(R, V);
-        if (mx > 0) {
-            ir /= mx;
-            ig /= mx;
-            ib /= mx;
-        }
         spec = rv > 0 ? 0.2 * ut__spow(rv, shine) : 0;
         rgb[0] += att * (0.6 * C.x * ir * ndl + spec * ir);
         rgb[1] += att * (0.6 * C.y * ig * ndl + spec * ig);

@@ -20,6 +20,9 @@ expect_exit 2 "$UTAH" render scenes/cube.utah -o "$T/o.xyz"; expect_err "unknown
 expect_exit 2 "$UTAH" render scenes/cube.utah;              expect_err "needs -o"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --ss 0; expect_err "--ss"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --mode sideways; expect_err "--mode"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --range 230:32; expect_err "--range"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --range 32; expect_err "--range"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --filter tent7; expect_err "blur3"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --frobnicate
 expect_exit 2 "$UTAH" nosuchcommand
 # unwritable output: a missing directory

@@ -1,9 +1,11 @@
 /* test/unit/test_lighting.c: the illumination models against hand-computed values:
  * ambient, diffuse, attenuation (1/d^2 form and the clamped c1 + c2 d + c3 d^2 form),
- * halfway and mirror specular, several coloured lights, the hw2 preset, lights behind. */
+ * halfway and mirror specular, several coloured lights, the hw2 formula as the course writes
+ * it (also rendered on the float, fixed and reference paths), lights behind. */
 #include "helpers.h"
 #include "shade/shade.h"
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 static ut_light point(double x, double y, double z, float r, float g, float b)
@@ -106,10 +108,11 @@ static void test_several_lights(void **state)
 }
 
 /* hw2: I = 0.2 Ia + 0.6 Ia Ip (N.L) + 0.2 Ip cos^n(alpha), Ia the object colour,
- * Ip = light RGB / max(R, G, B), alpha between R and V. */
+ * Ip = (R/MAX, G/MAX, B/MAX) with MAX = 1 (colours are stored in [0, 1]), alpha between R
+ * and V: a light at half intensity gives half the diffuse and specular terms. */
 static void test_hw2(void **state)
 {
-    ut_light l = point(0, 3, 4, 0.5f, 0.25f, 0.125f);     /* Ip = (1, 0.5, 0.25) */
+    ut_light l = point(0, 3, 4, 0.5f, 0.25f, 0.125f);     /* Ip = (0.5, 0.25, 0.125) */
     lenv env = { &l, 1, 7, UT_LIGHTING_HW2 };       /* Ia of the scene is ignored */
     ut_material m = ut_material_default();
     ut_vec3f C = { 0.8f, 0.6f, 0.4f };
@@ -118,9 +121,48 @@ static void test_hw2(void **state)
     (void)state;
     m.shine = (float)n;
     eval(&env, &m, C, ut_v3d(0, 0, 0), ut_v3d(0, 0, 1), ut_v3d(0, 0, 1), out);
-    near(out[0], 0.2 * 0.8 + 0.6 * 0.8 * 1 * ndl + 0.2 * 1 * pow(rv, n), "hw2 red");
-    near(out[1], 0.2 * 0.6 + 0.6 * 0.6 * 0.5 * ndl + 0.2 * 0.5 * pow(rv, n), "hw2 green");
-    near(out[2], 0.2 * 0.4 + 0.6 * 0.4 * 0.25 * ndl + 0.2 * 0.25 * pow(rv, n), "hw2 blue");
+    near(out[0], 0.2 * 0.8 + 0.6 * 0.8 * 0.5 * ndl + 0.2 * 0.5 * pow(rv, n), "hw2 red");
+    near(out[1], 0.2 * 0.6 + 0.6 * 0.6 * 0.25 * ndl + 0.2 * 0.25 * pow(rv, n), "hw2 green");
+    near(out[2], 0.2 * 0.4 + 0.6 * 0.4 * 0.125 * ndl + 0.2 * 0.125 * pow(rv, n), "hw2 blue");
+}
+
+/* The hw2 formula through every raster path: a flat white-lit square facing an orthographic
+ * eye, a directional light along the view (N.L = R.V = 1), C = (0.8, 0.6, 0.4),
+ * Ip = (0.5, 0.25, 0.125): I = 0.2 C + 0.6 C Ip + 0.2 Ip; then the light at full intensity
+ * (1, 0.5, 0.25) gives its own, brighter value.  The fixed path within one 8-bit step. */
+static void test_hw2_rendered(void **state)
+{
+    static const ut_path paths[3] = { UT_PATH_FLOAT, UT_PATH_FIXED, UT_PATH_REF };
+    static const double C[3] = { 0.8, 0.6, 0.4 }, Ip[3] = { 0.5, 0.25, 0.125 };
+    ut_context *ctx = th_ctx();
+    int p, scale, k;
+    (void)state;
+    for (scale = 1; scale <= 2; scale++)
+        for (p = 0; p < 3; p++) {
+            ut_render_opts o = { .mode = UT_MODE_FLAT, .lighting = UT_LIGHTING_HW2 };
+            char text[512];
+            ut_image *img;
+            float c[4];
+            snprintf(text, sizeof text, "size 16 16\nbackground 0 0 0\ncamera from 0 0 10 at 0 0 "
+                     "0 up 0 1 0 ortho 16 hither 1 yon 100\nlight directional 0 0 -1 color %g %g "
+                     "%g\nmaterial m color 0.8 0.6 0.4 shine 8\ntriangle -6 -6 0 6 -6 0 6 6 0\n"
+                     "triangle -6 -6 0 6 6 0 -6 6 0\n", scale * Ip[0], scale * Ip[1],
+                     scale * Ip[2]);
+            o.raster.path = paths[p];
+            img = th_render(ctx, text, &o, NULL);
+            assert_non_null(img);
+            ut_image_get(img, 8, 8, c);
+            for (k = 0; k < 3; k++) {
+                double want = 0.2 * C[k] + 0.6 * C[k] * scale * Ip[k] + 0.2 * scale * Ip[k];
+                double tol = paths[p] == UT_PATH_FIXED ? 1.0 / 255 : 1e-6;
+                if (fabs(c[k] - want) > tol)
+                    print_message("path %d scale %d channel %d: %.7g, want %.7g\n", p, scale, k,
+                                  c[k], want);
+                assert_true(fabs(c[k] - want) <= tol);
+            }
+            ut_image_free(img);
+        }
+    ut_context_destroy(ctx);
 }
 
 int main(void)
@@ -129,6 +171,7 @@ int main(void)
         cmocka_unit_test(test_phong_terms),
         cmocka_unit_test(test_several_lights),
         cmocka_unit_test(test_hw2),
+        cmocka_unit_test(test_hw2_rendered),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
