@@ -382,9 +382,11 @@ static const ss_row ss_tent[] = {
     { 8, UT_FILTER_TENT3, "tent3" },
 };
 
-/* rows[0..n) on the 10k teapot, each with its RMSE against --ss 16 with ref_filter */
-static int ss_rows(bench_ctx *b, ut_context *ctx, ut_filter ref_filter, const ss_row *rows,
-                   size_t n)
+/* rows[0..n) on the 10k teapot, each with its RMSE against the reference: exact area
+ * coverage (--aa area; then first a row of its own time, with its RMSE against --ss 16
+ * box), or --ss 16 with ref_filter */
+static int ss_rows(bench_ctx *b, ut_context *ctx, bool area, ut_filter ref_filter,
+                   const ss_row *rows, size_t n)
 {
     ut_scene *sc = bench_teapot(ctx, 256, 256, 13);
     ut_image *ref = NULL, *img = NULL;
@@ -393,12 +395,25 @@ static int ss_rows(bench_ctx *b, ut_context *ctx, ut_filter ref_filter, const ss
     size_t k;
     int rc = 1;
     o.mode = UT_MODE_GOURAUD;
-    o.raster.supersample = 16;
-    o.raster.filter = ref_filter;
+    o.raster.supersample = area ? 1 : 16;
+    o.raster.filter = area ? UT_FILTER_BOX : ref_filter;
+    o.raster.aa = area ? UT_AA_AREA : UT_AA_SAMPLES;
     if (!sc || ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &ref) != UT_OK ||
         ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK ||
         ut_render(ctx, sc, &o, ref, &st) != UT_OK)
         goto done;
+    if (area) {
+        ut_diff d;
+        bench_result r = time_render(b, ctx, sc, o, ref, &st);
+        ut_render_opts o16 = o;
+        o16.raster.aa = UT_AA_SAMPLES;
+        o16.raster.supersample = 16;
+        if (ut_render(ctx, sc, &o16, img, &st) != UT_OK || ut_image_diff(img, ref, &d) != UT_OK)
+            goto done;
+        bench_row(b, "supersample", "--aa area (rmse: --ss 16 box)", r, 256.0 * 256 / 1e6,
+                  "Mpix/s", d.rmse_all, "rmse");
+        o.raster.aa = UT_AA_SAMPLES;
+    }
     for (k = 0; k < n; k++) {
         ut_diff d;
         char label[96];
@@ -524,12 +539,13 @@ int main(int argc, char **argv)
         }
     }
 
-    bench_header("raster: supersampling, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 box");
-    if (ss_rows(&b, ctx, UT_FILTER_BOX, ss_all, sizeof ss_all / sizeof ss_all[0]) != 0)
+    bench_header("raster: supersampling, teapot 10k tris 256^2 gouraud, RMSE vs exact area");
+    if (ss_rows(&b, ctx, true, UT_FILTER_BOX, ss_all, sizeof ss_all / sizeof ss_all[0]) != 0)
         return 1;
     /* a weighted filter converges to its own continuous kernel, not to the box area */
     bench_header("raster: tent filters, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 tent3");
-    if (ss_rows(&b, ctx, UT_FILTER_TENT3, ss_tent, sizeof ss_tent / sizeof ss_tent[0]) != 0)
+    if (ss_rows(&b, ctx, false, UT_FILTER_TENT3, ss_tent, sizeof ss_tent / sizeof ss_tent[0]) !=
+        0)
         return 1;
     ut_context_destroy(ctx);
     return 0;

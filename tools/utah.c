@@ -33,6 +33,7 @@ static const char options_text[] =
     "  --subpixel-bits N    fixed path snapping (4..8)\n"
     "  --ss N --filter F    N x N supersampling; box | tent3 | tent5 (weights over a pixel's\n"
     "                       own samples) | blur3 | blur5 (box, then a blur over pixels)\n"
+    "  --aa area            exact visible area per pixel (unlit, flat, gouraud)\n"
     "  --fb F               rgba8 | rgb555 | rgb565\n"
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
     "  --lighting L         phong | phong-reflect | hw2\n"
@@ -231,7 +232,7 @@ static const char *const value_opts[] = {
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
-    "--reps", "--bpp", "--hz", "--max-memory", "--range"
+    "--reps", "--bpp", "--hz", "--max-memory", "--range", "--aa"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -393,6 +394,7 @@ static int parse_args(cli *c, const argvec *av)
         ENUM_OPT("--view", ut_view_parse, view, "object camera")
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
         ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5 blur3 blur5")
+        ENUM_OPT("--aa", ut_aa_parse, raster.aa, "samples area")
         ENUM_OPT("--fb", ut_fb_format_parse, fb.format, "rgba8 rgb555 rgb565")
         ENUM_OPT("--hw", ut_hw_parse, fb.hw, "none tms34020 sgi-gtx i860")
         ENUM_OPT("--lighting", ut_lighting_parse, lighting, "phong phong-reflect hw2")
@@ -448,10 +450,9 @@ static int parse_args(cli *c, const argvec *av)
             int dv;
             ok = parse_int(v, 0, 63, &dv);      /* numbered from 0 as info --devices lists */
             c->o.engine.cl_device = dv + 1;
-        } else if (!strcmp(a, "--threads")) {
-            ok = parse_int(v, 1, 256, &c->o.threads);
-        } else if (!strcmp(a, "--depth")) {
-            ok = parse_int(v, 1, 64, &c->o.ray.depth);
+        } else if (!strcmp(a, "--threads") || !strcmp(a, "--depth")) {   /* 1..256, 1..64 */
+            ok = a[2] == 't' ? parse_int(v, 1, 256, &c->o.threads)
+                             : parse_int(v, 1, 64, &c->o.ray.depth);
         } else if (!strcmp(a, "--line-offset")) {
             ok = parse_num(v, &c->line_offset) && c->line_offset > 0 && c->line_offset <= 1000;
             c->o.lines.offset = (float)c->line_offset;
@@ -626,6 +627,9 @@ static int run(argvec *av)
         return cmd_bench(av->n, av->v);
     if ((rc = parse_args(&c, av)) != 0)
         return rc;
+    if (c.o.raster.aa == UT_AA_AREA && (c.o.raster.supersample > 1 || c.o.raster.filter))
+        return usage_error(c.cmd, "--aa area integrates each pixel exactly: drop --ss and "
+                           "--filter (or use them without --aa area)%s", "");
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
     desc.max_memory = c.max_memory;

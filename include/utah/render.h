@@ -19,6 +19,9 @@ typedef enum ut_visibility {
     UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP
 } ut_visibility;
 typedef enum ut_path { UT_PATH_DEFAULT = 0, UT_PATH_FLOAT, UT_PATH_FIXED, UT_PATH_REF } ut_path;
+/* samples: the --ss N x N samples and --filter; area: each pixel the exact area of the
+ * visible triangle pieces in it (unlit, flat, gouraud; docs/rendering.md) */
+typedef enum ut_aa { UT_AA_DEFAULT = 0, UT_AA_SAMPLES, UT_AA_AREA } ut_aa;
 /* how a pixel's N x N samples become its colour: box, their mean; tent3 / tent5, their mean
  * weighted by a separable tent over the pixel's own samples, (1 2 1) x (1 2 1) / 16 at N = 3,
  * (1 2 4 2 1) x (1 2 4 2 1) / 100 for tent5 at N = 5, min(i + 1, N - i) per axis at other N
@@ -54,6 +57,7 @@ typedef struct ut_raster_opts {
     bool          perspective_color; /* gouraud: perspective-correct colours (default: screen-
                                         linear plane equations, c = Ax + By + C, as Gouraud) */
     ut_bsp_root   bsp_root;        /* 0 -> first */
+    ut_aa         aa;              /* 0 -> samples */
 } ut_raster_opts;
 /* The fixed-point path's precision. */
 typedef struct ut_fixed_opts {
@@ -151,6 +155,7 @@ bool ut_visibility_parse(const char *s, ut_visibility *out);
 bool ut_path_parse(const char *s, ut_path *out);
 bool ut_view_parse(const char *s, ut_view *out);
 bool ut_filter_parse(const char *s, ut_filter *out);
+bool ut_aa_parse(const char *s, ut_aa *out);               /* "samples", "area" */
 bool ut_fb_format_parse(const char *s, ut_fb_format *out);
 bool ut_bsp_root_parse(const char *s, ut_bsp_root *out);   /* "first", "fewest-splits" */
 bool ut_hw_parse(const char *s, ut_hw *out);

@@ -449,13 +449,14 @@ static ut_status st_render(utah_reader *r)
     else if (!strcmp(key, "view")) ok = ut_view_parse(val, &o->view);
     else if (!strcmp(key, "path")) ok = ut_path_parse(val, &o->raster.path);
     else if (!strcmp(key, "filter")) ok = ut_filter_parse(val, &o->raster.filter);
+    else if (!strcmp(key, "aa")) ok = ut_aa_parse(val, &o->raster.aa);
     else if (!strcmp(key, "fb")) ok = ut_fb_format_parse(val, &o->fb.format);
     else if (!strcmp(key, "lighting")) ok = ut_lighting_parse(val, &o->lighting);
     else if (!strcmp(key, "accel")) ok = ut_accel_parse(val, &o->ray.accel);
     else
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
-                            "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "
-                            "depth, tess, tol, bsp-heuristic, range), found '%s'", key);
+                            "path, subpixel-bits, ss, filter, aa, fb, lighting, zbits, dither, "
+                            "accel, depth, tess, tol, bsp-heuristic, range), found '%s'", key);
     if (!ok)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a value for 'render %s', found '%s'", key,
                             val);

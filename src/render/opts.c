@@ -26,6 +26,9 @@ static const name_map filters[] = {
     { "box", UT_FILTER_BOX }, { "tent3", UT_FILTER_TENT3 }, { "tent5", UT_FILTER_TENT5 },
     { "blur3", UT_FILTER_BLUR3 }, { "blur5", UT_FILTER_BLUR5 }, { NULL, 0 }
 };
+static const name_map aas[] = {
+    { "samples", UT_AA_SAMPLES }, { "area", UT_AA_AREA }, { NULL, 0 }
+};
 static const name_map fbs[] = {
     { "rgba8", UT_FB_FORMAT_RGBA8 }, { "rgb555", UT_FB_FORMAT_RGB555 },
     { "rgb565", UT_FB_FORMAT_RGB565 }, { NULL, 0 }
@@ -81,6 +84,7 @@ PARSER(ut_path_parse, ut_path, paths)
 PARSER(ut_view_parse, ut_view, views)
 PARSER(ut_filter_parse, ut_filter, filters)
 PARSER(ut_fb_format_parse, ut_fb_format, fbs)
+PARSER(ut_aa_parse, ut_aa, aas)
 PARSER(ut_bsp_root_parse, ut_bsp_root, bsp_roots)
 PARSER(ut_hw_parse, ut_hw, hws)
 PARSER(ut_lighting_parse, ut_lighting, lightings)
@@ -127,7 +131,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
 #define FILL(f) if (!o.f) o.f = s.f
     FILL(mode); FILL(view); FILL(lighting);
     FILL(raster.visibility); FILL(raster.path); FILL(raster.supersample); FILL(raster.filter);
-    FILL(raster.bsp_root); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
+    FILL(raster.bsp_root); FILL(raster.aa); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
     FILL(fb.format); FILL(fb.dither); FILL(fb.hw);
     if (!o.fb.range_lo && !o.fb.range_hi) {
         o.fb.range_lo = s.fb.range_lo;
@@ -167,6 +171,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.raster.supersample) o.raster.supersample = 1;
     if (!o.raster.filter) o.raster.filter = UT_FILTER_BOX;
     if (!o.raster.bsp_root) o.raster.bsp_root = UT_BSP_ROOT_FIRST;
+    if (!o.raster.aa) o.raster.aa = UT_AA_SAMPLES;
     if (!o.fixed.subpixel_bits) o.fixed.subpixel_bits = 8;
     if (!o.fixed.zbits) o.fixed.zbits = 24;
     if (!o.fb.format) o.fb.format = UT_FB_FORMAT_RGBA8;
@@ -190,6 +195,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
         return bad(ctx, "raster.filter", o.raster.filter, "enum");
     if ((int)o.raster.bsp_root < 0 || o.raster.bsp_root > UT_BSP_ROOT_FEWEST_SPLITS)
         return bad(ctx, "raster.bsp_root", o.raster.bsp_root, "enum");
+    if ((int)o.raster.aa < 0 || o.raster.aa > UT_AA_AREA)
+        return bad(ctx, "raster.aa", o.raster.aa, "enum");
     if (o.fixed.subpixel_bits < 4 || o.fixed.subpixel_bits > 8)
         return bad(ctx, "fixed.subpixel_bits", o.fixed.subpixel_bits, "4..8");
     if (o.fixed.zbits != 16 && o.fixed.zbits != 24 && o.fixed.zbits != 32)

@@ -28,6 +28,8 @@ static const char *refuse_cl(const ut_render_opts *o)
                "wire and hidden draw lines on --engine cpu";
     if (o->raster.path == UT_PATH_REF)
         return "--path ref is the CPU's double-precision oracle: use --engine cpu";
+    if (o->raster.aa == UT_AA_AREA)
+        return "--aa area is computed in double on the CPU: use --engine cpu";
     return NULL;
 }
 
@@ -36,6 +38,9 @@ static const char *refuse_any(const ut_render_opts *o)
 {
     if (o->mode == UT_MODE_RAY && o->fb.hw != UT_HW_NONE)
         return "--hw models raster hardware: use a raster mode, not --mode ray";
+    if (o->mode == UT_MODE_RAY && o->raster.aa == UT_AA_AREA)
+        return "--aa area is for the raster modes unlit, flat and gouraud: ray mode "
+               "anti-aliases with --ss N";
     if (o->raster.visibility != UT_VISIBILITY_ZBUFFER && o->mode == UT_MODE_HIDDEN)
         return "--mode hidden tests its lines against a Z-buffer of the faces: use "
                "--visibility zbuffer";
@@ -61,6 +66,26 @@ static const char *refuse_reference(const ut_render_opts *o)
     return NULL;
 }
 
+/* src/render/area.c: exact area coverage */
+static const char *refuse_area(const ut_render_opts *o)
+{
+    if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT && o->mode != UT_MODE_GOURAUD)
+        return "--aa area integrates colours that are constant or screen-linear over a "
+               "triangle: use --mode unlit, flat or gouraud, or --ss N for the others";
+    if (o->raster.perspective_color)
+        return "--aa area integrates screen-linear gouraud colours: drop perspective colours "
+               "or use --ss N";
+    if (o->raster.path == UT_PATH_FIXED)
+        return "--aa area is exact in double: use --path float (the default) or ref";
+    if (o->raster.visibility != UT_VISIBILITY_ZBUFFER)
+        return "--aa area resolves visibility exactly within each pixel: drop --visibility";
+    if (o->raster.supersample != 1 || o->raster.filter != UT_FILTER_BOX)
+        return "--aa area integrates each pixel exactly: drop --ss and --filter";
+    if (o->fb.format > UT_FB_FORMAT_RGBA8 || o->fb.hw != UT_HW_NONE)
+        return "--aa area renders plain RGBA: no --fb or --hw";
+    return NULL;
+}
+
 /* src/raster/fixed*.c */
 static const char *refuse_fixed(const ut_render_opts *o)
 {
@@ -82,6 +107,7 @@ static const ut__renderer renderers[] = {
     { "raster-fixed", UT_ENGINE_CPU, refuse_fixed, ut__render_raster },
     { "raster-fixed", UT_ENGINE_CL, refuse_fixed, ut__render_raster },
     { "reference", UT_ENGINE_CPU, refuse_reference, ut__render_reference },
+    { "area", UT_ENGINE_CPU, refuse_area, ut__render_reference },
     { "ray", UT_ENGINE_CPU, refuse_nothing, ut__render_ray_cpu },
     { "ray", UT_ENGINE_CL, refuse_nothing, ut__render_ray_cl },
 };
@@ -89,6 +115,7 @@ static const ut__renderer renderers[] = {
 static const char *kind_of(const ut_render_opts *o)
 {
     return o->mode == UT_MODE_RAY                 ? "ray"
+           : o->raster.aa == UT_AA_AREA           ? "area"
            : o->raster.path == UT_PATH_REF        ? "reference"
            : o->raster.path == UT_PATH_FIXED      ? "raster-fixed"
                                                   : "raster-float";
@@ -272,7 +299,8 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     for (i = 0; sc && i < sc->n_materials; i++)
         f->textured |= ut_scene_material_texture(sc, i) >= 0;
     f->textured &= triangle_mode(o->mode) || o->mode == UT_MODE_RAY;
-    if (o->mode != UT_MODE_RAY && o->raster.path != UT_PATH_REF) {
+    if (o->mode != UT_MODE_RAY && o->raster.path != UT_PATH_REF &&
+        o->raster.aa != UT_AA_AREA) {
         plan_raster(sc, f);
         if (f->immediate && ut__test_off(ctx, "immediate"))
             f->immediate = false;
@@ -282,6 +310,10 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
              o->raster.path == UT_PATH_FIXED)
         f->why_unsupported = "--path fixed draws no textures yet: use --path float";
+    else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
+             o->raster.aa == UT_AA_AREA)
+        f->why_unsupported = "--aa area does not sample textures: use --ss N for a textured "
+                             "scene";
     else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
              o->raster.path == UT_PATH_REF)
         f->why_unsupported = "--path ref does not sample textures: use --path float for a "
@@ -301,7 +333,7 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     p->renderer = f->renderer ? f->renderer->name : kind_of(o);
     /* wire needs no depth; painter and BSP draw in order (no Z-buffer) */
     p->zbuffer = o->mode != UT_MODE_RAY && o->mode != UT_MODE_WIRE &&
-                 o->raster.visibility == UT_VISIBILITY_ZBUFFER;
+                 o->raster.visibility == UT_VISIBILITY_ZBUFFER && o->raster.aa != UT_AA_AREA;
     p->lighting = o->mode == UT_MODE_FLAT || o->mode == UT_MODE_GOURAUD ||
                   o->mode == UT_MODE_PHONG || o->mode == UT_MODE_RAY;
     p->lights_used = p->lighting ? (sc && sc->n_lights ? sc->n_lights : 1) : 0;

@@ -15,17 +15,11 @@
 #include <math.h>
 #include <string.h>
 
-#define NA   6                /* attributes: gouraud colour (3), phong normal + position (6) */
+#define NA   UT__REF_NA
 #define BAND 8                /* output rows per work item */
 
 typedef struct cv { double p[4], a[NA]; } cv;             /* a clip-space vertex */
-
-typedef struct tri {                                      /* a screen-space triangle */
-    double x[3], y[3], z[3], iw[3], a[3][NA];             /* x, y in samples */
-    double rgba[4];
-    const double *m;                                      /* material record (shade.h) */
-    int    x0, y0, x1, y1;                                /* sample bounding box */
-} tri;
+typedef ut__ref_tri tri;                                  /* a screen-space triangle */
 
 typedef struct ref {
     ut_context     *ctx;
@@ -182,7 +176,9 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
         t->y0 = loy <= 0.5 ? 0 : (int)fmin(ceil(loy - 0.5), H);
         t->x1 = hix >= W - 0.5 ? W - 1 : (int)fmax(floor(hix - 0.5), -1);
         t->y1 = hiy >= H - 0.5 ? H - 1 : (int)fmax(floor(hiy - 0.5), -1);
-        if (t->x0 <= t->x1 && t->y0 <= t->y1 && isfinite(lox + hix + loy + hiy))
+        /* --aa area keeps every triangle that meets the image, sample or not */
+        if ((r->d.area ? lox < W && hix > 0 && loy < H && hiy > 0
+                       : t->x0 <= t->x1 && t->y0 <= t->y1) && isfinite(lox + hix + loy + hiy))
             r->n++;
     }
     return UT_OK;
@@ -385,6 +381,39 @@ static ut_status setup_camera(ref *r)
                              r->sc->n_materials, r->sc->ambient, r->d.lighting);
 }
 
+/* --aa area: the triangles' exact visible areas (area.c) over the background. */
+static ut_status draw_area(ref *r, ut_image *img, ut_raster_stats *stats, ut__report *rep)
+{
+    const ut_vec3f *bg = &r->sc->background;
+    double sky[3] = { 20 / 255.0, 92 / 255.0, 192 / 255.0 }, b[4];
+    size_t px = (size_t)r->d.width * (size_t)r->d.height, i;
+    double t1 = ut__now_ms();
+    ut__area *a = NULL;
+    float *out = img->format == UT_PIXEL_FORMAT_RGBAF32 ? (float *)(void *)img->data
+                                                         : ut__alloc_array(r->ctx, px * 4,
+                                                                           sizeof *out);
+    ut_status st;
+    b[0] = r->d.alpha ? 0 : r->sc->has_background ? bg->x : (float)sky[0];
+    b[1] = r->d.alpha ? 0 : r->sc->has_background ? bg->y : (float)sky[1];
+    b[2] = r->d.alpha ? 0 : r->sc->has_background ? bg->z : (float)sky[2];
+    b[3] = r->d.alpha ? 0 : 1;
+    if (!out)
+        return ut__nomem(r->ctx, "the area coverage image");
+    if ((st = ut__area_new(r->ctx, r->d.mode == UT_MODE_GOURAUD, &a)) == UT_OK)
+        st = ut__area_draw(a, r->t, r->n, r->d.width, r->d.height, b, out, stats);
+    if (st == UT_OK && img->format == UT_PIXEL_FORMAT_RGBA8)
+        for (i = 0; i < 4 * px; i++)
+            img->data[i] = ut__unorm8(out[i]);
+    stats->triangles_drawn = r->n;
+    rep->render_ms = ut__now_ms() - t1;
+    rep->bytes_allocated = r->cap * sizeof *r->t +
+                           (img->format == UT_PIXEL_FORMAT_RGBA8 ? px * 4 * sizeof(float) : 0);
+    if (img->format != UT_PIXEL_FORMAT_RGBAF32)
+        ut__free(r->ctx, out);
+    ut__area_free(a);
+    return st;
+}
+
 /* Kept across renders (ut__keep_take / ut__keep_give): the screen triangles. */
 static const ut__keep_tag keep_tris = { "the reference path's triangles" };
 
@@ -411,6 +440,10 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
     t1 = ut__now_ms();
     rep->setup_ms = t1 - t0;
     px = (size_t)d->width * (size_t)d->height;
+    if (d->area) {
+        st = draw_area(&r, img, stats, rep);
+        goto done;
+    }
     r.band_samples = (size_t)d->width * d->ss * BAND * d->ss;
     r.col = ut__alloc_array(ctx, r.band_samples * 4 * (size_t)threads, sizeof *r.col);
     r.dep = ut__alloc_array(ctx, r.band_samples * (size_t)threads, sizeof *r.dep);

@@ -23,6 +23,9 @@ expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --mode sideways; expect_er
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --range 230:32; expect_err "--range"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --range 32; expect_err "--range"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --filter tent7; expect_err "blur3"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --aa area --ss 3; expect_err "drop --ss"
+expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --aa area --mode phong; expect_err "unlit, flat or gouraud"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --aa exact; expect_err "samples area"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --frobnicate
 expect_exit 2 "$UTAH" nosuchcommand
 # unwritable output: a missing directory

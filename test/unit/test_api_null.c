@@ -360,6 +360,7 @@ static void test_parse(void **state)
     PARSE_NULL(ut_path_parse, ut_path, "fixed");
     PARSE_NULL(ut_view_parse, ut_view, "object");
     PARSE_NULL(ut_filter_parse, ut_filter, "box");
+    PARSE_NULL(ut_aa_parse, ut_aa, "area");
     PARSE_NULL(ut_fb_format_parse, ut_fb_format, "rgb555");
     PARSE_NULL(ut_bsp_root_parse, ut_bsp_root, "first");
     PARSE_NULL(ut_hw_parse, ut_hw, "none");
