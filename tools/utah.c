@@ -33,10 +33,13 @@ static const char options_text[] =
     "  --view object|camera which of the scene's two views\n"
     "  --path float|fixed|ref   number path\n"
     "  --subpixel-bits N    fixed path snapping (4..8)\n"
-    "  --ss N --filter F    N x N supersampling; box | tent3 | tent5\n"
+    "  --ss N --filter F    N x N supersampling; box | tent3 | tent5 (weights over a pixel's\n"
+    "                       own samples) | blur3 | blur5 (box, then a blur over pixels)\n"
+    "  --aa area            exact visible area per pixel (unlit, flat, gouraud)\n"
     "  --fb F               rgba8 | rgb555 | rgb565\n"
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
     "  --lighting L         phong | phong-reflect | hw2\n"
+    "  --range LO:HI        output levels LO..HI of 255 (the course's 32:230)\n"
     "  --zbits N --dither   fixed-path Z bits (16|24|32); ordered dither\n"
     "  --depth-cue          wire/hidden: line intensity falls off with depth\n"
     "  --line-offset F      hidden: slope factor of the faces' depth offset (default 1)\n"
@@ -223,13 +226,28 @@ static bool parse_xf(const char *flag, const char *v, ut_mat4d *m)
     return true;
 }
 
+/* --range LO:HI, 0 <= LO < HI <= 255 */
+static bool parse_range(const char *v, int *lo_out, int *hi_out)
+{
+    char *end = NULL;
+    long lo = v ? strtol(v, &end, 10) : -1, hi = -1;
+    if (end && *end == ':')
+        hi = strtol(end + 1, &end, 10);
+    if (!end || *end || lo < 0 || lo >= hi || hi > 255)
+        return false;
+    *lo_out = (int)lo;
+    *hi_out = (int)hi;
+    return true;
+}
+
 /* The options that take a value (as the next word, "--opt=value" or "-W640"). */
 static const char *const value_opts[] = {
     "-o", "-W", "-H", "--mode", "--visibility", "--view", "--path", "--filter", "--fb", "--hw",
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
-    "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps"
+    "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
+    "--range", "--aa"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -408,7 +426,8 @@ static int parse_args(cli *c, const argvec *av)
         ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, "zbuffer painter bsp")
         ENUM_OPT("--view", ut_view_parse, view, "object camera")
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
-        ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5")
+        ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5 blur3 blur5")
+        ENUM_OPT("--aa", ut_aa_parse, raster.aa, "samples area")
         ENUM_OPT("--fb", ut_fb_format_parse, fb.format, "rgba8 rgb555 rgb565")
         ENUM_OPT("--hw", ut_hw_parse, fb.hw, "none tms34020 sgi-gtx i860")
         ENUM_OPT("--lighting", ut_lighting_parse, lighting, "phong phong-reflect hw2")
@@ -432,10 +451,8 @@ static int parse_args(cli *c, const argvec *av)
             if (!v)
                 return usage_error(c->cmd, "-o needs a file name%s", "");
             c->out = v;
-        } else if (!strcmp(a, "-W")) {
-            ok = parse_int(v, 1, 65536, &c->o.width);
-        } else if (!strcmp(a, "-H")) {
-            ok = parse_int(v, 1, 65536, &c->o.height);
+        } else if (!strcmp(a, "-W") || !strcmp(a, "-H")) {
+            ok = parse_int(v, 1, 65536, a[1] == 'W' ? &c->o.width : &c->o.height);
         } else if (!strcmp(a, "--subpixel-bits")) {
             ok = parse_int(v, 4, 8, &c->o.fixed.subpixel_bits);
         } else if (!strcmp(a, "--ss")) {
@@ -462,10 +479,9 @@ static int parse_args(cli *c, const argvec *av)
             int dv;
             ok = parse_int(v, 0, 63, &dv);      /* numbered from 0 as info --devices lists */
             c->o.engine.cl_device = dv + 1;
-        } else if (!strcmp(a, "--threads")) {
-            ok = parse_int(v, 1, 256, &c->o.threads);
-        } else if (!strcmp(a, "--depth")) {
-            ok = parse_int(v, 1, 64, &c->o.ray.depth);
+        } else if (!strcmp(a, "--threads") || !strcmp(a, "--depth")) {   /* 1..256, 1..64 */
+            ok = a[2] == 't' ? parse_int(v, 1, 256, &c->o.threads)
+                             : parse_int(v, 1, 64, &c->o.ray.depth);
         } else if (!strcmp(a, "--line-offset")) {
             ok = parse_num(v, &c->line_offset) && c->line_offset > 0 && c->line_offset <= 1000;
             c->o.lines.offset = (float)c->line_offset;
@@ -474,6 +490,8 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
                                    "rgbaf32 rgba8)", v ? v : "(none)");
             c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+        } else if (!strcmp(a, "--range")) {
+            ok = parse_range(v, &c->o.fb.range_lo, &c->o.fb.range_hi);
         } else if (!strcmp(a, "--max-memory")) {
             ok = parse_size(v, &c->max_memory);
         } else if (!strcmp(a, "--max-rmse")) {
@@ -639,6 +657,9 @@ static int run(argvec *av)
         return cmd_bench(av->n, av->v);
     if (strcmp(c.cmd, "stitch") && (rc = parse_args(&c, av)) != 0)
         return rc;
+    if (c.o.raster.aa == UT_AA_AREA && (c.o.raster.supersample > 1 || c.o.raster.filter))
+        return usage_error(c.cmd, "--aa area integrates each pixel exactly: drop --ss and "
+                           "--filter (or use them without --aa area)%s", "");
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
     desc.max_memory = c.max_memory;

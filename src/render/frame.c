@@ -26,6 +26,7 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
     d.tol = f->o.tess.tol;
     d.threads = f->o.threads;
     d.alpha = f->o.alpha;
+    d.area = f->o.raster.aa == UT_AA_AREA;
     return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
 }
 
@@ -103,6 +104,33 @@ static ut_status request_region(ut_context *ctx, const ut_render_opts *in, const
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: the image is %d x %d, its region %d x %d",
                         img->width, img->height, r->x1 - r->x0, r->y1 - r->y0);
     return UT_OK;
+}
+
+/* The output range (ut_fb_opts.range_lo/hi): colour channels to [lo, hi] of 255, alpha kept;
+ * bytes by round(lo + v (hi - lo) / 255) in integers, ties up. */
+static void apply_range(ut_image *img, const ut_render_opts *o)
+{
+    int lo = o->fb.range_lo, hi = o->fb.range_hi;
+    size_t n = (size_t)img->width * (size_t)img->height, i;
+    int k;
+    if (lo == 0 && hi == 255)
+        return;
+    if (img->format == UT_PIXEL_FORMAT_RGBA8) {
+        uint8_t map[256];
+        for (i = 0; i < 256; i++)
+            map[i] = (uint8_t)((2 * (255 * lo + (int)i * (hi - lo)) + 255) / 510);
+        for (i = 0; i < n; i++)
+            for (k = 0; k < 3; k++)
+                img->data[4 * i + k] = map[img->data[4 * i + k]];
+    } else {
+        float *p = (float *)(void *)img->data;
+        for (i = 0; i < n; i++)
+            for (k = 0; k < 3; k++) {
+                float c = p[4 * i + k];
+                c = c > 0 ? (c < 1 ? c : 1) : 0;   /* NaN -> 0 */
+                p[4 * i + k] = (float)((lo + (double)c * (hi - lo)) / 255);
+            }
+    }
 }
 
 /* The caller's options with the image's size (a size they set must match it). */
@@ -276,6 +304,8 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
             st = ut__fail(ctx, UT_ERR_CANCELLED, "ut_render: cancelled by the progress callback "
                           "at %.0f%%", 100 * pw.last);
     }
+    if (st == UT_OK)
+        apply_range(img, &f.o);
     if (st == UT_OK && f.renderer->render != ut__render_reference)
         apply_fb(img, &f.o);      /* the framebuffer format (src/hw/fmt555.c) */
     if (st == UT_OK && pw.user.fn && pw.last < 1)
