@@ -1,18 +1,23 @@
 /* bench/bench_visibility.c: visibility methods on the teapot (scenes/demo.utah, flat, uniform
  * --tess 8 and 16, i.e. 4096 and 16384 triangles) at 512 x 384, one thread: Z-buffer, painter
- * (Newell-Newell-Sancha with splitting) and BSP (root heuristic 0 and 1).  Each row: median,
+ * (Newell-Newell-Sancha with splitting), BSP (root heuristic 0 and 1), and on the reference
+ * path's double-precision geometry its Z-buffer, the scan-line method and Warnock's (with
+ * the scratch each allocates).  Each row: median,
  * min and max ms per frame (bench/bench.h), Mtriangles/s of input, and the error against the
  * Z-buffer image: the percentage of pixels differing (ut_image_diff's pixels_differing). */
 #include "bench.h"
 #include "utah.h"
 
-typedef struct method { const char *name; ut_visibility vis; int heuristic; } method;
+typedef struct method { const char *name; ut_visibility vis; int heuristic; bool ref; } method;
 
 static const method methods[] = {
-    { "zbuffer", UT_VISIBILITY_ZBUFFER, 0 },
-    { "painter", UT_VISIBILITY_PAINTER, 0 },
-    { "bsp h0", UT_VISIBILITY_BSP, 0 },
-    { "bsp h1", UT_VISIBILITY_BSP, 1 },
+    { "zbuffer", UT_VISIBILITY_ZBUFFER, 0, false },
+    { "painter", UT_VISIBILITY_PAINTER, 0, false },
+    { "bsp h0", UT_VISIBILITY_BSP, 0, false },
+    { "bsp h1", UT_VISIBILITY_BSP, 1, false },
+    { "zbuffer --path ref", UT_VISIBILITY_ZBUFFER, 0, true },
+    { "scanline", UT_VISIBILITY_SCANLINE, 0, false },
+    { "warnock", UT_VISIBILITY_WARNOCK, 0, false },
 };
 
 int main(int argc, char **argv)
@@ -55,25 +60,29 @@ int main(int argc, char **argv)
             o.threads = 1;
             o.raster.visibility = m->vis;
             o.raster.bsp_root = m->heuristic ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
+            o.raster.path = m->ref ? UT_PATH_REF : UT_PATH_FLOAT;
             for (r = 0; r < b.reps && r < 64; r++) {
                 double t0 = bench_now_ms();
-                if (ut_render(ctx, sc, &o, m->vis == UT_VISIBILITY_ZBUFFER ? ref : img, &rs) !=
-                    UT_OK) {
+                if (ut_render(ctx, sc, &o, mi == 0 ? ref : img, &rs) != UT_OK) {
                     printf("visibility: FAILED: %s\n", ut_last_error(ctx));
                     return 1;
                 }
                 t[r] = bench_now_ms() - t0;
             }
-            if (m->vis != UT_VISIBILITY_ZBUFFER) {
+            if (mi != 0) {
                 ut_diff d;
                 if (ut_image_diff(ref, img, &d) != UT_OK)
                     return 1;
                 err = 100.0 * (double)d.pixels_differing / ((double)W * H);
             }
-            if (m->vis == UT_VISIBILITY_ZBUFFER) {
+            if (mi == 0) {
                 snprintf(label, sizeof label, "tess %d (%lu tri) %s", tess[ti],
                          (unsigned long)rs.raster.triangles_in, m->name);
                 err = -1;      /* the reference */
+            } else if (m->ref || m->vis == UT_VISIBILITY_SCANLINE ||
+                       m->vis == UT_VISIBILITY_WARNOCK) {
+                snprintf(label, sizeof label, "tess %d %s (%.0f KiB)", tess[ti], m->name,
+                         (double)rs.bytes_allocated / 1024);
             } else if (m->vis == UT_VISIBILITY_PAINTER) {
                 snprintf(label, sizeof label, "tess %d %s (%lu splits)", tess[ti], m->name,
                          (unsigned long)rs.raster.order_splits);

@@ -82,6 +82,15 @@ cases() {
     echo "demo-$v-fixed	render scenes/demo.utah -o @.ppm $W --mode flat --path fixed --visibility $v"
   done
   echo "demo-bsp-h1	render scenes/demo.utah -o @.ppm $W --mode flat --visibility bsp --bsp-heuristic 1"
+  # visibility without a depth buffer, and exact area coverage
+  for v in scanline warnock; do
+    for s in demo cube building; do
+      echo "$s-$v	render scenes/$s.utah -o @.ppm $W --mode gouraud --visibility $v"
+    done
+    echo "demo-$v-ss2	render scenes/demo.utah -o @.ppm $W --mode phong --ss 2 --visibility $v"
+  done
+  echo "demo-aa-area	render scenes/demo.utah -o @.ppm $W --mode flat --aa area"
+  echo "demo-aa-area-gouraud	render scenes/demo.utah -o @.ppm $W --mode gouraud --aa area"
   # lighting models, interpolation, lines, transforms, tessellation, views
   for l in hw2 phong-reflect; do
     echo "demo-$l	render scenes/demo.utah -o @.ppm $W --mode phong --lighting $l"

@@ -26,7 +26,7 @@ static const char options_text[] =
     "  -W N -H N            size (default: the scene's, else 256 x 256; one alone keeps\n"
     "                       the scene's aspect)\n"
     "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray\n"
-    "  --visibility V       zbuffer | painter | bsp\n"
+    "  --visibility V       zbuffer | painter | bsp | scanline | warnock\n"
     "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits\n"
     "  --view object|camera which of the scene's two views\n"
     "  --path float|fixed|ref   number path\n"
@@ -365,6 +365,8 @@ static bool parse_size(const char *s, size_t *out)
     return true;
 }
 
+#define VISIBILITIES "zbuffer painter bsp scanline warnock"   /* --visibility's words */
+
 /* Parse the words after the command into c; returns 0 or an exit code. */
 static int parse_args(cli *c, const argvec *av)
 {
@@ -390,7 +392,7 @@ static int parse_args(cli *c, const argvec *av)
         continue;                                                               \
     }
         ENUM_OPT("--mode", ut_mode_parse, mode, "wire hidden unlit flat gouraud phong ray")
-        ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, "zbuffer painter bsp")
+        ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, VISIBILITIES)
         ENUM_OPT("--view", ut_view_parse, view, "object camera")
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
         ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5 blur3 blur5")

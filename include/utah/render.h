@@ -16,7 +16,8 @@ typedef enum ut_mode {
     UT_MODE_PHONG, UT_MODE_RAY
 } ut_mode;
 typedef enum ut_visibility {
-    UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP
+    UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP,
+    UT_VISIBILITY_SCANLINE, UT_VISIBILITY_WARNOCK
 } ut_visibility;
 typedef enum ut_path { UT_PATH_DEFAULT = 0, UT_PATH_FLOAT, UT_PATH_FIXED, UT_PATH_REF } ut_path;
 /* samples: the --ss N x N samples and --filter; area: each pixel the exact area of the

@@ -27,6 +27,7 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
     d.threads = f->o.threads;
     d.alpha = f->o.alpha;
     d.area = f->o.raster.aa == UT_AA_AREA;
+    d.visibility = f->o.raster.visibility;
     return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
 }
 

@@ -14,7 +14,8 @@ static const name_map modes[] = {
 };
 static const name_map visibilities[] = {
     { "zbuffer", UT_VISIBILITY_ZBUFFER }, { "painter", UT_VISIBILITY_PAINTER },
-    { "bsp", UT_VISIBILITY_BSP }, { NULL, 0 }
+    { "bsp", UT_VISIBILITY_BSP }, { "scanline", UT_VISIBILITY_SCANLINE },
+    { "warnock", UT_VISIBILITY_WARNOCK }, { NULL, 0 }
 };
 static const name_map paths[] = {
     { "float", UT_PATH_FLOAT }, { "fixed", UT_PATH_FIXED }, { "ref", UT_PATH_REF }, { NULL, 0 }
@@ -185,7 +186,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_PHONG_REFLECT)
         return bad(ctx, "lighting", o.lighting, "enum");
     if (o.threads < 1 || o.threads > 256) return bad(ctx, "threads", o.threads, "1..256");
-    if ((int)o.raster.visibility < 0 || o.raster.visibility > UT_VISIBILITY_BSP)
+    if ((int)o.raster.visibility < 0 || o.raster.visibility > UT_VISIBILITY_WARNOCK)
         return bad(ctx, "raster.visibility", o.raster.visibility, "enum");
     if ((int)o.raster.path < 0 || o.raster.path > UT_PATH_REF)
         return bad(ctx, "raster.path", o.raster.path, "enum");

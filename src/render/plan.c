@@ -11,6 +11,21 @@ static bool triangle_mode(ut_mode m)
            m == UT_MODE_PHONG;
 }
 
+/* the scan-line and Warnock methods (hsr.c) */
+static bool hsr_visibility(ut_visibility v)
+{
+    return v == UT_VISIBILITY_SCANLINE || v == UT_VISIBILITY_WARNOCK;
+}
+
+/* drawn from the reference path's double-precision geometry (ref.c): --path ref, --aa area,
+ * the scan-line and Warnock methods */
+static bool on_reference(const ut_render_opts *o)
+{
+    return o->mode != UT_MODE_RAY && (o->raster.path == UT_PATH_REF ||
+                                      o->raster.aa == UT_AA_AREA ||
+                                      hsr_visibility(o->raster.visibility));
+}
+
 /* The OpenCL engine (src/cl: kernels/zbuf.cl and kernels/ray.cl). */
 static const char *refuse_cl(const ut_render_opts *o)
 {
@@ -30,6 +45,8 @@ static const char *refuse_cl(const ut_render_opts *o)
         return "--path ref is the CPU's double-precision oracle: use --engine cpu";
     if (o->raster.aa == UT_AA_AREA)
         return "--aa area is computed in double on the CPU: use --engine cpu";
+    if (hsr_visibility(o->raster.visibility))
+        return "--visibility scanline and warnock run on the CPU: use --engine cpu";
     return NULL;
 }
 
@@ -86,6 +103,20 @@ static const char *refuse_area(const ut_render_opts *o)
     return NULL;
 }
 
+/* src/render/hsr.c: scan-line and Warnock visibility */
+static const char *refuse_hsr(const ut_render_opts *o)
+{
+    if (!triangle_mode(o->mode))
+        return "--visibility scanline and warnock fill triangles (--mode unlit, flat, gouraud, "
+               "phong): wire and hidden use --visibility zbuffer";
+    if (o->raster.path == UT_PATH_FIXED)
+        return "--visibility scanline and warnock run in double: use --path float (the "
+               "default) or ref";
+    if (o->fb.format > UT_FB_FORMAT_RGBA8 || o->fb.hw != UT_HW_NONE)
+        return "--visibility scanline and warnock render plain RGBA: no --fb or --hw";
+    return NULL;
+}
+
 /* src/raster/fixed*.c */
 static const char *refuse_fixed(const ut_render_opts *o)
 {
@@ -108,6 +139,8 @@ static const ut__renderer renderers[] = {
     { "raster-fixed", UT_ENGINE_CL, refuse_fixed, ut__render_raster },
     { "reference", UT_ENGINE_CPU, refuse_reference, ut__render_reference },
     { "area", UT_ENGINE_CPU, refuse_area, ut__render_reference },
+    { "scanline", UT_ENGINE_CPU, refuse_hsr, ut__render_reference },
+    { "warnock", UT_ENGINE_CPU, refuse_hsr, ut__render_reference },
     { "ray", UT_ENGINE_CPU, refuse_nothing, ut__render_ray_cpu },
     { "ray", UT_ENGINE_CL, refuse_nothing, ut__render_ray_cl },
 };
@@ -116,6 +149,8 @@ static const char *kind_of(const ut_render_opts *o)
 {
     return o->mode == UT_MODE_RAY                 ? "ray"
            : o->raster.aa == UT_AA_AREA           ? "area"
+           : o->raster.visibility == UT_VISIBILITY_SCANLINE ? "scanline"
+           : o->raster.visibility == UT_VISIBILITY_WARNOCK  ? "warnock"
            : o->raster.path == UT_PATH_REF        ? "reference"
            : o->raster.path == UT_PATH_FIXED      ? "raster-fixed"
                                                   : "raster-float";
@@ -299,8 +334,7 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     for (i = 0; sc && i < sc->n_materials; i++)
         f->textured |= ut_scene_material_texture(sc, i) >= 0;
     f->textured &= triangle_mode(o->mode) || o->mode == UT_MODE_RAY;
-    if (o->mode != UT_MODE_RAY && o->raster.path != UT_PATH_REF &&
-        o->raster.aa != UT_AA_AREA) {
+    if (o->mode != UT_MODE_RAY && !on_reference(o)) {
         plan_raster(sc, f);
         if (f->immediate && ut__test_off(ctx, "immediate"))
             f->immediate = false;
@@ -310,6 +344,10 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
              o->raster.path == UT_PATH_FIXED)
         f->why_unsupported = "--path fixed draws no textures yet: use --path float";
+    else if (!f->why_unsupported && f->textured && hsr_visibility(o->raster.visibility) &&
+             o->mode != UT_MODE_RAY)
+        f->why_unsupported = "--visibility scanline and warnock do not sample textures: use "
+                             "--visibility zbuffer for a textured scene";
     else if (!f->why_unsupported && f->textured && o->mode != UT_MODE_RAY &&
              o->raster.aa == UT_AA_AREA)
         f->why_unsupported = "--aa area does not sample textures: use --ss N for a textured "

@@ -33,6 +33,9 @@ typedef struct ref {
     tri            *t;
     size_t          n, cap;
     double         *col, *dep;                            /* per worker band buffers */
+    uint32_t       *hs;                                   /* scan-line, Warnock: per worker
+                                                             the band's list and scratch */
+    size_t          hs_words;
     size_t          band_samples;
     float          *out;                                  /* w * h RGBA */
     ut_raster_stats *st;
@@ -239,24 +242,6 @@ static ut_status walk_scene(ref *r)
 
 /* ---- coverage, depth and shading of one band of output rows ---- */
 
-/* Edge a->b at p as (b - a) x (p - a), computed from the lexicographically smaller end so that
- * the two triangles sharing the edge get exact negations. */
-static double edge(double ax, double ay, double bx, double by, double px, double py)
-{
-    bool swap = bx < ax || (bx == ax && by < ay);
-    double e;
-    if (swap)
-        e = (ax - bx) * (py - by) - (ay - by) * (px - bx);
-    else
-        e = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
-    return swap ? -e : e;
-}
-
-static bool top_left(double ax, double ay, double bx, double by)
-{
-    return by - ay < 0 || (by == ay && bx - ax > 0);
-}
-
 static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
 {
     double a[NA], q[3], s = 0;
@@ -283,13 +268,40 @@ static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
     }
 }
 
+static void shade_cb(const void *user, const tri *t, const double l[3], double rgba[4])
+{
+    shade(user, t, l, rgba);
+}
+
+/* Sample rows [y0, y1) by the scan-line or Warnock method (hsr.c): the triangles meeting
+ * them, in drawing order, then the method; no depth buffer. */
+static void draw_hsr(ref *r, int worker, int y0, int y1, int W, double *col, size_t *shaded,
+                     size_t *tests, size_t *passes)
+{
+    uint32_t *list = r->hs + (size_t)worker * r->hs_words, *scratch = list + r->n;
+    size_t i, m = 0, cnt[3] = { 0, 0, 0 };
+    for (i = 0; i < r->n; i++) {
+        const tri *t = &r->t[i];
+        double area = ut__ref_edge(t->x[0], t->y[0], t->x[1], t->y[1], t->x[2], t->y[2]);
+        if (t->y1 >= y0 && t->y0 < y1 && area != 0 && isfinite(area))
+            list[m++] = (uint32_t)i;
+    }
+    if (r->d.visibility == UT_VISIBILITY_SCANLINE)
+        ut__hsr_scanline(r->t, list, m, W, y0, y1, col, shade_cb, r, scratch, cnt);
+    else
+        ut__hsr_warnock(r->t, list, m, W, y0, y1, col, shade_cb, r, scratch, cnt);
+    *shaded += cnt[0];
+    *tests += cnt[1];
+    *passes += cnt[0];
+}
+
 static void draw_band(void *user, size_t band, int worker)
 {
     ref *r = user;
     int S = r->d.ss, W = r->d.width * S, H = r->d.height * S;
     int y0 = (int)band * BAND * S, y1 = y0 + BAND * S > H ? H : y0 + BAND * S, x, y, k;
     double *col = r->col + (size_t)worker * r->band_samples * 4;
-    double *dep = r->dep + (size_t)worker * r->band_samples;
+    double *dep = r->hs ? NULL : r->dep + (size_t)worker * r->band_samples;
     const ut_vec3f *bg = &r->sc->background;
     double sky[3] = { 20 / 255.0, 92 / 255.0, 192 / 255.0 };
     size_t i, o, shaded = 0, tests = 0, passes = 0;
@@ -298,33 +310,21 @@ static void draw_band(void *user, size_t band, int worker)
         col[4 * o + 1] = r->d.alpha ? 0 : r->sc->has_background ? bg->y : (float)sky[1];
         col[4 * o + 2] = r->d.alpha ? 0 : r->sc->has_background ? bg->z : (float)sky[2];
         col[4 * o + 3] = r->d.alpha ? 0 : 1;
-        dep[o] = 1;
+        if (dep)
+            dep[o] = 1;
     }
-    for (i = 0; i < r->n; i++) {
+    if (r->hs)                          /* scan-line or Warnock: no Z-buffer loop */
+        draw_hsr(r, worker, y0, y1, W, col, &shaded, &tests, &passes);
+    for (i = r->hs ? r->n : 0; i < r->n; i++) {
         const tri *t = &r->t[i];
-        double area = edge(t->x[0], t->y[0], t->x[1], t->y[1], t->x[2], t->y[2]);
-        int v[3] = { 0, 1, 2 };
+        double area = ut__ref_edge(t->x[0], t->y[0], t->x[1], t->y[1], t->x[2], t->y[2]);
         if (t->y1 < y0 || t->y0 >= y1 || area == 0 || !isfinite(area))
             continue;
-        if (area < 0) {                  /* orient so that every edge is >= 0 inside */
-            v[1] = 2;
-            v[2] = 1;
-        }
         for (y = t->y0 > y0 ? t->y0 : y0; y <= t->y1 && y < y1; y++)
             for (x = t->x0; x <= t->x1; x++) {
-                double px = x + 0.5, py = y + 0.5, e[3], l[3], z, rgba[4];
-                for (k = 0; k < 3; k++) {      /* e[k]: the edge opposite v[k] */
-                    int a = v[(k + 1) % 3], b = v[(k + 2) % 3];
-                    e[k] = edge(t->x[a], t->y[a], t->x[b], t->y[b], px, py);
-                    if (e[k] < 0 || (e[k] == 0 && !top_left(t->x[a], t->y[a], t->x[b],
-                                                             t->y[b])))
-                        break;
-                }
-                if (k < 3)
+                double l[3], z, rgba[4];
+                if (!ut__ref_cover(t, area, x + 0.5, y + 0.5, l, &z))
                     continue;
-                for (k = 0; k < 3; k++)
-                    l[v[k]] = e[k] / (e[0] + e[1] + e[2]);
-                z = l[0] * t->z[0] + l[1] * t->z[1] + l[2] * t->z[2];
                 o = (size_t)(y - y0) * (size_t)W + (size_t)x;
                 tests++;
                 if (!(z < dep[o]))
@@ -445,8 +445,15 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
         goto done;
     }
     r.band_samples = (size_t)d->width * d->ss * BAND * d->ss;
+    if (d->visibility == UT_VISIBILITY_SCANLINE || d->visibility == UT_VISIBILITY_WARNOCK) {
+        r.hs_words = r.n + ut__hsr_scratch(r.n, d->width * d->ss, BAND * d->ss);
+        if (!(r.hs = ut__alloc_array(ctx, r.hs_words * (size_t)threads, sizeof *r.hs))) {
+            st = ut__nomem(ctx, "the scan-line / Warnock lists");
+            goto done;
+        }
+    }
     r.col = ut__alloc_array(ctx, r.band_samples * 4 * (size_t)threads, sizeof *r.col);
-    r.dep = ut__alloc_array(ctx, r.band_samples * (size_t)threads, sizeof *r.dep);
+    r.dep = ut__alloc_array(ctx, r.hs ? 1 : r.band_samples * (size_t)threads, sizeof *r.dep);
     r.shaded = ut__calloc(ctx, 3 * n_bands, sizeof *r.shaded);
     r.out = img->format == UT_PIXEL_FORMAT_RGBAF32 ? (float *)(void *)img->data
                                             : ut__alloc_array(ctx, px * 4, sizeof *r.out);
@@ -470,14 +477,16 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
     }
     stats->triangles_drawn = r.n;
     rep->render_ms = ut__now_ms() - t1;
-    rep->bytes_allocated = r.cap * sizeof *r.t + r.band_samples * 5 * (size_t)threads *
-                             sizeof(double) + 3 * n_bands * sizeof(size_t) +
-                             (img->format == UT_PIXEL_FORMAT_RGBA8 ? px * 4 * sizeof(float) : 0);
+    rep->bytes_allocated = r.cap * sizeof *r.t + r.hs_words * (size_t)threads * sizeof *r.hs +
+                           r.band_samples * (r.hs ? 4 : 5) * (size_t)threads * sizeof(double) +
+                           3 * n_bands * sizeof(size_t) +
+                           (img->format == UT_PIXEL_FORMAT_RGBA8 ? px * 4 * sizeof(float) : 0);
 done:
     if (r.out && img->format != UT_PIXEL_FORMAT_RGBAF32)
         ut__free(ctx, r.out);
     ut__free(ctx, r.col);
     ut__free(ctx, r.dep);
+    ut__free(ctx, r.hs);
     ut__free(ctx, r.shaded);
     ut__keep_give(ctx, &keep_tris, r.t, r.cap * sizeof *r.t);
     ut__lightenv_free(ctx, &r.env);

@@ -18,6 +18,69 @@ typedef struct ut__ref_tri {
     int    x0, y0, x1, y1;
 } ut__ref_tri;
 
+/* Edge a->b at p as (b - a) x (p - a), computed from the lexicographically smaller end so that
+ * the two triangles sharing the edge get exact negations. */
+static inline double ut__ref_edge(double ax, double ay, double bx, double by, double px,
+                                  double py)
+{
+    bool swap = bx < ax || (bx == ax && by < ay);
+    double e;
+    if (swap)
+        e = (ax - bx) * (py - by) - (ay - by) * (px - bx);
+    else
+        e = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+    return swap ? -e : e;
+}
+
+static inline bool ut__ref_top_left(double ax, double ay, double bx, double by)
+{
+    return by - ay < 0 || (by == ay && bx - ax > 0);
+}
+
+/* Whether t (area: its doubled signed area, ut__ref_edge of its corners, non-zero) covers
+ * the sample at (px, py) under the top-left rule; then its barycentrics l and depth z. */
+static inline bool ut__ref_cover(const ut__ref_tri *t, double area, double px, double py,
+                                 double l[3], double *z)
+{
+    int v[3] = { 0, 1, 2 }, k;
+    double e[3];
+    if (area < 0) {                  /* orient so that every edge is >= 0 inside */
+        v[1] = 2;
+        v[2] = 1;
+    }
+    for (k = 0; k < 3; k++) {        /* e[k]: the edge opposite v[k] */
+        int a = v[(k + 1) % 3], b = v[(k + 2) % 3];
+        e[k] = ut__ref_edge(t->x[a], t->y[a], t->x[b], t->y[b], px, py);
+        if (e[k] < 0 || (e[k] == 0 && !ut__ref_top_left(t->x[a], t->y[a], t->x[b], t->y[b])))
+            return false;
+    }
+    for (k = 0; k < 3; k++)
+        l[v[k]] = e[k] / (e[0] + e[1] + e[2]);
+    *z = l[0] * t->z[0] + l[1] * t->z[1] + l[2] * t->z[2];
+    return true;
+}
+
+/* Visible-surface methods without a Z-buffer over the reference path's triangles (hsr.c):
+ * sample rows [y0, y1) of a W-sample-wide grid into col (RGBA doubles, (y - y0) W + x,
+ * holding the background), each covered sample shaded by shade(user, t, l, rgba) with its
+ * barycentrics.  The scan-line method (Watkins): an edge table of the triangles by first
+ * row, an active list, and per row the covered spans cut at every span end, each piece's
+ * nearest triangle found at its two ends and the piece split where the nearest changes.
+ * Warnock's: the window recursively quartered until it is empty, holds one triangle, is
+ * covered by a triangle in front of all the others, or is one sample.  Both take the
+ * triangles that meet the rows (list, in drawing order) and scratch of ut__hsr_scratch(n)
+ * indices; the counts are added to cnt[0] (samples shaded), cnt[1] (depth comparisons),
+ * cnt[2] (spans or windows). */
+typedef void (*ut__ref_shade_fn)(const void *user, const ut__ref_tri *t, const double l[3],
+                                 double rgba[4]);
+size_t ut__hsr_scratch(size_t n, int W, int rows);
+void   ut__hsr_scanline(const ut__ref_tri *t, const uint32_t *list, size_t n, int W, int y0,
+                        int y1, double *col, ut__ref_shade_fn shade, const void *user,
+                        uint32_t *scratch, size_t cnt[3]);
+void   ut__hsr_warnock(const ut__ref_tri *t, const uint32_t *list, size_t n, int W, int y0,
+                       int y1, double *col, ut__ref_shade_fn shade, const void *user,
+                       uint32_t *scratch, size_t cnt[3]);
+
 /* What a reference render is asked for (filled from the frame descriptor). */
 typedef struct ut__ref_desc {
     int         width, height;
@@ -32,6 +95,7 @@ typedef struct ut__ref_desc {
     int         threads;
     bool        alpha;            /* a transparent background: alpha is coverage */
     bool        area;             /* --aa area: exact area coverage (area.c), ss 1 */
+    ut_visibility visibility;     /* zbuffer (0), scanline or warnock (hsr.c) */
 } ut__ref_desc;
 
 /* Render sc into img (RGBA8 or RGBAF32 of d's size) in double precision: the raster modes
