@@ -434,6 +434,42 @@ done:
     return rc;
 }
 
+/* --aa area and --ss 4 box on the teapot at about 1k, 10k and 100k triangles (quick: not
+ * 100k): times, and the supersampled image's RMSE against the exact one. */
+static int area_rows(bench_ctx *b, ut_context *ctx, bool quick)
+{
+    static const int tess[3] = { 4, 13, 40 };
+    int i, k;
+    for (i = 0; i < (quick ? 2 : 3); i++) {
+        ut_scene *sc = bench_teapot(ctx, 256, 256, tess[i]);
+        ut_image *area = NULL, *img = NULL;
+        ut_render_stats st;
+        ut_diff d;
+        if (!sc || ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &area) != UT_OK ||
+            ut_image_create(ctx, 256, 256, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK)
+            return 1;
+        for (k = 0; k < 2; k++) {
+            ut_render_opts o = { 0 };
+            bench_result r;
+            char label[96];
+            o.mode = UT_MODE_GOURAUD;
+            o.raster.aa = k ? UT_AA_SAMPLES : UT_AA_AREA;
+            o.raster.supersample = k ? 4 : 1;
+            r = time_render(b, ctx, sc, o, k ? img : area, &st);
+            if (k && ut_image_diff(img, area, &d) != UT_OK)
+                return 1;
+            snprintf(label, sizeof label, "%6.1fk tris %s", (double)st.raster.triangles_in / 1000,
+                     k ? "--ss 4" : "--aa area");
+            bench_row(b, "area", label, r, 256.0 * 256 / 1e6, "Mpix/s", k ? d.rmse_all : -1,
+                      k ? "rmse" : "");
+        }
+        ut_image_free(area);
+        ut_image_free(img);
+        ut_scene_free(sc);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     static const int tess[4] = { 4, 13, 40, 125 }, sizes[2] = { 256, 1024 };
@@ -546,6 +582,9 @@ int main(int argc, char **argv)
     bench_header("raster: tent filters, teapot 10k tris 256^2 gouraud, RMSE vs 16x16 tent3");
     if (ss_rows(&b, ctx, false, UT_FILTER_TENT3, ss_tent, sizeof ss_tent / sizeof ss_tent[0]) !=
         0)
+        return 1;
+    bench_header("raster: exact area coverage, teapot 256^2 gouraud, RMSE of --ss 4 vs it");
+    if (area_rows(&b, ctx, quick) != 0)
         return 1;
     ut_context_destroy(ctx);
     return 0;

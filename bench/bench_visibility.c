@@ -1,5 +1,6 @@
 /* bench/bench_visibility.c: visibility methods on the teapot (scenes/demo.utah, flat, uniform
- * --tess 8 and 16, i.e. 4096 and 16384 triangles) at 512 x 384, one thread: Z-buffer, painter
+ * --tess 8, 16 and 40, i.e. about 4k, 16k and 100k triangles; painter and BSP not at 40) at
+ * 512 x 384, one thread: Z-buffer, painter
  * (Newell-Newell-Sancha with splitting), BSP (root heuristic 0 and 1), and on the reference
  * path's double-precision geometry its Z-buffer, the scan-line method and Warnock's (with
  * the scratch each allocates).  Each row: median,
@@ -23,7 +24,7 @@ static const method methods[] = {
 int main(int argc, char **argv)
 {
     enum { W = 512, H = 384 };
-    static const int tess[2] = { 8, 16 };
+    static const int tess[3] = { 8, 16, 40 };
     bench_ctx b;
     ut_context *ctx = NULL;
     ut_context_desc cd;
@@ -45,9 +46,11 @@ int main(int argc, char **argv)
         ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         return 1;
     bench_header("visibility: teapot 512x384 flat, 1 thread; error = % pixels != zbuffer");
-    for (ti = 0; ti < 2; ti++)
+    for (ti = 0; ti < 3; ti++)
         for (mi = 0; mi < sizeof methods / sizeof methods[0]; mi++) {
             const method *m = &methods[mi];
+            if (ti == 2 && (m->vis == UT_VISIBILITY_PAINTER || m->vis == UT_VISIBILITY_BSP))
+                continue;                      /* minutes per frame at 100k */
             ut_render_opts o;
             ut_render_stats rs;
             double t[64], err = 0;

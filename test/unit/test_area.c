@@ -1,11 +1,11 @@
 /* test/unit/test_area.c: exact area coverage (--aa area, src/render/area.c) against
  * analytic and brute-force oracles under an orthographic camera (1 world unit = 1 pixel:
  * raster x = X + 32, raster y = 32 - Y, nearer = larger Z): half-plane edges at known
- * positions give the analytic covered fraction; triangles that interpenetrate and cross
- * each other's planes give each triangle's visible area as a 64 x 64-sample brute force with exact
- * point-in-triangle and depth tests finds it; gouraud pixels are the integral of the
- * affine colour; the sampled filters' error against it falls as N grows; combinations it
- * does not draw are refused. */
+ * positions give the analytic covered fraction (in colour, and in alpha); triangles that
+ * interpenetrate and cross each other's planes give each triangle's visible area as a
+ * 64 x 64-sample brute force with exact point-in-triangle and depth tests finds it; gouraud
+ * pixels are the integral of the affine colour; the sampled filters' error against it falls
+ * as N grows; combinations it does not draw are refused. */
 #include "helpers.h"
 #include <math.h>
 #include <stdio.h>
@@ -81,6 +81,15 @@ static void test_half_planes(void **state)
             }
         print_message("edge x = %g + %g y: max |area - analytic| = %.3g\n", x0, s, worst);
         assert_true(worst < 1e-6);              /* the float output's rounding */
+        ut_image_free(img);
+        o.alpha = true;                         /* coverage in alpha: the same fraction */
+        img = th_render(ctx, text, &o, NULL);
+        for (y = 0; y < 64; y += 7)
+            for (x = 0; x < 64; x++) {
+                float v[4];
+                ut_image_get(img, x, y, v);
+                assert_true(fabs(v[3] - clamp_integral(x0 - x, s, y, y + 1)) < 1e-6);
+            }
         ut_image_free(img);
     }
     print_message("%d pixels\n", checked);
