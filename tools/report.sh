@@ -106,6 +106,7 @@ set title "$title: speed against error"
 set logscale x
 set xlabel "median ms (log scale)"
 set ylabel "error ($unit)"
+set offsets graph 0, graph 0.3, graph 0.08, graph 0.05    # room for the labels
 set grid
 unset key
 plot "$t.err" using 2:5 with points pt 7 ps 1.2 lc rgb "#b5524a", \

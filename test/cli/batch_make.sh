@@ -37,4 +37,12 @@ run_make -n >"$T/plan" 2>&1
 grep -q "demo.utah" "$T/plan" || { echo "FAIL: demo not remade"; cat "$T/plan"; fails=$((fails + 1)); }
 [ "$(grep -c "teapot_turn.utah" "$T/plan")" -eq 5 ] || { echo "FAIL: frames not all remade"; cat "$T/plan"; fails=$((fails + 1)); }
 grep -q "cube.utah" "$T/plan" && { echo "FAIL: cube remade"; fails=$((fails + 1)); }
+# the animated preview, where ffmpeg is installed
+if command -v ffmpeg >/dev/null 2>&1; then
+  run_make MP4="$O/anim.mp4" "$O/anim.mp4" >"$T/out" 2>"$T/err" ||
+    { echo "FAIL: make anim.mp4"; cat "$T/err"; fails=$((fails + 1)); }
+  head -c 12 "$O/anim.mp4" | grep -q ftyp || { echo "FAIL: anim.mp4 is no MP4"; fails=$((fails + 1)); }
+else
+  echo "note: ffmpeg not installed: the MP4 preview is not made"
+fi
 finish
