@@ -32,9 +32,14 @@ MP4 := $(if $(shell command -v ffmpeg 2>/dev/null),$(OUT)/anim.mp4)
 
 all: $(OUT)/stats.csv $(OUT)/sheet.$(EXT) $(MP4)
 
+# The sequence and size the frames were made with: a change remakes every frame (the clock
+# depends on FRAMES).  Rewritten only when it differs.
+$(shell mkdir -p $(OUT)/anim && echo "$(FRAMES) $(W)x$(H) $(ANIM)" | cmp -s - $(OUT)/anim/.seq || \
+        echo "$(FRAMES) $(W)x$(H) $(ANIM)" > $(OUT)/anim/.seq)
+
 # One process per image, so make -j spreads them over the cores; --frames gives each frame
 # the clock of the whole sequence, and the same bytes as one process rendering them all.
-$(OUT)/anim/f%.$(EXT):
+$(OUT)/anim/f%.$(EXT): $(OUT)/anim/.seq
 	@mkdir -p $(@D)
 	$(UTAH) render $(SCENES)/$(ANIM).utah -W $(W) -H $(H) --frames $(FRAMES) \
 	  --frame $$(expr $* + 0) -o $@ --deps $(@:.$(EXT)=.d) --stats --quiet >$(@:.$(EXT)=.json)

@@ -96,7 +96,7 @@ tiles() {   # tiles NAME EXT W H OPTIONS...: full render, 4 uneven parts, stitch
       -o "$S/$name-p$i.$x"
     i=$((i + 1))
   done
-  alpha=$(echo "$*" | grep -o -- --alpha)
+  alpha=$(echo "$*" | grep -oE -- '--(alpha|png16|exr-float)' | tr '\n' ' ')
   expect_exit 0 "$UTAH" stitch "$S/$name-st.$x" "$S/$name-p0.$x" "$S/$name-p1.$x" \
     "$S/$name-p2.$x" "$S/$name-p3.$x" $alpha
   cmp -s "$S/$name-st.$x" "$S/$name-full.$x" || { echo "FAIL: $name stitched differs"; fails=$((fails + 1)); }
@@ -108,6 +108,11 @@ tiles phong ppm 80 60 --mode phong --ss 2 --filter tent5
 tiles raytent $X 80 60 --mode ray --ss 2 --filter tent5 --alpha
 tiles spd $X 80 60 --mode ray --spd --filter tent3
 tiles dither $X 80 60 --mode ray --fb rgb565 --dither
+if has_feature png; then tiles png16 png 80 60 --png16 --ss 2; fi
+if has_feature exr; then
+  tiles exr exr 80 60 --mode ray
+  tiles exrf exr 80 60 --exr-float --ss 2 --filter tent3
+fi
 # ray mode traces only the region's eye rays
 expect_exit 0 "$UTAH" render scenes/demo.utah -W 80 -H 60 --mode ray --ss 2 --region 10,5,30,20 \
   -o "$S/rays.$X" --stats

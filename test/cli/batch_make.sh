@@ -37,6 +37,10 @@ run_make -n >"$T/plan" 2>&1
 grep -q "demo.utah" "$T/plan" || { echo "FAIL: demo not remade"; cat "$T/plan"; fails=$((fails + 1)); }
 [ "$(grep -c "teapot_turn.utah" "$T/plan")" -eq 5 ] || { echo "FAIL: frames not all remade"; cat "$T/plan"; fails=$((fails + 1)); }
 grep -q "cube.utah" "$T/plan" && { echo "FAIL: cube remade"; fails=$((fails + 1)); }
+# another sequence: every frame is remade (the clock changes), the stills are not
+run_make FRAMES=1-6 -n >"$T/plan" 2>&1
+[ "$(grep -c "teapot_turn.utah" "$T/plan")" -eq 6 ] || { echo "FAIL: FRAMES=1-6 remakes $(grep -c "teapot_turn.utah" "$T/plan") frames"; cat "$T/plan"; fails=$((fails + 1)); }
+grep -q "cube.utah" "$T/plan" && { echo "FAIL: cube remade for FRAMES"; fails=$((fails + 1)); }
 # the animated preview, where ffmpeg is installed
 if command -v ffmpeg >/dev/null 2>&1; then
   run_make MP4="$O/anim.mp4" "$O/anim.mp4" >"$T/out" 2>"$T/err" ||
