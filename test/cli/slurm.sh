@@ -66,6 +66,16 @@ PartitionName=utah Nodes=ALL Default=YES MaxTime=10 State=UP
 EOF
 slurmctld -f "$SLURM_CONF" && slurmd -f "$SLURM_CONF" ||
   { echo "FAIL: the Slurm daemons did not start"; tail -20 "$C"/slurm*.log; exit 1; }
+# ready when the node reports idle (at most 30 s)
+i=0
+until [ "$(sinfo -h -o %t 2>/dev/null)" = "idle" ]; do
+  i=$((i + 1))
+  if [ $i -gt 60 ]; then
+    echo "FAIL: the node is not idle after 30 s: $(sinfo 2>&1 | tail -1)"; tail -20 "$C"/slurm*.log
+    exit 1
+  fi
+  sleep 0.5
+done
 
 cd "$C/run"
 # the frames array: one frame per task
