@@ -285,6 +285,9 @@ static int render_all(ut_context *ctx, cli *c, const char *pat, char **outs, lon
             rc = write_sidecar(c, k);
         if (rc == 0)
             frame_progress(c, i, n, t0);
+        else if (c->have_frames || c->have_frame)
+            fprintf(stderr, "utah render: stopped at frame %ld (clock %g)%s\n", f, t.clock,
+                    i ? "; the frames before it are written" : "");
     }
     return rc;
 }

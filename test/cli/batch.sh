@@ -86,6 +86,15 @@ expect_exit 2 "$UTAH" render $A --frames 1-3 -o "$S/two%d%d.$X"
 expect_exit 2 "$UTAH" render $A --frames 1-3 --frame 9 -o "$S/x.$X"
 ls "$S"/r* >/dev/null 2>&1 && { echo "FAIL: a bad range wrote frames"; fails=$((fails + 1)); }
 
+# a frame that fails stops the sequence, naming it; the frames before it stay whole
+printf 'camera from 0 0 5 at 0 0 0\nsphere 0 0 0 (1/(2-frame))\n' >"$S/fail.utah"
+expect_exit 1 "$UTAH" render "$S/fail.utah" -W 16 -H 16 --frames 0-3 -o "$S/fail%d.ppm"
+expect_err "fail.utah:2:16: expected a division by a non-zero number"
+expect_err "stopped at frame 2 (clock 0.666667); the frames before it are written"
+[ -f "$S/fail0.ppm" ] && [ -f "$S/fail1.ppm" ] || { echo "FAIL: frames 0, 1 missing"; fails=$((fails + 1)); }
+expect_no_file "$S/fail2.ppm"
+expect_no_file "$S/fail3.ppm"
+
 # ---- regions: four parts stitched == the full render, byte for byte ----
 tiles() {   # tiles NAME EXT W H OPTIONS...: full render, 4 uneven parts, stitch, compare
   name=$1; x=$2; w=$3; h=$4; shift 4
