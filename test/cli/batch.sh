@@ -86,6 +86,15 @@ expect_exit 2 "$UTAH" render $A --frames 1-3 -o "$S/two%d%d.$X"
 expect_exit 2 "$UTAH" render $A --frames 1-3 --frame 9 -o "$S/x.$X"
 ls "$S"/r* >/dev/null 2>&1 && { echo "FAIL: a bad range wrote frames"; fails=$((fails + 1)); }
 
+# a frame that fails stops the sequence, naming it; the frames before it stay whole
+printf 'camera from 0 0 5 at 0 0 0\nsphere 0 0 0 (1/(2-frame))\n' >"$S/fail.utah"
+expect_exit 1 "$UTAH" render "$S/fail.utah" -W 16 -H 16 --frames 0-3 -o "$S/fail%d.ppm"
+expect_err "fail.utah:2:16: expected a division by a non-zero number"
+expect_err "stopped at frame 2 (clock 0.666667); the frames before it are written"
+[ -f "$S/fail0.ppm" ] && [ -f "$S/fail1.ppm" ] || { echo "FAIL: frames 0, 1 missing"; fails=$((fails + 1)); }
+expect_no_file "$S/fail2.ppm"
+expect_no_file "$S/fail3.ppm"
+
 # ---- regions: four parts stitched == the full render, byte for byte ----
 tiles() {   # tiles NAME EXT W H OPTIONS...: full render, 4 uneven parts, stitch, compare
   name=$1; x=$2; w=$3; h=$4; shift 4
@@ -96,7 +105,7 @@ tiles() {   # tiles NAME EXT W H OPTIONS...: full render, 4 uneven parts, stitch
       -o "$S/$name-p$i.$x"
     i=$((i + 1))
   done
-  alpha=$(echo "$*" | grep -o -- --alpha)
+  alpha=$(echo "$*" | grep -oE -- '--(alpha|png16|exr-float)' | tr '\n' ' ')
   expect_exit 0 "$UTAH" stitch "$S/$name-st.$x" "$S/$name-p0.$x" "$S/$name-p1.$x" \
     "$S/$name-p2.$x" "$S/$name-p3.$x" $alpha
   cmp -s "$S/$name-st.$x" "$S/$name-full.$x" || { echo "FAIL: $name stitched differs"; fails=$((fails + 1)); }
@@ -108,6 +117,11 @@ tiles phong ppm 80 60 --mode phong --ss 2 --filter tent5
 tiles raytent $X 80 60 --mode ray --ss 2 --filter tent5 --alpha
 tiles spd $X 80 60 --mode ray --spd --filter tent3
 tiles dither $X 80 60 --mode ray --fb rgb565 --dither
+if has_feature png; then tiles png16 png 80 60 --png16 --ss 2; fi
+if has_feature exr; then
+  tiles exr exr 80 60 --mode ray
+  tiles exrf exr 80 60 --exr-float --ss 2 --filter tent3
+fi
 # ray mode traces only the region's eye rays
 expect_exit 0 "$UTAH" render scenes/demo.utah -W 80 -H 60 --mode ray --ss 2 --region 10,5,30,20 \
   -o "$S/rays.$X" --stats
