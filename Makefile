@@ -51,9 +51,11 @@ ifneq ($(filter png,$(FEATURES)),)
 ifneq ($(call have,libpng),yes)
 $(error FEATURES names png but pkg-config finds no libpng: apt-get install libpng-dev)
 endif
-FEAT_CFLAGS += -DUT_HAVE_PNG $(shell $(PKG_CONFIG) --cflags libpng)
-FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs libpng)
+# zlib comes with libpng: gzip NRRD and compressed MetaImage volumes inflate through it
+FEAT_CFLAGS += -DUT_HAVE_PNG -DUT_HAVE_ZLIB $(shell $(PKG_CONFIG) --cflags libpng)
+FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs libpng) -lz
 PC_REQUIRES += libpng
+PC_LIBS     += -lz
 else
 $(info utah: feature png is OFF (libpng not found or not in FEATURES): PNG output disabled; apt-get install libpng-dev)
 endif

@@ -10,4 +10,5 @@
 #include "utah/render.h"
 #include "utah/hw.h"
 #include "utah/geom.h"
+#include "utah/volume.h"
 #endif

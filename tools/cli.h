@@ -31,6 +31,7 @@ typedef struct cli {
     bool           have_crease;
     size_t         max_memory;     /* --max-memory (0: the library's default) */
     double         line_offset;    /* --line-offset as given */
+    const char    *transfer;       /* --transfer FILE */
 } cli;
 
 /* The command line in getopt_long style: "--opt=value" and "-W640" split into two words,

@@ -41,6 +41,8 @@ int scene_setup(ut_context *ctx, const cli *c, ut_scene *sc)
     size_t i;
     if (c->have_crease)
         st = ut_scene_set_crease(sc, c->crease);
+    if (st == UT_OK && c->transfer)
+        st = ut_scene_load_transfer(ctx, sc, c->transfer);
     if (st == UT_OK && c->have_xf)
         st = ut_scene_transform_objects(sc, &c->xf);
     for (i = 0; st == UT_OK && !c->quiet && (w = ut_scene_warning(sc, i)) != NULL; i++)
@@ -108,6 +110,22 @@ int cmd_info(ut_context *ctx, cli *c)
             printf(" angle %g hither %g\n", cam.fov_deg, cam.hither);
         }
     }
+    for (i = 0; i < ut_scene_volume_count(sc); i++) {
+        ut_volume_info vi;
+        if (ut_scene_get_volume(sc, i, &vi) != UT_OK)
+            continue;
+        printf("volume %lu: dims %d x %d x %d, type %s, range %.6g .. %.6g, spacing %.6g %.6g "
+               "%.6g, bytes %lu", (unsigned long)i, vi.dims[0], vi.dims[1], vi.dims[2],
+               ut_voxel_type_name(vi.type), vi.min, vi.max, vi.spacing[0], vi.spacing[1],
+               vi.spacing[2], (unsigned long)vi.bytes);
+        if (vi.nan_voxels)
+            printf(", %lu NaN voxels (read as the minimum)", (unsigned long)vi.nan_voxels);
+        printf("\n");
+    }
+    if (ut_scene_volume_count(sc))
+        printf("transfer function: %lu point(s)%s\n",
+               (unsigned long)ut_scene_transfer_points(sc),
+               ut_scene_transfer_points(sc) ? "" : " (the default ramp)");
     printf("lights: %lu\n", (unsigned long)inf.lights);
     for (i = 0; i < inf.lights; i++) {
         ut_light l;
@@ -182,7 +200,8 @@ int cmd_render(ut_context *ctx, cli *c)
     {
         ut_scene_info inf;
         ut_scene_get_info(sc, &inf);
-        if (inf.objects == 0 && !inf.has_camera) {  /* nothing to draw and nowhere to look */
+        /* nothing to draw and nowhere to look */
+        if (inf.objects == 0 && !inf.has_camera && !ut_scene_volume_count(sc)) {
             fprintf(stderr, "utah: %s: expected at least one object (or a camera), found an "
                     "empty scene\n", c->scene);
             ut_scene_free(sc);

@@ -25,7 +25,7 @@ static const char options_text[] =
     "options (render, info; --opt=value and -W640 forms too; -- ends the options):\n"
     "  -W N -H N            size (default: the scene's, else 256 x 256; one alone keeps\n"
     "                       the scene's aspect)\n"
-    "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray\n"
+    "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray | volume\n"
     "  --visibility V       zbuffer | painter | bsp\n"
     "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits\n"
     "  --view object|camera which of the scene's two views\n"
@@ -40,6 +40,11 @@ static const char options_text[] =
     "  --line-offset F      hidden: slope factor of the faces' depth offset (default 1)\n"
     "  --perspective-color  gouraud: perspective-correct colours (default: plane equations)\n"
     "  --accel A            bvh | grid | none (ray mode)\n"
+    "  --volume V           composite | mip | minip | average | iso (volume mode)\n"
+    "  --interp I           nearest | trilinear | tricubic (volume reconstruction)\n"
+    "  --step S --iso V     volume sample spacing in voxels (default 0.5); the isovalue\n"
+    "  --transfer FILE      'transfer S R G B A' lines replacing the scene's; --no-skip: no\n"
+    "                       empty-space skipping\n"
     "  --spd                SPD timing protocol (ray mode)\n"
     "  --tess N | --tol E   patch tessellation\n"
     "  --crease DEG|off     vertex normals for meshes without them: faces within DEG\n"
@@ -215,7 +220,8 @@ static const char *const value_opts[] = {
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
-    "--reps", "--bpp", "--hz", "--max-memory"
+    "--reps", "--bpp", "--hz", "--max-memory", "--volume", "--interp", "--step", "--iso",
+    "--transfer"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -348,7 +354,30 @@ static bool parse_size(const char *s, size_t *out)
     return true;
 }
 
-/* Parse the words after the command into c; returns 0 or an exit code. */
+/* The --mode volume options that take numbers or files: is a one, and *ok whether its value
+ * v is good (*takes: whether it takes one). */
+static bool volume_opt(cli *c, const char *a, const char *v, bool *ok, bool *takes)
+{
+    if (!strcmp(a, "--step")) {
+        *ok = parse_num(v, &c->o.volume.step) && c->o.volume.step >= 1.0 / 64 &&
+              c->o.volume.step <= 16;
+    } else if (!strcmp(a, "--iso")) {
+        *ok = parse_num(v, &c->o.volume.iso);
+        c->o.volume.has_iso = true;
+    } else if (!strcmp(a, "--transfer")) {
+        *ok = v && v[0];
+        c->transfer = v;
+    } else if (!strcmp(a, "--no-skip")) {
+        c->o.volume.no_skip = true;
+        *takes = false;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+/* Parse the words after the command into c; returns 0 or an exit code.  (long: one flat
+ * table of the options, each a few lines, reads better than a split) */
 static int parse_args(cli *c, const argvec *av)
 {
     int i;
@@ -372,7 +401,10 @@ static int parse_args(cli *c, const argvec *av)
         i++;                                                                    \
         continue;                                                               \
     }
-        ENUM_OPT("--mode", ut_mode_parse, mode, "wire hidden unlit flat gouraud phong ray")
+        ENUM_OPT("--mode", ut_mode_parse, mode, "wire hidden unlit flat gouraud phong ray volume")
+        ENUM_OPT("--volume", ut_volume_method_parse, volume.method,
+                 "composite mip minip average iso")
+        ENUM_OPT("--interp", ut_volume_interp_parse, volume.interp, "nearest trilinear tricubic")
         ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, "zbuffer painter bsp")
         ENUM_OPT("--view", ut_view_parse, view, "object camera")
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
@@ -446,6 +478,8 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
                                    "rgbaf32 rgba8)", v ? v : "(none)");
             c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+        } else if (volume_opt(c, a, v, &ok, &takes)) {
+            ;
         } else if (!strcmp(a, "--max-memory")) {
             ok = parse_size(v, &c->max_memory);
         } else if (!strcmp(a, "--max-rmse")) {

@@ -13,7 +13,7 @@ extern "C" {
 typedef enum ut_mode {
     UT_MODE_DEFAULT = 0,     /* the scene's "render mode", else UT_MODE_FLAT */
     UT_MODE_WIRE, UT_MODE_HIDDEN, UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
-    UT_MODE_PHONG, UT_MODE_RAY
+    UT_MODE_PHONG, UT_MODE_RAY, UT_MODE_VOLUME
 } ut_mode;
 typedef enum ut_visibility {
     UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP
@@ -81,6 +81,25 @@ typedef struct ut_engine_opts {
     int       cl_device;           /* OpenCL device N + 1 (ut_cl_devices' numbering); 0 -> the
                                       context's (ut_context_desc.cl_device) */
 } ut_engine_opts;
+/* --mode volume (docs/volume.md): how a ray turns samples into a colour, the
+ * reconstruction filter, the step along the ray, the isovalue. */
+typedef enum ut_volume_method {
+    UT_VOLUME_DEFAULT = 0, UT_VOLUME_COMPOSITE, UT_VOLUME_MIP, UT_VOLUME_MINIP,
+    UT_VOLUME_AVERAGE, UT_VOLUME_ISO
+} ut_volume_method;
+typedef enum ut_volume_interp {
+    UT_INTERP_DEFAULT = 0, UT_INTERP_NEAREST, UT_INTERP_TRILINEAR, UT_INTERP_TRICUBIC
+} ut_volume_interp;
+typedef struct ut_volume_opts {
+    ut_volume_method method;       /* 0 -> composite */
+    ut_volume_interp interp;       /* 0 -> trilinear */
+    double           step;         /* samples apart along a ray, in voxels of the finest
+                                      spacing; 0 -> 0.5; 1/64..16 (--path ref: 1/16 or finer) */
+    bool             has_iso;      /* iso holds the isovalue (else the middle of the range) */
+    double           iso;
+    bool             no_skip;      /* no empty-space skipping (the image is the same) */
+} ut_volume_opts;
+
 /* Progress: called on the thread that called ut_render, with the fraction done in [0, 1]
  * (never decreasing, the last call 1 on success), a few hundred times at most per render.
  * Return true to go on, false to cancel: the CPU engines stop within a band, tile or
@@ -114,6 +133,7 @@ typedef struct ut_render_opts {
     ut_render_tess_opts tess;
     ut_engine_opts engine;
     ut_progress    progress;
+    ut_volume_opts volume;
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
@@ -144,6 +164,10 @@ bool ut_hw_parse(const char *s, ut_hw *out);
 bool ut_lighting_parse(const char *s, ut_lighting *out);
 bool ut_accel_parse(const char *s, ut_accel *out);
 bool ut_engine_parse(const char *s, ut_engine *out);
+bool ut_volume_method_parse(const char *s, ut_volume_method *out);  /* composite mip ... */
+bool ut_volume_interp_parse(const char *s, ut_volume_interp *out);  /* nearest trilinear .. */
+const char *ut_volume_method_name(ut_volume_method m);
+const char *ut_volume_interp_name(ut_volume_interp m);
 
 /* What a render of a scene with resolved options will model ("model only what a scene
  * needs"): the state and passes it will allocate and run. */
@@ -210,6 +234,17 @@ typedef struct ut_cl_stats {
     int    cache;
 } ut_cl_stats;
 
+/* --mode volume's counts. */
+typedef struct ut_volume_stats {
+    size_t rays, rays_hit;        /* eye rays, and those crossing a volume's box */
+    size_t samples;               /* reconstructed samples */
+    size_t samples_skipped;       /* sample positions passed over in empty blocks */
+    size_t rays_terminated;       /* stopped early at opacity >= 0.99 (composite) */
+    size_t blocks, blocks_empty;  /* min/max blocks, and those empty for the frame */
+    size_t volume_bytes;          /* the voxels in memory */
+    size_t accel_bytes;           /* the min/max blocks */
+} ut_volume_stats;
+
 typedef struct ut_render_stats {
     ut_render_plan  plan;         /* what the render modelled */
     const char     *engine;       /* "cpu" or the OpenCL device that ran (owned by the
@@ -221,6 +256,7 @@ typedef struct ut_render_stats {
     ut_raster_stats raster;
     ut_ray_stats    ray;
     ut_cl_stats     cl;
+    ut_volume_stats volume;
     ut_hw_report    hw;           /* --hw: the cycle report of the frame (utah/hw.h) */
     /* Why a render of a scene with geometry drew nothing (every triangle clipped away, edge-on
      * or below the sample spacing; no eye ray hit), else what it left out (curves in a filled

@@ -128,6 +128,21 @@ ut_status ut__read_assimp(ut_context *ctx, const char *path, const char *data, s
 /* The curve and surface statements of .utah (rd_utah_geom.c): is kw one, and read it. */
 bool      ut__utah_geom_keyword(const char *kw);
 ut_status ut__read_utah_geom(ut__lex *lx, ut__read_state *rs, const char *kw);
+/* The volume statements of .utah (rd_volume.c): is kw one, and read it. */
+bool      ut__utah_volume_keyword(const char *kw);
+ut_status ut__read_utah_volume(ut__lex *lx, ut__read_state *rs, const char *kw);
+/* Volume headers (rd_nrrd.c): NRRD (.nrrd, .nhdr) and MetaImage (.mhd). */
+ut_status ut__read_nrrd(ut__lex *lx, ut__read_state *rs);
+ut_status ut__read_mhd(ut__lex *lx, ut__read_state *rs);
+/* "u8" ... "f64" to the type (UT_VOXEL_DEFAULT: not one). */
+ut_voxel_type ut__voxel_type_parse(const char *s);
+/* v's voxels from data[off, n): raw (exactly the bytes the dims need) or a zlib/gzip
+ * stream (without zlib: UT_ERR_UNSUPPORTED); errors name the file and the byte offset.
+ * ut__volume_file: the same from the file at path after skip bytes. */
+ut_status ut__volume_data(ut_context *ctx, const char *name, const unsigned char *data,
+                          size_t n, size_t off, bool compressed, bool big_endian, ut__volume *v);
+ut_status ut__volume_file(ut_context *ctx, const char *path, size_t skip, bool compressed,
+                          bool big_endian, ut__volume *v);
 /* A material library (rd_mtl.c): its materials added to rs->sc under their names (found
  * with ut__find_material), textures relative to the library's folder. */
 ut_status ut__read_mtl(ut_context *ctx, const char *path, ut__read_state *rs);

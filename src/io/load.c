@@ -8,7 +8,8 @@
 #include <sys/stat.h>
 
 #define UT__SCENE_EXTS \
-    ".tri .idx .obj .nff .bpt .utah .ply .stl .off, or through assimp .gltf .glb .dae .3ds .fbx ..."
+    ".tri .idx .obj .nff .bpt .utah .ply .stl .off .nrrd .nhdr .mhd, or through assimp " \
+    ".gltf .glb .dae .3ds .fbx ..."
 
 ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size_t n,
                        ut__read_state *rs)
@@ -33,6 +34,10 @@ ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size
         return ut__read_stl(&lx, rs);
     if (ut__has_ext(name, "off"))
         return ut__read_off(&lx, rs);
+    if (ut__has_ext(name, "nrrd") || ut__has_ext(name, "nhdr"))
+        return ut__read_nrrd(&lx, rs);
+    if (ut__has_ext(name, "mhd"))
+        return ut__read_mhd(&lx, rs);
     if (ut__assimp_ext(name))
         return ut__read_assimp(ctx, name, data, n, rs);
     return ut__fail(ctx, UT_ERR_ARG, "%s: unknown scene extension (expected " UT__SCENE_EXTS
@@ -42,7 +47,7 @@ ut_status ut__read_any(ut_context *ctx, const char *name, const char *data, size
 static bool known_scene_ext(const char *name)
 {
     static const char *const ext[] = { "tri", "idx", "obj", "nff", "bpt", "utah", "ply", "stl",
-                                       "off" };
+                                       "off", "nrrd", "nhdr", "mhd" };
     size_t i;
     for (i = 0; i < sizeof ext / sizeof ext[0]; i++)
         if (ut__has_ext(name, ext[i]))

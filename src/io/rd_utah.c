@@ -431,6 +431,12 @@ static ut_status st_render(utah_reader *r)
     }
     if (!strcmp(key, "tol"))
         return num(lx, &o->tess.tol, "the tolerance");
+    if (!strcmp(key, "step"))
+        return num(lx, &o->volume.step, "the volume step in voxels");
+    if (!strcmp(key, "iso")) {
+        o->volume.has_iso = true;
+        return num(lx, &o->volume.iso, "the isovalue");
+    }
     if ((st = ut__lex_word(lx, false, val, sizeof val, "a value")) != UT_OK)
         return st;
     if (!strcmp(key, "mode")) ok = ut_mode_parse(val, &o->mode);
@@ -441,10 +447,13 @@ static ut_status st_render(utah_reader *r)
     else if (!strcmp(key, "fb")) ok = ut_fb_format_parse(val, &o->fb.format);
     else if (!strcmp(key, "lighting")) ok = ut_lighting_parse(val, &o->lighting);
     else if (!strcmp(key, "accel")) ok = ut_accel_parse(val, &o->ray.accel);
+    else if (!strcmp(key, "volume")) ok = ut_volume_method_parse(val, &o->volume.method);
+    else if (!strcmp(key, "interp")) ok = ut_volume_interp_parse(val, &o->volume.interp);
     else
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
                             "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "
-                            "depth, tess, tol, bsp-heuristic), found '%s'", key);
+                            "depth, tess, tol, bsp-heuristic, volume, interp, step, iso), found "
+                            "'%s'", key);
     if (!ok)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a value for 'render %s', found '%s'", key,
                             val);
@@ -597,12 +606,14 @@ static ut_status statement(utah_reader *r, const char *kw)
         st = st_map(r);
     } else if (ut__utah_geom_keyword(kw)) {      /* rd_utah_geom.c */
         st = ut__read_utah_geom(lx, rs, kw);
+    } else if (ut__utah_volume_keyword(kw)) {    /* rd_volume.c */
+        st = ut__read_utah_volume(lx, rs, kw);
     } else {
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a statement (size, background, ambient, "
                             "camera, objectview, light, material, use, identity, translate, "
                             "scale, rotate, shear, push, pop, include, sphere, triangle, render, "
-                            "crease, "
-                            "texture, map, bezier, bspline, bspatch, revolve, extrude, quadric), "
+                            "crease, texture, map, bezier, bspline, bspatch, revolve, extrude, "
+                            "quadric, volume, field, transfer), "
                             "found '%s'", kw);
     }
     if (st != UT_OK)

@@ -7,6 +7,7 @@
 #include "../hw/hw.h"
 #include "../ray/ray.h"
 #include "../cl/cl.h"
+#include "../volume/volume.h"
 #include <string.h>
 
 ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f,
@@ -62,6 +63,27 @@ ut_status ut__render_ray_cl(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     ut__ray_desc d;
     ray_desc(f, &d);
     return ut__cl_render_ray(ctx, sc, &d, img, &stats->ray, rep);
+}
+
+ut_status ut__render_volume(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
+                            ut_render_stats *stats, ut__report *rep)
+{
+    ut__vol_desc d;
+    memset(&d, 0, sizeof d);
+    d.width = f->o.width;
+    d.height = f->o.height;
+    d.threads = f->o.threads;
+    d.view = f->o.view;
+    d.method = f->o.volume.method;
+    d.interp = f->o.volume.interp;
+    d.step = f->o.volume.step;
+    d.has_iso = f->o.volume.has_iso;
+    d.iso = f->o.volume.iso;
+    d.no_skip = f->o.volume.no_skip;
+    d.ref = f->o.raster.path == UT_PATH_REF;
+    d.alpha = f->o.alpha;
+    d.progress = f->o.progress;
+    return ut__volume_render(ctx, sc, &d, img, &stats->volume, rep);
 }
 
 /* The framebuffer format: quantise (dither) to 5-5-5 / 5-6-5 and expand back in place. */
@@ -139,6 +161,10 @@ static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
                                  const ut_render_stats *s)
 {
     const ut_raster_stats *r = &s->raster;
+    if (f->o.mode == UT_MODE_VOLUME)
+        return s->volume.rays_hit == 0 ? "no eye ray crosses a volume: it is behind the eye or "
+                                         "outside the view (try --view object)"
+                                       : NULL;
     if (f->o.mode == UT_MODE_RAY)
         return s->ray.primitives > 0 && s->ray.eye > 0 && s->ray.eye_hit == 0
                    ? "no eye ray hit an object: the objects are behind the eye or outside the "

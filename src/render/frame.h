@@ -73,6 +73,8 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
                                ut_image *img, ut_render_stats *stats, ut__report *rep);
 ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
                              ut_render_stats *stats, ut__report *rep);
+ut_status ut__render_volume(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
+                            ut_render_stats *stats, ut__report *rep);
 ut_status ut__render_ray_cl(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
                             ut_render_stats *stats, ut__report *rep);
 #endif

@@ -10,7 +10,15 @@ typedef struct name_map { const char *name; int value; } name_map;
 static const name_map modes[] = {
     { "wire", UT_MODE_WIRE }, { "hidden", UT_MODE_HIDDEN }, { "unlit", UT_MODE_UNLIT },
     { "flat", UT_MODE_FLAT }, { "gouraud", UT_MODE_GOURAUD }, { "phong", UT_MODE_PHONG },
-    { "ray", UT_MODE_RAY }, { NULL, 0 }
+    { "ray", UT_MODE_RAY }, { "volume", UT_MODE_VOLUME }, { NULL, 0 }
+};
+static const name_map vmethods[] = {
+    { "composite", UT_VOLUME_COMPOSITE }, { "mip", UT_VOLUME_MIP }, { "minip", UT_VOLUME_MINIP },
+    { "average", UT_VOLUME_AVERAGE }, { "iso", UT_VOLUME_ISO }, { NULL, 0 }
+};
+static const name_map vinterps[] = {
+    { "nearest", UT_INTERP_NEAREST }, { "trilinear", UT_INTERP_TRILINEAR },
+    { "tricubic", UT_INTERP_TRICUBIC }, { NULL, 0 }
 };
 static const name_map visibilities[] = {
     { "zbuffer", UT_VISIBILITY_ZBUFFER }, { "painter", UT_VISIBILITY_PAINTER },
@@ -86,12 +94,16 @@ PARSER(ut_hw_parse, ut_hw, hws)
 PARSER(ut_lighting_parse, ut_lighting, lightings)
 PARSER(ut_accel_parse, ut_accel, accels)
 PARSER(ut_engine_parse, ut_engine, engines)
+PARSER(ut_volume_method_parse, ut_volume_method, vmethods)
+PARSER(ut_volume_interp_parse, ut_volume_interp, vinterps)
 #undef PARSER
 
 const char *ut_mode_name(ut_mode m) { return name_of(modes, m); }
 const char *ut_visibility_name(ut_visibility v) { return name_of(visibilities, v); }
 const char *ut_path_name(ut_path p) { return name_of(paths, p); }
 const char *ut_view_name(ut_view v) { return name_of(views, v); }
+const char *ut_volume_method_name(ut_volume_method m) { return name_of(vmethods, m); }
+const char *ut_volume_interp_name(ut_volume_interp m) { return name_of(vinterps, m); }
 
 void ut_scene_render_settings(const ut_scene *sc, ut_render_opts *out)
 {
@@ -131,6 +143,11 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     FILL(fb.format); FILL(fb.dither); FILL(fb.hw);
     FILL(ray.accel); FILL(ray.depth); FILL(tess.n); FILL(engine.kind);
     if (!(o.tess.tol > 0)) o.tess.tol = s.tess.tol;
+    FILL(volume.method); FILL(volume.interp); FILL(volume.step);
+    if (!o.volume.has_iso && s.volume.has_iso) {
+        o.volume.has_iso = true;
+        o.volume.iso = s.volume.iso;
+    }
 #undef FILL
     if (!o.width && !o.height && o.ray.spd)   /* the SPD timing protocol renders 512 x 512 */
         o.width = o.height = 512;
@@ -170,7 +187,19 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.ray.accel) o.ray.accel = UT_ACCEL_BVH;
     if (!o.ray.depth) o.ray.depth = 5;
     if (!o.engine.kind) o.engine.kind = UT_ENGINE_CPU;
-    if ((int)o.mode < 0 || o.mode > UT_MODE_RAY) return bad(ctx, "mode", o.mode, "enum");
+    if (!o.volume.method) o.volume.method = UT_VOLUME_COMPOSITE;
+    if (!o.volume.interp) o.volume.interp = UT_INTERP_TRILINEAR;
+    if (o.volume.step == 0) o.volume.step = 0.5;
+    if ((int)o.mode < 0 || o.mode > UT_MODE_VOLUME) return bad(ctx, "mode", o.mode, "enum");
+    if ((int)o.volume.method < 0 || o.volume.method > UT_VOLUME_ISO)
+        return bad(ctx, "volume.method", o.volume.method, "enum");
+    if ((int)o.volume.interp < 0 || o.volume.interp > UT_INTERP_TRICUBIC)
+        return bad(ctx, "volume.interp", o.volume.interp, "enum");
+    if (!(o.volume.step >= 1.0 / 64 && o.volume.step <= 16))
+        return ut__fail(ctx, UT_ERR_RANGE, "render option volume.step = %g must be in "
+                        "1/64..16 voxels", o.volume.step);
+    if (o.volume.has_iso && !isfinite(o.volume.iso))
+        return ut__fail(ctx, UT_ERR_RANGE, "render option volume.iso must be finite");
     if ((int)o.view < 0 || o.view > UT_VIEW_CAMERA) return bad(ctx, "view", o.view, "enum");
     if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_PHONG_REFLECT)
         return bad(ctx, "lighting", o.lighting, "enum");

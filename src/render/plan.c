@@ -76,6 +76,18 @@ static const char *refuse_fixed(const ut_render_opts *o)
     return NULL;
 }
 
+/* src/volume: the volume ray caster */
+static const char *refuse_volume(const ut_render_opts *o)
+{
+    if (o->fb.hw != UT_HW_NONE || o->fb.format > UT_FB_FORMAT_RGBA8)
+        return "--mode volume renders plain RGBA: no --fb or --hw";
+    if (o->raster.supersample > 1 || o->raster.filter > UT_FILTER_BOX)
+        return "--mode volume casts one ray through each pixel centre: no --ss or --filter";
+    if (o->raster.path == UT_PATH_FIXED)
+        return "--mode volume has no fixed-point path: use --path float or ref";
+    return NULL;
+}
+
 static const ut__renderer renderers[] = {
     { "raster-float", UT_ENGINE_CPU, refuse_nothing, ut__render_raster },
     { "raster-float", UT_ENGINE_CL, refuse_nothing, ut__render_raster },
@@ -84,11 +96,13 @@ static const ut__renderer renderers[] = {
     { "reference", UT_ENGINE_CPU, refuse_reference, ut__render_reference },
     { "ray", UT_ENGINE_CPU, refuse_nothing, ut__render_ray_cpu },
     { "ray", UT_ENGINE_CL, refuse_nothing, ut__render_ray_cl },
+    { "volume", UT_ENGINE_CPU, refuse_volume, ut__render_volume },
 };
 
 static const char *kind_of(const ut_render_opts *o)
 {
-    return o->mode == UT_MODE_RAY                 ? "ray"
+    return o->mode == UT_MODE_VOLUME              ? "volume"
+           : o->mode == UT_MODE_RAY               ? "ray"
            : o->raster.path == UT_PATH_REF        ? "reference"
            : o->raster.path == UT_PATH_FIXED      ? "raster-fixed"
                                                   : "raster-float";
@@ -272,7 +286,7 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     for (i = 0; sc && i < sc->n_materials; i++)
         f->textured |= ut_scene_material_texture(sc, i) >= 0;
     f->textured &= triangle_mode(o->mode) || o->mode == UT_MODE_RAY;
-    if (o->mode != UT_MODE_RAY && o->raster.path != UT_PATH_REF) {
+    if (o->mode != UT_MODE_RAY && o->mode != UT_MODE_VOLUME && o->raster.path != UT_PATH_REF) {
         plan_raster(sc, f);
         if (f->immediate && ut__test_off(ctx, "immediate"))
             f->immediate = false;
@@ -290,8 +304,11 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
         o->engine.kind == UT_ENGINE_CL)
         f->why_unsupported = "alpha (coverage) is not drawn by the OpenCL ray kernels yet: use "
                              "--engine cpu";
+    if (!f->why_unsupported && o->mode == UT_MODE_VOLUME && sc && !sc->n_volumes)
+        f->why_unsupported = "--mode volume draws volumes, and the scene holds none (add a "
+                             "'volume' or 'field' statement, or load a .nrrd, .nhdr or .mhd)";
     if (!f->why_unsupported && sc && o->mode != UT_MODE_WIRE && o->mode != UT_MODE_HIDDEN &&
-        only_curves(sc))
+        o->mode != UT_MODE_VOLUME && only_curves(sc))
         f->why_unsupported = "the scene holds only curves, which --mode wire and hidden draw "
                              "as lines: a filled mode has nothing to draw";
     if (f->why_unsupported)
@@ -300,10 +317,12 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     p->why_unsupported = f->why_unsupported;
     p->renderer = f->renderer ? f->renderer->name : kind_of(o);
     /* wire needs no depth; painter and BSP draw in order (no Z-buffer) */
-    p->zbuffer = o->mode != UT_MODE_RAY && o->mode != UT_MODE_WIRE &&
+    p->zbuffer = o->mode != UT_MODE_RAY && o->mode != UT_MODE_VOLUME && o->mode != UT_MODE_WIRE &&
                  o->raster.visibility == UT_VISIBILITY_ZBUFFER;
     p->lighting = o->mode == UT_MODE_FLAT || o->mode == UT_MODE_GOURAUD ||
-                  o->mode == UT_MODE_PHONG || o->mode == UT_MODE_RAY;
+                  o->mode == UT_MODE_PHONG || o->mode == UT_MODE_RAY ||
+                  (o->mode == UT_MODE_VOLUME && (o->volume.method == UT_VOLUME_COMPOSITE ||
+                                                 o->volume.method == UT_VOLUME_ISO));
     p->lights_used = p->lighting ? (sc && sc->n_lights ? sc->n_lights : 1) : 0;
     p->opencl = o->engine.kind == UT_ENGINE_CL;
     for (i = 0; sc && i < sc->n_objects; i++) {
@@ -314,7 +333,11 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
         if (sc->objects[i].kind != UT__OBJ_MESH)
             p->tessellation = true;
     }
+    if (o->mode == UT_MODE_VOLUME)
+        p->triangles_in = 0;
     plan_buffers(f);
+    if (o->mode == UT_MODE_VOLUME)
+        p->sample_buffer_bytes = 0;
     if (o->mode == UT_MODE_RAY && sc)
         plan_ray(sc, f);
     return UT_OK;

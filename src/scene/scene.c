@@ -212,6 +212,10 @@ void ut_scene_free(ut_scene *sc)
     for (i = 0; i < sc->n_warnings; i++)
         ut__free(ctx, sc->warnings[i]);
     ut__free(ctx, sc->warnings);
+    for (i = 0; i < sc->n_volumes; i++)
+        ut__volume_free(sc->volumes[i]);
+    ut__free(ctx, sc->volumes);
+    ut__free(ctx, sc->tf);
     ut__free(ctx, sc);
 }
 
@@ -583,6 +587,11 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
             grow_box(&inf->bounds_min, &inf->bounds_max, hi);
         }
     }
+    for (i = 0; i < sc->n_volumes; i++) {    /* the box of the voxel centres */
+        const ut__volume *v = sc->volumes[i];
+        grow_box_xf(&inf->bounds_min, &inf->bounds_max, &v->i2w, ut_v3d(0, 0, 0),
+                    ut_v3d(v->n[0] - 1, v->n[1] - 1, v->n[2] - 1));
+    }
     inf->lights = sc->n_lights;
     inf->materials = sc->n_materials;
     inf->textures = sc->n_textures;
@@ -626,7 +635,7 @@ ut_status ut_scene_view(const ut_scene *sc, ut_view view, double aspect, ut_came
     if (!(aspect > 0) || !isfinite(aspect))
         return ut__fail(sc->ctx, UT_ERR_RANGE, "view: aspect must be > 0");
     if (view == UT_VIEW_DEFAULT) {
-        if (!sc->has_camera && sc->n_objects == 0)
+        if (!sc->has_camera && sc->n_objects == 0 && sc->n_volumes == 0)
             return ut__fail(sc->ctx, UT_ERR_RANGE, "expected a scene with objects or a camera, "
                             "found neither: nothing to view");
         view = sc->has_camera ? UT_VIEW_CAMERA : UT_VIEW_OBJECT;

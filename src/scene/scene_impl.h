@@ -4,6 +4,7 @@
 #define UT_SRC_SCENE_IMPL_H
 #include "utah/render.h"
 #include "../core/core.h"
+#include "volume.h"
 
 struct ut_mesh {
     ut_context *ctx;
@@ -139,6 +140,8 @@ struct ut_scene {
     char       **warnings;                   /* what loading could not honour (owned) */
     size_t       n_warnings, cap_warnings, dropped_warnings;
     bool         far_warned;       /* ut__scene_check_far has warned */
+    ut__volume **volumes;   size_t n_volumes, cap_volumes;   /* owned (volume.c) */
+    ut__tf_point *tf;       size_t n_tf, cap_tf;             /* the transfer function */
 };
 
 /* At most this many warnings are kept; later ones are counted. */

@@ -1,0 +1,510 @@
+/* src/volume/cast.c: the volume ray caster (volume.h; docs/volume.md).  Per volume: the
+ * index-space ray, the box of the voxel centres [0, n - 1]^3, samples at the midpoints of
+ * steps of dt = step x the finest world spacing, opacity corrected as
+ * a' = 1 - (1 - a)^(dt / d0) with d0 the finest spacing; volumes are drawn one after
+ * the other in order of their entry distance along the ray (overlaps not interleaved). */
+#include "volume.h"
+#include "../ray/ray.h"
+#include "../core/image_impl.h"
+#include <math.h>
+#include <string.h>
+
+#define TILE 16
+
+typedef struct vol_prep {
+    const ut__volume *v;
+    double            d0;          /* finest world spacing */
+    ut_material       m;
+    int               nb[3];       /* min/max blocks per axis */
+    unsigned char    *empty;       /* per block: no sample inside can contribute */
+} vol_prep;
+
+typedef struct vworker {
+    size_t rays_hit, samples, skipped, terminated;
+    char   pad[64];
+} vworker;
+
+typedef struct vjob {
+    const ut_scene     *sc;
+    const ut__vol_desc *d;
+    ut__rview           view;
+    ut_image           *img;
+    vol_prep           *vp;
+    size_t              n_vp;
+    double              step, dt_scale;
+    vworker            *w;
+    int                 tiles_x;
+} vjob;
+
+/* The largest opacity the transfer function takes on [lo, hi]. */
+static double tf_max_alpha(const ut_scene *sc, const ut__volume *v, double lo, double hi)
+{
+    double c[4], a;
+    size_t i;
+    ut__vol_transfer(sc, v, lo, c);
+    a = c[3];
+    ut__vol_transfer(sc, v, hi, c);
+    a = c[3] > a ? c[3] : a;
+    for (i = 0; i < sc->n_tf; i++)
+        if (sc->tf[i].s > lo && sc->tf[i].s < hi && sc->tf[i].a > a)
+            a = sc->tf[i].a;
+    return a;
+}
+
+/* The blocks: cells [8b, 8b + 8] per axis, their value range over the voxels any sample in
+ * them reads (two more each side: the cubic B-spline's support), empty when composite
+ * sees zero opacity or the isovalue lies outside the range. */
+static ut_status blocks(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d, double iso,
+                        vol_prep *p)
+{
+    const ut__volume *v = p->v;
+    size_t nb, b;
+    int k, bx, by, bz;
+    for (k = 0; k < 3; k++)
+        p->nb[k] = v->n[k] > 1 ? (v->n[k] - 2) / UT__VOL_BLOCK + 1 : 1;
+    nb = (size_t)p->nb[0] * (size_t)p->nb[1] * (size_t)p->nb[2];
+    if (!(p->empty = ut__calloc(ctx, nb, 1)))
+        return ut__nomem(ctx, "the volume's min/max blocks");
+    for (b = 0, bz = 0; bz < p->nb[2]; bz++)
+        for (by = 0; by < p->nb[1]; by++)
+            for (bx = 0; bx < p->nb[0]; bx++, b++) {
+                int lo[3], hi[3], c[3] = { bx, by, bz }, i, j, l;
+                double mn = HUGE_VAL, mx = -HUGE_VAL;
+                for (k = 0; k < 3; k++) {
+                    lo[k] = c[k] * UT__VOL_BLOCK - 2;
+                    hi[k] = c[k] * UT__VOL_BLOCK + UT__VOL_BLOCK + 2;
+                    lo[k] = lo[k] < 0 ? 0 : lo[k];
+                    hi[k] = hi[k] > v->n[k] - 1 ? v->n[k] - 1 : hi[k];
+                }
+                for (l = lo[2]; l <= hi[2]; l++)
+                    for (j = lo[1]; j <= hi[1]; j++)
+                        for (i = lo[0]; i <= hi[0]; i++) {
+                            double x = ut__voxel(v, (size_t)i + (size_t)v->n[0] *
+                                                            ((size_t)j + (size_t)v->n[1] * l));
+                            mn = x < mn ? x : mn;
+                            mx = x > mx ? x : mx;
+                        }
+                if (d->method == UT_VOLUME_COMPOSITE)
+                    p->empty[b] = tf_max_alpha(sc, v, mn, mx) <= 0;
+                else if (d->method == UT_VOLUME_ISO)
+                    p->empty[b] = iso < mn || iso > mx;
+            }
+    return UT_OK;
+}
+
+static size_t block_of(const vol_prep *p, const double x[3], int c[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        int b = (int)floor(x[k] / UT__VOL_BLOCK);
+        c[k] = b < 0 ? 0 : b >= p->nb[k] ? p->nb[k] - 1 : b;
+    }
+    return (size_t)c[0] + (size_t)p->nb[0] * ((size_t)c[1] + (size_t)p->nb[1] * c[2]);
+}
+
+/* The ray parameter where the index-space ray o + t dir leaves block c. */
+static double block_exit(const double o[3], const double dir[3], const int c[3])
+{
+    double t = HUGE_VAL;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double s;
+        if (dir[k] > 0)
+            s = ((c[k] + 1) * (double)UT__VOL_BLOCK - o[k]) / dir[k];
+        else if (dir[k] < 0)
+            s = (c[k] * (double)UT__VOL_BLOCK - o[k]) / dir[k];
+        else
+            continue;
+        t = s < t ? s : t;
+    }
+    return t;
+}
+
+/* The world-space gradient of the reconstruction at index point x, by central differences
+ * of one voxel, through the transpose of the world-to-index matrix. */
+static ut_vec3d gradient(const ut__volume *v, ut_volume_interp f, const double x[3])
+{
+    double g[3];
+    ut_vec3d w;
+    g[0] = 0.5 * (ut__vol_sample(v, f, x[0] + 1, x[1], x[2]) -
+                  ut__vol_sample(v, f, x[0] - 1, x[1], x[2]));
+    g[1] = 0.5 * (ut__vol_sample(v, f, x[0], x[1] + 1, x[2]) -
+                  ut__vol_sample(v, f, x[0], x[1] - 1, x[2]));
+    g[2] = 0.5 * (ut__vol_sample(v, f, x[0], x[1], x[2] + 1) -
+                  ut__vol_sample(v, f, x[0], x[1], x[2] - 1));
+    w.x = v->w2i.m[0][0] * g[0] + v->w2i.m[1][0] * g[1] + v->w2i.m[2][0] * g[2];
+    w.y = v->w2i.m[0][1] * g[0] + v->w2i.m[1][1] * g[1] + v->w2i.m[2][1] * g[2];
+    w.z = v->w2i.m[0][2] * g[0] + v->w2i.m[1][2] * g[1] + v->w2i.m[2][2] * g[2];
+    return w;
+}
+
+/* Colour c lit at world point p with gradient g (two-sided: |N.L|, |N.H|), with the
+ * volume's material; a zero gradient leaves c unlit. */
+static void light(const vjob *jb, const vol_prep *vp, ut_vec3d p, ut_vec3d g, ut_vec3d eye,
+                  double c[3])
+{
+    const ut__rview *rv = &jb->view;
+    double len = ut_v3d_length(g), dif = 0, spec = 0;
+    ut_vec3d n, vdir;
+    size_t i;
+    int k;
+    if (!(len > 1e-300))
+        return;
+    n = ut_v3d_scale(g, -1 / len);
+    vdir = ut_v3d_normalize(ut_v3d_sub(eye, p));
+    for (i = 0; i < rv->n_lights; i++) {
+        const ut_light *l = &rv->lights[i];
+        ut_vec3d L = l->kind == UT_LIGHT_KIND_DIRECTIONAL
+                         ? ut_v3d_scale(ut_v3d_normalize(l->direction), -1)
+                         : ut_v3d_normalize(ut_v3d_sub(l->position, p));
+        ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, vdir));
+        double lc = (l->color.x + l->color.y + l->color.z) / 3;
+        dif += lc * fabs(ut_v3d_dot(n, L));
+        if (vp->m.ks > 0)
+            spec += lc * pow(fabs(ut_v3d_dot(n, h)), vp->m.shine);
+    }
+    for (k = 0; k < 3; k++)
+        c[k] = c[k] * (vp->m.ka * rv->ambient + vp->m.kd * dif) + vp->m.ks * spec;
+}
+
+/* The index-space ray and its parameter range inside the box [0, n - 1]^3. */
+static bool enter(const vol_prep *vp, const ut__ray *r, double o[3], double dir[3],
+                  double *t0, double *t1)
+{
+    ut_vec3d oi = ut_m4d_apply_point(&vp->v->w2i, r->o), di = ut_m4d_apply_vector(&vp->v->w2i,
+                                                                                  r->d);
+    double lo = r->tmin, hi = r->tmax;
+    int k;
+    o[0] = oi.x; o[1] = oi.y; o[2] = oi.z;
+    dir[0] = di.x; dir[1] = di.y; dir[2] = di.z;
+    for (k = 0; k < 3; k++) {
+        double top = vp->v->n[k] - 1;
+        if (dir[k] == 0) {
+            if (o[k] < 0 || o[k] > top)
+                return false;
+            continue;
+        }
+        {
+            double a = (0 - o[k]) / dir[k], b = (top - o[k]) / dir[k];
+            if (a > b) { double t = a; a = b; b = t; }
+            lo = a > lo ? a : lo;
+            hi = b < hi ? b : hi;
+        }
+    }
+    *t0 = lo;
+    *t1 = hi;
+    return lo <= hi;
+}
+
+typedef struct ray_acc {
+    double c[3], a;                /* composite: premultiplied colour, opacity */
+    double m, sum;                 /* mip/minip: the extreme; average: the sum */
+    size_t n;
+    bool   hit, done;
+} ray_acc;
+
+/* The first isovalue crossing in (ta, tb], refined by bisection; shades it into acc. */
+static void iso_hit(const vjob *jb, const vol_prep *vp, const ut__ray *r, const double o[3],
+                    const double dir[3], double ta, double fa, double tb, ray_acc *acc)
+{
+    const ut__vol_desc *d = jb->d;
+    double x[3], c[4], iso = d->iso;
+    int it, k;
+    for (it = 0; it < (d->ref ? 60 : 30); it++) {
+        double tm = 0.5 * (ta + tb), fm;
+        for (k = 0; k < 3; k++)
+            x[k] = o[k] + tm * dir[k];
+        fm = ut__vol_sample(vp->v, d->interp, x[0], x[1], x[2]) - iso;
+        if ((fm >= 0) == (fa >= 0) && fm != 0) {
+            ta = tm;
+            fa = fm;
+        } else {
+            tb = tm;
+        }
+    }
+    for (k = 0; k < 3; k++)
+        x[k] = o[k] + tb * dir[k];
+    if (jb->sc->n_tf) {
+        ut__vol_transfer(jb->sc, vp->v, iso, c);
+    } else {
+        c[0] = vp->m.color.x;
+        c[1] = vp->m.color.y;
+        c[2] = vp->m.color.z;
+    }
+    light(jb, vp, ut_v3d_add(r->o, ut_v3d_scale(r->d, tb)), gradient(vp->v, d->interp, x), r->o,
+          c);
+    for (k = 0; k < 3; k++)
+        acc->c[k] = c[k];
+    acc->a = 1;
+    acc->done = acc->hit = true;
+}
+
+/* One sample at ray parameter t (index point x) into acc. */
+static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const double x[3],
+                 double t, double s, ray_acc *acc, vworker *w)
+{
+    const ut__vol_desc *d = jb->d;
+    double c[4], a;
+    int k;
+    switch (d->method) {
+    case UT_VOLUME_MIP: acc->m = acc->n && acc->m > s ? acc->m : s; break;
+    case UT_VOLUME_MINIP: acc->m = acc->n && acc->m < s ? acc->m : s; break;
+    case UT_VOLUME_AVERAGE: acc->sum += s; break;
+    default:
+        ut__vol_transfer(jb->sc, vp->v, s, c);
+        if (!(c[3] > 0))
+            break;
+        a = 1 - pow(1 - (c[3] < 1 ? c[3] : 1), jb->step);   /* dt / d0 = step */
+        light(jb, vp, ut_v3d_add(r->o, ut_v3d_scale(r->d, t)), gradient(vp->v, d->interp, x),
+              r->o, c);
+        for (k = 0; k < 3; k++)
+            acc->c[k] += (1 - acc->a) * a * c[k];
+        acc->a += (1 - acc->a) * a;
+        if (!d->ref && acc->a >= UT__VOL_OPAQUE) {
+            acc->done = true;
+            w->terminated++;
+        }
+    }
+    acc->n++;
+}
+
+/* March one volume along r into acc: samples at t0 + (k + 1/2) dt while inside. */
+static void march(const vjob *jb, const vol_prep *vp, const ut__ray *r, ray_acc *acc,
+                  vworker *w)
+{
+    const ut__vol_desc *d = jb->d;
+    double o[3], dir[3], t0, t1, dt = jb->step * vp->d0, prev_t = 0, prev_f = 0;
+    bool skip = !d->no_skip && !d->ref && vp->empty &&
+                (d->method == UT_VOLUME_COMPOSITE || d->method == UT_VOLUME_ISO);
+    size_t k, nk, taken_in = (size_t)-1;    /* iso: the empty block a sample was taken in */
+    if (!enter(vp, r, o, dir, &t0, &t1))
+        return;
+    acc->hit = true;
+    nk = (size_t)floor((t1 - t0) / dt + 0.5);      /* midpoints t0 + (k + 1/2) dt <= t1 */
+    for (k = 0; k < nk && !acc->done; k++) {
+        double t = t0 + (k + 0.5) * dt, x[3], s;
+        int c[3], i;
+        for (i = 0; i < 3; i++)
+            x[i] = o[i] + t * dir[i];
+        if (skip) {
+            size_t b = block_of(vp, x, c);
+            if (vp->empty[b] && (d->method == UT_VOLUME_COMPOSITE || taken_in == b)) {
+                /* no sample up to the block's exit can contribute (composite), or all have
+                 * the sign of the last one taken in it (iso) */
+                double te = block_exit(o, dir, c);
+                size_t kn = (size_t)ceil((te - t0) / dt - 0.5);
+                kn = kn > k + 1 ? kn : k + 1;
+                kn = kn < nk ? kn : nk;
+                w->skipped += kn - k;
+                k = kn - 1;
+                continue;
+            }
+            taken_in = vp->empty[b] ? b : (size_t)-1;
+        }
+        s = ut__vol_sample(vp->v, d->interp, x[0], x[1], x[2]);
+        w->samples++;
+        if (d->method == UT_VOLUME_ISO) {
+            double f = s - d->iso;
+            if (acc->n && (f == 0 || (f > 0) != (prev_f > 0)))
+                iso_hit(jb, vp, r, o, dir, prev_t, prev_f, t, acc);
+            else if (!acc->n && f == 0)
+                iso_hit(jb, vp, r, o, dir, t, f, t, acc);
+            prev_t = t;
+            prev_f = f;
+            acc->n++;
+            continue;
+        }
+        take(jb, vp, r, x, t, s, acc, w);
+    }
+}
+
+/* The eye ray through raster point (x, y), as the ray tracer's (src/ray/trace.c). */
+static void eye_ray(const vjob *jb, double x, double y, ut__ray *r)
+{
+    const ut__rview *v = &jb->view;
+    double nx = 2 * x / jb->d->width - 1, ny = 1 - 2 * y / jb->d->height;
+    if (v->ortho) {
+        r->o = ut_v3d_add(v->from, ut_v3d_add(ut_v3d_scale(v->right, nx * v->half_h * v->aspect),
+                                              ut_v3d_scale(v->up, ny * v->half_h)));
+        r->d = v->fwd;
+        r->tmin = v->hither;
+        r->tmax = v->yon;
+    } else {
+        ut_vec3d d = ut_v3d_add(v->fwd, ut_v3d_add(ut_v3d_scale(v->right, nx * v->tan_h *
+                                                                           v->aspect),
+                                                   ut_v3d_scale(v->up, ny * v->tan_h)));
+        double len = ut_v3d_length(d);
+        r->o = v->from;
+        r->d = ut_v3d_scale(d, 1 / len);
+        r->tmin = v->hither * len;
+        r->tmax = v->yon * len;
+    }
+}
+
+/* The entry distance of r into vp's box (HUGE_VAL: it misses). */
+static double entry(const vol_prep *vp, const ut__ray *r)
+{
+    double o[3], dir[3], t0, t1;
+    return enter(vp, r, o, dir, &t0, &t1) ? t0 : HUGE_VAL;
+}
+
+static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
+{
+    const ut__vol_desc *d = jb->d;
+    ray_acc acc;
+    ut__ray r;
+    double col[3] = { 0, 0, 0 }, a = 0, ent[8];
+    size_t order[8], i, j, n = jb->n_vp < 8 ? jb->n_vp : 8;
+    int k;
+    eye_ray(jb, x + 0.5, y + 0.5, &r);
+    for (i = 0; i < n; i++) {                       /* volumes by entry distance */
+        ent[i] = entry(&jb->vp[i], &r);
+        for (j = i; j > 0 && ent[order[j - 1]] > ent[i]; j--)
+            order[j] = order[j - 1];
+        order[j] = i;
+    }
+    for (i = 0; i < n && a < 1; i++) {
+        const vol_prep *vp = &jb->vp[order[i]];
+        const ut__volume *v = vp->v;
+        if (ent[order[i]] == HUGE_VAL)
+            continue;
+        memset(&acc, 0, sizeof acc);
+        march(jb, vp, &r, &acc, w);
+        if (!acc.hit)
+            continue;
+        w->rays_hit++;
+        if (d->method == UT_VOLUME_MIP || d->method == UT_VOLUME_MINIP ||
+            d->method == UT_VOLUME_AVERAGE) {
+            double m = d->method == UT_VOLUME_AVERAGE ? (acc.n ? acc.sum / acc.n : v->vmin) :
+                       acc.n ? acc.m : v->vmin;
+            double g = v->vmax > v->vmin ? (m - v->vmin) / (v->vmax - v->vmin) : 0;
+            acc.c[0] = acc.c[1] = acc.c[2] = g < 0 ? 0 : g > 1 ? 1 : g;
+            acc.a = 1;
+        }
+        for (k = 0; k < 3; k++)
+            col[k] += (1 - a) * acc.c[k];
+        a += (1 - a) * acc.a;
+    }
+    for (k = 0; k < 3; k++)
+        out[k] = (float)(d->alpha ? col[k] : col[k] + (1 - a) * (&jb->view.bg.x)[k]);
+    out[3] = d->alpha ? (float)a : 1.0f;
+}
+
+static void tile_task(void *user, size_t t, int worker)
+{
+    const vjob *jb = user;
+    vworker *w = &jb->w[worker];
+    int tx = (int)(t % (size_t)jb->tiles_x) * TILE, ty = (int)(t / (size_t)jb->tiles_x) * TILE;
+    int x, y, k;
+    for (y = ty; y < ty + TILE && y < jb->d->height; y++)
+        for (x = tx; x < tx + TILE && x < jb->d->width; x++) {
+            float v[4];
+            ut_image *img = jb->img;
+            pixel(jb, w, x, y, v);
+            if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
+                memcpy(img->data + (size_t)y * img->stride + (size_t)x * 16, v, sizeof v);
+            } else {
+                uint8_t *p = img->data + (size_t)y * img->stride + (size_t)x * 4;
+                for (k = 0; k < 4; k++)
+                    p[k] = ut__unorm8(v[k]);
+            }
+        }
+}
+
+static void tile_progress(void *user, size_t done, size_t n)
+{
+    const ut__vol_desc *d = user;
+    d->progress.fn(d->progress.user, 0.05 + 0.95 * (double)done / (double)n);
+}
+
+/* Each volume's finest spacing, material and blocks. */
+static ut_status prepare(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
+                         vjob *jb, ut_volume_stats *stats)
+{
+    size_t i;
+    ut_status st;
+    int k;
+    for (i = 0; i < jb->n_vp; i++) {
+        vol_prep *p = &jb->vp[i];
+        const ut__volume *v = sc->volumes[i];
+        double iso = d->has_iso ? d->iso : 0.5 * (v->vmin + v->vmax);
+        p->v = v;
+        p->d0 = HUGE_VAL;
+        for (k = 0; k < 3; k++) {
+            ut_vec3d a = ut_v3d(v->i2w.m[0][k], v->i2w.m[1][k], v->i2w.m[2][k]);
+            double l = ut_v3d_length(a);
+            p->d0 = l < p->d0 ? l : p->d0;
+        }
+        p->m = v->material >= 0 && (size_t)v->material < sc->n_materials
+                   ? sc->materials[v->material]
+                   : ut_material_default();
+        if ((st = blocks(ctx, sc, d, iso, p)) != UT_OK)
+            return st;
+        stats->blocks += (size_t)p->nb[0] * p->nb[1] * p->nb[2];
+        for (k = 0; k < p->nb[0] * p->nb[1] * p->nb[2]; k++)
+            stats->blocks_empty += p->empty[k];
+        stats->volume_bytes += v->count * ut__voxel_size(v->type);
+        stats->accel_bytes += (size_t)p->nb[0] * p->nb[1] * p->nb[2];
+    }
+    return UT_OK;
+}
+
+ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
+                            ut_image *img, ut_volume_stats *stats, ut__report *rep)
+{
+    vjob jb;
+    ut__ray_desc rd;
+    ut__vol_desc dd = *d;
+    ut_status st;
+    double t0 = ut__now_ms(), t1;
+    size_t i, n_tiles;
+    int threads = d->threads > 0 ? d->threads : 1;
+    memset(&jb, 0, sizeof jb);
+    memset(&rd, 0, sizeof rd);
+    rd.width = d->width;
+    rd.height = d->height;
+    rd.view = d->view;
+    if ((st = ut__rview_setup(ctx, sc, &rd, &jb.view)) != UT_OK)
+        return st;
+    if (!sc->n_volumes)
+        return ut__fail(ctx, UT_ERR_ARG, "--mode volume: the scene holds no volume (add a "
+                        "'volume' or 'field' statement, or load a .nrrd, .nhdr or .mhd)");
+    if (!dd.has_iso && sc->n_volumes)
+        dd.iso = 0.5 * (sc->volumes[0]->vmin + sc->volumes[0]->vmax);
+    dd.has_iso = true;
+    jb.sc = sc;
+    jb.d = &dd;
+    jb.img = img;
+    jb.step = d->ref && d->step > UT__VOL_REF_STEP ? UT__VOL_REF_STEP : d->step;
+    jb.n_vp = sc->n_volumes;
+    if (!(jb.vp = ut__calloc(ctx, jb.n_vp, sizeof *jb.vp)) ||
+        !(jb.w = ut__calloc(ctx, (size_t)threads, sizeof *jb.w))) {
+        st = ut__nomem(ctx, "the volume caster");
+        goto done;
+    }
+    if ((st = prepare(ctx, sc, &dd, &jb, stats)) != UT_OK)
+        goto done;
+    jb.tiles_x = (d->width + TILE - 1) / TILE;
+    n_tiles = (size_t)jb.tiles_x * (size_t)((d->height + TILE - 1) / TILE);
+    t1 = ut__now_ms();
+    rep->setup_ms = t1 - t0;
+    st = ut__parallel_for_progress(ctx, threads, n_tiles, tile_task, &jb,
+                                   d->progress.fn ? tile_progress : NULL, (void *)d);
+    rep->render_ms = ut__now_ms() - t1;
+    stats->rays = (size_t)d->width * (size_t)d->height;
+    for (i = 0; i < (size_t)threads; i++) {
+        stats->rays_hit += jb.w[i].rays_hit;
+        stats->samples += jb.w[i].samples;
+        stats->samples_skipped += jb.w[i].skipped;
+        stats->rays_terminated += jb.w[i].terminated;
+    }
+    rep->bytes_allocated = stats->accel_bytes + jb.n_vp * sizeof *jb.vp +
+                           (size_t)threads * sizeof *jb.w;
+done:
+    for (i = 0; jb.vp && i < jb.n_vp; i++)
+        ut__free(ctx, jb.vp[i].empty);
+    ut__free(ctx, jb.vp);
+    ut__free(ctx, jb.w);
+    ut__rview_free(ctx, &jb.view);
+    return st;
+}

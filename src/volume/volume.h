@@ -1,0 +1,38 @@
+/* src/volume/volume.h: the volume ray caster (docs/volume.md): eye rays as the ray tracer's
+ * camera (src/ray), each volume's box in index space, samples every step voxels (of the
+ * finest spacing) at the midpoints of the steps, nearest / trilinear / cubic B-spline
+ * reconstruction, the transfer function, composite (front to back, opacity corrected for
+ * the step, early termination at 0.99), MIP, MinIP, average and isosurfaces (first crossing,
+ * bisection), gradient normals by central differences lit by the scene's lights, and
+ * empty-space skipping by min/max blocks that leaves the image as it was.  Every pixel
+ * depends on its own ray only: the image is the same for any thread count.
+ * Never installed. */
+#ifndef UT_SRC_VOLUME_H
+#define UT_SRC_VOLUME_H
+#include "../scene/scene_impl.h"
+
+#define UT__VOL_BLOCK 8          /* cells along each side of a min/max block */
+#define UT__VOL_OPAQUE 0.99      /* composite stops at this accumulated opacity */
+#define UT__VOL_REF_STEP 0.0625  /* --path ref: at most 1/16 voxel a step */
+
+typedef struct ut__vol_desc {
+    int              width, height, threads;
+    ut_view          view;
+    ut_volume_method method;
+    ut_volume_interp interp;
+    double           step;          /* voxels of the finest spacing */
+    bool             has_iso, no_skip, ref, alpha;
+    double           iso;
+    ut_progress      progress;
+} ut__vol_desc;
+
+/* Reconstruct v at index-space point (x, y, z) with filter f (clamped at the border). */
+double    ut__vol_sample(const ut__volume *v, ut_volume_interp f, double x, double y, double z);
+/* The transfer function of sc at scalar s (rgba; the default ramp over v's range when sc
+ * has no points). */
+void      ut__vol_transfer(const ut_scene *sc, const ut__volume *v, double s, double rgba[4]);
+
+/* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
+ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
+                            ut_image *img, ut_volume_stats *stats, ut__report *rep);
+#endif

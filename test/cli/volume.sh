@@ -1,0 +1,46 @@
+# --mode volume and the volume readers from the command line: utah info's volume line, a
+# render of a synthetic field in each method, --transfer files, bad input (truncated data,
+# dims of 0) exiting 1 with the place and no output, bad usage exiting 2, gzip NRRD without
+# zlib exiting 3, and the CThead scene when ../shared/data has it (skipped otherwise).
+. test/cli_lib.sh
+printf 'size 32 32\nfield marschner-lobb 21\ntransfer 0 0 0 0 0\ntransfer 1 1 1 1 0.5\n' > "$T/ml.utah"
+expect_exit 0 "$UTAH" info "$T/ml.utah"
+expect_out "volume 0: dims 21 x 21 x 21, type f32"; expect_out "bytes 37044"
+for m in composite mip minip average iso; do
+  expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/$m.ppm" --mode volume --volume $m
+done
+expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/t1.ppm" --mode volume --threads 1 --interp tricubic
+expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/t2.ppm" --mode volume --threads 2 --interp tricubic
+cmp -s "$T/t1.ppm" "$T/t2.ppm" || { echo "FAIL: thread counts differ"; fails=$((fails + 1)); }
+printf '# a file of points\ntransfer 0 1 0 0 0\ntransfer 1 1 0 0 1\n' > "$T/red.tf"
+expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/red.ppm" --mode volume --transfer "$T/red.tf"
+printf 'transfer 0 1 0 0\n' > "$T/bad.tf"
+expect_exit 1 "$UTAH" render "$T/ml.utah" -o "$T/bad.ppm" --mode volume --transfer "$T/bad.tf"
+expect_err "bad.tf:1: expected"; expect_no_file "$T/bad.ppm"
+# bad input: truncated raw data, dims of 0
+printf 'NRRD0005\ntype: short\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\n0123456789' > "$T/t.nrrd"
+expect_exit 1 "$UTAH" render "$T/t.nrrd" -o "$T/t.ppm" --mode volume
+expect_err "t.nrrd: byte 62: expected 128 bytes"; expect_no_file "$T/t.ppm"
+printf 'volume x.raw dims 4 0 4 type u8\n' > "$T/z.utah"
+expect_exit 1 "$UTAH" info "$T/z.utah"; expect_err "z.utah:1: expected a volume dimension"
+# bad usage
+expect_exit 2 "$UTAH" render "$T/ml.utah" -o "$T/u.ppm" --mode volume --volume max
+expect_exit 2 "$UTAH" render "$T/ml.utah" -o "$T/u.ppm" --mode volume --step 0
+expect_exit 2 "$UTAH" render "$T/ml.utah" -o "$T/u.ppm" --mode volume --interp cubic
+# gzip NRRD: read with zlib (comes with libpng), else exit 3
+printf 'NRRD0005\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n' > "$T/g.nrrd"
+printf '\001\002\003\004\005\006\007\010' | gzip -c >> "$T/g.nrrd"
+if has_feature png; then
+  expect_exit 0 "$UTAH" info "$T/g.nrrd"; expect_out "range 1 .. 8"
+else
+  expect_exit 3 "$UTAH" info "$T/g.nrrd"; expect_err "zlib"
+fi
+# the CThead sample scene
+if [ -f "$UT_SHARED/data/cthead_256x256x113_uint16_be.raw" ]; then
+  expect_exit 0 "$UTAH" info scenes/cthead.utah
+  expect_out "dims 256 x 256 x 113, type u16, range 0 .. 3272, spacing 1 1 2"
+  expect_exit 0 "$UTAH" render scenes/cthead.utah -o "$T/ct.ppm" -W 64
+else
+  echo "note: CThead not in $UT_SHARED/data: its part is skipped"
+fi
+finish

@@ -1,0 +1,292 @@
+/* test/unit/test_volume.c: volumes against independent references (docs/volume.md): the
+ * readers' voxels and geometry against the bytes written here, bad input with the place
+ * named, Marschner-Lobb reconstruction error against the analytic signal per filter, MIP of
+ * the sphere field against its analytic projection, step convergence against --path ref,
+ * skipping and thread counts leaving the image unchanged, and the hard cases. */
+#define _POSIX_C_SOURCE 200809L
+#include "helpers.h"
+#include "volume/volume.h"
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void write_file(const char *name, const void *p, size_t n)
+{
+    th_write_bytes(th_join(th_tmpdir(), name), p, n);
+}
+
+/* A NRRD header with detached big-endian u16 data, a gzip NRRD, a MetaImage with a
+ * transform: values and geometry as written. */
+static void test_readers(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_volume_info vi;
+    unsigned char raw[48];
+    char hdr[512];
+    int16_t m[24];
+    int i;
+    (void)state;
+    for (i = 0; i < 24; i++) {
+        raw[2 * i] = (unsigned char)(i * 300 >> 8);
+        raw[2 * i + 1] = (unsigned char)(i * 300 & 255);
+        m[i] = (int16_t)(i - 12);      /* native = little on the test machines: checked below */
+    }
+    write_file("h.raw", raw, sizeof raw);
+    snprintf(hdr, sizeof hdr, "NRRD0004\n# comment\ntype: ushort\ndimension: 3\nsizes: 2 3 4\n"
+             "space directions: (0.5,0,0) (0,0.5,0) (0,0,2)\nspace origin: (1,2,3)\n"
+             "kinds: domain domain domain\nendian: big\nencoding: raw\nkey:=value\n"
+             "data file: h.raw\n");
+    write_file("h.nhdr", hdr, strlen(hdr));
+    assert_int_equal(ut_scene_load(ctx, th_join(th_tmpdir(), "h.nhdr"), &sc), UT_OK);
+    assert_int_equal(ut_scene_get_volume(sc, 0, &vi), UT_OK);
+    assert_int_equal(vi.type, UT_VOXEL_U16);
+    assert_int_equal(vi.dims[0] * 100 + vi.dims[1] * 10 + vi.dims[2], 234);
+    assert_true(vi.min == 0 && vi.max == 23 * 300);
+    assert_true(vi.spacing[0] == 0.5 && vi.spacing[2] == 2 && vi.origin.z == 3);
+    assert_true(ut__voxel(sc->volumes[0], 7) == 7 * 300);
+    assert_int_equal(vi.bytes, 48);
+    ut_scene_free(sc);
+    {
+        const uint16_t probe = 1;
+        if (*(const unsigned char *)&probe == 1) {   /* little-endian host */
+            snprintf(hdr, sizeof hdr, "ObjectType = Image\nNDims = 3\nDimSize = 2 3 4\n"
+                     "ElementSpacing = 1 1 2\nOffset = 5 0 0\nTransformMatrix = 0 1 0 1 0 0 0 0 "
+                     "1\nElementType = MET_SHORT\nElementByteOrderMSB = False\n"
+                     "ElementDataFile = m.raw\n");
+            write_file("m.raw", m, sizeof m);
+            write_file("m.mhd", hdr, strlen(hdr));
+            assert_int_equal(ut_scene_load(ctx, th_join(th_tmpdir(), "m.mhd"), &sc), UT_OK);
+            assert_int_equal(ut_scene_get_volume(sc, 0, &vi), UT_OK);
+            assert_true(vi.min == -12 && vi.max == 11 && vi.type == UT_VOXEL_I16);
+            assert_true(vi.axes[0].y == 1 && vi.axes[0].x == 0 && vi.axes[2].z == 2);
+            assert_true(vi.origin.x == 5);
+            ut_scene_free(sc);
+        }
+    }
+    ut_context_destroy(ctx);
+}
+
+/* Truncated data, a size mismatch, dims of 0, malformed fields: exit-1 statuses naming the
+ * byte offset or the line. */
+static void test_bad_input(void **state)
+{
+    char buf[256];
+    static const char tail[10] = { 0 };
+    (void)state;
+    memcpy(buf, "NRRD0005\ntype: float\ndimension: 3\nsizes: 2 3 4\nencoding: raw\n\n", 62);
+    memcpy(buf + 62, tail, sizeof tail);
+    {
+        ut_context *ctx = th_ctx();
+        ut_scene *sc = NULL;
+        assert_int_equal(ut_scene_load_memory(ctx, "t.nrrd", buf, 72, &sc), UT_ERR_PARSE);
+        assert_non_null(strstr(ut_last_error(ctx), "t.nrrd: byte 62: expected 96 bytes"));
+        assert_null(sc);
+        ut_context_destroy(ctx);
+    }
+    th_expect_fail("z.nrrd", "NRRD0005\ntype: float\ndimension: 3\nsizes: 2 0 4\n\n",
+                   UT_ERR_PARSE, "z.nrrd:4: expected sizes of 1..65536");
+    th_expect_fail("b.nrrd", "NRRD0005\ntype: complex\n\n", UT_ERR_PARSE, "b.nrrd:2: expected");
+    th_expect_fail("b.nrrd", "NRRD0005\ntype: float\nspacings: 1 x 1\n\n", UT_ERR_PARSE,
+                   "b.nrrd:3: expected 3 spacings");
+    th_expect_fail("n.nrrd", "PNG\n", UT_ERR_PARSE, "n.nrrd:1: expected the NRRD magic");
+    th_expect_fail("m.mhd", "NDims = 3\nDimSize = 2 2\n", UT_ERR_PARSE, "m.mhd:2: expected 3");
+    th_expect_fail("v.utah", "field sphere 0\n", UT_ERR_RANGE, "v.utah:1: expected a volume "
+                   "dimension");
+    th_expect_fail("v.utah", "transfer 0 0 0 0 2\n", UT_ERR_PARSE, "v.utah:1: expected a colour");
+    th_expect_fail("v.utah", "volume nothere.raw dims 2 2 2\n", UT_ERR_PARSE, "v.utah:1:");
+}
+
+/* Reconstruction of Marschner-Lobb sampled at 41^3 against the analytic signal at 20000
+ * points inside [-0.9, 0.9]^3: RMS error per filter.  Linear interpolation beats the
+ * nearest voxel; the B-spline smooths the 6-cycle ripple (its error is the largest of the
+ * three at this rate but stays bounded). */
+static void test_ml_reconstruction(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut__volume *v = NULL;
+    int n[3] = { 41, 41, 41 }, f, i;
+    double rms[4] = { 0 };
+    unsigned s = 12345;
+    (void)state;
+    assert_int_equal(ut__volume_field(ctx, UT__FIELD_ML, n, 0, NULL, &v), UT_OK);
+    for (f = UT_INTERP_NEAREST; f <= UT_INTERP_TRICUBIC; f++) {
+        double e2 = 0;
+        s = 12345;
+        for (i = 0; i < 20000; i++) {
+            double p[3], d;
+            int k;
+            for (k = 0; k < 3; k++) {
+                s = s * 1103515245u + 12345u;
+                p[k] = -0.9 + 1.8 * ((s >> 8) & 0xffff) / 65535.0;
+            }
+            d = ut__vol_sample(v, (ut_volume_interp)f, (p[0] + 1) * 20, (p[1] + 1) * 20,
+                               (p[2] + 1) * 20) -
+                ut__marschner_lobb(p[0], p[1], p[2]);
+            e2 += d * d;
+        }
+        rms[f] = sqrt(e2 / 20000);
+        printf("ML 41^3 %s: rms error %.5f\n", f == 1 ? "nearest" : f == 2 ? "trilinear" :
+               "tricubic", rms[f]);
+    }
+    assert_true(rms[UT_INTERP_TRILINEAR] < rms[UT_INTERP_NEAREST]);
+    assert_true(rms[UT_INTERP_TRILINEAR] < 0.05);
+    assert_true(rms[UT_INTERP_TRICUBIC] < 0.12);
+    ut__volume_free(v);
+    ut_context_destroy(ctx);
+}
+
+static const char sphere_ortho[] =
+    "size 64 64\ncamera from 0 0 5 at 0 0 0 up 0 1 0 angle 40 ortho 2.2\n"
+    "field sphere 65 radius 0.8\n";
+
+/* MIP of R - |p| seen along z: the maximum along a ray at distance r from the centre is
+ * R - r (the closest point); grey = (m - min) / (max - min) of the voxel range. */
+static void test_mip_sphere(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_render_opts o;
+    ut_scene *sc = th_load_ok(ctx, "s.utah", sphere_ortho);
+    ut_volume_info vi;
+    ut_image *img;
+    double worst = 0;
+    int x, y;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_VOLUME;
+    o.volume.method = UT_VOLUME_MIP;
+    o.volume.step = 0.25;
+    assert_int_equal(ut_scene_get_volume(sc, 0, &vi), UT_OK);
+    img = th_image(ctx, 64, 64, UT_PIXEL_FORMAT_RGBAF32);
+    assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_OK);
+    for (y = 0; y < 64; y++)
+        for (x = 0; x < 64; x++) {
+            double px = -1.1 + 2.2 * (x + 0.5) / 64, py = 1.1 - 2.2 * (y + 0.5) / 64;
+            const float *p = (const float *)(const void *)ut_image_data(img) + 4 * (y * 64 + x);
+            double r = sqrt(px * px + py * py), want;
+            if (fabs(px) > 0.98 || fabs(py) > 0.98)
+                continue;                                 /* near the box's side */
+            want = (0.8 - r - vi.min) / (vi.max - vi.min);
+            worst = fabs(p[0] - want) > worst ? fabs(p[0] - want) : worst;
+        }
+    printf("MIP sphere: max error %.4f of the range\n", worst);
+    assert_true(worst < 0.02);   /* trilinear on a 1/32 grid: the cone tip's curvature */
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+static double image_diff(ut_image *a, ut_image *b)
+{
+    const float *p = (const float *)(const void *)ut_image_data(a);
+    const float *q = (const float *)(const void *)ut_image_data(b);
+    size_t i, n = (size_t)ut_image_width(a) * ut_image_height(a) * 4;
+    double m = 0;
+    for (i = 0; i < n; i++)
+        m = fabs(p[i] - q[i]) > m ? fabs(p[i] - q[i]) : m;
+    return m;
+}
+
+static const char ml_scene[] =
+    "size 48 48\ncamera from 0 -3.5 1.5 at 0 0 0 up 0 0 1 angle 40\n"
+    "light directional -1 1 -1\nfield marschner-lobb 41\n"
+    "transfer 0 0 0 0 0\ntransfer 0.4 0 0 0 0\ntransfer 0.5 0.9 0.6 0.3 0.3\n"
+    "transfer 0.6 0 0 0 0\n";
+
+static ut_image *render_ml(ut_context *ctx, double step, ut_path path, int threads, bool skip)
+{
+    ut_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_VOLUME;
+    o.volume.step = step;
+    o.raster.path = path;
+    o.threads = threads;
+    o.volume.no_skip = !skip;
+    return th_render(ctx, ml_scene, &o, NULL);
+}
+
+/* Opacity correction: the composite image changes little with the step, and its error
+ * against --path ref (1/16-voxel steps) falls as the step halves.  Skipping and thread
+ * counts give the same image bit for bit. */
+static void test_step_convergence(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_image *ref = render_ml(ctx, 0.5, UT_PATH_REF, 1, true);
+    ut_image *a = render_ml(ctx, 1.0, UT_PATH_FLOAT, 1, true);
+    ut_image *b = render_ml(ctx, 0.5, UT_PATH_FLOAT, 1, true);
+    ut_image *c = render_ml(ctx, 0.25, UT_PATH_FLOAT, 2, true);
+    ut_image *c1 = render_ml(ctx, 0.25, UT_PATH_FLOAT, 1, false);
+    double ea = image_diff(a, ref), eb = image_diff(b, ref), ec = image_diff(c, ref);
+    (void)state;
+    printf("composite max error vs ref: step 1 %.4f, 0.5 %.4f, 0.25 %.4f\n", ea, eb, ec);
+    assert_true(ec < eb && eb < ea);
+    assert_true(eb < 0.1);
+    assert_true(image_diff(c, c1) == 0);
+    ut_image_free(ref);
+    ut_image_free(a);
+    ut_image_free(b);
+    ut_image_free(c);
+    ut_image_free(c1);
+    ut_context_destroy(ctx);
+}
+
+/* 1x1x1 and 2x2x2 volumes, non-cubic voxels, a camera inside the box, a volume behind the
+ * camera, NaN voxels read as the minimum. */
+static void test_hard_cases(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_render_opts o;
+    ut_render_stats st;
+    ut_image *img;
+    ut_scene *sc;
+    ut_volume_info vi;
+    float nanv[8] = { 1, 2, 3, 4, 5, 6, 7, 0 };
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_VOLUME;
+    img = th_render(ctx, "size 16 16\nfield sphere 1\n", &o, &st);
+    ut_image_free(img);
+    img = th_render(ctx, "size 16 16\nfield sphere 2\n", &o, &st);
+    assert_true(st.volume.rays_hit > 0);
+    ut_image_free(img);
+    img = th_render(ctx, "size 16 16\nscale 1 1 3\nfield sphere 9 5 3\n", &o, &st);
+    assert_true(st.volume.rays_hit > 0);
+    ut_image_free(img);
+    img = th_render(ctx, "size 16 16\ncamera from 0 0 0.2 at 0 0 -1 up 0 1 0 angle 60\n"
+                         "field sphere 17\n", &o, &st);
+    assert_int_equal(st.volume.rays_hit, 256);      /* every ray starts inside */
+    ut_image_free(img);
+    img = th_render(ctx, "size 16 16\ncamera from 0 0 5 at 0 0 9 up 0 1 0 angle 40\n"
+                         "field sphere 9\n", &o, &st);
+    assert_int_equal(st.volume.rays_hit, 0);
+    assert_non_null(st.warning);
+    ut_image_free(img);
+    nanv[7] = (float)NAN;
+    write_file("nan.raw", nanv, sizeof nanv);
+    {
+        char text[256];
+        const uint16_t probe = 1;
+        snprintf(text, sizeof text, "volume %s dims 2 2 2 type f32 endian %s\n",
+                 th_join(th_tmpdir(), "nan.raw"),
+                 *(const unsigned char *)&probe == 1 ? "little" : "big");
+        sc = th_load_ok(ctx, "n.utah", text);
+        assert_int_equal(ut_scene_get_volume(sc, 0, &vi), UT_OK);
+        assert_int_equal(vi.nan_voxels, 1);
+        assert_true(vi.min == 1 && vi.max == 7 && ut__voxel(sc->volumes[0], 7) == 1);
+        ut_scene_free(sc);
+    }
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_readers),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_ml_reconstruction),
+        cmocka_unit_test(test_mip_sphere),
+        cmocka_unit_test(test_step_convergence),
+        cmocka_unit_test(test_hard_cases),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
