@@ -290,9 +290,9 @@ FUZZ_SRC := $(sort $(wildcard test/fuzz/fuzz_*.c))
 FUZZ_BUILD := build/fuzz
 FUZZ_CC  ?= clang
 # PNG (and EXR) readers are fuzzed through the real libraries when they are built in.
-FUZZ_FEAT_CFLAGS := $(if $(filter png,$(FEATURES)),-DUT_HAVE_PNG $(shell $(PKG_CONFIG) --cflags libpng)) \
+FUZZ_FEAT_CFLAGS := $(if $(filter png,$(FEATURES)),-DUT_HAVE_PNG -DUT_HAVE_ZLIB $(shell $(PKG_CONFIG) --cflags libpng)) \
                     $(if $(filter exr,$(FEATURES)),-DUT_HAVE_EXR $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags-only-I OpenEXR)))
-FUZZ_FEAT_LIBS   := $(if $(filter png,$(FEATURES)),$(shell $(PKG_CONFIG) --libs libpng)) \
+FUZZ_FEAT_LIBS   := $(if $(filter png,$(FEATURES)),$(shell $(PKG_CONFIG) --libs libpng) -lz) \
                     $(if $(filter exr,$(FEATURES)),$(EXR_LIBS))
 FUZZ_FLAGS := -std=c99 -g -O1 -fno-omit-frame-pointer -Iinclude -Isrc -DUT_FUZZ $(FUZZ_FEAT_CFLAGS)
 FUZZ_OBJ   := $(LIB_SRC:%.c=$(FUZZ_BUILD)/obj/%.o)

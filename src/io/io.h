@@ -138,11 +138,14 @@ ut_status ut__read_mhd(ut__lex *lx, ut__read_state *rs);
 ut_voxel_type ut__voxel_type_parse(const char *s);
 /* v's voxels from data[off, n): raw (exactly the bytes the dims need) or a zlib/gzip
  * stream (without zlib: UT_ERR_UNSUPPORTED); errors name the file and the byte offset.
- * ut__volume_file: the same from the file at path after skip bytes. */
+ * ut__volume_from: a new volume of type t and dims n from them, its sizes checked against
+ * the data before anything is allocated (a volume beyond the memory budget is UT_ERR_RANGE
+ * at the data's offset); placed at the unit grid (ut__volume_place). */
 ut_status ut__volume_data(ut_context *ctx, const char *name, const unsigned char *data,
                           size_t n, size_t off, bool compressed, bool big_endian, ut__volume *v);
-ut_status ut__volume_file(ut_context *ctx, const char *path, size_t skip, bool compressed,
-                          bool big_endian, ut__volume *v);
+ut_status ut__volume_from(ut_context *ctx, const char *name, ut_voxel_type t, const int n[3],
+                          const unsigned char *data, size_t len, size_t off, bool compressed,
+                          bool big_endian, ut__volume **out);
 /* A material library (rd_mtl.c): its materials added to rs->sc under their names (found
  * with ut__find_material), textures relative to the library's folder. */
 ut_status ut__read_mtl(ut_context *ctx, const char *path, ut__read_state *rs);

@@ -18,6 +18,7 @@ typedef struct vhdr {
     double        sp[3];
     ut_vec3d      axes[3], origin;
     char          file[1024];         /* detached data, or "" */
+    int           file_line;          /* the line naming it */
     long          skip, line_skip;    /* skip -1: the data ends the file */
     size_t        data_off;           /* attached data: where it starts */
 } vhdr;
@@ -57,7 +58,8 @@ static bool next_line(line_reader *lr, ut_status *st)
 static ut_status bad(const line_reader *lr, const char *what, const char *found)
 {
     char f[64];
-    size_t n = strlen(found) < sizeof f - 1 ? strlen(found) : sizeof f - 1;
+    size_t n = strcspn(found, " \t");            /* the first word, as the other readers */
+    n = n < sizeof f - 1 ? n : sizeof f - 1;
     memcpy(f, found, n);
     f[n] = '\0';
     ut__printable(f);
@@ -200,6 +202,7 @@ static ut_status nrrd_field(line_reader *lr, const char *f, const char *v, vhdr 
         if (!v[0] || strlen(v) >= sizeof h->file || strchr(v, ' ') || !strncmp(v, "LIST", 4))
             return bad(lr, "one data file name", v);
         strcpy(h->file, v);
+        h->file_line = lr->line;
     } else if (!strcmp(f, "byte skip")) {
         return integer(lr, v, -1, 1L << 40, &h->skip, "a byte skip (-1 or more)");
     } else if (!strcmp(f, "line skip")) {
@@ -303,6 +306,7 @@ static ut_status met_field(line_reader *lr, const char *k, const char *v, vhdr *
             return bad(lr, "LOCAL or one data file name", v);
         if (strcmp(v, "LOCAL"))
             strcpy(h->file, v);
+        h->file_line = lr->line;
         *done = true;
     }
     return UT_OK;
@@ -338,21 +342,30 @@ static ut_status met_header(line_reader *lr, vhdr *h)
 
 /* ---- both ---- */
 
-/* The voxels of h from the header's own bytes [data_off, n) or its detached file. */
+/* The volume of h, its voxels from the header's own bytes [data_off, n) or its detached
+ * file (after the line and byte skips). */
 static ut_status load_voxels(ut_context *ctx, const char *name, const char *data, size_t n,
-                             const vhdr *h, const ut__read_state *rs, ut__volume *v)
+                             const vhdr *h, const ut__read_state *rs, ut__volume **out)
 {
     char *full = NULL, *buf = NULL;
     const char *use = name;
-    size_t len = n, off = h->data_off, need = v->count * ut__voxel_size(v->type), i;
+    size_t len = n, off = h->data_off, i;
+    size_t need = (size_t)h->n[0] * (size_t)h->n[1] * (size_t)h->n[2] * ut__voxel_size(h->t);
     long lines;
     ut_status st;
     if (h->file[0]) {
         if (!(full = ut__path_join(ctx, rs->dir, h->file)))
             return ut__nomem(ctx, "a path");
         if ((st = ut__read_file(ctx, full, &buf, &len)) != UT_OK) {
+            char file[80], *c;
             ut__free(ctx, full);
-            return st;
+            ut__error_drop(ctx);
+            snprintf(file, sizeof file, "%s", h->file);
+            ut__printable(file);
+            for (c = file; *c; c++)               /* quoted input never reads as a place */
+                *c = *c == '(' || *c == ')' ? '?' : *c;
+            return ut__fail(ctx, st, "%s:%d: expected a readable data file, found '%s' "
+                            "missing or unreadable", name, h->file_line, file);
         }
         data = buf;
         use = full;
@@ -365,7 +378,8 @@ static ut_status load_voxels(ut_context *ctx, const char *name, const char *data
         off = len >= need ? len - need : off;
     else if (h->skip > 0)
         off += (size_t)h->skip;
-    st = ut__volume_data(ctx, use, (const unsigned char *)data, len, off, h->gz, h->big, v);
+    st = ut__volume_from(ctx, use, h->t, h->n, (const unsigned char *)data, len, off, h->gz,
+                         h->big, out);
     ut__free(ctx, buf);
     ut__free(ctx, full);
     return st;
@@ -394,14 +408,13 @@ static ut_status read_volume(ut__lex *lx, ut__read_state *rs, bool nrrd)
     for (k = 0; k < 3; k++)   /* NRRD directions carry the spacing; MetaImage's do not */
         if (!nrrd || !h.have_axes)
             h.axes[k] = ut_v3d_scale(ut_v3d_normalize(h.axes[k]), h.sp[k]);
-    if ((st = ut__volume_new(lx->ctx, h.t, h.n, lx->name, &v)) != UT_OK ||
-        (st = ut__volume_place(v, h.origin, h.axes, &rs->xf)) != UT_OK ||
-        (st = load_voxels(lx->ctx, lx->name, lx->p, (size_t)(lx->end - lx->p), &h, rs, v)) !=
-            UT_OK) {
-        ut__volume_free(v);
-        if (st == UT_ERR_RANGE && !strstr(ut__error_peek(lx->ctx), ":"))
-            return ut__lex_rewrap(lx, st);
+    if ((st = load_voxels(lx->ctx, lx->name, lx->p, (size_t)(lx->end - lx->p), &h, rs, &v)) !=
+        UT_OK)
         return st;
+    if ((st = ut__volume_place(v, h.origin, h.axes, &rs->xf)) != UT_OK) {
+        ut__volume_free(v);
+        lx->line = lr.line;
+        return ut__lex_rewrap(lx, st);          /* "NAME:LINE: expected independent axes" */
     }
     v->material = rs->material;
     return ut__scene_add_volume(rs->sc, v);

@@ -72,8 +72,9 @@ ut_status ut__volume_data(ut_context *ctx, const char *name, const unsigned char
         ut__volume_decode(v, v->data, big_endian);
         return ut__volume_finish(v, name, off);
 #else
-        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s: compressed voxels need zlib, which comes "
-                        "with libpng: install libpng-dev (zlib1g-dev) and rebuild", name);
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s: byte %lu: expected raw voxels, found a "
+                        "compressed stream (it needs zlib, which comes with libpng: install "
+                        "libpng-dev and rebuild)", name, (unsigned long)off);
 #endif
     }
     if (have != need)
@@ -86,17 +87,38 @@ ut_status ut__volume_data(ut_context *ctx, const char *name, const unsigned char
     return ut__volume_finish(v, name, off);
 }
 
-ut_status ut__volume_file(ut_context *ctx, const char *path, size_t skip, bool compressed,
-                          bool big_endian, ut__volume *v)
+ut_status ut__volume_from(ut_context *ctx, const char *name, ut_voxel_type t, const int n[3],
+                          const unsigned char *data, size_t len, size_t off, bool compressed,
+                          bool big_endian, ut__volume **out)
 {
-    char *data = NULL;
-    size_t n;
+    size_t need = (size_t)n[0] * (size_t)n[1] * (size_t)n[2] * ut__voxel_size(t);
+    size_t have = off <= len ? len - off : 0;
     ut_status st;
-    if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
-        return st;
-    st = ut__volume_data(ctx, path, (const unsigned char *)data, n, skip, compressed,
-                         big_endian, v);
-    ut__free(ctx, data);
+    *out = NULL;
+    if (!compressed && have != need)
+        return ut__fail(ctx, UT_ERR_PARSE, "%s: byte %lu: expected %lu bytes of voxels "
+                        "(%d x %d x %d %s), found %lu (%s)", name, (unsigned long)off,
+                        (unsigned long)need, n[0], n[1], n[2], ut_voxel_type_name(t),
+                        (unsigned long)have,
+                        have < need ? "truncated" : "the header disagrees with the file size");
+    if (compressed && need / 1032 > have + 64)   /* deflate expands at most 1032:1 */
+        return ut__fail(ctx, UT_ERR_PARSE, "%s: byte %lu: expected %lu bytes of voxels from "
+                        "the compressed stream, found a stream of %lu bytes (too short to hold "
+                        "them)", name, (unsigned long)off, (unsigned long)need,
+                        (unsigned long)have);
+    if ((st = ut__volume_new(ctx, t, n, name, out)) != UT_OK) {
+        char why[UT__ERR_CAP - 128];
+        if (st != UT_ERR_NOMEM || !ut__error_pending(ctx))
+            return st;
+        ut__error_take(ctx, why, sizeof why);     /* the budget's refusal, placed */
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: byte %lu: expected voxels that fit the memory "
+                        "budget, found more (%s)", name, (unsigned long)off, why);
+    }
+    if ((st = ut__volume_data(ctx, name, data, len, off, compressed, big_endian, *out)) !=
+        UT_OK) {
+        ut__volume_free(*out);
+        *out = NULL;
+    }
     return st;
 }
 
@@ -127,8 +149,9 @@ static ut_status dims3(ut__lex *lx, int n[3], bool one_or_three)
 /* volume FILE dims NX NY NZ type T [endian big|little] [spacing SX SY SZ] [skip BYTES] */
 static ut_status st_volume(ut__lex *lx, ut__read_state *rs)
 {
-    char file[1024], kw[32], val[32], *full = NULL;
+    char file[1024], kw[32], val[32], *full = NULL, *data = NULL;
     int n[3] = { 0, 0, 0 }, line = lx->line;
+    size_t len = 0;
     double sp[3] = { 1, 1, 1 };
     long skip = 0;
     bool big = false;
@@ -175,23 +198,27 @@ static ut_status st_volume(ut__lex *lx, ut__read_state *rs)
                             "'volume', found %s", !n[0] ? "no dims" : "no type");
     for (k = 0; k < 3; k++)
         (&axes[k].x)[k] = sp[k];
-    if ((st = ut__volume_new(lx->ctx, t, n, file, &v)) != UT_OK ||
-        (st = ut__volume_place(v, ut_v3d(0, 0, 0), axes, &rs->xf)) != UT_OK)
-        goto fail;
-    if (!(full = ut__path_join(lx->ctx, rs->dir, file))) {
-        st = ut__nomem(lx->ctx, "a path");
-        goto fail;
+    if (!(full = ut__path_join(lx->ctx, rs->dir, file)))
+        return ut__nomem(lx->ctx, "a path");
+    if ((st = ut__read_file(lx->ctx, full, &data, &len)) != UT_OK) {
+        char why[UT__ERR_CAP - 128];
+        ut__free(lx->ctx, full);
+        ut__error_take(lx->ctx, why, sizeof why);
+        lx->line = line;
+        return ut__lex_fail(lx, st, "expected a readable raw voxel file, found %s", why);
     }
-    if ((st = ut__volume_file(lx->ctx, full, (size_t)skip, false, big, v)) != UT_OK)
-        goto fail;
+    if ((st = ut__volume_from(lx->ctx, full, t, n, (const unsigned char *)data, len,
+                              (size_t)skip, false, big, &v)) == UT_OK &&
+        (st = ut__volume_place(v, ut_v3d(0, 0, 0), axes, &rs->xf)) != UT_OK)
+        ut__volume_free(v);
+    ut__free(lx->ctx, data);
     ut__free(lx->ctx, full);
+    if (st != UT_OK) {
+        lx->line = line;
+        return ut__lex_rewrap(lx, st);
+    }
     v->material = rs->material;
     return ut__scene_add_volume(rs->sc, v);
-fail:
-    ut__free(lx->ctx, full);
-    ut__volume_free(v);
-    lx->line = line;
-    return ut__lex_rewrap(lx, st);
 }
 
 /* field marschner-lobb|sphere N [NY NZ] [radius R] */
@@ -218,8 +245,14 @@ static ut_status st_field(ut__lex *lx, ut__read_state *rs)
         if (!(radius > 0 && radius < 1e30))
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected a radius > 0, found %g", radius);
     }
-    if ((st = ut__volume_field(lx->ctx, f, n, radius, &rs->xf, &v)) != UT_OK)
-        return ut__lex_rewrap(lx, st);
+    if ((st = ut__volume_field(lx->ctx, f, n, radius, &rs->xf, &v)) != UT_OK) {
+        char why[UT__ERR_CAP - 128];
+        if (st != UT_ERR_NOMEM || !ut__error_pending(lx->ctx))
+            return ut__lex_rewrap(lx, st);
+        ut__error_take(lx->ctx, why, sizeof why);
+        return ut__lex_fail(lx, UT_ERR_RANGE, "expected a field that fits the memory budget, "
+                            "found more (%s)", why);
+    }
     v->material = rs->material;
     return ut__scene_add_volume(rs->sc, v);
 }
