@@ -277,6 +277,56 @@ static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_
 
 /* utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]: every object of IN as
  * one OBJ mesh; --stats prints one JSON line with the triangle count and the error. */
+static size_t scene_objects(const ut_scene *sc)
+{
+    ut_scene_info inf;
+    ut_scene_get_info(sc, &inf);
+    return inf.objects;
+}
+
+/* utah mesh VOLUME --iso V: the first volume's isosurface (default: the middle of its
+ * range) by marching cubes. */
+static int mesh_volume(ut_context *ctx, cli *c, ut_scene *sc)
+{
+    ut_volume_info vi;
+    ut_mesh *m = NULL;
+    ut_mesh_desc md;
+    ut_status st;
+    double iso, t0 = now_ms(), ms;
+    if ((st = ut_scene_get_volume(sc, 0, &vi)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    iso = c->o.volume.has_iso ? c->o.volume.iso : 0.5 * (vi.min + vi.max);
+    st = ut_scene_isosurface(ctx, sc, 0, iso, &m);
+    ms = now_ms() - t0;
+    ut_scene_free(sc);
+    if (st == UT_OK) {
+        ut_mesh_get(m, &md);
+        if (md.n_tris == 0) {
+            fprintf(stderr, "utah mesh: %s: no surface at the isovalue %g (the volume's range "
+                    "is %g .. %g)\n", c->scene, iso, vi.min, vi.max);
+            ut_mesh_free(m);
+            return EXIT_BAD_INPUT;
+        }
+        c->w.temp_fn = cli_temp_hook;
+        st = ut_mesh_write_obj_opts(ctx, m, c->out, &c->w);
+    }
+    if (st == UT_OK && c->stats) {
+        jw w;
+        jw_begin(&w, stdout);
+        jw_str(&w, "input", c->scene);
+        jw_str(&w, "output", c->out);
+        jw_numg(&w, "iso", iso);
+        jw_int(&w, "triangles", (unsigned long)md.n_tris);
+        jw_int(&w, "vertices", (unsigned long)md.n_positions);
+        jw_num(&w, "mesh_ms", ms, 3);
+        jw_end(&w);
+    }
+    ut_mesh_free(m);
+    return st == UT_OK ? 0 : fail(ctx, st);
+}
+
 int cmd_mesh(ut_context *ctx, cli *c)
 {
     ut_scene *sc = NULL;
@@ -298,6 +348,8 @@ int cmd_mesh(ut_context *ctx, cli *c)
         return fail(ctx, st);
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
+    if (ut_scene_volume_count(sc) && (c->o.volume.has_iso || !scene_objects(sc)))
+        return mesh_volume(ctx, c, sc);
     memset(&to, 0, sizeof to);
     to.tess = c->o.tess.n;
     to.tol = c->o.tess.tol;

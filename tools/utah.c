@@ -84,7 +84,9 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
               "[--stats] [--force]\n"
               "  every object of IN (patches and surfaces tessellated) as one OBJ mesh; --stats\n"
               "  prints one JSON line with the triangle count and the tessellation error;\n"
-              "  --force replaces an OUT.obj that is not writable\n",
+              "  --force replaces an OUT.obj that is not writable\n"
+              "  a volume (IN holds no other object, or --iso V is given): the isosurface\n"
+              "  v = V of its first volume (default: the middle of its range), marching cubes\n",
       false },
     { "hw", "usage: utah hw tms34020|sgi-gtx|i860\n"
             "       utah hw vram [-W N -H N --bpp N --hz F]\n"

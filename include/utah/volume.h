@@ -38,6 +38,13 @@ const char *ut_voxel_type_name(ut_voxel_type t);
  * lines (and '#' comments), as the .utah statement (docs/volume.md).  Errors are
  * FILE:LINE (UT_ERR_PARSE) or UT_ERR_IO; on failure sc keeps its transfer function. */
 ut_status   ut_scene_load_transfer(ut_context *ctx, ut_scene *sc, const char *path);
+/* The isosurface v = iso of volume i of sc as a new mesh in world space (marching cubes
+ * with the asymptotic decider on ambiguous faces; docs/volume.md): vertices welded along
+ * the grid edges, normals toward lower values, triangles wound to face them.  A voxel
+ * counts as above when v > iso.  UT_ERR_RANGE for i too large or a non-finite iso; the
+ * mesh may have no triangles. */
+ut_status   ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t i, double iso,
+                                ut_mesh **out);
 /* The number of transfer-function points of sc (0: the default ramp, docs/volume.md). */
 size_t      ut_scene_transfer_points(const ut_scene *sc);
 

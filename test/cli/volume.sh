@@ -35,6 +35,13 @@ if has_feature png; then
 else
   expect_exit 3 "$UTAH" info "$T/g.nrrd"; expect_err "zlib"
 fi
+# marching cubes: a closed sphere (Euler characteristic 2: V - F/2 = 2), no surface -> 1
+printf 'field sphere 17 radius 0.7\n' > "$T/s.utah"
+expect_exit 0 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/s.obj" --stats
+expect_out '"triangles":1160'; expect_out '"vertices":582'
+[ "$(grep -c '^f ' "$T/s.obj")" -eq 1160 ] || { echo "FAIL: face count"; fails=$((fails + 1)); }
+expect_exit 1 "$UTAH" mesh "$T/s.utah" --iso 5 -o "$T/n.obj"
+expect_err "no surface at the isovalue 5"; expect_no_file "$T/n.obj"
 # the CThead sample scene
 if [ -f "$UT_SHARED/data/cthead_256x256x113_uint16_be.raw" ]; then
   expect_exit 0 "$UTAH" info scenes/cthead.utah

@@ -8,6 +8,7 @@
 #include "volume/volume.h"
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void write_file(const char *name, const void *p, size_t n)
@@ -278,6 +279,120 @@ static void test_hard_cases(void **state)
     ut_context_destroy(ctx);
 }
 
+static int cmp_edge(const void *a, const void *b)
+{
+    const uint64_t *x = a, *y = b;
+    return *x < *y ? -1 : *x > *y;
+}
+
+/* Closed and consistently wound: every directed edge once, and its reverse present. */
+static void check_closed(const ut_mesh_desc *d)
+{
+    size_t n = 3 * d->n_tris, t, i;
+    uint64_t *e = test_malloc(n * sizeof *e);
+    for (t = 0; t < d->n_tris; t++)
+        for (i = 0; i < 3; i++)
+            e[3 * t + i] = (uint64_t)d->pos_idx[3 * t + i] << 32 |
+                           d->pos_idx[3 * t + (i + 1) % 3];
+    qsort(e, n, sizeof *e, cmp_edge);
+    for (i = 0; i < n; i++) {
+        uint64_t rev = (e[i] & 0xffffffffu) << 32 | e[i] >> 32;
+        assert_true(i == 0 || e[i] != e[i - 1]);
+        assert_non_null(bsearch(&rev, e, n, sizeof *e, cmp_edge));
+    }
+    test_free(e);
+}
+
+static void mesh_measure(const ut_mesh_desc *d, double *area, double *vol)
+{
+    size_t t;
+    *area = *vol = 0;
+    for (t = 0; t < d->n_tris; t++) {
+        ut_vec3f a = d->positions[d->pos_idx[3 * t]], b = d->positions[d->pos_idx[3 * t + 1]];
+        ut_vec3f c = d->positions[d->pos_idx[3 * t + 2]];
+        double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
+        double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+        double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+        *area += 0.5 * sqrt(cx * cx + cy * cy + cz * cz);
+        *vol += ((double)a.x * (b.y * c.z - b.z * c.y) - (double)a.y * (b.x * c.z - b.z * c.x) +
+                 (double)a.z * (b.x * c.y - b.y * c.x)) / 6;
+    }
+}
+
+/* Marching cubes on the sphere field R - |p|, R = 0.7: closed (Euler characteristic 2),
+ * wound outward (positive volume), and area and volume converge to 4 pi R^2 and
+ * 4/3 pi R^3 at second order (the error falls at least 3x as the grid spacing halves). */
+static void test_mc_sphere(void **state)
+{
+    ut_context *ctx = th_ctx();
+    const double pi = 3.14159265358979323846, R = 0.7;
+    double last_a = 1, last_v = 1;
+    int n;
+    (void)state;
+    for (n = 9; n <= 65; n = 2 * n - 1) {
+        char text[64];
+        ut_scene *sc;
+        ut_mesh *m = NULL;
+        ut_mesh_desc d;
+        double a, v, ea, ev;
+        snprintf(text, sizeof text, "field sphere %d radius 0.7\n", n);
+        sc = th_load_ok(ctx, "s.utah", text);
+        assert_int_equal(ut_scene_isosurface(ctx, sc, 0, 0.0, &m), UT_OK);
+        ut_mesh_get(m, &d);
+        check_closed(&d);
+        assert_int_equal((long)d.n_positions - (long)d.n_tris / 2, 2);   /* V - E + F */
+        mesh_measure(&d, &a, &v);
+        ea = fabs(a / (4 * pi * R * R) - 1);
+        ev = fabs(v / (4.0 / 3 * pi * R * R * R) - 1);
+        printf("MC sphere %d^3: %lu triangles, area error %.2e, volume error %.2e\n", n,
+               (unsigned long)d.n_tris, ea, ev);
+        assert_true(v > 0);
+        if (n > 9)
+            assert_true(ea < last_a / 3 && ev < last_v / 3);
+        last_a = ea;
+        last_v = ev;
+        ut_mesh_free(m);
+        ut_scene_free(sc);
+    }
+    assert_true(last_a < 0.002 && last_v < 0.002);
+    ut_context_destroy(ctx);
+}
+
+/* Ambiguous faces everywhere: random integer voxels 0..3 inside a zero border, isovalues
+ * between samples and equal to them: the surface stays closed and consistently wound. */
+static void test_mc_ambiguous(void **state)
+{
+    ut_context *ctx = th_ctx();
+    unsigned char vox[12 * 12 * 12];
+    unsigned s = 7;
+    double isos[3] = { 0.5, 1.0, 1.5 };
+    int i, k;
+    (void)state;
+    for (i = 0; i < 12 * 12 * 12; i++) {
+        int x = i % 12, y = i / 12 % 12, z = i / 144;
+        s = s * 1103515245u + 12345u;
+        vox[i] = (x == 0 || y == 0 || z == 0 || x == 11 || y == 11 || z == 11)
+                     ? 0 : (unsigned char)((s >> 16) & 3);
+    }
+    write_file("amb.raw", vox, sizeof vox);
+    for (k = 0; k < 3; k++) {
+        char text[256];
+        ut_scene *sc;
+        ut_mesh *m = NULL;
+        ut_mesh_desc d;
+        snprintf(text, sizeof text, "volume %s dims 12 12 12 type u8\n",
+                 th_join(th_tmpdir(), "amb.raw"));
+        sc = th_load_ok(ctx, "a.utah", text);
+        assert_int_equal(ut_scene_isosurface(ctx, sc, 0, isos[k], &m), UT_OK);
+        ut_mesh_get(m, &d);
+        assert_true(d.n_tris > 100);
+        check_closed(&d);
+        ut_mesh_free(m);
+        ut_scene_free(sc);
+    }
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -287,6 +402,8 @@ int main(void)
         cmocka_unit_test(test_mip_sphere),
         cmocka_unit_test(test_step_convergence),
         cmocka_unit_test(test_hard_cases),
+        cmocka_unit_test(test_mc_sphere),
+        cmocka_unit_test(test_mc_ambiguous),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
