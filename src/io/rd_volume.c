@@ -64,9 +64,9 @@ ut_status ut__volume_data(ut_context *ctx, const char *name, const unsigned char
                           size_t n, size_t off, bool compressed, bool big_endian, ut__volume *v)
 {
     size_t need = v->count * ut__voxel_size(v->type), have = off <= n ? n - off : 0;
-    ut_status st;
     if (compressed) {
 #ifdef UT_HAVE_ZLIB
+        ut_status st;
         if ((st = inflate_voxels(ctx, name, data + (off <= n ? off : n), have, off, v)) != UT_OK)
             return st;
         ut__volume_decode(v, v->data, big_endian);

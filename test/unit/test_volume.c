@@ -393,6 +393,37 @@ static void test_mc_ambiguous(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The public volume calls with NULL arguments: UT_ERR_ARG, zeros, no output. */
+static void test_null_contract(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "s.utah", "field sphere 3\n");
+    ut_volume_info vi;
+    ut_mesh *m = (ut_mesh *)&vi;
+    (void)state;
+    assert_int_equal(ut_scene_volume_count(NULL), 0);
+    assert_int_equal(ut_scene_transfer_points(NULL), 0);
+    assert_int_equal(ut_scene_get_volume(NULL, 0, &vi), UT_ERR_ARG);
+    assert_int_equal(vi.dims[0], 0);
+    assert_int_equal(ut_scene_get_volume(sc, 0, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_scene_get_volume(sc, 1, &vi), UT_ERR_RANGE);
+    assert_int_equal(ut_scene_load_transfer(NULL, sc, "x"), UT_ERR_ARG);
+    assert_int_equal(ut_scene_load_transfer(ctx, NULL, "x"), UT_ERR_ARG);
+    assert_int_equal(ut_scene_load_transfer(ctx, sc, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_scene_isosurface(ctx, sc, 0, 0, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_scene_isosurface(NULL, sc, 0, 0, &m), UT_ERR_ARG);
+    assert_null(m);
+    m = (ut_mesh *)&vi;
+    assert_int_equal(ut_scene_isosurface(ctx, NULL, 0, 0, &m), UT_ERR_ARG);
+    assert_null(m);
+    assert_int_equal(ut_scene_isosurface(ctx, sc, 1, 0, &m), UT_ERR_RANGE);
+    assert_int_equal(ut_scene_isosurface(ctx, sc, 0, NAN, &m), UT_ERR_RANGE);
+    assert_string_equal(ut_voxel_type_name((ut_voxel_type)99), "?");
+    assert_string_equal(ut_voxel_type_name(UT_VOXEL_U16), "u16");
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -404,6 +435,7 @@ int main(void)
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_mc_sphere),
         cmocka_unit_test(test_mc_ambiguous),
+        cmocka_unit_test(test_null_contract),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
