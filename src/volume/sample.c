@@ -4,20 +4,15 @@
  *  - nearest: the voxel whose centre is nearest (ties round up);
  *  - trilinear: exact in double over the cell;
  *  - tricubic: the uniform cubic B-spline over 4 x 4 x 4 voxels (approximating: it smooths
- *    rather than interpolates, and reproduces linear fields exactly). */
+ *    rather than interpolates, and reproduces linear fields exactly).
+ * One body per voxel type (sample_tmpl.h), so a sample reads the voxels in their own type
+ * without a per-voxel dispatch. */
 #include "volume.h"
 #include <math.h>
 
 static size_t clampi(long i, int n)
 {
     return i < 0 ? 0 : i >= n ? (size_t)n - 1 : (size_t)i;
-}
-
-static double at(const ut__volume *v, long i, long j, long k)
-{
-    return ut__voxel(v, clampi(i, v->n[0]) + (size_t)v->n[0] * (clampi(j, v->n[1]) +
-                                                               (size_t)v->n[1] *
-                                                                   clampi(k, v->n[2])));
 }
 
 /* Cubic B-spline weights of the 4 voxels around t in [0, 1) (de Boor). */
@@ -30,41 +25,61 @@ static void bspline(double t, double w[4])
     w[3] = t * t * t / 6;
 }
 
+#define UT_T uint8_t
+#define UT_NAME(x) x##_u8
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int8_t
+#define UT_NAME(x) x##_i8
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T uint16_t
+#define UT_NAME(x) x##_u16
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int16_t
+#define UT_NAME(x) x##_i16
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T uint32_t
+#define UT_NAME(x) x##_u32
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int32_t
+#define UT_NAME(x) x##_i32
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T float
+#define UT_NAME(x) x##_f32
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T double
+#define UT_NAME(x) x##_f64
+#include "sample_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+
 double ut__vol_sample(const ut__volume *v, ut_volume_interp f, double x, double y, double z)
 {
-    double fx, fy, fz;
-    long i, j, k;
-    if (f == UT_INTERP_NEAREST)
-        return at(v, (long)floor(x + 0.5), (long)floor(y + 0.5), (long)floor(z + 0.5));
-    i = (long)floor(x);
-    j = (long)floor(y);
-    k = (long)floor(z);
-    fx = x - i;
-    fy = y - j;
-    fz = z - k;
-    if (f == UT_INTERP_TRICUBIC) {
-        double wx[4], wy[4], wz[4], s = 0;
-        int a, b, c;
-        bspline(fx, wx);
-        bspline(fy, wy);
-        bspline(fz, wz);
-        for (c = 0; c < 4; c++)
-            for (b = 0; b < 4; b++) {
-                double r = 0;
-                for (a = 0; a < 4; a++)
-                    r += wx[a] * at(v, i - 1 + a, j - 1 + b, k - 1 + c);
-                s += wz[c] * wy[b] * r;
-            }
-        return s;
+    switch (v->type) {
+    case UT_VOXEL_U8: return sample_u8(v, f, x, y, z);
+    case UT_VOXEL_I8: return sample_i8(v, f, x, y, z);
+    case UT_VOXEL_U16: return sample_u16(v, f, x, y, z);
+    case UT_VOXEL_I16: return sample_i16(v, f, x, y, z);
+    case UT_VOXEL_U32: return sample_u32(v, f, x, y, z);
+    case UT_VOXEL_I32: return sample_i32(v, f, x, y, z);
+    case UT_VOXEL_F32: return sample_f32(v, f, x, y, z);
+    case UT_VOXEL_F64: return sample_f64(v, f, x, y, z);
+    case UT_VOXEL_DEFAULT: break;
     }
-    {
-        double c00 = at(v, i, j, k) * (1 - fx) + at(v, i + 1, j, k) * fx;
-        double c10 = at(v, i, j + 1, k) * (1 - fx) + at(v, i + 1, j + 1, k) * fx;
-        double c01 = at(v, i, j, k + 1) * (1 - fx) + at(v, i + 1, j, k + 1) * fx;
-        double c11 = at(v, i, j + 1, k + 1) * (1 - fx) + at(v, i + 1, j + 1, k + 1) * fx;
-        double c0 = c00 * (1 - fy) + c10 * fy, c1 = c01 * (1 - fy) + c11 * fy;
-        return c0 * (1 - fz) + c1 * fz;
-    }
+    return 0;
 }
 
 void ut__vol_transfer(const ut_scene *sc, const ut__volume *v, double s, double rgba[4])

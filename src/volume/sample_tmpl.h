@@ -1,0 +1,60 @@
+/* src/volume/sample_tmpl.h: the reconstruction filters for one voxel type (sample.c
+ * includes it once per type with UT_T the C type and UT_NAME(x) the names; they are
+ * undefined after).  Index space and border rule as sample.c states them. */
+static double UT_NAME(at)(const ut__volume *v, long i, long j, long k)
+{
+    return (double)((const UT_T *)v->data)[clampi(i, v->n[0]) +
+                                           (size_t)v->n[0] * (clampi(j, v->n[1]) +
+                                                              (size_t)v->n[1] *
+                                                                  clampi(k, v->n[2]))];
+}
+
+static double UT_NAME(sample)(const ut__volume *v, ut_volume_interp f, double x, double y,
+                              double z)
+{
+    double fx, fy, fz;
+    long i, j, k;
+    if (f == UT_INTERP_NEAREST)
+        return UT_NAME(at)(v, (long)floor(x + 0.5), (long)floor(y + 0.5), (long)floor(z + 0.5));
+    i = (long)floor(x);
+    j = (long)floor(y);
+    k = (long)floor(z);
+    fx = x - i;
+    fy = y - j;
+    fz = z - k;
+    if (f == UT_INTERP_TRICUBIC) {
+        double wx[4], wy[4], wz[4], s = 0;
+        int a, b, c;
+        bspline(fx, wx);
+        bspline(fy, wy);
+        bspline(fz, wz);
+        for (c = 0; c < 4; c++)
+            for (b = 0; b < 4; b++) {
+                double r = 0;
+                for (a = 0; a < 4; a++)
+                    r += wx[a] * UT_NAME(at)(v, i - 1 + a, j - 1 + b, k - 1 + c);
+                s += wz[c] * wy[b] * r;
+            }
+        return s;
+    }
+    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < v->n[0] && j + 1 < v->n[1] && k + 1 < v->n[2]) {
+        /* inside: the 8 voxels by offsets from the first (no clamping) */
+        size_t sx = 1, sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
+        const UT_T *p = (const UT_T *)v->data + (size_t)i + sy * (size_t)j + sz * (size_t)k;
+        double c00 = p[0] + fx * ((double)p[sx] - p[0]);
+        double c10 = p[sy] + fx * ((double)p[sy + sx] - p[sy]);
+        double c01 = p[sz] + fx * ((double)p[sz + sx] - p[sz]);
+        double c11 = p[sz + sy] + fx * ((double)p[sz + sy + sx] - p[sz + sy]);
+        double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+        return c0 + fz * (c1 - c0);
+    }
+    {
+        double c00 = UT_NAME(at)(v, i, j, k) * (1 - fx) + UT_NAME(at)(v, i + 1, j, k) * fx;
+        double c10 = UT_NAME(at)(v, i, j + 1, k) * (1 - fx) + UT_NAME(at)(v, i + 1, j + 1, k) * fx;
+        double c01 = UT_NAME(at)(v, i, j, k + 1) * (1 - fx) + UT_NAME(at)(v, i + 1, j, k + 1) * fx;
+        double c11 = UT_NAME(at)(v, i, j + 1, k + 1) * (1 - fx) +
+                     UT_NAME(at)(v, i + 1, j + 1, k + 1) * fx;
+        double c0 = c00 * (1 - fy) + c10 * fy, c1 = c01 * (1 - fy) + c11 * fy;
+        return c0 * (1 - fz) + c1 * fz;
+    }
+}
