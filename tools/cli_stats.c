@@ -81,6 +81,21 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
     if (o->mode == UT_MODE_RAY)
         ray_json(&w, o, rs);
+    if (o->mode == UT_MODE_VOLUME) {
+        const ut_volume_stats *v = &rs->volume;
+        jw_str(&w, "volume_method", ut_volume_method_name(o->volume.method));
+        jw_str(&w, "interp", ut_volume_interp_name(o->volume.interp));
+        jw_numg(&w, "step", o->volume.step);
+        jw_int(&w, "volume_rays", (unsigned long)v->rays);
+        jw_int(&w, "volume_rays_hit", (unsigned long)v->rays_hit);
+        jw_int(&w, "volume_samples", (unsigned long)v->samples);
+        jw_int(&w, "volume_samples_skipped", (unsigned long)v->samples_skipped);
+        jw_int(&w, "volume_rays_terminated", (unsigned long)v->rays_terminated);
+        jw_int(&w, "volume_blocks", (unsigned long)v->blocks);
+        jw_int(&w, "volume_blocks_empty", (unsigned long)v->blocks_empty);
+        jw_int(&w, "volume_bytes", (unsigned long)v->volume_bytes);
+        jw_int(&w, "volume_accel_bytes", (unsigned long)v->accel_bytes);
+    }
     if (rs->hw.machine) {
         char hj[4096];
         ut_hw_report_json(&rs->hw, hj, sizeof hj);

@@ -9,6 +9,10 @@ expect_out "volume 0: dims 21 x 21 x 21, type f32"; expect_out "bytes 37044"
 for m in composite mip minip average iso; do
   expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/$m.ppm" --mode volume --volume $m
 done
+expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/st.ppm" --mode volume --stats
+expect_out '"volume_method":"composite"'; expect_out '"volume_samples":'
+expect_exit 0 "$UTAH" info "$T/ml.utah" --mode volume --volume mip --step 0.25
+expect_out "volume: mip, trilinear reconstruction, samples 0.25 voxel apart"
 expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/t1.ppm" --mode volume --threads 1 --interp tricubic
 expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/t2.ppm" --mode volume --threads 2 --interp tricubic
 cmp -s "$T/t1.ppm" "$T/t2.ppm" || { echo "FAIL: thread counts differ"; fails=$((fails + 1)); }

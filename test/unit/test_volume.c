@@ -393,6 +393,58 @@ static void test_mc_ambiguous(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Opacity 1 in the first sample: one sample per ray that hits, each ray terminated, the
+ * pixel the lit colour with full opacity.  An isovalue equal to voxel values (integers 0..3)
+ * finds a surface.  Rays exactly along the box's edges (a 2 x 2 orthographic view of the
+ * [-1, 1] box) are defined. */
+static void test_hard_edges(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_render_opts o;
+    ut_render_stats st;
+    ut_image *img;
+    const float *p;
+    size_t i;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_VOLUME;
+    o.alpha = true;
+    img = th_render(ctx, "size 16 16\nfield sphere 9\ntransfer 0 1 0.5 0.25 1\n", &o, &st);
+    assert_true(st.volume.rays_hit > 0);
+    assert_int_equal(st.volume.rays_terminated, st.volume.rays_hit);
+    assert_int_equal(st.volume.samples, st.volume.rays_hit);
+    p = (const float *)ut_image_data(img);
+    assert_true(p[4 * (8 * 16 + 8) + 3] == 1.0f);
+    ut_image_free(img);
+    o.alpha = false;
+    o.volume.method = UT_VOLUME_ISO;
+    o.volume.has_iso = true;
+    o.volume.iso = 1;
+    {
+        unsigned char vox[27] = { 0 };
+        char text[256];
+        vox[13] = 3;                            /* the centre voxel of 3^3 */
+        vox[12] = 1;                            /* a neighbour exactly at the isovalue */
+        write_file("iso.raw", vox, sizeof vox);
+        snprintf(text, sizeof text, "size 16 16\nvolume %s dims 3 3 3 type u8\n",
+                 th_join(th_tmpdir(), "iso.raw"));
+        img = th_render(ctx, text, &o, &st);
+        assert_true(st.volume.rays_hit > 0);
+        p = (const float *)ut_image_data(img);
+        assert_true(fabs(p[4 * (8 * 16 + 8)] - 20 / 255.0) > 0.01);   /* not the sky */
+        ut_image_free(img);
+    }
+    o.volume.method = UT_VOLUME_MIP;
+    img = th_render(ctx, "size 2 2\ncamera from 0 0 5 at 0 0 0 up 0 1 0 angle 40 ortho 4\n"
+                         "field sphere 9\n", &o, &st);
+    p = (const float *)ut_image_data(img);
+    for (i = 0; i < 16; i++)
+        assert_true(isfinite(p[i]));
+    assert_int_equal(st.volume.rays_hit, 4);     /* each ray runs along a box edge */
+    ut_image_free(img);
+    ut_context_destroy(ctx);
+}
+
 /* The public volume calls with NULL arguments: UT_ERR_ARG, zeros, no output. */
 static void test_null_contract(void **state)
 {
@@ -436,6 +488,7 @@ int main(void)
         cmocka_unit_test(test_mc_sphere),
         cmocka_unit_test(test_mc_ambiguous),
         cmocka_unit_test(test_null_contract),
+        cmocka_unit_test(test_hard_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
