@@ -106,14 +106,14 @@ ut_status ut__volume_from(ut_context *ctx, const char *name, ut_voxel_type t, co
                         "the compressed stream, found a stream of %lu bytes (too short to hold "
                         "them)", name, (unsigned long)off, (unsigned long)need,
                         (unsigned long)have);
-    if ((st = ut__volume_new(ctx, t, n, name, out)) != UT_OK) {
+    if (ut__mem_check(ctx, (double)need, name) != UT_OK) {
         char why[UT__ERR_CAP - 128];
-        if (st != UT_ERR_NOMEM || !ut__error_pending(ctx))
-            return st;
         ut__error_take(ctx, why, sizeof why);     /* the budget's refusal, placed */
         return ut__fail(ctx, UT_ERR_RANGE, "%s: byte %lu: expected voxels that fit the memory "
                         "budget, found more (%s)", name, (unsigned long)off, why);
     }
+    if ((st = ut__volume_new(ctx, t, n, name, out)) != UT_OK)
+        return st;
     if ((st = ut__volume_data(ctx, name, data, len, off, compressed, big_endian, *out)) !=
         UT_OK) {
         ut__volume_free(*out);
@@ -245,14 +245,14 @@ static ut_status st_field(ut__lex *lx, ut__read_state *rs)
         if (!(radius > 0 && radius < 1e30))
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected a radius > 0, found %g", radius);
     }
-    if ((st = ut__volume_field(lx->ctx, f, n, radius, &rs->xf, &v)) != UT_OK) {
+    if (ut__mem_check(lx->ctx, 4.0 * n[0] * n[1] * n[2], "a synthetic field") != UT_OK) {
         char why[UT__ERR_CAP - 128];
-        if (st != UT_ERR_NOMEM || !ut__error_pending(lx->ctx))
-            return ut__lex_rewrap(lx, st);
         ut__error_take(lx->ctx, why, sizeof why);
         return ut__lex_fail(lx, UT_ERR_RANGE, "expected a field that fits the memory budget, "
                             "found more (%s)", why);
     }
+    if ((st = ut__volume_field(lx->ctx, f, n, radius, &rs->xf, &v)) != UT_OK)
+        return st == UT_ERR_NOMEM ? st : ut__lex_rewrap(lx, st);
     v->material = rs->material;
     return ut__scene_add_volume(rs->sc, v);
 }

@@ -1,6 +1,7 @@
 /* test/unit/test_api_nomem.c: the allocation-failure sweep.  For every public operation (each
  * scene format loaded, each render mode, path, visibility and engine built in, tessellation,
- * mesh and image output, image input, scene building), the N-th allocation through the
+ * mesh and image output, image input, scene building, volumes: their formats, renders and
+ * isosurfaces), the N-th allocation through the
  * context's hooks fails, for N = 1, 2, ... until the operation makes fewer than N allocation
  * calls (every N: no stride).  Each failure must return UT_ERR_NOMEM with a message that says
  * so, leave no half-built output (out pointer NULL, no file, not even a temporary), and leak
@@ -114,7 +115,7 @@ static ut_status op_load_file(sweep *sw, const void *arg)
         return st;
     }
     ut_scene_get_info(sc, &inf);
-    assert_true(inf.objects > 0);
+    assert_true(inf.objects > 0 || ut_scene_volume_count(sc) > 0);
     same_as_reference(sw, &inf, sizeof inf);
     ut_scene_free(sc);
     return st;
@@ -137,7 +138,7 @@ static ut_status op_load_memory(sweep *sw, const void *arg)
         return st;
     }
     ut_scene_get_info(sc, &inf);
-    assert_true(inf.objects > 0);
+    assert_true(inf.objects > 0 || ut_scene_volume_count(sc) > 0);
     same_as_reference(sw, &inf, sizeof inf);
     ut_scene_free(sc);
     return st;
@@ -157,6 +158,8 @@ static void test_load(void **state)
         "test/fuzz/seeds/stl/pyramid_binary.stl",
         "test/fuzz/seeds/off/pyramid_facecol.off",
         "test/fuzz/seeds/utah/curves_surfaces.utah",
+        "test/fuzz/seeds/nrrd/raw.nrrd", "test/fuzz/seeds/nrrd/gzip.nrrd",
+        "test/fuzz/seeds/mhd/local.mhd",
     };
     size_t i;
     (void)state;
@@ -164,6 +167,8 @@ static void test_load(void **state)
         run_sweep(strrchr(files[i], '/') + 1, op_load_file, files[i], 1);
     run_sweep("mem.obj", op_load_memory,
               "a.obj\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n", 1);
+    run_sweep("mem fields", op_load_memory, "a.utah\nfield sphere 5\nfield marschner-lobb 4 "
+              "3 2\ntransfer 0 0 0 0 0\ntransfer 1 1 1 1 1\n", 1);
     if (ut_feature_available(UT_FEATURE_ASSIMP))
         run_sweep("mem.raw (assimp)", op_load_memory, "a.raw\n0 0 0 1 0 0 0 1 0\n", 1);
 }
@@ -250,6 +255,60 @@ static const char *texture_scene(void)
           "use m\ninclude quad.obj\n", f);
     fclose(f);
     return path;
+}
+
+/* A volume scene: a sphere field and a transfer function, in its own folder. */
+static const char *volume_scene(void)
+{
+    static char path[512];
+    const char *dir = th_fresh_dir("nomem_volume");
+    FILE *f;
+    snprintf(path, sizeof path, "%s", th_join(dir, "vol.utah"));
+    assert_non_null(f = fopen(path, "w"));
+    fputs("camera from 0 0 4 at 0 0 0 up 0 1 0 angle 40\nlight point 1 2 4\n"
+          "field sphere 9 radius 0.8\ntransfer -1 0 0 0 0\ntransfer 0.8 1 0.5 0.2 0.6\n", f);
+    fclose(f);
+    return path;
+}
+
+static ut_status op_isosurface(sweep *sw, const void *arg)
+{
+    ut_scene *sc = render_scene(sw->ctx, arg);
+    ut_mesh *m = (ut_mesh *)1;
+    ut_mesh_desc d;
+    ut_status st;
+    arm(sw);
+    st = ut_scene_isosurface(sw->ctx, sc, 0, 0.0, &m);
+    disarm(sw);
+    if (st == UT_OK) {
+        ut_mesh_get(m, &d);
+        assert_true(d.n_tris > 0);
+        same_as_reference(sw, &d.n_tris, sizeof d.n_tris);
+        ut_mesh_free(m);
+    } else {
+        assert_null(m);
+    }
+    ut_scene_free(sc);
+    return st;
+}
+
+static void test_volume(void **state)
+{
+    render_case cases[] = {
+        { "volume composite", NULL, { .mode = UT_MODE_VOLUME }, 1, 0 },
+        { "volume mip, 2 threads", NULL, { .mode = UT_MODE_VOLUME,
+                                           .volume.method = UT_VOLUME_MIP }, 2, 0 },
+        { "volume iso ref", NULL, { .mode = UT_MODE_VOLUME, .volume.method = UT_VOLUME_ISO,
+                                    .raster.path = UT_PATH_REF }, 1, 0 },
+    };
+    const char *vol = volume_scene();
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        cases[i].scene = vol;
+        run_sweep(cases[i].name, op_render, &cases[i], cases[i].threads);
+    }
+    run_sweep("isosurface", op_isosurface, vol, 1);
 }
 
 static void test_render(void **state)
@@ -605,6 +664,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_load),
         cmocka_unit_test(test_render),
+        cmocka_unit_test(test_volume),
         cmocka_unit_test(test_render_cl),
         cmocka_unit_test(test_geom),
         cmocka_unit_test(test_images),
