@@ -3,7 +3,7 @@
  *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, 1 thread; MIP and
  *    iso; each fast row with its RMSE against --path ref (the same method and filter at
  *    1/16-voxel steps, rendered once and timed once: a note line, not a row; tricubic is
- *    measured against the trilinear reference);
+ *    measured against the trilinear reference, and so is splatting);
  *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500):
  *    ms and triangles, and on the sphere field 128^3 the relative area error.
  * Without the CThead data its rows are skipped with the reason.
@@ -90,6 +90,13 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
     snprintf(name, sizeof name, "cthead %d composite nearest step 0.5", size);
     row(b, ctx, sc, o, img, ref, name, size);
     o.volume.interp = UT_INTERP_TRILINEAR;
+    /* splatting against the composite ray caster's reference (rendered again: the nearest
+     * reference holds the buffer now) */
+    snprintf(name, sizeof name, "cthead %d composite trilinear ref", size);
+    render_ref(ctx, sc, o, ref, name);
+    o.volume.method = UT_VOLUME_SPLAT;
+    snprintf(name, sizeof name, "cthead %d splat (vs the ray caster's ref)", size);
+    row(b, ctx, sc, o, img, ref, name, size);
     for (i = 0; i < 2; i++) {
         o.volume.method = i ? UT_VOLUME_ISO : UT_VOLUME_MIP;
         o.volume.has_iso = true;

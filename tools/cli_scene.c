@@ -30,7 +30,9 @@ static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const u
                        ? (p->secondary_rays ? "secondary rays" : "no secondary rays")
                        : "no rays");
     printf(", %s\n", p->opencl ? "an OpenCL context" : "no OpenCL context");
-    if (o->mode == UT_MODE_VOLUME)
+    if (o->mode == UT_MODE_VOLUME && o->volume.method == UT_VOLUME_SPLAT)
+        printf("volume: splat, Gaussian footprints back to front on one thread\n");
+    else if (o->mode == UT_MODE_VOLUME)
         printf("volume: %s, %s reconstruction, samples %g voxel apart%s%s\n",
                ut_volume_method_name(o->volume.method), ut_volume_interp_name(o->volume.interp),
                o->raster.path == UT_PATH_REF && o->volume.step > 0.0625 ? 0.0625 : o->volume.step,

@@ -40,7 +40,7 @@ static const char options_text[] =
     "  --line-offset F      hidden: slope factor of the faces' depth offset (default 1)\n"
     "  --perspective-color  gouraud: perspective-correct colours (default: plane equations)\n"
     "  --accel A            bvh | grid | none (ray mode)\n"
-    "  --volume V           composite | mip | minip | average | iso (volume mode)\n"
+    "  --volume V           composite | mip | minip | average | iso | splat (volume mode)\n"
     "  --interp I           nearest | trilinear | tricubic (volume reconstruction)\n"
     "  --step S --iso V     volume sample spacing in voxels (default 0.5); the isovalue\n"
     "  --transfer FILE      'transfer S R G B A' lines replacing the scene's; --no-skip: no\n"
@@ -405,7 +405,7 @@ static int parse_args(cli *c, const argvec *av)
     }
         ENUM_OPT("--mode", ut_mode_parse, mode, "wire hidden unlit flat gouraud phong ray volume")
         ENUM_OPT("--volume", ut_volume_method_parse, volume.method,
-                 "composite mip minip average iso")
+                 "composite mip minip average iso splat")
         ENUM_OPT("--interp", ut_volume_interp_parse, volume.interp, "nearest trilinear tricubic")
         ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, "zbuffer painter bsp")
         ENUM_OPT("--view", ut_view_parse, view, "object camera")

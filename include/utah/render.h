@@ -85,7 +85,7 @@ typedef struct ut_engine_opts {
  * reconstruction filter, the step along the ray, the isovalue. */
 typedef enum ut_volume_method {
     UT_VOLUME_DEFAULT = 0, UT_VOLUME_COMPOSITE, UT_VOLUME_MIP, UT_VOLUME_MINIP,
-    UT_VOLUME_AVERAGE, UT_VOLUME_ISO
+    UT_VOLUME_AVERAGE, UT_VOLUME_ISO, UT_VOLUME_SPLAT
 } ut_volume_method;
 typedef enum ut_volume_interp {
     UT_INTERP_DEFAULT = 0, UT_INTERP_NEAREST, UT_INTERP_TRILINEAR, UT_INTERP_TRICUBIC

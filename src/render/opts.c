@@ -14,7 +14,8 @@ static const name_map modes[] = {
 };
 static const name_map vmethods[] = {
     { "composite", UT_VOLUME_COMPOSITE }, { "mip", UT_VOLUME_MIP }, { "minip", UT_VOLUME_MINIP },
-    { "average", UT_VOLUME_AVERAGE }, { "iso", UT_VOLUME_ISO }, { NULL, 0 }
+    { "average", UT_VOLUME_AVERAGE }, { "iso", UT_VOLUME_ISO }, { "splat", UT_VOLUME_SPLAT },
+    { NULL, 0 }
 };
 static const name_map vinterps[] = {
     { "nearest", UT_INTERP_NEAREST }, { "trilinear", UT_INTERP_TRILINEAR },
@@ -191,7 +192,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.volume.interp) o.volume.interp = UT_INTERP_TRILINEAR;
     if (o.volume.step == 0) o.volume.step = 0.5;
     if ((int)o.mode < 0 || o.mode > UT_MODE_VOLUME) return bad(ctx, "mode", o.mode, "enum");
-    if ((int)o.volume.method < 0 || o.volume.method > UT_VOLUME_ISO)
+    if ((int)o.volume.method < 0 || o.volume.method > UT_VOLUME_SPLAT)
         return bad(ctx, "volume.method", o.volume.method, "enum");
     if ((int)o.volume.interp < 0 || o.volume.interp > UT_INTERP_TRICUBIC)
         return bad(ctx, "volume.interp", o.volume.interp, "enum");

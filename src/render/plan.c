@@ -322,7 +322,8 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     p->lighting = o->mode == UT_MODE_FLAT || o->mode == UT_MODE_GOURAUD ||
                   o->mode == UT_MODE_PHONG || o->mode == UT_MODE_RAY ||
                   (o->mode == UT_MODE_VOLUME && (o->volume.method == UT_VOLUME_COMPOSITE ||
-                                                 o->volume.method == UT_VOLUME_ISO));
+                                                 o->volume.method == UT_VOLUME_ISO ||
+                                                 o->volume.method == UT_VOLUME_SPLAT));
     p->lights_used = p->lighting ? (sc && sc->n_lights ? sc->n_lights : 1) : 0;
     p->opencl = o->engine.kind == UT_ENGINE_CL;
     for (i = 0; sc && i < sc->n_objects; i++) {

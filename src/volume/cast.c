@@ -122,7 +122,7 @@ static double block_exit(const double o[3], const double dir[3], const int c[3])
 
 /* The world-space gradient of the reconstruction at index point x, by central differences
  * of one voxel, through the transpose of the world-to-index matrix. */
-static ut_vec3d gradient(const ut__volume *v, ut_volume_interp f, const double x[3])
+ut_vec3d ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3])
 {
     double g[3];
     ut_vec3d w;
@@ -138,12 +138,9 @@ static ut_vec3d gradient(const ut__volume *v, ut_volume_interp f, const double x
     return w;
 }
 
-/* Colour c lit at world point p with gradient g (two-sided: |N.L|, |N.H|), with the
- * volume's material; a zero gradient leaves c unlit. */
-static void light(const vjob *jb, const vol_prep *vp, ut_vec3d p, ut_vec3d g, ut_vec3d eye,
-                  double c[3])
+void ut__vol_light(const ut__rview *rv, const ut_material *m, ut_vec3d p, ut_vec3d g,
+                   ut_vec3d eye, double c[3])
 {
-    const ut__rview *rv = &jb->view;
     double len = ut_v3d_length(g), dif = 0, spec = 0;
     ut_vec3d n, vdir;
     size_t i;
@@ -160,11 +157,11 @@ static void light(const vjob *jb, const vol_prep *vp, ut_vec3d p, ut_vec3d g, ut
         ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, vdir));
         double lc = (l->color.x + l->color.y + l->color.z) / 3;
         dif += lc * fabs(ut_v3d_dot(n, L));
-        if (vp->m.ks > 0)
-            spec += lc * pow(fabs(ut_v3d_dot(n, h)), vp->m.shine);
+        if (m->ks > 0)
+            spec += lc * pow(fabs(ut_v3d_dot(n, h)), m->shine);
     }
     for (k = 0; k < 3; k++)
-        c[k] = c[k] * (vp->m.ka * rv->ambient + vp->m.kd * dif) + vp->m.ks * spec;
+        c[k] = c[k] * (m->ka * rv->ambient + m->kd * dif) + m->ks * spec;
 }
 
 /* The index-space ray and its parameter range inside the box [0, n - 1]^3. */
@@ -231,8 +228,8 @@ static void iso_hit(const vjob *jb, const vol_prep *vp, const ut__ray *r, const 
         c[1] = vp->m.color.y;
         c[2] = vp->m.color.z;
     }
-    light(jb, vp, ut_v3d_add(r->o, ut_v3d_scale(r->d, tb)), gradient(vp->v, d->interp, x), r->o,
-          c);
+    ut__vol_light(&jb->view, &vp->m, ut_v3d_add(r->o, ut_v3d_scale(r->d, tb)),
+                  ut__vol_gradient(vp->v, d->interp, x), r->o, c);
     for (k = 0; k < 3; k++)
         acc->c[k] = c[k];
     acc->a = 1;
@@ -255,8 +252,8 @@ static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const dou
         if (!(c[3] > 0))
             break;
         a = 1 - pow(1 - (c[3] < 1 ? c[3] : 1), jb->step);   /* dt / d0 = step */
-        light(jb, vp, ut_v3d_add(r->o, ut_v3d_scale(r->d, t)), gradient(vp->v, d->interp, x),
-              r->o, c);
+        ut__vol_light(&jb->view, &vp->m, ut_v3d_add(r->o, ut_v3d_scale(r->d, t)),
+                      ut__vol_gradient(vp->v, d->interp, x), r->o, c);
         for (k = 0; k < 3; k++)
             acc->c[k] += (1 - acc->a) * a * c[k];
         acc->a += (1 - acc->a) * a;
@@ -469,6 +466,14 @@ ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_d
     if (!sc->n_volumes)
         return ut__fail(ctx, UT_ERR_ARG, "--mode volume: the scene holds no volume (add a "
                         "'volume' or 'field' statement, or load a .nrrd, .nhdr or .mhd)");
+    if (d->method == UT_VOLUME_SPLAT) {
+        t1 = ut__now_ms();
+        rep->setup_ms = t1 - t0;
+        st = ut__volume_splat(ctx, sc, d, &jb.view, img, stats);
+        rep->render_ms = ut__now_ms() - t1;
+        ut__rview_free(ctx, &jb.view);
+        return st;
+    }
     if (!dd.has_iso && sc->n_volumes)
         dd.iso = 0.5 * (sc->volumes[0]->vmin + sc->volumes[0]->vmax);
     dd.has_iso = true;

@@ -10,6 +10,7 @@
 #ifndef UT_SRC_VOLUME_H
 #define UT_SRC_VOLUME_H
 #include "../scene/scene_impl.h"
+#include "../ray/ray.h"
 
 #define UT__VOL_BLOCK 8          /* cells along each side of a min/max block */
 #define UT__VOL_OPAQUE 0.99      /* composite stops at this accumulated opacity */
@@ -31,6 +32,18 @@ double    ut__vol_sample(const ut__volume *v, ut_volume_interp f, double x, doub
 /* The transfer function of sc at scalar s (rgba; the default ramp over v's range when sc
  * has no points). */
 void      ut__vol_transfer(const ut_scene *sc, const ut__volume *v, double s, double rgba[4]);
+
+/* The world-space gradient of v's reconstruction at index point x (central differences of
+ * one voxel, through the transpose of the world-to-index matrix). */
+ut_vec3d  ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3]);
+/* Colour c lit at world point p with gradient g seen from eye, with material m and the
+ * view's lights: c (ka Ia + kd sum |N.L|) + ks sum |N.H|^shine, N = -g / |g| (two-sided);
+ * a zero gradient leaves c unlit. */
+void      ut__vol_light(const ut__rview *rv, const ut_material *m, ut_vec3d p, ut_vec3d g,
+                        ut_vec3d eye, double c[3]);
+/* Splatting (splat.c): sc's volumes back to front into img through the view rv. */
+ut_status ut__volume_splat(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
+                           const ut__rview *rv, ut_image *img, ut_volume_stats *stats);
 
 /* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
 ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,

@@ -6,7 +6,7 @@
 printf 'size 32 32\nfield marschner-lobb 21\ntransfer 0 0 0 0 0\ntransfer 1 1 1 1 0.5\n' > "$T/ml.utah"
 expect_exit 0 "$UTAH" info "$T/ml.utah"
 expect_out "volume 0: dims 21 x 21 x 21, type f32"; expect_out "bytes 37044"
-for m in composite mip minip average iso; do
+for m in composite mip minip average iso splat; do
   expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/$m.ppm" --mode volume --volume $m
 done
 expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/st.ppm" --mode volume --stats

@@ -445,6 +445,46 @@ static void test_hard_edges(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Splatting against the ray caster on a smooth field (the sphere field 33^3 under a soft
+ * ramp, seen face-on and obliquely): the RMS difference stays small; splats from the same
+ * scene are the same every run. */
+static void test_splat(void **state)
+{
+    static const char *const cams[2] = { "camera from 0 0 4 at 0 0 0 up 0 1 0 angle 40\n",
+                                         "camera from 2.5 1.5 2.5 at 0 0 0 up 0 1 0 angle 40\n" };
+    ut_context *ctx = th_ctx();
+    int c;
+    (void)state;
+    for (c = 0; c < 2; c++) {
+        char text[512];
+        ut_render_opts o;
+        ut_image *ray, *sp, *sp2;
+        const float *a, *b;
+        double e2 = 0;
+        int i;
+        snprintf(text, sizeof text, "size 48 48\n%slight directional 0 0 -1\n"
+                 "field sphere 33 radius 0.8\ntransfer -0.2 1 0.6 0.3 0\n"
+                 "transfer 0.8 1 0.6 0.3 0.08\n", cams[c]);
+        memset(&o, 0, sizeof o);
+        o.mode = UT_MODE_VOLUME;
+        ray = th_render(ctx, text, &o, NULL);
+        o.volume.method = UT_VOLUME_SPLAT;
+        sp = th_render(ctx, text, &o, NULL);
+        sp2 = th_render(ctx, text, &o, NULL);
+        a = (const float *)ut_image_data(ray);
+        b = (const float *)ut_image_data(sp);
+        for (i = 0; i < 48 * 48 * 4; i++)
+            e2 += ((double)a[i] - b[i]) * ((double)a[i] - b[i]);
+        printf("splat vs ray caster, view %d: rmse %.4f\n", c, sqrt(e2 / (48 * 48 * 4)));
+        assert_true(sqrt(e2 / (48 * 48 * 4)) < 0.02);
+        assert_true(image_diff(sp, sp2) == 0);
+        ut_image_free(ray);
+        ut_image_free(sp);
+        ut_image_free(sp2);
+    }
+    ut_context_destroy(ctx);
+}
+
 /* The public volume calls with NULL arguments: UT_ERR_ARG, zeros, no output. */
 static void test_null_contract(void **state)
 {
@@ -489,6 +529,7 @@ int main(void)
         cmocka_unit_test(test_mc_ambiguous),
         cmocka_unit_test(test_null_contract),
         cmocka_unit_test(test_hard_edges),
+        cmocka_unit_test(test_splat),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
