@@ -20,8 +20,10 @@ typedef struct vol_prep {
 } vol_prep;
 
 typedef struct vworker {
-    size_t rays_hit, samples, skipped, terminated;
-    char   pad[64];
+    size_t     rays_hit, samples, skipped, terminated;
+    ut__tctx   tc;                 /* the scene's geometry, when it has some */
+    ut__rcount cnt;
+    char       pad[64];
 } vworker;
 
 typedef struct vjob {
@@ -34,6 +36,8 @@ typedef struct vjob {
     double              step, dt_scale;
     vworker            *w;
     int                 tiles_x;
+    ut__rt              rt;            /* the scene's objects (geometry in the volume) */
+    bool                rt_built, geom;
 } vjob;
 
 /* The largest opacity the transfer function takes on [lo, hi]. */
@@ -345,6 +349,33 @@ static double entry(const vol_prep *vp, const ut__ray *r)
     return enter(vp, r, o, dir, &t0, &t1) ? t0 : HUGE_VAL;
 }
 
+/* Opaque geometry first: the closest object hit ends the ray there (r->tmax) and its lit
+ * material colour replaces the background behind the volumes. */
+static void geometry(const vjob *jb, vworker *w, ut__ray *r, ut_vec3d *bg)
+{
+    ut__hit h;
+    ut_vec3d p, ng, ns;
+    ut_material m;
+    double c[3];
+    const ut__prim *pr;
+    ut__ray_setup(r);
+    h.t = r->tmax;
+    h.prim = 0xffffffffu;
+    if (!ut__rt_closest(&w->tc, r, &h))
+        return;
+    pr = &jb->rt.prims[h.prim];
+    ut__prim_surface(&jb->rt, r, &h, &p, &ng, &ns);
+    m = pr->material >= 0 && (size_t)pr->material < jb->sc->n_materials
+            ? jb->sc->materials[pr->material]
+            : ut_material_default();
+    c[0] = pr->material >= 0 ? m.color.x : pr->front.x;
+    c[1] = pr->material >= 0 ? m.color.y : pr->front.y;
+    c[2] = pr->material >= 0 ? m.color.z : pr->front.z;
+    ut__vol_light(&jb->view, &m, p, ut_v3d_scale(ns, -1), r->o, c);
+    *bg = ut_v3d(c[0], c[1], c[2]);
+    r->tmax = h.t;
+}
+
 static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
 {
     const ut__vol_desc *d = jb->d;
@@ -353,7 +384,10 @@ static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
     double col[3] = { 0, 0, 0 }, a = 0, ent[8];
     size_t order[8], i, j, n = jb->n_vp < 8 ? jb->n_vp : 8;
     int k;
+    ut_vec3d bg = jb->view.bg;
     eye_ray(jb, x + 0.5, y + 0.5, &r);
+    if (jb->geom)
+        geometry(jb, w, &r, &bg);
     for (i = 0; i < n; i++) {                       /* volumes by entry distance */
         ent[i] = entry(&jb->vp[i], &r);
         for (j = i; j > 0 && ent[order[j - 1]] > ent[i]; j--)
@@ -383,7 +417,7 @@ static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
         a += (1 - a) * acc.a;
     }
     for (k = 0; k < 3; k++)
-        out[k] = (float)(d->alpha ? col[k] : col[k] + (1 - a) * (&jb->view.bg.x)[k]);
+        out[k] = (float)(d->alpha ? col[k] : col[k] + (1 - a) * (&bg.x)[k]);
     out[3] = d->alpha ? (float)a : 1.0f;
 }
 
@@ -489,6 +523,16 @@ ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_d
     }
     if ((st = prepare(ctx, sc, &dd, &jb, stats)) != UT_OK)
         goto done;
+    if (sc->n_objects) {                       /* geometry in the volume: its BVH */
+        jb.rt_built = true;
+        if ((st = ut__rt_build(ctx, sc, 16, UT_ACCEL_BVH, &jb.rt)) != UT_OK)
+            goto done;
+        jb.geom = jb.rt.n_prims > 0;
+        for (i = 0; i < (size_t)threads; i++) {
+            jb.w[i].tc.rt = &jb.rt;
+            jb.w[i].tc.cnt = &jb.w[i].cnt;
+        }
+    }
     jb.tiles_x = (d->width + TILE - 1) / TILE;
     n_tiles = (size_t)jb.tiles_x * (size_t)((d->height + TILE - 1) / TILE);
     t1 = ut__now_ms();
@@ -511,5 +555,7 @@ done:
     ut__free(ctx, jb.vp);
     ut__free(ctx, jb.w);
     ut__rview_free(ctx, &jb.view);
+    if (jb.rt_built)
+        ut__rt_free(&jb.rt);
     return st;
 }

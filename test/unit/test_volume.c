@@ -485,6 +485,48 @@ static void test_splat(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Geometry in the volume: an opaque quad in front of the box hides it (no ray reaches a
+ * volume, every pixel the quad's colour); a quad behind it shows where the volume is clear
+ * instead of the background, and changes nothing where the volume is opaque. */
+static void test_geometry(void **state)
+{
+    static const char base[] = "size 16 16\ncamera from 0 0 5 at 0 0 0 up 0 1 0 angle 30\n"
+                               "light directional 0 0 -1\nfield sphere 17 radius 0.8\n"
+                               "transfer 0 1 1 1 0\ntransfer 0.05 1 1 1 1\n";
+    static const char quad[] = "material m color 1 0 0 ka 1 kd 0\nuse m\n"
+                               "triangle -9 -9 %g 9 -9 %g 9 9 %g\n"
+                               "triangle -9 -9 %g 9 9 %g -9 9 %g\n";
+    ut_context *ctx = th_ctx();
+    ut_render_opts o;
+    ut_render_stats st;
+    ut_image *img, *plain;
+    char text[1024], q[256];
+    const float *p, *b;
+    int i;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_VOLUME;
+    snprintf(q, sizeof q, quad, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0);
+    snprintf(text, sizeof text, "%s%s", base, q);
+    img = th_render(ctx, text, &o, &st);
+    assert_int_equal(st.volume.rays_hit, 0);
+    p = (const float *)ut_image_data(img);
+    for (i = 0; i < 256; i++)
+        assert_true(p[4 * i] == 1.0f && p[4 * i + 1] == 0.0f);
+    ut_image_free(img);
+    snprintf(q, sizeof q, quad, -2.0, -2.0, -2.0, -2.0, -2.0, -2.0);
+    snprintf(text, sizeof text, "%s%s", base, q);
+    img = th_render(ctx, text, &o, &st);
+    plain = th_render(ctx, base, &o, NULL);
+    p = (const float *)ut_image_data(img);
+    b = (const float *)ut_image_data(plain);
+    assert_true(p[0] == 1.0f && p[1] == 0.0f);                      /* a corner: the quad */
+    assert_true(fabs(p[4 * (8 * 16 + 8)] - b[4 * (8 * 16 + 8)]) < 1e-6);  /* opaque centre */
+    ut_image_free(img);
+    ut_image_free(plain);
+    ut_context_destroy(ctx);
+}
+
 /* The public volume calls with NULL arguments: UT_ERR_ARG, zeros, no output. */
 static void test_null_contract(void **state)
 {
@@ -530,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_null_contract),
         cmocka_unit_test(test_hard_edges),
         cmocka_unit_test(test_splat),
+        cmocka_unit_test(test_geometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
