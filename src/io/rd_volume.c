@@ -196,8 +196,9 @@ static ut_status st_volume(ut__lex *lx, ut__read_state *rs)
     if (!n[0] || !t)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'dims NX NY NZ' and 'type T' in "
                             "'volume', found %s", !n[0] ? "no dims" : "no type");
-    for (k = 0; k < 3; k++)
-        (&axes[k].x)[k] = sp[k];
+    axes[0].x = sp[0];
+    axes[1].y = sp[1];
+    axes[2].z = sp[2];
     if (!(full = ut__path_join(lx->ctx, rs->dir, file)))
         return ut__nomem(lx->ctx, "a path");
     if ((st = ut__read_file(lx->ctx, full, &data, &len)) != UT_OK) {

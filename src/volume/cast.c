@@ -33,7 +33,7 @@ typedef struct vjob {
     ut_image           *img;
     vol_prep           *vp;
     size_t              n_vp;
-    double              step, dt_scale;
+    double              step;
     vworker            *w;
     int                 tiles_x;
     ut__rt              rt;            /* the scene's objects (geometry in the volume) */
@@ -416,8 +416,14 @@ static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
             col[k] += (1 - a) * acc.c[k];
         a += (1 - a) * acc.a;
     }
-    for (k = 0; k < 3; k++)
-        out[k] = (float)(d->alpha ? col[k] : col[k] + (1 - a) * (&bg.x)[k]);
+    {
+        double b3[3];
+        b3[0] = bg.x;
+        b3[1] = bg.y;
+        b3[2] = bg.z;
+        for (k = 0; k < 3; k++)
+            out[k] = (float)(d->alpha ? col[k] : col[k] + (1 - a) * b3[k]);
+    }
     out[3] = d->alpha ? (float)a : 1.0f;
 }
 

@@ -151,9 +151,10 @@ ut_status ut__volume_splat(ut_context *ctx, const ut_scene *sc, const ut__vol_de
     for (y = 0; y < d->height; y++)
         for (x = 0; x < d->width; x++) {
             const double *a = sj.acc + 4 * ((size_t)y * d->width + x);
+            const double bg[3] = { rv->bg.x, rv->bg.y, rv->bg.z };
             float v[4];
             for (k = 0; k < 3; k++)
-                v[k] = (float)(d->alpha ? a[k] : a[k] + (1 - a[3]) * (&rv->bg.x)[k]);
+                v[k] = (float)(d->alpha ? a[k] : a[k] + (1 - a[3]) * bg[k]);
             v[3] = d->alpha ? (float)a[3] : 1.0f;
             stats->rays_hit += a[3] > 0;
             if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
