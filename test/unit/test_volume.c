@@ -137,43 +137,52 @@ static void test_ml_reconstruction(void **state)
     ut_context_destroy(ctx);
 }
 
-static const char sphere_ortho[] =
+static const char *const sphere_ortho[2] = {
     "size 64 64\ncamera from 0 0 5 at 0 0 0 up 0 1 0 angle 40 ortho 2.2\n"
-    "field sphere 65 radius 0.8\n";
+    "field sphere 65 radius 0.8\n",
+    /* non-cubic voxels: spacings 1/32, 1/16, 1/8 */
+    "size 64 64\ncamera from 0 0 5 at 0 0 0 up 0 1 0 angle 40 ortho 2.2\n"
+    "field sphere 65 33 17 radius 0.8\n"
+};
 
 /* MIP of R - |p| seen along z: the maximum along a ray at distance r from the centre is
- * R - r (the closest point); grey = (m - min) / (max - min) of the voxel range. */
+ * R - r (the closest point); grey = (m - min) / (max - min) of the voxel range.  Cubic and
+ * non-cubic voxels. */
 static void test_mip_sphere(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_render_opts o;
-    ut_scene *sc = th_load_ok(ctx, "s.utah", sphere_ortho);
-    ut_volume_info vi;
-    ut_image *img;
-    double worst = 0;
-    int x, y;
+    int c;
     (void)state;
-    memset(&o, 0, sizeof o);
-    o.mode = UT_MODE_VOLUME;
-    o.volume.method = UT_VOLUME_MIP;
-    o.volume.step = 0.25;
-    assert_int_equal(ut_scene_get_volume(sc, 0, &vi), UT_OK);
-    img = th_image(ctx, 64, 64, UT_PIXEL_FORMAT_RGBAF32);
-    assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_OK);
-    for (y = 0; y < 64; y++)
-        for (x = 0; x < 64; x++) {
-            double px = -1.1 + 2.2 * (x + 0.5) / 64, py = 1.1 - 2.2 * (y + 0.5) / 64;
-            const float *p = (const float *)(const void *)ut_image_data(img) + 4 * (y * 64 + x);
-            double r = sqrt(px * px + py * py), want;
-            if (fabs(px) > 0.98 || fabs(py) > 0.98)
-                continue;                                 /* near the box's side */
-            want = (0.8 - r - vi.min) / (vi.max - vi.min);
-            worst = fabs(p[0] - want) > worst ? fabs(p[0] - want) : worst;
-        }
-    printf("MIP sphere: max error %.4f of the range\n", worst);
-    assert_true(worst < 0.02);   /* trilinear on a 1/32 grid: the cone tip's curvature */
-    ut_image_free(img);
-    ut_scene_free(sc);
+    for (c = 0; c < 2; c++) {
+        ut_render_opts o;
+        ut_scene *sc = th_load_ok(ctx, "s.utah", sphere_ortho[c]);
+        ut_volume_info vi;
+        ut_image *img;
+        double worst = 0;
+        int x, y;
+        memset(&o, 0, sizeof o);
+        o.mode = UT_MODE_VOLUME;
+        o.volume.method = UT_VOLUME_MIP;
+        o.volume.step = 0.25;
+        assert_int_equal(ut_scene_get_volume(sc, 0, &vi), UT_OK);
+        img = th_image(ctx, 64, 64, UT_PIXEL_FORMAT_RGBAF32);
+        assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_OK);
+        for (y = 0; y < 64; y++)
+            for (x = 0; x < 64; x++) {
+                double px = -1.1 + 2.2 * (x + 0.5) / 64, py = 1.1 - 2.2 * (y + 0.5) / 64;
+                const float *p = (const float *)ut_image_data(img) + 4 * (y * 64 + x);
+                double r = sqrt(px * px + py * py), want;
+                if (fabs(px) > 0.98 || fabs(py) > 0.98)
+                    continue;                                 /* near the box's side */
+                want = (0.8 - r - vi.min) / (vi.max - vi.min);
+                worst = fabs(p[0] - want) > worst ? fabs(p[0] - want) : worst;
+            }
+        printf("MIP sphere %s: max error %.4f of the range\n", c ? "non-cubic" : "cubic",
+               worst);
+        assert_true(worst < 0.02);   /* trilinear on the grid: the cone tip's curvature */
+        ut_image_free(img);
+        ut_scene_free(sc);
+    }
     ut_context_destroy(ctx);
 }
 
@@ -207,7 +216,8 @@ static ut_image *render_ml(ut_context *ctx, double step, ut_path path, int threa
 }
 
 /* Opacity correction: the composite image changes little with the step, and its error
- * against --path ref (1/16-voxel steps) falls as the step halves.  Skipping and thread
+ * against --path ref (1/16-voxel steps) falls at least 1.8x as the step halves (first
+ * order or better).  Skipping and thread
  * counts give the same image bit for bit. */
 static void test_step_convergence(void **state)
 {
@@ -220,7 +230,7 @@ static void test_step_convergence(void **state)
     double ea = image_diff(a, ref), eb = image_diff(b, ref), ec = image_diff(c, ref);
     (void)state;
     printf("composite max error vs ref: step 1 %.4f, 0.5 %.4f, 0.25 %.4f\n", ea, eb, ec);
-    assert_true(ec < eb && eb < ea);
+    assert_true(ec < eb / 1.8 && eb < ea / 1.8);     /* at least first order */
     assert_true(eb < 0.1);
     assert_true(image_diff(c, c1) == 0);
     ut_image_free(ref);
