@@ -44,7 +44,8 @@ static const char options_text[] =
     "  --interp I           nearest | trilinear | tricubic (volume reconstruction)\n"
     "  --step S --iso V     volume sample spacing in voxels (default 0.5); the isovalue\n"
     "  --transfer FILE      'transfer S R G B A' lines replacing the scene's; --no-skip: no\n"
-    "                       empty-space skipping\n"
+    "                       empty-space skipping; --sobel: Sobel gradients; --gradient-opacity:\n"
+    "                       opacity scaled by the gradient's size\n"
     "  --spd                SPD timing protocol (ray mode)\n"
     "  --tess N | --tol E   patch tessellation\n"
     "  --crease DEG|off     vertex normals for meshes without them: faces within DEG\n"
@@ -369,8 +370,10 @@ static bool volume_opt(cli *c, const char *a, const char *v, bool *ok, bool *tak
     } else if (!strcmp(a, "--transfer")) {
         *ok = v && v[0];
         c->transfer = v;
-    } else if (!strcmp(a, "--no-skip")) {
-        c->o.volume.no_skip = true;
+    } else if (!strcmp(a, "--no-skip") || !strcmp(a, "--sobel") ||
+               !strcmp(a, "--gradient-opacity")) {
+        *(a[2] == 'n' ? &c->o.volume.no_skip : a[2] == 's' ? &c->o.volume.sobel
+                                                          : &c->o.volume.gradient_opacity) = true;
         *takes = false;
     } else {
         return false;

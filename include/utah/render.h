@@ -98,6 +98,10 @@ typedef struct ut_volume_opts {
     bool             has_iso;      /* iso holds the isovalue (else the middle of the range) */
     double           iso;
     bool             no_skip;      /* no empty-space skipping (the image is the same) */
+    bool             sobel;        /* gradients by the 3D Sobel operator (default: central
+                                      differences) */
+    bool             gradient_opacity;  /* composite: opacity scaled by the gradient's size,
+                                      full at a change of an eighth of the range a voxel */
 } ut_volume_opts;
 
 /* Progress: called on the thread that called ut_render, with the fraction done in [0, 1]

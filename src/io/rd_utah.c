@@ -408,8 +408,9 @@ static ut_status st_render(utah_reader *r)
     long n;
     if ((st = ut__lex_word(lx, false, key, sizeof key, "a render setting")) != UT_OK)
         return st;
-    if (!strcmp(key, "dither")) {
-        o->fb.dither = true;
+    if (!strcmp(key, "dither") || !strcmp(key, "sobel") || !strcmp(key, "gradient-opacity")) {
+        *(key[0] == 'd' ? &o->fb.dither : key[0] == 's' ? &o->volume.sobel
+                                                        : &o->volume.gradient_opacity) = true;
         return UT_OK;
     }
     if (!strcmp(key, "ss") || !strcmp(key, "subpixel-bits") || !strcmp(key, "zbits") ||
@@ -452,8 +453,8 @@ static ut_status st_render(utah_reader *r)
     else
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a render setting (mode, visibility, view, "
                             "path, subpixel-bits, ss, filter, fb, lighting, zbits, dither, accel, "
-                            "depth, tess, tol, bsp-heuristic, volume, interp, step, iso), found "
-                            "'%s'", key);
+                            "depth, tess, tol, bsp-heuristic, volume, interp, step, iso, sobel, "
+                            "gradient-opacity), found '%s'", key);
     if (!ok)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a value for 'render %s', found '%s'", key,
                             val);

@@ -80,6 +80,8 @@ ut_status ut__render_volume(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     d.has_iso = f->o.volume.has_iso;
     d.iso = f->o.volume.iso;
     d.no_skip = f->o.volume.no_skip;
+    d.sobel = f->o.volume.sobel;
+    d.gradient_opacity = f->o.volume.gradient_opacity;
     d.ref = f->o.raster.path == UT_PATH_REF;
     d.alpha = f->o.alpha;
     d.progress = f->o.progress;

@@ -145,6 +145,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     FILL(ray.accel); FILL(ray.depth); FILL(tess.n); FILL(engine.kind);
     if (!(o.tess.tol > 0)) o.tess.tol = s.tess.tol;
     FILL(volume.method); FILL(volume.interp); FILL(volume.step);
+    FILL(volume.sobel); FILL(volume.gradient_opacity);
     if (!o.volume.has_iso && s.volume.has_iso) {
         o.volume.has_iso = true;
         o.volume.iso = s.volume.iso;

@@ -124,18 +124,42 @@ static double block_exit(const double o[3], const double dir[3], const int c[3])
     return t;
 }
 
-/* The world-space gradient of the reconstruction at index point x, by central differences
- * of one voxel, through the transpose of the world-to-index matrix. */
-ut_vec3d ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3])
+/* The index-space gradient at x: central differences of one voxel, or the 3D Sobel
+ * operator (the x derivative (-1 0 1) smoothed by (1 2 1) x (1 2 1) across, / 32, and
+ * likewise for y and z) over the 26 reconstructed neighbours; both are exact on linear
+ * fields.  Then the world-space gradient through the transpose of the world-to-index
+ * matrix. */
+ut_vec3d ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3],
+                          bool sobel)
 {
-    double g[3];
+    double g[3] = { 0, 0, 0 };
     ut_vec3d w;
-    g[0] = 0.5 * (ut__vol_sample(v, f, x[0] + 1, x[1], x[2]) -
-                  ut__vol_sample(v, f, x[0] - 1, x[1], x[2]));
-    g[1] = 0.5 * (ut__vol_sample(v, f, x[0], x[1] + 1, x[2]) -
-                  ut__vol_sample(v, f, x[0], x[1] - 1, x[2]));
-    g[2] = 0.5 * (ut__vol_sample(v, f, x[0], x[1], x[2] + 1) -
-                  ut__vol_sample(v, f, x[0], x[1], x[2] - 1));
+    if (sobel) {
+        static const double h[3] = { 1, 2, 1 };
+        double n[3][3][3];
+        int a, b, c;
+        for (c = 0; c < 3; c++)
+            for (b = 0; b < 3; b++)
+                for (a = 0; a < 3; a++)
+                    n[c][b][a] = a == 1 && b == 1 && c == 1 ? 0 :
+                                 ut__vol_sample(v, f, x[0] + a - 1, x[1] + b - 1, x[2] + c - 1);
+        for (c = 0; c < 3; c++)
+            for (b = 0; b < 3; b++) {
+                g[0] += h[b] * h[c] * (n[c][b][2] - n[c][b][0]);
+                g[1] += h[b] * h[c] * (n[c][2][b] - n[c][0][b]);
+                g[2] += h[b] * h[c] * (n[2][c][b] - n[0][c][b]);
+            }
+        g[0] /= 32;
+        g[1] /= 32;
+        g[2] /= 32;
+    } else {
+        g[0] = 0.5 * (ut__vol_sample(v, f, x[0] + 1, x[1], x[2]) -
+                      ut__vol_sample(v, f, x[0] - 1, x[1], x[2]));
+        g[1] = 0.5 * (ut__vol_sample(v, f, x[0], x[1] + 1, x[2]) -
+                      ut__vol_sample(v, f, x[0], x[1] - 1, x[2]));
+        g[2] = 0.5 * (ut__vol_sample(v, f, x[0], x[1], x[2] + 1) -
+                      ut__vol_sample(v, f, x[0], x[1], x[2] - 1));
+    }
     w.x = v->w2i.m[0][0] * g[0] + v->w2i.m[1][0] * g[1] + v->w2i.m[2][0] * g[2];
     w.y = v->w2i.m[0][1] * g[0] + v->w2i.m[1][1] * g[1] + v->w2i.m[2][1] * g[2];
     w.z = v->w2i.m[0][2] * g[0] + v->w2i.m[1][2] * g[1] + v->w2i.m[2][2] * g[2];
@@ -233,7 +257,7 @@ static void iso_hit(const vjob *jb, const vol_prep *vp, const ut__ray *r, const 
         c[2] = vp->m.color.z;
     }
     ut__vol_light(&jb->view, &vp->m, ut_v3d_add(r->o, ut_v3d_scale(r->d, tb)),
-                  ut__vol_gradient(vp->v, d->interp, x), r->o, c);
+                  ut__vol_gradient(vp->v, d->interp, x, d->sobel), r->o, c);
     for (k = 0; k < 3; k++)
         acc->c[k] = c[k];
     acc->a = 1;
@@ -246,6 +270,7 @@ static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const dou
 {
     const ut__vol_desc *d = jb->d;
     double c[4], a;
+    ut_vec3d g;
     int k;
     switch (d->method) {
     case UT_VOLUME_MIP: acc->m = acc->n && acc->m > s ? acc->m : s; break;
@@ -255,9 +280,13 @@ static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const dou
         ut__vol_transfer(jb->sc, vp->v, s, c);
         if (!(c[3] > 0))
             break;
+        g = ut__vol_gradient(vp->v, d->interp, x, d->sobel);
+        if (d->gradient_opacity) {    /* Levoy: opaque where the value changes fast */
+            double gm = ut_v3d_length(g) * vp->d0, full = (vp->v->vmax - vp->v->vmin) / 8;
+            c[3] *= full > 0 && gm < full ? gm / full : 1;
+        }
         a = 1 - pow(1 - (c[3] < 1 ? c[3] : 1), jb->step);   /* dt / d0 = step */
-        ut__vol_light(&jb->view, &vp->m, ut_v3d_add(r->o, ut_v3d_scale(r->d, t)),
-                      ut__vol_gradient(vp->v, d->interp, x), r->o, c);
+        ut__vol_light(&jb->view, &vp->m, ut_v3d_add(r->o, ut_v3d_scale(r->d, t)), g, r->o, c);
         for (k = 0; k < 3; k++)
             acc->c[k] += (1 - acc->a) * a * c[k];
         acc->a += (1 - acc->a) * a;

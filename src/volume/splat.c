@@ -65,7 +65,8 @@ static void splat_voxel(const splat_job *sj, const ut__volume *v, const ut_mater
     y1 = (int)ceil(py + r);
     if (x1 < 0 || y1 < 0 || x0 >= W || y0 >= H)
         return;
-    ut__vol_light(sj->rv, m, p, ut__vol_gradient(v, UT_INTERP_TRILINEAR, x), sj->rv->from, c);
+    ut__vol_light(sj->rv, m, p, ut__vol_gradient(v, UT_INTERP_TRILINEAR, x, sj->d->sobel),
+                  sj->rv->from, c);
     a = 1 - pow(1 - (c[3] < 1 ? c[3] : 1), step);
     (*n)++;
     for (yy = y0 < 0 ? 0 : y0; yy <= y1 && yy < H; yy++)

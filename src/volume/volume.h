@@ -23,6 +23,8 @@ typedef struct ut__vol_desc {
     ut_volume_interp interp;
     double           step;          /* voxels of the finest spacing */
     bool             has_iso, no_skip, ref, alpha;
+    bool             sobel;         /* Sobel gradients (else central differences) */
+    bool             gradient_opacity;   /* composite: opacity times |gradient| / (range / 8) */
     double           iso;
     ut_progress      progress;
 } ut__vol_desc;
@@ -34,8 +36,10 @@ double    ut__vol_sample(const ut__volume *v, ut_volume_interp f, double x, doub
 void      ut__vol_transfer(const ut_scene *sc, const ut__volume *v, double s, double rgba[4]);
 
 /* The world-space gradient of v's reconstruction at index point x (central differences of
- * one voxel, through the transpose of the world-to-index matrix). */
-ut_vec3d  ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3]);
+ * one voxel, or the 3D Sobel operator, through the transpose of the world-to-index
+ * matrix). */
+ut_vec3d  ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3],
+                           bool sobel);
 /* Colour c lit at world point p with gradient g seen from eye, with material m and the
  * view's lights: c (ka Ia + kd sum |N.L|) + ks sum |N.H|^shine, N = -g / |g| (two-sided);
  * a zero gradient leaves c unlit. */

@@ -16,6 +16,8 @@ expect_out "volume: mip, trilinear reconstruction, samples 0.25 voxel apart"
 expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/t1.ppm" --mode volume --threads 1 --interp tricubic
 expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/t2.ppm" --mode volume --threads 2 --interp tricubic
 cmp -s "$T/t1.ppm" "$T/t2.ppm" || { echo "FAIL: thread counts differ"; fails=$((fails + 1)); }
+expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/so.ppm" --mode volume --sobel --gradient-opacity
+cmp -s "$T/so.ppm" "$T/t1.ppm" && { echo "FAIL: --sobel changes nothing"; fails=$((fails + 1)); }
 printf '# a file of points\ntransfer 0 1 0 0 0\ntransfer 1 1 0 0 1\n' > "$T/red.tf"
 expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/red.ppm" --mode volume --transfer "$T/red.tf"
 printf 'transfer 0 1 0 0\n' > "$T/bad.tf"

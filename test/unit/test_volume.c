@@ -537,6 +537,50 @@ static void test_geometry(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Gradients: central differences and Sobel are exact on a linear field (f = x + 2y + 3z on
+ * the unit grid, away from the border); gradient-opacity modulation lowers the coverage of
+ * Marschner-Lobb (opacity scaled by |gradient| / (range / 8) <= 1). */
+static void test_gradients(void **state)
+{
+    ut_context *ctx = th_ctx();
+    float vox[6 * 6 * 6];
+    char text[256];
+    ut_scene *sc;
+    ut_render_opts o;
+    ut_image *a, *b;
+    double sa = 0, sb = 0, x[3] = { 2.3, 2.6, 2.1 };
+    int i, s;
+    const uint16_t probe = 1;
+    (void)state;
+    for (i = 0; i < 216; i++)
+        vox[i] = (float)(i % 6 + 2 * (i / 6 % 6) + 3 * (i / 36));
+    write_file("lin.raw", vox, sizeof vox);
+    snprintf(text, sizeof text, "volume %s dims 6 6 6 type f32 endian %s\n",
+             th_join(th_tmpdir(), "lin.raw"), *(const unsigned char *)&probe ? "little" : "big");
+    sc = th_load_ok(ctx, "l.utah", text);
+    for (s = 0; s < 2; s++) {
+        ut_vec3d g = ut__vol_gradient(sc->volumes[0], UT_INTERP_TRILINEAR, x, s == 1);
+        assert_true(fabs(g.x - 1) < 1e-9 && fabs(g.y - 2) < 1e-9 && fabs(g.z - 3) < 1e-9);
+    }
+    ut_scene_free(sc);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_VOLUME;
+    o.alpha = true;
+    a = th_render(ctx, ml_scene, &o, NULL);
+    o.volume.gradient_opacity = true;
+    o.volume.sobel = true;
+    b = th_render(ctx, ml_scene, &o, NULL);
+    for (i = 0; i < 48 * 48; i++) {
+        sa += ((const float *)ut_image_data(a))[4 * i + 3];
+        sb += ((const float *)ut_image_data(b))[4 * i + 3];
+    }
+    printf("coverage: %.1f, with gradient opacity %.1f\n", sa, sb);
+    assert_true(sb < sa && sb > 0);
+    ut_image_free(a);
+    ut_image_free(b);
+    ut_context_destroy(ctx);
+}
+
 /* The public volume calls with NULL arguments: UT_ERR_ARG, zeros, no output. */
 static void test_null_contract(void **state)
 {
@@ -583,6 +627,7 @@ int main(void)
         cmocka_unit_test(test_hard_edges),
         cmocka_unit_test(test_splat),
         cmocka_unit_test(test_geometry),
+        cmocka_unit_test(test_gradients),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
