@@ -4,8 +4,9 @@
  *    iso; each fast row with its RMSE against --path ref (the same method and filter at
  *    1/16-voxel steps, rendered once and timed once: a note line, not a row; tricubic is
  *    measured against the trilinear reference, and so is splatting);
- *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500):
- *    ms and triangles, and on the sphere field 128^3 the relative area error.
+ *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500),
+ *    all threads and (CThead) one: ms and triangles, and on the sphere field 128^3 the
+ *    relative area error.
  * Without the CThead data its rows are skipped with the reason.
  * Usage: bench_volume [--csv FILE] [--reps N] [--quick] (--quick: 256^2) */
 #include "bench_scenes.h"
@@ -161,7 +162,7 @@ int main(int argc, char **argv)
         return 1;
     bench_header("volume ray casting against --path ref (all threads unless said)");
     cthead_rows(&b, ctx, quick ? 256 : 512);
-    bench_header("marching cubes (one thread)");
+    bench_header("marching cubes (all threads)");
     sc = bench_load(ctx, "field marschner-lobb 41\n");
     mc_row(&b, ctx, sc, 0.5, "marschner-lobb 41^3 iso 0.5", -1);
     ut_scene_free(sc);
@@ -172,7 +173,14 @@ int main(int argc, char **argv)
     mc_row(&b, ctx, sc, 0, "sphere 128^3 (area vs 4 pi r^2)", 4 * 3.14159265358979 * 0.49);
     ut_scene_free(sc);
     if (ut_scene_load(ctx, "scenes/cthead.utah", &sc) == UT_OK) {
+        ut_context *one = NULL;
+        ut_context_desc cd;
         mc_row(&b, ctx, sc, 1500, "cthead iso 1500", -1);
+        memset(&cd, 0, sizeof cd);
+        cd.threads = 1;
+        if (ut_context_create(&cd, &one) == UT_OK)
+            mc_row(&b, one, sc, 1500, "cthead iso 1500, 1 thread", -1);
+        ut_context_destroy(one);
         ut_scene_free(sc);
     } else {
         printf("%-44s skipped: %s\n", "cthead iso 1500", ut_last_error(ctx));

@@ -5,7 +5,10 @@
  * loops, and each loop is fanned into triangles.  A face is shared by two cells that see
  * the same four values, so they pair its crossings alike: the surface has no cracks.
  * Vertices sit on grid edges (linear interpolation) and are welded by edge; normals are the
- * negated gradient (toward lower values).  A voxel is "above" when v > iso. */
+ * negated gradient (toward lower values).  A voxel is "above" when v > iso.  Chunks of 8
+ * slabs run on the worker pool in two passes (count, then fill the arrays the count sized:
+ * workers never allocate) and are welded in order, so the mesh is the same, byte for byte,
+ * for any thread count. */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
@@ -32,14 +35,14 @@ static int edge_of(int a, int b)
     return -1;
 }
 
+/* One chunk of slabs being extracted: counting (pos NULL: ids and counts only) or filling
+ * arrays sized by the count; the edge slots are the worker's. */
 typedef struct mc {
-    ut_context       *ctx;
     const ut__volume *v;
     double            iso;
-    ut_vec3f         *pos, *nrm;
-    size_t            n_v, cap_pos, cap_nrm;
+    ut_vec3f         *pos, *nrm;             /* NULL while counting */
     uint32_t         *tri;
-    size_t            n_t, cap_tri;
+    size_t            n_v, n_t;
     int32_t          *xe[2], *ye[2], *ze;    /* vertex per grid edge of the slab, or -1 */
 } mc;
 
@@ -51,7 +54,7 @@ static double val(const mc *m, int i, int j, int k)
 }
 
 /* The vertex on the grid edge from (i, j, k) along axis, made once. */
-static ut_status vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t *out)
+static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t *out)
 {
     const ut__volume *v = m->v;
     double fa, fb, t, x[3] = { i, j, k };
@@ -59,11 +62,12 @@ static ut_status vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uin
     int d[3] = { axis == 0, axis == 1, axis == 2 };
     if (*slot >= 0) {
         *out = (uint32_t)*slot;
-        return UT_OK;
+        return;
     }
-    if (ut__grow(m->ctx, (void **)&m->pos, &m->cap_pos, m->n_v + 1, sizeof *m->pos) != UT_OK ||
-        ut__grow(m->ctx, (void **)&m->nrm, &m->cap_nrm, m->n_v + 1, sizeof *m->nrm) != UT_OK)
-        return UT_ERR_NOMEM;
+    *slot = (int32_t)m->n_v;
+    *out = (uint32_t)m->n_v++;
+    if (!m->pos)
+        return;
     fa = val(m, i, j, k);
     fb = val(m, i + d[0], j + d[1], k + d[2]);
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
@@ -78,11 +82,8 @@ static ut_status vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uin
     gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
     gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
     gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
-    m->pos[m->n_v] = ut_v3f_from_d(p);
-    m->nrm[m->n_v] = ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
-    *slot = (int32_t)m->n_v;
-    *out = (uint32_t)m->n_v++;
-    return UT_OK;
+    m->pos[*out] = ut_v3f_from_d(p);
+    m->nrm[*out] = ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
 }
 
 /* Grid-edge slot of cell edge e of cell (i, j) in the slab. */
@@ -139,46 +140,41 @@ static int face_segments(const double f[8], int face, int next[12])
 }
 
 /* A vertex at the mean of a loop's vertices (its normal the mean normal). */
-static ut_status centre(mc *m, const uint32_t *loop, int n, uint32_t *out)
+static uint32_t centre(mc *m, const uint32_t *loop, int n)
 {
     ut_vec3d p = { 0, 0, 0 }, q = { 0, 0, 0 };
     int k;
-    if (ut__grow(m->ctx, (void **)&m->pos, &m->cap_pos, m->n_v + 1, sizeof *m->pos) != UT_OK ||
-        ut__grow(m->ctx, (void **)&m->nrm, &m->cap_nrm, m->n_v + 1, sizeof *m->nrm) != UT_OK)
-        return UT_ERR_NOMEM;
-    for (k = 0; k < n; k++) {
-        p = ut_v3d_add(p, ut_v3d_from_f(m->pos[loop[k]]));
-        q = ut_v3d_add(q, ut_v3d_from_f(m->nrm[loop[k]]));
+    if (m->pos) {
+        for (k = 0; k < n; k++) {
+            p = ut_v3d_add(p, ut_v3d_from_f(m->pos[loop[k]]));
+            q = ut_v3d_add(q, ut_v3d_from_f(m->nrm[loop[k]]));
+        }
+        m->pos[m->n_v] = ut_v3f_from_d(ut_v3d_scale(p, 1.0 / n));
+        m->nrm[m->n_v] = ut_v3f_from_d(ut_v3d_length(q) > 0 ? ut_v3d_normalize(q) : q);
     }
-    m->pos[m->n_v] = ut_v3f_from_d(ut_v3d_scale(p, 1.0 / n));
-    m->nrm[m->n_v] = ut_v3f_from_d(ut_v3d_length(q) > 0 ? ut_v3d_normalize(q) : q);
-    *out = (uint32_t)m->n_v++;
-    return UT_OK;
+    return (uint32_t)m->n_v++;
 }
 
-static ut_status emit(mc *m, uint32_t a, uint32_t b, uint32_t c, bool flip)
+static void emit(mc *m, uint32_t a, uint32_t b, uint32_t c, bool flip)
 {
-    uint32_t *tr;
-    if (ut__grow(m->ctx, (void **)&m->tri, &m->cap_tri, 3 * (m->n_t + 1), sizeof *m->tri) !=
-        UT_OK)
-        return ut__nomem(m->ctx, "the isosurface's triangles");
-    tr = m->tri + 3 * m->n_t++;
-    tr[0] = a;
-    tr[1] = flip ? c : b;
-    tr[2] = flip ? b : c;
-    return UT_OK;
+    if (m->pos) {
+        uint32_t *tr = m->tri + 3 * m->n_t;
+        tr[0] = a;
+        tr[1] = flip ? c : b;
+        tr[2] = flip ? b : c;
+    }
+    m->n_t++;
 }
 
 /* One cell's loops, fanned from their first vertex, or from a vertex at their centre when
  * the loop passes an ambiguous face twice (a fan diagonal would then lie in that face and
  * could meet the neighbour's: the centre keeps every edge to two triangles). */
-static ut_status cell(mc *m, int i, int j, int k, bool flip)
+static void cell(mc *m, int i, int j, int k, bool flip)
 {
     double f[8];
     int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0;
     uint32_t loop[12], mid;
     bool seen[12];
-    ut_status st = UT_OK;
     for (c = 0; c < 8; c++)
         f[c] = val(m, i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
     for (e = 0; e < 12; e++) {
@@ -188,7 +184,7 @@ static ut_status cell(mc *m, int i, int j, int k, bool flip)
     for (c = 0; c < 6; c++)
         if ((quads[nq] = face_segments(f, c, next)) != 0)
             nq++;
-    for (e = 0; e < 12 && st == UT_OK; e++) {
+    for (e = 0; e < 12; e++) {
         int n = 0, x = e, t, mask = 0;
         bool twice = false;
         if (next[e] < 0 || seen[e])
@@ -198,35 +194,179 @@ static ut_status cell(mc *m, int i, int j, int k, bool flip)
             int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
             seen[x] = true;
             mask |= 1 << x;
-            if (vertex(m, slot, gi, gj, k + gk, axis, &loop[n++]) != UT_OK)
-                return ut__nomem(m->ctx, "the isosurface's vertices");
+            vertex(m, slot, gi, gj, k + gk, axis, &loop[n++]);
             x = next[x];
         }
         for (t = 0; t < nq; t++)
             twice |= (quads[t] & mask) == quads[t];
         if (twice && n > 3) {
-            if (centre(m, loop, n, &mid) != UT_OK)
-                return ut__nomem(m->ctx, "the isosurface's vertices");
-            for (t = 0; t < n && st == UT_OK; t++)
-                st = emit(m, mid, loop[t], loop[(t + 1) % n], flip);
+            mid = centre(m, loop, n);
+            for (t = 0; t < n; t++)
+                emit(m, mid, loop[t], loop[(t + 1) % n], flip);
         } else {
-            for (t = 1; t + 1 < n && st == UT_OK; t++)
-                st = emit(m, loop[0], loop[t], loop[t + 1], flip);
+            for (t = 1; t + 1 < n; t++)
+                emit(m, loop[0], loop[t], loop[t + 1], flip);
         }
     }
+}
+
+#define CHUNK 8                  /* slabs a chunk: fixed, so the mesh is the same for any
+                                    thread count */
+
+/* A chunk: slabs [k0, k1), its counts, arrays and the local vertex ids of the x and y grid
+ * edges on its bottom (k0) and top (k1) layers, by which chunks are welded. */
+typedef struct mc_chunk {
+    int       k0, k1;
+    size_t    n_v, n_t;
+    ut_vec3f *pos, *nrm;
+    uint32_t *tri;
+    int32_t  *bot[2], *top[2];
+} mc_chunk;
+
+typedef struct mc_job {
+    const ut__volume *v;
+    double            iso;
+    bool              flip, fill;
+    mc_chunk         *ch;
+    int32_t          *slots;          /* per worker: 5 layers of edge slots */
+    size_t            layer;
+} mc_job;
+
+static void chunk_task(void *user, size_t ci, int worker)
+{
+    const mc_job *jb = user;
+    mc_chunk *c = &jb->ch[ci];
+    mc m;
+    size_t l, layer = jb->layer;
+    int i, j, k, nx = jb->v->n[0], ny = jb->v->n[1];
+    int32_t *t, *sl = jb->slots + (size_t)worker * 5 * layer;
+    memset(&m, 0, sizeof m);
+    m.v = jb->v;
+    m.iso = jb->iso;
+    if (jb->fill) {
+        m.pos = c->pos;
+        m.nrm = c->nrm;
+        m.tri = c->tri;
+    }
+    m.xe[0] = sl;
+    m.xe[1] = sl + layer;
+    m.ye[0] = sl + 2 * layer;
+    m.ye[1] = sl + 3 * layer;
+    m.ze = sl + 4 * layer;
+    for (l = 0; l < layer; l++)
+        m.xe[0][l] = m.ye[0][l] = -1;
+    for (k = c->k0; k < c->k1; k++) {
+        for (l = 0; l < layer; l++)
+            m.xe[1][l] = m.ye[1][l] = m.ze[l] = -1;
+        for (j = 0; j + 1 < ny; j++)
+            for (i = 0; i + 1 < nx; i++)
+                cell(&m, i, j, k, jb->flip);
+        if (jb->fill && k == c->k0) {
+            memcpy(c->bot[0], m.xe[0], layer * sizeof *m.xe[0]);
+            memcpy(c->bot[1], m.ye[0], layer * sizeof *m.ye[0]);
+        }
+        t = m.xe[0]; m.xe[0] = m.xe[1]; m.xe[1] = t;
+        t = m.ye[0]; m.ye[0] = m.ye[1]; m.ye[1] = t;
+    }
+    if (jb->fill) {
+        memcpy(c->top[0], m.xe[0], layer * sizeof *m.xe[0]);
+        memcpy(c->top[1], m.ye[0], layer * sizeof *m.ye[0]);
+    }
+    c->n_v = m.n_v;
+    c->n_t = m.n_t;
+}
+
+/* The chunks welded in order into one vertex and triangle list: a chunk's bottom-layer
+ * vertices are the previous chunk's top-layer ones; the rest keep their order. */
+static ut_status merge(ut_context *ctx, mc_chunk *ch, size_t n, size_t layer, ut_mesh **out)
+{
+    size_t nv = 0, nt = 0, c, i, l;
+    ut_vec3f *pos = NULL, *nrm = NULL;
+    uint32_t *tri = NULL, *map = NULL, *prev = NULL;
+    ut_mesh_desc md;
+    ut_status st = UT_OK;
+    for (c = 0; c < n; c++) {
+        nv += ch[c].n_v;
+        nt += ch[c].n_t;
+    }
+    if (!(pos = ut__alloc_array(ctx, nv ? nv : 1, sizeof *pos)) ||
+        !(nrm = ut__alloc_array(ctx, nv ? nv : 1, sizeof *nrm)) ||
+        !(tri = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *tri)))
+        st = ut__nomem(ctx, "the isosurface");
+    for (nv = nt = 0, c = 0; st == UT_OK && c < n; c++) {
+        mc_chunk *k = &ch[c];
+        if (!(map = ut__alloc_array(ctx, k->n_v ? k->n_v : 1, sizeof *map))) {
+            st = ut__nomem(ctx, "the isosurface's vertex map");
+            break;
+        }
+        for (i = 0; i < k->n_v; i++)
+            map[i] = UINT32_MAX;
+        for (l = 0; c > 0 && l < layer; l++) {      /* the weld with the chunk below */
+            if (k->bot[0][l] >= 0 && ch[c - 1].top[0][l] >= 0)
+                map[k->bot[0][l]] = prev[ch[c - 1].top[0][l]];
+            if (k->bot[1][l] >= 0 && ch[c - 1].top[1][l] >= 0)
+                map[k->bot[1][l]] = prev[ch[c - 1].top[1][l]];
+        }
+        for (i = 0; i < k->n_v; i++)
+            if (map[i] == UINT32_MAX) {
+                pos[nv] = k->pos[i];
+                nrm[nv] = k->nrm[i];
+                map[i] = (uint32_t)nv++;
+            }
+        for (i = 0; i < 3 * k->n_t; i++)
+            tri[3 * nt + i] = map[k->tri[i]];
+        nt += k->n_t;
+        ut__free(ctx, prev);
+        prev = map;
+        map = NULL;
+    }
+    ut__free(ctx, prev);
+    if (st == UT_OK) {
+        memset(&md, 0, sizeof md);
+        md.n_positions = md.n_normals = nv;
+        md.positions = pos;
+        md.normals = nrm;
+        md.n_tris = nt;
+        md.pos_idx = md.nrm_idx = tri;
+        st = ut_mesh_create(ctx, &md, out);
+    }
+    ut__free(ctx, pos);
+    ut__free(ctx, nrm);
+    ut__free(ctx, tri);
     return st;
+}
+
+static double det3(const ut_mat4d *a)
+{
+    return a->m[0][0] * (a->m[1][1] * a->m[2][2] - a->m[1][2] * a->m[2][1]) -
+           a->m[0][1] * (a->m[1][0] * a->m[2][2] - a->m[1][2] * a->m[2][0]) +
+           a->m[0][2] * (a->m[1][0] * a->m[2][1] - a->m[1][1] * a->m[2][0]);
+}
+
+/* Each chunk's arrays at the sizes the counting pass found, and its layer slots. */
+static ut_status chunk_arrays(ut_context *ctx, mc_chunk *c, size_t layer)
+{
+    int s;
+    c->pos = ut__alloc_array(ctx, c->n_v ? c->n_v : 1, sizeof *c->pos);
+    c->nrm = ut__alloc_array(ctx, c->n_v ? c->n_v : 1, sizeof *c->nrm);
+    c->tri = ut__alloc_array(ctx, c->n_t ? 3 * c->n_t : 1, sizeof *c->tri);
+    for (s = 0; s < 2; s++) {
+        c->bot[s] = ut__alloc_array(ctx, layer, sizeof *c->bot[s]);
+        c->top[s] = ut__alloc_array(ctx, layer, sizeof *c->top[s]);
+    }
+    if (!c->pos || !c->nrm || !c->tri || !c->bot[0] || !c->bot[1] || !c->top[0] || !c->top[1])
+        return ut__nomem(ctx, "the isosurface's chunks");
+    c->n_v = c->n_t = 0;
+    return UT_OK;
 }
 
 ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
                               ut_mesh **out)
 {
-    mc m;
-    ut_mesh_desc md;
+    mc_job jb;
     ut_status st = UT_OK;
-    size_t layer, l;
-    int i, j, k, s;
-    bool flip;
-    double det;
+    size_t n_ch = 0, c;
+    int threads, s;
     if (!out)
         return UT_ERR_ARG;
     *out = NULL;
@@ -237,54 +377,44 @@ ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume
                         (unsigned long)volume, (unsigned long)sc->n_volumes);
     if (!isfinite(iso))
         return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: the isovalue must be finite");
-    memset(&m, 0, sizeof m);
-    m.ctx = ctx;
-    m.v = sc->volumes[volume];
-    m.iso = iso;
-    layer = (size_t)m.v->n[0] * (size_t)m.v->n[1];
-    for (s = 0; s < 2; s++)
-        if (!(m.xe[s] = ut__alloc_array(ctx, layer, sizeof(int32_t))) ||
-            !(m.ye[s] = ut__alloc_array(ctx, layer, sizeof(int32_t))))
-            st = ut__nomem(ctx, "the isosurface's edge slots");
-    if (st == UT_OK && !(m.ze = ut__alloc_array(ctx, layer, sizeof(int32_t))))
-        st = ut__nomem(ctx, "the isosurface's edge slots");
+    memset(&jb, 0, sizeof jb);
+    jb.v = sc->volumes[volume];
+    jb.iso = iso;
+    jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
-    det = m.v->i2w.m[0][0] * (m.v->i2w.m[1][1] * m.v->i2w.m[2][2] -
-                              m.v->i2w.m[1][2] * m.v->i2w.m[2][1]) -
-          m.v->i2w.m[0][1] * (m.v->i2w.m[1][0] * m.v->i2w.m[2][2] -
-                              m.v->i2w.m[1][2] * m.v->i2w.m[2][0]) +
-          m.v->i2w.m[0][2] * (m.v->i2w.m[1][0] * m.v->i2w.m[2][1] -
-                              m.v->i2w.m[1][1] * m.v->i2w.m[2][0]);
-    flip = !(det < 0);
-    for (l = 0; st == UT_OK && l < layer; l++)
-        m.xe[0][l] = m.ye[0][l] = -1;
-    for (k = 0; st == UT_OK && k + 1 < m.v->n[2]; k++) {
-        int32_t *t;
-        for (l = 0; l < layer; l++)
-            m.xe[1][l] = m.ye[1][l] = m.ze[l] = -1;
-        for (j = 0; st == UT_OK && j + 1 < m.v->n[1]; j++)
-            for (i = 0; st == UT_OK && i + 1 < m.v->n[0]; i++)
-                st = cell(&m, i, j, k, flip);
-        t = m.xe[0]; m.xe[0] = m.xe[1]; m.xe[1] = t;
-        t = m.ye[0]; m.ye[0] = m.ye[1]; m.ye[1] = t;
+    jb.flip = !(det3(&jb.v->i2w) < 0);
+    n_ch = jb.v->n[2] > 1 ? (size_t)(jb.v->n[2] - 2) / CHUNK + 1 : 0;
+    threads = ut_context_threads(ctx);
+    threads = threads < 1 ? 1 : (size_t)threads > n_ch && n_ch ? (int)n_ch : threads;
+    if (n_ch && (!(jb.ch = ut__calloc(ctx, n_ch, sizeof *jb.ch)) ||
+                 !(jb.slots = ut__alloc_array(ctx, (size_t)threads * 5, jb.layer *
+                                              sizeof *jb.slots))))
+        st = ut__nomem(ctx, "the isosurface's edge slots");
+    for (c = 0; st == UT_OK && c < n_ch; c++) {
+        jb.ch[c].k0 = (int)c * CHUNK;
+        jb.ch[c].k1 = jb.ch[c].k0 + CHUNK < jb.v->n[2] - 1 ? jb.ch[c].k0 + CHUNK
+                                                           : jb.v->n[2] - 1;
     }
-    if (st == UT_OK) {
-        memset(&md, 0, sizeof md);
-        md.n_positions = md.n_normals = m.n_v;
-        md.positions = m.pos;
-        md.normals = m.nrm;
-        md.n_tris = m.n_t;
-        md.pos_idx = md.nrm_idx = m.tri;
-        st = ut_mesh_create(ctx, &md, out);
+    if (st == UT_OK && n_ch)                        /* count, then fill */
+        st = ut__parallel_for(ctx, threads, n_ch, chunk_task, &jb);
+    for (c = 0; st == UT_OK && c < n_ch; c++)
+        st = chunk_arrays(ctx, &jb.ch[c], jb.layer);
+    jb.fill = true;
+    if (st == UT_OK && n_ch)
+        st = ut__parallel_for(ctx, threads, n_ch, chunk_task, &jb);
+    if (st == UT_OK)
+        st = merge(ctx, jb.ch, n_ch, jb.layer, out);
+    for (c = 0; jb.ch && c < n_ch; c++) {
+        ut__free(ctx, jb.ch[c].pos);
+        ut__free(ctx, jb.ch[c].nrm);
+        ut__free(ctx, jb.ch[c].tri);
+        for (s = 0; s < 2; s++) {
+            ut__free(ctx, jb.ch[c].bot[s]);
+            ut__free(ctx, jb.ch[c].top[s]);
+        }
     }
-    for (s = 0; s < 2; s++) {
-        ut__free(ctx, m.xe[s]);
-        ut__free(ctx, m.ye[s]);
-    }
-    ut__free(ctx, m.ze);
-    ut__free(ctx, m.pos);
-    ut__free(ctx, m.nrm);
-    ut__free(ctx, m.tri);
+    ut__free(ctx, jb.ch);
+    ut__free(ctx, jb.slots);
     return st;
 }

@@ -368,6 +368,40 @@ static void test_mc_sphere(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The mesh is the same, byte for byte, on 1, 2 and 3 worker threads (chunks of slabs
+ * welded in order), on a volume of several chunks. */
+static void test_mc_threads(void **state)
+{
+    ut_mesh_desc d[3];
+    ut_mesh *m[3];
+    ut_context *ctx[3];
+    int t;
+    (void)state;
+    for (t = 0; t < 3; t++) {
+        ut_context_desc cd;
+        ut_scene *sc;
+        memset(&cd, 0, sizeof cd);
+        cd.threads = t + 1;
+        assert_int_equal(ut_context_create(&cd, &ctx[t]), UT_OK);
+        sc = th_load_ok(ctx[t], "m.utah", "field marschner-lobb 40 30 37\n");
+        m[t] = NULL;
+        assert_int_equal(ut_scene_isosurface(ctx[t], sc, 0, 0.5, &m[t]), UT_OK);
+        ut_mesh_get(m[t], &d[t]);
+        ut_scene_free(sc);
+    }
+    for (t = 1; t < 3; t++) {
+        assert_int_equal(d[t].n_positions, d[0].n_positions);
+        assert_int_equal(d[t].n_tris, d[0].n_tris);
+        assert_memory_equal(d[t].positions, d[0].positions,
+                            d[0].n_positions * sizeof *d[0].positions);
+        assert_memory_equal(d[t].pos_idx, d[0].pos_idx, 3 * d[0].n_tris * sizeof(uint32_t));
+    }
+    for (t = 0; t < 3; t++) {
+        ut_mesh_free(m[t]);
+        ut_context_destroy(ctx[t]);
+    }
+}
+
 /* Ambiguous faces everywhere: random integer voxels 0..3 inside a zero border, isovalues
  * between samples and equal to them: the surface stays closed and consistently wound. */
 static void test_mc_ambiguous(void **state)
@@ -623,6 +657,7 @@ int main(void)
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_mc_sphere),
         cmocka_unit_test(test_mc_ambiguous),
+        cmocka_unit_test(test_mc_threads),
         cmocka_unit_test(test_null_contract),
         cmocka_unit_test(test_hard_edges),
         cmocka_unit_test(test_splat),
