@@ -19,6 +19,8 @@ static const char *refuse_cl(const ut_render_opts *o)
                "pocl-opencl-icd and rebuild";
     if (o->fb.hw != UT_HW_NONE)
         return "--hw models run on --engine cpu (their span hooks and interleaves are C)";
+    if (o->mode == UT_MODE_VOLUME)
+        return "--mode volume runs on --engine cpu (there is no OpenCL volume kernel yet)";
     if (o->mode == UT_MODE_RAY)
         return o->ray.accel != UT_ACCEL_BVH
                    ? "--engine cl traces a BVH: use --accel bvh (the default) or --engine cpu"
