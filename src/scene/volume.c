@@ -41,6 +41,9 @@ ut_status ut__volume_new(ut_context *ctx, ut_voxel_type t, const int n[3], const
             return ut__fail(ctx, UT_ERR_RANGE, "%s: expected dims of 1..%d voxels, found %d",
                             what, UT__VOL_MAX_DIM, n[k]);
     count = (size_t)n[0] * (size_t)n[1] * (size_t)n[2];
+    if ((uint64_t)count > UT__VOL_MAX_VOXELS)
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: expected at most %.0f voxels, found %d x %d x "
+                        "%d", what, (double)UT__VOL_MAX_VOXELS, n[0], n[1], n[2]);
     if ((double)count * (double)es > (double)((size_t)-1 / 2))
         return ut__fail(ctx, UT_ERR_RANGE, "%s: %d x %d x %d voxels do not fit in memory", what,
                         n[0], n[1], n[2]);

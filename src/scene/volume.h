@@ -8,6 +8,13 @@
 #include "../core/core.h"
 
 #define UT__VOL_MAX_DIM 65536              /* voxels along an axis */
+/* Largest voxel count a volume may have; the fuzz build lowers it so that a tiny input
+ * (a "field" statement, a gzip header) cannot exhaust memory. */
+#ifdef UT_FUZZ
+#define UT__VOL_MAX_VOXELS ((uint64_t)1 << 22)
+#else
+#define UT__VOL_MAX_VOXELS ((uint64_t)1 << 48)
+#endif
 
 typedef struct ut__volume {
     ut_context   *ctx;
