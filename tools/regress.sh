@@ -152,6 +152,14 @@ cases() {
   echo "mesh-demo	mesh scenes/demo.utah -o @.obj --tess 3"
   echo "mesh-demo-tol	mesh scenes/demo.utah -o @.obj --tol 0.02 --stats"
   echo "mesh-vase	mesh scenes/vase.utah -o @.obj"
+  # volumes
+  for m in composite mip minip average iso splat; do
+    echo "ml-volume-$m	render scenes/marschner-lobb.utah -o @.ppm -W 64 -H 64 --volume $m"
+  done
+  echo "ml-volume-tricubic	render scenes/marschner-lobb.utah -o @.ppm -W 64 -H 64 --interp tricubic --sobel"
+  echo "ml-volume-ref	render scenes/marschner-lobb.utah -o @.exr -W 32 -H 32 --path ref --exr-float"
+  echo "ml-volume-info	info scenes/marschner-lobb.utah"
+  echo "mesh-ml	mesh scenes/marschner-lobb.utah -o @.obj --iso 0.5"
   echo "mesh-quadric	mesh scenes/quadric.utah -o @.obj"
 }
 
