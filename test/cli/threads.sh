@@ -4,7 +4,8 @@
 n=0
 for s in scenes/*.utah scenes/*.nff scenes/*.tri scenes/*.obj scenes/*.bpt; do
   for m in wire hidden flat gouraud phong ray "flat --path fixed" "phong --path ref" \
-           "flat --visibility painter" "flat --visibility bsp" "gouraud --ss 2"; do
+           "flat --visibility painter" "flat --visibility bsp" "gouraud --ss 2" \
+           "volume" "volume --volume iso --interp tricubic"; do
     # painter and BSP order tens of thousands of overlapping tessellated faces in seconds
     # to minutes here (rings, quadrics): their determinism is checked on the other scenes
     case "$s:$m" in
