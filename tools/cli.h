@@ -38,6 +38,7 @@ typedef struct cli {
     int            region[4];
     const char    *deps;           /* --deps FILE.d */
     bool           md;             /* -MD: OUT's name with .d for its extension */
+    const char    *transfer;       /* --transfer FILE */
 } cli;
 
 /* What one render of a sequence keeps for the next: the scene and the image it drew (a

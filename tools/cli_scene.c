@@ -30,6 +30,15 @@ static void print_plan(const ut_render_opts *o, const ut_render_plan *p, const u
                        ? (p->secondary_rays ? "secondary rays" : "no secondary rays")
                        : "no rays");
     printf(", %s\n", p->opencl ? "an OpenCL context" : "no OpenCL context");
+    if (o->mode == UT_MODE_VOLUME && o->volume.method == UT_VOLUME_SPLAT)
+        printf("volume: splat, Gaussian footprints back to front on one thread\n");
+    else if (o->mode == UT_MODE_VOLUME)
+        printf("volume: %s, %s reconstruction, samples %g voxel apart%s%s\n",
+               ut_volume_method_name(o->volume.method), ut_volume_interp_name(o->volume.interp),
+               o->raster.path == UT_PATH_REF && o->volume.step > 0.0625 ? 0.0625 : o->volume.step,
+               o->raster.path == UT_PATH_REF ? " (the double-precision reference)" : "",
+               o->volume.no_skip || o->raster.path == UT_PATH_REF ? ", no empty-space skipping"
+                                                                 : ", min/max-block skipping");
     if (!p->supported)
         printf("not supported in this build: %s\n", p->why_unsupported);
 }
@@ -41,6 +50,8 @@ int scene_setup(ut_context *ctx, const cli *c, ut_scene *sc)
     size_t i;
     if (c->have_crease)
         st = ut_scene_set_crease(sc, c->crease);
+    if (st == UT_OK && c->transfer)
+        st = ut_scene_load_transfer(ctx, sc, c->transfer);
     if (st == UT_OK && c->have_xf)
         st = ut_scene_transform_objects(sc, &c->xf);
     for (i = 0; st == UT_OK && !c->quiet && (w = ut_scene_warning(sc, i)) != NULL; i++)
@@ -117,6 +128,22 @@ int cmd_info(ut_context *ctx, cli *c)
             printf(" angle %g hither %g\n", cam.fov_deg, cam.hither);
         }
     }
+    for (i = 0; i < ut_scene_volume_count(sc); i++) {
+        ut_volume_info vi;
+        if (ut_scene_get_volume(sc, i, &vi) != UT_OK)
+            continue;
+        printf("volume %lu: dims %d x %d x %d, type %s, range %.6g .. %.6g, spacing %.6g %.6g "
+               "%.6g, bytes %lu", (unsigned long)i, vi.dims[0], vi.dims[1], vi.dims[2],
+               ut_voxel_type_name(vi.type), vi.min, vi.max, vi.spacing[0], vi.spacing[1],
+               vi.spacing[2], (unsigned long)vi.bytes);
+        if (vi.nan_voxels)
+            printf(", %lu NaN voxels (read as the minimum)", (unsigned long)vi.nan_voxels);
+        printf("\n");
+    }
+    if (ut_scene_volume_count(sc))
+        printf("transfer function: %lu point(s)%s\n",
+               (unsigned long)ut_scene_transfer_points(sc),
+               ut_scene_transfer_points(sc) ? "" : " (the default ramp)");
     printf("lights: %lu\n", (unsigned long)inf.lights);
     for (i = 0; i < inf.lights; i++) {
         ut_light l;
@@ -192,7 +219,8 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
     if (st != UT_OK)
         return fail(ctx, st);
     ut_scene_get_info(k->sc, &inf);
-    if (inf.objects == 0 && !inf.has_camera) {  /* nothing to draw and nowhere to look */
+    if (inf.objects == 0 && !inf.has_camera && !ut_scene_volume_count(k->sc)) {
+        /* nothing to draw and nowhere to look */
         fprintf(stderr, "utah: %s: expected at least one object (or a camera), found an "
                 "empty scene\n", c->scene);
         return EXIT_BAD_INPUT;
@@ -289,6 +317,56 @@ static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_
 
 /* utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]: every object of IN as
  * one OBJ mesh; --stats prints one JSON line with the triangle count and the error. */
+static size_t scene_objects(const ut_scene *sc)
+{
+    ut_scene_info inf;
+    ut_scene_get_info(sc, &inf);
+    return inf.objects;
+}
+
+/* utah mesh VOLUME --iso V: the first volume's isosurface (default: the middle of its
+ * range) by marching cubes. */
+static int mesh_volume(ut_context *ctx, cli *c, ut_scene *sc)
+{
+    ut_volume_info vi;
+    ut_mesh *m = NULL;
+    ut_mesh_desc md;
+    ut_status st;
+    double iso, t0 = now_ms(), ms;
+    if ((st = ut_scene_get_volume(sc, 0, &vi)) != UT_OK) {
+        ut_scene_free(sc);
+        return fail(ctx, st);
+    }
+    iso = c->o.volume.has_iso ? c->o.volume.iso : 0.5 * (vi.min + vi.max);
+    st = ut_scene_isosurface(ctx, sc, 0, iso, &m);
+    ms = now_ms() - t0;
+    ut_scene_free(sc);
+    if (st == UT_OK) {
+        ut_mesh_get(m, &md);
+        if (md.n_tris == 0) {
+            fprintf(stderr, "utah mesh: %s: no surface at the isovalue %g (the volume's range "
+                    "is %g .. %g)\n", c->scene, iso, vi.min, vi.max);
+            ut_mesh_free(m);
+            return EXIT_BAD_INPUT;
+        }
+        c->w.temp_fn = cli_temp_hook;
+        st = ut_mesh_write_obj_opts(ctx, m, c->out, &c->w);
+    }
+    if (st == UT_OK && c->stats) {
+        jw w;
+        jw_begin(&w, stdout);
+        jw_str(&w, "input", c->scene);
+        jw_str(&w, "output", c->out);
+        jw_numg(&w, "iso", iso);
+        jw_int(&w, "triangles", (unsigned long)md.n_tris);
+        jw_int(&w, "vertices", (unsigned long)md.n_positions);
+        jw_num(&w, "mesh_ms", ms, 3);
+        jw_end(&w);
+    }
+    ut_mesh_free(m);
+    return st == UT_OK ? 0 : fail(ctx, st);
+}
+
 int cmd_mesh(ut_context *ctx, cli *c)
 {
     ut_scene *sc = NULL;
@@ -310,6 +388,8 @@ int cmd_mesh(ut_context *ctx, cli *c)
         return fail(ctx, st);
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
+    if (ut_scene_volume_count(sc) && (c->o.volume.has_iso || !scene_objects(sc)))
+        return mesh_volume(ctx, c, sc);
     memset(&to, 0, sizeof to);
     to.tess = c->o.tess.n;
     to.tol = c->o.tess.tol;

@@ -10,7 +10,16 @@ typedef struct name_map { const char *name; int value; } name_map;
 static const name_map modes[] = {
     { "wire", UT_MODE_WIRE }, { "hidden", UT_MODE_HIDDEN }, { "unlit", UT_MODE_UNLIT },
     { "flat", UT_MODE_FLAT }, { "gouraud", UT_MODE_GOURAUD }, { "phong", UT_MODE_PHONG },
-    { "ray", UT_MODE_RAY }, { NULL, 0 }
+    { "ray", UT_MODE_RAY }, { "volume", UT_MODE_VOLUME }, { NULL, 0 }
+};
+static const name_map vmethods[] = {
+    { "composite", UT_VOLUME_COMPOSITE }, { "mip", UT_VOLUME_MIP }, { "minip", UT_VOLUME_MINIP },
+    { "average", UT_VOLUME_AVERAGE }, { "iso", UT_VOLUME_ISO }, { "splat", UT_VOLUME_SPLAT },
+    { NULL, 0 }
+};
+static const name_map vinterps[] = {
+    { "nearest", UT_INTERP_NEAREST }, { "trilinear", UT_INTERP_TRILINEAR },
+    { "tricubic", UT_INTERP_TRICUBIC }, { NULL, 0 }
 };
 static const name_map visibilities[] = {
     { "zbuffer", UT_VISIBILITY_ZBUFFER }, { "painter", UT_VISIBILITY_PAINTER },
@@ -91,12 +100,16 @@ PARSER(ut_hw_parse, ut_hw, hws)
 PARSER(ut_lighting_parse, ut_lighting, lightings)
 PARSER(ut_accel_parse, ut_accel, accels)
 PARSER(ut_engine_parse, ut_engine, engines)
+PARSER(ut_volume_method_parse, ut_volume_method, vmethods)
+PARSER(ut_volume_interp_parse, ut_volume_interp, vinterps)
 #undef PARSER
 
 const char *ut_mode_name(ut_mode m) { return name_of(modes, m); }
 const char *ut_visibility_name(ut_visibility v) { return name_of(visibilities, v); }
 const char *ut_path_name(ut_path p) { return name_of(paths, p); }
 const char *ut_view_name(ut_view v) { return name_of(views, v); }
+const char *ut_volume_method_name(ut_volume_method m) { return name_of(vmethods, m); }
+const char *ut_volume_interp_name(ut_volume_interp m) { return name_of(vinterps, m); }
 
 void ut_scene_render_settings(const ut_scene *sc, ut_render_opts *out)
 {
@@ -118,10 +131,39 @@ static ut_status bad(ut_context *ctx, const char *field, long v, const char *all
                     allowed);
 }
 
+/* The volume options: the caller's, else the scene's, else the defaults; then checked. */
+static ut_status volume_opts(ut_context *ctx, ut_render_opts *o, const ut_render_opts *s)
+{
+    ut_volume_opts *v = &o->volume;
+    if (!v->method) v->method = s->volume.method;
+    if (!v->interp) v->interp = s->volume.interp;
+    if (v->step == 0) v->step = s->volume.step;
+    if (!v->sobel) v->sobel = s->volume.sobel;
+    if (!v->gradient_opacity) v->gradient_opacity = s->volume.gradient_opacity;
+    if (!v->has_iso && s->volume.has_iso) {
+        v->has_iso = true;
+        v->iso = s->volume.iso;
+    }
+    if (!v->method) v->method = UT_VOLUME_COMPOSITE;
+    if (!v->interp) v->interp = UT_INTERP_TRILINEAR;
+    if (v->step == 0) v->step = 0.5;
+    if ((int)v->method < 0 || v->method > UT_VOLUME_SPLAT)
+        return bad(ctx, "volume.method", v->method, "enum");
+    if ((int)v->interp < 0 || v->interp > UT_INTERP_TRICUBIC)
+        return bad(ctx, "volume.interp", v->interp, "enum");
+    if (!(v->step >= 1.0 / 64 && v->step <= 16))
+        return ut__fail(ctx, UT_ERR_RANGE, "render option volume.step = %g must be in "
+                        "1/64..16 voxels", v->step);
+    if (v->has_iso && !isfinite(v->iso))
+        return ut__fail(ctx, UT_ERR_RANGE, "render option volume.iso must be finite");
+    return UT_OK;
+}
+
 ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                                  ut_render_opts *out)
 {
     ut_render_opts o, s;
+    ut_status st;
     if (!out)
         return UT_ERR_ARG;
     memset(&o, 0, sizeof o);
@@ -181,7 +223,9 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.ray.accel) o.ray.accel = UT_ACCEL_BVH;
     if (!o.ray.depth) o.ray.depth = 5;
     if (!o.engine.kind) o.engine.kind = UT_ENGINE_CPU;
-    if ((int)o.mode < 0 || o.mode > UT_MODE_RAY) return bad(ctx, "mode", o.mode, "enum");
+    if ((int)o.mode < 0 || o.mode > UT_MODE_VOLUME) return bad(ctx, "mode", o.mode, "enum");
+    if ((st = volume_opts(ctx, &o, &s)) != UT_OK)
+        return st;
     if ((int)o.view < 0 || o.view > UT_VIEW_CAMERA) return bad(ctx, "view", o.view, "enum");
     if ((int)o.lighting < 0 || o.lighting > UT_LIGHTING_PHONG_REFLECT)
         return bad(ctx, "lighting", o.lighting, "enum");

@@ -34,6 +34,8 @@ static const char *refuse_cl(const ut_render_opts *o)
                "pocl-opencl-icd and rebuild";
     if (o->fb.hw != UT_HW_NONE)
         return "--hw models run on --engine cpu (their span hooks and interleaves are C)";
+    if (o->mode == UT_MODE_VOLUME)
+        return "--mode volume runs on --engine cpu (there is no OpenCL volume kernel yet)";
     if (o->mode == UT_MODE_RAY)
         return o->ray.accel != UT_ACCEL_BVH
                    ? "--engine cl traces a BVH: use --accel bvh (the default) or --engine cpu"
@@ -132,6 +134,18 @@ static const char *refuse_fixed(const ut_render_opts *o)
     return NULL;
 }
 
+/* src/volume: the volume ray caster */
+static const char *refuse_volume(const ut_render_opts *o)
+{
+    if (o->fb.hw != UT_HW_NONE || o->fb.format > UT_FB_FORMAT_RGBA8)
+        return "--mode volume renders plain RGBA: no --fb or --hw";
+    if (o->raster.supersample > 1 || o->raster.filter > UT_FILTER_BOX)
+        return "--mode volume casts one ray through each pixel centre: no --ss or --filter";
+    if (o->raster.path == UT_PATH_FIXED)
+        return "--mode volume has no fixed-point path: use --path float or ref";
+    return NULL;
+}
+
 static const ut__renderer renderers[] = {
     { "raster-float", UT_ENGINE_CPU, refuse_nothing, ut__render_raster },
     { "raster-float", UT_ENGINE_CL, refuse_nothing, ut__render_raster },
@@ -143,11 +157,13 @@ static const ut__renderer renderers[] = {
     { "warnock", UT_ENGINE_CPU, refuse_hsr, ut__render_reference },
     { "ray", UT_ENGINE_CPU, refuse_nothing, ut__render_ray_cpu },
     { "ray", UT_ENGINE_CL, refuse_nothing, ut__render_ray_cl },
+    { "volume", UT_ENGINE_CPU, refuse_volume, ut__render_volume },
 };
 
 static const char *kind_of(const ut_render_opts *o)
 {
-    return o->mode == UT_MODE_RAY                 ? "ray"
+    return o->mode == UT_MODE_VOLUME              ? "volume"
+           : o->mode == UT_MODE_RAY               ? "ray"
            : o->raster.aa == UT_AA_AREA           ? "area"
            : o->raster.visibility == UT_VISIBILITY_SCANLINE ? "scanline"
            : o->raster.visibility == UT_VISIBILITY_WARNOCK  ? "warnock"
@@ -334,7 +350,7 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     for (i = 0; sc && i < sc->n_materials; i++)
         f->textured |= ut_scene_material_texture(sc, i) >= 0;
     f->textured &= triangle_mode(o->mode) || o->mode == UT_MODE_RAY;
-    if (o->mode != UT_MODE_RAY && !on_reference(o)) {
+    if (o->mode != UT_MODE_RAY && o->mode != UT_MODE_VOLUME && !on_reference(o)) {
         plan_raster(sc, f);
         if (f->immediate && ut__test_off(ctx, "immediate"))
             f->immediate = false;
@@ -360,8 +376,11 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
         o->engine.kind == UT_ENGINE_CL)
         f->why_unsupported = "alpha (coverage) is not drawn by the OpenCL ray kernels yet: use "
                              "--engine cpu";
+    if (!f->why_unsupported && o->mode == UT_MODE_VOLUME && sc && !sc->n_volumes)
+        f->why_unsupported = "--mode volume draws volumes, and the scene holds none (add a "
+                             "'volume' or 'field' statement, or load a .nrrd, .nhdr or .mhd)";
     if (!f->why_unsupported && sc && o->mode != UT_MODE_WIRE && o->mode != UT_MODE_HIDDEN &&
-        only_curves(sc))
+        o->mode != UT_MODE_VOLUME && only_curves(sc))
         f->why_unsupported = "the scene holds only curves, which --mode wire and hidden draw "
                              "as lines: a filled mode has nothing to draw";
     if (f->why_unsupported)
@@ -370,10 +389,13 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
     p->why_unsupported = f->why_unsupported;
     p->renderer = f->renderer ? f->renderer->name : kind_of(o);
     /* wire needs no depth; painter and BSP draw in order (no Z-buffer) */
-    p->zbuffer = o->mode != UT_MODE_RAY && o->mode != UT_MODE_WIRE &&
+    p->zbuffer = o->mode != UT_MODE_RAY && o->mode != UT_MODE_VOLUME && o->mode != UT_MODE_WIRE &&
                  o->raster.visibility == UT_VISIBILITY_ZBUFFER && o->raster.aa != UT_AA_AREA;
     p->lighting = o->mode == UT_MODE_FLAT || o->mode == UT_MODE_GOURAUD ||
-                  o->mode == UT_MODE_PHONG || o->mode == UT_MODE_RAY;
+                  o->mode == UT_MODE_PHONG || o->mode == UT_MODE_RAY ||
+                  (o->mode == UT_MODE_VOLUME && (o->volume.method == UT_VOLUME_COMPOSITE ||
+                                                 o->volume.method == UT_VOLUME_ISO ||
+                                                 o->volume.method == UT_VOLUME_SPLAT));
     p->lights_used = p->lighting ? (sc && sc->n_lights ? sc->n_lights : 1) : 0;
     p->opencl = o->engine.kind == UT_ENGINE_CL;
     for (i = 0; sc && i < sc->n_objects; i++) {
@@ -384,7 +406,11 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
         if (sc->objects[i].kind != UT__OBJ_MESH)
             p->tessellation = true;
     }
+    if (o->mode == UT_MODE_VOLUME)
+        p->triangles_in = 0;
     plan_buffers(f);
+    if (o->mode == UT_MODE_VOLUME)
+        p->sample_buffer_bytes = 0;
     if (o->mode == UT_MODE_RAY && sc)
         plan_ray(sc, f);
     return UT_OK;

@@ -4,6 +4,7 @@
 #define UT_SRC_SCENE_IMPL_H
 #include "utah/render.h"
 #include "../core/core.h"
+#include "volume.h"
 
 struct ut_mesh {
     ut_context *ctx;
@@ -142,6 +143,8 @@ struct ut_scene {
     char       **files;                      /* every file loading read, once each (owned) */
     size_t       n_files, cap_files;
     bool         animated;                   /* a .utah expression read clock or frame */
+    ut__volume **volumes;   size_t n_volumes, cap_volumes;   /* owned (volume.c) */
+    ut__tf_point *tf;       size_t n_tf, cap_tf;             /* the transfer function */
 };
 
 /* At most this many warnings are kept; later ones are counted. */
