@@ -156,11 +156,13 @@ static void test_image_files(void **state)
     ut_image *img = th_image(ctx, 4, 3, UT_PIXEL_FORMAT_RGBA8), *b, *out = (ut_image *)1;
     const char *dir = th_fresh_dir("null_files");
     const char *path = th_join(dir, "a.ppm");
-    ut_write_opts o = { UT_FILE_FORMAT_PPM, 0, false, false, false, false };
+    ut_write_opts o;
     void *data = (void *)1;
     size_t size = 7;
     ut_diff d;
     (void)state;
+    memset(&o, 0, sizeof o);
+    o.format = UT_FILE_FORMAT_PPM;
     assert_int_equal(ut_file_format_from_path(NULL), UT_FILE_FORMAT_DEFAULT);
     assert_int_equal(ut_image_write(NULL, path, NULL), UT_ERR_ARG);
     assert_int_equal(ut_image_write(img, NULL, NULL), UT_ERR_ARG);
