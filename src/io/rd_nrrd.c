@@ -360,7 +360,7 @@ static ut_status load_voxels(ut_context *ctx, const char *name, const char *data
             char file[80], *c;
             ut__free(ctx, full);
             ut__error_drop(ctx);
-            snprintf(file, sizeof file, "%s", h->file);
+            snprintf(file, sizeof file, "%.79s", h->file);   /* cut to its first 79 bytes */
             ut__printable(file);
             for (c = file; *c; c++)               /* quoted input never reads as a place */
                 *c = *c == '(' || *c == ')' ? '?' : *c;
