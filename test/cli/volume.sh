@@ -29,9 +29,10 @@ expect_exit 1 "$UTAH" render "$T/t.nrrd" -o "$T/t.ppm" --mode volume
 expect_err "t.nrrd: byte 62: expected 128 bytes"; expect_no_file "$T/t.ppm"
 printf 'volume x.raw dims 4 0 4 type u8\n' > "$T/z.utah"
 expect_exit 1 "$UTAH" info "$T/z.utah"; expect_err "z.utah:1: expected a volume dimension"
-# a missing feature: no OpenCL volume kernel
+# a missing feature: no OpenCL volume kernel (without OpenCL at all: the library's message)
 expect_exit 3 "$UTAH" render "$T/ml.utah" -o "$T/cl.ppm" --mode volume --engine cl
-expect_err "no OpenCL volume kernel"; expect_no_file "$T/cl.ppm"
+if has_feature cl; then expect_err "no OpenCL volume kernel"; else expect_err "needs OpenCL"; fi
+expect_no_file "$T/cl.ppm"
 expect_exit 3 "$UTAH" render "$T/ml.utah" -o "$T/ss.ppm" --mode volume --ss 2
 # bad usage
 expect_exit 2 "$UTAH" render "$T/ml.utah" -o "$T/u.ppm" --mode volume --volume max

@@ -163,8 +163,14 @@ static void test_load(void **state)
     };
     size_t i;
     (void)state;
-    for (i = 0; i < sizeof files / sizeof files[0]; i++)
+    for (i = 0; i < sizeof files / sizeof files[0]; i++) {
+        if (strstr(files[i], "gzip") && !ut_feature_available(UT_FEATURE_PNG)) {
+            print_message("SKIP: test_api_nomem: %s needs zlib, which comes with libpng\n",
+                          files[i]);
+            continue;
+        }
         run_sweep(strrchr(files[i], '/') + 1, op_load_file, files[i], 1);
+    }
     run_sweep("mem.obj", op_load_memory,
               "a.obj\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n", 1);
     run_sweep("mem fields", op_load_memory, "a.utah\nfield sphere 5\nfield marschner-lobb 4 "

@@ -539,7 +539,7 @@ static void test_binary_cache(void **state)
 static void test_lazy_and_refusals(void **state)
 {
     ut_context *ctx;
-    ut_scene *sc, *tex;
+    ut_scene *sc;
     ut_render_opts o, r;
     ut_render_plan plan;
     ut_image *img;
@@ -587,7 +587,7 @@ static void test_lazy_and_refusals(void **state)
         assert_non_null(strstr(ut_last_error(ctx), "--accel bvh"));
         o.ray.accel = UT_ACCEL_DEFAULT;
         if (!no_cl()) {                     /* textures: refused once the device is up */
-            tex = load_file(ctx, "scenes/spot.utah");
+            ut_scene *tex = load_file(ctx, "scenes/spot.utah");
             o.mode = UT_MODE_PHONG;
             assert_int_equal(ut_render_opts_resolve(ctx, tex, &o, &r), UT_OK);
             ut_image_free(img);
