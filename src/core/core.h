@@ -103,6 +103,20 @@ char *ut__strdup(ut_context *ctx, const char *s);
  * MiB more with L MiB in use, over the memory budget of B MiB: ...") and true.
  * ut__mem_default_budget: ut_context_desc.max_memory's default. */
 ut_status ut__mem_check(ut_context *ctx, double bytes, const char *what);
+
+/* The origin float positions of a shape of this size around centre are kept relative to:
+ * centre when it lies farther out than 1024 times the size (float positions would keep
+ * fewer than 14 bits of the shape), else (0, 0, 0), so that shapes near the world origin
+ * keep their positions exactly as given.  Meshes (ut__mb_finish) and the tessellations of
+ * spheres and cones use it. */
+static inline ut_vec3d ut__far_origin(ut_vec3d centre, double size)
+{
+    double ax = centre.x < 0 ? -centre.x : centre.x, ay = centre.y < 0 ? -centre.y : centre.y;
+    double az = centre.z < 0 ? -centre.z : centre.z;
+    double d = ax > ay ? (ax > az ? ax : az) : (ay > az ? ay : az);
+    ut_vec3d zero = { 0, 0, 0 };
+    return d > 1024.0 * size && d >= 1024.0 ? centre : zero;
+}
 bool      ut__mem_refusal(ut_context *ctx, char *buf, size_t cap);
 size_t    ut__mem_default_budget(void);
 

@@ -58,20 +58,13 @@ ut_status ut__tess_patches(ut_context *ctx, const ut__patch_set *ps, int n, ut__
     return st;
 }
 
-/* A tessellation's origin: o itself when it lies farther out than 1024 times size. */
-static ut_vec3d far_origin(ut_vec3d o, double size)
-{
-    double d = fmax(fabs(o.x), fmax(fabs(o.y), fabs(o.z)));
-    return d > 1024.0 * size && d >= 1024.0 ? o : ut_v3d(0, 0, 0);
-}
-
 ut_status ut__tess_sphere(ut_context *ctx, ut_vec3d c, double r, int seg, ut__tess *out)
 {
     int i, j, rings = seg / 2 > 2 ? seg / 2 : 2;
     ut_status st;
     memset(out, 0, sizeof *out);
     out->ctx = ctx;
-    out->origin = far_origin(c, 2 * r);
+    out->origin = ut__far_origin(c, 2 * r);
     if ((st = tess_reserve(out, 2 * (size_t)seg * (size_t)rings)) != UT_OK)
         return st;
     for (i = 0; i < rings; i++)
@@ -108,7 +101,7 @@ ut_status ut__tess_cone(ut_context *ctx, ut_vec3d base, double rb, ut_vec3d apex
     ut_status st;
     memset(out, 0, sizeof *out);
     out->ctx = ctx;
-    out->origin = far_origin(base, len + 2 * fmax(rb, ra));
+    out->origin = ut__far_origin(base, len + 2 * fmax(rb, ra));
     if (!(len > 0))
         return UT_OK;
     a = ut_v3d_scale(ax, 1 / len);

@@ -511,13 +511,10 @@ static void *shrink(ut_context *ctx, void *p, size_t n, size_t elem)
     return q ? q : p;
 }
 
-/* The origin a mesh's float positions are relative to: (0, 0, 0) unless the mesh lies
- * farther from the world origin than 1024 times its own size, where float positions would
- * keep fewer than 14 bits of its shape; then its box centre (in double). */
+/* The origin a mesh's float positions are relative to: ut__far_origin of its box. */
 static ut_vec3d local_origin(const ut_vec3d *p, size_t n)
 {
     ut_vec3d lo, hi;
-    double ext, far_;
     size_t i;
     if (!n)
         return ut_v3d(0, 0, 0);
@@ -526,12 +523,8 @@ static ut_vec3d local_origin(const ut_vec3d *p, size_t n)
         lo.x = fmin(lo.x, p[i].x); lo.y = fmin(lo.y, p[i].y); lo.z = fmin(lo.z, p[i].z);
         hi.x = fmax(hi.x, p[i].x); hi.y = fmax(hi.y, p[i].y); hi.z = fmax(hi.z, p[i].z);
     }
-    ext = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
-    far_ = fmax(fmax(fabs(lo.x), fabs(hi.x)), fmax(fmax(fabs(lo.y), fabs(hi.y)),
-                                                   fmax(fabs(lo.z), fabs(hi.z))));
-    if (!(far_ > 1024.0 * ext) || far_ < 1024.0)
-        return ut_v3d(0, 0, 0);
-    return ut_v3d(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z));
+    return ut__far_origin(ut_v3d(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z)),
+                          fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
 }
 
 ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)

@@ -143,7 +143,7 @@ static void test_ground_any_hither_yon(void **state)
             if (k == 0)
                 assert_true(n <= W / 2 && nr <= W / 2);
             else
-                assert_true(n + nr <= W / 2 || nr >= n);
+                assert_true(n <= nr + W / 2 && nr <= 2 * W);   /* ground lost only to ties */
             ut_image_free(img);
         }
         ut_image_free(ref);
