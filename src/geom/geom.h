@@ -171,4 +171,44 @@ ut_status ut__model_quadric(ut_context *ctx, const double q[10], ut_vec3d lo, ut
  * allocated on ctx. */
 ut_status ut__curve_polyline(ut_context *ctx, const ut__curve *c, double tol, ut_vec3d **pts,
                              size_t *n);
+/* Appel's hidden lines (hidden.c; docs/rendering.md, "Hidden lines").  The input is in
+ * screen space: v holds x, y in px (y down, the image 0..width x 0..height) and a depth z
+ * that is affine over each face and smaller nearer (NDC z); tri the occluding faces
+ * (corners index v; faces of zero screen area occlude nothing); edge the lines to draw
+ * (ends index v).  Faces that share a corner index are joined there: a corner shared by
+ * index is what lets an edge leave a face without being hidden by it.  Unless
+ * no_intersections, every segment where two faces cross (and share no corner) is a further
+ * line, number n_edge + k, lying on isect[k].face. */
+typedef struct ut__hl_in {
+    const double   (*v)[3];
+    size_t           n_v;
+    const uint32_t (*tri)[3];
+    size_t           n_tri;
+    const uint32_t (*edge)[2];
+    size_t           n_edge;
+    double           width, height;
+    bool             no_intersections;
+} ut__hl_in;
+/* A visible piece of line src: ends p (x, y, z) at parameters t along it. */
+typedef struct ut__hl_seg {
+    double   p[2][3];
+    double   t[2];
+    uint32_t src;
+} ut__hl_seg;
+typedef struct ut__hl_isect {
+    double   p[2][3];
+    uint32_t face[2];
+} ut__hl_isect;
+typedef struct ut__hl_out {
+    ut__hl_seg   *seg;             /* in line order, each line's pieces by t */
+    size_t        n, cap;
+    ut__hl_isect *isect;           /* the intersection lines */
+    size_t        n_isect, cap_isect;
+    size_t        contour_edges;   /* face edges of nonzero weight (silhouettes, borders) */
+    size_t        direct_counts;   /* QI counted at a point */
+    size_t        recounts;        /* lines whose carried QI failed the check */
+} ut__hl_out;
+/* The visible pieces (QI 0) of in's lines into *out (zeroed first; on failure freed). */
+ut_status ut__hidden_lines(ut_context *ctx, const ut__hl_in *in, ut__hl_out *out);
+void      ut__hl_out_free(ut_context *ctx, ut__hl_out *out);
 #endif

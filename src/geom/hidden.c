@@ -1,0 +1,682 @@
+/* src/geom/hidden.c: Appel's hidden lines in screen space, in double: the visible pieces of
+ * a set of edges among triangles, by quantitative invisibility (QI, the number of faces in
+ * front of a point) counted directly at one point of each edge and propagated along it,
+ * changed where it passes behind a contour edge or pierces a face; intersection lines of
+ * faces are added as edges.  Numeric contract and limits: docs/rendering.md, "Hidden
+ * lines"; the oracle is test/unit/test_hidden_lines.c's dense sampling. */
+#include "geom.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define HL_EPS_Z 1e-12       /* depth: a face is in front when nearer by more than this */
+#define HL_NONE  UINT32_MAX
+
+typedef struct hl_face {
+    uint32_t v[3];
+    double   area2;          /* orient(v0, v1, v2) in screen space; 0: no occluder */
+    int      box[4];         /* grid cells x0, y0, x1, y1 */
+} hl_face;
+
+typedef struct hl_edge {     /* an edge of the faces, ends in index order (a < b) */
+    uint32_t a, b;
+    int      weight;         /* faces on its left (a -> b) less faces on its right */
+} hl_edge;
+
+typedef struct hl_grid {
+    int       n, cells;      /* n x n cells over the image */
+    double    cw, ch;        /* cell size, px */
+    uint32_t *start, *ids;   /* cell c holds ids[start[c] .. start[c + 1]) */
+} hl_grid;
+
+typedef struct hl_brk { double t; int d; } hl_brk;
+
+typedef struct hl {
+    ut_context       *ctx;
+    const ut__hl_in  *in;
+    hl_face          *f;
+    hl_edge          *e;             /* every face edge once */
+    size_t            n_e, cap_e;
+    uint32_t         *contour;       /* edges of nonzero weight */
+    size_t            n_contour;
+    hl_grid           gf, gc;        /* faces, contour edges */
+    uint32_t         *stamp_f, *stamp_c;
+    uint32_t          tick;
+    hl_brk           *brk;
+    size_t            n_brk, cap_brk;
+    ut__hl_out       *out;
+} hl;
+
+/* One drawn segment: ends p, q (x, y, z) and the faces it lies on (never its occluders). */
+typedef struct hl_line {
+    const double *p, *q;
+    uint32_t      va, vb;            /* its vertices (HL_NONE for an intersection line) */
+    uint32_t      own[2];            /* intersection line: its two faces */
+} hl_line;
+
+static double orient(const double *a, const double *b, const double *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+static const double *vtx(const hl *h, uint32_t i)
+{
+    return h->in->v[i];
+}
+
+/* ---- the grid over the image ---- */
+
+static int cell_of(const hl_grid *g, double x, bool is_y)
+{
+    double c = x / (is_y ? g->ch : g->cw);
+    if (!(c >= 0))
+        return 0;
+    return c >= g->n ? g->n - 1 : (int)c;
+}
+
+static void box_of(const hl_grid *g, const double *const *p, int np, int box[4])
+{
+    double lo[2] = { p[0][0], p[0][1] }, hi[2] = { p[0][0], p[0][1] };
+    int i, k;
+    for (i = 1; i < np; i++)
+        for (k = 0; k < 2; k++) {
+            lo[k] = fmin(lo[k], p[i][k]);
+            hi[k] = fmax(hi[k], p[i][k]);
+        }
+    box[0] = cell_of(g, lo[0], false);
+    box[1] = cell_of(g, lo[1], true);
+    box[2] = cell_of(g, hi[0], false);
+    box[3] = cell_of(g, hi[1], true);
+}
+
+/* The grid of n items with cell boxes from boxes (4 ints each, item stride `stride` ints). */
+static ut_status grid_fill(hl *h, hl_grid *g, size_t n, const int *boxes, size_t stride)
+{
+    size_t i, total = 0;
+    int x, y;
+    g->start = ut__calloc(h->ctx, (size_t)g->cells + 1, sizeof *g->start);
+    if (!g->start)
+        return ut__nomem(h->ctx, "the hidden-line grid");
+    for (i = 0; i < n; i++) {
+        const int *b = boxes + i * stride;
+        if (b[0] < 0)
+            continue;
+        for (y = b[1]; y <= b[3]; y++)
+            for (x = b[0]; x <= b[2]; x++)
+                g->start[y * g->n + x + 1]++;
+    }
+    for (x = 0; x < g->cells; x++) {
+        total += g->start[x + 1];
+        if (total > UINT32_MAX)
+            return ut__fail(h->ctx, UT_ERR_RANGE, "hidden lines: more than 2^32 grid entries");
+        g->start[x + 1] = (uint32_t)total;
+    }
+    if (!(g->ids = ut__calloc(h->ctx, total ? total : 1, sizeof *g->ids)))
+        return ut__nomem(h->ctx, "the hidden-line grid");
+    for (i = 0; i < n; i++) {
+        const int *b = boxes + i * stride;
+        if (b[0] < 0)
+            continue;
+        for (y = b[1]; y <= b[3]; y++)
+            for (x = b[0]; x <= b[2]; x++)
+                g->ids[g->start[y * g->n + x]++] = (uint32_t)i;
+    }
+    for (x = g->cells; x > 0; x--)
+        g->start[x] = g->start[x - 1];
+    g->start[0] = 0;
+    return UT_OK;
+}
+
+/* ---- faces, their edges and the contour ---- */
+
+static uint64_t pair_hash(uint32_t a, uint32_t b)
+{
+    uint64_t k = ((uint64_t)a << 32 | b) * 0x9e3779b97f4a7c15ull;
+    return k ^ (k >> 31);
+}
+
+/* The edge a < b in the set (index into h->e), added with weight 0 when new. */
+static ut_status edge_find(hl *h, uint32_t *tab, size_t cap, uint32_t a, uint32_t b,
+                           uint32_t *out)
+{
+    size_t i = (size_t)pair_hash(a, b) & (cap - 1);
+    while (tab[i] != HL_NONE) {
+        const hl_edge *e = &h->e[tab[i]];
+        if (e->a == a && e->b == b) {
+            *out = tab[i];
+            return UT_OK;
+        }
+        i = (i + 1) & (cap - 1);
+    }
+    if (ut__grow(h->ctx, (void **)&h->e, &h->cap_e, h->n_e + 1, sizeof *h->e) != UT_OK)
+        return ut__nomem(h->ctx, "the hidden-line edges");
+    h->e[h->n_e].a = a;
+    h->e[h->n_e].b = b;
+    h->e[h->n_e].weight = 0;
+    *out = tab[i] = (uint32_t)h->n_e++;
+    return UT_OK;
+}
+
+/* Each face's signed area and cells; each face edge with its weight: a face lies left of
+ * its edge a -> b (a < b) when its corners run a -> b and its area is positive, or b -> a
+ * and negative.  Crossing an edge of weight w into its left side adds w faces. */
+static ut_status build_faces(hl *h)
+{
+    const ut__hl_in *in = h->in;
+    size_t cap = 16, i;
+    uint32_t *tab;
+    ut_status st = UT_OK;
+    int k;
+    while (cap < 4 * in->n_tri + 16)
+        cap *= 2;
+    h->f = ut__calloc(h->ctx, in->n_tri ? in->n_tri : 1, sizeof *h->f);
+    tab = ut__alloc_array(h->ctx, cap, sizeof *tab);
+    if (!h->f || !tab) {
+        ut__free(h->ctx, tab);
+        return ut__nomem(h->ctx, "the hidden-line faces");
+    }
+    memset(tab, 0xff, cap * sizeof *tab);
+    for (i = 0; i < in->n_tri && st == UT_OK; i++) {
+        hl_face *f = &h->f[i];
+        const double *p[3];
+        for (k = 0; k < 3; k++) {
+            f->v[k] = in->tri[i][k];
+            p[k] = vtx(h, f->v[k]);
+        }
+        f->area2 = orient(p[0], p[1], p[2]);
+        if (!isfinite(f->area2))
+            f->area2 = 0;
+        box_of(&h->gf, p, 3, f->box);
+        if (f->area2 == 0) {
+            f->box[0] = -1;
+            continue;
+        }
+        for (k = 0; k < 3 && st == UT_OK; k++) {
+            uint32_t a = f->v[k], b = f->v[(k + 1) % 3], id = 0;
+            bool fwd = a < b;
+            if (a == b)
+                continue;
+            if ((st = edge_find(h, tab, cap, fwd ? a : b, fwd ? b : a, &id)) == UT_OK)
+                h->e[id].weight += fwd == (f->area2 > 0) ? 1 : -1;
+        }
+    }
+    ut__free(h->ctx, tab);
+    return st;
+}
+
+static ut_status build_contour(hl *h)
+{
+    size_t i, n = 0;
+    int *boxes;
+    ut_status st;
+    for (i = 0; i < h->n_e; i++)
+        n += h->e[i].weight != 0;
+    h->contour = ut__calloc(h->ctx, n ? n : 1, sizeof *h->contour);
+    boxes = ut__calloc(h->ctx, n ? n : 1, 4 * sizeof *boxes);
+    if (!h->contour || !boxes) {
+        ut__free(h->ctx, boxes);
+        return ut__nomem(h->ctx, "the hidden-line contour");
+    }
+    for (i = 0; i < h->n_e; i++)
+        if (h->e[i].weight != 0) {
+            const double *p[2] = { vtx(h, h->e[i].a), vtx(h, h->e[i].b) };
+            box_of(&h->gc, p, 2, boxes + 4 * h->n_contour);
+            h->contour[h->n_contour++] = (uint32_t)i;
+        }
+    h->out->contour_edges = h->n_contour;
+    st = grid_fill(h, &h->gc, h->n_contour, boxes, 4);
+    ut__free(h->ctx, boxes);
+    return st;
+}
+
+/* ---- one line's quantitative invisibility ---- */
+
+static bool own_face(const hl_line *l, const hl_face *f, uint32_t id)
+{
+    int k, n = 0;
+    if (l->va == HL_NONE)
+        return id == l->own[0] || id == l->own[1];
+    for (k = 0; k < 3; k++)
+        n += f->v[k] == l->va || f->v[k] == l->vb;
+    return n == 2;
+}
+
+static bool shares_vertex(const hl_line *l, const hl_face *f)
+{
+    int k;
+    for (k = 0; k < 3 && l->va != HL_NONE; k++)
+        if (f->v[k] == l->va || f->v[k] == l->vb)
+            return true;
+    return false;
+}
+
+/* Is p inside face f?  Each edge's side is taken along the edge in index order, with a
+ * point on the edge's line on its left: of two faces sharing an edge, exactly one holds a
+ * point of it.  *z: the face's depth at p (barycentric, exact at the corners). */
+static bool face_holds(const hl *h, const hl_face *f, const double *p, double *z)
+{
+    double o[3], zz = 0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        uint32_t a = f->v[(k + 1) % 3], b = f->v[(k + 2) % 3];
+        bool fwd = a < b;
+        double s = fwd ? orient(vtx(h, a), vtx(h, b), p) : orient(vtx(h, b), vtx(h, a), p);
+        bool left_in = fwd == (f->area2 > 0);
+        if ((s >= 0) != left_in)
+            return false;
+        o[k] = fwd ? s : -s;
+    }
+    for (k = 0; k < 3; k++)
+        zz += o[k] * vtx(h, f->v[k])[2];
+    *z = zz / f->area2;
+    return true;
+}
+
+/* QI at parameter t of l: the faces, other than its own, that hold the point and lie in
+ * front of it (a direct count over the point's grid cell). */
+static int qi_direct(hl *h, const hl_line *l, double t)
+{
+    double p[3];
+    uint32_t c, j;
+    int k, n = 0;
+    for (k = 0; k < 3; k++)
+        p[k] = l->p[k] + t * (l->q[k] - l->p[k]);
+    c = (uint32_t)(cell_of(&h->gf, p[1], true) * h->gf.n + cell_of(&h->gf, p[0], false));
+    for (j = h->gf.start[c]; j < h->gf.start[c + 1]; j++) {
+        uint32_t id = h->gf.ids[j];
+        const hl_face *f = &h->f[id];
+        double z;
+        if (!own_face(l, f, id) && face_holds(h, f, p, &z) && z < p[2] - HL_EPS_Z)
+            n++;
+    }
+    h->out->direct_counts++;
+    return n;
+}
+
+static ut_status add_brk(hl *h, double t, int d)
+{
+    if (ut__grow(h->ctx, (void **)&h->brk, &h->cap_brk, h->n_brk + 1, sizeof *h->brk))
+        return ut__nomem(h->ctx, "the hidden-line breakpoints");
+    h->brk[h->n_brk].t = t;
+    h->brk[h->n_brk++].d = d;
+    return UT_OK;
+}
+
+/* Where l passes behind contour edge c: its own ends on l's line count as on the left of
+ * l (so that a contour vertex on l is crossed by exactly the contour edges leaving it to
+ * the right), l's ends never (t in (0, 1)); the change is c's weight, signed by the side
+ * l enters. */
+static ut_status cross_contour(hl *h, const hl_line *l, const hl_edge *c)
+{
+    const double *c0 = vtx(h, c->a), *c1 = vtx(h, c->b);
+    double o0, o1, q0, q1, t, s, zc, zl;
+    if (l->va != HL_NONE &&
+        (c->a == l->va || c->a == l->vb || c->b == l->va || c->b == l->vb))
+        return UT_OK;                    /* meets l at an end of l, or along it */
+    o0 = orient(l->p, l->q, c0);
+    o1 = orient(l->p, l->q, c1);
+    if ((o0 >= 0) == (o1 >= 0))
+        return UT_OK;
+    q0 = orient(c0, c1, l->p);
+    q1 = orient(c0, c1, l->q);
+    if (!((q0 < 0 && q1 > 0) || (q0 > 0 && q1 < 0)))
+        return UT_OK;
+    t = q0 / (q0 - q1);
+    s = o0 / (o0 - o1);
+    zc = c0[2] + s * (c1[2] - c0[2]);
+    zl = l->p[2] + t * (l->q[2] - l->p[2]);
+    if (!(zc < zl - HL_EPS_Z) || !(t > 0 && t < 1))
+        return UT_OK;
+    return add_brk(h, t, q0 < 0 ? c->weight : -c->weight);
+}
+
+/* Where l pierces face f (not its own, no common vertex): QI rises by one where l passes
+ * to behind f inside f's outline, and falls where it comes out in front. */
+static ut_status pierce(hl *h, const hl_line *l, const hl_face *f)
+{
+    const double *a = vtx(h, f->v[0]), *b = vtx(h, f->v[1]), *c = vtx(h, f->v[2]);
+    double d[2], p[3], t, z;
+    int k, e;
+    for (e = 0; e < 2; e++) {
+        const double *x = e ? l->q : l->p;
+        double za = orient(b, c, x) * a[2] + orient(c, a, x) * b[2] + orient(a, b, x) * c[2];
+        d[e] = x[2] - za / f->area2;
+    }
+    if (!((d[0] < 0 && d[1] > 0) || (d[0] > 0 && d[1] < 0)))
+        return UT_OK;
+    t = d[0] / (d[0] - d[1]);
+    if (!(t > 0 && t < 1))
+        return UT_OK;
+    for (k = 0; k < 3; k++)
+        p[k] = l->p[k] + t * (l->q[k] - l->p[k]);
+    if (!face_holds(h, f, p, &z))
+        return UT_OK;
+    return add_brk(h, t, d[0] < 0 ? 1 : -1);
+}
+
+static int brk_cmp(const void *a, const void *b)
+{
+    double x = ((const hl_brk *)a)->t, y = ((const hl_brk *)b)->t;
+    return (x > y) - (x < y);
+}
+
+/* The breakpoints of l from the contour edges and faces of the cells its box covers. */
+static ut_status breakpoints(hl *h, const hl_line *l)
+{
+    const double *pq[2] = { l->p, l->q };
+    int box[4], x, y;
+    ut_status st = UT_OK;
+    h->n_brk = 0;
+    if (++h->tick == 0) {
+        memset(h->stamp_f, 0, h->in->n_tri * sizeof *h->stamp_f);
+        memset(h->stamp_c, 0, (h->n_contour ? h->n_contour : 1) * sizeof *h->stamp_c);
+        h->tick = 1;
+    }
+    box_of(&h->gf, pq, 2, box);
+    for (y = box[1]; y <= box[3] && st == UT_OK; y++)
+        for (x = box[0]; x <= box[2] && st == UT_OK; x++) {
+            uint32_t c = (uint32_t)(y * h->gf.n + x), j;
+            for (j = h->gc.start[c]; j < h->gc.start[c + 1] && st == UT_OK; j++) {
+                uint32_t id = h->gc.ids[j];
+                if (h->stamp_c[id] != h->tick) {
+                    h->stamp_c[id] = h->tick;
+                    st = cross_contour(h, l, &h->e[h->contour[id]]);
+                }
+            }
+            for (j = h->gf.start[c]; j < h->gf.start[c + 1] && st == UT_OK; j++) {
+                uint32_t id = h->gf.ids[j];
+                const hl_face *f = &h->f[id];
+                if (h->stamp_f[id] != h->tick) {
+                    h->stamp_f[id] = h->tick;
+                    if (!own_face(l, f, id) && !shares_vertex(l, f))
+                        st = pierce(h, l, f);
+                }
+            }
+        }
+    if (st == UT_OK && h->n_brk > 1)
+        qsort(h->brk, h->n_brk, sizeof *h->brk, brk_cmp);
+    return st;
+}
+
+static ut_status emit(hl *h, const hl_line *l, uint32_t src, double t0, double t1)
+{
+    ut__hl_out *o = h->out;
+    ut__hl_seg *s;
+    int k;
+    if (!(t1 > t0))
+        return UT_OK;
+    if (ut__grow(h->ctx, (void **)&o->seg, &o->cap, o->n + 1, sizeof *o->seg) != UT_OK)
+        return ut__nomem(h->ctx, "the visible segments");
+    s = &o->seg[o->n++];
+    s->src = src;
+    s->t[0] = t0;
+    s->t[1] = t1;
+    for (k = 0; k < 3; k++) {
+        s->p[0][k] = l->p[k] + t0 * (l->q[k] - l->p[k]);
+        s->p[1][k] = l->p[k] + t1 * (l->q[k] - l->p[k]);
+    }
+    return UT_OK;
+}
+
+/* The visible pieces of l: QI counted at the middle of its longest piece between
+ * breakpoints and carried to the others through the breakpoints' changes; a direct count
+ * at the farther end piece checks the carry, and where they differ (or a count goes
+ * negative) every piece is counted directly. */
+static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
+{
+    size_t n, i, best = 0;
+    int *qi, base, bad = 0;
+    ut_status st;
+    double run0 = -1;
+    if ((st = breakpoints(h, l)) != UT_OK)
+        return st;
+    n = h->n_brk + 1;                            /* pieces */
+    if (!(qi = ut__calloc(h->ctx, n, sizeof *qi)))
+        return ut__nomem(h->ctx, "the hidden-line pieces");
+    for (i = 0; i < n; i++) {
+        double a = i ? h->brk[i - 1].t : 0, b = i < h->n_brk ? h->brk[i].t : 1;
+        double besta = best ? h->brk[best - 1].t : 0;
+        double bestb = best < h->n_brk ? h->brk[best].t : 1;
+        if (b - a > bestb - besta)
+            best = i;
+    }
+#define PIECE_MID(i) (0.5 * (((i) ? h->brk[(i) - 1].t : 0) + ((i) < h->n_brk ? h->brk[i].t : 1)))
+    base = qi_direct(h, l, PIECE_MID(best));
+    qi[best] = base;
+    for (i = best + 1; i < n; i++)
+        qi[i] = qi[i - 1] + h->brk[i - 1].d;
+    for (i = best; i-- > 0;)
+        qi[i] = qi[i + 1] - h->brk[i].d;
+    for (i = 0; i < n; i++)
+        bad |= qi[i] < 0;
+    if (n > 1) {
+        size_t far = best < n / 2 ? n - 1 : 0;
+        bad |= qi_direct(h, l, PIECE_MID(far)) != qi[far];
+    }
+    if (bad) {
+        h->out->recounts++;
+        for (i = 0; i < n; i++)
+            qi[i] = qi_direct(h, l, PIECE_MID(i));
+    }
+#undef PIECE_MID
+    for (i = 0; i < n && st == UT_OK; i++) {
+        double a = i ? h->brk[i - 1].t : 0;
+        if (qi[i] == 0 && run0 < 0)
+            run0 = a;
+        if (qi[i] != 0 && run0 >= 0) {
+            st = emit(h, l, src, run0, a);
+            run0 = -1;
+        }
+    }
+    if (st == UT_OK && run0 >= 0)
+        st = emit(h, l, src, run0, 1);
+    ut__free(h->ctx, qi);
+    return st;
+}
+
+/* ---- intersection lines ---- */
+
+static void cross3(const double *a, const double *b, const double *c, double n[3])
+{
+    double u[3], v[3];
+    int k;
+    for (k = 0; k < 3; k++) {
+        u[k] = b[k] - a[k];
+        v[k] = c[k] - a[k];
+    }
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* The piece of triangle p on the plane where d (signed distances of its corners) is 0;
+ * false unless it is a segment. */
+static bool plane_cut(const double *const p[3], const double d[3], double out[2][3])
+{
+    int k, i, n = 0;
+    for (k = 0; k < 3 && n < 3; k++) {
+        int j = (k + 1) % 3;
+        if (d[k] == 0) {
+            memcpy(out[n < 2 ? n : 1], p[k], 3 * sizeof(double));
+            n++;
+        }
+        if (n < 3 && ((d[k] < 0 && d[j] > 0) || (d[k] > 0 && d[j] < 0))) {
+            double t = d[k] / (d[k] - d[j]);
+            for (i = 0; i < 3; i++)
+                out[n < 2 ? n : 1][i] = p[k][i] + t * (p[j][i] - p[k][i]);
+            n++;
+        }
+    }
+    return n == 2;
+}
+
+/* The segment where faces f and g cross (none when they only touch, are coplanar or share
+ * a corner): the overlap, along the line of the two planes, of each face's cut by the
+ * other's plane (Moller's interval test). */
+static bool face_cross(const hl *h, const hl_face *f, const hl_face *g, double seg[2][3])
+{
+    const double *pf[3], *pg[3];
+    double nf[3], ng[3], dir[3], df[3], dg[3], cf[2][3], cg[2][3], sf[2], sg[2];
+    int k, j;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 3; j++)
+            if (f->v[k] == g->v[j])
+                return false;
+    for (k = 0; k < 3; k++) {
+        pf[k] = vtx(h, f->v[k]);
+        pg[k] = vtx(h, g->v[k]);
+    }
+    cross3(pf[0], pf[1], pf[2], nf);
+    cross3(pg[0], pg[1], pg[2], ng);
+    for (k = 0; k < 3; k++) {
+        double t0[3], t1[3];
+        for (j = 0; j < 3; j++) {
+            t0[j] = pg[k][j] - pf[0][j];
+            t1[j] = pf[k][j] - pg[0][j];
+        }
+        dg[k] = dot3(nf, t0);
+        df[k] = dot3(ng, t1);
+    }
+    if (!plane_cut(pg, dg, cg) || !plane_cut(pf, df, cf))
+        return false;
+    dir[0] = nf[1] * ng[2] - nf[2] * ng[1];
+    dir[1] = nf[2] * ng[0] - nf[0] * ng[2];
+    dir[2] = nf[0] * ng[1] - nf[1] * ng[0];
+    for (k = 0; k < 2; k++) {
+        sf[k] = dot3(dir, cf[k]);
+        sg[k] = dot3(dir, cg[k]);
+    }
+    {
+        int fl = sf[0] > sf[1], gl = sg[0] > sg[1];
+        const double *lo = sf[fl] > sg[gl] ? cf[fl] : cg[gl];
+        const double *hi = sf[!fl] < sg[!gl] ? cf[!fl] : cg[!gl];
+        double slo = fmax(sf[fl], sg[gl]), shi = fmin(sf[!fl], sg[!gl]);
+        if (!(shi > slo))
+            return false;
+        memcpy(seg[0], lo, sizeof seg[0]);
+        memcpy(seg[1], hi, sizeof seg[1]);
+    }
+    return true;
+}
+
+/* Every crossing of two faces as an extra line, each pair once: in the first grid cell
+ * both faces' boxes share. */
+static ut_status intersections(hl *h)
+{
+    ut__hl_out *o = h->out;
+    int x, y;
+    for (y = 0; y < h->gf.n; y++)
+        for (x = 0; x < h->gf.n; x++) {
+            uint32_t c = (uint32_t)(y * h->gf.n + x), i, j;
+            for (i = h->gf.start[c]; i < h->gf.start[c + 1]; i++)
+                for (j = i + 1; j < h->gf.start[c + 1]; j++) {
+                    uint32_t a = h->gf.ids[i], b = h->gf.ids[j];
+                    const hl_face *f = &h->f[a], *g = &h->f[b];
+                    double seg[2][3];
+                    if (x != (f->box[0] > g->box[0] ? f->box[0] : g->box[0]) ||
+                        y != (f->box[1] > g->box[1] ? f->box[1] : g->box[1]) ||
+                        !face_cross(h, f, g, seg))
+                        continue;
+                    if (ut__grow(h->ctx, (void **)&o->isect, &o->cap_isect, o->n_isect + 1,
+                                 sizeof *o->isect) != UT_OK)
+                        return ut__nomem(h->ctx, "the intersection lines");
+                    memcpy(o->isect[o->n_isect].p, seg, sizeof seg);
+                    o->isect[o->n_isect].face[0] = a;
+                    o->isect[o->n_isect++].face[1] = b;
+                }
+        }
+    return UT_OK;
+}
+
+/* ---- the whole ---- */
+
+static ut_status hl_setup(hl *h)
+{
+    const ut__hl_in *in = h->in;
+    double n = ceil(sqrt((double)in->n_tri / 2));
+    ut_status st;
+    int *boxes;
+    size_t i;
+    h->gf.n = n < 1 ? 1 : n > 1024 ? 1024 : (int)n;
+    h->gf.cells = h->gf.n * h->gf.n;
+    h->gf.cw = in->width / h->gf.n;
+    h->gf.ch = in->height / h->gf.n;
+    h->gc = h->gf;
+    h->gc.start = h->gc.ids = NULL;
+    if ((st = build_faces(h)) != UT_OK)
+        return st;
+    if (!(boxes = ut__calloc(h->ctx, in->n_tri ? in->n_tri : 1, 4 * sizeof *boxes)))
+        return ut__nomem(h->ctx, "the hidden-line grid");
+    for (i = 0; i < in->n_tri; i++)
+        memcpy(boxes + 4 * i, h->f[i].box, 4 * sizeof *boxes);
+    st = grid_fill(h, &h->gf, in->n_tri, boxes, 4);
+    ut__free(h->ctx, boxes);
+    if (st == UT_OK)
+        st = build_contour(h);
+    h->stamp_f = ut__calloc(h->ctx, in->n_tri ? in->n_tri : 1, sizeof *h->stamp_f);
+    h->stamp_c = ut__calloc(h->ctx, h->n_contour ? h->n_contour : 1, sizeof *h->stamp_c);
+    if (st == UT_OK && (!h->stamp_f || !h->stamp_c))
+        st = ut__nomem(h->ctx, "the hidden-line stamps");
+    return st;
+}
+
+ut_status ut__hidden_lines(ut_context *ctx, const ut__hl_in *in, ut__hl_out *out)
+{
+    hl h;
+    size_t i;
+    ut_status st;
+    memset(out, 0, sizeof *out);
+    memset(&h, 0, sizeof h);
+    h.ctx = ctx;
+    h.in = in;
+    h.out = out;
+    if (!(in->width > 0) || !(in->height > 0))
+        return ut__fail(ctx, UT_ERR_RANGE, "hidden lines: an image of %g x %g px",
+                        in->width, in->height);
+    st = hl_setup(&h);
+    if (st == UT_OK && !in->no_intersections)
+        st = intersections(&h);
+    for (i = 0; i < in->n_edge && st == UT_OK; i++) {
+        hl_line l;
+        l.va = in->edge[i][0];
+        l.vb = in->edge[i][1];
+        l.p = vtx(&h, l.va);
+        l.q = vtx(&h, l.vb);
+        if (l.va != l.vb)
+            st = hl_line_run(&h, &l, (uint32_t)i);
+    }
+    for (i = 0; i < out->n_isect && st == UT_OK; i++) {
+        hl_line l;
+        l.va = l.vb = HL_NONE;
+        l.own[0] = out->isect[i].face[0];
+        l.own[1] = out->isect[i].face[1];
+        l.p = out->isect[i].p[0];
+        l.q = out->isect[i].p[1];
+        st = hl_line_run(&h, &l, (uint32_t)(in->n_edge + i));
+    }
+    ut__free(ctx, h.f);
+    ut__free(ctx, h.e);
+    ut__free(ctx, h.contour);
+    ut__free(ctx, h.gf.start);
+    ut__free(ctx, h.gf.ids);
+    ut__free(ctx, h.gc.start);
+    ut__free(ctx, h.gc.ids);
+    ut__free(ctx, h.stamp_f);
+    ut__free(ctx, h.stamp_c);
+    ut__free(ctx, h.brk);
+    if (st != UT_OK)
+        ut__hl_out_free(ctx, out);
+    return st;
+}
+
+void ut__hl_out_free(ut_context *ctx, ut__hl_out *out)
+{
+    ut__free(ctx, out->seg);
+    ut__free(ctx, out->isect);
+    memset(out, 0, sizeof *out);
+}

@@ -1,0 +1,397 @@
+/* test/unit/test_hidden_lines.c: Appel's hidden lines (src/geom/hidden.c) against a brute
+ * force oracle: each line sampled densely, each sample visible when no face (other than
+ * the line's own) holds it strictly inside and lies in front by more than 1e-12; every
+ * visible piece found, nothing hidden drawn, and each end of a piece within 1e-9 of the
+ * image size of a change of the oracle.  Scenes: random triangles (interpenetrating), a
+ * random height field (folds and silhouettes), exact integer grids viewed square on
+ * (collinear overlaps, vertices on edges), a cube (9 visible edges) and two crossing
+ * triangles (their intersection line, analytically). */
+#include "helpers.h"
+#include "geom/geom.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define W 256.0
+#define MAXV 200
+#define MAXT 300
+#define MAXE 600
+
+typedef struct scene2 {
+    double   v[MAXV][3];
+    uint32_t t[MAXT][3];
+    uint32_t e[MAXE][2];
+    size_t   nv, nt, ne;
+} scene2;
+
+static uint64_t rng_state;
+static double rnd(void)
+{
+    rng_state = rng_state * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(rng_state >> 11) / 9007199254740992.0;
+}
+
+/* Perspective from the origin along +Z onto the 256 px image, depth -1/Z (affine over a
+ * plane in screen space, smaller nearer). */
+static void project(double X, double Y, double Z, double out[3])
+{
+    out[0] = W / 2 + 200 * X / Z;
+    out[1] = W / 2 - 200 * Y / Z;
+    out[2] = -1 / Z;
+}
+
+static double orient(const double *a, const double *b, double x, double y)
+{
+    return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
+}
+
+/* Oracle at (x, y, z): hidden by a face other than own0/own1 (or, own0 == UINT32_MAX, by a
+ * face other than those holding both vertex va and vb)?  *near_edge: the point lies within
+ * 1e-7 px of a face's outline (then the answer is a tie and the sample is skipped). */
+static bool oracle_hidden(const scene2 *s, const double p[3], uint32_t va, uint32_t vb,
+                          uint32_t own0, uint32_t own1, bool *near_edge)
+{
+    size_t i;
+    *near_edge = false;
+    for (i = 0; i < s->nt; i++) {
+        const double *a = s->v[s->t[i][0]], *b = s->v[s->t[i][1]], *c = s->v[s->t[i][2]];
+        double A = orient(a, b, c[0], c[1]), l0, l1, l2, z;
+        int k, sh = 0;
+        if (own0 != UINT32_MAX ? (i == own0 || i == own1) : 0)
+            continue;
+        for (k = 0; k < 3 && own0 == UINT32_MAX; k++)
+            sh += s->t[i][k] == va || s->t[i][k] == vb;
+        if (sh == 2 || A == 0)
+            continue;
+        l0 = orient(b, c, p[0], p[1]) / A;
+        l1 = orient(c, a, p[0], p[1]) / A;
+        l2 = orient(a, b, p[0], p[1]) / A;
+        {
+            double m = fmin(l0, fmin(l1, l2));
+            double len = sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                              (c[0] - a[0]) * (c[0] - a[0]) + (c[1] - a[1]) * (c[1] - a[1]));
+            if (fabs(m) * fabs(A) / (len + 1e-300) < 1e-7)
+                *near_edge = true;
+            if (m <= 0)
+                continue;
+        }
+        z = l0 * a[2] + l1 * b[2] + l2 * c[2];
+        if (fabs(z - p[2]) < 1e-12)
+            *near_edge = true;
+        if (z < p[2] - 1e-12)
+            return true;
+    }
+    return false;
+}
+
+typedef struct check { size_t samples, visible, skipped, ends, recounts; } check;
+
+static void point_at(const double *p, const double *q, double t, double out[3])
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        out[k] = p[k] + t * (q[k] - p[k]);
+}
+
+/* One line against the oracle: dense samples, then each end of a piece. */
+static void check_line(const scene2 *s, const ut__hl_out *o, uint32_t src, const double *p,
+                       const double *q, uint32_t va, uint32_t vb, uint32_t o0, uint32_t o1,
+                       check *ck)
+{
+    double len = hypot(q[0] - p[0], q[1] - p[1]), x[3];
+    int i, n = 997;
+    size_t j;
+    bool ne;
+    for (i = 0; i < n; i++) {
+        double t = (i + 0.5) / n;
+        bool drawn = false, hid;
+        for (j = 0; j < o->n; j++)
+            if (o->seg[j].src == src && o->seg[j].t[0] <= t && t <= o->seg[j].t[1])
+                drawn = true;
+        point_at(p, q, t, x);
+        hid = oracle_hidden(s, x, va, vb, o0, o1, &ne);
+        ck->samples++;
+        if (ne) {
+            ck->skipped++;
+            continue;
+        }
+        if (drawn == hid)
+            fprintf(stderr, "line %u t %.9f drawn %d hidden %d\n", src, t, drawn, hid);
+        assert_true(drawn != hid);
+        ck->visible += drawn;
+    }
+    for (j = 0; j < o->n; j++) {
+        const ut__hl_seg *g = &o->seg[j];
+        int e;
+        if (g->src != src)
+            continue;
+        for (e = 0; e < 2; e++) {
+            double t = g->t[e], eps = 1e-9 * W / (len > 0 ? len : 1);
+            bool h0, h1, n0, n1;
+            if (t <= 0 || t >= 1)
+                continue;
+            point_at(p, q, t - eps, x);
+            h0 = oracle_hidden(s, x, va, vb, o0, o1, &n0);
+            point_at(p, q, t + eps, x);
+            h1 = oracle_hidden(s, x, va, vb, o0, o1, &n1);
+            if (n0 || n1)
+                continue;          /* the change is at a face's outline: a tie */
+            assert_true(h0 != h1);
+            ck->ends++;
+        }
+    }
+}
+
+static check run_scene(const scene2 *s, bool isect, ut__hl_out *o)
+{
+    ut_context *ctx = th_ctx();
+    ut__hl_in in;
+    check ck = { 0, 0, 0, 0, 0 };
+    size_t i;
+    memset(&in, 0, sizeof in);
+    in.v = (const double (*)[3])s->v;
+    in.n_v = s->nv;
+    in.tri = (const uint32_t (*)[3])s->t;
+    in.n_tri = s->nt;
+    in.edge = (const uint32_t (*)[2])s->e;
+    in.n_edge = s->ne;
+    in.width = in.height = W;
+    in.no_intersections = !isect;
+    assert_int_equal(ut__hidden_lines(ctx, &in, o), UT_OK);
+    for (i = 0; i < s->ne; i++)
+        check_line(s, o, (uint32_t)i, s->v[s->e[i][0]], s->v[s->e[i][1]], s->e[i][0],
+                   s->e[i][1], UINT32_MAX, UINT32_MAX, &ck);
+    for (i = 0; i < o->n_isect; i++)
+        check_line(s, o, (uint32_t)(s->ne + i), o->isect[i].p[0], o->isect[i].p[1],
+                   UINT32_MAX, UINT32_MAX, o->isect[i].face[0], o->isect[i].face[1], &ck);
+    fprintf(stderr, "  %zu lines, %zu intersection lines, %zu pieces, %zu contour edges, "
+            "%zu recounts; samples %zu (%zu ties), ends checked %zu\n", s->ne, o->n_isect,
+            o->n, o->contour_edges, o->recounts, ck.samples, ck.skipped, ck.ends);
+    ck.recounts = o->recounts;
+    ut__hl_out_free(ctx, o);
+    ut_context_destroy(ctx);
+    return ck;
+}
+
+static void add_tri_edges(scene2 *s, uint32_t a, uint32_t b, uint32_t c)
+{
+    uint32_t v[3] = { a, b, c };
+    int k;
+    s->t[s->nt][0] = a;
+    s->t[s->nt][1] = b;
+    s->t[s->nt++][2] = c;
+    for (k = 0; k < 3; k++) {
+        uint32_t x = v[k], y = v[(k + 1) % 3];
+        size_t i;
+        bool seen = false;
+        for (i = 0; i < s->ne; i++)
+            seen |= (s->e[i][0] == x && s->e[i][1] == y) || (s->e[i][0] == y && s->e[i][1] == x);
+        if (!seen) {
+            s->e[s->ne][0] = x;
+            s->e[s->ne++][1] = y;
+        }
+    }
+}
+
+/* Random triangles in a box in front of the eye: overlaps, cycles and crossings. */
+static void test_random_triangles(void **state)
+{
+    int round;
+    (void)state;
+    rng_state = 12345;
+    for (round = 0; round < 12; round++) {
+        static scene2 s;
+        ut__hl_out o;
+        check ck;
+        int i, k;
+        memset(&s, 0, sizeof s);
+        for (i = 0; i < 10; i++) {
+            double c[3] = { rnd() * 2 - 1, rnd() * 2 - 1, 4 + rnd() * 2 };
+            for (k = 0; k < 3; k++)
+                project(c[0] + rnd() - 0.5, c[1] + rnd() - 0.5, c[2] + rnd() - 0.5,
+                        s.v[s.nv++]);
+            add_tri_edges(&s, (uint32_t)s.nv - 3, (uint32_t)s.nv - 2, (uint32_t)s.nv - 1);
+        }
+        ck = run_scene(&s, true, &o);
+        assert_true(ck.visible > 0);
+        assert_true(ck.skipped * 100 < ck.samples);
+        assert_int_equal(ck.recounts, 0);      /* general position: the carry holds */
+    }
+}
+
+/* A height field seen from above at a slant: folds (silhouettes) and hidden valleys. */
+static void test_height_field(void **state)
+{
+    int round;
+    (void)state;
+    rng_state = 777;
+    for (round = 0; round < 6; round++) {
+        static scene2 s;
+        ut__hl_out o;
+        check ck;
+        int i, j, n = 7;
+        memset(&s, 0, sizeof s);
+        for (j = 0; j < n; j++)
+            for (i = 0; i < n; i++) {
+                double X = (i - 3) * 0.5, Zg = (j - 3) * 0.5, h = rnd() * 0.9;
+                /* view tilted 30 degrees down */
+                double Y = h - 1.2, Z = 5 + Zg;
+                project(X, Y * 0.866 - Z * 0.5 + 2.5, Y * 0.5 + Z * 0.866, s.v[s.nv++]);
+            }
+        for (j = 0; j + 1 < n; j++)
+            for (i = 0; i + 1 < n; i++) {
+                uint32_t a = (uint32_t)(j * n + i), b = a + 1, c = a + (uint32_t)n, d = c + 1;
+                add_tri_edges(&s, a, b, d);
+                add_tri_edges(&s, a, d, c);
+            }
+        ck = run_scene(&s, true, &o);
+        assert_true(ck.visible > 0);
+        assert_true(ck.visible < ck.samples - ck.skipped);   /* something is hidden */
+        assert_true(ck.recounts <= 2);
+    }
+}
+
+/* Integer grids square on: two stacked quads offset by whole pixels, so that edges run
+ * along edges and corners lie on edges; QI must not drift (no recount needed). */
+static void test_exact_degenerate(void **state)
+{
+    static scene2 s;
+    ut__hl_out o;
+    check ck;
+    int layer, i, j;
+    (void)state;
+    memset(&s, 0, sizeof s);
+    for (layer = 0; layer < 3; layer++) {
+        uint32_t base = (uint32_t)s.nv;
+        for (j = 0; j < 3; j++)
+            for (i = 0; i < 3; i++) {
+                s.v[s.nv][0] = 64 + 32 * i + 32 * layer;
+                s.v[s.nv][1] = 64 + 32 * j + 16 * layer;
+                s.v[s.nv++][2] = 0.1 * (3 - layer);
+            }
+        for (j = 0; j < 2; j++)
+            for (i = 0; i < 2; i++) {
+                uint32_t a = base + (uint32_t)(j * 3 + i), b = a + 1, c = a + 3, d = c + 1;
+                add_tri_edges(&s, a, b, d);
+                add_tri_edges(&s, a, d, c);
+            }
+    }
+    ck = run_scene(&s, false, &o);
+    assert_true(ck.visible > 0);
+    assert_true(ck.skipped < ck.samples);
+}
+
+static const int cube_edges[12][2] = { { 0, 1 }, { 1, 3 }, { 3, 2 }, { 2, 0 }, { 4, 5 },
+                                       { 5, 7 }, { 7, 6 }, { 6, 4 }, { 0, 4 }, { 1, 5 },
+                                       { 2, 6 }, { 3, 7 } };
+static const int cube_faces[6][4] = { { 0, 1, 3, 2 }, { 4, 6, 7, 5 }, { 0, 4, 5, 1 },
+                                      { 2, 3, 7, 6 }, { 0, 2, 6, 4 }, { 1, 5, 7, 3 } };
+
+/* A unit cube turned about two axes, seen in perspective: 3 faces and 9 edges visible,
+ * each whole, 3 hidden (the analytic count). */
+static void test_cube_nine(void **state)
+{
+    ut_context *ctx = th_ctx();
+    static scene2 s;
+    ut__hl_in in;
+    ut__hl_out o;
+    int i, f, full = 0;
+    double ca = cos(0.5), sa = sin(0.5), cb = cos(0.4), sb = sin(0.4);
+    (void)state;
+    memset(&s, 0, sizeof s);
+    for (i = 0; i < 8; i++) {
+        double x = (i & 1) - 0.5, y = (i >> 1 & 1) - 0.5, z = (i >> 2 & 1) - 0.5;
+        double x1 = ca * x + sa * z, z1 = -sa * x + ca * z;
+        double y2 = cb * y - sb * z1, z2 = sb * y + cb * z1;
+        project(x1, y2, z2 + 3, s.v[s.nv++]);
+    }
+    for (f = 0; f < 6; f++) {
+        const int *q = cube_faces[f];
+        s.t[s.nt][0] = (uint32_t)q[0]; s.t[s.nt][1] = (uint32_t)q[1];
+        s.t[s.nt++][2] = (uint32_t)q[2];
+        s.t[s.nt][0] = (uint32_t)q[0]; s.t[s.nt][1] = (uint32_t)q[2];
+        s.t[s.nt++][2] = (uint32_t)q[3];
+    }
+    for (i = 0; i < 12; i++) {
+        s.e[i][0] = (uint32_t)cube_edges[i][0];
+        s.e[i][1] = (uint32_t)cube_edges[i][1];
+    }
+    s.ne = 12;
+    memset(&in, 0, sizeof in);
+    in.v = (const double (*)[3])s.v;
+    in.n_v = s.nv;
+    in.tri = (const uint32_t (*)[3])s.t;
+    in.n_tri = s.nt;
+    in.edge = (const uint32_t (*)[2])s.e;
+    in.n_edge = s.ne;
+    in.width = in.height = W;
+    assert_int_equal(ut__hidden_lines(ctx, &in, &o), UT_OK);
+    for (i = 0; i < (int)o.n; i++)
+        full += o.seg[i].t[0] == 0 && o.seg[i].t[1] == 1;
+    assert_int_equal(o.n, 9);
+    assert_int_equal(full, 9);
+    assert_int_equal(o.n_isect, 0);
+    assert_int_equal(o.contour_edges, 6);         /* the silhouette hexagon */
+    assert_int_equal(o.recounts, 0);
+    ut__hl_out_free(ctx, &o);
+    ut_context_destroy(ctx);
+}
+
+/* Two triangles crossing: a horizontal one at depth -1/4 and a vertical one through it,
+ * square on: their intersection line is y = 128, x from 100 to 156 (analytic). */
+static void test_crossing_pair(void **state)
+{
+    static scene2 s;
+    ut_context *ctx = th_ctx();
+    ut__hl_in in;
+    ut__hl_out o;
+    check ck;
+    double lo, hi;
+    (void)state;
+    memset(&s, 0, sizeof s);
+    /* the horizontal one: depth varies with y, plane z = 0.5 + (y - 128) / 1024 */
+    s.v[0][0] = 60;  s.v[0][1] = 20;  s.v[0][2] = 0.5 + (20 - 128) / 1024.0;
+    s.v[1][0] = 196; s.v[1][1] = 20;  s.v[1][2] = s.v[0][2];
+    s.v[2][0] = 128; s.v[2][1] = 236; s.v[2][2] = 0.5 + (236 - 128) / 1024.0;
+    /* the other: constant depth 0.5 */
+    s.v[3][0] = 100; s.v[3][1] = 60;  s.v[3][2] = 0.5;
+    s.v[4][0] = 156; s.v[4][1] = 60;  s.v[4][2] = 0.5;
+    s.v[5][0] = 128; s.v[5][1] = 200; s.v[5][2] = 0.5;
+    s.nv = 6;
+    add_tri_edges(&s, 0, 1, 2);
+    add_tri_edges(&s, 3, 4, 5);
+    memset(&in, 0, sizeof in);
+    in.v = (const double (*)[3])s.v;
+    in.n_v = s.nv;
+    in.tri = (const uint32_t (*)[3])s.t;
+    in.n_tri = s.nt;
+    in.edge = (const uint32_t (*)[2])s.e;
+    in.n_edge = s.ne;
+    in.width = in.height = W;
+    assert_int_equal(ut__hidden_lines(ctx, &in, &o), UT_OK);
+    assert_int_equal(o.n_isect, 1);
+    lo = fmin(o.isect[0].p[0][0], o.isect[0].p[1][0]);
+    hi = fmax(o.isect[0].p[0][0], o.isect[0].p[1][0]);
+    assert_true(fabs(o.isect[0].p[0][1] - 128) < 1e-9 * W);
+    assert_true(fabs(o.isect[0].p[1][1] - 128) < 1e-9 * W);
+    /* the second triangle's sides at y = 128: x = 100 + 28 * 68 / 140 and its mirror */
+    assert_true(fabs(lo - (100 + 28.0 * 68 / 140)) < 1e-9 * W);
+    assert_true(fabs(hi - (156 - 28.0 * 68 / 140)) < 1e-9 * W);
+    ut__hl_out_free(ctx, &o);
+    ut_context_destroy(ctx);
+    ck = run_scene(&s, true, &o);
+    assert_true(ck.visible > 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_random_triangles),
+        cmocka_unit_test(test_height_field),
+        cmocka_unit_test(test_exact_degenerate),
+        cmocka_unit_test(test_cube_nine),
+        cmocka_unit_test(test_crossing_pair),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
