@@ -69,6 +69,7 @@ bool   parse_num(const char *s, double *out);
 int    exit_for(ut_status st);
 int    fail(ut_context *ctx, ut_status st);   /* the context's error on stderr, the exit code */
 int    check_target(const char *out, bool force);
+bool   is_svg(const char *path);
 int    check_output(const char *cmd, const char *out, bool force);
 /* tools/cli_scene.c */
 /* The command line's changes to a loaded scene (--crease, then the transforms); 0 or an

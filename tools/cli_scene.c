@@ -195,6 +195,31 @@ static bool show_progress(void *user, double f)
 
 /* Load (at time t), set up and render the scene into k; the scene and image of a frame
  * before are reused when its numbers read neither clock nor frame. */
+/* -o OUT.svg: the lines as vectors (ut_render_lines), written at once; only the line modes
+ * (exit 2 naming them otherwise). */
+static int draw_svg(ut_context *ctx, cli *c, frame_keep *k, ut_render_stats *rs)
+{
+    ut_line_set ls;
+    ut_status st;
+    memset(rs, 0, sizeof *rs);
+    if (c->have_region || (k->o.mode != UT_MODE_WIRE && k->o.mode != UT_MODE_HIDDEN) ||
+        (k->o.mode == UT_MODE_HIDDEN && k->o.lines.method != UT_LINES_APPEL)) {
+        fprintf(stderr, "utah render: %s: SVG output is for --mode wire and --mode hidden "
+                "(with --lines appel, the default), whole frames; found --mode %s%s%s "
+                "(write .png, .exr, .ppm or .rgbx)\n", c->out, ut_mode_name(k->o.mode),
+                k->o.mode == UT_MODE_HIDDEN ? " --lines " : "",
+                k->o.mode == UT_MODE_HIDDEN ? ut_line_method_name(k->o.lines.method) : "");
+        return EXIT_USAGE;
+    }
+    if ((st = ut_render_lines(ctx, k->sc, &k->o, &ls)) != UT_OK)
+        return fail(ctx, st);
+    c->w.temp_fn = cli_temp_hook;
+    st = ut_line_set_write_svg(ctx, &ls, c->out, &c->w);
+    rs->raster.lines_drawn = ls.n;
+    ut_line_set_free(ctx, &ls);
+    return st != UT_OK ? fail(ctx, st) : -1;
+}
+
 static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
                 ut_render_stats *rs, double *t_parse, bool verbose, progress_state *ps)
 {
@@ -243,6 +268,8 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
                 c->region[2], c->region[3], k->o.width, k->o.height);
         return EXIT_USAGE;
     }
+    if (is_svg(c->out))
+        return draw_svg(ctx, c, k, rs);
     if (c->have_region) {                /* only these pixels, into an image their size */
         k->o.region.x0 = c->region[0];
         k->o.region.y0 = c->region[1];
@@ -288,6 +315,8 @@ int render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k)
     }
     if ((rc = draw(ctx, c, t, k, &rs, &t_parse, verbose, &ps)) > 0)
         return rc;
+    if (rc < 0)                            /* written as SVG */
+        return 0;
     t_write = now_ms();
     c->w.temp_fn = cli_temp_hook;          /* a signal mid-write removes the temporary */
     st = ut_image_write(k->img, c->out, &c->w);

@@ -4,6 +4,7 @@
  * commands: cli_scene.c (info, a frame of render, mesh, diff), cli_batch.c (render's frames,
  * regions and make rules; stitch) and cli_tools.c (hw, bench). */
 #include "cli.h"
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <sys/stat.h>
@@ -11,7 +12,7 @@
 #include <unistd.h>
 
 static const char commands_text[] =
-    "  utah render SCENE -o OUT [options]   render to OUT (.png .exr .ppm .rgbx)\n"
+    "  utah render SCENE -o OUT [options]   render to OUT (.png .exr .ppm .rgbx .svg)\n"
     "  utah info SCENE [options]            what the scene holds and what a render models\n"
     "  utah info --devices                  the OpenCL devices --engine cl can use\n"
     "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
@@ -42,7 +43,8 @@ static const char options_text[] =
     "  --range LO:HI        output levels LO..HI of 255 (the course's 32:230)\n"
     "  --zbits N --dither   fixed-path Z bits (16|24|32); ordered dither\n"
     "  --depth-cue          wire/hidden: line intensity falls off with depth\n"
-    "  --line-offset F      hidden: slope factor of the faces' depth offset (default 1)\n"
+    "  --lines L            hidden: appel (exact visible segments, default) | zbuffer\n"
+    "  --line-offset F      hidden zbuffer: slope factor of the faces' depth offset (1)\n"
     "  --perspective-color  gouraud: perspective-correct colours (default: plane equations)\n"
     "  --accel A            bvh | grid | none (ray mode)\n"
     "  --volume V           composite | mip | minip | average | iso | splat (volume mode)\n"
@@ -84,7 +86,7 @@ static const char exit_text[] =
 /* utah CMD --help: the command's usage, and the options it takes. */
 static const struct { const char *cmd, *text; bool options; } help_text[] = {
     { "render", "usage: utah render SCENE -o OUT [options]\n"
-                "  render SCENE to OUT (.png .exr .ppm .rgbx, by extension)\n", true },
+                "  render SCENE to OUT (.png .exr .ppm .rgbx, by extension; .svg: wire, hidden)\n", true },
     { "info", "usage: utah info SCENE [options]\n"
               "  what SCENE holds and what a render with these options models\n"
               "usage: utah info --devices\n"
@@ -255,7 +257,7 @@ static const char *const value_opts[] = {
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
-    "--range", "--aa", "--volume", "--interp", "--step", "--iso", "--transfer"
+    "--range", "--aa", "--lines", "--volume", "--interp", "--step", "--iso", "--transfer"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -466,6 +468,7 @@ static int parse_args(cli *c, const argvec *av)
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
         ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5 blur3 blur5")
         ENUM_OPT("--aa", ut_aa_parse, raster.aa, "samples area")
+        ENUM_OPT("--lines", ut_line_method_parse, lines.method, "appel zbuffer")
         ENUM_OPT("--fb", ut_fb_format_parse, fb.format, "rgba8 rgb555 rgb565")
         ENUM_OPT("--hw", ut_hw_parse, fb.hw, "none tms34020 sgi-gtx i860")
         ENUM_OPT("--lighting", ut_lighting_parse, lighting, "phong phong-reflect hw2")
@@ -608,14 +611,25 @@ int check_target(const char *out, bool force)
     return 0;
 }
 
+/* Does path end in .svg (any case)? */
+bool is_svg(const char *path)
+{
+    size_t n = strlen(path);
+    return n >= 4 && path[n - 4] == '.' && tolower((unsigned char)path[n - 3]) == 's' &&
+           tolower((unsigned char)path[n - 2]) == 'v' &&
+           tolower((unsigned char)path[n - 1]) == 'g';
+}
+
 /* Check before rendering that OUT can be written: a known extension whose feature is built
  * in, and check_target. */
 int check_output(const char *cmd, const char *out, bool force)
 {
     ut_file_format f = ut_file_format_from_path(out);
+    if (!strcmp(cmd, "render") && is_svg(out))
+        return check_target(out, force);
     if (f == UT_FILE_FORMAT_DEFAULT) {
-        fprintf(stderr, "utah %s: %s: unknown output extension (expected .png .exr .ppm .rgbx)\n",
-                cmd, out);
+        fprintf(stderr, "utah %s: %s: unknown output extension (expected .png .exr .ppm .rgbx"
+                "%s)\n", cmd, out, strcmp(cmd, "render") ? "" : " .svg");
         return EXIT_USAGE;
     }
     if (f == UT_FILE_FORMAT_PNG && !ut_feature_available(UT_FEATURE_PNG)) {

@@ -65,10 +65,20 @@ typedef struct ut_fixed_opts {
     int subpixel_bits;             /* 0 -> 8; 4..8 */
     int zbits;                     /* 0 -> 24; 16, 24 or 32 */
 } ut_fixed_opts;
+/* How --mode hidden removes hidden lines (docs/rendering.md, "Hidden lines"): Appel's
+ * quantitative invisibility, in double, giving exact visible segments; or a Z-buffer of the
+ * faces that the lines are depth-tested against, pixel by pixel. */
+typedef enum ut_line_method {
+    UT_LINES_DEFAULT = 0,          /* appel */
+    UT_LINES_APPEL,
+    UT_LINES_ZBUFFER
+} ut_line_method;
 /* The line modes (wire, hidden). */
 typedef struct ut_line_opts {
     bool  depth_cue;               /* line intensity falls off with depth */
-    float offset;                  /* hidden: slope factor of the faces' depth offset; 0 -> 1 */
+    float offset;                  /* hidden zbuffer: slope factor of the faces' depth offset;
+                                      0 -> 1 */
+    ut_line_method method;         /* hidden: 0 -> appel */
 } ut_line_opts;
 /* The framebuffer the image is quantised to, and the hardware whose drawing is modelled. */
 typedef struct ut_fb_opts {
@@ -167,6 +177,34 @@ typedef struct ut_render_opts {
     ut_volume_opts volume;
 } ut_render_opts;
 
+/* The lines of a wire or hidden render as vectors (ut_render_lines): each a segment in px
+ * of the width x height frame (x right, y down, the frame's corner at 0, 0) in its colour
+ * after the depth cue. */
+typedef struct ut_line2d {
+    double x0, y0, x1, y1;
+    float  rgb[3];
+} ut_line2d;
+typedef struct ut_line_set {
+    ut_line2d *lines;             /* allocated on the context: ut_line_set_free */
+    size_t     n;
+    int        width, height;     /* the frame, px */
+    float      background[3];     /* the frame's background colour */
+} ut_line_set;
+/* The lines ut_render would draw for sc with opts, as vectors: --mode wire (every edge,
+ * clipped, ends in float precision as the rasterizer gets them) and --mode hidden with
+ * --lines appel (the visible pieces, ends in double).  Other modes, and hidden with --lines
+ * zbuffer (whose visibility is decided per pixel), give UT_ERR_UNSUPPORTED saying which
+ * work.  On failure *out is zeroed. */
+ut_status ut_render_lines(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
+                          ut_line_set *out);
+void      ut_line_set_free(ut_context *ctx, ut_line_set *s);     /* NULL-safe; zeroes *s */
+/* Write s as SVG 1.1 to path (atomically, as ut_image_write: a temporary renamed at the
+ * end, opts->force as there; the format field is ignored): a rect of the background, then
+ * each line as <line> with stroke rgb(r,g,b) in 0..255 (round(255 clamp(c))) and width 1,
+ * coordinates with %.6f; the same set gives the same bytes. */
+ut_status ut_line_set_write_svg(ut_context *ctx, const ut_line_set *s, const char *path,
+                                const ut_write_opts *opts);
+
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
  * checked: an impossible value gives UT_ERR_RANGE naming the field.  in may be NULL; so may
  * ctx (threads 0 then resolves to 1, and a failure is not recorded). */
@@ -190,6 +228,8 @@ bool ut_path_parse(const char *s, ut_path *out);
 bool ut_view_parse(const char *s, ut_view *out);
 bool ut_filter_parse(const char *s, ut_filter *out);
 bool ut_aa_parse(const char *s, ut_aa *out);               /* "samples", "area" */
+bool ut_line_method_parse(const char *s, ut_line_method *out);   /* "appel", "zbuffer" */
+const char *ut_line_method_name(ut_line_method m);
 bool ut_fb_format_parse(const char *s, ut_fb_format *out);
 bool ut_bsp_root_parse(const char *s, ut_bsp_root *out);   /* "first", "fewest-splits" */
 bool ut_hw_parse(const char *s, ut_hw *out);
@@ -238,7 +278,13 @@ typedef struct ut_raster_stats {
     size_t corners_reused;        /* triangle corners whose transform (and Gouraud light) came
                                      from the corner cache, equal to an earlier corner bit for
                                      bit */
-    size_t lines_drawn;           /* wire/hidden: unique edges that survived clipping */
+    size_t lines_drawn;           /* wire/hidden: unique edges that survived clipping (hidden
+                                     appel: visible segments) */
+    size_t hidden_contour_edges;  /* hidden appel: face edges of nonzero weight (silhouettes
+                                     and borders) */
+    size_t hidden_intersections;  /* hidden appel: intersection lines of crossing faces */
+    size_t hidden_recounts;       /* hidden appel: lines whose carried QI failed its check
+                                     and was counted directly piece by piece */
     size_t pixels_shaded, depth_tests, depth_passes;
     size_t order_splits;          /* painter/bsp: polygons split to resolve visibility */
     size_t bsp_nodes;             /* bsp: nodes of the tree */

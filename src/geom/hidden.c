@@ -16,12 +16,33 @@ typedef struct hl_face {
     uint32_t v[3];
     double   area2;          /* orient(v0, v1, v2) in screen space; 0: no occluder */
     int      box[4];         /* grid cells x0, y0, x1, y1 */
+    double   lo[3], hi[3];   /* its box in x, y, z: the quick rejections */
 } hl_face;
 
 typedef struct hl_edge {     /* an edge of the faces, ends in index order (a < b) */
     uint32_t a, b;
     int      weight;         /* faces on its left (a -> b) less faces on its right */
 } hl_edge;
+
+static void span3(const double *const *p, int np, double lo[3], double hi[3])
+{
+    int i, k;
+    for (k = 0; k < 3; k++)
+        lo[k] = hi[k] = p[0][k];
+    for (i = 1; i < np; i++)
+        for (k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], p[i][k]);
+            hi[k] = fmax(hi[k], p[i][k]);
+        }
+}
+
+/* Do boxes a and b overlap in x and y, and does a reach nearer than b's farthest? */
+static bool boxes_meet(const double alo[3], const double ahi[3], const double blo[3],
+                       const double bhi[3])
+{
+    return alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1] &&
+           alo[2] <= bhi[2];
+}
 
 typedef struct hl_grid {
     int       n, cells;      /* n x n cells over the image */
@@ -52,6 +73,7 @@ typedef struct hl_line {
     const double *p, *q;
     uint32_t      va, vb;            /* its vertices (HL_NONE for an intersection line) */
     uint32_t      own[2];            /* intersection line: its two faces */
+    double        lo[3], hi[3];      /* its box */
 } hl_line;
 
 static double orient(const double *a, const double *b, const double *c)
@@ -184,6 +206,7 @@ static ut_status build_faces(hl *h)
             p[k] = vtx(h, f->v[k]);
         }
         f->area2 = orient(p[0], p[1], p[2]);
+        span3(p, 3, f->lo, f->hi);
         if (!isfinite(f->area2))
             f->area2 = 0;
         box_of(&h->gf, p, 3, f->box);
@@ -230,6 +253,14 @@ static ut_status build_contour(hl *h)
 }
 
 /* ---- one line's quantitative invisibility ---- */
+
+static void line_box(hl_line *l)
+{
+    const double *pq[2];
+    pq[0] = l->p;
+    pq[1] = l->q;
+    span3(pq, 2, l->lo, l->hi);
+}
 
 static bool own_face(const hl_line *l, const hl_face *f, uint32_t id)
 {
@@ -286,6 +317,9 @@ static int qi_direct(hl *h, const hl_line *l, double t)
         uint32_t id = h->gf.ids[j];
         const hl_face *f = &h->f[id];
         double z;
+        if (f->lo[0] > p[0] || f->hi[0] < p[0] || f->lo[1] > p[1] || f->hi[1] < p[1] ||
+            f->lo[2] >= p[2])
+            continue;
         if (!own_face(l, f, id) && face_holds(h, f, p, &z) && z < p[2] - HL_EPS_Z)
             n++;
     }
@@ -310,6 +344,10 @@ static ut_status cross_contour(hl *h, const hl_line *l, const hl_edge *c)
 {
     const double *c0 = vtx(h, c->a), *c1 = vtx(h, c->b);
     double o0, o1, q0, q1, t, s, zc, zl;
+    if (fmin(c0[2], c1[2]) > l->hi[2] || fmax(c0[0], c1[0]) < l->lo[0] ||
+        fmin(c0[0], c1[0]) > l->hi[0] || fmax(c0[1], c1[1]) < l->lo[1] ||
+        fmin(c0[1], c1[1]) > l->hi[1])
+        return UT_OK;                    /* behind l, or beside it */
     if (l->va != HL_NONE &&
         (c->a == l->va || c->a == l->vb || c->b == l->va || c->b == l->vb))
         return UT_OK;                    /* meets l at an end of l, or along it */
@@ -388,7 +426,8 @@ static ut_status breakpoints(hl *h, const hl_line *l)
                 const hl_face *f = &h->f[id];
                 if (h->stamp_f[id] != h->tick) {
                     h->stamp_f[id] = h->tick;
-                    if (!own_face(l, f, id) && !shares_vertex(l, f))
+                    if (boxes_meet(f->lo, f->hi, l->lo, l->hi) && l->lo[2] <= f->hi[2] &&
+                        !own_face(l, f, id) && !shares_vertex(l, f))
                         st = pierce(h, l, f);
                 }
             }
@@ -580,6 +619,7 @@ static ut_status intersections(hl *h)
                     double seg[2][3];
                     if (x != (f->box[0] > g->box[0] ? f->box[0] : g->box[0]) ||
                         y != (f->box[1] > g->box[1] ? f->box[1] : g->box[1]) ||
+                        !boxes_meet(f->lo, f->hi, g->lo, g->hi) || g->lo[2] > f->hi[2] ||
                         !face_cross(h, f, g, seg))
                         continue;
                     if (ut__grow(h->ctx, (void **)&o->isect, &o->cap_isect, o->n_isect + 1,
@@ -647,6 +687,7 @@ ut_status ut__hidden_lines(ut_context *ctx, const ut__hl_in *in, ut__hl_out *out
         l.vb = in->edge[i][1];
         l.p = vtx(&h, l.va);
         l.q = vtx(&h, l.vb);
+        line_box(&l);
         if (l.va != l.vb)
             st = hl_line_run(&h, &l, (uint32_t)i);
     }
@@ -657,6 +698,7 @@ ut_status ut__hidden_lines(ut_context *ctx, const ut__hl_in *in, ut__hl_out *out
         l.own[1] = out->isect[i].face[1];
         l.p = out->isect[i].p[0];
         l.q = out->isect[i].p[1];
+        line_box(&l);
         st = hl_line_run(&h, &l, (uint32_t)(in->n_edge + i));
     }
     ut__free(ctx, h.f);

@@ -159,7 +159,8 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     if (f->immediate && (st = begin_immediate(ctx, f, &rd, &pr.imm)) != UT_OK)
         goto done;
     pr.want_boxes = f->boxes && !pr.imm;
-    if ((st = ut__prep_scene(&pr)) != UT_OK)
+    if ((st = ut__prep_scene(&pr)) != UT_OK ||
+        (f->appel && (st = ut__appel_finish(&pr, &stats->raster)) != UT_OK))
         goto done;
     t1 = ut__now_ms();
     rep->setup_ms = t1 - t0;

@@ -42,6 +42,8 @@ struct ut__frame {
     /* a raster frame */
     bool            faces;        /* triangles are rasterized (not --mode wire) */
     bool            edges;        /* wire and hidden: the edges, each drawn once */
+    bool            appel;        /* hidden --lines appel: no faces drawn; the visible pieces
+                                     of the edges found in double (appel.c) */
     bool            order;        /* painter or BSP: visibility by drawing order */
     bool            immediate;    /* triangles drawn as they are prepared (raster.h) */
     bool            textured;     /* a material has a texture, in a mode that samples it */

@@ -68,7 +68,7 @@ static ut_status edge_insert(ut_context *ctx, edge_set *s, const edge_key *k, bo
 }
 
 
-static float cue(const prep *pr, ut_vec3d p)
+float ut__line_cue(const prep *pr, ut_vec3d p)
 {
     double d, t;
     if (!pr->o.lines.depth_cue)
@@ -91,8 +91,8 @@ ut_status ut__emit_line(prep *pr, ut_vec3d a, ut_vec3d b, ut_vec3f c, float shad
     float f;
     set_pos(&ca, clip_of(pr, a));
     set_pos(&cb, clip_of(pr, b));
-    ca.attr[0] = cue(pr, a);
-    cb.attr[0] = cue(pr, b);
+    ca.attr[0] = ut__line_cue(pr, a);
+    cb.attr[0] = ut__line_cue(pr, b);
     if (!ut__clip_line(&ca, &cb, 1, out))
         return UT_OK;
     if ((st = ut__grow(pr->ctx, (void **)&pr->lines, &pr->cap_lines, pr->n_lines + 1,
@@ -144,13 +144,19 @@ ut_status ut__emit_curve(prep *pr, const ut__object *o)
     ut_vec3d *pts = NULL;
     size_t n = 0, i;
     int pass;
+    ut_vec3f half = { 0.5f * m.color.x, 0.5f * m.color.y, 0.5f * m.color.z };
     ut_status st = ut__curve_polyline(pr->ctx, &o->curve, tol, &pts, &n);
     for (pass = 0; pass < 2 && st == UT_OK; pass++) {
         const ut_vec3d *q = pass ? o->curve.ctrl : pts;
         size_t nq = pass ? (o->curve.control ? o->curve.n_ctrl : 0) : n;
         for (i = 0; i + 1 < nq && st == UT_OK; i++)
-            st = ut__emit_line(pr, ut__m4_point(&o->xf, q[i]), ut__m4_point(&o->xf, q[i + 1]),
-                           m.color, pass ? 0.5f : 1.0f);
+            st = pr->f->appel
+                     ? ut__appel_add_line(pr, ut__m4_point(&o->xf, q[i]),
+                                          ut__m4_point(&o->xf, q[i + 1]),
+                                          pass ? half : m.color)
+                     : ut__emit_line(pr, ut__m4_point(&o->xf, q[i]),
+                                     ut__m4_point(&o->xf, q[i + 1]), m.color,
+                                     pass ? 0.5f : 1.0f);
     }
     ut__free(pr->ctx, pts);
     return st;

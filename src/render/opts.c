@@ -39,6 +39,9 @@ static const name_map filters[] = {
 static const name_map aas[] = {
     { "samples", UT_AA_SAMPLES }, { "area", UT_AA_AREA }, { NULL, 0 }
 };
+static const name_map line_methods[] = {
+    { "appel", UT_LINES_APPEL }, { "zbuffer", UT_LINES_ZBUFFER }, { NULL, 0 }
+};
 static const name_map fbs[] = {
     { "rgba8", UT_FB_FORMAT_RGBA8 }, { "rgb555", UT_FB_FORMAT_RGB555 },
     { "rgb565", UT_FB_FORMAT_RGB565 }, { NULL, 0 }
@@ -95,6 +98,7 @@ PARSER(ut_view_parse, ut_view, views)
 PARSER(ut_filter_parse, ut_filter, filters)
 PARSER(ut_fb_format_parse, ut_fb_format, fbs)
 PARSER(ut_aa_parse, ut_aa, aas)
+PARSER(ut_line_method_parse, ut_line_method, line_methods)
 PARSER(ut_bsp_root_parse, ut_bsp_root, bsp_roots)
 PARSER(ut_hw_parse, ut_hw, hws)
 PARSER(ut_lighting_parse, ut_lighting, lightings)
@@ -108,6 +112,7 @@ const char *ut_mode_name(ut_mode m) { return name_of(modes, m); }
 const char *ut_visibility_name(ut_visibility v) { return name_of(visibilities, v); }
 const char *ut_path_name(ut_path p) { return name_of(paths, p); }
 const char *ut_view_name(ut_view v) { return name_of(views, v); }
+const char *ut_line_method_name(ut_line_method m) { return name_of(line_methods, m); }
 const char *ut_volume_method_name(ut_volume_method m) { return name_of(vmethods, m); }
 const char *ut_volume_interp_name(ut_volume_interp m) { return name_of(vinterps, m); }
 
@@ -215,6 +220,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.raster.filter) o.raster.filter = UT_FILTER_BOX;
     if (!o.raster.bsp_root) o.raster.bsp_root = UT_BSP_ROOT_FIRST;
     if (!o.raster.aa) o.raster.aa = UT_AA_SAMPLES;
+    if (!o.lines.method) o.lines.method = UT_LINES_APPEL;
     if (!o.fixed.subpixel_bits) o.fixed.subpixel_bits = 8;
     if (!o.fixed.zbits) o.fixed.zbits = 24;
     if (!o.fb.format) o.fb.format = UT_FB_FORMAT_RGBA8;
@@ -249,6 +255,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!(o.lines.offset >= 0) || !isfinite(o.lines.offset))
         return ut__fail(ctx, UT_ERR_RANGE, "render option lines.offset = %g must be >= 0",
                         (double)o.lines.offset);
+    if ((int)o.lines.method < 0 || o.lines.method > UT_LINES_ZBUFFER)
+        return bad(ctx, "lines.method", o.lines.method, "enum");
     if ((int)o.fb.format < 0 || o.fb.format > UT_FB_FORMAT_RGB565)
         return bad(ctx, "fb.format", o.fb.format, "enum");
     if ((int)o.fb.hw < 0 || o.fb.hw > UT_HW_I860) return bad(ctx, "fb.hw", o.fb.hw, "enum");

@@ -61,8 +61,8 @@ static const char *refuse_any(const ut_render_opts *o)
         return "--aa area is for the raster modes unlit, flat and gouraud: ray mode "
                "anti-aliases with --ss N";
     if (o->raster.visibility != UT_VISIBILITY_ZBUFFER && o->mode == UT_MODE_HIDDEN)
-        return "--mode hidden tests its lines against a Z-buffer of the faces: use "
-               "--visibility zbuffer";
+        return "--mode hidden finds its visible lines itself (--lines appel, or zbuffer: "
+               "against a Z-buffer of the faces): use --visibility zbuffer";
     return NULL;
 }
 
@@ -213,7 +213,8 @@ static void plan_raster(const ut_scene *sc, ut__frame *f)
     ut_vec3f bg;
     size_t i;
     bool fixed = o->raster.path == UT_PATH_FIXED;
-    f->faces = o->mode != UT_MODE_WIRE;
+    f->appel = o->mode == UT_MODE_HIDDEN && o->lines.method == UT_LINES_APPEL;
+    f->faces = o->mode != UT_MODE_WIRE && !f->appel;
     f->edges = o->mode == UT_MODE_WIRE || o->mode == UT_MODE_HIDDEN;
     f->order = f->faces && (o->raster.visibility == UT_VISIBILITY_PAINTER ||
                             o->raster.visibility == UT_VISIBILITY_BSP);
@@ -228,9 +229,9 @@ static void plan_raster(const ut_scene *sc, ut__frame *f)
     rd->ss = o->raster.supersample;
     rd->filter = ut__filter_of(o->raster.filter);
     rd->depth_test = f->faces && o->raster.visibility == UT_VISIBILITY_ZBUFFER;
-    rd->tris_depth_only = o->mode == UT_MODE_HIDDEN;
-    rd->lines_depth_test = o->mode == UT_MODE_HIDDEN;
-    if (o->mode == UT_MODE_HIDDEN) {
+    rd->tris_depth_only = o->mode == UT_MODE_HIDDEN && !f->appel;
+    rd->lines_depth_test = o->mode == UT_MODE_HIDDEN && !f->appel;
+    if (o->mode == UT_MODE_HIDDEN && !f->appel) {
         rd->offset_factor = o->lines.offset > 0 ? o->lines.offset : 1.0f;
         rd->offset_units = 4;
     }

@@ -306,6 +306,9 @@ void ut__prep_free(prep *pr)
     ut__keep_give(pr->ctx, &keep_tris, pr->tris, pr->cap_tris * sizeof *pr->tris);
     ut__free(pr->ctx, pr->boxes);
     ut__free(pr->ctx, pr->lines);
+    ut__free(pr->ctx, pr->vec);
+    ut__appel_free(pr);
+    pr->vec = NULL;
     ut__free(pr->ctx, pr->edges.keys);
     ut__free(pr->ctx, pr->edges.used);
     pr->tris = NULL;

@@ -51,6 +51,8 @@ typedef struct ut__prep_counts {
     size_t triangles_in, clipped_away, culled, split, corners_reused;
 } ut__prep_counts;
 
+typedef struct ut__appel ut__appel;
+
 typedef struct prep {
     ut_context     *ctx;
     const ut_scene *sc;
@@ -81,6 +83,10 @@ typedef struct prep {
                                     (ut__raster_boxes) in blocks while they are hot */
     int32_t        *boxes;       /* 4 per triangle of tris[0 .. n_boxed) */
     size_t          n_boxed, cap_boxes;
+    ut__appel      *appel;       /* hidden --lines appel: the screen-space mesh (appel.c) */
+    bool            want_vec;    /* ut_render_lines: the lines kept as vectors in vec too */
+    ut_line2d      *vec;
+    size_t          n_vec, cap_vec;
     ut__raster_imm *imm;         /* immediate drawing: tris holds one block at a time, drawn
                                     and dropped (prepare.c); n_imm counts those drawn */
     size_t          n_imm;
@@ -175,6 +181,17 @@ bool      ut__map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut
 ut_status ut__emit_line(prep *pr, ut_vec3d a, ut_vec3d b, ut_vec3f c, float shade);
 ut_status ut__emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c);
 ut_status ut__emit_curve(prep *pr, const ut__object *o);
+/* lines.c: the depth cue at world point p (1 without --depth-cue). */
+float     ut__line_cue(const prep *pr, ut_vec3d p);
+/* appel.c: a world triangle of colour c, and a world segment (a curve's) to draw, into the
+ * hidden-line mesh; then the visible pieces as lines (and vectors), counted into rs. */
+ut_status ut__appel_add(prep *pr, const ut_vec3d w[3], ut_vec3f c);
+ut_status ut__appel_add_line(prep *pr, ut_vec3d p, ut_vec3d q, ut_vec3f c);
+ut_status ut__appel_finish(prep *pr, ut_raster_stats *rs);
+void      ut__appel_free(prep *pr);
+/* vector.c: a line in px of colour rgba into pr->vec when pr->want_vec (else nothing). */
+ut_status ut__vec_add(prep *pr, double x0, double y0, double x1, double y1,
+                      const float rgba[4]);
 /* shaders.c: the per-sample shaders (ut__shade_fn; user a phong_env). */
 void      ut__phong_shade(const void *user, const ut__rtri *t, const float *a,
                           const float *dadx, const float *dady, float rgba[4]);

@@ -278,6 +278,8 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     case UT_MODE_WIRE:
         return ut__emit_edges(pr, w, front);
     case UT_MODE_HIDDEN:
+        if (pr->f->appel)
+            return ut__appel_add(pr, w, front);
         if ((st = ut__emit_edges(pr, w, front)) != UT_OK)
             return st;
         break;
