@@ -87,6 +87,14 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     }
     jw_int(&w, "order_splits", (unsigned long)rs->raster.order_splits);
     jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
+    if (o->mode == UT_MODE_HIDDEN) {
+        jw_str(&w, "lines", ut_line_method_name(o->lines.method));
+        if (o->lines.method == UT_LINES_APPEL) {
+            jw_int(&w, "contour_edges", (unsigned long)rs->raster.hidden_contour_edges);
+            jw_int(&w, "intersection_lines", (unsigned long)rs->raster.hidden_intersections);
+            jw_int(&w, "qi_recounts", (unsigned long)rs->raster.hidden_recounts);
+        }
+    }
     if (o->mode == UT_MODE_RAY)
         ray_json(&w, o, rs);
     if (o->mode == UT_MODE_VOLUME) {

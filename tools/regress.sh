@@ -31,8 +31,14 @@ cases() {
       echo "$s-$m-t1-8	render scenes/$s.utah -o @.ppm $W --mode $m --threads 1 --target rgba8"
       echo "$s-$m-8	render scenes/$s.utah -o @.ppm $W --mode $m --target rgba8"
     done
+    echo "$s-hidden-zbuffer	render scenes/$s.utah -o @.ppm $W --mode hidden --lines zbuffer"
     echo "$s-info	info scenes/$s.utah"
   done
+  # vector output: Appel's visible segments and the wireframe as SVG text
+  echo "cube-hidden-svg	render scenes/cube.utah -o @.svg $W --mode hidden --depth-cue"
+  echo "demo-hidden-svg	render scenes/demo.utah -o @.svg $W --mode hidden --tess 4"
+  echo "demo-wire-svg	render scenes/demo.utah -o @.svg $W --mode wire --tess 4"
+  echo "no-svg-flat	render scenes/demo.utah -o @.svg $W --mode flat"
   echo "cube-tri	render scenes/cube.tri -o @.ppm $W --mode gouraud"
   echo "obj-spot	render scenes/spot_triangulated.obj -o @.ppm $W --mode phong --target rgba8"
   # the fixed-point path
@@ -99,7 +105,8 @@ cases() {
   done
   echo "demo-persp	render scenes/demo.utah -o @.ppm $W --mode gouraud --perspective-color"
   echo "spot-persp	render scenes/spot.utah -o @.ppm $W --mode gouraud --perspective-color --target rgba8"
-  echo "demo-cue	render scenes/demo.utah -o @.ppm $W --mode hidden --depth-cue --line-offset 2"
+  echo "demo-cue	render scenes/demo.utah -o @.ppm $W --mode hidden --lines zbuffer --depth-cue --line-offset 2"
+  echo "demo-cue-appel	render scenes/demo.utah -o @.ppm $W --mode hidden --depth-cue"
   echo "curves-cue	render scenes/curves.utah -o @.ppm $W --mode wire --depth-cue --tol 0.01"
   echo "demo-xf	render scenes/demo.utah -o @.ppm $W --rotate y:30 --translate 0.5,0,0 --scale 1.2 --shear 0.1,0,0,0,0,0"
   echo "demo-tess4	render scenes/demo.utah -o @.ppm $W --mode gouraud --tess 4"

@@ -10,6 +10,8 @@
 #include <string.h>
 
 #define HL_EPS_Z 1e-12       /* depth: a face is in front when nearer by more than this */
+#define HL_TIE   1e-9        /* relative: a crossing at equal depths, or a piercing on a
+                                face's outline, within this is a tie (counted directly) */
 #define HL_NONE  UINT32_MAX
 
 typedef struct hl_face {
@@ -65,6 +67,7 @@ typedef struct hl {
     uint32_t          tick;
     hl_brk           *brk;
     size_t            n_brk, cap_brk;
+    bool              tie;           /* the line's breakpoints hold a tie */
     ut__hl_out       *out;
 } hl;
 
@@ -363,7 +366,15 @@ static ut_status cross_contour(hl *h, const hl_line *l, const hl_edge *c)
     s = o0 / (o0 - o1);
     zc = c0[2] + s * (c1[2] - c0[2]);
     zl = l->p[2] + t * (l->q[2] - l->p[2]);
-    if (!(zc < zl - HL_EPS_Z) || !(t > 0 && t < 1))
+    if (!(t > 0 && t < 1))
+        return UT_OK;
+    if (fabs(zc - zl) <= HL_TIE * fmax(fabs(zc), fabs(zl)) + HL_EPS_Z) {
+        if (t <= HL_TIE || t >= 1 - HL_TIE)
+            return UT_OK;                /* where l ends: no piece to decide */
+        h->tie = true;                   /* l meets c in space: which side is a guess */
+        return add_brk(h, t, 0);
+    }
+    if (!(zc < zl))
         return UT_OK;
     return add_brk(h, t, q0 < 0 ? c->weight : -c->weight);
 }
@@ -387,6 +398,15 @@ static ut_status pierce(hl *h, const hl_line *l, const hl_face *f)
         return UT_OK;
     for (k = 0; k < 3; k++)
         p[k] = l->p[k] + t * (l->q[k] - l->p[k]);
+    for (k = 0; k < 3; k++) {            /* on the outline: a tie */
+        const double *u = vtx(h, f->v[(k + 1) % 3]), *v = vtx(h, f->v[(k + 2) % 3]);
+        if (fabs(orient(u, v, p)) <= HL_TIE * fabs(f->area2)) {
+            if (t <= HL_TIE || t >= 1 - HL_TIE)
+                return UT_OK;
+            h->tie = true;
+            return add_brk(h, t, 0);
+        }
+    }
     if (!face_holds(h, f, p, &z))
         return UT_OK;
     return add_brk(h, t, d[0] < 0 ? 1 : -1);
@@ -405,6 +425,7 @@ static ut_status breakpoints(hl *h, const hl_line *l)
     int box[4], x, y;
     ut_status st = UT_OK;
     h->n_brk = 0;
+    h->tie = false;
     if (++h->tick == 0) {
         memset(h->stamp_f, 0, h->in->n_tri * sizeof *h->stamp_f);
         memset(h->stamp_c, 0, (h->n_contour ? h->n_contour : 1) * sizeof *h->stamp_c);
@@ -464,7 +485,7 @@ static ut_status emit(hl *h, const hl_line *l, uint32_t src, double t0, double t
 static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
 {
     size_t n, i, best = 0;
-    int *qi, base, bad = 0;
+    int *qi, base, bad;
     ut_status st;
     double run0 = -1;
     if ((st = breakpoints(h, l)) != UT_OK)
@@ -486,6 +507,7 @@ static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
         qi[i] = qi[i - 1] + h->brk[i - 1].d;
     for (i = best; i-- > 0;)
         qi[i] = qi[i + 1] - h->brk[i].d;
+    bad = h->tie;
     for (i = 0; i < n; i++)
         bad |= qi[i] < 0;
     if (n > 1) {

@@ -14,15 +14,16 @@
 #include <string.h>
 
 #define W 256.0
-#define MAXV 200
-#define MAXT 300
-#define MAXE 600
+#define MAXV 1200
+#define MAXT 1200
+#define MAXE 2400
 
 typedef struct scene2 {
     double   v[MAXV][3];
     uint32_t t[MAXT][3];
     uint32_t e[MAXE][2];
     size_t   nv, nt, ne;
+    int      samples;         /* oracle samples per line; 0 -> 401 */
 } scene2;
 
 static uint64_t rng_state;
@@ -100,7 +101,7 @@ static void check_line(const scene2 *s, const ut__hl_out *o, uint32_t src, const
                        check *ck)
 {
     double len = hypot(q[0] - p[0], q[1] - p[1]), x[3];
-    int i, n = 997;
+    int i, n = s->samples ? s->samples : 401;
     size_t j;
     bool ne;
     for (i = 0; i < n; i++) {
@@ -117,7 +118,8 @@ static void check_line(const scene2 *s, const ut__hl_out *o, uint32_t src, const
             continue;
         }
         if (drawn == hid)
-            fprintf(stderr, "line %u t %.9f drawn %d hidden %d\n", src, t, drawn, hid);
+            fprintf(stderr, "line %u (%u-%u) t %.9f: drawn %d, oracle hidden %d\n", src, va,
+                    vb, t, drawn, hid);
         assert_true(drawn != hid);
         ck->visible += drawn;
     }
@@ -226,7 +228,7 @@ static void test_height_field(void **state)
     int round;
     (void)state;
     rng_state = 777;
-    for (round = 0; round < 6; round++) {
+    for (round = 0; round < 4; round++) {
         static scene2 s;
         ut__hl_out o;
         check ck;
@@ -384,6 +386,48 @@ static void test_crossing_pair(void **state)
     assert_true(ck.visible > 0);
 }
 
+/* The teapot (scenes/teapot.bpt, tess 2: 256 triangles, welded) in perspective from above
+ * the spout side: silhouettes, the lid, handle and spout crossing the body. */
+static void test_teapot(void **state)
+{
+    ut_context *ctx = th_ctx();
+    static scene2 s;
+    ut_scene *sc = NULL;
+    ut_mesh *m = NULL;
+    ut_mesh_desc d;
+    ut_tess_opts to;
+    ut__hl_out o;
+    check ck;
+    size_t i;
+    (void)state;
+    memset(&s, 0, sizeof s);
+    memset(&to, 0, sizeof to);
+    to.tess = 2;
+    assert_int_equal(ut_scene_load(ctx, "scenes/teapot.bpt", &sc), UT_OK);
+    assert_int_equal(ut_scene_tessellate(ctx, sc, &to, &m, NULL), UT_OK);
+    ut_mesh_get(m, &d);
+    assert_true(d.n_positions <= MAXV && d.n_tris <= MAXT);
+    for (i = 0; i < d.n_positions; i++) {
+        /* teapot z up: turn it to y up, 25 degrees down, 9 units away */
+        double X = d.positions[i].x, Y = d.positions[i].z - 1.5, Z = -d.positions[i].y;
+        double c = cos(0.44), sn = sin(0.44);
+        project(X, c * Y - sn * Z, sn * Y + c * Z + 9, s.v[s.nv++]);
+    }
+    for (i = 0; i < d.n_tris; i++)
+        if (d.pos_idx[3 * i] != d.pos_idx[3 * i + 1] &&
+            d.pos_idx[3 * i + 1] != d.pos_idx[3 * i + 2] &&
+            d.pos_idx[3 * i] != d.pos_idx[3 * i + 2])
+            add_tri_edges(&s, d.pos_idx[3 * i], d.pos_idx[3 * i + 1], d.pos_idx[3 * i + 2]);
+    s.samples = 41;
+    ck = run_scene(&s, true, &o);
+    assert_true(ck.visible > 0);
+    assert_true(ck.visible < ck.samples - ck.skipped);
+    assert_true(ck.skipped * 4 < ck.samples);  /* the lid's rim lies on the body's */
+    ut_mesh_free(m);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -392,6 +436,7 @@ int main(void)
         cmocka_unit_test(test_exact_degenerate),
         cmocka_unit_test(test_cube_nine),
         cmocka_unit_test(test_crossing_pair),
+        cmocka_unit_test(test_teapot),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -446,6 +446,7 @@ static void test_wide_rows_identical(void **state)
                              "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess %d\n"
                              "rotate x -90\ninclude scenes/teapot.bpt\n", tess[t]);
                     o.mode = modes[m];
+                    o.lines.method = UT_LINES_ZBUFFER;    /* hidden: depth-only triangles */
                     o.raster.visibility = v ? UT_VISIBILITY_PAINTER : UT_VISIBILITY_ZBUFFER;
                     o.threads = th;
                     assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
