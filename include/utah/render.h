@@ -194,7 +194,8 @@ typedef struct ut_line_set {
  * clipped, ends in float precision as the rasterizer gets them) and --mode hidden with
  * --lines appel (the visible pieces, ends in double).  Other modes, and hidden with --lines
  * zbuffer (whose visibility is decided per pixel), give UT_ERR_UNSUPPORTED saying which
- * work.  On failure *out is zeroed. */
+ * work; so do --path ref, --engine cl, --hw, --aa area and a region.  opts may be NULL
+ * (the scene's settings).  On failure *out is zeroed. */
 ut_status ut_render_lines(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
                           ut_line_set *out);
 void      ut_line_set_free(ut_context *ctx, ut_line_set *s);     /* NULL-safe; zeroes *s */

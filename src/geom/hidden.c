@@ -68,6 +68,8 @@ typedef struct hl {
     hl_brk           *brk;
     size_t            n_brk, cap_brk;
     bool              tie;           /* the line's breakpoints hold a tie */
+    int              *qi;            /* QI of each piece of the line */
+    size_t            cap_qi;
     ut__hl_out       *out;
 } hl;
 
@@ -491,8 +493,9 @@ static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
     if ((st = breakpoints(h, l)) != UT_OK)
         return st;
     n = h->n_brk + 1;                            /* pieces */
-    if (!(qi = ut__calloc(h->ctx, n, sizeof *qi)))
+    if (ut__grow(h->ctx, (void **)&h->qi, &h->cap_qi, n, sizeof *h->qi) != UT_OK)
         return ut__nomem(h->ctx, "the hidden-line pieces");
+    qi = h->qi;
     for (i = 0; i < n; i++) {
         double a = i ? h->brk[i - 1].t : 0, b = i < h->n_brk ? h->brk[i].t : 1;
         double besta = best ? h->brk[best - 1].t : 0;
@@ -531,7 +534,6 @@ static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
     }
     if (st == UT_OK && run0 >= 0)
         st = emit(h, l, src, run0, 1);
-    ut__free(h->ctx, qi);
     return st;
 }
 
@@ -733,6 +735,7 @@ ut_status ut__hidden_lines(ut_context *ctx, const ut__hl_in *in, ut__hl_out *out
     ut__free(ctx, h.stamp_f);
     ut__free(ctx, h.stamp_c);
     ut__free(ctx, h.brk);
+    ut__free(ctx, h.qi);
     if (st != UT_OK)
         ut__hl_out_free(ctx, out);
     return st;

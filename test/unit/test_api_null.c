@@ -419,6 +419,46 @@ static void test_render(void **state)
     ut_context_destroy(ctx);
 }
 
+static void test_render_lines_null(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "a.utah", scene_text);
+    ut_render_opts o;
+    ut_line_set ls;
+    ut_line_method m = UT_LINES_ZBUFFER;
+    char path[256];
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.width = o.height = 8;
+    o.mode = UT_MODE_HIDDEN;
+    assert_int_equal(ut_render_lines(NULL, sc, &o, &ls), UT_ERR_ARG);
+    assert_true(all_zero(&ls, sizeof ls));
+    assert_int_equal(ut_render_lines(ctx, NULL, &o, &ls), UT_ERR_ARG);
+    assert_int_equal(ut_render_lines(ctx, sc, &o, NULL), UT_ERR_ARG);
+    /* opts NULL: the scene's mode, flat here, which has no lines */
+    assert_int_equal(ut_render_lines(ctx, sc, NULL, &ls), UT_ERR_UNSUPPORTED);
+    assert_true(all_zero(&ls, sizeof ls));
+    assert_int_equal(ut_render_lines(ctx, sc, &o, &ls), UT_OK);
+    assert_true(ls.n > 0 && ls.lines && ls.width == 8);
+    snprintf(path, sizeof path, "%s/null-lines.svg", getenv("UT_TEST_TMP") ? getenv("UT_TEST_TMP")
+                                                                           : "/tmp");
+    assert_int_equal(ut_line_set_write_svg(NULL, &ls, path, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_line_set_write_svg(ctx, NULL, path, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_line_set_write_svg(ctx, &ls, NULL, NULL), UT_ERR_ARG);
+    assert_int_equal(ut_line_set_write_svg(ctx, &ls, path, NULL), UT_OK);  /* opts may be NULL */
+    unlink(path);
+    ut_line_set_free(ctx, &ls);
+    assert_true(all_zero(&ls, sizeof ls));
+    ut_line_set_free(ctx, NULL);
+    assert_false(ut_line_method_parse(NULL, &m));
+    assert_false(ut_line_method_parse("appel", NULL));
+    assert_int_equal(m, UT_LINES_ZBUFFER);
+    assert_true(ut_line_method_parse("appel", &m) && m == UT_LINES_APPEL);
+    assert_string_equal(ut_line_method_name(UT_LINES_ZBUFFER), "zbuffer");
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_cl_devices(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -511,6 +551,7 @@ int main(void)
         cmocka_unit_test(test_scene_query),
         cmocka_unit_test(test_parse),
         cmocka_unit_test(test_render),
+        cmocka_unit_test(test_render_lines_null),
         cmocka_unit_test(test_cl_devices),
         cmocka_unit_test(test_hw),
         cmocka_unit_test(test_geom),
