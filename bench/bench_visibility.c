@@ -5,9 +5,16 @@
  * path's double-precision geometry its Z-buffer, the scan-line method and Warnock's (with
  * the scratch each allocates).  Each row: median,
  * min and max ms per frame (bench/bench.h), Mtriangles/s of input, and the error against the
- * Z-buffer image: the percentage of pixels differing (ut_image_diff's pixels_differing). */
+ * Z-buffer image: the percentage of pixels differing (ut_image_diff's pixels_differing).
+ * Hidden lines: Appel's method (--lines appel) against the Z-buffer method (--lines
+ * zbuffer) on the cube and the teapot at --tess 4, 12 and 40 (about 1k, 9k and 100k
+ * triangles), error = % pixels differing between the two images; and Appel's core
+ * (ut__hidden_lines) on random scenes of 10 and 40 triangles against a brute-force oracle
+ * (every face tested at 2001 samples per line), error = % samples misclassified. */
 #include "bench.h"
 #include "utah.h"
+#include "geom/geom.h"
+#include <math.h>
 
 typedef struct method { const char *name; ut_visibility vis; int heuristic; bool ref; } method;
 
@@ -20,6 +27,179 @@ static const method methods[] = {
     { "scanline", UT_VISIBILITY_SCANLINE, 0, false },
     { "warnock", UT_VISIBILITY_WARNOCK, 0, false },
 };
+
+/* ---- hidden lines ---- */
+
+typedef struct rscene {
+    double   v[120][3];
+    uint32_t t[40][3], e[120][2];
+    size_t   nt;
+} rscene;
+
+static uint64_t rs_next(uint64_t *s)
+{
+    *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+    return *s >> 11;
+}
+
+/* n random triangles in front of the eye, projected onto 256 x 256 px, depth -1/Z. */
+static void rs_make(rscene *r, size_t n, uint64_t seed)
+{
+    size_t i;
+    int k;
+    r->nt = n;
+    for (i = 0; i < n; i++) {
+        double c[3];
+        for (k = 0; k < 3; k++)
+            c[k] = (double)rs_next(&seed) / 9007199254740992.0 * 2 - 1;
+        for (k = 0; k < 3; k++) {
+            double *p = r->v[3 * i + (size_t)k], d[3];
+            int j;
+            for (j = 0; j < 3; j++)
+                d[j] = c[j] + (double)rs_next(&seed) / 9007199254740992.0 - 0.5;
+            d[2] += 5;
+            p[0] = 128 + 200 * d[0] / d[2];
+            p[1] = 128 - 200 * d[1] / d[2];
+            p[2] = -1 / d[2];
+            r->t[i][k] = (uint32_t)(3 * i + (size_t)k);
+            r->e[3 * i + (size_t)k][0] = (uint32_t)(3 * i + (size_t)k);
+            r->e[3 * i + (size_t)k][1] = (uint32_t)(3 * i + (size_t)(k + 1) % 3);
+        }
+    }
+}
+
+/* Is point x of a line of face `own` behind another face of r (strictly inside it)? */
+static bool rs_hidden(const rscene *r, size_t own, const double x[3])
+{
+    size_t i;
+    for (i = 0; i < r->nt; i++) {
+        const double *a = r->v[r->t[i][0]], *b = r->v[r->t[i][1]], *c = r->v[r->t[i][2]];
+        double A = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]), w[3];
+        if (i == own || A == 0)
+            continue;
+        w[0] = ((b[0] - x[0]) * (c[1] - x[1]) - (b[1] - x[1]) * (c[0] - x[0])) / A;
+        w[1] = ((c[0] - x[0]) * (a[1] - x[1]) - (c[1] - x[1]) * (a[0] - x[0])) / A;
+        w[2] = 1 - w[0] - w[1];
+        if (w[0] > 0 && w[1] > 0 && w[2] > 0 &&
+            w[0] * a[2] + w[1] * b[2] + w[2] * c[2] < x[2] - 1e-12)
+            return true;
+    }
+    return false;
+}
+
+/* Percentage of the mesh-edge samples where out's pieces and the oracle disagree. */
+static double rs_error(const rscene *r, const ut__hl_out *o)
+{
+    size_t e, j, bad = 0, n = 0;
+    int i;
+    for (e = 0; e < 3 * r->nt; e++)
+        for (i = 0; i < 2001; i++) {
+            double t = (i + 0.5) / 2001, x[3];
+            const double *p = r->v[r->e[e][0]], *q = r->v[r->e[e][1]];
+            bool drawn = false;
+            int k;
+            for (k = 0; k < 3; k++)
+                x[k] = p[k] + t * (q[k] - p[k]);
+            for (j = 0; j < o->n; j++)
+                drawn |= o->seg[j].src == e && o->seg[j].t[0] <= t && t <= o->seg[j].t[1];
+            bad += drawn == rs_hidden(r, e / 3, x);
+            n++;
+        }
+    return 100.0 * (double)bad / (double)n;
+}
+
+static int bench_hidden_oracle(bench_ctx *b, ut_context *ctx)
+{
+    static rscene r;
+    static const size_t sizes[2] = { 10, 40 };
+    int si, rep;
+    for (si = 0; si < 2; si++) {
+        ut__hl_in in;
+        ut__hl_out o;
+        double t[64], err;
+        char label[64];
+        rs_make(&r, sizes[si], 99 + (uint64_t)si);
+        memset(&in, 0, sizeof in);
+        in.v = (const double (*)[3])r.v;
+        in.n_v = 3 * r.nt;
+        in.tri = (const uint32_t (*)[3])r.t;
+        in.n_tri = r.nt;
+        in.edge = (const uint32_t (*)[2])r.e;
+        in.n_edge = 3 * r.nt;
+        in.width = in.height = 256;
+        in.no_intersections = true;          /* the oracle checks the mesh edges */
+        for (rep = 0; rep < b->reps && rep < 64; rep++) {
+            double t0 = bench_now_ms();
+            if (ut__hidden_lines(ctx, &in, &o) != UT_OK)
+                return 1;
+            t[rep] = bench_now_ms() - t0;
+            if (rep + 1 < b->reps && rep + 1 < 64)
+                ut__hl_out_free(ctx, &o);
+        }
+        err = rs_error(&r, &o);
+        ut__hl_out_free(ctx, &o);
+        snprintf(label, sizeof label, "appel core, %lu random tri (oracle)",
+                 (unsigned long)r.nt);
+        bench_row(b, "visibility", label, bench_stats(t, rep), (double)r.nt / 1e6, "Mtri/s",
+                  err, "% samples");
+    }
+    return 0;
+}
+
+/* --mode hidden, appel against zbuffer, at 512 x 384 on one thread. */
+static int bench_hidden(bench_ctx *b, ut_context *ctx, ut_scene *cube, ut_scene *teapot)
+{
+    enum { W = 512, H = 384 };
+    static const int tess[4] = { 0, 4, 12, 40 };
+    ut_image *img[2] = { NULL, NULL };
+    int ti, mi;
+    if (ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img[0]) != UT_OK ||
+        ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img[1]) != UT_OK)
+        return 1;
+    bench_header("hidden lines: --mode hidden 512x384, 1 thread; error = % pixels appel != "
+                 "zbuffer");
+    for (ti = 0; ti < 4; ti++)
+        for (mi = 1; mi >= 0; mi--) {        /* zbuffer first: appel's reference */
+            ut_render_opts o;
+            ut_render_stats rs;
+            double t[64], err = -1;
+            char label[80];
+            int r;
+            memset(&o, 0, sizeof o);
+            o.width = W;
+            o.height = H;
+            o.mode = UT_MODE_HIDDEN;
+            o.tess.n = tess[ti];
+            o.threads = 1;
+            o.lines.method = mi ? UT_LINES_ZBUFFER : UT_LINES_APPEL;
+            for (r = 0; r < b->reps && r < 64; r++) {
+                double t0 = bench_now_ms();
+                if (ut_render(ctx, ti ? teapot : cube, &o, img[mi], &rs) != UT_OK) {
+                    printf("visibility: FAILED: %s\n", ut_last_error(ctx));
+                    return 1;
+                }
+                t[r] = bench_now_ms() - t0;
+            }
+            if (!mi) {
+                ut_diff d;
+                if (ut_image_diff(img[1], img[0], &d) != UT_OK)
+                    return 1;
+                err = 100.0 * (double)d.pixels_differing / ((double)W * H);
+            }
+            snprintf(label, sizeof label, "%s %lu tri %s", ti ? "teapot" : "cube",
+                     (unsigned long)rs.raster.triangles_in, mi ? "zbuffer" : "appel");
+            if (!mi)
+                snprintf(label + strlen(label), sizeof label - strlen(label),
+                         " (%lu contour, %lu isect)",
+                         (unsigned long)rs.raster.hidden_contour_edges,
+                         (unsigned long)rs.raster.hidden_intersections);
+            bench_row(b, "visibility", label, bench_stats(t, r),
+                      (double)rs.raster.triangles_in / 1e6, "Mtri/s", err, "% px");
+        }
+    ut_image_free(img[0]);
+    ut_image_free(img[1]);
+    return 0;
+}
 
 int main(int argc, char **argv)
 {
@@ -99,7 +279,16 @@ int main(int argc, char **argv)
         }
     ut_image_free(ref);
     ut_image_free(img);
-    ut_scene_free(sc);
-    ut_context_destroy(ctx);
-    return 0;
+    {
+        ut_scene *cube = NULL;
+        int rc = 0;
+        if (ut_scene_load(ctx, "scenes/cube.utah", &cube) != UT_OK)
+            printf("hidden lines: skipped: %s\n", ut_last_error(ctx));
+        else
+            rc = bench_hidden(&b, ctx, cube, sc) || bench_hidden_oracle(&b, ctx);
+        ut_scene_free(cube);
+        ut_scene_free(sc);
+        ut_context_destroy(ctx);
+        return rc;
+    }
 }
