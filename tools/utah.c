@@ -86,7 +86,8 @@ static const char exit_text[] =
 /* utah CMD --help: the command's usage, and the options it takes. */
 static const struct { const char *cmd, *text; bool options; } help_text[] = {
     { "render", "usage: utah render SCENE -o OUT [options]\n"
-                "  render SCENE to OUT (.png .exr .ppm .rgbx, by extension; .svg: wire, hidden)\n", true },
+                "  render SCENE to OUT (.png .exr .ppm .rgbx, by extension; .svg: the lines\n"
+                "  of --mode wire and hidden)\n", true },
     { "info", "usage: utah info SCENE [options]\n"
               "  what SCENE holds and what a render with these options models\n"
               "usage: utah info --devices\n"

@@ -116,22 +116,35 @@ static void box_of(const hl_grid *g, const double *const *p, int np, int box[4])
     box[3] = cell_of(g, hi[1], true);
 }
 
-/* The grid of n items with cell boxes from boxes (4 ints each, item stride `stride` ints). */
-static ut_status grid_fill(hl *h, hl_grid *g, size_t n, const int *boxes, size_t stride)
+/* Each item's cells: counted into start[cell + 1] (ids NULL), or its id placed at
+ * start[cell]++. */
+static void grid_pass(hl_grid *g, size_t n, const int *boxes, size_t stride, uint32_t *ids)
 {
-    size_t i, total = 0;
+    size_t i;
     int x, y;
-    g->start = ut__calloc(h->ctx, (size_t)g->cells + 1, sizeof *g->start);
-    if (!g->start)
-        return ut__nomem(h->ctx, "the hidden-line grid");
     for (i = 0; i < n; i++) {
         const int *b = boxes + i * stride;
         if (b[0] < 0)
             continue;
         for (y = b[1]; y <= b[3]; y++)
-            for (x = b[0]; x <= b[2]; x++)
-                g->start[y * g->n + x + 1]++;
+            for (x = b[0]; x <= b[2]; x++) {
+                if (ids)
+                    ids[g->start[y * g->n + x]++] = (uint32_t)i;
+                else
+                    g->start[y * g->n + x + 1]++;
+            }
     }
+}
+
+/* The grid of n items with cell boxes from boxes (4 ints each, item stride `stride` ints). */
+static ut_status grid_fill(hl *h, hl_grid *g, size_t n, const int *boxes, size_t stride)
+{
+    size_t total = 0;
+    int x;
+    g->start = ut__calloc(h->ctx, (size_t)g->cells + 1, sizeof *g->start);
+    if (!g->start)
+        return ut__nomem(h->ctx, "the hidden-line grid");
+    grid_pass(g, n, boxes, stride, NULL);
     for (x = 0; x < g->cells; x++) {
         total += g->start[x + 1];
         if (total > UINT32_MAX)
@@ -140,14 +153,7 @@ static ut_status grid_fill(hl *h, hl_grid *g, size_t n, const int *boxes, size_t
     }
     if (!(g->ids = ut__calloc(h->ctx, total ? total : 1, sizeof *g->ids)))
         return ut__nomem(h->ctx, "the hidden-line grid");
-    for (i = 0; i < n; i++) {
-        const int *b = boxes + i * stride;
-        if (b[0] < 0)
-            continue;
-        for (y = b[1]; y <= b[3]; y++)
-            for (x = b[0]; x <= b[2]; x++)
-                g->ids[g->start[y * g->n + x]++] = (uint32_t)i;
-    }
+    grid_pass(g, n, boxes, stride, g->ids);
     for (x = g->cells; x > 0; x--)
         g->start[x] = g->start[x - 1];
     g->start[0] = 0;

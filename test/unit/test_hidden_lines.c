@@ -145,12 +145,9 @@ static void check_line(const scene2 *s, const ut__hl_out *o, uint32_t src, const
     }
 }
 
-static check run_scene(const scene2 *s, bool isect, ut__hl_out *o)
+static ut__hl_in input_of(const scene2 *s, bool isect)
 {
-    ut_context *ctx = th_ctx();
     ut__hl_in in;
-    check ck = { 0, 0, 0, 0, 0 };
-    size_t i;
     memset(&in, 0, sizeof in);
     in.v = (const double (*)[3])s->v;
     in.n_v = s->nv;
@@ -160,6 +157,16 @@ static check run_scene(const scene2 *s, bool isect, ut__hl_out *o)
     in.n_edge = s->ne;
     in.width = in.height = W;
     in.no_intersections = !isect;
+    return in;
+}
+
+static check run_scene(const scene2 *s, bool isect, ut__hl_out *o)
+{
+    ut_context *ctx = th_ctx();
+    ut__hl_in in;
+    check ck = { 0, 0, 0, 0, 0 };
+    size_t i;
+    in = input_of(s, isect);
     assert_int_equal(ut__hidden_lines(ctx, &in, o), UT_OK);
     for (i = 0; i < s->ne; i++)
         check_line(s, o, (uint32_t)i, s->v[s->e[i][0]], s->v[s->e[i][1]], s->e[i][0],
@@ -320,14 +327,7 @@ static void test_cube_nine(void **state)
         s.e[i][1] = (uint32_t)cube_edges[i][1];
     }
     s.ne = 12;
-    memset(&in, 0, sizeof in);
-    in.v = (const double (*)[3])s.v;
-    in.n_v = s.nv;
-    in.tri = (const uint32_t (*)[3])s.t;
-    in.n_tri = s.nt;
-    in.edge = (const uint32_t (*)[2])s.e;
-    in.n_edge = s.ne;
-    in.width = in.height = W;
+    in = input_of(&s, true);
     assert_int_equal(ut__hidden_lines(ctx, &in, &o), UT_OK);
     for (i = 0; i < (int)o.n; i++)
         full += o.seg[i].t[0] == 0 && o.seg[i].t[1] == 1;
@@ -363,14 +363,7 @@ static void test_crossing_pair(void **state)
     s.nv = 6;
     add_tri_edges(&s, 0, 1, 2);
     add_tri_edges(&s, 3, 4, 5);
-    memset(&in, 0, sizeof in);
-    in.v = (const double (*)[3])s.v;
-    in.n_v = s.nv;
-    in.tri = (const uint32_t (*)[3])s.t;
-    in.n_tri = s.nt;
-    in.edge = (const uint32_t (*)[2])s.e;
-    in.n_edge = s.ne;
-    in.width = in.height = W;
+    in = input_of(&s, true);
     assert_int_equal(ut__hidden_lines(ctx, &in, &o), UT_OK);
     assert_int_equal(o.n_isect, 1);
     lo = fmin(o.isect[0].p[0][0], o.isect[0].p[1][0]);
