@@ -195,6 +195,8 @@ static bool show_progress(void *user, double f)
 
 /* Load (at time t), set up and render the scene into k; the scene and image of a frame
  * before are reused when its numbers read neither clock nor frame. */
+#define DRAWN_SVG (-2)                     /* draw's answer: the SVG is written */
+
 /* -o OUT.svg: the lines as vectors (ut_render_lines), written at once; only the line modes
  * (exit 2 naming them otherwise). */
 static int draw_svg(ut_context *ctx, cli *c, frame_keep *k, ut_render_stats *rs)
@@ -217,7 +219,7 @@ static int draw_svg(ut_context *ctx, cli *c, frame_keep *k, ut_render_stats *rs)
     st = ut_line_set_write_svg(ctx, &ls, c->out, &c->w);
     rs->raster.lines_drawn = ls.n;
     ut_line_set_free(ctx, &ls);
-    return st != UT_OK ? fail(ctx, st) : -1;
+    return st != UT_OK ? fail(ctx, st) : DRAWN_SVG;
 }
 
 static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
@@ -227,7 +229,7 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
     ut_render_plan plan;
     ut_status st;
     int rc;
-    if (k->sc) {
+    if (k->sc && k->img) {
         ut_scene_get_info(k->sc, &inf);
         if (!inf.animated) {
             memset(rs, 0, sizeof *rs);
@@ -315,7 +317,7 @@ int render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k)
     }
     if ((rc = draw(ctx, c, t, k, &rs, &t_parse, verbose, &ps)) > 0)
         return rc;
-    if (rc < 0)                            /* written as SVG */
+    if (rc == DRAWN_SVG)                   /* written already */
         return 0;
     t_write = now_ms();
     c->w.temp_fn = cli_temp_hook;          /* a signal mid-write removes the temporary */

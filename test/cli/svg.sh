@@ -12,6 +12,9 @@ expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/w.svg" --mode wire
 [ "$(count "$T/w.svg")" -eq 18 ] || { echo "FAIL: wire cube: $(count "$T/w.svg") lines, expected 18"; fails=$((fails + 1)); }
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/h2.svg" --mode hidden --threads 1
 cmp -s "$T/h.svg" "$T/h2.svg" || { echo "FAIL: SVG text differs between runs"; fails=$((fails + 1)); }
+# a still scene's frames: each written, each the same text
+expect_exit 0 "$UTAH" render scenes/cube.utah --frames 0-1 -o "$T/s%d.svg" --mode hidden
+cmp -s "$T/s0.svg" "$T/h.svg" && cmp -s "$T/s1.svg" "$T/h.svg" || { echo "FAIL: SVG frames"; fails=$((fails + 1)); }
 # depth cue: the same lines, dimmer with distance, never below a quarter of the colour
 expect_exit 0 "$UTAH" render scenes/cube.utah -o "$T/c.svg" --mode hidden --depth-cue
 [ "$(count "$T/c.svg")" -eq 12 ] || { echo "FAIL: cued cube lines"; fails=$((fails + 1)); }
