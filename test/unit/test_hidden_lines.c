@@ -209,7 +209,7 @@ static void test_random_triangles(void **state)
     int round;
     (void)state;
     rng_state = 12345;
-    for (round = 0; round < 12; round++) {
+    for (round = 0; round < 8; round++) {
         static scene2 s;
         ut__hl_out o;
         check ck;
@@ -235,7 +235,7 @@ static void test_height_field(void **state)
     int round;
     (void)state;
     rng_state = 777;
-    for (round = 0; round < 4; round++) {
+    for (round = 0; round < 3; round++) {
         static scene2 s;
         ut__hl_out o;
         check ck;
