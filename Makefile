@@ -104,7 +104,7 @@ ALL_LDFLAGS := $(SANFLAGS) $(LDFLAGS)
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 # The OpenCL kernels, embedded as byte arrays (tools/embed.sh): a static link needs no files.
-CL_KERNELS := kernels/zbuf.cl kernels/ray.cl
+CL_KERNELS := kernels/zbuf.cl kernels/ray.cl kernels/volume.cl
 ifneq ($(filter cl,$(FEATURES)),)
 LIB_OBJ  += $(BUILD)/obj/gen/cl_sources.o
 endif
@@ -137,7 +137,8 @@ $(BUILD)/obj/%.o: %.c $(STAMP)
 $(BUILD)/gen/cl_sources.c: $(CL_KERNELS) tools/embed.sh
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  EMBED   $(CL_KERNELS)")
-	$(Q)sh tools/embed.sh $@ zbuf=kernels/zbuf.cl ray=kernels/ray.cl
+	$(Q)sh tools/embed.sh $@ zbuf=kernels/zbuf.cl ray=kernels/ray.cl \
+	    volume=kernels/volume.cl
 # (cl_sources.c.d: the shared headers the kernels include, written by embed.sh)
 -include $(BUILD)/gen/cl_sources.c.d
 $(BUILD)/obj/gen/cl_sources.o: $(BUILD)/gen/cl_sources.c $(STAMP)

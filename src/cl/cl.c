@@ -317,12 +317,14 @@ cl_device_id ut__cl_device(const ut__cl *cl) { return cl->device; }
 
 static const char *prog_name(ut__cl_prog which)
 {
-    return which == UT__CL_PROG_ZBUF ? "zbuf" : "ray";
+    return which == UT__CL_PROG_ZBUF ? "zbuf" : which == UT__CL_PROG_RAY ? "ray" : "volume";
 }
 
 static const char *prog_source(ut__cl_prog which)
 {
-    return which == UT__CL_PROG_ZBUF ? ut__cl_src_zbuf : ut__cl_src_ray;
+    return which == UT__CL_PROG_ZBUF ? ut__cl_src_zbuf
+           : which == UT__CL_PROG_RAY ? ut__cl_src_ray
+                                      : ut__cl_src_volume;
 }
 
 #define BUILD_OPTIONS "-cl-std=CL1.2"

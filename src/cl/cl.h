@@ -18,8 +18,10 @@
 typedef struct ut__cl ut__cl;
 #define UT__CL_KEEP 4     /* slots kept across renders (ut__cl_arena, ut__cl_keep) */
 
-/* The embedded programs: kernels/zbuf.cl and kernels/ray.cl. */
-typedef enum ut__cl_prog { UT__CL_PROG_ZBUF = 0, UT__CL_PROG_RAY, UT__CL_PROGS } ut__cl_prog;
+/* The embedded programs: kernels/zbuf.cl, kernels/ray.cl and kernels/volume.cl. */
+typedef enum ut__cl_prog {
+    UT__CL_PROG_ZBUF = 0, UT__CL_PROG_RAY, UT__CL_PROG_VOLUME, UT__CL_PROGS
+} ut__cl_prog;
 
 /* Timings and cache use of one render on the OpenCL engine (into ut_render_stats). */
 typedef struct ut__cl_times {
@@ -52,11 +54,18 @@ const char *ut__cl_test_last_kernel(const ut__cl *cl);
 /* Embedded sources (generated; each starts with a #line directive naming its file). */
 extern const char ut__cl_src_zbuf[];
 extern const char ut__cl_src_ray[];
+extern const char ut__cl_src_volume[];
 
 /* ut_render's OpenCL paths: the Z-buffer kernels (cl_raster.c) are reached through
  * ut__raster_draw's description; the ray tracer (cl_ray.c) as ut__render_ray. */
 ut_status ut__cl_render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,
                             ut_image *img, ut_ray_stats *stats, ut__report *rep);
+/* The volume ray caster (cl_volume.c), as ut__volume_render for volumes without geometry
+ * and every method but splatting (else UT_ERR_UNSUPPORTED saying so). */
+struct ut__vol_desc;
+ut_status ut__cl_render_volume(ut_context *ctx, const ut_scene *sc,
+                               const struct ut__vol_desc *d, ut_image *img,
+                               ut_volume_stats *stats, ut__report *rep);
 
 /* The float path's phong shading for the kernel: the viewer (orthographic: along view_dir;
  * else from eye) and the frame's lighting records (src/shade). */

@@ -95,6 +95,9 @@ ut_status ut__render_volume(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     d.ref = f->o.raster.path == UT_PATH_REF;
     d.alpha = f->o.alpha;
     d.progress = f->o.progress;
+    d.cl_device = f->o.engine.cl_device;
+    if (f->o.engine.kind == UT_ENGINE_CL)
+        return ut__cl_render_volume(ctx, sc, &d, img, &stats->volume, rep);
     return ut__volume_render(ctx, sc, &d, img, &stats->volume, rep);
 }
 

@@ -35,7 +35,8 @@ static const char *refuse_cl(const ut_render_opts *o)
     if (o->fb.hw != UT_HW_NONE)
         return "--hw models run on --engine cpu (their span hooks and interleaves are C)";
     if (o->mode == UT_MODE_VOLUME)
-        return "--mode volume runs on --engine cpu (there is no OpenCL volume kernel yet)";
+        return o->volume.method == UT_VOLUME_SPLAT ? "--volume splat runs on --engine cpu"
+                                                   : NULL;
     if (o->mode == UT_MODE_RAY)
         return o->ray.accel != UT_ACCEL_BVH
                    ? "--engine cl traces a BVH: use --accel bvh (the default) or --engine cpu"
@@ -158,6 +159,7 @@ static const ut__renderer renderers[] = {
     { "ray", UT_ENGINE_CPU, refuse_nothing, ut__render_ray_cpu },
     { "ray", UT_ENGINE_CL, refuse_nothing, ut__render_ray_cl },
     { "volume", UT_ENGINE_CPU, refuse_volume, ut__render_volume },
+    { "volume", UT_ENGINE_CL, refuse_volume, ut__render_volume },
 };
 
 static const char *kind_of(const ut_render_opts *o)

@@ -11,14 +11,6 @@
 
 #define TILE 16
 
-typedef struct vol_prep {
-    const ut__volume *v;
-    double            d0;          /* finest world spacing */
-    ut_material       m;
-    int               nb[3];       /* min/max blocks per axis */
-    unsigned char    *empty;       /* per block: no sample inside can contribute */
-} vol_prep;
-
 typedef struct vworker {
     size_t     rays_hit, samples, skipped, terminated;
     ut__tctx   tc;                 /* the scene's geometry, when it has some */
@@ -31,7 +23,7 @@ typedef struct vjob {
     const ut__vol_desc *d;
     ut__rview           view;
     ut_image           *img;
-    vol_prep           *vp;
+    ut__vol_prep           *vp;
     size_t              n_vp;
     double              step;
     vworker            *w;
@@ -59,7 +51,7 @@ static double tf_max_alpha(const ut_scene *sc, const ut__volume *v, double lo, d
  * them reads (two more each side: the cubic B-spline's support), empty when composite
  * sees zero opacity or the isovalue lies outside the range. */
 static ut_status blocks(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d, double iso,
-                        vol_prep *p)
+                        ut__vol_prep *p)
 {
     const ut__volume *v = p->v;
     size_t nb, b;
@@ -96,7 +88,7 @@ static ut_status blocks(ut_context *ctx, const ut_scene *sc, const ut__vol_desc 
     return UT_OK;
 }
 
-static size_t block_of(const vol_prep *p, const double x[3], int c[3])
+static size_t block_of(const ut__vol_prep *p, const double x[3], int c[3])
 {
     int k;
     for (k = 0; k < 3; k++) {
@@ -104,24 +96,6 @@ static size_t block_of(const vol_prep *p, const double x[3], int c[3])
         c[k] = b < 0 ? 0 : b >= p->nb[k] ? p->nb[k] - 1 : b;
     }
     return (size_t)c[0] + (size_t)p->nb[0] * ((size_t)c[1] + (size_t)p->nb[1] * c[2]);
-}
-
-/* The ray parameter where the index-space ray o + t dir leaves block c. */
-static double block_exit(const double o[3], const double dir[3], const int c[3])
-{
-    double t = HUGE_VAL;
-    int k;
-    for (k = 0; k < 3; k++) {
-        double s;
-        if (dir[k] > 0)
-            s = ((c[k] + 1) * (double)UT__VOL_BLOCK - o[k]) / dir[k];
-        else if (dir[k] < 0)
-            s = (c[k] * (double)UT__VOL_BLOCK - o[k]) / dir[k];
-        else
-            continue;
-        t = s < t ? s : t;
-    }
-    return t;
 }
 
 /* The index-space gradient at x: central differences of one voxel, or the 3D Sobel
@@ -132,12 +106,12 @@ static double block_exit(const double o[3], const double dir[3], const int c[3])
 ut_vec3d ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double x[3],
                           bool sobel)
 {
-    double g[3] = { 0, 0, 0 };
-    ut_vec3d w;
+    double g[3] = { 0, 0, 0 }, m[12];
+    int r, c;
     if (sobel) {
         static const double h[3] = { 1, 2, 1 };
         double n[3][3][3];
-        int a, b, c;
+        int a, b;
         for (c = 0; c < 3; c++)
             for (b = 0; b < 3; b++)
                 for (a = 0; a < 3; a++)
@@ -160,10 +134,10 @@ ut_vec3d ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double 
         g[2] = 0.5 * (ut__vol_sample(v, f, x[0], x[1], x[2] + 1) -
                       ut__vol_sample(v, f, x[0], x[1], x[2] - 1));
     }
-    w.x = v->w2i.m[0][0] * g[0] + v->w2i.m[1][0] * g[1] + v->w2i.m[2][0] * g[2];
-    w.y = v->w2i.m[0][1] * g[0] + v->w2i.m[1][1] * g[1] + v->w2i.m[2][1] * g[2];
-    w.z = v->w2i.m[0][2] * g[0] + v->w2i.m[1][2] * g[1] + v->w2i.m[2][2] * g[2];
-    return w;
+    for (r = 0; r < 3; r++)
+        for (c = 0; c < 4; c++)
+            m[4 * r + c] = v->w2i.m[r][c];
+    return ut__vc_world_grad(m, g);
 }
 
 void ut__vol_light(const ut__rview *rv, const ut_material *m, ut_vec3d p, ut_vec3d g,
@@ -184,16 +158,14 @@ void ut__vol_light(const ut__rview *rv, const ut_material *m, ut_vec3d p, ut_vec
                          : ut_v3d_normalize(ut_v3d_sub(l->position, p));
         ut_vec3d h = ut_v3d_normalize(ut_v3d_add(L, vdir));
         double lc = (l->color.x + l->color.y + l->color.z) / 3;
-        dif += lc * fabs(ut_v3d_dot(n, L));
-        if (m->ks > 0)
-            spec += lc * pow(fabs(ut_v3d_dot(n, h)), m->shine);
+        ut__vc_light_terms(n, L, h, lc, m->ks, m->shine, &dif, &spec);
     }
     for (k = 0; k < 3; k++)
-        c[k] = c[k] * (m->ka * rv->ambient + m->kd * dif) + m->ks * spec;
+        c[k] = ut__vc_shade(c[k], m->ka, rv->ambient, m->kd, dif, m->ks, spec);
 }
 
 /* The index-space ray and its parameter range inside the box [0, n - 1]^3. */
-static bool enter(const vol_prep *vp, const ut__ray *r, double o[3], double dir[3],
+static bool enter(const ut__vol_prep *vp, const ut__ray *r, double o[3], double dir[3],
                   double *t0, double *t1)
 {
     ut_vec3d oi = ut_m4d_apply_point(&vp->v->w2i, r->o), di = ut_m4d_apply_vector(&vp->v->w2i,
@@ -202,20 +174,9 @@ static bool enter(const vol_prep *vp, const ut__ray *r, double o[3], double dir[
     int k;
     o[0] = oi.x; o[1] = oi.y; o[2] = oi.z;
     dir[0] = di.x; dir[1] = di.y; dir[2] = di.z;
-    for (k = 0; k < 3; k++) {
-        double top = vp->v->n[k] - 1;
-        if (dir[k] == 0) {
-            if (o[k] < 0 || o[k] > top)
-                return false;
-            continue;
-        }
-        {
-            double a = (0 - o[k]) / dir[k], b = (top - o[k]) / dir[k];
-            if (a > b) { double t = a; a = b; b = t; }
-            lo = a > lo ? a : lo;
-            hi = b < hi ? b : hi;
-        }
-    }
+    for (k = 0; k < 3; k++)
+        if (!ut__vc_slab(o[k], dir[k], vp->v->n[k] - 1, &lo, &hi))
+            return false;
     *t0 = lo;
     *t1 = hi;
     return lo <= hi;
@@ -229,7 +190,7 @@ typedef struct ray_acc {
 } ray_acc;
 
 /* The first isovalue crossing in (ta, tb], refined by bisection; shades it into acc. */
-static void iso_hit(const vjob *jb, const vol_prep *vp, const ut__ray *r, const double o[3],
+static void iso_hit(const vjob *jb, const ut__vol_prep *vp, const ut__ray *r, const double o[3],
                     const double dir[3], double ta, double fa, double tb, ray_acc *acc)
 {
     const ut__vol_desc *d = jb->d;
@@ -265,7 +226,7 @@ static void iso_hit(const vjob *jb, const vol_prep *vp, const ut__ray *r, const 
 }
 
 /* One sample at ray parameter t (index point x) into acc. */
-static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const double x[3],
+static void take(const vjob *jb, const ut__vol_prep *vp, const ut__ray *r, const double x[3],
                  double t, double s, ray_acc *acc, vworker *w)
 {
     const ut__vol_desc *d = jb->d;
@@ -282,10 +243,9 @@ static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const dou
             break;
         g = ut__vol_gradient(vp->v, d->interp, x, d->sobel);
         if (d->gradient_opacity) {    /* Levoy: opaque where the value changes fast */
-            double gm = ut_v3d_length(g) * vp->d0, full = (vp->v->vmax - vp->v->vmin) / 8;
-            c[3] *= full > 0 && gm < full ? gm / full : 1;
+            c[3] *= ut__vc_gradop(ut_v3d_length(g) * vp->d0, vp->v->vmin, vp->v->vmax);
         }
-        a = 1 - pow(1 - (c[3] < 1 ? c[3] : 1), jb->step);   /* dt / d0 = step */
+        a = ut__vc_correct(c[3], jb->step);   /* dt / d0 = step */
         ut__vol_light(&jb->view, &vp->m, ut_v3d_add(r->o, ut_v3d_scale(r->d, t)), g, r->o, c);
         for (k = 0; k < 3; k++)
             acc->c[k] += (1 - acc->a) * a * c[k];
@@ -299,7 +259,7 @@ static void take(const vjob *jb, const vol_prep *vp, const ut__ray *r, const dou
 }
 
 /* March one volume along r into acc: samples at t0 + (k + 1/2) dt while inside. */
-static void march(const vjob *jb, const vol_prep *vp, const ut__ray *r, ray_acc *acc,
+static void march(const vjob *jb, const ut__vol_prep *vp, const ut__ray *r, ray_acc *acc,
                   vworker *w)
 {
     const ut__vol_desc *d = jb->d;
@@ -310,7 +270,7 @@ static void march(const vjob *jb, const vol_prep *vp, const ut__ray *r, ray_acc 
     if (!enter(vp, r, o, dir, &t0, &t1))
         return;
     acc->hit = true;
-    nk = (size_t)floor((t1 - t0) / dt + 0.5);      /* midpoints t0 + (k + 1/2) dt <= t1 */
+    nk = (size_t)ut__vc_steps(t0, t1, dt);      /* midpoints t0 + (k + 1/2) dt <= t1 */
     for (k = 0; k < nk && !acc->done; k++) {
         double t = t0 + (k + 0.5) * dt, x[3], s;
         int c[3], i;
@@ -321,10 +281,8 @@ static void march(const vjob *jb, const vol_prep *vp, const ut__ray *r, ray_acc 
             if (vp->empty[b] && (d->method == UT_VOLUME_COMPOSITE || taken_in == b)) {
                 /* no sample up to the block's exit can contribute (composite), or all have
                  * the sign of the last one taken in it (iso) */
-                double te = block_exit(o, dir, c);
-                size_t kn = (size_t)ceil((te - t0) / dt - 0.5);
-                kn = kn > k + 1 ? kn : k + 1;
-                kn = kn < nk ? kn : nk;
+                double te = ut__vc_block_exit(o, dir, c);
+                size_t kn = (size_t)ut__vc_skip_to(te, t0, dt, (long)k, (long)nk);
                 w->skipped += kn - k;
                 k = kn - 1;
                 continue;
@@ -372,7 +330,7 @@ static void eye_ray(const vjob *jb, double x, double y, ut__ray *r)
 }
 
 /* The entry distance of r into vp's box (HUGE_VAL: it misses). */
-static double entry(const vol_prep *vp, const ut__ray *r)
+static double entry(const ut__vol_prep *vp, const ut__ray *r)
 {
     double o[3], dir[3], t0, t1;
     return enter(vp, r, o, dir, &t0, &t1) ? t0 : HUGE_VAL;
@@ -424,7 +382,7 @@ static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
         order[j] = i;
     }
     for (i = 0; i < n && a < 1; i++) {
-        const vol_prep *vp = &jb->vp[order[i]];
+        const ut__vol_prep *vp = &jb->vp[order[i]];
         const ut__volume *v = vp->v;
         if (ent[order[i]] == HUGE_VAL)
             continue;
@@ -437,8 +395,7 @@ static void pixel(const vjob *jb, vworker *w, int x, int y, float out[4])
             d->method == UT_VOLUME_AVERAGE) {
             double m = d->method == UT_VOLUME_AVERAGE ? (acc.n ? acc.sum / acc.n : v->vmin) :
                        acc.n ? acc.m : v->vmin;
-            double g = v->vmax > v->vmin ? (m - v->vmin) / (v->vmax - v->vmin) : 0;
-            acc.c[0] = acc.c[1] = acc.c[2] = g < 0 ? 0 : g > 1 ? 1 : g;
+            acc.c[0] = acc.c[1] = acc.c[2] = ut__vc_grey(m, v->vmin, v->vmax);
             acc.a = 1;
         }
         for (k = 0; k < 3; k++)
@@ -483,15 +440,22 @@ static void tile_progress(void *user, size_t done, size_t n)
     d->progress.fn(d->progress.user, 0.05 + 0.95 * (double)done / (double)n);
 }
 
-/* Each volume's finest spacing, material and blocks. */
-static ut_status prepare(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
-                         vjob *jb, ut_volume_stats *stats)
+void ut__vol_prep_free(ut_context *ctx, ut__vol_prep *vp, size_t n)
+{
+    size_t i;
+    for (i = 0; vp && i < n; i++)
+        ut__free(ctx, vp[i].empty);
+    ut__free(ctx, vp);
+}
+
+ut_status ut__vol_prepare(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
+                          ut__vol_prep *vp, ut_volume_stats *stats)
 {
     size_t i;
     ut_status st;
     int k;
-    for (i = 0; i < jb->n_vp; i++) {
-        vol_prep *p = &jb->vp[i];
+    for (i = 0; i < sc->n_volumes; i++) {
+        ut__vol_prep *p = &vp[i];
         const ut__volume *v = sc->volumes[i];
         double iso = d->has_iso ? d->iso : 0.5 * (v->vmin + v->vmax);
         p->v = v;
@@ -556,7 +520,7 @@ ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_d
         st = ut__nomem(ctx, "the volume caster");
         goto done;
     }
-    if ((st = prepare(ctx, sc, &dd, &jb, stats)) != UT_OK)
+    if ((st = ut__vol_prepare(ctx, sc, &dd, jb.vp, stats)) != UT_OK)
         goto done;
     if (sc->n_objects) {                       /* geometry in the volume: its BVH */
         jb.rt_built = true;
@@ -585,9 +549,7 @@ ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_d
     rep->bytes_allocated = stats->accel_bytes + jb.n_vp * sizeof *jb.vp +
                            (size_t)threads * sizeof *jb.w;
 done:
-    for (i = 0; jb.vp && i < jb.n_vp; i++)
-        ut__free(ctx, jb.vp[i].empty);
-    ut__free(ctx, jb.vp);
+    ut__vol_prep_free(ctx, jb.vp, jb.n_vp);
     ut__free(ctx, jb.w);
     ut__rview_free(ctx, &jb.view);
     if (jb.rt_built)

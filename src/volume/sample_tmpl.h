@@ -25,9 +25,9 @@ static double UT_NAME(sample)(const ut__volume *v, ut_volume_interp f, double x,
     if (f == UT_INTERP_TRICUBIC) {
         double wx[4], wy[4], wz[4], s = 0;
         int a, b, c;
-        bspline(fx, wx);
-        bspline(fy, wy);
-        bspline(fz, wz);
+        ut__vc_bspline(fx, wx);
+        ut__vc_bspline(fy, wy);
+        ut__vc_bspline(fz, wz);
         for (c = 0; c < 4; c++)
             for (b = 0; b < 4; b++) {
                 double r = 0;
@@ -41,20 +41,22 @@ static double UT_NAME(sample)(const ut__volume *v, ut_volume_interp f, double x,
         /* inside: the 8 voxels by offsets from the first (no clamping) */
         size_t sx = 1, sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
         const UT_T *p = (const UT_T *)v->data + (size_t)i + sy * (size_t)j + sz * (size_t)k;
-        double c00 = p[0] + fx * ((double)p[sx] - p[0]);
-        double c10 = p[sy] + fx * ((double)p[sy + sx] - p[sy]);
-        double c01 = p[sz] + fx * ((double)p[sz + sx] - p[sz]);
-        double c11 = p[sz + sy] + fx * ((double)p[sz + sy + sx] - p[sz + sy]);
-        double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-        return c0 + fz * (c1 - c0);
+        double c[8];
+        c[0] = p[0];
+        c[1] = p[sx];
+        c[2] = p[sy];
+        c[3] = p[sy + sx];
+        c[4] = p[sz];
+        c[5] = p[sz + sx];
+        c[6] = p[sz + sy];
+        c[7] = p[sz + sy + sx];
+        return ut__vc_lerp8_in(c, fx, fy, fz);
     }
     {
-        double c00 = UT_NAME(at)(v, i, j, k) * (1 - fx) + UT_NAME(at)(v, i + 1, j, k) * fx;
-        double c10 = UT_NAME(at)(v, i, j + 1, k) * (1 - fx) + UT_NAME(at)(v, i + 1, j + 1, k) * fx;
-        double c01 = UT_NAME(at)(v, i, j, k + 1) * (1 - fx) + UT_NAME(at)(v, i + 1, j, k + 1) * fx;
-        double c11 = UT_NAME(at)(v, i, j + 1, k + 1) * (1 - fx) +
-                     UT_NAME(at)(v, i + 1, j + 1, k + 1) * fx;
-        double c0 = c00 * (1 - fy) + c10 * fy, c1 = c01 * (1 - fy) + c11 * fy;
-        return c0 * (1 - fz) + c1 * fz;
+        double c[8];
+        int n;
+        for (n = 0; n < 8; n++)
+            c[n] = UT_NAME(at)(v, i + (n & 1), j + (n >> 1 & 1), k + (n >> 2));
+        return ut__vc_lerp8_edge(c, fx, fy, fz);
     }
 }

@@ -11,6 +11,7 @@
 #define UT_SRC_VOLUME_H
 #include "../scene/scene_impl.h"
 #include "../ray/ray.h"
+#include "vcast.h"
 
 #define UT__VOL_BLOCK 8          /* cells along each side of a min/max block */
 #define UT__VOL_OPAQUE 0.99      /* composite stops at this accumulated opacity */
@@ -26,8 +27,25 @@ typedef struct ut__vol_desc {
     bool             sobel;         /* Sobel gradients (else central differences) */
     bool             gradient_opacity;   /* composite: opacity times |gradient| / (range / 8) */
     double           iso;
+    int              cl_device;     /* --engine cl: device N + 1 (0: the context's) */
     ut_progress      progress;
 } ut__vol_desc;
+
+/* What the caster keeps per volume: its finest world spacing, material and min/max blocks
+ * (per block of UT__VOL_BLOCK^3 cells: no sample inside can contribute). */
+typedef struct ut__vol_prep {
+    const ut__volume *v;
+    double            d0;
+    ut_material       m;
+    int               nb[3];
+    unsigned char    *empty;
+} ut__vol_prep;
+/* vp[i] for each of sc's volumes (vp zeroed, sc->n_volumes long): spacing, material and the
+ * blocks for d's method and isovalue (the middle of each volume's range without one); the
+ * blocks and bytes into stats.  Free with ut__vol_prep_free (also after a failure). */
+ut_status ut__vol_prepare(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
+                          ut__vol_prep *vp, ut_volume_stats *stats);
+void      ut__vol_prep_free(ut_context *ctx, ut__vol_prep *vp, size_t n);   /* and vp itself */
 
 /* Reconstruct v at index-space point (x, y, z) with filter f (clamped at the border). */
 double    ut__vol_sample(const ut__volume *v, ut_volume_interp f, double x, double y, double z);
