@@ -29,10 +29,24 @@ expect_exit 1 "$UTAH" render "$T/t.nrrd" -o "$T/t.ppm" --mode volume
 expect_err "t.nrrd: byte 62: expected 128 bytes"; expect_no_file "$T/t.ppm"
 printf 'volume x.raw dims 4 0 4 type u8\n' > "$T/z.utah"
 expect_exit 1 "$UTAH" info "$T/z.utah"; expect_err "z.utah:1: expected a volume dimension"
-# a missing feature: no OpenCL volume kernel (without OpenCL at all: the library's message)
-expect_exit 3 "$UTAH" render "$T/ml.utah" -o "$T/cl.ppm" --mode volume --engine cl
-if has_feature cl; then expect_err "no OpenCL volume kernel"; else expect_err "needs OpenCL"; fi
-expect_no_file "$T/cl.ppm"
+# --engine cl: the kernel where OpenCL is built in and a platform answers (else exit 3 with
+# the library's message); splatting stays on the C engine
+if has_feature cl; then
+  "$UTAH" render "$T/ml.utah" -o "$T/cl.ppm" --mode volume --engine cl 2>"$T/cl.err"
+  rc=$?
+  if [ $rc -eq 0 ]; then
+    expect_exit 0 "$UTAH" render "$T/ml.utah" -o "$T/cpu.ppm" --mode volume
+    expect_exit 0 "$UTAH" diff "$T/cpu.ppm" "$T/cl.ppm" --max-rmse 0.004
+  elif [ $rc -ne 3 ]; then
+    echo "FAIL: --engine cl --mode volume: exit $rc"; cat "$T/cl.err"; fails=$((fails + 1))
+  fi
+  expect_exit 3 "$UTAH" render "$T/ml.utah" -o "$T/sp.ppm" --mode volume --engine cl \
+    --volume splat
+  expect_err "--volume splat runs on --engine cpu"; expect_no_file "$T/sp.ppm"
+else
+  expect_exit 3 "$UTAH" render "$T/ml.utah" -o "$T/cl.ppm" --mode volume --engine cl
+  expect_err "needs OpenCL"; expect_no_file "$T/cl.ppm"
+fi
 expect_exit 3 "$UTAH" render "$T/ml.utah" -o "$T/ss.ppm" --mode volume --ss 2
 # bad usage
 expect_exit 2 "$UTAH" render "$T/ml.utah" -o "$T/u.ppm" --mode volume --volume max
