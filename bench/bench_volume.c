@@ -1,7 +1,7 @@
 /* bench/bench_volume.c: the volume ray caster and marching cubes, speed against error.
  *  - CThead (scenes/cthead.utah, its data from ../shared/data) at 512^2: composite at steps
- *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, 1 thread; MIP and
- *    iso; each fast row with its RMSE against --path ref (the same method and filter at
+ *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, 1 and 2 threads,
+ *    --engine cl; MIP and iso, also on --engine cl; each fast row with its RMSE against --path ref (the same method and filter at
  *    1/16-voxel steps, rendered once and timed once: a note line, not a row; tricubic is
  *    measured against the trilinear reference, and so is splatting);
  *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500),
@@ -38,6 +38,17 @@ static void row(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o, u
     bench_compare(img, ref, &rmse, &max_abs, &pct);
     bench_row(b, SUITE, name, r, (double)size * size / 1e6, "Mray/s", rmse, "rmse");
     printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255\n", "", max_abs, pct);
+}
+
+/* The same row on --engine cl (the OpenCL device's own threads: PoCL runs one per core),
+ * against the same reference; skipped with the reason without a platform. */
+static void cl_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
+                   ut_image *img, const ut_image *ref, const char *what, int size)
+{
+    char name[96];
+    o.engine.kind = UT_ENGINE_CL;
+    snprintf(name, sizeof name, "cthead %d %s --engine cl", size, what);
+    row(b, ctx, sc, o, img, ref, name, size);
 }
 
 static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
@@ -79,7 +90,11 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
     o.threads = 1;
     snprintf(name, sizeof name, "cthead %d composite step 0.5 1 thread", size);
     row(b, ctx, sc, o, img, ref, name, size);
+    o.threads = 2;
+    snprintf(name, sizeof name, "cthead %d composite step 0.5 2 threads", size);
+    row(b, ctx, sc, o, img, ref, name, size);
     o.threads = 0;
+    cl_row(b, ctx, sc, o, img, ref, "composite step 0.5", size);
     /* tricubic against the trilinear reference (its own at 1/16 voxel takes minutes):
      * the figure holds the filters' difference too */
     o.volume.interp = UT_INTERP_TRICUBIC;
@@ -106,6 +121,7 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
         render_ref(ctx, sc, o, ref, name);
         snprintf(name, sizeof name, "cthead %d %s step 0.5", size, i ? "iso 1500" : "mip");
         row(b, ctx, sc, o, img, ref, name, size);
+        cl_row(b, ctx, sc, o, img, ref, i ? "iso 1500 step 0.5" : "mip step 0.5", size);
     }
     ut_image_free(img);
     ut_image_free(ref);
