@@ -628,7 +628,7 @@ static ut_status statement(utah_reader *r, const char *kw)
                             "camera, objectview, light, material, use, identity, translate, "
                             "scale, rotate, shear, push, pop, include, sphere, triangle, render, "
                             "crease, texture, map, bezier, bspline, bspatch, revolve, extrude, "
-                            "quadric, volume, field, transfer), "
+                            "quadric, volume, field, transfer, isosurface), "
                             "found '%s'", kw);
     }
     if (st != UT_OK)

@@ -124,7 +124,8 @@ ut_status ut__volume_from(ut_context *ctx, const char *name, ut_voxel_type t, co
 
 bool ut__utah_volume_keyword(const char *kw)
 {
-    return !strcmp(kw, "volume") || !strcmp(kw, "field") || !strcmp(kw, "transfer");
+    return !strcmp(kw, "volume") || !strcmp(kw, "field") || !strcmp(kw, "transfer") ||
+           !strcmp(kw, "isosurface");
 }
 
 static ut_status dims3(ut__lex *lx, int n[3], bool one_or_three)
@@ -291,8 +292,43 @@ static ut_status add_tf(ut__lex *lx, ut_scene *sc)
     return UT_OK;
 }
 
+/* isosurface V [volume N]: the surface v = V of volume N (from 1, in the order the scene
+ * read them; default the last read so far) by marching cubes (ut_scene_isosurface), in world
+ * space already (the volume's own transform), added as a mesh with the current material. */
+static ut_status st_isosurface(ut__lex *lx, ut__read_state *rs)
+{
+    double iso;
+    long n = (long)rs->sc->n_volumes;
+    char w[32];
+    ut_mesh *m = NULL;
+    ut_mesh_desc md;
+    ut_status st;
+    if ((st = ut__lex_double(lx, false, &iso, "an isovalue")) != UT_OK)
+        return st;
+    if (ut__lex_peek(lx, false, w, sizeof w) && !strcmp(w, "volume")) {
+        ut__lex_word(lx, false, w, sizeof w, "volume");
+        if ((st = ut__lex_long(lx, false, 1, n > 0 ? n : 1, &n, "a volume number")) != UT_OK)
+            return st;
+    }
+    if (!rs->sc->n_volumes)
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected a volume or field statement before "
+                            "'isosurface', found none");
+    if ((st = ut_scene_isosurface(lx->ctx, rs->sc, (size_t)n - 1, iso, &m)) != UT_OK)
+        return st == UT_ERR_NOMEM ? st : ut__lex_rewrap(lx, st);
+    ut_mesh_get(m, &md);
+    if (!md.n_tris)
+        ut__scene_warn(rs->sc, "%s:%d: the isosurface at %g of volume %ld is empty", lx->name,
+                       lx->line, iso, n);
+    else
+        st = ut_scene_add_mesh(rs->sc, m, rs->material, NULL);
+    ut_mesh_free(m);
+    return st;
+}
+
 ut_status ut__read_utah_volume(ut__lex *lx, ut__read_state *rs, const char *kw)
 {
+    if (!strcmp(kw, "isosurface"))
+        return st_isosurface(lx, rs);
     if (!strcmp(kw, "volume"))
         return st_volume(lx, rs);
     if (!strcmp(kw, "field"))
