@@ -1,9 +1,10 @@
 /* bench/bench_volume.c: the volume ray caster and marching cubes, speed against error.
  *  - CThead (scenes/cthead.utah, its data from ../shared/data) at 512^2: composite at steps
  *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, 1 and 2 threads,
- *    --engine cl; MIP and iso, also on --engine cl; each fast row with its RMSE against --path ref (the same method and filter at
- *    1/16-voxel steps, rendered once and timed once: a note line, not a row; tricubic is
- *    measured against the trilinear reference, and so is splatting);
+ *    --engine cl; MIP and iso, also on --engine cl; each fast row with its RMSE against
+ *    --path ref (the same method and filter at 1/16-voxel steps, rendered once and timed
+ *    once: a note line, not a row; tricubic is measured against the trilinear reference,
+ *    and so is splatting);
  *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500),
  *    all threads and (CThead) one: ms and triangles, and on the sphere field 128^3 the
  *    relative area error.
