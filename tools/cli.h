@@ -39,6 +39,7 @@ typedef struct cli {
     const char    *deps;           /* --deps FILE.d */
     bool           md;             /* -MD: OUT's name with .d for its extension */
     const char    *transfer;       /* --transfer FILE */
+    ut_mc_table    mc;             /* mesh --mc decider|lorensen */
 } cli;
 
 /* What one render of a sequence keeps for the next: the scene and the image it drew (a

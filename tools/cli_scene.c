@@ -338,7 +338,12 @@ static int mesh_volume(ut_context *ctx, cli *c, ut_scene *sc)
         return fail(ctx, st);
     }
     iso = c->o.volume.has_iso ? c->o.volume.iso : 0.5 * (vi.min + vi.max);
-    st = ut_scene_isosurface(ctx, sc, 0, iso, &m);
+    {
+        ut_isosurface_opts io;
+        memset(&io, 0, sizeof io);
+        io.table = c->mc;
+        st = ut_scene_isosurface_opts(ctx, sc, 0, iso, &io, &m);
+    }
     ms = now_ms() - t0;
     ut_scene_free(sc);
     if (st == UT_OK) {

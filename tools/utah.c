@@ -99,7 +99,9 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
               "  prints one JSON line with the triangle count and the tessellation error;\n"
               "  --force replaces an OUT.obj that is not writable\n"
               "  a volume (IN holds no other object, or --iso V is given): the isosurface\n"
-              "  v = V of its first volume (default: the middle of its range), marching cubes\n",
+              "  v = V of its first volume (default: the middle of its range), marching cubes\n"
+              "  (--mc decider: the asymptotic decider, the default; --mc lorensen: the plain\n"
+              "  Lorensen-Cline table)\n",
       false },
     { "hw", "usage: utah hw tms34020|sgi-gtx|i860\n"
             "       utah hw vram [-W N -H N --bpp N --hz F]\n"
@@ -255,7 +257,7 @@ static const char *const value_opts[] = {
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
-    "--range", "--aa", "--volume", "--interp", "--step", "--iso", "--transfer"
+    "--range", "--aa", "--volume", "--interp", "--step", "--iso", "--transfer", "--mc"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -513,6 +515,11 @@ static int parse_args(cli *c, const argvec *av)
                                    "0..180, or off)", v ? v : "(none)");
         } else if (!strcmp(a, "--tol")) {
             ok = parse_num(v, &c->o.tess.tol) && c->o.tess.tol > 0;
+        } else if (!strcmp(a, "--mc")) {
+            if (!v || (strcmp(v, "decider") && strcmp(v, "lorensen")))
+                return usage_error(c->cmd, "unknown value for --mc: '%s' (expected one of: "
+                                   "decider lorensen)", v ? v : "(none)");
+            c->mc = v[0] == 'l' ? UT_MC_LORENSEN : UT_MC_DECIDER;
         } else if (!strcmp(a, "--cl-device")) {
             int dv;
             ok = parse_int(v, 0, 63, &dv);      /* numbered from 0 as info --devices lists */

@@ -45,6 +45,21 @@ ut_status   ut_scene_load_transfer(ut_context *ctx, ut_scene *sc, const char *pa
  * mesh may have no triangles. */
 ut_status   ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t i, double iso,
                                 ut_mesh **out);
+/* How marching cubes pairs the four crossings of an ambiguous face. */
+typedef enum ut_mc_table {
+    UT_MC_DEFAULT = 0,    /* the asymptotic decider */
+    UT_MC_DECIDER,        /* the bilinear interpolant's saddle decides (consistent) */
+    UT_MC_LORENSEN        /* the plain Lorensen-Cline table: the corners below the isovalue
+                             stay apart, the above ones join; fanned from each loop's first
+                             vertex, no centre vertices (docs/volume.md) */
+} ut_mc_table;
+typedef struct ut_isosurface_opts {
+    ut_mc_table table;    /* 0 -> UT_MC_DECIDER */
+} ut_isosurface_opts;
+/* ut_scene_isosurface with options (opts NULL: the defaults); UT_ERR_RANGE for an unknown
+ * table. */
+ut_status   ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t i, double iso,
+                                     const ut_isosurface_opts *opts, ut_mesh **out);
 /* The number of transfer-function points of sc (0: the default ramp, docs/volume.md). */
 size_t      ut_scene_transfer_points(const ut_scene *sc);
 

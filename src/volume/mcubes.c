@@ -8,7 +8,10 @@
  * negated gradient (toward lower values).  A voxel is "above" when v > iso.  Chunks of 8
  * slabs run on the worker pool in two passes (count, then fill the arrays the count sized:
  * workers never allocate) and are welded in order, so the mesh is the same, byte for byte,
- * for any thread count. */
+ * for any thread count.  The plain Lorensen-Cline table (UT_MC_LORENSEN) is the same
+ * pairing with one fixed rule on ambiguous faces, the above corners joined (as the classic
+ * 256-case table of Lorensen and Cline, in Bourke's public form, triangulates them: its
+ * triangles per case are these loops' n - 2), and every loop fanned from its first vertex. */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
@@ -44,6 +47,7 @@ typedef struct mc {
     uint32_t         *tri;
     size_t            n_v, n_t;
     int32_t          *xe[2], *ye[2], *ze;    /* vertex per grid edge of the slab, or -1 */
+    bool              lorensen;              /* the plain table (the file's comment) */
 } mc;
 
 static double val(const mc *m, int i, int j, int k)
@@ -105,7 +109,7 @@ static int32_t *slot_of(mc *m, int e, int i, int j, int nx, int *gi, int *gj, in
 
 /* The segments of one face into next[]: from each exit crossing to an enter crossing.
  * Returns the mask of the crossed cell edges when the face has 4 crossings, else 0. */
-static int face_segments(const double f[8], int face, int next[12])
+static int face_segments(const double f[8], int face, bool lorensen, int next[12])
 {
     const int *c = face_corners[face];
     int cross[4], type[4], n = 0, k, q;      /* type 1: enter (below -> above), 0: exit */
@@ -130,7 +134,7 @@ static int face_segments(const double f[8], int face, int next[12])
     /* the bilinear interpolant's value at its saddle: above joins the above corners */
     den = f[c[0]] + f[c[2]] - f[c[1]] - f[c[3]];
     s = den != 0 ? (f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]]) / den : 0;
-    join = s > 0;
+    join = lorensen || s > 0;
     for (k = 0; k < 4; k++)
         if (!type[k]) {
             q = join ? (k + 1) & 3 : (k + 3) & 3;   /* the following or the preceding enter */
@@ -182,7 +186,7 @@ static void cell(mc *m, int i, int j, int k, bool flip)
         seen[e] = false;
     }
     for (c = 0; c < 6; c++)
-        if ((quads[nq] = face_segments(f, c, next)) != 0)
+        if ((quads[nq] = face_segments(f, c, m->lorensen, next)) != 0)
             nq++;
     for (e = 0; e < 12; e++) {
         int n = 0, x = e, t, mask = 0;
@@ -199,7 +203,7 @@ static void cell(mc *m, int i, int j, int k, bool flip)
         }
         for (t = 0; t < nq; t++)
             twice |= (quads[t] & mask) == quads[t];
-        if (twice && n > 3) {
+        if (twice && n > 3 && !m->lorensen) {
             mid = centre(m, loop, n);
             for (t = 0; t < n; t++)
                 emit(m, mid, loop[t], loop[(t + 1) % n], flip);
@@ -226,7 +230,7 @@ typedef struct mc_chunk {
 typedef struct mc_job {
     const ut__volume *v;
     double            iso;
-    bool              flip, fill;
+    bool              flip, fill, lorensen;
     mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
     size_t            layer;
@@ -243,6 +247,7 @@ static void chunk_task(void *user, size_t ci, int worker)
     memset(&m, 0, sizeof m);
     m.v = jb->v;
     m.iso = jb->iso;
+    m.lorensen = jb->lorensen;
     if (jb->fill) {
         m.pos = c->pos;
         m.nrm = c->nrm;
@@ -363,6 +368,12 @@ static ut_status chunk_arrays(ut_context *ctx, mc_chunk *c, size_t layer)
 ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
                               ut_mesh **out)
 {
+    return ut_scene_isosurface_opts(ctx, sc, volume, iso, NULL, out);
+}
+
+ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t volume,
+                                   double iso, const ut_isosurface_opts *opts, ut_mesh **out)
+{
     mc_job jb;
     ut_status st = UT_OK;
     size_t n_ch = 0, c;
@@ -377,7 +388,11 @@ ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume
                         (unsigned long)volume, (unsigned long)sc->n_volumes);
     if (!isfinite(iso))
         return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: the isovalue must be finite");
+    if (opts && (opts->table < UT_MC_DEFAULT || opts->table > UT_MC_LORENSEN))
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: table %d is not a "
+                        "ut_mc_table", (int)opts->table);
     memset(&jb, 0, sizeof jb);
+    jb.lorensen = opts && opts->table == UT_MC_LORENSEN;
     jb.v = sc->volumes[volume];
     jb.iso = iso;
     jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];

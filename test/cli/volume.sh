@@ -65,6 +65,11 @@ printf 'field sphere 17 radius 0.7\n' > "$T/s.utah"
 expect_exit 0 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/s.obj" --stats
 expect_out '"triangles":1160'; expect_out '"vertices":582'
 [ "$(grep -c '^f ' "$T/s.obj")" -eq 1160 ] || { echo "FAIL: face count"; fails=$((fails + 1)); }
+# the plain Lorensen-Cline table: a sphere has no ambiguous face, so the same triangles
+expect_exit 0 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/l.obj" --mc lorensen --stats
+expect_out '"triangles":1160'
+expect_exit 2 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/x.obj" --mc cubes
+expect_err "expected one of: decider lorensen"; expect_no_file "$T/x.obj"
 expect_exit 1 "$UTAH" mesh "$T/s.utah" --iso 5 -o "$T/n.obj"
 expect_err "no surface at the isovalue 5"; expect_no_file "$T/n.obj"
 # the CThead sample scene
