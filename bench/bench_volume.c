@@ -4,7 +4,7 @@
  *    --engine cl; MIP and iso, also on --engine cl; each fast row with its RMSE against
  *    --path ref (the same method and filter at 1/16-voxel steps, rendered once and timed
  *    once: a note line, not a row; tricubic is measured against the trilinear reference,
- *    and so is splatting);
+ *    and so is splatting, on all threads and on one);
  *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500),
  *    all threads and (CThead) one: ms and triangles, and on the sphere field 128^3 the
  *    relative area error.
@@ -114,6 +114,10 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
     o.volume.method = UT_VOLUME_SPLAT;
     snprintf(name, sizeof name, "cthead %d splat (vs the ray caster's ref)", size);
     row(b, ctx, sc, o, img, ref, name, size);
+    o.threads = 1;
+    snprintf(name, sizeof name, "cthead %d splat 1 thread", size);
+    row(b, ctx, sc, o, img, ref, name, size);
+    o.threads = 0;
     for (i = 0; i < 2; i++) {
         o.volume.method = i ? UT_VOLUME_ISO : UT_VOLUME_MIP;
         o.volume.has_iso = true;
