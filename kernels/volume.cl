@@ -362,16 +362,18 @@ static void job_init(job *jb, __global const double *tf, __global const double *
         jb->cnt[k] = 0;
 }
 
-/* One pixel: volumes in order of their entry distance (cast.c's pixel, without geometry). */
-__kernel void ut_k_volume(UT_VC_ARGS(UT_VC_PARAM, UT_VC_COMMA))
+/* Pixel gid: volumes in order of their entry distance (cast.c's pixel, without geometry). */
+static void pixel(__global const uchar *vox, __global const uchar *blk,
+                  __global const double *vd, __global const long *vl,
+                  __global const double *tf, __global const double *lights,
+                  __global const double *view, __global const int *cfg,
+                  __global float *rgba, __global uint *counts, int gid)
 {
-    int gid = (int)get_global_id(0), w = cfg[UT_VC_C_WIDTH], h = cfg[UT_VC_C_HEIGHT];
+    int w = cfg[UT_VC_C_WIDTH];
     int nv = min(cfg[UT_VC_C_NVOLS], UT_VC_MAX_VOLS), order[UT_VC_MAX_VOLS], i, j, k;
     double ent[UT_VC_MAX_VOLS], col[3] = { 0, 0, 0 }, a = 0, tmin, tmax;
     double3 ro, rd;
     job jb;
-    if (gid >= w * h)
-        return;
     job_init(&jb, tf, lights, view, cfg);
     eye_ray(view, cfg, gid % w + 0.5, gid / w + 0.5, &ro, &rd, &tmin, &tmax);
     for (i = 0; i < nv; i++) {
@@ -415,4 +417,14 @@ __kernel void ut_k_volume(UT_VC_ARGS(UT_VC_PARAM, UT_VC_COMMA))
     rgba[4 * (size_t)gid + 3] = cfg[UT_VC_C_ALPHA] ? (float)a : 1.0f;
     for (k = 0; k < UT_VC_K_N; k++)
         counts[UT_VC_K_N * (size_t)gid + k] = jb.cnt[k];
+}
+
+/* Pixels [gid * per, gid * per + per) of the image, one after the other (CPU devices take
+ * many a work-item, in work-groups of one; other devices one, in groups of 64). */
+__kernel void ut_k_volume(UT_VC_ARGS(UT_VC_PARAM, UT_VC_COMMA))
+{
+    int per = cfg[UT_VC_C_PER_ITEM], n = cfg[UT_VC_C_WIDTH] * cfg[UT_VC_C_HEIGHT];
+    int p0 = (int)get_global_id(0) * per, p;
+    for (p = p0; p < p0 + per && p < n; p++)
+        pixel(vox, blk, vd, vl, tf, lights, view, cfg, rgba, counts, p);
 }

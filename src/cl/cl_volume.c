@@ -32,6 +32,9 @@ typedef char ut__vc_check_enums[(UT_VC_U8 == UT_VOXEL_U8 && UT_VC_F64 == UT_VOXE
                                  UT_VC_NEAREST == UT_INTERP_NEAREST &&
                                  UT_VC_BLOCK == UT__VOL_BLOCK) ? 1 : -1];
 
+#define PER_ITEM_CPU 32      /* pixels a work-item casts on a CPU device (work-groups of one:
+                                PoCL runs each as plain scalar code, no lock-step loop) */
+
 enum { B_VD = 0, B_VL, B_TF, B_LIGHTS, B_VIEW, B_CFG, B_HOST_N };
 
 /* One render's host arrays and device buffers. */
@@ -143,6 +146,7 @@ static void pack_frame(vcl *t, const ut_scene *sc, const ut__vol_desc *d, const 
     t->cfg[UT_VC_C_NLIGHTS] = (cl_int)v->n_lights;
     t->cfg[UT_VC_C_NVOLS] = (cl_int)(t->n_vp < UT_VC_MAX_VOLS ? t->n_vp : UT_VC_MAX_VOLS);
     t->cfg[UT_VC_C_NTF] = (cl_int)sc->n_tf;
+    t->cfg[UT_VC_C_PER_ITEM] = ut__cl_is_cpu(t->cl) ? PER_ITEM_CPU : 1;
 }
 
 /* The host arrays, in one zeroed allocation each (freed by vcl_free). */
@@ -220,7 +224,8 @@ static ut_status upload(vcl *t)
 static ut_status run(vcl *t)
 {
     cl_command_queue q = ut__cl_queue(t->cl);
-    size_t local = 64, global = (t->n_px + local - 1) / local * local;
+    size_t per = (size_t)t->cfg[UT_VC_C_PER_ITEM], local = per > 1 ? 1 : 64;
+    size_t global = ((t->n_px + per - 1) / per + local - 1) / local * local;
     ut_status st;
     double t0 = ut__now_ms();
     if ((st = ut__cl_check(t->ctx, clEnqueueNDRangeKernel(q, t->kern, 1, NULL, &global, &local,

@@ -73,7 +73,8 @@
 #define UT_VC_V_STEP 21
 #define UT_VC_V_ISO 22
 /* cfg: ints: size, method, filter, Sobel, gradient opacity, skipping, ref (no early
- * termination, 60 bisections), alpha, orthographic, lights, volumes, transfer points */
+ * termination, 60 bisections), alpha, orthographic, lights, volumes, transfer points,
+ * pixels per work-item */
 #define UT_VC_C_N 16
 #define UT_VC_C_WIDTH 0
 #define UT_VC_C_HEIGHT 1
@@ -88,6 +89,7 @@
 #define UT_VC_C_NLIGHTS 10
 #define UT_VC_C_NVOLS 11
 #define UT_VC_C_NTF 12
+#define UT_VC_C_PER_ITEM 13      /* consecutive pixels a work-item casts */
 /* counters: uints per pixel: rays that crossed a volume, samples, samples passed over, rays
  * ended early */
 #define UT_VC_K_HIT 0

@@ -5,9 +5,13 @@
  * far apart as the pixels), and with two volumes, the two images agree within 1/255 on
  * >= 99.9% of pixels (the fraction and the largest difference printed), the same rays
  * cross a volume, and skipping passes over the same share of samples.  Scenes with geometry
- * and splatting are refused with UT_ERR_UNSUPPORTED.  Without an OpenCL platform each test
+ * and splatting are refused with UT_ERR_UNSUPPORTED.  Both work splits run: many pixels a
+ * work-item in groups of one (CPU devices) and one a work-item in groups of 64 (others).  Without an OpenCL platform each test
  * prints "SKIP: reason" and skips. */
 #include "helpers.h"
+#ifdef UT_HAVE_CL
+#include "cl/cl.h"
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -148,6 +152,33 @@ static void test_marschner_lobb(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The other work split: one pixel a work-item, work-groups of 64. */
+static void test_gpu_split(void **state)
+{
+#ifdef UT_HAVE_CL
+    ut_context *ctx = th_ctx();
+    ut__cl *cl = NULL;
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    need_cl(ctx);
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    ut__cl_test_gpu_split(cl, true);
+    sc = th_load_ok(ctx, "ml.utah", ml_scene);
+    memset(&o, 0, sizeof o);
+    compare(ctx, "ml composite, per pixel", sc, o);
+    o.volume.method = UT_VOLUME_ISO;
+    compare(ctx, "ml iso, per pixel", sc, o);
+    ut__cl_test_gpu_split(cl, false);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+#else
+    (void)state;
+    print_message("SKIP: --engine cl --mode volume: built without OpenCL\n");
+    skip();
+#endif
+}
+
 /* A CT-like head of n x n x (n / 2) voxels: air 0, an ellipsoid of soft tissue 1000 with a
  * skull shell 2000 and a denser core, ripples in the tissue; spacing 1 1 2. */
 static double head(int i, int j, int k, int n)
@@ -271,6 +302,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_marschner_lobb),
+        cmocka_unit_test(test_gpu_split),
         cmocka_unit_test(test_head_types),
         cmocka_unit_test(test_two_volumes),
         cmocka_unit_test(test_refused),
