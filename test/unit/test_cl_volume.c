@@ -6,8 +6,8 @@
  * >= 99.9% of pixels (the fraction and the largest difference printed), the same rays
  * cross a volume, and skipping passes over the same share of samples.  Scenes with geometry
  * and splatting are refused with UT_ERR_UNSUPPORTED.  Both work splits run: many pixels a
- * work-item in groups of one (CPU devices) and one a work-item in groups of 64 (others).  Without an OpenCL platform each test
- * prints "SKIP: reason" and skips. */
+ * work-item in groups of one (CPU devices) and one a work-item in groups of 64 (others).
+ * Without an OpenCL platform each test prints "SKIP: reason" and skips. */
 #include "helpers.h"
 #ifdef UT_HAVE_CL
 #include "cl/cl.h"
