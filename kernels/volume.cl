@@ -65,19 +65,13 @@ static double sample(const vol *v, int f, double x, double y, double z)
     fy = y - j;
     fz = z - k;
     if (f == UT_VC_TRICUBIC) {
-        double wx[4], wy[4], wz[4], s = 0;
-        int a, b, cc;
+        double wx[4], wy[4], wz[4], cu[64];
         ut__vc_bspline(fx, wx);
         ut__vc_bspline(fy, wy);
         ut__vc_bspline(fz, wz);
-        for (cc = 0; cc < 4; cc++)
-            for (b = 0; b < 4; b++) {
-                double r = 0;
-                for (a = 0; a < 4; a++)
-                    r += wx[a] * at(v, i - 1 + a, j - 1 + b, k - 1 + cc);
-                s += wz[cc] * wy[b] * r;
-            }
-        return s;
+        for (n = 0; n < 64; n++)
+            cu[n] = at(v, i - 1 + (n & 3), j - 1 + (n >> 2 & 3), k - 1 + (n >> 4));
+        return ut__vc_cubic64(cu, wx, wy, wz);
     }
     if (i >= 0 && j >= 0 && k >= 0 && i + 1 < v->n[0] && j + 1 < v->n[1] && k + 1 < v->n[2]) {
         size_t sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
@@ -100,29 +94,23 @@ static double sample(const vol *v, int f, double x, double y, double z)
 /* cast.c's ut__vol_gradient */
 static double3 gradient(const vol *v, int f, const double x[3], int sobel)
 {
-    double g[3] = { 0, 0, 0 };
+    double g[3];
+    int c;
     if (sobel) {
-        const double h[3] = { 1, 2, 1 };
-        double n[3][3][3];
-        int a, b, c;
+        double n[27];
+        int a, b;
         for (c = 0; c < 3; c++)
             for (b = 0; b < 3; b++)
                 for (a = 0; a < 3; a++)
-                    n[c][b][a] = a == 1 && b == 1 && c == 1 ? 0 :
+                    n[9 * c + 3 * b + a] = a == 1 && b == 1 && c == 1 ? 0 :
                                  sample(v, f, x[0] + a - 1, x[1] + b - 1, x[2] + c - 1);
-        for (c = 0; c < 3; c++)
-            for (b = 0; b < 3; b++) {
-                g[0] += h[b] * h[c] * (n[c][b][2] - n[c][b][0]);
-                g[1] += h[b] * h[c] * (n[c][2][b] - n[c][0][b]);
-                g[2] += h[b] * h[c] * (n[2][c][b] - n[0][c][b]);
-            }
-        g[0] /= 32;
-        g[1] /= 32;
-        g[2] /= 32;
+        ut__vc_sobel(n, g);
     } else {
-        g[0] = 0.5 * (sample(v, f, x[0] + 1, x[1], x[2]) - sample(v, f, x[0] - 1, x[1], x[2]));
-        g[1] = 0.5 * (sample(v, f, x[0], x[1] + 1, x[2]) - sample(v, f, x[0], x[1] - 1, x[2]));
-        g[2] = 0.5 * (sample(v, f, x[0], x[1], x[2] + 1) - sample(v, f, x[0], x[1], x[2] - 1));
+        double s6[6];
+        for (c = 0; c < 6; c++)
+            s6[c] = sample(v, f, x[0] + (c == 1) - (c == 0), x[1] + (c == 3) - (c == 2),
+                           x[2] + (c == 5) - (c == 4));
+        ut__vc_central(s6, g);
     }
     return ut__vc_world_grad(v->m, g);
 }

@@ -109,30 +109,20 @@ ut_vec3d ut__vol_gradient(const ut__volume *v, ut_volume_interp f, const double 
     double g[3] = { 0, 0, 0 }, m[12];
     int r, c;
     if (sobel) {
-        static const double h[3] = { 1, 2, 1 };
-        double n[3][3][3];
+        double n[27];
         int a, b;
         for (c = 0; c < 3; c++)
             for (b = 0; b < 3; b++)
                 for (a = 0; a < 3; a++)
-                    n[c][b][a] = a == 1 && b == 1 && c == 1 ? 0 :
+                    n[9 * c + 3 * b + a] = a == 1 && b == 1 && c == 1 ? 0 :
                                  ut__vol_sample(v, f, x[0] + a - 1, x[1] + b - 1, x[2] + c - 1);
-        for (c = 0; c < 3; c++)
-            for (b = 0; b < 3; b++) {
-                g[0] += h[b] * h[c] * (n[c][b][2] - n[c][b][0]);
-                g[1] += h[b] * h[c] * (n[c][2][b] - n[c][0][b]);
-                g[2] += h[b] * h[c] * (n[2][c][b] - n[0][c][b]);
-            }
-        g[0] /= 32;
-        g[1] /= 32;
-        g[2] /= 32;
+        ut__vc_sobel(n, g);
     } else {
-        g[0] = 0.5 * (ut__vol_sample(v, f, x[0] + 1, x[1], x[2]) -
-                      ut__vol_sample(v, f, x[0] - 1, x[1], x[2]));
-        g[1] = 0.5 * (ut__vol_sample(v, f, x[0], x[1] + 1, x[2]) -
-                      ut__vol_sample(v, f, x[0], x[1] - 1, x[2]));
-        g[2] = 0.5 * (ut__vol_sample(v, f, x[0], x[1], x[2] + 1) -
-                      ut__vol_sample(v, f, x[0], x[1], x[2] - 1));
+        double s6[6];
+        for (c = 0; c < 6; c++)
+            s6[c] = ut__vol_sample(v, f, x[0] + (c == 1) - (c == 0), x[1] + (c == 3) - (c == 2),
+                                   x[2] + (c == 5) - (c == 4));
+        ut__vc_central(s6, g);
     }
     for (r = 0; r < 3; r++)
         for (c = 0; c < 4; c++)

@@ -23,19 +23,14 @@ static double UT_NAME(sample)(const ut__volume *v, ut_volume_interp f, double x,
     fy = y - j;
     fz = z - k;
     if (f == UT_INTERP_TRICUBIC) {
-        double wx[4], wy[4], wz[4], s = 0;
-        int a, b, c;
+        double wx[4], wy[4], wz[4], c[64];
+        int n;
         ut__vc_bspline(fx, wx);
         ut__vc_bspline(fy, wy);
         ut__vc_bspline(fz, wz);
-        for (c = 0; c < 4; c++)
-            for (b = 0; b < 4; b++) {
-                double r = 0;
-                for (a = 0; a < 4; a++)
-                    r += wx[a] * UT_NAME(at)(v, i - 1 + a, j - 1 + b, k - 1 + c);
-                s += wz[c] * wy[b] * r;
-            }
-        return s;
+        for (n = 0; n < 64; n++)
+            c[n] = UT_NAME(at)(v, i - 1 + (n & 3), j - 1 + (n >> 2 & 3), k - 1 + (n >> 4));
+        return ut__vc_cubic64(c, wx, wy, wz);
     }
     if (i >= 0 && j >= 0 && k >= 0 && i + 1 < v->n[0] && j + 1 < v->n[1] && k + 1 < v->n[2]) {
         /* inside: the 8 voxels by offsets from the first (no clamping) */

@@ -1,8 +1,9 @@
 /* src/volume/vcast.h: the volume caster's leaf arithmetic, one copy for the C caster
  * (sample.c, cast.c) and the OpenCL kernel (kernels/volume.cl), compiled as C99 and as
- * OpenCL C 1.2 (prelude src/core/clc.h): trilinear cells, B-spline weights, the transfer
- * function, opacity correction, the lighting terms, the box and block tests, and the
- * layouts of the arrays the kernel reads.  Both sides evaluate each expression in the same
+ * OpenCL C 1.2 (prelude src/core/clc.h): trilinear cells, B-spline weights and the
+ * tricubic sum, central and Sobel gradients, the transfer function, opacity correction,
+ * the lighting terms, the box and block tests, and the layouts of the arrays the kernel
+ * reads.  Both sides evaluate each expression in the same
  * order, in double; they differ only where their math libraries (pow, sqrt) round apart.
  * Never installed. */
 #ifndef UT_SRC_VOLUME_VCAST_H
@@ -158,6 +159,50 @@ UT_INL void ut__vc_bspline(double t, double w[4])
     w[1] = (3 * t * t * t - 6 * t * t + 4) / 6;
     w[2] = (-3 * t * t * t + 3 * t * t + 3 * t + 1) / 6;
     w[3] = t * t * t / 6;
+}
+
+/* The tricubic B-spline sum over the 64 voxels c (x fastest, then y, then z) around a point
+ * with weights wx, wy, wz. */
+UT_INL double ut__vc_cubic64(const double c[64], const double wx[4], const double wy[4],
+                             const double wz[4])
+{
+    double s = 0;
+    int a, b, k;
+    for (k = 0; k < 4; k++)
+        for (b = 0; b < 4; b++) {
+            double r = 0;
+            for (a = 0; a < 4; a++)
+                r += wx[a] * c[16 * k + 4 * b + a];
+            s += wz[k] * wy[b] * r;
+        }
+    return s;
+}
+
+/* The 3D Sobel gradient from the samples n (x fastest, then y, then z; 27, the centre
+ * unused) one voxel apart around a point: (-1 0 1) along each axis smoothed by
+ * (1 2 1) x (1 2 1) across it, / 32; or central differences from the six samples c
+ * (-x +x -y +y -z +z). */
+UT_INL void ut__vc_sobel(const double n[27], double g[3])
+{
+    const double h[3] = { 1, 2, 1 };
+    int b, c;
+    g[0] = g[1] = g[2] = 0;
+    for (c = 0; c < 3; c++)
+        for (b = 0; b < 3; b++) {
+            g[0] += h[b] * h[c] * (n[9 * c + 3 * b + 2] - n[9 * c + 3 * b]);
+            g[1] += h[b] * h[c] * (n[9 * c + 6 + b] - n[9 * c + b]);
+            g[2] += h[b] * h[c] * (n[18 + 3 * c + b] - n[3 * c + b]);
+        }
+    g[0] /= 32;
+    g[1] /= 32;
+    g[2] /= 32;
+}
+
+UT_INL void ut__vc_central(const double c[6], double g[3])
+{
+    g[0] = 0.5 * (c[1] - c[0]);
+    g[1] = 0.5 * (c[3] - c[2]);
+    g[2] = 0.5 * (c[5] - c[4]);
 }
 
 /* The transfer function's n points p at scalar s into rgba; without points the default ramp
