@@ -4,6 +4,38 @@
 #define UT_TEST_CL_HELPERS_H
 #include "helpers.h"
 #include "cl/cl.h"
+#include <math.h>
+
+/* sc rendered with o (its mode and size) on the C engine into a and on the OpenCL engine
+ * into b (RGBAF32 images of o's size; stats into sa and sb), failing the test with the
+ * library's message under `name`.  Returns the pixels with a channel more than 1/255
+ * apart; *worst is the largest difference of any channel. */
+static inline long th_cl_both(ut_context *ctx, const char *name, const ut_scene *sc,
+                              ut_render_opts o, ut_image *a, ut_image *b, ut_render_stats *sa,
+                              ut_render_stats *sb, double *worst)
+{
+    long bad = 0;
+    int x, y, c;
+    o.engine.kind = UT_ENGINE_CPU;
+    if (ut_render(ctx, sc, &o, a, sa) != UT_OK)
+        fail_msg("%s, C: %s", name, ut_last_error(ctx));
+    o.engine.kind = UT_ENGINE_CL;
+    if (ut_render(ctx, sc, &o, b, sb) != UT_OK)
+        fail_msg("%s, CL: %s", name, ut_last_error(ctx));
+    *worst = 0;
+    for (y = 0; y < o.height; y++)
+        for (x = 0; x < o.width; x++) {
+            float ca[4], cb[4];
+            double e = 0;
+            ut_image_get(a, x, y, ca);
+            ut_image_get(b, x, y, cb);
+            for (c = 0; c < 4; c++)
+                e = fmax(e, fabs((double)ca[c] - cb[c]));
+            *worst = fmax(*worst, e);
+            bad += e > 1.0 / 255;
+        }
+    return bad;
+}
 
 #ifdef UT_HAVE_CL
 /* Kernel `name` of prog over n work-items: arguments 0 and 1 read-only buffers made from

@@ -48,29 +48,12 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     ut_image *a = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32), *b = th_image(ctx, w, h,
                                                                        UT_PIXEL_FORMAT_RGBAF32);
     ut_render_stats sa, sb;
-    double worst = 0;
-    long bad = 0;
-    int x, y, c;
+    double worst;
+    long bad;
     o.mode = UT_MODE_RAY;
     o.width = w;
     o.height = h;
-    o.engine.kind = UT_ENGINE_CPU;
-    if (ut_render(ctx, sc, &o, a, &sa) != UT_OK)
-        fail_msg("%s, C: %s", name, ut_last_error(ctx));
-    o.engine.kind = UT_ENGINE_CL;
-    if (ut_render(ctx, sc, &o, b, &sb) != UT_OK)
-        fail_msg("%s, CL: %s", name, ut_last_error(ctx));
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            float ca[4], cb[4];
-            double e = 0;
-            ut_image_get(a, x, y, ca);
-            ut_image_get(b, x, y, cb);
-            for (c = 0; c < 4; c++)
-                e = fmax(e, fabs((double)ca[c] - cb[c]));
-            worst = fmax(worst, e);
-            bad += e > 1.0 / 255;
-        }
+    bad = th_cl_both(ctx, name, sc, o, a, b, &sa, &sb, &worst);
     print_message("%-22s %dx%d on %s: %.4f%% within 1/255, max |diff| %.3g; eye %lu hit %lu "
                   "shadow %lu reflect %lu refract %lu (C: %lu %lu %lu %lu %lu); kernel %.1f ms\n",
                   name, w, h, sb.engine, 100.0 * (1 - (double)bad / ((double)w * h)), worst,

@@ -9,9 +9,7 @@
  * work-item in groups of one (CPU devices) and one a work-item in groups of 64 (others).
  * Without an OpenCL platform each test prints "SKIP: reason" and skips. */
 #include "helpers.h"
-#ifdef UT_HAVE_CL
-#include "cl/cl.h"
-#endif
+#include "cl_helpers.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,32 +50,21 @@ static void need_cl(ut_context *ctx)
 /* Render sc with o on both engines and compare. */
 static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_render_opts o)
 {
-    int w = o.width ? o.width : 36, h = o.height ? o.height : 30, x, y, c;
+    int w = o.width ? o.width : 36, h = o.height ? o.height : 30, x, y;
     ut_image *a = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32);
     ut_image *b = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32);
     ut_render_stats sa, sb;
-    double worst = 0, lit = 0;
-    long bad = 0;
+    double worst, lit = 0;
+    long bad;
     o.mode = UT_MODE_VOLUME;
     o.width = w;
     o.height = h;
-    o.engine.kind = UT_ENGINE_CPU;
-    if (ut_render(ctx, sc, &o, a, &sa) != UT_OK)
-        fail_msg("%s, C: %s", name, ut_last_error(ctx));
-    o.engine.kind = UT_ENGINE_CL;
-    if (ut_render(ctx, sc, &o, b, &sb) != UT_OK)
-        fail_msg("%s, CL: %s", name, ut_last_error(ctx));
+    bad = th_cl_both(ctx, name, sc, o, a, b, &sa, &sb, &worst);
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
-            float ca[4], cb[4];
-            double e = 0;
+            float ca[4];
             ut_image_get(a, x, y, ca);
-            ut_image_get(b, x, y, cb);
-            for (c = 0; c < 4; c++)
-                e = fmax(e, fabs((double)ca[c] - cb[c]));
             lit += fabs((double)ca[0] - ca[2]) + ca[1];
-            worst = fmax(worst, e);
-            bad += e > 1.0 / 255;
         }
     print_message("%-24s %dx%d on %s: %.4f%% within 1/255, max |diff| %.3g; hit %lu samples "
                   "%lu skipped %lu ended %lu (C: %lu %lu %lu %lu)\n", name, w, h, sb.engine,
