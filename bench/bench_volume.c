@@ -7,7 +7,8 @@
  *    and so is splatting, on all threads and on one);
  *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500),
  *    all threads and (CThead) one: ms and triangles, and on the sphere field 128^3 the
- *    relative area error.
+ *    relative area error; the plain Lorensen-Cline table (--mc lorensen) beside the
+ *    decider on Marschner-Lobb 128^3, the sphere and CThead.
  * Without the CThead data its rows are skipped with the reason.
  * Usage: bench_volume [--csv FILE] [--reps N] [--quick] (--quick: 256^2) */
 #include "bench_scenes.h"
@@ -133,20 +134,24 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
     ut_scene_free(sc);
 }
 
-/* Marching cubes of volume 0 of the scene text (or file) at iso; err: printed when >= 0. */
+/* Marching cubes of volume 0 of the scene text (or file) at iso with the table's rule for
+ * ambiguous faces; err: printed when >= 0. */
 static void mc_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso, const char *name,
-                   double area_want)
+                   double area_want, ut_mc_table table)
 {
+    ut_isosurface_opts io;
     double t[64], err = -1;
     bench_result r;
     ut_mesh *m = NULL;
     ut_mesh_desc d;
     int k;
     size_t i;
+    memset(&io, 0, sizeof io);
+    io.table = table;
     for (k = 0; k < b->reps && k < 64; k++) {
         double t0 = bench_now_ms();
         ut_mesh_free(m);
-        if (ut_scene_isosurface(ctx, sc, 0, iso, &m) != UT_OK) {
+        if (ut_scene_isosurface_opts(ctx, sc, 0, iso, &io, &m) != UT_OK) {
             fprintf(stderr, "bench_volume: %s\n", ut_last_error(ctx));
             exit(1);
         }
@@ -185,22 +190,27 @@ int main(int argc, char **argv)
     cthead_rows(&b, ctx, quick ? 256 : 512);
     bench_header("marching cubes (all threads)");
     sc = bench_load(ctx, "field marschner-lobb 41\n");
-    mc_row(&b, ctx, sc, 0.5, "marschner-lobb 41^3 iso 0.5", -1);
+    mc_row(&b, ctx, sc, 0.5, "marschner-lobb 41^3 iso 0.5", -1, UT_MC_DECIDER);
     ut_scene_free(sc);
     sc = bench_load(ctx, "field marschner-lobb 128\n");
-    mc_row(&b, ctx, sc, 0.5, "marschner-lobb 128^3 iso 0.5", -1);
+    mc_row(&b, ctx, sc, 0.5, "marschner-lobb 128^3 iso 0.5", -1, UT_MC_DECIDER);
+    mc_row(&b, ctx, sc, 0.5, "marschner-lobb 128^3 iso 0.5 --mc lorensen", -1, UT_MC_LORENSEN);
     ut_scene_free(sc);
     sc = bench_load(ctx, "field sphere 128 radius 0.7\n");
-    mc_row(&b, ctx, sc, 0, "sphere 128^3 (area vs 4 pi r^2)", 4 * 3.14159265358979 * 0.49);
+    mc_row(&b, ctx, sc, 0, "sphere 128^3 (area vs 4 pi r^2)", 4 * 3.14159265358979 * 0.49,
+           UT_MC_DECIDER);
+    mc_row(&b, ctx, sc, 0, "sphere 128^3 --mc lorensen (area)", 4 * 3.14159265358979 * 0.49,
+           UT_MC_LORENSEN);
     ut_scene_free(sc);
     if (ut_scene_load(ctx, "scenes/cthead.utah", &sc) == UT_OK) {
         ut_context *one = NULL;
         ut_context_desc cd;
-        mc_row(&b, ctx, sc, 1500, "cthead iso 1500", -1);
+        mc_row(&b, ctx, sc, 1500, "cthead iso 1500", -1, UT_MC_DECIDER);
+        mc_row(&b, ctx, sc, 1500, "cthead iso 1500 --mc lorensen", -1, UT_MC_LORENSEN);
         memset(&cd, 0, sizeof cd);
         cd.threads = 1;
         if (ut_context_create(&cd, &one) == UT_OK)
-            mc_row(&b, one, sc, 1500, "cthead iso 1500, 1 thread", -1);
+            mc_row(&b, one, sc, 1500, "cthead iso 1500, 1 thread", -1, UT_MC_DECIDER);
         ut_context_destroy(one);
         ut_scene_free(sc);
     } else {
