@@ -220,20 +220,25 @@ static ut_status upload(vcl *t)
     return UT_OK;
 }
 
-/* Run the kernel over every pixel and read the colours and counters back. */
-static ut_status run(vcl *t)
+/* Run the kernel over every pixel and read the colours and counters back (progress at the
+ * start and after the kernel). */
+static ut_status run(vcl *t, const ut_progress *pr)
 {
     cl_command_queue q = ut__cl_queue(t->cl);
     size_t per = (size_t)t->cfg[UT_VC_C_PER_ITEM], local = per > 1 ? 1 : 64;
     size_t global = ((t->n_px + per - 1) / per + local - 1) / local * local;
     ut_status st;
     double t0 = ut__now_ms();
+    if (pr->fn)
+        pr->fn(pr->user, 0.1);
     if ((st = ut__cl_check(t->ctx, clEnqueueNDRangeKernel(q, t->kern, 1, NULL, &global, &local,
                                                           0, NULL, NULL),
                            "clEnqueueNDRangeKernel(ut_k_volume)")) != UT_OK ||
         (st = ut__cl_check(t->ctx, clFinish(q), "clFinish (ut_k_volume)")) != UT_OK)
         return st;
     t->tm.kernel_ms += ut__now_ms() - t0;
+    if (pr->fn)
+        pr->fn(pr->user, 0.95);
     t0 = ut__now_ms();
     if ((st = ut__cl_check(t->ctx, clEnqueueReadBuffer(q, t->buf[UT_VC_ARG_RGBA], CL_TRUE, 0,
                                                        t->n_px * 4 * sizeof *t->rgba, t->rgba,
@@ -348,7 +353,7 @@ ut_status ut__cl_render_volume(ut_context *ctx, const ut_scene *sc, const ut__vo
                                                                          : d->step, dd.iso);
         t1 = ut__now_ms();
         rep->setup_ms = t1 - t0 - t.tm.build_ms;
-        if ((st = upload(&t)) == UT_OK && (st = run(&t)) == UT_OK) {
+        if ((st = upload(&t)) == UT_OK && (st = run(&t, &d->progress)) == UT_OK) {
             finish(&t, d, img, stats);
             rep->render_ms = ut__now_ms() - t1;
             rep->bytes_allocated = stats->accel_bytes + 2 * (t.vox_bytes + t.blk_bytes) +
