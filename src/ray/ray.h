@@ -163,7 +163,7 @@ bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
 void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *p,
                       ut_vec3d *ng, ut_vec3d *ns);
 /* Scene flattening (trace.c) and accelerators. */
-ut_status ut__bvh_build(ut__rt *rt);
+ut_status ut__bvh_build(ut__rt *rt, int threads);  /* threads: 0 for the context's */
 size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
@@ -176,9 +176,13 @@ bool      ut__rt_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__rt_any(ut__tctx *tc, const ut__ray *r);
 
 /* Build the traceable scene for sc (patches tessellated uniformly, tess x tess per patch)
- * and its accelerator; rt is zeroed first and freed by ut__rt_free even on failure. */
+ * and its accelerator; rt is zeroed first and freed by ut__rt_free even on failure.  The BVH
+ * is built on up to `threads` threads (0: the context's count; ut__rt_build: 0), the same
+ * tree whatever the count. */
 ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
                        ut__rt *rt);
+ut_status ut__rt_build_threads(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
+                               int threads, ut__rt *rt);
 
 /* The view of a ray-traced frame, shared by the C tracer and the OpenCL engine: the eye-ray
  * basis (as the rasterizer's camera), the background, and the lights (the scene's, or the

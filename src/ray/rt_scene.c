@@ -305,6 +305,12 @@ void ut__rt_free(ut__rt *rt)
 ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
                        ut__rt *rt)
 {
+    return ut__rt_build_threads(ctx, sc, tess, accel, 0, rt);
+}
+
+ut_status ut__rt_build_threads(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
+                               int threads, ut__rt *rt)
+{
     size_t i;
     ut_status st = UT_OK;
     double t0;
@@ -333,7 +339,7 @@ ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel a
         prim_box(rt, &sc->objects[rt->prims[i].obj], i);
     t0 = ut__now_ms();
     if (accel == UT_ACCEL_BVH)
-        st = ut__bvh_build(rt);
+        st = ut__bvh_build(rt, threads);
     else if (accel == UT_ACCEL_GRID)
         st = ut__grid_build(rt);
     rt->build_ms = ut__now_ms() - t0;

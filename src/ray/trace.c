@@ -476,7 +476,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
     jb.n_lights = v.n_lights;
     if ((st = ut__lightenv_init(ctx, &jb.env, v.lights, v.n_lights, sc->materials,
                                 sc->n_materials, v.ambient, d->lighting)) != UT_OK ||
-        (st = ut__rt_build(ctx, sc, tess, d->accel, &rt)) != UT_OK)
+        (st = ut__rt_build_threads(ctx, sc, tess, d->accel, threads, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
     if ((st = workers(ctx, &jb, &rt, threads, &scratch)) != UT_OK)

@@ -1,0 +1,352 @@
+/* bench/bench_bvh.c: BVH build speed and quality against Embree 4.
+ * Scenes: the Stanford bunny (../shared/data/bun_zipper.ply, 69k triangles), the teapot
+ * tessellated to 102k triangles (scenes/teapot.bpt, 40 x 40 per patch) and a 1M-triangle
+ * latitude-longitude sphere made here.  Per scene: the BVH build (ut__rt_build_threads'
+ * build_ms: binning, quads and leaf slots) at 1 and 2 threads, with as error the nodes that
+ * differ between the two builds (must be 0: the tree does not depend on the thread count);
+ * the SAH cost of the tree (0.125 per interior node, 1 per primitive test, each weighted by
+ * its box area over the root's); 512 x 512 primary rays at 1 thread (ut__bvh_closest).
+ * Embree's rows come from bench/embree_peer.py (python3 with embreex, which bundles
+ * libembree4): rtcCommitScene at 1 and 2 threads and rtcIntersect1 over the same rays (as
+ * floats), the error being the % of rays whose hit primitive differs from utah's.  Without
+ * python3 or embreex those rows are skipped with the reason.  The issue's target (build at
+ * least half Embree's speed at the same thread count) is printed as MET / NOT MET.
+ * Usage: bench_bvh [--csv FILE] [--reps N] */
+#include "bench_scenes.h"
+#include "ray/ray.h"
+#include <math.h>
+#include <unistd.h>
+
+#define RAYS_W 512
+#define RAYS_H 512
+#define N_RAYS ((size_t)RAYS_W * RAYS_H)
+
+static const char *shared_root(void)
+{
+    const char *r = getenv("UT_SHARED");
+    return r ? r : "../shared";
+}
+
+/* A unit sphere of 2 * rings * segs triangles (the pole rows degenerate). */
+static ut_scene *sphere_scene(ut_context *ctx, int rings, int segs)
+{
+    size_t nv = (size_t)(rings + 1) * (size_t)(segs + 1), nt = 2 * (size_t)rings * segs, t = 0;
+    ut_vec3f *pos = malloc(nv * sizeof *pos);
+    uint32_t *idx = malloc(3 * nt * sizeof *idx);
+    ut_mesh_desc md;
+    ut_mesh *mesh = NULL;
+    ut_scene *sc = NULL;
+    int i, j;
+    if (!pos || !idx)
+        exit(1);
+    for (i = 0; i <= rings; i++)
+        for (j = 0; j <= segs; j++) {
+            double th = 3.14159265358979323846 * i / rings, ph = 6.283185307179586 * j / segs;
+            ut_vec3f *p = &pos[(size_t)i * (segs + 1) + j];
+            p->x = (float)(sin(th) * cos(ph));
+            p->y = (float)cos(th);
+            p->z = (float)(sin(th) * sin(ph));
+        }
+    for (i = 0; i < rings; i++)
+        for (j = 0; j < segs; j++) {
+            uint32_t a = (uint32_t)(i * (segs + 1) + j), b = a + 1, c = a + (uint32_t)segs + 1,
+                     d = c + 1;
+            idx[t++] = a; idx[t++] = c; idx[t++] = b;
+            idx[t++] = b; idx[t++] = c; idx[t++] = d;
+        }
+    memset(&md, 0, sizeof md);
+    md.n_positions = nv;
+    md.positions = pos;
+    md.n_tris = nt;
+    md.pos_idx = idx;
+    if (ut_mesh_create(ctx, &md, &mesh) != UT_OK || ut_scene_create(ctx, &sc) != UT_OK ||
+        ut_scene_add_mesh(sc, mesh, -1, NULL) != UT_OK) {
+        fprintf(stderr, "bench: sphere: %s\n", ut_last_error(ctx));
+        exit(1);
+    }
+    ut_mesh_free(mesh);
+    free(pos);
+    free(idx);
+    return sc;
+}
+
+static double box_area(const float lo[3], const float hi[3])
+{
+    double x = (double)hi[0] - lo[0], y = (double)hi[1] - lo[1], z = (double)hi[2] - lo[2];
+    return x >= 0 ? 2 * (x * y + y * z + z * x) : 0;
+}
+
+/* The binary tree's SAH cost (the builder's constants). */
+static double sah_cost(const ut__rt *rt)
+{
+    double root = box_area(rt->nodes[0].lo, rt->nodes[0].hi), c = 0;
+    size_t i;
+    for (i = 0; i < rt->n_nodes; i++) {
+        const ut__bvh_node *nd = &rt->nodes[i];
+        c += box_area(nd->lo, nd->hi) / root * (nd->count ? (double)nd->count : 0.125);
+    }
+    return c;
+}
+
+/* 512 x 512 pinhole rays at the scene's box from +z (a 40 degree view that holds it). */
+static void make_rays(const ut__rt *rt, double (*ray)[6])
+{
+    double c[3], r = 0, tn = tan(20 * 3.14159265358979323846 / 180);
+    size_t x, y;
+    int k;
+    for (k = 0; k < 3; k++) {
+        double h = 0.5 * (rt->hi[k] - rt->lo[k]);
+        c[k] = 0.5 * (rt->lo[k] + rt->hi[k]);
+        r += h * h;
+    }
+    r = sqrt(r);
+    for (y = 0; y < RAYS_H; y++)
+        for (x = 0; x < RAYS_W; x++) {
+            double *q = ray[y * RAYS_W + x];
+            q[0] = c[0] + 0.3 * r;
+            q[1] = c[1] + 0.2 * r;
+            q[2] = c[2] + 1.2 * r / tn;
+            q[3] = c[0] + (2 * (x + 0.5) / RAYS_W - 1) * 1.2 * r - q[0];
+            q[4] = c[1] + (1 - 2 * (y + 0.5) / RAYS_H) * 1.2 * r - q[1];
+            q[5] = c[2] - q[2];
+        }
+}
+
+/* Primary rays through ut__bvh_closest: the time, the hit primitive per ray into prim. */
+static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *prim)
+{
+    ut__rcount cnt;
+    ut__tctx tc;
+    size_t i;
+    double t0 = bench_now_ms();
+    memset(&cnt, 0, sizeof cnt);
+    memset(&tc, 0, sizeof tc);
+    tc.rt = rt;
+    tc.cnt = &cnt;
+    for (i = 0; i < N_RAYS; i++) {
+        ut__ray r;
+        ut__hit h;
+        r.o = ut__v3(ray[i][0], ray[i][1], ray[i][2]);
+        r.d = ut__v3(ray[i][3], ray[i][4], ray[i][5]);
+        r.tmin = 0;
+        r.tmax = HUGE_VAL;
+        ut__ray_setup(&r);
+        h.t = HUGE_VAL;
+        h.prim = UINT32_MAX;
+        ut__bvh_closest(&tc, &r, &h);
+        prim[i] = h.prim;
+    }
+    return bench_now_ms() - t0;
+}
+
+/* The peer's scene file (bench/embree_peer.py's format); false when it cannot be written. */
+static bool write_peer_file(const char *path, const ut__rt *rt, double (*ray)[6])
+{
+    FILE *f = fopen(path, "wb");
+    uint32_t hd[2];
+    size_t i;
+    bool ok = f != NULL;
+    hd[0] = (uint32_t)rt->n_prims;
+    hd[1] = (uint32_t)N_RAYS;
+    ok = ok && fwrite(hd, sizeof hd, 1, f) == 1;
+    for (i = 0; ok && i < rt->n_prims; i++) {
+        float v[9];
+        int k;
+        for (k = 0; k < 9; k++)
+            v[k] = (float)ut__v3_comp(rt->prims[i].p[k / 3], k % 3);
+        ok = fwrite(v, sizeof v, 1, f) == 1;
+    }
+    for (i = 0; ok && i < N_RAYS; i++) {
+        float v[6];
+        int k;
+        for (k = 0; k < 6; k++)
+            v[k] = (float)ray[i][k];
+        ok = fwrite(v, sizeof v, 1, f) == 1;
+    }
+    if (f && fclose(f) != 0)
+        ok = false;
+    return ok;
+}
+
+typedef struct peer {
+    double build[2][64], trace[64];
+    int    n_build[2], n_trace;
+    char   why[160];          /* a skip reason when nothing was measured */
+} peer;
+
+/* Run the peer on the scene file; its hit primitives into hits (NULL: not read). */
+static void run_peer(const char *path, int reps, peer *p, int32_t *hits)
+{
+    char cmd[512], line[256];
+    FILE *f;
+    memset(p, 0, sizeof *p);
+    snprintf(cmd, sizeof cmd, "python3 bench/embree_peer.py '%s' %d 2>&1", path, reps);
+    if (!(f = popen(cmd, "r"))) {
+        snprintf(p->why, sizeof p->why, "python3 not runnable");
+        return;
+    }
+    while (fgets(line, sizeof line, f)) {
+        int th;
+        double ms;
+        if (sscanf(line, "build %d %lf", &th, &ms) == 2 && th >= 1 && th <= 2 &&
+            p->n_build[th - 1] < 64)
+            p->build[th - 1][p->n_build[th - 1]++] = ms;
+        else if (sscanf(line, "trace1 %lf", &ms) == 1 && p->n_trace < 64)
+            p->trace[p->n_trace++] = ms;
+        else if (!strncmp(line, "skip ", 5)) {
+            line[strcspn(line, "\n")] = 0;
+            printf("embree: %s\n", line);
+            if (!p->why[0])
+                snprintf(p->why, sizeof p->why, "%.150s", line + 5);
+        } else if (strstr(line, "not found") || strstr(line, "Error")) {
+            line[strcspn(line, "\n")] = 0;
+            snprintf(p->why, sizeof p->why, "%.150s", line);
+        }
+    }
+    if (pclose(f) != 0 && !p->why[0])
+        snprintf(p->why, sizeof p->why, "python3 or bench/embree_peer.py failed");
+    if (hits && p->n_trace) {
+        char hp[300];
+        FILE *h;
+        snprintf(hp, sizeof hp, "%s.hits", path);
+        if (!(h = fopen(hp, "rb")) || fread(hits, sizeof *hits, N_RAYS, h) != N_RAYS)
+            p->n_trace = 0;
+        if (h)
+            fclose(h);
+        remove(hp);
+    }
+}
+
+/* Per scene and thread count: utah's and Embree's median build ms (0: not measured). */
+typedef struct targets { double utah[3][2], peer[3][2]; } targets;
+
+/* Build the scene's BVH reps times at each thread count; rows and the determinism check. */
+static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
+                       double ms_out[2], ut__rt *keep)
+{
+    ut__rt rt[2];
+    int th;
+    for (th = 1; th <= 2; th++) {
+        double t[64];
+        int r;
+        char label[96];
+        size_t diff = 0;
+        bench_result res;
+        for (r = 0; r < b->reps && r < 64; r++) {
+            if (ut__rt_build_threads(ctx, sc, 40, UT_ACCEL_BVH, th, &rt[th - 1]) != UT_OK) {
+                printf("bvh: %s: %s\n", name, ut_last_error(ctx));
+                exit(1);
+            }
+            t[r] = rt[th - 1].build_ms;
+            if (r + 1 < b->reps && r + 1 < 64)
+                ut__rt_free(&rt[th - 1]);
+        }
+        res = bench_stats(t, r);
+        ms_out[th - 1] = res.median;
+        if (th == 2) {
+            diff = rt[0].n_nodes != rt[1].n_nodes ? rt[0].n_nodes + rt[1].n_nodes : 0;
+            for (r = 0; !diff && (size_t)r < rt[0].n_nodes; r++)
+                diff += memcmp(&rt[0].nodes[r], &rt[1].nodes[r], sizeof rt[0].nodes[r]) != 0;
+            diff += rt[0].n_prims != rt[1].n_prims ||
+                    memcmp(rt[0].order, rt[1].order, rt[0].n_prims * sizeof *rt[0].order);
+        }
+        snprintf(label, sizeof label, "%s %lu tri build %dt (SAH %.1f)", name,
+                 (unsigned long)rt[th - 1].n_prims, th, sah_cost(&rt[th - 1]));
+        bench_row(b, "bvh", label, res, (double)rt[th - 1].n_prims / 1e6, "Mtri/s",
+                  th == 2 ? (double)diff : -1, "nodes != 1t");
+    }
+    ut__rt_free(&rt[1]);
+    *keep = rt[0];
+}
+
+/* One scene: utah's rows, then the peer's. */
+static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
+                       double utah_ms[2], double peer_ms[2])
+{
+    ut__rt rt;
+    double (*ray)[6] = malloc(N_RAYS * sizeof *ray), t[64];
+    uint32_t *prim = malloc(N_RAYS * sizeof *prim);
+    int32_t *hits = malloc(N_RAYS * sizeof *hits);
+    char path[] = "/tmp/utah_bvh_XXXXXX", label[96];
+    int r, fd, th;
+    peer p;
+    if (!ray || !prim || !hits)
+        exit(1);
+    build_rows(b, ctx, sc, name, utah_ms, &rt);
+    make_rays(&rt, ray);
+    for (r = 0; r < b->reps && r < 64; r++)
+        t[r] = trace_rays(&rt, ray, prim);
+    snprintf(label, sizeof label, "%s primary 1t (utah)", name);
+    bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s", -1, NULL);
+    if ((fd = mkstemp(path)) < 0 || close(fd) != 0 || !write_peer_file(path, &rt, ray)) {
+        printf("embree: %s: skipped: cannot write the scene file\n", name);
+    } else {
+        run_peer(path, b->reps, &p, hits);
+        for (th = 1; th <= 2; th++) {
+            if (!p.n_build[th - 1])
+                continue;
+            snprintf(label, sizeof label, "%s build %dt (embree rtcCommitScene)", name, th);
+            bench_row(b, "bvh", label, bench_stats(p.build[th - 1], p.n_build[th - 1]),
+                      (double)rt.n_prims / 1e6, "Mtri/s", -1, NULL);
+            peer_ms[th - 1] = bench_stats(p.build[th - 1], p.n_build[th - 1]).median;
+        }
+        if (p.n_trace) {
+            size_t i, diff = 0;
+            for (i = 0; i < N_RAYS; i++)
+                diff += (uint32_t)hits[i] != prim[i];
+            snprintf(label, sizeof label, "%s primary 1t (embree rtcIntersect1)", name);
+            bench_row(b, "bvh", label, bench_stats(p.trace, p.n_trace), (double)N_RAYS / 1e6,
+                      "Mrays/s", 100.0 * (double)diff / N_RAYS, "% rays");
+        }
+        if (!p.n_trace && !p.n_build[0] && !p.n_build[1])
+            printf("embree: %s: skipped: %s\n", name, p.why[0] ? p.why : "no numbers");
+    }
+    remove(path);
+    ut__rt_free(&rt);
+    free(ray);
+    free(prim);
+    free(hits);
+}
+
+int main(int argc, char **argv)
+{
+    static const char *const names[3] = { "bunny", "teapot", "sphere" };
+    bench_ctx b;
+    ut_context *ctx = NULL;
+    targets tg;
+    char bun[512];
+    int s, th, ok = 1, any = 0;
+    bench_init(&b, argc, argv);
+    memset(&tg, 0, sizeof tg);
+    if (ut_context_create(NULL, &ctx) != UT_OK)
+        return 1;
+    bench_header("bvh: build ms and Mtri/s; primary rays 512x512; error: nodes != the 1t tree,"
+                 " % rays != utah");
+    snprintf(bun, sizeof bun, "%s/data/bun_zipper.ply", shared_root());
+    for (s = 0; s < 3; s++) {
+        ut_scene *sc = NULL;
+        if (s == 0 && (access(bun, R_OK) != 0 || ut_scene_load(ctx, bun, &sc) != UT_OK)) {
+            printf("bvh: bunny: skipped: %s not readable\n", bun);
+            continue;
+        }
+        if (s == 1)
+            sc = bench_teapot(ctx, RAYS_W, RAYS_H, 40);
+        if (s == 2)
+            sc = sphere_scene(ctx, 500, 1000);
+        scene_rows(&b, ctx, sc, names[s], tg.utah[s], tg.peer[s]);
+        ut_scene_free(sc);
+    }
+    for (s = 0; s < 3; s++)
+        for (th = 0; th < 2; th++)
+            if (tg.peer[s][th] > 0 && tg.utah[s][th] > 0) {
+                any = 1;
+                ok &= tg.utah[s][th] <= 2 * tg.peer[s][th];
+                printf("target: %s build %dt: utah %.1f ms, Embree %.1f ms (%.2fx Embree's "
+                       "speed)\n", names[s], th + 1, tg.utah[s][th], tg.peer[s][th],
+                       tg.peer[s][th] / tg.utah[s][th]);
+            }
+    printf("target: BVH build at least half Embree's speed: %s\n",
+           any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree peer)");
+    ut_context_destroy(ctx);
+    return 0;
+}

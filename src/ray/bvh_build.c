@@ -1,0 +1,594 @@
+/* src/ray/bvh_build.c: the bounding volume hierarchy's build, top-down with the surface area
+ * heuristic over 16 centroid bins per axis (Wald 2007), depth-first node order (left child
+ * next to its parent).  Each node costs one pass over its references (box and index,
+ * contiguous: the three axes binned at once) and one partition pass, which also gives the
+ * children's centroid boxes; their boxes are the unions of their bins.  The top levels are
+ * split on the calling thread; the subtrees below (from depth 5, or of at most 8192
+ * references) are built on the context's workers into slots fixed by their ranges, then
+ * compacted in depth-first order: the same tree, byte for byte, whatever the thread count.
+ * Boxes are the primitives' padded boxes, stored in float rounded outwards (32-byte nodes).
+ * The binary tree is then collapsed into the 4-wide one that is walked (rt->bvh4), and the
+ * leaf slots get their triangles' corners (rt->leaf or rt->leaf_f); bvh.c walks them. */
+#include "ray.h"
+#include <float.h>
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
+
+#define BINS 16
+#define LEAF_MAX 4
+#define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
+
+static double area(const double lo[3], const double hi[3])
+{
+    double x = hi[0] - lo[0], y = hi[1] - lo[1], z = hi[2] - lo[2];
+    if (!(x >= 0))
+        return 0;
+    return 2 * (x * y + y * z + z * x);
+}
+
+static inline void box_empty(double lo[3], double hi[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        lo[k] = HUGE_VAL;
+        hi[k] = -HUGE_VAL;
+    }
+}
+
+static inline void box_add(double lo[3], double hi[3], const double *b)
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        if (b[k] < lo[k])
+            lo[k] = b[k];
+        if (b[3 + k] > hi[k])
+            hi[k] = b[3 + k];
+    }
+}
+
+/* A primitive reference while building: its padded box (lo xyz, hi xyz) and index.  The
+ * references of a node's range are contiguous, so a pass over a node reads them in order. */
+typedef struct bref {
+    double   b[6];
+    uint32_t id;
+} bref;
+
+/* A range's box and the box of its centroids (0.5 (lo + hi) per axis, always recomputed the
+ * same way). */
+typedef struct bounds {
+    double lo[3], hi[3], clo[3], chi[3];
+} bounds;
+
+/* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
+ * base of the scratch nodes, at depth depth. */
+typedef struct task {
+    size_t a, b, base;
+    int    depth;
+    bounds bd;
+} task;
+
+/* The build: nodes go to scratch slots laid out by range (a subtree of n references at slot
+ * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
+ * so any subtree can be built on its own; the depth-first array is compacted from them. */
+#define TASKS_MAX 64
+#define TASK_DEPTH 5              /* subtrees from this depth on are built in parallel */
+#define TASK_MIN 8192             /* ... and ranges of at most this many references */
+typedef struct build {
+    ut__rt       *rt;
+    bref         *ref;
+    ut__bvh_node *tmp;
+    task          tasks[TASKS_MAX];
+    size_t        n_tasks;
+} build;
+
+static inline void cen_of(const double *b, double c[3])
+{
+    c[0] = 0.5 * (b[0] + b[3]);
+    c[1] = 0.5 * (b[1] + b[4]);
+    c[2] = 0.5 * (b[2] + b[5]);
+}
+
+static inline void cen_add(double lo[3], double hi[3], const double c[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        lo[k] = c[k] < lo[k] ? c[k] : lo[k];
+        hi[k] = c[k] > hi[k] ? c[k] : hi[k];
+    }
+}
+
+/* The bounds of ref[0 .. n). */
+static void bounds_of(const bref *ref, size_t n, bounds *bd)
+{
+    size_t i;
+    box_empty(bd->lo, bd->hi);
+    box_empty(bd->clo, bd->chi);
+    for (i = 0; i < n; i++) {
+        double c[3];
+        box_add(bd->lo, bd->hi, ref[i].b);
+        cen_of(ref[i].b, c);
+        cen_add(bd->clo, bd->chi, c);
+    }
+}
+
+static inline int bin_of(double c, double lo, double s)
+{
+    int bin = (int)((c - lo) * s);
+    return bin < 0 ? 0 : bin >= BINS ? BINS - 1 : bin;
+}
+
+/* Per axis and bin: the count and the union of the boxes (lo, hi: x y z and a pad lane, so
+ * that two SSE2 lanes hold x y and one z). */
+typedef struct bins {
+    double lo[3][BINS][4], hi[3][BINS][4];
+    size_t cnt[3][BINS];
+} bins;
+
+/* Fill bn for ref[0 .. n) with the centroid bins of bd (one pass, the three axes).  The
+ * unions take box_add's comparisons (l < lo ? l : lo; SSE2's min_pd(l, lo) is that). */
+static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, double s[3])
+{
+    size_t i;
+    int k, j;
+    for (k = 0; k < 3; k++) {
+        double ext = bd->chi[k] - bd->clo[k];
+        s[k] = ext > 0 ? BINS / ext : 0;
+        for (j = 0; j < BINS; j++) {
+            int q;
+            for (q = 0; q < 4; q++) {
+                bn->lo[k][j][q] = HUGE_VAL;
+                bn->hi[k][j][q] = -HUGE_VAL;
+            }
+            bn->cnt[k][j] = 0;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        const double *b = ref[i].b;
+        double c[3];
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+        __m128d l01 = _mm_loadu_pd(b), l2 = _mm_load_sd(b + 2);
+        __m128d h01 = _mm_loadu_pd(b + 3), h2 = _mm_load_sd(b + 5);
+#endif
+        cen_of(b, c);
+        for (k = 0; k < 3; k++) {
+            int bin;
+            double *lo, *hi;
+            if (s[k] == 0)
+                continue;
+            bin = bin_of(c[k], bd->clo[k], s[k]);
+            bn->cnt[k][bin]++;
+            lo = bn->lo[k][bin];
+            hi = bn->hi[k][bin];
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+            _mm_storeu_pd(lo, _mm_min_pd(l01, _mm_loadu_pd(lo)));
+            _mm_store_sd(lo + 2, _mm_min_sd(l2, _mm_load_sd(lo + 2)));
+            _mm_storeu_pd(hi, _mm_max_pd(h01, _mm_loadu_pd(hi)));
+            _mm_store_sd(hi + 2, _mm_max_sd(h2, _mm_load_sd(hi + 2)));
+#else
+            {
+                int q;
+                for (q = 0; q < 3; q++) {
+                    double l = b[q], h = b[3 + q];
+                    lo[q] = l < lo[q] ? l : lo[q];
+                    hi[q] = h > hi[q] ? h : hi[q];
+                }
+            }
+#endif
+        }
+    }
+}
+
+/* The best SAH split of ref[0 .. n) with bounds bd: its axis (-1: none) and bin, its cost,
+ * and the scale of its axis' bins. */
+typedef struct sah {
+    int    axis, bin;
+    double cost;
+    double s;
+} sah;
+
+static void bin_box(const bins *bn, int axis, int j, double lo[3], double hi[3])
+{
+    int q;
+    for (q = 0; q < 3; q++) {
+        lo[q] = bn->lo[axis][j][q] < lo[q] ? bn->lo[axis][j][q] : lo[q];
+        hi[q] = bn->hi[axis][j][q] > hi[q] ? bn->hi[axis][j][q] : hi[q];
+    }
+}
+
+/* The cost of splitting after bin j, for each j, is 0.125 + (A_l n_l + A_r n_r) / A over
+ * the bins' boxes; the least wins, the first of equals (axis x y z, j ascending).  A bin
+ * with no reference changes neither side, so its split costs what the one before it does
+ * (or leaves a side empty) and is passed over: the same choice as trying every j.  The two
+ * sides' boxes (the unions of their bins) go to lb and rb. */
+static void sah_best(const bins *bn, size_t n, const bounds *bd, const double s[3], sah *best,
+                     bounds *lb, bounds *rb)
+{
+    double pa = area(bd->lo, bd->hi);
+    int axis, j;
+    best->axis = -1;
+    best->bin = 0;
+    best->cost = HUGE_VAL;
+    for (axis = 0; axis < 3; axis++) {
+        double llo[3], lhi[3], rcost[BINS + 1];
+        const size_t *cnt = bn->cnt[axis];
+        size_t nl = 0, nr = 0;
+        if (s[axis] == 0)
+            continue;
+        box_empty(llo, lhi);
+        rcost[BINS] = 0;
+        for (j = BINS - 1; j > 0; j--) {   /* right sweep */
+            if (!cnt[j]) {
+                rcost[j] = rcost[j + 1];
+                continue;
+            }
+            bin_box(bn, axis, j, llo, lhi);
+            nr += cnt[j];
+            rcost[j] = area(llo, lhi) * (double)nr;
+        }
+        box_empty(llo, lhi);
+        for (j = 0; j < BINS - 1; j++) {   /* left sweep: split after bin j */
+            double c;
+            if (!cnt[j])
+                continue;
+            bin_box(bn, axis, j, llo, lhi);
+            nl += cnt[j];
+            if (nl == n)
+                break;
+            c = 0.125 + (area(llo, lhi) * (double)nl + rcost[j + 1]) / pa;
+            if (c < best->cost) {
+                best->cost = c;
+                best->axis = axis;
+                best->bin = j;
+                best->s = s[axis];
+            }
+        }
+    }
+    if (best->axis < 0)
+        return;
+    box_empty(lb->lo, lb->hi);
+    box_empty(rb->lo, rb->hi);
+    for (j = 0; j < BINS; j++)
+        if (bn->cnt[best->axis][j]) {
+            if (j <= best->bin)
+                bin_box(bn, best->axis, j, lb->lo, lb->hi);
+            else
+                bin_box(bn, best->axis, j, rb->lo, rb->hi);
+        }
+}
+
+/* Partition ref[0 .. n) by the split sp (left: bin <= sp->bin), the centroid boxes of the two
+ * sides into lb and rb; returns the left count. */
+static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bounds *lb,
+                        bounds *rb)
+{
+    size_t lo_i = 0, hi_i = n;
+    int ax = sp->axis;
+    box_empty(lb->clo, lb->chi);
+    box_empty(rb->clo, rb->chi);
+    while (lo_i < hi_i) {
+        double c[3];
+        cen_of(ref[lo_i].b, c);
+        if (bin_of(c[ax], bd->clo[ax], sp->s) <= sp->bin) {
+            cen_add(lb->clo, lb->chi, c);
+            lo_i++;
+        } else {
+            bref t = ref[lo_i];
+            cen_add(rb->clo, rb->chi, c);
+            ref[lo_i] = ref[--hi_i];
+            ref[hi_i] = t;
+        }
+    }
+    return lo_i;
+}
+
+/* Split ref[0 .. n) (bounds bd) at depth depth; returns the left count m (0 < m < n), with
+ * the two sides' bounds in lb and rb, or n for a leaf. */
+static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb, bounds *rb)
+{
+    sah sp;
+    size_t m;
+    int axis;
+    if (n <= 1)
+        return n;
+    sp.axis = -1;
+    sp.cost = HUGE_VAL;
+    if (depth < DEPTH_SAH) {
+        bins bn;
+        double s[3];
+        bin_all(ref, n, bd, &bn, s);
+        sah_best(&bn, n, bd, s, &sp, lb, rb);
+    }
+    if (sp.axis >= 0 && (sp.cost < (double)n || n > LEAF_MAX)) {
+        m = partition(ref, n, bd, &sp, lb, rb);
+        if (m > 0 && m < n)
+            return m;
+    }
+    if (n <= LEAF_MAX)
+        return n;
+    /* The fallback (depth >= DEPTH_SAH, or no SAH split that separates the range): split
+     * at the middle slot, m = n / 2, so each such level halves the range and the tree
+     * stays within DEPTH_SAH + 64 levels.  A range of at most 64 primitives is first put in
+     * centroid order along its widest centroid axis (insertion sort); a longer one is split
+     * in the order the levels above left it, which bounds the depth but not the quality. */
+    axis = bd->chi[0] - bd->clo[0] >= bd->chi[1] - bd->clo[1]
+               ? (bd->chi[0] - bd->clo[0] >= bd->chi[2] - bd->clo[2] ? 0 : 2)
+               : (bd->chi[1] - bd->clo[1] >= bd->chi[2] - bd->clo[2] ? 1 : 2);
+    m = n / 2;
+    if (n <= 64) {
+        size_t x, y;
+        for (x = 1; x < n; x++)
+            for (y = x; y > 0 && 0.5 * (ref[y].b[axis] + ref[y].b[3 + axis]) <
+                                     0.5 * (ref[y - 1].b[axis] + ref[y - 1].b[3 + axis]);
+                 y--) {
+                bref t = ref[y];
+                ref[y] = ref[y - 1];
+                ref[y - 1] = t;
+            }
+    }
+    bounds_of(ref, m, lb);
+    bounds_of(ref + m, n - m, rb);
+    return m;
+}
+
+/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
+ * Beyond the float range: the infinity on that side. */
+static float round_down(double x)
+{
+    float f = (float)x;
+    return (double)f > x ? nextafterf(f, -HUGE_VALF) : f;
+}
+
+static float round_up(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? nextafterf(f, HUGE_VALF) : f;
+}
+
+/* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
+ * of at most TASK_MIN references are left in bd->tasks instead (when there is room). */
+static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
+                      const bounds *nb, bool defer)
+{
+    ut__bvh_node *nd = &bd->tmp[base];
+    bounds lb, rb;
+    size_t m, i;
+    if (defer && (depth >= TASK_DEPTH || b - a <= TASK_MIN) && bd->n_tasks < TASKS_MAX) {
+        task *t = &bd->tasks[bd->n_tasks++];
+        t->a = a;
+        t->b = b;
+        t->base = base;
+        t->depth = depth;
+        t->bd = *nb;
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        nd->lo[i] = round_down(nb->lo[i]);
+        nd->hi[i] = round_up(nb->hi[i]);
+    }
+    m = split(bd->ref + a, b - a, depth, nb, &lb, &rb);
+    if (m >= b - a) {
+        nd->start = (uint32_t)a;
+        nd->count = (uint32_t)(b - a);
+        return;
+    }
+    nd->count = 0;
+    nd->start = (uint32_t)(base + 2 * m);
+    build_rec(bd, base + 1, a, a + m, depth + 1, &lb, defer);
+    build_rec(bd, base + 2 * m, a + m, b, depth + 1, &rb, defer);
+}
+
+static void task_run(void *user, size_t i, int worker)
+{
+    build *bd = user;
+    const task *t = &bd->tasks[i];
+    (void)worker;
+    build_rec(bd, t->base, t->a, t->b, t->depth, &t->bd, false);
+}
+
+static size_t count_nodes(const build *bd, size_t at)
+{
+    const ut__bvh_node *nd = &bd->tmp[at];
+    return nd->count ? 1 : 1 + count_nodes(bd, at + 1) + count_nodes(bd, nd->start);
+}
+
+/* Scratch slot old and its subtree into rt->nodes from *next on, depth first. */
+static void compact(const build *bd, size_t old, size_t *next)
+{
+    ut__bvh_node *out = bd->rt->nodes;
+    size_t me = (*next)++;
+    out[me] = bd->tmp[old];
+    if (!bd->tmp[old].count) {
+        compact(bd, old + 1, next);
+        out[me].start = (uint32_t)*next;
+        compact(bd, bd->tmp[old].start, next);
+    }
+}
+
+static double float_area(const ut__bvh_node *nd)
+{
+    double lo[3], hi[3];
+    int k;
+    for (k = 0; k < 3; k++) {
+        lo[k] = nd->lo[k];
+        hi[k] = nd->hi[k];
+    }
+    return area(lo, hi);
+}
+
+/* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
+ * in slot order (depth first).  The recursion is as deep as rt->nodes (<= DEPTH_SAH + 64). */
+static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
+{
+    ut__bvh_quad *q = &rt->bvh4[*next];
+    size_t ch[4];
+    int n = 2, c, k;
+    (*next)++;
+    ch[0] = node + 1;
+    ch[1] = rt->nodes[node].start;
+    while (n < 4) {
+        int best = -1, j;
+        double ba = -1;
+        for (c = 0; c < n; c++) {
+            double a = rt->nodes[ch[c]].count ? -1 : float_area(&rt->nodes[ch[c]]);
+            if (a > ba) {
+                ba = a;
+                best = c;
+            }
+        }
+        if (best < 0)
+            break;
+        for (j = n; j > best + 1; j--)        /* its children in its place, in order */
+            ch[j] = ch[j - 1];
+        ch[best + 1] = rt->nodes[ch[best]].start;
+        ch[best] = ch[best] + 1;
+        n++;
+    }
+    for (c = 0; c < 4; c++) {
+        for (k = 0; k < 3; k++) {
+            q->b[k][c] = c < n ? rt->nodes[ch[c]].lo[k] : HUGE_VALF;
+            q->b[3 + k][c] = c < n ? rt->nodes[ch[c]].hi[k] : -HUGE_VALF;
+        }
+        q->count[c] = c < n ? rt->nodes[ch[c]].count : UT__QUAD_EMPTY;
+        q->ref[c] = c < n && rt->nodes[ch[c]].count ? rt->nodes[ch[c]].start : 0;
+    }
+    for (c = 0; c < n; c++)
+        if (!rt->nodes[ch[c]].count) {
+            q->ref[c] = *next;
+            quad_build(rt, ch[c], next);
+        }
+}
+
+/* rt->bvh4 from rt->nodes: at most one quad per interior node. */
+static ut_status quads_build(ut__rt *rt)
+{
+    size_t n_int = 0, i;
+    uint32_t next = 0;
+    uintptr_t at;
+    for (i = 0; i < rt->n_nodes; i++)
+        n_int += !rt->nodes[i].count;
+    /* one quad more than needed: room to align to 64 bytes */
+    rt->bvh4_mem = ut__calloc(rt->ctx, n_int + 2, sizeof *rt->bvh4);
+    if (!rt->bvh4_mem)
+        return ut__nomem(rt->ctx, "the BVH");
+    at = ((uintptr_t)rt->bvh4_mem + 63) & ~(uintptr_t)63;
+    rt->bvh4 = (ut__bvh_quad *)at;
+    if (!rt->nodes[0].count)
+        quad_build(rt, 0, &next);
+    rt->n_bvh4 = next;
+    rt->cap_bvh4 = n_int + 2;
+    return UT_OK;
+}
+
+size_t ut__bvh_size(const ut__rt *rt)
+{
+    return rt->n_nodes ? rt->n_bvh4 + (rt->n_nodes + 1) / 2 : 0;
+}
+
+static bool is_float(double v)
+{
+    return (double)(float)v == v;
+}
+
+/* rt->leaf or rt->leaf_f: the leaf slots with their triangles' corners (floats when every
+ * corner is a float exactly). */
+static ut_status leaf_build(ut__rt *rt)
+{
+    size_t i;
+    bool exact = rt->n_prims < (size_t)1 << UT__PK_SHIFT;
+    for (i = 0; i < rt->n_prims && exact; i++) {
+        const ut__prim *p = &rt->prims[i];
+        int k;
+        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
+            exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
+    }
+    if (exact)
+        rt->leaf_f = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
+    else
+        rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
+    if (!rt->leaf_f && !rt->leaf)
+        return ut__nomem(rt->ctx, "the BVH");
+    for (i = 0; i < rt->n_prims; i++) {
+        const ut__prim *p = &rt->prims[rt->order[i]];
+        int k;
+        if (exact)
+            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
+        else {
+            rt->leaf[i].prim = rt->order[i];
+            rt->leaf[i].kind = p->kind;
+        }
+        for (k = 0; k < 9 && p->kind == UT__PRIM_TRI; k++) {
+            ut_vec3d c = p->p[k / 3];                 /* corner k / 3, axis k % 3 */
+            double v = k % 3 == 0 ? c.x : k % 3 == 1 ? c.y : c.z;
+            if (exact)
+                rt->leaf_f[i].v[k] = (float)v;
+            else
+                rt->leaf[i].v[k] = v;
+        }
+    }
+    return UT_OK;
+}
+
+/* The capacity rt->nodes has: that of an array grown one node at a time by ut__grow (16,
+ * doubled), so the reported accelerator bytes do not depend on how the nodes were made. */
+static size_t node_cap(size_t n)
+{
+    size_t cap = 16;
+    while (cap < n)
+        cap *= 2;
+    return cap;
+}
+
+ut_status ut__bvh_build(ut__rt *rt, int threads)
+{
+    build bd;
+    bounds root;
+    size_t i, cap = 0, next = 0;
+    ut_status st = UT_OK;
+    memset(&bd, 0, sizeof bd);
+    bd.rt = rt;
+    if (rt->n_prims == 0)
+        return UT_OK;
+    rt->order = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->order);
+    bd.ref = ut__calloc(rt->ctx, rt->n_prims, sizeof *bd.ref);
+    bd.tmp = ut__calloc(rt->ctx, 2 * rt->n_prims, sizeof *bd.tmp);
+    if (!rt->order || !bd.ref || !bd.tmp) {
+        ut__free(rt->ctx, bd.ref);
+        ut__free(rt->ctx, bd.tmp);
+        return ut__nomem(rt->ctx, "the BVH");
+    }
+    for (i = 0; i < rt->n_prims; i++) {
+        memcpy(bd.ref[i].b, rt->box[i], sizeof bd.ref[i].b);
+        bd.ref[i].id = (uint32_t)i;
+    }
+    bounds_of(bd.ref, rt->n_prims, &root);
+    build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true);
+    if (bd.n_tasks)
+        st = ut__parallel_for(rt->ctx, threads, bd.n_tasks, task_run, &bd);
+    if (st == UT_OK) {
+        for (i = 0; i < rt->n_prims; i++)
+            rt->order[i] = bd.ref[i].id;
+        rt->n_nodes = count_nodes(&bd, 0);
+        cap = node_cap(rt->n_nodes);
+        rt->nodes = ut__calloc(rt->ctx, cap, sizeof *rt->nodes);
+        if (!rt->nodes)
+            st = ut__nomem(rt->ctx, "the BVH");
+    }
+    if (st == UT_OK) {
+        compact(&bd, 0, &next);
+    }
+    ut__free(rt->ctx, bd.ref);
+    ut__free(rt->ctx, bd.tmp);
+    if (st == UT_OK)
+        st = quads_build(rt);
+    if (st == UT_OK)
+        st = leaf_build(rt);
+    rt->accel_bytes = cap * sizeof *rt->nodes +
+                      rt->n_prims * (sizeof *rt->order +
+                                     (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +
+                      rt->cap_bvh4 * sizeof *rt->bvh4;
+    return st;
+}

@@ -1,0 +1,268 @@
+/* test/unit/test_bvh_build.c: the BVH builder (src/ray/bvh.c).  The tree does not depend on
+ * the thread count (nodes, leaf order, 4-wide quads and leaf slots byte for byte at 1, 2
+ * and 3 threads, on a scene large enough to be built in parallel subtrees); every node's
+ * float box holds the double boxes of the primitives under it and the leaves hold each
+ * primitive once; two far-apart clusters are split apart at the root (the SAH cut a hand
+ * count gives); and closest hits through the BVH equal those of the exhaustive loop (t and
+ * primitive) on rays through shared edges and vertices, along a grid line, and onto
+ * degenerate and duplicated triangles. */
+#include "helpers.h"
+#include "ray/ray.h"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A deterministic pseudo-random number in [0, 1). */
+static double rnd(uint32_t *s)
+{
+    *s = *s * 1664525u + 1013904223u;
+    return (double)(*s >> 8) / 16777216.0;
+}
+
+/* A scene of one mesh from n triangles' corners (9 floats each). */
+static ut_scene *soup_scene(ut_context *ctx, const float *v, size_t n)
+{
+    ut_scene *sc = NULL;
+    ut_mesh *mesh = NULL;
+    ut_mesh_desc md;
+    uint32_t *idx = malloc(3 * n * sizeof *idx);
+    size_t i;
+    assert_non_null(idx);
+    for (i = 0; i < 3 * n; i++)
+        idx[i] = (uint32_t)i;
+    memset(&md, 0, sizeof md);
+    md.n_positions = 3 * n;
+    md.positions = (const ut_vec3f *)v;
+    md.n_tris = n;
+    md.pos_idx = idx;
+    assert_int_equal(ut_mesh_create(ctx, &md, &mesh), UT_OK);
+    assert_int_equal(ut_scene_create(ctx, &sc), UT_OK);
+    assert_int_equal(ut_scene_add_mesh(sc, mesh, -1, NULL), UT_OK);
+    ut_mesh_free(mesh);
+    free(idx);
+    return sc;
+}
+
+/* n triangles: small random ones in clusters, every 97th degenerate (a line), every 89th a
+ * copy of the one before, and a 16 x 16 grid of unit squares (two triangles each, shared
+ * edges) in the plane z = 0 at the start. */
+static float *make_soup(size_t n, uint32_t seed)
+{
+    float *v = malloc(9 * n * sizeof *v);
+    size_t i, g = 0;
+    int x, y, k;
+    assert_non_null(v);
+    for (y = 0; y < 16 && g + 2 <= n; y++)
+        for (x = 0; x < 16 && g + 2 <= n; x++, g += 2) {
+            float q[12] = { (float)x, (float)y, 0, (float)x + 1, (float)y, 0,
+                            (float)x + 1, (float)y + 1, 0, (float)x, (float)y + 1, 0 };
+            static const int tri[6] = { 0, 1, 2, 0, 2, 3 };
+            for (k = 0; k < 9; k++) {
+                v[9 * g + k] = q[3 * tri[k / 3] + k % 3];
+                v[9 * (g + 1) + k] = q[3 * tri[3 + k / 3] + k % 3];
+            }
+        }
+    for (i = g; i < n; i++) {
+        double c[3], r = 0.05 + 0.5 * rnd(&seed);
+        int cl = (int)(rnd(&seed) * 7);
+        for (k = 0; k < 3; k++)
+            c[k] = 2.5 * cl + 20 * rnd(&seed) - 2 + (k == 2 ? 1 : 0);
+        for (k = 0; k < 9; k++)
+            v[9 * i + k] = (float)(c[k % 3] + r * (rnd(&seed) - 0.5));
+        if (i % 97 == 0)
+            for (k = 0; k < 3; k++)
+                v[9 * i + 6 + k] = 0.5f * (v[9 * i + k] + v[9 * i + 3 + k]);
+        if (i % 89 == 0 && i > g)
+            memcpy(&v[9 * i], &v[9 * (i - 1)], 9 * sizeof *v);
+    }
+    return v;
+}
+
+static void test_build_independent_of_threads(void **state)
+{
+    ut_context *ctx = th_ctx();
+    size_t n = 24000;
+    float *v = make_soup(n, 7);
+    ut_scene *sc = soup_scene(ctx, v, n);
+    ut__rt rt[3];
+    int th;
+    (void)state;
+    for (th = 0; th < 3; th++)
+        assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, th + 1, &rt[th]),
+                         UT_OK);
+    print_message("%lu nodes, %lu quads\n", (unsigned long)rt[0].n_nodes,
+                  (unsigned long)rt[0].n_bvh4);
+    for (th = 1; th < 3; th++) {
+        assert_int_equal(rt[th].n_nodes, rt[0].n_nodes);
+        assert_int_equal(rt[th].n_bvh4, rt[0].n_bvh4);
+        assert_int_equal(rt[th].accel_bytes, rt[0].accel_bytes);
+        assert_memory_equal(rt[th].nodes, rt[0].nodes, rt[0].n_nodes * sizeof *rt[0].nodes);
+        assert_memory_equal(rt[th].order, rt[0].order, n * sizeof *rt[0].order);
+        assert_memory_equal(rt[th].bvh4, rt[0].bvh4, rt[0].n_bvh4 * sizeof *rt[0].bvh4);
+        assert_non_null(rt[th].leaf_f);
+        assert_memory_equal(rt[th].leaf_f, rt[0].leaf_f, n * sizeof *rt[0].leaf_f);
+    }
+    for (th = 0; th < 3; th++)
+        ut__rt_free(&rt[th]);
+    ut_scene_free(sc);
+    free(v);
+    ut_context_destroy(ctx);
+}
+
+/* Node i's subtree: every primitive's double box inside the float box, leaf slots counted
+ * into seen[]. */
+static void check_subtree(const ut__rt *rt, size_t i, unsigned char *seen)
+{
+    const ut__bvh_node *nd = &rt->nodes[i];
+    size_t a = 0, b = 0, j;
+    int k;
+    if (nd->count) {
+        a = nd->start;
+        b = a + nd->count;
+        assert_true(b <= rt->n_prims);
+    } else {
+        assert_true(nd->start > i + 1 && nd->start < rt->n_nodes);
+        check_subtree(rt, i + 1, seen);
+        check_subtree(rt, nd->start, seen);
+        return;
+    }
+    for (j = a; j < b; j++) {
+        uint32_t p = rt->order[j];
+        seen[p]++;
+        for (k = 0; k < 3; k++) {
+            assert_true((double)nd->lo[k] <= rt->box[p][k]);
+            assert_true((double)nd->hi[k] >= rt->box[p][3 + k]);
+        }
+    }
+}
+
+static void test_boxes_hold_their_primitives(void **state)
+{
+    ut_context *ctx = th_ctx();
+    size_t n = 12000, i;
+    float *v = make_soup(n, 11);
+    ut_scene *sc = soup_scene(ctx, v, n);
+    ut__rt rt;
+    unsigned char *seen = calloc(n, 1);
+    (void)state;
+    assert_non_null(seen);
+    assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, 2, &rt), UT_OK);
+    check_subtree(&rt, 0, seen);
+    for (i = 0; i < n; i++)
+        assert_int_equal(seen[i], 1);
+    ut__rt_free(&rt);
+    ut_scene_free(sc);
+    free(seen);
+    free(v);
+    ut_context_destroy(ctx);
+}
+
+/* Two clusters of 8 unit triangles, at x = 0 and x = 100: any cut that mixes them pays the
+ * area of a box spanning both, so the root's children are the two clusters. */
+static void test_far_clusters_split_at_root(void **state)
+{
+    ut_context *ctx = th_ctx();
+    float v[16 * 9];
+    ut_scene *sc;
+    ut__rt rt;
+    int i, k, side;
+    (void)state;
+    for (i = 0; i < 16; i++) {
+        float x = (i < 8 ? 0.0f : 100.0f) + 0.1f * (float)(i % 8), y = (float)(i % 3);
+        float t[9] = { x, y, 0, x + 1, y, 0, x, y + 1, 0.5f };
+        memcpy(&v[9 * i], t, sizeof t);
+    }
+    sc = soup_scene(ctx, v, 16);
+    assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, 1, &rt), UT_OK);
+    assert_int_equal(rt.nodes[0].count, 0);
+    for (side = 0; side < 2; side++) {
+        const ut__bvh_node *c = &rt.nodes[side ? rt.nodes[0].start : 1];
+        bool far = c->lo[0] > 50;
+        assert_true(far ? c->lo[0] >= 99 && c->hi[0] <= 102 : c->hi[0] <= 2);
+        for (k = 0; k < 3; k++)
+            assert_true(c->lo[k] <= c->hi[k]);
+    }
+    ut__rt_free(&rt);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* Closest hit by every primitive in turn (the reference). */
+static void brute(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
+{
+    uint32_t i;
+    for (i = 0; i < tc->rt->n_prims; i++)
+        ut__prim_hit(tc, i, r, h);
+}
+
+static void test_bvh_hits_equal_exhaustive(void **state)
+{
+    ut_context *ctx = th_ctx();
+    size_t n = 3000;
+    float *v = make_soup(n, 3);
+    ut_scene *sc = soup_scene(ctx, v, n);
+    ut__rt rt;
+    ut__rcount cnt;
+    ut__tctx tc;
+    uint32_t seed = 5;
+    int i, hits = 0;
+    (void)state;
+    assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, 2, &rt), UT_OK);
+    memset(&cnt, 0, sizeof cnt);
+    memset(&tc, 0, sizeof tc);
+    tc.rt = &rt;
+    tc.cnt = &cnt;
+    for (i = 0; i < 1500; i++) {
+        ut__ray r;
+        ut__hit a = { HUGE_VAL, UINT32_MAX, { 0, 0, 0 } }, b = a;
+        double ox, oy;
+        if (i < 289) {            /* straight down through the grid's vertices */
+            ox = i % 17;
+            oy = i / 17;
+            r.o = ut__v3(ox, oy, 30);
+            r.d = ut__v3(0, 0, -1);
+        } else if (i < 500) {     /* through its edges, slanted */
+            ox = (i % 16) + 0.5 * (i % 2);
+            oy = (i / 16) % 16 + 0.5 * (1 - i % 2);
+            r.o = ut__v3(ox - 3, oy + 2, 12);
+            r.d = ut__v3(3, -2, -12);
+        } else if (i < 600) {     /* grazing along the grid line y = 8 in its plane */
+            r.o = ut__v3(-5, 8, 0);
+            r.d = ut__v3(1, 0, 1e-3 * (i - 550));
+        } else {                  /* random rays at the clusters, degenerate ones included */
+            uint32_t t = (uint32_t)(rnd(&seed) * (double)n);
+            const float *p = &v[9 * t];
+            double w0 = rnd(&seed), w1 = rnd(&seed) * (1 - w0);
+            double tx = p[0] + w0 * (p[3] - p[0]) + w1 * (p[6] - p[0]);
+            double ty = p[1] + w0 * (p[4] - p[1]) + w1 * (p[7] - p[1]);
+            double tz = p[2] + w0 * (p[5] - p[2]) + w1 * (p[8] - p[2]);
+            r.o = ut__v3(40 * rnd(&seed) - 10, 40 * rnd(&seed) - 10, 40);
+            r.d = ut__v3(tx - r.o.x, ty - r.o.y, tz - r.o.z);
+        }
+        r.tmin = 0;
+        r.tmax = HUGE_VAL;
+        ut__ray_setup(&r);
+        ut__bvh_closest(&tc, &r, &a);
+        brute(&tc, &r, &b);
+        assert_int_equal(a.prim, b.prim);
+        assert_true(a.t == b.t || (a.prim == UINT32_MAX && b.prim == UINT32_MAX));
+        hits += a.prim != UINT32_MAX;
+    }
+    print_message("%d of 1500 rays hit\n", hits);
+    assert_true(hits > 1000);
+    ut__rt_free(&rt);
+    ut_scene_free(sc);
+    free(v);
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_build_independent_of_threads),
+        cmocka_unit_test(test_boxes_hold_their_primitives),
+        cmocka_unit_test(test_far_clusters_split_at_root),
+        cmocka_unit_test(test_bvh_hits_equal_exhaustive),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
