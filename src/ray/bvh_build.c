@@ -115,17 +115,21 @@ static void bounds_of(const bref *ref, size_t n, bounds *bd)
     }
 }
 
-static inline int bin_of(double c, double lo, double s)
+static inline int clamp_bin(int bin)
 {
-    int bin = (int)((c - lo) * s);
     return bin < 0 ? 0 : bin >= BINS ? BINS - 1 : bin;
 }
 
+static inline int bin_of(double c, double lo, double s)
+{
+    return clamp_bin((int)((c - lo) * s));
+}
+
 /* Per axis and bin: the count and the union of the boxes (lo, hi: x y z and a pad lane, so
- * that two SSE2 lanes hold x y and one z). */
+ * that two SSE2 lanes hold x y and one z; set only where the count is not 0). */
 typedef struct bins {
-    double lo[3][BINS][4], hi[3][BINS][4];
-    size_t cnt[3][BINS];
+    double   lo[3][BINS][4], hi[3][BINS][4];
+    uint32_t cnt[3][BINS];
 } bins;
 
 /* Fill bn for ref[0 .. n) with the centroid bins of bd (one pass, the three axes).  The
@@ -137,32 +141,45 @@ static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, doubl
     for (k = 0; k < 3; k++) {
         double ext = bd->chi[k] - bd->clo[k];
         s[k] = ext > 0 ? BINS / ext : 0;
-        for (j = 0; j < BINS; j++) {
-            int q;
-            for (q = 0; q < 4; q++) {
-                bn->lo[k][j][q] = HUGE_VAL;
-                bn->hi[k][j][q] = -HUGE_VAL;
-            }
+        for (j = 0; j < BINS; j++)
             bn->cnt[k][j] = 0;
-        }
     }
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    __m128d half = _mm_set1_pd(0.5), clo01 = _mm_loadu_pd(bd->clo), s01 = _mm_loadu_pd(s);
+#endif
     for (i = 0; i < n; i++) {
         const double *b = ref[i].b;
-        double c[3];
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
         __m128d l01 = _mm_loadu_pd(b), l2 = _mm_load_sd(b + 2);
         __m128d h01 = _mm_loadu_pd(b + 3), h2 = _mm_load_sd(b + 5);
 #endif
+        int bins3[3];
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+        {   /* bin_of in two lanes for x and y: the same operations */
+            __m128i i01 = _mm_cvttpd_epi32(_mm_mul_pd(
+                _mm_sub_pd(_mm_mul_pd(_mm_add_pd(l01, h01), half), clo01), s01));
+            bins3[0] = clamp_bin(_mm_cvtsi128_si32(i01));
+            bins3[1] = clamp_bin(_mm_cvtsi128_si32(_mm_shuffle_epi32(i01, 1)));
+            bins3[2] = bin_of(0.5 * (b[2] + b[5]), bd->clo[2], s[2]);
+        }
+#else
+        double c[3];
         cen_of(b, c);
+        for (k = 0; k < 3; k++)
+            bins3[k] = bin_of(c[k], bd->clo[k], s[k]);
+#endif
         for (k = 0; k < 3; k++) {
-            int bin;
+            int bin = bins3[k];
             double *lo, *hi;
             if (s[k] == 0)
                 continue;
-            bin = bin_of(c[k], bd->clo[k], s[k]);
-            bn->cnt[k][bin]++;
             lo = bn->lo[k][bin];
             hi = bn->hi[k][bin];
+            if (bn->cnt[k][bin]++ == 0) {      /* a bin's first box is its union so far */
+                memcpy(lo, b, 3 * sizeof *b);
+                memcpy(hi, b + 3, 3 * sizeof *b);
+                continue;
+            }
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
             _mm_storeu_pd(lo, _mm_min_pd(l01, _mm_loadu_pd(lo)));
             _mm_store_sd(lo + 2, _mm_min_sd(l2, _mm_load_sd(lo + 2)));
@@ -214,7 +231,7 @@ static void sah_best(const bins *bn, size_t n, const bounds *bd, const double s[
     best->cost = HUGE_VAL;
     for (axis = 0; axis < 3; axis++) {
         double llo[3], lhi[3], rcost[BINS + 1];
-        const size_t *cnt = bn->cnt[axis];
+        const uint32_t *cnt = bn->cnt[axis];
         size_t nl = 0, nr = 0;
         if (s[axis] == 0)
             continue;
@@ -336,16 +353,31 @@ static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb
 
 /* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
  * Beyond the float range: the infinity on that side. */
+/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
+ * on that side: one step of the bit pattern (zeros step to the least subnormal). */
+static float float_step(float f, bool up)
+{
+    uint32_t u;
+    if (f == 0)
+        u = up ? 1u : 0x80000001u;
+    else {
+        memcpy(&u, &f, sizeof u);
+        u = (f > 0) == up ? u + 1 : u - 1;
+    }
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
 static float round_down(double x)
 {
     float f = (float)x;
-    return (double)f > x ? nextafterf(f, -HUGE_VALF) : f;
+    return (double)f > x ? float_step(f, false) : f;
 }
 
 static float round_up(double x)
 {
     float f = (float)x;
-    return (double)f < x ? nextafterf(f, HUGE_VALF) : f;
+    return (double)f < x ? float_step(f, true) : f;
 }
 
 /* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
@@ -552,9 +584,9 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     bd.rt = rt;
     if (rt->n_prims == 0)
         return UT_OK;
-    rt->order = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->order);
-    bd.ref = ut__calloc(rt->ctx, rt->n_prims, sizeof *bd.ref);
-    bd.tmp = ut__calloc(rt->ctx, 2 * rt->n_prims, sizeof *bd.tmp);
+    rt->order = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->order);
+    bd.ref = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *bd.ref);
+    bd.tmp = ut__alloc_array(rt->ctx, 2 * rt->n_prims, sizeof *bd.tmp);
     if (!rt->order || !bd.ref || !bd.tmp) {
         ut__free(rt->ctx, bd.ref);
         ut__free(rt->ctx, bd.tmp);
