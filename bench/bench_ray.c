@@ -6,9 +6,12 @@
  * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not);
  * (2) size-2 SPD scenes at 256 x 256, one thread: BVH, grid, and no accelerator on the
  * small ones; (3) the SPD benchmark sizes under --spd (512 x 512, 513 x 513 corner rays,
- * depth 5, no cut-off) at 1 thread (BVH) and 2 threads (BVH, and the grid where it takes
- * under a few seconds), then POV-Ray 3.7 on the same scenes (../shared/data/pov, one ray per
- * pixel centre, AA off, its reported trace time) when installed.  Each row: median/min/max
+ * depth 5, no cut-off) at 1 thread (BVH; each followed by the whole `utah render --spd`
+ * process of the CLI beside the bench, PPM out, wall and CPU time, its image against the
+ * library's) and 2 threads (BVH, and the grid where it takes under a few seconds), then
+ * POV-Ray 3.7 on the same scenes (../shared/data/pov, one ray per pixel centre, AA off, its
+ * reported trace time and trace CPU time) when installed; the issue's target (each whole
+ * process at most a third of POV-Ray's trace time) is printed as MET / NOT MET.  Each row: median/min/max
  * ms (bench/bench.h), Mrays/s, the build time in the label, and an error: against the BVH
  * image, the percentage of pixels that differ (must be 0: same closest hits); for Embree,
  * the percentage of rays whose hit primitive (or occlusion) differs from utah's.  The two
@@ -17,6 +20,7 @@
 #include "bench.h"
 #include "utah.h"
 #include "ray/ray.h"
+#include "bench_proc.h"
 #include <math.h>
 #include <unistd.h>
 #ifdef UT_BENCH_EMBREE
@@ -435,6 +439,42 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
 
 /* ---- whole renders of the SPD scenes ---- */
 
+/* The whole-process row of one SPD scene at 512^2, 1 thread: error = % pixels of its PPM
+ * that differ from ref (the library's --spd BVH image); *wall_ms gets the median. */
+static int process_row(bench_ctx *b, ut_context *ctx, const char *cli, const char *scene,
+                       const char *name, const ut_image *ref, double *wall_ms, double *cpu_ms)
+{
+    char out[] = "/tmp/utah-bench-spd-XXXXXX", label[96], path[64];
+    double t[64], c[64], err = -1;
+    ut_image *img = NULL;
+    ut_diff d;
+    int r, fd = mkstemp(out);
+    if (fd < 0 || close(fd) != 0)
+        return 1;
+    remove(out);
+    snprintf(path, sizeof path, "%s.ppm", out);
+    for (r = 0; r < b->reps && r < 64; r++)
+        if (!utah_process(cli, scene, path, &t[r], &c[r])) {
+            printf("ray: %s: the utah process failed (%s)\n", name, cli);
+            remove(path);
+            return 0;
+        }
+    if (ut_image_read(ctx, path, &img) == UT_OK && ut_image_diff(ref, img, &d) == UT_OK)
+        err = 100.0 * (double)d.pixels_differing / (512.0 * 512);
+    ut_image_free(img);
+    remove(path);
+    *cpu_ms = bench_stats(c, r).median;
+    snprintf(label, sizeof label, "%s whole process 1t (CPU %.0f ms)", name, *cpu_ms);
+    {
+        bench_result res = bench_stats(t, r);
+        bench_row(b, "ray", label, res, 513.0 * 513 / 1e6, "Meye/s", err < 0 ? 100 : err,
+                  "% px");
+        *wall_ms = res.median;
+    }
+    return 0;
+}
+
+
 static int run_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
                    ut_accel accel, bool is_spd, int size, int threads, ut_image *ref,
                    ut_image *img, double *median_ms)
@@ -478,8 +518,11 @@ static int run_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char
 
 /* alt: also the grid and no-accelerator rows the table asks for; medians: the BVH row's
  * median ms per scene, or NULL. */
+/* cli (may be NULL): the CLI whose whole process is timed after each scene's BVH row, into
+ * proc[0][i] (wall ms) and proc[1][i] (CPU ms). */
 static int suite(bench_ctx *b, ut_context *ctx, const row_scene *rows, size_t n, bool is_spd,
-                 int size, int threads, bool alt, double *medians)
+                 int size, int threads, bool alt, double *medians, const char *cli,
+                 double proc[2][N_SPD])
 {
     ut_image *ref = NULL, *img = NULL;
     size_t i;
@@ -500,6 +543,8 @@ static int suite(bench_ctx *b, ut_context *ctx, const row_scene *rows, size_t n,
         }
         rc = run_row(b, ctx, sc, rows[i].file, UT_ACCEL_BVH, is_spd, size, threads, ref, img,
                      m);
+        if (rc == 0 && cli && i < N_SPD)
+            rc = process_row(b, ctx, cli, path, rows[i].file, ref, &proc[0][i], &proc[1][i]);
         if (rc == 0 && alt && rows[i].grid)
             rc = run_row(b, ctx, sc, rows[i].file, UT_ACCEL_GRID, is_spd, size, threads, ref,
                          img, NULL);
@@ -517,31 +562,65 @@ static int suite(bench_ctx *b, ut_context *ctx, const row_scene *rows, size_t n,
 
 #define POV_REPS 3
 /* One POV-Ray run in dir: its reported trace time in ms, or < 0 on failure. */
-static double povray_once(const char *dir, const char *name, int threads)
+/* One POV-Ray run: its reported trace time (wall) in ms, and into *cpu its trace CPU ms
+ * (the "CPU-seconds total" line after it); -1 on failure. */
+static double povray_once(const char *dir, const char *name, int threads, double *cpu)
 {
     char cmd[1024], line[512];
     double sec = -1;
+    int after_trace = 0;
     FILE *p;
     snprintf(cmd, sizeof cmd, "cd '%s' && povray +I%s.pov +O%s.png +FN +W512 +H512 -A -D "
              "+WT%d 2>&1", dir, name, name, threads);
+    *cpu = -1;
     if (!(p = popen(cmd, "r")))
         return -1;
     while (fgets(line, sizeof line, p)) {
         const char *q = strstr(line, "Trace Time:");
-        if (q && (q = strrchr(q, '(')) != NULL)
+        if (q && (q = strrchr(q, '(')) != NULL) {
             sec = atof(q + 1);
+            after_trace = 1;
+        } else if (after_trace && (q = strstr(line, " with ")) != NULL &&
+                   strstr(line, "CPU-seconds")) {
+            *cpu = atof(q + 6) * 1e3;
+            after_trace = 0;
+        }
     }
     return pclose(p) == 0 ? sec * 1e3 : -1;
 }
 
+/* Issue target 6: each SPD scene's whole utah process (--spd, 512^2, 1 thread) in at most a
+ * third of POV-Ray's trace time; judged by the wall medians, the CPU times beside them (a
+ * loaded machine stretches wall time, both programs run on one thread). */
+static void third_target(const double proc[2][N_SPD], const double *pov, const double *pov_cpu)
+{
+    size_t i;
+    int n = 0, met = 0;
+    printf("target: SPD whole utah process <= 1/3 of POV-Ray's trace time, 1 thread:\n");
+    for (i = 0; i < N_SPD; i++) {
+        if (pov[i] <= 0 || proc[0][i] <= 0)
+            continue;
+        n++;
+        met += proc[0][i] * 3 <= pov[i];
+        printf("  %-12s utah %7.0f ms (CPU %6.0f), POV-Ray trace %7.0f ms (CPU %6.0f): "
+               "%.2f of it (CPU %.2f)\n", spd[i].pov, proc[0][i], proc[1][i], pov[i],
+               pov_cpu[i], proc[0][i] / pov[i], pov_cpu[i] > 0 ? proc[1][i] / pov_cpu[i] : 0);
+    }
+    printf("target: SPD whole process at most a third of POV-Ray: %s (%d of %d)\n",
+           n == 0 ? "not measured" : met == n ? "MET" : "NOT MET", met, n);
+}
+
 /* POV-Ray rows and the "faster than POV-Ray" target against utah's --spd BVH medians. */
-static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD])
+static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD],
+                         const double proc[2][N_SPD])
 {
     char dir[] = "/tmp/utah-bench-pov-XXXXXX", cmd[1024], path[600];
-    double pov_ms[2][N_SPD];
+    double pov_ms[2][N_SPD], pov_cpu[N_SPD];
     bench_ctx pb = *b;
     size_t i;
     int th, met[2] = { 0, 0 }, n[2] = { 0, 0 };
+    for (i = 0; i < N_SPD; i++)
+        pov_cpu[i] = -1;
     if (system("command -v povray >/dev/null 2>&1") != 0) {
         printf("povray: skipped: povray not installed (Debian povray)\n"
                "target: whole SPD renders faster than POV-Ray: not measured\n");
@@ -567,9 +646,12 @@ static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD])
                 printf("povray: %s skipped: cannot unpack it\n", spd[i].pov);
                 continue;
             }
+            double c[POV_REPS];
             for (r = 0; r < POV_REPS; r++)
-                if ((t[r] = povray_once(dir, spd[i].pov, th)) < 0)
+                if ((t[r] = povray_once(dir, spd[i].pov, th, &c[r])) < 0)
                     break;
+            if (th == 1 && r == POV_REPS)
+                pov_cpu[i] = bench_stats(c, POV_REPS).median;
             remove(path);
             snprintf(path, sizeof path, "%s/%s.png", dir, spd[i].pov);
             remove(path);
@@ -599,6 +681,7 @@ static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD])
         printf(" (utah/POV-Ray): %s (%d of %d faster)\n",
                n[th] && met[th] == n[th] ? "MET" : "NOT MET", met[th], n[th]);
     }
+    third_target(proc, pov_ms[0], pov_cpu);
 }
 
 static void ray_target(const ray_rates *r)
@@ -636,7 +719,8 @@ int main(int argc, char **argv)
     bench_ctx b;
     ut_context *ctx = NULL;
     ray_rates rates;
-    double spd_ms[2][N_SPD];
+    double spd_ms[2][N_SPD], proc[2][N_SPD];
+    char cli[600];
     const char *only = "";
     int rc = 0, i;
     bench_init(&b, argc, argv);
@@ -644,6 +728,12 @@ int main(int argc, char **argv)
         if (!strcmp(argv[i], "--suite"))
             only = argv[i + 1];
     memset(spd_ms, 0, sizeof spd_ms);
+    memset(proc, 0, sizeof proc);
+    {   /* the CLI beside the bench folder: $(BUILD)/utah for $(BUILD)/bench/bench_ray */
+        const char *sl = strrchr(argv[0], '/');
+        snprintf(cli, sizeof cli, "%.*s/../utah", sl ? (int)(sl - argv[0]) : 1,
+                 sl ? argv[0] : ".");
+    }
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
     memset(&rates, 0, sizeof rates);
@@ -655,19 +745,24 @@ int main(int argc, char **argv)
     }
     if (rc == 0 && strcmp(only, "rays")) {
         bench_header("ray: SPD scenes 256x256, 1 thread; error = % pixels != bvh");
-        rc = suite(&b, ctx, small, sizeof small / sizeof small[0], false, 256, 1, true, NULL);
+        rc = suite(&b, ctx, small, sizeof small / sizeof small[0], false, 256, 1, true, NULL,
+                   NULL, proc);
     }
     if (rc == 0 && strcmp(only, "rays")) {
-        bench_header("ray: SPD benchmark sizes, --spd 512x512 corners, depth 5, 1 thread");
-        rc = suite(&b, ctx, spd, N_SPD, true, 512, 1, false, spd_ms[0]);
+        bench_header("ray: SPD benchmark sizes, --spd 512x512 corners, depth 5, 1 thread; "
+                     "whole process: the CLI, PPM out");
+        rc = suite(&b, ctx, spd, N_SPD, true, 512, 1, false, spd_ms[0],
+                   access(cli, X_OK) == 0 ? cli : NULL, proc);
+        if (access(cli, X_OK) != 0)
+            printf("ray: whole-process rows skipped: no CLI at %s\n", cli);
     }
     if (rc == 0 && strcmp(only, "rays")) {
         bench_header("ray: SPD benchmark sizes, --spd 512x512 corners, depth 5, 2 threads");
-        rc = suite(&b, ctx, spd, N_SPD, true, 512, 2, true, spd_ms[1]);
+        rc = suite(&b, ctx, spd, N_SPD, true, 512, 2, true, spd_ms[1], NULL, proc);
     }
     if (rc == 0 && strcmp(only, "rays")) {
         bench_header("ray: POV-Ray 3.7 on the same SPD scenes, 512x512");
-        povray_suite(&b, (const double (*)[N_SPD])spd_ms);
+        povray_suite(&b, (const double (*)[N_SPD])spd_ms, (const double (*)[N_SPD])proc);
     }
     if (rc == 0 && !strcmp(only, ""))
         ray_target(&rates);      /* next to the POV-Ray target */
