@@ -3,7 +3,7 @@
  * next to its parent).  Each node costs one pass over its references (box and index,
  * contiguous: the three axes binned at once) and one partition pass, which also gives the
  * children's centroid boxes; their boxes are the unions of their bins.  The top levels are
- * split on the calling thread; the subtrees below (from depth 5, or of at most 8192
+ * split on the calling thread; the subtrees below (from depth 4, or of at most 8192
  * references) are built on the context's workers into slots fixed by their ranges, then
  * compacted in depth-first order: the same tree, byte for byte, whatever the thread count.
  * Boxes are the primitives' padded boxes, stored in float rounded outwards (32-byte nodes).
@@ -75,7 +75,7 @@ typedef struct task {
  * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
  * so any subtree can be built on its own; the depth-first array is compacted from them. */
 #define TASKS_MAX 64
-#define TASK_DEPTH 5              /* subtrees from this depth on are built in parallel */
+#define TASK_DEPTH 4              /* subtrees from this depth on are built in parallel */
 #define TASK_MIN 8192             /* ... and ranges of at most this many references */
 typedef struct build {
     ut__rt       *rt;
@@ -207,13 +207,22 @@ typedef struct sah {
     double s;
 } sah;
 
+/* lo, hi grown by bin j of axis (box_add's comparisons; min_pd(a, b) is a < b ? a : b). */
 static void bin_box(const bins *bn, int axis, int j, double lo[3], double hi[3])
 {
+    const double *bl = bn->lo[axis][j], *bh = bn->hi[axis][j];
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    _mm_storeu_pd(lo, _mm_min_pd(_mm_loadu_pd(bl), _mm_loadu_pd(lo)));
+    _mm_store_sd(lo + 2, _mm_min_sd(_mm_load_sd(bl + 2), _mm_load_sd(lo + 2)));
+    _mm_storeu_pd(hi, _mm_max_pd(_mm_loadu_pd(bh), _mm_loadu_pd(hi)));
+    _mm_store_sd(hi + 2, _mm_max_sd(_mm_load_sd(bh + 2), _mm_load_sd(hi + 2)));
+#else
     int q;
     for (q = 0; q < 3; q++) {
-        lo[q] = bn->lo[axis][j][q] < lo[q] ? bn->lo[axis][j][q] : lo[q];
-        hi[q] = bn->hi[axis][j][q] > hi[q] ? bn->hi[axis][j][q] : hi[q];
+        lo[q] = bl[q] < lo[q] ? bl[q] : lo[q];
+        hi[q] = bh[q] > hi[q] ? bh[q] : hi[q];
     }
+#endif
 }
 
 /* The cost of splitting after bin j, for each j, is 0.125 + (A_l n_l + A_r n_r) / A over
