@@ -5,7 +5,9 @@
  * build_ms: binning, quads and leaf slots) at 1 and 2 threads, with as error the nodes that
  * differ between the two builds (must be 0: the tree does not depend on the thread count);
  * the SAH cost of the tree (0.125 per interior node, 1 per primitive test, each weighted by
- * its box area over the root's); 512 x 512 primary rays at 1 thread (ut__bvh_closest).
+ * its box area over the root's); 512 x 512 primary rays at 1 thread (ut__bvh_closest),
+ * with the walk chosen at run time (AVX box tests) and with the SSE2 one, the error being
+ * the % of rays whose hit (primitive, t) differs from the uniform grid's.
  * Embree's rows come from bench/embree_peer.py (python3 with embreex, which bundles
  * libembree4): rtcCommitScene at 1 and 2 threads and rtcIntersect1 over the same rays (as
  * floats), the error being the % of rays whose hit primitive differs from utah's.  Without
@@ -112,8 +114,11 @@ static void make_rays(const ut__rt *rt, double (*ray)[6])
         }
 }
 
-/* Primary rays through ut__bvh_closest: the time, the hit primitive per ray into prim. */
-static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *prim)
+/* Primary rays through ut__bvh_closest, or the grid's walk when mail is not NULL (its
+ * mailboxes, n_prims zeros): the time, the hit primitive per ray into prim and its distance
+ * into dist. */
+static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *mail, uint32_t *prim,
+                         double *dist)
 {
     ut__rcount cnt;
     ut__tctx tc;
@@ -123,6 +128,7 @@ static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *prim)
     memset(&tc, 0, sizeof tc);
     tc.rt = rt;
     tc.cnt = &cnt;
+    tc.mail = mail;
     for (i = 0; i < N_RAYS; i++) {
         ut__ray r;
         ut__hit h;
@@ -133,10 +139,68 @@ static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *prim)
         ut__ray_setup(&r);
         h.t = HUGE_VAL;
         h.prim = UINT32_MAX;
-        ut__bvh_closest(&tc, &r, &h);
+        if (mail)
+            ut__grid_closest(&tc, &r, &h);
+        else
+            ut__bvh_closest(&tc, &r, &h);
         prim[i] = h.prim;
+        dist[i] = h.t;
     }
     return bench_now_ms() - t0;
+}
+
+/* The reference for the BVH's hits: the uniform grid's (another accelerator, the same
+ * closest-hit rule) into gp, gd. */
+static void grid_ref(ut_context *ctx, const ut_scene *sc, double (*ray)[6], uint32_t *gp,
+                     double *gd)
+{
+    ut__rt g;
+    uint32_t *mail;
+    if (ut__rt_build(ctx, sc, 40, UT_ACCEL_GRID, &g) != UT_OK ||
+        !(mail = calloc(g.n_prims, sizeof *mail)))
+        exit(1);
+    trace_rays(&g, ray, mail, gp, gd);
+    ut__rt_free(&g);
+    free(mail);
+}
+
+/* The % of rays whose primitive or distance differs from the reference's. */
+static double ray_diff(const uint32_t *prim, const double *dist, const uint32_t *gp,
+                       const double *gd)
+{
+    size_t i, diff = 0;
+    for (i = 0; i < N_RAYS; i++)
+        diff += gp[i] != prim[i] || (prim[i] != UINT32_MAX && gd[i] != dist[i]);
+    return 100.0 * (double)diff / N_RAYS;
+}
+
+/* utah's primary-ray rows: the walk chosen at run time (AVX box tests where the CPU has
+ * them), then the SSE2 walk, each against the grid. */
+static void utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut__rt *rt,
+                          const char *name, double (*ray)[6], uint32_t *prim, double *dist)
+{
+    uint32_t *gp = malloc(N_RAYS * sizeof *gp);
+    double *gd = malloc(N_RAYS * sizeof *gd), t[64];
+    char label[96];
+    int r, w;
+    bool avx = rt->walk_avx;
+    if (!gp || !gd)
+        exit(1);
+    grid_ref(ctx, sc, ray, gp, gd);
+    for (w = avx ? 0 : 1; w < 2; w++) {
+        rt->walk_avx = w == 0;
+        for (r = 0; r < b->reps && r < 64; r++)
+            t[r] = trace_rays(rt, ray, NULL, prim, dist);
+        snprintf(label, sizeof label, "%s primary 1t (utah, %s walk)", name,
+                 w == 0 ? "AVX" : "SSE2");
+        bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s",
+                  ray_diff(prim, dist, gp, gd), "% rays != grid");
+    }
+    if (!avx)
+        printf("bvh: %s: the AVX walk row skipped: no AVX on this CPU\n", name);
+    rt->walk_avx = avx;
+    free(gp);
+    free(gd);
 }
 
 /* The peer's scene file (bench/embree_peer.py's format); false when it cannot be written. */
@@ -264,20 +328,17 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
                        double utah_ms[2], double peer_ms[2])
 {
     ut__rt rt;
-    double (*ray)[6] = malloc(N_RAYS * sizeof *ray), t[64];
+    double (*ray)[6] = malloc(N_RAYS * sizeof *ray), *dist = malloc(N_RAYS * sizeof(double));
     uint32_t *prim = malloc(N_RAYS * sizeof *prim);
     int32_t *hits = malloc(N_RAYS * sizeof *hits);
     char path[] = "/tmp/utah_bvh_XXXXXX", label[96];
-    int r, fd, th;
+    int fd, th;
     peer p;
-    if (!ray || !prim || !hits)
+    if (!ray || !prim || !hits || !dist)
         exit(1);
     build_rows(b, ctx, sc, name, utah_ms, &rt);
     make_rays(&rt, ray);
-    for (r = 0; r < b->reps && r < 64; r++)
-        t[r] = trace_rays(&rt, ray, prim);
-    snprintf(label, sizeof label, "%s primary 1t (utah)", name);
-    bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s", -1, NULL);
+    utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
     if ((fd = mkstemp(path)) < 0 || close(fd) != 0 || !write_peer_file(path, &rt, ray)) {
         printf("embree: %s: skipped: cannot write the scene file\n", name);
     } else {
@@ -306,6 +367,7 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
     free(ray);
     free(prim);
     free(hits);
+    free(dist);
 }
 
 int main(int argc, char **argv)

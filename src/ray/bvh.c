@@ -116,108 +116,111 @@ typedef struct entry {
     double   near;
 } entry;
 
-/* Closest hit: of the children entered, the nearest (ties: the lower slot) is gone on into
- * at once and the others wait, the farthest deepest, so they are popped nearest first: the
- * order of pushing them all sorted and popping.  Any hit: the lowest slot entered is gone
- * into and the others wait in slot order.  A quad costs one box test per child it has, in
- * node_tests (and the root's box one).  A quad leaves at most 3 entries waiting, and a
- * walk passes through at most DEPTH_SAH + 64 quads (each spans one binary level or more):
- * under STACK. */
-bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
+/* A walk's start: false when there is no tree or the ray misses the root's box (one box
+ * test, counted), else the root as the node to visit first. */
+static inline bool bvh_start(const ut__tctx *tc, const ut__ray *r, double tmax, uint32_t *ref,
+                             uint32_t *count)
 {
     const ut__rt *rt = tc->rt;
-    const ut__bvh_quad *quads = rt->bvh4;
-    entry stack[STACK];
-    uint32_t ref, count;
-    int sp = 0;
-    size_t nt = 1;
-    bool hit = false;
-    sray s;
     if (!rt->n_nodes)
         return false;
-    sray_init(&s, r);
-    if (ut__slab(rt->nodes[0].lo, 1, r, h->t) == HUGE_VAL) {
-        tc->cnt->node_tests += nt;
+    if (ut__slab(rt->nodes[0].lo, 1, r, tmax) == HUGE_VAL) {
+        tc->cnt->node_tests++;
         return false;
     }
-    ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
-    count = rt->nodes[0].count;
-    for (;;) {
-        if (count) {
-            hit |= rt->leaf_f ? ut__leaf_hit_f(tc, rt->leaf_f + ref, count, r, h)
-                              : ut__leaf_hit(tc, rt->leaf + ref, count, r, h);
-        } else {
-            const ut__bvh_quad *q = &quads[ref];
-            double t[4];
-            int mask;
-            nt += quad_children(q);
-            mask = slab4(q, &s, r, h->t, t);
-#define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
-#define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp].count = q->count[c];         \
-                     stack[sp++].near = t[c]; PREFETCH_NODE(rt, q->ref[c], q->count[c]); \
-                   } while (0)
-#define TWO(a, b) do { if (t[a] <= t[b]) { WAIT(b); TAKE(a); } else { WAIT(a); TAKE(b); } \
-                     } while (0)
-            UT__QUAD_CLOSEST_SWITCH(mask, t)          /* isect.h: the visiting order */
-#undef TWO
-#undef TAKE
-#undef WAIT
-        }
-        do {        /* a node entered beyond the best hit found since its push is pruned */
-            if (sp == 0) {
-                tc->cnt->node_tests += nt;
-                return hit;
-            }
-            sp--;
-        } while (stack[sp].near > h->t);
-        ref = stack[sp].ref;
-        count = stack[sp].count;
+    *ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
+    *count = rt->nodes[0].count;
+    return true;
+}
+
+#define WALK_FN(name) walk_##name
+#define WALK_ATTR
+#define WALK_SRAY sray
+#define WALK_SRAY_INIT sray_init
+#define WALK_SLAB4 slab4
+#include "bvh_walk.h"
+#undef WALK_FN
+#undef WALK_ATTR
+#undef WALK_SRAY
+#undef WALK_SRAY_INIT
+#undef WALK_SLAB4
+
+#ifdef UT__RAY_AVX
+#include <immintrin.h>
+#define AVX __attribute__((target("avx")))
+
+bool ut__bvh_avx_available(void)
+{
+    return __builtin_cpu_supports("avx") != 0;
+}
+
+/* The ray in four lanes for slab4_avx. */
+typedef struct sray4 {
+    __m256d o[3], inv[3], tmin;
+    size_t  qnk[3], qfk[3];
+} sray4;
+
+AVX static inline void sray4_init(sray4 *s, const ut__ray *r)
+{
+    sray s1;
+    int k;
+    sray_init(&s1, r);
+    for (k = 0; k < 3; k++) {
+        s->o[k] = _mm256_set1_pd(s1.o[k]);
+        s->inv[k] = _mm256_set1_pd(s1.inv[k]);
+        s->qnk[k] = s1.qnk[k];
+        s->qfk[k] = s1.qfk[k];
     }
+    s->tmin = _mm256_set1_pd(s1.tmin);
+}
+
+/* slab4 with the four children in the four lanes of one AVX register: per lane the same
+ * operations in the same order (no fused multiply-add: the target is AVX alone). */
+AVX static inline int slab4_avx(const ut__bvh_quad *q, const sray4 *s, const ut__ray *r,
+                                  double tmax, double t[4])
+{
+    __m256d tn = s->tmin, m = _mm256_set1_pd(HUGE_VAL);
+    int k;
+    (void)r;
+    for (k = 0; k < 3; k++) {
+        __m256d n4 = _mm256_cvtps_pd(_mm_load_ps((const float *)((const char *)q + s->qnk[k])));
+        __m256d f4 = _mm256_cvtps_pd(_mm_load_ps((const float *)((const char *)q + s->qfk[k])));
+        tn = _mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(n4, s->o[k]), s->inv[k]), tn);
+        m = _mm256_min_pd(_mm256_mul_pd(_mm256_sub_pd(f4, s->o[k]), s->inv[k]), m);
+    }
+    m = _mm256_min_pd(_mm256_mul_pd(m, _mm256_set1_pd(1 + 4 * DBL_EPSILON)),
+                      _mm256_set1_pd(tmax < DBL_MAX ? tmax : DBL_MAX));
+    _mm256_storeu_pd(t, tn);
+    return _mm256_movemask_pd(_mm256_cmp_pd(tn, m, _CMP_LE_OQ));
+}
+
+#define WALK_FN(name) walk_avx_##name
+#define WALK_ATTR AVX
+#define WALK_SRAY sray4
+#define WALK_SRAY_INIT sray4_init
+#define WALK_SLAB4 slab4_avx
+#include "bvh_walk.h"
+#else
+bool ut__bvh_avx_available(void)
+{
+    return false;
+}
+#endif
+
+bool ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
+{
+#ifdef UT__RAY_AVX
+    if (tc->rt->walk_avx)
+        return walk_avx_closest(tc, r, h);
+#endif
+    return walk_closest(tc, r, h);
 }
 
 bool ut__bvh_any(const ut__tctx *tc, const ut__ray *r)
 {
-    const ut__rt *rt = tc->rt;
-    const ut__bvh_quad *quads = rt->bvh4;
-    entry stack[STACK];
-    uint32_t ref, count;
-    int sp = 0;
-    size_t nt = 1;
-    sray s;
-    if (!rt->n_nodes)
-        return false;
-    sray_init(&s, r);
-    if (ut__slab(rt->nodes[0].lo, 1, r, r->tmax) == HUGE_VAL) {
-        tc->cnt->node_tests += nt;
-        return false;
-    }
-    ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
-    count = rt->nodes[0].count;
-    for (;;) {
-        if (count) {
-            if (rt->leaf_f ? ut__leaf_any_f(tc, rt->leaf_f + ref, count, r)
-                           : ut__leaf_any(tc, rt->leaf + ref, count, r)) {
-                tc->cnt->node_tests += nt;
-                return true;
-            }
-        } else {
-            const ut__bvh_quad *q = &quads[ref];
-            double t[4];
-            int mask;
-            nt += quad_children(q);
-            mask = slab4(q, &s, r, r->tmax, t);
-#define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
-#define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp++].count = q->count[c]; } while (0)
-            UT__QUAD_ANY_SWITCH(mask)
-#undef TAKE
-#undef WAIT
-        }
-        if (sp == 0) {
-            tc->cnt->node_tests += nt;
-            return false;
-        }
-        sp--;
-        ref = stack[sp].ref;
-        count = stack[sp].count;
-    }
+#ifdef UT__RAY_AVX
+    if (tc->rt->walk_avx)
+        return walk_avx_any(tc, r);
+#endif
+    return walk_any(tc, r);
 }

@@ -128,6 +128,7 @@ typedef struct ut__rt {
     ut__bvh_quad *bvh4;          /* the 4-wide BVH that is walked (64-byte aligned) */
     size_t        n_bvh4, cap_bvh4;  /* quads used, allocated */
     void         *bvh4_mem;      /* the allocation that holds it */
+    bool          walk_avx;      /* the BVH walks test a quad's boxes in AVX lanes (bvh.c) */
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
@@ -163,6 +164,14 @@ bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
 void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_vec3d *p,
                       ut_vec3d *ng, ut_vec3d *ns);
 /* Scene flattening (trace.c) and accelerators. */
+/* UT__RAY_AVX: bvh.c also has walks whose box tests run in AVX lanes, compiled for that
+ * target alone and chosen at run time (ut__bvh_avx_available, and the test switch
+ * "avx-walk" off on the context gives the SSE2 walks), where GNU C on x86-64 can do both. */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__SSE2__) && !defined(UT_NO_SIMD) && \
+    !defined(UT_NO_WIDE) && !defined(_WIN32)
+#define UT__RAY_AVX 1
+#endif
+bool      ut__bvh_avx_available(void);
 ut_status ut__bvh_build(ut__rt *rt, int threads);  /* threads: 0 for the context's */
 size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);

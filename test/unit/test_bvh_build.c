@@ -5,9 +5,11 @@
  * primitive once; two far-apart clusters are split apart at the root (the SAH cut a hand
  * count gives); and closest hits through the BVH equal those of the exhaustive loop (t and
  * primitive) on rays through shared edges and vertices, along a grid line, and onto
- * degenerate and duplicated triangles. */
+ * degenerate and duplicated triangles; the walks with AVX box tests give what the SSE2 (or
+ * plain C) ones give, ray by ray, with the same counts. */
 #include "helpers.h"
 #include "ray/ray.h"
+#include "core/core.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,17 +80,39 @@ static float *make_soup(size_t n, uint32_t seed)
     return v;
 }
 
+/* A test's soup of n triangles (make_soup) in a scene on its own context. */
+typedef struct soup {
+    ut_context *ctx;
+    float      *v;
+    ut_scene   *sc;
+    size_t      n;
+} soup;
+
+static soup soup_new(size_t n, uint32_t seed)
+{
+    soup so;
+    so.ctx = th_ctx();
+    so.n = n;
+    so.v = make_soup(n, seed);
+    so.sc = soup_scene(so.ctx, so.v, n);
+    return so;
+}
+
+static void soup_free(soup *so)
+{
+    ut_scene_free(so->sc);
+    free(so->v);
+    ut_context_destroy(so->ctx);
+}
+
 static void test_build_independent_of_threads(void **state)
 {
-    ut_context *ctx = th_ctx();
-    size_t n = 24000;
-    float *v = make_soup(n, 7);
-    ut_scene *sc = soup_scene(ctx, v, n);
+    soup so = soup_new(24000, 7);
     ut__rt rt[3];
     int th;
     (void)state;
     for (th = 0; th < 3; th++)
-        assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, th + 1, &rt[th]),
+        assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, th + 1, &rt[th]),
                          UT_OK);
     print_message("%lu nodes, %lu quads\n", (unsigned long)rt[0].n_nodes,
                   (unsigned long)rt[0].n_bvh4);
@@ -97,16 +121,14 @@ static void test_build_independent_of_threads(void **state)
         assert_int_equal(rt[th].n_bvh4, rt[0].n_bvh4);
         assert_int_equal(rt[th].accel_bytes, rt[0].accel_bytes);
         assert_memory_equal(rt[th].nodes, rt[0].nodes, rt[0].n_nodes * sizeof *rt[0].nodes);
-        assert_memory_equal(rt[th].order, rt[0].order, n * sizeof *rt[0].order);
+        assert_memory_equal(rt[th].order, rt[0].order, so.n * sizeof *rt[0].order);
         assert_memory_equal(rt[th].bvh4, rt[0].bvh4, rt[0].n_bvh4 * sizeof *rt[0].bvh4);
         assert_non_null(rt[th].leaf_f);
-        assert_memory_equal(rt[th].leaf_f, rt[0].leaf_f, n * sizeof *rt[0].leaf_f);
+        assert_memory_equal(rt[th].leaf_f, rt[0].leaf_f, so.n * sizeof *rt[0].leaf_f);
     }
     for (th = 0; th < 3; th++)
         ut__rt_free(&rt[th]);
-    ut_scene_free(sc);
-    free(v);
-    ut_context_destroy(ctx);
+    soup_free(&so);
 }
 
 /* Node i's subtree: every primitive's double box inside the float box, leaf slots counted
@@ -138,23 +160,19 @@ static void check_subtree(const ut__rt *rt, size_t i, unsigned char *seen)
 
 static void test_boxes_hold_their_primitives(void **state)
 {
-    ut_context *ctx = th_ctx();
-    size_t n = 12000, i;
-    float *v = make_soup(n, 11);
-    ut_scene *sc = soup_scene(ctx, v, n);
+    soup so = soup_new(12000, 11);
+    size_t i;
     ut__rt rt;
-    unsigned char *seen = calloc(n, 1);
+    unsigned char *seen = calloc(so.n, 1);
     (void)state;
     assert_non_null(seen);
-    assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, 2, &rt), UT_OK);
+    assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt), UT_OK);
     check_subtree(&rt, 0, seen);
-    for (i = 0; i < n; i++)
+    for (i = 0; i < so.n; i++)
         assert_int_equal(seen[i], 1);
     ut__rt_free(&rt);
-    ut_scene_free(sc);
     free(seen);
-    free(v);
-    ut_context_destroy(ctx);
+    soup_free(&so);
 }
 
 /* Two clusters of 8 unit triangles, at x = 0 and x = 100: any cut that mixes them pays the
@@ -197,17 +215,14 @@ static void brute(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 
 static void test_bvh_hits_equal_exhaustive(void **state)
 {
-    ut_context *ctx = th_ctx();
-    size_t n = 3000;
-    float *v = make_soup(n, 3);
-    ut_scene *sc = soup_scene(ctx, v, n);
+    soup so = soup_new(3000, 3);
     ut__rt rt;
     ut__rcount cnt;
     ut__tctx tc;
     uint32_t seed = 5;
     int i, hits = 0;
     (void)state;
-    assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, 2, &rt), UT_OK);
+    assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt), UT_OK);
     memset(&cnt, 0, sizeof cnt);
     memset(&tc, 0, sizeof tc);
     tc.rt = &rt;
@@ -230,8 +245,8 @@ static void test_bvh_hits_equal_exhaustive(void **state)
             r.o = ut__v3(-5, 8, 0);
             r.d = ut__v3(1, 0, 1e-3 * (i - 550));
         } else {                  /* random rays at the clusters, degenerate ones included */
-            uint32_t t = (uint32_t)(rnd(&seed) * (double)n);
-            const float *p = &v[9 * t];
+            uint32_t t = (uint32_t)(rnd(&seed) * (double)so.n);
+            const float *p = &so.v[9 * t];
             double w0 = rnd(&seed), w1 = rnd(&seed) * (1 - w0);
             double tx = p[0] + w0 * (p[3] - p[0]) + w1 * (p[6] - p[0]);
             double ty = p[1] + w0 * (p[4] - p[1]) + w1 * (p[7] - p[1]);
@@ -251,9 +266,63 @@ static void test_bvh_hits_equal_exhaustive(void **state)
     print_message("%d of 1500 rays hit\n", hits);
     assert_true(hits > 1000);
     ut__rt_free(&rt);
-    ut_scene_free(sc);
-    free(v);
-    ut_context_destroy(ctx);
+    soup_free(&so);
+}
+
+/* The walks with AVX box tests and the SSE2 (or plain C) ones: the same hits, distances,
+ * occlusion and counts, ray by ray. */
+static void test_avx_walk_equals_sse2(void **state)
+{
+    soup so = soup_new(3000, 9);
+    ut__rt rt[2];
+    ut__rcount cnt[2];
+    ut__tctx tc[2];
+    uint32_t seed = 17;
+    int i, w;
+    (void)state;
+    if (!ut__bvh_avx_available())
+        print_message("SKIP: the AVX walk: this CPU has no AVX (the SSE2 walk is checked "
+                      "against the exhaustive loop above)\n");
+    for (w = 0; w < 2; w++) {
+        ut__test_switch(so.ctx, "avx-walk", w == 0);
+        assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 1, &rt[w]), UT_OK);
+        memset(&cnt[w], 0, sizeof cnt[w]);
+        memset(&tc[w], 0, sizeof tc[w]);
+        tc[w].rt = &rt[w];
+        tc[w].cnt = &cnt[w];
+    }
+    ut__test_switch(so.ctx, "avx-walk", true);
+    assert_true(rt[0].walk_avx == ut__bvh_avx_available());
+    assert_false(rt[1].walk_avx);
+    for (i = 0; i < 2000; i++) {
+        ut__ray r;
+        ut__hit h[2] = { { HUGE_VAL, UINT32_MAX, { 0, 0, 0 } },
+                         { HUGE_VAL, UINT32_MAX, { 0, 0, 0 } } };
+        bool any[2];
+        const float *p = &so.v[9 * (size_t)(rnd(&seed) * (double)so.n)];
+        r.o = ut__v3(30 * rnd(&seed) - 5, 30 * rnd(&seed) - 5, i % 2 ? 30 : 0.5);
+        if (i % 2)                /* at a corner of a triangle (shared by its neighbours') */
+            r.d = ut__v3(p[0] - r.o.x, p[1] - r.o.y, p[2] - r.o.z);
+        else                      /* anywhere, some nearly parallel to the grid's plane */
+            r.d = ut__v3(rnd(&seed) - 0.5, rnd(&seed) - 0.5, i % 3 ? -1 : 1e-9 * (i % 5));
+        r.tmin = 0;
+        r.tmax = i % 4 ? HUGE_VAL : 10 * rnd(&seed);
+        ut__ray_setup(&r);
+        for (w = 0; w < 2; w++) {
+            ut__bvh_closest(&tc[w], &r, &h[w]);
+            any[w] = ut__bvh_any(&tc[w], &r);
+        }
+        assert_int_equal(h[0].prim, h[1].prim);
+        assert_true(h[0].t == h[1].t || h[0].prim == UINT32_MAX);
+        assert_int_equal(any[0], any[1]);
+    }
+    assert_int_equal(cnt[0].node_tests, cnt[1].node_tests);
+    assert_int_equal(cnt[0].tests[UT__PRIM_TRI], cnt[1].tests[UT__PRIM_TRI]);
+    print_message("%lu node tests, %lu triangle tests\n", (unsigned long)cnt[0].node_tests,
+                  (unsigned long)cnt[0].tests[UT__PRIM_TRI]);
+    for (w = 0; w < 2; w++)
+        ut__rt_free(&rt[w]);
+    soup_free(&so);
 }
 
 int main(void)
@@ -263,6 +332,7 @@ int main(void)
         cmocka_unit_test(test_boxes_hold_their_primitives),
         cmocka_unit_test(test_far_clusters_split_at_root),
         cmocka_unit_test(test_bvh_hits_equal_exhaustive),
+        cmocka_unit_test(test_avx_walk_equals_sse2),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
