@@ -12,10 +12,11 @@
  * POV-Ray 3.7 on the same scenes (../shared/data/pov, one ray per pixel centre, AA off, its
  * reported trace time and trace CPU time) when installed; the issue's target (each whole
  * process at most a third of POV-Ray's trace time) is printed as MET / NOT MET.  Each
- * row: median/min/max ms (bench/bench.h), Mrays/s, the build time in the label, and an error: against the BVH
- * image, the percentage of pixels that differ (must be 0: same closest hits); for Embree,
- * the percentage of rays whose hit primitive (or occlusion) differs from utah's.  The two
- * issue targets are printed as met or not met with their numbers.
+ * row: median/min/max ms (bench/bench.h), Mrays/s, the build time in the label, and an
+ * error: against the BVH image, the percentage of pixels that differ (must be 0: same
+ * closest hits); for Embree, the percentage of rays whose hit primitive (or occlusion)
+ * differs from utah's.  The issue targets are printed as met or not met with their
+ * numbers.
  * Usage: bench_ray [--csv FILE] [--reps N] [--suite rays | spd] */
 #include "bench.h"
 #include "utah.h"
