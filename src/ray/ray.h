@@ -186,7 +186,7 @@ bool      ut__rt_any(ut__tctx *tc, const ut__ray *r);
 
 /* Build the traceable scene for sc (patches tessellated uniformly, tess x tess per patch)
  * and its accelerator; rt is zeroed first and freed by ut__rt_free even on failure.  The BVH
- * is built on up to `threads` threads (0: the context's count; ut__rt_build: 0), the same
+ * is built on up to `threads` threads (0: the context's count; ut__rt_build: 1), the same
  * tree whatever the count. */
 ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
                        ut__rt *rt);

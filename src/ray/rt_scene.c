@@ -305,7 +305,7 @@ void ut__rt_free(ut__rt *rt)
 ut_status ut__rt_build(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
                        ut__rt *rt)
 {
-    return ut__rt_build_threads(ctx, sc, tess, accel, 0, rt);
+    return ut__rt_build_threads(ctx, sc, tess, accel, 1, rt);
 }
 
 ut_status ut__rt_build_threads(ut_context *ctx, const ut_scene *sc, int tess, ut_accel accel,
