@@ -11,4 +11,5 @@
 #include "utah/hw.h"
 #include "utah/geom.h"
 #include "utah/volume.h"
+#include "utah/radiosity.h"
 #endif

@@ -1,6 +1,6 @@
 #!/bin/sh
 # tools/layers.sh: the library's folders form layers, and an #include may only reach down:
-#   core  <  scene geom  <  io shade  <  raster ray hw cl volume  <  render
+#   core  <  scene geom  <  io shade  <  raster ray hw cl volume radiosity  <  render
 # (kernels/ counts as cl).  Reads every #include "..." of src/*/* and kernels/*, and fails
 # when a file includes a header of a higher layer, or when the folders of one layer include
 # each other in a cycle.  The public headers (include/utah*) are open to every layer.
@@ -15,7 +15,7 @@ rank() {
     core) echo 0 ;;
     scene|geom) echo 1 ;;
     io|shade) echo 2 ;;
-    raster|ray|hw|cl|kernels|volume) echo 3 ;;
+    raster|ray|hw|cl|kernels|volume|radiosity) echo 3 ;;
     render) echo 4 ;;
     *) echo 9 ;;
   esac

@@ -58,8 +58,12 @@ typedef struct ut_material {
     float    shine;          /* specular exponent n */
     float    transmit;       /* transmittance T (NFF), 0 = opaque */
     float    ior;            /* index of refraction */
+    /* radiant exitance of the surface for radiosity (docs/radiosity.md): linear RGB, relative
+     * W/m^2, each >= 0; the raster and ray modes ignore it.  The radiosity reflectance is
+     * rho = kd * color per channel. */
+    ut_vec3f emit;
 } ut_material;
-/* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1. */
+/* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1, emit 0 0 0. */
 ut_material ut_material_default(void);
 
 typedef enum ut_light_kind { UT_LIGHT_KIND_POINT = 0, UT_LIGHT_KIND_DIRECTIONAL } ut_light_kind;

@@ -283,6 +283,29 @@ static ut_status st_light(utah_reader *r)
     return UT_OK;
 }
 
+/* "emit R G B" (each >= 0: radiant exitance) or "reflectance R G B" (each in [0, 1): the
+ * diffuse albedo, set as color with kd 1 so the raster modes show the same albedo). */
+static ut_status radiometry(ut__lex *lx, const char *kw, ut_material *m)
+{
+    bool refl = !strcmp(kw, "reflectance");
+    float v[3];
+    ut_status st;
+    for (int c = 0; c < 3; c++) {
+        if ((st = ut__lex_float(lx, false, &v[c], kw)) != UT_OK)
+            return st;
+        if (v[c] < 0 || (refl && v[c] >= 1))
+            return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s %s, found %g", kw,
+                                refl ? "in [0, 1)" : ">= 0", v[c]);
+    }
+    if (refl) {
+        m->color.x = v[0], m->color.y = v[1], m->color.z = v[2];
+        m->kd = 1;
+    } else {
+        m->emit.x = v[0], m->emit.y = v[1], m->emit.z = v[2];
+    }
+    return UT_OK;
+}
+
 static ut_status st_material(utah_reader *r)
 {
     ut__lex *lx = r->lx;
@@ -305,6 +328,11 @@ static ut_status st_material(utah_reader *r)
                 return st;
             continue;
         }
+        if (!strcmp(kw, "emit") || !strcmp(kw, "reflectance")) {
+            if ((st = radiometry(lx, kw, &m)) != UT_OK)
+                return st;
+            continue;
+        }
         if (!strcmp(kw, "texture")) {
             char tn[64];
             if ((st = ut__lex_word(lx, false, tn, sizeof tn, "a texture name")) != UT_OK)
@@ -322,7 +350,8 @@ static ut_status st_material(utah_reader *r)
         else if (!strcmp(kw, "ior")) f = &m.ior;
         else
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected color, ka, kd, ks, shine, transmit, "
-                                "ior or texture in 'material', found '%s'", kw);
+                                "ior, emit, reflectance or texture in 'material', found '%s'",
+                                kw);
         if ((st = ut__lex_float(lx, false, f, kw)) != UT_OK)
             return st;
         if (*f < 0)

@@ -1,0 +1,114 @@
+/* src/radiosity/radiosity.h: the radiosity solver's internals (docs/radiosity.md): elements
+ * (mesh.c), form factors (ff.c, hemicube.c), solvers (solve.c), the solution object
+ * (radiosity.c).  All geometry in double, world space.  Never installed. */
+#ifndef UT_SRC_RADIOSITY_H
+#define UT_SRC_RADIOSITY_H
+#include "utah/radiosity.h"
+#include "../core/core.h"
+#include "../ray/ray.h"
+
+static inline ut_vec3d ut__rv(double x, double y, double z)
+{
+    ut_vec3d r;
+    r.x = x, r.y = y, r.z = z;
+    return r;
+}
+static inline ut_vec3d ut__rsub(ut_vec3d a, ut_vec3d b)
+{
+    return ut__rv(a.x - b.x, a.y - b.y, a.z - b.z);
+}
+static inline ut_vec3d ut__radd(ut_vec3d a, ut_vec3d b)
+{
+    return ut__rv(a.x + b.x, a.y + b.y, a.z + b.z);
+}
+static inline ut_vec3d ut__rmul(ut_vec3d a, double s) { return ut__rv(a.x * s, a.y * s, a.z * s); }
+static inline double ut__rdot(ut_vec3d a, ut_vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline ut_vec3d ut__rcross(ut_vec3d a, ut_vec3d b)
+{
+    return ut__rv(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+
+#define UT__RAD_PI 3.14159265358979323846
+
+/* An element: a planar convex polygon of 3 or 4 corners (indices into the vertices). */
+typedef struct ut__rel {
+    uint32_t v[4];
+    int      nv;
+    uint32_t patch;
+    int      level;               /* adaptive splits above it */
+    double   area;
+    ut_vec3d n, c;                /* unit normal (front: counter-clockwise), centroid */
+    double   rho[3], e[3], b[3];
+} ut__rel;
+
+/* A vertex, welded by exact position among elements of one surface (same material, normals
+ * within 1e-6): a corner shared across a crease is two vertices. */
+typedef struct ut__rvtx {
+    ut_vec3d p, n;
+    int      material;
+} ut__rvtx;
+
+struct ut_radiosity {
+    ut_context *ctx;
+    ut__rvtx   *vtx;  size_t n_vtx, cap_vtx;
+    uint32_t   *hash; size_t hash_cap;        /* open addressing: vertex + 1, 0 empty */
+    ut__rel    *el;   size_t n_el, cap_el;
+    size_t      n_patches;
+    ut_vec3f   *vrgb;                         /* per vertex, after the solve */
+    size_t      t_vertices;
+    size_t      skipped_objects;              /* objects that are not meshes */
+    double      diag;                         /* scene box diagonal */
+    ut__rt      rt;                           /* occluders for the ray method */
+    bool        has_rt;
+};
+
+/* ---- mesh.c ---- */
+/* Patches from sc's mesh objects (consecutive coplanar triangle pairs that form a convex
+ * quad become one quad patch), each subdivided uniformly to edges <= max_edge.  Checks the
+ * materials (rho < 1). */
+ut_status ut__rad_mesh(ut_radiosity *rad, const ut_scene *sc, double max_edge);
+/* Split every element flagged in split[] into four (midpoints shared with neighbours of the
+ * same level); radiosities are copied to the children. */
+ut_status ut__rad_split(ut_radiosity *rad, const bool *split);
+/* Vertex radiosities (area-weighted), T-vertices from their edges, into rad->vrgb. */
+ut_status ut__rad_vertices(ut_radiosity *rad);
+
+/* ---- ff.c: one row F_i* of the form factors, for element i ---- */
+typedef struct ut__ffctx {
+    const ut_radiosity *rad;
+    ut_ff_method method;
+    int          res, samples, threads;
+    /* hemicube / plane: the delta form factors (top: res x res; side: res x res/2) */
+    double      *dtop, *dside;
+    double       plane_half;                  /* the plane's half width (distance 1) */
+} ut__ffctx;
+ut_status ut__ff_init(ut_context *ctx, ut__ffctx *f, const ut_radiosity *rad, ut_ff_method m,
+                      int res, int samples, int threads);
+void      ut__ff_free(ut_context *ctx, ut__ffctx *f);
+/* row[j] = F_ij for every j (row[i] = 0).  Analytic and ray rows may run on workers; hemicube
+ * and plane rows allocate (the rasterizer's scratch) and run on the calling thread. */
+ut_status ut__ff_row(ut_context *ctx, const ut__ffctx *f, size_t i, double *row);
+bool      ut__ff_parallel(const ut__ffctx *f);
+/* gain[j] = the fraction of element i's outgoing power that reaches j: F_ji A_j / A_i from
+ * j's side for the point methods, F_ij from the hemicube or plane at i. */
+ut_status ut__ff_shot(ut_context *ctx, const ut__ffctx *f, size_t i, double *gain);
+/* Analytic and ray rows without allocation (workers). */
+void      ut__ff_row_point(const ut__ffctx *f, size_t i, double *row, int worker);
+/* hemicube.c */
+ut_status ut__ff_cube_tables(ut_context *ctx, ut__ffctx *f);
+ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double *row);
+
+/* ---- solve.c ---- */
+typedef struct ut__solve_in {
+    ut_rad_solver solver;
+    double        tol;
+    int           max_iter;
+    const ut__ffctx *ff;
+} ut__solve_in;
+ut_status ut__rad_solve(ut_context *ctx, ut_radiosity *rad, const ut__solve_in *in,
+                        ut_radiosity_stats *st);
+/* Dense solve of (I - rho F) B = E for the three channels (LU, partial pivoting, double);
+ * F is n x n row-major.  Used as the direct solver and by the tests. */
+ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const double (*rho)[3],
+                         const double (*e)[3], double (*b)[3]);
+#endif
