@@ -156,7 +156,7 @@ $(LIB_SO): $(LIB_OBJ) tools/libutah.map
 
 CLI_OBJ  := $(BUILD)/obj/tools/utah.o $(BUILD)/obj/tools/cli_scene.o $(BUILD)/obj/tools/cli_tools.o \
             $(BUILD)/obj/tools/cli_batch.o $(BUILD)/obj/tools/cli_stats.o $(BUILD)/obj/tools/json.o \
-            $(BUILD)/obj/tools/cli_signal.o
+            $(BUILD)/obj/tools/cli_signal.o $(BUILD)/obj/tools/cli_radiosity.o
 $(CLI): $(CLI_OBJ) $(LIB)
 	@$(if $(Q),echo "  LINK    $@")
 	$(Q)$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)

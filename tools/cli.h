@@ -94,6 +94,13 @@ void   cli_signals_install(void);
 int    batch_opt(cli *c, const char *a, const char *v, int *used);
 int    cmd_render(ut_context *ctx, cli *c);
 int    cmd_stitch(ut_context *ctx, int argc, char **argv);
+/* tools/cli_radiosity.c: radiosity_opt parses one radiosity option (-1: a is none of them;
+ * else 0 or an exit code, *ok whether its value v is good); the --stats object; the
+ * not-converged warning; utah solve. */
+int    radiosity_opt(cli *c, const char *a, const char *v, bool *ok);
+void   radiosity_json(jw *w, const ut_radiosity_opts *o, const ut_radiosity_stats *s);
+void   radiosity_warn(const cli *c, const ut_radiosity_stats *s);
+int    cmd_solve(ut_context *ctx, cli *c);
 /* tools/cli_tools.c */
 int    cmd_hw(int argc, char **argv);
 int    cmd_bench(int argc, char **argv);

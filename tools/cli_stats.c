@@ -89,6 +89,8 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
     if (o->mode == UT_MODE_RAY)
         ray_json(&w, o, rs);
+    if (o->mode == UT_MODE_RADIOSITY)
+        radiosity_json(&w, &o->radiosity, &rs->radiosity);
     if (o->mode == UT_MODE_VOLUME) {
         const ut_volume_stats *v = &rs->volume;
         jw_str(&w, "volume_method", ut_volume_method_name(o->volume.method));

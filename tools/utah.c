@@ -19,6 +19,7 @@ static const char commands_text[] =
     "                                       tessellate patches and surfaces to an OBJ mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
     "                                       (only vram takes options)\n"
+    "  utah solve SCENE -o OUT.utah         radiosity solution as a mesh with vertex colours\n"
     "  utah stitch OUT PART... [--force]    assemble --region parts into the full image\n"
     "  utah bench [SUITE] [--csv F]         speed against error (runs what make bench built)\n"
     "  utah --version | --help | COMMAND --help\n"
@@ -27,7 +28,8 @@ static const char options_text[] =
     "options (render, info; --opt=value and -W640 forms too; -- ends the options):\n"
     "  -W N -H N            size (default: the scene's, else 256 x 256; one alone keeps\n"
     "                       the scene's aspect)\n"
-    "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray | volume\n"
+    "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray | volume |\n"
+    "                       radiosity\n"
     "  --visibility V       zbuffer | painter | bsp | scanline | warnock\n"
     "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits\n"
     "  --view object|camera which of the scene's two views\n"
@@ -78,6 +80,15 @@ static const char options_text[] =
     "  --stats              one JSON line of timings, counts and what was modelled\n"
     "  --progress | --quiet\n"
     ;
+static const char radiosity_text[] =
+    "radiosity options (render --mode radiosity, solve; docs/radiosity.md):\n"
+    "  --form-factors F     hemicube | plane | analytic | ray (radiosity; default ray)\n"
+    "  --solver S           jacobi | gauss-seidel | progressive | direct (default\n"
+    "                       gauss-seidel); --tolerance E (1e-4) --max-iterations N\n"
+    "  --max-edge L         element edge limit (default: the scene's diagonal / 8);\n"
+    "                       --adapt G [--adapt-levels N]: split where B varies by G max B\n"
+    "  --ff-res N --samples N   hemicube/plane N x N (64); ray visibility samples (16)\n"
+    "  --exposure S         radiosity: draw B times 2^S\n";
 static const char exit_text[] =
     "exit status: 0 ok, 1 bad input or failed check, 2 bad usage, 3 missing feature\n";
 
@@ -107,6 +118,10 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
             "  the tms34020, sgi-gtx and i860 figures are the published cases and take no\n"
             "  options; -W -H --bpp --hz set the screen and refresh rate of the vram report\n",
       false },
+    { "solve", "usage: utah solve SCENE -o OUT.utah [radiosity options] [--stats] [--force]\n"
+               "  the radiosity solution of SCENE as a .utah mesh with vertex radiosities,\n"
+               "  which utah render draws (unlit) without solving; --stats prints one JSON\n"
+               "  line with patches, elements, times, iterations, residual and energy\n", true },
     { "stitch", "usage: utah stitch OUT PART... [--force] [--png16] [--exr-float] [--alpha]\n"
                 "  the parts utah render --region wrote (each with its PART.region) as one\n"
                 "  image; exit 1 naming the parts when they overlap, leave pixels missing,\n"
@@ -125,13 +140,16 @@ static void print_help(FILE *f, const char *cmd)
         if (!strcmp(help_text[i].cmd, cmd)) {
             fputs(help_text[i].text, f);
             if (help_text[i].options)
-                fputs(options_text, f);
+                fputs(strcmp(cmd, "solve") ? options_text : "", f);
+            if (help_text[i].options)
+                fputs(radiosity_text, f);
             fputs(exit_text, f);
             return;
         }
     fputs("usage: utah COMMAND ...\n", f);
     fputs(commands_text, f);
     fputs(options_text, f);
+    fputs(radiosity_text, f);
     fputs(exit_text, f);
 }
 
@@ -255,7 +273,9 @@ static const char *const value_opts[] = {
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
-    "--range", "--aa", "--volume", "--interp", "--step", "--iso", "--transfer"
+    "--range", "--aa", "--volume", "--interp", "--step", "--iso", "--transfer",
+    "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res", "--samples",
+    "--adapt", "--adapt-levels", "--max-iterations", "--exposure"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -457,7 +477,8 @@ static int parse_args(cli *c, const argvec *av)
         i++;                                                                    \
         continue;                                                               \
     }
-        ENUM_OPT("--mode", ut_mode_parse, mode, "wire hidden unlit flat gouraud phong ray volume")
+        ENUM_OPT("--mode", ut_mode_parse, mode,
+                 "wire hidden unlit flat gouraud phong ray volume radiosity")
         ENUM_OPT("--volume", ut_volume_method_parse, volume.method,
                  "composite mip minip average iso splat")
         ENUM_OPT("--interp", ut_volume_interp_parse, volume.interp, "nearest trilinear tricubic")
@@ -532,6 +553,9 @@ static int parse_args(cli *c, const argvec *av)
             ok = parse_range(v, &c->o.fb.range_lo, &c->o.fb.range_hi);
         } else if (volume_opt(c, a, v, &ok, &takes)) {
             ;
+        } else if ((rc = radiosity_opt(c, a, v, &ok)) >= 0) {
+            if (rc)
+                return rc;
         } else if (!strcmp(a, "--max-memory")) {
             ok = parse_size(v, &c->max_memory);
         } else if (!strcmp(a, "--max-rmse")) {
@@ -682,7 +706,7 @@ static int run(argvec *av)
     c.xf = ut_m4d_identity();
     if (strcmp(c.cmd, "render") && strcmp(c.cmd, "info") && strcmp(c.cmd, "diff") &&
         strcmp(c.cmd, "mesh") && strcmp(c.cmd, "hw") && strcmp(c.cmd, "bench") &&
-        strcmp(c.cmd, "stitch")) {
+        strcmp(c.cmd, "stitch") && strcmp(c.cmd, "solve")) {
         fprintf(stderr, "utah: unknown command '%s'\n", c.cmd);
         print_help(stderr, "");
         return EXIT_USAGE;
@@ -717,6 +741,8 @@ static int run(argvec *av)
         rc = cmd_mesh(ctx, &c);
     else if (!strcmp(c.cmd, "stitch"))
         rc = cmd_stitch(ctx, av->n, av->v);
+    else if (!strcmp(c.cmd, "solve"))
+        rc = cmd_solve(ctx, &c);
     else
         rc = cmd_diff(ctx, &c);
     ut_context_destroy(ctx);

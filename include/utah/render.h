@@ -6,6 +6,7 @@
 #include "image.h"
 #include "scene.h"
 #include "hw.h"
+#include "radiosity.h"
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -13,7 +14,9 @@ extern "C" {
 typedef enum ut_mode {
     UT_MODE_DEFAULT = 0,     /* the scene's "render mode", else UT_MODE_FLAT */
     UT_MODE_WIRE, UT_MODE_HIDDEN, UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
-    UT_MODE_PHONG, UT_MODE_RAY, UT_MODE_VOLUME
+    UT_MODE_PHONG, UT_MODE_RAY, UT_MODE_VOLUME,
+    UT_MODE_RADIOSITY        /* solve (utah/radiosity.h), draw the vertex radiosities unlit,
+                                Gouraud-interpolated, on the float path (docs/radiosity.md) */
 } ut_mode;
 typedef enum ut_visibility {
     UT_VISIBILITY_DEFAULT = 0, UT_VISIBILITY_ZBUFFER, UT_VISIBILITY_PAINTER, UT_VISIBILITY_BSP,
@@ -165,6 +168,8 @@ typedef struct ut_render_opts {
      * the whole frame; outside it or empty: UT_ERR_RANGE naming "region". */
     ut_region      region;
     ut_volume_opts volume;
+    ut_radiosity_opts radiosity;   /* --mode radiosity: the solve */
+    double         exposure;       /* --mode radiosity: radiosities drawn times 2^exposure */
 } ut_render_opts;
 
 /* *out = *in with every default filled in from the scene (sc may be NULL) and every value
@@ -290,6 +295,7 @@ typedef struct ut_render_stats {
     ut_cl_stats     cl;
     ut_volume_stats volume;
     ut_hw_report    hw;           /* --hw: the cycle report of the frame (utah/hw.h) */
+    ut_radiosity_stats radiosity; /* --mode radiosity: the solve */
     /* Why a render of a scene with geometry drew nothing (every triangle clipped away, edge-on
      * or below the sample spacing; no eye ray hit), else what it left out (curves in a filled
      * mode; textures on analytic primitives in ray mode), or NULL.  A static string. */

@@ -33,6 +33,10 @@ typedef struct ut_mesh_desc {
      * its shape to float precision of its own size.  The readers set it to the box centre
      * of a mesh that lies farther out than 1024 times its size (else (0, 0, 0)). */
     ut_vec3d        origin;
+    /* per-position colours (linear RGB, n_positions of them), or NULL.  The raster modes'
+     * unlit mode interpolates them across each triangle (Gouraud, no lighting): what a
+     * radiosity solution is drawn with (docs/radiosity.md); every other mode ignores them. */
+    const ut_vec3f *colors;
 } ut_mesh_desc;
 /* Copies desc's arrays.  An index out of range, or a NaN/Inf value, gives UT_ERR_RANGE. */
 ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *desc, ut_mesh **out);

@@ -657,7 +657,7 @@ static ut_status statement(utah_reader *r, const char *kw)
                             "camera, objectview, light, material, use, identity, translate, "
                             "scale, rotate, shear, push, pop, include, sphere, triangle, render, "
                             "crease, texture, map, bezier, bspline, bspatch, revolve, extrude, "
-                            "quadric, volume, field, transfer), "
+                            "quadric, mesh, volume, field, transfer), "
                             "found '%s'", kw);
     }
     if (st != UT_OK)

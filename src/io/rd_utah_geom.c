@@ -8,10 +8,13 @@
 
 #define MAX_NUMS (3 * UT__BSPLINE_MAX_CTRL + 64)
 
+static ut_status read_surface(ut__lex *lx, ut__read_state *rs, const char *kw);
+
 bool ut__utah_geom_keyword(const char *kw)
 {
     return !strcmp(kw, "bezier") || !strcmp(kw, "bspline") || !strcmp(kw, "bspatch") ||
-           !strcmp(kw, "revolve") || !strcmp(kw, "extrude") || !strcmp(kw, "quadric");
+           !strcmp(kw, "revolve") || !strcmp(kw, "extrude") || !strcmp(kw, "quadric") ||
+           !strcmp(kw, "mesh");
 }
 
 /* Numbers up to the next word (or end of line) into v[0..*n); at most cap. */
@@ -315,7 +318,72 @@ static ut_status quadric(ut__lex *lx, ut__read_state *rs, double *v)
     return push(rs, &o);
 }
 
+/* "mesh NV NT", then (across lines) NV vertices X Y Z R G B (colours >= 0, linear) and NT
+ * triangles I J K (0-based, < NV): a mesh with vertex colours, as `utah solve` writes. */
+static ut_status colour_mesh(ut__lex *lx, ut__read_state *rs)
+{
+    ut_context *ctx = lx->ctx;
+    long nv, nt, i, k;
+    ut_vec3f *pos = NULL, *col = NULL;
+    uint32_t *idx = NULL;
+    ut_mesh_desc d;
+    ut__object o;
+    ut_status st;
+    if ((st = ut__lex_count(lx, &nv, "the vertex count")) != UT_OK ||
+        (st = ut__lex_count(lx, &nt, "the triangle count")) != UT_OK)
+        return st;
+    if (nv < 1 || nt < 1 || (size_t)nv > ut__lex_left(lx) / 12 ||
+        (size_t)nt > ut__lex_left(lx) / 6 || nv >= (long)UT_NO_INDEX)
+        return ut__lex_fail(lx, UT_ERR_RANGE, "expected vertex and triangle counts >= 1 that "
+                            "the file can hold, found %ld and %ld", nv, nt);
+    pos = ut__alloc_array(ctx, (size_t)nv, sizeof *pos);
+    col = ut__alloc_array(ctx, (size_t)nv, sizeof *col);
+    idx = ut__alloc_array(ctx, 3 * (size_t)nt, sizeof *idx);
+    if (!pos || !col || !idx) {
+        st = ut__nomem(ctx, "a mesh");
+        goto done;
+    }
+    for (i = 0; i < nv && st == UT_OK; i++) {
+        float v[6];
+        for (k = 0; k < 6 && st == UT_OK; k++)
+            st = ut__lex_float(lx, true, &v[k], k < 3 ? "a vertex position" : "a vertex colour");
+        if (st == UT_OK && (v[3] < 0 || v[4] < 0 || v[5] < 0))
+            st = ut__lex_fail(lx, UT_ERR_PARSE, "expected vertex colours >= 0, found %g %g %g",
+                              v[3], v[4], v[5]);
+        pos[i].x = v[0], pos[i].y = v[1], pos[i].z = v[2];
+        col[i].x = v[3], col[i].y = v[4], col[i].z = v[5];
+    }
+    for (i = 0; i < 3 * nt && st == UT_OK; i++) {
+        long j;
+        if ((st = ut__lex_long(lx, true, 0, nv - 1, &j, "a vertex index")) == UT_OK)
+            idx[i] = (uint32_t)j;
+    }
+    if (st != UT_OK)
+        goto done;
+    memset(&d, 0, sizeof d);
+    d.n_positions = (size_t)nv;
+    d.positions = pos;
+    d.colors = col;
+    d.n_tris = (size_t)nt;
+    d.pos_idx = idx;
+    obj_init(rs, &o, UT__OBJ_MESH);
+    if ((st = ut_mesh_create(ctx, &d, &o.mesh)) == UT_OK)
+        st = push(rs, &o);
+done:
+    ut__free(ctx, pos);
+    ut__free(ctx, col);
+    ut__free(ctx, idx);
+    return st;
+}
+
 ut_status ut__read_utah_geom(ut__lex *lx, ut__read_state *rs, const char *kw)
+{
+    if (!strcmp(kw, "mesh"))
+        return colour_mesh(lx, rs);
+    return read_surface(lx, rs, kw);
+}
+
+static ut_status read_surface(ut__lex *lx, ut__read_state *rs, const char *kw)
 {
     double *v = ut__calloc(lx->ctx, MAX_NUMS, sizeof *v);
     ut_status st;

@@ -8,6 +8,7 @@
 #include "../ray/ray.h"
 #include "../cl/cl.h"
 #include "../volume/volume.h"
+#include <math.h>
 #include <string.h>
 
 ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f,
@@ -295,6 +296,51 @@ static ut_status render_region(ut_context *ctx, const ut_scene *sc, ut__frame *f
 }
 
 static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
+                        ut_image *img, ut_render_stats *stats_out);
+
+/* --mode radiosity: solve, then draw the solution's scene in the unlit mode, whose vertex
+ * colours the float rasterizer interpolates (plan.c). */
+static const char *refuse_radiosity(const ut_render_opts *o)
+{
+    if (o->raster.path != UT_PATH_FLOAT)
+        return "--mode radiosity draws on the float path: drop --path";
+    if (o->raster.aa == UT_AA_AREA || o->raster.visibility == UT_VISIBILITY_SCANLINE ||
+        o->raster.visibility == UT_VISIBILITY_WARNOCK)
+        return "--mode radiosity draws with the rasterizer: drop --aa area and --visibility "
+               "scanline/warnock";
+    if (o->engine.kind == UT_ENGINE_CL)
+        return "--mode radiosity runs on the CPU: drop --engine cl";
+    return NULL;
+}
+
+static ut_status render_radiosity(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                                  ut_image *img, ut_render_stats *stats_out)
+{
+    ut_radiosity *rad = NULL;
+    ut_radiosity_stats rs;
+    ut_scene *disp = NULL;
+    ut_render_opts r = *o;
+    const char *why = refuse_radiosity(o);
+    ut_status st;
+    if (why)
+        return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", why);
+    if (!r.radiosity.threads)
+        r.radiosity.threads = o->threads;
+    if ((st = ut_radiosity_solve(ctx, sc, &r.radiosity, &rad, &rs)) != UT_OK)
+        return st;
+    st = ut_radiosity_scene(rad, sc, pow(2.0, o->exposure), &disp);
+    ut_radiosity_free(rad);
+    if (st != UT_OK)
+        return st;
+    r.mode = UT_MODE_UNLIT;
+    st = render(ctx, disp, &r, img, stats_out);
+    ut_scene_free(disp);
+    if (stats_out)
+        stats_out->radiosity = rs;
+    return st;
+}
+
+static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                         ut_image *img, ut_render_stats *stats_out)
 {
     progress_wrap pw;
@@ -309,6 +355,13 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         return ut__fail(ctx, UT_ERR_ARG, "ut_render: the target must be RGBA8 or RGBAF32");
     if ((st = request(ctx, in, img, &req)) != UT_OK)
         return st;
+    {
+        ut_render_opts full;
+        if ((st = ut_render_opts_resolve(ctx, sc, &req, &full)) != UT_OK)
+            return st;
+        if (full.mode == UT_MODE_RADIOSITY)
+            return render_radiosity(ctx, sc, &full, img, stats_out);
+    }
     ut__cancel_reset(ctx);
     memset(&pw, 0, sizeof pw);
     if (req.progress.fn) {

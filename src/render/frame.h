@@ -50,6 +50,8 @@ struct ut__frame {
                                      in emitted order: no painter, BSP, fixed or wire) */
     bool            fixed_light;  /* the fixed path lights from normals (src/shade/fixed.h) */
     bool            hw;           /* a machine model rides along (src/hw) */
+    bool            vertex_colors; /* unlit, and a mesh has vertex colours: attr[0..2] are
+                                     the corners' colours (flat triangles repeat theirs) */
     ut__shader      shader;
     ut__raster_desc rd;           /* the rasterizer's description, without the pointers a
                                      frame sets as it runs (shader, output, boxes, tables,

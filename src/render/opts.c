@@ -10,7 +10,8 @@ typedef struct name_map { const char *name; int value; } name_map;
 static const name_map modes[] = {
     { "wire", UT_MODE_WIRE }, { "hidden", UT_MODE_HIDDEN }, { "unlit", UT_MODE_UNLIT },
     { "flat", UT_MODE_FLAT }, { "gouraud", UT_MODE_GOURAUD }, { "phong", UT_MODE_PHONG },
-    { "ray", UT_MODE_RAY }, { "volume", UT_MODE_VOLUME }, { NULL, 0 }
+    { "ray", UT_MODE_RAY }, { "volume", UT_MODE_VOLUME }, { "radiosity", UT_MODE_RADIOSITY },
+    { NULL, 0 }
 };
 static const name_map vmethods[] = {
     { "composite", UT_VOLUME_COMPOSITE }, { "mip", UT_VOLUME_MIP }, { "minip", UT_VOLUME_MINIP },
@@ -223,7 +224,10 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.ray.accel) o.ray.accel = UT_ACCEL_BVH;
     if (!o.ray.depth) o.ray.depth = 5;
     if (!o.engine.kind) o.engine.kind = UT_ENGINE_CPU;
-    if ((int)o.mode < 0 || o.mode > UT_MODE_VOLUME) return bad(ctx, "mode", o.mode, "enum");
+    if ((int)o.mode < 0 || o.mode > UT_MODE_RADIOSITY) return bad(ctx, "mode", o.mode, "enum");
+    if (!isfinite(o.exposure) || fabs(o.exposure) > 64)
+        return ut__fail(ctx, UT_ERR_RANGE, "render option exposure = %g must be in -64..64 "
+                        "stops", o.exposure);
     if ((st = volume_opts(ctx, &o, &s)) != UT_OK)
         return st;
     if ((int)o.view < 0 || o.view > UT_VIEW_CAMERA) return bad(ctx, "view", o.view, "enum");

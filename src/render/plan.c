@@ -204,6 +204,16 @@ static size_t object_tris(const ut__object *o, int tess)
     return 0;
 }
 
+static bool has_vertex_colors(const ut_scene *sc)
+{
+    size_t i;
+    for (i = 0; sc && i < sc->n_objects; i++)
+        if (sc->objects[i].kind == UT__OBJ_MESH && sc->objects[i].mesh &&
+            sc->objects[i].mesh->colors)
+            return true;
+    return false;
+}
+
 /* The raster decisions: visibility, lines, attributes, shading and the rasterizer's
  * description. */
 static void plan_raster(const ut_scene *sc, ut__frame *f)
@@ -254,6 +264,11 @@ static void plan_raster(const ut_scene *sc, ut__frame *f)
         rd->n_attr = 6;
         rd->interp = UT__INTERP_PERSPECTIVE;
         f->shader = UT__SHADER_PHONG;
+    } else if (o->mode == UT_MODE_UNLIT && !fixed && !f->textured && has_vertex_colors(sc)) {
+        f->vertex_colors = true;         /* a radiosity solution: Gouraud, no lighting */
+        rd->n_attr = 3;
+        rd->color_attr = true;
+        rd->interp = o->raster.perspective_color ? UT__INTERP_PERSPECTIVE : UT__INTERP_AFFINE;
     }
     if (f->textured && o->mode != UT_MODE_FLAT) {   /* uvs, a sampling shader, footprints */
         for (i = 0; i < sc->n_textures; i++)        /* nearest and bilinear need none */

@@ -84,6 +84,8 @@ typedef struct prep {
     ut__raster_imm *imm;         /* immediate drawing: tris holds one block at a time, drawn
                                     and dropped (prepare.c); n_imm counts those drawn */
     size_t          n_imm;
+    const ut_vec3f *vcol;        /* the current triangle's three vertex colours (unlit frames
+                                    with vertex colours), or NULL: its flat colour */
 } prep;
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */

@@ -283,6 +283,16 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
         break;
     case UT_MODE_UNLIT:
         rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
+        if (pr->f->vertex_colors) {
+            for (k = 0; k < 3; k++) {
+                ut_vec3f vc = pr->vcol ? pr->vcol[k] : c;
+                cv[k].attr[0] = vc.x;
+                cv[k].attr[1] = vc.y;
+                cv[k].attr[2] = vc.z;
+            }
+            n_attr = 3;
+            break;
+        }
         for (k = 0; k < 3 && tex; k++) {
             cv[k].attr[0] = uv[k].x;
             cv[k].attr[1] = uv[k].y;
@@ -415,6 +425,7 @@ ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_
     for (i = a; i < b && st == UT_OK; i++) {
         ut_vec3d w[3], vn[3], p[3];
         ut_vec2f uv[3];
+        ut_vec3f vcol[3];
         bool has_n, has_uv = false;
         int k;
         cc_slot *sl[3] = { NULL, NULL, NULL };
@@ -466,6 +477,13 @@ ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_
             ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
             has_uv = true;
         }
+        if (me->colors && pr->f->vertex_colors) {
+            for (k = 0; k < 3; k++)
+                vcol[k] = me->colors[me->pos_idx[3 * i + k]];
+            pr->vcol = vcol;
+        } else {
+            pr->vcol = NULL;
+        }
         /* A material set on the object (.utah "use") wins over per-face colours. */
         if (me->front && o->material < 0)
             st = emit_tri(pr, w, has_n ? vn : NULL, o->material, m, me->front[i],
@@ -473,6 +491,7 @@ ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_
         else
             st = emit_tri(pr, w, has_n ? vn : NULL, o->material, m, mat.color, mat.color,
                           has_uv ? uv : NULL, sl);
+        pr->vcol = NULL;
     }
     return st;
 }

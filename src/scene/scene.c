@@ -55,6 +55,7 @@ void ut_mesh_free(ut_mesh *m)
     ut__free(ctx, m->uv_idx);
     ut__free(ctx, m->front);
     ut__free(ctx, m->back);
+    ut__free(ctx, m->colors);
     ut__free(ctx, m);
 }
 
@@ -94,6 +95,10 @@ ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
         if (!finite3(d->positions[i]))
             return ut__fail(ctx, UT_ERR_RANGE, "mesh: position %lu is not finite",
                             (unsigned long)i);
+    for (i = 0; d->colors && i < d->n_positions; i++)
+        if (!finite3(d->colors[i]))
+            return ut__fail(ctx, UT_ERR_RANGE, "mesh: colour %lu is not finite",
+                            (unsigned long)i);
     for (i = 0; i < d->n_normals; i++)
         if (!finite3(d->normals[i]))
             return ut__fail(ctx, UT_ERR_RANGE, "mesh: normal %lu is not finite",
@@ -119,6 +124,7 @@ ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
     m->uv_idx = dup_array(ctx, d->uv_idx, 3 * d->n_tris, sizeof(uint32_t), &fail);
     m->front = dup_array(ctx, d->front, d->n_tris, sizeof(ut_vec3f), &fail);
     m->back = dup_array(ctx, d->back, d->n_tris, sizeof(ut_vec3f), &fail);
+    m->colors = dup_array(ctx, d->colors, d->n_positions, sizeof(ut_vec3f), &fail);
     if (fail) {
         ut_mesh_free(m);
         return ut__nomem(ctx, "a mesh");
@@ -147,6 +153,7 @@ void ut_mesh_get(const ut_mesh *m, ut_mesh_desc *d)
     d->front = m->front;
     d->back = m->back;
     d->origin = m->origin;
+    d->colors = m->colors;
 }
 
 /* ---- scenes ---- */

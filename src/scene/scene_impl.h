@@ -14,6 +14,7 @@ struct ut_mesh {
     uint32_t *pos_idx, *nrm_idx, *uv_idx;  /* 3 per triangle; nrm/uv NULL when absent */
     ut_vec3f *front, *back;                /* per triangle, NULL when absent */
     ut_vec3d  origin;                      /* positions are relative to it (ut_mesh_desc) */
+    ut_vec3f *colors;                      /* per position, NULL when absent */
 };
 
 /* A growable mesh that readers fill and then turn into a ut_mesh (ut__mb_finish). */
