@@ -63,6 +63,24 @@ int scene_setup(ut_context *ctx, const cli *c, ut_scene *sc)
     return 0;
 }
 
+/* What --mode radiosity models of the scene (printed in that mode, or when a material
+ * emits): the mesh triangles that become patches, the emitters, what is left out. */
+static void print_radiosity(const ut_scene *sc, const ut_render_opts *o,
+                            const ut_scene_info *inf)
+{
+    size_t i, emitters = 0, out = inf->spheres + inf->cones + inf->patch_sets + inf->quadrics;
+    ut_material m;
+    for (i = 0; i < inf->materials; i++)
+        if (ut_scene_get_material(sc, i, &m) && (m.emit.x > 0 || m.emit.y > 0 || m.emit.z > 0))
+            emitters++;
+    if (o->mode != UT_MODE_RADIOSITY && !emitters)
+        return;
+    printf("radiosity: %lu mesh triangles as patches (coplanar pairs merged into quads), %lu "
+           "emitting material(s), %lu object(s) left out (spheres, cones, patches, quadrics; "
+           "diffuse only, docs/radiosity.md)\n", (unsigned long)inf->triangles,
+           (unsigned long)emitters, (unsigned long)out);
+}
+
 int cmd_info(ut_context *ctx, cli *c)
 {
     ut_scene *sc = NULL;
@@ -167,6 +185,7 @@ int cmd_info(ut_context *ctx, cli *c)
         return fail(ctx, st);
     }
     print_plan(&o, &plan, &inf);
+    print_radiosity(sc, &o, &inf);
     ut_scene_free(sc);
     return 0;
 }

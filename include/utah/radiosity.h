@@ -67,7 +67,7 @@ typedef struct ut_radiosity ut_radiosity;
 /* Solve the radiosity of sc's mesh objects (spheres, cones, patches, curves and volumes are
  * left out; a warning on the context log says so).  Surfaces are one-sided: the front is the
  * counter-clockwise side.  A material with rho >= 1 in a channel gives UT_ERR_RANGE naming
- * it; a scene without mesh triangles gives UT_ERR_ARG.  opts and stats may be NULL. */
+ * it; a scene without mesh triangles gives UT_ERR_RANGE.  opts and stats may be NULL. */
 ut_status ut_radiosity_solve(ut_context *ctx, const ut_scene *sc, const ut_radiosity_opts *opts,
                              ut_radiosity **out, ut_radiosity_stats *stats);
 void      ut_radiosity_free(ut_radiosity *rad);               /* NULL: no-op */

@@ -380,7 +380,7 @@ ut_status ut__rad_mesh(ut_radiosity *rad, const ut_scene *sc, double max_edge)
         st = patches(rad, sc, w, n, max_edge);
     ut__free(rad->ctx, w);
     if (st == UT_OK && !rad->n_el)
-        return ut__fail(rad->ctx, UT_ERR_ARG, "radiosity: the scene has no mesh triangles of "
+        return ut__fail(rad->ctx, UT_ERR_RANGE, "radiosity: the scene has no mesh triangles of "
                         "nonzero area to solve");
     return st;
 }

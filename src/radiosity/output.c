@@ -53,9 +53,13 @@ ut_status ut_radiosity_scene(const ut_radiosity *rad, const ut_scene *sc, double
     }
     ut_mesh_get(m, &d);
     d.colors = col;
-    ut_mesh_free(m);
-    m = NULL;
-    if ((st = ut_mesh_create(ctx, &d, &m)) != UT_OK)
+    {
+        ut_mesh *coloured = NULL;
+        st = ut_mesh_create(ctx, &d, &coloured);   /* copies d, which points into m */
+        ut_mesh_free(m);
+        m = coloured;
+    }
+    if (st != UT_OK)
         goto done;
     if ((st = ut_scene_create(ctx, &s)) != UT_OK || (st = copy_view(sc, s)) != UT_OK ||
         (st = ut_scene_set_crease(s, UT_CREASE_OFF)) != UT_OK ||
@@ -107,7 +111,8 @@ ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const 
         else
             fprintf(of.fp, " angle %.17g\n", c->fov_deg);
     }
-    fprintf(of.fp, "mesh %lu %lu\n", (unsigned long)rad->n_vtx, (unsigned long)nt);
+    fprintf(of.fp, "render mode unlit\nmesh %lu %lu\n", (unsigned long)rad->n_vtx,
+            (unsigned long)nt);
     for (i = 0; i < rad->n_vtx; i++) {
         ut_vec3f p = ut_v3f_from_d(rad->vtx[i].p), c = rad->vrgb[i];
         fprintf(of.fp, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p.x, p.y, p.z, c.x, c.y, c.z);

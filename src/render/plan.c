@@ -451,8 +451,15 @@ ut_status ut_render_plan_make(ut_context *ctx, const ut_scene *sc, const ut_rend
         target != UT_PIXEL_FORMAT_RGBAF32)
         return ut__fail(ctx, UT_ERR_ARG, "ut_render_plan_make: the target must be RGBA8 or "
                         "RGBAF32");
-    if ((st = ut__frame_plan(ctx, sc, opts, target, &f)) != UT_OK)
-        return st;
+    {   /* --mode radiosity draws the solution's scene unlit (frame.c) */
+        ut_render_opts o;
+        if ((st = ut_render_opts_resolve(ctx, sc, opts, &o)) != UT_OK)
+            return st;
+        if (o.mode == UT_MODE_RADIOSITY)
+            o.mode = UT_MODE_UNLIT;
+        if ((st = ut__frame_plan(ctx, sc, &o, target, &f)) != UT_OK)
+            return st;
+    }
     *out = f.plan;
     return UT_OK;
 }
