@@ -208,8 +208,9 @@ static ut_vec3d quad_point(const ut_vec3d P[4], int i, int nu, int j, int nv)
 
 static ut_status quad_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[4], double L)
 {
-    int nu = cuts(fmax(ut_v3d_length(ut__rsub(P[1], P[0])), ut_v3d_length(ut__rsub(P[2], P[3]))), L);
-    int nv = cuts(fmax(ut_v3d_length(ut__rsub(P[3], P[0])), ut_v3d_length(ut__rsub(P[2], P[1]))), L);
+    double lu = fmax(ut_v3d_length(ut__rsub(P[1], P[0])), ut_v3d_length(ut__rsub(P[2], P[3])));
+    double lv = fmax(ut_v3d_length(ut__rsub(P[3], P[0])), ut_v3d_length(ut__rsub(P[2], P[1])));
+    int nu = cuts(lu, L), nv = cuts(lv, L);
     int i, j;
     ut_status st;
     for (j = 0; j < nv; j++)

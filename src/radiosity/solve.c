@@ -237,9 +237,10 @@ done:
 
 /* Progressive refinement: no n x n matrix, one row or column of F per shot; the power
  * P_i = dB_i A_i of the shooter reaches j as P_i g_j (ut__ff_shot), of which rho_j is
- * reflected into dB_j and the rest absorbed; P_i (1 - sum_j g_j) escapes.  When it stops, the ambient term (Cohen et al.
- * 1988, eq. 6: the unshot power spread over the area, times 1 / (1 - mean rho)) is added,
- * rho_j times it, to each element, as the estimate of what the remaining shots bring. */
+ * reflected into dB_j and the rest absorbed; P_i (1 - sum_j g_j) escapes.  When it stops,
+ * the ambient term (Cohen et al. 1988, eq. 6: the unshot power spread over the area, times
+ * 1 / (1 - mean rho)) is added, rho_j times it, to each element, as the estimate of what the
+ * remaining shots bring. */
 static ut_status progressive(ut_context *ctx, ut_radiosity *rad, const ut__solve_in *in,
                              ut_radiosity_stats *s)
 {

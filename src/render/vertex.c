@@ -220,6 +220,19 @@ static ut_status emit_normals(prep *pr, ut__cvert cv[3], const ut_vec3d *vn, ut_
  * normals point to when it has them, else the counter-clockwise side; the side facing the
  * viewer is shaded (its colour, and normals flipped towards the viewer). */
 /* sl: the corners' cache slots (prep_range filled w, vn and pos in them), or NULL */
+/* Unlit frames with vertex colours: the corners' colours (or the face's) as attr[0..2]. */
+static int vertex_colours(const prep *pr, ut__cvert cv[3], ut_vec3f c)
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        ut_vec3f vc = pr->vcol ? pr->vcol[k] : c;
+        cv[k].attr[0] = vc.x;
+        cv[k].attr[1] = vc.y;
+        cv[k].attr[2] = vc.z;
+    }
+    return 3;
+}
+
 static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
                           const double *m, ut_vec3f front, ut_vec3f back,
                           const ut_vec2f *uv, cc_slot *const *sl)
@@ -284,13 +297,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     case UT_MODE_UNLIT:
         rgba[0] = c.x; rgba[1] = c.y; rgba[2] = c.z;
         if (pr->f->vertex_colors) {
-            for (k = 0; k < 3; k++) {
-                ut_vec3f vc = pr->vcol ? pr->vcol[k] : c;
-                cv[k].attr[0] = vc.x;
-                cv[k].attr[1] = vc.y;
-                cv[k].attr[2] = vc.z;
-            }
-            n_attr = 3;
+            n_attr = vertex_colours(pr, cv, c);
             break;
         }
         for (k = 0; k < 3 && tex; k++) {
