@@ -134,8 +134,11 @@ static const char two_squares[] =
 static void test_closed_forms(void **state)
 {
     ut_context *ctx = th_ctx();
-    ut_radiosity_opts o = { .form_factors = UT_FF_ANALYTIC, .solver = UT_RAD_SOLVER_DIRECT,
-                            .max_edge = 1.0 / 24 };
+    /* the meshes are what is tested here: a loose progressive solve (a few shots, no
+     * matrix) keeps it quick */
+    ut_radiosity_opts o = { .form_factors = UT_FF_ANALYTIC, .solver = UT_RAD_SOLVER_PROGRESSIVE,
+                            .max_edge = 1.0 / 12, .tolerance = 0.9 };
+    double coarse;
     ut_radiosity *rad;
     double want = parallel_rects(2, 2), got, perr[3], herr[3], res[3] = { 8, 32, 128 };
     char buf[2048] = "material a reflectance 0.5 0.5 0.5\n";
@@ -147,8 +150,15 @@ static void test_closed_forms(void **state)
     print_message("parallel squares X = Y = 2: analytic %.6f want %.6f\n", got, want);
     assert_true(fabs(got - want) < 2e-3 * want);
     ut_radiosity_free(rad);
-    /* hemicube and plane converge on it as N grows (coarser elements: fewer rows) */
+    /* the centroid rule converges as h^2: twice the element size, about four times the error */
     o.max_edge = 1.0 / 6;
+    rad = solve(ctx, two_squares, &o, NULL);
+    coarse = patch_ff(ctx, rad, UT_FF_ANALYTIC, 0, 0, 1);
+    print_message("  h = 1/6: %.6f (error ratio %.2f)\n", coarse,
+                  fabs(coarse - want) / fabs(got - want));
+    assert_true(fabs(coarse - want) > 3 * fabs(got - want));
+    ut_radiosity_free(rad);
+    /* hemicube and plane converge on it as N grows (coarser elements: fewer rows) */
     rad = solve(ctx, two_squares, &o, NULL);
     want = patch_ff(ctx, rad, UT_FF_ANALYTIC, 0, 0, 1);
     for (k = 0; k < 3; k++) {
@@ -169,7 +179,7 @@ static void test_closed_forms(void **state)
         quad(buf, sizeof buf, p0, e1, e2);
         quad(buf, sizeof buf, p1, f1, f2);
     }
-    o.max_edge = 1.0 / 32;
+    o.max_edge = 1.0 / 16;
     rad = solve(ctx, buf, &o, NULL);
     want = perpendicular_rects(1, 0.5, 1);
     got = patch_ff(ctx, rad, UT_FF_ANALYTIC, 0, 0, 1);
