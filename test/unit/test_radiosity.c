@@ -93,6 +93,10 @@ static void test_point_polygon(void **state)
     print_message("dA-rectangle: %.15f want %.15f\n", got, want);
     assert_true(fabs(got - want) < 1e-13);
     assert_true(ut_ff_point_polygon(p, tilt, q, 4) == 0);        /* behind the plane */
+    {   /* edge-on: the polygon lies in the plane of dA */
+        ut_vec3d flat[3] = { { 1, 0, 0 }, { 2, 0, 0 }, { 1, 1, 0 } };
+        assert_true(ut_ff_point_polygon(p, n, flat, 3) == 0);
+    }
     /* coaxial disc radius R at height h: R^2 / (R^2 + h^2); a regular 256-gon inscribed
      * has the area fraction sin(2 pi / 256) / (2 pi / 256) of the disc and, to first order,
      * the form factor of the disc of that area */
@@ -354,6 +358,30 @@ static void test_hard_cases(void **state)
                 assert_true(rad->el[i].b[c] == 0);     /* coplanar, facing away: no exchange */
         }
     ut_radiosity_free(rad);
+    {   /* rho close to 1 in a closed box: too few sweeps say so (converged false, finite
+         * residual); the direct solve still gives the bounded answer */
+        static const char *const hi[6] = { "material w reflectance 0.999 0.999 0.999",
+                                           "material e reflectance 0.999 0.999 0.999 emit 1 1 1",
+                                           "use w", "", "", "" };
+        char buf[8192] = "";
+        ut_radiosity_opts g = { .form_factors = UT_FF_ANALYTIC, .max_edge = 0.5,
+                                .max_iterations = 5, .tolerance = 1e-9 };
+        cube(buf, sizeof buf, hi);
+        rad = solve(ctx, buf, &g, &st);
+        assert_false(st.converged);
+        assert_true(isfinite(st.residual) && st.residual > 1e-9 && st.iterations == 5);
+        ut_radiosity_free(rad);
+        g.solver = UT_RAD_SOLVER_DIRECT;
+        rad = solve(ctx, buf, &g, &st);
+        assert_true(st.converged && st.residual < 1e-9);
+        /* bounded and balanced: every watt emitted is absorbed or escapes */
+        print_message("rho 0.999: emitted %.6f absorbed %.6f escaped %.3g balance %.3g\n",
+                      st.emitted, st.absorbed, st.escaped, st.balance);
+        assert_true(fabs(st.balance) < 1e-6 * st.emitted);
+        for (i = 0; i < rad->n_el; i++)
+            assert_true(isfinite(rad->el[i].b[0]) && rad->el[i].b[0] > 0);
+        ut_radiosity_free(rad);
+    }
     sc = th_load_ok(ctx, "r.utah", "material a color 1 1 1 kd 1\ntriangle 0 0 0 1 0 0 0 1 0\n");
     assert_int_equal(ut_radiosity_solve(ctx, sc, &o, &rad, NULL), UT_ERR_RANGE);
     assert_null(rad);
