@@ -1,6 +1,7 @@
 /* bench/bench_radiosity.c: radiosity (docs/radiosity.md) in a closed unit box, white walls
- * (rho 0.7), one red and one green wall, a square emitter in the ceiling.  The box is convex,
- * so the analytic form factors' direct (LU) solve on the same elements is the reference:
+ * (rho 0.7), one red and one green wall, the middle of the ceiling's 3 x 3 tiles emitting.  The
+ * box is convex, so the analytic form factors' direct (LU) solve on the same elements is the
+ * reference:
  * error = RMS over elements of |B - B_ref| / mean B_ref.  Rows: each form-factor method with
  * Gauss-Seidel at three element sizes, 1 and 2 threads; each solver with analytic form
  * factors; progressive refinement's error against time as its tolerance falls.  Times are the
@@ -20,24 +21,36 @@ static void quad(char *buf, size_t cap, const double p[3], const double a[3], co
              p[0] + b[0], p[1] + b[1], p[2] + b[2]);
 }
 
+/* The unit box with inward walls; the ceiling is 3 x 3 tiles, the middle one the emitter,
+ * so the enclosure stays convex and unoccluded (the analytic form factors are exact). */
 static void box_text(char *buf, size_t cap)
 {
-    static const double P[7][3] = { { 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 0 }, { 1, 0, 0 },
-                                    { 0, 0, 0 }, { 0, 0, 1 }, { 0.35, 0.999, 0.35 } };
-    static const double A[7][3] = { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
-                                    { 1, 0, 0 }, { 0, 1, 0 }, { 0.3, 0, 0 } };
-    static const double B[7][3] = { { 1, 0, 0 }, { 0, 0, 1 }, { 0, 0, 1 }, { 0, 1, 0 },
-                                    { 0, 1, 0 }, { 1, 0, 0 }, { 0, 0, 0.3 } };
-    static const char *mat[7] = { "material w reflectance 0.7 0.7 0.7", "",
+    static const double P[6][3] = { { 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 0 }, { 1, 0, 0 },
+                                    { 0, 0, 0 }, { 0, 0, 1 } };
+    static const double A[6][3] = { { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+                                    { 1, 0, 0 }, { 0, 1, 0 } };
+    static const double B[6][3] = { { 1, 0, 0 }, { 0, 0, 1 }, { 0, 0, 1 }, { 0, 1, 0 },
+                                    { 0, 1, 0 }, { 1, 0, 0 } };
+    static const char *mat[6] = { "material w reflectance 0.7 0.7 0.7", "",
                                   "material r reflectance 0.7 0.1 0.1",
-                                  "material g reflectance 0.1 0.7 0.1",
-                                  "use w", "", "material e reflectance 0 0 0 emit 10 10 10" };
-    int i;
+                                  "material g reflectance 0.1 0.7 0.1", "use w", "" };
+    int i, u, v;
     buf[0] = 0;
-    for (i = 0; i < 7; i++) {
+    for (i = 0; i < 6; i++) {
         size_t n = strlen(buf);
         snprintf(buf + n, cap - n, "%s\n", mat[i]);
-        quad(buf, cap, P[i], A[i], B[i]);
+        if (i != 1) {
+            quad(buf, cap, P[i], A[i], B[i]);
+            continue;
+        }
+        for (u = 0; u < 3; u++)
+            for (v = 0; v < 3; v++) {
+                const double p[3] = { u / 3.0, 1, v / 3.0 }, a[3] = { 1 / 3.0, 0, 0 };
+                const double b[3] = { 0, 0, 1 / 3.0 };
+                n = strlen(buf);
+                snprintf(buf + n, cap - n, "%s\n", u == 1 && v == 1 ? "use e" : "use w");
+                quad(buf, cap, p, a, b);
+            }
     }
 }
 
@@ -126,11 +139,12 @@ int main(int argc, char **argv)
     bench_ctx b;
     ut_context *ctx = NULL;
     ut_scene *sc = NULL;
-    char text[8192];
+    char text[16384];
     ref r[3];
     int e, f, th, s;
     bench_init(&b, argc, argv);
-    box_text(text, sizeof text);
+    strcpy(text, "material e reflectance 0 0 0 emit 10 10 10\n");
+    box_text(text + strlen(text), sizeof text - strlen(text));
     if (ut_context_create(NULL, &ctx) != UT_OK ||
         ut_scene_load_memory(ctx, "box.utah", text, strlen(text), &sc) != UT_OK) {
         printf("radiosity: skipped: %s\n", ctx ? ut_last_error(ctx) : "no context");

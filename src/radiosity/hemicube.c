@@ -1,7 +1,8 @@
 /* src/radiosity/hemicube.c: hemicube (Cohen & Greenberg 1985) and single-plane (Sillion &
  * Puech 1989) form factors.  The elements are drawn around element i's centroid by utah's
  * float rasterizer (src/raster) as an item buffer: flat colour j + 1 (exact in float below
- * 2^24), depth 1 - near / Z (affine in screen space, "less" keeps the nearest), one sample
+ * 2^24), depth -near / Z (affine in screen space and, unlike 1 - near / Z, resolved to
+ * float's relative precision at every distance; "less" keeps the nearest), one sample
  * at each cell centre; each cell adds its delta form factor, precomputed once per N:
  * top face cell (x, y) at distance 1: dA / (pi (x^2 + y^2 + 1)^2); side face cell (x, z)
  * with z the height above i's plane: z dA / (pi (x^2 + z^2 + 1)^2).  The error is
@@ -47,7 +48,7 @@ typedef struct face {
 
 /* Element j's polygon in face coordinates, clipped to Z >= zn, as screen triangles. */
 static size_t face_tris(const ut_radiosity *rad, const face *fc, ut_vec3d o, double zn, int N,
-                        size_t j, ut__rtri *out)
+                        size_t j, float id, ut__rtri *out)
 {
     const ut__rel *e = &rad->el[j];
     ut_vec3d in[4], c[5];
@@ -75,10 +76,11 @@ static size_t face_tris(const ut_radiosity *rad, const face *fc, ut_vec3d o, dou
             double x = p.x / p.z, y = p.y / p.z;
             t->v[v].x = (float)((x / fc->half + 1) * 0.5 * N);
             t->v[v].y = fc->side ? (float)((1 - y) * fc->h) : (float)((1 - y / fc->half) * 0.5 * N);
-            t->v[v].z = (float)(1 - zn / p.z);
+            t->v[v].z = (float)(-zn / p.z);    /* the float Z-buffer's key: relative
+                                                    precision at every distance */
             t->v[v].inv_w = (float)(1 / p.z);
         }
-        t->rgba[0] = (float)(j + 1);
+        t->rgba[0] = id;
         t->rgba[3] = 1;
     }
     return nt;
@@ -96,10 +98,12 @@ static ut_status draw_face(ut_context *ctx, const ut__ffctx *f, const face *fc, 
     int N = f->res;
     ut_status st;
     for (j = 0; j < rad->n_el; j++) {
+        /* an element seen from behind receives nothing from i but still hides what lies
+         * beyond it: drawn with id 0 */
         const ut__rel *ej = &rad->el[j];
-        if (j == i || ut__rdot(ej->n, ut__rsub(o, ej->c)) <= 0)
-            continue;
-        n += face_tris(rad, fc, o, zn, N, j, tris + n);
+        bool front = ut__rdot(ej->n, ut__rsub(o, ej->c)) > 0;
+        if (j != i)
+            n += face_tris(rad, fc, o, zn, N, j, front ? (float)(j + 1) : 0, tris + n);
     }
     memset(&d, 0, sizeof d);
     d.w = N;

@@ -217,6 +217,17 @@ static void test_ray_visibility(void **state)
     r = patch_ff(ctx, rad, UT_FF_RAY, 0, 0, 1);
     print_message("blocked: ray %.3g (analytic %.3g)\n", r, a);
     assert_true(r == 0);
+    assert_true(patch_ff(ctx, rad, UT_FF_HEMICUBE, 32, 0, 1) == 0);
+    ut_radiosity_free(rad);
+    /* a blocker 1e-4 in front of the far square: the item buffer's depth still tells them
+     * apart (both the blocker and the square face the first one) */
+    snprintf(buf, sizeof buf, "%smaterial c reflectance 0 0 0\n"
+             "triangle -2 -2 0.4999  -2 3 0.4999  3 3 0.4999\n"
+             "triangle -2 -2 0.4999  3 3 0.4999  3 -2 0.4999\n", two_squares);
+    rad = solve(ctx, buf, &o, NULL);
+    assert_true(patch_ff(ctx, rad, UT_FF_HEMICUBE, 32, 0, 1) == 0);
+    assert_true(patch_ff(ctx, rad, UT_FF_PLANE, 32, 0, 1) == 0);
+    assert_true(patch_ff(ctx, rad, UT_FF_HEMICUBE, 32, 0, 2) > 0.5);
     ut_radiosity_free(rad);
     ut_context_destroy(ctx);
 }
