@@ -3,7 +3,8 @@
  * box is convex, so the analytic form factors' direct (LU) solve on the same elements is the
  * reference:
  * error = RMS over elements of |B - B_ref| / mean B_ref.  Rows: each form-factor method with
- * Gauss-Seidel at three element sizes, 1 and 2 threads; each solver with analytic form
+ * Gauss-Seidel at three element sizes, 1 and 2 threads; hemicube and plane at N = 16, 64,
+ * 256; each solver with analytic form
  * factors; progressive refinement's error against time as its tolerance falls.  Times are the
  * whole ut_radiosity_solve (meshing, form factors, solve): median, min, max of --reps runs. */
 #include "bench.h"
@@ -167,6 +168,20 @@ int main(int argc, char **argv)
                 o.tolerance = 1e-6;
                 row(&b, ctx, sc, &o, &r[e], "ff");
             }
+    for (s = 16; s <= 256; s *= 4) {           /* the item buffers' aliasing against N */
+        for (f = 2; f < 4; f++) {
+            ut_radiosity_opts o;
+            char what[32];
+            memset(&o, 0, sizeof o);
+            o.form_factors = ffs[f];
+            o.resolution = s;
+            o.max_edge = edges[1];
+            o.threads = 1;
+            o.tolerance = 1e-6;
+            snprintf(what, sizeof what, "N %d", s);
+            row(&b, ctx, sc, &o, &r[1], what);
+        }
+    }
     for (s = 0; s < 4; s++) {
         ut_radiosity_opts o;
         memset(&o, 0, sizeof o);
