@@ -56,14 +56,14 @@ static ut_radiosity *solve(ut_context *ctx, const char *text, const ut_radiosity
 }
 
 /* Form factor from the elements of patch p to those of patch q: sum_k A_k sum_m F_km / A_p. */
-static double patch_ff(ut_context *ctx, ut_radiosity *rad, ut_ff_method m, int res, size_t p,
-                       size_t q)
+static double patch_ff_n(ut_context *ctx, ut_radiosity *rad, ut_ff_method m, int res,
+                         int samples, size_t p, size_t q)
 {
     ut__ffctx f;
     double *row = malloc(rad->n_el * sizeof *row), sum = 0, area = 0;
     size_t i, j;
     assert_non_null(row);
-    assert_int_equal(ut__ff_init(ctx, &f, rad, m, res, 16, 1), UT_OK);
+    assert_int_equal(ut__ff_init(ctx, &f, rad, m, res, samples, 1), UT_OK);
     for (i = 0; i < rad->n_el; i++) {
         if (rad->el[i].patch != p)
             continue;
@@ -76,6 +76,12 @@ static double patch_ff(ut_context *ctx, ut_radiosity *rad, ut_ff_method m, int r
     ut__ff_free(ctx, &f);
     free(row);
     return sum / area;
+}
+
+static double patch_ff(ut_context *ctx, ut_radiosity *rad, ut_ff_method m, int res, size_t p,
+                       size_t q)
+{
+    return patch_ff_n(ctx, rad, m, res, 16, p, q);
 }
 
 /* dA at a corner of an a x b rectangle, parallel, at distance c (Howell B-3) */
@@ -228,6 +234,47 @@ static void test_ray_visibility(void **state)
     assert_true(patch_ff(ctx, rad, UT_FF_HEMICUBE, 32, 0, 1) == 0);
     assert_true(patch_ff(ctx, rad, UT_FF_PLANE, 32, 0, 1) == 0);
     assert_true(patch_ff(ctx, rad, UT_FF_HEMICUBE, 32, 0, 2) > 0.5);
+    ut_radiosity_free(rad);
+    /* half blocked: a blocker over x < 0.5 halfway up hides from a point (x, y, 0) the part
+     * x < 1 - x of the far square, so each element's exact form factor is the contour
+     * integral over the rest; the ray estimate converges on it as the samples grow */
+    snprintf(buf, sizeof buf, "%smaterial c reflectance 0 0 0\n"
+             "triangle -2 -2 0.25  0.5 -2 0.25  0.5 3 0.25\n"
+             "triangle -2 -2 0.25  0.5 3 0.25  -2 3 0.25\n", two_squares);
+    rad = solve(ctx, buf, &o, NULL);
+    {   /* RMS over the near square's elements of the error of their row sums to the far one */
+        double err[3], *row = malloc(rad->n_el * sizeof *row), fmean = 0;
+        int n[3] = { 4, 32, 256 }, k, cnt = 0;
+        size_t i, j;
+        assert_non_null(row);
+        for (k = 0; k < 3; k++) {
+            ut__ffctx f;
+            double se = 0;
+            assert_int_equal(ut__ff_init(ctx, &f, rad, UT_FF_RAY, 0, n[k], 1), UT_OK);
+            for (i = 0, cnt = 0, fmean = 0; i < rad->n_el; i++) {
+                ut_vec3d c = rad->el[i].c, nz = { 0, 0, 1 };
+                ut_vec3d vis[4] = { { 1 - c.x, 0, 0.5 }, { 1, 0, 0.5 }, { 1, 1, 0.5 },
+                                    { 1 - c.x, 1, 0.5 } };
+                double exact, got = 0;
+                if (rad->el[i].patch != 0)
+                    continue;
+                exact = ut_ff_point_polygon(c, nz, vis, 4);
+                assert_int_equal(ut__ff_row(ctx, &f, i, row), UT_OK);
+                for (j = 0; j < rad->n_el; j++)
+                    if (rad->el[j].patch == 1)
+                        got += row[j];
+                se += (got - exact) * (got - exact);
+                fmean += exact;
+                cnt++;
+            }
+            ut__ff_free(ctx, &f);
+            err[k] = sqrt(se / cnt);
+            print_message("half blocked: %3d samples, RMS error %.2e of %.4f\n", n[k], err[k],
+                          fmean / cnt);
+        }
+        free(row);
+        assert_true(err[2] < err[1] && err[1] < err[0] && err[2] < 0.02 * fmean / cnt);
+    }
     ut_radiosity_free(rad);
     ut_context_destroy(ctx);
 }
