@@ -68,7 +68,7 @@ int cmd_hw(int argc, char **argv)
 int cmd_bench(int argc, char **argv)
 {
     static const char *const suites[] = { "parse", "io", "raster", "visibility", "texture",
-                                          "tess", "ray", "hw", "fixed", "ref" };
+                                          "tess", "ray", "hw", "fixed", "ref", "radiosity" };
     const char *suite = argc > 2 && argv[2][0] != '-' ? argv[2] : NULL;
     char dir[PATH_MAX], path[PATH_MAX + 64], cmd[4 * PATH_MAX];
     const char *slash = strrchr(argv[0], '/');

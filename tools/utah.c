@@ -129,7 +129,8 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
                 "  encoding options the parts were rendered with (--alpha: RGBA PNG)\n", false },
     { "bench", "usage: utah bench [SUITE] [--csv F] [--reps N]\n"
                "  run the speed-against-error programs `make bench` built beside this binary\n"
-               "  SUITE: parse io raster visibility texture tess ray hw fixed ref (default: all)\n",
+               "  SUITE: parse io raster visibility texture tess ray hw fixed ref radiosity\n"
+               "  (default: all)\n",
       false },
 };
 
