@@ -86,7 +86,7 @@ static const char radiosity_text[] =
     "  --solver S           jacobi | gauss-seidel | progressive | direct (default\n"
     "                       gauss-seidel); --tolerance E (1e-4) --max-iterations N\n"
     "  --max-edge L         element edge limit (default: the scene's diagonal / 8);\n"
-    "                       --adapt G [--adapt-levels N]: split where B varies by G max B\n"
+    "                       --adapt G [--adapt-levels N]: split where B varies by G max(B-E)\n"
     "  --ff-res N --samples N   hemicube/plane N x N (64); ray visibility samples (16)\n"
     "  --exposure S         radiosity: draw B times 2^S\n";
 static const char exit_text[] =

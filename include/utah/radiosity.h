@@ -39,7 +39,8 @@ typedef struct ut_radiosity_opts {   /* every field: 0 = the documented default 
     int    resolution;        /* hemicube / plane: N (2..4096, even); 0 -> 64 */
     int    samples;           /* ray: visibility rays per element pair (1..4096); 0 -> 16 */
     double adapt;             /* adaptive subdivision: split an element whose radiosity
-                                 differs from a corner's by more than adapt * max B; 0: off */
+                                 differs from a corner's by more than adapt times the largest
+                                 reflected radiosity B - E; 0: off */
     int    adapt_levels;      /* adaptive passes (1..8); 0 -> 2 */
     int    threads;           /* 0: the context's */
 } ut_radiosity_opts;

@@ -60,7 +60,8 @@ void ut_radiosity_free(ut_radiosity *rad)
     ut__free(ctx, rad);
 }
 
-/* Elements whose radiosity differs from one of their vertices' by more than adapt * max B. */
+/* Elements whose radiosity differs from one of their vertices' by more than adapt times the
+ * largest reflected radiosity B - E (emitters' own exitance would swamp the walls'). */
 static size_t mark_splits(const ut_radiosity *rad, double adapt, bool *split)
 {
     size_t i, n = 0;
@@ -68,7 +69,7 @@ static size_t mark_splits(const ut_radiosity *rad, double adapt, bool *split)
     int k, c;
     for (i = 0; i < rad->n_el; i++)
         for (c = 0; c < 3; c++)
-            bmax = fmax(bmax, rad->el[i].b[c]);
+            bmax = fmax(bmax, rad->el[i].b[c] - rad->el[i].e[c]);
     for (i = 0; i < rad->n_el; i++) {
         const ut__rel *e = &rad->el[i];
         split[i] = false;
