@@ -33,6 +33,10 @@ typedef struct ut_mesh_desc {
      * its shape to float precision of its own size.  The readers set it to the box centre
      * of a mesh that lies farther out than 1024 times its size (else (0, 0, 0)). */
     ut_vec3d        origin;
+    /* per-position colours (linear RGB, n_positions of them), or NULL.  The raster modes'
+     * unlit mode interpolates them across each triangle (Gouraud, no lighting): what a
+     * radiosity solution is drawn with (docs/radiosity.md); every other mode ignores them. */
+    const ut_vec3f *colors;
 } ut_mesh_desc;
 /* Copies desc's arrays.  An index out of range, or a NaN/Inf value, gives UT_ERR_RANGE. */
 ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *desc, ut_mesh **out);
@@ -58,8 +62,12 @@ typedef struct ut_material {
     float    shine;          /* specular exponent n */
     float    transmit;       /* transmittance T (NFF), 0 = opaque */
     float    ior;            /* index of refraction */
+    /* radiant exitance of the surface for radiosity (docs/radiosity.md): linear RGB, relative
+     * W/m^2, each >= 0; the raster and ray modes ignore it.  The radiosity reflectance is
+     * rho = kd * color per channel. */
+    ut_vec3f emit;
 } ut_material;
-/* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1. */
+/* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1, emit 0 0 0. */
 ut_material ut_material_default(void);
 
 typedef enum ut_light_kind { UT_LIGHT_KIND_POINT = 0, UT_LIGHT_KIND_DIRECTIONAL } ut_light_kind;
