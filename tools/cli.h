@@ -70,6 +70,10 @@ int    exit_for(ut_status st);
 int    fail(ut_context *ctx, ut_status st);   /* the context's error on stderr, the exit code */
 int    check_target(const char *out, bool force);
 int    check_output(const char *cmd, const char *out, bool force);
+/* The pixel format render draws into: --target, else RGBA8 when OUT is stored in 8 bits
+ * without gamma or alpha (PNG without --png16, PPM, RGBx; no --srgb, no --alpha: what a
+ * render into RGBA8 gives byte for byte), else RGBAF32. */
+ut_pixel_format cli_target(const cli *c);
 /* tools/cli_scene.c */
 /* The command line's changes to a loaded scene (--crease, then the transforms); 0 or an
  * exit code (the scene is freed then). */

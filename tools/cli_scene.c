@@ -161,8 +161,7 @@ int cmd_info(ut_context *ctx, cli *c)
     if (inf.width)
         printf("size: %d x %d\n", inf.width, inf.height);
     if ((st = ut_render_opts_resolve(ctx, sc, &c->o, &o)) != UT_OK ||
-        (st = ut_render_plan_make(ctx, sc, &o, c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32,
-                                   &plan)) != UT_OK) {
+        (st = ut_render_plan_make(ctx, sc, &o, cli_target(c), &plan)) != UT_OK) {
         ut_scene_free(sc);
         return fail(ctx, st);
     }
@@ -191,6 +190,17 @@ static bool show_progress(void *user, double f)
         fprintf(stderr, "\rutah: rendering %3d%%", pc);
     fflush(stderr);
     return true;
+}
+
+ut_pixel_format cli_target(const cli *c)
+{
+    ut_file_format f = c->out ? ut_file_format_from_path(c->out) : UT_FILE_FORMAT_DEFAULT;
+    if (c->target)
+        return c->target;
+    if (c->w.srgb || c->alpha || (f == UT_FILE_FORMAT_PNG && c->w.png_bits == 16))
+        return UT_PIXEL_FORMAT_RGBAF32;
+    return f == UT_FILE_FORMAT_PNG || f == UT_FILE_FORMAT_PPM || f == UT_FILE_FORMAT_RGBX
+           ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
 }
 
 /* Load (at time t), set up and render the scene into k; the scene and image of a frame
@@ -230,8 +240,7 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
         return rc;
     }
     if ((st = ut_render_opts_resolve(ctx, k->sc, &c->o, &k->o)) != UT_OK ||
-        (st = ut_render_plan_make(ctx, k->sc, &k->o, c->target ? c->target
-                                  : UT_PIXEL_FORMAT_RGBAF32, &plan)) != UT_OK)
+        (st = ut_render_plan_make(ctx, k->sc, &k->o, cli_target(c), &plan)) != UT_OK)
         return fail(ctx, st);
     if (!plan.supported) {
         fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
@@ -254,7 +263,7 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
                 *t_parse, k->o.width, k->o.height, ut_mode_name(k->o.mode));
     if ((st = ut_image_create(ctx, c->have_region ? c->region[2] - c->region[0] : k->o.width,
                                c->have_region ? c->region[3] - c->region[1] : k->o.height,
-                               c->target ? c->target : UT_PIXEL_FORMAT_RGBAF32, &k->img)) != UT_OK)
+                               cli_target(c), &k->img)) != UT_OK)
         return fail(ctx, st);
     if (verbose) {
         ps->t0 = now_ms();

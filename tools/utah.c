@@ -63,11 +63,13 @@ static const char options_text[] =
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
+    "  --png-level N        PNG deflate level 0..9 (default 2: fast; 9: smallest)\n"
     "  --force              replace an existing OUT that is not writable (read-only)\n"
     "  --alpha              coverage in alpha over a transparent background (PNG: RGBA,\n"
     "                       straight alpha; EXR: premultiplied)\n"
-    "  --target rgbaf32|rgba8   the pixels ut_render draws into (default rgbaf32: floats,\n"
-    "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
+    "  --target rgbaf32|rgba8   the pixels ut_render draws into (default: rgba8 for 8-bit\n"
+    "                       PNG, PPM and RGBx without --srgb or --alpha, else rgbaf32; the\n"
+    "                       same bytes either way)\n"
     "  --frames A-B[/STEP]  render frames A, A+STEP .. B in one process; -o holds %d or\n"
     "                       %04d for the frame number; clock runs 0..1 from A to B\n"
     "  --frame N[-M]        only frame N (to M) of the --frames range (its clock)\n"
@@ -255,7 +257,7 @@ static const char *const value_opts[] = {
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
-    "--range", "--aa", "--volume", "--interp", "--step", "--iso", "--transfer"
+    "--range", "--aa", "--png-level", "--volume", "--interp", "--step", "--iso", "--transfer"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -528,6 +530,10 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
                                    "rgbaf32 rgba8)", v ? v : "(none)");
             c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+        } else if (!strcmp(a, "--png-level")) {
+            ok = parse_int(v, 0, 9, &c->w.png_level);
+            if (ok && c->w.png_level == 0)
+                c->w.png_level = UT_PNG_LEVEL_STORE;
         } else if (!strcmp(a, "--range")) {
             ok = parse_range(v, &c->o.fb.range_lo, &c->o.fb.range_hi);
         } else if (volume_opt(c, a, v, &ok, &takes)) {

@@ -68,9 +68,17 @@ typedef enum ut_file_format {
 /* The format a path's extension names; UT_FILE_FORMAT_DEFAULT if none is known. */
 ut_file_format ut_file_format_from_path(const char *path);
 
+#define UT_PNG_LEVEL_DEFAULT 2     /* the fastest level that still deflates rendered images
+                                      about 30 times (docs/formats.md, "PNG") */
+#define UT_PNG_LEVEL_STORE   (-1)  /* png_level for zlib level 0 */
+
 typedef struct ut_write_opts {
     ut_file_format format;  /* 0 -> from the extension; unknown extension -> UT_ERR_ARG */
     int  png_bits;          /* 0 -> 8; or 16 */
+    int  png_level;         /* zlib level: 0 -> UT_PNG_LEVEL_DEFAULT; 1..9; UT_PNG_LEVEL_STORE
+                               for level 0 (stored, uncompressed); other values UT_ERR_RANGE.
+                               Rows are unfiltered at levels up to 3, adaptively filtered
+                               (libpng's choice per row) from 4 on */
     bool exr_float;         /* false: EXR channels are half; true: 32-bit float */
     bool srgb;              /* encode 8/16-bit outputs with the sRGB curve (default linear) */
     bool png_alpha;         /* write RGBA PNG (default RGB) */

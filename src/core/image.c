@@ -5,6 +5,9 @@
 #include <stdio.h>
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 size_t ut_image_pixel_size(ut_pixel_format fmt)
 {
@@ -161,6 +164,44 @@ static unsigned quantize(float c, unsigned maxv)
 }
 
 uint8_t  ut__unorm8(float c) { return (uint8_t)quantize(c, 255); }
+
+/* ut__unorm8 over n floats, eight at a time in SSE2 lanes that compute what quantize does:
+ * max_ps(c, 0) is 0 for NaN (it returns its second operand then), the clamped value times
+ * 255 is exact in double, and truncating c 255 + 0.5 >= 0 is its floor. */
+void ut__unorm8_row(const float *src, uint8_t *dst, size_t n)
+{
+    size_t i = 0;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128d k255 = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
+    for (; i + 8 <= n; i += 8) {
+        __m128 a = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i), zero), one);
+        __m128 b = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i + 4), zero), one);
+        __m128i a0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(a), k255), half));
+        __m128i a1 = _mm_cvttpd_epi32(_mm_add_pd(
+            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(a, a)), k255), half));
+        __m128i b0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(b), k255), half));
+        __m128i b1 = _mm_cvttpd_epi32(_mm_add_pd(
+            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(b, b)), k255), half));
+        __m128i ia = _mm_unpacklo_epi64(a0, a1), ib = _mm_unpacklo_epi64(b0, b1);
+        __m128i p = _mm_packus_epi16(_mm_packs_epi32(ia, ib), _mm_setzero_si128());
+        _mm_storel_epi64((__m128i *)(void *)(dst + i), p);
+    }
+#endif
+    for (; i < n; i++)
+        dst[i] = (uint8_t)quantize(src[i], 255);
+}
+
+void ut__rgba8_to_rgb8(uint8_t *row, size_t n)
+{
+    size_t x;
+    for (x = 1; x < n; x++) {          /* in place: pixel x moves down by x bytes */
+        uint8_t r = row[4 * x], g = row[4 * x + 1], b = row[4 * x + 2];
+        row[3 * x] = r;
+        row[3 * x + 1] = g;
+        row[3 * x + 2] = b;
+    }
+}
 uint16_t ut__unorm16(float c) { return (uint16_t)quantize(c, 65535); }
 
 float ut__srgb_encode(float c)
@@ -299,6 +340,10 @@ void ut__image_row_u8(const ut_image *img, int y, bool srgb, uint8_t *rgba)
     int x, i;
     if (img->format == UT_PIXEL_FORMAT_RGBA8 && !srgb) {
         memcpy(rgba, p, (size_t)img->width * 4);
+        return;
+    }
+    if (img->format == UT_PIXEL_FORMAT_RGBAF32 && !srgb && (uintptr_t)p % sizeof(float) == 0) {
+        ut__unorm8_row((const float *)(const void *)p, rgba, (size_t)img->width * 4);
         return;
     }
     for (x = 0; x < img->width; x++) {

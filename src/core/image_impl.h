@@ -49,6 +49,10 @@ ut_status ut__resolve_blur(ut_context *ctx, int w, int h, ut__filter f, float *r
 /* round(clamp(c) * 255) (NaN -> 0), and the same with 65535, 31 and 63. */
 uint8_t  ut__unorm8(float c);
 uint16_t ut__unorm16(float c);
+/* ut__unorm8 of src[0, n) into dst (SSE2 lanes where available, the same bytes). */
+void     ut__unorm8_row(const float *src, uint8_t *dst, size_t n);
+/* Pack n RGBA8 pixels of row into n RGB8 pixels at its start, in place (alpha dropped). */
+void     ut__rgba8_to_rgb8(uint8_t *row, size_t n);
 /* The sRGB transfer curve (IEC 61966-2-1) of clamp(c): linear -> encoded, in [0, 1]. */
 float    ut__srgb_encode(float c);
 /* Row y of img as width * 4 linear floats (R, G, B, A), as ut_image_get gives them. */

@@ -64,6 +64,9 @@ static ut_status check_opts(ut_context *ctx, const char *path, ut_write_opts *o)
         if (o->png_bits != 0 && o->png_bits != 8 && o->png_bits != 16)
             return ut__fail(ctx, UT_ERR_RANGE, "%s: png_bits is %d, expected 8 or 16", path,
                             o->png_bits);
+        if (o->png_level != UT_PNG_LEVEL_STORE && (o->png_level < 0 || o->png_level > 9))
+            return ut__fail(ctx, UT_ERR_RANGE, "%s: png_level is %d, expected 1..9 (0: the "
+                            "default) or UT_PNG_LEVEL_STORE", path, o->png_level);
     }
     if (o->format == UT_FILE_FORMAT_EXR && !ut_feature_available(UT_FEATURE_EXR))
         return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR output");

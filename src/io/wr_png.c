@@ -1,6 +1,7 @@
 /* src/io/wr_png.c: PNG output through libpng: RGB or RGBA, 8 or 16 bits per channel, values
  * round(clamp(c) * (2^bits - 1)) of linear colour (untagged), or of its sRGB encoding (with an
- * sRGB chunk) when opts->srgb.  libpng's errors and warnings never reach stderr: they are
+ * sRGB chunk) when opts->srgb; deflated at opts->png_level, rows unfiltered up to level 3.
+ * libpng's errors and warnings never reach stderr: they are
  * recorded on the image's context; its memory comes from the context's allocator. */
 #include "io.h"
 #include "../core/image_impl.h"
@@ -27,6 +28,7 @@ typedef struct png_out {
     char        msg[256];
     unsigned char *row;            /* one row of PNG samples */
     float      *frow;              /* one row of linear RGBA floats */
+    int         level;             /* zlib level 0..9 */
 } png_out;
 
 static void on_error(png_structp png, png_const_charp msg)
@@ -80,8 +82,7 @@ static void pack_row(const ut_image *img, int y, const ut_write_opts *o, int bit
     if (bits == 8 && !straight) {
         ut__image_row_u8(img, y, o->srgb, out);
         if (chans == 3)
-            for (x = 1; x < img->width; x++)
-                memmove(out + 3 * (size_t)x, out + 4 * (size_t)x, 3);
+            ut__rgba8_to_rgb8(out, (size_t)img->width);
         return;
     }
     ut__image_row_rgba(img, y, frow);
@@ -114,6 +115,8 @@ static bool encode(png_out *po, png_structp png, png_infop info, const ut_image 
     if (setjmp(png_jmpbuf(png)))
         return false;
     png_set_write_fn(png, po, on_write, on_flush);
+    png_set_compression_level(png, po->level);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, po->level <= 3 ? PNG_FILTER_NONE : PNG_ALL_FILTERS);
     png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, bits,
                  chans == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -137,9 +140,15 @@ ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
     ut_status st = UT_OK;
     int bits = o->png_bits ? o->png_bits : 8;
     int chans = o->png_alpha ? 4 : 3;
+    int level = o->png_level == 0 ? UT_PNG_LEVEL_DEFAULT
+                : o->png_level == UT_PNG_LEVEL_STORE ? 0 : o->png_level;
     if (bits != 8 && bits != 16)
         return ut__fail(ctx, UT_ERR_RANGE, "png_bits is %d, expected 8 or 16", o->png_bits);
+    if (level < 0 || level > 9)
+        return ut__fail(ctx, UT_ERR_RANGE, "png_level is %d, expected 1..9 or "
+                        "UT_PNG_LEVEL_STORE (-1)", o->png_level);
     memset(&po, 0, sizeof po);
+    po.level = level;
     po.ctx = ctx;
     po.fp = fp;
     po.row = ut__alloc(ctx, (size_t)img->width * 8);

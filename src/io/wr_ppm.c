@@ -10,15 +10,14 @@ ut_status ut__write_ppm(const ut_image *img, FILE *fp, const ut_write_opts *o)
 {
     ut_context *ctx = img->ctx;
     uint8_t *row = ut__alloc(ctx, (size_t)img->width * 4);
-    int x, y;
+    int y;
     if (!row)
         return ut__nomem(ctx, "a PPM row");
     if (fprintf(fp, "P6\n%d %d\n255\n", img->width, img->height) < 0)
         goto io_fail;
     for (y = 0; y < img->height; y++) {
         ut__image_row_u8(img, y, o->srgb, row);
-        for (x = 1; x < img->width; x++)           /* RGBA -> RGB in place */
-            memmove(row + 3 * (size_t)x, row + 4 * (size_t)x, 3);
+        ut__rgba8_to_rgb8(row, (size_t)img->width);
         if (fwrite(row, 3, (size_t)img->width, fp) != (size_t)img->width)
             goto io_fail;
     }

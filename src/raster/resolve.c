@@ -5,31 +5,10 @@
 #include "rast_impl.h"
 #include "../core/tent.h"
 
-/* to_u8 over n floats (n a multiple of 4).  The SSE2 lanes compute what to_u8 does:
- * max_ps(c, 0) is 0 for NaN (it returns its second operand then), the clamped value times
- * 255 is exact in double, and truncating c 255 + 0.5 >= 0 is its floor. */
+/* to_u8 over n floats: core's SSE2 row conversion (ut__unorm8_row, equal to ut__to_u8). */
 void ut__rast_to_u8_row(const float *src, uint8_t *dst, size_t n)
 {
-    size_t i = 0;
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-    const __m128d k255 = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
-    for (; i + 8 <= n; i += 8) {
-        __m128 a = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i), zero), one);
-        __m128 b = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i + 4), zero), one);
-        __m128i a0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(a), k255), half));
-        __m128i a1 = _mm_cvttpd_epi32(_mm_add_pd(
-            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(a, a)), k255), half));
-        __m128i b0 = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_cvtps_pd(b), k255), half));
-        __m128i b1 = _mm_cvttpd_epi32(_mm_add_pd(
-            _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(b, b)), k255), half));
-        __m128i ia = _mm_unpacklo_epi64(a0, a1), ib = _mm_unpacklo_epi64(b0, b1);
-        __m128i p = _mm_packus_epi16(_mm_packs_epi32(ia, ib), _mm_setzero_si128());
-        _mm_storel_epi64((__m128i *)(void *)(dst + i), p);
-    }
-#endif
-    for (; i < n; i++)
-        dst[i] = ut__to_u8(src[i]);
+    ut__unorm8_row(src, dst, n);
 }
 
 /* Fill n items of `size` bytes with copies of *item: one, then doubling copies. */
