@@ -1,6 +1,7 @@
 /* src/io/lex.c: the bounded lexer behind every text reader, and whole-file loading.
- * It never reads past lx->end; numbers are copied into a small NUL-terminated buffer before
- * strtod, so input need not be terminated. */
+ * It never reads past lx->end; numbers are read in place by Clinger's fast path where it
+ * decides them exactly, else copied into a small NUL-terminated buffer for strtod, so input
+ * need not be terminated and every number equals strtod's. */
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
 #include <errno.h>
@@ -194,11 +195,12 @@ ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, con
     return UT_OK;
 }
 
-/* Clinger's fast path: a decimal with at most 19 significant digits whose value m fits in
- * 2^53 and whose power of ten |e| <= 22 is m * 10^e or m / 10^-e in one correctly rounded
- * operation (both operands exact), so the result equals strtod's.  Anything else (and every
- * malformed token) goes to the strict strtod path below. */
-static bool fast_decimal(const char *s, double *out)
+/* Clinger's fast path, read in place from [s, end): a decimal with at most 19 significant
+ * digits whose value m fits in 2^53 and whose power of ten |e| <= 22 is m * 10^e or m / 10^-e
+ * in one correctly rounded operation (both operands exact), so the result equals strtod's.
+ * Returns where the number's characters stop, or NULL when this path cannot decide (more
+ * digits, a larger exponent, a malformed number): the callers then take strtod's path. */
+static const char *scan_decimal(const char *s, const char *end, double *out)
 {
     static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
                                     1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
@@ -206,9 +208,9 @@ static bool fast_decimal(const char *s, double *out)
     uint64_t m = 0;
     int digits = 0, frac = 0, e = 0;
     bool neg = false, dot = false, any = false;
-    if (*s == '-' || *s == '+')
+    if (s < end && (*s == '-' || *s == '+'))
         neg = *s++ == '-';
-    for (;; s++) {
+    for (; s < end; s++) {
         if (*s >= '0' && *s <= '9') {
             any = true;
             if (m == 0 && *s == '0') {
@@ -217,7 +219,7 @@ static bool fast_decimal(const char *s, double *out)
                 continue;             /* leading zeros are not significant */
             }
             if (++digits > 19)
-                return false;
+                return NULL;
             m = m * 10 + (uint64_t)(*s - '0');
             if (dot)
                 frac++;
@@ -228,28 +230,50 @@ static bool fast_decimal(const char *s, double *out)
         }
     }
     if (!any)
-        return false;
-    if (*s == 'e' || *s == 'E') {
+        return NULL;
+    if (s < end && (*s == 'e' || *s == 'E')) {
         int es = 1, ev = 0, nd = 0;
         s++;
-        if (*s == '-' || *s == '+')
+        if (s < end && (*s == '-' || *s == '+'))
             es = *s++ == '-' ? -1 : 1;
-        while (*s >= '0' && *s <= '9' && nd < 4) {
+        while (s < end && *s >= '0' && *s <= '9' && nd < 4) {
             ev = ev * 10 + (*s++ - '0');
             nd++;
         }
-        if (nd == 0 || (*s >= '0' && *s <= '9'))
-            return false;
+        if (nd == 0 || (s < end && *s >= '0' && *s <= '9'))
+            return NULL;
         e = es * ev;
     }
-    if (*s)
-        return false;
     e -= frac;
     if (m > ((uint64_t)1 << 53) || e < -22 || e > 22)
-        return false;
+        return NULL;
     *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
     if (neg)
         *out = -*out;
+    return s;
+}
+
+static bool fast_decimal(const char *s, double *out)
+{
+    const char *end = s + strlen(s);
+    double v;
+    if (scan_decimal(s, end, &v) != end)
+        return false;
+    *out = v;
+    return true;
+}
+
+/* A number read in place at the cursor by scan_decimal, ending where a token ends (a blank,
+ * the line's end, a comment or the input's end): the cursor moves past it.  False leaves
+ * the cursor where it was. */
+static bool lex_fast_number(ut__lex *lx, double *out)
+{
+    double v;
+    const char *q = scan_decimal(lx->p, lx->end, &v);
+    if (!q || (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
+        return false;
+    lx->p = q;
+    *out = v;
     return true;
 }
 
@@ -302,6 +326,8 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
         return fail_end(lx, what);
+    if (lex_fast_number(lx, out))
+        return UT_OK;
     n = token_len_in(lx, lx->vars != NULL);
     if (n < sizeof buf) {
         memcpy(buf, lx->p, n);
@@ -331,6 +357,11 @@ bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
         ut__lex_skip(lx, i == 0 && cross_first);
         if (lx->p >= lx->end || *lx->p == '\n')
             break;
+        if (lex_fast_number(lx, &v[i])) {
+            if (fabs(v[i]) > 3.0e38)
+                break;
+            continue;
+        }
         len = token_len(lx);
         if (len >= sizeof buf)
             break;

@@ -172,6 +172,56 @@ static ut_status grow_face(obj_reader *r, size_t need)
     return UT_OK;
 }
 
+/* A positive index in 1..count read in place at *pp, as index_of reads it; false (and *pp
+ * unmoved) for anything else, which index_of then reports. */
+static bool fast_index(const char **pp, const char *end, size_t count, uint32_t *out)
+{
+    const char *q = *pp;
+    uint64_t v = 0;
+    int nd = 0;
+    while (q < end && *q >= '0' && *q <= '9' && nd < 12) {
+        v = v * 10 + (uint64_t)(*q++ - '0');
+        nd++;
+    }
+    if (nd == 0 || nd == 12 || v == 0 || v > count)
+        return false;
+    *out = (uint32_t)(v - 1);
+    *pp = q;
+    return true;
+}
+
+/* The common corners (v, v/t, v//n, v/t/n of positive indices in range) read in place into
+ * corner k; false leaves the cursor for the general path below (and its messages). */
+static bool fast_corner(obj_reader *r, size_t k, bool *any_t, bool *any_n)
+{
+    const ut__mesh_builder *mb = &r->mb;
+    const char *q = r->lx->p, *end = r->lx->end;
+    uint32_t v, t = UT_NO_INDEX, n = UT_NO_INDEX;
+    if (!fast_index(&q, end, mb->n_positions, &v))
+        return false;
+    if (q < end && *q == '/') {
+        q++;
+        if (q < end && *q != '/' && !fast_index(&q, end, mb->n_uvs, &t))
+            return false;
+        if (q < end && *q == '/') {
+            q++;
+            if (!fast_index(&q, end, mb->n_normals, &n))
+                return false;
+        } else if (t == UT_NO_INDEX) {
+            return false;
+        }
+    }
+    if (q < end && *q != ' ' && *q != '\t' && *q != '\r' && *q != '\n')
+        return false;
+    r->fv[k] = v;
+    r->ft[k] = t;
+    r->fn[k] = n;
+    *any_t |= t != UT_NO_INDEX;
+    *any_n |= n != UT_NO_INDEX;
+    r->lx->p = q;
+    return true;
+}
+
 static ut_status st_f(obj_reader *r)
 {
     ut__lex *lx = r->lx;
@@ -183,12 +233,16 @@ static ut_status st_f(obj_reader *r)
         char tok[CORNER_CAP];
         const char *s1, *s2;
         size_t len;
+        if ((st = grow_face(r, k + 1)) != UT_OK)
+            return st;
+        if (fast_corner(r, k, &any_t, &any_n)) {
+            k++;
+            continue;
+        }
         if ((st = ut__lex_word(lx, false, tok, sizeof tok, "a face corner")) != UT_OK)
             return st;
         ut__printable(tok);
         len = strlen(tok);
-        if ((st = grow_face(r, k + 1)) != UT_OK)
-            return st;
         s1 = memchr(tok, '/', len);
         s2 = s1 ? memchr(s1 + 1, '/', len - (size_t)(s1 + 1 - tok)) : NULL;
         if (s2 && memchr(s2 + 1, '/', len - (size_t)(s2 + 1 - tok)))
@@ -289,12 +343,39 @@ static ut_status st_usemtl(obj_reader *r)
     return UT_OK;
 }
 
+/* The statement at the cursor when it is "v", "vn", "vt" or "f" followed by a space or a
+ * tab: its reader and the keyword's length; NULL for anything else. */
+typedef ut_status (*stmt_fn)(obj_reader *r);
+static stmt_fn fast_statement(const ut__lex *lx, int *len)
+{
+    const char *q = lx->p;
+    if (lx->end - q < 3)
+        return NULL;
+    if (q[1] == ' ' || q[1] == '\t') {
+        *len = 1;
+        return q[0] == 'v' ? st_v : q[0] == 'f' ? st_f : NULL;
+    }
+    if (q[0] != 'v' || (q[2] != ' ' && q[2] != '\t'))
+        return NULL;
+    *len = 2;
+    return q[1] == 'n' ? st_vn : q[1] == 't' ? st_vt : NULL;
+}
+
 static ut_status read_all(obj_reader *r)
 {
     ut__lex *lx = r->lx;
     ut_status st;
     while (!ut__lex_eof(lx)) {
         char kw[16];
+        int len;
+        stmt_fn fn = fast_statement(lx, &len);
+        if (fn) {                                 /* v, vn, vt, f: the keyword not copied */
+            lx->p += len;
+            if ((st = fn(r)) != UT_OK)
+                return st;
+            ut__lex_next_line(lx);
+            continue;
+        }
         ut__lex_peek(lx, false, kw, sizeof kw);
         if (!strcmp(kw, "v") || !strcmp(kw, "vn") || !strcmp(kw, "vt") || !strcmp(kw, "f")) {
             ut__lex_word(lx, false, kw, sizeof kw, "a statement");
