@@ -1,6 +1,8 @@
 /* test/unit/test_io_numbers.c: the readers' number parser.  Its fast path (Clinger) must
- * give bit-identical results to the C library's strtod on every decimal it accepts; it must
- * reject NaN, Inf, hex, overflow and junk. */
+ * give bit-identical results to the C library's strtod on every decimal it accepts, whether
+ * it reads a NUL-terminated token or in place from the lexer's unterminated buffer (halfway
+ * cases, subnormals, 17+ digit mantissas and exponents beyond 10^22 included: those go to
+ * strtod); it must reject NaN, Inf, hex, overflow and junk. */
 #include "helpers.h"
 #include "io/io.h"
 #include <stdio.h>
@@ -53,11 +55,95 @@ static void test_rejects(void **state)
             fail_msg("rejected or misread '%s'", yes[i]);
 }
 
+/* Hard decimals: ties between neighbouring doubles (2^53 + 1, 2^-1074 halves), the last
+ * exact power of ten and the first inexact one, subnormals, the smallest normal, long
+ * mantissas, leading zeros beyond 19 digits. */
+static const char *const hard[] = {
+    "9007199254740992", "9007199254740993", "9007199254740994", "9007199254740995",
+    "1e22", "1e23", "-1e-22", "1e-23", "8.98846567431158e307", "1.7976931348623157e308",
+    "4.9406564584124654e-324", "2.4703282292062327e-324", "2.4703282292062328e-324",
+    "2.2250738585072011e-308", "2.2250738585072014e-308", "0.1", "0.2", "0.3",
+    "0.30000000000000004", "123456789012345678", "1234567890123456789", "12345678901234567890",
+    "0.000000000000000000000000000001", "00000000000000000000000000001.5", "1.5e-0",
+    "7.0e-10", "3.14159265358979323846264338327950288", "9999999999999999e6", "1e+22",
+    "0.9999999999999999444888487687421729788184165954589843749",
+    "0.9999999999999999444888487687421729788184165954589843751",
+    "1.00000000000000011102230246251565404236316680908203125", "-0.0", "5e-324", "1e-400",
+};
+
+static void test_hard_cases(void **state)
+{
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof hard / sizeof hard[0]; i++) {
+        double v = -1, want = strtod(hard[i], NULL);
+        if (!ut__parse_double(hard[i], &v) || memcmp(&v, &want, sizeof v) != 0)
+            fail_msg("'%s': got %.17g, strtod %.17g", hard[i], v, want);
+    }
+}
+
+/* The lexer's in-place path: three numbers per line in a buffer of exactly its bytes (no
+ * NUL after the last digit: under ASan a read past it fails), separated by blanks, tabs, a
+ * comment or \r\n, each equal to strtod of the token. */
+static void test_lexer_in_place(void **state)
+{
+    static const char *const sep[] = { " ", "\t", "  \t ", " #c\n", "\r\n", "\n" };
+    ut_context *ctx = NULL;
+    unsigned long long st = 7;
+    char tok[3][64], line[256];
+    int i, k, bad = 0;
+    (void)state;
+    assert_int_equal(ut_context_create(NULL, &ctx), UT_OK);
+    for (i = 0; i < 20000; i++) {
+        ut__lex lx;
+        char *buf;
+        size_t n = 0;
+        for (k = 0; k < 3; k++) {
+            unsigned long long r;
+            st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+            r = st >> 16;
+            if (k == 2 && i % 7 == 0)
+                snprintf(tok[k], sizeof tok[k], "%s", hard[r % (sizeof hard / sizeof hard[0])]);
+            else if (r & 1)
+                snprintf(tok[k], sizeof tok[k], "%.*g", 1 + (int)(r >> 8) % 19,
+                         (double)(r >> 12) * 1e-6 - 1e3);
+            else
+                snprintf(tok[k], sizeof tok[k], "%lld.%0*llde%d", (long long)(r % 2001) - 1000,
+                         (int)((r >> 12) % 12) + 1, (r >> 20) % 1000000000000ULL,
+                         (int)((r >> 50) % 50) - 25);
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", tok[k],
+                                  k < 2 ? sep[(r >> 3) % 3] : sep[3 + (r >> 5) % 3]);
+        }
+        if (i % 3 == 0)                    /* one number ending the buffer */
+            n = strlen(tok[0]);
+        buf = malloc(n);
+        assert_non_null(buf);
+        memcpy(buf, line, n);
+        ut__lex_init(&lx, ctx, "t", buf, n, '#');
+        for (k = 0; k < (i % 3 ? 3 : 1); k++) {
+            double v = -1, want = strtod(tok[k], NULL);
+            if (ut__lex_double(&lx, false, &v, "a number") != UT_OK ||
+                memcmp(&v, &want, sizeof v) != 0) {
+                if (bad++ < 5)
+                    print_error("'%s' in '%.*s': got %.17g, strtod %.17g (%s)\n", tok[k],
+                                (int)n, buf, v, want, ut_last_error(ctx));
+                ut_clear_error(ctx);
+                break;
+            }
+        }
+        free(buf);
+    }
+    ut_context_destroy(ctx);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_matches_strtod),
         cmocka_unit_test(test_rejects),
+        cmocka_unit_test(test_hard_cases),
+        cmocka_unit_test(test_lexer_in_place),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
