@@ -92,6 +92,18 @@ size_t ut__lex_left(const ut__lex *lx);
 /* Read a whole file into memory (NUL-terminated for convenience; *n excludes the NUL).
  * Missing file, a directory, or a read error give UT_ERR_IO with the path and errno text. */
 ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *n);
+/* A file's bytes for a reader: regular files of UT__MAP_MIN_BYTES or more are mapped
+ * (read-only, private: the page cache's pages, neither copied nor zeroed), others and any
+ * file mmap refuses are read by ut__read_file.  The bytes are not NUL-terminated; the same
+ * errors and memory-budget check as ut__read_file.  ut__unmap_file releases either kind. */
+#define UT__MAP_MIN_BYTES (1 << 20)
+typedef struct ut__file_view {
+    const char *data;
+    size_t      n;
+    bool        mapped;
+} ut__file_view;
+ut_status ut__map_file(ut_context *ctx, const char *path, ut__file_view *v);
+void      ut__unmap_file(ut_context *ctx, ut__file_view *v);
 
 /* One file of a load on the include stack: the file that included it, where, and its
  * identity (device and inode), so that an include cycle is found as a cycle. */

@@ -10,7 +10,10 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *data, size_t n,
                   char comment)
@@ -482,6 +485,55 @@ ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *
     *data = buf;
     *n = len;
     return UT_OK;
+}
+
+ut_status ut__map_file(ut_context *ctx, const char *path, ut__file_view *v)
+{
+    struct stat sb;
+    int fd;
+    void *p;
+    memset(v, 0, sizeof *v);
+    /* stat first: opening a FIFO would block; O_NONBLOCK for one that appears meanwhile */
+    fd = stat(path, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size >= UT__MAP_MIN_BYTES
+         ? open(path, O_RDONLY | O_NONBLOCK) : -1;
+    if (fd >= 0 && fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) &&
+        sb.st_size >= UT__MAP_MIN_BYTES && (double)sb.st_size < (double)((size_t)-1 / 2)) {
+        char what[300];
+        snprintf(what, sizeof what, "%s: reading the file", path);
+        if (ut__mem_check(ctx, (double)sb.st_size + 65537.0, what) != UT_OK) {
+            close(fd);
+            return UT_ERR_NOMEM;
+        }
+        p = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE
+#ifdef MAP_POPULATE
+                 | MAP_POPULATE
+#endif
+                 , fd, 0);
+        close(fd);
+        if (p != MAP_FAILED) {
+            v->data = p;
+            v->n = (size_t)sb.st_size;
+            v->mapped = true;
+            return UT_OK;
+        }
+    } else if (fd >= 0) {
+        close(fd);
+    }
+    {
+        char *buf;
+        ut_status st = ut__read_file(ctx, path, &buf, &v->n);
+        v->data = buf;
+        return st;
+    }
+}
+
+void ut__unmap_file(ut_context *ctx, ut__file_view *v)
+{
+    if (v->mapped)
+        munmap((void *)(uintptr_t)v->data, v->n);
+    else
+        ut__free(ctx, (void *)(uintptr_t)v->data);
+    memset(v, 0, sizeof *v);
 }
 
 ut_status ut__lex_count(ut__lex *lx, long *out, const char *what)

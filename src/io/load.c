@@ -152,9 +152,9 @@ static ut_status include_check(ut_context *ctx, const char *path, const ut__incl
 
 ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
 {
-    char *full = NULL, *data = NULL, *dir = NULL, *slash;
+    char *full = NULL, *dir = NULL, *slash;
     const char *use = path;
-    size_t n;
+    ut__file_view view = { NULL, 0, false };
     ut_status st;
     ut__read_state sub;
     ut__include f;
@@ -183,7 +183,7 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
     }
     if (rs->inc && (st = include_check(ctx, path, &f, rs)) != UT_OK)
         goto done;
-    if ((st = ut__read_file(ctx, use, &data, &n)) != UT_OK ||
+    if ((st = ut__map_file(ctx, use, &view)) != UT_OK ||
         (st = ut__scene_add_file(rs->sc, use)) != UT_OK)
         goto fail;
     if (!(dir = ut__strdup(ctx, use))) {
@@ -203,7 +203,7 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs)
     if (ut__assimp_ext(use))         /* assimp opens the file itself, for its side files */
         st = ut__read_assimp(ctx, use, NULL, 0, &sub);
     else
-        st = ut__read_any(ctx, use, data, n, &sub);
+        st = ut__read_any(ctx, use, view.data, view.n, &sub);
 fail:
     if (st == UT_ERR_ARG)            /* a callee's complaint about the file's content */
         st = UT_ERR_PARSE;
@@ -217,7 +217,7 @@ fail:
     }
 done:
     ut__free(ctx, dir);
-    ut__free(ctx, data);
+    ut__unmap_file(ctx, &view);
     ut__free(ctx, full);
     return st;
 }
