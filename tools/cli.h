@@ -71,8 +71,8 @@ int    fail(ut_context *ctx, ut_status st);   /* the context's error on stderr, 
 int    check_target(const char *out, bool force);
 int    check_output(const char *cmd, const char *out, bool force);
 /* The pixel format render draws into: --target, else RGBA8 when OUT is stored in 8 bits
- * without gamma or alpha (PNG without --png16, PPM, RGBx; no --srgb, no --alpha: what a
- * render into RGBA8 gives byte for byte), else RGBAF32. */
+ * without gamma or alpha (PNG without --png16, PPM, RGBx; no --srgb, no --alpha, no 5-/6-bit
+ * --fb, no --range: then a render into RGBA8 gives the same bytes), else RGBAF32. */
 ut_pixel_format cli_target(const cli *c);
 /* tools/cli_scene.c */
 /* The command line's changes to a loaded scene (--crease, then the transforms); 0 or an

@@ -197,7 +197,10 @@ ut_pixel_format cli_target(const cli *c)
     ut_file_format f = c->out ? ut_file_format_from_path(c->out) : UT_FILE_FORMAT_DEFAULT;
     if (c->target)
         return c->target;
-    if (c->w.srgb || c->alpha || (f == UT_FILE_FORMAT_PNG && c->w.png_bits == 16))
+    /* 5-/6-bit framebuffers and --range quantize twice: their floats round differently */
+    if (c->w.srgb || c->alpha || (f == UT_FILE_FORMAT_PNG && c->w.png_bits == 16) ||
+        c->o.fb.format == UT_FB_FORMAT_RGB555 || c->o.fb.format == UT_FB_FORMAT_RGB565 ||
+        c->o.fb.range_lo || c->o.fb.range_hi)
         return UT_PIXEL_FORMAT_RGBAF32;
     return f == UT_FILE_FORMAT_PNG || f == UT_FILE_FORMAT_PPM || f == UT_FILE_FORMAT_RGBX
            ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
