@@ -3,8 +3,12 @@
  * ut_image_write (temp file + rename included) at least 5 times; throughput is MB/s of raw
  * pixel data (1024 * 1024 * channels * bytes per channel, MB = 10^6 bytes).  The error column
  * is the rmse of the file read back against the image written (0 for lossless rows).
+ * Then PNG's deflate levels on a rendered image (the bench teapot, Gouraud, 1024 x 1024,
+ * RGBA8): one row per png_level with its time and the file's size in KiB in the error column
+ * (the pixels are the same at every level), the measurement behind UT_PNG_LEVEL_DEFAULT.
  * Rows whose feature is not built in print a SKIP line. */
 #include "bench.h"
+#include "bench_scenes.h"
 #include "utah.h"
 #include <math.h>
 #include <unistd.h>
@@ -38,6 +42,54 @@ static void fill(ut_image *img)
             c[3] = 1.0f;
             ut_image_set(img, x, y, c);
         }
+}
+
+/* png_level rows: STORE, 1..9 on a render of the teapot; the size of each file in KiB. */
+static int png_levels(bench_ctx *b, ut_context *ctx, const char *dir, double *t)
+{
+    ut_scene *sc = bench_teapot(ctx, N, N, 40);
+    ut_image *img = NULL;
+    ut_render_opts o;
+    char path[512];
+    int level, i;
+    memset(&o, 0, sizeof o);
+    o.width = o.height = N;
+    o.mode = UT_MODE_GOURAUD;
+    if (ut_image_create(ctx, N, N, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK ||
+        ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
+        fprintf(stderr, "bench_io: %s\n", ut_last_error(ctx));
+        return 1;
+    }
+    snprintf(path, sizeof path, "%s/level.png", dir);
+    for (level = 0; level <= 9; level++) {
+        ut_write_opts w;
+        FILE *f;
+        double kib = -1;
+        char name[64];
+        memset(&w, 0, sizeof w);
+        w.png_level = level == 0 ? UT_PNG_LEVEL_STORE : level;
+        for (i = 0; i < b->reps; i++) {
+            double t0 = bench_now_ms();
+            if (ut_image_write(img, path, &w) != UT_OK) {
+                fprintf(stderr, "bench_io: %s\n", ut_last_error(ctx));
+                return 1;
+            }
+            t[i] = bench_now_ms() - t0;
+        }
+        if ((f = fopen(path, "rb")) != NULL) {
+            fseek(f, 0, SEEK_END);
+            kib = ftell(f) / 1024.0;
+            fclose(f);
+        }
+        snprintf(name, sizeof name, "png teapot render, --png-level %d%s", level,
+                 level == UT_PNG_LEVEL_DEFAULT ? " (default)" : "");
+        bench_row(b, "io", name, bench_stats(t, b->reps), N * N * 3.0 / 1e6, "MB/s", kib,
+                  "KiB");
+    }
+    remove(path);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -126,6 +178,10 @@ int main(int argc, char **argv)
         remove(path);
         bench_row(&b, suite, w->name, bench_stats(t, b.reps), w->raw_bytes / 1e6, "MB/s", err,
                   "rmse");
+    }
+    if (ut_feature_available(UT_FEATURE_PNG) && png_levels(&b, ctx, dir, t) != 0) {
+        rmdir(dir);
+        return 1;
     }
     rmdir(dir);
     free(t);

@@ -1,6 +1,7 @@
-/* bench/bench_parse.c: parse throughput (MB/s) of the .obj, .nff and .tri readers on a
- * generated 1M-triangle file each (a 708 x 707 grid of quads on a wavy sheet), and of
- * .bpt on the teapot.  Each row: median, min, max of the repetitions (bench/bench.h). */
+/* bench/bench_parse.c: parse throughput (MB/s) of the .obj, .nff, .tri and ASCII .ply
+ * readers on a generated 1M-triangle file each (a 708 x 707 grid of quads on a wavy sheet;
+ * the load includes the vertex normals the grid lacks), and of .bpt on the teapot.  Each row:
+ * median, min, max of the repetitions (bench/bench.h); then the 300 MB/s target per reader. */
 #include "bench.h"
 #include "utah.h"
 #include <math.h>
@@ -18,7 +19,21 @@ static long write_file(const char *path, const char *fmt)
     int i, j;
     if (!f)
         return -1;
-    if (!strcmp(fmt, "obj")) {
+    if (!strcmp(fmt, "ply")) {
+        fprintf(f, "ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\n"
+                "property float y\nproperty float z\nelement face %d\n"
+                "property list uchar int vertex_indices\nend_header\n",
+                (GX + 1) * (GY + 1), 2 * GX * GY);
+        for (j = 0; j <= GY; j++)
+            for (i = 0; i <= GX; i++)
+                fprintf(f, "%.6f %.6f %.6f\n", i * 0.01, j * 0.01, height(i, j));
+        for (j = 0; j < GY; j++)
+            for (i = 0; i < GX; i++) {
+                long a = (long)j * (GX + 1) + i, b = a + 1, c = a + GX + 1, d = c + 1;
+                fprintf(f, "3 %ld %ld %ld\n3 %ld %ld %ld\n", a, b, d, a, d, c);
+                tris += 2;
+            }
+    } else if (!strcmp(fmt, "obj")) {
         for (j = 0; j <= GY; j++)
             for (i = 0; i <= GX; i++)
                 fprintf(f, "v %.6f %.6f %.6f\n", i * 0.01, j * 0.01, height(i, j));
@@ -61,8 +76,9 @@ static long write_file(const char *path, const char *fmt)
     return tris;
 }
 
-static void row(bench_ctx *b, ut_context *ctx, const char *label, const char *path,
-                long expect_tris)
+/* The median MB/s of the rows, for the target lines. */
+static double row(bench_ctx *b, ut_context *ctx, const char *label, const char *path,
+                  long expect_tris)
 {
     double t[64];
     int r;
@@ -70,7 +86,7 @@ static void row(bench_ctx *b, ut_context *ctx, const char *label, const char *pa
     FILE *f = fopen(path, "rb");
     if (!f) {
         printf("%-44s skipped: cannot open %s\n", label, path);
-        return;
+        return 0;
     }
     fseek(f, 0, SEEK_END);
     bytes = ftell(f);
@@ -81,7 +97,7 @@ static void row(bench_ctx *b, ut_context *ctx, const char *label, const char *pa
         double t0 = bench_now_ms();
         if (ut_scene_load(ctx, path, &sc) != UT_OK) {
             printf("%-44s FAILED: %s\n", label, ut_last_error(ctx));
-            return;
+            return 0;
         }
         t[r] = bench_now_ms() - t0;
         ut_scene_get_info(sc, &inf);
@@ -89,11 +105,15 @@ static void row(bench_ctx *b, ut_context *ctx, const char *label, const char *pa
             printf("%-44s FAILED: %lu triangles, expected %ld\n", label,
                    (unsigned long)inf.triangles, expect_tris);
             ut_scene_free(sc);
-            return;
+            return 0;
         }
         ut_scene_free(sc);
     }
-    bench_row(b, "parse", label, bench_stats(t, r), bytes / 1e6, "MB/s", -1, "");
+    {
+        bench_result br = bench_stats(t, r);
+        bench_row(b, "parse", label, br, bytes / 1e6, "MB/s", -1, "");
+        return br.median > 0 ? bytes / 1e3 / br.median : 0;
+    }
 }
 
 int main(int argc, char **argv)
@@ -101,13 +121,14 @@ int main(int argc, char **argv)
     bench_ctx b;
     ut_context *ctx = NULL;
     char dir[] = "/tmp/utah-bench-parse-XXXXXX", path[256];
-    static const char *const fmts[] = { "obj", "nff", "tri" };
+    static const char *const fmts[] = { "obj", "nff", "tri", "ply" };
+    double mbs[4];
     int k;
     bench_init(&b, argc, argv);
     if (ut_context_create(NULL, &ctx) != UT_OK || !mkdtemp(dir))
         return 1;
     bench_header("parse throughput (1M-triangle files; lossless, so no error column)");
-    for (k = 0; k < 3; k++) {
+    for (k = 0; k < 4; k++) {
         long tris;
         char label[64];
         snprintf(path, sizeof path, "%s/grid.%s", dir, fmts[k]);
@@ -117,9 +138,12 @@ int main(int argc, char **argv)
             return 1;
         }
         snprintf(label, sizeof label, ".%s %ld triangles", fmts[k], tris);
-        row(&b, ctx, label, path, tris);
+        mbs[k] = row(&b, ctx, label, path, tris);
         remove(path);
     }
+    for (k = 0; k < 4; k++)
+        printf("target: .%s parsed at 300 MB/s or more, one thread: %s (%.0f MB/s)\n", fmts[k],
+               mbs[k] >= 300 ? "MET" : "NOT MET", mbs[k]);
     row(&b, ctx, ".bpt teapot (32 patches)", "scenes/teapot.bpt", -1);
     rmdir(dir);
     ut_context_destroy(ctx);

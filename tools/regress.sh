@@ -2,8 +2,9 @@
 # tools/regress.sh: the image regression check.  Runs a fixed list of cases (renders in every
 # mode, number path, engine, visibility method, filter, framebuffer format and hardware
 # model, into both float and 8-bit targets at one and two threads; meshes; `utah info`) with
-# two builds of the CLI and compares what they write byte for byte: images, meshes, the
-# `utah info` text and the --stats counters with the host timings taken out.
+# two builds of the CLI and compares what they write byte for byte: images (PNG files by
+# their pixels, through `utah diff --max-rmse 0`: the deflate stream is the writer's choice),
+# meshes, the `utah info` text and the --stats counters with the host timings taken out.
 #
 # usage: tools/regress.sh [--allow-missing] DIR CLI_A CLI_B
 #        tools/regress.sh --list
@@ -231,7 +232,12 @@ while IFS="$tab" read -r id args; do
   bad=""
   for fa in "$dir/a/$id".*; do
     f=$(basename "$fa")
-    if ! cmp -s "$fa" "$dir/b/$f"; then bad="$bad ${f#"$id".}"; fi
+    cmp -s "$fa" "$dir/b/$f" && continue
+    # a PNG by its pixels: its deflate stream follows the writer's level and filters
+    case "$f" in
+      *.png) "$cli_b" diff "$fa" "$dir/b/$f" --max-rmse 0 >/dev/null 2>&1 && continue ;;
+    esac
+    bad="$bad ${f#"$id".}"
   done
   for fb in "$dir/b/$id".*; do
     [ -e "$dir/a/$(basename "$fb")" ] || bad="$bad ${fb##*.}(only b)"

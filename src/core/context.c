@@ -242,7 +242,7 @@ bool ut__test_off(const ut_context *ctx, const char *name)
     return false;
 }
 
-ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem)
+ut_status ut__grow_to(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem)
 {
     size_t ncap;
     void *np;

@@ -158,7 +158,13 @@ bool      ut__error_pending(const ut_context *ctx);
 
 /* Make room for need elements of size elem in *p (capacity *cap, grown geometrically).
  * On failure *p and *cap are untouched and UT_ERR_NOMEM is recorded. */
-ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem);
+ut_status ut__grow_to(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem);
+/* The hot case (room enough) inline: the readers call it per element. */
+static inline ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need,
+                                 size_t elem)
+{
+    return need <= *cap ? UT_OK : ut__grow_to(ctx, p, cap, need, elem);
+}
 
 /* Run fn(user, i, worker) for i in [0, n) on up to `threads` workers (0: the context's);
  * worker in [0, threads) names the thread running the item (for per-thread scratch).  Items

@@ -267,13 +267,15 @@ static bool fast_decimal(const char *s, double *out)
 }
 
 /* A number read in place at the cursor by scan_decimal, ending where a token ends (a blank,
- * the line's end, a comment or the input's end): the cursor moves past it.  False leaves
- * the cursor where it was. */
+ * the line's end, a comment or the input's end), shorter than NUM_CAP as the copying path
+ * requires: the cursor moves past it.  False leaves the cursor where it was. */
+#define NUM_CAP 80
 static bool lex_fast_number(ut__lex *lx, double *out)
 {
     double v;
     const char *q = scan_decimal(lx->p, lx->end, &v);
-    if (!q || (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
+    if (!q || q - lx->p >= NUM_CAP ||
+        (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
         return false;
     lx->p = q;
     *out = v;
@@ -324,7 +326,7 @@ static bool looks_like_expr(const char *s, size_t n)
 
 ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what)
 {
-    char buf[80], shown[64];
+    char buf[NUM_CAP], shown[64];
     size_t n;
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
@@ -353,7 +355,7 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
 bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
 {
     ut__lex save = *lx;
-    char buf[80];
+    char buf[NUM_CAP];
     int i;
     for (i = 0; i < n; i++) {
         size_t len;
