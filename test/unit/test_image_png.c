@@ -1,5 +1,5 @@
-/* test/unit/test_image_png.c: PNG files: write + read round trips (8-bit exact, 16-bit
- * within 1/65535, the sRGB curve), reader inputs made independently by libpng called
+/* test/unit/test_image_png.c: PNG files: write + read round trips (8-bit exact at every
+ * deflate level, 16-bit within 1/65535, the sRGB curve), reader inputs made independently by libpng called
  * directly (bit depths, colour types, interlace), malformed files and a huge chunk under a
  * capped allocator.  Prints "SKIP: ..." and skips when PNG is not built in. */
 #define _POSIX_C_SOURCE 200809L
@@ -46,6 +46,49 @@ static void test_png_8bit_exact(void **state)
             assert_int_equal(b[4 * i + 3], alpha ? a[4 * i + 3] : 255);
         }
         ut_image_free(rd);
+    }
+    ut_image_free(img);
+    th_remove_tree(dir);
+    ut_context_destroy(ctx);
+}
+
+/* Every png_level gives the same pixels back; level 0 (UT_PNG_LEVEL_STORE) stores them
+ * (the file holds at least the raw samples); levels outside the range are refused, with no
+ * file written. */
+static void test_png_levels(void **state)
+{
+    static const int bad[] = { 10, -2, 99 };
+    ut_context *ctx;
+    const char *dir;
+    ut_image *img, *rd = NULL;
+    int level;
+    size_t i;
+    (void)state;
+    if (!th_need(UT_FEATURE_PNG, "png levels"))
+        skip();
+    ctx = th_ctx();
+    dir = th_fresh_dir("pnglevel");
+    img = th_pattern8(ctx, 61, 17);
+    for (level = 0; level <= 9; level++) {
+        ut_write_opts o = {0};
+        struct stat sb;
+        o.png_level = level == 0 ? UT_PNG_LEVEL_STORE : level;
+        assert_int_equal(ut_image_write(img, th_join(dir, "l.png"), &o), UT_OK);
+        assert_int_equal(stat(th_join(dir, "l.png"), &sb), 0);
+        if (level == 0)
+            assert_true(sb.st_size > 61 * 17 * 3);
+        assert_int_equal(ut_image_read(ctx, th_join(dir, "l.png"), &rd), UT_OK);
+        for (i = 0; i < 61 * 17; i++)
+            assert_memory_equal((const unsigned char *)ut_image_cdata(img) + 4 * i,
+                                (const unsigned char *)ut_image_cdata(rd) + 4 * i, 3);
+        ut_image_free(rd);
+    }
+    for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        ut_write_opts o = {0};
+        o.png_level = bad[i];
+        assert_int_equal(ut_image_write(img, th_join(dir, "bad.png"), &o), UT_ERR_RANGE);
+        assert_non_null(strstr(ut_last_error(ctx), "png_level"));
+        assert_int_equal(access(th_join(dir, "bad.png"), F_OK), -1);
     }
     ut_image_free(img);
     th_remove_tree(dir);
@@ -374,6 +417,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_png_8bit_exact),
+        cmocka_unit_test(test_png_levels),
         cmocka_unit_test(test_png_16bit),
         cmocka_unit_test(test_png_srgb),
         cmocka_unit_test(test_png_reader_variants),
