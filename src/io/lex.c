@@ -506,11 +506,7 @@ ut_status ut__map_file(ut_context *ctx, const char *path, ut__file_view *v)
             close(fd);
             return UT_ERR_NOMEM;
         }
-        p = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE
-#ifdef MAP_POPULATE
-                 | MAP_POPULATE
-#endif
-                 , fd, 0);
+        p = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE, fd, 0);
         close(fd);
         if (p != MAP_FAILED) {
             v->data = p;

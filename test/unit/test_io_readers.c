@@ -1,5 +1,6 @@
 /* test/unit/test_io_readers.c: the geometry readers (.tri .idx .obj .nff .bpt) on good input:
- * exact counts, values, colours, normals and index forms; every shared NFF/bpt/obj file
+ * exact counts, values, colours, normals and index forms; a mapped (1 MiB or more) file as
+ * its bytes from memory; every shared NFF/bpt/obj file
  * loads with the counts a plain text scan of the file (or data/README.md) gives.  The
  * polygon ear-clipper: test_earclip.c. */
 #include "helpers.h"
@@ -487,6 +488,56 @@ static void test_bpt_degrees(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A scene file of 1 MiB or more is mapped, not read: an OBJ of exactly 2 MiB (a page
+ * multiple, so nothing follows its last byte in the mapping) ending in a face with no
+ * newline loads with the counts and bounds it was written with, and as the same bytes
+ * loaded from memory do. */
+static void test_mapped_file(void **state)
+{
+    const size_t size = (size_t)2 << 20;
+    const char *dir = th_fresh_dir("mapped");
+    const char *path = th_join(dir, "big.obj");
+    ut_context *ctx = th_ctx();
+    char *text = malloc(size);
+    size_t n = 0;
+    int i, pad;
+    ut_scene *a, *b = NULL;
+    ut_scene_info ia, ib;
+    FILE *f;
+    (void)state;
+    assert_non_null(text);
+    for (i = 0; i < 40000; i++)
+        n += (size_t)sprintf(text + n, "v %d.5 %d 0.25\n", i % 200, i / 200);
+    for (i = 0; i + 201 < 40000 && n + 64 < size - 32; i += 2)
+        n += (size_t)sprintf(text + n, "f %d %d %d\n", i + 1, i + 2, i + 202);
+    pad = (int)(size - n - strlen("f 1 2 3") - 2);
+    text[n++] = '#';
+    memset(text + n, 'x', (size_t)pad);
+    n += (size_t)pad;
+    text[n++] = '\n';
+    memcpy(text + n, "f 1 2 3", 7);
+    n += 7;
+    assert_int_equal(n, size);
+    assert_non_null(f = fopen(path, "wb"));
+    assert_int_equal(fwrite(text, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+    a = load_path(ctx, path);
+    assert_int_equal(ut_scene_load_memory(ctx, "big.obj", text, n, &b), UT_OK);
+    ut_scene_get_info(a, &ia);
+    ut_scene_get_info(b, &ib);
+    assert_true(ia.triangles > 1000);
+    assert_int_equal(ia.triangles, ib.triangles);
+    assert_true(ia.bounds_min.x == 0.5 && ia.bounds_max.x == 199.5);
+    assert_true(ia.bounds_max.y == 199 && ia.bounds_min.z == 0.25);
+    assert_memory_equal(&ia.bounds_min, &ib.bounds_min, sizeof ia.bounds_min);
+    assert_memory_equal(&ia.bounds_max, &ib.bounds_max, sizeof ia.bounds_max);
+    ut_scene_free(a);
+    ut_scene_free(b);
+    free(text);
+    th_remove_tree(dir);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +551,7 @@ int main(void)
         cmocka_unit_test(test_nff_light_scaling),
         cmocka_unit_test(test_bpt_shared),
         cmocka_unit_test(test_bpt_degrees),
+        cmocka_unit_test(test_mapped_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
