@@ -10,6 +10,7 @@
  * 300 MB/s or more.  The CLI is the `utah` beside this program's folder (build/utah), or
  * $UTAH. */
 #include "bench.h"
+#include "utah.h"
 #include <fcntl.h>
 #include <stdbool.h>
 #include <stddef.h>
@@ -196,6 +197,11 @@ int main(int argc, char **argv)
         return 1;
     }
     for (k = 0; k < 3 && ok; k++) {
+        if (k == 0 && !ut_feature_available(UT_FEATURE_PNG)) {
+            printf("SKIP: png rows: PNG not built in (install %s)\n",
+                   ut_feature_package(UT_FEATURE_PNG));
+            continue;
+        }
         snprintf(out, sizeof out, "%s/x.%s", dir, exts[k]);
         ok = time_process(cli, obj, out, log, reps, p);
         if (!ok) {
@@ -226,6 +232,10 @@ int main(int argc, char **argv)
     rmdir(dir);
     if (!ok)
         return 1;
+    if (png_wall.median <= 0) {
+        printf("target: whole process, PNG: not measured (no PNG)\n");
+        return 0;
+    }
     printf("target: whole process, PNG, at most 100 ms: %s (median %.1f ms)\n",
            png_wall.median <= 100 ? "MET" : "NOT MET", png_wall.median);
     printf("target: whole process at most 2x the raster time (setup + render, median %.1f ms): "
