@@ -280,11 +280,11 @@ static ut_status ent_poly(nff_reader *r, bool patch)
     ut__mesh_builder *mb = &r->mb;
     const char *kw = patch ? "pp" : "p";
     ut_status st;
+    const char *count = patch ? "a vertex count after 'pp'" : "a vertex count after 'p'";
     long n;
     size_t i, k;
     char what[112];
-    snprintf(what, sizeof what, "a vertex count after '%s'", kw);
-    if ((st = ut__lex_count(lx, &n, what)) != UT_OK)
+    if ((st = ut__lex_count(lx, &n, count)) != UT_OK)
         return st;
     if (n < 3)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a vertex count >= 3 after '%s', found %ld",
@@ -292,7 +292,7 @@ static ut_status ent_poly(nff_reader *r, bool patch)
     /* each vertex needs 3 (or 6) numbers: a byte and a separator at least for each */
     if ((unsigned long)n > UT__MAX_ELEMENTS || (unsigned long)n > ut__lex_left(lx) / 2)
         return ut__lex_fail(lx, UT_ERR_RANGE, "expected %s the file can hold, found %ld (%lu "
-                            "bytes left)", what, n,
+                            "bytes left)", count, n,
                             (unsigned long)ut__lex_left(lx));
     k = (size_t)n;
     if (mb->n_tris > 0 && r->mb_material != r->material && (st = flush_mesh(r)) != UT_OK)

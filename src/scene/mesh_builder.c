@@ -511,6 +511,11 @@ static void *shrink(ut_context *ctx, void *p, size_t n, size_t elem)
     return q ? q : p;
 }
 
+/* fmin and fmax inline, as x86-64 glibc computes them (minsd/maxsd: the second operand when
+ * they are equal, zeros of either sign included; a NaN operand gives the other). */
+static double min_d(double a, double b) { return a < b ? a : b == b ? b : a; }
+static double max_d(double a, double b) { return a > b ? a : b == b ? b : a; }
+
 /* The origin a mesh's float positions are relative to: ut__far_origin of its box. */
 static ut_vec3d local_origin(const ut_vec3d *p, size_t n)
 {
@@ -520,8 +525,8 @@ static ut_vec3d local_origin(const ut_vec3d *p, size_t n)
         return ut_v3d(0, 0, 0);
     lo = hi = p[0];
     for (i = 1; i < n; i++) {
-        lo.x = fmin(lo.x, p[i].x); lo.y = fmin(lo.y, p[i].y); lo.z = fmin(lo.z, p[i].z);
-        hi.x = fmax(hi.x, p[i].x); hi.y = fmax(hi.y, p[i].y); hi.z = fmax(hi.z, p[i].z);
+        lo.x = min_d(lo.x, p[i].x); lo.y = min_d(lo.y, p[i].y); lo.z = min_d(lo.z, p[i].z);
+        hi.x = max_d(hi.x, p[i].x); hi.y = max_d(hi.y, p[i].y); hi.z = max_d(hi.z, p[i].z);
     }
     return ut__far_origin(ut_v3d(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z)),
                           fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
