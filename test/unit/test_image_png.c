@@ -1,7 +1,7 @@
 /* test/unit/test_image_png.c: PNG files: write + read round trips (8-bit exact at every
- * deflate level, 16-bit within 1/65535, the sRGB curve), reader inputs made independently by libpng called
- * directly (bit depths, colour types, interlace), malformed files and a huge chunk under a
- * capped allocator.  Prints "SKIP: ..." and skips when PNG is not built in. */
+ * deflate level, 16-bit within 1/65535, the sRGB curve), reader inputs made independently by
+ * libpng called directly (bit depths, colour types, interlace), malformed files and a huge
+ * chunk under a capped allocator.  Prints "SKIP: ..." and skips when PNG is not built in. */
 #define _POSIX_C_SOURCE 200809L
 #include "helpers.h"
 #include <dirent.h>
