@@ -65,6 +65,10 @@ bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n);
 /* An integer in [lo, hi]. */
 ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
                        const char *what);
+/* The in-place number paths of the lexer on [s, end): Clinger's fast path or Eisel-Lemire,
+ * strtod's value to the bit; returns where the number stops, or NULL where neither decides
+ * (then the callers copy the token for strtod). */
+const char *ut__scan_decimal(const char *s, const char *end, double *out);
 /* Parse a whole token as a finite double (no lexer); false if not a number. */
 bool ut__parse_double(const char *s, double *out);
 /* Record "NAME:LINE: msg" (printf format) as st. */

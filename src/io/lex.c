@@ -1,9 +1,11 @@
 /* src/io/lex.c: the bounded lexer behind every text reader, and whole-file loading.
- * It never reads past lx->end; numbers are read in place by Clinger's fast path where it
- * decides them exactly, else copied into a small NUL-terminated buffer for strtod, so input
- * need not be terminated and every number equals strtod's. */
+ * It never reads past lx->end; numbers are read in place by Clinger's fast path or the
+ * Eisel-Lemire algorithm where they decide them exactly, else copied into a small
+ * NUL-terminated buffer for strtod, so input need not be terminated and every number equals
+ * strtod's. */
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
+#include "pow5.h"
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -198,12 +200,75 @@ ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, con
     return UT_OK;
 }
 
-/* Clinger's fast path, read in place from [s, end): a decimal with at most 19 significant
- * digits whose value m fits in 2^53 and whose power of ten |e| <= 22 is m * 10^e or m / 10^-e
- * in one correctly rounded operation (both operands exact), so the result equals strtod's.
- * Returns where the number's characters stop, or NULL when this path cannot decide (more
- * digits, a larger exponent, a malformed number): the callers then take strtod's path. */
-static const char *scan_decimal(const char *s, const char *end, double *out)
+/* The 128-bit product a b: returns the high word, *lo the low one (32-bit pieces, the same
+ * in every build). */
+static uint64_t mul_128(uint64_t a, uint64_t b, uint64_t *lo)
+{
+    uint64_t a0 = a & 0xffffffffu, a1 = a >> 32, b0 = b & 0xffffffffu, b1 = b >> 32;
+    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+    *lo = (mid << 32) | (p00 & 0xffffffffu);
+    return p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+}
+
+/* Eisel-Lemire (Lemire, "Number Parsing at a Gigabyte per Second", 2021, section 5, as
+ * fast_float computes it): w 10^q for an exact w != 0 of at most 19 digits, correctly
+ * rounded to a normal double from w times the 128-bit truncated 5^q (src/io/pow5.h).  False
+ * where the truncated product cannot decide, and for results that would be subnormal, zero
+ * or infinite: strtod takes those. */
+static bool eisel_lemire(uint64_t w, int q, double *out)
+{
+    uint64_t hi, lo, mant, bits;
+    int64_t power2, t;
+    int lz = 0, upper, shift;
+    size_t idx;
+    if (w == 0 || q < UT__POW5_MIN || q > UT__POW5_MAX)
+        return false;
+    while (!(w >> 63)) {
+        w <<= 1;
+        lz++;
+    }
+    idx = 2 * (size_t)(q - UT__POW5_MIN);
+    hi = mul_128(w, ut__pow5_128[idx], &lo);
+    if ((hi & 0x1ff) == 0x1ff) {           /* the low word may carry into the 55 bits kept */
+        uint64_t lo2, h2 = mul_128(w, ut__pow5_128[idx + 1], &lo2);
+        lo += h2;
+        if (h2 > lo)
+            hi++;
+    }
+    if (lo == UINT64_MAX && (q < -27 || q > 55))
+        return false;                      /* the paper's undecided case */
+    upper = (int)(hi >> 63);
+    shift = upper + 64 - 52 - 3;
+    mant = hi >> shift;
+    t = (152170 + 65536) * (int64_t)q;     /* floor(q log2(10)) + 63, exactly for |q| < 10^4 */
+    t = t >= 0 ? t / 65536 : -((-t + 65535) / 65536);
+    power2 = t + 63 + upper - lz + 1023;
+    if (power2 <= 0)
+        return false;
+    if (lo <= 1 && q >= -4 && q <= 23 && (mant & 3) == 1 && (mant << shift) == hi)
+        mant &= ~(uint64_t)1;              /* exactly halfway: to even */
+    mant += mant & 1;
+    mant >>= 1;
+    if (mant >= (uint64_t)2 << 52) {
+        mant = (uint64_t)1 << 52;
+        power2++;
+    }
+    mant &= ~((uint64_t)1 << 52);
+    if (power2 >= 0x7ff)
+        return false;
+    bits = mant | (uint64_t)power2 << 52;
+    memcpy(out, &bits, sizeof bits);
+    return true;
+}
+
+/* Decimals read in place from [s, end): at most 19 significant digits m and a power of ten
+ * e.  Clinger's fast path where m fits in 2^53 and |e| <= 22 (m * 10^e or m / 10^-e in one
+ * correctly rounded operation of exact operands), else Eisel-Lemire: both equal strtod's.
+ * Returns where the number's characters stop, or NULL when neither path decides (more
+ * digits, subnormal or out-of-range results, a malformed number): the callers then take
+ * strtod's path. */
+const char *ut__scan_decimal(const char *s, const char *end, double *out)
 {
     static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
                                     1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
@@ -248,9 +313,12 @@ static const char *scan_decimal(const char *s, const char *end, double *out)
         e = es * ev;
     }
     e -= frac;
-    if (m > ((uint64_t)1 << 53) || e < -22 || e > 22)
-        return NULL;
-    *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+    if (m > ((uint64_t)1 << 53) || e < -22 || e > 22) {
+        if (!eisel_lemire(m, e, out))
+            return NULL;
+    } else {
+        *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+    }
     if (neg)
         *out = -*out;
     return s;
@@ -260,7 +328,7 @@ static bool fast_decimal(const char *s, double *out)
 {
     const char *end = s + strlen(s);
     double v;
-    if (scan_decimal(s, end, &v) != end)
+    if (ut__scan_decimal(s, end, &v) != end)
         return false;
     *out = v;
     return true;
@@ -273,7 +341,7 @@ static bool fast_decimal(const char *s, double *out)
 static bool lex_fast_number(ut__lex *lx, double *out)
 {
     double v;
-    const char *q = scan_decimal(lx->p, lx->end, &v);
+    const char *q = ut__scan_decimal(lx->p, lx->end, &v);
     if (!q || q - lx->p >= NUM_CAP ||
         (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
         return false;

@@ -1,10 +1,12 @@
-/* test/unit/test_io_numbers.c: the readers' number parser.  Its fast path (Clinger) must
- * give bit-identical results to the C library's strtod on every decimal it accepts, whether
- * it reads a NUL-terminated token or in place from the lexer's unterminated buffer (halfway
- * cases, subnormals, 17+ digit mantissas and exponents beyond 10^22 included: those go to
- * strtod); it must reject NaN, Inf, hex, overflow and junk. */
+/* test/unit/test_io_numbers.c: the readers' number parser.  Its fast paths (Clinger,
+ * Eisel-Lemire) must give bit-identical results to the C library's strtod on every decimal
+ * they accept, whether it is a NUL-terminated token or read in place from the lexer's
+ * unterminated buffer (halfway cases, subnormals and 20+ digit mantissas, which go to
+ * strtod, 17-19 digit mantissas and exponents beyond 10^22, which Eisel-Lemire decides); it
+ * must reject NaN, Inf, hex, overflow and junk. */
 #include "helpers.h"
 #include "io/io.h"
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,6 +84,57 @@ static void test_hard_cases(void **state)
     }
 }
 
+/* Eisel-Lemire on its own: the shortest round-trip decimals (%.17g) and shorter ones (%.Ne,
+ * N = 1..18) of random normal doubles over the whole exponent range, and integers exactly
+ * halfway between neighbouring doubles in [2^53, 2^56) (ties to even), decided in place
+ * (not left to strtod) and equal to strtod to the bit. */
+static void test_eisel_lemire(void **state)
+{
+    unsigned long long st = 12345;
+    char buf[64];
+    int i, bad = 0, undecided = 0, n = 0;
+    (void)state;
+    for (i = 0; i < 200000; i++) {
+        uint64_t bits;
+        double d, v = 0, want;
+        const char *q;
+        st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+        bits = (st >> 1) & ~(1ULL << 63);
+        memcpy(&d, &bits, sizeof d);
+        if (!isfinite(d) || d < 2.3e-308)
+            continue;                      /* subnormals and their neighbours: strtod's */
+        if (i % 2)
+            snprintf(buf, sizeof buf, "%.17g", d);
+        else
+            snprintf(buf, sizeof buf, "%.*e", 1 + (int)(st >> 58) % 18, d);
+        want = strtod(buf, NULL);
+        q = ut__scan_decimal(buf, buf + strlen(buf), &v);
+        n++;
+        if (!q)
+            undecided++;
+        else if (*q || memcmp(&v, &want, sizeof v) != 0) {
+            if (bad++ < 5)
+                print_error("'%s': got %.17g, strtod %.17g\n", buf, v, want);
+        }
+    }
+    for (i = 0; i < 30000; i++) {          /* 2^(53+k) + 2^k (2j + 1): a tie at spacing 2^(k+1) */
+        int k = i % 3;
+        unsigned long long m = (1ULL << (53 + k)) + (1ULL << k) * (2ULL * (unsigned)i + 1);
+        double v = 0, want;
+        const char *q;
+        snprintf(buf, sizeof buf, "%llu", m);
+        want = strtod(buf, NULL);
+        q = ut__scan_decimal(buf, buf + strlen(buf), &v);
+        if (!q || *q || memcmp(&v, &want, sizeof v) != 0) {
+            if (bad++ < 10)
+                print_error("tie '%s': got %.17g, strtod %.17g\n", buf, v, want);
+        }
+    }
+    print_message("eisel-lemire: %d of %d random decimals left to strtod\n", undecided, n);
+    assert_int_equal(bad, 0);
+    assert_true(undecided * 1000 < n);
+}
+
 /* The lexer's in-place path: three numbers per line in a buffer of exactly its bytes (no
  * NUL after the last digit: under ASan a read past it fails), separated by blanks, tabs, a
  * comment or \r\n, each equal to strtod of the token. */
@@ -143,6 +196,7 @@ int main(void)
         cmocka_unit_test(test_matches_strtod),
         cmocka_unit_test(test_rejects),
         cmocka_unit_test(test_hard_cases),
+        cmocka_unit_test(test_eisel_lemire),
         cmocka_unit_test(test_lexer_in_place),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
