@@ -3,7 +3,8 @@
  * rendered by the real CLI as a child process (fork, exec, wait: start-up, dynamic linking
  * and exit included), Gouraud at 1024 x 1024 and one thread, into PNG, PPM and RGBx, at
  * least 5 times each.  Rows: the phases its --stats line reports (parse, setup, render,
- * write) and the whole process by the wall clock, medians with min and max; then the
+ * write), the whole process by the wall clock and its CPU time (user + system: what a
+ * loaded machine does not inflate by time slicing), medians with min and max; then the
  * physical limits beside them (the OBJ read from the page cache, memcpy of 64 MiB and of
  * one 1024^2 RGBA8 image) and the targets: the PNG process in at most 100 ms, the whole
  * process at most 2x the raster time (setup + render: the drawing itself), the OBJ parsed at
@@ -14,6 +15,7 @@
 #include <fcntl.h>
 #include <stdbool.h>
 #include <stddef.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,7 +23,17 @@
 #define REPS_MAX 64
 #define TESS 40                      /* 32 patches x 40 x 40 x 2 = 102,400 (102,080 kept) */
 
-typedef struct phases { double parse, setup, render, write, wall; } phases;
+typedef struct phases { double parse, setup, render, write, wall, cpu; } phases;
+
+/* User + system time of the waited-for children so far, ms. */
+static double children_cpu_ms(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_CHILDREN, &ru) != 0)
+        return 0;
+    return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
+           (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+}
 
 /* Run argv (argv[0] the program) with stdout into out_path and stderr to /dev/null; the
  * wall time from fork to its exit, or < 0 when it cannot run or exits non-zero. */
@@ -86,7 +98,9 @@ static bool time_process(const char *cli, const char *obj, const char *out, cons
     char text[4096];
     int r;
     for (r = 0; r < reps; r++) {
+        double c0 = children_cpu_ms();
         p[r].wall = run_child(argv, log);
+        p[r].cpu = children_cpu_ms() - c0;
         if (p[r].wall < 0 || !read_text(log, text, sizeof text))
             return false;
         p[r].parse = json_num(text, "parse_ms");
@@ -155,12 +169,13 @@ static void cli_path(const char *argv0, char *out, size_t cap)
 
 static void phase_rows(bench_ctx *b, const char *fmt, const phases *p, int n)
 {
-    static const char *const names[] = { "parse", "setup", "render", "write", "whole process" };
+    static const char *const names[] = { "parse", "setup", "render", "write", "whole process",
+                                         "whole process, CPU time" };
     static const size_t fields[] = { offsetof(phases, parse), offsetof(phases, setup),
                                      offsetof(phases, render), offsetof(phases, write),
-                                     offsetof(phases, wall) };
+                                     offsetof(phases, wall), offsetof(phases, cpu) };
     int k;
-    for (k = 0; k < 5; k++) {
+    for (k = 0; k < 6; k++) {
         char row[80];
         snprintf(row, sizeof row, "%s: %s", fmt, names[k]);
         bench_row(b, "process", row, stats_of(p, n, fields[k]), 0, "-", -1, NULL);
@@ -177,7 +192,7 @@ int main(int argc, char **argv)
     phases p[REPS_MAX];
     struct stat sb;
     bench_result png_wall = { 0, 0, 0 }, png_raster = { 0, 0, 0 }, rd, mc;
-    double png_parse = 0;
+    double png_parse = 0, png_cpu = 0;
     int reps, k;
     bool ok = true;
     bench_init(&b, argc, argv);
@@ -214,6 +229,7 @@ int main(int argc, char **argv)
             int r;
             png_wall = stats_of(p, reps, offsetof(phases, wall));
             png_parse = stats_of(p, reps, offsetof(phases, parse)).median;
+            png_cpu = stats_of(p, reps, offsetof(phases, cpu)).median;
             for (r = 0; r < reps; r++)
                 t[r] = p[r].setup + p[r].render;
             png_raster = bench_stats(t, reps);
@@ -236,8 +252,8 @@ int main(int argc, char **argv)
         printf("target: whole process, PNG: not measured (no PNG)\n");
         return 0;
     }
-    printf("target: whole process, PNG, at most 100 ms: %s (median %.1f ms)\n",
-           png_wall.median <= 100 ? "MET" : "NOT MET", png_wall.median);
+    printf("target: whole process, PNG, at most 100 ms: %s (median %.1f ms; CPU time %.1f "
+           "ms)\n", png_wall.median <= 100 ? "MET" : "NOT MET", png_wall.median, png_cpu);
     printf("target: whole process at most 2x the raster time (setup + render, median %.1f ms): "
            "%s (%.2fx)\n", png_raster.median,
            png_wall.median <= 2 * png_raster.median ? "MET" : "NOT MET",
