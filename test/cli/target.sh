@@ -18,6 +18,8 @@ for c in "demo.utah --mode wire" "demo.utah --mode hidden --depth-cue" "demo.uta
          "demo.utah --mode flat --region 5,4,30,20"; do
   exts=ppm
   case "$c" in *"mode gouraud" | *"mode phong") exts="ppm rgbx png" ;; esac
+  # spot.utah's texture is a PNG
+  case "$c" in spot.utah*) has_feature png || continue ;; esac
   for ext in $exts; do
     [ "$ext" = png ] && ! has_feature png && continue
     base=$T/$(echo "$c" | tr ' .:,-' '_____')
