@@ -67,11 +67,19 @@ double now_ms(void);
 int    usage_error(const char *cmd, const char *fmt, const char *arg);
 bool   parse_int(const char *s, long lo, long hi, int *out);
 bool   parse_num(const char *s, double *out);
+bool   parse_list(const char *s, double *v, int n);       /* "a,b,c": exactly n numbers */
+bool   parse_xf(const char *flag, const char *v, ut_mat4d *m);  /* --rotate/--translate/... */
+bool   parse_range(const char *v, int *lo_out, int *hi_out);    /* LO:HI, 0 <= LO < HI <= 255 */
+bool   parse_size(const char *s, size_t *out);                  /* 512M, 2G, none */
 int    exit_for(ut_status st);
 int    fail(ut_context *ctx, ut_status st);   /* the context's error on stderr, the exit code */
 int    check_target(const char *out, bool force);
 bool   is_svg(const char *path);
 int    check_output(const char *cmd, const char *out, bool force);
+/* The pixel format render draws into: --target, else RGBA8 when OUT is stored in 8 bits
+ * without gamma or alpha (PNG without --png16, PPM, RGBx; no --srgb, no --alpha, no 5-/6-bit
+ * --fb, no --range: then a render into RGBA8 gives the same bytes), else RGBAF32. */
+ut_pixel_format cli_target(const cli *c);
 /* tools/cli_scene.c */
 /* The command line's changes to a loaded scene (--crease, then the transforms); 0 or an
  * exit code (the scene is freed then). */

@@ -2,7 +2,8 @@
  * the library, maps statuses to exit codes: 0 ok, 1 bad input or failed check, 2 bad usage,
  * 3 missing feature or not built yet.  This file: usage, flags, the environment, main; the
  * commands: cli_scene.c (info, a frame of render, mesh, diff), cli_batch.c (render's frames,
- * regions and make rules; stitch) and cli_tools.c (hw, bench). */
+ * regions and make rules; stitch), cli_radiosity.c (solve), cli_tools.c (hw, bench) and
+ * cli_parse.c (option values). */
 #include "cli.h"
 #include <ctype.h>
 #include <errno.h>
@@ -67,11 +68,13 @@ static const char options_text[] =
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
+    "  --png-level N        PNG deflate level 0..9 (default 2: fast; 9: smallest)\n"
     "  --force              replace an existing OUT that is not writable (read-only)\n"
     "  --alpha              coverage in alpha over a transparent background (PNG: RGBA,\n"
     "                       straight alpha; EXR: premultiplied)\n"
-    "  --target rgbaf32|rgba8   the pixels ut_render draws into (default rgbaf32: floats,\n"
-    "                       then the file's encoding; rgba8: 8-bit, as 8-bit outputs store)\n"
+    "  --target rgbaf32|rgba8   the pixels ut_render draws into (default: rgba8 for 8-bit\n"
+    "                       PNG, PPM and RGBx without --srgb, --alpha, --range or a 16-bit\n"
+    "                       --fb, else rgbaf32)\n"
     "  --frames A-B[/STEP]  render frames A, A+STEP .. B in one process; -o holds %d or\n"
     "                       %04d for the frame number; clock runs 0..1 from A to B\n"
     "  --frame N[-M]        only frame N (to M) of the --frames range (its clock)\n"
@@ -174,104 +177,6 @@ int usage_error(const char *cmd, const char *fmt, const char *arg)
     return EXIT_USAGE;
 }
 
-bool parse_int(const char *s, long lo, long hi, int *out)
-{
-    char *e;
-    long v;
-    if (!s || !*s)
-        return false;
-    errno = 0;
-    v = strtol(s, &e, 10);
-    if (*e || errno || v < lo || v > hi)
-        return false;
-    *out = (int)v;
-    return true;
-}
-
-bool parse_num(const char *s, double *out)
-{
-    char *e;
-    double v;
-    if (!s || !*s)
-        return false;
-    errno = 0;
-    v = strtod(s, &e);
-    if (*e || errno || !isfinite(v))
-        return false;
-    *out = v;
-    return true;
-}
-
-/* "a,b,c" (n numbers separated by commas) */
-static bool parse_list(const char *s, double *v, int n)
-{
-    char buf[256], *tok, *save = NULL;
-    int i = 0;
-    if (!s || strlen(s) >= sizeof buf)
-        return false;
-    strcpy(buf, s);
-    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (i >= n || !parse_num(tok, &v[i]))
-            return false;
-        i++;
-    }
-    return i == n;
-}
-
-/* One transform flag into m: --rotate x:DEG | AX,AY,AZ:DEG, --translate X,Y,Z,
- * --scale S | X,Y,Z, --shear XY,XZ,YX,YZ,ZX,ZY. */
-static bool parse_xf(const char *flag, const char *v, ut_mat4d *m)
-{
-    double a[6];
-    if (!v)
-        return false;
-    if (!strcmp(flag, "--translate")) {
-        if (!parse_list(v, a, 3))
-            return false;
-        *m = ut_m4d_translate(a[0], a[1], a[2]);
-    } else if (!strcmp(flag, "--scale")) {
-        if (parse_list(v, a, 1))
-            a[1] = a[2] = a[0];
-        else if (!parse_list(v, a, 3))
-            return false;
-        *m = ut_m4d_scale(a[0], a[1], a[2]);
-    } else if (!strcmp(flag, "--shear")) {
-        if (!parse_list(v, a, 6))
-            return false;
-        *m = ut_m4d_shear(a[0], a[1], a[2], a[3], a[4], a[5]);
-    } else {
-        const char *colon = strrchr(v, ':');
-        char axis[200];
-        double deg;
-        if (!colon || (size_t)(colon - v) >= sizeof axis || !parse_num(colon + 1, &deg))
-            return false;
-        memcpy(axis, v, (size_t)(colon - v));
-        axis[colon - v] = '\0';
-        if (!strcmp(axis, "x")) *m = ut_m4d_rotate_x(deg);
-        else if (!strcmp(axis, "y")) *m = ut_m4d_rotate_y(deg);
-        else if (!strcmp(axis, "z")) *m = ut_m4d_rotate_z(deg);
-        else if (parse_list(axis, a, 3) && (a[0] != 0 || a[1] != 0 || a[2] != 0))
-            *m = ut_m4d_rotate_axis(ut_v3d(a[0], a[1], a[2]), deg);
-        else
-            return false;
-    }
-    return true;
-}
-
-/* --range LO:HI, 0 <= LO < HI <= 255 */
-static bool parse_range(const char *v, int *lo_out, int *hi_out)
-{
-    char *end = NULL;
-    long lo = v ? strtol(v, &end, 10) : -1, hi = -1;
-    if (end && *end == ':')
-        hi = strtol(end + 1, &end, 10);
-    if (!end || *end || lo < 0 || lo >= hi || hi > 255)
-        return false;
-    *lo_out = (int)lo;
-    *hi_out = (int)hi;
-    return true;
-}
-
 /* The options that take a value (as the next word, "--opt=value" or "-W640"). */
 static const char *const value_opts[] = {
     "-o", "-W", "-H", "--mode", "--visibility", "--view", "--path", "--filter", "--fb", "--hw",
@@ -279,10 +184,9 @@ static const char *const value_opts[] = {
     "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
-    "--range", "--aa", "--lines", "--volume", "--interp", "--step", "--iso", "--transfer",
-    "--mc",
-    "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res", "--samples",
-    "--adapt", "--adapt-levels", "--max-iterations", "--exposure"
+    "--range", "--aa", "--png-level", "--lines", "--volume", "--interp", "--step", "--iso",
+    "--transfer", "--mc", "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res",
+    "--samples", "--adapt", "--adapt-levels", "--max-iterations", "--exposure"
 };
 
 static bool takes_value(const char *opt, size_t len)
@@ -384,37 +288,6 @@ static bool flag_opt(cli *c, const char *a)
 
 /* A memory size: a number with an optional K, M, G or T (powers of 1024; none: bytes),
  * or "none" (no budget).  Zero and sizes under 1 MiB are refused. */
-static bool parse_size(const char *s, size_t *out)
-{
-    double v, unit = 1;
-    char *end;
-    if (!s)
-        return false;
-    if (!strcmp(s, "none")) {
-        *out = (size_t)-1;
-        return true;
-    }
-    v = strtod(s, &end);
-    if (end == s || !(v > 0))
-        return false;
-    switch (*end) {
-    case 'K': case 'k': unit = 1024.0; end++; break;
-    case 'M': case 'm': unit = 1048576.0; end++; break;
-    case 'G': case 'g': unit = 1073741824.0; end++; break;
-    case 'T': case 't': unit = 1099511627776.0; end++; break;
-    default: break;
-    }
-    if (*end == 'i' && unit > 1)
-        end++;
-    if (*end == 'B' || *end == 'b')
-        end++;
-    v *= unit;
-    if (*end || v < 1048576.0 || v >= 18446744073709551615.0)
-        return false;
-    *out = (size_t)v;
-    return true;
-}
-
 /* A transform flag (--rotate, --translate, --scale, --shear) with value v into c->xf. */
 static int xf_opt(cli *c, const char *a, const char *v)
 {
@@ -562,6 +435,10 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --target: '%s' (expected one of: "
                                    "rgbaf32 rgba8)", v ? v : "(none)");
             c->target = !strcmp(v, "rgba8") ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32;
+        } else if (!strcmp(a, "--png-level")) {
+            ok = parse_int(v, 0, 9, &c->w.png_level);
+            if (ok && c->w.png_level == 0)
+                c->w.png_level = UT_PNG_LEVEL_STORE;
         } else if (!strcmp(a, "--range")) {
             ok = parse_range(v, &c->o.fb.range_lo, &c->o.fb.range_hi);
         } else if (volume_opt(c, a, v, &ok, &takes)) {

@@ -65,6 +65,10 @@ bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n);
 /* An integer in [lo, hi]. */
 ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *out,
                        const char *what);
+/* The in-place number paths of the lexer on [s, end): Clinger's fast path or Eisel-Lemire,
+ * strtod's value to the bit; returns where the number stops, or NULL where neither decides
+ * (then the callers copy the token for strtod). */
+const char *ut__scan_decimal(const char *s, const char *end, double *out);
 /* Parse a whole token as a finite double (no lexer); false if not a number. */
 bool ut__parse_double(const char *s, double *out);
 /* Record "NAME:LINE: msg" (printf format) as st. */
@@ -92,6 +96,18 @@ size_t ut__lex_left(const ut__lex *lx);
 /* Read a whole file into memory (NUL-terminated for convenience; *n excludes the NUL).
  * Missing file, a directory, or a read error give UT_ERR_IO with the path and errno text. */
 ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *n);
+/* A file's bytes for a reader: regular files of UT__MAP_MIN_BYTES or more are mapped
+ * (read-only, private: the page cache's pages, neither copied nor zeroed), others and any
+ * file mmap refuses are read by ut__read_file.  The bytes are not NUL-terminated; the same
+ * errors and memory-budget check as ut__read_file.  ut__unmap_file releases either kind. */
+#define UT__MAP_MIN_BYTES (1 << 20)
+typedef struct ut__file_view {
+    const char *data;
+    size_t      n;
+    bool        mapped;
+} ut__file_view;
+ut_status ut__map_file(ut_context *ctx, const char *path, ut__file_view *v);
+void      ut__unmap_file(ut_context *ctx, ut__file_view *v);
 
 /* One file of a load on the include stack: the file that included it, where, and its
  * identity (device and inode), so that an include cycle is found as a cycle. */

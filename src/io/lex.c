@@ -1,15 +1,21 @@
 /* src/io/lex.c: the bounded lexer behind every text reader, and whole-file loading.
- * It never reads past lx->end; numbers are copied into a small NUL-terminated buffer before
- * strtod, so input need not be terminated. */
+ * It never reads past lx->end; numbers are read in place by Clinger's fast path or the
+ * Eisel-Lemire algorithm where they decide them exactly, else copied into a small
+ * NUL-terminated buffer for strtod, so input need not be terminated and every number equals
+ * strtod's. */
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
+#include "pow5.h"
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 void ut__lex_init(ut__lex *lx, ut_context *ctx, const char *name, const char *data, size_t n,
                   char comment)
@@ -194,11 +200,75 @@ ut_status ut__lex_word(ut__lex *lx, bool cross_lines, char *buf, size_t cap, con
     return UT_OK;
 }
 
-/* Clinger's fast path: a decimal with at most 19 significant digits whose value m fits in
- * 2^53 and whose power of ten |e| <= 22 is m * 10^e or m / 10^-e in one correctly rounded
- * operation (both operands exact), so the result equals strtod's.  Anything else (and every
- * malformed token) goes to the strict strtod path below. */
-static bool fast_decimal(const char *s, double *out)
+/* The 128-bit product a b: returns the high word, *lo the low one (32-bit pieces, the same
+ * in every build). */
+static uint64_t mul_128(uint64_t a, uint64_t b, uint64_t *lo)
+{
+    uint64_t a0 = a & 0xffffffffu, a1 = a >> 32, b0 = b & 0xffffffffu, b1 = b >> 32;
+    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+    *lo = (mid << 32) | (p00 & 0xffffffffu);
+    return p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+}
+
+/* Eisel-Lemire (Lemire, "Number Parsing at a Gigabyte per Second", 2021, section 5, as
+ * fast_float computes it): w 10^q for an exact w != 0 of at most 19 digits, correctly
+ * rounded to a normal double from w times the 128-bit truncated 5^q (src/io/pow5.h).  False
+ * where the truncated product cannot decide, and for results that would be subnormal, zero
+ * or infinite: strtod takes those. */
+static bool eisel_lemire(uint64_t w, int q, double *out)
+{
+    uint64_t hi, lo, mant, bits;
+    int64_t power2, t;
+    int lz = 0, upper, shift;
+    size_t idx;
+    if (w == 0 || q < UT__POW5_MIN || q > UT__POW5_MAX)
+        return false;
+    while (!(w >> 63)) {
+        w <<= 1;
+        lz++;
+    }
+    idx = 2 * (size_t)(q - UT__POW5_MIN);
+    hi = mul_128(w, ut__pow5_128[idx], &lo);
+    if ((hi & 0x1ff) == 0x1ff) {           /* the low word may carry into the 55 bits kept */
+        uint64_t lo2, h2 = mul_128(w, ut__pow5_128[idx + 1], &lo2);
+        lo += h2;
+        if (h2 > lo)
+            hi++;
+    }
+    if (lo == UINT64_MAX && (q < -27 || q > 55))
+        return false;                      /* the paper's undecided case */
+    upper = (int)(hi >> 63);
+    shift = upper + 64 - 52 - 3;
+    mant = hi >> shift;
+    t = (152170 + 65536) * (int64_t)q;     /* floor(q log2(10)) + 63, exactly for |q| < 10^4 */
+    t = t >= 0 ? t / 65536 : -((-t + 65535) / 65536);
+    power2 = t + 63 + upper - lz + 1023;
+    if (power2 <= 0)
+        return false;
+    if (lo <= 1 && q >= -4 && q <= 23 && (mant & 3) == 1 && (mant << shift) == hi)
+        mant &= ~(uint64_t)1;              /* exactly halfway: to even */
+    mant += mant & 1;
+    mant >>= 1;
+    if (mant >= (uint64_t)2 << 52) {
+        mant = (uint64_t)1 << 52;
+        power2++;
+    }
+    mant &= ~((uint64_t)1 << 52);
+    if (power2 >= 0x7ff)
+        return false;
+    bits = mant | (uint64_t)power2 << 52;
+    memcpy(out, &bits, sizeof bits);
+    return true;
+}
+
+/* Decimals read in place from [s, end): at most 19 significant digits m and a power of ten
+ * e.  Clinger's fast path where m fits in 2^53 and |e| <= 22 (m * 10^e or m / 10^-e in one
+ * correctly rounded operation of exact operands), else Eisel-Lemire: both equal strtod's.
+ * Returns where the number's characters stop, or NULL when neither path decides (more
+ * digits, subnormal or out-of-range results, a malformed number): the callers then take
+ * strtod's path. */
+const char *ut__scan_decimal(const char *s, const char *end, double *out)
 {
     static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
                                     1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
@@ -206,9 +276,9 @@ static bool fast_decimal(const char *s, double *out)
     uint64_t m = 0;
     int digits = 0, frac = 0, e = 0;
     bool neg = false, dot = false, any = false;
-    if (*s == '-' || *s == '+')
+    if (s < end && (*s == '-' || *s == '+'))
         neg = *s++ == '-';
-    for (;; s++) {
+    for (; s < end; s++) {
         if (*s >= '0' && *s <= '9') {
             any = true;
             if (m == 0 && *s == '0') {
@@ -217,7 +287,7 @@ static bool fast_decimal(const char *s, double *out)
                 continue;             /* leading zeros are not significant */
             }
             if (++digits > 19)
-                return false;
+                return NULL;
             m = m * 10 + (uint64_t)(*s - '0');
             if (dot)
                 frac++;
@@ -228,28 +298,55 @@ static bool fast_decimal(const char *s, double *out)
         }
     }
     if (!any)
-        return false;
-    if (*s == 'e' || *s == 'E') {
+        return NULL;
+    if (s < end && (*s == 'e' || *s == 'E')) {
         int es = 1, ev = 0, nd = 0;
         s++;
-        if (*s == '-' || *s == '+')
+        if (s < end && (*s == '-' || *s == '+'))
             es = *s++ == '-' ? -1 : 1;
-        while (*s >= '0' && *s <= '9' && nd < 4) {
+        while (s < end && *s >= '0' && *s <= '9' && nd < 4) {
             ev = ev * 10 + (*s++ - '0');
             nd++;
         }
-        if (nd == 0 || (*s >= '0' && *s <= '9'))
-            return false;
+        if (nd == 0 || (s < end && *s >= '0' && *s <= '9'))
+            return NULL;
         e = es * ev;
     }
-    if (*s)
-        return false;
     e -= frac;
-    if (m > ((uint64_t)1 << 53) || e < -22 || e > 22)
-        return false;
-    *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+    if (m > ((uint64_t)1 << 53) || e < -22 || e > 22) {
+        if (!eisel_lemire(m, e, out))
+            return NULL;
+    } else {
+        *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+    }
     if (neg)
         *out = -*out;
+    return s;
+}
+
+static bool fast_decimal(const char *s, double *out)
+{
+    const char *end = s + strlen(s);
+    double v;
+    if (ut__scan_decimal(s, end, &v) != end)
+        return false;
+    *out = v;
+    return true;
+}
+
+/* A number read in place at the cursor by scan_decimal, ending where a token ends (a blank,
+ * the line's end, a comment or the input's end), shorter than NUM_CAP as the copying path
+ * requires: the cursor moves past it.  False leaves the cursor where it was. */
+#define NUM_CAP 80
+static bool lex_fast_number(ut__lex *lx, double *out)
+{
+    double v;
+    const char *q = ut__scan_decimal(lx->p, lx->end, &v);
+    if (!q || q - lx->p >= NUM_CAP ||
+        (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
+        return false;
+    lx->p = q;
+    *out = v;
     return true;
 }
 
@@ -297,11 +394,13 @@ static bool looks_like_expr(const char *s, size_t n)
 
 ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char *what)
 {
-    char buf[80], shown[64];
+    char buf[NUM_CAP], shown[64];
     size_t n;
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
         return fail_end(lx, what);
+    if (lex_fast_number(lx, out))
+        return UT_OK;
     n = token_len_in(lx, lx->vars != NULL);
     if (n < sizeof buf) {
         memcpy(buf, lx->p, n);
@@ -324,13 +423,18 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
 bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
 {
     ut__lex save = *lx;
-    char buf[80];
+    char buf[NUM_CAP];
     int i;
     for (i = 0; i < n; i++) {
         size_t len;
         ut__lex_skip(lx, i == 0 && cross_first);
         if (lx->p >= lx->end || *lx->p == '\n')
             break;
+        if (lex_fast_number(lx, &v[i])) {
+            if (fabs(v[i]) > 3.0e38)
+                break;
+            continue;
+        }
         len = token_len(lx);
         if (len >= sizeof buf)
             break;
@@ -451,6 +555,51 @@ ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *
     *data = buf;
     *n = len;
     return UT_OK;
+}
+
+ut_status ut__map_file(ut_context *ctx, const char *path, ut__file_view *v)
+{
+    struct stat sb;
+    int fd;
+    void *p;
+    memset(v, 0, sizeof *v);
+    /* stat first: opening a FIFO would block; O_NONBLOCK for one that appears meanwhile */
+    fd = stat(path, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size >= UT__MAP_MIN_BYTES
+         ? open(path, O_RDONLY | O_NONBLOCK) : -1;
+    if (fd >= 0 && fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) &&
+        sb.st_size >= UT__MAP_MIN_BYTES && (double)sb.st_size < (double)((size_t)-1 / 2)) {
+        char what[300];
+        snprintf(what, sizeof what, "%s: reading the file", path);
+        if (ut__mem_check(ctx, (double)sb.st_size + 65537.0, what) != UT_OK) {
+            close(fd);
+            return UT_ERR_NOMEM;
+        }
+        p = mmap(NULL, (size_t)sb.st_size, PROT_READ, MAP_PRIVATE, fd, 0);
+        close(fd);
+        if (p != MAP_FAILED) {
+            v->data = p;
+            v->n = (size_t)sb.st_size;
+            v->mapped = true;
+            return UT_OK;
+        }
+    } else if (fd >= 0) {
+        close(fd);
+    }
+    {
+        char *buf;
+        ut_status st = ut__read_file(ctx, path, &buf, &v->n);
+        v->data = buf;
+        return st;
+    }
+}
+
+void ut__unmap_file(ut_context *ctx, ut__file_view *v)
+{
+    if (v->mapped)
+        munmap((void *)(uintptr_t)v->data, v->n);
+    else
+        ut__free(ctx, (void *)(uintptr_t)v->data);
+    memset(v, 0, sizeof *v);
 }
 
 ut_status ut__lex_count(ut__lex *lx, long *out, const char *what)
