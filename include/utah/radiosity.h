@@ -83,13 +83,14 @@ size_t    ut_radiosity_elements(const ut_radiosity *rad);
 bool      ut_radiosity_element(const ut_radiosity *rad, size_t i, ut_vec3d *b, double *area,
                                size_t *patch);
 
-/* A new scene to draw the solution with: the element mesh with vertex colours scale * B
- * (the unlit raster mode interpolates them, no lighting), and sc's camera, object view,
+/* A new scene to draw the solution with: the element mesh with vertex colours
+ * scale * B / pi, the radiance of the Lambertian surfaces (the unlit raster mode interpolates
+ * them, no lighting), and sc's camera, object view,
  * background and size.  scale: finite, >= 0. */
 ut_status ut_radiosity_scene(const ut_radiosity *rad, const ut_scene *sc, double scale,
                              ut_scene **out);
 /* Write the solution as a .utah scene (sc's size, background, views and one "mesh" statement
- * of the elements with their vertex radiosities; docs/formats.md), atomically (opts: the
+ * of the elements with their vertex radiances B / pi; docs/formats.md), atomically (opts: the
  * output-file fields, as ut_mesh_write_obj_opts; may be NULL).  `utah render` draws it in
  * the unlit mode without solving. */
 ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const char *path,

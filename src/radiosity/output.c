@@ -46,10 +46,10 @@ ut_status ut_radiosity_scene(const ut_radiosity *rad, const ut_scene *sc, double
         st = ut__nomem(ctx, "the solution's vertex colours");
         goto done;
     }
-    for (i = 0; i < m->n_positions; i++) {
-        col[i].x = (float)(rgb[i].x * scale);
-        col[i].y = (float)(rgb[i].y * scale);
-        col[i].z = (float)(rgb[i].z * scale);
+    for (i = 0; i < m->n_positions; i++) {     /* radiance L = B / pi of a Lambertian */
+        col[i].x = (float)(rgb[i].x * (scale / UT__RAD_PI));
+        col[i].y = (float)(rgb[i].y * (scale / UT__RAD_PI));
+        col[i].z = (float)(rgb[i].z * (scale / UT__RAD_PI));
     }
     ut_mesh_get(m, &d);
     d.colors = col;
@@ -92,7 +92,7 @@ ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const 
     if ((st = ut__out_open(ctx, path, opts, &of)) != UT_OK)
         return st;
     fprintf(of.fp, "# utah radiosity solution: %lu patches, %lu elements; vertex colours are "
-            "radiosities\n", (unsigned long)rad->n_patches, (unsigned long)rad->n_el);
+            "radiances (B / pi)\n", (unsigned long)rad->n_patches, (unsigned long)rad->n_el);
     if (sc->width > 0)
         fprintf(of.fp, "size %d %d\n", sc->width, sc->height);
     if (sc->has_background)
@@ -115,7 +115,8 @@ ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const 
             (unsigned long)nt);
     for (i = 0; i < rad->n_vtx; i++) {
         ut_vec3f p = ut_v3f_from_d(rad->vtx[i].p), c = rad->vrgb[i];
-        fprintf(of.fp, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p.x, p.y, p.z, c.x, c.y, c.z);
+        fprintf(of.fp, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p.x, p.y, p.z, (float)(c.x / UT__RAD_PI),
+                (float)(c.y / UT__RAD_PI), (float)(c.z / UT__RAD_PI));
     }
     for (i = 0; i < rad->n_el; i++) {
         const ut__rel *e = &rad->el[i];

@@ -120,7 +120,8 @@ static void test_vertices_and_t_junctions(void **state)
 }
 
 /* --mode radiosity of a closed box whose walls all emit 0.1 with rho 0.5 (viewed from
- * inside): every pixel is E / (1 - rho) = 0.2 (analytic form factors sum to 1). */
+ * inside): every pixel is the radiance B / pi with B = E / (1 - rho) = 0.2 (analytic form
+ * factors sum to 1). */
 static void test_render_uniform_box(void **state)
 {
     static const char box[] =
@@ -148,9 +149,9 @@ static void test_render_uniform_box(void **state)
             float rgba[4];
             ut_image_get(img, x, y, rgba);
             for (k = 0; k < 3; k++)
-                worst = fmax(worst, fabs(rgba[k] - 0.2));
+                worst = fmax(worst, fabs(rgba[k] - 0.2 / 3.14159265358979323846));
         }
-    print_message("uniform box: %zu elements, worst |pixel - 0.2| %.2e\n",
+    print_message("uniform box: %zu elements, worst |pixel - 0.2 / pi| %.2e\n",
                   rs.radiosity.elements, worst);
     assert_true(rs.radiosity.elements == 24 && rs.radiosity.converged);
     assert_true(worst < 1e-6);
