@@ -58,8 +58,9 @@ typedef struct ut_material {
     float    shine;          /* specular exponent n */
     float    transmit;       /* transmittance T (NFF), 0 = opaque */
     float    ior;            /* index of refraction */
+    ut_vec3f emit;           /* radiant exitance of the surface (radiosity), linear, >= 0 */
 } ut_material;
-/* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1. */
+/* color 0.8 grey, ka 0.1, kd 0.9, ks 0, shine 32, transmit 0, ior 1, emit 0. */
 ut_material ut_material_default(void);
 
 typedef enum ut_light_kind { UT_LIGHT_KIND_POINT = 0, UT_LIGHT_KIND_DIRECTIONAL } ut_light_kind;

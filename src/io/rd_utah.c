@@ -283,6 +283,22 @@ static ut_status st_light(utah_reader *r)
     return UT_OK;
 }
 
+/* `reflectance R G B`: the radiosity reflectance rho = kd * color, each in [0, 1) (rho = 1
+ * reflects everything and no solve converges); sets color = RGB and kd = 1. */
+static ut_status reflectance(ut__lex *lx, ut_material *m)
+{
+    ut_vec3d v;
+    ut_status st = vec3(lx, &v, "the reflectance (3 numbers)");
+    if (st != UT_OK)
+        return st;
+    if (!(v.x >= 0 && v.x < 1 && v.y >= 0 && v.y < 1 && v.z >= 0 && v.z < 1))
+        return ut__lex_fail(lx, UT_ERR_PARSE, "expected a reflectance in [0, 1), found %g %g %g",
+                            v.x, v.y, v.z);
+    m->color = ut_v3f_from_d(v);
+    m->kd = 1.0f;
+    return UT_OK;
+}
+
 static ut_status st_material(utah_reader *r)
 {
     ut__lex *lx = r->lx;
@@ -305,6 +321,16 @@ static ut_status st_material(utah_reader *r)
                 return st;
             continue;
         }
+        if (!strcmp(kw, "emit")) {
+            if ((st = colour(lx, &m.emit, "emit (3 numbers)")) != UT_OK)
+                return st;
+            continue;
+        }
+        if (!strcmp(kw, "reflectance")) {
+            if ((st = reflectance(lx, &m)) != UT_OK)
+                return st;
+            continue;
+        }
         if (!strcmp(kw, "texture")) {
             char tn[64];
             if ((st = ut__lex_word(lx, false, tn, sizeof tn, "a texture name")) != UT_OK)
@@ -322,7 +348,8 @@ static ut_status st_material(utah_reader *r)
         else if (!strcmp(kw, "ior")) f = &m.ior;
         else
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected color, ka, kd, ks, shine, transmit, "
-                                "ior or texture in 'material', found '%s'", kw);
+                                "ior, emit, reflectance or texture in 'material', found '%s'",
+                                kw);
         if ((st = ut__lex_float(lx, false, f, kw)) != UT_OK)
             return st;
         if (*f < 0)
