@@ -315,8 +315,18 @@ static ut_status read_image(ut_context *ctx, const char *path, const cli *c, ut_
     return ut_image_read(ctx, path, out);
 }
 
-/* utah mesh IN -o OUT.obj [--tol E | --tess N] [--flip] [--stats]: every object of IN as
- * one OBJ mesh; --stats prints one JSON line with the triangle count and the error. */
+/* utah mesh IN -o OUT.obj|OUT.ply [--tol E | --tess N] [--flip] [--stats]: every object of
+ * IN as one OBJ or PLY mesh; --stats prints one JSON line with the triangle count and the error. */
+/* The mesh output of `utah mesh`: PLY for a .ply path, else OBJ. */
+static ut_status write_mesh(ut_context *ctx, const ut_mesh *m, const char *path,
+                            const ut_write_opts *w)
+{
+    size_t n = strlen(path);
+    if (n >= 4 && !strcmp(path + n - 4, ".ply"))
+        return ut_mesh_write_ply(ctx, m, NULL, path, w);
+    return ut_mesh_write_obj_opts(ctx, m, path, w);
+}
+
 static size_t scene_objects(const ut_scene *sc)
 {
     ut_scene_info inf;
@@ -350,7 +360,7 @@ static int mesh_volume(ut_context *ctx, cli *c, ut_scene *sc)
             return EXIT_BAD_INPUT;
         }
         c->w.temp_fn = cli_temp_hook;
-        st = ut_mesh_write_obj_opts(ctx, m, c->out, &c->w);
+        st = write_mesh(ctx, m, c->out, &c->w);
     }
     if (st == UT_OK && c->stats) {
         jw w;
@@ -377,9 +387,9 @@ int cmd_mesh(ut_context *ctx, cli *c)
     int rc;
     size_t n = c->out ? strlen(c->out) : 0;
     if (!c->scene || !c->out)
-        return usage_error(c->cmd, "needs IN and -o OUT.obj%s", "");
-    if (n < 4 || strcmp(c->out + n - 4, ".obj"))
-        return usage_error(c->cmd, "the output must be a .obj file, not '%s'", c->out);
+        return usage_error(c->cmd, "needs IN and -o OUT.obj|OUT.ply%s", "");
+    if (n < 4 || (strcmp(c->out + n - 4, ".obj") && strcmp(c->out + n - 4, ".ply")))
+        return usage_error(c->cmd, "the output must be a .obj or .ply file, not '%s'", c->out);
     if (c->o.tess.n && c->o.tess.tol > 0)
         return usage_error(c->cmd, "give --tess or --tol, not both%s", "");
     if ((rc = check_target(c->out, c->w.force)) != 0)
@@ -409,7 +419,7 @@ int cmd_mesh(ut_context *ctx, cli *c)
     }
     if (st == UT_OK) {
         c->w.temp_fn = cli_temp_hook;      /* a signal mid-write removes the temporary */
-        st = ut_mesh_write_obj_opts(ctx, m, c->out, &c->w);
+        st = write_mesh(ctx, m, c->out, &c->w);
     }
     ut_mesh_free(m);
     if (st != UT_OK)

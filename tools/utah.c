@@ -15,8 +15,8 @@ static const char commands_text[] =
     "  utah info SCENE [options]            what the scene holds and what a render models\n"
     "  utah info --devices                  the OpenCL devices --engine cl can use\n"
     "  utah diff A B [--max-rmse X] [-W N -H N]   compare two images (rmse, psnr, max abs)\n"
-    "  utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease D] [--flip] [--stats] [--force]\n"
-    "                                       tessellate patches and surfaces to an OBJ mesh\n"
+    "  utah mesh IN -o OUT.obj|OUT.ply [--tol E | --tess N] [--crease D] [--flip] [--stats]\n"
+    "            [--force]                  tessellate patches and surfaces to an OBJ or PLY mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
     "                                       (only vram takes options)\n"
     "  utah stitch OUT PART... [--force]    assemble --region parts into the full image\n"
@@ -93,11 +93,12 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
               "  per-channel and overall RMSE, PSNR and max abs error of two images; with\n"
               "  --max-rmse, exit 1 when the overall RMSE exceeds X; -W/-H give the size of\n"
               "  raw .rgbx inputs\n", false },
-    { "mesh", "usage: utah mesh IN -o OUT.obj [--tol E | --tess N] [--crease DEG|off] [--flip] "
-              "[--stats] [--force]\n"
-              "  every object of IN (patches and surfaces tessellated) as one OBJ mesh; --stats\n"
+    { "mesh", "usage: utah mesh IN -o OUT.obj|OUT.ply [--tol E | --tess N] [--crease DEG|off] "
+              "[--flip] [--stats] [--force]\n"
+              "  every object of IN (patches and surfaces tessellated) as one mesh, OBJ text or\n"
+              "  binary PLY by the extension; --stats\n"
               "  prints one JSON line with the triangle count and the tessellation error;\n"
-              "  --force replaces an OUT.obj that is not writable\n"
+              "  --force replaces an OUT that is not writable\n"
               "  a volume (IN holds no other object, or --iso V is given): the isosurface\n"
               "  v = V of its first volume (default: the middle of its range), marching cubes\n",
       false },

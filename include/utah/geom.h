@@ -52,6 +52,15 @@ ut_status ut_mesh_write_obj(ut_context *ctx, const ut_mesh *mesh, const char *pa
  * force (else UT_ERR_IO). */
 ut_status ut_mesh_write_obj_opts(ut_context *ctx, const ut_mesh *mesh, const char *path,
                                  const ut_write_opts *opts);
+/* Write mesh as binary little-endian PLY, atomically and with the output-file fields of
+ * opts (may be NULL) as ut_mesh_write_obj_opts.  Element vertex: float x y z (world
+ * positions: origin + position), float nx ny nz when every position has one normal (all the
+ * corners that use it carry the same normal), and float red green blue when vertex_rgb is
+ * not NULL (one linear colour per position, as given, unclamped; a NaN or Inf is
+ * UT_ERR_RANGE before anything is written).  Element face: list uchar int vertex_indices,
+ * one triangle each.  More than 2^31 - 1 positions is UT_ERR_RANGE. */
+ut_status ut_mesh_write_ply(ut_context *ctx, const ut_mesh *mesh, const ut_vec3f *vertex_rgb,
+                            const char *path, const ut_write_opts *opts);
 
 #ifdef __cplusplus
 }
