@@ -14,7 +14,8 @@ so the equal-energy spectrum is RGB (1, 1, 1): the RGB system has linear sRGB pr
 equal-energy white.  A reflectance is the reflected spectrum under equal energy, RGB(R); the
 light's exitance is pi * RGB(L) (a Lambertian emitter of radiance L).
 
-Usage: tools/cornell_rgb.py [cornell_box.json]   (default ../shared/data/cornell_box.json)
+Usage: tools/cornell_rgb.py [cornell_box.json]   (default test/data/cornell_box.json, the copy
+of ../shared/data/cornell_box.json)
 Standard library only.
 """
 import json
@@ -193,7 +194,7 @@ def material_lines(data):
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
-        here, "..", "..", "shared", "data", "cornell_box.json")
+        here, "..", "test", "data", "cornell_box.json")
     with open(path) as f:
         data = json.load(f)
     print("\n".join(material_lines(data)))
