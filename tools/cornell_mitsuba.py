@@ -18,6 +18,8 @@ prints the mean's own relative noise S = sqrt(mean (A - B)^2 / 4) / mean(image).
 renders each spp once (seeds 100, 101, ...), timing mi.render alone (wall and process CPU
 seconds), and prints the relative RMSE against REF and that RMSE with REF's noise S taken
 out (tools/cornell_walls.py's definitions).
+  cornell_mitsuba.py time-to --tsv CURVE.tsv [--target 0.02] [--column cpu_s|wall_s]
+prints the seconds Mitsuba needs for the noise-free relative RMSE target (no Mitsuba needed).
 Needs `pip install mitsuba` (variant scalar_rgb).
 """
 import argparse
@@ -144,7 +146,33 @@ def render(mi, scene, spp, seed):
     return list(mi.TensorXf(img).array), secs, cpu
 
 
+def time_to(path, target, column="cpu_s"):
+    """Seconds (of column) for Mitsuba's noise-free error to fall to target, from a curve
+    TSV: log-log interpolation between the rows that bracket it; past the last row,
+    extrapolation at the path tracer's rate e ~ t^(-1/2) from that row."""
+    with open(path) as f:
+        lines = [ln.split("\t") for ln in f.read().splitlines() if ln and ln[0] != "#"]
+    k_t, k_e = lines[0].index(column), lines[0].index("rel_rmse_denoised")
+    pts = [(float(r[k_t]), float(r[k_e])) for r in lines[1:]]
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if e0 >= target >= e1 and e1 > 0 and e0 > e1:
+            u = math.log(e0 / target) / math.log(e0 / e1)
+            return t0 * (t1 / t0) ** u
+    if pts[0][1] <= target:
+        return pts[0][0]
+    t, e = pts[-1]
+    return t * (e / target) ** 2
+
+
 def main():
+    if sys.argv[1:2] == ["time-to"]:
+        ap = argparse.ArgumentParser(prog="cornell_mitsuba.py time-to")
+        ap.add_argument("--tsv", required=True)
+        ap.add_argument("--target", type=float, default=0.02)
+        ap.add_argument("--column", default="cpu_s", choices=("cpu_s", "wall_s"))
+        a = ap.parse_args(sys.argv[2:])
+        print("%.1f" % time_to(a.tsv, a.target, a.column))
+        return
     ap = argparse.ArgumentParser()
     ap.add_argument("what", choices=("render", "curve"))
     ap.add_argument("--spp", required=True)
