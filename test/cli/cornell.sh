@@ -15,9 +15,11 @@ rc=$?
 if [ $rc -eq 2 ] && grep -q "unknown value for --mode: 'radiosity'" "$T/err"; then
   echo "SKIP: --mode radiosity is not built in this tree"; exit 77
 fi
-[ $rc -eq 0 ] || { echo "FAIL: the radiosity render exited $rc"; cat "$T/err"; fails=$((fails + 1)); }
+[ $rc -eq 0 ] ||
+  { echo "FAIL: the radiosity render exited $rc"; cat "$T/err"; fails=$((fails + 1)); }
 if [ $rc -eq 0 ]; then
   python3 tools/cornell_walls.py "$T/r.exr" "$ref" --ref-noise "$noise" --max-rel-rmse 0.05 ||
-    { echo "FAIL: the radiosity Cornell box is not within 5% RMSE of the reference"; fails=$((fails + 1)); }
+    { echo "FAIL: the radiosity Cornell box is not within 5% RMSE of the reference"
+      fails=$((fails + 1)); }
 fi
 finish

@@ -1,11 +1,11 @@
 # tools/cornell_rgb.py: its material lines are scenes/cornell.utah's, byte for byte, and its
 # reduction maps flat spectra to grey exactly (equal-energy white: reflectance 0.5 -> 0.5,
-# radiance 1 -> exitance pi).  Skips without python3 or without ../shared's cornell_box.json.
+# radiance 1 -> exitance pi).  Skips without python3.
 . test/cli_lib.sh
-json="${UT_SHARED:-../shared}/data/cornell_box.json"
+json=test/data/cornell_box.json
 command -v python3 >/dev/null 2>&1 || { echo "SKIP: python3 is not installed"; exit 77; }
-[ -f "$json" ] || { echo "SKIP: $json is missing (the Cornell box data)"; exit 77; }
-python3 tools/cornell_rgb.py "$json" > "$T/got" 2>"$T/err" || { cat "$T/err"; fails=$((fails + 1)); }
+python3 tools/cornell_rgb.py "$json" > "$T/got" 2>"$T/err" ||
+  { cat "$T/err"; fails=$((fails + 1)); }
 grep '^material' scenes/cornell.utah > "$T/want"
 cmp -s "$T/got" "$T/want" || { echo "FAIL: cornell_rgb.py differs from scenes/cornell.utah:";
                                diff "$T/got" "$T/want"; fails=$((fails + 1)); }
@@ -17,7 +17,8 @@ for k in ("white", "green", "red"):
 d["light"]["emission_spectrum"]["value"] = [1.0] * 4
 json.dump(d, open(sys.argv[2], "w"))
 PY
-python3 tools/cornell_rgb.py "$T/flat.json" > "$T/flat" 2>"$T/err" || { cat "$T/err"; fails=$((fails + 1)); }
+python3 tools/cornell_rgb.py "$T/flat.json" > "$T/flat" 2>"$T/err" ||
+  { cat "$T/err"; fails=$((fails + 1)); }
 cat > "$T/flat_want" <<'TXT'
 material white reflectance 0.50000 0.50000 0.50000
 material green reflectance 0.50000 0.50000 0.50000

@@ -10,7 +10,8 @@ printf 'size 64 48\nbackground 0.25 0.5 0.75\ncamera from 0 0 5 at 0 0 0\nsphere
 expect_exit 0 "$UTAH" render "$T/flat.utah" -o "$T/flat.exr"
 expect_exit 0 "$UTAH" render scenes/cornell.utah --mode ray -W 64 -H 48 -o "$T/box.exr"
 expect_exit 0 "$UTAH" diff "$T/box.exr" "$T/flat.exr"
-abs=$(awk '$1 == "R" || $1 == "G" || $1 == "B" { s += $2 * $2 } END { printf "%.6f", sqrt(s / 3) }' "$T/out")
+abs=$(awk '$1 == "R" || $1 == "G" || $1 == "B" { s += $2 * $2 }
+           END { printf "%.6f", sqrt(s / 3) }' "$T/out")
 python3 tools/cornell_walls.py "$T/box.exr" "$T/flat.exr" > "$T/walls" 2>"$T/err" ||
   { cat "$T/err"; fails=$((fails + 1)); }
 rel=$(sed -n 's/^relative rmse \([0-9.]*\) .*/\1/p' "$T/walls")

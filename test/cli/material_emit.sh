@@ -12,6 +12,7 @@ printf '\nmaterial wall reflectance -0.1 0.2 0.3\nsphere 0 0 0 1\n' > "$T/neg.ut
 expect_exit 1 "$UTAH" render "$T/neg.utah" -o "$o"
 expect_err "neg.utah:2: expected a reflectance in [0, 1), found -0.1 0.2 0.3"; expect_no_file "$o"
 printf 'material wall reflectance 0.5 0.5\nsphere 0 0 0 1\n' > "$T/short.utah"
-expect_exit 1 "$UTAH" render "$T/short.utah" -o "$o"; expect_err "short.utah:1:"; expect_no_file "$o"
+expect_exit 1 "$UTAH" render "$T/short.utah" -o "$o"
+expect_err "short.utah:1:"; expect_no_file "$o"
 expect_exit 0 "$UTAH" info scenes/cornell.utah
 finish
