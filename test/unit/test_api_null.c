@@ -344,7 +344,8 @@ static void test_scene_query(void **state)
     assert_false(ut_scene_get_light(NULL, 0, &l));
     assert_false(ut_scene_get_light(sc, 0, NULL));
     assert_false(ut_scene_get_material(NULL, 0, &mat));
-    assert_true(ut_scene_add_material(sc, &(ut_material){ { 1, 0, 0 }, 0, 1, 0, 1, 0, 1 },
+    assert_true(ut_scene_add_material(sc, &(ut_material){ { 1, 0, 0 }, 0, 1, 0, 1, 0, 1,
+                                                          { 0, 0, 0 } },
                                       NULL) == UT_OK);
     assert_false(ut_scene_get_material(sc, 0, NULL));
     ut_scene_free(sc);
