@@ -290,13 +290,14 @@ static ut_status radiometry(ut__lex *lx, const char *kw, ut_material *m)
     bool refl = !strcmp(kw, "reflectance");
     float v[3];
     ut_status st;
-    for (int c = 0; c < 3; c++) {
+    for (int c = 0; c < 3; c++)
         if ((st = ut__lex_float(lx, false, &v[c], kw)) != UT_OK)
             return st;
+    for (int c = 0; c < 3; c++)
         if (v[c] < 0 || (refl && v[c] >= 1))
-            return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s %s, found %g", kw,
-                                refl ? "in [0, 1)" : ">= 0", v[c]);
-    }
+            return ut__lex_fail(lx, UT_ERR_PARSE, refl ? "expected a reflectance in [0, 1), "
+                                "found %g %g %g" : "expected emit (3 numbers) >= 0, found %g %g %g",
+                                v[0], v[1], v[2]);
     if (refl) {
         m->color.x = v[0], m->color.y = v[1], m->color.z = v[2];
         m->kd = 1;
