@@ -10,10 +10,15 @@
  * zbuffer) on the cube and the teapot at --tess 4, 12 and 40 (about 1k, 9k and 100k
  * triangles), error = % pixels differing between the two images; and Appel's core
  * (ut__hidden_lines) on random scenes of 10 and 40 triangles against a brute-force oracle
- * (every face tested at 2001 samples per line), error = % samples misclassified. */
+ * (every face tested at 2001 samples per line), error = % samples misclassified.
+ * World-space BSP core (src/geom/wbsp.h) on random soups of 1k, 10k and 100k small
+ * triangles in the unit cube: the build and one back-to-front walk (a perspective eye)
+ * timed apart; error = % of 256 rays from the eye whose last-drawn hit is not the nearest
+ * (brute-force ray casting in double). */
 #include "bench.h"
 #include "utah.h"
 #include "geom/geom.h"
+#include "geom/wbsp.h"
 #include <math.h>
 
 typedef struct method { const char *name; ut_visibility vis; int heuristic; bool ref; } method;
@@ -201,6 +206,109 @@ static int bench_hidden(bench_ctx *b, ut_context *ctx, ut_scene *cube, ut_scene 
     return 0;
 }
 
+/* Moller-Trumbore in double: the ray parameter of the hit inside p, or -1. */
+static double wb_hit(const double o[3], const double d[3], const double p[3][3])
+{
+    double e1[3], e2[3], tv[3], pv[3], qv[3], det, u, v;
+    int j;
+    for (j = 0; j < 3; j++) {
+        e1[j] = p[1][j] - p[0][j];
+        e2[j] = p[2][j] - p[0][j];
+        tv[j] = o[j] - p[0][j];
+    }
+    pv[0] = d[1] * e2[2] - d[2] * e2[1];
+    pv[1] = d[2] * e2[0] - d[0] * e2[2];
+    pv[2] = d[0] * e2[1] - d[1] * e2[0];
+    det = e1[0] * pv[0] + e1[1] * pv[1] + e1[2] * pv[2];
+    if (fabs(det) < 1e-300)
+        return -1;
+    u = (tv[0] * pv[0] + tv[1] * pv[1] + tv[2] * pv[2]) / det;
+    qv[0] = tv[1] * e1[2] - tv[2] * e1[1];
+    qv[1] = tv[2] * e1[0] - tv[0] * e1[2];
+    qv[2] = tv[0] * e1[1] - tv[1] * e1[0];
+    v = (d[0] * qv[0] + d[1] * qv[1] + d[2] * qv[2]) / det;
+    if (u <= 0 || v <= 0 || u + v >= 1)
+        return -1;
+    return (e2[0] * qv[0] + e2[1] * qv[1] + e2[2] * qv[2]) / det;
+}
+
+/* % of rays from eye whose last-drawn hit is not the nearest (1e-9 slack). */
+static double wb_error(const ut__wbsp *w, const size_t *order, size_t n, const double eye[3])
+{
+    uint64_t seed = 5;
+    int r, bad = 0;
+    for (r = 0; r < 256; r++) {
+        double d[3], tmin = INFINITY, tlast = -1;
+        size_t i;
+        int j;
+        for (j = 0; j < 3; j++)
+            d[j] = (double)rs_next(&seed) / 9007199254740992.0 - eye[j];
+        for (i = 0; i < n; i++) {
+            double t = wb_hit(eye, d, ut__wbsp_piece_at(w, order[i])->p);
+            if (t > 0) {
+                tmin = t < tmin ? t : tmin;
+                tlast = t;
+            }
+        }
+        bad += tlast > tmin + 1e-9;
+    }
+    return 100.0 * bad / 256;
+}
+
+static int bench_world_bsp(bench_ctx *b, ut_context *ctx)
+{
+    static const size_t sizes[3] = { 1000, 10000, 100000 };
+    static const double eye[3] = { 0.3, 0.6, 3 };
+    int si;
+    for (si = 0; si < 3; si++) {
+        size_t n = sizes[si], i, *order = NULL;
+        double (*t)[3][3] = malloc(n * sizeof *t), tb[64], tw[64], err;
+        double s = 0.5 / cbrt((double)n);      /* triangle size: a few overlap */
+        uint64_t seed = 41 + (uint64_t)si;
+        ut__wbsp *w = NULL;
+        ut__wbsp_stats st;
+        char label[96];
+        int rep, k, j;
+        if (!t)
+            return 1;
+        for (i = 0; i < n; i++)
+            for (j = 0; j < 3; j++) {
+                double c = (1 - s) * (double)rs_next(&seed) / 9007199254740992.0;
+                for (k = 0; k < 3; k++)
+                    t[i][k][j] = c + s * (double)rs_next(&seed) / 9007199254740992.0;
+            }
+        for (rep = 0; rep < b->reps && rep < 64; rep++) {
+            double t0 = bench_now_ms();
+            ut__wbsp_free(ctx, w);
+            if (ut__wbsp_build(ctx, (const double (*)[3][3])t, n, &w) != UT_OK)
+                return 1;
+            tb[rep] = bench_now_ms() - t0;
+        }
+        ut__wbsp_stats_get(w, &st);
+        if (!(order = malloc((st.pieces + 1) * sizeof *order)))
+            return 1;
+        for (rep = 0; rep < b->reps && rep < 64; rep++) {
+            double t0 = bench_now_ms();
+            if (ut__wbsp_order(ctx, w, false, eye, order) != UT_OK)
+                return 1;
+            tw[rep] = bench_now_ms() - t0;
+        }
+        err = wb_error(w, order, st.pieces, eye);
+        snprintf(label, sizeof label, "world bsp build, %lu tri (%lu splits, depth %lu)",
+                 (unsigned long)n, (unsigned long)st.splits, (unsigned long)st.depth);
+        bench_row(b, "visibility", label, bench_stats(tb, rep), (double)n / 1e6, "Mtri/s",
+                  -1, "% rays");
+        snprintf(label, sizeof label, "world bsp walk, %lu tri (%lu pieces)", (unsigned long)n,
+                 (unsigned long)st.pieces);
+        bench_row(b, "visibility", label, bench_stats(tw, rep), (double)n / 1e6, "Mtri/s",
+                  err, "% rays");
+        ut__wbsp_free(ctx, w);
+        free(order);
+        free(t);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     enum { W = 512, H = 384 };
@@ -285,7 +393,8 @@ int main(int argc, char **argv)
         if (ut_scene_load(ctx, "scenes/cube.utah", &cube) != UT_OK)
             printf("hidden lines: skipped: %s\n", ut_last_error(ctx));
         else
-            rc = bench_hidden(&b, ctx, cube, sc) || bench_hidden_oracle(&b, ctx);
+            rc = bench_hidden(&b, ctx, cube, sc) || bench_hidden_oracle(&b, ctx) ||
+                 bench_world_bsp(&b, ctx);
         ut_scene_free(cube);
         ut_scene_free(sc);
         ut_context_destroy(ctx);
