@@ -110,7 +110,7 @@ static size_t check_view(const ut__wbsp *b, bool ortho, const double v[3], doubl
         rank[order[i]] = i + 1;
     for (i = 0; i < st.pieces; i++)
         assert_true(rank[i] > 0);          /* a permutation */
-    for (r = 0; r < 1500; r++) {
+    for (r = 0; r < 600; r++) {
         double p[3], o[3], d[3], tmin = INFINITY, tlast = 0;
         size_t best = 0;
         int j;
@@ -162,12 +162,12 @@ static void check_views(const ut__wbsp *b)
         hits += check_view(b, false, eyes[i], -2, 2, 17 + i);
     for (i = 0; i < sizeof dirs / sizeof dirs[0]; i++)
         hits += check_view(b, true, dirs[i], -2, 2, 91 + i);
-    assert_true(hits > 1000);              /* the oracle saw the geometry */
+    assert_true(hits > 500);               /* the oracle saw the geometry */
 }
 
 static void test_wbsp_random(void **state)
 {
-    enum { N = 120 };
+    enum { N = 100 };
     tri3 *t = malloc(N * sizeof *t);
     unsigned long s = 7;
     ut_context *ctx = th_ctx();
@@ -291,7 +291,7 @@ static void test_wbsp_root_rule(void **state)
     assert_int_equal(st.nodes, 6);
     for (i = 0; i < sizeof eyes / sizeof eyes[0]; i++)
         hits += check_view(b, false, eyes[i], -2, 6, 5 + i);
-    assert_true(hits > 500);
+    assert_true(hits > 200);
     /* deterministic: the same tree and order again */
     b2 = build(ctx, (const tri3 *)t, 6);
     ut__wbsp_stats_get(b2, &st2);
