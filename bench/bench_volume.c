@@ -9,9 +9,16 @@
  *    all threads and (CThead) one: ms and triangles, and on the sphere field 128^3 the
  *    relative area error; the plain Lorensen-Cline table (--mc lorensen) beside the
  *    decider on Marschner-Lobb 128^3, the sphere and CThead.
- * Without the CThead data its rows are skipped with the reason.
+ *  - the peers, through bench/volume_peer.py (python3, VTK, scikit-image; docs/volume.md):
+ *    vtkFixedPointVolumeRayCastMapper on CThead (time, RMSE against --path ref) and
+ *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
+ *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line.
+ * Without the CThead data, python3 or a module their rows are skipped with the reason.
  * Usage: bench_volume [--csv FILE] [--reps N] [--quick] (--quick: 256^2) */
 #include "bench_scenes.h"
+#include "scene/scene_impl.h"
+#include "scene/volume.h"
+#include <unistd.h>
 
 #define SUITE "volume"
 
@@ -27,19 +34,30 @@ static void render_ref(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_image
     printf("%-44s %10.3f ms (one run: the yardstick)\n", name, bench_now_ms() - t0);
 }
 
-/* One timed row of opts o, its error against ref. */
-static void row(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_image *img,
-                const ut_image *ref, const char *name, int size)
+/* One timed row of opts o, its error against ref; its median ms (-1 when skipped) and, with
+ * err, its RMSE into *err. */
+static double row_err(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o,
+                      ut_image *img, const ut_image *ref, const char *name, int size,
+                      double *err)
 {
     bench_result r;
     double rmse, max_abs, pct;
     if (!bench_time_render(b, ctx, sc, o, img, &r)) {
         printf("%-44s skipped: %s\n", name, ut_last_error(ctx));
-        return;
+        return -1;
     }
     bench_compare(img, ref, &rmse, &max_abs, &pct);
     bench_row(b, SUITE, name, r, (double)size * size / 1e6, "Mray/s", rmse, "rmse");
     printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255\n", "", max_abs, pct);
+    if (err)
+        *err = rmse;
+    return r.median;
+}
+
+static void row(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_image *img,
+                const ut_image *ref, const char *name, int size)
+{
+    (void)row_err(b, ctx, sc, o, img, ref, name, size, NULL);
 }
 
 /* The same row on --engine cl (the OpenCL device's own threads: PoCL runs one per core),
@@ -53,9 +71,176 @@ static void cl_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, ut_render_opts o
     row(b, ctx, sc, o, img, ref, name, size);
 }
 
-static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
+/* ---- the peers: bench/volume_peer.py (VTK, scikit-image), fed through a temporary
+ * directory: the volume as a raw file (u16 as stored, anything else as f32, native byte
+ * order, x fastest) and the rest as JSON; the script times only the render or extract
+ * calls and prints "NAME ms MEDIAN MIN MAX tris COUNT" or "NAME skipped: REASON". */
+typedef struct peer {
+    char dir[32];                 /* the temporary directory; "" when the peers are off */
+    char why[96];                 /* why they are off */
+    char raw[64], json[64], img[64];
+} peer;
+
+typedef struct peer_line {
+    char         name[48];
+    bench_result r;
+    long         tris;
+} peer_line;
+
+static void peer_open(peer *p)
+{
+    memset(p, 0, sizeof *p);
+    if (system("command -v python3 >/dev/null 2>&1") != 0) {
+        snprintf(p->why, sizeof p->why, "python3 is absent");
+        return;
+    }
+    strcpy(p->dir, "/tmp/utah_peer_XXXXXX");
+    if (!mkdtemp(p->dir)) {
+        snprintf(p->why, sizeof p->why, "no temporary directory");
+        p->dir[0] = '\0';
+        return;
+    }
+    snprintf(p->raw, sizeof p->raw, "%s/volume.raw", p->dir);
+    snprintf(p->json, sizeof p->json, "%s/peer.json", p->dir);
+    snprintf(p->img, sizeof p->img, "%s/image.f32", p->dir);
+}
+
+static void peer_close(peer *p)
+{
+    if (!p->dir[0])
+        return;
+    remove(p->raw);
+    remove(p->json);
+    remove(p->img);
+    rmdir(p->dir);
+}
+
+/* Volume 0 of sc into p->raw, and the JSON's volume fields (dims, dtype, spacing, origin,
+ * reps, iso) into f, left open for the caller's fields and the closing brace. */
+static FILE *peer_volume(const peer *p, const ut_scene *sc, int reps, double iso)
+{
+    const ut__volume *v = sc->volumes[0];
+    FILE *f = fopen(p->raw, "wb");
+    size_t i, ok = 1;
+    bool u16 = v->type == UT_VOXEL_U16;
+    if (!f)
+        return NULL;
+    if (u16)
+        ok = fwrite(v->data, 2, v->count, f) == v->count;
+    for (i = 0; !u16 && ok && i < v->count; i++) {
+        float x = (float)ut__voxel(v, i);
+        ok = fwrite(&x, sizeof x, 1, f) == 1;
+    }
+    if (fclose(f) != 0 || !ok || !(f = fopen(p->json, "w")))
+        return NULL;
+    fprintf(f, "{\"dims\": [%d, %d, %d], \"dtype\": \"%s\", \"reps\": %d, \"iso\": %.17g,\n",
+            v->n[0], v->n[1], v->n[2], u16 ? "u16" : "f32", reps, iso);
+    fprintf(f, " \"spacing\": [%.17g, %.17g, %.17g], \"origin\": [%.17g, %.17g, %.17g]",
+            v->i2w.m[0][0], v->i2w.m[1][1], v->i2w.m[2][2], v->i2w.m[0][3], v->i2w.m[1][3],
+            v->i2w.m[2][3]);
+    return f;
+}
+
+/* Runs the script's mode; its lines into out (at most max), the skipped ones printed. */
+static int peer_run(const peer *p, const char *mode, peer_line *out, int max)
+{
+    char cmd[256], line[256];
+    int n = 0, st;
+    FILE *f;
+    snprintf(cmd, sizeof cmd, "python3 bench/volume_peer.py %s %s %s %s 2>/dev/null", mode,
+             p->raw, p->json, strcmp(mode, "render") ? "" : p->img);
+    if (!(f = popen(cmd, "r"))) {
+        printf("%-44s skipped: cannot run python3\n", mode);
+        return 0;
+    }
+    while (fgets(line, sizeof line, f)) {
+        peer_line *l = &out[n];
+        line[strcspn(line, "\n")] = '\0';
+        if (n < max && sscanf(line, "%47s ms %lf %lf %lf tris %ld", l->name, &l->r.median,
+                              &l->r.min, &l->r.max, &l->tris) == 5)
+            n++;
+        else if (strstr(line, "skipped:"))
+            printf("%-44s %s\n", "", line);
+    }
+    st = pclose(f);
+    if (n == 0 && st != 0)
+        printf("%-44s bench/volume_peer.py %s gave no row (exit status %d)\n", "", mode, st);
+    return n;
+}
+
+/* VTK's vtkFixedPointVolumeRayCastMapper on CThead (scene sc, its camera, lights, material
+ * and transfer function, at o's size and step), its RMSE against ref, and the target line
+ * against the fastest of utah's steps (ms[3], err[3]) at equal or lower error. */
+static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_render_opts *o,
+                           ut_image *img, const ut_image *ref, const double steps[3],
+                           const double ms[3], const double err[3])
+{
+    const ut__volume *v = sc->volumes[0];
+    ut_material mat = v->material >= 0 ? sc->materials[v->material] : ut_material_default();
+    const ut_camera *c = &sc->camera;
+    double rmse, max_abs, pct, d0 = v->i2w.m[0][0];
+    peer_line l;
+    FILE *f;
+    size_t i;
+    int x, y, k, best = -1, w = o->width, h = o->height;
+    for (k = 1; k < 3; k++)
+        d0 = v->i2w.m[k][k] < d0 ? v->i2w.m[k][k] : d0;
+    if (!p->dir[0] || !(f = peer_volume(p, sc, b->reps, 0))) {
+        printf("%-44s skipped: %s\n", "vtk fixed-point", p->dir[0] ? "cannot write" : p->why);
+        return;
+    }
+    fprintf(f, ",\n \"size\": [%d, %d], \"step\": %.17g, \"d0\": %.17g, \"angle\": %.17g,\n",
+            w, h, o->volume.step, d0, c->fov_deg);
+    fprintf(f, " \"from\": [%.17g, %.17g, %.17g], \"at\": [%.17g, %.17g, %.17g],"
+            " \"up\": [%.17g, %.17g, %.17g],\n", c->from.x, c->from.y, c->from.z, c->at.x,
+            c->at.y, c->at.z, c->up.x, c->up.y, c->up.z);
+    fprintf(f, " \"material\": [%g, %g, %g, %g],\n \"transfer\": [", mat.ka, mat.kd, mat.ks,
+            mat.shine);
+    for (i = 0; i < sc->n_tf; i++)
+        fprintf(f, "%s[%.17g, %g, %g, %g, %g]", i ? ", " : "", sc->tf[i].s, sc->tf[i].r,
+                sc->tf[i].g, sc->tf[i].b, sc->tf[i].a);
+    fprintf(f, "],\n \"lights\": [");
+    for (i = 0, k = 0; i < sc->n_lights; i++)
+        if (sc->lights[i].kind == UT_LIGHT_KIND_DIRECTIONAL)
+            fprintf(f, "%s[[%g, %g, %g], [%g, %g, %g]]", k++ ? ", " : "",
+                    sc->lights[i].direction.x, sc->lights[i].direction.y,
+                    sc->lights[i].direction.z, sc->lights[i].color.x, sc->lights[i].color.y,
+                    sc->lights[i].color.z);
+    fprintf(f, "]}\n");
+    if (fclose(f) != 0 || peer_run(p, "render", &l, 1) != 1)
+        return;
+    if (!(f = fopen(p->img, "rb"))) {
+        printf("%-44s skipped: no image from bench/volume_peer.py\n", "vtk fixed-point");
+        return;
+    }
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            float px[4] = { 0, 0, 0, 1 };
+            if (fread(px, sizeof *px, 3, f) != 3)
+                px[0] = px[1] = px[2] = 0;
+            ut_image_set(img, x, y, px);
+        }
+    fclose(f);
+    bench_compare(img, ref, &rmse, &max_abs, &pct);
+    bench_row(b, SUITE, "cthead vtkFixedPointVolumeRayCastMapper", l.r, (double)w * h / 1e6,
+              "Mray/s", rmse, "rmse");
+    printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255 (step %g)\n", "", max_abs, pct,
+           o->volume.step);
+    for (k = 0; k < 3; k++)
+        if (ms[k] > 0 && err[k] <= rmse && (best < 0 || ms[k] < ms[best]))
+            best = k;
+    printf("target: ray caster at least 2x VTK fixed-point mapper's frame rate at equal or "
+           "lower error: %s", best >= 0 && 2 * ms[best] <= l.r.median ? "MET" : "NOT MET");
+    if (best >= 0)
+        printf(" (%.2fx at step %g)\n", l.r.median / ms[best], steps[best]);
+    else
+        printf(" (no step of utah's at or below VTK's error)\n");
+}
+
+static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size)
 {
     static const double steps[3] = { 1, 0.5, 0.25 };
+    double ms[3] = { -1, -1, -1 }, err[3] = { 0, 0, 0 };
     ut_scene *sc = NULL;
     ut_image *img = NULL, *ref = NULL;
     ut_render_opts o;
@@ -82,9 +267,10 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
     for (i = 0; i < 3; i++) {
         o.volume.step = steps[i];
         snprintf(name, sizeof name, "cthead %d composite trilinear step %g", size, steps[i]);
-        row(b, ctx, sc, o, img, ref, name, size);
+        ms[i] = row_err(b, ctx, sc, o, img, ref, name, size, &err[i]);
     }
     o.volume.step = 0.5;
+    vtk_render_row(b, p, sc, &o, img, ref, steps, ms, err);
     o.volume.no_skip = true;
     snprintf(name, sizeof name, "cthead %d composite step 0.5 no skipping", size);
     row(b, ctx, sc, o, img, ref, name, size);
@@ -136,7 +322,7 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, int size)
 
 /* Marching cubes of volume 0 of the scene text (or file) at iso with the table's rule for
  * ambiguous faces; err: printed when >= 0. */
-static void mc_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso, const char *name,
+static double mc_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso, const char *name,
                    double area_want, ut_mc_table table)
 {
     ut_isosurface_opts io;
@@ -173,11 +359,81 @@ static void mc_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso, cons
     printf("%-44s %lu triangles, %lu vertices\n", "", (unsigned long)d.n_tris,
            (unsigned long)d.n_positions);
     ut_mesh_free(m);
+    return r.median;
 }
+/* Marching cubes on one thread beside vtkFlyingEdges3D (VTK's SMP sequential) and
+ * scikit-image's marching_cubes on volume 0 of sc at iso; counts the volumes where VTK ran
+ * (fe) and those where utah was slower (slower). */
+static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene *sc,
+                         double iso, const char *name, int *fe, int *slower)
+{
+    peer_line l[2];
+    char rn[128];
+    double ms;
+    int n, i;
+    FILE *f = NULL;
+    snprintf(rn, sizeof rn, "%s, 1 thread", name);
+    ms = mc_row(b, one, sc, iso, rn, -1, UT_MC_DECIDER);
+    if (!p->dir[0] || !(f = peer_volume(p, sc, b->reps, iso)) || fprintf(f, "}\n") < 0) {
+        if (f)
+            fclose(f);
+        printf("%-44s skipped: %s\n", "", p->dir[0] ? "cannot write the volume" : p->why);
+        return;
+    }
+    if (fclose(f) != 0)
+        return;
+    n = peer_run(p, "mc", l, 2);
+    for (i = 0; i < n; i++) {
+        snprintf(rn, sizeof rn, "%.63s %.47s", name, l[i].name);
+        bench_row(b, SUITE, rn, l[i].r, (double)l[i].tris / 1e6, "Mtri/s", -1, "");
+        printf("%-44s %ld triangles; utah %.2fx its time\n", "", l[i].tris,
+               ms / l[i].r.median);
+        if (!strcmp(l[i].name, "vtkFlyingEdges3D")) {
+            ++*fe;
+            *slower += ms > l[i].r.median;
+        }
+    }
+}
+
+/* The one-thread marching cubes rows with their peers, and the target line. */
+static void mc_peers(bench_ctx *b, const peer *p)
+{
+    static const int ml[3] = { 41, 128, 256 };
+    ut_context *one = NULL;
+    ut_context_desc cd;
+    ut_scene *sc = NULL;
+    char text[64], name[64];
+    int i, fe = 0, slower = 0;
+    memset(&cd, 0, sizeof cd);
+    cd.threads = 1;
+    if (ut_context_create(&cd, &one) != UT_OK)
+        exit(1);
+    bench_header("marching cubes, 1 thread, against vtkFlyingEdges3D and scikit-image");
+    for (i = 0; i < 3; i++) {
+        snprintf(text, sizeof text, "field marschner-lobb %d\n", ml[i]);
+        snprintf(name, sizeof name, "marschner-lobb %d^3 iso 0.5", ml[i]);
+        sc = bench_load(one, text);
+        mc_peer_rows(b, one, p, sc, 0.5, name, &fe, &slower);
+        ut_scene_free(sc);
+    }
+    if (ut_scene_load(one, "scenes/cthead.utah", &sc) == UT_OK) {
+        mc_peer_rows(b, one, p, sc, 1500, "cthead iso 1500", &fe, &slower);
+        ut_scene_free(sc);
+    } else {
+        printf("%-44s skipped: %s\n", "cthead iso 1500", ut_last_error(one));
+    }
+    ut_context_destroy(one);
+    printf("target: marching cubes at least as fast as vtkFlyingEdges3D at one thread: %s",
+           fe && !slower ? "MET" : "NOT MET");
+    printf(fe ? " (slower on %d of %d volumes)\n" : " (no vtkFlyingEdges3D rows)\n", slower,
+           fe);
+}
+
 
 int main(int argc, char **argv)
 {
     bench_ctx b;
+    peer p;
     ut_context *ctx = NULL;
     ut_scene *sc;
     int i, quick = 0;
@@ -187,7 +443,8 @@ int main(int argc, char **argv)
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
     bench_header("volume ray casting against --path ref (all threads unless said)");
-    cthead_rows(&b, ctx, quick ? 256 : 512);
+    peer_open(&p);
+    cthead_rows(&b, ctx, &p, quick ? 256 : 512);
     bench_header("marching cubes (all threads)");
     sc = bench_load(ctx, "field marschner-lobb 41\n");
     mc_row(&b, ctx, sc, 0.5, "marschner-lobb 41^3 iso 0.5", -1, UT_MC_DECIDER);
@@ -216,6 +473,8 @@ int main(int argc, char **argv)
     } else {
         printf("%-44s skipped: %s\n", "cthead iso 1500", ut_last_error(ctx));
     }
+    mc_peers(&b, &p);
+    peer_close(&p);
     ut_context_destroy(ctx);
     if (b.csv)
         fclose(b.csv);
