@@ -592,6 +592,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     memset(&bd, 0, sizeof bd);
     bd.rt = rt;
     rt->walk_avx = ut__bvh_avx_available() && !ut__test_off(rt->ctx, "avx-walk");
+    rt->packet = ut__packet_isa(rt->ctx);
     if (rt->n_prims == 0)
         return UT_OK;
     rt->order = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->order);

@@ -129,6 +129,7 @@ typedef struct ut__rt {
     size_t        n_bvh4, cap_bvh4;  /* quads used, allocated */
     void         *bvh4_mem;      /* the allocation that holds it */
     bool          walk_avx;      /* the BVH walks test a quad's boxes in AVX lanes (bvh.c) */
+    int           packet;        /* the packet walks' lane tests: ut__packet_isa (packet.c) */
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
@@ -176,6 +177,19 @@ ut_status ut__bvh_build(ut__rt *rt, int threads);  /* threads: 0 for the context
 size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
+/* Packets of UT__PACKET rays through the BVH (packet.c): each lane's result is what
+ * ut__bvh_closest / ut__bvh_any give that ray (t, primitive and barycentrics bit for bit);
+ * node_tests counts each quad's children once per lane that visits it, and the root's box
+ * once per lane.  closest8 returns the lanes whose h changed, any8 the lanes occluded.  The
+ * lanes' box tests: AVX2 where the CPU has it, else SSE2, else plain C (test switches
+ * "avx2-packet" and "sse2-packet" off take the next one down). */
+#define UT__PACKET 8
+enum { UT__PACKET_C = 0, UT__PACKET_SSE2, UT__PACKET_AVX2 };
+bool      ut__packet_avx2_available(void);
+int       ut__packet_isa(const ut_context *ctx);
+unsigned  ut__bvh_closest8(const ut__tctx *tc, const ut__ray r[UT__PACKET],
+                           ut__hit h[UT__PACKET]);
+unsigned  ut__bvh_any8(const ut__tctx *tc, const ut__ray r[UT__PACKET]);
 ut_status ut__grid_build(ut__rt *rt);
 bool      ut__grid_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__grid_any(ut__tctx *tc, const ut__ray *r);
