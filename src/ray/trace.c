@@ -43,6 +43,7 @@ typedef struct job {
     float          *corners;      /* --spd: (W+1) x (H+1) RGB, or RGB and hit under alpha */
     int             cs;           /* floats a corner: 3, or 4 under alpha */
     float          *pix;          /* tent filters: the box-resolved W x H RGBA, or NULL */
+    bool            packets;      /* eye rays in 4 x 2 BVH packets (test switch "ray-packets") */
 } job;
 
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
@@ -92,21 +93,59 @@ static ut_vec3f texel(const job *jb, const ut__hit *h, const ut__prim *pr, int d
     return C;
 }
 
+/* A hit's surface as shading reads it: the primitive, the point, the geometric and shading
+ * normals, and the same facing the incoming ray. */
+typedef struct surf {
+    const ut__prim *pr;
+    ut_vec3d p, ng, ns, dn, nf, nsf;
+    bool entering;
+} surf;
+
+static void surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, surf *f)
+{
+    f->pr = &rt->prims[h->prim];
+    ut__prim_surface(rt, r, h, &f->p, &f->ng, &f->ns);
+    f->dn = ut_v3d_normalize(r->d);
+    f->entering = ut_v3d_dot(f->dn, f->ng) < 0;
+    f->nf = f->entering ? f->ng : ut_v3d_scale(f->ng, -1);     /* faces the incoming ray */
+    f->nsf = f->entering ? f->ns : ut_v3d_scale(f->ns, -1);
+}
+
+/* The shadow ray from the hit f towards light l; false when the surface faces away from it
+ * (no shadow ray: SPD rule 10). */
+static bool shadow_ray(const surf *f, const ut_light *l, ut__ray *s)
+{
+    ut_vec3d L = l->kind == UT_LIGHT_KIND_DIRECTIONAL ? ut_v3d_scale(l->direction, -1)
+                                                      : ut_v3d_sub(l->position, f->p);
+    if (!(ut_v3d_dot(f->nsf, L) > 0))
+        return false;
+    s->o = ut__offset(f->p, ut_v3d_dot(L, f->nf) >= 0 ? f->nf : ut_v3d_scale(f->nf, -1),
+                      f->pr->scale);
+    if (l->kind == UT_LIGHT_KIND_DIRECTIONAL) {
+        s->d = ut_v3d_normalize(L);
+        s->tmax = HUGE_VAL;
+    } else {
+        s->d = ut_v3d_sub(l->position, s->o);     /* the light at t = 1 */
+        s->tmax = 1;
+    }
+    s->tmin = 0;
+    ut__ray_setup(s);
+    return true;
+}
+
+/* The lights whose shadow rays a packet has traced already (PK_LIGHTS at most). */
+#define PK_LIGHTS 8
+enum { OCC_UNKNOWN = -1, OCC_CLEAR = 0, OCC_BLOCKED = 1 };
+
+static void shade_hit(const job *jb, worker *w, const ut__ray *r, const ut__hit *h,
+                      const signed char *occl, int depth, double weight, double out[3]);
+
 /* Whitted: I = Ia ka C + sum over lights reached (N.L > 0, shadow ray unblocked) of
  * Il (kd C N.L + ks (N.H)^shine) [src/shade/phong.h] + ks I(reflected) + T I(refracted). */
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
                   double out[3])
 {
-    const ut__rt *rt = jb->rt;
-    const ut__prim *pr;
-    const double *m;
     ut__hit h;
-    ut_vec3d p, ng, ns, dn, nf, nsf, V;
-    ut_vec3f C;
-    float col[4];
-    double kr, kt;
-    bool entering;
-    size_t i, nv = 0;
     h.t = r->tmax;
     h.prim = UINT32_MAX;
     if (!ut__rt_closest(&w->tc, r, &h)) {
@@ -115,38 +154,47 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
         out[2] = jb->bg.z;
         return;
     }
+    shade_hit(jb, w, r, &h, NULL, depth, weight, out);
+}
+
+/* shade after the closest hit h; occl (or NULL): per light below PK_LIGHTS, its shadow ray's
+ * result when a packet traced it already. */
+static void shade_hit(const job *jb, worker *w, const ut__ray *r, const ut__hit *h,
+                      const signed char *occl, int depth, double weight, double out[3])
+{
+    const ut__prim *pr;
+    const double *m;
+    surf sf;
+    ut_vec3d p, ng, dn, nf, nsf, V;
+    ut_vec3f C;
+    float col[4];
+    double kr, kt;
+    bool entering;
+    size_t i, nv = 0;
     if (depth == 1)
         w->eye_hit++;
-    pr = &rt->prims[h.prim];
-    ut__prim_surface(rt, r, &h, &p, &ng, &ns);
-    dn = ut_v3d_normalize(r->d);
-    entering = ut_v3d_dot(dn, ng) < 0;
-    nf = entering ? ng : ut_v3d_scale(ng, -1);        /* faces the incoming ray */
-    nsf = entering ? ns : ut_v3d_scale(ns, -1);
+    surface(jb->rt, r, h, &sf);
+    pr = sf.pr;
+    p = sf.p;
+    ng = sf.ng;
+    dn = sf.dn;
+    nf = sf.nf;
+    nsf = sf.nsf;
+    entering = sf.entering;
     V = ut_v3d_scale(dn, -1);
     m = ut__lightenv_material(&jb->env, pr->material);
     C = entering ? pr->front : pr->back;
     if (pr->has_uv)
-        C = texel(jb, &h, pr, depth, dn, ng, C);
+        C = texel(jb, h, pr, depth, dn, ng, C);
     for (i = 0; i < jb->n_lights; i++) {
-        const ut_light *l = &jb->lights[i];
         ut__ray s;
-        ut_vec3d L = l->kind == UT_LIGHT_KIND_DIRECTIONAL ? ut_v3d_scale(l->direction, -1)
-                                                     : ut_v3d_sub(l->position, p);
-        if (!(ut_v3d_dot(nsf, L) > 0))    /* facing away: no shadow ray (SPD rule 10) */
+        int o = occl && i < PK_LIGHTS ? occl[i] : OCC_UNKNOWN;
+        if (!shadow_ray(&sf, &jb->lights[i], &s))
             continue;
-        s.o = ut__offset(p, ut_v3d_dot(L, nf) >= 0 ? nf : ut_v3d_scale(nf, -1), pr->scale);
-        if (l->kind == UT_LIGHT_KIND_DIRECTIONAL) {
-            s.d = ut_v3d_normalize(L);
-            s.tmax = HUGE_VAL;
-        } else {
-            s.d = ut_v3d_sub(l->position, s.o);     /* the light at t = 1 */
-            s.tmax = 1;
-        }
-        s.tmin = 0;
-        ut__ray_setup(&s);
         w->shadow++;
-        if (!ut__rt_any(&w->tc, &s))
+        if (o == OCC_UNKNOWN)
+            o = ut__rt_any(&w->tc, &s) ? OCC_BLOCKED : OCC_CLEAR;
+        if (o == OCC_CLEAR)
             w->vis[nv++] = (uint32_t)i;
     }
     /* the local light of the lights reached (phong.h), a float colour */
@@ -253,26 +301,99 @@ static void put_pixel(const job *jb, int x, int y, const double c[3], double alp
         store_pixel(jb->img, x, y, v);
 }
 
+/* Eight eye rays through raster points (x[k], y[k]) as one BVH packet: the colours and hits
+ * sample gives them one at a time.  When every lane hits, the shadow rays towards each of
+ * the first PK_LIGHTS lights go as one packet too where every lane's surface faces it. */
+static void sample8(const job *jb, worker *w, const double *x, const double *y,
+                    double c[][3], bool *hit)
+{
+    ut__ray r[UT__PACKET], s[UT__PACKET];
+    ut__hit h[UT__PACKET];
+    signed char occl[UT__PACKET][PK_LIGHTS];
+    unsigned got;
+    int k;
+    for (k = 0; k < UT__PACKET; k++) {
+        eye_ray(jb, x[k], y[k], &r[k]);
+        h[k].t = r[k].tmax;
+        h[k].prim = UINT32_MAX;
+        memset(occl[k], OCC_UNKNOWN, sizeof occl[k]);
+    }
+    w->eye += UT__PACKET;
+    got = ut__bvh_closest8(&w->tc, r, h);
+    if (got == (1u << UT__PACKET) - 1) {
+        surf sf[UT__PACKET];
+        size_t li;
+        for (k = 0; k < UT__PACKET; k++)
+            surface(jb->rt, &r[k], &h[k], &sf[k]);
+        for (li = 0; li < jb->n_lights && li < PK_LIGHTS; li++) {
+            unsigned o;
+            for (k = 0; k < UT__PACKET && shadow_ray(&sf[k], &jb->lights[li], &s[k]); k++)
+                ;
+            if (k < UT__PACKET)
+                continue;
+            o = ut__bvh_any8(&w->tc, s);
+            for (k = 0; k < UT__PACKET; k++)
+                occl[k][li] = (signed char)(o >> k & 1 ? OCC_BLOCKED : OCC_CLEAR);
+        }
+    }
+    for (k = 0; k < UT__PACKET; k++) {
+        hit[k] = got >> k & 1;
+        if (hit[k]) {
+            shade_hit(jb, w, &r[k], &h[k], occl[k], 1, 1.0, c[k]);
+        } else if (jb->d->alpha) {
+            c[k][0] = c[k][1] = c[k][2] = 0;
+        } else {
+            c[k][0] = jb->bg.x;
+            c[k][1] = jb->bg.y;
+            c[k][2] = jb->bg.z;
+        }
+    }
+}
+
+/* The bw x bh pixels from (x0, y0) (4 x 2 at most): each sample position of the pixels at
+ * once, as one packet when the job uses packets and the block is whole, else ray by ray;
+ * each pixel's samples are summed in the same order either way. */
+static void block(const job *jb, worker *w, int x0, int y0, int bw, int bh)
+{
+    int ss = jb->d->ss, f = (int)jb->d->filter, tw = ut__tent_sum(f, ss), n = bw * bh;
+    int hit[UT__PACKET] = { 0 }, a, b, k;
+    double acc[UT__PACKET][3], c[UT__PACKET][3], sx[UT__PACKET], sy[UT__PACKET];
+    bool hb[UT__PACKET], pk = jb->packets && n == UT__PACKET;
+    memset(acc, 0, sizeof acc);
+    for (b = 0; b < ss; b++)
+        for (a = 0; a < ss; a++) {
+            int wab = ut__tent_w(f, ss, b) * ut__tent_w(f, ss, a);
+            for (k = 0; k < n; k++) {
+                sx[k] = ut__subsample(x0 + k % bw + jb->d->off_x, a, ss);
+                sy[k] = ut__subsample(y0 + k / bw + jb->d->off_y, b, ss);
+            }
+            if (pk)
+                sample8(jb, w, sx, sy, c, hb);
+            else
+                for (k = 0; k < n; k++)
+                    hb[k] = sample(jb, w, sx[k], sy[k], c[k]);
+            for (k = 0; k < n; k++) {
+                hit[k] += wab * hb[k];
+                ut__acc3(acc[k], c[k], wab);
+            }
+        }
+    for (k = 0; k < n; k++) {
+        ut__div3(acc[k], tw * tw);
+        put_pixel(jb, x0 + k % bw, y0 + k / bw, acc[k],
+                  jb->d->alpha ? (double)hit[k] / (tw * tw) : 1);
+    }
+}
+
+/* A tile in blocks of 4 x 2 pixels (TILE is a multiple of both). */
 static void tile_task(void *user, size_t i, int wi)
 {
     const job *jb = user;
     worker *w = &jb->w[wi];
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
-    int ss = jb->d->ss, f = (int)jb->d->filter, tw = ut__tent_sum(f, ss), x, y, a, b;
-    for (y = ty; y < ty + TILE && y < jb->d->height; y++)
-        for (x = tx; x < tx + TILE && x < jb->d->width; x++) {
-            double acc[3] = { 0, 0, 0 }, c[3];
-            int hit = 0;
-            for (b = 0; b < ss; b++)
-                for (a = 0; a < ss; a++) {
-                    int wab = ut__tent_w(f, ss, b) * ut__tent_w(f, ss, a);
-                    hit += wab * sample(jb, w, ut__subsample(x + jb->d->off_x, a, ss),
-                                        ut__subsample(y + jb->d->off_y, b, ss), c);
-                    ut__acc3(acc, c, wab);
-                }
-            ut__div3(acc, tw * tw);
-            put_pixel(jb, x, y, acc, jb->d->alpha ? (double)hit / (tw * tw) : 1);
-        }
+    int x, y, W = jb->d->width, H = jb->d->height;
+    for (y = ty; y < ty + TILE && y < H; y += 2)
+        for (x = tx; x < tx + TILE && x < W; x += 4)
+            block(jb, w, x, y, W - x < 4 ? W - x : 4, H - y < 2 ? H - y : 2);
 }
 
 /* --spd: tiles of pixel corners (W + 1) x (H + 1), each corner traced once. */
@@ -479,6 +600,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
         (st = ut__rt_build_threads(ctx, sc, tess, d->accel, threads, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
+    jb.packets = rt.accel == UT_ACCEL_BVH && !ut__test_off(ctx, "ray-packets");
     if ((st = workers(ctx, &jb, &rt, threads, &scratch)) != UT_OK)
         goto done;
     if (ut__filter_blurs(d->filter)) {

@@ -5,7 +5,10 @@
  * and incoherent ones from anywhere over a torus of 7200 triangles (shared edges and
  * vertices) beside a 16 x 16 grid of unit squares, degenerate and duplicated triangles:
  * rays straight down through the grid's vertices and edges, rays grazing the grid's plane
- * and axis-parallel rays included. */
+ * and axis-parallel rays included.  The Whitted tracer's image and ray counts are the same
+ * byte for byte with its eye-ray and shadow-ray packets on and off (test switch
+ * "ray-packets"), on the SPD teapot and balls scenes at odd sizes, with supersampling, a
+ * tent filter and coverage alpha. */
 #include "helpers.h"
 #include "ray/ray.h"
 #include "core/core.h"
@@ -24,11 +27,12 @@ static double urand(uint32_t *s)
 #define GRID 16
 
 /* The torus (TU x TV quads, two triangles each, indexed), the grid, 40 degenerate
- * triangles (corners on a line, or one point) and 40 copies of torus triangles. */
+ * triangles (corners on a line, or one point), 40 copies of torus triangles and a copy of
+ * the grid (ties everywhere on it, to the lower index). */
 static ut_scene *scene_new(ut_context *ctx)
 {
     size_t nv = TU * TV + (GRID + 1) * (GRID + 1) + 3 * 40;
-    size_t nt = 2 * TU * TV + 2 * GRID * GRID + 40 + 40, v = 0, t = 0, i;
+    size_t nt = 2 * TU * TV + 4 * GRID * GRID + 40 + 40, v = 0, t = 0, i;
     ut_vec3f *pos = malloc(nv * sizeof *pos);
     uint32_t *idx = malloc(3 * nt * sizeof *idx);
     ut_mesh_desc md;
@@ -75,6 +79,7 @@ static ut_scene *scene_new(ut_context *ctx)
     }
     for (i = 0; i < 40; i++, t++)  /* duplicates: the same t, the lower index wins */
         memcpy(idx + 3 * t, idx + 3 * (i * 97), 3 * sizeof *idx);
+    memcpy(idx + 3 * t, idx + 3 * 2 * TU * TV, 3 * 2 * GRID * GRID * sizeof *idx);  /* the grid again */
     memset(&md, 0, sizeof md);
     md.n_positions = nv;
     md.positions = pos;
@@ -139,7 +144,18 @@ static void make_packet(int k, int n, uint32_t *s, ut__ray r[UT__PACKET])
     }
 }
 
-static void check_packet(const ut__tctx *tc, const ut__ray r[UT__PACKET], size_t *hits)
+/* The closest hit over every primitive (the reference the BVH walks answer to). */
+static void brute(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
+{
+    uint32_t i;
+    h->t = r->tmax;
+    h->prim = UINT32_MAX;
+    for (i = 0; i < tc->rt->n_prims; i++)
+        ut__prim_hit(tc, i, r, h);
+}
+
+static void check_packet(const ut__tctx *tc, const ut__ray r[UT__PACKET], bool exhaustive,
+                         size_t *hits)
 {
     ut__hit hs[UT__PACKET], hp[UT__PACKET];
     unsigned got, occl;
@@ -160,6 +176,12 @@ static void check_packet(const ut__tctx *tc, const ut__ray r[UT__PACKET], size_t
         assert_memory_equal(hs[i].b, hp[i].b, sizeof hs[i].b);
         assert_int_equal(ut__bvh_any(tc, &r[i]), occl >> i & 1);
         *hits += one;
+        if (exhaustive) {
+            ut__hit hb;
+            brute(tc, &r[i], &hb);
+            assert_memory_equal(&hb.t, &hp[i].t, sizeof hb.t);
+            assert_int_equal(hb.prim, hp[i].prim);
+        }
     }
 }
 
@@ -191,7 +213,7 @@ static void test_packet_equals_single(void **state)
             for (n = 0; n < 60; n++) {
                 ut__ray r[UT__PACKET];
                 make_packet(k, n, &s, r);
-                check_packet(&tc, r, &hits);
+                check_packet(&tc, r, isa == top && k >= 2 && n < 20, &hits);
                 n_rays += UT__PACKET;
             }
         print_message("lanes %d: %lu of %lu rays hit\n", isa, (unsigned long)hits,
@@ -203,10 +225,67 @@ static void test_packet_equals_single(void **state)
     ut_context_destroy(ctx);
 }
 
+/* One ray render of sc, with the tracer's packets on or off. */
+static ut_image *render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                        bool packets, ut_render_stats *rs)
+{
+    ut_image *img = NULL;
+    ut__test_switch(ctx, "ray-packets", packets);
+    assert_int_equal(ut_image_create(ctx, o->width, o->height, UT_PIXEL_FORMAT_RGBAF32, &img),
+                     UT_OK);
+    assert_int_equal(ut_render(ctx, sc, o, img, rs), UT_OK);
+    return img;
+}
+
+static void test_tracer_packets_on_off(void **state)
+{
+    static const char *const files[2] = { "scenes/teapot-s1.nff", "scenes/balls-s1.nff" };
+    ut_context *ctx = th_ctx();
+    int f, v;
+    (void)state;
+    for (f = 0; f < 2; f++)
+        for (v = 0; v < 3; v++) {
+            ut_scene *sc = NULL;
+            ut_render_opts o;
+            ut_render_stats rs[2];
+            ut_image *img[2];
+            int k;
+            assert_int_equal(ut_scene_load(ctx, files[f], &sc), UT_OK);
+            memset(&o, 0, sizeof o);
+            o.mode = UT_MODE_RAY;
+            o.width = v == 1 ? 29 : 45;
+            o.height = v == 1 ? 23 : 38;
+            o.alpha = v == 2;
+            o.raster.supersample = v == 1 ? 2 : 1;
+            o.raster.filter = v == 1 ? UT_FILTER_TENT3 : UT_FILTER_DEFAULT;
+            o.threads = 2;
+            for (k = 0; k < 2; k++) {
+                memset(&rs[k], 0, sizeof rs[k]);
+                img[k] = render(ctx, sc, &o, k == 0, &rs[k]);
+            }
+            assert_memory_equal(ut_image_cdata(img[0]), ut_image_cdata(img[1]),
+                                (size_t)o.height * ut_image_stride(img[0]));
+            assert_int_equal(rs[0].ray.eye, rs[1].ray.eye);
+            assert_int_equal(rs[0].ray.eye_hit, rs[1].ray.eye_hit);
+            assert_int_equal(rs[0].ray.shadow, rs[1].ray.shadow);
+            assert_int_equal(rs[0].ray.reflect, rs[1].ray.reflect);
+            assert_int_equal(rs[0].ray.refract, rs[1].ray.refract);
+            assert_true(rs[0].ray.eye_hit > 0 && rs[0].ray.shadow > 0);
+            print_message("%s v%d: node tests %lu packets, %lu single\n", files[f], v,
+                          (unsigned long)rs[0].ray.node_tests, (unsigned long)rs[1].ray.node_tests);
+            for (k = 0; k < 2; k++)
+                ut_image_free(img[k]);
+            ut_scene_free(sc);
+        }
+    ut__test_switch(ctx, "ray-packets", true);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_packet_equals_single),
+        cmocka_unit_test(test_tracer_packets_on_off),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
