@@ -10,7 +10,13 @@
  * the % of rays whose hit (primitive, t) differs from the uniform grid's.
  * Embree's rows come from bench/embree_peer.py (python3 with embreex, which bundles
  * libembree4): rtcCommitScene at 1 and 2 threads and rtcIntersect1 over the same rays (as
- * floats), the error being the % of rays whose hit primitive differs from utah's.  Without
+ * floats), the error being the % of rays whose hit primitive differs from utah's.
+ * Ray packets (src/ray/packet.c): the same rays in 4 x 2 pixel blocks, single rays and
+ * packets of 8 with each lane test the CPU has (plain C, SSE2, AVX2), then shadow rays from
+ * their hits to a point light above the scene (a block as one packet when all 8 hit), the
+ * error being the % of rays whose result (primitive and t bit for bit; occluded or not)
+ * differs from the single rays'.  Embree's rtcIntersect16 is not reachable through embreex
+ * (rtcIntersect1 only): that row is skipped with the reason.  Without
  * python3 or embreex those rows are skipped with the reason.  The issue's target (build at
  * least half Embree's speed at the same thread count) is printed as MET / NOT MET.
  * Usage: bench_bvh [--csv FILE] [--reps N] */
@@ -203,6 +209,140 @@ static void utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut_
     free(gd);
 }
 
+/* The rays of 4 x 2 pixel block k (the pixels' rays in row order) set up for tracing. */
+static void block_rays(double (*ray)[6], size_t k, ut__ray r[UT__PACKET])
+{
+    size_t bx = k % (RAYS_W / 4), by = k / (RAYS_W / 4);
+    int i;
+    for (i = 0; i < UT__PACKET; i++) {
+        const double *q = ray[(2 * by + (size_t)i / 4) * RAYS_W + 4 * bx + (size_t)i % 4];
+        r[i].o = ut__v3(q[0], q[1], q[2]);
+        r[i].d = ut__v3(q[3], q[4], q[5]);
+        r[i].tmin = 0;
+        r[i].tmax = HUGE_VAL;
+        ut__ray_setup(&r[i]);
+    }
+}
+
+/* Primary rays in 4 x 2 blocks (packets, or ray by ray: single), then shadow rays from their
+ * hits towards a point light above the scene (a block's as one packet when all 8 hit, else
+ * ray by ray, as the tracer does): the two times, the primary hits into prim / dist and
+ * the shadow results into occl, the shadow rays' count into *n_shadow. */
+static void block_trace(const ut__rt *rt, double (*ray)[6], bool packets, double ms[2],
+                        uint32_t *prim, double *dist, uint8_t *occl, size_t *n_shadow)
+{
+    ut__rcount cnt;
+    ut__tctx tc;
+    size_t k, nb = N_RAYS / UT__PACKET;
+    double t0, lp[3];
+    int i, j;
+    memset(&cnt, 0, sizeof cnt);
+    memset(&tc, 0, sizeof tc);
+    tc.rt = rt;
+    tc.cnt = &cnt;
+    for (j = 0; j < 3; j++)
+        lp[j] = rt->hi[j] + (j == 1 ? 2 : 1) * (rt->hi[j] - rt->lo[j]);
+    t0 = bench_now_ms();
+    for (k = 0; k < nb; k++) {
+        ut__ray r[UT__PACKET];
+        ut__hit h[UT__PACKET];
+        block_rays(ray, k, r);
+        for (i = 0; i < UT__PACKET; i++) {
+            h[i].t = HUGE_VAL;
+            h[i].prim = UINT32_MAX;
+        }
+        if (packets)
+            ut__bvh_closest8(&tc, r, h);
+        else
+            for (i = 0; i < UT__PACKET; i++)
+                ut__bvh_closest(&tc, &r[i], &h[i]);
+        for (i = 0; i < UT__PACKET; i++) {
+            prim[k * UT__PACKET + i] = h[i].prim;
+            dist[k * UT__PACKET + i] = h[i].t;
+        }
+    }
+    ms[0] = bench_now_ms() - t0;
+    *n_shadow = 0;
+    t0 = bench_now_ms();
+    for (k = 0; k < nb; k++) {
+        ut__ray r[UT__PACKET], s[UT__PACKET];
+        unsigned all = 0, o = 0;
+        block_rays(ray, k, r);
+        for (i = 0; i < UT__PACKET; i++) {
+            size_t q = k * UT__PACKET + i;
+            ut__d3 p = ut__v3_add(r[i].o, ut__v3_scale(r[i].d, dist[q]));
+            if (prim[q] == UINT32_MAX)
+                continue;
+            all |= 1u << i;
+            s[i].o = p;
+            s[i].d = ut__v3(lp[0] - p.x, lp[1] - p.y, lp[2] - p.z);
+            s[i].tmin = 1e-9;
+            s[i].tmax = 1;
+            ut__ray_setup(&s[i]);
+            (*n_shadow)++;
+        }
+        if (packets && all == (1u << UT__PACKET) - 1)
+            o = ut__bvh_any8(&tc, s);
+        else
+            for (i = 0; i < UT__PACKET; i++)
+                if (all >> i & 1)
+                    o |= (unsigned)ut__bvh_any(&tc, &s[i]) << i;
+        for (i = 0; i < UT__PACKET; i++)
+            occl[k * UT__PACKET + i] = (uint8_t)(o >> i & 1);
+    }
+    ms[1] = bench_now_ms() - t0;
+}
+
+/* Packet rows: primary and shadow rays single and in packets of 8 (each lane test the CPU
+ * has), the error the % of rays whose result differs from the single rays'. */
+static void packet_rows(bench_ctx *b, ut__rt *rt, const char *name, double (*ray)[6])
+{
+    static const char *const isa[3] = { "C", "SSE2", "AVX2" };
+    uint32_t *sp = malloc(N_RAYS * sizeof *sp), *pp = malloc(N_RAYS * sizeof *pp);
+    double *sd = malloc(N_RAYS * sizeof *sd), *pd = malloc(N_RAYS * sizeof *pd);
+    uint8_t *so = malloc(N_RAYS), *po = malloc(N_RAYS);
+    double t[2][64], ms[2];
+    size_t ns = 0, i;
+    int v, r, keep = rt->packet;
+    char label[96];
+    if (!sp || !pp || !sd || !pd || !so || !po)
+        exit(1);
+    for (v = -1; v <= keep; v++) {
+        size_t d0 = 0, d1 = 0;
+        if (v >= 0)
+            rt->packet = v;
+        for (r = 0; r < b->reps && r < 64; r++) {
+            block_trace(rt, ray, v >= 0, ms, v < 0 ? sp : pp, v < 0 ? sd : pd, v < 0 ? so : po,
+                        &ns);
+            t[0][r] = ms[0];
+            t[1][r] = ms[1];
+        }
+        for (i = 0; v >= 0 && i < N_RAYS; i++) {
+            d0 += sp[i] != pp[i] || memcmp(&sd[i], &pd[i], sizeof sd[i]) != 0;
+            d1 += so[i] != po[i];
+        }
+        if (v < 0)
+            snprintf(label, sizeof label, "%s primary 1t (utah, single rays)", name);
+        else
+            snprintf(label, sizeof label, "%s primary 1t (utah, packet 8 %s)", name, isa[v]);
+        bench_row(b, "bvh", label, bench_stats(t[0], r), (double)N_RAYS / 1e6, "Mrays/s",
+                  v < 0 ? -1 : 100.0 * (double)d0 / N_RAYS, "% rays != single");
+        snprintf(label, sizeof label, "%s shadow 1t (utah, %s%s)", name,
+                 v < 0 ? "single rays" : "packet 8 ", v < 0 ? "" : isa[v]);
+        bench_row(b, "bvh", label, bench_stats(t[1], r), (double)ns / 1e6, "Mrays/s",
+                  v < 0 ? -1 : 100.0 * (double)d1 / (ns ? (double)ns : 1), "% rays != single");
+    }
+    printf("embree: %s: the rtcIntersect16 packet row skipped: embreex has rtcIntersect1 "
+           "only (compare the rtcIntersect1 row)\n", name);
+    rt->packet = keep;
+    free(sp);
+    free(pp);
+    free(sd);
+    free(pd);
+    free(so);
+    free(po);
+}
+
 /* The peer's scene file (bench/embree_peer.py's format); false when it cannot be written. */
 static bool write_peer_file(const char *path, const ut__rt *rt, double (*ray)[6])
 {
@@ -339,6 +479,7 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
     build_rows(b, ctx, sc, name, utah_ms, &rt);
     make_rays(&rt, ray);
     utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
+    packet_rows(b, &rt, name, ray);
     if ((fd = mkstemp(path)) < 0 || close(fd) != 0 || !write_peer_file(path, &rt, ray)) {
         printf("embree: %s: skipped: cannot write the scene file\n", name);
     } else {
