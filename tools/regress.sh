@@ -5,18 +5,25 @@
 # two builds of the CLI and compares what they write byte for byte: images, meshes, the
 # `utah info` text and the --stats counters with the host timings taken out.
 #
-# usage: tools/regress.sh [--allow-missing] DIR CLI_A CLI_B
+# usage: tools/regress.sh [--allow-missing] [--traversal-free] DIR CLI_A CLI_B
 #        tools/regress.sh --list
 #   DIR            scratch folder (DIR/a and DIR/b hold each build's outputs)
 #   --allow-missing  a case that one build refuses with exit 3 (a feature it lacks), or whose
 #                  `utah info` plan it cannot run, is skipped instead of counted as a
 #                  difference (builds with other FEATURES)
+#   --traversal-free  the ray tracer's traversal counters (accel_node_tests, tests_*) are
+#                  left out of the --stats comparison, everything else (images, ray counts)
+#                  compared as always: for a change to how the traversal counts (ray packets
+#                  count per lane: docs/rendering.md, "Ray packets"), against a base that
+#                  counts the other way
 # Prints one line per differing case and a summary "regress: N same, N differ, N skipped";
 # exits 1 when any case differs.  Cases that need ../shared/data are skipped without it.
 # `make regress` builds REGRESS_BASE (default HEAD) beside the working tree and runs this.
 set -u
 allow_missing=0
+traversal_free=0
 if [ "${1:-}" = "--allow-missing" ]; then allow_missing=1; shift; fi
+if [ "${1:-}" = "--traversal-free" ]; then traversal_free=1; shift; fi
 
 SHARED=${UT_SHARED:-../shared}/data
 W="-W 96 -H 72"
@@ -211,11 +218,16 @@ run_case() {
       -e 's/"memory_\(peak\|budget\)_mib":[0-9.e+-]*,//g' \
       -e 's/"corners_reused":[0-9]*,//g' \
       -e 's/ in [0-9.]* ms//g' -e 's/[0-9.]* ms (/ms (/g' \
+      -e "$traversal_sed" \
       "$out/$id.stdout" >"$out/$id.out"
   sed -e "s|$out/||g" "$out/$id.stderr" >"$out/$id.err"
   rm -f "$out/$id.stdout" "$out/$id.stderr"
 }
 
+traversal_sed='s/^\(\)$//'
+if [ $traversal_free -eq 1 ]; then
+  traversal_sed='s/"\(accel_node_tests\|tests_[a-z]*\)":[0-9]*,\{0,1\}//g'
+fi
 same=0; differ=0; skipped=0
 tab=$(printf '\t')
 cases >"$dir/cases"
