@@ -42,7 +42,8 @@ static ut_scene *scene_new(ut_context *ctx)
     assert_true(pos && idx);
     for (a = 0; a < TU; a++)
         for (b = 0; b < TV; b++) {
-            double u = 6.283185307179586 * a / TU, w = 6.283185307179586 * b / TV, r = 4 + 1.5 * cos(w);
+            double u = 6.283185307179586 * a / TU, w = 6.283185307179586 * b / TV;
+            double r = 4 + 1.5 * cos(w);
             pos[v++] = (ut_vec3f){ (float)(8 + r * cos(u)), (float)(8 + r * sin(u)),
                                    (float)(3 + 1.5 * sin(w)) };
         }
@@ -79,7 +80,8 @@ static ut_scene *scene_new(ut_context *ctx)
     }
     for (i = 0; i < 40; i++, t++)  /* duplicates: the same t, the lower index wins */
         memcpy(idx + 3 * t, idx + 3 * (i * 97), 3 * sizeof *idx);
-    memcpy(idx + 3 * t, idx + 3 * 2 * TU * TV, 3 * 2 * GRID * GRID * sizeof *idx);  /* the grid again */
+    /* the grid again */
+    memcpy(idx + 3 * t, idx + 3 * 2 * TU * TV, 3 * 2 * GRID * GRID * sizeof *idx);
     memset(&md, 0, sizeof md);
     md.n_positions = nv;
     md.positions = pos;
@@ -272,7 +274,8 @@ static void test_tracer_packets_on_off(void **state)
             assert_int_equal(rs[0].ray.refract, rs[1].ray.refract);
             assert_true(rs[0].ray.eye_hit > 0 && rs[0].ray.shadow > 0);
             print_message("%s v%d: node tests %lu packets, %lu single\n", files[f], v,
-                          (unsigned long)rs[0].ray.node_tests, (unsigned long)rs[1].ray.node_tests);
+                          (unsigned long)rs[0].ray.node_tests,
+                          (unsigned long)rs[1].ray.node_tests);
             for (k = 0; k < 2; k++)
                 ut_image_free(img[k]);
             ut_scene_free(sc);
