@@ -73,6 +73,14 @@ static void print_radiosity(const ut_scene *sc, const ut_render_opts *o,
     for (i = 0; i < inf->materials; i++)
         if (ut_scene_get_material(sc, i, &m) && (m.emit.x > 0 || m.emit.y > 0 || m.emit.z > 0))
             emitters++;
+    if (o->mode == UT_MODE_RAY && o->ray.radiosity) {
+        printf("two-pass: the radiosity of %lu mesh triangles (%lu emitting material(s)) is "
+               "the diffuse and ambient term of the ray tracer's hits on them; highlights, "
+               "reflection and refraction are Whitted's; %lu object(s) keep Whitted's local "
+               "shading (docs/radiosity.md)\n", (unsigned long)inf->triangles,
+               (unsigned long)emitters, (unsigned long)out);
+        return;
+    }
     if (o->mode != UT_MODE_RADIOSITY && !emitters)
         return;
     printf("radiosity: %lu mesh triangles as patches (coplanar pairs merged into quads), %lu "

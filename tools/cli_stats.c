@@ -97,7 +97,7 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     }
     if (o->mode == UT_MODE_RAY)
         ray_json(&w, o, rs);
-    if (o->mode == UT_MODE_RADIOSITY)
+    if (o->mode == UT_MODE_RADIOSITY || (o->mode == UT_MODE_RAY && o->ray.radiosity))
         radiosity_json(&w, &o->radiosity, &rs->radiosity);
     if (o->mode == UT_MODE_VOLUME) {
         const ut_volume_stats *v = &rs->volume;

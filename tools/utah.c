@@ -57,6 +57,8 @@ static const char options_text[] =
     "                       empty-space skipping; --sobel: Sobel gradients; --gradient-opacity:\n"
     "                       opacity scaled by the gradient's size\n"
     "  --spd                SPD timing protocol (ray mode)\n"
+    "  --radiosity          ray mode: the meshes' diffuse term from a radiosity solve (the\n"
+    "                       radiosity options below), Whitted's specular terms on top\n"
     "  --tess N | --tol E   patch tessellation\n"
     "  --crease DEG|off     vertex normals for meshes without them: faces within DEG\n"
     "                       (0..180) are smoothed together (default 60, or the scene's)\n"
@@ -86,7 +88,8 @@ static const char options_text[] =
     "  --progress | --quiet\n"
     ;
 static const char radiosity_text[] =
-    "radiosity options (render --mode radiosity, solve; docs/radiosity.md):\n"
+    "radiosity options (render --mode radiosity or --mode ray --radiosity, solve;\n"
+    "docs/radiosity.md):\n"
     "  --form-factors F     hemicube | plane | analytic | ray (radiosity; default ray)\n"
     "  --solver S           jacobi | gauss-seidel | progressive | direct (default\n"
     "                       gauss-seidel); --tolerance E (1e-4) --max-iterations N\n"
@@ -273,6 +276,7 @@ static bool flag_opt(cli *c, const char *a)
     else if (!strcmp(a, "--depth-cue")) c->o.lines.depth_cue = true;
     else if (!strcmp(a, "--perspective-color")) c->o.raster.perspective_color = true;
     else if (!strcmp(a, "--spd")) c->o.ray.spd = true;
+    else if (!strcmp(a, "--radiosity")) c->o.ray.radiosity = true;
     else if (!strcmp(a, "--stats")) c->stats = true;
     else if (!strcmp(a, "--devices")) c->devices = true;
     else if (!strcmp(a, "--flip")) c->flip = true;

@@ -100,6 +100,10 @@ typedef struct ut_ray_opts {
     ut_accel accel;                /* 0 -> bvh */
     int      depth;                /* recursion depth counting the eye ray; 0 -> 5; 1..64 */
     bool     spd;                  /* the SPD timing protocol */
+    bool     radiosity;            /* the two-pass method (docs/radiosity.md): solve the
+                                      meshes' radiosity with ut_render_opts.radiosity first;
+                                      their diffuse and ambient terms are then the solution's
+                                      interpolated radiance B / pi; CPU engine, float path */
 } ut_ray_opts;
 /* Tessellation of patches (and of the raster modes' spheres and cones: fixed). */
 typedef struct ut_render_tess_opts {

@@ -111,4 +111,27 @@ ut_status ut__rad_solve(ut_context *ctx, ut_radiosity *rad, const ut__solve_in *
  * F is n x n row-major.  Used as the direct solver and by the tests. */
 ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const double (*rho)[3],
                          const double (*e)[3], double (*b)[3]);
+
+/* ---- twopass.c: the radiosity radiance at a point of a solved surface ---- */
+/* The element mesh as a traceable scene (one triangle per fan triangle of each element, in
+ * element order) and which objects of the scene were solved. */
+typedef struct ut__rad_term {
+    const ut_radiosity *rad;
+    ut__rt      rt;                   /* the element triangles */
+    uint32_t   *tri_v;                /* 3 vertex indices per element triangle */
+    bool       *solved;               /* per object of the solved scene: a mesh */
+    size_t      n_obj;
+    double      scale;                /* radiance = scale * B / pi */
+    double      eps;                  /* the lookup window along the normal, world units */
+} ut__rad_term;
+/* t for rad, the solution of sc, drawn at scale times B / pi (finite, >= 0). */
+ut_status ut__rad_term_init(ut_context *ctx, ut__rad_term *t, const ut_radiosity *rad,
+                            const ut_scene *sc, double scale);
+void      ut__rad_term_free(ut__rad_term *t);
+/* ut__ray_desc.diffuse: the radiance at p (unit geometric normal ng, in a point inside the
+ * hit triangle) on object obj, interpolated barycentrically from the vertex radiosities of
+ * the element found along the normal within +-eps; false for an object not solved, or a
+ * point with no element there. */
+bool      ut__rad_term_at(const void *user, uint32_t obj, ut_vec3d p, ut_vec3d ng, ut_vec3d in,
+                          double rgb[3]);
 #endif

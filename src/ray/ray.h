@@ -31,6 +31,13 @@ typedef struct ut__ray_desc {
     ut_view     view;
     int         cl_device;        /* the OpenCL engine's device, N + 1 (0: the context's) */
     ut_progress progress;
+    /* The two-pass method (docs/radiosity.md): when set, a hit on a primitive of scene
+     * object obj at p (unit geometric normal ng; in: a triangle's centroid, else p) asks
+     * diffuse(diffuse_user, ...) for the radiance of its diffuse and ambient terms; on true
+     * the lights add only their highlights.  Called from the workers: thread-safe. */
+    bool (*diffuse)(const void *user, uint32_t obj, ut_vec3d p, ut_vec3d ng, ut_vec3d in,
+                    double rgb[3]);
+    const void *diffuse_user;
 } ut__ray_desc;
 
 /* Roots t in (tmin, tmax] of the quadric q (isect.h's ut__quadric_roots) along r. */

@@ -93,7 +93,8 @@ static ut_vec3f texel(const job *jb, const ut__hit *h, const ut__prim *pr, int d
 }
 
 /* Whitted: I = Ia ka C + sum over lights reached (N.L > 0, shadow ray unblocked) of
- * Il (kd C N.L + ks (N.H)^shine) [src/shade/phong.h] + ks I(reflected) + T I(refracted). */
+ * Il (kd C N.L + ks (N.H)^shine) [src/shade/phong.h] + ks I(reflected) + T I(refracted).
+ * Two-pass (d->diffuse): on a solved surface Ia ka C + Il kd C N.L is the radiosity's B / pi. */
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
                   double out[3])
 {
@@ -104,7 +105,7 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     ut_vec3d p, ng, ns, dn, nf, nsf, V;
     ut_vec3f C;
     float col[4];
-    double kr, kt;
+    double kr, kt, rd[3];
     bool entering;
     size_t i, nv = 0;
     h.t = r->tmax;
@@ -128,6 +129,13 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     C = entering ? pr->front : pr->back;
     if (pr->has_uv)
         C = texel(jb, &h, pr, depth, dn, ng, C);
+    rd[0] = rd[1] = rd[2] = 0;
+    if (jb->d->diffuse) {         /* the radiosity's radiance replaces ambient and diffuse */
+        ut_vec3d in = pr->kind != UT__PRIM_TRI ? p : ut_v3d_scale(ut_v3d_add(ut_v3d_add(
+                          pr->p[0], pr->p[1]), pr->p[2]), 1.0 / 3);
+        if (jb->d->diffuse(jb->d->diffuse_user, pr->obj, p, ng, in, rd))
+            C.x = C.y = C.z = 0;
+    }
     for (i = 0; i < jb->n_lights; i++) {
         const ut_light *l = &jb->lights[i];
         ut__ray s;
@@ -151,9 +159,9 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     }
     /* the local light of the lights reached (phong.h), a float colour */
     ut__light_eval_some(&jb->env, m, C, p, nsf, V, w->vis, nv, col);
-    out[0] = col[0];
-    out[1] = col[1];
-    out[2] = col[2];
+    out[0] = col[0] + rd[0];
+    out[1] = col[1] + rd[1];
+    out[2] = col[2] + rd[2];
     if (depth >= jb->d->depth)
         return;
     kr = m[UT_MT_KS];

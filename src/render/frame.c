@@ -65,6 +65,8 @@ ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, 
 {
     ut__ray_desc d;
     ray_desc(f, &d);
+    if (f->o.ray.radiosity)
+        return ut__render_twopass(ctx, sc, f, &d, img, stats, rep);
     return ut__render_ray(ctx, sc, &d, img, &stats->ray, rep);
 }
 

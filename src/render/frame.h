@@ -12,6 +12,7 @@
 #include "../raster/raster.h"
 
 typedef struct ut__frame ut__frame;
+struct ut__ray_desc;              /* src/ray/ray.h */
 
 /* A renderer: the kind of frame it draws and its engine; refuse says why it cannot draw
  * resolved options o (NULL: it can); render draws the frame f into img (of f's size and
@@ -79,6 +80,11 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
                                ut_image *img, ut_render_stats *stats, ut__report *rep);
 ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
                              ut_render_stats *stats, ut__report *rep);
+/* --mode ray --radiosity (twopass.c): solve f's radiosity, then trace d with the solution
+ * as the solved surfaces' diffuse term; the solve's figures into stats->radiosity. */
+ut_status ut__render_twopass(ut_context *ctx, const ut_scene *sc, const ut__frame *f,
+                             struct ut__ray_desc *d, ut_image *img, ut_render_stats *stats,
+                             ut__report *rep);
 ut_status ut__render_volume(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,
                             ut_render_stats *stats, ut__report *rep);
 ut_status ut__render_ray_cl(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,

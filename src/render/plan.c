@@ -37,6 +37,8 @@ static const char *refuse_cl(const ut_render_opts *o)
     if (o->mode == UT_MODE_VOLUME)
         return o->volume.method == UT_VOLUME_SPLAT ? "--volume splat runs on --engine cpu"
                                                    : NULL;
+    if (o->mode == UT_MODE_RAY && o->ray.radiosity)
+        return "--mode ray --radiosity runs on --engine cpu (the solve and its lookup are C)";
     if (o->mode == UT_MODE_RAY)
         return o->ray.accel != UT_ACCEL_BVH
                    ? "--engine cl traces a BVH: use --accel bvh (the default) or --engine cpu"
@@ -61,6 +63,12 @@ static const char *refuse_any(const ut_render_opts *o)
     if (o->mode == UT_MODE_RAY && o->raster.aa == UT_AA_AREA)
         return "--aa area is for the raster modes unlit, flat and gouraud: ray mode "
                "anti-aliases with --ss N";
+    if (o->ray.radiosity && o->mode != UT_MODE_RAY)
+        return "--radiosity is the diffuse term of --mode ray (--mode radiosity draws the "
+               "solution with the rasterizer)";
+    if (o->ray.radiosity && o->raster.path != UT_PATH_FLOAT)
+        return "--mode ray --radiosity traces in double and interpolates the solution: drop "
+               "--path";
     if (o->raster.visibility != UT_VISIBILITY_ZBUFFER && o->mode == UT_MODE_HIDDEN)
         return "--mode hidden finds its visible lines itself (--lines appel, or zbuffer: "
                "against a Z-buffer of the faces): use --visibility zbuffer";
