@@ -6,7 +6,8 @@
  * Gauss-Seidel at three element sizes, 1 and 2 threads; hemicube and plane at N = 16, 64,
  * 256; each solver with analytic form
  * factors; progressive refinement's error against time as its tolerance falls.  Times are the
- * whole ut_radiosity_solve (meshing, form factors, solve): median, min, max of --reps runs. */
+ * whole ut_radiosity_solve (meshing, form factors, solve): median, min, max of --reps runs.
+ * Display rows: solve and draw (--mode radiosity, --mode ray --radiosity), image error. */
 #include "bench.h"
 #include "utah.h"
 #include <math.h>
@@ -130,6 +131,80 @@ static void row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const ut_radi
               "rel rms");
 }
 
+/* The image of sc with o (RGBAF32, 128 x 128), and its time. */
+static ut_image *draw(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o, double *ms)
+{
+    ut_image *img = NULL;
+    double t0 = bench_now_ms();
+    if (ut_image_create(ctx, 128, 128, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK ||
+        ut_render(ctx, sc, o, img, NULL) != UT_OK) {
+        fprintf(stderr, "bench_radiosity: %s\n", ut_last_error(ctx));
+        exit(1);
+    }
+    *ms = bench_now_ms() - t0;
+    return img;
+}
+
+/* RMS over pixels and channels of a - b, over the mean of b. */
+static double image_error(const ut_image *a, const ut_image *b)
+{
+    double s = 0, m = 0;
+    int x, y, k;
+    for (y = 0; y < 128; y++)
+        for (x = 0; x < 128; x++) {
+            float pa[4], pb[4];
+            ut_image_get(a, x, y, pa);
+            ut_image_get(b, x, y, pb);
+            for (k = 0; k < 3; k++) {
+                s += ((double)pa[k] - pb[k]) * ((double)pa[k] - pb[k]);
+                m += pb[k];
+            }
+        }
+    return m > 0 ? sqrt(s / (3.0 * 128 * 128)) / (m / (3.0 * 128 * 128)) : -1;
+}
+
+/* Drawing the solution, solve included: --mode radiosity (screen-linear and perspective-
+ * correct colours) and the two-pass --mode ray --radiosity, against the perspective-correct
+ * raster image of the direct solve (analytic form factors, LU) of the same elements. */
+static void display_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc)
+{
+    static const char *what[3] = { "raster", "raster persp", "ray --radiosity" };
+    ut_render_opts o, ro;
+    ut_image *want;
+    double t[64], ms;
+    int k, i, reps = b->reps < 64 ? b->reps : 64;
+    memset(&ro, 0, sizeof ro);
+    ro.mode = UT_MODE_RADIOSITY;
+    ro.threads = 1;
+    ro.raster.perspective_color = true;
+    ro.radiosity.form_factors = UT_FF_ANALYTIC;
+    ro.radiosity.solver = UT_RAD_SOLVER_DIRECT;
+    ro.radiosity.max_edge = 0.25;
+    want = draw(ctx, sc, &ro, &ms);
+    for (i = 0; i < 3; i++) {
+        double err = -1;
+        char label[96];
+        o = ro;
+        o.radiosity.solver = UT_RAD_SOLVER_GAUSS_SEIDEL;
+        o.radiosity.tolerance = 1e-6;
+        o.raster.perspective_color = i == 1;
+        if (i == 2) {
+            o.mode = UT_MODE_RAY;
+            o.ray.radiosity = true;
+        }
+        for (k = 0; k < reps; k++) {
+            ut_image *img = draw(ctx, sc, &o, &t[k]);
+            if (k == 0)
+                err = image_error(img, want);
+            ut_image_free(img);
+        }
+        snprintf(label, sizeof label, "display %s 128x128 analytic/gauss-seidel 1t", what[i]);
+        bench_row(b, "radiosity", label, bench_stats(t, reps), 128.0 * 128.0, "px/s", err,
+                  "rel rms");
+    }
+    ut_image_free(want);
+}
+
 int main(int argc, char **argv)
 {
     static const double edges[3] = { 0.5, 0.25, 0.125 };
@@ -144,7 +219,8 @@ int main(int argc, char **argv)
     ref r[3];
     int e, f, th, s;
     bench_init(&b, argc, argv);
-    strcpy(text, "material e reflectance 0 0 0 emit 10 10 10\n");
+    strcpy(text, "camera from 0.47 0.52 0.05 at 0.5 0.5 1 up 0 1 0 angle 90 hither 0.01\n"
+           "material e reflectance 0 0 0 emit 10 10 10\n");
     box_text(text + strlen(text), sizeof text - strlen(text));
     if (ut_context_create(NULL, &ctx) != UT_OK ||
         ut_scene_load_memory(ctx, "box.utah", text, strlen(text), &sc) != UT_OK) {
@@ -204,6 +280,7 @@ int main(int argc, char **argv)
         snprintf(what, sizeof what, "tol 1e-%d", s);
         row(&b, ctx, sc, &o, &r[2], what);
     }
+    display_rows(&b, ctx, sc);
     for (e = 0; e < 3; e++)
         free(r[e].b);
     ut_scene_free(sc);
