@@ -43,7 +43,7 @@ typedef struct job {
     float          *corners;      /* --spd: (W+1) x (H+1) RGB, or RGB and hit under alpha */
     int             cs;           /* floats a corner: 3, or 4 under alpha */
     float          *pix;          /* tent filters: the box-resolved W x H RGBA, or NULL */
-    bool            packets;      /* eye rays in 4 x 2 BVH packets (test switch "ray-packets") */
+    bool            packets;      /* eye rays in 4 x 2 BVH packets (test switch "single-rays" off) */
 } job;
 
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
@@ -608,7 +608,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
         (st = ut__rt_build_threads(ctx, sc, tess, d->accel, threads, &rt)) != UT_OK)
         goto done;
     jb.rt = &rt;
-    jb.packets = rt.accel == UT_ACCEL_BVH && !ut__test_off(ctx, "ray-packets");
+    jb.packets = rt.accel == UT_ACCEL_BVH && ut__test_off(ctx, "single-rays");
     if ((st = workers(ctx, &jb, &rt, threads, &scratch)) != UT_OK)
         goto done;
     if (ut__filter_blurs(d->filter)) {

@@ -7,7 +7,7 @@
  * rays straight down through the grid's vertices and edges, rays grazing the grid's plane
  * and axis-parallel rays included.  The Whitted tracer's image and ray counts are the same
  * byte for byte with its eye-ray and shadow-ray packets on and off (test switch
- * "ray-packets"), on the SPD teapot and balls scenes at odd sizes, with supersampling, a
+ * "single-rays" off and on), on the SPD teapot and balls scenes at odd sizes, with supersampling, a
  * tent filter and coverage alpha. */
 #include "helpers.h"
 #include "ray/ray.h"
@@ -232,7 +232,7 @@ static ut_image *render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
                         bool packets, ut_render_stats *rs)
 {
     ut_image *img = NULL;
-    ut__test_switch(ctx, "ray-packets", packets);
+    ut__test_switch(ctx, "single-rays", !packets);
     assert_int_equal(ut_image_create(ctx, o->width, o->height, UT_PIXEL_FORMAT_RGBAF32, &img),
                      UT_OK);
     assert_int_equal(ut_render(ctx, sc, o, img, rs), UT_OK);
@@ -280,7 +280,7 @@ static void test_tracer_packets_on_off(void **state)
                 ut_image_free(img[k]);
             ut_scene_free(sc);
         }
-    ut__test_switch(ctx, "ray-packets", true);
+    ut__test_switch(ctx, "single-rays", true);
     ut_context_destroy(ctx);
 }
 
