@@ -29,6 +29,7 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
     d.threads = f->o.threads;
     d.alpha = f->o.alpha;
     d.area = f->o.raster.aa == UT_AA_AREA;
+    d.vertex_colors = f->vertex_colors;
     d.visibility = f->o.raster.visibility;
     return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
 }
@@ -307,10 +308,9 @@ static const char *refuse_radiosity(const ut_render_opts *o)
 {
     if (o->raster.path != UT_PATH_FLOAT)
         return "--mode radiosity draws on the float path: drop --path";
-    if (o->raster.aa == UT_AA_AREA || o->raster.visibility == UT_VISIBILITY_SCANLINE ||
+    if (o->raster.visibility == UT_VISIBILITY_SCANLINE ||
         o->raster.visibility == UT_VISIBILITY_WARNOCK)
-        return "--mode radiosity draws with the rasterizer: drop --aa area and --visibility "
-               "scanline/warnock";
+        return "--mode radiosity draws with the Z-buffer: drop --visibility scanline/warnock";
     if (o->engine.kind == UT_ENGINE_CL)
         return "--mode radiosity runs on the CPU: drop --engine cl";
     return NULL;

@@ -372,6 +372,9 @@ ut_status ut__frame_plan(ut_context *ctx, const ut_scene *sc, const ut_render_op
         plan_raster(sc, f);
         if (f->immediate && ut__test_off(ctx, "immediate"))
             f->immediate = false;
+    } else if (o->mode == UT_MODE_UNLIT && o->raster.path != UT_PATH_FIXED && !f->textured &&
+               has_vertex_colors(sc)) {
+        f->vertex_colors = true;         /* the reference path's unlit radiosity display */
     }
     if (!f->why_unsupported && f->textured && o->engine.kind == UT_ENGINE_CL)
         f->why_unsupported = "--engine cl draws no textures yet: use --engine cpu";

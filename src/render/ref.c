@@ -89,8 +89,16 @@ static ut_vec4d clip_of(const ref *r, ut_vec3d w)
     return ut__m4_point4(&r->vp, w);
 }
 
+/* Whether the three colour attributes are interpolated: gouraud, or unlit with vertex
+ * colours (a radiosity solution). */
+static bool colour_attrs(const ref *r)
+{
+    return r->d.mode == UT_MODE_GOURAUD || (r->d.mode == UT_MODE_UNLIT && r->d.vertex_colors);
+}
+
+/* vc: the corners' vertex colours, or NULL (unlit with vertex colours: the face colour) */
 static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const double *m,
-                      ut_vec3f front, ut_vec3f back)
+                      ut_vec3f front, ut_vec3f back, const ut_vec3f *vc)
 {
     ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
     ut_vec3d cen = ut_v3d_scale(ut_v3d_add(ut_v3d_add(w[0], w[1]), w[2]), 1.0 / 3), vn[3];
@@ -99,7 +107,7 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
     ut_vec3f c;
     float col[4];
     bool facing;
-    int k, j, n, n_attr = r->d.mode == UT_MODE_GOURAUD ? 3 : r->d.mode == UT_MODE_PHONG ? 6 : 0;
+    int k, j, n, n_attr = colour_attrs(r) ? 3 : r->d.mode == UT_MODE_PHONG ? 6 : 0;
     ut_status st;
     memset(poly, 0, sizeof poly);
     r->st->triangles_in++;
@@ -133,6 +141,11 @@ static ut_status emit(ref *r, const ut_vec3d w[3], const ut_vec3d *vn_in, const 
             ut__light_eval(&r->env, m, c, w[k], vn[k], to_eye(r, w[k]), col);
             for (j = 0; j < 3; j++)
                 poly[k].a[j] = col[j];
+        } else if (n_attr == 3) {
+            ut_vec3f v = vc ? vc[k] : c;
+            poly[k].a[0] = v.x;
+            poly[k].a[1] = v.y;
+            poly[k].a[2] = v.z;
         } else if (r->d.mode == UT_MODE_PHONG) {
             double q[6] = { vn[k].x, vn[k].y, vn[k].z, w[k].x, w[k].y, w[k].z };
             memcpy(poly[k].a, q, sizeof q);
@@ -215,6 +228,7 @@ static ut_status walk_scene(ref *r)
             st = ut__tess_object(r->ctx, o, 32, &t);
         for (k = 0; st == UT_OK && k < (me ? me->n_tris : t.n_tris); k++) {
             ut_vec3d w[3], vn[3];
+            ut_vec3f vc[3];
             bool has_n = me ? me->nrm_idx != NULL && have_nm : t.nrm != NULL;
             int j;
             for (j = 0; j < 3; j++) {
@@ -223,6 +237,8 @@ static ut_status walk_scene(ref *r)
                 w[j] = ut_m4d_apply_point(&o->xf, me ? ut_v3d_from_f(p)
                                                       : ut_v3d_add(t.origin, ut_v3d_from_f(p)));
                 vn[j] = ut_v3d(0, 0, 0);
+                if (me && me->colors)
+                    vc[j] = me->colors[me->pos_idx[3 * k + j]];
                 if (me && ni == UT_NO_INDEX)
                     has_n = false;
                 else if (have_nm && (me || t.nrm))
@@ -231,9 +247,10 @@ static ut_status walk_scene(ref *r)
             }
             if (me && me->front && o->material < 0)
                 st = emit(r, w, has_n ? vn : NULL, m, me->front[k],
-                          me->back ? me->back[k] : me->front[k]);
+                          me->back ? me->back[k] : me->front[k], me->colors ? vc : NULL);
             else
-                st = emit(r, w, has_n ? vn : NULL, m, mat->color, mat->color);
+                st = emit(r, w, has_n ? vn : NULL, m, mat->color, mat->color,
+                          me && me->colors ? vc : NULL);
         }
         ut__tess_free(&t);
     }
@@ -252,7 +269,7 @@ static void shade(const ref *r, const tri *t, const double l[3], double rgba[4])
     for (j = 0; j < NA; j++)
         a[j] = (q[0] * t->a[0][j] + q[1] * t->a[1][j] + q[2] * t->a[2][j]) / s;
     memcpy(rgba, t->rgba, 4 * sizeof(double));
-    if (r->d.mode == UT_MODE_GOURAUD) {
+    if (colour_attrs(r)) {
         rgba[0] = a[0];
         rgba[1] = a[1];
         rgba[2] = a[2];
@@ -399,7 +416,7 @@ static ut_status draw_area(ref *r, ut_image *img, ut_raster_stats *stats, ut__re
     b[3] = r->d.alpha ? 0 : 1;
     if (!out)
         return ut__nomem(r->ctx, "the area coverage image");
-    if ((st = ut__area_new(r->ctx, r->d.mode == UT_MODE_GOURAUD, &a)) == UT_OK)
+    if ((st = ut__area_new(r->ctx, colour_attrs(r), &a)) == UT_OK)
         st = ut__area_draw(a, r->t, r->n, r->d.width, r->d.height, b, out, stats);
     if (st == UT_OK && img->format == UT_PIXEL_FORMAT_RGBA8)
         for (i = 0; i < 4 * px; i++)

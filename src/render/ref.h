@@ -95,6 +95,7 @@ typedef struct ut__ref_desc {
     int         threads;
     bool        alpha;            /* a transparent background: alpha is coverage */
     bool        area;             /* --aa area: exact area coverage (area.c), ss 1 */
+    bool        vertex_colors;    /* unlit: meshes' vertex colours interpolated as gouraud's */
     ut_visibility visibility;     /* zbuffer (0), scanline or warnock (hsr.c) */
 } ut__ref_desc;
 
