@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Compare a Cornell box render with the path-traced reference (docs/cornell.md).
 
-  cornell_walls.py RENDER.exr REF.exr [--ref-noise S] [--max-rel-rmse X]
+  cornell_walls.py RENDER.exr REF.exr [--ref-noise S] [--max-rel-rmse X] [--max-wall-rel W]
 
 Prints the relative RMSE e = sqrt(mean over pixels and R, G, B of (a - r)^2) / mean(r), the
 same with the reference's own relative noise S taken out, sqrt(max(0, e^2 - S^2)), and the
 mean radiance (R G B) of both images over a pixel rectangle inside each wall (at the image's
-size, scaled from the 256 x 256 rectangles below); exit 1 when the noise-free figure is above
-X, 2 for bad usage.  Standard library only.
+size, scaled from the 256 x 256 rectangles below) with each wall's relative difference
+|sum(a) - sum(r)| / sum(r) of its R + G + B means; exit 1 when the noise-free figure is above
+X or a wall's difference above W, 2 for bad usage.  Standard library only.
 """
 import math
 import os
@@ -72,12 +73,13 @@ def main(argv):
     try:
         limit = take_number(args, "--max-rel-rmse")
         noise = take_number(args, "--ref-noise") or 0.0
+        wall_limit = take_number(args, "--max-wall-rel")
     except SystemExit as e:
         print(e, file=sys.stderr)
         return 2
     if len(args) != 2:
-        print("usage: cornell_walls.py RENDER.exr REF.exr [--ref-noise S] [--max-rel-rmse X]",
-              file=sys.stderr)
+        print("usage: cornell_walls.py RENDER.exr REF.exr [--ref-noise S] [--max-rel-rmse X] "
+              "[--max-wall-rel W]", file=sys.stderr)
         return 2
     wa, ha, a = cornell_exr.read_exr(args[0])
     wr, hr, r = cornell_exr.read_exr(args[1])
@@ -88,13 +90,18 @@ def main(argv):
     e = rel_rmse(a, r)
     d = denoised(e, noise)
     print("relative rmse %.5f (reference noise %.5f taken out: %.5f)" % (e, noise, d))
-    print("%-14s %-26s %-26s" % ("wall", "render R G B", "reference R G B"))
+    print("%-14s %-26s %-26s %s" % ("wall", "render R G B", "reference R G B", "rel diff"))
+    worst = 0.0
     for name, rect in WALLS:
         ma, mr = wall_mean(a, wa, ha, rect), wall_mean(r, wr, hr, rect)
-        print("%-14s %-26s %-26s" % (name, " ".join("%.4f" % v for v in ma),
-                                     " ".join("%.4f" % v for v in mr)))
-    return 1 if limit is not None and d > limit else 0
-
+        rel = abs(sum(ma) - sum(mr)) / sum(mr) if sum(mr) > 0 else (0.0 if sum(ma) == 0
+                                                                     else math.inf)
+        worst = max(worst, rel)
+        print("%-14s %-26s %-26s %.4f" % (name, " ".join("%.4f" % v for v in ma),
+                                          " ".join("%.4f" % v for v in mr), rel))
+    if limit is not None and d > limit:
+        return 1
+    return 1 if wall_limit is not None and worst > wall_limit else 0
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
