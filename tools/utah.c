@@ -21,7 +21,7 @@ static const char commands_text[] =
     "            [--force]                  tessellate patches and surfaces to an OBJ or PLY mesh\n"
     "  utah hw REPORT ...                   tms34020 | sgi-gtx | i860 | vram [-W -H --bpp --hz]\n"
     "                                       (only vram takes options)\n"
-    "  utah solve SCENE -o OUT.utah         radiosity solution as a mesh with vertex colours\n"
+    "  utah solve SCENE -o OUT.utah|OUT.ply radiosity solution as a mesh with vertex colours\n"
     "  utah stitch OUT PART... [--force]    assemble --region parts into the full image\n"
     "  utah bench [SUITE] [--csv F]         speed against error (runs what make bench built)\n"
     "  utah --version | --help | COMMAND --help\n"
@@ -127,7 +127,7 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
             "  the tms34020, sgi-gtx and i860 figures are the published cases and take no\n"
             "  options; -W -H --bpp --hz set the screen and refresh rate of the vram report\n",
       false },
-    { "solve", "usage: utah solve SCENE -o OUT.utah [radiosity options] [--stats] [--force]\n"
+    { "solve", "usage: utah solve SCENE -o OUT.utah|OUT.ply [radiosity options] [--stats] [--force]\n"
                "  the radiosity solution of SCENE as a .utah mesh with vertex radiosities,\n"
                "  which utah render draws (unlit) without solving; --stats prints one JSON\n"
                "  line with patches, elements, times, iterations, residual and energy\n", true },

@@ -1,11 +1,13 @@
 /* src/io/rd_ply.c: the Stanford PLY polygon format (docs/formats.md, ".ply"), ASCII and
  * binary little- and big-endian.  From "vertex": x y z, nx ny nz, red green blue (integer
- * types 0..max, float types 0..1), u v (or s t, texture_u texture_v); from "face": the list
+ * types 0..max, float types any finite value >= 0), u v (or s t, texture_u texture_v); from "face": the list
  * vertex_indices (or vertex_index) of any integer type, and red green blue.  Every other
  * element and property is read past and dropped.  Polygons are ear-clipped into triangles.
- * Vertex colours become the mean colour of each face (the mesh holds colours per face).
+ * Vertex colours become the mean colour of each face and stay per position as the mesh's
+ * vertex colours (ut_mesh_desc.colors: the unlit mode interpolates them).
  * Errors name the header line, the ASCII body line, or the binary body's byte offset. */
 #include "io.h"
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -302,14 +304,19 @@ static ut_status body_fail(ply_reader *r, ut_status st, const char *fmt, const c
                     (unsigned long)(r->p - r->file), msg);
 }
 
-/* A colour value: integer types scaled by their maximum, float types as given, 0..1. */
+/* A colour value: integer types scaled by their maximum (0..max), float types as given
+ * (finite, >= 0: linear radiances such as a radiosity solution's may exceed 1). */
 static ut_status colour_value(ply_reader *r, ptype t, double v, const char *what, float *out)
 {
     static const double max[] = { 1, 127, 255, 32767, 65535, 2147483647.0, 4294967295.0, 1, 1 };
+    bool is_float = max[t] == 1;
     double c = v / max[t];
-    if (!(c >= 0 && c <= 1))
-        return body_fail(r, UT_ERR_RANGE, "expected a %s colour in 0..1 (or 0..the integer "
-                         "type's maximum), found %g", what, v);
+    if (is_float && !(c >= 0 && c <= FLT_MAX))
+        return body_fail(r, UT_ERR_RANGE, "expected a finite %s colour >= 0 (a float type), "
+                         "found %g", what, v);
+    if (!is_float && !(c >= 0 && c <= 1))
+        return body_fail(r, UT_ERR_RANGE, "expected a %s colour in 0..the integer type's "
+                         "maximum, found %g", what, v);
     *out = (float)c;
     return UT_OK;
 }
@@ -475,8 +482,11 @@ ut_status ut__read_ply(ut__lex *lx, ut__read_state *rs)
     if ((st = header(&r)) == UT_OK && (st = check_roles(&r)) == UT_OK) {
         r.p = (const unsigned char *)lx->p;
         r.end = (const unsigned char *)lx->end;
-        if ((st = body(&r)) == UT_OK)
+        if ((st = body(&r)) == UT_OK) {
+            r.mb.colors = r.vcol;         /* one per position, moved into the mesh */
+            r.vcol = NULL;
             st = ut__push_mesh(&r.mb, rs);
+        }
     }
     ut__mb_free(&r.mb);
     ut__free(lx->ctx, r.vcol);

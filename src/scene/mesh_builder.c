@@ -33,6 +33,7 @@ void ut__mb_free(ut__mesh_builder *mb)
     ut__free(ctx, mb->uv_idx);
     ut__free(ctx, mb->front);
     ut__free(ctx, mb->back);
+    ut__free(ctx, mb->colors);
     ut__mb_init(mb, ctx);
 }
 
@@ -562,6 +563,9 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
     m->uv_idx = mb->has_uv_idx ? shrink(ctx, mb->uv_idx, 3 * nt, sizeof(uint32_t)) : NULL;
     m->front = mb->has_colors ? shrink(ctx, mb->front, nt, sizeof(ut_vec3f)) : NULL;
     m->back = mb->has_colors ? shrink(ctx, mb->back, nt, sizeof(ut_vec3f)) : NULL;
+    m->colors = mb->n_positions ? mb->colors : NULL;
+    if (!mb->n_positions)
+        ut__free(ctx, mb->colors);
     /* Arrays that were allocated but carry nothing (never, as written) go back now. */
     if (!mb->has_nrm_idx)
         ut__free(ctx, mb->nrm_idx);

@@ -24,6 +24,7 @@ typedef struct ut__mesh_builder {
     ut_vec2f *uvs; size_t n_uvs, cap_t;
     uint32_t *pos_idx, *nrm_idx, *uv_idx; size_t n_tris, cap_i, cap_ni, cap_ti;
     ut_vec3f *front, *back; size_t cap_f, cap_b;
+    ut_vec3f *colors;                      /* per position (n_positions), owned; NULL: none */
     bool has_nrm_idx, has_uv_idx, has_colors;
 } ut__mesh_builder;
 void      ut__mb_init(ut__mesh_builder *mb, ut_context *ctx);

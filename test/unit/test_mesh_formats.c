@@ -240,8 +240,13 @@ static void test_ply_errors(void **state)
     th_expect_fail("e.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                    "property float y\nproperty float z\nproperty float red\n"
                    "property float green\nproperty float blue\nelement face 1\n"
-                   "property list uchar int vertex_indices\nend_header\n0 0 0 2 0 0\n",
-                   UT_ERR_RANGE, "e.ply:13: expected a red colour");
+                   "property list uchar int vertex_indices\nend_header\n0 0 0 -1 0 0\n",
+                   UT_ERR_RANGE, "e.ply:13: expected a finite red colour >= 0");
+    th_expect_fail("e.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                   "property float y\nproperty float z\nproperty uchar red\n"
+                   "property uchar green\nproperty uchar blue\nelement face 1\n"
+                   "property list uchar int vertex_indices\nend_header\n0 0 0 300 0 0\n",
+                   UT_ERR_RANGE, "e.ply:13: expected a red colour in 0..the integer type's");
     th_expect_fail("e.ply", "ply\nformat ascii 1.0\nelement face 1\n"
                    "property list uchar int vertex_indices\nelement vertex 3\nproperty float x\n"
                    "property float y\nproperty float z\nend_header\n3 0 1 2\n", UT_ERR_PARSE,
