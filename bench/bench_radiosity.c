@@ -6,7 +6,10 @@
  * Gauss-Seidel at three element sizes, 1 and 2 threads; hemicube and plane at N = 16, 64,
  * 256; each solver with analytic form
  * factors; progressive refinement's error against time as its tolerance falls.  Times are the
- * whole ut_radiosity_solve (meshing, form factors, solve): median, min, max of --reps runs. */
+ * whole ut_radiosity_solve (meshing, form factors, solve): median, min, max of --reps runs.
+ * The Cornell rows: scenes/cornell.utah solved and drawn with --aa area against Mitsuba 3's
+ * reference (docs/cornell.md), per form-factor method, solver, element size and thread count,
+ * with the target line against bench/cornell_mitsuba.tsv. */
 #include "bench.h"
 #include "utah.h"
 #include <math.h>
@@ -130,6 +133,216 @@ static void row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const ut_radi
               "rel rms");
 }
 
+/* ---- the Cornell box against Mitsuba 3's reference (docs/cornell.md) ---- */
+
+typedef struct cref {
+    float *px;                 /* 256 x 256 RGB of the reference */
+    unsigned char *light;      /* 1: the emitter or within 2 px of it */
+    int w, h;
+    double noise;              /* the reference's own relative noise */
+} cref;
+
+/* The reference image, its noise figure and its emitter mask (R above 1: the light, 150
+ * times brighter than any wall, dilated by 2 px).  false when a file is missing. */
+static bool cornell_ref(ut_context *ctx, cref *r)
+{
+    ut_image *img = NULL;
+    const float *d;
+    FILE *f;
+    char line[256];
+    int x, y, i, j;
+    memset(r, 0, sizeof *r);
+    if (ut_image_read(ctx, "test/data/cornell_ref_256.exr", &img) != UT_OK)
+        return false;
+    if (ut_image_format(img) != UT_PIXEL_FORMAT_RGBAF32) {
+        ut_image_free(img);
+        return false;
+    }
+    r->w = ut_image_width(img);
+    r->h = ut_image_height(img);
+    r->px = malloc((size_t)r->w * r->h * 3 * sizeof *r->px);
+    r->light = calloc((size_t)r->w * r->h, 1);
+    d = ut_image_data(img);
+    for (i = 0; r->px && r->light && i < r->w * r->h; i++) {
+        for (j = 0; j < 3; j++)
+            r->px[3 * i + j] = d[4 * i + j];
+        if (d[4 * i] > 1)
+            for (y = i / r->w - 2; y <= i / r->w + 2; y++)
+                for (x = i % r->w - 2; x <= i % r->w + 2; x++)
+                    if (x >= 0 && y >= 0 && x < r->w && y < r->h)
+                        r->light[y * r->w + x] = 1;
+    }
+    ut_image_free(img);
+    if ((f = fopen("test/data/cornell_ref_256.txt", "r")) != NULL) {
+        while (fgets(line, sizeof line, f))
+            if (sscanf(line, "relative_noise %lf", &r->noise) == 1)
+                break;
+        fclose(f);
+    }
+    return r->px && r->light && r->noise > 0;
+}
+
+/* Noise-free relative RMSE of img against the reference (R, G, B; the reference's noise
+ * taken out in quadrature): over every pixel, or (no_light) off the emitter mask. */
+static double cornell_err(const cref *r, ut_image *img, bool no_light)
+{
+    const float *a = ut_image_data(img);
+    double sse = 0, sum = 0, e;
+    long n = 0;
+    int i, j;
+    for (i = 0; i < r->w * r->h; i++) {
+        if (no_light && r->light[i])
+            continue;
+        for (j = 0; j < 3; j++) {
+            double t = a[4 * i + j] - r->px[3 * i + j];
+            sse += t * t;
+            sum += r->px[3 * i + j];
+            n++;
+        }
+    }
+    e = n && sum > 0 ? sqrt(sse / n) / (sum / n) : 0;
+    return sqrt(e * e > r->noise * r->noise ? e * e - r->noise * r->noise : 0);
+}
+
+/* Mitsuba 3's CPU seconds on one thread to a noise-free relative RMSE of target, from
+ * bench/cornell_mitsuba.tsv: log-log interpolation between its rows, past the last one
+ * the path tracer's t^(-1/2).  0 when the file is missing. */
+static double mitsuba_cpu_s(double target)
+{
+    FILE *f = fopen("bench/cornell_mitsuba.tsv", "r");
+    char line[512];
+    double pt = 0, pe = 0, t = 0;
+    if (!f)
+        return 0;
+    while (fgets(line, sizeof line, f)) {
+        double spp, th, wall, cpu, e, en;
+        if (line[0] == '#' || sscanf(line, "%lf %lf %lf %lf %lf %lf", &spp, &th, &wall, &cpu,
+                                     &e, &en) != 6 || th != 1 || !(cpu > 0 && en > 0))
+            continue;
+        if (pt > 0 && pe >= target && en <= target) {
+            t = exp(log(pt) + (log(target) - log(pe)) * (log(cpu) - log(pt)) /
+                                  (log(en) - log(pe)));
+            break;
+        }
+        pt = cpu;
+        pe = en;
+    }
+    fclose(f);
+    if (t == 0 && pt > 0)
+        t = pe <= target ? pt : pt * (pe / target) * (pe / target);
+    return t;
+}
+
+typedef struct crow {
+    const char *name;
+    ut_ff_method ff;
+    ut_rad_solver solver;
+    double edge;
+    int samples, threads;
+} crow;
+
+/* One setting: the solve and the --aa area render at 256 x 256, wall time (median of up to
+ * 3 runs) and process CPU seconds; two rows, the whole image's error and the error off the
+ * emitter.  Returns the CPU seconds of the last run, *err the whole image's error. */
+static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const cref *r,
+                          const crow *c, double *err)
+{
+    ut_render_opts o;
+    ut_render_stats st;
+    ut_image *img = NULL;
+    double t[3], cpu = 0, e0 = -1, e1 = -1;
+    char label[128];
+    int k, reps = b->reps < 3 ? b->reps : 3;
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RADIOSITY;
+    o.width = r->w;
+    o.height = r->h;
+    o.threads = c->threads;
+    o.raster.aa = UT_AA_AREA;
+    o.radiosity.form_factors = c->ff;
+    o.radiosity.solver = c->solver;
+    o.radiosity.max_edge = c->edge;
+    o.radiosity.samples = c->samples;
+    o.radiosity.resolution = 32;
+    o.radiosity.threads = c->threads;
+    memset(&st, 0, sizeof st);
+    if (ut_image_create(ctx, r->w, r->h, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK)
+        return 0;
+    for (k = 0; k < reps; k++) {
+        double t0 = bench_now_ms();
+        clock_t c0 = clock();
+        if (ut_render(ctx, sc, &o, img, &st) != UT_OK) {
+            fprintf(stderr, "bench_radiosity: cornell: %s\n", ut_last_error(ctx));
+            ut_image_free(img);
+            return 0;
+        }
+        cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
+        t[k] = bench_now_ms() - t0;
+    }
+    e0 = cornell_err(r, img, false);
+    e1 = cornell_err(r, img, true);
+    ut_image_free(img);
+    snprintf(label, sizeof label, "cornell %s %lu el %dt cpu %.2fs", c->name,
+             (unsigned long)st.radiosity.elements, c->threads, cpu);
+    bench_row(b, "radiosity", label, bench_stats(t, reps), (double)st.radiosity.elements,
+              "el/s", e0, "rel rmse");
+    snprintf(label, sizeof label, "cornell %s %dt, no emitter", c->name, c->threads);
+    bench_row(b, "radiosity", label, bench_stats(t, reps), (double)st.radiosity.elements,
+              "el/s", e1, "rel rmse");
+    *err = e0;
+    return cpu;
+}
+
+static void cornell(bench_ctx *b, ut_context *ctx)
+{
+    static const crow rows[] = {
+        { "ray4/gs e120", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 120, 4, 1 },
+        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1 },
+        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 2 },
+        { "ray16/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 16, 1 },
+        { "ray4/jacobi e70", UT_FF_RAY, UT_RAD_SOLVER_JACOBI, 70, 4, 1 },
+        { "ray4/prog e70", UT_FF_RAY, UT_RAD_SOLVER_PROGRESSIVE, 70, 4, 1 },
+        { "hemi32/gs e70", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1 },
+        { "analytic/gs e70", UT_FF_ANALYTIC, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1 },
+        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 1 },
+        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 2 },
+        { "hemi32/gs e50", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 0, 1 },
+        { "ray4/gs e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1 },
+    };
+    ut_scene *sc = NULL;
+    cref r;
+    double best_e = INFINITY, best_t = 0, mit = mitsuba_cpu_s(0.02);
+    char rt[64];
+    size_t i;
+    if (!cornell_ref(ctx, &r) || ut_scene_load(ctx, "scenes/cornell.utah", &sc) != UT_OK) {
+        printf("radiosity: cornell: skipped: the reference (test/data/cornell_ref_256.exr, "
+               "OpenEXR) or scenes/cornell.utah cannot be read\n");
+        free(r.px);
+        free(r.light);
+        return;
+    }
+    bench_header("radiosity: Cornell box, 256 x 256, --aa area; error = noise-free relative "
+                 "RMSE against Mitsuba 3 (3072 spp, its noise taken out); cpu: process CPU s");
+    for (i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+        double e, t = cornell_row(b, ctx, sc, &r, &rows[i], &e);
+        if (rows[i].threads == 1 && t > 0 && e <= 0.02 && (best_t == 0 || t < best_t))
+            best_t = t;
+        if (rows[i].threads == 1 && t > 0 && e < best_e)
+            best_e = e;
+    }
+    if (best_t > 0)
+        snprintf(rt, sizeof rt, "%.2f", best_t);
+    else
+        snprintf(rt, sizeof rt, "no row within 2 %%, the best %.3f", best_e);
+    printf("Cornell box within 2 %% RMSE of the path-traced reference in less wall time than "
+           "Mitsuba 3 needs for the same error: %s (compared in CPU s on 1 thread: radiosity "
+           "%s, Mitsuba %.0f from bench/cornell_mitsuba.tsv)\n",
+           best_t > 0 && mit > 0 && best_t < mit ? "MET" : "NOT MET", rt, mit);
+    ut_scene_free(sc);
+    free(r.px);
+    free(r.light);
+}
+
 int main(int argc, char **argv)
 {
     static const double edges[3] = { 0.5, 0.25, 0.125 };
@@ -204,6 +417,7 @@ int main(int argc, char **argv)
         snprintf(what, sizeof what, "tol 1e-%d", s);
         row(&b, ctx, sc, &o, &r[2], what);
     }
+    cornell(&b, ctx);
     for (e = 0; e < 3; e++)
         free(r[e].b);
     ut_scene_free(sc);

@@ -127,7 +127,8 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
             "  the tms34020, sgi-gtx and i860 figures are the published cases and take no\n"
             "  options; -W -H --bpp --hz set the screen and refresh rate of the vram report\n",
       false },
-    { "solve", "usage: utah solve SCENE -o OUT.utah|OUT.ply [radiosity options] [--stats] [--force]\n"
+    { "solve", "usage: utah solve SCENE -o OUT.utah|OUT.ply [radiosity options] [--stats]\n"
+               "  [--force]\n"
                "  the radiosity solution of SCENE as a .utah mesh with vertex radiosities,\n"
                "  which utah render draws (unlit) without solving; --stats prints one JSON\n"
                "  line with patches, elements, times, iterations, residual and energy\n", true },

@@ -1,11 +1,11 @@
-/* src/io/rd_ply.c: the Stanford PLY polygon format (docs/formats.md, ".ply"), ASCII and
- * binary little- and big-endian.  From "vertex": x y z, nx ny nz, red green blue (integer
- * types 0..max, float types any finite value >= 0), u v (or s t, texture_u texture_v); from "face": the list
- * vertex_indices (or vertex_index) of any integer type, and red green blue.  Every other
- * element and property is read past and dropped.  Polygons are ear-clipped into triangles.
- * Vertex colours become the mean colour of each face and stay per position as the mesh's
- * vertex colours (ut_mesh_desc.colors: the unlit mode interpolates them).
- * Errors name the header line, the ASCII body line, or the binary body's byte offset. */
+/* src/io/rd_ply.c: the Stanford PLY polygon format (docs/formats.md, ".ply"), ASCII and binary
+ * little- and big-endian. From "vertex": x y z, nx ny nz, red green blue (integer types
+ * 0..max, float types any finite value >= 0), u v (or s t, texture_u texture_v); from "face":
+ * the list vertex_indices (or vertex_index) of any integer type, and red green blue. Every
+ * other element and property is read past and dropped. Polygons are ear-clipped into
+ * triangles. Vertex colours become the mean colour of each face and stay per position as the
+ * mesh's vertex colours (ut_mesh_desc.colors: the unlit mode interpolates them). Errors name
+ * the header line, the ASCII body line, or the binary body's byte offset. */
 #include "io.h"
 #include <float.h>
 #include <math.h>
