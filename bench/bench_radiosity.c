@@ -9,7 +9,8 @@
  * whole ut_radiosity_solve (meshing, form factors, solve): median, min, max of --reps runs.
  * The Cornell rows: scenes/cornell.utah solved and drawn with --aa area against Mitsuba 3's
  * reference (docs/cornell.md), per form-factor method, solver, element size and thread count,
- * with the target line against bench/cornell_mitsuba.tsv. */
+ * with the target line against bench/cornell_mitsuba.tsv (`bench_radiosity cornell`: those
+ * rows only). */
 #include "bench.h"
 #include "utah.h"
 #include <math.h>
@@ -139,7 +140,8 @@ typedef struct cref {
     float *px;                 /* 256 x 256 RGB of the reference */
     unsigned char *light;      /* 1: the emitter or within 2 px of it */
     int w, h;
-    double noise;              /* the reference's own relative noise */
+    double noise;              /* the reference's own noise, relative to mean_all */
+    double mean_all;           /* the reference's mean over every pixel and channel */
 } cref;
 
 /* The reference image, its noise figure and its emitter mask (R above 1: the light, 150
@@ -165,7 +167,7 @@ static bool cornell_ref(ut_context *ctx, cref *r)
     d = ut_image_data(img);
     for (i = 0; r->px && r->light && i < r->w * r->h; i++) {
         for (j = 0; j < 3; j++)
-            r->px[3 * i + j] = d[4 * i + j];
+            r->mean_all += r->px[3 * i + j] = d[4 * i + j];
         if (d[4 * i] > 1)
             for (y = i / r->w - 2; y <= i / r->w + 2; y++)
                 for (x = i % r->w - 2; x <= i % r->w + 2; x++)
@@ -173,6 +175,7 @@ static bool cornell_ref(ut_context *ctx, cref *r)
                         r->light[y * r->w + x] = 1;
     }
     ut_image_free(img);
+    r->mean_all /= 3.0 * r->w * r->h;
     if ((f = fopen("test/data/cornell_ref_256.txt", "r")) != NULL) {
         while (fgets(line, sizeof line, f))
             if (sscanf(line, "relative_noise %lf", &r->noise) == 1)
@@ -183,11 +186,12 @@ static bool cornell_ref(ut_context *ctx, cref *r)
 }
 
 /* Noise-free relative RMSE of img against the reference (R, G, B; the reference's noise
- * taken out in quadrature): over every pixel, or (no_light) off the emitter mask. */
+ * taken out in quadrature): over every pixel, or (no_light) off the emitter mask, relative
+ * to the mean there (the noise's absolute size S mean_all rescaled to it). */
 static double cornell_err(const cref *r, ut_image *img, bool no_light)
 {
     const float *a = ut_image_data(img);
-    double sse = 0, sum = 0, e;
+    double sse = 0, sum = 0, e, s;
     long n = 0;
     int i, j;
     for (i = 0; i < r->w * r->h; i++) {
@@ -200,8 +204,11 @@ static double cornell_err(const cref *r, ut_image *img, bool no_light)
             n++;
         }
     }
-    e = n && sum > 0 ? sqrt(sse / n) / (sum / n) : 0;
-    return sqrt(e * e > r->noise * r->noise ? e * e - r->noise * r->noise : 0);
+    if (!n || !(sum > 0))
+        return 0;
+    e = sqrt(sse / n) / (sum / n);
+    s = r->noise * r->mean_all / (sum / n);
+    return sqrt(e * e > s * s ? e * e - s * s : 0);
 }
 
 /* Mitsuba 3's CPU seconds on one thread to a noise-free relative RMSE of target, from
@@ -362,6 +369,12 @@ int main(int argc, char **argv)
     if (ut_context_create(NULL, &ctx) != UT_OK ||
         ut_scene_load_memory(ctx, "box.utah", text, strlen(text), &sc) != UT_OK) {
         printf("radiosity: skipped: %s\n", ctx ? ut_last_error(ctx) : "no context");
+        ut_context_destroy(ctx);
+        return 0;
+    }
+    if (!strcmp(argv[argc - 1], "cornell")) {    /* the Cornell rows only */
+        cornell(&b, ctx);
+        ut_scene_free(sc);
         ut_context_destroy(ctx);
         return 0;
     }
