@@ -43,7 +43,7 @@ typedef struct job {
     float          *corners;      /* --spd: (W+1) x (H+1) RGB, or RGB and hit under alpha */
     int             cs;           /* floats a corner: 3, or 4 under alpha */
     float          *pix;          /* tent filters: the box-resolved W x H RGBA, or NULL */
-    bool            packets;      /* eye rays in 4 x 2 BVH packets (test switch "single-rays" off) */
+    bool            packets;      /* eye rays in 4 x 2 BVH packets (switch "single-rays" off) */
 } job;
 
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
