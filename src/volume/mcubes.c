@@ -28,14 +28,19 @@ static const int face_corners[6][4] = {
     { 4, 5, 7, 6 }
 };
 
-static int edge_of(int a, int b)
+/* The cell edge joining corners a and b (-1: none): edge_of[a][b], built by edge_table. */
+typedef struct mc_edges { signed char of[8][8]; } mc_edges;
+
+static void edge_table(mc_edges *t)
 {
-    int e;
-    for (e = 0; e < 12; e++)
-        if ((edge_corners[e][0] == a && edge_corners[e][1] == b) ||
-            (edge_corners[e][0] == b && edge_corners[e][1] == a))
-            return e;
-    return -1;
+    int a, b, e;
+    for (a = 0; a < 8; a++)
+        for (b = 0; b < 8; b++)
+            t->of[a][b] = -1;
+    for (e = 0; e < 12; e++) {
+        t->of[edge_corners[e][0]][edge_corners[e][1]] = (signed char)e;
+        t->of[edge_corners[e][1]][edge_corners[e][0]] = (signed char)e;
+    }
 }
 
 /* One chunk of slabs being extracted: counting (pos NULL: ids and counts only) or filling
@@ -47,6 +52,8 @@ typedef struct mc {
     uint32_t         *tri;
     size_t            n_v, n_t;
     int32_t          *xe[2], *ye[2], *ze;    /* vertex per grid edge of the slab, or -1 */
+    const double     *lv[2];                 /* the slab's bottom and top voxels, minus iso */
+    const mc_edges   *edges;
     bool              lorensen;              /* the plain table (the file's comment) */
 } mc;
 
@@ -109,7 +116,7 @@ static int32_t *slot_of(mc *m, int e, int i, int j, int nx, int *gi, int *gj, in
 
 /* The segments of one face into next[]: from each exit crossing to an enter crossing.
  * Returns the mask of the crossed cell edges when the face has 4 crossings, else 0. */
-static int face_segments(const double f[8], int face, bool lorensen, int next[12])
+static int face_segments(const mc *m, const double f[8], int face, int next[12])
 {
     const int *c = face_corners[face];
     int cross[4], type[4], n = 0, k, q;      /* type 1: enter (below -> above), 0: exit */
@@ -118,7 +125,7 @@ static int face_segments(const double f[8], int face, bool lorensen, int next[12
     for (k = 0; k < 4; k++) {
         int a = c[k], b = c[(k + 1) & 3];
         if ((f[a] > 0) != (f[b] > 0)) {
-            cross[n] = edge_of(a, b);
+            cross[n] = m->edges->of[a][b];
             type[n++] = f[b] > 0;
         }
     }
@@ -134,7 +141,7 @@ static int face_segments(const double f[8], int face, bool lorensen, int next[12
     /* the bilinear interpolant's value at its saddle: above joins the above corners */
     den = f[c[0]] + f[c[2]] - f[c[1]] - f[c[3]];
     s = den != 0 ? (f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]]) / den : 0;
-    join = lorensen || s > 0;
+    join = m->lorensen || s > 0;
     for (k = 0; k < 4; k++)
         if (!type[k]) {
             q = join ? (k + 1) & 3 : (k + 3) & 3;   /* the following or the preceding enter */
@@ -173,20 +180,17 @@ static void emit(mc *m, uint32_t a, uint32_t b, uint32_t c, bool flip)
 /* One cell's loops, fanned from their first vertex, or from a vertex at their centre when
  * the loop passes an ambiguous face twice (a fan diagonal would then lie in that face and
  * could meet the neighbour's: the centre keeps every edge to two triangles). */
-static void cell(mc *m, int i, int j, int k, bool flip)
+static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
 {
-    double f[8];
     int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0;
     uint32_t loop[12], mid;
     bool seen[12];
-    for (c = 0; c < 8; c++)
-        f[c] = val(m, i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
     for (e = 0; e < 12; e++) {
         next[e] = -1;
         seen[e] = false;
     }
     for (c = 0; c < 6; c++)
-        if ((quads[nq] = face_segments(f, c, m->lorensen, next)) != 0)
+        if ((quads[nq] = face_segments(m, f, c, next)) != 0)
             nq++;
     for (e = 0; e < 12; e++) {
         int n = 0, x = e, t, mask = 0;
@@ -214,6 +218,54 @@ static void cell(mc *m, int i, int j, int k, bool flip)
     }
 }
 
+/* Layer k of the volume minus the isovalue into l, and per voxel row of the layer its
+ * kind into row: 1 all above, 2 none above, 0 mixed. */
+static void load_layer(const mc *m, int k, double *l, unsigned char *row)
+{
+    const ut__volume *v = m->v;
+    int nx = v->n[0], ny = v->n[1], i, j, above;
+    size_t base = (size_t)nx * (size_t)ny * (size_t)k;
+    for (j = 0; j < ny; j++) {
+        double *r = l + (size_t)j * nx;
+        for (above = 0, i = 0; i < nx; i++) {
+            r[i] = ut__voxel(v, base + (size_t)j * nx + i) - m->iso;
+            above += r[i] > 0;
+        }
+        row[j] = above == nx ? 1 : above == 0 ? 2 : 0;
+    }
+}
+
+/* The cells of slab k in order, from the layers in m->lv: a row of cells whose four voxel
+ * rows are uniform of one kind, and a cell whose corners lie on one side, cross nothing. */
+static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt, bool flip)
+{
+    int nx = m->v->n[0], ny = m->v->n[1], i, j, c, above;
+    double f[8];
+    for (j = 0; j + 1 < ny; j++) {
+        const double *p0, *p1, *p2, *p3;
+        if (rb[j] && rb[j] == rb[j + 1] && rb[j] == rt[j] && rb[j] == rt[j + 1])
+            continue;
+        p0 = m->lv[0] + (size_t)j * nx;
+        p1 = p0 + nx;
+        p2 = m->lv[1] + (size_t)j * nx;
+        p3 = p2 + nx;
+        for (i = 0; i + 1 < nx; i++) {
+            f[0] = p0[i];
+            f[1] = p0[i + 1];
+            f[2] = p1[i];
+            f[3] = p1[i + 1];
+            f[4] = p2[i];
+            f[5] = p2[i + 1];
+            f[6] = p3[i];
+            f[7] = p3[i + 1];
+            for (above = 0, c = 0; c < 8; c++)
+                above += f[c] > 0;
+            if (above != 0 && above != 8)
+                cell(m, f, i, j, k, flip);
+        }
+    }
+}
+
 #define CHUNK 8                  /* slabs a chunk: fixed, so the mesh is the same for any
                                     thread count */
 
@@ -233,6 +285,9 @@ typedef struct mc_job {
     bool              flip, fill, lorensen;
     mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
+    double           *vals;           /* per worker: 2 layers of voxels minus iso */
+    unsigned char    *rows;           /* per worker: 2 layers of voxel row kinds */
+    mc_edges          edges;
     size_t            layer;
 } mc_job;
 
@@ -242,9 +297,16 @@ static void chunk_task(void *user, size_t ci, int worker)
     mc_chunk *c = &jb->ch[ci];
     mc m;
     size_t l, layer = jb->layer;
-    int i, j, k, nx = jb->v->n[0], ny = jb->v->n[1];
+    int k, ny = jb->v->n[1];
     int32_t *t, *sl = jb->slots + (size_t)worker * 5 * layer;
+    double *lv[2], *td;
+    unsigned char *rw[2], *tr;
+    lv[0] = jb->vals + (size_t)worker * 2 * layer;
+    lv[1] = lv[0] + layer;
+    rw[0] = jb->rows + (size_t)worker * 2 * ny;
+    rw[1] = rw[0] + ny;
     memset(&m, 0, sizeof m);
+    m.edges = &jb->edges;
     m.v = jb->v;
     m.iso = jb->iso;
     m.lorensen = jb->lorensen;
@@ -260,12 +322,16 @@ static void chunk_task(void *user, size_t ci, int worker)
     m.ze = sl + 4 * layer;
     for (l = 0; l < layer; l++)
         m.xe[0][l] = m.ye[0][l] = -1;
+    load_layer(&m, c->k0, lv[0], rw[0]);
     for (k = c->k0; k < c->k1; k++) {
         for (l = 0; l < layer; l++)
             m.xe[1][l] = m.ye[1][l] = m.ze[l] = -1;
-        for (j = 0; j + 1 < ny; j++)
-            for (i = 0; i + 1 < nx; i++)
-                cell(&m, i, j, k, jb->flip);
+        load_layer(&m, k + 1, lv[1], rw[1]);
+        m.lv[0] = lv[0];
+        m.lv[1] = lv[1];
+        slab(&m, k, rw[0], rw[1], jb->flip);
+        td = lv[0]; lv[0] = lv[1]; lv[1] = td;
+        tr = rw[0]; rw[0] = rw[1]; rw[1] = tr;
         if (jb->fill && k == c->k0) {
             memcpy(c->bot[0], m.xe[0], layer * sizeof *m.xe[0]);
             memcpy(c->bot[1], m.ye[0], layer * sizeof *m.ye[0]);
@@ -396,6 +462,7 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
     jb.v = sc->volumes[volume];
     jb.iso = iso;
     jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];
+    edge_table(&jb.edges);
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
     jb.flip = !(det3(&jb.v->i2w) < 0);
@@ -404,7 +471,10 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
     threads = threads < 1 ? 1 : (size_t)threads > n_ch && n_ch ? (int)n_ch : threads;
     if (n_ch && (!(jb.ch = ut__calloc(ctx, n_ch, sizeof *jb.ch)) ||
                  !(jb.slots = ut__alloc_array(ctx, (size_t)threads * 5, jb.layer *
-                                              sizeof *jb.slots))))
+                                              sizeof *jb.slots)) ||
+                 !(jb.vals = ut__alloc_array(ctx, (size_t)threads * 2, jb.layer *
+                                             sizeof *jb.vals)) ||
+                 !(jb.rows = ut__alloc_array(ctx, (size_t)threads * 2, (size_t)jb.v->n[1]))))
         st = ut__nomem(ctx, "the isosurface's edge slots");
     for (c = 0; st == UT_OK && c < n_ch; c++) {
         jb.ch[c].k0 = (int)c * CHUNK;
@@ -431,5 +501,7 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
     }
     ut__free(ctx, jb.ch);
     ut__free(ctx, jb.slots);
+    ut__free(ctx, jb.vals);
+    ut__free(ctx, jb.rows);
     return st;
 }
