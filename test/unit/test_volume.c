@@ -437,6 +437,55 @@ static void test_mc_ambiguous(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Isolated voxels of 2 in zeros at the isovalue 1, where rows and cells crossing nothing
+ * lie next to the few that cross: one inside makes an octahedron (6 vertices half a voxel
+ * from it along the axes, 8 triangles); one in the corner (0, 0, 0) and one in the corner
+ * (11, 9, 10) make one triangle of 3 vertices each, half a voxel along the axes inward. */
+static void test_mc_isolated(void **state)
+{
+    static const int at[3][3] = { { 5, 4, 6 }, { 0, 0, 0 }, { 11, 9, 10 } };
+    ut_context *ctx = th_ctx();
+    unsigned char vox[12 * 10 * 11];
+    char text[256];
+    ut_scene *sc;
+    ut_mesh *m = NULL;
+    ut_mesh_desc d;
+    size_t i;
+    int near[3] = { 0, 0, 0 }, a, c;
+    (void)state;
+    memset(vox, 0, sizeof vox);
+    for (c = 0; c < 3; c++)
+        vox[at[c][0] + 12 * (at[c][1] + 10 * at[c][2])] = 2;
+    write_file("iso.raw", vox, sizeof vox);
+    snprintf(text, sizeof text, "volume %s dims 12 10 11 type u8 spacing 1 1 1\n",
+             th_join(th_tmpdir(), "iso.raw"));
+    sc = th_load_ok(ctx, "i.utah", text);
+    assert_int_equal(ut_scene_isosurface(ctx, sc, 0, 1.0, &m), UT_OK);
+    ut_mesh_get(m, &d);
+    assert_int_equal(d.n_tris, 10);
+    assert_int_equal(d.n_positions, 12);
+    for (i = 0; i < d.n_positions; i++) {
+        double p[3] = { d.positions[i].x + d.origin.x, d.positions[i].y + d.origin.y,
+                        d.positions[i].z + d.origin.z };
+        for (c = 0; c < 3; c++) {
+            double off = 0;
+            int axes = 0;
+            for (a = 0; a < 3; a++) {
+                off += fabs(p[a] - at[c][a]);
+                axes += fabs(p[a] - at[c][a]) > 1e-6;
+            }
+            if (fabs(off - 0.5) < 1e-6 && axes == 1)
+                near[c]++;
+        }
+    }
+    assert_int_equal(near[0], 6);
+    assert_int_equal(near[1], 3);
+    assert_int_equal(near[2], 3);
+    ut_mesh_free(m);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 /* Opacity 1 in the first sample: one sample per ray that hits, each ray terminated, the
  * pixel the lit colour with full opacity.  An isovalue equal to voxel values (integers 0..3)
  * finds a surface.  Rays exactly along the box's edges (a 2 x 2 orthographic view of the
@@ -658,6 +707,7 @@ int main(void)
         cmocka_unit_test(test_mc_sphere),
         cmocka_unit_test(test_mc_ambiguous),
         cmocka_unit_test(test_mc_threads),
+        cmocka_unit_test(test_mc_isolated),
         cmocka_unit_test(test_null_contract),
         cmocka_unit_test(test_hard_edges),
         cmocka_unit_test(test_splat),
