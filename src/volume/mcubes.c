@@ -218,28 +218,49 @@ static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
     }
 }
 
+/* n voxels of type T from src into dst, minus iso. */
+#define MC_LOAD(T)                                                                        \
+    do {                                                                                  \
+        const T *src_ = (const T *)v->data + base;                                        \
+        for (q = 0; q < n; q++)                                                           \
+            l[q] = (double)src_[q] - m->iso;                                              \
+    } while (0)
+
 /* Layer k of the volume minus the isovalue into l, and per voxel row of the layer its
  * kind into row: 1 all above, 2 none above, 0 mixed. */
 static void load_layer(const mc *m, int k, double *l, unsigned char *row)
 {
     const ut__volume *v = m->v;
     int nx = v->n[0], ny = v->n[1], i, j, above;
-    size_t base = (size_t)nx * (size_t)ny * (size_t)k;
+    size_t n = (size_t)nx * (size_t)ny, base = n * (size_t)k, q;
+    switch (v->type) {
+    case UT_VOXEL_U8: MC_LOAD(uint8_t); break;
+    case UT_VOXEL_I8: MC_LOAD(int8_t); break;
+    case UT_VOXEL_U16: MC_LOAD(uint16_t); break;
+    case UT_VOXEL_I16: MC_LOAD(int16_t); break;
+    case UT_VOXEL_U32: MC_LOAD(uint32_t); break;
+    case UT_VOXEL_I32: MC_LOAD(int32_t); break;
+    case UT_VOXEL_F32: MC_LOAD(float); break;
+    case UT_VOXEL_F64: MC_LOAD(double); break;
+    case UT_VOXEL_DEFAULT:
+        for (q = 0; q < n; q++)
+            l[q] = ut__voxel(v, base + q) - m->iso;
+        break;
+    }
     for (j = 0; j < ny; j++) {
-        double *r = l + (size_t)j * nx;
-        for (above = 0, i = 0; i < nx; i++) {
-            r[i] = ut__voxel(v, base + (size_t)j * nx + i) - m->iso;
+        const double *r = l + (size_t)j * nx;
+        for (above = 0, i = 0; i < nx; i++)
             above += r[i] > 0;
-        }
         row[j] = above == nx ? 1 : above == 0 ? 2 : 0;
     }
 }
+#undef MC_LOAD
 
 /* The cells of slab k in order, from the layers in m->lv: a row of cells whose four voxel
  * rows are uniform of one kind, and a cell whose corners lie on one side, cross nothing. */
 static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt, bool flip)
 {
-    int nx = m->v->n[0], ny = m->v->n[1], i, j, c, above;
+    int nx = m->v->n[0], ny = m->v->n[1], i, j, lo, hi;
     double f[8];
     for (j = 0; j + 1 < ny; j++) {
         const double *p0, *p1, *p2, *p3;
@@ -249,7 +270,13 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
         p1 = p0 + nx;
         p2 = m->lv[1] + (size_t)j * nx;
         p3 = p2 + nx;
-        for (i = 0; i + 1 < nx; i++) {
+        /* the signs of the cell's low-x and high-x corner columns, carried along the row */
+        lo = (p0[0] > 0) | (p1[0] > 0) << 1 | (p2[0] > 0) << 2 | (p3[0] > 0) << 3;
+        for (i = 0; i + 1 < nx; i++, lo = hi) {
+            hi = (p0[i + 1] > 0) | (p1[i + 1] > 0) << 1 | (p2[i + 1] > 0) << 2 |
+                 (p3[i + 1] > 0) << 3;
+            if ((lo == 0 && hi == 0) || (lo == 15 && hi == 15))
+                continue;
             f[0] = p0[i];
             f[1] = p0[i + 1];
             f[2] = p1[i];
@@ -258,10 +285,7 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
             f[5] = p2[i + 1];
             f[6] = p3[i];
             f[7] = p3[i + 1];
-            for (above = 0, c = 0; c < 8; c++)
-                above += f[c] > 0;
-            if (above != 0 && above != 8)
-                cell(m, f, i, j, k, flip);
+            cell(m, f, i, j, k, flip);
         }
     }
 }
