@@ -53,6 +53,8 @@ typedef struct mc {
     size_t            n_v, n_t;
     int32_t          *xe[2], *ye[2], *ze;    /* vertex per grid edge of the slab, or -1 */
     const double     *lv[2];                 /* the slab's bottom and top voxels, minus iso */
+    int               row_lo, row_hi;        /* the slab's rows of cells visited (lo > hi:
+                                                none): the edge slot rows it may set */
     const mc_edges   *edges;
     bool              lorensen;              /* the plain table (the file's comment) */
 } mc;
@@ -262,6 +264,8 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
 {
     int nx = m->v->n[0], ny = m->v->n[1], i, j, lo, hi;
     double f[8];
+    m->row_lo = ny;
+    m->row_hi = -1;
     for (j = 0; j + 1 < ny; j++) {
         const double *p0, *p1, *p2, *p3;
         if (rb[j] && rb[j] == rb[j + 1] && rb[j] == rt[j] && rb[j] == rt[j + 1])
@@ -286,8 +290,17 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
             f[6] = p3[i];
             f[7] = p3[i + 1];
             cell(m, f, i, j, k, flip);
+            m->row_lo = m->row_lo < j ? m->row_lo : j;
+            m->row_hi = j;
         }
     }
+}
+
+/* Edge slot rows [lo, hi] of a layer of rows of nx slots back to none (-1). */
+static void clear_rows(int32_t *s, int nx, const int r[2])
+{
+    if (r[0] <= r[1])
+        memset(s + (size_t)r[0] * nx, 0xff, (size_t)(r[1] - r[0] + 1) * nx * sizeof *s);
 }
 
 #define CHUNK 8                  /* slabs a chunk: fixed, so the mesh is the same for any
@@ -320,8 +333,8 @@ static void chunk_task(void *user, size_t ci, int worker)
     const mc_job *jb = user;
     mc_chunk *c = &jb->ch[ci];
     mc m;
-    size_t l, layer = jb->layer;
-    int k, ny = jb->v->n[1];
+    size_t layer = jb->layer;
+    int k, nx = jb->v->n[0], ny = jb->v->n[1], db[2], dt[2];
     int32_t *t, *sl = jb->slots + (size_t)worker * 5 * layer;
     double *lv[2], *td;
     unsigned char *rw[2], *tr;
@@ -344,16 +357,26 @@ static void chunk_task(void *user, size_t ci, int worker)
     m.ye[0] = sl + 2 * layer;
     m.ye[1] = sl + 3 * layer;
     m.ze = sl + 4 * layer;
-    for (l = 0; l < layer; l++)
-        m.xe[0][l] = m.ye[0][l] = -1;
+    memset(sl, 0xff, 5 * layer * sizeof *sl);        /* every slot none */
+    db[0] = dt[0] = ny;
+    db[1] = dt[1] = -1;
     load_layer(&m, c->k0, lv[0], rw[0]);
     for (k = c->k0; k < c->k1; k++) {
-        for (l = 0; l < layer; l++)
-            m.xe[1][l] = m.ye[1][l] = m.ze[l] = -1;
+        clear_rows(m.xe[1], nx, dt);
+        clear_rows(m.ye[1], nx, dt);
+        clear_rows(m.ze, nx, dt);
         load_layer(&m, k + 1, lv[1], rw[1]);
         m.lv[0] = lv[0];
         m.lv[1] = lv[1];
         slab(&m, k, rw[0], rw[1], jb->flip);
+        if (m.row_lo <= m.row_hi) {      /* rows j and j + 1 of slots for each row j of cells */
+            db[0] = db[0] < m.row_lo ? db[0] : m.row_lo;
+            db[1] = db[1] > m.row_hi + 1 ? db[1] : m.row_hi + 1;
+        }
+        dt[0] = db[0];                   /* the bottom layer becomes the top one, cleared */
+        dt[1] = db[1];
+        db[0] = m.row_lo;
+        db[1] = m.row_lo <= m.row_hi ? m.row_hi + 1 : -1;
         td = lv[0]; lv[0] = lv[1]; lv[1] = td;
         tr = rw[0]; rw[0] = rw[1]; rw[1] = tr;
         if (jb->fill && k == c->k0) {
