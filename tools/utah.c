@@ -33,7 +33,8 @@ static const char options_text[] =
     "  --mode M             wire | hidden | unlit | flat | gouraud | phong | ray | volume |\n"
     "                       radiosity\n"
     "  --visibility V       zbuffer | painter | bsp | scanline | warnock\n"
-    "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits\n"
+    "  --bsp-heuristic N    bsp root: 0 lowest-numbered polygon, 1 fewest splits (screen)\n"
+    "  --bsp-space S        world (one tree over the world triangles, default) | screen\n"
     "  --view object|camera which of the scene's two views\n"
     "  --path float|fixed|ref   number path\n"
     "  --subpixel-bits N    fixed path snapping (4..8)\n"
@@ -182,7 +183,8 @@ int usage_error(const char *cmd, const char *fmt, const char *arg)
 static const char *const value_opts[] = {
     "-o", "-W", "-H", "--mode", "--visibility", "--view", "--path", "--filter", "--fb", "--hw",
     "--lighting", "--accel", "--engine", "--rotate", "--translate", "--scale", "--shear",
-    "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--tess", "--tol", "--crease",
+    "--subpixel-bits", "--ss", "--zbits", "--bsp-heuristic", "--bsp-space",
+    "--tess", "--tol", "--crease",
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
     "--range", "--aa", "--png-level", "--lines", "--volume", "--interp", "--step", "--iso",
@@ -365,6 +367,7 @@ static int parse_args(cli *c, const argvec *av)
         ENUM_OPT("--interp", ut_volume_interp_parse, volume.interp, "nearest trilinear tricubic")
         ENUM_OPT("--visibility", ut_visibility_parse, raster.visibility, VISIBILITIES)
         ENUM_OPT("--view", ut_view_parse, view, "object camera")
+        ENUM_OPT("--bsp-space", ut_bsp_space_parse, raster.bsp_space, "world screen")
         ENUM_OPT("--path", ut_path_parse, raster.path, "float fixed ref")
         ENUM_OPT("--filter", ut_filter_parse, raster.filter, "box tent3 tent5 blur3 blur5")
         ENUM_OPT("--aa", ut_aa_parse, raster.aa, "samples area")

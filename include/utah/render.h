@@ -39,6 +39,11 @@ typedef enum ut_filter {
  * candidates that splits the fewest others */
 typedef enum ut_bsp_root { UT_BSP_ROOT_DEFAULT = 0, UT_BSP_ROOT_FIRST, UT_BSP_ROOT_FEWEST_SPLITS }
     ut_bsp_root;
+/* where the BSP tree is built: world, once over the world triangles (kept on the scene),
+ * walked back to front per view, the pieces then clipped and projected; screen, per frame over
+ * the projected, clipped triangles (docs/rendering.md, "BSP visibility") */
+typedef enum ut_bsp_space { UT_BSP_SPACE_DEFAULT = 0, UT_BSP_SPACE_WORLD, UT_BSP_SPACE_SCREEN }
+    ut_bsp_space;
 typedef enum ut_fb_format {
     UT_FB_FORMAT_DEFAULT = 0, UT_FB_FORMAT_RGBA8, UT_FB_FORMAT_RGB555, UT_FB_FORMAT_RGB565
 } ut_fb_format;
@@ -60,7 +65,8 @@ typedef struct ut_raster_opts {
     ut_filter     filter;          /* resolve of the samples; 0 -> box */
     bool          perspective_color; /* gouraud: perspective-correct colours (default: screen-
                                         linear plane equations, c = Ax + By + C, as Gouraud) */
-    ut_bsp_root   bsp_root;        /* 0 -> first */
+    ut_bsp_root   bsp_root;        /* 0 -> first (screen space) */
+    ut_bsp_space  bsp_space;       /* 0 -> world */
     ut_aa         aa;              /* 0 -> samples */
 } ut_raster_opts;
 /* The fixed-point path's precision. */
@@ -238,6 +244,7 @@ bool ut_line_method_parse(const char *s, ut_line_method *out);   /* "appel", "zb
 const char *ut_line_method_name(ut_line_method m);
 bool ut_fb_format_parse(const char *s, ut_fb_format *out);
 bool ut_bsp_root_parse(const char *s, ut_bsp_root *out);   /* "first", "fewest-splits" */
+bool ut_bsp_space_parse(const char *s, ut_bsp_space *out); /* "world", "screen" */
 bool ut_hw_parse(const char *s, ut_hw *out);
 bool ut_lighting_parse(const char *s, ut_lighting *out);
 bool ut_accel_parse(const char *s, ut_accel *out);

@@ -73,7 +73,11 @@ static ut_status draw(prep *pr, ut__frame *f, ut__raster_desc *rd, float *out,
         *n_draw = pr->n_imm;
         return UT_OK;
     }
-    if (f->order) {                  /* visibility by drawing order (src/raster/order.c) */
+    if (f->wbsp && !pr->wbsp_screen) {   /* prepared back to front (wbsp_prep.c) */
+        rd->depth_test = false;
+        stats->raster.order_splits = pr->counts->bsp_splits;
+        stats->raster.bsp_nodes = pr->counts->bsp_nodes;
+    } else if (f->order) {           /* visibility by drawing order (src/raster/order.c) */
         ut__order_stats os;
         st = f->o.raster.visibility == UT_VISIBILITY_PAINTER
                  ? ut__order_painter(ctx, pr->tris, pr->n_tris, rd->interp, rd->n_attr,

@@ -45,6 +45,7 @@ struct ut__frame {
     bool            appel;        /* hidden --lines appel: no faces drawn; the visible pieces
                                      of the edges found in double (appel.c) */
     bool            order;        /* painter or BSP: visibility by drawing order */
+    bool            wbsp;         /* BSP in world space: drawn in the order prepared */
     bool            immediate;    /* triangles drawn as they are prepared (raster.h) */
     bool            textured;     /* a material has a texture, in a mode that samples it */
     bool            corner_cache; /* the vertex front end's cache of transformed corners */

@@ -50,6 +50,9 @@ static const name_map fbs[] = {
 static const name_map bsp_roots[] = {
     { "first", UT_BSP_ROOT_FIRST }, { "fewest-splits", UT_BSP_ROOT_FEWEST_SPLITS }, { NULL, 0 }
 };
+static const name_map bsp_spaces[] = {
+    { "world", UT_BSP_SPACE_WORLD }, { "screen", UT_BSP_SPACE_SCREEN }, { NULL, 0 }
+};
 static const name_map hws[] = {
     { "none", UT_HW_NONE }, { "tms34020", UT_HW_TMS34020 }, { "sgi-gtx", UT_HW_SGI_GTX },
     { "i860", UT_HW_I860 }, { NULL, 0 }
@@ -101,6 +104,7 @@ PARSER(ut_fb_format_parse, ut_fb_format, fbs)
 PARSER(ut_aa_parse, ut_aa, aas)
 PARSER(ut_line_method_parse, ut_line_method, line_methods)
 PARSER(ut_bsp_root_parse, ut_bsp_root, bsp_roots)
+PARSER(ut_bsp_space_parse, ut_bsp_space, bsp_spaces)
 PARSER(ut_hw_parse, ut_hw, hws)
 PARSER(ut_lighting_parse, ut_lighting, lightings)
 PARSER(ut_accel_parse, ut_accel, accels)
@@ -180,7 +184,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
 #define FILL(f) if (!o.f) o.f = s.f
     FILL(mode); FILL(view); FILL(lighting);
     FILL(raster.visibility); FILL(raster.path); FILL(raster.supersample); FILL(raster.filter);
-    FILL(raster.bsp_root); FILL(raster.aa); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
+    FILL(raster.bsp_root); FILL(raster.bsp_space); FILL(raster.aa); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
     FILL(fb.format); FILL(fb.dither); FILL(fb.hw);
     if (!o.fb.range_lo && !o.fb.range_hi) {
         o.fb.range_lo = s.fb.range_lo;
@@ -220,6 +224,7 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
     if (!o.raster.supersample) o.raster.supersample = 1;
     if (!o.raster.filter) o.raster.filter = UT_FILTER_BOX;
     if (!o.raster.bsp_root) o.raster.bsp_root = UT_BSP_ROOT_FIRST;
+    if (!o.raster.bsp_space) o.raster.bsp_space = UT_BSP_SPACE_WORLD;
     if (!o.raster.aa) o.raster.aa = UT_AA_SAMPLES;
     if (!o.lines.method) o.lines.method = UT_LINES_APPEL;
     if (!o.fixed.subpixel_bits) o.fixed.subpixel_bits = 8;
@@ -250,6 +255,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
         return bad(ctx, "raster.filter", o.raster.filter, "enum");
     if ((int)o.raster.bsp_root < 0 || o.raster.bsp_root > UT_BSP_ROOT_FEWEST_SPLITS)
         return bad(ctx, "raster.bsp_root", o.raster.bsp_root, "enum");
+    if ((int)o.raster.bsp_space < 0 || o.raster.bsp_space > UT_BSP_SPACE_SCREEN)
+        return bad(ctx, "raster.bsp_space", o.raster.bsp_space, "enum");
     if ((int)o.raster.aa < 0 || o.raster.aa > UT_AA_AREA)
         return bad(ctx, "raster.aa", o.raster.aa, "enum");
     if (o.fixed.subpixel_bits < 4 || o.fixed.subpixel_bits > 8)

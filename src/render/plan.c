@@ -230,6 +230,9 @@ static void plan_raster(const ut_scene *sc, ut__frame *f)
     f->edges = o->mode == UT_MODE_WIRE || o->mode == UT_MODE_HIDDEN;
     f->order = f->faces && (o->raster.visibility == UT_VISIBILITY_PAINTER ||
                             o->raster.visibility == UT_VISIBILITY_BSP);
+    /* hidden draws each face's edges as it goes: its tree stays in screen space */
+    f->wbsp = f->order && o->raster.visibility == UT_VISIBILITY_BSP &&
+              o->raster.bsp_space != UT_BSP_SPACE_SCREEN && o->mode != UT_MODE_HIDDEN;
     f->corner_cache = !f->textured && !f->edges;
     /* the float rasterizer (either engine) bins the triangles in emitted order: their boxes
      * are made as they are emitted (painter and BSP reorder and split them) */

@@ -247,7 +247,7 @@ ut_status ut__prep_scene(prep *pr)
     size_t n_work = 0, cap_work = 0, i, need = 0;
     ut_status st = UT_OK;
     bool serial_edges = pr->o.mode == UT_MODE_WIRE || pr->o.mode == UT_MODE_HIDDEN;
-    bool serial = serial_edges || pr->o.threads <= 1, use_cc;
+    bool serial = serial_edges || pr->o.threads <= 1 || pr->f->wbsp, use_cc;
     tess = ut__calloc(pr->ctx, sc->n_objects ? sc->n_objects : 1, sizeof *tess);
     if (!tess)
         return ut__nomem(pr->ctx, "tessellations");
@@ -269,6 +269,8 @@ ut_status ut__prep_scene(prep *pr)
         return ut__nomem(pr->ctx, "the corner cache");
     }
     pr->cc = cc;
+    if (pr->f->wbsp)
+        st = ut__wcap_begin(pr);
     for (i = 0; i < sc->n_objects && st == UT_OK; i++) {
         const ut__object *o = &sc->objects[i];
         const ut__tess *ot = o->kind == UT__OBJ_MESH ? NULL : &tess[i];
@@ -285,6 +287,9 @@ ut_status ut__prep_scene(prep *pr)
     }
     if (st == UT_OK && n_work)
         st = run_chunks(pr, work, n_work, need, use_cc);
+    if (st == UT_OK && pr->wcap)
+        st = ut__wcap_finish(pr);
+    ut__wcap_free(pr);
     if (st == UT_OK && pr->imm)
         imm_flush(pr);
     else if (st == UT_OK)

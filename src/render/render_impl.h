@@ -49,7 +49,11 @@ typedef struct cc_slot {
 /* The front end's counters (each chunk of the pool keeps its own; summed in order). */
 typedef struct ut__prep_counts {
     size_t triangles_in, clipped_away, culled, split, corners_reused;
+    size_t bsp_builds, bsp_nodes, bsp_splits;    /* world BSP (wbsp_prep.c) */
+    double bsp_build_ms;
 } ut__prep_counts;
+
+typedef struct ut__wcap ut__wcap;
 
 typedef struct ut__appel ut__appel;
 
@@ -92,6 +96,14 @@ typedef struct prep {
     size_t          n_imm;
     const ut_vec3f *vcol;        /* the current triangle's three vertex colours (unlit frames
                                     with vertex colours), or NULL: its flat colour */
+    ut__wcap       *wcap;        /* world BSP: the vertex stage's triangles captured here in
+                                    world space (wbsp_prep.c), or NULL */
+    const ut_vec3d *face_w;      /* world BSP: the source triangle of the piece emitted: its
+                                    normal and centre decide facing and flat lighting */
+    bool            wbsp_screen; /* world BSP over its split bound: the triangles were emitted
+                                    in scene order for the screen-space tree */
+    bool            vn_raw;      /* world BSP: the corner normals are interpolants of unit
+                                    normals, used as they are (not normalised) */
 } prep;
 
 /* The phong shader's view of the scene: shared, read-only, used from worker threads. */
@@ -176,6 +188,18 @@ ut_status ut__prep_camera(prep *pr);
  * through the vertex stage into pr->tris; box: the uv map's box (ut__map_box), or NULL. */
 ut_status ut__prep_range(prep *pr, const ut__object *o, const ut__tess *t, size_t a, size_t b,
                          const ut_vec3d *box);
+/* vertex.c: one world triangle through the vertex stage (facing, lighting, clipping,
+ * projection) into pr->tris, with pr->vcol as its vertex colours. */
+ut_status ut__emit_world_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn, int material,
+                             const double *m, ut_vec3f front, ut_vec3f back, const ut_vec2f *uv);
+/* wbsp_prep.c: the capture begun (pr->wcap); a triangle captured; the tree built over the
+ * captured triangles and its pieces emitted back to front (the capture freed); the capture
+ * freed. */
+ut_status ut__wcap_begin(prep *pr);
+ut_status ut__wcap_add(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn, int material,
+                       const double *m, ut_vec3f front, ut_vec3f back, const ut_vec2f *uv);
+ut_status ut__wcap_finish(prep *pr);
+void      ut__wcap_free(prep *pr);
 /* vertex.c: the object-space box a uv map is taken over; false when no map applies. */
 bool      ut__map_box(const prep *pr, const ut__object *o, const ut__tess *t, ut_vec3d box[2]);
 /* lines.c: the world segment a-b as a clipped screen line of colour c times shade and the

@@ -237,8 +237,9 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
                           const double *m, ut_vec3f front, ut_vec3f back,
                           const ut_vec2f *uv, cc_slot *const *sl)
 {
-    ut_vec3d ng = ut__v3_cross(ut__v3_sub(w[1], w[0]), ut__v3_sub(w[2], w[0]));
-    ut_vec3d cen = ut__v3_scale(ut__v3_add(ut__v3_add(w[0], w[1]), w[2]), 1.0 / 3);
+    const ut_vec3d *fw = pr->face_w ? pr->face_w : w;     /* facing and flat lighting */
+    ut_vec3d ng = ut__v3_cross(ut__v3_sub(fw[1], fw[0]), ut__v3_sub(fw[2], fw[0]));
+    ut_vec3d cen = ut__v3_scale(ut__v3_add(ut__v3_add(fw[0], fw[1]), fw[2]), 1.0 / 3);
     ut_vec3d vn[3];
     bool own_n[3];                /* vn[k] is the corner's own unit normal, not the face's */
     ut__cvert cv[3];
@@ -252,6 +253,8 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
                                                 : NULL;
     size_t n_before = pr->n_tris, i;
     ut_status st;
+    if (pr->wcap)                 /* world BSP: emitted later, piece by piece */
+        return ut__wcap_add(pr, w, vn_in, material, m, front, back, uv);
     if (tex)
         prim |= TEX_PRIM;
     pr->counts->triangles_in++;
@@ -274,7 +277,8 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     for (k = 0; k < 3; k++) {
         /* zero-length or NaN vertex normals, or none, fall back to the face normal (which
          * already faces the viewer: it is not turned again): no NaN pixels */
-        vn[k] = !vn_in ? ng : sl && sl[k] ? sl[k]->vu : ut__v3_normalize(vn_in[k]);
+        vn[k] = !vn_in ? ng : sl && sl[k] ? sl[k]->vu
+                : pr->vn_raw ? vn_in[k] : ut__v3_normalize(vn_in[k]);
         own_n[k] = vn_in && !(vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0);
         if (!own_n[k])
             vn[k] = ng;
@@ -408,6 +412,12 @@ static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d 
     slot->lit[0] = slot->lit[1] = false;
     slot->used = true;
     return slot;
+}
+
+ut_status ut__emit_world_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn, int material,
+                             const double *m, ut_vec3f front, ut_vec3f back, const ut_vec2f *uv)
+{
+    return emit_tri(pr, w, vn, material, m, front, back, uv, NULL);
 }
 
 #define PREP_AHEAD 8           /* triangles */

@@ -94,16 +94,20 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
         print_message("%s: the edge mask holds %.1f%% of the pixels\n", label,
                       100.0 * (double)on / ((double)w * h));
     }
+    /* bsp: the screen-space tree with either root choice (heur 0, 1), the world-space tree
+     * (heur 2) */
     for (v = UT_VISIBILITY_PAINTER; v <= UT_VISIBILITY_BSP; v++)
-        for (heur = 0; heur <= (v == UT_VISIBILITY_BSP); heur++) {
+        for (heur = 0; heur <= (v == UT_VISIBILITY_BSP ? 2 : 0); heur++) {
+            static const char *const bsp_name[3] = { " screen h0", " screen h1", " world" };
             cmp c;
             o.raster.visibility = (ut_visibility)v;
-            o.raster.bsp_root = heur ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
+            o.raster.bsp_root = heur == 1 ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
+            o.raster.bsp_space = heur == 2 ? UT_BSP_SPACE_WORLD : UT_BSP_SPACE_SCREEN;
             img = render8(ctx, sc, o, w, h, &rs);
             c = compare8(ref, img, mask);
             print_message("%s %s%s: %lu of %lu pixels differ (%.4f%%), %lu off the edges; "
                           "%lu splits, %lu nodes\n",
-                          label, vis_name[v], v == UT_VISIBILITY_BSP ? (heur ? " h1" : " h0") : "",
+                          label, vis_name[v], v == UT_VISIBILITY_BSP ? bsp_name[heur] : "",
                           (unsigned long)c.differ, (unsigned long)c.total,
                           100.0 * (double)c.differ / (double)c.total, (unsigned long)c.off_edge,
                           (unsigned long)rs.raster.order_splits,
@@ -485,10 +489,12 @@ static void test_coplanar_winner(void **state)
     (void)state;
     for (k = 0; k < 2; k++) {
         const double (*T)[2] = k ? B : A;
-        /* both in the plane Z = 0.3 X + 0.1 Y */
+        /* both in the plane Z = 0.25 X + 0.125 Y, exactly (the corners are exact in float,
+         * so the world-space tree sees one plane too) */
         snprintf(tri[k], sizeof tri[k], "triangle %g %g %g %g %g %g %g %g %g", T[0][0], T[0][1],
-                 0.3 * T[0][0] + 0.1 * T[0][1], T[1][0], T[1][1], 0.3 * T[1][0] + 0.1 * T[1][1],
-                 T[2][0], T[2][1], 0.3 * T[2][0] + 0.1 * T[2][1]);
+                 0.25 * T[0][0] + 0.125 * T[0][1], T[1][0], T[1][1],
+                 0.25 * T[1][0] + 0.125 * T[1][1], T[2][0], T[2][1],
+                 0.25 * T[2][0] + 0.125 * T[2][1]);
     }
     for (first = 0; first < 2; first++) {
         ut_context *ctx = th_ctx();
@@ -509,15 +515,18 @@ static void test_coplanar_winner(void **state)
         img = render8(ctx, sc, o, 64, 64, NULL);
         both = count_lit(img, -1);
         ut_image_free(img);
-        for (v = UT_VISIBILITY_ZBUFFER; v <= UT_VISIBILITY_BSP; v++) {
-            int red, green;
-            o.raster.visibility = (ut_visibility)v;
+        for (v = UT_VISIBILITY_ZBUFFER; v <= UT_VISIBILITY_BSP + 1; v++) {
+            int red, green;     /* BSP + 1: the world-space tree */
+            o.raster.visibility = (ut_visibility)(v > UT_VISIBILITY_BSP ? UT_VISIBILITY_BSP : v);
+            o.raster.bsp_space = v > UT_VISIBILITY_BSP ? UT_BSP_SPACE_WORLD
+                                                       : UT_BSP_SPACE_SCREEN;
             img = render8(ctx, sc, o, 64, 64, NULL);
             red = count_lit(img, 0);
             green = count_lit(img, 1);
             print_message("coplanar, %s first, %s: first face alone %d px, union %d px; "
-                          "red (first) %d, green %d\n", first ? "B" : "A", vis_name[v], alone,
-                          both, red, green);
+                          "red (first) %d, green %d\n", first ? "B" : "A",
+                          v > UT_VISIBILITY_BSP ? "bsp world" : vis_name[v], alone, both, red,
+                          green);
             assert_int_equal(red + green, both);
             if (v != UT_VISIBILITY_ZBUFFER)     /* the Z-buffer's winner is rounding noise */
                 assert_int_equal(red, alone);
