@@ -82,13 +82,21 @@ cases() {
   echo "hw-vram-size	hw vram -W 1024 -H 768 --bpp 16"
   # visibility by drawing order
   for v in painter bsp; do
+    x=""
+    [ "$v" = bsp ] && x=" --bsp-space screen"
     for s in demo cube building; do
-      echo "$s-$v	render scenes/$s.utah -o @.ppm $W --mode gouraud --visibility $v"
+      echo "$s-$v	render scenes/$s.utah -o @.ppm $W --mode gouraud --visibility $v$x"
     done
-    echo "demo-$v-wire	render scenes/demo.utah -o @.ppm $W --mode wire --visibility $v"
-    echo "demo-$v-fixed	render scenes/demo.utah -o @.ppm $W --mode flat --path fixed --visibility $v"
+    echo "demo-$v-wire	render scenes/demo.utah -o @.ppm $W --mode wire --visibility $v$x"
+    echo "demo-$v-fixed	render scenes/demo.utah -o @.ppm $W --mode flat --path fixed --visibility $v$x"
   done
-  echo "demo-bsp-h1	render scenes/demo.utah -o @.ppm $W --mode flat --visibility bsp --bsp-heuristic 1"
+  echo "demo-bsp-h1	render scenes/demo.utah -o @.ppm $W --mode flat --visibility bsp --bsp-heuristic 1 --bsp-space screen"
+  # the world-space BSP tree
+  for s in demo cube building; do
+    echo "$s-bsp-world	render scenes/$s.utah -o @.ppm $W --mode gouraud --visibility bsp --bsp-space world"
+  done
+  echo "demo-bsp-world-phong	render scenes/demo.utah -o @.ppm $W --mode phong --visibility bsp --bsp-space world"
+  echo "demo-bsp-world-fixed	render scenes/demo.utah -o @.ppm $W --mode flat --path fixed --visibility bsp --bsp-space world"
   # visibility without a depth buffer, and exact area coverage
   for v in scanline warnock; do
     for s in demo cube building; do

@@ -184,7 +184,8 @@ ut_status ut_render_opts_resolve(ut_context *ctx, const ut_scene *sc, const ut_r
 #define FILL(f) if (!o.f) o.f = s.f
     FILL(mode); FILL(view); FILL(lighting);
     FILL(raster.visibility); FILL(raster.path); FILL(raster.supersample); FILL(raster.filter);
-    FILL(raster.bsp_root); FILL(raster.bsp_space); FILL(raster.aa); FILL(fixed.subpixel_bits); FILL(fixed.zbits);
+    FILL(raster.bsp_root); FILL(raster.bsp_space); FILL(raster.aa);
+    FILL(fixed.subpixel_bits); FILL(fixed.zbits);
     FILL(fb.format); FILL(fb.dither); FILL(fb.hw);
     if (!o.fb.range_lo && !o.fb.range_hi) {
         o.fb.range_lo = s.fb.range_lo;

@@ -233,6 +233,14 @@ static int vertex_colours(const prep *pr, ut__cvert cv[3], ut_vec3f c)
     return 3;
 }
 
+/* Corner k's normal: the corner cache's, the world BSP's interpolant as it is, or vn[k]
+ * normalised. */
+static UT__INLINE ut_vec3d corner_n(const prep *pr, const ut_vec3d *vn, cc_slot *const *sl,
+                                    int k)
+{
+    return sl && sl[k] ? sl[k]->vu : pr->vn_raw ? vn[k] : ut__v3_normalize(vn[k]);
+}
+
 static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
                           const double *m, ut_vec3f front, ut_vec3f back,
                           const ut_vec2f *uv, cc_slot *const *sl)
@@ -253,8 +261,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
                                                 : NULL;
     size_t n_before = pr->n_tris, i;
     ut_status st;
-    if (pr->wcap)                 /* world BSP: emitted later, piece by piece */
-        return ut__wcap_add(pr, w, vn_in, material, m, front, back, uv);
+    if (pr->wcap) return ut__wcap_add(pr, w, vn_in, material, m, front, back, uv); /* later */
     if (tex)
         prim |= TEX_PRIM;
     pr->counts->triangles_in++;
@@ -277,8 +284,7 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     for (k = 0; k < 3; k++) {
         /* zero-length or NaN vertex normals, or none, fall back to the face normal (which
          * already faces the viewer: it is not turned again): no NaN pixels */
-        vn[k] = !vn_in ? ng : sl && sl[k] ? sl[k]->vu
-                : pr->vn_raw ? vn_in[k] : ut__v3_normalize(vn_in[k]);
+        vn[k] = !vn_in ? ng : corner_n(pr, vn_in, sl, k);
         own_n[k] = vn_in && !(vn[k].x == 0 && vn[k].y == 0 && vn[k].z == 0);
         if (!own_n[k])
             vn[k] = ng;
