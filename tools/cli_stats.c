@@ -87,6 +87,11 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     }
     jw_int(&w, "order_splits", (unsigned long)rs->raster.order_splits);
     jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
+    if (o->raster.visibility == UT_VISIBILITY_BSP && o->raster.bsp_space != UT_BSP_SPACE_SCREEN) {
+        jw_int(&w, "bsp_world_builds", (unsigned long)rs->raster.bsp_world_builds);
+        jw_int(&w, "bsp_pieces", (unsigned long)rs->raster.bsp_pieces);
+        jw_num(&w, "bsp_build_ms", rs->raster.bsp_build_ms, 3);
+    }
     if (o->mode == UT_MODE_HIDDEN) {
         jw_str(&w, "lines", ut_line_method_name(o->lines.method));
         if (o->lines.method == UT_LINES_APPEL) {

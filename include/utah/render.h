@@ -301,6 +301,10 @@ typedef struct ut_raster_stats {
     size_t pixels_shaded, depth_tests, depth_passes;
     size_t order_splits;          /* painter/bsp: polygons split to resolve visibility */
     size_t bsp_nodes;             /* bsp: nodes of the tree */
+    size_t bsp_world_builds;      /* bsp in world space: trees built (0 or 1; 0 when over the
+                                     split bound, the screen-space tree then drawing) */
+    size_t bsp_pieces;            /* bsp in world space: pieces walked */
+    double bsp_build_ms;          /* bsp in world space: the tree's build time */
     /* the fixed path: integer multiplications, additions and table look-ups of the frame
      * (setup, span setup and stepping; docs/rendering.md, "Fixed-point path") */
     size_t fixed_muls, fixed_adds, fixed_lookups;

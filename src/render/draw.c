@@ -77,6 +77,9 @@ static ut_status draw(prep *pr, ut__frame *f, ut__raster_desc *rd, float *out,
         rd->depth_test = false;
         stats->raster.order_splits = pr->counts->bsp_splits;
         stats->raster.bsp_nodes = pr->counts->bsp_nodes;
+        stats->raster.bsp_world_builds = pr->counts->bsp_builds;
+        stats->raster.bsp_pieces = pr->counts->bsp_pieces;
+        stats->raster.bsp_build_ms = pr->counts->bsp_build_ms;
     } else if (f->order) {           /* visibility by drawing order (src/raster/order.c) */
         ut__order_stats os;
         st = f->o.raster.visibility == UT_VISIBILITY_PAINTER

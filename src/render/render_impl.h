@@ -49,7 +49,7 @@ typedef struct cc_slot {
 /* The front end's counters (each chunk of the pool keeps its own; summed in order). */
 typedef struct ut__prep_counts {
     size_t triangles_in, clipped_away, culled, split, corners_reused;
-    size_t bsp_builds, bsp_nodes, bsp_splits;    /* world BSP (wbsp_prep.c) */
+    size_t bsp_builds, bsp_nodes, bsp_splits, bsp_pieces;    /* world BSP (wbsp_prep.c) */
     double bsp_build_ms;
 } ut__prep_counts;
 

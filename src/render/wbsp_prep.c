@@ -156,6 +156,7 @@ ut_status ut__wcap_finish(prep *pr)
     pr->counts->bsp_builds++;
     pr->counts->bsp_nodes = bs.nodes;
     pr->counts->bsp_splits = bs.splits;
+    pr->counts->bsp_pieces = bs.pieces;
     if (bs.pieces && !(order = ut__calloc(pr->ctx, bs.pieces, sizeof *order))) {
         st = ut__nomem(pr->ctx, "the world BSP order");
         goto done;

@@ -117,6 +117,10 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
             assert_int_equal(rs.raster.depth_tests, 0);
             assert_int_equal(c.off_edge, 0);
             assert_true((double)c.differ <= max_frac * (double)c.total);
+            if (heur == 2) {        /* one world tree, all of whose pieces were walked */
+                assert_int_equal(rs.raster.bsp_world_builds, 1);
+                assert_true(rs.raster.bsp_pieces >= rs.raster.triangles_in);
+            }
             if (v == UT_VISIBILITY_PAINTER)
                 painter_splits = rs.raster.order_splits;
             else if (heur == 0 && bsp_splits)
@@ -168,18 +172,10 @@ static void test_piercing(void **state)
  * tilted in Z = 0.3 s along its own length s, so at each crossing one stick is 8.3 units
  * above the other.  No depth order exists: the painter must split (a cycle) and so must the
  * BSP.  The sticks do not intersect, so every visible boundary is a polygon edge. */
-static void test_cycle(void **state)
+static void cycle_text(char *text, size_t size)
 {
-    static const uint8_t bg[3] = { 0, 0, 0 };
-    char text[2048];
     int n, k;
-    ut_context *ctx = th_ctx();
-    ut_scene *sc = NULL;
-    ut_render_opts o;
-    uint8_t *mask;
-    size_t ps, bs = 0;
-    (void)state;
-    n = snprintf(text, sizeof text, "size 128 128\nbackground 0 0 0\n"
+    n = snprintf(text, size, "size 128 128\nbackground 0 0 0\n"
                  "camera from 0 0 90 at 0 0 0 up 0 1 0 angle 50 hither 1 yon 1000\n"
                  "material m0 color 1 0 0\nmaterial m1 color 0 1 0\nmaterial m2 color 0 0 1\n");
     for (k = 0; k < 3; k++) {
@@ -192,14 +188,28 @@ static void test_cycle(void **state)
             c[i][1] = (d + off) * ny + s * uy;
             c[i][2] = 0.3 * s;
         }
-        n += snprintf(text + n, sizeof text - (size_t)n,
+        n += snprintf(text + n, size - (size_t)n,
                       "use m%d\ntriangle %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n"
                       "triangle %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", k, c[0][0],
                       c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2],
                       c[0][0], c[0][1], c[0][2], c[2][0], c[2][1], c[2][2], c[3][0], c[3][1],
                       c[3][2]);
     }
-    assert_true(n < (int)sizeof text);
+    assert_true(n < (int)size);
+}
+
+static void test_cycle(void **state)
+{
+    static const uint8_t bg[3] = { 0, 0, 0 };
+    char text[2048];
+    int k;
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_render_opts o;
+    uint8_t *mask;
+    size_t ps, bs = 0;
+    (void)state;
+    cycle_text(text, sizeof text);
     assert_int_equal(th_load(ctx, "b.utah", text, &sc), UT_OK);
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_UNLIT;
@@ -222,6 +232,47 @@ static void test_cycle(void **state)
         ut_image_free(img);
     }
     free(mask);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* (b, seen around) The cycle from four cameras set on one scene through the API: from above
+ * and from below (each stick's plane holds the origin with normal (-0.3 u_k, 1), so the two
+ * eyes on the z axis are on opposite sides of every plane of the tree, the root's included)
+ * and two oblique views.  Each image matches the Z-buffer's except next to polygon edges. */
+static void test_world_views(void **state)
+{
+    static const uint8_t bg[3] = { 0, 0, 0 };
+    static const double from[4][3] = {
+        { 0, 0, 90 }, { 0, 0, -90 }, { 60, -40, 50 }, { -50, 30, -60 }
+    };
+    char text[2048], label[32];
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_render_opts o;
+    int v;
+    (void)state;
+    cycle_text(text, sizeof text);
+    assert_int_equal(th_load(ctx, "b.utah", text, &sc), UT_OK);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_UNLIT;
+    for (v = 0; v < 4; v++) {
+        ut_camera cam;
+        uint8_t *mask;
+        memset(&cam, 0, sizeof cam);
+        cam.from.x = from[v][0];
+        cam.from.y = from[v][1];
+        cam.from.z = from[v][2];
+        cam.up.y = 1;
+        cam.fov_deg = 50;
+        cam.hither = 1;
+        cam.yon = 1000;
+        assert_int_equal(ut_scene_set_camera(sc, &cam), UT_OK);
+        snprintf(label, sizeof label, "cycle view %d", v);
+        mask = wire_mask(ctx, sc, o, 128, 128, bg);
+        check_scene(ctx, label, sc, o, 128, 128, mask, 0.005, NULL);
+        free(mask);
+    }
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
@@ -689,6 +740,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_piercing),
         cmocka_unit_test(test_cycle),
+        cmocka_unit_test(test_world_views),
         cmocka_unit_test(test_sample_scenes),
         cmocka_unit_test(test_random_soup),
         cmocka_unit_test(test_split_interpolants),
