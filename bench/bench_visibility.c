@@ -1,7 +1,8 @@
 /* bench/bench_visibility.c: visibility methods on the teapot (scenes/demo.utah, flat, uniform
  * --tess 8, 16 and 40, i.e. about 4k, 16k and 100k triangles; painter and BSP not at 40) at
  * 512 x 384, one thread: Z-buffer, painter
- * (Newell-Newell-Sancha with splitting), BSP (root heuristic 0 and 1), and on the reference
+ * (Newell-Newell-Sancha with splitting), BSP in screen space (root heuristic 0 and 1) and in
+ * world space (the label shows the tree's build time within the frame), and on the reference
  * path's double-precision geometry its Z-buffer, the scan-line method and Warnock's (with
  * the scratch each allocates).  Each row: median,
  * min and max ms per frame (bench/bench.h), Mtriangles/s of input, and the error against the
@@ -21,16 +22,19 @@
 #include "geom/wbsp.h"
 #include <math.h>
 
-typedef struct method { const char *name; ut_visibility vis; int heuristic; bool ref; } method;
+typedef struct method {
+    const char *name; ut_visibility vis; int heuristic; bool ref; ut_bsp_space space;
+} method;
 
 static const method methods[] = {
-    { "zbuffer", UT_VISIBILITY_ZBUFFER, 0, false },
-    { "painter", UT_VISIBILITY_PAINTER, 0, false },
-    { "bsp h0", UT_VISIBILITY_BSP, 0, false },
-    { "bsp h1", UT_VISIBILITY_BSP, 1, false },
-    { "zbuffer --path ref", UT_VISIBILITY_ZBUFFER, 0, true },
-    { "scanline", UT_VISIBILITY_SCANLINE, 0, false },
-    { "warnock", UT_VISIBILITY_WARNOCK, 0, false },
+    { "zbuffer", UT_VISIBILITY_ZBUFFER, 0, false, UT_BSP_SPACE_SCREEN },
+    { "painter", UT_VISIBILITY_PAINTER, 0, false, UT_BSP_SPACE_SCREEN },
+    { "bsp screen h0", UT_VISIBILITY_BSP, 0, false, UT_BSP_SPACE_SCREEN },
+    { "bsp screen h1", UT_VISIBILITY_BSP, 1, false, UT_BSP_SPACE_SCREEN },
+    { "bsp world", UT_VISIBILITY_BSP, 0, false, UT_BSP_SPACE_WORLD },
+    { "zbuffer --path ref", UT_VISIBILITY_ZBUFFER, 0, true, UT_BSP_SPACE_SCREEN },
+    { "scanline", UT_VISIBILITY_SCANLINE, 0, false, UT_BSP_SPACE_SCREEN },
+    { "warnock", UT_VISIBILITY_WARNOCK, 0, false, UT_BSP_SPACE_SCREEN },
 };
 
 /* ---- hidden lines ---- */
@@ -351,6 +355,7 @@ int main(int argc, char **argv)
             o.threads = 1;
             o.raster.visibility = m->vis;
             o.raster.bsp_root = m->heuristic ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
+            o.raster.bsp_space = m->space;
             o.raster.path = m->ref ? UT_PATH_REF : UT_PATH_FLOAT;
             for (r = 0; r < b.reps && r < 64; r++) {
                 double t0 = bench_now_ms();
@@ -377,6 +382,10 @@ int main(int argc, char **argv)
             } else if (m->vis == UT_VISIBILITY_PAINTER) {
                 snprintf(label, sizeof label, "tess %d %s (%lu splits)", tess[ti], m->name,
                          (unsigned long)rs.raster.order_splits);
+            } else if (m->space == UT_BSP_SPACE_WORLD) {
+                snprintf(label, sizeof label, "tess %d %s (%lu splits, build %.0f ms)",
+                         tess[ti], m->name, (unsigned long)rs.raster.order_splits,
+                         rs.raster.bsp_build_ms);
             } else {
                 snprintf(label, sizeof label, "tess %d %s (%lu splits, %lu nodes)", tess[ti],
                          m->name, (unsigned long)rs.raster.order_splits,

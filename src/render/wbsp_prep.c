@@ -83,7 +83,9 @@ static ut_status emit_piece(prep *pr, const wcap_tri *t, const ut__wbsp_piece *q
     ut_status st;
     for (k = 0; k < 3; k++) {
         const double *b = q->w[k];
-        w[k] = ut__v3(q->p[k][0], q->p[k][1], q->p[k][2]);
+        /* from the source corners (a source corner comes back exactly) */
+        w[k] = ut__v3_add(t->w[0], ut__v3_add(ut__v3_scale(ut__v3_sub(t->w[1], t->w[0]), b[1]),
+                                              ut__v3_scale(ut__v3_sub(t->w[2], t->w[0]), b[2])));
         vn[k] = ut__v3(0, 0, 0);
         uv[k].x = uv[k].y = 0;
         vcol[k].x = vcol[k].y = vcol[k].z = 0;
@@ -107,6 +109,28 @@ static ut_status emit_piece(prep *pr, const wcap_tri *t, const ut__wbsp_piece *q
     return st;
 }
 
+/* o: the centre of the captured triangles' box (finite corners only; 0 when none): the tree
+ * is built around it, so its on-plane tolerance scales with the scene's extent, not with its
+ * distance from the world origin. */
+static void centre_of(const ut__wcap *c, double o[3])
+{
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    size_t i;
+    int k, a;
+    for (i = 0; i < c->n; i++)
+        for (k = 0; k < 3; k++) {
+            const double p[3] = { c->t[i].w[k].x, c->t[i].w[k].y, c->t[i].w[k].z };
+            if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+                continue;
+            for (a = 0; a < 3; a++) {
+                lo[a] = p[a] < lo[a] ? p[a] : lo[a];
+                hi[a] = p[a] > hi[a] ? p[a] : hi[a];
+            }
+        }
+    for (a = 0; a < 3; a++)
+        o[a] = lo[a] <= hi[a] ? 0.5 * lo[a] + 0.5 * hi[a] : 0;
+}
+
 /* Source triangle t through the vertex stage as it is. */
 static ut_status emit_source(prep *pr, const wcap_tri *t)
 {
@@ -125,7 +149,7 @@ ut_status ut__wcap_finish(prep *pr)
     size_t *order = NULL, i;
     ut__wbsp *b = NULL;
     ut__wbsp_stats bs;
-    double v[3], t0 = ut__now_ms();
+    double v[3], o[3], t0 = ut__now_ms();
     ut_status st;
     int k;
     pr->wcap = NULL;                     /* the pieces are emitted, not captured */
@@ -133,11 +157,12 @@ ut_status ut__wcap_finish(prep *pr)
         st = ut__nomem(pr->ctx, "the world BSP triangles");
         goto done;
     }
+    centre_of(c, o);
     for (i = 0; i < c->n; i++)
         for (k = 0; k < 3; k++) {
-            tri[i][k][0] = c->t[i].w[k].x;
-            tri[i][k][1] = c->t[i].w[k].y;
-            tri[i][k][2] = c->t[i].w[k].z;
+            tri[i][k][0] = c->t[i].w[k].x - o[0];
+            tri[i][k][1] = c->t[i].w[k].y - o[1];
+            tri[i][k][2] = c->t[i].w[k].z - o[2];
         }
     st = ut__wbsp_build(pr->ctx, (const double (*)[3][3])tri, c->n, &b);
     if (st == UT_ERR_RANGE) {            /* over the split bound: the screen-space tree */
@@ -161,9 +186,9 @@ ut_status ut__wcap_finish(prep *pr)
         st = ut__nomem(pr->ctx, "the world BSP order");
         goto done;
     }
-    v[0] = pr->ortho ? pr->view_dir.x : pr->eye.x;
-    v[1] = pr->ortho ? pr->view_dir.y : pr->eye.y;
-    v[2] = pr->ortho ? pr->view_dir.z : pr->eye.z;
+    v[0] = pr->ortho ? pr->view_dir.x : pr->eye.x - o[0];
+    v[1] = pr->ortho ? pr->view_dir.y : pr->eye.y - o[1];
+    v[2] = pr->ortho ? pr->view_dir.z : pr->eye.z - o[2];
     if ((st = ut__wbsp_order(pr->ctx, b, pr->ortho, v, order)) != UT_OK)
         goto done;
     for (i = 0; i < bs.pieces && st == UT_OK; i++) {
