@@ -706,6 +706,42 @@ static void test_alloc_failure(void **state)
                       m == 0 ? "painter" : m == 1 ? "bsp h0" : "bsp h1", fail_at);
         assert_true(fail_at > 3);
     }
+    {   /* a world-space BSP render of the cycle: out of memory or the image, nothing leaked */
+        char text[2048];
+        long fail_at;
+        ut_render_opts o = { .mode = UT_MODE_UNLIT, .width = 32, .height = 32, .threads = 1 };
+        o.raster.visibility = UT_VISIBILITY_BSP;
+        o.raster.bsp_space = UT_BSP_SPACE_WORLD;
+        cycle_text(text, sizeof text);
+        for (fail_at = 0;; fail_at++) {
+            failing f = { -1 };
+            ut_context_desc d;
+            ut_context *ctx = NULL;
+            ut_scene *sc = NULL;
+            ut_image *img = NULL;
+            ut_status st;
+            memset(&d, 0, sizeof d);
+            d.threads = 1;
+            d.allocator.alloc_fn = f_alloc;
+            d.allocator.realloc_fn = f_realloc;
+            d.allocator.free_fn = f_free;
+            d.allocator.user = &f;
+            assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+            assert_int_equal(th_load(ctx, "b.utah", text, &sc), UT_OK);
+            assert_int_equal(ut_image_create(ctx, 32, 32, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
+            f.left = fail_at;
+            st = ut_render(ctx, sc, &o, img, NULL);
+            f.left = -1;
+            ut_image_free(img);
+            ut_scene_free(sc);
+            ut_context_destroy(ctx);
+            if (st == UT_OK)
+                break;
+            assert_int_equal(st, UT_ERR_NOMEM);
+        }
+        print_message("bsp world render: succeeded once %ld allocations were allowed\n", fail_at);
+        assert_true(fail_at > 3);
+    }
 }
 
 /* Options: raster.bsp_root is range-checked, .utah "render bsp-heuristic N" sets it (0..1),
