@@ -94,16 +94,20 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
         print_message("%s: the edge mask holds %.1f%% of the pixels\n", label,
                       100.0 * (double)on / ((double)w * h));
     }
+    /* bsp: the screen-space tree with either root choice (heur 0, 1), the world-space tree
+     * (heur 2) */
     for (v = UT_VISIBILITY_PAINTER; v <= UT_VISIBILITY_BSP; v++)
-        for (heur = 0; heur <= (v == UT_VISIBILITY_BSP); heur++) {
+        for (heur = 0; heur <= (v == UT_VISIBILITY_BSP ? 2 : 0); heur++) {
+            static const char *const bsp_name[3] = { " screen h0", " screen h1", " world" };
             cmp c;
             o.raster.visibility = (ut_visibility)v;
-            o.raster.bsp_root = heur ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
+            o.raster.bsp_root = heur == 1 ? UT_BSP_ROOT_FEWEST_SPLITS : UT_BSP_ROOT_FIRST;
+            o.raster.bsp_space = heur == 2 ? UT_BSP_SPACE_WORLD : UT_BSP_SPACE_SCREEN;
             img = render8(ctx, sc, o, w, h, &rs);
             c = compare8(ref, img, mask);
             print_message("%s %s%s: %lu of %lu pixels differ (%.4f%%), %lu off the edges; "
                           "%lu splits, %lu nodes\n",
-                          label, vis_name[v], v == UT_VISIBILITY_BSP ? (heur ? " h1" : " h0") : "",
+                          label, vis_name[v], v == UT_VISIBILITY_BSP ? bsp_name[heur] : "",
                           (unsigned long)c.differ, (unsigned long)c.total,
                           100.0 * (double)c.differ / (double)c.total, (unsigned long)c.off_edge,
                           (unsigned long)rs.raster.order_splits,
@@ -113,6 +117,10 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
             assert_int_equal(rs.raster.depth_tests, 0);
             assert_int_equal(c.off_edge, 0);
             assert_true((double)c.differ <= max_frac * (double)c.total);
+            if (heur == 2) {        /* one world tree, all of whose pieces were walked */
+                assert_int_equal(rs.raster.bsp_world_builds, 1);
+                assert_true(rs.raster.bsp_pieces >= rs.raster.triangles_in);
+            }
             if (v == UT_VISIBILITY_PAINTER)
                 painter_splits = rs.raster.order_splits;
             else if (heur == 0 && bsp_splits)
@@ -164,18 +172,10 @@ static void test_piercing(void **state)
  * tilted in Z = 0.3 s along its own length s, so at each crossing one stick is 8.3 units
  * above the other.  No depth order exists: the painter must split (a cycle) and so must the
  * BSP.  The sticks do not intersect, so every visible boundary is a polygon edge. */
-static void test_cycle(void **state)
+static void cycle_text(char *text, size_t size)
 {
-    static const uint8_t bg[3] = { 0, 0, 0 };
-    char text[2048];
     int n, k;
-    ut_context *ctx = th_ctx();
-    ut_scene *sc = NULL;
-    ut_render_opts o;
-    uint8_t *mask;
-    size_t ps, bs = 0;
-    (void)state;
-    n = snprintf(text, sizeof text, "size 128 128\nbackground 0 0 0\n"
+    n = snprintf(text, size, "size 128 128\nbackground 0 0 0\n"
                  "camera from 0 0 90 at 0 0 0 up 0 1 0 angle 50 hither 1 yon 1000\n"
                  "material m0 color 1 0 0\nmaterial m1 color 0 1 0\nmaterial m2 color 0 0 1\n");
     for (k = 0; k < 3; k++) {
@@ -188,14 +188,28 @@ static void test_cycle(void **state)
             c[i][1] = (d + off) * ny + s * uy;
             c[i][2] = 0.3 * s;
         }
-        n += snprintf(text + n, sizeof text - (size_t)n,
+        n += snprintf(text + n, size - (size_t)n,
                       "use m%d\ntriangle %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n"
                       "triangle %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", k, c[0][0],
                       c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2],
                       c[0][0], c[0][1], c[0][2], c[2][0], c[2][1], c[2][2], c[3][0], c[3][1],
                       c[3][2]);
     }
-    assert_true(n < (int)sizeof text);
+    assert_true(n < (int)size);
+}
+
+static void test_cycle(void **state)
+{
+    static const uint8_t bg[3] = { 0, 0, 0 };
+    char text[2048];
+    int k;
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_render_opts o;
+    uint8_t *mask;
+    size_t ps, bs = 0;
+    (void)state;
+    cycle_text(text, sizeof text);
     assert_int_equal(th_load(ctx, "b.utah", text, &sc), UT_OK);
     memset(&o, 0, sizeof o);
     o.mode = UT_MODE_UNLIT;
@@ -218,6 +232,47 @@ static void test_cycle(void **state)
         ut_image_free(img);
     }
     free(mask);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* (b, seen around) The cycle from four cameras set on one scene through the API: from above
+ * and from below (each stick's plane holds the origin with normal (-0.3 u_k, 1), so the two
+ * eyes on the z axis are on opposite sides of every plane of the tree, the root's included)
+ * and two oblique views.  Each image matches the Z-buffer's except next to polygon edges. */
+static void test_world_views(void **state)
+{
+    static const uint8_t bg[3] = { 0, 0, 0 };
+    static const double from[4][3] = {
+        { 0, 0, 90 }, { 0, 0, -90 }, { 60, -40, 50 }, { -50, 30, -60 }
+    };
+    char text[2048], label[32];
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_render_opts o;
+    int v;
+    (void)state;
+    cycle_text(text, sizeof text);
+    assert_int_equal(th_load(ctx, "b.utah", text, &sc), UT_OK);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_UNLIT;
+    for (v = 0; v < 4; v++) {
+        ut_camera cam;
+        uint8_t *mask;
+        memset(&cam, 0, sizeof cam);
+        cam.from.x = from[v][0];
+        cam.from.y = from[v][1];
+        cam.from.z = from[v][2];
+        cam.up.y = 1;
+        cam.fov_deg = 50;
+        cam.hither = 1;
+        cam.yon = 1000;
+        assert_int_equal(ut_scene_set_camera(sc, &cam), UT_OK);
+        snprintf(label, sizeof label, "cycle view %d", v);
+        mask = wire_mask(ctx, sc, o, 128, 128, bg);
+        check_scene(ctx, label, sc, o, 128, 128, mask, 0.005, NULL);
+        free(mask);
+    }
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
@@ -485,10 +540,12 @@ static void test_coplanar_winner(void **state)
     (void)state;
     for (k = 0; k < 2; k++) {
         const double (*T)[2] = k ? B : A;
-        /* both in the plane Z = 0.3 X + 0.1 Y */
+        /* both in the plane Z = 0.25 X + 0.125 Y, exactly (the corners are exact in float,
+         * so the world-space tree sees one plane too) */
         snprintf(tri[k], sizeof tri[k], "triangle %g %g %g %g %g %g %g %g %g", T[0][0], T[0][1],
-                 0.3 * T[0][0] + 0.1 * T[0][1], T[1][0], T[1][1], 0.3 * T[1][0] + 0.1 * T[1][1],
-                 T[2][0], T[2][1], 0.3 * T[2][0] + 0.1 * T[2][1]);
+                 0.25 * T[0][0] + 0.125 * T[0][1], T[1][0], T[1][1],
+                 0.25 * T[1][0] + 0.125 * T[1][1], T[2][0], T[2][1],
+                 0.25 * T[2][0] + 0.125 * T[2][1]);
     }
     for (first = 0; first < 2; first++) {
         ut_context *ctx = th_ctx();
@@ -509,15 +566,18 @@ static void test_coplanar_winner(void **state)
         img = render8(ctx, sc, o, 64, 64, NULL);
         both = count_lit(img, -1);
         ut_image_free(img);
-        for (v = UT_VISIBILITY_ZBUFFER; v <= UT_VISIBILITY_BSP; v++) {
-            int red, green;
-            o.raster.visibility = (ut_visibility)v;
+        for (v = UT_VISIBILITY_ZBUFFER; v <= UT_VISIBILITY_BSP + 1; v++) {
+            int red, green;     /* BSP + 1: the world-space tree */
+            o.raster.visibility = (ut_visibility)(v > UT_VISIBILITY_BSP ? UT_VISIBILITY_BSP : v);
+            o.raster.bsp_space = v > UT_VISIBILITY_BSP ? UT_BSP_SPACE_WORLD
+                                                       : UT_BSP_SPACE_SCREEN;
             img = render8(ctx, sc, o, 64, 64, NULL);
             red = count_lit(img, 0);
             green = count_lit(img, 1);
             print_message("coplanar, %s first, %s: first face alone %d px, union %d px; "
-                          "red (first) %d, green %d\n", first ? "B" : "A", vis_name[v], alone,
-                          both, red, green);
+                          "red (first) %d, green %d\n", first ? "B" : "A",
+                          v > UT_VISIBILITY_BSP ? "bsp world" : vis_name[v], alone, both, red,
+                          green);
             assert_int_equal(red + green, both);
             if (v != UT_VISIBILITY_ZBUFFER)     /* the Z-buffer's winner is rounding noise */
                 assert_int_equal(red, alone);
@@ -646,6 +706,42 @@ static void test_alloc_failure(void **state)
                       m == 0 ? "painter" : m == 1 ? "bsp h0" : "bsp h1", fail_at);
         assert_true(fail_at > 3);
     }
+    {   /* a world-space BSP render of the cycle: out of memory or the image, nothing leaked */
+        char text[2048];
+        long fail_at;
+        ut_render_opts o = { .mode = UT_MODE_UNLIT, .width = 32, .height = 32, .threads = 1 };
+        o.raster.visibility = UT_VISIBILITY_BSP;
+        o.raster.bsp_space = UT_BSP_SPACE_WORLD;
+        cycle_text(text, sizeof text);
+        for (fail_at = 0;; fail_at++) {
+            failing f = { -1 };
+            ut_context_desc d;
+            ut_context *ctx = NULL;
+            ut_scene *sc = NULL;
+            ut_image *img = NULL;
+            ut_status st;
+            memset(&d, 0, sizeof d);
+            d.threads = 1;
+            d.allocator.alloc_fn = f_alloc;
+            d.allocator.realloc_fn = f_realloc;
+            d.allocator.free_fn = f_free;
+            d.allocator.user = &f;
+            assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+            assert_int_equal(th_load(ctx, "b.utah", text, &sc), UT_OK);
+            assert_int_equal(ut_image_create(ctx, 32, 32, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
+            f.left = fail_at;
+            st = ut_render(ctx, sc, &o, img, NULL);
+            f.left = -1;
+            ut_image_free(img);
+            ut_scene_free(sc);
+            ut_context_destroy(ctx);
+            if (st == UT_OK)
+                break;
+            assert_int_equal(st, UT_ERR_NOMEM);
+        }
+        print_message("bsp world render: succeeded once %ld allocations were allowed\n", fail_at);
+        assert_true(fail_at > 3);
+    }
 }
 
 /* Options: raster.bsp_root is range-checked, .utah "render bsp-heuristic N" sets it (0..1),
@@ -680,6 +776,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_piercing),
         cmocka_unit_test(test_cycle),
+        cmocka_unit_test(test_world_views),
         cmocka_unit_test(test_sample_scenes),
         cmocka_unit_test(test_random_soup),
         cmocka_unit_test(test_split_interpolants),
