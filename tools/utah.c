@@ -50,6 +50,8 @@ static const char options_text[] =
     "  --lines L            hidden: appel (exact visible segments, default) | zbuffer\n"
     "  --line-offset F      hidden zbuffer: slope factor of the faces' depth offset (1)\n"
     "  --perspective-color  gouraud: perspective-correct colours (default: plane equations)\n"
+    ;
+static const char options2_text[] =          /* C99 keeps a string literal within 4095 */
     "  --accel A            bvh | grid | none (ray mode)\n"
     "  --volume V           composite | mip | minip | average | iso | splat (volume mode)\n"
     "  --interp I           nearest | trilinear | tricubic (volume reconstruction)\n"
@@ -97,7 +99,7 @@ static const char radiosity_text[] =
     "  --max-edge L         element edge limit (default: the scene's diagonal / 8);\n"
     "                       --adapt G [--adapt-levels N]: split where B varies by G max(B-E)\n"
     "  --ff-res N --samples N   hemicube/plane N x N (64); ray visibility samples (16)\n"
-    "  --exposure S         radiosity: draw B times 2^S\n";
+    "  --exposure S         radiosity: draw the radiance B / pi times 2^S\n";
 static const char exit_text[] =
     "exit status: 0 ok, 1 bad input or failed check, 2 bad usage, 3 missing feature\n";
 
@@ -155,7 +157,8 @@ static void print_help(FILE *f, const char *cmd)
         if (!strcmp(help_text[i].cmd, cmd)) {
             fputs(help_text[i].text, f);
             if (help_text[i].options)
-                fputs(strcmp(cmd, "solve") ? options_text : "", f);
+                fprintf(f, "%s%s", strcmp(cmd, "solve") ? options_text : "",
+                        strcmp(cmd, "solve") ? options2_text : "");
             if (help_text[i].options)
                 fputs(radiosity_text, f);
             fputs(exit_text, f);
@@ -164,6 +167,7 @@ static void print_help(FILE *f, const char *cmd)
     fputs("usage: utah COMMAND ...\n", f);
     fputs(commands_text, f);
     fputs(options_text, f);
+    fputs(options2_text, f);
     fputs(radiosity_text, f);
     fputs(exit_text, f);
 }
