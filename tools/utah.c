@@ -135,7 +135,7 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
       false },
     { "solve", "usage: utah solve SCENE -o OUT.utah|OUT.ply [radiosity options] [--stats]\n"
                "  [--force]\n"
-               "  the radiosity solution of SCENE as a .utah mesh with vertex radiosities,\n"
+               "  the radiosity solution of SCENE as a .utah mesh with vertex radiances B/pi,\n"
                "  which utah render draws (unlit) without solving; --stats prints one JSON\n"
                "  line with patches, elements, times, iterations, residual and energy\n", true },
     { "stitch", "usage: utah stitch OUT PART... [--force] [--png16] [--exr-float] [--alpha]\n"

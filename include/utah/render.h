@@ -15,7 +15,7 @@ typedef enum ut_mode {
     UT_MODE_DEFAULT = 0,     /* the scene's "render mode", else UT_MODE_FLAT */
     UT_MODE_WIRE, UT_MODE_HIDDEN, UT_MODE_UNLIT, UT_MODE_FLAT, UT_MODE_GOURAUD,
     UT_MODE_PHONG, UT_MODE_RAY, UT_MODE_VOLUME,
-    UT_MODE_RADIOSITY        /* solve (utah/radiosity.h), draw the vertex radiosities unlit,
+    UT_MODE_RADIOSITY        /* solve (utah/radiosity.h), draw the vertex radiances B / pi unlit,
                                 Gouraud-interpolated, on the float path (docs/radiosity.md) */
 } ut_mode;
 typedef enum ut_visibility {
