@@ -4,18 +4,8 @@
 # the radiosity display cannot honour exit 3.
 . test/cli_lib.sh
 box="$T/box.utah"
-{
-  echo 'size 48 48'
-  echo 'camera from 0.5 0.5 0.5 at 0.5 0.5 0 angle 90'
-  echo 'material w reflectance 0.5 0.5 0.5 emit 0.1 0.1 0.1'
-  echo 'triangle 0 0 0  0 0 1  1 0 1'; echo 'triangle 0 0 0  1 0 1  1 0 0'
-  echo 'triangle 0 1 0  1 1 0  1 1 1'; echo 'triangle 0 1 0  1 1 1  0 1 1'
-  echo 'triangle 0 0 0  0 1 0  0 1 1'; echo 'triangle 0 0 0  0 1 1  0 0 1'
-  echo 'triangle 1 0 0  1 0 1  1 1 1'; echo 'triangle 1 0 0  1 1 1  1 1 0'
-  echo 'triangle 0 0 0  1 0 0  1 1 0'; echo 'triangle 0 0 0  1 1 0  0 1 0'
-  echo 'material e reflectance 0.5 0.5 0.5 emit 2 2 2'
-  echo 'triangle 0 0 1  0 1 1  1 1 1'; echo 'triangle 0 0 1  1 1 1  1 0 1'
-} > "$box"
+printf 'size 48 48\n%s\ninclude %s\n' \
+  'camera from 0.5 0.5 0.5 at 0.5 0.5 0 angle 90' "$PWD/test/data/radiosity_box.utah" > "$box"
 expect_exit 0 "$UTAH" render "$box" --mode radiosity -o "$T/a.ppm" --max-edge 0.25 --stats
 expect_out '"mode":"radiosity"'; expect_out '"radiosity":{'; expect_out '"elements":96'
 expect_out '"converged":true'; expect_out '"patches":6'

@@ -4,18 +4,8 @@
 # cannot honour (--engine cl, --path fixed, a mode other than ray) exit 3 with a message.
 . test/cli_lib.sh
 box="$T/box.utah"
-{
-  echo 'size 48 48'
-  echo 'camera from 0.45 0.55 0.6 at 0.5 0.5 0 angle 90'
-  echo 'material w reflectance 0.5 0.5 0.5 emit 0.1 0.1 0.1'
-  echo 'triangle 0 0 0  0 0 1  1 0 1'; echo 'triangle 0 0 0  1 0 1  1 0 0'
-  echo 'triangle 0 1 0  1 1 0  1 1 1'; echo 'triangle 0 1 0  1 1 1  0 1 1'
-  echo 'triangle 0 0 0  0 1 0  0 1 1'; echo 'triangle 0 0 0  0 1 1  0 0 1'
-  echo 'triangle 1 0 0  1 0 1  1 1 1'; echo 'triangle 1 0 0  1 1 1  1 1 0'
-  echo 'triangle 0 0 0  1 0 0  1 1 0'; echo 'triangle 0 0 0  1 1 0  0 1 0'
-  echo 'material e reflectance 0.5 0.5 0.5 emit 2 2 2'
-  echo 'triangle 0 0 1  0 1 1  1 1 1'; echo 'triangle 0 0 1  1 1 1  1 0 1'
-} > "$box"
+printf 'size 48 48\n%s\ninclude %s\n' \
+  'camera from 0.45 0.55 0.6 at 0.5 0.5 0 angle 90' "$PWD/test/data/radiosity_box.utah" > "$box"
 expect_exit 0 "$UTAH" render "$box" --mode ray --radiosity -o "$T/a.ppm" --max-edge 0.25 \
   --stats
 expect_out '"mode":"ray"'; expect_out '"radiosity":{'; expect_out '"elements":96'
