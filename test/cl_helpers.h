@@ -6,6 +6,32 @@
 #include "cl/cl.h"
 #include <math.h>
 
+/* Skip the test (with the library's reason) unless `mode` runs on --engine cl here: a 4 x 4
+ * render of the scene `text` (file name `file`, its extension picking the reader). */
+static inline void th_cl_need(ut_context *ctx, const char *file, const char *text, ut_mode mode,
+                              const char *label)
+{
+    ut_scene *sc = NULL;
+    ut_image *img;
+    ut_render_opts o;
+    ut_status st;
+    assert_int_equal(th_load(ctx, file, text, &sc), UT_OK);
+    memset(&o, 0, sizeof o);
+    o.mode = mode;
+    o.engine.kind = UT_ENGINE_CL;
+    img = th_image(ctx, 4, 4, UT_PIXEL_FORMAT_RGBAF32);
+    st = ut_render(ctx, sc, &o, img, NULL);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    if (st == UT_ERR_UNSUPPORTED) {
+        print_message("SKIP: --engine cl %s: %s\n", label, ut_last_error(ctx));
+        ut_context_destroy(ctx);
+        skip();
+    }
+    if (st != UT_OK)
+        fail_msg("probe render: %s", ut_last_error(ctx));
+}
+
 /* sc rendered with o (its mode and size) on the C engine into a and on the OpenCL engine
  * into b (RGBAF32 images of o's size; stats into sa and sb), failing the test with the
  * library's message under `name`.  Returns the pixels with a channel more than 1/255

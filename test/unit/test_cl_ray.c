@@ -19,26 +19,8 @@
 /* Skip (with the library's reason) unless --engine cl --mode ray runs here. */
 static void need_cl(ut_context *ctx)
 {
-    ut_scene *sc = NULL;
-    ut_image *img;
-    ut_render_opts o;
-    ut_status st;
-    assert_int_equal(th_load(ctx, "p.nff", "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\n"
-                             "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n", &sc), UT_OK);
-    memset(&o, 0, sizeof o);
-    o.mode = UT_MODE_RAY;
-    o.engine.kind = UT_ENGINE_CL;
-    img = th_image(ctx, 4, 4, UT_PIXEL_FORMAT_RGBAF32);
-    st = ut_render(ctx, sc, &o, img, NULL);
-    ut_image_free(img);
-    ut_scene_free(sc);
-    if (st == UT_ERR_UNSUPPORTED) {
-        print_message("SKIP: --engine cl --mode ray: %s\n", ut_last_error(ctx));
-        ut_context_destroy(ctx);
-        skip();
-    }
-    if (st != UT_OK)
-        fail_msg("probe render: %s", ut_last_error(ctx));
+    th_cl_need(ctx, "p.nff", "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 30\n"
+               "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n", UT_MODE_RAY, "--mode ray");
 }
 
 /* Render sc on both engines with o (mode ray) at w x h and compare. */

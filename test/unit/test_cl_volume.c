@@ -26,25 +26,7 @@ static const char *ml_scene =
 /* Skip (with the library's reason) unless --engine cl --mode volume runs here. */
 static void need_cl(ut_context *ctx)
 {
-    ut_scene *sc = NULL;
-    ut_image *img;
-    ut_render_opts o;
-    ut_status st;
-    assert_int_equal(th_load(ctx, "p.utah", "size 4 4\nfield sphere 3\n", &sc), UT_OK);
-    memset(&o, 0, sizeof o);
-    o.mode = UT_MODE_VOLUME;
-    o.engine.kind = UT_ENGINE_CL;
-    img = th_image(ctx, 4, 4, UT_PIXEL_FORMAT_RGBAF32);
-    st = ut_render(ctx, sc, &o, img, NULL);
-    ut_image_free(img);
-    ut_scene_free(sc);
-    if (st == UT_ERR_UNSUPPORTED) {
-        print_message("SKIP: --engine cl --mode volume: %s\n", ut_last_error(ctx));
-        ut_context_destroy(ctx);
-        skip();
-    }
-    if (st != UT_OK)
-        fail_msg("probe render: %s", ut_last_error(ctx));
+    th_cl_need(ctx, "p.utah", "size 4 4\nfield sphere 3\n", UT_MODE_VOLUME, "--mode volume");
 }
 
 /* Render sc with o on both engines and compare. */
@@ -54,7 +36,7 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     ut_image *a = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32);
     ut_image *b = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32);
     ut_render_stats sa, sb;
-    double worst, lit = 0;
+    double worst, lo = INFINITY, hi = -INFINITY;
     long bad;
     o.mode = UT_MODE_VOLUME;
     o.width = w;
@@ -62,9 +44,10 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     bad = th_cl_both(ctx, name, sc, o, a, b, &sa, &sb, &worst);
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
-            float ca[4];
-            ut_image_get(a, x, y, ca);
-            lit += fabs((double)ca[0] - ca[2]) + ca[1];
+            float cb[4];
+            ut_image_get(b, x, y, cb);
+            lo = fmin(lo, (double)cb[0] + cb[1] + cb[2]);
+            hi = fmax(hi, (double)cb[0] + cb[1] + cb[2]);
         }
     print_message("%-24s %dx%d on %s: %.4f%% within 1/255, max |diff| %.3g; hit %lu samples "
                   "%lu skipped %lu ended %lu (C: %lu %lu %lu %lu)\n", name, w, h, sb.engine,
@@ -75,7 +58,7 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
                   (unsigned long)sa.volume.samples, (unsigned long)sa.volume.samples_skipped,
                   (unsigned long)sa.volume.rays_terminated);
     assert_true(bad <= 0.001 * w * h);
-    assert_true(lit > 0);                      /* the image is not one flat colour */
+    assert_true(hi - lo > 1e-3);       /* the OpenCL image is not one flat colour */
     assert_int_equal(sb.volume.rays, sa.volume.rays);
     assert_int_equal(sb.volume.rays_hit, sa.volume.rays_hit);
     assert_true(fabs((double)sb.volume.samples - (double)sa.volume.samples) <=
