@@ -273,6 +273,8 @@ static void test_tracer_packets_on_off(void **state)
             assert_int_equal(rs[0].ray.reflect, rs[1].ray.reflect);
             assert_int_equal(rs[0].ray.refract, rs[1].ray.refract);
             assert_true(rs[0].ray.eye_hit > 0 && rs[0].ray.shadow > 0);
+            /* the packets ran: their walk counts box tests per lane of each quad it visits */
+            assert_true(rs[0].ray.node_tests != rs[1].ray.node_tests);
             print_message("%s v%d: node tests %lu packets, %lu single\n", files[f], v,
                           (unsigned long)rs[0].ray.node_tests,
                           (unsigned long)rs[1].ray.node_tests);
