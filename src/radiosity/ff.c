@@ -13,29 +13,29 @@
 double ut_ff_point_polygon(ut_vec3d p, ut_vec3d n, const ut_vec3d *q, int k)
 {
     ut_vec3d c[MAX_POLY + 1];
-    double sum = 0, nl = sqrt(ut__rdot(n, n));
+    double sum = 0, nl = sqrt(ut__v3_dot(n, n));
     int m = 0, i;
     if (!q || k < 3 || k > MAX_POLY || !(nl > 0))
         return 0;
-    n = ut__rmul(n, 1 / nl);
+    n = ut__v3_scale(n, 1 / nl);
     /* Sutherland-Hodgman against the plane through p: keep n . (x - p) >= 0 */
     for (i = 0; i < k; i++) {
-        ut_vec3d a = ut__rsub(q[i], p), b = ut__rsub(q[(i + 1) % k], p);
-        double da = ut__rdot(n, a), db = ut__rdot(n, b);
+        ut_vec3d a = ut__v3_sub(q[i], p), b = ut__v3_sub(q[(i + 1) % k], p);
+        double da = ut__v3_dot(n, a), db = ut__v3_dot(n, b);
         if (da >= 0)
             c[m++] = a;
         if ((da >= 0) != (db >= 0) && m <= MAX_POLY) {
             double t = da / (da - db);
-            c[m++] = ut__radd(a, ut__rmul(ut__rsub(b, a), t));
+            c[m++] = ut__v3_add(a, ut__v3_scale(ut__v3_sub(b, a), t));
         }
     }
     if (m < 3)
         return 0;
     for (i = 0; i < m; i++) {
-        ut_vec3d a = c[i], b = c[(i + 1) % m], x = ut__rcross(a, b);
-        double s = sqrt(ut__rdot(x, x));
+        ut_vec3d a = c[i], b = c[(i + 1) % m], x = ut__v3_cross(a, b);
+        double s = sqrt(ut__v3_dot(x, x));
         if (s > 0)
-            sum += atan2(s, ut__rdot(a, b)) * ut__rdot(n, x) / s;
+            sum += atan2(s, ut__v3_dot(a, b)) * ut__v3_dot(n, x) / s;
     }
     return fabs(sum) / (2 * UT__RAD_PI);
 }
@@ -60,14 +60,14 @@ static ut_vec3d sample_point(const ut_vec3d q[4], int nv, int s, int count, uint
     u = (s + ju) / count;
     v = fmod((s + 1) * 0.6180339887498949 + (h >> 16) / 65536.0, 1.0);
     if (nv == 4) {
-        ut_vec3d a = ut__radd(q[0], ut__rmul(ut__rsub(q[1], q[0]), u));
-        ut_vec3d b = ut__radd(q[3], ut__rmul(ut__rsub(q[2], q[3]), u));
-        return ut__radd(a, ut__rmul(ut__rsub(b, a), v));
+        ut_vec3d a = ut__v3_add(q[0], ut__v3_scale(ut__v3_sub(q[1], q[0]), u));
+        ut_vec3d b = ut__v3_add(q[3], ut__v3_scale(ut__v3_sub(q[2], q[3]), u));
+        return ut__v3_add(a, ut__v3_scale(ut__v3_sub(b, a), v));
     }
     if (u + v > 1)
         u = 1 - u, v = 1 - v;
-    return ut__radd(q[0], ut__radd(ut__rmul(ut__rsub(q[1], q[0]), u),
-                                   ut__rmul(ut__rsub(q[2], q[0]), v)));
+    return ut__v3_add(q[0], ut__v3_add(ut__v3_scale(ut__v3_sub(q[1], q[0]), u),
+                                   ut__v3_scale(ut__v3_sub(q[2], q[0]), v)));
 }
 
 static double visible(const ut__ffctx *f, const ut__rel *ei, const ut__rel *ej, size_t i,
@@ -76,7 +76,7 @@ static double visible(const ut__ffctx *f, const ut__rel *ei, const ut__rel *ej, 
     const ut_radiosity *rad = f->rad;
     ut__rcount cnt;
     ut__tctx tc;
-    ut_vec3d q[4], o = ut__radd(ei->c, ut__rmul(ei->n, 1e-7 * rad->diag));
+    ut_vec3d q[4], o = ut__v3_add(ei->c, ut__v3_scale(ei->n, 1e-7 * rad->diag));
     double wv = 0, wall = 0;
     int s;
     (void)worker;
@@ -87,13 +87,13 @@ static double visible(const ut__ffctx *f, const ut__rel *ei, const ut__rel *ej, 
     corners(rad, ej, q);
     for (s = 0; s < f->samples; s++) {
         ut_vec3d t = sample_point(q, ej->nv, s, f->samples, (uint32_t)(i * 7919u + j));
-        ut_vec3d d = ut__rsub(ut__radd(t, ut__rmul(ej->n, 1e-7 * rad->diag)), o);
-        double r2 = ut__rdot(d, d), ci, cj, w;
+        ut_vec3d d = ut__v3_sub(ut__v3_add(t, ut__v3_scale(ej->n, 1e-7 * rad->diag)), o);
+        double r2 = ut__v3_dot(d, d), ci, cj, w;
         ut__ray r;
         if (!(r2 > 0))
             continue;
-        ci = ut__rdot(ei->n, d);
-        cj = -ut__rdot(ej->n, d);
+        ci = ut__v3_dot(ei->n, d);
+        cj = -ut__v3_dot(ej->n, d);
         if (ci <= 0 || cj <= 0)
             continue;
         w = ci * cj / (r2 * r2);
@@ -120,7 +120,7 @@ void ut__ff_row_point(const ut__ffctx *f, size_t i, double *row, int worker)
         ut_vec3d q[4];
         double F;
         row[j] = 0;
-        if (j == i || ut__rdot(ej->n, ut__rsub(ei->c, ej->c)) <= 0)
+        if (j == i || ut__v3_dot(ej->n, ut__v3_sub(ei->c, ej->c)) <= 0)
             continue;                            /* i is behind j's front side */
         corners(rad, ej, q);
         F = ut_ff_point_polygon(ei->c, ei->n, q, ej->nv);
@@ -143,7 +143,7 @@ static void col_point(const ut__ffctx *f, size_t i, double *col)
         const ut__rel *ej = &rad->el[j];
         double F;
         col[j] = 0;
-        if (j == i || ut__rdot(ei->n, ut__rsub(ej->c, ei->c)) <= 0)
+        if (j == i || ut__v3_dot(ei->n, ut__v3_sub(ej->c, ei->c)) <= 0)
             continue;
         F = ut_ff_point_polygon(ej->c, ej->n, q, ei->nv);
         if (F > 0 && f->method == UT_FF_RAY)

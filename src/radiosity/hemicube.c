@@ -55,8 +55,8 @@ static size_t face_tris(const ut_radiosity *rad, const face *fc, ut_vec3d o, dou
     size_t nt = 0;
     int k, m = 0;
     for (k = 0; k < e->nv; k++) {
-        ut_vec3d d = ut__rsub(rad->vtx[e->v[k]].p, o);
-        in[k] = ut__rv(ut__rdot(d, fc->right), ut__rdot(d, fc->up), ut__rdot(d, fc->axis));
+        ut_vec3d d = ut__v3_sub(rad->vtx[e->v[k]].p, o);
+        in[k] = ut__v3(ut__v3_dot(d, fc->right), ut__v3_dot(d, fc->up), ut__v3_dot(d, fc->axis));
     }
     for (k = 0; k < e->nv; k++) {
         ut_vec3d a = in[k], b = in[(k + 1) % e->nv];
@@ -64,7 +64,7 @@ static size_t face_tris(const ut_radiosity *rad, const face *fc, ut_vec3d o, dou
             c[m++] = a;
         if ((a.z >= zn) != (b.z >= zn)) {
             double t = (zn - a.z) / (b.z - a.z);
-            c[m++] = ut__radd(a, ut__rmul(ut__rsub(b, a), t));
+            c[m++] = ut__v3_add(a, ut__v3_scale(ut__v3_sub(b, a), t));
         }
     }
     for (k = 1; k + 1 < m; k++) {
@@ -101,7 +101,7 @@ static ut_status draw_face(ut_context *ctx, const ut__ffctx *f, const face *fc, 
         /* an element seen from behind receives nothing from i but still hides what lies
          * beyond it: drawn with id 0 */
         const ut__rel *ej = &rad->el[j];
-        bool front = ut__rdot(ej->n, ut__rsub(o, ej->c)) > 0;
+        bool front = ut__v3_dot(ej->n, ut__v3_sub(o, ej->c)) > 0;
         if (j != i)
             n += face_tris(rad, fc, o, zn, N, j, front ? (float)(j + 1) : 0, tris + n);
     }
@@ -125,7 +125,7 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
 {
     const ut_radiosity *rad = f->rad;
     const ut__rel *ei = &rad->el[i];
-    ut_vec3d n = ei->n, u, v, o = ut__radd(ei->c, ut__rmul(n, 1e-7 * rad->diag));
+    ut_vec3d n = ei->n, u, v, o = ut__v3_add(ei->c, ut__v3_scale(n, 1e-7 * rad->diag));
     ut__rtri *tris;
     float *img;
     size_t j;
@@ -135,9 +135,9 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
         return ut__fail(ctx, UT_ERR_RANGE, "radiosity: the %s item buffer holds fewer than "
                         "2^24 elements, the mesh has %zu", f->method == UT_FF_PLANE ? "plane"
                         : "hemicube", rad->n_el);
-    u = fabs(n.x) < 0.6 ? ut__rv(1, 0, 0) : ut__rv(0, 1, 0);
-    u = ut_v3d_normalize(ut__rsub(u, ut__rmul(n, ut__rdot(u, n))));
-    v = ut__rcross(n, u);
+    u = fabs(n.x) < 0.6 ? ut__v3(1, 0, 0) : ut__v3(0, 1, 0);
+    u = ut_v3d_normalize(ut__v3_sub(u, ut__v3_scale(n, ut__v3_dot(u, n))));
+    v = ut__v3_cross(n, u);
     tris = ut__alloc_array(ctx, 3 * rad->n_el + 1, sizeof *tris);
     img = ut__alloc_array(ctx, (size_t)N * N * 4, sizeof *img);
     if (!tris || !img) {
@@ -152,11 +152,11 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
             goto done;
     }
     for (k = 0; f->method == UT_FF_HEMICUBE && k < 4; k++) {
-        ut_vec3d ax = k == 0 ? u : k == 1 ? v : k == 2 ? ut__rmul(u, -1) : ut__rmul(v, -1);
+        ut_vec3d ax = k == 0 ? u : k == 1 ? v : k == 2 ? ut__v3_scale(u, -1) : ut__v3_scale(v, -1);
         face sd;
         sd.axis = ax;
         sd.up = n;
-        sd.right = ut__rcross(ax, n);
+        sd.right = ut__v3_cross(ax, n);
         sd.h = N / 2;
         sd.half = 1;
         sd.side = true;

@@ -50,7 +50,7 @@ static ut_status vertex(ut_radiosity *rad, ut_vec3d p, ut_vec3d n, int material,
     for (; rad->hash[k]; k = (k + 1) & (rad->hash_cap - 1)) {
         const ut__rvtx *v = &rad->vtx[rad->hash[k] - 1];
         if (v->p.x == p.x && v->p.y == p.y && v->p.z == p.z && v->material == material &&
-            ut__rdot(v->n, n) > 1 - 1e-6) {
+            ut__v3_dot(v->n, n) > 1 - 1e-6) {
             *out = rad->hash[k] - 1;
             return UT_OK;
         }
@@ -71,26 +71,26 @@ static ut_status vertex(ut_radiosity *rad, ut_vec3d p, ut_vec3d n, int material,
 /* Newell normal (length = twice the area), area centroid of a convex polygon. */
 static void polygon_shape(const ut_vec3d *q, int k, ut_vec3d *n2, ut_vec3d *c)
 {
-    ut_vec3d s = ut__rv(0, 0, 0), acc = ut__rv(0, 0, 0);
+    ut_vec3d s = ut__v3(0, 0, 0), acc = ut__v3(0, 0, 0);
     double wsum = 0;
     int i;
     for (i = 0; i < k; i++) {
         ut_vec3d a = q[i], b = q[(i + 1) % k];
-        s = ut__radd(s, ut__rcross(a, b));
+        s = ut__v3_add(s, ut__v3_cross(a, b));
     }
     for (i = 1; i + 1 < k; i++) {                /* fan triangles from q[0] */
-        double w = sqrt(ut__rdot(ut__rcross(ut__rsub(q[i], q[0]), ut__rsub(q[i + 1], q[0])),
-                                 ut__rcross(ut__rsub(q[i], q[0]), ut__rsub(q[i + 1], q[0]))));
-        acc = ut__radd(acc, ut__rmul(ut__radd(ut__radd(q[0], q[i]), q[i + 1]), w / 3));
+        double w = sqrt(ut__v3_dot(ut__v3_cross(ut__v3_sub(q[i], q[0]), ut__v3_sub(q[i + 1], q[0])),
+                                 ut__v3_cross(ut__v3_sub(q[i], q[0]), ut__v3_sub(q[i + 1], q[0]))));
+        acc = ut__v3_add(acc, ut__v3_scale(ut__v3_add(ut__v3_add(q[0], q[i]), q[i + 1]), w / 3));
         wsum += w;
     }
     *n2 = s;
     if (wsum > 0) {
-        *c = ut__rmul(acc, 1 / wsum);
+        *c = ut__v3_scale(acc, 1 / wsum);
     } else {
-        for (i = 0, acc = ut__rv(0, 0, 0); i < k; i++)
-            acc = ut__radd(acc, q[i]);
-        *c = ut__rmul(acc, 1.0 / k);
+        for (i = 0, acc = ut__v3(0, 0, 0); i < k; i++)
+            acc = ut__v3_add(acc, q[i]);
+        *c = ut__v3_scale(acc, 1.0 / k);
     }
 }
 
@@ -119,7 +119,7 @@ static ut_status element(ut_radiosity *rad, const surf *s, const ut_vec3d *q, in
     el->nv = k;
     el->patch = s->patch;
     el->level = s->level;
-    el->area = 0.5 * sqrt(ut__rdot(n2, n2));
+    el->area = 0.5 * sqrt(ut__v3_dot(n2, n2));
     el->n = s->n;                     /* the patch's: slivers keep a sound normal */
     el->c = c;
     for (i = 0; i < 3; i++) {
@@ -140,7 +140,7 @@ static ut_vec3d edge_point(ut_vec3d a, ut_vec3d b, int i, int n)
         return a;
     if (i == n)
         return b;
-    return ut__rv(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.z + t * (q.z - p.z));
+    return ut__v3(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.z + t * (q.z - p.z));
 }
 
 static int cuts(double len, double max_edge)
@@ -151,8 +151,8 @@ static int cuts(double len, double max_edge)
 
 static ut_status tri_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[3], double L)
 {
-    double l0 = ut_v3d_length(ut__rsub(P[1], P[0])), l1 = ut_v3d_length(ut__rsub(P[2], P[1]));
-    double l2 = ut_v3d_length(ut__rsub(P[0], P[2]));
+    double l0 = ut_v3d_length(ut__v3_sub(P[1], P[0])), l1 = ut_v3d_length(ut__v3_sub(P[2], P[1]));
+    double l2 = ut_v3d_length(ut__v3_sub(P[0], P[2]));
     int n = cuts(fmax(l0, fmax(l1, l2)), L), i, j;
     ut_status st;
     for (j = 0; j < n; j++)
@@ -171,8 +171,9 @@ static ut_status tri_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[3]
                 else if (a + b == n)
                     g[k] = edge_point(P[1], P[2], b, n);
                 else
-                    g[k] = ut__radd(P[0], ut__radd(ut__rmul(ut__rsub(P[1], P[0]), (double)a / n),
-                                                   ut__rmul(ut__rsub(P[2], P[0]), (double)b / n)));
+                    g[k] = ut__v3_add(
+                        P[0], ut__v3_add(ut__v3_scale(ut__v3_sub(P[1], P[0]), (double)a / n),
+                                         ut__v3_scale(ut__v3_sub(P[2], P[0]), (double)b / n)));
             }
             {
                 ut_vec3d up[3] = { g[0], g[1], g[2] };
@@ -201,15 +202,15 @@ static ut_vec3d quad_point(const ut_vec3d P[4], int i, int nu, int j, int nv)
         return edge_point(P[0], P[3], j, nv);
     if (i == nu)
         return edge_point(P[1], P[2], j, nv);
-    a = ut__radd(P[0], ut__rmul(ut__rsub(P[1], P[0]), u));
-    b = ut__radd(P[3], ut__rmul(ut__rsub(P[2], P[3]), u));
-    return ut__radd(a, ut__rmul(ut__rsub(b, a), v));
+    a = ut__v3_add(P[0], ut__v3_scale(ut__v3_sub(P[1], P[0]), u));
+    b = ut__v3_add(P[3], ut__v3_scale(ut__v3_sub(P[2], P[3]), u));
+    return ut__v3_add(a, ut__v3_scale(ut__v3_sub(b, a), v));
 }
 
 static ut_status quad_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[4], double L)
 {
-    double lu = fmax(ut_v3d_length(ut__rsub(P[1], P[0])), ut_v3d_length(ut__rsub(P[2], P[3])));
-    double lv = fmax(ut_v3d_length(ut__rsub(P[3], P[0])), ut_v3d_length(ut__rsub(P[2], P[1])));
+    double lu = fmax(ut_v3d_length(ut__v3_sub(P[1], P[0])), ut_v3d_length(ut__v3_sub(P[2], P[3])));
+    double lv = fmax(ut_v3d_length(ut__v3_sub(P[3], P[0])), ut_v3d_length(ut__v3_sub(P[2], P[1])));
     int nu = cuts(lu, L), nv = cuts(lv, L);
     int i, j;
     ut_status st;
@@ -242,10 +243,10 @@ static bool make_quad(const ut_vec3d A[3], const ut_vec3d B[3], ut_vec3d n, ut_v
                 continue;
             Q[0] = A[r], Q[1] = A[(r + 1) % 3], Q[2] = A[(r + 2) % 3], Q[3] = B[(t + 2) % 3];
             for (k = 0; k < 4; k++) {
-                ut_vec3d e0 = ut__rsub(Q[(k + 1) % 4], Q[k]), e1 = ut__rsub(Q[(k + 2) % 4],
+                ut_vec3d e0 = ut__v3_sub(Q[(k + 1) % 4], Q[k]), e1 = ut__v3_sub(Q[(k + 2) % 4],
                                                                            Q[(k + 1) % 4]);
-                ut_vec3d c = ut__rcross(e0, e1);
-                if (ut__rdot(c, n) <= 0)
+                ut_vec3d c = ut__v3_cross(e0, e1);
+                if (ut__v3_dot(c, n) <= 0)
                     return false;
             }
             return true;
@@ -286,7 +287,7 @@ static ut_status material(ut_radiosity *rad, const ut_scene *sc, int m, const ut
 static ut_vec3d world(const ut__object *o, const ut_mesh *me, uint32_t i)
 {
     ut_vec3f p = me->positions[i];
-    ut_vec3d q = ut__rv(me->origin.x + p.x, me->origin.y + p.y, me->origin.z + p.z);
+    ut_vec3d q = ut__v3(me->origin.x + p.x, me->origin.y + p.y, me->origin.z + p.z);
     return ut_m4d_apply_point(&o->xf, q);
 }
 
@@ -347,18 +348,18 @@ static ut_status patches(ut_radiosity *rad, const ut_scene *sc, const wtri *w, s
         surf s;
         double len;
         polygon_shape(w[t].p, 3, &n2, &c);
-        len = sqrt(ut__rdot(n2, n2));
+        len = sqrt(ut__v3_dot(n2, n2));
         if (!(len > 1e-14 * rad->diag * rad->diag))
             continue;                            /* zero area: nothing to light or see */
         memset(&s, 0, sizeof s);
-        s.n = ut__rmul(n2, 1 / len);
+        s.n = ut__v3_scale(n2, 1 / len);
         if ((st = material(rad, sc, w[t].material, w[t].has_front ? &w[t].front : NULL, &s)))
             return st;
         s.patch = (uint32_t)rad->n_patches++;
         if (t + 1 < n && same_surface(&w[t], &w[t + 1])) {
             polygon_shape(w[t + 1].p, 3, &m2, &c);
-            if (ut__rdot(m2, m2) > 0 &&
-                ut__rdot(m2, s.n) > (1 - 1e-9) * sqrt(ut__rdot(m2, m2)) &&
+            if (ut__v3_dot(m2, m2) > 0 &&
+                ut__v3_dot(m2, s.n) > (1 - 1e-9) * sqrt(ut__v3_dot(m2, m2)) &&
                 make_quad(w[t].p, w[t + 1].p, s.n, Q)) {
                 if ((st = quad_patch(rad, &s, Q, L)) != UT_OK)
                     return st;
@@ -423,7 +424,8 @@ ut_status ut__rad_split(ut_radiosity *rad, const bool *split)
                 for (k = 0; k < 3; k++)
                     ch[nch][k] = t[nch][k];
         } else {
-            ut_vec3d c = ut__rmul(ut__radd(ut__radd(q[0], q[1]), ut__radd(q[2], q[3])), 0.25);
+            ut_vec3d c = ut__v3_scale(ut__v3_add(ut__v3_add(q[0], q[1]), ut__v3_add(q[2], q[3])),
+                                      0.25);
             for (nch = 0; nch < 4; nch++) {
                 ch[nch][0] = q[nch];
                 ch[nch][1] = m[nch];
@@ -475,10 +477,10 @@ static uint64_t cell_key(long x, long y, long z)
 static void t_vertex_edge(ut_radiosity *rad, const cellv *cv, size_t n_cv, double h,
                           const redge *e, double (*acc)[3])
 {
-    ut_vec3d a = rad->vtx[e->a].p, b = rad->vtx[e->b].p, d = ut__rsub(b, a);
+    ut_vec3d a = rad->vtx[e->a].p, b = rad->vtx[e->b].p, d = ut__v3_sub(b, a);
     double lo[3] = { fmin(a.x, b.x), fmin(a.y, b.y), fmin(a.z, b.z) };
     double hi[3] = { fmax(a.x, b.x), fmax(a.y, b.y), fmax(a.z, b.z) };
-    double dd = ut__rdot(d, d), eps = 1e-9 * rad->diag;
+    double dd = ut__v3_dot(d, d), eps = 1e-9 * rad->diag;
     long c0[3], c1[3], x, y, z;
     int k;
     for (k = 0; k < 3; k++) {
@@ -499,14 +501,14 @@ static void t_vertex_edge(ut_radiosity *rad, const cellv *cv, size_t n_cv, doubl
                 for (; l < n_cv && cv[l].key == want.key; l++) {
                     uint32_t v = cv[l].v;
                     const ut__rvtx *p = &rad->vtx[v];
-                    ut_vec3d w = ut__rsub(p->p, a), off;
+                    ut_vec3d w = ut__v3_sub(p->p, a), off;
                     double t;
                     if (v == e->a || v == e->b || p->material != rad->vtx[e->a].material ||
-                        ut__rdot(p->n, rad->vtx[e->a].n) < 1 - 1e-6)
+                        ut__v3_dot(p->n, rad->vtx[e->a].n) < 1 - 1e-6)
                         continue;
-                    t = ut__rdot(w, d) / dd;
-                    off = ut__rsub(w, ut__rmul(d, t));
-                    if (t <= 1e-9 || t >= 1 - 1e-9 || ut__rdot(off, off) > eps * eps)
+                    t = ut__v3_dot(w, d) / dd;
+                    off = ut__v3_sub(w, ut__v3_scale(d, t));
+                    if (t <= 1e-9 || t >= 1 - 1e-9 || ut__v3_dot(off, off) > eps * eps)
                         continue;
                     for (k = 0; k < 3; k++)
                         acc[v][k] = (1 - t) * acc[e->a][k] + t * acc[e->b][k];
@@ -536,7 +538,7 @@ static ut_status t_vertices(ut_radiosity *rad, double (*acc)[3])
             uint32_t a = rad->el[i].v[k], b = rad->el[i].v[(k + 1) % rad->el[i].nv];
             e[ne].a = a < b ? a : b;
             e[ne].b = a < b ? b : a;
-            e[ne].len = ut_v3d_length(ut__rsub(rad->vtx[b].p, rad->vtx[a].p));
+            e[ne].len = ut_v3d_length(ut__v3_sub(rad->vtx[b].p, rad->vtx[a].p));
             sum += e[ne++].len;
         }
     h = 2 * sum / (double)(ne ? ne : 1);

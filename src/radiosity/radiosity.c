@@ -176,7 +176,7 @@ bool ut_radiosity_element(const ut_radiosity *rad, size_t i, ut_vec3d *b, double
     if (!rad || i >= rad->n_el)
         return false;
     if (b)
-        *b = ut__rv(rad->el[i].b[0], rad->el[i].b[1], rad->el[i].b[2]);
+        *b = ut__v3(rad->el[i].b[0], rad->el[i].b[1], rad->el[i].b[2]);
     if (area)
         *area = rad->el[i].area;
     if (patch)

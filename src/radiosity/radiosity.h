@@ -7,27 +7,6 @@
 #include "../core/core.h"
 #include "../ray/ray.h"
 
-static inline ut_vec3d ut__rv(double x, double y, double z)
-{
-    ut_vec3d r;
-    r.x = x, r.y = y, r.z = z;
-    return r;
-}
-static inline ut_vec3d ut__rsub(ut_vec3d a, ut_vec3d b)
-{
-    return ut__rv(a.x - b.x, a.y - b.y, a.z - b.z);
-}
-static inline ut_vec3d ut__radd(ut_vec3d a, ut_vec3d b)
-{
-    return ut__rv(a.x + b.x, a.y + b.y, a.z + b.z);
-}
-static inline ut_vec3d ut__rmul(ut_vec3d a, double s) { return ut__rv(a.x * s, a.y * s, a.z * s); }
-static inline double ut__rdot(ut_vec3d a, ut_vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static inline ut_vec3d ut__rcross(ut_vec3d a, ut_vec3d b)
-{
-    return ut__rv(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
-}
-
 #define UT__RAD_PI 3.14159265358979323846
 
 /* An element: a planar convex polygon of 3 or 4 corners (indices into the vertices). */

@@ -280,8 +280,8 @@ static void test_ray_visibility(void **state)
 }
 
 /* Hand-solved: two patches B1 = (E1 + r1 F12 E2) / (1 - r1 r2 F12 F21), and a three-patch
- * system with exact rational answer (F = 1/2 off the diagonal, rho = 1/2, E = (1, 0, 0):
- * B = (1 + ...): B1 = 7/5, B2 = B3 = 2/5. */
+ * system with exact rational answer (F = 1/2 off the diagonal, rho = 1/2, E = (1, 0, 0)):
+ * B1 = 1 + (B2 + B3) / 4 and B2 = B3 = (B1 + B2) / 4, so B2 = B1 / 3, B1 = 6/5, B2 = B3 = 2/5. */
 static void test_hand_solved(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -358,7 +358,7 @@ static void test_closed_box(void **state)
         assert_true(rad->n_el <= 512);
         for (i = 0; i < rad->n_el; i++)
             for (c = 0; c < 3; c++) {
-                if (s == 0)
+                if (s == 0)      /* the direct solve: the reference; its balance is checked */
                     ref[i][c] = rad->el[i].b[c], nref = rad->n_el;
                 worst = fmax(worst, fabs(rad->el[i].b[c] - ref[i][c]));
             }
