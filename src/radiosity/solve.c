@@ -92,12 +92,13 @@ static void energy(const ut_radiosity *rad, const double *F, ut_radiosity_stats 
     s->emitted = s->absorbed = s->escaped = 0;
     for (i = 0; i < n; i++) {
         const ut__rel *e = &rad->el[i];
+        double out = 0;                  /* the power fraction leaving the others toward i */
+        for (j = 0; j < n; j++)
+            out += rad->el[j].area * F[j * n + i];
         for (c = 0; c < 3; c++) {
-            double h = 0, out = 0;
-            for (j = 0; j < n; j++) {
+            double h = 0;
+            for (j = 0; j < n; j++)
                 h += F[i * n + j] * rad->el[j].b[c];
-                out += rad->el[j].area * F[j * n + i];
-            }
             s->emitted += e->e[c] * e->area;
             s->absorbed += (1 - e->rho[c]) * h * e->area;
             s->escaped += e->b[c] * (e->area - out);
@@ -151,14 +152,10 @@ ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const doubl
                          const double (*e)[3], double (*b)[3])
 {
     double *A = ut__alloc_array(ctx, n * n, sizeof *A);
-    size_t *piv = ut__alloc_array(ctx, n ? n : 1, sizeof *piv);
     size_t i, j, k;
     int c;
-    if (!A || !piv) {
-        ut__free(ctx, A);
-        ut__free(ctx, piv);
+    if (!A)
         return ut__nomem(ctx, "the direct solve's matrix");
-    }
     for (c = 0; c < 3; c++) {
         for (i = 0; i < n; i++) {
             for (j = 0; j < n; j++)
@@ -170,7 +167,6 @@ ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const doubl
             for (i = k + 1; i < n; i++)
                 if (fabs(A[i * n + k]) > fabs(A[p * n + k]))
                     p = i;
-            piv[k] = p;
             if (p != k) {
                 double t;
                 for (j = 0; j < n; j++) {
@@ -180,7 +176,6 @@ ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const doubl
             }
             if (A[k * n + k] == 0) {
                 ut__free(ctx, A);
-                ut__free(ctx, piv);
                 return ut__fail(ctx, UT_ERR_RANGE, "radiosity: I - rho F is singular");
             }
             for (i = k + 1; i < n; i++) {
@@ -200,7 +195,6 @@ ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const doubl
         }
     }
     ut__free(ctx, A);
-    ut__free(ctx, piv);
     return UT_OK;
 }
 
