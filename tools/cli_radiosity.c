@@ -90,35 +90,6 @@ void radiosity_warn(const cli *c, const ut_radiosity_stats *s)
                 "reflectances)\n", c->cmd, s->iterations, s->residual);
 }
 
-/* The element mesh as a PLY file with the vertex radiances B / pi as float colours. */
-static ut_status write_ply(ut_context *ctx, const ut_radiosity *rad, const char *path,
-                           const ut_write_opts *w)
-{
-    ut_mesh *m = NULL;
-    ut_mesh_desc d;
-    const ut_vec3f *b;
-    ut_vec3f *col;
-    ut_status st;
-    size_t i;
-    if ((st = ut_radiosity_mesh(rad, &m, &b)) != UT_OK)
-        return st;
-    ut_mesh_get(m, &d);
-    if (!(col = malloc((d.n_positions ? d.n_positions : 1) * sizeof *col))) {
-        ut_mesh_free(m);
-        fprintf(stderr, "utah solve: out of memory for the vertex colours\n");
-        return UT_ERR_NOMEM;
-    }
-    for (i = 0; i < d.n_positions; i++) {
-        col[i].x = (float)(b[i].x / 3.14159265358979323846);
-        col[i].y = (float)(b[i].y / 3.14159265358979323846);
-        col[i].z = (float)(b[i].z / 3.14159265358979323846);
-    }
-    st = ut_mesh_write_ply(ctx, m, col, path, w);
-    free(col);
-    ut_mesh_free(m);
-    return st;
-}
-
 static bool ends_with(const char *s, const char *tail)
 {
     size_t n = strlen(s), k = strlen(tail);
@@ -149,8 +120,7 @@ int cmd_solve(ut_context *ctx, cli *c)
     st = ut_radiosity_solve(ctx, sc, &o, &rad, &s);
     if (st == UT_OK) {
         c->w.temp_fn = cli_temp_hook;
-        st = ends_with(c->out, ".ply") ? write_ply(ctx, rad, c->out, &c->w)
-                                       : ut_radiosity_write(rad, sc, c->out, &c->w);
+        st = ut_radiosity_write(rad, sc, c->out, &c->w);
     }
     ut_radiosity_free(rad);
     ut_scene_free(sc);

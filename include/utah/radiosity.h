@@ -90,9 +90,10 @@ bool      ut_radiosity_element(const ut_radiosity *rad, size_t i, ut_vec3d *b, d
 ut_status ut_radiosity_scene(const ut_radiosity *rad, const ut_scene *sc, double scale,
                              ut_scene **out);
 /* Write the solution as a .utah scene (sc's size, background, views and one "mesh" statement
- * of the elements with their vertex radiances B / pi; docs/formats.md), atomically (opts: the
- * output-file fields, as ut_mesh_write_obj_opts; may be NULL).  `utah render` draws it in
- * the unlit mode without solving. */
+ * of the elements with their vertex radiances B / pi; docs/formats.md), or, for a path ending
+ * in .ply (any case), the element mesh as binary PLY (ut_mesh_write_ply) with the radiances as
+ * float vertex colours; atomically (opts: the output-file fields, as ut_mesh_write_obj_opts;
+ * may be NULL).  `utah render` draws the .utah in the unlit mode without solving. */
 ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const char *path,
                              const ut_write_opts *opts);
 

@@ -3,6 +3,7 @@
  * file (docs/formats.md, "mesh"), written atomically, that renders without solving. */
 #include "radiosity.h"
 #include "../io/io.h"
+#include "utah/geom.h"
 #include <math.h>
 #include <string.h>
 
@@ -46,11 +47,8 @@ ut_status ut_radiosity_scene(const ut_radiosity *rad, const ut_scene *sc, double
         st = ut__nomem(ctx, "the solution's vertex colours");
         goto done;
     }
-    for (i = 0; i < m->n_positions; i++) {     /* radiance L = B / pi of a Lambertian */
-        col[i].x = (float)(rgb[i].x * (scale / UT__RAD_PI));
-        col[i].y = (float)(rgb[i].y * (scale / UT__RAD_PI));
-        col[i].z = (float)(rgb[i].z * (scale / UT__RAD_PI));
-    }
+    for (i = 0; i < m->n_positions; i++)
+        col[i] = ut__rad_radiance(rgb[i], scale);
     ut_mesh_get(m, &d);
     d.colors = col;
     {
@@ -74,6 +72,28 @@ done:
     return st;
 }
 
+/* The element mesh as binary PLY with the vertex radiances as float colours. */
+static ut_status write_ply(const ut_radiosity *rad, const char *path, const ut_write_opts *opts)
+{
+    ut_mesh *m = NULL;
+    const ut_vec3f *b;
+    ut_vec3f *col;
+    ut_status st;
+    size_t i;
+    if ((st = ut_radiosity_mesh(rad, &m, &b)) != UT_OK)
+        return st;
+    if (!(col = ut__alloc_array(rad->ctx, m->n_positions ? m->n_positions : 1, sizeof *col))) {
+        ut_mesh_free(m);
+        return ut__nomem(rad->ctx, "the solution's vertex colours");
+    }
+    for (i = 0; i < m->n_positions; i++)
+        col[i] = ut__rad_radiance(b[i], 1);
+    st = ut_mesh_write_ply(rad->ctx, m, col, path, opts);
+    ut__free(rad->ctx, col);
+    ut_mesh_free(m);
+    return st;
+}
+
 ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const char *path,
                              const ut_write_opts *opts)
 {
@@ -87,6 +107,8 @@ ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const 
     ctx = rad->ctx;
     if (!rad->vrgb)
         return ut__fail(ctx, UT_ERR_ARG, "ut_radiosity_write: no vertex radiosities");
+    if (ut__has_ext(path, "ply"))
+        return write_ply(rad, path, opts);
     for (i = 0; i < rad->n_el; i++)
         nt += (size_t)rad->el[i].nv - 2;
     if ((st = ut__out_open(ctx, path, opts, &of)) != UT_OK)
@@ -114,9 +136,8 @@ ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const 
     fprintf(of.fp, "render mode unlit\nmesh %lu %lu\n", (unsigned long)rad->n_vtx,
             (unsigned long)nt);
     for (i = 0; i < rad->n_vtx; i++) {
-        ut_vec3f p = ut_v3f_from_d(rad->vtx[i].p), c = rad->vrgb[i];
-        fprintf(of.fp, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p.x, p.y, p.z, (float)(c.x / UT__RAD_PI),
-                (float)(c.y / UT__RAD_PI), (float)(c.z / UT__RAD_PI));
+        ut_vec3f p = ut_v3f_from_d(rad->vtx[i].p), c = ut__rad_radiance(rad->vrgb[i], 1);
+        fprintf(of.fp, "%.9g %.9g %.9g %.9g %.9g %.9g\n", p.x, p.y, p.z, c.x, c.y, c.z);
     }
     for (i = 0; i < rad->n_el; i++) {
         const ut__rel *e = &rad->el[i];

@@ -9,6 +9,17 @@
 
 #define UT__RAD_PI 3.14159265358979323846
 
+/* The radiance scale B / pi of a Lambertian surface of radiosity b, as the display and the
+ * written solutions give it. */
+static inline ut_vec3f ut__rad_radiance(ut_vec3f b, double scale)
+{
+    ut_vec3f r;
+    r.x = (float)(b.x * (scale / UT__RAD_PI));
+    r.y = (float)(b.y * (scale / UT__RAD_PI));
+    r.z = (float)(b.z * (scale / UT__RAD_PI));
+    return r;
+}
+
 /* An element: a planar convex polygon of 3 or 4 corners (indices into the vertices). */
 typedef struct ut__rel {
     uint32_t v[4];
