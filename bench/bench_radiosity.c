@@ -416,7 +416,7 @@ static void cornell(bench_ctx *b, ut_context *ctx)
         snprintf(rt, sizeof rt, "%.2f", best_t);
     else
         snprintf(rt, sizeof rt, "no row within 2 %%, the best %.3f", best_e);
-    printf("Cornell box within 2 %% RMSE of the path-traced reference in less wall time than "
+    printf("Cornell box within 2 %% RMSE of the path-traced reference in less time than "
            "Mitsuba 3 needs for the same error: %s (compared in CPU s on 1 thread: radiosity "
            "%s, Mitsuba %.0f from bench/cornell_mitsuba.tsv)\n",
            best_t > 0 && mit > 0 && best_t < mit ? "MET" : "NOT MET", rt, mit);
