@@ -320,7 +320,7 @@ static void draw_band(void *user, size_t band, int worker)
     double *col = r->col + (size_t)worker * r->band_samples * 4;
     double *dep = r->hs ? NULL : r->dep + (size_t)worker * r->band_samples;
     const ut_vec3f *bg = &r->sc->background;
-    double sky[3] = { 20 / 255.0, 92 / 255.0, 192 / 255.0 };
+    double sky[3] = { 20 / 255.0, 92 / 255.0, 192 / 255.0 }, w[16], tot;
     size_t i, o, shaded = 0, tests = 0, passes = 0;
     for (o = 0; o < (size_t)(y1 - y0) * (size_t)W; o++) {
         col[4 * o + 0] = r->d.alpha ? 0 : r->sc->has_background ? bg->x : (float)sky[0];
@@ -356,15 +356,17 @@ static void draw_band(void *user, size_t band, int worker)
     }
     /* resolve: the mean of each pixel's S x S samples weighted by the filter's w_x w_y
      * (src/core/tent.h; box: all 1) */
+    for (k = 0; k < S; k++)                    /* S <= 16 (the options' check) */
+        w[k] = ut__tent_w((int)r->d.filter, S, k);
+    tot = ut__tent_sum((int)r->d.filter, S);
     for (y = y0 / S; y < y1 / S; y++)
         for (x = 0; x < r->d.width; x++)
             for (k = 0; k < 4; k++) {
-                double acc = 0, tot = ut__tent_sum((int)r->d.filter, S);
+                double acc = 0;
                 int sx, sy;
                 for (sy = 0; sy < S; sy++)
                     for (sx = 0; sx < S; sx++)
-                        acc += ut__tent_w((int)r->d.filter, S, sy) *
-                               ut__tent_w((int)r->d.filter, S, sx) *
+                        acc += w[sy] * w[sx] *
                                col[4 * ((size_t)(y * S + sy - y0) * W + x * S + sx) + k];
                 r->out[4 * ((size_t)y * r->d.width + x) + k] = (float)(acc / (tot * tot));
             }
