@@ -193,9 +193,8 @@ void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti, const ut__rast_set
 void ut__rast_draw_line(const ut__rast_job *j, const ut__rline *l, int W, int row0, int row1,
                         float *col, float *dep, ut__raster_counts *c);
 bool ut__rast_line_rows(const ut__raster_desc *d, const ut__rline *l, int *r0, int *r1);
-/* resolve.c: to_u8 over n floats (n a multiple of 4); n copies of an item of size bytes;
- * the box resolve of output rows [prow0, prow1) whose samples start at col. */
-void ut__rast_to_u8_row(const float *src, uint8_t *dst, size_t n);
+/* resolve.c: n copies of an item of size bytes; the box resolve of output rows
+ * [prow0, prow1) whose samples start at col. */
 void ut__rast_fill(void *dst, const void *item, size_t size, size_t n);
 void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, int prow1);
 /* bin.c: the boxes of the n triangles (d->boxes, or made here: then also *owned, which the

@@ -1,15 +1,8 @@
 /* src/raster/resolve.c: from samples to pixels: the weighted mean (box or tent,
  * src/core/tent.h) of a band's rows into floats or straight into 8-bit RGBA (the whole-pixel
- * blurs after it: src/core/filter.c), and the float to byte conversion, round(clamp(c) * 255),
- * in SSE2 lanes where available. */
+ * blurs after it: src/core/filter.c); bytes by core's ut__unorm8_row, round(clamp(c) * 255). */
 #include "rast_impl.h"
 #include "../core/tent.h"
-
-/* to_u8 over n floats: core's SSE2 row conversion (ut__unorm8_row, equal to ut__to_u8). */
-void ut__rast_to_u8_row(const float *src, uint8_t *dst, size_t n)
-{
-    ut__unorm8_row(src, dst, n);
-}
 
 /* Fill n items of `size` bytes with copies of *item: one, then doubling copies. */
 void ut__rast_fill(void *dst, const void *item, size_t size, size_t n)
@@ -48,7 +41,7 @@ void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, i
             if (fo)
                 memcpy(fo, src, 4 * sizeof(float) * (size_t)d->w);
             if (bo)
-                ut__rast_to_u8_row(src, bo, 4 * (size_t)d->w);
+                ut__unorm8_row(src, bo, 4 * (size_t)d->w);
             continue;
         }
         for (x = 0; x < d->w; x++) {
@@ -72,5 +65,5 @@ void ut__rast_resolve_rows(const ut__rast_job *j, const float *col, int prow0, i
 
 void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n)
 {
-    ut__rast_to_u8_row(src, dst, n);
+    ut__unorm8_row(src, dst, n);
 }

@@ -62,7 +62,7 @@ static inline void gouraud_u8(const ut__rast_setup *s, const ut__rtri *t, float 
 #else
     float c[4];
     gouraud_sample(s, t, w0, w1, w2, c);
-    ut__rast_to_u8_row(c, dst, 4);
+    ut__unorm8_row(c, dst, 4);
 #endif
 }
 
@@ -160,7 +160,7 @@ static UT__INLINE void draw_sample(const ut__rast_job *j, const ut__rast_setup *
             } else {
                 shade_sample(d, s, t, (float)(x + 0.5), (float)py, (float)w0, (float)w1,
                              (float)w2, c);
-                ut__rast_to_u8_row(c, &brow[4 * x], 4);
+                ut__unorm8_row(c, &brow[4 * x], 4);
             }
         } else if (j->plain_gouraud) {
             gouraud_sample(s, t, (float)w0, (float)w1, (float)w2, &crow[4 * x]);
