@@ -216,10 +216,6 @@ static ut_status emit_normals(prep *pr, ut__cvert cv[3], const ut_vec3d *vn, ut_
     return emit_clipped(pr, cv, 3, rgba, prim, sl);
 }
 
-/* One world-space triangle with optional vertex normals.  The front is the side its vertex
- * normals point to when it has them, else the counter-clockwise side; the side facing the
- * viewer is shaded (its colour, and normals flipped towards the viewer). */
-/* sl: the corners' cache slots (prep_range filled w, vn and pos in them), or NULL */
 /* Unlit frames with vertex colours: the corners' colours (or the face's) as attr[0..2]. */
 static int vertex_colours(const prep *pr, ut__cvert cv[3], ut_vec3f c)
 {
@@ -241,7 +237,8 @@ static UT__INLINE ut_vec3d corner_n(const prep *pr, const ut_vec3d *vn, cc_slot 
     return sl && sl[k] ? sl[k]->vu : pr->vn_raw ? vn[k] : ut__v3_normalize(vn[k]);
 }
 
-static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
+/* emit_tri when no world BSP is capturing (its pieces, after the walk, come here too) */
+static ut_status emit_now(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
                           const double *m, ut_vec3f front, ut_vec3f back,
                           const ut_vec2f *uv, cc_slot *const *sl)
 {
@@ -261,7 +258,6 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
                                                 : NULL;
     size_t n_before = pr->n_tris, i;
     ut_status st;
-    if (pr->wcap) return ut__wcap_add(pr, w, vn_in, material, m, front, back, uv); /* later */
     if (tex)
         prim |= TEX_PRIM;
     pr->counts->triangles_in++;
@@ -365,6 +361,19 @@ static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
                 r->a[5] = r->inv_w;
             }
     return st;
+}
+
+/* One world-space triangle with optional vertex normals.  The front is the side its vertex
+ * normals point to when it has them, else the counter-clockwise side; the side facing the
+ * viewer is shaded (its colour, and normals flipped towards the viewer).
+ * sl: the corners' cache slots (prep_range filled w, vn and pos in them), or NULL */
+static ut_status emit_tri(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
+                          const double *m, ut_vec3f front, ut_vec3f back,
+                          const ut_vec2f *uv, cc_slot *const *sl)
+{
+    if (pr->wcap)                 /* world BSP: kept, drawn in the tree's order after the walk */
+        return ut__wcap_add(pr, w, vn_in, material, m, front, back, uv);
+    return emit_now(pr, w, vn_in, material, m, front, back, uv, sl);
 }
 
 /* The object-space box a uv map (planar/spherical/cylindrical) is taken over: the whole
