@@ -111,6 +111,19 @@ static const wtri tris[6] = {
 static const char *const colours[6] = { "1 0 0", "0 1 0", "0 0 1", "1 0 0", "0 1 0",
                                         "0.25 0.25 0.25" };
 
+/* The six triangles as .utah text after cam (raster x right, y down, to world x, y up). */
+static void tris_text(char *text, size_t cap)
+{
+    size_t len = (size_t)snprintf(text, cap, "%s", cam);
+    int i;
+    for (i = 0; i < 6 && len < cap; i++)
+        len += (size_t)snprintf(text + len, cap - len, "material m%d color %s\ntriangle "
+                                "%g %g %g %g %g %g %g %g %g\n", i, colours[i],
+                                tris[i].x[0] - 32, 32 - tris[i].y[0], tris[i].z[0],
+                                tris[i].x[1] - 32, 32 - tris[i].y[1], tris[i].z[1],
+                                tris[i].x[2] - 32, 32 - tris[i].y[2], tris[i].z[2]);
+}
+
 /* The visible colour at raster (px, py) by exact point-in-triangle and the planes' depth. */
 static void brute(double px, double py, double rgb[3])
 {
@@ -144,19 +157,12 @@ static void test_overlaps(void **state)
     enum { N = 64 };
     ut_context *ctx = th_ctx();
     char text[2048];
-    size_t len;
     ut_render_opts o = { .mode = UT_MODE_UNLIT, .raster.aa = UT_AA_AREA };
     ut_image *img;
     double worst = 0, sum = 0;
-    int x, y, i, k, a, b;
+    int x, y, k, a, b;
     (void)state;
-    len = (size_t)snprintf(text, sizeof text, "%s", cam);
-    for (i = 0; i < 6; i++)
-        len += (size_t)snprintf(text + len, sizeof text - len, "material m%d color %s\ntriangle "
-                                "%g %g %g %g %g %g %g %g %g\n", i, colours[i],
-                                tris[i].x[0] - 32, 32 - tris[i].y[0], tris[i].z[0],
-                                tris[i].x[1] - 32, 32 - tris[i].y[1], tris[i].z[1],
-                                tris[i].x[2] - 32, 32 - tris[i].y[2], tris[i].z[2]);
+    tris_text(text, sizeof text);
     img = th_render(ctx, text, &o, NULL);
     for (y = 0; y < 64; y++)
         for (x = 0; x < 64; x++) {
@@ -235,7 +241,6 @@ static void test_filters_converge(void **state)
 {
     static const int ns[4] = { 1, 2, 4, 8 };
     char text[2048];
-    size_t len;
     ut_context *ctx = th_ctx();
     ut_render_opts o = { .mode = UT_MODE_UNLIT, .raster.aa = UT_AA_AREA };
     ut_image *exact, *img;
@@ -243,13 +248,7 @@ static void test_filters_converge(void **state)
     double prev = INFINITY, e1 = 0;
     int i;
     (void)state;
-    len = (size_t)snprintf(text, sizeof text, "%s", cam);
-    for (i = 0; i < 6; i++)
-        len += (size_t)snprintf(text + len, sizeof text - len, "material m%d color %s\ntriangle "
-                                "%g %g %g %g %g %g %g %g %g\n", i, colours[i],
-                                tris[i].x[0] - 32, 32 - tris[i].y[0], tris[i].z[0],
-                                tris[i].x[1] - 32, 32 - tris[i].y[1], tris[i].z[1],
-                                tris[i].x[2] - 32, 32 - tris[i].y[2], tris[i].z[2]);
+    tris_text(text, sizeof text);
     exact = th_render(ctx, text, &o, NULL);
     o.raster.aa = UT_AA_SAMPLES;
     for (i = 0; i < 4; i++) {
