@@ -205,6 +205,14 @@ UT_INL void ut__vc_central(const double c[6], double g[3])
     g[2] = 0.5 * (c[5] - c[4]);
 }
 
+/* The grey of a value m over [vmin, vmax], clamped to [0, 1] (projections, the default
+ * transfer ramp). */
+UT_INL double ut__vc_grey(double m, double vmin, double vmax)
+{
+    double g = vmax > vmin ? (m - vmin) / (vmax - vmin) : 0;
+    return g < 0 ? 0 : g > 1 ? 1 : g;
+}
+
 /* The transfer function's n points p at scalar s into rgba; without points the default ramp
  * over [vmin, vmax]: grey t, opacity 0.1 t. */
 UT_INL void ut__vc_transfer(ut__vc_tf p, long n, double s, double vmin, double vmax,
@@ -213,8 +221,7 @@ UT_INL void ut__vc_transfer(ut__vc_tf p, long n, double s, double vmin, double v
     long i;
     double t;
     if (!n) {
-        t = vmax > vmin ? (s - vmin) / (vmax - vmin) : 0;
-        t = t < 0 ? 0 : t > 1 ? 1 : t;
+        t = ut__vc_grey(s, vmin, vmax);
         rgba[0] = rgba[1] = rgba[2] = t;
         rgba[3] = 0.1 * t;
         return;
@@ -335,11 +342,5 @@ UT_INL long ut__vc_skip_to(double te, double t0, double dt, long k, long nk)
     return kn < nk ? kn : nk;
 }
 
-/* The grey of a projection's value m over [vmin, vmax], clamped to [0, 1]. */
-UT_INL double ut__vc_grey(double m, double vmin, double vmax)
-{
-    double g = vmax > vmin ? (m - vmin) / (vmax - vmin) : 0;
-    return g < 0 ? 0 : g > 1 ? 1 : g;
-}
 #endif
 #endif
