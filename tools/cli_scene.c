@@ -89,6 +89,30 @@ static void print_radiosity(const ut_scene *sc, const ut_render_opts *o,
            (unsigned long)emitters, (unsigned long)out);
 }
 
+/* --visibility bsp in world space: the tree a render builds (nodes, pieces after splits,
+ * splits, depth), from a render of the frame into scratch (so only when asked for). */
+static void print_bsp(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                      const ut_render_plan *p)
+{
+    ut_image *img = NULL;
+    ut_render_stats rs;
+    bool filled = o->mode == UT_MODE_UNLIT || o->mode == UT_MODE_FLAT ||
+                  o->mode == UT_MODE_GOURAUD || o->mode == UT_MODE_PHONG;
+    if (!p->supported || !filled || o->raster.visibility != UT_VISIBILITY_BSP ||
+        o->raster.bsp_space == UT_BSP_SPACE_SCREEN)
+        return;
+    if (ut_image_create(ctx, o->width, o->height, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK ||
+        ut_render(ctx, sc, o, img, &rs) != UT_OK)
+        printf("bsp: world tree not built: %s\n", ut_last_error(ctx));
+    else if (!rs.raster.bsp_world_builds)
+        printf("bsp: world tree over its split bound: the screen-space tree draws\n");
+    else
+        printf("bsp: world tree of %lu nodes, %lu polygons after %lu splits, depth %lu\n",
+               (unsigned long)rs.raster.bsp_nodes, (unsigned long)rs.raster.bsp_pieces,
+               (unsigned long)rs.raster.order_splits, (unsigned long)rs.raster.bsp_depth);
+    ut_image_free(img);
+}
+
 int cmd_info(ut_context *ctx, cli *c)
 {
     ut_scene *sc = NULL;
@@ -193,6 +217,7 @@ int cmd_info(ut_context *ctx, cli *c)
     }
     print_plan(&o, &plan, &inf);
     print_radiosity(sc, &o, &inf);
+    print_bsp(ctx, sc, &o, &plan);
     ut_scene_free(sc);
     return 0;
 }

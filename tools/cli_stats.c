@@ -26,6 +26,8 @@ static void ray_json(jw *w, const ut_render_opts *o, const ut_render_stats *rs)
     jw_bool(w, "spd", o->ray.spd);
     jw_sint(w, "depth", o->ray.depth);
     jw_int(w, "primitives", (unsigned long)rs->ray.primitives);
+    if (o->ray.accel != UT_ACCEL_GRID && o->ray.accel != UT_ACCEL_NONE)
+        jw_str(w, "bvh", rs->ray.accel_reused ? "reused" : "built");
     jw_num(w, "accel_build_ms", rs->ray.build_ms, 3);
     jw_int(w, "accel_bytes", (unsigned long)rs->ray.accel_bytes);
     jw_int(w, "accel_nodes", (unsigned long)rs->ray.nodes);
@@ -89,6 +91,8 @@ void print_render_stats(ut_context *ctx, const cli *c, const ut_render_opts *o,
     jw_int(&w, "bsp_nodes", (unsigned long)rs->raster.bsp_nodes);
     if (o->raster.visibility == UT_VISIBILITY_BSP && o->raster.bsp_space != UT_BSP_SPACE_SCREEN) {
         jw_int(&w, "bsp_world_builds", (unsigned long)rs->raster.bsp_world_builds);
+        jw_str(&w, "bsp_tree", rs->raster.bsp_world_reused ? "reused"
+                               : rs->raster.bsp_world_builds ? "built" : "none");
         jw_int(&w, "bsp_pieces", (unsigned long)rs->raster.bsp_pieces);
         jw_num(&w, "bsp_build_ms", rs->raster.bsp_build_ms, 3);
     }

@@ -219,11 +219,13 @@ run_case() {
   POCL_CACHE_DIR="$out/../cache-$(basename "$out")/pocl" \
     "$rc_cli" $rc_args $stats >"$out/$id.stdout" 2>"$out/$id.stderr" </dev/null
   echo $? >"$out/$id.rc"
-  # not compared: host timings (every *_ms field), the OpenCL cache's state, memory figures, and the corner
+  # not compared: host timings (every *_ms field), the OpenCL cache's state, the kept trees' state
+  # (built or reused), memory figures, and the corner
   # cache's hits (with several threads they depend on which worker drew which chunk)
   sed -e "s|$out/||g" \
       -e 's/"[a-z_]*_ms":[0-9.e+-]*,\{0,1\}//g' \
       -e 's/"cl_cache":"[a-z]*",//g' -e 's/"bytes_allocated":[0-9]*,//g' \
+      -e 's/"\(bsp_tree\|bvh\)":"[a-z]*",//g' \
       -e 's/"memory_\(peak\|budget\)_mib":[0-9.e+-]*,//g' \
       -e 's/"corners_reused":[0-9]*,//g' \
       -e 's/ in [0-9.]* ms//g' -e 's/[0-9.]* ms (/ms (/g' \

@@ -308,7 +308,12 @@ typedef struct ut_raster_stats {
     size_t bsp_world_builds;      /* bsp in world space: trees built (0 or 1; 0 when over the
                                      split bound, the screen-space tree then drawing) */
     size_t bsp_pieces;            /* bsp in world space: pieces walked */
-    double bsp_build_ms;          /* bsp in world space: the tree's build time */
+    size_t bsp_depth;             /* bsp in world space: the tree's depth (nodes, root 1) */
+    double bsp_build_ms;          /* bsp in world space: the tree's build time (or the time
+                                     to find the kept one equal) */
+    size_t bsp_world_reused;      /* bsp in world space: trees taken from the context, kept
+                                     from an earlier render of the same world triangles (0 or
+                                     1; bsp_world_builds is then 0) */
     /* the fixed path: integer multiplications, additions and table look-ups of the frame
      * (setup, span setup and stepping; docs/rendering.md, "Fixed-point path") */
     size_t fixed_muls, fixed_adds, fixed_lookups;
@@ -324,6 +329,8 @@ typedef struct ut_ray_stats {
     size_t nodes;                 /* BVH nodes or grid cells */
     size_t accel_bytes;           /* memory of the accelerator */
     double build_ms;              /* accelerator build (part of setup_ms) */
+    bool   accel_reused;          /* the BVH was taken from the context, kept from an earlier
+                                     render of the same primitive boxes and triangles */
 } ut_ray_stats;
 /* --engine cl: program build or binary-cache load (0 when built earlier in this context),
  * host-to-device and device-to-host copies, kernels (ms), and the binary cache: 0 not

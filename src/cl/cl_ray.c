@@ -411,6 +411,7 @@ static void report(const trace *t, const ut__rt *rt, ut_ray_stats *stats, ut__re
     stats->nodes = ut__bvh_size(rt);
     stats->accel_bytes = rt->accel_bytes;
     stats->build_ms = rt->build_ms;
+    stats->accel_reused = rt->accel_reused;
     rep->bytes_allocated = rt->cap_prims * sizeof *rt->prims + rt->n_prims * sizeof *rt->box +
                            rt->cap_xfs * sizeof *rt->xfs + rt->accel_bytes;
     for (k = 0; k < (t->blocks ? BUF_N : BUF_NEXT); k++)

@@ -313,6 +313,12 @@ void ut__wbsp_stats_get(const ut__wbsp *b, ut__wbsp_stats *st)
     st->dropped = b->dropped;
 }
 
+size_t ut__wbsp_bytes(const ut__wbsp *b)
+{
+    return sizeof *b + b->cap_pc * sizeof *b->pc + b->cap_nodes * sizeof *b->nodes +
+           b->cap_np * sizeof *b->np;
+}
+
 const ut__wbsp_piece *ut__wbsp_piece_at(const ut__wbsp *b, size_t i)
 {
     return &b->pc[b->np[i]];

@@ -46,10 +46,24 @@ typedef struct ut__wbsp ut__wbsp;
 ut_status ut__wbsp_build(ut_context *ctx, const double (*tri)[3][3], size_t n, ut__wbsp **out);
 void      ut__wbsp_free(ut_context *ctx, ut__wbsp *b);
 void      ut__wbsp_stats_get(const ut__wbsp *b, ut__wbsp_stats *st);
+size_t    ut__wbsp_bytes(const ut__wbsp *b);   /* the tree's memory */
 /* Piece i (i < stats.pieces). */
 const ut__wbsp_piece *ut__wbsp_piece_at(const ut__wbsp *b, size_t i);
 /* The pieces' indices in back-to-front order into order[0 .. stats.pieces): ortho false, v is
  * the eye position; ortho true, v is the view direction (any length, not zero). */
 ut_status ut__wbsp_order(ut_context *ctx, const ut__wbsp *b, bool ortho, const double v[3],
                          size_t *order);
+
+/* The tree kept on the context across renders (wbsp_keep.c): the tree over tri[0 .. n), as
+ * ut__wbsp_build makes it, taken from ctx's kept tree when that was built from the same n
+ * triangles, byte for byte (*reused true; the input is compared in full, so no collision can
+ * give a wrong tree), else built and kept in its place, the keep then taking over *tri (set
+ * to NULL).  One tree at a time: ut__wbsp_release it before the next call.  A failed build
+ * (UT_ERR_RANGE: over the split bound) keeps nothing.  Test switch "kept-trees" off: built
+ * every time, nothing kept. */
+ut_status ut__wbsp_get(ut_context *ctx, double (**tri)[3][3], size_t n, const ut__wbsp **out,
+                       bool *reused);
+void      ut__wbsp_release(ut_context *ctx, const ut__wbsp *b);  /* frees all but the kept */
+size_t    ut__wbsp_kept_bytes(const ut_context *ctx);            /* 0: none kept */
+void      ut__wbsp_kept_drop(ut_context *ctx);
 #endif

@@ -120,6 +120,7 @@ typedef struct ut__grid {
     uint32_t *refs;
 } ut__grid;
 
+typedef struct ut__bvh_share ut__bvh_share;   /* a kept BVH (bvh_keep.c) */
 typedef struct ut__rt {
     ut_context   *ctx;
     ut__prim     *prims;   size_t n_prims, cap_prims;
@@ -140,6 +141,8 @@ typedef struct ut__rt {
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
+    ut__bvh_share *share;        /* the kept BVH that nodes .. bvh4_mem belong to, or NULL */
+    bool          accel_reused;  /* the BVH is the context's kept one, not built here */
 } ut__rt;
 
 /* Per-worker counters and scratch (no allocation on workers). */
@@ -197,6 +200,14 @@ int       ut__packet_isa(const ut_context *ctx);
 unsigned  ut__bvh_closest8(const ut__tctx *tc, const ut__ray r[UT__PACKET],
                            ut__hit h[UT__PACKET]);
 unsigned  ut__bvh_any8(const ut__tctx *tc, const ut__ray r[UT__PACKET]);
+/* ut__bvh_build through the tree kept on rt's context (bvh_keep.c): when the last tree kept
+ * was built from the same bytes of boxes, kinds and triangle corners, rt borrows it
+ * (rt->accel_reused) until ut__rt_free; otherwise the tree is built and kept in its place.
+ * The same tree either way.  Test switch "kept-trees" off: always built, nothing kept. */
+ut_status ut__bvh_build_kept(ut__rt *rt, int threads);
+void      ut__bvh_release(ut__rt *rt);               /* ut__rt_free's part */
+size_t    ut__bvh_kept_bytes(const ut_context *ctx); /* 0: none kept */
+void      ut__bvh_kept_drop(ut_context *ctx);        /* borrowers keep theirs until freed */
 ut_status ut__grid_build(ut__rt *rt);
 bool      ut__grid_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__grid_any(ut__tctx *tc, const ut__ray *r);

@@ -292,11 +292,15 @@ void ut__rt_free(ut__rt *rt)
     ut__free(rt->ctx, rt->xfs);
     ut__free(rt->ctx, rt->quads);
     ut__free(rt->ctx, rt->box);
-    ut__free(rt->ctx, rt->nodes);
-    ut__free(rt->ctx, rt->order);
-    ut__free(rt->ctx, rt->leaf);
-    ut__free(rt->ctx, rt->leaf_f);
-    ut__free(rt->ctx, rt->bvh4_mem);
+    if (rt->share) {
+        ut__bvh_release(rt);             /* the kept tree's arrays are not rt's */
+    } else {
+        ut__free(rt->ctx, rt->nodes);
+        ut__free(rt->ctx, rt->order);
+        ut__free(rt->ctx, rt->leaf);
+        ut__free(rt->ctx, rt->leaf_f);
+        ut__free(rt->ctx, rt->bvh4_mem);
+    }
     ut__free(rt->ctx, rt->grid.start);
     ut__free(rt->ctx, rt->grid.refs);
     memset(rt, 0, sizeof *rt);
@@ -339,7 +343,7 @@ ut_status ut__rt_build_threads(ut_context *ctx, const ut_scene *sc, int tess, ut
         prim_box(rt, &sc->objects[rt->prims[i].obj], i);
     t0 = ut__now_ms();
     if (accel == UT_ACCEL_BVH)
-        st = ut__bvh_build(rt, threads);
+        st = ut__bvh_build_kept(rt, threads);
     else if (accel == UT_ACCEL_GRID)
         st = ut__grid_build(rt);
     rt->build_ms = ut__now_ms() - t0;

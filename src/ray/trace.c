@@ -570,6 +570,7 @@ static void count(const job *jb, const ut__rt *rt, int threads, ut_ray_stats *st
                                                : 0;
     stats->accel_bytes = rt->accel_bytes;
     stats->build_ms = rt->build_ms;
+    stats->accel_reused = rt->accel_reused;
 }
 
 ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc *d,

@@ -79,7 +79,9 @@ static ut_status draw(prep *pr, ut__frame *f, ut__raster_desc *rd, float *out,
         stats->raster.bsp_nodes = pr->counts->bsp_nodes;
         stats->raster.bsp_world_builds = pr->counts->bsp_builds;
         stats->raster.bsp_pieces = pr->counts->bsp_pieces;
+        stats->raster.bsp_depth = pr->counts->bsp_depth;
         stats->raster.bsp_build_ms = pr->counts->bsp_build_ms;
+        stats->raster.bsp_world_reused = pr->counts->bsp_reused;
     } else if (f->order) {           /* visibility by drawing order (src/raster/order.c) */
         ut__order_stats os;
         st = f->o.raster.visibility == UT_VISIBILITY_PAINTER

@@ -8,6 +8,7 @@
 #include "../ray/ray.h"
 #include "../cl/cl.h"
 #include "../volume/volume.h"
+#include "../geom/wbsp.h"
 #include <math.h>
 #include <string.h>
 
@@ -411,6 +412,23 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     return st;
 }
 
+/* The render of ut_render; one that runs out of memory while the context keeps trees from
+ * earlier renders (the world BSP, the BVH) runs again without them, as a fresh context would
+ * run it. */
+static ut_status render_kept(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
+                             ut_image *img, ut_render_stats *stats_out)
+{
+    bool kept = ctx && (ut__wbsp_kept_bytes(ctx) || ut__bvh_kept_bytes(ctx));
+    ut_status st = render(ctx, sc, in, img, stats_out);
+    if (st == UT_ERR_NOMEM && kept) {
+        ut__wbsp_kept_drop(ctx);
+        ut__bvh_kept_drop(ctx);
+        ut__error_drop(ctx);
+        st = render(ctx, sc, in, img, stats_out);
+    }
+    return st;
+}
+
 ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in, ut_image *img,
                     ut_render_stats *stats_out)
 {
@@ -421,13 +439,13 @@ ut_status ut_render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *i
         if ((st = ut_image_create(img->ctx, img->width, img->height, img->format, &tmp)) !=
             UT_OK)
             return st;
-        st = render(ctx, sc, in, tmp, stats_out);
+        st = render_kept(ctx, sc, in, tmp, stats_out);
         for (y = 0; st == UT_OK && y < img->height; y++)
             memcpy(img->data + (size_t)y * img->stride, tmp->data + (size_t)y * tmp->stride,
                    tmp->stride);
         ut_image_free(tmp);
     } else {
-        st = render(ctx, sc, in, img, stats_out);
+        st = render_kept(ctx, sc, in, img, stats_out);
     }
     if (ctx)
         ut__keep_trim(ctx);          /* a huge scene's scratch is not kept */

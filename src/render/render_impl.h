@@ -50,6 +50,7 @@ typedef struct cc_slot {
 typedef struct ut__prep_counts {
     size_t triangles_in, clipped_away, culled, split, corners_reused;
     size_t bsp_builds, bsp_nodes, bsp_splits, bsp_pieces;    /* world BSP (wbsp_prep.c) */
+    size_t bsp_reused, bsp_depth;          /* ... trees taken from the context; tree depth */
     double bsp_build_ms;
 } ut__prep_counts;
 

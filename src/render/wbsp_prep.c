@@ -1,9 +1,9 @@
 /* src/render/wbsp_prep.c: --visibility bsp in world space.  The vertex stage's triangles are
  * captured in world space (positions, corner normals, uvs, vertex colours, material), one BSP
- * tree (src/geom/wbsp.c) is built over them, and its pieces go back to front from the viewer
- * through the vertex stage again, each corner's attributes interpolated from its barycentric
- * weights in the source triangle; clipping and projection follow the walk.  Serial: the
- * drawing order is the walk's. */
+ * tree (src/geom/wbsp.c; kept on the context across renders, wbsp_keep.c) is built over them,
+ * and its pieces go back to front from the viewer through the vertex stage again, each
+ * corner's attributes interpolated from its barycentric weights in the source triangle;
+ * clipping and projection follow the walk.  Serial: the drawing order is the walk's. */
 #include "render_impl.h"
 #include "../geom/wbsp.h"
 
@@ -147,9 +147,10 @@ ut_status ut__wcap_finish(prep *pr)
     ut__wcap *c = pr->wcap;
     double (*tri)[3][3] = NULL;
     size_t *order = NULL, i;
-    ut__wbsp *b = NULL;
+    const ut__wbsp *b = NULL;
     ut__wbsp_stats bs;
     double v[3], o[3], t0 = ut__now_ms();
+    bool reused;
     ut_status st;
     int k;
     pr->wcap = NULL;                     /* the pieces are emitted, not captured */
@@ -164,7 +165,7 @@ ut_status ut__wcap_finish(prep *pr)
             tri[i][k][1] = c->t[i].w[k].y - o[1];
             tri[i][k][2] = c->t[i].w[k].z - o[2];
         }
-    st = ut__wbsp_build(pr->ctx, (const double (*)[3][3])tri, c->n, &b);
+    st = ut__wbsp_get(pr->ctx, &tri, c->n, &b, &reused);   /* kept across renders */
     if (st == UT_ERR_RANGE) {            /* over the split bound: the screen-space tree */
         if (pr->ctx->log_fn)
             pr->ctx->log_fn(pr->ctx->log_user,
@@ -178,10 +179,12 @@ ut_status ut__wcap_finish(prep *pr)
         goto done;
     ut__wbsp_stats_get(b, &bs);
     pr->counts->bsp_build_ms += ut__now_ms() - t0;
-    pr->counts->bsp_builds++;
+    pr->counts->bsp_builds += !reused;
+    pr->counts->bsp_reused += reused;
     pr->counts->bsp_nodes = bs.nodes;
     pr->counts->bsp_splits = bs.splits;
     pr->counts->bsp_pieces = bs.pieces;
+    pr->counts->bsp_depth = bs.depth;
     if (bs.pieces && !(order = ut__calloc(pr->ctx, bs.pieces, sizeof *order))) {
         st = ut__nomem(pr->ctx, "the world BSP order");
         goto done;
@@ -197,8 +200,8 @@ ut_status ut__wcap_finish(prep *pr)
     }
 done:
     ut__free(pr->ctx, order);
-    ut__free(pr->ctx, tri);
-    ut__wbsp_free(pr->ctx, b);
+    ut__free(pr->ctx, tri);              /* NULL when the keep took it */
+    ut__wbsp_release(pr->ctx, b);
     pr->wcap = c;
     ut__wcap_free(pr);
     return st;
