@@ -111,6 +111,7 @@ static void test_build_independent_of_threads(void **state)
     ut__rt rt[3];
     int th;
     (void)state;
+    ut__test_switch(so.ctx, "kept-trees", false);   /* three builds, not one kept */
     for (th = 0; th < 3; th++)
         assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, th + 1, &rt[th]),
                          UT_OK);

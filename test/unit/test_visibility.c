@@ -117,8 +117,9 @@ static size_t check_scene(ut_context *ctx, const char *label, const ut_scene *sc
             assert_int_equal(rs.raster.depth_tests, 0);
             assert_int_equal(c.off_edge, 0);
             assert_true((double)c.differ <= max_frac * (double)c.total);
-            if (heur == 2) {        /* one world tree, all of whose pieces were walked */
-                assert_int_equal(rs.raster.bsp_world_builds, 1);
+            if (heur == 2) {        /* one world tree (built, or kept from an earlier view
+                                       of the same scene), all of whose pieces were walked */
+                assert_int_equal(rs.raster.bsp_world_builds + rs.raster.bsp_world_reused, 1);
                 assert_true(rs.raster.bsp_pieces >= rs.raster.triangles_in);
             }
             if (v == UT_VISIBILITY_PAINTER)
