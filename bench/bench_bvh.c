@@ -523,6 +523,7 @@ int main(int argc, char **argv)
     memset(&tg, 0, sizeof tg);
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
+    ut__test_switch(ctx, "kept-trees", false);   /* each rep builds its tree (bench_frames) */
     bench_header("bvh: build ms and Mtri/s; primary rays 512x512; error: nodes != the 1t tree,"
                  " % rays != utah");
     snprintf(bun, sizeof bun, "%s/data/bun_zipper.ply", shared_root());

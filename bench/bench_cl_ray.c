@@ -205,6 +205,7 @@ int main(int argc, char **argv)
         rc = 1;
         goto done;
     }
+    ut__test_switch(ctx, "kept-trees", false);   /* each rep builds its tree (bench_frames) */
     bench_header("cl_ray: --spd 512x512 (513x513 corners), depth 5: C (2 threads) vs CL");
     rc = scene_rows(&b, ctx, "balls.nff", "balls", have_cl, &ratio[0]);
     if (rc == 0)

@@ -737,6 +737,7 @@ int main(int argc, char **argv)
     }
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
+    ut__test_switch(ctx, "kept-trees", false);   /* each rep builds its tree (bench_frames) */
     memset(&rates, 0, sizeof rates);
     if (strcmp(only, "spd")) {
         bench_header("ray: teapot, 512x512 rays, BVH; error = % rays != utah (Embree rows)");

@@ -329,6 +329,7 @@ int main(int argc, char **argv)
     cd.threads = 1;
     if (ut_context_create(&cd, &ctx) != UT_OK)
         return 1;
+    ut__test_switch(ctx, "kept-trees", false);   /* each rep builds its tree (bench_frames) */
     if (ut_scene_load(ctx, "scenes/demo.utah", &sc) != UT_OK) {
         printf("visibility: skipped: %s\n", ut_last_error(ctx));
         ut_context_destroy(ctx);
