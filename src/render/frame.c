@@ -414,17 +414,33 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
 
 /* The render of ut_render; one that runs out of memory while the context keeps trees from
  * earlier renders (the world BSP, the BVH) runs again without them, as a fresh context would
- * run it. */
+ * run it, its progress fractions still rising across both runs. */
 static ut_status render_kept(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                              ut_image *img, ut_render_stats *stats_out)
 {
     bool kept = ctx && (ut__wbsp_kept_bytes(ctx) || ut__bvh_kept_bytes(ctx));
-    ut_status st = render(ctx, sc, in, img, stats_out);
-    if (st == UT_ERR_NOMEM && kept) {
+    ut_render_opts o;
+    progress_wrap rise;
+    ut_status st;
+    if (!kept)
+        return render(ctx, sc, in, img, stats_out);
+    if (in)
+        o = *in;
+    else
+        memset(&o, 0, sizeof o);
+    memset(&rise, 0, sizeof rise);
+    if (o.progress.fn) {
+        rise.ctx = ctx;
+        rise.user = o.progress;
+        o.progress.fn = wrapped_progress;
+        o.progress.user = &rise;
+    }
+    st = render(ctx, sc, &o, img, stats_out);
+    if (st == UT_ERR_NOMEM) {
         ut__wbsp_kept_drop(ctx);
         ut__bvh_kept_drop(ctx);
         ut__error_drop(ctx);
-        st = render(ctx, sc, in, img, stats_out);
+        st = render(ctx, sc, &o, img, stats_out);
     }
     return st;
 }

@@ -196,7 +196,17 @@ static void test_bvh_borrowed(void **state)
 typedef struct budget_run {
     size_t         peak, kept_x, kept_y;
     unsigned char *y_px;
+    double         last;             /* y's last progress fraction */
+    bool           fell;             /* y's progress fractions ever fell */
 } budget_run;
+
+static bool on_progress(void *user, double f)
+{
+    budget_run *r = user;
+    r->fell |= f < r->last;
+    r->last = f;
+    return true;
+}
 
 static budget_run run_budget(size_t budget, bool render_x, bool render_y, int wy)
 {
@@ -217,6 +227,8 @@ static budget_run run_budget(size_t budget, bool render_x, bool render_y, int wy
     y = th_load_ok(ctx, "y.nff", tx);
     memset(&oy, 0, sizeof oy);
     oy.width = oy.height = wy;
+    oy.progress.fn = on_progress;
+    oy.progress.user = &r;
     ox.width = W;
     ox.height = H;
     if (render_x) {
@@ -262,6 +274,8 @@ static void test_budget_drops_kept(void **state)
     assert_true(t.kept_x > 0);
     assert_int_equal(t.kept_y, 0);       /* dropped for y's render */
     assert_memory_equal(t.y_px, fy.y_px, (size_t)160 * 160 * 4);
+    assert_false(t.fell);                /* rising across both runs, ending at 1 */
+    assert_true(t.last == 1);
     assert_true(t.peak <= budget);
     free(t.y_px);
     free(fy.y_px);
