@@ -37,6 +37,8 @@ int radiosity_opt(cli *c, const char *a, const char *v, bool *ok)
         r->solver = (ut_rad_solver)k;
     } else if (!strcmp(a, "--max-edge")) {
         *ok = parse_num(v, &r->max_edge) && r->max_edge > 0;
+    } else if (!strcmp(a, "--patch-edge")) {
+        *ok = parse_num(v, &r->patch_edge) && r->patch_edge > 0;
     } else if (!strcmp(a, "--tolerance")) {
         *ok = parse_num(v, &r->tolerance) && r->tolerance > 0 && r->tolerance < 1;
     } else if (!strcmp(a, "--ff-res")) {

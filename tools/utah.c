@@ -98,6 +98,7 @@ static const char radiosity_text[] =
     "                       gauss-seidel); --tolerance E (1e-4) --max-iterations N\n"
     "  --max-edge L         element edge limit (default: the scene's diagonal / 8);\n"
     "                       --adapt G [--adapt-levels N]: split where B varies by G max(B-E)\n"
+    "  --patch-edge L       substructuring: patches to edges <= L over the elements\n"
     "  --ff-res N --samples N   hemicube/plane N x N (64); ray visibility samples (16)\n"
     "  --exposure S         radiosity: draw the radiance B / pi times 2^S\n";
 static const char exit_text[] =
@@ -197,7 +198,7 @@ static const char *const value_opts[] = {
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
     "--range", "--aa", "--png-level", "--lines", "--volume", "--interp", "--step", "--iso",
     "--transfer", "--mc", "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res",
-    "--samples", "--adapt", "--adapt-levels", "--max-iterations", "--exposure"
+    "--samples", "--adapt", "--adapt-levels", "--max-iterations", "--exposure", "--patch-edge"
 };
 
 static bool takes_value(const char *opt, size_t len)

@@ -43,6 +43,11 @@ typedef struct ut_radiosity_opts {   /* every field: 0 = the documented default 
                                  reflected radiosity B - E; 0: off */
     int    adapt_levels;      /* adaptive passes (1..8); 0 -> 2 */
     int    threads;           /* 0: the context's */
+    double patch_edge;        /* substructuring (Cohen et al. 1986): patches cut to edges
+                                 <= patch_edge, each split 1 -> 4 until its elements' edges
+                                 are <= max_edge; element-to-patch form factors, the patch
+                                 system solved, the elements gathered from it (analytic and
+                                 ray, not progressive); 0: off, every element a patch */
 } ut_radiosity_opts;
 
 typedef struct ut_radiosity_stats {

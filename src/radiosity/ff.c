@@ -110,24 +110,29 @@ static double visible(const ut__ffctx *f, const ut__rel *ei, const ut__rel *ej, 
     return wall > 0 ? wv / wall : 1;
 }
 
+double ut__ff_pair(const ut__ffctx *f, const ut__rel *ei, size_t i, const ut__rel *ej,
+                   size_t j, int worker, double *unoccluded)
+{
+    ut_vec3d q[4];
+    double F;
+    *unoccluded = 0;
+    if (ut__v3_dot(ej->n, ut__v3_sub(ei->c, ej->c)) <= 0)
+        return 0;                                /* i is behind j's front side */
+    corners(f->rad, ej, q);
+    F = *unoccluded = ut_ff_point_polygon(ei->c, ei->n, q, ej->nv);
+    if (F > 0 && f->method == UT_FF_RAY)
+        F *= visible(f, ei, ej, i, j, worker);
+    return F;
+}
+
 void ut__ff_row_point(const ut__ffctx *f, size_t i, double *row, int worker)
 {
     const ut_radiosity *rad = f->rad;
     const ut__rel *ei = &rad->el[i];
+    double un;
     size_t j;
-    for (j = 0; j < rad->n_el; j++) {
-        const ut__rel *ej = &rad->el[j];
-        ut_vec3d q[4];
-        double F;
-        row[j] = 0;
-        if (j == i || ut__v3_dot(ej->n, ut__v3_sub(ei->c, ej->c)) <= 0)
-            continue;                            /* i is behind j's front side */
-        corners(rad, ej, q);
-        F = ut_ff_point_polygon(ei->c, ei->n, q, ej->nv);
-        if (F > 0 && f->method == UT_FF_RAY)
-            F *= visible(f, ei, ej, i, j, worker);
-        row[j] = F;
-    }
+    for (j = 0; j < rad->n_el; j++)
+        row[j] = j == i ? 0 : ut__ff_pair(f, ei, i, &rad->el[j], j, worker, &un);
 }
 
 /* F_ji for every j: element j's centroid to polygon i (the column of the same matrix the

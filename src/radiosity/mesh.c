@@ -95,7 +95,7 @@ static void polygon_shape(const ut_vec3d *q, int k, ut_vec3d *n2, ut_vec3d *c)
 }
 
 typedef struct surf {
-    uint32_t patch;
+    uint32_t patch, sp;
     int      material, level;
     ut_vec3d n;                       /* the patch's unit normal */
     double   rho[3], e[3];
@@ -118,6 +118,7 @@ static ut_status element(ut_radiosity *rad, const surf *s, const ut_vec3d *q, in
     polygon_shape(q, k, &n2, &c);
     el->nv = k;
     el->patch = s->patch;
+    el->sp = s->sp;
     el->level = s->level;
     el->area = 0.5 * sqrt(ut__v3_dot(n2, n2));
     el->n = s->n;                     /* the patch's: slivers keep a sound normal */
@@ -413,6 +414,7 @@ ut_status ut__rad_split(ut_radiosity *rad, const bool *split)
         memset(&s, 0, sizeof s);
         s.patch = p.patch;
         s.material = rad->vtx[p.v[0]].material;
+        s.sp = p.sp;
         s.level = p.level + 1;
         s.n = p.n;
         memcpy(s.rho, p.rho, sizeof s.rho);
@@ -573,17 +575,22 @@ ut_status ut__rad_vertices(ut_radiosity *rad)
         st = ut__nomem(ctx, "the vertex radiosities");
         goto done;
     }
-    for (i = 0; i < rad->n_el; i++) {
-        const ut__rel *el = &rad->el[i];
+    /* Buried elements (under another object, seeing almost nothing) count only at vertices
+     * no other element touches; their weights go in negative so the two passes stay apart. */
+    for (i = 0; i < 2 * rad->n_el; i++) {
+        const ut__rel *el = &rad->el[i % rad->n_el];
+        double w = i < rad->n_el ? el->area : -el->area;
         for (k = 0; k < el->nv; k++) {
+            if (el->buried != (i >= rad->n_el) || (el->buried && wsum[el->v[k]] > 0))
+                continue;
             for (c = 0; c < 3; c++)
-                acc[el->v[k]][c] += el->area * el->b[c];
-            wsum[el->v[k]] += el->area;
+                acc[el->v[k]][c] += w * el->b[c];
+            wsum[el->v[k]] += w;
         }
     }
     for (i = 0; i < rad->n_vtx; i++)
         for (c = 0; c < 3; c++)
-            acc[i][c] = wsum[i] > 0 ? acc[i][c] / wsum[i] : 0;
+            acc[i][c] = wsum[i] != 0 ? acc[i][c] / wsum[i] : 0;
     if ((st = t_vertices(rad, acc)) != UT_OK)
         goto done;
     for (i = 0; i < rad->n_vtx; i++) {

@@ -34,6 +34,11 @@ static ut_status resolve(ut_context *ctx, const ut_scene *sc, const ut_radiosity
         o->samples > 4096 || o->adapt_levels < 0 || o->adapt_levels > 8)
         return ut__fail(ctx, UT_ERR_RANGE, "radiosity: expected max_iterations >= 0, "
                         "resolution even in 2..4096, samples in 1..4096, adapt_levels in 1..8");
+    if (!(o->patch_edge >= 0) || (o->patch_edge > 0 && ((o->form_factors != UT_FF_DEFAULT &&
+        o->form_factors != UT_FF_RAY && o->form_factors != UT_FF_ANALYTIC) ||
+        o->solver == UT_RAD_SOLVER_PROGRESSIVE)))
+        return ut__fail(ctx, UT_ERR_RANGE, "radiosity: expected patch_edge >= 0, and with "
+                        "patches the ray or analytic form factors and a matrix solver");
     if (!o->form_factors) o->form_factors = UT_FF_RAY;
     if (!o->solver) o->solver = UT_RAD_SOLVER_GAUSS_SEIDEL;
     if (!o->max_edge) o->max_edge = *diag / 8;
@@ -56,13 +61,14 @@ void ut_radiosity_free(ut_radiosity *rad)
     ut__free(ctx, rad->vtx);
     ut__free(ctx, rad->hash);
     ut__free(ctx, rad->el);
+    ut__free(ctx, rad->pat);
     ut__free(ctx, rad->vrgb);
     ut__free(ctx, rad);
 }
 
 /* Elements whose radiosity differs from one of their vertices' by more than adapt times the
  * largest reflected radiosity B - E (emitters' own exitance would swamp the walls'). */
-static size_t mark_splits(const ut_radiosity *rad, double adapt, bool *split)
+size_t ut__rad_mark_splits(const ut_radiosity *rad, double adapt, bool *split)
 {
     size_t i, n = 0;
     double bmax = 0;
@@ -111,7 +117,7 @@ static ut_status solve_passes(ut_context *ctx, ut_radiosity *rad, const ut_radio
             return st;
         if (!(split = ut__alloc_array(ctx, rad->n_el, sizeof *split)))
             return ut__nomem(ctx, "the adaptive subdivision's marks");
-        n = mark_splits(rad, o->adapt, split);
+        n = ut__rad_mark_splits(rad, o->adapt, split);
         st = n ? ut__rad_split(rad, split) : UT_OK;
         ut__free(ctx, split);
         s->split += n;
@@ -141,7 +147,9 @@ ut_status ut_radiosity_solve(ut_context *ctx, const ut_scene *sc, const ut_radio
     memset(&s, 0, sizeof s);
     rad->ctx = ctx;
     rad->diag = diag;
-    if ((st = ut__rad_mesh(rad, sc, o.max_edge)) != UT_OK)
+    if (o.patch_edge > 0 && o.patch_edge < o.max_edge)
+        o.patch_edge = o.max_edge;
+    if ((st = ut__rad_mesh(rad, sc, o.patch_edge > 0 ? o.patch_edge : o.max_edge)) != UT_OK)
         goto fail;
     if (o.form_factors == UT_FF_RAY) {
         if ((st = ut__rt_build(ctx, sc, 8, UT_ACCEL_BVH, &rad->rt)) != UT_OK) {
@@ -150,9 +158,10 @@ ut_status ut_radiosity_solve(ut_context *ctx, const ut_scene *sc, const ut_radio
         }
         rad->has_rt = true;
     }
-    if ((st = solve_passes(ctx, rad, &o, &s)) != UT_OK)
+    st = o.patch_edge > 0 ? ut__rad_substruct(ctx, rad, &o, &s) : solve_passes(ctx, rad, &o, &s);
+    if (st != UT_OK)
         goto fail;
-    s.patches = rad->n_patches;
+    s.patches = o.patch_edge > 0 ? rad->n_pat : rad->n_patches;
     s.elements = rad->n_el;
     s.vertices = rad->n_vtx;
     s.t_vertices = rad->t_vertices;

@@ -26,6 +26,8 @@ typedef struct ut__rel {
     int      nv;
     uint32_t patch;
     int      level;               /* adaptive splits above it */
+    uint32_t sp;                  /* substructuring: its patch (an index of rad->pat) */
+    bool     buried;              /* sees under 5 % of the unoccluded form factors (ray) */
     double   area;
     ut_vec3d n, c;                /* unit normal (front: counter-clockwise), centroid */
     double   rho[3], e[3], b[3];
@@ -44,6 +46,7 @@ struct ut_radiosity {
     uint32_t   *hash; size_t hash_cap;        /* open addressing: vertex + 1, 0 empty */
     ut__rel    *el;   size_t n_el, cap_el;
     size_t      n_patches;
+    ut__rel    *pat;  size_t n_pat;           /* substructuring: the patches over el */
     ut_vec3f   *vrgb;                         /* per vertex, after the solve */
     size_t      t_vertices;
     size_t      skipped_objects;              /* objects that are not meshes */
@@ -60,6 +63,9 @@ ut_status ut__rad_mesh(ut_radiosity *rad, const ut_scene *sc, double max_edge);
 /* Split every element flagged in split[] into four (midpoints shared with neighbours of the
  * same level); radiosities are copied to the children. */
 ut_status ut__rad_split(ut_radiosity *rad, const bool *split);
+/* Flag in split[] the elements whose radiosity differs from one of their vertices' by more
+ * than adapt times the largest reflected radiosity max (B - E); the count flagged. */
+size_t    ut__rad_mark_splits(const ut_radiosity *rad, double adapt, bool *split);
 /* Vertex radiosities (area-weighted), T-vertices from their edges, into rad->vrgb. */
 ut_status ut__rad_vertices(ut_radiosity *rad);
 
@@ -84,6 +90,10 @@ bool      ut__ff_parallel(const ut__ffctx *f);
 ut_status ut__ff_shot(ut_context *ctx, const ut__ffctx *f, size_t i, double *gain);
 /* Analytic and ray rows without allocation (workers). */
 void      ut__ff_row_point(const ut__ffctx *f, size_t i, double *row, int worker);
+/* F from ei's centroid to polygon ej (0 when ei lies behind ej's front), i and j seeding the
+ * ray method's samples; *unoccluded gets the analytic value before visibility. */
+double    ut__ff_pair(const ut__ffctx *f, const ut__rel *ei, size_t i, const ut__rel *ej,
+                      size_t j, int worker, double *unoccluded);
 /* hemicube.c */
 ut_status ut__ff_cube_tables(ut_context *ctx, ut__ffctx *f);
 ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double *row);
@@ -97,6 +107,16 @@ typedef struct ut__solve_in {
 } ut__solve_in;
 ut_status ut__rad_solve(ut_context *ctx, ut_radiosity *rad, const ut__solve_in *in,
                         ut_radiosity_stats *st);
+/* The dense solve of rad's elements with the n_el x n_el matrix F (row-major) as in->solver
+ * says (not progressive), with the reciprocity, row-sum, residual and energy figures. */
+ut_status ut__rad_solve_matrix(ut_context *ctx, ut_radiosity *rad, const double *F,
+                               const ut__solve_in *in, ut_radiosity_stats *s);
+/* ---- substruct.c: patches over elements (Cohen, Greenberg, Immel & Brock 1986) ---- */
+/* Solve with rad->el as the patches: each cut uniformly into elements of edges <= max_edge,
+ * element-to-patch form factors, the patch system, the elements gathered from it; then the
+ * adaptive passes o asks for, each gathering only the new elements' rows. */
+ut_status ut__rad_substruct(ut_context *ctx, ut_radiosity *rad, const ut_radiosity_opts *o,
+                            ut_radiosity_stats *s);
 /* Dense solve of (I - rho F) B = E for the three channels (LU, partial pivoting, double);
  * F is n x n row-major.  Used as the direct solver and by the tests. */
 ut_status ut__rad_direct(ut_context *ctx, size_t n, const double *F, const double (*rho)[3],

@@ -322,7 +322,16 @@ ut_status ut__rad_solve(ut_context *ctx, ut_radiosity *rad, const ut__solve_in *
     if ((st = matrix(ctx, in->ff, rad->n_el, &F)) != UT_OK)
         return st;
     s->ff_ms += ut__now_ms() - t0;
-    t0 = ut__now_ms();
+    st = ut__rad_solve_matrix(ctx, rad, F, in, s);
+    ut__free(ctx, F);
+    return st;
+}
+
+ut_status ut__rad_solve_matrix(ut_context *ctx, ut_radiosity *rad, const double *F,
+                               const ut__solve_in *in, ut_radiosity_stats *s)
+{
+    double t0 = ut__now_ms();
+    ut_status st;
     ff_checks(rad, F, s);
     if (in->solver == UT_RAD_SOLVER_DIRECT)
         st = direct(ctx, rad, F, s);
@@ -331,6 +340,5 @@ ut_status ut__rad_solve(ut_context *ctx, ut_radiosity *rad, const ut__solve_in *
     if (st == UT_OK)
         energy(rad, F, s);
     s->solve_ms += ut__now_ms() - t0;
-    ut__free(ctx, F);
     return st;
 }
