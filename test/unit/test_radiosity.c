@@ -466,6 +466,208 @@ static void test_syntax(void **state)
     ut_context_destroy(ctx);
 }
 
+/* ---- substructuring (patch_edge): Cohen, Greenberg, Immel & Brock 1986 ---- */
+
+/* The block [3/8, 5/8] x [0, 1/4] x [3/8, 5/8] on the cube's floor, open at the bottom. */
+static void block(char *buf, size_t cap)
+{
+    const double s = 0.25, h = 0.25, x0 = 0.375, x1 = 0.625;
+    const double P[5][3] = { { x0, h, x0 }, { x0, 0, x0 }, { x1, 0, x0 }, { x0, 0, x0 },
+                             { x0, 0, x1 } };
+    const double A[5][3] = { { 0, 0, s }, { 0, 0, s }, { 0, h, 0 }, { 0, h, 0 }, { s, 0, 0 } };
+    const double B[5][3] = { { s, 0, 0 }, { 0, h, 0 }, { 0, 0, s }, { s, 0, 0 }, { 0, h, 0 } };
+    int k;
+    strncat(buf, "use w\n", cap - strlen(buf) - 1);
+    for (k = 0; k < 5; k++)
+        quad(buf, cap, P[k], A[k], B[k]);
+}
+
+/* The element of rad whose polygon holds the point p (none: -1). */
+static long element_at(const ut_radiosity *rad, ut_vec3d p)
+{
+    size_t i;
+    for (i = 0; i < rad->n_el; i++) {
+        const ut__rel *e = &rad->el[i];
+        bool in = fabs(ut__v3_dot(e->n, ut__v3_sub(p, e->c))) < 1e-9;
+        int k;
+        for (k = 0; k < e->nv && in; k++) {
+            ut_vec3d a = rad->vtx[e->v[k]].p, b = rad->vtx[e->v[(k + 1) % e->nv]].p;
+            in = ut__v3_dot(ut__v3_cross(ut__v3_sub(b, a), ut__v3_sub(p, a)), e->n) > 0;
+        }
+        if (in)
+            return (long)i;
+    }
+    return -1;
+}
+
+/* Uniform closed box: the element-to-patch rows sum to 1, so the patches and the gathered
+ * elements give B = E / (1 - rho).  With patches as fine as the elements the substructured
+ * solve is the full-matrix one (F_pq = F_eq, the same rays).  With an occluding block, the
+ * elements under patches four times their size against the full-matrix solve at the elements' size (the
+ * reference) score better than the full-matrix solve at the patches' size. */
+static void test_substruct(void **state)
+{
+    static const char *const all[6] = { "material w reflectance 0.6 0.5 0.4 emit 1 2 3",
+                                        "", "", "", "", "" };
+    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
+                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
+                                         "use w", "", "", "" };
+    ut_context *ctx = th_ctx();
+    ut_radiosity_opts o = { .form_factors = UT_FF_ANALYTIC, .max_edge = 0.25,
+                            .patch_edge = 0.5, .tolerance = 1e-10 };
+    ut_radiosity_stats st;
+    ut_radiosity *rad, *full, *coarse;
+    char buf[16384] = "";
+    double worst = 0, bmax = 0, e_sub = 0, e_coarse = 0;
+    size_t i;
+    int c;
+    (void)state;
+    cube(buf, sizeof buf, all);
+    rad = solve(ctx, buf, &o, &st);
+    assert_int_equal(rad->n_pat, 24);
+    assert_int_equal(rad->n_el, 96);
+    assert_int_equal(st.patches, 24);
+    for (i = 0; i < rad->n_el; i++)
+        for (c = 0; c < 3; c++)
+            worst = fmax(worst, fabs(rad->el[i].b[c] * (1 - rad->el[i].rho[c]) - (c + 1)));
+    print_message("substructured uniform box: max |B (1 - rho) - E| %.2e, patch rows "
+                  "%.12f..%.12f\n", worst, st.row_min, st.row_max);
+    assert_true(worst < 1e-8);
+    ut_radiosity_free(rad);
+    buf[0] = 0;
+    cube(buf, sizeof buf, one);
+    block(buf, sizeof buf);
+    o.form_factors = UT_FF_RAY;
+    o.solver = UT_RAD_SOLVER_DIRECT;
+    o.samples = 16;
+    o.patch_edge = 0.25;
+    rad = solve(ctx, buf, &o, &st);
+    o.patch_edge = 0;
+    full = solve(ctx, buf, &o, NULL);
+    assert_int_equal(rad->n_el, full->n_el);
+    for (i = 0, worst = 0; i < rad->n_el; i++)
+        for (c = 0; c < 3; c++) {
+            worst = fmax(worst, fabs(rad->el[i].b[c] - full->el[i].b[c]));
+            bmax = fmax(bmax, full->el[i].b[c]);
+        }
+    print_message("patches = elements: max |B_sub - B_full| %.2e of %.3f\n", worst, bmax);
+    assert_true(worst < 1e-12 * bmax);
+    ut_radiosity_free(rad);
+    ut_radiosity_free(full);
+    o.max_edge = 0.125;
+    o.samples = 4;
+    full = solve(ctx, buf, &o, NULL);
+    o.patch_edge = 0.5;
+    rad = solve(ctx, buf, &o, &st);
+    o.max_edge = 0.5;
+    o.patch_edge = 0;
+    coarse = solve(ctx, buf, &o, NULL);
+    assert_int_equal(rad->n_el, full->n_el);
+    for (i = 0; i < full->n_el; i++) {      /* RMS over the fine elements, per channel */
+        long k = element_at(rad, full->el[i].c), m = element_at(coarse, full->el[i].c);
+        assert_true(k >= 0 && m >= 0);
+        for (c = 0; c < 3; c++) {
+            double r = full->el[i].b[c];
+            e_sub += (rad->el[k].b[c] - r) * (rad->el[k].b[c] - r);
+            e_coarse += (coarse->el[m].b[c] - r) * (coarse->el[m].b[c] - r);
+        }
+    }
+    e_sub = sqrt(e_sub / (3.0 * full->n_el)) / bmax;
+    e_coarse = sqrt(e_coarse / (3.0 * full->n_el)) / bmax;
+    print_message("block box, %zu elements under %zu patches: RMS error %.4f of max B "
+                  "(full matrix at the patches' size: %.4f)\n", rad->n_el, rad->n_pat, e_sub,
+                  e_coarse);
+    assert_true(e_sub < 0.5 * e_coarse && e_sub < 0.01);
+    ut_radiosity_free(rad);
+    ut_radiosity_free(full);
+    ut_radiosity_free(coarse);
+    ut_context_destroy(ctx);
+}
+
+/* The same bytes for every thread count, full matrix and substructured, adaptive passes
+ * included. */
+static void test_threads(void **state)
+{
+    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
+                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
+                                         "use w", "", "", "" };
+    ut_context *ctx = th_ctx();
+    char buf[16384] = "";
+    int m, t;
+    (void)state;
+    cube(buf, sizeof buf, one);
+    block(buf, sizeof buf);
+    for (m = 0; m < 2; m++) {
+        ut_radiosity *r1 = NULL;
+        for (t = 1; t <= 3; t++) {
+            ut_radiosity_opts o = { .form_factors = UT_FF_RAY, .max_edge = 0.25, .samples = 4,
+                                    .patch_edge = m ? 0.5 : 0, .adapt = 0.05,
+                                    .adapt_levels = 1, .threads = t };
+            ut_radiosity_stats st;
+            ut_radiosity *rad = solve(ctx, buf, &o, &st);
+            size_t i;
+            if (!r1) {
+                r1 = rad;
+                print_message("%s: %zu elements, %zu split\n", m ? "substructured" : "full",
+                              rad->n_el, st.split);
+                assert_true(st.split > 0);
+                continue;
+            }
+            assert_int_equal(rad->n_el, r1->n_el);
+            assert_int_equal(rad->n_vtx, r1->n_vtx);
+            for (i = 0; i < rad->n_el; i++)
+                assert_memory_equal(rad->el[i].b, r1->el[i].b, sizeof rad->el[i].b);
+            assert_memory_equal(rad->vrgb, r1->vrgb, rad->n_vtx * sizeof *rad->vrgb);
+            ut_radiosity_free(rad);
+        }
+        ut_radiosity_free(r1);
+    }
+    ut_context_destroy(ctx);
+}
+
+/* The floor elements under the open-bottom block, and only they, are buried; the vertices
+ * on the block's outline take the mean of the visible floor around them, never the black
+ * under it. */
+static void test_buried(void **state)
+{
+    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
+                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
+                                         "use w", "", "", "" };
+    ut_context *ctx = th_ctx();
+    ut_radiosity_opts o = { .form_factors = UT_FF_RAY, .max_edge = 0.125, .samples = 4,
+                            .patch_edge = 0.5 };
+    ut_radiosity *rad;
+    char buf[16384] = "";
+    double lo = HUGE_VAL, vlo = HUGE_VAL;
+    size_t i, under = 0;
+    int k;
+    (void)state;
+    cube(buf, sizeof buf, one);
+    block(buf, sizeof buf);
+    rad = solve(ctx, buf, &o, NULL);
+    for (i = 0; i < rad->n_el; i++) {
+        const ut__rel *e = &rad->el[i];
+        bool floor = e->n.y > 0.5 && fabs(e->c.y) < 1e-12;
+        bool in = floor && e->c.x > 0.375 && e->c.x < 0.625 && e->c.z > 0.375 &&
+                  e->c.z < 0.625;
+        assert_true(e->buried == in);
+        under += in;
+        if (floor && !in)
+            lo = fmin(lo, e->b[0]);
+    }
+    assert_int_equal(under, 4);
+    for (i = 0; i < rad->n_el; i++)
+        for (k = 0; k < rad->el[i].nv && rad->el[i].buried; k++) {
+            ut_vec3d p = rad->vtx[rad->el[i].v[k]].p;
+            if (fabs(fabs(p.x - 0.5) - 0.125) < 1e-12 || fabs(fabs(p.z - 0.5) - 0.125) < 1e-12)
+                vlo = fmin(vlo, rad->vrgb[rad->el[i].v[k]].x);
+        }
+    print_message("floor: least visible B %.4f, least vertex on the outline %.4f\n", lo, vlo);
+    assert_true(lo > 0 && vlo >= lo * (1 - 1e-6) && vlo < HUGE_VAL);
+    ut_radiosity_free(rad);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -476,6 +678,9 @@ int main(void)
         cmocka_unit_test(test_closed_box),
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_syntax),
+        cmocka_unit_test(test_substruct),
+        cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_buried),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
