@@ -12,6 +12,8 @@ expect_out '"converged":true'; expect_out '"patches":6'
 expect_exit 0 "$UTAH" solve "$box" -o "$T/s.utah" --max-edge 0.25 --stats
 expect_out '"elements":96'; expect_out '"balance":'
 grep -q '^mesh ' "$T/s.utah" || { echo "FAIL: no mesh statement"; fails=$((fails + 1)); }
+expect_exit 0 "$UTAH" solve "$box" -o "$T/sub.utah" --max-edge 0.25 --patch-edge 0.5 --stats
+expect_out '"elements":96'; expect_out '"patches":24'
 expect_exit 0 "$UTAH" render "$T/s.utah" -o "$T/b.ppm"
 expect_exit 0 "$UTAH" diff "$T/a.ppm" "$T/b.ppm" --max-rmse 0.002
 # progressive and the hemicube agree with the default to a few per cent
@@ -38,6 +40,10 @@ expect_err "bad5.utah:4:"
 expect_exit 2 "$UTAH" solve "$box" -o "$T/x.png"
 expect_exit 2 "$UTAH" render "$box" --mode radiosity --form-factors fast -o "$T/x.ppm"
 expect_exit 2 "$UTAH" render "$box" --mode radiosity --ff-res 33 -o "$T/x.ppm"
+expect_exit 2 "$UTAH" render "$box" --mode radiosity --patch-edge 0 -o "$T/x.ppm"
+expect_exit 1 "$UTAH" render "$box" --mode radiosity --patch-edge 0.5 --form-factors hemicube \
+  -o "$T/x.ppm"
+expect_err "patch_edge"
 expect_no_file "$T/x.ppm"
 expect_exit 3 "$UTAH" render "$box" --mode radiosity --path fixed -o "$T/x.ppm"
 expect_err "float path"; expect_no_file "$T/x.ppm"
