@@ -321,6 +321,8 @@ typedef struct crow {
     ut_rad_solver solver;
     double edge;
     int samples, threads;
+    double patch_edge, adapt;      /* substructuring and adaptive subdivision; 0: off */
+    int adapt_levels;
 } crow;
 
 /* One setting: the solve and the --aa area render at 256 x 256, wall time (median of up to
@@ -347,6 +349,9 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
     o.radiosity.samples = c->samples;
     o.radiosity.resolution = 32;
     o.radiosity.threads = c->threads;
+    o.radiosity.patch_edge = c->patch_edge;
+    o.radiosity.adapt = c->adapt;
+    o.radiosity.adapt_levels = c->adapt_levels;
     memset(&st, 0, sizeof st);
     if (ut_image_create(ctx, r->w, r->h, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK)
         return 0;
@@ -364,8 +369,9 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
     e0 = cornell_err(r, img, false);
     e1 = cornell_err(r, img, true);
     ut_image_free(img);
-    snprintf(label, sizeof label, "cornell %s %lu el %dt cpu %.2fs", c->name,
-             (unsigned long)st.radiosity.elements, c->threads, cpu);
+    snprintf(label, sizeof label, "cornell %s %lu el %lu pat %dt cpu %.2fs", c->name,
+             (unsigned long)st.radiosity.elements, (unsigned long)st.radiosity.patches,
+             c->threads, cpu);
     bench_row(b, "radiosity", label, bench_stats(t, reps), (double)st.radiosity.elements,
               "el/s", e0, "rel rmse");
     snprintf(label, sizeof label, "cornell %s %dt, no emitter", c->name, c->threads);
@@ -378,18 +384,30 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
 static void cornell(bench_ctx *b, ut_context *ctx)
 {
     static const crow rows[] = {
-        { "ray4/gs e120", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 120, 4, 1 },
-        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1 },
-        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 2 },
-        { "ray16/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 16, 1 },
-        { "ray4/jacobi e70", UT_FF_RAY, UT_RAD_SOLVER_JACOBI, 70, 4, 1 },
-        { "ray4/prog e70", UT_FF_RAY, UT_RAD_SOLVER_PROGRESSIVE, 70, 4, 1 },
-        { "hemi32/gs e70", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1 },
-        { "analytic/gs e70", UT_FF_ANALYTIC, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1 },
-        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 1 },
-        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 2 },
-        { "hemi32/gs e50", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 0, 1 },
-        { "ray4/gs e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1 },
+        { "ray4/gs e120", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 120, 4, 1, 0, 0, 0 },
+        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1, 0, 0, 0 },
+        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 2, 0, 0, 0 },
+        { "ray16/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 16, 1, 0, 0, 0 },
+        { "ray4/jacobi e70", UT_FF_RAY, UT_RAD_SOLVER_JACOBI, 70, 4, 1, 0, 0, 0 },
+        { "ray4/prog e70", UT_FF_RAY, UT_RAD_SOLVER_PROGRESSIVE, 70, 4, 1, 0, 0, 0 },
+        { "hemi32/gs e70", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1, 0, 0, 0 },
+        { "analytic/gs e70", UT_FF_ANALYTIC, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1, 0, 0, 0 },
+        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 1, 0, 0, 0 },
+        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 2, 0, 0, 0 },
+        { "hemi32/gs e50", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 0, 1, 0, 0, 0 },
+        { "ray4/gs e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 0, 0, 0 },
+        /* substructured: patches of edge p over elements of edge e, adaptive passes a */
+        { "sub p140 e70 a.03x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1, 140, 0.03, 1 },
+        { "sub p140 e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 140, 0, 0 },
+        { "sub p70 e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 70, 0, 0 },
+        { "sub p70 e35 a.02x2", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 70, 0.02, 2 },
+        { "sub p100 e25 a.02x2", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 25, 4, 1, 100, 0.02, 2 },
+        { "sub p100 e25 a.02x2", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 25, 4, 2, 100, 0.02, 2 },
+        { "sub p70 e17.5", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 1, 70, 0, 0 },
+        { "sub p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 1, 70, 0.02, 1 },
+        { "sub p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 2, 70, 0.02, 1 },
+        { "sub16 p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 16, 1, 70, 0.02,
+          1 },
     };
     ut_scene *sc = NULL;
     cref r;
