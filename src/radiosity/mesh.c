@@ -190,42 +190,174 @@ static ut_status tri_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[3]
     return UT_OK;
 }
 
-/* A bilinear grid point of the planar quad P (u along P0-P1, v along P0-P3). */
-static ut_vec3d quad_point(const ut_vec3d P[4], int i, int nu, int j, int nv)
+/* The point t of the way along edge a-b (t in [0, 1]), from the endpoints in lexicographic
+ * order, as edge_point. */
+static ut_vec3d edge_at(ut_vec3d a, ut_vec3d b, double t)
 {
-    double u = (double)i / nu, v = (double)j / nv;
+    bool swap = a.x > b.x || (a.x == b.x && (a.y > b.y || (a.y == b.y && a.z > b.z)));
+    ut_vec3d p = swap ? b : a, q = swap ? a : b;
+    if (t == 0 || t == 1)
+        return t == 0 ? a : b;
+    t = swap ? 1 - t : t;
+    return ut__v3(p.x + t * (q.x - p.x), p.y + t * (q.y - p.y), p.z + t * (q.z - p.z));
+}
+
+/* A quad's grid: nu x nv cells, uniform, or at the parameters us[0..nu], vs[0..nv]. */
+typedef struct qgrid {
+    int nu, nv;
+    const double *us, *vs;
+} qgrid;
+
+static ut_vec3d grid_edge(ut_vec3d a, ut_vec3d b, const double *ts, int i, int n)
+{
+    return ts ? edge_at(a, b, ts[i]) : edge_point(a, b, i, n);
+}
+
+/* A bilinear grid point of the planar quad P (u along P0-P1, v along P0-P3). */
+static ut_vec3d quad_point(const ut_vec3d P[4], const qgrid *g, int i, int j)
+{
+    double u = g->us ? g->us[i] : (double)i / g->nu, v = g->vs ? g->vs[j] : (double)j / g->nv;
     ut_vec3d a, b;
     if (j == 0)
-        return edge_point(P[0], P[1], i, nu);
-    if (j == nv)
-        return edge_point(P[3], P[2], i, nu);
+        return grid_edge(P[0], P[1], g->us, i, g->nu);
+    if (j == g->nv)
+        return grid_edge(P[3], P[2], g->us, i, g->nu);
     if (i == 0)
-        return edge_point(P[0], P[3], j, nv);
-    if (i == nu)
-        return edge_point(P[1], P[2], j, nv);
+        return grid_edge(P[0], P[3], g->vs, j, g->nv);
+    if (i == g->nu)
+        return grid_edge(P[1], P[2], g->vs, j, g->nv);
     a = ut__v3_add(P[0], ut__v3_scale(ut__v3_sub(P[1], P[0]), u));
     b = ut__v3_add(P[3], ut__v3_scale(ut__v3_sub(P[2], P[3]), u));
     return ut__v3_add(a, ut__v3_scale(ut__v3_sub(b, a), v));
 }
 
-static ut_status quad_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[4], double L)
+static ut_status grid_elements(ut_radiosity *rad, const surf *s, const ut_vec3d P[4],
+                               const qgrid *g)
 {
-    double lu = fmax(ut_v3d_length(ut__v3_sub(P[1], P[0])), ut_v3d_length(ut__v3_sub(P[2], P[3])));
-    double lv = fmax(ut_v3d_length(ut__v3_sub(P[3], P[0])), ut_v3d_length(ut__v3_sub(P[2], P[1])));
-    int nu = cuts(lu, L), nv = cuts(lv, L);
     int i, j;
     ut_status st;
-    for (j = 0; j < nv; j++)
-        for (i = 0; i < nu; i++) {
-            ut_vec3d q[4] = { quad_point(P, i, nu, j, nv), quad_point(P, i + 1, nu, j, nv),
-                              quad_point(P, i + 1, nu, j + 1, nv),
-                              quad_point(P, i, nu, j + 1, nv) };
+    for (j = 0; j < g->nv; j++)
+        for (i = 0; i < g->nu; i++) {
+            ut_vec3d q[4] = { quad_point(P, g, i, j), quad_point(P, g, i + 1, j),
+                              quad_point(P, g, i + 1, j + 1), quad_point(P, g, i, j + 1) };
             if ((st = element(rad, s, q, 4)) != UT_OK)
                 return st;
         }
     return UT_OK;
 }
 
+/* One world triangle of a mesh object, before pairing into quads. */
+typedef struct wtri {
+    ut_vec3d p[3];
+    int      material;
+    bool     has_front;
+    ut_vec3f front;
+} wtri;
+
+/* ---- outlines: grid lines through the corners of a parallel polygon just in front ---- */
+
+#define MAX_CUTS 32
+
+typedef struct cutset {
+    double u[MAX_CUTS], v[MAX_CUTS];
+    int    nu, nv;
+} cutset;
+
+static void add_cut(double *c, int *n, double x)
+{
+    int i, k;
+    for (i = 0; i < *n; i++)
+        if (fabs(c[i] - x) < 1e-9)
+            return;
+    if (*n >= MAX_CUTS)
+        return;
+    for (k = (*n)++; k > 0 && c[k - 1] > x; k--)       /* sorted */
+        c[k] = c[k - 1];
+    c[k] = x;
+}
+
+/* The parameters (u along P0-P1, v along P0-P3 of the parallelogram P) of the corners of
+ * the scene's triangles parallel to P within 1e-3 scene diagonals of its plane, strictly
+ * inside it: the outline of a light hung just under a ceiling. */
+static void outline_cuts(const ut_radiosity *rad, const ut_vec3d P[4], ut_vec3d n,
+                         const wtri *w, size_t nw, cutset *cs)
+{
+    ut_vec3d e1 = ut__v3_sub(P[1], P[0]), e2 = ut__v3_sub(P[3], P[0]);
+    double g = ut__v3_dot(e1, e1), h = ut__v3_dot(e1, e2), k = ut__v3_dot(e2, e2);
+    double det = g * k - h * h, tol = 1e-3 * rad->diag;
+    size_t t;
+    int c;
+    cs->nu = cs->nv = 0;
+    for (t = 0; t < nw && det > 0; t++) {
+        ut_vec3d n2, ct;
+        double len;
+        polygon_shape(w[t].p, 3, &n2, &ct);
+        len = sqrt(ut__v3_dot(n2, n2));
+        if (!(len > 0) || fabs(ut__v3_dot(n2, n)) < (1 - 1e-9) * len)
+            continue;
+        for (c = 0; c < 3; c++)
+            if (!(fabs(ut__v3_dot(ut__v3_sub(w[t].p[c], P[0]), n)) <= tol))
+                break;
+        for (c = c < 3 ? 3 : 0; c < 3; c++) {
+            ut_vec3d d = ut__v3_sub(w[t].p[c], P[0]);
+            double a = ut__v3_dot(d, e1), b = ut__v3_dot(d, e2);
+            double u = (a * k - b * h) / det, v = (b * g - a * h) / det;
+            if (u > 1e-6 && u < 1 - 1e-6 && v > 1e-6 && v < 1 - 1e-6) {
+                add_cut(cs->u, &cs->nu, u);
+                add_cut(cs->v, &cs->nv, v);
+            }
+        }
+    }
+}
+
+/* Grid parameters 0 = t[0] < ... < t[m] = 1 through the cuts c[0..nc), every interval cut
+ * uniformly to pieces of at most L along an edge of length len; t NULL: the count m only. */
+static int breaks(const double *c, int nc, double len, double L, double *t)
+{
+    double prev = 0;
+    int m = 0, i, j;
+    if (t)
+        t[0] = 0;
+    for (i = 0; i <= nc; i++) {
+        double next = i < nc ? c[i] : 1;
+        int k = cuts((next - prev) * len, L);
+        for (j = 1; j <= k; j++, m++)
+            if (t)
+                t[m + 1] = j == k ? next : prev + (next - prev) * j / k;
+        prev = next;
+    }
+    return m;
+}
+
+/* A quad patch on a uniform grid of edges <= L; with cuts (the outline of a parallel
+ * polygon in front, see outline_cuts), the grid lines pass through them. */
+static ut_status quad_patch(ut_radiosity *rad, const surf *s, const ut_vec3d P[4], double L,
+                            const cutset *cs)
+{
+    double lu = fmax(ut_v3d_length(ut__v3_sub(P[1], P[0])), ut_v3d_length(ut__v3_sub(P[2], P[3])));
+    double lv = fmax(ut_v3d_length(ut__v3_sub(P[3], P[0])), ut_v3d_length(ut__v3_sub(P[2], P[1])));
+    qgrid g = { cuts(lu, L), cuts(lv, L), NULL, NULL };
+    double *us, *vs;
+    ut_status st;
+    if (!cs || (!cs->nu && !cs->nv))
+        return grid_elements(rad, s, P, &g);
+    g.nu = breaks(cs->u, cs->nu, lu, L, NULL);
+    g.nv = breaks(cs->v, cs->nv, lv, L, NULL);
+    us = ut__alloc_array(rad->ctx, (size_t)g.nu + 1, sizeof *us);
+    vs = ut__alloc_array(rad->ctx, (size_t)g.nv + 1, sizeof *vs);
+    if (!us || !vs) {
+        st = ut__nomem(rad->ctx, "the outline's grid");
+    } else {
+        breaks(cs->u, cs->nu, lu, L, us);
+        breaks(cs->v, cs->nv, lv, L, vs);
+        g.us = us;
+        g.vs = vs;
+        st = grid_elements(rad, s, P, &g);
+    }
+    ut__free(rad->ctx, us);
+    ut__free(rad->ctx, vs);
+    return st;
+}
 static bool same_point(ut_vec3d a, ut_vec3d b)
 {
     return a.x == b.x && a.y == b.y && a.z == b.z;
@@ -292,13 +424,6 @@ static ut_vec3d world(const ut__object *o, const ut_mesh *me, uint32_t i)
     return ut_m4d_apply_point(&o->xf, q);
 }
 
-/* One world triangle of a mesh object, before pairing into quads. */
-typedef struct wtri {
-    ut_vec3d p[3];
-    int      material;
-    bool     has_front;
-    ut_vec3f front;
-} wtri;
 
 static ut_status collect(ut_radiosity *rad, const ut_scene *sc, wtri **out, size_t *n_out)
 {
@@ -362,7 +487,10 @@ static ut_status patches(ut_radiosity *rad, const ut_scene *sc, const wtri *w, s
             if (ut__v3_dot(m2, m2) > 0 &&
                 ut__v3_dot(m2, s.n) > (1 - 1e-9) * sqrt(ut__v3_dot(m2, m2)) &&
                 make_quad(w[t].p, w[t + 1].p, s.n, Q)) {
-                if ((st = quad_patch(rad, &s, Q, L)) != UT_OK)
+                cutset cs;
+                if (rad->cut_outlines)
+                    outline_cuts(rad, Q, s.n, w, n, &cs);
+                if ((st = quad_patch(rad, &s, Q, L, rad->cut_outlines ? &cs : NULL)) != UT_OK)
                     return st;
                 t++;
                 continue;

@@ -149,6 +149,7 @@ ut_status ut_radiosity_solve(ut_context *ctx, const ut_scene *sc, const ut_radio
     rad->diag = diag;
     if (o.patch_edge > 0 && o.patch_edge < o.max_edge)
         o.patch_edge = o.max_edge;
+    rad->cut_outlines = o.patch_edge > 0;
     if ((st = ut__rad_mesh(rad, sc, o.patch_edge > 0 ? o.patch_edge : o.max_edge)) != UT_OK)
         goto fail;
     if (o.form_factors == UT_FF_RAY) {

@@ -47,6 +47,7 @@ struct ut_radiosity {
     ut__rel    *el;   size_t n_el, cap_el;
     size_t      n_patches;
     ut__rel    *pat;  size_t n_pat;           /* substructuring: the patches over el */
+    bool        cut_outlines;                 /* grid lines on parallel outlines in front */
     ut_vec3f   *vrgb;                         /* per vertex, after the solve */
     size_t      t_vertices;
     size_t      skipped_objects;              /* objects that are not meshes */

@@ -1,10 +1,10 @@
 # The Cornell box by --mode radiosity against the path-traced reference of Mitsuba 3
 # (test/data/cornell_ref_256.exr, tools/cornell_mitsuba.py; docs/cornell.md) at the CI
 # settings of docs/radiosity.md ("Accuracy"): 256 x 256, --aa area (each pixel's exact area
-# average, as the reference's), substructured: 185 patches (--patch-edge 140) over elements
-# of --max-edge 70, one adaptive pass (--adapt 0.03), 1082 elements, --samples 4.  Those
-# measure a noise-free relative RMSE of 0.052 and per-wall mean differences up to 0.030
-# (the green wall); the test asserts at most 0.065 and 0.045 (tools/cornell_walls.py).
+# average, as the reference's), substructured: 199 patches (--patch-edge 140) over elements
+# of --max-edge 70, one adaptive pass (--adapt 0.03), 1144 elements, --samples 4.  Those
+# measure a noise-free relative RMSE of 0.049 and per-wall mean differences up to 0.025
+# (the green wall); the test asserts at most 0.06 and 0.04 (tools/cornell_walls.py).
 # Skips, saying why, while --mode radiosity is not built, without OpenEXR, or without python3.
 . test/cli_lib.sh
 ref=test/data/cornell_ref_256.exr
@@ -21,9 +21,9 @@ fi
 [ $rc -eq 0 ] ||
   { echo "FAIL: the radiosity render exited $rc"; cat "$T/err"; fails=$((fails + 1)); }
 if [ $rc -eq 0 ]; then
-  python3 tools/cornell_walls.py "$T/r.exr" "$ref" --ref-noise "$noise" --max-rel-rmse 0.065 \
-    --max-wall-rel 0.045 ||
-    { echo "FAIL: the radiosity Cornell box is not within 6.5% RMSE (4.5% per wall) of the" \
+  python3 tools/cornell_walls.py "$T/r.exr" "$ref" --ref-noise "$noise" --max-rel-rmse 0.06 \
+    --max-wall-rel 0.04 ||
+    { echo "FAIL: the radiosity Cornell box is not within 6% RMSE (4% per wall) of the" \
       "reference"
       fails=$((fails + 1)); }
 fi

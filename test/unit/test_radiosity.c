@@ -668,6 +668,52 @@ static void test_buried(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A light [0.3, 0.7]^2 hung 1e-3 under the ceiling: with patches, the ceiling's grid lines
+ * pass through its outline, so no ceiling element straddles it, and the elements above it
+ * (seeing only the light's back) are buried. */
+static void test_outline(void **state)
+{
+    static const char *const walls[6] = { "material w reflectance 0.6 0.5 0.4",
+                                          "", "", "", "", "" };
+    const double p[3] = { 0.3, 0.999, 0.3 }, a[3] = { 0.4, 0, 0 }, b[3] = { 0, 0, 0.4 };
+    ut_context *ctx = th_ctx();
+    ut_radiosity_opts o = { .form_factors = UT_FF_RAY, .max_edge = 0.25, .samples = 4,
+                            .patch_edge = 0.5 };
+    ut_radiosity *rad;
+    char buf[16384] = "";
+    size_t i, above = 0;
+    int k, m;
+    (void)state;
+    cube(buf, sizeof buf, walls);
+    strcat(buf, "material e reflectance 0.5 0.5 0.5 emit 1 1 1\n");
+    quad(buf, sizeof buf, p, a, b);
+    rad = solve(ctx, buf, &o, NULL);
+    for (i = 0; i < rad->n_el; i++) {
+        const ut__rel *e = &rad->el[i];
+        bool in = true;
+        if (!(e->n.y < -0.5 && e->c.y == 1))
+            continue;                                   /* the ceiling's elements only */
+        for (m = 0; m < 4; m++) {                       /* x = 0.3, x = 0.7, z = 0.3, 0.7 */
+            double lim = m & 1 ? 0.7 : 0.3;
+            int lo = 0, hi = 0;
+            for (k = 0; k < e->nv; k++) {
+                ut_vec3d q = rad->vtx[e->v[k]].p;
+                double x = m < 2 ? q.x : q.z;
+                lo += x < lim - 1e-6;                   /* the scene's floats */
+                hi += x > lim + 1e-6;
+            }
+            assert_false(lo && hi);
+            in = in && (m & 1 ? lo > 0 : hi > 0);
+        }
+        assert_true(e->buried == in);
+        above += in;
+    }
+    print_message("ceiling: %zu elements above the light, none across its outline\n", above);
+    assert_true(above >= 4);
+    ut_radiosity_free(rad);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -681,6 +727,7 @@ int main(void)
         cmocka_unit_test(test_substruct),
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_buried),
+        cmocka_unit_test(test_outline),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
