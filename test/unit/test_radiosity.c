@@ -4,7 +4,9 @@
  * formulas (Howell's catalogue, C-11 and C-14); hemicube and plane converging on them as N
  * grows; ray visibility against a full blocker; solvers against hand-solved systems and the
  * uniform closed box B = E / (1 - rho); energy balance; the hard cases (no emitter, rho 0,
- * rho 1, zero-area and sliver triangles, coplanar patches); the .utah syntax. */
+ * rho 1, zero-area and sliver triangles, coplanar patches); the .utah syntax; substructuring
+ * against the uniform box and the full-matrix solve, the same bytes at any thread count,
+ * buried elements and outline cuts. */
 #include "helpers.h"
 #include "radiosity/radiosity.h"
 #include <math.h>
@@ -502,9 +504,10 @@ static long element_at(const ut_radiosity *rad, ut_vec3d p)
 
 /* Uniform closed box: the element-to-patch rows sum to 1, so the patches and the gathered
  * elements give B = E / (1 - rho).  With patches as fine as the elements the substructured
- * solve is the full-matrix one (F_pq = F_eq, the same rays).  With an occluding block, the
- * elements under patches four times their size against the full-matrix solve at the elements' size (the
- * reference) score better than the full-matrix solve at the patches' size. */
+ * solve is the full-matrix one (F_pq = F_eq, the same rays).  With an occluding block,
+ * elements under patches four times their size, against the full-matrix solve at the
+ * elements' size (the reference), score better than the full-matrix solve at the patches'
+ * size. */
 static void test_substruct(void **state)
 {
     static const char *const all[6] = { "material w reflectance 0.6 0.5 0.4 emit 1 2 3",
