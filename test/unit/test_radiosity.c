@@ -484,6 +484,16 @@ static void block(char *buf, size_t cap)
         quad(buf, cap, P[k], A[k], B[k]);
 }
 
+/* The unit cube lit by its ceiling, with the block on its floor. */
+static void block_box(char *buf, size_t cap)
+{
+    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
+                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
+                                         "use w", "", "", "" };
+    cube(buf, cap, one);
+    block(buf, cap);
+}
+
 /* The element of rad whose polygon holds the point p (none: -1). */
 static long element_at(const ut_radiosity *rad, ut_vec3d p)
 {
@@ -512,9 +522,6 @@ static void test_substruct(void **state)
 {
     static const char *const all[6] = { "material w reflectance 0.6 0.5 0.4 emit 1 2 3",
                                         "", "", "", "", "" };
-    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
-                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
-                                         "use w", "", "", "" };
     ut_context *ctx = th_ctx();
     ut_radiosity_opts o = { .form_factors = UT_FF_ANALYTIC, .max_edge = 0.25,
                             .patch_edge = 0.5, .tolerance = 1e-10 };
@@ -538,8 +545,7 @@ static void test_substruct(void **state)
     assert_true(worst < 1e-8);
     ut_radiosity_free(rad);
     buf[0] = 0;
-    cube(buf, sizeof buf, one);
-    block(buf, sizeof buf);
+    block_box(buf, sizeof buf);
     o.form_factors = UT_FF_RAY;
     o.solver = UT_RAD_SOLVER_DIRECT;
     o.samples = 16;
@@ -591,15 +597,11 @@ static void test_substruct(void **state)
  * included. */
 static void test_threads(void **state)
 {
-    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
-                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
-                                         "use w", "", "", "" };
     ut_context *ctx = th_ctx();
     char buf[16384] = "";
     int m, t;
     (void)state;
-    cube(buf, sizeof buf, one);
-    block(buf, sizeof buf);
+    block_box(buf, sizeof buf);
     for (m = 0; m < 2; m++) {
         ut_radiosity *r1 = NULL;
         for (t = 1; t <= 3; t++) {
@@ -633,9 +635,6 @@ static void test_threads(void **state)
  * under it. */
 static void test_buried(void **state)
 {
-    static const char *const one[6] = { "material w reflectance 0.6 0.5 0.4",
-                                         "material e reflectance 0.6 0.5 0.4 emit 1 1 1",
-                                         "use w", "", "", "" };
     ut_context *ctx = th_ctx();
     ut_radiosity_opts o = { .form_factors = UT_FF_RAY, .max_edge = 0.125, .samples = 4,
                             .patch_edge = 0.5 };
@@ -645,8 +644,7 @@ static void test_buried(void **state)
     size_t i, under = 0;
     int k;
     (void)state;
-    cube(buf, sizeof buf, one);
-    block(buf, sizeof buf);
+    block_box(buf, sizeof buf);
     rad = solve(ctx, buf, &o, NULL);
     for (i = 0; i < rad->n_el; i++) {
         const ut__rel *e = &rad->el[i];
