@@ -260,9 +260,10 @@ static bool cornell_ref(ut_context *ctx, cref *r)
     return r->px && r->light && r->noise > 0;
 }
 
-/* Noise-free relative RMSE of img against the reference (R, G, B; the reference's noise
- * taken out in quadrature): over every pixel, or (no_light) off the emitter mask, relative
- * to the mean there (the noise's absolute size S mean_all rescaled to it). */
+/* Relative RMSE of img against the reference (R, G, B): over every pixel with the
+ * reference's noise taken out in quadrature (noise-free), or (no_light) off the emitter mask,
+ * relative to the mean there, the reference's noise included (an upper bound: the noise
+ * figure is the whole image's, most of it on the light's edges, so it cannot be rescaled). */
 static double cornell_err(const cref *r, ut_image *img, bool no_light)
 {
     const float *a = ut_image_data(img);
@@ -282,14 +283,16 @@ static double cornell_err(const cref *r, ut_image *img, bool no_light)
     if (!n || !(sum > 0))
         return 0;
     e = sqrt(sse / n) / (sum / n);
+    if (no_light)
+        return e;      /* the reference's noise lies mostly on the light's edges: kept in */
     s = r->noise * r->mean_all / (sum / n);
     return sqrt(e * e > s * s ? e * e - s * s : 0);
 }
 
-/* Mitsuba 3's CPU seconds on one thread to a noise-free relative RMSE of target, from
- * bench/cornell_mitsuba.tsv: log-log interpolation between its rows, past the last one
+/* Mitsuba 3's CPU (or wall) seconds on one thread to a noise-free relative RMSE of target,
+ * from bench/cornell_mitsuba.tsv: log-log interpolation between its rows, past the last one
  * the path tracer's t^(-1/2).  0 when the file is missing. */
-static double mitsuba_cpu_s(double target)
+static double mitsuba_s(double target, bool wall_s)
 {
     FILE *f = fopen("bench/cornell_mitsuba.tsv", "r");
     char line[512];
@@ -301,6 +304,8 @@ static double mitsuba_cpu_s(double target)
         if (line[0] == '#' || sscanf(line, "%lf %lf %lf %lf %lf %lf", &spp, &th, &wall, &cpu,
                                      &e, &en) != 6 || th != 1 || !(cpu > 0 && en > 0))
             continue;
+        if (wall_s)
+            cpu = wall;
         if (pt > 0 && pe >= target && en <= target) {
             t = exp(log(pt) + (log(target) - log(pe)) * (log(cpu) - log(pt)) /
                                   (log(en) - log(pe)));
@@ -327,9 +332,10 @@ typedef struct crow {
 
 /* One setting: the solve and the --aa area render at 256 x 256, wall time (median of up to
  * 3 runs) and process CPU seconds; two rows, the whole image's error and the error off the
- * emitter.  Returns the CPU seconds of the last run, *err the whole image's error. */
+ * emitter.  Returns the CPU seconds of the last run, *err the whole image's error, *wall
+ * the median wall seconds. */
 static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const cref *r,
-                          const crow *c, double *err)
+                          const crow *c, double *err, double *wall)
 {
     ut_render_opts o;
     ut_render_stats st;
@@ -372,6 +378,7 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
     snprintf(label, sizeof label, "cornell %s %lu el %lu pat %dt cpu %.2fs", c->name,
              (unsigned long)st.radiosity.elements, (unsigned long)st.radiosity.patches,
              c->threads, cpu);
+    *wall = bench_stats(t, reps).median / 1000;
     bench_row(b, "radiosity", label, bench_stats(t, reps), (double)st.radiosity.elements,
               "el/s", e0, "rel rmse");
     snprintf(label, sizeof label, "cornell %s %dt, no emitter", c->name, c->threads);
@@ -406,12 +413,11 @@ static void cornell(bench_ctx *b, ut_context *ctx)
         { "sub p70 e17.5", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 1, 70, 0, 0 },
         { "sub p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 1, 70, 0.02, 1 },
         { "sub p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 2, 70, 0.02, 1 },
-        { "sub16 p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 16, 1, 70, 0.02,
-          1 },
     };
     ut_scene *sc = NULL;
     cref r;
-    double best_e = INFINITY, best_t = 0, mit = mitsuba_cpu_s(0.02);
+    double best_e = INFINITY, best_t = 0, best_w = 0, mit = mitsuba_s(0.02, false);
+    double mit_w = mitsuba_s(0.02, true);
     char rt[64];
     size_t i;
     if (!cornell_ref(ctx, &r) || ut_scene_load(ctx, "scenes/cornell.utah", &sc) != UT_OK) {
@@ -424,20 +430,21 @@ static void cornell(bench_ctx *b, ut_context *ctx)
     bench_header("radiosity: Cornell box, 256 x 256, --aa area; error = noise-free relative "
                  "RMSE against Mitsuba 3 (3072 spp, its noise taken out); cpu: process CPU s");
     for (i = 0; i < sizeof rows / sizeof rows[0]; i++) {
-        double e, t = cornell_row(b, ctx, sc, &r, &rows[i], &e);
+        double e, w = 0, t = cornell_row(b, ctx, sc, &r, &rows[i], &e, &w);
         if (rows[i].threads == 1 && t > 0 && e <= 0.02 && (best_t == 0 || t < best_t))
-            best_t = t;
+            best_t = t, best_w = w;
         if (rows[i].threads == 1 && t > 0 && e < best_e)
             best_e = e;
     }
     if (best_t > 0)
-        snprintf(rt, sizeof rt, "%.2f", best_t);
+        snprintf(rt, sizeof rt, "%.2f (wall %.2f)", best_t, best_w);
     else
         snprintf(rt, sizeof rt, "no row within 2 %%, the best %.3f", best_e);
     printf("Cornell box within 2 %% RMSE of the path-traced reference in less time than "
            "Mitsuba 3 needs for the same error: %s (compared in CPU s on 1 thread: radiosity "
-           "%s, Mitsuba %.0f from bench/cornell_mitsuba.tsv)\n",
-           best_t > 0 && mit > 0 && best_t < mit ? "MET" : "NOT MET", rt, mit);
+           "%s, Mitsuba %.0f (wall %.0f) from bench/cornell_mitsuba.tsv)\n",
+           best_t > 0 && mit > 0 && best_t < mit && best_w < mit_w ? "MET" : "NOT MET", rt, mit,
+           mit_w);
     ut_scene_free(sc);
     free(r.px);
     free(r.light);
