@@ -260,9 +260,10 @@ static bool cornell_ref(ut_context *ctx, cref *r)
     return r->px && r->light && r->noise > 0;
 }
 
-/* Noise-free relative RMSE of img against the reference (R, G, B; the reference's noise
- * taken out in quadrature): over every pixel, or (no_light) off the emitter mask, relative
- * to the mean there (the noise's absolute size S mean_all rescaled to it). */
+/* Relative RMSE of img against the reference (R, G, B): over every pixel with the
+ * reference's noise taken out in quadrature (noise-free), or (no_light) off the emitter mask,
+ * relative to the mean there, the reference's noise included (an upper bound: the noise
+ * figure is the whole image's, most of it on the light's edges, so it cannot be rescaled). */
 static double cornell_err(const cref *r, ut_image *img, bool no_light)
 {
     const float *a = ut_image_data(img);
@@ -282,14 +283,16 @@ static double cornell_err(const cref *r, ut_image *img, bool no_light)
     if (!n || !(sum > 0))
         return 0;
     e = sqrt(sse / n) / (sum / n);
+    if (no_light)
+        return e;      /* the reference's noise lies mostly on the light's edges: kept in */
     s = r->noise * r->mean_all / (sum / n);
     return sqrt(e * e > s * s ? e * e - s * s : 0);
 }
 
-/* Mitsuba 3's CPU seconds on one thread to a noise-free relative RMSE of target, from
- * bench/cornell_mitsuba.tsv: log-log interpolation between its rows, past the last one
+/* Mitsuba 3's CPU (or wall) seconds on one thread to a noise-free relative RMSE of target,
+ * from bench/cornell_mitsuba.tsv: log-log interpolation between its rows, past the last one
  * the path tracer's t^(-1/2).  0 when the file is missing. */
-static double mitsuba_cpu_s(double target)
+static double mitsuba_s(double target, bool wall_s)
 {
     FILE *f = fopen("bench/cornell_mitsuba.tsv", "r");
     char line[512];
@@ -301,6 +304,8 @@ static double mitsuba_cpu_s(double target)
         if (line[0] == '#' || sscanf(line, "%lf %lf %lf %lf %lf %lf", &spp, &th, &wall, &cpu,
                                      &e, &en) != 6 || th != 1 || !(cpu > 0 && en > 0))
             continue;
+        if (wall_s)
+            cpu = wall;
         if (pt > 0 && pe >= target && en <= target) {
             t = exp(log(pt) + (log(target) - log(pe)) * (log(cpu) - log(pt)) /
                                   (log(en) - log(pe)));
@@ -321,13 +326,16 @@ typedef struct crow {
     ut_rad_solver solver;
     double edge;
     int samples, threads;
+    double patch_edge, adapt;      /* substructuring and adaptive subdivision; 0: off */
+    int adapt_levels;
 } crow;
 
 /* One setting: the solve and the --aa area render at 256 x 256, wall time (median of up to
  * 3 runs) and process CPU seconds; two rows, the whole image's error and the error off the
- * emitter.  Returns the CPU seconds of the last run, *err the whole image's error. */
+ * emitter.  Returns the CPU seconds of the last run, *err the whole image's error, *wall
+ * the median wall seconds. */
 static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const cref *r,
-                          const crow *c, double *err)
+                          const crow *c, double *err, double *wall)
 {
     ut_render_opts o;
     ut_render_stats st;
@@ -347,6 +355,9 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
     o.radiosity.samples = c->samples;
     o.radiosity.resolution = 32;
     o.radiosity.threads = c->threads;
+    o.radiosity.patch_edge = c->patch_edge;
+    o.radiosity.adapt = c->adapt;
+    o.radiosity.adapt_levels = c->adapt_levels;
     memset(&st, 0, sizeof st);
     if (ut_image_create(ctx, r->w, r->h, UT_PIXEL_FORMAT_RGBAF32, &img) != UT_OK)
         return 0;
@@ -364,8 +375,10 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
     e0 = cornell_err(r, img, false);
     e1 = cornell_err(r, img, true);
     ut_image_free(img);
-    snprintf(label, sizeof label, "cornell %s %lu el %dt cpu %.2fs", c->name,
-             (unsigned long)st.radiosity.elements, c->threads, cpu);
+    snprintf(label, sizeof label, "cornell %s %lu el %lu pat %dt cpu %.2fs", c->name,
+             (unsigned long)st.radiosity.elements, (unsigned long)st.radiosity.patches,
+             c->threads, cpu);
+    *wall = bench_stats(t, reps).median / 1000;
     bench_row(b, "radiosity", label, bench_stats(t, reps), (double)st.radiosity.elements,
               "el/s", e0, "rel rmse");
     snprintf(label, sizeof label, "cornell %s %dt, no emitter", c->name, c->threads);
@@ -378,22 +391,33 @@ static double cornell_row(bench_ctx *b, ut_context *ctx, const ut_scene *sc, con
 static void cornell(bench_ctx *b, ut_context *ctx)
 {
     static const crow rows[] = {
-        { "ray4/gs e120", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 120, 4, 1 },
-        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1 },
-        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 2 },
-        { "ray16/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 16, 1 },
-        { "ray4/jacobi e70", UT_FF_RAY, UT_RAD_SOLVER_JACOBI, 70, 4, 1 },
-        { "ray4/prog e70", UT_FF_RAY, UT_RAD_SOLVER_PROGRESSIVE, 70, 4, 1 },
-        { "hemi32/gs e70", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1 },
-        { "analytic/gs e70", UT_FF_ANALYTIC, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1 },
-        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 1 },
-        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 2 },
-        { "hemi32/gs e50", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 0, 1 },
-        { "ray4/gs e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1 },
+        { "ray4/gs e120", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 120, 4, 1, 0, 0, 0 },
+        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1, 0, 0, 0 },
+        { "ray4/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 2, 0, 0, 0 },
+        { "ray16/gs e70", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 16, 1, 0, 0, 0 },
+        { "ray4/jacobi e70", UT_FF_RAY, UT_RAD_SOLVER_JACOBI, 70, 4, 1, 0, 0, 0 },
+        { "ray4/prog e70", UT_FF_RAY, UT_RAD_SOLVER_PROGRESSIVE, 70, 4, 1, 0, 0, 0 },
+        { "hemi32/gs e70", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1, 0, 0, 0 },
+        { "analytic/gs e70", UT_FF_ANALYTIC, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 0, 1, 0, 0, 0 },
+        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 1, 0, 0, 0 },
+        { "ray4/gs e50", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 4, 2, 0, 0, 0 },
+        { "hemi32/gs e50", UT_FF_HEMICUBE, UT_RAD_SOLVER_GAUSS_SEIDEL, 50, 0, 1, 0, 0, 0 },
+        { "ray4/gs e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 0, 0, 0 },
+        /* substructured: patches of edge p over elements of edge e, adaptive passes a */
+        { "sub p140 e70 a.03x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 70, 4, 1, 140, 0.03, 1 },
+        { "sub p140 e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 140, 0, 0 },
+        { "sub p70 e35", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 70, 0, 0 },
+        { "sub p70 e35 a.02x2", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 35, 4, 1, 70, 0.02, 2 },
+        { "sub p100 e25 a.02x2", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 25, 4, 1, 100, 0.02, 2 },
+        { "sub p100 e25 a.02x2", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 25, 4, 2, 100, 0.02, 2 },
+        { "sub p70 e17.5", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 1, 70, 0, 0 },
+        { "sub p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 1, 70, 0.02, 1 },
+        { "sub p70 e17.5 a.02x1", UT_FF_RAY, UT_RAD_SOLVER_GAUSS_SEIDEL, 17.5, 4, 2, 70, 0.02, 1 },
     };
     ut_scene *sc = NULL;
     cref r;
-    double best_e = INFINITY, best_t = 0, mit = mitsuba_cpu_s(0.02);
+    double best_e = INFINITY, best_t = 0, best_w = 0, mit = mitsuba_s(0.02, false);
+    double mit_w = mitsuba_s(0.02, true);
     char rt[64];
     size_t i;
     if (!cornell_ref(ctx, &r) || ut_scene_load(ctx, "scenes/cornell.utah", &sc) != UT_OK) {
@@ -406,20 +430,21 @@ static void cornell(bench_ctx *b, ut_context *ctx)
     bench_header("radiosity: Cornell box, 256 x 256, --aa area; error = noise-free relative "
                  "RMSE against Mitsuba 3 (3072 spp, its noise taken out); cpu: process CPU s");
     for (i = 0; i < sizeof rows / sizeof rows[0]; i++) {
-        double e, t = cornell_row(b, ctx, sc, &r, &rows[i], &e);
+        double e, w = 0, t = cornell_row(b, ctx, sc, &r, &rows[i], &e, &w);
         if (rows[i].threads == 1 && t > 0 && e <= 0.02 && (best_t == 0 || t < best_t))
-            best_t = t;
+            best_t = t, best_w = w;
         if (rows[i].threads == 1 && t > 0 && e < best_e)
             best_e = e;
     }
     if (best_t > 0)
-        snprintf(rt, sizeof rt, "%.2f", best_t);
+        snprintf(rt, sizeof rt, "%.2f (wall %.2f)", best_t, best_w);
     else
         snprintf(rt, sizeof rt, "no row within 2 %%, the best %.3f", best_e);
     printf("Cornell box within 2 %% RMSE of the path-traced reference in less time than "
            "Mitsuba 3 needs for the same error: %s (compared in CPU s on 1 thread: radiosity "
-           "%s, Mitsuba %.0f from bench/cornell_mitsuba.tsv)\n",
-           best_t > 0 && mit > 0 && best_t < mit ? "MET" : "NOT MET", rt, mit);
+           "%s, Mitsuba %.0f (wall %.0f) from bench/cornell_mitsuba.tsv)\n",
+           best_t > 0 && mit > 0 && best_t < mit && best_w < mit_w ? "MET" : "NOT MET", rt, mit,
+           mit_w);
     ut_scene_free(sc);
     free(r.px);
     free(r.light);
