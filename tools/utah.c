@@ -40,7 +40,8 @@ static const char options_text[] =
     "  --subpixel-bits N    fixed path snapping (4..8)\n"
     "  --ss N --filter F    N x N supersampling; box | tent3 | tent5 (weights over a pixel's\n"
     "                       own samples) | blur3 | blur5 (box, then a blur over pixels)\n"
-    "  --aa area            exact visible area per pixel (unlit, flat, gouraud)\n"
+    "  --aa area            exact visible area per pixel (unlit, flat, gouraud, wire,\n"
+    "                       hidden with --lines appel)\n"
     "  --fb F               rgba8 | rgb555 | rgb565\n"
     "  --hw H               none | tms34020 | sgi-gtx | i860\n"
     "  --lighting L         phong | phong-reflect | hw2\n"
@@ -638,6 +639,11 @@ static int run(argvec *av)
     if (c.o.raster.aa == UT_AA_AREA && (c.o.raster.supersample > 1 || c.o.raster.filter))
         return usage_error(c.cmd, "--aa area integrates each pixel exactly: drop --ss and "
                            "--filter (or use them without --aa area)%s", "");
+    if (c.o.raster.aa == UT_AA_AREA && c.o.mode == UT_MODE_HIDDEN &&
+        c.o.lines.method == UT_LINES_ZBUFFER)
+        return usage_error(c.cmd, "--aa area covers exact vector lines: --mode hidden needs "
+                           "--lines appel (the default) with it; --lines zbuffer takes --ss N%s",
+                           "");
     memset(&desc, 0, sizeof desc);
     desc.threads = c.o.threads;
     desc.max_memory = c.max_memory;

@@ -77,6 +77,9 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
                             ut_render_stats *stats, ut__report *rep);
 /* Does o ask for a region of the frame (ut_render_opts.region not all 0)? */
 bool      ut__has_region(const ut_render_opts *o);
+/* area_lines.c: --aa area of the lines of wire and hidden appel */
+ut_status ut__render_area_lines(ut_context *ctx, const ut_scene *sc, ut__frame *f,
+                                ut_image *img, ut_render_stats *stats, ut__report *rep);
 ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f,
                                ut_image *img, ut_render_stats *stats, ut__report *rep);
 ut_status ut__render_ray_cpu(ut_context *ctx, const ut_scene *sc, ut__frame *f, ut_image *img,

@@ -11,6 +11,11 @@ static bool triangle_mode(ut_mode m)
            m == UT_MODE_PHONG;
 }
 
+static bool line_mode(ut_mode m)
+{
+    return m == UT_MODE_WIRE || m == UT_MODE_HIDDEN;
+}
+
 /* the scan-line and Warnock methods (hsr.c) */
 static bool hsr_visibility(ut_visibility v)
 {
@@ -22,7 +27,7 @@ static bool hsr_visibility(ut_visibility v)
 static bool on_reference(const ut_render_opts *o)
 {
     return o->mode != UT_MODE_RAY && (o->raster.path == UT_PATH_REF ||
-                                      o->raster.aa == UT_AA_AREA ||
+                                      (o->raster.aa == UT_AA_AREA && !line_mode(o->mode)) ||
                                       hsr_visibility(o->raster.visibility));
 }
 
@@ -114,6 +119,21 @@ static const char *refuse_area(const ut_render_opts *o)
     return NULL;
 }
 
+/* src/render/area_lines.c: exact area coverage of the lines of wire and hidden appel */
+static const char *refuse_area_lines(const ut_render_opts *o)
+{
+    if (o->mode == UT_MODE_HIDDEN && o->lines.method != UT_LINES_APPEL)
+        return "--aa area covers exact vector lines: --lines zbuffer decides visibility per "
+               "pixel; use --lines appel (the default) or --ss N with --lines zbuffer";
+    if (o->raster.path != UT_PATH_FLOAT)
+        return "--aa area of lines is exact in double: use --path float (the default)";
+    if (o->raster.supersample != 1 || o->raster.filter != UT_FILTER_BOX)
+        return "--aa area integrates each pixel exactly: drop --ss and --filter";
+    if (o->fb.format > UT_FB_FORMAT_RGBA8 || o->fb.hw != UT_HW_NONE)
+        return "--aa area renders plain RGBA: no --fb or --hw";
+    return NULL;
+}
+
 /* src/render/hsr.c: scan-line and Warnock visibility */
 static const char *refuse_hsr(const ut_render_opts *o)
 {
@@ -162,6 +182,7 @@ static const ut__renderer renderers[] = {
     { "raster-fixed", UT_ENGINE_CL, refuse_fixed, ut__render_raster },
     { "reference", UT_ENGINE_CPU, refuse_reference, ut__render_reference },
     { "area", UT_ENGINE_CPU, refuse_area, ut__render_reference },
+    { "area-lines", UT_ENGINE_CPU, refuse_area_lines, ut__render_area_lines },
     { "scanline", UT_ENGINE_CPU, refuse_hsr, ut__render_reference },
     { "warnock", UT_ENGINE_CPU, refuse_hsr, ut__render_reference },
     { "ray", UT_ENGINE_CPU, refuse_nothing, ut__render_ray_cpu },
@@ -174,6 +195,7 @@ static const char *kind_of(const ut_render_opts *o)
 {
     return o->mode == UT_MODE_VOLUME              ? "volume"
            : o->mode == UT_MODE_RAY               ? "ray"
+           : o->raster.aa == UT_AA_AREA && line_mode(o->mode) ? "area-lines"
            : o->raster.aa == UT_AA_AREA           ? "area"
            : o->raster.visibility == UT_VISIBILITY_SCANLINE ? "scanline"
            : o->raster.visibility == UT_VISIBILITY_WARNOCK  ? "warnock"

@@ -215,6 +215,16 @@ ut_status ut__appel_add(prep *pr, const ut_vec3d w[3], ut_vec3f c);
 ut_status ut__appel_add_line(prep *pr, ut_vec3d p, ut_vec3d q, ut_vec3f c);
 ut_status ut__appel_finish(prep *pr, ut_raster_stats *rs);
 void      ut__appel_free(prep *pr);
+/* vector.c: the lines of frame f (wire, or hidden appel's visible pieces) as vectors in
+ * px, in drawing order, into *lines (allocated on ctx, *n of them); rs gets the front end's
+ * and Appel's counts. */
+ut_status ut__lines_collect(ut_context *ctx, const ut_scene *sc, const ut__frame *f,
+                            ut_line2d **lines, size_t *n, ut_raster_stats *rs);
+/* area_lines.c: the exact coverage of lines l[0, n) (each a parallelogram one pixel across
+ * its major axis, the later on top) in colour over bg into the w x h RGBA floats out;
+ * *pixels_shaded counts the pixels some line covers. */
+ut_status ut__area_lines_draw(ut_context *ctx, const ut_line2d *l, size_t n, int w, int h,
+                              const float bg[4], float *out, size_t *pixels_shaded);
 /* vector.c: a line in px of colour rgba into pr->vec when pr->want_vec (else nothing). */
 ut_status ut__vec_add(prep *pr, double x0, double y0, double x1, double y1,
                       const float rgba[4]);

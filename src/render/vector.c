@@ -38,16 +38,49 @@ static const char *why_not_vectors(const ut_render_opts *o)
     return NULL;
 }
 
+ut_status ut__lines_collect(ut_context *ctx, const ut_scene *sc, const ut__frame *f,
+                           ut_line2d **lines, size_t *n, ut_raster_stats *rs)
+{
+    ut__prep_counts pc;
+    prep pr;
+    ut_status st;
+    size_t i;
+    *lines = NULL;
+    *n = 0;
+    memset(&pr, 0, sizeof pr);
+    memset(&pc, 0, sizeof pc);
+    pr.ctx = ctx;
+    pr.sc = sc;
+    pr.f = f;
+    pr.o = f->o;
+    pr.counts = &pc;
+    pr.want_vec = true;
+    if ((st = ut__prep_camera(&pr)) == UT_OK && (st = ut__prep_scene(&pr)) == UT_OK)
+        st = f->appel ? ut__appel_finish(&pr, rs) : UT_OK;
+    for (i = 0; i < pr.n_lines && st == UT_OK && !f->appel; i++) {
+        const ut__rline *l = &pr.lines[i];
+        st = ut__vec_add(&pr, l->x[0], l->y[0], l->x[1], l->y[1], l->rgba);
+    }
+    rs->triangles_in = pc.triangles_in;
+    rs->triangles_clipped_away = pc.clipped_away;
+    rs->lines_drawn = pr.n_vec;
+    if (st == UT_OK) {
+        *lines = pr.vec;
+        *n = pr.n_vec;
+        pr.vec = NULL;
+    }
+    ut__lightenv_free(ctx, &pr.env);
+    ut__prep_free(&pr);
+    return st;
+}
+
 ut_status ut_render_lines(ut_context *ctx, const ut_scene *sc, const ut_render_opts *opts,
                           ut_line_set *out)
 {
     ut__frame f;
     ut_raster_stats rs;
-    ut__prep_counts pc;
-    prep pr;
     ut_status st;
     const char *why;
-    size_t i;
     if (out)
         memset(out, 0, sizeof *out);
     if (!ctx || !sc || !out)
@@ -56,32 +89,13 @@ ut_status ut_render_lines(ut_context *ctx, const ut_scene *sc, const ut_render_o
         return st;
     if ((why = why_not_vectors(&f.o)) != NULL || (why = f.why_unsupported) != NULL)
         return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s", why);
-    memset(&pr, 0, sizeof pr);
-    memset(&pc, 0, sizeof pc);
     memset(&rs, 0, sizeof rs);
-    pr.ctx = ctx;
-    pr.sc = sc;
-    pr.f = &f;
-    pr.o = f.o;
-    pr.counts = &pc;
-    pr.want_vec = true;
-    if ((st = ut__prep_camera(&pr)) == UT_OK && (st = ut__prep_scene(&pr)) == UT_OK)
-        st = f.appel ? ut__appel_finish(&pr, &rs) : UT_OK;
-    for (i = 0; i < pr.n_lines && st == UT_OK && !f.appel; i++) {
-        const ut__rline *l = &pr.lines[i];
-        st = ut__vec_add(&pr, l->x[0], l->y[0], l->x[1], l->y[1], l->rgba);
-    }
-    if (st == UT_OK) {
-        out->lines = pr.vec;
-        out->n = pr.n_vec;
-        out->width = f.o.width;
-        out->height = f.o.height;
-        memcpy(out->background, f.rd.background, sizeof out->background);
-        pr.vec = NULL;
-    }
-    ut__lightenv_free(ctx, &pr.env);
-    ut__prep_free(&pr);
-    return st;
+    if ((st = ut__lines_collect(ctx, sc, &f, &out->lines, &out->n, &rs)) != UT_OK)
+        return st;
+    out->width = f.o.width;
+    out->height = f.o.height;
+    memcpy(out->background, f.rd.background, sizeof out->background);
+    return UT_OK;
 }
 
 void ut_line_set_free(ut_context *ctx, ut_line_set *s)
