@@ -12,6 +12,8 @@
  * triangles), error = % pixels differing between the two images; and Appel's core
  * (ut__hidden_lines) on random scenes of 10 and 40 triangles against a brute-force oracle
  * (every face tested at 2001 samples per line), error = % samples misclassified.
+ * Line anti-aliasing: wire and hidden on the teapot at --tess 4 and 12, --ss 1 .. 8 against
+ * --aa area (the exact coverage), error = RMSE.
  * World-space BSP core (src/geom/wbsp.h) on random soups of 1k, 10k and 100k small
  * triangles in the unit cube: the build and one back-to-front walk (a perspective eye)
  * timed apart; error = % of 256 rays from the eye whose last-drawn hit is not the nearest
@@ -313,6 +315,64 @@ static int bench_world_bsp(bench_ctx *b, ut_context *ctx)
     return 0;
 }
 
+/* Line anti-aliasing: --mode wire and hidden (appel) on the teapot at --tess 4 and 12,
+ * 512 x 384, one thread: --aa area (the exact coverage, the reference) and --ss 1, 2, 4, 8,
+ * error = RMSE of all channels against it. */
+static int bench_line_aa(bench_ctx *b, ut_context *ctx, ut_scene *teapot)
+{
+    enum { W = 512, H = 384 };
+    static const int tess[2] = { 4, 12 }, ss[5] = { 0, 1, 2, 4, 8 };
+    ut_image *img[2] = { NULL, NULL };
+    int ti, mode, si;
+    if (ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img[0]) != UT_OK ||
+        ut_image_create(ctx, W, H, UT_PIXEL_FORMAT_RGBA8, &img[1]) != UT_OK)
+        return 1;
+    bench_header("line AA: teapot 512x384, 1 thread; error = rmse against --aa area");
+    for (ti = 0; ti < 2; ti++)
+        for (mode = 0; mode < 2; mode++)
+            for (si = 0; si < 5; si++) {     /* --aa area first: the reference */
+                ut_render_opts o;
+                ut_render_stats rs;
+                double t[64], err = -1;
+                char label[80];
+                int r;
+                memset(&o, 0, sizeof o);
+                o.width = W;
+                o.height = H;
+                o.mode = mode ? UT_MODE_HIDDEN : UT_MODE_WIRE;
+                o.tess.n = tess[ti];
+                o.threads = 1;
+                o.raster.aa = si ? UT_AA_SAMPLES : UT_AA_AREA;
+                o.raster.supersample = si ? ss[si] : 0;
+                for (r = 0; r < b->reps && r < 64; r++) {
+                    double t0 = bench_now_ms();
+                    if (ut_render(ctx, teapot, &o, img[si > 0], &rs) != UT_OK) {
+                        printf("visibility: FAILED: %s\n", ut_last_error(ctx));
+                        return 1;
+                    }
+                    t[r] = bench_now_ms() - t0;
+                }
+                if (si) {
+                    ut_diff d;
+                    if (ut_image_diff(img[1], img[0], &d) != UT_OK)
+                        return 1;
+                    err = d.rmse_all;
+                }
+                snprintf(label, sizeof label, "%s %lu tri ", mode ? "hidden" : "wire",
+                         (unsigned long)rs.raster.triangles_in);
+                if (si)
+                    snprintf(label + strlen(label), sizeof label - strlen(label), "--ss %d",
+                             ss[si]);
+                else
+                    snprintf(label + strlen(label), sizeof label - strlen(label), "--aa area");
+                bench_row(b, "visibility", label, bench_stats(t, r),
+                          (double)rs.raster.triangles_in / 1e6, "Mtri/s", err, "rmse");
+            }
+    ut_image_free(img[0]);
+    ut_image_free(img[1]);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     enum { W = 512, H = 384 };
@@ -402,7 +462,8 @@ int main(int argc, char **argv)
         if (ut_scene_load(ctx, "scenes/cube.utah", &cube) != UT_OK)
             printf("hidden lines: skipped: %s\n", ut_last_error(ctx));
         else
-            rc = bench_hidden(&b, ctx, cube, sc) || bench_hidden_oracle(&b, ctx) ||
+            rc = bench_hidden(&b, ctx, cube, sc) || bench_line_aa(&b, ctx, sc) ||
+                 bench_hidden_oracle(&b, ctx) ||
                  bench_world_bsp(&b, ctx);
         ut_scene_free(cube);
         ut_scene_free(sc);

@@ -104,7 +104,8 @@ static const char *refuse_area(const ut_render_opts *o)
 {
     if (o->mode != UT_MODE_UNLIT && o->mode != UT_MODE_FLAT && o->mode != UT_MODE_GOURAUD)
         return "--aa area integrates colours that are constant or screen-linear over a "
-               "triangle: use --mode unlit, flat or gouraud, or --ss N for the others";
+               "triangle: use --mode unlit, flat or gouraud (or the lines of wire and hidden), "
+               "or --ss N for the others";
     if (o->raster.perspective_color)
         return "--aa area integrates screen-linear gouraud colours: drop perspective colours "
                "or use --ss N";

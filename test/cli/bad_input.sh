@@ -25,6 +25,7 @@ expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --range 32; expect_err "--
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --filter tent7; expect_err "blur3"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --aa area --ss 3; expect_err "drop --ss"
 expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --aa area --mode phong; expect_err "unlit, flat or gouraud"
+expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --aa area --mode hidden --lines zbuffer; expect_err "lines appel"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --aa exact; expect_err "samples area"
 expect_exit 3 "$UTAH" render scenes/cube.utah -o "$o" --visibility scanline --mode wire; expect_err "--visibility zbuffer"
 expect_exit 2 "$UTAH" render scenes/cube.utah -o "$o" --visibility zigzag; expect_err "scanline warnock"
