@@ -4,27 +4,10 @@
  * changed where it passes behind a contour edge or pierces a face; intersection lines of
  * faces are added as edges.  Numeric contract and limits: docs/rendering.md, "Hidden
  * lines"; the oracle is test/unit/test_hidden_lines.c's dense sampling. */
-#include "geom.h"
+#include "hidden_impl.h"
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define HL_EPS_Z 1e-12       /* depth: a face is in front when nearer by more than this */
-#define HL_TIE   1e-9        /* relative: a crossing at equal depths, or a piercing on a
-                                face's outline, within this is a tie (counted directly) */
-#define HL_NONE  UINT32_MAX
-
-typedef struct hl_face {
-    uint32_t v[3];
-    double   area2;          /* orient(v0, v1, v2) in screen space; 0: no occluder */
-    int      box[4];         /* grid cells x0, y0, x1, y1 */
-    double   lo[3], hi[3];   /* its box in x, y, z: the quick rejections */
-} hl_face;
-
-typedef struct hl_edge {     /* an edge of the faces, ends in index order (a < b) */
-    uint32_t a, b;
-    int      weight;         /* faces on its left (a -> b) less faces on its right */
-} hl_edge;
 
 static void span3(const double *const *p, int np, double lo[3], double hi[3])
 {
@@ -38,57 +21,9 @@ static void span3(const double *const *p, int np, double lo[3], double hi[3])
         }
 }
 
-/* Do boxes a and b overlap in x and y, and does a reach nearer than b's farthest? */
-static bool boxes_meet(const double alo[3], const double ahi[3], const double blo[3],
-                       const double bhi[3])
-{
-    return alo[0] <= bhi[0] && blo[0] <= ahi[0] && alo[1] <= bhi[1] && blo[1] <= ahi[1] &&
-           alo[2] <= bhi[2];
-}
-
-typedef struct hl_grid {
-    int       n, cells;      /* n x n cells over the image */
-    double    cw, ch;        /* cell size, px */
-    uint32_t *start, *ids;   /* cell c holds ids[start[c] .. start[c + 1]) */
-} hl_grid;
-
-typedef struct hl_brk { double t; int d; } hl_brk;
-
-typedef struct hl {
-    ut_context       *ctx;
-    const ut__hl_in  *in;
-    hl_face          *f;
-    hl_edge          *e;             /* every face edge once */
-    size_t            n_e, cap_e;
-    uint32_t         *contour;       /* edges of nonzero weight */
-    size_t            n_contour;
-    hl_grid           gf, gc;        /* faces, contour edges */
-    uint32_t         *stamp_f, *stamp_c;
-    uint32_t          tick;
-    hl_brk           *brk;
-    size_t            n_brk, cap_brk;
-    bool              tie;           /* the line's breakpoints hold a tie */
-    int              *qi;            /* QI of each piece of the line */
-    size_t            cap_qi;
-    ut__hl_out       *out;
-} hl;
-
-/* One drawn segment: ends p, q (x, y, z) and the faces it lies on (never its occluders). */
-typedef struct hl_line {
-    const double *p, *q;
-    uint32_t      va, vb;            /* its vertices (HL_NONE for an intersection line) */
-    uint32_t      own[2];            /* intersection line: its two faces */
-    double        lo[3], hi[3];      /* its box */
-} hl_line;
-
 static double orient(const double *a, const double *b, const double *c)
 {
     return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
-
-static const double *vtx(const hl *h, uint32_t i)
-{
-    return h->in->v[i];
 }
 
 /* ---- the grid over the image ---- */
@@ -186,6 +121,8 @@ static ut_status edge_find(hl *h, uint32_t *tab, size_t cap, uint32_t a, uint32_
     h->e[h->n_e].a = a;
     h->e[h->n_e].b = b;
     h->e[h->n_e].weight = 0;
+    h->e[h->n_e].face[0] = h->e[h->n_e].face[1] = HL_NONE;
+    h->e[h->n_e].n_faces = 0;
     *out = tab[i] = (uint32_t)h->n_e++;
     return UT_OK;
 }
@@ -230,8 +167,13 @@ static ut_status build_faces(hl *h)
             bool fwd = a < b;
             if (a == b)
                 continue;
-            if ((st = edge_find(h, tab, cap, fwd ? a : b, fwd ? b : a, &id)) == UT_OK)
-                h->e[id].weight += fwd == (f->area2 > 0) ? 1 : -1;
+            if ((st = edge_find(h, tab, cap, fwd ? a : b, fwd ? b : a, &id)) == UT_OK) {
+                hl_edge *e = &h->e[id];
+                e->weight += fwd == (f->area2 > 0) ? 1 : -1;
+                if (e->n_faces < 2)
+                    e->face[e->n_faces] = (uint32_t)i;
+                e->n_faces++;
+            }
         }
     }
     ut__free(h->ctx, tab);
@@ -331,7 +273,7 @@ static int qi_direct(hl *h, const hl_line *l, double t)
         if (f->lo[0] > p[0] || f->hi[0] < p[0] || f->lo[1] > p[1] || f->hi[1] < p[1] ||
             f->lo[2] >= p[2])
             continue;
-        if (!own_face(l, f, id) && face_holds(h, f, p, &z) && z < p[2] - HL_EPS_Z)
+        if (!own_face(l, f, id) && face_holds(h, f, p, &z) && z < p[2] - h->eps_z)
             n++;
     }
     h->out->direct_counts++;
@@ -345,6 +287,29 @@ static ut_status add_brk(hl *h, double t, int d)
     h->brk[h->n_brk].t = t;
     h->brk[h->n_brk++].d = d;
     return UT_OK;
+}
+
+/* l's depth less face f's plane at x (l's end), as pierce measures it */
+static double off_plane(const hl *h, const hl_face *f, const double *x)
+{
+    const double *a = vtx(h, f->v[0]), *b = vtx(h, f->v[1]), *c = vtx(h, f->v[2]);
+    double za = orient(b, c, x) * a[2] + orient(c, a, x) * b[2] + orient(a, b, x) * c[2];
+    return x[2] - za / f->area2;
+}
+
+/* Does l lie in the plane of every face of edge c (within eps_z at both ends)?  Those
+ * faces are never in front of l, so l passing c at their depth changes nothing. */
+static bool coplanar_with(const hl *h, const hl_line *l, const hl_edge *c)
+{
+    uint32_t k;
+    if (c->n_faces == 0 || c->n_faces > 2)
+        return false;
+    for (k = 0; k < c->n_faces; k++) {
+        const hl_face *f = &h->f[c->face[k]];
+        if (!(fabs(off_plane(h, f, l->p)) <= h->eps_z && fabs(off_plane(h, f, l->q)) <= h->eps_z))
+            return false;
+    }
+    return true;
 }
 
 /* Where l passes behind contour edge c: its own ends on l's line count as on the left of
@@ -376,9 +341,9 @@ static ut_status cross_contour(hl *h, const hl_line *l, const hl_edge *c)
     zl = l->p[2] + t * (l->q[2] - l->p[2]);
     if (!(t > 0 && t < 1))
         return UT_OK;
-    if (fabs(zc - zl) <= HL_TIE * fmax(fabs(zc), fabs(zl)) + HL_EPS_Z) {
-        if (t <= HL_TIE || t >= 1 - HL_TIE)
-            return UT_OK;                /* where l ends: no piece to decide */
+    if (fabs(zc - zl) <= HL_TIE * fmax(fabs(zc), fabs(zl)) + h->eps_z) {
+        if (t <= HL_TIE || t >= 1 - HL_TIE || coplanar_with(h, l, c))
+            return UT_OK;                /* where l ends, or c's faces hold l's plane */
         h->tie = true;                   /* l meets c in space: which side is a guess */
         return add_brk(h, t, 0);
     }
@@ -388,17 +353,14 @@ static ut_status cross_contour(hl *h, const hl_line *l, const hl_edge *c)
 }
 
 /* Where l pierces face f (not its own, no common vertex): QI rises by one where l passes
- * to behind f inside f's outline, and falls where it comes out in front. */
+ * to behind f by more than eps_z inside f's outline (the rule of qi_direct), and falls
+ * where it comes back; a line within eps_z of f's plane all along (coplanar) never. */
 static ut_status pierce(hl *h, const hl_line *l, const hl_face *f)
 {
-    const double *a = vtx(h, f->v[0]), *b = vtx(h, f->v[1]), *c = vtx(h, f->v[2]);
     double d[2], p[3], t, z;
     int k, e;
-    for (e = 0; e < 2; e++) {
-        const double *x = e ? l->q : l->p;
-        double za = orient(b, c, x) * a[2] + orient(c, a, x) * b[2] + orient(a, b, x) * c[2];
-        d[e] = x[2] - za / f->area2;
-    }
+    for (e = 0; e < 2; e++)
+        d[e] = off_plane(h, f, e ? l->q : l->p) - h->eps_z;
     if (!((d[0] < 0 && d[1] > 0) || (d[0] > 0 && d[1] < 0)))
         return UT_OK;
     t = d[0] / (d[0] - d[1]);
@@ -461,8 +423,21 @@ static ut_status breakpoints(hl *h, const hl_line *l)
                 }
             }
         }
-    if (st == UT_OK && h->n_brk > 1)
+    if (st == UT_OK && h->n_brk > 1) {
+        /* coincident breakpoints (contour edges that lie on each other, as coplanar faces
+         * meeting along a collinear piece of edge give) are one, their changes summed: no
+         * piece between them */
+        double len = hypot(l->q[0] - l->p[0], l->q[1] - l->p[1]);
+        double tol = HL_MERGE * fmax(h->in->width, h->in->height) / (len > 0 ? len : 1);
+        size_t i, j = 0;
         qsort(h->brk, h->n_brk, sizeof *h->brk, brk_cmp);
+        for (i = 1; i < h->n_brk; i++)
+            if (h->brk[i].t - h->brk[j].t <= tol)
+                h->brk[j].d += h->brk[i].d;
+            else
+                h->brk[++j] = h->brk[i];
+        h->n_brk = j + 1;
+    }
     return st;
 }
 
@@ -543,126 +518,6 @@ static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
     return st;
 }
 
-/* ---- intersection lines ---- */
-
-static void cross3(const double *a, const double *b, const double *c, double n[3])
-{
-    double u[3], v[3];
-    int k;
-    for (k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        v[k] = c[k] - a[k];
-    }
-    n[0] = u[1] * v[2] - u[2] * v[1];
-    n[1] = u[2] * v[0] - u[0] * v[2];
-    n[2] = u[0] * v[1] - u[1] * v[0];
-}
-
-static double dot3(const double *a, const double *b)
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-/* The piece of triangle p on the plane where d (signed distances of its corners) is 0;
- * false unless it is a segment. */
-static bool plane_cut(const double *const p[3], const double d[3], double out[2][3])
-{
-    int k, i, n = 0;
-    for (k = 0; k < 3 && n < 3; k++) {
-        int j = (k + 1) % 3;
-        if (d[k] == 0) {
-            memcpy(out[n < 2 ? n : 1], p[k], 3 * sizeof(double));
-            n++;
-        }
-        if (n < 3 && ((d[k] < 0 && d[j] > 0) || (d[k] > 0 && d[j] < 0))) {
-            double t = d[k] / (d[k] - d[j]);
-            for (i = 0; i < 3; i++)
-                out[n < 2 ? n : 1][i] = p[k][i] + t * (p[j][i] - p[k][i]);
-            n++;
-        }
-    }
-    return n == 2;
-}
-
-/* The segment where faces f and g cross (none when they only touch, are coplanar or share
- * a corner): the overlap, along the line of the two planes, of each face's cut by the
- * other's plane (Moller's interval test). */
-static bool face_cross(const hl *h, const hl_face *f, const hl_face *g, double seg[2][3])
-{
-    const double *pf[3], *pg[3];
-    double nf[3], ng[3], dir[3], df[3], dg[3], cf[2][3], cg[2][3], sf[2], sg[2];
-    int k, j;
-    for (k = 0; k < 3; k++)
-        for (j = 0; j < 3; j++)
-            if (f->v[k] == g->v[j])
-                return false;
-    for (k = 0; k < 3; k++) {
-        pf[k] = vtx(h, f->v[k]);
-        pg[k] = vtx(h, g->v[k]);
-    }
-    cross3(pf[0], pf[1], pf[2], nf);
-    cross3(pg[0], pg[1], pg[2], ng);
-    for (k = 0; k < 3; k++) {
-        double t0[3], t1[3];
-        for (j = 0; j < 3; j++) {
-            t0[j] = pg[k][j] - pf[0][j];
-            t1[j] = pf[k][j] - pg[0][j];
-        }
-        dg[k] = dot3(nf, t0);
-        df[k] = dot3(ng, t1);
-    }
-    if (!plane_cut(pg, dg, cg) || !plane_cut(pf, df, cf))
-        return false;
-    dir[0] = nf[1] * ng[2] - nf[2] * ng[1];
-    dir[1] = nf[2] * ng[0] - nf[0] * ng[2];
-    dir[2] = nf[0] * ng[1] - nf[1] * ng[0];
-    for (k = 0; k < 2; k++) {
-        sf[k] = dot3(dir, cf[k]);
-        sg[k] = dot3(dir, cg[k]);
-    }
-    {
-        int fl = sf[0] > sf[1], gl = sg[0] > sg[1];
-        const double *lo = sf[fl] > sg[gl] ? cf[fl] : cg[gl];
-        const double *hi = sf[!fl] < sg[!gl] ? cf[!fl] : cg[!gl];
-        double slo = fmax(sf[fl], sg[gl]), shi = fmin(sf[!fl], sg[!gl]);
-        if (!(shi > slo))
-            return false;
-        memcpy(seg[0], lo, sizeof seg[0]);
-        memcpy(seg[1], hi, sizeof seg[1]);
-    }
-    return true;
-}
-
-/* Every crossing of two faces as an extra line, each pair once: in the first grid cell
- * both faces' boxes share. */
-static ut_status intersections(hl *h)
-{
-    ut__hl_out *o = h->out;
-    int x, y;
-    for (y = 0; y < h->gf.n; y++)
-        for (x = 0; x < h->gf.n; x++) {
-            uint32_t c = (uint32_t)(y * h->gf.n + x), i, j;
-            for (i = h->gf.start[c]; i < h->gf.start[c + 1]; i++)
-                for (j = i + 1; j < h->gf.start[c + 1]; j++) {
-                    uint32_t a = h->gf.ids[i], b = h->gf.ids[j];
-                    const hl_face *f = &h->f[a], *g = &h->f[b];
-                    double seg[2][3];
-                    if (x != (f->box[0] > g->box[0] ? f->box[0] : g->box[0]) ||
-                        y != (f->box[1] > g->box[1] ? f->box[1] : g->box[1]) ||
-                        !boxes_meet(f->lo, f->hi, g->lo, g->hi) || g->lo[2] > f->hi[2] ||
-                        !face_cross(h, f, g, seg))
-                        continue;
-                    if (ut__grow(h->ctx, (void **)&o->isect, &o->cap_isect, o->n_isect + 1,
-                                 sizeof *o->isect) != UT_OK)
-                        return ut__nomem(h->ctx, "the intersection lines");
-                    memcpy(o->isect[o->n_isect].p, seg, sizeof seg);
-                    o->isect[o->n_isect].face[0] = a;
-                    o->isect[o->n_isect++].face[1] = b;
-                }
-        }
-    return UT_OK;
-}
-
 /* ---- the whole ---- */
 
 static ut_status hl_setup(hl *h)
@@ -678,6 +533,16 @@ static ut_status hl_setup(hl *h)
     h->gf.ch = in->height / h->gf.n;
     h->gc = h->gf;
     h->gc.start = h->gc.ids = NULL;
+    {   /* the coplanar tolerance: of the depth span (the largest |z| when it is 0, else 1) */
+        double lo = INFINITY, hi = -INFINITY, m = 0;
+        for (i = 0; i < in->n_v; i++)
+            if (isfinite(in->v[i][2])) {
+                lo = fmin(lo, in->v[i][2]);
+                hi = fmax(hi, in->v[i][2]);
+                m = fmax(m, fabs(in->v[i][2]));
+            }
+        h->eps_z = HL_COPLANAR * (hi > lo ? hi - lo : m > 0 ? m : 1);
+    }
     if ((st = build_faces(h)) != UT_OK)
         return st;
     if (!(boxes = ut__calloc(h->ctx, in->n_tri ? in->n_tri : 1, 4 * sizeof *boxes)))
@@ -710,7 +575,7 @@ ut_status ut__hidden_lines(ut_context *ctx, const ut__hl_in *in, ut__hl_out *out
                         in->width, in->height);
     st = hl_setup(&h);
     if (st == UT_OK && !in->no_intersections)
-        st = intersections(&h);
+        st = ut__hl_intersections(&h);
     for (i = 0; i < in->n_edge && st == UT_OK; i++) {
         hl_line l;
         l.va = in->edge[i][0];

@@ -1,11 +1,13 @@
 /* test/unit/test_hidden_lines.c: Appel's hidden lines (src/geom/hidden.c) against a brute
  * force oracle: each line sampled densely, each sample visible when no face (other than
- * the line's own) holds it strictly inside and lies in front by more than 1e-12; every
+ * the line's own) holds it strictly inside and lies in front by more than 1e-9 of the
+ * scene's depth span (the coplanar rule of hidden.c: coplanar faces never hide); every
  * visible piece found, nothing hidden drawn, and each end of a piece within 1e-9 of the
  * image size of a change of the oracle.  Scenes: random triangles (interpenetrating), a
  * random height field (folds and silhouettes), exact integer grids viewed square on
- * (collinear overlaps, vertices on edges), a cube (9 visible edges) and two crossing
- * triangles (their intersection line, analytically). */
+ * (collinear overlaps, vertices on edges), a cube (9 visible edges), two crossing
+ * triangles (their intersection line, analytically), coplanar overlapping triangles with
+ * T-junctions, and a cube with a quad in the plane of each face. */
 #include "helpers.h"
 #include "geom/geom.h"
 #include <math.h>
@@ -24,7 +26,22 @@ typedef struct scene2 {
     uint32_t e[MAXE][2];
     size_t   nv, nt, ne;
     int      samples;         /* oracle samples per line; 0 -> 401 */
+    double   eps;             /* in front: nearer by more than this (run_scene sets it) */
 } scene2;
+
+/* The rule's tolerance: 1e-9 of the depth span of the vertices (of their largest |z| when
+ * the span is 0, else 1). */
+static double depth_eps(const scene2 *s)
+{
+    double lo = INFINITY, hi = -INFINITY, m = 0;
+    size_t i;
+    for (i = 0; i < s->nv; i++) {
+        lo = fmin(lo, s->v[i][2]);
+        hi = fmax(hi, s->v[i][2]);
+        m = fmax(m, fabs(s->v[i][2]));
+    }
+    return 1e-9 * (hi > lo ? hi - lo : m > 0 ? m : 1);
+}
 
 static uint64_t rng_state;
 static double rnd(void)
@@ -78,9 +95,9 @@ static bool oracle_hidden(const scene2 *s, const double p[3], uint32_t va, uint3
                 continue;
         }
         z = l0 * a[2] + l1 * b[2] + l2 * c[2];
-        if (fabs(z - p[2]) < 1e-12)
+        if (fabs(p[2] - z - s->eps) < 0.5 * s->eps)   /* at the tolerance: a tie */
             *near_edge = true;
-        if (z < p[2] - 1e-12)
+        if (z < p[2] - s->eps)
             return true;
     }
     return false;
@@ -160,13 +177,14 @@ static ut__hl_in input_of(const scene2 *s, bool isect)
     return in;
 }
 
-static check run_scene(const scene2 *s, bool isect, ut__hl_out *o)
+static check run_scene(scene2 *s, bool isect, ut__hl_out *o)
 {
     ut_context *ctx = th_ctx();
     ut__hl_in in;
     check ck = { 0, 0, 0, 0, 0 };
     size_t i;
     in = input_of(s, isect);
+    s->eps = depth_eps(s);
     assert_int_equal(ut__hidden_lines(ctx, &in, o), UT_OK);
     for (i = 0; i < s->ne; i++)
         check_line(s, o, (uint32_t)i, s->v[s->e[i][0]], s->v[s->e[i][1]], s->e[i][0],
@@ -340,6 +358,143 @@ static void test_cube_nine(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A point of the plane through o spanned by a and b, projected. */
+static void plane_point(scene2 *s, const double o[3], const double a[3], const double b[3],
+                        double u, double v)
+{
+    project(o[0] + u * a[0] + v * b[0], o[1] + u * a[1] + v * b[1],
+            o[2] + u * a[2] + v * b[2], s->v[s->nv++]);
+}
+
+static void plane_tri(scene2 *s, const double o[3], const double a[3], const double b[3],
+                      const double uv[6])
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        plane_point(s, o, a, b, uv[2 * k], uv[2 * k + 1]);
+    add_tri_edges(s, (uint32_t)s->nv - 3, (uint32_t)s->nv - 2, (uint32_t)s->nv - 1);
+}
+
+/* Coplanar faces that overlap: three tilted planes, each with random triangles in it (no
+ * shared vertices), one pair of them meeting along a collinear piece of an edge (a
+ * T-junction, not a mesh edge), and free triangles crossing them.  An edge lying in a
+ * coplanar face is not hidden by it; one behind several coplanar faces is hidden once. */
+static void test_coplanar_overlaps(void **state)
+{
+    static const double tj[2][6] = { { -0.8, -0.4, 0.8, -0.4, -0.8, 0.9 },
+                                     { -0.3, -0.4, 0.5, -0.4, 0.1, -0.9 } };
+    int round;
+    size_t recounts = 0;
+    (void)state;
+    rng_state = 4242;
+    for (round = 0; round < 6; round++) {
+        static scene2 s;
+        ut__hl_out o;
+        check ck;
+        int p, i, k;
+        memset(&s, 0, sizeof s);
+        for (p = 0; p < 3; p++) {
+            double o3[3] = { rnd() * 1.2 - 0.6, rnd() * 1.2 - 0.6, 4.2 + p * 0.7 };
+            double a[3] = { 1, 0, rnd() - 0.5 }, b[3] = { 0, 1, rnd() - 0.5 };
+            for (i = 0; i < 3; i++) {
+                double uv[6];
+                for (k = 0; k < 6; k++)
+                    uv[k] = rnd() * 2 - 1;
+                plane_tri(&s, o3, a, b, uv);
+            }
+            if (p == round % 3) {
+                plane_tri(&s, o3, a, b, tj[0]);
+                plane_tri(&s, o3, a, b, tj[1]);
+            }
+        }
+        for (i = 0; i < 3; i++) {
+            double c[3] = { rnd() * 2 - 1, rnd() * 2 - 1, 4 + rnd() * 2 };
+            for (k = 0; k < 3; k++)
+                project(c[0] + rnd() - 0.5, c[1] + rnd() - 0.5, c[2] + rnd() * 2 - 1,
+                        s.v[s.nv++]);
+            add_tri_edges(&s, (uint32_t)s.nv - 3, (uint32_t)s.nv - 2, (uint32_t)s.nv - 1);
+        }
+        ck = run_scene(&s, true, &o);
+        assert_true(ck.visible > 0);
+        assert_true(ck.visible < ck.samples - ck.skipped);
+        assert_true(ck.skipped * 20 < ck.samples);   /* coplanar points are decided */
+        recounts += ck.recounts;
+    }
+    print_message("coplanar overlaps: %zu recounts in 6 scenes\n", recounts);
+    assert_true(recounts <= 3);       /* coplanar crossings are decided, not ties */
+}
+
+/* The cube of test_cube_nine with a quad (two triangles, five edges) in the plane of each
+ * face, inside it: the front faces' quads are wholly visible (15 more whole pieces), the
+ * back faces' hidden; then one more on a front face along its border (a T-junction with
+ * the cube's edge), decided by the oracle. */
+static void test_cube_decals(void **state)
+{
+    ut_context *ctx = th_ctx();
+    static scene2 s;
+    ut__hl_in in;
+    ut__hl_out o;
+    check ck;
+    int i, f, full = 0;
+    double ca = cos(0.5), sa = sin(0.5), cb = cos(0.4), sb = sin(0.4), w[8][3];
+    (void)state;
+    memset(&s, 0, sizeof s);
+    for (i = 0; i < 8; i++) {
+        double x = (i & 1) - 0.5, y = (i >> 1 & 1) - 0.5, z = (i >> 2 & 1) - 0.5;
+        double x1 = ca * x + sa * z, z1 = -sa * x + ca * z;
+        w[i][0] = x1;
+        w[i][1] = cb * y - sb * z1;
+        w[i][2] = sb * y + cb * z1 + 3;
+        project(w[i][0], w[i][1], w[i][2], s.v[s.nv++]);
+    }
+    for (f = 0; f < 6; f++) {
+        const int *q = cube_faces[f];
+        s.t[s.nt][0] = (uint32_t)q[0]; s.t[s.nt][1] = (uint32_t)q[1];
+        s.t[s.nt++][2] = (uint32_t)q[2];
+        s.t[s.nt][0] = (uint32_t)q[0]; s.t[s.nt][1] = (uint32_t)q[2];
+        s.t[s.nt++][2] = (uint32_t)q[3];
+    }
+    for (i = 0; i < 12; i++) {
+        s.e[i][0] = (uint32_t)cube_edges[i][0];
+        s.e[i][1] = (uint32_t)cube_edges[i][1];
+    }
+    s.ne = 12;
+    for (f = 0; f < 7; f++) {            /* u in [0.2, 0.7], v in [0.3, 0.8] of face f */
+        const int *q = cube_faces[f < 6 ? f : 0];
+        double o3[3], a[3], b[3], u0 = f < 6 ? 0.2 : 0, u1 = f < 6 ? 0.7 : 0.4;
+        int k;
+        uint32_t base = (uint32_t)s.nv;
+        for (k = 0; k < 3; k++) {
+            o3[k] = w[q[0]][k];
+            a[k] = w[q[1]][k] - w[q[0]][k];
+            b[k] = w[q[3]][k] - w[q[0]][k];
+        }
+        for (k = 0; k < 4; k++)
+            plane_point(&s, o3, a, b, k == 1 || k == 2 ? u1 : u0, k >= 2 ? 0.8 : 0.3);
+        add_tri_edges(&s, base, base + 1, base + 2);
+        add_tri_edges(&s, base, base + 2, base + 3);
+        if (f == 5) {
+            in = input_of(&s, true);
+            assert_int_equal(ut__hidden_lines(ctx, &in, &o), UT_OK);
+            for (i = 0; i < (int)o.n; i++)
+                full += o.seg[i].t[0] == 0 && o.seg[i].t[1] == 1;
+            print_message("cube with 6 quads: %zu pieces, %d whole, %zu contour, %zu "
+                          "recounts\n", o.n, full, o.contour_edges, o.recounts);
+            assert_int_equal(o.n, 9 + 15);
+            assert_int_equal(full, 9 + 15);
+            assert_int_equal(o.n_isect, 0);           /* coplanar faces do not cross */
+            assert_int_equal(o.contour_edges, 6 + 6 * 4);
+            assert_int_equal(o.recounts, 0);
+            ut__hl_out_free(ctx, &o);
+            ck = run_scene(&s, true, &o);
+            assert_true(ck.skipped * 100 < ck.samples);
+        }
+    }
+    ut_context_destroy(ctx);
+    ck = run_scene(&s, true, &o);              /* ties: the samples on coincident edges */
+    assert_true(ck.skipped * 10 < ck.samples);
+}
+
 /* Two triangles crossing: a horizontal one at depth -1/4 and a vertical one through it,
  * square on: their intersection line is y = 128, x from 100 to 156 (analytic). */
 static void test_crossing_pair(void **state)
@@ -430,6 +585,8 @@ int main(void)
         cmocka_unit_test(test_cube_nine),
         cmocka_unit_test(test_crossing_pair),
         cmocka_unit_test(test_teapot),
+        cmocka_unit_test(test_coplanar_overlaps),
+        cmocka_unit_test(test_cube_decals),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
