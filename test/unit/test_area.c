@@ -277,7 +277,7 @@ static void test_refused(void **state)
 {
     static const ut_render_opts bad[] = {
         { .mode = UT_MODE_PHONG, .raster.aa = UT_AA_AREA },
-        { .mode = UT_MODE_WIRE, .raster.aa = UT_AA_AREA },
+        { .mode = UT_MODE_HIDDEN, .raster.aa = UT_AA_AREA, .lines.method = UT_LINES_ZBUFFER },
         { .mode = UT_MODE_RAY, .raster.aa = UT_AA_AREA },
         { .mode = UT_MODE_FLAT, .raster.aa = UT_AA_AREA, .raster.supersample = 2 },
         { .mode = UT_MODE_FLAT, .raster.aa = UT_AA_AREA, .raster.path = UT_PATH_FIXED },
