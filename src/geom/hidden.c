@@ -423,20 +423,22 @@ static ut_status breakpoints(hl *h, const hl_line *l)
                 }
             }
         }
-    if (st == UT_OK && h->n_brk > 1) {
+    if (st == UT_OK && h->n_brk > 0) {
         /* coincident breakpoints (contour edges that lie on each other, as coplanar faces
-         * meeting along a collinear piece of edge give) are one, their changes summed: no
-         * piece between them */
+         * meeting along a collinear piece of edge give) are one, their changes summed, and
+         * those at an end of l are dropped: no piece between them */
         double len = hypot(l->q[0] - l->p[0], l->q[1] - l->p[1]);
-        double tol = HL_MERGE * fmax(h->in->width, h->in->height) / (len > 0 ? len : 1);
+        double tol = HL_MERGE * fmax(h->in->width, h->in->height) / len;
         size_t i, j = 0;
         qsort(h->brk, h->n_brk, sizeof *h->brk, brk_cmp);
-        for (i = 1; i < h->n_brk; i++)
-            if (h->brk[i].t - h->brk[j].t <= tol)
-                h->brk[j].d += h->brk[i].d;
+        for (i = 0; i < h->n_brk; i++)
+            if (h->brk[i].t <= tol || h->brk[i].t >= 1 - tol)
+                continue;
+            else if (j && h->brk[i].t - h->brk[j - 1].t <= tol)
+                h->brk[j - 1].d += h->brk[i].d;
             else
-                h->brk[++j] = h->brk[i];
-        h->n_brk = j + 1;
+                h->brk[j++] = h->brk[i];
+        h->n_brk = j;
     }
     return st;
 }
@@ -471,6 +473,9 @@ static ut_status hl_line_run(hl *h, const hl_line *l, uint32_t src)
     int *qi, base, bad;
     ut_status st;
     double run0 = -1;
+    if (!(hypot(l->q[0] - l->p[0], l->q[1] - l->p[1]) >
+          2 * HL_MERGE * fmax(h->in->width, h->in->height)))
+        return UT_OK;                            /* a point: no piece to draw */
     if ((st = breakpoints(h, l)) != UT_OK)
         return st;
     n = h->n_brk + 1;                            /* pieces */

@@ -7,7 +7,8 @@
 
 #define HL_COPLANAR 1e-9     /* depth: a face is in front when nearer by more than this
                                 times the depth span of the vertices (hl.eps_z) */
-#define HL_MERGE 1e-10       /* breakpoints closer than this times the image size are one */
+#define HL_MERGE 1e-10       /* breakpoints closer than this times the image size are one
+                                (and at a line's end none; a line that short draws nothing) */
 #define HL_TIE   1e-9        /* relative: a crossing at equal depths, or a piercing on a
                                 face's outline, within this is a tie (counted directly) */
 #define HL_NONE  UINT32_MAX
