@@ -495,6 +495,52 @@ static void test_cube_decals(void **state)
     assert_true(ck.skipped * 10 < ck.samples);
 }
 
+/* The same through the renderer: a cube (faces wound outward) with a quad on a front face,
+ * one on the back face and one along the border of a front face (its side on the cube's
+ * edge): --stats counts 22 visible lines (9 edges and 3 diagonals of the cube, 5 sides and
+ * diagonal of each front quad), no intersection lines and no recounts. */
+static void test_cube_decals_render(void **state)
+{
+    static const char text[] =
+            "size 96 96\n"
+            "background 0 0 0\n"
+            "camera from 2.3 1.7 3.1 at 0 0 0 up 0 1 0 angle 40 hither 0.1 yon 100\n"
+            "material m color 1 1 1\n"
+            "triangle -1 -1 1 1 -1 1 1 1 1\n"
+            "triangle -1 -1 1 1 1 1 -1 1 1\n"
+            "triangle -1 -1 -1 -1 1 -1 1 1 -1\n"
+            "triangle -1 -1 -1 1 1 -1 1 -1 -1\n"
+            "triangle 1 -1 -1 1 1 -1 1 1 1\n"
+            "triangle 1 -1 -1 1 1 1 1 -1 1\n"
+            "triangle -1 -1 -1 -1 -1 1 -1 1 1\n"
+            "triangle -1 -1 -1 -1 1 1 -1 1 -1\n"
+            "triangle -1 1 -1 -1 1 1 1 1 1\n"
+            "triangle -1 1 -1 1 1 1 1 1 -1\n"
+            "triangle -1 -1 -1 1 -1 -1 1 -1 1\n"
+            "triangle -1 -1 -1 1 -1 1 -1 -1 1\n"
+            "material d color 1 0 0\n"
+            "triangle -0.5 -0.4 1 0.5 -0.4 1 0.5 0.6 1\n"
+            "triangle -0.5 -0.4 1 0.5 0.6 1 -0.5 0.6 1\n"
+            "triangle -0.5 -0.4 -1 -0.5 0.6 -1 0.5 0.6 -1\n"
+            "triangle -0.5 -0.4 -1 0.5 0.6 -1 0.5 -0.4 -1\n"
+            "triangle 1 0.2 -0.5 1 1 -0.5 1 1 0.5\n"
+            "triangle 1 0.2 -0.5 1 1 0.5 1 0.2 0.5\n";
+    ut_context *ctx = th_ctx();
+    ut_render_opts o = { .mode = UT_MODE_HIDDEN };
+    ut_render_stats rs;
+    ut_image *img;
+    (void)state;
+    img = th_render(ctx, text, &o, &rs);
+    print_message("cube with quads, rendered: %zu lines, %zu contour, %zu intersections, %zu "
+                  "recounts\n", rs.raster.lines_drawn, rs.raster.hidden_contour_edges,
+                  rs.raster.hidden_intersections, rs.raster.hidden_recounts);
+    assert_int_equal(rs.raster.lines_drawn, 22);
+    assert_int_equal(rs.raster.hidden_intersections, 0);
+    assert_int_equal(rs.raster.hidden_recounts, 0);
+    ut_image_free(img);
+    ut_context_destroy(ctx);
+}
+
 /* Two triangles crossing: a horizontal one at depth -1/4 and a vertical one through it,
  * square on: their intersection line is y = 128, x from 100 to 156 (analytic). */
 static void test_crossing_pair(void **state)
@@ -587,6 +633,7 @@ int main(void)
         cmocka_unit_test(test_teapot),
         cmocka_unit_test(test_coplanar_overlaps),
         cmocka_unit_test(test_cube_decals),
+        cmocka_unit_test(test_cube_decals_render),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
