@@ -7,7 +7,6 @@
  * uncovered rest is background.  Error: rounding only (about 1e-15 of a pixel per piece). */
 #include "render_impl.h"
 #include "../core/image_impl.h"
-#include <stdlib.h>
 
 #define LP 12                        /* a parallelogram clipped to a square: at most 8 corners */
 
@@ -124,15 +123,32 @@ static bool seg_cross_x(double ax0, double ay0, double ax1, double ay1, double b
     return true;
 }
 
-static int cmp_double(const void *a, const void *b)
+/* Ascending, in place: Shell's sort with Ciura's gaps (a pixel holds tens of values). */
+static void sort_doubles(double *a, size_t n)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
+    static const size_t gaps[8] = { 701, 301, 132, 57, 23, 10, 4, 1 };
+    size_t g, i, j;
+    for (g = 0; g < 8; g++)
+        for (i = gaps[g]; i < n; i++) {
+            double v = a[i];
+            for (j = i; j >= gaps[g] && a[j - gaps[g]] > v; j -= gaps[g])
+                a[j] = a[j - gaps[g]];
+            a[j] = v;
+        }
 }
 
-/* The slab breaks of the k pieces inside [px, px + 1]: its sides, every corner and every
- * crossing of two pieces' sides, sorted, into s->xs; their number in *n. */
-static ut_status slab_breaks(lscratch *s, size_t k, double px, size_t *n)
+/* Does side i of p lie on the square's outline (both ends on one of its sides)?  Such a side
+ * meets another piece's side only at a corner of that piece, already a break. */
+static bool on_outline(const lpoly *p, int i, double px, double py)
+{
+    int j = (i + 1) % p->n;
+    return (p->x[i] == p->x[j] && (p->x[i] == px || p->x[i] == px + 1)) ||
+           (p->y[i] == p->y[j] && (p->y[i] == py || p->y[i] == py + 1));
+}
+
+/* The slab breaks of the k pieces inside [px, px + 1] x [py, py + 1]: its sides, every
+ * corner and every crossing of two pieces' sides, sorted, into s->xs; their number in *n. */
+static ut_status slab_breaks(lscratch *s, size_t k, double px, double py, size_t *n)
 {
     size_t a, b, m = 0, need = 2;
     int i, j;
@@ -149,16 +165,17 @@ static ut_status slab_breaks(lscratch *s, size_t k, double px, size_t *n)
         for (b = a + 1; b < k; b++) {
             const lpoly *q = &s->p[b];
             for (i = 0; i < p->n; i++)
-                for (j = 0; j < q->n; j++) {
+                for (j = 0; j < q->n && !on_outline(p, i, px, py); j++) {
                     int i1 = (i + 1) % p->n, j1 = (j + 1) % q->n;
                     double x;
-                    if (seg_cross_x(p->x[i], p->y[i], p->x[i1], p->y[i1], q->x[j], q->y[j],
+                    if (!on_outline(q, j, px, py) &&
+                        seg_cross_x(p->x[i], p->y[i], p->x[i1], p->y[i1], q->x[j], q->y[j],
                                     q->x[j1], q->y[j1], &x) && x > px && x < px + 1)
                         s->xs[m++] = x;
                 }
         }
     }
-    qsort(s->xs, m, sizeof *s->xs, cmp_double);
+    sort_doubles(s->xs, m);
     *n = m;
     return UT_OK;
 }
@@ -187,11 +204,11 @@ static void cross_section(lpoly *p, double x)
  * fixed: each run between neighbouring ends is a trapezoid, of area width x its height at
  * the slab's middle.  Work: O(c) slabs for c corners and crossings (c <= 8k + 64k^2 / 2),
  * each O(k^2). */
-static ut_status pixel_union(lscratch *s, size_t k, double px)
+static ut_status pixel_union(lscratch *s, size_t k, double px, double py)
 {
     size_t nb, b, i, j, m;
     ut_status st;
-    if ((st = slab_breaks(s, k, px, &nb)) != UT_OK)
+    if ((st = slab_breaks(s, k, px, py, &nb)) != UT_OK)
         return st;
     if (ut__grow(s->ctx, (void **)&s->ev, &s->cap_ev, 2 * k, sizeof *s->ev) != UT_OK)
         return UT_ERR_NOMEM;
@@ -206,7 +223,7 @@ static ut_status pixel_union(lscratch *s, size_t k, double px)
                 s->ev[m++] = s->p[i].hi;
             }
         }
-        qsort(s->ev, m, sizeof *s->ev, cmp_double);
+        sort_doubles(s->ev, m);
         for (j = 0; j + 1 < m; j++) {
             double g = s->ev[j + 1] - s->ev[j], y = 0.5 * (s->ev[j] + s->ev[j + 1]);
             if (!(g > 0))
@@ -238,7 +255,7 @@ static ut_status shade_pixel(lscratch *s, const ut_line2d *l, const size_t *idx,
         }
     if (m == 1)
         s->acc[0] = poly_area(&s->p[0]);
-    else if (m > 1 && (st = pixel_union(s, m, px)) != UT_OK)
+    else if (m > 1 && (st = pixel_union(s, m, px, py)) != UT_OK)
         return st;
     for (i = 0; i < m; i++) {
         const float *rgb = l[s->p[i].line].rgb;
