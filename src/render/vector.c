@@ -1,7 +1,7 @@
 /* src/render/vector.c: ut_render_lines, the lines of --mode wire and of --mode hidden
  * --lines appel as vectors: the raster frame's front end (prepare.c) without the
- * rasterizer.  Wire's ends are the float clipper's (as the rasterizer gets them), Appel's
- * pieces are in double. */
+ * rasterizer (ut__lines_collect, which --aa area of lines draws from too).  Wire's ends are
+ * the float clipper's (as the rasterizer gets them), Appel's pieces are in double. */
 #include "render_impl.h"
 
 ut_status ut__vec_add(prep *pr, double x0, double y0, double x1, double y1,
@@ -39,7 +39,7 @@ static const char *why_not_vectors(const ut_render_opts *o)
 }
 
 ut_status ut__lines_collect(ut_context *ctx, const ut_scene *sc, const ut__frame *f,
-                           ut_line2d **lines, size_t *n, ut_raster_stats *rs)
+                            ut_line2d **lines, size_t *n, ut_raster_stats *rs)
 {
     ut__prep_counts pc;
     prep pr;

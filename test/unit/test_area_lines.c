@@ -4,7 +4,8 @@
  * of the band's height (piecewise linear, integrated between its kinks), the 45-degree
  * line's 3/4 and 1/8 corners, two crossing bands' union by inclusion-exclusion in exact
  * dyadic numbers, and a 64 x 64-sample brute force (exact point-in-parallelogram, the last
- * line on top) on random lines; the sampled lines (--ss N) of a render converge to it. */
+ * line on top) on random lines; alpha over a clear background is the union's area; the
+ * sampled lines (--ss N) of a render converge to it. */
 #include "helpers.h"
 #include "render/render_impl.h"
 #include <math.h>
@@ -13,7 +14,7 @@
 
 #define N 24
 
-static const float black[4] = { 0, 0, 0, 1 };
+static const float black[4] = { 0, 0, 0, 1 }, clear[4] = { 0, 0, 0, 0 };
 
 /* The area of {u in [u0, u1] x [v0, v0 + 1] : |v - (m0 + s (u - ua))| <= 1/2, u in [ua, ub]}
  * for the band of an x-major line (u its major, v its minor coordinate): the height of the
@@ -52,14 +53,19 @@ static double band_area(double ua, double ub, double m0, double s, double u0, do
     return sum;
 }
 
-static float *draw(const ut_line2d *l, size_t n)
+static float *draw_over(const ut_line2d *l, size_t n, const float bg[4])
 {
     ut_context *ctx = th_ctx();
     float *out = test_malloc(N * N * 4 * sizeof *out);
     size_t shaded;
-    assert_int_equal(ut__area_lines_draw(ctx, l, n, N, N, black, out, &shaded), UT_OK);
+    assert_int_equal(ut__area_lines_draw(ctx, l, n, N, N, bg, out, &shaded), UT_OK);
     ut_context_destroy(ctx);
     return out;
+}
+
+static float *draw(const ut_line2d *l, size_t n)
+{
+    return draw_over(l, n, black);
 }
 
 static ut_line2d line(double x0, double y0, double x1, double y1, float r, float g, float b)
@@ -126,6 +132,11 @@ static void test_crossings(void **state)
     assert_true(fabs(img[4 * (7 * N + 8) + 1] - 0.75) < 1e-7);
     assert_true(fabs(img[4 * (8 * N + 7) + 0] - (0.5 - 0.125)) < 1e-7);  /* (7, 8) */
     assert_true(fabs(img[4 * (8 * N + 7) + 1] - 0.25) < 1e-7);
+    test_free(img);
+    img = draw_over(l, 2, clear);                /* alpha: the union's area */
+    assert_true(fabs(img[4 * (7 * N + 8) + 3] - 0.875) < 1e-7);
+    assert_true(fabs(img[4 * (8 * N + 7) + 3] - 0.625) < 1e-7);
+    assert_true(img[4 * (3 * N + 3) + 3] == 0);
     test_free(img);
     l[0] = line(2, 12.3, 22, 12.3, 1, 1, 1);     /* 20 long */
     l[1] = line(3, 2.5, 19, 18.5, 1, 1, 1);      /* 16 long (x-major band, height 1) */
