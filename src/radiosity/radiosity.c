@@ -34,11 +34,13 @@ static ut_status resolve(ut_context *ctx, const ut_scene *sc, const ut_radiosity
         o->samples > 4096 || o->adapt_levels < 0 || o->adapt_levels > 8)
         return ut__fail(ctx, UT_ERR_RANGE, "radiosity: expected max_iterations >= 0, "
                         "resolution even in 2..4096, samples in 1..4096, adapt_levels in 1..8");
-    if (!(o->patch_edge >= 0) || (o->patch_edge > 0 && ((o->form_factors != UT_FF_DEFAULT &&
+    if (!(o->patch_edge >= 0))
+        return ut__fail(ctx, UT_ERR_RANGE, "radiosity: expected patch_edge >= 0");
+    if (o->patch_edge > 0 && ((o->form_factors != UT_FF_DEFAULT &&
         o->form_factors != UT_FF_RAY && o->form_factors != UT_FF_ANALYTIC) ||
-        o->solver == UT_RAD_SOLVER_PROGRESSIVE)))
-        return ut__fail(ctx, UT_ERR_RANGE, "radiosity: expected patch_edge >= 0, and with "
-                        "patches the ray or analytic form factors and a matrix solver");
+        o->solver == UT_RAD_SOLVER_PROGRESSIVE))
+        return ut__fail(ctx, UT_ERR_ARG, "radiosity: patches (patch_edge > 0) take the ray or "
+                        "analytic form factors and a matrix solver (jacobi, gauss-seidel, direct)");
     if (!o->form_factors) o->form_factors = UT_FF_RAY;
     if (!o->solver) o->solver = UT_RAD_SOLVER_GAUSS_SEIDEL;
     if (!o->max_edge) o->max_edge = *diag / 8;

@@ -41,7 +41,7 @@ expect_exit 2 "$UTAH" solve "$box" -o "$T/x.png"
 expect_exit 2 "$UTAH" render "$box" --mode radiosity --form-factors fast -o "$T/x.ppm"
 expect_exit 2 "$UTAH" render "$box" --mode radiosity --ff-res 33 -o "$T/x.ppm"
 expect_exit 2 "$UTAH" render "$box" --mode radiosity --patch-edge 0 -o "$T/x.ppm"
-expect_exit 1 "$UTAH" render "$box" --mode radiosity --patch-edge 0.5 --form-factors hemicube \
+expect_exit 2 "$UTAH" render "$box" --mode radiosity --patch-edge 0.5 --form-factors hemicube \
   -o "$T/x.ppm"
 expect_err "patch_edge"
 expect_no_file "$T/x.ppm"
