@@ -1,6 +1,7 @@
 /* tools/cli_batch.c: the batch side of utah render (docs/batch.md): --frames A-B[/STEP] and
  * --frame N[-M] (one process renders a sequence or a block of it; the same bits either way),
- * --region X0,Y0,X1,Y1 (a part of the full frame, its place in a sidecar OUT.region),
+ * --region X0,Y0,X1,Y1 (a part of the full frame, its place in the file's metadata and a
+ * sidecar OUT.region),
  * --deps FILE.d and -MD (a make rule naming every file the render read), and utah stitch
  * (regions back into the full image, refusing missing, overlapping or mismatched parts). */
 #include "cli.h"
@@ -343,18 +344,15 @@ typedef struct part {
     ut_image *img;
 } part;
 
-/* PART.region into p; 0 or an exit code. */
+/* PART.region into p: 0, -1 when there is none, or an exit code. */
 static int read_sidecar(part *p)
 {
     char path[PATH_MAX], word[32];
     FILE *fp;
     int ver = 0, got;
     if (snprintf(path, sizeof path, "%s.region", p->path) >= (int)sizeof path ||
-        !(fp = fopen(path, "r"))) {
-        fprintf(stderr, "utah stitch: %s: no region: %s.region cannot be read (%s); a part "
-                "is made by utah render --region\n", p->path, p->path, strerror(errno));
-        return EXIT_BAD_INPUT;
-    }
+        !(fp = fopen(path, "r")))
+        return -1;
     got = fscanf(fp, "%31s %d", word, &ver) == 2 && !strcmp(word, "utah-region") && ver == 1 &&
           fscanf(fp, " full %d %d", &p->full[0], &p->full[1]) == 2 &&
           fscanf(fp, " region %d %d %d %d", &p->r[0], &p->r[1], &p->r[2], &p->r[3]) == 4;
@@ -369,33 +367,90 @@ static int read_sidecar(part *p)
     return 0;
 }
 
+/* The part read (p->img) and its place: the file's own metadata where it has some (EXR data
+ * window, PNG oFFs + utah-region text, PPM comment), PART.region otherwise; where both
+ * exist they must agree.  0 or an exit code. */
+static int read_part(ut_context *ctx, part *p)
+{
+    ut_image_origin g;
+    ut_status st;
+    int rc, w, h;
+    if ((st = ut_image_read_origin(ctx, p->path, &p->img, &g)) != UT_OK)
+        return fail(ctx, st);
+    w = ut_image_width(p->img);
+    h = ut_image_height(p->img);
+    if ((rc = read_sidecar(p)) > 0)
+        return rc;
+    if (rc < 0 && (!g.placed || !g.full_width)) {
+        fprintf(stderr, "utah stitch: %s: no region: the file names no place in a frame%s and "
+                "%s.region cannot be read (%s); a part is made by utah render --region\n",
+                p->path, g.placed ? " (only an offset)" : "", p->path, strerror(errno));
+        return EXIT_BAD_INPUT;
+    }
+    if (rc == 0 && g.placed &&
+        (g.x != p->r[0] || g.y != p->r[1] ||
+         (g.full_width && (g.full_width != p->full[0] || g.full_height != p->full[1])))) {
+        fprintf(stderr, "utah stitch: %s: its metadata puts it at (%d, %d) of a %d x %d frame, "
+                "but %s.region at (%d, %d) of a %d x %d one\n", p->path, g.x, g.y,
+                g.full_width, g.full_height, p->path, p->r[0], p->r[1], p->full[0], p->full[1]);
+        return EXIT_BAD_INPUT;
+    }
+    if (rc < 0) {
+        p->full[0] = g.full_width;
+        p->full[1] = g.full_height;
+        p->r[0] = g.x;
+        p->r[1] = g.y;
+        p->r[2] = g.x + w;
+        p->r[3] = g.y + h;
+        if (g.x < 0 || g.y < 0 || p->r[2] > g.full_width || p->r[3] > g.full_height) {
+            fprintf(stderr, "utah stitch: %s: its metadata puts its %d x %d pixels at (%d, %d), "
+                    "outside the %d x %d frame\n", p->path, w, h, g.x, g.y, g.full_width,
+                    g.full_height);
+            return EXIT_BAD_INPUT;
+        }
+    }
+    if (w != p->r[2] - p->r[0] || h != p->r[3] - p->r[1]) {
+        fprintf(stderr, "utah stitch: %s is %d x %d, but its region %d,%d,%d,%d is %d x %d\n",
+                p->path, w, h, p->r[0], p->r[1], p->r[2], p->r[3], p->r[2] - p->r[0],
+                p->r[3] - p->r[1]);
+        return EXIT_BAD_INPUT;
+    }
+    return 0;
+}
+
 static bool covers(const part *p, long x, long y)
 {
     return x >= p->r[0] && x < p->r[2] && y >= p->r[1] && y < p->r[3];
 }
 
-/* Same frame, no two parts overlapping, every pixel in one: 0 or exit 1 naming them. */
-static int check_parts(const part *ps, int n)
+/* Part i against the ones before it: the same frame, no overlap.  0 or exit 1 naming them. */
+static int check_part(const part *ps, int i)
 {
-    double area = 0;
-    int i, j;
-    for (i = 0; i < n; i++) {
-        if (ps[i].full[0] != ps[0].full[0] || ps[i].full[1] != ps[0].full[1]) {
-            fprintf(stderr, "utah stitch: %s is a part of a %d x %d frame, but %s of a %d x %d "
-                    "one\n", ps[i].path, ps[i].full[0], ps[i].full[1], ps[0].path,
-                    ps[0].full[0], ps[0].full[1]);
+    int j;
+    if (ps[i].full[0] != ps[0].full[0] || ps[i].full[1] != ps[0].full[1]) {
+        fprintf(stderr, "utah stitch: %s is a part of a %d x %d frame, but %s of a %d x %d "
+                "one\n", ps[i].path, ps[i].full[0], ps[i].full[1], ps[0].path,
+                ps[0].full[0], ps[0].full[1]);
+        return EXIT_BAD_INPUT;
+    }
+    for (j = 0; j < i; j++)
+        if (ps[i].r[0] < ps[j].r[2] && ps[j].r[0] < ps[i].r[2] && ps[i].r[1] < ps[j].r[3] &&
+            ps[j].r[1] < ps[i].r[3]) {
+            fprintf(stderr, "utah stitch: %s (%d,%d,%d,%d) and %s (%d,%d,%d,%d) overlap\n",
+                    ps[j].path, ps[j].r[0], ps[j].r[1], ps[j].r[2], ps[j].r[3], ps[i].path,
+                    ps[i].r[0], ps[i].r[1], ps[i].r[2], ps[i].r[3]);
             return EXIT_BAD_INPUT;
         }
-        for (j = 0; j < i; j++)
-            if (ps[i].r[0] < ps[j].r[2] && ps[j].r[0] < ps[i].r[2] && ps[i].r[1] < ps[j].r[3] &&
-                ps[j].r[1] < ps[i].r[3]) {
-                fprintf(stderr, "utah stitch: %s (%d,%d,%d,%d) and %s (%d,%d,%d,%d) overlap\n",
-                        ps[j].path, ps[j].r[0], ps[j].r[1], ps[j].r[2], ps[j].r[3], ps[i].path,
-                        ps[i].r[0], ps[i].r[1], ps[i].r[2], ps[i].r[3]);
-                return EXIT_BAD_INPUT;
-            }
+    return 0;
+}
+
+/* Every pixel in a part (they do not overlap, so their areas add): 0 or exit 1. */
+static int check_cover(const part *ps, int n)
+{
+    double area = 0;
+    int i;
+    for (i = 0; i < n; i++)
         area += (double)(ps[i].r[2] - ps[i].r[0]) * (ps[i].r[3] - ps[i].r[1]);
-    }
     if (area < (double)ps[0].full[0] * ps[0].full[1]) {
         /* the first uncovered pixel lies at x in {0, every x1}, y in {0, every y1} */
         long x = 0, y = 0, cx, cy;
@@ -418,28 +473,19 @@ static int check_parts(const part *ps, int n)
     return 0;
 }
 
-/* Check the parts' regions, then read each part in turn, check it and copy it into *out
- * (the first part's pixel format): the full image and one part in memory at a time. */
+/* Read each part in turn, check it against the ones before and copy it into *out (the first
+ * part's pixel format), then check that they cover the frame: the full image and one part
+ * in memory at a time. */
 static int assemble(ut_context *ctx, part *ps, int n, ut_image **out)
 {
     ut_status st;
     int i, y, rc;
-    for (i = 0; i < n; i++)
-        if ((rc = read_sidecar(&ps[i])) != 0)
-            return rc;
-    if ((rc = check_parts(ps, n)) != 0)
-        return rc;
     for (i = 0; i < n; i++) {
-        int w = ps[i].r[2] - ps[i].r[0], h = ps[i].r[3] - ps[i].r[1];
+        int w;
         size_t px;
-        if ((st = ut_image_read(ctx, ps[i].path, &ps[i].img)) != UT_OK)
-            return fail(ctx, st);
-        if (ut_image_width(ps[i].img) != w || ut_image_height(ps[i].img) != h) {
-            fprintf(stderr, "utah stitch: %s is %d x %d, but its region %d,%d,%d,%d is %d x %d\n",
-                    ps[i].path, ut_image_width(ps[i].img), ut_image_height(ps[i].img),
-                    ps[i].r[0], ps[i].r[1], ps[i].r[2], ps[i].r[3], w, h);
-            return EXIT_BAD_INPUT;
-        }
+        if ((rc = read_part(ctx, &ps[i])) != 0 || (rc = check_part(ps, i)) != 0)
+            return rc;
+        w = ps[i].r[2] - ps[i].r[0];
         if (!*out && (st = ut_image_create(ctx, ps[0].full[0], ps[0].full[1],
                                            ut_image_format(ps[i].img), out)) != UT_OK)
             return fail(ctx, st);
@@ -458,7 +504,7 @@ static int assemble(ut_context *ctx, part *ps, int n, ut_image **out)
         ut_image_free(ps[i].img);
         ps[i].img = NULL;
     }
-    return 0;
+    return check_cover(ps, n);
 }
 
 int cmd_stitch(ut_context *ctx, int argc, char **argv)

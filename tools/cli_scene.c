@@ -316,6 +316,11 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
         k->o.region.y0 = c->region[1];
         k->o.region.x1 = c->region[2];
         k->o.region.y1 = c->region[3];
+        c->w.origin.placed = true;       /* the place in the file's metadata too */
+        c->w.origin.x = c->region[0];
+        c->w.origin.y = c->region[1];
+        c->w.origin.full_width = k->o.width;
+        c->w.origin.full_height = k->o.height;
     }
     if (verbose)
         fprintf(stderr, "utah: %s: loaded in %.1f ms; rendering %dx%d %s ...\n", c->scene,

@@ -72,6 +72,16 @@ ut_file_format ut_file_format_from_path(const char *path);
                                       about 30 times (docs/formats.md, "PNG") */
 #define UT_PNG_LEVEL_STORE   (-1)  /* png_level for zlib level 0 */
 
+/* Where an image lies in a larger frame (a part made by ut_render_opts.region): its pixel
+ * (0, 0) is pixel (x, y) of a full_width x full_height frame.  placed false: the file says
+ * nothing of a frame (the image is a whole one).  full_width and full_height are 0 where the
+ * file gives only the offset (a PNG oFFs chunk without utah's text; docs/formats.md). */
+typedef struct ut_image_origin {
+    bool placed;
+    int  x, y;                     /* px, the frame's top-left pixel is (0, 0) */
+    int  full_width, full_height;  /* px */
+} ut_image_origin;
+
 typedef struct ut_write_opts {
     ut_file_format format;  /* 0 -> from the extension; unknown extension -> UT_ERR_ARG */
     int  png_bits;          /* 0 -> 8; or 16 */
@@ -86,6 +96,12 @@ typedef struct ut_write_opts {
                                option): PNG, whose alpha is straight, divides them by it
                                (alpha 0: black); EXR, premultiplied by convention, and the
                                raw formats store them as they are */
+    /* A part of a frame (origin.placed): EXR writes it as the data window inside the
+     * frame's display window, PNG as an oFFs chunk and a "utah-region" text chunk, PPM as a
+     * "# utah-region" comment (docs/formats.md, "Partial images"); raw RGBx holds no
+     * metadata.  The image must lie inside the frame (1..65536 each way), else
+     * UT_ERR_RANGE naming "origin". */
+    ut_image_origin origin;
     bool force;             /* replace an existing file at path that is not writable (this
                                user may not write it, or no one has its write bit); without
                                it such a file is left alone and the write is UT_ERR_IO */
@@ -120,6 +136,13 @@ void      ut_buffer_free(ut_context *ctx, void *data);
  * and PPM with maxval 255, else RGBAF32.  Raw .rgbx has no header: read it with
  * ut_image_read_rgbx and the size. */
 ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out);
+/* ut_image_read, and where the file places the image in a frame: an EXR's data window within
+ * its display window (always placed: the image is its data window), a PNG's "utah-region"
+ * text and oFFs chunks (which must agree), a PPM's "# utah-region" comment; origin->placed
+ * is false where the file says nothing.  Malformed utah-region metadata is UT_ERR_PARSE
+ * naming it.  origin is zeroed first (and left so on failure). */
+ut_status ut_image_read_origin(ut_context *ctx, const char *path, ut_image **out,
+                               ut_image_origin *origin);
 ut_status ut_image_read_rgbx(ut_context *ctx, const char *path, int width, int height,
                              ut_image **out);
 

@@ -94,7 +94,9 @@ ut_status ut_image_encode(const ut_image *img, const ut_write_opts *opts, void *
     o = *opts;
     if (o.format == UT_FILE_FORMAT_DEFAULT)
         return ut__fail(ctx, UT_ERR_ARG, "ut_image_encode: opts.format must name the format");
-    if ((st = check_opts(ctx, "ut_image_encode", &o)) != UT_OK)
+    if ((st = check_opts(ctx, "ut_image_encode", &o)) != UT_OK ||
+        (o.origin.placed && (st = ut__origin_check(ctx, &o.origin, img->width,
+                                                   img->height)) != UT_OK))
         return st;
     if (o.format == UT_FILE_FORMAT_EXR)
         return ut__encode_exr(img, &o, (unsigned char **)data, size);
@@ -141,7 +143,11 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
         o = *opts;
     if ((st = check_opts(ctx, path, &o)) != UT_OK)
         return st;
-
+    if (o.origin.placed && ut__origin_check(ctx, &o.origin, img->width, img->height) != UT_OK) {
+        char msg[UT__ERR_CAP];
+        ut__error_take(ctx, msg, sizeof msg);
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: %s", path, msg);
+    }
     if ((st = ut__out_open(ctx, path, &o, &of)) != UT_OK)
         return st;
     /* The codecs record messages without the path; the log hook should see only the final
@@ -164,7 +170,8 @@ ut_status ut_image_write(const ut_image *img, const char *path, const ut_write_o
     return ut__out_commit(&of);
 }
 
-ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
+static ut_status read_image(ut_context *ctx, const char *path, ut_image **out,
+                            ut_image_origin *origin)
 {
     char *data = NULL;
     size_t n = 0;
@@ -186,7 +193,7 @@ ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
     case UT_FILE_FORMAT_EXR:
         if (!ut_feature_available(UT_FEATURE_EXR))
             return missing_feature(ctx, path, UT_FEATURE_EXR, "EXR input");
-        return ut__read_exr(ctx, path, out);
+        return ut__read_exr(ctx, path, out, origin);
     case UT_FILE_FORMAT_PPM:
         break;
     case UT_FILE_FORMAT_RGBX:
@@ -199,10 +206,31 @@ ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
     if ((st = ut__read_file(ctx, path, &data, &n)) != UT_OK)
         return st;
     if (f == UT_FILE_FORMAT_PNG)
-        st = ut__read_png(ctx, path, (const unsigned char *)data, n, out);
+        st = ut__read_png(ctx, path, (const unsigned char *)data, n, out, origin);
     else
-        st = ut__read_ppm(ctx, path, (const unsigned char *)data, n, out);
+        st = ut__read_ppm(ctx, path, (const unsigned char *)data, n, out, origin);
     ut__free(ctx, data);
+    return st;
+}
+
+ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out)
+{
+    return read_image(ctx, path, out, NULL);
+}
+
+ut_status ut_image_read_origin(ut_context *ctx, const char *path, ut_image **out,
+                               ut_image_origin *origin)
+{
+    ut_status st;
+    if (!origin) {
+        if (out)
+            *out = NULL;
+        return ctx ? ut__fail(ctx, UT_ERR_ARG, "ut_image_read_origin: origin is NULL")
+                   : UT_ERR_ARG;
+    }
+    memset(origin, 0, sizeof *origin);
+    if ((st = read_image(ctx, path, out, origin)) != UT_OK)
+        memset(origin, 0, sizeof *origin);
     return st;
 }
 

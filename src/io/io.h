@@ -223,9 +223,23 @@ ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_writ
 /* The EXR file's bytes in memory (*data from the context's allocator). */
 ut_status ut__encode_exr(const ut_image *img, const ut_write_opts *o, unsigned char **data,
                          size_t *size);
+/* The readers take origin NULL (not asked) or zeroed, and fill it from the file's metadata
+ * (ut_image_read_origin). */
 ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
-                       ut_image **out);
+                       ut_image **out, ut_image_origin *origin);
 ut_status ut__read_png(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
-                       ut_image **out);
-ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out);
+                       ut_image **out, ut_image_origin *origin);
+ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out,
+                       ut_image_origin *origin);
+
+/* The "utah-region" metadata text of PNG and PPM parts (src/io/origin.c):
+ * "full W H region X0 Y0 X1 Y1", single spaces, decimal, X1 and Y1 exclusive. */
+#define UT__ORIGIN_TEXT_CAP 96
+/* The text for a w x h image at o (o->placed) into buf (UT__ORIGIN_TEXT_CAP bytes). */
+void      ut__origin_text(const ut_image_origin *o, int w, int h, char *buf);
+/* Parse n bytes of s (no NUL needed) as that text for a w x h image: the frame 1..65536 each
+ * way, the region inside it and w x h.  False for anything else; *o is set only on success. */
+bool      ut__origin_parse(const char *s, size_t n, int w, int h, ut_image_origin *o);
+/* o (placed) fits a w x h image inside its frame: UT_OK, else UT_ERR_RANGE naming origin. */
+ut_status ut__origin_check(ut_context *ctx, const ut_image_origin *o, int w, int h);
 #endif

@@ -87,9 +87,9 @@ static ut_status embedded(ai_reader *r, const char *ref, ut_image **img)
     if (t->mHeight == 0) {
         const unsigned char *bytes = (const unsigned char *)(const void *)t->pcData;
         if (!strcmp(t->achFormatHint, "png"))
-            return ut__read_png(r->ctx, ref, bytes, t->mWidth, img);
+            return ut__read_png(r->ctx, ref, bytes, t->mWidth, img, NULL);
         if (t->mWidth >= 2 && bytes[0] == 'P' && bytes[1] == '6')
-            return ut__read_ppm(r->ctx, ref, bytes, t->mWidth, img);
+            return ut__read_ppm(r->ctx, ref, bytes, t->mWidth, img, NULL);
         return ut__fail(r->ctx, UT_ERR_UNSUPPORTED, "embedded texture %s is '%s' (utah reads "
                         "PNG and PPM)", ref, t->achFormatHint);
     }

@@ -1,7 +1,8 @@
 /* src/io/rd_exr.c: OpenEXR input through OpenEXRCore's C API: the first part of a file,
  * scanline or tiled (level 0 of a mip/rip-mapped file), any compression the library decodes.
  * Channels R, G, B (or Y alone, read as grey) and optional A, each half, float or uint, become
- * an RGBAF32 image of the data window (alpha 1 where A is absent; uint converts to float).
+ * an RGBAF32 image of the data window (alpha 1 where A is absent; uint converts to float),
+ * placed, when asked, at the data window's offset in the display window.
  * The file is read into memory and served through our own read callback, so the library's
  * messages land on the context, never on stderr. */
 #include "io.h"
@@ -9,8 +10,10 @@
 #include <string.h>
 
 #ifndef UT_HAVE_EXR
-ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out)
+ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out,
+                       ut_image_origin *origin)
 {
+    (void)origin;
     *out = NULL;
     return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s: EXR input needs OpenEXR: install %s (apt-get "
                     "install %s) and rebuild", path, ut_feature_package(UT_FEATURE_EXR),
@@ -284,7 +287,31 @@ static ut_status read_exr(exr_rd *r)
     return UT_OK;
 }
 
-ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out)
+/* The data window's place in the display window (the frame), where the display window is
+ * 1..65536 pixels each way; the offset is as the file says (EXR lets the data window
+ * reach outside the display window). */
+static void read_origin(exr_rd *r, ut_image_origin *o)
+{
+    exr_attr_box2i_t disp, dw;
+    int64_t fw, fh;
+    if (exr_get_display_window(r->ec, 0, &disp) != EXR_ERR_SUCCESS ||
+        exr_get_data_window(r->ec, 0, &dw) != EXR_ERR_SUCCESS)
+        return;
+    fw = (int64_t)disp.max.x - disp.min.x + 1;
+    fh = (int64_t)disp.max.y - disp.min.y + 1;
+    if (fw < 1 || fh < 1 || fw > 65536 || fh > 65536 ||
+        (int64_t)dw.min.x - disp.min.x < -65536 || (int64_t)dw.min.x - disp.min.x > 65536 ||
+        (int64_t)dw.min.y - disp.min.y < -65536 || (int64_t)dw.min.y - disp.min.y > 65536)
+        return;
+    o->placed = true;
+    o->full_width = (int)fw;
+    o->full_height = (int)fh;
+    o->x = (int)((int64_t)dw.min.x - disp.min.x);
+    o->y = (int)((int64_t)dw.min.y - disp.min.y);
+}
+
+ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out,
+                       ut_image_origin *origin)
 {
     exr_rd r;
     char *data = NULL;
@@ -299,6 +326,8 @@ ut_status ut__read_exr(ut_context *ctx, const char *path, ut_image **out)
     r.src.data = (const unsigned char *)data;
     r.src.n = n;
     st = read_exr(&r);
+    if (st == UT_OK && origin)
+        read_origin(&r, origin);
     if (r.have_dec)
         exr_decoding_destroy(r.ec, &r.dec);
     if (r.ec)

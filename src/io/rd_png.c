@@ -9,9 +9,10 @@
 
 #ifndef UT_HAVE_PNG
 ut_status ut__read_png(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
-                       ut_image **out)
+                       ut_image **out, ut_image_origin *origin)
 {
     (void)data;
+    (void)origin;
     (void)n;
     *out = NULL;
     return ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s: PNG input needs libpng: install %s (apt-get "
@@ -145,7 +146,7 @@ static bool decode(png_in *pi, png_structp png, png_infop info)
         pi->rows[y] = bits == 8 ? pi->img->data + (size_t)y * pi->img->stride
                                 : pi->buf + (size_t)y * w * 8;
     png_read_image(png, pi->rows);
-    png_read_end(png, NULL);
+    png_read_end(png, info);          /* text chunks after the pixels land in info too */
     if (bits == 16) {
         float *f = (float *)(void *)pi->img->data;
         const unsigned char *b = pi->buf;
@@ -156,8 +157,39 @@ static bool decode(png_in *pi, png_structp png, png_infop info)
     return true;
 }
 
+/* The part's place (docs/formats.md, "Partial images"): the "utah-region" tEXt chunk (the
+ * frame and the region) and the oFFs chunk in pixels (the offset alone), which must agree.
+ * libpng's getters do not raise errors, so this runs outside decode's setjmp. */
+static ut_status read_origin(ut_context *ctx, const char *name, png_structp png, png_infop info,
+                             int w, int h, ut_image_origin *o)
+{
+    png_textp text = NULL;
+    png_int_32 ox = 0, oy = 0;
+    int unit = 0, nt = png_get_text(png, info, &text, NULL), i, found = 0;
+    bool offs = png_get_oFFs(png, info, &ox, &oy, &unit) && unit == PNG_OFFSET_PIXEL;
+    for (i = 0; i < nt; i++) {
+        if (strcmp(text[i].key, "utah-region") != 0)
+            continue;
+        if (found++ || !ut__origin_parse(text[i].text, text[i].text_length, w, h, o))
+            return ut__fail(ctx, UT_ERR_PARSE, "%s: expected one utah-region text 'full W H "
+                            "region X0 Y0 X1 Y1' (a %d x %d region inside the frame), found "
+                            "'%.60s'", name, w, h, found > 1 ? "a second one" : text[i].text);
+    }
+    if (found && offs && (ox != o->x || oy != o->y))
+        return ut__fail(ctx, UT_ERR_PARSE, "%s: the oFFs chunk puts the image at (%ld, %ld), "
+                        "its utah-region text at (%d, %d)", name, (long)ox, (long)oy, o->x,
+                        o->y);
+    if (!found && offs) {
+        memset(o, 0, sizeof *o);
+        o->placed = true;
+        o->x = (int)ox;
+        o->y = (int)oy;
+    }
+    return UT_OK;
+}
+
 ut_status ut__read_png(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
-                       ut_image **out)
+                       ut_image **out, ut_image_origin *origin)
 {
     png_in pi;
     png_structp png;
@@ -185,6 +217,10 @@ ut_status ut__read_png(ut_context *ctx, const char *name, const unsigned char *d
             st = ut__nomem(ctx, "PNG decoding");
         else
             st = ut__fail(ctx, UT_ERR_PARSE, "%s: bad PNG data: %s", name, pi.msg);
+        ut_image_free(pi.img);
+        pi.img = NULL;
+    } else if (origin && (st = read_origin(ctx, name, png, info, pi.img->width,
+                                           pi.img->height, origin)) != UT_OK) {
         ut_image_free(pi.img);
         pi.img = NULL;
     }

@@ -12,7 +12,12 @@ typedef struct ppm_cur {
     const char          *name;
     const unsigned char *p, *end;
     int                  line;
+    const unsigned char *meta;     /* the text after "# utah-region ", or NULL */
+    size_t               meta_n;
+    int                  meta_line, n_meta;
 } ppm_cur;
+
+static const char meta_key[] = "# utah-region ";
 
 static bool is_space(unsigned char c)
 {
@@ -24,8 +29,18 @@ static void skip_blanks(ppm_cur *c)
 {
     while (c->p < c->end) {
         if (*c->p == '#') {
+            const unsigned char *start = c->p;
+            size_t k = sizeof meta_key - 1;
             while (c->p < c->end && *c->p != '\n')
                 c->p++;
+            if ((size_t)(c->p - start) >= k && !memcmp(start, meta_key, k)) {
+                c->meta = start + k;
+                c->meta_n = (size_t)(c->p - start) - k;
+                if (c->meta_n && c->meta[c->meta_n - 1] == '\r')
+                    c->meta_n--;
+                c->meta_line = c->line;
+                c->n_meta++;
+            }
         } else if (is_space(*c->p)) {
             if (*c->p == '\n')
                 c->line++;
@@ -83,8 +98,24 @@ static ut_status header_int(ppm_cur *c, const char *what, long lo, long hi, bool
     return UT_OK;
 }
 
+/* The header's "# utah-region" comment (one at most) into origin, when asked. */
+static ut_status read_meta(ppm_cur *c, long w, long h, ut_image_origin *origin)
+{
+    if (!c->n_meta || !origin)
+        return UT_OK;
+    if (c->n_meta > 1)
+        return ut__fail(c->ctx, UT_ERR_PARSE, "%s:%d: expected one '# utah-region' comment, "
+                        "found %d", c->name, c->meta_line, c->n_meta);
+    if (!ut__origin_parse((const char *)c->meta, c->meta_n, (int)w, (int)h, origin))
+        return ut__fail(c->ctx, UT_ERR_PARSE, "%s:%d: expected 'full W H region X0 Y0 X1 Y1' "
+                        "(a %ld x %ld region inside the frame) after '# utah-region', found "
+                        "'%.*s'", c->name, c->meta_line, w, h,
+                        (int)(c->meta_n > 60 ? 60 : c->meta_n), (const char *)c->meta);
+    return UT_OK;
+}
+
 ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *data, size_t n,
-                       ut_image **out)
+                       ut_image **out, ut_image_origin *origin)
 {
     ppm_cur c;
     long w, h, maxval;
@@ -98,6 +129,9 @@ ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *d
     c.p = data;
     c.end = data + n;
     c.line = 1;
+    c.meta = NULL;
+    c.meta_n = 0;
+    c.meta_line = c.n_meta = 0;
     if (n < 2 || data[0] != 'P' || data[1] != '6') {
         if (n >= 2 && data[0] == 'P' && data[1] >= '1' && data[1] <= '5')
             return ut__fail(ctx, UT_ERR_PARSE, "%s:1: expected the binary PPM magic number "
@@ -115,6 +149,8 @@ ut_status ut__read_ppm(ut_context *ctx, const char *name, const unsigned char *d
     if (c.p >= c.end || !is_space(*c.p))
         return found_fail(&c, "one whitespace byte after the maxval");
     c.p++;
+    if ((st = read_meta(&c, w, h, origin)) != UT_OK)
+        return st;
     npx = (uint64_t)w * (uint64_t)h;
     if (npx > UT__MAX_READ_PIXELS)
         return ut__fail(ctx, UT_ERR_RANGE, "%s: %ld x %ld pixels is more than this build reads",

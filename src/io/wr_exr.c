@@ -1,7 +1,8 @@
 /* src/io/wr_exr.c: OpenEXR output through OpenEXRCore's C API: one scanline part, ZIP
  * compressed (16 lines a chunk), channels R, G, B (and A when the image has alpha; the file
  * lists them sorted: A, B, G, R), half or 32-bit float, linear values as stored (no clamp, no
- * gamma).  Float -> half rounds to nearest even (relative error <= 2^-11 in the normal range).
+ * gamma); a part of a frame is its data window inside the frame's display window.
+ * Float -> half rounds to nearest even (relative error <= 2^-11 in the normal range).
  * Bytes go through our own write callback, so no library message reaches stderr. */
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
@@ -149,6 +150,28 @@ ut_status ut__encode_exr(const ut_image *img, const ut_write_opts *o, unsigned c
     return UT_OK;
 }
 
+/* The required attributes: the display window is the frame, the data window the image
+ * (max inclusive, in the frame's pixels: a part of a frame at its origin, else the frame
+ * itself); *top is the data window's first row. */
+static exr_result_t init_windows(exr_context_t ec, int part, const ut_image *img,
+                                 const ut_write_opts *o, int32_t *top)
+{
+    exr_attr_box2i_t disp, data;
+    exr_attr_v2f_t centre;
+    const ut_image_origin *g = &o->origin;
+    memset(&centre, 0, sizeof centre);
+    data.min.x = g->placed ? g->x : 0;
+    data.min.y = g->placed ? g->y : 0;
+    data.max.x = data.min.x + img->width - 1;
+    data.max.y = data.min.y + img->height - 1;
+    disp.min.x = disp.min.y = 0;
+    disp.max.x = g->placed ? g->full_width - 1 : data.max.x;
+    disp.max.y = g->placed ? g->full_height - 1 : data.max.y;
+    *top = data.min.y;
+    return exr_initialize_required_attr(ec, part, &disp, &data, 1.0f, &centre, 1.0f,
+                                        EXR_LINEORDER_INCREASING_Y, EXR_COMPRESSION_ZIP);
+}
+
 static ut_status write_exr_sink(const ut_image *img, const char *name, exr_sink *sink_in,
                                 const ut_write_opts *o)
 {
@@ -163,7 +186,7 @@ static ut_status write_exr_sink(const ut_image *img, const char *name, exr_sink 
     const char *what = "start";
     bool have_enc = false;
     int part = 0, nch = ut__image_has_alpha(img->format) ? 4 : 3, c;
-    int32_t lpc = 0, y0, y;
+    int32_t lpc = 0, y0, y, top = 0;
     float *buf = NULL;
     static const char *const names[4] = {"R", "G", "B", "A"};
 
@@ -177,8 +200,7 @@ static ut_status write_exr_sink(const ut_image *img, const char *name, exr_sink 
         rv = exr_add_part(ec, "rgba", EXR_STORAGE_SCANLINE, &part);
     }
     if (rv == EXR_ERR_SUCCESS)
-        rv = exr_initialize_required_attr_simple(ec, part, img->width, img->height,
-                                                 EXR_COMPRESSION_ZIP);
+        rv = init_windows(ec, part, img, o, &top);
     for (c = 0; c < nch && rv == EXR_ERR_SUCCESS; c++)
         rv = exr_add_channel(ec, part, names[c], type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
     if (rv == EXR_ERR_SUCCESS)
@@ -201,14 +223,14 @@ static ut_status write_exr_sink(const ut_image *img, const char *name, exr_sink 
      * the planar per-line layout of the file and converts to half where asked. */
     for (y0 = 0; y0 < img->height; y0 += lpc) {
         exr_chunk_info_t ci;
-        rv = exr_write_scanline_chunk_info(ec, part, y0, &ci);
+        rv = exr_write_scanline_chunk_info(ec, part, top + y0, &ci);
         if (rv == EXR_ERR_SUCCESS)
             rv = have_enc ? exr_encoding_update(ec, part, &ci, &enc)
                           : exr_encoding_initialize(ec, part, &ci, &enc);
         if (rv != EXR_ERR_SUCCESS)
             break;
         have_enc = true;
-        if (ci.start_y != y0 || ci.height < 1 || ci.height > lpc || ci.width != img->width) {
+        if (ci.start_y != top + y0 || ci.height < 1 || ci.height > lpc || ci.width != img->width) {
             rv = EXR_ERR_UNKNOWN;
             break;
         }

@@ -1,6 +1,7 @@
 /* src/io/wr_png.c: PNG output through libpng: RGB or RGBA, 8 or 16 bits per channel, values
  * round(clamp(c) * (2^bits - 1)) of linear colour (untagged), or of its sRGB encoding (with an
- * sRGB chunk) when opts->srgb; deflated at opts->png_level, rows unfiltered up to level 3.
+ * sRGB chunk) when opts->srgb; deflated at opts->png_level, rows unfiltered up to level 3; a
+ * part of a frame carries an oFFs chunk (pixels) and a "utah-region" tEXt chunk.
  * libpng's errors and warnings never reach stderr: they are
  * recorded on the image's context; its memory comes from the context's allocator. */
 #include "io.h"
@@ -29,6 +30,8 @@ typedef struct png_out {
     unsigned char *row;            /* one row of PNG samples */
     float      *frow;              /* one row of linear RGBA floats */
     int         level;             /* zlib level 0..9 */
+    char        key[12];           /* "utah-region" */
+    char        text[UT__ORIGIN_TEXT_CAP];
 } png_out;
 
 static void on_error(png_structp png, png_const_charp msg)
@@ -122,6 +125,16 @@ static bool encode(png_out *po, png_structp png, png_infop info, const ut_image 
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (o->srgb)
         png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    if (o->origin.placed) {      /* before IDAT; docs/formats.md, "Partial images" */
+        png_text t;
+        memset(&t, 0, sizeof t);
+        ut__origin_text(&o->origin, img->width, img->height, po->text);
+        t.compression = PNG_TEXT_COMPRESSION_NONE;
+        t.key = po->key;
+        t.text = po->text;
+        png_set_text(png, info, &t, 1);
+        png_set_oFFs(png, info, o->origin.x, o->origin.y, PNG_OFFSET_PIXEL);
+    }
     png_write_info(png, info);
     for (y = 0; y < img->height; y++) {
         pack_row(img, y, o, bits, chans, po->frow, po->row);
@@ -149,6 +162,7 @@ ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
                         "UT_PNG_LEVEL_STORE (-1)", o->png_level);
     memset(&po, 0, sizeof po);
     po.level = level;
+    memcpy(po.key, "utah-region", 12);
     po.ctx = ctx;
     po.fp = fp;
     po.row = ut__alloc(ctx, (size_t)img->width * 8);
