@@ -133,10 +133,31 @@ expect_err "missing"
 expect_exit 1 "$UTAH" stitch "$S/st.$X" "$S/plain-p0.$X" "$S/plain-p0.$X" "$S/plain-p1.$X" \
   "$S/plain-p2.$X" "$S/plain-p3.$X"
 expect_err "plain-p0.$X (0,0,37,29) and $S/plain-p0.$X (0,0,37,29) overlap"
+# a part whose file metadata and sidecar disagree
 cp "$S/plain-p1.$X" "$S/wrong.$X"; cp "$S/plain-p0.$X.region" "$S/wrong.$X.region"
 expect_exit 1 "$UTAH" stitch "$S/st.$X" "$S/wrong.$X" "$S/plain-p1.$X" "$S/plain-p2.$X" \
   "$S/plain-p3.$X"
-expect_err "wrong.$X is 43 x 29, but its region 0,0,37,29 is 37 x 29"
+expect_err "wrong.$X: its metadata puts it at (37, 0) of a 80 x 60 frame, but $S/wrong.$X.region at (0, 0) of a 80 x 60 one"
+# a file without metadata of the wrong size for its sidecar
+expect_exit 0 "$UTAH" render scenes/demo.utah -W 43 -H 29 -o "$S/size.$X"
+cp "$S/plain-p0.$X.region" "$S/size.$X.region"
+expect_exit 1 "$UTAH" stitch "$S/st.$X" "$S/size.$X" "$S/plain-p1.$X" "$S/plain-p2.$X" \
+  "$S/plain-p3.$X"
+expect_err "size.$X is 43 x 29, but its region 0,0,37,29 is 37 x 29"
+# the place in the file alone (sidecars gone): every format, byte for byte
+for name in plain phong png16 exr; do
+  x=$(ls "$S/$name-p0".* 2>/dev/null | grep -v '\.region$' | sed 's/.*\.//')
+  [ -n "$x" ] || continue
+  mkdir -p "$S/meta"
+  for i in 0 1 2 3; do cp "$S/$name-p$i.$x" "$S/meta/$name-p$i.$x"; done
+  alpha=$(case $name in png16) echo --png16;; esac)
+  expect_exit 0 "$UTAH" stitch "$S/meta/$name.$x" "$S/meta/$name-p0.$x" "$S/meta/$name-p1.$x" \
+    "$S/meta/$name-p2.$x" "$S/meta/$name-p3.$x" $alpha
+  cmp -s "$S/meta/$name.$x" "$S/$name-full.$x" || { echo "FAIL: $name from metadata differs"; fails=$((fails + 1)); }
+done
+[ -f "$S/meta/phong.ppm" ] || { echo "FAIL: no PPM stitched from metadata"; fails=$((fails + 1)); }
+head -2 "$S/phong-p3.ppm" | grep -q "^# utah-region full 80 60 region 37 29 80 60$" ||
+  { echo "FAIL: PPM region comment"; fails=$((fails + 1)); }
 expect_exit 0 "$UTAH" render scenes/demo.utah -W 90 -H 60 --region 0,0,37,29 -o "$S/other.$X"
 expect_exit 1 "$UTAH" stitch "$S/st.$X" "$S/other.$X" "$S/plain-p1.$X" "$S/plain-p2.$X" \
   "$S/plain-p3.$X"
