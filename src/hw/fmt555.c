@@ -67,7 +67,8 @@ static void unpack8(uint16_t v, ut_fb_format fmt, unsigned out[3])
 
 /* 8-bit input: the quantised level of every value at every Bayer position, looked up
  * (built with ut__fb_quantize itself, so the result is the same as per pixel). */
-void ut__fb_apply_u8(uint8_t *rgba, int w, int h, ut_fb_format fmt, bool dither)
+void ut__fb_apply_u8(uint8_t *rgba, int w, int h, int x0, int y0, ut_fb_format fmt,
+                     bool dither)
 {
     uint8_t lut5[16][256], lut6[16][256];
     int x, y, k, v, b;
@@ -83,13 +84,14 @@ void ut__fb_apply_u8(uint8_t *rgba, int w, int h, ut_fb_format fmt, bool dither)
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++) {
             uint8_t *p = rgba + 4 * ((size_t)y * (size_t)w + (size_t)x);
-            b = dither ? (y & 3) * 4 + (x & 3) : 0;
+            b = dither ? ((y + y0) & 3) * 4 + ((x + x0) & 3) : 0;
             for (k = 0; k < 3; k++)
                 p[k] = k == 1 && fmt == UT_FB_FORMAT_RGB565 ? lut6[b][p[k]] : lut5[b][p[k]];
         }
 }
 
-void ut__fb_apply_f32(float *rgba, int w, int h, ut_fb_format fmt, bool dither)
+void ut__fb_apply_f32(float *rgba, int w, int h, int x0, int y0, ut_fb_format fmt,
+                      bool dither)
 {
     int x, y, k;
     if (fmt != UT_FB_FORMAT_RGB555 && fmt != UT_FB_FORMAT_RGB565)
@@ -98,7 +100,7 @@ void ut__fb_apply_f32(float *rgba, int w, int h, ut_fb_format fmt, bool dither)
         for (x = 0; x < w; x++) {
             float *p = rgba + 4 * ((size_t)y * (size_t)w + (size_t)x);
             unsigned e[3];
-            unpack8(ut__fb_pack(p, fmt, dither, x, y), fmt, e);
+            unpack8(ut__fb_pack(p, fmt, dither, x + x0, y + y0), fmt, e);
             for (k = 0; k < 3; k++)
                 p[k] = (float)e[k] / 255.0f;
         }

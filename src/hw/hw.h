@@ -23,9 +23,12 @@ unsigned ut__fb_expand(unsigned q, int bits);
 uint16_t ut__fb_pack(const float rgb[3], ut_fb_format fmt, bool dither, int x, int y);
 /* Quantise every pixel of an RGBA image (w x h, row 0 first) to fmt and expand it back in
  * place: 8-bit channels, or floats that become exact multiples of 1/255.  Alpha is kept.
+ * The image's pixel (0, 0) is the frame's (x0, y0): the dither follows frame positions.
  * fmt RGBA8 (or DEFAULT): nothing happens. */
-void ut__fb_apply_u8(uint8_t *rgba, int w, int h, ut_fb_format fmt, bool dither);
-void ut__fb_apply_f32(float *rgba, int w, int h, ut_fb_format fmt, bool dither);
+void ut__fb_apply_u8(uint8_t *rgba, int w, int h, int x0, int y0, ut_fb_format fmt,
+                     bool dither);
+void ut__fb_apply_f32(float *rgba, int w, int h, int x0, int y0, ut_fb_format fmt,
+                      bool dither);
 
 /* ---- counters per span owner (a band or an image engine) ---- */
 typedef struct ut__hw_counts {

@@ -31,9 +31,15 @@ ut_status ut__bands_init(ut_context *ctx, const ut__raster_desc *d, int threads,
 {
     memset(b, 0, sizeof *b);
     b->n_bands = (d->h + UT_BAND_ROWS - 1) / UT_BAND_ROWS;
+    {
+        int cx0, cy0, cx1, cy1;
+        ut__raster_clip(d, &cx0, &cy0, &cx1, &cy1);
+        b->band0 = cy0 / UT_BAND_ROWS;
+        b->n_run = (cy1 + UT_BAND_ROWS - 1) / UT_BAND_ROWS - b->band0;
+    }
     b->threads = threads > 0 ? threads : ctx->threads;
-    if (b->threads > b->n_bands)          /* workers beyond the bands would idle */
-        b->threads = b->n_bands;
+    if (b->threads > b->n_run)            /* workers beyond the bands would idle */
+        b->threads = b->n_run;
     if (b->threads < 1)
         b->threads = 1;
     b->px = (size_t)d->w * d->ss * (size_t)UT_BAND_ROWS * d->ss;
@@ -55,11 +61,39 @@ nomem:
     return ut__nomem(ctx, "raster sample buffers");
 }
 
+/* The bands run are band0 .. band0 + n_run - 1: task i is band band0 + i. */
+typedef struct band_task {
+    ut__task_fn fn;
+    void       *job;
+    size_t      band0;
+} band_task;
+
+static void run_band(void *user, size_t i, int worker)
+{
+    const band_task *t = user;
+    t->fn(t->job, t->band0 + i, worker);
+}
+
 ut_status ut__bands_run(ut_context *ctx, const ut__raster_desc *d, ut__bands *b,
                         ut__task_fn fn, void *job)
 {
-    return ut__parallel_for_progress(ctx, b->threads, (size_t)b->n_bands, fn, job,
+    band_task t;
+    if (b->band0 == 0 && b->n_run == b->n_bands)
+        return ut__parallel_for_progress(ctx, b->threads, (size_t)b->n_bands, fn, job,
+                                         d->progress, d->progress_user);
+    t.fn = fn;
+    t.job = job;
+    t.band0 = (size_t)b->band0;
+    return ut__parallel_for_progress(ctx, b->threads, (size_t)b->n_run, run_band, &t,
                                      d->progress, d->progress_user);
+}
+
+bool ut__raster_clip_ok(const ut__raster_desc *d)
+{
+    int x0, y0, x1, y1;
+    ut__raster_clip(d, &x0, &y0, &x1, &y1);
+    return x0 >= 0 && y0 >= 0 && x0 < x1 && y0 < y1 && x1 <= d->w && y1 <= d->h &&
+           (d->interleave == UT__IL_BANDS || (x1 - x0 == d->w && y1 - y0 == d->h));
 }
 
 void ut__bands_finish(ut_context *ctx, ut__bands *b, ut__raster_counts *total)

@@ -28,6 +28,10 @@ static void draw_tri(ut__fx_job *j, size_t ti, int W, int row0, int row1, uint8_
     bool gouraud = ut__fx_smooth(d), phong = d->lightfx && d->fixed_light == UT__FL_PHONG;
     ya = s->y0 > row0 ? s->y0 : row0;
     yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
+    if (j->clip) {
+        ya = ya > j->sy0 ? ya : j->sy0;
+        yb = yb < j->sy1 ? yb : j->sy1;
+    }
     for (y = ya; y <= yb; y++) {
         int64_t yc = ((int64_t)y << S) + half, xc, w[3], dw[3], z, cc[3] = { 0, 0, 0 };
         int64_t nn[3] = { 0, 0, 0 };
@@ -66,6 +70,19 @@ static void draw_tri(ut__fx_job *j, size_t ti, int W, int row0, int row1, uint8_
             }
             c->ops[UT_OPS_MUL] += 9;
             c->ops[UT_OPS_ADD] += 6;
+        }
+        if (j->clip) {
+            /* the scissor: the row's values stepped to its first column in one go (integer
+             * steps, so n of them at once are exactly n one at a time) */
+            int64_t n = xa < j->sx0 ? j->sx0 - xa : 0;
+            for (k = 0; k < 3; k++) {
+                w[k] += n * dw[k];
+                cc[k] += gouraud ? n * s->cdx[k] : 0;
+                nn[k] += phong ? n * s->ndx[k] : 0;
+            }
+            z += n * s->zdx;
+            xa += (int)n;
+            xb = xb < j->sx1 ? xb : j->sx1;
         }
         for (x = xa; x <= xb; x++) {
             size_t o = (size_t)(y - row0) * (size_t)W + (size_t)x;
@@ -135,7 +152,7 @@ static void draw_band(void *user, size_t band, int worker)
     const ut__raster_desc *d = j->d;
     ut__raster_counts *c = &j->bands.counts[band];
     int S = d->ss, W = d->w * S, x, y, k, sx, sy, prow0, prow1, row0, row1;
-    int tw = ut__tent_sum((int)d->filter, S);
+    int cx0, cy0, cx1, cy1, tw = ut__tent_sum((int)d->filter, S);
     uint8_t *col = ut__band_color(&j->bands, worker);
     uint32_t *dep = ut__band_depth(&j->bands, worker);
     uint8_t bg[4];
@@ -151,13 +168,16 @@ static void draw_band(void *user, size_t band, int worker)
     }
     for (i = j->bin_start[band]; i < j->bin_start[band + 1]; i++)
         draw_tri(j, j->bin_tris[i], W, row0, row1, col, dep, c, (int)band);
-    /* integer resolve: (sum w c + n/2) / n per channel, w the filter's w_x w_y and n their
-     * total (src/core/tent.h; box: w = 1, n = S^2) */
-    for (y = prow0; y < prow1; y++)
-        for (x = 0; x < d->w; x++)
+    /* integer resolve of the scissor's pixels (into out of its size): (sum w c + n/2) / n
+     * per channel, w the filter's w_x w_y and n their total (src/core/tent.h; box: w = 1,
+     * n = S^2) */
+    ut__raster_clip(d, &cx0, &cy0, &cx1, &cy1);
+    for (y = prow0 > cy0 ? prow0 : cy0; y < prow1 && y < cy1; y++)
+        for (x = cx0; x < cx1; x++)
             for (k = 0; k < 4; k++) {
                 unsigned sum = 0, cnt = (unsigned)(tw * tw), v;
-                size_t o = 4 * ((size_t)y * (size_t)d->w + (size_t)x) + (size_t)k;
+                size_t o = 4 * ((size_t)(y - cy0) * (size_t)(cx1 - cx0) + (size_t)(x - cx0)) +
+                           (size_t)k;
                 for (sy = 0; sy < S; sy++)
                     for (sx = 0; sx < S; sx++)
                         sum += (unsigned)(ut__tent_w((int)d->filter, S, sy) *
@@ -196,7 +216,7 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     memset(&j, 0, sizeof j);
     if ((st = ut__fx_check_desc(ctx, d, n_tris, &j)) != UT_OK)
         return st;
-    if (!out && !d->out_u8)
+    if ((!out && !d->out_u8) || !ut__raster_clip_ok(d))
         return ut__fail(ctx, UT_ERR_ARG, "raster fixed: bad description");
     if (n_lines || d->shade || d->interleave != UT__IL_BANDS ||
         (d->color_attr && d->interp != UT__INTERP_AFFINE) || d->offset_factor != 0 ||
@@ -209,6 +229,15 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     j.n_tris = n_tris;
     j.out = out;
     j.out_u8 = d->out_u8;
+    {
+        int cx0, cy0, cx1, cy1;
+        ut__raster_clip(d, &cx0, &cy0, &cx1, &cy1);
+        j.clip = cx1 - cx0 != d->w || cy1 - cy0 != d->h;
+        j.sx0 = cx0 * d->ss;
+        j.sx1 = cx1 * d->ss - 1;
+        j.sy0 = cy0 * d->ss;
+        j.sy1 = cy1 * d->ss - 1;
+    }
     n_bands = (d->h + UT_BAND_ROWS - 1) / UT_BAND_ROWS;
     /* kept across renders (each setup is written whole before it is read): no fresh pages
      * to fault in every frame; an array of its own when no kept block can be had */
@@ -242,7 +271,8 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     ut__bands_finish(ctx, &j.bands, counts);
     counts->scratch_bytes += n_tris * sizeof *j.setups + j.bin_start[n_bands] * 4;
     if (st == UT_OK && ut__filter_blurs(d->filter) && out)
-        st = ut__resolve_blur(ctx, d->w, d->h, d->filter, out);
+        st = ut__resolve_blur(ctx, (j.sx1 + 1 - j.sx0) / d->ss, (j.sy1 + 1 - j.sy0) / d->ss,
+                              d->filter, out);
 done:
     ut__free(ctx, owned);
     ut__free(ctx, j.bin_tris);

@@ -57,6 +57,9 @@ typedef struct ut__fx_job {
     float          *out;
     int64_t        *rec;             /* OpenCL records (ut__raster_prepare_fixed) */
     size_t         *chunk_ops;       /* their setup operations: mul, add, look-up per chunk */
+    bool            clip;            /* a scissor (raster.h): samples [sx0, sx1] of rows
+                                        [sy0, sy1] only */
+    int             sx0, sx1, sy0, sy1;
 } ut__fx_job;
 
 /* Colours are interpolated (Gouraud from attributes, or lit per vertex). */

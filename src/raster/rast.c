@@ -51,7 +51,11 @@ static void draw_band(void *user, size_t band, int worker)
         ut__rast_fill(dep, &one, sizeof one, n);
     }
     for (i = j->bin_tri_start[band]; i < j->bin_tri_start[band + 1]; i++) {
+        const int32_t *box = &j->boxes[4 * j->bin_tris[i]];
         ut__rast_setup s;
+        if (j->clip && (box[2] < j->sx0 || box[0] > j->sx1 || box[3] < j->sy0 ||
+                        box[1] > j->sy1))
+            continue;        /* outside the scissor: none of its samples is drawn */
         /* a band's triangles lie all over the array: fetch a few ahead */
         if (i + UT__PREFETCH < j->bin_tri_start[band + 1])
             ut__rast_prefetch(&j->tris[j->bin_tris[i + UT__PREFETCH]]);
@@ -161,9 +165,11 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     bool need_depth = d->depth_test || d->lines_depth_test;
     memset(counts, 0, sizeof *counts);
     if (d->w < 1 || d->h < 1 || d->ss < 1 || d->ss > 16 || d->n_attr < 0 ||
-        d->n_attr > UT__RA_MAX || n_tris >= UINT32_MAX || n_lines >= UINT32_MAX)
+        d->n_attr > UT__RA_MAX || n_tris >= UINT32_MAX || n_lines >= UINT32_MAX ||
+        !ut__raster_clip_ok(d))
         return ut__fail(ctx, UT_ERR_ARG, "raster: bad description");
     memset(&j, 0, sizeof j);
+    ut__rast_clip_init(&j, d);
     j.d = d;
     j.tris = tris;
     j.n_tris = n_tris;
@@ -184,7 +190,8 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
         st = draw_interleaved(ctx, &j, threads, counts);
         goto done;
     }
-    j.direct8 = d->ss == 1 && !ut__filter_blurs(d->filter) && !out && j.out_u8 && !n_lines;
+    j.direct8 = d->ss == 1 && !ut__filter_blurs(d->filter) && !out && j.out_u8 && !n_lines &&
+                !j.clip;           /* a scissor's bytes go through the resolve, to its size */
     if ((st = ut__bands_init(ctx, d, threads, j.direct8 ? 0 : 4 * sizeof(float),
                              need_depth ? sizeof(float) : 0, &j.bands)) != UT_OK)
         goto done;
@@ -193,7 +200,8 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     counts->scratch_bytes += (j.own_boxes ? n_tris * 4 * sizeof *j.boxes : 0) +
                              (j.bin_tri_start[n_bands] + j.bin_line_start[n_bands]) * 4;
     if (st == UT_OK && ut__filter_blurs(d->filter) && out)
-        st = ut__resolve_blur(ctx, d->w, d->h, d->filter, out);
+        st = ut__resolve_blur(ctx, j.clip ? (j.sx1 + 1 - j.sx0) / d->ss : d->w,
+                              j.clip ? (j.sy1 + 1 - j.sy0) / d->ss : d->h, d->filter, out);
 done:
     ut__free(ctx, j.setups);
     ut__free(ctx, j.own_boxes);

@@ -64,7 +64,22 @@ typedef struct ut__rast_job {
     float           *frame_depth;
     ut__raster_counts *counts;       /* interleaves: per engine (+ 1 for the lines) */
     ut__bands        bands;          /* bands: their scratch and counters (bands.c) */
+    bool             clip;           /* a scissor (raster.h): only samples [sx0, sx1] of
+                                        rows [sy0, sy1] are drawn */
+    int              sx0, sx1, sy0, sy1;
 } ut__rast_job;
+
+/* The job's scissor in samples from d's (raster.h), when d has one. */
+static inline void ut__rast_clip_init(ut__rast_job *j, const ut__raster_desc *d)
+{
+    int x0, y0, x1, y1;
+    ut__raster_clip(d, &x0, &y0, &x1, &y1);
+    j->clip = x1 - x0 != d->w || y1 - y0 != d->h;
+    j->sx0 = x0 * d->ss;
+    j->sx1 = x1 * d->ss - 1;
+    j->sy0 = y0 * d->ss;
+    j->sy1 = y1 * d->ss - 1;
+}
 
 /* ---- setup (inlined into the band loop: a call per triangle costs about 1.5 % of a
  * frame's instructions) ---- */

@@ -115,7 +115,26 @@ typedef struct ut__raster_desc {
     const int32_t *boxes;           /* float path, optional: ut__raster_boxes of the
                                        triangles for this w, h and ss, made by the caller
                                        while they were in its cache; NULL: made here */
+    /* The scissor: only output pixels [clip_x0, clip_x1) x [clip_y0, clip_y1) of the w x h
+     * frame are drawn and resolved, into out / out_u8 of the clip's size (its width a row);
+     * all 0: the whole frame.  Binning, setups, samples and bands are the whole frame's, so
+     * each pixel drawn has the bits it has in the whole frame (the whole-pixel blurs read
+     * the clip's own pixels, clamped at its borders).  Bands only (no interleave). */
+    int          clip_x0, clip_y0, clip_x1, clip_y1;
 } ut__raster_desc;
+
+/* The pixels d draws: its scissor, or the whole frame. */
+static inline void ut__raster_clip(const ut__raster_desc *d, int *x0, int *y0, int *x1, int *y1)
+{
+    bool whole = !(d->clip_x0 | d->clip_y0 | d->clip_x1 | d->clip_y1);
+    *x0 = whole ? 0 : d->clip_x0;
+    *y0 = whole ? 0 : d->clip_y0;
+    *x1 = whole ? d->w : d->clip_x1;
+    *y1 = whole ? d->h : d->clip_y1;
+}
+/* The scissor checked against the frame: false if it is not a non-empty part of it, or
+ * comes with an interleave. */
+bool ut__raster_clip_ok(const ut__raster_desc *d);
 
 struct ut__raster_counts {
     size_t pixels_shaded;     /* samples written by triangles */
@@ -132,7 +151,8 @@ typedef struct ut__raster_counts ut__raster_counts;
  * for), with its own counters; bands are independent, so the image does not depend on the
  * thread count. */
 typedef struct ut__bands {
-    int     n_bands, threads;     /* threads: at most one per band, at least 1 */
+    int     n_bands, threads;     /* threads: at most one per band run, at least 1 */
+    int     band0, n_run;         /* the bands run: those the scissor's rows touch */
     size_t  px;                   /* samples of one band */
     size_t  color_size, depth_size;   /* bytes per sample of the scratch (0: none) */
     void   *color, *depth;        /* threads x px samples each, or NULL */
@@ -142,7 +162,8 @@ typedef struct ut__bands {
  * cleared: each band clears its own) and counters.  UT_ERR_NOMEM leaves nothing allocated. */
 ut_status ut__bands_init(ut_context *ctx, const struct ut__raster_desc *d, int threads,
                          size_t color_size, size_t depth_size, ut__bands *b);
-/* fn(job, band, worker) for every band on the pool, d->progress after each. */
+/* fn(job, band, worker) for every band the scissor's rows touch, on the pool, d->progress
+ * after each. */
 ut_status ut__bands_run(ut_context *ctx, const struct ut__raster_desc *d, ut__bands *b,
                         ut__task_fn fn, void *job);
 /* The sum of the bands' counters into total (its scratch_bytes: the bands' scratch) and

@@ -263,6 +263,10 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
     int x, y, ya, yb, i;
     ya = s->y0 > row0 ? s->y0 : row0;
     yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
+    if (j->clip) {           /* the scissor: each sample's value is its own (no stepping) */
+        ya = ya > j->sy0 ? ya : j->sy0;
+        yb = yb < j->sy1 ? yb : j->sy1;
+    }
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
         double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;     /* exact */
@@ -275,6 +279,10 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
             xb = s->x1;
         } else {
             ut__row_span(s->span, s->x0, s->x1, py, &xa, &xb);
+        }
+        if (j->clip) {
+            xa = xa > j->sx0 ? xa : j->sx0;
+            xb = xb < j->sx1 ? xb : j->sx1;
         }
         if (!il && xb - xa < UT_NARROW) {
             /* a short run: all its candidates at once, a branch per covered sample only */

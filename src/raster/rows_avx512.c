@@ -82,6 +82,10 @@ UT__TARGET_WIDE void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti,
         word = (uint32_t)ut__to_u8(t->rgba[3]) << 24;
     ya = s->y0 > row0 ? s->y0 : row0;
     yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
+    if (j->clip) {           /* the scissor (rows.c): each lane's value is its own */
+        ya = ya > j->sy0 ? ya : j->sy0;
+        yb = yb < j->sy1 ? yb : j->sy1;
+    }
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
         const __m512d R0 = _mm512_set1_pd(s->e[0].B * py), R1 = _mm512_set1_pd(s->e[1].B * py);
@@ -94,6 +98,10 @@ UT__TARGET_WIDE void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti,
             xb = s->x1;
         } else {
             ut__row_span(s->span, s->x0, s->x1, py, &xa, &xb);
+        }
+        if (j->clip) {
+            xa = xa > j->sx0 ? xa : j->sx0;
+            xb = xb < j->sx1 ? xb : j->sx1;
         }
         /* chunks from the run's first sample: a narrow triangle's row is one chunk (chunks
          * at columns 8 k, whose depth loads a store could forward to, made more of them

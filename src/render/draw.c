@@ -153,13 +153,21 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
                : f->shader == UT__SHADER_TEXTURE ? ut__tex_shade
                                                  : NULL;
     rd.shade_user = f->shader != UT__SHADER_NONE ? &pe : NULL;
+    /* A region: the rasterizer's scissor, the image its size (frame.c). */
+    if (ut__has_region(&f->o)) {
+        rd.clip_x0 = f->o.region.x0;
+        rd.clip_y0 = f->o.region.y0;
+        rd.clip_x1 = f->o.region.x1;
+        rd.clip_y1 = f->o.region.y1;
+    }
     /* The raster resolves straight into the image: floats for RGBAF32, bytes for RGBA8 (a
-     * float buffer only for the tent filters, which need the neighbouring pixels). */
+     * float buffer only for the blur filters, which need the neighbouring pixels). */
     if (img->format == UT_PIXEL_FORMAT_RGBAF32) {
         out = (float *)(void *)img->data;
     } else if (!ut__filter_blurs(rd.filter)) {
         rd.out_u8 = img->data;
-    } else if (!(out = ut__calloc(ctx, (size_t)rd.w * (size_t)rd.h, 4 * sizeof(float)))) {
+    } else if (!(out = ut__calloc(ctx, (size_t)img->width * (size_t)img->height,
+                                  4 * sizeof(float)))) {
         st = ut__nomem(ctx, "the colour buffer");
         goto done;
     }
@@ -180,7 +188,7 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     }
     st = draw(&pr, f, &rd, out, &rc, stats, rep, &ordered, &n_draw, &hw);
     if (st == UT_OK && out && img->format == UT_PIXEL_FORMAT_RGBA8) {
-        size_t n = (size_t)rd.w * (size_t)rd.h * 4;
+        size_t n = (size_t)img->width * (size_t)img->height * 4;
         for (i = 0; i < n; i++)
             img->data[i] = ut__unorm8(out[i]);
     }
@@ -202,7 +210,8 @@ ut_status ut__render_raster(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     stats->raster.fixed_adds = rc.ops[UT_OPS_ADD];
     stats->raster.fixed_lookups = rc.ops[UT_OPS_LOOK];
     rep->bytes_allocated = (out && img->format == UT_PIXEL_FORMAT_RGBA8
-                                ? (size_t)rd.w * rd.h * 4 * sizeof(float) : 0) +
+                                ? (size_t)img->width * (size_t)img->height * 4 *
+                                  sizeof(float) : 0) +
                            rc.scratch_bytes + pr.cap_tris * sizeof *pr.tris +
                            pr.cap_boxes * sizeof *pr.boxes + pr.cap_lines * sizeof *pr.lines +
                            pr.edges.cap * (sizeof(edge_key) + 1) +

@@ -105,14 +105,16 @@ ut_status ut__render_volume(ut_context *ctx, const ut_scene *sc, ut__frame *f, u
     return ut__volume_render(ctx, sc, &d, img, &stats->volume, rep);
 }
 
-/* The framebuffer format: quantise (dither) to 5-5-5 / 5-6-5 and expand back in place. */
-static void apply_fb(ut_image *img, const ut_render_opts *o)
+/* The framebuffer format: quantise (dither) to 5-5-5 / 5-6-5 and expand back in place; the
+ * image's pixel (0, 0) is the frame's (x0, y0), where the dither pattern is anchored. */
+static void apply_fb(ut_image *img, const ut_render_opts *o, int x0, int y0)
 {
     if (img->format == UT_PIXEL_FORMAT_RGBA8)
-        ut__fb_apply_u8(img->data, img->width, img->height, o->fb.format, o->fb.dither);
+        ut__fb_apply_u8(img->data, img->width, img->height, x0, y0, o->fb.format,
+                        o->fb.dither);
     else
-        ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, o->fb.format,
-                         o->fb.dither);
+        ut__fb_apply_f32((float *)(void *)img->data, img->width, img->height, x0, y0,
+                         o->fb.format, o->fb.dither);
 }
 
 bool ut__has_region(const ut_render_opts *o)
@@ -260,21 +262,36 @@ static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
            "than a pixel (try --rotate or another view)";
 }
 
-/* A region of the frame.  The CPU ray tracer traces the region grown by the pixel tent's
- * reach (1 for tent3, 2 for tent5; clamped to the frame, whose borders the tent clamps at
- * too), so that every pixel kept sees the neighbours it sees in the whole frame; the other
- * renderers, and framebuffer formats (whose dither pattern follows frame positions), draw
- * the whole frame.  The kept pixels are then the whole frame's, bit for bit. */
+/* How far a kept pixel of a region reads its neighbours in the renderer that draws only
+ * the region (-1: the renderer draws the whole frame).  The CPU ray tracer's pixel tents
+ * reach 1 (tent3) or 2 (tent5) pixels; the raster frame's whole-pixel blurs 1 (blur3) or 2
+ * (blur5), its supersample tents none.  The raster frame on the C engine draws a region
+ * through the rasterizers' scissor, except under a machine model (--hw, whose cycle
+ * counts are the whole frame's). */
+static int region_reach(const ut__frame *f)
+{
+    ut__filter flt = ut__filter_of(f->o.raster.filter);
+    if (f->renderer->render == ut__render_ray_cpu)
+        return flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
+    if (f->renderer->render == ut__render_raster && f->o.engine.kind != UT_ENGINE_CL &&
+        (f->o.fb.hw == UT_HW_NONE || f->o.fb.hw == UT_HW_DEFAULT))
+        return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
+    return -1;
+}
+
+/* A region of the frame.  A renderer that draws regions itself draws the region grown by
+ * its reach (clamped to the frame, whose borders its filters clamp at too), so that every
+ * pixel kept sees the neighbours it sees in the whole frame; the others draw the whole
+ * frame.  The kept pixels are then the whole frame's, bit for bit (the framebuffer format
+ * is applied afterwards, at their frame positions: render). */
 static ut_status render_region(ut_context *ctx, const ut_scene *sc, ut__frame *f,
                                ut_image *img, ut_render_stats *stats, ut__report *rep)
 {
     ut_region r = f->o.region, g;
-    ut__filter flt = ut__filter_of(f->o.raster.filter);
-    int reach = flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
+    int reach = region_reach(f);
     ut_image *tmp = NULL;
     ut_status st;
-    bool whole = f->renderer->render != ut__render_ray_cpu ||
-                 f->o.fb.format == UT_FB_FORMAT_RGB555 || f->o.fb.format == UT_FB_FORMAT_RGB565;
+    bool whole = reach < 0;
     g.x0 = whole || r.x0 < reach ? 0 : r.x0 - reach;
     g.y0 = whole || r.y0 < reach ? 0 : r.y0 - reach;
     g.x1 = whole || r.x1 + reach > f->o.width ? f->o.width : r.x1 + reach;
@@ -287,9 +304,7 @@ static ut_status render_region(ut_context *ctx, const ut_scene *sc, ut__frame *f
         memset(&f->o.region, 0, sizeof f->o.region);     /* the renderer draws it all */
     else
         f->o.region = g;
-    if ((st = f->renderer->render(ctx, sc, f, tmp, stats, rep)) == UT_OK && !ctx->cancelled &&
-        f->renderer->render != ut__render_reference)
-        apply_fb(tmp, &f->o);
+    st = f->renderer->render(ctx, sc, f, tmp, stats, rep);
     r.x0 -= g.x0;
     r.x1 -= g.x0;
     r.y0 -= g.y0;
@@ -297,7 +312,6 @@ static ut_status render_region(ut_context *ctx, const ut_scene *sc, ut__frame *f
     if (st == UT_OK)
         copy_region(tmp, &r, img);
     ut_image_free(tmp);
-    f->o.fb.format = UT_FB_FORMAT_DEFAULT;        /* applied */
     return st;
 }
 
@@ -394,7 +408,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     if (st == UT_OK)
         apply_range(img, &f.o);
     if (st == UT_OK && f.renderer->render != ut__render_reference)
-        apply_fb(img, &f.o);      /* the framebuffer format (src/hw/fmt555.c) */
+        apply_fb(img, &f.o, req.region.x0, req.region.y0);   /* src/hw/fmt555.c */
     if (st == UT_OK && pw.user.fn && pw.last < 1)
         (void)pw.user.fn(pw.user.user, 1.0);
     stats.plan = f.plan;          /* the decisions as the frame ran */

@@ -30,7 +30,7 @@ static void test_round_trip_every_value(void **state)
             px[4 * v] = px[4 * v + 1] = px[4 * v + 2] = (uint8_t)v;
             px[4 * v + 3] = (uint8_t)(255 - v);
         }
-        ut__fb_apply_u8(px, 256, 1, fmt, false);
+        ut__fb_apply_u8(px, 256, 1, 0, 0, fmt, false);
         for (v = 0; v < 256; v++) {
             unsigned q5 = (unsigned)(v * 31 + 127) / 255, q6 = (unsigned)(v * 63 + 127) / 255;
             assert_int_equal(px[4 * v], (q5 << 3) | (q5 >> 2));
@@ -65,7 +65,8 @@ static void test_dither_keeps_mean(void **state)
                 img[4 * i] = img[4 * i + 1] = img[4 * i + 2] = (float)v / 255.0f;
                 img[4 * i + 3] = 1;
             }
-            ut__fb_apply_f32(img, 64, 64, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
+            ut__fb_apply_f32(img, 64, 64, 0, 0, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555,
+                             true);
             for (i = 0; i < 64 * 64; i++)
                 sum += img[4 * i + (f ? 1 : 0)] * 255.0;
             mean = sum / (64 * 64);
@@ -102,8 +103,8 @@ static void test_u8_equals_f32(void **state)
             b8[i] = (uint8_t)((i / 4 + i % 4 * 77) % 256);
             bf[i] = (float)b8[i] / 255.0f;
         }
-        ut__fb_apply_u8(b8, 256, 8, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
-        ut__fb_apply_f32(bf, 256, 8, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
+        ut__fb_apply_u8(b8, 256, 8, 0, 0, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
+        ut__fb_apply_f32(bf, 256, 8, 0, 0, f ? UT_FB_FORMAT_RGB565 : UT_FB_FORMAT_RGB555, true);
         for (i = 0; i < 256 * 8 * 4; i++)
             if (i % 4 != 3)
                 assert_int_equal(b8[i], lrintf(bf[i] * 255));

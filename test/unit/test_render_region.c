@@ -21,44 +21,67 @@ static const char scene[] =
 
 static const ut_region regions[] = {
     { 0, 0, W, H }, { 0, 0, 17, 11 }, { 17, 0, W, 11 }, { 5, 9, 29, 30 }, { 47, 35, 48, 36 },
-    { 20, 20, 21, 21 }, { 0, 12, W, 13 },
+    { 20, 20, 21, 21 }, { 0, 12, W, 13 }, { 3, 5, 22, 18 }, { 0, 0, 1, 1 }, { 47, 0, 48, 36 },
 };
 
 /* Region r of full equals part, pixel for pixel, bit for bit. */
 static void same_pixels(const ut_image *full, const ut_image *part, const ut_region *r)
 {
+    size_t px = ut_image_pixel_size(ut_image_format(full));
+    size_t row = (size_t)(r->x1 - r->x0) * px;
     int y;
-    size_t row = (size_t)(r->x1 - r->x0) * 16;
     for (y = r->y0; y < r->y1; y++)
         assert_memory_equal((const char *)ut_image_cdata(full) + (size_t)y *
-                            ut_image_stride(full) + (size_t)r->x0 * 16,
+                            ut_image_stride(full) + (size_t)r->x0 * px,
                             (const char *)ut_image_cdata(part) + (size_t)(y - r->y0) *
                             ut_image_stride(part), row);
 }
 
-static void check_opts(ut_context *ctx, ut_scene *sc, ut_render_opts o)
+/* The four parts of a split at an odd column and row: a raster frame that draws only its
+ * region shades each sample of the whole frame in exactly one of them. */
+static const ut_region quarters[] = {
+    { 0, 0, 19, 13 }, { 19, 0, W, 13 }, { 0, 13, 19, H }, { 19, 13, W, H },
+};
+
+static bool raster_mode(ut_mode m)
 {
-    ut_image *full = th_image(ctx, W, H, UT_PIXEL_FORMAT_RGBAF32);
-    size_t i;
+    return m != UT_MODE_RAY && m != UT_MODE_VOLUME && m != UT_MODE_RADIOSITY;
+}
+
+static void check_fmt(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel_format fmt)
+{
+    ut_image *full = th_image(ctx, W, H, fmt);
+    ut_render_stats fs;
+    size_t i, shaded = 0;
+    bool scissor = raster_mode(o.mode) && o.raster.path != UT_PATH_REF && !o.fb.hw &&
+                   o.raster.filter != UT_FILTER_BLUR3 && o.raster.filter != UT_FILTER_BLUR5;
     o.width = W;
     o.height = H;
-    assert_int_equal(ut_render(ctx, sc, &o, full, NULL), UT_OK);
-    for (i = 0; i < sizeof regions / sizeof regions[0]; i++) {
-        const ut_region *r = &regions[i];
-        ut_image *part = th_image(ctx, r->x1 - r->x0, r->y1 - r->y0, UT_PIXEL_FORMAT_RGBAF32);
+    assert_int_equal(ut_render(ctx, sc, &o, full, &fs), UT_OK);
+    for (i = 0; i < sizeof regions / sizeof regions[0] + 4; i++) {
+        const ut_region *r = i < 4 ? &quarters[i] : &regions[i - 4];
+        ut_image *part = th_image(ctx, r->x1 - r->x0, r->y1 - r->y0, fmt);
         ut_render_stats rs;
         o.region = *r;
         assert_int_equal(ut_render(ctx, sc, &o, part, &rs), UT_OK);
         same_pixels(full, part, r);
-        if (o.mode == UT_MODE_RAY && !o.ray.spd && o.raster.filter <= UT_FILTER_BOX &&
-            !o.fb.format) {              /* a framebuffer format draws the whole frame */
+        if (i < 4)
+            shaded += rs.raster.pixels_shaded;
+        if (o.mode == UT_MODE_RAY && !o.ray.spd && o.raster.filter <= UT_FILTER_BOX) {
             int ss = o.raster.supersample ? o.raster.supersample : 1;
             assert_int_equal(rs.ray.eye, (size_t)(r->x1 - r->x0) * (size_t)(r->y1 - r->y0) *
                                          (size_t)(ss * ss));
         }
         ut_image_free(part);
     }
+    if (scissor)
+        assert_int_equal(shaded, fs.raster.pixels_shaded);
     ut_image_free(full);
+}
+
+static void check_opts(ut_context *ctx, ut_scene *sc, ut_render_opts o)
+{
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
 }
 
 static void test_region_every_renderer(void **state)
@@ -103,6 +126,62 @@ static void test_region_every_renderer(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The raster frame's scissor in each of its paths: the float rows (floats, and bytes
+ * through the resolve), immediate drawing (one thread, RGBA8), the fixed path, the
+ * supersample tents, the whole-pixel blurs (which read the region grown by their reach),
+ * lines and depth-only triangles, drawing order, and the 16-bit framebuffers' dither at
+ * frame positions. */
+static void test_region_raster(void **state)
+{
+    static const ut_mode modes[] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_PHONG };
+    static const ut_filter filters[] = { UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_BLUR3,
+                                         UT_FILTER_BLUR5 };
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "r.utah", scene);
+    ut_render_opts o;
+    size_t m, k;
+    (void)state;
+    for (m = 0; m < sizeof modes / sizeof modes[0]; m++) {
+        memset(&o, 0, sizeof o);
+        o.mode = modes[m];
+        o.threads = 1;                                  /* immediate drawing */
+        check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+        o.threads = 0;
+        check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+        o.raster.path = UT_PATH_FIXED;
+        check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    }
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_GOURAUD;
+    for (k = 1; k < sizeof filters / sizeof filters[0]; k++) {
+        o.raster.filter = filters[k];
+        o.raster.supersample = k == 1 ? 3 : 1;
+        o.raster.path = UT_PATH_FLOAT;
+        check_fmt(ctx, sc, o, k == 2 ? UT_PIXEL_FORMAT_RGBAF32 : UT_PIXEL_FORMAT_RGBA8);
+        o.raster.path = UT_PATH_FIXED;
+        check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    }
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_HIDDEN;                            /* depth-only triangles and lines */
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.mode = UT_MODE_WIRE;
+    o.raster.supersample = 3;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_GOURAUD;
+    o.raster.visibility = UT_VISIBILITY_PAINTER;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.raster.visibility = UT_VISIBILITY_DEFAULT;
+    o.fb.format = UT_FB_FORMAT_RGB555;
+    o.fb.dither = true;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.raster.path = UT_PATH_FIXED;
+    o.fb.format = UT_FB_FORMAT_RGB565;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_region_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -134,6 +213,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_region_every_renderer),
+        cmocka_unit_test(test_region_raster),
         cmocka_unit_test(test_region_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
