@@ -17,6 +17,25 @@ static void setup_chunk(void *user, size_t chunk, int worker)
         ut__fx_tri_setup(j, &j->tris[i], &j->setups[i]);
 }
 
+/* The scissor's part of a row whose values w, cc, nn, z are those at column *xa: stepped
+ * to its first column in one go (integer steps, so n of them at once are exactly n one at
+ * a time), and *xb cut to its last. */
+static void clip_row(const ut__fx_job *j, const ut__fx_setup *s, bool gouraud, bool phong,
+                     const int64_t dw[3], int64_t w[3], int64_t cc[3], int64_t nn[3],
+                     int64_t *z, int *xa, int *xb)
+{
+    int64_t n = *xa < j->sx0 ? j->sx0 - *xa : 0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        w[k] += n * dw[k];
+        cc[k] += gouraud ? n * s->cdx[k] : 0;
+        nn[k] += phong ? n * s->ndx[k] : 0;
+    }
+    *z += n * s->zdx;
+    *xa += (int)n;
+    *xb = *xb < j->sx1 ? *xb : j->sx1;
+}
+
 static void draw_tri(ut__fx_job *j, size_t ti, int W, int row0, int row1, uint8_t *col,
                      uint32_t *dep, ut__raster_counts *c, int band)
 {
@@ -71,19 +90,8 @@ static void draw_tri(ut__fx_job *j, size_t ti, int W, int row0, int row1, uint8_
             c->ops[UT_OPS_MUL] += 9;
             c->ops[UT_OPS_ADD] += 6;
         }
-        if (j->clip) {
-            /* the scissor: the row's values stepped to its first column in one go (integer
-             * steps, so n of them at once are exactly n one at a time) */
-            int64_t n = xa < j->sx0 ? j->sx0 - xa : 0;
-            for (k = 0; k < 3; k++) {
-                w[k] += n * dw[k];
-                cc[k] += gouraud ? n * s->cdx[k] : 0;
-                nn[k] += phong ? n * s->ndx[k] : 0;
-            }
-            z += n * s->zdx;
-            xa += (int)n;
-            xb = xb < j->sx1 ? xb : j->sx1;
-        }
+        if (j->clip)
+            clip_row(j, s, gouraud, phong, dw, w, cc, nn, &z, &xa, &xb);
         for (x = xa; x <= xb; x++) {
             size_t o = (size_t)(y - row0) * (size_t)W + (size_t)x;
             if ((w[0] | w[1] | w[2]) >= 0) {        /* all three >= 0: inside */

@@ -321,8 +321,10 @@ static void plan_buffers(ut__frame *f)
     size_t bands = (size_t)(o->height + 15) / 16, workers;
     workers = (size_t)o->threads < bands ? (size_t)o->threads : bands;
     p->immediate = f->immediate;
+    size_t rows = ut__has_region(o) ? (size_t)(o->region.y1 - o->region.y0)
+                                    : (size_t)o->height;     /* a region's scissor: its rows */
     p->zbuffer_bytes = !p->zbuffer  ? 0
-                       : f->immediate ? (size_t)o->width * (size_t)o->height * sizeof(float)
+                       : f->immediate ? (size_t)o->width * rows * sizeof(float)
                                       : (size_t)o->width * 16 * samples * sizeof(float) * workers;
     if (o->mode != UT_MODE_RAY)
         p->sample_buffer_bytes = (size_t)o->width * 16 * samples * 4 * sizeof(float) * workers;
