@@ -381,6 +381,8 @@ static int read_part(ut_context *ctx, part *p)
     h = ut_image_height(p->img);
     if ((rc = read_sidecar(p)) > 0)
         return rc;
+    if (rc == 0 && g.placed && g.x == 0 && g.y == 0 && g.full_width == w && g.full_height == h)
+        g.placed = false;     /* a whole image of its own frame (any EXR): the sidecar says */
     if (rc < 0 && (!g.placed || !g.full_width)) {
         fprintf(stderr, "utah stitch: %s: no region: the file names no place in a frame%s and "
                 "%s.region cannot be read (%s); a part is made by utah render --region\n",

@@ -3,7 +3,8 @@
 # of the scenes it renders).  Each frame it made is the same bytes as utah render --frames
 # in one process; stats.csv holds one row per render; the contact sheet has the size its
 # layout asks for; a second make renders nothing; after an include changes, make renders
-# exactly the images that read it.
+# exactly the images that read it; where ffmpeg is installed (CI installs it), the MP4
+# preview is a valid MP4 of the frames (ffprobe: codec, size, frame count).
 . test/cli_lib.sh
 command -v make >/dev/null 2>&1 || { echo "make is not installed"; exit 77; }
 D=$T/scenes
@@ -45,7 +46,15 @@ grep -q "cube.utah" "$T/plan" && { echo "FAIL: cube remade for FRAMES"; fails=$(
 if command -v ffmpeg >/dev/null 2>&1; then
   run_make MP4="$O/anim.mp4" "$O/anim.mp4" >"$T/out" 2>"$T/err" ||
     { echo "FAIL: make anim.mp4"; cat "$T/err"; fails=$((fails + 1)); }
-  head -c 12 "$O/anim.mp4" | grep -q ftyp || { echo "FAIL: anim.mp4 is no MP4"; fails=$((fails + 1)); }
+  # an MP4 container holding one 40 x 30 H.264 stream of the 5 frames, as ffprobe reads it
+  got=$(ffprobe -v error -select_streams v:0 -count_frames -show_entries \
+    format=format_name:stream=codec_name,width,height,nb_read_frames -of csv=p=0 \
+    "$O/anim.mp4" 2>&1 | tr '\n' ' ')
+  case "$got" in
+    'h264,40,30,5 "mov,mp4,m4a,3gp,3g2,mj2" ') ;;
+    *) echo "FAIL: anim.mp4: ffprobe reads '$got', expected h264,40,30,5 in an MP4"
+       fails=$((fails + 1)) ;;
+  esac
 else
   echo "note: ffmpeg not installed: the MP4 preview is not made"
 fi
