@@ -84,7 +84,8 @@ static const char options2_text[] =          /* C99 keeps a string literal withi
     "                       %04d for the frame number; clock runs 0..1 from A to B\n"
     "  --frame N[-M]        only frame N (to M) of the --frames range (its clock)\n"
     "  --region X0,Y0,X1,Y1 only these pixels of the full frame (X1, Y1 exclusive), the\n"
-    "                       same as the full render's; their place in OUT.region\n"
+    "                       same as the full render's; their place in the file (EXR\n"
+    "                       data window, PNG oFFs + text, PPM comment) and OUT.region\n"
     "  --deps FILE.d | -MD  a make rule: the outputs depend on every file read (-MD:\n"
     "                       OUT's name with .d)\n"
     "  --stats              one JSON line of timings, counts and what was modelled\n"
@@ -139,9 +140,10 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
                "  which utah render draws (unlit) without solving; --stats prints one JSON\n"
                "  line with patches, elements, times, iterations, residual and energy\n", true },
     { "stitch", "usage: utah stitch OUT PART... [--force] [--png16] [--exr-float] [--alpha]\n"
-                "  the parts utah render --region wrote (each with its PART.region) as one\n"
-                "  image; exit 1 naming the parts when they overlap, leave pixels missing,\n"
-                "  belong to frames of other sizes or do not match their regions; give the\n"
+                "  the parts utah render --region wrote as one image, each placed by its\n"
+                "  file's metadata or else its PART.region; exit 1 naming the parts when\n"
+                "  they overlap, leave pixels missing, belong to frames of other sizes, do\n"
+                "  not match their regions or their metadata and PART.region disagree; give the\n"
                 "  encoding options the parts were rendered with (--alpha: RGBA PNG)\n", false },
     { "bench", "usage: utah bench [SUITE] [--csv F] [--reps N]\n"
                "  run the speed-against-error programs `make bench` built beside this binary\n"
