@@ -3,8 +3,10 @@
 # numbers against values worked out by hand (through `utah info`'s bounds), errors at their
 # column; --frames in one process against --frame per process (the same bytes), frames that
 # move; --region parts stitched against the full render, byte for byte, with supersampling
-# filters and in ray mode; stitch refusing missing, overlapping and mismatched parts; --deps
-# and -MD read by make, which re-renders exactly when an input changes; bad ranges and names.
+# filters, blurs, both raster paths, 16-bit framebuffers and in ray mode (from the sidecars,
+# and from the files' own metadata alone); stitch refusing missing, overlapping and
+# mismatched parts; --deps and -MD read by make, which re-renders exactly when an input
+# changes; bad ranges and names.
 . test/cli_lib.sh
 S=$T/s
 mkdir -p "$S"
@@ -117,6 +119,11 @@ tiles phong ppm 80 60 --mode phong --ss 2 --filter tent5
 tiles raytent $X 80 60 --mode ray --ss 2 --filter tent5 --alpha
 tiles spd $X 80 60 --mode ray --spd --filter tent3
 tiles dither $X 80 60 --mode ray --fb rgb565 --dither
+# the raster scissor: fixed path with supersample tents, a whole-pixel blur, lines, dither
+tiles fixed $X 80 60 --path fixed --ss 3 --filter tent3
+tiles blur $X 80 60 --mode gouraud --filter blur5
+tiles wire $X 80 60 --mode wire --ss 2
+tiles fb555 $X 80 60 --mode gouraud --fb rgb555 --dither
 if has_feature png; then tiles png16 png 80 60 --png16 --ss 2; fi
 if has_feature exr; then
   tiles exr exr 80 60 --mode ray
