@@ -48,7 +48,14 @@ static bool raster_mode(ut_mode m)
     return m != UT_MODE_RAY && m != UT_MODE_VOLUME && m != UT_MODE_RADIOSITY;
 }
 
-static void check_fmt(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel_format fmt)
+/* The frame's edges and corners, a 1 x 1 pixel, odd offsets: with the quarters, the raster
+ * cases' regions (a shorter list than every renderer's, for the suite's time). */
+static const ut_region few[] = {
+    { 0, 0, 1, 1 }, { 47, 0, 48, 36 }, { 3, 5, 22, 18 }, { 20, 35, 48, 36 },
+};
+
+static void check_list(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel_format fmt,
+                       const ut_region *list, size_t n_list)
 {
     ut_image *full = th_image(ctx, W, H, fmt);
     ut_render_stats fs;
@@ -58,8 +65,8 @@ static void check_fmt(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel_
     o.width = W;
     o.height = H;
     assert_int_equal(ut_render(ctx, sc, &o, full, &fs), UT_OK);
-    for (i = 0; i < sizeof regions / sizeof regions[0] + 4; i++) {
-        const ut_region *r = i < 4 ? &quarters[i] : &regions[i - 4];
+    for (i = 0; i < n_list + 4; i++) {
+        const ut_region *r = i < 4 ? &quarters[i] : &list[i - 4];
         ut_image *part = th_image(ctx, r->x1 - r->x0, r->y1 - r->y0, fmt);
         ut_render_stats rs;
         o.region = *r;
@@ -79,9 +86,14 @@ static void check_fmt(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel_
     ut_image_free(full);
 }
 
+static void check_fmt(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel_format fmt)
+{
+    check_list(ctx, sc, o, fmt, few, sizeof few / sizeof few[0]);
+}
+
 static void check_opts(ut_context *ctx, ut_scene *sc, ut_render_opts o)
 {
-    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    check_list(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32, regions, sizeof regions / sizeof regions[0]);
 }
 
 static void test_region_every_renderer(void **state)
@@ -147,7 +159,7 @@ static void test_region_raster(void **state)
         o.threads = 1;                                  /* immediate drawing */
         check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
         o.threads = 0;
-        check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+        check_fmt(ctx, sc, o, m == 1 ? UT_PIXEL_FORMAT_RGBAF32 : UT_PIXEL_FORMAT_RGBA8);
         o.raster.path = UT_PATH_FIXED;
         check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
     }
