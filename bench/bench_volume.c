@@ -1,7 +1,7 @@
 /* bench/bench_volume.c: the volume ray caster and marching cubes, speed against error.
  *  - CThead (scenes/cthead.utah, its data from ../shared/data) at 512^2: composite at steps
- *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, 1 and 2 threads,
- *    --engine cl; MIP and iso, also on --engine cl; each fast row with its RMSE against
+ *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, --engine cl;
+ *    steps 0.25 ... 4 on 1 and on 2 threads, each beside VTK's mapper on as many threads; MIP and iso, also on --engine cl; each fast row with its RMSE against
  *    --path ref (the same method and filter at 1/16-voxel steps, rendered once and timed
  *    once: a note line, not a row; tricubic is measured against the trilinear reference,
  *    and so is splatting, on all threads and on one);
@@ -169,11 +169,12 @@ static int peer_run(const peer *p, const char *mode, peer_line *out, int max)
 }
 
 /* VTK's vtkFixedPointVolumeRayCastMapper on CThead (scene sc, its camera, lights, material
- * and transfer function, at o's size and step), its RMSE against ref, and the target line
- * against the fastest of utah's steps (ms[3], err[3]) at equal or lower error. */
+ * and transfer function, at o's size and step 0.5, on o->threads threads), its RMSE against
+ * ref, and the target line against the fastest of utah's n steps (ms[], err[], on as many
+ * threads) whose error is at most VTK's. */
 static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_render_opts *o,
-                           ut_image *img, const ut_image *ref, const double steps[3],
-                           const double ms[3], const double err[3])
+                           ut_image *img, const ut_image *ref, int n, const double steps[],
+                           const double ms[], const double err[])
 {
     const ut__volume *v = sc->volumes[0];
     ut_material mat = v->material >= 0 ? sc->materials[v->material] : ut_material_default();
@@ -182,6 +183,7 @@ static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_r
     peer_line l;
     FILE *f;
     size_t i;
+    char name[64];
     int x, y, k, best = -1, w = o->width, h = o->height;
     for (k = 1; k < 3; k++)
         d0 = v->i2w.m[k][k] < d0 ? v->i2w.m[k][k] : d0;
@@ -189,8 +191,8 @@ static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_r
         printf("%-44s skipped: %s\n", "vtk fixed-point", p->dir[0] ? "cannot write" : p->why);
         return;
     }
-    fprintf(f, ",\n \"size\": [%d, %d], \"step\": %.17g, \"d0\": %.17g, \"angle\": %.17g,\n",
-            w, h, o->volume.step, d0, c->fov_deg);
+    fprintf(f, ",\n \"size\": [%d, %d], \"step\": 0.5, \"d0\": %.17g, \"angle\": %.17g,\n"
+            " \"threads\": %d,\n", w, h, d0, c->fov_deg, o->threads);
     fprintf(f, " \"from\": [%.17g, %.17g, %.17g], \"at\": [%.17g, %.17g, %.17g],"
             " \"up\": [%.17g, %.17g, %.17g],\n", c->from.x, c->from.y, c->from.z, c->at.x,
             c->at.y, c->at.z, c->up.x, c->up.y, c->up.z);
@@ -222,25 +224,47 @@ static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_r
         }
     fclose(f);
     bench_compare(img, ref, &rmse, &max_abs, &pct);
-    bench_row(b, SUITE, "cthead vtkFixedPointVolumeRayCastMapper", l.r, (double)w * h / 1e6,
-              "Mray/s", rmse, "rmse");
-    printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255 (step %g)\n", "", max_abs, pct,
-           o->volume.step);
-    for (k = 0; k < 3; k++)
+    snprintf(name, sizeof name, "cthead vtkFixedPointVolumeRayCast %d thr", o->threads);
+    bench_row(b, SUITE, name, l.r, (double)w * h / 1e6, "Mray/s", rmse, "rmse");
+    printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255 (step 0.5)\n", "", max_abs,
+           pct);
+    for (k = 0; k < n; k++)
         if (ms[k] > 0 && err[k] <= rmse && (best < 0 || ms[k] < ms[best]))
             best = k;
     printf("target: ray caster at least 2x VTK fixed-point mapper's frame rate at equal or "
-           "lower error: %s", best >= 0 && 2 * ms[best] <= l.r.median ? "MET" : "NOT MET");
+           "lower error, %d thread%s: %s", o->threads, o->threads > 1 ? "s" : "",
+           best >= 0 && 2 * ms[best] <= l.r.median ? "MET" : "NOT MET");
     if (best >= 0)
-        printf(" (%.2fx at step %g)\n", l.r.median / ms[best], steps[best]);
+        printf(" (%.2fx at step %g, rmse %.4f against VTK's %.4f)\n", l.r.median / ms[best],
+               steps[best], err[best], rmse);
     else
         printf(" (no step of utah's at or below VTK's error)\n");
+}
+
+/* The target rows on o.threads threads (1 or 2, as VTK's): composite trilinear at every
+ * step of steps[] beside VTK's mapper, and the target line, which takes the fastest step
+ * whose RMSE against ref is at most VTK's. */
+static void target_rows(bench_ctx *b, ut_context *ctx, const peer *p, ut_scene *sc,
+                        ut_render_opts o, ut_image *img, const ut_image *ref, int size)
+{
+    static const double steps[] = { 0.25, 0.5, 1, 2, 3, 4 };
+    enum { N_STEPS = sizeof steps / sizeof steps[0] };
+    double ms[N_STEPS], err[N_STEPS];
+    char name[96];
+    int i;
+    for (i = 0; i < N_STEPS; i++) {
+        o.volume.step = steps[i];
+        err[i] = 0;
+        snprintf(name, sizeof name, "cthead %d composite step %g %d thread%s", size, steps[i],
+                 o.threads, o.threads > 1 ? "s" : "");
+        ms[i] = row_err(b, ctx, sc, o, img, ref, name, size, &err[i]);
+    }
+    vtk_render_row(b, p, sc, &o, img, ref, N_STEPS, steps, ms, err);
 }
 
 static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size)
 {
     static const double steps[3] = { 1, 0.5, 0.25 };
-    double ms[3] = { -1, -1, -1 }, err[3] = { 0, 0, 0 };
     ut_scene *sc = NULL;
     ut_image *img = NULL, *ref = NULL;
     ut_render_opts o;
@@ -267,21 +291,16 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size)
     for (i = 0; i < 3; i++) {
         o.volume.step = steps[i];
         snprintf(name, sizeof name, "cthead %d composite trilinear step %g", size, steps[i]);
-        ms[i] = row_err(b, ctx, sc, o, img, ref, name, size, &err[i]);
+        row(b, ctx, sc, o, img, ref, name, size);
     }
+    for (o.threads = 1; o.threads <= 2; o.threads++)
+        target_rows(b, ctx, p, sc, o, img, ref, size);
+    o.threads = 0;
     o.volume.step = 0.5;
-    vtk_render_row(b, p, sc, &o, img, ref, steps, ms, err);
     o.volume.no_skip = true;
     snprintf(name, sizeof name, "cthead %d composite step 0.5 no skipping", size);
     row(b, ctx, sc, o, img, ref, name, size);
     o.volume.no_skip = false;
-    o.threads = 1;
-    snprintf(name, sizeof name, "cthead %d composite step 0.5 1 thread", size);
-    row(b, ctx, sc, o, img, ref, name, size);
-    o.threads = 2;
-    snprintf(name, sizeof name, "cthead %d composite step 0.5 2 threads", size);
-    row(b, ctx, sc, o, img, ref, name, size);
-    o.threads = 0;
     cl_row(b, ctx, sc, o, img, ref, "composite step 0.5", size);
     /* tricubic against the trilinear reference (its own at 1/16 voxel takes minutes):
      * the figure holds the filters' difference too */

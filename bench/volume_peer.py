@@ -8,7 +8,8 @@
 RAW holds the voxels, x fastest; JSON names dims, dtype ("f32" or "u16", native byte order),
 spacing, reps and, for render, the image size, the camera (from, at, up, vertical angle),
 the transfer function points [s, r, g, b, a] (a: opacity per world unit), the material
-(ka, kd, ks, shine), the directional lights (travel direction, colour) and the step.
+(ka, kd, ks, shine), the directional lights (travel direction, colour), the step and the
+renderer's thread count (0: VTK's default).
 render writes the image to OUT as f32 RGB, row 0 the top; each tool prints one line
 "NAME ms MEDIAN MIN MAX tris COUNT" (tris -1 for the renderer), or "NAME skipped: REASON".
 Only the render or extract calls are timed (a warm-up call first, then the median)."""
@@ -81,6 +82,8 @@ def render(raw, cfg, out):
     mapper.SetLockSampleDistanceToInputSpacing(0)
     mapper.SetSampleDistance(cfg["step"] * cfg["d0"])
     mapper.SetImageSampleDistance(1.0)
+    if cfg.get("threads", 0) > 0:
+        mapper.SetNumberOfThreads(cfg["threads"])
     volume = vtk.vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(prop)

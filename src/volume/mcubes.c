@@ -66,12 +66,28 @@ static double val(const mc *m, int i, int j, int k)
            m->iso;
 }
 
+/* The negated trilinear gradient at index point x, in world space, unit length. */
+static ut_vec3f normal_at(const mc *m, const double x[3])
+{
+    const ut__volume *v = m->v;
+    ut_vec3d g, gw;
+    g.x = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] + 0.5, x[1], x[2]) -
+          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] - 0.5, x[1], x[2]);
+    g.y = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] + 0.5, x[2]) -
+          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] - 0.5, x[2]);
+    g.z = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] + 0.5) -
+          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] - 0.5);
+    gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
+    gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
+    gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
+    return ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
+}
+
 /* The vertex on the grid edge from (i, j, k) along axis, made once. */
 static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t *out)
 {
     const ut__volume *v = m->v;
     double fa, fb, t, x[3] = { i, j, k };
-    ut_vec3d p, g, gw;
     int d[3] = { axis == 0, axis == 1, axis == 2 };
     if (*slot >= 0) {
         *out = (uint32_t)*slot;
@@ -85,18 +101,8 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t
     fb = val(m, i + d[0], j + d[1], k + d[2]);
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
-    p = ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2]));
-    g.x = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] + 0.5, x[1], x[2]) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] - 0.5, x[1], x[2]);
-    g.y = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] + 0.5, x[2]) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] - 0.5, x[2]);
-    g.z = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] + 0.5) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] - 0.5);
-    gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
-    gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
-    gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
-    m->pos[*out] = ut_v3f_from_d(p);
-    m->nrm[*out] = ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
+    m->pos[*out] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
+    m->nrm[*out] = normal_at(m, x);
 }
 
 /* Grid-edge slot of cell edge e of cell (i, j) in the slab. */
@@ -116,13 +122,20 @@ static int32_t *slot_of(mc *m, int e, int i, int j, int nx, int *gi, int *gj, in
     return &m->ze[(size_t)(j + dy) * nx + i + dx];
 }
 
+/* Whether the bilinear interpolant on face c (corners in cyclic order, their four signs
+ * alternating) joins the above corners: its value at the saddle is above zero. */
+static bool face_join(const double f[8], const int *c)
+{
+    double den = f[c[0]] + f[c[2]] - f[c[1]] - f[c[3]];
+    return den != 0 && (f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]]) / den > 0;
+}
+
 /* The segments of one face into next[]: from each exit crossing to an enter crossing.
  * Returns the mask of the crossed cell edges when the face has 4 crossings, else 0. */
 static int face_segments(const mc *m, const double f[8], int face, int next[12])
 {
     const int *c = face_corners[face];
     int cross[4], type[4], n = 0, k, q;      /* type 1: enter (below -> above), 0: exit */
-    double s, den;
     bool join;
     for (k = 0; k < 4; k++) {
         int a = c[k], b = c[(k + 1) & 3];
@@ -140,10 +153,7 @@ static int face_segments(const mc *m, const double f[8], int face, int next[12])
     }
     if (n != 4)
         return 0;
-    /* the bilinear interpolant's value at its saddle: above joins the above corners */
-    den = f[c[0]] + f[c[2]] - f[c[1]] - f[c[3]];
-    s = den != 0 ? (f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]]) / den : 0;
-    join = m->lorensen || s > 0;
+    join = m->lorensen || face_join(f, c);
     for (k = 0; k < 4; k++)
         if (!type[k]) {
             q = join ? (k + 1) & 3 : (k + 3) & 3;   /* the following or the preceding enter */
@@ -179,13 +189,163 @@ static void emit(mc *m, uint32_t a, uint32_t b, uint32_t c, bool flip)
     m->n_t++;
 }
 
-/* One cell's loops, fanned from their first vertex, or from a vertex at their centre when
- * the loop passes an ambiguous face twice (a fan diagonal would then lie in that face and
+/* A cell's loops: their vertices one loop after the other. */
+typedef struct mc_loops {
+    uint32_t v[12];
+    int      start[5], n;   /* loop l is v[start[l] .. start[l + 1]) */
+    int      first[4];      /* the cell edge of each loop's first vertex */
+    bool     twice[4];      /* the loop passes an ambiguous face twice */
+} mc_loops;
+
+static int uf_root(const int *p, int a)
+{
+    while (p[a] != a)
+        a = p[a];
+    return a;
+}
+
+static void uf_join(int *p, int a, int b)
+{
+    a = uf_root(p, a);
+    b = uf_root(p, b);
+    p[a > b ? a : b] = a < b ? a : b;
+}
+
+/* The regions of the cell's boundary into p (a union-find over the corners): corners on
+ * one side joined by the cell edges, and on each ambiguous face the diagonal pair that the
+ * decider joins. */
+static void boundary_regions(const double f[8], int p[8])
+{
+    int c, e;
+    for (c = 0; c < 8; c++)
+        p[c] = c;
+    for (e = 0; e < 12; e++)
+        if ((f[edge_corners[e][0]] > 0) == (f[edge_corners[e][1]] > 0))
+            uf_join(p, edge_corners[e][0], edge_corners[e][1]);
+    for (c = 0; c < 6; c++) {
+        const int *q = face_corners[c];
+        bool s0 = f[q[0]] > 0;
+        if (s0 != (f[q[1]] > 0) && s0 == (f[q[2]] > 0) && s0 != (f[q[3]] > 0)) {
+            bool first = face_join(f, q) == s0;      /* the joined pair is q0, q2 */
+            uf_join(p, first ? q[0] : q[1], first ? q[2] : q[3]);
+        }
+    }
+}
+
+/* The corner of cell edge e on the given side. */
+static int side_of(const double f[8], int e, bool above)
+{
+    return (f[edge_corners[e][0]] > 0) == above ? edge_corners[e][0] : edge_corners[e][1];
+}
+
+/* Marching Cubes 33's interior test: two loops a < b that bound a tunnel of the trilinear
+ * interpolant, two regions of one side apart on the boundary but joined inside the cell
+ * (ut__mc_interior), both next to one region of the other side, into tube; false when the
+ * loops bound discs.  The above side is tried first (the interpolant has at most one
+ * tunnel in a cell). */
+static bool find_tube(const double f[8], const mc_loops *L, int tube[2])
+{
+    int p[8], a, b, s;
+    signed char comp[8];
+    boundary_regions(f, p);
+    for (s = 1; s >= 0; s--) {
+        ut__mc_interior(f, s, comp);
+        for (a = 0; a < L->n; a++)
+            for (b = a + 1; b < L->n; b++) {
+                int ca = side_of(f, L->first[a], s), cb = side_of(f, L->first[b], s);
+                int za = side_of(f, L->first[a], !s), zb = side_of(f, L->first[b], !s);
+                if (uf_root(p, ca) != uf_root(p, cb) && comp[ca] >= 0 &&
+                    comp[ca] == comp[cb] && uf_root(p, za) == uf_root(p, zb)) {
+                    tube[0] = a;
+                    tube[1] = b;
+                    return true;
+                }
+            }
+    }
+    return false;
+}
+
+/* A vertex inside cell (i, j, k), halfway from vertex a to the cell's centre. */
+static uint32_t ring_vertex(mc *m, uint32_t a, int i, int j, int k)
+{
+    const ut__volume *v = m->v;
+    ut_vec3d p;
+    double x[3];
+    if (m->pos) {
+        p = ut_m4d_apply_point(&v->w2i, ut_v3d_from_f(m->pos[a]));
+        x[0] = 0.5 * (p.x + i + 0.5);
+        x[1] = 0.5 * (p.y + j + 0.5);
+        x[2] = 0.5 * (p.z + k + 0.5);
+        m->pos[m->n_v] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
+        m->nrm[m->n_v] = normal_at(m, x);
+    }
+    return (uint32_t)m->n_v++;
+}
+
+/* The tube between loops la and lb: a ring of vertices inside the cell, one per vertex of
+ * la, a strip from la to the ring and one from the ring to lb (lb walked backwards from its
+ * vertex nearest the ring's first, merging the two by their lengths).  Every triangle has
+ * a ring vertex, so none lies in a cell face; the loops keep the orientation their discs
+ * gave them, so the neighbours' triangles still meet theirs the opposite way. */
+static void tube(mc *m, const mc_loops *L, int la, int lb, const int cell_ijk[3], bool flip)
+{
+    const uint32_t *A = L->v + L->start[la], *B = L->v + L->start[lb];
+    int na = L->start[la + 1] - L->start[la], nb = L->start[lb + 1] - L->start[lb];
+    int t, s = 0, ri = 0, ci = 0;
+    uint32_t r0 = (uint32_t)m->n_v;
+    double best = -1;
+    for (t = 0; t < na; t++)
+        (void)ring_vertex(m, A[t], cell_ijk[0], cell_ijk[1], cell_ijk[2]);
+    for (t = 0; m->pos && t < nb; t++) {
+        double d = ut_v3d_length(ut_v3d_sub(ut_v3d_from_f(m->pos[B[t]]),
+                                            ut_v3d_from_f(m->pos[r0])));
+        if (best < 0 || d < best) {
+            best = d;
+            s = t;
+        }
+    }
+    for (t = 0; t < na; t++) {
+        uint32_t r = r0 + (uint32_t)t, rn = r0 + (uint32_t)((t + 1) % na);
+        emit(m, A[t], A[(t + 1) % na], rn, flip);
+        emit(m, A[t], rn, r, flip);
+    }
+    while (ri < na || ci < nb) {
+        uint32_t r = r0 + (uint32_t)(ri % na), c = B[((s - ci) % nb + nb) % nb];
+        if (ci == nb || (ri < na && (ri + 1) * nb <= (ci + 1) * na)) {
+            emit(m, r, r0 + (uint32_t)((ri + 1) % na), c, flip);
+            ri++;
+        } else {
+            emit(m, B[((s - ci - 1) % nb + nb) % nb], c, r, flip);
+            ci++;
+        }
+    }
+}
+
+/* Loop l as a disc: fanned from its first vertex, or from a vertex at its centre when the
+ * loop passes an ambiguous face twice (a fan diagonal would then lie in that face and
  * could meet the neighbour's: the centre keeps every edge to two triangles). */
+static void disc(mc *m, const mc_loops *L, int l, bool flip)
+{
+    const uint32_t *loop = L->v + L->start[l];
+    int n = L->start[l + 1] - L->start[l], t;
+    uint32_t mid;
+    if (L->twice[l] && n > 3 && !m->lorensen) {
+        mid = centre(m, loop, n);
+        for (t = 0; t < n; t++)
+            emit(m, mid, loop[t], loop[(t + 1) % n], flip);
+    } else {
+        for (t = 1; t + 1 < n; t++)
+            emit(m, loop[0], loop[t], loop[t + 1], flip);
+    }
+}
+
+/* One cell: its face segments chained into loops, each loop a disc, except two loops that
+ * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
 static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
 {
-    int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0;
-    uint32_t loop[12], mid;
+    mc_loops L;
+    int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0, tb[2] = { -1, -1 }, l;
+    int ijk[3];
     bool seen[12];
     for (e = 0; e < 12; e++) {
         next[e] = -1;
@@ -194,29 +354,37 @@ static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
     for (c = 0; c < 6; c++)
         if ((quads[nq] = face_segments(m, f, c, next)) != 0)
             nq++;
+    L.n = 0;
+    L.start[0] = 0;
     for (e = 0; e < 12; e++) {
-        int n = 0, x = e, t, mask = 0;
+        int n = L.start[L.n], x = e, t, mask = 0;
         bool twice = false;
         if (next[e] < 0 || seen[e])
             continue;
+        L.first[L.n] = e;
         while (x >= 0 && !seen[x] && n < 12) {
             int gi, gj, gk, axis;
             int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
             seen[x] = true;
             mask |= 1 << x;
-            vertex(m, slot, gi, gj, k + gk, axis, &loop[n++]);
+            vertex(m, slot, gi, gj, k + gk, axis, &L.v[n++]);
             x = next[x];
         }
         for (t = 0; t < nq; t++)
             twice |= (quads[t] & mask) == quads[t];
-        if (twice && n > 3 && !m->lorensen) {
-            mid = centre(m, loop, n);
-            for (t = 0; t < n; t++)
-                emit(m, mid, loop[t], loop[(t + 1) % n], flip);
-        } else {
-            for (t = 1; t + 1 < n; t++)
-                emit(m, loop[0], loop[t], loop[t + 1], flip);
-        }
+        L.twice[L.n] = twice;
+        L.start[++L.n] = n;
+    }
+    if (!m->lorensen && L.n > 1 && !find_tube(f, &L, tb))
+        tb[0] = tb[1] = -1;
+    ijk[0] = i;
+    ijk[1] = j;
+    ijk[2] = k;
+    for (l = 0; l < L.n; l++) {
+        if (l == tb[0])
+            tube(m, &L, tb[0], tb[1], ijk, flip);
+        else if (l != tb[1])
+            disc(m, &L, l, flip);
     }
 }
 
