@@ -47,44 +47,93 @@ static double tf_max_alpha(const ut_scene *sc, const ut__volume *v, double lo, d
     return a;
 }
 
+/* Block b's voxel range along an axis of n voxels: [8b - 2, 8b + 10] clipped to the axis. */
+static void block_span(int b, int n, int *lo, int *hi)
+{
+    *lo = b * UT__VOL_BLOCK - 2 < 0 ? 0 : b * UT__VOL_BLOCK - 2;
+    *hi = b * UT__VOL_BLOCK + UT__VOL_BLOCK + 2 > n - 1 ? n - 1
+                                                        : b * UT__VOL_BLOCK + UT__VOL_BLOCK + 2;
+}
+
+/* The ranges of layer l per block column: over x, then over y, into yb (nb[1] x nb[0]
+ * pairs); row and xb are scratch (n[0] values, n[1] x nb[0] pairs). */
+static void layer_ranges(const ut__volume *v, const int nb[2], int l, double *row, double *xb,
+                         double *yb)
+{
+    int i, j, bx, by, lo, hi;
+    for (j = 0; j < v->n[1]; j++) {
+        size_t base = (size_t)v->n[0] * ((size_t)j + (size_t)v->n[1] * l);
+        for (i = 0; i < v->n[0]; i++)
+            row[i] = ut__voxel(v, base + (size_t)i);
+        for (bx = 0; bx < nb[0]; bx++) {
+            double mn = HUGE_VAL, mx = -HUGE_VAL;
+            block_span(bx, v->n[0], &lo, &hi);
+            for (i = lo; i <= hi; i++) {
+                mn = row[i] < mn ? row[i] : mn;
+                mx = row[i] > mx ? row[i] : mx;
+            }
+            xb[2 * ((size_t)j * nb[0] + bx)] = mn;
+            xb[2 * ((size_t)j * nb[0] + bx) + 1] = mx;
+        }
+    }
+    for (by = 0; by < nb[1]; by++)
+        for (bx = 0; bx < nb[0]; bx++) {
+            double mn = HUGE_VAL, mx = -HUGE_VAL;
+            block_span(by, v->n[1], &lo, &hi);
+            for (j = lo; j <= hi; j++) {
+                const double *r = xb + 2 * ((size_t)j * nb[0] + bx);
+                mn = r[0] < mn ? r[0] : mn;
+                mx = r[1] > mx ? r[1] : mx;
+            }
+            yb[2 * ((size_t)by * nb[0] + bx)] = mn;
+            yb[2 * ((size_t)by * nb[0] + bx) + 1] = mx;
+        }
+}
+
 /* The blocks: cells [8b, 8b + 8] per axis, their value range over the voxels any sample in
  * them reads (two more each side: the cubic B-spline's support), empty when composite
- * sees zero opacity or the isovalue lies outside the range. */
+ * sees zero opacity or the isovalue lies outside the range.  The range is taken along x,
+ * then y per layer, then z (the same minimum and maximum as over the box, each voxel read
+ * once). */
 static ut_status blocks(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d, double iso,
                         ut__vol_prep *p)
 {
     const ut__volume *v = p->v;
-    size_t nb, b;
-    int k, bx, by, bz;
+    size_t nb, b, col;
+    int k, bz, l, lo, hi;
+    double *row, *xb, *yb;
     for (k = 0; k < 3; k++)
         p->nb[k] = v->n[k] > 1 ? (v->n[k] - 2) / UT__VOL_BLOCK + 1 : 1;
     nb = (size_t)p->nb[0] * (size_t)p->nb[1] * (size_t)p->nb[2];
-    if (!(p->empty = ut__calloc(ctx, nb, 1)))
+    col = (size_t)p->nb[0] * (size_t)p->nb[1];
+    row = ut__alloc_array(ctx, (size_t)v->n[0], sizeof *row);
+    xb = ut__alloc_array(ctx, 2 * (size_t)v->n[1] * (size_t)p->nb[0], sizeof *xb);
+    yb = ut__alloc_array(ctx, 2 * col * (size_t)v->n[2], sizeof *yb);
+    if (!row || !xb || !yb || !(p->empty = ut__calloc(ctx, nb, 1))) {
+        ut__free(ctx, row);
+        ut__free(ctx, xb);
+        ut__free(ctx, yb);
         return ut__nomem(ctx, "the volume's min/max blocks");
+    }
+    for (l = 0; l < v->n[2]; l++)
+        layer_ranges(v, p->nb, l, row, xb, yb + 2 * col * (size_t)l);
     for (b = 0, bz = 0; bz < p->nb[2]; bz++)
-        for (by = 0; by < p->nb[1]; by++)
-            for (bx = 0; bx < p->nb[0]; bx++, b++) {
-                int lo[3], hi[3], c[3] = { bx, by, bz }, i, j, l;
-                double mn = HUGE_VAL, mx = -HUGE_VAL;
-                for (k = 0; k < 3; k++) {
-                    lo[k] = c[k] * UT__VOL_BLOCK - 2;
-                    hi[k] = c[k] * UT__VOL_BLOCK + UT__VOL_BLOCK + 2;
-                    lo[k] = lo[k] < 0 ? 0 : lo[k];
-                    hi[k] = hi[k] > v->n[k] - 1 ? v->n[k] - 1 : hi[k];
-                }
-                for (l = lo[2]; l <= hi[2]; l++)
-                    for (j = lo[1]; j <= hi[1]; j++)
-                        for (i = lo[0]; i <= hi[0]; i++) {
-                            double x = ut__voxel(v, (size_t)i + (size_t)v->n[0] *
-                                                            ((size_t)j + (size_t)v->n[1] * l));
-                            mn = x < mn ? x : mn;
-                            mx = x > mx ? x : mx;
-                        }
-                if (d->method == UT_VOLUME_COMPOSITE)
-                    p->empty[b] = tf_max_alpha(sc, v, mn, mx) <= 0;
-                else if (d->method == UT_VOLUME_ISO)
-                    p->empty[b] = iso < mn || iso > mx;
+        for (k = 0; (size_t)k < col; k++, b++) {
+            double mn = HUGE_VAL, mx = -HUGE_VAL;
+            block_span(bz, v->n[2], &lo, &hi);
+            for (l = lo; l <= hi; l++) {
+                const double *r = yb + 2 * (col * (size_t)l + (size_t)k);
+                mn = r[0] < mn ? r[0] : mn;
+                mx = r[1] > mx ? r[1] : mx;
             }
+            if (d->method == UT_VOLUME_COMPOSITE)
+                p->empty[b] = tf_max_alpha(sc, v, mn, mx) <= 0;
+            else if (d->method == UT_VOLUME_ISO)
+                p->empty[b] = iso < mn || iso > mx;
+        }
+    ut__free(ctx, row);
+    ut__free(ctx, xb);
+    ut__free(ctx, yb);
     return UT_OK;
 }
 
