@@ -1,7 +1,7 @@
 /* bench/bench_volume.c: the volume ray caster and marching cubes, speed against error.
  *  - CThead (scenes/cthead.utah, its data from ../shared/data) at 512^2: composite at steps
  *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, --engine cl;
- *    steps 0.25 ... 4 on 1 and on 2 threads, each beside VTK's mapper on as many threads; MIP and iso, also on --engine cl; each fast row with its RMSE against
+ *    steps 0.25 ... 8 on 1 and on 2 threads, each beside VTK's mapper on as many threads; MIP and iso, also on --engine cl; each fast row with its RMSE against
  *    --path ref (the same method and filter at 1/16-voxel steps, rendered once and timed
  *    once: a note line, not a row; tricubic is measured against the trilinear reference,
  *    and so is splatting, on all threads and on one);
@@ -14,7 +14,8 @@
  *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
  *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line.
  * Without the CThead data, python3 or a module their rows are skipped with the reason.
- * Usage: bench_volume [--csv FILE] [--reps N] [--quick] (--quick: 256^2) */
+ * Usage: bench_volume [--csv FILE] [--reps N] [--quick] [--target] (--quick: 256^2;
+ * --target: only the reference, the step rows and the ray caster's target lines) */
 #include "bench_scenes.h"
 #include "scene/scene_impl.h"
 #include "scene/volume.h"
@@ -247,7 +248,7 @@ static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_r
 static void target_rows(bench_ctx *b, ut_context *ctx, const peer *p, ut_scene *sc,
                         ut_render_opts o, ut_image *img, const ut_image *ref, int size)
 {
-    static const double steps[] = { 0.25, 0.5, 1, 2, 3, 4 };
+    static const double steps[] = { 0.25, 0.5, 1, 2, 3, 4, 6, 8 };
     enum { N_STEPS = sizeof steps / sizeof steps[0] };
     double ms[N_STEPS], err[N_STEPS];
     char name[96];
@@ -262,7 +263,7 @@ static void target_rows(bench_ctx *b, ut_context *ctx, const peer *p, ut_scene *
     vtk_render_row(b, p, sc, &o, img, ref, N_STEPS, steps, ms, err);
 }
 
-static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size)
+static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size, bool target)
 {
     static const double steps[3] = { 1, 0.5, 0.25 };
     ut_scene *sc = NULL;
@@ -296,6 +297,12 @@ static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size)
     for (o.threads = 1; o.threads <= 2; o.threads++)
         target_rows(b, ctx, p, sc, o, img, ref, size);
     o.threads = 0;
+    if (target) {
+        ut_image_free(img);
+        ut_image_free(ref);
+        ut_scene_free(sc);
+        return;
+    }
     o.volume.step = 0.5;
     o.volume.no_skip = true;
     snprintf(name, sizeof name, "cthead %d composite step 0.5 no skipping", size);
@@ -455,15 +462,22 @@ int main(int argc, char **argv)
     peer p;
     ut_context *ctx = NULL;
     ut_scene *sc;
-    int i, quick = 0;
+    int i, quick = 0, target = 0;
     bench_init(&b, argc, argv);
-    for (i = 1; i < argc; i++)
+    for (i = 1; i < argc; i++) {
         quick |= !strcmp(argv[i], "--quick");
+        target |= !strcmp(argv[i], "--target");
+    }
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
     bench_header("volume ray casting against --path ref (all threads unless said)");
     peer_open(&p);
-    cthead_rows(&b, ctx, &p, quick ? 256 : 512);
+    cthead_rows(&b, ctx, &p, quick ? 256 : 512, target);
+    if (target) {
+        peer_close(&p);
+        ut_context_destroy(ctx);
+        return 0;
+    }
     bench_header("marching cubes (all threads)");
     sc = bench_load(ctx, "field marschner-lobb 41\n");
     mc_row(&b, ctx, sc, 0.5, "marschner-lobb 41^3 iso 0.5", -1, UT_MC_DECIDER);
