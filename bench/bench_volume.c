@@ -1,7 +1,8 @@
 /* bench/bench_volume.c: the volume ray caster and marching cubes, speed against error.
  *  - CThead (scenes/cthead.utah, its data from ../shared/data) at 512^2: composite at steps
  *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, --engine cl;
- *    steps 0.25 ... 8 on 1 and on 2 threads, each beside VTK's mapper on as many threads; MIP and iso, also on --engine cl; each fast row with its RMSE against
+ *    steps 0.25 ... 8 on 1 and on 2 threads, each beside VTK's mapper on as many threads;
+ *    MIP and iso, also on --engine cl; each fast row with its RMSE against
  *    --path ref (the same method and filter at 1/16-voxel steps, rendered once and timed
  *    once: a note line, not a row; tricubic is measured against the trilinear reference,
  *    and so is splatting, on all threads and on one);
