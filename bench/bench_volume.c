@@ -1,7 +1,7 @@
 /* bench/bench_volume.c: the volume ray caster and marching cubes, speed against error.
  *  - CThead (scenes/cthead.utah, its data from ../shared/data) at 512^2: composite at steps
  *    1, 0.5, 0.25 (trilinear), nearest and tricubic at 0.5, skipping off, --engine cl;
- *    steps 0.25 ... 8 on 1 and on 2 threads, each beside VTK's mapper on as many threads;
+ *    steps 0.25 ... 16 on 1 and on 2 threads, each beside VTK's mapper on as many threads;
  *    MIP and iso, also on --engine cl; each fast row with its RMSE against
  *    --path ref (the same method and filter at 1/16-voxel steps, rendered once and timed
  *    once: a note line, not a row; tricubic is measured against the trilinear reference,
@@ -249,7 +249,7 @@ static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_r
 static void target_rows(bench_ctx *b, ut_context *ctx, const peer *p, ut_scene *sc,
                         ut_render_opts o, ut_image *img, const ut_image *ref, int size)
 {
-    static const double steps[] = { 0.25, 0.5, 1, 2, 3, 4, 6, 8 };
+    static const double steps[] = { 0.25, 0.5, 1, 2, 3, 4, 6, 8, 12, 16 };
     enum { N_STEPS = sizeof steps / sizeof steps[0] };
     double ms[N_STEPS], err[N_STEPS];
     char name[96];
