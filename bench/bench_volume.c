@@ -9,7 +9,8 @@
  *  - marching cubes on Marschner-Lobb 41^3 and 128^3 (iso 0.5) and on CThead (iso 1500),
  *    all threads and (CThead) one: ms and triangles, and on the sphere field 128^3 the
  *    relative area error; the plain Lorensen-Cline table (--mc lorensen) beside the
- *    decider on Marschner-Lobb 128^3, the sphere and CThead.
+ *    decider on Marschner-Lobb 128^3, the sphere, CThead and 64^3 of noise (where the
+ *    interior test makes tubes).
  *  - the peers, through bench/volume_peer.py (python3, VTK, scikit-image; docs/volume.md):
  *    vtkFixedPointVolumeRayCastMapper on CThead (time, RMSE against --path ref) and
  *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
@@ -388,6 +389,44 @@ static double mc_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso, co
     ut_mesh_free(m);
     return r.median;
 }
+/* Marching cubes on 64^3 voxels of uniform noise in [-1, 1] at 0 (a fixed LCG), where the
+ * interior test finds tunnels: the default beside --mc lorensen; skipped with the reason
+ * when the raw file cannot be written. */
+static void mc_noise_rows(bench_ctx *b, ut_context *ctx)
+{
+    enum { N = 64 };
+    char dir[32] = "/tmp/utah_mc_XXXXXX", path[64], text[160];
+    unsigned s = 2024;
+    size_t i, ok;
+    float *v;
+    FILE *f;
+    ut_scene *sc;
+    if (!mkdtemp(dir) || !(v = malloc(sizeof *v * N * N * N))) {
+        printf("%-44s skipped: no temporary directory or memory\n", "noise 64^3");
+        return;
+    }
+    for (i = 0; i < (size_t)N * N * N; i++) {
+        s = s * 1664525u + 1013904223u;
+        v[i] = (float)((s >> 8) % 4096) / 2048.0f - 1.0f;
+    }
+    snprintf(path, sizeof path, "%s/noise.raw", dir);
+    ok = (f = fopen(path, "wb")) && fwrite(v, sizeof *v, (size_t)N * N * N, f) == (size_t)N * N * N;
+    if (f && fclose(f) != 0)
+        ok = 0;
+    free(v);
+    if (ok) {
+        snprintf(text, sizeof text, "volume %s dims %d %d %d type f32\n", path, N, N, N);
+        sc = bench_load(ctx, text);
+        mc_row(b, ctx, sc, 0, "noise 64^3 iso 0 (tunnels as tubes)", -1, UT_MC_DECIDER);
+        mc_row(b, ctx, sc, 0, "noise 64^3 iso 0 --mc lorensen", -1, UT_MC_LORENSEN);
+        ut_scene_free(sc);
+    } else {
+        printf("%-44s skipped: cannot write %s\n", "noise 64^3", path);
+    }
+    remove(path);
+    rmdir(dir);
+}
+
 /* Marching cubes on one thread beside vtkFlyingEdges3D (VTK's SMP sequential) and
  * scikit-image's marching_cubes on volume 0 of sc at iso; counts the volumes where VTK ran
  * (fe) and those where utah was slower (slower). */
@@ -493,6 +532,7 @@ int main(int argc, char **argv)
     mc_row(&b, ctx, sc, 0, "sphere 128^3 --mc lorensen (area)", 4 * 3.14159265358979 * 0.49,
            UT_MC_LORENSEN);
     ut_scene_free(sc);
+    mc_noise_rows(&b, ctx);
     if (ut_scene_load(ctx, "scenes/cthead.utah", &sc) == UT_OK) {
         ut_context *one = NULL;
         ut_context_desc cd;
