@@ -16,8 +16,9 @@
  *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
  *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line.
  * Without the CThead data, python3 or a module their rows are skipped with the reason.
- * Usage: bench_volume [--csv FILE] [--reps N] [--quick] [--target] (--quick: 256^2;
- * --target: only the reference, the step rows and the ray caster's target lines) */
+ * Usage: bench_volume [--csv FILE] [--reps N] [--quick] [--target] [--mc-target]
+ * (--quick: 256^2; --target: only the reference, the step rows and the ray caster's target
+ * lines; --mc-target: only the one-thread marching cubes rows beside the peers) */
 #include "bench_scenes.h"
 #include "scene/scene_impl.h"
 #include "scene/volume.h"
@@ -502,16 +503,23 @@ int main(int argc, char **argv)
     peer p;
     ut_context *ctx = NULL;
     ut_scene *sc;
-    int i, quick = 0, target = 0;
+    int i, quick = 0, target = 0, mc_only = 0;
     bench_init(&b, argc, argv);
     for (i = 1; i < argc; i++) {
         quick |= !strcmp(argv[i], "--quick");
         target |= !strcmp(argv[i], "--target");
+        mc_only |= !strcmp(argv[i], "--mc-target");
     }
     if (ut_context_create(NULL, &ctx) != UT_OK)
         return 1;
-    bench_header("volume ray casting against --path ref (all threads unless said)");
     peer_open(&p);
+    if (mc_only) {
+        mc_peers(&b, &p);
+        peer_close(&p);
+        ut_context_destroy(ctx);
+        return 0;
+    }
+    bench_header("volume ray casting against --path ref (all threads unless said)");
     cthead_rows(&b, ctx, &p, quick ? 256 : 512, target);
     if (target) {
         peer_close(&p);
