@@ -36,7 +36,7 @@ ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d, ut__ra
     im->j.out_u8 = d->out_u8;
     im->j.direct8 = true;
     im->j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
-    im->j.wide = ut__rast_wide_available() && !ut__test_off(ctx, "wide-rows");
+    im->j.wide = ut__rast_rows_pick(ctx);
     for (k = 0; k < 4; k++)
         bg[k] = ut__to_u8(d->background[k]);
     ut__rast_fill(d->out_u8, bg, 4, n);

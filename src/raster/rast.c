@@ -172,7 +172,7 @@ ut_status ut__raster_draw(ut_context *ctx, const ut__raster_desc *d, const ut__r
     j.out = out;
     j.out_u8 = d->out_u8;
     j.plain_gouraud = !d->shade && d->color_attr && d->interp == UT__INTERP_AFFINE;
-    j.wide = ut__rast_wide_available() && !ut__test_off(ctx, "wide-rows");
+    j.wide = ut__rast_rows_pick(ctx);
     n_bands = (d->h + UT_BAND_ROWS - 1) / UT_BAND_ROWS;
     if ((st = ut__rast_box_and_bin(ctx, d, tris, n_tris, threads, n_bands, &j.boxes,
                                    &j.own_boxes, &j.bin_tris, &j.bin_tri_start,
@@ -222,9 +222,24 @@ static void cover_span(void *user, const ut__span *sp)
         row[sp->first] += 1000;
 }
 
-bool ut__raster_wide(void)
+int ut__rast_rows_pick(const ut_context *ctx)
 {
-    return ut__rast_wide_available();
+    if (ut__test_off(ctx, "wide-rows"))
+        return 0;
+    if (ut__rast_wide_available() && !ut__test_off(ctx, "avx512-rows"))
+        return UT__ROWS_AVX512;
+    return ut__rast_avx2_available() ? UT__ROWS_AVX2 : 0;
+}
+
+const char *ut__raster_wide(void)
+{
+#ifdef UT__WIDE
+    if (ut__rast_wide_available())
+        return "AVX-512";
+    if (ut__rast_avx2_available())
+        return "AVX2";
+#endif
+    return NULL;
 }
 
 void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *cover)
@@ -248,7 +263,8 @@ void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *co
     j.d = &d;
     j.tris = tri;
     j.n_tris = 1;
-    j.wide = wide && ut__rast_wide_available();
+    j.wide = !wide ? 0 : ut__rast_wide_available() ? UT__ROWS_AVX512
+                       : ut__rast_avx2_available() ? UT__ROWS_AVX2 : 0;
     if (ut__rast_setup_tri(tri, 1.0f, w, h, 0, &s))
         ut__rast_draw_tri(&j, 0, &s, w, 0, h, NULL, NULL, NULL, &c, 0);
 }

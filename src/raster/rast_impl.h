@@ -1,6 +1,7 @@
 /* src/raster/rast_impl.h: the float rasterizer's own state, shared by its stage files:
  * triangle setup (this header), binning (bin.c), the bands (bands.c, rast.c), the
- * row loops (rows.c, and rows_avx512.c where the CPU has AVX-512), lines (lines.c) and the
+ * row loops (rows.c, and rows_avx512.c or rows_avx2.c where the CPU has them), lines (lines.c)
+ * and the
  * resolve (resolve.c).  The leaf arithmetic is src/raster/edges.h's, which the kernels run
  * too.  Never installed. */
 #ifndef UT_SRC_RASTER_RAST_IMPL_H
@@ -12,8 +13,9 @@
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
 #include <emmintrin.h>
 #endif
-/* UT__WIDE: an AVX-512 row loop (rows_avx512.c), compiled for that target alone and chosen
- * at run time (ut__rast_wide_available), where GNU C on x86-64 can do both. */
+/* UT__WIDE: the AVX-512 and AVX2 row loops (rows_avx512.c, rows_avx2.c), each compiled for
+ * its target alone and chosen at run time (ut__rast_rows_pick), where GNU C on x86-64 can do
+ * both. */
 #if defined(__GNUC__) && defined(__x86_64__) && defined(__SSE2__) && !defined(UT_NO_SIMD) && \
     !defined(UT_NO_WIDE) && !defined(_WIN32)     /* (MinGW: no 64-byte stack alignment) */
 #define UT__WIDE 1
@@ -47,7 +49,8 @@ typedef struct ut__rast_job {
     uint8_t         *out_u8;         /* RGBA bytes, or NULL */
     bool             plain_gouraud;  /* screen-linear colour attributes, no shader: the
                                         samples take the Gouraud plane equations directly */
-    bool             wide;           /* the AVX-512 rows may run (rows_avx512.c) */
+    int              wide;           /* the wide rows that may run: 0 (SSE2 rows only),
+                                        UT__ROWS_AVX2 or UT__ROWS_AVX512 */
     bool             direct8;        /* one sample per pixel, box, bytes only, no lines:
                                         bands shade straight into out_u8 (what the resolve
                                         would write: to_u8 of each sample) */
@@ -180,14 +183,37 @@ static inline void ut__rast_prefetch(const ut__rtri *t)
 void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s, int W,
                        int row0, int row1, float *col, uint8_t *col8, float *dep,
                        ut__raster_counts *c, int owner);
-/* rows_avx512.c: whether the AVX-512 rows can run on this CPU in this rounding mode, and
- * those rows (for bands: triangles that write depth only, or RGBA8 with a flat or a plain
- * Gouraud colour); the same samples, values and counts as ut__rast_draw_tri. */
+/* rows_avx512.c, rows_avx2.c: whether the AVX-512 (AVX2) rows can run on this CPU in this
+ * rounding mode, and those rows (for bands: triangles that write depth only, or RGBA8 with a
+ * flat or a plain Gouraud colour); the same samples, values and counts as ut__rast_draw_tri.
+ * rast.c: the rows a job of ctx takes (the test switches "wide-rows" off: neither;
+ * "avx512-rows" off: AVX2 where AVX-512 would run). */
+#define UT__ROWS_AVX2   1
+#define UT__ROWS_AVX512 2
 bool ut__rast_wide_available(void);
+bool ut__rast_avx2_available(void);
+int ut__rast_rows_pick(const ut_context *ctx);
 #ifdef UT__WIDE
 void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti, const ut__rast_setup *s, int W,
                             int row0, int row1, uint8_t *col8, float *dep,
                             ut__raster_counts *c, int owner);
+void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti, const ut__rast_setup *s, int W,
+                            int row0, int row1, uint8_t *col8, float *dep,
+                            ut__raster_counts *c, int owner);
+/* The wide rows' kind of triangle: 0 depth only, 1 a flat colour, 2 plain Gouraud. */
+static inline int ut__rast_wide_kind(const ut__rast_job *j, const uint8_t *col8)
+{
+    return !col8 || j->d->tris_depth_only ? 0 : j->plain_gouraud ? 2 : 1;
+}
+/* The wide rows' base pixel of triangle ti: kind 1 its RGBA8 colour, kind 2 alpha << 24. */
+static inline uint32_t ut__rast_wide_word(const ut__rast_job *j, size_t ti, int kind)
+{
+    const float *c = j->tris[ti].rgba;
+    if (kind == 1)
+        return (uint32_t)ut__to_u8(c[0]) | (uint32_t)ut__to_u8(c[1]) << 8 |
+               (uint32_t)ut__to_u8(c[2]) << 16 | (uint32_t)ut__to_u8(c[3]) << 24;
+    return kind == 2 ? (uint32_t)ut__to_u8(c[3]) << 24 : 0;
+}
 #endif
 /* lines.c: a line into a band's rows [row0, row1); the sample rows a line can touch. */
 void ut__rast_draw_line(const ut__rast_job *j, const ut__rline *l, int W, int row0, int row1,

@@ -195,16 +195,17 @@ void ut__raster_imm_end(ut_context *ctx, ut__raster_imm *im, ut__raster_counts *
 
 /* Test hooks.  ut__raster_cover adds 1 to cover[y * w + x] for every pixel centre the
  * triangle covers, through ut__raster_draw's own band loop (its row masks, spans and run
- * ends; with wide, its AVX-512 rows where ut__raster_wide() says they run) at ss = 1;
+ * ends; with wide, the wide rows ut__raster_wide() names, where it names any) at ss = 1;
  * ut__raster_cover_ref does the same by testing every sample of the box against the three
  * edges, the rule stated (the two must agree everywhere).  ut__raster_test_u8 is the
  * resolve's float -> byte conversion of n values. */
 void ut__raster_cover(const ut__rtri *tri, int w, int h, bool wide, uint32_t *cover);
 void ut__raster_cover_ref(const ut__rtri *tri, int w, int h, uint32_t *cover);
 void ut__raster_test_u8(const float *src, uint8_t *dst, size_t n);
-/* Whether this build and CPU have the AVX-512 rows (ut__test_switch name "wide-rows" keeps a
- * context's renders off them). */
-bool ut__raster_wide(void);
+/* The wide rows this build and CPU have, in this rounding mode: "AVX-512", "AVX2" or NULL
+ * (ut__test_switch name "wide-rows" keeps a context's renders off them, "avx512-rows" takes
+ * the AVX2 rows where the AVX-512 rows would run). */
+const char *ut__raster_wide(void);
 /* The fixed-point path (fixed_setup.c, fixed.c; docs/rendering.md, "Fixed-point path"): as
  * ut__raster_draw, for triangles without a shader, flat (t->rgba) or with screen-affine colour
  * attributes (color_attr), box or tent filter, span hook, bands only.  Vertices are snapped to

@@ -1,7 +1,7 @@
 /* src/raster/rows.c: the float path's row loops: a triangle's samples in a band's rows (or
  * an engine's pixels of them), their depth test and shading, with SSE2 row masks where the
- * CPU has them and a plain C twin (-DUT_NO_SIMD) that gives the same bits; the AVX-512 rows
- * are in rows_avx512.c.  Conventions: raster.h; the edge arithmetic: edges.h. */
+ * CPU has them and a plain C twin (-DUT_NO_SIMD) that gives the same bits; the AVX-512 and
+ * AVX2 rows are in rows_avx512.c and rows_avx2.c.  Conventions: raster.h; the edge arithmetic: edges.h. */
 #include "rast_impl.h"
 
 /* Attributes at sample position (px, py) from its edge values w0, w1, w2. */
@@ -253,7 +253,10 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
 #ifdef UT__WIDE
     if (j->wide && !il &&
         (d->tris_depth_only || (col8 && !d->shade && (j->plain_gouraud || !d->color_attr)))) {
-        ut__rast_draw_tri_wide(j, ti, s, W, row0, row1, col8, dep, c, owner);
+        if (j->wide == UT__ROWS_AVX512)
+            ut__rast_draw_tri_wide(j, ti, s, W, row0, row1, col8, dep, c, owner);
+        else
+            ut__rast_draw_tri_avx2(j, ti, s, W, row0, row1, col8, dep, c, owner);
         return;
     }
 #endif

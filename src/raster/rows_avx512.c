@@ -1,6 +1,6 @@
 /* src/raster/rows_avx512.c: the float path's rows eight samples at a time in AVX-512 lanes,
  * compiled for that target alone (GNU C on x86-64) and chosen at run time
- * (ut__rast_wide_available); elsewhere, or built with -DUT_NO_SIMD or -DUT_NO_WIDE, only
+ * (ut__rast_rows_pick); elsewhere, or built with -DUT_NO_SIMD or -DUT_NO_WIDE, only
  * the availability check, which says no. */
 #include "rast_impl.h"
 /* No fused multiply-adds anywhere here (the AVX-512 target has FMA): clang contracts
@@ -53,9 +53,8 @@ UT__TARGET_WIDE void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti,
                                             int owner)
 {
     const ut__raster_desc *d = j->d;
-    const ut__rtri *t = &j->tris[ti];
     const bool narrow = s->x1 - s->x0 < UT_NARROW, depth = d->depth_test && dep;
-    const int kind = !col8 || d->tris_depth_only ? 0 : j->plain_gouraud ? 2 : 1;
+    const int kind = ut__rast_wide_kind(j, col8);
     const __m512d offs = _mm512_set_pd(7.5, 6.5, 5.5, 4.5, 3.5, 2.5, 1.5, 0.5);
     const __m512d A0 = _mm512_set1_pd(s->e[0].A), A1 = _mm512_set1_pd(s->e[1].A);
     const __m512d A2 = _mm512_set1_pd(s->e[2].A);
@@ -69,17 +68,12 @@ UT__TARGET_WIDE void ut__rast_draw_tri_wide(const ut__rast_job *j, size_t ti,
     const unsigned tl0 = s->e[0].top_left ? 0xFFu : 0, tl1 = s->e[1].top_left ? 0xFFu : 0;
     const unsigned tl2 = s->e[2].top_left ? 0xFFu : 0;
     __m512 g[3][3];                 /* Gouraud: corner k's channel ch, edge order */
-    uint32_t word = 0;              /* flat: the RGBA8 colour; Gouraud: alpha << 24 */
+    const uint32_t word = ut__rast_wide_word(j, ti, kind);
     size_t tests = 0, passes = 0, shaded = 0;
     int y, ya, yb, k, ch;
     for (k = 0; k < 3; k++)
         for (ch = 0; ch < 3; ch++)
             g[k][ch] = _mm512_set1_ps(kind == 2 ? s->v[k]->a[ch] : 0.0f);
-    if (kind == 1)
-        word = (uint32_t)ut__to_u8(t->rgba[0]) | (uint32_t)ut__to_u8(t->rgba[1]) << 8 |
-               (uint32_t)ut__to_u8(t->rgba[2]) << 16 | (uint32_t)ut__to_u8(t->rgba[3]) << 24;
-    else if (kind == 2)
-        word = (uint32_t)ut__to_u8(t->rgba[3]) << 24;
     ya = s->y0 > row0 ? s->y0 : row0;
     yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
     for (y = ya; y <= yb; y++) {

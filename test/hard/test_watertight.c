@@ -4,7 +4,8 @@
  * itself (every sample of the box tested against the three edges, ut__raster_cover_ref),
  * which the rasterizer's row masks, spans and run ends (ut__raster_cover) must match.  Every
  * case runs through both row loops: the SSE2 (or scalar) rows and, where the CPU has
- * AVX-512 (ut__raster_wide), the wide rows; elsewhere the second run repeats the first. */
+ * AVX-512 or AVX2 (ut__raster_wide), the widest rows; elsewhere the second run repeats the
+ * first. */
 #include "helpers.h"
 #include "raster/raster.h"
 #include "core/image_impl.h"
@@ -205,8 +206,8 @@ static void test_draw_matches_rule(void **state)
     uint64_t seed = 4242;
     int k, i, wide, bad = 0;
     (void)state;
-    print_message("AVX-512 rows %s\n", ut__raster_wide() ? "available: both row loops "
-                  "checked" : "not on this CPU or build: the SSE2 (or scalar) rows only");
+    print_message("wide rows: %s\n", ut__raster_wide() ? ut__raster_wide()
+                  : "none on this CPU or build: the SSE2 (or scalar) rows only");
     for (k = 0; k < 6000; k++) {
         ut__rtri t;
         double cx = -10 + rnd(&seed) * (W + 20), cy = -10 + rnd(&seed) * (H + 20);

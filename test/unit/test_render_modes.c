@@ -409,78 +409,95 @@ static void test_rgba8_equals_float(void **state)
         }
 }
 
-/* The AVX-512 rows (src/raster/rows_avx512.c, ut__rast_draw_tri_wide) give the image the SSE2 rows
- * give, byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of intensity
- * 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only), the Z-buffer and,
- * but for hidden lines, painter's order (no depth test), coarse (long rows) and fine (row masks)
- * tessellations, 1 and 2 threads.  Where the CPU has no AVX-512 both renders take the SSE2 rows and
- * the test says so. */
+/* The wide rows (AVX-512 or AVX2: src/raster/rows_avx512.c, rows_avx2.c) give the image the SSE2
+ * rows give, byte for byte, with the same counters: flat, Gouraud (colour overflow: a light of
+ * intensity 3) and unlit straight into RGBA8, hidden lines (triangles writing depth only), the
+ * Z-buffer and, but for hidden lines, painter's order (no depth test), coarse (long rows) and fine
+ * (row masks) tessellations, 1 and 2 threads, and the 16k-triangle teapot at 1024^2.  Where the
+ * CPU has AVX-512 the AVX2 rows (test switch "avx512-rows" off) are compared too; where it has
+ * neither, every render takes the SSE2 rows and the test says so. */
+/* Render text (w x h) with the SSE2 rows and then with each wide path; all must agree. */
+static int wide_rows_case(const char *text, int w, int h, ut_mode mode, bool painter, int th)
+{
+    const char *wide = ut__raster_wide();
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    ut_image *ref = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBA8);
+    ut_image *img = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBA8);
+    ut_render_opts o = { 0 };
+    ut_render_stats st_ref, st;
+    int rows, n = 0;
+    o.mode = mode;
+    o.lines.method = UT_LINES_ZBUFFER;    /* hidden: depth-only triangles */
+    o.raster.visibility = painter ? UT_VISIBILITY_PAINTER : UT_VISIBILITY_ZBUFFER;
+    o.threads = th;
+    assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
+    ut__test_switch(ctx, "wide-rows", false);
+    if (ut_render(ctx, sc, &o, ref, &st_ref) != UT_OK)
+        fail_msg("%s: %s", ut_mode_name(o.mode), ut_last_error(ctx));
+    assert_true(st_ref.raster.pixels_shaded + st_ref.raster.depth_tests > 1000);
+    ut__test_switch(ctx, "wide-rows", true);
+    /* the widest rows, then (where those are AVX-512) AVX2 */
+    for (rows = 0; rows < (wide && !strcmp(wide, "AVX-512") ? 2 : 1); rows++) {
+        size_t diff;
+        ut__test_switch(ctx, "avx512-rows", rows == 0);
+        assert_int_equal(ut_render(ctx, sc, &o, img, &st), UT_OK);
+        diff = pixels_differ(ref, img);
+        if (diff)
+            print_error("%s %s %dx%d %dT %s: %zu pixels differ\n", ut_mode_name(o.mode),
+                        painter ? "painter" : "zbuffer", w, h, th,
+                        rows ? "AVX2" : "widest", diff);
+        assert_int_equal(diff, 0);
+        assert_int_equal(st.raster.pixels_shaded, st_ref.raster.pixels_shaded);
+        assert_int_equal(st.raster.depth_tests, st_ref.raster.depth_tests);
+        n++;
+    }
+    ut_image_free(ref);
+    ut_image_free(img);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+    return n;
+}
+
 static void test_wide_rows_identical(void **state)
 {
     static const ut_mode modes[4] = { UT_MODE_FLAT, UT_MODE_GOURAUD, UT_MODE_UNLIT,
                                       UT_MODE_HIDDEN };
     static const int tess[2] = { 2, 12 };
+    static const char fmt[] = "size %d %d\nbackground 0.1 0.2 0.3\n"
+                              "camera from 0 1 4 at 0 0.1 0 up 0 1 0 angle 40\n"
+                              "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess %d\n"
+                              "rotate x -90\ninclude scenes/teapot.bpt\n";
+    const char *wide = ut__raster_wide();
     char text[512];
     int m, v, t, th, n_cases = 0;
     (void)state;
-    print_message("AVX-512 rows %s\n", ut__raster_wide() ? "available: compared with the "
-                  "SSE2 rows" : "not on this CPU or build: both renders take the SSE2 rows");
+    print_message("wide rows: %s\n", wide ? wide : "none on this CPU or build: every render "
+                  "takes the SSE2 rows");
     for (t = 0; t < 2; t++)
         for (m = 0; m < 4; m++)
             for (v = 0; v < 2; v++)
                 for (th = 1; th <= 2; th++) {
-                    ut_context *ctx;
-                    ut_scene *sc = NULL;
-                    ut_image *on, *off;
-                    ut_render_opts o = { 0 };
-                    ut_render_stats st_on, st_off;
-                    size_t diff = 0;
                     if (modes[m] == UT_MODE_HIDDEN && v)
                         continue;        /* hidden lines need the Z-buffer */
-                    ctx = th_ctx();
-                    on = th_image(ctx, 150, 110, UT_PIXEL_FORMAT_RGBA8);
-                    off = th_image(ctx, 150, 110, UT_PIXEL_FORMAT_RGBA8);
-                    snprintf(text, sizeof text,
-                             "size 150 110\nbackground 0.1 0.2 0.3\n"
-                             "camera from 0 1 4 at 0 0.1 0 up 0 1 0 angle 40\n"
-                             "light directional -0.5 -1 -0.7 color 3 2 1\nrender tess %d\n"
-                             "rotate x -90\ninclude scenes/teapot.bpt\n", tess[t]);
-                    o.mode = modes[m];
-                    o.lines.method = UT_LINES_ZBUFFER;    /* hidden: depth-only triangles */
-                    o.raster.visibility = v ? UT_VISIBILITY_PAINTER : UT_VISIBILITY_ZBUFFER;
-                    o.threads = th;
-                    assert_int_equal(th_load(ctx, "t.utah", text, &sc), UT_OK);
-                    if (ut_render(ctx, sc, &o, on, &st_on) != UT_OK)
-                        fail_msg("%s: %s", ut_mode_name(o.mode), ut_last_error(ctx));
-                    ut__test_switch(ctx, "wide-rows", false);
-                    assert_int_equal(ut_render(ctx, sc, &o, off, &st_off), UT_OK);
-                    diff = pixels_differ(on, off);
-                    if (diff)
-                        print_error("%s %s tess %d %dT: %zu pixels differ\n",
-                                    ut_mode_name(o.mode), v ? "painter" : "zbuffer", tess[t],
-                                    th, diff);
-                    assert_int_equal(diff, 0);
-                    assert_int_equal(st_on.raster.pixels_shaded, st_off.raster.pixels_shaded);
-                    assert_int_equal(st_on.raster.depth_tests, st_off.raster.depth_tests);
-                    assert_true(st_on.raster.pixels_shaded + st_on.raster.depth_tests > 1000);
-                    n_cases++;
-                    ut_image_free(on);
-                    ut_image_free(off);
-                    ut_scene_free(sc);
-                    ut_context_destroy(ctx);
+                    snprintf(text, sizeof text, fmt, 150, 110, tess[t]);
+                    n_cases += wide_rows_case(text, 150, 110, modes[m], v, th);
                 }
-    print_message("%d renders compared\n", n_cases);
+    snprintf(text, sizeof text, fmt, 1024, 1024, 16);
+    for (th = 1; th <= 2; th++)
+        n_cases += wide_rows_case(text, 1024, 1024, UT_MODE_GOURAUD, false, th);
+    print_message("%d renders compared with the SSE2 rows\n", n_cases);
     {
         /* the wide lanes round to nearest whatever the mode; under another mode (which the
          * scalar and SSE2 code follow) they stand down */
-        bool nearest = ut__raster_wide(), upward;
+        bool nearest = ut__raster_wide() != NULL, upward;
         assert_int_equal(fesetround(FE_UPWARD), 0);
-        upward = ut__raster_wide();
+        upward = ut__raster_wide() != NULL;
         fesetround(FE_TONEAREST);
         print_message("wide rows: %s to nearest, %s rounding upward\n",
                       nearest ? "on" : "off", upward ? "on" : "off");
         assert_false(upward);
-        assert_true(ut__raster_wide() == nearest);
+        assert_true((ut__raster_wide() != NULL) == nearest);
     }
 }
 

@@ -1,0 +1,153 @@
+/* src/raster/rows_avx2.c: the float path's rows four samples at a time in AVX2 double lanes,
+ * compiled for that target alone (GNU C on x86-64) and chosen at run time
+ * (ut__rast_avx2_available) where the AVX-512 rows are not; elsewhere, or built with
+ * -DUT_NO_SIMD or -DUT_NO_WIDE, only the availability check, which says no. */
+#include "rast_impl.h"
+/* No fused multiply-adds anywhere here: the target is AVX2 alone (no FMA), and clang is told
+ * not to contract a * b + c within an expression. */
+#ifdef __clang__
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+#ifdef UT__WIDE
+#include <immintrin.h>
+#define UT__TARGET_AVX2 __attribute__((target("avx2")))
+
+/* Can this CPU, under this OS, run ut__rast_draw_tri_avx2 (the compiler's check reads CPUID
+ * and whether the OS saves the YMM registers), in round-to-nearest (MXCSR.RC = 0), the mode
+ * the AVX-512 rows need too, so that both wide paths run under the same conditions? */
+bool ut__rast_avx2_available(void)
+{
+    return __builtin_cpu_supports("avx2") != 0 && (_mm_getcsr() & 0x6000u) == 0;
+}
+
+/* Bit i set: lane i of e is inside the edge (> 0, or == 0 on a top-left edge: tl all ones). */
+UT__TARGET_AVX2 static inline unsigned avx2_inside(__m256d e, __m256d tl)
+{
+    const __m256d zero = _mm256_setzero_pd();
+    return (unsigned)_mm256_movemask_pd(_mm256_or_pd(
+        _mm256_cmp_pd(e, zero, _CMP_GT_OQ),
+        _mm256_and_pd(_mm256_cmp_pd(e, zero, _CMP_EQ_OQ), tl)));
+}
+
+/* Lane i all ones where bit i of m (m < 16) is set: the mask of a masked load or store. */
+UT__TARGET_AVX2 static inline __m128i avx2_lanes(unsigned m)
+{
+    const __m128i bits = _mm_setr_epi32(1, 2, 4, 8);
+    return _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32((int)m), bits), bits);
+}
+
+/* Gouraud: the three colour bytes of four samples (f0, f1, f2: their edge values as floats)
+ * shifted into place and or-ed into px, gouraud_u8's float sums and to_u8's rounding. */
+UT__TARGET_AVX2 static inline __m128i avx2_gouraud(const __m128 g[3][3], __m128 gis, __m128 f0,
+                                                   __m128 f1, __m128 f2, __m128i px)
+{
+    const __m128 fzero = _mm_setzero_ps(), fone = _mm_set1_ps(1.0f);
+    const __m256d k255 = _mm256_set1_pd(255.0), half = _mm256_set1_pd(0.5);
+    int ch;
+    for (ch = 0; ch < 3; ch++) {
+        __m128 v = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(f0, g[0][ch]),
+                                                    _mm_mul_ps(f1, g[1][ch])),
+                                         _mm_mul_ps(f2, g[2][ch])), gis);
+        __m128i b;
+        v = _mm_min_ps(_mm_max_ps(v, fzero), fone);              /* NaN -> 0 */
+        b = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_cvtps_pd(v), k255), half));
+        px = _mm_or_si128(px, _mm_slli_epi32(b, 8 * ch));
+    }
+    return px;
+}
+
+/* ut__rast_draw_tri_wide's rows (the same triangles, the same contract: each lane does what
+ * draw_tri does for its sample, in the same order) four samples at a time: the edge values
+ * and depths in double lanes, the Gouraud sums in float lanes, masks by compare and movemask,
+ * and masked loads and stores (vmaskmov), which do not touch masked-off memory.  This
+ * target has no FMA, so nothing is contracted and the image is bit-identical to draw_tri's. */
+UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
+                                            const ut__rast_setup *s, int W, int row0, int row1,
+                                            uint8_t *col8, float *dep, ut__raster_counts *c,
+                                            int owner)
+{
+    const ut__raster_desc *d = j->d;
+    const bool narrow = s->x1 - s->x0 < UT_NARROW, depth = d->depth_test && dep;
+    const int kind = ut__rast_wide_kind(j, col8);
+    const __m256d offs = _mm256_set_pd(3.5, 2.5, 1.5, 0.5);
+    const __m256d A0 = _mm256_set1_pd(s->e[0].A), A1 = _mm256_set1_pd(s->e[1].A);
+    const __m256d A2 = _mm256_set1_pd(s->e[2].A);
+    const __m256d C0 = _mm256_set1_pd(s->e[0].C), C1 = _mm256_set1_pd(s->e[1].C);
+    const __m256d C2 = _mm256_set1_pd(s->e[2].C);
+    const __m256d Z0 = _mm256_set1_pd((double)s->z[0]), Z1 = _mm256_set1_pd((double)s->z[1]);
+    const __m256d Z2 = _mm256_set1_pd((double)s->z[2]), IA = _mm256_set1_pd(s->inv_area);
+    const __m256d T0 = _mm256_castsi256_pd(_mm256_set1_epi64x(s->e[0].top_left ? -1 : 0));
+    const __m256d T1 = _mm256_castsi256_pd(_mm256_set1_epi64x(s->e[1].top_left ? -1 : 0));
+    const __m256d T2 = _mm256_castsi256_pd(_mm256_set1_epi64x(s->e[2].top_left ? -1 : 0));
+    const __m128 gis = _mm_set1_ps(s->inv_area_f);
+    const uint32_t word = ut__rast_wide_word(j, ti, kind);
+    __m128 g[3][3];                 /* Gouraud: corner k's channel ch, edge order */
+    size_t tests = 0, passes = 0, shaded = 0;
+    int y, ya, yb, k, ch;
+    for (k = 0; k < 3; k++)
+        for (ch = 0; ch < 3; ch++)
+            g[k][ch] = _mm_set1_ps(kind == 2 ? s->v[k]->a[ch] : 0.0f);
+    ya = s->y0 > row0 ? s->y0 : row0;
+    yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
+    for (y = ya; y <= yb; y++) {
+        double py = y + 0.5;
+        const __m256d R0 = _mm256_set1_pd(s->e[0].B * py), R1 = _mm256_set1_pd(s->e[1].B * py);
+        const __m256d R2 = _mm256_set1_pd(s->e[2].B * py);
+        uint8_t *brow = col8 ? col8 + 4 * (size_t)(y - row0) * (size_t)W : NULL;
+        float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
+        int xa, xb, xs, first = -1, last = -1, covered = 0;
+        if (narrow) {
+            xa = s->x0;
+            xb = s->x1;
+        } else {
+            ut__row_span(s->span, s->x0, s->x1, py, &xa, &xb);
+        }
+        for (xs = xa; xs <= xb; xs += 4) {
+            __m256d px = _mm256_add_pd(_mm256_set1_pd((double)xs), offs);
+            __m256d w0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A0, px), R0), C0);
+            __m256d w1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A1, px), R1), C1);
+            __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A2, px), R2), C2);
+            unsigned m = xb - xs >= 3 ? 0xFu : (1u << (xb - xs + 1)) - 1, pass;
+            m &= avx2_inside(w0, T0) & avx2_inside(w1, T1) & avx2_inside(w2, T2);
+            if (!m)
+                continue;
+            if (first < 0)
+                first = xs + __builtin_ctz(m);
+            last = xs + 31 - __builtin_clz(m);
+            covered += __builtin_popcount(m);
+            pass = m;
+            if (depth) {
+                __m256d zd = _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w0, Z0),
+                                                                       _mm256_mul_pd(w1, Z1)),
+                                                         _mm256_mul_pd(w2, Z2)), IA);
+                __m128 z = _mm256_cvtpd_ps(zd);
+                __m128 old = _mm_maskload_ps(drow + xs, avx2_lanes(m));
+                pass = m & (unsigned)_mm_movemask_ps(_mm_cmp_ps(z, old, _CMP_LT_OQ));
+                _mm_maskstore_ps(drow + xs, avx2_lanes(pass), z);
+                tests += (size_t)__builtin_popcount(m);
+                passes += (size_t)__builtin_popcount(pass);
+            }
+            if (kind && pass) {
+                __m128i px4 = _mm_set1_epi32((int)word);
+                if (kind == 2)
+                    px4 = avx2_gouraud((const __m128(*)[3])g, gis, _mm256_cvtpd_ps(w0),
+                                       _mm256_cvtpd_ps(w1), _mm256_cvtpd_ps(w2), px4);
+                _mm_maskstore_epi32((int *)(void *)(brow + 4 * xs), avx2_lanes(pass), px4);
+                shaded += (size_t)__builtin_popcount(pass);
+            }
+        }
+        if (d->span && covered)
+            ut__span_report(d, y, first, last, covered, ti, !d->shade && !d->color_attr,
+                            owner);
+    }
+    c->depth_tests += tests;
+    c->depth_passes += passes;
+    c->pixels_shaded += shaded;
+}
+#else
+bool ut__rast_avx2_available(void)
+{
+    return false;
+}
+#endif
