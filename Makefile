@@ -11,8 +11,8 @@ PKG_CONFIG ?= pkg-config
 PREFIX     ?= /usr/local
 FUZZ_SECONDS ?= 60
 
-# The plain C twins of the run-time-chosen paths: nosimd (-DUT_NO_SIMD: no SSE2 or AVX-512
-# code at all), nowide (-DUT_NO_WIDE: no AVX-512 rows), noint128 (-DUT_NO_INT128: the fixed
+# The plain C twins of the run-time-chosen paths: nosimd (-DUT_NO_SIMD: no SSE2, AVX2 or
+# AVX-512 code at all), nowide (-DUT_NO_WIDE: no AVX-512 or AVX2 rows), noint128 (-DUT_NO_INT128: the fixed
 # path's 128-bit products and divisions in 64-bit pieces, as the kernels do them).
 VARIANT_nosimd   := -DUT_NO_SIMD
 VARIANT_nowide   := -DUT_NO_WIDE

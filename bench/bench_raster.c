@@ -5,11 +5,12 @@
  *    box-filtered reference;
  *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
  *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not);
- *  - the llvmpipe target (gouraud, the 100k teapot at 1024^2, utah vs llvmpipe at 1 and 2
- *    threads) frame by frame, so that both sides sample the same phases of a noisy machine:
+ *  - the llvmpipe target (gouraud, the 100k and the 1k teapot at 1024^2, utah vs llvmpipe at
+ *    1 and 2 threads; goals 2x and 1.5x llvmpipe's frame rate) frame by frame, so that both sides sample the same phases of a noisy machine:
  *    PAIRS x (a utah frame, an llvmpipe frame), judged by the median of the pairs' ratios;
  *    and, for reference, in alternating rounds of each side's frames back to back;
- *  - the one-thread paths (bands or immediate drawing, SSE2 or AVX-512 rows) side by side.
+ *  - the one-thread paths (bands or immediate drawing, SSE2, AVX-512 or AVX2 rows) side by
+ *    side, each with the bytes its image differs from the SSE2 bands' in.
  * Usage: bench_raster [--csv FILE] [--reps N] [--quick | --target] */
 #include "bench_scenes.h"
 #include "raster/raster.h"
@@ -20,6 +21,22 @@
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #endif
+
+/* The bytes in which two RGBA8 images of one size differ. */
+static size_t bytes_differ(const ut_image *a, const ut_image *b)
+{
+    size_t n = 0;
+    int x, y, k;
+    for (y = 0; y < ut_image_height(a); y++)
+        for (x = 0; x < ut_image_width(a); x++) {
+            float p[4], q[4];
+            ut_image_get(a, x, y, p);
+            ut_image_get(b, x, y, q);
+            for (k = 0; k < 4; k++)
+                n += p[k] != q[k];
+        }
+    return n;
+}
 
 /* A unit sphere as a latitude/longitude mesh of 2 * seg * (seg / 2) triangles, seen by the
  * teapot's camera (scaled and moved to where the teapot sits). */
@@ -268,96 +285,126 @@ static bool peer_pairs(int tess, int size, int threads, ut_context *ctx, ut_scen
     return ok && pid >= 0;
 }
 
+/* The raster target (issue 22): utah at least 2x llvmpipe's frame rate on the 102k teapot
+ * and 1.5x on the fill-bound 1k teapot, 1024^2, Gouraud, at 1 and 2 threads, in pairs;
+ * and, printed with it, whether utah is at least as fast as llvmpipe. */
 static void target_pairs(bench_ctx *b, ut_context *ctx)
 {
-    ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
+    static const struct { int tess; double goal; } cases[2] = { { 40, 2.0 }, { 4, 1.5 } };
     ut_image *img = NULL;
-    size_t tris = 2 * 32 * 40 * 40;
-    int th;
-    bool met = true;
-    bench_header("raster: target, gouraud 102k tris 1024^2, utah and llvmpipe frame by frame "
+    int th, c;
+    bool met_par = true, met[2] = { true, true };
+    bench_header("raster: target, gouraud teapot 1024^2, utah and llvmpipe frame by frame "
                  "(the ratio: the median over the pairs)");
     if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
         exit(1);
-    for (th = 1; th <= 2; th++) {
-        double tu[PAIRS], tl[PAIRS], q[PAIRS], ratio;
-        bench_result ru, rl;
-        ut_render_opts o = { 0 };
-        char label[96];
-        o.mode = UT_MODE_GOURAUD;
-        o.threads = th;
-        if (!peer_pairs(40, 1024, th, ctx, sc, o, img, tu, tl, q)) {
-            printf("llvmpipe target pairs: skipped: the OSMesa child failed\n");
-            ut_image_free(img);
-            ut_scene_free(sc);
-            return;
+    for (c = 0; c < 2; c++) {
+        int tess = cases[c].tess;
+        size_t tris = 2 * 32 * (size_t)tess * (size_t)tess;
+        ut_scene *sc = bench_teapot(ctx, 1024, 1024, tess);
+        for (th = 1; th <= 2; th++) {
+            double tu[PAIRS], tl[PAIRS], q[PAIRS], ratio;
+            bench_result ru, rl;
+            ut_render_opts o = { 0 };
+            char label[96];
+            o.mode = UT_MODE_GOURAUD;
+            o.threads = th;
+            if (!sc || !peer_pairs(tess, 1024, th, ctx, sc, o, img, tu, tl, q)) {
+                printf("llvmpipe target pairs: skipped: the OSMesa child failed\n");
+                ut_image_free(img);
+                ut_scene_free(sc);
+                return;
+            }
+            ru = bench_stats(tu, PAIRS);
+            rl = bench_stats(tl, PAIRS);
+            ratio = bench_stats(q, PAIRS).median;
+            snprintf(label, sizeof label, "utah gouraud %zuk tris 1024^2 %dT", tris / 1000, th);
+            bench_row(b, "raster", label, ru, (double)tris / 1e6, "Mtri/s", -1, "");
+            snprintf(label, sizeof label, "llvmpipe gouraud %zuk tris 1024^2 %dT", tris / 1000,
+                     th);
+            bench_row(b, "raster", label, rl, (double)tris / 1e6, "Mtri/s", -1, "");
+            printf("target %zuk %dT: utah %.1f ms, llvmpipe %.1f ms (medians); utah is %.2fx "
+                   "llvmpipe's speed (the median of %d pairs; goal %.1fx): %s\n", tris / 1000,
+                   th, ru.median, rl.median, ratio, PAIRS, cases[c].goal,
+                   ratio >= cases[c].goal ? "MET" : "NOT MET");
+            met[c] &= ratio >= cases[c].goal;
+            met_par &= c > 0 || ratio >= 1.0;
         }
-        ru = bench_stats(tu, PAIRS);
-        rl = bench_stats(tl, PAIRS);
-        ratio = bench_stats(q, PAIRS).median;
-        snprintf(label, sizeof label, "utah gouraud 102k tris 1024^2 %dT", th);
-        bench_row(b, "raster", label, ru, (double)tris / 1e6, "Mtri/s", -1, "");
-        snprintf(label, sizeof label, "llvmpipe gouraud 102k tris 1024^2 %dT", th);
-        bench_row(b, "raster", label, rl, (double)tris / 1e6, "Mtri/s", -1, "");
-        printf("target %dT: utah %.1f ms, llvmpipe %.1f ms (medians); utah is %.2fx "
-               "llvmpipe's speed (the median of %d pairs)\n", th, ru.median, rl.median, ratio,
-               PAIRS);
-        met &= ratio >= 1.0;
+        ut_scene_free(sc);
     }
     printf("target: the float Gouraud path at least as fast as llvmpipe (100k teapot, "
-           "1024^2, equal threads): %s\n", met ? "MET" : "NOT MET");
+           "1024^2, equal threads): %s\n", met_par ? "MET" : "NOT MET");
+    printf("target: at least 2x llvmpipe on the 102k teapot (1024^2, 1 and 2 threads): %s\n",
+           met[0] ? "MET" : "NOT MET");
+    printf("target: at least 1.5x llvmpipe on the 1k teapot (1024^2, 1 and 2 threads): %s\n",
+           met[1] ? "MET" : "NOT MET");
     ut_image_free(img);
-    ut_scene_free(sc);
 }
 #endif
 
-/* The one-thread float path's two speed-ups, each off and on, taken in turn frame by frame
- * (the images are byte-identical: test_render_modes): the triangles drawn through 16-row
- * bands or immediately as they are prepared, and rows of SSE2 or AVX-512 lanes. */
+/* The one-thread float path's speed-ups, each off and on, taken in turn frame by frame: the
+ * triangles drawn through 16-row bands or immediately as they are prepared, and rows of SSE2
+ * lanes or the widest the CPU has (AVX-512 or AVX2), and the AVX2 rows where AVX-512 is there
+ * too.  The error column: the bytes that differ from the bands' SSE2 image (0: identical). */
+#define N_ROWS_VARIANTS 6
 static void path_rows(bench_ctx *b, ut_context *ctx)
 {
-    static const char *const names[4] = { "bands, SSE2 rows", "bands, AVX-512 rows",
-                                          "immediate, SSE2 rows", "immediate, AVX-512 rows" };
+    static const char *const names[N_ROWS_VARIANTS] = {
+        "bands, SSE2 rows", "bands, wide rows", "bands, AVX2 rows",
+        "immediate, SSE2 rows", "immediate, wide rows", "immediate, AVX2 rows" };
+    const char *wide = ut__raster_wide();
     ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
-    ut_image *img = NULL;
-    double t[4][64];
+    ut_image *img = NULL, *ref = NULL;
+    double t[N_ROWS_VARIANTS][64], differ[N_ROWS_VARIANTS] = { 0 };
     int v, r, n = b->reps < 12 ? 12 : b->reps < 64 ? b->reps & ~1 : 64;
+    bool avx2_too = wide && !strcmp(wide, "AVX-512");
     bench_header("raster: the 1-thread paths, gouraud 102k tris 1024^2 (identical images)");
-    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
+    if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK ||
+        ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &ref) != UT_OK)
         exit(1);
-    if (!ut__raster_wide())
-        printf("AVX-512 rows: not on this CPU or build: those rows take the SSE2 rows\n");
+    printf("wide rows: %s\n", wide ? wide : "none on this CPU or build: those rows take the "
+           "SSE2 rows");
     /* rounds of each variant's frames, 2 in a block after an untimed one (a variant's
      * first frame after another's pays for the allocator's change of mind: the bands keep
      * 17.5 MB of triangles, immediate drawing a 4 MB depth buffer), so that every variant
      * samples every phase of a noisy machine */
     for (r = 0; r + 1 < n || r == 0; r += 2)
-        for (v = 0; v < 4; v++) {
+        for (v = 0; v < N_ROWS_VARIANTS; v++) {
             int k;
             ut_render_opts o = { 0 };
+            if (v % 3 == 2 && !avx2_too)
+                continue;
             o.mode = UT_MODE_GOURAUD;
             o.threads = 1;
-            ut__test_switch(ctx, "immediate", v >= 2);
-            ut__test_switch(ctx, "wide-rows", v & 1);
+            ut__test_switch(ctx, "immediate", v >= 3);
+            ut__test_switch(ctx, "wide-rows", v % 3 != 0);
+            ut__test_switch(ctx, "avx512-rows", v % 3 != 2);
             for (k = -1; k < 2 && r + k < n; k++) {
                 double t0 = bench_now_ms();
-                if (ut_render(ctx, sc, &o, img, NULL) != UT_OK) {
+                if (ut_render(ctx, sc, &o, v ? img : ref, NULL) != UT_OK) {
                     fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
                     exit(1);
                 }
                 if (k >= 0)
                     t[v][r + k] = bench_now_ms() - t0;
             }
+            if (v && r == 0)
+                differ[v] = (double)bytes_differ(ref, img);
         }
     ut__test_switch(ctx, "immediate", true);
     ut__test_switch(ctx, "wide-rows", true);
-    for (v = 0; v < 4; v++) {
+    ut__test_switch(ctx, "avx512-rows", true);
+    for (v = 0; v < N_ROWS_VARIANTS; v++) {
         char label[96];
-        snprintf(label, sizeof label, "gouraud 1T %s", names[v]);
+        if (v % 3 == 2 && !avx2_too)
+            continue;
+        snprintf(label, sizeof label, "gouraud 1T %s%s%s%s", names[v], v % 3 == 1 ? " (" : "",
+                 v % 3 == 1 ? (wide ? wide : "SSE2") : "", v % 3 == 1 ? ")" : "");
         bench_row(b, "raster", label, bench_stats(t[v], n), 2 * 32 * 40 * 40 / 1e6, "Mtri/s",
-                  -1, "");
+                  differ[v], "bytes differ");
     }
     ut_image_free(img);
+    ut_image_free(ref);
     ut_scene_free(sc);
 }
 
