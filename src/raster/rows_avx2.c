@@ -108,7 +108,9 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
             __m256d w0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A0, px), R0), C0);
             __m256d w1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A1, px), R1), C1);
             __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A2, px), R2), C2);
-            unsigned m = xb - xs >= 3 ? 0xFu : (1u << (xb - xs + 1)) - 1, pass;
+            unsigned m = (xb - xs >= 3 ? 0xFu : (1u << (xb - xs + 1)) - 1) &
+                         ~((1u << (xa > xs ? xa - xs : 0)) - 1), pass;
+            const bool full = xs + 3 < W;    /* all four lanes inside the buffer's row */
             m &= avx2_inside(w0, T0) & avx2_inside(w1, T1) & avx2_inside(w2, T2);
             if (!m)
                 continue;
@@ -122,9 +124,14 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
                                                                        _mm256_mul_pd(w1, Z1)),
                                                          _mm256_mul_pd(w2, Z2)), IA);
                 __m128 z = _mm256_cvtpd_ps(zd);
-                __m128 old = _mm_maskload_ps(drow + xs, avx2_lanes(m));
+                __m128 old = full ? _mm_loadu_ps(drow + xs)
+                                  : _mm_maskload_ps(drow + xs, avx2_lanes(m));
                 pass = m & (unsigned)_mm_movemask_ps(_mm_cmp_ps(z, old, _CMP_LT_OQ));
-                _mm_maskstore_ps(drow + xs, avx2_lanes(pass), z);
+                if (full)
+                    _mm_storeu_ps(drow + xs, _mm_blendv_ps(old, z,
+                                                           _mm_castsi128_ps(avx2_lanes(pass))));
+                else
+                    _mm_maskstore_ps(drow + xs, avx2_lanes(pass), z);
                 tests += (size_t)__builtin_popcount(m);
                 passes += (size_t)__builtin_popcount(pass);
             }
@@ -133,7 +140,13 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
                 if (kind == 2)
                     px4 = avx2_gouraud((const __m128(*)[3])g, gis, _mm256_cvtpd_ps(w0),
                                        _mm256_cvtpd_ps(w1), _mm256_cvtpd_ps(w2), px4);
-                _mm_maskstore_epi32((int *)(void *)(brow + 4 * xs), avx2_lanes(pass), px4);
+                if (full) {
+                    __m128i *p = (__m128i *)(void *)(brow + 4 * xs);
+                    _mm_storeu_si128(p, _mm_blendv_epi8(_mm_loadu_si128(p), px4,
+                                                        avx2_lanes(pass)));
+                } else {
+                    _mm_maskstore_epi32((int *)(void *)(brow + 4 * xs), avx2_lanes(pass), px4);
+                }
                 shaded += (size_t)__builtin_popcount(pass);
             }
         }
