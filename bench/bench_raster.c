@@ -6,7 +6,8 @@
  *  - Mesa's llvmpipe through OSMesa as a peer row (same mesh, size, Gouraud fixed-function
  *    lighting, LP_NUM_THREADS 1 and 2), when built with OSMesa (skipped cleanly if not);
  *  - the llvmpipe target (gouraud, the 100k and the 1k teapot at 1024^2, utah vs llvmpipe at
- *    1 and 2 threads; goals 2x and 1.5x llvmpipe's frame rate) frame by frame, so that both sides sample the same phases of a noisy machine:
+ *    1 and 2 threads; goals 2x and 1.5x llvmpipe's frame rate) frame by frame, so that
+ *    both sides sample the same phases of a noisy machine:
  *    PAIRS x (a utah frame, an llvmpipe frame), judged by the median of the pairs' ratios;
  *    and, for reference, in alternating rounds of each side's frames back to back;
  *  - the one-thread paths (bands or immediate drawing, SSE2, AVX-512 or AVX2 rows) side by

@@ -1,7 +1,8 @@
 /* src/raster/rows.c: the float path's row loops: a triangle's samples in a band's rows (or
  * an engine's pixels of them), their depth test and shading, with SSE2 row masks where the
  * CPU has them and a plain C twin (-DUT_NO_SIMD) that gives the same bits; the AVX-512 and
- * AVX2 rows are in rows_avx512.c and rows_avx2.c.  Conventions: raster.h; the edge arithmetic: edges.h. */
+ * AVX2 rows are in rows_avx512.c and rows_avx2.c.  Conventions: raster.h; the edge
+ * arithmetic: edges.h. */
 #include "rast_impl.h"
 
 /* Attributes at sample position (px, py) from its edge values w0, w1, w2. */
