@@ -59,9 +59,12 @@ UT__TARGET_AVX2 static inline __m128i avx2_gouraud(const __m128 g[3][3], __m128 
 
 /* ut__rast_draw_tri_wide's rows (the same triangles, the same contract: each lane does what
  * draw_tri does for its sample, in the same order) four samples at a time: the edge values
- * and depths in double lanes, the Gouraud sums in float lanes, masks by compare and movemask,
- * and masked loads and stores (vmaskmov), which do not touch masked-off memory.  This
- * target has no FMA, so nothing is contracted and the image is bit-identical to draw_tri's. */
+ * and depths in double lanes, the Gouraud sums in float lanes, masks by compare and movemask.
+ * Four lanes inside the buffer's row load, blend and store whole: the caller owns the rows
+ * (a band's, or the one-thread immediate frame), so lanes left out are rewritten with their
+ * own values (masked loads after masked stores stalled); at the row's end masked loads and
+ * stores (vmaskmov) do not touch the memory past it.  This target has no FMA, so nothing is
+ * contracted and the image is bit-identical to draw_tri's. */
 UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
                                             const ut__rast_setup *s, int W, int row0, int row1,
                                             uint8_t *col8, float *dep, ut__raster_counts *c,
