@@ -21,7 +21,7 @@ int cmd_hw(int argc, char **argv)
                                           !strcmp(m, "i860")))
         return usage_error("hw", "the %s report takes no options: its figures are the published "
                            "cases (-W -H --bpp --hz are for the vram report)", m);
-    for (k = 3; k < argc; k++) {
+    for (k = 3; k < argc; k += 2) {   /* option, value */
         const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
         char *end = NULL;
         if (!v)
@@ -38,7 +38,6 @@ int cmd_hw(int argc, char **argv)
         } else {
             return usage_error("hw", "unknown option '%s'", a);
         }
-        k++;
     }
     st = ut_hw_model_figures(m, &vd, &f);
     if (st == UT_ERR_ARG)

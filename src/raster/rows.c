@@ -261,7 +261,7 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
         return;
     }
 #endif
-#define INSIDE1(e, r, px) ut__inside((e)->A * (px) + (r) + (e)->C, (e)->top_left)
+#define INSIDE1(e, r, px) (int)ut__inside((e)->A * (px) + (r) + (e)->C, (e)->top_left)
 #define INSIDE3(x) (INSIDE1(e0, r0, (x) + 0.5) & INSIDE1(e1, r1, (x) + 0.5) & \
                     INSIDE1(e2, r2, (x) + 0.5))     /* one branch, not three */
     int x, y, ya, yb, i;
