@@ -4,11 +4,14 @@
  * across it one pixel centred on the segment (a parallelogram; butt ends square to the major
  * axis).  Each pixel gets, in double, the exact area of the union of the lines in its square,
  * the line drawn last on top where lines overlap (the raster's overwrite order), and the
- * uncovered rest is background.  Error: rounding only (about 1e-15 of a pixel per piece). */
+ * uncovered rest is background.  Error: rounding only (about 1e-15 of a pixel per piece),
+ * except in a pixel holding more than EXACT_MAX pieces, integrated on a GRID^2 lattice. */
 #include "render_impl.h"
 #include "../core/image_impl.h"
 
 #define LP 12                        /* a parallelogram clipped to a square: at most 8 corners */
+#define EXACT_MAX 32                 /* pieces in a pixel that get the exact union */
+#define GRID 64                      /* the sample lattice of a pixel holding more */
 
 typedef struct lpoly {
     double x[LP], y[LP];
@@ -238,6 +241,38 @@ static ut_status pixel_union(lscratch *s, size_t k, double px, double py)
     return UT_OK;
 }
 
+/* Does piece p (convex, either winding) hold the point (x, y)? */
+static bool piece_holds(const lpoly *p, double x, double y)
+{
+    int i, pos = 0, neg = 0;
+    for (i = 0; i < p->n; i++) {
+        int j = (i + 1) % p->n;
+        double c = (p->x[j] - p->x[i]) * (y - p->y[i]) - (p->y[j] - p->y[i]) * (x - p->x[i]);
+        pos += c > 0;
+        neg += c < 0;
+    }
+    return !(pos && neg);
+}
+
+/* The k pieces' visible areas in s->acc on a GRID x GRID lattice of the pixel's sample
+ * points (the topmost piece holding each): for pixels holding more than EXACT_MAX pieces,
+ * where the exact union's O(k^4) work is unbounded in practice (the apex of a fan). */
+static void pixel_grid(lscratch *s, size_t k, double px, double py)
+{
+    const double cell = 1.0 / GRID;
+    int u, v;
+    size_t i;
+    for (v = 0; v < GRID; v++)
+        for (u = 0; u < GRID; u++) {
+            double x = px + (u + 0.5) * cell, y = py + (v + 0.5) * cell;
+            for (i = k; i-- > 0;)
+                if (x > s->p[i].xmin && x < s->p[i].xmax && piece_holds(&s->p[i], x, y)) {
+                    s->acc[i] += cell * cell;
+                    break;
+                }
+        }
+}
+
 /* Pixel (px, py) of the lines idx[0, k) (in drawing order) into out[4]. */
 static ut_status shade_pixel(lscratch *s, const ut_line2d *l, const size_t *idx, size_t k,
                              int px, int py, const float bg[4], float out[4], size_t *shaded)
@@ -255,6 +290,8 @@ static ut_status shade_pixel(lscratch *s, const ut_line2d *l, const size_t *idx,
         }
     if (m == 1)
         s->acc[0] = poly_area(&s->p[0]);
+    else if (m > EXACT_MAX)
+        pixel_grid(s, m, px, py);
     else if (m > 1 && (st = pixel_union(s, m, px, py)) != UT_OK)
         return st;
     for (i = 0; i < m; i++) {
@@ -382,7 +419,7 @@ ut_status ut__area_lines_draw(ut_context *ctx, const ut_line2d *l, size_t n, int
     for (y = 0; y < h && st == UT_OK; y++) {
         if ((st = bin_cols(ctx, l, y, w, &b)) != UT_OK)
             break;
-        for (x = 0; x < w && st == UT_OK; x++) {
+        for (x = 0; x < w && st == UT_OK && !ctx->cancelled; x++) {
             size_t a = b.col_at[x], k = b.col_at[x + 1] - a;
             float *o = &out[4 * ((size_t)y * (size_t)w + (size_t)x)];
             if (!k)
@@ -424,7 +461,7 @@ ut_status ut__render_area_lines(ut_context *ctx, const ut_scene *sc, ut__frame *
     if (st == UT_OK)
         st = ut__area_lines_draw(ctx, l, n, f->o.width, f->o.height, f->rd.background, out,
                                  &stats->raster.pixels_shaded);
-    if (st == UT_OK && img->format == UT_PIXEL_FORMAT_RGBA8)
+    if (st == UT_OK && !ctx->cancelled && img->format == UT_PIXEL_FORMAT_RGBA8)
         for (i = 0; i < 4 * px; i++)
             img->data[i] = ut__unorm8(out[i]);
     if (out && img->format != UT_PIXEL_FORMAT_RGBAF32)

@@ -4,8 +4,9 @@
  * of the band's height (piecewise linear, integrated between its kinks), the 45-degree
  * line's 3/4 and 1/8 corners, two crossing bands' union by inclusion-exclusion in exact
  * dyadic numbers, and a 64 x 64-sample brute force (exact point-in-parallelogram, the last
- * line on top) on random lines; alpha over a clear background is the union's area; the
- * sampled lines (--ss N) of a render converge to it. */
+ * line on top) on random lines, and a 256 x 256 one at the apex of a fan; alpha over a
+ * clear background is the union's area; the sampled lines (--ss N) of a render converge
+ * to it. */
 #include "helpers.h"
 #include "render/render_impl.h"
 #include <math.h>
@@ -205,6 +206,44 @@ static void test_random_lines(void **state)
     test_free(img);
 }
 
+/* A fan of 40 lines from one point inside pixel (12, 11): that pixel holds more pieces than
+ * the exact union takes and is integrated on its sample lattice; against a 256 x 256-sample
+ * oracle it agrees within the lattice's error, and the render ends (bounded work). */
+static void test_fan(void **state)
+{
+    const int n = 40, px = 12, py = 11;
+    ut_line2d l[40];
+    float *img;
+    double sum = 0, e;
+    int i, a, b, through = 0;
+    (void)state;
+    for (i = 0; i < n; i++) {
+        double t = 6.283185307179586 * (i + 0.25) / n;
+        l[i] = line(px + 0.3, py + 0.7, px + 0.3 + 10 * cos(t), py + 0.7 + 10 * sin(t),
+                    (float)((i * 37 % 40) / 39.0), 0, 0);
+    }
+    for (i = 0; i < n; i++) {              /* the construction: every line crosses the pixel */
+        bool hit = false;
+        for (a = 0; a < 16 && !hit; a++)
+            for (b = 0; b < 16 && !hit; b++)
+                hit = inside(&l[i], px + (a + 0.5) / 16, py + (b + 0.5) / 16);
+        through += hit;
+    }
+    assert_true(through > 32);
+    img = draw(l, (size_t)n);
+    for (a = 0; a < 256; a++)
+        for (b = 0; b < 256; b++)
+            for (i = n - 1; i >= 0; i--)
+                if (inside(&l[i], px + (a + 0.5) / 256, py + (b + 0.5) / 256)) {
+                    sum += l[i].rgb[0];
+                    break;
+                }
+    e = fabs(img[4 * (py * N + px)] - sum / 65536);
+    print_message("fan apex (%d lines) vs 256 x 256 samples: %.4f\n", through, e);
+    assert_true(e < 0.02);
+    test_free(img);
+}
+
 /* A render's sampled lines (--ss N) converge to --aa area as N grows, in wire and hidden
  * (three faces of a cube and the far one, whose edges hidden drops). */
 static void test_ss_converge(void **state)
@@ -270,6 +309,7 @@ int main(void)
         cmocka_unit_test(test_single_lines),
         cmocka_unit_test(test_crossings),
         cmocka_unit_test(test_random_lines),
+        cmocka_unit_test(test_fan),
         cmocka_unit_test(test_ss_converge),
         cmocka_unit_test(test_refused),
     };
