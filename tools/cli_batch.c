@@ -350,6 +350,7 @@ static int read_sidecar(part *p)
     char path[PATH_MAX], word[32];
     FILE *fp;
     int ver = 0, got;
+    errno = 0;
     if (snprintf(path, sizeof path, "%s.region", p->path) >= (int)sizeof path ||
         !(fp = fopen(path, "r")))
         return -1;
@@ -367,14 +368,31 @@ static int read_sidecar(part *p)
     return 0;
 }
 
+/* The refusal of a part with no place: its file names none (or only an offset) and its
+ * sidecar cannot be read (errno from read_sidecar's open, 0 for a name too long). */
+static int no_region(const part *p, bool offset_only)
+{
+    fprintf(stderr, "utah stitch: %s: no region: the file names no place in a frame%s and "
+            "%s.region cannot be read (%s); a part is made by utah render --region\n",
+            p->path, offset_only ? " (only an offset)" : "", p->path,
+            errno ? strerror(errno) : "its name is too long");
+    return EXIT_BAD_INPUT;
+}
+
 /* The part read (p->img) and its place: the file's own metadata where it has some (EXR data
- * window, PNG oFFs + utah-region text, PPM comment), PART.region otherwise; where both
- * exist they must agree.  0 or an exit code. */
+ * window, PNG oFFs + utah-region text, PPM comment), PART.region otherwise (always for raw
+ * RGBx, whose size it gives); where both exist they must agree.  0 or an exit code. */
 static int read_part(ut_context *ctx, part *p)
 {
     ut_image_origin g;
     ut_status st;
     int rc, w, h;
+    if (ut_file_format_from_path(p->path) == UT_FILE_FORMAT_RGBX) {   /* no header: sidecar */
+        if ((rc = read_sidecar(p)) != 0)
+            return rc > 0 ? rc : no_region(p, false);
+        st = ut_image_read_rgbx(ctx, p->path, p->r[2] - p->r[0], p->r[3] - p->r[1], &p->img);
+        return st == UT_OK ? 0 : fail(ctx, st);
+    }
     if ((st = ut_image_read_origin(ctx, p->path, &p->img, &g)) != UT_OK)
         return fail(ctx, st);
     w = ut_image_width(p->img);
@@ -383,12 +401,8 @@ static int read_part(ut_context *ctx, part *p)
         return rc;
     if (rc == 0 && g.placed && g.x == 0 && g.y == 0 && g.full_width == w && g.full_height == h)
         g.placed = false;     /* a whole image of its own frame (any EXR): the sidecar says */
-    if (rc < 0 && (!g.placed || !g.full_width)) {
-        fprintf(stderr, "utah stitch: %s: no region: the file names no place in a frame%s and "
-                "%s.region cannot be read (%s); a part is made by utah render --region\n",
-                p->path, g.placed ? " (only an offset)" : "", p->path, strerror(errno));
-        return EXIT_BAD_INPUT;
-    }
+    if (rc < 0 && (!g.placed || !g.full_width))
+        return no_region(p, g.placed);
     if (rc == 0 && g.placed &&
         (g.x != p->r[0] || g.y != p->r[1] ||
          (g.full_width && (g.full_width != p->full[0] || g.full_height != p->full[1])))) {

@@ -137,7 +137,8 @@ void      ut_buffer_free(ut_context *ctx, void *data);
  * ut_image_read_rgbx and the size. */
 ut_status ut_image_read(ut_context *ctx, const char *path, ut_image **out);
 /* ut_image_read, and where the file places the image in a frame: an EXR's data window within
- * its display window (always placed: the image is its data window), a PNG's "utah-region"
+ * its display window (placed where the display window is 1..65536 a side and the offset
+ * within 65536 each way; the image is its data window), a PNG's "utah-region"
  * text and oFFs chunks (which must agree), a PPM's "# utah-region" comment; origin->placed
  * is false where the file says nothing.  Malformed utah-region metadata is UT_ERR_PARSE
  * naming it.  origin is zeroed first (and left so on failure). */

@@ -39,7 +39,7 @@ typedef enum ut_filter {
  * candidates that splits the fewest others */
 typedef enum ut_bsp_root { UT_BSP_ROOT_DEFAULT = 0, UT_BSP_ROOT_FIRST, UT_BSP_ROOT_FEWEST_SPLITS }
     ut_bsp_root;
-/* where the BSP tree is built: world, once over the world triangles (kept on the scene),
+/* where the BSP tree is built: world, once over the world triangles (kept on the context),
  * walked back to front per view, the pieces then clipped and projected; screen, per frame over
  * the projected, clipped triangles (docs/rendering.md, "BSP visibility") */
 typedef enum ut_bsp_space { UT_BSP_SPACE_DEFAULT = 0, UT_BSP_SPACE_WORLD, UT_BSP_SPACE_SCREEN }

@@ -168,16 +168,39 @@ void *ut__keep_find(const ut_context *ctx, const char *what)
     return NULL;
 }
 
-void ut__keep_trim(ut_context *ctx)
+/* Frees every kept block over `over` bytes; returns whether any was freed. */
+static bool keep_free_over(ut_context *ctx, size_t over, bool any_size)
 {
+    bool freed = false;
     int i;
     for (i = 0; i < UT__KEEP_SLOTS; i++)
-        if (ctx->keep[i].p && ctx->keep[i].bytes > UT__KEEP_MAX) {
+        if (ctx->keep[i].p && (any_size || ctx->keep[i].bytes > over)) {
             ut__free(ctx, ctx->keep[i].p);
             ctx->keep[i].tag = NULL;
             ctx->keep[i].p = NULL;
             ctx->keep[i].bytes = 0;
+            freed = true;
         }
+    return freed;
+}
+
+void ut__keep_trim(ut_context *ctx)
+{
+    (void)keep_free_over(ctx, UT__KEEP_MAX, false);
+}
+
+bool ut__keep_drop(ut_context *ctx)
+{
+    return keep_free_over(ctx, 0, true);
+}
+
+bool ut__keep_any(const ut_context *ctx)
+{
+    int i;
+    for (i = 0; i < UT__KEEP_SLOTS; i++)
+        if (ctx->keep[i].p)
+            return true;
+    return false;
 }
 
 void *ut__ext_get(const ut_context *ctx, const ut__ext_class *cls)

@@ -135,6 +135,10 @@ void  ut__keep_give(ut_context *ctx, const ut__keep_tag *tag, void *p, size_t by
 void *ut__keep_find(const ut_context *ctx, const char *what);
 /* Frees every kept block over UT__KEEP_MAX. */
 void  ut__keep_trim(ut_context *ctx);
+/* Frees every kept block (a render retried as on a fresh context); whether there was one. */
+bool  ut__keep_drop(ut_context *ctx);
+/* Whether ctx keeps any block. */
+bool  ut__keep_any(const ut_context *ctx);
 
 /* Record a failure on ctx (printf format) and return st.  The message is kept only when no
  * failure is pending (unread): the first failure of a chain is the one the caller reads.

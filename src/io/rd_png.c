@@ -170,7 +170,7 @@ static ut_status read_origin(ut_context *ctx, const char *name, png_structp png,
     for (i = 0; i < nt; i++) {
         if (strcmp(text[i].key, "utah-region") != 0)
             continue;
-        if (found++ || !ut__origin_parse(text[i].text, text[i].text_length, w, h, o))
+        if (found++ || !ut__origin_parse(text[i].text, strlen(text[i].text), w, h, o))
             return ut__fail(ctx, UT_ERR_PARSE, "%s: expected one utah-region text 'full W H "
                             "region X0 Y0 X1 Y1' (a %d x %d region inside the frame), found "
                             "'%.60s'", name, w, h, found > 1 ? "a second one" : text[i].text);

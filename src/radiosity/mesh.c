@@ -261,16 +261,19 @@ typedef struct wtri {
 typedef struct cutset {
     double u[MAX_CUTS], v[MAX_CUTS];
     int    nu, nv;
+    bool   over;                     /* more than MAX_CUTS in a direction: the quad gets none */
 } cutset;
 
-static void add_cut(double *c, int *n, double x)
+static void add_cut(cutset *cs, double *c, int *n, double x)
 {
     int i, k;
     for (i = 0; i < *n; i++)
         if (fabs(c[i] - x) < 1e-9)
             return;
-    if (*n >= MAX_CUTS)
+    if (*n >= MAX_CUTS) {            /* which to keep would depend on the triangles' order */
+        cs->over = true;
         return;
+    }
     for (k = (*n)++; k > 0 && c[k - 1] > x; k--)       /* sorted */
         c[k] = c[k - 1];
     c[k] = x;
@@ -288,6 +291,7 @@ static void outline_cuts(const ut_radiosity *rad, const ut_vec3d P[4], ut_vec3d 
     size_t t;
     int c;
     cs->nu = cs->nv = 0;
+    cs->over = false;
     for (t = 0; t < nw && det > 0; t++) {
         ut_vec3d n2, ct;
         double len;
@@ -303,11 +307,13 @@ static void outline_cuts(const ut_radiosity *rad, const ut_vec3d P[4], ut_vec3d 
             double a = ut__v3_dot(d, e1), b = ut__v3_dot(d, e2);
             double u = (a * k - b * h) / det, v = (b * g - a * h) / det;
             if (u > 1e-6 && u < 1 - 1e-6 && v > 1e-6 && v < 1 - 1e-6) {
-                add_cut(cs->u, &cs->nu, u);
-                add_cut(cs->v, &cs->nv, v);
+                add_cut(cs, cs->u, &cs->nu, u);
+                add_cut(cs, cs->v, &cs->nv, v);
             }
         }
     }
+    if (cs->over)
+        cs->nu = cs->nv = 0;
 }
 
 /* Grid parameters 0 = t[0] < ... < t[m] = 1 through the cuts c[0..nc), every interval cut

@@ -114,7 +114,8 @@ ut_status ut_radiosity_write(const ut_radiosity *rad, const ut_scene *sc, const 
     if ((st = ut__out_open(ctx, path, opts, &of)) != UT_OK)
         return st;
     fprintf(of.fp, "# utah radiosity solution: %lu patches, %lu elements; vertex colours are "
-            "radiances (B / pi)\n", (unsigned long)rad->n_patches, (unsigned long)rad->n_el);
+            "radiances (B / pi)\n", (unsigned long)(rad->n_pat ? rad->n_pat : rad->n_patches),
+            (unsigned long)rad->n_el);   /* the patches --stats counts */
     if (sc->width > 0)
         fprintf(of.fp, "size %d %d\n", sc->width, sc->height);
     if (sc->has_background)

@@ -238,13 +238,12 @@ ut_status ut__raster_draw_fixed(ut_context *ctx, const ut__raster_desc *d,
     j.out = out;
     j.out_u8 = d->out_u8;
     {
-        int cx0, cy0, cx1, cy1;
-        ut__raster_clip(d, &cx0, &cy0, &cx1, &cy1);
-        j.clip = cx1 - cx0 != d->w || cy1 - cy0 != d->h;
-        j.sx0 = cx0 * d->ss;
-        j.sx1 = cx1 * d->ss - 1;
-        j.sy0 = cy0 * d->ss;
-        j.sy1 = cy1 * d->ss - 1;
+        int sx[2], sy[2];
+        j.clip = ut__raster_clip_samples(d, sx, sy);
+        j.sx0 = sx[0];
+        j.sx1 = sx[1];
+        j.sy0 = sy[0];
+        j.sy1 = sy[1];
     }
     n_bands = (d->h + UT_BAND_ROWS - 1) / UT_BAND_ROWS;
     /* kept across renders (each setup is written whole before it is read): no fresh pages

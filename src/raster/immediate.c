@@ -38,7 +38,8 @@ ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d, ut__ra
         (d->depth_test && !(im->depth = ut__alloc_array(ctx, n, sizeof *im->depth)))) {
         ut__free(ctx, im->rows);
         ut__free(ctx, im);
-        return ut__nomem(ctx, "the depth buffer");
+        return ut__nomem(ctx, im->j.clip && !im->rows ? "the region's colour rows"
+                                                       : "the depth buffer");
     }
     im->j.d = d;
     im->j.out_u8 = d->out_u8;

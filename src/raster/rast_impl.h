@@ -75,13 +75,12 @@ typedef struct ut__rast_job {
 /* The job's scissor in samples from d's (raster.h), when d has one. */
 static inline void ut__rast_clip_init(ut__rast_job *j, const ut__raster_desc *d)
 {
-    int x0, y0, x1, y1;
-    ut__raster_clip(d, &x0, &y0, &x1, &y1);
-    j->clip = x1 - x0 != d->w || y1 - y0 != d->h;
-    j->sx0 = x0 * d->ss;
-    j->sx1 = x1 * d->ss - 1;
-    j->sy0 = y0 * d->ss;
-    j->sy1 = y1 * d->ss - 1;
+    int sx[2], sy[2];
+    j->clip = ut__raster_clip_samples(d, sx, sy);
+    j->sx0 = sx[0];
+    j->sx1 = sx[1];
+    j->sy0 = sy[0];
+    j->sy1 = sy[1];
 }
 
 /* ---- setup (inlined into the band loop: a call per triangle costs about 1.5 % of a

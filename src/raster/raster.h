@@ -132,6 +132,18 @@ static inline void ut__raster_clip(const ut__raster_desc *d, int *x0, int *y0, i
     *x1 = whole ? d->w : d->clip_x1;
     *y1 = whole ? d->h : d->clip_y1;
 }
+/* The scissor in samples: whether there is one, and samples [sx[0], sx[1]] of sample rows
+ * [sy[0], sy[1]] (inclusive) it keeps. */
+static inline bool ut__raster_clip_samples(const ut__raster_desc *d, int sx[2], int sy[2])
+{
+    int x0, y0, x1, y1;
+    ut__raster_clip(d, &x0, &y0, &x1, &y1);
+    sx[0] = x0 * d->ss;
+    sx[1] = x1 * d->ss - 1;
+    sy[0] = y0 * d->ss;
+    sy[1] = y1 * d->ss - 1;
+    return x1 - x0 != d->w || y1 - y0 != d->h;
+}
 /* The scissor checked against the frame: false if it is not a non-empty part of it, or
  * comes with an interleave. */
 bool ut__raster_clip_ok(const ut__raster_desc *d);

@@ -198,7 +198,8 @@ static void copy_region(const ut_image *full, const ut_region *r, ut_image *img)
                (size_t)(r->x1 - r->x0) * px);
 }
 
-/* The caller's progress callback behind one that keeps the fractions rising, turns a false
+/* The caller's progress callback behind one that keeps the fractions from falling (a
+ * retry's catch-up reports the fraction held, so the caller can still cancel), turns a false
  * return into a cancelled render, and remembers the last fraction. */
 typedef struct progress_wrap {
     ut_context *ctx;
@@ -211,9 +212,8 @@ static bool wrapped_progress(void *u, double f)
     progress_wrap *w = u;
     if (w->ctx->cancelled)
         return false;
-    if (!(f > w->last))
-        return true;
-    w->last = f > 1 ? 1 : f;
+    if (f > w->last)                 /* a retry's catch-up repeats the fraction held */
+        w->last = f > 1 ? 1 : f;
     if (!w->user.fn(w->user.user, w->last)) {
         ut__cancel(w->ctx);
         return false;
@@ -426,13 +426,16 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
     return st;
 }
 
-/* The render of ut_render; one that runs out of memory while the context keeps trees from
- * earlier renders (the world BSP, the BVH) runs again without them, as a fresh context would
- * run it, its progress fractions still rising across both runs. */
+/* The render of ut_render; one that runs out of memory (not cancelled) while the context
+ * keeps trees or scratch from earlier renders (the world BSP, the BVH, kept blocks) runs
+ * again without them, as a fresh context would run it, its progress fractions never falling
+ * across both runs. */
 static ut_status render_kept(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                              ut_image *img, ut_render_stats *stats_out)
 {
-    bool kept = ctx && (ut__wbsp_kept_bytes(ctx) || ut__bvh_kept_bytes(ctx));
+    bool kept = ctx && (ut__wbsp_kept_bytes(ctx) || ut__bvh_kept_bytes(ctx) ||
+                        ut__keep_any(ctx));
+    bool had = ctx && ut__error_pending(ctx);
     ut_render_opts o;
     progress_wrap rise;
     ut_status st;
@@ -450,10 +453,12 @@ static ut_status render_kept(ut_context *ctx, const ut_scene *sc, const ut_rende
         o.progress.user = &rise;
     }
     st = render(ctx, sc, &o, img, stats_out);
-    if (st == UT_ERR_NOMEM) {
+    if (st == UT_ERR_NOMEM && !ctx->cancelled) {
         ut__wbsp_kept_drop(ctx);
         ut__bvh_kept_drop(ctx);
-        ut__error_drop(ctx);
+        (void)ut__keep_drop(ctx);
+        if (!had)                    /* a failure unread before this call stays the one read */
+            ut__error_drop(ctx);
         st = render(ctx, sc, &o, img, stats_out);
     }
     return st;

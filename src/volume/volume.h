@@ -67,12 +67,12 @@ void      ut__vol_light(const ut__rview *rv, const ut_material *m, ut_vec3d p, u
 ut_status ut__volume_splat(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
                            const ut__rview *rv, ut_image *img, ut_volume_stats *stats);
 
-/* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
 /* The corners of a cell (values f minus the isovalue, corner c = x + 2y + 4z) that the
  * trilinear interpolant joins inside the cell, for the set above the isovalue (above) or
  * the one below (a value at the isovalue counts as below): comp[c] is the same number for
  * corners of one component of that set, -1 for corners outside it (mc_interior.c). */
 void      ut__mc_interior(const double f[8], bool above, signed char comp[8]);
+/* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
 ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
                             ut_image *img, ut_volume_stats *stats, ut__report *rep);
 #endif

@@ -116,6 +116,7 @@ tiles plain $X 80 60
 tiles tent $X 80 60 --ss 3 --filter tent3
 tiles ray $X 80 60 --mode ray --ss 2
 tiles phong ppm 80 60 --mode phong --ss 2 --filter tent5
+tiles rgbx rgbx 80 60 --mode gouraud   # raw parts: placed (and sized) by their sidecars
 tiles raytent $X 80 60 --mode ray --ss 2 --filter tent5 --alpha
 tiles spd $X 80 60 --mode ray --spd --filter tent3
 tiles dither $X 80 60 --mode ray --fb rgb565 --dither

@@ -137,7 +137,7 @@ static void test_ppm_part(void **state)
     assert_false(o.placed);
     assert_non_null(strstr(ut_last_error(ctx), "bad.ppm:2: expected 'full W H region"));
     ut_buffer_free(ctx, data);
-    /* no metadata: not placed; plain ut_image_read ignores it */
+    /* no metadata: read, and not placed */
     encode(img, UT_FILE_FORMAT_PPM, NULL, &data, &n);
     read_back(ctx, "plain.ppm", data, n, UT_OK, &o, &back);
     assert_false(o.placed);

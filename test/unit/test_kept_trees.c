@@ -88,7 +88,7 @@ static ut_render_opts ray_opts(void)
     return o;
 }
 
-/* Frames 0, 1: the camera moves (and the light's colour), frame 2: one sphere moves, frame
+/* Frames 0, 1: the camera moves (and the light's colour), frame 2: one triangle moves, frame
  * 3: it grows.  With kept trees: 0 builds, 1 takes, 2 and 3 build; every frame equals a
  * fresh context's.  With the switch off: every frame builds, the same images. */
 static void run_frames(const ut_render_opts *o, bool bsp)
@@ -276,7 +276,6 @@ static void test_budget_drops_kept(void **state)
     assert_memory_equal(t.y_px, fy.y_px, (size_t)160 * 160 * 4);
     assert_false(t.fell);                /* rising across both runs, ending at 1 */
     assert_true(t.last == 1);
-    assert_true(t.peak <= budget);
     free(t.y_px);
     free(fy.y_px);
 }

@@ -158,14 +158,10 @@ static int pieces(const ut_mesh_desc *d)
     return n;
 }
 
-/* Cells where the mesh has fewer pieces than even the 192^3 grid finds: a connection
- * thinner than the grid (a saddle within a hair of the isovalue).  Counted, and bounded. */
-static int unresolved;
-
 /* One cell of values v0 (rounded to float, as the volume holds them) at iso 0: the mesh's
  * pieces against the reference, refined to a 96^3 and a 192^3 grid when the 24^3 one
- * differs; *loops gets the boundary's loops.  More pieces than the grid finds is a
- * failure (the grid never joins what is apart); fewer counts as unresolved. */
+ * differs; *loops gets the boundary's loops.  Any other count is a failure (the seeded
+ * cells hold no connection thinner than the finest grid). */
 static int check_cell(const double v0[8], int *loops)
 {
     double v[8];
@@ -188,12 +184,7 @@ static int check_cell(const double v0[8], int *loops)
         want = ref_pieces(v, 96);
     if (got != want)
         want = ref_pieces(v, 192);
-    if (got < want) {
-        print_message("unresolved: %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g: %d pieces, the "
-                      "192^3 grid %d\n", v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], got,
-                      want);
-        unresolved++;
-    } else if (got != want)
+    if (got != want)             /* fewer: a wrong join, or one thinner than the grid */
         fail_msg("cell %g %g %g %g %g %g %g %g: %d pieces, the interpolant %d", v[0], v[1],
                  v[2], v[3], v[4], v[5], v[6], v[7], got, want);
     *loops = boundary_loops(v);
@@ -271,8 +262,6 @@ static void test_patterns(void **state)
         if (pat[p].mask != 0x69)      /* case 13's tunnels are rare: test_case13_by_hand */
             assert_true(tunnels > 0);
     }
-    print_message("unresolved: %d\n", unresolved);
-    assert_true(unresolved <= 3);
 }
 
 static void test_random_cells(void **state)
@@ -289,7 +278,6 @@ static void test_random_cells(void **state)
     }
     print_message("400 random cells: %d with a tunnel\n", tunnels);
     assert_true(tunnels > 0);
-    assert_true(unresolved <= 3);
 }
 
 /* Every edge in two triangles, the opposite ways: V - E + F of a closed mesh. */
