@@ -32,6 +32,7 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
     d.area = f->o.raster.aa == UT_AA_AREA;
     d.vertex_colors = f->vertex_colors;
     d.visibility = f->o.raster.visibility;
+    d.region = f->o.region;        /* a region: the Z-buffer method draws only it (ref.c) */
     return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
 }
 
@@ -272,6 +273,10 @@ static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
 static int region_reach(const ut__frame *f)
 {
     ut__filter flt = ut__filter_of(f->o.raster.filter);
+    ut_visibility vis = f->o.raster.visibility;
+    if (f->renderer->render == ut__render_reference && f->o.raster.aa != UT_AA_AREA &&
+        vis != UT_VISIBILITY_SCANLINE && vis != UT_VISIBILITY_WARNOCK)
+        return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
     if (f->renderer->render == ut__render_ray_cpu)
         return flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
     if (f->renderer->render == ut__render_raster && f->o.engine.kind != UT_ENGINE_CL &&

@@ -37,7 +37,9 @@ typedef struct ref {
                                                              the band's list and scratch */
     size_t          hs_words;
     size_t          band_samples;
-    float          *out;                                  /* w * h RGBA */
+    float          *out;                                  /* the drawn pixels' RGBA */
+    int             rx0, ry0, rx1, ry1;                   /* the pixels drawn */
+    size_t          band0;                                /* the first band drawn */
     ut_raster_stats *st;
     size_t         *shaded, *tests, *passes;              /* per band */
 } ref;
@@ -315,13 +317,16 @@ static void draw_hsr(ref *r, int worker, int y0, int y1, int W, double *col, siz
 static void draw_band(void *user, size_t band, int worker)
 {
     ref *r = user;
-    int S = r->d.ss, W = r->d.width * S, H = r->d.height * S;
-    int y0 = (int)band * BAND * S, y1 = y0 + BAND * S > H ? H : y0 + BAND * S, x, y, k;
+    int S = r->d.ss, W = (r->rx1 - r->rx0) * S, H = r->ry1 * S, xs0 = r->rx0 * S;
+    int xs1 = r->rx1 * S, y0 = (int)(band + r->band0) * BAND * S, y1, x, y, k;
     double *col = r->col + (size_t)worker * r->band_samples * 4;
     double *dep = r->hs ? NULL : r->dep + (size_t)worker * r->band_samples;
     const ut_vec3f *bg = &r->sc->background;
     double sky[3] = { 20 / 255.0, 92 / 255.0, 192 / 255.0 }, w[16], tot;
     size_t i, o, shaded = 0, tests = 0, passes = 0;
+    /* the frame's bands, cut to the rows and columns drawn; samples indexed from (xs0, y0) */
+    y1 = y0 + BAND * S > H ? H : y0 + BAND * S;
+    y0 = y0 < r->ry0 * S ? r->ry0 * S : y0;
     for (o = 0; o < (size_t)(y1 - y0) * (size_t)W; o++) {
         col[4 * o + 0] = r->d.alpha ? 0 : r->sc->has_background ? bg->x : (float)sky[0];
         col[4 * o + 1] = r->d.alpha ? 0 : r->sc->has_background ? bg->y : (float)sky[1];
@@ -335,14 +340,15 @@ static void draw_band(void *user, size_t band, int worker)
     for (i = r->hs ? r->n : 0; i < r->n; i++) {
         const tri *t = &r->t[i];
         double area = ut__ref_edge(t->x[0], t->y[0], t->x[1], t->y[1], t->x[2], t->y[2]);
-        if (t->y1 < y0 || t->y0 >= y1 || area == 0 || !isfinite(area))
+        if (t->y1 < y0 || t->y0 >= y1 || t->x1 < xs0 || t->x0 >= xs1 || area == 0 ||
+            !isfinite(area))
             continue;
         for (y = t->y0 > y0 ? t->y0 : y0; y <= t->y1 && y < y1; y++)
-            for (x = t->x0; x <= t->x1; x++) {
+            for (x = t->x0 > xs0 ? t->x0 : xs0; x <= t->x1 && x < xs1; x++) {
                 double l[3], z, rgba[4];
                 if (!ut__ref_cover(t, area, x + 0.5, y + 0.5, l, &z))
                     continue;
-                o = (size_t)(y - y0) * (size_t)W + (size_t)x;
+                o = (size_t)(y - y0) * (size_t)W + (size_t)(x - xs0);
                 tests++;
                 if (!(z < dep[o]))
                     continue;
@@ -360,7 +366,7 @@ static void draw_band(void *user, size_t band, int worker)
         w[k] = ut__tent_w((int)r->d.filter, S, k);
     tot = ut__tent_sum((int)r->d.filter, S);
     for (y = y0 / S; y < y1 / S; y++)
-        for (x = 0; x < r->d.width; x++)
+        for (x = 0; x < r->rx1 - r->rx0; x++)
             for (k = 0; k < 4; k++) {
                 double acc = 0;
                 int sx, sy;
@@ -368,7 +374,8 @@ static void draw_band(void *user, size_t band, int worker)
                     for (sx = 0; sx < S; sx++)
                         acc += w[sy] * w[sx] *
                                col[4 * ((size_t)(y * S + sy - y0) * W + x * S + sx) + k];
-                r->out[4 * ((size_t)y * r->d.width + x) + k] = (float)(acc / (tot * tot));
+                r->out[4 * ((size_t)(y - r->ry0) * (size_t)(r->rx1 - r->rx0) + (size_t)x) + k] =
+                    (float)(acc / (tot * tot));
             }
     r->shaded[band] = shaded;
     r->tests[band] = tests;
@@ -440,7 +447,7 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
                          ut_image *img, ut_raster_stats *stats, ut__report *rep)
 {
     ref r;
-    size_t i, n_bands = ((size_t)d->height + BAND - 1) / BAND, px;
+    size_t i, n_bands, px;
     int threads = d->threads > 0 ? d->threads : 1;
     double t0 = ut__now_ms(), t1;
     ut_status st;
@@ -449,6 +456,17 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
     r.sc = sc;
     r.d = *d;
     r.st = stats;
+    r.rx1 = d->width;
+    r.ry1 = d->height;
+    if (d->region.x1 > d->region.x0 && !d->area && d->visibility != UT_VISIBILITY_SCANLINE &&
+        d->visibility != UT_VISIBILITY_WARNOCK) {
+        r.rx0 = d->region.x0;
+        r.ry0 = d->region.y0;
+        r.rx1 = d->region.x1;
+        r.ry1 = d->region.y1;
+    }
+    r.band0 = (size_t)r.ry0 / BAND;
+    n_bands = ((size_t)r.ry1 + BAND - 1) / BAND - r.band0;
     {   /* the triangle array of the last render, kept (given back below) */
         size_t bytes;
         r.t = ut__keep_take(ctx, &keep_tris, &bytes);
@@ -458,12 +476,12 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
         goto done;
     t1 = ut__now_ms();
     rep->setup_ms = t1 - t0;
-    px = (size_t)d->width * (size_t)d->height;
+    px = (size_t)(r.rx1 - r.rx0) * (size_t)(r.ry1 - r.ry0);
     if (d->area) {
         st = draw_area(&r, img, stats, rep);
         goto done;
     }
-    r.band_samples = (size_t)d->width * d->ss * BAND * d->ss;
+    r.band_samples = (size_t)(r.rx1 - r.rx0) * d->ss * BAND * d->ss;
     if (d->visibility == UT_VISIBILITY_SCANLINE || d->visibility == UT_VISIBILITY_WARNOCK) {
         r.hs_words = r.n + ut__hsr_scratch(r.n, d->width * d->ss, BAND * d->ss);
         if (!(r.hs = ut__alloc_array(ctx, r.hs_words * (size_t)threads, sizeof *r.hs))) {
@@ -484,7 +502,7 @@ ut_status ut__render_ref(ut_context *ctx, const ut_scene *sc, const ut__ref_desc
     r.passes = r.tests + n_bands;
     if ((st = ut__parallel_for(ctx, threads, n_bands, draw_band, &r)) != UT_OK)
         goto done;
-    if ((st = ut__resolve_blur(ctx, d->width, d->height, d->filter, r.out)) != UT_OK)
+    if ((st = ut__resolve_blur(ctx, r.rx1 - r.rx0, r.ry1 - r.ry0, d->filter, r.out)) != UT_OK)
         goto done;
     if (img->format == UT_PIXEL_FORMAT_RGBA8)
         for (i = 0; i < 4 * px; i++)

@@ -83,7 +83,8 @@ void   ut__hsr_warnock(const ut__ref_tri *t, const uint32_t *list, size_t n, int
 
 /* What a reference render is asked for (filled from the frame descriptor). */
 typedef struct ut__ref_desc {
-    int         width, height;
+    int         width, height;    /* the whole frame */
+    ut_region   region;           /* the pixels drawn into img (its size); all 0: the frame */
     int         ss;               /* ss x ss samples per pixel */
     ut__filter  filter;
     ut_mode     mode;             /* unlit, flat, gouraud or phong */
@@ -99,7 +100,9 @@ typedef struct ut__ref_desc {
     ut_visibility visibility;     /* zbuffer (0), scanline or warnock (hsr.c) */
 } ut__ref_desc;
 
-/* Render sc into img (RGBA8 or RGBAF32 of d's size) in double precision: the raster modes
+/* Render sc into img (RGBA8 or RGBAF32 of d's size, or of d->region's, which the Z-buffer
+ * method draws alone: its samples and resolve, every triangle set up in the frame's
+ * coordinates; scan-line, Warnock and --aa area take no region) in double precision: the raster modes
  * unlit, flat, gouraud and phong with the Z-buffer, the same geometry, facing, colour and
  * lighting rules, sample positions and resolve filters as the float path (textures are
  * not sampled: the plan refuses textured scenes); the counts into *stats, the times and

@@ -60,7 +60,9 @@ static void check_list(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel
     ut_image *full = th_image(ctx, W, H, fmt);
     ut_render_stats fs;
     size_t i, shaded = 0;
-    bool scissor = raster_mode(o.mode) && o.raster.path != UT_PATH_REF && !o.fb.hw &&
+    bool scissor = raster_mode(o.mode) && !o.fb.hw && o.engine.kind != UT_ENGINE_CL &&
+                   o.raster.aa != UT_AA_AREA && o.raster.visibility != UT_VISIBILITY_SCANLINE &&
+                   o.raster.visibility != UT_VISIBILITY_WARNOCK &&
                    o.raster.filter != UT_FILTER_BLUR3 && o.raster.filter != UT_FILTER_BLUR5;
     o.width = W;
     o.height = H;
@@ -194,6 +196,38 @@ static void test_region_raster(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The reference path draws only the region with its Z-buffer (the quarters' shaded samples
+ * add up to the whole frame's), with supersample tents and the whole-pixel blurs, into
+ * floats and bytes; scan-line, Warnock and --aa area draw the whole frame and cut it. */
+static void test_region_ref(void **state)
+{
+    static const ut_filter filters[] = { UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_BLUR3,
+                                         UT_FILTER_BLUR5 };
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "r.utah", scene);
+    ut_render_opts o;
+    size_t k;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.raster.path = UT_PATH_REF;
+    for (k = 0; k < sizeof filters / sizeof filters[0]; k++) {
+        o.mode = k & 1 ? UT_MODE_PHONG : UT_MODE_GOURAUD;
+        o.raster.filter = filters[k];
+        o.raster.supersample = k == 1 ? 3 : 1;
+        check_fmt(ctx, sc, o, k & 2 ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32);
+    }
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_FLAT;
+    o.raster.path = UT_PATH_REF;
+    o.raster.visibility = UT_VISIBILITY_WARNOCK;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.raster.visibility = UT_VISIBILITY_DEFAULT;
+    o.raster.aa = UT_AA_AREA;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_region_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -226,6 +260,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_region_every_renderer),
         cmocka_unit_test(test_region_raster),
+        cmocka_unit_test(test_region_ref),
         cmocka_unit_test(test_region_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
