@@ -436,11 +436,11 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
     }
 }
 
-/* trace.c's eye_ray: raster point (x, y), row 0 at the top */
+/* trace.c's eye_ray: raster point (x, y) of the whole frame, row 0 at the top */
 static void eye_ray(const scene *sc, double x, double y, ray *r)
 {
     __global const double *v = sc->view;
-    double nx = 2 * x / sc->cfg[UT_RY_C_WIDTH] - 1, ny = 1 - 2 * y / sc->cfg[UT_RY_C_HEIGHT];
+    double nx = 2 * x / sc->cfg[UT_RY_C_FULL_W] - 1, ny = 1 - 2 * y / sc->cfg[UT_RY_C_FULL_H];
     double3 from = load3(v + UT_RY_V_FROM), fwd = load3(v + UT_RY_V_FWD);
     double3 right = load3(v + UT_RY_V_RIGHT), up = load3(v + UT_RY_V_UP);
     if (sc->cfg[UT_RY_C_ORTHO]) {
@@ -460,11 +460,13 @@ static void eye_ray(const scene *sc, double x, double y, ray *r)
     }
 }
 
-/* One item (a pixel, or a corner under --spd; row-major): its colour into rgb (3 floats
- * per item), its rays and tests counted in cnt. */
+/* One item (a pixel, or a corner under --spd; row-major in the image): its colour into rgb
+ * (3 floats per item), its rays and tests counted in cnt; its ray positions are the frame's
+ * (a region's item at the region's offset), so each ray is the whole frame's. */
 static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb)
 {
-    int row = sc->cfg[UT_RY_C_ROW], x = item % row, y = item / row;
+    int row = sc->cfg[UT_RY_C_ROW], x = item % row + sc->cfg[UT_RY_C_OFF_X];
+    int y = item / row + sc->cfg[UT_RY_C_OFF_Y];
     double acc[3] = { 0, 0, 0 }, c[3];
     ray r;
     if (sc->cfg[UT_RY_C_SPD]) {

@@ -222,6 +222,10 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->cfg[UT_RY_C_NNODES] = (int32_t)rt->n_nodes;
     f->cfg[UT_RY_C_ROW] = d->spd ? d->width + 1 : d->width;
     f->cfg[UT_RY_C_ITEMS] = f->cfg[UT_RY_C_ROW] * (d->spd ? d->height + 1 : d->height);
+    f->cfg[UT_RY_C_FULL_W] = d->full_w ? d->full_w : d->width;    /* a region: its frame */
+    f->cfg[UT_RY_C_FULL_H] = d->full_h ? d->full_h : d->height;
+    f->cfg[UT_RY_C_OFF_X] = d->off_x;
+    f->cfg[UT_RY_C_OFF_Y] = d->off_y;
     return UT_OK;
 }
 

@@ -57,9 +57,10 @@
 #define UT_RY_V_BG 17
 #define UT_RY_V_AMBIENT 20
 
-/* cfg: ints: image size, supersampling, --spd, depth, lighting model (src/shade/phong.h's
- * UT_LM_*), orthographic, lights, binary BVH nodes, items per row (W, or W + 1 corners
- * under --spd), items in all and the resolve filter (image_impl.h's ut__filter) */
+/* cfg: ints: image size (a region's), supersampling, --spd, depth, lighting model
+ * (src/shade/phong.h's UT_LM_*), orthographic, lights, binary BVH nodes, items per row (W, or
+ * W + 1 corners under --spd), items in all, the resolve filter (image_impl.h's ut__filter),
+ * the frame's size and the image's first pixel in the frame (0, 0 without a region) */
 #define UT_RY_CFG_N 16
 #define UT_RY_C_WIDTH 0
 #define UT_RY_C_HEIGHT 1
@@ -73,6 +74,10 @@
 #define UT_RY_C_ROW 9
 #define UT_RY_C_ITEMS 10
 #define UT_RY_C_FILTER 11
+#define UT_RY_C_FULL_W 12
+#define UT_RY_C_FULL_H 13
+#define UT_RY_C_OFF_X 14
+#define UT_RY_C_OFF_Y 15
 
 /* counters (uints per item, ulongs per slot): eye rays, eye rays that hit, reflected,
  * refracted and shadow rays, tests per primitive kind, BVH node tests */

@@ -277,7 +277,7 @@ static int region_reach(const ut__frame *f)
     if (f->renderer->render == ut__render_reference && f->o.raster.aa != UT_AA_AREA &&
         vis != UT_VISIBILITY_SCANLINE && vis != UT_VISIBILITY_WARNOCK)
         return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
-    if (f->renderer->render == ut__render_ray_cpu)
+    if (f->renderer->render == ut__render_ray_cpu || f->renderer->render == ut__render_ray_cl)
         return flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
     if (f->renderer->render == ut__render_raster && f->o.engine.kind != UT_ENGINE_CL &&
         (f->o.fb.hw == UT_HW_NONE || f->o.fb.hw == UT_HW_DEFAULT))

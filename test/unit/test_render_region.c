@@ -4,6 +4,7 @@
  * CPU ray tracer traces only the region's eye rays (its count is w * h * ss^2); bad regions
  * are refused. */
 #include "helpers.h"
+#include "cl_helpers.h"
 #include <string.h>
 
 #define W 48
@@ -228,6 +229,32 @@ static void test_region_ref(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The OpenCL ray tracer traces only the region's items (its eye ray count is the region's),
+ * with the pixel tents' reach and --spd corners; skipped without an OpenCL platform. */
+static void test_region_cl_ray(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    th_cl_need(ctx, "p.utah", scene, UT_MODE_RAY, "--mode ray");
+    sc = th_load_ok(ctx, "r.utah", scene);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.engine.kind = UT_ENGINE_CL;
+    check_opts(ctx, sc, o);
+    o.raster.supersample = 2;
+    o.raster.filter = UT_FILTER_TENT5;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.engine.kind = UT_ENGINE_CL;
+    o.ray.spd = true;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_region_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -261,6 +288,7 @@ int main(void)
         cmocka_unit_test(test_region_every_renderer),
         cmocka_unit_test(test_region_raster),
         cmocka_unit_test(test_region_ref),
+        cmocka_unit_test(test_region_cl_ray),
         cmocka_unit_test(test_region_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
