@@ -173,7 +173,7 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
                             __global uchar *out, __global ulong *counts,
                             __global const int *lh, __global const int *coef,
                             __global const ushort *pw, __global const uint *order,
-                            int g, int si, ulong *cnt, bool sync)
+                            int4 clip, int g, int si, ulong *cnt, bool sync)
 {
     /* band order[band0 + g] with scratch slot si, its counters added to cnt; without the
      * barrier one item draws the band (CPU devices): L = 1 known here lets the compiler
@@ -181,14 +181,14 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
     int lid = sync ? (int)get_local_id(0) : 0;
     int L = sync ? (int)get_local_size(0) : 1;
     int band = (int)order[band0 + g], W = w * ss, prow0 = band * UT_BAND_ROWS;
-    int prow1 = prow0 + UT_BAND_ROWS, r;
+    int prow1 = prow0 + UT_BAND_ROWS, r, cw = clip.z - clip.x;
     size_t slot = (size_t)UT_BAND_ROWS * ss * (size_t)W;
     __global uchar *col = col_all + (size_t)si * slot * 4;
     __global uint *dep = dep_all + (size_t)si * slot;
     uint zfar = (uint)(((ulong)1 << zbits) - 1), i;
     int row0, row1, y, x, k;
-    if (prow1 > h)
-        prow1 = h;
+    prow0 = max(prow0, clip.y);                  /* the band's rows of the scissor */
+    prow1 = min(min(prow1, h), clip.w);
     row0 = prow0 * ss;
     row1 = prow1 * ss;
     for (y = lid; y < row1 - row0; y += L) {
@@ -214,14 +214,15 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
     for (r = lid; r < prow1 - prow0; r += L) {   /* integer weighted resolve of output row */
         int py = prow0 + r, sx, sy, f = flags >> UT_ZB_F_FILTER_SHIFT;
         uint n = (uint)(ut__tent_sum(f, ss) * ut__tent_sum(f, ss));
-        for (x = 0; x < w; x++)
+        for (x = clip.x; x < clip.z; x++)
             for (k = 0; k < 4; k++) {
                 uint sum = 0;
                 for (sy = 0; sy < ss; sy++)
                     for (sx = 0; sx < ss; sx++)
                         sum += (uint)(ut__tent_w(f, ss, sy) * ut__tent_w(f, ss, sx)) *
                                col[4 * ((size_t)(r * ss + sy) * W + x * ss + sx) + k];
-                out[4 * ((size_t)py * w + x) + k] = (uchar)((sum + n / 2) / n);
+                out[4 * ((size_t)(py - clip.y) * cw + x - clip.x) + k] =
+                    (uchar)((sum + n / 2) / n);
             }
     }
 }
@@ -233,7 +234,7 @@ static void zbuf_fixed_body(__global const long *rec, __global const uint *bin_t
  * per work-item. */
 #define FIXED_PARAMS UT_ZB_FIXED_ARGS(UT_ZB_PARAM, UT_ZB_COMMA)
 #define FIXED_ARGS tris, bin_tris, bin_start, w, h, ss, S, zbits, flags, band0, bg, col_all, \
-                   dep_all, out, counts, lh, coef, pw, order
+                   dep_all, out, counts, lh, coef, pw, order, clip
 /* Every entry point's end: this work-item's counters to its slot of counts. */
 static void put_counts(__global ulong *counts, const ulong *cnt)
 {
@@ -481,22 +482,28 @@ static void zbuf_float_body(__global const float *tris, int na,
                             __global ulong *counts, __global const double *env,
                             __global const double *mats,
                             __global const double *lights, __global const uint *order,
-                            __global const int *boxes, int g, int si, ulong *cnt,
-                            bool sync)
+                            __global const int *boxes, int4 clip, int g, int si,
+                            ulong *cnt, bool sync)
 {
     /* as zbuf_fixed_body: band order[band0 + g], scratch slot si, counters added to cnt */
     int lid = sync ? (int)get_local_id(0) : 0;
     int L = sync ? (int)get_local_size(0) : 1;
     int band = (int)order[band0 + g], W = w * ss, prow0 = band * UT_BAND_ROWS;
-    int prow1 = prow0 + UT_BAND_ROWS, r;
+    int prow1 = prow0 + UT_BAND_ROWS, r, cw = clip.z - clip.x;
     size_t slot = (size_t)UT_BAND_ROWS * ss * (size_t)W;
     __global float4 *col = col_all + (size_t)si * slot;
     __global float *dep = dep_all + (size_t)si * slot;
     int row0, row1, y, x, k;
     uint i;
-    /* one sample per pixel into bytes: shade straight into the image (rows.c's direct8) */
-    bool direct8 = ss == 1 && (flags & UT_ZB_F_OUT8) != 0;
-    __global uchar *band8 = direct8 ? out8 + 4 * (size_t)prow0 * (size_t)w : NULL;
+    /* one sample per pixel into bytes: shade straight into the image (rows.c's direct8);
+     * under a narrower scissor into the band's scratch, whose columns are copied out */
+    bool direct8 = ss == 1 && (flags & UT_ZB_F_OUT8) != 0, narrow = clip.x > 0 || cw < w;
+    __global uchar *band8;
+    prow0 = max(prow0, clip.y);                  /* the band's rows of the scissor */
+    prow1 = min(min(prow1, h), clip.w);
+    band8 = !direct8 ? NULL
+            : narrow ? (__global uchar *)col
+                     : out8 + 4 * (size_t)(prow0 - clip.y) * (size_t)w;
     uchar4 bg8 = (uchar4)(ut__to_u8(bg.x), ut__to_u8(bg.y), ut__to_u8(bg.z), ut__to_u8(bg.w));
     /* the common case: its own setup and rows (setup_g8, g8_row) */
     int8 vtests = (int8)0, vpasses = (int8)0;       /* g8_row's, p8_row's counters */
@@ -509,8 +516,6 @@ static void zbuf_float_body(__global const float *tris, int na,
     bool g8 = direct8 &&
               (flags & (UT_ZB_F_DEPTH_TEST | UT_ZB_F_DEPTH_ONLY | UT_ZB_F_GOURAUD | UT_ZB_F_PHONG |
                         UT_ZB_F_PERSPECTIVE)) == (UT_ZB_F_DEPTH_TEST | UT_ZB_F_GOURAUD);
-    if (prow1 > h)
-        prow1 = h;
     row0 = prow0 * ss;
     row1 = prow1 * ss;
     for (y = lid; y < row1 - row0; y += L)
@@ -562,13 +567,19 @@ static void zbuf_float_body(__global const float *tris, int na,
     cnt[UT_ZB_C_SHADED] += (ulong)lanes8(-vpasses);
     if (sync)
         barrier(CLK_GLOBAL_MEM_FENCE);
-    for (r = direct8 ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {
-        /* weighted resolve, as resolve.c's ut__rast_resolve_rows (none for direct8) */
+    for (r = direct8 && !narrow ? prow1 - prow0 : lid; r < prow1 - prow0; r += L) {
+        /* weighted resolve, as resolve.c's ut__rast_resolve_rows (for direct8 the scissor's
+         * columns of the band's scratch, else none) */
         int py = prow0 + r, sx, sy, f = flags >> UT_ZB_F_FILTER_SHIFT;
         float tot = (float)(ut__tent_sum(f, ss) * ut__tent_sum(f, ss));
-        for (x = 0; x < w; x++) {
+        for (x = clip.x; x < clip.z; x++) {
             float4 acc = (float4)(0, 0, 0, 0), v;
-            size_t o = (size_t)py * w + x;
+            size_t o = (size_t)(py - clip.y) * cw + x - clip.x;
+            if (direct8) {
+                for (k = 0; k < 4; k++)
+                    out8[4 * o + k] = band8[4 * ((size_t)r * W + x) + k];
+                continue;
+            }
             if (ss == 1) {
                 v = col[(size_t)r * W + x];
             } else {
@@ -593,7 +604,7 @@ static void zbuf_float_body(__global const float *tris, int na,
 /* the two entry points, as for the fixed path */
 #define FLOAT_PARAMS UT_ZB_FLOAT_ARGS(UT_ZB_PARAM, UT_ZB_COMMA)
 #define FLOAT_ARGS tris, na, bin_tris, bin_start, w, h, ss, flags, band0, bg, col_all, dep_all, \
-                   out, out8, counts, env, mats, lights, order, boxes
+                   out, out8, counts, env, mats, lights, order, boxes, clip
 __kernel void ut_zbuf_float(FLOAT_PARAMS)
 {
     ulong cnt[UT_ZB_C_N] = { 0, 0, 0, 0, 0, 0 };

@@ -82,6 +82,7 @@ static void band_order(uint32_t *order, int n)
     (err == CL_SUCCESS ? (err = clSetKernelArg(j->k, (i), sizeof(v), &(v))) : err)
 /* the common arguments have the same index in both kernels */
 typedef char common_args_match[(int)UT_ZB_FIXED_GROUPS == (int)UT_ZB_FLOAT_GROUPS &&
+                               (int)UT_ZB_FIXED_CLIP == (int)UT_ZB_FLOAT_CLIP &&
                                (int)UT_ZB_FIXED_OUT == (int)UT_ZB_FLOAT_OUT ? 1 : -1];
 
 /* One draw: the inputs, the device state and what is sized from them. */
@@ -104,6 +105,8 @@ typedef struct job {
     void                  *img, *direct;  /* a host copy of the image; where it is written */
     size_t                 out_bytes, n_px, local, chunk, slots, items, scratch;
     int                    flags;
+    cl_int4                clip;          /* the scissor's pixels (ut__raster_clip) */
+    int                    n_draw;        /* the bands drawn: those the scissor's rows meet */
 } job;
 
 /* The descriptions the kernels draw. */
@@ -138,13 +141,14 @@ static int zbuf_flags(bool fixed, const ut__raster_desc *d)
 
 /* The C rasterizer's setups (fixed: into records kept across renders, no page faults on
  * the next frame; float: the kernel reads the triangles themselves) and bins, the bins'
- * starts and the band order as 32-bit words. */
+ * starts and the order of the bands the scissor's rows meet, as 32-bit words. */
 static ut_status prepare(job *j)
 {
     ut_context *ctx = j->ctx;
     ut__raster_prep *p = &j->p;
     ut_status st;
     size_t i;
+    int first;
     if (j->fixed) {
         p->rec_cap = (j->n_tris ? j->n_tris : 1) * UT_FXR_N * sizeof(int64_t);
         p->rec = ut__cl_arena(ctx, j->cl, 0, p->rec_cap);
@@ -162,7 +166,11 @@ static ut_status prepare(job *j)
         return ut__nomem(ctx, "the OpenCL bins");
     for (i = 0; i <= (size_t)p->n_bands; i++)
         j->bstart[i] = (uint32_t)p->bin_start[i];
-    band_order(j->order, p->n_bands);
+    first = j->clip.s[1] / UT_BAND_ROWS;
+    j->n_draw = (j->clip.s[3] + UT_BAND_ROWS - 1) / UT_BAND_ROWS - first;
+    band_order(j->order, j->n_draw);
+    for (i = 0; i < (size_t)j->n_draw; i++)
+        j->order[i] += (uint32_t)first;
     return UT_OK;
 }
 
@@ -276,7 +284,7 @@ static ut_status outputs(job *j, float *out)
 {
     ut_context *ctx = j->ctx;
     const ut__raster_desc *d = j->d;
-    int n_bands = j->p.n_bands;
+    int n_bands = j->n_draw;
     size_t W = (size_t)d->w * (size_t)d->ss;
     size_t slot = (size_t)UT_BAND_ROWS * (size_t)d->ss * W;    /* samples of one band */
     size_t per_band = slot * (j->fixed ? 4 + 4 : 16 + 4);
@@ -340,7 +348,7 @@ static ut_status set_args(job *j)
     ARG(UT_ZB_FIXED_H, d->h); ARG(UT_ZB_FIXED_SS, d->ss); ARG(UT_ZB_FIXED_FLAGS, j->flags);
     ARG(UT_ZB_FIXED_COL, j->col); ARG(UT_ZB_FIXED_DEP, j->dep);
     ARG(UT_ZB_FIXED_COUNTS, b->counts); ARG(UT_ZB_FIXED_ORDER, b->order);
-    ARG(UT_ZB_FIXED_NEXT, b->next);
+    ARG(UT_ZB_FIXED_NEXT, b->next); ARG(UT_ZB_FIXED_CLIP, j->clip);
     if (j->fixed) {
         cl_uint bg = 0;
         for (c = 0; c < 4; c++)
@@ -367,7 +375,7 @@ static ut_status set_args(job *j)
 static ut_status run(job *j, ut__raster_counts *counts)
 {
     cl_command_queue q = ut__cl_queue(j->cl);
-    int band0, n_bands = j->p.n_bands;
+    int band0, n_bands = j->n_draw;
     ut_status st;
     for (band0 = 0; band0 < n_bands; band0 += (int)j->chunk) {
         size_t groups = (size_t)(n_bands - band0) < j->chunk ? (size_t)(n_bands - band0)
@@ -458,7 +466,11 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
     j.n_tris = n_tris;
     j.sh = sh;
     j.times = times;
-    j.n_px = (size_t)d->w * (size_t)d->h;
+    if (!ut__raster_clip_ok(d))
+        return ut__fail(ctx, UT_ERR_RANGE, "--engine cl: the scissor is not a part of the "
+                        "%d x %d frame", d->w, d->h);
+    ut__raster_clip(d, &j.clip.s[0], &j.clip.s[1], &j.clip.s[2], &j.clip.s[3]);
+    j.n_px = (size_t)(j.clip.s[2] - j.clip.s[0]) * (size_t)(j.clip.s[3] - j.clip.s[1]);
     j.flags = zbuf_flags(fixed, d);
     if ((st = prepare(&j)) == UT_OK) {
         counts->tris_degenerate = j.p.n_degenerate;
@@ -477,7 +489,8 @@ ut_status ut__cl_raster_draw(ut_context *ctx, int cl_device, bool fixed,
                 d->out_u8[i] = ut__unorm8(out[i]);
         }
         if (ut__filter_blurs(d->filter) && out)
-            st = ut__resolve_blur(ctx, d->w, d->h, d->filter, out);
+            st = ut__resolve_blur(ctx, j.clip.s[2] - j.clip.s[0], j.clip.s[3] - j.clip.s[1],
+                                  d->filter, out);
         counts->scratch_bytes = j.p.bytes + j.scratch + (j.img ? j.n_px * 4 : 0);
     }
     if (j.k)

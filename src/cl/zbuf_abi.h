@@ -37,11 +37,12 @@
 #define UT_ZB_EV_N 11
 
 /* The arguments of the four entry points, in order: X(ID, kernel type, name), separated by
- * SEP().  The first sixteen are common to both paths (with a path's own type where it
+ * SEP().  The first seventeen are common to both paths (with a path's own type where it
  * differs: the triangles, the background, the image), so the host sets them by the same
  * index: triangles, bins and their starts, the image's size and supersampling, flags, the
  * first band of the enqueue, the background, the sample scratch (colour, depth), the image,
- * the counters, the band order, the band counter and the enqueue's band count.  The
+ * the counters, the band order, the band counter, the enqueue's band count and the scissor
+ * (x0, y0, x1, y1: the output pixels drawn, the image their size; 0, 0, w, h: all).  The
  * kernel declares its parameters from these lists (UT_ZB_PARAM) and the host indexes them
  * (UT_ZB_FIXED_*, UT_ZB_FLOAT_*). */
 #define UT_ZB_COMMON_ARGS(X, SEP, TRIS_T, BG_T, COL_T, DEP_T, OUT_T)                       \
@@ -51,7 +52,7 @@
     SEP() X(BG, BG_T, bg) SEP() X(COL, COL_T, col_all) SEP() X(DEP, DEP_T, dep_all)             \
     SEP() X(OUT, OUT_T, out) SEP() X(COUNTS, __global ulong *, counts)                        \
     SEP() X(ORDER, __global const uint *, order) SEP() X(NEXT, __global int *, next)          \
-    SEP() X(GROUPS, int, groups)
+    SEP() X(GROUPS, int, groups) SEP() X(CLIP, int4, clip)
 /* the fixed path: then subpixel bits, Z bits and the lighting tables (src/shade/fixed.h) */
 #define UT_ZB_FIXED_ARGS(X, SEP)                                                            \
     UT_ZB_COMMON_ARGS(X, SEP, __global const long *, uint, __global uchar *,                \

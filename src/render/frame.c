@@ -279,7 +279,7 @@ static int region_reach(const ut__frame *f)
         return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
     if (f->renderer->render == ut__render_ray_cpu || f->renderer->render == ut__render_ray_cl)
         return flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
-    if (f->renderer->render == ut__render_raster && f->o.engine.kind != UT_ENGINE_CL &&
+    if (f->renderer->render == ut__render_raster &&
         (f->o.fb.hw == UT_HW_NONE || f->o.fb.hw == UT_HW_DEFAULT))
         return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
     return -1;

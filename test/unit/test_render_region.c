@@ -255,6 +255,69 @@ static void test_region_cl_ray(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The Z-buffer kernels draw only the bands the region's rows meet, those rows alone, at
+ * the frame's width: the shaded samples of three strips (cut at odd rows) add up to the
+ * whole frame's. */
+static void strips_add_up(ut_context *ctx, ut_scene *sc, ut_render_opts o)
+{
+    static const ut_region strips[] = { { 0, 0, W, 7 }, { 0, 7, W, 29 }, { 0, 29, W, H } };
+    ut_image *full = th_image(ctx, W, H, UT_PIXEL_FORMAT_RGBA8);
+    ut_render_stats fs, rs;
+    size_t i, shaded = 0;
+    o.width = W;
+    o.height = H;
+    assert_int_equal(ut_render(ctx, sc, &o, full, &fs), UT_OK);
+    for (i = 0; i < sizeof strips / sizeof strips[0]; i++) {
+        ut_image *part = th_image(ctx, W, strips[i].y1 - strips[i].y0, UT_PIXEL_FORMAT_RGBA8);
+        o.region = strips[i];
+        assert_int_equal(ut_render(ctx, sc, &o, part, &rs), UT_OK);
+        same_pixels(full, part, &strips[i]);
+        shaded += rs.raster.pixels_shaded;
+        ut_image_free(part);
+    }
+    assert_true(fs.raster.pixels_shaded > 0);
+    assert_int_equal(shaded, fs.raster.pixels_shaded);
+    ut_image_free(full);
+}
+
+/* The OpenCL Z-buffer kernels under a region: the float path into bytes (shaded straight
+ * into the image, Gouraud and Phong lanes) and floats, supersample tents, the blurs' reach,
+ * the fixed path; skipped without an OpenCL platform. */
+static void test_region_cl_raster(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    th_cl_need(ctx, "p.utah", scene, UT_MODE_GOURAUD, "--mode gouraud");
+    sc = th_load_ok(ctx, "r.utah", scene);
+    memset(&o, 0, sizeof o);
+    o.engine.kind = UT_ENGINE_CL;
+    o.mode = UT_MODE_GOURAUD;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    strips_add_up(ctx, sc, o);
+    o.mode = UT_MODE_PHONG;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    o.raster.supersample = 3;
+    o.raster.filter = UT_FILTER_TENT3;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.raster.supersample = 1;
+    o.raster.filter = UT_FILTER_BLUR5;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    memset(&o, 0, sizeof o);
+    o.engine.kind = UT_ENGINE_CL;
+    o.mode = UT_MODE_GOURAUD;
+    o.raster.path = UT_PATH_FIXED;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.mode = UT_MODE_FLAT;
+    o.raster.supersample = 2;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    strips_add_up(ctx, sc, o);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_region_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -289,6 +352,7 @@ int main(void)
         cmocka_unit_test(test_region_raster),
         cmocka_unit_test(test_region_ref),
         cmocka_unit_test(test_region_cl_ray),
+        cmocka_unit_test(test_region_cl_raster),
         cmocka_unit_test(test_region_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
