@@ -280,17 +280,10 @@ static void strips_add_up(ut_context *ctx, ut_scene *sc, ut_render_opts o)
     ut_image_free(full);
 }
 
-/* The OpenCL Z-buffer kernels under a region: the float path into bytes (shaded straight
- * into the image, Gouraud and Phong lanes) and floats, supersample tents, the blurs' reach,
- * the fixed path; skipped without an OpenCL platform. */
-static void test_region_cl_raster(void **state)
+/* test_region_cl_raster's cases on the context's OpenCL device as it is set. */
+static void cl_raster_cases(ut_context *ctx, ut_scene *sc)
 {
-    ut_context *ctx = th_ctx();
-    ut_scene *sc;
     ut_render_opts o;
-    (void)state;
-    th_cl_need(ctx, "p.utah", scene, UT_MODE_GOURAUD, "--mode gouraud");
-    sc = th_load_ok(ctx, "r.utah", scene);
     memset(&o, 0, sizeof o);
     o.engine.kind = UT_ENGINE_CL;
     o.mode = UT_MODE_GOURAUD;
@@ -314,6 +307,26 @@ static void test_region_cl_raster(void **state)
     o.raster.supersample = 2;
     check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
     strips_add_up(ctx, sc, o);
+}
+
+/* The OpenCL Z-buffer kernels under a region: the float path into bytes (shaded straight
+ * into the image, Gouraud and Phong lanes) and floats, supersample tents, the blurs' reach,
+ * the fixed path; both the one-item-per-compute-unit kernels and (the test hook's split on
+ * a CPU device) the work-group kernels; skipped without an OpenCL platform. */
+static void test_region_cl_raster(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut__cl *cl;
+    int split;
+    (void)state;
+    th_cl_need(ctx, "p.utah", scene, UT_MODE_GOURAUD, "--mode gouraud");
+    sc = th_load_ok(ctx, "r.utah", scene);
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    for (split = 0; split < 2; split++) {
+        ut__cl_test_gpu_split(cl, split != 0);
+        cl_raster_cases(ctx, sc);
+    }
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
