@@ -129,6 +129,18 @@ if has_feature exr; then
   tiles exr exr 80 60 --mode ray
   tiles exrf exr 80 60 --exr-float --ss 2 --filter tent3
 fi
+# the reference path's Z-buffer draws only the region (its blur grown by its reach)
+tiles ref $X 80 60 --path ref --mode phong --ss 2 --filter tent3
+tiles refblur $X 80 60 --path ref --filter blur3
+# the OpenCL engine: the Z-buffer kernels and the ray kernel draw only the region
+if has_feature cl && "$UTAH" info --devices >/dev/null 2>&1; then
+  tiles clz $X 80 60 --engine cl --mode phong
+  tiles clfix $X 80 60 --engine cl --path fixed --ss 2 --filter tent3
+  tiles clray $X 80 60 --engine cl --mode ray --ss 2 --filter tent5
+  expect_exit 0 "$UTAH" render scenes/demo.utah -W 80 -H 60 --mode ray --engine cl \
+    --region 10,5,30,20 -o "$S/clrays.$X" --stats
+  expect_out '"rays_eye":300,'   # 20 x 15 pixels, one ray each
+fi
 # ray mode traces only the region's eye rays
 expect_exit 0 "$UTAH" render scenes/demo.utah -W 80 -H 60 --mode ray --ss 2 --region 10,5,30,20 \
   -o "$S/rays.$X" --stats
