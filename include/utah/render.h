@@ -183,10 +183,12 @@ typedef struct ut_render_opts {
     ut_progress    progress;
     /* Only this part of the width x height frame, drawn into an image of its size with the
      * same values as those pixels of the whole frame (width and height must then be set:
-     * they name the whole frame).  The CPU ray tracer traces only the region's rays and
-     * the C raster paths draw only its pixels (a scissor); the reference path, the OpenCL
-     * engine and --hw models draw the whole frame into scratch and copy it out.  All 0:
-     * the whole frame; outside it or empty: UT_ERR_RANGE naming "region". */
+     * they name the whole frame).  The ray tracers (C and OpenCL) trace only the region's
+     * rays; the C raster paths, the reference path's Z-buffer and the OpenCL Z-buffer
+     * kernels draw only its rows (the kernels at the frame's width) and pixels; --aa area,
+     * scan-line and Warnock visibility and --hw models (whose cycle counts are the whole
+     * frame's) draw the whole frame into scratch and copy it out.  All 0: the whole frame;
+     * outside it or empty: UT_ERR_RANGE naming "region". */
     ut_region      region;
     ut_volume_opts volume;
     ut_radiosity_opts radiosity;   /* --mode radiosity: the solve */

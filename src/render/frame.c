@@ -265,11 +265,12 @@ static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
 }
 
 /* How far a kept pixel of a region reads its neighbours in the renderer that draws only
- * the region (-1: the renderer draws the whole frame).  The CPU ray tracer's pixel tents
- * reach 1 (tent3) or 2 (tent5) pixels; the raster frame's whole-pixel blurs 1 (blur3) or 2
- * (blur5), its supersample tents none.  The raster frame on the C engine draws a region
- * through the rasterizers' scissor, except under a machine model (--hw, whose cycle
- * counts are the whole frame's). */
+ * the region (-1: the renderer draws the whole frame).  The ray tracers' (C and OpenCL)
+ * pixel tents reach 1 (tent3) or 2 (tent5) pixels; the raster frame's and the reference
+ * path's whole-pixel blurs 1 (blur3) or 2 (blur5), their supersample tents none.  The
+ * raster frame (C paths and OpenCL kernels) draws a region through the rasterizers'
+ * scissor, except under a machine model (--hw, whose cycle counts are the whole frame's);
+ * the reference path with its Z-buffer (not --aa area, scan-line or Warnock). */
 static int region_reach(const ut__frame *f)
 {
     ut__filter flt = ut__filter_of(f->o.raster.filter);
