@@ -102,12 +102,12 @@ typedef struct ut__ref_desc {
 
 /* Render sc into img (RGBA8 or RGBAF32 of d's size, or of d->region's, which the Z-buffer
  * method draws alone: its samples and resolve, every triangle set up in the frame's
- * coordinates; scan-line, Warnock and --aa area take no region) in double precision: the raster modes
- * unlit, flat, gouraud and phong with the Z-buffer, the same geometry, facing, colour and
- * lighting rules, sample positions and resolve filters as the float path (textures are
- * not sampled: the plan refuses textured scenes); the counts into *stats, the times and
- * scratch into *rep.  Rows are split over the context's pool and the image does not depend
- * on the thread count. */
+ * coordinates; scan-line, Warnock and --aa area take no region) in double precision: the
+ * raster modes unlit, flat, gouraud and phong with the Z-buffer, the same geometry, facing,
+ * colour and lighting rules, sample positions and resolve filters as the float path
+ * (textures are not sampled: the plan refuses textured scenes); the counts into *stats, the
+ * times and scratch into *rep.  Rows are split over the context's pool and the image does
+ * not depend on the thread count. */
 /* Exact area coverage (area.c): each pixel the integral of the visible colour over its
  * square, from n screen triangles t in drawing order (x, y in pixels; unlit and flat colours
  * constant, gouraud screen-affine), over background bg (RGBA), into out (w * h RGBA).  One
