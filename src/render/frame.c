@@ -32,6 +32,7 @@ ut_status ut__render_reference(ut_context *ctx, const ut_scene *sc, ut__frame *f
     d.area = f->o.raster.aa == UT_AA_AREA;
     d.vertex_colors = f->vertex_colors;
     d.visibility = f->o.raster.visibility;
+    d.region = f->o.region;        /* a region: the Z-buffer method draws only it (ref.c) */
     return ut__render_ref(ctx, sc, &d, img, &stats->raster, rep);
 }
 
@@ -264,17 +265,22 @@ static const char *frame_warning(const ut__frame *f, const ut_scene *sc,
 }
 
 /* How far a kept pixel of a region reads its neighbours in the renderer that draws only
- * the region (-1: the renderer draws the whole frame).  The CPU ray tracer's pixel tents
- * reach 1 (tent3) or 2 (tent5) pixels; the raster frame's whole-pixel blurs 1 (blur3) or 2
- * (blur5), its supersample tents none.  The raster frame on the C engine draws a region
- * through the rasterizers' scissor, except under a machine model (--hw, whose cycle
- * counts are the whole frame's). */
+ * the region (-1: the renderer draws the whole frame).  The ray tracers' (C and OpenCL)
+ * pixel tents reach 1 (tent3) or 2 (tent5) pixels; the raster frame's and the reference
+ * path's whole-pixel blurs 1 (blur3) or 2 (blur5), their supersample tents none.  The
+ * raster frame (C paths and OpenCL kernels) draws a region through the rasterizers'
+ * scissor, except under a machine model (--hw, whose cycle counts are the whole frame's);
+ * the reference path with its Z-buffer (not --aa area, scan-line or Warnock). */
 static int region_reach(const ut__frame *f)
 {
     ut__filter flt = ut__filter_of(f->o.raster.filter);
-    if (f->renderer->render == ut__render_ray_cpu)
+    ut_visibility vis = f->o.raster.visibility;
+    if (f->renderer->render == ut__render_reference && f->o.raster.aa != UT_AA_AREA &&
+        vis != UT_VISIBILITY_SCANLINE && vis != UT_VISIBILITY_WARNOCK)
+        return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
+    if (f->renderer->render == ut__render_ray_cpu || f->renderer->render == ut__render_ray_cl)
         return flt == UT__FILTER_TENT5 ? 2 : flt == UT__FILTER_TENT3 ? 1 : 0;
-    if (f->renderer->render == ut__render_raster && f->o.engine.kind != UT_ENGINE_CL &&
+    if (f->renderer->render == ut__render_raster &&
         (f->o.fb.hw == UT_HW_NONE || f->o.fb.hw == UT_HW_DEFAULT))
         return flt == UT__FILTER_BLUR5 ? 2 : flt == UT__FILTER_BLUR3 ? 1 : 0;
     return -1;

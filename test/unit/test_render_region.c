@@ -4,6 +4,7 @@
  * CPU ray tracer traces only the region's eye rays (its count is w * h * ss^2); bad regions
  * are refused. */
 #include "helpers.h"
+#include "cl_helpers.h"
 #include <string.h>
 
 #define W 48
@@ -60,7 +61,9 @@ static void check_list(ut_context *ctx, ut_scene *sc, ut_render_opts o, ut_pixel
     ut_image *full = th_image(ctx, W, H, fmt);
     ut_render_stats fs;
     size_t i, shaded = 0;
-    bool scissor = raster_mode(o.mode) && o.raster.path != UT_PATH_REF && !o.fb.hw &&
+    bool scissor = raster_mode(o.mode) && !o.fb.hw && o.engine.kind != UT_ENGINE_CL &&
+                   o.raster.aa != UT_AA_AREA && o.raster.visibility != UT_VISIBILITY_SCANLINE &&
+                   o.raster.visibility != UT_VISIBILITY_WARNOCK &&
                    o.raster.filter != UT_FILTER_BLUR3 && o.raster.filter != UT_FILTER_BLUR5;
     o.width = W;
     o.height = H;
@@ -194,6 +197,140 @@ static void test_region_raster(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The reference path draws only the region with its Z-buffer (the quarters' shaded samples
+ * add up to the whole frame's), with supersample tents and the whole-pixel blurs, into
+ * floats and bytes; scan-line, Warnock and --aa area draw the whole frame and cut it. */
+static void test_region_ref(void **state)
+{
+    static const ut_filter filters[] = { UT_FILTER_BOX, UT_FILTER_TENT3, UT_FILTER_BLUR3,
+                                         UT_FILTER_BLUR5 };
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "r.utah", scene);
+    ut_render_opts o;
+    size_t k;
+    (void)state;
+    memset(&o, 0, sizeof o);
+    o.raster.path = UT_PATH_REF;
+    for (k = 0; k < sizeof filters / sizeof filters[0]; k++) {
+        o.mode = k & 1 ? UT_MODE_PHONG : UT_MODE_GOURAUD;
+        o.raster.filter = filters[k];
+        o.raster.supersample = k == 1 ? 3 : 1;
+        check_fmt(ctx, sc, o, k & 2 ? UT_PIXEL_FORMAT_RGBA8 : UT_PIXEL_FORMAT_RGBAF32);
+    }
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_FLAT;
+    o.raster.path = UT_PATH_REF;
+    o.raster.visibility = UT_VISIBILITY_WARNOCK;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.raster.visibility = UT_VISIBILITY_DEFAULT;
+    o.raster.aa = UT_AA_AREA;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* The OpenCL ray tracer traces only the region's items (its eye ray count is the region's),
+ * with the pixel tents' reach and --spd corners; skipped without an OpenCL platform. */
+static void test_region_cl_ray(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut_render_opts o;
+    (void)state;
+    th_cl_need(ctx, "p.utah", scene, UT_MODE_RAY, "--mode ray");
+    sc = th_load_ok(ctx, "r.utah", scene);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.engine.kind = UT_ENGINE_CL;
+    check_opts(ctx, sc, o);
+    o.raster.supersample = 2;
+    o.raster.filter = UT_FILTER_TENT5;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    memset(&o, 0, sizeof o);
+    o.mode = UT_MODE_RAY;
+    o.engine.kind = UT_ENGINE_CL;
+    o.ray.spd = true;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
+/* The Z-buffer kernels draw only the bands the region's rows meet, those rows alone, at
+ * the frame's width: the shaded samples of three strips (cut at odd rows) add up to the
+ * whole frame's. */
+static void strips_add_up(ut_context *ctx, ut_scene *sc, ut_render_opts o)
+{
+    static const ut_region strips[] = { { 0, 0, W, 7 }, { 0, 7, W, 29 }, { 0, 29, W, H } };
+    ut_image *full = th_image(ctx, W, H, UT_PIXEL_FORMAT_RGBA8);
+    ut_render_stats fs, rs;
+    size_t i, shaded = 0;
+    o.width = W;
+    o.height = H;
+    assert_int_equal(ut_render(ctx, sc, &o, full, &fs), UT_OK);
+    for (i = 0; i < sizeof strips / sizeof strips[0]; i++) {
+        ut_image *part = th_image(ctx, W, strips[i].y1 - strips[i].y0, UT_PIXEL_FORMAT_RGBA8);
+        o.region = strips[i];
+        assert_int_equal(ut_render(ctx, sc, &o, part, &rs), UT_OK);
+        same_pixels(full, part, &strips[i]);
+        shaded += rs.raster.pixels_shaded;
+        ut_image_free(part);
+    }
+    assert_true(fs.raster.pixels_shaded > 0);
+    assert_int_equal(shaded, fs.raster.pixels_shaded);
+    ut_image_free(full);
+}
+
+/* test_region_cl_raster's cases on the context's OpenCL device as it is set. */
+static void cl_raster_cases(ut_context *ctx, ut_scene *sc)
+{
+    ut_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.engine.kind = UT_ENGINE_CL;
+    o.mode = UT_MODE_GOURAUD;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    strips_add_up(ctx, sc, o);
+    o.mode = UT_MODE_PHONG;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    o.raster.supersample = 3;
+    o.raster.filter = UT_FILTER_TENT3;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.raster.supersample = 1;
+    o.raster.filter = UT_FILTER_BLUR5;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    memset(&o, 0, sizeof o);
+    o.engine.kind = UT_ENGINE_CL;
+    o.mode = UT_MODE_GOURAUD;
+    o.raster.path = UT_PATH_FIXED;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBA8);
+    o.mode = UT_MODE_FLAT;
+    o.raster.supersample = 2;
+    check_fmt(ctx, sc, o, UT_PIXEL_FORMAT_RGBAF32);
+    strips_add_up(ctx, sc, o);
+}
+
+/* The OpenCL Z-buffer kernels under a region: the float path into bytes (shaded straight
+ * into the image, Gouraud and Phong lanes) and floats, supersample tents, the blurs' reach,
+ * the fixed path; both the one-item-per-compute-unit kernels and (the test hook's split on
+ * a CPU device) the work-group kernels; skipped without an OpenCL platform. */
+static void test_region_cl_raster(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    ut__cl *cl;
+    int split;
+    (void)state;
+    th_cl_need(ctx, "p.utah", scene, UT_MODE_GOURAUD, "--mode gouraud");
+    sc = th_load_ok(ctx, "r.utah", scene);
+    assert_int_equal(ut__cl_acquire(ctx, 0, &cl), UT_OK);
+    for (split = 0; split < 2; split++) {
+        ut__cl_test_gpu_split(cl, split != 0);
+        cl_raster_cases(ctx, sc);
+    }
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 static void test_region_refused(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -226,6 +363,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_region_every_renderer),
         cmocka_unit_test(test_region_raster),
+        cmocka_unit_test(test_region_ref),
+        cmocka_unit_test(test_region_cl_ray),
+        cmocka_unit_test(test_region_cl_raster),
         cmocka_unit_test(test_region_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
