@@ -45,15 +45,14 @@ expect_exit 1 "$UTAH" mesh scenes/vase.utah -o "$T/ro.obj"; expect_err "--force 
 expect_exit 0 "$UTAH" mesh scenes/vase.utah -o "$T/ro.obj" --force
 grep -q '^f ' "$T/ro.obj" || { echo "FAIL: mesh --force did not replace"; fails=$((fails + 1)); }
 no_temp "modes"
-# signals during a long write (a 4000 x 4000 image at zlib level 9: seconds of encoding, a
-# window the polling below cannot miss on a loaded machine).  A non-interactive shell starts
-# background jobs with SIGINT ignored, which utah (rightly) keeps; perl restores the default
-# action before exec.
-if has_feature png; then big=big.png; slow="--png-level 9"; else big=big.ppm; slow=; fi
+# signals during a long write (a 4000 x 4000 image: about a second of encoding).  A
+# non-interactive shell starts background jobs with SIGINT ignored, which utah (rightly)
+# keeps; perl restores the default action before exec.
+if has_feature png; then big=big.png; else big=big.ppm; fi
 interrupt() {   # SIGNAL NUMBER [launcher...]
   sig=$1; num=$2; shift 2
   echo old > "$T/$big"
-  "$@" "$UTAH" render $S -o "$T/$big" -W 4000 -H 4000 $slow --quiet 2>"$T/err" &
+  "$@" "$UTAH" render $S -o "$T/$big" -W 4000 -H 4000 --quiet 2>"$T/err" &
   pid=$!
   i=0
   while [ $i -lt 6000 ] && ! ls -a "$T" | grep -q '\.tmp-'; do sleep 0.005; i=$((i + 1)); done
