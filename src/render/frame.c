@@ -199,13 +199,14 @@ static void copy_region(const ut_image *full, const ut_region *r, ut_image *img)
                (size_t)(r->x1 - r->x0) * px);
 }
 
-/* The caller's progress callback behind one that keeps the fractions from falling (a
- * retry's catch-up reports the fraction held, so the caller can still cancel), turns a false
- * return into a cancelled render, and remembers the last fraction. */
+/* The caller's progress callback behind one that keeps the fractions rising (a retry's
+ * fractions f are reported as base + (1 - base) f, base the last fraction of the failed run,
+ * so the caller still hears from it and can cancel), turns a false return into a cancelled
+ * render, and remembers the last fraction. */
 typedef struct progress_wrap {
     ut_context *ctx;
     ut_progress user;
-    double      last;
+    double      base, last;
 } progress_wrap;
 
 static bool wrapped_progress(void *u, double f)
@@ -213,8 +214,10 @@ static bool wrapped_progress(void *u, double f)
     progress_wrap *w = u;
     if (w->ctx->cancelled)
         return false;
-    if (f > w->last)                 /* a retry's catch-up repeats the fraction held */
-        w->last = f > 1 ? 1 : f;
+    f = f >= 1 ? 1 : w->base + (1 - w->base) * f;   /* the end is exactly 1 */
+    if (!(f > w->last))
+        return true;
+    w->last = f > 1 ? 1 : f;
     if (!w->user.fn(w->user.user, w->last)) {
         ut__cancel(w->ctx);
         return false;
@@ -434,7 +437,7 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
 
 /* The render of ut_render; one that runs out of memory (not cancelled) while the context
  * keeps trees or scratch from earlier renders (the world BSP, the BVH, kept blocks) runs
- * again without them, as a fresh context would run it, its progress fractions never falling
+ * again without them, as a fresh context would run it, its progress fractions still rising
  * across both runs. */
 static ut_status render_kept(ut_context *ctx, const ut_scene *sc, const ut_render_opts *in,
                              ut_image *img, ut_render_stats *stats_out)
@@ -465,6 +468,7 @@ static ut_status render_kept(ut_context *ctx, const ut_scene *sc, const ut_rende
         (void)ut__keep_drop(ctx);
         if (!had)                    /* a failure unread before this call stays the one read */
             ut__error_drop(ctx);
+        rise.base = rise.last;
         st = render(ctx, sc, &o, img, stats_out);
     }
     return st;
