@@ -28,8 +28,18 @@ static const int face_corners[6][4] = {
     { 4, 5, 7, 6 }
 };
 
-/* The cell edge joining corners a and b (-1: none): edge_of[a][b], built by edge_table. */
-typedef struct mc_edges { signed char of[8][8]; } mc_edges;
+/* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
+ * and whose crossings chain into one loop: its loop's cell edges in the order cell() walks
+ * them (n: 0 for the other cases, which take cell()). */
+typedef struct mc_case { signed char n, e[12]; } mc_case;
+
+/* The cell edge joining corners a and b (-1: none): edge_of[a][b], built by edge_table;
+ * the one-loop cases; the corner bits of a column's 4 signs at x = 0. */
+typedef struct mc_edges {
+    signed char of[8][8];
+    mc_case     cases[256];
+    unsigned char spread[16];
+} mc_edges;
 
 static void edge_table(mc_edges *t)
 {
@@ -57,14 +67,8 @@ typedef struct mc {
                                                 none): the edge slot rows it may set */
     const mc_edges   *edges;
     bool              lorensen;              /* the plain table (the file's comment) */
+    bool              reference;             /* every cell through cell() */
 } mc;
-
-static double val(const mc *m, int i, int j, int k)
-{
-    const ut__volume *v = m->v;
-    return ut__voxel(v, (size_t)i + (size_t)v->n[0] * ((size_t)j + (size_t)v->n[1] * k)) -
-           m->iso;
-}
 
 /* The negated trilinear gradient at index point x, in world space, unit length. */
 static ut_vec3f normal_at(const mc *m, const double x[3])
@@ -83,12 +87,13 @@ static ut_vec3f normal_at(const mc *m, const double x[3])
     return ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
 }
 
-/* The vertex on the grid edge from (i, j, k) along axis, made once. */
-static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t *out)
+/* The vertex on the grid edge from (i, j, k) along axis, made once; fa and fb: the values
+ * minus iso at its ends. */
+static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double fa, double fb,
+                   uint32_t *out)
 {
     const ut__volume *v = m->v;
-    double fa, fb, t, x[3] = { i, j, k };
-    int d[3] = { axis == 0, axis == 1, axis == 2 };
+    double t, x[3] = { i, j, k };
     if (*slot >= 0) {
         *out = (uint32_t)*slot;
         return;
@@ -97,8 +102,6 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t
     *out = (uint32_t)m->n_v++;
     if (!m->pos)
         return;
-    fa = val(m, i, j, k);
-    fb = val(m, i + d[0], j + d[1], k + d[2]);
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
     m->pos[*out] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
@@ -160,6 +163,42 @@ static int face_segments(const mc *m, const double f[8], int face, int next[12])
             next[cross[k]] = cross[q];
         }
     return 1 << cross[0] | 1 << cross[1] | 1 << cross[2] | 1 << cross[3];
+}
+
+/* The one-loop cases into t->cases (face_segments on corner values +-1, which see the
+ * signs only where a face has 2 crossings), and t->spread. */
+static void case_table(mc_edges *t)
+{
+    mc m;
+    double f[8];
+    int c, e, face, next[12], quads;
+    memset(&m, 0, sizeof m);
+    m.edges = t;
+    for (c = 0; c < 16; c++)
+        t->spread[c] = (unsigned char)((c & 1) | (c & 2) << 1 | (c & 4) << 2 | (c & 8) << 3);
+    for (c = 0; c < 256; c++) {
+        mc_case *k = &t->cases[c];
+        int x = -1, loops = 0;
+        bool seen[12];
+        for (e = 0; e < 8; e++)
+            f[e] = c >> e & 1 ? 1 : -1;
+        for (e = 0; e < 12; e++) {
+            next[e] = -1;
+            seen[e] = false;
+        }
+        for (quads = 0, face = 0; face < 6; face++)
+            quads |= face_segments(&m, f, face, next);
+        k->n = 0;
+        for (e = 0; e < 12 && !quads; e++)
+            if (next[e] >= 0 && !seen[e]) {
+                for (loops++, x = e; x >= 0 && !seen[x] && k->n < 12; x = next[x]) {
+                    seen[x] = true;
+                    k->e[k->n++] = (signed char)x;
+                }
+            }
+        if (quads || loops != 1)
+            k->n = 0;
+    }
 }
 
 /* A vertex at the mean of a loop's vertices (its normal the mean normal). */
@@ -339,6 +378,22 @@ static void disc(mc *m, const mc_loops *L, int l, bool flip)
     }
 }
 
+/* A cell of a one-loop case: its loop fanned from its first vertex, as cell() makes it. */
+static void loop_cell(mc *m, const mc_case *cs, const double f[8], int i, int j, int k,
+                      bool flip)
+{
+    uint32_t lv[12];
+    int t, nx = m->v->n[0];
+    for (t = 0; t < cs->n; t++) {
+        int gi, gj, gk, axis, x = cs->e[t];
+        int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
+        vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]], f[edge_corners[x][1]],
+               &lv[t]);
+    }
+    for (t = 1; t + 1 < cs->n; t++)
+        emit(m, lv[0], lv[t], lv[t + 1], flip);
+}
+
 /* One cell: its face segments chained into loops, each loop a disc, except two loops that
  * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
 static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
@@ -367,7 +422,8 @@ static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
             int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
             seen[x] = true;
             mask |= 1 << x;
-            vertex(m, slot, gi, gj, k + gk, axis, &L.v[n++]);
+            vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]],
+                   f[edge_corners[x][1]], &L.v[n++]);
             x = next[x];
         }
         for (t = 0; t < nq; t++)
@@ -432,6 +488,7 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
 {
     int nx = m->v->n[0], ny = m->v->n[1], i, j, lo, hi;
     double f[8];
+    const mc_case *cs;
     m->row_lo = ny;
     m->row_hi = -1;
     for (j = 0; j + 1 < ny; j++) {
@@ -457,7 +514,11 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
             f[5] = p2[i + 1];
             f[6] = p3[i];
             f[7] = p3[i + 1];
-            cell(m, f, i, j, k, flip);
+            cs = &m->edges->cases[m->edges->spread[lo] | m->edges->spread[hi] << 1];
+            if (cs->n && !m->reference)
+                loop_cell(m, cs, f, i, j, k, flip);
+            else
+                cell(m, f, i, j, k, flip);
             m->row_lo = m->row_lo < j ? m->row_lo : j;
             m->row_hi = j;
         }
@@ -487,7 +548,7 @@ typedef struct mc_chunk {
 typedef struct mc_job {
     const ut__volume *v;
     double            iso;
-    bool              flip, fill, lorensen;
+    bool              flip, fill, lorensen, reference;
     mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
     double           *vals;           /* per worker: 2 layers of voxels minus iso */
@@ -515,6 +576,7 @@ static void chunk_task(void *user, size_t ci, int worker)
     m.v = jb->v;
     m.iso = jb->iso;
     m.lorensen = jb->lorensen;
+    m.reference = jb->reference;
     if (jb->fill) {
         m.pos = c->pos;
         m.nrm = c->nrm;
@@ -655,6 +717,12 @@ ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume
 ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t volume,
                                    double iso, const ut_isosurface_opts *opts, ut_mesh **out)
 {
+    return ut__isosurface(ctx, sc, volume, iso, opts, false, out);
+}
+
+ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
+                         const ut_isosurface_opts *opts, bool reference, ut_mesh **out)
+{
     mc_job jb;
     ut_status st = UT_OK;
     size_t n_ch = 0, c;
@@ -674,10 +742,12 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
                         "ut_mc_table", (int)opts->table);
     memset(&jb, 0, sizeof jb);
     jb.lorensen = opts && opts->table == UT_MC_LORENSEN;
+    jb.reference = reference;
     jb.v = sc->volumes[volume];
     jb.iso = iso;
     jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];
     edge_table(&jb.edges);
+    case_table(&jb.edges);
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
     jb.flip = !(det3(&jb.v->i2w) < 0);

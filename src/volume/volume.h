@@ -73,6 +73,10 @@ ut_status ut__volume_splat(ut_context *ctx, const ut_scene *sc, const ut__vol_de
  * the one below (a value at the isovalue counts as below): comp[c] is the same number for
  * corners of one component of that set, -1 for corners outside it (mc_interior.c). */
 void      ut__mc_interior(const double f[8], bool above, signed char comp[8]);
+/* ut_scene_isosurface_opts; reference: every cell through the general per-cell path (no
+ * one-loop case table), the yardstick of the fast path's tests and bench row (mcubes.c). */
+ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
+                         const ut_isosurface_opts *opts, bool reference, ut_mesh **out);
 ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
                             ut_image *img, ut_volume_stats *stats, ut__report *rep);
 #endif
