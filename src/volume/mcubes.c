@@ -624,6 +624,44 @@ static void chunk_task(void *user, size_t ci, int worker)
     c->n_t = m.n_t;
 }
 
+/* The mesh ut_mesh_create makes of these arrays (the indices in range by construction),
+ * taking them over instead of copying them; false (nothing taken) when a position or
+ * normal is not finite or memory runs out. */
+static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
+                  size_t nt, ut_mesh **out)
+{
+    ut_mesh *m;
+    size_t i;
+    for (i = 0; i < nv; i++)
+        if (!isfinite(pos[i].x) || !isfinite(pos[i].y) || !isfinite(pos[i].z) ||
+            !isfinite(nrm[i].x) || !isfinite(nrm[i].y) || !isfinite(nrm[i].z))
+            return false;
+    if (!(m = ut__calloc(ctx, 1, sizeof *m)))
+        return false;
+    if (nt && !(m->nrm_idx = ut__alloc_array(ctx, 3 * nt, sizeof *m->nrm_idx))) {
+        ut__free(ctx, m);
+        return false;
+    }
+    if (nt)
+        memcpy(m->nrm_idx, tri, 3 * nt * sizeof *tri);
+    m->ctx = ctx;
+    m->n_positions = m->n_normals = nv;
+    m->n_tris = nt;
+    if (nv) {
+        m->positions = pos;
+        m->normals = nrm;
+    } else {
+        ut__free(ctx, pos);
+        ut__free(ctx, nrm);
+    }
+    if (nt)
+        m->pos_idx = tri;
+    else
+        ut__free(ctx, tri);
+    *out = m;
+    return true;
+}
+
 /* The chunks welded in order into one vertex and triangle list: a chunk's bottom-layer
  * vertices are the previous chunk's top-layer ones; the rest keep their order. */
 static ut_status merge(ut_context *ctx, mc_chunk *ch, size_t n, size_t layer, ut_mesh **out)
@@ -669,7 +707,9 @@ static ut_status merge(ut_context *ctx, mc_chunk *ch, size_t n, size_t layer, ut
         map = NULL;
     }
     ut__free(ctx, prev);
-    if (st == UT_OK) {
+    if (st == UT_OK && adopt(ctx, pos, nrm, tri, nv, nt, out))
+        return UT_OK;
+    if (st == UT_OK) {                  /* not finite: ut_mesh_create says where */
         memset(&md, 0, sizeof md);
         md.n_positions = md.n_normals = nv;
         md.positions = pos;
