@@ -70,17 +70,58 @@ typedef struct mc {
     bool              reference;             /* every cell through cell() */
 } mc;
 
+/* The 8 voxels of the cell from offset o into c (sy, sz: the row and layer strides). */
+#define MC_CELL(T)                                                                        \
+    do {                                                                                  \
+        const T *p_ = (const T *)v->data + o;                                             \
+        c[0] = p_[0];                                                                     \
+        c[1] = p_[1];                                                                     \
+        c[2] = p_[sy];                                                                    \
+        c[3] = p_[sy + 1];                                                                \
+        c[4] = p_[sz];                                                                    \
+        c[5] = p_[sz + 1];                                                                \
+        c[6] = p_[sz + sy];                                                               \
+        c[7] = p_[sz + sy + 1];                                                           \
+    } while (0)
+
+/* ut__vol_sample's trilinear value at (x, y, z), by its arithmetic: inside the grid the
+ * cell's index is the truncation (the floor of a coordinate >= 0); elsewhere its own. */
+static double trilinear(const ut__volume *v, double x, double y, double z)
+{
+    long i, j, k;
+    size_t o, sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
+    double c[8];
+    if (!(x >= 0 && y >= 0 && z >= 0))
+        return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
+    i = (long)x;
+    j = (long)y;
+    k = (long)z;
+    if (i + 1 >= v->n[0] || j + 1 >= v->n[1] || k + 1 >= v->n[2])
+        return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
+    o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
+    switch (v->type) {
+    case UT_VOXEL_U8: MC_CELL(uint8_t); break;
+    case UT_VOXEL_I8: MC_CELL(int8_t); break;
+    case UT_VOXEL_U16: MC_CELL(uint16_t); break;
+    case UT_VOXEL_I16: MC_CELL(int16_t); break;
+    case UT_VOXEL_U32: MC_CELL(uint32_t); break;
+    case UT_VOXEL_I32: MC_CELL(int32_t); break;
+    case UT_VOXEL_F32: MC_CELL(float); break;
+    case UT_VOXEL_F64: MC_CELL(double); break;
+    default: return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
+    }
+    return ut__vc_lerp8_in(c, x - (double)i, y - (double)j, z - (double)k);
+}
+#undef MC_CELL
+
 /* The negated trilinear gradient at index point x, in world space, unit length. */
 static ut_vec3f normal_at(const mc *m, const double x[3])
 {
     const ut__volume *v = m->v;
     ut_vec3d g, gw;
-    g.x = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] + 0.5, x[1], x[2]) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] - 0.5, x[1], x[2]);
-    g.y = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] + 0.5, x[2]) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] - 0.5, x[2]);
-    g.z = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] + 0.5) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] - 0.5);
+    g.x = trilinear(v, x[0] + 0.5, x[1], x[2]) - trilinear(v, x[0] - 0.5, x[1], x[2]);
+    g.y = trilinear(v, x[0], x[1] + 0.5, x[2]) - trilinear(v, x[0], x[1] - 0.5, x[2]);
+    g.z = trilinear(v, x[0], x[1], x[2] + 0.5) - trilinear(v, x[0], x[1], x[2] - 0.5);
     gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
     gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
     gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
