@@ -22,6 +22,7 @@
 #include "bench_scenes.h"
 #include "scene/scene_impl.h"
 #include "scene/volume.h"
+#include "volume/volume.h"
 #include <unistd.h>
 
 #define SUITE "volume"
@@ -428,6 +429,58 @@ static void mc_noise_rows(bench_ctx *b, ut_context *ctx)
     rmdir(dir);
 }
 
+/* The largest difference of mesh b's positions and normals from a's (HUGE_VAL when their
+ * counts or triangles differ). */
+static double mesh_diff(const ut_mesh *a, const ut_mesh *b)
+{
+    ut_mesh_desc p, q;
+    double e = 0;
+    size_t i;
+    ut_mesh_get(a, &p);
+    ut_mesh_get(b, &q);
+    if (p.n_positions != q.n_positions || p.n_tris != q.n_tris ||
+        (p.n_tris && memcmp(p.pos_idx, q.pos_idx, 3 * p.n_tris * sizeof *p.pos_idx)))
+        return HUGE_VAL;
+    for (i = 0; i < p.n_positions; i++) {
+        e = fmax(e, ut_v3d_length(ut_v3d_sub(ut_v3d_from_f(p.positions[i]),
+                                             ut_v3d_from_f(q.positions[i]))));
+        e = fmax(e, ut_v3d_length(ut_v3d_sub(ut_v3d_from_f(p.normals[i]),
+                                             ut_v3d_from_f(q.normals[i]))));
+    }
+    return e;
+}
+
+/* Marching cubes through the general per-cell path (every cell's faces walked, no one-loop
+ * case table): its time, and the largest difference of the default mesh from it. */
+static void mc_ref_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso,
+                       const char *name)
+{
+    double t[64];
+    bench_result r;
+    ut_mesh *m = NULL, *ref = NULL;
+    ut_mesh_desc d;
+    int k;
+    for (k = 0; k < b->reps && k < 64; k++) {
+        double t0 = bench_now_ms();
+        ut_mesh_free(ref);
+        if (ut__isosurface(ctx, sc, 0, iso, NULL, true, &ref) != UT_OK) {
+            fprintf(stderr, "bench_volume: %s\n", ut_last_error(ctx));
+            exit(1);
+        }
+        t[k] = bench_now_ms() - t0;
+    }
+    r = bench_stats(t, k);
+    if (ut_scene_isosurface(ctx, sc, 0, iso, &m) != UT_OK) {
+        fprintf(stderr, "bench_volume: %s\n", ut_last_error(ctx));
+        exit(1);
+    }
+    ut_mesh_get(ref, &d);
+    bench_row(b, SUITE, name, r, (double)d.n_tris / 1e6, "Mtri/s", mesh_diff(ref, m),
+              "max |d| default");
+    ut_mesh_free(m);
+    ut_mesh_free(ref);
+}
+
 /* Marching cubes on one thread beside vtkFlyingEdges3D (VTK's SMP sequential) and
  * scikit-image's marching_cubes on volume 0 of sc at iso; counts the volumes where VTK ran
  * (fe) and those where utah was slower (slower). */
@@ -441,6 +494,8 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
     FILE *f = NULL;
     snprintf(rn, sizeof rn, "%s, 1 thread", name);
     ms = mc_row(b, one, sc, iso, rn, -1, UT_MC_DECIDER);
+    snprintf(rn, sizeof rn, "%s, 1 thread, general path", name);
+    mc_ref_row(b, one, sc, iso, rn);
     if (!p->dir[0] || !(f = peer_volume(p, sc, b->reps, iso)) || fprintf(f, "}\n") < 0) {
         if (f)
             fclose(f);
