@@ -8,7 +8,10 @@
  * negated gradient (toward lower values).  A voxel is "above" when v > iso.  Chunks of 8
  * slabs run on the worker pool in two passes (count, then fill the arrays the count sized:
  * workers never allocate) and are welded in order, so the mesh is the same, byte for byte,
- * for any thread count.  The plain Lorensen-Cline table (UT_MC_LORENSEN) is the same
+ * for any thread count.  A cell whose faces have at most two crossings each and whose
+ * crossings make one loop (the case's corner signs say so) takes its loop's edges from a
+ * 256-case table built from the same pairing, so it gets the same vertices and triangles
+ * in the same order without walking its faces.  The plain Lorensen-Cline table (UT_MC_LORENSEN) is the same
  * pairing with one fixed rule on ambiguous faces, the above corners joined (as the classic
  * 256-case table of Lorensen and Cline, in Bourke's public form, triangulates them: its
  * triangles per case are these loops' n - 2), and every loop fanned from its first vertex. */
@@ -576,21 +579,12 @@ static void clear_rows(int32_t *s, int nx, const int r[2])
 #define CHUNK 8                  /* slabs a chunk: fixed, so the mesh is the same for any
                                     thread count */
 
-/* A chunk: slabs [k0, k1), its counts, arrays and the local vertex ids of the x and y grid
- * edges on its bottom (k0) and top (k1) layers, by which chunks are welded. */
-typedef struct mc_chunk {
-    int       k0, k1;
-    size_t    n_v, n_t;
-    ut_vec3f *pos, *nrm;
-    uint32_t *tri;
-    int32_t  *bot[2], *top[2];
-} mc_chunk;
 
 typedef struct mc_job {
     const ut__volume *v;
     double            iso;
     bool              flip, fill, lorensen, reference;
-    mc_chunk         *ch;
+    ut__mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
     double           *vals;           /* per worker: 2 layers of voxels minus iso */
     unsigned char    *rows;           /* per worker: 2 layers of voxel row kinds */
@@ -601,7 +595,7 @@ typedef struct mc_job {
 static void chunk_task(void *user, size_t ci, int worker)
 {
     const mc_job *jb = user;
-    mc_chunk *c = &jb->ch[ci];
+    ut__mc_chunk *c = &jb->ch[ci];
     mc m;
     size_t layer = jb->layer;
     int k, nx = jb->v->n[0], ny = jb->v->n[1], db[2], dt[2];
@@ -665,106 +659,6 @@ static void chunk_task(void *user, size_t ci, int worker)
     c->n_t = m.n_t;
 }
 
-/* The mesh ut_mesh_create makes of these arrays (the indices in range by construction),
- * taking them over instead of copying them; false (nothing taken) when a position or
- * normal is not finite or memory runs out. */
-static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
-                  size_t nt, ut_mesh **out)
-{
-    ut_mesh *m;
-    size_t i;
-    for (i = 0; i < nv; i++)
-        if (!isfinite(pos[i].x) || !isfinite(pos[i].y) || !isfinite(pos[i].z) ||
-            !isfinite(nrm[i].x) || !isfinite(nrm[i].y) || !isfinite(nrm[i].z))
-            return false;
-    if (!(m = ut__calloc(ctx, 1, sizeof *m)))
-        return false;
-    if (nt && !(m->nrm_idx = ut__alloc_array(ctx, 3 * nt, sizeof *m->nrm_idx))) {
-        ut__free(ctx, m);
-        return false;
-    }
-    if (nt)
-        memcpy(m->nrm_idx, tri, 3 * nt * sizeof *tri);
-    m->ctx = ctx;
-    m->n_positions = m->n_normals = nv;
-    m->n_tris = nt;
-    if (nv) {
-        m->positions = pos;
-        m->normals = nrm;
-    } else {
-        ut__free(ctx, pos);
-        ut__free(ctx, nrm);
-    }
-    if (nt)
-        m->pos_idx = tri;
-    else
-        ut__free(ctx, tri);
-    *out = m;
-    return true;
-}
-
-/* The chunks welded in order into one vertex and triangle list: a chunk's bottom-layer
- * vertices are the previous chunk's top-layer ones; the rest keep their order. */
-static ut_status merge(ut_context *ctx, mc_chunk *ch, size_t n, size_t layer, ut_mesh **out)
-{
-    size_t nv = 0, nt = 0, c, i, l;
-    ut_vec3f *pos = NULL, *nrm = NULL;
-    uint32_t *tri = NULL, *map = NULL, *prev = NULL;
-    ut_mesh_desc md;
-    ut_status st = UT_OK;
-    for (c = 0; c < n; c++) {
-        nv += ch[c].n_v;
-        nt += ch[c].n_t;
-    }
-    if (!(pos = ut__alloc_array(ctx, nv ? nv : 1, sizeof *pos)) ||
-        !(nrm = ut__alloc_array(ctx, nv ? nv : 1, sizeof *nrm)) ||
-        !(tri = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *tri)))
-        st = ut__nomem(ctx, "the isosurface");
-    for (nv = nt = 0, c = 0; st == UT_OK && c < n; c++) {
-        mc_chunk *k = &ch[c];
-        if (!(map = ut__alloc_array(ctx, k->n_v ? k->n_v : 1, sizeof *map))) {
-            st = ut__nomem(ctx, "the isosurface's vertex map");
-            break;
-        }
-        for (i = 0; i < k->n_v; i++)
-            map[i] = UINT32_MAX;
-        for (l = 0; c > 0 && l < layer; l++) {      /* the weld with the chunk below */
-            if (k->bot[0][l] >= 0 && ch[c - 1].top[0][l] >= 0)
-                map[k->bot[0][l]] = prev[ch[c - 1].top[0][l]];
-            if (k->bot[1][l] >= 0 && ch[c - 1].top[1][l] >= 0)
-                map[k->bot[1][l]] = prev[ch[c - 1].top[1][l]];
-        }
-        for (i = 0; i < k->n_v; i++)
-            if (map[i] == UINT32_MAX) {
-                pos[nv] = k->pos[i];
-                nrm[nv] = k->nrm[i];
-                map[i] = (uint32_t)nv++;
-            }
-        for (i = 0; i < 3 * k->n_t; i++)
-            tri[3 * nt + i] = map[k->tri[i]];
-        nt += k->n_t;
-        ut__free(ctx, prev);
-        prev = map;
-        map = NULL;
-    }
-    ut__free(ctx, prev);
-    if (st == UT_OK && adopt(ctx, pos, nrm, tri, nv, nt, out))
-        return UT_OK;
-    if (st == UT_OK) {                  /* not finite: ut_mesh_create says where */
-        memset(&md, 0, sizeof md);
-        md.n_positions = md.n_normals = nv;
-        md.positions = pos;
-        md.normals = nrm;
-        md.n_tris = nt;
-        md.pos_idx = md.nrm_idx = tri;
-        st = ut_mesh_create(ctx, &md, out);
-    }
-    ut__free(ctx, pos);
-    ut__free(ctx, nrm);
-    ut__free(ctx, tri);
-    return st;
-}
-
 static double det3(const ut_mat4d *a)
 {
     return a->m[0][0] * (a->m[1][1] * a->m[2][2] - a->m[1][2] * a->m[2][1]) -
@@ -773,7 +667,7 @@ static double det3(const ut_mat4d *a)
 }
 
 /* Each chunk's arrays at the sizes the counting pass found, and its layer slots. */
-static ut_status chunk_arrays(ut_context *ctx, mc_chunk *c, size_t layer)
+static ut_status chunk_arrays(ut_context *ctx, ut__mc_chunk *c, size_t layer)
 {
     int s;
     c->pos = ut__alloc_array(ctx, c->n_v ? c->n_v : 1, sizeof *c->pos);
@@ -855,7 +749,7 @@ ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, dou
     if (st == UT_OK && n_ch)
         st = ut__parallel_for(ctx, threads, n_ch, chunk_task, &jb);
     if (st == UT_OK)
-        st = merge(ctx, jb.ch, n_ch, jb.layer, out);
+        st = ut__mc_weld(ctx, jb.ch, n_ch, jb.layer, out);
     for (c = 0; jb.ch && c < n_ch; c++) {
         ut__free(ctx, jb.ch[c].pos);
         ut__free(ctx, jb.ch[c].nrm);

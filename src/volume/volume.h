@@ -73,6 +73,19 @@ ut_status ut__volume_splat(ut_context *ctx, const ut_scene *sc, const ut__vol_de
  * the one below (a value at the isovalue counts as below): comp[c] is the same number for
  * corners of one component of that set, -1 for corners outside it (mc_interior.c). */
 void      ut__mc_interior(const double f[8], bool above, signed char comp[8]);
+/* Marching cubes (mcubes.c): a chunk of slabs [k0, k1), its counts, arrays and the
+ * local vertex ids of the x and y grid edges on its bottom (k0) and top (k1) layers, by
+ * which chunks are welded (mc_weld.c). */
+typedef struct ut__mc_chunk {
+    int       k0, k1;
+    size_t    n_v, n_t;
+    ut_vec3f *pos, *nrm;
+    uint32_t *tri;
+    int32_t  *bot[2], *top[2];
+} ut__mc_chunk;
+/* The n chunks welded in order into one mesh (layer: the slots of a layer). */
+ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
+                      ut_mesh **out);
 /* ut_scene_isosurface_opts; reference: every cell through the general per-cell path (no
  * one-loop case table), the yardstick of the fast path's tests and bench row (mcubes.c). */
 ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
