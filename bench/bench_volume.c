@@ -14,7 +14,9 @@
  *  - the peers, through bench/volume_peer.py (python3, VTK, scikit-image; docs/volume.md):
  *    vtkFixedPointVolumeRayCastMapper on CThead (time, RMSE against --path ref) and
  *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
- *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line.
+ *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line; each
+ *    one-thread utah row also through the general per-cell path (no one-loop case table),
+ *    with the default mesh's largest position or normal difference from it.
  * Without the CThead data, python3 or a module their rows are skipped with the reason.
  * Usage: bench_volume [--csv FILE] [--reps N] [--quick] [--target] [--mc-target]
  * (--quick: 256^2; --target: only the reference, the step rows and the ray caster's target

@@ -6,13 +6,15 @@
 #include <string.h>
 
 /* The mesh ut_mesh_create makes of these arrays (the indices in range by construction),
- * taking them over instead of copying them; false (nothing taken) when a position or
- * normal is not finite or memory runs out. */
+ * taking them over instead of copying them; false (nothing taken) where ut_mesh_create
+ * would fail (a position or normal not finite, too many vertices) or memory runs out. */
 static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
                   size_t nt, ut_mesh **out)
 {
     ut_mesh *m;
     size_t i;
+    if (nv >= UT_NO_INDEX)
+        return false;
     for (i = 0; i < nv; i++)
         if (!isfinite(pos[i].x) || !isfinite(pos[i].y) || !isfinite(pos[i].z) ||
             !isfinite(nrm[i].x) || !isfinite(nrm[i].y) || !isfinite(nrm[i].z))
@@ -91,7 +93,7 @@ ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
     ut__free(ctx, prev);
     if (st == UT_OK && adopt(ctx, pos, nrm, tri, nv, nt, out))
         return UT_OK;
-    if (st == UT_OK) {                  /* not finite: ut_mesh_create says where */
+    if (st == UT_OK) {                  /* not adopted: ut_mesh_create says why */
         memset(&md, 0, sizeof md);
         md.n_positions = md.n_normals = nv;
         md.positions = pos;

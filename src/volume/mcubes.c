@@ -11,10 +11,11 @@
  * for any thread count.  A cell whose faces have at most two crossings each and whose
  * crossings make one loop (the case's corner signs say so) takes its loop's edges from a
  * 256-case table built from the same pairing, so it gets the same vertices and triangles
- * in the same order without walking its faces.  The plain Lorensen-Cline table (UT_MC_LORENSEN) is the same
- * pairing with one fixed rule on ambiguous faces, the above corners joined (as the classic
- * 256-case table of Lorensen and Cline, in Bourke's public form, triangulates them: its
- * triangles per case are these loops' n - 2), and every loop fanned from its first vertex. */
+ * in the same order without walking its faces.  The plain Lorensen-Cline table
+ * (UT_MC_LORENSEN) is the same pairing with one fixed rule on ambiguous faces, the above
+ * corners joined (as the classic 256-case table of Lorensen and Cline, in Bourke's public
+ * form, triangulates them: its triangles per case are these loops' n - 2), and every loop
+ * fanned from its first vertex. */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
