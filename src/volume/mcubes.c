@@ -8,10 +8,14 @@
  * negated gradient (toward lower values).  A voxel is "above" when v > iso.  Chunks of 8
  * slabs run on the worker pool in two passes (count, then fill the arrays the count sized:
  * workers never allocate) and are welded in order, so the mesh is the same, byte for byte,
- * for any thread count.  The plain Lorensen-Cline table (UT_MC_LORENSEN) is the same
- * pairing with one fixed rule on ambiguous faces, the above corners joined (as the classic
- * 256-case table of Lorensen and Cline, in Bourke's public form, triangulates them: its
- * triangles per case are these loops' n - 2), and every loop fanned from its first vertex. */
+ * for any thread count.  A cell whose faces have at most two crossings each and whose
+ * crossings make one loop (the case's corner signs say so) takes its loop's edges from a
+ * 256-case table built from the same pairing, so it gets the same vertices and triangles
+ * in the same order without walking its faces.  The plain Lorensen-Cline table
+ * (UT_MC_LORENSEN) is the same pairing with one fixed rule on ambiguous faces, the above
+ * corners joined (as the classic 256-case table of Lorensen and Cline, in Bourke's public
+ * form, triangulates them: its triangles per case are these loops' n - 2), and every loop
+ * fanned from its first vertex. */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
@@ -28,8 +32,18 @@ static const int face_corners[6][4] = {
     { 4, 5, 7, 6 }
 };
 
-/* The cell edge joining corners a and b (-1: none): edge_of[a][b], built by edge_table. */
-typedef struct mc_edges { signed char of[8][8]; } mc_edges;
+/* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
+ * and whose crossings chain into one loop: its loop's cell edges in the order cell() walks
+ * them (n: 0 for the other cases, which take cell()). */
+typedef struct mc_case { signed char n, e[12]; } mc_case;
+
+/* The cell edge joining corners a and b (-1: none): edge_of[a][b], built by edge_table;
+ * the one-loop cases; the corner bits of a column's 4 signs at x = 0. */
+typedef struct mc_edges {
+    signed char of[8][8];
+    mc_case     cases[256];
+    unsigned char spread[16];
+} mc_edges;
 
 static void edge_table(mc_edges *t)
 {
@@ -57,38 +71,74 @@ typedef struct mc {
                                                 none): the edge slot rows it may set */
     const mc_edges   *edges;
     bool              lorensen;              /* the plain table (the file's comment) */
+    bool              reference;             /* every cell through cell() */
 } mc;
 
-static double val(const mc *m, int i, int j, int k)
+/* The 8 voxels of the cell from offset o into c (sy, sz: the row and layer strides). */
+#define MC_CELL(T)                                                                        \
+    do {                                                                                  \
+        const T *p_ = (const T *)v->data + o;                                             \
+        c[0] = p_[0];                                                                     \
+        c[1] = p_[1];                                                                     \
+        c[2] = p_[sy];                                                                    \
+        c[3] = p_[sy + 1];                                                                \
+        c[4] = p_[sz];                                                                    \
+        c[5] = p_[sz + 1];                                                                \
+        c[6] = p_[sz + sy];                                                               \
+        c[7] = p_[sz + sy + 1];                                                           \
+    } while (0)
+
+/* ut__vol_sample's trilinear value at (x, y, z), by its arithmetic: inside the grid the
+ * cell's index is the truncation (the floor of a coordinate >= 0); elsewhere its own. */
+static double trilinear(const ut__volume *v, double x, double y, double z)
 {
-    const ut__volume *v = m->v;
-    return ut__voxel(v, (size_t)i + (size_t)v->n[0] * ((size_t)j + (size_t)v->n[1] * k)) -
-           m->iso;
+    long i, j, k;
+    size_t o, sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
+    double c[8];
+    if (!(x >= 0 && y >= 0 && z >= 0))
+        return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
+    i = (long)x;
+    j = (long)y;
+    k = (long)z;
+    if (i + 1 >= v->n[0] || j + 1 >= v->n[1] || k + 1 >= v->n[2])
+        return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
+    o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
+    switch (v->type) {
+    case UT_VOXEL_U8: MC_CELL(uint8_t); break;
+    case UT_VOXEL_I8: MC_CELL(int8_t); break;
+    case UT_VOXEL_U16: MC_CELL(uint16_t); break;
+    case UT_VOXEL_I16: MC_CELL(int16_t); break;
+    case UT_VOXEL_U32: MC_CELL(uint32_t); break;
+    case UT_VOXEL_I32: MC_CELL(int32_t); break;
+    case UT_VOXEL_F32: MC_CELL(float); break;
+    case UT_VOXEL_F64: MC_CELL(double); break;
+    default: return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
+    }
+    return ut__vc_lerp8_in(c, x - (double)i, y - (double)j, z - (double)k);
 }
+#undef MC_CELL
 
 /* The negated trilinear gradient at index point x, in world space, unit length. */
 static ut_vec3f normal_at(const mc *m, const double x[3])
 {
     const ut__volume *v = m->v;
     ut_vec3d g, gw;
-    g.x = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] + 0.5, x[1], x[2]) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0] - 0.5, x[1], x[2]);
-    g.y = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] + 0.5, x[2]) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1] - 0.5, x[2]);
-    g.z = ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] + 0.5) -
-          ut__vol_sample(v, UT_INTERP_TRILINEAR, x[0], x[1], x[2] - 0.5);
+    g.x = trilinear(v, x[0] + 0.5, x[1], x[2]) - trilinear(v, x[0] - 0.5, x[1], x[2]);
+    g.y = trilinear(v, x[0], x[1] + 0.5, x[2]) - trilinear(v, x[0], x[1] - 0.5, x[2]);
+    g.z = trilinear(v, x[0], x[1], x[2] + 0.5) - trilinear(v, x[0], x[1], x[2] - 0.5);
     gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
     gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
     gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
     return ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
 }
 
-/* The vertex on the grid edge from (i, j, k) along axis, made once. */
-static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t *out)
+/* The vertex on the grid edge from (i, j, k) along axis, made once; fa and fb: the values
+ * minus iso at its ends. */
+static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double fa, double fb,
+                   uint32_t *out)
 {
     const ut__volume *v = m->v;
-    double fa, fb, t, x[3] = { i, j, k };
-    int d[3] = { axis == 0, axis == 1, axis == 2 };
+    double t, x[3] = { i, j, k };
     if (*slot >= 0) {
         *out = (uint32_t)*slot;
         return;
@@ -97,8 +147,6 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, uint32_t
     *out = (uint32_t)m->n_v++;
     if (!m->pos)
         return;
-    fa = val(m, i, j, k);
-    fb = val(m, i + d[0], j + d[1], k + d[2]);
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
     m->pos[*out] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
@@ -160,6 +208,42 @@ static int face_segments(const mc *m, const double f[8], int face, int next[12])
             next[cross[k]] = cross[q];
         }
     return 1 << cross[0] | 1 << cross[1] | 1 << cross[2] | 1 << cross[3];
+}
+
+/* The one-loop cases into t->cases (face_segments on corner values +-1, which see the
+ * signs only where a face has 2 crossings), and t->spread. */
+static void case_table(mc_edges *t)
+{
+    mc m;
+    double f[8];
+    int c, e, face, next[12], quads;
+    memset(&m, 0, sizeof m);
+    m.edges = t;
+    for (c = 0; c < 16; c++)
+        t->spread[c] = (unsigned char)((c & 1) | (c & 2) << 1 | (c & 4) << 2 | (c & 8) << 3);
+    for (c = 0; c < 256; c++) {
+        mc_case *k = &t->cases[c];
+        int x = -1, loops = 0;
+        bool seen[12];
+        for (e = 0; e < 8; e++)
+            f[e] = c >> e & 1 ? 1 : -1;
+        for (e = 0; e < 12; e++) {
+            next[e] = -1;
+            seen[e] = false;
+        }
+        for (quads = 0, face = 0; face < 6; face++)
+            quads |= face_segments(&m, f, face, next);
+        k->n = 0;
+        for (e = 0; e < 12 && !quads; e++)
+            if (next[e] >= 0 && !seen[e]) {
+                for (loops++, x = e; x >= 0 && !seen[x] && k->n < 12; x = next[x]) {
+                    seen[x] = true;
+                    k->e[k->n++] = (signed char)x;
+                }
+            }
+        if (quads || loops != 1)
+            k->n = 0;
+    }
 }
 
 /* A vertex at the mean of a loop's vertices (its normal the mean normal). */
@@ -339,6 +423,22 @@ static void disc(mc *m, const mc_loops *L, int l, bool flip)
     }
 }
 
+/* A cell of a one-loop case: its loop fanned from its first vertex, as cell() makes it. */
+static void loop_cell(mc *m, const mc_case *cs, const double f[8], int i, int j, int k,
+                      bool flip)
+{
+    uint32_t lv[12];
+    int t, nx = m->v->n[0];
+    for (t = 0; t < cs->n; t++) {
+        int gi, gj, gk, axis, x = cs->e[t];
+        int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
+        vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]], f[edge_corners[x][1]],
+               &lv[t]);
+    }
+    for (t = 1; t + 1 < cs->n; t++)
+        emit(m, lv[0], lv[t], lv[t + 1], flip);
+}
+
 /* One cell: its face segments chained into loops, each loop a disc, except two loops that
  * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
 static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
@@ -367,7 +467,8 @@ static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
             int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
             seen[x] = true;
             mask |= 1 << x;
-            vertex(m, slot, gi, gj, k + gk, axis, &L.v[n++]);
+            vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]],
+                   f[edge_corners[x][1]], &L.v[n++]);
             x = next[x];
         }
         for (t = 0; t < nq; t++)
@@ -432,6 +533,7 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
 {
     int nx = m->v->n[0], ny = m->v->n[1], i, j, lo, hi;
     double f[8];
+    const mc_case *cs;
     m->row_lo = ny;
     m->row_hi = -1;
     for (j = 0; j + 1 < ny; j++) {
@@ -457,7 +559,11 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
             f[5] = p2[i + 1];
             f[6] = p3[i];
             f[7] = p3[i + 1];
-            cell(m, f, i, j, k, flip);
+            cs = &m->edges->cases[m->edges->spread[lo] | m->edges->spread[hi] << 1];
+            if (cs->n && !m->reference)
+                loop_cell(m, cs, f, i, j, k, flip);
+            else
+                cell(m, f, i, j, k, flip);
             m->row_lo = m->row_lo < j ? m->row_lo : j;
             m->row_hi = j;
         }
@@ -474,21 +580,12 @@ static void clear_rows(int32_t *s, int nx, const int r[2])
 #define CHUNK 8                  /* slabs a chunk: fixed, so the mesh is the same for any
                                     thread count */
 
-/* A chunk: slabs [k0, k1), its counts, arrays and the local vertex ids of the x and y grid
- * edges on its bottom (k0) and top (k1) layers, by which chunks are welded. */
-typedef struct mc_chunk {
-    int       k0, k1;
-    size_t    n_v, n_t;
-    ut_vec3f *pos, *nrm;
-    uint32_t *tri;
-    int32_t  *bot[2], *top[2];
-} mc_chunk;
 
 typedef struct mc_job {
     const ut__volume *v;
     double            iso;
-    bool              flip, fill, lorensen;
-    mc_chunk         *ch;
+    bool              flip, fill, lorensen, reference;
+    ut__mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
     double           *vals;           /* per worker: 2 layers of voxels minus iso */
     unsigned char    *rows;           /* per worker: 2 layers of voxel row kinds */
@@ -499,7 +596,7 @@ typedef struct mc_job {
 static void chunk_task(void *user, size_t ci, int worker)
 {
     const mc_job *jb = user;
-    mc_chunk *c = &jb->ch[ci];
+    ut__mc_chunk *c = &jb->ch[ci];
     mc m;
     size_t layer = jb->layer;
     int k, nx = jb->v->n[0], ny = jb->v->n[1], db[2], dt[2];
@@ -515,6 +612,7 @@ static void chunk_task(void *user, size_t ci, int worker)
     m.v = jb->v;
     m.iso = jb->iso;
     m.lorensen = jb->lorensen;
+    m.reference = jb->reference;
     if (jb->fill) {
         m.pos = c->pos;
         m.nrm = c->nrm;
@@ -562,66 +660,6 @@ static void chunk_task(void *user, size_t ci, int worker)
     c->n_t = m.n_t;
 }
 
-/* The chunks welded in order into one vertex and triangle list: a chunk's bottom-layer
- * vertices are the previous chunk's top-layer ones; the rest keep their order. */
-static ut_status merge(ut_context *ctx, mc_chunk *ch, size_t n, size_t layer, ut_mesh **out)
-{
-    size_t nv = 0, nt = 0, c, i, l;
-    ut_vec3f *pos = NULL, *nrm = NULL;
-    uint32_t *tri = NULL, *map = NULL, *prev = NULL;
-    ut_mesh_desc md;
-    ut_status st = UT_OK;
-    for (c = 0; c < n; c++) {
-        nv += ch[c].n_v;
-        nt += ch[c].n_t;
-    }
-    if (!(pos = ut__alloc_array(ctx, nv ? nv : 1, sizeof *pos)) ||
-        !(nrm = ut__alloc_array(ctx, nv ? nv : 1, sizeof *nrm)) ||
-        !(tri = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *tri)))
-        st = ut__nomem(ctx, "the isosurface");
-    for (nv = nt = 0, c = 0; st == UT_OK && c < n; c++) {
-        mc_chunk *k = &ch[c];
-        if (!(map = ut__alloc_array(ctx, k->n_v ? k->n_v : 1, sizeof *map))) {
-            st = ut__nomem(ctx, "the isosurface's vertex map");
-            break;
-        }
-        for (i = 0; i < k->n_v; i++)
-            map[i] = UINT32_MAX;
-        for (l = 0; c > 0 && l < layer; l++) {      /* the weld with the chunk below */
-            if (k->bot[0][l] >= 0 && ch[c - 1].top[0][l] >= 0)
-                map[k->bot[0][l]] = prev[ch[c - 1].top[0][l]];
-            if (k->bot[1][l] >= 0 && ch[c - 1].top[1][l] >= 0)
-                map[k->bot[1][l]] = prev[ch[c - 1].top[1][l]];
-        }
-        for (i = 0; i < k->n_v; i++)
-            if (map[i] == UINT32_MAX) {
-                pos[nv] = k->pos[i];
-                nrm[nv] = k->nrm[i];
-                map[i] = (uint32_t)nv++;
-            }
-        for (i = 0; i < 3 * k->n_t; i++)
-            tri[3 * nt + i] = map[k->tri[i]];
-        nt += k->n_t;
-        ut__free(ctx, prev);
-        prev = map;
-        map = NULL;
-    }
-    ut__free(ctx, prev);
-    if (st == UT_OK) {
-        memset(&md, 0, sizeof md);
-        md.n_positions = md.n_normals = nv;
-        md.positions = pos;
-        md.normals = nrm;
-        md.n_tris = nt;
-        md.pos_idx = md.nrm_idx = tri;
-        st = ut_mesh_create(ctx, &md, out);
-    }
-    ut__free(ctx, pos);
-    ut__free(ctx, nrm);
-    ut__free(ctx, tri);
-    return st;
-}
-
 static double det3(const ut_mat4d *a)
 {
     return a->m[0][0] * (a->m[1][1] * a->m[2][2] - a->m[1][2] * a->m[2][1]) -
@@ -630,7 +668,7 @@ static double det3(const ut_mat4d *a)
 }
 
 /* Each chunk's arrays at the sizes the counting pass found, and its layer slots. */
-static ut_status chunk_arrays(ut_context *ctx, mc_chunk *c, size_t layer)
+static ut_status chunk_arrays(ut_context *ctx, ut__mc_chunk *c, size_t layer)
 {
     int s;
     c->pos = ut__alloc_array(ctx, c->n_v ? c->n_v : 1, sizeof *c->pos);
@@ -655,6 +693,12 @@ ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume
 ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t volume,
                                    double iso, const ut_isosurface_opts *opts, ut_mesh **out)
 {
+    return ut__isosurface(ctx, sc, volume, iso, opts, false, out);
+}
+
+ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
+                         const ut_isosurface_opts *opts, bool reference, ut_mesh **out)
+{
     mc_job jb;
     ut_status st = UT_OK;
     size_t n_ch = 0, c;
@@ -674,10 +718,12 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
                         "ut_mc_table", (int)opts->table);
     memset(&jb, 0, sizeof jb);
     jb.lorensen = opts && opts->table == UT_MC_LORENSEN;
+    jb.reference = reference;
     jb.v = sc->volumes[volume];
     jb.iso = iso;
     jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];
     edge_table(&jb.edges);
+    case_table(&jb.edges);
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
     jb.flip = !(det3(&jb.v->i2w) < 0);
@@ -704,7 +750,7 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
     if (st == UT_OK && n_ch)
         st = ut__parallel_for(ctx, threads, n_ch, chunk_task, &jb);
     if (st == UT_OK)
-        st = merge(ctx, jb.ch, n_ch, jb.layer, out);
+        st = ut__mc_weld(ctx, jb.ch, n_ch, jb.layer, out);
     for (c = 0; jb.ch && c < n_ch; c++) {
         ut__free(ctx, jb.ch[c].pos);
         ut__free(ctx, jb.ch[c].nrm);
