@@ -34,21 +34,6 @@ static void positive(double a, double b, double *lo, double *hi)
     }
 }
 
-static int root(int *p, int a)
-{
-    while (p[a] != a)
-        a = p[a];
-    return a;
-}
-
-static void join(int *p, int a, int b)
-{
-    a = root(p, a);
-    b = root(p, b);
-    if (a != b)
-        p[a > b ? a : b] = a < b ? a : b;
-}
-
 /* Whether z edges i and j (diagonal; k and l the other two) meet in a slice where k and l
  * are not positive: the largest q(t) on that t interval is above zero. */
 static bool diagonal(const double g0[4], const double g1[4], const double lo[4],
@@ -110,12 +95,13 @@ void ut__mc_interior(const double f[8], bool above, signed char comp[8])
         int i = e < 2 ? 0 : e == 2 ? 1 : 2, j = e == 0 ? 1 : e == 1 ? 2 : 3;
         double a = lo[i] > lo[j] ? lo[i] : lo[j], b = hi[i] < hi[j] ? hi[i] : hi[j];
         if (lo[i] <= hi[i] && lo[j] <= hi[j] && a < b)
-            join(p, i, j);
+            ut__uf_join(p, i, j);
     }
     if (diagonal(g0, g1, lo, hi, 0, 3, 1, 2))
-        join(p, 0, 3);
+        ut__uf_join(p, 0, 3);
     if (diagonal(g0, g1, lo, hi, 1, 2, 0, 3))
-        join(p, 1, 2);
+        ut__uf_join(p, 1, 2);
     for (c = 0; c < 8; c++)
-        comp[c] = (signed char)((c < 4 ? g0[c & 3] : g1[c & 3]) > 0 ? root(p, c & 3) : -1);
+        comp[c] = (signed char)((c < 4 ? g0[c & 3] : g1[c & 3]) > 0 ? ut__uf_root(p, c & 3)
+                                                                     : -1);
 }

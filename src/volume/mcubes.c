@@ -281,19 +281,6 @@ typedef struct mc_loops {
     bool     twice[4];      /* the loop passes an ambiguous face twice */
 } mc_loops;
 
-static int uf_root(const int *p, int a)
-{
-    while (p[a] != a)
-        a = p[a];
-    return a;
-}
-
-static void uf_join(int *p, int a, int b)
-{
-    a = uf_root(p, a);
-    b = uf_root(p, b);
-    p[a > b ? a : b] = a < b ? a : b;
-}
 
 /* The regions of the cell's boundary into p (a union-find over the corners): corners on
  * one side joined by the cell edges, and on each ambiguous face the diagonal pair that the
@@ -305,13 +292,13 @@ static void boundary_regions(const double f[8], int p[8])
         p[c] = c;
     for (e = 0; e < 12; e++)
         if ((f[edge_corners[e][0]] > 0) == (f[edge_corners[e][1]] > 0))
-            uf_join(p, edge_corners[e][0], edge_corners[e][1]);
+            ut__uf_join(p, edge_corners[e][0], edge_corners[e][1]);
     for (c = 0; c < 6; c++) {
         const int *q = face_corners[c];
         bool s0 = f[q[0]] > 0;
         if (s0 != (f[q[1]] > 0) && s0 == (f[q[2]] > 0) && s0 != (f[q[3]] > 0)) {
             bool first = face_join(f, q) == s0;      /* the joined pair is q0, q2 */
-            uf_join(p, first ? q[0] : q[1], first ? q[2] : q[3]);
+            ut__uf_join(p, first ? q[0] : q[1], first ? q[2] : q[3]);
         }
     }
 }
@@ -338,8 +325,8 @@ static bool find_tube(const double f[8], const mc_loops *L, int tube[2])
             for (b = a + 1; b < L->n; b++) {
                 int ca = side_of(f, L->first[a], s), cb = side_of(f, L->first[b], s);
                 int za = side_of(f, L->first[a], !s), zb = side_of(f, L->first[b], !s);
-                if (uf_root(p, ca) != uf_root(p, cb) && comp[ca] >= 0 &&
-                    comp[ca] == comp[cb] && uf_root(p, za) == uf_root(p, zb)) {
+                if (ut__uf_root(p, ca) != ut__uf_root(p, cb) && comp[ca] >= 0 &&
+                    comp[ca] == comp[cb] && ut__uf_root(p, za) == ut__uf_root(p, zb)) {
                     tube[0] = a;
                     tube[1] = b;
                     return true;

@@ -67,6 +67,20 @@ void      ut__vol_light(const ut__rview *rv, const ut_material *m, ut_vec3d p, u
 ut_status ut__volume_splat(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
                            const ut__rview *rv, ut_image *img, ut_volume_stats *stats);
 
+/* A union-find over small arrays (a cell's corners): p[a] == a at a root; join keeps the
+ * smaller root, so the roots do not depend on the order of the joins. */
+static inline int ut__uf_root(const int *p, int a)
+{
+    while (p[a] != a)
+        a = p[a];
+    return a;
+}
+static inline void ut__uf_join(int *p, int a, int b)
+{
+    a = ut__uf_root(p, a);
+    b = ut__uf_root(p, b);
+    p[a > b ? a : b] = a < b ? a : b;
+}
 /* The corners of a cell (values f minus the isovalue, corner c = x + 2y + 4z) that the
  * trilinear interpolant joins inside the cell, for the set above the isovalue (above) or
  * the one below (a value at the isovalue counts as below): comp[c] is the same number for
