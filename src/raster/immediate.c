@@ -36,10 +36,11 @@ ut_status ut__raster_imm_begin(ut_context *ctx, const ut__raster_desc *d, ut__ra
     n = (size_t)d->w * (size_t)(im->row1 - im->row0);
     if ((im->j.clip && !(im->rows = ut__alloc_array(ctx, n, 4))) ||
         (d->depth_test && !(im->depth = ut__alloc_array(ctx, n, sizeof *im->depth)))) {
+        const char *what = im->j.clip && !im->rows ? "the region's colour rows"
+                                                   : "the depth buffer";
         ut__free(ctx, im->rows);
         ut__free(ctx, im);
-        return ut__nomem(ctx, im->j.clip && !im->rows ? "the region's colour rows"
-                                                       : "the depth buffer");
+        return ut__nomem(ctx, what);
     }
     im->j.d = d;
     im->j.out_u8 = d->out_u8;
