@@ -83,6 +83,37 @@ static inline void ut__rast_clip_init(ut__rast_job *j, const ut__raster_desc *d)
     j->sy1 = sy[1];
 }
 
+/* The sample rows [*ya, *yb] of setup s that band rows [row0, row1) and the scissor hold
+ * (empty when *ya > *yb).  Each sample's value is its own (no stepping), so a row or run
+ * cut by the scissor keeps the values the whole frame gives it. */
+static inline void ut__rast_rows_of(const ut__rast_job *j, const ut__rast_setup *s, int row0,
+                                    int row1, int *ya, int *yb)
+{
+    *ya = s->y0 > row0 ? s->y0 : row0;
+    *yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
+    if (j->clip) {
+        *ya = *ya > j->sy0 ? *ya : j->sy0;
+        *yb = *yb < j->sy1 ? *yb : j->sy1;
+    }
+}
+
+/* The candidate samples [*xa, *xb] of s on the sample row through py (its whole box when
+ * narrow), cut to the scissor. */
+static inline void ut__rast_run_of(const ut__rast_job *j, const ut__rast_setup *s, bool narrow,
+                                   double py, int *xa, int *xb)
+{
+    if (narrow) {
+        *xa = s->x0;
+        *xb = s->x1;
+    } else {
+        ut__row_span(s->span, s->x0, s->x1, py, xa, xb);
+    }
+    if (j->clip) {
+        *xa = *xa > j->sx0 ? *xa : j->sx0;
+        *xb = *xb < j->sx1 ? *xb : j->sx1;
+    }
+}
+
 /* ---- setup (inlined into the band loop: a call per triangle costs about 1.5 % of a
  * frame's instructions) ---- */
 

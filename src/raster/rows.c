@@ -265,12 +265,7 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
 #define INSIDE3(x) (INSIDE1(e0, r0, (x) + 0.5) & INSIDE1(e1, r1, (x) + 0.5) & \
                     INSIDE1(e2, r2, (x) + 0.5))     /* one branch, not three */
     int x, y, ya, yb, i;
-    ya = s->y0 > row0 ? s->y0 : row0;
-    yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
-    if (j->clip) {           /* the scissor: each sample's value is its own (no stepping) */
-        ya = ya > j->sy0 ? ya : j->sy0;
-        yb = yb < j->sy1 ? yb : j->sy1;
-    }
+    ut__rast_rows_of(j, s, row0, row1, &ya, &yb);
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
         double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;     /* exact */
@@ -278,16 +273,7 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
         float *crow = col ? col + 4 * (size_t)(y - row0) * (size_t)W : NULL;
         uint8_t *brow = col8 ? col8 + 4 * (size_t)(y - row0) * (size_t)W : NULL;
         float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
-        if (narrow) {
-            xa = s->x0;
-            xb = s->x1;
-        } else {
-            ut__row_span(s->span, s->x0, s->x1, py, &xa, &xb);
-        }
-        if (j->clip) {
-            xa = xa > j->sx0 ? xa : j->sx0;
-            xb = xb < j->sx1 ? xb : j->sx1;
-        }
+        ut__rast_run_of(j, s, narrow, py, &xa, &xb);
         if (!il && xb - xa < UT_NARROW) {
             /* a short run: all its candidates at once, a branch per covered sample only */
             double r[3], w[3][UT_NARROW];

@@ -91,12 +91,7 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
     for (k = 0; k < 3; k++)
         for (ch = 0; ch < 3; ch++)
             g[k][ch] = _mm_set1_ps(kind == 2 ? s->v[k]->a[ch] : 0.0f);
-    ya = s->y0 > row0 ? s->y0 : row0;
-    yb = s->y1 < row1 - 1 ? s->y1 : row1 - 1;
-    if (j->clip) {           /* the scissor (rows.c): each lane's value is its own */
-        ya = ya > j->sy0 ? ya : j->sy0;
-        yb = yb < j->sy1 ? yb : j->sy1;
-    }
+    ut__rast_rows_of(j, s, row0, row1, &ya, &yb);
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
         const __m256d R0 = _mm256_set1_pd(s->e[0].B * py), R1 = _mm256_set1_pd(s->e[1].B * py);
@@ -104,16 +99,7 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
         uint8_t *brow = col8 ? col8 + 4 * (size_t)(y - row0) * (size_t)W : NULL;
         float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
         int xa, xb, xs, first = -1, last = -1, covered = 0;
-        if (narrow) {
-            xa = s->x0;
-            xb = s->x1;
-        } else {
-            ut__row_span(s->span, s->x0, s->x1, py, &xa, &xb);
-        }
-        if (j->clip) {
-            xa = xa > j->sx0 ? xa : j->sx0;
-            xb = xb < j->sx1 ? xb : j->sx1;
-        }
+        ut__rast_run_of(j, s, narrow, py, &xa, &xb);
         for (xs = xa; xs <= xb; xs += 4) {
             __m256d px = _mm256_add_pd(_mm256_set1_pd((double)xs), offs);
             __m256d w0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A0, px), R0), C0);
