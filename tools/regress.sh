@@ -23,8 +23,11 @@
 set -u
 allow_missing=0
 traversal_free=0
+one=0
 if [ "${1:-}" = "--allow-missing" ]; then allow_missing=1; shift; fi
 if [ "${1:-}" = "--traversal-free" ]; then traversal_free=1; shift; fi
+# internal: --one DIR CLI_A CLI_B N renders case N (a line of DIR/cases) with both CLIs
+if [ "${1:-}" = "--one" ]; then one=1; shift; fi
 
 SHARED=${UT_SHARED:-../shared}/data
 W="-W 96 -H 72"
@@ -197,13 +200,15 @@ cases() {
 }
 
 if [ "${1:-}" = "--list" ]; then cases; exit 0; fi
-if [ $# -ne 3 ]; then
-  echo "usage: tools/regress.sh [--allow-missing] DIR CLI_A CLI_B | --list" >&2
+if [ $# -ne $((3 + one)) ]; then
+  echo "usage: tools/regress.sh [--allow-missing] [--traversal-free] DIR CLI_A CLI_B | --list" >&2
   exit 2
 fi
 dir=$1; cli_a=$2; cli_b=$3
-rm -rf "$dir/a" "$dir/b" "$dir/cache-a" "$dir/cache-b"
-mkdir -p "$dir/a" "$dir/b" "$dir/cache-a" "$dir/cache-b"
+if [ $one -eq 0 ]; then
+  rm -rf "$dir/a" "$dir/b" "$dir/cache-a" "$dir/cache-b"
+  mkdir -p "$dir/a" "$dir/b" "$dir/cache-a" "$dir/cache-b"
+fi
 
 # One case with CLI $1 into folder $2 (its variables are rc_*, out, id and stats): the outputs, the exit status, stdout with the host
 # timings and the output folder taken out, stderr with the folder taken out.
@@ -239,13 +244,31 @@ traversal_sed='s/^\(\)$//'
 if [ $traversal_free -eq 1 ]; then
   traversal_sed='s/"\(accel_node_tests\|tests_[a-z]*\)":[0-9]*,\{0,1\}//g'
 fi
-same=0; differ=0; skipped=0
 tab=$(printf '\t')
+if [ $one -eq 1 ]; then
+  sed -n "$4p" "$dir/cases" | {
+    IFS="$tab" read -r id args
+    case "$args" in *"$SHARED"*) [ -d "$SHARED" ] || exit 0 ;; esac
+    # shellcheck disable=SC2086
+    run_case "$cli_a" "$dir/a" "$id" $args
+    # shellcheck disable=SC2086
+    run_case "$cli_b" "$dir/b" "$id" $args
+  }
+  exit 0
+fi
+# Every case rendered first, REGRESS_JOBS at a time (default: the number of CPUs), then
+# compared in the list's order.
+same=0; differ=0; skipped=0
 cases >"$dir/cases"
+flags=""
+[ $allow_missing -eq 1 ] && flags="$flags --allow-missing"
+[ $traversal_free -eq 1 ] && flags="$flags --traversal-free"
+# shellcheck disable=SC2086
+seq 1 "$(wc -l <"$dir/cases")" |
+  xargs -P "${REGRESS_JOBS:-$(nproc 2>/dev/null || echo 1)}" -I{} \
+    sh "$0" $flags --one "$dir" "$cli_a" "$cli_b" {}
 while IFS="$tab" read -r id args; do
   case "$args" in *"$SHARED"*) [ -d "$SHARED" ] || { skipped=$((skipped + 1)); continue; } ;; esac
-  run_case "$cli_a" "$dir/a" "$id" $args
-  run_case "$cli_b" "$dir/b" "$id" $args
   ra=$(cat "$dir/a/$id.rc"); rb=$(cat "$dir/b/$id.rc")
   if [ "$ra" != "$rb" ] && [ $allow_missing -eq 1 ] && { [ "$ra" = 3 ] || [ "$rb" = 3 ]; }; then
     skipped=$((skipped + 1)); continue
