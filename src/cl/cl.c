@@ -3,6 +3,7 @@
  * (docs/opencl.md).  Without UT_HAVE_CL: stubs that say what to install. */
 #define _POSIX_C_SOURCE 200809L
 #include "cl.h"
+#include "core/hash.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -372,18 +373,6 @@ ut_status ut__cl_build_source(ut_context *ctx, ut__cl *cl, const char *name, con
     return UT_OK;
 }
 
-/* FNV-1a, 64 bits */
-static uint64_t fnv(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
 /* mkdir -p (mode 0755); false if the directory cannot be made */
 static bool mkdirs(char *path)
 {
@@ -476,15 +465,15 @@ ut_status ut__cl_program(ut_context *ctx, ut__cl *cl, ut__cl_prog which, cl_prog
     }
     cached = cache_dir(ctx, dir, sizeof dir);      /* (its mkdirs: at the first build only) */
     if (cached) {
-        uint64_t h = 0xcbf29ce484222325ull;
+        uint64_t h = UT__FNV_BASIS;
         size_t len = 0;
         unsigned char *bin;
-        h = fnv(h, src, strlen(src) + 1);
-        h = fnv(h, BUILD_OPTIONS, sizeof BUILD_OPTIONS);
-        h = fnv(h, cl->name, strlen(cl->name) + 1);
-        h = fnv(h, cl->version, strlen(cl->version) + 1);
-        h = fnv(h, cl->driver, strlen(cl->driver) + 1);
-        h = fnv(h, cl->platform_name, strlen(cl->platform_name) + 1);
+        h = ut__fnv_bytes(h, src, strlen(src) + 1);
+        h = ut__fnv_bytes(h, BUILD_OPTIONS, sizeof BUILD_OPTIONS);
+        h = ut__fnv_bytes(h, cl->name, strlen(cl->name) + 1);
+        h = ut__fnv_bytes(h, cl->version, strlen(cl->version) + 1);
+        h = ut__fnv_bytes(h, cl->driver, strlen(cl->driver) + 1);
+        h = ut__fnv_bytes(h, cl->platform_name, strlen(cl->platform_name) + 1);
         snprintf(path, sizeof path, "%s/%s-%016llx.bin", dir, prog_name(which),
                  (unsigned long long)h);
         if ((bin = (unsigned char *)read_all(ctx, path, &len)) != NULL) {

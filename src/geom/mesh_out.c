@@ -3,6 +3,7 @@
  * bit, -0 = +0) are merged into one index, so a crack-free tessellation comes out as an
  * indexed mesh whose interior edges are each shared by two triangles. */
 #include "geom.h"
+#include "core/hash.h"
 #include <math.h>
 #include <string.h>
 
@@ -16,27 +17,18 @@ typedef struct acc {
     size_t n_hash;
 } acc;
 
-static uint32_t fbits(float f)
-{
-    uint32_t u;
-    if (f == 0)
-        f = 0;
-    memcpy(&u, &f, sizeof u);
-    return u;
-}
-
 static size_t hash3(ut_vec3f p)
 {
-    uint64_t h = 1469598103934665603ull;
-    h = (h ^ fbits(p.x)) * 1099511628211ull;
-    h = (h ^ fbits(p.y)) * 1099511628211ull;
-    h = (h ^ fbits(p.z)) * 1099511628211ull;
-    return (size_t)(h ^ (h >> 31));
+    uint64_t h = UT__FNV_BASIS;
+    h = ut__fnv_word(h, ut__float_key(p.x));
+    h = ut__fnv_word(h, ut__float_key(p.y));
+    h = ut__fnv_word(h, ut__float_key(p.z));
+    return (size_t)ut__fnv_fold(h);
 }
 
 static bool eq3(ut_vec3f a, ut_vec3f b)
 {
-    return fbits(a.x) == fbits(b.x) && fbits(a.y) == fbits(b.y) && fbits(a.z) == fbits(b.z);
+    return ut__float_key(a.x) == ut__float_key(b.x) && ut__float_key(a.y) == ut__float_key(b.y) && ut__float_key(a.z) == ut__float_key(b.z);
 }
 
 static ut_status rehash(acc *a, size_t n)

@@ -5,6 +5,7 @@
  * vectors.  Depth cue: each piece's colour times the mean of the cue at its two ends, the
  * rule of every raster line (lines.c). */
 #include "render_impl.h"
+#include "core/hash.h"
 
 struct ut__appel {
     double    (*v)[3];
@@ -72,14 +73,11 @@ static int clip_poly(acv *buf, int n)
 
 static uint64_t bits_hash(const double p[3])
 {
-    uint64_t h = 1469598103934665603ull, u;
+    uint64_t h = UT__FNV_BASIS;
     int k;
-    for (k = 0; k < 3; k++) {
-        double d = p[k] == 0 ? 0 : p[k];
-        memcpy(&u, &d, sizeof u);
-        h = (h ^ u) * 1099511628211ull;
-    }
-    return h ^ (h >> 29);
+    for (k = 0; k < 3; k++)
+        h = ut__fnv_word(h, ut__double_key(p[k]));
+    return ut__fnv_fold(h);
 }
 
 static ut_status vtab_grow(ut_context *ctx, ut__appel *a)

@@ -2,25 +2,15 @@
  * world-space edge drawn once, whichever triangles share it), curves as polylines, and the
  * depth cue that dims a line with its distance from the eye. */
 #include "render_impl.h"
-
-static uint32_t fbits(float f)
-{
-    uint32_t u;
-    if (f == 0)
-        f = 0;            /* -0 and +0 are one point */
-    memcpy(&u, &f, sizeof u);
-    return u;
-}
+#include "core/hash.h"
 
 static uint64_t key_hash(const edge_key *k)
 {
-    uint64_t h = 1469598103934665603ull;
+    uint64_t h = UT__FNV_BASIS;
     int i;
-    for (i = 0; i < 6; i++) {
-        h ^= k->b[i];
-        h *= 1099511628211ull;
-    }
-    return h ^ (h >> 29);
+    for (i = 0; i < 6; i++)
+        h = ut__fnv_word(h, k->b[i]);
+    return ut__fnv_fold(h);
 }
 
 /* Insert; *fresh tells whether the edge was new. */
@@ -120,8 +110,8 @@ ut_status ut__emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
         edge_key key;
         bool fresh;
         ut_status st;
-        uint32_t ka[3] = { fbits((float)a.x), fbits((float)a.y), fbits((float)a.z) };
-        uint32_t kb[3] = { fbits((float)b.x), fbits((float)b.y), fbits((float)b.z) };
+        uint32_t ka[3] = { ut__float_key((float)a.x), ut__float_key((float)a.y), ut__float_key((float)a.z) };
+        uint32_t kb[3] = { ut__float_key((float)b.x), ut__float_key((float)b.y), ut__float_key((float)b.z) };
         bool swap = memcmp(ka, kb, sizeof ka) > 0;
         memcpy(key.b, swap ? kb : ka, sizeof ka);
         memcpy(key.b + 3, swap ? ka : kb, sizeof ka);
