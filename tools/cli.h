@@ -102,6 +102,7 @@ void   cli_signals_install(void);
  * parses one of its options (-1: a is none of them; else 0 or an exit code, *used = 1
  * when it took the value v). */
 int    batch_opt(cli *c, const char *a, const char *v, int *used);
+ut_scene_time frame_time(const cli *c, long frame);  /* clock (frame - A)/(B - A), 0 if A = B */
 int    cmd_render(ut_context *ctx, cli *c);
 int    cmd_stitch(ut_context *ctx, int argc, char **argv);
 /* tools/cli_radiosity.c: radiosity_opt parses one radiosity option (-1: a is none of them;

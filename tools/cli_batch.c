@@ -131,6 +131,15 @@ static int frame_fields(const char *pat)
 }
 
 /* The frame's file name from the pattern (checked by frame_fields). */
+ut_scene_time frame_time(const cli *c, long frame)
+{
+    ut_scene_time t;
+    t.frame = frame;
+    t.clock = c->have_frames && c->frame_b > c->frame_a
+                  ? (double)(frame - c->frame_a) / (double)(c->frame_b - c->frame_a) : 0.0;
+    return t;
+}
+
 static bool frame_name(const char *pat, long frame, char *buf, size_t cap)
 {
     int n;
@@ -270,11 +279,8 @@ static int render_all(ut_context *ctx, cli *c, const char *pat, char **outs, lon
     long i;
     int rc = 0;
     for (i = 0; i < n && rc == 0; i++) {
-        ut_scene_time t;
         long f = c->have_frame ? c->frame_n + i : c->frame_a + i * c->frame_step;
-        t.frame = f;
-        t.clock = c->have_frames && c->frame_b > c->frame_a
-                      ? (double)(f - c->frame_a) / (double)(c->frame_b - c->frame_a) : 0.0;
+        ut_scene_time t = frame_time(c, f);
         if (!(outs[i] = malloc(PATH_MAX)) || !frame_name(pat, f, outs[i], PATH_MAX)) {
             fprintf(stderr, "utah render: %s: cannot make the name of frame %ld\n", pat, f);
             return EXIT_BAD_INPUT;

@@ -119,6 +119,7 @@ int cmd_info(ut_context *ctx, cli *c)
     ut_scene_info inf;
     ut_render_opts o;
     ut_render_plan plan;
+    ut_scene_time t = frame_time(c, c->have_frame ? c->frame_n : c->frame_a);
     ut_status st;
     size_t i;
     int rc;
@@ -136,13 +137,8 @@ int cmd_info(ut_context *ctx, cli *c)
     }
     if (!c->scene)
         return usage_error("info", "needs a SCENE file (or --devices)%s", "");
-    {
-        ut_scene_time t = { 0.0, c->have_frame ? c->frame_n : c->frame_a };
-        if (c->have_frames && c->frame_b > c->frame_a)
-            t.clock = (double)(t.frame - c->frame_a) / (double)(c->frame_b - c->frame_a);
-        if ((st = ut_scene_load_frame(ctx, c->scene, &t, &sc)) != UT_OK)
-            return fail(ctx, st);
-    }
+    if ((st = ut_scene_load_frame(ctx, c->scene, &t, &sc)) != UT_OK)
+        return fail(ctx, st);
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
     ut_scene_get_info(sc, &inf);
@@ -165,9 +161,7 @@ int cmd_info(ut_context *ctx, cli *c)
         printf("bounds: empty\n");
     }
     if (inf.animated)
-        printf("animated: clock %g, frame %ld\n", c->have_frames && c->frame_b > c->frame_a ?
-               (double)((c->have_frame ? c->frame_n : c->frame_a) - c->frame_a) /
-               (double)(c->frame_b - c->frame_a) : 0.0, c->have_frame ? c->frame_n : c->frame_a);
+        printf("animated: clock %g, frame %ld\n", t.clock, t.frame);
     printf("views: object%s\n", inf.has_camera ? ", camera" : " (no camera in the scene)");
     if (inf.has_camera) {
         ut_camera cam;
