@@ -1,6 +1,7 @@
-/* src/volume/mc_weld.c: marching cubes' chunks welded into one mesh (mcubes.c makes
- * them): a chunk's bottom-layer vertices are the previous chunk's top-layer ones, the rest
- * keep their order, and the welded arrays become the mesh without a copy. */
+/* src/volume/mc_weld.c: marching cubes' chunks welded into one mesh (mcubes.c's chunked
+ * path makes them): a chunk's bottom-layer vertices are the previous chunk's top-layer
+ * ones, the rest keep their order; and the arrays of either path become the mesh without a
+ * copy. */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
@@ -53,7 +54,6 @@ ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
     size_t nv = 0, nt = 0, c, i, l;
     ut_vec3f *pos = NULL, *nrm = NULL;
     uint32_t *tri = NULL, *map = NULL, *prev = NULL;
-    ut_mesh_desc md;
     ut_status st = UT_OK;
     for (c = 0; c < n; c++) {
         nv += ch[c].n_v;
@@ -91,17 +91,28 @@ ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
         map = NULL;
     }
     ut__free(ctx, prev);
-    if (st == UT_OK && adopt(ctx, pos, nrm, tri, nv, nt, out))
+    if (st == UT_OK)
+        return ut__mc_mesh(ctx, pos, nrm, tri, nv, nt, out);
+    ut__free(ctx, pos);
+    ut__free(ctx, nrm);
+    ut__free(ctx, tri);
+    return st;
+}
+
+ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
+                      size_t nt, ut_mesh **out)
+{
+    ut_mesh_desc md;
+    ut_status st;
+    if (adopt(ctx, pos, nrm, tri, nv, nt, out))
         return UT_OK;
-    if (st == UT_OK) {                  /* not adopted: ut_mesh_create says why */
-        memset(&md, 0, sizeof md);
-        md.n_positions = md.n_normals = nv;
-        md.positions = pos;
-        md.normals = nrm;
-        md.n_tris = nt;
-        md.pos_idx = md.nrm_idx = tri;
-        st = ut_mesh_create(ctx, &md, out);
-    }
+    memset(&md, 0, sizeof md);          /* not adopted: ut_mesh_create says why */
+    md.n_positions = md.n_normals = nv;
+    md.positions = pos;
+    md.normals = nrm;
+    md.n_tris = nt;
+    md.pos_idx = md.nrm_idx = tri;
+    st = ut_mesh_create(ctx, &md, out);
     ut__free(ctx, pos);
     ut__free(ctx, nrm);
     ut__free(ctx, tri);

@@ -32,18 +32,9 @@ static const int face_corners[6][4] = {
     { 4, 5, 7, 6 }
 };
 
-/* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
- * and whose crossings chain into one loop: its loop's cell edges in the order cell() walks
- * them (n: 0 for the other cases, which take cell()). */
-typedef struct mc_case { signed char n, e[12]; } mc_case;
-
-/* The cell edge joining corners a and b (-1: none): edge_of[a][b], built by edge_table;
- * the one-loop cases; the corner bits of a column's 4 signs at x = 0. */
-typedef struct mc_edges {
-    signed char of[8][8];
-    mc_case     cases[256];
-    unsigned char spread[16];
-} mc_edges;
+typedef ut__mc_case mc_case;
+typedef ut__mc_edges mc_edges;
+typedef ut__mc mc;
 
 static void edge_table(mc_edges *t)
 {
@@ -56,23 +47,6 @@ static void edge_table(mc_edges *t)
         t->of[edge_corners[e][1]][edge_corners[e][0]] = (signed char)e;
     }
 }
-
-/* One chunk of slabs being extracted: counting (pos NULL: ids and counts only) or filling
- * arrays sized by the count; the edge slots are the worker's. */
-typedef struct mc {
-    const ut__volume *v;
-    double            iso;
-    ut_vec3f         *pos, *nrm;             /* NULL while counting */
-    uint32_t         *tri;
-    size_t            n_v, n_t;
-    int32_t          *xe[2], *ye[2], *ze;    /* vertex per grid edge of the slab, or -1 */
-    const double     *lv[2];                 /* the slab's bottom and top voxels, minus iso */
-    int               row_lo, row_hi;        /* the slab's rows of cells visited (lo > hi:
-                                                none): the edge slot rows it may set */
-    const mc_edges   *edges;
-    bool              lorensen;              /* the plain table (the file's comment) */
-    bool              reference;             /* every cell through cell() */
-} mc;
 
 /* The 8 voxels of the cell from offset o into c (sy, sz: the row and layer strides). */
 #define MC_CELL(T)                                                                        \
@@ -118,10 +92,8 @@ static double trilinear(const ut__volume *v, double x, double y, double z)
 }
 #undef MC_CELL
 
-/* The negated trilinear gradient at index point x, in world space, unit length. */
-static ut_vec3f normal_at(const mc *m, const double x[3])
+ut_vec3f ut__mc_normal(const ut__volume *v, const double x[3])
 {
-    const ut__volume *v = m->v;
     ut_vec3d g, gw;
     g.x = trilinear(v, x[0] + 0.5, x[1], x[2]) - trilinear(v, x[0] - 0.5, x[1], x[2]);
     g.y = trilinear(v, x[0], x[1] + 0.5, x[2]) - trilinear(v, x[0], x[1] - 0.5, x[2]);
@@ -150,7 +122,7 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double f
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
     m->pos[*out] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
-    m->nrm[*out] = normal_at(m, x);
+    m->nrm[*out] = ut__mc_normal(m->v, x);
 }
 
 /* Grid-edge slot of cell edge e of cell (i, j) in the slab. */
@@ -348,7 +320,7 @@ static uint32_t ring_vertex(mc *m, uint32_t a, int i, int j, int k)
         x[1] = 0.5 * (p.y + j + 0.5);
         x[2] = 0.5 * (p.z + k + 0.5);
         m->pos[m->n_v] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
-        m->nrm[m->n_v] = normal_at(m, x);
+        m->nrm[m->n_v] = ut__mc_normal(m->v, x);
     }
     return (uint32_t)m->n_v++;
 }
@@ -428,7 +400,7 @@ static void loop_cell(mc *m, const mc_case *cs, const double f[8], int i, int j,
 
 /* One cell: its face segments chained into loops, each loop a disc, except two loops that
  * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
-static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
+void ut__mc_cell(mc *m, const double f[8], int i, int j, int k, bool flip)
 {
     mc_loops L;
     int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0, tb[2] = { -1, -1 }, l;
@@ -451,11 +423,15 @@ static void cell(mc *m, const double f[8], int i, int j, int k, bool flip)
         L.first[L.n] = e;
         while (x >= 0 && !seen[x] && n < 12) {
             int gi, gj, gk, axis;
-            int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
             seen[x] = true;
             mask |= 1 << x;
-            vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]],
-                   f[edge_corners[x][1]], &L.v[n++]);
+            if (m->ids) {
+                L.v[n++] = m->ids[x];
+            } else {
+                int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
+                vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]],
+                       f[edge_corners[x][1]], &L.v[n++]);
+            }
             x = next[x];
         }
         for (t = 0; t < nq; t++)
@@ -547,10 +523,10 @@ static void slab(mc *m, int k, const unsigned char *rb, const unsigned char *rt,
             f[6] = p3[i];
             f[7] = p3[i + 1];
             cs = &m->edges->cases[m->edges->spread[lo] | m->edges->spread[hi] << 1];
-            if (cs->n && !m->reference)
+            if (cs->n)
                 loop_cell(m, cs, f, i, j, k, flip);
             else
-                cell(m, f, i, j, k, flip);
+                ut__mc_cell(m, f, i, j, k, flip);
             m->row_lo = m->row_lo < j ? m->row_lo : j;
             m->row_hi = j;
         }
@@ -571,7 +547,7 @@ static void clear_rows(int32_t *s, int nx, const int r[2])
 typedef struct mc_job {
     const ut__volume *v;
     double            iso;
-    bool              flip, fill, lorensen, reference;
+    bool              flip, fill, lorensen;
     ut__mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
     double           *vals;           /* per worker: 2 layers of voxels minus iso */
@@ -599,7 +575,6 @@ static void chunk_task(void *user, size_t ci, int worker)
     m.v = jb->v;
     m.iso = jb->iso;
     m.lorensen = jb->lorensen;
-    m.reference = jb->reference;
     if (jb->fill) {
         m.pos = c->pos;
         m.nrm = c->nrm;
@@ -647,11 +622,18 @@ static void chunk_task(void *user, size_t ci, int worker)
     c->n_t = m.n_t;
 }
 
-static double det3(const ut_mat4d *a)
+bool ut__mc_keeps_hand(const ut__volume *v)
 {
-    return a->m[0][0] * (a->m[1][1] * a->m[2][2] - a->m[1][2] * a->m[2][1]) -
-           a->m[0][1] * (a->m[1][0] * a->m[2][2] - a->m[1][2] * a->m[2][0]) +
-           a->m[0][2] * (a->m[1][0] * a->m[2][1] - a->m[1][1] * a->m[2][0]);
+    const ut_mat4d *a = &v->i2w;
+    return !(a->m[0][0] * (a->m[1][1] * a->m[2][2] - a->m[1][2] * a->m[2][1]) -
+             a->m[0][1] * (a->m[1][0] * a->m[2][2] - a->m[1][2] * a->m[2][0]) +
+             a->m[0][2] * (a->m[1][0] * a->m[2][1] - a->m[1][1] * a->m[2][0]) < 0);
+}
+
+void ut__mc_tables(mc_edges *t)
+{
+    edge_table(t);
+    case_table(t);
 }
 
 /* Each chunk's arrays at the sizes the counting pass found, and its layer slots. */
@@ -671,49 +653,20 @@ static ut_status chunk_arrays(ut_context *ctx, ut__mc_chunk *c, size_t layer)
     return UT_OK;
 }
 
-ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
-                              ut_mesh **out)
-{
-    return ut_scene_isosurface_opts(ctx, sc, volume, iso, NULL, out);
-}
-
-ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t volume,
-                                   double iso, const ut_isosurface_opts *opts, ut_mesh **out)
-{
-    return ut__isosurface(ctx, sc, volume, iso, opts, false, out);
-}
-
-ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
-                         const ut_isosurface_opts *opts, bool reference, ut_mesh **out)
+ut_status ut__mc_chunked(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
+                         ut_mesh **out)
 {
     mc_job jb;
     ut_status st = UT_OK;
     size_t n_ch = 0, c;
     int threads, s;
-    if (!out)
-        return UT_ERR_ARG;
-    *out = NULL;
-    if (!ctx || !sc)
-        return ut__fail(ctx, UT_ERR_ARG, "ut_scene_isosurface: NULL argument");
-    if (volume >= sc->n_volumes)
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: volume %lu of %lu",
-                        (unsigned long)volume, (unsigned long)sc->n_volumes);
-    if (!isfinite(iso))
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: the isovalue must be finite");
-    if (opts && (opts->table < UT_MC_DEFAULT || opts->table > UT_MC_LORENSEN))
-        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: table %d is not a "
-                        "ut_mc_table", (int)opts->table);
     memset(&jb, 0, sizeof jb);
-    jb.lorensen = opts && opts->table == UT_MC_LORENSEN;
-    jb.reference = reference;
-    jb.v = sc->volumes[volume];
+    jb.lorensen = lorensen;
+    jb.v = v;
     jb.iso = iso;
     jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];
-    edge_table(&jb.edges);
-    case_table(&jb.edges);
-    /* the loops wind with their right-hand normals toward higher values in index space:
-     * turned around, unless a mirroring index-to-world transform turns them already */
-    jb.flip = !(det3(&jb.v->i2w) < 0);
+    ut__mc_tables(&jb.edges);
+    jb.flip = ut__mc_keeps_hand(v);      /* mc_flying.c's ut__isosurface says why */
     n_ch = jb.v->n[2] > 1 ? (size_t)(jb.v->n[2] - 2) / CHUNK + 1 : 0;
     threads = ut_context_threads(ctx);
     threads = threads < 1 ? 1 : (size_t)threads > n_ch && n_ch ? (int)n_ch : threads;

@@ -99,10 +99,60 @@ typedef struct ut__mc_chunk {
 /* The n chunks welded in order into one mesh (layer: the slots of a layer). */
 ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
                       ut_mesh **out);
-/* ut_scene_isosurface_opts; reference: every cell through the general per-cell path (no
- * one-loop case table), the yardstick of the fast path's tests and bench row (mcubes.c). */
+/* The mesh of these arrays (indices in range by construction), taking them over when it
+ * can (ut_mesh_create says why when it cannot: the arrays are then freed); mc_weld.c. */
+ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
+                      size_t nt, ut_mesh **out);
+
+/* Marching cubes' cell machinery (mcubes.c), shared by its two drivers. */
+/* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
+ * and whose crossings chain into one loop: its loop's cell edges in the order the cell
+ * walk takes them (n: 0 for the other cases, which take the walk). */
+typedef struct ut__mc_case { signed char n, e[12]; } ut__mc_case;
+/* The cell edge joining corners a and b (-1: none); the one-loop cases; the corner bits of
+ * a column's 4 signs at x = 0. */
+typedef struct ut__mc_edges {
+    signed char   of[8][8];
+    ut__mc_case   cases[256];
+    unsigned char spread[16];
+} ut__mc_edges;
+/* One run of cells: counting (pos NULL: ids and counts only) or filling arrays sized by the
+ * count.  The cell's grid-edge vertex ids come from ids (flying edges: made elsewhere) or,
+ * ids NULL, from the slab's edge slots (chunked: made on first use). */
+typedef struct ut__mc {
+    const ut__volume   *v;
+    double              iso;
+    ut_vec3f           *pos, *nrm;             /* NULL while counting */
+    uint32_t           *tri;
+    size_t              n_v, n_t;              /* the next vertex and triangle */
+    const uint32_t     *ids;                   /* per cell edge, or NULL */
+    int32_t            *xe[2], *ye[2], *ze;    /* vertex per grid edge of the slab, or -1 */
+    const double       *lv[2];                 /* the slab's bottom and top voxels, minus iso */
+    int                 row_lo, row_hi;        /* the slab's rows of cells visited (lo > hi:
+                                                  none): the edge slot rows it may set */
+    const ut__mc_edges *edges;
+    bool                lorensen;              /* the plain table (mcubes.c's comment) */
+} ut__mc;
+/* The edge and case tables into t. */
+void      ut__mc_tables(ut__mc_edges *t);
+/* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
+ * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
+void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);
+/* The negated trilinear gradient at index point x, in world space, unit length. */
+ut_vec3f  ut__mc_normal(const ut__volume *v, const double x[3]);
+/* Whether the index-to-world transform of v keeps the handedness. */
+bool      ut__mc_keeps_hand(const ut__volume *v);
+/* The paths of ut__isosurface: flying edges with the one-loop case table (the default);
+ * flying edges with every crossed cell walked face by face (the yardstick of the case
+ * table: the same bytes); the chunked slab walk with per-layer edge slots and a weld (the
+ * yardstick of flying edges: the same triangles over the same vertices, in another order). */
+enum { UT__MC_FAST = 0, UT__MC_GENERAL = 1, UT__MC_CHUNKED = 2 };
+/* ut_scene_isosurface_opts on one of the paths above (mc_flying.c). */
 ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
-                         const ut_isosurface_opts *opts, bool reference, ut_mesh **out);
+                         const ut_isosurface_opts *opts, int path, ut_mesh **out);
+/* The chunked path on v (mcubes.c). */
+ut_status ut__mc_chunked(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
+                         ut_mesh **out);
 /* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
 ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
                             ut_image *img, ut_volume_stats *stats, ut__report *rep);

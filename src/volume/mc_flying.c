@@ -1,0 +1,446 @@
+/* src/volume/mc_flying.c: marching cubes by flying edges (Schroeder, Maynard and Geveci
+ * 2015), the default path.  Every grid edge's vertex belongs to the voxel at its lower
+ * end (its +x, +y and +z edges), and each voxel row (j, k) numbers its vertices in one
+ * block: its crossed x edges in order of i, then its y edges, then its z edges, then the
+ * extra vertices (loop centres, tube rings) of the cells (i, j, k) of the row.  Four passes
+ * over the rows, each on the worker pool, one task a layer of rows:
+ *   1. per voxel row, the signs (v > iso) of its voxels, its crossed x edges and their
+ *      trim [lo, hi] (the voxels from the first crossing's to the last one's);
+ *   2. per row, its crossed y and z edges, and over the cells of the row between the
+ *      trims of its four voxel rows (outside them the four rows are constant along x: the
+ *      cells there cross nothing, or all of them do when the rows differ at the grid's
+ *      ends) the triangles, from the one-loop case table, or for the other cells from the
+ *      cell walk in counting mode, which also counts their extra vertices;
+ *   3. prefix sums: each row's first vertex and first triangle;
+ *   4. per row, the positions and normals of its edge vertices; then, once every row's
+ *      are written, per row of cells the triangles (and the extra vertices, made from
+ *      the edge vertices), the cell edges' vertex ids from four running counters along
+ *      the row and the rows' first vertices: no hashing and no weld.
+ * The vertex positions, normals and triangles are those of the chunked path of mcubes.c
+ * (the same arithmetic on the same values); the order of vertices and triangles is the
+ * row order above, the same for any thread count. */
+#include "volume.h"
+#include <math.h>
+#include <string.h>
+
+/* What a voxel row holds: its voxels [lo, hi] from its first crossed x edge to the end of
+ * its last (lo > hi: none), its crossed x, y and z edges and the extra vertices and
+ * triangles of its row of cells, then the first vertex and triangle of its block. */
+typedef struct fe_row {
+    int      lo, hi;
+    uint32_t cx, cy, cz, ce;
+    size_t   nt, v0, t0;
+} fe_row;
+
+typedef struct fe_job {
+    const ut__volume *v;
+    double            iso;
+    bool              flip, lorensen, general;
+    int               nx, ny, nz;
+    unsigned char    *sign;           /* per voxel: 1 above the isovalue, else 0 */
+    fe_row           *row;            /* per voxel row j + ny k */
+    ut_vec3f         *pos, *nrm;
+    uint32_t         *tri;
+    ut__mc_edges      edges;
+} fe_job;
+
+/* Voxel o of v. */
+static double value_at(const ut__volume *v, size_t o)
+{
+    switch (v->type) {
+    case UT_VOXEL_U8: return ((const uint8_t *)v->data)[o];
+    case UT_VOXEL_I8: return ((const int8_t *)v->data)[o];
+    case UT_VOXEL_U16: return ((const uint16_t *)v->data)[o];
+    case UT_VOXEL_I16: return ((const int16_t *)v->data)[o];
+    case UT_VOXEL_U32: return ((const uint32_t *)v->data)[o];
+    case UT_VOXEL_I32: return ((const int32_t *)v->data)[o];
+    case UT_VOXEL_F32: return ((const float *)v->data)[o];
+    case UT_VOXEL_F64: return ((const double *)v->data)[o];
+    case UT_VOXEL_DEFAULT: break;
+    }
+    return ut__voxel(v, o);
+}
+
+/* The signs of n voxels of type T from offset base into s. */
+#define FE_SIGNS(T)                                                                       \
+    do {                                                                                  \
+        const T *p_ = (const T *)v->data + base;                                          \
+        for (i = 0; i < n; i++)                                                           \
+            s[i] = (unsigned char)((double)p_[i] - iso > 0);                              \
+    } while (0)
+
+/* Pass 1 on layer k. */
+static void pass_signs(void *user, size_t k, int worker)
+{
+    const fe_job *jb = user;
+    const ut__volume *v = jb->v;
+    double iso = jb->iso;
+    int j, i, n = jb->nx;
+    (void)worker;
+    for (j = 0; j < jb->ny; j++) {
+        size_t r = (size_t)j + (size_t)jb->ny * k, base = r * (size_t)n;
+        unsigned char *s = jb->sign + base;
+        fe_row *w = &jb->row[r];
+        uint32_t c = 0;
+        switch (v->type) {
+        case UT_VOXEL_U8: FE_SIGNS(uint8_t); break;
+        case UT_VOXEL_I8: FE_SIGNS(int8_t); break;
+        case UT_VOXEL_U16: FE_SIGNS(uint16_t); break;
+        case UT_VOXEL_I16: FE_SIGNS(int16_t); break;
+        case UT_VOXEL_U32: FE_SIGNS(uint32_t); break;
+        case UT_VOXEL_I32: FE_SIGNS(int32_t); break;
+        case UT_VOXEL_F32: FE_SIGNS(float); break;
+        case UT_VOXEL_F64: FE_SIGNS(double); break;
+        case UT_VOXEL_DEFAULT:
+            for (i = 0; i < n; i++)
+                s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - iso > 0);
+            break;
+        }
+        w->lo = n;
+        w->hi = -1;
+        for (i = 0; i + 1 < n; i++)
+            if (s[i] != s[i + 1]) {
+                w->lo = w->lo < i ? w->lo : i;
+                w->hi = i + 1;
+                c++;
+            }
+        w->cx = c;
+    }
+}
+#undef FE_SIGNS
+
+/* The positions where two sign rows of n differ. */
+static uint32_t differ(const unsigned char *a, const unsigned char *b, int n)
+{
+    uint32_t c = 0;
+    int i;
+    for (i = 0; i < n; i++)
+        c += a[i] ^ b[i];
+    return c;
+}
+
+/* The cells [*lo, *hi) of the row of cells on voxel rows r[0..3] (j, k), (j + 1, k),
+ * (j, k + 1), (j + 1, k + 1) that may cross the isovalue: the union of the rows' trims,
+ * to the grid's ends where the four rows differ there (they are constant beyond). */
+static void trim(const fe_job *jb, const size_t r[4], const unsigned char *s[4], int *lo,
+                 int *hi)
+{
+    int q, a = jb->nx, b = -1, e = jb->nx - 1;
+    for (q = 0; q < 4; q++) {
+        const fe_row *w = &jb->row[r[q]];
+        if (w->lo <= w->hi) {
+            a = a < w->lo ? a : w->lo;
+            b = b > w->hi ? b : w->hi;
+        }
+    }
+    if (s[0][0] != s[1][0] || s[0][0] != s[2][0] || s[0][0] != s[3][0])
+        a = 0;
+    if (s[0][e] != s[1][e] || s[0][e] != s[2][e] || s[0][e] != s[3][e])
+        b = e;
+    *lo = a;
+    *hi = b;
+}
+
+/* The cell's values minus iso, corner c = x + 2y + 4z. */
+static void cell_values(const fe_job *jb, int i, int j, int k, double f[8])
+{
+    size_t sy = (size_t)jb->nx, sz = sy * (size_t)jb->ny;
+    size_t o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
+    int c;
+    for (c = 0; c < 8; c++)
+        f[c] = value_at(jb->v, o + (size_t)(c & 1) + (c & 2 ? sy : 0) + (c & 4 ? sz : 0)) -
+               jb->iso;
+}
+
+/* The voxel rows of the row of cells (j, k) and their signs. */
+static void cell_rows(const fe_job *jb, int j, size_t k, size_t r[4], const unsigned char *s[4])
+{
+    int q;
+    r[0] = (size_t)j + (size_t)jb->ny * k;
+    r[1] = r[0] + 1;
+    r[2] = r[0] + (size_t)jb->ny;
+    r[3] = r[2] + 1;
+    for (q = 0; q < 4; q++)
+        s[q] = jb->sign + r[q] * (size_t)jb->nx;
+}
+
+/* The corner-sign case of cell i on sign rows s. */
+static int cell_case(const fe_job *jb, const unsigned char *s[4], int i)
+{
+    int lo = s[0][i] | s[1][i] << 1 | s[2][i] << 2 | s[3][i] << 3;
+    int hi = s[0][i + 1] | s[1][i + 1] << 1 | s[2][i + 1] << 2 | s[3][i + 1] << 3;
+    return jb->edges.spread[lo] | jb->edges.spread[hi] << 1;
+}
+
+/* Pass 2 on layer k. */
+static void pass_count(void *user, size_t k, int worker)
+{
+    const fe_job *jb = user;
+    int j, i, lo, hi, nx = jb->nx;
+    uint32_t ids[12] = { 0 };
+    (void)worker;
+    for (j = 0; j < jb->ny; j++) {
+        size_t r[4];
+        const unsigned char *s[4];
+        fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
+        ut__mc m;
+        w->cy = w->cz = w->ce = 0;
+        w->nt = 0;
+        if (j + 1 < jb->ny)
+            w->cy = differ(jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k),
+                           jb->sign + (size_t)nx * ((size_t)j + 1 + (size_t)jb->ny * k), nx);
+        if ((int)k + 1 < jb->nz)
+            w->cz = differ(jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k),
+                           jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * (k + 1)), nx);
+        if (j + 1 >= jb->ny || (int)k + 1 >= jb->nz)
+            continue;
+        cell_rows(jb, j, k, r, s);
+        trim(jb, r, s, &lo, &hi);
+        memset(&m, 0, sizeof m);
+        m.v = jb->v;
+        m.iso = jb->iso;
+        m.edges = &jb->edges;
+        m.lorensen = jb->lorensen;
+        m.ids = ids;
+        for (i = lo; i < hi; i++) {
+            int c = cell_case(jb, s, i);
+            const ut__mc_case *cs = &jb->edges.cases[c];
+            double f[8];
+            if (c == 0 || c == 255)
+                continue;
+            if (cs->n && !jb->general) {
+                m.n_t += (size_t)cs->n - 2;
+                continue;
+            }
+            cell_values(jb, i, j, (int)k, f);
+            ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+        }
+        w->nt = m.n_t;
+        w->ce = (uint32_t)m.n_v;
+    }
+}
+
+/* The vertex of the grid edge from voxel (i, j, k) (offset o) along axis into slot n. */
+static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axis, size_t o,
+                        size_t step)
+{
+    const ut__volume *v = jb->v;
+    double fa = value_at(v, o) - jb->iso, fb = value_at(v, o + step) - jb->iso;
+    double t, x[3];
+    x[0] = i;
+    x[1] = j;
+    x[2] = k;
+    t = fa / (fa - fb);                            /* the signs differ: fa != fb */
+    x[axis] += t;
+    jb->pos[n] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
+    jb->nrm[n] = ut__mc_normal(v, x);
+}
+
+/* Pass 4, the edge vertices of layer k's voxel rows. */
+static void pass_vertices(void *user, size_t k, int worker)
+{
+    const fe_job *jb = user;
+    int j, i, nx = jb->nx;
+    size_t sy = (size_t)nx, sz = sy * (size_t)jb->ny;
+    (void)worker;
+    for (j = 0; j < jb->ny; j++) {
+        size_t r = (size_t)j + (size_t)jb->ny * k, base = r * sy, n = jb->row[r].v0;
+        const unsigned char *s = jb->sign + base;
+        const fe_row *w = &jb->row[r];
+        for (i = w->lo; i < w->hi; i++)
+            if (s[i] != s[i + 1])
+                edge_vertex(jb, n++, i, j, (int)k, 0, base + (size_t)i, 1);
+        for (i = 0; w->cy && i < nx; i++)
+            if (s[i] != s[i + sy])
+                edge_vertex(jb, n++, i, j, (int)k, 1, base + (size_t)i, sy);
+        for (i = 0; w->cz && i < nx; i++)
+            if (s[i] != s[i + sz])
+                edge_vertex(jb, n++, i, j, (int)k, 2, base + (size_t)i, sz);
+    }
+}
+
+/* Pass 4, the triangles (and extra vertices) of layer k's rows of cells.  Cell edge e's
+ * vertex: x edges 0..3 on voxel rows 0..3, y edges 4, 5 (voxels i, i + 1) on row 0 and
+ * 6, 7 on row 2, z edges 8, 9 on row 0 and 10, 11 on row 1. */
+static void pass_triangles(void *user, size_t k, int worker)
+{
+    const fe_job *jb = user;
+    int j, i, lo, hi, q, t;
+    (void)worker;
+    for (j = 0; j + 1 < jb->ny; j++) {
+        size_t r[4];
+        const unsigned char *s[4];
+        uint32_t x0[4], y0[2], z0[2], ids[12];
+        ut__mc m;
+        cell_rows(jb, j, k, r, s);
+        trim(jb, r, s, &lo, &hi);
+        if (lo >= hi)
+            continue;
+        for (q = 0; q < 4; q++)
+            x0[q] = (uint32_t)jb->row[r[q]].v0;
+        y0[0] = x0[0] + jb->row[r[0]].cx;
+        y0[1] = x0[2] + jb->row[r[2]].cx;
+        z0[0] = y0[0] + jb->row[r[0]].cy;
+        z0[1] = x0[1] + jb->row[r[1]].cx + jb->row[r[1]].cy;
+        memset(&m, 0, sizeof m);
+        m.v = jb->v;
+        m.iso = jb->iso;
+        m.edges = &jb->edges;
+        m.lorensen = jb->lorensen;
+        m.ids = ids;
+        m.pos = jb->pos;
+        m.nrm = jb->nrm;
+        m.tri = jb->tri;
+        m.n_v = (size_t)z0[0] + jb->row[r[0]].cz;
+        m.n_t = jb->row[r[0]].t0;
+        for (i = lo; i < hi; i++) {
+            unsigned xc[4], yc[2], zc[2];
+            int c = cell_case(jb, s, i);
+            const ut__mc_case *cs = &jb->edges.cases[c];
+            double f[8];
+            for (q = 0; q < 4; q++)
+                xc[q] = s[q][i] != s[q][i + 1];
+            yc[0] = s[0][i] != s[1][i];
+            yc[1] = s[2][i] != s[3][i];
+            zc[0] = s[0][i] != s[2][i];
+            zc[1] = s[1][i] != s[3][i];
+            if (c != 0 && c != 255) {
+                for (q = 0; q < 4; q++)
+                    ids[q] = x0[q];
+                ids[4] = y0[0];
+                ids[5] = y0[0] + yc[0];
+                ids[6] = y0[1];
+                ids[7] = y0[1] + yc[1];
+                ids[8] = z0[0];
+                ids[9] = z0[0] + zc[0];
+                ids[10] = z0[1];
+                ids[11] = z0[1] + zc[1];
+                if (cs->n && !jb->general) {
+                    uint32_t *tr = m.tri + 3 * m.n_t;
+                    for (t = 1; t + 1 < cs->n; t++, tr += 3) {
+                        tr[0] = ids[cs->e[0]];
+                        tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
+                        tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
+                    }
+                    m.n_t += (size_t)cs->n - 2;
+                } else {
+                    cell_values(jb, i, j, (int)k, f);
+                    ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+                }
+            }
+            for (q = 0; q < 4; q++)
+                x0[q] += xc[q];
+            y0[0] += yc[0];
+            y0[1] += yc[1];
+            z0[0] += zc[0];
+            z0[1] += zc[1];
+        }
+    }
+}
+
+/* Passes 3 and 4 and the mesh, on jb's counted rows. */
+static ut_status fill(ut_context *ctx, fe_job *jb, int threads, ut_mesh **out)
+{
+    size_t nv = 0, nt = 0, r, n_rows = (size_t)jb->ny * (size_t)jb->nz;
+    ut_status st = UT_OK;
+    for (r = 0; r < n_rows; r++) {
+        fe_row *w = &jb->row[r];
+        w->v0 = nv;
+        w->t0 = nt;
+        nv += (size_t)w->cx + w->cy + w->cz + w->ce;
+        nt += w->nt;
+    }
+    if (nv >= UT_NO_INDEX)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: %lu vertices, more than a "
+                        "mesh holds", (unsigned long)nv);
+    jb->pos = ut__alloc_array(ctx, nv ? nv : 1, sizeof *jb->pos);
+    jb->nrm = ut__alloc_array(ctx, nv ? nv : 1, sizeof *jb->nrm);
+    jb->tri = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *jb->tri);
+    if (!jb->pos || !jb->nrm || !jb->tri)
+        st = ut__nomem(ctx, "the isosurface");
+    if (st == UT_OK && nv)
+        st = ut__parallel_for(ctx, threads, (size_t)jb->nz, pass_vertices, jb);
+    if (st == UT_OK && nt)
+        st = ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_triangles, jb);
+    if (st == UT_OK) {
+        st = ut__mc_mesh(ctx, jb->pos, jb->nrm, jb->tri, nv, nt, out);
+        jb->pos = jb->nrm = NULL;
+        jb->tri = NULL;
+    }
+    ut__free(ctx, jb->pos);
+    ut__free(ctx, jb->nrm);
+    ut__free(ctx, jb->tri);
+    return st;
+}
+
+/* Flying edges on v (the file's comment). */
+static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
+                        bool general, ut_mesh **out)
+{
+    fe_job jb;
+    ut_status st = UT_OK;
+    int threads = ut_context_threads(ctx);
+    memset(&jb, 0, sizeof jb);
+    jb.v = v;
+    jb.iso = iso;
+    jb.lorensen = lorensen;
+    jb.general = general;
+    jb.nx = v->n[0];
+    jb.ny = v->n[1];
+    jb.nz = v->n[2];
+    /* the loops wind with their right-hand normals toward higher values in index space:
+     * turned around, unless a mirroring index-to-world transform turns them already */
+    jb.flip = ut__mc_keeps_hand(v);
+    if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */
+        return ut__mc_mesh(ctx, NULL, NULL, NULL, 0, 0, out);
+    threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;
+    ut__mc_tables(&jb.edges);
+    jb.sign = ut__alloc_array(ctx, (size_t)jb.nx * (size_t)jb.ny, (size_t)jb.nz);
+    jb.row = ut__alloc_array(ctx, (size_t)jb.ny * (size_t)jb.nz, sizeof *jb.row);
+    if (!jb.sign || !jb.row)
+        st = ut__nomem(ctx, "the isosurface's signs");
+    if (st == UT_OK)
+        st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_signs, &jb);
+    if (st == UT_OK)
+        st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_count, &jb);
+    if (st == UT_OK)
+        st = fill(ctx, &jb, threads, out);
+    ut__free(ctx, jb.sign);
+    ut__free(ctx, jb.row);
+    return st;
+}
+
+ut_status ut_scene_isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
+                              ut_mesh **out)
+{
+    return ut_scene_isosurface_opts(ctx, sc, volume, iso, NULL, out);
+}
+
+ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t volume,
+                                   double iso, const ut_isosurface_opts *opts, ut_mesh **out)
+{
+    return ut__isosurface(ctx, sc, volume, iso, opts, UT__MC_FAST, out);
+}
+
+ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
+                         const ut_isosurface_opts *opts, int path, ut_mesh **out)
+{
+    bool lorensen;
+    if (!out)
+        return UT_ERR_ARG;
+    *out = NULL;
+    if (!ctx || !sc)
+        return ut__fail(ctx, UT_ERR_ARG, "ut_scene_isosurface: NULL argument");
+    if (volume >= sc->n_volumes)
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: volume %lu of %lu",
+                        (unsigned long)volume, (unsigned long)sc->n_volumes);
+    if (!isfinite(iso))
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: the isovalue must be finite");
+    if (opts && (opts->table < UT_MC_DEFAULT || opts->table > UT_MC_LORENSEN))
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: table %d is not a "
+                        "ut_mc_table", (int)opts->table);
+    lorensen = opts && opts->table == UT_MC_LORENSEN;
+    if (path == UT__MC_CHUNKED)
+        return ut__mc_chunked(ctx, sc->volumes[volume], iso, lorensen, out);
+    return flying(ctx, sc->volumes[volume], iso, lorensen, path == UT__MC_GENERAL, out);
+}
