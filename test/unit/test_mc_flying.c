@@ -1,0 +1,184 @@
+/* test/unit/test_mc_flying.c: marching cubes by flying edges (the default path, mc_flying.c)
+ * against the chunked slab walk with its weld (ut__isosurface's UT__MC_CHUNKED path, kept as
+ * the reference).  The two number vertices and order triangles differently, so the meshes
+ * are compared as sets: every vertex (position and normal, as bits) sorted, and every
+ * triangle as its three vertices rotated to start at the smallest (the winding kept),
+ * sorted.  Both tables, 1 and 3 threads, on fields and noise (tubes and samples equal to the
+ * isovalue among them). */
+#include "helpers.h"
+#include "volume/volume.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct vtx { float p[3], n[3]; } vtx;
+typedef struct tri3 { vtx v[3]; } tri3;
+
+static int vtx_cmp(const void *a, const void *b)
+{
+    return memcmp(a, b, sizeof(vtx));
+}
+
+static int tri_cmp(const void *a, const void *b)
+{
+    return memcmp(a, b, sizeof(tri3));
+}
+
+static vtx vertex_of(const ut_mesh_desc *d, uint32_t i)
+{
+    vtx v;
+    memset(&v, 0, sizeof v);
+    v.p[0] = d->positions[i].x;
+    v.p[1] = d->positions[i].y;
+    v.p[2] = d->positions[i].z;
+    v.n[0] = d->normals[i].x;
+    v.n[1] = d->normals[i].y;
+    v.n[2] = d->normals[i].z;
+    return v;
+}
+
+/* The mesh's sorted vertices and canonical triangles (malloc'd). */
+static void canon(const ut_mesh *m, vtx **vs, tri3 **ts, size_t *nv, size_t *nt)
+{
+    ut_mesh_desc d;
+    size_t i;
+    int c, lo;
+    ut_mesh_get(m, &d);
+    assert_int_equal(d.n_positions, d.n_normals);
+    *nv = d.n_positions;
+    *nt = d.n_tris;
+    *vs = malloc((*nv ? *nv : 1) * sizeof **vs);
+    *ts = malloc((*nt ? *nt : 1) * sizeof **ts);
+    assert_non_null(*vs);
+    assert_non_null(*ts);
+    for (i = 0; i < *nv; i++)
+        (*vs)[i] = vertex_of(&d, (uint32_t)i);
+    for (i = 0; i < *nt; i++) {
+        vtx t[3];
+        for (c = 0; c < 3; c++) {
+            assert_true(d.pos_idx[3 * i + c] == d.nrm_idx[3 * i + c]);
+            t[c] = vertex_of(&d, d.pos_idx[3 * i + c]);
+        }
+        for (lo = 0, c = 1; c < 3; c++)
+            if (vtx_cmp(&t[c], &t[lo]) < 0)
+                lo = c;
+        for (c = 0; c < 3; c++)
+            (*ts)[i].v[c] = t[(lo + c) % 3];
+    }
+    qsort(*vs, *nv, sizeof **vs, vtx_cmp);
+    qsort(*ts, *nt, sizeof **ts, tri_cmp);
+}
+
+static void same_sets(const ut_mesh *a, const ut_mesh *b)
+{
+    vtx *va, *vb;
+    tri3 *ta, *tb;
+    size_t nva, nvb, nta, ntb;
+    canon(a, &va, &ta, &nva, &nta);
+    canon(b, &vb, &tb, &nvb, &ntb);
+    assert_int_equal(nva, nvb);
+    assert_int_equal(nta, ntb);
+    assert_memory_equal(va, vb, nva * sizeof *va);
+    assert_memory_equal(ta, tb, nta * sizeof *ta);
+    free(va);
+    free(vb);
+    free(ta);
+    free(tb);
+}
+
+/* The scene text's volume at iso, both tables: the chunked reference on one thread against
+ * flying edges on 1 and 3; returns the reference's triangle count (decider). */
+static size_t compare(const char *text, double iso)
+{
+    ut_context *ctx[2];
+    ut_context_desc cd;
+    ut_scene *sc[2];
+    ut_isosurface_opts o;
+    ut_mesh *ref = NULL, *m = NULL;
+    ut_mesh_desc d;
+    size_t n_tris = 0;
+    int t, table;
+    for (t = 0; t < 2; t++) {
+        memset(&cd, 0, sizeof cd);
+        cd.threads = 1 + 2 * t;
+        assert_int_equal(ut_context_create(&cd, &ctx[t]), UT_OK);
+        sc[t] = th_load_ok(ctx[t], "mc_flying.utah", text);
+    }
+    for (table = UT_MC_DECIDER; table <= UT_MC_LORENSEN; table++) {
+        memset(&o, 0, sizeof o);
+        o.table = (ut_mc_table)table;
+        assert_int_equal(ut__isosurface(ctx[0], sc[0], 0, iso, &o, UT__MC_CHUNKED, &ref),
+                         UT_OK);
+        for (t = 0; t < 2; t++) {
+            assert_int_equal(ut__isosurface(ctx[t], sc[t], 0, iso, &o, UT__MC_FAST, &m), UT_OK);
+            same_sets(ref, m);
+            ut_mesh_free(m);
+            m = NULL;
+        }
+        ut_mesh_get(ref, &d);
+        if (table == UT_MC_DECIDER)
+            n_tris = d.n_tris;
+        ut_mesh_free(ref);
+        ref = NULL;
+    }
+    for (t = 0; t < 2; t++) {
+        ut_scene_free(sc[t]);
+        ut_context_destroy(ctx[t]);
+    }
+    return n_tris;
+}
+
+static void test_fields(void **state)
+{
+    (void)state;
+    assert_true(compare("field marschner-lobb 33\n", 0.5) > 1000);
+    assert_true(compare("field marschner-lobb 20 17 23\n", 0.25) > 100);
+    assert_true(compare("field sphere 19 21 17\n", 0) > 100);
+    assert_true(compare("field marschner-lobb 9 2 7\n", 0.5) > 0);  /* one row of cells */
+    assert_int_equal(compare("field marschner-lobb 9 1 7\n", 0.5), 0);      /* no cells */
+}
+
+static unsigned rnd(unsigned *s)
+{
+    *s = *s * 1103515245u + 12345u;
+    return *s >> 16;
+}
+
+/* Raw noise, and rows whose ends differ with no x crossing (the trims' grid ends). */
+static void test_noise(void **state)
+{
+    enum { NX = 19, NY = 14, NZ = 21 };
+    static float f[NX * NY * NZ];
+    static unsigned char b[NX * NY * NZ];
+    char path[512], text[768];
+    unsigned s = 91;
+    int i;
+    (void)state;
+    for (i = 0; i < NX * NY * NZ; i++) {
+        f[i] = (float)((double)(rnd(&s) % 4097) / 2048.0 - 1);
+        b[i] = (unsigned char)(rnd(&s) % 4);
+    }
+    snprintf(path, sizeof path, "%s/mc_flying_f.raw", th_tmpdir());
+    th_write_bytes(path, f, sizeof f);
+    snprintf(text, sizeof text, "volume %s dims %d %d %d type f32 spacing 1 2 0.5\n", path,
+             NX, NY, NZ);
+    assert_true(compare(text, 0) > 1000);
+    snprintf(path, sizeof path, "%s/mc_flying_b.raw", th_tmpdir());
+    th_write_bytes(path, b, sizeof b);
+    snprintf(text, sizeof text, "volume %s dims %d %d %d type u8\n", path, NX, NY, NZ);
+    assert_true(compare(text, 1) > 1000);
+    assert_true(compare(text, 1.5) > 1000);
+    for (i = 0; i < NX * NY * NZ; i++)        /* constant rows, alternating in y and z */
+        b[i] = (unsigned char)((i / NX + i / (NX * NY)) % 3 == 0 ? 2 : 0);
+    th_write_bytes(path, b, sizeof b);
+    assert_true(compare(text, 1) > 100);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fields),
+        cmocka_unit_test(test_noise),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
