@@ -61,21 +61,24 @@ static double value_at(const ut__volume *v, size_t o)
     return ut__voxel(v, o);
 }
 
-/* The signs of n voxels of type T from offset base into s. */
-#define FE_SIGNS(T)                                                                       \
+/* The signs of n voxels of type T from offset base into s, against threshold th (of the
+ * type the comparison takes). */
+#define FE_SIGNS(T, th)                                                                   \
     do {                                                                                  \
         const T *p_ = (const T *)v->data + base;                                          \
         for (i = 0; i < n; i++)                                                           \
-            s[i] = (unsigned char)((double)p_[i] - iso > 0);                              \
+            s[i] = (unsigned char)(p_[i] > th);                                           \
     } while (0)
 
-/* Pass 1 on layer k. */
+/* Pass 1 on layer k.  v - iso > 0 (in double, as the cells' values) is v > iso: the
+ * difference of two doubles is never 0 unless they are equal; for the small integer types
+ * it is v > floor(iso), an integer comparison. */
 static void pass_signs(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     const ut__volume *v = jb->v;
-    double iso = jb->iso;
-    int j, i, n = jb->nx;
+    double iso = jb->iso, fl = floor(iso);
+    int j, i, n = jb->nx, th = fl > 1e9 ? 1000000000 : fl < -1e9 ? -1000000000 : (int)fl;
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
         size_t r = (size_t)j + (size_t)jb->ny * k, base = r * (size_t)n;
@@ -83,39 +86,57 @@ static void pass_signs(void *user, size_t k, int worker)
         fe_row *w = &jb->row[r];
         uint32_t c = 0;
         switch (v->type) {
-        case UT_VOXEL_U8: FE_SIGNS(uint8_t); break;
-        case UT_VOXEL_I8: FE_SIGNS(int8_t); break;
-        case UT_VOXEL_U16: FE_SIGNS(uint16_t); break;
-        case UT_VOXEL_I16: FE_SIGNS(int16_t); break;
-        case UT_VOXEL_U32: FE_SIGNS(uint32_t); break;
-        case UT_VOXEL_I32: FE_SIGNS(int32_t); break;
-        case UT_VOXEL_F32: FE_SIGNS(float); break;
-        case UT_VOXEL_F64: FE_SIGNS(double); break;
+        case UT_VOXEL_U8: FE_SIGNS(uint8_t, th); break;
+        case UT_VOXEL_I8: FE_SIGNS(int8_t, th); break;
+        case UT_VOXEL_U16: FE_SIGNS(uint16_t, th); break;
+        case UT_VOXEL_I16: FE_SIGNS(int16_t, th); break;
+        case UT_VOXEL_U32: FE_SIGNS(uint32_t, iso); break;
+        case UT_VOXEL_I32: FE_SIGNS(int32_t, iso); break;
+        case UT_VOXEL_F32: FE_SIGNS(float, iso); break;
+        case UT_VOXEL_F64: FE_SIGNS(double, iso); break;
         case UT_VOXEL_DEFAULT:
             for (i = 0; i < n; i++)
                 s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - iso > 0);
             break;
         }
+        for (i = 0; i + 1 < n; i++)
+            c += s[i] ^ s[i + 1];
+        w->cx = c;
         w->lo = n;
         w->hi = -1;
-        for (i = 0; i + 1 < n; i++)
-            if (s[i] != s[i + 1]) {
-                w->lo = w->lo < i ? w->lo : i;
-                w->hi = i + 1;
-                c++;
-            }
-        w->cx = c;
+        if (c) {
+            for (w->lo = 0; s[w->lo] == s[w->lo + 1]; w->lo++)
+                ;
+            for (w->hi = n - 1; s[w->hi] == s[w->hi - 1]; w->hi--)
+                ;
+        }
     }
 }
 #undef FE_SIGNS
 
-/* The positions where two sign rows of n differ. */
-static uint32_t differ(const unsigned char *a, const unsigned char *b, int n)
+/* The voxels [*a, *b] where sign rows s, t (rows u, w) may differ: each row is constant up
+ * to its trim and beyond it, so outside the union of the trims they differ everywhere or
+ * nowhere, as at the grid's ends. */
+static void span(const fe_row *u, const fe_row *w, const unsigned char *s,
+                 const unsigned char *t, int n, int *a, int *b)
+{
+    *a = u->lo < w->lo ? u->lo : w->lo;
+    *b = u->hi > w->hi ? u->hi : w->hi;
+    if (s[0] != t[0])
+        *a = 0;
+    if (s[n - 1] != t[n - 1])
+        *b = n - 1;
+}
+
+/* The voxels where sign rows s, t (rows u, w) differ. */
+static uint32_t differ(const fe_row *u, const fe_row *w, const unsigned char *s,
+                       const unsigned char *t, int n)
 {
     uint32_t c = 0;
-    int i;
-    for (i = 0; i < n; i++)
-        c += a[i] ^ b[i];
+    int i, a, b;
+    span(u, w, s, t, n, &a, &b);
+    for (i = a; i <= b; i++)
+        c += s[i] ^ t[i];
     return c;
 }
 
@@ -128,10 +149,8 @@ static void trim(const fe_job *jb, const size_t r[4], const unsigned char *s[4],
     int q, a = jb->nx, b = -1, e = jb->nx - 1;
     for (q = 0; q < 4; q++) {
         const fe_row *w = &jb->row[r[q]];
-        if (w->lo <= w->hi) {
-            a = a < w->lo ? a : w->lo;
-            b = b > w->hi ? b : w->hi;
-        }
+        a = a < w->lo ? a : w->lo;
+        b = b > w->hi ? b : w->hi;
     }
     if (s[0][0] != s[1][0] || s[0][0] != s[2][0] || s[0][0] != s[3][0])
         a = 0;
@@ -164,34 +183,31 @@ static void cell_rows(const fe_job *jb, int j, size_t k, size_t r[4], const unsi
         s[q] = jb->sign + r[q] * (size_t)jb->nx;
 }
 
-/* The corner-sign case of cell i on sign rows s. */
-static int cell_case(const fe_job *jb, const unsigned char *s[4], int i)
+/* The signs of voxel i of sign rows s as bits 0..3. */
+static int column(const unsigned char *s[4], int i)
 {
-    int lo = s[0][i] | s[1][i] << 1 | s[2][i] << 2 | s[3][i] << 3;
-    int hi = s[0][i + 1] | s[1][i + 1] << 1 | s[2][i + 1] << 2 | s[3][i + 1] << 3;
-    return jb->edges.spread[lo] | jb->edges.spread[hi] << 1;
+    return s[0][i] | s[1][i] << 1 | s[2][i] << 2 | s[3][i] << 3;
 }
 
 /* Pass 2 on layer k. */
 static void pass_count(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i, lo, hi, nx = jb->nx;
+    int j, i, lo, hi, nx = jb->nx, cl, ch;
     uint32_t ids[12] = { 0 };
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
         fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
+        const unsigned char *s0 = jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k);
         ut__mc m;
         w->cy = w->cz = w->ce = 0;
         w->nt = 0;
         if (j + 1 < jb->ny)
-            w->cy = differ(jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k),
-                           jb->sign + (size_t)nx * ((size_t)j + 1 + (size_t)jb->ny * k), nx);
+            w->cy = differ(w, w + 1, s0, s0 + nx, nx);
         if ((int)k + 1 < jb->nz)
-            w->cz = differ(jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k),
-                           jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * (k + 1)), nx);
+            w->cz = differ(w, w + jb->ny, s0, s0 + (size_t)nx * (size_t)jb->ny, nx);
         if (j + 1 >= jb->ny || (int)k + 1 >= jb->nz)
             continue;
         cell_rows(jb, j, k, r, s);
@@ -202,12 +218,13 @@ static void pass_count(void *user, size_t k, int worker)
         m.edges = &jb->edges;
         m.lorensen = jb->lorensen;
         m.ids = ids;
-        for (i = lo; i < hi; i++) {
-            int c = cell_case(jb, s, i);
-            const ut__mc_case *cs = &jb->edges.cases[c];
+        for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
+            const ut__mc_case *cs;
             double f[8];
-            if (c == 0 || c == 255)
+            ch = column(s, i + 1);
+            if (cl == ch && (cl == 0 || cl == 15))
                 continue;
+            cs = &jb->edges.cases[jb->edges.spread[cl] | jb->edges.spread[ch] << 1];
             if (cs->n && !jb->general) {
                 m.n_t += (size_t)cs->n - 2;
                 continue;
@@ -247,13 +264,18 @@ static void pass_vertices(void *user, size_t k, int worker)
         size_t r = (size_t)j + (size_t)jb->ny * k, base = r * sy, n = jb->row[r].v0;
         const unsigned char *s = jb->sign + base;
         const fe_row *w = &jb->row[r];
+        int a = 0, b = -1;
         for (i = w->lo; i < w->hi; i++)
             if (s[i] != s[i + 1])
                 edge_vertex(jb, n++, i, j, (int)k, 0, base + (size_t)i, 1);
-        for (i = 0; w->cy && i < nx; i++)
+        if (w->cy)
+            span(w, w + 1, s, s + sy, nx, &a, &b);
+        for (i = a; w->cy && i <= b; i++)
             if (s[i] != s[i + sy])
                 edge_vertex(jb, n++, i, j, (int)k, 1, base + (size_t)i, sy);
-        for (i = 0; w->cz && i < nx; i++)
+        if (w->cz)
+            span(w, w + jb->ny, s, s + sz, nx, &a, &b);
+        for (i = a; w->cz && i <= b; i++)
             if (s[i] != s[i + sz])
                 edge_vertex(jb, n++, i, j, (int)k, 2, base + (size_t)i, sz);
     }
@@ -265,7 +287,7 @@ static void pass_vertices(void *user, size_t k, int worker)
 static void pass_triangles(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i, lo, hi, q, t;
+    int j, i, lo, hi, q, t, cl, ch;
     (void)worker;
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
@@ -293,47 +315,43 @@ static void pass_triangles(void *user, size_t k, int worker)
         m.tri = jb->tri;
         m.n_v = (size_t)z0[0] + jb->row[r[0]].cz;
         m.n_t = jb->row[r[0]].t0;
-        for (i = lo; i < hi; i++) {
-            unsigned xc[4], yc[2], zc[2];
-            int c = cell_case(jb, s, i);
-            const ut__mc_case *cs = &jb->edges.cases[c];
+        for (cl = column(s, lo), i = lo; i < hi; i++, cl = ch) {
+            const ut__mc_case *cs;
+            int d;
             double f[8];
+            ch = column(s, i + 1);
+            if (cl == ch && (cl == 0 || cl == 15))
+                continue;
+            cs = &jb->edges.cases[jb->edges.spread[cl] | jb->edges.spread[ch] << 1];
             for (q = 0; q < 4; q++)
-                xc[q] = s[q][i] != s[q][i + 1];
-            yc[0] = s[0][i] != s[1][i];
-            yc[1] = s[2][i] != s[3][i];
-            zc[0] = s[0][i] != s[2][i];
-            zc[1] = s[1][i] != s[3][i];
-            if (c != 0 && c != 255) {
-                for (q = 0; q < 4; q++)
-                    ids[q] = x0[q];
-                ids[4] = y0[0];
-                ids[5] = y0[0] + yc[0];
-                ids[6] = y0[1];
-                ids[7] = y0[1] + yc[1];
-                ids[8] = z0[0];
-                ids[9] = z0[0] + zc[0];
-                ids[10] = z0[1];
-                ids[11] = z0[1] + zc[1];
-                if (cs->n && !jb->general) {
-                    uint32_t *tr = m.tri + 3 * m.n_t;
-                    for (t = 1; t + 1 < cs->n; t++, tr += 3) {
-                        tr[0] = ids[cs->e[0]];
-                        tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
-                        tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
-                    }
-                    m.n_t += (size_t)cs->n - 2;
-                } else {
-                    cell_values(jb, i, j, (int)k, f);
-                    ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+                ids[q] = x0[q];
+            ids[4] = y0[0];
+            ids[5] = y0[0] + ((cl ^ cl >> 1) & 1);
+            ids[6] = y0[1];
+            ids[7] = y0[1] + ((cl >> 2 ^ cl >> 3) & 1);
+            ids[8] = z0[0];
+            ids[9] = z0[0] + ((cl ^ cl >> 2) & 1);
+            ids[10] = z0[1];
+            ids[11] = z0[1] + ((cl >> 1 ^ cl >> 3) & 1);
+            if (cs->n && !jb->general) {
+                uint32_t *tr = m.tri + 3 * m.n_t;
+                for (t = 1; t + 1 < cs->n; t++, tr += 3) {
+                    tr[0] = ids[cs->e[0]];
+                    tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
+                    tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
                 }
+                m.n_t += (size_t)cs->n - 2;
+            } else {
+                cell_values(jb, i, j, (int)k, f);
+                ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
             }
+            d = cl ^ ch;                        /* the crossed x edges, then y and z */
             for (q = 0; q < 4; q++)
-                x0[q] += xc[q];
-            y0[0] += yc[0];
-            y0[1] += yc[1];
-            z0[0] += zc[0];
-            z0[1] += zc[1];
+                x0[q] += (uint32_t)(d >> q & 1);
+            y0[0] = ids[5];
+            y0[1] = ids[7];
+            z0[0] = ids[9];
+            z0[1] = ids[11];
         }
     }
 }
