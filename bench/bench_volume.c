@@ -92,6 +92,7 @@ typedef struct peer_line {
     char         name[48];
     bench_result r;
     long         tris;
+    double       cpu;             /* the median CPU ms of the calling thread (-1: none) */
 } peer_line;
 
 static void peer_open(peer *p)
@@ -163,8 +164,9 @@ static int peer_run(const peer *p, const char *mode, peer_line *out, int max)
     while (fgets(line, sizeof line, f)) {
         peer_line *l = &out[n];
         line[strcspn(line, "\n")] = '\0';
-        if (n < max && sscanf(line, "%47s ms %lf %lf %lf tris %ld", l->name, &l->r.median,
-                              &l->r.min, &l->r.max, &l->tris) == 5)
+        l->cpu = -1;
+        if (n < max && sscanf(line, "%47s ms %lf %lf %lf tris %ld cpu %lf", l->name,
+                              &l->r.median, &l->r.min, &l->r.max, &l->tris, &l->cpu) >= 5)
             n++;
         else if (strstr(line, "skipped:"))
             printf("%-44s %s\n", "", line);
@@ -452,69 +454,108 @@ static double mesh_diff(const ut_mesh *a, const ut_mesh *b)
     return e;
 }
 
-/* Marching cubes through the general per-cell path (every cell's faces walked, no one-loop
- * case table): its time, and the largest difference of the default mesh from it. */
-static void mc_ref_row(bench_ctx *b, ut_context *ctx, ut_scene *sc, double iso,
-                       const char *name)
+/* The calling thread's CPU time in ms. */
+static double mc_cpu_ms(void)
 {
-    double t[64];
-    bench_result r;
-    ut_mesh *m = NULL, *ref = NULL;
-    ut_mesh_desc d;
-    int k;
-    for (k = 0; k < b->reps && k < 64; k++) {
-        double t0 = bench_now_ms();
-        ut_mesh_free(ref);
-        if (ut__isosurface(ctx, sc, 0, iso, NULL, true, &ref) != UT_OK) {
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+/* Up to n runs of marching cubes on path (UT__MC_*) at iso: wall ms into t and CPU ms into
+ * c from t[*k], c[*k] on; the last mesh into *m (freed first). */
+static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path, int n, double *t,
+                    double *c, int *k, ut_mesh **m)
+{
+    int e = *k + n;
+    for (; *k < e && *k < 64; ++*k) {
+        double t0, c0;
+        ut_mesh_free(*m);
+        *m = NULL;
+        t0 = bench_now_ms();
+        c0 = mc_cpu_ms();
+        if (ut__isosurface(ctx, sc, 0, iso, NULL, path, m) != UT_OK) {
             fprintf(stderr, "bench_volume: %s\n", ut_last_error(ctx));
             exit(1);
         }
-        t[k] = bench_now_ms() - t0;
+        c[*k] = mc_cpu_ms() - c0;
+        t[*k] = bench_now_ms() - t0;
     }
-    r = bench_stats(t, k);
-    if (ut_scene_isosurface(ctx, sc, 0, iso, &m) != UT_OK) {
-        fprintf(stderr, "bench_volume: %s\n", ut_last_error(ctx));
-        exit(1);
-    }
-    ut_mesh_get(ref, &d);
-    bench_row(b, SUITE, name, r, (double)d.n_tris / 1e6, "Mtri/s", mesh_diff(ref, m),
-              "max |d| default");
-    ut_mesh_free(m);
-    ut_mesh_free(ref);
+}
+
+/* A path's rows (wall and CPU) from the samples of mc_runs, with err in the error column. */
+static void mc_path_rows(bench_ctx *b, const char *name, double *t, double *c, int n,
+                         const ut_mesh *m, double err, const char *what, double *cpu)
+{
+    char rn[160];
+    bench_result r;
+    ut_mesh_desc d;
+    ut_mesh_get(m, &d);
+    r = bench_stats(t, n);
+    bench_row(b, SUITE, name, r, (double)d.n_tris / 1e6, "Mtri/s", err, what);
+    r = bench_stats(c, n);
+    snprintf(rn, sizeof rn, "%.140s, CPU", name);
+    bench_row(b, SUITE, rn, r, (double)d.n_tris / 1e6, "Mtri/s", err, what);
+    *cpu = r.median;
+}
+
+/* 0 when two meshes have the same vertex and triangle counts, else HUGE_VAL (the chunked
+ * path's mesh is the same set of triangles over the same vertices in another order, as
+ * test_mc_flying checks). */
+static double mc_count_diff(const ut_mesh *a, const ut_mesh *b)
+{
+    ut_mesh_desc p, q;
+    ut_mesh_get(a, &p);
+    ut_mesh_get(b, &q);
+    return p.n_positions == q.n_positions && p.n_tris == q.n_tris ? 0 : HUGE_VAL;
 }
 
 /* Marching cubes on one thread beside vtkFlyingEdges3D (VTK's SMP sequential) and
- * scikit-image's marching_cubes on volume 0 of sc at iso; counts the volumes where VTK ran
- * (fe) and those where utah was slower (slower). */
+ * scikit-image's marching_cubes on volume 0 of sc at iso: utah's default path before and
+ * after the peers (the medians over both blocks, so that the load on the machine falls on
+ * both alike), its general path (every cell walked face by face: the same bytes) and the
+ * chunked slab walk with its weld (the same triangles as a set); counts the volumes where
+ * VTK ran (fe) and those where utah's CPU median was above VTK's (slower). */
 static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene *sc,
                          double iso, const char *name, int *fe, int *slower)
 {
     peer_line l[2];
-    char rn[128];
-    double ms;
-    int n, i;
+    char rn[160];
+    double t[64], c[64], cpu, ocpu;
+    int n = 0, i, k = 0, h = b->reps;
     FILE *f = NULL;
-    snprintf(rn, sizeof rn, "%s, 1 thread", name);
-    ms = mc_row(b, one, sc, iso, rn, -1, UT_MC_DECIDER);
-    snprintf(rn, sizeof rn, "%s, 1 thread, general path", name);
-    mc_ref_row(b, one, sc, iso, rn);
-    if (!p->dir[0] || !(f = peer_volume(p, sc, b->reps, iso)) || fprintf(f, "}\n") < 0) {
+    ut_mesh *m = NULL, *o = NULL;
+    mc_runs(one, sc, iso, UT__MC_FAST, h, t, c, &k, &m);
+    if (p->dir[0] && (f = peer_volume(p, sc, b->reps, iso)) && fprintf(f, "}\n") >= 0) {
+        if (fclose(f) == 0)
+            n = peer_run(p, "mc", l, 2);
+    } else {
         if (f)
             fclose(f);
         printf("%-44s skipped: %s\n", "", p->dir[0] ? "cannot write the volume" : p->why);
-        return;
     }
-    if (fclose(f) != 0)
-        return;
-    n = peer_run(p, "mc", l, 2);
+    mc_runs(one, sc, iso, UT__MC_FAST, h, t, c, &k, &m);
+    snprintf(rn, sizeof rn, "%s, 1 thread", name);
+    mc_path_rows(b, rn, t, c, k, m, -1, "", &cpu);
+    k = 0;
+    mc_runs(one, sc, iso, UT__MC_GENERAL, h, t, c, &k, &o);
+    snprintf(rn, sizeof rn, "%s, 1 thread, general path", name);
+    mc_path_rows(b, rn, t, c, k, o, mesh_diff(o, m), "max |d| default", &ocpu);
+    k = 0;
+    mc_runs(one, sc, iso, UT__MC_CHUNKED, h, t, c, &k, &o);
+    snprintf(rn, sizeof rn, "%s, 1 thread, chunked path", name);
+    mc_path_rows(b, rn, t, c, k, o, mc_count_diff(o, m), "counts differ", &ocpu);
+    printf("%-44s flying edges %.2fx the chunked path's CPU time\n", "", cpu / ocpu);
+    ut_mesh_free(m);
+    ut_mesh_free(o);
     for (i = 0; i < n; i++) {
         snprintf(rn, sizeof rn, "%.63s %.47s", name, l[i].name);
         bench_row(b, SUITE, rn, l[i].r, (double)l[i].tris / 1e6, "Mtri/s", -1, "");
-        printf("%-44s %ld triangles; utah %.2fx its time\n", "", l[i].tris,
-               ms / l[i].r.median);
-        if (!strcmp(l[i].name, "vtkFlyingEdges3D")) {
+        printf("%-44s %ld triangles, CPU %.3f ms; utah %.2fx its CPU time\n", "", l[i].tris,
+               l[i].cpu, cpu / l[i].cpu);
+        if (!strcmp(l[i].name, "vtkFlyingEdges3D") && l[i].cpu > 0) {
             ++*fe;
-            *slower += ms > l[i].r.median;
+            *slower += cpu > l[i].cpu;
         }
     }
 }
@@ -547,8 +588,8 @@ static void mc_peers(bench_ctx *b, const peer *p)
         printf("%-44s skipped: %s\n", "cthead iso 1500", ut_last_error(one));
     }
     ut_context_destroy(one);
-    printf("target: marching cubes at least as fast as vtkFlyingEdges3D at one thread: %s",
-           fe && !slower ? "MET" : "NOT MET");
+    printf("target: marching cubes at least as fast as vtkFlyingEdges3D at one thread "
+           "(CPU medians): %s", fe && !slower ? "MET" : "NOT MET");
     printf(fe ? " (slower on %d of %d volumes)\n" : " (no vtkFlyingEdges3D rows)\n", slower,
            fe);
 }

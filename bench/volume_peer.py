@@ -40,12 +40,17 @@ def image_data(vol, cfg):
     return img
 
 
-def timed(fn, reps):
+def timed(fn, reps, cpu=None):
+    """Wall ms median, min, max of reps calls after a warm-up; the calling thread's CPU ms
+    of each call into cpu when given."""
     fn()
     t = []
     for _ in range(max(reps, 1)):
         t0 = time.perf_counter()
+        c0 = time.thread_time()
         fn()
+        if cpu is not None:
+            cpu.append((time.thread_time() - c0) * 1e3)
         t.append((time.perf_counter() - t0) * 1e3)
     return "%.3f %.3f %.3f" % (statistics.median(t), min(t), max(t))
 
@@ -147,8 +152,10 @@ def mc(raw, cfg):
         def run():
             fe.Modified()
             fe.Update()
-        ms = timed(run, reps)
-        print("vtkFlyingEdges3D ms %s tris %d" % (ms, fe.GetOutput().GetNumberOfCells()))
+        cpu = []
+        ms = timed(run, reps, cpu)
+        print("vtkFlyingEdges3D ms %s tris %d cpu %.3f" % (ms, fe.GetOutput().GetNumberOfCells(),
+                                                           statistics.median(cpu)))
     except ImportError as e:
         print("vtkFlyingEdges3D skipped: %s" % e)
     try:
@@ -158,8 +165,9 @@ def mc(raw, cfg):
 
         def run_sk():
             res[:] = [measure.marching_cubes(vol, level=iso, spacing=sp)]
-        ms = timed(run_sk, reps)
-        print("skimage ms %s tris %d" % (ms, len(res[0][1])))
+        cpu = []
+        ms = timed(run_sk, reps, cpu)
+        print("skimage ms %s tris %d cpu %.3f" % (ms, len(res[0][1]), statistics.median(cpu)))
     except ImportError as e:
         print("skimage skipped: %s" % e)
 

@@ -20,6 +20,7 @@
  * (the same arithmetic on the same values); the order of vertices and triangles is the
  * row order above, the same for any thread count. */
 #include "volume.h"
+#include "../core/mat.h"
 #include <math.h>
 #include <string.h>
 
@@ -244,12 +245,16 @@ static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axi
     const ut__volume *v = jb->v;
     double fa = value_at(v, o) - jb->iso, fb = value_at(v, o + step) - jb->iso;
     double t, x[3];
+    ut_vec3d p;
     x[0] = i;
     x[1] = j;
     x[2] = k;
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
-    jb->pos[n] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
+    p = ut__m4_point(&v->i2w, ut_v3d(x[0], x[1], x[2]));     /* ut_m4d_apply_point */
+    jb->pos[n].x = (float)p.x;
+    jb->pos[n].y = (float)p.y;
+    jb->pos[n].z = (float)p.z;
     jb->nrm[n] = ut__mc_normal(v, x);
 }
 

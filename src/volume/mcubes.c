@@ -64,7 +64,7 @@ static void edge_table(mc_edges *t)
 
 /* ut__vol_sample's trilinear value at (x, y, z), by its arithmetic: inside the grid the
  * cell's index is the truncation (the floor of a coordinate >= 0); elsewhere its own. */
-static double trilinear(const ut__volume *v, double x, double y, double z)
+static inline double trilinear(const ut__volume *v, double x, double y, double z)
 {
     long i, j, k;
     size_t o, sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
@@ -95,13 +95,19 @@ static double trilinear(const ut__volume *v, double x, double y, double z)
 ut_vec3f ut__mc_normal(const ut__volume *v, const double x[3])
 {
     ut_vec3d g, gw;
+    ut_vec3f n;
     g.x = trilinear(v, x[0] + 0.5, x[1], x[2]) - trilinear(v, x[0] - 0.5, x[1], x[2]);
     g.y = trilinear(v, x[0], x[1] + 0.5, x[2]) - trilinear(v, x[0], x[1] - 0.5, x[2]);
     g.z = trilinear(v, x[0], x[1], x[2] + 0.5) - trilinear(v, x[0], x[1], x[2] - 0.5);
     gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
     gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
     gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
-    return ut_v3f_from_d(ut_v3d_length(gw) > 0 ? ut_v3d_normalize(gw) : gw);
+    if (ut__v3_length(gw) > 0)          /* ut_v3d_length and ut_v3d_normalize, inline */
+        gw = ut__v3_normalize(gw);
+    n.x = (float)gw.x;
+    n.y = (float)gw.y;
+    n.z = (float)gw.z;
+    return n;
 }
 
 /* The vertex on the grid edge from (i, j, k) along axis, made once; fa and fb: the values
