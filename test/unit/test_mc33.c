@@ -10,8 +10,9 @@
  * ambiguous faces), where the mesh's pieces equal that count; the number of loops on the
  * boundary (regions of the corners joined by cell edges and by the asymptotic decider on
  * the faces, minus one) says where a tunnel replaced two discs.  A closed torus keeps its
- * Euler characteristic 0, random volumes stay closed and consistently wound, and the mesh
- * is the same for 1, 2 and 3 threads. */
+ * Euler characteristic 0, random volumes stay closed and consistently wound, a closed
+ * random volume with tunnel cells has the Euler characteristic of the sampled interpolant's
+ * set above the isovalue, and the mesh is the same for 1, 2 and 3 threads. */
 #include "helpers.h"
 #include <math.h>
 #include <stdio.h>
@@ -335,6 +336,94 @@ static void test_closed(void **state)
     ut_context_destroy(ctx);
 }
 
+/* The piecewise-trilinear field of the n^3 voxels v at global point (x, y, z) in voxels. */
+static double field(const float *v, int n, double x, double y, double z)
+{
+    double c[8];
+    int i = (int)x < n - 1 ? (int)x : n - 2, j = (int)y < n - 1 ? (int)y : n - 2;
+    int k = (int)z < n - 1 ? (int)z : n - 2, q;
+    for (q = 0; q < 8; q++)
+        c[q] = v[(i + (q & 1)) + n * (j + (q >> 1 & 1)) + n * n * (k + (q >> 2))];
+    return tri(c, x - i, y - j, z - k);
+}
+
+/* Twice the Euler characteristic of {f > 0} of the field of v, sampled r times a voxel: the
+ * cubical complex of the samples above (vertices, and the edges, squares and cubes whose
+ * corners are all above), V - E + F - C.  The boundary surface of a solid has twice the
+ * solid's Euler characteristic. */
+static long sampled_euler2(const float *v, int n, int r)
+{
+    int m = (n - 1) * r + 1, x, y, z, a, b, d;
+    unsigned char *up = malloc((size_t)m * m * m);
+    long chi = 0;
+    assert_non_null(up);
+    for (z = 0; z < m; z++)
+        for (y = 0; y < m; y++)
+            for (x = 0; x < m; x++)
+                up[x + m * (y + m * z)] = field(v, n, (double)x / r, (double)y / r,
+                                                (double)z / r) > 0;
+    for (z = 0; z < m; z++)
+        for (y = 0; y < m; y++)
+            for (x = 0; x < m; x++) {
+                int dim[3] = { x + 1 < m, y + 1 < m, z + 1 < m };
+                for (a = 0; a < 8; a++) {   /* the cells at this corner: axes in bits a */
+                    int all = 1, k = 0;
+                    for (d = 0; d < 3; d++)
+                        if (a >> d & 1) {
+                            all &= dim[d];
+                            k++;
+                        }
+                    for (b = 0; all && b < 8; b++)
+                        if ((b & a) == b)
+                            all &= up[(x + (b & 1)) + m * ((y + (b >> 1 & 1)) +
+                                                           m * (z + (b >> 2)))];
+                    chi += all ? (k & 1 ? -1 : 1) : 0;
+                }
+            }
+    free(up);
+    return 2 * chi;
+}
+
+/* A closed random volume where the interior test finds tunnels: the cells whose boundary
+ * loops outnumber the interpolant's pieces (on the sample grid, which never joins what the
+ * interpolant keeps apart, so each counted tunnel is one) are counted, and the closed
+ * surface's Euler characteristic (its genus and pieces) is the sampled interpolant's: a
+ * tube drawn as two discs would add 2 to it. */
+static void test_closed_tunnels(void **state)
+{
+    enum { N = 7 };
+    float r[N * N * N];
+    unsigned s = 6;
+    ut_context *ctx = ctx_of(1);
+    ut_mesh *m;
+    ut_mesh_desc d;
+    int i, c, tunnels = 0;
+    long chi, want;
+    (void)state;
+    for (i = 0; i < N * N * N; i++) {
+        int x = i % N, y = i / N % N, z = i / (N * N);
+        bool in = x && y && z && x < N - 1 && y < N - 1 && z < N - 1;
+        r[i] = in ? (float)(2 * spread(&s) * (rnd(&s) & 1 ? 1 : -0.6)) : -1.0f;
+    }
+    for (i = 0; i < (N - 1) * (N - 1) * (N - 1); i++) {
+        int x = i % (N - 1), y = i / (N - 1) % (N - 1), z = i / ((N - 1) * (N - 1));
+        double v[8];
+        for (c = 0; c < 8; c++)
+            v[c] = r[(x + (c & 1)) + N * (y + (c >> 1 & 1)) + N * N * (z + (c >> 2))];
+        tunnels += boundary_loops(v) > ref_pieces(v, 24);
+    }
+    m = mesh_of(ctx, r, N, N, N, 0);
+    ut_mesh_get(m, &d);
+    chi = closed_euler(&d);
+    want = sampled_euler2(r, N, 16);
+    print_message("closed random 7^3: %d tunnel cells, Euler characteristic %ld (sampled %ld), "
+                  "%d pieces\n", tunnels, chi, want, pieces(&d));
+    assert_true(tunnels > 0);
+    assert_int_equal(chi, want);
+    ut_mesh_free(m);
+    ut_context_destroy(ctx);
+}
+
 static void test_threads(void **state)
 {
     enum { N = 24 };
@@ -373,6 +462,7 @@ int main(void)
         cmocka_unit_test(test_patterns),
         cmocka_unit_test(test_random_cells),
         cmocka_unit_test(test_closed),
+        cmocka_unit_test(test_closed_tunnels),
         cmocka_unit_test(test_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
