@@ -1,9 +1,10 @@
 /* test/unit/test_mc_fast.c: marching cubes' one-loop case table against the general
- * per-cell path (ut__isosurface's reference switch, which walks every cell's faces and
- * chains its loops).  Both must give the same mesh bytes: positions, normals and triangle
- * indices in the same order, on volumes where most cells are one-loop cases (Marschner-Lobb,
- * a sphere field with non-cubic voxels) and where many are not (uniform noise at 0, small
- * integers at isovalues equal to samples), for both tables and for 1, 2 and 3 threads. */
+ * per-cell path (ut__isosurface's UT__MC_GENERAL path: flying edges with every crossed
+ * cell's faces walked and its loops chained).  Both must give the same mesh bytes:
+ * positions, normals and triangle indices in the same order, on volumes where most cells
+ * are one-loop cases (Marschner-Lobb, a sphere field with non-cubic voxels) and where many
+ * are not (uniform noise at 0, small integers at isovalues equal to samples), for both
+ * tables and for 1, 2 and 3 threads. */
 #include "helpers.h"
 #include "volume/volume.h"
 #include <stdio.h>
@@ -56,9 +57,9 @@ static size_t compare(const char *text, double iso)
     for (table = UT_MC_DECIDER; table <= UT_MC_LORENSEN; table++) {
         memset(&o, 0, sizeof o);
         o.table = (ut_mc_table)table;
-        assert_int_equal(ut__isosurface(ctx[0], sc[0], 0, iso, &o, true, &ref), UT_OK);
+        assert_int_equal(ut__isosurface(ctx[0], sc[0], 0, iso, &o, UT__MC_GENERAL, &ref), UT_OK);
         for (t = 0; t < 3; t++) {
-            assert_int_equal(ut__isosurface(ctx[t], sc[t], 0, iso, &o, false, &m), UT_OK);
+            assert_int_equal(ut__isosurface(ctx[t], sc[t], 0, iso, &o, UT__MC_FAST, &m), UT_OK);
             same_mesh(ref, m);
             ut_mesh_free(m);
             m = NULL;
