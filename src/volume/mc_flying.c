@@ -62,6 +62,23 @@ static double value_at(const ut__volume *v, size_t o)
     return ut__voxel(v, o);
 }
 
+/* The bytes (each 0 or 1) where a[i] != b[i], i in [0, n): eight at a time, the sum of the
+ * bytes of a ^ b gathered in the top byte by one multiplication (any byte order). */
+static uint32_t count_differ(const unsigned char *a, const unsigned char *b, int n)
+{
+    uint32_t c = 0;
+    int i = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t x, y;
+        memcpy(&x, a + i, 8);
+        memcpy(&y, b + i, 8);
+        c += (uint32_t)(((x ^ y) * UINT64_C(0x0101010101010101)) >> 56);
+    }
+    for (; i < n; i++)
+        c += a[i] ^ b[i];
+    return c;
+}
+
 /* The signs of n voxels of type T from offset base into s, against threshold th (of the
  * type the comparison takes). */
 #define FE_SIGNS(T, th)                                                                   \
@@ -100,8 +117,7 @@ static void pass_signs(void *user, size_t k, int worker)
                 s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - iso > 0);
             break;
         }
-        for (i = 0; i + 1 < n; i++)
-            c += s[i] ^ s[i + 1];
+        c = count_differ(s, s + 1, n - 1);
         w->cx = c;
         w->lo = n;
         w->hi = -1;
@@ -133,12 +149,9 @@ static void span(const fe_row *u, const fe_row *w, const unsigned char *s,
 static uint32_t differ(const fe_row *u, const fe_row *w, const unsigned char *s,
                        const unsigned char *t, int n)
 {
-    uint32_t c = 0;
-    int i, a, b;
+    int a, b;
     span(u, w, s, t, n, &a, &b);
-    for (i = a; i <= b; i++)
-        c += s[i] ^ t[i];
-    return c;
+    return a <= b ? count_differ(s + a, t + a, b - a + 1) : 0;
 }
 
 /* The cells [*lo, *hi) of the row of cells on voxel rows r[0..3] (j, k), (j + 1, k),
