@@ -45,23 +45,6 @@ typedef struct fe_job {
     ut__mc_edges      edges;
 } fe_job;
 
-/* Voxel o of v. */
-static double value_at(const ut__volume *v, size_t o)
-{
-    switch (v->type) {
-    case UT_VOXEL_U8: return ((const uint8_t *)v->data)[o];
-    case UT_VOXEL_I8: return ((const int8_t *)v->data)[o];
-    case UT_VOXEL_U16: return ((const uint16_t *)v->data)[o];
-    case UT_VOXEL_I16: return ((const int16_t *)v->data)[o];
-    case UT_VOXEL_U32: return ((const uint32_t *)v->data)[o];
-    case UT_VOXEL_I32: return ((const int32_t *)v->data)[o];
-    case UT_VOXEL_F32: return ((const float *)v->data)[o];
-    case UT_VOXEL_F64: return ((const double *)v->data)[o];
-    case UT_VOXEL_DEFAULT: break;
-    }
-    return ut__voxel(v, o);
-}
-
 /* The bytes (each 0 or 1) where a[i] != b[i], i in [0, n): eight at a time, the sum of the
  * bytes of a ^ b gathered in the top byte by one multiplication (any byte order). */
 static uint32_t count_differ(const unsigned char *a, const unsigned char *b, int n)
@@ -181,7 +164,7 @@ static void cell_values(const fe_job *jb, int i, int j, int k, double f[8])
     size_t o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
     int c;
     for (c = 0; c < 8; c++)
-        f[c] = value_at(jb->v, o + (size_t)(c & 1) + (c & 2 ? sy : 0) + (c & 4 ? sz : 0)) -
+        f[c] = ut__voxel(jb->v, o + (size_t)(c & 1) + (c & 2 ? sy : 0) + (c & 4 ? sz : 0)) -
                jb->iso;
 }
 
@@ -201,6 +184,18 @@ static void cell_rows(const fe_job *jb, int j, size_t k, size_t r[4], const unsi
 static int column(const unsigned char *s[4], int i)
 {
     return s[0][i] | s[1][i] << 1 | s[2][i] << 2 | s[3][i] << 3;
+}
+
+/* The cell walk of jb's volume and table with the cell edges' vertex ids from ids, counting
+ * (the caller sets the arrays to fill). */
+static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
+{
+    memset(m, 0, sizeof *m);
+    m->v = jb->v;
+    m->iso = jb->iso;
+    m->edges = &jb->edges;
+    m->lorensen = jb->lorensen;
+    m->ids = ids;
 }
 
 /* Pass 2 on layer k. */
@@ -226,12 +221,7 @@ static void pass_count(void *user, size_t k, int worker)
             continue;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
-        memset(&m, 0, sizeof m);
-        m.v = jb->v;
-        m.iso = jb->iso;
-        m.edges = &jb->edges;
-        m.lorensen = jb->lorensen;
-        m.ids = ids;
+        walker(jb, ids, &m);
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
             const ut__mc_case *cs;
             double f[8];
@@ -256,7 +246,7 @@ static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axi
                         size_t step)
 {
     const ut__volume *v = jb->v;
-    double fa = value_at(v, o) - jb->iso, fb = value_at(v, o + step) - jb->iso;
+    double fa = ut__voxel(v, o) - jb->iso, fb = ut__voxel(v, o + step) - jb->iso;
     double t, x[3];
     ut_vec3d p;
     x[0] = i;
@@ -322,12 +312,7 @@ static void pass_triangles(void *user, size_t k, int worker)
         y0[1] = x0[2] + jb->row[r[2]].cx;
         z0[0] = y0[0] + jb->row[r[0]].cy;
         z0[1] = x0[1] + jb->row[r[1]].cx + jb->row[r[1]].cy;
-        memset(&m, 0, sizeof m);
-        m.v = jb->v;
-        m.iso = jb->iso;
-        m.edges = &jb->edges;
-        m.lorensen = jb->lorensen;
-        m.ids = ids;
+        walker(jb, ids, &m);
         m.pos = jb->pos;
         m.nrm = jb->nrm;
         m.tri = jb->tri;

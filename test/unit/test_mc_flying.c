@@ -3,9 +3,10 @@
  * the reference).  The two number vertices and order triangles differently, so the meshes
  * are compared as sets: every vertex (position and normal, as bits) sorted, and every
  * triangle as its three vertices rotated to start at the smallest (the winding kept),
- * sorted.  Both tables, 1 and 3 threads, on fields and noise (tubes and samples equal to the
- * isovalue among them). */
+ * sorted.  Both tables, 1, 2 and 3 threads, on fields and noise (tubes and samples equal to
+ * the isovalue among them). */
 #include "helpers.h"
+#include "mc_cases.h"
 #include "volume/volume.h"
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,91 +87,34 @@ static void same_sets(const ut_mesh *a, const ut_mesh *b)
     free(tb);
 }
 
-/* The scene text's volume at iso, both tables: the chunked reference on one thread against
- * flying edges on 1 and 3; returns the reference's triangle count (decider). */
+/* The chunked path on one thread against flying edges on 1, 2 and 3. */
 static size_t compare(const char *text, double iso)
 {
-    ut_context *ctx[2];
-    ut_context_desc cd;
-    ut_scene *sc[2];
-    ut_isosurface_opts o;
-    ut_mesh *ref = NULL, *m = NULL;
-    ut_mesh_desc d;
-    size_t n_tris = 0;
-    int t, table;
-    for (t = 0; t < 2; t++) {
-        memset(&cd, 0, sizeof cd);
-        cd.threads = 1 + 2 * t;
-        assert_int_equal(ut_context_create(&cd, &ctx[t]), UT_OK);
-        sc[t] = th_load_ok(ctx[t], "mc_flying.utah", text);
-    }
-    for (table = UT_MC_DECIDER; table <= UT_MC_LORENSEN; table++) {
-        memset(&o, 0, sizeof o);
-        o.table = (ut_mc_table)table;
-        assert_int_equal(ut__isosurface(ctx[0], sc[0], 0, iso, &o, UT__MC_CHUNKED, &ref),
-                         UT_OK);
-        for (t = 0; t < 2; t++) {
-            assert_int_equal(ut__isosurface(ctx[t], sc[t], 0, iso, &o, UT__MC_FAST, &m), UT_OK);
-            same_sets(ref, m);
-            ut_mesh_free(m);
-            m = NULL;
-        }
-        ut_mesh_get(ref, &d);
-        if (table == UT_MC_DECIDER)
-            n_tris = d.n_tris;
-        ut_mesh_free(ref);
-        ref = NULL;
-    }
-    for (t = 0; t < 2; t++) {
-        ut_scene_free(sc[t]);
-        ut_context_destroy(ctx[t]);
-    }
-    return n_tris;
+    return mc_compare(text, iso, UT__MC_CHUNKED, UT__MC_FAST, 3, same_sets);
 }
 
 static void test_fields(void **state)
 {
     (void)state;
-    assert_true(compare("field marschner-lobb 33\n", 0.5) > 1000);
-    assert_true(compare("field marschner-lobb 20 17 23\n", 0.25) > 100);
-    assert_true(compare("field sphere 19 21 17\n", 0) > 100);
+    mc_fields(compare);
     assert_true(compare("field marschner-lobb 9 2 7\n", 0.5) > 0);  /* one row of cells */
     assert_int_equal(compare("field marschner-lobb 9 1 7\n", 0.5), 0);      /* no cells */
 }
 
-static unsigned rnd(unsigned *s)
-{
-    *s = *s * 1103515245u + 12345u;
-    return *s >> 16;
-}
-
-/* Raw noise, and rows whose ends differ with no x crossing (the trims' grid ends). */
+/* Raw noise, and rows constant along x whose signs alternate in y and z (no x crossing:
+ * the trims widen to the grid's ends). */
 static void test_noise(void **state)
 {
-    enum { NX = 19, NY = 14, NZ = 21 };
-    static float f[NX * NY * NZ];
-    static unsigned char b[NX * NY * NZ];
+    static unsigned char b[MC_NX * MC_NY * MC_NZ];
     char path[512], text[768];
-    unsigned s = 91;
     int i;
     (void)state;
-    for (i = 0; i < NX * NY * NZ; i++) {
-        f[i] = (float)((double)(rnd(&s) % 4097) / 2048.0 - 1);
-        b[i] = (unsigned char)(rnd(&s) % 4);
-    }
-    snprintf(path, sizeof path, "%s/mc_flying_f.raw", th_tmpdir());
-    th_write_bytes(path, f, sizeof f);
-    snprintf(text, sizeof text, "volume %s dims %d %d %d type f32 spacing 1 2 0.5\n", path,
-             NX, NY, NZ);
-    assert_true(compare(text, 0) > 1000);
-    snprintf(path, sizeof path, "%s/mc_flying_b.raw", th_tmpdir());
+    mc_noise(compare, "mc_flying", 91, b);
+    for (i = 0; i < MC_NX * MC_NY * MC_NZ; i++)
+        b[i] = (unsigned char)((i / MC_NX + i / (MC_NX * MC_NY)) % 3 == 0 ? 2 : 0);
+    snprintf(path, sizeof path, "%s/mc_flying_r.raw", th_tmpdir());
     th_write_bytes(path, b, sizeof b);
-    snprintf(text, sizeof text, "volume %s dims %d %d %d type u8\n", path, NX, NY, NZ);
-    assert_true(compare(text, 1) > 1000);
-    assert_true(compare(text, 1.5) > 1000);
-    for (i = 0; i < NX * NY * NZ; i++)        /* constant rows, alternating in y and z */
-        b[i] = (unsigned char)((i / NX + i / (NX * NY)) % 3 == 0 ? 2 : 0);
-    th_write_bytes(path, b, sizeof b);
+    snprintf(text, sizeof text, "volume %s dims %d %d %d type u8\n", path, MC_NX, MC_NY, MC_NZ);
     assert_true(compare(text, 1) > 100);
 }
 
