@@ -15,7 +15,10 @@
  * (UT_MC_LORENSEN) is the same pairing with one fixed rule on ambiguous faces, the above
  * corners joined (as the classic 256-case table of Lorensen and Cline, in Bourke's public
  * form, triangulates them: its triangles per case are these loops' n - 2), and every loop
- * fanned from its first vertex. */
+ * fanned from its first vertex.  The cell walk (ut__mc_cell) and the tables serve both
+ * drivers: flying edges (mc_flying.c, the default, which hands the walk each cell edge's
+ * vertex id) and the chunked slab walk here (ut__mc_chunked, the tests' reference, which
+ * makes a vertex on a grid edge's first use). */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
