@@ -22,82 +22,84 @@
 #define LEAF_MAX 4
 #define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
 
-static double area(const double lo[3], const double hi[3])
+/* The area of the box lo .. hi (0 when empty), in double from its float corners. */
+static double area(const float lo[3], const float hi[3])
 {
-    double x = hi[0] - lo[0], y = hi[1] - lo[1], z = hi[2] - lo[2];
+    double x = (double)hi[0] - lo[0], y = (double)hi[1] - lo[1], z = (double)hi[2] - lo[2];
     if (!(x >= 0))
         return 0;
     return 2 * (x * y + y * z + z * x);
 }
 
-static inline void box_empty(double lo[3], double hi[3])
+/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
+ * on that side: one step of the bit pattern (zeros step to the least subnormal). */
+static float float_step(float f, bool up)
 {
-    int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = HUGE_VAL;
-        hi[k] = -HUGE_VAL;
+    uint32_t u;
+    if (f == 0)
+        u = up ? 1u : 0x80000001u;
+    else {
+        memcpy(&u, &f, sizeof u);
+        u = (f > 0) == up ? u + 1 : u - 1;
     }
+    memcpy(&f, &u, sizeof f);
+    return f;
 }
 
-static inline void box_add(double lo[3], double hi[3], const double *b)
+/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
+ * Beyond the float range: the infinity on that side. */
+static float round_down(double x)
 {
-    int k;
-    for (k = 0; k < 3; k++) {
-        if (b[k] < lo[k])
-            lo[k] = b[k];
-        if (b[3 + k] > hi[k])
-            hi[k] = b[3 + k];
-    }
+    float f = (float)x;
+    return (double)f > x ? float_step(f, false) : f;
 }
 
-/* A primitive reference while building: its padded box (lo xyz, hi xyz) and index.  The
- * references of a node's range are contiguous, so a pass over a node reads them in order. */
+static float round_up(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? float_step(f, true) : f;
+}
+
+/* A primitive reference while building: its padded box rounded outwards to float (lo xyz,
+ * hi xyz, so the union of a range's boxes is the float box of its double boxes rounded
+ * outwards, the node's box) and its index.  32 bytes; the lane after lo holds the index's
+ * bits (masked off before any arithmetic), the lane after hi is 0.  The references of a
+ * node's range are contiguous, so a pass over a node reads them in order. */
 typedef struct bref {
-    double   b[6];
+    float    lo[3];
     uint32_t id;
+    float    hi[3];
+    float    zero;
 } bref;
 
-/* A range's box and the box of its centroids (0.5 (lo + hi) per axis, always recomputed the
- * same way). */
+/* A range's box and the box of its centroids (lanes x y z and an unused one).  A centroid
+ * is 0.5f (lo + hi) per axis in float, always computed the same way. */
 typedef struct bounds {
-    double lo[3], hi[3], clo[3], chi[3];
+    float lo[4], hi[4], clo[4], chi[4];
 } bounds;
 
-/* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
- * base of the scratch nodes, at depth depth. */
-typedef struct task {
-    size_t a, b, base;
-    int    depth;
-    bounds bd;
-} task;
-
-/* The build: nodes go to scratch slots laid out by range (a subtree of n references at slot
- * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
- * so any subtree can be built on its own; the depth-first array is compacted from them. */
-#define TASKS_MAX 64
-#define TASK_DEPTH 4              /* subtrees from this depth on are built in parallel */
-#define TASK_MIN 8192             /* ... and ranges of at most this many references */
-typedef struct build {
-    ut__rt       *rt;
-    bref         *ref;
-    ut__bvh_node *tmp;
-    task          tasks[TASKS_MAX];
-    size_t        n_tasks;
-} build;
-
-static inline void cen_of(const double *b, double c[3])
+static inline float cen(const bref *r, int k)
 {
-    c[0] = 0.5 * (b[0] + b[3]);
-    c[1] = 0.5 * (b[1] + b[4]);
-    c[2] = 0.5 * (b[2] + b[5]);
+    return (r->lo[k] + r->hi[k]) * 0.5f;
 }
 
-static inline void cen_add(double lo[3], double hi[3], const double c[3])
+/* min and max as SSE2's min_ps(a, b) and max_ps(a, b) compute them, NaN included. */
+static inline float fmin_(float a, float b)
+{
+    return a < b ? a : b;
+}
+
+static inline float fmax_(float a, float b)
+{
+    return a > b ? a : b;
+}
+
+static void bounds_empty(bounds *bd)
 {
     int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = c[k] < lo[k] ? c[k] : lo[k];
-        hi[k] = c[k] > hi[k] ? c[k] : hi[k];
+    for (k = 0; k < 4; k++) {
+        bd->lo[k] = bd->clo[k] = HUGE_VALF;
+        bd->hi[k] = bd->chi[k] = -HUGE_VALF;
     }
 }
 
@@ -105,124 +107,142 @@ static inline void cen_add(double lo[3], double hi[3], const double c[3])
 static void bounds_of(const bref *ref, size_t n, bounds *bd)
 {
     size_t i;
-    box_empty(bd->lo, bd->hi);
-    box_empty(bd->clo, bd->chi);
-    for (i = 0; i < n; i++) {
-        double c[3];
-        box_add(bd->lo, bd->hi, ref[i].b);
-        cen_of(ref[i].b, c);
-        cen_add(bd->clo, bd->chi, c);
-    }
+    int k;
+    bounds_empty(bd);
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++) {
+            float c = cen(&ref[i], k);
+            bd->lo[k] = fmin_(ref[i].lo[k], bd->lo[k]);
+            bd->hi[k] = fmax_(ref[i].hi[k], bd->hi[k]);
+            bd->clo[k] = fmin_(c, bd->clo[k]);
+            bd->chi[k] = fmax_(c, bd->chi[k]);
+        }
 }
 
-static inline int clamp_bin(int bin)
+/* The bin of centroid coordinate c in a range whose centroids start at lo, s bins per unit:
+ * (c - lo) s truncated, clamped to 0 .. BINS - 1 (NaN: 0), as the SSE2 lanes compute it. */
+static inline int bin_of(float c, float lo, float s)
 {
-    return bin < 0 ? 0 : bin >= BINS ? BINS - 1 : bin;
+    float x = fmin_(fmax_((c - lo) * s, 0.0f), (float)(BINS - 1));
+    return (int)x;
 }
 
-static inline int bin_of(double c, double lo, double s)
-{
-    return clamp_bin((int)((c - lo) * s));
-}
-
-/* Per axis and bin: the count and the union of the boxes (lo, hi: x y z and a pad lane, so
- * that two SSE2 lanes hold x y and one z; set only where the count is not 0). */
+/* Per axis and bin: the count and the union of the boxes (lanes x y z and an unused one;
+ * set only where the count is not 0). */
 typedef struct bins {
-    double   lo[3][BINS][4], hi[3][BINS][4];
+    float    lo[3][BINS][4], hi[3][BINS][4];
     uint32_t cnt[3][BINS];
 } bins;
 
-/* Fill bn for ref[0 .. n) with the centroid bins of bd (one pass, the three axes).  The
- * unions take box_add's comparisons (l < lo ? l : lo; SSE2's min_pd(l, lo) is that). */
-static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, double s[3])
+/* Grow bin j of axis k by the box l .. h (the first box is its union so far). */
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+static inline void bin_grow(bins *bn, int k, int j, __m128 l, __m128 h)
 {
-    size_t i;
-    int k, j;
-    for (k = 0; k < 3; k++) {
-        double ext = bd->chi[k] - bd->clo[k];
-        s[k] = ext > 0 ? BINS / ext : 0;
-        for (j = 0; j < BINS; j++)
-            bn->cnt[k][j] = 0;
+    float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
+    if (bn->cnt[k][j]++ == 0) {
+        _mm_storeu_ps(lo, l);
+        _mm_storeu_ps(hi, h);
+    } else {
+        _mm_storeu_ps(lo, _mm_min_ps(l, _mm_loadu_ps(lo)));
+        _mm_storeu_ps(hi, _mm_max_ps(h, _mm_loadu_ps(hi)));
     }
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    __m128d half = _mm_set1_pd(0.5), clo01 = _mm_loadu_pd(bd->clo), s01 = _mm_loadu_pd(s);
-#endif
-    for (i = 0; i < n; i++) {
-        const double *b = ref[i].b;
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-        __m128d l01 = _mm_loadu_pd(b), l2 = _mm_load_sd(b + 2);
-        __m128d h01 = _mm_loadu_pd(b + 3), h2 = _mm_load_sd(b + 5);
-#endif
-        int bins3[3];
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-        {   /* bin_of in two lanes for x and y: the same operations */
-            __m128i i01 = _mm_cvttpd_epi32(_mm_mul_pd(
-                _mm_sub_pd(_mm_mul_pd(_mm_add_pd(l01, h01), half), clo01), s01));
-            bins3[0] = clamp_bin(_mm_cvtsi128_si32(i01));
-            bins3[1] = clamp_bin(_mm_cvtsi128_si32(_mm_shuffle_epi32(i01, 1)));
-            bins3[2] = bin_of(0.5 * (b[2] + b[5]), bd->clo[2], s[2]);
-        }
+}
 #else
-        double c[3];
-        cen_of(b, c);
-        for (k = 0; k < 3; k++)
-            bins3[k] = bin_of(c[k], bd->clo[k], s[k]);
-#endif
-        for (k = 0; k < 3; k++) {
-            int bin = bins3[k];
-            double *lo, *hi;
-            if (s[k] == 0)
-                continue;
-            lo = bn->lo[k][bin];
-            hi = bn->hi[k][bin];
-            if (bn->cnt[k][bin]++ == 0) {      /* a bin's first box is its union so far */
-                memcpy(lo, b, 3 * sizeof *b);
-                memcpy(hi, b + 3, 3 * sizeof *b);
-                continue;
-            }
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-            _mm_storeu_pd(lo, _mm_min_pd(l01, _mm_loadu_pd(lo)));
-            _mm_store_sd(lo + 2, _mm_min_sd(l2, _mm_load_sd(lo + 2)));
-            _mm_storeu_pd(hi, _mm_max_pd(h01, _mm_loadu_pd(hi)));
-            _mm_store_sd(hi + 2, _mm_max_sd(h2, _mm_load_sd(hi + 2)));
-#else
-            {
-                int q;
-                for (q = 0; q < 3; q++) {
-                    double l = b[q], h = b[3 + q];
-                    lo[q] = l < lo[q] ? l : lo[q];
-                    hi[q] = h > hi[q] ? h : hi[q];
-                }
-            }
-#endif
+static inline void bin_grow(bins *bn, int k, int j, const bref *r)
+{
+    float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
+    int q;
+    if (bn->cnt[k][j]++ == 0) {
+        memcpy(lo, r->lo, 3 * sizeof *lo);
+        memcpy(hi, r->hi, 3 * sizeof *hi);
+    } else {
+        for (q = 0; q < 3; q++) {
+            lo[q] = fmin_(r->lo[q], lo[q]);
+            hi[q] = fmax_(r->hi[q], hi[q]);
         }
     }
 }
+#endif
 
-/* The best SAH split of ref[0 .. n) with bounds bd: its axis (-1: none) and bin, its cost,
- * and the scale of its axis' bins. */
+/* Fill bn for ref[0 .. n) with the centroid bins of bd (one pass, the three axes); s gets
+ * each axis' bins per unit (0: the axis is not binned). */
+static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, float s[4])
+{
+    size_t i;
+    int k;
+    for (k = 0; k < 3; k++) {
+        float ext = bd->chi[k] - bd->clo[k];
+        s[k] = ext > 0 ? (float)BINS / ext : 0;
+    }
+    s[3] = 0;
+    memset(bn->cnt, 0, sizeof bn->cnt);
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    {   /* odd references go to a second set (two chains of dependent updates, not one),
+         * merged into bn at the end: the same unions and counts */
+        const __m128 half = _mm_set1_ps(0.5f), top = _mm_set1_ps((float)(BINS - 1));
+        const __m128 zero = _mm_setzero_ps(), clo = _mm_loadu_ps(bd->clo);
+        const __m128 s4 = _mm_loadu_ps(s);
+        const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+        bins b2;
+        int j;
+        bins *set[2];
+        set[0] = bn;
+        set[1] = n >= 64 ? &b2 : bn;
+        if (set[1] != bn)
+            memset(b2.cnt, 0, sizeof b2.cnt);
+        for (i = 0; i < n; i++) {
+            __m128 l = _mm_and_ps(_mm_loadu_ps(ref[i].lo), mask);
+            __m128 h = _mm_loadu_ps(ref[i].hi);
+            __m128 x = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(l, h), half), clo), s4);
+            int b[4];
+            _mm_storeu_si128((__m128i *)(void *)b,
+                             _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(x, zero), top)));
+            for (k = 0; k < 3; k++)
+                if (s[k] != 0)
+                    bin_grow(set[i & 1], k, b[k], l, h);
+        }
+        for (k = 0; k < 3 && set[1] != bn; k++)
+            for (j = 0; j < BINS; j++)
+                if (b2.cnt[k][j]) {
+                    uint32_t c = bn->cnt[k][j];
+                    bin_grow(bn, k, j, _mm_loadu_ps(b2.lo[k][j]), _mm_loadu_ps(b2.hi[k][j]));
+                    bn->cnt[k][j] = c + b2.cnt[k][j];
+                }
+    }
+#else
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++)
+            if (s[k] != 0)
+                bin_grow(bn, k, bin_of(cen(&ref[i], k), bd->clo[k], s[k]), &ref[i]);
+#endif
+}
+
+/* The best SAH split of a range: its axis (-1: none) and bin, its cost, and the scale of
+ * its axis' bins. */
 typedef struct sah {
     int    axis, bin;
     double cost;
-    double s;
+    float  s;
 } sah;
 
-/* lo, hi grown by bin j of axis (box_add's comparisons; min_pd(a, b) is a < b ? a : b). */
-static void bin_box(const bins *bn, int axis, int j, double lo[3], double hi[3])
+/* lo, hi grown by bin j of axis. */
+static void bin_box(const bins *bn, int axis, int j, float lo[3], float hi[3])
 {
-    const double *bl = bn->lo[axis][j], *bh = bn->hi[axis][j];
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    _mm_storeu_pd(lo, _mm_min_pd(_mm_loadu_pd(bl), _mm_loadu_pd(lo)));
-    _mm_store_sd(lo + 2, _mm_min_sd(_mm_load_sd(bl + 2), _mm_load_sd(lo + 2)));
-    _mm_storeu_pd(hi, _mm_max_pd(_mm_loadu_pd(bh), _mm_loadu_pd(hi)));
-    _mm_store_sd(hi + 2, _mm_max_sd(_mm_load_sd(bh + 2), _mm_load_sd(hi + 2)));
-#else
+    const float *bl = bn->lo[axis][j], *bh = bn->hi[axis][j];
     int q;
     for (q = 0; q < 3; q++) {
-        lo[q] = bl[q] < lo[q] ? bl[q] : lo[q];
-        hi[q] = bh[q] > hi[q] ? bh[q] : hi[q];
+        lo[q] = fmin_(bl[q], lo[q]);
+        hi[q] = fmax_(bh[q], hi[q]);
     }
-#endif
+}
+
+static void box_empty(float lo[3], float hi[3])
+{
+    int q;
+    for (q = 0; q < 3; q++) {
+        lo[q] = HUGE_VALF;
+        hi[q] = -HUGE_VALF;
+    }
 }
 
 /* The cost of splitting after bin j, for each j, is 0.125 + (A_l n_l + A_r n_r) / A over
@@ -230,7 +250,7 @@ static void bin_box(const bins *bn, int axis, int j, double lo[3], double hi[3])
  * with no reference changes neither side, so its split costs what the one before it does
  * (or leaves a side empty) and is passed over: the same choice as trying every j.  The two
  * sides' boxes (the unions of their bins) go to lb and rb. */
-static void sah_best(const bins *bn, size_t n, const bounds *bd, const double s[3], sah *best,
+static void sah_best(const bins *bn, size_t n, const bounds *bd, const float s[4], sah *best,
                      bounds *lb, bounds *rb)
 {
     double pa = area(bd->lo, bd->hi);
@@ -239,7 +259,8 @@ static void sah_best(const bins *bn, size_t n, const bounds *bd, const double s[
     best->bin = 0;
     best->cost = HUGE_VAL;
     for (axis = 0; axis < 3; axis++) {
-        double llo[3], lhi[3], rcost[BINS + 1];
+        float llo[3], lhi[3];
+        double rcost[BINS + 1];
         const uint32_t *cnt = bn->cnt[axis];
         size_t nl = 0, nr = 0;
         if (s[axis] == 0)
@@ -275,8 +296,8 @@ static void sah_best(const bins *bn, size_t n, const bounds *bd, const double s[
     }
     if (best->axis < 0)
         return;
-    box_empty(lb->lo, lb->hi);
-    box_empty(rb->lo, rb->hi);
+    bounds_empty(lb);
+    bounds_empty(rb);
     for (j = 0; j < BINS; j++)
         if (bn->cnt[best->axis][j]) {
             if (j <= best->bin)
@@ -293,21 +314,50 @@ static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bo
 {
     size_t lo_i = 0, hi_i = n;
     int ax = sp->axis;
-    box_empty(lb->clo, lb->chi);
-    box_empty(rb->clo, rb->chi);
+    float clo = bd->clo[ax], s = sp->s;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128 half = _mm_set1_ps(0.5f);
+    const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+    __m128 llo = _mm_set1_ps(HUGE_VALF), lhi = _mm_set1_ps(-HUGE_VALF), rlo = llo, rhi = lhi;
     while (lo_i < hi_i) {
-        double c[3];
-        cen_of(ref[lo_i].b, c);
-        if (bin_of(c[ax], bd->clo[ax], sp->s) <= sp->bin) {
-            cen_add(lb->clo, lb->chi, c);
+        bref *r = &ref[lo_i];
+        __m128 c = _mm_mul_ps(_mm_add_ps(_mm_and_ps(_mm_loadu_ps(r->lo), mask),
+                                         _mm_loadu_ps(r->hi)), half);
+        if (bin_of(cen(r, ax), clo, s) <= sp->bin) {
+            llo = _mm_min_ps(c, llo);
+            lhi = _mm_max_ps(c, lhi);
             lo_i++;
         } else {
-            bref t = ref[lo_i];
-            cen_add(rb->clo, rb->chi, c);
-            ref[lo_i] = ref[--hi_i];
+            bref t = *r;
+            rlo = _mm_min_ps(c, rlo);
+            rhi = _mm_max_ps(c, rhi);
+            *r = ref[--hi_i];
             ref[hi_i] = t;
         }
     }
+    _mm_storeu_ps(lb->clo, llo);
+    _mm_storeu_ps(lb->chi, lhi);
+    _mm_storeu_ps(rb->clo, rlo);
+    _mm_storeu_ps(rb->chi, rhi);
+#else
+    while (lo_i < hi_i) {
+        bref *r = &ref[lo_i];
+        bounds *side = bin_of(cen(r, ax), clo, s) <= sp->bin ? lb : rb;
+        int k;
+        for (k = 0; k < 3; k++) {
+            float c = cen(r, k);
+            side->clo[k] = fmin_(c, side->clo[k]);
+            side->chi[k] = fmax_(c, side->chi[k]);
+        }
+        if (side == lb)
+            lo_i++;
+        else {
+            bref t = *r;
+            *r = ref[--hi_i];
+            ref[hi_i] = t;
+        }
+    }
+#endif
     return lo_i;
 }
 
@@ -324,7 +374,7 @@ static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb
     sp.cost = HUGE_VAL;
     if (depth < DEPTH_SAH) {
         bins bn;
-        double s[3];
+        float s[4];
         bin_all(ref, n, bd, &bn, s);
         sah_best(&bn, n, bd, s, &sp, lb, rb);
     }
@@ -347,9 +397,7 @@ static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb
     if (n <= 64) {
         size_t x, y;
         for (x = 1; x < n; x++)
-            for (y = x; y > 0 && 0.5 * (ref[y].b[axis] + ref[y].b[3 + axis]) <
-                                     0.5 * (ref[y - 1].b[axis] + ref[y - 1].b[3 + axis]);
-                 y--) {
+            for (y = x; y > 0 && cen(&ref[y], axis) < cen(&ref[y - 1], axis); y--) {
                 bref t = ref[y];
                 ref[y] = ref[y - 1];
                 ref[y - 1] = t;
@@ -360,34 +408,27 @@ static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb
     return m;
 }
 
-/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
- * Beyond the float range: the infinity on that side. */
-/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
- * on that side: one step of the bit pattern (zeros step to the least subnormal). */
-static float float_step(float f, bool up)
-{
-    uint32_t u;
-    if (f == 0)
-        u = up ? 1u : 0x80000001u;
-    else {
-        memcpy(&u, &f, sizeof u);
-        u = (f > 0) == up ? u + 1 : u - 1;
-    }
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
+/* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
+ * base of the scratch nodes, at depth depth. */
+typedef struct task {
+    size_t a, b, base;
+    int    depth;
+    bounds bd;
+} task;
 
-static float round_down(double x)
-{
-    float f = (float)x;
-    return (double)f > x ? float_step(f, false) : f;
-}
-
-static float round_up(double x)
-{
-    float f = (float)x;
-    return (double)f < x ? float_step(f, true) : f;
-}
+/* The build: nodes go to scratch slots laid out by range (a subtree of n references at slot
+ * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
+ * so any subtree can be built on its own; the depth-first array is compacted from them. */
+#define TASKS_MAX 64
+#define TASK_DEPTH 4              /* subtrees from this depth on are built in parallel */
+#define TASK_MIN 8192             /* ... and ranges of at most this many references */
+typedef struct build {
+    ut__rt       *rt;
+    bref         *ref;
+    ut__bvh_node *tmp;
+    task          tasks[TASKS_MAX];
+    size_t        n_tasks;
+} build;
 
 /* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
  * of at most TASK_MIN references are left in bd->tasks instead (when there is room). */
@@ -396,7 +437,7 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
 {
     ut__bvh_node *nd = &bd->tmp[base];
     bounds lb, rb;
-    size_t m, i;
+    size_t m;
     if (defer && (depth >= TASK_DEPTH || b - a <= TASK_MIN) && bd->n_tasks < TASKS_MAX) {
         task *t = &bd->tasks[bd->n_tasks++];
         t->a = a;
@@ -406,10 +447,8 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
         t->bd = *nb;
         return;
     }
-    for (i = 0; i < 3; i++) {
-        nd->lo[i] = round_down(nb->lo[i]);
-        nd->hi[i] = round_up(nb->hi[i]);
-    }
+    memcpy(nd->lo, nb->lo, sizeof nd->lo);
+    memcpy(nd->hi, nb->hi, sizeof nd->hi);
     m = split(bd->ref + a, b - a, depth, nb, &lb, &rb);
     if (m >= b - a) {
         nd->start = (uint32_t)a;
@@ -451,13 +490,7 @@ static void compact(const build *bd, size_t old, size_t *next)
 
 static double float_area(const ut__bvh_node *nd)
 {
-    double lo[3], hi[3];
-    int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = nd->lo[k];
-        hi[k] = nd->hi[k];
-    }
-    return area(lo, hi);
+    return area(nd->lo, nd->hi);
 }
 
 /* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
@@ -604,8 +637,13 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
         return ut__nomem(rt->ctx, "the BVH");
     }
     for (i = 0; i < rt->n_prims; i++) {
-        memcpy(bd.ref[i].b, rt->box[i], sizeof bd.ref[i].b);
+        int k;
+        for (k = 0; k < 3; k++) {
+            bd.ref[i].lo[k] = round_down(rt->box[i][k]);
+            bd.ref[i].hi[k] = round_up(rt->box[i][3 + k]);
+        }
         bd.ref[i].id = (uint32_t)i;
+        bd.ref[i].zero = 0;
     }
     bounds_of(bd.ref, rt->n_prims, &root);
     build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true);
