@@ -164,17 +164,47 @@ static inline void bin_grow(bins *bn, int k, int j, const bref *r)
 }
 #endif
 
-/* Fill bn for ref[0 .. n) with the centroid bins of bd (one pass, the three axes); s gets
- * each axis' bins per unit (0: the axis is not binned). */
-static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, float s[4])
+/* Merge bin set b2 into bn: the same unions and counts as binning both sets' references
+ * into bn (min and max are exact, so the order does not matter). */
+static void bins_merge(bins *bn, const bins *b2)
 {
-    size_t i;
+    int k, j, q;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < BINS; j++) {
+            float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
+            const float *l2 = b2->lo[k][j], *h2 = b2->hi[k][j];
+            if (!b2->cnt[k][j])
+                continue;
+            if (!bn->cnt[k][j]) {
+                memcpy(lo, l2, 4 * sizeof *lo);
+                memcpy(hi, h2, 4 * sizeof *hi);
+            } else {
+                for (q = 0; q < 3; q++) {
+                    lo[q] = fmin_(l2[q], lo[q]);
+                    hi[q] = fmax_(h2[q], hi[q]);
+                }
+            }
+            bn->cnt[k][j] += b2->cnt[k][j];
+        }
+}
+
+/* Each axis' bins per unit for the centroid box of bd (0: the axis is not binned). */
+static void bins_scale(const bounds *bd, float s[4])
+{
     int k;
     for (k = 0; k < 3; k++) {
         float ext = bd->chi[k] - bd->clo[k];
         s[k] = ext > 0 ? (float)BINS / ext : 0;
     }
     s[3] = 0;
+}
+
+/* Fill bn for ref[0 .. n) with the centroid bins of bd at scale s (one pass, the three
+ * axes). */
+static void bin_range(const bref *ref, size_t n, const bounds *bd, const float s[4], bins *bn)
+{
+    size_t i;
+    int k;
     memset(bn->cnt, 0, sizeof bn->cnt);
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     {   /* odd references go to a second set (two chains of dependent updates, not one),
@@ -184,7 +214,6 @@ static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, float
         const __m128 s4 = _mm_loadu_ps(s);
         const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
         bins b2;
-        int j;
         bins *set[2];
         set[0] = bn;
         set[1] = n >= 64 ? &b2 : bn;
@@ -201,13 +230,8 @@ static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, float
                 if (s[k] != 0)
                     bin_grow(set[i & 1], k, b[k], l, h);
         }
-        for (k = 0; k < 3 && set[1] != bn; k++)
-            for (j = 0; j < BINS; j++)
-                if (b2.cnt[k][j]) {
-                    uint32_t c = bn->cnt[k][j];
-                    bin_grow(bn, k, j, _mm_loadu_ps(b2.lo[k][j]), _mm_loadu_ps(b2.hi[k][j]));
-                    bn->cnt[k][j] = c + b2.cnt[k][j];
-                }
+        if (set[1] != bn)
+            bins_merge(bn, &b2);
     }
 #else
     for (i = 0; i < n; i++)
@@ -215,6 +239,57 @@ static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, float
             if (s[k] != 0)
                 bin_grow(bn, k, bin_of(cen(&ref[i], k), bd->clo[k], s[k]), &ref[i]);
 #endif
+}
+
+/* Binning a large range on the context's workers: PAR_CHUNKS fixed chunks of the range,
+ * each into its own bin set, merged in chunk order (so the bins are those of one pass,
+ * whatever the thread count). */
+#define PAR_CHUNKS 8
+#define PAR_MIN 16384             /* ranges of at least this many references */
+typedef struct pbin {
+    ut_context   *ctx;
+    int           threads;
+    ut_status     st;             /* the first failure to run on the workers */
+    const bref   *ref;
+    size_t        n;
+    const bounds *bd;
+    const float  *s;
+    bins          set[PAR_CHUNKS];
+} pbin;
+
+static void pbin_run(void *user, size_t c, int worker)
+{
+    pbin *pb = user;
+    size_t a = pb->n * c / PAR_CHUNKS, b = pb->n * (c + 1) / PAR_CHUNKS;
+    (void)worker;
+    bin_range(pb->ref + a, b - a, pb->bd, pb->s, &pb->set[c]);
+}
+
+/* bn and s for ref[0 .. n) with bounds bd; on pb's workers when it is not NULL and the range
+ * is large. */
+static void bin_all(pbin *pb, const bref *ref, size_t n, const bounds *bd, bins *bn,
+                    float s[4])
+{
+    size_t c;
+    bins_scale(bd, s);
+    if (!pb || n < PAR_MIN) {
+        bin_range(ref, n, bd, s, bn);
+        return;
+    }
+    pb->ref = ref;
+    pb->n = n;
+    pb->bd = bd;
+    pb->s = s;
+    for (c = 0; c < PAR_CHUNKS; c++)
+        memset(pb->set[c].cnt, 0, sizeof pb->set[c].cnt);
+    if (pb->st == UT_OK)
+        pb->st = ut__parallel_for(pb->ctx, pb->threads, PAR_CHUNKS, pbin_run, pb);
+    if (pb->st != UT_OK)                   /* the same bins on this thread */
+        for (c = 0; c < PAR_CHUNKS; c++)
+            pbin_run(pb, c, 0);
+    memset(bn->cnt, 0, sizeof bn->cnt);
+    for (c = 0; c < PAR_CHUNKS; c++)
+        bins_merge(bn, &pb->set[c]);
 }
 
 /* The best SAH split of a range: its axis (-1: none) and bin, its cost, and the scale of
@@ -248,9 +323,10 @@ static void box_empty(float lo[3], float hi[3])
 /* The cost of splitting after bin j, for each j, is 0.125 + (A_l n_l + A_r n_r) / A over
  * the bins' boxes; the least wins, the first of equals (axis x y z, j ascending).  A bin
  * with no reference changes neither side, so its split costs what the one before it does
- * (or leaves a side empty) and is passed over: the same choice as trying every j.  The two
- * sides' boxes (the unions of their bins) go to lb and rb. */
-static void sah_best(const bins *bn, size_t n, const bounds *bd, const float s[4], sah *best,
+ * (or leaves a side empty) and is passed over: the sweeps run over the list of the bins
+ * that have references (made without a branch per bin), the same choice as trying every
+ * j.  The two sides' boxes (the unions of their bins) go to lb and rb. */
+static void sah_best(const bins *bn, const bounds *bd, const float s[4], sah *best,
                      bounds *lb, bounds *rb)
 {
     double pa = area(bd->lo, bd->hi);
@@ -260,36 +336,32 @@ static void sah_best(const bins *bn, size_t n, const bounds *bd, const float s[4
     best->cost = HUGE_VAL;
     for (axis = 0; axis < 3; axis++) {
         float llo[3], lhi[3];
-        double rcost[BINS + 1];
+        double rcost[BINS];
         const uint32_t *cnt = bn->cnt[axis];
+        int occ[BINS], m = 0, i;
         size_t nl = 0, nr = 0;
         if (s[axis] == 0)
             continue;
-        box_empty(llo, lhi);
-        rcost[BINS] = 0;
-        for (j = BINS - 1; j > 0; j--) {   /* right sweep */
-            if (!cnt[j]) {
-                rcost[j] = rcost[j + 1];
-                continue;
-            }
-            bin_box(bn, axis, j, llo, lhi);
-            nr += cnt[j];
-            rcost[j] = area(llo, lhi) * (double)nr;
+        for (j = 0; j < BINS; j++) {
+            occ[m] = j;
+            m += cnt[j] != 0;
         }
         box_empty(llo, lhi);
-        for (j = 0; j < BINS - 1; j++) {   /* left sweep: split after bin j */
+        for (i = m - 1; i > 0; i--) {      /* right sweep: rcost[i], bins occ[i ..] */
+            bin_box(bn, axis, occ[i], llo, lhi);
+            nr += cnt[occ[i]];
+            rcost[i] = area(llo, lhi) * (double)nr;
+        }
+        box_empty(llo, lhi);
+        for (i = 0; i < m - 1; i++) {      /* left sweep: split after bin occ[i] */
             double c;
-            if (!cnt[j])
-                continue;
-            bin_box(bn, axis, j, llo, lhi);
-            nl += cnt[j];
-            if (nl == n)
-                break;
-            c = 0.125 + (area(llo, lhi) * (double)nl + rcost[j + 1]) / pa;
+            bin_box(bn, axis, occ[i], llo, lhi);
+            nl += cnt[occ[i]];
+            c = 0.125 + (area(llo, lhi) * (double)nl + rcost[i + 1]) / pa;
             if (c < best->cost) {
                 best->cost = c;
                 best->axis = axis;
-                best->bin = j;
+                best->bin = occ[i];
                 best->s = s[axis];
             }
         }
@@ -361,9 +433,11 @@ static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bo
     return lo_i;
 }
 
-/* Split ref[0 .. n) (bounds bd) at depth depth; returns the left count m (0 < m < n), with
- * the two sides' bounds in lb and rb, or n for a leaf. */
-static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb, bounds *rb)
+/* Split ref[0 .. n) (bounds bd) at depth depth (binned on pb's workers, or here when it is
+ * NULL); returns the left count m (0 < m < n), with the two sides' bounds in lb and rb, or n
+ * for a leaf. */
+static size_t split(pbin *pb, bref *ref, size_t n, int depth, const bounds *bd, bounds *lb,
+                    bounds *rb)
 {
     sah sp;
     size_t m;
@@ -375,8 +449,8 @@ static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb
     if (depth < DEPTH_SAH) {
         bins bn;
         float s[4];
-        bin_all(ref, n, bd, &bn, s);
-        sah_best(&bn, n, bd, s, &sp, lb, rb);
+        bin_all(pb, ref, n, bd, &bn, s);
+        sah_best(&bn, bd, s, &sp, lb, rb);
     }
     if (sp.axis >= 0 && (sp.cost < (double)n || n > LEAF_MAX)) {
         m = partition(ref, n, bd, &sp, lb, rb);
@@ -428,6 +502,7 @@ typedef struct build {
     ut__bvh_node *tmp;
     task          tasks[TASKS_MAX];
     size_t        n_tasks;
+    pbin          pb;             /* the top levels' binning */
 } build;
 
 /* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
@@ -449,7 +524,7 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
     }
     memcpy(nd->lo, nb->lo, sizeof nd->lo);
     memcpy(nd->hi, nb->hi, sizeof nd->hi);
-    m = split(bd->ref + a, b - a, depth, nb, &lb, &rb);
+    m = split(defer ? &bd->pb : NULL, bd->ref + a, b - a, depth, nb, &lb, &rb);
     if (m >= b - a) {
         nd->start = (uint32_t)a;
         nd->count = (uint32_t)(b - a);
@@ -646,8 +721,11 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
         bd.ref[i].zero = 0;
     }
     bounds_of(bd.ref, rt->n_prims, &root);
+    bd.pb.ctx = rt->ctx;
+    bd.pb.threads = threads;
     build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true);
-    if (bd.n_tasks)
+    st = bd.pb.st;
+    if (bd.n_tasks && st == UT_OK)
         st = ut__parallel_for(rt->ctx, threads, bd.n_tasks, task_run, &bd);
     if (st == UT_OK) {
         for (i = 0; i < rt->n_prims; i++)
