@@ -134,20 +134,8 @@ typedef struct bins {
     uint32_t cnt[3][BINS];
 } bins;
 
-/* Grow bin j of axis k by the box l .. h (the first box is its union so far). */
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-static inline void bin_grow(bins *bn, int k, int j, __m128 l, __m128 h)
-{
-    float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
-    if (bn->cnt[k][j]++ == 0) {
-        _mm_storeu_ps(lo, l);
-        _mm_storeu_ps(hi, h);
-    } else {
-        _mm_storeu_ps(lo, _mm_min_ps(l, _mm_loadu_ps(lo)));
-        _mm_storeu_ps(hi, _mm_max_ps(h, _mm_loadu_ps(hi)));
-    }
-}
-#else
+/* Grow bin j of axis k by r's box (the first box is its union so far). */
+#if !defined(__SSE2__) || defined(UT_NO_SIMD)
 static inline void bin_grow(bins *bn, int k, int j, const bref *r)
 {
     float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
@@ -201,39 +189,63 @@ static void bins_scale(const bounds *bd, float s[4])
 
 /* Fill bn for ref[0 .. n) with the centroid bins of bd at scale s (one pass, the three
  * axes). */
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+/* bn with no reference: counts 0, boxes empty (lo +inf, hi -inf, which min and max pass). */
+static void bins_clear(bins *bn)
+{
+    const __m128 inf = _mm_set1_ps(HUGE_VALF), ninf = _mm_set1_ps(-HUGE_VALF);
+    int k, j;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < BINS; j++) {
+            _mm_storeu_ps(bn->lo[k][j], inf);
+            _mm_storeu_ps(bn->hi[k][j], ninf);
+        }
+    memset(bn->cnt, 0, sizeof bn->cnt);
+}
+
+/* Reference r into its bin of each axis (an axis not binned has scale 0: its references
+ * all go to bin 0, which nothing reads). */
+static inline void bin_ref(bins *bn, const bref *r, __m128 clo, __m128 s4)
+{
+    const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+    __m128 l = _mm_and_ps(_mm_loadu_ps(r->lo), mask), h = _mm_loadu_ps(r->hi);
+    __m128 x = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(l, h), _mm_set1_ps(0.5f)), clo), s4);
+    int b[4], k;
+    x = _mm_min_ps(_mm_max_ps(x, _mm_setzero_ps()), _mm_set1_ps((float)(BINS - 1)));
+    _mm_storeu_si128((__m128i *)(void *)b, _mm_cvttps_epi32(x));
+    for (k = 0; k < 3; k++) {
+        float *lo = bn->lo[k][b[k]], *hi = bn->hi[k][b[k]];
+        _mm_storeu_ps(lo, _mm_min_ps(l, _mm_loadu_ps(lo)));
+        _mm_storeu_ps(hi, _mm_max_ps(h, _mm_loadu_ps(hi)));
+        bn->cnt[k][b[k]]++;
+    }
+}
+#endif
+
+/* Fill bn for ref[0 .. n) with the centroid bins of bd at scale s (one pass, the three
+ * axes). */
 static void bin_range(const bref *ref, size_t n, const bounds *bd, const float s[4], bins *bn)
 {
     size_t i;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    /* odd references go to a second set (two chains of dependent updates, not one), merged
+     * into bn at the end: the same unions and counts */
+    const __m128 clo = _mm_loadu_ps(bd->clo), s4 = _mm_loadu_ps(s);
+    bins b2, *odd = n >= 64 ? &b2 : bn;
+    bins_clear(bn);
+    if (odd != bn)
+        bins_clear(odd);
+    for (i = 0; i + 1 < n; i += 2) {
+        bin_ref(bn, &ref[i], clo, s4);
+        bin_ref(odd, &ref[i + 1], clo, s4);
+    }
+    if (i < n)
+        bin_ref(bn, &ref[i], clo, s4);
+    if (odd != bn)
+        bins_merge(bn, &b2);
+#else
     int k;
     memset(bn->cnt, 0, sizeof bn->cnt);
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    {   /* odd references go to a second set (two chains of dependent updates, not one),
-         * merged into bn at the end: the same unions and counts */
-        const __m128 half = _mm_set1_ps(0.5f), top = _mm_set1_ps((float)(BINS - 1));
-        const __m128 zero = _mm_setzero_ps(), clo = _mm_loadu_ps(bd->clo);
-        const __m128 s4 = _mm_loadu_ps(s);
-        const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
-        bins b2;
-        bins *set[2];
-        set[0] = bn;
-        set[1] = n >= 64 ? &b2 : bn;
-        if (set[1] != bn)
-            memset(b2.cnt, 0, sizeof b2.cnt);
-        for (i = 0; i < n; i++) {
-            __m128 l = _mm_and_ps(_mm_loadu_ps(ref[i].lo), mask);
-            __m128 h = _mm_loadu_ps(ref[i].hi);
-            __m128 x = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(l, h), half), clo), s4);
-            int b[4];
-            _mm_storeu_si128((__m128i *)(void *)b,
-                             _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(x, zero), top)));
-            for (k = 0; k < 3; k++)
-                if (s[k] != 0)
-                    bin_grow(set[i & 1], k, b[k], l, h);
-        }
-        if (set[1] != bn)
-            bins_merge(bn, &b2);
-    }
-#else
     for (i = 0; i < n; i++)
         for (k = 0; k < 3; k++)
             if (s[k] != 0)
@@ -433,6 +445,52 @@ static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bo
     return lo_i;
 }
 
+/* A range of at most LEAF_MAX references: every split into two non-empty sides is tried
+ * (masks with reference 0 on the left, ascending: the first of equal costs wins), at the
+ * cost sah_best computes; the least splits when it is below n (else a leaf).  Binned
+ * centroids offer a subset of these splits, so the cost is never above theirs.  The
+ * left side is put first (both sides in their order); returns the left count, or n. */
+static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bounds *rb)
+{
+    double pa = area(bd->lo, bd->hi), best = (double)n;
+    unsigned mask, full = (1u << n) - 1, pick = 0;
+    bref t[LEAF_MAX];
+    size_t i, m = 0, nr;
+    for (mask = 1; mask < full; mask += 2) {
+        float llo[3], lhi[3], rlo[3], rhi[3];
+        size_t nl = 0;
+        double c;
+        box_empty(llo, lhi);
+        box_empty(rlo, rhi);
+        for (i = 0; i < n; i++) {
+            int q;
+            float *lo = mask >> i & 1 ? llo : rlo, *hi = mask >> i & 1 ? lhi : rhi;
+            nl += mask >> i & 1;
+            for (q = 0; q < 3; q++) {
+                lo[q] = fmin_(ref[i].lo[q], lo[q]);
+                hi[q] = fmax_(ref[i].hi[q], hi[q]);
+            }
+        }
+        c = 0.125 + (area(llo, lhi) * (double)nl + area(rlo, rhi) * (double)(n - nl)) / pa;
+        if (c < best) {
+            best = c;
+            pick = mask;
+        }
+    }
+    if (!pick)
+        return n;
+    for (i = 0; i < n; i++)
+        if (pick >> i & 1)
+            t[m++] = ref[i];
+    for (i = 0, nr = m; i < n; i++)
+        if (!(pick >> i & 1))
+            t[nr++] = ref[i];
+    memcpy(ref, t, n * sizeof *ref);
+    bounds_of(ref, m, lb);
+    bounds_of(ref + m, n - m, rb);
+    return m;
+}
+
 /* Split ref[0 .. n) (bounds bd) at depth depth (binned on pb's workers, or here when it is
  * NULL); returns the left count m (0 < m < n), with the two sides' bounds in lb and rb, or n
  * for a leaf. */
@@ -444,6 +502,8 @@ static size_t split(pbin *pb, bref *ref, size_t n, int depth, const bounds *bd, 
     int axis;
     if (n <= 1)
         return n;
+    if (n <= LEAF_MAX && depth < DEPTH_SAH)
+        return small_split(ref, n, bd, lb, rb);
     sp.axis = -1;
     sp.cost = HUGE_VAL;
     if (depth < DEPTH_SAH) {
@@ -642,11 +702,58 @@ static bool is_float(double v)
     return (double)(float)v == v;
 }
 
+/* Filling the leaf slots and the references: chunks of CHUNK slots on the workers. */
+#define CHUNK 16384
+typedef struct fill {
+    ut__rt *rt;
+    bref   *ref;
+} fill;
+
+static size_t chunks(size_t n)
+{
+    return (n + CHUNK - 1) / CHUNK;
+}
+
+/* Leaf slots c CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated). */
+static void leaf_run(void *user, size_t c, int worker)
+{
+    const fill *f = user;
+    ut__rt *rt = f->rt;
+    size_t i, a = c * CHUNK, b = a + CHUNK < rt->n_prims ? a + CHUNK : rt->n_prims;
+    (void)worker;
+    for (i = a; i < b; i++) {
+        const ut__prim *p = &rt->prims[rt->order[i]];
+        int k;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+        if (i + 8 < b) {       /* the slots read the primitives in tree order: fetch ahead */
+            const ut__prim *q = &rt->prims[rt->order[i + 8]];
+            _mm_prefetch((const char *)q, _MM_HINT_T0);
+            _mm_prefetch((const char *)&q->p[2], _MM_HINT_T0);
+        }
+#endif
+        if (rt->leaf_f)
+            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
+        else {
+            rt->leaf[i].prim = rt->order[i];
+            rt->leaf[i].kind = p->kind;
+        }
+        for (k = 0; k < 9 && p->kind == UT__PRIM_TRI; k++) {
+            ut_vec3d cn = p->p[k / 3];                /* corner k / 3, axis k % 3 */
+            double v = k % 3 == 0 ? cn.x : k % 3 == 1 ? cn.y : cn.z;
+            if (rt->leaf_f)
+                rt->leaf_f[i].v[k] = (float)v;
+            else
+                rt->leaf[i].v[k] = v;
+        }
+    }
+}
+
 /* rt->leaf or rt->leaf_f: the leaf slots with their triangles' corners (floats when every
  * corner is a float exactly). */
-static ut_status leaf_build(ut__rt *rt)
+static ut_status leaf_build(ut__rt *rt, int threads)
 {
     size_t i;
+    fill f;
     bool exact = rt->n_prims < (size_t)1 << UT__PK_SHIFT;
     for (i = 0; i < rt->n_prims && exact; i++) {
         const ut__prim *p = &rt->prims[i];
@@ -660,25 +767,28 @@ static ut_status leaf_build(ut__rt *rt)
         rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
     if (!rt->leaf_f && !rt->leaf)
         return ut__nomem(rt->ctx, "the BVH");
-    for (i = 0; i < rt->n_prims; i++) {
-        const ut__prim *p = &rt->prims[rt->order[i]];
+    f.rt = rt;
+    f.ref = NULL;
+    return ut__parallel_for(rt->ctx, threads, chunks(rt->n_prims), leaf_run, &f);
+}
+
+/* References c CHUNK .. from rt->box. */
+static void ref_run(void *user, size_t c, int worker)
+{
+    const fill *f = user;
+    const ut__rt *rt = f->rt;
+    size_t i, a = c * CHUNK, b = a + CHUNK < rt->n_prims ? a + CHUNK : rt->n_prims;
+    (void)worker;
+    for (i = a; i < b; i++) {
+        bref *r = &f->ref[i];
         int k;
-        if (exact)
-            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
-        else {
-            rt->leaf[i].prim = rt->order[i];
-            rt->leaf[i].kind = p->kind;
+        for (k = 0; k < 3; k++) {
+            r->lo[k] = round_down(rt->box[i][k]);
+            r->hi[k] = round_up(rt->box[i][3 + k]);
         }
-        for (k = 0; k < 9 && p->kind == UT__PRIM_TRI; k++) {
-            ut_vec3d c = p->p[k / 3];                 /* corner k / 3, axis k % 3 */
-            double v = k % 3 == 0 ? c.x : k % 3 == 1 ? c.y : c.z;
-            if (exact)
-                rt->leaf_f[i].v[k] = (float)v;
-            else
-                rt->leaf[i].v[k] = v;
-        }
+        r->id = (uint32_t)i;
+        r->zero = 0;
     }
-    return UT_OK;
 }
 
 /* The capacity rt->nodes has: that of an array grown one node at a time by ut__grow (16,
@@ -695,6 +805,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
 {
     build bd;
     bounds root;
+    fill fl;
     size_t i, cap = 0, next = 0;
     ut_status st = UT_OK;
     memset(&bd, 0, sizeof bd);
@@ -711,14 +822,12 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
         ut__free(rt->ctx, bd.tmp);
         return ut__nomem(rt->ctx, "the BVH");
     }
-    for (i = 0; i < rt->n_prims; i++) {
-        int k;
-        for (k = 0; k < 3; k++) {
-            bd.ref[i].lo[k] = round_down(rt->box[i][k]);
-            bd.ref[i].hi[k] = round_up(rt->box[i][3 + k]);
-        }
-        bd.ref[i].id = (uint32_t)i;
-        bd.ref[i].zero = 0;
+    fl.rt = rt;
+    fl.ref = bd.ref;
+    if ((st = ut__parallel_for(rt->ctx, threads, chunks(rt->n_prims), ref_run, &fl)) != UT_OK) {
+        ut__free(rt->ctx, bd.ref);
+        ut__free(rt->ctx, bd.tmp);
+        return st;
     }
     bounds_of(bd.ref, rt->n_prims, &root);
     bd.pb.ctx = rt->ctx;
@@ -744,7 +853,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     if (st == UT_OK)
         st = quads_build(rt);
     if (st == UT_OK)
-        st = leaf_build(rt);
+        st = leaf_build(rt, threads);
     rt->accel_bytes = cap * sizeof *rt->nodes +
                       rt->n_prims * (sizeof *rt->order +
                                      (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +
