@@ -3,7 +3,8 @@
  * and 3 threads, on a scene large enough to be built in parallel subtrees); every node's
  * float box holds the double boxes of the primitives under it and the leaves hold each
  * primitive once; two far-apart clusters are split apart at the root (the SAH cut a hand
- * count gives); and closest hits through the BVH equal those of the exhaustive loop (t and
+ * count gives), and two triangles whose boxes share a centroid are split when the SAH says
+ * so; and closest hits through the BVH equal those of the exhaustive loop (t and
  * primitive) on rays through shared edges and vertices, along a grid line, and onto
  * degenerate and duplicated triangles; the walks with AVX box tests give what the SSE2 (or
  * plain C) ones give, ray by ray, with the same counts. */
@@ -206,6 +207,36 @@ static void test_far_clusters_split_at_root(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Two thin triangles crossing at the origin (one along x, one along y, 2 long and 0.02
+ * wide): their boxes have the same centroid, so no centroid bin separates them, yet a split
+ * costs 0.125 + (A_x + A_y) / A_root, about 0.145 (each box's area about 0.08 against 8),
+ * below the 2 of one leaf: the root is split into the two triangles. */
+static void test_crossed_pair_split(void **state)
+{
+    ut_context *ctx = th_ctx();
+    const float v[18] = { -1, -0.01f, 0, 1, -0.01f, 0, 0, 0.01f, 0,
+                          -0.01f, -1, 0, -0.01f, 1, 0, 0.01f, 0, 0 };
+    ut_scene *sc;
+    ut__rt rt;
+    int side, along_x = 0;
+    (void)state;
+    sc = soup_scene(ctx, v, 2);
+    assert_int_equal(ut__rt_build_threads(ctx, sc, 0, UT_ACCEL_BVH, 1, &rt), UT_OK);
+    assert_int_equal(rt.n_nodes, 3);
+    assert_int_equal(rt.nodes[0].count, 0);
+    for (side = 0; side < 2; side++) {
+        const ut__bvh_node *c = &rt.nodes[side ? rt.nodes[0].start : 1];
+        double wx = (double)c->hi[0] - c->lo[0], wy = (double)c->hi[1] - c->lo[1];
+        assert_int_equal(c->count, 1);
+        assert_true((wx > 1.9 && wy < 0.1) || (wy > 1.9 && wx < 0.1));
+        along_x += wx > 1.9;
+    }
+    assert_int_equal(along_x, 1);
+    ut__rt_free(&rt);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+}
+
 /* Closest hit by every primitive in turn (the reference). */
 static void brute(const ut__tctx *tc, const ut__ray *r, ut__hit *h)
 {
@@ -332,6 +363,7 @@ int main(void)
         cmocka_unit_test(test_build_independent_of_threads),
         cmocka_unit_test(test_boxes_hold_their_primitives),
         cmocka_unit_test(test_far_clusters_split_at_root),
+        cmocka_unit_test(test_crossed_pair_split),
         cmocka_unit_test(test_bvh_hits_equal_exhaustive),
         cmocka_unit_test(test_avx_walk_equals_sse2),
     };
