@@ -17,7 +17,7 @@
  * error being the % of rays whose result (primitive and t bit for bit; occluded or not)
  * differs from the single rays'.  Embree's rtcIntersect16 is not reachable through embreex
  * (rtcIntersect1 only): that row is skipped with the reason.  Without
- * python3 or embreex those rows are skipped with the reason.  The issue's target (build at
+ * python3 or embreex those rows are skipped with the reason.  The issue's targets (build at
  * least half Embree's speed at the same thread count) is printed as MET / NOT MET.
  * Usage: bench_bvh [--csv FILE] [--reps N] */
 #include "bench_scenes.h"
@@ -181,8 +181,8 @@ static double ray_diff(const uint32_t *prim, const double *dist, const uint32_t 
 }
 
 /* utah's primary-ray rows: the walk chosen at run time (AVX box tests where the CPU has
- * them), then the SSE2 walk, each against the grid. */
-static void utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut__rt *rt,
+ * them), then the SSE2 walk, each against the grid; returns the first one's median ms. */
+static double utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut__rt *rt,
                           const char *name, double (*ray)[6], uint32_t *prim, double *dist)
 {
     uint32_t *gp = malloc(N_RAYS * sizeof *gp);
@@ -190,6 +190,7 @@ static void utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut_
     char label[96];
     int r, w;
     bool avx = rt->walk_avx;
+    double first = 0;
     if (!gp || !gd)
         exit(1);
     grid_ref(ctx, sc, ray, gp, gd);
@@ -201,12 +202,15 @@ static void utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut_
                  w == 0 ? "AVX" : "SSE2");
         bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s",
                   ray_diff(prim, dist, gp, gd), "% rays != grid");
+        if (first == 0)
+            first = bench_stats(t, r).median;
     }
     if (!avx)
         printf("bvh: %s: the AVX walk row skipped: no AVX on this CPU\n", name);
     rt->walk_avx = avx;
     free(gp);
     free(gd);
+    return first;
 }
 
 /* The rays of 4 x 2 pixel block k (the pixels' rays in row order) set up for tracing. */
@@ -421,8 +425,9 @@ static void run_peer(const char *path, int reps, peer *p, int32_t *hits)
     }
 }
 
-/* Per scene and thread count: utah's and Embree's median build ms (0: not measured). */
-typedef struct targets { double utah[3][2], peer[3][2]; } targets;
+/* Per scene and thread count: utah's and Embree's median build ms; per scene their primary
+ * rays' median ms (0: not measured). */
+typedef struct targets { double utah[3][2], peer[3][2], ray_utah[3], ray_peer[3]; } targets;
 
 /* Build the scene's BVH reps times at each thread count; rows and the determinism check. */
 static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
@@ -454,7 +459,7 @@ static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
             diff += rt[0].n_prims != rt[1].n_prims ||
                     memcmp(rt[0].order, rt[1].order, rt[0].n_prims * sizeof *rt[0].order);
         }
-        snprintf(label, sizeof label, "%s %lu tri build %dt (SAH %.1f)", name,
+        snprintf(label, sizeof label, "%s %lu tri build %dt (SAH %.3f)", name,
                  (unsigned long)rt[th - 1].n_prims, th, sah_cost(&rt[th - 1]));
         bench_row(b, "bvh", label, res, (double)rt[th - 1].n_prims / 1e6, "Mtri/s",
                   th == 2 ? (double)diff : -1, "nodes != 1t");
@@ -465,7 +470,7 @@ static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
 
 /* One scene: utah's rows, then the peer's. */
 static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
-                       double utah_ms[2], double peer_ms[2])
+                       double utah_ms[2], double peer_ms[2], double ray_ms[2])
 {
     ut__rt rt;
     double (*ray)[6] = malloc(N_RAYS * sizeof *ray), *dist = malloc(N_RAYS * sizeof(double));
@@ -478,7 +483,7 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
         exit(1);
     build_rows(b, ctx, sc, name, utah_ms, &rt);
     make_rays(&rt, ray);
-    utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
+    ray_ms[0] = utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
     packet_rows(b, &rt, name, ray);
     if ((fd = mkstemp(path)) < 0 || close(fd) != 0 || !write_peer_file(path, &rt, ray)) {
         printf("embree: %s: skipped: cannot write the scene file\n", name);
@@ -497,6 +502,7 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
             for (i = 0; i < N_RAYS; i++)
                 diff += (uint32_t)hits[i] != prim[i];
             snprintf(label, sizeof label, "%s primary 1t (embree rtcIntersect1)", name);
+            ray_ms[1] = bench_stats(p.trace, p.n_trace).median;
             bench_row(b, "bvh", label, bench_stats(p.trace, p.n_trace), (double)N_RAYS / 1e6,
                       "Mrays/s", 100.0 * (double)diff / N_RAYS, "% rays");
         }
@@ -537,7 +543,12 @@ int main(int argc, char **argv)
             sc = bench_teapot(ctx, RAYS_W, RAYS_H, 40);
         if (s == 2)
             sc = sphere_scene(ctx, 500, 1000);
-        scene_rows(&b, ctx, sc, names[s], tg.utah[s], tg.peer[s]);
+        {
+            double ray_ms[2] = { 0, 0 };
+            scene_rows(&b, ctx, sc, names[s], tg.utah[s], tg.peer[s], ray_ms);
+            tg.ray_utah[s] = ray_ms[0];
+            tg.ray_peer[s] = ray_ms[1];
+        }
         ut_scene_free(sc);
     }
     for (s = 0; s < 3; s++)
@@ -550,6 +561,15 @@ int main(int argc, char **argv)
                        tg.peer[s][th] / tg.utah[s][th]);
             }
     printf("target: BVH build at least half Embree's speed: %s\n",
+           any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree peer)");
+    for (s = 0, ok = 1, any = 0; s < 3; s++)
+        if (tg.ray_utah[s] > 0 && tg.ray_peer[s] > 0) {
+            any = 1;
+            ok &= tg.ray_utah[s] <= tg.ray_peer[s];
+            printf("target: %s primary 1t: utah %.1f ms, Embree %.1f ms (%.2fx rtcIntersect1)\n",
+                   names[s], tg.ray_utah[s], tg.ray_peer[s], tg.ray_peer[s] / tg.ray_utah[s]);
+        }
+    printf("target: primary rays at least 1x Embree's rtcIntersect1: %s\n",
            any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree peer)");
     ut_context_destroy(ctx);
     return 0;

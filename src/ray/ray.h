@@ -185,6 +185,11 @@ void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_v
 bool      ut__bvh_avx_available(void);
 ut_status ut__bvh_build(ut__rt *rt, int threads);  /* threads: 0 for the context's */
 size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */
+/* The build's last steps (bvh_slots.c): rt->bvh4 from rt->nodes (at most one quad per
+ * interior node), and the leaf slots rt->leaf or rt->leaf_f from rt->order on up to
+ * `threads` workers. */
+ut_status ut__bvh_quads(ut__rt *rt);
+ut_status ut__bvh_leaves(ut__rt *rt, int threads);
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
 /* Packets of UT__PACKET rays through the BVH (packet.c): each lane's result is what
