@@ -7,9 +7,10 @@
  * (large ranges binned in fixed chunks on the workers); the subtrees below (from depth 4,
  * or of at most 8192 references) are built on the context's workers into slots fixed by
  * their ranges, then compacted in depth-first order: the same tree, byte for byte,
- * whatever the thread count.  References and node boxes are the primitives' padded boxes rounded outwards to float
- * (32-byte references and nodes).  The binary tree is then collapsed into the 4-wide one
- * that is walked and the leaf slots are filled (bvh_slots.c). */
+ * whatever the thread count.  References and node boxes are the primitives' padded boxes
+ * rounded outwards to float (32-byte references and nodes).  The binary tree is then
+ * collapsed into the 4-wide one that is walked and the leaf slots are filled
+ * (bvh_slots.c). */
 #include "ray.h"
 #include <float.h>
 #include <math.h>
