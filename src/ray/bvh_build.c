@@ -315,20 +315,25 @@ typedef struct sah {
 } sah;
 
 /* lo, hi grown by bin j of axis. */
-static void bin_box(const bins *bn, int axis, int j, float lo[3], float hi[3])
+static void bin_box(const bins *bn, int axis, int j, float lo[4], float hi[4])
 {
     const float *bl = bn->lo[axis][j], *bh = bn->hi[axis][j];
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    _mm_storeu_ps(lo, _mm_min_ps(_mm_loadu_ps(bl), _mm_loadu_ps(lo)));
+    _mm_storeu_ps(hi, _mm_max_ps(_mm_loadu_ps(bh), _mm_loadu_ps(hi)));
+#else
     int q;
     for (q = 0; q < 3; q++) {
         lo[q] = fmin_(bl[q], lo[q]);
         hi[q] = fmax_(bh[q], hi[q]);
     }
+#endif
 }
 
-static void box_empty(float lo[3], float hi[3])
+static void box_empty(float lo[4], float hi[4])
 {
     int q;
-    for (q = 0; q < 3; q++) {
+    for (q = 0; q < 4; q++) {
         lo[q] = HUGE_VALF;
         hi[q] = -HUGE_VALF;
     }
@@ -349,7 +354,7 @@ static void sah_best(const bins *bn, const bounds *bd, const float s[4], sah *be
     best->bin = 0;
     best->cost = HUGE_VAL;
     for (axis = 0; axis < 3; axis++) {
-        float llo[3], lhi[3];
+        float llo[4], lhi[4];
         double rcost[BINS];
         const uint32_t *cnt = bn->cnt[axis];
         int occ[BINS], m = 0, i;
@@ -459,7 +464,7 @@ static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bou
     bref t[LEAF_MAX];
     size_t i, m = 0, nr;
     for (mask = 1; mask < full; mask += 2) {
-        float llo[3], lhi[3], rlo[3], rhi[3];
+        float llo[4], lhi[4], rlo[4], rhi[4];
         size_t nl = 0;
         double c;
         box_empty(llo, lhi);
@@ -706,7 +711,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
             rt->order[i] = bd.ref[i].id;
         rt->n_nodes = count_nodes(&bd, 0);
         cap = node_cap(rt->n_nodes);
-        rt->nodes = ut__calloc(rt->ctx, cap, sizeof *rt->nodes);
+        rt->nodes = ut__alloc_array(rt->ctx, cap, sizeof *rt->nodes);  /* compact fills n_nodes */
         if (!rt->nodes)
             st = ut__nomem(rt->ctx, "the BVH");
     }
