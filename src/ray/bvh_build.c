@@ -1,14 +1,16 @@
 /* src/ray/bvh_build.c: the bounding volume hierarchy's build, top-down with the surface area
  * heuristic over 16 centroid bins per axis (Wald 2007), depth-first node order (left child
- * next to its parent).  Each node costs one pass over its references (box and index,
- * contiguous: the three axes binned at once) and one partition pass, which also gives the
- * children's centroid boxes; their boxes are the unions of their bins.  The top levels are
- * split on the calling thread; the subtrees below (from depth 4, or of at most 8192
- * references) are built on the context's workers into slots fixed by their ranges, then
- * compacted in depth-first order: the same tree, byte for byte, whatever the thread count.
- * Boxes are the primitives' padded boxes, stored in float rounded outwards (32-byte nodes).
- * The binary tree is then collapsed into the 4-wide one that is walked (rt->bvh4), and the
- * leaf slots get their triangles' corners (rt->leaf or rt->leaf_f); bvh.c walks them. */
+ * next to its parent).  A range of at most LEAF_MAX references tries every split; a larger
+ * one costs one pass over its references (box and index, contiguous: the three axes binned
+ * at once) and one partition pass, which also gives the children's centroid boxes; their
+ * boxes are the unions of their bins.  The top levels are split on the calling thread
+ * (large ranges binned in fixed chunks on the workers); the subtrees below (from depth 4,
+ * or of at most 8192 references) are built on the context's workers into slots fixed by
+ * their ranges, then compacted in depth-first order: the same tree, byte for byte,
+ * whatever the thread count.  References and node boxes are the primitives' padded boxes
+ * rounded outwards to float (32-byte references and nodes).  The binary tree is then
+ * collapsed into the 4-wide one that is walked and the leaf slots are filled
+ * (bvh_slots.c). */
 #include "ray.h"
 #include <float.h>
 #include <math.h>
@@ -22,46 +24,530 @@
 #define LEAF_MAX 4
 #define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
 
-static double area(const double lo[3], const double hi[3])
+/* The area of the box lo .. hi (0 when empty), in double from its float corners. */
+static double area(const float lo[3], const float hi[3])
 {
-    double x = hi[0] - lo[0], y = hi[1] - lo[1], z = hi[2] - lo[2];
+    double x = (double)hi[0] - lo[0], y = (double)hi[1] - lo[1], z = (double)hi[2] - lo[2];
     if (!(x >= 0))
         return 0;
     return 2 * (x * y + y * z + z * x);
 }
 
-static inline void box_empty(double lo[3], double hi[3])
+/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
+ * on that side: one step of the bit pattern (zeros step to the least subnormal). */
+static float float_step(float f, bool up)
 {
-    int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = HUGE_VAL;
-        hi[k] = -HUGE_VAL;
+    uint32_t u;
+    if (f == 0)
+        u = up ? 1u : 0x80000001u;
+    else {
+        memcpy(&u, &f, sizeof u);
+        u = (f > 0) == up ? u + 1 : u - 1;
     }
+    memcpy(&f, &u, sizeof f);
+    return f;
 }
 
-static inline void box_add(double lo[3], double hi[3], const double *b)
+/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
+ * Beyond the float range: the infinity on that side. */
+static float round_down(double x)
 {
-    int k;
-    for (k = 0; k < 3; k++) {
-        if (b[k] < lo[k])
-            lo[k] = b[k];
-        if (b[3 + k] > hi[k])
-            hi[k] = b[3 + k];
-    }
+    float f = (float)x;
+    return (double)f > x ? float_step(f, false) : f;
 }
 
-/* A primitive reference while building: its padded box (lo xyz, hi xyz) and index.  The
- * references of a node's range are contiguous, so a pass over a node reads them in order. */
+static float round_up(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? float_step(f, true) : f;
+}
+
+/* A primitive reference while building: its padded box rounded outwards to float (lo xyz,
+ * hi xyz, so the union of a range's boxes is the float box of its double boxes rounded
+ * outwards, the node's box) and its index.  32 bytes; the lane after lo holds the index's
+ * bits (masked off before any arithmetic), the lane after hi is 0.  The references of a
+ * node's range are contiguous, so a pass over a node reads them in order. */
 typedef struct bref {
-    double   b[6];
+    float    lo[3];
     uint32_t id;
+    float    hi[3];
+    float    zero;
 } bref;
 
-/* A range's box and the box of its centroids (0.5 (lo + hi) per axis, always recomputed the
- * same way). */
+/* A range's box and the box of its centroids (lanes x y z and an unused one).  A centroid
+ * is 0.5f (lo + hi) per axis in float, always computed the same way. */
 typedef struct bounds {
-    double lo[3], hi[3], clo[3], chi[3];
+    float lo[4], hi[4], clo[4], chi[4];
 } bounds;
+
+static inline float cen(const bref *r, int k)
+{
+    return (r->lo[k] + r->hi[k]) * 0.5f;
+}
+
+/* min and max as SSE2's min_ps(a, b) and max_ps(a, b) compute them, NaN included. */
+static inline float fmin_(float a, float b)
+{
+    return a < b ? a : b;
+}
+
+static inline float fmax_(float a, float b)
+{
+    return a > b ? a : b;
+}
+
+static void bounds_empty(bounds *bd)
+{
+    int k;
+    for (k = 0; k < 4; k++) {
+        bd->lo[k] = bd->clo[k] = HUGE_VALF;
+        bd->hi[k] = bd->chi[k] = -HUGE_VALF;
+    }
+}
+
+/* The bounds of ref[0 .. n). */
+static void bounds_of(const bref *ref, size_t n, bounds *bd)
+{
+    size_t i;
+    int k;
+    bounds_empty(bd);
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++) {
+            float c = cen(&ref[i], k);
+            bd->lo[k] = fmin_(ref[i].lo[k], bd->lo[k]);
+            bd->hi[k] = fmax_(ref[i].hi[k], bd->hi[k]);
+            bd->clo[k] = fmin_(c, bd->clo[k]);
+            bd->chi[k] = fmax_(c, bd->chi[k]);
+        }
+}
+
+/* The bin of centroid coordinate c in a range whose centroids start at lo, s bins per unit:
+ * (c - lo) s truncated, clamped to 0 .. BINS - 1 (NaN: 0), as the SSE2 lanes compute it. */
+static inline int bin_of(float c, float lo, float s)
+{
+    float x = fmin_(fmax_((c - lo) * s, 0.0f), (float)(BINS - 1));
+    return (int)x;
+}
+
+/* Per axis and bin: the count and the union of the boxes (lanes x y z and an unused one;
+ * set only where the count is not 0). */
+typedef struct bins {
+    float    lo[3][BINS][4], hi[3][BINS][4];
+    uint32_t cnt[3][BINS];
+} bins;
+
+/* Grow bin j of axis k by r's box (the first box is its union so far). */
+#if !defined(__SSE2__) || defined(UT_NO_SIMD)
+static inline void bin_grow(bins *bn, int k, int j, const bref *r)
+{
+    float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
+    int q;
+    if (bn->cnt[k][j]++ == 0) {
+        memcpy(lo, r->lo, 3 * sizeof *lo);
+        memcpy(hi, r->hi, 3 * sizeof *hi);
+    } else {
+        for (q = 0; q < 3; q++) {
+            lo[q] = fmin_(r->lo[q], lo[q]);
+            hi[q] = fmax_(r->hi[q], hi[q]);
+        }
+    }
+}
+#endif
+
+/* Merge bin set b2 into bn: the same unions and counts as binning both sets' references
+ * into bn (min and max are exact, so the order does not matter). */
+static void bins_merge(bins *bn, const bins *b2)
+{
+    int k, j, q;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < BINS; j++) {
+            float *lo = bn->lo[k][j], *hi = bn->hi[k][j];
+            const float *l2 = b2->lo[k][j], *h2 = b2->hi[k][j];
+            if (!b2->cnt[k][j])
+                continue;
+            if (!bn->cnt[k][j]) {
+                memcpy(lo, l2, 4 * sizeof *lo);
+                memcpy(hi, h2, 4 * sizeof *hi);
+            } else {
+                for (q = 0; q < 3; q++) {
+                    lo[q] = fmin_(l2[q], lo[q]);
+                    hi[q] = fmax_(h2[q], hi[q]);
+                }
+            }
+            bn->cnt[k][j] += b2->cnt[k][j];
+        }
+}
+
+/* Each axis' bins per unit for the centroid box of bd (0: the axis is not binned). */
+static void bins_scale(const bounds *bd, float s[4])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        float ext = bd->chi[k] - bd->clo[k];
+        s[k] = ext > 0 ? (float)BINS / ext : 0;
+    }
+    s[3] = 0;
+}
+
+/* Fill bn for ref[0 .. n) with the centroid bins of bd at scale s (one pass, the three
+ * axes). */
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+/* bn with no reference: counts 0, boxes empty (lo +inf, hi -inf, which min and max pass). */
+static void bins_clear(bins *bn)
+{
+    const __m128 inf = _mm_set1_ps(HUGE_VALF), ninf = _mm_set1_ps(-HUGE_VALF);
+    int k, j;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < BINS; j++) {
+            _mm_storeu_ps(bn->lo[k][j], inf);
+            _mm_storeu_ps(bn->hi[k][j], ninf);
+        }
+    memset(bn->cnt, 0, sizeof bn->cnt);
+}
+
+/* Reference r into its bin of each axis (an axis not binned has scale 0: its references
+ * all go to bin 0, which nothing reads). */
+static inline void bin_ref(bins *bn, const bref *r, __m128 clo, __m128 s4)
+{
+    const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+    __m128 l = _mm_and_ps(_mm_loadu_ps(r->lo), mask), h = _mm_loadu_ps(r->hi);
+    __m128 x = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(l, h), _mm_set1_ps(0.5f)), clo), s4);
+    int b[4], k;
+    x = _mm_min_ps(_mm_max_ps(x, _mm_setzero_ps()), _mm_set1_ps((float)(BINS - 1)));
+    _mm_storeu_si128((__m128i *)(void *)b, _mm_cvttps_epi32(x));
+    for (k = 0; k < 3; k++) {
+        float *lo = bn->lo[k][b[k]], *hi = bn->hi[k][b[k]];
+        _mm_storeu_ps(lo, _mm_min_ps(l, _mm_loadu_ps(lo)));
+        _mm_storeu_ps(hi, _mm_max_ps(h, _mm_loadu_ps(hi)));
+        bn->cnt[k][b[k]]++;
+    }
+}
+#endif
+
+/* Fill bn for ref[0 .. n) with the centroid bins of bd at scale s (one pass, the three
+ * axes). */
+static void bin_range(const bref *ref, size_t n, const bounds *bd, const float s[4], bins *bn)
+{
+    size_t i;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    /* odd references go to a second set (two chains of dependent updates, not one), merged
+     * into bn at the end: the same unions and counts */
+    const __m128 clo = _mm_loadu_ps(bd->clo), s4 = _mm_loadu_ps(s);
+    bins b2, *odd = n >= 64 ? &b2 : bn;
+    bins_clear(bn);
+    if (odd != bn)
+        bins_clear(odd);
+    for (i = 0; i + 1 < n; i += 2) {
+        bin_ref(bn, &ref[i], clo, s4);
+        bin_ref(odd, &ref[i + 1], clo, s4);
+    }
+    if (i < n)
+        bin_ref(bn, &ref[i], clo, s4);
+    if (odd != bn)
+        bins_merge(bn, &b2);
+#else
+    int k;
+    memset(bn->cnt, 0, sizeof bn->cnt);
+    for (i = 0; i < n; i++)
+        for (k = 0; k < 3; k++)
+            if (s[k] != 0)
+                bin_grow(bn, k, bin_of(cen(&ref[i], k), bd->clo[k], s[k]), &ref[i]);
+#endif
+}
+
+/* Binning a large range on the context's workers: PAR_CHUNKS fixed chunks of the range,
+ * each into its own bin set, merged in chunk order (so the bins are those of one pass,
+ * whatever the thread count). */
+#define PAR_CHUNKS 8
+#define PAR_MIN 16384             /* ranges of at least this many references */
+typedef struct pbin {
+    ut_context   *ctx;
+    int           threads;
+    ut_status     st;             /* the first failure to run on the workers */
+    const bref   *ref;
+    size_t        n;
+    const bounds *bd;
+    const float  *s;
+    bins          set[PAR_CHUNKS];
+} pbin;
+
+static void pbin_run(void *user, size_t c, int worker)
+{
+    pbin *pb = user;
+    size_t a = pb->n * c / PAR_CHUNKS, b = pb->n * (c + 1) / PAR_CHUNKS;
+    (void)worker;
+    bin_range(pb->ref + a, b - a, pb->bd, pb->s, &pb->set[c]);
+}
+
+/* bn and s for ref[0 .. n) with bounds bd; on pb's workers when it is not NULL and the range
+ * is large. */
+static void bin_all(pbin *pb, const bref *ref, size_t n, const bounds *bd, bins *bn,
+                    float s[4])
+{
+    size_t c;
+    bins_scale(bd, s);
+    if (!pb || n < PAR_MIN) {
+        bin_range(ref, n, bd, s, bn);
+        return;
+    }
+    pb->ref = ref;
+    pb->n = n;
+    pb->bd = bd;
+    pb->s = s;
+    for (c = 0; c < PAR_CHUNKS; c++)
+        memset(pb->set[c].cnt, 0, sizeof pb->set[c].cnt);
+    if (pb->st == UT_OK)
+        pb->st = ut__parallel_for(pb->ctx, pb->threads, PAR_CHUNKS, pbin_run, pb);
+    if (pb->st != UT_OK)                   /* the same bins on this thread */
+        for (c = 0; c < PAR_CHUNKS; c++)
+            pbin_run(pb, c, 0);
+    memset(bn->cnt, 0, sizeof bn->cnt);
+    for (c = 0; c < PAR_CHUNKS; c++)
+        bins_merge(bn, &pb->set[c]);
+}
+
+/* The best SAH split of a range: its axis (-1: none) and bin, its cost, and the scale of
+ * its axis' bins. */
+typedef struct sah {
+    int    axis, bin;
+    double cost;
+    float  s;
+} sah;
+
+/* lo, hi grown by bin j of axis. */
+static void bin_box(const bins *bn, int axis, int j, float lo[4], float hi[4])
+{
+    const float *bl = bn->lo[axis][j], *bh = bn->hi[axis][j];
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    _mm_storeu_ps(lo, _mm_min_ps(_mm_loadu_ps(bl), _mm_loadu_ps(lo)));
+    _mm_storeu_ps(hi, _mm_max_ps(_mm_loadu_ps(bh), _mm_loadu_ps(hi)));
+#else
+    int q;
+    for (q = 0; q < 3; q++) {
+        lo[q] = fmin_(bl[q], lo[q]);
+        hi[q] = fmax_(bh[q], hi[q]);
+    }
+#endif
+}
+
+static void box_empty(float lo[4], float hi[4])
+{
+    int q;
+    for (q = 0; q < 4; q++) {
+        lo[q] = HUGE_VALF;
+        hi[q] = -HUGE_VALF;
+    }
+}
+
+/* The cost of splitting after bin j, for each j, is 0.125 + (A_l n_l + A_r n_r) / A over
+ * the bins' boxes; the least wins, the first of equals (axis x y z, j ascending).  A bin
+ * with no reference changes neither side, so its split costs what the one before it does
+ * (or leaves a side empty) and is passed over: the sweeps run over the list of the bins
+ * that have references (made without a branch per bin), the same choice as trying every
+ * j.  The two sides' boxes (the unions of their bins) go to lb and rb. */
+static void sah_best(const bins *bn, const bounds *bd, const float s[4], sah *best,
+                     bounds *lb, bounds *rb)
+{
+    double pa = area(bd->lo, bd->hi);
+    int axis, j;
+    best->axis = -1;
+    best->bin = 0;
+    best->cost = HUGE_VAL;
+    for (axis = 0; axis < 3; axis++) {
+        float llo[4], lhi[4];
+        double rcost[BINS];
+        const uint32_t *cnt = bn->cnt[axis];
+        int occ[BINS], m = 0, i;
+        size_t nl = 0, nr = 0;
+        if (s[axis] == 0)
+            continue;
+        for (j = 0; j < BINS; j++) {
+            occ[m] = j;
+            m += cnt[j] != 0;
+        }
+        box_empty(llo, lhi);
+        for (i = m - 1; i > 0; i--) {      /* right sweep: rcost[i], bins occ[i ..] */
+            bin_box(bn, axis, occ[i], llo, lhi);
+            nr += cnt[occ[i]];
+            rcost[i] = area(llo, lhi) * (double)nr;
+        }
+        box_empty(llo, lhi);
+        for (i = 0; i < m - 1; i++) {      /* left sweep: split after bin occ[i] */
+            double c;
+            bin_box(bn, axis, occ[i], llo, lhi);
+            nl += cnt[occ[i]];
+            c = 0.125 + (area(llo, lhi) * (double)nl + rcost[i + 1]) / pa;
+            if (c < best->cost) {
+                best->cost = c;
+                best->axis = axis;
+                best->bin = occ[i];
+                best->s = s[axis];
+            }
+        }
+    }
+    if (best->axis < 0)
+        return;
+    bounds_empty(lb);
+    bounds_empty(rb);
+    for (j = 0; j < BINS; j++)
+        if (bn->cnt[best->axis][j]) {
+            if (j <= best->bin)
+                bin_box(bn, best->axis, j, lb->lo, lb->hi);
+            else
+                bin_box(bn, best->axis, j, rb->lo, rb->hi);
+        }
+}
+
+/* Partition ref[0 .. n) by the split sp (left: bin <= sp->bin), the centroid boxes of the two
+ * sides into lb and rb; returns the left count. */
+static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bounds *lb,
+                        bounds *rb)
+{
+    size_t lo_i = 0, hi_i = n;
+    int ax = sp->axis;
+    float clo = bd->clo[ax], s = sp->s;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128 half = _mm_set1_ps(0.5f);
+    const __m128 mask = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+    __m128 llo = _mm_set1_ps(HUGE_VALF), lhi = _mm_set1_ps(-HUGE_VALF), rlo = llo, rhi = lhi;
+    while (lo_i < hi_i) {
+        bref *r = &ref[lo_i];
+        __m128 c = _mm_mul_ps(_mm_add_ps(_mm_and_ps(_mm_loadu_ps(r->lo), mask),
+                                         _mm_loadu_ps(r->hi)), half);
+        if (bin_of(cen(r, ax), clo, s) <= sp->bin) {
+            llo = _mm_min_ps(c, llo);
+            lhi = _mm_max_ps(c, lhi);
+            lo_i++;
+        } else {
+            bref t = *r;
+            rlo = _mm_min_ps(c, rlo);
+            rhi = _mm_max_ps(c, rhi);
+            *r = ref[--hi_i];
+            ref[hi_i] = t;
+        }
+    }
+    _mm_storeu_ps(lb->clo, llo);
+    _mm_storeu_ps(lb->chi, lhi);
+    _mm_storeu_ps(rb->clo, rlo);
+    _mm_storeu_ps(rb->chi, rhi);
+#else
+    while (lo_i < hi_i) {
+        bref *r = &ref[lo_i];
+        bounds *side = bin_of(cen(r, ax), clo, s) <= sp->bin ? lb : rb;
+        int k;
+        for (k = 0; k < 3; k++) {
+            float c = cen(r, k);
+            side->clo[k] = fmin_(c, side->clo[k]);
+            side->chi[k] = fmax_(c, side->chi[k]);
+        }
+        if (side == lb)
+            lo_i++;
+        else {
+            bref t = *r;
+            *r = ref[--hi_i];
+            ref[hi_i] = t;
+        }
+    }
+#endif
+    return lo_i;
+}
+
+/* A range of at most LEAF_MAX references: every split into two non-empty sides is tried
+ * (masks with reference 0 on the left, ascending: the first of equal costs wins), at the
+ * cost sah_best computes; the least splits when it is below n (else a leaf).  Binned
+ * centroids offer a subset of these splits, so the cost is never above theirs.  The
+ * left side is put first (both sides in their order); returns the left count, or n. */
+static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bounds *rb)
+{
+    double pa = area(bd->lo, bd->hi), best = (double)n;
+    unsigned mask, full = (1u << n) - 1, pick = 0;
+    bref t[LEAF_MAX];
+    size_t i, m = 0, nr;
+    for (mask = 1; mask < full; mask += 2) {
+        float llo[4], lhi[4], rlo[4], rhi[4];
+        size_t nl = 0;
+        double c;
+        box_empty(llo, lhi);
+        box_empty(rlo, rhi);
+        for (i = 0; i < n; i++) {
+            int q;
+            float *lo = mask >> i & 1 ? llo : rlo, *hi = mask >> i & 1 ? lhi : rhi;
+            nl += mask >> i & 1;
+            for (q = 0; q < 3; q++) {
+                lo[q] = fmin_(ref[i].lo[q], lo[q]);
+                hi[q] = fmax_(ref[i].hi[q], hi[q]);
+            }
+        }
+        c = 0.125 + (area(llo, lhi) * (double)nl + area(rlo, rhi) * (double)(n - nl)) / pa;
+        if (c < best) {
+            best = c;
+            pick = mask;
+        }
+    }
+    if (!pick)
+        return n;
+    for (i = 0; i < n; i++)
+        if (pick >> i & 1)
+            t[m++] = ref[i];
+    for (i = 0, nr = m; i < n; i++)
+        if (!(pick >> i & 1))
+            t[nr++] = ref[i];
+    memcpy(ref, t, n * sizeof *ref);
+    bounds_of(ref, m, lb);
+    bounds_of(ref + m, n - m, rb);
+    return m;
+}
+
+/* Split ref[0 .. n) (bounds bd) at depth depth (binned on pb's workers, or here when it is
+ * NULL); returns the left count m (0 < m < n), with the two sides' bounds in lb and rb, or n
+ * for a leaf. */
+static size_t split(pbin *pb, bref *ref, size_t n, int depth, const bounds *bd, bounds *lb,
+                    bounds *rb)
+{
+    sah sp;
+    size_t m;
+    int axis;
+    if (n <= 1)
+        return n;
+    if (n <= LEAF_MAX && depth < DEPTH_SAH)
+        return small_split(ref, n, bd, lb, rb);
+    sp.axis = -1;
+    sp.cost = HUGE_VAL;
+    if (depth < DEPTH_SAH) {
+        bins bn;
+        float s[4];
+        bin_all(pb, ref, n, bd, &bn, s);
+        sah_best(&bn, bd, s, &sp, lb, rb);
+    }
+    if (sp.axis >= 0 && (sp.cost < (double)n || n > LEAF_MAX)) {
+        m = partition(ref, n, bd, &sp, lb, rb);
+        if (m > 0 && m < n)
+            return m;
+    }
+    if (n <= LEAF_MAX)
+        return n;
+    /* The fallback (depth >= DEPTH_SAH, or no SAH split that separates the range): split
+     * at the middle slot, m = n / 2, so each such level halves the range and the tree
+     * stays within DEPTH_SAH + 64 levels.  A range of at most 64 primitives is first put in
+     * centroid order along its widest centroid axis (insertion sort); a longer one is split
+     * in the order the levels above left it, which bounds the depth but not the quality. */
+    axis = bd->chi[0] - bd->clo[0] >= bd->chi[1] - bd->clo[1]
+               ? (bd->chi[0] - bd->clo[0] >= bd->chi[2] - bd->clo[2] ? 0 : 2)
+               : (bd->chi[1] - bd->clo[1] >= bd->chi[2] - bd->clo[2] ? 1 : 2);
+    m = n / 2;
+    if (n <= 64) {
+        size_t x, y;
+        for (x = 1; x < n; x++)
+            for (y = x; y > 0 && cen(&ref[y], axis) < cen(&ref[y - 1], axis); y--) {
+                bref t = ref[y];
+                ref[y] = ref[y - 1];
+                ref[y - 1] = t;
+            }
+    }
+    bounds_of(ref, m, lb);
+    bounds_of(ref + m, n - m, rb);
+    return m;
+}
 
 /* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
  * base of the scratch nodes, at depth depth. */
@@ -83,311 +569,8 @@ typedef struct build {
     ut__bvh_node *tmp;
     task          tasks[TASKS_MAX];
     size_t        n_tasks;
+    pbin          pb;             /* the top levels' binning */
 } build;
-
-static inline void cen_of(const double *b, double c[3])
-{
-    c[0] = 0.5 * (b[0] + b[3]);
-    c[1] = 0.5 * (b[1] + b[4]);
-    c[2] = 0.5 * (b[2] + b[5]);
-}
-
-static inline void cen_add(double lo[3], double hi[3], const double c[3])
-{
-    int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = c[k] < lo[k] ? c[k] : lo[k];
-        hi[k] = c[k] > hi[k] ? c[k] : hi[k];
-    }
-}
-
-/* The bounds of ref[0 .. n). */
-static void bounds_of(const bref *ref, size_t n, bounds *bd)
-{
-    size_t i;
-    box_empty(bd->lo, bd->hi);
-    box_empty(bd->clo, bd->chi);
-    for (i = 0; i < n; i++) {
-        double c[3];
-        box_add(bd->lo, bd->hi, ref[i].b);
-        cen_of(ref[i].b, c);
-        cen_add(bd->clo, bd->chi, c);
-    }
-}
-
-static inline int clamp_bin(int bin)
-{
-    return bin < 0 ? 0 : bin >= BINS ? BINS - 1 : bin;
-}
-
-static inline int bin_of(double c, double lo, double s)
-{
-    return clamp_bin((int)((c - lo) * s));
-}
-
-/* Per axis and bin: the count and the union of the boxes (lo, hi: x y z and a pad lane, so
- * that two SSE2 lanes hold x y and one z; set only where the count is not 0). */
-typedef struct bins {
-    double   lo[3][BINS][4], hi[3][BINS][4];
-    uint32_t cnt[3][BINS];
-} bins;
-
-/* Fill bn for ref[0 .. n) with the centroid bins of bd (one pass, the three axes).  The
- * unions take box_add's comparisons (l < lo ? l : lo; SSE2's min_pd(l, lo) is that). */
-static void bin_all(const bref *ref, size_t n, const bounds *bd, bins *bn, double s[3])
-{
-    size_t i;
-    int k, j;
-    for (k = 0; k < 3; k++) {
-        double ext = bd->chi[k] - bd->clo[k];
-        s[k] = ext > 0 ? BINS / ext : 0;
-        for (j = 0; j < BINS; j++)
-            bn->cnt[k][j] = 0;
-    }
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    __m128d half = _mm_set1_pd(0.5), clo01 = _mm_loadu_pd(bd->clo), s01 = _mm_loadu_pd(s);
-#endif
-    for (i = 0; i < n; i++) {
-        const double *b = ref[i].b;
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-        __m128d l01 = _mm_loadu_pd(b), l2 = _mm_load_sd(b + 2);
-        __m128d h01 = _mm_loadu_pd(b + 3), h2 = _mm_load_sd(b + 5);
-#endif
-        int bins3[3];
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-        {   /* bin_of in two lanes for x and y: the same operations */
-            __m128i i01 = _mm_cvttpd_epi32(_mm_mul_pd(
-                _mm_sub_pd(_mm_mul_pd(_mm_add_pd(l01, h01), half), clo01), s01));
-            bins3[0] = clamp_bin(_mm_cvtsi128_si32(i01));
-            bins3[1] = clamp_bin(_mm_cvtsi128_si32(_mm_shuffle_epi32(i01, 1)));
-            bins3[2] = bin_of(0.5 * (b[2] + b[5]), bd->clo[2], s[2]);
-        }
-#else
-        double c[3];
-        cen_of(b, c);
-        for (k = 0; k < 3; k++)
-            bins3[k] = bin_of(c[k], bd->clo[k], s[k]);
-#endif
-        for (k = 0; k < 3; k++) {
-            int bin = bins3[k];
-            double *lo, *hi;
-            if (s[k] == 0)
-                continue;
-            lo = bn->lo[k][bin];
-            hi = bn->hi[k][bin];
-            if (bn->cnt[k][bin]++ == 0) {      /* a bin's first box is its union so far */
-                memcpy(lo, b, 3 * sizeof *b);
-                memcpy(hi, b + 3, 3 * sizeof *b);
-                continue;
-            }
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-            _mm_storeu_pd(lo, _mm_min_pd(l01, _mm_loadu_pd(lo)));
-            _mm_store_sd(lo + 2, _mm_min_sd(l2, _mm_load_sd(lo + 2)));
-            _mm_storeu_pd(hi, _mm_max_pd(h01, _mm_loadu_pd(hi)));
-            _mm_store_sd(hi + 2, _mm_max_sd(h2, _mm_load_sd(hi + 2)));
-#else
-            {
-                int q;
-                for (q = 0; q < 3; q++) {
-                    double l = b[q], h = b[3 + q];
-                    lo[q] = l < lo[q] ? l : lo[q];
-                    hi[q] = h > hi[q] ? h : hi[q];
-                }
-            }
-#endif
-        }
-    }
-}
-
-/* The best SAH split of ref[0 .. n) with bounds bd: its axis (-1: none) and bin, its cost,
- * and the scale of its axis' bins. */
-typedef struct sah {
-    int    axis, bin;
-    double cost;
-    double s;
-} sah;
-
-/* lo, hi grown by bin j of axis (box_add's comparisons; min_pd(a, b) is a < b ? a : b). */
-static void bin_box(const bins *bn, int axis, int j, double lo[3], double hi[3])
-{
-    const double *bl = bn->lo[axis][j], *bh = bn->hi[axis][j];
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    _mm_storeu_pd(lo, _mm_min_pd(_mm_loadu_pd(bl), _mm_loadu_pd(lo)));
-    _mm_store_sd(lo + 2, _mm_min_sd(_mm_load_sd(bl + 2), _mm_load_sd(lo + 2)));
-    _mm_storeu_pd(hi, _mm_max_pd(_mm_loadu_pd(bh), _mm_loadu_pd(hi)));
-    _mm_store_sd(hi + 2, _mm_max_sd(_mm_load_sd(bh + 2), _mm_load_sd(hi + 2)));
-#else
-    int q;
-    for (q = 0; q < 3; q++) {
-        lo[q] = bl[q] < lo[q] ? bl[q] : lo[q];
-        hi[q] = bh[q] > hi[q] ? bh[q] : hi[q];
-    }
-#endif
-}
-
-/* The cost of splitting after bin j, for each j, is 0.125 + (A_l n_l + A_r n_r) / A over
- * the bins' boxes; the least wins, the first of equals (axis x y z, j ascending).  A bin
- * with no reference changes neither side, so its split costs what the one before it does
- * (or leaves a side empty) and is passed over: the same choice as trying every j.  The two
- * sides' boxes (the unions of their bins) go to lb and rb. */
-static void sah_best(const bins *bn, size_t n, const bounds *bd, const double s[3], sah *best,
-                     bounds *lb, bounds *rb)
-{
-    double pa = area(bd->lo, bd->hi);
-    int axis, j;
-    best->axis = -1;
-    best->bin = 0;
-    best->cost = HUGE_VAL;
-    for (axis = 0; axis < 3; axis++) {
-        double llo[3], lhi[3], rcost[BINS + 1];
-        const uint32_t *cnt = bn->cnt[axis];
-        size_t nl = 0, nr = 0;
-        if (s[axis] == 0)
-            continue;
-        box_empty(llo, lhi);
-        rcost[BINS] = 0;
-        for (j = BINS - 1; j > 0; j--) {   /* right sweep */
-            if (!cnt[j]) {
-                rcost[j] = rcost[j + 1];
-                continue;
-            }
-            bin_box(bn, axis, j, llo, lhi);
-            nr += cnt[j];
-            rcost[j] = area(llo, lhi) * (double)nr;
-        }
-        box_empty(llo, lhi);
-        for (j = 0; j < BINS - 1; j++) {   /* left sweep: split after bin j */
-            double c;
-            if (!cnt[j])
-                continue;
-            bin_box(bn, axis, j, llo, lhi);
-            nl += cnt[j];
-            if (nl == n)
-                break;
-            c = 0.125 + (area(llo, lhi) * (double)nl + rcost[j + 1]) / pa;
-            if (c < best->cost) {
-                best->cost = c;
-                best->axis = axis;
-                best->bin = j;
-                best->s = s[axis];
-            }
-        }
-    }
-    if (best->axis < 0)
-        return;
-    box_empty(lb->lo, lb->hi);
-    box_empty(rb->lo, rb->hi);
-    for (j = 0; j < BINS; j++)
-        if (bn->cnt[best->axis][j]) {
-            if (j <= best->bin)
-                bin_box(bn, best->axis, j, lb->lo, lb->hi);
-            else
-                bin_box(bn, best->axis, j, rb->lo, rb->hi);
-        }
-}
-
-/* Partition ref[0 .. n) by the split sp (left: bin <= sp->bin), the centroid boxes of the two
- * sides into lb and rb; returns the left count. */
-static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bounds *lb,
-                        bounds *rb)
-{
-    size_t lo_i = 0, hi_i = n;
-    int ax = sp->axis;
-    box_empty(lb->clo, lb->chi);
-    box_empty(rb->clo, rb->chi);
-    while (lo_i < hi_i) {
-        double c[3];
-        cen_of(ref[lo_i].b, c);
-        if (bin_of(c[ax], bd->clo[ax], sp->s) <= sp->bin) {
-            cen_add(lb->clo, lb->chi, c);
-            lo_i++;
-        } else {
-            bref t = ref[lo_i];
-            cen_add(rb->clo, rb->chi, c);
-            ref[lo_i] = ref[--hi_i];
-            ref[hi_i] = t;
-        }
-    }
-    return lo_i;
-}
-
-/* Split ref[0 .. n) (bounds bd) at depth depth; returns the left count m (0 < m < n), with
- * the two sides' bounds in lb and rb, or n for a leaf. */
-static size_t split(bref *ref, size_t n, int depth, const bounds *bd, bounds *lb, bounds *rb)
-{
-    sah sp;
-    size_t m;
-    int axis;
-    if (n <= 1)
-        return n;
-    sp.axis = -1;
-    sp.cost = HUGE_VAL;
-    if (depth < DEPTH_SAH) {
-        bins bn;
-        double s[3];
-        bin_all(ref, n, bd, &bn, s);
-        sah_best(&bn, n, bd, s, &sp, lb, rb);
-    }
-    if (sp.axis >= 0 && (sp.cost < (double)n || n > LEAF_MAX)) {
-        m = partition(ref, n, bd, &sp, lb, rb);
-        if (m > 0 && m < n)
-            return m;
-    }
-    if (n <= LEAF_MAX)
-        return n;
-    /* The fallback (depth >= DEPTH_SAH, or no SAH split that separates the range): split
-     * at the middle slot, m = n / 2, so each such level halves the range and the tree
-     * stays within DEPTH_SAH + 64 levels.  A range of at most 64 primitives is first put in
-     * centroid order along its widest centroid axis (insertion sort); a longer one is split
-     * in the order the levels above left it, which bounds the depth but not the quality. */
-    axis = bd->chi[0] - bd->clo[0] >= bd->chi[1] - bd->clo[1]
-               ? (bd->chi[0] - bd->clo[0] >= bd->chi[2] - bd->clo[2] ? 0 : 2)
-               : (bd->chi[1] - bd->clo[1] >= bd->chi[2] - bd->clo[2] ? 1 : 2);
-    m = n / 2;
-    if (n <= 64) {
-        size_t x, y;
-        for (x = 1; x < n; x++)
-            for (y = x; y > 0 && 0.5 * (ref[y].b[axis] + ref[y].b[3 + axis]) <
-                                     0.5 * (ref[y - 1].b[axis] + ref[y - 1].b[3 + axis]);
-                 y--) {
-                bref t = ref[y];
-                ref[y] = ref[y - 1];
-                ref[y - 1] = t;
-            }
-    }
-    bounds_of(ref, m, lb);
-    bounds_of(ref + m, n - m, rb);
-    return m;
-}
-
-/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
- * Beyond the float range: the infinity on that side. */
-/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
- * on that side: one step of the bit pattern (zeros step to the least subnormal). */
-static float float_step(float f, bool up)
-{
-    uint32_t u;
-    if (f == 0)
-        u = up ? 1u : 0x80000001u;
-    else {
-        memcpy(&u, &f, sizeof u);
-        u = (f > 0) == up ? u + 1 : u - 1;
-    }
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
-
-static float round_down(double x)
-{
-    float f = (float)x;
-    return (double)f > x ? float_step(f, false) : f;
-}
-
-static float round_up(double x)
-{
-    float f = (float)x;
-    return (double)f < x ? float_step(f, true) : f;
-}
 
 /* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
  * of at most TASK_MIN references are left in bd->tasks instead (when there is room). */
@@ -396,7 +579,7 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
 {
     ut__bvh_node *nd = &bd->tmp[base];
     bounds lb, rb;
-    size_t m, i;
+    size_t m;
     if (defer && (depth >= TASK_DEPTH || b - a <= TASK_MIN) && bd->n_tasks < TASKS_MAX) {
         task *t = &bd->tasks[bd->n_tasks++];
         t->a = a;
@@ -406,11 +589,9 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
         t->bd = *nb;
         return;
     }
-    for (i = 0; i < 3; i++) {
-        nd->lo[i] = round_down(nb->lo[i]);
-        nd->hi[i] = round_up(nb->hi[i]);
-    }
-    m = split(bd->ref + a, b - a, depth, nb, &lb, &rb);
+    memcpy(nd->lo, nb->lo, sizeof nd->lo);
+    memcpy(nd->hi, nb->hi, sizeof nd->hi);
+    m = split(defer ? &bd->pb : NULL, bd->ref + a, b - a, depth, nb, &lb, &rb);
     if (m >= b - a) {
         nd->start = (uint32_t)a;
         nd->count = (uint32_t)(b - a);
@@ -449,128 +630,35 @@ static void compact(const build *bd, size_t old, size_t *next)
     }
 }
 
-static double float_area(const ut__bvh_node *nd)
+/* The references, in chunks of CHUNK on the workers. */
+#define CHUNK 16384
+typedef struct fill {
+    const ut__rt *rt;
+    bref         *ref;
+} fill;
+
+static size_t chunks(size_t n)
 {
-    double lo[3], hi[3];
-    int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = nd->lo[k];
-        hi[k] = nd->hi[k];
-    }
-    return area(lo, hi);
+    return (n + CHUNK - 1) / CHUNK;
 }
 
-/* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
- * in slot order (depth first).  The recursion is as deep as rt->nodes (<= DEPTH_SAH + 64). */
-static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
+/* References c CHUNK .. from rt->box. */
+static void ref_run(void *user, size_t c, int worker)
 {
-    ut__bvh_quad *q = &rt->bvh4[*next];
-    size_t ch[4];
-    int n = 2, c, k;
-    (*next)++;
-    ch[0] = node + 1;
-    ch[1] = rt->nodes[node].start;
-    while (n < 4) {
-        int best = -1, j;
-        double ba = -1;
-        for (c = 0; c < n; c++) {
-            double a = rt->nodes[ch[c]].count ? -1 : float_area(&rt->nodes[ch[c]]);
-            if (a > ba) {
-                ba = a;
-                best = c;
-            }
-        }
-        if (best < 0)
-            break;
-        for (j = n; j > best + 1; j--)        /* its children in its place, in order */
-            ch[j] = ch[j - 1];
-        ch[best + 1] = rt->nodes[ch[best]].start;
-        ch[best] = ch[best] + 1;
-        n++;
-    }
-    for (c = 0; c < 4; c++) {
+    const fill *f = user;
+    const ut__rt *rt = f->rt;
+    size_t i, a = c * CHUNK, b = a + CHUNK < rt->n_prims ? a + CHUNK : rt->n_prims;
+    (void)worker;
+    for (i = a; i < b; i++) {
+        bref *r = &f->ref[i];
+        int k;
         for (k = 0; k < 3; k++) {
-            q->b[k][c] = c < n ? rt->nodes[ch[c]].lo[k] : HUGE_VALF;
-            q->b[3 + k][c] = c < n ? rt->nodes[ch[c]].hi[k] : -HUGE_VALF;
+            r->lo[k] = round_down(rt->box[i][k]);
+            r->hi[k] = round_up(rt->box[i][3 + k]);
         }
-        q->count[c] = c < n ? rt->nodes[ch[c]].count : UT__QUAD_EMPTY;
-        q->ref[c] = c < n && rt->nodes[ch[c]].count ? rt->nodes[ch[c]].start : 0;
+        r->id = (uint32_t)i;
+        r->zero = 0;
     }
-    for (c = 0; c < n; c++)
-        if (!rt->nodes[ch[c]].count) {
-            q->ref[c] = *next;
-            quad_build(rt, ch[c], next);
-        }
-}
-
-/* rt->bvh4 from rt->nodes: at most one quad per interior node. */
-static ut_status quads_build(ut__rt *rt)
-{
-    size_t n_int = 0, i;
-    uint32_t next = 0;
-    uintptr_t at;
-    for (i = 0; i < rt->n_nodes; i++)
-        n_int += !rt->nodes[i].count;
-    /* one quad more than needed: room to align to 64 bytes */
-    rt->bvh4_mem = ut__calloc(rt->ctx, n_int + 2, sizeof *rt->bvh4);
-    if (!rt->bvh4_mem)
-        return ut__nomem(rt->ctx, "the BVH");
-    at = ((uintptr_t)rt->bvh4_mem + 63) & ~(uintptr_t)63;
-    rt->bvh4 = (ut__bvh_quad *)at;
-    if (!rt->nodes[0].count)
-        quad_build(rt, 0, &next);
-    rt->n_bvh4 = next;
-    rt->cap_bvh4 = n_int + 2;
-    return UT_OK;
-}
-
-size_t ut__bvh_size(const ut__rt *rt)
-{
-    return rt->n_nodes ? rt->n_bvh4 + (rt->n_nodes + 1) / 2 : 0;
-}
-
-static bool is_float(double v)
-{
-    return (double)(float)v == v;
-}
-
-/* rt->leaf or rt->leaf_f: the leaf slots with their triangles' corners (floats when every
- * corner is a float exactly). */
-static ut_status leaf_build(ut__rt *rt)
-{
-    size_t i;
-    bool exact = rt->n_prims < (size_t)1 << UT__PK_SHIFT;
-    for (i = 0; i < rt->n_prims && exact; i++) {
-        const ut__prim *p = &rt->prims[i];
-        int k;
-        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
-            exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
-    }
-    if (exact)
-        rt->leaf_f = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
-    else
-        rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
-    if (!rt->leaf_f && !rt->leaf)
-        return ut__nomem(rt->ctx, "the BVH");
-    for (i = 0; i < rt->n_prims; i++) {
-        const ut__prim *p = &rt->prims[rt->order[i]];
-        int k;
-        if (exact)
-            rt->leaf_f[i].pk = rt->order[i] | (uint32_t)p->kind << UT__PK_SHIFT;
-        else {
-            rt->leaf[i].prim = rt->order[i];
-            rt->leaf[i].kind = p->kind;
-        }
-        for (k = 0; k < 9 && p->kind == UT__PRIM_TRI; k++) {
-            ut_vec3d c = p->p[k / 3];                 /* corner k / 3, axis k % 3 */
-            double v = k % 3 == 0 ? c.x : k % 3 == 1 ? c.y : c.z;
-            if (exact)
-                rt->leaf_f[i].v[k] = (float)v;
-            else
-                rt->leaf[i].v[k] = v;
-        }
-    }
-    return UT_OK;
 }
 
 /* The capacity rt->nodes has: that of an array grown one node at a time by ut__grow (16,
@@ -587,6 +675,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
 {
     build bd;
     bounds root;
+    fill fl;
     size_t i, cap = 0, next = 0;
     ut_status st = UT_OK;
     memset(&bd, 0, sizeof bd);
@@ -603,20 +692,26 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
         ut__free(rt->ctx, bd.tmp);
         return ut__nomem(rt->ctx, "the BVH");
     }
-    for (i = 0; i < rt->n_prims; i++) {
-        memcpy(bd.ref[i].b, rt->box[i], sizeof bd.ref[i].b);
-        bd.ref[i].id = (uint32_t)i;
+    fl.rt = rt;
+    fl.ref = bd.ref;
+    if ((st = ut__parallel_for(rt->ctx, threads, chunks(rt->n_prims), ref_run, &fl)) != UT_OK) {
+        ut__free(rt->ctx, bd.ref);
+        ut__free(rt->ctx, bd.tmp);
+        return st;
     }
     bounds_of(bd.ref, rt->n_prims, &root);
+    bd.pb.ctx = rt->ctx;
+    bd.pb.threads = threads;
     build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true);
-    if (bd.n_tasks)
+    st = bd.pb.st;
+    if (bd.n_tasks && st == UT_OK)
         st = ut__parallel_for(rt->ctx, threads, bd.n_tasks, task_run, &bd);
     if (st == UT_OK) {
         for (i = 0; i < rt->n_prims; i++)
             rt->order[i] = bd.ref[i].id;
         rt->n_nodes = count_nodes(&bd, 0);
         cap = node_cap(rt->n_nodes);
-        rt->nodes = ut__calloc(rt->ctx, cap, sizeof *rt->nodes);
+        rt->nodes = ut__alloc_array(rt->ctx, cap, sizeof *rt->nodes);  /* compact fills n_nodes */
         if (!rt->nodes)
             st = ut__nomem(rt->ctx, "the BVH");
     }
@@ -626,9 +721,9 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     ut__free(rt->ctx, bd.ref);
     ut__free(rt->ctx, bd.tmp);
     if (st == UT_OK)
-        st = quads_build(rt);
+        st = ut__bvh_quads(rt);
     if (st == UT_OK)
-        st = leaf_build(rt);
+        st = ut__bvh_leaves(rt, threads);
     rt->accel_bytes = cap * sizeof *rt->nodes +
                       rt->n_prims * (sizeof *rt->order +
                                      (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +
