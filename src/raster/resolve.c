@@ -4,19 +4,26 @@
 #include "rast_impl.h"
 #include "../core/tent.h"
 
-/* Fill n items of `size` bytes with copies of *item: one, then doubling copies. */
+/* Fill n items of `size` bytes with copies of *item: one, then doubling copies up to a
+ * block of about FILL_BLOCK bytes, then that block copied over the rest (its source stays
+ * in L1 while the writes stream). */
+#define FILL_BLOCK 4096
 void ut__rast_fill(void *dst, const void *item, size_t size, size_t n)
 {
     char *d = dst;
-    size_t done = 1;
+    size_t done = 1, block, total;
     if (n == 0)
         return;
     memcpy(d, item, size);
-    while (done < n) {
+    block = FILL_BLOCK / size > 1 ? FILL_BLOCK / size : 1;      /* items */
+    while (done < n && done < block) {
         size_t k = done < n - done ? done : n - done;
         memcpy(d + size * done, d, size * k);
         done += k;
     }
+    block = done * size;                                         /* bytes */
+    for (total = n * size, done *= size; done < total; done += block)
+        memcpy(d + done, d, block < total - done ? block : total - done);
 }
 
 /* Resolve of output rows [prow0, prow1) (those in the scissor, into its pixels) whose
