@@ -237,6 +237,17 @@ static UT__INLINE ut_vec3d corner_n(const prep *pr, const ut_vec3d *vn, cc_slot 
     return sl && sl[k] ? sl[k]->vu : pr->vn_raw ? vn[k] : ut__v3_normalize(vn[k]);
 }
 
+/* Whether the triangle whose corners hold cache slots sl lies wholly outside one clip plane
+ * (the clipper would keep nothing of it), in a mode that draws nothing else of it (wire
+ * and hidden modes keep its edges): then no facing, lighting or attributes are worked out.
+ * The slots' outcodes are those of the corners' clip positions, which the clipper tests. */
+static UT__INLINE bool off_screen(const prep *pr, cc_slot *const *sl)
+{
+    ut_mode mode = pr->o.mode;
+    return sl && sl[0] && sl[1] && sl[2] && mode != UT_MODE_WIRE && mode != UT_MODE_HIDDEN &&
+           (sl[0]->outcode & sl[1]->outcode & sl[2]->outcode) != 0;
+}
+
 /* emit_tri when no world BSP is capturing (its pieces, after the walk, come here too) */
 static ut_status emit_now(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, int material,
                           const double *m, ut_vec3f front, ut_vec3f back,
@@ -266,6 +277,10 @@ static ut_status emit_now(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
             pr->counts->culled++;
             return UT_OK;
         }
+    if (off_screen(pr, sl)) {
+        pr->counts->clipped_away++;
+        return UT_OK;
+    }
     ng = ut__v3_normalize(ng);
     if (vn_in) {
         ut_vec3d avg = ut__v3_add(ut__v3_add(vn_in[0], vn_in[1]), vn_in[2]);

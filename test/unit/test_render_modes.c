@@ -363,6 +363,73 @@ static void test_corner_cache_invisible(void **state)
             }
 }
 
+/* Triangles wholly outside one clip plane are dropped before facing and lighting: three
+ * teapots (--tess 4: about a thousand triangles each), one far left of the view (every
+ * triangle off screen: all clipped away, nothing drawn, the oracle being the geometry),
+ * one across the right edge (some of each) and one behind the camera.  Each mode on both
+ * paths (at 1 or 2 threads, by turns) gives the image and counts it gives with the corner
+ * cache off (where every triangle reaches the clipper); wire keeps every edge (lines clip
+ * alone). */
+static void test_off_screen_dropped(void **state)
+{
+    static const ut_mode modes[5] = { UT_MODE_WIRE, UT_MODE_UNLIT, UT_MODE_FLAT,
+                                      UT_MODE_GOURAUD, UT_MODE_PHONG };
+    static const char head[] =
+        "size 64 48\ncamera from 0 0 5 at 0 0 0 up 0 1 0 angle 40\n"
+        "light directional -0.3 -1 -0.4\nrender tess 4\n"
+        "push\nrotate x -90\nscale 0.3\ntranslate -20 0 0\ninclude scenes/teapot.bpt\npop\n";
+    static const char rest[] =
+        "push\nrotate x -90\nscale 0.3\ntranslate 2.4 -0.3 0\ninclude scenes/teapot.bpt\n"
+        "pop\npush\nrotate x -90\nscale 0.3\ntranslate 0 0 8\ninclude scenes/teapot.bpt\npop\n";
+    char text[1024];
+    int m, th, fixed, all;
+    (void)state;
+    for (all = 0; all < 2; all++)
+        for (fixed = 0; fixed < 2; fixed++)
+            for (m = 0; m < 5; m++)
+                for (th = 1 + (m + fixed) % 2; th == 1 + (m + fixed) % 2; th++) {
+                    ut_render_opts o = { 0 };
+                    ut_render_stats a, b;
+                    ut_context *ctx = th_ctx();
+                    ut_image *on, *off;
+                    if (fixed && modes[m] == UT_MODE_WIRE)      /* (float lines only) */
+                        continue;
+                    snprintf(text, sizeof text, "%s%s", head, all ? rest : "");
+                    o.mode = modes[m];
+                    o.threads = th;
+                    o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
+                    on = th_render(ctx, text, &o, &a);
+                    ut__test_switch(ctx, "corner-cache", false);
+                    off = th_render(ctx, text, &o, &b);
+                    print_message("%s %s %dT %s: %zu in, %zu clipped away, %zu drawn\n",
+                                  fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
+                                  all ? "three teapots" : "the left one", a.raster.triangles_in,
+                                  a.raster.triangles_clipped_away, a.raster.triangles_drawn);
+                    assert_int_equal(pixels_differ(on, off), 0);
+                    assert_int_equal(a.raster.triangles_in, b.raster.triangles_in);
+                    assert_int_equal(a.raster.triangles_clipped_away,
+                                     b.raster.triangles_clipped_away);
+                    assert_int_equal(a.raster.triangles_culled, b.raster.triangles_culled);
+                    assert_int_equal(a.raster.triangles_drawn, b.raster.triangles_drawn);
+                    assert_int_equal(a.raster.triangles_split, b.raster.triangles_split);
+                    assert_int_equal(a.raster.pixels_shaded, b.raster.pixels_shaded);
+                    assert_int_equal(a.raster.lines_drawn, b.raster.lines_drawn);
+                    if (!all && o.mode != UT_MODE_WIRE) {
+                        assert_true(a.raster.triangles_in > 900);
+                        assert_int_equal(a.raster.triangles_clipped_away,
+                                         a.raster.triangles_in);
+                        assert_int_equal(a.raster.triangles_drawn, 0);
+                        assert_int_equal(a.raster.pixels_shaded, 0);
+                    }
+                    if (all && o.mode != UT_MODE_WIRE)
+                        assert_true(a.raster.triangles_clipped_away > 900 &&
+                                    a.raster.triangles_drawn > 0);
+                    ut_image_free(on);
+                    ut_image_free(off);
+                    ut_context_destroy(ctx);
+                }
+}
+
 /* One sample per pixel into RGBA8 shades straight into the bytes (no float buffer): the
  * bytes equal ut__unorm8 of the same render into RGBAF32, colour overflow (a light of
  * intensity 3) and the background included. */
@@ -586,6 +653,7 @@ int main(void)
         cmocka_unit_test(test_wire_and_hidden),
         cmocka_unit_test(test_supersampling),
         cmocka_unit_test(test_corner_cache_invisible),
+        cmocka_unit_test(test_off_screen_dropped),
         cmocka_unit_test(test_rgba8_equals_float),
         cmocka_unit_test(test_wide_rows_identical),
         cmocka_unit_test(test_immediate_identical),
