@@ -11,6 +11,7 @@
 static const ut__keep_tag keep_tris = { "prepared triangles" };
 static const ut__keep_tag keep_chunks = { "prepared triangles' chunks" };
 #define BOX_BLOCK 2048          /* triangles prepared, then boxed while in the cache */
+#define IMM_BLOCK 256           /* triangles prepared, then drawn (immediate drawing) */
 
 /* The boxes of tris[n_boxed .. n_tris) (pr->boxes grown to hold them). */
 static ut_status box_new(prep *pr)
@@ -124,14 +125,15 @@ static ut_status tessellate(prep *pr, const ut__object *o, ut__tess *t)
 static ut_status prep_serial(prep *pr, size_t i, const ut__object *o, const ut__tess *ot,
                              size_t n, const ut_vec3d *box)
 {
-    size_t m = pr->imm ? (n < BOX_BLOCK ? n : BOX_BLOCK) : n, a;
+    size_t blk = pr->imm ? IMM_BLOCK : BOX_BLOCK;
+    size_t m = pr->imm ? (n < blk ? n : blk) : n, a;
     ut_status st;
     /* room for all (or a block), most triangles staying one */
     if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + m + m / 8 + 16,
                        sizeof *pr->tris)) != UT_OK)
         return st;
-    for (a = 0; a < n; a += BOX_BLOCK) {
-        size_t b = a + BOX_BLOCK < n ? a + BOX_BLOCK : n;
+    for (a = 0; a < n; a += blk) {
+        size_t b = a + blk < n ? a + blk : n;
         if ((st = ut__prep_range(pr, o, ot, a, b, box)) != UT_OK)
             return st;
         if (!pr->imm) {
