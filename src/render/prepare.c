@@ -180,6 +180,15 @@ static ut_status add_chunks(prep *pr, const ut__object *o, const ut__tess *ot, s
     return UT_OK;
 }
 
+/* n corner cache slots, zeroed (every slot unused), on a CC_ALIGN boundary (each slot
+ * its own three cache lines) inside the allocation *raw (what is freed); NULL if none. */
+static cc_slot *cc_new(ut_context *ctx, size_t n, void **raw)
+{
+    char *p = ut__calloc(ctx, n * sizeof(cc_slot) + CC_ALIGN, 1);
+    *raw = p;
+    return p ? (cc_slot *)(void *)(p + (CC_ALIGN - (uintptr_t)p % CC_ALIGN) % CC_ALIGN) : NULL;
+}
+
 /* The chunks on the pool, each into its part of one kept block (keep_chunks) with a corner
  * cache per worker when use_cc; those that overflowed their part redone here, growing as
  * needed; then all copied into pr->tris in order, in parallel too. */
@@ -187,6 +196,7 @@ static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t nee
 {
     ut__rtri *block;
     cc_slot *cc = NULL;
+    void *cc_raw = NULL;
     prep_job job;
     size_t i, at = 0, total = 0;
     ut_status st = UT_OK;
@@ -199,7 +209,7 @@ static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t nee
         work[i].tris = block + at;
         at += work[i].cap;
     }
-    if (use_cc && !(cc = ut__calloc(pr->ctx, (size_t)nth * CC_SLOTS, sizeof *cc)))
+    if (use_cc && !(cc = cc_new(pr->ctx, (size_t)nth * CC_SLOTS, &cc_raw)))
         return ut__nomem(pr->ctx, "the corner cache");
     job.pr = pr;
     job.w = work;
@@ -232,7 +242,7 @@ static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t nee
     }
     if (st == UT_OK)
         st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
-    ut__free(pr->ctx, cc);
+    ut__free(pr->ctx, cc_raw);
     return st;
 }
 
@@ -245,6 +255,7 @@ ut_status ut__prep_scene(prep *pr)
     const ut_scene *sc = pr->sc;
     ut__tess *tess;
     cc_slot *cc = NULL;
+    void *cc_raw = NULL;
     prep_work *work = NULL;
     size_t n_work = 0, cap_work = 0, i, need = 0;
     ut_status st = UT_OK;
@@ -266,7 +277,7 @@ ut_status ut__prep_scene(prep *pr)
     /* the corner caches, one per thread (workers may not allocate: run_chunks makes one per
      * worker that runs); not for textures (corners there carry uvs too) nor the edge modes */
     use_cc = pr->f->corner_cache && !ut__test_off(pr->ctx, "corner-cache");
-    if (use_cc && serial && !(cc = ut__calloc(pr->ctx, CC_SLOTS, sizeof *cc))) {
+    if (use_cc && serial && !(cc = cc_new(pr->ctx, CC_SLOTS, &cc_raw))) {
         ut__free(pr->ctx, tess);
         return ut__nomem(pr->ctx, "the corner cache");
     }
@@ -300,7 +311,7 @@ ut_status ut__prep_scene(prep *pr)
         if (work[i].own)
             ut__free(pr->ctx, work[i].tris);
     ut__free(pr->ctx, work);
-    ut__free(pr->ctx, cc);
+    ut__free(pr->ctx, cc_raw);
     pr->cc = NULL;
     for (i = 0; i < sc->n_objects; i++)
         ut__tess_free(&tess[i]);

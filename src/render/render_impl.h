@@ -31,20 +31,22 @@ typedef struct edge_set {
 #define CC_SLOTS 1024
 #define CC_BITS 10             /* log2 CC_SLOTS */
 typedef struct cc_key {
-    const void *tag;            /* the object (its material and transform) */
-    uint32_t    b[7];           /* the bits of the object-space position and normal (0
-                                   without normals), and whether there is a normal */
+    const void *tag;            /* the object (its material and transform), one byte on when
+                                   the corner has a normal; NULL: the slot is unused */
+    uint32_t    b[6];           /* the bits of the object-space position and normal (0
+                                   without normals) */
 } cc_key;
-typedef struct cc_slot {
+typedef struct cc_slot {        /* 192 bytes: three cache lines (the table is 64-aligned) */
     cc_key   key;
     ut_vec3d w, vn, vu;         /* world position, transformed normal, its unit vector */
     float    pos[4];            /* clip space */
     float    xyzw[4];           /* raster x, y, z, 1/w (raster_pos) */
-    unsigned outcode;           /* ut__clip_outcode(pos) */
     float    col[2][3], colc[2][3];   /* Gouraud colour of the front (0) and back (1) side,
                                          and the face colour it was lit with */
-    bool     lit[2], used;
+    uint8_t  outcode;           /* ut__clip_outcode(pos): 6 bits */
+    bool     lit[2];
 } cc_slot;
+#define CC_ALIGN 64
 
 /* The front end's counters (each chunk of the pool keeps its own; summed in order). */
 typedef struct ut__prep_counts {

@@ -19,36 +19,37 @@ static uint32_t cc_bits(float f)        /* all bits: -0 is not +0 here */
 /* The key of a corner, built in place (whole words, hashed and compared as they are). */
 static UT__INLINE void cc_make(cc_key *k, const void *tag, ut_vec3f p, const ut_vec3f *n)
 {
-    k->tag = tag;
+    k->tag = n ? (const char *)tag + 1 : tag;
     k->b[0] = cc_bits(p.x);
     k->b[1] = cc_bits(p.y);
     k->b[2] = cc_bits(p.z);
     k->b[3] = n ? cc_bits(n->x) : 0;
     k->b[4] = n ? cc_bits(n->y) : 0;
     k->b[5] = n ? cc_bits(n->z) : 0;
-    k->b[6] = n != NULL;
 }
 
 /* The slot: the top bits of 64-bit multiplications (low bits of a product see only the
  * low bits of its factors, and floats such as 0.5 have none set). */
 static UT__INLINE uint32_t cc_hash(const cc_key *k)
 {
-    /* a multilinear sum (independent products, no chain through the words), then a mix */
+    /* a multilinear sum (independent products, no chain through the words), then a mix;
+     * the last term: whether the corner has a normal (the tag's low bit) */
     uint64_t h = k->b[0] * 0x9E3779B97F4A7C15ull + k->b[1] * 0xC2B2AE3D27D4EB4Full +
                  k->b[2] * 0x165667B19E3779F9ull + k->b[3] * 0xD6E8FEB86659FD93ull +
                  k->b[4] * 0xFF51AFD7ED558CCDull + k->b[5] * 0xC4CEB9FE1A85EC53ull +
-                 k->b[6] * 0x94D049BB133111EBull;
+                 ((uintptr_t)k->tag & 1u) * 0x94D049BB133111EBull;
     h ^= h >> 31;
     return (uint32_t)((h * 0x9E3779B97F4A7C15ull) >> (64 - CC_BITS));
 }
 typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
+typedef char cc_slot_is_three_lines[sizeof(cc_slot) == 3 * CC_ALIGN ? 1 : -1];
 
+/* Equal keys (an unused slot's NULL tag equals none). */
 static UT__INLINE bool cc_equal(const cc_key *a, const cc_key *b)
 {
-    /* written out: -O2 keeps the 7-word loop a loop, at 3 times the instructions */
+    /* written out: -O2 keeps the 6-word loop a loop, at 3 times the instructions */
     uint32_t diff = (a->b[0] ^ b->b[0]) | (a->b[1] ^ b->b[1]) | (a->b[2] ^ b->b[2]) |
-                    (a->b[3] ^ b->b[3]) | (a->b[4] ^ b->b[4]) | (a->b[5] ^ b->b[5]) |
-                    (a->b[6] ^ b->b[6]);
+                    (a->b[3] ^ b->b[3]) | (a->b[4] ^ b->b[4]) | (a->b[5] ^ b->b[5]);
     return diff == 0 && a->tag == b->tag;
 }
 
@@ -418,7 +419,7 @@ static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d 
     if (pr->cc) {
         cc_make(&key, o, pf, nf);
         slot = &pr->cc[cc_hash(&key)];
-        if (slot->used && cc_equal(&slot->key, &key)) {
+        if (cc_equal(&slot->key, &key)) {
             *w = slot->w;
             *vn = slot->vn;
             pr->counts->corners_reused++;
@@ -438,9 +439,8 @@ static UT__INLINE cc_slot *corner(prep *pr, const ut__object *o, const ut_mat4d 
     slot->vu = ut__v3_normalize(*vn);
     set_pos_f(slot->pos, clip_of(pr, *w));
     raster_pos(pr, slot->pos, slot->xyzw);
-    slot->outcode = ut__clip_outcode(slot->pos);
+    slot->outcode = (uint8_t)ut__clip_outcode(slot->pos);
     slot->lit[0] = slot->lit[1] = false;
-    slot->used = true;
     return slot;
 }
 
