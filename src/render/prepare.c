@@ -11,7 +11,9 @@
 static const ut__keep_tag keep_tris = { "prepared triangles" };
 static const ut__keep_tag keep_chunks = { "prepared triangles' chunks" };
 #define BOX_BLOCK 2048          /* triangles prepared, then boxed while in the cache */
-#define IMM_BLOCK 256           /* triangles prepared, then drawn (immediate drawing) */
+#define IMM_BLOCK 64            /* triangles prepared, then drawn (immediate drawing): their
+                                   records (10.5 KB) stay in L1 from the vertex stage to the
+                                   setup */
 
 /* The boxes of tris[n_boxed .. n_tris) (pr->boxes grown to hold them). */
 static ut_status box_new(prep *pr)
@@ -120,8 +122,8 @@ static ut_status tessellate(prep *pr, const ut__object *o, ut__tess *t)
     return UT_OK;
 }
 
-/* Object i's n triangles straight into pr->tris, BOX_BLOCK at a time: boxed, or under
- * immediate drawing drawn, while they are in the cache. */
+/* Object i's n triangles straight into pr->tris, BOX_BLOCK at a time (boxed), or under
+ * immediate drawing IMM_BLOCK at a time (drawn), while they are in the cache. */
 static ut_status prep_serial(prep *pr, size_t i, const ut__object *o, const ut__tess *ot,
                              size_t n, const ut_vec3d *box)
 {
@@ -142,7 +144,8 @@ static ut_status prep_serial(prep *pr, size_t i, const ut__object *o, const ut__
             continue;
         }
         imm_flush(pr);
-        if (pr->o.progress.fn)       /* objects done, and this one's share */
+        if (pr->o.progress.fn && (b / BOX_BLOCK != a / BOX_BLOCK || b == n))
+            /* objects done, and this one's share, at most once a BOX_BLOCK */
             pr->o.progress.fn(pr->o.progress.user,
                               ((double)i + (double)b / (double)n) / (double)pr->sc->n_objects);
     }
