@@ -238,15 +238,26 @@ static UT__INLINE ut_vec3d corner_n(const prep *pr, const ut_vec3d *vn, cc_slot 
     return sl && sl[k] ? sl[k]->vu : pr->vn_raw ? vn[k] : ut__v3_normalize(vn[k]);
 }
 
-/* Whether the triangle whose corners hold cache slots sl lies wholly outside one clip plane
- * (the clipper would keep nothing of it), in a mode that draws nothing else of it (wire
- * and hidden modes keep its edges): then no facing, lighting or attributes are worked out.
- * The slots' outcodes are those of the corners' clip positions, which the clipper tests. */
-static UT__INLINE bool off_screen(const prep *pr, cc_slot *const *sl)
+/* Whether the triangle w goes no further, counted: culled when a corner is not finite, or
+ * clipped away when its corners hold cache slots sl whose outcodes share a plane (all three
+ * outside it, where the clipper would keep nothing, tested on the same clip positions), in
+ * a mode that draws nothing else of it (wire and hidden modes keep its edges).  Then no
+ * facing, lighting or attributes are worked out. */
+static UT__INLINE bool dropped(prep *pr, const ut_vec3d w[3], cc_slot *const *sl)
 {
     ut_mode mode = pr->o.mode;
-    return sl && sl[0] && sl[1] && sl[2] && mode != UT_MODE_WIRE && mode != UT_MODE_HIDDEN &&
-           (sl[0]->outcode & sl[1]->outcode & sl[2]->outcode) != 0;
+    int k;
+    for (k = 0; k < 3; k++)
+        if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
+            pr->counts->culled++;
+            return true;
+        }
+    if (sl && sl[0] && sl[1] && sl[2] && mode != UT_MODE_WIRE && mode != UT_MODE_HIDDEN &&
+        (sl[0]->outcode & sl[1]->outcode & sl[2]->outcode) != 0) {
+        pr->counts->clipped_away++;
+        return true;
+    }
+    return false;
 }
 
 /* emit_tri when no world BSP is capturing (its pieces, after the walk, come here too) */
@@ -273,15 +284,8 @@ static ut_status emit_now(prep *pr, const ut_vec3d w[3], const ut_vec3d *vn_in, 
     if (tex)
         prim |= TEX_PRIM;
     pr->counts->triangles_in++;
-    for (k = 0; k < 3; k++)
-        if (!isfinite(w[k].x) || !isfinite(w[k].y) || !isfinite(w[k].z)) {
-            pr->counts->culled++;
-            return UT_OK;
-        }
-    if (off_screen(pr, sl)) {
-        pr->counts->clipped_away++;
+    if (dropped(pr, w, sl))
         return UT_OK;
-    }
     ng = ut__v3_normalize(ng);
     if (vn_in) {
         ut_vec3d avg = ut__v3_add(ut__v3_add(vn_in[0], vn_in[1]), vn_in[2]);
