@@ -390,10 +390,11 @@ static void test_off_screen_dropped(void **state)
                 for (th = 1 + (m + fixed) % 2; th == 1 + (m + fixed) % 2; th++) {
                     ut_render_opts o = { 0 };
                     ut_render_stats a, b;
-                    ut_context *ctx = th_ctx();
+                    ut_context *ctx;
                     ut_image *on, *off;
                     if (fixed && modes[m] == UT_MODE_WIRE)      /* (float lines only) */
                         continue;
+                    ctx = th_ctx();
                     snprintf(text, sizeof text, "%s%s", head, all ? rest : "");
                     o.mode = modes[m];
                     o.threads = th;
