@@ -36,7 +36,8 @@ typedef struct cc_key {
     uint32_t    b[6];           /* the bits of the object-space position and normal (0
                                    without normals) */
 } cc_key;
-typedef struct cc_slot {        /* 192 bytes: three cache lines (the table is 64-aligned) */
+typedef struct cc_slot {        /* 192 bytes on LP64: three cache lines (the table is
+                                   64-aligned) */
     cc_key   key;
     ut_vec3d w, vn, vu;         /* world position, transformed normal, its unit vector */
     float    pos[4];            /* clip space */

@@ -42,7 +42,7 @@ static UT__INLINE uint32_t cc_hash(const cc_key *k)
     return (uint32_t)((h * 0x9E3779B97F4A7C15ull) >> (64 - CC_BITS));
 }
 typedef char cc_slots_are_2_to_the_bits[CC_SLOTS == 1 << CC_BITS ? 1 : -1];
-typedef char cc_slot_is_three_lines[sizeof(cc_slot) == 3 * CC_ALIGN ? 1 : -1];
+typedef char cc_slot_fits_three_lines[sizeof(cc_slot) <= 3 * CC_ALIGN ? 1 : -1];
 
 /* Equal keys (an unused slot's NULL tag equals none). */
 static UT__INLINE bool cc_equal(const cc_key *a, const cc_key *b)
