@@ -343,10 +343,18 @@ static void target_pairs(bench_ctx *b, ut_context *ctx)
 }
 #endif
 
+static double cpu_ms(void)       /* the process's CPU time */
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
+}
+
 /* The one-thread float path's speed-ups, each off and on, taken in turn frame by frame: the
  * triangles drawn through 16-row bands or immediately as they are prepared, and rows of SSE2
  * lanes or the widest the CPU has (AVX-512 or AVX2), and the AVX2 rows where AVX-512 is there
- * too.  The error column: the bytes that differ from the bands' SSE2 image (0: identical). */
+ * too.  The error column: the bytes that differ from the bands' SSE2 image (0: identical).
+ * Then the stages of the bands' frames (wide rows) and the immediate frame's CPU time. */
 #define N_ROWS_VARIANTS 6
 static void path_rows(bench_ctx *b, ut_context *ctx)
 {
@@ -357,6 +365,7 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
     ut_scene *sc = bench_teapot(ctx, 1024, 1024, 40);
     ut_image *img = NULL, *ref = NULL;
     double t[N_ROWS_VARIANTS][64], differ[N_ROWS_VARIANTS] = { 0 };
+    double stage[3][64];    /* bands, wide rows: setup_ms, render_ms; immediate: CPU ms */
     int v, r, n = b->reps < 12 ? 12 : b->reps < 64 ? b->reps & ~1 : 64;
     bool avx2_too = wide && !strcmp(wide, "AVX-512");
     bench_header("raster: the 1-thread paths, gouraud 102k tris 1024^2 (identical images)");
@@ -381,13 +390,21 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
             ut__test_switch(ctx, "wide-rows", v % 3 != 0);
             ut__test_switch(ctx, "avx512-rows", v % 3 != 2);
             for (k = -1; k < 2 && r + k < n; k++) {
-                double t0 = bench_now_ms();
-                if (ut_render(ctx, sc, &o, v ? img : ref, NULL) != UT_OK) {
+                ut_render_stats st;
+                double t0 = bench_now_ms(), c0 = cpu_ms();
+                if (ut_render(ctx, sc, &o, v ? img : ref, &st) != UT_OK) {
                     fprintf(stderr, "bench_raster: %s\n", ut_last_error(ctx));
                     exit(1);
                 }
-                if (k >= 0)
-                    t[v][r + k] = bench_now_ms() - t0;
+                if (k < 0)
+                    continue;
+                t[v][r + k] = bench_now_ms() - t0;
+                if (v == 1) {
+                    stage[0][r + k] = st.setup_ms;
+                    stage[1][r + k] = st.render_ms;
+                } else if (v == 4) {
+                    stage[2][r + k] = cpu_ms() - c0;
+                }
             }
             if (v && r == 0)
                 differ[v] = (double)bytes_differ(ref, img);
@@ -404,6 +421,14 @@ static void path_rows(bench_ctx *b, ut_context *ctx)
         bench_row(b, "raster", label, bench_stats(t[v], n), 2 * 32 * 40 * 40 / 1e6, "Mtri/s",
                   differ[v], "bytes differ");
     }
+    /* where a frame's time goes: the bands' vertex stage (with boxes) and raster, wall; the
+     * immediate frame in CPU time (a loaded machine inflates wall times) */
+    bench_row(b, "raster", "gouraud 1T bands: vertex stage (setup_ms)", bench_stats(stage[0], n),
+              2 * 32 * 40 * 40 / 1e6, "Mtri/s", -1, "");
+    bench_row(b, "raster", "gouraud 1T bands: raster (render_ms)", bench_stats(stage[1], n),
+              2 * 32 * 40 * 40 / 1e6, "Mtri/s", -1, "");
+    bench_row(b, "raster", "gouraud 1T immediate, wide rows: CPU ms", bench_stats(stage[2], n),
+              2 * 32 * 40 * 40 / 1e6, "Mtri/s", differ[4], "bytes differ");
     ut_image_free(img);
     ut_image_free(ref);
     ut_scene_free(sc);
