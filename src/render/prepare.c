@@ -11,6 +11,9 @@
 static const ut__keep_tag keep_tris = { "prepared triangles" };
 static const ut__keep_tag keep_chunks = { "prepared triangles' chunks" };
 #define BOX_BLOCK 2048          /* triangles prepared, then boxed while in the cache */
+#define IMM_BLOCK 64            /* triangles prepared, then drawn (immediate drawing): their
+                                   records (10.5 KB) stay in L1 from the vertex stage to the
+                                   setup */
 
 /* The boxes of tris[n_boxed .. n_tris) (pr->boxes grown to hold them). */
 static ut_status box_new(prep *pr)
@@ -119,19 +122,20 @@ static ut_status tessellate(prep *pr, const ut__object *o, ut__tess *t)
     return UT_OK;
 }
 
-/* Object i's n triangles straight into pr->tris, BOX_BLOCK at a time: boxed, or under
- * immediate drawing drawn, while they are in the cache. */
+/* Object i's n triangles straight into pr->tris, BOX_BLOCK at a time (boxed), or under
+ * immediate drawing IMM_BLOCK at a time (drawn), while they are in the cache. */
 static ut_status prep_serial(prep *pr, size_t i, const ut__object *o, const ut__tess *ot,
                              size_t n, const ut_vec3d *box)
 {
-    size_t m = pr->imm ? (n < BOX_BLOCK ? n : BOX_BLOCK) : n, a;
+    size_t blk = pr->imm ? IMM_BLOCK : BOX_BLOCK;
+    size_t m = pr->imm ? (n < blk ? n : blk) : n, a;
     ut_status st;
     /* room for all (or a block), most triangles staying one */
     if ((st = ut__grow(pr->ctx, (void **)&pr->tris, &pr->cap_tris, pr->n_tris + m + m / 8 + 16,
                        sizeof *pr->tris)) != UT_OK)
         return st;
-    for (a = 0; a < n; a += BOX_BLOCK) {
-        size_t b = a + BOX_BLOCK < n ? a + BOX_BLOCK : n;
+    for (a = 0; a < n; a += blk) {
+        size_t b = a + blk < n ? a + blk : n;
         if ((st = ut__prep_range(pr, o, ot, a, b, box)) != UT_OK)
             return st;
         if (!pr->imm) {
@@ -140,7 +144,8 @@ static ut_status prep_serial(prep *pr, size_t i, const ut__object *o, const ut__
             continue;
         }
         imm_flush(pr);
-        if (pr->o.progress.fn)       /* objects done, and this one's share */
+        if (pr->o.progress.fn && (b / BOX_BLOCK != a / BOX_BLOCK || b == n))
+            /* objects done, and this one's share, at most once a BOX_BLOCK */
             pr->o.progress.fn(pr->o.progress.user,
                               ((double)i + (double)b / (double)n) / (double)pr->sc->n_objects);
     }
@@ -178,6 +183,15 @@ static ut_status add_chunks(prep *pr, const ut__object *o, const ut__tess *ot, s
     return UT_OK;
 }
 
+/* n corner cache slots, zeroed (every slot unused), on a CC_ALIGN boundary (each slot
+ * its own three cache lines) inside the allocation *raw (what is freed); NULL if none. */
+static cc_slot *cc_new(ut_context *ctx, size_t n, void **raw)
+{
+    char *p = ut__calloc(ctx, n * sizeof(cc_slot) + CC_ALIGN, 1);
+    *raw = p;
+    return p ? (cc_slot *)(void *)(p + (CC_ALIGN - (uintptr_t)p % CC_ALIGN) % CC_ALIGN) : NULL;
+}
+
 /* The chunks on the pool, each into its part of one kept block (keep_chunks) with a corner
  * cache per worker when use_cc; those that overflowed their part redone here, growing as
  * needed; then all copied into pr->tris in order, in parallel too. */
@@ -185,6 +199,7 @@ static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t nee
 {
     ut__rtri *block;
     cc_slot *cc = NULL;
+    void *cc_raw = NULL;
     prep_job job;
     size_t i, at = 0, total = 0;
     ut_status st = UT_OK;
@@ -197,7 +212,7 @@ static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t nee
         work[i].tris = block + at;
         at += work[i].cap;
     }
-    if (use_cc && !(cc = ut__calloc(pr->ctx, (size_t)nth * CC_SLOTS, sizeof *cc)))
+    if (use_cc && !(cc = cc_new(pr->ctx, (size_t)nth * CC_SLOTS, &cc_raw)))
         return ut__nomem(pr->ctx, "the corner cache");
     job.pr = pr;
     job.w = work;
@@ -230,7 +245,7 @@ static ut_status run_chunks(prep *pr, prep_work *work, size_t n_work, size_t nee
     }
     if (st == UT_OK)
         st = ut__parallel_for(pr->ctx, pr->o.threads, n_work, place_chunk, &job);
-    ut__free(pr->ctx, cc);
+    ut__free(pr->ctx, cc_raw);
     return st;
 }
 
@@ -243,6 +258,7 @@ ut_status ut__prep_scene(prep *pr)
     const ut_scene *sc = pr->sc;
     ut__tess *tess;
     cc_slot *cc = NULL;
+    void *cc_raw = NULL;
     prep_work *work = NULL;
     size_t n_work = 0, cap_work = 0, i, need = 0;
     ut_status st = UT_OK;
@@ -264,7 +280,7 @@ ut_status ut__prep_scene(prep *pr)
     /* the corner caches, one per thread (workers may not allocate: run_chunks makes one per
      * worker that runs); not for textures (corners there carry uvs too) nor the edge modes */
     use_cc = pr->f->corner_cache && !ut__test_off(pr->ctx, "corner-cache");
-    if (use_cc && serial && !(cc = ut__calloc(pr->ctx, CC_SLOTS, sizeof *cc))) {
+    if (use_cc && serial && !(cc = cc_new(pr->ctx, CC_SLOTS, &cc_raw))) {
         ut__free(pr->ctx, tess);
         return ut__nomem(pr->ctx, "the corner cache");
     }
@@ -298,7 +314,7 @@ ut_status ut__prep_scene(prep *pr)
         if (work[i].own)
             ut__free(pr->ctx, work[i].tris);
     ut__free(pr->ctx, work);
-    ut__free(pr->ctx, cc);
+    ut__free(pr->ctx, cc_raw);
     pr->cc = NULL;
     for (i = 0; i < sc->n_objects; i++)
         ut__tess_free(&tess[i]);
