@@ -570,6 +570,8 @@ typedef struct build {
     task          tasks[TASKS_MAX];
     size_t        n_tasks;
     pbin          pb;             /* the top levels' binning */
+    bool          chunked;        /* large ranges binned in chunks (test switch
+                                   * "chunked-bins" off: in one pass, the same bins) */
 } build;
 
 /* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
@@ -591,7 +593,7 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
     }
     memcpy(nd->lo, nb->lo, sizeof nd->lo);
     memcpy(nd->hi, nb->hi, sizeof nd->hi);
-    m = split(defer ? &bd->pb : NULL, bd->ref + a, b - a, depth, nb, &lb, &rb);
+    m = split(defer && bd->chunked ? &bd->pb : NULL, bd->ref + a, b - a, depth, nb, &lb, &rb);
     if (m >= b - a) {
         nd->start = (uint32_t)a;
         nd->count = (uint32_t)(b - a);
@@ -702,6 +704,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     bounds_of(bd.ref, rt->n_prims, &root);
     bd.pb.ctx = rt->ctx;
     bd.pb.threads = threads;
+    bd.chunked = !ut__test_off(rt->ctx, "chunked-bins");
     build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true);
     st = bd.pb.st;
     if (bd.n_tasks && st == UT_OK)

@@ -177,6 +177,36 @@ static void test_boxes_hold_their_primitives(void **state)
     soup_free(&so);
 }
 
+/* Ranges of 16384 references or more are binned in chunks on the workers: the 24000-triangle
+ * soup's tree holds every primitive once, inside its boxes, and equals the tree binned in one
+ * pass (test switch "chunked-bins" off) node for node. */
+static void test_chunked_bins(void **state)
+{
+    soup so = soup_new(24000, 13);
+    ut__rt rt[2];
+    size_t i;
+    unsigned char *seen = calloc(so.n, 1);
+    int k;
+    (void)state;
+    assert_non_null(seen);
+    ut__test_switch(so.ctx, "kept-trees", false);
+    for (k = 0; k < 2; k++) {
+        ut__test_switch(so.ctx, "chunked-bins", k == 0);
+        assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt[k]),
+                         UT_OK);
+    }
+    check_subtree(&rt[0], 0, seen);
+    for (i = 0; i < so.n; i++)
+        assert_int_equal(seen[i], 1);
+    assert_int_equal(rt[1].n_nodes, rt[0].n_nodes);
+    assert_memory_equal(rt[1].nodes, rt[0].nodes, rt[0].n_nodes * sizeof *rt[0].nodes);
+    assert_memory_equal(rt[1].order, rt[0].order, so.n * sizeof *rt[0].order);
+    for (k = 0; k < 2; k++)
+        ut__rt_free(&rt[k]);
+    free(seen);
+    soup_free(&so);
+}
+
 /* Two clusters of 8 unit triangles, at x = 0 and x = 100: any cut that mixes them pays the
  * area of a box spanning both, so the root's children are the two clusters. */
 static void test_far_clusters_split_at_root(void **state)
@@ -362,6 +392,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_build_independent_of_threads),
         cmocka_unit_test(test_boxes_hold_their_primitives),
+        cmocka_unit_test(test_chunked_bins),
         cmocka_unit_test(test_far_clusters_split_at_root),
         cmocka_unit_test(test_crossed_pair_split),
         cmocka_unit_test(test_bvh_hits_equal_exhaustive),
