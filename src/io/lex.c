@@ -262,43 +262,57 @@ static bool eisel_lemire(uint64_t w, int q, double *out)
     return true;
 }
 
+/* The digits of [s, end) from s on, appended to *m (wrapping past 2^64, which only a
+ * mantissa of more than 19 significant digits reaches: the caller rejects those); returns
+ * where they stop. */
+static const char *digit_run(const char *s, const char *end, uint64_t *m)
+{
+    uint64_t v = *m;
+    while (s < end && (unsigned char)(*s - '0') < 10)
+        v = v * 10 + (uint64_t)(*s++ - '0');
+    *m = v;
+    return s;
+}
+
 /* Decimals read in place from [s, end): at most 19 significant digits m and a power of ten
  * e.  Clinger's fast path where m fits in 2^53 and |e| <= 22 (m * 10^e or m / 10^-e in one
  * correctly rounded operation of exact operands), else Eisel-Lemire: both equal strtod's.
  * Returns where the number's characters stop, or NULL when neither path decides (more
  * digits, subnormal or out-of-range results, a malformed number): the callers then take
- * strtod's path. */
+ * strtod's path.  The digits run through one tight loop each side of the point; leading
+ * zeros leave m at 0, so m is exact whenever the significant digits number 19 or fewer,
+ * and they are counted only when all digits number more. */
 const char *ut__scan_decimal(const char *s, const char *end, double *out)
 {
     static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
                                     1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
                                     1e20, 1e21, 1e22 };
     uint64_t m = 0;
-    int digits = 0, frac = 0, e = 0;
-    bool neg = false, dot = false, any = false;
+    const char *d0, *d1, *f0 = NULL;
+    long digits, frac = 0;
+    int e = 0;
+    bool neg = false;
     if (s < end && (*s == '-' || *s == '+'))
         neg = *s++ == '-';
-    for (; s < end; s++) {
-        if (*s >= '0' && *s <= '9') {
-            any = true;
-            if (m == 0 && *s == '0') {
-                if (dot)
-                    frac++;
-                continue;             /* leading zeros are not significant */
-            }
-            if (++digits > 19)
-                return NULL;
-            m = m * 10 + (uint64_t)(*s - '0');
-            if (dot)
-                frac++;
-        } else if (*s == '.' && !dot) {
-            dot = true;
-        } else {
-            break;
-        }
+    d0 = s;
+    s = d1 = digit_run(s, end, &m);
+    if (s < end && *s == '.') {
+        f0 = s + 1;
+        s = digit_run(f0, end, &m);
+        frac = s - f0;
     }
-    if (!any)
+    digits = (d1 - d0) + frac;
+    if (digits == 0)
         return NULL;
+    if (digits > 19) {                   /* leading zeros are not significant */
+        const char *z = d0;
+        while (z < s && (*z == '0' || *z == '.')) {
+            digits -= *z == '0';
+            z++;
+        }
+        if (digits > 19)
+            return NULL;
+    }
     if (s < end && (*s == 'e' || *s == 'E')) {
         int es = 1, ev = 0, nd = 0;
         s++;
@@ -312,7 +326,9 @@ const char *ut__scan_decimal(const char *s, const char *end, double *out)
             return NULL;
         e = es * ev;
     }
-    e -= frac;
+    if (frac > 100000)
+        return NULL;
+    e -= (int)frac;
     if (m > ((uint64_t)1 << 53) || e < -22 || e > 22) {
         if (!eisel_lemire(m, e, out))
             return NULL;
