@@ -264,8 +264,9 @@ static bool eisel_lemire(uint64_t w, int q, double *out)
 
 /* The digits of [s, end) from s on, appended to *m (wrapping past 2^64, which only a
  * mantissa of more than 19 significant digits reaches: the caller rejects those); returns
- * where they stop. */
-static const char *digit_run(const char *s, const char *end, uint64_t *m)
+ * where they stop.  (Eight digits at a time by SWAR measured slower on the readers' typical
+ * numbers of 1 to 6 digits a run: one byte at a time it is.) */
+static UT__INLINE const char *digit_run(const char *s, const char *end, uint64_t *m)
 {
     uint64_t v = *m;
     while (s < end && (unsigned char)(*s - '0') < 10)
@@ -274,6 +275,10 @@ static const char *digit_run(const char *s, const char *end, uint64_t *m)
     return s;
 }
 
+/* The powers of ten that are exact doubles (Clinger's fast path). */
+static const double pow10_exact[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
+                                        1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18,
+                                        1e19, 1e20, 1e21, 1e22 };
 /* Decimals read in place from [s, end): at most 19 significant digits m and a power of ten
  * e.  Clinger's fast path where m fits in 2^53 and |e| <= 22 (m * 10^e or m / 10^-e in one
  * correctly rounded operation of exact operands), else Eisel-Lemire: both equal strtod's.
@@ -282,11 +287,8 @@ static const char *digit_run(const char *s, const char *end, uint64_t *m)
  * strtod's path.  The digits run through one tight loop each side of the point; leading
  * zeros leave m at 0, so m is exact whenever the significant digits number 19 or fewer,
  * and they are counted only when all digits number more. */
-const char *ut__scan_decimal(const char *s, const char *end, double *out)
+static UT__COLD const char *scan_general(const char *s, const char *end, double *out)
 {
-    static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
-                                    1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
-                                    1e20, 1e21, 1e22 };
     uint64_t m = 0;
     const char *d0, *d1, *f0 = NULL;
     long digits, frac = 0;
@@ -333,18 +335,48 @@ const char *ut__scan_decimal(const char *s, const char *end, double *out)
         if (!eisel_lemire(m, e, out))
             return NULL;
     } else {
-        *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+        *out = e >= 0 ? (double)m * pow10_exact[e] : (double)m / pow10_exact[-e];
     }
     if (neg)
         *out = -*out;
     return s;
 }
 
+/* The common decimal inline: 1 to 19 digits with at most 22 after the point, no exponent,
+ * a mantissa within 2^53: Clinger's one correctly rounded operation, the same operands as
+ * scan_general's; everything else goes to scan_general. */
+static UT__INLINE const char *scan_decimal(const char *s, const char *end, double *out)
+{
+    const char *s0 = s, *d0, *d1;
+    uint64_t m = 0;
+    size_t frac = 0;
+    bool neg = s < end && *s == '-';
+    double v;
+    s += neg || (s < end && *s == '+');
+    d0 = s;
+    s = d1 = digit_run(s, end, &m);
+    if (s < end && *s == '.') {
+        s = digit_run(s + 1, end, &m);
+        frac = (size_t)(s - d1 - 1);
+    }
+    if ((size_t)(d1 - d0) + frac - 1 >= 19 || frac > 22 || m > ((uint64_t)1 << 53) ||
+        (s < end && (*s == 'e' || *s == 'E')))
+        return scan_general(s0, end, out);
+    v = frac ? (double)m / pow10_exact[frac] : (double)m;
+    *out = neg ? -v : v;
+    return s;
+}
+
+const char *ut__scan_decimal(const char *s, const char *end, double *out)
+{
+    return scan_decimal(s, end, out);
+}
+
 static bool fast_decimal(const char *s, double *out)
 {
     const char *end = s + strlen(s);
     double v;
-    if (ut__scan_decimal(s, end, &v) != end)
+    if (scan_decimal(s, end, &v) != end)
         return false;
     *out = v;
     return true;
@@ -357,7 +389,7 @@ static bool fast_decimal(const char *s, double *out)
 static bool lex_fast_number(ut__lex *lx, double *out)
 {
     double v;
-    const char *q = ut__scan_decimal(lx->p, lx->end, &v);
+    const char *q = scan_decimal(lx->p, lx->end, &v);
     if (!q || q - lx->p >= NUM_CAP ||
         (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
         return false;
@@ -436,11 +468,50 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (a finite number), found %s", what, shown);
 }
 
+/* The hot loop of ut__lex_try_numbers: blanks (and, for the first number when cross_first,
+ * newlines and comments) skipped in place, each number read by scan_decimal and ending where
+ * a token ends; false where anything else comes (the caller takes the general path). */
+static bool try_in_place(ut__lex *lx, bool cross_first, double *v, int n)
+{
+    const char *p = lx->p, *end = lx->end;
+    int line = lx->line, i;
+    for (i = 0; i < n; i++) {
+        const char *q;
+        for (;;) {
+            while (p < end && (*p == ' ' || *p == '\t'))
+                p++;
+            if (p >= end || !(i == 0 && cross_first) ||
+                (*p != '\n' && !is_blank(*p) && !(lx->comment && *p == lx->comment)))
+                break;
+            if (*p == '\n') {
+                p++;
+                line++;
+            } else if (is_blank(*p)) {
+                p++;
+            } else {
+                while (p < end && *p != '\n')
+                    p++;
+            }
+        }
+        if (p >= end || !(q = scan_decimal(p, end, &v[i])) || q - p >= NUM_CAP ||
+            (q < end && *q != ' ' && *q != '\n' && !is_blank(*q) &&
+             !(lx->comment && *q == lx->comment)) || fabs(v[i]) > 3.0e38)
+            return false;
+        p = q;
+    }
+    lx->p = p;
+    lx->line = line;
+    return true;
+}
+
 bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
 {
-    ut__lex save = *lx;
+    ut__lex save;
     char buf[NUM_CAP];
     int i;
+    if (try_in_place(lx, cross_first, v, n))
+        return true;
+    save = *lx;
     for (i = 0; i < n; i++) {
         size_t len;
         ut__lex_skip(lx, i == 0 && cross_first);
