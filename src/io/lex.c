@@ -264,8 +264,7 @@ static bool eisel_lemire(uint64_t w, int q, double *out)
 
 /* The digits of [s, end) from s on, appended to *m (wrapping past 2^64, which only a
  * mantissa of more than 19 significant digits reaches: the caller rejects those); returns
- * where they stop.  (Eight digits at a time by SWAR measured slower on the readers' typical
- * numbers of 1 to 6 digits a run: one byte at a time it is.) */
+ * where they stop. */
 static UT__INLINE const char *digit_run(const char *s, const char *end, uint64_t *m)
 {
     uint64_t v = *m;
