@@ -13,6 +13,7 @@
 
 #define MAX_PROPS 64
 #define MAX_ELEMS 32
+#define PRE_CAP   16           /* ASCII values read ahead in one pass over a line */
 
 typedef enum ptype { P_NONE, P_I8, P_U8, P_I16, P_U16, P_I32, P_U32, P_F32, P_F64 } ptype;
 static const struct { const char *a, *b; int size; } types[] = {
@@ -37,6 +38,7 @@ typedef struct pelem {
     pprop  props[MAX_PROPS];
     int    n_props;
     bool   is_vertex, is_face;
+    bool   prefetch;           /* ASCII, no list, at most PRE_CAP properties: read a line at once */
 } pelem;
 
 typedef enum pformat { F_ASCII, F_LE, F_BE } pformat;
@@ -53,6 +55,8 @@ typedef struct ply_reader {
     uint32_t         *fv;                  /* the current face's corners */
     size_t            cap_fv;
     size_t            n_faces;
+    double            pre[PRE_CAP];        /* ASCII values read ahead: [i_pre, n_pre) left */
+    int               n_pre, i_pre;
 } ply_reader;
 
 static bool is_float(ptype t) { return t == P_F32 || t == P_F64; }
@@ -263,7 +267,11 @@ static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
     int size = types[t].size;
     uint64_t b;
     if (r->format == F_ASCII) {
-        ut_status st = ut__lex_double(r->lx, true, out, what);
+        ut_status st = UT_OK;
+        if (r->i_pre < r->n_pre)
+            *out = r->pre[r->i_pre++];
+        else
+            st = ut__lex_double(r->lx, true, out, what);
         if (st != UT_OK)
             return st;
         if (!is_float(t) && *out != floor(*out))
@@ -361,6 +369,13 @@ static ut_status list(ply_reader *r, const pelem *e, const pprop *pr, size_t *k)
             return st;
         *k = n;
     }
+    /* the items on the count's line read in one pass where they are all plain numbers (else
+     * value() reads them one by one, with its messages) */
+    if (r->format == F_ASCII && n > 0 && n <= PRE_CAP &&
+        ut__lex_try_numbers(r->lx, false, r->pre, (int)n)) {
+        r->n_pre = (int)n;
+        r->i_pre = 0;
+    }
     for (i = 0; i < n; i++) {
         if ((st = value(r, pr->type, &d, "a list item")) != UT_OK)
             return st;
@@ -371,6 +386,7 @@ static ut_status list(ply_reader *r, const pelem *e, const pprop *pr, size_t *k)
                              "found %g", "vertex index", d);
         r->fv[i] = (uint32_t)d;
     }
+    r->n_pre = r->i_pre = 0;
     return UT_OK;
 }
 
@@ -381,6 +397,9 @@ static ut_status read_item(ply_reader *r, const pelem *e)
     int j;
     ut_status st;
     memset(&it, 0, sizeof it);
+    r->n_pre = r->i_pre = 0;
+    if (e->prefetch && ut__lex_try_numbers(r->lx, true, r->pre, e->n_props))
+        r->n_pre = e->n_props;
     for (j = 0; j < e->n_props; j++) {
         const pprop *pr = &e->props[j];
         double d;
@@ -439,8 +458,9 @@ static ut_status body(ply_reader *r)
     int i;
     bool seen_vertex = false;
     for (i = 0; i < r->n_elems; i++) {
-        const pelem *e = &r->elems[i];
+        pelem *e = &r->elems[i];
         size_t j;
+        int k;
         ut_status st;
         if (e->is_face && !seen_vertex)
             return ut__lex_fail(r->lx, UT_ERR_PARSE, "expected the element 'vertex' before "
@@ -454,6 +474,9 @@ static ut_status body(ply_reader *r)
                 !(r->vcol = ut__alloc_array(r->lx->ctx, e->count, sizeof *r->vcol)))
                 return ut__nomem(r->lx->ctx, "PLY vertex colours");
         }
+        e->prefetch = r->format == F_ASCII && e->n_props <= PRE_CAP;
+        for (k = 0; k < e->n_props; k++)
+            e->prefetch = e->prefetch && e->props[k].count_type == P_NONE;
         for (j = 0; j < e->count; j++)
             if ((st = read_item(r, e)) != UT_OK)
                 return st;
