@@ -566,6 +566,24 @@ ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *ou
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
         return fail_end(lx, what);
+    {                                     /* in place: [+-] and 1..18 digits, strtol's value */
+        const char *q = lx->p, *d0;
+        bool neg = *q == '-';
+        long long v = 0;                  /* 18 digits stay below 2^63 */
+        q += neg || *q == '+';
+        d0 = q;
+        while (q < lx->end && (unsigned char)(*q - '0') < 10 && q - d0 < 18)
+            v = v * 10 + (*q++ - '0');
+        if (q > d0 && (q >= lx->end || is_blank(*q) || *q == '\n' ||
+                       (lx->comment && *q == lx->comment))) {
+            v = neg ? -v : v;
+            if (v >= lo && v <= hi) {
+                lx->p = q;
+                *out = (long)v;
+                return UT_OK;
+            }
+        }
+    }
     n = token_len(lx);
     show_token(lx->p, n, shown, sizeof shown);
     if (n < sizeof buf) {

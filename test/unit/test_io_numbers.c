@@ -6,6 +6,7 @@
  * must reject NaN, Inf, hex, overflow and junk. */
 #include "helpers.h"
 #include "io/io.h"
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -190,6 +191,89 @@ static void test_lexer_in_place(void **state)
     assert_int_equal(bad, 0);
 }
 
+/* The hot loops' entry points on unterminated buffers: ut__lex_try_numbers (the first
+ * number after blank lines and comments, the rest on its line) equal to strtod and moving
+ * the line count as the lines passed; ut__lex_long equal to strtol, with its range checked
+ * (an integer outside [lo, hi] is UT_ERR_RANGE, a 19+ digit one or "1x" not read at all). */
+static void test_try_numbers_and_longs(void **state)
+{
+    static const char *const pre[] = { "", "\n", " \n#c\n  ", "\r\n\t" };
+    ut_context *ctx = NULL;
+    unsigned long long st = 31;
+    int i, k, bad = 0;
+    (void)state;
+    assert_int_equal(ut_context_create(NULL, &ctx), UT_OK);
+    for (i = 0; i < 20000; i++) {
+        char tok[4][64], line[400];
+        double v[4];
+        ut__lex lx;
+        char *buf;
+        size_t n;
+        int lines;
+        st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+        lines = (int)((st >> 40) % 4);
+        n = (size_t)snprintf(line, sizeof line, "%s", pre[lines]);
+        lines = lines == 0 ? 0 : lines == 3 ? 1 : lines == 1 ? 1 : 2;
+        for (k = 0; k < 4; k++) {
+            unsigned long long r;
+            st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+            r = st >> 16;
+            if (r & 1)
+                snprintf(tok[k], sizeof tok[k], "%lld", (long long)(r >> 8) % 20001 - 10000);
+            else
+                snprintf(tok[k], sizeof tok[k], "%.*f", (int)(r >> 4) % 9,
+                         (double)(r >> 12) * 1e-5 - 1e4);
+            n += (size_t)snprintf(line + n, sizeof line - n, "%s%s", tok[k],
+                                  k < 3 ? ((r >> 3) & 1 ? " " : "\t") : "");
+        }
+        buf = malloc(n);                   /* no NUL after the last digit */
+        assert_non_null(buf);
+        memcpy(buf, line, n);
+        ut__lex_init(&lx, ctx, "t", buf, n, '#');
+        if (!ut__lex_try_numbers(&lx, true, v, 4) || lx.p != buf + n || lx.line != 1 + lines)
+            bad++;
+        else
+            for (k = 0; k < 4; k++)
+                if (v[k] != strtod(tok[k], NULL) || signbit(v[k]) != signbit(strtod(tok[k], NULL)))
+                    bad++;
+        free(buf);
+    }
+    {
+        static const char *const ints[] = { "0", "-0", "+17", "007", "123456789012345678",
+                                            "-99", "2147483647" };
+        static const char *const not_ints[] = { "1x", "1.5", "--1", "+", "1234567890123456789012" };
+        size_t j;
+        for (j = 0; j < sizeof ints / sizeof ints[0]; j++) {
+            ut__lex lx;
+            long out = -1;
+            size_t len = strlen(ints[j]);
+            char *buf = malloc(len);
+            assert_non_null(buf);
+            memcpy(buf, ints[j], len);
+            ut__lex_init(&lx, ctx, "t", buf, len, 0);
+            if (ut__lex_long(&lx, false, LONG_MIN, LONG_MAX, &out, "an integer") != UT_OK ||
+                out != strtol(ints[j], NULL, 10) || lx.p != buf + len)
+                fail_msg("'%s': read %ld", ints[j], out);
+            ut__lex_init(&lx, ctx, "t", buf, len, 0);
+            if (ut__lex_long(&lx, false, -50, 50, &out, "an integer") !=
+                (labs(strtol(ints[j], NULL, 10)) <= 50 ? UT_OK : UT_ERR_RANGE))
+                fail_msg("'%s' in -50..50: wrong status", ints[j]);
+            free(buf);
+            ut_clear_error(ctx);
+        }
+        for (j = 0; j < sizeof not_ints / sizeof not_ints[0]; j++) {
+            ut__lex lx;
+            long out = -1;
+            ut__lex_init(&lx, ctx, "t", not_ints[j], strlen(not_ints[j]), 0);
+            if (ut__lex_long(&lx, false, LONG_MIN, LONG_MAX, &out, "an integer") != UT_ERR_PARSE)
+                fail_msg("'%s' read as the integer %ld", not_ints[j], out);
+            ut_clear_error(ctx);
+        }
+    }
+    ut_context_destroy(ctx);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -198,6 +282,7 @@ int main(void)
         cmocka_unit_test(test_hard_cases),
         cmocka_unit_test(test_eisel_lemire),
         cmocka_unit_test(test_lexer_in_place),
+        cmocka_unit_test(test_try_numbers_and_longs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
