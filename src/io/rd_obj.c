@@ -32,12 +32,19 @@ static ut_status st_v(obj_reader *r)
     ut__lex *lx = r->lx;
     ut_vec3d p;
     ut_status st;
-    double e[4];
+    double e[4], xyz[3];
     int extra = 0;
-    if ((st = ut__lex_coord(lx, false, &p.x, "x after 'v'")) != UT_OK ||
-        (st = ut__lex_coord(lx, false, &p.y, "y after 'v'")) != UT_OK ||
-        (st = ut__lex_coord(lx, false, &p.z, "z after 'v'")) != UT_OK)
+    if (ut__lex_try_numbers(lx, false, xyz, 3)) {      /* no message unless needed */
+        p.x = xyz[0];
+        p.y = xyz[1];
+        p.z = xyz[2];
+        if (ut__lex_eol(lx))
+            return ut__mb_position_d(&r->mb, p);
+    } else if ((st = ut__lex_coord(lx, false, &p.x, "x after 'v'")) != UT_OK ||
+               (st = ut__lex_coord(lx, false, &p.y, "y after 'v'")) != UT_OK ||
+               (st = ut__lex_coord(lx, false, &p.z, "z after 'v'")) != UT_OK) {
         return st;
+    }
     while (extra < 4 && !ut__lex_eol(lx)) {
         if ((st = ut__lex_double(lx, false, &e[extra], "w or a colour after 'v x y z'")) != UT_OK)
             return st;
@@ -89,6 +96,15 @@ static ut_status st_vn(obj_reader *r)
     ut__lex *lx = r->lx;
     ut_vec3f n;
     ut_status st;
+    double xyz[3];
+    if (ut__lex_try_numbers(lx, false, xyz, 3)) {      /* no message unless needed */
+        n.x = (float)xyz[0];
+        n.y = (float)xyz[1];
+        n.z = (float)xyz[2];
+        if ((st = ut__lex_need_eol(lx, "'vn x y z'")) != UT_OK)
+            return st;
+        return ut__mb_normal(&r->mb, n);
+    }
     if ((st = ut__lex_float(lx, false, &n.x, "x after 'vn'")) != UT_OK ||
         (st = ut__lex_float(lx, false, &n.y, "y after 'vn'")) != UT_OK ||
         (st = ut__lex_float(lx, false, &n.z, "z after 'vn'")) != UT_OK ||
@@ -174,7 +190,7 @@ static ut_status grow_face(obj_reader *r, size_t need)
 
 /* A positive index in 1..count read in place at *pp, as index_of reads it; false (and *pp
  * unmoved) for anything else, which index_of then reports. */
-static bool fast_index(const char **pp, const char *end, size_t count, uint32_t *out)
+static UT__INLINE bool fast_index(const char **pp, const char *end, size_t count, uint32_t *out)
 {
     const char *q = *pp;
     uint64_t v = 0;
@@ -192,7 +208,7 @@ static bool fast_index(const char **pp, const char *end, size_t count, uint32_t 
 
 /* The common corners (v, v/t, v//n, v/t/n of positive indices in range) read in place into
  * corner k; false leaves the cursor for the general path below (and its messages). */
-static bool fast_corner(obj_reader *r, size_t k, bool *any_t, bool *any_n)
+static UT__INLINE bool fast_corner(obj_reader *r, size_t k, bool *any_t, bool *any_n)
 {
     const ut__mesh_builder *mb = &r->mb;
     const char *q = r->lx->p, *end = r->lx->end;
@@ -229,6 +245,20 @@ static ut_status st_f(obj_reader *r)
     size_t k = 0;
     bool any_t = false, any_n = false;
     ut_status st;
+    for (;;) {                  /* the common corners in place, then the general loop below */
+        const char *q = lx->p;
+        while (q < lx->end && (*q == ' ' || *q == '\t'))
+            q++;
+        lx->p = q;
+        if (q >= lx->end || *q < '0' || *q > '9')
+            break;
+        if ((k >= r->cap_fv || k >= r->cap_ft || k >= r->cap_fn) &&
+            (st = grow_face(r, k + 1)) != UT_OK)
+            return st;
+        if (!fast_corner(r, k, &any_t, &any_n))
+            break;
+        k++;
+    }
     while (!ut__lex_eol(lx)) {
         char tok[CORNER_CAP];
         const char *s1, *s2;
