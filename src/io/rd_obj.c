@@ -193,13 +193,12 @@ static ut_status grow_face(obj_reader *r, size_t need)
 static UT__INLINE bool fast_index(const char **pp, const char *end, size_t count, uint32_t *out)
 {
     const char *q = *pp;
-    uint64_t v = 0;
-    int nd = 0;
-    while (q < end && *q >= '0' && *q <= '9' && nd < 12) {
+    uint64_t v = 0;                   /* wraps only past 19 digits, which are refused */
+    ptrdiff_t nd;
+    while (q < end && (unsigned char)(*q - '0') < 10)
         v = v * 10 + (uint64_t)(*q++ - '0');
-        nd++;
-    }
-    if (nd == 0 || nd == 12 || v == 0 || v > count)
+    nd = q - *pp;
+    if (nd == 0 || nd >= 12 || v == 0 || v > count)
         return false;
     *out = (uint32_t)(v - 1);
     *pp = q;
