@@ -474,24 +474,19 @@ static bool try_in_place(ut__lex *lx, bool cross_first, double *v, int n)
 {
     const char *p = lx->p, *end = lx->end;
     int line = lx->line, i;
+    while (cross_first && p < end &&
+           (*p == '\n' || is_blank(*p) || (lx->comment && *p == lx->comment))) {
+        if (*p == '\n')
+            line++;
+        if (*p == lx->comment)
+            while (p + 1 < end && p[1] != '\n')
+                p++;
+        p++;
+    }
     for (i = 0; i < n; i++) {
         const char *q;
-        for (;;) {
-            while (p < end && (*p == ' ' || *p == '\t'))
-                p++;
-            if (p >= end || !(i == 0 && cross_first) ||
-                (*p != '\n' && !is_blank(*p) && !(lx->comment && *p == lx->comment)))
-                break;
-            if (*p == '\n') {
-                p++;
-                line++;
-            } else if (is_blank(*p)) {
-                p++;
-            } else {
-                while (p < end && *p != '\n')
-                    p++;
-            }
-        }
+        while (p < end && (*p == ' ' || *p == '\t'))
+            p++;
         if (p >= end || !(q = scan_decimal(p, end, &v[i])) || q - p >= NUM_CAP ||
             (q < end && *q != ' ' && *q != '\n' && !is_blank(*q) &&
              !(lx->comment && *q == lx->comment)) || fabs(v[i]) > 3.0e38)

@@ -74,9 +74,12 @@ static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
         ut_vec3f front, back;
         uint32_t idx[3];
         int k;
-        if ((st = ut__lex_word(lx, true, kw, sizeof kw, "'Triangle'")) != UT_OK)
+        if (lx->end - lx->p > 8 && !memcmp(lx->p, "Triangle", 8) &&
+            (lx->p[8] == ' ' || lx->p[8] == '\t')) {
+            lx->p += 8;                   /* the keyword as the course writes it, in place */
+        } else if ((st = ut__lex_word(lx, true, kw, sizeof kw, "'Triangle'")) != UT_OK) {
             return st;
-        if (!ut__word_is(kw, "Triangle")) {
+        } else if (!ut__word_is(kw, "Triangle")) {
             ut__printable(kw);
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'Triangle', found '%s'", kw);
         }
