@@ -705,10 +705,9 @@ ut_status ut__lex_count(ut__lex *lx, long *out, const char *what)
 {
     char tok[32];
     const char *c;
-    bool peeked = ut__lex_peek(lx, true, tok, sizeof tok);
     ut_status st = ut__lex_long(lx, true, LONG_MIN, LONG_MAX, out, what);
-    if (st != UT_ERR_PARSE || !peeked)
-        return st;
+    if (st != UT_ERR_PARSE || !ut__lex_peek(lx, true, tok, sizeof tok))
+        return st;                        /* (a failed read leaves the cursor at the token) */
     c = tok + (tok[0] == '-' || tok[0] == '+');
     if (!*c)
         return st;
