@@ -1,0 +1,203 @@
+/* test/unit/test_io_fastpath.c: the readers' in-place paths (numbers read a line at a time,
+ * OBJ corners, the .tri keyword, PLY lines read ahead) against their general paths.  Each
+ * case writes one random mesh twice: in the common layout the fast paths take, and in a
+ * layout every fast path refuses (numbers of 20+ digits, which only strtod decides; PLY
+ * values one a line; OBJ relative indices; upper-case keywords).  Both must load into
+ * byte-identical meshes: positions, indices, normals and colours. */
+#include "helpers.h"
+#include "scene/scene_impl.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NV 40
+#define NT 60
+#define TEXT_CAP 65536
+
+typedef struct rnd_mesh {
+    int    p[NV][3], n[NV][3];         /* thousandths */
+    int    tri[NT][3];
+    int    col[NT][3];                 /* 0..255 */
+} rnd_mesh;
+
+static void make_mesh(rnd_mesh *m, unsigned long long seed)
+{
+    int i, k;
+    for (i = 0; i < NV; i++)
+        for (k = 0; k < 3; k++) {
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            m->p[i][k] = (int)((seed >> 33) % 20001) - 10000;
+            m->n[i][k] = (int)((seed >> 17) % 2001) - 1000 + (k == 2 ? 3000 : 0);
+        }
+    for (i = 0; i < NT; i++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        m->tri[i][0] = (int)((seed >> 33) % NV);
+        m->tri[i][1] = (m->tri[i][0] + 1 + (int)((seed >> 20) % (NV - 2))) % NV;
+        do
+            m->tri[i][2] = (int)((seed = seed * 6364136223846793005ULL + 1) >> 40) % NV;
+        while (m->tri[i][2] == m->tri[i][0] || m->tri[i][2] == m->tri[i][1]);
+        for (k = 0; k < 3; k++)
+            m->col[i][k] = (int)((seed >> (8 * k + 3)) & 255);
+    }
+}
+
+/* A thousandth as a decimal: "-1.234", or with 20 zeros more (only strtod decides it). */
+static int put_num(char *s, size_t cap, int v, bool longhand)
+{
+    return snprintf(s, cap, "%s%d.%03d%s", v < 0 ? "-" : "", abs(v) / 1000, abs(v) % 1000,
+                    longhand ? "00000000000000000000" : "");
+}
+
+static size_t put3(char *s, size_t cap, const int *v, bool longhand, const char *sep)
+{
+    size_t n = 0;
+    int k;
+    for (k = 0; k < 3; k++) {
+        n += (size_t)put_num(s + n, cap - n, v[k], longhand);
+        n += (size_t)snprintf(s + n, cap - n, "%s", k < 2 ? sep : "");
+    }
+    return n;
+}
+
+static void write_obj(const rnd_mesh *m, bool slow, char *s)
+{
+    size_t n = 0;
+    int i;
+    for (i = 0; i < NV; i++) {
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "v ");
+        n += put3(s + n, TEXT_CAP - n, m->p[i], slow, slow ? " \t" : " ");
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "\nvn ");
+        n += put3(s + n, TEXT_CAP - n, m->n[i], slow, " ");
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
+    }
+    for (i = 0; i < NT; i++) {
+        const int *t = m->tri[i];
+        if (slow)
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, "f %d//%d %d//%d %d//%d\n",
+                                  t[0] - NV, t[0] - NV, t[1] - NV, t[1] - NV, t[2] - NV,
+                                  t[2] - NV);
+        else
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, "f %d//%d %d//%d %d//%d\n", t[0] + 1,
+                                  t[0] + 1, t[1] + 1, t[1] + 1, t[2] + 1, t[2] + 1);
+    }
+}
+
+static void write_tri(const rnd_mesh *m, bool slow, char *s)
+{
+    size_t n = 0;
+    int i, k;
+    for (i = 0; i < NT; i++) {
+        const int *c = m->col[i];
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "TRIANGLE %d.00000000000000000000"
+                              " %d %d 9 9 9\n" : "Triangle %d %d %d 9 9 9\n", c[0], c[1], c[2]);
+        for (k = 0; k < 3; k++) {
+            n += put3(s + n, TEXT_CAP - n, m->p[m->tri[i][k]], slow, " ");
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, " ");
+            n += put3(s + n, TEXT_CAP - n, m->n[m->tri[i][k]], slow, " ");
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
+        }
+    }
+}
+
+static void write_nff(const rnd_mesh *m, bool slow, char *s)
+{
+    size_t n = 0;
+    int i, k;
+    n += (size_t)snprintf(s + n, TEXT_CAP - n, "f 1 0 0 1 0 0 0 1\n");
+    for (i = 0; i < NT; i++) {
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "p +3\n" : "p 3\n");
+        for (k = 0; k < 3; k++) {
+            n += put3(s + n, TEXT_CAP - n, m->p[m->tri[i][k]], slow, " ");
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
+        }
+    }
+}
+
+static void write_ply(const rnd_mesh *m, bool slow, char *s)
+{
+    size_t n = 0;
+    int i;
+    n += (size_t)snprintf(s + n, TEXT_CAP - n, "ply\nformat ascii 1.0\nelement vertex %d\n"
+                          "property float x\nproperty float y\nproperty float z\n"
+                          "property float nx\nproperty float ny\nproperty float nz\n"
+                          "element face %d\nproperty list uchar int vertex_indices\n"
+                          "end_header\n", NV, NT);
+    for (i = 0; i < NV; i++) {
+        n += put3(s + n, TEXT_CAP - n, m->p[i], slow, slow ? "\n" : " ");
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "\n" : " ");
+        n += put3(s + n, TEXT_CAP - n, m->n[i], slow, slow ? "\n" : " ");
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
+    }
+    for (i = 0; i < NT; i++)
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "3\n%d\n%d\n%d\n" : "3 %d %d %d\n",
+                              m->tri[i][0], m->tri[i][1], m->tri[i][2]);
+}
+
+static void same_array(const void *a, const void *b, size_t n, const char *what,
+                       const char *fmt)
+{
+    if ((a == NULL) != (b == NULL))
+        fail_msg("%s: %s present in one mesh only", fmt, what);
+    if (a && memcmp(a, b, n) != 0)
+        fail_msg("%s: %s differ between the fast and the general paths", fmt, what);
+}
+
+static void test_fast_equals_general(void **state)
+{
+    static const char *const ext[] = { "obj", "tri", "nff", "ply" };
+    static void (*const writer[])(const rnd_mesh *, bool, char *) = {
+        write_obj, write_tri, write_nff, write_ply
+    };
+    ut_context *ctx = th_ctx();
+    char *text[2];
+    int f, round;
+    (void)state;
+    text[0] = malloc(TEXT_CAP);
+    text[1] = malloc(TEXT_CAP);
+    assert_non_null(text[0]);
+    assert_non_null(text[1]);
+    for (round = 0; round < 3; round++)
+        for (f = 0; f < 4; f++) {
+            rnd_mesh rm;
+            ut_scene *sc[2];
+            const ut_mesh *m[2];
+            char name[16];
+            int k;
+            make_mesh(&rm, 1000u * (unsigned)round + (unsigned)f + 1);
+            snprintf(name, sizeof name, "a.%s", ext[f]);
+            for (k = 0; k < 2; k++) {
+                writer[f](&rm, k == 1, text[k]);
+                sc[k] = th_load_ok(ctx, name, text[k]);
+                m[k] = th_only_mesh(sc[k]);
+            }
+            assert_int_equal(m[0]->n_tris, NT);
+            assert_int_equal(m[1]->n_tris, m[0]->n_tris);
+            assert_int_equal(m[1]->n_positions, m[0]->n_positions);
+            assert_int_equal(m[1]->n_normals, m[0]->n_normals);
+            same_array(m[0]->positions, m[1]->positions,
+                       m[0]->n_positions * sizeof *m[0]->positions, "positions", name);
+            same_array(m[0]->pos_idx, m[1]->pos_idx, 3 * m[0]->n_tris * sizeof *m[0]->pos_idx,
+                       "position indices", name);
+            same_array(m[0]->normals, m[1]->normals, m[0]->n_normals * sizeof *m[0]->normals,
+                       "normals", name);
+            same_array(m[0]->nrm_idx, m[1]->nrm_idx, 3 * m[0]->n_tris * sizeof *m[0]->nrm_idx,
+                       "normal indices", name);
+            same_array(m[0]->front, m[1]->front, m[0]->n_tris * sizeof *m[0]->front,
+                       "front colours", name);
+            same_array(m[0]->back, m[1]->back, m[0]->n_tris * sizeof *m[0]->back,
+                       "back colours", name);
+            ut_scene_free(sc[0]);
+            ut_scene_free(sc[1]);
+        }
+    free(text[0]);
+    free(text[1]);
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fast_equals_general),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
