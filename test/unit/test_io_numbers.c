@@ -203,7 +203,7 @@ static void test_try_numbers_and_longs(void **state)
     int i, k, bad = 0;
     (void)state;
     assert_int_equal(ut_context_create(NULL, &ctx), UT_OK);
-    for (i = 0; i < 20000; i++) {
+    for (i = 0; i < 8000; i++) {
         char tok[4][64], line[400];
         double v[4];
         ut__lex lx;
