@@ -343,8 +343,11 @@ static UT__COLD const char *scan_general(const char *s, const char *end, double 
 
 /* The common decimal inline: 1 to 19 digits with at most 22 after the point, no exponent,
  * a mantissa within 2^53: Clinger's one correctly rounded operation, the same operands as
- * scan_general's; everything else goes to scan_general. */
-static UT__INLINE const char *scan_decimal(const char *s, const char *end, double *out)
+ * scan_general's; everything else goes to scan_general.  With coord, a number beyond float
+ * range (only scan_general's can be: the inline ones stay within 2^53) is refused too, so
+ * that the hot loops test no result of the division. */
+static UT__INLINE const char *scan_number(const char *s, const char *end, double *out,
+                                           bool coord)
 {
     const char *s0 = s, *d0, *d1;
     uint64_t m = 0;
@@ -359,11 +362,18 @@ static UT__INLINE const char *scan_decimal(const char *s, const char *end, doubl
         frac = (size_t)(s - d1 - 1);
     }
     if ((size_t)(d1 - d0) + frac - 1 >= 19 || frac > 22 || m > ((uint64_t)1 << 53) ||
-        (s < end && (*s == 'e' || *s == 'E')))
-        return scan_general(s0, end, out);
+        (s < end && (*s == 'e' || *s == 'E'))) {
+        s = scan_general(s0, end, out);
+        return s && coord && fabs(*out) > 3.0e38 ? NULL : s;
+    }
     v = frac ? (double)m / pow10_exact[frac] : (double)m;
     *out = neg ? -v : v;
     return s;
+}
+
+static UT__INLINE const char *scan_decimal(const char *s, const char *end, double *out)
+{
+    return scan_number(s, end, out, false);
 }
 
 const char *ut__scan_decimal(const char *s, const char *end, double *out)
@@ -487,9 +497,9 @@ static bool try_in_place(ut__lex *lx, bool cross_first, double *v, int n)
         const char *q;
         while (p < end && (*p == ' ' || *p == '\t'))
             p++;
-        if (p >= end || !(q = scan_decimal(p, end, &v[i])) || q - p >= NUM_CAP ||
+        if (p >= end || !(q = scan_number(p, end, &v[i], true)) || q - p >= NUM_CAP ||
             (q < end && *q != ' ' && *q != '\n' && !is_blank(*q) &&
-             !(lx->comment && *q == lx->comment)) || fabs(v[i]) > 3.0e38)
+             !(lx->comment && *q == lx->comment)))
             return false;
         p = q;
     }
