@@ -119,17 +119,21 @@ static ut_status st_vt(obj_reader *r)
     ut__lex *lx = r->lx;
     ut_vec2f t;
     ut_status st;
-    t.y = 0;
-    if ((st = ut__lex_float(lx, false, &t.x, "u after 'vt'")) != UT_OK)
-        return st;
-    if (!ut__lex_eol(lx)) {
-        if ((st = ut__lex_float(lx, false, &t.y, "v after 'vt u'")) != UT_OK)
+    double uv[2];
+    if (ut__lex_try_numbers(lx, false, uv, 2)) {      /* no message unless needed */
+        t.x = (float)uv[0];
+        t.y = (float)uv[1];
+    } else {
+        t.y = 0;
+        if ((st = ut__lex_float(lx, false, &t.x, "u after 'vt'")) != UT_OK ||
+            (!ut__lex_eol(lx) &&
+             (st = ut__lex_float(lx, false, &t.y, "v after 'vt u'")) != UT_OK))
             return st;
-        if (!ut__lex_eol(lx)) {
-            double w;
-            if ((st = ut__lex_double(lx, false, &w, "w after 'vt u v'")) != UT_OK)
-                return st;
-        }
+    }
+    if (!ut__lex_eol(lx)) {
+        double w;
+        if ((st = ut__lex_double(lx, false, &w, "w after 'vt u v'")) != UT_OK)
+            return st;
     }
     if ((st = ut__lex_need_eol(lx, "'vt u v'")) != UT_OK)
         return st;

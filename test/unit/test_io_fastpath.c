@@ -68,17 +68,20 @@ static void write_obj(const rnd_mesh *m, bool slow, char *s)
         n += put3(s + n, TEXT_CAP - n, m->p[i], slow, slow ? " \t" : " ");
         n += (size_t)snprintf(s + n, TEXT_CAP - n, "\nvn ");
         n += put3(s + n, TEXT_CAP - n, m->n[i], slow, " ");
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "\nvt ");
+        n += (size_t)put_num(s + n, TEXT_CAP - n, m->n[i][0], slow);
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, " ");
+        n += (size_t)put_num(s + n, TEXT_CAP - n, m->n[i][1], slow);
         n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
     }
     for (i = 0; i < NT; i++) {
-        const int *t = m->tri[i];
-        if (slow)
-            n += (size_t)snprintf(s + n, TEXT_CAP - n, "f %d//%d %d//%d %d//%d\n",
-                                  t[0] - NV, t[0] - NV, t[1] - NV, t[1] - NV, t[2] - NV,
-                                  t[2] - NV);
-        else
-            n += (size_t)snprintf(s + n, TEXT_CAP - n, "f %d//%d %d//%d %d//%d\n", t[0] + 1,
-                                  t[0] + 1, t[1] + 1, t[1] + 1, t[2] + 1, t[2] + 1);
+        int k, base = slow ? -NV : 1;
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "f");
+        for (k = 0; k < 3; k++) {
+            int c = m->tri[i][k] + base;
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, " %d/%d/%d", c, c, c);
+        }
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
     }
 }
 
@@ -182,6 +185,10 @@ static void test_fast_equals_general(void **state)
                        "normals", name);
             same_array(m[0]->nrm_idx, m[1]->nrm_idx, 3 * m[0]->n_tris * sizeof *m[0]->nrm_idx,
                        "normal indices", name);
+            assert_int_equal(m[1]->n_uvs, m[0]->n_uvs);
+            same_array(m[0]->uvs, m[1]->uvs, m[0]->n_uvs * sizeof *m[0]->uvs, "uvs", name);
+            same_array(m[0]->uv_idx, m[1]->uv_idx, 3 * m[0]->n_tris * sizeof *m[0]->uv_idx,
+                       "uv indices", name);
             same_array(m[0]->front, m[1]->front, m[0]->n_tris * sizeof *m[0]->front,
                        "front colours", name);
             same_array(m[0]->back, m[1]->back, m[0]->n_tris * sizeof *m[0]->back,
