@@ -262,43 +262,58 @@ static bool eisel_lemire(uint64_t w, int q, double *out)
     return true;
 }
 
+/* The digits of [s, end) from s on, appended to *m (wrapping past 2^64, which only a
+ * mantissa of more than 19 significant digits reaches: the caller rejects those); returns
+ * where they stop. */
+static UT__INLINE const char *digit_run(const char *s, const char *end, uint64_t *m)
+{
+    uint64_t v = *m;
+    while (s < end && (unsigned char)(*s - '0') < 10)
+        v = v * 10 + (uint64_t)(*s++ - '0');
+    *m = v;
+    return s;
+}
+
+/* The powers of ten that are exact doubles (Clinger's fast path). */
+static const double pow10_exact[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
+                                        1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18,
+                                        1e19, 1e20, 1e21, 1e22 };
 /* Decimals read in place from [s, end): at most 19 significant digits m and a power of ten
  * e.  Clinger's fast path where m fits in 2^53 and |e| <= 22 (m * 10^e or m / 10^-e in one
  * correctly rounded operation of exact operands), else Eisel-Lemire: both equal strtod's.
  * Returns where the number's characters stop, or NULL when neither path decides (more
  * digits, subnormal or out-of-range results, a malformed number): the callers then take
- * strtod's path. */
-const char *ut__scan_decimal(const char *s, const char *end, double *out)
+ * strtod's path.  The digits run through one tight loop each side of the point; leading
+ * zeros leave m at 0, so m is exact whenever the significant digits number 19 or fewer,
+ * and they are counted only when all digits number more. */
+static UT__COLD const char *scan_general(const char *s, const char *end, double *out)
 {
-    static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10,
-                                    1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
-                                    1e20, 1e21, 1e22 };
     uint64_t m = 0;
-    int digits = 0, frac = 0, e = 0;
-    bool neg = false, dot = false, any = false;
+    const char *d0, *d1, *f0 = NULL;
+    long digits, frac = 0;
+    int e = 0;
+    bool neg = false;
     if (s < end && (*s == '-' || *s == '+'))
         neg = *s++ == '-';
-    for (; s < end; s++) {
-        if (*s >= '0' && *s <= '9') {
-            any = true;
-            if (m == 0 && *s == '0') {
-                if (dot)
-                    frac++;
-                continue;             /* leading zeros are not significant */
-            }
-            if (++digits > 19)
-                return NULL;
-            m = m * 10 + (uint64_t)(*s - '0');
-            if (dot)
-                frac++;
-        } else if (*s == '.' && !dot) {
-            dot = true;
-        } else {
-            break;
-        }
+    d0 = s;
+    s = d1 = digit_run(s, end, &m);
+    if (s < end && *s == '.') {
+        f0 = s + 1;
+        s = digit_run(f0, end, &m);
+        frac = s - f0;
     }
-    if (!any)
+    digits = (d1 - d0) + frac;
+    if (digits == 0)
         return NULL;
+    if (digits > 19) {                   /* leading zeros are not significant */
+        const char *z = d0;
+        while (z < s && (*z == '0' || *z == '.')) {
+            digits -= *z == '0';
+            z++;
+        }
+        if (digits > 19)
+            return NULL;
+    }
     if (s < end && (*s == 'e' || *s == 'E')) {
         int es = 1, ev = 0, nd = 0;
         s++;
@@ -312,23 +327,65 @@ const char *ut__scan_decimal(const char *s, const char *end, double *out)
             return NULL;
         e = es * ev;
     }
-    e -= frac;
+    if (frac > 100000)
+        return NULL;
+    e -= (int)frac;
     if (m > ((uint64_t)1 << 53) || e < -22 || e > 22) {
         if (!eisel_lemire(m, e, out))
             return NULL;
     } else {
-        *out = e >= 0 ? (double)m * p10[e] : (double)m / p10[-e];
+        *out = e >= 0 ? (double)m * pow10_exact[e] : (double)m / pow10_exact[-e];
     }
     if (neg)
         *out = -*out;
     return s;
 }
 
+/* The common decimal inline: 1 to 19 digits with at most 22 after the point, no exponent,
+ * a mantissa within 2^53: Clinger's one correctly rounded operation, the same operands as
+ * scan_general's; everything else goes to scan_general.  With coord, a number beyond float
+ * range (only scan_general's can be: the inline ones stay within 2^53) is refused too, so
+ * that the hot loops test no result of the division. */
+static UT__INLINE const char *scan_number(const char *s, const char *end, double *out,
+                                           bool coord)
+{
+    const char *s0 = s, *d0, *d1;
+    uint64_t m = 0;
+    size_t frac = 0;
+    bool neg = s < end && *s == '-';
+    double v;
+    s += neg || (s < end && *s == '+');
+    d0 = s;
+    s = d1 = digit_run(s, end, &m);
+    if (s < end && *s == '.') {
+        s = digit_run(s + 1, end, &m);
+        frac = (size_t)(s - d1 - 1);
+    }
+    if ((size_t)(d1 - d0) + frac - 1 >= 19 || frac > 22 || m > ((uint64_t)1 << 53) ||
+        (s < end && (*s == 'e' || *s == 'E'))) {
+        s = scan_general(s0, end, out);
+        return s && coord && fabs(*out) > 3.0e38 ? NULL : s;
+    }
+    v = frac ? (double)m / pow10_exact[frac] : (double)m;
+    *out = neg ? -v : v;
+    return s;
+}
+
+static UT__INLINE const char *scan_decimal(const char *s, const char *end, double *out)
+{
+    return scan_number(s, end, out, false);
+}
+
+const char *ut__scan_decimal(const char *s, const char *end, double *out)
+{
+    return scan_decimal(s, end, out);
+}
+
 static bool fast_decimal(const char *s, double *out)
 {
     const char *end = s + strlen(s);
     double v;
-    if (ut__scan_decimal(s, end, &v) != end)
+    if (scan_decimal(s, end, &v) != end)
         return false;
     *out = v;
     return true;
@@ -341,7 +398,7 @@ static bool fast_decimal(const char *s, double *out)
 static bool lex_fast_number(ut__lex *lx, double *out)
 {
     double v;
-    const char *q = ut__scan_decimal(lx->p, lx->end, &v);
+    const char *q = scan_decimal(lx->p, lx->end, &v);
     if (!q || q - lx->p >= NUM_CAP ||
         (q < lx->end && !is_blank(*q) && *q != '\n' && !(lx->comment && *q == lx->comment)))
         return false;
@@ -420,11 +477,45 @@ ut_status ut__lex_double(ut__lex *lx, bool cross_lines, double *out, const char 
     return ut__lex_fail(lx, UT_ERR_PARSE, "expected %s (a finite number), found %s", what, shown);
 }
 
+/* The hot loop of ut__lex_try_numbers: blanks (and, for the first number when cross_first,
+ * newlines and comments) skipped in place, each number read by scan_decimal and ending where
+ * a token ends; false where anything else comes (the caller takes the general path). */
+static bool try_in_place(ut__lex *lx, bool cross_first, double *v, int n)
+{
+    const char *p = lx->p, *end = lx->end;
+    int line = lx->line, i;
+    while (cross_first && p < end &&
+           (*p == '\n' || is_blank(*p) || (lx->comment && *p == lx->comment))) {
+        if (*p == '\n')
+            line++;
+        if (*p == lx->comment)
+            while (p + 1 < end && p[1] != '\n')
+                p++;
+        p++;
+    }
+    for (i = 0; i < n; i++) {
+        const char *q;
+        while (p < end && (*p == ' ' || *p == '\t'))
+            p++;
+        if (p >= end || !(q = scan_number(p, end, &v[i], true)) || q - p >= NUM_CAP ||
+            (q < end && *q != ' ' && *q != '\n' && !is_blank(*q) &&
+             !(lx->comment && *q == lx->comment)))
+            return false;
+        p = q;
+    }
+    lx->p = p;
+    lx->line = line;
+    return true;
+}
+
 bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
 {
-    ut__lex save = *lx;
+    ut__lex save;
     char buf[NUM_CAP];
     int i;
+    if (try_in_place(lx, cross_first, v, n))
+        return true;
+    save = *lx;
     for (i = 0; i < n; i++) {
         size_t len;
         ut__lex_skip(lx, i == 0 && cross_first);
@@ -480,6 +571,24 @@ ut_status ut__lex_long(ut__lex *lx, bool cross_lines, long lo, long hi, long *ou
     ut__lex_skip(lx, cross_lines);
     if (lx->p >= lx->end || *lx->p == '\n')
         return fail_end(lx, what);
+    {                                     /* in place: [+-] and 1..18 digits, strtol's value */
+        const char *q = lx->p, *d0;
+        bool neg = *q == '-';
+        long long v = 0;                  /* 18 digits stay below 2^63 */
+        q += neg || *q == '+';
+        d0 = q;
+        while (q < lx->end && (unsigned char)(*q - '0') < 10 && q - d0 < 18)
+            v = v * 10 + (*q++ - '0');
+        if (q > d0 && (q >= lx->end || is_blank(*q) || *q == '\n' ||
+                       (lx->comment && *q == lx->comment))) {
+            v = neg ? -v : v;
+            if (v >= lo && v <= hi) {
+                lx->p = q;
+                *out = (long)v;
+                return UT_OK;
+            }
+        }
+    }
     n = token_len(lx);
     show_token(lx->p, n, shown, sizeof shown);
     if (n < sizeof buf) {
@@ -606,10 +715,9 @@ ut_status ut__lex_count(ut__lex *lx, long *out, const char *what)
 {
     char tok[32];
     const char *c;
-    bool peeked = ut__lex_peek(lx, true, tok, sizeof tok);
     ut_status st = ut__lex_long(lx, true, LONG_MIN, LONG_MAX, out, what);
-    if (st != UT_ERR_PARSE || !peeked)
-        return st;
+    if (st != UT_ERR_PARSE || !ut__lex_peek(lx, true, tok, sizeof tok))
+        return st;                        /* (a failed read leaves the cursor at the token) */
     c = tok + (tok[0] == '-' || tok[0] == '+');
     if (!*c)
         return st;
