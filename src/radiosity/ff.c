@@ -206,4 +206,5 @@ void ut__ff_free(ut_context *ctx, ut__ffctx *f)
     ut__free(ctx, f->dtop);
     ut__free(ctx, f->dside);
     f->dtop = f->dside = NULL;
+    ut__ff_cube_scratch_free(ctx, f);
 }

@@ -14,6 +14,24 @@
 
 #define PLANE_HALF 3.0             /* the single plane spans [-3, 3]^2 at distance 1 */
 
+/* The item buffer and the triangles of a row, kept from row to row (rows are computed one
+ * at a time on one thread) and grown when the mesh has grown. */
+struct ut__ffscratch {
+    ut__rtri *tris;
+    size_t    cap_tris;
+    float    *img;
+};
+
+void ut__ff_cube_scratch_free(ut_context *ctx, ut__ffctx *f)
+{
+    if (f->scratch) {
+        ut__free(ctx, f->scratch->tris);
+        ut__free(ctx, f->scratch->img);
+        ut__free(ctx, f->scratch);
+        f->scratch = NULL;
+    }
+}
+
 ut_status ut__ff_cube_tables(ut_context *ctx, ut__ffctx *f)
 {
     int N = f->res, x, y;
@@ -22,7 +40,10 @@ ut_status ut__ff_cube_tables(ut_context *ctx, ut__ffctx *f)
     f->plane_half = half;
     f->dtop = ut__alloc_array(ctx, (size_t)N * N, sizeof *f->dtop);
     f->dside = plane ? NULL : ut__alloc_array(ctx, (size_t)N * (N / 2), sizeof *f->dside);
-    if (!f->dtop || (!plane && !f->dside))
+    f->scratch = ut__calloc(ctx, 1, sizeof *f->scratch);
+    if (f->scratch)
+        f->scratch->img = ut__alloc_array(ctx, (size_t)N * N * 4, sizeof *f->scratch->img);
+    if (!f->dtop || (!plane && !f->dside) || !f->scratch || !f->scratch->img)
         return ut__nomem(ctx, "the hemicube's delta form factors");
     for (y = 0; y < N; y++)
         for (x = 0; x < N; x++) {
@@ -138,12 +159,15 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
     u = fabs(n.x) < 0.6 ? ut__v3(1, 0, 0) : ut__v3(0, 1, 0);
     u = ut_v3d_normalize(ut__v3_sub(u, ut__v3_scale(n, ut__v3_dot(u, n))));
     v = ut__v3_cross(n, u);
-    tris = ut__alloc_array(ctx, 3 * rad->n_el + 1, sizeof *tris);
-    img = ut__alloc_array(ctx, (size_t)N * N * 4, sizeof *img);
-    if (!tris || !img) {
-        st = ut__nomem(ctx, "the hemicube's item buffer");
-        goto done;
+    if (f->scratch->cap_tris < 3 * rad->n_el + 1) {
+        ut__free(ctx, f->scratch->tris);
+        f->scratch->cap_tris = 0;
+        if (!(f->scratch->tris = ut__alloc_array(ctx, 3 * rad->n_el + 1, sizeof *tris)))
+            return ut__nomem(ctx, "the hemicube's item buffer");
+        f->scratch->cap_tris = 3 * rad->n_el + 1;
     }
+    tris = f->scratch->tris;
+    img = f->scratch->img;
     for (j = 0; j < rad->n_el; j++)
         row[j] = 0;
     {
@@ -165,7 +189,5 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
     }
     row[i] = 0;
 done:
-    ut__free(ctx, tris);
-    ut__free(ctx, img);
     return st;
 }

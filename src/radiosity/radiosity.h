@@ -78,10 +78,12 @@ typedef struct ut__ffctx {
     /* hemicube / plane: the delta form factors (top: res x res; side: res x res/2) */
     double      *dtop, *dside;
     double       plane_half;                  /* the plane's half width (distance 1) */
+    struct ut__ffscratch *scratch;            /* hemicube / plane: the rows' buffers */
 } ut__ffctx;
 ut_status ut__ff_init(ut_context *ctx, ut__ffctx *f, const ut_radiosity *rad, ut_ff_method m,
                       int res, int samples, int threads);
 void      ut__ff_free(ut_context *ctx, ut__ffctx *f);
+void      ut__ff_cube_scratch_free(ut_context *ctx, ut__ffctx *f);   /* hemicube.c */
 /* row[j] = F_ij for every j (row[i] = 0).  Analytic and ray rows may run on workers; hemicube
  * and plane rows allocate (the rasterizer's scratch) and run on the calling thread. */
 ut_status ut__ff_row(ut_context *ctx, const ut__ffctx *f, size_t i, double *row);
