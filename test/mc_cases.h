@@ -16,8 +16,8 @@ typedef size_t (*mc_compare_fn)(const char *text, double iso);
 /* How a test compares a path's mesh with the reference's. */
 typedef void (*mc_same_fn)(const ut_mesh *ref, const ut_mesh *m);
 
-/* The scene text's volume at iso, both tables: path ref (UT__MC_*) on one thread against
- * path on 1 .. n_threads threads, by same; returns the reference's triangle count (decider). */
+/* The scene text's volume at iso, both tables (the decider with both normals): path ref (UT__MC_*) on one
+ * thread against path on 1 .. n_threads threads, by same; returns the reference's triangle count (decider). */
 static size_t mc_compare(const char *text, double iso, int ref_path, int path, int n_threads,
                          mc_same_fn same)
 {
@@ -36,9 +36,10 @@ static size_t mc_compare(const char *text, double iso, int ref_path, int path, i
         assert_int_equal(ut_context_create(&cd, &ctx[t]), UT_OK);
         sc[t] = th_load_ok(ctx[t], "mc_cases.utah", text);
     }
-    for (table = UT_MC_DECIDER; table <= UT_MC_LORENSEN; table++) {
+    for (table = 0; table < 3; table++) {   /* decider, voxel and trilinear; lorensen */
         memset(&o, 0, sizeof o);
-        o.table = (ut_mc_table)table;
+        o.table = table < 2 ? UT_MC_DECIDER : UT_MC_LORENSEN;
+        o.normals = table == 1 ? UT_MC_NORMALS_TRILINEAR : UT_MC_NORMALS_VOXEL;
         assert_int_equal(ut__isosurface(ctx[0], sc[0], 0, iso, &o, ref_path, &ref), UT_OK);
         for (t = 0; t < n_threads; t++) {
             assert_int_equal(ut__isosurface(ctx[t], sc[t], 0, iso, &o, path, &m), UT_OK);
@@ -47,7 +48,7 @@ static size_t mc_compare(const char *text, double iso, int ref_path, int path, i
             m = NULL;
         }
         ut_mesh_get(ref, &d);
-        if (table == UT_MC_DECIDER)
+        if (table == 0)
             n_tris = d.n_tris;
         ut_mesh_free(ref);
         ref = NULL;

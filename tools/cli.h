@@ -40,6 +40,7 @@ typedef struct cli {
     bool           md;             /* -MD: OUT's name with .d for its extension */
     const char    *transfer;       /* --transfer FILE */
     ut_mc_table    mc;             /* mesh --mc decider|lorensen */
+    ut_mc_normals  mc_normals;     /* mesh --mc-normals voxel|trilinear */
 } cli;
 
 /* What one render of a sequence keeps for the next: the scene and the image it drew (a

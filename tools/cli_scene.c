@@ -446,6 +446,7 @@ static int mesh_volume(ut_context *ctx, cli *c, ut_scene *sc)
         ut_isosurface_opts io;
         memset(&io, 0, sizeof io);
         io.table = c->mc;
+        io.normals = c->mc_normals;
         st = ut_scene_isosurface_opts(ctx, sc, 0, iso, &io, &m);
     }
     ms = now_ms() - t0;

@@ -128,7 +128,8 @@ static const struct { const char *cmd, *text; bool options; } help_text[] = {
               "  a volume (IN holds no other object, or --iso V is given): the isosurface\n"
               "  v = V of its first volume (default: the middle of its range), marching cubes\n"
               "  (--mc decider: the asymptotic decider, the default; --mc lorensen: the plain\n"
-              "  Lorensen-Cline table)\n",
+              "  Lorensen-Cline table; --mc-normals voxel: the edge voxels' gradients, the\n"
+              "  default; --mc-normals trilinear: the trilinear interpolant's gradient)\n",
       false },
     { "hw", "usage: utah hw tms34020|sgi-gtx|i860\n"
             "       utah hw vram [-W N -H N --bpp N --hz F]\n"
@@ -200,7 +201,7 @@ static const char *const value_opts[] = {
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
     "--range", "--aa", "--png-level", "--lines", "--volume", "--interp", "--step", "--iso",
-    "--transfer", "--mc", "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res",
+    "--transfer", "--mc", "--mc-normals", "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res",
     "--samples", "--adapt", "--adapt-levels", "--max-iterations", "--exposure", "--patch-edge"
 };
 
@@ -437,6 +438,11 @@ static int parse_args(cli *c, const argvec *av)
                 return usage_error(c->cmd, "unknown value for --mc: '%s' (expected one of: "
                                    "decider lorensen)", v ? v : "(none)");
             c->mc = v[0] == 'l' ? UT_MC_LORENSEN : UT_MC_DECIDER;
+        } else if (!strcmp(a, "--mc-normals")) {
+            if (!v || (strcmp(v, "voxel") && strcmp(v, "trilinear")))
+                return usage_error(c->cmd, "unknown value for --mc-normals: '%s' (expected "
+                                   "one of: voxel trilinear)", v ? v : "(none)");
+            c->mc_normals = v[0] == 't' ? UT_MC_NORMALS_TRILINEAR : UT_MC_NORMALS_VOXEL;
         } else if (!strcmp(a, "--cl-device")) {
             int dv;
             ok = parse_int(v, 0, 63, &dv);      /* numbered from 0 as info --devices lists */

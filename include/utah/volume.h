@@ -53,11 +53,21 @@ typedef enum ut_mc_table {
                              stay apart, the above ones join; fanned from each loop's first
                              vertex, no centre vertices (docs/volume.md) */
 } ut_mc_table;
+/* How marching cubes makes its vertex normals (both toward lower values, unit length). */
+typedef enum ut_mc_normals {
+    UT_MC_NORMALS_DEFAULT = 0,    /* the voxel normal */
+    UT_MC_NORMALS_VOXEL,          /* the gradients of the vertex's two edge voxels by central
+                                     differences (one-sided at the grid's ends), interpolated
+                                     along the edge (Lorensen and Cline) */
+    UT_MC_NORMALS_TRILINEAR       /* central differences of the trilinear interpolant at
+                                     +-0.5 voxel around the vertex */
+} ut_mc_normals;
 typedef struct ut_isosurface_opts {
-    ut_mc_table table;    /* 0 -> UT_MC_DECIDER */
+    ut_mc_table   table;      /* 0 -> UT_MC_DECIDER */
+    ut_mc_normals normals;    /* 0 -> UT_MC_NORMALS_VOXEL */
 } ut_isosurface_opts;
 /* ut_scene_isosurface with options (opts NULL: the defaults); UT_ERR_RANGE for an unknown
- * table. */
+ * table or normals. */
 ut_status   ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t i, double iso,
                                      const ut_isosurface_opts *opts, ut_mesh **out);
 /* The number of transfer-function points of sc (0: the default ramp, docs/volume.md). */

@@ -36,7 +36,7 @@ typedef struct fe_row {
 typedef struct fe_job {
     const ut__volume *v;
     double            iso;
-    bool              flip, lorensen, general;
+    bool              flip, lorensen, general, trilinear_n;
     int               nx, ny, nz;
     unsigned char    *sign;           /* per voxel: 1 above the isovalue, else 0 */
     fe_row           *row;            /* per voxel row j + ny k */
@@ -195,6 +195,7 @@ static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
     m->iso = jb->iso;
     m->edges = &jb->edges;
     m->lorensen = jb->lorensen;
+    m->trilinear_n = jb->trilinear_n;
     m->ids = ids;
 }
 
@@ -248,17 +249,18 @@ static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axi
     const ut__volume *v = jb->v;
     double fa = ut__voxel(v, o) - jb->iso, fb = ut__voxel(v, o + step) - jb->iso;
     double t, x[3];
+    int c[3];
     ut_vec3d p;
-    x[0] = i;
-    x[1] = j;
-    x[2] = k;
+    x[0] = c[0] = i;
+    x[1] = c[1] = j;
+    x[2] = c[2] = k;
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
     p = ut__m4_point(&v->i2w, ut_v3d(x[0], x[1], x[2]));     /* ut_m4d_apply_point */
     jb->pos[n].x = (float)p.x;
     jb->pos[n].y = (float)p.y;
     jb->pos[n].z = (float)p.z;
-    jb->nrm[n] = ut__mc_normal(v, x);
+    jb->nrm[n] = ut__mc_edge_normal(v, jb->trilinear_n, x, c, axis, t);
 }
 
 /* Pass 4, the edge vertices of layer k's voxel rows. */
@@ -396,7 +398,7 @@ static ut_status fill(ut_context *ctx, fe_job *jb, int threads, ut_mesh **out)
 
 /* Flying edges on v (the file's comment). */
 static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
-                        bool general, ut_mesh **out)
+                        bool trilinear_n, bool general, ut_mesh **out)
 {
     fe_job jb;
     ut_status st = UT_OK;
@@ -405,6 +407,7 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     jb.v = v;
     jb.iso = iso;
     jb.lorensen = lorensen;
+    jb.trilinear_n = trilinear_n;
     jb.general = general;
     jb.nx = v->n[0];
     jb.ny = v->n[1];
@@ -446,7 +449,7 @@ ut_status ut_scene_isosurface_opts(ut_context *ctx, const ut_scene *sc, size_t v
 ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
                          const ut_isosurface_opts *opts, int path, ut_mesh **out)
 {
-    bool lorensen;
+    bool lorensen, tri_n;
     if (!out)
         return UT_ERR_ARG;
     *out = NULL;
@@ -460,8 +463,14 @@ ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, dou
     if (opts && (opts->table < UT_MC_DEFAULT || opts->table > UT_MC_LORENSEN))
         return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: table %d is not a "
                         "ut_mc_table", (int)opts->table);
+    if (opts && (opts->normals < UT_MC_NORMALS_DEFAULT ||
+                 opts->normals > UT_MC_NORMALS_TRILINEAR))
+        return ut__fail(ctx, UT_ERR_RANGE, "ut_scene_isosurface: normals %d is not a "
+                        "ut_mc_normals", (int)opts->normals);
     lorensen = opts && opts->table == UT_MC_LORENSEN;
+    tri_n = opts && opts->normals == UT_MC_NORMALS_TRILINEAR;
     if (path == UT__MC_CHUNKED)
-        return ut__mc_chunked(ctx, sc->volumes[volume], iso, lorensen, out);
-    return flying(ctx, sc->volumes[volume], iso, lorensen, path == UT__MC_GENERAL, out);
+        return ut__mc_chunked(ctx, sc->volumes[volume], iso, lorensen, tri_n, out);
+    return flying(ctx, sc->volumes[volume], iso, lorensen, tri_n, path == UT__MC_GENERAL,
+                  out);
 }

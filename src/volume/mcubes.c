@@ -51,68 +51,6 @@ static void edge_table(mc_edges *t)
     }
 }
 
-/* The 8 voxels of the cell from offset o into c (sy, sz: the row and layer strides). */
-#define MC_CELL(T)                                                                        \
-    do {                                                                                  \
-        const T *p_ = (const T *)v->data + o;                                             \
-        c[0] = p_[0];                                                                     \
-        c[1] = p_[1];                                                                     \
-        c[2] = p_[sy];                                                                    \
-        c[3] = p_[sy + 1];                                                                \
-        c[4] = p_[sz];                                                                    \
-        c[5] = p_[sz + 1];                                                                \
-        c[6] = p_[sz + sy];                                                               \
-        c[7] = p_[sz + sy + 1];                                                           \
-    } while (0)
-
-/* ut__vol_sample's trilinear value at (x, y, z), by its arithmetic: inside the grid the
- * cell's index is the truncation (the floor of a coordinate >= 0); elsewhere its own. */
-static inline double trilinear(const ut__volume *v, double x, double y, double z)
-{
-    long i, j, k;
-    size_t o, sy = (size_t)v->n[0], sz = sy * (size_t)v->n[1];
-    double c[8];
-    if (!(x >= 0 && y >= 0 && z >= 0))
-        return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
-    i = (long)x;
-    j = (long)y;
-    k = (long)z;
-    if (i + 1 >= v->n[0] || j + 1 >= v->n[1] || k + 1 >= v->n[2])
-        return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
-    o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
-    switch (v->type) {
-    case UT_VOXEL_U8: MC_CELL(uint8_t); break;
-    case UT_VOXEL_I8: MC_CELL(int8_t); break;
-    case UT_VOXEL_U16: MC_CELL(uint16_t); break;
-    case UT_VOXEL_I16: MC_CELL(int16_t); break;
-    case UT_VOXEL_U32: MC_CELL(uint32_t); break;
-    case UT_VOXEL_I32: MC_CELL(int32_t); break;
-    case UT_VOXEL_F32: MC_CELL(float); break;
-    case UT_VOXEL_F64: MC_CELL(double); break;
-    default: return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
-    }
-    return ut__vc_lerp8_in(c, x - (double)i, y - (double)j, z - (double)k);
-}
-#undef MC_CELL
-
-ut_vec3f ut__mc_normal(const ut__volume *v, const double x[3])
-{
-    ut_vec3d g, gw;
-    ut_vec3f n;
-    g.x = trilinear(v, x[0] + 0.5, x[1], x[2]) - trilinear(v, x[0] - 0.5, x[1], x[2]);
-    g.y = trilinear(v, x[0], x[1] + 0.5, x[2]) - trilinear(v, x[0], x[1] - 0.5, x[2]);
-    g.z = trilinear(v, x[0], x[1], x[2] + 0.5) - trilinear(v, x[0], x[1], x[2] - 0.5);
-    gw.x = -(v->w2i.m[0][0] * g.x + v->w2i.m[1][0] * g.y + v->w2i.m[2][0] * g.z);
-    gw.y = -(v->w2i.m[0][1] * g.x + v->w2i.m[1][1] * g.y + v->w2i.m[2][1] * g.z);
-    gw.z = -(v->w2i.m[0][2] * g.x + v->w2i.m[1][2] * g.y + v->w2i.m[2][2] * g.z);
-    if (ut__v3_length(gw) > 0)          /* ut_v3d_length and ut_v3d_normalize, inline */
-        gw = ut__v3_normalize(gw);
-    n.x = (float)gw.x;
-    n.y = (float)gw.y;
-    n.z = (float)gw.z;
-    return n;
-}
-
 /* The vertex on the grid edge from (i, j, k) along axis, made once; fa and fb: the values
  * minus iso at its ends. */
 static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double fa, double fb,
@@ -120,6 +58,7 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double f
 {
     const ut__volume *v = m->v;
     double t, x[3] = { i, j, k };
+    int c[3];
     if (*slot >= 0) {
         *out = (uint32_t)*slot;
         return;
@@ -131,7 +70,10 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double f
     t = fa / (fa - fb);                            /* the signs differ: fa != fb */
     x[axis] += t;
     m->pos[*out] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
-    m->nrm[*out] = ut__mc_normal(m->v, x);
+    c[0] = i;
+    c[1] = j;
+    c[2] = k;
+    m->nrm[*out] = ut__mc_edge_normal(m->v, m->trilinear_n, x, c, axis, t);
 }
 
 /* Grid-edge slot of cell edge e of cell (i, j) in the slab. */
@@ -323,13 +265,17 @@ static uint32_t ring_vertex(mc *m, uint32_t a, int i, int j, int k)
     const ut__volume *v = m->v;
     ut_vec3d p;
     double x[3];
+    int c[3];
+    c[0] = i;
+    c[1] = j;
+    c[2] = k;
     if (m->pos) {
         p = ut_m4d_apply_point(&v->w2i, ut_v3d_from_f(m->pos[a]));
         x[0] = 0.5 * (p.x + i + 0.5);
         x[1] = 0.5 * (p.y + j + 0.5);
         x[2] = 0.5 * (p.z + k + 0.5);
         m->pos[m->n_v] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
-        m->nrm[m->n_v] = ut__mc_normal(m->v, x);
+        m->nrm[m->n_v] = ut__mc_cell_normal(m->v, m->trilinear_n, x, c);
     }
     return (uint32_t)m->n_v++;
 }
@@ -556,7 +502,7 @@ static void clear_rows(int32_t *s, int nx, const int r[2])
 typedef struct mc_job {
     const ut__volume *v;
     double            iso;
-    bool              flip, fill, lorensen;
+    bool              flip, fill, lorensen, trilinear_n;
     ut__mc_chunk         *ch;
     int32_t          *slots;          /* per worker: 5 layers of edge slots */
     double           *vals;           /* per worker: 2 layers of voxels minus iso */
@@ -584,6 +530,7 @@ static void chunk_task(void *user, size_t ci, int worker)
     m.v = jb->v;
     m.iso = jb->iso;
     m.lorensen = jb->lorensen;
+    m.trilinear_n = jb->trilinear_n;
     if (jb->fill) {
         m.pos = c->pos;
         m.nrm = c->nrm;
@@ -663,7 +610,7 @@ static ut_status chunk_arrays(ut_context *ctx, ut__mc_chunk *c, size_t layer)
 }
 
 ut_status ut__mc_chunked(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
-                         ut_mesh **out)
+                         bool trilinear_n, ut_mesh **out)
 {
     mc_job jb;
     ut_status st = UT_OK;
@@ -671,6 +618,7 @@ ut_status ut__mc_chunked(ut_context *ctx, const ut__volume *v, double iso, bool 
     int threads, s;
     memset(&jb, 0, sizeof jb);
     jb.lorensen = lorensen;
+    jb.trilinear_n = trilinear_n;
     jb.v = v;
     jb.iso = iso;
     jb.layer = (size_t)jb.v->n[0] * (size_t)jb.v->n[1];

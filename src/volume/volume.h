@@ -132,14 +132,25 @@ typedef struct ut__mc {
                                                   none): the edge slot rows it may set */
     const ut__mc_edges *edges;
     bool                lorensen;              /* the plain table (mcubes.c's comment) */
+    bool                trilinear_n;           /* trilinear normals, else voxel normals */
 } ut__mc;
 /* The edge and case tables into t. */
 void      ut__mc_tables(ut__mc_edges *t);
 /* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
  * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
 void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);
-/* The negated trilinear gradient at index point x, in world space, unit length. */
+/* The negated trilinear gradient at index point x, in world space, unit length
+ * (mc_normal.c). */
 ut_vec3f  ut__mc_normal(const ut__volume *v, const double x[3]);
+/* The normal of the vertex at index point x on the grid edge from voxel c along axis, at
+ * parameter t: trilinear (ut__mc_normal) or the voxel normal, the gradients of voxels c and
+ * c + axis by differences interpolated by t, negated, in world space, unit length. */
+ut_vec3f  ut__mc_edge_normal(const ut__volume *v, bool trilinear_n, const double x[3],
+                             const int c[3], int axis, double t);
+/* The normal at index point x inside cell c: trilinear, or the voxel gradients of the
+ * cell's 8 corners interpolated trilinearly at x. */
+ut_vec3f  ut__mc_cell_normal(const ut__volume *v, bool trilinear_n, const double x[3],
+                             const int c[3]);
 /* Whether the index-to-world transform of v keeps the handedness. */
 bool      ut__mc_keeps_hand(const ut__volume *v);
 /* The paths of ut__isosurface: flying edges with the one-loop case table (the default);
@@ -152,7 +163,7 @@ ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, dou
                          const ut_isosurface_opts *opts, int path, ut_mesh **out);
 /* The chunked path on v (mcubes.c). */
 ut_status ut__mc_chunked(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
-                         ut_mesh **out);
+                         bool trilinear_n, ut_mesh **out);
 /* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
 ut_status ut__volume_render(ut_context *ctx, const ut_scene *sc, const ut__vol_desc *d,
                             ut_image *img, ut_volume_stats *stats, ut__report *rep);
