@@ -16,8 +16,9 @@ typedef size_t (*mc_compare_fn)(const char *text, double iso);
 /* How a test compares a path's mesh with the reference's. */
 typedef void (*mc_same_fn)(const ut_mesh *ref, const ut_mesh *m);
 
-/* The scene text's volume at iso, both tables (the decider with both normals): path ref (UT__MC_*) on one
- * thread against path on 1 .. n_threads threads, by same; returns the reference's triangle count (decider). */
+/* The scene text's volume at iso, both tables (the decider with both normals): path ref
+ * (UT__MC_*) on one thread against path on 1 .. n_threads threads, by same; returns the
+ * reference's triangle count (decider). */
 static size_t mc_compare(const char *text, double iso, int ref_path, int path, int n_threads,
                          mc_same_fn same)
 {
