@@ -462,10 +462,11 @@ static double mc_cpu_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-/* Up to n runs of marching cubes on path (UT__MC_*) at iso: wall ms into t and CPU ms into
+/* Up to n runs of marching cubes on path (UT__MC_*) with options o at iso: wall ms into t and CPU ms into
  * c from t[*k], c[*k] on; the last mesh into *m (freed first). */
-static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path, int n, double *t,
-                    double *c, int *k, ut_mesh **m)
+static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
+                    const ut_isosurface_opts *o, int n, double *t, double *c, int *k,
+                    ut_mesh **m)
 {
     int e = *k + n;
     for (; *k < e && *k < 64; ++*k) {
@@ -474,7 +475,7 @@ static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path, int n, 
         *m = NULL;
         t0 = bench_now_ms();
         c0 = mc_cpu_ms();
-        if (ut__isosurface(ctx, sc, 0, iso, NULL, path, m) != UT_OK) {
+        if (ut__isosurface(ctx, sc, 0, iso, o, path, m) != UT_OK) {
             fprintf(stderr, "bench_volume: %s\n", ut_last_error(ctx));
             exit(1);
         }
@@ -510,6 +511,45 @@ static double mc_count_diff(const ut_mesh *a, const ut_mesh *b)
     return p.n_positions == q.n_positions && p.n_tris == q.n_tris ? 0 : HUGE_VAL;
 }
 
+/* The negated analytic gradient of Marschner-Lobb (alpha 0.25, f_M 6) at p. */
+static void ml_down(const double p[3], double g[3])
+{
+    const double pi = 3.14159265358979323846, alpha = 0.25, fm = 6, s = 1 / (2 * (1 + alpha));
+    double r = sqrt(p[0] * p[0] + p[1] * p[1]);
+    double drr = sin(2 * pi * fm * cos(pi * r / 2)) * 2 * pi * fm * sin(pi * r / 2) * pi / 2;
+    g[0] = r > 0 ? -s * alpha * drr * p[0] / r : 0;
+    g[1] = r > 0 ? -s * alpha * drr * p[1] / r : 0;
+    g[2] = s * pi / 2 * cos(pi * p[2] / 2);
+}
+
+/* The mean angle in degrees between m's normals and the negated analytic gradient at its
+ * vertices: Marschner-Lobb (ml) or the sphere field about the origin (outward); vertices
+ * where that gradient is below 1e-9 left out. */
+static double mc_angle(const ut_mesh *m, bool ml)
+{
+    ut_mesh_desc d;
+    size_t i, n = 0;
+    double sum = 0;
+    ut_mesh_get(m, &d);
+    for (i = 0; i < d.n_positions; i++) {
+        double p[3], g[3], len, c;
+        p[0] = d.positions[i].x;
+        p[1] = d.positions[i].y;
+        p[2] = d.positions[i].z;
+        if (ml)
+            ml_down(p, g);
+        else
+            memcpy(g, p, sizeof g);
+        len = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (len < 1e-9)
+            continue;
+        c = (d.normals[i].x * g[0] + d.normals[i].y * g[1] + d.normals[i].z * g[2]) / len;
+        sum += acos(c > 1 ? 1 : c < -1 ? -1 : c) * 57.29577951308232;
+        n++;
+    }
+    return n ? sum / (double)n : -1;
+}
+
 /* Marching cubes on one thread beside vtkFlyingEdges3D (VTK's SMP sequential) and
  * scikit-image's marching_cubes on volume 0 of sc at iso: utah's default path before and
  * after the peers (the medians over both blocks, so that the load on the machine falls on
@@ -523,9 +563,14 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
     char rn[160];
     double t[64], c[64], cpu, ocpu;
     int n = 0, i, k = 0, h = b->reps;
+    bool ml = !strncmp(name, "marschner", 9);
+    const char *ang = ml ? "mean angle deg" : "";
     FILE *f = NULL;
     ut_mesh *m = NULL, *o = NULL;
-    mc_runs(one, sc, iso, UT__MC_FAST, h, t, c, &k, &m);
+    ut_isosurface_opts tn;
+    memset(&tn, 0, sizeof tn);
+    tn.normals = UT_MC_NORMALS_TRILINEAR;
+    mc_runs(one, sc, iso, UT__MC_FAST, NULL, h, t, c, &k, &m);
     if (p->dir[0] && (f = peer_volume(p, sc, b->reps, iso)) && fprintf(f, "}\n") >= 0) {
         if (fclose(f) == 0)
             n = peer_run(p, "mc", l, 2);
@@ -534,15 +579,19 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
             fclose(f);
         printf("%-44s skipped: %s\n", "", p->dir[0] ? "cannot write the volume" : p->why);
     }
-    mc_runs(one, sc, iso, UT__MC_FAST, h, t, c, &k, &m);
+    mc_runs(one, sc, iso, UT__MC_FAST, NULL, h, t, c, &k, &m);
     snprintf(rn, sizeof rn, "%s, 1 thread", name);
-    mc_path_rows(b, rn, t, c, k, m, -1, "", &cpu);
+    mc_path_rows(b, rn, t, c, k, m, ml ? mc_angle(m, true) : -1, ang, &cpu);
     k = 0;
-    mc_runs(one, sc, iso, UT__MC_GENERAL, h, t, c, &k, &o);
+    mc_runs(one, sc, iso, UT__MC_FAST, &tn, h, t, c, &k, &o);
+    snprintf(rn, sizeof rn, "%s, 1 thread, --mc-normals trilinear", name);
+    mc_path_rows(b, rn, t, c, k, o, ml ? mc_angle(o, true) : -1, ang, &ocpu);
+    k = 0;
+    mc_runs(one, sc, iso, UT__MC_GENERAL, NULL, h, t, c, &k, &o);
     snprintf(rn, sizeof rn, "%s, 1 thread, general path", name);
     mc_path_rows(b, rn, t, c, k, o, mesh_diff(o, m), "max |d| default", &ocpu);
     k = 0;
-    mc_runs(one, sc, iso, UT__MC_CHUNKED, h, t, c, &k, &o);
+    mc_runs(one, sc, iso, UT__MC_CHUNKED, NULL, h, t, c, &k, &o);
     snprintf(rn, sizeof rn, "%s, 1 thread, chunked path", name);
     mc_path_rows(b, rn, t, c, k, o, mc_count_diff(o, m), "counts differ", &ocpu);
     printf("%-44s flying edges %.2fx the chunked path's CPU time\n", "", cpu / ocpu);
@@ -558,6 +607,28 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
             *slower += cpu > l[i].cpu;
         }
     }
+}
+
+/* The sphere field 128^3 (radius 0.7) on one thread with both normals, the mean angle to
+ * the analytic normal (radial) in the error column. */
+static void mc_sphere_rows(bench_ctx *b, ut_context *one)
+{
+    ut_scene *sc = bench_load(one, "field sphere 128 radius 0.7\n");
+    ut_isosurface_opts o;
+    double t[64], c[64], cpu;
+    int k, q;
+    ut_mesh *m = NULL;
+    for (q = 0; q < 2; q++) {
+        memset(&o, 0, sizeof o);
+        o.normals = q ? UT_MC_NORMALS_TRILINEAR : UT_MC_NORMALS_VOXEL;
+        k = 0;
+        mc_runs(one, sc, 0, UT__MC_FAST, &o, b->reps, t, c, &k, &m);
+        mc_path_rows(b, q ? "sphere 128^3, 1 thread, --mc-normals trilinear" :
+                     "sphere 128^3, 1 thread", t, c, k, m, mc_angle(m, false),
+                     "mean angle deg", &cpu);
+    }
+    ut_mesh_free(m);
+    ut_scene_free(sc);
 }
 
 /* The one-thread marching cubes rows with their peers, and the target line. */
@@ -587,6 +658,7 @@ static void mc_peers(bench_ctx *b, const peer *p)
     } else {
         printf("%-44s skipped: %s\n", "cthead iso 1500", ut_last_error(one));
     }
+    mc_sphere_rows(b, one);
     ut_context_destroy(one);
     printf("target: marching cubes at least as fast as vtkFlyingEdges3D at one thread "
            "(CPU medians): %s", fe && !slower ? "MET" : "NOT MET");

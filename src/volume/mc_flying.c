@@ -33,6 +33,10 @@ typedef struct fe_row {
     size_t   nt, v0, t0;
 } fe_row;
 
+/* Grids of fewer voxels run on one thread: the pool's start and the passes' barriers cost
+ * more there than the work they share (measured on Marschner-Lobb 41^3). */
+#define FE_SMALL 131072.0
+
 typedef struct fe_job {
     const ut__volume *v;
     double            iso;
@@ -402,6 +406,7 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
 {
     fe_job jb;
     ut_status st = UT_OK;
+    size_t rows;
     int threads = ut_context_threads(ctx);
     memset(&jb, 0, sizeof jb);
     jb.v = v;
@@ -418,19 +423,22 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */
         return ut__mc_mesh(ctx, NULL, NULL, NULL, 0, 0, out);
     threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;
+    if ((double)jb.nx * jb.ny * jb.nz < FE_SMALL)
+        threads = 1;
     ut__mc_tables(&jb.edges);
-    jb.sign = ut__alloc_array(ctx, (size_t)jb.nx * (size_t)jb.ny, (size_t)jb.nz);
-    jb.row = ut__alloc_array(ctx, (size_t)jb.ny * (size_t)jb.nz, sizeof *jb.row);
-    if (!jb.sign || !jb.row)
+    rows = (size_t)jb.ny * (size_t)jb.nz;
+    jb.row = ut__alloc_array(ctx, rows * sizeof *jb.row + rows * (size_t)jb.nx, 1);
+    if (!jb.row)
         st = ut__nomem(ctx, "the isosurface's signs");
+    else
+        jb.sign = (unsigned char *)(jb.row + rows);
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_signs, &jb);
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_count, &jb);
     if (st == UT_OK)
         st = fill(ctx, &jb, threads, out);
-    ut__free(ctx, jb.sign);
-    ut__free(ctx, jb.row);
+    ut__free(ctx, jb.row);           /* and the signs after it */
     return st;
 }
 

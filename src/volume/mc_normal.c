@@ -57,11 +57,13 @@ static ut_vec3f world_normal(const ut__volume *v, const double g[3])
 {
     ut_vec3d gw;
     ut_vec3f n;
+    double len;
     gw.x = -(v->w2i.m[0][0] * g[0] + v->w2i.m[1][0] * g[1] + v->w2i.m[2][0] * g[2]);
     gw.y = -(v->w2i.m[0][1] * g[0] + v->w2i.m[1][1] * g[1] + v->w2i.m[2][1] * g[2]);
     gw.z = -(v->w2i.m[0][2] * g[0] + v->w2i.m[1][2] * g[1] + v->w2i.m[2][2] * g[2]);
-    if (ut__v3_length(gw) > 0)          /* ut_v3d_length and ut_v3d_normalize, inline */
-        gw = ut__v3_normalize(gw);
+    len = ut__v3_length(gw);         /* ut_v3d_normalize, inline, one square root */
+    if (len > 0)
+        gw = isfinite(len) ? ut__v3_scale(gw, 1.0 / len) : ut__v3(0, 0, 0);
     n.x = (float)gw.x;
     n.y = (float)gw.y;
     n.z = (float)gw.z;
