@@ -462,8 +462,8 @@ static double mc_cpu_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-/* Up to n runs of marching cubes on path (UT__MC_*) with options o at iso: wall ms into t and CPU ms into
- * c from t[*k], c[*k] on; the last mesh into *m (freed first). */
+/* Up to n runs of marching cubes on path (UT__MC_*) with options o at iso: wall ms into t
+ * and CPU ms into c from t[*k], c[*k] on; the last mesh into *m (freed first). */
 static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
                     const ut_isosurface_opts *o, int n, double *t, double *c, int *k,
                     ut_mesh **m)

@@ -201,7 +201,8 @@ static const char *const value_opts[] = {
     "--cl-device", "--threads", "--depth", "--line-offset", "--target", "--max-rmse", "--csv",
     "--reps", "--bpp", "--hz", "--max-memory", "--frames", "--frame", "--region", "--deps",
     "--range", "--aa", "--png-level", "--lines", "--volume", "--interp", "--step", "--iso",
-    "--transfer", "--mc", "--mc-normals", "--form-factors", "--solver", "--max-edge", "--tolerance", "--ff-res",
+    "--transfer", "--mc", "--mc-normals", "--form-factors", "--solver", "--max-edge",
+    "--tolerance", "--ff-res",
     "--samples", "--adapt", "--adapt-levels", "--max-iterations", "--exposure", "--patch-edge"
 };
 

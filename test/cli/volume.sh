@@ -70,6 +70,15 @@ expect_exit 0 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/l.obj" --mc lorensen --sta
 expect_out '"triangles":1160'
 expect_exit 2 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/x.obj" --mc cubes
 expect_err "expected one of: decider lorensen"; expect_no_file "$T/x.obj"
+# the trilinear normals: the same vertices and triangles, other normals; a bad value -> 2
+expect_exit 0 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/t.obj" --mc-normals trilinear
+grep -v '^vn ' "$T/s.obj" > "$T/s.nov"; grep -v '^vn ' "$T/t.obj" > "$T/t.nov"
+cmp -s "$T/s.nov" "$T/t.nov" || { echo "FAIL: --mc-normals moved vertices"; fails=$((fails + 1)); }
+grep '^vn ' "$T/s.obj" > "$T/s.vn"; grep '^vn ' "$T/t.obj" > "$T/t.vn"
+[ -s "$T/s.vn" ] && ! cmp -s "$T/s.vn" "$T/t.vn" ||
+  { echo "FAIL: --mc-normals trilinear kept the normals"; fails=$((fails + 1)); }
+expect_exit 2 "$UTAH" mesh "$T/s.utah" --iso 0 -o "$T/x.obj" --mc-normals sobel
+expect_err "expected one of: voxel trilinear"; expect_no_file "$T/x.obj"
 expect_exit 1 "$UTAH" mesh "$T/s.utah" --iso 5 -o "$T/n.obj"
 expect_err "no surface at the isovalue 5"; expect_no_file "$T/n.obj"
 # the CThead sample scene
