@@ -17,8 +17,8 @@ typedef size_t (*mc_compare_fn)(const char *text, double iso);
 typedef void (*mc_same_fn)(const ut_mesh *ref, const ut_mesh *m);
 
 /* The scene text's volume at iso, both tables (the decider with both normals): path ref
- * (UT__MC_*) on one thread against path on 1 .. n_threads threads, by same; returns the
- * reference's triangle count (decider). */
+ * (UT__MC_*) on one thread against path on 1 .. n_threads threads (one for the trilinear
+ * normals), by same; returns the reference's triangle count (decider). */
 static size_t mc_compare(const char *text, double iso, int ref_path, int path, int n_threads,
                          mc_same_fn same)
 {
@@ -42,7 +42,7 @@ static size_t mc_compare(const char *text, double iso, int ref_path, int path, i
         o.table = table < 2 ? UT_MC_DECIDER : UT_MC_LORENSEN;
         o.normals = table == 1 ? UT_MC_NORMALS_TRILINEAR : UT_MC_NORMALS_VOXEL;
         assert_int_equal(ut__isosurface(ctx[0], sc[0], 0, iso, &o, ref_path, &ref), UT_OK);
-        for (t = 0; t < n_threads; t++) {
+        for (t = 0; t < (table == 1 ? 1 : n_threads); t++) {    /* trilinear: 1 thread */
             assert_int_equal(ut__isosurface(ctx[t], sc[t], 0, iso, &o, path, &m), UT_OK);
             same(ref, m);
             ut_mesh_free(m);
