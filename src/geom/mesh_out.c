@@ -28,7 +28,8 @@ static size_t hash3(ut_vec3f p)
 
 static bool eq3(ut_vec3f a, ut_vec3f b)
 {
-    return ut__float_key(a.x) == ut__float_key(b.x) && ut__float_key(a.y) == ut__float_key(b.y) && ut__float_key(a.z) == ut__float_key(b.z);
+    return ut__float_key(a.x) == ut__float_key(b.x) && ut__float_key(a.y) == ut__float_key(b.y) &&
+           ut__float_key(a.z) == ut__float_key(b.z);
 }
 
 static ut_status rehash(acc *a, size_t n)

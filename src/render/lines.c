@@ -110,8 +110,10 @@ ut_status ut__emit_edges(prep *pr, const ut_vec3d w[3], ut_vec3f c)
         edge_key key;
         bool fresh;
         ut_status st;
-        uint32_t ka[3] = { ut__float_key((float)a.x), ut__float_key((float)a.y), ut__float_key((float)a.z) };
-        uint32_t kb[3] = { ut__float_key((float)b.x), ut__float_key((float)b.y), ut__float_key((float)b.z) };
+        uint32_t ka[3] = { ut__float_key((float)a.x), ut__float_key((float)a.y),
+                           ut__float_key((float)a.z) };
+        uint32_t kb[3] = { ut__float_key((float)b.x), ut__float_key((float)b.y),
+                           ut__float_key((float)b.z) };
         bool swap = memcmp(ka, kb, sizeof ka) > 0;
         memcpy(key.b, swap ? kb : ka, sizeof ka);
         memcpy(key.b + 3, swap ? ka : kb, sizeof ka);
