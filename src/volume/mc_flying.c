@@ -20,7 +20,6 @@
  * (the same arithmetic on the same values); the order of vertices and triangles is the
  * row order above, the same for any thread count. */
 #include "volume.h"
-#include "../core/mat.h"
 #include <math.h>
 #include <string.h>
 
@@ -252,19 +251,7 @@ static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axi
 {
     const ut__volume *v = jb->v;
     double fa = ut__voxel(v, o) - jb->iso, fb = ut__voxel(v, o + step) - jb->iso;
-    double t, x[3];
-    int c[3];
-    ut_vec3d p;
-    x[0] = c[0] = i;
-    x[1] = c[1] = j;
-    x[2] = c[2] = k;
-    t = fa / (fa - fb);                            /* the signs differ: fa != fb */
-    x[axis] += t;
-    p = ut__m4_point(&v->i2w, ut_v3d(x[0], x[1], x[2]));     /* ut_m4d_apply_point */
-    jb->pos[n].x = (float)p.x;
-    jb->pos[n].y = (float)p.y;
-    jb->pos[n].z = (float)p.z;
-    jb->nrm[n] = ut__mc_edge_normal(v, jb->trilinear_n, x, c, axis, t);
+    ut__mc_edge_vertex(v, jb->trilinear_n, i, j, k, axis, fa, fb, &jb->pos[n], &jb->nrm[n]);
 }
 
 /* Pass 4, the edge vertices of layer k's voxel rows. */

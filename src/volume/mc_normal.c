@@ -5,6 +5,7 @@
  * edge parameter; and the trilinear normal, central differences of the trilinear
  * interpolant at +-0.5 voxel around the vertex (six samples). */
 #include "volume.h"
+#include "../core/mat.h"
 #include <math.h>
 
 /* The 8 voxels of the cell from offset o into c (sy, sz: the row and layer strides). */
@@ -114,6 +115,23 @@ static void voxel_gradient(const ut__volume *v, const int c[3], double g[3])
     g[0] = diff(v, o, c[0], v->n[0], 1);
     g[1] = diff(v, o, c[1], v->n[1], sy);
     g[2] = diff(v, o, c[2], v->n[2], sz);
+}
+
+void ut__mc_edge_vertex(const ut__volume *v, bool trilinear_n, int i, int j, int k, int axis,
+                        double fa, double fb, ut_vec3f *pos, ut_vec3f *nrm)
+{
+    double t = fa / (fa - fb), x[3];           /* the signs differ: fa != fb */
+    int c[3];
+    ut_vec3d p;
+    x[0] = c[0] = i;
+    x[1] = c[1] = j;
+    x[2] = c[2] = k;
+    x[axis] += t;
+    p = ut__m4_point(&v->i2w, ut_v3d(x[0], x[1], x[2]));     /* ut_m4d_apply_point */
+    pos->x = (float)p.x;
+    pos->y = (float)p.y;
+    pos->z = (float)p.z;
+    *nrm = ut__mc_edge_normal(v, trilinear_n, x, c, axis, t);
 }
 
 ut_vec3f ut__mc_edge_normal(const ut__volume *v, bool trilinear_n, const double x[3],

@@ -56,9 +56,6 @@ static void edge_table(mc_edges *t)
 static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double fa, double fb,
                    uint32_t *out)
 {
-    const ut__volume *v = m->v;
-    double t, x[3] = { i, j, k };
-    int c[3];
     if (*slot >= 0) {
         *out = (uint32_t)*slot;
         return;
@@ -67,13 +64,8 @@ static void vertex(mc *m, int32_t *slot, int i, int j, int k, int axis, double f
     *out = (uint32_t)m->n_v++;
     if (!m->pos)
         return;
-    t = fa / (fa - fb);                            /* the signs differ: fa != fb */
-    x[axis] += t;
-    m->pos[*out] = ut_v3f_from_d(ut_m4d_apply_point(&v->i2w, ut_v3d(x[0], x[1], x[2])));
-    c[0] = i;
-    c[1] = j;
-    c[2] = k;
-    m->nrm[*out] = ut__mc_edge_normal(m->v, m->trilinear_n, x, c, axis, t);
+    ut__mc_edge_vertex(m->v, m->trilinear_n, i, j, k, axis, fa, fb, &m->pos[*out],
+                       &m->nrm[*out]);
 }
 
 /* Grid-edge slot of cell edge e of cell (i, j) in the slab. */

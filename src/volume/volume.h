@@ -147,6 +147,11 @@ ut_vec3f  ut__mc_normal(const ut__volume *v, const double x[3]);
  * c + axis by differences interpolated by t, negated, in world space, unit length. */
 ut_vec3f  ut__mc_edge_normal(const ut__volume *v, bool trilinear_n, const double x[3],
                              const int c[3], int axis, double t);
+/* The vertex on the grid edge from voxel (i, j, k) along axis whose ends hold fa and fb (the
+ * values minus iso, of opposite signs): its world position and its normal, for both drivers
+ * (flying edges and the chunked walk give the same bits). */
+void      ut__mc_edge_vertex(const ut__volume *v, bool trilinear_n, int i, int j, int k,
+                             int axis, double fa, double fb, ut_vec3f *pos, ut_vec3f *nrm);
 /* The normal at index point x inside cell c: trilinear, or the voxel gradients of the
  * cell's 8 corners interpolated trilinearly at x. */
 ut_vec3f  ut__mc_cell_normal(const ut__volume *v, bool trilinear_n, const double x[3],
