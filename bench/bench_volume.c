@@ -562,7 +562,7 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
     peer_line l[2];
     char rn[160];
     double t[64], c[64], cpu, ocpu;
-    int n = 0, i, k = 0, h = b->reps;
+    int n = 0, i, k = 0, h = b->reps < 32 ? b->reps : 32;   /* two blocks in t[64] */
     bool ml = !strncmp(name, "marschner", 9);
     const char *ang = ml ? "mean angle deg" : "";
     FILE *f = NULL;
@@ -600,8 +600,11 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
     for (i = 0; i < n; i++) {
         snprintf(rn, sizeof rn, "%.63s %.47s", name, l[i].name);
         bench_row(b, SUITE, rn, l[i].r, (double)l[i].tris / 1e6, "Mtri/s", -1, "");
-        printf("%-44s %ld triangles, CPU %.3f ms; utah %.2fx its CPU time\n", "", l[i].tris,
-               l[i].cpu, cpu / l[i].cpu);
+        if (l[i].cpu > 0)
+            printf("%-44s %ld triangles, CPU %.3f ms; utah %.2fx its CPU time\n", "",
+                   l[i].tris, l[i].cpu, cpu / l[i].cpu);
+        else
+            printf("%-44s %ld triangles (the peer gave no CPU time)\n", "", l[i].tris);
         if (!strcmp(l[i].name, "vtkFlyingEdges3D") && l[i].cpu > 0) {
             ++*fe;
             *slower += cpu > l[i].cpu;

@@ -4,11 +4,12 @@
  * the isovalue on their left seen from outside the cell, the segments chain into closed
  * loops, and each loop is fanned into triangles.  A face is shared by two cells that see
  * the same four values, so they pair its crossings alike: the surface has no cracks.
- * Vertices sit on grid edges (linear interpolation) and are welded by edge; normals are the
- * negated gradient (toward lower values).  A voxel is "above" when v > iso.  Chunks of 8
- * slabs run on the worker pool in two passes (count, then fill the arrays the count sized:
- * workers never allocate) and are welded in order, so the mesh is the same, byte for byte,
- * for any thread count.  A cell whose faces have at most two crossings each and whose
+ * Vertices sit on grid edges (linear interpolation), one per crossed edge; normals are the
+ * negated gradient (toward lower values; mc_normal.c).  A voxel is "above" when v > iso.
+ * The chunked reference driver here runs chunks of 8 slabs on the worker pool in two passes
+ * (count, then fill the arrays the count sized: workers never allocate) and welds them in
+ * order by edge, so its mesh is the same, byte for byte, for any thread count; flying edges
+ * needs no weld (its vertex ids come from the edges).  A cell whose faces have at most two crossings each and whose
  * crossings make one loop (the case's corner signs say so) takes its loop's edges from a
  * 256-case table built from the same pairing, so it gets the same vertices and triangles
  * in the same order without walking its faces.  The plain Lorensen-Cline table
