@@ -300,7 +300,11 @@ static int embree_build(const ut__rt *rt, RTCDevice dev, RTCScene *out, double *
 
 /* Per size and thread count: utah's and the peer's primary-ray Mrays/s, and the shadow rays. */
 /* ratio: utah's speed over the peer's, the median of rep-by-rep pairs (time_pair) */
-typedef struct ray_rates { double utah[4][2], peer[4][2], ratio[4][2]; } ray_rates;
+typedef struct ray_rates {
+    double utah[4][2], peer[4][2], ratio[4][2];
+    double pk[4][2], p16[4][2], pratio[4][2];     /* 4x4-block packets, rtcIntersect16 */
+} ray_rates;
+#include "bench_ray_packet.h"
 
 /* The suite's rows (long: one table row after another, in the order printed). */
 static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
@@ -377,6 +381,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
                 bench_row(b, "ray", label, pu[th - 1], (double)npx / 1e6, "Mrays/s", -1, NULL);
                 rates->utah[s][th - 1] = (double)npx / 1e3 / pu[th - 1].median;
             }
+            rc |= packet_rows(b, ctx, &j, s, peer, rates->pk, rates->p16, rates->pratio);
             n_hit = shadow_origins(&j);
             for (th = 1; th <= 2; th++) {
 #ifdef UT_BENCH_EMBREE
@@ -685,32 +690,41 @@ static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD],
     third_target(proc, pov_ms[0], pov_cpu);
 }
 
-static void ray_target(const ray_rates *r)
+/* One target line per thread count: utah's rate u over the peer's p per teapot size, and
+ * the median of the paired ratios q; judged on the 100k teapot (the issue's scene). */
+static void rate_target(const char *what, double need, const double u[4][2],
+                        const double p[4][2], const double q[4][2])
 {
-#ifdef UT_BENCH_EMBREE
     static const char *const sizes[4] = { "1k", "10k", "100k", "1M" };
     int s, th, ok = 1, any = 0;
     for (th = 0; th < 2; th++) {
-        printf("target: primary rays >= 1/2 of Embree rtcIntersect1, %d thread%s:", th + 1,
-               th ? "s" : "");
+        printf("target: %s >= %.1fx, %d thread%s:", what, need, th + 1, th ? "s" : "");
         for (s = 0; s < 4; s++) {
-            if (r->peer[s][th] <= 0)
+            if (p[s][th] <= 0)
                 continue;
-            any = 1;
-            ok &= r->ratio[s][th] >= 0.5;
-            printf(" %s %.2f/%.2f (%.2f)", sizes[s], r->utah[s][th], r->peer[s][th],
-                   r->ratio[s][th]);
+            if (s == 2) {
+                any = 1;
+                ok &= q[s][th] >= need;
+            }
+            printf(" %s %.2f/%.2f (%.2f)", sizes[s], u[s][th], p[s][th], q[s][th]);
         }
-        printf(" Mrays/s (utah/Embree, and in brackets the median of utah/Embree over the\n"
-               "  reps, each taken a moment after the other: the ratio the target is judged "
-               "by)\n");
+        printf(" Mrays/s\n");
     }
-    printf("target: primary rays at least half of Embree's single-ray throughput: %s\n",
+    printf("target: %s >= %.1fx on the 100k teapot: %s\n", what, need,
            any ? (ok ? "MET" : "NOT MET") : "not measured");
+}
+
+static void ray_target(const ray_rates *r)
+{
+#ifdef UT_BENCH_EMBREE
+    printf("(utah/Embree Mrays/s, wall; in brackets the median of utah/Embree over the reps,\n"
+           "  each taken a moment after the other: the ratio the targets are judged by)\n");
+    rate_target("primary rays / Embree rtcIntersect1", 1.0, r->utah, r->peer, r->ratio);
+    rate_target("4x4 packets / Embree rtcIntersect16", 0.8, r->pk, r->p16, r->pratio);
 #else
     (void)r;
-    printf("target: primary rays at least half of Embree's single-ray throughput: not "
-           "measured (no Embree)\n");
+    printf("target: primary rays >= 1x Embree rtcIntersect1, packets >= 0.8x rtcIntersect16: "
+           "not measured (no Embree)\n");
 #endif
 }
 
