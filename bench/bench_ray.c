@@ -3,7 +3,9 @@
  * tessellation 4, 13, 40, 125 of scenes/teapot.bpt, BVH), one ray per pixel centre of a
  * 512 x 512 view, 1 and 2 threads: primary rays (closest hit) and shadow rays (any hit)
  * from the primary hits to the one light; Embree 3 as the peer row (rtcIntersect1 /
- * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not);
+ * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not),
+ * and the primary rays in 4 x 4 blocks: utah's packets beside rtcIntersect16
+ * (bench_ray_packet.h); the rays' directions are made before the timing;
  * (2) size-2 SPD scenes at 256 x 256, one thread: BVH, grid, and no accelerator on the
  * small ones; (3) the SPD benchmark sizes under --spd (512 x 512, 513 x 513 corner rays,
  * depth 5, no cut-off) at 1 thread (BVH; each followed by the whole `utah render --spd`
@@ -15,8 +17,7 @@
  * row: median/min/max ms (bench/bench.h), Mrays/s, the build time in the label, and an
  * error: against the BVH image, the percentage of pixels that differ (must be 0: same
  * closest hits); for Embree, the percentage of rays whose hit primitive (or occlusion)
- * differs from utah's.  The issue targets are printed as met or not met with their
- * numbers.
+ * differs from utah's.  The issue's targets are printed as MET / NOT MET with their numbers.
  * Usage: bench_ray [--csv FILE] [--reps N] [--suite rays | spd] */
 #include "bench.h"
 #include "utah.h"
@@ -72,6 +73,7 @@ typedef struct rayjob {
     } wk[2];
     ut_vec3d      from, fwd, right, up, ldir;    /* ldir: unit, towards the light */
     double        tan_h, aspect;
+    ut_vec3d     *dir;                           /* primary ray directions, per pixel */
     ut__hit      *hit;                           /* utah's primary hits, per pixel */
     ut_vec3d     *org;                           /* shadow ray origins (hit pixels) */
     uint8_t      *occl;                          /* utah's shadow results */
@@ -82,13 +84,23 @@ typedef struct rayjob {
 #endif
 } rayjob;
 
-/* The pinhole ray through pixel centre (x + 0.5, y + 0.5), as src/ray/trace.c makes it. */
+/* The pinhole rays through the pixel centres (x + 0.5, y + 0.5), as src/ray/trace.c makes
+ * them, into j->dir (untimed: the rows time the rays' walks, not their making). */
+static void make_dirs(rayjob *j)
+{
+    int x, y;
+    for (y = 0; y < RAY_H; y++)
+        for (x = 0; x < RAY_W; x++) {
+            double nx = 2 * (x + 0.5) / RAY_W - 1, ny = 1 - 2 * (y + 0.5) / RAY_H;
+            ut_vec3d u = ut_v3d_add(ut_v3d_scale(j->right, nx * j->tan_h * j->aspect),
+                                    ut_v3d_scale(j->up, ny * j->tan_h));
+            j->dir[(size_t)y * RAY_W + (size_t)x] = ut_v3d_normalize(ut_v3d_add(j->fwd, u));
+        }
+}
+
 static void primary_dir(const rayjob *j, int x, int y, ut_vec3d *d)
 {
-    double nx = 2 * (x + 0.5) / RAY_W - 1, ny = 1 - 2 * (y + 0.5) / RAY_H;
-    *d = ut_v3d_normalize(ut_v3d_add(j->fwd,
-                                     ut_v3d_add(ut_v3d_scale(j->right, nx * j->tan_h * j->aspect),
-                                                ut_v3d_scale(j->up, ny * j->tan_h))));
+    *d = j->dir[(size_t)y * RAY_W + (size_t)x];
 }
 
 static void utah_primary(void *user, size_t y, int wk)
@@ -325,7 +337,8 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
     j.occl = malloc(npx);
     j.prim_peer = malloc(npx * sizeof *j.prim_peer);
     j.occl_peer = malloc(npx);
-    if (!j.hit || !j.org || !j.occl || !j.prim_peer || !j.occl_peer) {
+    j.dir = malloc(npx * sizeof *j.dir);
+    if (!j.dir || !j.hit || !j.org || !j.occl || !j.prim_peer || !j.occl_peer) {
         printf("ray: out of memory\n");
         rc = 1;
     }
@@ -356,6 +369,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
         j.tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
         j.aspect = (double)RAY_W / RAY_H;
         j.ldir = ut_v3d_normalize(ut_v3d_scale(sc->lights[0].direction, -1));
+        make_dirs(&j);
         {
             bool peer = false;
             double ems = 0;
@@ -421,9 +435,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
                 j.es = NULL;
             }
 #endif
-            (void)ems;
-            (void)pp;
-            (void)sp;
+            (void)ems, (void)pp, (void)sp;
         }
         ut__rt_free(&rt);
         ut_scene_free(sc);
@@ -440,6 +452,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
     free(j.occl);
     free(j.prim_peer);
     free(j.occl_peer);
+    free(j.dir);
     return rc;
 }
 
@@ -711,21 +724,15 @@ static void rate_target(const char *what, double need, const double u[4][2],
         printf(" Mrays/s\n");
     }
     printf("target: %s >= %.1fx on the 100k teapot: %s\n", what, need,
-           any ? (ok ? "MET" : "NOT MET") : "not measured");
+           any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree)");
 }
 
 static void ray_target(const ray_rates *r)
 {
-#ifdef UT_BENCH_EMBREE
     printf("(utah/Embree Mrays/s, wall; in brackets the median of utah/Embree over the reps,\n"
            "  each taken a moment after the other: the ratio the targets are judged by)\n");
     rate_target("primary rays / Embree rtcIntersect1", 1.0, r->utah, r->peer, r->ratio);
     rate_target("4x4 packets / Embree rtcIntersect16", 0.8, r->pk, r->p16, r->pratio);
-#else
-    (void)r;
-    printf("target: primary rays >= 1x Embree rtcIntersect1, packets >= 0.8x rtcIntersect16: "
-           "not measured (no Embree)\n");
-#endif
 }
 
 /* --suite rays | spd (the SPD tables and POV-Ray): only that part (default: all). */
