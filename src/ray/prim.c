@@ -93,9 +93,9 @@ static UT__INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t pr
 
 static UT__INLINE void widen(const float *f, double *v)
 {
-    int k;
-    for (k = 0; k < 9; k++)
-        v[k] = f[k];
+    v[0] = f[0], v[1] = f[1], v[2] = f[2];
+    v[3] = f[3], v[4] = f[4], v[5] = f[5];
+    v[6] = f[6], v[7] = f[7], v[8] = f[8];
 }
 
 bool ut__leaf_hit(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r,
