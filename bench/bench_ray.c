@@ -3,7 +3,9 @@
  * tessellation 4, 13, 40, 125 of scenes/teapot.bpt, BVH), one ray per pixel centre of a
  * 512 x 512 view, 1 and 2 threads: primary rays (closest hit) and shadow rays (any hit)
  * from the primary hits to the one light; Embree 3 as the peer row (rtcIntersect1 /
- * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not);
+ * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not),
+ * and the primary rays in 4 x 4 blocks: utah's packets beside rtcIntersect16
+ * (bench_ray_packet.h); the rays' directions are made before the timing;
  * (2) size-2 SPD scenes at 256 x 256, one thread: BVH, grid, and no accelerator on the
  * small ones; (3) the SPD benchmark sizes under --spd (512 x 512, 513 x 513 corner rays,
  * depth 5, no cut-off) at 1 thread (BVH; each followed by the whole `utah render --spd`
@@ -15,8 +17,7 @@
  * row: median/min/max ms (bench/bench.h), Mrays/s, the build time in the label, and an
  * error: against the BVH image, the percentage of pixels that differ (must be 0: same
  * closest hits); for Embree, the percentage of rays whose hit primitive (or occlusion)
- * differs from utah's.  The issue targets are printed as met or not met with their
- * numbers.
+ * differs from utah's.  The issue's targets are printed as MET / NOT MET with their numbers.
  * Usage: bench_ray [--csv FILE] [--reps N] [--suite rays | spd] */
 #include "bench.h"
 #include "utah.h"
@@ -72,6 +73,7 @@ typedef struct rayjob {
     } wk[2];
     ut_vec3d      from, fwd, right, up, ldir;    /* ldir: unit, towards the light */
     double        tan_h, aspect;
+    ut_vec3d     *dir;                           /* primary ray directions, per pixel */
     ut__hit      *hit;                           /* utah's primary hits, per pixel */
     ut_vec3d     *org;                           /* shadow ray origins (hit pixels) */
     uint8_t      *occl;                          /* utah's shadow results */
@@ -82,13 +84,23 @@ typedef struct rayjob {
 #endif
 } rayjob;
 
-/* The pinhole ray through pixel centre (x + 0.5, y + 0.5), as src/ray/trace.c makes it. */
+/* The pinhole rays through the pixel centres (x + 0.5, y + 0.5), as src/ray/trace.c makes
+ * them, into j->dir (untimed: the rows time the rays' walks, not their making). */
+static void make_dirs(rayjob *j)
+{
+    int x, y;
+    for (y = 0; y < RAY_H; y++)
+        for (x = 0; x < RAY_W; x++) {
+            double nx = 2 * (x + 0.5) / RAY_W - 1, ny = 1 - 2 * (y + 0.5) / RAY_H;
+            ut_vec3d u = ut_v3d_add(ut_v3d_scale(j->right, nx * j->tan_h * j->aspect),
+                                    ut_v3d_scale(j->up, ny * j->tan_h));
+            j->dir[(size_t)y * RAY_W + (size_t)x] = ut_v3d_normalize(ut_v3d_add(j->fwd, u));
+        }
+}
+
 static void primary_dir(const rayjob *j, int x, int y, ut_vec3d *d)
 {
-    double nx = 2 * (x + 0.5) / RAY_W - 1, ny = 1 - 2 * (y + 0.5) / RAY_H;
-    *d = ut_v3d_normalize(ut_v3d_add(j->fwd,
-                                     ut_v3d_add(ut_v3d_scale(j->right, nx * j->tan_h * j->aspect),
-                                                ut_v3d_scale(j->up, ny * j->tan_h))));
+    *d = j->dir[(size_t)y * RAY_W + (size_t)x];
 }
 
 static void utah_primary(void *user, size_t y, int wk)
@@ -300,7 +312,11 @@ static int embree_build(const ut__rt *rt, RTCDevice dev, RTCScene *out, double *
 
 /* Per size and thread count: utah's and the peer's primary-ray Mrays/s, and the shadow rays. */
 /* ratio: utah's speed over the peer's, the median of rep-by-rep pairs (time_pair) */
-typedef struct ray_rates { double utah[4][2], peer[4][2], ratio[4][2]; } ray_rates;
+typedef struct ray_rates {
+    double utah[4][2], peer[4][2], ratio[4][2];
+    double pk[4][2], p16[4][2], pratio[4][2];     /* 4x4-block packets, rtcIntersect16 */
+} ray_rates;
+#include "bench_ray_packet.h"
 
 /* The suite's rows (long: one table row after another, in the order printed). */
 static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
@@ -321,7 +337,8 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
     j.occl = malloc(npx);
     j.prim_peer = malloc(npx * sizeof *j.prim_peer);
     j.occl_peer = malloc(npx);
-    if (!j.hit || !j.org || !j.occl || !j.prim_peer || !j.occl_peer) {
+    j.dir = malloc(npx * sizeof *j.dir);
+    if (!j.dir || !j.hit || !j.org || !j.occl || !j.prim_peer || !j.occl_peer) {
         printf("ray: out of memory\n");
         rc = 1;
     }
@@ -352,6 +369,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
         j.tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
         j.aspect = (double)RAY_W / RAY_H;
         j.ldir = ut_v3d_normalize(ut_v3d_scale(sc->lights[0].direction, -1));
+        make_dirs(&j);
         {
             bool peer = false;
             double ems = 0;
@@ -377,6 +395,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
                 bench_row(b, "ray", label, pu[th - 1], (double)npx / 1e6, "Mrays/s", -1, NULL);
                 rates->utah[s][th - 1] = (double)npx / 1e3 / pu[th - 1].median;
             }
+            rc |= packet_rows(b, ctx, &j, s, peer, rates->pk, rates->p16, rates->pratio);
             n_hit = shadow_origins(&j);
             for (th = 1; th <= 2; th++) {
 #ifdef UT_BENCH_EMBREE
@@ -416,9 +435,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
                 j.es = NULL;
             }
 #endif
-            (void)ems;
-            (void)pp;
-            (void)sp;
+            (void)ems, (void)pp, (void)sp;
         }
         ut__rt_free(&rt);
         ut_scene_free(sc);
@@ -435,6 +452,7 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
     free(j.occl);
     free(j.prim_peer);
     free(j.occl_peer);
+    free(j.dir);
     return rc;
 }
 
@@ -685,33 +703,36 @@ static void povray_suite(bench_ctx *b, const double utah_ms[2][N_SPD],
     third_target(proc, pov_ms[0], pov_cpu);
 }
 
-static void ray_target(const ray_rates *r)
+/* One target line per thread count: utah's rate u over the peer's p per teapot size, and
+ * the median of the paired ratios q; judged on the 100k teapot (the issue's scene). */
+static void rate_target(const char *what, double need, const double u[4][2],
+                        const double p[4][2], const double q[4][2])
 {
-#ifdef UT_BENCH_EMBREE
     static const char *const sizes[4] = { "1k", "10k", "100k", "1M" };
     int s, th, ok = 1, any = 0;
     for (th = 0; th < 2; th++) {
-        printf("target: primary rays >= 1/2 of Embree rtcIntersect1, %d thread%s:", th + 1,
-               th ? "s" : "");
+        printf("target: %s >= %.1fx, %d thread%s:", what, need, th + 1, th ? "s" : "");
         for (s = 0; s < 4; s++) {
-            if (r->peer[s][th] <= 0)
+            if (p[s][th] <= 0)
                 continue;
-            any = 1;
-            ok &= r->ratio[s][th] >= 0.5;
-            printf(" %s %.2f/%.2f (%.2f)", sizes[s], r->utah[s][th], r->peer[s][th],
-                   r->ratio[s][th]);
+            if (s == 2) {
+                any = 1;
+                ok &= q[s][th] >= need;
+            }
+            printf(" %s %.2f/%.2f (%.2f)", sizes[s], u[s][th], p[s][th], q[s][th]);
         }
-        printf(" Mrays/s (utah/Embree, and in brackets the median of utah/Embree over the\n"
-               "  reps, each taken a moment after the other: the ratio the target is judged "
-               "by)\n");
+        printf(" Mrays/s\n");
     }
-    printf("target: primary rays at least half of Embree's single-ray throughput: %s\n",
-           any ? (ok ? "MET" : "NOT MET") : "not measured");
-#else
-    (void)r;
-    printf("target: primary rays at least half of Embree's single-ray throughput: not "
-           "measured (no Embree)\n");
-#endif
+    printf("target: %s >= %.1fx on the 100k teapot: %s\n", what, need,
+           any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree)");
+}
+
+static void ray_target(const ray_rates *r)
+{
+    printf("(utah/Embree Mrays/s, wall; in brackets the median of utah/Embree over the reps,\n"
+           "  each taken a moment after the other: the ratio the targets are judged by)\n");
+    rate_target("primary rays / Embree rtcIntersect1", 1.0, r->utah, r->peer, r->ratio);
+    rate_target("4x4 packets / Embree rtcIntersect16", 0.8, r->pk, r->p16, r->pratio);
 }
 
 /* --suite rays | spd (the SPD tables and POV-Ray): only that part (default: all). */
