@@ -270,6 +270,7 @@ const ut_mesh *th_only_mesh(const ut_scene *sc)
 {
     const ut_mesh *m = NULL;
     size_t i;
+    assert_int_equal(ut__scene_normals(sc), UT_OK);      /* the mesh as a render reads it */
     for (i = 0; i < sc->n_objects; i++)
         if (sc->objects[i].kind == UT__OBJ_MESH) {
             assert_null(m);

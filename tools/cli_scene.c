@@ -141,6 +141,8 @@ int cmd_info(ut_context *ctx, cli *c)
         return fail(ctx, st);
     if ((rc = scene_setup(ctx, c, sc)) != 0)
         return rc;
+    if ((st = ut_scene_generate_normals(sc)) != UT_OK)    /* so the counts below are true */
+        return fail(ctx, st);
     ut_scene_get_info(sc, &inf);
     printf("scene: %s\n", c->scene);
     printf("objects: %lu (meshes %lu, spheres %lu, cones %lu, patch sets %lu, curves %lu, "

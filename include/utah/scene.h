@@ -143,6 +143,12 @@ void      ut_scene_set_size(ut_scene *sc, int width, int height);
  * or UT_CREASE_OFF: no generated normals (faceted, as the file gives them).  Anything else
  * gives UT_ERR_RANGE and changes nothing.  The default is UT_CREASE_DEFAULT. */
 ut_status ut_scene_set_crease(ut_scene *sc, double crease_deg);
+/* Generates the vertex normals of sc's mesh objects that are still pending.  Loading, adding
+ * a mesh and ut_scene_set_crease leave them pending; the first ut_render, radiosity solve or
+ * ut_scene_tessellate that reads vertex normals generates them (flat, unlit, wire and hidden
+ * renders never do), and ut_scene_get_info counts them once generated.  Call it before
+ * handing one scene to renders on several threads.  UT_ERR_NOMEM leaves them pending. */
+ut_status ut_scene_generate_normals(ut_scene *sc);
 
 /* ---- textures (docs/rendering.md, "Textures") ----
  * Texture coordinates (u, v) have v up, as .obj "vt": (0, 0) is the bottom-left corner of the
@@ -211,6 +217,8 @@ typedef struct ut_scene_info {
     size_t   generated_normals;              /* normals generated in them */
     size_t   repaired_normals;               /* zero-length given normals replaced */
     bool     animated;                       /* a .utah expression read clock or frame */
+    size_t   pending_normal_meshes;          /* mesh objects whose vertex normals are not
+                                                generated yet (not counted above) */
 } ut_scene_info;
 /* *out = the counts, bounds and settings of sc (a NULL sc gives an empty scene's info; a
  * NULL out: no-op). */

@@ -177,6 +177,8 @@ ut_status ut_scene_tessellate(ut_context *ctx, const ut_scene *sc, const ut_tess
                         UT__PATCH_MAX_N);
     if (o.tol < 0 || !isfinite(o.tol))
         return ut__fail(ctx, UT_ERR_RANGE, "tessellation option tol = %g must be >= 0", o.tol);
+    if ((st = ut__scene_normals(sc)) != UT_OK)
+        return st;
     memset(&s, 0, sizeof s);
     memset(&a, 0, sizeof a);
     a.ctx = ctx;

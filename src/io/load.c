@@ -313,7 +313,8 @@ ut_status ut__push_mesh(ut__mesh_builder *mb, const ut__read_state *rs)
     if ((st = ut__mb_finish(mb, &o.mesh)) != UT_OK)
         return st;
     o.n_given_normals = o.mesh->n_normals;
-    if ((st = ut__object_smooth(&o)) != UT_OK || (st = ut__scene_push(rs->sc, &o)) != UT_OK)
+    ut__object_smooth(&o);
+    if ((st = ut__scene_push(rs->sc, &o)) != UT_OK)
         ut_mesh_free(o.mesh);
     return st;
 }

@@ -142,7 +142,7 @@ ut_status ut_radiosity_solve(ut_context *ctx, const ut_scene *sc, const ut_radio
         return UT_ERR_ARG;
     if (!sc || !out)
         return ut__fail(ctx, UT_ERR_ARG, "ut_radiosity_solve: NULL %s", sc ? "out" : "scene");
-    if ((st = resolve(ctx, sc, opts, &o, &diag)) != UT_OK)
+    if ((st = resolve(ctx, sc, opts, &o, &diag)) != UT_OK || (st = ut__scene_normals(sc)) != UT_OK)
         return st;
     if (!(rad = ut__calloc(ctx, 1, sizeof *rad)))
         return ut__nomem(ctx, "the radiosity solution");

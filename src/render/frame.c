@@ -388,6 +388,10 @@ static ut_status render(ut_context *ctx, const ut_scene *sc, const ut_render_opt
         ut_render_opts full;
         if ((st = ut_render_opts_resolve(ctx, sc, &req, &full)) != UT_OK)
             return st;
+        if (full.mode != UT_MODE_FLAT && full.mode != UT_MODE_UNLIT &&
+            full.mode != UT_MODE_WIRE && full.mode != UT_MODE_HIDDEN &&
+            (st = ut__scene_normals(sc)) != UT_OK)    /* the other modes read vertex normals */
+            return st;
         if (full.mode == UT_MODE_RADIOSITY)
             return render_radiosity(ctx, sc, &full, img, stats_out);
     }

@@ -330,16 +330,31 @@ static ut_status check_material_index(ut_scene *sc, int material)
     return UT_OK;
 }
 
-ut_status ut__object_smooth(ut__object *o)
+void ut__object_smooth(ut__object *o)
 {
-    ut__smooth_report rep;
-    ut_status st;
-    if (o->kind != UT__OBJ_MESH || !o->smooth || o->crease < 0)
-        return UT_OK;
-    if ((st = ut__mesh_smooth(o->mesh, o->n_given_normals, o->crease, &rep)) != UT_OK)
-        return st;
-    o->repaired_normals = rep.repaired;
+    o->normals_pending = o->kind == UT__OBJ_MESH && o->smooth && o->crease >= 0;
+}
+
+ut_status ut__scene_normals(const ut_scene *sc)
+{
+    size_t i;
+    for (i = 0; sc && i < sc->n_objects; i++) {
+        ut__object *o = &sc->objects[i];     /* the scene's objects, not the const header */
+        ut__smooth_report rep;
+        ut_status st;
+        if (!o->normals_pending)
+            continue;
+        if ((st = ut__mesh_smooth(o->mesh, o->n_given_normals, o->crease, &rep)) != UT_OK)
+            return st;
+        o->repaired_normals = rep.repaired;
+        o->normals_pending = false;
+    }
     return UT_OK;
+}
+
+ut_status ut_scene_generate_normals(ut_scene *sc)
+{
+    return sc ? ut__scene_normals(sc) : UT_ERR_ARG;
 }
 
 ut_status ut_scene_add_mesh(ut_scene *sc, const ut_mesh *mesh, int material, const ut_mat4d *xf)
@@ -361,7 +376,8 @@ ut_status ut_scene_add_mesh(ut_scene *sc, const ut_mesh *mesh, int material, con
     ut_mesh_get(mesh, &d);
     if ((st = ut_mesh_create(sc->ctx, &d, &o.mesh)) != UT_OK)
         return st;
-    if ((st = ut__object_smooth(&o)) != UT_OK || (st = ut__scene_push(sc, &o)) != UT_OK)
+    ut__object_smooth(&o);
+    if ((st = ut__scene_push(sc, &o)) != UT_OK)
         ut_mesh_free(o.mesh);
     return st;
 }
@@ -377,17 +393,14 @@ ut_status ut_scene_set_crease(ut_scene *sc, double crease_deg)
     sc->crease = crease_deg;
     for (i = 0; i < sc->n_objects; i++) {
         ut__object *o = &sc->objects[i];
-        ut_status st;
         if (o->kind != UT__OBJ_MESH || !o->smooth)
             continue;
         o->crease = crease_deg;
         if (crease_deg < 0) {                 /* off: back to the normals the file gave */
             ut__mesh_unsmooth(o->mesh, o->n_given_normals);
             o->repaired_normals = 0;
-            continue;
         }
-        if ((st = ut__object_smooth(o)) != UT_OK)
-            return st;
+        ut__object_smooth(o);
     }
     return UT_OK;
 }
@@ -598,6 +611,7 @@ void ut_scene_get_info(const ut_scene *sc, ut_scene_info *inf)
                 inf->generated_normals += o->mesh->n_normals - o->n_given_normals;
             }
             inf->repaired_normals += o->repaired_normals;
+            inf->pending_normal_meshes += o->normals_pending;
             break;
         case UT__OBJ_SPHERE: inf->spheres++; break;
         case UT__OBJ_CONE: inf->cones++; break;

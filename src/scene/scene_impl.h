@@ -113,10 +113,12 @@ typedef struct ut__object {
     int       uv_axis;         /* the map's axis: 0 x, 1 y, 2 z */
     /* UT__OBJ_MESH vertex normals: smooth (the format lets utah generate them: not NFF),
      * the crease they were generated with (negative: off, the file's faces stay flat), the
-     * mesh's normals [0, n_given) that came with it, and repaired zero-length ones */
+     * mesh's normals [0, n_given) that came with it, and repaired zero-length ones;
+     * normals_pending: generated when a render first needs them (ut__scene_normals) */
     bool      smooth;
     double    crease;
     size_t    n_given_normals, repaired_normals;
+    bool      normals_pending;
 } ut__object;
 
 struct ut_scene {
@@ -170,8 +172,13 @@ ut_status ut__scene_add_file(ut_scene *sc, const char *path);
 #define UT__FAR_RATIO 67108864.0              /* 2^26 */
 void      ut__scene_check_far(ut_scene *sc);
 ut_status ut__scene_push(ut_scene *sc, const ut__object *obj);
-/* A mesh object's vertex normals, generated with its crease (obj->smooth only). */
-ut_status ut__object_smooth(ut__object *obj);
+/* Marks a mesh object's vertex normals (obj->smooth only) as pending: ut__scene_normals
+ * generates them with its crease. */
+void      ut__object_smooth(ut__object *obj);
+/* Generates the pending vertex normals of every mesh object of sc, in place: the renders,
+ * the solver and the tessellation that read vertex normals call it first (a scene is used
+ * by one thread at a time). */
+ut_status ut__scene_normals(const ut_scene *sc);
 /* Free what an object owns (not the object itself). */
 void      ut__object_release(ut_context *ctx, ut__object *obj);
 /* Free the scene's textures (ut_scene_free calls it). */

@@ -385,6 +385,7 @@ static void test_bunny_ply(void **state)
         return;
     ctx = th_ctx();
     assert_int_equal(ut_scene_load(ctx, path, &sc), UT_OK);
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     /* the header's counts (element vertex 35947, element face 69451, all triangles) */
     assert_int_equal(inf.vertices, 35947);

@@ -408,8 +408,13 @@ static void test_loader_crease(void **state)
      * vertex 109.5 */
     sc = th_load_ok(ctx, "o.obj", octa_obj);
     ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.pending_normal_meshes, 1);           /* generated when needed */
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.pending_normal_meshes, 0);
     assert_int_equal(inf.smoothed_meshes, 0);                 /* 70.5 > 60: every edge sharp */
     assert_int_equal(ut_scene_set_crease(sc, 120), UT_OK);
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 1);
     assert_int_equal(inf.generated_normals, 6);               /* the 6 axis directions */
@@ -417,6 +422,7 @@ static void test_loader_crease(void **state)
     assert_int_equal(ut_scene_set_crease(sc, UT_CREASE_OFF), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 0);
+    assert_int_equal(inf.pending_normal_meshes, 0);
     assert_null(th_only_mesh(sc)->nrm_idx);
     assert_int_equal(ut_scene_set_crease(sc, 200), UT_ERR_RANGE);
     ut_scene_free(sc);
@@ -426,6 +432,7 @@ static void test_loader_crease(void **state)
     ut_scene_free(sc);
     /* a surface of revolution brings its own normals: none counted as generated */
     sc = th_load_ok(ctx, "r.utah", "revolve 12 0.8 0 1 0 1 2 0.8 2 0.8 0\n");
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 0);
     assert_int_equal(inf.generated_normals, 0);
@@ -436,8 +443,10 @@ static void test_loader_crease(void **state)
     sc = th_load_ok(ctx, "o.nff", "f 1 1 1 1 0 0 0 0\np 3\n0 0 0\n1 0 0\n0 1 0\n"
                                   "p 3\n0 0 0\n0 1 0\n-1 0 0.2\n");
     assert_int_equal(ut_scene_set_crease(sc, 180), UT_OK);
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 0);
+    assert_int_equal(inf.pending_normal_meshes, 0);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
@@ -490,6 +499,57 @@ static void test_render_smooth(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A low square pyramid without vn: its four faces within the default crease of each other. */
+static const char *const pyramid_obj =
+    "v 0 0 0.1\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\n"
+    "f 1 2 3\nf 1 3 4\nf 1 4 5\nf 1 5 2\n";
+
+static ut_image *render_scene(ut_context *ctx, const ut_scene *sc, ut_mode mode)
+{
+    ut_render_opts o;
+    ut_image *img = th_image(ctx, 24, 24, UT_PIXEL_FORMAT_RGBAF32);
+    memset(&o, 0, sizeof o);
+    o.width = o.height = 24;
+    o.mode = mode;
+    assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_OK);
+    return img;
+}
+
+/* Normals only where a render reads them: flat, unlit, wire and hidden renders leave them
+ * pending (and draw the same bytes as after generating them); Gouraud generates them: the
+ * apex's by symmetry +z, one per rim vertex. */
+static void test_render_needs(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "p.obj", pyramid_obj), *done = th_load_ok(ctx, "p.obj",
+                                                                             pyramid_obj);
+    const ut_mode lazy[] = { UT_MODE_FLAT, UT_MODE_UNLIT, UT_MODE_WIRE, UT_MODE_HIDDEN };
+    ut_scene_info inf;
+    size_t i;
+    (void)state;
+    assert_int_equal(ut_scene_generate_normals(done), UT_OK);
+    for (i = 0; i < sizeof lazy / sizeof lazy[0]; i++) {
+        ut_image *a = render_scene(ctx, sc, lazy[i]), *b = render_scene(ctx, done, lazy[i]);
+        ut_diff d;
+        assert_int_equal(ut_image_diff(a, b, &d), UT_OK);
+        assert_true(d.max_abs_all == 0);
+        ut_image_free(a);
+        ut_image_free(b);
+        ut_scene_get_info(sc, &inf);
+        assert_int_equal(inf.pending_normal_meshes, 1);
+        assert_int_equal(inf.generated_normals, 0);
+    }
+    ut_image_free(render_scene(ctx, sc, UT_MODE_GOURAUD));
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.pending_normal_meshes, 0);
+    assert_int_equal(inf.smoothed_meshes, 1);
+    assert_int_equal(inf.generated_normals, 5);
+    assert_true(th_v3_eq(th_only_mesh(sc)->normals[th_only_mesh(sc)->nrm_idx[0]], 0, 0, 1));
+    ut_scene_free(sc);
+    ut_scene_free(done);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +560,7 @@ int main(void)
         cmocka_unit_test(test_crowded_vertex),
         cmocka_unit_test(test_loader_crease),
         cmocka_unit_test(test_render_smooth),
+        cmocka_unit_test(test_render_needs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
