@@ -1,7 +1,8 @@
 /* bench/bench_parse.c: parse throughput (MB/s) of the .obj, .nff, .tri and ASCII .ply
  * readers on a generated 1M-triangle file each (a 708 x 707 grid of quads on a wavy sheet;
- * the first .obj row also makes the vertex normals it lacks, the second gives them as vn),
- * and of .bpt on the teapot.  Per file three rows, medians with min and max of the
+ * the first .obj file lacks vertex normals, the second gives them as vn), and of .bpt on the
+ * teapot.  ut_scene_load leaves the normals a file lacks pending; the ".obj" and ".ply" files
+ * get a second row, load + ut_scene_generate_normals, what a Gouraud render of them pays.  Per file three rows, medians with min and max of the
  * repetitions (bench/bench.h): ut_scene_load by the wall clock, the same loads by the
  * process's CPU time (user + system: what a loaded machine does not inflate by time
  * slicing), and the physical limit beside them: the file mapped from the page cache and
@@ -138,7 +139,7 @@ static void limit_row(bench_ctx *b, const char *path)
 
 /* The wall and CPU rows of path; the CPU median MB/s, for the target lines. */
 static double row(bench_ctx *b, ut_context *ctx, const char *label, const char *path,
-                  long expect_tris)
+                  long expect_tris, bool normals)
 {
     double t[64], c[64];
     int r;
@@ -155,8 +156,10 @@ static double row(bench_ctx *b, ut_context *ctx, const char *label, const char *
         ut_scene *sc = NULL;
         ut_scene_info inf;
         double t0 = bench_now_ms(), c0 = cpu_ms();
-        if (ut_scene_load(ctx, path, &sc) != UT_OK) {
+        if (ut_scene_load(ctx, path, &sc) != UT_OK ||
+            (normals && ut_scene_generate_normals(sc) != UT_OK)) {
             printf("%-44s FAILED: %s\n", label, ut_last_error(ctx));
+            ut_scene_free(sc);
             return 0;
         }
         t[r] = bench_now_ms() - t0;
@@ -176,7 +179,8 @@ static double row(bench_ctx *b, ut_context *ctx, const char *label, const char *
         bench_row(b, "parse", label, br, bytes / 1e6, "MB/s", -1, "");
         snprintf(name, sizeof name, "  the same, CPU time");
         bench_row(b, "parse", name, bc, bytes / 1e6, "MB/s", -1, "");
-        limit_row(b, path);
+        if (!normals)
+            limit_row(b, path);
         return bc.median > 0 ? bytes / 1e3 / bc.median : 0;
     }
 }
@@ -204,14 +208,18 @@ int main(int argc, char **argv)
             return 1;
         }
         snprintf(label, sizeof label, ".%s %ld triangles%s", exts[k], tris,
-                 k == 0 ? " (normals made)" : k == 1 ? " with vn" : "");
-        mbs[k] = row(&b, ctx, label, path, tris);
+                 k == 1 ? " with vn" : "");
+        mbs[k] = row(&b, ctx, label, path, tris, false);
+        if (k == 0 || k == 4) {
+            snprintf(label, sizeof label, ".%s %ld triangles + vertex normals", exts[k], tris);
+            row(&b, ctx, label, path, tris, true);
+        }
         remove(path);
     }
     for (k = 1; k < 5; k++)
         printf("target: .%s parsed at 300 MB/s or more, one thread: %s (%.0f MB/s, CPU time)\n",
                exts[k], mbs[k] >= 300 ? "MET" : "NOT MET", mbs[k]);
-    row(&b, ctx, ".bpt teapot (32 patches)", "scenes/teapot.bpt", -1);
+    row(&b, ctx, ".bpt teapot (32 patches)", "scenes/teapot.bpt", -1, false);
     rmdir(dir);
     ut_context_destroy(ctx);
     return 0;

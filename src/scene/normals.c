@@ -38,6 +38,7 @@ typedef struct smooth {
     size_t      n_normals, cap_normals;
     uint32_t   *nidx;          /* the new per-corner normal indices */
     size_t      repaired, crowded;
+    bool        plain;         /* every vertex by smooth_plain (the tests' reference) */
 } smooth;
 
 static uint32_t float_bits(float f)
@@ -134,30 +135,34 @@ static void corner_lists(smooth *s)
     s->first[0] = 0;
 }
 
-/* The generated normals of the corners around one welded vertex. */
-static void smooth_vertex(smooth *s, const uint32_t *cs, size_t k)
+/* A vertex shared by more corners than CROWDED (the linear-time mean test). */
+static void smooth_crowded(smooth *s, const uint32_t *cs, size_t k)
 {
     size_t i, j;
-    if (k > CROWDED) {
-        ut_vec3d mean = ut__v3(0, 0, 0);
-        double cos_half = cos(acos(s->cos_crease < -1 ? -1 : s->cos_crease) / 2) - COS_SLACK;
-        bool tight = true;
-        for (j = 0; j < k; j++)
-            mean = ut__v3_add(mean, ut__v3_scale(s->fn[cs[j] / 3], s->angle[cs[j]]));
-        if (ut__v3_length(mean) > 0) {
-            mean = ut__v3_normalize(mean);
-            for (j = 0; j < k && tight; j++)
-                tight = !valid_face(s, cs[j] / 3) || ut__v3_dot(mean, s->fn[cs[j] / 3]) >= cos_half;
-        } else {
-            tight = false;
-        }
-        for (i = 0; i < k; i++) {
-            s->gen[cs[i]] = ut_v3f_from_d(tight ? mean : s->fn[cs[i] / 3]);
-            s->lone[cs[i]] = !tight;
-        }
-        s->crowded += !tight;
-        return;
+    ut_vec3d mean = ut__v3(0, 0, 0);
+    double cos_half = cos(acos(s->cos_crease < -1 ? -1 : s->cos_crease) / 2) - COS_SLACK;
+    bool tight = true;
+    for (j = 0; j < k; j++)
+        mean = ut__v3_add(mean, ut__v3_scale(s->fn[cs[j] / 3], s->angle[cs[j]]));
+    if (ut__v3_length(mean) > 0) {
+        mean = ut__v3_normalize(mean);
+        for (j = 0; j < k && tight; j++)
+            tight = !valid_face(s, cs[j] / 3) || ut__v3_dot(mean, s->fn[cs[j] / 3]) >= cos_half;
+    } else {
+        tight = false;
     }
+    for (i = 0; i < k; i++) {
+        s->gen[cs[i]] = ut_v3f_from_d(tight ? mean : s->fn[cs[i] / 3]);
+        s->lone[cs[i]] = !tight;
+    }
+    s->crowded += !tight;
+}
+
+/* The generated normals of the corners around one welded vertex, pair by pair: the plain
+ * form, which the grouped form below reproduces bit for bit. */
+static void smooth_plain(smooth *s, const uint32_t *cs, size_t k)
+{
+    size_t i, j;
     for (i = 0; i < k; i++) {
         size_t c = cs[i], t = c / 3, others = 0;
         ut_vec3d sum = ut__v3(0, 0, 0);
@@ -173,6 +178,59 @@ static void smooth_vertex(smooth *s, const uint32_t *cs, size_t k)
         s->lone[c] = others == 0 || !(ut__v3_length(sum) > 0);
         s->gen[c] = ut_v3f_from_d(s->lone[c] ? s->fn[t] : ut__v3_normalize(sum));
     }
+}
+
+/* The grouped form for at most GROUP corners: the faces gathered once, each pair's crease
+ * test done once (the dot product is symmetric), the scaled face normals formed once, and
+ * the normal of a corner whose set of faces within the crease equals the previous corner's
+ * reused.  Every corner's sum adds the same terms in the same order as smooth_plain. */
+#define GROUP 64
+static void smooth_grouped(smooth *s, const uint32_t *cs, size_t k)
+{
+    ut_vec3d fn[GROUP], w[GROUP], sum = ut__v3(0, 0, 0);
+    uint64_t within[GROUP], valid = 0, last = 0;
+    size_t i, j, others = 0;
+    for (j = 0; j < k; j++) {
+        size_t u = cs[j] / 3;
+        within[j] = 0;
+        fn[j] = s->fn[u];
+        if (valid_face(s, u)) {
+            valid |= (uint64_t)1 << j;
+            w[j] = ut__v3_scale(fn[j], s->angle[cs[j]]);
+        }
+    }
+    for (i = 0; i < k; i++)
+        for (j = i; j < k && (valid >> i & 1); j++)
+            if ((valid >> j & 1) && ut__v3_dot(fn[i], fn[j]) >= s->cos_crease) {
+                within[i] |= (uint64_t)1 << j;
+                within[j] |= (uint64_t)1 << i;
+            }
+    for (i = 0; i < k; i++) {
+        size_t c = cs[i], t = c / 3;
+        if (!s->need[c] || !(valid >> i & 1))
+            continue;
+        if (within[i] != last || !last) {
+            last = within[i];
+            sum = ut__v3(0, 0, 0);
+            for (j = 0; j < k; j++)
+                if (last >> j & 1)
+                    sum = ut__v3_add(sum, w[j]);
+        }
+        for (others = 0, j = 0; j < k; j++)
+            others += (last >> j & 1) && cs[j] / 3 != t;
+        s->lone[c] = others == 0 || !(ut__v3_length(sum) > 0);
+        s->gen[c] = ut_v3f_from_d(s->lone[c] ? fn[i] : ut__v3_normalize(sum));
+    }
+}
+
+static void smooth_vertex(smooth *s, const uint32_t *cs, size_t k)
+{
+    if (k > CROWDED)
+        smooth_crowded(s, cs, k);
+    else if (k <= GROUP && !s->plain)
+        smooth_grouped(s, cs, k);
+    else
+        smooth_plain(s, cs, k);
 }
 
 static ut_status add_normal(smooth *s, ut_vec3f n, uint32_t *out)
@@ -311,7 +369,8 @@ static ut_status smooth_run(smooth *s)
     return UT_OK;
 }
 
-ut_status ut__mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg, ut__smooth_report *rep)
+static ut_status mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg,
+                             ut__smooth_report *rep, bool plain)
 {
     smooth s;
     ut_status st;
@@ -320,6 +379,7 @@ ut_status ut__mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg, ut__smo
     memset(&s, 0, sizeof s);
     s.ctx = m->ctx;
     s.m = m;
+    s.plain = plain;
     s.n_given = n_given < m->n_normals ? n_given : m->n_normals;
     s.cos_crease = cos(crease_deg * (3.14159265358979323846 / 180)) - COS_SLACK;
     if ((st = smooth_run(&s)) != UT_OK) {
@@ -347,6 +407,16 @@ ut_status ut__mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg, ut__smo
     s.nidx = NULL;
     smooth_free(&s);
     return UT_OK;
+}
+
+ut_status ut__mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg, ut__smooth_report *rep)
+{
+    return mesh_smooth(m, n_given, crease_deg, rep, false);
+}
+
+ut_status ut__mesh_smooth_plain(ut_mesh *m, size_t n_given, double crease_deg)
+{
+    return mesh_smooth(m, n_given, crease_deg, NULL, true);
 }
 
 void ut__mesh_unsmooth(ut_mesh *m, size_t n_given)

@@ -57,6 +57,8 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out);
  * vertices left faceted. */
 typedef struct ut__smooth_report { size_t repaired, crowded; } ut__smooth_report;
 ut_status ut__mesh_smooth(ut_mesh *m, size_t n_given, double crease_deg, ut__smooth_report *rep);
+/* ut__mesh_smooth with every vertex smoothed pair by pair (the plain reference form). */
+ut_status ut__mesh_smooth_plain(ut_mesh *m, size_t n_given, double crease_deg);
 /* Drop the generated normals again (corners using them have none). */
 void      ut__mesh_unsmooth(ut_mesh *m, size_t n_given);
 

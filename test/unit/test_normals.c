@@ -550,6 +550,88 @@ static void test_render_needs(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A crumpled grid (random heights, so creases of every angle), every third triangle on a
+ * repeated copy of its positions (welded), one degenerate triangle, and a fan of FAN
+ * triangles around one extra vertex (more corners than the grouped form takes). */
+#define CRUMPLE_N 9
+#define FAN 70
+static grid crumpled_grid(unsigned seed)
+{
+    const size_t n = CRUMPLE_N, n_grid = (CRUMPLE_N + 1) * (CRUMPLE_N + 1);
+    grid g;
+    size_t i, j, t = 0;
+    g.n_p = 2 * n_grid + 1 + FAN;
+    g.n_t = 2 * n * n + 1 + FAN;
+    g.p = calloc(g.n_p, sizeof *g.p);
+    g.n = NULL;
+    g.idx = calloc(3 * g.n_t, sizeof *g.idx);
+    assert_non_null(g.p);
+    assert_non_null(g.idx);
+    for (i = 0; i < n_grid; i++) {
+        seed = seed * 1103515245u + 12345u;
+        g.p[i] = (ut_vec3f){ (float)(i % (n + 1)), (float)(i / (n + 1)),
+                             (float)((seed >> 16) % 1000) / 700.0f };
+        g.p[n_grid + i] = g.p[i];
+    }
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            uint32_t a = (uint32_t)(j * (n + 1) + i), q[4];
+            int h;
+            q[0] = a; q[1] = a + 1; q[2] = a + (uint32_t)n + 2; q[3] = a + (uint32_t)n + 1;
+            for (h = 0; h < 2; h++, t++) {            /* triangles 0 1 2 and 0 2 3 */
+                uint32_t off = t % 3 == 0 ? (uint32_t)n_grid : 0;
+                g.idx[3 * t] = q[0] + off;
+                g.idx[3 * t + 1] = q[1 + h] + off;
+                g.idx[3 * t + 2] = q[2 + h] + off;
+            }
+        }
+    g.idx[3 * t] = g.idx[3 * t + 1] = 0;                     /* degenerate */
+    g.idx[3 * t + 2] = 1;
+    t++;
+    g.p[2 * n_grid] = (ut_vec3f){ 0, 0, 5 };
+    for (i = 0; i < FAN; i++) {
+        double a = 6.283185307179586 * (double)i / FAN;
+        g.p[2 * n_grid + 1 + i] = (ut_vec3f){ (float)cos(a), (float)sin(a), (float)(i % 3) };
+        g.idx[3 * t] = (uint32_t)(2 * n_grid);
+        g.idx[3 * t + 1] = (uint32_t)(2 * n_grid + 1 + i);
+        g.idx[3 * t + 2] = (uint32_t)(2 * n_grid + 1 + (i + 1) % FAN);
+        t++;
+    }
+    assert_int_equal(t, g.n_t);
+    return g;
+}
+
+/* The grouped smoothing gives the plain pair-by-pair form's normals and indices bit for bit,
+ * at creases from all-sharp to all-smooth. */
+static void test_grouped_plain(void **state)
+{
+    static const double creases[] = { 0, 10, 30, 45, 60, 90, 120, 180 };
+    ut_context *ctx = th_ctx();
+    unsigned seed;
+    size_t i, smoothed = 0;
+    (void)state;
+    for (seed = 1; seed <= 3; seed++) {
+        grid g = seed == 3 ? sphere_grid(8, 12) : crumpled_grid(seed);
+        for (i = 0; i < sizeof creases / sizeof creases[0]; i++) {
+            ut_mesh *a = mesh_of(ctx, &g, false), *b = mesh_of(ctx, &g, false);
+            assert_int_equal(ut__mesh_smooth(a, 0, creases[i], NULL), UT_OK);
+            assert_int_equal(ut__mesh_smooth_plain(b, 0, creases[i]), UT_OK);
+            assert_int_equal(a->n_normals, b->n_normals);
+            assert_true((a->nrm_idx == NULL) == (b->nrm_idx == NULL));
+            if (a->n_normals)
+                assert_memory_equal(a->normals, b->normals, a->n_normals * sizeof *a->normals);
+            if (a->nrm_idx)
+                assert_memory_equal(a->nrm_idx, b->nrm_idx, 3 * a->n_tris * sizeof *a->nrm_idx);
+            smoothed += a->n_normals > 0;
+            ut_mesh_free(a);
+            ut_mesh_free(b);
+        }
+        grid_free(&g);
+    }
+    assert_true(smoothed >= 20);              /* the comparison saw generated normals */
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -561,6 +643,7 @@ int main(void)
         cmocka_unit_test(test_loader_crease),
         cmocka_unit_test(test_render_smooth),
         cmocka_unit_test(test_render_needs),
+        cmocka_unit_test(test_grouped_plain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
