@@ -50,17 +50,26 @@ static uint32_t float_bits(float f)
     return u;
 }
 
-static size_t hash_pos(ut_vec3f p, size_t mask)
+/* A weld table entry: a position's bits (-0 as +0) and its index, so a probe compares the
+ * entry without reading the position array (finite floats: equal bits, equal values). */
+typedef struct weld_key { uint32_t x, y, z, i; } weld_key;
+
+static weld_key key_of(ut_vec3f p, size_t i)
 {
-    uint64_t h = float_bits(p.x) * 0x9e3779b97f4a7c15ull;
-    h ^= float_bits(p.y) * 0xc2b2ae3d27d4eb4full + (h >> 29);
-    h ^= float_bits(p.z) * 0x165667b19e3779f9ull + (h >> 31);
-    return (size_t)(h ^ (h >> 33)) & mask;
+    weld_key k;
+    k.x = float_bits(p.x);
+    k.y = float_bits(p.y);
+    k.z = float_bits(p.z);
+    k.i = (uint32_t)i;
+    return k;
 }
 
-static bool same_pos(ut_vec3f a, ut_vec3f b)
+static size_t hash_key(weld_key k, size_t mask)
 {
-    return a.x == b.x && a.y == b.y && a.z == b.z;
+    uint64_t h = k.x * 0x9e3779b97f4a7c15ull;
+    h ^= k.y * 0xc2b2ae3d27d4eb4full + (h >> 29);
+    h ^= k.z * 0x165667b19e3779f9ull + (h >> 31);
+    return (size_t)(h ^ (h >> 33)) & mask;
 }
 
 /* weld[i]: the first position equal to position i (open addressing over a power of two). */
@@ -68,7 +77,7 @@ static ut_status weld_positions(smooth *s)
 {
     const ut_mesh *m = s->m;
     size_t cap = 16, mask, i;
-    uint32_t *table;
+    weld_key *table;
     while (cap < 2 * m->n_positions)
         cap *= 2;
     mask = cap - 1;
@@ -76,12 +85,14 @@ static ut_status weld_positions(smooth *s)
         return ut__nomem(s->ctx, "the vertex weld table");
     memset(table, 0xff, cap * sizeof *table);
     for (i = 0; i < m->n_positions; i++) {
-        size_t h = hash_pos(m->positions[i], mask);
-        while (table[h] != UT_NO_INDEX && !same_pos(m->positions[table[h]], m->positions[i]))
+        weld_key k = key_of(m->positions[i], i);
+        size_t h = hash_key(k, mask);
+        while (table[h].i != UT_NO_INDEX &&
+               (table[h].x != k.x || table[h].y != k.y || table[h].z != k.z))
             h = (h + 1) & mask;
-        if (table[h] == UT_NO_INDEX)
-            table[h] = (uint32_t)i;
-        s->weld[i] = table[h];
+        if (table[h].i == UT_NO_INDEX)
+            table[h] = k;
+        s->weld[i] = table[h].i;
     }
     ut__free(s->ctx, table);
     return UT_OK;
