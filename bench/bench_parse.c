@@ -1,13 +1,14 @@
 /* bench/bench_parse.c: parse throughput (MB/s) of the .obj, .nff, .tri and ASCII .ply
  * readers on a generated 1M-triangle file each (a 708 x 707 grid of quads on a wavy sheet;
  * the first .obj file lacks vertex normals, the second gives them as vn), and of .bpt on the
- * teapot.  ut_scene_load leaves the normals a file lacks pending; the ".obj" and ".ply" files
- * get a second row, load + ut_scene_generate_normals, what a Gouraud render of them pays.  Per file three rows, medians with min and max of the
- * repetitions (bench/bench.h): ut_scene_load by the wall clock, the same loads by the
- * process's CPU time (user + system: what a loaded machine does not inflate by time
- * slicing), and the physical limit beside them: the file mapped from the page cache and
- * every line end found by memchr (CPU time).  Then the 300 MB/s target per reader (the .obj
- * line: the one with vn), judged by the CPU-time median. */
+ * teapot.  Per file three rows, medians with min and max of the repetitions (bench/bench.h):
+ * ut_scene_load by the wall clock, the same loads by the process's CPU time (user + system:
+ * what a loaded machine does not inflate by time slicing), and the physical limit beside
+ * them: the file mapped from the page cache and every line end found by memchr (CPU time).
+ * ut_scene_load leaves the normals a file lacks pending: the first .obj and the .ply get two
+ * more rows, load + ut_scene_generate_normals (what a Gouraud render of them pays).  Then the
+ * 300 MB/s target per reader (the .obj line: the one with vn), judged by the CPU-time
+ * median. */
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 #include "utah.h"
