@@ -408,8 +408,13 @@ static void test_loader_crease(void **state)
      * vertex 109.5 */
     sc = th_load_ok(ctx, "o.obj", octa_obj);
     ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.pending_normal_meshes, 1);           /* generated when needed */
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.pending_normal_meshes, 0);
     assert_int_equal(inf.smoothed_meshes, 0);                 /* 70.5 > 60: every edge sharp */
     assert_int_equal(ut_scene_set_crease(sc, 120), UT_OK);
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 1);
     assert_int_equal(inf.generated_normals, 6);               /* the 6 axis directions */
@@ -417,6 +422,7 @@ static void test_loader_crease(void **state)
     assert_int_equal(ut_scene_set_crease(sc, UT_CREASE_OFF), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 0);
+    assert_int_equal(inf.pending_normal_meshes, 0);
     assert_null(th_only_mesh(sc)->nrm_idx);
     assert_int_equal(ut_scene_set_crease(sc, 200), UT_ERR_RANGE);
     ut_scene_free(sc);
@@ -426,6 +432,7 @@ static void test_loader_crease(void **state)
     ut_scene_free(sc);
     /* a surface of revolution brings its own normals: none counted as generated */
     sc = th_load_ok(ctx, "r.utah", "revolve 12 0.8 0 1 0 1 2 0.8 2 0.8 0\n");
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 0);
     assert_int_equal(inf.generated_normals, 0);
@@ -436,8 +443,10 @@ static void test_loader_crease(void **state)
     sc = th_load_ok(ctx, "o.nff", "f 1 1 1 1 0 0 0 0\np 3\n0 0 0\n1 0 0\n0 1 0\n"
                                   "p 3\n0 0 0\n0 1 0\n-1 0 0.2\n");
     assert_int_equal(ut_scene_set_crease(sc, 180), UT_OK);
+    assert_int_equal(ut_scene_generate_normals(sc), UT_OK);
     ut_scene_get_info(sc, &inf);
     assert_int_equal(inf.smoothed_meshes, 0);
+    assert_int_equal(inf.pending_normal_meshes, 0);
     ut_scene_free(sc);
     ut_context_destroy(ctx);
 }
@@ -490,6 +499,139 @@ static void test_render_smooth(void **state)
     ut_context_destroy(ctx);
 }
 
+/* A low square pyramid without vn: its four faces within the default crease of each other. */
+static const char *const pyramid_obj =
+    "v 0 0 0.1\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\n"
+    "f 1 2 3\nf 1 3 4\nf 1 4 5\nf 1 5 2\n";
+
+static ut_image *render_scene(ut_context *ctx, const ut_scene *sc, ut_mode mode)
+{
+    ut_render_opts o;
+    ut_image *img = th_image(ctx, 24, 24, UT_PIXEL_FORMAT_RGBAF32);
+    memset(&o, 0, sizeof o);
+    o.width = o.height = 24;
+    o.mode = mode;
+    assert_int_equal(ut_render(ctx, sc, &o, img, NULL), UT_OK);
+    return img;
+}
+
+/* Normals only where a render reads them: flat, unlit, wire and hidden renders leave them
+ * pending (and draw the same bytes as after generating them); Gouraud generates them: the
+ * apex's by symmetry +z, one per rim vertex. */
+static void test_render_needs(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = th_load_ok(ctx, "p.obj", pyramid_obj), *done = th_load_ok(ctx, "p.obj",
+                                                                             pyramid_obj);
+    const ut_mode lazy[] = { UT_MODE_FLAT, UT_MODE_UNLIT, UT_MODE_WIRE, UT_MODE_HIDDEN };
+    ut_scene_info inf;
+    size_t i;
+    (void)state;
+    assert_int_equal(ut_scene_generate_normals(done), UT_OK);
+    for (i = 0; i < sizeof lazy / sizeof lazy[0]; i++) {
+        ut_image *a = render_scene(ctx, sc, lazy[i]), *b = render_scene(ctx, done, lazy[i]);
+        ut_diff d;
+        assert_int_equal(ut_image_diff(a, b, &d), UT_OK);
+        assert_true(d.max_abs_all == 0);
+        ut_image_free(a);
+        ut_image_free(b);
+        ut_scene_get_info(sc, &inf);
+        assert_int_equal(inf.pending_normal_meshes, 1);
+        assert_int_equal(inf.generated_normals, 0);
+    }
+    ut_image_free(render_scene(ctx, sc, UT_MODE_GOURAUD));
+    ut_scene_get_info(sc, &inf);
+    assert_int_equal(inf.pending_normal_meshes, 0);
+    assert_int_equal(inf.smoothed_meshes, 1);
+    assert_int_equal(inf.generated_normals, 5);
+    assert_true(th_v3_eq(th_only_mesh(sc)->normals[th_only_mesh(sc)->nrm_idx[0]], 0, 0, 1));
+    ut_scene_free(sc);
+    ut_scene_free(done);
+    ut_context_destroy(ctx);
+}
+
+/* A crumpled grid (random heights, so creases of every angle), every third triangle on a
+ * repeated copy of its positions (welded), one degenerate triangle, and a fan of FAN
+ * triangles around one extra vertex (more corners than the grouped form takes). */
+#define CRUMPLE_N 9
+#define FAN 70
+static grid crumpled_grid(unsigned seed)
+{
+    const size_t n = CRUMPLE_N, n_grid = (CRUMPLE_N + 1) * (CRUMPLE_N + 1);
+    grid g;
+    size_t i, j, t = 0;
+    g.n_p = 2 * n_grid + 1 + FAN;
+    g.n_t = 2 * n * n + 1 + FAN;
+    g.p = calloc(g.n_p, sizeof *g.p);
+    g.n = NULL;
+    g.idx = calloc(3 * g.n_t, sizeof *g.idx);
+    assert_non_null(g.p);
+    assert_non_null(g.idx);
+    for (i = 0; i < n_grid; i++) {
+        seed = seed * 1103515245u + 12345u;
+        g.p[i] = (ut_vec3f){ (float)(i % (n + 1)), (float)(i / (n + 1)),
+                             (float)((seed >> 16) % 1000) / 700.0f };
+        g.p[n_grid + i] = g.p[i];
+    }
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            uint32_t a = (uint32_t)(j * (n + 1) + i), q[4];
+            int h;
+            q[0] = a; q[1] = a + 1; q[2] = a + (uint32_t)n + 2; q[3] = a + (uint32_t)n + 1;
+            for (h = 0; h < 2; h++, t++) {            /* triangles 0 1 2 and 0 2 3 */
+                uint32_t off = t % 3 == 0 ? (uint32_t)n_grid : 0;
+                g.idx[3 * t] = q[0] + off;
+                g.idx[3 * t + 1] = q[1 + h] + off;
+                g.idx[3 * t + 2] = q[2 + h] + off;
+            }
+        }
+    g.idx[3 * t] = g.idx[3 * t + 1] = 0;                     /* degenerate */
+    g.idx[3 * t + 2] = 1;
+    t++;
+    g.p[2 * n_grid] = (ut_vec3f){ 0, 0, 5 };
+    for (i = 0; i < FAN; i++) {
+        double a = 6.283185307179586 * (double)i / FAN;
+        g.p[2 * n_grid + 1 + i] = (ut_vec3f){ (float)cos(a), (float)sin(a), (float)(i % 3) };
+        g.idx[3 * t] = (uint32_t)(2 * n_grid);
+        g.idx[3 * t + 1] = (uint32_t)(2 * n_grid + 1 + i);
+        g.idx[3 * t + 2] = (uint32_t)(2 * n_grid + 1 + (i + 1) % FAN);
+        t++;
+    }
+    assert_int_equal(t, g.n_t);
+    return g;
+}
+
+/* The grouped smoothing gives the plain pair-by-pair form's normals and indices bit for bit,
+ * at creases from all-sharp to all-smooth. */
+static void test_grouped_plain(void **state)
+{
+    static const double creases[] = { 0, 10, 30, 45, 60, 90, 120, 180 };
+    ut_context *ctx = th_ctx();
+    unsigned seed;
+    size_t i, smoothed = 0;
+    (void)state;
+    for (seed = 1; seed <= 3; seed++) {
+        grid g = seed == 3 ? sphere_grid(8, 12) : crumpled_grid(seed);
+        for (i = 0; i < sizeof creases / sizeof creases[0]; i++) {
+            ut_mesh *a = mesh_of(ctx, &g, false), *b = mesh_of(ctx, &g, false);
+            assert_int_equal(ut__mesh_smooth(a, 0, creases[i], NULL), UT_OK);
+            assert_int_equal(ut__mesh_smooth_plain(b, 0, creases[i]), UT_OK);
+            assert_int_equal(a->n_normals, b->n_normals);
+            assert_true((a->nrm_idx == NULL) == (b->nrm_idx == NULL));
+            if (a->n_normals)
+                assert_memory_equal(a->normals, b->normals, a->n_normals * sizeof *a->normals);
+            if (a->nrm_idx)
+                assert_memory_equal(a->nrm_idx, b->nrm_idx, 3 * a->n_tris * sizeof *a->nrm_idx);
+            smoothed += a->n_normals > 0;
+            ut_mesh_free(a);
+            ut_mesh_free(b);
+        }
+        grid_free(&g);
+    }
+    assert_true(smoothed >= 20);              /* the comparison saw generated normals */
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +642,8 @@ int main(void)
         cmocka_unit_test(test_crowded_vertex),
         cmocka_unit_test(test_loader_crease),
         cmocka_unit_test(test_render_smooth),
+        cmocka_unit_test(test_render_needs),
+        cmocka_unit_test(test_grouped_plain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
