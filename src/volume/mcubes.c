@@ -1,25 +1,24 @@
-/* src/volume/mcubes.c: marching cubes (Lorensen and Cline 1987) with the face ambiguity
- * resolved by the asymptotic decider (Nielson and Hamann 1991) instead of a case table:
- * per cell, each face's crossings are paired into segments oriented with the region above
- * the isovalue on their left seen from outside the cell, the segments chain into closed
- * loops, and each loop is fanned into triangles.  A face is shared by two cells that see
- * the same four values, so they pair its crossings alike: the surface has no cracks.
- * Vertices sit on grid edges (linear interpolation), one per crossed edge; normals are the
- * negated gradient (toward lower values; mc_normal.c).  A voxel is "above" when v > iso.
- * The chunked reference driver here runs chunks of 8 slabs on the worker pool in two passes
- * (count, then fill the arrays the count sized: workers never allocate) and welds them in
- * order by edge, so its mesh is the same, byte for byte, for any thread count; flying edges
- * needs no weld (its vertex ids come from the edges).  A cell whose faces have at most two crossings each and whose
- * crossings make one loop (the case's corner signs say so) takes its loop's edges from a
- * 256-case table built from the same pairing, so it gets the same vertices and triangles
- * in the same order without walking its faces.  The plain Lorensen-Cline table
- * (UT_MC_LORENSEN) is the same pairing with one fixed rule on ambiguous faces, the above
- * corners joined (as the classic 256-case table of Lorensen and Cline, in Bourke's public
- * form, triangulates them: its triangles per case are these loops' n - 2), and every loop
- * fanned from its first vertex.  The cell walk (ut__mc_cell) and the tables serve both
- * drivers: flying edges (mc_flying.c, the default, which hands the walk each cell edge's
- * vertex id) and the chunked slab walk here (ut__mc_chunked, the tests' reference, which
- * makes a vertex on a grid edge's first use). */
+/* src/volume/mcubes.c: marching cubes (Lorensen and Cline 1987) with the face ambiguity resolved
+ * by the asymptotic decider (Nielson and Hamann 1991) instead of a case table: per cell, each
+ * face's crossings are paired into segments oriented with the region above the isovalue on their
+ * left seen from outside the cell, the segments chain into closed loops, and each loop is fanned
+ * into triangles.  A face is shared by two cells that see the same four values, so they pair its
+ * crossings alike: the surface has no cracks. Vertices sit on grid edges (linear interpolation),
+ * one per crossed edge; normals are the negated gradient (toward lower values; mc_normal.c).  A
+ * voxel is "above" when v > iso. The chunked reference driver here runs chunks of 8 slabs on the
+ * worker pool in two passes (count, then fill the arrays the count sized: workers never allocate)
+ * and welds them in order by edge, so its mesh is the same, byte for byte, for any thread count;
+ * flying edges needs no weld (its vertex ids come from the edges).  A cell whose faces have at
+ * most two crossings each and whose crossings make one loop (the case's corner signs say so) takes
+ * its loop's edges from a 256-case table built from the same pairing, so it gets the same vertices
+ * and triangles in the same order without walking its faces.  The plain Lorensen-Cline table
+ * (UT_MC_LORENSEN) is the same pairing with one fixed rule on ambiguous faces, the above corners
+ * joined (as the classic 256-case table of Lorensen and Cline, in Bourke's public form,
+ * triangulates them: its triangles per case are these loops' n - 2), and every loop fanned from
+ * its first vertex.  The cell walk (ut__mc_cell) and the tables serve both drivers: flying edges
+ * (mc_flying.c, the default, which hands the walk each cell edge's vertex id) and the chunked slab
+ * walk here (ut__mc_chunked, the tests' reference, which makes a vertex on a grid edge's first
+ * use). */
 #include "volume.h"
 #include <math.h>
 #include <string.h>
