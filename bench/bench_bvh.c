@@ -16,9 +16,10 @@
  * their hits to a point light above the scene (a block as one packet when all 8 hit), the
  * error being the % of rays whose result (primitive and t bit for bit; occluded or not)
  * differs from the single rays'.  Embree's rtcIntersect16 is not reachable through embreex
- * (rtcIntersect1 only): that row is skipped with the reason.  Without
- * python3 or embreex those rows are skipped with the reason.  The issue's targets (build at
- * least half Embree's speed at the same thread count) is printed as MET / NOT MET.
+ * (rtcIntersect1 only): that row is skipped with the reason (bench_ray has it, through Embree
+ * 3's C API).  Without python3 or embreex those rows are skipped with the reason.  Two targets
+ * are printed as MET / NOT MET: the build at least half Embree's speed at the same thread
+ * count, and primary rays at least 1x rtcIntersect1.
  * Usage: bench_bvh [--csv FILE] [--reps N] */
 #include "bench_scenes.h"
 #include "ray/ray.h"

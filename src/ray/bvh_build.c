@@ -24,14 +24,6 @@
 #define LEAF_MAX 4
 #define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
 
-/* The area of the box lo .. hi (0 when empty), in double from its float corners. */
-static double area(const float lo[3], const float hi[3])
-{
-    double x = (double)hi[0] - lo[0], y = (double)hi[1] - lo[1], z = (double)hi[2] - lo[2];
-    if (!(x >= 0))
-        return 0;
-    return 2 * (x * y + y * z + z * x);
-}
 
 /* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
  * on that side: one step of the bit pattern (zeros step to the least subnormal). */
@@ -348,7 +340,7 @@ static void box_empty(float lo[4], float hi[4])
 static void sah_best(const bins *bn, const bounds *bd, const float s[4], sah *best,
                      bounds *lb, bounds *rb)
 {
-    double pa = area(bd->lo, bd->hi);
+    double pa = ut__fbox_area(bd->lo, bd->hi);
     int axis, j;
     best->axis = -1;
     best->bin = 0;
@@ -369,14 +361,14 @@ static void sah_best(const bins *bn, const bounds *bd, const float s[4], sah *be
         for (i = m - 1; i > 0; i--) {      /* right sweep: rcost[i], bins occ[i ..] */
             bin_box(bn, axis, occ[i], llo, lhi);
             nr += cnt[occ[i]];
-            rcost[i] = area(llo, lhi) * (double)nr;
+            rcost[i] = ut__fbox_area(llo, lhi) * (double)nr;
         }
         box_empty(llo, lhi);
         for (i = 0; i < m - 1; i++) {      /* left sweep: split after bin occ[i] */
             double c;
             bin_box(bn, axis, occ[i], llo, lhi);
             nl += cnt[occ[i]];
-            c = 0.125 + (area(llo, lhi) * (double)nl + rcost[i + 1]) / pa;
+            c = 0.125 + (ut__fbox_area(llo, lhi) * (double)nl + rcost[i + 1]) / pa;
             if (c < best->cost) {
                 best->cost = c;
                 best->axis = axis;
@@ -459,7 +451,7 @@ static size_t partition(bref *ref, size_t n, const bounds *bd, const sah *sp, bo
  * left side is put first (both sides in their order); returns the left count, or n. */
 static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bounds *rb)
 {
-    double pa = area(bd->lo, bd->hi), best = (double)n;
+    double pa = ut__fbox_area(bd->lo, bd->hi), best = (double)n;
     unsigned mask, full = (1u << n) - 1, pick = 0;
     bref t[LEAF_MAX];
     size_t i, m = 0, nr;
@@ -478,7 +470,8 @@ static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bou
                 hi[q] = fmax_(ref[i].hi[q], hi[q]);
             }
         }
-        c = 0.125 + (area(llo, lhi) * (double)nl + area(rlo, rhi) * (double)(n - nl)) / pa;
+        c = 0.125 + (ut__fbox_area(llo, lhi) * (double)nl +
+                     ut__fbox_area(rlo, rhi) * (double)(n - nl)) / pa;
         if (c < best) {
             best = c;
             pick = mask;
@@ -632,24 +625,20 @@ static void compact(const build *bd, size_t old, size_t *next)
     }
 }
 
-/* The references, in chunks of CHUNK on the workers. */
-#define CHUNK 16384
+/* The references, in chunks of UT__BVH_CHUNK on the workers. */
 typedef struct fill {
     const ut__rt *rt;
     bref         *ref;
 } fill;
 
-static size_t chunks(size_t n)
-{
-    return (n + CHUNK - 1) / CHUNK;
-}
 
-/* References c CHUNK .. from rt->box. */
+/* References c UT__BVH_CHUNK .. from rt->box. */
 static void ref_run(void *user, size_t c, int worker)
 {
     const fill *f = user;
     const ut__rt *rt = f->rt;
-    size_t i, a = c * CHUNK, b = a + CHUNK < rt->n_prims ? a + CHUNK : rt->n_prims;
+    size_t i, a = c * UT__BVH_CHUNK;
+    size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
     (void)worker;
     for (i = a; i < b; i++) {
         bref *r = &f->ref[i];
@@ -696,7 +685,8 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     }
     fl.rt = rt;
     fl.ref = bd.ref;
-    if ((st = ut__parallel_for(rt->ctx, threads, chunks(rt->n_prims), ref_run, &fl)) != UT_OK) {
+    st = ut__parallel_for(rt->ctx, threads, ut__bvh_chunks(rt->n_prims), ref_run, &fl);
+    if (st != UT_OK) {
         ut__free(rt->ctx, bd.ref);
         ut__free(rt->ctx, bd.tmp);
         return st;

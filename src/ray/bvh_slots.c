@@ -10,15 +10,6 @@
 #include <emmintrin.h>
 #endif
 
-/* The area of a node's float box (0 when empty), in double. */
-static double float_area(const ut__bvh_node *nd)
-{
-    double x = (double)nd->hi[0] - nd->lo[0], y = (double)nd->hi[1] - nd->lo[1];
-    double z = (double)nd->hi[2] - nd->lo[2];
-    if (!(x >= 0))
-        return 0;
-    return 2 * (x * y + y * z + z * x);
-}
 
 /* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
  * in slot order (depth first).  The recursion is as deep as rt->nodes (<= UT__BVH_DEPTH_MAX). */
@@ -34,7 +25,8 @@ static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
         int best = -1, j;
         double ba = -1;
         for (c = 0; c < n; c++) {
-            double a = rt->nodes[ch[c]].count ? -1 : float_area(&rt->nodes[ch[c]]);
+            const ut__bvh_node *cn = &rt->nodes[ch[c]];
+            double a = cn->count ? -1 : ut__fbox_area(cn->lo, cn->hi);
             if (a > ba) {
                 ba = a;
                 best = c;
@@ -93,18 +85,13 @@ static bool is_float(double v)
     return (double)(float)v == v;
 }
 
-#define CHUNK 16384               /* leaf slots per chunk */
 
-static size_t chunks(size_t n)
-{
-    return (n + CHUNK - 1) / CHUNK;
-}
-
-/* Leaf slots c CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated). */
+/* Leaf slots c UT__BVH_CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated). */
 static void leaf_run(void *user, size_t c, int worker)
 {
     ut__rt *rt = user;
-    size_t i, a = c * CHUNK, b = a + CHUNK < rt->n_prims ? a + CHUNK : rt->n_prims;
+    size_t i, a = c * UT__BVH_CHUNK;
+    size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
     (void)worker;
     for (i = a; i < b; i++) {
         const ut__prim *p = &rt->prims[rt->order[i]];
@@ -149,5 +136,5 @@ ut_status ut__bvh_leaves(ut__rt *rt, int threads)
         rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
     if (!rt->leaf_f && !rt->leaf)
         return ut__nomem(rt->ctx, "the BVH");
-    return ut__parallel_for(rt->ctx, threads, chunks(rt->n_prims), leaf_run, rt);
+    return ut__parallel_for(rt->ctx, threads, ut__bvh_chunks(rt->n_prims), leaf_run, rt);
 }

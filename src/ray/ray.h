@@ -185,6 +185,17 @@ void ut__prim_surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, ut_v
 bool      ut__bvh_avx_available(void);
 ut_status ut__bvh_build(ut__rt *rt, int threads);  /* threads: 0 for the context's */
 size_t    ut__bvh_size(const ut__rt *rt);   /* nodes of the 4-wide BVH, leaves included */
+/* The area of the float box lo .. hi (0 when empty), in double. */
+static inline double ut__fbox_area(const float lo[3], const float hi[3])
+{
+    double x = (double)hi[0] - lo[0], y = (double)hi[1] - lo[1], z = (double)hi[2] - lo[2];
+    if (!(x >= 0))
+        return 0;
+    return 2 * (x * y + y * z + z * x);
+}
+/* The builder's work on the workers goes in chunks of this many references or leaf slots. */
+#define UT__BVH_CHUNK 16384
+static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
 /* The build's last steps (bvh_slots.c): rt->bvh4 from rt->nodes (at most one quad per
  * interior node), and the leaf slots rt->leaf or rt->leaf_f from rt->order on up to
  * `threads` workers. */
