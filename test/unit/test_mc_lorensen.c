@@ -159,7 +159,7 @@ static void test_fields(void **state)
     ut_context_destroy(ctx);
 }
 
-static void test_bad_table(void **state)
+static void test_bad_options(void **state)
 {
     ut_context *ctx = th_ctx();
     ut_scene *sc = th_load_ok(ctx, "b.utah", "field sphere 5\n");
@@ -170,6 +170,12 @@ static void test_bad_table(void **state)
     o.table = (ut_mc_table)7;
     th_expect_status(ctx, ut_scene_isosurface_opts(ctx, sc, 0, 0, &o, &m), UT_ERR_RANGE,
                      "ut_mc_table");
+    assert_null(m);
+    o.table = UT_MC_DEFAULT;                 /* a bad normal option the same way */
+    o.normals = (ut_mc_normals)3;
+    m = (ut_mesh *)&o;
+    th_expect_status(ctx, ut_scene_isosurface_opts(ctx, sc, 0, 0, &o, &m), UT_ERR_RANGE,
+                     "ut_mc_normals");
     assert_null(m);
     assert_int_equal(ut_scene_isosurface_opts(ctx, sc, 0, 0, NULL, NULL), UT_ERR_ARG);
     assert_int_equal(ut_scene_isosurface_opts(ctx, NULL, 0, 0, NULL, &m), UT_ERR_ARG);
@@ -183,7 +189,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_all_cases),
         cmocka_unit_test(test_fields),
-        cmocka_unit_test(test_bad_table),
+        cmocka_unit_test(test_bad_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -143,28 +143,11 @@ static void test_linear(void **state)
     ut_context_destroy(ctx);
 }
 
-static void test_range(void **state)
-{
-    ut_context *ctx = th_ctx();
-    ut_scene *sc = th_load_ok(ctx, "r.utah", "field sphere 5\n");
-    ut_isosurface_opts o;
-    ut_mesh *m = (ut_mesh *)&o;
-    (void)state;
-    memset(&o, 0, sizeof o);
-    o.normals = (ut_mc_normals)3;
-    th_expect_status(ctx, ut_scene_isosurface_opts(ctx, sc, 0, 0, &o, &m), UT_ERR_RANGE,
-                     "ut_mc_normals");
-    assert_null(m);
-    ut_scene_free(sc);
-    ut_context_destroy(ctx);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sphere_ml),
         cmocka_unit_test(test_linear),
-        cmocka_unit_test(test_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -386,49 +386,49 @@ static void test_off_screen_dropped(void **state)
     (void)state;
     for (all = 0; all < 2; all++)
         for (fixed = 0; fixed < 2; fixed++)
-            for (m = 0; m < 5; m++)
-                for (th = 1 + (m + fixed) % 2; th == 1 + (m + fixed) % 2; th++) {
-                    ut_render_opts o = { 0 };
-                    ut_render_stats a, b;
-                    ut_context *ctx;
-                    ut_image *on, *off;
-                    if (fixed && modes[m] == UT_MODE_WIRE)      /* (float lines only) */
-                        continue;
-                    ctx = th_ctx();
-                    snprintf(text, sizeof text, "%s%s", head, all ? rest : "");
-                    o.mode = modes[m];
-                    o.threads = th;
-                    o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
-                    on = th_render(ctx, text, &o, &a);
-                    ut__test_switch(ctx, "corner-cache", false);
-                    off = th_render(ctx, text, &o, &b);
-                    print_message("%s %s %dT %s: %zu in, %zu clipped away, %zu drawn\n",
-                                  fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
-                                  all ? "three teapots" : "the left one", a.raster.triangles_in,
-                                  a.raster.triangles_clipped_away, a.raster.triangles_drawn);
-                    assert_int_equal(pixels_differ(on, off), 0);
-                    assert_int_equal(a.raster.triangles_in, b.raster.triangles_in);
+            for (m = 0; m < 5; m++) {
+                ut_render_opts o = { 0 };
+                ut_render_stats a, b;
+                ut_context *ctx;
+                ut_image *on, *off;
+                th = 1 + (m + fixed) % 2;       /* 1 or 2 threads, by turns */
+                if (fixed && modes[m] == UT_MODE_WIRE)      /* (float lines only) */
+                    continue;
+                ctx = th_ctx();
+                snprintf(text, sizeof text, "%s%s", head, all ? rest : "");
+                o.mode = modes[m];
+                o.threads = th;
+                o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
+                on = th_render(ctx, text, &o, &a);
+                ut__test_switch(ctx, "corner-cache", false);
+                off = th_render(ctx, text, &o, &b);
+                print_message("%s %s %dT %s: %zu in, %zu clipped away, %zu drawn\n",
+                              fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
+                              all ? "three teapots" : "the left one", a.raster.triangles_in,
+                              a.raster.triangles_clipped_away, a.raster.triangles_drawn);
+                assert_int_equal(pixels_differ(on, off), 0);
+                assert_int_equal(a.raster.triangles_in, b.raster.triangles_in);
+                assert_int_equal(a.raster.triangles_clipped_away,
+                                 b.raster.triangles_clipped_away);
+                assert_int_equal(a.raster.triangles_culled, b.raster.triangles_culled);
+                assert_int_equal(a.raster.triangles_drawn, b.raster.triangles_drawn);
+                assert_int_equal(a.raster.triangles_split, b.raster.triangles_split);
+                assert_int_equal(a.raster.pixels_shaded, b.raster.pixels_shaded);
+                assert_int_equal(a.raster.lines_drawn, b.raster.lines_drawn);
+                if (!all && o.mode != UT_MODE_WIRE) {
+                    assert_true(a.raster.triangles_in > 900);
                     assert_int_equal(a.raster.triangles_clipped_away,
-                                     b.raster.triangles_clipped_away);
-                    assert_int_equal(a.raster.triangles_culled, b.raster.triangles_culled);
-                    assert_int_equal(a.raster.triangles_drawn, b.raster.triangles_drawn);
-                    assert_int_equal(a.raster.triangles_split, b.raster.triangles_split);
-                    assert_int_equal(a.raster.pixels_shaded, b.raster.pixels_shaded);
-                    assert_int_equal(a.raster.lines_drawn, b.raster.lines_drawn);
-                    if (!all && o.mode != UT_MODE_WIRE) {
-                        assert_true(a.raster.triangles_in > 900);
-                        assert_int_equal(a.raster.triangles_clipped_away,
-                                         a.raster.triangles_in);
-                        assert_int_equal(a.raster.triangles_drawn, 0);
-                        assert_int_equal(a.raster.pixels_shaded, 0);
-                    }
-                    if (all && o.mode != UT_MODE_WIRE)
-                        assert_true(a.raster.triangles_clipped_away > 900 &&
-                                    a.raster.triangles_drawn > 0);
-                    ut_image_free(on);
-                    ut_image_free(off);
-                    ut_context_destroy(ctx);
+                                     a.raster.triangles_in);
+                    assert_int_equal(a.raster.triangles_drawn, 0);
+                    assert_int_equal(a.raster.pixels_shaded, 0);
                 }
+                if (all && o.mode != UT_MODE_WIRE)
+                    assert_true(a.raster.triangles_clipped_away > 900 &&
+                                a.raster.triangles_drawn > 0);
+                ut_image_free(on);
+                ut_image_free(off);
+                ut_context_destroy(ctx);
+            }
 }
 
 /* One sample per pixel into RGBA8 shades straight into the bytes (no float buffer): the
