@@ -151,7 +151,7 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
     float *img;
     size_t j;
     int N = f->res, k;
-    ut_status st = UT_OK;
+    ut_status st;
     if (rad->n_el >= (1u << 24))
         return ut__fail(ctx, UT_ERR_RANGE, "radiosity: the %s item buffer holds fewer than "
                         "2^24 elements, the mesh has %zu", f->method == UT_FF_PLANE ? "plane"
@@ -173,7 +173,7 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
     {
         face top = { u, v, n, N, f->plane_half, false };
         if ((st = draw_face(ctx, f, &top, o, i, tris, img, row)) != UT_OK)
-            goto done;
+            return st;
     }
     for (k = 0; f->method == UT_FF_HEMICUBE && k < 4; k++) {
         ut_vec3d ax = k == 0 ? u : k == 1 ? v : k == 2 ? ut__v3_scale(u, -1) : ut__v3_scale(v, -1);
@@ -185,9 +185,8 @@ ut_status ut__ff_row_cube(ut_context *ctx, const ut__ffctx *f, size_t i, double 
         sd.half = 1;
         sd.side = true;
         if ((st = draw_face(ctx, f, &sd, o, i, tris, img, row)) != UT_OK)
-            goto done;
+            return st;
     }
     row[i] = 0;
-done:
-    return st;
+    return UT_OK;
 }
