@@ -86,9 +86,16 @@ ifneq ($(filter assimp,$(FEATURES)),)
 ifneq ($(call have,assimp),yes)
 $(error FEATURES names assimp but pkg-config finds no assimp: apt-get install libassimp-dev)
 endif
-FEAT_CFLAGS += -DUT_HAVE_ASSIMP $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags assimp))
-FEAT_LIBS   += $(shell $(PKG_CONFIG) --libs assimp)
-PC_REQUIRES += assimp
+# assimp is compiled against its headers and loaded at run time (dlopen) by the first file
+# that needs it: a process that reads no such file never maps it or the C++ runtime it pulls
+# in.  Its soname, read from the library pkg-config names, is what the loader asks for.
+ASSIMP_LIBDIR := $(shell $(PKG_CONFIG) --variable=libdir assimp)
+ASSIMP_SONAME := $(or $(shell objdump -p $(ASSIMP_LIBDIR)/libassimp.so 2>/dev/null | \
+                          sed -n 's/^ *SONAME *//p'),libassimp.so)
+FEAT_CFLAGS += -DUT_HAVE_ASSIMP $(patsubst -I%,-isystem %,$(shell $(PKG_CONFIG) --cflags assimp)) \
+               -DUT_ASSIMP_SONAME='"$(ASSIMP_SONAME)"' -DUT_ASSIMP_LIBDIR='"$(ASSIMP_LIBDIR)"'
+FEAT_LIBS   += -ldl
+PC_LIBS     += -ldl
 else
 $(info utah: feature assimp is OFF (assimp not found or not in FEATURES): glTF, Collada, 3DS, FBX ... not read; apt-get install libassimp-dev)
 endif

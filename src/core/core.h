@@ -42,7 +42,7 @@ typedef struct ut__ext_class {
     const char *name;
     void      (*destroy)(ut_context *ctx, void *state);
 } ut__ext_class;
-#define UT__EXT_SLOTS 4
+#define UT__EXT_SLOTS 6
 
 /* Test switches: named internal fast paths a test can turn off to compare the results with
  * and without them (ut__test_switch); the module that owns a path documents its name. */

@@ -154,6 +154,10 @@ ut_status ut__read_off(ut__lex *lx, ut__read_state *rs);
  * path itself when data is NULL, so that its side files are found; else from memory).
  * Without the assimp feature: UT_ERR_UNSUPPORTED naming the package. */
 bool      ut__assimp_ext(const char *name);
+/* Load assimp (the shared library soname, dlopen) onto ctx unless it is loaded already; it
+ * stays until the context is destroyed.  UT_ERR_UNSUPPORTED naming path and the package when
+ * it cannot be loaded or lacks a function the reader calls.  Only with UT_HAVE_ASSIMP. */
+ut_status ut__assimp_load(ut_context *ctx, const char *path, const char *soname);
 ut_status ut__read_assimp(ut_context *ctx, const char *path, const char *data, size_t n,
                           ut__read_state *rs);
 /* The curve and surface statements of .utah (rd_utah_geom.c): is kw one, and read it. */

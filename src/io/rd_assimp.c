@@ -3,8 +3,10 @@
  * assimp").  The node tree is walked with its transforms; each mesh instance becomes a mesh
  * object (triangles only: assimp triangulates, points and lines are dropped) with its
  * material mapped onto utah's, its texture a file or embedded (PNG, PPM or raw texels);
- * vertex colours become face colours.  Without assimp, these
- * extensions fail with UT_ERR_UNSUPPORTED naming the package. */
+ * vertex colours become face colours.  The library is loaded on the context by the first
+ * such file (dlopen of the soname the build found) and closed with the context.  Without
+ * assimp, in the build or at run time, these extensions fail with UT_ERR_UNSUPPORTED naming
+ * the package. */
 #include "io.h"
 #include <stdlib.h>
 #include <string.h>
@@ -40,12 +42,88 @@ ut_status ut__read_assimp(ut_context *ctx, const char *path, const char *data, s
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <dlfcn.h>
 #include <math.h>
 
 #define MAX_NODE_DEPTH 256
 
+/* The part of assimp's C API the reader calls, looked up in the loaded library. */
+typedef struct ai_api {
+    void *lib;
+    const struct aiScene *(*import_file)(const char *, unsigned);
+    const struct aiScene *(*import_memory)(const char *, unsigned, unsigned, const char *);
+    const char *(*error_string)(void);
+    void (*release)(const struct aiScene *);
+    enum aiReturn (*color)(const struct aiMaterial *, const char *, unsigned, unsigned,
+                           struct aiColor4D *);
+    enum aiReturn (*floats)(const struct aiMaterial *, const char *, unsigned, unsigned,
+                            ai_real *, unsigned *);
+    enum aiReturn (*texture)(const struct aiMaterial *, enum aiTextureType, unsigned,
+                             struct aiString *, enum aiTextureMapping *, unsigned *, ai_real *,
+                             enum aiTextureOp *, enum aiTextureMapMode *, unsigned *);
+} ai_api;
+
+static void ai_destroy(ut_context *ctx, void *state)
+{
+    ai_api *a = state;
+    if (a->lib)
+        dlclose(a->lib);
+    ut__free(ctx, a);
+}
+
+static const ut__ext_class ai_class = { "the assimp library", ai_destroy };
+
+/* *fn = the symbol name of lib (memcpy: ISO C has no cast from void * to a function). */
+static bool sym(void *lib, const char *name, void *fn, size_t size)
+{
+    void *p = dlsym(lib, name);
+    if (p)
+        memcpy(fn, &p, size);
+    return p != NULL;
+}
+
+#define AI_SYM(a, field, name) \
+    ((void)sizeof((a)->field = name), sym((a)->lib, #name, &(a)->field, sizeof (a)->field))
+
+ut_status ut__assimp_load(ut_context *ctx, const char *path, const char *soname)
+{
+    ai_api *a;
+    const char *why;
+    if (ut__ext_get(ctx, &ai_class))
+        return UT_OK;
+    if (!(a = ut__calloc(ctx, 1, sizeof *a)))
+        return ut__nomem(ctx, "the assimp library's table");
+    a->lib = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
+#ifdef UT_ASSIMP_LIBDIR
+    if (!a->lib && !strchr(soname, '/')) {          /* where pkg-config found it at build time */
+        char full[1024];
+        if (snprintf(full, sizeof full, "%s/%s", UT_ASSIMP_LIBDIR, soname) < (int)sizeof full)
+            a->lib = dlopen(full, RTLD_NOW | RTLD_LOCAL);
+    }
+#endif
+    why = a->lib ? NULL : dlerror();
+    if (a->lib && !(AI_SYM(a, import_file, aiImportFile) &&
+                    AI_SYM(a, import_memory, aiImportFileFromMemory) &&
+                    AI_SYM(a, error_string, aiGetErrorString) &&
+                    AI_SYM(a, release, aiReleaseImport) &&
+                    AI_SYM(a, color, aiGetMaterialColor) &&
+                    AI_SYM(a, floats, aiGetMaterialFloatArray) &&
+                    AI_SYM(a, texture, aiGetMaterialTexture)))
+        why = dlerror();
+    if (why || !a->lib) {
+        ut_status st = ut__fail(ctx, UT_ERR_UNSUPPORTED, "%s:1: expected assimp at run time to "
+                                "read this format, found none: %s (install %s, or convert the "
+                                "file to .obj, .ply or .stl)", path, why ? why : soname,
+                                ut_feature_package(UT_FEATURE_ASSIMP));
+        ai_destroy(ctx, a);
+        return st;
+    }
+    return ut__ext_set(ctx, &ai_class, a);
+}
+
 typedef struct ai_reader {
     ut_context         *ctx;
+    const ai_api       *ai;
     const char         *path;
     ut__read_state     *rs;
     const struct aiScene *scene;
@@ -56,17 +134,17 @@ typedef struct ai_reader {
 static float mean3c(struct aiColor4D c) { return (c.r + c.g + c.b) / 3; }
 
 /* The AI_MATKEY_ macros expand to the key, its type and its index. */
-static bool color_key(const struct aiMaterial *m, const char *key, unsigned type, unsigned index,
-                      struct aiColor4D *out)
+static bool color_key(const ai_reader *r, const struct aiMaterial *m, const char *key,
+                      unsigned type, unsigned index, struct aiColor4D *out)
 {
-    return aiGetMaterialColor(m, key, type, index, out) == aiReturn_SUCCESS;
+    return r->ai->color(m, key, type, index, out) == aiReturn_SUCCESS;
 }
 
-static bool float_key(const struct aiMaterial *m, const char *key, unsigned type, unsigned index,
-                      float *out)
+static bool float_key(const ai_reader *r, const struct aiMaterial *m, const char *key,
+                      unsigned type, unsigned index, float *out)
 {
     ai_real v;
-    if (aiGetMaterialFloatArray(m, key, type, index, &v, NULL) != aiReturn_SUCCESS)
+    if (r->ai->floats(m, key, type, index, &v, NULL) != aiReturn_SUCCESS)
         return false;
     *out = (float)v;
     return isfinite(*out);
@@ -118,10 +196,10 @@ static void texture(ai_reader *r, const struct aiMaterial *m, const char *dir, i
     char *full = NULL;
     ut_status st;
     int ti;
-    if (aiGetMaterialTexture(m, aiTextureType_DIFFUSE, 0, &p, NULL, NULL, NULL, NULL, NULL,
-                             NULL) != aiReturn_SUCCESS &&
-        aiGetMaterialTexture(m, aiTextureType_BASE_COLOR, 0, &p, NULL, NULL, NULL, NULL, NULL,
-                             NULL) != aiReturn_SUCCESS)
+    if (r->ai->texture(m, aiTextureType_DIFFUSE, 0, &p, NULL, NULL, NULL, NULL, NULL,
+                       NULL) != aiReturn_SUCCESS &&
+        r->ai->texture(m, aiTextureType_BASE_COLOR, 0, &p, NULL, NULL, NULL, NULL, NULL,
+                       NULL) != aiReturn_SUCCESS)
         return;
     memset(&o, 0, sizeof o);
     if (p.data[0] == '*') {
@@ -158,21 +236,21 @@ static ut_status materials(ai_reader *r, const char *dir)
         ut_material m = ut_material_default();
         float f, k;
         ut_status st;
-        if (!color_key(am, AI_MATKEY_BASE_COLOR, &kd))
-            color_key(am, AI_MATKEY_COLOR_DIFFUSE, &kd);
+        if (!color_key(r, am, AI_MATKEY_BASE_COLOR, &kd))
+            color_key(r, am, AI_MATKEY_COLOR_DIFFUSE, &kd);
         m.color.x = kd.r;
         m.color.y = kd.g;
         m.color.z = kd.b;
         m.kd = 1;
         k = mean3c(kd);
-        m.ka = color_key(am, AI_MATKEY_COLOR_AMBIENT, &c) && k > 0 ? fminf(1, mean3c(c) / k)
+        m.ka = color_key(r, am, AI_MATKEY_COLOR_AMBIENT, &c) && k > 0 ? fminf(1, mean3c(c) / k)
                                                                      : 0.1f;
-        m.ks = color_key(am, AI_MATKEY_COLOR_SPECULAR, &c) ? fminf(1, fmaxf(0, mean3c(c))) : 0;
-        if (float_key(am, AI_MATKEY_SHININESS, &f) && f >= 0)
+        m.ks = color_key(r, am, AI_MATKEY_COLOR_SPECULAR, &c) ? fminf(1, fmaxf(0, mean3c(c))) : 0;
+        if (float_key(r, am, AI_MATKEY_SHININESS, &f) && f >= 0)
             m.shine = fminf(f, 10000);
-        if (float_key(am, AI_MATKEY_OPACITY, &f) && f >= 0 && f <= 1)
+        if (float_key(r, am, AI_MATKEY_OPACITY, &f) && f >= 0 && f <= 1)
             m.transmit = 1 - f;
-        if (float_key(am, AI_MATKEY_REFRACTI, &f) && f >= 1 && f <= 10)
+        if (float_key(r, am, AI_MATKEY_REFRACTI, &f) && f >= 1 && f <= 10)
             m.ior = f;
         if (!(m.color.x >= 0 && m.color.y >= 0 && m.color.z >= 0 && m.ka >= 0))
             m = ut_material_default();
@@ -295,14 +373,17 @@ ut_status ut__read_assimp(ut_context *ctx, const char *path, const char *data, s
     r.rs = rs;
     if (n > 0xffffffffu)
         return ut__fail(ctx, UT_ERR_RANGE, "%s:1: expected a file under 4 GB for assimp", path);
+    if ((st = ut__assimp_load(ctx, path, UT_ASSIMP_SONAME)) != UT_OK)
+        return st;
+    r.ai = ut__ext_get(ctx, &ai_class);
     /* from the file when there is one, so that its .bin buffers and textures are found */
-    r.scene = data ? aiImportFileFromMemory(data, (unsigned)n, flags, dot ? dot + 1 : "")
-                   : aiImportFile(path, flags);
+    r.scene = data ? r.ai->import_memory(data, (unsigned)n, flags, dot ? dot + 1 : "")
+                   : r.ai->import_file(path, flags);
     if (!r.scene || !r.scene->mRootNode)
         return ut__fail(ctx, UT_ERR_PARSE, "%s:1: expected a file assimp can read, found: %s",
-                        path, aiGetErrorString());
+                        path, r.ai->error_string());
     if (!(dir = ut__strdup(ctx, path))) {
-        aiReleaseImport(r.scene);
+        r.ai->release(r.scene);
         return ut__nomem(ctx, "a path");
     }
     if (strrchr(dir, '/'))
@@ -317,7 +398,7 @@ ut_status ut__read_assimp(ut_context *ctx, const char *path, const char *data, s
                       "(assimp read %u meshes)", path, r.scene->mNumMeshes);
     ut__free(ctx, r.material);
     ut__free(ctx, dir);
-    aiReleaseImport(r.scene);
+    r.ai->release(r.scene);
     return st;
 }
 #endif

@@ -2,8 +2,11 @@
  * assimp-testmodels: a glTF 2.0 box (text and binary: 12 triangles, unit-cube bounds, its
  * texture from beside the file or embedded in it), a Collada duck and a 3DS and
  * FBX cube, and bad input failing with the file's name.
- * Without the feature, a .gltf fails with UT_ERR_UNSUPPORTED naming the package. */
+ * Without the feature, a .gltf fails with UT_ERR_UNSUPPORTED naming the package; with it,
+ * the library is not mapped until a file needs it, and a library that cannot be loaded fails
+ * the same way, naming the file, the library and the package. */
 #include "helpers.h"
+#include "io/io.h"
 #include "scene/scene_impl.h"
 #include <math.h>
 #include <stdio.h>
@@ -34,6 +37,50 @@ static void test_without_assimp(void **state)
     assert_non_null(strstr(ut_last_error(ctx), "libassimp-dev"));
     assert_null(sc);
     ut_context_destroy(ctx);
+}
+
+#ifdef UT_HAVE_ASSIMP
+/* Whether /proc/self/maps names a file containing lib (false where there is no /proc). */
+static bool mapped(const char *lib)
+{
+    char line[1024];
+    bool found = false;
+    FILE *f = fopen("/proc/self/maps", "r");
+    if (!f)
+        return false;
+    while (!found && fgets(line, sizeof line, f))
+        found = strstr(line, lib) != NULL;
+    fclose(f);
+    return found;
+}
+#endif
+
+static void test_loaded_on_demand(void **state)
+{
+    (void)state;
+    if (!th_need(UT_FEATURE_ASSIMP, "test_loaded_on_demand"))
+        return;
+#ifdef UT_HAVE_ASSIMP
+    {
+        static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        ut_context *ctx = th_ctx();
+        ut_scene *sc = NULL;
+        assert_int_equal(ut_scene_load_memory(ctx, "a.obj", obj, strlen(obj), &sc), UT_OK);
+        ut_scene_free(sc);
+        assert_false(mapped("libassimp"));            /* the program is not linked with it */
+        assert_int_equal(ut__assimp_load(ctx, "x.gltf", "libutah-absent.so.9"),
+                         UT_ERR_UNSUPPORTED);
+        assert_non_null(strstr(ut_last_error(ctx), "x.gltf:1: expected assimp at run time"));
+        assert_non_null(strstr(ut_last_error(ctx), "libutah-absent.so.9"));
+        assert_non_null(strstr(ut_last_error(ctx), "libassimp-dev"));
+        assert_int_equal(ut__assimp_load(ctx, "x.gltf", UT_ASSIMP_SONAME), UT_OK);
+        if (access("/proc/self/maps", R_OK) == 0)
+            assert_true(mapped("libassimp"));
+        /* loaded once per context: the name is not looked at again */
+        assert_int_equal(ut__assimp_load(ctx, "x.gltf", "libutah-absent.so.9"), UT_OK);
+        ut_context_destroy(ctx);
+    }
+#endif
 }
 
 static ut_scene *load(ut_context *ctx, const char *rel, ut_scene_info *inf)
@@ -126,6 +173,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_without_assimp),
+        cmocka_unit_test(test_loaded_on_demand),
         cmocka_unit_test(test_gltf),
         cmocka_unit_test(test_other_formats),
         cmocka_unit_test(test_bad_input),
