@@ -7,10 +7,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static void *def_alloc(size_t n, void *user) { (void)user; return malloc(n); }
-static void *def_realloc(void *p, size_t n, void *user) { (void)user; return realloc(p, n); }
-static void  def_free(void *p, void *user) { (void)user; free(p); }
-
 static int core_count(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -35,9 +31,9 @@ ut_status ut_context_create(const ut_context_desc *desc, ut_context **out)
         if (n_hooks != 0 && n_hooks != 3)
             return UT_ERR_ARG;                /* all three hooks or none */
         if (n_hooks == 0) {
-            d.allocator.alloc_fn = def_alloc;
-            d.allocator.realloc_fn = def_realloc;
-            d.allocator.free_fn = def_free;
+            d.allocator.alloc_fn = ut__sys_alloc;
+            d.allocator.realloc_fn = ut__sys_realloc;
+            d.allocator.free_fn = ut__sys_free;
             d.allocator.user = NULL;
         }
     }

@@ -86,6 +86,12 @@ void *ut__ext_get(const ut_context *ctx, const ut__ext_class *cls);
  * UT_ERR_NOMEM when every slot is taken by another class (state is then destroyed). */
 ut_status ut__ext_set(ut_context *ctx, const ut__ext_class *cls, void *state);
 
+/* The default hooks (sysalloc.c): malloc, realloc and free, blocks of 4 MiB and more on
+ * 2 MiB boundaries with transparent huge pages advised. */
+void *ut__sys_alloc(size_t n, void *user);
+void *ut__sys_realloc(void *p, size_t n, void *user);
+void  ut__sys_free(void *p, void *user);
+
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */
 void *ut__alloc(ut_context *ctx, size_t n);
 void *ut__calloc(ut_context *ctx, size_t n, size_t size);

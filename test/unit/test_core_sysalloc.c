@@ -1,0 +1,79 @@
+/* test/unit/test_core_sysalloc.c: the default allocation hooks (src/core/sysalloc.c).  A
+ * block of 4 MiB or more through a context without hooks starts on a 2 MiB boundary (its
+ * header included), holds what was written through reallocations that grow and shrink it,
+ * and where the kernel has transparent huge pages its mapping carries the huge-page advice
+ * (VmFlags "hg" in /proc/self/smaps); a small block is plain malloc's. */
+#include "helpers.h"
+#include "core/core.h"
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#define MIB ((size_t)1 << 20)
+
+/* Does the mapping holding p carry the huge-page advice?  -1: /proc/self/smaps unreadable. */
+static int advised(const void *p)
+{
+    char line[512];
+    unsigned long a, b;
+    bool in = false;
+    int found = 0;
+    FILE *f = fopen("/proc/self/smaps", "r");
+    if (!f)
+        return -1;
+    while (fgets(line, sizeof line, f)) {
+        if (sscanf(line, "%lx-%lx ", &a, &b) == 2 && strchr(line, '-') < strchr(line, ' '))
+            in = (unsigned long)p >= a && (unsigned long)p < b;
+        else if (in && !strncmp(line, "VmFlags:", 8))
+            found = strstr(line, " hg") != NULL;
+    }
+    fclose(f);
+    return found;
+}
+
+static void test_large_blocks(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_memory_info mi;
+    unsigned char *p, *q;
+    size_t i, live0;
+    (void)state;
+    assert_int_equal(ut_context_memory(ctx, &mi), UT_OK);
+    live0 = mi.live;
+    p = ut__alloc(ctx, 6 * MIB);
+    assert_non_null(p);
+    assert_int_equal(((uintptr_t)p - 16) % (2 * MIB), 0);    /* the block, header and all */
+    for (i = 0; i < 6 * MIB; i++)
+        p[i] = (unsigned char)(i * 7 + (i >> 12));
+    if (access("/sys/kernel/mm/transparent_hugepage/enabled", R_OK) == 0 && advised(p) >= 0)
+        assert_int_equal(advised(p + 2 * MIB), 1);
+    else
+        printf("  (no transparent huge pages here: the advice is not checked)\n");
+    q = ut__realloc(ctx, p, 13 * MIB);                       /* grows: contents kept */
+    assert_non_null(q);
+    for (i = 0; i < 6 * MIB; i++)
+        if (q[i] != (unsigned char)(i * 7 + (i >> 12)))
+            fail_msg("byte %zu changed by growing", i);
+    memset(q + 6 * MIB, 0xa5, 7 * MIB);
+    p = ut__realloc(ctx, q, 5 * MIB);                        /* shrinks: the prefix kept */
+    assert_non_null(p);
+    for (i = 0; i < 5 * MIB; i++)
+        if (p[i] != (unsigned char)(i * 7 + (i >> 12)))
+            fail_msg("byte %zu changed by shrinking", i);
+    ut__free(ctx, p);
+    p = ut__alloc(ctx, 1000);                                /* small: malloc's alignment */
+    assert_non_null(p);
+    assert_int_equal((uintptr_t)p % 16, 0);
+    ut__free(ctx, p);
+    assert_int_equal(ut_context_memory(ctx, &mi), UT_OK);
+    assert_int_equal(mi.live, live0);                        /* every block returned */
+    ut_context_destroy(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_large_blocks),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
