@@ -1,6 +1,7 @@
 /* src/scene/scene.c: scenes and meshes: building, views, info (loading: src/io/load.c).
  * A scene owns its objects; a failed load returns no scene at all (nothing half-built). */
 #include "scene_impl.h"
+#include "core/mat.h"
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -555,7 +556,7 @@ bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
     switch (o->kind) {
     case UT__OBJ_MESH:
         for (i = 0; i < o->mesh->n_positions; i++)
-            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, ut_v3d_from_f(o->mesh->positions[i])));
+            grow_box(lo, hi, ut__m4_point(&o->xf, ut__v3_from_f(o->mesh->positions[i])));
         break;
     case UT__OBJ_SPHERE: {
         ut_vec3d r = ut_v3d(o->radius, o->radius, o->radius);
@@ -571,15 +572,15 @@ bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
     }
     case UT__OBJ_PATCHES:   /* the convex hull property: control points bound the surface */
         for (i = 0; i < o->patches.n_cp; i++)
-            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, o->patches.cp[i]));
+            grow_box(lo, hi, ut__m4_point(&o->xf, o->patches.cp[i]));
         break;
     case UT__OBJ_CURVE:     /* the convex hull property again */
         for (i = 0; i < o->curve.n_ctrl; i++)
-            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, o->curve.ctrl[i]));
+            grow_box(lo, hi, ut__m4_point(&o->xf, o->curve.ctrl[i]));
         break;
     case UT__OBJ_QUADRIC:   /* its tessellation (the surface may not fill its box) */
         for (i = 0; i < o->mesh->n_positions; i++)
-            grow_box(lo, hi, ut_m4d_apply_point(&o->xf, ut_v3d_from_f(o->mesh->positions[i])));
+            grow_box(lo, hi, ut__m4_point(&o->xf, ut__v3_from_f(o->mesh->positions[i])));
         break;
     }
     return lo->x <= hi->x;
