@@ -337,10 +337,8 @@ int cmd_render(ut_context *ctx, cli *c)
     for (i = 0; i < n; i++)
         free(outs[i]);
     free(outs);
-fprintf(stderr, "T %s %.3f\n", "frees0", now_ms());
-        ut_image_free(k.img);
+    ut_image_free(k.img);
     ut_scene_free(k.sc);
-    fprintf(stderr, "T freed %.3f\n", now_ms());
     return rc;
 }
 

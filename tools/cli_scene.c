@@ -302,13 +302,11 @@ static int draw(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k,
     k->img = NULL;
     k->sc = NULL;
     *t_parse = now_ms();
-fprintf(stderr, "T %s %.3f\n", "load0", now_ms());
-        st = ut_scene_load_frame(ctx, c->scene, t, &k->sc);
+    st = ut_scene_load_frame(ctx, c->scene, t, &k->sc);
     *t_parse = now_ms() - *t_parse;
     if (st != UT_OK)
         return fail(ctx, st);
-fprintf(stderr, "T %s %.3f\n", "loaded", now_ms());
-        ut_scene_get_info(k->sc, &inf);
+    ut_scene_get_info(k->sc, &inf);
     if (inf.objects == 0 && !inf.has_camera && !ut_scene_volume_count(k->sc)) {
         /* nothing to draw and nowhere to look */
         fprintf(stderr, "utah: %s: expected at least one object (or a camera), found an "
@@ -319,12 +317,10 @@ fprintf(stderr, "T %s %.3f\n", "loaded", now_ms());
         k->sc = NULL;                        /* scene_setup freed it */
         return rc;
     }
-fprintf(stderr, "T %s %.3f\n", "setup_done", now_ms());
-        if ((st = ut_render_opts_resolve(ctx, k->sc, &c->o, &k->o)) != UT_OK ||
+    if ((st = ut_render_opts_resolve(ctx, k->sc, &c->o, &k->o)) != UT_OK ||
         (st = ut_render_plan_make(ctx, k->sc, &k->o, cli_target(c), &plan)) != UT_OK)
         return fail(ctx, st);
-fprintf(stderr, "T %s %.3f\n", "planned", now_ms());
-        if (!plan.supported) {
+    if (!plan.supported) {
         fprintf(stderr, "utah: %s: %s\n", c->scene, plan.why_unsupported);
         return EXIT_MISSING;
     }
@@ -359,11 +355,9 @@ fprintf(stderr, "T %s %.3f\n", "planned", now_ms());
         k->o.progress.fn = show_progress;
         k->o.progress.user = ps;
     }
-fprintf(stderr, "T %s %.3f\n", "img_created", now_ms());
-        if ((st = ut_render(ctx, k->sc, &k->o, k->img, rs)) != UT_OK)
+    if ((st = ut_render(ctx, k->sc, &k->o, k->img, rs)) != UT_OK)
         return fail(ctx, st);
     k->o.progress.fn = NULL;
-    fprintf(stderr, "T %s %.3f\n", "rendered", now_ms());
     if (rs->warning && !c->quiet)
         fprintf(stderr, "utah: warning: %s: %s\n", c->scene, rs->warning);
     return 0;
@@ -396,15 +390,13 @@ int render_frame(ut_context *ctx, cli *c, const ut_scene_time *t, frame_keep *k)
     t_write = now_ms() - t_write;
     if (st != UT_OK)
         return fail(ctx, st);
-fprintf(stderr, "T %s %.3f\n", "written", now_ms());
-        t1 = t_parse + rs.setup_ms + rs.render_ms + t_write;
+    t1 = t_parse + rs.setup_ms + rs.render_ms + t_write;
     if (verbose)
         fprintf(stderr, "utah: wrote %s (%dx%d) in %.1f ms total\n", c->out, k->o.width,
                 k->o.height, t1);
     if (c->stats)
         print_render_stats(ctx, c, &k->o, &rs, t_parse, t_write);
-fprintf(stderr, "T %s %.3f\n", "stats", now_ms());
-        if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
+    if (rs.hw.machine && !c->quiet) {      /* the cycle report of --hw, on stderr */
         char ht[4096];
         ut_hw_report_text(&rs.hw, ht, sizeof ht);
         fputs(ht, stderr);

@@ -659,13 +659,11 @@ static int run(argvec *av)
     desc.max_memory = c.max_memory;
     if ((rc = env_config(&desc, cache, sizeof cache)) != 0)
         return rc;
-fprintf(stderr, "T %s %.3f\n", "ctx0", now_ms());
-        if (ut_context_create(&desc, &ctx) != UT_OK) {
+    if (ut_context_create(&desc, &ctx) != UT_OK) {
         fprintf(stderr, "utah: cannot create a context\n");
         return EXIT_BAD_INPUT;
     }
-fprintf(stderr, "T %s %.3f\n", "ctx1", now_ms());
-        if (!strcmp(c.cmd, "render"))
+    if (!strcmp(c.cmd, "render"))
         rc = cmd_render(ctx, &c);
     else if (!strcmp(c.cmd, "info"))
         rc = cmd_info(ctx, &c);
@@ -677,9 +675,7 @@ fprintf(stderr, "T %s %.3f\n", "ctx1", now_ms());
         rc = cmd_solve(ctx, &c);
     else
         rc = cmd_diff(ctx, &c);
-fprintf(stderr, "T %s %.3f\n", "destroy0", now_ms());
-        ut_context_destroy(ctx);
-    fprintf(stderr, "T destroyed %.3f\n", now_ms());
+    ut_context_destroy(ctx);
     return rc;
 }
 
@@ -687,7 +683,6 @@ int main(int argc, char **argv)
 {
     argvec av;
     int rc;
-    fprintf(stderr, "T main %.3f\n", now_ms());
     if (argc < 2) {
         fputs("usage: utah COMMAND ...\n", stderr);
         fputs(commands_text, stderr);
