@@ -398,15 +398,23 @@ static ut_status read_all(obj_reader *r)
 {
     ut__lex *lx = r->lx;
     ut_status st;
-    while (!ut__lex_eof(lx)) {
+    for (;;) {
         char kw[16];
         int len;
-        stmt_fn fn = fast_statement(lx, &len);
-        if (fn) {                                 /* v, vn, vt, f: the keyword not copied */
+        stmt_fn fn;
+        /* a line starting with v or f starts with its statement: nothing to skip */
+        if (!(lx->p < lx->end && (*lx->p == 'v' || *lx->p == 'f')) && ut__lex_eof(lx))
+            break;
+        if ((fn = fast_statement(lx, &len)) != NULL) {   /* v, vn, vt, f: keyword not copied */
             lx->p += len;
             if ((st = fn(r)) != UT_OK)
                 return st;
-            ut__lex_next_line(lx);
+            if (lx->p < lx->end && *lx->p == '\n') {     /* where the statements stop */
+                lx->p++;
+                lx->line++;
+            } else {
+                ut__lex_next_line(lx);
+            }
             continue;
         }
         ut__lex_peek(lx, false, kw, sizeof kw);

@@ -136,6 +136,30 @@ ut_status ut__mb_tri(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *
         return st;
     if (k >= ((size_t)-1) / 4 || k >= (size_t)UT_NO_INDEX)
         return too_many(mb, "triangles");
+    /* The common triangle: room in every array it writes, its index arrays already started
+     * where it has them, no colours. */
+    if (!front && !back && !mb->has_colors && 3 * (k + 1) <= mb->cap_i &&
+        (n ? mb->has_nrm_idx : !mb->has_nrm_idx) && (t ? mb->has_uv_idx : !mb->has_uv_idx) &&
+        (!n || 3 * (k + 1) <= mb->cap_ni) && (!t || 3 * (k + 1) <= mb->cap_ti)) {
+        uint32_t *pi = mb->pos_idx + 3 * k;
+        pi[0] = v[0];
+        pi[1] = v[1];
+        pi[2] = v[2];
+        if (n) {
+            uint32_t *ni = mb->nrm_idx + 3 * k;
+            ni[0] = n[0];
+            ni[1] = n[1];
+            ni[2] = n[2];
+        }
+        if (t) {
+            uint32_t *ti = mb->uv_idx + 3 * k;
+            ti[0] = t[0];
+            ti[1] = t[1];
+            ti[2] = t[2];
+        }
+        mb->n_tris = k + 1;
+        return UT_OK;
+    }
     /* Make every array large enough before writing anything, so a failure leaves the builder
      * exactly as it was. */
     if ((st = ut__grow(ctx, (void **)&mb->pos_idx, &mb->cap_i, 3 * (k + 1), sizeof(uint32_t))))
@@ -404,13 +428,13 @@ ut_status ut__mb_polygon(ut__mesh_builder *mb, size_t k, const uint32_t *v, cons
     if (k < 3)
         return ut__fail(mb->ctx, UT_ERR_ARG, "mesh builder: a polygon needs 3 corners, got %lu",
                         (unsigned long)k);
+    if (k == 3)                          /* its corners checked there, with the same message */
+        return ut__mb_tri(mb, v, n, t, front, back);
     for (i = 0; i < k; i++)
         if (v[i] >= mb->n_positions)
             return ut__fail(mb->ctx, UT_ERR_ARG, "mesh builder: position index %lu out of range "
                             "(%lu positions)", (unsigned long)v[i],
                             (unsigned long)mb->n_positions);
-    if (k == 3)
-        return ut__mb_tri(mb, v, n, t, front, back);
 
     /* Newell's normal: exact for planar polygons, the least-squares plane's normal
      * direction otherwise (Sutherland, Sproull & Schumacker 1974; Tampieri, Graphics Gems III). */
