@@ -548,6 +548,39 @@ static void grow_box_xf(ut_vec3d *lo, ut_vec3d *hi, const ut_mat4d *xf, ut_vec3d
     }
 }
 
+/* The box of n float points under xf: the bits of each point through ut_m4d_apply_point.
+ * Under the identity that product is p + 0 for a finite p (1 p + 0 q + 0 r + 0, w' = 1: only
+ * the sign of a zero changes), and a point with an infinite or NaN coordinate comes out NaN
+ * (w' is) and widens nothing; so there the box is taken in float and converted once. */
+static void points_box(const ut_mat4d *xf, const ut_vec3f *p, size_t n, ut_vec3d *lo,
+                       ut_vec3d *hi)
+{
+    const ut_mat4d id = ut_m4d_identity(), m = *xf;   /* m: no reloads through lo and hi */
+    size_t i;
+    if (memcmp(&m, &id, sizeof m) == 0) {
+        float x0 = HUGE_VALF, y0 = HUGE_VALF, z0 = HUGE_VALF;
+        float x1 = -HUGE_VALF, y1 = -HUGE_VALF, z1 = -HUGE_VALF;
+        for (i = 0; i < n; i++) {
+            ut_vec3f q = p[i];
+            if (!(isfinite(q.x) && isfinite(q.y) && isfinite(q.z)))
+                continue;
+            x0 = q.x < x0 ? q.x : x0;
+            y0 = q.y < y0 ? q.y : y0;
+            z0 = q.z < z0 ? q.z : z0;
+            x1 = q.x > x1 ? q.x : x1;
+            y1 = q.y > y1 ? q.y : y1;
+            z1 = q.z > z1 ? q.z : z1;
+        }
+        if (x0 <= x1) {
+            grow_box(lo, hi, ut_v3d((double)x0 + 0.0, (double)y0 + 0.0, (double)z0 + 0.0));
+            grow_box(lo, hi, ut_v3d((double)x1 + 0.0, (double)y1 + 0.0, (double)z1 + 0.0));
+        }
+        return;
+    }
+    for (i = 0; i < n; i++)
+        grow_box(lo, hi, ut__m4_point(&m, ut__v3_from_f(p[i])));
+}
+
 bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
 {
     size_t i;
@@ -555,8 +588,7 @@ bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
     *hi = ut_v3d(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
     switch (o->kind) {
     case UT__OBJ_MESH:
-        for (i = 0; i < o->mesh->n_positions; i++)
-            grow_box(lo, hi, ut__m4_point(&o->xf, ut__v3_from_f(o->mesh->positions[i])));
+        points_box(&o->xf, o->mesh->positions, o->mesh->n_positions, lo, hi);
         break;
     case UT__OBJ_SPHERE: {
         ut_vec3d r = ut_v3d(o->radius, o->radius, o->radius);
@@ -579,8 +611,7 @@ bool ut__object_bounds(const ut__object *o, ut_vec3d *lo, ut_vec3d *hi)
             grow_box(lo, hi, ut__m4_point(&o->xf, o->curve.ctrl[i]));
         break;
     case UT__OBJ_QUADRIC:   /* its tessellation (the surface may not fill its box) */
-        for (i = 0; i < o->mesh->n_positions; i++)
-            grow_box(lo, hi, ut__m4_point(&o->xf, ut__v3_from_f(o->mesh->positions[i])));
+        points_box(&o->xf, o->mesh->positions, o->mesh->n_positions, lo, hi);
         break;
     }
     return lo->x <= hi->x;
