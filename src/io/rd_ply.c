@@ -262,6 +262,12 @@ static uint64_t load_bits(const unsigned char *p, int size, bool be)
 }
 
 /* The next value of type t as a double; integers are exact. */
+/* x == floor(x) for a finite x, without the call: every double of 2^52 or more is one. */
+static bool is_integer(double x)
+{
+    return !(fabs(x) < 4503599627370496.0) || (double)(int64_t)x == x;
+}
+
 static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
 {
     int size = types[t].size;
@@ -274,7 +280,7 @@ static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
             st = ut__lex_double(r->lx, true, out, what);
         if (st != UT_OK)
             return st;
-        if (!is_float(t) && *out != floor(*out))
+        if (!is_float(t) && !is_integer(*out))
             return ut__lex_fail(r->lx, UT_ERR_PARSE, "expected an integer for %s, found %g",
                                 what, *out);
         return UT_OK;
@@ -356,10 +362,21 @@ static ut_status list(ply_reader *r, const pelem *e, const pprop *pr, size_t *k)
     double d;
     size_t n, i, left;
     ut_status st;
+    /* ASCII triangles ("3 i j k"): the count and the items read in one pass; anything else
+     * (another count, a short line, a malformed number) leaves the cursor for value() */
+    if (r->format == F_ASCII && pr->role == R_INDICES && r->i_pre >= r->n_pre) {
+        ut__lex save = *r->lx;
+        if (ut__lex_try_numbers(r->lx, true, r->pre, 4) && r->pre[0] == 3) {
+            r->n_pre = 4;
+            r->i_pre = 0;
+        } else {
+            *r->lx = save;
+        }
+    }
     if ((st = value(r, pr->count_type, &d, "a list count")) != UT_OK)
         return st;
     left = r->format == F_ASCII ? ut__lex_left(r->lx) : (size_t)(r->end - r->p);
-    if (d < 0 || d > (double)left)
+    if (d < 0 || (d > (double)left && r->i_pre >= r->n_pre))   /* read ahead: they are there */
         return body_fail(r, UT_ERR_RANGE, "expected a %s list count no larger than the bytes "
                          "left, found %g", e->name, d);
     n = (size_t)d;
@@ -371,7 +388,7 @@ static ut_status list(ply_reader *r, const pelem *e, const pprop *pr, size_t *k)
     }
     /* the items on the count's line read in one pass where they are all plain numbers (else
      * value() reads them one by one, with its messages) */
-    if (r->format == F_ASCII && n > 0 && n <= PRE_CAP &&
+    if (r->format == F_ASCII && n > 0 && n <= PRE_CAP && r->i_pre >= r->n_pre &&
         ut__lex_try_numbers(r->lx, false, r->pre, (int)n)) {
         r->n_pre = (int)n;
         r->i_pre = 0;
