@@ -349,12 +349,12 @@ static UT__COLD const char *scan_general(const char *s, const char *end, double 
 static UT__INLINE const char *scan_number(const char *s, const char *end, double *out,
                                            bool coord)
 {
+    static const double sign[2] = { 1, -1 };
     const char *s0 = s, *d0, *d1;
     uint64_t m = 0;
     size_t frac = 0;
-    bool neg = s < end && *s == '-';
-    double v;
-    s += neg || (s < end && *s == '+');
+    int neg = s < end && *s == '-';
+    s += s < end && (*s == '-' || *s == '+');
     d0 = s;
     s = d1 = digit_run(s, end, &m);
     if (s < end && *s == '.') {
@@ -366,8 +366,8 @@ static UT__INLINE const char *scan_number(const char *s, const char *end, double
         s = scan_general(s0, end, out);
         return s && coord && fabs(*out) > 3.0e38 ? NULL : s;
     }
-    v = frac ? (double)m / pow10_exact[frac] : (double)m;
-    *out = neg ? -v : v;
+    /* no branch on the sign or on a point: dividing by 10^0 and multiplying by -1 are exact */
+    *out = (double)m / pow10_exact[frac] * sign[neg];
     return s;
 }
 
