@@ -8,11 +8,18 @@
  * physical limits beside them (the OBJ read from the page cache, memcpy of 64 MiB and of
  * one 1024^2 RGBA8 image) and the targets: the PNG process in at most 100 ms, the whole
  * process at most 2x the raster time (setup + render: the drawing itself), the OBJ parsed at
- * 300 MB/s or more.  The CLI is the `utah` beside this program's folder (build/utah), or
- * $UTAH. */
+ * 300 MB/s or more.  Then what lies outside the phases: the CLI's start-up and exit
+ * (`utah --version`) beside an empty process (/bin/true), and a fresh 1024^2 RGBA8 image
+ * made and freed through the default allocation hooks (2 MiB pages where the kernel has
+ * transparent huge pages) beside the same 4 MiB through malloc and memset (4 KiB pages;
+ * malloc's mmap threshold is fixed at 1 MiB, so every such block is fresh pages).  The
+ * CLI is the `utah` beside this program's folder (build/utah), or $UTAH. */
 #include "bench.h"
 #include "utah.h"
 #include <fcntl.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <stdbool.h>
 #include <stddef.h>
 #include <sys/resource.h>
@@ -155,6 +162,51 @@ static bench_result memcpy_limit(size_t bytes, int reps)
     return bench_stats(t, reps);
 }
 
+/* The process rows beyond the phases: start-up and exit, and fresh pages. */
+static void outside_rows(bench_ctx *b, char *cli, int reps)
+{
+    char *ver_argv[] = { cli, "--version", NULL }, *true_argv[] = { "/bin/true", NULL };
+    double t[REPS_MAX], u[REPS_MAX];
+    ut_context *ctx = NULL;
+    void *(*volatile set)(void *, int, size_t) = memset;
+    volatile unsigned char sink = 0;
+    int r, n = 0;
+    for (r = 0; r < reps; r++) {
+        t[r] = run_child(ver_argv, "/dev/null");
+        u[r] = access(true_argv[0], X_OK) == 0 ? run_child(true_argv, "/dev/null") : 0;
+    }
+    bench_row(b, "process", "start-up and exit: utah --version", bench_stats(t, reps), 0, "-",
+              -1, NULL);
+    bench_row(b, "process", "limit: an empty process (/bin/true)", bench_stats(u, reps), 0,
+              "-", -1, NULL);
+    if (ut_context_create(NULL, &ctx) != UT_OK)
+        return;
+    for (r = 0; r < reps; r++) {
+        ut_image *img = NULL;
+        char *p;
+        double t0 = bench_now_ms();
+        if (ut_image_create(ctx, 1024, 1024, UT_PIXEL_FORMAT_RGBA8, &img) != UT_OK)
+            break;
+        ut_image_free(img);
+        t[r] = bench_now_ms() - t0;
+        t0 = bench_now_ms();
+        if (!(p = malloc((size_t)4 << 20)))
+            break;
+        set(p, 0, (size_t)4 << 20);                  /* through a pointer: not elided */
+        sink ^= (unsigned char)p[r];
+        free(p);
+        u[r] = bench_now_ms() - t0;
+        n++;
+    }
+    ut_context_destroy(ctx);
+    if (n == 0 || sink)
+        return;
+    bench_row(b, "process", "1024^2 RGBA8 image made + freed (2 MiB pages)",
+              bench_stats(t, n), 4 * 1.048576, "MB/s", -1, NULL);
+    bench_row(b, "process", "  the same 4 MiB, malloc + memset (4 KiB)", bench_stats(u, n),
+              4 * 1.048576, "MB/s", -1, NULL);
+}
+
 static void cli_path(const char *argv0, char *out, size_t cap)
 {
     const char *env = getenv("UTAH");
@@ -195,6 +247,9 @@ int main(int argc, char **argv)
     double png_parse = 0, png_cpu = 0;
     int reps, k;
     bool ok = true;
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 1 << 20);    /* blocks of 1 MiB and more: fresh pages each */
+#endif
     bench_init(&b, argc, argv);
     reps = b.reps < REPS_MAX ? b.reps : REPS_MAX;
     cli_path(argv[0], cli, sizeof cli);
@@ -243,6 +298,7 @@ int main(int argc, char **argv)
     bench_row(&b, "process", "limit: memcpy 64 MiB", mc, 64 * 1.048576, "MB/s", -1, NULL);
     bench_row(&b, "process", "limit: memcpy one 1024^2 RGBA8 image",
               memcpy_limit((size_t)4 << 20, reps), 4 * 1.048576, "MB/s", -1, NULL);
+    outside_rows(&b, cli, reps);
     remove(obj);
     remove(log);
     rmdir(dir);
