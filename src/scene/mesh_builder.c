@@ -577,8 +577,14 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
         return ut__nomem(ctx, "mesh positions");
     }
     m->origin = local_origin(mb->positions, mb->n_positions);
-    for (i = 0; i < mb->n_positions; i++)
-        m->positions[i] = ut_v3f_from_d(ut_v3d_sub(mb->positions[i], m->origin));
+    {
+        const ut_vec3d o = m->origin, *p = mb->positions;   /* ut_v3f_from_d(p - o), inline */
+        for (i = 0; i < mb->n_positions; i++) {
+            m->positions[i].x = (float)(p[i].x - o.x);
+            m->positions[i].y = (float)(p[i].y - o.y);
+            m->positions[i].z = (float)(p[i].z - o.z);
+        }
+    }
     ut__free(ctx, mb->positions);
     m->normals = shrink(ctx, mb->normals, mb->n_normals, sizeof(ut_vec3f));
     m->uvs = shrink(ctx, mb->uvs, mb->n_uvs, sizeof(ut_vec2f));
