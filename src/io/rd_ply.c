@@ -261,13 +261,14 @@ static uint64_t load_bits(const unsigned char *p, int size, bool be)
     return v;
 }
 
-/* The next value of type t as a double; integers are exact. */
-/* x == floor(x) for a finite x, without the call: every double of 2^52 or more is one. */
+/* x == floor(x) without the call: below 2^52 by truncation, above it every double is one
+ * (and a NaN is not). */
 static bool is_integer(double x)
 {
-    return !(fabs(x) < 4503599627370496.0) || (double)(int64_t)x == x;
+    return fabs(x) < 4503599627370496.0 ? (double)(int64_t)x == x : x == x;
 }
 
+/* The next value of type t as a double; integers are exact. */
 static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
 {
     int size = types[t].size;
