@@ -3,7 +3,8 @@
  * STL ASCII and binary, a binary header that starts "solid"; OFF and COFF) must give the same
  * positions and faces, colours scaled from their integer types and averaged per face, and
  * bad input must fail with the place (FILE:LINE, or FILE: byte N in a binary body).  The
- * Stanford bunny (PLY) loads whole from ../shared.  A Sense8 NFF file is told apart. */
+ * Stanford bunny (PLY) loads whole from ../shared.  A Sense8 NFF file is told apart.  ASCII
+ * faces read a line at a time load as the general path reads them, at the end of a file too. */
 #include "helpers.h"
 #include "scene/scene_impl.h"
 #include <math.h>
@@ -295,6 +296,41 @@ static void stl_binary(buf *b, const char *header, uint32_t count, size_t tris)
     }
 }
 
+/* ASCII faces read a line at a time where they are triangles: a quad between two, a
+ * triangle split over two lines, and the last one ending the file without a newline load as
+ * the general path reads them; a short last face still fails where it ends. */
+static void test_ply_face_lines(void **state)
+{
+    static const char head[] =
+        "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+        "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 1\n";
+    /* the triangles as written; the quad's two (rows 1 and 2) are its ear clipper's */
+    static const uint32_t want[5][3] = { { 0, 1, 4 }, { 0, 0, 0 }, { 0, 0, 0 }, { 1, 2, 4 },
+                                         { 2, 3, 4 } };
+    char text[512];
+    ut_context *ctx = th_ctx();
+    ut_scene *sc = NULL;
+    const ut_mesh *m;
+    size_t i, k;
+    (void)state;
+    snprintf(text, sizeof text, "%s3 0 1 4\n4 0 3 2 1\n3 1\n2 4\n3 2 3 4", head);
+    assert_int_equal(th_load(ctx, "f.ply", text, &sc), UT_OK);
+    assert_int_equal(sc->n_objects, 1);
+    m = sc->objects[0].mesh;
+    assert_int_equal(m->n_tris, 5);
+    for (i = 0; i < 5; i++)
+        for (k = 0; k < 3; k++)
+            if (i == 1 || i == 2)
+                assert_true(m->pos_idx[3 * i + k] <= 3);          /* a corner of the quad */
+            else
+                assert_int_equal(m->pos_idx[3 * i + k], want[i][k]);
+    ut_scene_free(sc);
+    ut_context_destroy(ctx);
+    snprintf(text, sizeof text, "%s3 0 1 4\n4 0 3 2 1\n3 1 2 4\n3 2 3", head);
+    th_expect_fail("f.ply", text, UT_ERR_PARSE, "f.ply:18: expected a list item, found end");
+}
+
 static void test_stl(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -429,6 +465,7 @@ int main(void)
         cmocka_unit_test(test_ply_forms),
         cmocka_unit_test(test_ply_attributes),
         cmocka_unit_test(test_ply_errors),
+        cmocka_unit_test(test_ply_face_lines),
         cmocka_unit_test(test_stl),
         cmocka_unit_test(test_off),
         cmocka_unit_test(test_bunny_ply),
