@@ -42,7 +42,7 @@ typedef struct ut__ext_class {
     const char *name;
     void      (*destroy)(ut_context *ctx, void *state);
 } ut__ext_class;
-#define UT__EXT_SLOTS 4
+#define UT__EXT_SLOTS 6
 
 /* Test switches: named internal fast paths a test can turn off to compare the results with
  * and without them (ut__test_switch); the module that owns a path documents its name. */
@@ -85,6 +85,12 @@ void *ut__ext_get(const ut_context *ctx, const ut__ext_class *cls);
 /* Make state (NULL: none) the state of cls on ctx, destroying the one it replaces.
  * UT_ERR_NOMEM when every slot is taken by another class (state is then destroyed). */
 ut_status ut__ext_set(ut_context *ctx, const ut__ext_class *cls, void *state);
+
+/* The default hooks (sysalloc.c): malloc, realloc and free, blocks of 4 MiB and more on
+ * 2 MiB boundaries with transparent huge pages advised. */
+void *ut__sys_alloc(size_t n, void *user);
+void *ut__sys_realloc(void *p, size_t n, void *user);
+void  ut__sys_free(void *p, void *user);
 
 /* Allocation through ctx's hooks.  ut__calloc checks n * size for overflow and zeroes. */
 void *ut__alloc(ut_context *ctx, size_t n);
