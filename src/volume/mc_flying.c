@@ -20,6 +20,7 @@
  * (the same arithmetic on the same values); the order of vertices and triangles is the
  * row order above, the same for any thread count. */
 #include "volume.h"
+#include "../core/mat.h"
 #include <math.h>
 #include <string.h>
 
@@ -40,6 +41,7 @@ typedef struct fe_job {
     const ut__volume *v;
     double            iso;
     bool              flip, lorensen, general, trilinear_n;
+    bool              affine;         /* i2w's last row is (0, 0, 0, 1) */
     int               nx, ny, nz;
     unsigned char    *sign;           /* per voxel: 1 above the isovalue, else 0 */
     fe_row           *row;            /* per voxel row j + ny k */
@@ -254,13 +256,109 @@ static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axi
     ut__mc_edge_vertex(v, jb->trilinear_n, i, j, k, axis, fa, fb, &jb->pos[n], &jb->nrm[n]);
 }
 
-/* Pass 4, the edge vertices of layer k's voxel rows. */
+/* A difference along one axis at a voxel (index i of n, stride s) as c (v[o + up] -
+ * v[o - down]): mc_normal.c's diff, 0.5 (v[o + s] - v[o - s]) inside, v[o + s] - v[o] and
+ * v[o] - v[o - s] (times 1, exact) at the ends, 0 (0 times 0) on an axis of one voxel. */
+typedef struct fe_diff { double c; size_t up, down; } fe_diff;
+
+static inline fe_diff diff_of(int i, int n, size_t s)
+{
+    fe_diff d;
+    d.c = i > 0 && i + 1 < n ? 0.5 : n < 2 ? 0 : 1;
+    d.up = i + 1 < n ? s : 0;
+    d.down = i > 0 && n >= 2 ? s : 0;
+    return d;
+}
+
+/* Vertex n at index point (x, y, z), parameter t along its grid edge, whose voxels have the
+ * gradients ga, gb: ut__mc_edge_vertex's position and normal. */
+static inline void put_vertex(const fe_job *jb, size_t n, double x, double y, double z,
+                              double t, ut_vec3d ga, ut_vec3d gb)
+{
+    const ut__volume *v = jb->v;
+    const double (*a)[4] = v->i2w.m;
+    ut_vec3f *pos = &jb->pos[n];
+    if (jb->affine) {            /* w = 0 x + 0 y + 0 z + 1 = 1: ut__m4_point divides by none */
+        pos->x = (float)(a[0][0] * x + a[0][1] * y + a[0][2] * z + a[0][3]);
+        pos->y = (float)(a[1][0] * x + a[1][1] * y + a[1][2] * z + a[1][3]);
+        pos->z = (float)(a[2][0] * x + a[2][1] * y + a[2][2] * z + a[2][3]);
+    } else {
+        ut_vec3d p = ut__m4_point(&v->i2w, ut_v3d(x, y, z));
+        pos->x = (float)p.x;
+        pos->y = (float)p.y;
+        pos->z = (float)p.z;
+    }
+    if (jb->trilinear_n) {
+        double q[3];
+        q[0] = x;
+        q[1] = y;
+        q[2] = z;
+        jb->nrm[n] = ut__mc_normal(v, q);
+    } else {
+        jb->nrm[n] = ut__mc_world_normal(v, ga.x + t * (gb.x - ga.x), ga.y + t * (gb.y - ga.y),
+                                         ga.z + t * (gb.z - ga.z));
+    }
+}
+
+#define UT_T uint8_t
+#define UT_NAME(x) x##_u8
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int8_t
+#define UT_NAME(x) x##_i8
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T uint16_t
+#define UT_NAME(x) x##_u16
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int16_t
+#define UT_NAME(x) x##_i16
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T uint32_t
+#define UT_NAME(x) x##_u32
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int32_t
+#define UT_NAME(x) x##_i32
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T float
+#define UT_NAME(x) x##_f32
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T double
+#define UT_NAME(x) x##_f64
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+
+/* Pass 4, the edge vertices of layer k's voxel rows: one body per voxel type. */
 static void pass_vertices(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, i, nx = jb->nx;
     size_t sy = (size_t)nx, sz = sy * (size_t)jb->ny;
     (void)worker;
+    switch (jb->v->type) {
+    case UT_VOXEL_U8: layer_u8(jb, (int)k); return;
+    case UT_VOXEL_I8: layer_i8(jb, (int)k); return;
+    case UT_VOXEL_U16: layer_u16(jb, (int)k); return;
+    case UT_VOXEL_I16: layer_i16(jb, (int)k); return;
+    case UT_VOXEL_U32: layer_u32(jb, (int)k); return;
+    case UT_VOXEL_I32: layer_i32(jb, (int)k); return;
+    case UT_VOXEL_F32: layer_f32(jb, (int)k); return;
+    case UT_VOXEL_F64: layer_f64(jb, (int)k); return;
+    case UT_VOXEL_DEFAULT: break;          /* below: through ut__voxel */
+    }
     for (j = 0; j < jb->ny; j++) {
         size_t r = (size_t)j + (size_t)jb->ny * k, base = r * sy, n = jb->row[r].v0;
         const unsigned char *s = jb->sign + base;
@@ -407,6 +505,8 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
     jb.flip = ut__mc_keeps_hand(v);
+    jb.affine = v->i2w.m[3][0] == 0 && v->i2w.m[3][1] == 0 && v->i2w.m[3][2] == 0 &&
+                v->i2w.m[3][3] == 1;
     if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */
         return ut__mc_mesh(ctx, NULL, NULL, NULL, 0, 0, out);
     threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;

@@ -52,32 +52,13 @@ static inline double trilinear(const ut__volume *v, double x, double y, double z
 }
 #undef MC_CELL
 
-/* Index-space gradient g as v's vertex normal: through the transpose of the world-to-index
- * matrix, negated, unit length (a zero gradient stays zero). */
-static ut_vec3f world_normal(const ut__volume *v, const double g[3])
-{
-    ut_vec3d gw;
-    ut_vec3f n;
-    double len;
-    gw.x = -(v->w2i.m[0][0] * g[0] + v->w2i.m[1][0] * g[1] + v->w2i.m[2][0] * g[2]);
-    gw.y = -(v->w2i.m[0][1] * g[0] + v->w2i.m[1][1] * g[1] + v->w2i.m[2][1] * g[2]);
-    gw.z = -(v->w2i.m[0][2] * g[0] + v->w2i.m[1][2] * g[1] + v->w2i.m[2][2] * g[2]);
-    len = ut__v3_length(gw);         /* ut_v3d_normalize, inline, one square root */
-    if (len > 0)
-        gw = isfinite(len) ? ut__v3_scale(gw, 1.0 / len) : ut__v3(0, 0, 0);
-    n.x = (float)gw.x;
-    n.y = (float)gw.y;
-    n.z = (float)gw.z;
-    return n;
-}
-
 ut_vec3f ut__mc_normal(const ut__volume *v, const double x[3])
 {
     double g[3];
     g[0] = trilinear(v, x[0] + 0.5, x[1], x[2]) - trilinear(v, x[0] - 0.5, x[1], x[2]);
     g[1] = trilinear(v, x[0], x[1] + 0.5, x[2]) - trilinear(v, x[0], x[1] - 0.5, x[2]);
     g[2] = trilinear(v, x[0], x[1], x[2] + 0.5) - trilinear(v, x[0], x[1], x[2] - 0.5);
-    return world_normal(v, g);
+    return ut__mc_world_normal(v, g[0], g[1], g[2]);
 }
 
 /* Voxel o of v (ut__voxel, inline). */
@@ -149,7 +130,7 @@ ut_vec3f ut__mc_edge_normal(const ut__volume *v, bool trilinear_n, const double 
     voxel_gradient(v, b, gb);
     for (d = 0; d < 3; d++)
         g[d] = ga[d] + t * (gb[d] - ga[d]);
-    return world_normal(v, g);
+    return ut__mc_world_normal(v, g[0], g[1], g[2]);
 }
 
 /* The normal at index point x inside cell c: trilinear, or the voxel gradients of the
@@ -172,6 +153,6 @@ ut_vec3f ut__mc_cell_normal(const ut__volume *v, bool trilinear_n, const double 
             q[n] = gc[n][d];
         g[d] = ut__vc_lerp8_in(q, x[0] - c[0], x[1] - c[1], x[2] - c[2]);
     }
-    return world_normal(v, g);
+    return ut__mc_world_normal(v, g[0], g[1], g[2]);
 }
 

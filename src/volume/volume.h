@@ -139,6 +139,27 @@ void      ut__mc_tables(ut__mc_edges *t);
 /* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
  * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
 void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);
+/* Index-space gradient (g0, g1, g2) as v's vertex normal: through the transpose of the
+ * world-to-index matrix, negated, unit length (a zero gradient stays zero); the values come
+ * in registers, never through an array. */
+static inline ut_vec3f ut__mc_world_normal(const ut__volume *v, double g0, double g1,
+                                           double g2)
+{
+    const double (*a)[4] = v->w2i.m;
+    ut_vec3d gw;
+    ut_vec3f n;
+    double len;
+    gw.x = -(a[0][0] * g0 + a[1][0] * g1 + a[2][0] * g2);
+    gw.y = -(a[0][1] * g0 + a[1][1] * g1 + a[2][1] * g2);
+    gw.z = -(a[0][2] * g0 + a[1][2] * g1 + a[2][2] * g2);
+    len = ut__v3_length(gw);         /* ut_v3d_normalize, inline, one square root */
+    if (len > 0)
+        gw = isfinite(len) ? ut__v3_scale(gw, 1.0 / len) : ut__v3(0, 0, 0);
+    n.x = (float)gw.x;
+    n.y = (float)gw.y;
+    n.z = (float)gw.z;
+    return n;
+}
 /* The negated trilinear gradient at index point x, in world space, unit length
  * (mc_normal.c). */
 ut_vec3f  ut__mc_normal(const ut__volume *v, const double x[3]);

@@ -1,0 +1,79 @@
+/* src/volume/mc_fe_tmpl.h: flying edges' vertex stage for one voxel type (mc_flying.c
+ * includes it once per type with UT_T the C type and UT_NAME(x) the names; they are
+ * undefined after): the edge vertices of a layer of voxel rows, with the arithmetic of
+ * ut__mc_edge_vertex and ut__mc_edge_normal (the same operations in the same order, in
+ * double), the voxels read in their own type. */
+
+/* The voxel gradient at p, voxel i of a row of nx, by differences (mc_normal.c's diff):
+ * along x central inside the row, one-sided at its ends; along y and z by the row's y, z. */
+static inline ut_vec3d UT_NAME(grad)(const UT_T *p, int i, int nx, fe_diff y, fe_diff z)
+{
+    ut_vec3d g;
+    if (i > 0 && i + 1 < nx) {
+        g.x = 0.5 * ((double)p[1] - (double)p[-1]);
+    } else {
+        fe_diff x = diff_of(i, nx, 1);
+        g.x = x.c * ((double)p[x.up] - (double)*(p - x.down));
+    }
+    g.y = y.c * ((double)p[y.up] - (double)*(p - y.down));
+    g.z = z.c * ((double)p[z.up] - (double)*(p - z.down));
+    return g;
+}
+
+/* The vertex n on the grid edge from p (voxel i of its row, at index point (x, y, z)) to
+ * p + step along axis; the far end is voxel ib of its row, with the differences yb, zb. */
+static inline void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_t step,
+                                   int axis, int i, double x, double y, double z,
+                                   fe_diff ya, fe_diff za, int ib, fe_diff yb, fe_diff zb)
+{
+    double fa = (double)p[0] - jb->iso, fb = (double)p[step] - jb->iso;
+    double t = fa / (fa - fb);                  /* the signs differ: fa != fb */
+    ut_vec3d ga, gb;
+    if (axis == 0)
+        x += t;
+    else if (axis == 1)
+        y += t;
+    else
+        z += t;
+    if (jb->trilinear_n) {
+        ga = gb = ut_v3d(0, 0, 0);
+    } else {
+        ga = UT_NAME(grad)(p, i, jb->nx, ya, za);
+        gb = UT_NAME(grad)(p + step, ib, jb->nx, yb, zb);
+    }
+    put_vertex(jb, n, x, y, z, t, ga, gb);
+}
+
+/* Pass 4's edge vertices of layer k's voxel rows (pass_vertices). */
+static void UT_NAME(layer)(const fe_job *jb, int k)
+{
+    const UT_T *vox = (const UT_T *)jb->v->data;
+    int j, i, nx = jb->nx, ny = jb->ny;
+    size_t sy = (size_t)nx, sz = sy * (size_t)ny;
+    fe_diff za = diff_of(k, jb->nz, sz), zb = diff_of(k + 1, jb->nz, sz);
+    double z = k;
+    for (j = 0; j < ny; j++) {
+        size_t r = (size_t)j + (size_t)ny * (size_t)k, base = r * sy, n = jb->row[r].v0;
+        const unsigned char *s = jb->sign + base;
+        const fe_row *w = &jb->row[r];
+        const UT_T *p = vox + base;
+        fe_diff ya = diff_of(j, ny, sy), yb = diff_of(j + 1, ny, sy);
+        double y = j;
+        int a = 0, b = -1;
+        for (i = w->lo; i < w->hi; i++)
+            if (s[i] != s[i + 1])
+                UT_NAME(vertex)(jb, n++, p + i, 1, 0, i, i, y, z, ya, za, i + 1, ya, za);
+        if (w->cy)
+            span(w, w + 1, s, s + sy, nx, &a, &b);
+        for (i = a; w->cy && i <= b; i++)
+            if (s[i] != s[i + sy])
+                UT_NAME(vertex)(jb, n++, p + i, sy, 1, i, i, y, z, ya, za, i, yb, za);
+        a = 0;
+        b = -1;
+        if (w->cz)
+            span(w, w + ny, s, s + sz, nx, &a, &b);
+        for (i = a; w->cz && i <= b; i++)
+            if (s[i] != s[i + sz])
+                UT_NAME(vertex)(jb, n++, p + i, sz, 2, i, i, y, z, ya, za, i, ya, zb);
+    }
+}
