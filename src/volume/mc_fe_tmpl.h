@@ -6,7 +6,7 @@
 
 /* The voxel gradient at p, voxel i of a row of nx, by differences (mc_normal.c's diff):
  * along x central inside the row, one-sided at its ends; along y and z by the row's y, z. */
-static inline ut_vec3d UT_NAME(grad)(const UT_T *p, int i, int nx, fe_diff y, fe_diff z)
+UT_INL_HOT ut_vec3d UT_NAME(grad)(const UT_T *p, int i, int nx, fe_diff y, fe_diff z)
 {
     ut_vec3d g;
     if (i > 0 && i + 1 < nx) {
@@ -22,7 +22,7 @@ static inline ut_vec3d UT_NAME(grad)(const UT_T *p, int i, int nx, fe_diff y, fe
 
 /* The vertex n on the grid edge from p (voxel i of its row, at index point (x, y, z)) to
  * p + step along axis; the far end is voxel ib of its row, with the differences yb, zb. */
-static inline void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_t step,
+UT_INL_HOT void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_t step,
                                    int axis, int i, double x, double y, double z,
                                    fe_diff ya, fe_diff za, int ib, fe_diff yb, fe_diff zb)
 {

@@ -46,9 +46,13 @@ typedef struct fe_job {
     unsigned char    *sign;           /* per voxel: 1 above the isovalue, else 0 */
     fe_row           *row;            /* per voxel row j + ny k */
     ut_vec3f         *pos, *nrm;
-    uint32_t         *tri;
+    uint32_t         *tri, *tri_n;    /* the mesh's position and normal indices (equal) */
     ut__mc_edges      edges;
 } fe_job;
+
+/* The rows and signs, kept on the context across calls (ut__keep_arena): a block that
+ * would otherwise come back as fresh pages every call. */
+static const ut__keep_tag keep_signs = { "isosurface signs" };
 
 /* The bytes (each 0 or 1) where a[i] != b[i], i in [0, n): eight at a time, the sum of the
  * bytes of a ^ b gathered in the top byte by one multiplication (any byte order). */
@@ -272,7 +276,7 @@ static inline fe_diff diff_of(int i, int n, size_t s)
 
 /* Vertex n at index point (x, y, z), parameter t along its grid edge, whose voxels have the
  * gradients ga, gb: ut__mc_edge_vertex's position and normal. */
-static inline void put_vertex(const fe_job *jb, size_t n, double x, double y, double z,
+UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, double z,
                               double t, ut_vec3d ga, ut_vec3d gb)
 {
     const ut__volume *v = jb->v;
@@ -428,16 +432,18 @@ static void pass_triangles(void *user, size_t k, int worker)
             ids[10] = z0[1];
             ids[11] = z0[1] + ((cl >> 1 ^ cl >> 3) & 1);
             if (cs->n && !jb->general) {
-                uint32_t *tr = m.tri + 3 * m.n_t;
-                for (t = 1; t + 1 < cs->n; t++, tr += 3) {
-                    tr[0] = ids[cs->e[0]];
-                    tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
-                    tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
+                uint32_t *tr = m.tri + 3 * m.n_t, *tn = jb->tri_n + 3 * m.n_t;
+                for (t = 1; t + 1 < cs->n; t++, tr += 3, tn += 3) {
+                    tn[0] = tr[0] = ids[cs->e[0]];
+                    tn[1] = tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
+                    tn[2] = tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
                 }
                 m.n_t += (size_t)cs->n - 2;
             } else {
+                size_t t0 = m.n_t;
                 cell_values(jb, i, j, (int)k, f);
                 ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+                memcpy(jb->tri_n + 3 * t0, m.tri + 3 * t0, 3 * (m.n_t - t0) * sizeof *m.tri);
             }
             d = cl ^ ch;                        /* the crossed x edges, then y and z */
             for (q = 0; q < 4; q++)
@@ -468,20 +474,22 @@ static ut_status fill(ut_context *ctx, fe_job *jb, int threads, ut_mesh **out)
     jb->pos = ut__alloc_array(ctx, nv ? nv : 1, sizeof *jb->pos);
     jb->nrm = ut__alloc_array(ctx, nv ? nv : 1, sizeof *jb->nrm);
     jb->tri = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *jb->tri);
-    if (!jb->pos || !jb->nrm || !jb->tri)
+    jb->tri_n = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *jb->tri_n);
+    if (!jb->pos || !jb->nrm || !jb->tri || !jb->tri_n)
         st = ut__nomem(ctx, "the isosurface");
     if (st == UT_OK && nv)
         st = ut__parallel_for(ctx, threads, (size_t)jb->nz, pass_vertices, jb);
     if (st == UT_OK && nt)
         st = ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_triangles, jb);
     if (st == UT_OK) {
-        st = ut__mc_mesh(ctx, jb->pos, jb->nrm, jb->tri, nv, nt, out);
+        st = ut__mc_mesh(ctx, jb->pos, jb->nrm, jb->tri, jb->tri_n, nv, nt, out);
         jb->pos = jb->nrm = NULL;
-        jb->tri = NULL;
+        jb->tri = jb->tri_n = NULL;
     }
     ut__free(ctx, jb->pos);
     ut__free(ctx, jb->nrm);
     ut__free(ctx, jb->tri);
+    ut__free(ctx, jb->tri_n);
     return st;
 }
 
@@ -508,13 +516,13 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     jb.affine = v->i2w.m[3][0] == 0 && v->i2w.m[3][1] == 0 && v->i2w.m[3][2] == 0 &&
                 v->i2w.m[3][3] == 1;
     if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */
-        return ut__mc_mesh(ctx, NULL, NULL, NULL, 0, 0, out);
+        return ut__mc_mesh(ctx, NULL, NULL, NULL, NULL, 0, 0, out);
     threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;
     if ((double)jb.nx * jb.ny * jb.nz < FE_SMALL)
         threads = 1;
     ut__mc_tables(&jb.edges);
     rows = (size_t)jb.ny * (size_t)jb.nz;
-    jb.row = ut__alloc_array(ctx, rows * sizeof *jb.row + rows * (size_t)jb.nx, 1);
+    jb.row = ut__keep_arena(ctx, &keep_signs, rows * sizeof *jb.row + rows * (size_t)jb.nx);
     if (!jb.row)
         st = ut__nomem(ctx, "the isosurface's signs");
     else
@@ -525,7 +533,7 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_count, &jb);
     if (st == UT_OK)
         st = fill(ctx, &jb, threads, out);
-    ut__free(ctx, jb.row);           /* and the signs after it */
+    ut__keep_trim(ctx);              /* the rows and signs stay unless they are huge */
     return st;
 }
 

@@ -9,8 +9,8 @@
 /* The mesh ut_mesh_create makes of these arrays (the indices in range by construction),
  * taking them over instead of copying them; false (nothing taken) where ut_mesh_create
  * would fail (a position or normal not finite, too many vertices) or memory runs out. */
-static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
-                  size_t nt, ut_mesh **out)
+static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri,
+                  uint32_t *tri_n, size_t nv, size_t nt, ut_mesh **out)
 {
     ut_mesh *m;
     size_t i;
@@ -22,12 +22,15 @@ static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, 
             return false;
     if (!(m = ut__calloc(ctx, 1, sizeof *m)))
         return false;
-    if (nt && !(m->nrm_idx = ut__alloc_array(ctx, 3 * nt, sizeof *m->nrm_idx))) {
+    if (nt && tri_n)
+        m->nrm_idx = tri_n;
+    else if (nt && !(m->nrm_idx = ut__alloc_array(ctx, 3 * nt, sizeof *m->nrm_idx))) {
         ut__free(ctx, m);
         return false;
-    }
-    if (nt)
+    } else if (nt)
         memcpy(m->nrm_idx, tri, 3 * nt * sizeof *tri);
+    if (!nt)
+        ut__free(ctx, tri_n);
     m->ctx = ctx;
     m->n_positions = m->n_normals = nv;
     m->n_tris = nt;
@@ -92,19 +95,19 @@ ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
     }
     ut__free(ctx, prev);
     if (st == UT_OK)
-        return ut__mc_mesh(ctx, pos, nrm, tri, nv, nt, out);
+        return ut__mc_mesh(ctx, pos, nrm, tri, NULL, nv, nt, out);
     ut__free(ctx, pos);
     ut__free(ctx, nrm);
     ut__free(ctx, tri);
     return st;
 }
 
-ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
-                      size_t nt, ut_mesh **out)
+ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri,
+                      uint32_t *tri_n, size_t nv, size_t nt, ut_mesh **out)
 {
     ut_mesh_desc md;
     ut_status st;
-    if (adopt(ctx, pos, nrm, tri, nv, nt, out))
+    if (adopt(ctx, pos, nrm, tri, tri_n, nv, nt, out))
         return UT_OK;
     memset(&md, 0, sizeof md);          /* not adopted: ut_mesh_create says why */
     md.n_positions = md.n_normals = nv;
@@ -116,5 +119,6 @@ ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *t
     ut__free(ctx, pos);
     ut__free(ctx, nrm);
     ut__free(ctx, tri);
+    ut__free(ctx, tri_n);
     return st;
 }

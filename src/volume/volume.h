@@ -100,9 +100,10 @@ typedef struct ut__mc_chunk {
 ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
                       ut_mesh **out);
 /* The mesh of these arrays (indices in range by construction), taking them over when it
- * can (ut_mesh_create says why when it cannot: the arrays are then freed); mc_weld.c. */
-ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
-                      size_t nt, ut_mesh **out);
+ * can (ut_mesh_create says why when it cannot: the arrays are then freed); tri_n, a copy
+ * of tri, becomes the normal indices (NULL: the copy is made here); mc_weld.c. */
+ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri,
+                      uint32_t *tri_n, size_t nv, size_t nt, ut_mesh **out);
 
 /* Marching cubes' cell machinery (mcubes.c), shared by its two drivers. */
 /* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
