@@ -23,6 +23,9 @@
 #include "../core/mat.h"
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 /* What a voxel row holds: its voxels [lo, hi] from its first crossed x edge to the end of
  * its last (lo > hi: none), its crossed x, y and z edges and the extra vertices and
@@ -42,6 +45,8 @@ typedef struct fe_job {
     double            iso;
     bool              flip, lorensen, general, trilinear_n;
     bool              affine;         /* i2w's last row is (0, 0, 0, 1) */
+    float             th_f;           /* the largest float not above iso */
+    int64_t           th_i;           /* floor(iso), clamped to +-2^40 */
     int               nx, ny, nz;
     unsigned char    *sign;           /* per voxel: 1 above the isovalue, else 0 */
     fe_row           *row;            /* per voxel row j + ny k */
@@ -71,44 +76,137 @@ static uint32_t count_differ(const unsigned char *a, const unsigned char *b, int
     return c;
 }
 
-/* The signs of n voxels of type T from offset base into s, against threshold th (of the
- * type the comparison takes). */
-#define FE_SIGNS(T, th)                                                                   \
+/* One sign row: v > iso is v > th_f for a float v (th_f the largest float not above iso),
+ * v > th_i for an integer v (th_i = floor(iso)), compared in the voxel's own type; where th_i
+ * lies outside the type's range every voxel is above or none is. */
+static bool signs_all(int64_t th, int64_t lo, int64_t hi, unsigned char *s, int n)
+{
+    if (th >= lo && th < hi)
+        return false;
+    memset(s, th < lo, (size_t)n);
+    return true;
+}
+
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+/* 16 signs from 16 masks of -1 (above) or 0: to 0 or 1. */
+#define FE_PUT(m) _mm_storeu_si128((__m128i *)(s + i), _mm_and_si128((m), one))
+/* 4 x 4 lanes of 32 bits from a[0..3] packed into 16 bytes (signed saturation keeps -1). */
+static inline __m128i pack4(const __m128i a[4])
+{
+    return _mm_packs_epi16(_mm_packs_epi32(a[0], a[1]), _mm_packs_epi32(a[2], a[3]));
+}
+
+/* The SSE2 body of signs_row for types with an SSE2 comparison: voxels [0, *at) by 16. */
+static void signs_sse(const fe_job *jb, const void *p, int n, unsigned char *s, int *at)
+{
+    const __m128i one = _mm_set1_epi8(1);
+    __m128i a[4];
+    int i = 0, q;
+    switch (jb->v->type) {
+    case UT_VOXEL_U8: case UT_VOXEL_I8: {    /* u8: both sides' top bit flipped */
+        __m128i f = _mm_set1_epi8(jb->v->type == UT_VOXEL_U8 ? (char)0x80 : 0);
+        __m128i t = _mm_xor_si128(_mm_set1_epi8((char)jb->th_i), f);
+        for (; i + 16 <= n; i += 16)
+            FE_PUT(_mm_cmpgt_epi8(_mm_xor_si128(_mm_loadu_si128((const __m128i *)
+                                                                 ((const uint8_t *)p + i)), f), t));
+        break;
+    }
+    case UT_VOXEL_U16: case UT_VOXEL_I16: {
+        __m128i f = _mm_set1_epi16(jb->v->type == UT_VOXEL_U16 ? (short)0x8000 : 0);
+        __m128i t = _mm_xor_si128(_mm_set1_epi16((short)jb->th_i), f);
+        const uint16_t *h = p;
+        for (; i + 16 <= n; i += 16)
+            FE_PUT(_mm_packs_epi16(
+                _mm_cmpgt_epi16(_mm_xor_si128(_mm_loadu_si128((const __m128i *)(h + i)), f), t),
+                _mm_cmpgt_epi16(_mm_xor_si128(_mm_loadu_si128((const __m128i *)(h + i + 8)), f),
+                                t)));
+        break;
+    }
+    case UT_VOXEL_U32: case UT_VOXEL_I32: {
+        __m128i f = _mm_set1_epi32(jb->v->type == UT_VOXEL_U32 ? INT32_MIN : 0);
+        __m128i t = _mm_xor_si128(_mm_set1_epi32((int)(uint32_t)jb->th_i), f);
+        const uint32_t *w = p;
+        for (; i + 16 <= n; i += 16) {
+            for (q = 0; q < 4; q++)
+                a[q] = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128((const __m128i *)
+                                                                     (w + i + 4 * q)), f), t);
+            FE_PUT(pack4(a));
+        }
+        break;
+    }
+    case UT_VOXEL_F32: {
+        __m128 t = _mm_set1_ps(jb->th_f);
+        const float *x = p;
+        for (; i + 16 <= n; i += 16) {
+            for (q = 0; q < 4; q++)
+                a[q] = _mm_castps_si128(_mm_cmpgt_ps(_mm_loadu_ps(x + i + 4 * q), t));
+            FE_PUT(pack4(a));
+        }
+        break;
+    }
+    default: break;
+    }
+    *at = i;
+}
+#undef FE_PUT
+#endif
+
+/* The rest of a sign row from voxel i, one by one, against t of type T. */
+#define FE_SIGNS(T, t)                                                                    \
     do {                                                                                  \
-        const T *p_ = (const T *)v->data + base;                                          \
-        for (i = 0; i < n; i++)                                                           \
-            s[i] = (unsigned char)(p_[i] > th);                                           \
+        for (; i < n; i++)                                                                \
+            s[i] = (unsigned char)(((const T *)p)[i] > (T)(t));                           \
     } while (0)
 
+/* The signs of voxel row base (n voxels) into s. */
+static void signs_row(const fe_job *jb, size_t base, int n, unsigned char *s)
+{
+    const ut__volume *v = jb->v;
+    const void *p = (const char *)v->data + base * ut__voxel_size(v->type);
+    int64_t th = jb->th_i;
+    int i = 0;
+    switch (v->type) {
+    case UT_VOXEL_U8: if (signs_all(th, 0, UINT8_MAX, s, n)) return; break;
+    case UT_VOXEL_I8: if (signs_all(th, INT8_MIN, INT8_MAX, s, n)) return; break;
+    case UT_VOXEL_U16: if (signs_all(th, 0, UINT16_MAX, s, n)) return; break;
+    case UT_VOXEL_I16: if (signs_all(th, INT16_MIN, INT16_MAX, s, n)) return; break;
+    case UT_VOXEL_U32: if (signs_all(th, 0, UINT32_MAX, s, n)) return; break;
+    case UT_VOXEL_I32: if (signs_all(th, INT32_MIN, INT32_MAX, s, n)) return; break;
+    default: break;
+    }
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    signs_sse(jb, p, n, s, &i);
+#endif
+    switch (v->type) {
+    case UT_VOXEL_U8: FE_SIGNS(uint8_t, th); break;
+    case UT_VOXEL_I8: FE_SIGNS(int8_t, th); break;
+    case UT_VOXEL_U16: FE_SIGNS(uint16_t, th); break;
+    case UT_VOXEL_I16: FE_SIGNS(int16_t, th); break;
+    case UT_VOXEL_U32: FE_SIGNS(uint32_t, th); break;
+    case UT_VOXEL_I32: FE_SIGNS(int32_t, th); break;
+    case UT_VOXEL_F32: FE_SIGNS(float, jb->th_f); break;
+    case UT_VOXEL_F64: FE_SIGNS(double, jb->iso); break;
+    case UT_VOXEL_DEFAULT:
+        for (; i < n; i++)
+            s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - jb->iso > 0);
+        break;
+    }
+}
+#undef FE_SIGNS
+
 /* Pass 1 on layer k.  v - iso > 0 (in double, as the cells' values) is v > iso: the
- * difference of two doubles is never 0 unless they are equal; for the small integer types
- * it is v > floor(iso), an integer comparison. */
+ * difference of two doubles is never 0 unless they are equal (signs_row compares so). */
 static void pass_signs(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    const ut__volume *v = jb->v;
-    double iso = jb->iso, fl = floor(iso);
-    int j, i, n = jb->nx, th = fl > 1e9 ? 1000000000 : fl < -1e9 ? -1000000000 : (int)fl;
+    int j, n = jb->nx;
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
         size_t r = (size_t)j + (size_t)jb->ny * k, base = r * (size_t)n;
         unsigned char *s = jb->sign + base;
         fe_row *w = &jb->row[r];
         uint32_t c = 0;
-        switch (v->type) {
-        case UT_VOXEL_U8: FE_SIGNS(uint8_t, th); break;
-        case UT_VOXEL_I8: FE_SIGNS(int8_t, th); break;
-        case UT_VOXEL_U16: FE_SIGNS(uint16_t, th); break;
-        case UT_VOXEL_I16: FE_SIGNS(int16_t, th); break;
-        case UT_VOXEL_U32: FE_SIGNS(uint32_t, iso); break;
-        case UT_VOXEL_I32: FE_SIGNS(int32_t, iso); break;
-        case UT_VOXEL_F32: FE_SIGNS(float, iso); break;
-        case UT_VOXEL_F64: FE_SIGNS(double, iso); break;
-        case UT_VOXEL_DEFAULT:
-            for (i = 0; i < n; i++)
-                s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - iso > 0);
-            break;
-        }
+        signs_row(jb, base, n, s);
         c = count_differ(s, s + 1, n - 1);
         w->cx = c;
         w->lo = n;
@@ -513,6 +611,11 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
     jb.flip = ut__mc_keeps_hand(v);
+    jb.th_f = (float)iso;            /* round to nearest, then down where it went up */
+    if ((double)jb.th_f > iso)
+        jb.th_f = nextafterf(jb.th_f, -INFINITY);
+    jb.th_i = floor(iso) > 0x1p40 ? (int64_t)1 << 40 : floor(iso) < -0x1p40
+              ? -((int64_t)1 << 40) : (int64_t)floor(iso);
     jb.affine = v->i2w.m[3][0] == 0 && v->i2w.m[3][1] == 0 && v->i2w.m[3][2] == 0 &&
                 v->i2w.m[3][3] == 1;
     if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */

@@ -123,11 +123,64 @@ static void test_noise(void **state)
     assert_true(compare(text, 1) > 100);
 }
 
+/* Noise of every voxel type, its values v0 + (0..4) d straddling where the comparisons of
+ * the signs pass (an unsigned type's top bit, 0 for the signed ones), at an isovalue equal
+ * to a voxel value, at one between them (for f32 one that no float holds) and at one beyond
+ * the type's range either way (no triangles); x runs 19 voxels, 16 at once and 3 more;
+ * one thread (the threads are test_noise's). */
+static void test_types(void **state)
+{
+    static const struct { const char *name; size_t size; double v0, d, iso[4]; } ty[] = {
+        { "u8", 1, 126, 1, { 127, 127.5, -3, 300 } },
+        { "i8", 1, -2, 1, { 0, -0.5, -200, 200 } },
+        { "u16", 2, 32766, 1, { 32767, 32768.5, -1, 70000 } },
+        { "i16", 2, -2, 1, { 1, 0.5, -40000, 40000 } },
+        { "u32", 4, 2147483646.0, 1, { 2147483647.0, 2147483648.5, -1, 5e9 } },
+        { "i32", 4, -2, 1, { -1, -1.5, -3e9, 3e9 } },
+        { "f32", 4, -0.6, 0.3, { 0, 0.3, -1e39, 1e39 } },
+        { "f64", 8, -0.6, 0.3, { 0, 0.1, -1e300, 1e300 } },
+    };
+    static unsigned char b[MC_NX * MC_NY * MC_NZ * 8];
+    char path[512], text[768];
+    unsigned seed = 7;
+    size_t t, i;
+    int q;
+    (void)state;
+    for (t = 0; t < sizeof ty / sizeof ty[0]; t++) {
+        for (i = 0; i < (size_t)MC_NX * MC_NY * MC_NZ; i++) {
+            double x = ty[t].v0 + ty[t].d * (double)(mc_rnd(&seed) % 5);
+            unsigned char *o = b + i * ty[t].size;
+            uint8_t u8 = (uint8_t)x;
+            int8_t i8 = (int8_t)x;
+            uint16_t u16 = (uint16_t)x;
+            int16_t i16 = (int16_t)x;
+            uint32_t u32 = (uint32_t)x;
+            int32_t i32 = (int32_t)x;
+            float f32 = (float)x;
+            const void *src[8] = { &u8, &i8, &u16, &i16, &u32, &i32, &f32, &x };
+            memcpy(o, src[t], ty[t].size);
+        }
+        snprintf(path, sizeof path, "%s/mc_flying_%s.raw", th_tmpdir(), ty[t].name);
+        th_write_bytes(path, b, (size_t)MC_NX * MC_NY * MC_NZ * ty[t].size);
+        snprintf(text, sizeof text, "volume %s dims %d %d %d type %s\n", path, MC_NX, MC_NY,
+                 MC_NZ, ty[t].name);
+        for (q = 0; q < 4; q++) {
+            size_t n = mc_compare(text, ty[t].iso[q], UT__MC_CHUNKED, UT__MC_FAST, 1,
+                                  same_sets);
+            if (q < 2)
+                assert_true(n > 1000);
+            else
+                assert_int_equal(n, 0);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fields),
         cmocka_unit_test(test_noise),
+        cmocka_unit_test(test_types),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
