@@ -53,10 +53,13 @@ typedef struct fe_job {
     ut_vec3f         *pos, *nrm;
     uint32_t         *tri, *tri_n;    /* the mesh's position and normal indices (equal) */
     ut__mc_edges      edges;
+    unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
+    unsigned char     walk[256];      /* per case: whether the cell walk makes it */
+    uint32_t         *cells;          /* per worker, nx: a row's crossing cells (pass 4) */
 } fe_job;
 
-/* The rows and signs, kept on the context across calls (ut__keep_arena): a block that
- * would otherwise come back as fresh pages every call. */
+/* The rows, the workers' cell lists and the signs, kept on the context across calls
+ * (ut__keep_arena): a block that would otherwise come back as fresh pages every call. */
 static const ut__keep_tag keep_signs = { "isosurface signs" };
 
 /* The bytes (each 0 or 1) where a[i] != b[i], i in [0, n): eight at a time, the sum of the
@@ -331,16 +334,13 @@ static void pass_count(void *user, size_t k, int worker)
         trim(jb, r, s, &lo, &hi);
         walker(jb, ids, &m);
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
-            const ut__mc_case *cs;
+            int c;
             double f[8];
             ch = column(s, i + 1);
-            if (cl == ch && (cl == 0 || cl == 15))
+            c = jb->edges.spread[cl] | jb->edges.spread[ch] << 1;
+            m.n_t += jb->ntri[c];                   /* 0 for cells that cross nothing */
+            if (!jb->walk[c])
                 continue;
-            cs = &jb->edges.cases[jb->edges.spread[cl] | jb->edges.spread[ch] << 1];
-            if (cs->n && !jb->general) {
-                m.n_t += (size_t)cs->n - 2;
-                continue;
-            }
             cell_values(jb, i, j, (int)k, f);
             ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
         }
@@ -482,74 +482,90 @@ static void pass_vertices(void *user, size_t k, int worker)
     }
 }
 
+/* The cells [lo, hi) of the row of cells on sign rows s that cross the isovalue (their 8
+ * corners not all on one side) into c, as i << 8 | low column << 4 | high column; their
+ * number.  Branch-free: every cell is written, the count moves past the crossing ones. */
+static int crossing_cells(const unsigned char *s[4], int lo, int hi, uint32_t *c)
+{
+    int i, n = 0, cl = column(s, lo), ch;
+    for (i = lo; i < hi; i++, cl = ch) {
+        ch = column(s, i + 1);
+        c[n] = (uint32_t)i << 8 | (uint32_t)(cl << 4 | ch);
+        n += (cl | ch) != 0 && (cl & ch) != 15;
+    }
+    return n;
+}
+
 /* Pass 4, the triangles (and extra vertices) of layer k's rows of cells.  Cell edge e's
  * vertex: x edges 0..3 on voxel rows 0..3, y edges 4, 5 (voxels i, i + 1) on row 0 and
- * 6, 7 on row 2, z edges 8, 9 on row 0 and 10, 11 on row 1. */
+ * 6, 7 on row 2, z edges 8, 9 on row 0 and 10, 11 on row 1.  Along the row, the ids of
+ * the next x edge of each voxel row (x0..x3) and of the y and z edges at voxel i (y0, y1,
+ * z0, z1) move past the edges a crossing cell crosses; a cell that crosses nothing has
+ * none crossed at its corners, so it is passed over. */
 static void pass_triangles(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i, lo, hi, q, t, cl, ch;
-    (void)worker;
+    int j, lo, hi, t, q, n;
+    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx;
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
-        uint32_t x0[4], y0[2], z0[2], ids[12];
+        uint32_t x0, x1, x2, x3, y0, y1, z0, z1, ids[12];
         ut__mc m;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
         if (lo >= hi)
             continue;
-        for (q = 0; q < 4; q++)
-            x0[q] = (uint32_t)jb->row[r[q]].v0;
-        y0[0] = x0[0] + jb->row[r[0]].cx;
-        y0[1] = x0[2] + jb->row[r[2]].cx;
-        z0[0] = y0[0] + jb->row[r[0]].cy;
-        z0[1] = x0[1] + jb->row[r[1]].cx + jb->row[r[1]].cy;
+        n = crossing_cells(s, lo, hi, cells);
+        x0 = (uint32_t)jb->row[r[0]].v0;
+        x1 = (uint32_t)jb->row[r[1]].v0;
+        x2 = (uint32_t)jb->row[r[2]].v0;
+        x3 = (uint32_t)jb->row[r[3]].v0;
+        y0 = x0 + jb->row[r[0]].cx;
+        y1 = x2 + jb->row[r[2]].cx;
+        z0 = y0 + jb->row[r[0]].cy;
+        z1 = x1 + jb->row[r[1]].cx + jb->row[r[1]].cy;
         walker(jb, ids, &m);
         m.pos = jb->pos;
         m.nrm = jb->nrm;
         m.tri = jb->tri;
-        m.n_v = (size_t)z0[0] + jb->row[r[0]].cz;
+        m.n_v = (size_t)z0 + jb->row[r[0]].cz;
         m.n_t = jb->row[r[0]].t0;
-        for (cl = column(s, lo), i = lo; i < hi; i++, cl = ch) {
-            const ut__mc_case *cs;
-            int d;
-            double f[8];
-            ch = column(s, i + 1);
-            if (cl == ch && (cl == 0 || cl == 15))
-                continue;
-            cs = &jb->edges.cases[jb->edges.spread[cl] | jb->edges.spread[ch] << 1];
-            for (q = 0; q < 4; q++)
-                ids[q] = x0[q];
-            ids[4] = y0[0];
-            ids[5] = y0[0] + ((cl ^ cl >> 1) & 1);
-            ids[6] = y0[1];
-            ids[7] = y0[1] + ((cl >> 2 ^ cl >> 3) & 1);
-            ids[8] = z0[0];
-            ids[9] = z0[0] + ((cl ^ cl >> 2) & 1);
-            ids[10] = z0[1];
-            ids[11] = z0[1] + ((cl >> 1 ^ cl >> 3) & 1);
-            if (cs->n && !jb->general) {
+        for (q = 0; q < n; q++) {
+            int i = (int)(cells[q] >> 8), cl = (int)(cells[q] >> 4 & 15), ch = (int)(cells[q] & 15);
+            int c = jb->edges.spread[cl] | jb->edges.spread[ch] << 1, d = cl ^ ch;
+            const ut__mc_case *cs = &jb->edges.cases[c];
+            ids[0] = x0;
+            ids[1] = x1;
+            ids[2] = x2;
+            ids[3] = x3;
+            ids[4] = y0;
+            ids[5] = y0 += (uint32_t)((cl ^ cl >> 1) & 1);
+            ids[6] = y1;
+            ids[7] = y1 += (uint32_t)((cl >> 2 ^ cl >> 3) & 1);
+            ids[8] = z0;
+            ids[9] = z0 += (uint32_t)((cl ^ cl >> 2) & 1);
+            ids[10] = z1;
+            ids[11] = z1 += (uint32_t)((cl >> 1 ^ cl >> 3) & 1);
+            if (!jb->walk[c]) {
                 uint32_t *tr = m.tri + 3 * m.n_t, *tn = jb->tri_n + 3 * m.n_t;
                 for (t = 1; t + 1 < cs->n; t++, tr += 3, tn += 3) {
                     tn[0] = tr[0] = ids[cs->e[0]];
                     tn[1] = tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
                     tn[2] = tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
                 }
-                m.n_t += (size_t)cs->n - 2;
+                m.n_t += jb->ntri[c];
             } else {
                 size_t t0 = m.n_t;
+                double f[8];
                 cell_values(jb, i, j, (int)k, f);
                 ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
                 memcpy(jb->tri_n + 3 * t0, m.tri + 3 * t0, 3 * (m.n_t - t0) * sizeof *m.tri);
             }
-            d = cl ^ ch;                        /* the crossed x edges, then y and z */
-            for (q = 0; q < 4; q++)
-                x0[q] += (uint32_t)(d >> q & 1);
-            y0[0] = ids[5];
-            y0[1] = ids[7];
-            z0[0] = ids[9];
-            z0[1] = ids[11];
+            x0 += (uint32_t)(d & 1);            /* the crossed x edges */
+            x1 += (uint32_t)(d >> 1 & 1);
+            x2 += (uint32_t)(d >> 2 & 1);
+            x3 += (uint32_t)(d >> 3 & 1);
         }
     }
 }
@@ -597,8 +613,8 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
 {
     fe_job jb;
     ut_status st = UT_OK;
-    size_t rows;
-    int threads = ut_context_threads(ctx);
+    size_t rows, cells;
+    int c, threads = ut_context_threads(ctx);
     memset(&jb, 0, sizeof jb);
     jb.v = v;
     jb.iso = iso;
@@ -624,12 +640,22 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     if ((double)jb.nx * jb.ny * jb.nz < FE_SMALL)
         threads = 1;
     ut__mc_tables(&jb.edges);
+    for (c = 0; c < 256; c++) {
+        int n = jb.edges.cases[c].n;
+        bool crosses = c != 0 && c != 255;
+        jb.ntri[c] = (unsigned char)(crosses && n && !general ? n - 2 : 0);
+        jb.walk[c] = crosses && (!n || general);
+    }
     rows = (size_t)jb.ny * (size_t)jb.nz;
-    jb.row = ut__keep_arena(ctx, &keep_signs, rows * sizeof *jb.row + rows * (size_t)jb.nx);
-    if (!jb.row)
+    cells = (size_t)threads * (size_t)jb.nx;
+    jb.row = ut__keep_arena(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.cells +
+                            rows * (size_t)jb.nx);
+    if (!jb.row) {
         st = ut__nomem(ctx, "the isosurface's signs");
-    else
-        jb.sign = (unsigned char *)(jb.row + rows);
+    } else {
+        jb.cells = (uint32_t *)(jb.row + rows);
+        jb.sign = (unsigned char *)(jb.cells + cells);
+    }
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_signs, &jb);
     if (st == UT_OK)
