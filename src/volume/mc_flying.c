@@ -34,6 +34,9 @@ typedef struct fe_row {
     int      lo, hi;
     uint32_t cx, cy, cz, ce;
     size_t   nt, v0, t0;
+    uint32_t nw;                     /* cells of the row of cells that take the walk, */
+    int      wlo, whi;               /* from wlo to whi, */
+    size_t   w0;                     /* their first record in fe_job.walks */
 } fe_row;
 
 /* Grids of fewer voxels run on one thread: the pool's start and the passes' barriers cost
@@ -56,11 +59,13 @@ typedef struct fe_job {
     unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
     unsigned char     walk[256];      /* per case: whether the cell walk makes it */
     uint32_t         *cells;          /* per worker, nx: a row's crossing cells (pass 4) */
+    ut__mc_walk      *walks;          /* what pass 2 learnt of each walked cell, row order */
 } fe_job;
 
 /* The rows, the workers' cell lists and the signs, kept on the context across calls
  * (ut__keep_arena): a block that would otherwise come back as fresh pages every call. */
 static const ut__keep_tag keep_signs = { "isosurface signs" };
+static const ut__keep_tag keep_walks = { "isosurface walks" };
 
 /* The bytes (each 0 or 1) where a[i] != b[i], i in [0, n): eight at a time, the sum of the
  * bytes of a ^ b gathered in the top byte by one multiplication (any byte order). */
@@ -309,21 +314,23 @@ static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
     m->ids = ids;
 }
 
-/* Pass 2 on layer k. */
+/* Pass 2 on layer k: per row its crossed y and z edges, the triangles of its cells of the
+ * one-loop table and the cells that take the walk (counted, not yet walked). */
 static void pass_count(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, i, lo, hi, nx = jb->nx, cl, ch;
-    uint32_t ids[12] = { 0 };
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
-        size_t r[4];
+        size_t r[4], nt = 0;
         const unsigned char *s[4];
         fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
         const unsigned char *s0 = jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k);
-        ut__mc m;
-        w->cy = w->cz = w->ce = 0;
+        uint32_t nw = 0;
+        w->cy = w->cz = w->ce = w->nw = 0;
         w->nt = 0;
+        w->wlo = nx;
+        w->whi = -1;
         if (j + 1 < jb->ny)
             w->cy = differ(w, w + 1, s0, s0 + nx, nx);
         if ((int)k + 1 < jb->nz)
@@ -332,19 +339,48 @@ static void pass_count(void *user, size_t k, int worker)
             continue;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
-        walker(jb, ids, &m);
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
             int c;
-            double f[8];
             ch = column(s, i + 1);
             c = jb->edges.spread[cl] | jb->edges.spread[ch] << 1;
-            m.n_t += jb->ntri[c];                   /* 0 for cells that cross nothing */
+            nt += jb->ntri[c];                     /* 0 for cells that cross nothing */
+            if (!jb->walk[c])
+                continue;
+            w->wlo = nw++ ? w->wlo : i;
+            w->whi = i;
+        }
+        w->nt = nt;
+        w->nw = nw;
+    }
+}
+
+/* Pass 2 continued on layer k: the walked cells of each row, counting (their triangles and
+ * extra vertices), what the walk learns of each kept for pass 4. */
+static void pass_learn(void *user, size_t k, int worker)
+{
+    const fe_job *jb = user;
+    int j, i;
+    uint32_t ids[12] = { 0 };
+    (void)worker;
+    for (j = 0; j + 1 < jb->ny; j++) {
+        size_t r[4];
+        const unsigned char *s[4];
+        fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
+        ut__mc_walk *rec = jb->walks + w->w0;
+        ut__mc m;
+        if (!w->nw)
+            continue;
+        cell_rows(jb, j, k, r, s);
+        walker(jb, ids, &m);
+        for (i = w->wlo; i <= w->whi; i++) {
+            int c = jb->edges.spread[column(s, i)] | jb->edges.spread[column(s, i + 1)] << 1;
+            double f[8];
             if (!jb->walk[c])
                 continue;
             cell_values(jb, i, j, (int)k, f);
-            ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+            ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
         }
-        w->nt = m.n_t;
+        w->nt += m.n_t;
         w->ce = (uint32_t)m.n_v;
     }
 }
@@ -511,6 +547,7 @@ static void pass_triangles(void *user, size_t k, int worker)
         size_t r[4];
         const unsigned char *s[4];
         uint32_t x0, x1, x2, x3, y0, y1, z0, z1, ids[12];
+        const ut__mc_walk *rec = jb->walks + jb->row[(size_t)j + (size_t)jb->ny * k].w0;
         ut__mc m;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
@@ -557,9 +594,7 @@ static void pass_triangles(void *user, size_t k, int worker)
                 m.n_t += jb->ntri[c];
             } else {
                 size_t t0 = m.n_t;
-                double f[8];
-                cell_values(jb, i, j, (int)k, f);
-                ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+                ut__mc_cell_replay(&m, rec++, i, j, (int)k, jb->flip);
                 memcpy(jb->tri_n + 3 * t0, m.tri + 3 * t0, 3 * (m.n_t - t0) * sizeof *m.tri);
             }
             x0 += (uint32_t)(d & 1);            /* the crossed x edges */
@@ -568,6 +603,21 @@ static void pass_triangles(void *user, size_t k, int worker)
             x3 += (uint32_t)(d >> 3 & 1);
         }
     }
+}
+
+/* The walked cells' records (each row's first), then pass_learn. */
+static ut_status learn(ut_context *ctx, fe_job *jb, int threads)
+{
+    size_t n = 0, r, n_rows = (size_t)jb->ny * (size_t)jb->nz;
+    for (r = 0; r < n_rows; r++) {
+        jb->row[r].w0 = n;
+        n += jb->row[r].nw;
+    }
+    if (!n)
+        return UT_OK;
+    if (!(jb->walks = ut__keep_arena(ctx, &keep_walks, n * sizeof *jb->walks)))
+        return ut__nomem(ctx, "the isosurface's walked cells");
+    return ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_learn, jb);
 }
 
 /* Passes 3 and 4 and the mesh, on jb's counted rows. */
@@ -660,6 +710,8 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_signs, &jb);
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_count, &jb);
+    if (st == UT_OK)
+        st = learn(ctx, &jb, threads);
     if (st == UT_OK)
         st = fill(ctx, &jb, threads, out);
     ut__keep_trim(ctx);              /* the rows and signs stay unless they are huge */

@@ -345,13 +345,12 @@ static void loop_cell(mc *m, const mc_case *cs, const double f[8], int i, int j,
         emit(m, lv[0], lv[t], lv[t + 1], flip);
 }
 
-/* One cell: its face segments chained into loops, each loop a disc, except two loops that
- * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
-void ut__mc_cell(mc *m, const double f[8], int i, int j, int k, bool flip)
+/* A cell's face segments chained into loops into L (the vertex ids of their cell edges from
+ * m->ids, or made on first use), and the two loops that bound a tunnel of the trilinear
+ * interpolant into tb (find_tube; -1 when none). */
+static void cell_loops(mc *m, const double f[8], int i, int j, int k, mc_loops *L, int tb[2])
 {
-    mc_loops L;
-    int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0, tb[2] = { -1, -1 }, l;
-    int ijk[3];
+    int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0;
     bool seen[12];
     for (e = 0; e < 12; e++) {
         next[e] = -1;
@@ -360,43 +359,100 @@ void ut__mc_cell(mc *m, const double f[8], int i, int j, int k, bool flip)
     for (c = 0; c < 6; c++)
         if ((quads[nq] = face_segments(m, f, c, next)) != 0)
             nq++;
-    L.n = 0;
-    L.start[0] = 0;
+    L->n = 0;
+    L->start[0] = 0;
     for (e = 0; e < 12; e++) {
-        int n = L.start[L.n], x = e, t, mask = 0;
+        int n = L->start[L->n], x = e, t, mask = 0;
         bool twice = false;
         if (next[e] < 0 || seen[e])
             continue;
-        L.first[L.n] = e;
+        L->first[L->n] = e;
         while (x >= 0 && !seen[x] && n < 12) {
             int gi, gj, gk, axis;
             seen[x] = true;
             mask |= 1 << x;
             if (m->ids) {
-                L.v[n++] = m->ids[x];
+                L->v[n++] = m->ids[x];
             } else {
                 int32_t *slot = slot_of(m, x, i, j, nx, &gi, &gj, &gk, &axis);
                 vertex(m, slot, gi, gj, k + gk, axis, f[edge_corners[x][0]],
-                       f[edge_corners[x][1]], &L.v[n++]);
+                       f[edge_corners[x][1]], &L->v[n++]);
             }
             x = next[x];
         }
         for (t = 0; t < nq; t++)
             twice |= (quads[t] & mask) == quads[t];
-        L.twice[L.n] = twice;
-        L.start[++L.n] = n;
+        L->twice[L->n] = twice;
+        L->start[++L->n] = n;
     }
-    if (!m->lorensen && L.n > 1 && !find_tube(f, &L, tb))
+    tb[0] = tb[1] = -1;
+    if (!m->lorensen && L->n > 1 && !find_tube(f, L, tb))
         tb[0] = tb[1] = -1;
+}
+
+/* The loops L of cell (i, j, k) as triangles: each loop a disc, except the tube tb. */
+static void cell_emit(mc *m, const mc_loops *L, const int tb[2], int i, int j, int k,
+                      bool flip)
+{
+    int l, ijk[3];
     ijk[0] = i;
     ijk[1] = j;
     ijk[2] = k;
-    for (l = 0; l < L.n; l++) {
+    for (l = 0; l < L->n; l++) {
         if (l == tb[0])
-            tube(m, &L, tb[0], tb[1], ijk, flip);
+            tube(m, L, tb[0], tb[1], ijk, flip);
         else if (l != tb[1])
-            disc(m, &L, l, flip);
+            disc(m, L, l, flip);
     }
+}
+
+/* One cell: its face segments chained into loops, each loop a disc, except two loops that
+ * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
+void ut__mc_cell(mc *m, const double f[8], int i, int j, int k, bool flip)
+{
+    mc_loops L;
+    int tb[2];
+    cell_loops(m, f, i, j, k, &L, tb);
+    cell_emit(m, &L, tb, i, j, k, flip);
+}
+
+void ut__mc_cell_learn(mc *m, const double f[8], int i, int j, int k, bool flip,
+                       ut__mc_walk *w)
+{
+    static const uint32_t edge_ids[12] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 };
+    const uint32_t *ids = m->ids;
+    mc_loops L;
+    int tb[2], n;
+    m->ids = edge_ids;
+    cell_loops(m, f, i, j, k, &L, tb);
+    m->ids = ids;
+    for (n = 0; n < L.start[L.n]; n++)
+        w->e[n] = (unsigned char)L.v[n];
+    for (n = 0; n <= L.n; n++)
+        w->start[n] = (unsigned char)L.start[n];
+    w->n = (unsigned char)L.n;
+    w->twice = 0;
+    for (n = 0; n < L.n; n++)
+        w->twice |= (unsigned char)(L.twice[n] << n);
+    w->tube[0] = (signed char)tb[0];
+    w->tube[1] = (signed char)tb[1];
+    cell_emit(m, &L, tb, i, j, k, flip);
+}
+
+void ut__mc_cell_replay(mc *m, const ut__mc_walk *w, int i, int j, int k, bool flip)
+{
+    mc_loops L;
+    int tb[2], n;
+    for (n = 0; n < w->start[w->n]; n++)
+        L.v[n] = m->ids[w->e[n]];
+    for (n = 0; n <= w->n; n++)
+        L.start[n] = w->start[n];
+    L.n = w->n;
+    for (n = 0; n < L.n; n++)
+        L.twice[n] = w->twice >> n & 1;
+    tb[0] = w->tube[0];
+    tb[1] = w->tube[1];
+    cell_emit(m, &L, tb, i, j, k, flip);
 }
 
 /* n voxels of type T from src into dst, minus iso. */

@@ -135,6 +135,13 @@ typedef struct ut__mc {
     bool                lorensen;              /* the plain table (mcubes.c's comment) */
     bool                trilinear_n;           /* trilinear normals, else voxel normals */
 } ut__mc;
+/* What the cell walk learns of a cell from its values: its loops' cell edges one loop after
+ * the other (loop l: e[start[l] .. start[l + 1]), n loops), which loops pass an ambiguous
+ * face twice (bit l of twice) and the two loops joined by a tube (-1: none). */
+typedef struct ut__mc_walk {
+    unsigned char e[12], start[5], n, twice;
+    signed char   tube[2];
+} ut__mc_walk;
 /* The edge and case tables into t. */
 void      ut__mc_tables(ut__mc_edges *t);
 /* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
@@ -161,6 +168,13 @@ static inline ut_vec3f ut__mc_world_normal(const ut__volume *v, double g0, doubl
     n.z = (float)gw.z;
     return n;
 }
+/* ut__mc_cell, also keeping what it learns of the cell in w (flying edges' counting pass,
+ * whose m->ids are replaced by the cell edges' numbers while the loops are found). */
+void      ut__mc_cell_learn(ut__mc *m, const double f[8], int i, int j, int k, bool flip,
+                            ut__mc_walk *w);
+/* ut__mc_cell on a cell whose walk w learnt: the same vertices and triangles, made from w
+ * and the vertex ids m->ids without looking at the faces again. */
+void      ut__mc_cell_replay(ut__mc *m, const ut__mc_walk *w, int i, int j, int k, bool flip);
 /* The negated trilinear gradient at index point x, in world space, unit length
  * (mc_normal.c). */
 ut_vec3f  ut__mc_normal(const ut__volume *v, const double x[3]);
