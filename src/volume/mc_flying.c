@@ -55,7 +55,7 @@ typedef struct fe_job {
     fe_row           *row;            /* per voxel row j + ny k */
     ut_vec3f         *pos, *nrm;
     uint32_t         *tri, *tri_n;    /* the mesh's position and normal indices (equal) */
-    ut__mc_edges      edges;
+    const ut__mc_edges *edges;        /* the constant tables (mc_table.c) */
     unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
     unsigned char     walk[256];      /* per case: whether the cell walk makes it */
     uint32_t         *cells;          /* per worker, nx: a row's crossing cells (pass 4) */
@@ -308,7 +308,7 @@ static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
     memset(m, 0, sizeof *m);
     m->v = jb->v;
     m->iso = jb->iso;
-    m->edges = &jb->edges;
+    m->edges = jb->edges;
     m->lorensen = jb->lorensen;
     m->trilinear_n = jb->trilinear_n;
     m->ids = ids;
@@ -342,7 +342,7 @@ static void pass_count(void *user, size_t k, int worker)
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
             int c;
             ch = column(s, i + 1);
-            c = jb->edges.spread[cl] | jb->edges.spread[ch] << 1;
+            c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1;
             nt += jb->ntri[c];                     /* 0 for cells that cross nothing */
             if (!jb->walk[c])
                 continue;
@@ -373,7 +373,7 @@ static void pass_learn(void *user, size_t k, int worker)
         cell_rows(jb, j, k, r, s);
         walker(jb, ids, &m);
         for (i = w->wlo; i <= w->whi; i++) {
-            int c = jb->edges.spread[column(s, i)] | jb->edges.spread[column(s, i + 1)] << 1;
+            int c = jb->edges->spread[column(s, i)] | jb->edges->spread[column(s, i + 1)] << 1;
             double f[8];
             if (!jb->walk[c])
                 continue;
@@ -570,8 +570,8 @@ static void pass_triangles(void *user, size_t k, int worker)
         m.n_t = jb->row[r[0]].t0;
         for (q = 0; q < n; q++) {
             int i = (int)(cells[q] >> 8), cl = (int)(cells[q] >> 4 & 15), ch = (int)(cells[q] & 15);
-            int c = jb->edges.spread[cl] | jb->edges.spread[ch] << 1, d = cl ^ ch;
-            const ut__mc_case *cs = &jb->edges.cases[c];
+            int c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1, d = cl ^ ch;
+            const ut__mc_case *cs = &jb->edges->cases[c];
             ids[0] = x0;
             ids[1] = x1;
             ids[2] = x2;
@@ -689,9 +689,9 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;
     if ((double)jb.nx * jb.ny * jb.nz < FE_SMALL)
         threads = 1;
-    ut__mc_tables(&jb.edges);
+    jb.edges = ut__mc_table();
     for (c = 0; c < 256; c++) {
-        int n = jb.edges.cases[c].n;
+        int n = jb.edges->cases[c].n;
         bool crosses = c != 0 && c != 255;
         jb.ntri[c] = (unsigned char)(crosses && n && !general ? n - 2 : 0);
         jb.walk[c] = crosses && (!n || general);

@@ -142,8 +142,11 @@ typedef struct ut__mc_walk {
     unsigned char e[12], start[5], n, twice;
     signed char   tube[2];
 } ut__mc_walk;
-/* The edge and case tables into t. */
+/* The edge and case tables into t (built from the face pairing; the cases' entries past n
+ * are left as they were). */
 void      ut__mc_tables(ut__mc_edges *t);
+/* The same tables as constants (mc_table.c), the entries past n 0. */
+const ut__mc_edges *ut__mc_table(void);
 /* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
  * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
 void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);

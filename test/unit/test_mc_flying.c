@@ -175,12 +175,35 @@ static void test_types(void **state)
     }
 }
 
+/* The constant tables flying edges reads (mc_table.c) are those ut__mc_tables builds from
+ * the face pairing, entry for entry (a case's edges up to its n; 0 past it). */
+static void test_table(void **state)
+{
+    const ut__mc_edges *k = ut__mc_table();
+    ut__mc_edges *t = calloc(1, sizeof *t);
+    int c, e, one_loop = 0;
+    (void)state;
+    assert_non_null(t);
+    ut__mc_tables(t);
+    assert_memory_equal(k->of, t->of, sizeof t->of);
+    assert_memory_equal(k->spread, t->spread, sizeof t->spread);
+    for (c = 0; c < 256; c++) {
+        assert_int_equal(k->cases[c].n, t->cases[c].n);
+        for (e = 0; e < 12; e++)
+            assert_int_equal(k->cases[c].e[e], e < t->cases[c].n ? t->cases[c].e[e] : 0);
+        one_loop += k->cases[c].n > 0;
+    }
+    assert_true(one_loop > 100 && one_loop < 254);    /* not 0, 255 nor the walked cases */
+    free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fields),
         cmocka_unit_test(test_noise),
         cmocka_unit_test(test_types),
+        cmocka_unit_test(test_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
