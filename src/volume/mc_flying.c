@@ -60,10 +60,13 @@ typedef struct fe_job {
     unsigned char     walk[256];      /* per case: whether the cell walk makes it */
     uint32_t         *cells;          /* per worker, nx: a row's crossing cells (pass 4) */
     ut__mc_walk      *walks;          /* what pass 2 learnt of each walked cell, row order */
+    bool              own_walks;      /* walks is the call's own (scratch) */
 } fe_job;
 
-/* The rows, the workers' cell lists and the signs, kept on the context across calls
- * (ut__keep_arena): a block that would otherwise come back as fresh pages every call. */
+/* The rows, the workers' cell lists and the signs, and the walked cells' records, kept on
+ * the context across calls (ut__keep_arena): blocks that would otherwise come back as
+ * fresh pages every call.  Where the context has no slot left, scratch of the call's own
+ * (scratch). */
 static const ut__keep_tag keep_signs = { "isosurface signs" };
 static const ut__keep_tag keep_walks = { "isosurface walks" };
 
@@ -605,6 +608,17 @@ static void pass_triangles(void *user, size_t k, int worker)
     }
 }
 
+/* The kept block of tag, at least bytes long, or where no slot is left one of the call's
+ * own (*own set: the caller frees it); NULL when memory runs out. */
+static void *scratch(ut_context *ctx, const ut__keep_tag *tag, size_t bytes, bool *own)
+{
+    void *p = ut__keep_arena(ctx, tag, bytes);
+    *own = false;
+    if (!p && (p = ut__alloc_array(ctx, bytes ? bytes : 1, 1)) != NULL)
+        *own = true;
+    return p;
+}
+
 /* The walked cells' records (each row's first), then pass_learn. */
 static ut_status learn(ut_context *ctx, fe_job *jb, int threads)
 {
@@ -615,7 +629,7 @@ static ut_status learn(ut_context *ctx, fe_job *jb, int threads)
     }
     if (!n)
         return UT_OK;
-    if (!(jb->walks = ut__keep_arena(ctx, &keep_walks, n * sizeof *jb->walks)))
+    if (!(jb->walks = scratch(ctx, &keep_walks, n * sizeof *jb->walks, &jb->own_walks)))
         return ut__nomem(ctx, "the isosurface's walked cells");
     return ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_learn, jb);
 }
@@ -665,6 +679,7 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     ut_status st = UT_OK;
     size_t rows, cells;
     int c, threads = ut_context_threads(ctx);
+    bool own_row = false;
     memset(&jb, 0, sizeof jb);
     jb.v = v;
     jb.iso = iso;
@@ -698,8 +713,8 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     }
     rows = (size_t)jb.ny * (size_t)jb.nz;
     cells = (size_t)threads * (size_t)jb.nx;
-    jb.row = ut__keep_arena(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.cells +
-                            rows * (size_t)jb.nx);
+    jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.cells +
+                     rows * (size_t)jb.nx, &own_row);
     if (!jb.row) {
         st = ut__nomem(ctx, "the isosurface's signs");
     } else {
@@ -714,7 +729,11 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
         st = learn(ctx, &jb, threads);
     if (st == UT_OK)
         st = fill(ctx, &jb, threads, out);
-    ut__keep_trim(ctx);              /* the rows and signs stay unless they are huge */
+    if (own_row)
+        ut__free(ctx, jb.row);
+    if (jb.own_walks)
+        ut__free(ctx, jb.walks);
+    ut__keep_trim(ctx);              /* the kept blocks stay unless they are huge */
     return st;
 }
 
