@@ -314,6 +314,7 @@ static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
     m->edges = jb->edges;
     m->lorensen = jb->lorensen;
     m->trilinear_n = jb->trilinear_n;
+    m->face_table = true;
     m->ids = ids;
 }
 

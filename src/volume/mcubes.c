@@ -158,6 +158,20 @@ static void case_table(mc_edges *t)
             }
         if (quads || loops != 1)
             k->n = 0;
+        for (e = 0; e < 12; e++)
+            next[e] = -1;
+        k->amb = 0;
+        for (face = 0; face < 6; face++) {
+            int q, n = 0;
+            for (q = 0; q < 4; q++)
+                n += (c >> face_corners[face][q] & 1) != (c >> face_corners[face][(q + 1) & 3] & 1);
+            if (n == 4)
+                k->amb |= (unsigned char)(1 << face);
+            else if (n == 2)
+                (void)face_segments(&m, f, face, next);
+        }
+        for (e = 0; e < 12; e++)
+            k->next[e] = (signed char)next[e];
     }
 }
 
@@ -352,13 +366,27 @@ static void cell_loops(mc *m, const double f[8], int i, int j, int k, mc_loops *
 {
     int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0;
     bool seen[12];
-    for (e = 0; e < 12; e++) {
-        next[e] = -1;
-        seen[e] = false;
+    if (m->face_table) {                 /* the case's faces of 2 crossings, then the rest */
+        const mc_case *cs = &m->edges->cases[(f[0] > 0) | (f[1] > 0) << 1 | (f[2] > 0) << 2 |
+                                             (f[3] > 0) << 3 | (f[4] > 0) << 4 |
+                                             (f[5] > 0) << 5 | (f[6] > 0) << 6 |
+                                             (f[7] > 0) << 7];
+        for (e = 0; e < 12; e++) {
+            next[e] = cs->next[e];
+            seen[e] = false;
+        }
+        for (c = 0; c < 6; c++)
+            if (cs->amb >> c & 1)
+                quads[nq++] = face_segments(m, f, c, next);
+    } else {
+        for (e = 0; e < 12; e++) {
+            next[e] = -1;
+            seen[e] = false;
+        }
+        for (c = 0; c < 6; c++)
+            if ((quads[nq] = face_segments(m, f, c, next)) != 0)
+                nq++;
     }
-    for (c = 0; c < 6; c++)
-        if ((quads[nq] = face_segments(m, f, c, next)) != 0)
-            nq++;
     L->n = 0;
     L->start[0] = 0;
     for (e = 0; e < 12; e++) {

@@ -109,7 +109,12 @@ ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *t
 /* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
  * and whose crossings chain into one loop: its loop's cell edges in the order the cell
  * walk takes them (n: 0 for the other cases, which take the walk). */
-typedef struct ut__mc_case { signed char n, e[12]; } ut__mc_case;
+typedef struct ut__mc_case {
+    signed char   n, e[12];
+    signed char   next[12];   /* every case: the segments of its faces with 2 crossings, from
+                                 an exit crossing's cell edge to the enter's (else -1) */
+    unsigned char amb;        /* bit f: face f has 4 crossings (its segments take the decider) */
+} ut__mc_case;
 /* The cell edge joining corners a and b (-1: none); the one-loop cases; the corner bits of
  * a column's 4 signs at x = 0. */
 typedef struct ut__mc_edges {
@@ -134,6 +139,8 @@ typedef struct ut__mc {
     const ut__mc_edges *edges;
     bool                lorensen;              /* the plain table (mcubes.c's comment) */
     bool                trilinear_n;           /* trilinear normals, else voxel normals */
+    bool                face_table;            /* the faces with 2 crossings from the case's
+                                                  next (else from the face walk) */
 } ut__mc;
 /* What the cell walk learns of a cell from its values: its loops' cell edges one loop after
  * the other (loop l: e[start[l] .. start[l + 1]), n loops), which loops pass an ambiguous

@@ -176,7 +176,8 @@ static void test_types(void **state)
 }
 
 /* The constant tables flying edges reads (mc_table.c) are those ut__mc_tables builds from
- * the face pairing, entry for entry (a case's edges up to its n; 0 past it). */
+ * the face pairing, entry for entry (a case's edges up to its n; 0 past it; the segments of
+ * its faces with 2 crossings, its faces with 4). */
 static void test_table(void **state)
 {
     const ut__mc_edges *k = ut__mc_table();
@@ -189,8 +190,11 @@ static void test_table(void **state)
     assert_memory_equal(k->spread, t->spread, sizeof t->spread);
     for (c = 0; c < 256; c++) {
         assert_int_equal(k->cases[c].n, t->cases[c].n);
-        for (e = 0; e < 12; e++)
+        for (e = 0; e < 12; e++) {
             assert_int_equal(k->cases[c].e[e], e < t->cases[c].n ? t->cases[c].e[e] : 0);
+            assert_int_equal(k->cases[c].next[e], t->cases[c].next[e]);
+        }
+        assert_int_equal(k->cases[c].amb, t->cases[c].amb);
         one_loop += k->cases[c].n > 0;
     }
     assert_true(one_loop > 100 && one_loop < 254);    /* not 0, 255 nor the walked cases */
