@@ -247,15 +247,21 @@ static bool find_tube(const double f[8], const mc_loops *L, int tube[2])
 {
     int p[8], a, b, s;
     signed char comp[8];
+    bool have;                       /* comp holds side s's interior (made on first need) */
     boundary_regions(f, p);
     for (s = 1; s >= 0; s--) {
-        ut__mc_interior(f, s, comp);
+        have = false;
         for (a = 0; a < L->n; a++)
             for (b = a + 1; b < L->n; b++) {
                 int ca = side_of(f, L->first[a], s), cb = side_of(f, L->first[b], s);
                 int za = side_of(f, L->first[a], !s), zb = side_of(f, L->first[b], !s);
-                if (ut__uf_root(p, ca) != ut__uf_root(p, cb) && comp[ca] >= 0 &&
-                    comp[ca] == comp[cb] && ut__uf_root(p, za) == ut__uf_root(p, zb)) {
+                if (ut__uf_root(p, ca) == ut__uf_root(p, cb) ||
+                    ut__uf_root(p, za) != ut__uf_root(p, zb))
+                    continue;
+                if (!have)
+                    ut__mc_interior(f, s, comp);
+                have = true;
+                if (comp[ca] >= 0 && comp[ca] == comp[cb]) {
                     tube[0] = a;
                     tube[1] = b;
                     return true;
