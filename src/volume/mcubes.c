@@ -181,9 +181,14 @@ static uint32_t centre(mc *m, const uint32_t *loop, int n)
     ut_vec3d p = { 0, 0, 0 }, q = { 0, 0, 0 };
     int k;
     if (m->pos) {
-        for (k = 0; k < n; k++) {
-            p = ut_v3d_add(p, ut_v3d_from_f(m->pos[loop[k]]));
-            q = ut_v3d_add(q, ut_v3d_from_f(m->nrm[loop[k]]));
+        for (k = 0; k < n; k++) {        /* ut_v3d_add of the doubles, inline */
+            const ut_vec3f *a = &m->pos[loop[k]], *b = &m->nrm[loop[k]];
+            p.x += (double)a->x;
+            p.y += (double)a->y;
+            p.z += (double)a->z;
+            q.x += (double)b->x;
+            q.y += (double)b->y;
+            q.z += (double)b->z;
         }
         m->pos[m->n_v] = ut_v3f_from_d(ut_v3d_scale(p, 1.0 / n));
         m->nrm[m->n_v] = ut_v3f_from_d(ut_v3d_length(q) > 0 ? ut_v3d_normalize(q) : q);
