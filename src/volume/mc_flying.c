@@ -9,13 +9,15 @@
  *   2. per row, its crossed y and z edges, and over the cells of the row between the
  *      trims of its four voxel rows (outside them the four rows are constant along x: the
  *      cells there cross nothing, or all of them do when the rows differ at the grid's
- *      ends) the triangles, from the one-loop case table, or for the other cells from the
- *      cell walk in counting mode, which also counts their extra vertices;
+ *      ends) the triangles of the one-loop cases (the constant table, mc_table.c) and the
+ *      number of the other cells; then (pass_learn) those cells walked in counting mode,
+ *      which counts their triangles and extra vertices and keeps what the walk learnt;
  *   3. prefix sums: each row's first vertex and first triangle;
- *   4. per row, the positions and normals of its edge vertices; then, once every row's
- *      are written, per row of cells the triangles (and the extra vertices, made from
- *      the edge vertices), the cell edges' vertex ids from four running counters along
- *      the row and the rows' first vertices: no hashing and no weld.
+ *   4. per row, the positions and normals of its edge vertices (mc_fe_tmpl.h, one body
+ *      per voxel type); then, once every row's are written, per row of cells the
+ *      triangles (and the extra vertices, made from the edge vertices; the walked cells
+ *      replayed from pass 2), the cell edges' vertex ids from running counters along the
+ *      row and the rows' first vertices: no hashing and no weld.
  * The vertex positions, normals and triangles are those of the chunked path of mcubes.c
  * (the same arithmetic on the same values); the order of vertices and triangles is the
  * row order above, the same for any thread count. */
