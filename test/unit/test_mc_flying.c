@@ -201,6 +201,50 @@ static void test_table(void **state)
     free(t);
 }
 
+/* The scratch a context keeps between calls (the signs, rows and walked cells) holds
+ * whatever the last call left: meshes made after a larger and a smaller volume on one
+ * context equal those of a fresh context, byte for byte. */
+static void test_kept(void **state)
+{
+    static const char *const text[3] = { "field marschner-lobb 31 29 27\n",
+                                          "field marschner-lobb 12 14 9\n",
+                                          "field sphere 23 19 21\n" };
+    ut_context *one, *fresh;
+    ut_scene *sc[3];
+    ut_mesh *m[3], *f;
+    ut_mesh_desc a, b;
+    int i, r;
+    (void)state;
+    assert_int_equal(ut_context_create(NULL, &one), UT_OK);
+    for (i = 0; i < 3; i++)
+        sc[i] = th_load_ok(one, "kept.utah", text[i]);
+    for (r = 0; r < 2; r++)                   /* the second round after all three */
+        for (i = 0; i < 3; i++) {
+            if (r)
+                ut_mesh_free(m[i]);
+            assert_int_equal(ut_scene_isosurface(one, sc[i], 0, i < 2 ? 0.5 : 0, &m[i]),
+                             UT_OK);
+        }
+    for (i = 0; i < 3; i++) {
+        assert_int_equal(ut_context_create(NULL, &fresh), UT_OK);
+        assert_int_equal(ut_scene_isosurface(fresh, sc[i], 0, i < 2 ? 0.5 : 0, &f), UT_OK);
+        ut_mesh_get(m[i], &a);
+        ut_mesh_get(f, &b);
+        assert_true(a.n_tris > 100);
+        assert_int_equal(a.n_positions, b.n_positions);
+        assert_int_equal(a.n_tris, b.n_tris);
+        assert_memory_equal(a.positions, b.positions, a.n_positions * sizeof *a.positions);
+        assert_memory_equal(a.normals, b.normals, a.n_normals * sizeof *a.normals);
+        assert_memory_equal(a.pos_idx, b.pos_idx, 3 * a.n_tris * sizeof *a.pos_idx);
+        assert_memory_equal(a.nrm_idx, b.nrm_idx, 3 * a.n_tris * sizeof *a.nrm_idx);
+        ut_mesh_free(f);
+        ut_context_destroy(fresh);
+        ut_mesh_free(m[i]);
+        ut_scene_free(sc[i]);
+    }
+    ut_context_destroy(one);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +252,7 @@ int main(void)
         cmocka_unit_test(test_noise),
         cmocka_unit_test(test_types),
         cmocka_unit_test(test_table),
+        cmocka_unit_test(test_kept),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
