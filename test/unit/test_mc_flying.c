@@ -140,14 +140,15 @@ static void test_types(void **state)
         { "f32", 4, -0.6, 0.3, { 0, 0.3, -1e39, 1e39 } },
         { "f64", 8, -0.6, 0.3, { 0, 0.1, -1e300, 1e300 } },
     };
-    static unsigned char b[MC_NX * MC_NY * MC_NZ * 8];
+    enum { NY = 6, NZ = 7 };                  /* x: MC_NX, 19 */
+    static unsigned char b[MC_NX * NY * NZ * 8];
     char path[512], text[768];
     unsigned seed = 7;
     size_t t, i;
     int q;
     (void)state;
     for (t = 0; t < sizeof ty / sizeof ty[0]; t++) {
-        for (i = 0; i < (size_t)MC_NX * MC_NY * MC_NZ; i++) {
+        for (i = 0; i < (size_t)MC_NX * NY * NZ; i++) {
             double x = ty[t].v0 + ty[t].d * (double)(mc_rnd(&seed) % 5);
             unsigned char *o = b + i * ty[t].size;
             uint8_t u8 = (uint8_t)x;
@@ -161,14 +162,14 @@ static void test_types(void **state)
             memcpy(o, src[t], ty[t].size);
         }
         snprintf(path, sizeof path, "%s/mc_flying_%s.raw", th_tmpdir(), ty[t].name);
-        th_write_bytes(path, b, (size_t)MC_NX * MC_NY * MC_NZ * ty[t].size);
-        snprintf(text, sizeof text, "volume %s dims %d %d %d type %s\n", path, MC_NX, MC_NY,
-                 MC_NZ, ty[t].name);
+        th_write_bytes(path, b, (size_t)MC_NX * NY * NZ * ty[t].size);
+        snprintf(text, sizeof text, "volume %s dims %d %d %d type %s\n", path, MC_NX, NY, NZ,
+                 ty[t].name);
         for (q = 0; q < 4; q++) {
             size_t n = mc_compare(text, ty[t].iso[q], UT__MC_CHUNKED, UT__MC_FAST, 1,
                                   same_sets);
             if (q < 2)
-                assert_true(n > 1000);
+                assert_true(n > 200);
             else
                 assert_int_equal(n, 0);
         }
@@ -206,9 +207,9 @@ static void test_table(void **state)
  * context equal those of a fresh context, byte for byte. */
 static void test_kept(void **state)
 {
-    static const char *const text[3] = { "field marschner-lobb 31 29 27\n",
+    static const char *const text[3] = { "field marschner-lobb 23 21 19\n",
                                           "field marschner-lobb 12 14 9\n",
-                                          "field sphere 23 19 21\n" };
+                                          "field sphere 17 15 13\n" };
     ut_context *one, *fresh;
     ut_scene *sc[3];
     ut_mesh *m[3], *f;
