@@ -9,19 +9,25 @@
  *   2. per row, its crossed y and z edges, and over the cells of the row between the
  *      trims of its four voxel rows (outside them the four rows are constant along x: the
  *      cells there cross nothing, or all of them do when the rows differ at the grid's
- *      ends) the triangles, from the one-loop case table, or for the other cells from the
- *      cell walk in counting mode, which also counts their extra vertices;
+ *      ends) the triangles of the one-loop cases (the constant table, mc_table.c) and the
+ *      number of the other cells; then (pass_learn) those cells walked in counting mode,
+ *      which counts their triangles and extra vertices and keeps what the walk learnt;
  *   3. prefix sums: each row's first vertex and first triangle;
- *   4. per row, the positions and normals of its edge vertices; then, once every row's
- *      are written, per row of cells the triangles (and the extra vertices, made from
- *      the edge vertices), the cell edges' vertex ids from four running counters along
- *      the row and the rows' first vertices: no hashing and no weld.
+ *   4. per row, the positions and normals of its edge vertices (mc_fe_tmpl.h, one body
+ *      per voxel type); then, once every row's are written, per row of cells the
+ *      triangles (and the extra vertices, made from the edge vertices; the walked cells
+ *      replayed from pass 2), the cell edges' vertex ids from running counters along the
+ *      row and the rows' first vertices: no hashing and no weld.
  * The vertex positions, normals and triangles are those of the chunked path of mcubes.c
  * (the same arithmetic on the same values); the order of vertices and triangles is the
  * row order above, the same for any thread count. */
 #include "volume.h"
+#include "../core/mat.h"
 #include <math.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 /* What a voxel row holds: its voxels [lo, hi] from its first crossed x edge to the end of
  * its last (lo > hi: none), its crossed x, y and z edges and the extra vertices and
@@ -30,6 +36,9 @@ typedef struct fe_row {
     int      lo, hi;
     uint32_t cx, cy, cz, ce;
     size_t   nt, v0, t0;
+    uint32_t nw;                     /* cells of the row of cells that take the walk, */
+    int      wlo, whi;               /* from wlo to whi, */
+    size_t   w0;                     /* their first record in fe_job.walks */
 } fe_row;
 
 /* Grids of fewer voxels run on one thread: the pool's start and the passes' barriers cost
@@ -40,13 +49,28 @@ typedef struct fe_job {
     const ut__volume *v;
     double            iso;
     bool              flip, lorensen, general, trilinear_n;
+    bool              affine;         /* i2w's last row is (0, 0, 0, 1) */
+    float             th_f;           /* the largest float not above iso */
+    int64_t           th_i;           /* floor(iso), clamped to +-2^40 */
     int               nx, ny, nz;
     unsigned char    *sign;           /* per voxel: 1 above the isovalue, else 0 */
     fe_row           *row;            /* per voxel row j + ny k */
     ut_vec3f         *pos, *nrm;
-    uint32_t         *tri;
-    ut__mc_edges      edges;
+    uint32_t         *tri, *tri_n;    /* the mesh's position and normal indices (equal) */
+    const ut__mc_edges *edges;        /* the constant tables (mc_table.c) */
+    unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
+    unsigned char     walk[256];      /* per case: whether the cell walk makes it */
+    uint32_t         *cells;          /* per worker, nx: a row's crossing cells (pass 4) */
+    ut__mc_walk      *walks;          /* what pass 2 learnt of each walked cell, row order */
+    bool              own_walks;      /* walks is the call's own (scratch) */
 } fe_job;
+
+/* The rows, the workers' cell lists and the signs, and the walked cells' records, kept on
+ * the context across calls (ut__keep_arena): blocks that would otherwise come back as
+ * fresh pages every call.  Where the context has no slot left, scratch of the call's own
+ * (scratch). */
+static const ut__keep_tag keep_signs = { "isosurface signs" };
+static const ut__keep_tag keep_walks = { "isosurface walks" };
 
 /* The bytes (each 0 or 1) where a[i] != b[i], i in [0, n): eight at a time, the sum of the
  * bytes of a ^ b gathered in the top byte by one multiplication (any byte order). */
@@ -65,44 +89,137 @@ static uint32_t count_differ(const unsigned char *a, const unsigned char *b, int
     return c;
 }
 
-/* The signs of n voxels of type T from offset base into s, against threshold th (of the
- * type the comparison takes). */
-#define FE_SIGNS(T, th)                                                                   \
+/* One sign row: v > iso is v > th_f for a float v (th_f the largest float not above iso),
+ * v > th_i for an integer v (th_i = floor(iso)), compared in the voxel's own type; where th_i
+ * lies outside the type's range every voxel is above or none is. */
+static bool signs_all(int64_t th, int64_t lo, int64_t hi, unsigned char *s, int n)
+{
+    if (th >= lo && th < hi)
+        return false;
+    memset(s, th < lo, (size_t)n);
+    return true;
+}
+
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+/* 16 signs from 16 masks of -1 (above) or 0: to 0 or 1. */
+#define FE_PUT(m) _mm_storeu_si128((__m128i *)(s + i), _mm_and_si128((m), one))
+/* 4 x 4 lanes of 32 bits from a[0..3] packed into 16 bytes (signed saturation keeps -1). */
+static inline __m128i pack4(const __m128i a[4])
+{
+    return _mm_packs_epi16(_mm_packs_epi32(a[0], a[1]), _mm_packs_epi32(a[2], a[3]));
+}
+
+/* The SSE2 body of signs_row for types with an SSE2 comparison: voxels [0, *at) by 16. */
+static void signs_sse(const fe_job *jb, const void *p, int n, unsigned char *s, int *at)
+{
+    const __m128i one = _mm_set1_epi8(1);
+    __m128i a[4];
+    int i = 0, q;
+    switch (jb->v->type) {
+    case UT_VOXEL_U8: case UT_VOXEL_I8: {    /* u8: both sides' top bit flipped */
+        __m128i f = _mm_set1_epi8(jb->v->type == UT_VOXEL_U8 ? (char)0x80 : 0);
+        __m128i t = _mm_xor_si128(_mm_set1_epi8((char)jb->th_i), f);
+        for (; i + 16 <= n; i += 16)
+            FE_PUT(_mm_cmpgt_epi8(_mm_xor_si128(_mm_loadu_si128((const __m128i *)
+                                                                 ((const uint8_t *)p + i)), f), t));
+        break;
+    }
+    case UT_VOXEL_U16: case UT_VOXEL_I16: {
+        __m128i f = _mm_set1_epi16(jb->v->type == UT_VOXEL_U16 ? (short)0x8000 : 0);
+        __m128i t = _mm_xor_si128(_mm_set1_epi16((short)jb->th_i), f);
+        const uint16_t *h = p;
+        for (; i + 16 <= n; i += 16)
+            FE_PUT(_mm_packs_epi16(
+                _mm_cmpgt_epi16(_mm_xor_si128(_mm_loadu_si128((const __m128i *)(h + i)), f), t),
+                _mm_cmpgt_epi16(_mm_xor_si128(_mm_loadu_si128((const __m128i *)(h + i + 8)), f),
+                                t)));
+        break;
+    }
+    case UT_VOXEL_U32: case UT_VOXEL_I32: {
+        __m128i f = _mm_set1_epi32(jb->v->type == UT_VOXEL_U32 ? INT32_MIN : 0);
+        __m128i t = _mm_xor_si128(_mm_set1_epi32((int)(uint32_t)jb->th_i), f);
+        const uint32_t *w = p;
+        for (; i + 16 <= n; i += 16) {
+            for (q = 0; q < 4; q++)
+                a[q] = _mm_cmpgt_epi32(_mm_xor_si128(_mm_loadu_si128((const __m128i *)
+                                                                     (w + i + 4 * q)), f), t);
+            FE_PUT(pack4(a));
+        }
+        break;
+    }
+    case UT_VOXEL_F32: {
+        __m128 t = _mm_set1_ps(jb->th_f);
+        const float *x = p;
+        for (; i + 16 <= n; i += 16) {
+            for (q = 0; q < 4; q++)
+                a[q] = _mm_castps_si128(_mm_cmpgt_ps(_mm_loadu_ps(x + i + 4 * q), t));
+            FE_PUT(pack4(a));
+        }
+        break;
+    }
+    default: break;
+    }
+    *at = i;
+}
+#undef FE_PUT
+#endif
+
+/* The rest of a sign row from voxel i, one by one, against t of type T. */
+#define FE_SIGNS(T, t)                                                                    \
     do {                                                                                  \
-        const T *p_ = (const T *)v->data + base;                                          \
-        for (i = 0; i < n; i++)                                                           \
-            s[i] = (unsigned char)(p_[i] > th);                                           \
+        for (; i < n; i++)                                                                \
+            s[i] = (unsigned char)(((const T *)p)[i] > (T)(t));                           \
     } while (0)
 
+/* The signs of voxel row base (n voxels) into s. */
+static void signs_row(const fe_job *jb, size_t base, int n, unsigned char *s)
+{
+    const ut__volume *v = jb->v;
+    const void *p = (const char *)v->data + base * ut__voxel_size(v->type);
+    int64_t th = jb->th_i;
+    int i = 0;
+    switch (v->type) {
+    case UT_VOXEL_U8: if (signs_all(th, 0, UINT8_MAX, s, n)) return; break;
+    case UT_VOXEL_I8: if (signs_all(th, INT8_MIN, INT8_MAX, s, n)) return; break;
+    case UT_VOXEL_U16: if (signs_all(th, 0, UINT16_MAX, s, n)) return; break;
+    case UT_VOXEL_I16: if (signs_all(th, INT16_MIN, INT16_MAX, s, n)) return; break;
+    case UT_VOXEL_U32: if (signs_all(th, 0, UINT32_MAX, s, n)) return; break;
+    case UT_VOXEL_I32: if (signs_all(th, INT32_MIN, INT32_MAX, s, n)) return; break;
+    default: break;
+    }
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    signs_sse(jb, p, n, s, &i);
+#endif
+    switch (v->type) {
+    case UT_VOXEL_U8: FE_SIGNS(uint8_t, th); break;
+    case UT_VOXEL_I8: FE_SIGNS(int8_t, th); break;
+    case UT_VOXEL_U16: FE_SIGNS(uint16_t, th); break;
+    case UT_VOXEL_I16: FE_SIGNS(int16_t, th); break;
+    case UT_VOXEL_U32: FE_SIGNS(uint32_t, th); break;
+    case UT_VOXEL_I32: FE_SIGNS(int32_t, th); break;
+    case UT_VOXEL_F32: FE_SIGNS(float, jb->th_f); break;
+    case UT_VOXEL_F64: FE_SIGNS(double, jb->iso); break;
+    case UT_VOXEL_DEFAULT:
+        for (; i < n; i++)
+            s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - jb->iso > 0);
+        break;
+    }
+}
+#undef FE_SIGNS
+
 /* Pass 1 on layer k.  v - iso > 0 (in double, as the cells' values) is v > iso: the
- * difference of two doubles is never 0 unless they are equal; for the small integer types
- * it is v > floor(iso), an integer comparison. */
+ * difference of two doubles is never 0 unless they are equal (signs_row compares so). */
 static void pass_signs(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    const ut__volume *v = jb->v;
-    double iso = jb->iso, fl = floor(iso);
-    int j, i, n = jb->nx, th = fl > 1e9 ? 1000000000 : fl < -1e9 ? -1000000000 : (int)fl;
+    int j, n = jb->nx;
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
         size_t r = (size_t)j + (size_t)jb->ny * k, base = r * (size_t)n;
         unsigned char *s = jb->sign + base;
         fe_row *w = &jb->row[r];
         uint32_t c = 0;
-        switch (v->type) {
-        case UT_VOXEL_U8: FE_SIGNS(uint8_t, th); break;
-        case UT_VOXEL_I8: FE_SIGNS(int8_t, th); break;
-        case UT_VOXEL_U16: FE_SIGNS(uint16_t, th); break;
-        case UT_VOXEL_I16: FE_SIGNS(int16_t, th); break;
-        case UT_VOXEL_U32: FE_SIGNS(uint32_t, iso); break;
-        case UT_VOXEL_I32: FE_SIGNS(int32_t, iso); break;
-        case UT_VOXEL_F32: FE_SIGNS(float, iso); break;
-        case UT_VOXEL_F64: FE_SIGNS(double, iso); break;
-        case UT_VOXEL_DEFAULT:
-            for (i = 0; i < n; i++)
-                s[i] = (unsigned char)(ut__voxel(v, base + (size_t)i) - iso > 0);
-            break;
-        }
+        signs_row(jb, base, n, s);
         c = count_differ(s, s + 1, n - 1);
         w->cx = c;
         w->lo = n;
@@ -196,27 +313,30 @@ static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
     memset(m, 0, sizeof *m);
     m->v = jb->v;
     m->iso = jb->iso;
-    m->edges = &jb->edges;
+    m->edges = jb->edges;
     m->lorensen = jb->lorensen;
     m->trilinear_n = jb->trilinear_n;
+    m->face_table = true;
     m->ids = ids;
 }
 
-/* Pass 2 on layer k. */
+/* Pass 2 on layer k: per row its crossed y and z edges, the triangles of its cells of the
+ * one-loop table and the cells that take the walk (counted, not yet walked). */
 static void pass_count(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, i, lo, hi, nx = jb->nx, cl, ch;
-    uint32_t ids[12] = { 0 };
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
-        size_t r[4];
+        size_t r[4], nt = 0;
         const unsigned char *s[4];
         fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
         const unsigned char *s0 = jb->sign + (size_t)nx * ((size_t)j + (size_t)jb->ny * k);
-        ut__mc m;
-        w->cy = w->cz = w->ce = 0;
+        uint32_t nw = 0;
+        w->cy = w->cz = w->ce = w->nw = 0;
         w->nt = 0;
+        w->wlo = nx;
+        w->whi = -1;
         if (j + 1 < jb->ny)
             w->cy = differ(w, w + 1, s0, s0 + nx, nx);
         if ((int)k + 1 < jb->nz)
@@ -225,22 +345,48 @@ static void pass_count(void *user, size_t k, int worker)
             continue;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
-        walker(jb, ids, &m);
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
-            const ut__mc_case *cs;
-            double f[8];
+            int c;
             ch = column(s, i + 1);
-            if (cl == ch && (cl == 0 || cl == 15))
+            c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1;
+            nt += jb->ntri[c];                     /* 0 for cells that cross nothing */
+            if (!jb->walk[c])
                 continue;
-            cs = &jb->edges.cases[jb->edges.spread[cl] | jb->edges.spread[ch] << 1];
-            if (cs->n && !jb->general) {
-                m.n_t += (size_t)cs->n - 2;
-                continue;
-            }
-            cell_values(jb, i, j, (int)k, f);
-            ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+            w->wlo = nw++ ? w->wlo : i;
+            w->whi = i;
         }
-        w->nt = m.n_t;
+        w->nt = nt;
+        w->nw = nw;
+    }
+}
+
+/* Pass 2 continued on layer k: the walked cells of each row, counting (their triangles and
+ * extra vertices), what the walk learns of each kept for pass 4. */
+static void pass_learn(void *user, size_t k, int worker)
+{
+    const fe_job *jb = user;
+    int j, i;
+    uint32_t ids[12] = { 0 };
+    (void)worker;
+    for (j = 0; j + 1 < jb->ny; j++) {
+        size_t r[4];
+        const unsigned char *s[4];
+        fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
+        ut__mc_walk *rec = jb->walks + w->w0;
+        ut__mc m;
+        if (!w->nw)
+            continue;
+        cell_rows(jb, j, k, r, s);
+        walker(jb, ids, &m);
+        for (i = w->wlo; i <= w->whi; i++) {
+            int c = jb->edges->spread[column(s, i)] | jb->edges->spread[column(s, i + 1)] << 1;
+            double f[8];
+            if (!jb->walk[c])
+                continue;
+            cell_values(jb, i, j, (int)k, f);
+            ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
+        }
+        w->nt += m.n_t;
         w->ce = (uint32_t)m.n_v;
     }
 }
@@ -254,13 +400,109 @@ static void edge_vertex(const fe_job *jb, size_t n, int i, int j, int k, int axi
     ut__mc_edge_vertex(v, jb->trilinear_n, i, j, k, axis, fa, fb, &jb->pos[n], &jb->nrm[n]);
 }
 
-/* Pass 4, the edge vertices of layer k's voxel rows. */
+/* A difference along one axis at a voxel (index i of n, stride s) as c (v[o + up] -
+ * v[o - down]): mc_normal.c's diff, 0.5 (v[o + s] - v[o - s]) inside, v[o + s] - v[o] and
+ * v[o] - v[o - s] (times 1, exact) at the ends, 0 (0 times 0) on an axis of one voxel. */
+typedef struct fe_diff { double c; size_t up, down; } fe_diff;
+
+static inline fe_diff diff_of(int i, int n, size_t s)
+{
+    fe_diff d;
+    d.c = i > 0 && i + 1 < n ? 0.5 : n < 2 ? 0 : 1;
+    d.up = i + 1 < n ? s : 0;
+    d.down = i > 0 && n >= 2 ? s : 0;
+    return d;
+}
+
+/* Vertex n at index point (x, y, z), parameter t along its grid edge, whose voxels have the
+ * gradients ga, gb: ut__mc_edge_vertex's position and normal. */
+UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, double z,
+                              double t, ut_vec3d ga, ut_vec3d gb)
+{
+    const ut__volume *v = jb->v;
+    const double (*a)[4] = v->i2w.m;
+    ut_vec3f *pos = &jb->pos[n];
+    if (jb->affine) {            /* w = 0 x + 0 y + 0 z + 1 = 1: ut__m4_point divides by none */
+        pos->x = (float)(a[0][0] * x + a[0][1] * y + a[0][2] * z + a[0][3]);
+        pos->y = (float)(a[1][0] * x + a[1][1] * y + a[1][2] * z + a[1][3]);
+        pos->z = (float)(a[2][0] * x + a[2][1] * y + a[2][2] * z + a[2][3]);
+    } else {
+        ut_vec3d p = ut__m4_point(&v->i2w, ut_v3d(x, y, z));
+        pos->x = (float)p.x;
+        pos->y = (float)p.y;
+        pos->z = (float)p.z;
+    }
+    if (jb->trilinear_n) {
+        double q[3];
+        q[0] = x;
+        q[1] = y;
+        q[2] = z;
+        jb->nrm[n] = ut__mc_normal(v, q);
+    } else {
+        jb->nrm[n] = ut__mc_world_normal(v, ga.x + t * (gb.x - ga.x), ga.y + t * (gb.y - ga.y),
+                                         ga.z + t * (gb.z - ga.z));
+    }
+}
+
+#define UT_T uint8_t
+#define UT_NAME(x) x##_u8
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int8_t
+#define UT_NAME(x) x##_i8
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T uint16_t
+#define UT_NAME(x) x##_u16
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int16_t
+#define UT_NAME(x) x##_i16
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T uint32_t
+#define UT_NAME(x) x##_u32
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T int32_t
+#define UT_NAME(x) x##_i32
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T float
+#define UT_NAME(x) x##_f32
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+#define UT_T double
+#define UT_NAME(x) x##_f64
+#include "mc_fe_tmpl.h"
+#undef UT_T
+#undef UT_NAME
+
+/* Pass 4, the edge vertices of layer k's voxel rows: one body per voxel type. */
 static void pass_vertices(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, i, nx = jb->nx;
     size_t sy = (size_t)nx, sz = sy * (size_t)jb->ny;
     (void)worker;
+    switch (jb->v->type) {
+    case UT_VOXEL_U8: layer_u8(jb, (int)k); return;
+    case UT_VOXEL_I8: layer_i8(jb, (int)k); return;
+    case UT_VOXEL_U16: layer_u16(jb, (int)k); return;
+    case UT_VOXEL_I16: layer_i16(jb, (int)k); return;
+    case UT_VOXEL_U32: layer_u32(jb, (int)k); return;
+    case UT_VOXEL_I32: layer_i32(jb, (int)k); return;
+    case UT_VOXEL_F32: layer_f32(jb, (int)k); return;
+    case UT_VOXEL_F64: layer_f64(jb, (int)k); return;
+    case UT_VOXEL_DEFAULT: break;          /* below: through ut__voxel */
+    }
     for (j = 0; j < jb->ny; j++) {
         size_t r = (size_t)j + (size_t)jb->ny * k, base = r * sy, n = jb->row[r].v0;
         const unsigned char *s = jb->sign + base;
@@ -282,74 +524,117 @@ static void pass_vertices(void *user, size_t k, int worker)
     }
 }
 
+/* The cells [lo, hi) of the row of cells on sign rows s that cross the isovalue (their 8
+ * corners not all on one side) into c, as i << 8 | low column << 4 | high column; their
+ * number.  Branch-free: every cell is written, the count moves past the crossing ones. */
+static int crossing_cells(const unsigned char *s[4], int lo, int hi, uint32_t *c)
+{
+    int i, n = 0, cl = column(s, lo), ch;
+    for (i = lo; i < hi; i++, cl = ch) {
+        ch = column(s, i + 1);
+        c[n] = (uint32_t)i << 8 | (uint32_t)(cl << 4 | ch);
+        n += (cl | ch) != 0 && (cl & ch) != 15;
+    }
+    return n;
+}
+
 /* Pass 4, the triangles (and extra vertices) of layer k's rows of cells.  Cell edge e's
  * vertex: x edges 0..3 on voxel rows 0..3, y edges 4, 5 (voxels i, i + 1) on row 0 and
- * 6, 7 on row 2, z edges 8, 9 on row 0 and 10, 11 on row 1. */
+ * 6, 7 on row 2, z edges 8, 9 on row 0 and 10, 11 on row 1.  Along the row, the ids of
+ * the next x edge of each voxel row (x0..x3) and of the y and z edges at voxel i (y0, y1,
+ * z0, z1) move past the edges a crossing cell crosses; a cell that crosses nothing has
+ * none crossed at its corners, so it is passed over. */
 static void pass_triangles(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i, lo, hi, q, t, cl, ch;
-    (void)worker;
+    int j, lo, hi, t, q, n;
+    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx;
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
-        uint32_t x0[4], y0[2], z0[2], ids[12];
+        uint32_t x0, x1, x2, x3, y0, y1, z0, z1, ids[12];
+        const ut__mc_walk *rec = jb->walks + jb->row[(size_t)j + (size_t)jb->ny * k].w0;
         ut__mc m;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
         if (lo >= hi)
             continue;
-        for (q = 0; q < 4; q++)
-            x0[q] = (uint32_t)jb->row[r[q]].v0;
-        y0[0] = x0[0] + jb->row[r[0]].cx;
-        y0[1] = x0[2] + jb->row[r[2]].cx;
-        z0[0] = y0[0] + jb->row[r[0]].cy;
-        z0[1] = x0[1] + jb->row[r[1]].cx + jb->row[r[1]].cy;
+        n = crossing_cells(s, lo, hi, cells);
+        x0 = (uint32_t)jb->row[r[0]].v0;
+        x1 = (uint32_t)jb->row[r[1]].v0;
+        x2 = (uint32_t)jb->row[r[2]].v0;
+        x3 = (uint32_t)jb->row[r[3]].v0;
+        y0 = x0 + jb->row[r[0]].cx;
+        y1 = x2 + jb->row[r[2]].cx;
+        z0 = y0 + jb->row[r[0]].cy;
+        z1 = x1 + jb->row[r[1]].cx + jb->row[r[1]].cy;
         walker(jb, ids, &m);
         m.pos = jb->pos;
         m.nrm = jb->nrm;
         m.tri = jb->tri;
-        m.n_v = (size_t)z0[0] + jb->row[r[0]].cz;
+        m.n_v = (size_t)z0 + jb->row[r[0]].cz;
         m.n_t = jb->row[r[0]].t0;
-        for (cl = column(s, lo), i = lo; i < hi; i++, cl = ch) {
-            const ut__mc_case *cs;
-            int d;
-            double f[8];
-            ch = column(s, i + 1);
-            if (cl == ch && (cl == 0 || cl == 15))
-                continue;
-            cs = &jb->edges.cases[jb->edges.spread[cl] | jb->edges.spread[ch] << 1];
-            for (q = 0; q < 4; q++)
-                ids[q] = x0[q];
-            ids[4] = y0[0];
-            ids[5] = y0[0] + ((cl ^ cl >> 1) & 1);
-            ids[6] = y0[1];
-            ids[7] = y0[1] + ((cl >> 2 ^ cl >> 3) & 1);
-            ids[8] = z0[0];
-            ids[9] = z0[0] + ((cl ^ cl >> 2) & 1);
-            ids[10] = z0[1];
-            ids[11] = z0[1] + ((cl >> 1 ^ cl >> 3) & 1);
-            if (cs->n && !jb->general) {
-                uint32_t *tr = m.tri + 3 * m.n_t;
-                for (t = 1; t + 1 < cs->n; t++, tr += 3) {
-                    tr[0] = ids[cs->e[0]];
-                    tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
-                    tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
+        for (q = 0; q < n; q++) {
+            int i = (int)(cells[q] >> 8), cl = (int)(cells[q] >> 4 & 15), ch = (int)(cells[q] & 15);
+            int c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1, d = cl ^ ch;
+            const ut__mc_case *cs = &jb->edges->cases[c];
+            ids[0] = x0;
+            ids[1] = x1;
+            ids[2] = x2;
+            ids[3] = x3;
+            ids[4] = y0;
+            ids[5] = y0 += (uint32_t)((cl ^ cl >> 1) & 1);
+            ids[6] = y1;
+            ids[7] = y1 += (uint32_t)((cl >> 2 ^ cl >> 3) & 1);
+            ids[8] = z0;
+            ids[9] = z0 += (uint32_t)((cl ^ cl >> 2) & 1);
+            ids[10] = z1;
+            ids[11] = z1 += (uint32_t)((cl >> 1 ^ cl >> 3) & 1);
+            if (!jb->walk[c]) {
+                uint32_t *tr = m.tri + 3 * m.n_t, *tn = jb->tri_n + 3 * m.n_t;
+                for (t = 1; t + 1 < cs->n; t++, tr += 3, tn += 3) {
+                    tn[0] = tr[0] = ids[cs->e[0]];
+                    tn[1] = tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
+                    tn[2] = tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
                 }
-                m.n_t += (size_t)cs->n - 2;
+                m.n_t += jb->ntri[c];
             } else {
-                cell_values(jb, i, j, (int)k, f);
-                ut__mc_cell(&m, f, i, j, (int)k, jb->flip);
+                size_t t0 = m.n_t;
+                ut__mc_cell_replay(&m, rec++, i, j, (int)k, jb->flip);
+                memcpy(jb->tri_n + 3 * t0, m.tri + 3 * t0, 3 * (m.n_t - t0) * sizeof *m.tri);
             }
-            d = cl ^ ch;                        /* the crossed x edges, then y and z */
-            for (q = 0; q < 4; q++)
-                x0[q] += (uint32_t)(d >> q & 1);
-            y0[0] = ids[5];
-            y0[1] = ids[7];
-            z0[0] = ids[9];
-            z0[1] = ids[11];
+            x0 += (uint32_t)(d & 1);            /* the crossed x edges */
+            x1 += (uint32_t)(d >> 1 & 1);
+            x2 += (uint32_t)(d >> 2 & 1);
+            x3 += (uint32_t)(d >> 3 & 1);
         }
     }
+}
+
+/* The kept block of tag, at least bytes long, or where no slot is left one of the call's
+ * own (*own set: the caller frees it); NULL when memory runs out. */
+static void *scratch(ut_context *ctx, const ut__keep_tag *tag, size_t bytes, bool *own)
+{
+    void *p = ut__keep_arena(ctx, tag, bytes);
+    *own = false;
+    if (!p && (p = ut__alloc_array(ctx, bytes ? bytes : 1, 1)) != NULL)
+        *own = true;
+    return p;
+}
+
+/* The walked cells' records (each row's first), then pass_learn. */
+static ut_status learn(ut_context *ctx, fe_job *jb, int threads)
+{
+    size_t n = 0, r, n_rows = (size_t)jb->ny * (size_t)jb->nz;
+    for (r = 0; r < n_rows; r++) {
+        jb->row[r].w0 = n;
+        n += jb->row[r].nw;
+    }
+    if (!n)
+        return UT_OK;
+    if (!(jb->walks = scratch(ctx, &keep_walks, n * sizeof *jb->walks, &jb->own_walks)))
+        return ut__nomem(ctx, "the isosurface's walked cells");
+    return ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_learn, jb);
 }
 
 /* Passes 3 and 4 and the mesh, on jb's counted rows. */
@@ -370,20 +655,22 @@ static ut_status fill(ut_context *ctx, fe_job *jb, int threads, ut_mesh **out)
     jb->pos = ut__alloc_array(ctx, nv ? nv : 1, sizeof *jb->pos);
     jb->nrm = ut__alloc_array(ctx, nv ? nv : 1, sizeof *jb->nrm);
     jb->tri = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *jb->tri);
-    if (!jb->pos || !jb->nrm || !jb->tri)
+    jb->tri_n = ut__alloc_array(ctx, nt ? 3 * nt : 1, sizeof *jb->tri_n);
+    if (!jb->pos || !jb->nrm || !jb->tri || !jb->tri_n)
         st = ut__nomem(ctx, "the isosurface");
     if (st == UT_OK && nv)
         st = ut__parallel_for(ctx, threads, (size_t)jb->nz, pass_vertices, jb);
     if (st == UT_OK && nt)
         st = ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_triangles, jb);
     if (st == UT_OK) {
-        st = ut__mc_mesh(ctx, jb->pos, jb->nrm, jb->tri, nv, nt, out);
+        st = ut__mc_mesh(ctx, jb->pos, jb->nrm, jb->tri, jb->tri_n, nv, nt, out);
         jb->pos = jb->nrm = NULL;
-        jb->tri = NULL;
+        jb->tri = jb->tri_n = NULL;
     }
     ut__free(ctx, jb->pos);
     ut__free(ctx, jb->nrm);
     ut__free(ctx, jb->tri);
+    ut__free(ctx, jb->tri_n);
     return st;
 }
 
@@ -393,8 +680,9 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
 {
     fe_job jb;
     ut_status st = UT_OK;
-    size_t rows;
-    int threads = ut_context_threads(ctx);
+    size_t rows, cells;
+    int c, threads = ut_context_threads(ctx);
+    bool own_row = false;
     memset(&jb, 0, sizeof jb);
     jb.v = v;
     jb.iso = iso;
@@ -407,25 +695,48 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     /* the loops wind with their right-hand normals toward higher values in index space:
      * turned around, unless a mirroring index-to-world transform turns them already */
     jb.flip = ut__mc_keeps_hand(v);
+    jb.th_f = (float)iso;            /* round to nearest, then down where it went up */
+    if ((double)jb.th_f > iso)
+        jb.th_f = nextafterf(jb.th_f, -INFINITY);
+    jb.th_i = floor(iso) > 0x1p40 ? (int64_t)1 << 40 : floor(iso) < -0x1p40
+              ? -((int64_t)1 << 40) : (int64_t)floor(iso);
+    jb.affine = v->i2w.m[3][0] == 0 && v->i2w.m[3][1] == 0 && v->i2w.m[3][2] == 0 &&
+                v->i2w.m[3][3] == 1;
     if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */
-        return ut__mc_mesh(ctx, NULL, NULL, NULL, 0, 0, out);
+        return ut__mc_mesh(ctx, NULL, NULL, NULL, NULL, 0, 0, out);
     threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;
     if ((double)jb.nx * jb.ny * jb.nz < FE_SMALL)
         threads = 1;
-    ut__mc_tables(&jb.edges);
+    jb.edges = ut__mc_table();
+    for (c = 0; c < 256; c++) {
+        int n = jb.edges->cases[c].n;
+        bool crosses = c != 0 && c != 255;
+        jb.ntri[c] = (unsigned char)(crosses && n && !general ? n - 2 : 0);
+        jb.walk[c] = crosses && (!n || general);
+    }
     rows = (size_t)jb.ny * (size_t)jb.nz;
-    jb.row = ut__alloc_array(ctx, rows * sizeof *jb.row + rows * (size_t)jb.nx, 1);
-    if (!jb.row)
+    cells = (size_t)threads * (size_t)jb.nx;
+    jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.cells +
+                     rows * (size_t)jb.nx, &own_row);
+    if (!jb.row) {
         st = ut__nomem(ctx, "the isosurface's signs");
-    else
-        jb.sign = (unsigned char *)(jb.row + rows);
+    } else {
+        jb.cells = (uint32_t *)(jb.row + rows);
+        jb.sign = (unsigned char *)(jb.cells + cells);
+    }
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_signs, &jb);
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_count, &jb);
     if (st == UT_OK)
+        st = learn(ctx, &jb, threads);
+    if (st == UT_OK)
         st = fill(ctx, &jb, threads, out);
-    ut__free(ctx, jb.row);           /* and the signs after it */
+    if (own_row)
+        ut__free(ctx, jb.row);
+    if (jb.own_walks)
+        ut__free(ctx, jb.walks);
+    ut__keep_trim(ctx);              /* the kept blocks stay unless they are huge */
     return st;
 }
 

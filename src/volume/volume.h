@@ -100,15 +100,21 @@ typedef struct ut__mc_chunk {
 ut_status ut__mc_weld(ut_context *ctx, ut__mc_chunk *ch, size_t n, size_t layer,
                       ut_mesh **out);
 /* The mesh of these arrays (indices in range by construction), taking them over when it
- * can (ut_mesh_create says why when it cannot: the arrays are then freed); mc_weld.c. */
-ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri, size_t nv,
-                      size_t nt, ut_mesh **out);
+ * can (ut_mesh_create says why when it cannot: the arrays are then freed); tri_n, a copy
+ * of tri, becomes the normal indices (NULL: the copy is made here); mc_weld.c. */
+ut_status ut__mc_mesh(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri,
+                      uint32_t *tri_n, size_t nv, size_t nt, ut_mesh **out);
 
 /* Marching cubes' cell machinery (mcubes.c), shared by its two drivers. */
 /* A corner-sign case (bit c: corner c above) whose faces have at most 2 crossings each
  * and whose crossings chain into one loop: its loop's cell edges in the order the cell
  * walk takes them (n: 0 for the other cases, which take the walk). */
-typedef struct ut__mc_case { signed char n, e[12]; } ut__mc_case;
+typedef struct ut__mc_case {
+    signed char   n, e[12];
+    signed char   next[12];   /* every case: the segments of its faces with 2 crossings, from
+                                 an exit crossing's cell edge to the enter's (else -1) */
+    unsigned char amb;        /* bit f: face f has 4 crossings (its segments take the decider) */
+} ut__mc_case;
 /* The cell edge joining corners a and b (-1: none); the one-loop cases; the corner bits of
  * a column's 4 signs at x = 0. */
 typedef struct ut__mc_edges {
@@ -133,12 +139,52 @@ typedef struct ut__mc {
     const ut__mc_edges *edges;
     bool                lorensen;              /* the plain table (mcubes.c's comment) */
     bool                trilinear_n;           /* trilinear normals, else voxel normals */
+    bool                face_table;            /* the faces with 2 crossings from the case's
+                                                  next (else from the face walk) */
 } ut__mc;
-/* The edge and case tables into t. */
+/* What the cell walk learns of a cell from its values: its loops' cell edges one loop after
+ * the other (loop l: e[start[l] .. start[l + 1]), n loops), which loops pass an ambiguous
+ * face twice (bit l of twice) and the two loops joined by a tube (-1: none). */
+typedef struct ut__mc_walk {
+    unsigned char e[12], start[5], n, twice;
+    signed char   tube[2];
+} ut__mc_walk;
+/* The edge and case tables into t (built from the face pairing; the cases' entries past n
+ * are left as they were). */
 void      ut__mc_tables(ut__mc_edges *t);
+/* The same tables as constants (mc_table.c), the entries past n 0. */
+const ut__mc_edges *ut__mc_table(void);
 /* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
  * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
 void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);
+/* Index-space gradient (g0, g1, g2) as v's vertex normal: through the transpose of the
+ * world-to-index matrix, negated, unit length (a zero gradient stays zero); the values come
+ * in registers, never through an array. */
+static inline ut_vec3f ut__mc_world_normal(const ut__volume *v, double g0, double g1,
+                                           double g2)
+{
+    const double (*a)[4] = v->w2i.m;
+    ut_vec3d gw;
+    ut_vec3f n;
+    double len;
+    gw.x = -(a[0][0] * g0 + a[1][0] * g1 + a[2][0] * g2);
+    gw.y = -(a[0][1] * g0 + a[1][1] * g1 + a[2][1] * g2);
+    gw.z = -(a[0][2] * g0 + a[1][2] * g1 + a[2][2] * g2);
+    len = ut__v3_length(gw);         /* ut_v3d_normalize, inline, one square root */
+    if (len > 0)
+        gw = isfinite(len) ? ut__v3_scale(gw, 1.0 / len) : ut__v3(0, 0, 0);
+    n.x = (float)gw.x;
+    n.y = (float)gw.y;
+    n.z = (float)gw.z;
+    return n;
+}
+/* ut__mc_cell, also keeping what it learns of the cell in w (flying edges' counting pass,
+ * whose m->ids are replaced by the cell edges' numbers while the loops are found). */
+void      ut__mc_cell_learn(ut__mc *m, const double f[8], int i, int j, int k, bool flip,
+                            ut__mc_walk *w);
+/* ut__mc_cell on a cell whose walk w learnt: the same vertices and triangles, made from w
+ * and the vertex ids m->ids without looking at the faces again. */
+void      ut__mc_cell_replay(ut__mc *m, const ut__mc_walk *w, int i, int j, int k, bool flip);
 /* The negated trilinear gradient at index point x, in world space, unit length
  * (mc_normal.c). */
 ut_vec3f  ut__mc_normal(const ut__volume *v, const double x[3]);

@@ -123,11 +123,137 @@ static void test_noise(void **state)
     assert_true(compare(text, 1) > 100);
 }
 
+/* Noise of every voxel type, its values v0 + (0..4) d straddling where the comparisons of
+ * the signs pass (an unsigned type's top bit, 0 for the signed ones), at an isovalue equal
+ * to a voxel value, at one between them (for f32 one that no float holds) and at one beyond
+ * the type's range either way (no triangles); x runs 19 voxels, 16 at once and 3 more;
+ * one thread (the threads are test_noise's). */
+static void test_types(void **state)
+{
+    static const struct { const char *name; size_t size; double v0, d, iso[4]; } ty[] = {
+        { "u8", 1, 126, 1, { 127, 127.5, -3, 300 } },
+        { "i8", 1, -2, 1, { 0, -0.5, -200, 200 } },
+        { "u16", 2, 32766, 1, { 32767, 32768.5, -1, 70000 } },
+        { "i16", 2, -2, 1, { 1, 0.5, -40000, 40000 } },
+        { "u32", 4, 2147483646.0, 1, { 2147483647.0, 2147483648.5, -1, 5e9 } },
+        { "i32", 4, -2, 1, { -1, -1.5, -3e9, 3e9 } },
+        { "f32", 4, -0.6, 0.3, { 0, 0.3, -1e39, 1e39 } },
+        { "f64", 8, -0.6, 0.3, { 0, 0.1, -1e300, 1e300 } },
+    };
+    enum { NY = 6, NZ = 7 };                  /* x: MC_NX, 19 */
+    static unsigned char b[MC_NX * NY * NZ * 8];
+    char path[512], text[768];
+    unsigned seed = 7;
+    size_t t, i;
+    int q;
+    (void)state;
+    for (t = 0; t < sizeof ty / sizeof ty[0]; t++) {
+        for (i = 0; i < (size_t)MC_NX * NY * NZ; i++) {
+            double x = ty[t].v0 + ty[t].d * (double)(mc_rnd(&seed) % 5);
+            unsigned char *o = b + i * ty[t].size;
+            uint8_t u8 = (uint8_t)x;
+            int8_t i8 = (int8_t)x;
+            uint16_t u16 = (uint16_t)x;
+            int16_t i16 = (int16_t)x;
+            uint32_t u32 = (uint32_t)x;
+            int32_t i32 = (int32_t)x;
+            float f32 = (float)x;
+            const void *src[8] = { &u8, &i8, &u16, &i16, &u32, &i32, &f32, &x };
+            memcpy(o, src[t], ty[t].size);
+        }
+        snprintf(path, sizeof path, "%s/mc_flying_%s.raw", th_tmpdir(), ty[t].name);
+        th_write_bytes(path, b, (size_t)MC_NX * NY * NZ * ty[t].size);
+        snprintf(text, sizeof text, "volume %s dims %d %d %d type %s\n", path, MC_NX, NY, NZ,
+                 ty[t].name);
+        for (q = 0; q < 4; q++) {
+            size_t n = mc_compare(text, ty[t].iso[q], UT__MC_CHUNKED, UT__MC_FAST, 1,
+                                  same_sets);
+            if (q < 2)
+                assert_true(n > 200);
+            else
+                assert_int_equal(n, 0);
+        }
+    }
+}
+
+/* The constant tables flying edges reads (mc_table.c) are those ut__mc_tables builds from
+ * the face pairing, entry for entry (a case's edges up to its n; 0 past it; the segments of
+ * its faces with 2 crossings, its faces with 4). */
+static void test_table(void **state)
+{
+    const ut__mc_edges *k = ut__mc_table();
+    ut__mc_edges *t = calloc(1, sizeof *t);
+    int c, e, one_loop = 0;
+    (void)state;
+    assert_non_null(t);
+    ut__mc_tables(t);
+    assert_memory_equal(k->of, t->of, sizeof t->of);
+    assert_memory_equal(k->spread, t->spread, sizeof t->spread);
+    for (c = 0; c < 256; c++) {
+        assert_int_equal(k->cases[c].n, t->cases[c].n);
+        for (e = 0; e < 12; e++) {
+            assert_int_equal(k->cases[c].e[e], e < t->cases[c].n ? t->cases[c].e[e] : 0);
+            assert_int_equal(k->cases[c].next[e], t->cases[c].next[e]);
+        }
+        assert_int_equal(k->cases[c].amb, t->cases[c].amb);
+        one_loop += k->cases[c].n > 0;
+    }
+    assert_true(one_loop > 100 && one_loop < 254);    /* not 0, 255 nor the walked cases */
+    free(t);
+}
+
+/* The scratch a context keeps between calls (the signs, rows and walked cells) holds
+ * whatever the last call left: meshes made after a larger and a smaller volume on one
+ * context equal those of a fresh context, byte for byte. */
+static void test_kept(void **state)
+{
+    static const char *const text[3] = { "field marschner-lobb 23 21 19\n",
+                                          "field marschner-lobb 12 14 9\n",
+                                          "field sphere 17 15 13\n" };
+    ut_context *one, *fresh;
+    ut_scene *sc[3];
+    ut_mesh *m[3], *f;
+    ut_mesh_desc a, b;
+    int i, r;
+    (void)state;
+    assert_int_equal(ut_context_create(NULL, &one), UT_OK);
+    for (i = 0; i < 3; i++)
+        sc[i] = th_load_ok(one, "kept.utah", text[i]);
+    for (r = 0; r < 2; r++)                   /* the second round after all three */
+        for (i = 0; i < 3; i++) {
+            if (r)
+                ut_mesh_free(m[i]);
+            assert_int_equal(ut_scene_isosurface(one, sc[i], 0, i < 2 ? 0.5 : 0, &m[i]),
+                             UT_OK);
+        }
+    for (i = 0; i < 3; i++) {
+        assert_int_equal(ut_context_create(NULL, &fresh), UT_OK);
+        assert_int_equal(ut_scene_isosurface(fresh, sc[i], 0, i < 2 ? 0.5 : 0, &f), UT_OK);
+        ut_mesh_get(m[i], &a);
+        ut_mesh_get(f, &b);
+        assert_true(a.n_tris > 100);
+        assert_int_equal(a.n_positions, b.n_positions);
+        assert_int_equal(a.n_tris, b.n_tris);
+        assert_memory_equal(a.positions, b.positions, a.n_positions * sizeof *a.positions);
+        assert_memory_equal(a.normals, b.normals, a.n_normals * sizeof *a.normals);
+        assert_memory_equal(a.pos_idx, b.pos_idx, 3 * a.n_tris * sizeof *a.pos_idx);
+        assert_memory_equal(a.nrm_idx, b.nrm_idx, 3 * a.n_tris * sizeof *a.nrm_idx);
+        ut_mesh_free(f);
+        ut_context_destroy(fresh);
+        ut_mesh_free(m[i]);
+        ut_scene_free(sc[i]);
+    }
+    ut_context_destroy(one);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fields),
         cmocka_unit_test(test_noise),
+        cmocka_unit_test(test_types),
+        cmocka_unit_test(test_table),
+        cmocka_unit_test(test_kept),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
