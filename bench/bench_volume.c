@@ -463,7 +463,10 @@ static double mc_cpu_ms(void)
 }
 
 /* Up to n runs of marching cubes on path (UT__MC_*) with options o at iso: wall ms into t
- * and CPU ms into c from t[*k], c[*k] on; the last mesh into *m (freed first). */
+ * and CPU ms into c from t[*k], c[*k] on; the last mesh into *m.  Each run's mesh is freed
+ * after the next one is made, as vtkFlyingEdges3D's Update makes its new output arrays
+ * while the old ones are held: on both sides no run's time includes the C library giving
+ * the top of its heap back to the system and faulting it in again. */
 static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
                     const ut_isosurface_opts *o, int n, double *t, double *c, int *k,
                     ut_mesh **m)
@@ -471,7 +474,7 @@ static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
     int e = *k + n;
     for (; *k < e && *k < 64; ++*k) {
         double t0, c0;
-        ut_mesh_free(*m);
+        ut_mesh *prev = *m;
         *m = NULL;
         t0 = bench_now_ms();
         c0 = mc_cpu_ms();
@@ -481,6 +484,7 @@ static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
         }
         c[*k] = mc_cpu_ms() - c0;
         t[*k] = bench_now_ms() - t0;
+        ut_mesh_free(prev);
     }
 }
 
