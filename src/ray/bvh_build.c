@@ -543,16 +543,18 @@ static size_t split(pbin *pb, bref *ref, size_t n, int depth, const bounds *bd, 
 }
 
 /* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
- * base of the scratch nodes, at depth depth. */
+ * base of the scratch nodes, at depth depth; its node count once built, and the first of
+ * the depth-first slots it takes in rt->nodes. */
 typedef struct task {
-    size_t a, b, base;
+    size_t a, b, base, n_nodes, out;
     int    depth;
     bounds bd;
 } task;
 
 /* The build: nodes go to scratch slots laid out by range (a subtree of n references at slot
  * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
- * so any subtree can be built on its own; the depth-first array is compacted from them. */
+ * so any subtree can be built on its own; the depth-first array is compacted from them, the
+ * top nodes here and each subtree on a worker into the slots its node count reserves. */
 #define TASKS_MAX 64
 #define TASK_DEPTH 4              /* subtrees from this depth on are built in parallel */
 #define TASK_MIN 8192             /* ... and ranges of at most this many references */
@@ -561,16 +563,18 @@ typedef struct build {
     bref         *ref;
     ut__bvh_node *tmp;
     task          tasks[TASKS_MAX];
-    size_t        n_tasks;
+    size_t        n_tasks, n_top; /* subtrees left to the workers, nodes built here */
+    size_t        run[TASKS_MAX]; /* the tasks by decreasing size (ties: in order) */
     pbin          pb;             /* the top levels' binning */
     bool          chunked;        /* large ranges binned in chunks (test switch
                                    * "chunked-bins" off: in one pass, the same bins) */
 } build;
 
-/* The subtree of references [a, b) at scratch slot base.  defer: subtrees at TASK_DEPTH or
- * of at most TASK_MIN references are left in bd->tasks instead (when there is room). */
+/* The subtree of references [a, b) at scratch slot base, its nodes counted into *count.
+ * defer: subtrees at TASK_DEPTH or of at most TASK_MIN references are left in bd->tasks
+ * instead (when there is room). */
 static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
-                      const bounds *nb, bool defer)
+                      const bounds *nb, bool defer, size_t *count)
 {
     ut__bvh_node *nd = &bd->tmp[base];
     bounds lb, rb;
@@ -582,8 +586,10 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
         t->base = base;
         t->depth = depth;
         t->bd = *nb;
+        t->n_nodes = 0;
         return;
     }
+    (*count)++;
     memcpy(nd->lo, nb->lo, sizeof nd->lo);
     memcpy(nd->hi, nb->hi, sizeof nd->hi);
     m = split(defer && bd->chunked ? &bd->pb : NULL, bd->ref + a, b - a, depth, nb, &lb, &rb);
@@ -594,62 +600,103 @@ static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
     }
     nd->count = 0;
     nd->start = (uint32_t)(base + 2 * m);
-    build_rec(bd, base + 1, a, a + m, depth + 1, &lb, defer);
-    build_rec(bd, base + 2 * m, a + m, b, depth + 1, &rb, defer);
+    build_rec(bd, base + 1, a, a + m, depth + 1, &lb, defer, count);
+    build_rec(bd, base + 2 * m, a + m, b, depth + 1, &rb, defer, count);
 }
 
 static void task_run(void *user, size_t i, int worker)
 {
     build *bd = user;
-    const task *t = &bd->tasks[i];
+    task *t = &bd->tasks[bd->run[i]];
     (void)worker;
-    build_rec(bd, t->base, t->a, t->b, t->depth, &t->bd, false);
+    build_rec(bd, t->base, t->a, t->b, t->depth, &t->bd, false, &t->n_nodes);
 }
 
-static size_t count_nodes(const build *bd, size_t at)
+/* bd->run: the tasks, largest range first (the workers finish together). */
+static void task_order(build *bd)
 {
-    const ut__bvh_node *nd = &bd->tmp[at];
-    return nd->count ? 1 : 1 + count_nodes(bd, at + 1) + count_nodes(bd, nd->start);
-}
-
-/* Scratch slot old and its subtree into rt->nodes from *next on, depth first. */
-static void compact(const build *bd, size_t old, size_t *next)
-{
-    ut__bvh_node *out = bd->rt->nodes;
-    size_t me = (*next)++;
-    out[me] = bd->tmp[old];
-    if (!bd->tmp[old].count) {
-        compact(bd, old + 1, next);
-        out[me].start = (uint32_t)*next;
-        compact(bd, bd->tmp[old].start, next);
+    size_t i, j;
+    for (i = 0; i < bd->n_tasks; i++) {
+        size_t x = i, n = bd->tasks[i].b - bd->tasks[i].a;
+        for (j = i; j > 0 && bd->tasks[bd->run[j - 1]].b - bd->tasks[bd->run[j - 1]].a < n;
+             j--)
+            bd->run[j] = bd->run[j - 1];
+        bd->run[j] = x;
     }
 }
 
-/* The references, in chunks of UT__BVH_CHUNK on the workers. */
+/* Scratch slot old and its subtree into rt->nodes from *next on, depth first.  top: the
+ * nodes built on the calling thread, the subtrees left to the workers only given their
+ * slots (*ti: the next task, in the order build_rec left them, which is depth first). */
+static void compact(build *bd, size_t old, size_t *next, bool top, size_t *ti)
+{
+    ut__bvh_node *out = bd->rt->nodes;
+    size_t me;
+    if (top && *ti < bd->n_tasks && bd->tasks[*ti].base == old) {
+        bd->tasks[*ti].out = *next;
+        *next += bd->tasks[(*ti)++].n_nodes;
+        return;
+    }
+    me = (*next)++;
+    out[me] = bd->tmp[old];
+    if (!bd->tmp[old].count) {
+        compact(bd, old + 1, next, top, ti);
+        out[me].start = (uint32_t)*next;
+        compact(bd, bd->tmp[old].start, next, top, ti);
+    }
+}
+
+static void compact_run(void *user, size_t i, int worker)
+{
+    build *bd = user;
+    size_t next = bd->tasks[i].out, ti = 0;
+    (void)worker;
+    compact(bd, bd->tasks[i].base, &next, false, &ti);
+}
+
+/* The references and the leaf order, in chunks of UT__BVH_CHUNK on the workers. */
 typedef struct fill {
     const ut__rt *rt;
     bref         *ref;
+    bounds       *bd;             /* per chunk: the bounds of its references */
 } fill;
 
-
-/* References c UT__BVH_CHUNK .. from rt->box. */
+/* References c UT__BVH_CHUNK .. from rt->box, and their bounds (bounds_of's). */
 static void ref_run(void *user, size_t c, int worker)
 {
     const fill *f = user;
     const ut__rt *rt = f->rt;
     size_t i, a = c * UT__BVH_CHUNK;
     size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
+    bounds *bd = &f->bd[c];
     (void)worker;
+    bounds_empty(bd);
     for (i = a; i < b; i++) {
         bref *r = &f->ref[i];
         int k;
         for (k = 0; k < 3; k++) {
+            float c0;
             r->lo[k] = round_down(rt->box[i][k]);
             r->hi[k] = round_up(rt->box[i][3 + k]);
+            c0 = cen(r, k);
+            bd->lo[k] = fmin_(r->lo[k], bd->lo[k]);
+            bd->hi[k] = fmax_(r->hi[k], bd->hi[k]);
+            bd->clo[k] = fmin_(c0, bd->clo[k]);
+            bd->chi[k] = fmax_(c0, bd->chi[k]);
         }
         r->id = (uint32_t)i;
         r->zero = 0;
     }
+}
+
+static void order_run(void *user, size_t c, int worker)
+{
+    const fill *f = user;
+    size_t i, a = c * UT__BVH_CHUNK, n = f->rt->n_prims;
+    size_t b = a + UT__BVH_CHUNK < n ? a + UT__BVH_CHUNK : n;
+    (void)worker;
+    for (i = a; i < b; i++)
+        f->rt->order[i] = f->ref[i].id;
 }
 
 /* The capacity rt->nodes has: that of an array grown one node at a time by ut__grow (16,
@@ -662,14 +709,65 @@ static size_t node_cap(size_t n)
     return cap;
 }
 
+/* The references and the root's bounds (the chunks' merged in order: bounds_of's). */
+static ut_status refs_make(build *bd, int threads, bounds *root)
+{
+    ut__rt *rt = bd->rt;
+    size_t c, chunks = ut__bvh_chunks(rt->n_prims);
+    ut_status st;
+    fill fl;
+    int k;
+    fl.rt = rt;
+    fl.ref = bd->ref;
+    fl.bd = ut__alloc_array(rt->ctx, chunks, sizeof *fl.bd);
+    if (!fl.bd)
+        return ut__nomem(rt->ctx, "the BVH");
+    st = ut__parallel_for(rt->ctx, threads, chunks, ref_run, &fl);
+    bounds_empty(root);
+    for (c = 0; c < chunks && st == UT_OK; c++)
+        for (k = 0; k < 3; k++) {
+            root->lo[k] = fmin_(fl.bd[c].lo[k], root->lo[k]);
+            root->hi[k] = fmax_(fl.bd[c].hi[k], root->hi[k]);
+            root->clo[k] = fmin_(fl.bd[c].clo[k], root->clo[k]);
+            root->chi[k] = fmax_(fl.bd[c].chi[k], root->chi[k]);
+        }
+    ut__free(rt->ctx, fl.bd);
+    return st;
+}
+
+/* rt->nodes depth first from the scratch slots and rt->order from the references. */
+static ut_status nodes_make(build *bd, int threads, size_t *cap)
+{
+    ut__rt *rt = bd->rt;
+    size_t i, next = 0, ti = 0;
+    ut_status st;
+    fill fl;
+    rt->n_nodes = bd->n_top;
+    for (i = 0; i < bd->n_tasks; i++)
+        rt->n_nodes += bd->tasks[i].n_nodes;
+    *cap = node_cap(rt->n_nodes);
+    rt->nodes = ut__alloc_array(rt->ctx, *cap, sizeof *rt->nodes);  /* n_nodes filled */
+    if (!rt->nodes)
+        return ut__nomem(rt->ctx, "the BVH");
+    compact(bd, 0, &next, true, &ti);
+    fl.rt = rt;
+    fl.ref = bd->ref;
+    fl.bd = NULL;
+    st = ut__parallel_for(rt->ctx, threads, bd->n_tasks, compact_run, bd);
+    if (st == UT_OK)
+        st = ut__parallel_for(rt->ctx, threads, ut__bvh_chunks(rt->n_prims), order_run, &fl);
+    return st;
+}
+
 ut_status ut__bvh_build(ut__rt *rt, int threads)
 {
     build bd;
     bounds root;
-    fill fl;
-    size_t i, cap = 0, next = 0;
+    size_t cap = 0;
     ut_status st = UT_OK;
+    double t0 = ut__now_ms(), t1;
     memset(&bd, 0, sizeof bd);
+    memset(rt->phase_ms, 0, sizeof rt->phase_ms);
     bd.rt = rt;
     rt->walk_avx = ut__bvh_avx_available() && !ut__test_off(rt->ctx, "avx-walk");
     rt->packet = ut__packet_isa(rt->ctx);
@@ -678,45 +776,35 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     rt->order = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->order);
     bd.ref = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *bd.ref);
     bd.tmp = ut__alloc_array(rt->ctx, 2 * rt->n_prims, sizeof *bd.tmp);
-    if (!rt->order || !bd.ref || !bd.tmp) {
-        ut__free(rt->ctx, bd.ref);
-        ut__free(rt->ctx, bd.tmp);
-        return ut__nomem(rt->ctx, "the BVH");
+    if (!rt->order || !bd.ref || !bd.tmp)
+        st = ut__nomem(rt->ctx, "the BVH");
+    if (st == UT_OK)
+        st = refs_make(&bd, threads, &root);
+    t1 = ut__now_ms();
+    rt->phase_ms[UT__BVH_PH_REFS] = t1 - t0;
+    if (st == UT_OK) {
+        bd.pb.ctx = rt->ctx;
+        bd.pb.threads = threads;
+        bd.chunked = !ut__test_off(rt->ctx, "chunked-bins");
+        build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true, &bd.n_top);
+        st = bd.pb.st;
+        task_order(&bd);
+        rt->phase_ms[UT__BVH_PH_TOP] = (t0 = ut__now_ms()) - t1;
     }
-    fl.rt = rt;
-    fl.ref = bd.ref;
-    st = ut__parallel_for(rt->ctx, threads, ut__bvh_chunks(rt->n_prims), ref_run, &fl);
-    if (st != UT_OK) {
-        ut__free(rt->ctx, bd.ref);
-        ut__free(rt->ctx, bd.tmp);
-        return st;
-    }
-    bounds_of(bd.ref, rt->n_prims, &root);
-    bd.pb.ctx = rt->ctx;
-    bd.pb.threads = threads;
-    bd.chunked = !ut__test_off(rt->ctx, "chunked-bins");
-    build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true);
-    st = bd.pb.st;
     if (bd.n_tasks && st == UT_OK)
         st = ut__parallel_for(rt->ctx, threads, bd.n_tasks, task_run, &bd);
-    if (st == UT_OK) {
-        for (i = 0; i < rt->n_prims; i++)
-            rt->order[i] = bd.ref[i].id;
-        rt->n_nodes = count_nodes(&bd, 0);
-        cap = node_cap(rt->n_nodes);
-        rt->nodes = ut__alloc_array(rt->ctx, cap, sizeof *rt->nodes);  /* compact fills n_nodes */
-        if (!rt->nodes)
-            st = ut__nomem(rt->ctx, "the BVH");
-    }
-    if (st == UT_OK) {
-        compact(&bd, 0, &next);
-    }
+    rt->phase_ms[UT__BVH_PH_SUBTREES] = (t1 = ut__now_ms()) - t0;
+    if (st == UT_OK)
+        st = nodes_make(&bd, threads, &cap);
     ut__free(rt->ctx, bd.ref);
     ut__free(rt->ctx, bd.tmp);
+    rt->phase_ms[UT__BVH_PH_NODES] = (t0 = ut__now_ms()) - t1;
     if (st == UT_OK)
-        st = ut__bvh_quads(rt);
+        st = ut__bvh_quads(rt, threads);
+    rt->phase_ms[UT__BVH_PH_QUADS] = (t1 = ut__now_ms()) - t0;
     if (st == UT_OK)
         st = ut__bvh_leaves(rt, threads);
+    rt->phase_ms[UT__BVH_PH_LEAVES] = ut__now_ms() - t1;
     rt->accel_bytes = cap * sizeof *rt->nodes +
                       rt->n_prims * (sizeof *rt->order +
                                      (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf)) +

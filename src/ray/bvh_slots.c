@@ -2,7 +2,11 @@
  * (rt->nodes) collapsed into the 4-wide one that is walked (rt->bvh4), and the leaf slots
  * with their triangles' corners (rt->leaf or rt->leaf_f) in rt->order, filled in chunks on
  * the context's workers (each slot is written by one chunk alone: the same bytes whatever
- * the thread count).  bvh.c walks them. */
+ * the thread count).  The collapse runs its top quads on the calling thread and the
+ * subtrees below them on the workers, each into room reserved by its interior node count,
+ * then closes the gaps in depth-first order: the quads of the collapse done in one
+ * recursion from the root (test switch "parallel-quads" off), byte for byte.  bvh.c walks
+ * them. */
 #include "ray.h"
 #include <math.h>
 #include <string.h>
@@ -10,15 +14,11 @@
 #include <emmintrin.h>
 #endif
 
-
-/* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
- * in slot order (depth first).  The recursion is as deep as rt->nodes (<= UT__BVH_DEPTH_MAX). */
-static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
+/* The children of a quad for the interior node `node` into ch (slot order); returns their
+ * count (2 to 4). */
+static int quad_children(const ut__rt *rt, size_t node, size_t ch[4])
 {
-    ut__bvh_quad *q = &rt->bvh4[*next];
-    size_t ch[4];
-    int n = 2, c, k;
-    (*next)++;
+    int n = 2, c;
     ch[0] = node + 1;
     ch[1] = rt->nodes[node].start;
     while (n < 4) {
@@ -40,6 +40,13 @@ static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
         ch[best] = ch[best] + 1;
         n++;
     }
+    return n;
+}
+
+/* q's boxes, counts and leaf refs for the n children ch (interior refs left 0). */
+static void quad_fill(const ut__rt *rt, ut__bvh_quad *q, const size_t ch[4], int n)
+{
+    int c, k;
     for (c = 0; c < 4; c++) {
         for (k = 0; k < 3; k++) {
             q->b[k][c] = c < n ? rt->nodes[ch[c]].lo[k] : HUGE_VALF;
@@ -48,6 +55,17 @@ static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
         q->count[c] = c < n ? rt->nodes[ch[c]].count : UT__QUAD_EMPTY;
         q->ref[c] = c < n && rt->nodes[ch[c]].count ? rt->nodes[ch[c]].start : 0;
     }
+}
+
+/* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
+ * in slot order (depth first).  The recursion is as deep as rt->nodes (<= UT__BVH_DEPTH_MAX). */
+static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
+{
+    ut__bvh_quad *q = &rt->bvh4[*next];
+    size_t ch[4];
+    int n = quad_children(rt, node, ch), c;
+    (*next)++;
+    quad_fill(rt, q, ch, n);
     for (c = 0; c < n; c++)
         if (!rt->nodes[ch[c]].count) {
             q->ref[c] = *next;
@@ -55,23 +73,164 @@ static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
         }
 }
 
-ut_status ut__bvh_quads(ut__rt *rt)
+/* The nodes of the subtree at `node` (depth-first: its left child's subtree is
+ * start - node - 1 nodes). */
+static size_t subtree_nodes(const ut__rt *rt, size_t node)
 {
-    size_t n_int = 0, i;
+    size_t s = 1;
+    while (!rt->nodes[node].count) {
+        s += rt->nodes[node].start - node;
+        node = rt->nodes[node].start;
+    }
+    return s;
+}
+
+/* A piece of the collapse in depth-first order: a top quad (built here, its interior
+ * children's refs the pieces' indices until placed) or a subtree's quads (built on a worker
+ * from rt->bvh4[prov] on, room for one quad per interior node, n of them used); fin: where
+ * its quads start in the end. */
+typedef struct qseg {
+    ut__bvh_quad q;
+    uint32_t     node, prov, n, fin;
+    bool         top;
+} qseg;
+
+#define QSEG_MIN 1024             /* subtrees of at most max(this, nodes / 128) nodes */
+typedef struct qcol {
+    ut__rt *rt;
+    qseg   *seg;
+    size_t  n_seg, cap_seg, small;
+    uint32_t prov;                /* room reserved so far */
+} qcol;
+
+static ut_status qseg_new(qcol *qc, size_t *at)
+{
+    ut_status st = ut__grow(qc->rt->ctx, (void **)&qc->seg, &qc->cap_seg, qc->n_seg + 1,
+                            sizeof *qc->seg);
+    if (st != UT_OK)
+        return st;
+    *at = qc->n_seg++;
+    memset(&qc->seg[*at], 0, sizeof qc->seg[*at]);
+    return UT_OK;
+}
+
+/* The top quad of the interior node `node` and, in slot order, its interior children: top
+ * quads again, or subtrees of at most qc->small nodes left to the workers.  The recursion is
+ * as deep as rt->nodes. */
+static ut_status qseg_top(qcol *qc, size_t node)
+{
+    const ut__rt *rt = qc->rt;
+    size_t ch[4], me, at;
+    int n = quad_children(rt, node, ch), c;
+    ut_status st = qseg_new(qc, &me);
+    if (st != UT_OK)
+        return st;
+    qc->seg[me].top = true;
+    qc->seg[me].n = 1;
+    qc->seg[me].prov = qc->prov++;
+    quad_fill(rt, &qc->seg[me].q, ch, n);
+    for (c = 0; c < n && st == UT_OK; c++) {
+        size_t sz;
+        if (rt->nodes[ch[c]].count)
+            continue;
+        sz = subtree_nodes(rt, ch[c]);
+        qc->seg[me].q.ref[c] = (uint32_t)qc->n_seg;
+        if (sz > qc->small) {
+            st = qseg_top(qc, ch[c]);
+            continue;
+        }
+        if ((st = qseg_new(qc, &at)) != UT_OK)
+            return st;
+        qc->seg[at].node = (uint32_t)ch[c];
+        qc->seg[at].prov = qc->prov;
+        qc->prov += (uint32_t)((sz - 1) / 2);
+    }
+    return st;
+}
+
+static void qseg_run(void *user, size_t i, int worker)
+{
+    qcol *qc = user;
+    qseg *sg = &qc->seg[i];
+    uint32_t next = sg->prov;
+    (void)worker;
+    if (sg->top)
+        return;
+    quad_build(qc->rt, sg->node, &next);
+    sg->n = next - sg->prov;
+}
+
+/* The pieces placed in depth-first order: each subtree's quads moved down to fin (never
+ * over the room of a later piece: fin <= prov), their interior refs moved with them, then
+ * the top quads written with their children's places. */
+static void qseg_place(qcol *qc)
+{
+    ut__rt *rt = qc->rt;
+    size_t i, j;
+    uint32_t fin = 0;
+    int c;
+    for (i = 0; i < qc->n_seg; i++) {
+        qseg *sg = &qc->seg[i];
+        sg->fin = fin;
+        fin += sg->n;
+        if (sg->top || sg->fin == sg->prov)
+            continue;
+        memmove(&rt->bvh4[sg->fin], &rt->bvh4[sg->prov], sg->n * sizeof *rt->bvh4);
+        for (j = sg->fin; j < sg->fin + sg->n; j++)
+            for (c = 0; c < 4; c++)
+                if (rt->bvh4[j].count[c] == 0)
+                    rt->bvh4[j].ref[c] -= sg->prov - sg->fin;
+    }
+    rt->n_bvh4 = fin;
+    for (i = 0; i < qc->n_seg; i++) {
+        qseg *sg = &qc->seg[i];
+        if (!sg->top)
+            continue;
+        for (c = 0; c < 4; c++)
+            if (sg->q.count[c] == 0)
+                sg->q.ref[c] = qc->seg[sg->q.ref[c]].fin;
+        rt->bvh4[sg->fin] = sg->q;
+    }
+}
+
+/* The collapse from the root: top quads here, the subtrees below on up to `threads`
+ * workers. */
+static ut_status quads_parallel(ut__rt *rt, int threads)
+{
+    qcol qc;
+    ut_status st;
+    memset(&qc, 0, sizeof qc);
+    qc.rt = rt;
+    qc.small = rt->n_nodes / 128 > QSEG_MIN ? rt->n_nodes / 128 : QSEG_MIN;
+    st = qseg_top(&qc, 0);
+    if (st == UT_OK)
+        st = ut__parallel_for(rt->ctx, threads, qc.n_seg, qseg_run, &qc);
+    if (st == UT_OK)
+        qseg_place(&qc);
+    ut__free(rt->ctx, qc.seg);
+    return st;
+}
+
+ut_status ut__bvh_quads(ut__rt *rt, int threads)
+{
+    size_t n_int = (rt->n_nodes - 1) / 2;     /* every interior node has two children */
     uint32_t next = 0;
     uintptr_t at;
-    for (i = 0; i < rt->n_nodes; i++)
-        n_int += !rt->nodes[i].count;
-    /* one quad more than needed: room to align to 64 bytes */
-    rt->bvh4_mem = ut__calloc(rt->ctx, n_int + 2, sizeof *rt->bvh4);
+    /* one quad more than needed: room to align to 64 bytes; the quads are written before
+     * they are read (every byte of the n_bvh4 used) */
+    rt->bvh4_mem = ut__alloc_array(rt->ctx, n_int + 2, sizeof *rt->bvh4);
     if (!rt->bvh4_mem)
         return ut__nomem(rt->ctx, "the BVH");
     at = ((uintptr_t)rt->bvh4_mem + 63) & ~(uintptr_t)63;
     rt->bvh4 = (ut__bvh_quad *)at;
-    if (!rt->nodes[0].count)
-        quad_build(rt, 0, &next);
-    rt->n_bvh4 = next;
     rt->cap_bvh4 = n_int + 2;
+    rt->n_bvh4 = 0;
+    if (rt->nodes[0].count)
+        return UT_OK;
+    if (!ut__test_off(rt->ctx, "parallel-quads"))
+        return quads_parallel(rt, threads);
+    quad_build(rt, 0, &next);
+    rt->n_bvh4 = next;
     return UT_OK;
 }
 
@@ -85,8 +244,31 @@ static bool is_float(double v)
     return (double)(float)v == v;
 }
 
+/* Whether the triangles of chunk c have float corners (flag[c]: 1 or 0). */
+typedef struct exact_job {
+    const ut__rt  *rt;
+    unsigned char *flag;
+} exact_job;
 
-/* Leaf slots c UT__BVH_CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated). */
+static void exact_run(void *user, size_t c, int worker)
+{
+    const exact_job *ej = user;
+    const ut__rt *rt = ej->rt;
+    size_t i, a = c * UT__BVH_CHUNK;
+    size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
+    bool exact = true;
+    (void)worker;
+    for (i = a; i < b && exact; i++) {
+        const ut__prim *p = &rt->prims[i];
+        int k;
+        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
+            exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
+    }
+    ej->flag[c] = exact;
+}
+
+/* Leaf slots c UT__BVH_CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated): every
+ * byte (a primitive other than a triangle has zero corners). */
 static void leaf_run(void *user, size_t c, int worker)
 {
     ut__rt *rt = user;
@@ -95,6 +277,7 @@ static void leaf_run(void *user, size_t c, int worker)
     (void)worker;
     for (i = a; i < b; i++) {
         const ut__prim *p = &rt->prims[rt->order[i]];
+        bool tri = p->kind == UT__PRIM_TRI;
         int k;
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
         if (i + 8 < b) {       /* the slots read the primitives in tree order: fetch ahead */
@@ -109,9 +292,9 @@ static void leaf_run(void *user, size_t c, int worker)
             rt->leaf[i].prim = rt->order[i];
             rt->leaf[i].kind = p->kind;
         }
-        for (k = 0; k < 9 && p->kind == UT__PRIM_TRI; k++) {
+        for (k = 0; k < 9; k++) {
             ut_vec3d cn = p->p[k / 3];                /* corner k / 3, axis k % 3 */
-            double v = k % 3 == 0 ? cn.x : k % 3 == 1 ? cn.y : cn.z;
+            double v = !tri ? 0 : k % 3 == 0 ? cn.x : k % 3 == 1 ? cn.y : cn.z;
             if (rt->leaf_f)
                 rt->leaf_f[i].v[k] = (float)v;
             else
@@ -122,19 +305,26 @@ static void leaf_run(void *user, size_t c, int worker)
 
 ut_status ut__bvh_leaves(ut__rt *rt, int threads)
 {
-    size_t i;
+    size_t c, chunks = ut__bvh_chunks(rt->n_prims);
     bool exact = rt->n_prims < (size_t)1 << UT__PK_SHIFT;
-    for (i = 0; i < rt->n_prims && exact; i++) {
-        const ut__prim *p = &rt->prims[i];
-        int k;
-        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
-            exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
-    }
+    exact_job ej;
+    ut_status st;
+    ej.rt = rt;
+    ej.flag = ut__alloc(rt->ctx, chunks);
+    if (!ej.flag)
+        return ut__nomem(rt->ctx, "the BVH");
+    memset(ej.flag, 0, chunks);
+    st = ut__parallel_for(rt->ctx, threads, chunks, exact_run, &ej);
+    for (c = 0; c < chunks; c++)
+        exact &= ej.flag[c] != 0;
+    ut__free(rt->ctx, ej.flag);
+    if (st != UT_OK)
+        return st;
     if (exact)
-        rt->leaf_f = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
+        rt->leaf_f = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
     else
-        rt->leaf = ut__calloc(rt->ctx, rt->n_prims, sizeof *rt->leaf);
+        rt->leaf = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->leaf);
     if (!rt->leaf_f && !rt->leaf)
         return ut__nomem(rt->ctx, "the BVH");
-    return ut__parallel_for(rt->ctx, threads, ut__bvh_chunks(rt->n_prims), leaf_run, rt);
+    return ut__parallel_for(rt->ctx, threads, chunks, leaf_run, rt);
 }

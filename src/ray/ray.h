@@ -121,6 +121,11 @@ typedef struct ut__grid {
 } ut__grid;
 
 typedef struct ut__bvh_share ut__bvh_share;   /* a kept BVH (bvh_keep.c) */
+/* The BVH build's steps as timed in ut__rt.phase_ms: the references and the root's bounds,
+ * the top levels, the subtrees on the workers, the depth-first nodes and leaf order, the
+ * 4-wide collapse, the leaf slots. */
+enum { UT__BVH_PH_REFS, UT__BVH_PH_TOP, UT__BVH_PH_SUBTREES, UT__BVH_PH_NODES,
+       UT__BVH_PH_QUADS, UT__BVH_PH_LEAVES, UT__BVH_PHASES };
 typedef struct ut__rt {
     ut_context   *ctx;
     ut__prim     *prims;   size_t n_prims, cap_prims;
@@ -141,6 +146,7 @@ typedef struct ut__rt {
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
+    double        phase_ms[UT__BVH_PHASES];  /* the BVH build's steps (wall ms, bvh_build.c) */
     ut__bvh_share *share;        /* the kept BVH that nodes .. bvh4_mem belong to, or NULL */
     bool          accel_reused;  /* the BVH is the context's kept one, not built here */
 } ut__rt;
@@ -196,10 +202,10 @@ static inline double ut__fbox_area(const float lo[3], const float hi[3])
 /* The builder's work on the workers goes in chunks of this many references or leaf slots. */
 #define UT__BVH_CHUNK 16384
 static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
-/* The build's last steps (bvh_slots.c): rt->bvh4 from rt->nodes (at most one quad per
- * interior node), and the leaf slots rt->leaf or rt->leaf_f from rt->order on up to
- * `threads` workers. */
-ut_status ut__bvh_quads(ut__rt *rt);
+/* The build's last steps (bvh_slots.c), each on up to `threads` workers: rt->bvh4 from
+ * rt->nodes (at most one quad per interior node), and the leaf slots rt->leaf or rt->leaf_f
+ * from rt->order. */
+ut_status ut__bvh_quads(ut__rt *rt, int threads);
 ut_status ut__bvh_leaves(ut__rt *rt, int threads);
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);

@@ -207,6 +207,31 @@ static void test_chunked_bins(void **state)
     soup_free(&so);
 }
 
+/* The 4-wide collapse runs its subtrees on the workers and closes the gaps between them: the
+ * 24000-triangle soup's quads (about 40000 binary nodes, so subtrees of at most 1024 nodes go
+ * to the workers) equal byte for byte those of the collapse done in one recursion from the
+ * root (test switch "parallel-quads" off), at 2 threads. */
+static void test_parallel_quads(void **state)
+{
+    soup so = soup_new(24000, 17);
+    ut__rt rt[2];
+    int k;
+    (void)state;
+    ut__test_switch(so.ctx, "kept-trees", false);
+    for (k = 0; k < 2; k++) {
+        ut__test_switch(so.ctx, "parallel-quads", k == 0);
+        assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt[k]),
+                         UT_OK);
+    }
+    assert_true(rt[0].n_nodes > 8 * 1024);
+    assert_int_equal(rt[1].n_bvh4, rt[0].n_bvh4);
+    assert_int_equal(rt[1].cap_bvh4, rt[0].cap_bvh4);
+    assert_memory_equal(rt[1].bvh4, rt[0].bvh4, rt[0].n_bvh4 * sizeof *rt[0].bvh4);
+    for (k = 0; k < 2; k++)
+        ut__rt_free(&rt[k]);
+    soup_free(&so);
+}
+
 /* Two clusters of 8 unit triangles, at x = 0 and x = 100: any cut that mixes them pays the
  * area of a box spanning both, so the root's children are the two clusters. */
 static void test_far_clusters_split_at_root(void **state)
@@ -393,6 +418,7 @@ int main(void)
         cmocka_unit_test(test_build_independent_of_threads),
         cmocka_unit_test(test_boxes_hold_their_primitives),
         cmocka_unit_test(test_chunked_bins),
+        cmocka_unit_test(test_parallel_quads),
         cmocka_unit_test(test_far_clusters_split_at_root),
         cmocka_unit_test(test_crossed_pair_split),
         cmocka_unit_test(test_bvh_hits_equal_exhaustive),
