@@ -24,36 +24,6 @@
 #define LEAF_MAX 4
 #define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
 
-
-/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
- * on that side: one step of the bit pattern (zeros step to the least subnormal). */
-static float float_step(float f, bool up)
-{
-    uint32_t u;
-    if (f == 0)
-        u = up ? 1u : 0x80000001u;
-    else {
-        memcpy(&u, &f, sizeof u);
-        u = (f > 0) == up ? u + 1 : u - 1;
-    }
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
-
-/* The float nearest x on its side: (double)round_down(x) <= x <= (double)round_up(x).
- * Beyond the float range: the infinity on that side. */
-static float round_down(double x)
-{
-    float f = (float)x;
-    return (double)f > x ? float_step(f, false) : f;
-}
-
-static float round_up(double x)
-{
-    float f = (float)x;
-    return (double)f < x ? float_step(f, true) : f;
-}
-
 /* A primitive reference while building: its padded box rounded outwards to float (lo xyz,
  * hi xyz, so the union of a range's boxes is the float box of its double boxes rounded
  * outwards, the node's box) and its index.  32 bytes; the lane after lo holds the index's
@@ -181,8 +151,6 @@ static void bins_scale(const bounds *bd, float s[4])
     s[3] = 0;
 }
 
-/* Fill bn for ref[0 .. n) with the centroid bins of bd at scale s (one pass, the three
- * axes). */
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
 /* bn with no reference: counts 0, boxes empty (lo +inf, hi -inf, which min and max pass). */
 static void bins_clear(bins *bn)
@@ -676,8 +644,8 @@ static void ref_run(void *user, size_t c, int worker)
         int k;
         for (k = 0; k < 3; k++) {
             float c0;
-            r->lo[k] = round_down(rt->box[i][k]);
-            r->hi[k] = round_up(rt->box[i][3 + k]);
+            r->lo[k] = ut__round_down_f(rt->box[i][k]);
+            r->hi[k] = ut__round_up_f(rt->box[i][3 + k]);
             c0 = cen(r, k);
             bd->lo[k] = fmin_(r->lo[k], bd->lo[k]);
             bd->hi[k] = fmax_(r->hi[k], bd->hi[k]);

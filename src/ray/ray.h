@@ -9,6 +9,7 @@
 #include "../scene/scene_impl.h"
 #include "isect.h"
 #include "../core/image_impl.h"
+#include <string.h>
 
 /* The ray, the primitive tests and the slab test: isect.h (shared with the kernel). */
 
@@ -199,6 +200,36 @@ static inline double ut__fbox_area(const float lo[3], const float hi[3])
         return 0;
     return 2 * (x * y + y * z + z * x);
 }
+/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
+ * on that side: one step of the bit pattern (zeros step to the least subnormal). */
+static inline float ut__float_step(float f, bool up)
+{
+    uint32_t u;
+    if (f == 0)
+        u = up ? 1u : 0x80000001u;
+    else {
+        memcpy(&u, &f, sizeof u);
+        u = (f > 0) == up ? u + 1 : u - 1;
+    }
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+/* The float nearest x on its side: (double)ut__round_down_f(x) <= x <=
+ * (double)ut__round_up_f(x).
+ * Beyond the float range: the infinity on that side. */
+static inline float ut__round_down_f(double x)
+{
+    float f = (float)x;
+    return (double)f > x ? ut__float_step(f, false) : f;
+}
+
+static inline float ut__round_up_f(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? ut__float_step(f, true) : f;
+}
+
 /* The builder's work on the workers goes in chunks of this many references or leaf slots. */
 #define UT__BVH_CHUNK 16384
 static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
