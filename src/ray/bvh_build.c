@@ -15,6 +15,7 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
 #include <emmintrin.h>
@@ -23,6 +24,8 @@
 #define BINS 16
 #define LEAF_MAX 4
 #define DEPTH_SAH UT__BVH_DEPTH_SAH  /* from this depth on: middle splits (isect.h) */
+
+static const ut__keep_tag keep_scratch = { "the BVH build's scratch" };
 
 /* A primitive reference while building: its padded box rounded outwards to float (lo xyz,
  * hi xyz, so the union of a range's boxes is the float box of its double boxes rounded
@@ -742,10 +745,13 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     if (rt->n_prims == 0)
         return UT_OK;
     rt->order = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->order);
-    bd.ref = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *bd.ref);
-    bd.tmp = ut__alloc_array(rt->ctx, 2 * rt->n_prims, sizeof *bd.tmp);
-    if (!rt->order || !bd.ref || !bd.tmp)
+    /* one block kept across builds: the references and the scratch nodes (32 + 64 bytes a
+     * primitive), later the collapse's subtrees (fewer quads than primitives) */
+    if (rt->n_prims <= SIZE_MAX / sizeof(ut__bvh_quad))
+        bd.ref = ut__keep_arena(rt->ctx, &keep_scratch, rt->n_prims * sizeof(ut__bvh_quad));
+    if (!rt->order || !bd.ref)
         st = ut__nomem(rt->ctx, "the BVH");
+    bd.tmp = (ut__bvh_node *)(void *)(bd.ref + rt->n_prims);
     if (st == UT_OK)
         st = refs_make(&bd, threads, &root);
     t1 = ut__now_ms();
@@ -764,11 +770,9 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     rt->phase_ms[UT__BVH_PH_SUBTREES] = (t1 = ut__now_ms()) - t0;
     if (st == UT_OK)
         st = nodes_make(&bd, threads, &cap);
-    ut__free(rt->ctx, bd.ref);
-    ut__free(rt->ctx, bd.tmp);
     rt->phase_ms[UT__BVH_PH_NODES] = (t0 = ut__now_ms()) - t1;
     if (st == UT_OK)
-        st = ut__bvh_quads(rt, threads);
+        st = ut__bvh_quads(rt, threads, (ut__bvh_quad *)(void *)bd.ref);
     rt->phase_ms[UT__BVH_PH_QUADS] = (t1 = ut__now_ms()) - t0;
     if (st == UT_OK)
         st = ut__bvh_leaves(rt, threads);

@@ -2,9 +2,9 @@
  * (rt->nodes) collapsed into the 4-wide one that is walked (rt->bvh4), and the leaf slots
  * with their triangles' corners (rt->leaf or rt->leaf_f) in rt->order, filled in chunks on
  * the context's workers (each slot is written by one chunk alone: the same bytes whatever
- * the thread count).  The collapse runs its top quads on the calling thread and the
- * subtrees below them on the workers, each into room reserved by its interior node count,
- * then closes the gaps in depth-first order: the quads of the collapse done in one
+ * the thread count).  The collapse builds its top quads on the calling thread and the
+ * subtrees below them on the workers, each into scratch room of one quad per interior node,
+ * then copies every piece to its depth-first place: the quads of the collapse done in one
  * recursion from the root (test switch "parallel-quads" off), byte for byte.  bvh.c walks
  * them. */
 #include "ray.h"
@@ -57,11 +57,12 @@ static void quad_fill(const ut__rt *rt, ut__bvh_quad *q, const size_t ch[4], int
     }
 }
 
-/* Quad *next for the interior node `node` of rt->nodes, then its interior children's quads
- * in slot order (depth first).  The recursion is as deep as rt->nodes (<= UT__BVH_DEPTH_MAX). */
-static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
+/* Quad out[*next] for the interior node `node` of rt->nodes, then its interior children's
+ * quads in slot order (depth first).  The recursion is as deep as rt->nodes
+ * (<= UT__BVH_DEPTH_MAX). */
+static void quad_build(const ut__rt *rt, ut__bvh_quad *out, size_t node, uint32_t *next)
 {
-    ut__bvh_quad *q = &rt->bvh4[*next];
+    ut__bvh_quad *q = &out[*next];
     size_t ch[4];
     int n = quad_children(rt, node, ch), c;
     (*next)++;
@@ -69,7 +70,7 @@ static void quad_build(ut__rt *rt, size_t node, uint32_t *next)
     for (c = 0; c < n; c++)
         if (!rt->nodes[ch[c]].count) {
             q->ref[c] = *next;
-            quad_build(rt, ch[c], next);
+            quad_build(rt, out, ch[c], next);
         }
 }
 
@@ -87,8 +88,8 @@ static size_t subtree_nodes(const ut__rt *rt, size_t node)
 
 /* A piece of the collapse in depth-first order: a top quad (built here, its interior
  * children's refs the pieces' indices until placed) or a subtree's quads (built on a worker
- * from rt->bvh4[prov] on, room for one quad per interior node, n of them used); fin: where
- * its quads start in the end. */
+ * into the scratch from prov on, room for one quad per interior node, n of them used); fin:
+ * where its quads start in rt->bvh4. */
 typedef struct qseg {
     ut__bvh_quad q;
     uint32_t     node, prov, n, fin;
@@ -97,10 +98,11 @@ typedef struct qseg {
 
 #define QSEG_MIN 1024             /* subtrees of at most max(this, nodes / 128) nodes */
 typedef struct qcol {
-    ut__rt *rt;
-    qseg   *seg;
-    size_t  n_seg, cap_seg, small;
-    uint32_t prov;                /* room reserved so far */
+    ut__rt       *rt;
+    ut__bvh_quad *scr;
+    qseg         *seg;
+    size_t        n_seg, cap_seg, small;
+    uint32_t      prov;           /* room reserved so far */
 } qcol;
 
 static ut_status qseg_new(qcol *qc, size_t *at)
@@ -127,7 +129,6 @@ static ut_status qseg_top(qcol *qc, size_t node)
         return st;
     qc->seg[me].top = true;
     qc->seg[me].n = 1;
-    qc->seg[me].prov = qc->prov++;
     quad_fill(rt, &qc->seg[me].q, ch, n);
     for (c = 0; c < n && st == UT_OK; c++) {
         size_t sz;
@@ -156,62 +157,61 @@ static void qseg_run(void *user, size_t i, int worker)
     (void)worker;
     if (sg->top)
         return;
-    quad_build(qc->rt, sg->node, &next);
+    quad_build(qc->rt, qc->scr, sg->node, &next);
     sg->n = next - sg->prov;
 }
 
-/* The pieces placed in depth-first order: each subtree's quads moved down to fin (never
- * over the room of a later piece: fin <= prov), their interior refs moved with them, then
- * the top quads written with their children's places. */
-static void qseg_place(qcol *qc)
+/* Piece i into rt->bvh4 at its place: a subtree's quads with their interior refs moved by
+ * fin - prov, a top quad with its children's places. */
+static void qseg_place(void *user, size_t i, int worker)
 {
-    ut__rt *rt = qc->rt;
-    size_t i, j;
-    uint32_t fin = 0;
+    qcol *qc = user;
+    const qseg *sg = &qc->seg[i];
+    ut__bvh_quad *out = &qc->rt->bvh4[sg->fin];
+    size_t j;
     int c;
-    for (i = 0; i < qc->n_seg; i++) {
-        qseg *sg = &qc->seg[i];
-        sg->fin = fin;
-        fin += sg->n;
-        if (sg->top || sg->fin == sg->prov)
-            continue;
-        memmove(&rt->bvh4[sg->fin], &rt->bvh4[sg->prov], sg->n * sizeof *rt->bvh4);
-        for (j = sg->fin; j < sg->fin + sg->n; j++)
-            for (c = 0; c < 4; c++)
-                if (rt->bvh4[j].count[c] == 0)
-                    rt->bvh4[j].ref[c] -= sg->prov - sg->fin;
-    }
-    rt->n_bvh4 = fin;
-    for (i = 0; i < qc->n_seg; i++) {
-        qseg *sg = &qc->seg[i];
-        if (!sg->top)
-            continue;
+    (void)worker;
+    if (sg->top) {
+        *out = sg->q;
         for (c = 0; c < 4; c++)
-            if (sg->q.count[c] == 0)
-                sg->q.ref[c] = qc->seg[sg->q.ref[c]].fin;
-        rt->bvh4[sg->fin] = sg->q;
+            if (out->count[c] == 0)
+                out->ref[c] = qc->seg[sg->q.ref[c]].fin;
+        return;
     }
+    memcpy(out, &qc->scr[sg->prov], sg->n * sizeof *out);
+    for (j = 0; j < sg->n; j++)
+        for (c = 0; c < 4; c++)
+            if (out[j].count[c] == 0)
+                out[j].ref[c] = out[j].ref[c] - sg->prov + sg->fin;
 }
 
-/* The collapse from the root: top quads here, the subtrees below on up to `threads`
- * workers. */
-static ut_status quads_parallel(ut__rt *rt, int threads)
+/* The collapse from the root: top quads here, the subtrees below into scr on up to
+ * `threads` workers, then every piece at its place in depth-first order. */
+static ut_status quads_parallel(ut__rt *rt, int threads, ut__bvh_quad *scr)
 {
     qcol qc;
     ut_status st;
+    size_t i;
+    uint32_t fin = 0;
     memset(&qc, 0, sizeof qc);
     qc.rt = rt;
+    qc.scr = scr;
     qc.small = rt->n_nodes / 128 > QSEG_MIN ? rt->n_nodes / 128 : QSEG_MIN;
     st = qseg_top(&qc, 0);
     if (st == UT_OK)
         st = ut__parallel_for(rt->ctx, threads, qc.n_seg, qseg_run, &qc);
+    for (i = 0; i < qc.n_seg && st == UT_OK; i++) {
+        qc.seg[i].fin = fin;
+        fin += qc.seg[i].n;
+    }
+    rt->n_bvh4 = fin;
     if (st == UT_OK)
-        qseg_place(&qc);
+        st = ut__parallel_for(rt->ctx, threads, qc.n_seg, qseg_place, &qc);
     ut__free(rt->ctx, qc.seg);
     return st;
 }
 
-ut_status ut__bvh_quads(ut__rt *rt, int threads)
+ut_status ut__bvh_quads(ut__rt *rt, int threads, ut__bvh_quad *scratch)
 {
     size_t n_int = (rt->n_nodes - 1) / 2;     /* every interior node has two children */
     uint32_t next = 0;
@@ -228,8 +228,8 @@ ut_status ut__bvh_quads(ut__rt *rt, int threads)
     if (rt->nodes[0].count)
         return UT_OK;
     if (!ut__test_off(rt->ctx, "parallel-quads"))
-        return quads_parallel(rt, threads);
-    quad_build(rt, 0, &next);
+        return quads_parallel(rt, threads, scratch);
+    quad_build(rt, rt->bvh4, 0, &next);
     rt->n_bvh4 = next;
     return UT_OK;
 }

@@ -234,9 +234,9 @@ static inline float ut__round_up_f(double x)
 #define UT__BVH_CHUNK 16384
 static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
 /* The build's last steps (bvh_slots.c), each on up to `threads` workers: rt->bvh4 from
- * rt->nodes (at most one quad per interior node), and the leaf slots rt->leaf or rt->leaf_f
- * from rt->order. */
-ut_status ut__bvh_quads(ut__rt *rt, int threads);
+ * rt->nodes (at most one quad per interior node; scratch: room for n_prims quads), and the
+ * leaf slots rt->leaf or rt->leaf_f from rt->order. */
+ut_status ut__bvh_quads(ut__rt *rt, int threads, ut__bvh_quad *scratch);
 ut_status ut__bvh_leaves(ut__rt *rt, int threads);
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
