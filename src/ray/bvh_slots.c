@@ -19,25 +19,33 @@
 static int quad_children(const ut__rt *rt, size_t node, size_t ch[4])
 {
     int n = 2, c;
+    double area[4];
     ch[0] = node + 1;
     ch[1] = rt->nodes[node].start;
+    for (c = 0; c < 2; c++) {                 /* -1: a leaf, never opened */
+        const ut__bvh_node *cn = &rt->nodes[ch[c]];
+        area[c] = cn->count ? -1 : ut__fbox_area(cn->lo, cn->hi);
+    }
     while (n < 4) {
         int best = -1, j;
         double ba = -1;
-        for (c = 0; c < n; c++) {
-            const ut__bvh_node *cn = &rt->nodes[ch[c]];
-            double a = cn->count ? -1 : ut__fbox_area(cn->lo, cn->hi);
-            if (a > ba) {
-                ba = a;
+        for (c = 0; c < n; c++)
+            if (area[c] > ba) {
+                ba = area[c];
                 best = c;
             }
-        }
         if (best < 0)
             break;
-        for (j = n; j > best + 1; j--)        /* its children in its place, in order */
+        for (j = n; j > best + 1; j--) {      /* its children in its place, in order */
             ch[j] = ch[j - 1];
+            area[j] = area[j - 1];
+        }
         ch[best + 1] = rt->nodes[ch[best]].start;
         ch[best] = ch[best] + 1;
+        for (c = best; c < best + 2; c++) {
+            const ut__bvh_node *cn = &rt->nodes[ch[c]];
+            area[c] = cn->count ? -1 : ut__fbox_area(cn->lo, cn->hi);
+        }
         n++;
     }
     return n;
@@ -227,7 +235,7 @@ ut_status ut__bvh_quads(ut__rt *rt, int threads, ut__bvh_quad *scratch)
     rt->n_bvh4 = 0;
     if (rt->nodes[0].count)
         return UT_OK;
-    if (!ut__test_off(rt->ctx, "parallel-quads"))
+    if (threads != 1 && !ut__test_off(rt->ctx, "parallel-quads"))
         return quads_parallel(rt, threads, scratch);
     quad_build(rt, rt->bvh4, 0, &next);
     rt->n_bvh4 = next;
