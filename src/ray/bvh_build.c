@@ -426,10 +426,32 @@ static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bou
     unsigned mask, full = (1u << n) - 1, pick = 0;
     bref t[LEAF_MAX];
     size_t i, m = 0, nr;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    __m128 bl[LEAF_MAX], bh[LEAF_MAX];    /* lane 3 of bl (the index's bits) is not read */
+    for (i = 0; i < n; i++) {
+        bl[i] = _mm_loadu_ps(ref[i].lo);
+        bh[i] = _mm_loadu_ps(ref[i].hi);
+    }
+#endif
     for (mask = 1; mask < full; mask += 2) {
         float llo[4], lhi[4], rlo[4], rhi[4];
         size_t nl = 0;
         double c;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+        __m128 s[4];                      /* left lo, hi, right lo, hi (fmin_, fmax_) */
+        s[0] = s[2] = _mm_set1_ps(HUGE_VALF);
+        s[1] = s[3] = _mm_set1_ps(-HUGE_VALF);
+        for (i = 0; i < n; i++) {
+            int r = mask >> i & 1 ? 0 : 2;
+            nl += mask >> i & 1;
+            s[r] = _mm_min_ps(bl[i], s[r]);
+            s[r + 1] = _mm_max_ps(bh[i], s[r + 1]);
+        }
+        _mm_storeu_ps(llo, s[0]);
+        _mm_storeu_ps(lhi, s[1]);
+        _mm_storeu_ps(rlo, s[2]);
+        _mm_storeu_ps(rhi, s[3]);
+#else
         box_empty(llo, lhi);
         box_empty(rlo, rhi);
         for (i = 0; i < n; i++) {
@@ -441,6 +463,7 @@ static size_t small_split(bref *ref, size_t n, const bounds *bd, bounds *lb, bou
                 hi[q] = fmax_(ref[i].hi[q], hi[q]);
             }
         }
+#endif
         c = 0.125 + (ut__fbox_area(llo, lhi) * (double)nl +
                      ut__fbox_area(rlo, rhi) * (double)(n - nl)) / pa;
         if (c < best) {
