@@ -233,6 +233,58 @@ static inline float ut__round_up_f(double x)
 /* The builder's work on the workers goes in chunks of this many references or leaf slots. */
 #define UT__BVH_CHUNK 16384
 static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
+/* The BVH builder's pieces (bvh_split.c: the references and the split of one range;
+ * bvh_build.c: the tree). */
+#define UT__BVH_BINS 16
+/* A primitive reference while building: its padded box rounded outwards to float (lo xyz,
+ * hi xyz, so the union of a range's boxes is the float box of its double boxes rounded
+ * outwards, the node's box) and its index.  32 bytes; the lane after lo holds the index's
+ * bits (masked off before any arithmetic), the lane after hi is 0.  The references of a
+ * node's range are contiguous, so a pass over a node reads them in order. */
+typedef struct ut__bvh_ref {
+    float    lo[3];
+    uint32_t id;
+    float    hi[3];
+    float    zero;
+} ut__bvh_ref;
+
+/* A range's box and the box of its centroids (lanes x y z and an unused one).  A centroid
+ * is 0.5f (lo + hi) per axis in float, always computed the same way. */
+typedef struct ut__bvh_bounds {
+    float lo[4], hi[4], clo[4], chi[4];
+} ut__bvh_bounds;
+
+/* Per axis and bin: the count and the union of the boxes (lanes x y z and an unused one;
+ * set only where the count is not 0). */
+typedef struct ut__bvh_bins {
+    float    lo[3][UT__BVH_BINS][4], hi[3][UT__BVH_BINS][4];
+    uint32_t cnt[3][UT__BVH_BINS];
+} ut__bvh_bins;
+
+/* Binning a large range on the context's workers: PAR_CHUNKS fixed chunks of the range,
+ * each into its own bin set, merged in chunk order (so the bins are those of one pass,
+ * whatever the thread count). */
+#define UT__BVH_PAR_CHUNKS 8
+#define UT__BVH_PAR_MIN 16384             /* ranges of at least this many references */
+typedef struct ut__bvh_pbin {
+    ut_context   *ctx;
+    int           threads;
+    ut_status     st;             /* the first failure to run on the workers */
+    const ut__bvh_ref *ref;
+    size_t        n;
+    const ut__bvh_bounds *bd;
+    const float  *s;
+    ut__bvh_bins  set[UT__BVH_PAR_CHUNKS];
+} ut__bvh_pbin;
+
+/* The references of rt's primitives into ref (n_prims of them) and their bounds into *root,
+ * on up to `threads` workers. */
+ut_status ut__bvh_refs(ut__rt *rt, int threads, ut__bvh_ref *ref, ut__bvh_bounds *root);
+/* Split ref[0 .. n) (bounds bd) at depth depth (binned on pb's workers, or here when it is
+ * NULL); returns the left count m (0 < m < n), with the two sides' bounds in lb and rb, or n
+ * for a leaf. */
+size_t ut__bvh_split(ut__bvh_pbin *pb, ut__bvh_ref *ref, size_t n, int depth,
+                     const ut__bvh_bounds *bd, ut__bvh_bounds *lb, ut__bvh_bounds *rb);
 /* The build's last steps (bvh_slots.c), each on up to `threads` workers: rt->bvh4 from
  * rt->nodes (at most one quad per interior node; scratch: room for n_prims quads), and the
  * leaf slots rt->leaf or rt->leaf_f from rt->order. */
