@@ -19,20 +19,24 @@ static const ut__keep_tag keep_scratch = { "the BVH build's scratch" };
 
 /* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
  * base of the scratch nodes, at depth depth; its node count once built, and the first of
- * the depth-first slots it takes in rt->nodes. */
+ * the depth-first slots it takes in rt->nodes.  The same for a node of the top levels
+ * waiting to be split, then m and the sides' bounds lb, rb. */
 typedef struct task {
-    size_t a, b, base, n_nodes, out;
+    size_t a, b, base, n_nodes, out, m;
     int    depth;
-    bounds bd;
+    bounds bd, lb, rb;
 } task;
 
 /* The build: nodes go to scratch slots laid out by range (a subtree of n references at slot
  * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
  * so any subtree can be built on its own; the depth-first array is compacted from them, the
- * top nodes here and each subtree on a worker into the slots its node count reserves. */
-#define TASKS_MAX 64
+ * top nodes here and each subtree on a worker into the slots its node count reserves.  The
+ * top levels split at most 2^TASK_DEPTH - 1 nodes, so a level holds at most LEVEL_MAX and
+ * at most 2 (LEVEL_MAX - 1) subtrees are left. */
 #define TASK_DEPTH 4              /* subtrees from this depth on are built in parallel */
 #define TASK_MIN 8192             /* ... and ranges of at most this many references */
+#define LEVEL_MAX (1 << TASK_DEPTH)
+#define TASKS_MAX (2 * LEVEL_MAX)
 typedef struct build {
     ut__rt       *rt;
     bref         *ref;
@@ -40,44 +44,101 @@ typedef struct build {
     task          tasks[TASKS_MAX];
     size_t        n_tasks, n_top; /* subtrees left to the workers, nodes built here */
     size_t        run[TASKS_MAX]; /* the tasks by decreasing size (ties: in order) */
+    task          level[2][LEVEL_MAX];  /* a top level's nodes, the next level's */
+    task         *lv;             /* the level being split */
     ut__bvh_pbin  pb;             /* the top levels' binning */
     bool          chunked;        /* large ranges binned in chunks (test switch
                                    * "chunked-bins" off: in one pass, the same bins) */
 } build;
 
-/* The subtree of references [a, b) at scratch slot base, its nodes counted into *count.
- * defer: subtrees at TASK_DEPTH or of at most TASK_MIN references are left in bd->tasks
- * instead (when there is room). */
-static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
-                      const bounds *nb, bool defer, size_t *count)
+/* The node of references [a, b) at scratch slot base (binned on pb's workers, or here when
+ * it is NULL): its box and split; returns the left count m, or b - a for a leaf. */
+static size_t node_split(build *bd, ut__bvh_pbin *pb, size_t base, size_t a, size_t b,
+                         int depth, const bounds *nb, bounds *lb, bounds *rb)
 {
     ut__bvh_node *nd = &bd->tmp[base];
-    bounds lb, rb;
     size_t m;
-    if (defer && (depth >= TASK_DEPTH || b - a <= TASK_MIN) && bd->n_tasks < TASKS_MAX) {
-        task *t = &bd->tasks[bd->n_tasks++];
-        t->a = a;
-        t->b = b;
-        t->base = base;
-        t->depth = depth;
-        t->bd = *nb;
-        t->n_nodes = 0;
-        return;
-    }
-    (*count)++;
     memcpy(nd->lo, nb->lo, sizeof nd->lo);
     memcpy(nd->hi, nb->hi, sizeof nd->hi);
-    m = ut__bvh_split(defer && bd->chunked ? &bd->pb : NULL, bd->ref + a, b - a, depth, nb, &lb,
-                      &rb);
-    if (m >= b - a) {
-        nd->start = (uint32_t)a;
-        nd->count = (uint32_t)(b - a);
+    m = ut__bvh_split(pb, bd->ref + a, b - a, depth, nb, lb, rb);
+    nd->count = m >= b - a ? (uint32_t)(b - a) : 0;
+    nd->start = (uint32_t)(m >= b - a ? a : base + 2 * m);
+    return m;
+}
+
+/* The subtree of references [a, b) at scratch slot base, its nodes counted into *count. */
+static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
+                      const bounds *nb, size_t *count)
+{
+    bounds lb, rb;
+    size_t m = node_split(bd, NULL, base, a, b, depth, nb, &lb, &rb);
+    (*count)++;
+    if (m >= b - a)
         return;
+    build_rec(bd, base + 1, a, a + m, depth + 1, &lb, count);
+    build_rec(bd, base + 2 * m, a + m, b, depth + 1, &rb, count);
+}
+
+static void top_run(void *user, size_t i, int worker)
+{
+    build *bd = user;
+    task *t = &bd->lv[i];
+    (void)worker;
+    t->m = node_split(bd, NULL, t->base, t->a, t->b, t->depth, &t->bd, &t->lb, &t->rb);
+}
+
+/* The child of top node t on side `right` as a node of the next level. */
+static void top_child(const task *t, bool right, task *c)
+{
+    memset(c, 0, sizeof *c);
+    c->a = right ? t->a + t->m : t->a;
+    c->b = right ? t->b : t->a + t->m;
+    c->base = right ? t->base + 2 * t->m : t->base + 1;
+    c->depth = t->depth + 1;
+    c->bd = right ? t->rb : t->lb;
+}
+
+/* The top levels, level by level: a level's nodes at TASK_DEPTH or of at most TASK_MIN
+ * references left in bd->tasks (in depth-first order at the end), the others split, one on
+ * this thread (binned in chunks on the workers), several on the workers at once. */
+static ut_status build_top(build *bd, const bounds *root)
+{
+    task *lv = bd->level[0], *nxt;
+    size_t n = 1, i, j;
+    ut_status st = UT_OK;
+    memset(lv, 0, sizeof *lv);
+    lv->b = bd->rt->n_prims;
+    lv->bd = *root;
+    while (n && st == UT_OK) {
+        size_t ns = 0;
+        for (i = 0; i < n; i++) {
+            if (lv[i].depth >= TASK_DEPTH || lv[i].b - lv[i].a <= TASK_MIN)
+                bd->tasks[bd->n_tasks++] = lv[i];
+            else
+                lv[ns++] = lv[i];
+        }
+        bd->lv = lv;
+        if (ns == 1)
+            lv->m = node_split(bd, bd->chunked ? &bd->pb : NULL, lv->base, lv->a, lv->b,
+                               lv->depth, &lv->bd, &lv->lb, &lv->rb);
+        else if (ns > 1)
+            st = ut__parallel_for(bd->rt->ctx, bd->pb.threads, ns, top_run, bd);
+        bd->n_top += ns;
+        nxt = lv == bd->level[0] ? bd->level[1] : bd->level[0];
+        for (i = n = 0; i < ns; i++)
+            if (lv[i].m < lv[i].b - lv[i].a) {
+                top_child(&lv[i], false, &nxt[n++]);
+                top_child(&lv[i], true, &nxt[n++]);
+            }
+        lv = nxt;
     }
-    nd->count = 0;
-    nd->start = (uint32_t)(base + 2 * m);
-    build_rec(bd, base + 1, a, a + m, depth + 1, &lb, defer, count);
-    build_rec(bd, base + 2 * m, a + m, b, depth + 1, &rb, defer, count);
+    for (i = 1; i < bd->n_tasks; i++)      /* depth first: by slot */
+        for (j = i; j > 0 && bd->tasks[j - 1].base > bd->tasks[j].base; j--) {
+            task t = bd->tasks[j];
+            bd->tasks[j] = bd->tasks[j - 1];
+            bd->tasks[j - 1] = t;
+        }
+    return st;
 }
 
 static void task_run(void *user, size_t i, int worker)
@@ -85,7 +146,7 @@ static void task_run(void *user, size_t i, int worker)
     build *bd = user;
     task *t = &bd->tasks[bd->run[i]];
     (void)worker;
-    build_rec(bd, t->base, t->a, t->b, t->depth, &t->bd, false, &t->n_nodes);
+    build_rec(bd, t->base, t->a, t->b, t->depth, &t->bd, &t->n_nodes);
 }
 
 /* bd->run: the tasks, largest range first (the workers finish together). */
@@ -209,8 +270,9 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
         bd.pb.ctx = rt->ctx;
         bd.pb.threads = threads;
         bd.chunked = !ut__test_off(rt->ctx, "chunked-bins");
-        build_rec(&bd, 0, 0, rt->n_prims, 0, &root, true, &bd.n_top);
-        st = bd.pb.st;
+        st = build_top(&bd, &root);
+        if (st == UT_OK)
+            st = bd.pb.st;
         task_order(&bd);
         rt->phase_ms[UT__BVH_PH_TOP] = (t0 = ut__now_ms()) - t1;
     }
