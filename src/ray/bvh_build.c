@@ -17,6 +17,12 @@ typedef ut__bvh_bounds bounds;
 
 static const ut__keep_tag keep_scratch = { "the BVH build's scratch" };
 
+void ut__bvh_scratch_drop(ut_context *ctx)
+{
+    size_t bytes;
+    ut__free(ctx, ut__keep_take(ctx, &keep_scratch, &bytes));
+}
+
 /* A subtree left for the parallel phase: range [a, b) of the references, rooted at slot
  * base of the scratch nodes, at depth depth; its node count once built, and the first of
  * the depth-first slots it takes in rt->nodes.  The same for a node of the top levels

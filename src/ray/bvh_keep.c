@@ -191,5 +191,6 @@ size_t ut__bvh_kept_bytes(const ut_context *ctx)
 
 void ut__bvh_kept_drop(ut_context *ctx)
 {
+    ut__bvh_scratch_drop(ctx);
     (void)ut__ext_set(ctx, &keep_class, NULL);
 }

@@ -313,6 +313,10 @@ ut_status ut__bvh_build_kept(ut__rt *rt, int threads);
 void      ut__bvh_release(ut__rt *rt);               /* ut__rt_free's part */
 size_t    ut__bvh_kept_bytes(const ut_context *ctx); /* 0: none kept */
 void      ut__bvh_kept_drop(ut_context *ctx);        /* borrowers keep theirs until freed */
+/* The build's scratch (references, scratch nodes, the collapse's subtrees: 128 bytes a
+ * primitive) is one block kept on the context across builds (ut__keep_arena);
+ * ut__bvh_kept_drop frees it with the kept tree. */
+void      ut__bvh_scratch_drop(ut_context *ctx);
 ut_status ut__grid_build(ut__rt *rt);
 bool      ut__grid_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__grid_any(ut__tctx *tc, const ut__ray *r);
