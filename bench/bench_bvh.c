@@ -1,9 +1,13 @@
 /* bench/bench_bvh.c: BVH build speed and quality against Embree 4.
  * Scenes: the Stanford bunny (../shared/data/bun_zipper.ply, 69k triangles), the teapot
  * tessellated to 102k triangles (scenes/teapot.bpt, 40 x 40 per patch) and a 1M-triangle
- * latitude-longitude sphere made here.  Per scene: the BVH build (ut__rt_build_threads'
- * build_ms: binning, quads and leaf slots) at 1 and 2 threads, with as error the nodes that
- * differ between the two builds (must be 0: the tree does not depend on the thread count);
+ * latitude-longitude sphere made here.  Per scene: the BVH build alone (ut__bvh_build_kept
+ * on the flattened primitives, kept trees off: references, binning, compaction, quads and
+ * leaf slots) at 1 and 2 threads, its wall time in the row and, on the line after it, its
+ * CPU time (user + system of every thread) and the wall time of each step
+ * (ut__rt.phase_ms), with as error the nodes, leaf order entries and quads that differ
+ * between the two builds (must be 0: the tree does not depend on the thread count); the
+ * build's scratch is the block the context keeps, so builds after the first reuse its pages;
  * the SAH cost of the tree (0.125 per interior node, 1 per primitive test, each weighted by
  * its box area over the root's); 512 x 512 primary rays at 1 thread (ut__bvh_closest),
  * with the walk chosen at run time (AVX box tests) and with the SSE2 one, the error being
@@ -24,6 +28,7 @@
 #include "bench_scenes.h"
 #include "ray/ray.h"
 #include <math.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #define RAYS_W 512
@@ -430,24 +435,57 @@ static void run_peer(const char *path, int reps, peer *p, int32_t *hits)
  * rays' median ms (0: not measured). */
 typedef struct targets { double utah[3][2], peer[3][2], ray_utah[3], ray_peer[3]; } targets;
 
-/* Build the scene's BVH reps times at each thread count; rows and the determinism check. */
+/* CPU ms (user + system) of this process so far: the calling thread's and the workers'. */
+static double self_cpu_ms(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0;
+    return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
+           (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+}
+
+/* The scene's primitives (no accelerator), then its BVH built at th threads alone: rt and
+ * the build's wall ms in rt->build_ms, its CPU ms (every thread's) into *cpu. */
+static void build_once(ut_context *ctx, const ut_scene *sc, const char *name, int th,
+                       ut__rt *rt, double *cpu)
+{
+    double t0, c0;
+    if (ut__rt_build_threads(ctx, sc, 40, UT_ACCEL_NONE, th, rt) != UT_OK) {
+        printf("bvh: %s: %s\n", name, ut_last_error(ctx));
+        exit(1);
+    }
+    rt->accel = UT_ACCEL_BVH;
+    c0 = self_cpu_ms();
+    t0 = bench_now_ms();
+    if (ut__bvh_build_kept(rt, th) != UT_OK) {
+        printf("bvh: %s: %s\n", name, ut_last_error(ctx));
+        exit(1);
+    }
+    rt->build_ms = bench_now_ms() - t0;
+    *cpu = self_cpu_ms() - c0;
+}
+
+/* Build the scene's BVH reps times at each thread count; rows, the per-step medians and
+ * the CPU time, and the determinism check. */
 static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
                        double ms_out[2], ut__rt *keep)
 {
+    static const char *const step[UT__BVH_PHASES] = { "refs", "top", "subtrees", "nodes",
+                                                      "quads", "leaves" };
     ut__rt rt[2];
-    int th;
+    int th, k;
     for (th = 1; th <= 2; th++) {
-        double t[64];
+        double t[64], cpu[64], ph[UT__BVH_PHASES][64];
         int r;
         char label[96];
         size_t diff = 0;
         bench_result res;
         for (r = 0; r < b->reps && r < 64; r++) {
-            if (ut__rt_build_threads(ctx, sc, 40, UT_ACCEL_BVH, th, &rt[th - 1]) != UT_OK) {
-                printf("bvh: %s: %s\n", name, ut_last_error(ctx));
-                exit(1);
-            }
+            build_once(ctx, sc, name, th, &rt[th - 1], &cpu[r]);
             t[r] = rt[th - 1].build_ms;
+            for (k = 0; k < UT__BVH_PHASES; k++)
+                ph[k][r] = rt[th - 1].phase_ms[k];
             if (r + 1 < b->reps && r + 1 < 64)
                 ut__rt_free(&rt[th - 1]);
         }
@@ -455,15 +493,22 @@ static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
         ms_out[th - 1] = res.median;
         if (th == 2) {
             diff = rt[0].n_nodes != rt[1].n_nodes ? rt[0].n_nodes + rt[1].n_nodes : 0;
-            for (r = 0; !diff && (size_t)r < rt[0].n_nodes; r++)
-                diff += memcmp(&rt[0].nodes[r], &rt[1].nodes[r], sizeof rt[0].nodes[r]) != 0;
+            for (k = 0; !diff && (size_t)k < rt[0].n_nodes; k++)
+                diff += memcmp(&rt[0].nodes[k], &rt[1].nodes[k], sizeof rt[0].nodes[k]) != 0;
             diff += rt[0].n_prims != rt[1].n_prims ||
                     memcmp(rt[0].order, rt[1].order, rt[0].n_prims * sizeof *rt[0].order);
+            diff += rt[0].n_bvh4 != rt[1].n_bvh4 ||
+                    memcmp(rt[0].bvh4, rt[1].bvh4, rt[0].n_bvh4 * sizeof *rt[0].bvh4);
         }
         snprintf(label, sizeof label, "%s %lu tri build %dt (SAH %.3f)", name,
                  (unsigned long)rt[th - 1].n_prims, th, sah_cost(&rt[th - 1]));
         bench_row(b, "bvh", label, res, (double)rt[th - 1].n_prims / 1e6, "Mtri/s",
                   th == 2 ? (double)diff : -1, "nodes != 1t");
+        printf("bvh: %s build %dt: CPU %.1f ms (median, every thread); wall ms by step:", name,
+               th, bench_stats(cpu, r).median);
+        for (k = 0; k < UT__BVH_PHASES; k++)
+            printf(" %s %.1f", step[k], bench_stats(ph[k], r).median);
+        printf("\n");
     }
     ut__rt_free(&rt[1]);
     *keep = rt[0];
