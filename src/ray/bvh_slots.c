@@ -252,36 +252,21 @@ static bool is_float(double v)
     return (double)(float)v == v;
 }
 
-/* Whether the triangles of chunk c have float corners (flag[c]: 1 or 0). */
-typedef struct exact_job {
-    const ut__rt  *rt;
+/* Leaf slots c UT__BVH_CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated): every
+ * byte (a primitive other than a triangle has zero corners); for rt->leaf_f, flag[c] says
+ * whether every corner there is a float. */
+typedef struct leaf_job {
+    ut__rt        *rt;
     unsigned char *flag;
-} exact_job;
+} leaf_job;
 
-static void exact_run(void *user, size_t c, int worker)
+static void leaf_run(void *user, size_t c, int worker)
 {
-    const exact_job *ej = user;
-    const ut__rt *rt = ej->rt;
+    const leaf_job *lj = user;
+    ut__rt *rt = lj->rt;
     size_t i, a = c * UT__BVH_CHUNK;
     size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
     bool exact = true;
-    (void)worker;
-    for (i = a; i < b && exact; i++) {
-        const ut__prim *p = &rt->prims[i];
-        int k;
-        for (k = 0; k < 3 && p->kind == UT__PRIM_TRI; k++)
-            exact &= is_float(p->p[k].x) && is_float(p->p[k].y) && is_float(p->p[k].z);
-    }
-    ej->flag[c] = exact;
-}
-
-/* Leaf slots c UT__BVH_CHUNK .. of rt->leaf or rt->leaf_f (whichever is allocated): every
- * byte (a primitive other than a triangle has zero corners). */
-static void leaf_run(void *user, size_t c, int worker)
-{
-    ut__rt *rt = user;
-    size_t i, a = c * UT__BVH_CHUNK;
-    size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
     (void)worker;
     for (i = a; i < b; i++) {
         const ut__prim *p = &rt->prims[rt->order[i]];
@@ -303,36 +288,43 @@ static void leaf_run(void *user, size_t c, int worker)
         for (k = 0; k < 9; k++) {
             ut_vec3d cn = p->p[k / 3];                /* corner k / 3, axis k % 3 */
             double v = !tri ? 0 : k % 3 == 0 ? cn.x : k % 3 == 1 ? cn.y : cn.z;
-            if (rt->leaf_f)
+            if (rt->leaf_f) {
                 rt->leaf_f[i].v[k] = (float)v;
-            else
+                exact &= is_float(v);
+            } else
                 rt->leaf[i].v[k] = v;
         }
     }
+    lj->flag[c] = exact;
 }
 
+/* The float slots where every corner is a float and there are fewer than 2^28 primitives
+ * (filled, then dropped for the double ones when a chunk finds a corner that is not). */
 ut_status ut__bvh_leaves(ut__rt *rt, int threads)
 {
     size_t c, chunks = ut__bvh_chunks(rt->n_prims);
     bool exact = rt->n_prims < (size_t)1 << UT__PK_SHIFT;
-    exact_job ej;
-    ut_status st;
-    ej.rt = rt;
-    ej.flag = ut__alloc(rt->ctx, chunks);
-    if (!ej.flag)
+    leaf_job lj;
+    ut_status st = UT_OK;
+    lj.rt = rt;
+    lj.flag = ut__alloc(rt->ctx, chunks);
+    if (!lj.flag)
         return ut__nomem(rt->ctx, "the BVH");
-    memset(ej.flag, 0, chunks);
-    st = ut__parallel_for(rt->ctx, threads, chunks, exact_run, &ej);
-    for (c = 0; c < chunks; c++)
-        exact &= ej.flag[c] != 0;
-    ut__free(rt->ctx, ej.flag);
-    if (st != UT_OK)
-        return st;
-    if (exact)
-        rt->leaf_f = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->leaf_f);
-    else
-        rt->leaf = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->leaf);
-    if (!rt->leaf_f && !rt->leaf)
-        return ut__nomem(rt->ctx, "the BVH");
-    return ut__parallel_for(rt->ctx, threads, chunks, leaf_run, rt);
+    memset(lj.flag, 0, chunks);
+    if (exact && !(rt->leaf_f = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->leaf_f)))
+        st = ut__nomem(rt->ctx, "the BVH");
+    if (exact && st == UT_OK)
+        st = ut__parallel_for(rt->ctx, threads, chunks, leaf_run, &lj);
+    for (c = 0; c < chunks && exact; c++)
+        exact = lj.flag[c] != 0;
+    if (st == UT_OK && !exact) {
+        ut__free(rt->ctx, rt->leaf_f);
+        rt->leaf_f = NULL;
+        if (!(rt->leaf = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->leaf)))
+            st = ut__nomem(rt->ctx, "the BVH");
+        if (st == UT_OK)
+            st = ut__parallel_for(rt->ctx, threads, chunks, leaf_run, &lj);
+    }
+    ut__free(rt->ctx, lj.flag);
+    return st;
 }
