@@ -250,6 +250,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
 {
     build bd;
     bounds root;
+    void *own = NULL;             /* the scratch when it is not the context's */
     size_t cap = 0;
     ut_status st = UT_OK;
     double t0 = ut__now_ms(), t1;
@@ -262,12 +263,16 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
         return UT_OK;
     rt->order = ut__alloc_array(rt->ctx, rt->n_prims, sizeof *rt->order);
     /* one block kept across builds: the references and the scratch nodes (32 + 64 bytes a
-     * primitive), later the collapse's subtrees (fewer quads than primitives) */
-    if (rt->n_prims <= SIZE_MAX / sizeof(ut__bvh_quad))
-        bd.ref = ut__keep_arena(rt->ctx, &keep_scratch, rt->n_prims * sizeof(ut__bvh_quad));
+     * primitive), later the collapse's subtrees (fewer quads than primitives); this build's
+     * own when the context has no slot left to keep it in */
+    if (rt->n_prims <= SIZE_MAX / sizeof(ut__bvh_quad) &&
+        !(bd.ref = ut__keep_arena(rt->ctx, &keep_scratch, rt->n_prims * sizeof(ut__bvh_quad))))
+        if ((own = bd.ref = ut__alloc_array(rt->ctx, rt->n_prims, sizeof(ut__bvh_quad))))
+            rt->ctx->mem_refused = false;   /* the kept block's refusal explains nothing */
     if (!rt->order || !bd.ref)
         st = ut__nomem(rt->ctx, "the BVH");
-    bd.tmp = (ut__bvh_node *)(void *)(bd.ref + rt->n_prims);
+    else
+        bd.tmp = (ut__bvh_node *)(void *)(bd.ref + rt->n_prims);
     if (st == UT_OK)
         st = ut__bvh_refs(rt, threads, bd.ref, &root);
     t1 = ut__now_ms();
@@ -291,6 +296,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     if (st == UT_OK)
         st = ut__bvh_quads(rt, threads, (ut__bvh_quad *)(void *)bd.ref);
     rt->phase_ms[UT__BVH_PH_QUADS] = (t1 = ut__now_ms()) - t0;
+    ut__free(rt->ctx, own);
     if (st == UT_OK)
         st = ut__bvh_leaves(rt, threads);
     rt->phase_ms[UT__BVH_PH_LEAVES] = ut__now_ms() - t1;

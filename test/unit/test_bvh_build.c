@@ -7,7 +7,9 @@
  * so; and closest hits through the BVH equal those of the exhaustive loop (t and
  * primitive) on rays through shared edges and vertices, along a grid line, and onto
  * degenerate and duplicated triangles; the walks with AVX box tests give what the SSE2 (or
- * plain C) ones give, ray by ray, with the same counts. */
+ * plain C) ones give, ray by ray, with the same counts; the 4-wide collapse on the workers
+ * gives the quads of one recursion; a context with no keep slot left still builds the same
+ * tree, its scratch its own. */
 #include "helpers.h"
 #include "ray/ray.h"
 #include "core/core.h"
@@ -232,6 +234,41 @@ static void test_parallel_quads(void **state)
     soup_free(&so);
 }
 
+/* The build's scratch is a block the context keeps; with every keep slot held by other
+ * tags it is the build's own: the same tree, and nothing of it left allocated. */
+static const ut__keep_tag other_tags[UT__KEEP_SLOTS] = {
+    { "t0" }, { "t1" }, { "t2" }, { "t3" }, { "t4" }, { "t5" }, { "t6" }, { "t7" },
+    { "t8" }, { "t9" }, { "t10" }, { "t11" }, { "t12" }, { "t13" }, { "t14" }, { "t15" }
+};
+
+static void test_scratch_without_keep_slot(void **state)
+{
+    soup so = soup_new(3000, 19);
+    ut__rt rt[2];
+    ut_memory_info m0, m1;
+    int k;
+    (void)state;
+    ut__test_switch(so.ctx, "kept-trees", false);
+    assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt[0]), UT_OK);
+    assert_non_null(ut__keep_find(so.ctx, "the BVH build's scratch"));
+    ut__bvh_scratch_drop(so.ctx);
+    assert_null(ut__keep_find(so.ctx, "the BVH build's scratch"));
+    for (k = 0; k < UT__KEEP_SLOTS; k++)
+        assert_non_null(ut__keep_arena(so.ctx, &other_tags[k], 64));
+    assert_int_equal(ut_context_memory(so.ctx, &m0), UT_OK);
+    assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt[1]), UT_OK);
+    assert_null(ut__keep_find(so.ctx, "the BVH build's scratch"));
+    assert_int_equal(rt[1].n_nodes, rt[0].n_nodes);
+    assert_memory_equal(rt[1].nodes, rt[0].nodes, rt[0].n_nodes * sizeof *rt[0].nodes);
+    assert_int_equal(rt[1].n_bvh4, rt[0].n_bvh4);
+    assert_memory_equal(rt[1].bvh4, rt[0].bvh4, rt[0].n_bvh4 * sizeof *rt[0].bvh4);
+    ut__rt_free(&rt[1]);
+    assert_int_equal(ut_context_memory(so.ctx, &m1), UT_OK);
+    assert_int_equal(m1.live, m0.live);
+    ut__rt_free(&rt[0]);
+    soup_free(&so);
+}
+
 /* Two clusters of 8 unit triangles, at x = 0 and x = 100: any cut that mixes them pays the
  * area of a box spanning both, so the root's children are the two clusters. */
 static void test_far_clusters_split_at_root(void **state)
@@ -419,6 +456,7 @@ int main(void)
         cmocka_unit_test(test_boxes_hold_their_primitives),
         cmocka_unit_test(test_chunked_bins),
         cmocka_unit_test(test_parallel_quads),
+        cmocka_unit_test(test_scratch_without_keep_slot),
         cmocka_unit_test(test_far_clusters_split_at_root),
         cmocka_unit_test(test_crossed_pair_split),
         cmocka_unit_test(test_bvh_hits_equal_exhaustive),
