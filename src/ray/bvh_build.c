@@ -72,17 +72,18 @@ static size_t node_split(build *bd, ut__bvh_pbin *pb, size_t base, size_t a, siz
     return m;
 }
 
-/* The subtree of references [a, b) at scratch slot base, its nodes counted into *count. */
-static void build_rec(build *bd, size_t base, size_t a, size_t b, int depth,
-                      const bounds *nb, size_t *count)
+/* The subtree of references [a, b), its nodes in depth-first order from scratch slot *next
+ * on (within the 2 (b - a) - 1 slots its range has). */
+static void build_rec(build *bd, size_t a, size_t b, int depth, const bounds *nb, size_t *next)
 {
     bounds lb, rb;
-    size_t m = node_split(bd, NULL, base, a, b, depth, nb, &lb, &rb);
-    (*count)++;
+    size_t me = (*next)++;
+    size_t m = node_split(bd, NULL, me, a, b, depth, nb, &lb, &rb);
     if (m >= b - a)
         return;
-    build_rec(bd, base + 1, a, a + m, depth + 1, &lb, count);
-    build_rec(bd, base + 2 * m, a + m, b, depth + 1, &rb, count);
+    build_rec(bd, a, a + m, depth + 1, &lb, next);
+    bd->tmp[me].start = (uint32_t)*next;
+    build_rec(bd, a + m, b, depth + 1, &rb, next);
 }
 
 static void top_run(void *user, size_t i, int worker)
@@ -152,7 +153,9 @@ static void task_run(void *user, size_t i, int worker)
     build *bd = user;
     task *t = &bd->tasks[bd->run[i]];
     (void)worker;
-    build_rec(bd, t->base, t->a, t->b, t->depth, &t->bd, &t->n_nodes);
+    size_t next = t->base;
+    build_rec(bd, t->a, t->b, t->depth, &t->bd, &next);
+    t->n_nodes = next - t->base;
 }
 
 /* bd->run: the tasks, largest range first (the workers finish together). */
@@ -168,14 +171,14 @@ static void task_order(build *bd)
     }
 }
 
-/* Scratch slot old and its subtree into rt->nodes from *next on, depth first.  top: the
- * nodes built on the calling thread, the subtrees left to the workers only given their
- * slots (*ti: the next task, in the order build_rec left them, which is depth first). */
-static void compact(build *bd, size_t old, size_t *next, bool top, size_t *ti)
+/* The top node at scratch slot old and its subtree into rt->nodes from *next on, depth
+ * first, the subtrees left to the workers only given their slots (*ti: the next task, in the
+ * order build_top leaves them, which is depth first). */
+static void compact_top(build *bd, size_t old, size_t *next, size_t *ti)
 {
     ut__bvh_node *out = bd->rt->nodes;
     size_t me;
-    if (top && *ti < bd->n_tasks && bd->tasks[*ti].base == old) {
+    if (*ti < bd->n_tasks && bd->tasks[*ti].base == old) {
         bd->tasks[*ti].out = *next;
         *next += bd->tasks[(*ti)++].n_nodes;
         return;
@@ -183,18 +186,24 @@ static void compact(build *bd, size_t old, size_t *next, bool top, size_t *ti)
     me = (*next)++;
     out[me] = bd->tmp[old];
     if (!bd->tmp[old].count) {
-        compact(bd, old + 1, next, top, ti);
+        compact_top(bd, old + 1, next, ti);
         out[me].start = (uint32_t)*next;
-        compact(bd, bd->tmp[old].start, next, top, ti);
+        compact_top(bd, bd->tmp[old].start, next, ti);
     }
 }
 
+/* Subtree i's nodes (depth first already) to their place, interior children moved along. */
 static void compact_run(void *user, size_t i, int worker)
 {
     build *bd = user;
-    size_t next = bd->tasks[i].out, ti = 0;
+    const task *t = &bd->tasks[i];
+    ut__bvh_node *out = bd->rt->nodes + t->out;
+    size_t j;
     (void)worker;
-    compact(bd, bd->tasks[i].base, &next, false, &ti);
+    memcpy(out, bd->tmp + t->base, t->n_nodes * sizeof *out);
+    for (j = 0; j < t->n_nodes; j++)
+        if (!out[j].count)
+            out[j].start = (uint32_t)(out[j].start - t->base + t->out);
 }
 
 /* The leaf order from the references, in chunks of UT__BVH_CHUNK on the workers. */
@@ -237,7 +246,7 @@ static ut_status nodes_make(build *bd, int threads, size_t *cap)
     rt->nodes = ut__alloc_array(rt->ctx, *cap, sizeof *rt->nodes);  /* n_nodes filled */
     if (!rt->nodes)
         return ut__nomem(rt->ctx, "the BVH");
-    compact(bd, 0, &next, true, &ti);
+    compact_top(bd, 0, &next, &ti);
     fl.rt = rt;
     fl.ref = bd->ref;
     st = ut__parallel_for(rt->ctx, threads, bd->n_tasks, compact_run, bd);
