@@ -34,9 +34,10 @@ typedef struct task {
 } task;
 
 /* The build: nodes go to scratch slots laid out by range (a subtree of n references at slot
- * s takes slots s .. s + 2n - 2: its left child at s + 1, its right child at s + 2 n_left),
- * so any subtree can be built on its own; the depth-first array is compacted from them, the
- * top nodes here and each subtree on a worker into the slots its node count reserves.  The
+ * s takes slots s .. s + 2n - 2: a top node's left child at s + 1, its right child at
+ * s + 2 n_left), so any subtree can be built on its own, depth first from its first slot; the
+ * depth-first array is compacted from them, the top nodes here and each subtree copied by a
+ * worker into the slots its node count reserves.  The
  * top levels split at most 2^TASK_DEPTH - 1 nodes, so a level holds at most LEVEL_MAX and
  * at most 2 (LEVEL_MAX - 1) subtrees are left. */
 #define TASK_DEPTH 4              /* subtrees from this depth on are built in parallel */
