@@ -9,6 +9,7 @@
 #include "../scene/scene_impl.h"
 #include "isect.h"
 #include "../core/image_impl.h"
+#include <string.h>
 
 /* The ray, the primitive tests and the slab test: isect.h (shared with the kernel). */
 
@@ -121,6 +122,11 @@ typedef struct ut__grid {
 } ut__grid;
 
 typedef struct ut__bvh_share ut__bvh_share;   /* a kept BVH (bvh_keep.c) */
+/* The BVH build's steps as timed in ut__rt.phase_ms: the references and the root's bounds,
+ * the top levels, the subtrees on the workers, the depth-first nodes and leaf order, the
+ * 4-wide collapse, the leaf slots. */
+enum { UT__BVH_PH_REFS, UT__BVH_PH_TOP, UT__BVH_PH_SUBTREES, UT__BVH_PH_NODES,
+       UT__BVH_PH_QUADS, UT__BVH_PH_LEAVES, UT__BVH_PHASES };
 typedef struct ut__rt {
     ut_context   *ctx;
     ut__prim     *prims;   size_t n_prims, cap_prims;
@@ -141,6 +147,7 @@ typedef struct ut__rt {
     ut__grid      grid;
     size_t        accel_bytes;
     double        build_ms;
+    double        phase_ms[UT__BVH_PHASES];  /* the BVH build's steps (wall ms, bvh_build.c) */
     ut__bvh_share *share;        /* the kept BVH that nodes .. bvh4_mem belong to, or NULL */
     bool          accel_reused;  /* the BVH is the context's kept one, not built here */
 } ut__rt;
@@ -193,13 +200,95 @@ static inline double ut__fbox_area(const float lo[3], const float hi[3])
         return 0;
     return 2 * (x * y + y * z + z * x);
 }
+/* nextafterf(f, -inf) (down) or nextafterf(f, +inf) (up) for f not NaN and not the infinity
+ * on that side: one step of the bit pattern (zeros step to the least subnormal). */
+static inline float ut__float_step(float f, bool up)
+{
+    uint32_t u;
+    if (f == 0)
+        u = up ? 1u : 0x80000001u;
+    else {
+        memcpy(&u, &f, sizeof u);
+        u = (f > 0) == up ? u + 1 : u - 1;
+    }
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+/* The float nearest x on its side: (double)ut__round_down_f(x) <= x <=
+ * (double)ut__round_up_f(x).
+ * Beyond the float range: the infinity on that side. */
+static inline float ut__round_down_f(double x)
+{
+    float f = (float)x;
+    return (double)f > x ? ut__float_step(f, false) : f;
+}
+
+static inline float ut__round_up_f(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? ut__float_step(f, true) : f;
+}
+
 /* The builder's work on the workers goes in chunks of this many references or leaf slots. */
 #define UT__BVH_CHUNK 16384
 static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
-/* The build's last steps (bvh_slots.c): rt->bvh4 from rt->nodes (at most one quad per
- * interior node), and the leaf slots rt->leaf or rt->leaf_f from rt->order on up to
- * `threads` workers. */
-ut_status ut__bvh_quads(ut__rt *rt);
+/* The BVH builder's pieces (bvh_split.c: the references and the split of one range;
+ * bvh_build.c: the tree). */
+#define UT__BVH_BINS 16
+/* A primitive reference while building: its padded box rounded outwards to float (lo xyz,
+ * hi xyz, so the union of a range's boxes is the float box of its double boxes rounded
+ * outwards, the node's box) and its index.  32 bytes; the lane after lo holds the index's
+ * bits (masked off before any arithmetic), the lane after hi is 0.  The references of a
+ * node's range are contiguous, so a pass over a node reads them in order. */
+typedef struct ut__bvh_ref {
+    float    lo[3];
+    uint32_t id;
+    float    hi[3];
+    float    zero;
+} ut__bvh_ref;
+
+/* A range's box and the box of its centroids (lanes x y z and an unused one).  A centroid
+ * is 0.5f (lo + hi) per axis in float, always computed the same way. */
+typedef struct ut__bvh_bounds {
+    float lo[4], hi[4], clo[4], chi[4];
+} ut__bvh_bounds;
+
+/* Per axis and bin: the count and the union of the boxes (lanes x y z and an unused one;
+ * set only where the count is not 0). */
+typedef struct ut__bvh_bins {
+    float    lo[3][UT__BVH_BINS][4], hi[3][UT__BVH_BINS][4];
+    uint32_t cnt[3][UT__BVH_BINS];
+} ut__bvh_bins;
+
+/* Binning a large range on the context's workers: PAR_CHUNKS fixed chunks of the range,
+ * each into its own bin set, merged in chunk order (so the bins are those of one pass,
+ * whatever the thread count). */
+#define UT__BVH_PAR_CHUNKS 8
+#define UT__BVH_PAR_MIN 16384             /* ranges of at least this many references */
+typedef struct ut__bvh_pbin {
+    ut_context   *ctx;
+    int           threads;
+    ut_status     st;             /* the first failure to run on the workers */
+    const ut__bvh_ref *ref;
+    size_t        n;
+    const ut__bvh_bounds *bd;
+    const float  *s;
+    ut__bvh_bins  set[UT__BVH_PAR_CHUNKS];
+} ut__bvh_pbin;
+
+/* The references of rt's primitives into ref (n_prims of them) and their bounds into *root,
+ * on up to `threads` workers. */
+ut_status ut__bvh_refs(ut__rt *rt, int threads, ut__bvh_ref *ref, ut__bvh_bounds *root);
+/* Split ref[0 .. n) (bounds bd) at depth depth (binned on pb's workers, or here when it is
+ * NULL); returns the left count m (0 < m < n), with the two sides' bounds in lb and rb, or n
+ * for a leaf. */
+size_t ut__bvh_split(ut__bvh_pbin *pb, ut__bvh_ref *ref, size_t n, int depth,
+                     const ut__bvh_bounds *bd, ut__bvh_bounds *lb, ut__bvh_bounds *rb);
+/* The build's last steps (bvh_slots.c), each on up to `threads` workers: rt->bvh4 from
+ * rt->nodes (at most one quad per interior node; scratch: room for n_prims quads), and the
+ * leaf slots rt->leaf or rt->leaf_f from rt->order. */
+ut_status ut__bvh_quads(ut__rt *rt, int threads, ut__bvh_quad *scratch);
 ut_status ut__bvh_leaves(ut__rt *rt, int threads);
 bool      ut__bvh_closest(const ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__bvh_any(const ut__tctx *tc, const ut__ray *r);
@@ -224,6 +313,10 @@ ut_status ut__bvh_build_kept(ut__rt *rt, int threads);
 void      ut__bvh_release(ut__rt *rt);               /* ut__rt_free's part */
 size_t    ut__bvh_kept_bytes(const ut_context *ctx); /* 0: none kept */
 void      ut__bvh_kept_drop(ut_context *ctx);        /* borrowers keep theirs until freed */
+/* The build's scratch (references, scratch nodes, the collapse's subtrees: 128 bytes a
+ * primitive) is one block kept on the context across builds (ut__keep_arena);
+ * ut__bvh_kept_drop frees it with the kept tree. */
+void      ut__bvh_scratch_drop(ut_context *ctx);
 ut_status ut__grid_build(ut__rt *rt);
 bool      ut__grid_closest(ut__tctx *tc, const ut__ray *r, ut__hit *h);
 bool      ut__grid_any(ut__tctx *tc, const ut__ray *r);
