@@ -7,6 +7,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "io.h"
 #include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -45,6 +46,31 @@ static mode_t current_umask(void)
     m = umask(022);
     umask(m);
     return m;
+}
+
+/* mkstemp on of->tmp, and the hook told of the file (w's temp_fn, if any) with the calling
+ * thread's signals blocked from before the file exists until the hook returns: a handler that
+ * removes the temporary it was told of never runs while the file exists untold. */
+static int create_temp(ut__outfile *of, const ut_write_opts *w)
+{
+    sigset_t all, old;
+    bool hook = w && w->temp_fn;
+    int fd, e, masked = 0;
+    if (hook) {
+        sigfillset(&all);
+        masked = pthread_sigmask(SIG_BLOCK, &all, &old) == 0;
+    }
+    fd = mkstemp(of->tmp);
+    e = errno;
+    if (fd >= 0 && hook) {
+        of->temp_fn = w->temp_fn;
+        of->temp_user = w->temp_user;
+        of->temp_fn(of->temp_user, of->tmp);
+    }
+    if (masked)
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
+    errno = e;
+    return fd;
 }
 
 static ut_status out_fail(ut_context *ctx, const char *path, int err)
@@ -127,16 +153,11 @@ ut_status ut__out_open(ut_context *ctx, const char *path, const ut_write_opts *w
             keep--;
     }
     snprintf(of->tmp + dir_len, n - dir_len, ".%.*s" TMP_SUFFIX, (int)keep, base);
-    fd = mkstemp(of->tmp);
+    fd = create_temp(of, w);
     if (fd < 0) {
         e = errno;
         out_free(of);
         return out_fail(ctx, path, e);
-    }
-    if (w && w->temp_fn) {
-        of->temp_fn = w->temp_fn;
-        of->temp_user = w->temp_user;
-        of->temp_fn(of->temp_user, of->tmp);
     }
     /* mkstemp creates 0600.  A new file gets the mode open(2) would give it; a replaced one
      * its old mode, with the owner's write bit until the commit (the EXR writer opens the

@@ -64,10 +64,12 @@ interrupt() {   # SIGNAL NUMBER [launcher...]
   no_temp "SIG$sig"
 }
 interrupt TERM 15
-interrupt HUP 1
+# SIGHUP too may come ignored (make check under nohup): through perl, its default action
 if command -v perl >/dev/null 2>&1; then
+  interrupt HUP 1 perl -e '$SIG{HUP} = "DEFAULT"; exec @ARGV or die "exec: $!"'
   interrupt INT 2 perl -e '$SIG{INT} = "DEFAULT"; exec @ARGV or die "exec: $!"'
 else
+  interrupt HUP 1
   echo "note: no perl to start a background job with SIGINT's default action: SIGINT not tested"
 fi
 finish

@@ -1,11 +1,13 @@
 /* test/unit/test_image_out.c: the output-file rules of ut_image_write and
  * ut_mesh_write_obj_opts: the temporary-file hook (called with a file that exists beside the
- * target, then with NULL once it is gone, on success and on failure), temporary names within
- * NAME_MAX for the longest legal names (cut at a UTF-8 character boundary), replaced files
+ * target, with the thread's signals blocked, then with NULL once it is gone, on success and
+ * on failure), temporary names within NAME_MAX for the longest legal names (cut at a UTF-8
+ * character boundary), replaced files
  * keeping their permission bits, and files that are not writable refused unless forced (the
  * rule holds for root too: a file with no write bit is not writable). */
 #define _POSIX_C_SOURCE 200809L
 #include "helpers.h"
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,9 +17,18 @@
 /* What the hook saw: the calls, whether the temporary existed, its name. */
 typedef struct hook_log {
     int calls, nulls;
-    bool existed, same_dir;
+    bool existed, same_dir, blocked;
     char dir[512], tmp[1024];
 } hook_log;
+
+/* SIGINT, SIGTERM and SIGHUP all blocked in the calling thread. */
+static bool signals_blocked(void)
+{
+    sigset_t cur;
+    assert_int_equal(pthread_sigmask(SIG_BLOCK, NULL, &cur), 0);
+    return sigismember(&cur, SIGINT) == 1 && sigismember(&cur, SIGTERM) == 1 &&
+           sigismember(&cur, SIGHUP) == 1;
+}
 
 static void hook(void *user, const char *tmp_path)
 {
@@ -29,6 +40,7 @@ static void hook(void *user, const char *tmp_path)
         return;
     }
     h->existed = stat(tmp_path, &sb) == 0 && S_ISREG(sb.st_mode);
+    h->blocked = signals_blocked();
     h->same_dir = strncmp(tmp_path, h->dir, strlen(h->dir)) == 0 &&
                   !strchr(tmp_path + strlen(h->dir) + 1, '/');
     snprintf(h->tmp, sizeof h->tmp, "%s", tmp_path);
@@ -59,6 +71,8 @@ static void test_temp_hook(void **state)
     assert_int_equal(h.nulls, 1);
     assert_true(h.existed);
     assert_true(h.same_dir);
+    assert_true(h.blocked);                      /* told before any handler can run */
+    assert_false(signals_blocked());             /* and the mask given back */
     assert_non_null(strstr(h.tmp, "/.a.ppm.tmp-"));
     assert_int_equal(access(h.tmp, F_OK), -1);   /* renamed away */
     assert_int_equal(th_count_entries(dir), 1);
