@@ -115,22 +115,6 @@ void ut__volume_decode(ut__volume *v, const unsigned char *raw, bool big_endian)
         }
 }
 
-double ut__voxel(const ut__volume *v, size_t i)
-{
-    switch (v->type) {
-    case UT_VOXEL_U8: return ((const uint8_t *)v->data)[i];
-    case UT_VOXEL_I8: return ((const int8_t *)v->data)[i];
-    case UT_VOXEL_U16: return ((const uint16_t *)v->data)[i];
-    case UT_VOXEL_I16: return ((const int16_t *)v->data)[i];
-    case UT_VOXEL_U32: return ((const uint32_t *)v->data)[i];
-    case UT_VOXEL_I32: return ((const int32_t *)v->data)[i];
-    case UT_VOXEL_F32: return ((const float *)v->data)[i];
-    case UT_VOXEL_F64: return ((const double *)v->data)[i];
-    case UT_VOXEL_DEFAULT: break;
-    }
-    return 0;
-}
-
 static void set_voxel(ut__volume *v, size_t i, double x)
 {
     if (v->type == UT_VOXEL_F32)

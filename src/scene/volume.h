@@ -50,8 +50,23 @@ void      ut__volume_decode(ut__volume *v, const unsigned char *raw, bool big_en
 /* The range; NaN voxels become the range's minimum and are counted.  Infinite voxels are
  * an error (UT_ERR_PARSE, "NAME: byte N: expected finite voxels, found inf"). */
 ut_status ut__volume_finish(ut__volume *v, const char *name, size_t data_offset);
-/* Voxel at linear index i as a double. */
-double    ut__voxel(const ut__volume *v, size_t i);
+/* The voxel types, for code written once per type: X(enum, C type, name suffix). */
+#define UT__VOXEL_TYPES(X)                                                                \
+    X(UT_VOXEL_U8, uint8_t, u8) X(UT_VOXEL_I8, int8_t, i8) X(UT_VOXEL_U16, uint16_t, u16)  \
+    X(UT_VOXEL_I16, int16_t, i16) X(UT_VOXEL_U32, uint32_t, u32)                          \
+    X(UT_VOXEL_I32, int32_t, i32) X(UT_VOXEL_F32, float, f32) X(UT_VOXEL_F64, double, f64)
+/* Voxel at linear index i as a double (inline: the per-voxel loops call it). */
+static inline double ut__voxel(const ut__volume *v, size_t i)
+{
+    switch (v->type) {
+#define UT__VOXEL_AT(E, T, S)                                                             \
+    case E: return ((const T *)v->data)[i];
+    UT__VOXEL_TYPES(UT__VOXEL_AT)
+#undef UT__VOXEL_AT
+    case UT_VOXEL_DEFAULT: break;
+    }
+    return 0;
+}
 /* Append v to sc (sc owns it then, also on failure). */
 struct ut_scene;
 ut_status ut__scene_add_volume(struct ut_scene *sc, ut__volume *v);

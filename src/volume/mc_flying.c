@@ -444,46 +444,8 @@ UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, doubl
     }
 }
 
-#define UT_T uint8_t
-#define UT_NAME(x) x##_u8
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T int8_t
-#define UT_NAME(x) x##_i8
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T uint16_t
-#define UT_NAME(x) x##_u16
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T int16_t
-#define UT_NAME(x) x##_i16
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T uint32_t
-#define UT_NAME(x) x##_u32
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T int32_t
-#define UT_NAME(x) x##_i32
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T float
-#define UT_NAME(x) x##_f32
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T double
-#define UT_NAME(x) x##_f64
-#include "mc_fe_tmpl.h"
-#undef UT_T
-#undef UT_NAME
+#define UT_VOXEL_TMPL "mc_fe_tmpl.h"
+#include "voxel_each.h"
 
 /* Pass 4, the edge vertices of layer k's voxel rows: one body per voxel type. */
 static void pass_vertices(void *user, size_t k, int worker)
@@ -493,14 +455,10 @@ static void pass_vertices(void *user, size_t k, int worker)
     size_t sy = (size_t)nx, sz = sy * (size_t)jb->ny;
     (void)worker;
     switch (jb->v->type) {
-    case UT_VOXEL_U8: layer_u8(jb, (int)k); return;
-    case UT_VOXEL_I8: layer_i8(jb, (int)k); return;
-    case UT_VOXEL_U16: layer_u16(jb, (int)k); return;
-    case UT_VOXEL_I16: layer_i16(jb, (int)k); return;
-    case UT_VOXEL_U32: layer_u32(jb, (int)k); return;
-    case UT_VOXEL_I32: layer_i32(jb, (int)k); return;
-    case UT_VOXEL_F32: layer_f32(jb, (int)k); return;
-    case UT_VOXEL_F64: layer_f64(jb, (int)k); return;
+#define LAYER_CASE(E, T, S)                                                               \
+    case E: layer_##S(jb, (int)k); return;
+    UT__VOXEL_TYPES(LAYER_CASE)
+#undef LAYER_CASE
     case UT_VOXEL_DEFAULT: break;          /* below: through ut__voxel */
     }
     for (j = 0; j < jb->ny; j++) {

@@ -38,14 +38,10 @@ static inline double trilinear(const ut__volume *v, double x, double y, double z
         return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
     o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
     switch (v->type) {
-    case UT_VOXEL_U8: MC_CELL(uint8_t); break;
-    case UT_VOXEL_I8: MC_CELL(int8_t); break;
-    case UT_VOXEL_U16: MC_CELL(uint16_t); break;
-    case UT_VOXEL_I16: MC_CELL(int16_t); break;
-    case UT_VOXEL_U32: MC_CELL(uint32_t); break;
-    case UT_VOXEL_I32: MC_CELL(int32_t); break;
-    case UT_VOXEL_F32: MC_CELL(float); break;
-    case UT_VOXEL_F64: MC_CELL(double); break;
+#define CELL_CASE(E, T, S)                                                                \
+    case E: MC_CELL(T); break;
+    UT__VOXEL_TYPES(CELL_CASE)
+#undef CELL_CASE
     default: return ut__vol_sample(v, UT_INTERP_TRILINEAR, x, y, z);
     }
     return ut__vc_lerp8_in(c, x - (double)i, y - (double)j, z - (double)k);
@@ -61,31 +57,16 @@ ut_vec3f ut__mc_normal(const ut__volume *v, const double x[3])
     return ut__mc_world_normal(v, g[0], g[1], g[2]);
 }
 
-/* Voxel o of v (ut__voxel, inline). */
-static inline double at(const ut__volume *v, size_t o)
-{
-    switch (v->type) {
-    case UT_VOXEL_U8: return ((const uint8_t *)v->data)[o];
-    case UT_VOXEL_I8: return ((const int8_t *)v->data)[o];
-    case UT_VOXEL_U16: return ((const uint16_t *)v->data)[o];
-    case UT_VOXEL_I16: return ((const int16_t *)v->data)[o];
-    case UT_VOXEL_U32: return ((const uint32_t *)v->data)[o];
-    case UT_VOXEL_I32: return ((const int32_t *)v->data)[o];
-    case UT_VOXEL_F32: return ((const float *)v->data)[o];
-    case UT_VOXEL_F64: return ((const double *)v->data)[o];
-    default: return 0;
-    }
-}
-
 /* The derivative along one axis at voxel o (index i of n, stride s): the central difference
  * inside, the one-sided one at the grid's ends, 0 on an axis of one voxel. */
 static inline double diff(const ut__volume *v, size_t o, int i, int n, size_t s)
 {
     if (i > 0 && i + 1 < n)
-        return 0.5 * (at(v, o + s) - at(v, o - s));
+        return 0.5 * (ut__voxel(v, o + s) - ut__voxel(v, o - s));
     if (n < 2)
         return 0;
-    return i == 0 ? at(v, o + s) - at(v, o) : at(v, o) - at(v, o - s);
+    return i == 0 ? ut__voxel(v, o + s) - ut__voxel(v, o)
+                  : ut__voxel(v, o) - ut__voxel(v, o - s);
 }
 
 /* The gradient of v at voxel c by differences (diff). */

@@ -510,14 +510,10 @@ static void load_layer(const mc *m, int k, double *l, unsigned char *row)
     int nx = v->n[0], ny = v->n[1], i, j, above;
     size_t n = (size_t)nx * (size_t)ny, base = n * (size_t)k, q;
     switch (v->type) {
-    case UT_VOXEL_U8: MC_LOAD(uint8_t); break;
-    case UT_VOXEL_I8: MC_LOAD(int8_t); break;
-    case UT_VOXEL_U16: MC_LOAD(uint16_t); break;
-    case UT_VOXEL_I16: MC_LOAD(int16_t); break;
-    case UT_VOXEL_U32: MC_LOAD(uint32_t); break;
-    case UT_VOXEL_I32: MC_LOAD(int32_t); break;
-    case UT_VOXEL_F32: MC_LOAD(float); break;
-    case UT_VOXEL_F64: MC_LOAD(double); break;
+#define LOAD_CASE(E, T, S)                                                                \
+    case E: MC_LOAD(T); break;
+    UT__VOXEL_TYPES(LOAD_CASE)
+#undef LOAD_CASE
     case UT_VOXEL_DEFAULT:
         for (q = 0; q < n; q++)
             l[q] = ut__voxel(v, base + q) - m->iso;

@@ -15,58 +15,16 @@ static size_t clampi(long i, int n)
     return i < 0 ? 0 : i >= n ? (size_t)n - 1 : (size_t)i;
 }
 
-#define UT_T uint8_t
-#define UT_NAME(x) x##_u8
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T int8_t
-#define UT_NAME(x) x##_i8
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T uint16_t
-#define UT_NAME(x) x##_u16
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T int16_t
-#define UT_NAME(x) x##_i16
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T uint32_t
-#define UT_NAME(x) x##_u32
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T int32_t
-#define UT_NAME(x) x##_i32
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T float
-#define UT_NAME(x) x##_f32
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
-#define UT_T double
-#define UT_NAME(x) x##_f64
-#include "sample_tmpl.h"
-#undef UT_T
-#undef UT_NAME
+#define UT_VOXEL_TMPL "sample_tmpl.h"
+#include "voxel_each.h"
 
 double ut__vol_sample(const ut__volume *v, ut_volume_interp f, double x, double y, double z)
 {
     switch (v->type) {
-    case UT_VOXEL_U8: return sample_u8(v, f, x, y, z);
-    case UT_VOXEL_I8: return sample_i8(v, f, x, y, z);
-    case UT_VOXEL_U16: return sample_u16(v, f, x, y, z);
-    case UT_VOXEL_I16: return sample_i16(v, f, x, y, z);
-    case UT_VOXEL_U32: return sample_u32(v, f, x, y, z);
-    case UT_VOXEL_I32: return sample_i32(v, f, x, y, z);
-    case UT_VOXEL_F32: return sample_f32(v, f, x, y, z);
-    case UT_VOXEL_F64: return sample_f64(v, f, x, y, z);
+#define SAMPLE_CASE(E, T, S)                                                              \
+    case E: return sample_##S(v, f, x, y, z);
+    UT__VOXEL_TYPES(SAMPLE_CASE)
+#undef SAMPLE_CASE
     case UT_VOXEL_DEFAULT: break;
     }
     return 0;
