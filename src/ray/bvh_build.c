@@ -216,8 +216,7 @@ typedef struct fill {
 static void order_run(void *user, size_t c, int worker)
 {
     const fill *f = user;
-    size_t i, a = c * UT__BVH_CHUNK, n = f->rt->n_prims;
-    size_t b = a + UT__BVH_CHUNK < n ? a + UT__BVH_CHUNK : n;
+    size_t i, a = c * UT__BVH_CHUNK, b = ut__bvh_chunk_end(c, f->rt->n_prims);
     (void)worker;
     for (i = a; i < b; i++)
         f->rt->order[i] = f->ref[i].id;

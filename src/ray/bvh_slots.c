@@ -264,8 +264,7 @@ static void leaf_run(void *user, size_t c, int worker)
 {
     const leaf_job *lj = user;
     ut__rt *rt = lj->rt;
-    size_t i, a = c * UT__BVH_CHUNK;
-    size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
+    size_t i, a = c * UT__BVH_CHUNK, b = ut__bvh_chunk_end(c, rt->n_prims);
     bool exact = true;
     (void)worker;
     for (i = a; i < b; i++) {

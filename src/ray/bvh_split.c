@@ -506,8 +506,7 @@ static void ref_run(void *user, size_t c, int worker)
 {
     const fill *f = user;
     const ut__rt *rt = f->rt;
-    size_t i, a = c * UT__BVH_CHUNK;
-    size_t b = a + UT__BVH_CHUNK < rt->n_prims ? a + UT__BVH_CHUNK : rt->n_prims;
+    size_t i, a = c * UT__BVH_CHUNK, b = ut__bvh_chunk_end(c, rt->n_prims);
     bounds *bd = &f->bd[c];
     (void)worker;
     bounds_empty(bd);

@@ -233,6 +233,11 @@ static inline float ut__round_up_f(double x)
 /* The builder's work on the workers goes in chunks of this many references or leaf slots. */
 #define UT__BVH_CHUNK 16384
 static inline size_t ut__bvh_chunks(size_t n) { return (n + UT__BVH_CHUNK - 1) / UT__BVH_CHUNK; }
+/* The end of chunk c of n items (its start: c UT__BVH_CHUNK). */
+static inline size_t ut__bvh_chunk_end(size_t c, size_t n)
+{
+    return (c + 1) * UT__BVH_CHUNK < n ? (c + 1) * UT__BVH_CHUNK : n;
+}
 /* The BVH builder's pieces (bvh_split.c: the references and the split of one range;
  * bvh_build.c: the tree). */
 #define UT__BVH_BINS 16

@@ -179,6 +179,18 @@ static void test_boxes_hold_their_primitives(void **state)
     soup_free(&so);
 }
 
+/* The soup's tree at 2 threads (no kept tree) with test switch sw on (rt[0]) and off (rt[1]). */
+static void build_switched(soup *so, const char *sw, ut__rt rt[2])
+{
+    int k;
+    ut__test_switch(so->ctx, "kept-trees", false);
+    for (k = 0; k < 2; k++) {
+        ut__test_switch(so->ctx, sw, k == 0);
+        assert_int_equal(ut__rt_build_threads(so->ctx, so->sc, 0, UT_ACCEL_BVH, 2, &rt[k]),
+                         UT_OK);
+    }
+}
+
 /* Ranges of 16384 references or more are binned in chunks on the workers: the 24000-triangle
  * soup's tree holds every primitive once, inside its boxes, and equals the tree binned in one
  * pass (test switch "chunked-bins" off) node for node. */
@@ -191,12 +203,7 @@ static void test_chunked_bins(void **state)
     int k;
     (void)state;
     assert_non_null(seen);
-    ut__test_switch(so.ctx, "kept-trees", false);
-    for (k = 0; k < 2; k++) {
-        ut__test_switch(so.ctx, "chunked-bins", k == 0);
-        assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt[k]),
-                         UT_OK);
-    }
+    build_switched(&so, "chunked-bins", rt);
     check_subtree(&rt[0], 0, seen);
     for (i = 0; i < so.n; i++)
         assert_int_equal(seen[i], 1);
@@ -219,12 +226,7 @@ static void test_parallel_quads(void **state)
     ut__rt rt[2];
     int k;
     (void)state;
-    ut__test_switch(so.ctx, "kept-trees", false);
-    for (k = 0; k < 2; k++) {
-        ut__test_switch(so.ctx, "parallel-quads", k == 0);
-        assert_int_equal(ut__rt_build_threads(so.ctx, so.sc, 0, UT_ACCEL_BVH, 2, &rt[k]),
-                         UT_OK);
-    }
+    build_switched(&so, "parallel-quads", rt);
     assert_true(rt[0].n_nodes > 8 * 1024);
     assert_int_equal(rt[1].n_bvh4, rt[0].n_bvh4);
     assert_int_equal(rt[1].cap_bvh4, rt[0].cap_bvh4);

@@ -280,6 +280,22 @@ static size_t pixels_differ(const ut_image *a, const ut_image *b)
     return n;
 }
 
+/* text rendered on ctx in mode at th threads (the fixed or float path) with the corner cache
+ * (*on, *st_on), then without it (*off, *st_off); the options it used. */
+static ut_render_opts cache_pair(ut_context *ctx, const char *text, ut_mode mode, int th,
+                                 int fixed, ut_image **on, ut_image **off,
+                                 ut_render_stats *st_on, ut_render_stats *st_off)
+{
+    ut_render_opts o = { 0 };
+    o.mode = mode;
+    o.threads = th;
+    o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
+    *on = th_render(ctx, text, &o, st_on);
+    ut__test_switch(ctx, "corner-cache", false);
+    *off = th_render(ctx, text, &o, st_off);
+    return o;
+}
+
 /* The corner cache (src/render/vertex.c) changes nothing: every raster mode renders the
  * same floats with and without it, at 1 and 2 threads.  The scene repeats corners in every
  * way the cache keys on: the teapot's triangle soup (each vertex in up to six triangles),
@@ -337,17 +353,12 @@ static void test_corner_cache_invisible(void **state)
     for (fixed = 0; fixed < 2; fixed++)
         for (m = 0; m < 4; m++)
             for (th = 1; th <= 2; th++) {
-                ut_render_opts o = { 0 };
                 ut_render_stats st_on, st_off;
                 ut_context *ctx = th_ctx();
                 ut_image *on, *off;
                 size_t diff = 0;
-                o.mode = modes[m];
-                o.threads = th;
-                o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
-                on = th_render(ctx, text, &o, &st_on);
-                ut__test_switch(ctx, "corner-cache", false);
-                off = th_render(ctx, text, &o, &st_off);
+                ut_render_opts o = cache_pair(ctx, text, modes[m], th, fixed, &on, &off,
+                                              &st_on, &st_off);
                 diff = pixels_differ(on, off);
                 print_message("%s %s %dT: %zu of %zu corners reused, %zu pixels differ\n",
                               fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
@@ -387,7 +398,7 @@ static void test_off_screen_dropped(void **state)
     for (all = 0; all < 2; all++)
         for (fixed = 0; fixed < 2; fixed++)
             for (m = 0; m < 5; m++) {
-                ut_render_opts o = { 0 };
+                ut_render_opts o;
                 ut_render_stats a, b;
                 ut_context *ctx;
                 ut_image *on, *off;
@@ -396,12 +407,7 @@ static void test_off_screen_dropped(void **state)
                     continue;
                 ctx = th_ctx();
                 snprintf(text, sizeof text, "%s%s", head, all ? rest : "");
-                o.mode = modes[m];
-                o.threads = th;
-                o.raster.path = fixed ? UT_PATH_FIXED : UT_PATH_FLOAT;
-                on = th_render(ctx, text, &o, &a);
-                ut__test_switch(ctx, "corner-cache", false);
-                off = th_render(ctx, text, &o, &b);
+                o = cache_pair(ctx, text, modes[m], th, fixed, &on, &off, &a, &b);
                 print_message("%s %s %dT %s: %zu in, %zu clipped away, %zu drawn\n",
                               fixed ? "fixed" : "float", ut_mode_name(o.mode), th,
                               all ? "three teapots" : "the left one", a.raster.triangles_in,
