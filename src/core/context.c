@@ -70,6 +70,7 @@ void ut_context_destroy(ut_context *ctx)
     for (i = 0; i < UT__KEEP_SLOTS; i++)
         ut__free(ctx, ctx->keep[i].p);
     ut__free(ctx, ctx->cl_cache_dir);
+    ut__spare_release(ctx);
     ctx->alloc.free_fn(ctx, ctx->alloc.user);
 }
 

@@ -48,6 +48,9 @@ typedef struct ut__ext_class {
  * and without them (ut__test_switch); the module that owns a path documents its name. */
 #define UT__TEST_SWITCHES 8
 
+/* Freed blocks the context keeps for its next allocations (memory.c): at most this many. */
+#define UT__SPARES 8
+
 struct ut_context {
     ut_allocator alloc;
     int          threads;              /* resolved: >= 1 */
@@ -66,6 +69,9 @@ struct ut_context {
     size_t       mem_live, mem_peak;   /* bytes handed out and not freed; their maximum */
     bool         mem_refused;          /* an allocation was refused by the budget ... */
     size_t       mem_refused_ask, mem_refused_live;   /* ... asking this with this live */
+    struct { void *base; size_t n; } spare[UT__SPARES];   /* freed blocks kept (memory.c) */
+    int          n_spare;
+    size_t       spare_bytes;
 };
 
 /* Stop handing out the items of parallel loops (a cancelled render): the running ones
@@ -99,6 +105,8 @@ void *ut__realloc(ut_context *ctx, void *p, size_t n);
 /* n * size bytes, overflow-checked, NOT zeroed (for buffers that are filled before use). */
 void *ut__alloc_array(ut_context *ctx, size_t n, size_t size);
 void  ut__free(ut_context *ctx, void *p);
+/* The blocks ctx keeps back to its hooks (ut_context_destroy). */
+void  ut__spare_release(ut_context *ctx);
 char *ut__strdup(ut_context *ctx, const char *s);
 
 /* The memory budget (memory.c).  ut__mem_check: UT_OK when bytes more fit in the budget,

@@ -4,7 +4,15 @@
  * called.  The refusal is remembered (what was asked, what was live) until the caller's
  * failure is recorded: the UT_ERR_NOMEM message then says that the budget, not the system,
  * said no, and what to change.  The hooks are never called from worker threads
- * (ut__parallel_for), so the counters need no lock. */
+ * (ut__parallel_for), so the counters need no lock.
+ *
+ * With the default hooks, a freed block of 64 KiB to 16 MiB is kept on the context (up to
+ * UT__SPARES blocks and 16 MiB, an eighth of the budget at most) and handed out again by
+ * the next allocation that fits it (its size at most twice the ask): a mesh or an image
+ * made again and again reuses the pages of the last one instead of the C library
+ * returning them to the system and faulting fresh zeroed ones in (its trim of the heap's
+ * top).  Kept blocks are not live bytes; ut_context_destroy returns them.  Under
+ * AddressSanitizer a kept block is poisoned, so a use after its free is still reported. */
 #define _POSIX_C_SOURCE 200809L
 #include "core.h"
 #include <math.h>
@@ -16,6 +24,76 @@
 
 /* The header before every block: the size asked for; 16 bytes keep malloc's alignment. */
 #define MEM_HDR 16
+
+#define SPARE_MIN   ((size_t)64 << 10)
+#define SPARE_MAX   ((size_t)16 << 20)
+#define SPARE_BYTES ((size_t)16 << 20)
+
+#if defined(__SANITIZE_ADDRESS__)
+#define UT_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UT_ASAN 1
+#endif
+#endif
+#ifdef UT_ASAN
+#include <sanitizer/asan_interface.h>
+#define SPARE_POISON(p, n)   ASAN_POISON_MEMORY_REGION(p, n)
+#define SPARE_UNPOISON(p, n) ASAN_UNPOISON_MEMORY_REGION(p, n)
+#else
+#define SPARE_POISON(p, n)   ((void)(p), (void)(n))
+#define SPARE_UNPOISON(p, n) ((void)(p), (void)(n))
+#endif
+
+/* Whether ctx keeps freed blocks of n bytes (its hooks the default ones). */
+static bool spare_kind(const ut_context *ctx, size_t n)
+{
+    return n >= SPARE_MIN && n <= SPARE_MAX && ctx->alloc.free_fn == ut__sys_free;
+}
+
+/* A kept block for n bytes (the smallest of those of n to 2 n), out of the spares; NULL:
+ * none. */
+static unsigned char *spare_take(ut_context *ctx, size_t n)
+{
+    int i, best = -1;
+    unsigned char *p;
+    if (!ctx->n_spare || !spare_kind(ctx, n))
+        return NULL;
+    for (i = 0; i < ctx->n_spare; i++)
+        if (ctx->spare[i].n >= n && ctx->spare[i].n / 2 <= n &&
+            (best < 0 || ctx->spare[i].n < ctx->spare[best].n))
+            best = i;
+    if (best < 0)
+        return NULL;
+    p = ctx->spare[best].base;
+    SPARE_UNPOISON(p, ctx->spare[best].n + MEM_HDR);
+    ctx->spare_bytes -= ctx->spare[best].n;
+    ctx->spare[best] = ctx->spare[--ctx->n_spare];
+    return p;
+}
+
+/* Keep block base of n bytes (its header's size) where there is room; false: none. */
+static bool spare_keep(ut_context *ctx, unsigned char *base, size_t n)
+{
+    size_t cap = ctx->mem_budget / 8 < SPARE_BYTES ? ctx->mem_budget / 8 : SPARE_BYTES;
+    if (!spare_kind(ctx, n) || ctx->n_spare == UT__SPARES || ctx->spare_bytes + n > cap)
+        return false;
+    SPARE_POISON(base, n + MEM_HDR);
+    ctx->spare[ctx->n_spare].base = base;
+    ctx->spare[ctx->n_spare++].n = n;
+    ctx->spare_bytes += n;
+    return true;
+}
+
+void ut__spare_release(ut_context *ctx)
+{
+    while (ctx->n_spare) {
+        --ctx->n_spare;
+        SPARE_UNPOISON(ctx->spare[ctx->n_spare].base, ctx->spare[ctx->n_spare].n + MEM_HDR);
+        ctx->alloc.free_fn(ctx->spare[ctx->n_spare].base, ctx->alloc.user);
+    }
+    ctx->spare_bytes = 0;
+}
 
 static bool mem_reserve(ut_context *ctx, size_t n)
 {
@@ -38,7 +116,7 @@ void *ut__alloc(ut_context *ctx, size_t n)
         n = 1;
     if (n > (size_t)-1 - MEM_HDR || !mem_reserve(ctx, n))
         return NULL;
-    if (!(p = ctx->alloc.alloc_fn(n + MEM_HDR, ctx->alloc.user))) {
+    if (!(p = spare_take(ctx, n)) && !(p = ctx->alloc.alloc_fn(n + MEM_HDR, ctx->alloc.user))) {
         ctx->mem_live -= n;
         return NULL;
     }
@@ -96,7 +174,8 @@ void ut__free(ut_context *ctx, void *p)
     base = (unsigned char *)p - MEM_HDR;
     memcpy(&n, base, sizeof n);
     ctx->mem_live -= n;
-    ctx->alloc.free_fn(base, ctx->alloc.user);
+    if (!spare_keep(ctx, base, n))
+        ctx->alloc.free_fn(base, ctx->alloc.user);
 }
 
 static size_t mib_up(size_t bytes)

@@ -2,7 +2,10 @@
  * block of 4 MiB or more through a context without hooks starts on a 2 MiB boundary (its
  * header included), holds what was written through reallocations that grow and shrink it,
  * and where the kernel has transparent huge pages its mapping carries the huge-page advice
- * (VmFlags "hg" in /proc/self/smaps); a small block is plain malloc's. */
+ * (VmFlags "hg" in /proc/self/smaps); a small block is plain malloc's.  A freed block of
+ * 64 KiB to 16 MiB is kept by the context and handed to the next allocation it fits (up
+ * to twice the ask), not to smaller ones, not past an eighth of the budget, and never with
+ * the caller's own hooks, whose free sees every block when the caller frees it. */
 #include "helpers.h"
 #include "core/core.h"
 #include <stdio.h>
@@ -70,10 +73,90 @@ static void test_large_blocks(void **state)
     ut_context_destroy(ctx);
 }
 
+static void test_spares(void **state)
+{
+    ut_context *ctx = th_ctx();
+    ut_memory_info mi;
+    unsigned char *p, *q, *r;
+    (void)state;
+    p = ut__alloc(ctx, 200000);
+    assert_non_null(p);
+    memset(p, 1, 200000);
+    ut__free(ctx, p);
+    q = ut__alloc(ctx, 60000);                 /* below the kept sizes: not the kept block */
+    r = ut__alloc(ctx, 90000);                 /* under half its size: not it either */
+    assert_non_null(q);
+    assert_non_null(r);
+    assert_ptr_not_equal(q, p);
+    assert_ptr_not_equal(r, p);
+    ut__free(ctx, q);
+    ut__free(ctx, r);
+    q = ut__alloc(ctx, 150000);                /* fits: the kept block again */
+    assert_ptr_equal(q, p);
+    assert_int_equal(ut_context_memory(ctx, &mi), UT_OK);
+    assert_int_equal(mi.live, 150000);         /* kept bytes are not live; the ask is */
+    memset(q, 2, 150000);
+    ut__free(ctx, q);
+    ut_context_destroy(ctx);                   /* returns the kept blocks (leak-checked) */
+}
+
+static int counted_frees;
+static void *counting_alloc(size_t n, void *user)
+{
+    (void)user;
+    return malloc(n);
+}
+static void *counting_realloc(void *p, size_t n, void *user)
+{
+    (void)user;
+    return realloc(p, n);
+}
+static void counting_free(void *p, void *user)
+{
+    (void)user;
+    if (p)
+        counted_frees++;
+    free(p);
+}
+
+static void test_no_spares(void **state)
+{
+    ut_context_desc d;
+    ut_context *ctx;
+    unsigned char *p;
+    int before;
+    (void)state;
+    memset(&d, 0, sizeof d);                   /* the caller's hooks: nothing kept */
+    d.allocator.alloc_fn = counting_alloc;
+    d.allocator.realloc_fn = counting_realloc;
+    d.allocator.free_fn = counting_free;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    p = ut__alloc(ctx, 300000);
+    assert_non_null(p);
+    before = counted_frees;
+    ut__free(ctx, p);
+    assert_int_equal(counted_frees, before + 1);
+    ut_context_destroy(ctx);
+    memset(&d, 0, sizeof d);                   /* a budget of 1 MiB keeps 128 KiB at most */
+    d.max_memory = (size_t)1 << 20;
+    assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
+    p = ut__alloc(ctx, 300000);
+    assert_non_null(p);
+    ut__free(ctx, p);
+    assert_int_equal(ctx->n_spare, 0);
+    p = ut__alloc(ctx, 100000);
+    assert_non_null(p);
+    ut__free(ctx, p);
+    assert_int_equal(ctx->n_spare, 1);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_large_blocks),
+        cmocka_unit_test(test_spares),
+        cmocka_unit_test(test_no_spares),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
