@@ -128,7 +128,7 @@ STAMP    := $(BUILD)/.config
 CONFIG_LINE := $(CC) $(ALL_CFLAGS) | $(FEATURES)
 $(shell mkdir -p $(BUILD) && (test -f $(STAMP) && [ "`cat $(STAMP)`" = "$(CONFIG_LINE)" ] || echo "$(CONFIG_LINE)" > $(STAMP)))
 
-.PHONY: all demo check test bench bench-report report install fuzz fuzz-long clean features contact-sheet spd-sheet regress
+.PHONY: all demo check test bench bench-report report install fuzz fuzz-long clean features contact-sheet spd-sheet regress mc-config
 all: $(LIB) $(LIB_SO) $(CLI)
 
 ifeq ($(V),1)
@@ -188,6 +188,12 @@ $(BUILD)/contact_sheet: examples/contact_sheet.c $(LIB)
 	$(Q)$(CC) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude $< $(LIB) -o $@ $(LDLIBS)
 contact-sheet: $(BUILD)/contact_sheet
 	$(BUILD)/contact_sheet docs/contact-sheet.$(if $(filter png,$(FEATURES)),png,ppm) 200 150 $(CONTACT_SCENES)
+
+# src/volume/mc_config.c, marching cubes' configuration table, printed by tools/mc_config.c.
+$(BUILD)/mc_config: tools/mc_config.c $(LIB)
+	$(Q)$(CC) $(WARN) $(CFLAGS) -Iinclude -Isrc $< $(LIB) -o $@ $(LDLIBS)
+mc-config: $(BUILD)/mc_config
+	$(BUILD)/mc_config > $(BUILD)/mc_config.c && mv $(BUILD)/mc_config.c src/volume/mc_config.c
 
 # The README's SPD sheet: the seven SPD benchmark scenes ray traced with --spd (512^2, shown
 # at 256^2 per tile), from ../shared/data/nff/bench (SPD_DIR=... to point elsewhere).

@@ -44,11 +44,12 @@ UT_INL_HOT void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_
     put_vertex(jb, n, x, y, z, t, ga, gb);
 }
 
-/* Pass 4's edge vertices of layer k's voxel rows (pass_vertices). */
-static void UT_NAME(layer)(const fe_job *jb, int k)
+/* Pass 4's edge vertices of layer k's voxel rows (pass_vertices), each row's crossed edges
+ * of an axis listed first (crossings) into c, nx long. */
+static void UT_NAME(layer)(const fe_job *jb, int k, uint32_t *c)
 {
     const UT_T *vox = (const UT_T *)jb->v->data;
-    int j, i, nx = jb->nx, ny = jb->ny;
+    int j, i, nx = jb->nx, ny = jb->ny, q, nc;
     size_t sy = (size_t)nx, sz = sy * (size_t)ny;
     fe_diff za = diff_of(k, jb->nz, sz), zb = diff_of(k + 1, jb->nz, sz);
     double z = k;
@@ -60,20 +61,26 @@ static void UT_NAME(layer)(const fe_job *jb, int k)
         fe_diff ya = diff_of(j, ny, sy), yb = diff_of(j + 1, ny, sy);
         double y = j;
         int a = 0, b = -1;
-        for (i = w->lo; i < w->hi; i++)
-            if (s[i] != s[i + 1])
-                UT_NAME(vertex)(jb, n++, p + i, 1, 0, i, i, y, z, ya, za, i + 1, ya, za);
-        if (w->cy)
+        nc = crossings(s, 1, w->lo, w->hi - 1, c);
+        for (q = 0; q < nc; q++, n++) {
+            i = (int)c[q];
+            UT_NAME(vertex)(jb, n, p + i, 1, 0, i, i, y, z, ya, za, i + 1, ya, za);
+        }
+        if (w->cy) {
             span(w, w + 1, s, s + sy, nx, &a, &b);
-        for (i = a; w->cy && i <= b; i++)
-            if (s[i] != s[i + sy])
-                UT_NAME(vertex)(jb, n++, p + i, sy, 1, i, i, y, z, ya, za, i, yb, za);
-        a = 0;
-        b = -1;
-        if (w->cz)
+            nc = crossings(s, sy, a, b, c);
+            for (q = 0; q < nc; q++, n++) {
+                i = (int)c[q];
+                UT_NAME(vertex)(jb, n, p + i, sy, 1, i, i, y, z, ya, za, i, yb, za);
+            }
+        }
+        if (w->cz) {
             span(w, w + ny, s, s + sz, nx, &a, &b);
-        for (i = a; w->cz && i <= b; i++)
-            if (s[i] != s[i + sz])
-                UT_NAME(vertex)(jb, n++, p + i, sz, 2, i, i, y, z, ya, za, i, ya, zb);
+            nc = crossings(s, sz, a, b, c);
+            for (q = 0; q < nc; q++, n++) {
+                i = (int)c[q];
+                UT_NAME(vertex)(jb, n, p + i, sz, 2, i, i, y, z, ya, za, i, ya, zb);
+            }
+        }
     }
 }

@@ -60,7 +60,7 @@ typedef struct fe_job {
     const ut__mc_edges *edges;        /* the constant tables (mc_table.c) */
     unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
     unsigned char     walk[256];      /* per case: whether the cell walk makes it */
-    uint32_t         *cells;          /* per worker, nx: a row's crossing cells (pass 4) */
+    uint32_t         *cells;          /* per worker, nx: a row's crossings (pass 4) */
     ut__mc_walk      *walks;          /* what pass 2 learnt of each walked cell, row order */
     bool              own_walks;      /* walks is the call's own (scratch) */
 } fe_job;
@@ -277,15 +277,26 @@ static void trim(const fe_job *jb, const size_t r[4], const unsigned char *s[4],
     *hi = b;
 }
 
-/* The cell's values minus iso, corner c = x + 2y + 4z. */
+/* The cell's values minus iso, corner c = x + 2y + 4z (ut__voxel's, one switch a cell). */
 static void cell_values(const fe_job *jb, int i, int j, int k, double f[8])
 {
     size_t sy = (size_t)jb->nx, sz = sy * (size_t)jb->ny;
-    size_t o = (size_t)i + sy * (size_t)j + sz * (size_t)k;
+    size_t o = (size_t)i + sy * (size_t)j + sz * (size_t)k, at[8];
     int c;
     for (c = 0; c < 8; c++)
-        f[c] = ut__voxel(jb->v, o + (size_t)(c & 1) + (c & 2 ? sy : 0) + (c & 4 ? sz : 0)) -
-               jb->iso;
+        at[c] = o + (size_t)(c & 1) + (c & 2 ? sy : 0) + (c & 4 ? sz : 0);
+    switch (jb->v->type) {
+#define VALUES_CASE(E, T, S)                                                              \
+    case E:                                                                               \
+        for (c = 0; c < 8; c++)                                                           \
+            f[c] = (double)((const T *)jb->v->data)[at[c]] - jb->iso;                     \
+        return;
+    UT__VOXEL_TYPES(VALUES_CASE)
+#undef VALUES_CASE
+    case UT_VOXEL_DEFAULT: break;
+    }
+    for (c = 0; c < 8; c++)
+        f[c] = ut__voxel(jb->v, at[c]) - jb->iso;
 }
 
 /* The voxel rows of the row of cells (j, k) and their signs. */
@@ -361,13 +372,15 @@ static void pass_count(void *user, size_t k, int worker)
 }
 
 /* Pass 2 continued on layer k: the walked cells of each row, counting (their triangles and
- * extra vertices), what the walk learns of each kept for pass 4. */
+ * extra vertices), what the walk learns of each kept for pass 4: from the configuration
+ * table (mc_config.c) and the interior test, or (the general path) by the walk itself. */
 static void pass_learn(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i;
-    uint32_t ids[12] = { 0 };
-    (void)worker;
+    int j, i, cl, ch, n, q;
+    uint32_t ids[12] = { 0 }, *cells = jb->cells + (size_t)worker * (size_t)jb->nx;
+    const uint16_t *first;
+    const ut__mc_config *cf = ut__mc_config_table(&first);
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
@@ -378,13 +391,22 @@ static void pass_learn(void *user, size_t k, int worker)
             continue;
         cell_rows(jb, j, k, r, s);
         walker(jb, ids, &m);
-        for (i = w->wlo; i <= w->whi; i++) {
-            int c = jb->edges->spread[column(s, i)] | jb->edges->spread[column(s, i + 1)] << 1;
+        for (n = 0, cl = column(s, w->wlo), i = w->wlo; i <= w->whi; i++, cl = ch) {
+            int c;
+            ch = column(s, i + 1);
+            c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1;
+            cells[n] = (uint32_t)i << 8 | (uint32_t)c;     /* every cell written, the count */
+            n += jb->walk[c];                              /* moving past the walked ones */
+        }
+        for (q = 0; q < n; q++) {
+            int c = (int)(cells[q] & 255);
             double f[8];
-            if (!jb->walk[c])
-                continue;
+            i = (int)(cells[q] >> 8);
             cell_values(jb, i, j, (int)k, f);
-            ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
+            if (jb->general)
+                ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
+            else
+                ut__mc_cell_config(cf, first, c, f, jb->lorensen, rec++, &m.n_t, &m.n_v);
         }
         w->nt += m.n_t;
         w->ce = (uint32_t)m.n_v;
@@ -444,6 +466,18 @@ UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, doubl
     }
 }
 
+/* The voxels i in [a, b] of sign row s where the row step on differs into c; their number.
+ * Branch-free: every voxel is written, the count moves past the crossing ones. */
+static int crossings(const unsigned char *s, size_t step, int a, int b, uint32_t *c)
+{
+    int i, n = 0;
+    for (i = a; i <= b; i++) {
+        c[n] = (uint32_t)i;
+        n += s[i] != s[i + step];
+    }
+    return n;
+}
+
 #define UT_VOXEL_TMPL "mc_fe_tmpl.h"
 #include "voxel_each.h"
 
@@ -453,10 +487,9 @@ static void pass_vertices(void *user, size_t k, int worker)
     const fe_job *jb = user;
     int j, i, nx = jb->nx;
     size_t sy = (size_t)nx, sz = sy * (size_t)jb->ny;
-    (void)worker;
     switch (jb->v->type) {
 #define LAYER_CASE(E, T, S)                                                               \
-    case E: layer_##S(jb, (int)k); return;
+    case E: layer_##S(jb, (int)k, jb->cells + (size_t)worker * (size_t)nx); return;
     UT__VOXEL_TYPES(LAYER_CASE)
 #undef LAYER_CASE
     case UT_VOXEL_DEFAULT: break;          /* below: through ut__voxel */

@@ -93,13 +93,38 @@ static bool face_join(const double f[8], const int *c)
     return den != 0 && (f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]]) / den > 0;
 }
 
-/* The segments of one face into next[]: from each exit crossing to an enter crossing.
+/* The faces of cell f with 4 crossings (their signs alternate), as bits. */
+static unsigned amb_faces(const double f[8])
+{
+    unsigned amb = 0;
+    int c;
+    for (c = 0; c < 6; c++) {
+        const int *q = face_corners[c];
+        bool s0 = f[q[0]] > 0;
+        if (s0 != (f[q[1]] > 0) && s0 == (f[q[2]] > 0) && s0 != (f[q[3]] > 0))
+            amb |= 1u << c;
+    }
+    return amb;
+}
+
+/* Of the faces amb, those whose above corners the decider joins (the plain table: all). */
+static unsigned face_joins(const mc *m, const double f[8], unsigned amb)
+{
+    unsigned joins = 0;
+    int c;
+    for (c = 0; c < 6; c++)
+        if (amb >> c & 1 && (m->lorensen || face_join(f, face_corners[c])))
+            joins |= 1u << c;
+    return joins;
+}
+
+/* The segments of one face into next[]: from each exit crossing to an enter crossing, a
+ * face of 4 crossings paired as join says (its above corners joined, or its below ones).
  * Returns the mask of the crossed cell edges when the face has 4 crossings, else 0. */
-static int face_segments(const mc *m, const double f[8], int face, int next[12])
+static int face_segments(const mc *m, const double f[8], int face, int next[12], bool join)
 {
     const int *c = face_corners[face];
     int cross[4], type[4], n = 0, k, q;      /* type 1: enter (below -> above), 0: exit */
-    bool join;
     for (k = 0; k < 4; k++) {
         int a = c[k], b = c[(k + 1) & 3];
         if ((f[a] > 0) != (f[b] > 0)) {
@@ -116,7 +141,6 @@ static int face_segments(const mc *m, const double f[8], int face, int next[12])
     }
     if (n != 4)
         return 0;
-    join = m->lorensen || face_join(f, c);
     for (k = 0; k < 4; k++)
         if (!type[k]) {
             q = join ? (k + 1) & 3 : (k + 3) & 3;   /* the following or the preceding enter */
@@ -147,7 +171,7 @@ static void case_table(mc_edges *t)
             seen[e] = false;
         }
         for (quads = 0, face = 0; face < 6; face++)
-            quads |= face_segments(&m, f, face, next);
+            quads |= face_segments(&m, f, face, next, false);
         k->n = 0;
         for (e = 0; e < 12 && !quads; e++)
             if (next[e] >= 0 && !seen[e]) {
@@ -168,7 +192,7 @@ static void case_table(mc_edges *t)
             if (n == 4)
                 k->amb |= (unsigned char)(1 << face);
             else if (n == 2)
-                (void)face_segments(&m, f, face, next);
+                (void)face_segments(&m, f, face, next, false);
         }
         for (e = 0; e < 12; e++)
             k->next[e] = (signed char)next[e];
@@ -217,9 +241,9 @@ typedef struct mc_loops {
 
 
 /* The regions of the cell's boundary into p (a union-find over the corners): corners on
- * one side joined by the cell edges, and on each ambiguous face the diagonal pair that the
- * decider joins. */
-static void boundary_regions(const double f[8], int p[8])
+ * one side joined by the cell edges, and on each face of 4 crossings the diagonal pair that
+ * the decider joins (joins). */
+static void boundary_regions(const double f[8], unsigned joins, int p[8])
 {
     int c, e;
     for (c = 0; c < 8; c++)
@@ -231,7 +255,7 @@ static void boundary_regions(const double f[8], int p[8])
         const int *q = face_corners[c];
         bool s0 = f[q[0]] > 0;
         if (s0 != (f[q[1]] > 0) && s0 == (f[q[2]] > 0) && s0 != (f[q[3]] > 0)) {
-            bool first = face_join(f, q) == s0;      /* the joined pair is q0, q2 */
+            bool first = (joins >> c & 1) == s0;     /* the joined pair is q0, q2 */
             ut__uf_join(p, first ? q[0] : q[1], first ? q[2] : q[3]);
         }
     }
@@ -243,19 +267,17 @@ static int side_of(const double f[8], int e, bool above)
     return (f[edge_corners[e][0]] > 0) == above ? edge_corners[e][0] : edge_corners[e][1];
 }
 
-/* Marching Cubes 33's interior test: two loops a < b that bound a tunnel of the trilinear
- * interpolant, two regions of one side apart on the boundary but joined inside the cell
- * (ut__mc_interior), both next to one region of the other side, into tube; false when the
- * loops bound discs.  The above side is tried first (the interpolant has at most one
- * tunnel in a cell). */
-static bool find_tube(const double f[8], const mc_loops *L, int tube[2])
+/* The pairs of loops a < b of L that may bound a tunnel of the trilinear interpolant, in the
+ * order Marching Cubes 33's interior test tries them, into pr (side, a, b and the two corners
+ * the test asks about): their corners on a side s apart on the boundary but next to one
+ * region of the other side; the above side first.  What the signs and joins say, before the
+ * values decide (tube_of); their number. */
+static int tube_pairs(const double f[8], const mc_loops *L, unsigned joins,
+                      unsigned char pr[][5])
 {
-    int p[8], a, b, s;
-    signed char comp[8];
-    bool have;                       /* comp holds side s's interior (made on first need) */
-    boundary_regions(f, p);
-    for (s = 1; s >= 0; s--) {
-        have = false;
+    int p[8], a, b, s, n = 0;
+    boundary_regions(f, joins, p);
+    for (s = 1; s >= 0; s--)
         for (a = 0; a < L->n; a++)
             for (b = a + 1; b < L->n; b++) {
                 int ca = side_of(f, L->first[a], s), cb = side_of(f, L->first[b], s);
@@ -263,15 +285,34 @@ static bool find_tube(const double f[8], const mc_loops *L, int tube[2])
                 if (ut__uf_root(p, ca) == ut__uf_root(p, cb) ||
                     ut__uf_root(p, za) != ut__uf_root(p, zb))
                     continue;
-                if (!have)
-                    ut__mc_interior(f, s, comp);
-                have = true;
-                if (comp[ca] >= 0 && comp[ca] == comp[cb]) {
-                    tube[0] = a;
-                    tube[1] = b;
-                    return true;
-                }
+                pr[n][0] = (unsigned char)s;
+                pr[n][1] = (unsigned char)a;
+                pr[n][2] = (unsigned char)b;
+                pr[n][3] = (unsigned char)ca;
+                pr[n++][4] = (unsigned char)cb;
             }
+    return n;
+}
+
+/* Marching Cubes 33's interior test on the candidate pairs pr (tube_pairs): the first two
+ * loops whose corners the interpolant joins inside the cell (ut__mc_interior), into tube;
+ * false when none does (the loops bound discs; the interpolant has at most one tunnel in a
+ * cell). */
+static bool tube_of(const double f[8], const unsigned char (*pr)[5], int n, int tube[2])
+{
+    signed char comp[8];
+    int q, side = -1;                /* comp holds side's interior (made on first need) */
+    for (q = 0; q < n; q++) {
+        int ca = pr[q][3], cb = pr[q][4];
+        if (side != pr[q][0]) {
+            side = pr[q][0];
+            ut__mc_interior(f, side, comp);
+        }
+        if (comp[ca] >= 0 && comp[ca] == comp[cb]) {
+            tube[0] = pr[q][1];
+            tube[1] = pr[q][2];
+            return true;
+        }
     }
     return false;
 }
@@ -370,12 +411,12 @@ static void loop_cell(mc *m, const mc_case *cs, const double f[8], int i, int j,
         emit(m, lv[0], lv[t], lv[t + 1], flip);
 }
 
-/* A cell's face segments chained into loops into L (the vertex ids of their cell edges from
- * m->ids, or made on first use), and the two loops that bound a tunnel of the trilinear
- * interpolant into tb (find_tube; -1 when none). */
-static void cell_loops(mc *m, const double f[8], int i, int j, int k, mc_loops *L, int tb[2])
+/* A cell's face segments, its faces of 4 crossings paired as joins says, chained into loops
+ * into L (the vertex ids of their cell edges from m->ids, or made on first use). */
+static void cell_loops(mc *m, const double f[8], unsigned joins, int i, int j, int k,
+                       mc_loops *L)
 {
-    int next[12], c, e, nx = m->v->n[0], quads[6], nq = 0;
+    int next[12], c, e, nx = m->ids ? 0 : m->v->n[0], quads[6], nq = 0;
     bool seen[12];
     if (m->face_table) {                 /* the case's faces of 2 crossings, then the rest */
         const mc_case *cs = &m->edges->cases[(f[0] > 0) | (f[1] > 0) << 1 | (f[2] > 0) << 2 |
@@ -388,14 +429,14 @@ static void cell_loops(mc *m, const double f[8], int i, int j, int k, mc_loops *
         }
         for (c = 0; c < 6; c++)
             if (cs->amb >> c & 1)
-                quads[nq++] = face_segments(m, f, c, next);
+                quads[nq++] = face_segments(m, f, c, next, joins >> c & 1);
     } else {
         for (e = 0; e < 12; e++) {
             next[e] = -1;
             seen[e] = false;
         }
         for (c = 0; c < 6; c++)
-            if ((quads[nq] = face_segments(m, f, c, next)) != 0)
+            if ((quads[nq] = face_segments(m, f, c, next, joins >> c & 1)) != 0)
                 nq++;
     }
     L->n = 0;
@@ -424,8 +465,18 @@ static void cell_loops(mc *m, const double f[8], int i, int j, int k, mc_loops *
         L->twice[L->n] = twice;
         L->start[++L->n] = n;
     }
+}
+
+/* A cell's loops into L (cell_loops, the decider's joins) and the two loops that bound a
+ * tunnel of the trilinear interpolant into tb (tube_of; -1 when none). */
+static void cell_walk(mc *m, const double f[8], int i, int j, int k, mc_loops *L, int tb[2])
+{
+    unsigned joins = face_joins(m, f, amb_faces(f));
+    unsigned char pr[12][5];
+    cell_loops(m, f, joins, i, j, k, L);
     tb[0] = tb[1] = -1;
-    if (!m->lorensen && L->n > 1 && !find_tube(f, L, tb))
+    if (!m->lorensen && L->n > 1 &&
+        !tube_of(f, (const unsigned char (*)[5])pr, tube_pairs(f, L, joins, pr), tb))
         tb[0] = tb[1] = -1;
 }
 
@@ -445,13 +496,109 @@ static void cell_emit(mc *m, const mc_loops *L, const int tb[2], int i, int j, i
     }
 }
 
+/* The triangles and extra vertices cell_emit makes of walk w, added to *nt and *nv. */
+static void walk_count(const ut__mc_walk *w, bool lorensen, size_t *nt, size_t *nv)
+{
+    int l;
+    for (l = 0; l < w->n; l++) {
+        int n = w->start[l + 1] - w->start[l];
+        if (l == w->tube[0]) {                         /* a ring of n, 3 n + nb triangles */
+            *nv += (size_t)n;
+            *nt += (size_t)(3 * n + w->start[w->tube[1] + 1] - w->start[w->tube[1]]);
+        } else if (l != w->tube[1]) {
+            bool mid = (w->twice >> l & 1) && n > 3 && !lorensen;
+            *nv += mid;
+            *nt += (size_t)(mid ? n : n - 2);
+        }
+    }
+}
+
+/* Loops L as walk record w, tube tb. */
+static void walk_record(const mc_loops *L, const int tb[2], ut__mc_walk *w)
+{
+    int n;
+    memset(w, 0, sizeof *w);
+    for (n = 0; n < L->start[L->n]; n++)
+        w->e[n] = (unsigned char)L->v[n];
+    for (n = 0; n <= L->n; n++)
+        w->start[n] = (unsigned char)L->start[n];
+    w->n = (unsigned char)L->n;
+    for (n = 0; n < L->n; n++)
+        w->twice |= (unsigned char)(L->twice[n] << n);
+    w->tube[0] = (signed char)tb[0];
+    w->tube[1] = (signed char)tb[1];
+}
+
+int ut__mc_configs(ut__mc_config *t, uint16_t first[257])
+{
+    static const uint32_t edge_ids[12] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 };
+    static const int none[2] = { -1, -1 };
+    mc_edges e;
+    mc m;
+    int c, q, n = 0, most = 0;
+    memset(&m, 0, sizeof m);
+    ut__mc_tables(&e);
+    m.edges = &e;
+    m.ids = edge_ids;
+    for (c = 0; c < 256; c++) {
+        double f[8];
+        unsigned amb, bits, joins, face, na = 0;
+        for (q = 0; q < 8; q++)
+            f[q] = c >> q & 1 ? 1 : -1;
+        amb = amb_faces(f);
+        first[c] = (uint16_t)n;
+        for (face = 0; face < 6; face++)
+            na += amb >> face & 1;
+        for (bits = 0; bits < 1u << na; bits++, n++) {
+            mc_loops L;
+            unsigned char pr[12][5];
+            int np;
+            for (joins = 0, q = 0, face = 0; face < 6; face++)
+                if (amb >> face & 1)
+                    joins |= (bits >> q++ & 1) << face;
+            cell_loops(&m, f, joins, 0, 0, 0, &L);
+            np = L.n > 1 ? tube_pairs(f, &L, joins, pr) : 0;
+            most = np > most ? np : most;
+            if (!t)
+                continue;
+            walk_record(&L, none, &t[n].w);
+            memset(t[n].pair, 0, sizeof t[n].pair);
+            t[n].n_pair = (unsigned char)np;
+            for (q = 0; q < np && q < UT__MC_PAIRS; q++)
+                memcpy(t[n].pair[q], pr[q], sizeof pr[q]);
+        }
+    }
+    first[256] = (uint16_t)n;
+    return most;
+}
+
+void ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
+                        const double f[8], bool lorensen, ut__mc_walk *w, size_t *nt,
+                        size_t *nv)
+{
+    unsigned amb = ut__mc_table()->cases[c].amb, bits = 0;
+    int face, q = 0, tb[2];
+    const ut__mc_config *k;
+    for (face = 0; face < 6; face++)
+        if (amb >> face & 1)
+            bits |= (unsigned)(lorensen || face_join(f, face_corners[face])) << q++;
+    k = &t[first[c] + bits];
+    *w = k->w;
+    if (!lorensen && k->n_pair &&
+        tube_of(f, k->pair, k->n_pair, tb)) {
+        w->tube[0] = (signed char)tb[0];
+        w->tube[1] = (signed char)tb[1];
+    }
+    walk_count(w, lorensen, nt, nv);
+}
+
 /* One cell: its face segments chained into loops, each loop a disc, except two loops that
  * bound a tunnel of the trilinear interpolant (find_tube), joined by a tube. */
 void ut__mc_cell(mc *m, const double f[8], int i, int j, int k, bool flip)
 {
     mc_loops L;
     int tb[2];
-    cell_loops(m, f, i, j, k, &L, tb);
+    cell_walk(m, f, i, j, k, &L, tb);
     cell_emit(m, &L, tb, i, j, k, flip);
 }
 
@@ -461,20 +608,11 @@ void ut__mc_cell_learn(mc *m, const double f[8], int i, int j, int k, bool flip,
     static const uint32_t edge_ids[12] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 };
     const uint32_t *ids = m->ids;
     mc_loops L;
-    int tb[2], n;
+    int tb[2];
     m->ids = edge_ids;
-    cell_loops(m, f, i, j, k, &L, tb);
+    cell_walk(m, f, i, j, k, &L, tb);
     m->ids = ids;
-    for (n = 0; n < L.start[L.n]; n++)
-        w->e[n] = (unsigned char)L.v[n];
-    for (n = 0; n <= L.n; n++)
-        w->start[n] = (unsigned char)L.start[n];
-    w->n = (unsigned char)L.n;
-    w->twice = 0;
-    for (n = 0; n < L.n; n++)
-        w->twice |= (unsigned char)(L.twice[n] << n);
-    w->tube[0] = (signed char)tb[0];
-    w->tube[1] = (signed char)tb[1];
+    walk_record(&L, tb, w);
     cell_emit(m, &L, tb, i, j, k, flip);
 }
 

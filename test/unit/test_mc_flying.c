@@ -202,6 +202,44 @@ static void test_table(void **state)
     free(t);
 }
 
+/* The constant configurations (mc_config.c) are those ut__mc_configs builds, entry for
+ * entry; every case has one per subset of its faces of 4 crossings joined, the checkerboard
+ * cases (all six faces ambiguous) 64, and a one-loop case's one entry holds its loop. */
+static void test_configs(void **state)
+{
+    const uint16_t *kf;
+    const ut__mc_config *k = ut__mc_config_table(&kf);
+    const ut__mc_edges *e = ut__mc_table();
+    ut__mc_config *t = calloc(UT__MC_CONFIGS, sizeof *t);
+    uint16_t first[257];
+    int c, q, tunnels = 0;
+    (void)state;
+    assert_non_null(t);
+    assert_true(ut__mc_configs(NULL, first) <= UT__MC_PAIRS);
+    assert_int_equal(first[256], UT__MC_CONFIGS);
+    (void)ut__mc_configs(t, first);
+    assert_memory_equal(kf, first, sizeof first);
+    assert_memory_equal(k, t, UT__MC_CONFIGS * sizeof *t);
+    for (c = 0; c < 256; c++) {
+        int amb = 0;
+        for (q = 0; q < 6; q++)
+            amb += e->cases[c].amb >> q & 1;
+        assert_int_equal(first[c + 1] - first[c], 1 << amb);
+        if (e->cases[c].n) {
+            const ut__mc_walk *w = &t[first[c]].w;
+            assert_int_equal(w->n, 1);
+            assert_int_equal(w->start[1], e->cases[c].n);
+            for (q = 0; q < e->cases[c].n; q++)
+                assert_int_equal(w->e[q], e->cases[c].e[q]);
+        }
+        for (q = first[c]; q < first[c + 1]; q++)
+            tunnels += t[q].n_pair > 0;
+    }
+    assert_int_equal(first[0x69 + 1] - first[0x69], 64);
+    assert_true(tunnels > 0);
+    free(t);
+}
+
 /* The scratch a context keeps between calls (the signs, rows and walked cells) holds
  * whatever the last call left: meshes made after a larger and a smaller volume on one
  * context equal those of a fresh context, byte for byte. */
@@ -253,6 +291,7 @@ int main(void)
         cmocka_unit_test(test_noise),
         cmocka_unit_test(test_types),
         cmocka_unit_test(test_table),
+        cmocka_unit_test(test_configs),
         cmocka_unit_test(test_kept),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
