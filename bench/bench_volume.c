@@ -463,16 +463,16 @@ static double mc_cpu_ms(void)
 }
 
 /* Up to n runs of marching cubes on path (UT__MC_*) with options o at iso: wall ms into t
- * and CPU ms into c from t[*k], c[*k] on; the last mesh into *m.  Each run's mesh is freed
- * after the next one is made, as vtkFlyingEdges3D's Update makes its new output arrays
- * while the old ones are held: on both sides no run's time includes the C library giving
- * the top of its heap back to the system and faulting it in again. */
+ * and CPU ms into c from t[*k], c[*k] on; the last mesh into *m.  One untimed run first, as
+ * the peers' script warms each timed block up.  Each run's mesh is freed after the next one
+ * is made, as vtkFlyingEdges3D's Update makes its new output arrays while the old ones are
+ * held. */
 static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
                     const ut_isosurface_opts *o, int n, double *t, double *c, int *k,
                     ut_mesh **m)
 {
-    int e = *k + n;
-    for (; *k < e && *k < 64; ++*k) {
+    int e = *k + n, warm = 1;
+    while (*k < e && *k < 64) {
         double t0, c0;
         ut_mesh *prev = *m;
         *m = NULL;
@@ -485,6 +485,9 @@ static void mc_runs(ut_context *ctx, ut_scene *sc, double iso, int path,
         c[*k] = mc_cpu_ms() - c0;
         t[*k] = bench_now_ms() - t0;
         ut_mesh_free(prev);
+        if (!warm)                        /* the warm-up's sample is overwritten */
+            ++*k;
+        warm = 0;
     }
 }
 
