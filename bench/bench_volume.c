@@ -14,9 +14,12 @@
  *  - the peers, through bench/volume_peer.py (python3, VTK, scikit-image; docs/volume.md):
  *    vtkFixedPointVolumeRayCastMapper on CThead (time, RMSE against --path ref) and
  *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
- *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line; each
- *    one-thread utah row also through the general per-cell path (no one-loop case table),
- *    with the default mesh's largest position or normal difference from it.
+ *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line, judged by
+ *    the median of three paired rounds (a block of utah runs, VTK's runs, the next block:
+ *    a change of the host's speed between the two sides shows in one round, not in the
+ *    verdict); each one-thread utah row also through the general per-cell path (no
+ *    one-loop case table), with the default mesh's largest position or normal difference
+ *    from it.
  * Without the CThead data, python3 or a module their rows are skipped with the reason.
  * Usage: bench_volume [--csv FILE] [--reps N] [--quick] [--target] [--mc-target]
  * (--quick: 256^2; --target: only the reference, the step rows and the ray caster's target
@@ -563,30 +566,71 @@ static double mc_angle(const ut_mesh *m, bool ml)
  * both alike), its general path (every cell walked face by face: the same bytes) and the
  * chunked slab walk with its weld (the same triangles as a set); counts the volumes where
  * VTK ran (fe) and those where utah's CPU median was above VTK's (slower). */
+/* The median of the n samples at c (copied: c keeps its order). */
+static double mc_median(const double *c, int n)
+{
+    double s[64];
+    memcpy(s, c, (size_t)n * sizeof *s);
+    return bench_stats(s, n).median;
+}
+
+/* The paired runs against the peers: MC_ROUNDS rounds of a block of h utah runs and a run of
+ * the peers' script (the first with scikit-image too, the rest vtkFlyingEdges3D only), and a
+ * last utah block.  The peers' lines of the first round into l (their number into *n); per
+ * round utah's CPU median (the mean of the medians of the blocks around it) over VTK's into
+ * ratio (-1: no VTK line); the utah samples into t, c from *k on. */
+#define MC_ROUNDS 3
+static void mc_paired(const peer *p, ut_context *one, ut_scene *sc, double iso, int h,
+                      int reps, double *t, double *c, int *k, ut_mesh **m, peer_line l[2],
+                      int *n, double ratio[MC_ROUNDS])
+{
+    double u[MC_ROUNDS + 1];
+    int r, q, k0 = *k;
+    *n = 0;
+    mc_runs(one, sc, iso, UT__MC_FAST, NULL, h, t, c, k, m);
+    u[0] = mc_median(c + k0, *k - k0);
+    for (r = 0; r < MC_ROUNDS; r++) {
+        peer_line lr[2];
+        FILE *f = NULL;
+        int nr = 0;
+        ratio[r] = -1;
+        if (p->dir[0] && (f = peer_volume(p, sc, reps, iso)) &&
+            fprintf(f, ", \"skimage\": %s}\n", r ? "false" : "true") >= 0) {
+            if (fclose(f) == 0)
+                nr = peer_run(p, "mc", lr, 2);
+        } else {
+            if (f)
+                fclose(f);
+            if (!r)
+                printf("%-44s skipped: %s\n", "", p->dir[0] ? "cannot write the volume" : p->why);
+        }
+        k0 = *k;
+        mc_runs(one, sc, iso, UT__MC_FAST, NULL, h, t, c, k, m);
+        u[r + 1] = mc_median(c + k0, *k - k0);
+        for (q = 0; q < nr; q++)
+            if (!strcmp(lr[q].name, "vtkFlyingEdges3D") && lr[q].cpu > 0)
+                ratio[r] = 0.5 * (u[r] + u[r + 1]) / lr[q].cpu;
+        if (!r) {
+            memcpy(l, lr, sizeof lr);
+            *n = nr;
+        }
+    }
+}
+
 static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene *sc,
                          double iso, const char *name, int *fe, int *slower)
 {
     peer_line l[2];
     char rn[160];
-    double t[64], c[64], cpu, ocpu;
-    int n = 0, i, k = 0, h = b->reps < 32 ? b->reps : 32;   /* two blocks in t[64] */
+    double t[64], c[64], cpu, ocpu, ratio[MC_ROUNDS], rs[MC_ROUNDS];
+    int n = 0, i, k = 0, h = b->reps < 16 ? b->reps : 16, nr = 0;   /* four blocks in t[64] */
     bool ml = !strncmp(name, "marschner", 9);
     const char *ang = ml ? "mean angle deg" : "";
-    FILE *f = NULL;
     ut_mesh *m = NULL, *o = NULL;
     ut_isosurface_opts tn;
     memset(&tn, 0, sizeof tn);
     tn.normals = UT_MC_NORMALS_TRILINEAR;
-    mc_runs(one, sc, iso, UT__MC_FAST, NULL, h, t, c, &k, &m);
-    if (p->dir[0] && (f = peer_volume(p, sc, b->reps, iso)) && fprintf(f, "}\n") >= 0) {
-        if (fclose(f) == 0)
-            n = peer_run(p, "mc", l, 2);
-    } else {
-        if (f)
-            fclose(f);
-        printf("%-44s skipped: %s\n", "", p->dir[0] ? "cannot write the volume" : p->why);
-    }
-    mc_runs(one, sc, iso, UT__MC_FAST, NULL, h, t, c, &k, &m);
+    mc_paired(p, one, sc, iso, h, b->reps, t, c, &k, &m, l, &n, ratio);
     snprintf(rn, sizeof rn, "%s, 1 thread", name);
     mc_path_rows(b, rn, t, c, k, m, ml ? mc_angle(m, true) : -1, ang, &cpu);
     k = 0;
@@ -612,10 +656,20 @@ static void mc_peer_rows(bench_ctx *b, ut_context *one, const peer *p, ut_scene 
                    l[i].tris, l[i].cpu, cpu / l[i].cpu);
         else
             printf("%-44s %ld triangles (the peer gave no CPU time)\n", "", l[i].tris);
-        if (!strcmp(l[i].name, "vtkFlyingEdges3D") && l[i].cpu > 0) {
-            ++*fe;
-            *slower += cpu > l[i].cpu;
-        }
+    }
+    for (i = 0; i < MC_ROUNDS; i++)
+        if (ratio[i] > 0)
+            rs[nr++] = ratio[i];
+    if (nr) {
+        printf("%-44s paired with vtkFlyingEdges3D, utah's CPU time over VTK's:", "");
+        for (i = 0; i < MC_ROUNDS; i++)
+            if (ratio[i] > 0)
+                printf(" %.2fx", ratio[i]);
+            else
+                printf(" -");
+        printf("; median %.2fx\n", mc_median(rs, nr));
+        ++*fe;
+        *slower += mc_median(rs, nr) > 1;
     }
 }
 
@@ -671,7 +725,7 @@ static void mc_peers(bench_ctx *b, const peer *p)
     mc_sphere_rows(b, one);
     ut_context_destroy(one);
     printf("target: marching cubes at least as fast as vtkFlyingEdges3D at one thread "
-           "(CPU medians): %s", fe && !slower ? "MET" : "NOT MET");
+           "(paired CPU medians): %s", fe && !slower ? "MET" : "NOT MET");
     printf(fe ? " (slower on %d of %d volumes)\n" : " (no vtkFlyingEdges3D rows)\n", slower,
            fe);
 }

@@ -3,7 +3,7 @@
 
   volume_peer.py render RAW JSON OUT   VTK's vtkFixedPointVolumeRayCastMapper, offscreen
   volume_peer.py mc RAW JSON           vtkFlyingEdges3D (sequential SMP) and scikit-image
-                                       marching_cubes
+                                       marching_cubes (not when JSON's "skimage" is false)
 
 RAW holds the voxels, x fastest; JSON names dims, dtype ("f32" or "u16", native byte order),
 spacing, reps and, for render, the image size, the camera (from, at, up, vertical angle),
@@ -158,6 +158,8 @@ def mc(raw, cfg):
                                                            statistics.median(cpu)))
     except ImportError as e:
         print("vtkFlyingEdges3D skipped: %s" % e)
+    if not cfg.get("skimage", True):
+        return
     try:
         from skimage import measure
         sp = tuple(cfg["spacing"][::-1])

@@ -178,6 +178,21 @@ bool      ut__error_pending(const ut_context *ctx);
  * On failure *p and *cap are untouched and UT_ERR_NOMEM is recorded. */
 ut_status ut__grow_to(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem);
 /* The hot case (room enough) inline: the readers call it per element. */
+/* The index of the lowest set bit of m (m != 0). */
+static inline int ut__lowest_bit(unsigned m)
+{
+#ifdef __GNUC__
+    return __builtin_ctz(m);
+#else
+    int i = 0;
+    while (!(m & 1u)) {
+        m >>= 1;
+        i++;
+    }
+    return i;
+#endif
+}
+
 static inline ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need,
                                  size_t elem)
 {

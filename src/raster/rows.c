@@ -222,20 +222,6 @@ static unsigned row_mask(const ut__rast_setup *s, int xa, int n, const double r[
     return m;
 }
 
-static int lowest_bit(unsigned m)      /* m != 0 */
-{
-#ifdef __GNUC__
-    return __builtin_ctz(m);
-#else
-    int i = 0;
-    while (!(m & 1u)) {
-        m >>= 1;
-        i++;
-    }
-    return i;
-#endif
-}
-
 /* Draw triangle ti's samples in rows [row0, row1) (buffer row 0 = sample row row0); owner is
  * the band or, with an interleave, the engine (which then draws only its own samples).
  * A row whose candidates (the box of a triangle at most UT_NARROW samples wide, else the
@@ -283,7 +269,7 @@ void ut__rast_draw_tri(const ut__rast_job *j, size_t ti, const ut__rast_setup *s
             r[2] = r2;
             m = xa > xb ? 0 : row_mask(s, xa, xb - xa + 1, r, w) & ((2u << (xb - xa)) - 1);
             while (m) {
-                i = lowest_bit(m);
+                i = ut__lowest_bit(m);
                 m &= m - 1;
                 if (first < 0)
                     first = xa + i;

@@ -45,6 +45,9 @@ typedef struct fe_row {
  * more there than the work they share (measured on Marschner-Lobb 41^3). */
 #define FE_SMALL 131072.0
 
+/* Bytes past the signs that the 16-wide reads of a row's last voxels may touch. */
+#define FE_PAD 32
+
 typedef struct fe_job {
     const ut__volume *v;
     double            iso;
@@ -467,14 +470,28 @@ UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, doubl
 }
 
 /* The voxels i in [a, b] of sign row s where the row step on differs into c; their number.
- * Branch-free: every voxel is written, the count moves past the crossing ones. */
+ * SSE2: 16 voxels compared at a time, the differing ones taken from the mask (the sign
+ * block's FE_PAD bytes cover the reads past the grid's last row); plain C: branch-free,
+ * every voxel written, the count moving past the crossing ones. */
 static int crossings(const unsigned char *s, size_t step, int a, int b, uint32_t *c)
 {
     int i, n = 0;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    for (i = a; i <= b; i += 16) {
+        __m128i u = _mm_loadu_si128((const __m128i *)(const void *)(s + i));
+        __m128i w = _mm_loadu_si128((const __m128i *)(const void *)(s + i + step));
+        unsigned m = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(u, w)) & 0xffffu;
+        if (b - i < 15)
+            m &= (2u << (b - i)) - 1;
+        for (; m; m &= m - 1)
+            c[n++] = (uint32_t)(i + ut__lowest_bit(m));
+    }
+#else
     for (i = a; i <= b; i++) {
         c[n] = (uint32_t)i;
         n += s[i] != s[i + step];
     }
+#endif
     return n;
 }
 
@@ -520,12 +537,42 @@ static void pass_vertices(void *user, size_t k, int worker)
  * number.  Branch-free: every cell is written, the count moves past the crossing ones. */
 static int crossing_cells(const unsigned char *s[4], int lo, int hi, uint32_t *c)
 {
-    int i, n = 0, cl = column(s, lo), ch;
+    int i, n = 0;
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    const __m128i zero = _mm_setzero_si128(), all = _mm_set1_epi8(15);
+    for (i = lo; i < hi; i += 16) {            /* 16 cells: their columns at i and i + 1 */
+        __m128i l = zero, h = zero, x, y;
+        unsigned char code[16];
+        unsigned m;
+        int q;
+        for (q = 3; q >= 0; q--) {             /* column(): row q's sign as bit q */
+            l = _mm_add_epi8(_mm_add_epi8(l, l),
+                             _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i)));
+            h = _mm_add_epi8(_mm_add_epi8(h, h),
+                             _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i + 1)));
+        }
+        x = _mm_or_si128(l, h);
+        y = _mm_and_si128(l, h);
+        m = (unsigned)_mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(x, zero),
+                                                      _mm_cmpeq_epi8(y, all)));
+        m = ~m & 0xffffu;
+        if (hi - i < 16)
+            m &= (1u << (hi - i)) - 1;
+        _mm_storeu_si128((__m128i *)(void *)code,
+                         _mm_or_si128(_mm_slli_epi16(l, 4), h));   /* no carry across bytes */
+        for (; m; m &= m - 1) {
+            q = ut__lowest_bit(m);
+            c[n++] = (uint32_t)(i + q) << 8 | code[q];
+        }
+    }
+#else
+    int cl = column(s, lo), ch;
     for (i = lo; i < hi; i++, cl = ch) {
         ch = column(s, i + 1);
         c[n] = (uint32_t)i << 8 | (uint32_t)(cl << 4 | ch);
         n += (cl | ch) != 0 && (cl & ch) != 15;
     }
+#endif
     return n;
 }
 
@@ -708,12 +755,13 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     rows = (size_t)jb.ny * (size_t)jb.nz;
     cells = (size_t)threads * (size_t)jb.nx;
     jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.cells +
-                     rows * (size_t)jb.nx, &own_row);
+                     rows * (size_t)jb.nx + FE_PAD, &own_row);
     if (!jb.row) {
         st = ut__nomem(ctx, "the isosurface's signs");
     } else {
         jb.cells = (uint32_t *)(jb.row + rows);
         jb.sign = (unsigned char *)(jb.cells + cells);
+        memset(jb.sign + rows * (size_t)jb.nx, 0, FE_PAD);
     }
     if (st == UT_OK)
         st = ut__parallel_for(ctx, threads, (size_t)jb.nz, pass_signs, &jb);
