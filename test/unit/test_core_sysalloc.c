@@ -5,7 +5,8 @@
  * (VmFlags "hg" in /proc/self/smaps); a small block is plain malloc's.  A freed block of
  * 64 KiB to 16 MiB is kept by the context and handed to the next allocation it fits (up
  * to twice the ask), not to smaller ones, not past an eighth of the budget, and never with
- * the caller's own hooks, whose free sees every block when the caller frees it. */
+ * the caller's own hooks, whose free sees every block when the caller frees it; under
+ * AddressSanitizer a kept block is poisoned until it is handed out again. */
 #include "helpers.h"
 #include "core/core.h"
 #include <stdio.h>
@@ -13,6 +14,17 @@
 #include <unistd.h>
 
 #define MIB ((size_t)1 << 20)
+
+#if defined(__SANITIZE_ADDRESS__)
+#define ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ASAN 1
+#endif
+#endif
+#ifdef ASAN
+#include <sanitizer/asan_interface.h>
+#endif
 
 /* Does the mapping holding p carry the huge-page advice?  -1: /proc/self/smaps unreadable. */
 static int advised(const void *p)
@@ -83,6 +95,9 @@ static void test_spares(void **state)
     assert_non_null(p);
     memset(p, 1, 200000);
     ut__free(ctx, p);
+#ifdef ASAN
+    assert_true(__asan_address_is_poisoned(p + 100000));    /* kept, not usable */
+#endif
     q = ut__alloc(ctx, 60000);                 /* below the kept sizes: not the kept block */
     r = ut__alloc(ctx, 90000);                 /* under half its size: not it either */
     assert_non_null(q);
@@ -93,6 +108,9 @@ static void test_spares(void **state)
     ut__free(ctx, r);
     q = ut__alloc(ctx, 150000);                /* fits: the kept block again */
     assert_ptr_equal(q, p);
+#ifdef ASAN
+    assert_false(__asan_address_is_poisoned(q + 149999));
+#endif
     assert_int_equal(ut_context_memory(ctx, &mi), UT_OK);
     assert_int_equal(mi.live, 150000);         /* kept bytes are not live; the ask is */
     memset(q, 2, 150000);
