@@ -5,13 +5,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static void bytes(const unsigned char *b, int n)
+/* b[0 .. n) as a C initializer, compact: "{1,2,3}" ("{0}" for none). */
+static int bytes(char *out, const unsigned char *b, int n)
 {
-    int q;
-    printf("{ ");
+    int q, k = sprintf(out, "{");
     for (q = 0; q < n; q++)
-        printf("%d%s", b[q], q + 1 < n ? ", " : " ");
-    printf("}");
+        k += sprintf(out + k, "%s%d", q ? "," : "", b[q]);
+    return k + sprintf(out + k, "%s}", n ? "" : "0");
 }
 
 int main(void)
@@ -27,9 +27,11 @@ int main(void)
     (void)ut__mc_configs(t, first);
     printf("/* src/volume/mc_config.c: marching cubes' configurations as constants, printed by\n"
            " * tools/mc_config.c (make mc-config) from ut__mc_configs (mcubes.c); test_mc_flying\n"
-           " * checks them against it.  Per entry: the loops' cell edges, the loops' starts, the\n"
-           " * number of loops, the twice bits, the tube (-1, -1), then the interior test's\n"
-           " * pairs (side, loops a and b, their corners). */\n"
+           " * checks them against it.  Case c's entries from first[c], one per subset of its\n"
+           " * faces of 4 crossings joined (the bits in face order); per entry the loops' cell\n"
+           " * edges, the loops' starts, the number of loops, the twice bits and the tube\n"
+           " * (-1, -1) of the walk record, then the interior test's pairs (side, loops a and b,\n"
+           " * their corners).  The elements left out are 0. */\n"
            "#include \"volume.h\"\n\n"
            "static const uint16_t first[257] = {\n");
     for (c = 0; c < 257; c++)
@@ -38,19 +40,23 @@ int main(void)
     for (c = 0; c < 256; c++)
         for (n = first[c]; n < first[c + 1]; n++) {
             const ut__mc_config *k = &t[n];
-            printf("    { { ");
-            bytes(k->w.e, 12);
-            printf(", ");
-            bytes(k->w.start, 5);
-            printf(", %d, %d, { %d, %d } },\n      %d, { ", k->w.n, k->w.twice, k->w.tube[0],
-                   k->w.tube[1], k->n_pair);
+            char line[256];
+            int m = sprintf(line, "{{");
+            m += bytes(line + m, k->w.e, k->w.start[k->w.n]);
+            m += sprintf(line + m, ",");
+            m += bytes(line + m, k->w.start, k->w.n + 1);
+            m += sprintf(line + m, ",%d,%d,{%d,%d}},%d,{", k->w.n, k->w.twice, k->w.tube[0],
+                         k->w.tube[1], k->n_pair);
             for (q = 0; q < k->n_pair || (q == 0 && !k->n_pair); q++) {
-                if (q && q % 3 == 0)
-                    printf("\n          ");
-                bytes(k->pair[q], 5);
-                printf("%s", q + 1 < k->n_pair ? ", " : "");
+                char pr[32];
+                int l = bytes(pr, k->pair[q], k->n_pair ? 5 : 0);
+                if (m + l > 88) {                     /* the line at most 100 columns */
+                    printf("    %s\n", line);
+                    m = sprintf(line, "    ");
+                }
+                m += sprintf(line + m, "%s%s", q ? "," : "", pr);
             }
-            printf(" } }, /* case %d, joins %d */\n", c, n - first[c]);
+            printf("    %s}},\n", line);
         }
     printf("};\n\nconst ut__mc_config *ut__mc_config_table(const uint16_t **f)\n{\n"
            "    *f = first;\n    return table;\n}\n");

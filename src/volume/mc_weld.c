@@ -1,4 +1,4 @@
-/* src/volume/mc_weld.c: marching cubes' chunks welded into one mesh (mcubes.c's chunked
+/* src/volume/mc_weld.c: marching cubes' chunks welded into one mesh (mc_chunked.c's chunked
  * path makes them): a chunk's bottom-layer vertices are the previous chunk's top-layer
  * ones, the rest keep their order; and the arrays of either path become the mesh without a
  * copy. */

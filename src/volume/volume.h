@@ -86,7 +86,7 @@ static inline void ut__uf_join(int *p, int a, int b)
  * the one below (a value at the isovalue counts as below): comp[c] is the same number for
  * corners of one component of that set, -1 for corners outside it (mc_interior.c). */
 void      ut__mc_interior(const double f[8], bool above, signed char comp[8]);
-/* Marching cubes (mcubes.c): a chunk of slabs [k0, k1), its counts, arrays and the
+/* Marching cubes (mc_chunked.c): a chunk of slabs [k0, k1), its counts, arrays and the
  * local vertex ids of the x and y grid edges on its bottom (k0) and top (k1) layers, by
  * which chunks are welded (mc_weld.c). */
 typedef struct ut__mc_chunk {
@@ -154,6 +154,10 @@ typedef struct ut__mc_walk {
 void      ut__mc_tables(ut__mc_edges *t);
 /* The same tables as constants (mc_table.c), the entries past n 0. */
 const ut__mc_edges *ut__mc_table(void);
+/* A cell of a one-loop case cs (its table entry, n > 0): its loop fanned from its first
+ * vertex, the vertices made on first use (the chunked driver's slots). */
+void      ut__mc_loop_cell(ut__mc *m, const ut__mc_case *cs, const double f[8], int i, int j,
+                           int k, bool flip);
 /* Cell (i, j, k) with values f minus iso: its face segments chained into loops, each a disc
  * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
 void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);
@@ -235,7 +239,7 @@ enum { UT__MC_FAST = 0, UT__MC_GENERAL = 1, UT__MC_CHUNKED = 2 };
 /* ut_scene_isosurface_opts on one of the paths above (mc_flying.c). */
 ut_status ut__isosurface(ut_context *ctx, const ut_scene *sc, size_t volume, double iso,
                          const ut_isosurface_opts *opts, int path, ut_mesh **out);
-/* The chunked path on v (mcubes.c). */
+/* The chunked path on v (mc_chunked.c). */
 ut_status ut__mc_chunked(ut_context *ctx, const ut__volume *v, double iso, bool lorensen,
                          bool trilinear_n, ut_mesh **out);
 /* Draw sc's volumes into img (RGBA8 or RGBAF32 of d's size). */
