@@ -93,6 +93,20 @@ void ut__printable(char *s);
 /* Bytes left from the cursor: the bound for declared counts. */
 size_t ut__lex_left(const ut__lex *lx);
 
+/* The elements a reader can expect in left bytes when n took used bytes: that rate, an
+ * eighth more (the hint its builder reserves, ut__mb_reserve). */
+static inline size_t ut__estimate_left(size_t n, size_t used, size_t left)
+{
+    double e = (double)left * (double)(n ? n : 1) / (double)(used ? used : 1) * 1.125 + 16;
+    return e < (double)UT__MAX_ELEMENTS ? (size_t)e : (size_t)UT__MAX_ELEMENTS;
+}
+/* At the end of a line (or of the input) after a number read in place: the common case in
+ * line, the rest (blanks, a comment) by ut__lex_eol. */
+static inline bool ut__lex_at_eol(ut__lex *lx)
+{
+    return lx->p >= lx->end || *lx->p == '\n' || ut__lex_eol(lx);
+}
+
 /* Read a whole file into memory (NUL-terminated for convenience; *n excludes the NUL).
  * Missing file, a directory, or a read error give UT_ERR_IO with the path and errno text. */
 ut_status ut__read_file(ut_context *ctx, const char *path, char **data, size_t *n);

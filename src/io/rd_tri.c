@@ -66,10 +66,56 @@ static ut_status corner(ut__lex *lx, int k, ut_vec3d *p, ut_vec3f *n)
     return ut__lex_need_eol(lx, what);
 }
 
+/* The common block after its keyword, in one pass: six colours in 0..255 ending the line,
+ * three lines of six numbers, written in place where the builder has room and its triangles
+ * so far have colours and normals (the first block goes the general way and starts them).
+ * The same values as colour() and corner(); false leaves the lexer as it was, for them and
+ * their messages. */
+static bool fast_block(ut__lex *lx, ut__mesh_builder *mb)
+{
+    ut__lex save = *lx;
+    double c[6], v[3][6];
+    size_t t = mb->n_tris, i = mb->n_positions;
+    int k;
+    if (!mb->has_colors || !mb->has_nrm_idx || mb->has_uv_idx || mb->n_normals != i ||
+        !ut__mb_room(mb, 3, 3, 1) || 3 * (t + 1) > mb->cap_ni || t + 1 > mb->cap_f ||
+        t + 1 > mb->cap_b)
+        return false;
+    if (!ut__lex_try_numbers(lx, false, c, 6) || !ut__lex_at_eol(lx))
+        goto fail;
+    for (k = 0; k < 6; k++)
+        if (!(c[k] >= 0 && c[k] <= 255))
+            goto fail;
+    for (k = 0; k < 3; k++)
+        if (!ut__lex_try_numbers(lx, true, v[k], 6) || !ut__lex_at_eol(lx))
+            goto fail;
+    for (k = 0; k < 3; k++) {
+        ut_vec3d *p = &mb->positions[i + (size_t)k];
+        ut_vec3f *n = &mb->normals[i + (size_t)k];
+        p->x = v[k][0]; p->y = v[k][1]; p->z = v[k][2];
+        n->x = (float)v[k][3]; n->y = (float)v[k][4]; n->z = (float)v[k][5];
+        mb->pos_idx[3 * t + (size_t)k] = mb->nrm_idx[3 * t + (size_t)k] = (uint32_t)(i + k);
+    }
+    mb->front[t].x = (float)(c[0] / 255.0);
+    mb->front[t].y = (float)(c[1] / 255.0);
+    mb->front[t].z = (float)(c[2] / 255.0);
+    mb->back[t].x = (float)(c[3] / 255.0);
+    mb->back[t].y = (float)(c[4] / 255.0);
+    mb->back[t].z = (float)(c[5] / 255.0);
+    mb->n_positions = mb->n_normals = i + 3;
+    mb->n_tris = t + 1;
+    return true;
+fail:
+    *lx = save;
+    return false;
+}
+
 static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
 {
     char kw[32];
     ut_status st;
+    const char *start = lx->p;
+    bool reserved = false;
     while (!ut__lex_eof(lx)) {
         ut_vec3f front, back;
         uint32_t idx[3];
@@ -83,6 +129,14 @@ static ut_status read_all(ut__lex *lx, ut__mesh_builder *mb)
             ut__printable(kw);
             return ut__lex_fail(lx, UT_ERR_PARSE, "expected 'Triangle', found '%s'", kw);
         }
+        if (mb->n_tris == 16 && !reserved) {  /* room for blocks like the first ones */
+            size_t e = ut__estimate_left(16, (size_t)(lx->p - start), ut__lex_left(lx));
+            reserved = true;
+            if ((st = ut__mb_reserve(mb, 3 * e, 3 * e, e, true)) != UT_OK)
+                return st;
+        }
+        if (fast_block(lx, mb))
+            continue;
         if ((st = colour(lx, &front, "front")) != UT_OK ||
             (st = colour(lx, &back, "back")) != UT_OK ||
             (st = ut__lex_need_eol(lx, "'Triangle' and its 6 colours")) != UT_OK)

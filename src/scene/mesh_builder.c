@@ -87,6 +87,42 @@ ut_status ut__mb_uv(ut__mesh_builder *mb, ut_vec2f t)
     return UT_OK;
 }
 
+/* One array's room for need elements, only where the room is short. */
+static ut_status reserve_one(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem)
+{
+    return need <= *cap ? UT_OK : ut__grow_to(ctx, p, cap, need, elem);
+}
+
+ut_status ut__mb_reserve(ut__mesh_builder *mb, size_t positions, size_t normals, size_t tris,
+                         bool colours)
+{
+    ut_context *ctx = mb->ctx;
+    size_t room = ctx->mem_live < ctx->mem_budget ? ctx->mem_budget - ctx->mem_live : 0;
+    size_t np = mb->n_positions + positions, nn = mb->n_normals + normals;
+    size_t nt = mb->n_tris + tris;
+    double bytes = (double)np * sizeof(ut_vec3d) + (double)nn * sizeof(ut_vec3f) +
+                   (double)nt * 3 * sizeof(uint32_t) * (1 + (normals > 0)) +
+                   (colours ? (double)nt * 2 * sizeof(ut_vec3f) : 0);
+    ut_status st;
+    if (bytes > 0.5 * (double)room || np >= (size_t)UT_NO_INDEX || nn >= (size_t)UT_NO_INDEX ||
+        nt >= (size_t)UT_NO_INDEX)
+        return UT_OK;                    /* a hint only: the arrays grow as they fill */
+    if ((st = reserve_one(ctx, (void **)&mb->positions, &mb->cap_p, np,
+                          sizeof *mb->positions)) != UT_OK ||
+        (normals && (st = reserve_one(ctx, (void **)&mb->normals, &mb->cap_n, nn,
+                                      sizeof *mb->normals)) != UT_OK) ||
+        (st = reserve_one(ctx, (void **)&mb->pos_idx, &mb->cap_i, 3 * nt,
+                          sizeof(uint32_t))) != UT_OK ||
+        (normals && (st = reserve_one(ctx, (void **)&mb->nrm_idx, &mb->cap_ni, 3 * nt,
+                                      sizeof(uint32_t))) != UT_OK))
+        return st;
+    if (colours &&
+        ((st = reserve_one(ctx, (void **)&mb->front, &mb->cap_f, nt, sizeof(ut_vec3f))) ||
+         (st = reserve_one(ctx, (void **)&mb->back, &mb->cap_b, nt, sizeof(ut_vec3f)))))
+        return st;
+    return UT_OK;
+}
+
 /* Readers check indices against the file and report FILE:LINE; these checks guard the
  * builder's own invariant (every stored index is in range) against a reader's mistake. */
 static ut_status check_corner(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *n,

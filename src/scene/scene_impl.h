@@ -35,6 +35,21 @@ ut_status ut__mb_position(ut__mesh_builder *mb, ut_vec3f p);
 ut_status ut__mb_position_d(ut__mesh_builder *mb, ut_vec3d p);
 ut_status ut__mb_normal(ut__mesh_builder *mb, ut_vec3f n);
 ut_status ut__mb_uv(ut__mesh_builder *mb, ut_vec2f t);
+/* Room for positions, normals and triangles (per-face colours too when colours) beyond
+ * those held: a reader's estimate from its file's length, taken only where it needs at most
+ * half the memory budget's room (else nothing is reserved and the arrays grow as they fill).
+ * UT_ERR_NOMEM only when an allocation fails. */
+ut_status ut__mb_reserve(ut__mesh_builder *mb, size_t positions, size_t normals, size_t tris,
+                         bool colours);
+/* Whether np positions, nn normals and nt triangles fit in the arrays as they are (and in
+ * the index range): the readers' hot loops then write them in place, else they take the
+ * calls above. */
+static inline bool ut__mb_room(const ut__mesh_builder *mb, size_t np, size_t nn, size_t nt)
+{
+    return mb->n_positions + np <= mb->cap_p && mb->n_normals + nn <= mb->cap_n &&
+           3 * (mb->n_tris + nt) <= mb->cap_i && mb->n_positions + np < (size_t)UT_NO_INDEX &&
+           mb->n_normals + nn < (size_t)UT_NO_INDEX && mb->n_tris + nt < (size_t)UT_NO_INDEX;
+}
 /* One triangle; n and t may be NULL (no normals / uvs at its corners); front and back may
  * be NULL (no per-face colour: if any triangle has colours, the others get the material's). */
 ut_status ut__mb_tri(ut__mesh_builder *mb, const uint32_t v[3], const uint32_t *n,
