@@ -18,6 +18,8 @@ typedef struct nff_reader {
     uint32_t         *pv, *pn;         /* the current polygon's corners */
     size_t            cap_pv, cap_pn;
     size_t            n_prims;
+    const char       *mb_start;        /* where the polygons now in mb start */
+    bool              reserved;        /* a builder's arrays were reserved (once a file) */
     bool              has_view, has_yon;
     ut_camera         cam;
 } nff_reader;
@@ -273,6 +275,47 @@ static ut_status ent_cone(nff_reader *r)
     return ut__scene_push(r->rs->sc, &o);
 }
 
+/* The common polygon, "p 3" and three lines of three numbers, read in one pass and written
+ * in place where the builder has room and none of its triangles has normals: the same values
+ * as the general path below; false leaves the lexer as it was, for that path. */
+static bool fast_triangle(nff_reader *r)
+{
+    ut__lex *lx = r->lx, save = *lx;
+    ut__mesh_builder *mb = &r->mb;
+    double v[3][3];
+    size_t i = mb->n_positions, t = mb->n_tris;
+    int k;
+    if (mb->has_nrm_idx || mb->has_uv_idx || mb->has_colors || !ut__mb_room(mb, 3, 0, 1))
+        return false;
+    for (k = 0; k < 3; k++)
+        if (!ut__lex_try_numbers(lx, true, v[k], 3)) {
+            *lx = save;
+            return false;
+        }
+    for (k = 0; k < 3; k++) {
+        ut_vec3d *p = &mb->positions[i + (size_t)k];
+        p->x = v[k][0]; p->y = v[k][1]; p->z = v[k][2];
+        mb->pos_idx[3 * t + (size_t)k] = (uint32_t)(i + (size_t)k);
+    }
+    mb->n_positions = i + 3;
+    mb->n_tris = t + 1;
+    return true;
+}
+
+/* Once a file, when a mesh reaches 16 triangles: its arrays reserved for as many more as the
+ * bytes left hold at the rate of those 16. */
+static ut_status reserve(nff_reader *r)
+{
+    ut__mesh_builder *mb = &r->mb;
+    size_t e;
+    if (r->reserved || mb->n_tris != 16)
+        return UT_OK;
+    r->reserved = true;
+    e = ut__estimate_left(16, (size_t)(r->lx->p - r->mb_start), ut__lex_left(r->lx));
+    return ut__mb_reserve(mb, e / 16 * (mb->n_positions + 1), e / 16 * (mb->n_normals + 1), e,
+                          false);
+}
+
 /* p n / n lines x y z, or pp n / n lines x y z nx ny nz. */
 static ut_status ent_poly(nff_reader *r, bool patch)
 {
@@ -298,6 +341,14 @@ static ut_status ent_poly(nff_reader *r, bool patch)
     if (mb->n_tris > 0 && r->mb_material != r->material && (st = flush_mesh(r)) != UT_OK)
         return st;
     r->mb_material = r->material;
+    if (mb->n_tris == 0)
+        r->mb_start = lx->p;
+    if ((st = reserve(r)) != UT_OK)
+        return st;
+    if (k == 3 && !patch && fast_triangle(r)) {
+        r->n_prims++;
+        return UT_OK;
+    }
     if ((st = ut__grow(lx->ctx, (void **)&r->pv, &r->cap_pv, k, sizeof *r->pv)) != UT_OK ||
         (patch && (st = ut__grow(lx->ctx, (void **)&r->pn, &r->cap_pn, k, sizeof *r->pn))))
         return st;
@@ -388,6 +439,12 @@ static ut_status read_all(nff_reader *r)
                             "(convert it to .obj, e.g. with assimp)");
     while (!ut__lex_eof(lx)) {
         char kw[16];
+        if (lx->end - lx->p > 2 && lx->p[0] == 'p' && (lx->p[1] == ' ' || lx->p[1] == '\t')) {
+            lx->p++;                      /* the common entity's keyword, in place */
+            if ((st = ent_poly(r, false)) != UT_OK)
+                return st;
+            continue;
+        }
         if ((st = ut__lex_word(lx, true, kw, sizeof kw, "an NFF entity")) != UT_OK)
             return st;
         if (!strcmp(kw, "v"))
