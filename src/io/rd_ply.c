@@ -321,9 +321,12 @@ static ut_status body_fail(ply_reader *r, ut_status st, const char *fmt, const c
 
 /* A colour value: integer types scaled by their maximum (0..max), float types as given
  * (finite, >= 0: linear radiances such as a radiosity solution's may exceed 1). */
+static const double colour_max[] = { 1, 127, 255, 32767, 65535, 2147483647.0, 4294967295.0,
+                                     1, 1 };
+
 static ut_status colour_value(ply_reader *r, ptype t, double v, const char *what, float *out)
 {
-    static const double max[] = { 1, 127, 255, 32767, 65535, 2147483647.0, 4294967295.0, 1, 1 };
+    const double *max = colour_max;
     bool is_float = max[t] == 1;
     double c = v / max[t];
     if (is_float && !(c >= 0 && c <= FLT_MAX))
@@ -471,6 +474,136 @@ static ut_status read_item(ply_reader *r, const pelem *e)
     return UT_OK;
 }
 
+/* ---- the common ASCII items in one pass ---- */
+
+/* A vertex of plain numbers on one line (an element without lists), its values checked as
+ * value(), read_item() and colour_value() check them and written into the builder in place
+ * where it has room: the same values as read_item(); false leaves the lexer as it was, for
+ * read_item() and its messages. */
+static bool fast_vertex(ply_reader *r, const pelem *e)
+{
+    ut__lex *lx = r->lx, save = *lx;
+    ut__mesh_builder *mb = &r->mb;
+    const double *d = r->pre;
+    size_t i = mb->n_positions;
+    item it;
+    int j;
+    if (!ut__mb_room(mb, 1, r->has_n, 0) || (r->has_uv && mb->n_uvs >= mb->cap_t) ||
+        !ut__lex_try_numbers(lx, true, r->pre, e->n_props))
+        return false;
+    memset(&it, 0, sizeof it);
+    for (j = 0; j < e->n_props; j++) {
+        ptype t = e->props[j].type;
+        float f = (float)d[j];
+        double c = d[j] / colour_max[t];
+        if (!is_float(t) && !is_integer(d[j]))
+            goto fail;
+        switch (e->props[j].role) {
+        case R_X: it.p.x = f; break;
+        case R_Y: it.p.y = f; break;
+        case R_Z: it.p.z = f; break;
+        case R_NX: it.n.x = f; break;
+        case R_NY: it.n.y = f; break;
+        case R_NZ: it.n.z = f; break;
+        case R_U: it.uv.x = f; break;
+        case R_V: it.uv.y = f; break;
+        case R_RED: case R_GREEN: case R_BLUE:
+            if (!(c >= 0 && c <= (is_float(t) ? FLT_MAX : 1)))
+                goto fail;
+            (&it.col.x)[e->props[j].role - R_RED] = (float)c;
+            break;
+        default: break;
+        }
+    }
+    mb->positions[i].x = it.p.x;
+    mb->positions[i].y = it.p.y;
+    mb->positions[i].z = it.p.z;
+    mb->n_positions = i + 1;
+    if (r->has_n)
+        mb->normals[mb->n_normals++] = it.n;
+    if (r->has_uv)
+        mb->uvs[mb->n_uvs++] = it.uv;
+    if (r->has_vcol)
+        r->vcol[i] = it.col;
+    return true;
+fail:
+    *lx = save;
+    return false;
+}
+
+/* A triangle "3 i j k" on one line of a face element whose one property is its index list,
+ * without colours, written in place where the builder has room and its index arrays are
+ * those of the faces before: the same as list() and face_end(); false leaves the lexer as
+ * it was, for them. */
+static bool fast_face(ply_reader *r)
+{
+    ut__lex *lx = r->lx, save = *lx;
+    ut__mesh_builder *mb = &r->mb;
+    const double *d = r->pre;
+    size_t t = mb->n_tris;
+    int k;
+    if (3 * (t + 1) > mb->cap_i || t + 1 >= (size_t)UT_NO_INDEX || mb->has_colors ||
+        r->has_n != mb->has_nrm_idx || r->has_uv != mb->has_uv_idx ||
+        (r->has_n && 3 * (t + 1) > mb->cap_ni) || (r->has_uv && 3 * (t + 1) > mb->cap_ti) ||
+        !ut__lex_try_numbers(lx, true, r->pre, 4))
+        return false;
+    if (d[0] != 3)
+        goto fail;
+    for (k = 1; k < 4; k++)
+        if (!(d[k] >= 0 && d[k] < (double)mb->n_positions) || !is_integer(d[k]))
+            goto fail;
+    for (k = 0; k < 3; k++) {
+        uint32_t v = (uint32_t)d[k + 1];
+        mb->pos_idx[3 * t + (size_t)k] = v;
+        if (r->has_n)
+            mb->nrm_idx[3 * t + (size_t)k] = v;
+        if (r->has_uv)
+            mb->uv_idx[3 * t + (size_t)k] = v;
+    }
+    mb->n_tris = t + 1;
+    r->n_faces++;
+    return true;
+fail:
+    *lx = save;
+    return false;
+}
+
+/* Which elements take the paths above: 1 a vertex, 2 a face, 0 neither. */
+static int fast_kind(const ply_reader *r, const pelem *e)
+{
+    int k;
+    if (r->format != F_ASCII)
+        return 0;
+    if (e->is_face)
+        return e->n_props == 1 && e->props[0].role == R_INDICES && !r->has_vcol &&
+               !r->has_fcol ? 2 : 0;
+    if (!e->is_vertex || e->n_props > PRE_CAP)
+        return 0;
+    for (k = 0; k < e->n_props; k++)
+        if (e->props[k].count_type != P_NONE)
+            return 0;
+    return 1;
+}
+
+/* The builder's arrays for the counts the header declares (a face is a triangle at least). */
+static ut_status reserve(ply_reader *r, const pelem *v)
+{
+    size_t faces = 0;
+    int i;
+    ut_status st;
+    for (i = 0; i < r->n_elems; i++)
+        if (r->elems[i].is_face)
+            faces += r->elems[i].count;
+    if ((st = ut__mb_reserve(&r->mb, v->count, r->has_n ? v->count : 0, faces, false)) !=
+        UT_OK)
+        return st;
+    if (r->has_uv && r->mb.cap_p >= v->count &&
+        (st = ut__grow(r->lx->ctx, (void **)&r->mb.uvs, &r->mb.cap_t, v->count,
+                       sizeof *r->mb.uvs)) != UT_OK)
+        return st;
+    return UT_OK;
+}
+
 static ut_status body(ply_reader *r)
 {
     int i;
@@ -478,7 +611,7 @@ static ut_status body(ply_reader *r)
     for (i = 0; i < r->n_elems; i++) {
         pelem *e = &r->elems[i];
         size_t j;
-        int k;
+        int k, fast;
         ut_status st;
         if (e->is_face && !seen_vertex)
             return ut__lex_fail(r->lx, UT_ERR_PARSE, "expected the element 'vertex' before "
@@ -491,12 +624,16 @@ static ut_status body(ply_reader *r)
             if (r->has_vcol && e->count &&
                 !(r->vcol = ut__alloc_array(r->lx->ctx, e->count, sizeof *r->vcol)))
                 return ut__nomem(r->lx->ctx, "PLY vertex colours");
+            if ((st = reserve(r, e)) != UT_OK)
+                return st;
         }
         e->prefetch = r->format == F_ASCII && e->n_props <= PRE_CAP;
         for (k = 0; k < e->n_props; k++)
             e->prefetch = e->prefetch && e->props[k].count_type == P_NONE;
+        fast = fast_kind(r, e);
         for (j = 0; j < e->count; j++)
-            if ((st = read_item(r, e)) != UT_OK)
+            if (!(fast == 1 && fast_vertex(r, e)) && !(fast == 2 && fast_face(r)) &&
+                (st = read_item(r, e)) != UT_OK)
                 return st;
     }
     if (r->format == F_ASCII ? !ut__lex_eof(r->lx) : r->p != r->end)
