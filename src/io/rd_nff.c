@@ -327,8 +327,13 @@ static ut_status ent_poly(nff_reader *r, bool patch)
     long n;
     size_t i, k;
     char what[112];
-    if ((st = ut__lex_count(lx, &n, count)) != UT_OK)
+    if (lx->end - lx->p > 2 && (lx->p[0] == ' ' || lx->p[0] == '\t') && lx->p[1] == '3' &&
+        lx->p[2] == '\n') {
+        lx->p += 2;                       /* the common count, in place */
+        n = 3;
+    } else if ((st = ut__lex_count(lx, &n, count)) != UT_OK) {
         return st;
+    }
     if (n < 3)
         return ut__lex_fail(lx, UT_ERR_PARSE, "expected a vertex count >= 3 after '%s', found %ld",
                             kw, n);

@@ -535,25 +535,66 @@ fail:
  * without colours, written in place where the builder has room and its index arrays are
  * those of the faces before: the same as list() and face_end(); false leaves the lexer as
  * it was, for them. */
+static bool is_end(const ut__lex *lx, const char *q)
+{
+    return q >= lx->end || *q == ' ' || *q == '\n' || *q == '\t' || *q == '\r' || *q == '\f' ||
+           *q == '\v';
+}
+
+/* "3 i j k" of plain digits (no sign, point or exponent) on one line after blanks and line
+ * breaks, each index below np, read in place: what ut__lex_try_numbers reads them as (its
+ * blanks, its token ends), without their conversion to double; false reads nothing. */
+static bool digit_face(ut__lex *lx, size_t np, uint32_t v[3])
+{
+    const char *q = lx->p, *end = lx->end;
+    int line = lx->line, k;
+    while (q < end && (*q == ' ' || *q == '\t' || *q == '\r' || *q == '\n')) /* as try's */
+        line += *q++ == '\n';
+    if (end - q < 2 || q[0] != '3' || (q[1] != ' ' && q[1] != '\t'))
+        return false;
+    q++;
+    for (k = 0; k < 3; k++) {
+        uint64_t x = 0;
+        const char *d0;
+        while (q < end && (*q == ' ' || *q == '\t'))
+            q++;
+        d0 = q;
+        while (q < end && (unsigned char)(*q - '0') < 10 && q - d0 < 10)
+            x = x * 10 + (uint64_t)(*q++ - '0');
+        if (q == d0 || x >= np || !is_end(lx, q))
+            return false;
+        v[k] = (uint32_t)x;
+    }
+    lx->p = q;
+    lx->line = line;
+    return true;
+}
+
 static bool fast_face(ply_reader *r)
 {
     ut__lex *lx = r->lx, save = *lx;
     ut__mesh_builder *mb = &r->mb;
     const double *d = r->pre;
     size_t t = mb->n_tris;
+    uint32_t vi[3];
     int k;
     if (3 * (t + 1) > mb->cap_i || t + 1 >= (size_t)UT_NO_INDEX || mb->has_colors ||
         r->has_n != mb->has_nrm_idx || r->has_uv != mb->has_uv_idx ||
-        (r->has_n && 3 * (t + 1) > mb->cap_ni) || (r->has_uv && 3 * (t + 1) > mb->cap_ti) ||
-        !ut__lex_try_numbers(lx, true, r->pre, 4))
+        (r->has_n && 3 * (t + 1) > mb->cap_ni) || (r->has_uv && 3 * (t + 1) > mb->cap_ti))
         return false;
-    if (d[0] != 3)
-        goto fail;
-    for (k = 1; k < 4; k++)
-        if (!(d[k] >= 0 && d[k] < (double)mb->n_positions) || !is_integer(d[k]))
+    if (!digit_face(lx, mb->n_positions, vi)) {
+        if (!ut__lex_try_numbers(lx, true, r->pre, 4))
+            return false;
+        if (d[0] != 3)
             goto fail;
+        for (k = 1; k < 4; k++)
+            if (!(d[k] >= 0 && d[k] < (double)mb->n_positions) || !is_integer(d[k]))
+                goto fail;
+        for (k = 0; k < 3; k++)
+            vi[k] = (uint32_t)d[k + 1];
+    }
     for (k = 0; k < 3; k++) {
-        uint32_t v = (uint32_t)d[k + 1];
+        uint32_t v = vi[k];
         mb->pos_idx[3 * t + (size_t)k] = v;
         if (r->has_n)
             mb->nrm_idx[3 * t + (size_t)k] = v;
