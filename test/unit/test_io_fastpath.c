@@ -3,7 +3,8 @@
  * case writes one random mesh twice: in the common layout the fast paths take, and in a
  * layout every fast path refuses (numbers of 20+ digits, which only strtod decides; PLY
  * values one a line; OBJ relative indices; upper-case keywords).  Both must load into
- * byte-identical meshes: positions, indices, normals and colours. */
+ * byte-identical meshes: positions, indices, normals and colours.  The common layouts hold
+ * more than 16 elements, so the readers' reservations from the file's length are taken. */
 #include "helpers.h"
 #include "scene/scene_impl.h"
 #include <stdio.h>
@@ -18,6 +19,7 @@ typedef struct rnd_mesh {
     int    p[NV][3], n[NV][3];         /* thousandths */
     int    tri[NT][3];
     int    col[NT][3];                 /* 0..255 */
+    bool   extra;                      /* PLY: vertex colours and uvs too */
 } rnd_mesh;
 
 static void make_mesh(rnd_mesh *m, unsigned long long seed)
@@ -116,23 +118,33 @@ static void write_nff(const rnd_mesh *m, bool slow, char *s)
     }
 }
 
+/* With m->extra the vertices carry colours (uchar) and uvs too; without, every third face's
+ * indices are signed ("+7": a number, not plain digits). */
 static void write_ply(const rnd_mesh *m, bool slow, char *s)
 {
     size_t n = 0;
     int i;
     n += (size_t)snprintf(s + n, TEXT_CAP - n, "ply\nformat ascii 1.0\nelement vertex %d\n"
                           "property float x\nproperty float y\nproperty float z\n"
-                          "property float nx\nproperty float ny\nproperty float nz\n"
+                          "property float nx\nproperty float ny\nproperty float nz\n%s"
                           "element face %d\nproperty list uchar int vertex_indices\n"
-                          "end_header\n", NV, NT);
+                          "end_header\n", NV, m->extra ? "property uchar red\nproperty uchar "
+                          "green\nproperty uchar blue\nproperty float u\nproperty float v\n" : "",
+                          NT);
     for (i = 0; i < NV; i++) {
         n += put3(s + n, TEXT_CAP - n, m->p[i], slow, slow ? "\n" : " ");
         n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "\n" : " ");
         n += put3(s + n, TEXT_CAP - n, m->n[i], slow, slow ? "\n" : " ");
+        if (m->extra)
+            n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "\n%d\n%d\n%d\n%d.5\n%d.25"
+                                  : " %d %d %d %d.5 %d.25", abs(m->p[i][0]) % 256,
+                                  abs(m->p[i][1]) % 256, abs(m->p[i][2]) % 256, m->n[i][0],
+                                  m->n[i][1]);
         n += (size_t)snprintf(s + n, TEXT_CAP - n, "\n");
     }
     for (i = 0; i < NT; i++)
-        n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "3\n%d\n%d\n%d\n" : "3 %d %d %d\n",
+        n += (size_t)snprintf(s + n, TEXT_CAP - n, slow ? "3\n%d\n%d\n%d\n" : i % 3 == 2 &&
+                              !m->extra ? "3 +%d %d +%d\n" : "3 %d %d %d\n",
                               m->tri[i][0], m->tri[i][1], m->tri[i][2]);
 }
 
@@ -167,6 +179,7 @@ static void test_fast_equals_general(void **state)
             char name[16];
             int k;
             make_mesh(&rm, 1000u * (unsigned)round + (unsigned)f + 1);
+            rm.extra = round == 2;
             snprintf(name, sizeof name, "a.%s", ext[f]);
             for (k = 0; k < 2; k++) {
                 writer[f](&rm, k == 1, text[k]);
@@ -193,6 +206,10 @@ static void test_fast_equals_general(void **state)
                        "front colours", name);
             same_array(m[0]->back, m[1]->back, m[0]->n_tris * sizeof *m[0]->back,
                        "back colours", name);
+            same_array(m[0]->colors, m[1]->colors, m[0]->n_positions * sizeof *m[0]->colors,
+                       "vertex colours", name);
+            if (f == 3)
+                assert_true((m[0]->colors != NULL) == rm.extra);
             ut_scene_free(sc[0]);
             ut_scene_free(sc[1]);
         }
