@@ -6,7 +6,8 @@
  * that the message starts with "NAME:LINE:" at the right line, and that no scene comes
  * back.  Every input is handed over in a heap block of exactly its size with no NUL after
  * it, so AddressSanitizer (make check SAN=1) catches any read past the end.  Inputs the
- * fuzz targets (test/fuzz) find go at the end of each table (none so far: 5 x 30 s clean). */
+ * fuzz targets (test/fuzz) find go at the end of each table (none so far: 5 x 30 s clean).
+ * test_bad_after_fast puts the error after 20 good elements, past the in-place paths. */
 #include "helpers.h"
 #include <stdio.h>
 #include <math.h>
@@ -381,6 +382,64 @@ static void test_binary_floats(void **state)
     expect_binary_fail("n.ply", ply, h + 49, want);
 }
 
+/* good, 20 times, then bad: the error past the readers' in-place paths and the arrays they
+ * reserve after 16 elements, at the line counted by hand. */
+static void expect_after(const char *name, const char *head, const char *good, const char *bad,
+                         ut_status st, int line, const char *want)
+{
+    char text[2048];
+    size_t n = (size_t)snprintf(text, sizeof text, "%s", head);
+    int i;
+    bad_case c;
+    for (i = 0; i < 20; i++)
+        n += (size_t)snprintf(text + n, sizeof text - n, "%s", good);
+    snprintf(text + n, sizeof text - n, "%s", bad);
+    assert_true(n + strlen(bad) < sizeof text);
+    c.name = name;
+    c.text = text;
+    c.st = st;
+    c.line = line;
+    c.want = want;
+    expect_fail(&c);
+}
+
+static void test_bad_after_fast(void **state)
+{
+    static const char tri[] = "Triangle 1 2 3 4 5 6\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n";
+    static const char nff[] = "p 3\n0 0 0\n1 0 0\n0 1 0\n";
+    static const char ply[] = "ply\nformat ascii 1.0\nelement vertex 21\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 21\n"
+        "property list uchar int vertex_indices\nend_header\n";   /* 9 lines */
+    char head[512];
+    int i;
+    size_t n;
+    (void)state;
+    /* tri: 4 lines a block, so block 21 starts at line 81 */
+    expect_after("a.tri", "", tri, "Triangle 300 0 0 0 0 0\n", UT_ERR_RANGE, 81,
+                 "expected the front red colour (0..255), found 300");
+    expect_after("b.tri", "", tri, "Triangle 1 2 3 4 5 6\n0 0 0 0 0 1\n1 0 0 0 0\n",
+                 UT_ERR_PARSE, 83, "expected nz of vertex 2 of the triangle, found end of line");
+    expect_after("c.tri", "", tri, "Triangle 1 2 3 4 5 6 # c\n0 0 0 0 0 1\n1 0 x 0 0 1\n",
+                 UT_ERR_PARSE, 83, "found 'x'");
+    /* nff: the fill line, then 4 lines a polygon, so polygon 21 starts at line 82 */
+    expect_after("a.nff", "f 1 1 1 1 0 0 0 1\n", nff, "p 3\n0 0 0\n1 0 x\n0 1 0\n",
+                 UT_ERR_PARSE, 84, "found 'x'");
+    expect_after("b.nff", "f 1 1 1 1 0 0 0 1\n", nff, "p 3\n0 0 0\n1 0 0\n0 1e39 0\n",
+                 UT_ERR_RANGE, 85, "beyond float range");
+    expect_after("c.nff", "f 1 1 1 1 0 0 0 1\n", nff, "p 2\n0 0 0\n1 0 0\n", UT_ERR_PARSE,
+                 82, "expected a vertex count >= 3 after 'p', found 2");
+    /* ply: 9 header lines, 21 vertex lines, then faces from line 31 */
+    n = (size_t)snprintf(head, sizeof head, "%s", ply);
+    for (i = 0; i < 21; i++)
+        n += (size_t)snprintf(head + n, sizeof head - n, "%d 0.5 1\n", i);
+    expect_after("a.ply", head, "3 0 1 2\n", "3 0 21 2\n", UT_ERR_RANGE, 51,
+                 "expected a vertex index in 0..the vertex count - 1, found 21");
+    expect_after("b.ply", head, "3 0 1 2\n", "3 0 1.5 2\n", UT_ERR_PARSE, 51,
+                 "expected an integer for a list item, found 1.5");
+    expect_after("c.ply", head, "3 0 1 2\n", "", UT_ERR_PARSE, 51,
+                 "expected a list count, found end of file");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -392,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_bad_utah_models),
         cmocka_unit_test(test_beyond_float),
         cmocka_unit_test(test_binary_floats),
+        cmocka_unit_test(test_bad_after_fast),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
