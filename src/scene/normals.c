@@ -98,7 +98,17 @@ static ut_status weld_positions(smooth *s)
     return UT_OK;
 }
 
-static ut_vec3d v3d(ut_vec3f f) { return ut_v3d(f.x, f.y, f.z); }
+static ut_vec3d v3d(ut_vec3f f) { return ut__v3(f.x, f.y, f.z); }
+
+/* ut_v3f_from_d inline (the per-corner loops). */
+static ut_vec3f v3f(ut_vec3d d)
+{
+    ut_vec3f v;
+    v.x = (float)d.x;
+    v.y = (float)d.y;
+    v.z = (float)d.z;
+    return v;
+}
 
 /* Face normals and corner angles, in double. */
 static void faces(smooth *s)
@@ -163,7 +173,7 @@ static void smooth_crowded(smooth *s, const uint32_t *cs, size_t k)
         tight = false;
     }
     for (i = 0; i < k; i++) {
-        s->gen[cs[i]] = ut_v3f_from_d(tight ? mean : s->fn[cs[i] / 3]);
+        s->gen[cs[i]] = v3f(tight ? mean : s->fn[cs[i] / 3]);
         s->lone[cs[i]] = !tight;
     }
     s->crowded += !tight;
@@ -187,7 +197,7 @@ static void smooth_plain(smooth *s, const uint32_t *cs, size_t k)
             others += u != t;
         }
         s->lone[c] = others == 0 || !(ut__v3_length(sum) > 0);
-        s->gen[c] = ut_v3f_from_d(s->lone[c] ? s->fn[t] : ut__v3_normalize(sum));
+        s->gen[c] = v3f(s->lone[c] ? s->fn[t] : ut__v3_normalize(sum));
     }
 }
 
@@ -230,7 +240,7 @@ static void smooth_grouped(smooth *s, const uint32_t *cs, size_t k)
         for (others = 0, j = 0; j < k; j++)
             others += (last >> j & 1) && cs[j] / 3 != t;
         s->lone[c] = others == 0 || !(ut__v3_length(sum) > 0);
-        s->gen[c] = ut_v3f_from_d(s->lone[c] ? fn[i] : ut__v3_normalize(sum));
+        s->gen[c] = v3f(s->lone[c] ? fn[i] : ut__v3_normalize(sum));
     }
 }
 
