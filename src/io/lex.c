@@ -508,13 +508,13 @@ static bool try_in_place(ut__lex *lx, bool cross_first, double *v, int n)
     return true;
 }
 
-bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
+/* ut__lex_try_numbers where try_in_place refuses: each number by the lexer's own paths,
+ * then strtod's (its own frame: the hot path's call saves nothing for it). */
+static UT__COLD bool try_general(ut__lex *lx, bool cross_first, double *v, int n)
 {
     ut__lex save;
     char buf[NUM_CAP];
     int i;
-    if (try_in_place(lx, cross_first, v, n))
-        return true;
     save = *lx;
     for (i = 0; i < n; i++) {
         size_t len;
@@ -539,6 +539,11 @@ bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
         return true;
     *lx = save;
     return false;
+}
+
+bool ut__lex_try_numbers(ut__lex *lx, bool cross_first, double *v, int n)
+{
+    return try_in_place(lx, cross_first, v, n) || try_general(lx, cross_first, v, n);
 }
 
 ut_status ut__lex_coord(ut__lex *lx, bool cross_lines, double *out, const char *what)
