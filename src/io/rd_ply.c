@@ -39,6 +39,7 @@ typedef struct pelem {
     int    n_props;
     bool   is_vertex, is_face;
     bool   prefetch;           /* ASCII, no list, at most PRE_CAP properties: read a line at once */
+    size_t size;               /* binary bytes of an element without lists */
 } pelem;
 
 typedef enum pformat { F_ASCII, F_LE, F_BE } pformat;
@@ -268,11 +269,41 @@ static bool is_integer(double x)
     return fabs(x) < 4503599627370496.0 ? (double)(int64_t)x == x : x == x;
 }
 
+/* load_bits with the common sizes spelled out (compilers make them one load, swapped for
+ * big-endian). */
+static UT__INLINE uint64_t bits_of(const unsigned char *p, int size, bool be)
+{
+    uint64_t a = p[0], b, c, d;
+    switch (size) {
+    case 1: return a;
+    case 2: b = p[1]; return be ? a << 8 | b : b << 8 | a;
+    case 4:
+        b = p[1]; c = p[2]; d = p[3];
+        return be ? a << 24 | b << 16 | c << 8 | d : d << 24 | c << 16 | b << 8 | a;
+    default: return load_bits(p, size, be);
+    }
+}
+
+/* The binary value of type t at p (format f) as a double; integers are exact. */
+static UT__INLINE double decode(const unsigned char *p, ptype t, pformat f)
+{
+    uint64_t b = bits_of(p, types[t].size, f == F_BE);
+    double d;
+    switch (t) {
+    case P_I8: return (double)(int8_t)(uint8_t)b;
+    case P_U8: case P_U16: case P_U32: return (double)b;
+    case P_I16: return (double)(int16_t)(uint16_t)b;
+    case P_I32: return (double)(int32_t)(uint32_t)b;
+    case P_F32: { uint32_t u = (uint32_t)b; float x; memcpy(&x, &u, 4); return x; }
+    case P_F64: memcpy(&d, &b, 8); return d;
+    default: return 0;
+    }
+}
+
 /* The next value of type t as a double; integers are exact. */
 static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
 {
     int size = types[t].size;
-    uint64_t b;
     if (r->format == F_ASCII) {
         ut_status st = UT_OK;
         if (r->i_pre < r->n_pre)
@@ -289,17 +320,8 @@ static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
     if ((size_t)(r->end - r->p) < (size_t)size)
         return ut__fail(r->lx->ctx, UT_ERR_PARSE, "%s: byte %lu: expected %s, found end of file",
                         r->lx->name, (unsigned long)(r->p - r->file), what);
-    b = load_bits(r->p, size, r->format == F_BE);
+    *out = decode(r->p, t, r->format);
     r->p += size;
-    switch (t) {
-    case P_I8: *out = (double)(int8_t)(uint8_t)b; break;
-    case P_U8: case P_U16: case P_U32: *out = (double)b; break;
-    case P_I16: *out = (double)(int16_t)(uint16_t)b; break;
-    case P_I32: *out = (double)(int32_t)(uint32_t)b; break;
-    case P_F32: { uint32_t u = (uint32_t)b; float f; memcpy(&f, &u, 4); *out = f; break; }
-    case P_F64: memcpy(out, &b, 8); break;
-    default: *out = 0; break;
-    }
     if (!isfinite(*out))
         return ut__fail(r->lx->ctx, UT_ERR_PARSE, "%s: byte %lu: expected a finite number for "
                         "%s, found %g", r->lx->name, (unsigned long)(r->p - size - r->file), what,
@@ -484,19 +506,31 @@ static bool fast_vertex(ply_reader *r, const pelem *e)
 {
     ut__lex *lx = r->lx, save = *lx;
     ut__mesh_builder *mb = &r->mb;
-    const double *d = r->pre;
+    double *d = r->pre;
+    const unsigned char *p = r->p;
     size_t i = mb->n_positions;
     item it;
     int j;
-    if (!ut__mb_room(mb, 1, r->has_n, 0) || (r->has_uv && mb->n_uvs >= mb->cap_t) ||
-        !ut__lex_try_numbers(lx, true, r->pre, e->n_props))
+    if (!ut__mb_room(mb, 1, r->has_n, 0) || (r->has_uv && mb->n_uvs >= mb->cap_t))
         return false;
+    if (r->format != F_ASCII) {          /* binary: the element's bytes are all there */
+        if ((size_t)(r->end - p) < e->size)
+            return false;
+        for (j = 0; j < e->n_props; j++) {
+            d[j] = decode(p, e->props[j].type, r->format);
+            p += types[e->props[j].type].size;
+            if (!isfinite(d[j]) || fabs(d[j]) > 3.0e38)
+                return false;
+        }
+    } else if (!ut__lex_try_numbers(lx, true, d, e->n_props)) {
+        return false;
+    }
     memset(&it, 0, sizeof it);
     for (j = 0; j < e->n_props; j++) {
         ptype t = e->props[j].type;
         float f = (float)d[j];
         double c = d[j] / colour_max[t];
-        if (!is_float(t) && !is_integer(d[j]))
+        if (r->format == F_ASCII && !is_float(t) && !is_integer(d[j]))
             goto fail;
         switch (e->props[j].role) {
         case R_X: it.p.x = f; break;
@@ -525,6 +559,7 @@ static bool fast_vertex(ply_reader *r, const pelem *e)
         mb->uvs[mb->n_uvs++] = it.uv;
     if (r->has_vcol)
         r->vcol[i] = it.col;
+    r->p = p;
     return true;
 fail:
     *lx = save;
@@ -570,7 +605,26 @@ static bool digit_face(ut__lex *lx, size_t np, uint32_t v[3])
     return true;
 }
 
-static bool fast_face(ply_reader *r)
+/* A binary "3 i j k" of the face list f, each index below the vertex count, read in place;
+ * false reads nothing. */
+static bool bin_face(ply_reader *r, const pprop *f, uint32_t v[3])
+{
+    const unsigned char *p = r->p;
+    size_t cs = (size_t)types[f->count_type].size, is = (size_t)types[f->type].size;
+    int k;
+    if ((size_t)(r->end - p) < cs + 3 * is || decode(p, f->count_type, r->format) != 3)
+        return false;
+    for (k = 0; k < 3; k++) {
+        double d = decode(p + cs + (size_t)k * is, f->type, r->format);
+        if (!(d >= 0 && d < (double)r->mb.n_positions))
+            return false;
+        v[k] = (uint32_t)d;
+    }
+    r->p = p + cs + 3 * is;
+    return true;
+}
+
+static bool fast_face(ply_reader *r, const pprop *f)
 {
     ut__lex *lx = r->lx, save = *lx;
     ut__mesh_builder *mb = &r->mb;
@@ -582,7 +636,10 @@ static bool fast_face(ply_reader *r)
         r->has_n != mb->has_nrm_idx || r->has_uv != mb->has_uv_idx ||
         (r->has_n && 3 * (t + 1) > mb->cap_ni) || (r->has_uv && 3 * (t + 1) > mb->cap_ti))
         return false;
-    if (!digit_face(lx, mb->n_positions, vi)) {
+    if (r->format != F_ASCII) {
+        if (!bin_face(r, f, vi))
+            return false;
+    } else if (!digit_face(lx, mb->n_positions, vi)) {
         if (!ut__lex_try_numbers(lx, true, r->pre, 4))
             return false;
         if (d[0] != 3)
@@ -610,11 +667,12 @@ fail:
 }
 
 /* Which elements take the paths above: 1 a vertex, 2 a face, 0 neither. */
-static int fast_kind(const ply_reader *r, const pelem *e)
+static int fast_kind(const ply_reader *r, pelem *e)
 {
     int k;
-    if (r->format != F_ASCII)
-        return 0;
+    e->size = 0;
+    for (k = 0; k < e->n_props; k++)
+        e->size += (size_t)types[e->props[k].type].size;
     if (e->is_face)
         return e->n_props == 1 && e->props[0].role == R_INDICES && !r->has_vcol &&
                !r->has_fcol ? 2 : 0;
@@ -673,7 +731,7 @@ static ut_status body(ply_reader *r)
             e->prefetch = e->prefetch && e->props[k].count_type == P_NONE;
         fast = fast_kind(r, e);
         for (j = 0; j < e->count; j++)
-            if (!(fast == 1 && fast_vertex(r, e)) && !(fast == 2 && fast_face(r)) &&
+            if (!(fast == 1 && fast_vertex(r, e)) && !(fast == 2 && fast_face(r, &e->props[0])) &&
                 (st = read_item(r, e)) != UT_OK)
                 return st;
     }

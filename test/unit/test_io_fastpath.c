@@ -4,7 +4,8 @@
  * layout every fast path refuses (numbers of 20+ digits, which only strtod decides; PLY
  * values one a line; OBJ relative indices; upper-case keywords).  Both must load into
  * byte-identical meshes: positions, indices, normals and colours.  The common layouts hold
- * more than 16 elements, so the readers' reservations from the file's length are taken. */
+ * more than 16 elements, so the readers' reservations from the file's length are taken.
+ * Binary PLY likewise, in both byte orders. */
 #include "helpers.h"
 #include "scene/scene_impl.h"
 #include <stdio.h>
@@ -218,10 +219,88 @@ static void test_fast_equals_general(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Binary PLY: the element read in place (x y z as floats, faces "3 i j k") against the
+ * general path, which takes a vertex of more than 16 properties (13 padding floats here) and
+ * a face with a second property (a flags byte); little-endian, then big-endian. */
+/* v's low size bytes, least significant first unless be. */
+static size_t put_bytes(unsigned char *s, size_t n, uint32_t v, size_t size, bool be)
+{
+    size_t i;
+    for (i = 0; i < size; i++)
+        s[n + (be ? size - 1 - i : i)] = (unsigned char)(v >> (8 * i));
+    return n + size;
+}
+
+static size_t write_ply_bin(const rnd_mesh *m, bool slow, bool be, unsigned char *s)
+{
+    size_t n = (size_t)snprintf((char *)s, TEXT_CAP, "ply\nformat binary_%s_endian 1.0\n"
+                                "element vertex %d\nproperty float x\nproperty float y\n"
+                                "property float z\n", be ? "big" : "little", NV);
+    int i, k;
+    for (k = 0; slow && k < 13; k++)
+        n += (size_t)snprintf((char *)s + n, TEXT_CAP - n, "property float pad%d\n", k);
+    n += (size_t)snprintf((char *)s + n, TEXT_CAP - n, "element face %d\nproperty list uchar "
+                          "int vertex_indices\n%send_header\n", NT,
+                          slow ? "property uchar flags\n" : "");
+    for (i = 0; i < NV; i++)
+        for (k = 0; k < 3 + (slow ? 13 : 0); k++) {
+            float f = k < 3 ? (float)m->p[i][k] / 1000.0f : (float)k;
+            uint32_t u;
+            memcpy(&u, &f, 4);
+            n = put_bytes(s, n, u, 4, be);
+        }
+    for (i = 0; i < NT; i++) {
+        n = put_bytes(s, n, 3, 1, be);
+        for (k = 0; k < 3; k++)
+            n = put_bytes(s, n, (uint32_t)m->tri[i][k], 4, be);
+        if (slow)
+            n = put_bytes(s, n, 7, 1, be);
+    }
+    return n;
+}
+
+static void test_binary_ply_fast_equals_general(void **state)
+{
+    ut_context *ctx = th_ctx();
+    unsigned char *text = malloc(TEXT_CAP);
+    int be;
+    (void)state;
+    assert_non_null(text);
+    for (be = 0; be < 2; be++) {
+        rnd_mesh rm;
+        ut_scene *sc[2];
+        const ut_mesh *m[2];
+        int k;
+        make_mesh(&rm, 77u + (unsigned)be);
+        for (k = 0; k < 2; k++) {
+            size_t n = write_ply_bin(&rm, k == 1, be == 1, text);
+            assert_int_equal(ut_scene_load_memory(ctx, "b.ply", (const char *)text, n, &sc[k]),
+                             UT_OK);
+            m[k] = th_only_mesh(sc[k]);
+        }
+        assert_int_equal(m[0]->n_tris, NT);
+        assert_int_equal(m[1]->n_tris, NT);
+        assert_int_equal(m[0]->n_positions, NV);
+        assert_int_equal(m[1]->n_positions, NV);
+        same_array(m[0]->positions, m[1]->positions, NV * sizeof *m[0]->positions, "positions",
+                   "b.ply");
+        same_array(m[0]->pos_idx, m[1]->pos_idx, 3 * NT * sizeof *m[0]->pos_idx,
+                   "position indices", "b.ply");
+        for (k = 0; k < 3; k++)                      /* and the values are the file's */
+            assert_true(m[0]->positions[m[0]->pos_idx[k]].x ==
+                        (float)rm.p[rm.tri[0][k]][0] / 1000.0f);
+        ut_scene_free(sc[0]);
+        ut_scene_free(sc[1]);
+    }
+    free(text);
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fast_equals_general),
+        cmocka_unit_test(test_binary_ply_fast_equals_general),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
