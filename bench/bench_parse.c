@@ -7,8 +7,9 @@
  * them: the file mapped from the page cache and every line end found by memchr (CPU time).
  * ut_scene_load leaves the normals a file lacks pending: the first .obj and the .ply get two
  * more rows, load + ut_scene_generate_normals (what a Gouraud render of them pays).  Then the
- * 300 MB/s target per reader (the .obj line: the one with vn), judged by the CPU-time
- * median. */
+ * 300 MB/s target per reader (the .obj line: the one with vn; the .ply line: ASCII), judged
+ * by the CPU-time median.  After the ASCII .ply, the same grid as a binary little-endian .ply
+ * (as utah mesh writes it): its rows, no target line. */
 #define _POSIX_C_SOURCE 200809L
 #include "bench.h"
 #include "utah.h"
@@ -24,6 +25,21 @@
 
 static double height(int i, int j) { return 0.1 * sin(i * 0.05) * cos(j * 0.07); }
 
+/* n 4-byte values (floats or int32) little-endian. */
+static void put_le(FILE *f, const void *v, int n)
+{
+    const unsigned char *b = v;
+    int i, k;
+    for (i = 0; i < n; i++) {
+        uint32_t u;
+        unsigned char o[4];
+        memcpy(&u, b + 4 * i, 4);
+        for (k = 0; k < 4; k++)
+            o[k] = (unsigned char)(u >> (8 * k));
+        fwrite(o, 1, 4, f);
+    }
+}
+
 static long write_file(const char *path, const char *fmt)
 {
     FILE *f = fopen(path, "w");
@@ -31,7 +47,32 @@ static long write_file(const char *path, const char *fmt)
     int i, j;
     if (!f)
         return -1;
-    if (!strcmp(fmt, "ply")) {
+    if (!strcmp(fmt, "ply-bin")) {     /* little-endian, as utah mesh writes it */
+        fprintf(f, "ply\nformat binary_little_endian 1.0\nelement vertex %d\n"
+                "property float x\nproperty float y\nproperty float z\nelement face %d\n"
+                "property list uchar int vertex_indices\nend_header\n",
+                (GX + 1) * (GY + 1), 2 * GX * GY);
+        for (j = 0; j <= GY; j++)
+            for (i = 0; i <= GX; i++) {
+                float v[3];
+                v[0] = (float)(i * 0.01);
+                v[1] = (float)(j * 0.01);
+                v[2] = (float)height(i, j);
+                put_le(f, v, 3);
+            }
+        for (j = 0; j < GY; j++)
+            for (i = 0; i < GX; i++) {
+                int32_t a = j * (GX + 1) + i, b = a + 1, c = a + GX + 1, d = c + 1;
+                int32_t q[6] = { a, b, d, a, d, c };
+                unsigned char three = 3;
+                int t;
+                for (t = 0; t < 2; t++) {
+                    fwrite(&three, 1, 1, f);
+                    put_le(f, q + 3 * t, 3);
+                }
+                tris += 2;
+            }
+    } else if (!strcmp(fmt, "ply")) {
         fprintf(f, "ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\n"
                 "property float y\nproperty float z\nelement face %d\n"
                 "property list uchar int vertex_indices\nend_header\n",
@@ -191,15 +232,15 @@ int main(int argc, char **argv)
     bench_ctx b;
     ut_context *ctx = NULL;
     char dir[] = "/tmp/utah-bench-parse-XXXXXX", path[256];
-    static const char *const fmts[] = { "obj", "obj-vn", "nff", "tri", "ply" };
-    static const char *const exts[] = { "obj", "obj", "nff", "tri", "ply" };
-    double mbs[5];
+    static const char *const fmts[] = { "obj", "obj-vn", "nff", "tri", "ply", "ply-bin" };
+    static const char *const exts[] = { "obj", "obj", "nff", "tri", "ply", "ply" };
+    double mbs[6];
     int k;
     bench_init(&b, argc, argv);
     if (ut_context_create(NULL, &ctx) != UT_OK || !mkdtemp(dir))
         return 1;
     bench_header("parse throughput (1M-triangle files; lossless, so no error column)");
-    for (k = 0; k < 5; k++) {
+    for (k = 0; k < 6; k++) {
         long tris;
         char label[64];
         snprintf(path, sizeof path, "%s/grid.%s", dir, exts[k]);
@@ -209,7 +250,7 @@ int main(int argc, char **argv)
             return 1;
         }
         snprintf(label, sizeof label, ".%s %ld triangles%s", exts[k], tris,
-                 k == 1 ? " with vn" : "");
+                 k == 1 ? " with vn" : k == 5 ? " binary" : "");
         mbs[k] = row(&b, ctx, label, path, tris, false);
         if (k == 0 || k == 4) {
             snprintf(label, sizeof label, ".%s %ld triangles + vertex normals", exts[k], tris);
