@@ -607,24 +607,21 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
     m->n_normals = mb->n_normals;
     m->n_uvs = mb->n_uvs;
     m->n_tris = nt;
+    if (mb->n_positions &&
+        !(m->positions = ut__alloc_array(ctx, mb->n_positions, sizeof *m->positions))) {
+        ut__free(ctx, m);
+        return ut__nomem(ctx, "mesh positions");
+    }
     m->origin = local_origin(mb->positions, mb->n_positions);
     {
-        /* ut_v3f_from_d(p - o) in place: float i ends at byte 12 i + 12, at or before double
-         * i + 1 starts, so each double is read before anything is written over it; memcpy
-         * keeps the compiler from reordering the two types' accesses */
-        const ut_vec3d o = m->origin;
-        unsigned char *b = (unsigned char *)mb->positions;
+        const ut_vec3d o = m->origin, *p = mb->positions;   /* ut_v3f_from_d(p - o), inline */
         for (i = 0; i < mb->n_positions; i++) {
-            ut_vec3d q;
-            ut_vec3f f;
-            memcpy(&q, b + i * sizeof q, sizeof q);
-            f.x = (float)(q.x - o.x);
-            f.y = (float)(q.y - o.y);
-            f.z = (float)(q.z - o.z);
-            memcpy(b + i * sizeof f, &f, sizeof f);
+            m->positions[i].x = (float)(p[i].x - o.x);
+            m->positions[i].y = (float)(p[i].y - o.y);
+            m->positions[i].z = (float)(p[i].z - o.z);
         }
     }
-    m->positions = shrink(ctx, mb->positions, mb->n_positions, sizeof(ut_vec3f));
+    ut__free(ctx, mb->positions);
     m->normals = shrink(ctx, mb->normals, mb->n_normals, sizeof(ut_vec3f));
     m->uvs = shrink(ctx, mb->uvs, mb->n_uvs, sizeof(ut_vec2f));
     m->pos_idx = shrink(ctx, mb->pos_idx, 3 * nt, sizeof(uint32_t));
