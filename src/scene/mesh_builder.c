@@ -577,27 +577,39 @@ static void *shrink(ut_context *ctx, void *p, size_t n, size_t elem)
 static double min_d(double a, double b) { return a < b ? a : b == b ? b : a; }
 static double max_d(double a, double b) { return a > b ? a : b == b ? b : a; }
 
-/* The origin a mesh's float positions are relative to: ut__far_origin of its box. */
-static ut_vec3d local_origin(const ut_vec3d *p, size_t n)
+/* The origin a mesh's float positions are relative to, ut__far_origin of its box, and the
+ * float positions f: taken in one pass as p - 0 (the same bits as p), then again as p - o
+ * where the origin is not 0. */
+static ut_vec3d floats_and_origin(const ut_vec3d *p, size_t n, ut_vec3f *f)
 {
-    ut_vec3d lo, hi;
+    ut_vec3d lo, hi, o;
     size_t i;
     if (!n)
         return ut_v3d(0, 0, 0);
     lo = hi = p[0];
-    for (i = 1; i < n; i++) {
+    for (i = 0; i < n; i++) {
         lo.x = min_d(lo.x, p[i].x); lo.y = min_d(lo.y, p[i].y); lo.z = min_d(lo.z, p[i].z);
         hi.x = max_d(hi.x, p[i].x); hi.y = max_d(hi.y, p[i].y); hi.z = max_d(hi.z, p[i].z);
+        f[i].x = (float)p[i].x;
+        f[i].y = (float)p[i].y;
+        f[i].z = (float)p[i].z;
     }
-    return ut__far_origin(ut_v3d(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z)),
-                          fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
+    o = ut__far_origin(ut_v3d(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y), 0.5 * (lo.z + hi.z)),
+                       fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
+    if (o.x != 0 || o.y != 0 || o.z != 0)
+        for (i = 0; i < n; i++) {               /* ut_v3f_from_d(p - o), inline */
+            f[i].x = (float)(p[i].x - o.x);
+            f[i].y = (float)(p[i].y - o.y);
+            f[i].z = (float)(p[i].z - o.z);
+        }
+    return o;
 }
 
 ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
 {
     ut_context *ctx = mb->ctx;
     ut_mesh *m;
-    size_t nt = mb->n_tris, i;
+    size_t nt = mb->n_tris;
     *out = NULL;
     m = ut__calloc(ctx, 1, sizeof *m);
     if (!m)
@@ -612,15 +624,7 @@ ut_status ut__mb_finish(ut__mesh_builder *mb, ut_mesh **out)
         ut__free(ctx, m);
         return ut__nomem(ctx, "mesh positions");
     }
-    m->origin = local_origin(mb->positions, mb->n_positions);
-    {
-        const ut_vec3d o = m->origin, *p = mb->positions;   /* ut_v3f_from_d(p - o), inline */
-        for (i = 0; i < mb->n_positions; i++) {
-            m->positions[i].x = (float)(p[i].x - o.x);
-            m->positions[i].y = (float)(p[i].y - o.y);
-            m->positions[i].z = (float)(p[i].z - o.z);
-        }
-    }
+    m->origin = floats_and_origin(mb->positions, mb->n_positions, m->positions);
     ut__free(ctx, mb->positions);
     m->normals = shrink(ctx, mb->normals, mb->n_normals, sizeof(ut_vec3f));
     m->uvs = shrink(ctx, mb->uvs, mb->n_uvs, sizeof(ut_vec2f));
