@@ -39,6 +39,7 @@ typedef struct pelem {
     int    n_props;
     bool   is_vertex, is_face;
     bool   prefetch;           /* ASCII, no list, at most PRE_CAP properties: read a line at once */
+    size_t size;               /* binary bytes of an element without lists */
 } pelem;
 
 typedef enum pformat { F_ASCII, F_LE, F_BE } pformat;
@@ -268,11 +269,41 @@ static bool is_integer(double x)
     return fabs(x) < 4503599627370496.0 ? (double)(int64_t)x == x : x == x;
 }
 
+/* load_bits with the common sizes spelled out (compilers make them one load, swapped for
+ * big-endian). */
+static UT__INLINE uint64_t bits_of(const unsigned char *p, int size, bool be)
+{
+    uint64_t a = p[0], b, c, d;
+    switch (size) {
+    case 1: return a;
+    case 2: b = p[1]; return be ? a << 8 | b : b << 8 | a;
+    case 4:
+        b = p[1]; c = p[2]; d = p[3];
+        return be ? a << 24 | b << 16 | c << 8 | d : d << 24 | c << 16 | b << 8 | a;
+    default: return load_bits(p, size, be);
+    }
+}
+
+/* The binary value of type t at p (format f) as a double; integers are exact. */
+static UT__INLINE double decode(const unsigned char *p, ptype t, pformat f)
+{
+    uint64_t b = bits_of(p, types[t].size, f == F_BE);
+    double d;
+    switch (t) {
+    case P_I8: return (double)(int8_t)(uint8_t)b;
+    case P_U8: case P_U16: case P_U32: return (double)b;
+    case P_I16: return (double)(int16_t)(uint16_t)b;
+    case P_I32: return (double)(int32_t)(uint32_t)b;
+    case P_F32: { uint32_t u = (uint32_t)b; float x; memcpy(&x, &u, 4); return x; }
+    case P_F64: memcpy(&d, &b, 8); return d;
+    default: return 0;
+    }
+}
+
 /* The next value of type t as a double; integers are exact. */
 static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
 {
     int size = types[t].size;
-    uint64_t b;
     if (r->format == F_ASCII) {
         ut_status st = UT_OK;
         if (r->i_pre < r->n_pre)
@@ -289,17 +320,8 @@ static ut_status value(ply_reader *r, ptype t, double *out, const char *what)
     if ((size_t)(r->end - r->p) < (size_t)size)
         return ut__fail(r->lx->ctx, UT_ERR_PARSE, "%s: byte %lu: expected %s, found end of file",
                         r->lx->name, (unsigned long)(r->p - r->file), what);
-    b = load_bits(r->p, size, r->format == F_BE);
+    *out = decode(r->p, t, r->format);
     r->p += size;
-    switch (t) {
-    case P_I8: *out = (double)(int8_t)(uint8_t)b; break;
-    case P_U8: case P_U16: case P_U32: *out = (double)b; break;
-    case P_I16: *out = (double)(int16_t)(uint16_t)b; break;
-    case P_I32: *out = (double)(int32_t)(uint32_t)b; break;
-    case P_F32: { uint32_t u = (uint32_t)b; float f; memcpy(&f, &u, 4); *out = f; break; }
-    case P_F64: memcpy(out, &b, 8); break;
-    default: *out = 0; break;
-    }
     if (!isfinite(*out))
         return ut__fail(r->lx->ctx, UT_ERR_PARSE, "%s: byte %lu: expected a finite number for "
                         "%s, found %g", r->lx->name, (unsigned long)(r->p - size - r->file), what,
@@ -321,9 +343,12 @@ static ut_status body_fail(ply_reader *r, ut_status st, const char *fmt, const c
 
 /* A colour value: integer types scaled by their maximum (0..max), float types as given
  * (finite, >= 0: linear radiances such as a radiosity solution's may exceed 1). */
+static const double colour_max[] = { 1, 127, 255, 32767, 65535, 2147483647.0, 4294967295.0,
+                                     1, 1 };
+
 static ut_status colour_value(ply_reader *r, ptype t, double v, const char *what, float *out)
 {
-    static const double max[] = { 1, 127, 255, 32767, 65535, 2147483647.0, 4294967295.0, 1, 1 };
+    const double *max = colour_max;
     bool is_float = max[t] == 1;
     double c = v / max[t];
     if (is_float && !(c >= 0 && c <= FLT_MAX))
@@ -471,6 +496,213 @@ static ut_status read_item(ply_reader *r, const pelem *e)
     return UT_OK;
 }
 
+/* ---- the common ASCII items in one pass ---- */
+
+/* A vertex of plain numbers on one line (an element without lists), its values checked as
+ * value(), read_item() and colour_value() check them and written into the builder in place
+ * where it has room: the same values as read_item(); false leaves the lexer as it was, for
+ * read_item() and its messages. */
+static bool fast_vertex(ply_reader *r, const pelem *e)
+{
+    ut__lex *lx = r->lx, save = *lx;
+    ut__mesh_builder *mb = &r->mb;
+    double *d = r->pre;
+    const unsigned char *p = r->p;
+    size_t i = mb->n_positions;
+    item it;
+    int j;
+    if (!ut__mb_room(mb, 1, r->has_n, 0) || (r->has_uv && mb->n_uvs >= mb->cap_t))
+        return false;
+    if (r->format != F_ASCII) {          /* binary: the element's bytes are all there */
+        if ((size_t)(r->end - p) < e->size)
+            return false;
+        for (j = 0; j < e->n_props; j++) {
+            d[j] = decode(p, e->props[j].type, r->format);
+            p += types[e->props[j].type].size;
+            if (!isfinite(d[j]) || fabs(d[j]) > 3.0e38)
+                return false;
+        }
+    } else if (!ut__lex_try_numbers(lx, true, d, e->n_props)) {
+        return false;
+    }
+    memset(&it, 0, sizeof it);
+    for (j = 0; j < e->n_props; j++) {
+        ptype t = e->props[j].type;
+        float f = (float)d[j];
+        double c = d[j] / colour_max[t];
+        if (r->format == F_ASCII && !is_float(t) && !is_integer(d[j]))
+            goto fail;
+        switch (e->props[j].role) {
+        case R_X: it.p.x = f; break;
+        case R_Y: it.p.y = f; break;
+        case R_Z: it.p.z = f; break;
+        case R_NX: it.n.x = f; break;
+        case R_NY: it.n.y = f; break;
+        case R_NZ: it.n.z = f; break;
+        case R_U: it.uv.x = f; break;
+        case R_V: it.uv.y = f; break;
+        case R_RED: case R_GREEN: case R_BLUE:
+            if (!(c >= 0 && c <= (is_float(t) ? FLT_MAX : 1)))
+                goto fail;
+            (&it.col.x)[e->props[j].role - R_RED] = (float)c;
+            break;
+        default: break;
+        }
+    }
+    mb->positions[i].x = it.p.x;
+    mb->positions[i].y = it.p.y;
+    mb->positions[i].z = it.p.z;
+    mb->n_positions = i + 1;
+    if (r->has_n)
+        mb->normals[mb->n_normals++] = it.n;
+    if (r->has_uv)
+        mb->uvs[mb->n_uvs++] = it.uv;
+    if (r->has_vcol)
+        r->vcol[i] = it.col;
+    r->p = p;
+    return true;
+fail:
+    *lx = save;
+    return false;
+}
+
+/* A triangle "3 i j k" on one line of a face element whose one property is its index list,
+ * without colours, written in place where the builder has room and its index arrays are
+ * those of the faces before: the same as list() and face_end(); false leaves the lexer as
+ * it was, for them. */
+static bool is_end(const ut__lex *lx, const char *q)
+{
+    return q >= lx->end || *q == ' ' || *q == '\n' || *q == '\t' || *q == '\r' || *q == '\f' ||
+           *q == '\v';
+}
+
+/* "3 i j k" of plain digits (no sign, point or exponent) on one line after blanks and line
+ * breaks, each index below np, read in place: what ut__lex_try_numbers reads them as (its
+ * blanks, its token ends), without their conversion to double; false reads nothing. */
+static bool digit_face(ut__lex *lx, size_t np, uint32_t v[3])
+{
+    const char *q = lx->p, *end = lx->end;
+    int line = lx->line, k;
+    while (q < end && (*q == ' ' || *q == '\t' || *q == '\r' || *q == '\n')) /* as try's */
+        line += *q++ == '\n';
+    if (end - q < 2 || q[0] != '3' || (q[1] != ' ' && q[1] != '\t'))
+        return false;
+    q++;
+    for (k = 0; k < 3; k++) {
+        uint64_t x = 0;
+        const char *d0;
+        while (q < end && (*q == ' ' || *q == '\t'))
+            q++;
+        d0 = q;
+        while (q < end && (unsigned char)(*q - '0') < 10 && q - d0 < 10)
+            x = x * 10 + (uint64_t)(*q++ - '0');
+        if (q == d0 || x >= np || !is_end(lx, q))
+            return false;
+        v[k] = (uint32_t)x;
+    }
+    lx->p = q;
+    lx->line = line;
+    return true;
+}
+
+/* A binary "3 i j k" of the face list f, each index below the vertex count, read in place;
+ * false reads nothing. */
+static bool bin_face(ply_reader *r, const pprop *f, uint32_t v[3])
+{
+    const unsigned char *p = r->p;
+    size_t cs = (size_t)types[f->count_type].size, is = (size_t)types[f->type].size;
+    int k;
+    if ((size_t)(r->end - p) < cs + 3 * is || decode(p, f->count_type, r->format) != 3)
+        return false;
+    for (k = 0; k < 3; k++) {
+        double d = decode(p + cs + (size_t)k * is, f->type, r->format);
+        if (!(d >= 0 && d < (double)r->mb.n_positions))
+            return false;
+        v[k] = (uint32_t)d;
+    }
+    r->p = p + cs + 3 * is;
+    return true;
+}
+
+static bool fast_face(ply_reader *r, const pprop *f)
+{
+    ut__lex *lx = r->lx, save = *lx;
+    ut__mesh_builder *mb = &r->mb;
+    const double *d = r->pre;
+    size_t t = mb->n_tris;
+    uint32_t vi[3];
+    int k;
+    if (3 * (t + 1) > mb->cap_i || t + 1 >= (size_t)UT_NO_INDEX || mb->has_colors ||
+        r->has_n != mb->has_nrm_idx || r->has_uv != mb->has_uv_idx ||
+        (r->has_n && 3 * (t + 1) > mb->cap_ni) || (r->has_uv && 3 * (t + 1) > mb->cap_ti))
+        return false;
+    if (r->format != F_ASCII) {
+        if (!bin_face(r, f, vi))
+            return false;
+    } else if (!digit_face(lx, mb->n_positions, vi)) {
+        if (!ut__lex_try_numbers(lx, true, r->pre, 4))
+            return false;
+        if (d[0] != 3)
+            goto fail;
+        for (k = 1; k < 4; k++)
+            if (!(d[k] >= 0 && d[k] < (double)mb->n_positions) || !is_integer(d[k]))
+                goto fail;
+        for (k = 0; k < 3; k++)
+            vi[k] = (uint32_t)d[k + 1];
+    }
+    for (k = 0; k < 3; k++) {
+        uint32_t v = vi[k];
+        mb->pos_idx[3 * t + (size_t)k] = v;
+        if (r->has_n)
+            mb->nrm_idx[3 * t + (size_t)k] = v;
+        if (r->has_uv)
+            mb->uv_idx[3 * t + (size_t)k] = v;
+    }
+    mb->n_tris = t + 1;
+    r->n_faces++;
+    return true;
+fail:
+    *lx = save;
+    return false;
+}
+
+/* Which elements take the paths above: 1 a vertex, 2 a face, 0 neither. */
+static int fast_kind(const ply_reader *r, pelem *e)
+{
+    int k;
+    e->size = 0;
+    for (k = 0; k < e->n_props; k++)
+        e->size += (size_t)types[e->props[k].type].size;
+    if (e->is_face)
+        return e->n_props == 1 && e->props[0].role == R_INDICES && !r->has_vcol &&
+               !r->has_fcol ? 2 : 0;
+    if (!e->is_vertex || e->n_props > PRE_CAP)
+        return 0;
+    for (k = 0; k < e->n_props; k++)
+        if (e->props[k].count_type != P_NONE)
+            return 0;
+    return 1;
+}
+
+/* The builder's arrays for the counts the header declares (a face is a triangle at least). */
+static ut_status reserve(ply_reader *r, const pelem *v)
+{
+    size_t faces = 0;
+    int i;
+    ut_status st;
+    for (i = 0; i < r->n_elems; i++)
+        if (r->elems[i].is_face)
+            faces += r->elems[i].count;
+    if ((st = ut__mb_reserve(&r->mb, v->count, r->has_n ? v->count : 0, faces, false)) !=
+        UT_OK)
+        return st;
+    if (r->has_uv && r->mb.cap_p >= v->count &&
+        (st = ut__grow(r->lx->ctx, (void **)&r->mb.uvs, &r->mb.cap_t, v->count,
+                       sizeof *r->mb.uvs)) != UT_OK)
+        return st;
+    return UT_OK;
+}
+
 static ut_status body(ply_reader *r)
 {
     int i;
@@ -478,7 +710,7 @@ static ut_status body(ply_reader *r)
     for (i = 0; i < r->n_elems; i++) {
         pelem *e = &r->elems[i];
         size_t j;
-        int k;
+        int k, fast;
         ut_status st;
         if (e->is_face && !seen_vertex)
             return ut__lex_fail(r->lx, UT_ERR_PARSE, "expected the element 'vertex' before "
@@ -491,12 +723,16 @@ static ut_status body(ply_reader *r)
             if (r->has_vcol && e->count &&
                 !(r->vcol = ut__alloc_array(r->lx->ctx, e->count, sizeof *r->vcol)))
                 return ut__nomem(r->lx->ctx, "PLY vertex colours");
+            if ((st = reserve(r, e)) != UT_OK)
+                return st;
         }
         e->prefetch = r->format == F_ASCII && e->n_props <= PRE_CAP;
         for (k = 0; k < e->n_props; k++)
             e->prefetch = e->prefetch && e->props[k].count_type == P_NONE;
+        fast = fast_kind(r, e);
         for (j = 0; j < e->count; j++)
-            if ((st = read_item(r, e)) != UT_OK)
+            if (!(fast == 1 && fast_vertex(r, e)) && !(fast == 2 && fast_face(r, &e->props[0])) &&
+                (st = read_item(r, e)) != UT_OK)
                 return st;
     }
     if (r->format == F_ASCII ? !ut__lex_eof(r->lx) : r->p != r->end)
