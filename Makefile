@@ -1,5 +1,5 @@
 # utah: GNU Makefile.  Targets: all (default), demo, check, bench, report, regress, install
-# PREFIX=DIR, fuzz, fuzz-long, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
+# PREFIX=DIR, fuzz, fuzz-long, mc-config, clean.  Options: SAN=1 (AddressSanitizer + UndefinedBehaviorSanitizer, in
 # build/san), FEATURES="png exr cl assimp" (default: whatever pkg-config finds), VARIANT (a plain C
 # twin, in build/VARIANT: nosimd, nowide, noint128), CC, PREFIX, FUZZ_SECONDS.
 .SUFFIXES:
