@@ -180,16 +180,17 @@ static void pass_learn(void *user, size_t k, int worker)
     uint32_t ids[12] = { 0 }, *cells = jb->cells + (size_t)worker * (size_t)jb->nx;
     const uint16_t *first;
     const ut__mc_config *cf = ut__mc_config_table(&first);
+    ut__mc m;
+    walker(jb, ids, &m);                       /* once a layer: the rows reset the counts */
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
         fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
         ut__mc_walk *rec = jb->walks + w->w0;
-        ut__mc m;
         if (!w->nw)
             continue;
         cell_rows(jb, j, k, r, s);
-        walker(jb, ids, &m);
+        m.n_v = m.n_t = 0;
         for (n = 0, cl = column(s, w->wlo), i = w->wlo; i <= w->whi; i++, cl = ch) {
             int c;
             ch = column(s, i + 1);
@@ -382,13 +383,17 @@ static void pass_triangles(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, lo, hi, t, q, n;
-    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx;
+    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx, ids[12];
+    ut__mc m;
+    walker(jb, ids, &m);                       /* once a layer: the rows set the counts */
+    m.pos = jb->pos;
+    m.nrm = jb->nrm;
+    m.tri = jb->tri;
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
-        uint32_t x0, x1, x2, x3, y0, y1, z0, z1, ids[12];
+        uint32_t x0, x1, x2, x3, y0, y1, z0, z1;
         const ut__mc_walk *rec = jb->walks + jb->row[(size_t)j + (size_t)jb->ny * k].w0;
-        ut__mc m;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
         if (lo >= hi)
@@ -402,10 +407,6 @@ static void pass_triangles(void *user, size_t k, int worker)
         y1 = x2 + jb->row[r[2]].cx;
         z0 = y0 + jb->row[r[0]].cy;
         z1 = x1 + jb->row[r[1]].cx + jb->row[r[1]].cy;
-        walker(jb, ids, &m);
-        m.pos = jb->pos;
-        m.nrm = jb->nrm;
-        m.tri = jb->tri;
         m.n_v = (size_t)z0 + jb->row[r[0]].cz;
         m.n_t = jb->row[r[0]].t0;
         for (q = 0; q < n; q++) {
