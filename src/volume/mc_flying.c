@@ -383,7 +383,7 @@ static void pass_triangles(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, lo, hi, t, q, n;
-    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx, ids[12];
+    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx, ids[12] = { 0 };
     ut__mc m;
     walker(jb, ids, &m);                       /* once a layer: the rows set the counts */
     m.pos = jb->pos;
