@@ -203,10 +203,12 @@ static void pass_learn(void *user, size_t k, int worker)
             double f[8];
             i = (int)(cells[q] >> 8);
             cell_values(jb, i, j, (int)k, f);
-            if (jb->general)
+            if (jb->general) {
                 ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
-            else
-                ut__mc_cell_config(cf, first, c, f, jb->lorensen, rec++, &m.n_t, &m.n_v);
+            } else {                      /* counted by replaying it (m.pos NULL) */
+                ut__mc_cell_config(cf, first, c, f, jb->lorensen, rec);
+                ut__mc_cell_replay(&m, rec++, i, j, (int)k, jb->flip);
+            }
         }
         w->nt += m.n_t;
         w->ce = (uint32_t)m.n_v;

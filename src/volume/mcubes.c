@@ -106,12 +106,12 @@ static unsigned amb_faces(const double f[8])
 }
 
 /* Of the faces amb, those whose above corners the decider joins (the plain table: all). */
-static unsigned face_joins(const mc *m, const double f[8], unsigned amb)
+static unsigned face_joins(bool lorensen, const double f[8], unsigned amb)
 {
     unsigned joins = 0;
     int c;
     for (c = 0; c < 6; c++)
-        if (amb >> c & 1 && (m->lorensen || face_join(f, face_corners[c])))
+        if (amb >> c & 1 && (lorensen || face_join(f, face_corners[c])))
             joins |= 1u << c;
     return joins;
 }
@@ -468,7 +468,7 @@ static void cell_loops(mc *m, const double f[8], unsigned joins, int i, int j, i
  * tunnel of the trilinear interpolant into tb (tube_of; -1 when none). */
 static void cell_walk(mc *m, const double f[8], int i, int j, int k, mc_loops *L, int tb[2])
 {
-    unsigned joins = face_joins(m, f, amb_faces(f));
+    unsigned joins = face_joins(m->lorensen, f, amb_faces(f));
     unsigned char pr[12][5];
     cell_loops(m, f, joins, i, j, k, L);
     tb[0] = tb[1] = -1;
@@ -490,23 +490,6 @@ static void cell_emit(mc *m, const mc_loops *L, const int tb[2], int i, int j, i
             tube(m, L, tb[0], tb[1], ijk, flip);
         else if (l != tb[1])
             disc(m, L, l, flip);
-    }
-}
-
-/* The triangles and extra vertices cell_emit makes of walk w, added to *nt and *nv. */
-static void walk_count(const ut__mc_walk *w, bool lorensen, size_t *nt, size_t *nv)
-{
-    int l;
-    for (l = 0; l < w->n; l++) {
-        int n = w->start[l + 1] - w->start[l];
-        if (l == w->tube[0]) {                         /* a ring of n, 3 n + nb triangles */
-            *nv += (size_t)n;
-            *nt += (size_t)(3 * n + w->start[w->tube[1] + 1] - w->start[w->tube[1]]);
-        } else if (l != w->tube[1]) {
-            bool mid = (w->twice >> l & 1) && n > 3 && !lorensen;
-            *nv += mid;
-            *nt += (size_t)(mid ? n : n - 2);
-        }
     }
 }
 
@@ -570,23 +553,21 @@ int ut__mc_configs(ut__mc_config *t, uint16_t first[257])
 }
 
 void ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
-                        const double f[8], bool lorensen, ut__mc_walk *w, size_t *nt,
-                        size_t *nv)
+                        const double f[8], bool lorensen, ut__mc_walk *w)
 {
-    unsigned amb = ut__mc_table()->cases[c].amb, bits = 0;
+    unsigned amb = ut__mc_table()->cases[c].amb, joins = face_joins(lorensen, f, amb);
+    unsigned bits = 0;
     int face, q = 0, tb[2];
     const ut__mc_config *k;
-    for (face = 0; face < 6; face++)
+    for (face = 0; face < 6; face++)             /* the joins of the faces amb, compacted */
         if (amb >> face & 1)
-            bits |= (unsigned)(lorensen || face_join(f, face_corners[face])) << q++;
+            bits |= (joins >> face & 1) << q++;
     k = &t[first[c] + bits];
     *w = k->w;
-    if (!lorensen && k->n_pair &&
-        tube_of(f, k->pair, k->n_pair, tb)) {
+    if (!lorensen && k->n_pair && tube_of(f, k->pair, k->n_pair, tb)) {
         w->tube[0] = (signed char)tb[0];
         w->tube[1] = (signed char)tb[1];
     }
-    walk_count(w, lorensen, nt, nv);
 }
 
 /* One cell: its face segments chained into loops, each loop a disc, except two loops that

@@ -199,12 +199,10 @@ typedef struct ut__mc_config {
 int       ut__mc_configs(ut__mc_config *t, uint16_t first[257]);
 /* The same as constants (mc_config.c). */
 const ut__mc_config *ut__mc_config_table(const uint16_t **first);
-/* Flying edges' counting walk of a cell of case c with values f (minus iso) from its
- * configuration in t, first: the record ut__mc_cell_learn makes into w, its triangles and
- * extra vertices added to *nt and *nv. */
+/* What the cell walk learns of a cell of case c with values f (minus iso), from its
+ * configuration in t, first: the record ut__mc_cell_learn makes, into w. */
 void      ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
-                             const double f[8], bool lorensen, ut__mc_walk *w, size_t *nt,
-                             size_t *nv);
+                             const double f[8], bool lorensen, ut__mc_walk *w);
 /* ut__mc_cell, also keeping what it learns of the cell in w (flying edges' counting pass,
  * whose m->ids are replaced by the cell edges' numbers while the loops are found). */
 void      ut__mc_cell_learn(ut__mc *m, const double f[8], int i, int j, int k, bool flip,
