@@ -177,7 +177,6 @@ bool      ut__error_pending(const ut_context *ctx);
 /* Make room for need elements of size elem in *p (capacity *cap, grown geometrically).
  * On failure *p and *cap are untouched and UT_ERR_NOMEM is recorded. */
 ut_status ut__grow_to(ut_context *ctx, void **p, size_t *cap, size_t need, size_t elem);
-/* The hot case (room enough) inline: the readers call it per element. */
 /* The index of the lowest set bit of m (m != 0). */
 static inline int ut__lowest_bit(unsigned m)
 {
@@ -193,6 +192,7 @@ static inline int ut__lowest_bit(unsigned m)
 #endif
 }
 
+/* The hot case (room enough) inline: the readers call it per element. */
 static inline ut_status ut__grow(ut_context *ctx, void **p, size_t *cap, size_t need,
                                  size_t elem)
 {

@@ -315,27 +315,43 @@ static ut_status assign_vertex(smooth *s, const uint32_t *cs, size_t k)
     return UT_OK;
 }
 
-/* Which corners need a normal; the given normals copied as the start of the new array. */
+/* Whether corner c needs a normal (none given, out of range, or a zero one: repaired). */
+static bool corner_needs(const smooth *s, size_t c, bool *zero)
+{
+    const ut_mesh *m = s->m;
+    uint32_t ni = m->nrm_idx ? m->nrm_idx[c] : UT_NO_INDEX;
+    *zero = ni < s->n_given && m->normals[ni].x == 0 && m->normals[ni].y == 0 &&
+            m->normals[ni].z == 0;
+    return ni == UT_NO_INDEX || ni >= s->n_given || *zero;
+}
+
+/* How many corners need a normal; where any does, which ones, and the given normals copied
+ * as the start of the new array (a mesh whose corners all have given normals is left as it
+ * is, with nothing allocated). */
 static ut_status mark_needs(smooth *s, size_t *n_need)
 {
     const ut_mesh *m = s->m;
     size_t c, i;
+    bool zero;
     *n_need = 0;
+    for (c = 0; c < 3 * m->n_tris; c++) {
+        *n_need += corner_needs(s, c, &zero);
+        s->repaired += zero;
+    }
+    if (*n_need == 0)
+        return UT_OK;
     if (!(s->need = ut__alloc_array(s->ctx, 3 * m->n_tris, sizeof *s->need)))
+        return ut__nomem(s->ctx, "vertex normals");
+    for (c = 0; c < 3 * m->n_tris; c++)
+        s->need[c] = corner_needs(s, c, &zero);
+    if (s->n_given && ut__grow(s->ctx, (void **)&s->normals, &s->cap_normals, s->n_given,
+                               sizeof *s->normals) != UT_OK)
         return ut__nomem(s->ctx, "vertex normals");
     for (i = 0; i < s->n_given; i++) {
         uint32_t dummy;
         ut_status st = add_normal(s, m->normals[i], &dummy);
         if (st != UT_OK)
             return st;
-    }
-    for (c = 0; c < 3 * m->n_tris; c++) {
-        uint32_t ni = m->nrm_idx ? m->nrm_idx[c] : UT_NO_INDEX;
-        bool zero = ni < s->n_given && m->normals[ni].x == 0 && m->normals[ni].y == 0 &&
-                    m->normals[ni].z == 0;
-        s->need[c] = ni == UT_NO_INDEX || ni >= s->n_given || zero;
-        s->repaired += zero;
-        *n_need += s->need[c];
     }
     return UT_OK;
 }
