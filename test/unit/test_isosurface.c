@@ -5,6 +5,7 @@
  * current material, and covers the pixels the analytic sphere covers when drawn (raster and
  * ray modes); bad statements fail with FILE:LINE. */
 #include "helpers.h"
+#include "volume/volume.h"
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -134,10 +135,37 @@ static void test_errors(void **state)
     th_expect_fail("e.utah", "field sphere 5\nisosurface 0 extra\n", UT_ERR_PARSE, "e.utah:2:");
 }
 
+/* Vertices beyond float range: the surface is refused with the mesh's reason, on every path
+ * and with one thread or two (the arrays handed over only when every float is finite). */
+static void test_not_finite(void **state)
+{
+    static const char *text = "translate 3e38 3e38 3e38\nscale 1e38 1e38 1e38\n"
+                              "field sphere 9 radius 0.5\n";
+    int path, threads;
+    (void)state;
+    for (threads = 1; threads <= 2; threads++)
+        for (path = UT__MC_FAST; path <= UT__MC_CHUNKED; path++) {
+            ut_context_desc cd;
+            ut_context *ctx;
+            ut_scene *sc;
+            ut_mesh *m = NULL;
+            memset(&cd, 0, sizeof cd);
+            cd.threads = threads;
+            assert_int_equal(ut_context_create(&cd, &ctx), UT_OK);
+            sc = th_load_ok(ctx, "f.utah", text);
+            assert_int_equal(ut__isosurface(ctx, sc, 0, 0, NULL, path, &m), UT_ERR_RANGE);
+            assert_null(m);
+            assert_non_null(strstr(ut_last_error(ctx), "is not finite"));
+            ut_scene_free(sc);
+            ut_context_destroy(ctx);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sphere),
+        cmocka_unit_test(test_not_finite),
         cmocka_unit_test(test_placement),
         cmocka_unit_test(test_renders),
         cmocka_unit_test(test_errors),
