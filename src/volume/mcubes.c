@@ -265,6 +265,29 @@ static int side_of(const double f[8], int e, bool above)
     return (f[edge_corners[e][0]] > 0) == above ? edge_corners[e][0] : edge_corners[e][1];
 }
 
+/* Whether side s (1 above, 0 below) holds exactly two corners of the cell and they are
+ * diagonal on a face F (case 3 of Lorensen and Cline, or its complement): the interpolant
+ * never joins them inside the cell once F separates them (Chernyaev's case 3 has no
+ * interior test).  Proof, with g the values signed so that s is positive (g > 0 at the two
+ * corners P, Q; g < 0 at the other six, where the interior test counts a sample at the
+ * isovalue): in the slices parallel to F, t in [0, 1] from F, the corners move along the
+ * four edges off F, g_P(t) = g_P (1 - t / t_P) <= g_P (1 - t) while positive (t_P <= 1: the
+ * far corner is negative), likewise Q, and |g_R(t)| >= |g_R| (1 - t) for the two negative
+ * corners R, S of F.  A slice joins P and Q only where its saddle is positive,
+ * g_P(t) g_Q(t) > g_R(t) g_S(t); but g_P(t) g_Q(t) - g_R(t) g_S(t) <=
+ * (g_P g_Q - g_R g_S) (1 - t)^2 <= 0, F's own decision.  (test_mc33 checks it against the
+ * interior test on random cells.) */
+static bool two_on_a_face(const double f[8], int s)
+{
+    int c, n = 0, x = 0;
+    for (c = 0; c < 8; c++)
+        if ((f[c] > 0) == (s == 1)) {
+            x ^= c;
+            n++;
+        }
+    return n == 2 && (x == 3 || x == 5 || x == 6);
+}
+
 /* The pairs of loops a < b of L that may bound a tunnel of the trilinear interpolant, in the
  * order Marching Cubes 33's interior test tries them, into pr (side, a, b and the two corners
  * the test asks about): their corners on a side s apart on the boundary but next to one
@@ -275,7 +298,9 @@ static int tube_pairs(const double f[8], const mc_loops *L, unsigned joins,
 {
     int p[8], a, b, s, n = 0;
     boundary_regions(f, joins, p);
-    for (s = 1; s >= 0; s--)
+    for (s = 1; s >= 0; s--) {
+        if (two_on_a_face(f, s))
+            continue;
         for (a = 0; a < L->n; a++)
             for (b = a + 1; b < L->n; b++) {
                 int ca = side_of(f, L->first[a], s), cb = side_of(f, L->first[b], s);
@@ -289,6 +314,7 @@ static int tube_pairs(const double f[8], const mc_loops *L, unsigned joins,
                 pr[n][3] = (unsigned char)ca;
                 pr[n++][4] = (unsigned char)cb;
             }
+    }
     return n;
 }
 

@@ -14,6 +14,7 @@
  * random volume with tunnel cells has the Euler characteristic of the sampled interpolant's
  * set above the isovalue, and the mesh is the same for 1, 2 and 3 threads. */
 #include "helpers.h"
+#include "volume/volume.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -281,6 +282,64 @@ static void test_random_cells(void **state)
     assert_true(tunnels > 0);
 }
 
+/* Case 3 (two corners of one side diagonal on a face F, the other six on the other side):
+ * where F separates them the interior test never joins them (the library then skips it:
+ * mcubes.c's two_on_a_face), for both sides, magnitudes from 2^-40 to 2^40, samples at the
+ * isovalue among the six and faces near the decider's tie; and the sampled interpolant
+ * agrees on 24 cells away from the tie (two pieces; the float volume keeps their faces). */
+static void test_case3(void **state)
+{
+    static const int diag[12][2] = { { 0, 3 }, { 1, 2 }, { 4, 7 }, { 5, 6 }, { 0, 5 }, { 1, 4 },
+                                     { 2, 7 }, { 3, 6 }, { 0, 6 }, { 2, 4 }, { 1, 7 }, { 3, 5 } };
+    unsigned s = 4242;
+    int k, c, tested = 0, checked = 0;
+    (void)state;
+    for (k = 0; k < 40000; k++) {
+        const int *d = diag[k % 12];
+        int side = k / 12 % 2, other[2], n = 0, loops;
+        double v[8], sc = ldexp(1.0, (int)(rnd(&s) % 81) - 40), fq, fo;
+        signed char comp[8];
+        for (c = 0; c < 8; c++) {
+            bool on = c == d[0] || c == d[1];
+            double m = spread(&s) * sc;
+            if (!on && rnd(&s) % 16 == 0)
+                m = 0;                           /* at the isovalue: counts as below */
+            v[c] = on == (side == 1) ? m : -m;
+            if (side == 0 && !on && m == 0)
+                v[c] = sc;                       /* above needs v > 0 */
+            if (side == 1 && on && m == 0)
+                v[c] = sc;
+        }
+        for (c = 0; c < 8; c++)                  /* F's other two corners */
+            if (c != d[0] && c != d[1] && ((c ^ d[0]) & (c ^ d[1])) == 0 &&
+                ((c ^ d[0]) & ((c ^ d[0]) - 1)) == 0)     /* one step from P, and from Q */
+                other[n++] = c;
+        assert_int_equal(n, 2);
+        if (k % 3 == 0) {                        /* near the tie: |P Q| just under |R S| */
+            double t = v[other[0]] * v[other[1]];
+            v[d[1]] = (side ? 1 : -1) * t / fabs(v[d[0]]) * (1 - 1e-12);
+            if (v[d[1]] == 0)
+                continue;
+        }
+        fq = v[d[0]] * v[d[1]];
+        fo = v[other[0]] * v[other[1]];
+        if (!(fq < fo))                          /* F joins them: one loop, nothing to test */
+            continue;
+        ut__mc_interior(v, side == 1, comp);
+        assert_true(comp[d[0]] >= 0 && comp[d[1]] >= 0);
+        if (comp[d[0]] == comp[d[1]])
+            fail_msg("case 3 joined inside: %g %g %g %g %g %g %g %g (side %d)", v[0], v[1],
+                     v[2], v[3], v[4], v[5], v[6], v[7], side);
+        tested++;
+        if (k % 3 && ++checked <= 24 && sc >= 1.0 / 1024 && sc <= 1024) {
+            assert_int_equal(check_cell(v, &loops), 2);
+            assert_int_equal(loops, 2);
+        }
+    }
+    print_message("case 3: %d separated cells, none joined inside\n", tested);
+    assert_true(tested > 10000);
+}
+
 /* Every edge in two triangles, the opposite ways: V - E + F of a closed mesh. */
 static long closed_euler(const ut_mesh_desc *d)
 {
@@ -461,6 +520,7 @@ int main(void)
         cmocka_unit_test(test_case13_by_hand),
         cmocka_unit_test(test_patterns),
         cmocka_unit_test(test_random_cells),
+        cmocka_unit_test(test_case3),
         cmocka_unit_test(test_closed),
         cmocka_unit_test(test_closed_tunnels),
         cmocka_unit_test(test_threads),
