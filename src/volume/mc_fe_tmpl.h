@@ -20,14 +20,21 @@ UT_INL_HOT ut_vec3d UT_NAME(grad)(const UT_T *p, int i, int nx, fe_diff y, fe_di
     return g;
 }
 
-/* The vertex n on the grid edge from p (voxel i of its row, at index point (x, y, z)) to
- * p + step along axis; the far end is voxel ib of its row, with the differences yb, zb. */
-UT_INL_HOT void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_t step,
-                                   int axis, int i, double x, double y, double z,
-                                   fe_diff ya, fe_diff za, int ib, fe_diff yb, fe_diff zb)
+/* The parameter of the isovalue on the grid edge from p to p + step (the signs differ). */
+UT_INL_HOT double UT_NAME(param)(const fe_job *jb, const UT_T *p, size_t step)
 {
     double fa = (double)p[0] - jb->iso, fb = (double)p[step] - jb->iso;
-    double t = fa / (fa - fb);                  /* the signs differ: fa != fb */
+    return fa / (fa - fb);                      /* the signs differ: fa != fb */
+}
+
+/* The vertex n at parameter t on the grid edge from p (voxel i of its row, at index point
+ * (x, y, z)) to p + step along axis; the far end is voxel ib of its row, with the
+ * differences yb, zb. */
+UT_INL_HOT void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_t step,
+                                   int axis, int i, double t, double x, double y, double z,
+                                   fe_diff ya, fe_diff za, int ib, fe_diff yb, fe_diff zb,
+                                   ut_vec3d *gw)
+{
     ut_vec3d ga, gb;
     if (axis == 0)
         x += t;
@@ -41,7 +48,31 @@ UT_INL_HOT void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_
         ga = UT_NAME(grad)(p, i, jb->nx, ya, za);
         gb = UT_NAME(grad)(p + step, ib, jb->nx, yb, zb);
     }
-    put_vertex(jb, n, x, y, z, t, ga, gb);
+    put_vertex(jb, n, x, y, z, t, ga, gb, gw);
+}
+
+/* The vertices n, n + 1, ... of the nc crossed edges c along axis (step) of the voxel row p
+ * at (y, z), in batches of FE_BATCH: the batch's parameters, then its positions and
+ * gradients, then its normals made unit (batch_normals), so that the divisions and square
+ * roots of a batch overlap instead of each ending a vertex's chain. */
+UT_INL_HOT void UT_NAME(edges)(const fe_job *jb, size_t n, const UT_T *p, size_t step,
+                                  int axis, const uint32_t *c, int nc, double y, double z,
+                                  fe_diff ya, fe_diff za, fe_diff yb, fe_diff zb)
+{
+    ut_vec3d gw[FE_BATCH];
+    double t[FE_BATCH];
+    int q, q0, nb;
+    for (q0 = 0; q0 < nc; q0 += nb, n += (size_t)nb) {
+        nb = nc - q0 < FE_BATCH ? nc - q0 : FE_BATCH;
+        for (q = 0; q < nb; q++)
+            t[q] = UT_NAME(param)(jb, p + c[q0 + q], step);
+        for (q = 0; q < nb; q++) {
+            int i = (int)c[q0 + q];
+            UT_NAME(vertex)(jb, n + (size_t)q, p + i, step, axis, i, t[q], i, y, z, ya, za,
+                            axis == 0 ? i + 1 : i, yb, zb, &gw[q]);
+        }
+        batch_normals(jb, n, gw, nb);
+    }
 }
 
 /* Pass 4's edge vertices of layer k's voxel rows (pass_vertices), each row's crossed edges
@@ -49,7 +80,7 @@ UT_INL_HOT void UT_NAME(vertex)(const fe_job *jb, size_t n, const UT_T *p, size_
 static void UT_NAME(layer)(const fe_job *jb, int k, uint32_t *c)
 {
     const UT_T *vox = (const UT_T *)jb->v->data;
-    int j, i, nx = jb->nx, ny = jb->ny, q, nc;
+    int j, nx = jb->nx, ny = jb->ny, nc;
     size_t sy = (size_t)nx, sz = sy * (size_t)ny;
     fe_diff za = diff_of(k, jb->nz, sz), zb = diff_of(k + 1, jb->nz, sz);
     double z = k;
@@ -62,25 +93,18 @@ static void UT_NAME(layer)(const fe_job *jb, int k, uint32_t *c)
         double y = j;
         int a = 0, b = -1;
         nc = crossings(s, 1, w->lo, w->hi - 1, c);
-        for (q = 0; q < nc; q++, n++) {
-            i = (int)c[q];
-            UT_NAME(vertex)(jb, n, p + i, 1, 0, i, i, y, z, ya, za, i + 1, ya, za);
-        }
+        UT_NAME(edges)(jb, n, p, 1, 0, c, nc, y, z, ya, za, ya, za);
+        n += (size_t)nc;
         if (w->cy) {
             span(w, w + 1, s, s + sy, nx, &a, &b);
             nc = crossings(s, sy, a, b, c);
-            for (q = 0; q < nc; q++, n++) {
-                i = (int)c[q];
-                UT_NAME(vertex)(jb, n, p + i, sy, 1, i, i, y, z, ya, za, i, yb, za);
-            }
+            UT_NAME(edges)(jb, n, p, sy, 1, c, nc, y, z, ya, za, yb, za);
+            n += (size_t)nc;
         }
         if (w->cz) {
             span(w, w + ny, s, s + sz, nx, &a, &b);
             nc = crossings(s, sz, a, b, c);
-            for (q = 0; q < nc; q++, n++) {
-                i = (int)c[q];
-                UT_NAME(vertex)(jb, n, p + i, sz, 2, i, i, y, z, ya, za, i, ya, zb);
-            }
+            UT_NAME(edges)(jb, n, p, sz, 2, c, nc, y, z, ya, za, ya, zb);
         }
     }
 }

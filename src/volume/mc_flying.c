@@ -82,8 +82,12 @@ static void cell_values(const fe_job *jb, int i, int j, int k, double f[8])
     size_t sy = (size_t)jb->nx, sz = sy * (size_t)jb->ny;
     size_t o = (size_t)i + sy * (size_t)j + sz * (size_t)k, at[8];
     int c;
-    for (c = 0; c < 8; c++)
-        at[c] = o + (size_t)(c & 1) + (c & 2 ? sy : 0) + (c & 4 ? sz : 0);
+    at[0] = o;
+    at[2] = o + sy;
+    at[4] = o + sz;
+    at[6] = at[4] + sy;
+    for (c = 0; c < 8; c += 2)
+        at[c + 1] = at[c] + 1;
     switch (jb->v->type) {
 #define VALUES_CASE(E, T, S)                                                              \
     case E:                                                                               \
@@ -239,9 +243,10 @@ static inline fe_diff diff_of(int i, int n, size_t s)
 }
 
 /* Vertex n at index point (x, y, z), parameter t along its grid edge, whose voxels have the
- * gradients ga, gb: ut__mc_edge_vertex's position and normal. */
+ * gradients ga, gb: ut__mc_edge_vertex's position, and its normal; with voxel normals the
+ * normal's world gradient into *gw instead, made unit later (ut__mc_unit, batch_normals). */
 UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, double z,
-                              double t, ut_vec3d ga, ut_vec3d gb)
+                              double t, ut_vec3d ga, ut_vec3d gb, ut_vec3d *gw)
 {
     const ut__volume *v = jb->v;
     const double (*a)[4] = v->i2w.m;
@@ -263,9 +268,20 @@ UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, doubl
         q[2] = z;
         jb->nrm[n] = ut__mc_normal(v, q);
     } else {
-        jb->nrm[n] = ut__mc_world_normal(v, ga.x + t * (gb.x - ga.x), ga.y + t * (gb.y - ga.y),
-                                         ga.z + t * (gb.z - ga.z));
+        *gw = ut__mc_world_gradient(v, ga.x + t * (gb.x - ga.x), ga.y + t * (gb.y - ga.y),
+                                    ga.z + t * (gb.z - ga.z));
     }
+}
+
+/* The normals of vertices n .. n + nb - 1 from their world gradients gw (put_vertex), when
+ * the normals are the voxels' (else put_vertex wrote them). */
+#define FE_BATCH 64
+static void batch_normals(const fe_job *jb, size_t n, const ut_vec3d *gw, int nb)
+{
+    int q;
+    if (!jb->trilinear_n)
+        for (q = 0; q < nb; q++)
+            jb->nrm[n + (size_t)q] = ut__mc_unit(gw[q]);
 }
 
 /* The voxels i in [a, b] of sign row s where the row step on differs into c; their number.

@@ -162,25 +162,35 @@ void      ut__mc_loop_cell(ut__mc *m, const ut__mc_case *cs, const double f[8], 
  * or two of them a tube (mcubes.c's comment), triangles wound the other way when flip. */
 void      ut__mc_cell(ut__mc *m, const double f[8], int i, int j, int k, bool flip);
 /* Index-space gradient (g0, g1, g2) as v's vertex normal: through the transpose of the
- * world-to-index matrix, negated, unit length (a zero gradient stays zero); the values come
- * in registers, never through an array. */
-static inline ut_vec3f ut__mc_world_normal(const ut__volume *v, double g0, double g1,
-                                           double g2)
+ * world-to-index matrix, negated (ut__mc_world_gradient), then unit length (ut__mc_unit; a
+ * zero gradient stays zero); the values come in registers, never through an array.  The
+ * two halves are apart so that a batch of vertices can take the first for all of them,
+ * then the second (the square roots and divisions of many vertices then overlap). */
+static inline ut_vec3d ut__mc_world_gradient(const ut__volume *v, double g0, double g1,
+                                             double g2)
 {
     const double (*a)[4] = v->w2i.m;
     ut_vec3d gw;
-    ut_vec3f n;
-    double len;
     gw.x = -(a[0][0] * g0 + a[1][0] * g1 + a[2][0] * g2);
     gw.y = -(a[0][1] * g0 + a[1][1] * g1 + a[2][1] * g2);
     gw.z = -(a[0][2] * g0 + a[1][2] * g1 + a[2][2] * g2);
-    len = ut__v3_length(gw);         /* ut_v3d_normalize, inline, one square root */
+    return gw;
+}
+static inline ut_vec3f ut__mc_unit(ut_vec3d gw)
+{
+    ut_vec3f n;
+    double len = ut__v3_length(gw);  /* ut_v3d_normalize, inline, one square root */
     if (len > 0)
         gw = isfinite(len) ? ut__v3_scale(gw, 1.0 / len) : ut__v3(0, 0, 0);
     n.x = (float)gw.x;
     n.y = (float)gw.y;
     n.z = (float)gw.z;
     return n;
+}
+static inline ut_vec3f ut__mc_world_normal(const ut__volume *v, double g0, double g1,
+                                           double g2)
+{
+    return ut__mc_unit(ut__mc_world_gradient(v, g0, g1, g2));
 }
 /* A case of corner signs with the decider's joins on its faces of 4 crossings: what the
  * cell walk learns of it without the values, the loops in w (tube -1, -1), and the pairs of
