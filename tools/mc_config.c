@@ -31,7 +31,8 @@ int main(void)
            " * faces of 4 crossings joined (the bits in face order); per entry the loops' cell\n"
            " * edges, the loops' starts, the number of loops, the twice bits and the tube\n"
            " * (-1, -1) of the walk record, then the interior test's pairs (side, loops a and b,\n"
-           " * their corners).  The elements left out are 0. */\n"
+           " * their corners), and the triangles and extra vertices without a tube (the\n"
+           " * decider's table, the plain one).  The elements left out are 0. */\n"
            "#include \"volume.h\"\n\n"
            "static const uint16_t first[257] = {\n");
     for (c = 0; c < 257; c++)
@@ -56,7 +57,17 @@ int main(void)
                 }
                 m += sprintf(line + m, "%s%s", q ? "," : "", pr);
             }
-            printf("    %s}},\n", line);
+            {
+                char cn[40];
+                int l = sprintf(cn, "},{%d,%d},{%d,%d}", k->n_t[0], k->n_t[1], k->n_v[0],
+                                k->n_v[1]);
+                if (m + l > 94) {                 /* the line at most 100 columns */
+                    printf("    %s\n", line);
+                    m = sprintf(line, "    ");
+                }
+                sprintf(line + m, "%s", cn);
+            }
+            printf("    %s},\n", line);
         }
     printf("};\n\nconst ut__mc_config *ut__mc_config_table(const uint16_t **f)\n{\n"
            "    *f = first;\n    return table;\n}\n");

@@ -10,8 +10,10 @@
  *      trims of its four voxel rows (outside them the four rows are constant along x: the
  *      cells there cross nothing, or all of them do when the rows differ at the grid's
  *      ends) the triangles of the one-loop cases (the constant table, mc_table.c) and the
- *      number of the other cells; then (pass_learn) those cells walked in counting mode,
- *      which counts their triangles and extra vertices and keeps what the walk learnt;
+ *      number of the other cells; then (pass_learn) what the walk learns of those cells,
+ *      from the configuration table (mc_config.c) and the interior test, kept for pass 4,
+ *      with their triangles and extra vertices counted (the table's counts; a cell with
+ *      a tube replayed in counting mode);
  *   3. prefix sums: each row's first vertex and first triangle;
  *   4. per row, the positions and normals of its edge vertices (mc_fe_tmpl.h, one body
  *      per voxel type); then, once every row's are written, per row of cells the
@@ -209,9 +211,15 @@ static void pass_learn(void *user, size_t k, int worker)
             cell_values(jb, i, j, (int)k, f);
             if (jb->general) {
                 ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
-            } else {                      /* counted by replaying it (m.pos NULL) */
-                ut__mc_cell_config(cf, first, c, f, jb->lorensen, rec);
-                ut__mc_cell_replay(&m, rec++, i, j, (int)k, jb->flip);
+            } else {         /* counted by the table, or with a tube by replaying it */
+                const ut__mc_config *e = ut__mc_cell_config(cf, first, c, f, jb->lorensen, rec);
+                if (rec->tube[0] < 0) {
+                    m.n_t += e->n_t[jb->lorensen];
+                    m.n_v += e->n_v[jb->lorensen];
+                } else {
+                    ut__mc_cell_replay(&m, rec, i, j, (int)k, jb->flip);     /* m.pos NULL */
+                }
+                rec++;
             }
         }
         w->nt += m.n_t;

@@ -572,14 +572,22 @@ int ut__mc_configs(ut__mc_config *t, uint16_t first[257])
             t[n].n_pair = (unsigned char)np;
             for (q = 0; q < np && q < UT__MC_PAIRS; q++)
                 memcpy(t[n].pair[q], pr[q], sizeof pr[q]);
+            for (q = 0; q < 2; q++) {             /* the replay's count, without a tube */
+                m.lorensen = q == 1;
+                m.n_t = m.n_v = 0;
+                ut__mc_cell_replay(&m, &t[n].w, 0, 0, 0, false);
+                t[n].n_t[q] = (unsigned char)m.n_t;
+                t[n].n_v[q] = (unsigned char)m.n_v;
+            }
+            m.lorensen = false;
         }
     }
     first[256] = (uint16_t)n;
     return most;
 }
 
-void ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
-                        const double f[8], bool lorensen, ut__mc_walk *w)
+const ut__mc_config *ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
+                                        const double f[8], bool lorensen, ut__mc_walk *w)
 {
     unsigned amb = ut__mc_table()->cases[c].amb, joins = face_joins(lorensen, f, amb);
     unsigned bits = 0;
@@ -594,6 +602,7 @@ void ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
         w->tube[0] = (signed char)tb[0];
         w->tube[1] = (signed char)tb[1];
     }
+    return k;
 }
 
 /* One cell: its face segments chained into loops, each loop a disc, except two loops that

@@ -195,12 +195,15 @@ static inline ut_vec3f ut__mc_world_normal(const ut__volume *v, double g0, doubl
 /* A case of corner signs with the decider's joins on its faces of 4 crossings: what the
  * cell walk learns of it without the values, the loops in w (tube -1, -1), and the pairs of
  * loops the interior test tries, in order (side 1 above or 0 below, loops a and b, the
- * corners of a and b on that side: a tube where the interpolant joins them). */
+ * corners of a and b on that side: a tube where the interpolant joins them); and the
+ * triangles and extra vertices w makes without a tube (ut__mc_cell_replay's own count),
+ * [0] with the decider's table, [1] with the plain one. */
 #define UT__MC_PAIRS   6
 #define UT__MC_CONFIGS 656
 typedef struct ut__mc_config {
     ut__mc_walk   w;
     unsigned char n_pair, pair[UT__MC_PAIRS][5];
+    unsigned char n_t[2], n_v[2];
 } ut__mc_config;
 /* Every case's configurations into t (UT__MC_CONFIGS; NULL: none written): case c's from
  * first[c], the join bits of its faces of 4 crossings in face order as the index past it
@@ -210,9 +213,10 @@ int       ut__mc_configs(ut__mc_config *t, uint16_t first[257]);
 /* The same as constants (mc_config.c). */
 const ut__mc_config *ut__mc_config_table(const uint16_t **first);
 /* What the cell walk learns of a cell of case c with values f (minus iso), from its
- * configuration in t, first: the record ut__mc_cell_learn makes, into w. */
-void      ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
-                             const double f[8], bool lorensen, ut__mc_walk *w);
+ * configuration in t, first: the record ut__mc_cell_learn makes, into w; returns the
+ * configuration (its counts hold where w has no tube). */
+const ut__mc_config *ut__mc_cell_config(const ut__mc_config *t, const uint16_t *first, int c,
+                                        const double f[8], bool lorensen, ut__mc_walk *w);
 /* ut__mc_cell, also keeping what it learns of the cell in w (flying edges' counting pass,
  * whose m->ids are replaced by the cell edges' numbers while the loops are found). */
 void      ut__mc_cell_learn(ut__mc *m, const double f[8], int i, int j, int k, bool flip,
