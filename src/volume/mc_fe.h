@@ -26,6 +26,13 @@ typedef struct fe_row {
 
 /* Bytes past the signs that the 16-wide reads of a row's last voxels may touch. */
 #define FE_PAD 32
+/* A walked cell of a row that pass 4 makes after the row: its first triangle and extra
+ * vertex, i, its cell edges' vertex ids. */
+typedef struct fe_defer {
+    size_t   t, v;
+    int      i;
+    uint32_t ids[12];
+} fe_defer;
 
 typedef struct fe_job {
     const ut__volume *v;
@@ -41,9 +48,12 @@ typedef struct fe_job {
     uint32_t         *tri, *tri_n;    /* the mesh's position and normal indices (equal) */
     const ut__mc_edges *edges;        /* the constant tables (mc_table.c) */
     unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
+    unsigned char     case_of[256];   /* per low column << 4 | high column: the case */
     unsigned char     walk[256];      /* per case: whether the cell walk makes it */
     uint32_t         *cells;          /* per worker, nx: a row's crossings (pass 4) */
     ut__mc_walk      *walks;          /* what pass 2 learnt of each walked cell, row order */
+    unsigned char   (*counts)[2];     /* per walked cell: its triangles, extra vertices */
+    fe_defer         *defer;          /* per worker, nx: pass 4's walked cells of a row */
     bool              own_walks;      /* walks is the call's own (scratch) */
 } fe_job;
 

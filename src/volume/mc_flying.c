@@ -164,7 +164,7 @@ static void pass_count(void *user, size_t k, int worker)
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
             int c;
             ch = column(s, i + 1);
-            c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1;
+            c = jb->case_of[cl << 4 | ch];
             nt += jb->ntri[c];                     /* 0 for cells that cross nothing */
             if (!jb->walk[c])
                 continue;
@@ -193,6 +193,7 @@ static void pass_learn(void *user, size_t k, int worker)
         const unsigned char *s[4];
         fe_row *w = &jb->row[(size_t)j + (size_t)jb->ny * k];
         ut__mc_walk *rec = jb->walks + w->w0;
+        unsigned char *cnt = jb->counts[w->w0];
         if (!w->nw)
             continue;
         cell_rows(jb, j, k, r, s);
@@ -200,17 +201,18 @@ static void pass_learn(void *user, size_t k, int worker)
         for (n = 0, cl = column(s, w->wlo), i = w->wlo; i <= w->whi; i++, cl = ch) {
             int c;
             ch = column(s, i + 1);
-            c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1;
+            c = jb->case_of[cl << 4 | ch];
             cells[n] = (uint32_t)i << 8 | (uint32_t)c;     /* every cell written, the count */
             n += jb->walk[c];                              /* moving past the walked ones */
         }
         for (q = 0; q < n; q++) {
             int c = (int)(cells[q] & 255);
+            size_t t0 = m.n_t, v0 = m.n_v;
             double f[8];
             i = (int)(cells[q] >> 8);
             cell_values(jb, i, j, (int)k, f);
             if (jb->general) {
-                ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec++);
+                ut__mc_cell_learn(&m, f, i, j, (int)k, jb->flip, rec);
             } else {         /* counted by the table, or with a tube by replaying it */
                 const ut__mc_config *e = ut__mc_cell_config(cf, first, c, f, jb->lorensen, rec);
                 if (rec->tube[0] < 0) {
@@ -219,8 +221,11 @@ static void pass_learn(void *user, size_t k, int worker)
                 } else {
                     ut__mc_cell_replay(&m, rec, i, j, (int)k, jb->flip);     /* m.pos NULL */
                 }
-                rec++;
             }
+            cnt[0] = (unsigned char)(m.n_t - t0);
+            cnt[1] = (unsigned char)(m.n_v - v0);
+            rec++;
+            cnt += 2;
         }
         w->nt += m.n_t;
         w->ce = (uint32_t)m.n_v;
@@ -399,6 +404,95 @@ static int crossing_cells(const unsigned char *s[4], int lo, int hi, uint32_t *c
     return n;
 }
 
+/* The running vertex ids of pass 4 along a row of cells: the next x edge of voxel rows
+ * 0..3, and the y edges at voxel i of rows 0 and 2 and the z edges at voxel i of rows 0 and
+ * 1 (ids_cell: a cell's 12 cell-edge ids, then past the edges it crosses).  SSE2: the three
+ * groups of four as vectors, a cell's offsets and steps from tables of its columns; plain C:
+ * one by one. */
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+typedef struct fe_ids {
+    __m128i x, y, z;                 /* x0..x3; y0, y0, y1, y1; z0, z0, z1, z1 */
+} fe_ids;
+/* per low column cl: its y edges crossed (a: row 0, b: row 2) and z edges (c: row 0, e:
+ * row 1): the second id of each pair is one on (yo, zo); the pairs move on (ys, zs) */
+#define FE_A(cl) (((cl) ^ (cl) >> 1) & 1)
+#define FE_B(cl) (((cl) >> 2 ^ (cl) >> 3) & 1)
+#define FE_C(cl) (((cl) ^ (cl) >> 2) & 1)
+#define FE_E(cl) (((cl) >> 1 ^ (cl) >> 3) & 1)
+#define FE_16(X) X(0), X(1), X(2), X(3), X(4), X(5), X(6), X(7), X(8), X(9), X(10), X(11),   \
+                 X(12), X(13), X(14), X(15)
+#define FE_YO(cl) { 0, FE_A(cl), 0, FE_B(cl) }
+#define FE_YS(cl) { FE_A(cl), FE_A(cl), FE_B(cl), FE_B(cl) }
+#define FE_ZO(cl) { 0, FE_C(cl), 0, FE_E(cl) }
+#define FE_ZS(cl) { FE_C(cl), FE_C(cl), FE_E(cl), FE_E(cl) }
+#define FE_DX(d)  { (d) & 1, (d) >> 1 & 1, (d) >> 2 & 1, (d) >> 3 & 1 }
+static const uint32_t fe_yo[16][4] = { FE_16(FE_YO) }, fe_ys[16][4] = { FE_16(FE_YS) };
+static const uint32_t fe_zo[16][4] = { FE_16(FE_ZO) }, fe_zs[16][4] = { FE_16(FE_ZS) };
+static const uint32_t fe_dx[16][4] = { FE_16(FE_DX) };
+
+static inline __m128i fe_row4(const uint32_t *p)
+{
+    return _mm_loadu_si128((const __m128i *)(const void *)p);
+}
+
+static inline void ids_start(fe_ids *c, uint32_t x0, uint32_t x1, uint32_t x2, uint32_t x3,
+                             uint32_t y0, uint32_t y1, uint32_t z0, uint32_t z1)
+{
+    c->x = _mm_setr_epi32((int)x0, (int)x1, (int)x2, (int)x3);
+    c->y = _mm_setr_epi32((int)y0, (int)y0, (int)y1, (int)y1);
+    c->z = _mm_setr_epi32((int)z0, (int)z0, (int)z1, (int)z1);
+}
+
+/* The ids of the cell of columns cl (low) and ch into ids, then past its crossed edges. */
+static inline void ids_cell(fe_ids *c, int cl, int ch, uint32_t ids[12])
+{
+    _mm_storeu_si128((__m128i *)(void *)ids, c->x);
+    _mm_storeu_si128((__m128i *)(void *)(ids + 4), _mm_add_epi32(c->y, fe_row4(fe_yo[cl])));
+    _mm_storeu_si128((__m128i *)(void *)(ids + 8), _mm_add_epi32(c->z, fe_row4(fe_zo[cl])));
+    c->x = _mm_add_epi32(c->x, fe_row4(fe_dx[cl ^ ch]));
+    c->y = _mm_add_epi32(c->y, fe_row4(fe_ys[cl]));
+    c->z = _mm_add_epi32(c->z, fe_row4(fe_zs[cl]));
+}
+#else
+typedef struct fe_ids {
+    uint32_t x0, x1, x2, x3, y0, y1, z0, z1;
+} fe_ids;
+
+static inline void ids_start(fe_ids *c, uint32_t x0, uint32_t x1, uint32_t x2, uint32_t x3,
+                             uint32_t y0, uint32_t y1, uint32_t z0, uint32_t z1)
+{
+    c->x0 = x0;
+    c->x1 = x1;
+    c->x2 = x2;
+    c->x3 = x3;
+    c->y0 = y0;
+    c->y1 = y1;
+    c->z0 = z0;
+    c->z1 = z1;
+}
+
+static inline void ids_cell(fe_ids *c, int cl, int ch, uint32_t ids[12])
+{
+    int d = cl ^ ch;
+    ids[0] = c->x0;
+    ids[1] = c->x1;
+    ids[2] = c->x2;
+    ids[3] = c->x3;
+    ids[4] = c->y0;
+    ids[5] = c->y0 += (uint32_t)((cl ^ cl >> 1) & 1);
+    ids[6] = c->y1;
+    ids[7] = c->y1 += (uint32_t)((cl >> 2 ^ cl >> 3) & 1);
+    ids[8] = c->z0;
+    ids[9] = c->z0 += (uint32_t)((cl ^ cl >> 2) & 1);
+    ids[10] = c->z1;
+    ids[11] = c->z1 += (uint32_t)((cl >> 1 ^ cl >> 3) & 1);
+    c->x0 += (uint32_t)(d & 1);                  /* the crossed x edges */
+    c->x1 += (uint32_t)(d >> 1 & 1);
+    c->x2 += (uint32_t)(d >> 2 & 1);
+    c->x3 += (uint32_t)(d >> 3 & 1);
+}
+#endif
+
 /* Pass 4, the triangles (and extra vertices) of layer k's rows of cells.  Cell edge e's
  * vertex: x edges 0..3 on voxel rows 0..3, y edges 4, 5 (voxels i, i + 1) on row 0 and
  * 6, 7 on row 2, z edges 8, 9 on row 0 and 10, 11 on row 1.  Along the row, the ids of
@@ -409,65 +503,70 @@ static void pass_triangles(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
     int j, lo, hi, t, q, n;
-    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx, ids[12] = { 0 };
+    uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx, ids[12];
+    fe_defer *defer = jb->defer + (size_t)worker * (size_t)jb->nx;
+    uint32_t *const tri = jb->tri, *const tri_n = jb->tri_n;
+    const unsigned char *const walk = jb->walk;
+    const ut__mc_case *const cases = jb->edges->cases;
+    const int o1 = jb->flip, o2 = !jb->flip;   /* a fan's triangle t: corners 0, t + o1, t + o2 */
+    size_t nt, nv;
     ut__mc m;
-    walker(jb, ids, &m);                       /* once a layer: the rows set the counts */
+    walker(jb, NULL, &m);                      /* once a layer: the rows set the counts */
     m.pos = jb->pos;
     m.nrm = jb->nrm;
-    m.tri = jb->tri;
+    m.tri = tri;
     for (j = 0; j + 1 < jb->ny; j++) {
         size_t r[4];
         const unsigned char *s[4];
-        uint32_t x0, x1, x2, x3, y0, y1, z0, z1;
-        const ut__mc_walk *rec = jb->walks + jb->row[(size_t)j + (size_t)jb->ny * k].w0;
+        uint32_t x0, x2, y0;
+        size_t w0 = jb->row[(size_t)j + (size_t)jb->ny * k].w0;
+        const unsigned char *cnt = jb->counts[w0];
+        int nd = 0;
+        fe_ids run;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
         if (lo >= hi)
             continue;
         n = crossing_cells(s, lo, hi, cells);
         x0 = (uint32_t)jb->row[r[0]].v0;
-        x1 = (uint32_t)jb->row[r[1]].v0;
         x2 = (uint32_t)jb->row[r[2]].v0;
-        x3 = (uint32_t)jb->row[r[3]].v0;
         y0 = x0 + jb->row[r[0]].cx;
-        y1 = x2 + jb->row[r[2]].cx;
-        z0 = y0 + jb->row[r[0]].cy;
-        z1 = x1 + jb->row[r[1]].cx + jb->row[r[1]].cy;
-        m.n_v = (size_t)z0 + jb->row[r[0]].cz;
-        m.n_t = jb->row[r[0]].t0;
+        ids_start(&run, x0, (uint32_t)jb->row[r[1]].v0, x2, (uint32_t)jb->row[r[3]].v0, y0,
+                  x2 + jb->row[r[2]].cx, y0 + jb->row[r[0]].cy,
+                  (uint32_t)jb->row[r[1]].v0 + jb->row[r[1]].cx + jb->row[r[1]].cy);
+        nv = (size_t)y0 + jb->row[r[0]].cy + jb->row[r[0]].cz;
+        nt = jb->row[r[0]].t0;
         for (q = 0; q < n; q++) {
-            int i = (int)(cells[q] >> 8), cl = (int)(cells[q] >> 4 & 15), ch = (int)(cells[q] & 15);
-            int c = jb->edges->spread[cl] | jb->edges->spread[ch] << 1, d = cl ^ ch;
-            const ut__mc_case *cs = &jb->edges->cases[c];
-            ids[0] = x0;
-            ids[1] = x1;
-            ids[2] = x2;
-            ids[3] = x3;
-            ids[4] = y0;
-            ids[5] = y0 += (uint32_t)((cl ^ cl >> 1) & 1);
-            ids[6] = y1;
-            ids[7] = y1 += (uint32_t)((cl >> 2 ^ cl >> 3) & 1);
-            ids[8] = z0;
-            ids[9] = z0 += (uint32_t)((cl ^ cl >> 2) & 1);
-            ids[10] = z1;
-            ids[11] = z1 += (uint32_t)((cl >> 1 ^ cl >> 3) & 1);
-            if (!jb->walk[c]) {
-                uint32_t *tr = m.tri + 3 * m.n_t, *tn = jb->tri_n + 3 * m.n_t;
+            int i = (int)(cells[q] >> 8), c = jb->case_of[cells[q] & 255];
+            const ut__mc_case *cs = &cases[c];
+            ids_cell(&run, (int)(cells[q] >> 4 & 15), (int)(cells[q] & 15), ids);
+            if (!walk[c]) {
+                uint32_t *tr = tri + 3 * nt, *tn = tri_n + 3 * nt, a = ids[cs->e[0]];
                 for (t = 1; t + 1 < cs->n; t++, tr += 3, tn += 3) {
-                    tn[0] = tr[0] = ids[cs->e[0]];
-                    tn[1] = tr[1] = ids[cs->e[jb->flip ? t + 1 : t]];
-                    tn[2] = tr[2] = ids[cs->e[jb->flip ? t : t + 1]];
+                    uint32_t b = ids[cs->e[t + o1]], e = ids[cs->e[t + o2]];
+                    tn[0] = tr[0] = a;
+                    tn[1] = tr[1] = b;
+                    tn[2] = tr[2] = e;
                 }
-                m.n_t += jb->ntri[c];
-            } else {
-                size_t t0 = m.n_t;
-                ut__mc_cell_replay(&m, rec++, i, j, (int)k, jb->flip);
-                memcpy(jb->tri_n + 3 * t0, m.tri + 3 * t0, 3 * (m.n_t - t0) * sizeof *m.tri);
+                nt += (size_t)(cs->n - 2);
+            } else {                           /* made after the row (below) */
+                fe_defer *dd = defer + nd++;
+                dd->t = nt;
+                dd->v = nv;
+                dd->i = i;
+                memcpy(dd->ids, ids, sizeof ids);
+                nt += cnt[0];
+                nv += cnt[1];
+                cnt += 2;
             }
-            x0 += (uint32_t)(d & 1);            /* the crossed x edges */
-            x1 += (uint32_t)(d >> 1 & 1);
-            x2 += (uint32_t)(d >> 2 & 1);
-            x3 += (uint32_t)(d >> 3 & 1);
+        }
+        for (q = 0; q < nd; q++) {             /* the walked cells into their places */
+            const fe_defer *dd = defer + q;
+            m.ids = dd->ids;
+            m.n_t = dd->t;
+            m.n_v = dd->v;
+            ut__mc_cell_replay(&m, jb->walks + w0 + (size_t)q, dd->i, j, (int)k, jb->flip);
+            memcpy(tri_n + 3 * dd->t, tri + 3 * dd->t, 3 * (m.n_t - dd->t) * sizeof *tri);
         }
     }
 }
@@ -493,8 +592,10 @@ static ut_status learn(ut_context *ctx, fe_job *jb, int threads)
     }
     if (!n)
         return UT_OK;
-    if (!(jb->walks = scratch(ctx, &keep_walks, n * sizeof *jb->walks, &jb->own_walks)))
+    if (!(jb->walks = scratch(ctx, &keep_walks, n * (sizeof *jb->walks + sizeof *jb->counts),
+                              &jb->own_walks)))
         return ut__nomem(ctx, "the isosurface's walked cells");
+    jb->counts = (unsigned char (*)[2])(void *)(jb->walks + n);
     return ut__parallel_for(ctx, threads, (size_t)jb->nz - 1, pass_learn, jb);
 }
 
@@ -574,15 +675,17 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
         bool crosses = c != 0 && c != 255;
         jb.ntri[c] = (unsigned char)(crosses && n && !general ? n - 2 : 0);
         jb.walk[c] = crosses && (!n || general);
+        jb.case_of[c] = (unsigned char)(jb.edges->spread[c >> 4] | jb.edges->spread[c & 15] << 1);
     }
     rows = (size_t)jb.ny * (size_t)jb.nz;
     cells = (size_t)threads * (size_t)jb.nx;
-    jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.cells +
-                     rows * (size_t)jb.nx + FE_PAD, &own_row);
+    jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.defer +
+                     cells * sizeof *jb.cells + rows * (size_t)jb.nx + FE_PAD, &own_row);
     if (!jb.row) {
         st = ut__nomem(ctx, "the isosurface's signs");
     } else {
-        jb.cells = (uint32_t *)(jb.row + rows);
+        jb.defer = (fe_defer *)(void *)(jb.row + rows);
+        jb.cells = (uint32_t *)(void *)(jb.defer + cells);
         jb.sign = (unsigned char *)(jb.cells + cells);
         memset(jb.sign + rows * (size_t)jb.nx, 0, FE_PAD);
     }
