@@ -15,6 +15,7 @@ typedef struct fe_row {
     int      lo, hi;
     uint32_t cx, cy, cz, ce;
     size_t   nt, v0, t0;
+    int      clo, chi;               /* its row of cells' cells to visit: [clo, chi) (trim) */
     uint32_t nw;                     /* cells of the row of cells that take the walk, */
     int      wlo, whi;               /* from wlo to whi, */
     size_t   w0;                     /* their first record in fe_job.walks */

@@ -161,6 +161,8 @@ static void pass_count(void *user, size_t k, int worker)
             continue;
         cell_rows(jb, j, k, r, s);
         trim(jb, r, s, &lo, &hi);
+        w->clo = lo;                               /* for pass 4 */
+        w->chi = hi;
         for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
             int c;
             ch = column(s, i + 1);
@@ -509,7 +511,7 @@ static void pass_triangles(void *user, size_t k, int worker)
     const unsigned char *const walk = jb->walk;
     const ut__mc_case *const cases = jb->edges->cases;
     const int o1 = jb->flip, o2 = !jb->flip;   /* a fan's triangle t: corners 0, t + o1, t + o2 */
-    size_t nt, nv;
+    size_t nt, nv, t0;
     ut__mc m;
     walker(jb, NULL, &m);                      /* once a layer: the rows set the counts */
     m.pos = jb->pos;
@@ -524,7 +526,8 @@ static void pass_triangles(void *user, size_t k, int worker)
         int nd = 0;
         fe_ids run;
         cell_rows(jb, j, k, r, s);
-        trim(jb, r, s, &lo, &hi);
+        lo = jb->row[r[0]].clo;                /* trim's, from pass 2 */
+        hi = jb->row[r[0]].chi;
         if (lo >= hi)
             continue;
         n = crossing_cells(s, lo, hi, cells);
@@ -541,12 +544,11 @@ static void pass_triangles(void *user, size_t k, int worker)
             const ut__mc_case *cs = &cases[c];
             ids_cell(&run, (int)(cells[q] >> 4 & 15), (int)(cells[q] & 15), ids);
             if (!walk[c]) {
-                uint32_t *tr = tri + 3 * nt, *tn = tri_n + 3 * nt, a = ids[cs->e[0]];
-                for (t = 1; t + 1 < cs->n; t++, tr += 3, tn += 3) {
-                    uint32_t b = ids[cs->e[t + o1]], e = ids[cs->e[t + o2]];
-                    tn[0] = tr[0] = a;
-                    tn[1] = tr[1] = b;
-                    tn[2] = tr[2] = e;
+                uint32_t *tr = tri + 3 * nt, a = ids[cs->e[0]];
+                for (t = 1; t + 1 < cs->n; t++, tr += 3) {
+                    tr[0] = a;
+                    tr[1] = ids[cs->e[t + o1]];
+                    tr[2] = ids[cs->e[t + o2]];
                 }
                 nt += (size_t)(cs->n - 2);
             } else {                           /* made after the row (below) */
@@ -566,8 +568,9 @@ static void pass_triangles(void *user, size_t k, int worker)
             m.n_t = dd->t;
             m.n_v = dd->v;
             ut__mc_cell_replay(&m, jb->walks + w0 + (size_t)q, dd->i, j, (int)k, jb->flip);
-            memcpy(tri_n + 3 * dd->t, tri + 3 * dd->t, 3 * (m.n_t - dd->t) * sizeof *tri);
         }
+        t0 = jb->row[r[0]].t0;                 /* the normal indices: the same */
+        memcpy(tri_n + 3 * t0, tri + 3 * t0, 3 * (nt - t0) * sizeof *tri);
     }
 }
 
