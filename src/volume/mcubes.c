@@ -212,8 +212,8 @@ static uint32_t centre(mc *m, const uint32_t *loop, int n)
             q.y += (double)b->y;
             q.z += (double)b->z;
         }
-        m->pos[m->n_v] = ut_v3f_from_d(ut_v3d_scale(p, 1.0 / n));
-        m->nrm[m->n_v] = ut_v3f_from_d(ut_v3d_length(q) > 0 ? ut_v3d_normalize(q) : q);
+        m->pos[m->n_v] = ut_v3f_from_d(ut__v3_scale(p, 1.0 / n));
+        m->nrm[m->n_v] = ut__mc_unit(q);  /* ut_v3d_normalize where |q| > 0, else q */
     }
     return (uint32_t)m->n_v++;
 }
@@ -412,7 +412,7 @@ static void disc(mc *m, const mc_loops *L, int l, bool flip)
     if (L->twice[l] && n > 3 && !m->lorensen) {
         mid = centre(m, loop, n);
         for (t = 0; t < n; t++)
-            emit(m, mid, loop[t], loop[(t + 1) % n], flip);
+            emit(m, mid, loop[t], loop[t + 1 < n ? t + 1 : 0], flip);
     } else {
         for (t = 1; t + 1 < n; t++)
             emit(m, loop[0], loop[t], loop[t + 1], flip);
