@@ -116,10 +116,33 @@ static void cell_rows(const fe_job *jb, int j, size_t k, size_t r[4], const unsi
         s[q] = jb->sign + r[q] * (size_t)jb->nx;
 }
 
-/* The signs of voxel i of sign rows s as bits 0..3. */
+#if !defined(__SSE2__) || defined(UT_NO_SIMD)
+/* The signs of voxel i of sign rows s as bits 0..3 (the plain C twins'). */
 static int column(const unsigned char *s[4], int i)
 {
     return s[0][i] | s[1][i] << 1 | s[2][i] << 2 | s[3][i] << 3;
+}
+#endif
+
+/* The codes (low column << 4 | high column) of the 16 cells from i of the row of cells on
+ * sign rows s into code (the reads past the row stay in the sign block: FE_PAD). */
+static void cell_codes(const unsigned char *s[4], int i, unsigned char code[16])
+{
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    __m128i l = _mm_setzero_si128(), h = l;
+    int q;
+    for (q = 3; q >= 0; q--) {                 /* column(): row q's sign as bit q */
+        l = _mm_add_epi8(_mm_add_epi8(l, l),
+                         _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i)));
+        h = _mm_add_epi8(_mm_add_epi8(h, h),
+                         _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i + 1)));
+    }
+    _mm_storeu_si128((__m128i *)(void *)code, _mm_or_si128(_mm_slli_epi16(l, 4), h));
+#else
+    int q;
+    for (q = 0; q < 16; q++)
+        code[q] = (unsigned char)(column(s, i + q) << 4 | column(s, i + q + 1));
+#endif
 }
 
 /* The cell walk of jb's volume and table with the cell edges' vertex ids from ids, counting
@@ -141,7 +164,7 @@ static void walker(const fe_job *jb, const uint32_t *ids, ut__mc *m)
 static void pass_count(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i, lo, hi, nx = jb->nx, cl, ch;
+    int j, i, lo, hi, nx = jb->nx;
     (void)worker;
     for (j = 0; j < jb->ny; j++) {
         size_t r[4], nt = 0;
@@ -163,15 +186,18 @@ static void pass_count(void *user, size_t k, int worker)
         trim(jb, r, s, &lo, &hi);
         w->clo = lo;                               /* for pass 4 */
         w->chi = hi;
-        for (cl = lo < hi ? column(s, lo) : 0, i = lo; i < hi; i++, cl = ch) {
-            int c;
-            ch = column(s, i + 1);
-            c = jb->case_of[cl << 4 | ch];
-            nt += jb->ntri[c];                     /* 0 for cells that cross nothing */
-            if (!jb->walk[c])
-                continue;
-            w->wlo = nw++ ? w->wlo : i;
-            w->whi = i;
+        for (i = lo; i < hi; i += 16) {            /* 16 cells at a time */
+            unsigned char code[16];
+            int q, e = hi - i < 16 ? hi - i : 16;
+            cell_codes(s, i, code);
+            for (q = 0; q < e; q++) {
+                unsigned u = jb->info[code[q]];
+                nt += u & 127;                     /* 0 for cells that cross nothing */
+                if (!(u & 128))
+                    continue;
+                w->wlo = nw++ ? w->wlo : i + q;
+                w->whi = i + q;
+            }
         }
         w->nt = nt;
         w->nw = nw;
@@ -184,7 +210,7 @@ static void pass_count(void *user, size_t k, int worker)
 static void pass_learn(void *user, size_t k, int worker)
 {
     const fe_job *jb = user;
-    int j, i, cl, ch, n, q;
+    int j, i, n, q;
     uint32_t ids[12] = { 0 }, *cells = jb->cells + (size_t)worker * (size_t)jb->nx;
     const uint16_t *first;
     const ut__mc_config *cf = ut__mc_config_table(&first);
@@ -200,12 +226,14 @@ static void pass_learn(void *user, size_t k, int worker)
             continue;
         cell_rows(jb, j, k, r, s);
         m.n_v = m.n_t = 0;
-        for (n = 0, cl = column(s, w->wlo), i = w->wlo; i <= w->whi; i++, cl = ch) {
-            int c;
-            ch = column(s, i + 1);
-            c = jb->case_of[cl << 4 | ch];
-            cells[n] = (uint32_t)i << 8 | (uint32_t)c;     /* every cell written, the count */
-            n += jb->walk[c];                              /* moving past the walked ones */
+        for (n = 0, i = w->wlo; i <= w->whi; i += 16) {
+            unsigned char code[16];
+            int e = w->whi - i < 15 ? w->whi - i + 1 : 16;
+            cell_codes(s, i, code);
+            for (q = 0; q < e; q++) {                     /* every cell written, the count */
+                cells[n] = (uint32_t)(i + q) << 8 | jb->case_of[code[q]];
+                n += jb->info[code[q]] >> 7;              /* moving past the walked ones */
+            }
         }
         for (q = 0; q < n; q++) {
             int c = (int)(cells[q] & 255);
@@ -680,6 +708,8 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
         jb.walk[c] = crosses && (!n || general);
         jb.case_of[c] = (unsigned char)(jb.edges->spread[c >> 4] | jb.edges->spread[c & 15] << 1);
     }
+    for (c = 0; c < 256; c++)
+        jb.info[c] = (unsigned char)(jb.ntri[jb.case_of[c]] | jb.walk[jb.case_of[c]] << 7);
     rows = (size_t)jb.ny * (size_t)jb.nz;
     cells = (size_t)threads * (size_t)jb.nx;
     jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.defer +
