@@ -40,6 +40,7 @@ typedef struct fe_job {
     double            iso;
     bool              flip, lorensen, general, trilinear_n;
     bool              affine;         /* i2w's last row is (0, 0, 0, 1) */
+    bool              diagonal;       /* affine, and the rest of its 3 x 3 part +0.0 */
     float             th_f;           /* the largest float not above iso */
     int64_t           th_i;           /* floor(iso), clamped to +-2^40 */
     int               nx, ny, nz;

@@ -294,7 +294,11 @@ UT_INL_HOT void put_vertex(const fe_job *jb, size_t n, double x, double y, doubl
     const ut__volume *v = jb->v;
     const double (*a)[4] = v->i2w.m;
     ut_vec3f *pos = &jb->pos[n];
-    if (jb->affine) {            /* w = 0 x + 0 y + 0 z + 1 = 1: ut__m4_point divides by none */
+    if (jb->diagonal) {          /* the terms +0.0 * (x, y or z >= +0) are +0.0: in order, */
+        pos->x = (float)((a[0][0] * x + 0.0) + a[0][3]);     /* adding them is adding +0.0 */
+        pos->y = (float)((0.0 + a[1][1] * y) + a[1][3]);
+        pos->z = (float)((0.0 + a[2][2] * z) + a[2][3]);
+    } else if (jb->affine) {     /* w = 0 x + 0 y + 0 z + 1 = 1: ut__m4_point divides by none */
         pos->x = (float)(a[0][0] * x + a[0][1] * y + a[0][2] * z + a[0][3]);
         pos->y = (float)(a[1][0] * x + a[1][1] * y + a[1][2] * z + a[1][3]);
         pos->z = (float)(a[2][0] * x + a[2][1] * y + a[2][2] * z + a[2][3]);
@@ -695,6 +699,10 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
               ? -((int64_t)1 << 40) : (int64_t)floor(iso);
     jb.affine = v->i2w.m[3][0] == 0 && v->i2w.m[3][1] == 0 && v->i2w.m[3][2] == 0 &&
                 v->i2w.m[3][3] == 1;
+    jb.diagonal = jb.affine;
+    for (c = 0; c < 9; c++)          /* bit for bit +0.0 (not -0.0) off the diagonal */
+        if (c % 4 && (v->i2w.m[c / 3][c % 3] != 0 || signbit(v->i2w.m[c / 3][c % 3])))
+            jb.diagonal = false;
     if (jb.nx < 2 || jb.ny < 2 || jb.nz < 2)      /* no cells */
         return ut__mc_mesh(ctx, NULL, NULL, NULL, NULL, 0, 0, out);
     threads = threads < 1 ? 1 : threads > jb.nz ? jb.nz : threads;

@@ -101,7 +101,8 @@ static void test_fields(void **state)
     assert_int_equal(compare("field marschner-lobb 9 1 7\n", 0.5), 0);      /* no cells */
 }
 
-/* Raw noise, the u8 noise under a mirroring transform (which turns the winding), and rows
+/* Raw noise, the u8 noise under a mirroring transform (which turns the winding) and under a
+ * rotation (positions by the whole matrix, not its diagonal), and rows
  * constant along x whose signs alternate in y and z (no x crossing: the trims widen to the
  * grid's ends). */
 static void test_noise(void **state)
@@ -114,6 +115,9 @@ static void test_noise(void **state)
     snprintf(path, sizeof path, "%s/mc_flying_b.raw", th_tmpdir());
     snprintf(text, sizeof text, "scale -1 1 2\nvolume %s dims %d %d %d type u8\n", path, MC_NX,
              MC_NY, MC_NZ);
+    assert_true(compare(text, 1.5) > 1000);
+    snprintf(text, sizeof text, "rotate 37 1 2 3\ntranslate 0.5 -2 3\nvolume %s dims %d %d %d "
+             "type u8\n", path, MC_NX, MC_NY, MC_NZ);     /* a transform off the diagonal */
     assert_true(compare(text, 1.5) > 1000);
     for (i = 0; i < MC_NX * MC_NY * MC_NZ; i++)
         b[i] = (unsigned char)((i / MC_NX + i / (MC_NX * MC_NY)) % 3 == 0 ? 2 : 0);
