@@ -84,11 +84,14 @@ static int32_t *slot_of(mc *m, int e, int i, int j, int nx, int *gi, int *gj, in
 }
 
 /* Whether the bilinear interpolant on face c (corners in cyclic order, their four signs
- * alternating) joins the above corners: its value at the saddle is above zero. */
+ * alternating) joins the above corners: its value at the saddle, (f0 f2 - f1 f3) /
+ * (f0 + f2 - f1 - f3), is above zero, i.e. numerator and denominator have one sign (no
+ * division: a quotient that would underflow to 0 keeps its sign). */
 static bool face_join(const double f[8], const int *c)
 {
     double den = f[c[0]] + f[c[2]] - f[c[1]] - f[c[3]];
-    return den != 0 && (f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]]) / den > 0;
+    double num = f[c[0]] * f[c[2]] - f[c[1]] * f[c[3]];
+    return (num > 0 && den > 0) || (num < 0 && den < 0);
 }
 
 /* The faces of cell f with 4 crossings (their signs alternate), as bits. */
