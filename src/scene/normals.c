@@ -331,12 +331,19 @@ static bool corner_needs(const smooth *s, size_t c, bool *zero)
 static ut_status mark_needs(smooth *s, size_t *n_need)
 {
     const ut_mesh *m = s->m;
-    size_t c, i;
+    size_t c, i, zeros = 0;
     bool zero;
     *n_need = 0;
-    for (c = 0; c < 3 * m->n_tris; c++) {
-        *n_need += corner_needs(s, c, &zero);
-        s->repaired += zero;
+    for (i = 0; i < s->n_given; i++)
+        zeros += m->normals[i].x == 0 && m->normals[i].y == 0 && m->normals[i].z == 0;
+    if (m->nrm_idx && !zeros) {                /* no repairs: a corner needs an index */
+        for (c = 0; c < 3 * m->n_tris; c++)
+            *n_need += m->nrm_idx[c] >= s->n_given;
+    } else {
+        for (c = 0; c < 3 * m->n_tris; c++) {
+            *n_need += corner_needs(s, c, &zero);
+            s->repaired += zero;
+        }
     }
     if (*n_need == 0)
         return UT_OK;
