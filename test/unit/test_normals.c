@@ -284,7 +284,8 @@ static void test_weld(void **state)
     ut_context_destroy(ctx);
 }
 
-/* Given normals stay; a zero-length one is replaced; a bad crease is refused. */
+/* Given normals stay; a zero-length one is replaced (also where every corner has one, and
+ * nothing changes where none is zero); a bad crease is refused. */
 static void test_given_and_zero(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -323,6 +324,29 @@ static void test_given_and_zero(void **state)
     }
     ut_mesh_free(s);
     s = NULL;
+    for (c = 0; c < 2; c++) {                /* every corner given: none zero, then one */
+        ut_mesh *a = NULL, *b = NULL;
+        size_t q;
+        memcpy(nn, g.n, g.n_p * sizeof *nn);
+        if (c)
+            nn[5] = (ut_vec3f){ 0, 0, 0 };
+        d.nrm_idx = g.idx;
+        assert_int_equal(ut_mesh_create(ctx, &d, &a), UT_OK);
+        assert_int_equal(ut_mesh_smooth_normals(a, 60, &b), UT_OK);
+        for (q = 0; q < 3 * g.n_t; q++) {
+            ut_vec3f n = b->normals[b->nrm_idx[q]];
+            if (c && g.idx[q] == 5) {
+                assert_true(ut_v3d_dot(ut_v3d_from_f(n), ut_v3d_from_f(g.n[5])) >
+                            cos(3.0 * PI / 180));
+            } else {                          /* kept, index and value */
+                assert_int_equal(b->nrm_idx[q], g.idx[q]);
+                assert_true(th_v3_eq(n, g.n[g.idx[q]].x, g.n[g.idx[q]].y, g.n[g.idx[q]].z));
+            }
+        }
+        ut_mesh_free(a);
+        ut_mesh_free(b);
+    }
+    d.nrm_idx = ni;
     assert_int_equal(ut_mesh_smooth_normals(m, 181, &s), UT_ERR_RANGE);
     assert_null(s);
     assert_int_equal(ut_mesh_smooth_normals(m, NAN, &s), UT_ERR_RANGE);
