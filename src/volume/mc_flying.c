@@ -126,17 +126,26 @@ static int column(const unsigned char *s[4], int i)
 
 /* The codes (low column << 4 | high column) of the 16 cells from i of the row of cells on
  * sign rows s into code (the reads past the row stay in the sign block: FE_PAD). */
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+/* The low and high columns (column()) of the 16 cells from i of sign rows s. */
+static inline void columns16(const unsigned char *s[4], int i, __m128i *l, __m128i *h)
+{
+    int q;
+    *l = *h = _mm_setzero_si128();
+    for (q = 3; q >= 0; q--) {                 /* row q's sign as bit q */
+        *l = _mm_add_epi8(_mm_add_epi8(*l, *l),
+                          _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i)));
+        *h = _mm_add_epi8(_mm_add_epi8(*h, *h),
+                          _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i + 1)));
+    }
+}
+#endif
+
 static void cell_codes(const unsigned char *s[4], int i, unsigned char code[16])
 {
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    __m128i l = _mm_setzero_si128(), h = l;
-    int q;
-    for (q = 3; q >= 0; q--) {                 /* column(): row q's sign as bit q */
-        l = _mm_add_epi8(_mm_add_epi8(l, l),
-                         _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i)));
-        h = _mm_add_epi8(_mm_add_epi8(h, h),
-                         _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i + 1)));
-    }
+    __m128i l, h;
+    columns16(s, i, &l, &h);
     _mm_storeu_si128((__m128i *)(void *)code, _mm_or_si128(_mm_slli_epi16(l, 4), h));
 #else
     int q;
@@ -403,16 +412,11 @@ static int crossing_cells(const unsigned char *s[4], int lo, int hi, uint32_t *c
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     const __m128i zero = _mm_setzero_si128(), all = _mm_set1_epi8(15);
     for (i = lo; i < hi; i += 16) {            /* 16 cells: their columns at i and i + 1 */
-        __m128i l = zero, h = zero, x, y;
+        __m128i l, h, x, y;
         unsigned char code[16];
         unsigned m;
         int q;
-        for (q = 3; q >= 0; q--) {             /* column(): row q's sign as bit q */
-            l = _mm_add_epi8(_mm_add_epi8(l, l),
-                             _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i)));
-            h = _mm_add_epi8(_mm_add_epi8(h, h),
-                             _mm_loadu_si128((const __m128i *)(const void *)(s[q] + i + 1)));
-        }
+        columns16(s, i, &l, &h);
         x = _mm_or_si128(l, h);
         y = _mm_and_si128(l, h);
         m = (unsigned)_mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(x, zero),
