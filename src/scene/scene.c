@@ -6,6 +6,9 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
 
 ut_material ut_material_default(void)
 {
@@ -23,7 +26,30 @@ ut_material ut_material_default(void)
 
 /* ---- meshes ---- */
 
-static bool finite3(ut_vec3f v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+size_t ut__v3f_finite_prefix(const ut_vec3f *a, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)a;
+    size_t i = 0, w;
+    typedef char three_words[sizeof *a == 3 * sizeof(uint32_t) ? 1 : -1];
+    (void)sizeof(three_words);
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    {
+        const __m128i exp = _mm_set1_epi32(0x7f800000), one = _mm_set1_epi32(0x00800000);
+        for (; i + 4 <= 3 * n; i += 4) {             /* stops at the block with a bad one */
+            __m128i u = _mm_loadu_si128((const __m128i *)(const void *)(b + 4 * i));
+            if (_mm_movemask_ps(_mm_castsi128_ps(_mm_add_epi32(_mm_and_si128(u, exp), one))))
+                break;
+        }
+    }
+#endif
+    for (w = i; w < 3 * n; w++) {
+        uint32_t u;
+        memcpy(&u, b + sizeof u * w, sizeof u);
+        if (((u & 0x7f800000u) + 0x00800000u) & 0x80000000u)
+            return w / 3;
+    }
+    return n;
+}
 
 static ut_status check_idx(ut_context *ctx, const uint32_t *idx, size_t n_tris, size_t limit,
                            bool allow_none, const char *what)
@@ -92,18 +118,15 @@ ut_status ut_mesh_create(ut_context *ctx, const ut_mesh_desc *d, ut_mesh **out)
         return ut__fail(ctx, UT_ERR_RANGE, "ut_mesh_create: more than 2^32-1 vertices");
     if (!isfinite(d->origin.x) || !isfinite(d->origin.y) || !isfinite(d->origin.z))
         return ut__fail(ctx, UT_ERR_RANGE, "mesh: the origin is not finite");
-    for (i = 0; i < d->n_positions; i++)
-        if (!finite3(d->positions[i]))
-            return ut__fail(ctx, UT_ERR_RANGE, "mesh: position %lu is not finite",
-                            (unsigned long)i);
-    for (i = 0; d->colors && i < d->n_positions; i++)
-        if (!finite3(d->colors[i]))
-            return ut__fail(ctx, UT_ERR_RANGE, "mesh: colour %lu is not finite",
-                            (unsigned long)i);
-    for (i = 0; i < d->n_normals; i++)
-        if (!finite3(d->normals[i]))
-            return ut__fail(ctx, UT_ERR_RANGE, "mesh: normal %lu is not finite",
-                            (unsigned long)i);
+    if ((i = ut__v3f_finite_prefix(d->positions, d->n_positions)) < d->n_positions)
+        return ut__fail(ctx, UT_ERR_RANGE, "mesh: position %lu is not finite",
+                        (unsigned long)i);
+    if (d->colors && (i = ut__v3f_finite_prefix(d->colors, d->n_positions)) < d->n_positions)
+        return ut__fail(ctx, UT_ERR_RANGE, "mesh: colour %lu is not finite",
+                        (unsigned long)i);
+    if ((i = ut__v3f_finite_prefix(d->normals, d->n_normals)) < d->n_normals)
+        return ut__fail(ctx, UT_ERR_RANGE, "mesh: normal %lu is not finite",
+                        (unsigned long)i);
     if ((st = check_idx(ctx, d->pos_idx, d->n_tris, d->n_positions, false, "position")) ||
         (st = check_idx(ctx, d->nrm_idx, d->n_tris, d->n_normals, true, "normal")) ||
         (st = check_idx(ctx, d->uv_idx, d->n_tris, d->n_uvs, true, "uv")))

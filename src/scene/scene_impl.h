@@ -17,6 +17,11 @@ struct ut_mesh {
     ut_vec3f *colors;                      /* per position, NULL when absent */
 };
 
+/* How many of the n vectors a, from the first, are finite (n when all are): their floats
+ * read as words, four at a time under SSE2 (a plain C twin), the exponent field plus one
+ * carrying into the sign bit exactly when it is all ones (infinite or NaN). */
+size_t ut__v3f_finite_prefix(const ut_vec3f *a, size_t n);
+
 /* A growable mesh that readers fill and then turn into a ut_mesh (ut__mb_finish). */
 typedef struct ut__mesh_builder {
     ut_context *ctx;

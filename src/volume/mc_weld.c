@@ -5,38 +5,6 @@
 #include "volume.h"
 #include <math.h>
 #include <string.h>
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-#include <emmintrin.h>
-#endif
-
-/* Whether the n vectors a are all finite: no float of them has every exponent bit set.  Read
- * as words: the exponent field plus one carries into the sign bit exactly when it is all
- * ones.  SSE2: four words at a time; plain C: one. */
-static bool all_finite(const ut_vec3f *a, size_t n)
-{
-    const unsigned char *b = (const unsigned char *)a;
-    uint32_t bad = 0;
-    size_t i = 0;
-    typedef char three_words[sizeof *a == 3 * sizeof(uint32_t) ? 1 : -1];
-    (void)sizeof(three_words);
-#if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    {
-        const __m128i exp = _mm_set1_epi32(0x7f800000), one = _mm_set1_epi32(0x00800000);
-        __m128i acc = _mm_setzero_si128();
-        for (; i + 4 <= 3 * n; i += 4) {
-            __m128i u = _mm_loadu_si128((const __m128i *)(const void *)(b + 4 * i));
-            acc = _mm_or_si128(acc, _mm_add_epi32(_mm_and_si128(u, exp), one));
-        }
-        bad = (uint32_t)_mm_movemask_ps(_mm_castsi128_ps(acc)) ? 0x80000000u : 0;
-    }
-#endif
-    for (; i < 3 * n; i++) {
-        uint32_t u;
-        memcpy(&u, b + sizeof u * i, sizeof u);
-        bad |= (u & 0x7f800000u) + 0x00800000u;
-    }
-    return !(bad & 0x80000000u);
-}
 
 /* The mesh ut_mesh_create makes of these arrays (the indices in range by construction),
  * taking them over instead of copying them; false (nothing taken) where ut_mesh_create
@@ -45,7 +13,8 @@ static bool adopt(ut_context *ctx, ut_vec3f *pos, ut_vec3f *nrm, uint32_t *tri,
                   uint32_t *tri_n, size_t nv, size_t nt, ut_mesh **out)
 {
     ut_mesh *m;
-    if (nv >= UT_NO_INDEX || !all_finite(pos, nv) || !all_finite(nrm, nv))
+    if (nv >= UT_NO_INDEX || ut__v3f_finite_prefix(pos, nv) < nv ||
+        ut__v3f_finite_prefix(nrm, nv) < nv)
         return false;
     if (!(m = ut__calloc(ctx, 1, sizeof *m)))
         return false;

@@ -5,6 +5,7 @@
  * them. */
 #include "helpers.h"
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define NV 200
@@ -85,10 +86,57 @@ static void test_bounds_bits(void **state)
     check(zeros, 3, &rt, "every vertex -0, moved");
 }
 
+/* ut_mesh_create names the first position, colour or normal that is not finite, wherever it
+ * sits among the floats read four at a time (every index of 1 to 13 vertices, NaN, +inf
+ * and -inf in each of its three coordinates), and takes every finite one. */
+static void test_create_finite(void **state)
+{
+    static const float bad[3] = { NAN, INFINITY, -INFINITY };
+    ut_context *ctx = th_ctx();
+    ut_vec3f p[13], n[13], c[13];
+    uint32_t idx[3] = { 0, 0, 0 };
+    int nv, at, k, which;
+    (void)state;
+    for (nv = 1; nv <= 13; nv++)
+        for (which = 0; which < 3; which++)
+            for (at = -1; at < nv; at++)
+                for (k = 0; k < 9; k++) {
+                    ut_mesh_desc d;
+                    ut_mesh *m = NULL;
+                    char want[64];
+                    int q;
+                    ut_vec3f *v = which == 0 ? p : which == 1 ? c : n;
+                    for (q = 0; q < nv; q++) {
+                        p[q] = n[q] = c[q] = (ut_vec3f){ (float)q, 0.5f, -1.0f };
+                        n[q].z = 3.0e38f;                  /* large, finite */
+                    }
+                    if (at >= 0)
+                        (&v[at].x)[k % 3] = bad[k / 3];
+                    memset(&d, 0, sizeof d);
+                    d.n_positions = d.n_normals = (size_t)nv;
+                    d.positions = p;
+                    d.normals = n;
+                    d.colors = c;
+                    d.n_tris = 1;
+                    d.pos_idx = idx;
+                    if (at < 0) {
+                        assert_int_equal(ut_mesh_create(ctx, &d, &m), UT_OK);
+                        ut_mesh_free(m);
+                        break;
+                    }
+                    snprintf(want, sizeof want, "mesh: %s %d is not finite",
+                             which == 0 ? "position" : which == 1 ? "colour" : "normal", at);
+                    th_expect_status(ctx, ut_mesh_create(ctx, &d, &m), UT_ERR_RANGE, want);
+                    assert_null(m);
+                }
+    ut_context_destroy(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bounds_bits),
+        cmocka_unit_test(test_create_finite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
