@@ -49,10 +49,9 @@ typedef struct fe_job {
     ut_vec3f         *pos, *nrm;
     uint32_t         *tri, *tri_n;    /* the mesh's position and normal indices (equal) */
     const ut__mc_edges *edges;        /* the constant tables (mc_table.c) */
-    unsigned char     ntri[256];      /* per case: the table's triangles, else 0 */
     unsigned char     case_of[256];   /* per low column << 4 | high column: the case, */
-    unsigned char     info[256];      /* its ntri | walk << 7 */
-    unsigned char     walk[256];      /* per case: whether the cell walk makes it */
+    unsigned char     info[256];      /* its table's triangles (0 where walked or crossing
+                                         nothing) | 128 where the cell walk makes it */
     uint32_t         *cells;          /* per worker, nx: a row's crossings (pass 4) */
     ut__mc_walk      *walks;          /* what pass 2 learnt of each walked cell, row order */
     unsigned char   (*counts)[2];     /* per walked cell: its triangles, extra vertices */

@@ -544,7 +544,6 @@ static void pass_triangles(void *user, size_t k, int worker)
     uint32_t *cells = jb->cells + (size_t)worker * (size_t)jb->nx, ids[12];
     fe_defer *defer = jb->defer + (size_t)worker * (size_t)jb->nx;
     uint32_t *const tri = jb->tri, *const tri_n = jb->tri_n;
-    const unsigned char *const walk = jb->walk;
     const ut__mc_case *const cases = jb->edges->cases;
     const int o1 = jb->flip, o2 = !jb->flip;   /* a fan's triangle t: corners 0, t + o1, t + o2 */
     size_t nt, nv, t0;
@@ -579,7 +578,7 @@ static void pass_triangles(void *user, size_t k, int worker)
             int i = (int)(cells[q] >> 8), c = jb->case_of[cells[q] & 255];
             const ut__mc_case *cs = &cases[c];
             ids_cell(&run, (int)(cells[q] >> 4 & 15), (int)(cells[q] & 15), ids);
-            if (!walk[c]) {
+            if (!(jb->info[cells[q] & 255] & 128)) {
                 uint32_t *tr = tri + 3 * nt, a = ids[cs->e[0]];
                 for (t = 1; t + 1 < cs->n; t++, tr += 3) {
                     tr[0] = a;
@@ -713,15 +712,13 @@ static ut_status flying(ut_context *ctx, const ut__volume *v, double iso, bool l
     if ((double)jb.nx * jb.ny * jb.nz < FE_SMALL)
         threads = 1;
     jb.edges = ut__mc_table();
-    for (c = 0; c < 256; c++) {
-        int n = jb.edges->cases[c].n;
-        bool crosses = c != 0 && c != 255;
-        jb.ntri[c] = (unsigned char)(crosses && n && !general ? n - 2 : 0);
-        jb.walk[c] = crosses && (!n || general);
-        jb.case_of[c] = (unsigned char)(jb.edges->spread[c >> 4] | jb.edges->spread[c & 15] << 1);
+    for (c = 0; c < 256; c++) {                  /* c: low column << 4 | high column */
+        int e = jb.edges->spread[c >> 4] | jb.edges->spread[c & 15] << 1;
+        int n = jb.edges->cases[e].n;
+        bool crosses = e != 0 && e != 255, walk = crosses && (!n || general);
+        jb.case_of[c] = (unsigned char)e;
+        jb.info[c] = (unsigned char)((crosses && n && !general ? n - 2 : 0) | walk << 7);
     }
-    for (c = 0; c < 256; c++)
-        jb.info[c] = (unsigned char)(jb.ntri[jb.case_of[c]] | jb.walk[jb.case_of[c]] << 7);
     rows = (size_t)jb.ny * (size_t)jb.nz;
     cells = (size_t)threads * (size_t)jb.nx;
     jb.row = scratch(ctx, &keep_signs, rows * sizeof *jb.row + cells * sizeof *jb.defer +
