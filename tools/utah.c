@@ -74,7 +74,7 @@ static const char options2_text[] =          /* C99 keeps a string literal withi
     "  --rotate x:DEG|AX,AY,AZ:DEG --translate X,Y,Z --scale S|X,Y,Z --shear 6 numbers\n"
     "                       transform every object (in order, after the scene's own)\n"
     "  --png16 --exr-float --srgb   output encoding\n"
-    "  --png-level N        PNG deflate level 0..9 (default 2: fast; 9: smallest)\n"
+    "  --png-level N        PNG deflate level 0..9 (default 1: utah's, fastest; 9: smallest)\n"
     "  --force              replace an existing OUT that is not writable (read-only)\n"
     "  --alpha              coverage in alpha over a transparent background (PNG: RGBA,\n"
     "                       straight alpha; EXR: premultiplied)\n"

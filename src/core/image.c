@@ -192,16 +192,40 @@ void ut__unorm8_row(const float *src, uint8_t *dst, size_t n)
         dst[i] = (uint8_t)quantize(src[i], 255);
 }
 
-void ut__rgba8_to_rgb8(uint8_t *row, size_t n)
+/* RGBA8 pixels to RGB8, dst <= src (in place when equal): four pixels a step as three
+ * words on a little-endian host (each step loads its 16 bytes before it stores 12, and the
+ * stores stay behind the loads), one pixel a step otherwise and for the tail. */
+static void rgba8_to_rgb8(const uint8_t *src, uint8_t *dst, size_t n)
 {
-    size_t x;
-    for (x = 1; x < n; x++) {          /* in place: pixel x moves down by x bytes */
-        uint8_t r = row[4 * x], g = row[4 * x + 1], b = row[4 * x + 2];
-        row[3 * x] = r;
-        row[3 * x + 1] = g;
-        row[3 * x + 2] = b;
+    size_t x = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    for (; x + 4 <= n; x += 4) {
+        uint32_t p[4], w[3];
+        memcpy(p, src + 4 * x, 16);
+        w[0] = (p[0] & 0xffffffu) | p[1] << 24;
+        w[1] = (p[1] >> 8 & 0xffffu) | p[2] << 16;
+        w[2] = (p[2] >> 16 & 0xffu) | p[3] << 8;
+        memcpy(dst + 3 * x, w, 12);
+    }
+#endif
+    for (; x < n; x++) {
+        uint8_t r = src[4 * x], g = src[4 * x + 1], b = src[4 * x + 2];
+        dst[3 * x] = r;
+        dst[3 * x + 1] = g;
+        dst[3 * x + 2] = b;
     }
 }
+
+void ut__image_row_rgb8(const ut_image *img, int y, bool srgb, uint8_t *rgb)
+{
+    if (img->format == UT_PIXEL_FORMAT_RGBA8 && !srgb) {
+        rgba8_to_rgb8(img->data + (size_t)y * img->stride, rgb, (size_t)img->width);
+        return;
+    }
+    ut__image_row_u8(img, y, srgb, rgb);
+    rgba8_to_rgb8(rgb, rgb, (size_t)img->width);
+}
+
 uint16_t ut__unorm16(float c) { return (uint16_t)quantize(c, 65535); }
 
 float ut__srgb_encode(float c)

@@ -51,14 +51,15 @@ uint8_t  ut__unorm8(float c);
 uint16_t ut__unorm16(float c);
 /* ut__unorm8 of src[0, n) into dst (SSE2 lanes where available, the same bytes). */
 void     ut__unorm8_row(const float *src, uint8_t *dst, size_t n);
-/* Pack n RGBA8 pixels of row into n RGB8 pixels at its start, in place (alpha dropped). */
-void     ut__rgba8_to_rgb8(uint8_t *row, size_t n);
 /* The sRGB transfer curve (IEC 61966-2-1) of clamp(c): linear -> encoded, in [0, 1]. */
 float    ut__srgb_encode(float c);
 /* Row y of img as width * 4 linear floats (R, G, B, A), as ut_image_get gives them. */
 void     ut__image_row_rgba(const ut_image *img, int y, float *rgba);
 /* Row y of img as width * 4 bytes R, G, B, A of ut__unorm8 (of the sRGB encoding if srgb). */
 void     ut__image_row_u8(const ut_image *img, int y, bool srgb, uint8_t *rgba);
+/* Row y as 8-bit R, G, B (ut__image_row_u8's values, alpha dropped); rgb holds width * 4
+ * bytes (the other formats pass through RGBA8 in it). */
+void     ut__image_row_rgb8(const ut_image *img, int y, bool srgb, uint8_t *rgb);
 /* True for the formats that carry alpha (RGBA8, RGBAF32). */
 bool     ut__image_has_alpha(ut_pixel_format fmt);
 #endif

@@ -237,6 +237,24 @@ void      ut__out_abort(ut__outfile *of);
 ut_status ut__write_ppm(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_rgbx(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o);
+/* The fast PNG level's deflate (png_deflate.c): 8-bit rows filtered Up, matches at the
+ * distances 1, the pixel and the row above only, per-block Huffman codes; a zlib stream
+ * handed to sink one piece per block.  ut__zrows_row gives the buffer (raw_cap bytes, the
+ * row its first raw_n) where the next row goes; ut__zrows_put codes it; ut__zrows_end
+ * closes the stream.  Needs zlib
+ * (its adler32): built with libpng. */
+typedef ut_status (*ut__zsink)(void *user, const unsigned char *p, size_t n);
+typedef struct ut__zrows ut__zrows;
+ut_status ut__zrows_begin(ut_context *ctx, size_t raw_n, size_t raw_cap, int pixel_bytes,
+                          ut__zsink sink, void *user, ut__zrows **out);
+unsigned char *ut__zrows_row(ut__zrows *z);
+ut_status ut__zrows_put(ut__zrows *z);
+ut_status ut__zrows_end(ut__zrows *z);
+void ut__zrows_free(ut__zrows *z);             /* NULL: no-op */
+/* The optimal prefix-code lengths of freq[0..n) (n <= 286) within limit (<= 15) bits, by
+ * package-merge; every code is complete (at least two symbols get a length: where fewer are
+ * used, unused ones are added). */
+void ut__zrows_code_lengths(const uint32_t *freq, int n, int limit, unsigned char *len);
 ut_status ut__write_exr(const ut_image *img, const char *tmp_path, const ut_write_opts *o);
 /* The EXR file's bytes in memory (*data from the context's allocator). */
 ut_status ut__encode_exr(const ut_image *img, const ut_write_opts *o, unsigned char **data,

@@ -28,6 +28,7 @@ typedef struct png_out {
     bool        nomem;
     char        msg[256];
     unsigned char *row;            /* one row of PNG samples */
+    ut__zrows  *z;                 /* level 1: utah's deflate of the rows */
     float      *frow;              /* one row of linear RGBA floats */
     int         level;             /* zlib level 0..9 */
     char        key[12];           /* "utah-region" */
@@ -71,6 +72,14 @@ static void on_write(png_structp png, png_bytep data, size_t n)
     }
 }
 
+/* A piece of level 1's zlib stream as one IDAT chunk (libpng's chunk writer: its CRC, its
+ * error path on a failed write). */
+static ut_status on_idat(void *user, const unsigned char *p, size_t n)
+{
+    png_write_chunk(user, (png_const_bytep)"IDAT", p, n);
+    return UT_OK;
+}
+
 static void on_flush(png_structp png)
 {
     (void)png;                     /* ut__out_commit flushes and checks */
@@ -83,9 +92,10 @@ static void pack_row(const ut_image *img, int y, const ut_write_opts *o, int bit
     int x, i;
     bool straight = o->premultiplied && chans == 4;
     if (bits == 8 && !straight) {
-        ut__image_row_u8(img, y, o->srgb, out);
         if (chans == 3)
-            ut__rgba8_to_rgb8(out, (size_t)img->width);
+            ut__image_row_rgb8(img, y, o->srgb, out);
+        else
+            ut__image_row_u8(img, y, o->srgb, out);
         return;
     }
     ut__image_row_rgba(img, y, frow);
@@ -136,6 +146,23 @@ static bool encode(png_out *po, png_structp png, png_infop info, const ut_image 
         png_set_oFFs(png, info, o->origin.x, o->origin.y, PNG_OFFSET_PIXEL);
     }
     png_write_info(png, info);
+    if (po->level == 1) {        /* IDAT and IEND by hand: libpng's own IDAT is zlib's */
+        size_t w = (size_t)img->width;           /* pack_row writes RGBA8 first */
+        if (ut__zrows_begin(po->ctx, w * (size_t)(chans * bits / 8), w * 8, chans * bits / 8,
+                            on_idat, png, &po->z) != UT_OK) {
+            po->nomem = true;
+            return false;
+        }
+        for (y = 0; y < img->height; y++) {
+            pack_row(img, y, o, bits, chans, po->frow, ut__zrows_row(po->z));
+            if (ut__zrows_put(po->z) != UT_OK)
+                return false;
+        }
+        if (ut__zrows_end(po->z) != UT_OK)
+            return false;
+        png_write_chunk(png, (png_const_bytep)"IEND", NULL, 0);
+        return true;
+    }
     for (y = 0; y < img->height; y++) {
         pack_row(img, y, o, bits, chans, po->frow, po->row);
         png_write_row(png, po->row);
@@ -190,6 +217,7 @@ ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
             st = ut__fail(ctx, UT_ERR_IO, "PNG: %s", po.msg);
     }
     png_destroy_write_struct(&png, &info);
+    ut__zrows_free(po.z);
     ut__free(ctx, po.row);
     ut__free(ctx, po.frow);
     return st;

@@ -25,8 +25,7 @@ ut_status ut__write_ppm(const ut_image *img, FILE *fp, const ut_write_opts *o)
     if (fprintf(fp, "%d %d\n255\n", img->width, img->height) < 0)
         goto io_fail;
     for (y = 0; y < img->height; y++) {
-        ut__image_row_u8(img, y, o->srgb, row);
-        ut__rgba8_to_rgb8(row, (size_t)img->width);
+        ut__image_row_rgb8(img, y, o->srgb, row);
         if (fwrite(row, 3, (size_t)img->width, fp) != (size_t)img->width)
             goto io_fail;
     }
