@@ -199,6 +199,32 @@ static UT__INLINE bool fast_index(const char **pp, const char *end, size_t count
     const char *q = *pp;
     uint64_t v = 0;                   /* wraps only past 19 digits, which are refused */
     ptrdiff_t nd;
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (end - q >= 8) {               /* 1 to 7 digits from one 8-byte word */
+        const uint64_t hi = 0xF0F0F0F0F0F0F0F0ull, zeros = 0x3030303030303030ull;
+        uint64_t w, bad;
+        memcpy(&w, q, 8);
+        /* a byte is a digit when its high nibble is 3 and adding 6 keeps it so (a carry
+         * out of a non-digit byte only disturbs the bytes after it) */
+        bad = ((w & hi) ^ zeros) | (((w + 0x0606060606060606ull) & hi) ^ zeros);
+        if (bad) {
+            int len = __builtin_ctzll(bad) >> 3;
+            if (len == 0)
+                return false;
+            /* the digits to the word's top (the first the most significant), then paired
+             * up: bytes 10a + b, 16-bit lanes 100 ab + cd, the word 10^4 abcd + efgh */
+            w = (w - zeros) << (64 - 8 * len);
+            w = (w * 10 + (w >> 8)) & 0x00FF00FF00FF00FFull;
+            w = (w * 100 + (w >> 16)) & 0x0000FFFF0000FFFFull;
+            v = (w * 10000 + (w >> 32)) & 0xFFFFFFFFull;
+            if (v == 0 || v > count)
+                return false;
+            *out = (uint32_t)(v - 1);
+            *pp = q + len;
+            return true;
+        }
+    }
+#endif
     while (q < end && (unsigned char)(*q - '0') < 10)
         v = v * 10 + (uint64_t)(*q++ - '0');
     nd = q - *pp;

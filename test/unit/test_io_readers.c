@@ -174,6 +174,63 @@ static void test_obj_index_forms(void **state)
     ut_context_destroy(ctx);
 }
 
+/* Face indices of 1 to 12 characters (leading zeros), each form (v, v/t, v//n, v/t/n), ended
+ * by a blank, a tab, a slash, \r\n or the end of the file (where fewer than 8 bytes are left):
+ * each read as the number it writes; out of range and zero are refused with their messages. */
+static void test_obj_index_digits(void **state)
+{
+    enum { N = 100 };
+    char *text = malloc(200000), *p;
+    ut_context *ctx = th_ctx();
+    ut_scene *sc;
+    const ut_mesh *m;
+    uint32_t want[3 * N];
+    int k, c, nf = 0;
+    ut_status st;
+    (void)state;
+    assert_non_null(text);
+    p = text;
+    for (k = 0; k < N; k++)
+        p += sprintf(p, "v %d %d %d\nvt 0.%d 0.5\nvn 0 0 1\n", k % 10, k / 10, k * k % 7, k);
+    for (k = 0; k + 11 < N; k++) {
+        if (k % 10 == 9)
+            continue;
+        p += sprintf(p, "f");
+        for (c = 0; c < 3; c++) {
+            int j = 1 + (c == 0 ? k : c == 1 ? k + 1 : k + 10), w = 1 + (3 * nf + c) % 12;
+            static const char *const sep[] = { " ", "\t", " ", "  " };
+            p += sprintf(p, "%s%0*d", sep[(nf + c) % 4], w, j);
+            switch (nf % 4) {
+            case 1: p += sprintf(p, "/%0*d", 1 + (w + 5) % 12, j); break;
+            case 2: p += sprintf(p, "//%0*d", 1 + (w + 3) % 12, 1 + j % 7); break;
+            case 3: p += sprintf(p, "/%d/%0*d", j, w, 1 + j % 7); break;
+            default: break;
+            }
+            want[3 * nf + c] = (uint32_t)(j - 1);
+        }
+        nf++;
+        if (k + 12 < N)
+            p += sprintf(p, nf % 5 == 0 ? "\r\n" : "\n");
+    }
+    sc = th_load_ok(ctx, "digits.obj", text);
+    m = th_only_mesh(sc);
+    assert_int_equal(m->n_tris, nf);
+    for (k = 0; k < 3 * nf; k++)
+        if (m->pos_idx[k] != want[k])
+            fail_msg("corner %d: vertex %u, expected %u", k, m->pos_idx[k], want[k]);
+    ut_scene_free(sc);
+    strcpy(p, "\nf 1 2 00000101\n");
+    st = ut_scene_load_memory(ctx, "digits.obj", text, strlen(text), &sc);
+    assert_int_equal(st, UT_ERR_RANGE);
+    assert_non_null(strstr(ut_last_error(ctx), "vertex index in 1..100, found 00000101"));
+    strcpy(p, "\nf 1 2 0000000\n");
+    st = ut_scene_load_memory(ctx, "digits.obj", text, strlen(text), &sc);
+    assert_int_equal(st, UT_ERR_RANGE);
+    assert_non_null(strstr(ut_last_error(ctx), "found 0 in corner"));
+    free(text);
+    ut_context_destroy(ctx);
+}
+
 static void test_obj_spot(void **state)
 {
     ut_context *ctx = th_ctx();
@@ -544,6 +601,7 @@ int main(void)
         cmocka_unit_test(test_tri_values),
         cmocka_unit_test(test_idx_labels),
         cmocka_unit_test(test_obj_index_forms),
+        cmocka_unit_test(test_obj_index_digits),
         cmocka_unit_test(test_obj_spot),
         cmocka_unit_test(test_nff_values),
         cmocka_unit_test(test_nff_shared_files),
