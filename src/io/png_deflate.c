@@ -1,13 +1,14 @@
-/* src/io/png_deflate.c: the fast PNG level (1): a zlib stream (RFC 1950/1951) of 8-bit
- * scanlines, each filtered Up (filter type 2: the byte minus the byte above, the first row
- * against zeros), with matches sought at three distances only: 1 (a run of one byte), the
- * pixel size (the pixel to the left) and the filtered row's length (the byte above).  A match
- * is kept from 4 bytes, the longest of the three, greedily; the rest are literals.  Blocks
- * of whole rows (up to BLOCK_TOKENS tokens) are coded with their own Huffman codes (BTYPE
- * 2), limited to 15 bits (7 for the code-length code), every code complete.  The stream
- * goes out as one IDAT chunk per block through the caller's sink.  No hash tables and no
- * window beyond the row above: a rendered image's background and flat or linear shading
- * become runs and repeats, the rest Huffman-coded residuals. */
+/* src/io/png_deflate.c: PNG level 1, utah's deflate: a zlib stream (RFC 1950/1951) of PNG
+ * scanlines (8- or 16-bit samples alike: the filter works on bytes), each filtered Up (filter
+ * type 2: the byte minus the byte above, the first row against zeros), with matches sought
+ * at three distances only: 1 (a run of one byte), the pixel's size (the pixel to the left)
+ * and the filtered row's length (the byte above, where a row fits the 32 KiB window).  A
+ * match is kept from 4 bytes, the longest of the three, greedily; the rest are literals.
+ * Blocks of whole rows (up to BLOCK_TOKENS tokens) are coded with their own Huffman
+ * codes (BTYPE 2) of the optimal lengths within 15 bits (7 for the code-length code), every
+ * code complete.  The stream goes out one piece per block through the caller's sink.  No
+ * hash tables and no window beyond the row above: a rendered image's background and flat or
+ * linear shading become runs and repeats, the rest Huffman-coded residuals. */
 #include "io.h"
 #ifdef UT_HAVE_ZLIB
 #include <stdlib.h>

@@ -1,7 +1,9 @@
 /* src/io/wr_png.c: PNG output through libpng: RGB or RGBA, 8 or 16 bits per channel, values
  * round(clamp(c) * (2^bits - 1)) of linear colour (untagged), or of its sRGB encoding (with an
- * sRGB chunk) when opts->srgb; deflated at opts->png_level, rows unfiltered up to level 3; a
- * part of a frame carries an oFFs chunk (pixels) and a "utah-region" tEXt chunk.
+ * sRGB chunk) when opts->srgb; deflated at opts->png_level: level 1 by utah's deflate
+ * (png_deflate.c; libpng writes the chunks around its IDAT pieces), the others by libpng's
+ * zlib, rows unfiltered up to level 3; a part of a frame carries an oFFs chunk (pixels) and a
+ * "utah-region" tEXt chunk.
  * libpng's errors and warnings never reach stderr: they are
  * recorded on the image's context; its memory comes from the context's allocator. */
 #include "io.h"
