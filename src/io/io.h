@@ -218,10 +218,12 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs);
  * writable; else UT_ERR_IO and nothing is created) and the temporary-file hook, called with
  * the temporary's path once it exists and with NULL once it is renamed or removed.  A
  * replaced file's permission bits go to the new one. */
+#define UT__OUT_BUFFER ((size_t)256 << 10)  /* a 3 MB image in 12 writes rather than 769 */
 typedef struct ut__outfile {
     ut_context *ctx;
     FILE *fp;
     char *path, *tmp;
+    char *buf;                     /* fp's buffer (UT__OUT_BUFFER bytes), or NULL: stdio's */
     bool keep_mode;                /* path existed: give the new file its mode */
     unsigned mode;                 /* its permission bits */
     void (*temp_fn)(void *user, const char *tmp_path);

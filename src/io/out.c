@@ -82,7 +82,8 @@ static void out_free(ut__outfile *of)
 {
     ut__free(of->ctx, of->path);
     ut__free(of->ctx, of->tmp);
-    of->path = of->tmp = NULL;
+    ut__free(of->ctx, of->buf);                /* fp is closed by now */
+    of->path = of->tmp = of->buf = NULL;
 }
 
 /* The temporary is gone (renamed or removed): tell the caller's hook. */
@@ -173,6 +174,15 @@ ut_status ut__out_open(ut_context *ctx, const char *path, const ut_write_opts *w
         out_free(of);
         return out_fail(ctx, path, e);
     }
+    /* A larger buffer than stdio's (a block of the file system): without memory for it the
+     * same bytes go out through stdio's own. */
+    of->buf = ut__alloc(ctx, UT__OUT_BUFFER);
+    if (of->buf && setvbuf(of->fp, of->buf, _IOFBF, UT__OUT_BUFFER) != 0) {
+        ut__free(ctx, of->buf);
+        of->buf = NULL;
+    }
+    if (!of->buf)
+        ctx->mem_refused = false;              /* no failure to explain: stdio's buffer */
     return UT_OK;
 }
 

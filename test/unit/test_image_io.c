@@ -407,7 +407,7 @@ static void test_write_log_once(void **state)
     assert_int_equal(ut_context_create(&d, &ctx), UT_OK);
     assert_int_equal(ut_image_create(ctx, 9, 7, UT_PIXEL_FORMAT_RGBA8, &img), UT_OK);
     fa.count = 0;
-    fa.fail_at = 3;                        /* path, temp name, then the PPM row buffer */
+    fa.fail_at = 4;                        /* path, temp name, file buffer, the PPM row */
     assert_int_equal(ut_image_write(img, th_join(dir, "x.ppm"), NULL), UT_ERR_NOMEM);
     assert_int_equal(rec.n, 1);
     assert_non_null(strstr(rec.last, "x.ppm: out of memory"));
