@@ -286,7 +286,7 @@ static bool peer_pairs(int tess, int size, int threads, ut_context *ctx, ut_scen
     return ok && pid >= 0;
 }
 
-/* The raster target (issue 22): utah at least 2x llvmpipe's frame rate on the 102k teapot
+/* The raster target: utah at least 2x llvmpipe's frame rate on the 102k teapot
  * and 1.5x on the fill-bound 1k teapot, 1024^2, Gouraud, at 1 and 2 threads, in pairs;
  * and, printed with it, whether utah is at least as fast as llvmpipe. */
 static void target_pairs(bench_ctx *b, ut_context *ctx)
