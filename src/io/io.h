@@ -218,7 +218,7 @@ ut_status ut__read_path(ut_context *ctx, const char *path, ut__read_state *rs);
  * writable; else UT_ERR_IO and nothing is created) and the temporary-file hook, called with
  * the temporary's path once it exists and with NULL once it is renamed or removed.  A
  * replaced file's permission bits go to the new one. */
-#define UT__OUT_BUFFER ((size_t)256 << 10)  /* a 3 MB image in 12 writes rather than 769 */
+#define UT__OUT_BUFFER ((size_t)256 << 10)  /* a 3 MB image in 13 writes rather than 769 */
 typedef struct ut__outfile {
     ut_context *ctx;
     FILE *fp;
@@ -239,12 +239,11 @@ void      ut__out_abort(ut__outfile *of);
 ut_status ut__write_ppm(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_rgbx(const ut_image *img, FILE *fp, const ut_write_opts *o);
 ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o);
-/* The fast PNG level's deflate (png_deflate.c): 8-bit rows filtered Up, matches at the
- * distances 1, the pixel and the row above only, per-block Huffman codes; a zlib stream
- * handed to sink one piece per block.  ut__zrows_row gives the buffer (raw_cap bytes, the
- * row its first raw_n) where the next row goes; ut__zrows_put codes it; ut__zrows_end
- * closes the stream.  Needs zlib
- * (its adler32): built with libpng. */
+/* PNG level 1's deflate (png_deflate.c): rows (8- or 16-bit samples) filtered Up, matches
+ * at the distances 1, the pixel and the row above only, per-block Huffman codes; a zlib
+ * stream handed to sink one piece per block.  ut__zrows_row gives the buffer (raw_cap
+ * bytes, the row its first raw_n) where the next row goes; ut__zrows_put codes it;
+ * ut__zrows_end closes the stream.  Needs zlib (its adler32): built with libpng. */
 typedef ut_status (*ut__zsink)(void *user, const unsigned char *p, size_t n);
 typedef struct ut__zrows ut__zrows;
 ut_status ut__zrows_begin(ut_context *ctx, size_t raw_n, size_t raw_cap, int pixel_bytes,

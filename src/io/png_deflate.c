@@ -18,7 +18,7 @@
 #include <emmintrin.h>
 #endif
 
-enum { BLOCK_TOKENS = 1 << 16, RING_ROWS = 16, NLIT = 286, NDIST = 30, NCL = 19,
+enum { BLOCK_TOKENS = 1 << 16, RING_ROWS = 4, NLIT = 286, NDIST = 30, NCL = 19,
        MIN_MATCH = 4, MAX_MATCH = 258, MAX_DIST = 32768 };
 
 static const unsigned short len_base[29] = { 3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23,
@@ -258,9 +258,10 @@ static ut_status flush_block(ut__zrows *z, bool last)
     }
     for (i = 0; i < 256; i++) {                /* a length symbol and its extra bits */
         int c = z->len_code[i];
-        lbits[i] = lit_code[257 + c] |
-                   (uint32_t)(i + 3 - len_base[c]) << lens[257 + c];
-        lbits_n[i] = (unsigned char)(lens[257 + c] + len_extra[c]);
+        bool used = 257 + c < nlit;            /* the others have no code in this block */
+        lbits[i] = used ? lit_code[257 + c] | (uint32_t)(i + 3 - len_base[c]) << lens[257 + c]
+                        : 0;
+        lbits_n[i] = used ? (unsigned char)(lens[257 + c] + len_extra[c]) : 0;
     }
     for (i = 0; i < z->ncand; i++) {
         int c = z->dcode[i];
@@ -431,10 +432,12 @@ ut_status ut__zrows_begin(ut_context *ctx, size_t raw_n, size_t raw_cap, int pix
     z->row_n = raw_n + 1;
     tok_cap = BLOCK_TOKENS + z->row_n;
     z->out_cap = tok_cap * 6 + 1024;           /* 48 bits a token at most, the header */
-    z->raw = ut__alloc(ctx, (RING_ROWS + 1) * raw_cap);
-    z->filt = ut__alloc(ctx, (RING_ROWS + 1) * z->row_n + 8);
-    z->tok = ut__alloc(ctx, tok_cap * sizeof *z->tok);
-    z->out = ut__alloc(ctx, z->out_cap + 8);
+    /* products checked (a 32-bit size_t); the filtered rows and the output have 8 bytes of
+     * slack for the 8-byte loads and stores */
+    z->raw = ut__alloc_array(ctx, RING_ROWS + 1, raw_cap);
+    z->filt = ut__alloc_array(ctx, RING_ROWS + 2, z->row_n + 8);
+    z->tok = ut__alloc_array(ctx, tok_cap, sizeof *z->tok);
+    z->out = ut__alloc_array(ctx, tok_cap + 200, 6);
     if (!z->raw || !z->filt || !z->tok || !z->out) {
         ut__zrows_free(z);
         return ut__nomem(ctx, "the PNG encoder's rows");

@@ -31,6 +31,7 @@ typedef struct png_out {
     char        msg[256];
     unsigned char *row;            /* one row of PNG samples */
     ut__zrows  *z;                 /* level 1: utah's deflate of the rows */
+    ut_status   z_status;          /* != UT_OK: ut__zrows_begin failed (its message kept) */
     float      *frow;              /* one row of linear RGBA floats */
     int         level;             /* zlib level 0..9 */
     char        key[12];           /* "utah-region" */
@@ -149,12 +150,12 @@ static bool encode(png_out *po, png_structp png, png_infop info, const ut_image 
     }
     png_write_info(png, info);
     if (po->level == 1) {        /* IDAT and IEND by hand: libpng's own IDAT is zlib's */
-        size_t w = (size_t)img->width;           /* pack_row writes RGBA8 first */
-        if (ut__zrows_begin(po->ctx, w * (size_t)(chans * bits / 8), w * 8, chans * bits / 8,
-                            on_idat, png, &po->z) != UT_OK) {
-            po->nomem = true;
+        size_t w = (size_t)img->width, px = (size_t)(chans * bits / 8);
+        /* pack_row passes 8-bit rows through RGBA8 in the row it fills */
+        po->z_status = ut__zrows_begin(po->ctx, w * px, bits == 8 ? w * 4 : w * px, (int)px,
+                                       on_idat, png, &po->z);
+        if (po->z_status != UT_OK)
             return false;
-        }
         for (y = 0; y < img->height; y++) {
             pack_row(img, y, o, bits, chans, po->frow, ut__zrows_row(po->z));
             if (ut__zrows_put(po->z) != UT_OK)
@@ -211,7 +212,9 @@ ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
         return ut__nomem(ctx, "the PNG writer");
     }
     if (!encode(&po, png, info, img, o, bits, chans)) {
-        if (po.write_errno)
+        if (po.z_status != UT_OK)
+            st = po.z_status;
+        else if (po.write_errno)
             st = ut__fail(ctx, UT_ERR_IO, "cannot write: %s", strerror(po.write_errno));
         else if (po.nomem)
             st = ut__nomem(ctx, "PNG compression");

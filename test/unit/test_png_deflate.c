@@ -2,7 +2,7 @@
  * zlib's inflate, an independent decoder that also checks the Adler-32: every stream
  * inflates to the rows filtered Up (filter byte 2, the byte minus the byte above), whatever
  * the rows hold (noise over several blocks, runs, gradients, one pixel, rows longer than the
- * 32 KiB window, every pixel size).  The code lengths are checked against exact
+ * 32 KiB window or than a block, every pixel size).  The code lengths are checked against exact
  * references: within the limit, complete (Kraft sum 1), at the optimum cost of a
  * length-limited code (the test's own package-merge, on weights alone), and at Huffman's
  * cost (the test's own merge of the two lightest) where the limit does not bind.  Skipped
@@ -125,6 +125,7 @@ static void test_shapes(void **state)
     static const struct { size_t raw_n; int h, px; } c[] = {
         { 3, 1, 3 }, { 4, 1, 4 }, { 1, 1, 1 }, { 3, 40, 3 }, { 6, 33, 6 }, { 8, 19, 8 },
         { 2, 70, 2 }, { 32767, 3, 1 }, { 32768, 3, 1 }, { 33000, 4, 3 }, { 5, 2, 5 },
+        { 70000, 3, 1 },                       /* a row of more tokens than a block */
     };
     size_t i;
     (void)state;
