@@ -70,8 +70,6 @@ ut_file_format ut_file_format_from_path(const char *path);
 
 #define UT_PNG_LEVEL_DEFAULT 1     /* utah's own deflate: the fastest, about as small as
                                       zlib's level 1 on rendered images (docs/formats.md) */
-#define UT_PNG_LEVEL_DEFAULT_16 2  /* 16-bit samples: zlib's level 2 (level 1 is no faster
-                                      there, and larger) */
 #define UT_PNG_LEVEL_STORE   (-1)  /* png_level for zlib level 0 */
 
 /* Where an image lies in a larger frame (a part made by ut_render_opts.region): its pixel
@@ -87,12 +85,11 @@ typedef struct ut_image_origin {
 typedef struct ut_write_opts {
     ut_file_format format;  /* 0 -> from the extension; unknown extension -> UT_ERR_ARG */
     int  png_bits;          /* 0 -> 8; or 16 */
-    int  png_level;         /* 0 -> UT_PNG_LEVEL_DEFAULT (UT_PNG_LEVEL_DEFAULT_16 for 16-bit
-                               samples); 1: utah's deflate (rows filtered Up, runs and
-                               repeats); 2..9: zlib's level, rows unfiltered up to 3,
-                               adaptively filtered (libpng's choice per row) from 4 on;
-                               UT_PNG_LEVEL_STORE for zlib level 0 (stored, uncompressed);
-                               other values UT_ERR_RANGE */
+    int  png_level;         /* 0 -> UT_PNG_LEVEL_DEFAULT; 1: utah's deflate (rows filtered
+                               Up, runs and repeats); 2..9: zlib's level, rows unfiltered
+                               up to 3, adaptively filtered (libpng's choice per row) from
+                               4 on; UT_PNG_LEVEL_STORE for zlib level 0 (stored,
+                               uncompressed); other values UT_ERR_RANGE */
     bool exr_float;         /* false: EXR channels are half; true: 32-bit float */
     bool srgb;              /* encode 8/16-bit outputs with the sRGB curve (default linear) */
     bool png_alpha;         /* write RGBA PNG (default RGB) */

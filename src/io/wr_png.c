@@ -183,9 +183,8 @@ ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
     ut_status st = UT_OK;
     int bits = o->png_bits ? o->png_bits : 8;
     int chans = o->png_alpha ? 4 : 3;
-    int level = o->png_level == UT_PNG_LEVEL_STORE ? 0 : o->png_level;
-    if (level == 0 && o->png_level == 0)
-        level = bits == 16 ? UT_PNG_LEVEL_DEFAULT_16 : UT_PNG_LEVEL_DEFAULT;
+    int level = o->png_level == 0 ? UT_PNG_LEVEL_DEFAULT
+                : o->png_level == UT_PNG_LEVEL_STORE ? 0 : o->png_level;
     if (bits != 8 && bits != 16)
         return ut__fail(ctx, UT_ERR_RANGE, "png_bits is %d, expected 8 or 16", o->png_bits);
     if (level < 0 || level > 9)
