@@ -101,7 +101,7 @@ static void test_png_16bit(void **state)
     const char *dir;
     ut_image *img, *rd = NULL;
     ut_write_opts o = {0};
-    int x, y, c, exact = 0;
+    int x, y, c, exact = 0, level;
     (void)state;
     if (!th_need(UT_FEATURE_PNG, "png 16-bit round trip"))
         skip();
@@ -116,29 +116,33 @@ static void test_png_16bit(void **state)
         }
     o.png_bits = 16;
     o.png_alpha = true;
-    assert_int_equal(ut_image_write(img, th_join(dir, "a.png"), &o), UT_OK);
-    assert_int_equal(ut_image_read(ctx, th_join(dir, "a.png"), &rd), UT_OK);
-    assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBAF32);
-    for (y = 0; y < 9; y++)
-        for (x = 0; x < 257; x++) {
-            float a[4], b[4];
-            ut_image_get(img, x, y, a);
-            ut_image_get(rd, x, y, b);
-            for (c = 0; c < 4; c++) {
-                /* Quantized to v / 65535: at most half a step off (plus float rounding). */
-                if (fabs((double)a[c] - b[c]) > 0.5 / 65535 + 1e-7)
-                    fail_msg("(%d, %d) channel %d: wrote %.9g, read %.9g", x, y, c, a[c], b[c]);
-                exact += a[c] == b[c];
+    for (level = 1; level <= 2; level++) {     /* utah's deflate (the default), zlib's */
+        o.png_level = level;
+        exact = 0;
+        assert_int_equal(ut_image_write(img, th_join(dir, "a.png"), &o), UT_OK);
+        assert_int_equal(ut_image_read(ctx, th_join(dir, "a.png"), &rd), UT_OK);
+        assert_int_equal(ut_image_format(rd), UT_PIXEL_FORMAT_RGBAF32);
+        for (y = 0; y < 9; y++)
+            for (x = 0; x < 257; x++) {
+                float a[4], b[4];
+                ut_image_get(img, x, y, a);
+                ut_image_get(rd, x, y, b);
+                for (c = 0; c < 4; c++) {
+                    /* Quantized to v / 65535: at most half a step off (plus float rounding). */
+                    if (fabs((double)a[c] - b[c]) > 0.5 / 65535 + 1e-7)
+                        fail_msg("(%d, %d) channel %d: wrote %.9g, read %.9g", x, y, c, a[c], b[c]);
+                    exact += a[c] == b[c];
+                }
             }
+        assert_true(exact > 0);
+        /* An 8-bit reader would see only 256 levels: a 16-bit file keeps the in-between value. */
+        {
+            float b[4];
+            ut_image_get(rd, 1, 0, b);
+            assert_true(fabs(b[0] - 1 / 256.0) < 1e-5);
         }
-    assert_true(exact > 0);
-    /* An 8-bit reader would see only 256 levels: a 16-bit file keeps the in-between value. */
-    {
-        float b[4];
-        ut_image_get(rd, 1, 0, b);
-        assert_true(fabs(b[0] - 1 / 256.0) < 1e-5);
+        ut_image_free(rd);
     }
-    ut_image_free(rd);
     ut_image_free(img);
     th_remove_tree(dir);
     ut_context_destroy(ctx);
