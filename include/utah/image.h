@@ -68,8 +68,9 @@ typedef enum ut_file_format {
 /* The format a path's extension names; UT_FILE_FORMAT_DEFAULT if none is known. */
 ut_file_format ut_file_format_from_path(const char *path);
 
-#define UT_PNG_LEVEL_DEFAULT 1     /* utah's own deflate: the fastest, about as small as
-                                      zlib's level 1 on rendered images (docs/formats.md) */
+#define UT_PNG_LEVEL_DEFAULT 1     /* utah's own deflate: the fastest that compresses, about
+                                      as small as zlib's level 1 on rendered images
+                                      (docs/formats.md) */
 #define UT_PNG_LEVEL_STORE   (-1)  /* png_level for zlib level 0 */
 
 /* Where an image lies in a larger frame (a part made by ut_render_opts.region): its pixel

@@ -52,8 +52,7 @@ struct ut__zrows {
     unsigned char  dcode[3], dextra_n[3];
     unsigned       dextra[3];
     uint32_t       adler;
-    unsigned char *out;            /* one block's bytes */
-    size_t         out_cap;
+    unsigned char *out;            /* one block's bytes: 6 a token at most, the header */
     uint64_t       bits;           /* pending bits, LSB first */
     int            nbits;
 };
@@ -431,9 +430,9 @@ ut_status ut__zrows_begin(ut_context *ctx, size_t raw_n, size_t raw_cap, int pix
     z->raw_cap = raw_cap;
     z->row_n = raw_n + 1;
     tok_cap = BLOCK_TOKENS + z->row_n;
-    z->out_cap = tok_cap * 6 + 1024;           /* 48 bits a token at most, the header */
-    /* products checked (a 32-bit size_t); the filtered rows and the output have 8 bytes of
-     * slack for the 8-byte loads and stores */
+    /* products checked (a 32-bit size_t); the filtered rows have 8 bytes of slack for the
+     * 8-byte loads, the output 1200 bytes for a block's header (under 600), its end, the
+     * trailer and the 8-byte stores, beside 48 bits a token */
     z->raw = ut__alloc_array(ctx, RING_ROWS + 1, raw_cap);
     z->filt = ut__alloc_array(ctx, RING_ROWS + 2, z->row_n + 8);
     z->tok = ut__alloc_array(ctx, tok_cap, sizeof *z->tok);

@@ -195,9 +195,9 @@ ut_status ut__write_png(const ut_image *img, FILE *fp, const ut_write_opts *o)
     memcpy(po.key, "utah-region", 12);
     po.ctx = ctx;
     po.fp = fp;
-    po.row = ut__alloc(ctx, (size_t)img->width * 8);
+    po.row = level == 1 ? NULL : ut__alloc(ctx, (size_t)img->width * 8);  /* level 1: its own */
     po.frow = ut__alloc(ctx, (size_t)img->width * 16);
-    if (!po.row || !po.frow) {
+    if ((!po.row && level != 1) || !po.frow) {
         ut__free(ctx, po.row);
         ut__free(ctx, po.frow);
         return ut__nomem(ctx, "a PNG row");

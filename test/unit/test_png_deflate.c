@@ -261,20 +261,21 @@ static void test_code_lengths(void **state)
 }
 #endif
 
+#ifndef UT_HAVE_ZLIB
 static void test_needs_zlib(void **state)
 {
     (void)state;
-#ifndef UT_HAVE_ZLIB
-    print_message("SKIP: test_png_deflate: the fast PNG level needs zlib (with libpng)\n");
+    print_message("SKIP: test_png_deflate: PNG level 1 needs zlib (with libpng)\n");
     skip();
-#endif
 }
+#endif
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+#ifndef UT_HAVE_ZLIB
         cmocka_unit_test(test_needs_zlib),
-#ifdef UT_HAVE_ZLIB
+#else
         cmocka_unit_test(test_noise),
         cmocka_unit_test(test_flat_and_gradients),
         cmocka_unit_test(test_shapes),
