@@ -5,7 +5,8 @@
  * is the rmse of the file read back against the image written (0 for lossless rows).
  * Then PNG's deflate levels on a rendered image (the bench teapot, Gouraud, 1024 x 1024,
  * RGBA8): one row per png_level with its time and the file's size in KiB in the error column
- * (the pixels are the same at every level), the measurement behind UT_PNG_LEVEL_DEFAULT.
+ * (the pixels are the same at every level), the measurement behind UT_PNG_LEVEL_DEFAULT,
+ * and the target line: the default level's write in 15 ms or less.
  * Rows whose feature is not built in print a SKIP line. */
 #include "bench.h"
 #include "bench_scenes.h"
@@ -52,6 +53,8 @@ static int png_levels(bench_ctx *b, ut_context *ctx, const char *dir, double *t)
     ut_render_opts o;
     char path[512];
     int level, i;
+    double def_ms = 0, def_kib = 0;
+    bench_result res;
     memset(&o, 0, sizeof o);
     o.width = o.height = N;
     o.mode = UT_MODE_GOURAUD;
@@ -83,9 +86,16 @@ static int png_levels(bench_ctx *b, ut_context *ctx, const char *dir, double *t)
         }
         snprintf(name, sizeof name, "png teapot render, --png-level %d%s", level,
                  level == UT_PNG_LEVEL_DEFAULT ? " (default)" : "");
-        bench_row(b, "io", name, bench_stats(t, b->reps), N * N * 3.0 / 1e6, "MB/s", kib,
-                  "KiB");
+        res = bench_stats(t, b->reps);
+        bench_row(b, "io", name, res, N * N * 3.0 / 1e6, "MB/s", kib, "KiB");
+        if (level == UT_PNG_LEVEL_DEFAULT) {
+            def_ms = res.median;
+            def_kib = kib;
+        }
     }
+    printf("target: PNG write of the %d^2 teapot render in 15 ms or less (the default level, "
+           "%d): %s (median %.1f ms, %.0f KiB)\n", N, UT_PNG_LEVEL_DEFAULT,
+           def_ms <= 15 ? "MET" : "NOT MET", def_ms, def_kib);
     remove(path);
     ut_image_free(img);
     ut_scene_free(sc);
