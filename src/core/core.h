@@ -115,7 +115,9 @@ char *ut__strdup(ut_context *ctx, const char *s);
  * the options, so that the job stops before it starts).  ut__mem_refusal: when the
  * budget refused an allocation since the last call, its explanation into buf ("needs N
  * MiB more with L MiB in use, over the memory budget of B MiB: ...") and true.
- * ut__mem_default_budget: ut_context_desc.max_memory's default. */
+ * ut__mem_refusal_forget: a refusal that explains nothing (an optional block the caller
+ * does without) is not reported later.  ut__mem_default_budget: ut_context_desc.max_memory's
+ * default. */
 ut_status ut__mem_check(ut_context *ctx, double bytes, const char *what);
 
 /* The origin float positions of a shape of this size around centre are kept relative to:
@@ -132,6 +134,7 @@ static inline ut_vec3d ut__far_origin(ut_vec3d centre, double size)
     return d > 1024.0 * size && d >= 1024.0 ? centre : zero;
 }
 bool      ut__mem_refusal(ut_context *ctx, char *buf, size_t cap);
+void      ut__mem_refusal_forget(ut_context *ctx);
 size_t    ut__mem_default_budget(void);
 
 /* tag's block, at least bytes long (replaced by a new one, contents lost, when shorter),

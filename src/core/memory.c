@@ -196,6 +196,11 @@ ut_status ut__mem_check(ut_context *ctx, double bytes, const char *what)
                     floor((room > 0 ? room : 0) / 1048576.0));
 }
 
+void ut__mem_refusal_forget(ut_context *ctx)
+{
+    ctx->mem_refused = false;
+}
+
 bool ut__mem_refusal(ut_context *ctx, char *buf, size_t cap)
 {
     if (!ctx->mem_refused)

@@ -35,7 +35,7 @@ static wbsp_keep *keep_of(ut_context *ctx)
     if (k)
         return k;
     if (!(k = ut__calloc(ctx, 1, sizeof *k))) {
-        ctx->mem_refused = false;      /* no failure to explain: the tree is just not kept */
+        ut__mem_refusal_forget(ctx);   /* no failure to explain: the tree is just not kept */
         return NULL;
     }
     if (ut__ext_set(ctx, &keep_class, k) != UT_OK) {   /* no slot: k is destroyed */

@@ -182,7 +182,7 @@ ut_status ut__out_open(ut_context *ctx, const char *path, const ut_write_opts *w
         of->buf = NULL;
     }
     if (!of->buf)
-        ctx->mem_refused = false;              /* no failure to explain: stdio's buffer */
+        ut__mem_refusal_forget(ctx);           /* no failure to explain: stdio's buffer */
     return UT_OK;
 }
 

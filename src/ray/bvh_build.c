@@ -277,7 +277,7 @@ ut_status ut__bvh_build(ut__rt *rt, int threads)
     if (rt->n_prims <= SIZE_MAX / sizeof(ut__bvh_quad) &&
         !(bd.ref = ut__keep_arena(rt->ctx, &keep_scratch, rt->n_prims * sizeof(ut__bvh_quad))))
         if ((own = bd.ref = ut__alloc_array(rt->ctx, rt->n_prims, sizeof(ut__bvh_quad))))
-            rt->ctx->mem_refused = false;   /* the kept block's refusal explains nothing */
+            ut__mem_refusal_forget(rt->ctx);    /* the kept block's refusal explains nothing */
     if (!rt->order || !bd.ref)
         st = ut__nomem(rt->ctx, "the BVH");
     else

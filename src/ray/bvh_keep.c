@@ -113,7 +113,7 @@ static void keep_new(ut__rt *rt, bvh_keep *k)
         s = NULL;
     }
     if (!s) {
-        ctx->mem_refused = false;       /* no failure to explain: the tree is just not kept */
+        ut__mem_refusal_forget(ctx);    /* no failure to explain: the tree is just not kept */
         return;
     }
     s->n = rt->n_prims;
@@ -160,7 +160,7 @@ ut_status ut__bvh_build_kept(ut__rt *rt, int threads)
         return st;
     if (!k) {
         if (!(k = ut__calloc(ctx, 1, sizeof *k))) {
-            ctx->mem_refused = false;
+            ut__mem_refusal_forget(ctx);
             return UT_OK;
         }
         if (ut__ext_set(ctx, &keep_class, k) != UT_OK) {   /* no slot: k is destroyed */
