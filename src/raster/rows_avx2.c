@@ -15,26 +15,34 @@
 
 /* Can this CPU, under this OS, run ut__rast_draw_tri_avx2 (the compiler's check reads CPUID
  * and whether the OS saves the YMM registers), in round-to-nearest (MXCSR.RC = 0), the mode
- * the AVX-512 rows need too, so that both wide paths run under the same conditions? */
+ * the AVX-512 rows need too, so that both wide paths run under the same conditions, and
+ * without denormals read as zero (MXCSR.DAZ = 0: the inside test compares with the smallest
+ * denormal)? */
 bool ut__rast_avx2_available(void)
 {
-    return __builtin_cpu_supports("avx2") != 0 && (_mm_getcsr() & 0x6000u) == 0;
+    return __builtin_cpu_supports("avx2") != 0 && (_mm_getcsr() & 0x6040u) == 0;
 }
 
-/* Bit i set: lane i of e is inside the edge (> 0, or == 0 on a top-left edge: tl all ones). */
-UT__TARGET_AVX2 static inline unsigned avx2_inside(__m256d e, __m256d tl)
+/* An edge's threshold: a sample is inside where its edge value is greater.  Inside means
+ * > 0, or >= 0 on a top-left edge, and no double lies strictly between -2^-1074 (the smallest
+ * denormal, below zero) and 0, so "> -2^-1074" is ">= 0" (-0 included); NaN is never inside. */
+static double avx2_edge_bias(const ut__edge *e)
 {
-    const __m256d zero = _mm256_setzero_pd();
-    return (unsigned)_mm256_movemask_pd(_mm256_or_pd(
-        _mm256_cmp_pd(e, zero, _CMP_GT_OQ),
-        _mm256_and_pd(_mm256_cmp_pd(e, zero, _CMP_EQ_OQ), tl)));
+    return e->top_left ? -0x1p-1074 : 0.0;
 }
 
-/* Lane i all ones where bit i of m (m < 16) is set: the mask of a masked load or store. */
+/* Entry m: lane i all ones where bit i of m is set (the mask of a masked load, store or
+ * blend). */
+#define L4(m) { -((m) & 1), -(((m) >> 1) & 1), -(((m) >> 2) & 1), -(((m) >> 3) & 1) }
+static const int32_t avx2_lane_masks[16][4] = {
+    L4(0), L4(1), L4(2), L4(3), L4(4), L4(5), L4(6), L4(7),
+    L4(8), L4(9), L4(10), L4(11), L4(12), L4(13), L4(14), L4(15)
+};
+#undef L4
+
 UT__TARGET_AVX2 static inline __m128i avx2_lanes(unsigned m)
 {
-    const __m128i bits = _mm_setr_epi32(1, 2, 4, 8);
-    return _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32((int)m), bits), bits);
+    return _mm_loadu_si128((const __m128i *)(const void *)avx2_lane_masks[m]);
 }
 
 /* Gouraud: the three colour bytes of four samples (f0, f1, f2: their edge values as floats)
@@ -44,16 +52,20 @@ UT__TARGET_AVX2 static inline __m128i avx2_gouraud(const __m128 g[3][3], __m128 
 {
     const __m128 fzero = _mm_setzero_ps(), fone = _mm_set1_ps(1.0f);
     const __m256d k255 = _mm256_set1_pd(255.0), half = _mm256_set1_pd(0.5);
-    int ch;
-    for (ch = 0; ch < 3; ch++) {
-        __m128 v = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(f0, g[0][ch]),
-                                                    _mm_mul_ps(f1, g[1][ch])),
-                                         _mm_mul_ps(f2, g[2][ch])), gis);
-        __m128i b;
-        v = _mm_min_ps(_mm_max_ps(v, fzero), fone);              /* NaN -> 0 */
-        b = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_cvtps_pd(v), k255), half));
-        px = _mm_or_si128(px, _mm_slli_epi32(b, 8 * ch));
-    }
+#define AVX2_CHANNEL(ch)                                                                       \
+    do {                                                                                       \
+        __m128 v = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(f0, g[0][ch]),                  \
+                                                    _mm_mul_ps(f1, g[1][ch])),                 \
+                                         _mm_mul_ps(f2, g[2][ch])), gis);                      \
+        __m128i b;                                                                             \
+        v = _mm_min_ps(_mm_max_ps(v, fzero), fone);              /* NaN -> 0 */                \
+        b = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(_mm256_cvtps_pd(v), k255), half)); \
+        px = _mm_or_si128(px, _mm_slli_epi32(b, 8 * (ch)));                                    \
+    } while (0)
+    AVX2_CHANNEL(0);         /* written out: a loop kept the shift and the loads per channel */
+    AVX2_CHANNEL(1);
+    AVX2_CHANNEL(2);
+#undef AVX2_CHANNEL
     return px;
 }
 
@@ -80,9 +92,10 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
     const __m256d C2 = _mm256_set1_pd(s->e[2].C);
     const __m256d Z0 = _mm256_set1_pd((double)s->z[0]), Z1 = _mm256_set1_pd((double)s->z[1]);
     const __m256d Z2 = _mm256_set1_pd((double)s->z[2]), IA = _mm256_set1_pd(s->inv_area);
-    const __m256d T0 = _mm256_castsi256_pd(_mm256_set1_epi64x(s->e[0].top_left ? -1 : 0));
-    const __m256d T1 = _mm256_castsi256_pd(_mm256_set1_epi64x(s->e[1].top_left ? -1 : 0));
-    const __m256d T2 = _mm256_castsi256_pd(_mm256_set1_epi64x(s->e[2].top_left ? -1 : 0));
+    const __m256d T0 = _mm256_set1_pd(avx2_edge_bias(&s->e[0]));
+    const __m256d T1 = _mm256_set1_pd(avx2_edge_bias(&s->e[1]));
+    const __m256d T2 = _mm256_set1_pd(avx2_edge_bias(&s->e[2]));
+    const bool span = d->span != NULL;
     const __m128 gis = _mm_set1_ps(s->inv_area_f);
     const uint32_t word = ut__rast_wide_word(j, ti, kind);
     __m128 g[3][3];                 /* Gouraud: corner k's channel ch, edge order */
@@ -100,21 +113,34 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
         float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
         int xa, xb, xs, first = -1, last = -1, covered = 0;
         ut__rast_run_of(j, s, narrow, py, &xa, &xb);
+        if (y < yb && xa <= xb) {    /* the next row's ends, while this one is drawn */
+            if (drow) {
+                _mm_prefetch((const char *)(drow + W + xa), _MM_HINT_T0);
+                _mm_prefetch((const char *)(drow + W + xb), _MM_HINT_T0);
+            }
+            if (brow) {
+                _mm_prefetch((const char *)(brow + 4 * (W + xa)), _MM_HINT_T0);
+                _mm_prefetch((const char *)(brow + 4 * (W + xb)), _MM_HINT_T0);
+            }
+        }
         for (xs = xa; xs <= xb; xs += 4) {
             __m256d px = _mm256_add_pd(_mm256_set1_pd((double)xs), offs);
             __m256d w0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A0, px), R0), C0);
             __m256d w1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A1, px), R1), C1);
             __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A2, px), R2), C2);
-            unsigned m = (xb - xs >= 3 ? 0xFu : (1u << (xb - xs + 1)) - 1) &
-                         ~((1u << (xa > xs ? xa - xs : 0)) - 1), pass;
+            unsigned m = xb - xs >= 3 ? 0xFu : (1u << (xb - xs + 1)) - 1, pass;
             const bool full = xs + 3 < W;    /* all four lanes inside the buffer's row */
-            m &= avx2_inside(w0, T0) & avx2_inside(w1, T1) & avx2_inside(w2, T2);
+            m &= (unsigned)_mm256_movemask_pd(_mm256_and_pd(
+                _mm256_and_pd(_mm256_cmp_pd(w0, T0, _CMP_GT_OQ), _mm256_cmp_pd(w1, T1, _CMP_GT_OQ)),
+                _mm256_cmp_pd(w2, T2, _CMP_GT_OQ)));
             if (!m)
                 continue;
-            if (first < 0)
-                first = xs + __builtin_ctz(m);
-            last = xs + 31 - __builtin_clz(m);
-            covered += __builtin_popcount(m);
+            if (span) {
+                if (first < 0)
+                    first = xs + __builtin_ctz(m);
+                last = xs + 31 - __builtin_clz(m);
+                covered += __builtin_popcount(m);
+            }
             pass = m;
             if (depth) {
                 __m256d zd = _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w0, Z0),
@@ -147,7 +173,7 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
                 shaded += (size_t)__builtin_popcount(pass);
             }
         }
-        if (d->span && covered)
+        if (span && covered)
             ut__span_report(d, y, first, last, covered, ti, !d->shade && !d->color_attr,
                             owner);
     }

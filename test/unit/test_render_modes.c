@@ -6,6 +6,9 @@
 #include "core/core.h"
 #include "core/image_impl.h"
 #include <fenv.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <xmmintrin.h>
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -573,6 +576,19 @@ static void test_wide_rows_identical(void **state)
         assert_false(upward);
         assert_true((ut__raster_wide() != NULL) == nearest);
     }
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+    {
+        /* the AVX2 rows' inside test compares with the smallest denormal: with denormals
+         * read as zero (MXCSR.DAZ) they stand down */
+        unsigned csr = _mm_getcsr();
+        const char *daz;
+        _mm_setcsr(csr | 0x0040u);
+        daz = ut__raster_wide();
+        _mm_setcsr(csr);
+        print_message("wide rows with denormals as zero: %s\n", daz ? daz : "off");
+        assert_true(!daz || strcmp(daz, "AVX2") != 0);
+    }
+#endif
 }
 
 /* One-thread renders into RGBA8 draw each block of triangles as it is prepared
