@@ -69,51 +69,110 @@ UT__TARGET_AVX2 static inline __m128i avx2_gouraud(const __m128 g[3][3], __m128 
     return px;
 }
 
+/* One triangle's constants for its rows: the edges' A and C and thresholds, the corners'
+ * depths, 1 / area, the Gouraud corners (g[k][ch]: corner k's channel ch, edge order), the
+ * base pixel word and the kind (ut__rast_wide_kind). */
+typedef struct {
+    __m256d A[3], C[3], T[3], Z[3], IA;
+    __m128  g[3][3], gis;
+    uint32_t word;
+    int      kind;
+    bool     depth;
+} avx2_tri;
+
+/* The samples xs .. xs + 3 of a row (px: their centres, R: the edges' B * y; bit i of m: lane
+ * i a candidate; full: all four lanes inside the buffer's row), drawn as draw_tri draws
+ * them.  Returns the inside mask; adds the inside lanes to *inside and, with the depth test,
+ * the passing ones to *passes. */
+UT__TARGET_AVX2 static inline __attribute__((always_inline)) unsigned
+avx2_quad(const avx2_tri *t, __m256d px, const __m256d R[3], int xs, unsigned m, bool full,
+          float *drow, uint8_t *brow, size_t *inside, size_t *passes)
+{
+    __m256d w0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(t->A[0], px), R[0]), t->C[0]);
+    __m256d w1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(t->A[1], px), R[1]), t->C[1]);
+    __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(t->A[2], px), R[2]), t->C[2]);
+    unsigned pass;
+    m &= (unsigned)_mm256_movemask_pd(_mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(w0, t->T[0], _CMP_GT_OQ),
+                      _mm256_cmp_pd(w1, t->T[1], _CMP_GT_OQ)),
+        _mm256_cmp_pd(w2, t->T[2], _CMP_GT_OQ)));
+    if (!m)
+        return 0;
+    *inside += (size_t)__builtin_popcount(m);
+    pass = m;
+    if (t->depth) {
+        __m256d zd = _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w0, t->Z[0]),
+                                                               _mm256_mul_pd(w1, t->Z[1])),
+                                                 _mm256_mul_pd(w2, t->Z[2])), t->IA);
+        __m128 z = _mm256_cvtpd_ps(zd);
+        __m128 old = full ? _mm_loadu_ps(drow + xs) : _mm_maskload_ps(drow + xs, avx2_lanes(m));
+        pass = m & (unsigned)_mm_movemask_ps(_mm_cmp_ps(z, old, _CMP_LT_OQ));
+        if (full)
+            _mm_storeu_ps(drow + xs, _mm_blendv_ps(old, z, _mm_castsi128_ps(avx2_lanes(pass))));
+        else
+            _mm_maskstore_ps(drow + xs, avx2_lanes(pass), z);
+        *passes += (size_t)__builtin_popcount(pass);
+    }
+    if (t->kind && pass) {
+        __m128i px4 = _mm_set1_epi32((int)t->word);
+        if (t->kind == 2)
+            px4 = avx2_gouraud(t->g, t->gis, _mm256_cvtpd_ps(w0), _mm256_cvtpd_ps(w1),
+                               _mm256_cvtpd_ps(w2), px4);
+        if (full) {
+            __m128i *p = (__m128i *)(void *)(brow + 4 * xs);
+            _mm_storeu_si128(p, _mm_blendv_epi8(_mm_loadu_si128(p), px4, avx2_lanes(pass)));
+        } else {
+            _mm_maskstore_epi32((int *)(void *)(brow + 4 * xs), avx2_lanes(pass), px4);
+        }
+    }
+    return m;
+}
+
 /* ut__rast_draw_tri_wide's rows (the same triangles, the same contract: each lane does what
  * draw_tri does for its sample, in the same order) four samples at a time: the edge values
  * and depths in double lanes, the Gouraud sums in float lanes, masks by compare and movemask.
  * Four lanes inside the buffer's row load, blend and store whole: the caller owns the rows
  * (a band's, or the one-thread immediate frame), so lanes left out are rewritten with their
  * own values (masked loads after masked stores stalled); at the row's end masked loads and
- * stores (vmaskmov) do not touch the memory past it.  This target has no FMA, so nothing is
- * contracted and the image is bit-identical to draw_tri's. */
+ * stores (vmaskmov) do not touch the memory past it.  A row's whole quads come first, then
+ * its last, partial one.  This target has no FMA, so nothing is contracted and the image is
+ * bit-identical to draw_tri's. */
 UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
                                             const ut__rast_setup *s, int W, int row0, int row1,
                                             uint8_t *col8, float *dep, ut__raster_counts *c,
                                             int owner)
 {
     const ut__raster_desc *d = j->d;
-    const bool narrow = s->x1 - s->x0 < UT_NARROW, depth = d->depth_test && dep;
-    const int kind = ut__rast_wide_kind(j, col8);
-    const __m256d offs = _mm256_set_pd(3.5, 2.5, 1.5, 0.5);
-    const __m256d A0 = _mm256_set1_pd(s->e[0].A), A1 = _mm256_set1_pd(s->e[1].A);
-    const __m256d A2 = _mm256_set1_pd(s->e[2].A);
-    const __m256d C0 = _mm256_set1_pd(s->e[0].C), C1 = _mm256_set1_pd(s->e[1].C);
-    const __m256d C2 = _mm256_set1_pd(s->e[2].C);
-    const __m256d Z0 = _mm256_set1_pd((double)s->z[0]), Z1 = _mm256_set1_pd((double)s->z[1]);
-    const __m256d Z2 = _mm256_set1_pd((double)s->z[2]), IA = _mm256_set1_pd(s->inv_area);
-    const __m256d T0 = _mm256_set1_pd(avx2_edge_bias(&s->e[0]));
-    const __m256d T1 = _mm256_set1_pd(avx2_edge_bias(&s->e[1]));
-    const __m256d T2 = _mm256_set1_pd(avx2_edge_bias(&s->e[2]));
-    const bool span = d->span != NULL;
-    const __m128 gis = _mm_set1_ps(s->inv_area_f);
-    const uint32_t word = ut__rast_wide_word(j, ti, kind);
-    __m128 g[3][3];                 /* Gouraud: corner k's channel ch, edge order */
-    size_t tests = 0, passes = 0, shaded = 0;
+    const bool narrow = s->x1 - s->x0 < UT_NARROW, span = d->span != NULL;
+    const __m256d offs = _mm256_set_pd(3.5, 2.5, 1.5, 0.5), four = _mm256_set1_pd(4.0);
+    avx2_tri t;
+    size_t inside = 0, passes = 0;
     int y, ya, yb, k, ch;
-    for (k = 0; k < 3; k++)
+    t.depth = d->depth_test && dep;
+    t.kind = ut__rast_wide_kind(j, col8);
+    t.word = ut__rast_wide_word(j, ti, t.kind);
+    for (k = 0; k < 3; k++) {
+        t.A[k] = _mm256_set1_pd(s->e[k].A);
+        t.C[k] = _mm256_set1_pd(s->e[k].C);
+        t.T[k] = _mm256_set1_pd(avx2_edge_bias(&s->e[k]));
+        t.Z[k] = _mm256_set1_pd((double)s->z[k]);
         for (ch = 0; ch < 3; ch++)
-            g[k][ch] = _mm_set1_ps(kind == 2 ? s->v[k]->a[ch] : 0.0f);
+            t.g[k][ch] = _mm_set1_ps(t.kind == 2 ? s->v[k]->a[ch] : 0.0f);
+    }
+    t.IA = _mm256_set1_pd(s->inv_area);
+    t.gis = _mm_set1_ps(s->inv_area_f);
     ut__rast_rows_of(j, s, row0, row1, &ya, &yb);
     for (y = ya; y <= yb; y++) {
         double py = y + 0.5;
-        const __m256d R0 = _mm256_set1_pd(s->e[0].B * py), R1 = _mm256_set1_pd(s->e[1].B * py);
-        const __m256d R2 = _mm256_set1_pd(s->e[2].B * py);
         uint8_t *brow = col8 ? col8 + 4 * (size_t)(y - row0) * (size_t)W : NULL;
         float *drow = dep ? dep + (size_t)(y - row0) * (size_t)W : NULL;
         int xa, xb, xs, first = -1, last = -1, covered = 0;
+        __m256d R[3], px;
+        unsigned m;
         ut__rast_run_of(j, s, narrow, py, &xa, &xb);
-        if (y < yb && xa <= xb) {    /* the next row's ends, while this one is drawn */
+        if (xa > xb)
+            continue;
+        if (y < yb) {    /* the next row's ends, while this one is drawn */
             if (drow) {
                 _mm_prefetch((const char *)(drow + W + xa), _MM_HINT_T0);
                 _mm_prefetch((const char *)(drow + W + xb), _MM_HINT_T0);
@@ -123,63 +182,29 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
                 _mm_prefetch((const char *)(brow + 4 * (W + xb)), _MM_HINT_T0);
             }
         }
-        for (xs = xa; xs <= xb; xs += 4) {
-            __m256d px = _mm256_add_pd(_mm256_set1_pd((double)xs), offs);
-            __m256d w0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A0, px), R0), C0);
-            __m256d w1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A1, px), R1), C1);
-            __m256d w2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(A2, px), R2), C2);
-            unsigned m = xb - xs >= 3 ? 0xFu : (1u << (xb - xs + 1)) - 1, pass;
-            const bool full = xs + 3 < W;    /* all four lanes inside the buffer's row */
-            m &= (unsigned)_mm256_movemask_pd(_mm256_and_pd(
-                _mm256_and_pd(_mm256_cmp_pd(w0, T0, _CMP_GT_OQ), _mm256_cmp_pd(w1, T1, _CMP_GT_OQ)),
-                _mm256_cmp_pd(w2, T2, _CMP_GT_OQ)));
-            if (!m)
-                continue;
-            if (span) {
+        for (k = 0; k < 3; k++)
+            R[k] = _mm256_set1_pd(s->e[k].B * py);
+        px = _mm256_add_pd(_mm256_set1_pd((double)xa), offs);     /* exact: x + 1/2 */
+        for (xs = xa; xs <= xb; xs += 4, px = _mm256_add_pd(px, four)) {
+            m = xb - xs >= 3 ? avx2_quad(&t, px, R, xs, 0xFu, true, drow, brow, &inside, &passes)
+                             : avx2_quad(&t, px, R, xs, (1u << (xb - xs + 1)) - 1, xs + 3 < W,
+                                         drow, brow, &inside, &passes);
+            if (span && m) {
                 if (first < 0)
                     first = xs + __builtin_ctz(m);
                 last = xs + 31 - __builtin_clz(m);
                 covered += __builtin_popcount(m);
-            }
-            pass = m;
-            if (depth) {
-                __m256d zd = _mm256_mul_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(w0, Z0),
-                                                                       _mm256_mul_pd(w1, Z1)),
-                                                         _mm256_mul_pd(w2, Z2)), IA);
-                __m128 z = _mm256_cvtpd_ps(zd);
-                __m128 old = full ? _mm_loadu_ps(drow + xs)
-                                  : _mm_maskload_ps(drow + xs, avx2_lanes(m));
-                pass = m & (unsigned)_mm_movemask_ps(_mm_cmp_ps(z, old, _CMP_LT_OQ));
-                if (full)
-                    _mm_storeu_ps(drow + xs, _mm_blendv_ps(old, z,
-                                                           _mm_castsi128_ps(avx2_lanes(pass))));
-                else
-                    _mm_maskstore_ps(drow + xs, avx2_lanes(pass), z);
-                tests += (size_t)__builtin_popcount(m);
-                passes += (size_t)__builtin_popcount(pass);
-            }
-            if (kind && pass) {
-                __m128i px4 = _mm_set1_epi32((int)word);
-                if (kind == 2)
-                    px4 = avx2_gouraud((const __m128(*)[3])g, gis, _mm256_cvtpd_ps(w0),
-                                       _mm256_cvtpd_ps(w1), _mm256_cvtpd_ps(w2), px4);
-                if (full) {
-                    __m128i *p = (__m128i *)(void *)(brow + 4 * xs);
-                    _mm_storeu_si128(p, _mm_blendv_epi8(_mm_loadu_si128(p), px4,
-                                                        avx2_lanes(pass)));
-                } else {
-                    _mm_maskstore_epi32((int *)(void *)(brow + 4 * xs), avx2_lanes(pass), px4);
-                }
-                shaded += (size_t)__builtin_popcount(pass);
             }
         }
         if (span && covered)
             ut__span_report(d, y, first, last, covered, ti, !d->shade && !d->color_attr,
                             owner);
     }
-    c->depth_tests += tests;
-    c->depth_passes += passes;
-    c->pixels_shaded += shaded;
+    if (t.depth) {
+        c->depth_tests += inside;
+        c->depth_passes += passes;
+    }
+    c->pixels_shaded += t.kind ? (t.depth ? passes : inside) : 0;
 }
 #else
 bool ut__rast_avx2_available(void)
