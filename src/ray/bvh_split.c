@@ -167,21 +167,32 @@ static void bin_range(const bref *ref, size_t n, const bounds *bd, const float s
 {
     size_t i;
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
-    /* odd references go to a second set (two chains of dependent updates, not one), merged
-     * into bn at the end: the same unions and counts */
+    /* references i mod 4 go to four sets (four chains of dependent updates, not one),
+     * merged into bn at the end: the same unions and counts; a short range, two sets */
     const __m128 clo = _mm_loadu_ps(bd->clo), s4 = _mm_loadu_ps(s);
-    bins b2, *odd = n >= 64 ? &b2 : bn;
-    bins_clear(bn);
-    if (odd != bn)
-        bins_clear(odd);
-    for (i = 0; i + 1 < n; i += 2) {
+    bins b2[3], *set[4];
+    int k, n_sets = n >= 512 ? 4 : n >= 64 ? 2 : 1;
+    set[0] = bn;
+    for (k = 1; k < 4; k++)
+        set[k] = &b2[(k - 1) % (n_sets > 1 ? n_sets - 1 : 1)];
+    for (k = 0; k < n_sets; k++)
+        bins_clear(set[k]);
+    if (n_sets == 4)
+        for (i = 0; i + 3 < n; i += 4) {
+            bin_ref(set[0], &ref[i], clo, s4);
+            bin_ref(set[1], &ref[i + 1], clo, s4);
+            bin_ref(set[2], &ref[i + 2], clo, s4);
+            bin_ref(set[3], &ref[i + 3], clo, s4);
+        }
+    else
+        for (i = 0; n_sets == 2 && i + 1 < n; i += 2) {
+            bin_ref(set[0], &ref[i], clo, s4);
+            bin_ref(set[1], &ref[i + 1], clo, s4);
+        }
+    for (; i < n; i++)
         bin_ref(bn, &ref[i], clo, s4);
-        bin_ref(odd, &ref[i + 1], clo, s4);
-    }
-    if (i < n)
-        bin_ref(bn, &ref[i], clo, s4);
-    if (odd != bn)
-        bins_merge(bn, &b2);
+    for (k = 1; k < n_sets; k++)
+        bins_merge(bn, set[k]);
 #else
     int k;
     memset(bn->cnt, 0, sizeof bn->cnt);
