@@ -13,8 +13,11 @@
  * with the walk chosen at run time (AVX box tests) and with the SSE2 one, the error being
  * the % of rays whose hit (primitive, t) differs from the uniform grid's.
  * Embree's rows come from bench/embree_peer.py (python3 with embreex, which bundles
- * libembree4): rtcCommitScene at 1 and 2 threads and rtcIntersect1 over the same rays (as
- * floats), the error being the % of rays whose hit primitive differs from utah's.
+ * libembree4) in its paired mode: each utah build is followed by one rtcCommitScene at the
+ * same thread count (then a pause of PEER_SETTLE_MS, in which Embree's worker threads stop
+ * spinning), and each pass of utah's primary rays (the walk chosen at run time) by one
+ * rtcIntersect1 pass over the same rays (as floats), the error being the % of rays whose
+ * hit primitive differs from utah's; --reps of each, at least MIN_PAIRS.
  * Ray packets (src/ray/packet.c): the same rays in 4 x 2 pixel blocks, single rays and
  * packets of 8 with each lane test the CPU has (plain C, SSE2, AVX2), then shadow rays from
  * their hits to a point light above the scene (a block as one packet when all 8 hit), the
@@ -22,13 +25,17 @@
  * differs from the single rays'.  Embree's rtcIntersect16 is not reachable through embreex
  * (rtcIntersect1 only): that row is skipped with the reason (bench_ray has it, through Embree
  * 3's C API).  Without python3 or embreex those rows are skipped with the reason.  Two targets
- * are printed as MET / NOT MET: the build at least half Embree's speed at the same thread
- * count, and primary rays at least 1x rtcIntersect1.
+ * are printed as MET / NOT MET, each judged by the median over the pairs of Embree's time /
+ * utah's (a ratio taken a moment apart, which a phase change of the machine moves far less
+ * than a ratio of medians): the build at least half Embree's speed at the same thread count,
+ * and primary rays at least 1x rtcIntersect1.
  * Usage: bench_bvh [--csv FILE] [--reps N] */
 #include "bench_scenes.h"
 #include "ray/ray.h"
 #include <math.h>
+#include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #define RAYS_W 512
@@ -382,58 +389,103 @@ static bool write_peer_file(const char *path, const ut__rt *rt, double (*ray)[6]
     return ok;
 }
 
+/* The peer in its paired mode (bench/embree_peer.py SCENE serve): a request written, its one
+ * answer line read; why: the reason when it is not running or stopped answering. */
 typedef struct peer {
-    double build[2][64], trace[64];
-    int    n_build[2], n_trace;
-    char   why[160];          /* a skip reason when nothing was measured */
+    FILE  *to, *from;
+    pid_t  pid;
+    bool   up;
+    char   why[160];
 } peer;
 
-/* Run the peer on the scene file; its hit primitives into hits (NULL: not read). */
-static void run_peer(const char *path, int reps, peer *p, int32_t *hits)
+/* Start the peer on the scene file; false (p->why says why) if it does not answer "ready". */
+static bool peer_start(const char *path, peer *p)
 {
-    char cmd[512], line[256];
-    FILE *f;
+    int to[2], from[2];
+    char line[256];
     memset(p, 0, sizeof *p);
-    snprintf(cmd, sizeof cmd, "python3 bench/embree_peer.py '%s' %d 2>&1", path, reps);
-    if (!(f = popen(cmd, "r"))) {
-        snprintf(p->why, sizeof p->why, "python3 not runnable");
-        return;
+    p->pid = -1;
+    signal(SIGPIPE, SIG_IGN);         /* a peer that died: a failed write, not a killed bench */
+    if (pipe(to) != 0 || pipe(from) != 0) {
+        snprintf(p->why, sizeof p->why, "no pipe");
+        return false;
     }
-    while (fgets(line, sizeof line, f)) {
-        int th;
-        double ms;
-        if (sscanf(line, "build %d %lf", &th, &ms) == 2 && th >= 1 && th <= 2 &&
-            p->n_build[th - 1] < 64)
-            p->build[th - 1][p->n_build[th - 1]++] = ms;
-        else if (sscanf(line, "trace1 %lf", &ms) == 1 && p->n_trace < 64)
-            p->trace[p->n_trace++] = ms;
-        else if (!strncmp(line, "skip ", 5)) {
-            line[strcspn(line, "\n")] = 0;
-            printf("embree: %s\n", line);
-            if (!p->why[0])
-                snprintf(p->why, sizeof p->why, "%.150s", line + 5);
-        } else if (strstr(line, "not found") || strstr(line, "Error")) {
-            line[strcspn(line, "\n")] = 0;
-            snprintf(p->why, sizeof p->why, "%.150s", line);
-        }
+    if ((p->pid = fork()) == 0) {
+        dup2(to[0], 0);
+        dup2(from[1], 1);
+        close(to[0]);
+        close(to[1]);
+        close(from[0]);
+        close(from[1]);
+        execlp("python3", "python3", "bench/embree_peer.py", path, "serve", (char *)NULL);
+        printf("skip all python3 not runnable\n");
+        _exit(127);
     }
-    if (pclose(f) != 0 && !p->why[0])
-        snprintf(p->why, sizeof p->why, "python3 or bench/embree_peer.py failed");
-    if (hits && p->n_trace) {
-        char hp[300];
-        FILE *h;
-        snprintf(hp, sizeof hp, "%s.hits", path);
-        if (!(h = fopen(hp, "rb")) || fread(hits, sizeof *hits, N_RAYS, h) != N_RAYS)
-            p->n_trace = 0;
-        if (h)
-            fclose(h);
-        remove(hp);
+    close(to[0]);
+    close(from[1]);
+    p->to = fdopen(to[1], "w");
+    p->from = fdopen(from[0], "r");
+    if (p->pid < 0 || !p->to || !p->from || !fgets(line, sizeof line, p->from) ||
+        strncmp(line, "ready", 5) != 0) {
+        line[strcspn(line, "\n")] = 0;
+        snprintf(p->why, sizeof p->why, "%.150s", p->pid < 0 ? "no fork" : line[0] ? line + 5 :
+                 "bench/embree_peer.py did not start");
+        return false;
     }
+    p->up = true;
+    return true;
 }
 
-/* Per scene and thread count: utah's and Embree's median build ms; per scene their primary
- * rays' median ms (0: not measured). */
-typedef struct targets { double utah[3][2], peer[3][2], ray_utah[3], ray_peer[3]; } targets;
+/* The peer's ms for request req ("build 1", "build 2", "trace"); false (p->why) if it
+ * skipped it or is gone. */
+static bool peer_ask(peer *p, const char *req, double *ms)
+{
+    char line[256];
+    int th;
+    if (!p->up)
+        return false;
+    if (fprintf(p->to, "%s\n", req) < 0 || fflush(p->to) != 0 ||
+        !fgets(line, sizeof line, p->from)) {
+        snprintf(p->why, sizeof p->why, "bench/embree_peer.py stopped answering");
+        p->up = false;
+        return false;
+    }
+    if (sscanf(line, "build %d %lf", &th, ms) == 2 || sscanf(line, "trace1 %lf", ms) == 1)
+        return true;
+    line[strcspn(line, "\n")] = 0;
+    snprintf(p->why, sizeof p->why, "%.150s", strncmp(line, "skip ", 5) ? line : line + 5);
+    return false;
+}
+
+/* Stop the peer (whatever peer_start left); the hit primitives of its last trace into hits
+ * (false: none). */
+static bool peer_stop(peer *p, const char *path, int32_t *hits)
+{
+    char hp[300];
+    FILE *h;
+    bool ok;
+    int status;
+    if (p->to) {
+        fprintf(p->to, "quit\n");
+        fclose(p->to);
+    }
+    if (p->from)
+        fclose(p->from);
+    if (p->pid > 0)
+        waitpid(p->pid, &status, 0);
+    snprintf(hp, sizeof hp, "%s.hits", path);
+    ok = (h = fopen(hp, "rb")) != NULL && fread(hits, sizeof *hits, N_RAYS, h) == N_RAYS;
+    if (h)
+        fclose(h);
+    remove(hp);
+    return ok;
+}
+
+/* Per scene and thread count: utah's and Embree's median build ms and the median over the
+ * pairs of Embree's ms / utah's (utah's speed relative to Embree's); per scene the same for
+ * the primary rays (0: not measured). */
+typedef struct versus { double utah, peer, ratio; } versus;
+typedef struct targets { versus build[3][2], ray[3]; } targets;
 
 /* CPU ms (user + system) of this process so far: the calling thread's and the workers'. */
 static double self_cpu_ms(void)
@@ -466,31 +518,66 @@ static void build_once(ut_context *ctx, const ut_scene *sc, const char *name, in
     *cpu = self_cpu_ms() - c0;
 }
 
-/* Build the scene's BVH reps times at each thread count; rows, the per-step medians and
- * the CPU time, and the determinism check. */
+#define MIN_PAIRS 9             /* pairs of builds and of traces, whatever --reps says */
+#define PEER_SETTLE_MS 20
+
+/* The pairs (and utah's repetitions) a comparison takes: --reps, at least MIN_PAIRS. */
+static int pairs_of(const bench_ctx *b)
+{
+    return b->reps < MIN_PAIRS ? MIN_PAIRS : b->reps < 64 ? b->reps : 64;
+}
+
+/* A paired comparison: utah's times t and the peer's pe over n pairs (the peer answered
+ * n_peer of them: all, or no comparison), their medians and the median over the pairs of
+ * pe / t.  The arrays are left as they are (bench_stats sorts: copies). */
+static versus pair_stats(const double *t, const double *pe, int n, int n_peer)
+{
+    versus v = { 0, 0, 0 };
+    double q[64], tc[64], pc[64];
+    int r;
+    for (r = 0; r < n; r++) {
+        tc[r] = t[r];
+        pc[r] = pe[r];
+        q[r] = pe[r] / t[r];
+    }
+    if (n == 0 || n_peer < n)
+        return v;
+    v.utah = bench_stats(tc, n).median;
+    v.peer = bench_stats(pc, n).median;
+    v.ratio = bench_stats(q, n).median;
+    return v;
+}
+
+/* Build the scene's BVH reps times at each thread count, each build followed by the peer's
+ * (when it runs); rows, the per-step medians and the CPU time, and the determinism check. */
 static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
-                       double ms_out[2], ut__rt *keep)
+                       versus out[2], ut__rt *keep, peer *p)
 {
     static const char *const step[UT__BVH_PHASES] = { "refs", "top", "subtrees", "nodes",
                                                       "quads", "leaves" };
+    /* after each of Embree's builds: its worker threads spin a while once a build is done,
+     * sharing the cores with utah's next build unless it waits */
+    const struct timespec settle = { 0, PEER_SETTLE_MS * 1000000L };
     ut__rt rt[2];
-    int th, k;
+    int th, k, n = pairs_of(b);
     for (th = 1; th <= 2; th++) {
-        double t[64], cpu[64], ph[UT__BVH_PHASES][64];
-        int r;
-        char label[96];
+        double t[64], pe[64], cpu[64], ph[UT__BVH_PHASES][64];
+        int r, n_peer = 0;
+        char label[96], req[16];
         size_t diff = 0;
-        bench_result res;
-        for (r = 0; r < b->reps && r < 64; r++) {
+        snprintf(req, sizeof req, "build %d", th);
+        for (r = 0; r < n; r++) {
             build_once(ctx, sc, name, th, &rt[th - 1], &cpu[r]);
             t[r] = rt[th - 1].build_ms;
+            if (n_peer == r && peer_ask(p, req, &pe[r])) {
+                n_peer++;
+                nanosleep(&settle, NULL);
+            }
             for (k = 0; k < UT__BVH_PHASES; k++)
                 ph[k][r] = rt[th - 1].phase_ms[k];
-            if (r + 1 < b->reps && r + 1 < 64)
+            if (r + 1 < n)
                 ut__rt_free(&rt[th - 1]);
         }
-        res = bench_stats(t, r);
-        ms_out[th - 1] = res.median;
         if (th == 2) {
             diff = rt[0].n_nodes != rt[1].n_nodes ? rt[0].n_nodes + rt[1].n_nodes : 0;
             for (k = 0; !diff && (size_t)k < rt[0].n_nodes; k++)
@@ -500,60 +587,69 @@ static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
             diff += rt[0].n_bvh4 != rt[1].n_bvh4 ||
                     memcmp(rt[0].bvh4, rt[1].bvh4, rt[0].n_bvh4 * sizeof *rt[0].bvh4);
         }
+        out[th - 1] = pair_stats(t, pe, r, n_peer);
         snprintf(label, sizeof label, "%s %lu tri build %dt (SAH %.3f)", name,
                  (unsigned long)rt[th - 1].n_prims, th, sah_cost(&rt[th - 1]));
-        bench_row(b, "bvh", label, res, (double)rt[th - 1].n_prims / 1e6, "Mtri/s",
-                  th == 2 ? (double)diff : -1, "nodes != 1t");
+        bench_row(b, "bvh", label, bench_stats(t, r), (double)rt[th - 1].n_prims / 1e6,
+                  "Mtri/s", th == 2 ? (double)diff : -1, "nodes != 1t");
         printf("bvh: %s build %dt: CPU %.1f ms (median, every thread); wall ms by step:", name,
                th, bench_stats(cpu, r).median);
         for (k = 0; k < UT__BVH_PHASES; k++)
             printf(" %s %.1f", step[k], bench_stats(ph[k], r).median);
         printf("\n");
+        snprintf(label, sizeof label, "%s build %dt (embree rtcCommitScene)", name, th);
+        if (out[th - 1].ratio > 0)
+            bench_row(b, "bvh", label, bench_stats(pe, r), (double)rt[th - 1].n_prims / 1e6,
+                      "Mtri/s", -1, NULL);
     }
     ut__rt_free(&rt[1]);
     *keep = rt[0];
 }
 
-/* One scene: utah's rows, then the peer's. */
+/* One scene: the peer started on its triangles and rays, utah's rows with the peer's
+ * paired with them (each utah build or trace, then the peer's). */
 static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const char *name,
-                       double utah_ms[2], double peer_ms[2], double ray_ms[2])
+                       versus build[2], versus *rays)
 {
     ut__rt rt;
     double (*ray)[6] = malloc(N_RAYS * sizeof *ray), *dist = malloc(N_RAYS * sizeof(double));
     uint32_t *prim = malloc(N_RAYS * sizeof *prim);
     int32_t *hits = malloc(N_RAYS * sizeof *hits);
     char path[] = "/tmp/utah_bvh_XXXXXX", label[96];
-    int fd, th;
+    double tu[64], te[64];
+    int fd, r, n_peer = 0;
     peer p;
     if (!ray || !prim || !hits || !dist)
         exit(1);
-    build_rows(b, ctx, sc, name, utah_ms, &rt);
-    make_rays(&rt, ray);
-    ray_ms[0] = utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
-    packet_rows(b, &rt, name, ray);
+    if (ut__rt_build_threads(ctx, sc, 40, UT_ACCEL_NONE, 1, &rt) != UT_OK) {
+        printf("bvh: %s: %s\n", name, ut_last_error(ctx));
+        exit(1);
+    }
+    make_rays(&rt, ray);                /* the scene's box: the same for every build below */
     if ((fd = mkstemp(path)) < 0 || close(fd) != 0 || !write_peer_file(path, &rt, ray)) {
-        printf("embree: %s: skipped: cannot write the scene file\n", name);
+        memset(&p, 0, sizeof p);
+        snprintf(p.why, sizeof p.why, "cannot write the scene file");
     } else {
-        run_peer(path, b->reps, &p, hits);
-        for (th = 1; th <= 2; th++) {
-            if (!p.n_build[th - 1])
-                continue;
-            snprintf(label, sizeof label, "%s build %dt (embree rtcCommitScene)", name, th);
-            bench_row(b, "bvh", label, bench_stats(p.build[th - 1], p.n_build[th - 1]),
-                      (double)rt.n_prims / 1e6, "Mtri/s", -1, NULL);
-            peer_ms[th - 1] = bench_stats(p.build[th - 1], p.n_build[th - 1]).median;
-        }
-        if (p.n_trace) {
-            size_t i, diff = 0;
-            for (i = 0; i < N_RAYS; i++)
-                diff += (uint32_t)hits[i] != prim[i];
-            snprintf(label, sizeof label, "%s primary 1t (embree rtcIntersect1)", name);
-            ray_ms[1] = bench_stats(p.trace, p.n_trace).median;
-            bench_row(b, "bvh", label, bench_stats(p.trace, p.n_trace), (double)N_RAYS / 1e6,
-                      "Mrays/s", 100.0 * (double)diff / N_RAYS, "% rays");
-        }
-        if (!p.n_trace && !p.n_build[0] && !p.n_build[1])
-            printf("embree: %s: skipped: %s\n", name, p.why[0] ? p.why : "no numbers");
+        peer_start(path, &p);
+    }
+    ut__rt_free(&rt);
+    build_rows(b, ctx, sc, name, build, &rt, &p);
+    (void)utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
+    for (r = 0; r < pairs_of(b); r++) {        /* primary rays in pairs */
+        tu[r] = trace_rays(&rt, ray, NULL, prim, dist);
+        n_peer += n_peer == r && peer_ask(&p, "trace", &te[r]);
+    }
+    packet_rows(b, &rt, name, ray);
+    if (peer_stop(&p, path, hits) && n_peer == r) {
+        size_t i, diff = 0;
+        for (i = 0; i < N_RAYS; i++)
+            diff += (uint32_t)hits[i] != prim[i];
+        *rays = pair_stats(tu, te, r, n_peer);
+        snprintf(label, sizeof label, "%s primary 1t (embree rtcIntersect1)", name);
+        bench_row(b, "bvh", label, bench_stats(te, r), (double)N_RAYS / 1e6, "Mrays/s",
+                  100.0 * (double)diff / N_RAYS, "% rays");
+    } else {
+        printf("embree: %s: skipped: %s\n", name, p.why[0] ? p.why : "no numbers");
     }
     remove(path);
     ut__rt_free(&rt);
@@ -589,31 +685,28 @@ int main(int argc, char **argv)
             sc = bench_teapot(ctx, RAYS_W, RAYS_H, 40);
         if (s == 2)
             sc = sphere_scene(ctx, 500, 1000);
-        {
-            double ray_ms[2] = { 0, 0 };
-            scene_rows(&b, ctx, sc, names[s], tg.utah[s], tg.peer[s], ray_ms);
-            tg.ray_utah[s] = ray_ms[0];
-            tg.ray_peer[s] = ray_ms[1];
-        }
+        scene_rows(&b, ctx, sc, names[s], tg.build[s], &tg.ray[s]);
         ut_scene_free(sc);
     }
     for (s = 0; s < 3; s++)
         for (th = 0; th < 2; th++)
-            if (tg.peer[s][th] > 0 && tg.utah[s][th] > 0) {
+            if (tg.build[s][th].ratio > 0) {
+                const versus *v = &tg.build[s][th];
                 any = 1;
-                ok &= tg.utah[s][th] <= 2 * tg.peer[s][th];
-                printf("target: %s build %dt: utah %.1f ms, Embree %.1f ms (%.2fx Embree's "
-                       "speed)\n", names[s], th + 1, tg.utah[s][th], tg.peer[s][th],
-                       tg.peer[s][th] / tg.utah[s][th]);
+                ok &= v->ratio >= 0.5;
+                printf("target: %s build %dt: utah %.1f ms, Embree %.1f ms (medians); utah is "
+                       "%.2fx Embree's speed (the median of %d pairs)\n", names[s], th + 1,
+                       v->utah, v->peer, v->ratio, pairs_of(&b));
             }
     printf("target: BVH build at least half Embree's speed: %s\n",
            any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree peer)");
     for (s = 0, ok = 1, any = 0; s < 3; s++)
-        if (tg.ray_utah[s] > 0 && tg.ray_peer[s] > 0) {
+        if (tg.ray[s].ratio > 0) {
             any = 1;
-            ok &= tg.ray_utah[s] <= tg.ray_peer[s];
-            printf("target: %s primary 1t: utah %.1f ms, Embree %.1f ms (%.2fx rtcIntersect1)\n",
-                   names[s], tg.ray_utah[s], tg.ray_peer[s], tg.ray_peer[s] / tg.ray_utah[s]);
+            ok &= tg.ray[s].ratio >= 1.0;
+            printf("target: %s primary 1t: utah %.1f ms, Embree %.1f ms (medians); %.2fx "
+                   "rtcIntersect1 (the median of %d pairs)\n", names[s], tg.ray[s].utah,
+                   tg.ray[s].peer, tg.ray[s].ratio, pairs_of(&b));
         }
     printf("target: primary rays at least 1x Embree's rtcIntersect1: %s\n",
            any ? (ok ? "MET" : "NOT MET") : "not measured (no Embree peer)");

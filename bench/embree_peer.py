@@ -2,17 +2,23 @@
 """bench/embree_peer.py: Embree 4's side of bench_bvh (run by it, not by hand).
 
 Usage: embree_peer.py SCENE REPS
+       embree_peer.py SCENE serve
 
 SCENE is the raw file bench_bvh writes: uint32 n_tris, uint32 n_rays, then n_tris * 9
 float32 (three corners per triangle), then n_rays * 6 float32 (origin, direction).
-Prints lines bench_bvh reads:
+With REPS, prints lines bench_bvh reads:
     build THREADS MS      one line per repetition: rtcCommitScene alone, on a device made
                           with "threads=THREADS" (1 and 2)
     trace1 MS             one line per repetition: rtcIntersect1 over all rays, one thread
                           (embreex's loop; the arrays are converted before the clock starts)
     skip WHAT REASON      a part that could not be measured
-and writes SCENE.hits: n_rays int32, the hit primitive per ray (-1: none).
-Only the build and the trace are timed, never the file reading or the conversions.
+With serve (bench_bvh's paired runs: its own build or trace, then the peer's, a moment
+apart), prints "ready", then answers each request line on standard input at once:
+"build THREADS" with one build line, "trace" with one trace1 line (or a skip line), until
+"quit" or the end of the input.
+Either way writes SCENE.hits at the end: n_rays int32, the hit primitive per ray (-1: none)
+of the last trace.  Only the build and the trace are timed, never the file reading or the
+conversions.
 """
 import ctypes
 import glob
@@ -65,6 +71,26 @@ def embree_lib():
     return lib
 
 
+def build_once(lib, dev, verts, idx, n_tris):
+    """One scene of the triangles committed on dev: its rtcCommitScene ms, or the device's
+    error code as a negative number."""
+    scene = lib.rtcNewScene(dev)
+    geom = lib.rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE)
+    lib.rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                   verts.ctypes.data, 0, 12, 3 * n_tris)
+    lib.rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                   idx.ctypes.data, 0, 12, n_tris)
+    lib.rtcCommitGeometry(geom)
+    lib.rtcAttachGeometry(scene, geom)
+    lib.rtcReleaseGeometry(geom)
+    t0 = time.perf_counter()
+    lib.rtcCommitScene(scene)
+    ms = (time.perf_counter() - t0) * 1e3
+    err = lib.rtcGetDeviceError(dev)
+    lib.rtcReleaseScene(scene)
+    return -float(err) if err else ms
+
+
 def time_builds(lib, verts, idx, n_tris, threads, reps):
     dev = lib.rtcNewDevice(("threads=%d" % threads).encode())
     if not dev:
@@ -72,34 +98,74 @@ def time_builds(lib, verts, idx, n_tris, threads, reps):
         return
     out = []
     for _ in range(reps):
-        scene = lib.rtcNewScene(dev)
-        geom = lib.rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE)
-        lib.rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                       verts.ctypes.data, 0, 12, 3 * n_tris)
-        lib.rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                       idx.ctypes.data, 0, 12, n_tris)
-        lib.rtcCommitGeometry(geom)
-        lib.rtcAttachGeometry(scene, geom)
-        lib.rtcReleaseGeometry(geom)
-        t0 = time.perf_counter()
-        lib.rtcCommitScene(scene)
-        out.append((time.perf_counter() - t0) * 1e3)
-        err = lib.rtcGetDeviceError(dev)
-        lib.rtcReleaseScene(scene)
-        if err:
-            print("skip build%d device error %d" % (threads, err))
+        ms = build_once(lib, dev, verts, idx, n_tris)
+        if ms < 0:
+            print("skip build%d device error %d" % (threads, -ms))
             break
+        out.append(ms)
     else:
         for ms in out:
             print("build %d %.4f" % (threads, ms))
     lib.rtcReleaseDevice(dev)
 
 
+class Tracer:
+    """embreex's scene of the triangles (built once, untimed) and the rays as it takes them."""
+
+    def __init__(self, tris, rays):
+        self.org = np.ascontiguousarray(rays[:, :3])
+        self.dirs = np.ascontiguousarray(rays[:, 3:])
+        self.scene = rtcore_scene.EmbreeScene()
+        mesh_construction.TriangleMesh(self.scene, np.ascontiguousarray(tris))
+        self.hits = self.scene.run(self.org[:1], self.dirs[:1])      # the build, not timed
+
+    def trace(self):
+        t0 = time.perf_counter()
+        self.hits = self.scene.run(self.org, self.dirs)
+        return (time.perf_counter() - t0) * 1e3
+
+
+def serve(lib, verts, idx, n_tris, tris, rays):
+    """The paired mode: each request answered as soon as it is read; returns the tracer."""
+    devs = {}
+    tracer = None
+    print("ready", flush=True)
+    for line in sys.stdin:
+        w = line.split()
+        if len(w) == 2 and w[0] == "build" and w[1] in ("1", "2"):
+            th = int(w[1])
+            if lib is None:
+                print("skip build libembree4 not found beside embreex", flush=True)
+                continue
+            if th not in devs:
+                devs[th] = lib.rtcNewDevice(("threads=%d" % th).encode())
+            if not devs[th]:
+                print("skip build%d rtcNewDevice failed" % th, flush=True)
+                continue
+            ms = build_once(lib, devs[th], verts, idx, n_tris)
+            if ms < 0:
+                print("skip build%d device error %d" % (th, -ms), flush=True)
+            else:
+                print("build %d %.4f" % (th, ms), flush=True)
+        elif w == ["trace"]:
+            if tracer is None:
+                tracer = Tracer(tris, rays)
+            print("trace1 %.4f" % tracer.trace(), flush=True)
+        elif w == ["quit"]:
+            break
+        else:
+            print("skip request %r not understood" % line.strip(), flush=True)
+    for dev in devs.values():
+        if dev:
+            lib.rtcReleaseDevice(dev)
+    return tracer
+
+
 def main():
     if len(sys.argv) != 3:
-        print("usage: embree_peer.py SCENE REPS", file=sys.stderr)
+        print("usage: embree_peer.py SCENE REPS | serve", file=sys.stderr)
         sys.exit(2)
-    path, reps = sys.argv[1], int(sys.argv[2])
+    path = sys.argv[1]
     raw = np.fromfile(path, dtype=np.uint32, count=2)
     n_tris, n_rays = int(raw[0]), int(raw[1])
     data = np.fromfile(path, dtype=np.float32, offset=8)
@@ -110,21 +176,21 @@ def main():
     verts[:9 * n_tris] = tris.reshape(-1)
     idx = np.arange(3 * n_tris, dtype=np.uint32)
     lib = embree_lib()
+    if sys.argv[2] == "serve":
+        tracer = serve(lib, verts, idx, n_tris, tris, rays)
+        if tracer is not None:
+            np.asarray(tracer.hits, dtype=np.int32).tofile(path + ".hits")
+        return
+    reps = int(sys.argv[2])
     if lib is None:
         print("skip build libembree4 not found beside embreex")
     else:
         for th in (1, 2):
             time_builds(lib, verts, idx, n_tris, th, reps)
-    org = np.ascontiguousarray(rays[:, :3])
-    dirs = np.ascontiguousarray(rays[:, 3:])
-    scene = rtcore_scene.EmbreeScene()
-    mesh_construction.TriangleMesh(scene, np.ascontiguousarray(tris))
-    hits = scene.run(org[:1], dirs[:1])      # the build, not timed
+    tracer = Tracer(tris, rays)
     for _ in range(reps):
-        t0 = time.perf_counter()
-        hits = scene.run(org, dirs)
-        print("trace1 %.4f" % ((time.perf_counter() - t0) * 1e3))
-    np.asarray(hits, dtype=np.int32).tofile(path + ".hits")
+        print("trace1 %.4f" % tracer.trace())
+    np.asarray(tracer.hits, dtype=np.int32).tofile(path + ".hits")
     print("skip trace16 embreex exposes rtcIntersect1 only (no rtcIntersect16 loop without "
           "a C harness)")
 
