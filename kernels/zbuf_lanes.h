@@ -33,7 +33,7 @@ static uint8 u8x8(float8 c)
  * took most of the kernel's time). */
 typedef struct g8tri {
     double A[3], B[3], C[3];
-    long   tl[3];
+    double bias[3];                /* > bias: inside (UT_TL_BIAS on a top-left edge) */
     double z[3], ia;
     float4 c[3];
     float  isf;
@@ -79,7 +79,7 @@ static void setup_g8(__global const float *t, __global const int *box, float sc,
         q->A[k] = e[k].A;
         q->B[k] = e[k].B;
         q->C[k] = e[k].C;
-        q->tl[k] = e[k].top_left ? -1 : 0;
+        q->bias[k] = e[k].top_left ? UT_TL_BIAS : 0.0;
     }
     if (q->x1 - q->x0 >= UT_NARROW)        /* narrow ones use their box */
         ut__span_lines(xo, yo, e, q->span);
@@ -93,6 +93,51 @@ static void g8_colour(const g8tri *q, double8 a0, double8 a1, double8 a2, float8
     *cr = (f0 * q->c[0].x + f1 * q->c[1].x + f2 * q->c[2].x) * q->isf;
     *cg = (f0 * q->c[0].y + f1 * q->c[1].y + f2 * q->c[2].y) * q->isf;
     *cb = (f0 * q->c[0].z + f1 * q->c[1].z + f2 * q->c[2].z) * q->isf;
+}
+
+/* Bit i set: lane i of m is set (-1). */
+static uint bits4(int4 m)
+{
+    int4 b = m & (int4)(1, 2, 4, 8);
+    int2 h = b.lo | b.hi;
+    return (uint)(h.x | h.y);
+}
+
+/* u8x8 for four floats */
+static uint4 u8x4(float4 c)
+{
+    double4 d = convert_double4(fmin(fmax(c, 0.0f), 1.0f)) * 255.0 + 0.5;
+    return convert_uint4(d);
+}
+
+/* g8_row's chunk at xs when at most four candidates are left (xb - xs < 4) and four lanes
+ * fit in the row (xs + 4 <= W): the same operations in four lanes, half the work of eight
+ * (most rows of a fine mesh are this short).  r0 .. r2: the edges' B py. */
+static void g4_chunk(const g8tri *q, int xs, int xb, double r0, double r1, double r2,
+                     __global uint *row8, __global float *drow, int8 *vtests, int8 *vpasses)
+{
+    double4 px = (double)xs + (double4)(0.5, 1.5, 2.5, 3.5);
+    double4 a0 = q->A[0] * px + r0 + q->C[0], a1 = q->A[1] * px + r1 + q->C[1];
+    double4 a2 = q->A[2] * px + r2 + q->C[2];
+    int4 in = convert_int4((a0 > q->bias[0]) & (a1 > q->bias[1]) & (a2 > q->bias[2])) &
+              ((int4)(0, 1, 2, 3) <= (int4)(xb - xs));
+    float4 z = convert_float4((a0 * q->z[0] + a1 * q->z[1] + a2 * q->z[2]) * q->ia);
+    float4 old = vload4(0, drow + xs), f0, f1, f2, cr, cg, cb;
+    int4 pass = in & (z < old);
+    uint4 c4;
+    *vtests -= (int8)(in, (int4)0);
+    if (!bits4(pass))
+        return;
+    *vpasses -= (int8)(pass, (int4)0);
+    f0 = convert_float4(a0);
+    f1 = convert_float4(a1);
+    f2 = convert_float4(a2);
+    cr = (f0 * q->c[0].x + f1 * q->c[1].x + f2 * q->c[2].x) * q->isf;
+    cg = (f0 * q->c[0].y + f1 * q->c[1].y + f2 * q->c[2].y) * q->isf;
+    cb = (f0 * q->c[0].z + f1 * q->c[1].z + f2 * q->c[2].z) * q->isf;
+    c4 = u8x4(cr) | (u8x4(cg) << 8) | (u8x4(cb) << 16) | (uint4)q->alpha;
+    vstore4(select(old, z, pass), 0, drow + xs);
+    vstore4(select(vload4(0, row8 + xs), c4, pass), 0, row8 + xs);
 }
 
 /* float_row for the common case, eight samples at a time as lanes, as rows.c's
@@ -116,13 +161,18 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
     }
     for (xs = xa; xs <= xb; xs += 8) {
         double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
-        double8 a0 = q->A[0] * px + r0 + q->C[0], a1 = q->A[1] * px + r1 + q->C[1];
-        double8 a2 = q->A[2] * px + r2 + q->C[2];
-        /* inside: > 0, or >= 0 on a top-left edge; the lanes as 32-bit masks, untested
-         * here (a row's chunk is rarely empty, and PoCL's any() is a branch per lane) */
-        int8 in = convert_int8(select(a0 > 0, a0 >= 0, (long8)q->tl[0]) &
-                               select(a1 > 0, a1 >= 0, (long8)q->tl[1]) &
-                               select(a2 > 0, a2 >= 0, (long8)q->tl[2])) &
+        double8 a0, a1, a2;
+        if (xb - xs < 4 && xs + 4 <= W) {
+            g4_chunk(q, xs, xb, r0, r1, r2, row8, drow, vtests, vpasses);
+            continue;
+        }
+        a0 = q->A[0] * px + r0 + q->C[0];
+        a1 = q->A[1] * px + r1 + q->C[1];
+        a2 = q->A[2] * px + r2 + q->C[2];
+        /* inside: > 0, or >= 0 on a top-left edge, as one comparison (edges.h); the lanes
+         * as 32-bit masks, untested here (a row's chunk is rarely empty, and PoCL's any()
+         * is a branch per lane) */
+        int8 in = convert_int8((a0 > q->bias[0]) & (a1 > q->bias[1]) & (a2 > q->bias[2])) &
                   ((int8)(0, 1, 2, 3, 4, 5, 6, 7) <= (int8)(xb - xs));
         double8 zd;
         float8 z, cr, cg, cb;
@@ -381,8 +431,8 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
     double py = y + 0.5;
     const ut__edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
     double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;
-    long8 tl0 = (long8)(e0->top_left ? -1 : 0), tl1 = (long8)(e1->top_left ? -1 : 0);
-    long8 tl2 = (long8)(e2->top_left ? -1 : 0);
+    double b0 = e0->top_left ? UT_TL_BIAS : 0.0, b1 = e1->top_left ? UT_TL_BIAS : 0.0;
+    double b2 = e2->top_left ? UT_TL_BIAS : 0.0;          /* > bias: inside (edges.h) */
     double z0 = s->z[0], z1 = s->z[1], z2 = s->z[2], ia = s->inv_area;
     __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
     __global float *drow = dep + (size_t)yb * (size_t)W;
@@ -397,8 +447,7 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
         double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
         double8 a0 = e0->A * px + r0 + e0->C, a1 = e1->A * px + r1 + e1->C;
         double8 a2 = e2->A * px + r2 + e2->C;
-        int8 in = convert_int8(select(a0 > 0, a0 >= 0, tl0) & select(a1 > 0, a1 >= 0, tl1) &
-                               select(a2 > 0, a2 >= 0, tl2)) &
+        int8 in = convert_int8((a0 > b0) & (a1 > b1) & (a2 > b2)) &
                   ((int8)(0, 1, 2, 3, 4, 5, 6, 7) <= (int8)(xb - xs));
         if (xs + 8 <= W) {
             float8 z = convert_float8((a0 * z0 + a1 * z1 + a2 * z2) * ia);

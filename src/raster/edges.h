@@ -60,6 +60,16 @@ UT_INL bool ut__inside(double v, bool top_left)
     return v > 0 || (v == 0 && top_left);
 }
 
+/* The same as one comparison, E > the edge's bias: 0, or UT_TL_BIAS on a top or left edge.
+ * Every value E takes is a whole multiple of 2^-298: the corners are floats (multiples of
+ * 2^-149); A and B are their differences (2^-149), C a difference of products of those
+ * with corners (2^-298), A px and B py products with centres x + 1/2 (2^-150); rounding a
+ * multiple of 2^-298 keeps it one (below 2^53 multiples it is exact; above, its ulp is
+ * coarser), so the sums are multiples too, rounded or fused.  No E lies strictly between
+ * -2^-298 and 0, so E > -2^-512 is E >= 0 (-0 included, NaN neither); the bias is a normal
+ * number, so flushing denormals to zero changes nothing. */
+#define UT_TL_BIAS (-0x1p-512)
+
 /* The doubled signed area of the corners x, y (in samples): exact products in double. */
 UT_INL double ut__tri_area2(const float x[3], const float y[3])
 {

@@ -15,20 +15,16 @@
 
 /* Can this CPU, under this OS, run ut__rast_draw_tri_avx2 (the compiler's check reads CPUID
  * and whether the OS saves the YMM registers), in round-to-nearest (MXCSR.RC = 0), the mode
- * the AVX-512 rows need too, so that both wide paths run under the same conditions, and
- * without denormals read as zero (MXCSR.DAZ = 0: the inside test compares with the smallest
- * denormal)? */
+ * the AVX-512 rows need too, so that both wide paths run under the same conditions? */
 bool ut__rast_avx2_available(void)
 {
-    return __builtin_cpu_supports("avx2") != 0 && (_mm_getcsr() & 0x6040u) == 0;
+    return __builtin_cpu_supports("avx2") != 0 && (_mm_getcsr() & 0x6000u) == 0;
 }
 
-/* An edge's threshold: a sample is inside where its edge value is greater.  Inside means
- * > 0, or >= 0 on a top-left edge, and no double lies strictly between -2^-1074 (the smallest
- * denormal, below zero) and 0, so "> -2^-1074" is ">= 0" (-0 included); NaN is never inside. */
+/* An edge's threshold: a sample is inside where its edge value is greater (edges.h). */
 static double avx2_edge_bias(const ut__edge *e)
 {
-    return e->top_left ? -0x1p-1074 : 0.0;
+    return e->top_left ? UT_TL_BIAS : 0.0;
 }
 
 /* Entry m: lane i all ones where bit i of m is set (the mask of a masked load, store or

@@ -578,15 +578,20 @@ static void test_wide_rows_identical(void **state)
     }
 #if defined(__SSE2__) && !defined(UT_NO_SIMD)
     {
-        /* the AVX2 rows' inside test compares with the smallest denormal: with denormals
-         * read as zero (MXCSR.DAZ) they stand down */
+        /* with denormals read as zero and flushed (MXCSR.DAZ, FTZ) the wide rows still give
+         * the SSE2 rows' image: their inside test's top-left bias is a normal number
+         * (edges.h); one thread, so that the whole render runs under this thread's mode */
         unsigned csr = _mm_getcsr();
         const char *daz;
-        _mm_setcsr(csr | 0x0040u);
+        int n;
+        _mm_setcsr(csr | 0x8040u);
         daz = ut__raster_wide();
+        snprintf(text, sizeof text, fmt, 150, 110, tess[1]);
+        n = wide_rows_case(text, 150, 110, UT_MODE_GOURAUD, false, 1);
         _mm_setcsr(csr);
-        print_message("wide rows with denormals as zero: %s\n", daz ? daz : "off");
-        assert_true(!daz || strcmp(daz, "AVX2") != 0);
+        print_message("wide rows with denormals as zero: %s, %d renders compared\n",
+                      daz ? daz : "off", n);
+        assert_true((daz != NULL) == (wide != NULL));
     }
 #endif
 }
