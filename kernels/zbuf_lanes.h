@@ -44,8 +44,10 @@ typedef struct g8tri {
 
 /* setup_fl for g8tri: the same operations in the same order, the sample box (x0, y0, x1,
  * y1) from the host's ut__raster_boxes, which the triangle was binned by (a triangle
- * that box rejected, degenerate, not finite or off screen, is in no bin) */
-static __attribute__((flatten)) void setup_g8(__global const float *t, __global const int *box, float sc, g8tri *q)
+ * that box rejected, degenerate, not finite or off screen, is in no bin); flattened, its
+ * calls inlined (PoCL kept ut__tri_edges a call) */
+static __attribute__((flatten)) void setup_g8(__global const float *t, __global const int *box,
+                                               float sc, g8tri *q)
 {
     float x[3], y[3], xo[3], yo[3];
     __global const float *v[3];

@@ -328,7 +328,10 @@ static const char *prog_source(ut__cl_prog which)
                                       : ut__cl_src_volume;
 }
 
-#define BUILD_OPTIONS "-cl-std=CL1.2"
+/* -w: no warnings (a driver's compiler may print their count on the process's stderr, which
+ * would reach the CLI's user; the kernels are checked by the C compiler's warnings through
+ * the headers they share, and a failed build's log is still reported) */
+#define BUILD_OPTIONS "-cl-std=CL1.2 -w"
 
 /* The build log's first lines, with the source name the #line directive gave. */
 static ut_status build_failed(ut_context *ctx, ut__cl *cl, cl_program p, const char *name,
