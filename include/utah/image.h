@@ -111,8 +111,11 @@ typedef struct ut_write_opts {
      * and with NULL once it has been renamed over path or removed, so that a program can
      * remove it when it is killed mid-write (a signal handler keeps a copy of the path: the
      * string is valid only during the call).  The calling thread's signals are blocked from
-     * just before the file is created until the first call returns, so no handler runs
-     * while the file exists and the hook has not been told.  NULL: no hook. */
+     * just before the file is created until the first call returns, and the context's
+     * worker threads block every signal, so no handler runs while the file exists and the
+     * hook has not been told.  Other threads of the process (the caller's own, an OpenCL
+     * driver's) may still take a signal sent to the process: block it in them.  NULL: no
+     * hook. */
     void (*temp_fn)(void *user, const char *tmp_path);
     void  *temp_user;
 } ut_write_opts;

@@ -1,8 +1,12 @@
 /* src/core/thread.c: the context's worker pool (POSIX threads), started lazily.
- * ut__parallel_for hands out item indices under a mutex; the caller's thread works too. */
+ * ut__parallel_for hands out item indices under a mutex; the caller's thread works too.
+ * The workers start with every signal blocked, so a signal sent to the process is taken by
+ * one of the caller's threads: a handler of the caller's then runs where the caller can
+ * hold it off (ut_write_opts' temp_fn: signals blocked while its temporary is created). */
 #define _POSIX_C_SOURCE 200809L
 #include "core.h"
 #include <pthread.h>
+#include <signal.h>
 
 struct ut__pool {
     ut_context     *ctx;
@@ -86,10 +90,18 @@ static ut_status pool_create(ut_context *ctx, int n_workers)
     pthread_mutex_init(&pl->mu, NULL);
     pthread_cond_init(&pl->wake, NULL);
     pthread_cond_init(&pl->done, NULL);
-    for (i = 0; i < n_workers; i++) {
-        if (pthread_create(&pl->workers[i], NULL, worker_main, pl) != 0)
-            break;
-        pl->n_workers++;
+    {
+        sigset_t all, old;           /* a thread starts with its creator's mask */
+        bool masked;
+        sigfillset(&all);
+        masked = pthread_sigmask(SIG_BLOCK, &all, &old) == 0;
+        for (i = 0; i < n_workers; i++) {
+            if (pthread_create(&pl->workers[i], NULL, worker_main, pl) != 0)
+                break;
+            pl->n_workers++;
+        }
+        if (masked)
+            pthread_sigmask(SIG_SETMASK, &old, NULL);
     }
     if (pl->n_workers == 0) {
         pthread_mutex_destroy(&pl->mu);
