@@ -81,7 +81,7 @@ static __attribute__((flatten)) void setup_g8(__global const float *t, __global 
         q->A[k] = e[k].A;
         q->B[k] = e[k].B;
         q->C[k] = e[k].C;
-        q->bias[k] = e[k].top_left ? UT_TL_BIAS : 0.0;
+        q->bias[k] = ut__edge_bias(&e[k]);
     }
     if (q->x1 - q->x0 >= UT_NARROW)        /* narrow ones use their box */
         ut__span_lines(xo, yo, e, q->span);
@@ -145,7 +145,8 @@ static void g4_chunk(const g8tri *q, int xs, int xb, double r0, double r1, doubl
 /* float_row for the common case, eight samples at a time as lanes, as rows.c's
  * draw_tri_wide: each lane does gouraud_u8's operations in its order.  A chunk inside
  * the row is loaded, tested and stored whole (its lanes outside the run, or failing the
- * test, keep what they held); the row's last, partial chunk goes sample by sample. */
+ * test, keep what they held); a last chunk of at most four candidates goes through
+ * g4_chunk, and one that runs past the row's end sample by sample. */
 static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
                    __global float *dep, ulong *cnt, int8 *vtests, int8 *vpasses)
 {
@@ -162,12 +163,12 @@ static void g8_row(const g8tri *q, int y, int yb, int W, __global uchar *out8,
         ut__row_span(q->span, q->x0, q->x1, py, &xa, &xb);
     }
     for (xs = xa; xs <= xb; xs += 8) {
-        double8 px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
-        double8 a0, a1, a2;
+        double8 px, a0, a1, a2;
         if (xb - xs < 4 && xs + 4 <= W) {
             g4_chunk(q, xs, xb, r0, r1, r2, row8, drow, vtests, vpasses);
             continue;
         }
+        px = (double)xs + (double8)(0.5, 1.5, 2.5, 3.5, 4.5, 5.5, 6.5, 7.5);
         a0 = q->A[0] * px + r0 + q->C[0];
         a1 = q->A[1] * px + r1 + q->C[1];
         a2 = q->A[2] * px + r2 + q->C[2];
@@ -433,8 +434,7 @@ static void p8_row(const flsetup *s, const p8mat *pm, int y, int yb, int W,
     double py = y + 0.5;
     const ut__edge *e0 = &s->e[0], *e1 = &s->e[1], *e2 = &s->e[2];
     double r0 = e0->B * py, r1 = e1->B * py, r2 = e2->B * py;
-    double b0 = e0->top_left ? UT_TL_BIAS : 0.0, b1 = e1->top_left ? UT_TL_BIAS : 0.0;
-    double b2 = e2->top_left ? UT_TL_BIAS : 0.0;          /* > bias: inside (edges.h) */
+    double b0 = ut__edge_bias(e0), b1 = ut__edge_bias(e1), b2 = ut__edge_bias(e2);
     double z0 = s->z[0], z1 = s->z[1], z2 = s->z[2], ia = s->inv_area;
     __global uint *row8 = (__global uint *)out8 + (size_t)yb * (size_t)W;
     __global float *drow = dep + (size_t)yb * (size_t)W;

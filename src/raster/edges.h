@@ -70,6 +70,12 @@ UT_INL bool ut__inside(double v, bool top_left)
  * number, so flushing denormals to zero changes nothing. */
 #define UT_TL_BIAS (-0x1p-512)
 
+/* The edge's bias: E > it is ut__inside(E, e->top_left). */
+UT_INL double ut__edge_bias(const ut__edge *e)
+{
+    return e->top_left ? UT_TL_BIAS : 0.0;
+}
+
 /* The doubled signed area of the corners x, y (in samples): exact products in double. */
 UT_INL double ut__tri_area2(const float x[3], const float y[3])
 {

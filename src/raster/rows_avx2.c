@@ -21,12 +21,6 @@ bool ut__rast_avx2_available(void)
     return __builtin_cpu_supports("avx2") != 0 && (_mm_getcsr() & 0x6000u) == 0;
 }
 
-/* An edge's threshold: a sample is inside where its edge value is greater (edges.h). */
-static double avx2_edge_bias(const ut__edge *e)
-{
-    return e->top_left ? UT_TL_BIAS : 0.0;
-}
-
 /* Entry m: lane i all ones where bit i of m is set (the mask of a masked load, store or
  * blend). */
 #define L4(m) { -((m) & 1), -(((m) >> 1) & 1), -(((m) >> 2) & 1), -(((m) >> 3) & 1) }
@@ -150,7 +144,7 @@ UT__TARGET_AVX2 void ut__rast_draw_tri_avx2(const ut__rast_job *j, size_t ti,
     for (k = 0; k < 3; k++) {
         t.A[k] = _mm256_set1_pd(s->e[k].A);
         t.C[k] = _mm256_set1_pd(s->e[k].C);
-        t.T[k] = _mm256_set1_pd(avx2_edge_bias(&s->e[k]));
+        t.T[k] = _mm256_set1_pd(ut__edge_bias(&s->e[k]));   /* > T: inside */
         t.Z[k] = _mm256_set1_pd((double)s->z[k]);
         for (ch = 0; ch < 3; ch++)
             t.g[k][ch] = _mm_set1_ps(t.kind == 2 ? s->v[k]->a[ch] : 0.0f);
