@@ -174,18 +174,19 @@ static void bin_range(const bref *ref, size_t n, const bounds *bd, const float s
     int k, n_sets = n >= 512 ? 4 : n >= 64 ? 2 : 1;
     set[0] = bn;
     for (k = 1; k < 4; k++)
-        set[k] = &b2[(k - 1) % (n_sets > 1 ? n_sets - 1 : 1)];
+        set[k] = &b2[k - 1];
     for (k = 0; k < n_sets; k++)
         bins_clear(set[k]);
+    i = 0;
     if (n_sets == 4)
-        for (i = 0; i + 3 < n; i += 4) {
+        for (; i + 3 < n; i += 4) {
             bin_ref(set[0], &ref[i], clo, s4);
             bin_ref(set[1], &ref[i + 1], clo, s4);
             bin_ref(set[2], &ref[i + 2], clo, s4);
             bin_ref(set[3], &ref[i + 3], clo, s4);
         }
-    else
-        for (i = 0; n_sets == 2 && i + 1 < n; i += 2) {
+    if (n_sets == 2)
+        for (; i + 1 < n; i += 2) {
             bin_ref(set[0], &ref[i], clo, s4);
             bin_ref(set[1], &ref[i + 1], clo, s4);
         }
