@@ -14,10 +14,10 @@
  * the % of rays whose hit (primitive, t) differs from the uniform grid's.
  * Embree's rows come from bench/embree_peer.py (python3 with embreex, which bundles
  * libembree4) in its paired mode: each utah build is followed by one rtcCommitScene at the
- * same thread count (then a pause of PEER_SETTLE_MS, in which Embree's worker threads stop
- * spinning), and each pass of utah's primary rays (the walk chosen at run time) by one
- * rtcIntersect1 pass over the same rays (as floats), the error being the % of rays whose
- * hit primitive differs from utah's; --reps of each, at least MIN_PAIRS.
+ * same thread count (then a pause of PEER_SETTLE_MS: a utah build started at once after one
+ * of Embree's ran slower), and each pass of utah's primary rays (the walk chosen at run
+ * time) by one rtcIntersect1 pass over the same rays (as floats), the error being the % of
+ * rays whose hit primitive differs from utah's; --reps of each, at least MIN_PAIRS.
  * Ray packets (src/ray/packet.c): the same rays in 4 x 2 pixel blocks, single rays and
  * packets of 8 with each lane test the CPU has (plain C, SSE2, AVX2), then shadow rays from
  * their hits to a point light above the scene (a block as one packet when all 8 hit), the
@@ -194,8 +194,8 @@ static double ray_diff(const uint32_t *prim, const double *dist, const uint32_t 
 }
 
 /* utah's primary-ray rows: the walk chosen at run time (AVX box tests where the CPU has
- * them), then the SSE2 walk, each against the grid; returns the first one's median ms. */
-static double utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut__rt *rt,
+ * them), then the SSE2 walk, each against the grid. */
+static void utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, ut__rt *rt,
                           const char *name, double (*ray)[6], uint32_t *prim, double *dist)
 {
     uint32_t *gp = malloc(N_RAYS * sizeof *gp);
@@ -203,7 +203,6 @@ static double utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, u
     char label[96];
     int r, w;
     bool avx = rt->walk_avx;
-    double first = 0;
     if (!gp || !gd)
         exit(1);
     grid_ref(ctx, sc, ray, gp, gd);
@@ -215,15 +214,12 @@ static double utah_ray_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, u
                  w == 0 ? "AVX" : "SSE2");
         bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s",
                   ray_diff(prim, dist, gp, gd), "% rays != grid");
-        if (first == 0)
-            first = bench_stats(t, r).median;
     }
     if (!avx)
         printf("bvh: %s: the AVX walk row skipped: no AVX on this CPU\n", name);
     rt->walk_avx = avx;
     free(gp);
     free(gd);
-    return first;
 }
 
 /* The rays of 4 x 2 pixel block k (the pixels' rays in row order) set up for tracing. */
@@ -402,7 +398,7 @@ typedef struct peer {
 static bool peer_start(const char *path, peer *p)
 {
     int to[2], from[2];
-    char line[256];
+    char line[256] = "";
     memset(p, 0, sizeof *p);
     p->pid = -1;
     signal(SIGPIPE, SIG_IGN);         /* a peer that died: a failed write, not a killed bench */
@@ -410,6 +406,7 @@ static bool peer_start(const char *path, peer *p)
         snprintf(p->why, sizeof p->why, "no pipe");
         return false;
     }
+    fflush(NULL);                     /* the child must not write the bench's lines again */
     if ((p->pid = fork()) == 0) {
         dup2(to[0], 0);
         dup2(from[1], 1);
@@ -418,7 +415,11 @@ static bool peer_start(const char *path, peer *p)
         close(from[0]);
         close(from[1]);
         execlp("python3", "python3", "bench/embree_peer.py", path, "serve", (char *)NULL);
-        printf("skip all python3 not runnable\n");
+        {
+            static const char msg[] = "skip all python3 not runnable\n";
+            if (write(1, msg, sizeof msg - 1) < 0)
+                _exit(126);
+        }
         _exit(127);
     }
     close(to[0]);
@@ -428,8 +429,9 @@ static bool peer_start(const char *path, peer *p)
     if (p->pid < 0 || !p->to || !p->from || !fgets(line, sizeof line, p->from) ||
         strncmp(line, "ready", 5) != 0) {
         line[strcspn(line, "\n")] = 0;
-        snprintf(p->why, sizeof p->why, "%.150s", p->pid < 0 ? "no fork" : line[0] ? line + 5 :
-                 "bench/embree_peer.py did not start");
+        snprintf(p->why, sizeof p->why, "%.150s", p->pid < 0 ? "no fork"
+                 : !strncmp(line, "skip ", 5) ? line + 5
+                 : line[0] ? line : "bench/embree_peer.py did not start");
         return false;
     }
     p->up = true;
@@ -535,13 +537,13 @@ static versus pair_stats(const double *t, const double *pe, int n, int n_peer)
     versus v = { 0, 0, 0 };
     double q[64], tc[64], pc[64];
     int r;
+    if (n == 0 || n_peer < n)
+        return v;
     for (r = 0; r < n; r++) {
         tc[r] = t[r];
         pc[r] = pe[r];
         q[r] = pe[r] / t[r];
     }
-    if (n == 0 || n_peer < n)
-        return v;
     v.utah = bench_stats(tc, n).median;
     v.peer = bench_stats(pc, n).median;
     v.ratio = bench_stats(q, n).median;
@@ -555,8 +557,8 @@ static void build_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
 {
     static const char *const step[UT__BVH_PHASES] = { "refs", "top", "subtrees", "nodes",
                                                       "quads", "leaves" };
-    /* after each of Embree's builds: its worker threads spin a while once a build is done,
-     * sharing the cores with utah's next build unless it waits */
+    /* after each of Embree's builds: utah's two-thread teapot build started at once ran at
+     * 0.54x of Embree's speed, after a 50 ms pause at 0.70x (Embree's threads still busy) */
     const struct timespec settle = { 0, PEER_SETTLE_MS * 1000000L };
     ut__rt rt[2];
     int th, k, n = pairs_of(b);
@@ -634,7 +636,7 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
     }
     ut__rt_free(&rt);
     build_rows(b, ctx, sc, name, build, &rt, &p);
-    (void)utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
+    utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
     for (r = 0; r < pairs_of(b); r++) {        /* primary rays in pairs */
         tu[r] = trace_rays(&rt, ray, NULL, prim, dist);
         n_peer += n_peer == r && peer_ask(&p, "trace", &te[r]);

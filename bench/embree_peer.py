@@ -1,24 +1,21 @@
 #!/usr/bin/env python3
 """bench/embree_peer.py: Embree 4's side of bench_bvh (run by it, not by hand).
 
-Usage: embree_peer.py SCENE REPS
-       embree_peer.py SCENE serve
+Usage: embree_peer.py SCENE serve
 
 SCENE is the raw file bench_bvh writes: uint32 n_tris, uint32 n_rays, then n_tris * 9
 float32 (three corners per triangle), then n_rays * 6 float32 (origin, direction).
-With REPS, prints lines bench_bvh reads:
-    build THREADS MS      one line per repetition: rtcCommitScene alone, on a device made
-                          with "threads=THREADS" (1 and 2)
-    trace1 MS             one line per repetition: rtcIntersect1 over all rays, one thread
-                          (embreex's loop; the arrays are converted before the clock starts)
-    skip WHAT REASON      a part that could not be measured
-With serve (bench_bvh's paired runs: its own build or trace, then the peer's, a moment
-apart), prints "ready", then answers each request line on standard input at once:
-"build THREADS" with one build line, "trace" with one trace1 line (or a skip line), until
-"quit" or the end of the input.
-Either way writes SCENE.hits at the end: n_rays int32, the hit primitive per ray (-1: none)
-of the last trace.  Only the build and the trace are timed, never the file reading or the
-conversions.
+bench_bvh pairs its runs with this peer's (its own build or trace, then the peer's, a moment
+apart): the peer prints "ready", then answers each request line on standard input at once,
+until "quit" or the end of the input:
+    build THREADS         -> "build THREADS MS": one rtcCommitScene alone, on a device made
+                             with "threads=THREADS" (1 or 2)
+    trace                 -> "trace1 MS": rtcIntersect1 over all rays, one thread (embreex's
+                             loop; the arrays are converted before the clock starts)
+or "skip WHAT REASON" where a part cannot be measured ("skip all ..." instead of "ready"
+when embreex is missing).  At the end it writes SCENE.hits: n_rays int32, the hit primitive
+per ray (-1: none) of the last trace.  Only the build and the trace are timed, never the
+file reading or the conversions.
 """
 import ctypes
 import glob
@@ -91,24 +88,6 @@ def build_once(lib, dev, verts, idx, n_tris):
     return -float(err) if err else ms
 
 
-def time_builds(lib, verts, idx, n_tris, threads, reps):
-    dev = lib.rtcNewDevice(("threads=%d" % threads).encode())
-    if not dev:
-        print("skip build%d rtcNewDevice failed" % threads)
-        return
-    out = []
-    for _ in range(reps):
-        ms = build_once(lib, dev, verts, idx, n_tris)
-        if ms < 0:
-            print("skip build%d device error %d" % (threads, -ms))
-            break
-        out.append(ms)
-    else:
-        for ms in out:
-            print("build %d %.4f" % (threads, ms))
-    lib.rtcReleaseDevice(dev)
-
-
 class Tracer:
     """embreex's scene of the triangles (built once, untimed) and the rays as it takes them."""
 
@@ -126,7 +105,7 @@ class Tracer:
 
 
 def serve(lib, verts, idx, n_tris, tris, rays):
-    """The paired mode: each request answered as soon as it is read; returns the tracer."""
+    """Each request answered as soon as it is read; returns the tracer (None: no trace)."""
     devs = {}
     tracer = None
     print("ready", flush=True)
@@ -162,8 +141,8 @@ def serve(lib, verts, idx, n_tris, tris, rays):
 
 
 def main():
-    if len(sys.argv) != 3:
-        print("usage: embree_peer.py SCENE REPS | serve", file=sys.stderr)
+    if len(sys.argv) != 3 or sys.argv[2] != "serve":
+        print("usage: embree_peer.py SCENE serve", file=sys.stderr)
         sys.exit(2)
     path = sys.argv[1]
     raw = np.fromfile(path, dtype=np.uint32, count=2)
@@ -175,24 +154,9 @@ def main():
     verts = np.zeros(9 * n_tris + 4, dtype=np.float32)
     verts[:9 * n_tris] = tris.reshape(-1)
     idx = np.arange(3 * n_tris, dtype=np.uint32)
-    lib = embree_lib()
-    if sys.argv[2] == "serve":
-        tracer = serve(lib, verts, idx, n_tris, tris, rays)
-        if tracer is not None:
-            np.asarray(tracer.hits, dtype=np.int32).tofile(path + ".hits")
-        return
-    reps = int(sys.argv[2])
-    if lib is None:
-        print("skip build libembree4 not found beside embreex")
-    else:
-        for th in (1, 2):
-            time_builds(lib, verts, idx, n_tris, th, reps)
-    tracer = Tracer(tris, rays)
-    for _ in range(reps):
-        print("trace1 %.4f" % tracer.trace())
-    np.asarray(tracer.hits, dtype=np.int32).tofile(path + ".hits")
-    print("skip trace16 embreex exposes rtcIntersect1 only (no rtcIntersect16 loop without "
-          "a C harness)")
+    tracer = serve(embree_lib(), verts, idx, n_tris, tris, rays)
+    if tracer is not None:
+        np.asarray(tracer.hits, dtype=np.int32).tofile(path + ".hits")
 
 
 if __name__ == "__main__":
