@@ -40,8 +40,8 @@ ut_status ut__model_revolve(ut_context *ctx, const ut_vec2d *prof, size_t n, int
     int j;
     *out = NULL;
     if (n < 2 || seg < 3 || seg > 4096)
-        return ut__fail(ctx, UT_ERR_RANGE, "revolve: need >= 2 profile points and 3..4096 "
-                        "segments");
+        return ut__fail(ctx, UT_ERR_RANGE, "revolve: expected >= 2 profile points and "
+                        "3..4096 segments, found %lu and %d", (unsigned long)n, seg);
     /* a segment sweeps an area when it has a length and is not on the axis */
     for (i = 0; i + 1 < n; i++)
         if ((prof[i].x != 0 || prof[i + 1].x != 0) &&
@@ -141,11 +141,13 @@ ut_status ut__model_extrude(ut_context *ctx, const ut_vec2d *const *loops, const
     int cap_side;
     *out = NULL;
     if (n_loops < 1 || n[0] < 3 || !(h > 0))
-        return ut__fail(ctx, UT_ERR_RANGE, "extrude: need an outer loop of >= 3 points and a "
-                        "height > 0");
+        return ut__fail(ctx, UT_ERR_RANGE, "extrude: expected an outer loop of >= 3 points "
+                        "and a height > 0, found %lu points and %g",
+                        n_loops ? (unsigned long)n[0] : 0ul, h);
     for (l = 0; l < n_loops; l++) {
         if (n[l] < 3)
-            return ut__fail(ctx, UT_ERR_RANGE, "extrude: a hole needs >= 3 points");
+            return ut__fail(ctx, UT_ERR_RANGE, "extrude: expected a hole of >= 3 points, "
+                            "found %lu", (unsigned long)n[l]);
         if (!(fabs(area2(loops[l], n[l])) > 0))       /* collinear or repeated points */
             return ut__fail(ctx, UT_ERR_RANGE, l ? "expected hole %lu of non-zero area, found "
                             "area 0 (its points are collinear)" : "expected an outline of "
@@ -309,8 +311,8 @@ ut_status ut__model_quadric(ut_context *ctx, const double q[10], ut_vec3d lo, ut
     int nx, ny, nz, i, j, k, t;
     *out = NULL;
     if (!(ext > 0) || cells < 1 || cells > 512)
-        return ut__fail(ctx, UT_ERR_RANGE, "quadric: bounds must be a box of positive size "
-                        "and cells 1..512");
+        return ut__fail(ctx, UT_ERR_RANGE, "quadric: expected bounds of positive size and "
+                        "1..512 cells, found size %g and %d cells", ext, cells);
     h = ext / cells;
     nx = (int)ceil((hi.x - lo.x) / h - 1e-9);
     ny = (int)ceil((hi.y - lo.y) / h - 1e-9);

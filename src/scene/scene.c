@@ -456,9 +456,12 @@ ut_status ut_scene_add_light(ut_scene *sc, const ut_light *l)
     if (!sc || !l)
         return UT_ERR_ARG;
     if (l->kind == UT_LIGHT_KIND_DIRECTIONAL && ut_v3d_length(l->direction) == 0)
-        return ut__fail(sc->ctx, UT_ERR_RANGE, "directional light with a zero direction");
-    if (l->c1 < 0 || l->c2 < 0 || l->c3 < 0)
-        return ut__fail(sc->ctx, UT_ERR_RANGE, "light attenuation coefficients must be >= 0");
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "expected a directional light with a non-zero "
+                        "direction, found %g %g %g", l->direction.x, l->direction.y,
+                        l->direction.z);
+    if (!(l->c1 >= 0 && l->c2 >= 0 && l->c3 >= 0))
+        return ut__fail(sc->ctx, UT_ERR_RANGE, "expected light attenuation coefficients >= 0, "
+                        "found %g %g %g", l->c1, l->c2, l->c3);
     st = ut__grow(sc->ctx, (void **)&sc->lights, &sc->cap_lights, sc->n_lights + 1,
                   sizeof *sc->lights);
     if (st != UT_OK)

@@ -45,7 +45,8 @@ ut_status ut__volume_new(ut_context *ctx, ut_voxel_type t, const int n[3], const
         return ut__fail(ctx, UT_ERR_RANGE, "%s: expected at most %.0f voxels, found %d x %d x "
                         "%d", what, (double)UT__VOL_MAX_VOXELS, n[0], n[1], n[2]);
     if ((double)count * (double)es > (double)((size_t)-1 / 2))
-        return ut__fail(ctx, UT_ERR_RANGE, "%s: %d x %d x %d voxels do not fit in memory", what,
+        return ut__fail(ctx, UT_ERR_RANGE, "%s: expected voxels that fit in memory, found %d "
+                        "x %d x %d", what,
                         n[0], n[1], n[2]);
     if ((st = ut__mem_check(ctx, (double)count * (double)es, what)) != UT_OK)
         return st;

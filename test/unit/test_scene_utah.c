@@ -243,6 +243,12 @@ static void test_errors(void **state)
                    "e.utah:1: expected a camera angle in (0, 180) degrees, found 0");
     th_expect_fail("e.utah", "camera from 0 0 1 at 0 0 0 ortho -2\n", UT_ERR_RANGE,
                    "e.utah:1: expected an ortho view height > 0, found -2");
+    /* light errors, at the light's line */
+    th_expect_fail("e.utah", "\nlight directional 0 -0 0\n", UT_ERR_RANGE,
+                   "e.utah:2: expected a directional light with a non-zero direction, found 0 "
+                   "0 0");
+    th_expect_fail("e.utah", "light point 0 0 1 atten 1 -0.5 0\n", UT_ERR_RANGE,
+                   "e.utah:1: expected light attenuation coefficients >= 0, found 1 -0.5 0");
     th_expect_fail("e.xyz", "", UT_ERR_ARG, "unknown scene extension");
 }
 
