@@ -18,6 +18,8 @@
  * of Embree's ran slower), and each pass of utah's primary rays (the walk chosen at run
  * time) by one rtcIntersect1 pass over the same rays (as floats), the error being the % of
  * rays whose hit primitive differs from utah's; --reps of each, at least MIN_PAIRS.
+ * Each scene's physical limits follow its utah rows (limit_rows): a memcpy of the build's
+ * bytes and the primary rays' loop without the walk.
  * Ray packets (src/ray/packet.c): the same rays in 4 x 2 pixel blocks, single rays and
  * packets of 8 with each lane test the CPU has (plain C, SSE2, AVX2), then shadow rays from
  * their hits to a point light above the scene (a block as one packet when all 8 hit), the
@@ -31,11 +33,10 @@
  * and primary rays at least 1x rtcIntersect1.
  * Usage: bench_bvh [--csv FILE] [--reps N] */
 #include "bench_scenes.h"
+#include "bench_peer.h"
 #include "ray/ray.h"
 #include <math.h>
-#include <signal.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #define RAYS_W 512
@@ -133,6 +134,16 @@ static void make_rays(const ut__rt *rt, double (*ray)[6])
         }
 }
 
+/* The ray of q (origin, direction), set up. */
+static void ray_of(const double q[6], ut__ray *r)
+{
+    r->o = ut__v3(q[0], q[1], q[2]);
+    r->d = ut__v3(q[3], q[4], q[5]);
+    r->tmin = 0;
+    r->tmax = HUGE_VAL;
+    ut__ray_setup(r);
+}
+
 /* Primary rays through ut__bvh_closest, or the grid's walk when mail is not NULL (its
  * mailboxes, n_prims zeros): the time, the hit primitive per ray into prim and its distance
  * into dist. */
@@ -151,11 +162,7 @@ static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *mail, uin
     for (i = 0; i < N_RAYS; i++) {
         ut__ray r;
         ut__hit h;
-        r.o = ut__v3(ray[i][0], ray[i][1], ray[i][2]);
-        r.d = ut__v3(ray[i][3], ray[i][4], ray[i][5]);
-        r.tmin = 0;
-        r.tmax = HUGE_VAL;
-        ut__ray_setup(&r);
+        ray_of(ray[i], &r);
         h.t = HUGE_VAL;
         h.prim = UINT32_MAX;
         if (mail)
@@ -166,6 +173,53 @@ static double trace_rays(const ut__rt *rt, double (*ray)[6], uint32_t *mail, uin
         dist[i] = h.t;
     }
     return bench_now_ms() - t0;
+}
+
+/* The physical limits beside a scene's rows: a memcpy of as many bytes as the build reads
+ * (a padded double box per primitive) and writes (the binary nodes, the leaf order, the
+ * quads and the leaf slots), one thread; and the primary rays' loop of trace_rays with the
+ * walk left out (each ray made and set up, a miss and a sum of its shear and 1/d along its
+ * major axis stored): the floor under its rows. */
+static void limit_rows(bench_ctx *b, const ut__rt *rt, const char *name, double (*ray)[6],
+                       uint32_t *prim, double *dist)
+{
+    size_t bytes = rt->n_prims * sizeof *rt->box + rt->n_nodes * sizeof *rt->nodes +
+                   rt->n_prims * sizeof *rt->order + rt->n_bvh4 * sizeof *rt->bvh4 +
+                   rt->n_prims * (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf);
+    char *src = malloc(bytes), *dst = malloc(bytes), label[96];
+    double t[64];
+    volatile double sink = 0;
+    int r;
+    size_t i;
+    if (!src || !dst)
+        exit(1);
+    memset(src, 1, bytes);
+    memset(dst, 0, bytes);
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        memcpy(dst, src, bytes);
+        t[r] = bench_now_ms() - t0;
+        sink += dst[r];
+    }
+    snprintf(label, sizeof label, "%s limit: memcpy of the build's %.1f MB", name,
+             (double)bytes / 1e6);
+    bench_row(b, "bvh", label, bench_stats(t, r), (double)bytes / 1e6, "MB/s", -1, NULL);
+    for (r = 0; r < b->reps && r < 64; r++) {
+        double t0 = bench_now_ms();
+        for (i = 0; i < N_RAYS; i++) {
+            ut__ray q;
+            ray_of(ray[i], &q);
+            prim[i] = UINT32_MAX;
+            dist[i] = q.sx + q.sy + q.sz + q.inv[q.kz];
+        }
+        t[r] = bench_now_ms() - t0;
+        sink += dist[r];
+    }
+    snprintf(label, sizeof label, "%s limit: primary rays made, no walk", name);
+    bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s", -1, NULL);
+    (void)sink;
+    free(src);
+    free(dst);
 }
 
 /* The reference for the BVH's hits: the uniform grid's (another accelerator, the same
@@ -227,14 +281,8 @@ static void block_rays(double (*ray)[6], size_t k, ut__ray r[UT__PACKET])
 {
     size_t bx = k % (RAYS_W / 4), by = k / (RAYS_W / 4);
     int i;
-    for (i = 0; i < UT__PACKET; i++) {
-        const double *q = ray[(2 * by + (size_t)i / 4) * RAYS_W + 4 * bx + (size_t)i % 4];
-        r[i].o = ut__v3(q[0], q[1], q[2]);
-        r[i].d = ut__v3(q[3], q[4], q[5]);
-        r[i].tmin = 0;
-        r[i].tmax = HUGE_VAL;
-        ut__ray_setup(&r[i]);
-    }
+    for (i = 0; i < UT__PACKET; i++)
+        ray_of(ray[(2 * by + (size_t)i / 4) * RAYS_W + 4 * bx + (size_t)i % 4], &r[i]);
 }
 
 /* Primary rays in 4 x 2 blocks (packets, or ray by ray: single), then shadow rays from their
@@ -385,57 +433,13 @@ static bool write_peer_file(const char *path, const ut__rt *rt, double (*ray)[6]
     return ok;
 }
 
-/* The peer in its paired mode (bench/embree_peer.py SCENE serve): a request written, its one
- * answer line read; why: the reason when it is not running or stopped answering. */
-typedef struct peer {
-    FILE  *to, *from;
-    pid_t  pid;
-    bool   up;
-    char   why[160];
-} peer;
+/* The peer in its paired mode (bench/embree_peer.py SCENE serve, bench_peer.h). */
+typedef bench_peer peer;
 
-/* Start the peer on the scene file; false (p->why says why) if it does not answer "ready". */
 static bool peer_start(const char *path, peer *p)
 {
-    int to[2], from[2];
-    char line[256] = "";
-    memset(p, 0, sizeof *p);
-    p->pid = -1;
-    signal(SIGPIPE, SIG_IGN);         /* a peer that died: a failed write, not a killed bench */
-    if (pipe(to) != 0 || pipe(from) != 0) {
-        snprintf(p->why, sizeof p->why, "no pipe");
-        return false;
-    }
-    fflush(NULL);                     /* the child must not write the bench's lines again */
-    if ((p->pid = fork()) == 0) {
-        dup2(to[0], 0);
-        dup2(from[1], 1);
-        close(to[0]);
-        close(to[1]);
-        close(from[0]);
-        close(from[1]);
-        execlp("python3", "python3", "bench/embree_peer.py", path, "serve", (char *)NULL);
-        {
-            static const char msg[] = "skip all python3 not runnable\n";
-            if (write(1, msg, sizeof msg - 1) < 0)
-                _exit(126);
-        }
-        _exit(127);
-    }
-    close(to[0]);
-    close(from[1]);
-    p->to = fdopen(to[1], "w");
-    p->from = fdopen(from[0], "r");
-    if (p->pid < 0 || !p->to || !p->from || !fgets(line, sizeof line, p->from) ||
-        strncmp(line, "ready", 5) != 0) {
-        line[strcspn(line, "\n")] = 0;
-        snprintf(p->why, sizeof p->why, "%.150s", p->pid < 0 ? "no fork"
-                 : !strncmp(line, "skip ", 5) ? line + 5
-                 : line[0] ? line : "bench/embree_peer.py did not start");
-        return false;
-    }
-    p->up = true;
-    return true;
+    char *argv[] = { "python3", "bench/embree_peer.py", (char *)path, "serve", NULL };
+    return bench_peer_start(p, argv, false, NULL, NULL);
 }
 
 /* The peer's ms for request req ("build 1", "build 2", "trace"); false (p->why) if it
@@ -444,18 +448,11 @@ static bool peer_ask(peer *p, const char *req, double *ms)
 {
     char line[256];
     int th;
-    if (!p->up)
+    if (!bench_peer_ask(p, req, line, sizeof line))
         return false;
-    if (fprintf(p->to, "%s\n", req) < 0 || fflush(p->to) != 0 ||
-        !fgets(line, sizeof line, p->from)) {
-        snprintf(p->why, sizeof p->why, "bench/embree_peer.py stopped answering");
-        p->up = false;
-        return false;
-    }
     if (sscanf(line, "build %d %lf", &th, ms) == 2 || sscanf(line, "trace1 %lf", ms) == 1)
         return true;
-    line[strcspn(line, "\n")] = 0;
-    snprintf(p->why, sizeof p->why, "%.150s", strncmp(line, "skip ", 5) ? line : line + 5);
+    snprintf(p->why, sizeof p->why, "%.150s", line);
     return false;
 }
 
@@ -466,15 +463,7 @@ static bool peer_stop(peer *p, const char *path, int32_t *hits)
     char hp[300];
     FILE *h;
     bool ok;
-    int status;
-    if (p->to) {
-        fprintf(p->to, "quit\n");
-        fclose(p->to);
-    }
-    if (p->from)
-        fclose(p->from);
-    if (p->pid > 0)
-        waitpid(p->pid, &status, 0);
+    bench_peer_stop(p);
     snprintf(hp, sizeof hp, "%s.hits", path);
     ok = (h = fopen(hp, "rb")) != NULL && fread(hits, sizeof *hits, N_RAYS, h) == N_RAYS;
     if (h)
@@ -637,6 +626,7 @@ static void scene_rows(bench_ctx *b, ut_context *ctx, const ut_scene *sc, const 
     ut__rt_free(&rt);
     build_rows(b, ctx, sc, name, build, &rt, &p);
     utah_ray_rows(b, ctx, sc, &rt, name, ray, prim, dist);
+    limit_rows(b, &rt, name, ray, prim, dist);
     for (r = 0; r < pairs_of(b); r++) {        /* primary rays in pairs */
         tu[r] = trace_rays(&rt, ray, NULL, prim, dist);
         n_peer += n_peer == r && peer_ask(&p, "trace", &te[r]);

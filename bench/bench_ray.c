@@ -5,7 +5,8 @@
  * from the primary hits to the one light; Embree 3 as the peer row (rtcIntersect1 /
  * rtcOccluded1 on the same triangles and rays) when built with it (skipped cleanly if not),
  * and the primary rays in 4 x 4 blocks: utah's packets beside rtcIntersect16
- * (bench_ray_packet.h); the rays' directions are made before the timing;
+ * (bench_ray_packet.h); the rays' directions are made before the timing, and the rows'
+ * physical floor (the same loop with the walk left out, setup_only) comes first;
  * (2) size-2 SPD scenes at 256 x 256, one thread: BVH, grid, and no accelerator on the
  * small ones; (3) the SPD benchmark sizes under --spd (512 x 512, 513 x 513 corner rays,
  * depth 5, no cut-off) at 1 thread (BVH; each followed by the whole `utah render --spd`
@@ -103,6 +104,16 @@ static void primary_dir(const rayjob *j, int x, int y, ut_vec3d *d)
     *d = j->dir[(size_t)y * RAY_W + (size_t)x];
 }
 
+/* The primary ray of pixel (x, y), set up. */
+static void primary_ray(const rayjob *j, int x, int y, ut__ray *r)
+{
+    r->o = j->from;
+    primary_dir(j, x, y, &r->d);
+    r->tmin = 0;
+    r->tmax = HUGE_VAL;
+    ut__ray_setup(r);
+}
+
 static void utah_primary(void *user, size_t y, int wk)
 {
     rayjob *j = user;
@@ -110,14 +121,27 @@ static void utah_primary(void *user, size_t y, int wk)
     for (x = 0; x < RAY_W; x++) {
         ut__ray r;
         ut__hit *h = &j->hit[y * RAY_W + (size_t)x];
-        r.o = j->from;
-        primary_dir(j, x, (int)y, &r.d);
-        r.tmin = 0;
-        r.tmax = HUGE_VAL;
-        ut__ray_setup(&r);
+        primary_ray(j, x, (int)y, &r);
         h->t = r.tmax;
         h->prim = UINT32_MAX;
         ut__rt_closest(&j->wk[wk].tc, &r, h);
+    }
+}
+
+/* utah_primary's loop with the walk left out: each ray made and set up, a miss stored with
+ * a sum of its shear and 1/d along its major axis (the physical floor under the primary
+ * rows: the rays' making and the hits' stores). */
+static void setup_only(void *user, size_t y, int wk)
+{
+    rayjob *j = user;
+    int x;
+    (void)wk;
+    for (x = 0; x < RAY_W; x++) {
+        ut__ray r;
+        ut__hit *h = &j->hit[y * RAY_W + (size_t)x];
+        primary_ray(j, x, (int)y, &r);
+        h->t = r.sx + r.sy + r.sz + r.inv[r.kz];
+        h->prim = UINT32_MAX;
     }
 }
 
@@ -150,11 +174,7 @@ static size_t shadow_origins(rayjob *j)
             ut_vec3d p, ng, ns;
             if (j->hit[i].prim == UINT32_MAX)
                 continue;
-            r.o = j->from;
-            primary_dir(j, x, y, &r.d);
-            r.tmin = 0;
-            r.tmax = HUGE_VAL;
-            ut__ray_setup(&r);
+            primary_ray(j, x, y, &r);
             ut__prim_surface(j->rt, &r, &j->hit[i], &p, &ng, &ns);
             if (ut_v3d_dot(ng, j->ldir) < 0)
                 ng = ut_v3d_scale(ng, -1);
@@ -180,135 +200,7 @@ static bench_result time_pass(bench_ctx *b, ut_context *ctx, int threads, ut__ta
     return bench_stats(t, r);
 }
 
-#ifdef UT_BENCH_EMBREE
-/* time_pass for two passes in alternation (a, b, a, b, ...), so that both sample the same
- * phases of a noisy machine; *ratio (may be NULL) gets the median over the reps of
- * time(b) / time(a), each pair taken a moment apart: the peer comparison is made so, over
- * at least PAIR_REPS pairs (a median of 5 pairs moved by several hundredths between runs). */
-#define PAIR_REPS 11
-static void time_pair(bench_ctx *b, ut_context *ctx, int threads, ut__task_fn fa,
-                      ut__task_fn fb, rayjob *j, bench_result *ra, bench_result *rb,
-                      double *ratio)
-{
-    double ta[64], tb[64], q[64];
-    int r, reps = b->reps > PAIR_REPS ? b->reps : PAIR_REPS;
-    for (r = 0; r < reps && r < 64; r++) {
-        double t0 = bench_now_ms();
-        if (ut__parallel_for(ctx, threads, RAY_H, fa, j) != UT_OK) {
-            printf("ray: FAILED: %s\n", ut_last_error(ctx));
-            exit(1);
-        }
-        ta[r] = bench_now_ms() - t0;
-        t0 = bench_now_ms();
-        if (ut__parallel_for(ctx, threads, RAY_H, fb, j) != UT_OK) {
-            printf("ray: FAILED: %s\n", ut_last_error(ctx));
-            exit(1);
-        }
-        tb[r] = bench_now_ms() - t0;
-        q[r] = ta[r] > 0 ? tb[r] / ta[r] : 0;
-    }
-    if (ratio)
-        *ratio = bench_stats(q, r).median;
-    *ra = bench_stats(ta, r);
-    *rb = bench_stats(tb, r);
-}
-
-static void embree_primary(void *user, size_t y, int wk)
-{
-    rayjob *j = user;
-    struct RTCIntersectContext ic;
-    int x;
-    (void)wk;
-    rtcInitIntersectContext(&ic);
-    for (x = 0; x < RAY_W; x++) {
-        struct RTCRayHit rh;
-        ut_vec3d d;
-        primary_dir(j, x, (int)y, &d);
-        rh.ray.org_x = (float)j->from.x;
-        rh.ray.org_y = (float)j->from.y;
-        rh.ray.org_z = (float)j->from.z;
-        rh.ray.dir_x = (float)d.x;
-        rh.ray.dir_y = (float)d.y;
-        rh.ray.dir_z = (float)d.z;
-        rh.ray.tnear = 0;
-        rh.ray.tfar = INFINITY;
-        rh.ray.time = 0;
-        rh.ray.mask = 0xffffffffu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(j->es, &ic, &rh);
-        j->prim_peer[y * RAY_W + (size_t)x] =
-            rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? UINT32_MAX : rh.hit.primID;
-    }
-}
-
-/* tnear 1e-4 (the teapot is about 6 units across): float hit points need an epsilon. */
-static void embree_shadow(void *user, size_t y, int wk)
-{
-    rayjob *j = user;
-    struct RTCIntersectContext ic;
-    size_t i;
-    (void)wk;
-    rtcInitIntersectContext(&ic);
-    for (i = y * RAY_W; i < (y + 1) * RAY_W; i++) {
-        struct RTCRay r;
-        if (j->hit[i].prim == UINT32_MAX)
-            continue;
-        r.org_x = (float)j->org[i].x;
-        r.org_y = (float)j->org[i].y;
-        r.org_z = (float)j->org[i].z;
-        r.dir_x = (float)j->ldir.x;
-        r.dir_y = (float)j->ldir.y;
-        r.dir_z = (float)j->ldir.z;
-        r.tnear = 1e-4f;
-        r.tfar = INFINITY;
-        r.time = 0;
-        r.mask = 0xffffffffu;
-        r.id = 0;
-        r.flags = 0;
-        rtcOccluded1(j->es, &ic, &r);
-        j->occl_peer[i] = r.tfar == -INFINITY;
-    }
-}
-
-/* The same world-space triangles as utah's (as floats), one Embree triangle geometry. */
-static int embree_build(const ut__rt *rt, RTCDevice dev, RTCScene *out, double *ms)
-{
-    double t0 = bench_now_ms();
-    RTCScene es = rtcNewScene(dev);
-    RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
-    float *v = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                       3 * sizeof(float), 3 * rt->n_prims);
-    unsigned *ix = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                           3 * sizeof(unsigned), rt->n_prims);
-    size_t i;
-    int k;
-    *out = NULL;
-    if (!es || !g || !v || !ix) {
-        if (g)
-            rtcReleaseGeometry(g);
-        if (es)
-            rtcReleaseScene(es);
-        return 1;
-    }
-    for (i = 0; i < rt->n_prims; i++)
-        for (k = 0; k < 3; k++) {
-            v[9 * i + 3 * (size_t)k + 0] = (float)rt->prims[i].p[k].x;
-            v[9 * i + 3 * (size_t)k + 1] = (float)rt->prims[i].p[k].y;
-            v[9 * i + 3 * (size_t)k + 2] = (float)rt->prims[i].p[k].z;
-            ix[3 * i + (size_t)k] = (unsigned)(3 * i + (size_t)k);
-        }
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(es, g);
-    rtcReleaseGeometry(g);
-    rtcCommitScene(es);
-    *ms = bench_now_ms() - t0;
-    *out = es;
-    return rtcGetDeviceError(dev) != RTC_ERROR_NONE;
-}
-#endif
+#include "bench_ray_embree.h"
 
 /* Per size and thread count: utah's and the peer's primary-ray Mrays/s, and the shadow rays. */
 /* ratio: utah's speed over the peer's, the median of rep-by-rep pairs (time_pair) */
@@ -370,6 +262,11 @@ static int ray_suite(bench_ctx *b, ut_context *ctx, ray_rates *rates)
         j.aspect = (double)RAY_W / RAY_H;
         j.ldir = ut_v3d_normalize(ut_v3d_scale(sc->lights[0].direction, -1));
         make_dirs(&j);
+        for (th = 1; s == 0 && th <= 2; th++) {
+            snprintf(label, sizeof label, "limit: primary rays made, no walk %dt", th);
+            bench_row(b, "ray", label, time_pass(b, ctx, th, setup_only, &j),
+                      (double)npx / 1e6, "Mrays/s", -1, NULL);
+        }
         {
             bool peer = false;
             double ems = 0;

@@ -1,5 +1,5 @@
 /* bench/bench_ray_packet.h: bench_ray's packet rows, included by bench_ray.c once after its
- * rayjob and primary_dir.  The primary rays of the 512 x 512 view in
+ * rayjob and primary_ray.  The primary rays of the 512 x 512 view in
  * 4 x 4 pixel blocks: utah's packets (two 8-wide packets a block, rows 0-1 and 2-3, through
  * ut__bvh_closest8) and, when built with Embree 3, one rtcIntersect16 a block on the same
  * float triangles.  A task is a quarter of a block row (32 blocks, 512 rays), as a task of
@@ -35,11 +35,7 @@ static void utah_packet(void *user, size_t y, int wk)
             ut__hit h[UT__PACKET];
             for (i = 0; i < UT__PACKET; i++) {
                 int px = x0 + b * BLK + i % BLK, py = y0 + half * 2 + i / BLK;
-                r[i].o = j->from;
-                primary_dir(j, px, py, &r[i].d);
-                r[i].tmin = 0;
-                r[i].tmax = HUGE_VAL;
-                ut__ray_setup(&r[i]);
+                primary_ray(j, px, py, &r[i]);
                 h[i].t = r[i].tmax;
                 h[i].prim = UINT32_MAX;
             }

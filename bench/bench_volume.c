@@ -12,7 +12,8 @@
  *    decider on Marschner-Lobb 128^3, the sphere, CThead and 64^3 of noise (where the
  *    interior test makes tubes).
  *  - the peers, through bench/volume_peer.py (python3, VTK, scikit-image; docs/volume.md):
- *    vtkFixedPointVolumeRayCastMapper on CThead (time, RMSE against --path ref) and
+ *    vtkFixedPointVolumeRayCastMapper on CThead (time, RMSE against --path ref; its target
+ *    line judged by the median of VTK_PAIRS pairs of one utah and one VTK frame) and
  *    marching cubes on one thread beside vtkFlyingEdges3D and scikit-image on
  *    Marschner-Lobb 41^3, 128^3, 256^3 and CThead, each with its target line, judged by
  *    the median of three paired rounds (a block of utah runs, VTK's runs, the next block:
@@ -180,78 +181,7 @@ static int peer_run(const peer *p, const char *mode, peer_line *out, int max)
     return n;
 }
 
-/* VTK's vtkFixedPointVolumeRayCastMapper on CThead (scene sc, its camera, lights, material
- * and transfer function, at o's size and step 0.5, on o->threads threads), its RMSE against
- * ref, and the target line against the fastest of utah's n steps (ms[], err[], on as many
- * threads) whose error is at most VTK's. */
-static void vtk_render_row(bench_ctx *b, const peer *p, ut_scene *sc, const ut_render_opts *o,
-                           ut_image *img, const ut_image *ref, int n, const double steps[],
-                           const double ms[], const double err[])
-{
-    const ut__volume *v = sc->volumes[0];
-    ut_material mat = v->material >= 0 ? sc->materials[v->material] : ut_material_default();
-    const ut_camera *c = &sc->camera;
-    double rmse, max_abs, pct, d0 = v->i2w.m[0][0];
-    peer_line l;
-    FILE *f;
-    size_t i;
-    char name[64];
-    int x, y, k, best = -1, w = o->width, h = o->height;
-    for (k = 1; k < 3; k++)
-        d0 = v->i2w.m[k][k] < d0 ? v->i2w.m[k][k] : d0;
-    if (!p->dir[0] || !(f = peer_volume(p, sc, b->reps, 0))) {
-        printf("%-44s skipped: %s\n", "vtk fixed-point", p->dir[0] ? "cannot write" : p->why);
-        return;
-    }
-    fprintf(f, ",\n \"size\": [%d, %d], \"step\": 0.5, \"d0\": %.17g, \"angle\": %.17g,\n"
-            " \"threads\": %d,\n", w, h, d0, c->fov_deg, o->threads);
-    fprintf(f, " \"from\": [%.17g, %.17g, %.17g], \"at\": [%.17g, %.17g, %.17g],"
-            " \"up\": [%.17g, %.17g, %.17g],\n", c->from.x, c->from.y, c->from.z, c->at.x,
-            c->at.y, c->at.z, c->up.x, c->up.y, c->up.z);
-    fprintf(f, " \"material\": [%g, %g, %g, %g],\n \"transfer\": [", mat.ka, mat.kd, mat.ks,
-            mat.shine);
-    for (i = 0; i < sc->n_tf; i++)
-        fprintf(f, "%s[%.17g, %g, %g, %g, %g]", i ? ", " : "", sc->tf[i].s, sc->tf[i].r,
-                sc->tf[i].g, sc->tf[i].b, sc->tf[i].a);
-    fprintf(f, "],\n \"lights\": [");
-    for (i = 0, k = 0; i < sc->n_lights; i++)
-        if (sc->lights[i].kind == UT_LIGHT_KIND_DIRECTIONAL)
-            fprintf(f, "%s[[%g, %g, %g], [%g, %g, %g]]", k++ ? ", " : "",
-                    sc->lights[i].direction.x, sc->lights[i].direction.y,
-                    sc->lights[i].direction.z, sc->lights[i].color.x, sc->lights[i].color.y,
-                    sc->lights[i].color.z);
-    fprintf(f, "]}\n");
-    if (fclose(f) != 0 || peer_run(p, "render", &l, 1) != 1)
-        return;
-    if (!(f = fopen(p->img, "rb"))) {
-        printf("%-44s skipped: no image from bench/volume_peer.py\n", "vtk fixed-point");
-        return;
-    }
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++) {
-            float px[4] = { 0, 0, 0, 1 };
-            if (fread(px, sizeof *px, 3, f) != 3)
-                px[0] = px[1] = px[2] = 0;
-            ut_image_set(img, x, y, px);
-        }
-    fclose(f);
-    bench_compare(img, ref, &rmse, &max_abs, &pct);
-    snprintf(name, sizeof name, "cthead vtkFixedPointVolumeRayCast %d thr", o->threads);
-    bench_row(b, SUITE, name, l.r, (double)w * h / 1e6, "Mray/s", rmse, "rmse");
-    printf("%-44s max abs %.3g, %.3f%% pixels off by > 1/255 (step 0.5)\n", "", max_abs,
-           pct);
-    for (k = 0; k < n; k++)
-        if (ms[k] > 0 && err[k] <= rmse && (best < 0 || ms[k] < ms[best]))
-            best = k;
-    printf("target: ray caster at least 2x VTK fixed-point mapper's frame rate at equal or "
-           "lower error, %d thread%s: %s", o->threads, o->threads > 1 ? "s" : "",
-           best >= 0 && 2 * ms[best] <= l.r.median ? "MET" : "NOT MET");
-    if (best >= 0)
-        printf(" (%.2fx at step %g, rmse %.4f against VTK's %.4f)\n", l.r.median / ms[best],
-               steps[best], err[best], rmse);
-    else
-        printf(" (no step of utah's at or below VTK's error)\n");
-}
+#include "bench_volume_vtk.h"
 
 /* The target rows on o.threads threads (1 or 2, as VTK's): composite trilinear at every
  * step of steps[] beside VTK's mapper, and the target line, which takes the fastest step
@@ -271,7 +201,7 @@ static void target_rows(bench_ctx *b, ut_context *ctx, const peer *p, ut_scene *
                  o.threads, o.threads > 1 ? "s" : "");
         ms[i] = row_err(b, ctx, sc, o, img, ref, name, size, &err[i]);
     }
-    vtk_render_row(b, p, sc, &o, img, ref, N_STEPS, steps, ms, err);
+    vtk_render_row(b, ctx, p, sc, &o, img, ref, N_STEPS, steps, ms, err);
 }
 
 static void cthead_rows(bench_ctx *b, ut_context *ctx, const peer *p, int size, bool target)

@@ -2,6 +2,9 @@
 """bench/volume_peer.py: the peers of bench_volume, driven by it.
 
   volume_peer.py render RAW JSON OUT   VTK's vtkFixedPointVolumeRayCastMapper, offscreen
+  volume_peer.py render RAW JSON OUT serve   the same, then paired: after its line and
+                                       "ready", each "render" on stdin is answered with
+                                       "render MS" (one Render call timed); "quit" ends it
   volume_peer.py mc RAW JSON           vtkFlyingEdges3D (sequential SMP) and scikit-image
                                        marching_cubes (not when JSON's "skimage" is false)
 
@@ -55,7 +58,20 @@ def timed(fn, reps, cpu=None):
     return "%.3f %.3f %.3f" % (statistics.median(t), min(t), max(t))
 
 
-def render(raw, cfg, out):
+def serve(rw):
+    """The paired mode: one timed Render call per "render" request until "quit"."""
+    print("ready")
+    sys.stdout.flush()
+    for req in sys.stdin:
+        if req.strip() != "render":
+            break
+        t0 = time.perf_counter()
+        rw.Render()
+        print("render %.3f" % ((time.perf_counter() - t0) * 1e3))
+        sys.stdout.flush()
+
+
+def render(raw, cfg, out, paired=False):
     try:
         import numpy as np
         import vtk
@@ -128,6 +144,8 @@ def render(raw, cfg, out):
     px = px.reshape(h, w, 3)[::-1].astype(np.float32) / 255.0
     px.tofile(out)
     print("vtk-fixed-point ms %s tris -1" % ms)
+    if paired:
+        serve(rw)
 
 
 def mc(raw, cfg):
@@ -176,16 +194,18 @@ def mc(raw, cfg):
 
 def main():
     if len(sys.argv) < 4:
-        sys.stderr.write("usage: volume_peer.py render RAW JSON OUT | mc RAW JSON\n")
+        sys.stderr.write("usage: volume_peer.py render RAW JSON OUT [serve] | mc RAW JSON\n")
         return 2
     with open(sys.argv[3]) as f:
         cfg = json.load(f)
     if sys.argv[1] == "render" and len(sys.argv) == 5:
         render(sys.argv[2], cfg, sys.argv[4])
+    elif sys.argv[1] == "render" and len(sys.argv) == 6 and sys.argv[5] == "serve":
+        render(sys.argv[2], cfg, sys.argv[4], True)
     elif sys.argv[1] == "mc":
         mc(sys.argv[2], cfg)
     else:
-        sys.stderr.write("usage: volume_peer.py render RAW JSON OUT | mc RAW JSON\n")
+        sys.stderr.write("usage: volume_peer.py render RAW JSON OUT [serve] | mc RAW JSON\n")
         return 2
     sys.stdout.flush()
     return 0
