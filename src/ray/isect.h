@@ -14,6 +14,9 @@
 #ifdef UT_HAVE_F64
 #ifndef UT__CL
 #include <float.h>
+#if defined(__SSE2__) && !defined(UT_NO_SIMD)
+#include <emmintrin.h>
+#endif
 #endif
 
 /* The primitive kinds (the C tracer's ut__prim.kind, the kernel's PI_KIND). */
@@ -61,13 +64,27 @@ UT_INL void ut__ray_setup(ut__ray *r)
         r->kx = r->ky;
         r->ky = t;
     }
+#if !defined(UT__CL) && defined(__SSE2__) && !defined(UT_NO_SIMD)
+    {   /* the same quotients, two to an instruction (1 / +-0 is +-inf: HUGE_VAL) */
+        double q[2];
+        __m128d one = _mm_set1_pd(1.0);
+        _mm_storeu_pd(q, _mm_div_pd(_mm_set_pd(d[r->ky], d[r->kx]), _mm_set1_pd(d[r->kz])));
+        r->sx = q[0];
+        r->sy = q[1];
+        _mm_storeu_pd(q, _mm_div_pd(one, _mm_set_pd(d[1], d[0])));
+        r->inv[0] = q[0];
+        r->inv[1] = q[1];
+        r->inv[2] = 1.0 / d[2];
+    }
+#else
     r->sx = d[r->kx] / d[r->kz];
     r->sy = d[r->ky] / d[r->kz];
-    r->sz = 1.0 / d[r->kz];
-    for (k = 0; k < 3; k++) {
-        bool neg;
+    for (k = 0; k < 3; k++)
         r->inv[k] = d[k] != 0 ? 1.0 / d[k] : (signbit(d[k]) ? -HUGE_VAL : HUGE_VAL);
-        neg = signbit(r->inv[k]) != 0;
+#endif
+    r->sz = r->inv[r->kz];       /* 1 / d[kz], the same quotient */
+    for (k = 0; k < 3; k++) {
+        bool neg = signbit(r->inv[k]) != 0;
         r->nk[k] = neg ? 3 + k : k;
         r->fk[k] = neg ? k : 3 + k;
     }

@@ -59,13 +59,18 @@ bool ut__prim_any(const ut__tctx *tc, uint32_t i, const ut__ray *r)
     int n, k;
     if (p->kind == UT__PRIM_TRI) {
         tc->cnt->tests[UT__PRIM_TRI]++;
-        return ut__tri_test(&p->p[0].x, &p->p[1].x, &p->p[2].x, r, r->tmax, t, b) &&
-               t[0] < r->tmax;
+        if (!ut__tri_test(&p->p[0].x, &p->p[1].x, &p->p[2].x, r, r->tmax, t, b) ||
+            !(t[0] < r->tmax))
+            return false;
+        tc->cnt->occluder = i;
+        return true;
     }
     n = prim_roots(tc, p, r, r->tmax, t);
     for (k = 0; k < n; k++)
-        if (t[k] < r->tmax)
+        if (t[k] < r->tmax) {
+            tc->cnt->occluder = i;
             return true;
+        }
     return false;
 }
 
@@ -88,7 +93,10 @@ static UT__INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t pr
     if (kind != UT__PRIM_TRI)
         return ut__prim_any(tc, prim, r);
     (*tris)++;
-    return ut__tri_test(v, v + 3, v + 6, r, r->tmax, &t, b) && t < r->tmax;
+    if (!ut__tri_test(v, v + 3, v + 6, r, r->tmax, &t, b) || !(t < r->tmax))
+        return false;
+    tc->cnt->occluder = prim;
+    return true;
 }
 
 static UT__INLINE void widen(const float *f, double *v)

@@ -154,8 +154,9 @@ typedef struct ut__rt {
 
 /* Per-worker counters and scratch (no allocation on workers). */
 typedef struct ut__rcount {
-    size_t tests[UT__PRIM_KINDS];
-    size_t node_tests;            /* BVH nodes or grid cells visited */
+    size_t   tests[UT__PRIM_KINDS];
+    size_t   node_tests;          /* BVH nodes or grid cells visited */
+    uint32_t occluder;            /* the primitive of the last any-hit test that hit */
 } ut__rcount;
 typedef struct ut__tctx {
     const ut__rt *rt;

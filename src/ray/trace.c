@@ -21,6 +21,8 @@ typedef struct worker {
     ut__tctx   tc;
     ut__rcount cnt;
     uint32_t  *vis;               /* the lights a shadow ray reached (n_lights) */
+    uint32_t  *occ;               /* per light, the primitive that last blocked a shadow ray
+                                   * towards it in this task (UINT32_MAX: none) */
     size_t     eye, eye_hit, reflect, refract, shadow;
     char       pad[64];           /* keeps the next worker's tc off this one's counters */
 } worker;
@@ -44,6 +46,7 @@ typedef struct job {
     int             cs;           /* floats a corner: 3, or 4 under alpha */
     float          *pix;          /* tent filters: the box-resolved W x H RGBA, or NULL */
     bool            packets;      /* eye rays in 4 x 2 BVH packets (switch "single-rays" off) */
+    bool            shadow_cache; /* occ first (switch "shadow-cache" off: not) */
 } job;
 
 static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double weight,
@@ -158,6 +161,22 @@ static void shade(const job *jb, worker *w, const ut__ray *r, int depth, double 
     shade_hit(jb, w, r, &h, NULL, depth, weight, out);
 }
 
+/* Whether shadow ray s towards light i is blocked.  With the shadow cache (Haines and
+ * Greenberg's, "The Light Buffer", 1986) the primitive that last blocked a shadow ray
+ * towards that light in this task is tested first: blocked is a property of the ray (some
+ * primitive hit in (tmin, tmax)), which the accelerator finds whenever one exists, so the
+ * answer is the same with or without the cache; only the tests counted change. */
+static int shadow_test(const job *jb, worker *w, size_t i, const ut__ray *s)
+{
+    uint32_t c = w->occ[i];
+    if (jb->shadow_cache && c != UINT32_MAX && ut__prim_any(&w->tc, c, s))
+        return OCC_BLOCKED;
+    if (!ut__rt_any(&w->tc, s))
+        return OCC_CLEAR;
+    w->occ[i] = w->cnt.occluder;
+    return OCC_BLOCKED;
+}
+
 /* shade after the closest hit h; occl (or NULL): per light below PK_LIGHTS, its shadow ray's
  * result when a packet traced it already. */
 static void shade_hit(const job *jb, worker *w, const ut__ray *r, const ut__hit *h,
@@ -201,7 +220,7 @@ static void shade_hit(const job *jb, worker *w, const ut__ray *r, const ut__hit 
             continue;
         w->shadow++;
         if (o == OCC_UNKNOWN)
-            o = ut__rt_any(&w->tc, &s) ? OCC_BLOCKED : OCC_CLEAR;
+            o = shadow_test(jb, w, i, &s);
         if (o == OCC_CLEAR)
             w->vis[nv++] = (uint32_t)i;
     }
@@ -392,11 +411,21 @@ static void block(const job *jb, worker *w, int x0, int y0, int bw, int bh)
     }
 }
 
+/* A task starts with an empty shadow cache, so that what it counts does not depend on the
+ * worker it runs on, nor on the tasks that worker ran before. */
+static void forget_occluders(const job *jb, worker *w)
+{
+    size_t i;
+    for (i = 0; i < jb->n_lights; i++)
+        w->occ[i] = UINT32_MAX;
+}
+
 /* A tile in blocks of 4 x 2 pixels (TILE is a multiple of both). */
 static void tile_task(void *user, size_t i, int wi)
 {
     const job *jb = user;
     worker *w = &jb->w[wi];
+    forget_occluders(jb, w);
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
     int x, y, W = jb->d->width, H = jb->d->height;
     for (y = ty; y < ty + TILE && y < H; y += 2)
@@ -404,25 +433,44 @@ static void tile_task(void *user, size_t i, int wi)
             block(jb, w, x, y, W - x < 4 ? W - x : 4, H - y < 2 ? H - y : 2);
 }
 
-/* --spd: tiles of pixel corners (W + 1) x (H + 1), each corner traced once. */
+/* --spd: the bw x bh corners from (x0, y0) (4 x 2 at most), each traced once, as one packet
+ * when the job uses packets and the block is whole (sample8), else ray by ray. */
+static void corner_block(const job *jb, worker *w, int x0, int y0, int bw, int bh)
+{
+    double c[UT__PACKET][3], sx[UT__PACKET], sy[UT__PACKET];
+    bool hb[UT__PACKET];
+    int k, n = bw * bh, W1 = jb->d->width + 1;
+    for (k = 0; k < n; k++) {
+        sx[k] = x0 + k % bw + jb->d->off_x;
+        sy[k] = y0 + k / bw + jb->d->off_y;
+    }
+    if (jb->packets && n == UT__PACKET)
+        sample8(jb, w, sx, sy, c, hb);
+    else
+        for (k = 0; k < n; k++)
+            hb[k] = sample(jb, w, sx[k], sy[k], c[k]);
+    for (k = 0; k < n; k++) {
+        float *d = jb->corners + (size_t)jb->cs * ((size_t)(y0 + k / bw) * W1 + x0 + k % bw);
+        d[0] = (float)c[k][0];
+        d[1] = (float)c[k][1];
+        d[2] = (float)c[k][2];
+        if (jb->cs == 4)
+            d[3] = hb[k] ? 1.0f : 0.0f;
+    }
+}
+
+/* --spd: tiles of pixel corners (W + 1) x (H + 1) in blocks of 4 x 2 corners. */
 static void corner_task(void *user, size_t i, int wi)
 {
     const job *jb = user;
     worker *w = &jb->w[wi];
+    forget_occluders(jb, w);
     int W1 = jb->d->width + 1, H1 = jb->d->height + 1;
     int tx = (int)(i % (size_t)jb->tiles_x) * TILE, ty = (int)(i / (size_t)jb->tiles_x) * TILE;
-    int x, y;
-    for (y = ty; y < ty + TILE && y < H1; y++)
-        for (x = tx; x < tx + TILE && x < W1; x++) {
-            double c[3];
-            float *d = jb->corners + (size_t)jb->cs * ((size_t)y * W1 + x);
-            bool hit = sample(jb, w, x + jb->d->off_x, y + jb->d->off_y, c);
-            d[0] = (float)c[0];
-            d[1] = (float)c[1];
-            d[2] = (float)c[2];
-            if (jb->cs == 4)
-                d[3] = hit ? 1.0f : 0.0f;
-        }
+    int x, y, xe = tx + TILE < W1 ? tx + TILE : W1, ye = ty + TILE < H1 ? ty + TILE : H1;
+    for (y = ty; y < ye; y += 2)
+        for (x = tx; x < xe; x += 4)
+            corner_block(jb, w, x, y, xe - x < 4 ? xe - x : 4, ye - y < 2 ? ye - y : 2);
 }
 
 /* The image from colours traced elsewhere (the OpenCL engine), as tile_task / corner_task
@@ -519,7 +567,8 @@ void ut__rview_free(ut_context *ctx, ut__rview *v)
     memset(v, 0, sizeof *v);
 }
 
-/* The workers' scratch: the lights a shadow ray reached and, for the grid, the mailboxes;
+/* The workers' scratch: the lights a shadow ray reached, the shadow cache and, for the grid,
+ * the mailboxes;
  * *scratch grows by their bytes. */
 static ut_status workers(ut_context *ctx, job *jb, const ut__rt *rt, int threads,
                          size_t *scratch)
@@ -531,12 +580,13 @@ static ut_status workers(ut_context *ctx, job *jb, const ut__rt *rt, int threads
         worker *w = &jb->w[k];
         w->tc.rt = rt;
         w->tc.cnt = &w->cnt;
-        w->vis = ut__calloc(ctx, jb->n_lights, sizeof *w->vis);
+        w->vis = ut__calloc(ctx, 2 * jb->n_lights, sizeof *w->vis);
+        w->occ = w->vis ? w->vis + jb->n_lights : NULL;
         if (jb->d->accel == UT_ACCEL_GRID)
             w->tc.mail = ut__calloc(ctx, rt->n_prims ? rt->n_prims : 1, sizeof *w->tc.mail);
         if (!w->vis || (jb->d->accel == UT_ACCEL_GRID && !w->tc.mail))
             return ut__nomem(ctx, "ray worker scratch");
-        *scratch += jb->n_lights * sizeof *w->vis +
+        *scratch += 2 * jb->n_lights * sizeof *w->vis +
                     (jb->d->accel == UT_ACCEL_GRID ? rt->n_prims * sizeof *w->tc.mail : 0);
     }
     return UT_OK;
@@ -610,6 +660,7 @@ ut_status ut__render_ray(ut_context *ctx, const ut_scene *sc, const ut__ray_desc
         goto done;
     jb.rt = &rt;
     jb.packets = rt.accel == UT_ACCEL_BVH && ut__test_off(ctx, "single-rays");
+    jb.shadow_cache = !ut__test_off(ctx, "shadow-cache");
     if ((st = workers(ctx, &jb, &rt, threads, &scratch)) != UT_OK)
         goto done;
     if (ut__filter_blurs(d->filter)) {

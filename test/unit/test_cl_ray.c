@@ -35,9 +35,11 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     o.mode = UT_MODE_RAY;
     o.width = w;
     o.height = h;
-    /* the kernel walks as the single-ray walk does (the C engine's default): its counts are
-     * compared with the C engine's */
+    /* the kernel walks as the single-ray walk does (the C engine's default) and has no
+     * shadow cache: its counts are compared with the C engine's without one */
+    ut__test_switch(ctx, "shadow-cache", false);
     bad = th_cl_both(ctx, name, sc, o, a, b, &sa, &sb, &worst);
+    ut__test_switch(ctx, "shadow-cache", true);
     print_message("%-22s %dx%d on %s: %.4f%% within 1/255, max |diff| %.3g; eye %lu hit %lu "
                   "shadow %lu reflect %lu refract %lu (C: %lu %lu %lu %lu %lu); kernel %.1f ms\n",
                   name, w, h, sb.engine, 100.0 * (1 - (double)bad / ((double)w * h)), worst,

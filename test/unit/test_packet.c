@@ -8,7 +8,7 @@
  * and axis-parallel rays included.  The Whitted tracer's image and ray counts are the same
  * byte for byte with its eye-ray and shadow-ray packets on and off (test switch
  * "single-rays" off and on), on the SPD teapot and balls scenes at odd sizes, with supersampling, a
- * tent filter and coverage alpha. */
+ * tent filter, coverage alpha and --spd corner rays. */
 #include "helpers.h"
 #include "ray/ray.h"
 #include "core/core.h"
@@ -246,7 +246,7 @@ static void test_tracer_packets_on_off(void **state)
     int f, v;
     (void)state;
     for (f = 0; f < 2; f++)
-        for (v = 0; v < 3; v++) {
+        for (v = 0; v < 4; v++) {
             ut_scene *sc = NULL;
             ut_render_opts o;
             ut_render_stats rs[2];
@@ -258,6 +258,7 @@ static void test_tracer_packets_on_off(void **state)
             o.width = v == 1 ? 29 : 45;
             o.height = v == 1 ? 23 : 38;
             o.alpha = v == 2;
+            o.ray.spd = v == 3;            /* corner rays, in 4 x 2 blocks of corners */
             o.raster.supersample = v == 1 ? 2 : 1;
             o.raster.filter = v == 1 ? UT_FILTER_TENT3 : UT_FILTER_DEFAULT;
             o.threads = 2;
