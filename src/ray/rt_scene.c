@@ -4,6 +4,7 @@
  * boxes, the accelerator over them, and the closest-hit and any-hit queries the tracer uses. */
 #include "ray.h"
 #include "../geom/geom.h"
+#include "../core/mat.h"
 #include <math.h>
 #include <string.h>
 
@@ -47,20 +48,20 @@ static ut_status add_tri(ut__rt *rt, const ut_vec3d w[3], const ut_vec3d *vn,
         p.p[k] = w[k];
     }
     if (uv) {                     /* the uv gradients in the plane, for texture footprints */
-        ut_vec3d e1 = ut_v3d_sub(w[1], w[0]), e2 = ut_v3d_sub(w[2], w[0]);
-        double a = ut_v3d_dot(e1, e1), c = ut_v3d_dot(e2, e2), b = ut_v3d_dot(e1, e2);
+        ut_vec3d e1 = ut__v3_sub(w[1], w[0]), e2 = ut__v3_sub(w[2], w[0]);
+        double a = ut__v3_dot(e1, e1), c = ut__v3_dot(e2, e2), b = ut__v3_dot(e1, e2);
         double det = a * c - b * b;
         double du1 = uv[1].x - uv[0].x, du2 = uv[2].x - uv[0].x;
         double dv1 = uv[1].y - uv[0].y, dv2 = uv[2].y - uv[0].y;
         p.has_uv = 1;
         memcpy(p.uv, uv, sizeof p.uv);
         if (det > 0) {
-            ut_vec3d gu = ut_v3d_add(ut_v3d_scale(e1, du1 * c - du2 * b),
-                                     ut_v3d_scale(e2, du2 * a - du1 * b));
-            ut_vec3d gv = ut_v3d_add(ut_v3d_scale(e1, dv1 * c - dv2 * b),
-                                     ut_v3d_scale(e2, dv2 * a - dv1 * b));
-            p.uv_grad[0] = (float)(ut_v3d_length(gu) / det);
-            p.uv_grad[1] = (float)(ut_v3d_length(gv) / det);
+            ut_vec3d gu = ut__v3_add(ut__v3_scale(e1, du1 * c - du2 * b),
+                                     ut__v3_scale(e2, du2 * a - du1 * b));
+            ut_vec3d gv = ut__v3_add(ut__v3_scale(e1, dv1 * c - dv2 * b),
+                                     ut__v3_scale(e2, dv2 * a - dv1 * b));
+            p.uv_grad[0] = (float)(ut__v3_length(gu) / det);
+            p.uv_grad[1] = (float)(ut__v3_length(gv) / det);
         }
     }
     p.kind = UT__PRIM_TRI;
@@ -69,12 +70,12 @@ static ut_status add_tri(ut__rt *rt, const ut_vec3d w[3], const ut_vec3d *vn,
     p.front = front;
     p.back = back;
     if (vn) {
-        ut_vec3d ng = ut_v3d_cross(ut_v3d_sub(w[1], w[0]), ut_v3d_sub(w[2], w[0]));
-        ut_vec3d avg = ut_v3d_add(ut_v3d_add(vn[0], vn[1]), vn[2]);
+        ut_vec3d ng = ut__v3_cross(ut__v3_sub(w[1], w[0]), ut__v3_sub(w[2], w[0]));
+        ut_vec3d avg = ut__v3_add(ut__v3_add(vn[0], vn[1]), vn[2]);
         p.has_n = 1;
         for (k = 0; k < 3; k++)
             p.n[k] = ut_v3f_from_d(vn[k]);
-        p.flip_front = ut_v3d_dot(avg, ng) < 0;
+        p.flip_front = ut__v3_dot(avg, ng) < 0;
     }
     return push_prim(rt, &p);
 }
@@ -103,10 +104,10 @@ static ut_status add_patch_tris(ut__rt *rt, const ut_scene *sc, const ut__object
         ut_vec3d w[3], vn[3], p[3];
         ut_vec2f uv[3];
         for (k = 0; k < 3; k++) {
-            p[k] = ut_v3d_from_f(t.pos[3 * i + k]);
+            p[k] = ut__v3_from_f(t.pos[3 * i + k]);
             w[k] = ut_m4d_apply_point(&o->xf, p[k]);
             if (t.nrm && have_nm)
-                vn[k] = ut_m4d_apply_vector(nm, ut_v3d_from_f(t.nrm[3 * i + k]));
+                vn[k] = ut_m4d_apply_vector(nm, ut__v3_from_f(t.nrm[3 * i + k]));
         }
         if (map)
             ut__map_uvs(o->uv_map, o->uv_axis, lo, hi, p, uv);
@@ -136,14 +137,14 @@ static ut_status add_mesh_tris(ut__rt *rt, const ut_scene *sc, const ut__object 
         bool has_n = me->nrm_idx != NULL && have_nm, has_uv = tex && me->uv_idx != NULL;
         for (k = 0; k < 3; k++) {
             uint32_t pi = me->pos_idx[3 * i + k];
-            p[k] = ut_v3d_from_f(me->positions[pi]);
+            p[k] = ut__v3_from_f(me->positions[pi]);
             w[k] = ut_m4d_apply_point(&o->xf, p[k]);
             if (has_n) {
                 uint32_t ni = me->nrm_idx[3 * i + k];
                 if (ni == UT_NO_INDEX)
                     has_n = false;
                 else
-                    vn[k] = ut_m4d_apply_vector(nm, ut_v3d_from_f(me->normals[ni]));
+                    vn[k] = ut_m4d_apply_vector(nm, ut__v3_from_f(me->normals[ni]));
             }
             if (has_uv) {
                 uint32_t ti = me->uv_idx[3 * i + k];
@@ -183,7 +184,7 @@ static ut_status add_flattened(ut__rt *rt, const ut__object *o, ut_vec3f colour)
     for (i = 0; i < t.n_tris && st == UT_OK; i++) {
         ut_vec3d w[3];
         for (k = 0; k < 3; k++)
-            w[k] = ut_m4d_apply_point(&xf, ut_v3d_from_f(t.pos[3 * i + k]));
+            w[k] = ut_m4d_apply_point(&xf, ut__v3_from_f(t.pos[3 * i + k]));
         st = add_tri(rt, w, NULL, NULL, o->material, colour, colour);
     }
     ut__tess_free(&t);
@@ -262,8 +263,8 @@ static void prim_box(ut__rt *rt, const ut__object *o, size_t i)
     if (p->kind == UT__PRIM_TRI) {
         lo = hi = p->p[0];
         for (k = 1; k < 3; k++) {
-            lo = ut_v3d(fmin(lo.x, p->p[k].x), fmin(lo.y, p->p[k].y), fmin(lo.z, p->p[k].z));
-            hi = ut_v3d(fmax(hi.x, p->p[k].x), fmax(hi.y, p->p[k].y), fmax(hi.z, p->p[k].z));
+            lo = ut__v3(fmin(lo.x, p->p[k].x), fmin(lo.y, p->p[k].y), fmin(lo.z, p->p[k].z));
+            hi = ut__v3(fmax(hi.x, p->p[k].x), fmax(hi.y, p->p[k].y), fmax(hi.z, p->p[k].z));
         }
     } else {
         ut__object_bounds(o, &lo, &hi);

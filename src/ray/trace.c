@@ -7,6 +7,7 @@
  * Every pixel depends on its own rays only: the image is the same for any thread count. */
 #include "ray.h"
 #include "../core/image_impl.h"
+#include "../core/mat.h"
 #include "../shade/shade.h"
 #include <math.h>
 #include <string.h>
@@ -84,7 +85,7 @@ static ut_vec3f texel(const job *jb, const ut__hit *h, const ut__prim *pr, int d
         double n = jb->d->spd ? 1 : jb->d->ss > 1 ? jb->d->ss : 1;
         double spread = (jb->ortho ? 2 * jb->half_h : 2 * jb->tan_h * h->t) /
                         ((jb->d->full_h ? jb->d->full_h : jb->d->height) * n);
-        double cosv = fabs(ut_v3d_dot(dn, ng)), wdt = spread / (cosv > 0.05 ? cosv : 0.05);
+        double cosv = fabs(ut__v3_dot(dn, ng)), wdt = spread / (cosv > 0.05 ? cosv : 0.05);
         d[0] = (float)(wdt * pr->uv_grad[0]);
         d[1] = d[2] = 0;
         d[3] = (float)(wdt * pr->uv_grad[1]);
@@ -108,27 +109,27 @@ static void surface(const ut__rt *rt, const ut__ray *r, const ut__hit *h, surf *
 {
     f->pr = &rt->prims[h->prim];
     ut__prim_surface(rt, r, h, &f->p, &f->ng, &f->ns);
-    f->dn = ut_v3d_normalize(r->d);
-    f->entering = ut_v3d_dot(f->dn, f->ng) < 0;
-    f->nf = f->entering ? f->ng : ut_v3d_scale(f->ng, -1);     /* faces the incoming ray */
-    f->nsf = f->entering ? f->ns : ut_v3d_scale(f->ns, -1);
+    f->dn = ut__v3_normalize(r->d);
+    f->entering = ut__v3_dot(f->dn, f->ng) < 0;
+    f->nf = f->entering ? f->ng : ut__v3_scale(f->ng, -1);     /* faces the incoming ray */
+    f->nsf = f->entering ? f->ns : ut__v3_scale(f->ns, -1);
 }
 
 /* The shadow ray from the hit f towards light l; false when the surface faces away from it
  * (no shadow ray: SPD rule 10). */
 static bool shadow_ray(const surf *f, const ut_light *l, ut__ray *s)
 {
-    ut_vec3d L = l->kind == UT_LIGHT_KIND_DIRECTIONAL ? ut_v3d_scale(l->direction, -1)
-                                                      : ut_v3d_sub(l->position, f->p);
-    if (!(ut_v3d_dot(f->nsf, L) > 0))
+    ut_vec3d L = l->kind == UT_LIGHT_KIND_DIRECTIONAL ? ut__v3_scale(l->direction, -1)
+                                                      : ut__v3_sub(l->position, f->p);
+    if (!(ut__v3_dot(f->nsf, L) > 0))
         return false;
-    s->o = ut__offset(f->p, ut_v3d_dot(L, f->nf) >= 0 ? f->nf : ut_v3d_scale(f->nf, -1),
+    s->o = ut__offset(f->p, ut__v3_dot(L, f->nf) >= 0 ? f->nf : ut__v3_scale(f->nf, -1),
                       f->pr->scale);
     if (l->kind == UT_LIGHT_KIND_DIRECTIONAL) {
-        s->d = ut_v3d_normalize(L);
+        s->d = ut__v3_normalize(L);
         s->tmax = HUGE_VAL;
     } else {
-        s->d = ut_v3d_sub(l->position, s->o);     /* the light at t = 1 */
+        s->d = ut__v3_sub(l->position, s->o);     /* the light at t = 1 */
         s->tmax = 1;
     }
     s->tmin = 0;
@@ -201,14 +202,14 @@ static void shade_hit(const job *jb, worker *w, const ut__ray *r, const ut__hit 
     nf = sf.nf;
     nsf = sf.nsf;
     entering = sf.entering;
-    V = ut_v3d_scale(dn, -1);
+    V = ut__v3_scale(dn, -1);
     m = ut__lightenv_material(&jb->env, pr->material);
     C = entering ? pr->front : pr->back;
     if (pr->has_uv)
         C = texel(jb, h, pr, depth, dn, ng, C);
     rd[0] = rd[1] = rd[2] = 0;
     if (jb->d->diffuse) {         /* the radiosity's radiance replaces ambient and diffuse */
-        ut_vec3d in = pr->kind != UT__PRIM_TRI ? p : ut_v3d_scale(ut_v3d_add(ut_v3d_add(
+        ut_vec3d in = pr->kind != UT__PRIM_TRI ? p : ut__v3_scale(ut__v3_add(ut__v3_add(
                           pr->p[0], pr->p[1]), pr->p[2]), 1.0 / 3);
         if (jb->d->diffuse(jb->d->diffuse_user, pr->obj, p, ng, in, rd))
             C.x = C.y = C.z = 0;
@@ -242,7 +243,7 @@ static void shade_hit(const job *jb, worker *w, const ut__ray *r, const ut__hit 
         } else if (jb->d->spd || weight * kt >= UT__RAY_CUTOFF) {
             double c3[3];
             w->refract++;
-            spawn(jb, w, p, ut_v3d_scale(nf, -1), pr->scale, tdir, depth + 1, weight * kt, c3);
+            spawn(jb, w, p, ut__v3_scale(nf, -1), pr->scale, tdir, depth + 1, weight * kt, c3);
             for (i = 0; i < 3; i++)
                 out[i] += kt * c3[i];
         }
@@ -267,19 +268,19 @@ static void eye_ray(const job *jb, double x, double y, ut__ray *r)
     double nx = 2 * x / (rd->full_w ? rd->full_w : rd->width) - 1;
     double ny = 1 - 2 * y / (rd->full_h ? rd->full_h : rd->height);
     if (jb->ortho) {
-        r->o = ut_v3d_add(jb->from, ut_v3d_add(ut_v3d_scale(jb->right, nx * jb->half_h *
+        r->o = ut__v3_add(jb->from, ut__v3_add(ut__v3_scale(jb->right, nx * jb->half_h *
                                                                         jb->aspect),
-                                               ut_v3d_scale(jb->up, ny * jb->half_h)));
+                                               ut__v3_scale(jb->up, ny * jb->half_h)));
         r->d = jb->fwd;
         r->tmin = jb->hither;
         r->tmax = jb->yon;
     } else {
-        ut_vec3d d = ut_v3d_add(jb->fwd,
-                                ut_v3d_add(ut_v3d_scale(jb->right, nx * jb->tan_h * jb->aspect),
-                                           ut_v3d_scale(jb->up, ny * jb->tan_h)));
-        double len = ut_v3d_length(d);
+        ut_vec3d d = ut__v3_add(jb->fwd,
+                                ut__v3_add(ut__v3_scale(jb->right, nx * jb->tan_h * jb->aspect),
+                                           ut__v3_scale(jb->up, ny * jb->tan_h)));
+        double len = ut__v3_length(d);
         r->o = jb->from;
-        r->d = ut_v3d_scale(d, 1 / len);
+        r->d = ut__v3_scale(d, 1 / len);
         r->tmin = jb->hither * len;      /* view depth = t / len along the unit ray */
         r->tmax = jb->yon * len;
     }
@@ -532,20 +533,20 @@ ut_status ut__rview_setup(ut_context *ctx, const ut_scene *sc, const ut__ray_des
     if ((st = ut_scene_view(sc, d->view, (double)fw / fh, &cam)) != UT_OK)
         return st;
     v->from = cam.from;
-    v->fwd = ut_v3d_normalize(ut_v3d_sub(cam.at, cam.from));
-    v->right = ut_v3d_normalize(ut_v3d_cross(v->fwd, cam.up));
+    v->fwd = ut__v3_normalize(ut__v3_sub(cam.at, cam.from));
+    v->right = ut__v3_normalize(ut__v3_cross(v->fwd, cam.up));
     if (v->right.x == 0 && v->right.y == 0 && v->right.z == 0)
         return ut__fail(ctx, UT_ERR_RANGE, "camera: from equals at, or up is parallel to the "
                         "view direction");
-    v->up = ut_v3d_cross(v->right, v->fwd);
+    v->up = ut__v3_cross(v->right, v->fwd);
     v->ortho = cam.projection == UT_PROJECTION_ORTHO;
     v->tan_h = tan(cam.fov_deg * 3.14159265358979323846 / 360);
     v->half_h = cam.ortho_height / 2;
     v->aspect = (double)fw / fh;
     v->hither = cam.hither;
     v->yon = cam.yon > cam.hither ? cam.yon : HUGE_VAL;
-    v->bg = sc->has_background ? ut_v3d_from_f(sc->background)
-                               : ut_v3d(20 / 255.0, 92 / 255.0, 192 / 255.0);
+    v->bg = sc->has_background ? ut__v3_from_f(sc->background)
+                               : ut__v3(20 / 255.0, 92 / 255.0, 192 / 255.0);
     v->ambient = sc->ambient;
     if (sc->n_lights) {
         v->lights = sc->lights;
