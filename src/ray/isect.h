@@ -234,19 +234,26 @@ UT_INL int ut__sphere_roots(ut__d3 o, ut__d3 d, ut__d3 c, double rad, double t[2
     return t[0] == t[1] ? 1 : 2;
 }
 
-/* The NFF cone between base p0 (radius r0) and apex p1 (radius r1), open: points whose
- * distance from the axis is r0 + k s at axial distance s in [0, h], k = (r1 - r0) / h;
- * clip false: the whole infinite cone (for refining a hit). */
-UT_INL int ut__cone_roots(ut__d3 p0, ut__d3 p1, double r0, double r1, ut__d3 o, ut__d3 d,
-                          double t[2], bool clip)
+/* The constants of the cone below that depend on it alone: (h, 1 / h, k), h = |p1 - p0|,
+ * k = (r1 - r0) / h (the C tracer keeps them with the cone; ut__cone_roots makes them). */
+UT_INL ut__d3 ut__cone_consts(ut__d3 p0, ut__d3 p1, double r0, double r1)
 {
-    ut__d3 ax = ut__v3_sub(p1, p0), w, wp, dp;
-    double h = ut__v3_length(ax), k, wa, da, rw, ts[2];
+    double h = ut__v3_length(ut__v3_sub(p1, p0));
+    return ut__v3(h, 1 / h, (r1 - r0) / h);
+}
+
+/* The NFF cone between base p0 (radius r0) and apex p1 (radius r1), open: points whose
+ * distance from the axis is r0 + k s at axial distance s in [0, h], k = (r1 - r0) / h,
+ * with c its ut__cone_consts; clip false: the whole infinite cone (for refining a hit). */
+UT_INL int ut__cone_roots_c(ut__d3 p0, ut__d3 p1, double r0, ut__d3 c, ut__d3 o, ut__d3 d,
+                            double t[2], bool clip)
+{
+    ut__d3 ax, w, wp, dp;
+    double h = c.x, k = c.z, wa, da, rw, ts[2];
     int n, i, m = 0;
     if (!(h > 0))
         return 0;
-    ax = ut__v3_scale(ax, 1 / h);
-    k = (r1 - r0) / h;
+    ax = ut__v3_scale(ut__v3_sub(p1, p0), c.y);
     w = ut__v3_sub(o, p0);
     wa = ut__v3_dot(w, ax);
     da = ut__v3_dot(d, ax);
@@ -261,6 +268,12 @@ UT_INL int ut__cone_roots(ut__d3 p0, ut__d3 p1, double r0, double r1, ut__d3 o, 
             t[m++] = ts[i];
     }
     return m;
+}
+
+UT_INL int ut__cone_roots(ut__d3 p0, ut__d3 p1, double r0, double r1, ut__d3 o, ut__d3 d,
+                          double t[2], bool clip)
+{
+    return ut__cone_roots_c(p0, p1, r0, ut__cone_consts(p0, p1, r0, r1), o, d, t, clip);
 }
 
 /* Woop et al.'s watertight test.  The edge functions of a shared edge are exact negations

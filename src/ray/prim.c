@@ -35,7 +35,7 @@ static int prim_roots(const ut__tctx *tc, const ut__prim *p, const ut__ray *r, d
         return ut__quadric_box_roots(tc->rt->quads[p->quad].q, p->p[0], p->p[1], o, d, r->tmin,
                                      tmax, t);
     return ut__keep_in(r->tmin, tmax, t,
-                       ut__cone_roots(p->p[0], p->p[1], p->r0, p->r1, o, d, t, true));
+                       ut__cone_roots_c(p->p[0], p->p[1], p->r0, p->p[2], o, d, t, true));
 }
 
 bool ut__prim_hit(const ut__tctx *tc, uint32_t i, const ut__ray *r, ut__hit *h)

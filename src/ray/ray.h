@@ -56,7 +56,8 @@ typedef struct ut__prim {
     int32_t  material;            /* scene material index, or -1 */
     ut_vec3f front, back;         /* colours of the front and back side */
     ut_vec3d p[3];                /* triangle corners; sphere p[0] centre; cone p[0] base,
-                                     p[1] apex (object space when xf >= 0) */
+                                     p[1] apex (object space when xf >= 0), p[2] its
+                                     ut__cone_consts */
     ut_vec3f n[3];                /* triangle corner normals (world, unnormalised) */
     ut_vec2f uv[3];               /* triangle corner texture coordinates (has_uv) */
     float    uv_grad[2];          /* |grad u|, |grad v| in the triangle's plane (per world

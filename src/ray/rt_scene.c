@@ -231,6 +231,7 @@ static ut_status add_object(ut__rt *rt, const ut_scene *sc, const ut__object *o,
             p.p[1] = o->apex;
             p.r0 = o->base_radius;
             p.r1 = o->apex_radius;
+            p.p[2] = ut__cone_consts(p.p[0], p.p[1], p.r0, p.r1);
         }
         if (!is_identity(&o->xf)) {
             ut__xf x;
