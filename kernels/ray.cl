@@ -30,6 +30,9 @@ typedef struct scene {
     __global const double *lights;
     __global const double *view;
     __global const int    *cfg;
+    uint                  *occ;     /* the shadow cache: per light below UT_RY_OCC, the
+                                     * primitive that last blocked a shadow ray towards it
+                                     * (0xffffffff: none), when cfg's shadow cache is on */
 } scene;
 
 typedef ut__hit hit;
@@ -135,6 +138,16 @@ static bool leaf_any(const scene *sc, uint *cnt, __global const double *lp, cons
     cnt[UT_RY_K_TESTS + UT__PRIM_TRI]++;
     return ut__tri_test(lp + UT_RY_PD_P, lp + UT_RY_PD_P + 3, lp + UT_RY_PD_P + 6, r, r->tmax,
                         &t, b) && t < r->tmax;
+}
+
+/* leaf_any, and the blocking primitive into *who when it is hit */
+static bool leaf_any_who(const scene *sc, uint *cnt, __global const double *lp, const ray *r,
+                         uint *who)
+{
+    if (!leaf_any(sc, cnt, lp, r))
+        return false;
+    *who = (uint)lp[0];
+    return true;
 }
 
 /* ut__slab (src/ray/isect.h) for the four children of a quad at once (bvh.c's slab4): the
@@ -247,8 +260,9 @@ static bool bvh_closest(const scene *sc, uint *cnt, const ray *r, hit *h)
     }
 }
 
-/* ut__bvh_any: the lowest slot entered first, the others waiting in slot order */
-static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
+/* ut__bvh_any: the lowest slot entered first, the others waiting in slot order; the
+ * blocking primitive into *who */
+static bool bvh_any(const scene *sc, uint *cnt, const ray *r, uint *who)
 {
     uint sref[UT__BVH_STACK], scount[UT__BVH_STACK];
     uint ref, count;
@@ -259,7 +273,7 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
         if (count) {
             uint i;
             for (i = 0; i < count; i++)
-                if (leaf_any(sc, cnt, sc->leaf + (size_t)(ref + i) * UT_RY_LEAF_N, r))
+                if (leaf_any_who(sc, cnt, sc->leaf + (size_t)(ref + i) * UT_RY_LEAF_N, r, who))
                     return true;
         } else {
             double4 t4;
@@ -279,6 +293,30 @@ static bool bvh_any(const scene *sc, uint *cnt, const ray *r)
         ref = sref[sp];
         count = scount[sp];
     }
+}
+
+/* trace.c's shadow_test: whether shadow ray s towards light i is blocked, the primitive
+ * that last blocked one towards that light in this block of items tested first when the
+ * cache is on (the same answer as the BVH's alone; only the tests counted change) */
+static bool shadow_blocked(const scene *sc, uint *cnt, int i, const ray *s)
+{
+    bool cache = sc->cfg[UT_RY_C_SHADOW_CACHE] != 0 && i < UT_RY_OCC;
+    uint who = 0xffffffffu;
+    if (cache && sc->occ[i] != 0xffffffffu && prim_any(sc, cnt, sc->occ[i], s))
+        return true;
+    if (!bvh_any(sc, cnt, s, &who))
+        return false;
+    if (cache)
+        sc->occ[i] = who;
+    return true;
+}
+
+/* An empty shadow cache. */
+static void forget_occluders(const scene *sc)
+{
+    int i;
+    for (i = 0; i < UT_RY_OCC; i++)
+        sc->occ[i] = 0xffffffffu;
 }
 
 /* ut__prim_surface (prim.c) */
@@ -391,7 +429,7 @@ static void trace_tree(const scene *sc, uint *cnt, const ray *eye, double out[3]
             s.tmin = 0;
             ut__ray_setup(&s);
             cnt[UT_RY_K_SHADOW]++;
-            if (!bvh_any(sc, cnt, &s))
+            if (!shadow_blocked(sc, cnt, i, &s))
                 ut__light_term(l, m, model, C, p, nsf, V, rgb);
         }
         /* light.c returns floats */
@@ -502,10 +540,12 @@ static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb
 __kernel void ut_k_ray_trace(UT_RY_TRACE_ARGS(UT_RY_PARAM, UT_RY_COMMA))
 {
     scene sc;
-    uint cnt[UT_RY_K_N];
+    uint cnt[UT_RY_K_N], occ[UT_RY_OCC];
     int gid = (int)get_global_id(0), lid = (int)get_local_id(0), lsz = (int)get_local_size(0);
     int item = first + gid, k;
     SCENE_INIT(sc);
+    sc.occ = occ;                         /* a cache per item */
+    forget_occluders(&sc);
     for (k = 0; k < UT_RY_K_N; k++)
         cnt[k] = 0;
     if (gid < count && item < cfg[UT_RY_C_ITEMS])
@@ -534,12 +574,15 @@ __kernel void ut_k_ray_trace_blocks(UT_RY_BLOCKS_ARGS(UT_RY_PARAM, UT_RY_COMMA))
 {
     scene sc;
     ulong sum[UT_RY_K_N];
+    uint occ[UT_RY_OCC];
     int k, b, n_blocks = (count + block - 1) / block;
     SCENE_INIT(sc);
+    sc.occ = occ;
     for (k = 0; k < UT_RY_K_N; k++)
         sum[k] = 0;
     while ((b = atomic_inc(next + run)) < n_blocks) {
         int i0 = first + b * block, i1 = min(i0 + block, first + count), item;
+        forget_occluders(&sc);            /* a cache per block: whichever thread takes it */
         for (item = i0; item < i1; item++) {
             uint cnt[UT_RY_K_N];          /* an item's counts, as ut_k_ray_trace's work-items */
             for (k = 0; k < UT_RY_K_N; k++)

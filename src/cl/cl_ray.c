@@ -226,6 +226,7 @@ static ut_status flatten(ut_context *ctx, ut__cl *cl, const ut_scene *sc,
     f->cfg[UT_RY_C_FULL_H] = d->full_h ? d->full_h : d->height;
     f->cfg[UT_RY_C_OFF_X] = d->off_x;
     f->cfg[UT_RY_C_OFF_Y] = d->off_y;
+    f->cfg[UT_RY_C_SHADOW_CACHE] = !ut__test_off(ctx, "shadow-cache");
     return UT_OK;
 }
 

@@ -60,8 +60,9 @@
 /* cfg: ints: image size (a region's), supersampling, --spd, depth, lighting model
  * (src/shade/phong.h's UT_LM_*), orthographic, lights, binary BVH nodes, items per row (W, or
  * W + 1 corners under --spd), items in all, the resolve filter (image_impl.h's ut__filter),
- * the frame's size and the image's first pixel in the frame (0, 0 without a region) */
-#define UT_RY_CFG_N 16
+ * the frame's size, the image's first pixel in the frame (0, 0 without a region) and the
+ * shadow cache on (1) or off (0) */
+#define UT_RY_CFG_N 17
 #define UT_RY_C_WIDTH 0
 #define UT_RY_C_HEIGHT 1
 #define UT_RY_C_SS 2
@@ -78,6 +79,9 @@
 #define UT_RY_C_FULL_H 13
 #define UT_RY_C_OFF_X 14
 #define UT_RY_C_OFF_Y 15
+#define UT_RY_C_SHADOW_CACHE 16
+/* the lights the kernel's shadow cache keeps an occluder for (the first ones) */
+#define UT_RY_OCC 8
 
 /* counters (uints per item, ulongs per slot): eye rays, eye rays that hit, reflected,
  * refracted and shadow rays, tests per primitive kind, BVH node tests */

@@ -31,7 +31,9 @@ typedef ulong ut_u64;
 #define UT_G __global
 #define UT_K __constant
 #define UT_INL static inline
-#define UT_INL_HOT static inline
+/* a hot leaf forced inline there too (PoCL's clang otherwise keeps the triangle test and
+ * the ray setup calls in the ray kernel) */
+#define UT_INL_HOT static inline __attribute__((always_inline))
 #define UT_INL_COLD static inline
 #else
 #include <math.h>

@@ -48,7 +48,7 @@ typedef struct ut__ray {
     int    nk[3], fk[3];        /* per axis the box plane (lo k or hi 3 + k) met first, last */
 } ut__ray;
 
-UT_INL void ut__ray_setup(ut__ray *r)
+UT_INL_HOT void ut__ray_setup(ut__ray *r)
 {
     double d[3];
     int k, t;
@@ -74,6 +74,16 @@ UT_INL void ut__ray_setup(ut__ray *r)
         _mm_storeu_pd(q, _mm_div_pd(one, _mm_set_pd(d[1], d[0])));
         r->inv[0] = q[0];
         r->inv[1] = q[1];
+        r->inv[2] = 1.0 / d[2];
+    }
+#elif defined(UT__CL)
+    {   /* the same, two to a double2 division */
+        double2 s = (double2)(d[r->kx], d[r->ky]) / (double2)(d[r->kz], d[r->kz]);
+        double2 i01 = (double2)(1.0, 1.0) / (double2)(d[0], d[1]);
+        r->sx = s.x;
+        r->sy = s.y;
+        r->inv[0] = i01.x;
+        r->inv[1] = i01.y;
         r->inv[2] = 1.0 / d[2];
     }
 #else

@@ -477,12 +477,42 @@ static void corner_task(void *user, size_t i, int wi)
 /* The image from colours traced elsewhere (the OpenCL engine), as tile_task / corner_task
  * and the passes after them would store them: rgb holds W x H box-resolved pixels or, under
  * --spd, (W + 1) x (H + 1) corners, each already rounded to float. */
+/* ut__ray_finish's rows: FINISH_ROWS of them a task. */
+#define FINISH_ROWS 16
+typedef struct finish_job {
+    const job   *jb;
+    const float *rgb;
+} finish_job;
+
+static void finish_task(void *user, size_t i, int wi)
+{
+    const finish_job *fj = user;
+    const ut__ray_desc *d = fj->jb->d;
+    int x, y, k, W1 = d->width + 1, y0 = (int)i * FINISH_ROWS;
+    (void)wi;
+    for (y = y0; y < y0 + FINISH_ROWS && y < d->height; y++)
+        for (x = 0; x < d->width; x++) {
+            double c[3];
+            if (d->spd) {
+                const float *a = fj->rgb + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
+                for (k = 0; k < 3; k++)
+                    c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
+            } else {
+                const float *a = fj->rgb + 3 * ((size_t)y * d->width + x);
+                for (k = 0; k < 3; k++)
+                    c[k] = a[k];
+            }
+            put_pixel(fj->jb, x, y, c, 1);
+        }
+}
+
 ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rgb,
                          ut_image *img)
 {
     job jb;
+    finish_job fj;
     ut_status st = UT_OK;
-    int x, y, k, W1 = d->width + 1;
+    int x, y;
     memset(&jb, 0, sizeof jb);
     jb.d = d;
     jb.img = img;
@@ -491,20 +521,13 @@ ut_status ut__ray_finish(ut_context *ctx, const ut__ray_desc *d, const float *rg
         if (!(jb.pix = ut__calloc(ctx, n, sizeof *jb.pix)))
             return ut__nomem(ctx, "the tent filter's image");
     }
-    for (y = 0; y < d->height; y++)
-        for (x = 0; x < d->width; x++) {
-            double c[3];
-            if (d->spd) {
-                const float *a = rgb + 3 * ((size_t)y * W1 + x), *b = a + 3 * W1;
-                for (k = 0; k < 3; k++)
-                    c[k] = 0.25 * ((double)a[k] + a[k + 3] + b[k] + b[k + 3]);
-            } else {
-                const float *a = rgb + 3 * ((size_t)y * d->width + x);
-                for (k = 0; k < 3; k++)
-                    c[k] = a[k];
-            }
-            put_pixel(&jb, x, y, c, 1);
-        }
+    fj.jb = &jb;
+    fj.rgb = rgb;
+    if ((st = ut__parallel_for(ctx, d->threads, ((size_t)d->height + FINISH_ROWS - 1) /
+                               FINISH_ROWS, finish_task, &fj)) != UT_OK) {
+        ut__free(ctx, jb.pix);
+        return st;
+    }
     if (jb.pix) {
         st = ut__resolve_blur(ctx, d->width, d->height,
                               d->filter,

@@ -3,7 +3,9 @@
  * quadrics, refraction with total internal reflection, shading normals, --spd, --ss 2, the
  * tent3 filter and the phong-reflect / hw2 lighting, the two images agree within 1/255 on
  * >= 99.9% of pixels (measured fraction and max difference printed) and every ray and test
- * count is equal.  Without an OpenCL platform each test prints "SKIP: reason" and skips. */
+ * count is equal (both without their shadow caches, which count tests differently); the
+ * kernel's image and ray counts are the same with its cache as without.  Without an OpenCL
+ * platform each test prints "SKIP: reason" and skips. */
 #include "helpers.h"
 #include "cl_helpers.h"
 #ifdef UT_HAVE_CL
@@ -65,6 +67,15 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     assert_int_equal(sa.ray.triangles, sb.ray.triangles);
     assert_true(sb.engine != NULL && strcmp(sb.engine, "cpu") != 0);
     assert_true(sb.cl.kernel_ms > 0);
+    /* the kernel's shadow cache (on by default): the same image and ray counts */
+    o.engine.kind = UT_ENGINE_CL;
+    if (ut_render(ctx, sc, &o, a, &sa) != UT_OK)
+        fail_msg("%s, CL with the shadow cache: %s", name, ut_last_error(ctx));
+    assert_memory_equal(ut_image_cdata(a), ut_image_cdata(b), (size_t)h * ut_image_stride(a));
+    assert_int_equal(sa.ray.eye, sb.ray.eye);
+    assert_int_equal(sa.ray.shadow, sb.ray.shadow);
+    assert_int_equal(sa.ray.reflect, sb.ray.reflect);
+    assert_int_equal(sa.ray.refract, sb.ray.refract);
     ut_image_free(a);
     ut_image_free(b);
 }
