@@ -528,6 +528,18 @@ static void trace_item(const scene *sc, uint *cnt, int item, __global float *rgb
     rgb[3 * (size_t)item + 2] = (float)acc[2];
 }
 
+/* Place i of the tiled walk (UT_RY_TILE_W x UT_RY_TILE_H tiles of UT_RY_BLOCK places, row
+ * after row of tiles) as an item (row-major in the grid), or -1 past the grid's edge. */
+static int tiled_item(const scene *sc, int i)
+{
+    int row = sc->cfg[UT_RY_C_ROW], rows = sc->cfg[UT_RY_C_ITEMS] / row;
+    int tiles = (row + UT_RY_TILE_W - 1) / UT_RY_TILE_W, t = i / UT_RY_BLOCK;
+    int j = i % UT_RY_BLOCK;
+    int x = t % tiles * UT_RY_TILE_W + j % UT_RY_TILE_W;
+    int y = t / tiles * UT_RY_TILE_H + j / UT_RY_TILE_W;
+    return x < row && y < rows ? y * row + x : -1;
+}
+
 #define SCENE_INIT(sc)                                                                     \
     do {                                                                                   \
         (sc).pi = pi; (sc).pd = pd; (sc).node_d = node_d; (sc).node_u = node_u;            \
@@ -567,9 +579,10 @@ __kernel void ut_k_ray_trace(UT_RY_TRACE_ARGS(UT_RY_PARAM, UT_RY_COMMA))
 }
 
 /* CPU devices: enqueue `run` of a render, a few work-items (one per compute unit), each
- * taking blocks of `block` items of first .. first + count - 1 from the shared counter
- * next[run] (0 at the start) until none is left, so the threads finish within a block of
- * each other.  counts: UT_RY_K_N sums per work-item, at slot run * global size + global id. */
+ * taking blocks of `block` places of first .. first + count - 1 (tiled_item: a block is a
+ * tile of items) from the shared counter next[run] (0 at the start) until none is left, so
+ * the threads finish within a block of each other.  counts: UT_RY_K_N sums per work-item,
+ * at slot run * global size + global id. */
 __kernel void ut_k_ray_trace_blocks(UT_RY_BLOCKS_ARGS(UT_RY_PARAM, UT_RY_COMMA))
 {
     scene sc;
@@ -585,9 +598,12 @@ __kernel void ut_k_ray_trace_blocks(UT_RY_BLOCKS_ARGS(UT_RY_PARAM, UT_RY_COMMA))
         forget_occluders(&sc);            /* a cache per block: whichever thread takes it */
         for (item = i0; item < i1; item++) {
             uint cnt[UT_RY_K_N];          /* an item's counts, as ut_k_ray_trace's work-items */
+            int pos = tiled_item(&sc, item);
+            if (pos < 0)
+                continue;
             for (k = 0; k < UT_RY_K_N; k++)
                 cnt[k] = 0;
-            trace_item(&sc, cnt, item, rgb);
+            trace_item(&sc, cnt, pos, rgb);
             for (k = 0; k < UT_RY_K_N; k++)
                 sum[k] += cnt[k];
         }

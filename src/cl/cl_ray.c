@@ -260,7 +260,7 @@ typedef struct trace {
     float      *rgb;
     cl_ulong   *counts;
     cl_int     *next;
-    size_t      n_items, n_slots, n_runs, per_run, units;
+    size_t      n_items, n_iter, n_slots, n_runs, per_run, units;  /* n_iter: items walked */
     bool        blocks;        /* CPU devices: ut_k_ray_trace_blocks */
     ut__cl_times tm;
 } trace;
@@ -273,11 +273,17 @@ typedef struct trace {
  * clearing. */
 static ut_status outputs(trace *t)
 {
+    size_t row = (size_t)t->f.cfg[UT_RY_C_ROW];
     t->n_items = (size_t)t->f.cfg[UT_RY_C_ITEMS];
-    t->n_runs = (t->n_items + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
-    t->per_run = ((t->n_items + t->n_runs - 1) / t->n_runs + UT_RY_LOCAL - 1) / UT_RY_LOCAL *
-                 UT_RY_LOCAL;
     t->blocks = ut__cl_is_cpu(t->cl);
+    /* blocks: the items in tiles of UT_RY_TILE_W x UT_RY_TILE_H, the edge tiles' places
+     * past the grid walked and skipped */
+    t->n_iter = !t->blocks ? t->n_items
+                : (row + UT_RY_TILE_W - 1) / UT_RY_TILE_W * UT_RY_BLOCK *
+                      ((t->n_items / row + UT_RY_TILE_H - 1) / UT_RY_TILE_H);
+    t->n_runs = (t->n_iter + CHUNK_ITEMS - 1) / CHUNK_ITEMS;
+    t->per_run = ((t->n_iter + t->n_runs - 1) / t->n_runs + UT_RY_BLOCK - 1) / UT_RY_BLOCK *
+                 UT_RY_BLOCK;     /* whole blocks (tiles), a multiple of UT_RY_LOCAL too */
     t->units = ut__cl_units(t->cl);
     t->n_slots = t->blocks ? t->n_runs * t->units : (t->n_items + UT_RY_LOCAL - 1) / UT_RY_LOCAL;
     t->rgb = t->n_items <= SIZE_MAX / (3 * sizeof *t->rgb)
@@ -357,9 +363,9 @@ static ut_status run(trace *t, const ut__ray_desc *d)
     ut_status st;
     if (d->progress.fn)
         d->progress.fn(d->progress.user, 0.1);
-    for (first = 0, r = 0; first < t->n_items; first += t->per_run, r++) {
+    for (first = 0, r = 0; first < t->n_iter; first += t->per_run, r++) {
         cl_int a_first = (cl_int)first, a_run = (cl_int)r;
-        cl_int a_count = (cl_int)(t->n_items - first < t->per_run ? t->n_items - first
+        cl_int a_count = (cl_int)(t->n_iter - first < t->per_run ? t->n_iter - first
                                                                   : t->per_run);
         size_t global = t->blocks ? t->units
                                   : ((size_t)a_count + UT_RY_LOCAL - 1) / UT_RY_LOCAL *
@@ -381,7 +387,7 @@ static ut_status run(trace *t, const ut__ray_desc *d)
         t->tm.kernel_ms += ut__now_ms() - t0;
         if (d->progress.fn)
             d->progress.fn(d->progress.user,
-                           0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)t->n_items);
+                           0.1 + 0.85 * (double)(first + (size_t)a_count) / (double)t->n_iter);
     }
     t0 = ut__now_ms();
     if ((st = read_back(t->ctx, t->cl, t->buf[BUF_RGB], t->sizes[BUF_RGB], t->rgb)) != UT_OK ||

@@ -95,9 +95,14 @@
 #define UT_RY_K_N 10
 
 /* the work-group size of ut_k_ray_trace (its counters are summed per group in local
- * memory); items per take from the shared counter of ut_k_ray_trace_blocks */
+ * memory); places per take from the shared counter of ut_k_ray_trace_blocks (a multiple of
+ * UT_RY_LOCAL) */
 #define UT_RY_LOCAL 64
-#define UT_RY_BLOCK 32
+#define UT_RY_BLOCK 128
+/* ut_k_ray_trace_blocks walks the items in tiles of UT_RY_TILE_W x UT_RY_TILE_H (one block
+ * each), row after row of tiles */
+#define UT_RY_TILE_W 16
+#define UT_RY_TILE_H 8
 
 /* The arguments, in order: X(ID, kernel type, name), separated by SEP() (function-like,
  * so it passes through the lists unexpanded).  Both entry points take the scene arrays
