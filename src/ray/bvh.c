@@ -91,12 +91,6 @@ static inline int slab4(const ut__bvh_quad *q, const sray *s, const ut__ray *r, 
 #endif
 }
 
-/* The children a quad has (slots 0 and 1 always; the rest until the first unused one). */
-static inline size_t quad_children(const ut__bvh_quad *q)
-{
-    return 2 + (size_t)(q->count[2] != UT__QUAD_EMPTY) + (size_t)(q->count[3] != UT__QUAD_EMPTY);
-}
-
 /* Start fetching what a node waiting on the stack will read: its quad (two lines), or its
  * leaf slots (large scenes do not fit in the caches, and a popped node's data is then on
  * its way). */

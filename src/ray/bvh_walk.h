@@ -31,7 +31,7 @@ WALK_ATTR static bool WALK_FN(closest)(const ut__tctx *tc, const ut__ray *r, ut_
             const ut__bvh_quad *q = &quads[ref];
             double t[4];
             int mask;
-            nt += quad_children(q);
+            nt += (size_t)ut__quad_children(q);
             mask = WALK_SLAB4(q, &s, r, h->t, t);
 #define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
 #define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp].count = q->count[c];         \
@@ -79,7 +79,7 @@ WALK_ATTR static bool WALK_FN(any)(const ut__tctx *tc, const ut__ray *r)
             const ut__bvh_quad *q = &quads[ref];
             double t[4];
             int mask;
-            nt += quad_children(q);
+            nt += (size_t)ut__quad_children(q);
             mask = WALK_SLAB4(q, &s, r, r->tmax, t);
 #define TAKE(c) do { ref = q->ref[c]; count = q->count[c]; } while (0)
 #define WAIT(c) do { stack[sp].ref = q->ref[c]; stack[sp++].count = q->count[c]; } while (0)

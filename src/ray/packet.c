@@ -2,7 +2,9 @@
  * any hit (docs/rendering.md, "Ray packets").  A quad's child is entered by the packet when
  * any of its live lanes enters it, by ut__slab's test for each lane with that lane's own
  * limit (closest hit: its best t so far; any hit: its tmax); a leaf's slots are tested for
- * each lane that entered it with the single-ray leaf functions.  A waiting node is popped for
+ * each lane that entered it with the single-ray leaf functions, or with the AVX2 lane tests
+ * and lanes that share their triangle-test axes, each triangle once for four lanes
+ * (tri4_avx2: ut__tri_test's operations per lane).  A waiting node is popped for
  * the lanes whose entry is not beyond their best t (ties kept), so every primitive that the
  * single-ray walk could find nearest is tested for that lane and the closest-hit rule of
  * ut__hit_update (least t, then least primitive index) gives each lane what ut__bvh_closest
@@ -62,14 +64,13 @@ static void pray_init(pray *p, const ut__ray *r)
             p->o[k][i] = ut__v3_comp(r[i].o, k);
             p->inv[k][i] = r[i].inv[k];
             memcpy(&p->neg[k][i], &m, sizeof m);
+            p->uniform &= (m ? 3 + k : k) == p->sel[k];
         }
         p->s[0][i] = r[i].sx;
         p->s[1][i] = r[i].sy;
         p->s[2][i] = r[i].sz;
         p->tmin[i] = r[i].tmin;
         p->same_k &= r[i].kx == r[0].kx && r[i].ky == r[0].ky && r[i].kz == r[0].kz;
-        for (k = 0; k < 3; k++)
-            p->uniform &= (signbit(r[i].inv[k]) ? 3 + k : k) == p->sel[k];
     }
 }
 
@@ -235,14 +236,13 @@ AVX2 static int push_children_avx2(const ut__bvh_quad *q, const pray *p, unsigne
                                    bool closest, pentry *st)
 {
     const __m256d inf = _mm256_set1_pd(HUGE_VAL);
-    int c, g, nc = 2 + (q->count[2] != UT__QUAD_EMPTY);
+    int c, g, nc = ut__quad_children(q);
     pentry e[4];
     double key4[4];
     unsigned em[4] = { 0, 0, 0, 0 };
     __m256d near[4][2];
     double pl[6][4] __attribute__((aligned(32)));
     const int *sel = p->uniform ? p->sel : NULL;
-    nc += nc == 3 && q->count[3] != UT__QUAD_EMPTY;
     for (c = 0; c < 6; c++)                 /* the planes in double, once for both groups */
         _mm256_store_pd(pl[c], _mm256_cvtps_pd(_mm_load_ps(q->b[c])));
     for (g = 0; g < 2; g++) {
@@ -268,7 +268,7 @@ AVX2 static int push_children_avx2(const ut__bvh_quad *q, const pray *p, unsigne
     return push_sorted(e, key4, nc, st);
 }
 
-/* The lanes of m whose entry is not beyond their limit (!(near > lim): ties kept). */
+/* The lanes of e whose entry is not beyond their limit (!(near > lim): ties kept). */
 AVX2 static unsigned unpruned_avx2(const pray *p, const pentry *e)
 {
     unsigned a = (unsigned)_mm256_movemask_pd(_mm256_cmp_pd(
@@ -279,7 +279,7 @@ AVX2 static unsigned unpruned_avx2(const pray *p, const pentry *e)
 }
 
 /* ut__tri_test (isect.h) for lanes j .. j + 3 against the triangle of corners v (9 doubles),
- * the lanes sharing lane 0's axes (p->same_k, r0 = lane 0): per lane the same operations in
+ * the lanes sharing lane 0's axes (p->same_k, r[0]): per lane the same operations in
  * the same order, the limit lim[] (t <= lim, or t < lim when strict: the any-hit test).
  * Returns the lanes of gm (bits 0..3) that hit, their t and barycentrics in t[] and b[][];
  * a lane that passes the sign and determinant tests with an exact zero among U, V, W is
@@ -325,7 +325,7 @@ AVX2 static unsigned tri4_avx2(const pray *p, int j, const ut__ray *r, const dou
                                            _mm256_cmp_pd(V, z, _CMP_EQ_OQ)),
                               _mm256_cmp_pd(W, z, _CMP_EQ_OQ));
     __m256d T, tt, in;
-    unsigned m = 0, zero = (unsigned)_mm256_movemask_pd(_mm256_and_pd(pass, zr)) & gm;
+    unsigned hits, m = 0, zero = (unsigned)_mm256_movemask_pd(_mm256_and_pd(pass, zr)) & gm;
     for (i = 0; zero && i < 4; i++) {
         double bb[3];
         if ((zero >> i & 1) &&
@@ -345,15 +345,15 @@ AVX2 static unsigned tri4_avx2(const pray *p, int j, const ut__ray *r, const dou
     in = _mm256_and_pd(_mm256_cmp_pd(tt, _mm256_loadu_pd(p->tmin + j), _CMP_GT_OQ),
                        strict ? _mm256_cmp_pd(tt, _mm256_loadu_pd(lim), _CMP_LT_OQ)
                               : _mm256_cmp_pd(tt, _mm256_loadu_pd(lim), _CMP_LE_OQ));
-    in = _mm256_and_pd(pass, in);
-    if (_mm256_movemask_pd(in) & (int)gm) {
+    hits = (unsigned)_mm256_movemask_pd(_mm256_and_pd(pass, in)) & gm;
+    if (hits) {
         double tv[4], bv[3][4];
         _mm256_storeu_pd(tv, tt);
         _mm256_storeu_pd(bv[0], _mm256_div_pd(U, det));
         _mm256_storeu_pd(bv[1], _mm256_div_pd(V, det));
         _mm256_storeu_pd(bv[2], _mm256_div_pd(W, det));
         for (i = 0; i < 4; i++)
-            if ((unsigned)_mm256_movemask_pd(in) >> i & gm >> i & 1) {
+            if (hits >> i & 1) {
                 t[i] = tv[i];
                 b[0][i] = bv[0][i], b[1][i] = bv[1][i], b[2][i] = bv[2][i];
                 m |= 1u << i;
@@ -367,12 +367,7 @@ static UT__INLINE void leaf_slot(const ut__rt *rt, uint32_t ref, uint32_t j, dou
                                  uint32_t *prim, uint32_t *kind)
 {
     if (rt->leaf_f) {
-        const ut__bvh_primf *s = rt->leaf_f + ref + j;
-        int k;
-        for (k = 0; k < 9; k++)
-            v[k] = s->v[k];
-        *prim = s->pk & ((1u << UT__PK_SHIFT) - 1);
-        *kind = s->pk >> UT__PK_SHIFT;
+        ut__primf_unpack(rt->leaf_f + ref + j, v, prim, kind);
     } else {
         const ut__bvh_prim *s = rt->leaf + ref + j;
         memcpy(v, s->v, 9 * sizeof *v);
@@ -560,6 +555,48 @@ static unsigned unpruned(const ut__rt *rt, const pray *p, const pentry *e)
     return m;
 }
 
+/* Leaf e for the lanes of m, closest hit: four lanes a triangle (leaf_closest_avx2) where
+ * the AVX2 lane tests run and the lanes share their axes, else lane by lane through the
+ * single-ray leaf functions.  Returns the lanes whose hit changed (their p->lim follows). */
+static unsigned leaf_closest(const ut__tctx *tc, pray *p, const ut__ray *r, ut__hit *h,
+                             const pentry *e, unsigned m)
+{
+    const ut__rt *rt = tc->rt;
+    unsigned hit = 0;
+    int i;
+#ifdef UT__RAY_AVX
+    if (rt->packet == UT__PACKET_AVX2 && p->same_k)
+        return leaf_closest_avx2(tc, p, r, h, e->ref, e->count, m);
+#endif
+    for (i = 0; i < N; i++)
+        if ((m >> i & 1) &&
+            (rt->leaf_f ? ut__leaf_hit_f(tc, rt->leaf_f + e->ref, e->count, &r[i], &h[i])
+                        : ut__leaf_hit(tc, rt->leaf + e->ref, e->count, &r[i], &h[i]))) {
+            hit |= 1u << i;
+            p->lim[i] = h[i].t;
+        }
+    return hit;
+}
+
+/* The same for any hit: the lanes of m found occluded. */
+static unsigned leaf_any(const ut__tctx *tc, const pray *p, const ut__ray *r,
+                         const pentry *e, unsigned m)
+{
+    const ut__rt *rt = tc->rt;
+    unsigned done = 0;
+    int i;
+#ifdef UT__RAY_AVX
+    if (rt->packet == UT__PACKET_AVX2 && p->same_k)
+        return leaf_any_avx2(tc, p, r, e->ref, e->count, m);
+#endif
+    (void)p;
+    for (i = 0; i < N; i++)
+        if ((m >> i & 1) && (rt->leaf_f ? ut__leaf_any_f(tc, rt->leaf_f + e->ref, e->count, &r[i])
+                                        : ut__leaf_any(tc, rt->leaf + e->ref, e->count, &r[i])))
+            done |= 1u << i;
+    return done;
+}
+
 unsigned ut__bvh_closest8(const ut__tctx *tc, const ut__ray r[UT__PACKET],
                           ut__hit h[UT__PACKET])
 {
@@ -569,7 +606,6 @@ unsigned ut__bvh_closest8(const ut__tctx *tc, const ut__ray r[UT__PACKET],
     pray p;
     unsigned hit = 0;
     int sp = 0, i;
-    bool lanes4;
     if (!rt->n_nodes)
         return 0;
     for (i = 0; i < N; i++)
@@ -578,8 +614,6 @@ unsigned ut__bvh_closest8(const ut__tctx *tc, const ut__ray r[UT__PACKET],
     stack[0].mask = root_lanes(tc, r, &p);
     if (!stack[0].mask)
         return 0;
-    lanes4 = rt->packet == UT__PACKET_AVX2 && p.same_k;
-    (void)lanes4;                 /* no AVX2 leaf without UT__RAY_AVX */
     stack[0].ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
     stack[0].count = rt->nodes[0].count;
     for (i = 0; i < N; i++)
@@ -591,26 +625,10 @@ unsigned ut__bvh_closest8(const ut__tctx *tc, const ut__ray r[UT__PACKET],
         if (!m)
             continue;
         if (e->count) {
-#ifdef UT__RAY_AVX
-            if (lanes4) {
-                hit |= leaf_closest_avx2(tc, &p, r, h, e->ref, e->count, m);
-                continue;
-            }
-#endif
-            for (i = 0; i < N; i++)
-                if (m >> i & 1) {
-                    bool got = rt->leaf_f
-                                   ? ut__leaf_hit_f(tc, rt->leaf_f + e->ref, e->count, &r[i], &h[i])
-                                   : ut__leaf_hit(tc, rt->leaf + e->ref, e->count, &r[i], &h[i]);
-                    if (got) {
-                        hit |= 1u << i;
-                        p.lim[i] = h[i].t;
-                    }
-                }
+            hit |= leaf_closest(tc, &p, r, h, e, m);
         } else {
             const ut__bvh_quad *q = &rt->bvh4[e->ref];
-            tc->cnt->node_tests += (size_t)popcount8(m) * (2 + (q->count[2] != UT__QUAD_EMPTY) +
-                                                           (q->count[3] != UT__QUAD_EMPTY));
+            tc->cnt->node_tests += (size_t)(popcount8(m) * ut__quad_children(q));
             sp += push_quad(rt, q, &p, r, f, m, true, stack + sp);
         }
     }
@@ -625,7 +643,6 @@ unsigned ut__bvh_any8(const ut__tctx *tc, const ut__ray r[UT__PACKET])
     pray p;
     unsigned done = 0;
     int sp = 0, i;
-    bool lanes4;
     if (!rt->n_nodes)
         return 0;
     for (i = 0; i < N; i++)
@@ -634,8 +651,6 @@ unsigned ut__bvh_any8(const ut__tctx *tc, const ut__ray r[UT__PACKET])
     stack[0].mask = root_lanes(tc, r, &p);
     if (!stack[0].mask)
         return 0;
-    lanes4 = rt->packet == UT__PACKET_AVX2 && p.same_k;
-    (void)lanes4;                 /* no AVX2 leaf without UT__RAY_AVX */
     stack[0].ref = rt->nodes[0].count ? rt->nodes[0].start : 0;
     stack[0].count = rt->nodes[0].count;
     sp = 1;
@@ -645,22 +660,12 @@ unsigned ut__bvh_any8(const ut__tctx *tc, const ut__ray r[UT__PACKET])
         if (!m)
             continue;
         if (e->count) {
-#ifdef UT__RAY_AVX
-            if (lanes4)
-                done |= leaf_any_avx2(tc, &p, r, e->ref, e->count, m);
-            else
-#endif
-            for (i = 0; i < N; i++)
-                if ((m >> i & 1) &&
-                    (rt->leaf_f ? ut__leaf_any_f(tc, rt->leaf_f + e->ref, e->count, &r[i])
-                                : ut__leaf_any(tc, rt->leaf + e->ref, e->count, &r[i])))
-                    done |= 1u << i;
+            done |= leaf_any(tc, &p, r, e, m);
             if (done == ALL)
                 break;
         } else {
             const ut__bvh_quad *q = &rt->bvh4[e->ref];
-            tc->cnt->node_tests += (size_t)popcount8(m) * (2 + (q->count[2] != UT__QUAD_EMPTY) +
-                                                           (q->count[3] != UT__QUAD_EMPTY));
+            tc->cnt->node_tests += (size_t)(popcount8(m) * ut__quad_children(q));
             sp += push_quad(rt, q, &p, r, f, m, false, stack + sp);
         }
     }

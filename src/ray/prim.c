@@ -99,13 +99,6 @@ static UT__INLINE bool slot_any(const ut__tctx *tc, const double *v, uint32_t pr
     return true;
 }
 
-static UT__INLINE void widen(const float *f, double *v)
-{
-    v[0] = f[0], v[1] = f[1], v[2] = f[2];
-    v[3] = f[3], v[4] = f[4], v[5] = f[5];
-    v[6] = f[6], v[7] = f[7], v[8] = f[8];
-}
-
 bool ut__leaf_hit(const ut__tctx *tc, const ut__bvh_prim *lp, uint32_t n, const ut__ray *r,
                   ut__hit *h)
 {
@@ -137,9 +130,9 @@ bool ut__leaf_hit_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
     bool hit = false;
     for (j = 0; j < n; j++) {
         double v[9];
-        widen(lp[j].v, v);
-        hit |= slot_hit(tc, v, lp[j].pk & ((1u << UT__PK_SHIFT) - 1),
-                        lp[j].pk >> UT__PK_SHIFT, r, h, &tris);
+        uint32_t prim, kind;
+        ut__primf_unpack(&lp[j], v, &prim, &kind);
+        hit |= slot_hit(tc, v, prim, kind, r, h, &tris);
     }
     tc->cnt->tests[UT__PRIM_TRI] += tris;
     return hit;
@@ -153,9 +146,9 @@ bool ut__leaf_any_f(const ut__tctx *tc, const ut__bvh_primf *lp, uint32_t n,
     bool any = false;
     for (j = 0; j < n && !any; j++) {
         double v[9];
-        widen(lp[j].v, v);
-        any = slot_any(tc, v, lp[j].pk & ((1u << UT__PK_SHIFT) - 1), lp[j].pk >> UT__PK_SHIFT,
-                       r, &tris);
+        uint32_t prim, kind;
+        ut__primf_unpack(&lp[j], v, &prim, &kind);
+        any = slot_any(tc, v, prim, kind, r, &tris);
     }
     tc->cnt->tests[UT__PRIM_TRI] += tris;
     return any;

@@ -99,6 +99,17 @@ typedef struct ut__bvh_primf {
 } ut__bvh_primf;
 #define UT__PK_SHIFT 28
 
+/* A float slot read back: its corners as doubles (the same numbers), primitive and kind. */
+static inline void ut__primf_unpack(const ut__bvh_primf *s, double v[9], uint32_t *prim,
+                                    uint32_t *kind)
+{
+    int k;
+    for (k = 0; k < 9; k++)
+        v[k] = s->v[k];
+    *prim = s->pk & ((1u << UT__PK_SHIFT) - 1);
+    *kind = s->pk >> UT__PK_SHIFT;
+}
+
 /* What both traversals read (the C one and the OpenCL kernel): the BVH with up to four
  * children per interior node, from collapsing rt->nodes (a node's two children, then, while
  * there are fewer than four, the interior child with the largest box area replaced in
@@ -114,6 +125,12 @@ typedef struct ut__bvh_quad {
     uint32_t ref[4];
     uint32_t count[4];
 } ut__bvh_quad;
+
+/* The children a quad has (slots 0 and 1 always; the rest until the first unused one). */
+static inline int ut__quad_children(const ut__bvh_quad *q)
+{
+    return 2 + (q->count[2] != UT__QUAD_EMPTY) + (q->count[3] != UT__QUAD_EMPTY);
+}
 
 typedef struct ut__grid {
     double    lo[3], hi[3], cell[3], inv_cell[3];
