@@ -68,6 +68,33 @@ static bench_result bench_stats(double *t, int n)
     return r;
 }
 
+/* A physical limit: the times of reps (at most 64) memcpy calls of bytes between two
+ * buffers touched before (all zeros when they cannot be had). */
+static inline bench_result bench_memcpy_limit(size_t bytes, int reps)
+{
+    double t[64];
+    char *a = malloc(bytes), *b = malloc(bytes);
+    int r;
+    reps = reps < 1 ? 1 : reps > 64 ? 64 : reps;
+    if (!a || !b) {
+        free(a);
+        free(b);
+        memset(t, 0, sizeof t);
+        return bench_stats(t, reps);
+    }
+    memset(a, 1, bytes);
+    memset(b, 2, bytes);
+    for (r = 0; r < reps; r++) {
+        double t0 = bench_now_ms();
+        memcpy(b, a, bytes);
+        t[r] = bench_now_ms() - t0;
+        a[r % bytes] = b[(r * 7) % bytes];       /* keep the copies observable */
+    }
+    free(a);
+    free(b);
+    return bench_stats(t, reps);
+}
+
 static void bench_header(const char *suite)
 {
     printf("\n== %s ==\n%-44s %10s %10s %10s %12s %-8s %12s\n", suite, "row", "median ms",

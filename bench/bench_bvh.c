@@ -186,24 +186,14 @@ static void limit_rows(bench_ctx *b, const ut__rt *rt, const char *name, double 
     size_t bytes = rt->n_prims * sizeof *rt->box + rt->n_nodes * sizeof *rt->nodes +
                    rt->n_prims * sizeof *rt->order + rt->n_bvh4 * sizeof *rt->bvh4 +
                    rt->n_prims * (rt->leaf_f ? sizeof *rt->leaf_f : sizeof *rt->leaf);
-    char *src = malloc(bytes), *dst = malloc(bytes), label[96];
+    char label[96];
     double t[64];
-    volatile double sink = 0;
     int r;
     size_t i;
-    if (!src || !dst)
-        exit(1);
-    memset(src, 1, bytes);
-    memset(dst, 0, bytes);
-    for (r = 0; r < b->reps && r < 64; r++) {
-        double t0 = bench_now_ms();
-        memcpy(dst, src, bytes);
-        t[r] = bench_now_ms() - t0;
-        sink += dst[r];
-    }
     snprintf(label, sizeof label, "%s limit: memcpy of the build's %.1f MB", name,
              (double)bytes / 1e6);
-    bench_row(b, "bvh", label, bench_stats(t, r), (double)bytes / 1e6, "MB/s", -1, NULL);
+    bench_row(b, "bvh", label, bench_memcpy_limit(bytes, b->reps), (double)bytes / 1e6, "MB/s",
+              -1, NULL);
     for (r = 0; r < b->reps && r < 64; r++) {
         double t0 = bench_now_ms();
         for (i = 0; i < N_RAYS; i++) {
@@ -213,13 +203,9 @@ static void limit_rows(bench_ctx *b, const ut__rt *rt, const char *name, double 
             dist[i] = q.sx + q.sy + q.sz + q.inv[q.kz];
         }
         t[r] = bench_now_ms() - t0;
-        sink += dist[r];
     }
     snprintf(label, sizeof label, "%s limit: primary rays made, no walk", name);
     bench_row(b, "bvh", label, bench_stats(t, r), (double)N_RAYS / 1e6, "Mrays/s", -1, NULL);
-    (void)sink;
-    free(src);
-    free(dst);
 }
 
 /* The reference for the BVH's hits: the uniform grid's (another accelerator, the same

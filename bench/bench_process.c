@@ -138,30 +138,6 @@ static bench_result read_limit(const char *path, size_t bytes, int reps)
     return bench_stats(t, reps);
 }
 
-static bench_result memcpy_limit(size_t bytes, int reps)
-{
-    double t[REPS_MAX];
-    char *a = malloc(bytes), *b = malloc(bytes);
-    int r;
-    if (!a || !b) {
-        free(a);
-        free(b);
-        memset(t, 0, sizeof t);
-        return bench_stats(t, reps);
-    }
-    memset(a, 1, bytes);
-    memset(b, 2, bytes);
-    for (r = 0; r < reps; r++) {
-        double t0 = bench_now_ms();
-        memcpy(b, a, bytes);
-        t[r] = bench_now_ms() - t0;
-        a[r % bytes] = b[(r * 7) % bytes];       /* keep the copies observable */
-    }
-    free(a);
-    free(b);
-    return bench_stats(t, reps);
-}
-
 /* The process rows beyond the phases: start-up and exit, and fresh pages. */
 static void outside_rows(bench_ctx *b, char *cli, int reps)
 {
@@ -294,10 +270,10 @@ int main(int argc, char **argv)
     rd = read_limit(obj, (size_t)sb.st_size, reps);
     bench_row(&b, "process", "limit: the OBJ read from the page cache", rd,
               (double)sb.st_size / 1e6, "MB/s", -1, NULL);
-    mc = memcpy_limit((size_t)64 << 20, reps);
+    mc = bench_memcpy_limit((size_t)64 << 20, reps);
     bench_row(&b, "process", "limit: memcpy 64 MiB", mc, 64 * 1.048576, "MB/s", -1, NULL);
     bench_row(&b, "process", "limit: memcpy one 1024^2 RGBA8 image",
-              memcpy_limit((size_t)4 << 20, reps), 4 * 1.048576, "MB/s", -1, NULL);
+              bench_memcpy_limit((size_t)4 << 20, reps), 4 * 1.048576, "MB/s", -1, NULL);
     outside_rows(&b, cli, reps);
     remove(obj);
     remove(log);
