@@ -92,6 +92,17 @@ ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opt
     return img;
 }
 
+ut_image *th_render_scene(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                          ut_render_stats *stats)
+{
+    ut_image *img = th_image(ctx, o->width, o->height, UT_PIXEL_FORMAT_RGBAF32);
+    if (stats)
+        memset(stats, 0, sizeof *stats);
+    if (ut_render(ctx, sc, o, img, stats) != UT_OK)
+        fail_msg("render: %s", ut_last_error(ctx));
+    return img;
+}
+
 const char *th_shared(const char *rel)
 {
     static char buf[4][512];

@@ -29,6 +29,10 @@ ut_image *th_image(ut_context *ctx, int w, int h, ut_pixel_format fmt);
  * the library's message on any error. */
 ut_image *th_render(ut_context *ctx, const char *text, const ut_render_opts *opts,
                     ut_render_stats *stats);
+/* A loaded scene sc rendered with o into a new RGBAF32 image of o's width and height (both
+ * set), stats (may be NULL) cleared first; fails the test on any error. */
+ut_image *th_render_scene(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
+                          ut_render_stats *stats);
 /* Path of a test data file named as below ../shared ("data/nff/balls-s1.nff"): the copy in
  * test/data when there is one (test/data/PROVENANCE.md), else ../shared (or $UT_SHARED; the
  * tests run from the repo root).  When neither exists the test is skipped with a printed

@@ -25,8 +25,9 @@ static void need_cl(ut_context *ctx)
                "l 1 1 5\nf 1 0 0 1 0 1 0 1\ns 0 0 0 1\n", UT_MODE_RAY, "--mode ray");
 }
 
-/* Render sc on both engines with o (mode ray) at w x h and compare. */
-static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_render_opts o,
+/* Render sc on both engines with o (mode ray) at w x h and compare; true when the kernel's
+ * shadow cache changed the primitive tests it counted (it found occluders to keep). */
+static bool compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_render_opts o,
                     int w, int h)
 {
     ut_image *a = th_image(ctx, w, h, UT_PIXEL_FORMAT_RGBAF32), *b = th_image(ctx, w, h,
@@ -37,8 +38,9 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     o.mode = UT_MODE_RAY;
     o.width = w;
     o.height = h;
-    /* the kernel walks as the single-ray walk does (the C engine's default) and has no
-     * shadow cache: its counts are compared with the C engine's without one */
+    /* the kernel walks as the single-ray walk does (the C engine's default); the two shadow
+     * caches are emptied at different places (per tile, per block of items), so the counts
+     * are compared with both off */
     ut__test_switch(ctx, "shadow-cache", false);
     bad = th_cl_both(ctx, name, sc, o, a, b, &sa, &sb, &worst);
     ut__test_switch(ctx, "shadow-cache", true);
@@ -78,6 +80,9 @@ static void compare(ut_context *ctx, const char *name, const ut_scene *sc, ut_re
     assert_int_equal(sa.ray.refract, sb.ray.refract);
     ut_image_free(a);
     ut_image_free(b);
+    return sa.ray.tests_triangle + sa.ray.tests_sphere + sa.ray.tests_cone +
+               sa.ray.tests_quadric !=
+           sb.ray.tests_triangle + sb.ray.tests_sphere + sb.ray.tests_cone + sb.ray.tests_quadric;
 }
 
 static ut_scene *load_file(ut_context *ctx, const char *path)
@@ -109,9 +114,12 @@ static void test_spd_scenes(void **state)
         ut_render_opts o;
         char label[64];
         const char *base = strrchr(names[i], '/') + 1;
+        bool cached;
         memset(&o, 0, sizeof o);
         snprintf(label, sizeof label, "%s", base);
-        compare(ctx, label, sc, o, 96, 96);
+        cached = compare(ctx, label, sc, o, 96, 96);
+        if (i == 0)               /* balls: the spheres' shadows on the plane */
+            assert_true(cached);
         o.ray.spd = true;
         snprintf(label, sizeof label, "%s --spd", base);
         compare(ctx, label, sc, o, 96, 96);

@@ -227,18 +227,6 @@ static void test_packet_equals_single(void **state)
     ut_context_destroy(ctx);
 }
 
-/* One ray render of sc, with the tracer's packets on or off. */
-static ut_image *render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                        bool packets, ut_render_stats *rs)
-{
-    ut_image *img = NULL;
-    ut__test_switch(ctx, "single-rays", !packets);
-    assert_int_equal(ut_image_create(ctx, o->width, o->height, UT_PIXEL_FORMAT_RGBAF32, &img),
-                     UT_OK);
-    assert_int_equal(ut_render(ctx, sc, o, img, rs), UT_OK);
-    return img;
-}
-
 static void test_tracer_packets_on_off(void **state)
 {
     static const char *const files[2] = { "scenes/teapot-s1.nff", "scenes/balls-s1.nff" };
@@ -263,8 +251,8 @@ static void test_tracer_packets_on_off(void **state)
             o.raster.filter = v == 1 ? UT_FILTER_TENT3 : UT_FILTER_DEFAULT;
             o.threads = 2;
             for (k = 0; k < 2; k++) {
-                memset(&rs[k], 0, sizeof rs[k]);
-                img[k] = render(ctx, sc, &o, k == 0, &rs[k]);
+                ut__test_switch(ctx, "single-rays", k != 0);   /* k = 0: packets */
+                img[k] = th_render_scene(ctx, sc, &o, &rs[k]);
             }
             assert_memory_equal(ut_image_cdata(img[0]), ut_image_cdata(img[1]),
                                 (size_t)o.height * ut_image_stride(img[0]));

@@ -9,18 +9,6 @@
 #include "core/core.h"
 #include <string.h>
 
-static ut_image *render(ut_context *ctx, const ut_scene *sc, const ut_render_opts *o,
-                        bool cache, ut_render_stats *rs)
-{
-    ut_image *img = NULL;
-    ut__test_switch(ctx, "shadow-cache", cache);
-    memset(rs, 0, sizeof *rs);
-    assert_int_equal(ut_image_create(ctx, o->width, o->height, UT_PIXEL_FORMAT_RGBAF32, &img),
-                     UT_OK);
-    assert_int_equal(ut_render(ctx, sc, o, img, rs), UT_OK);
-    return img;
-}
-
 static size_t prim_tests(const ut_render_stats *rs)
 {
     return rs->ray.tests_triangle + rs->ray.tests_sphere + rs->ray.tests_cone +
@@ -48,7 +36,8 @@ static void test_cache_on_off(void **state)
             o.ray.spd = v == 1;
             for (k = 0; k < 3; k++) {        /* cache on 1 thread, off, on 2 threads */
                 o.threads = k == 2 ? 2 : 1;
-                img[k] = render(ctx, sc, &o, k != 1, &rs[k]);
+                ut__test_switch(ctx, "shadow-cache", k != 1);
+                img[k] = th_render_scene(ctx, sc, &o, &rs[k]);
             }
             for (k = 1; k < 3; k++) {
                 assert_memory_equal(ut_image_cdata(img[0]), ut_image_cdata(img[k]),
